@@ -1,0 +1,161 @@
+"""Newton-Euler dynamics of a serial DH chain, in the structure of the paper (Luh, Walker and Paul;
+Fu, Gonzalez and Lee): a forward pass of angular velocity and acceleration, linear acceleration of
+each frame and of each centre of mass, all in link frames; a backward pass of the force f_i and
+moment n_i that link i-1 exerts on link i at the origin of frame i-1; and the joint forces.
+
+Beside it, the split tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). The mass matrix is built a
+second, independent way, from the link Jacobians, so that dtau/dqdd = M is a real check.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.kinematics import Z0, frame_transforms, geometric_jacobian, link_transforms, origin, rotation
+from derive.model import PRISMATIC, Robot
+from derive.simplification import diff_joint, normal_matrix
+
+
+@dataclass(frozen=True)
+class NewtonEuler:
+    """Per-link results of the recursion (index 0 is link 1), every vector in its own link frame:
+    R_0^i omega_i, R_0^i omegadot_i, R_0^i vdot_i, R_0^i a_i (centre of mass), R_0^i f_i, R_0^i n_i,
+    and the joint forces tau (a column, conjugate to q, friction and armature included)."""
+
+    omega: tuple
+    omegad: tuple
+    vdot: tuple
+    acom: tuple
+    f: tuple
+    n: tuple
+    tau: sp.Matrix
+
+
+def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True) -> NewtonEuler:
+    """Recursive Newton-Euler inverse dynamics, symbolic in q (C_i, S_i), qd and qdd.
+
+    `qd`, `qdd` default to the robot's symbols; pass zeros to specialise. Gravity enters as the base
+    acceleration vdot_0 = -gravity, as in the paper. With `friction` the joint forces include
+    fv qd + fc sign(qd) + Ia qdd.
+    """
+    qd = robot.qd if qd is None else tuple(qd)
+    qdd = robot.qdd if qdd is None else tuple(qdd)
+    keep = lambda v: normal_matrix(v, robot)  # noqa: E731  (the per-step simplification hook)
+    vdot0 = -sp.Matrix(robot.gravity) if gravity else sp.zeros(3, 1)
+    forward = _forward_pass(robot, qd, qdd, vdot0, keep)
+    f, n = _backward_pass(robot, forward, keep)
+    tau = sp.Matrix([_joint_force(robot, i, f[i], n[i]) for i in range(robot.n)])
+    if friction:
+        tau += friction_forces(robot, qd) + sp.Matrix([l.Ia * a for l, a in zip(robot.links, qdd)])
+    return NewtonEuler(*forward, f=tuple(f), n=tuple(n), tau=tau)
+
+
+def _forward_pass(robot, qd, qdd, vdot0, keep):
+    omega, omegad, vdot = sp.zeros(3, 1), sp.zeros(3, 1), vdot0
+    out = ([], [], [], [])
+    for link, a_i, rate, accel in zip(robot.links, link_transforms(robot), qd, qdd):
+        rt = rotation(a_i).T  # R_{i-1}^i
+        p_star = keep(rt * origin(a_i))  # origin of frame i from frame i-1, in frame i
+        rate, accel = link.joint_gain * rate, link.joint_gain * accel
+        if link.joint == PRISMATIC:
+            omega, omegad = keep(rt * omega), keep(rt * omegad)
+            vdot = keep(rt * (Z0 * accel + vdot) + omegad.cross(p_star)
+                        + 2 * omega.cross(rt * Z0 * rate) + omega.cross(omega.cross(p_star)))
+        else:
+            omegad = keep(rt * (omegad + Z0 * accel + omega.cross(Z0 * rate)))
+            omega = keep(rt * (omega + Z0 * rate))
+            vdot = keep(omegad.cross(p_star) + omega.cross(omega.cross(p_star)) + rt * vdot)
+        com = sp.Matrix(link.com)
+        acom = keep(omegad.cross(com) + omega.cross(omega.cross(com)) + vdot)
+        for store, value in zip(out, (omega, omegad, vdot, acom)):
+            store.append(value)
+    return tuple(tuple(v) for v in out)
+
+
+def _backward_pass(robot, forward, keep):
+    omega, omegad, _, acom = forward
+    transforms = link_transforms(robot)
+    n_links = robot.n
+    f, n = [None] * n_links, [None] * n_links
+    f_next, n_next = sp.zeros(3, 1), sp.zeros(3, 1)  # no load at the tool: f_{n+1} = n_{n+1} = 0
+    for i in reversed(range(n_links)):
+        link = robot.links[i]
+        r_next = rotation(transforms[i + 1]) if i + 1 < n_links else sp.eye(3)  # R_{i+1}^i
+        p_star = rotation(transforms[i]).T * origin(transforms[i])
+        com = sp.Matrix(link.com)
+        inertia = link.inertia_matrix
+        force = link.m * acom[i]
+        moment = inertia * omegad[i] + omega[i].cross(inertia * omega[i])
+        f_carried = r_next * f_next
+        f[i] = keep(f_carried + force)
+        n[i] = keep(r_next * n_next + p_star.cross(f_carried) + (p_star + com).cross(force) + moment)
+        f_next, n_next = f[i], n[i]
+    return f, n
+
+
+def _joint_force(robot, i, f_i, n_i):
+    # the joint axis z_{i-1} seen from frame i; the gain maps the DH entry's force to q's
+    link = robot.links[i]
+    axis = rotation(link_transforms(robot)[i]).T * Z0
+    load = f_i if link.joint == PRISMATIC else n_i
+    return sp.expand(link.joint_gain * (load.T * axis)[0])
+
+
+def friction_forces(robot: Robot, qd=None) -> sp.Matrix:
+    """Viscous plus Coulomb friction, fv qd + fc sign(qd), per joint (sign(0) = 0)."""
+    qd = robot.qd if qd is None else qd
+    return sp.Matrix([l.fv * v + l.fc * sp.sign(v) for l, v in zip(robot.links, qd)])
+
+
+def mass_matrix(robot: Robot) -> sp.Matrix:
+    """M(q) = sum_i m_i Jv_i^T Jv_i + Jw_i^T R_i I_i R_i^T Jw_i + diag(Ia), from the Jacobians of the
+    centres of mass: an energy derivation that shares nothing with the Newton-Euler recursion."""
+    frames = frame_transforms(robot)
+    m = sp.diag(*[l.Ia for l in robot.links])
+    for i, link in enumerate(robot.links, start=1):
+        jac = geometric_jacobian(robot, link=i, point=link.com)
+        jv, jw = jac[:3, :], jac[3:, :]
+        r = rotation(frames[i])
+        m += link.m * jv.T * jv + jw.T * (r * link.inertia_matrix * r.T) * jw
+    return normal_matrix(m, robot)
+
+
+def coriolis_matrix(robot: Robot, m: sp.Matrix) -> sp.Matrix:
+    """C(q, qd) from the Christoffel symbols of M, so that c = C qd and Mdot - 2C is skew."""
+    n, qd = robot.n, robot.qd
+    dm = [m.applyfunc(lambda e, j=j: diff_joint(e, robot, j)) for j in range(n)]
+    c = sp.zeros(n, n)
+    for k in range(n):
+        for j in range(n):
+            c[k, j] = sum(sp.Rational(1, 2) * (dm[i][k, j] + dm[j][k, i] - dm[k][i, j]) * qd[i] for i in range(n))
+    return normal_matrix(c, robot)
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """tau = mass_matrix qdd + coriolis + gravity + friction, all symbolic (coriolis is c(q, qd),
+    the velocity-product forces; gravity is g(q); friction is fv qd + fc sign(qd))."""
+
+    recursion: NewtonEuler
+    mass_matrix: sp.Matrix
+    coriolis: sp.Matrix
+    gravity: sp.Matrix
+    friction: sp.Matrix
+
+    @property
+    def tau(self) -> sp.Matrix:
+        """The joint forces from the recursion."""
+        return self.recursion.tau
+
+
+def derive_dynamics(robot: Robot) -> Dynamics:
+    """Run the recursion once and split its joint forces into M, c, g and friction."""
+    recursion = rnea(robot)
+    zero_rates = {v: 0 for v in robot.qd + robot.qdd}
+    gravity = normal_matrix(recursion.tau.xreplace(zero_rates), robot)
+    friction = friction_forces(robot)
+    m = mass_matrix(robot)
+    no_accel = {v: 0 for v in robot.qdd}
+    coriolis = normal_matrix(recursion.tau.xreplace(no_accel) - gravity - friction, robot)
+    return Dynamics(recursion, m, coriolis, gravity, friction)

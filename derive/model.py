@@ -1,0 +1,233 @@
+"""Robots as data: a serial chain of links, each a standard Denavit-Hartenberg row, its joint and
+its inertial parameters.
+
+The model holds constants only (symbols or numbers); algorithms live in the other modules. Every
+check raises `ModelError` naming the link and the field, so a bad description never reaches the
+derivation.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import sympy as sp
+
+REVOLUTE = "R"
+PRISMATIC = "P"
+
+# Inertia tensor entries of a link, about its centre of mass, in link-frame axes.
+INERTIA_FIELDS = ("Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz")
+# The per-link parameters, in the order of the contract's flat parameter vector.
+LINK_FIELDS = ("m", "cx", "cy", "cz", *INERTIA_FIELDS, "fv", "fc", "Ia")
+
+
+class ModelError(ValueError):
+    """A robot description or a parameter set that is not a physical serial robot."""
+
+
+@dataclass(frozen=True)
+class Link:
+    """One link of a serial chain: its DH row (standard convention), joint and inertial data.
+
+    The joint variable `q` must appear in `theta` (revolute) or `d` (prismatic), affinely and with
+    a constant non-zero coefficient (e.g. ``d = -q3``); the other DH entries are constants.
+    `com` is the centre of mass in frame i; `inertia` is (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) about the
+    centre of mass in frame-i axes. `fv`, `fc`, `Ia` are viscous and Coulomb friction and armature
+    of the joint, all in the joint variable's units.
+    """
+
+    joint: str
+    q: sp.Symbol
+    theta: sp.Expr
+    d: sp.Expr
+    a: sp.Expr
+    alpha: sp.Expr
+    m: sp.Expr
+    com: tuple
+    inertia: tuple
+    fv: sp.Expr = sp.S.Zero
+    fc: sp.Expr = sp.S.Zero
+    Ia: sp.Expr = sp.S.Zero
+
+    @property
+    def joint_slot(self) -> sp.Expr:
+        """The DH entry the joint variable drives: theta for a revolute joint, d for a prismatic one."""
+        return self.theta if self.joint == REVOLUTE else self.d
+
+    @property
+    def joint_gain(self) -> sp.Expr:
+        """d(joint slot)/dq: the sign (or ratio) between the joint variable and the DH entry."""
+        return sp.diff(self.joint_slot, self.q)
+
+    @property
+    def inertia_matrix(self) -> sp.Matrix:
+        """The 3x3 inertia tensor about the centre of mass, in frame-i axes."""
+        ixx, ixy, ixz, iyy, iyz, izz = self.inertia
+        return sp.Matrix([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+    def values(self) -> dict:
+        """The link's parameters by field name (LINK_FIELDS)."""
+        return dict(zip(LINK_FIELDS, (self.m, *self.com, *self.inertia, self.fv, self.fc, self.Ia)))
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A serial robot: its links from base to tool, the base-frame gravity vector and the ordered
+    parameter symbols that the generated code takes as one flat vector."""
+
+    name: str
+    links: tuple
+    gravity: tuple
+    parameters: tuple
+
+    def __post_init__(self):
+        _check_robot(self)
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return len(self.links)
+
+    @property
+    def q(self) -> tuple:
+        """Joint variables, base to tool."""
+        return tuple(link.q for link in self.links)
+
+    @property
+    def qd(self) -> tuple:
+        """Joint velocities (symbols ``qd_<name>``)."""
+        return tuple(sp.Symbol(f"{q.name}_d", real=True) for q in self.q)
+
+    @property
+    def qdd(self) -> tuple:
+        """Joint accelerations (symbols ``qdd_<name>``)."""
+        return tuple(sp.Symbol(f"{q.name}_dd", real=True) for q in self.q)
+
+    @property
+    def parameter_names(self) -> tuple:
+        """Names of the parameter vector's entries, in order."""
+        return tuple(p.name for p in self.parameters)
+
+
+def _check_robot(robot: Robot) -> None:
+    if not robot.links:
+        raise ModelError(f"robot {robot.name!r}: no links")
+    if len(robot.gravity) != 3:
+        raise ModelError(f"robot {robot.name!r}: gravity must have 3 entries, got {len(robot.gravity)}")
+    names = [p.name for p in robot.parameters]
+    duplicated = sorted({n for n in names if names.count(n) > 1})
+    if duplicated:
+        raise ModelError(f"robot {robot.name!r}: duplicated parameter(s) {', '.join(duplicated)}")
+    joint_vars = {link.q for link in robot.links}
+    if len(joint_vars) != robot.n:
+        raise ModelError(f"robot {robot.name!r}: two links share a joint variable")
+    known = set(robot.parameters)
+    for i, link in enumerate(robot.links, start=1):
+        _check_link(i, link, joint_vars, known)
+    for k, gk in enumerate(robot.gravity):
+        _check_constant(f"gravity[{k}]", gk, known)
+
+
+def _check_link(i: int, link: Link, joint_vars: set, known: set) -> None:
+    where = f"link {i}"
+    if link.joint not in (REVOLUTE, PRISMATIC):
+        raise ModelError(f"{where}: unknown joint type {link.joint!r} (use 'R' or 'P')")
+    if len(link.com) != 3:
+        raise ModelError(f"{where}: com must have 3 entries, got {len(link.com)}")
+    if len(link.inertia) != 6:
+        raise ModelError(f"{where}: inertia must have 6 entries {INERTIA_FIELDS}, got {len(link.inertia)}")
+    slot_name = "theta" if link.joint == REVOLUTE else "d"
+    for field in ("theta", "d", "a", "alpha"):
+        value = sp.sympify(getattr(link, field))
+        if field == slot_name:
+            _check_joint_slot(where, field, value, link.q, known)
+        else:
+            _check_constant(f"{where}.{field}", value, known)
+    for field, value in link.values().items():
+        _check_constant(f"{where}.{field}", value, known)
+    if all(sp.sympify(v).is_number for v in (link.m, *link.inertia)):
+        check_inertial(where, float(link.m), [float(v) for v in link.inertia])
+
+
+def _check_joint_slot(where, field, value, q, known) -> None:
+    gain = sp.diff(value, q)
+    if gain == 0 or not gain.is_number or sp.diff(gain, q) != 0:
+        raise ModelError(f"{where}.{field}: must be affine in the joint variable {q} with a constant "
+                         f"non-zero coefficient, got {value}")
+    _check_constant(f"{where}.{field}", value - gain * q, known)
+
+
+def _check_constant(where: str, value, known: set) -> None:
+    value = sp.sympify(value)
+    stray = value.free_symbols - known
+    if stray:
+        names = ", ".join(sorted(s.name for s in stray))
+        raise ModelError(f"{where}: uses {names}, which is neither a parameter nor this joint's variable")
+    if value.is_number and not (value.is_real and math.isfinite(float(value))):
+        raise ModelError(f"{where}: not a finite real number ({value})")
+
+
+def check_inertial(where: str, mass: float, inertia: Sequence[float], rtol: float = 1e-12) -> None:
+    """Reject a mass or inertia tensor that no rigid body has.
+
+    The mass must be positive and finite; the tensor (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) about the centre
+    of mass must be positive semi-definite with principal moments obeying the triangle inequality
+    (each at most the sum of the other two), which holds for every real mass distribution.
+    """
+    values = [mass, *inertia]
+    if not all(math.isfinite(v) for v in values):
+        raise ModelError(f"{where}: mass and inertia must be finite, got m={mass}, inertia={tuple(inertia)}")
+    if mass <= 0:
+        raise ModelError(f"{where}.m: mass must be positive, got {mass}")
+    ixx, ixy, ixz, iyy, iyz, izz = inertia
+    tensor = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
+    principal = _symmetric_eigenvalues(tensor)
+    scale = max(1.0, max(abs(v) for v in principal))
+    if min(principal) < -rtol * scale:
+        raise ModelError(f"{where}: inertia tensor is not positive semi-definite "
+                         f"(principal moments {tuple(round(v, 12) for v in principal)})")
+    a, b, c = principal
+    if c > a + b + rtol * scale:
+        raise ModelError(f"{where}: principal moments {tuple(round(v, 12) for v in principal)} violate the "
+                         f"triangle inequality (largest exceeds the sum of the other two)")
+
+
+def _symmetric_eigenvalues(tensor) -> list:
+    # numpy is a runtime dependency anyway; imported here to keep the model importable without it
+    import numpy as np
+
+    return sorted(np.linalg.eigvalsh(np.array(tensor, dtype=float)).tolist())
+
+
+def check_parameters(robot: Robot, values: Mapping[str, float]) -> None:
+    """Check a numeric parameter set for `robot`: every name present and known, every value finite,
+    every link's mass and inertia physical. Raises ModelError naming the offending entry."""
+    names = robot.parameter_names
+    missing = [n for n in names if n not in values]
+    unknown = sorted(set(values) - set(names))
+    if missing:
+        raise ModelError(f"missing parameter(s): {', '.join(missing)}")
+    if unknown:
+        raise ModelError(f"unknown parameter(s): {', '.join(unknown)}")
+    bad = [n for n in names if not math.isfinite(float(values[n]))]
+    if bad:
+        raise ModelError(f"non-finite parameter(s): {', '.join(bad)}")
+    subs = {p: float(values[p.name]) for p in robot.parameters}
+    for i, link in enumerate(robot.links, start=1):
+        mass = float(sp.sympify(link.m).xreplace(subs))
+        inertia = [float(sp.sympify(v).xreplace(subs)) for v in link.inertia]
+        check_inertial(f"link {i}", mass, inertia)
+
+
+def link_symbols(i: int) -> dict:
+    """The 13 symbolic per-link parameters of link i, by field name (``m1``, ``cx1``, ..., ``Ia1``)."""
+    return {field: sp.Symbol(f"{field}{i}", real=True) for field in LINK_FIELDS}
+
+
+def symbolic_link(i: int, joint: str, q: sp.Symbol, theta, d, a, alpha) -> Link:
+    """A link whose inertial, friction and armature parameters are all free symbols."""
+    s = link_symbols(i)
+    return Link(joint=joint, q=q, theta=sp.sympify(theta), d=sp.sympify(d), a=sp.sympify(a),
+                alpha=sp.sympify(alpha), m=s["m"], com=(s["cx"], s["cy"], s["cz"]),
+                inertia=tuple(s[f] for f in INERTIA_FIELDS), fv=s["fv"], fc=s["fc"], Ia=s["Ia"])
