@@ -1,0 +1,27 @@
+"""Shared fixtures: the SCARA and its derivation, computed once per test session."""
+import pytest
+
+from derive.dynamics import derive_dynamics
+from derive.errata import derived_quantities
+from derive.inverse_kinematics import scara_inverse_kinematics
+from derive.robots.scara import scara
+
+
+@pytest.fixture(scope="session")
+def robot():
+    return scara()
+
+
+@pytest.fixture(scope="session")
+def dynamics(robot):
+    return derive_dynamics(robot)
+
+
+@pytest.fixture(scope="session")
+def ik(robot):
+    return scara_inverse_kinematics(robot)
+
+
+@pytest.fixture(scope="session")
+def derived(robot, dynamics):
+    return derived_quantities(robot, dynamics)

@@ -1,0 +1,44 @@
+"""Identities between independently derived pieces: the recursion's dtau/dqdd against the
+Jacobian-built mass matrix, and the split tau = M qdd + c + g + friction."""
+import sympy as sp
+
+from derive.dynamics import rnea
+from derive.simplification import normal_matrix
+
+
+def test_dtau_dqdd_is_the_mass_matrix(robot, dynamics):
+    # the recursion's joint forces, differentiated, against M built from the link Jacobians
+    dtau = dynamics.tau.jacobian(robot.qdd)
+    assert normal_matrix(dtau - dynamics.mass_matrix, robot).is_zero_matrix
+
+
+def test_split_adds_up_and_each_part_has_its_arguments(robot, dynamics):
+    qdd = sp.Matrix(robot.qdd)
+    total = dynamics.mass_matrix * qdd + dynamics.coriolis + dynamics.gravity + dynamics.friction
+    assert normal_matrix(total - dynamics.tau, robot).is_zero_matrix
+    rates = set(robot.qd) | set(robot.qdd)
+    assert not dynamics.gravity.free_symbols & rates
+    assert not dynamics.mass_matrix.free_symbols & rates
+    assert not dynamics.coriolis.free_symbols & set(robot.qdd)
+    # c is quadratic in the rates: c(q, 2 qd) = 4 c(q, qd)
+    doubled = dynamics.coriolis.xreplace({v: 2 * v for v in robot.qd})
+    assert normal_matrix(doubled - 4 * dynamics.coriolis, robot).is_zero_matrix
+
+
+def test_gravity_is_the_recursion_at_rest(robot, dynamics):
+    at_rest = rnea(robot, qd=[0] * robot.n, qdd=[0] * robot.n, friction=False).tau
+    assert normal_matrix(at_rest - dynamics.gravity, robot).is_zero_matrix
+    assert dynamics.gravity[:2, 0].is_zero_matrix and dynamics.gravity[3] == 0  # gravity along the joint axes
+
+
+def test_armature_enters_the_diagonal_only(robot, dynamics):
+    armature = [l.Ia for l in robot.links]
+    m = dynamics.mass_matrix
+    for i in range(robot.n):
+        for j in range(robot.n):
+            assert sp.diff(m[i, j], armature[i]) == (1 if i == j else 0)
+
+
+def test_without_gravity_the_recursion_has_no_g(robot):
+    tau = rnea(robot, gravity=False).tau
+    assert not tau.has(robot.parameters[3])
