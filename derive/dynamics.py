@@ -32,20 +32,21 @@ class NewtonEuler:
     tau: sp.Matrix
 
 
-def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True) -> NewtonEuler:
+def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, keep=None) -> NewtonEuler:
     """Recursive Newton-Euler inverse dynamics, symbolic in q (C_i, S_i), qd and qdd.
 
     `qd`, `qdd` default to the robot's symbols; pass zeros to specialise. Gravity enters as the base
     acceleration vdot_0 = -gravity, as in the paper. With `friction` the joint forces include
-    fv qd + fc sign(qd) + Ia qdd.
+    fv qd + fc sign(qd) + Ia qdd. `keep` is the hook applied to every vector as it is built
+    (default: the normal form, for closed forms; code generation passes a cheaper one).
     """
     qd = robot.qd if qd is None else tuple(qd)
     qdd = robot.qdd if qdd is None else tuple(qdd)
-    keep = lambda v: normal_matrix(v, robot)  # noqa: E731  (the per-step simplification hook)
+    keep = keep or (lambda v: normal_matrix(v, robot))
     vdot0 = -sp.Matrix(robot.gravity) if gravity else sp.zeros(3, 1)
     forward = _forward_pass(robot, qd, qdd, vdot0, keep)
     f, n = _backward_pass(robot, forward, keep)
-    tau = sp.Matrix([_joint_force(robot, i, f[i], n[i]) for i in range(robot.n)])
+    tau = keep(sp.Matrix([_joint_force(robot, i, f[i], n[i]) for i in range(robot.n)]))
     if friction:
         tau += friction_forces(robot, qd) + sp.Matrix([l.Ia * a for l, a in zip(robot.links, qdd)])
     return NewtonEuler(*forward, f=tuple(f), n=tuple(n), tau=tau)
@@ -99,7 +100,7 @@ def _joint_force(robot, i, f_i, n_i):
     link = robot.links[i]
     axis = rotation(link_transforms(robot)[i]).T * Z0
     load = f_i if link.joint == PRISMATIC else n_i
-    return sp.expand(link.joint_gain * (load.T * axis)[0])
+    return link.joint_gain * (load.T * axis)[0]
 
 
 def friction_forces(robot: Robot, qd=None) -> sp.Matrix:
