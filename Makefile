@@ -1,11 +1,12 @@
-# make derive: set up the virtual environment if missing, then regenerate everything.
-# make test:   likewise, then run every test.
+# make derive: set up the virtual environment if missing, then regenerate everything under generated/.
+# make test:   likewise, then run every test (including the freshness check of generated/).
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+BUILD  := build
 
-.PHONY: derive test clean
+.PHONY: derive test check-generated pdf example clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -19,5 +20,24 @@ derive: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
+# Regenerate in memory and fail with a unified diff if generated/ differs (file set included).
+check-generated: $(STAMP)
+	$(BIN)/python -m derive --check
+
+pdf: $(BUILD)/scara.pdf
+
+$(BUILD)/scara.pdf: generated/latex/scara.tex
+	mkdir -p $(BUILD)
+	cd $(BUILD) && pdflatex -interaction=nonstopmode -halt-on-error ../generated/latex/scara.tex > pdflatex.log \
+		|| (tail -30 pdflatex.log; exit 1)
+	@echo "wrote $@"
+
+example: $(BUILD)/scara_example
+	$(BUILD)/scara_example
+
+$(BUILD)/scara_example: generated/c/example.c generated/c/scara.c generated/c/scara.h
+	mkdir -p $(BUILD)
+	cc -std=c99 -O2 -Igenerated/c -o $@ generated/c/example.c generated/c/scara.c -lm
+
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache
+	rm -rf $(VENV) $(BUILD) *.egg-info .pytest_cache

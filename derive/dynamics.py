@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.kinematics import Z0, frame_transforms, geometric_jacobian, link_transforms, origin, rotation
+from derive.kinematics import Z0, frame_transforms, geometric_jacobian, link_offsets, link_transforms, rotation
 from derive.model import PRISMATIC, Robot
 from derive.simplification import diff_joint, normal_matrix
 
@@ -55,9 +55,8 @@ def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool =
 def _forward_pass(robot, qd, qdd, vdot0, keep):
     omega, omegad, vdot = sp.zeros(3, 1), sp.zeros(3, 1), vdot0
     out = ([], [], [], [])
-    for link, a_i, rate, accel in zip(robot.links, link_transforms(robot), qd, qdd):
+    for link, a_i, p_star, rate, accel in zip(robot.links, link_transforms(robot), link_offsets(robot), qd, qdd):
         rt = rotation(a_i).T  # R_{i-1}^i
-        p_star = keep(rt * origin(a_i))  # origin of frame i from frame i-1, in frame i
         rate, accel = link.joint_gain * rate, link.joint_gain * accel
         if link.joint == PRISMATIC:
             omega, omegad = keep(rt * omega), keep(rt * omegad)
@@ -83,7 +82,7 @@ def _backward_pass(robot, forward, keep):
     for i in reversed(range(n_links)):
         link = robot.links[i]
         r_next = rotation(transforms[i + 1]) if i + 1 < n_links else sp.eye(3)  # R_{i+1}^i
-        p_star = rotation(transforms[i]).T * origin(transforms[i])
+        p_star = link_offsets(robot)[i]
         com = sp.Matrix(link.com)
         inertia = link.inertia_matrix
         force = link.m * acom[i]

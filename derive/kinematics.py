@@ -39,6 +39,13 @@ def frame_transforms(robot: Robot) -> tuple:
     return tuple(frames)
 
 
+@lru_cache(maxsize=None)
+def link_offsets(robot: Robot) -> tuple:
+    """p_i^*: the origin of frame i seen from frame i-1, expressed in frame i (a, d sin alpha,
+    d cos alpha), as the recursion uses it."""
+    return tuple(normal_matrix(rotation(a).T * origin(a), robot).as_immutable() for a in link_transforms(robot))
+
+
 def arm_matrix(robot: Robot) -> sp.Matrix:
     """The arm matrix T = A_n^0: pose of the tool frame in the base frame."""
     return frame_transforms(robot)[-1]

@@ -1,27 +1,38 @@
-"""`python -m derive` runs end to end and writes the same bytes under any hash seed."""
+"""`make derive` output is fresh and byte-identical under any hash seed: `python -m derive --check`
+regenerates in memory and diffs against generated/, file set included."""
 import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+import pytest
+
+from derive.pipeline import diff_tree
+from paths import GENERATED, ROOT
 
 
-def _derive(out: Path, seed: str) -> bytes:
+@pytest.mark.parametrize("seed", ["1", "4242"])
+def test_generated_tree_is_fresh_under_any_hash_seed(seed):
     env = {**os.environ, "PYTHONHASHSEED": seed}
-    subprocess.run([sys.executable, "-m", "derive", "--out", str(out)], cwd=ROOT, env=env, check=True,
-                   capture_output=True)
-    return (out / "errata" / "scara.json").read_bytes()
+    run = subprocess.run([sys.executable, "-m", "derive", "--check"], cwd=ROOT, env=env, capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
 
 
-def test_errata_file_is_deterministic_and_checked_in(tmp_path):
-    first = _derive(tmp_path / "a", "1")
-    second = _derive(tmp_path / "b", "4242")
-    assert first == second
-    checked_in = ROOT / "generated" / "errata" / "scara.json"
-    assert checked_in.read_bytes() == first, "generated/ is stale: run `make derive`"
-    document = json.loads(first)
+def test_check_reports_a_unified_diff_and_the_file_set(tmp_path):
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "scara.h").write_text("old\n")
+    (tmp_path / "stray.txt").write_text("x\n")
+    diff = diff_tree(tmp_path, {"c/scara.h": "new\n", "python/scara.py": "y\n"})
+    assert "-old\n+new\n" in diff
+    assert "--- generated/stray.txt" in diff and "+++ /dev/null" in diff
+    assert "+++ fresh/python/scara.py" in diff
+    assert diff_tree(tmp_path, {"c/scara.h": "old\n", "stray.txt": "x\n"}) == ""
+
+
+def test_errata_file_names_the_misprints():
+    document = json.loads((GENERATED / "errata" / "scara.json").read_text())
     statuses = {e["label"]: e["status"] for e in document["entries"]}
     assert statuses["Gamma_1"] == "misprint" and statuses["Gamma_2"] == "matches"
-    assert {c["claim"] for c in document["claims"]}
+    manifest = json.loads((GENERATED / "MANIFEST.json").read_text())
+    assert set(manifest["tools"]) == {"sympy", "jinja2"}
+    assert sorted(p.relative_to(GENERATED).as_posix() for p in GENERATED.rglob("*") if p.is_file()) == manifest["files"]

@@ -44,3 +44,7 @@ def paper_assumptions() -> dict:
         subs[s[i]["Iyy"]] = izz
         subs[s[i]["Izz"]] = izz
     return subs
+
+
+# Arguments of the generated paper_params(l1, l2, l3, d2, m1, m2, m3, m4, g=9.81), in the contract's order.
+PAPER_ARGUMENTS = (l1, l2, l3, d2) + tuple(link_symbols(i)["m"] for i in range(1, 5)) + (g,)

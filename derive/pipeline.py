@@ -1,0 +1,127 @@
+"""The whole derivation for one robot, stage by stage, and the files it produces under generated/.
+
+model -> kinematics, inverse kinematics, dynamics -> errata (paper) -> specs + CSE -> printers ->
+templates -> files. Each stage is timed; `write_tree` makes the output folder hold exactly the
+produced files.
+"""
+from __future__ import annotations
+
+import difflib
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import sympy as sp
+
+from derive import document, render
+from derive.dynamics import derive_dynamics
+from derive.errata import claims, closed_forms, derived_quantities, errata
+from derive.inverse_kinematics import scara_inverse_kinematics
+from derive.kinematics import arm_matrix
+from derive.robots import scara as scara_module
+from derive.specs import cse_program, function_specs, inverse_kinematics_program
+
+
+@dataclass
+class Stages:
+    """Runs named stages, recording (and optionally printing) each one's wall time."""
+
+    verbose: bool = True
+    times: dict = field(default_factory=dict)
+
+    def run(self, name, fn, *args):
+        """Run fn(*args) as the stage `name`; returns its result."""
+        t0 = time.perf_counter()
+        result = fn(*args)
+        self.times[name] = time.perf_counter() - t0
+        if self.verbose:
+            print(f"  {name:<24} {self.times[name]:6.2f} s", flush=True)
+        return result
+
+
+def _text(matrix):
+    if matrix is None:
+        return None
+    rows = [[sp.sstr(e) for e in matrix.row(i)] for i in range(matrix.rows)]
+    return [r[0] for r in rows] if matrix.cols == 1 else rows
+
+
+def errata_document(entries, verdicts, forms) -> str:
+    """The errata as JSON text: every printed result with status, printed, derived and difference."""
+    data = {
+        "paper": "S. K. Padhy, On the dynamics of SCARA robot, Robotics and Autonomous Systems 10 (1992) 71-78",
+        "convention": "printed and derived under the paper's assumptions (paper_params); vectors R_0^i v in frame i",
+        "entries": [
+            {"label": e.label, "section": e.section, "status": e.status, "note": e.note,
+             "printed": _text(e.printed), "derived": _text(e.derived), "difference": _text(e.difference)}
+            for e in entries
+        ],
+        "claims": verdicts,
+        "closed_forms": {k: sp.sstr(v) for k, v in forms.items()},
+    }
+    return json.dumps(data, indent=1) + "\n"
+
+
+def derive_scara(stages: Stages) -> dict:
+    """Every generated file for the paper's SCARA, as {relative path: text}."""
+    robot = stages.run("model", scara_module.scara)
+    stages.run("forward kinematics", arm_matrix, robot)
+    ik = stages.run("inverse kinematics", scara_inverse_kinematics, robot)
+    dynamics = stages.run("newton-euler + M, c, g", derive_dynamics, robot)
+    derived = stages.run("paper's assumptions", derived_quantities, robot, dynamics)
+    entries = stages.run("errata", errata, robot, derived, ik)
+    verdicts = stages.run("claims", claims, robot, dynamics)
+    forms = stages.run("closed forms (x, y, L)", closed_forms, robot, derived)
+    specs = stages.run("function specs", function_specs, robot, dynamics)
+    programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
+    ik_program = inverse_kinematics_program(robot, ik)
+    paper = render.paper_parameters(robot, scara_module.paper_assumptions(), scara_module.PAPER_ARGUMENTS,
+                                    {"g": 9.81})
+    c = stages.run("print c", render.c_model, robot, programs, ik_program, paper)
+    py = stages.run("print python", render.python_model, robot, programs, ik_program, paper)
+    tex = stages.run("latex document", document.latex_model, robot, dynamics, ik, derived, entries, verdicts, forms)
+    files = {
+        f"c/{robot.name}.h": render.render("c/robot.h.j2", c),
+        f"c/{robot.name}.c": render.render("c/robot.c.j2", c),
+        "c/example.c": render.render("c/example.c.j2", c),
+        f"python/{robot.name}.py": render.render("python/robot.py.j2", py),
+        f"latex/{robot.name}.tex": render.render("latex/robot.tex.j2", tex),
+        f"errata/{robot.name}.json": errata_document(entries, verdicts, forms),
+    }
+    return files
+
+
+def generate(verbose: bool = True) -> tuple:
+    """All generated files, MANIFEST.json included, and the stage times."""
+    stages = Stages(verbose)
+    files = derive_scara(stages)
+    files["MANIFEST.json"] = render.manifest(list(files) + ["MANIFEST.json"])
+    return files, stages.times
+
+
+def write_tree(out: Path, files: dict) -> None:
+    """Write `files` under `out` and delete every other file there, so the folder is exactly the output."""
+    out.mkdir(parents=True, exist_ok=True)
+    for path in sorted(p for p in out.rglob("*") if p.is_file()):
+        if path.relative_to(out).as_posix() not in files:
+            path.unlink()
+    for rel, text in sorted(files.items()):
+        target = out / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        if not target.exists() or target.read_text() != text:
+            target.write_text(text)
+
+
+def diff_tree(out: Path, files: dict) -> str:
+    """A unified diff from the files under `out` to `files` (missing and extra files included);
+    empty when `out` holds exactly `files`."""
+    present = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()} if out.exists() else set()
+    chunks = []
+    for rel in sorted(present | set(files)):
+        old = (out / rel).read_text().splitlines(keepends=True) if rel in present else []
+        new = files[rel].splitlines(keepends=True) if rel in files else []
+        if old != new:
+            chunks.extend(difflib.unified_diff(old, new, f"generated/{rel}" if rel in present else "/dev/null",
+                                               f"fresh/{rel}" if rel in files else "/dev/null"))
+    return "".join(chunks)

@@ -1,0 +1,133 @@
+"""Sympy printers for the generated code and the LaTeX document.
+
+Each printer is a subclass that overrides `_print_<Class>`: input symbols become array accessors
+(`q[0]` in C, `q[..., 0]` in numpy), small integer powers become products, rationals become
+exact float literals, and the LaTeX printer writes the paper's notation.
+"""
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.latex import LatexPrinter
+from sympy.printing.numpy import NumPyPrinter
+
+from derive.model import INERTIA_FIELDS
+
+
+class WrapAngle(sp.Function):
+    """An angle reduced to [-pi, pi] (the IEEE remainder modulo 2 pi); printed per language."""
+
+    nargs = 1
+
+
+def _float_literal(value) -> str:
+    text = repr(float(value))
+    return text if ("." in text or "e" in text or "inf" in text or "nan" in text) else text + ".0"
+
+
+def _product(base: str, exponent: int) -> str:
+    return "*".join([base] * exponent)
+
+
+class CPrinter(C99CodePrinter):
+    """C99 printer with symbols mapped to accessors (`names`: Symbol -> C text); `prefix` names
+    the generated file's macros (<PREFIX>_PI)."""
+
+    def __init__(self, names: dict, prefix: str = "robot", settings=None):
+        super().__init__(settings or {})
+        self.names = names
+        self.prefix = prefix
+
+    def _print_Symbol(self, expr):
+        return self.names.get(expr, super()._print_Symbol(expr))
+
+    def _print_Rational(self, expr):
+        return _float_literal(expr)
+
+    def _print_Integer(self, expr):
+        return _float_literal(expr) if abs(int(expr)) < 2 ** 53 else super()._print_Integer(expr)
+
+    def _print_Pow(self, expr):
+        base, exp = expr.as_base_exp()
+        if exp.is_Integer and 2 <= exp <= 4:
+            return "(" + _product(self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Mul"]), int(exp)) + ")"
+        if exp == -1:
+            return "1.0/" + self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Pow"])
+        return super()._print_Pow(expr)
+
+    def _print_WrapAngle(self, expr):
+        return f"remainder({self._print(expr.args[0])}, 2.0*{self.prefix.upper()}_PI)"
+
+
+class NumpyPrinter(NumPyPrinter):
+    """numpy printer with symbols mapped to accessors (`names`: Symbol -> Python text)."""
+
+    def __init__(self, names: dict, settings=None):
+        super().__init__(settings or {})
+        self.names = names
+
+    def _print_Symbol(self, expr):
+        return self.names.get(expr, super()._print_Symbol(expr))
+
+    def _print_Rational(self, expr):
+        return _float_literal(expr)
+
+    def _print_Pow(self, expr):
+        base, exp = expr.as_base_exp()
+        if exp.is_Integer and 2 <= exp <= 4:
+            return "(" + _product(self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Mul"]), int(exp)) + ")"
+        if exp == -1:
+            return "1.0/" + self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Pow"])
+        return super()._print_Pow(expr)
+
+    def _print_WrapAngle(self, expr):
+        arg = self._print(expr.args[0])
+        return f"_wrap_angle({arg})"
+
+
+_JOINT = re.compile(r"^q(\d+)(_d|_dd)?$")
+_TRIG = re.compile(r"^([CS])(\d+)$")
+_LINK = re.compile(r"^(m|cx|cy|cz|Ixx|Ixy|Ixz|Iyy|Iyz|Izz|fv|fc|Ia)(\d+)$")
+
+
+def paper_symbol_name(name: str, prismatic: set) -> str:
+    """The paper's LaTeX for a symbol name: q1 -> theta_1 (d_3 for a prismatic joint), q1_d -> its
+    dot, C12 -> C_{12}, Ixx2 -> I_{xx2}, m_eff -> m_{eff}, Lambda -> Lambda."""
+    joint = _JOINT.match(name)
+    if joint:
+        index, rate = joint.groups()
+        base = f"d_{{{index}}}" if int(index) in prismatic else f"\\theta_{{{index}}}"
+        return {None: base, "_d": f"\\dot{{{base}}}", "_dd": f"\\ddot{{{base}}}"}[rate]
+    trig = _TRIG.match(name)
+    if trig:
+        return f"{trig.group(1)}_{{{trig.group(2)}}}"
+    link = _LINK.match(name)
+    if link:
+        field, index = link.groups()
+        if field in INERTIA_FIELDS:
+            return f"I_{{{field[1:]}{index}}}"
+        if field == "Ia":
+            return f"I_{{a{index}}}"
+        return f"{field[0]}_{{{field[1:]}{index}}}" if len(field) == 2 else f"{field}_{{{index}}}"
+    special = {"m_eff": "m_{\\mathrm{eff}}", "Lambda": "\\Lambda", "Omega": "\\Omega", "phi": "\\phi",
+               "p_x": "p_x", "p_y": "p_y", "p_z": "p_z", "r2": "r^2", "elbow": "\\epsilon"}
+    if name in special:
+        return special[name]
+    plain = re.match(r"^([a-z])(\d+)$", name)
+    return f"{plain.group(1)}_{{{plain.group(2)}}}" if plain else name
+
+
+class PaperLatexPrinter(LatexPrinter):
+    """LaTeX in the paper's notation; `prismatic` is the set of 1-based prismatic joint indices."""
+
+    def __init__(self, prismatic=frozenset(), settings=None):
+        super().__init__({"mul_symbol": None, "order": "none", **(settings or {})})
+        self.prismatic = set(prismatic)
+
+    def _print_Symbol(self, expr, style="plain"):
+        return paper_symbol_name(expr.name, self.prismatic)
+
+    def _print_WrapAngle(self, expr):
+        return r"\operatorname{wrap}\left(" + self._print(expr.args[0]) + r"\right)"

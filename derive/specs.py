@@ -1,0 +1,135 @@
+"""Function specs: what each generated function takes and returns, as sympy expressions, and the
+one CSE pass per function over all of its outputs.
+
+Expressions for code come from the recursion run without normal forms (its structure is already a
+good evaluation order; expanding would multiply the operation count), except for small kinematic
+results, whose normal forms are compact.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.dynamics import Dynamics, rnea
+from derive.inverse_kinematics import InverseKinematics, elbow, phi, px, py, pz
+from derive.kinematics import arm_matrix, geometric_jacobian
+from derive.model import Robot
+from derive.printers import WrapAngle
+from derive.simplification import trig_pairs
+
+
+@dataclass(frozen=True)
+class Argument:
+    """An input array: its name, the symbols of its entries in order, and what it is."""
+
+    name: str
+    symbols: tuple
+    doc: str
+
+
+@dataclass(frozen=True)
+class Output:
+    """An output array: its name, its value (a matrix; a column for vectors) and what it is."""
+
+    name: str
+    value: sp.Matrix
+    doc: str
+
+
+@dataclass(frozen=True)
+class FunctionSpec:
+    """One generated function: name (without the robot prefix), summary, inputs besides the
+    parameter vector, and outputs."""
+
+    name: str
+    doc: str
+    inputs: tuple
+    outputs: tuple
+
+
+@dataclass(frozen=True)
+class Program:
+    """A spec after CSE: the trigonometric inputs it needs (symbol, function, joint variable), the
+    parameters it reads (in parameter order), temporaries (symbol, expr) in evaluation order, and
+    each output's entries (row-major) in terms of them."""
+
+    spec: FunctionSpec
+    trig: tuple
+    parameters: tuple
+    temporaries: tuple
+    outputs: tuple
+
+    @property
+    def unused_inputs(self) -> tuple:
+        """Names of inputs the outputs do not depend on (C must say so to compile warning-free)."""
+        used = set().union(*(sp.sympify(e).free_symbols for _, es in self.outputs for e in es),
+                           *(e.free_symbols for _, e in self.temporaries), {q for _, _, q in self.trig})
+        return tuple(a.name for a in self.spec.inputs if not used & set(a.symbols))
+
+
+def _args(robot: Robot) -> dict:
+    return {
+        "q": Argument("q", robot.q, "joint positions (rad for revolute joints, m for prismatic)"),
+        "qd": Argument("qd", robot.qd, "joint velocities (rad/s, m/s)"),
+        "qdd": Argument("qdd", robot.qdd, "joint accelerations (rad/s^2, m/s^2)"),
+    }
+
+
+def function_specs(robot: Robot, dynamics: Dynamics) -> tuple:
+    """The generated functions of the contract (and a few more) for `robot`."""
+    a = _args(robot)
+    n = robot.n
+    zeros = [0] * n
+    raw = lambda v: v  # noqa: E731  (no per-step simplification: CSE does the sharing)
+    return (
+        FunctionSpec("forward_kinematics", "Arm matrix T = A_1 ... A_n: tool pose in the base frame.", (a["q"],),
+                     (Output("T", arm_matrix(robot), "4x4 homogeneous transform, row-major"),)),
+        FunctionSpec("jacobian", "Geometric Jacobian of the tool-frame origin in the base frame.", (a["q"],),
+                     (Output("J", geometric_jacobian(robot), f"6x{n}: rows vx, vy, vz, wx, wy, wz; row-major"),)),
+        FunctionSpec("inverse_dynamics", "Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
+                     (a["q"], a["qd"], a["qdd"]),
+                     (Output("tau", rnea(robot, keep=raw).tau, "generalized forces (N m, N)"),)),
+        FunctionSpec("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],),
+                     (Output("M", dynamics.mass_matrix, f"{n}x{n} symmetric, row-major"),)),
+        FunctionSpec("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
+                     (a["q"], a["qd"]), (Output("h", rnea(robot, qdd=zeros, keep=raw).tau, "N m, N"),)),
+        FunctionSpec("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],),
+                     (Output("tau_g", rnea(robot, qd=zeros, qdd=zeros, friction=False, keep=raw).tau, "N m, N"),)),
+    )
+
+
+def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
+    """Run one CSE over all of the spec's outputs; temporaries are named _tmp0, _tmp1, ..."""
+    entries = [e for out in spec.outputs for e in out.value]
+    temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical")
+    used = set().union(*(sp.sympify(e).free_symbols for e in reduced), *(e.free_symbols for _, e in temporaries))
+    trig = tuple((sym, fn, q) for q, c, s in trig_pairs(robot) for sym, fn in ((c, "cos"), (s, "sin")) if sym in used)
+    parameters = tuple(p for p in robot.parameters if p in used)
+    outputs, k = [], 0
+    for out in spec.outputs:
+        size = out.value.rows * out.value.cols
+        outputs.append((out, tuple(reduced[k:k + size])))
+        k += size
+    return Program(spec, trig, parameters, tuple(temporaries), tuple(outputs))
+
+
+@dataclass(frozen=True)
+class InverseKinematicsProgram:
+    """The SCARA inverse kinematics for code: the pose and elbow inputs and each named step
+    (r2, C2, S2, theta1, theta2, d3, theta4) with theta4 wrapped to [-pi, pi]."""
+
+    pose: tuple
+    elbow: sp.Symbol
+    steps: tuple
+    reach: tuple
+    parameters: tuple
+
+
+def inverse_kinematics_program(robot: Robot, ik: InverseKinematics) -> InverseKinematicsProgram:
+    """Steps of the derived inverse kinematics, ready to print; the last angle is wrapped so that
+    the solution stays in [-pi, pi] whatever the yaw's range."""
+    steps = [(s, WrapAngle(e) if s == robot.q[3] else e) for s, e in ik.steps]
+    used = set().union(*(e.free_symbols for _, e in steps), *(b.free_symbols for b in ik.reach))
+    parameters = tuple(p for p in robot.parameters if p in used)
+    return InverseKinematicsProgram((px, py, pz, phi), elbow, tuple(steps), ik.reach, parameters)

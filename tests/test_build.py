@@ -1,0 +1,69 @@
+"""The generated C compiles warning-free under gcc and clang with the contract's flags, includes
+nothing but <math.h>, the example program builds with the README's one command and prints the
+paper's torques, and the LaTeX document compiles with pdflatex."""
+import importlib.util
+import os
+import re
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from paths import GENERATED, ROOT
+
+FLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+ON_CI = bool(os.environ.get("CI"))
+
+
+def _tool(name):
+    path = shutil.which(name)
+    if path is None:
+        if ON_CI:
+            pytest.fail(f"{name} is missing on CI: .ci/run must install it")
+        pytest.skip(f"{name} is not installed here (.ci/run installs it)")
+    return path
+
+
+@pytest.mark.parametrize("compiler", ["gcc", "clang"])
+def test_c_compiles_without_a_warning(compiler, tmp_path):
+    cc = _tool(compiler)
+    for source in ("scara.c", "example.c"):
+        subprocess.run([cc, *FLAGS, "-I", str(GENERATED / "c"), "-c", str(GENERATED / "c" / source),
+                        "-o", str(tmp_path / (source + ".o"))], check=True, capture_output=True, text=True)
+
+
+def test_c_includes_only_math_h():
+    for name in ("scara.c", "scara.h"):
+        includes = re.findall(r'^#include\s+(\S+)', (GENERATED / "c" / name).read_text(), re.M)
+        assert set(includes) <= {"<math.h>", '"scara.h"'}, (name, includes)
+
+
+def test_example_builds_with_the_readme_command_and_prints_the_paper_torques(tmp_path):
+    _tool("cc")
+    readme = (ROOT / "README.md").read_text()
+    command = re.search(r"^(cc -std=c99 .*example\.c.*)$", readme, re.M).group(1)
+    subprocess.run(command.replace("-o scara_example", f"-o {tmp_path / 'scara_example'}"), shell=True, cwd=ROOT,
+                   check=True)
+    out = subprocess.run([str(tmp_path / "scara_example")], check=True, capture_output=True, text=True).stdout
+    tau = np.array([float(v) for v in re.search(r"tau = \[(.*?)\]", out).group(1).split(",")])
+    spec = importlib.util.spec_from_file_location("scara_py", GENERATED / "python" / "scara.py")
+    py = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(py)
+    p = py.paper_params(0.35, 0.3, 0.2, 0.1, 10.0, 5.0, 0.5, 0.5, 9.81)
+    # the paper's closed forms at rest, theta = 0, both accelerations 1 rad/s^2 (section 3.2):
+    l1, l2, m1, m2, m3, m4, g = 0.35, 0.3, 10.0, 5.0, 0.5, 0.5, 9.81
+    x, y, lam = m2 + m3 + m4, m2 / 2 + m3 + m4, m2 / 3 + m3 + m4
+    gamma1 = (l1 ** 2 * (x + m1 / 3) + l2 ** 2 * lam + 2 * l1 * l2 * y) + (l2 ** 2 * lam + l1 * l2 * y)
+    gamma2 = (l1 * l2 * y + l2 ** 2 * lam) + l2 ** 2 * lam
+    np.testing.assert_allclose(tau, [gamma1, gamma2, -(m3 + m4) * g, 0.0], atol=5e-7)
+    np.testing.assert_allclose(tau, py.inverse_dynamics([0, 0, 0.1, 0], [0] * 4, [1, 1, 0, 0], p), atol=5e-7)
+
+
+def test_latex_document_compiles(tmp_path):
+    pdflatex = _tool("pdflatex")
+    shutil.copy(GENERATED / "latex" / "scara.tex", tmp_path)
+    run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", "scara.tex"], cwd=tmp_path,
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout[-3000:]
+    assert (tmp_path / "scara.pdf").stat().st_size > 10000

@@ -1,0 +1,228 @@
+"""The checked-in generated C and Python, compiled and imported as a user would, against the
+numeric Newton-Euler of tests/reference.py and Pinocchio, on 1000 random states with random
+physical parameters and under the paper's parameters."""
+import ctypes
+import importlib.util
+import shutil
+import subprocess
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
+from paths import GENERATED
+
+RTOL = 1e-10
+N_SETS, STATES_PER_SET = 100, 10
+DOUBLE_P = ctypes.POINTER(ctypes.c_double)
+
+
+def rel_err(a, b) -> float:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-9))
+
+
+@pytest.fixture(scope="module")
+def py():
+    spec = importlib.util.spec_from_file_location("scara_generated", GENERATED / "python" / "scara.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+class CLibrary:
+    """ctypes front of the generated C: numpy in, numpy out, return codes kept."""
+
+    def __init__(self, path):
+        self.lib = ctypes.CDLL(str(path))
+
+    def call(self, name, p, *inputs, out_size, scalar=None):
+        fn = getattr(self.lib, f"scara_{name}")
+        arrays = [np.ascontiguousarray(p, float)] + [np.ascontiguousarray(x, float) for x in inputs]
+        out = np.full(out_size, np.nan)
+        args = [a.ctypes.data_as(DOUBLE_P) for a in arrays]
+        if scalar is not None:
+            args.append(ctypes.c_int(scalar))
+        args.append(out.ctypes.data_as(DOUBLE_P))
+        fn.restype = ctypes.c_int if name in ("inverse_kinematics", "forward_dynamics") else None
+        return fn(*args), out
+
+
+@pytest.fixture(scope="module")
+def c(tmp_path_factory):
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.skip("no C compiler on this machine")
+    lib = tmp_path_factory.mktemp("c") / "libscara.so"
+    subprocess.run([compiler, "-std=c99", "-O2", "-shared", "-fPIC", "-o", str(lib), str(GENERATED / "c" / "scara.c"),
+                    "-lm"], check=True)
+    return CLibrary(lib)
+
+
+def vector(py, p):
+    return np.array([p[name] for name in py.PARAM_NAMES])
+
+
+def states(rng, n):
+    q = np.column_stack([rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n), rng.uniform(-0.3, 0.3, n),
+                         rng.uniform(-np.pi, np.pi, n)])
+    return q, rng.normal(size=(n, 4)) * 2, rng.normal(size=(n, 4)) * 3
+
+
+@pytest.fixture(scope="module")
+def cases(robot):
+    """(params, model, data, chain, q, qd, qdd) for 100 random parameter sets x 10 states."""
+    rng = np.random.default_rng(20261214)
+    out = []
+    for _ in range(N_SETS):
+        p = ref.random_parameters(rng)
+        model, data = ref.pinocchio_model(robot, p)
+        chain = ref.numeric_chain(robot, p)
+        out.append((p, model, data, chain, *states(rng, STATES_PER_SET)))
+    return out
+
+
+def test_inverse_dynamics_and_mass_matrix_match_both_references(py, c, cases):
+    worst = {"py tau": 0.0, "c tau": 0.0, "py M": 0.0, "c M": 0.0}
+    for p, model, data, chain, qs, qds, qdds in cases:
+        pv = vector(py, p)
+        tau_py = py.inverse_dynamics(qs, qds, qdds, p)  # the batch call
+        m_py = py.mass_matrix(qs, p)
+        for k, (q, qd, qdd) in enumerate(zip(qs, qds, qdds)):
+            tau_ref = ref.rnea_numeric(chain, None, q, qd, qdd)
+            tau_pin = ref.pinocchio_inverse_dynamics(model, data, chain.links, q, qd, qdd)
+            m_pin = ref.pinocchio_mass_matrix(model, data, q)
+            _, tau_c = c.call("inverse_dynamics", pv, q, qd, qdd, out_size=4)
+            _, m_c = c.call("mass_matrix", pv, q, out_size=16)
+            for name, got, want in (("py tau", tau_py[k], tau_ref), ("py tau", tau_py[k], tau_pin),
+                                    ("c tau", tau_c, tau_ref), ("c tau", tau_c, tau_pin),
+                                    ("py M", m_py[k], m_pin), ("c M", m_c.reshape(4, 4), m_pin),
+                                    ("py M", m_py[k], ref.mass_matrix_numeric(chain, None, q))):
+                worst[name] = max(worst[name], rel_err(got, want))
+    assert max(worst.values()) < RTOL, worst
+
+
+def test_forward_dynamics_matches_pinocchio_aba(py, c, cases):
+    worst = 0.0
+    for p, model, data, chain, qs, qds, taus in cases:
+        pv = vector(py, p)
+        qdd_py = py.forward_dynamics(qs, qds, taus, p)
+        for k, (q, qd, tau) in enumerate(zip(qs, qds, taus)):
+            friction = np.array([l.fv * v + l.fc * np.sign(v) for l, v in zip(chain.links, qd)])
+            want = pin.aba(model, data, q, qd, tau - friction)
+            code, got_c = c.call("forward_dynamics", pv, q, qd, tau, out_size=4)
+            assert code == 0
+            worst = max(worst, rel_err(qdd_py[k], want), rel_err(got_c, want))
+            # and back: inverse dynamics of the result gives the torque
+            assert rel_err(py.inverse_dynamics(q, qd, qdd_py[k], p), tau) < RTOL
+    assert worst < RTOL, worst
+
+
+def test_forward_kinematics_matches_pinocchio(py, c, cases):
+    worst = 0.0
+    for p, model, data, chain, qs, _, _ in cases:
+        tool = model.getFrameId("tool")
+        t_py = py.forward_kinematics(qs, p)
+        for k, q in enumerate(qs):
+            pin.framesForwardKinematics(model, data, q)
+            want = data.oMf[tool].homogeneous
+            _, t_c = c.call("forward_kinematics", vector(py, p), q, out_size=16)
+            worst = max(worst, rel_err(t_py[k], want), rel_err(t_c.reshape(4, 4), want))
+    assert worst < RTOL, worst
+
+
+def test_jacobian_matches_pinocchio(py, c, cases):
+    worst = 0.0
+    for p, model, data, chain, qs, _, _ in cases[:20]:
+        tool = model.getFrameId("tool")
+        for q in qs:
+            want = pin.computeFrameJacobian(model, data, q, tool, pin.LOCAL_WORLD_ALIGNED)
+            _, j_c = c.call("jacobian", vector(py, p), q, out_size=24)
+            worst = max(worst, rel_err(py.jacobian(q, p), want), rel_err(j_c.reshape(6, 4), want))
+    assert worst < RTOL, worst
+
+
+def test_split_functions_add_up(py, c, cases):
+    p, model, data, chain, qs, qds, qdds = cases[0]
+    m = py.mass_matrix(qs, p)
+    h = py.nonlinear_effects(qs, qds, p)
+    np.testing.assert_allclose(np.einsum("...ij,...j->...i", m, qdds) + h, py.inverse_dynamics(qs, qds, qdds, p),
+                               rtol=RTOL, atol=1e-12)
+    for q in qs:
+        want = pin.computeGeneralizedGravity(model, data, q)
+        _, g_c = c.call("gravity", vector(py, p), q, out_size=4)
+        assert rel_err(py.gravity(q, p), want) < RTOL and rel_err(g_c, want) < RTOL
+
+
+def test_paper_parameters(py, c, robot):
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        l1, l2, l3, d2 = rng.uniform(0.2, 0.5, 4)
+        masses = rng.uniform(0.5, 10, 4)
+        p = py.paper_params(l1, l2, l3, d2, *masses)
+        assert set(p) == set(py.PARAM_NAMES) and p["g"] == 9.81
+        pv = np.empty(56)
+        c.lib.scara_paper_params(*(ctypes.c_double(v) for v in (l1, l2, l3, d2, *masses, 9.81)),
+                                 pv.ctypes.data_as(DOUBLE_P))
+        np.testing.assert_array_equal(pv, vector(py, p))
+        model, data = ref.pinocchio_model(robot, p)
+        chain = ref.numeric_chain(robot, p)
+        q, qd, qdd = (x[0] for x in states(rng, 1))
+        want = ref.pinocchio_inverse_dynamics(model, data, chain.links, q, qd, qdd)
+        assert rel_err(py.inverse_dynamics(q, qd, qdd, p), want) < RTOL
+        assert rel_err(c.call("inverse_dynamics", pv, q, qd, qdd, out_size=4)[1], want) < RTOL
+        assert rel_err(py.mass_matrix(q, p), ref.pinocchio_mass_matrix(model, data, q)) < RTOL
+        # link 4 has neither inertia nor armature under the paper's assumptions: M is singular
+        with pytest.raises(ValueError, match="singular"):
+            py.forward_dynamics(q, qd, qdd, p)
+        code, out = c.call("forward_dynamics", pv, q, qd, qdd, out_size=4)
+        assert code == 2 and np.isnan(out).all()  # SCARA_SINGULAR, output untouched
+
+
+def _poses(rng, p, n):
+    # the contract's tool pose, written out here
+    q, _, _ = states(rng, n)
+    l1, l2, d2 = p["l1"], p["l2"], p["d2"]
+    pose = np.column_stack([l1 * np.cos(q[:, 0]) + l2 * np.cos(q[:, 0] + q[:, 1]),
+                            l1 * np.sin(q[:, 0]) + l2 * np.sin(q[:, 0] + q[:, 1]),
+                            -d2 - q[:, 2], q[:, 0] + q[:, 1] + q[:, 3]])
+    return q, pose
+
+
+def _wrap(a):
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def test_inverse_kinematics_both_branches(py, c):
+    rng = np.random.default_rng(11)
+    p = ref.random_parameters(rng)
+    pv = vector(py, p)
+    q, pose = _poses(rng, p, 500)
+    for elbow in (+1, -1):
+        sol = py.inverse_kinematics(pose, p, elbow)
+        assert (elbow * np.sin(sol[:, 1]) >= -1e-15).all()
+        assert (np.abs(sol[:, 3]) <= np.pi).all()
+        t = py.forward_kinematics(sol, p)
+        np.testing.assert_allclose(t[:, :3, 3], pose[:, :3], atol=1e-12)
+        np.testing.assert_allclose(_wrap(np.arctan2(t[:, 1, 0], t[:, 0, 0]) - pose[:, 3]), 0, atol=1e-12)
+        for k in range(0, 500, 25):
+            code, sol_c = c.call("inverse_kinematics", pv, pose[k], out_size=4, scalar=elbow)
+            assert code == 0
+            np.testing.assert_allclose(sol_c, sol[k], atol=1e-12)
+    same = np.sin(q[:, 1]) >= 0
+    sol = np.where(same[:, None], py.inverse_kinematics(pose, p, +1), py.inverse_kinematics(pose, p, -1))
+    np.testing.assert_allclose(_wrap(sol - q)[:, [0, 1, 3]], 0, atol=1e-9)
+
+
+def test_unreachable_pose_is_refused(py, c):
+    p = py.paper_params(0.35, 0.3, 0.2, 0.1, 10, 5, 0.5, 0.5)
+    pv = vector(py, p)
+    for r in (0.7, 0.04, 5.0):
+        pose = np.array([r, 0.0, -0.2, 0.0])
+        with pytest.raises(ValueError, match="unreachable pose"):
+            py.inverse_kinematics(pose, p)
+        code, out = c.call("inverse_kinematics", pv, pose, out_size=4, scalar=1)
+        assert code == 1 and np.isnan(out).all()  # SCARA_UNREACHABLE, q untouched
+    with pytest.raises(ValueError, match=r"index \(1,\)"):
+        py.inverse_kinematics(np.array([[0.5, 0, 0, 0], [0.9, 0, 0, 0]]), p)
