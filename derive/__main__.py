@@ -26,7 +26,7 @@ def main(argv=None) -> int:
 
     print("Deriving the SCARA (Padhy 1992)", flush=True)
     start = time.perf_counter()
-    files, _ = generate()
+    files, stages = generate()
     if args.check:
         diff = diff_tree(args.out, files)
         if diff:
@@ -43,6 +43,10 @@ def main(argv=None) -> int:
     print(f"\n{len(errata['entries'])} printed results checked, {len(wrong)} differ from the derivation:")
     for e in wrong:
         print(f"  {e['label']:<18} {e['status']}")
+    print("\noperations per call of the generated functions (mul, add, div; calls):")
+    for name, counts in stages.counts.items():
+        calls = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k not in ("mul", "add", "div"))
+        print(f"  {name:<28} {counts['mul']:4d} {counts['add']:4d} {counts['div']:3d}   {calls}")
     print(f"wrote {len(files)} files to {args.out}")
     return 0
 

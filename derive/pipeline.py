@@ -20,15 +20,17 @@ from derive.errata import claims, closed_forms, derived_quantities, errata
 from derive.inverse_kinematics import scara_inverse_kinematics
 from derive.kinematics import arm_matrix
 from derive.robots import scara as scara_module
-from derive.specs import cse_program, function_specs, inverse_kinematics_program
+from derive.specs import cse_program, function_specs, inverse_kinematics_program, operation_count
 
 
 @dataclass
 class Stages:
-    """Runs named stages, recording (and optionally printing) each one's wall time."""
+    """Runs named stages, recording (and optionally printing) each one's wall time; `counts` holds
+    the operation count of each generated function."""
 
     verbose: bool = True
     times: dict = field(default_factory=dict)
+    counts: dict = field(default_factory=dict)
 
     def run(self, name, fn, *args):
         """Run fn(*args) as the stage `name`; returns its result."""
@@ -73,8 +75,9 @@ def derive_scara(stages: Stages) -> dict:
     entries = stages.run("errata", errata, robot, derived, ik)
     verdicts = stages.run("claims", claims, robot, dynamics)
     forms = stages.run("closed forms (x, y, L)", closed_forms, robot, derived)
-    specs = stages.run("function specs", function_specs, robot, dynamics)
+    specs = stages.run("function specs", function_specs, robot)
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
+    stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
     ik_program = inverse_kinematics_program(robot, ik)
     paper = render.paper_parameters(robot, scara_module.paper_assumptions(), scara_module.PAPER_ARGUMENTS,
                                     {"g": 9.81})
@@ -93,11 +96,11 @@ def derive_scara(stages: Stages) -> dict:
 
 
 def generate(verbose: bool = True) -> tuple:
-    """All generated files, MANIFEST.json included, and the stage times."""
+    """All generated files, MANIFEST.json included, and the Stages (times, operation counts)."""
     stages = Stages(verbose)
     files = derive_scara(stages)
     files["MANIFEST.json"] = render.manifest(list(files) + ["MANIFEST.json"])
-    return files, stages.times
+    return files, stages
 
 
 def write_tree(out: Path, files: dict) -> None:

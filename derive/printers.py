@@ -12,6 +12,7 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.latex import LatexPrinter
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import PRECEDENCE
 
 from derive.model import INERTIA_FIELDS
 
@@ -31,60 +32,50 @@ def _product(base: str, exponent: int) -> str:
     return "*".join([base] * exponent)
 
 
-class CPrinter(C99CodePrinter):
-    """C99 printer with symbols mapped to accessors (`names`: Symbol -> C text); `prefix` names
-    the generated file's macros (<PREFIX>_PI)."""
+class _CodePrinterMixin:
+    """What the C and numpy printers share: symbols mapped to accessors (`names`), exact float
+    literals for rationals, small integer powers as products and 1/x for x**-1."""
+
+    def _print_Symbol(self, expr):
+        return self.names.get(expr, super()._print_Symbol(expr))
+
+    def _print_Rational(self, expr):
+        return _float_literal(expr)
+
+    def _print_Pow(self, expr):
+        base, exp = expr.as_base_exp()
+        if exp.is_Integer and 2 <= exp <= 4:
+            return "(" + _product(self.parenthesize(base, PRECEDENCE["Mul"]), int(exp)) + ")"
+        if exp == -1:
+            return "1.0/" + self.parenthesize(base, PRECEDENCE["Pow"])
+        return super()._print_Pow(expr)
+
+
+class CPrinter(_CodePrinterMixin, C99CodePrinter):
+    """C99 printer; `names` maps symbols to C text, `prefix` names the file's macros (<PREFIX>_PI)."""
 
     def __init__(self, names: dict, prefix: str = "robot", settings=None):
         super().__init__(settings or {})
         self.names = names
         self.prefix = prefix
 
-    def _print_Symbol(self, expr):
-        return self.names.get(expr, super()._print_Symbol(expr))
-
-    def _print_Rational(self, expr):
-        return _float_literal(expr)
-
     def _print_Integer(self, expr):
+        # doubles everywhere: 2 must not become an int division partner
         return _float_literal(expr) if abs(int(expr)) < 2 ** 53 else super()._print_Integer(expr)
-
-    def _print_Pow(self, expr):
-        base, exp = expr.as_base_exp()
-        if exp.is_Integer and 2 <= exp <= 4:
-            return "(" + _product(self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Mul"]), int(exp)) + ")"
-        if exp == -1:
-            return "1.0/" + self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Pow"])
-        return super()._print_Pow(expr)
 
     def _print_WrapAngle(self, expr):
         return f"remainder({self._print(expr.args[0])}, 2.0*{self.prefix.upper()}_PI)"
 
 
-class NumpyPrinter(NumPyPrinter):
-    """numpy printer with symbols mapped to accessors (`names`: Symbol -> Python text)."""
+class NumpyPrinter(_CodePrinterMixin, NumPyPrinter):
+    """numpy printer; `names` maps symbols to Python text."""
 
     def __init__(self, names: dict, settings=None):
         super().__init__(settings or {})
         self.names = names
 
-    def _print_Symbol(self, expr):
-        return self.names.get(expr, super()._print_Symbol(expr))
-
-    def _print_Rational(self, expr):
-        return _float_literal(expr)
-
-    def _print_Pow(self, expr):
-        base, exp = expr.as_base_exp()
-        if exp.is_Integer and 2 <= exp <= 4:
-            return "(" + _product(self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Mul"]), int(exp)) + ")"
-        if exp == -1:
-            return "1.0/" + self.parenthesize(base, sp.printing.precedence.PRECEDENCE["Pow"])
-        return super()._print_Pow(expr)
-
     def _print_WrapAngle(self, expr):
-        arg = self._print(expr.args[0])
-        return f"_wrap_angle({arg})"
+        return f"_wrap_angle({self._print(expr.args[0])})"
 
 
 _JOINT = re.compile(r"^q(\d+)(_d|_dd)?$")

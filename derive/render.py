@@ -105,15 +105,16 @@ def c_function(robot: Robot, program: Program) -> dict:
     }
 
 
-def ik_c(robot: Robot, ik: InverseKinematicsProgram) -> dict:
-    """Render model of the C inverse kinematics: each step printed, in order, by symbol name."""
-    names = {s: f"pose[{k}]" for k, s in enumerate(ik.pose)}
+def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str, parameter_line) -> dict:
+    """Render model of the inverse kinematics in one language: each step printed, by symbol name.
+    `pose` formats the k-th pose entry, `parameter_line` the statement that reads a parameter."""
+    names = {s: pose.format(k) for k, s in enumerate(ik.pose)}
     names[ik.elbow] = "s_elbow"
     names.update({s: s.name for s, _ in ik.steps})
     names.update({p: p.name for p in ik.parameters})
-    printer = CPrinter(names, robot.name)
+    printer = printer_for(names)
     return {
-        "params": [f"const double {p.name} = p[{_macro(robot.name, p.name)}];" for p in ik.parameters],
+        "params": [parameter_line(p) for p in ik.parameters],
         "steps": {s.name: printer.doprint(e) for s, e in ik.steps},
         "reach": [printer.doprint(b) for b in ik.reach],
         "joints": [q.name for q in robot.q],
@@ -130,7 +131,8 @@ def c_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict) -
         "np": len(robot.parameters),
         "parameters": [(_macro(prefix, p.name), k, p.name) for k, p in enumerate(robot.parameters)],
         "functions": [c_function(robot, p) for p in programs],
-        "ik": ik_c(robot, ik),
+        "ik": ik_model(robot, ik, lambda names: CPrinter(names, prefix), "pose[{}]",
+                       lambda p: f"const double {p.name} = p[{_macro(prefix, p.name)}];"),
         "paper": _paper_c(robot, paper),
     }
 
@@ -179,21 +181,6 @@ def python_function(robot: Robot, program: Program) -> dict:
     }
 
 
-def ik_python(robot: Robot, ik: InverseKinematicsProgram) -> dict:
-    """Render model of the numpy inverse kinematics."""
-    names = {s: f"pose[..., {k}]" for k, s in enumerate(ik.pose)}
-    names[ik.elbow] = "s_elbow"
-    names.update({s: s.name for s, _ in ik.steps})
-    names.update({p: p.name for p in ik.parameters})
-    printer = NumpyPrinter(names)
-    return {
-        "params": [f"{p.name} = P[{robot.parameters.index(p)}]" for p in ik.parameters],
-        "steps": {s.name: printer.doprint(e) for s, e in ik.steps},
-        "reach": [printer.doprint(b) for b in ik.reach],
-        "joints": [q.name for q in robot.q],
-    }
-
-
 def python_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict) -> dict:
     """Render model of generated/python/<robot>.py."""
     printer = NumpyPrinter({a: a.name for a in paper["arguments"]})
@@ -202,7 +189,8 @@ def python_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: di
         "nq": robot.n,
         "param_names": [p.name for p in robot.parameters],
         "functions": [python_function(robot, p) for p in programs],
-        "ik": ik_python(robot, ik),
+        "ik": ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",
+                       lambda p: f"{p.name} = P[{robot.parameters.index(p)}]"),
         "paper_args": [a.name + (f"={paper['defaults'][a.name]!r}" if a.name in paper["defaults"] else "")
                        for a in paper["arguments"]],
         "paper_values": [(p.name, printer.doprint(paper["values"][p])) for p in robot.parameters],

@@ -95,7 +95,10 @@ def normal_matrix(matrix: sp.Matrix, robot: Robot) -> sp.Matrix:
 
 
 def equal(a, b, robot: Robot) -> bool:
-    """True when a and b (which may use sin/cos of joint angles or C_i, S_i) are identically equal."""
+    """True when a and b (which may use sin/cos of joint angles or C_i, S_i) are identically equal.
+
+    Exact for joint angles with numeric offsets; a symbolic offset (theta = q + delta) leaves
+    sin(delta)**2 + cos(delta)**2 unreduced, so such expressions may be reported unequal."""
     return normal_form(to_trig_symbols(sp.sympify(a) - sp.sympify(b), robot), robot) == 0
 
 

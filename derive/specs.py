@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.dynamics import Dynamics, rnea
+from derive.dynamics import rnea
 from derive.inverse_kinematics import InverseKinematics, elbow, phi, px, py, pz
 from derive.kinematics import arm_matrix, geometric_jacobian
 from derive.model import Robot
@@ -76,7 +76,7 @@ def _args(robot: Robot) -> dict:
     }
 
 
-def function_specs(robot: Robot, dynamics: Dynamics) -> tuple:
+def function_specs(robot: Robot) -> tuple:
     """The generated functions of the contract (and a few more) for `robot`."""
     a = _args(robot)
     n = robot.n
@@ -91,12 +91,22 @@ def function_specs(robot: Robot, dynamics: Dynamics) -> tuple:
                      (a["q"], a["qd"], a["qdd"]),
                      (Output("tau", rnea(robot, keep=raw).tau, "generalized forces (N m, N)"),)),
         FunctionSpec("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],),
-                     (Output("M", dynamics.mass_matrix, f"{n}x{n} symmetric, row-major"),)),
+                     (Output("M", _mass_matrix_by_columns(robot, raw), f"{n}x{n} symmetric, row-major"),)),
         FunctionSpec("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
                      (a["q"], a["qd"]), (Output("h", rnea(robot, qdd=zeros, keep=raw).tau, "N m, N"),)),
         FunctionSpec("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],),
                      (Output("tau_g", rnea(robot, qd=zeros, qdd=zeros, friction=False, keep=raw).tau, "N m, N"),)),
     )
+
+
+def _mass_matrix_by_columns(robot: Robot, keep) -> sp.Matrix:
+    # column j is the recursion at rest with qdd = e_j and no gravity (the armature enters through
+    # the friction-and-armature term); the upper triangle mirrors the lower one, which is cheaper
+    # to evaluate than the expanded closed form
+    n = robot.n
+    columns = [rnea(robot, qd=[0] * n, qdd=[int(k == j) for k in range(n)], gravity=False, keep=keep).tau
+               for j in range(n)]
+    return sp.Matrix(n, n, lambda i, j: columns[min(i, j)][max(i, j)])
 
 
 def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
@@ -133,3 +143,41 @@ def inverse_kinematics_program(robot: Robot, ik: InverseKinematics) -> InverseKi
     used = set().union(*(e.free_symbols for _, e in steps), *(b.free_symbols for b in ik.reach))
     parameters = tuple(p for p in robot.parameters if p in used)
     return InverseKinematicsProgram((px, py, pz, phi), elbow, tuple(steps), ik.reach, parameters)
+
+
+def operation_count(program: Program) -> dict:
+    """Floating-point operations of a generated function as printed: multiplications (x**2 counts
+    one, a rational coefficient one), additions (subtractions and negations included), divisions
+    (x**-1) and calls by function name (cos, sin, sign, sqrt, ...)."""
+    counts = {"mul": 0, "add": 0, "div": 0}
+    exprs = [e for _, e in program.temporaries] + [e for _, es in program.outputs for e in es]
+    exprs += [sp.Function(fn)(q) for _, fn, q in program.trig]
+    for e in exprs:
+        _count(sp.sympify(e), counts)
+    return counts
+
+
+def _count(e, counts) -> None:
+    if e.is_Atom:
+        return
+    if e.is_Add:
+        counts["add"] += len(e.args) - 1
+    elif e.is_Mul:
+        factors = [a for a in e.args if a not in (sp.S.NegativeOne,)]
+        if len(factors) < len(e.args):
+            counts["add"] += 1  # a negation
+        counts["mul"] += max(len(factors) - 1, 0)  # a rational coefficient prints as a float factor
+    elif e.is_Pow:
+        exp = e.exp
+        if exp.is_Integer and exp > 0:
+            counts["mul"] += int(exp) - 1
+        elif exp == -1:
+            counts["div"] += 1
+        else:
+            name = "sqrt" if exp == sp.S.Half else "pow"
+            counts[name] = counts.get(name, 0) + 1
+    else:
+        name = type(e).__name__.lower()
+        counts[name] = counts.get(name, 0) + 1
+    for arg in e.args:
+        _count(arg, counts)

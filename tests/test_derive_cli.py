@@ -36,3 +36,15 @@ def test_errata_file_names_the_misprints():
     manifest = json.loads((GENERATED / "MANIFEST.json").read_text())
     assert set(manifest["tools"]) == {"sympy", "jinja2"}
     assert sorted(p.relative_to(GENERATED).as_posix() for p in GENERATED.rglob("*") if p.is_file()) == manifest["files"]
+
+
+def test_operation_count_counts_what_is_printed(robot):
+    from derive.specs import FunctionSpec, Output, Program, operation_count
+    import sympy as sp
+
+    x, y, z = sp.symbols("x y z")
+    # x*y*z: 2 mul; -x: 1 add (negation); x**3/2: 2 mul + 1 mul (0.5); 1/y: 1 div; sqrt(z): call; x + y + z: 2 add
+    exprs = [x * y * z, -x, x ** 3 / 2, 1 / y, sp.sqrt(z), x + y + z, sp.cos(x) * y]
+    out = Output("o", sp.Matrix(exprs), "")
+    program = Program(FunctionSpec("f", "", (), (out,)), (), (), (), ((out, tuple(exprs)),))
+    assert operation_count(program) == {"mul": 6, "add": 3, "div": 1, "sqrt": 1, "cos": 1}

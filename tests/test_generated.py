@@ -178,6 +178,13 @@ def test_paper_parameters(py, c, robot):
             py.forward_dynamics(q, qd, qdd, p)
         code, out = c.call("forward_dynamics", pv, q, qd, qdd, out_size=4)
         assert code == 2 and np.isnan(out).all()  # SCARA_SINGULAR, output untouched
+        # with a little armature on joint 4 the paper's robot has a regular M: compare with aba
+        p_regular = {**p, "Ia4": 1e-3}
+        model, data = ref.pinocchio_model(robot, p_regular)
+        want = pin.aba(model, data, q, qd, qdd)
+        assert rel_err(py.forward_dynamics(q, qd, qdd, p_regular), want) < RTOL
+        code, got = c.call("forward_dynamics", vector(py, p_regular), q, qd, qdd, out_size=4)
+        assert code == 0 and rel_err(got, want) < RTOL
 
 
 def _poses(rng, p, n):
