@@ -8,6 +8,7 @@ second, independent way, from the link Jacobians, so that dtau/dqdd = M is a rea
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import sympy as sp
@@ -32,20 +33,23 @@ class NewtonEuler:
     tau: sp.Matrix
 
 
-def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, keep=None) -> NewtonEuler:
+def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, keep=None,
+         barycentric: bool = False) -> NewtonEuler:
     """Recursive Newton-Euler inverse dynamics, symbolic in q (C_i, S_i), qd and qdd.
 
     `qd`, `qdd` default to the robot's symbols; pass zeros to specialise. Gravity enters as the base
     acceleration vdot_0 = -gravity, as in the paper. With `friction` the joint forces include
     fv qd + fc sign(qd) + Ia qdd. `keep` is the hook applied to every vector as it is built
     (default: the normal form, for closed forms; code generation passes a cheaper one).
+    With `barycentric` each link's `com` holds its first moment m c and `inertia` its inertia about
+    the link-frame origin (see `barycentric_robot`): the same recursion, linear in those parameters.
     """
     qd = robot.qd if qd is None else tuple(qd)
     qdd = robot.qdd if qdd is None else tuple(qdd)
     keep = keep or (lambda v: normal_matrix(v, robot))
     vdot0 = -sp.Matrix(robot.gravity) if gravity else sp.zeros(3, 1)
     forward = _forward_pass(robot, qd, qdd, vdot0, keep)
-    f, n = _backward_pass(robot, forward, keep)
+    f, n = _backward_pass(robot, forward, keep, barycentric)
     tau = keep(sp.Matrix([_joint_force(robot, i, f[i], n[i]) for i in range(robot.n)]))
     if friction:
         tau += friction_forces(robot, qd) + sp.Matrix([l.Ia * a for l, a in zip(robot.links, qdd)])
@@ -73,8 +77,8 @@ def _forward_pass(robot, qd, qdd, vdot0, keep):
     return tuple(tuple(v) for v in out)
 
 
-def _backward_pass(robot, forward, keep):
-    omega, omegad, _, acom = forward
+def _backward_pass(robot, forward, keep, barycentric):
+    omega, omegad, vdot, acom = forward
     transforms = link_transforms(robot)
     n_links = robot.n
     f, n = [None] * n_links, [None] * n_links
@@ -83,15 +87,44 @@ def _backward_pass(robot, forward, keep):
         link = robot.links[i]
         r_next = rotation(transforms[i + 1]) if i + 1 < n_links else sp.eye(3)  # R_{i+1}^i
         p_star = link_offsets(robot)[i]
-        com = sp.Matrix(link.com)
-        inertia = link.inertia_matrix
-        force = link.m * acom[i]
-        moment = inertia * omegad[i] + omega[i].cross(inertia * omega[i])
+        force, moment = _link_loads(link, omega[i], omegad[i], vdot[i], acom[i], barycentric)
         f_carried = r_next * f_next
         f[i] = keep(f_carried + force)
-        n[i] = keep(r_next * n_next + p_star.cross(f_carried) + (p_star + com).cross(force) + moment)
+        n[i] = keep(r_next * n_next + p_star.cross(f_carried) + p_star.cross(force) + moment)
         f_next, n_next = f[i], n[i]
     return f, n
+
+
+def _link_loads(link, omega, omegad, vdot, acom, barycentric):
+    # the inertial force of link i and its moment about the origin of frame i
+    inertia, com = link.inertia_matrix, sp.Matrix(link.com)
+    if barycentric:  # com is the first moment h = m c, inertia is about the frame origin
+        force = link.m * vdot + omegad.cross(com) + omega.cross(omega.cross(com))
+        return force, inertia * omegad + omega.cross(inertia * omega) + com.cross(vdot)
+    force = link.m * acom
+    return force, com.cross(force) + inertia * omegad + omega.cross(inertia * omega)
+
+
+def barycentric_robot(robot: Robot) -> tuple:
+    """The same robot in barycentric parameters, in which the dynamics are linear: per link the mass
+    m_i, the first moment (MX_i, MY_i, MZ_i) = m_i c_i and the inertia (XX_i, XY_i, ...) about the
+    link-frame origin, I_o = I_c + m (|c|^2 1 - c c^T). Returns the robot (for `rnea(...,
+    barycentric=True)`) and {new symbol: its expression in the original parameters}."""
+    links, definitions, parameters = [], {}, list(robot.parameters)
+    for i, link in enumerate(robot.links, start=1):
+        c = sp.Matrix(link.com)
+        origin_inertia = link.inertia_matrix + link.m * ((c.T * c)[0] * sp.eye(3) - c * c.T)
+        first = [sp.Symbol(f"M{axis}{i}", real=True) for axis in "XYZ"]
+        second = [sp.Symbol(f"{a}{b}{i}", real=True) for a, b in ("XX", "XY", "XZ", "YY", "YZ", "ZZ")]
+        values = list(m * v for m, v in zip([link.m] * 3, c)) + [origin_inertia[r, k] for r, k in _UPPER]
+        for symbol, value in zip(first + second, values):
+            definitions[symbol] = sp.expand(value)
+        parameters += first + second
+        links.append(dataclasses.replace(link, com=tuple(first), inertia=tuple(second)))
+    return Robot(robot.name, tuple(links), robot.gravity, tuple(parameters)), definitions
+
+
+_UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
 def _joint_force(robot, i, f_i, n_i):

@@ -20,7 +20,8 @@ from derive.errata import claims, closed_forms, derived_quantities, errata
 from derive.inverse_kinematics import scara_inverse_kinematics
 from derive.kinematics import arm_matrix
 from derive.robots import scara as scara_module
-from derive.specs import cse_program, function_specs, inverse_kinematics_program, operation_count
+from derive.specs import (cse_program, function_specs, grouped_inverse_dynamics, inverse_kinematics_program,
+                          operation_count)
 
 
 @dataclass
@@ -77,11 +78,12 @@ def derive_scara(stages: Stages) -> dict:
     forms = stages.run("closed forms (x, y, L)", closed_forms, robot, derived)
     specs = stages.run("function specs", function_specs, robot)
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
+    programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
     ik_program = inverse_kinematics_program(robot, ik)
     paper = render.paper_parameters(robot, scara_module.paper_assumptions(), scara_module.PAPER_ARGUMENTS,
                                     {"g": 9.81})
-    c = stages.run("print c", render.c_model, robot, programs, ik_program, paper)
+    c = stages.run("print c", render.c_model, robot, programs, ik_program, paper, ("inverse_dynamics",))
     py = stages.run("print python", render.python_model, robot, programs, ik_program, paper)
     tex = stages.run("latex document", document.latex_model, robot, dynamics, ik, derived, entries, verdicts, forms)
     files = {

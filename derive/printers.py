@@ -9,6 +9,7 @@ from __future__ import annotations
 import re
 
 import sympy as sp
+from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.latex import LatexPrinter
 from sympy.printing.numpy import NumPyPrinter
@@ -54,14 +55,19 @@ class _CodePrinterMixin:
 class CPrinter(_CodePrinterMixin, C99CodePrinter):
     """C99 printer; `names` maps symbols to C text, `prefix` names the file's macros (<PREFIX>_PI)."""
 
-    def __init__(self, names: dict, prefix: str = "robot", settings=None):
-        super().__init__(settings or {})
+    def __init__(self, names: dict, prefix: str = "robot", single: bool = False, settings=None):
+        # single: float arithmetic (cosf, 0.5F), for the _f variants
+        super().__init__({**({"type_aliases": {real: float32}} if single else {}), **(settings or {})})
         self.names = names
         self.prefix = prefix
+        self.suffix = "F" if single else ""
+
+    def _print_Rational(self, expr):
+        return _float_literal(expr) + self.suffix
 
     def _print_Integer(self, expr):
-        # doubles everywhere: 2 must not become an int division partner
-        return _float_literal(expr) if abs(int(expr)) < 2 ** 53 else super()._print_Integer(expr)
+        # floating literals everywhere: 2 must not become an int division partner
+        return _float_literal(expr) + self.suffix if abs(int(expr)) < 2 ** 53 else super()._print_Integer(expr)
 
     def _print_WrapAngle(self, expr):
         return f"remainder({self._print(expr.args[0])}, 2.0*{self.prefix.upper()}_PI)"

@@ -70,11 +70,20 @@ def _c_names(robot: Robot, program_symbols) -> dict:
     return names
 
 
-def _locals_c(robot: Robot, program: Program, printer: CPrinter) -> list:
+def _vector_size(robot: Robot, spec) -> str:
+    return f"{robot.name.upper()}_{'NP' if spec.vector == 'p' else 'NB'}"
+
+
+def _vector_entry(robot: Robot, spec, index: int, symbol) -> str:
+    return f"{spec.vector}[{_macro(robot.name, symbol.name) if spec.vector == 'p' else index}]"
+
+
+def _locals_c(robot: Robot, program: Program, printer: CPrinter, real: str) -> list:
+    spec, suffix = program.spec, "f" if real == "float" else ""
     lines = [f"(void){name};" for name in program.unused_inputs]
-    lines += [f"const double {p.name} = p[{_macro(robot.name, p.name)}];" for p in program.parameters]
-    lines += [f"const double {s.name} = {fn}({printer.doprint(q)});" for s, fn, q in program.trig]
-    lines += [f"const double {t.name} = {printer.doprint(e)};" for t, e in program.temporaries]
+    lines += [f"const {real} {p.name} = {_vector_entry(robot, spec, k, p)};" for k, p in program.parameters]
+    lines += [f"const {real} {s.name} = {fn}{suffix}({printer.doprint(q)});" for s, fn, q in program.trig]
+    lines += [f"const {real} {t.name} = {printer.doprint(e)};" for t, e in program.temporaries]
     return lines
 
 
@@ -86,21 +95,22 @@ def _assignments(program: Program, printer, index) -> list:
     return lines
 
 
-def c_function(robot: Robot, program: Program) -> dict:
-    """Render model of one generated C function."""
+def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
+    """Render model of one generated C function; `real` is double, or float for the _f variant."""
     spec = program.spec
-    symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + list(program.parameters)
-    printer = CPrinter(_c_names(robot, symbols), robot.name)
+    symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + [p for _, p in program.parameters]
+    printer = CPrinter(_c_names(robot, symbols), robot.name, single=real == "float")
     n = robot.n
-    args = [f"const double p[{robot.name.upper()}_NP]"] + [f"const double {a.name}[{n}]" for a in spec.inputs]
-    args += [f"double {o.name}[{o.value.rows * o.value.cols}]" for o in spec.outputs]
+    args = [f"const {real} {spec.vector}[{_vector_size(robot, spec)}]"]
+    args += [f"const {real} {a.name}[{n}]" for a in spec.inputs]
+    args += [f"{real} {o.name}[{o.value.rows * o.value.cols}]" for o in spec.outputs]
     return {
-        "name": f"{robot.name}_{spec.name}",
-        "doc": spec.doc,
+        "name": f"{robot.name}_{spec.name}" + ("_f" if real == "float" else ""),
+        "doc": spec.doc + (" Single precision." if real == "float" else ""),
         "args": args,
         "inputs": [(a.name, a.doc) for a in spec.inputs],
         "outputs": [(o.name, o.doc) for o in spec.outputs],
-        "locals": _locals_c(robot, program, printer),
+        "locals": _locals_c(robot, program, printer, real),
         "assignments": [f"{name}[{k}] = {rhs};" for name, k, rhs in _assignments(program, printer, lambda o, k: k)],
     }
 
@@ -121,16 +131,20 @@ def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str,
     }
 
 
-def c_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict) -> dict:
-    """Render model of generated/c/<robot>.h and .c."""
+def c_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict, single=()) -> dict:
+    """Render model of generated/c/<robot>.h and .c; `single` names the programs that also get a
+    float variant (<name>_f)."""
     prefix = robot.name
+    grouped = [p for p in programs if p.spec.vector != "p"]
     return {
         "prefix": prefix,
         "PREFIX": prefix.upper(),
         "nq": robot.n,
         "np": len(robot.parameters),
+        "nb": len(grouped[0].spec.vector_symbols) if grouped else 0,
         "parameters": [(_macro(prefix, p.name), k, p.name) for k, p in enumerate(robot.parameters)],
-        "functions": [c_function(robot, p) for p in programs],
+        "functions": [c_function(robot, p) for p in programs]
+                     + [c_function(robot, p, "float") for p in programs if p.spec.name in single],
         "ik": ik_model(robot, ik, lambda names: CPrinter(names, prefix), "pose[{}]",
                        lambda p: f"const double {p.name} = p[{_macro(prefix, p.name)}];"),
         "paper": _paper_c(robot, paper),
@@ -157,7 +171,7 @@ def _py_names(robot: Robot, program_symbols) -> dict:
 def python_function(robot: Robot, program: Program) -> dict:
     """Render model of one generated numpy function."""
     spec = program.spec
-    symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + list(program.parameters)
+    symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + [p for _, p in program.parameters]
     printer = NumpyPrinter(_py_names(robot, symbols))
     (out,) = spec.outputs
     shape = (out.value.rows,) if out.value.cols == 1 else (out.value.rows, out.value.cols)
@@ -165,12 +179,13 @@ def python_function(robot: Robot, program: Program) -> dict:
     def index(o, k):
         return f"..., {k}" if o.value.cols == 1 else f"..., {k // o.value.cols}, {k % o.value.cols}"
 
-    lines = [f"{p.name} = P[{k}]" for k, p in ((robot.parameters.index(p), p) for p in program.parameters)]
+    lines = [f"{p.name} = P[{k}]" for k, p in program.parameters]
     lines += [f"{s.name} = numpy.{fn}({printer.doprint(q)})" for s, fn, q in program.trig]
     lines += [f"{t.name} = {printer.doprint(e)}" for t, e in program.temporaries]
     return {
         "name": spec.name,
         "doc": spec.doc,
+        "vector": spec.vector,
         "inputs": [a.name for a in spec.inputs],
         "input_docs": [(a.name, a.doc) for a in spec.inputs],
         "output_doc": (out.name, out.doc),
@@ -187,6 +202,7 @@ def python_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: di
     return {
         "prefix": robot.name,
         "nq": robot.n,
+        "nb": next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
         "param_names": [p.name for p in robot.parameters],
         "functions": [python_function(robot, p) for p in programs],
         "ik": ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",

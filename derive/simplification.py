@@ -117,3 +117,61 @@ def time_derivative(expr, robot: Robot):
     result = sum(diff_joint(expr, robot, j) * qd for j, qd in enumerate(robot.qd))
     result += sum(sp.diff(expr, qd) * qdd for qd, qdd in zip(robot.qd, robot.qdd))
     return result
+
+
+def factor_common(expr):
+    """Pull common factors out of sums, greedily and recursively: a*x + b*x + c -> (a + b)*x + c.
+
+    For generated code, not for people: each extraction of a factor shared by k terms saves k - 1
+    multiplications, and the rewrite is an exact identity. Ties are broken by sympy's sort key so
+    the result does not depend on hashing.
+    """
+    if expr.is_Atom or not expr.args:
+        return expr
+    expr = expr.func(*[factor_common(a) for a in expr.args])
+    if not expr.is_Add:
+        return expr
+    terms = list(expr.args)
+    while len(terms) > 1:
+        best = _most_shared_factor(terms)
+        if best is None:
+            break
+        inner, rest = [], []
+        for term in terms:
+            factors = list(sp.Mul.make_args(term))
+            if best in factors:
+                factors.remove(best)
+                inner.append(sp.Mul(*factors))
+            else:
+                rest.append(term)
+        terms = rest + [best * factor_common(sp.Add(*inner))]
+    return sp.Add(*terms)
+
+
+def _most_shared_factor(terms):
+    counts = {}
+    for term in terms:
+        for factor in set(sp.Mul.make_args(term)):
+            if not factor.is_number:
+                counts[factor] = counts.get(factor, 0) + 1
+    shared = [f for f, k in counts.items() if k >= 2]
+    return max(shared, key=lambda f: (counts[f], sp.default_sort_key(f))) if shared else None
+
+
+def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
+    """Replace every maximal non-atomic subexpression that depends on `constants` only by a new
+    symbol beta0, beta1, ... (in order of first appearance); returns (new exprs, [(symbol, expr)]).
+    Parameter-only subexpressions can then be computed once per parameter set instead of per call."""
+    table = {}
+
+    def visit(e):
+        if e.is_Atom or (e.could_extract_minus_sign() and (-e).is_Atom):
+            return e
+        if e.free_symbols and e.free_symbols <= constants:
+            if e not in table:
+                table[e] = sp.Symbol(f"{prefix}{len(table)}", real=True)
+            return table[e]
+        return e.func(*[visit(a) for a in e.args])
+
+    out = [visit(sp.sympify(e)) for e in exprs]
+    return out, [(s, e) for e, s in table.items()]

@@ -11,12 +11,12 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.dynamics import rnea
+from derive.dynamics import barycentric_robot, rnea
 from derive.inverse_kinematics import InverseKinematics, elbow, phi, px, py, pz
 from derive.kinematics import arm_matrix, geometric_jacobian
 from derive.model import Robot
 from derive.printers import WrapAngle
-from derive.simplification import trig_pairs
+from derive.simplification import factor_common, hoist_constants, trig_pairs
 
 
 @dataclass(frozen=True)
@@ -40,19 +40,22 @@ class Output:
 @dataclass(frozen=True)
 class FunctionSpec:
     """One generated function: name (without the robot prefix), summary, inputs besides the
-    parameter vector, and outputs."""
+    parameter vector, and outputs. The parameter vector is the robot's `p` unless `vector` names
+    another one (its entries `vector_symbols`), such as the grouped parameters `beta`."""
 
     name: str
     doc: str
     inputs: tuple
     outputs: tuple
+    vector: str = "p"
+    vector_symbols: tuple = ()
 
 
 @dataclass(frozen=True)
 class Program:
     """A spec after CSE: the trigonometric inputs it needs (symbol, function, joint variable), the
-    parameters it reads (in parameter order), temporaries (symbol, expr) in evaluation order, and
-    each output's entries (row-major) in terms of them."""
+    entries of its parameter vector it reads (as (index, symbol), in vector order), temporaries
+    (symbol, expr) in evaluation order, and each output's entries (row-major) in terms of them."""
 
     spec: FunctionSpec
     trig: tuple
@@ -110,18 +113,86 @@ def _mass_matrix_by_columns(robot: Robot, keep) -> sp.Matrix:
 
 
 def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
-    """Run one CSE over all of the spec's outputs; temporaries are named _tmp0, _tmp1, ..."""
+    """One CSE over all of the spec's outputs (temporaries _tmp0, _tmp1, ...), then common factors
+    pulled out of every sum (`factor_common`), which CSE alone does not do. sympy's CSE with and
+    without its 'basic' pre-optimizations wins on different functions: the cheaper one is kept."""
     entries = [e for out in spec.outputs for e in out.value]
-    temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical")
-    used = set().union(*(sp.sympify(e).free_symbols for e in reduced), *(e.free_symbols for _, e in temporaries))
+    candidates = []
+    for optimizations in (None, "basic"):
+        temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical",
+                                      optimizations=optimizations)
+        program = _program(spec, robot, [(t, factor_common(e)) for t, e in temporaries],
+                           [factor_common(sp.sympify(e)) for e in reduced])
+        counts = operation_count(program)
+        candidates.append(((counts["mul"] + counts["div"], counts["add"]), len(candidates), program))
+    return min(candidates, key=lambda c: c[:2])[2]
+
+
+def _live(temporaries, reduced) -> list:
+    # factoring can cancel terms (a x - a x), leaving temporaries nothing reads: drop them
+    needed = set().union(*(e.free_symbols for e in reduced))
+    live = []
+    for t, e in reversed(temporaries):
+        if t in needed:
+            live.append((t, e))
+            needed |= e.free_symbols
+    return live[::-1]
+
+
+def _program(spec, robot, temporaries, reduced) -> Program:
+    temporaries = _live(temporaries, reduced)
+    used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in temporaries))
     trig = tuple((sym, fn, q) for q, c, s in trig_pairs(robot) for sym, fn in ((c, "cos"), (s, "sin")) if sym in used)
-    parameters = tuple(p for p in robot.parameters if p in used)
+    vector = spec.vector_symbols or robot.parameters
+    parameters = tuple((k, p) for k, p in enumerate(vector) if p in used)
     outputs, k = [], 0
     for out in spec.outputs:
         size = out.value.rows * out.value.cols
         outputs.append((out, tuple(reduced[k:k + size])))
         k += size
     return Program(spec, trig, parameters, tuple(temporaries), tuple(outputs))
+
+
+def grouped_inverse_dynamics(robot: Robot) -> tuple:
+    """Inverse dynamics split into a once-per-parameter-set part and a per-call part.
+
+    The recursion runs in barycentric parameters (first moments and inertias about the link
+    origins, in which it is linear). Every subexpression of parameters alone, found before and
+    after CSE, is hoisted into the grouped vector beta, and so is every parameter the per-call part
+    still reads. Returns (base_parameters: p -> beta, inverse_dynamics_grouped: beta, q, qd, qdd -> tau).
+    """
+    bary, definitions = barycentric_robot(robot)
+    constants = set(bary.parameters)
+    tau = [factor_common(e) for e in rnea(bary, keep=lambda v: v, barycentric=True).tau]
+    tau, first = hoist_constants(tau, constants, prefix="_g")
+    temporaries, reduced = sp.cse(tau, symbols=sp.numbered_symbols("_tmp"), order="canonical")
+    exprs = [factor_common(e) for _, e in temporaries] + [factor_common(e) for e in reduced]
+    exprs, second = hoist_constants(exprs, constants | {g for g, _ in first}, prefix="_h")
+    groups = dict(first + second)
+    used = set().union(*(e.free_symbols for e in exprs))
+    kept = [g for g in groups if g in used] + sorted(used & constants, key=lambda p: p.name)
+    beta = [sp.Symbol(f"beta{k}", real=True) for k in range(len(kept))]
+    rename = dict(zip(kept, beta))
+    exprs = [e.xreplace(rename) for e in exprs]
+    values = [_in_parameters(g, groups, definitions) for g in kept]
+
+    a, n = _args(robot), len(temporaries)
+    per_call = FunctionSpec(
+        "inverse_dynamics_grouped", "Joint forces tau from the grouped parameters beta = base_parameters(p): the "
+        "per-call part of inverse_dynamics.", (a["q"], a["qd"], a["qdd"]),
+        (Output("tau", sp.Matrix(exprs[n:]), "generalized forces (N m, N)"),), vector="beta", vector_symbols=tuple(beta))
+    once = FunctionSpec("base_parameters", "Grouped parameters beta of inverse_dynamics_grouped, computed once per "
+                        "parameter set.", (), (Output("beta", sp.Matrix(values), f"{len(beta)} grouped parameters"),))
+    per_call_program = _program(per_call, robot, [(t, e) for (t, _), e in zip(temporaries, exprs[:n])], exprs[n:])
+    return cse_program(once, robot), per_call_program
+
+
+def _in_parameters(symbol, groups: dict, definitions: dict):
+    # a grouped symbol (or a barycentric parameter) in the robot's own parameters
+    value = groups.get(symbol, symbol)
+    while value.free_symbols & set(groups):
+        value = value.xreplace(groups)
+    return sp.expand(value.xreplace(definitions))
 
 
 @dataclass(frozen=True)

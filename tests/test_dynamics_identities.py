@@ -42,3 +42,23 @@ def test_armature_enters_the_diagonal_only(robot, dynamics):
 def test_without_gravity_the_recursion_has_no_g(robot):
     tau = rnea(robot, gravity=False).tau
     assert not tau.has(robot.parameters[3])
+
+
+def test_barycentric_recursion_is_the_same_dynamics(robot, dynamics):
+    from derive.dynamics import barycentric_robot
+
+    bary, definitions = barycentric_robot(robot)
+    tau = rnea(bary, barycentric=True).tau.xreplace(definitions)
+    assert normal_matrix(tau - dynamics.tau, robot).is_zero_matrix
+
+
+def test_code_rewrites_are_identities(robot, dynamics):
+    from derive.simplification import factor_common, hoist_constants
+
+    raw = rnea(robot, keep=lambda v: v).tau
+    factored = raw.applyfunc(factor_common)
+    assert normal_matrix(factored - dynamics.tau, robot).is_zero_matrix
+    hoisted, table = hoist_constants(list(factored), set(robot.parameters))
+    back = sp.Matrix(hoisted).xreplace(dict(table))
+    assert normal_matrix(back - dynamics.tau, robot).is_zero_matrix
+    assert all(e.free_symbols <= set(robot.parameters) for _, e in table)

@@ -233,3 +233,26 @@ def test_unreachable_pose_is_refused(py, c):
         assert code == 1 and np.isnan(out).all()  # SCARA_UNREACHABLE, q untouched
     with pytest.raises(ValueError, match=r"index \(1,\)"):
         py.inverse_kinematics(np.array([[0.5, 0, 0, 0], [0.9, 0, 0, 0]]), p)
+
+
+def test_grouped_and_float_variants_agree_with_pinocchio(py, c, cases):
+    worst_grouped, worst_float = 0.0, 0.0
+    fn = c.lib.scara_inverse_dynamics_f
+    float_p = ctypes.POINTER(ctypes.c_float)
+    for p, model, data, chain, qs, qds, qdds in cases[:30]:
+        beta = py.base_parameters(p)
+        _, beta_c = c.call("base_parameters", vector(py, p), out_size=py.NB)
+        np.testing.assert_allclose(beta_c, beta, rtol=1e-15, atol=0)
+        tau_grouped = py.inverse_dynamics_grouped(qs, qds, qdds, beta)
+        for k, (q, qd, qdd) in enumerate(zip(qs, qds, qdds)):
+            want = ref.pinocchio_inverse_dynamics(model, data, chain.links, q, qd, qdd)
+            _, got = c.call("inverse_dynamics_grouped", beta, q, qd, qdd, out_size=4)
+            worst_grouped = max(worst_grouped, rel_err(got, want), rel_err(tau_grouped[k], want))
+            args = [np.ascontiguousarray(x, np.float32) for x in (vector(py, p), q, qd, qdd)]
+            out = np.zeros(4, np.float32)
+            fn(*(a.ctypes.data_as(float_p) for a in args), out.ctypes.data_as(float_p))
+            worst_float = max(worst_float, rel_err(out, want))
+    assert worst_grouped < RTOL, worst_grouped
+    assert worst_float < 1e-4, worst_float  # single precision
+    with pytest.raises(ValueError, match="beta must have shape"):
+        py.inverse_dynamics_grouped(qs, qds, qdds, beta[:-1])

@@ -16,6 +16,7 @@
 
 #define SCARA_NQ 4
 #define SCARA_NP 56
+#define SCARA_NB 26 /* grouped parameters beta of scara_base_parameters */
 
 /* Indices into the parameter vector. */
 #define SCARA_P_L1 0
@@ -119,6 +120,27 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
  *   tau_g (out): N m, N
  */
 void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4]);
+
+/* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
+ *   beta (out): 26 grouped parameters
+ */
+void scara_base_parameters(const double p[SCARA_NP], double beta[26]);
+
+/* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   tau (out): generalized forces (N m, N)
+ */
+void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4]);
+
+/* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   tau (out): generalized forces (N m, N)
+ */
+void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4]);
 
 /* Inverse kinematics: joint positions q for the tool pose (px, py, pz, phi) (m, m, m, rad), on the
  * elbow branch elbow = +1 (sin(theta2) >= 0) or -1 (sin(theta2) <= 0). theta4 is wrapped to

@@ -68,6 +68,7 @@ PARAM_NAMES = (
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
+NB = 26  # length of the grouped parameter vector beta
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
@@ -91,6 +92,16 @@ def _parameters(p):
     if bad:
         raise ValueError(f"non-finite parameter(s): {', '.join(bad)}")
     return values
+
+
+def _grouped(beta):
+    """The grouped parameter vector from base_parameters(p), checked."""
+    b = numpy.asarray(beta, dtype=float)
+    if b.shape != (NB,):
+        raise ValueError(f"beta must have shape ({NB},) as returned by base_parameters(p), got {b.shape}")
+    if not numpy.isfinite(b).all():
+        raise ValueError("beta contains non-finite values")
+    return tuple(b.tolist())
 
 
 def _arrays(n, **arrays):
@@ -199,9 +210,9 @@ def forward_kinematics(q, p):
     S4 = numpy.sin(q[..., 3])
     _tmp0 = C2*S1
     _tmp1 = C4*S2
-    _tmp2 = C1*C2*C4 - C1*S2*S4 - S1*_tmp1 - S4*_tmp0
+    _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0)
     _tmp3 = C1*C2
-    _tmp4 = C1*_tmp1 + C4*_tmp0 - S1*S2*S4 + S4*_tmp3
+    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(-S1*S2 + _tmp3)
     _tmp5 = S2*l2
     out = numpy.empty(batch + (4, 4))
     out[..., 0, 0] = _tmp2
@@ -325,23 +336,22 @@ def inverse_dynamics(q, qd, qdd, p):
     _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6)
     _tmp9 = _tmp0 + qdd[..., 3]
     _tmp10 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
-    _tmp11 = C2*_tmp5 - S2*l1*qdd[..., 0] + _tmp2*l2
-    _tmp12 = -_tmp11
-    _tmp13 = C4*_tmp6 - S4*_tmp12 - _tmp10*cy4 + _tmp9*cx4
-    _tmp14 = C4*m4
-    _tmp15 = C4*_tmp12 + S4*_tmp6 - _tmp10*cx4 - _tmp9*cy4
-    _tmp16 = S4*m4
-    _tmp17 = _tmp13*_tmp14 + _tmp15*_tmp16 + _tmp8
-    _tmp18 = m2*(-_tmp0*cy2 - _tmp11 - _tmp2*cx2)
-    _tmp19 = m3*(-_tmp0*cy3 - _tmp11 - _tmp2*cx3)
-    _tmp20 = Izz4*_tmp9 + _tmp13*cx4*m4 - _tmp15*cy4*m4
-    _tmp21 = Izz2*_tmp0 + Izz3*_tmp0 + _tmp17*l2 - _tmp18*cy2 - _tmp19*cy3 + _tmp20 + _tmp7*(cx2 + l2) + _tmp8*cx3
-    _tmp22 = g - qdd[..., 2]
+    _tmp11 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2
+    _tmp12 = m4*(C4*_tmp6 + S4*_tmp11 - _tmp10*cy4 + _tmp9*cx4)
+    _tmp13 = C4*_tmp11 - S4*_tmp6 + _tmp10*cx4 + _tmp9*cy4
+    _tmp14 = _tmp13*m4
+    _tmp15 = C4*_tmp12 - S4*_tmp14 + _tmp8
+    _tmp16 = m2*(_tmp0*cy2 + _tmp11 + _tmp2*cx2)
+    _tmp17 = m3*(_tmp0*cy3 + _tmp11 + _tmp2*cx3)
+    _tmp18 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[..., 0])
+    _tmp19 = Izz4*_tmp9 + _tmp12*cx4 + _tmp14*cy4
+    _tmp20 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp19 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7)
+    _tmp21 = g - qdd[..., 2]
     out = numpy.empty(batch + (4,))
-    out[..., 0] = Ia1*qdd[..., 0] + Izz1*qdd[..., 0] + _tmp21 - cy1*m1*(-_tmp4*cx1 - _tmp5 - cy1*qdd[..., 0]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp17 + _tmp7) + S2*(-_tmp13*_tmp16 + _tmp14*_tmp15 + _tmp18 + _tmp19)) + m1*(cx1 + l1)*(_tmp3 - _tmp4*cy1 + cx1*qdd[..., 0])
-    out[..., 1] = Ia2*qdd[..., 1] + _tmp21 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
-    out[..., 2] = Ia3*qdd[..., 2] - _tmp22*m3 - _tmp22*m4 + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
-    out[..., 3] = Ia4*qdd[..., 3] + _tmp20 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 0] = _tmp18*cx1 + _tmp20 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[..., 0]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp15 + _tmp7) - S2*(C4*_tmp13*m4 + S4*_tmp12 + _tmp16 + _tmp17) + _tmp18) + qdd[..., 0]*(Ia1 + Izz1)
+    out[..., 1] = Ia2*qdd[..., 1] + _tmp20 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 2] = Ia3*qdd[..., 2] + _tmp21*(-m3 - m4) + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
+    out[..., 3] = Ia4*qdd[..., 3] + _tmp19 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -391,33 +401,34 @@ def mass_matrix(q, p):
     _tmp9 = _tmp2 + _tmp4*_tmp5 + _tmp7*_tmp8
     _tmp10 = m2*(_tmp3 - cy2)
     _tmp11 = m3*(_tmp3 - cy3)
-    _tmp12 = cx2 + l2
+    _tmp12 = m1*(cx1 + l1)
     _tmp13 = cx4*m4
     _tmp14 = cy4*m4
     _tmp15 = Izz4 + _tmp13*_tmp4 - _tmp14*_tmp7
     _tmp16 = Izz2 + Izz3
-    _tmp17 = _tmp1*_tmp12 - _tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx3 + _tmp9*l2
+    _tmp17 = _tmp1*cx2 - _tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx3 + l2*(_tmp1 + _tmp9)
     _tmp18 = m3*(cx3 + l2)
     _tmp19 = C4*l2 + cx4
     _tmp20 = S4*l2 + _tmp6
-    _tmp21 = Izz4 + _tmp13*_tmp19 - _tmp14*_tmp20
+    _tmp21 = m2*(cx2 + l2)
+    _tmp22 = Izz4 + _tmp13*_tmp19 - _tmp14*_tmp20
     out = numpy.empty(batch + (4, 4))
-    out[..., 0, 0] = Ia1 + Izz1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp1 + _tmp9) + S2*(_tmp10 + _tmp11 - _tmp4*_tmp8 + _tmp5*_tmp7)) + m1*((cx1 + l1)*(cx1 + l1))
+    out[..., 0, 0] = Ia1 + Izz1 + _tmp12*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp1 + _tmp9) + S2*(_tmp10 + _tmp11 - _tmp4*_tmp8 + _tmp5*_tmp7) + _tmp12)
     out[..., 0, 1] = _tmp17
     out[..., 0, 2] = 0
     out[..., 0, 3] = _tmp15
     out[..., 1, 0] = _tmp17
-    out[..., 1, 1] = Ia2 + (_tmp12*_tmp12)*m2 + _tmp16 + _tmp18*cx3 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19*_tmp5 + _tmp20*_tmp8)
+    out[..., 1, 1] = Ia2 + _tmp16 + _tmp18*cx3 + _tmp21*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19*_tmp5 + _tmp20*_tmp8 + _tmp21)
     out[..., 1, 2] = 0
-    out[..., 1, 3] = _tmp21
+    out[..., 1, 3] = _tmp22
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = Ia3 + m3 + m4
     out[..., 2, 3] = 0
     out[..., 3, 0] = _tmp15
-    out[..., 3, 1] = _tmp21
+    out[..., 3, 1] = _tmp22
     out[..., 3, 2] = 0
-    out[..., 3, 3] = Ia4 + Izz4 + (cx4*cx4)*m4 + (cy4*cy4)*m4
+    out[..., 3, 3] = Ia4 + Izz4 + m4*((cx4*cx4) + (cy4*cy4))
     return out
 
 
@@ -433,9 +444,6 @@ def nonlinear_effects(q, qd, p):
     l1 = P[0]
     l2 = P[1]
     g = P[3]
-    m1 = P[4]
-    cx1 = P[5]
-    cy1 = P[6]
     fv1 = P[14]
     fc1 = P[15]
     m2 = P[17]
@@ -474,14 +482,13 @@ def nonlinear_effects(q, qd, p):
     _tmp14 = _tmp10*_tmp11 + _tmp12*_tmp13 + _tmp6
     _tmp15 = m2*(-_tmp4*cx2 - _tmp8)
     _tmp16 = m3*(-_tmp4*cx3 - _tmp8)
-    _tmp17 = cy1*m1
-    _tmp18 = -_tmp10*cy4*m4 + _tmp12*cx4*m4
-    _tmp19 = _tmp14*l2 - _tmp15*cy2 - _tmp16*cy3 + _tmp18 + _tmp5*(cx2 + l2) + _tmp6*cx3
+    _tmp19 = m4*(-_tmp10*cy4 + _tmp12*cx4)
+    _tmp20 = -_tmp15*cy2 - _tmp16*cy3 + _tmp19 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp14 + _tmp5)
     out = numpy.empty(batch + (4,))
-    out[..., 0] = -_tmp0*_tmp17*(cx1 + l1) - _tmp17*(-_tmp0*cx1 - _tmp1) + _tmp19 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp14 + _tmp5) + S2*(_tmp10*_tmp13 - _tmp11*_tmp12 + _tmp15 + _tmp16))
-    out[..., 1] = _tmp19 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
-    out[..., 2] = fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] - g*m3 - g*m4
-    out[..., 3] = _tmp18 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 0] = _tmp20 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp14 + _tmp5) + S2*(_tmp10*_tmp13 - _tmp11*_tmp12 + _tmp15 + _tmp16))
+    out[..., 1] = _tmp20 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 2] = fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + g*(-m3 - m4)
+    out[..., 3] = _tmp19 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -499,8 +506,141 @@ def gravity(q, p):
     out = numpy.empty(batch + (4,))
     out[..., 0] = 0
     out[..., 1] = 0
-    out[..., 2] = -g*m3 - g*m4
+    out[..., 2] = -g*(m3 + m4)
     out[..., 3] = 0
+    return out
+
+
+def base_parameters(p):
+    """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
+
+    returns beta: (..., 26) 26 grouped parameters
+    """
+    batch = ()
+    P = _parameters(p)
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    fc3 = P[41]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    _tmp0 = cx2*m2 + cx3*m3
+    out = numpy.empty(batch + (26,))
+    out[..., 0] = -cy2*m2 - cy3*m3
+    out[..., 1] = _tmp0
+    out[..., 2] = m2 + m3
+    out[..., 3] = -_tmp0
+    out[..., 4] = m1*(2*cx1 + l1)
+    out[..., 5] = Ia1 + Izz1 + m1*((cx1*cx1) + (cy1*cy1))
+    out[..., 6] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    out[..., 7] = -m3 - m4
+    out[..., 8] = Ia2
+    out[..., 9] = Ia3
+    out[..., 10] = Ia4
+    out[..., 11] = cx4*m4
+    out[..., 12] = cy4*m4
+    out[..., 13] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 14] = fc1
+    out[..., 15] = fc2
+    out[..., 16] = fc3
+    out[..., 17] = fc4
+    out[..., 18] = fv1
+    out[..., 19] = fv2
+    out[..., 20] = fv3
+    out[..., 21] = fv4
+    out[..., 22] = g
+    out[..., 23] = l1
+    out[..., 24] = l2
+    out[..., 25] = m4
+    return out
+
+
+def inverse_dynamics_grouped(q, qd, qdd, beta):
+    """Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
+    beta: (26,) grouped parameters from base_parameters(p)
+    returns tau: (..., 4) generalized forces (N m, N)
+    """
+    (q, qd, qdd,), batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+    P = _grouped(beta)
+    beta0 = P[0]
+    beta1 = P[1]
+    beta2 = P[2]
+    beta3 = P[3]
+    beta4 = P[4]
+    beta5 = P[5]
+    beta6 = P[6]
+    beta7 = P[7]
+    beta8 = P[8]
+    beta9 = P[9]
+    beta10 = P[10]
+    beta11 = P[11]
+    beta12 = P[12]
+    beta13 = P[13]
+    beta14 = P[14]
+    beta15 = P[15]
+    beta16 = P[16]
+    beta17 = P[17]
+    beta18 = P[18]
+    beta19 = P[19]
+    beta20 = P[20]
+    beta21 = P[21]
+    beta22 = P[22]
+    beta23 = P[23]
+    beta24 = P[24]
+    beta25 = P[25]
+    C2 = numpy.cos(q[..., 1])
+    S2 = numpy.sin(q[..., 1])
+    C4 = numpy.cos(q[..., 3])
+    S4 = numpy.sin(q[..., 3])
+    _tmp0 = qdd[..., 0] + qdd[..., 1]
+    _tmp1 = qd[..., 0] + qd[..., 1]
+    _tmp2 = (_tmp1*_tmp1)
+    _tmp3 = (qd[..., 0]*qd[..., 0])
+    _tmp4 = _tmp0*beta24 + beta23*(C2*qdd[..., 0] + S2*_tmp3)
+    _tmp5 = _tmp0 + qdd[..., 3]
+    _tmp6 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
+    _tmp7 = -_tmp2*beta24 + beta23*(-C2*_tmp3 + S2*qdd[..., 0])
+    _tmp8 = C4*_tmp4 - S4*_tmp7
+    _tmp9 = _tmp5*beta11 - _tmp6*beta12 + _tmp8*beta25
+    _tmp10 = C4*_tmp7 + S4*_tmp4
+    _tmp11 = _tmp10*beta25 - _tmp5*beta12 - _tmp6*beta11
+    _tmp12 = C4*_tmp9 + S4*_tmp11 + _tmp0*beta1 + _tmp2*beta0 + _tmp4*beta2
+    _tmp13 = -_tmp10*beta12 + _tmp5*beta13 + _tmp8*beta11
+    _tmp14 = _tmp0*beta6 + _tmp12*beta24 + _tmp13 + _tmp4*beta1 + _tmp7*beta0
+    out = numpy.empty(batch + (4,))
+    out[..., 0] = _tmp14 + beta14*numpy.sign(qd[..., 0]) + beta18*qd[..., 0] + beta23*(C2*_tmp12 + S2*(C4*_tmp11 - S4*_tmp9 + _tmp0*beta0 + _tmp2*beta3 + _tmp7*beta2) + beta4*qdd[..., 0]) + beta5*qdd[..., 0]
+    out[..., 1] = _tmp14 + beta15*numpy.sign(qd[..., 1]) + beta19*qd[..., 1] + beta8*qdd[..., 1]
+    out[..., 2] = beta16*numpy.sign(qd[..., 2]) + beta20*qd[..., 2] + beta7*(beta22 - qdd[..., 2]) + beta9*qdd[..., 2]
+    out[..., 3] = _tmp13 + beta10*qdd[..., 3] + beta17*numpy.sign(qd[..., 3]) + beta21*qd[..., 3]
     return out
 
 
