@@ -148,7 +148,21 @@ def c_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict, s
         "ik": ik_model(robot, ik, lambda names: CPrinter(names, prefix), "pose[{}]",
                        lambda p: f"const double {p.name} = p[{_macro(prefix, p.name)}];"),
         "paper": _paper_c(robot, paper),
+        "checks": inertial_checks(robot),
     }
+
+
+def inertial_checks(robot: Robot) -> list:
+    """Per link whose mass and inertia are parameters: its number and the parameter indices of
+    m, Ixx, Ixy, Ixz, Iyy, Iyz, Izz (for the generated check_parameters)."""
+    index = {p: k for k, p in enumerate(robot.parameters)}
+    checks = []
+    for i, link in enumerate(robot.links, start=1):
+        entries = (link.m, *link.inertia)
+        if all(e in index for e in entries):
+            checks.append({"link": i, "names": [e.name for e in entries], "indices": [index[e] for e in entries],
+                           "macros": [_macro(robot.name, e.name) for e in entries]})
+    return checks
 
 
 def _paper_c(robot: Robot, paper: dict) -> dict:
@@ -210,6 +224,7 @@ def python_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: di
         "paper_args": [a.name + (f"={paper['defaults'][a.name]!r}" if a.name in paper["defaults"] else "")
                        for a in paper["arguments"]],
         "paper_values": [(p.name, printer.doprint(paper["values"][p])) for p in robot.parameters],
+        "checks": inertial_checks(robot),
     }
 
 

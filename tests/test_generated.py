@@ -256,3 +256,38 @@ def test_grouped_and_float_variants_agree_with_pinocchio(py, c, cases):
     assert worst_float < 1e-4, worst_float  # single precision
     with pytest.raises(ValueError, match="beta must have shape"):
         py.inverse_dynamics_grouped(qs, qds, qdds, beta[:-1])
+
+
+def test_check_parameters_agrees_with_the_model(py, c):
+    from derive.model import ModelError, check_inertial
+
+    rng = np.random.default_rng(5)
+    bad_link = ctypes.c_int(-1)
+    verdicts = set()
+    for trial in range(300):
+        p = ref.random_parameters(rng)
+        link = int(rng.integers(1, 5))
+        principal = rng.uniform(-0.02, 0.1, 3) if trial % 3 else rng.uniform(0.01, 0.1, 3)
+        rot = ref.random_rotation(rng)
+        tensor = rot @ np.diag(principal) @ rot.T
+        names = ("Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz")
+        p.update({f"{n}{link}": tensor[r, k] for n, (r, k) in zip(names, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)))})
+        if trial % 7 == 0:
+            p[f"m{link}"] = -abs(p[f"m{link}"])
+        try:
+            check_inertial(f"link {link}", p[f"m{link}"], [p[f"{n}{link}"] for n in names])
+            expected = 0
+        except ModelError:
+            expected = 4
+        code = c.lib.scara_check_parameters(vector(py, p).ctypes.data_as(DOUBLE_P), ctypes.byref(bad_link))
+        assert code == expected and bad_link.value == (link if expected else 0), (trial, principal)
+        if expected:
+            with pytest.raises(ValueError, match=f"link {link}"):
+                py.check_parameters(p)
+        else:
+            py.check_parameters(p)
+        verdicts.add(expected)
+    assert verdicts == {0, 4}
+    p = ref.random_parameters(rng)
+    p["Izz2"] = np.nan
+    assert c.lib.scara_check_parameters(vector(py, p).ctypes.data_as(DOUBLE_P), None) == 3

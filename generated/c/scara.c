@@ -507,7 +507,8 @@ int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const do
 {
     double M[16], h[4], x[4], scale = 0.0;
     int i, j, k;
-    if (!scara_all_finite(q, 4) || !scara_all_finite(qd, 4) || !scara_all_finite(tau, 4)) {
+    if (!scara_all_finite(q, 4) || !scara_all_finite(qd, 4) || !scara_all_finite(tau, 4)
+        || !scara_all_finite(p, SCARA_NP)) {
         return SCARA_INVALID_INPUT;
     }
     scara_mass_matrix(p, q, M);
@@ -551,6 +552,61 @@ int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const do
     }
     for (i = 0; i < 4; ++i) {
         qdd[i] = x[i];
+    }
+    return SCARA_OK;
+}
+
+/* Principal moments of a symmetric 3x3 tensor (xx, xy, xz, yy, yz, zz), ascending, by the
+ * trigonometric closed form for the eigenvalues of a symmetric matrix. */
+static void scara_principal_moments(const double t[6], double e[3])
+{
+    const double xx = t[0], xy = t[1], xz = t[2], yy = t[3], yz = t[4], zz = t[5];
+    const double off = xy * xy + xz * xz + yz * yz;
+    const double mean = (xx + yy + zz) / 3.0;
+    const double a = xx - mean, b = yy - mean, c = zz - mean;
+    const double spread = sqrt((a * a + b * b + c * c + 2.0 * off) / 6.0);
+    double r, phi, hi, lo;
+    if (spread == 0.0) {
+        e[0] = e[1] = e[2] = mean;
+        return;
+    }
+    r = (a * (b * c - yz * yz) - xy * (xy * c - yz * xz) + xz * (xy * yz - b * xz)) / (2.0 * spread * spread * spread);
+    phi = acos(fmin(1.0, fmax(-1.0, r))) / 3.0;
+    hi = mean + 2.0 * spread * cos(phi);
+    lo = mean + 2.0 * spread * cos(phi + 2.0 * SCARA_PI / 3.0);
+    e[0] = lo;
+    e[1] = 3.0 * mean - hi - lo;
+    e[2] = hi;
+}
+
+int scara_check_parameters(const double p[SCARA_NP], int *bad_link)
+{
+    static const int links[][8] = {
+        {1, SCARA_P_M1, SCARA_P_IXX1, SCARA_P_IXY1, SCARA_P_IXZ1, SCARA_P_IYY1, SCARA_P_IYZ1, SCARA_P_IZZ1},
+        {2, SCARA_P_M2, SCARA_P_IXX2, SCARA_P_IXY2, SCARA_P_IXZ2, SCARA_P_IYY2, SCARA_P_IYZ2, SCARA_P_IZZ2},
+        {3, SCARA_P_M3, SCARA_P_IXX3, SCARA_P_IXY3, SCARA_P_IXZ3, SCARA_P_IYY3, SCARA_P_IYZ3, SCARA_P_IZZ3},
+        {4, SCARA_P_M4, SCARA_P_IXX4, SCARA_P_IXY4, SCARA_P_IXZ4, SCARA_P_IYY4, SCARA_P_IYZ4, SCARA_P_IZZ4},
+    };
+    int k, j;
+    if (bad_link) {
+        *bad_link = 0;
+    }
+    if (!scara_all_finite(p, SCARA_NP)) {
+        return SCARA_INVALID_INPUT;
+    }
+    for (k = 0; k < (int)(sizeof links / sizeof links[0]); ++k) {
+        double t[6], e[3], scale;
+        for (j = 0; j < 6; ++j) {
+            t[j] = p[links[k][2 + j]];
+        }
+        scara_principal_moments(t, e);
+        scale = fmax(1.0, fmax(fabs(e[0]), fabs(e[2])));
+        if (!(p[links[k][1]] > 0.0) || e[0] < -1e-12 * scale || e[2] > e[0] + e[1] + 1e-12 * scale) {
+            if (bad_link) {
+                *bad_link = links[k][0];
+            }
+            return SCARA_NON_PHYSICAL;
+        }
     }
     return SCARA_OK;
 }

@@ -81,6 +81,7 @@
 #define SCARA_UNREACHABLE 1   /* inverse kinematics: pose outside the reachable annulus */
 #define SCARA_SINGULAR 2      /* forward dynamics: mass matrix singular or not positive definite */
 #define SCARA_INVALID_INPUT 3 /* non-finite input, or elbow not +1 / -1 */
+#define SCARA_NON_PHYSICAL 4  /* check_parameters: a mass <= 0 or an inertia tensor no body has */
 
 /* Arm matrix T = A_1 ... A_n: tool pose in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -152,6 +153,13 @@ int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int
  * (qdd untouched), or SCARA_INVALID_INPUT for non-finite input. */
 int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4],
                        const double tau[4], double qdd[4]);
+
+/* Checks a parameter vector once, before use (the void functions above do not check, for speed):
+ * returns SCARA_OK, SCARA_INVALID_INPUT if an entry is not finite, or SCARA_NON_PHYSICAL
+ * if a link's mass is not positive or its inertia tensor is not positive semi-definite or breaks
+ * the triangle inequality of principal moments. If bad_link is not NULL it receives the 1-based link
+ * of a NON_PHYSICAL failure (0 otherwise). */
+int scara_check_parameters(const double p[SCARA_NP], int *bad_link);
 
 /* The parameter vector under the paper's assumptions (thin rods for links 1 and 2, point masses
  * for links 3 and 4, no friction, no armature). Under them M is singular: link 4 has no inertia. */

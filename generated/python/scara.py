@@ -127,6 +127,32 @@ def _wrap_angle(angle):
     return angle - 2.0 * numpy.pi * numpy.round(angle / (2.0 * numpy.pi))
 
 
+_INERTIAL = (
+    (1, "m1", "Ixx1", "Ixy1", "Ixz1", "Iyy1", "Iyz1", "Izz1"),
+    (2, "m2", "Ixx2", "Ixy2", "Ixz2", "Iyy2", "Iyz2", "Izz2"),
+    (3, "m3", "Ixx3", "Ixy3", "Ixz3", "Iyy3", "Iyz3", "Izz3"),
+    (4, "m4", "Ixx4", "Ixy4", "Ixz4", "Iyy4", "Iyz4", "Izz4"),
+)
+
+
+def check_parameters(p):
+    """Check a parameter mapping once, before use (the other functions check names, shapes and
+    finiteness but not physics, for speed): raises ValueError naming the link and the problem if a
+    mass is not positive or an inertia tensor is not positive semi-definite or breaks the triangle
+    inequality of its principal moments."""
+    P = dict(zip(PARAM_NAMES, _parameters(p)))
+    for link, m, ixx, ixy, ixz, iyy, iyz, izz in _INERTIAL:
+        if not P[m] > 0:
+            raise ValueError(f"link {link}: mass {m} must be positive, got {P[m]}")
+        tensor = numpy.array([[P[ixx], P[ixy], P[ixz]], [P[ixy], P[iyy], P[iyz]], [P[ixz], P[iyz], P[izz]]])
+        e = numpy.linalg.eigvalsh(tensor)
+        scale = max(1.0, float(numpy.abs(e).max()))
+        if e[0] < -1e-12 * scale:
+            raise ValueError(f"link {link}: inertia tensor is not positive semi-definite (principal moments {e})")
+        if e[2] > e[0] + e[1] + 1e-12 * scale:
+            raise ValueError(f"link {link}: principal moments {e} break the triangle inequality")
+
+
 def paper_params(l1, l2, l3, d2, m1, m2, m3, m4, g=9.81):
     """The parameter dict under the paper's assumptions: thin rods for links 1 and 2 (Ixx = 0,
     Iyy = Izz = m l^2 / 12), point masses for links 3 and 4, no friction, no armature. Under them
