@@ -47,7 +47,8 @@ def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool =
     qd = robot.qd if qd is None else tuple(qd)
     qdd = robot.qdd if qdd is None else tuple(qdd)
     keep = keep or (lambda v: normal_matrix(v, robot))
-    vdot0 = -sp.Matrix(robot.gravity) if gravity else sp.zeros(3, 1)
+    # the base acceleration that stands for gravity, in DH frame 0
+    vdot0 = -rotation(robot.base).T * sp.Matrix(robot.gravity) if gravity else sp.zeros(3, 1)
     forward = _forward_pass(robot, qd, qdd, vdot0, keep)
     f, n = _backward_pass(robot, forward, keep, barycentric)
     tau = keep(sp.Matrix([_joint_force(robot, i, f[i], n[i]) for i in range(robot.n)]))
@@ -121,7 +122,7 @@ def barycentric_robot(robot: Robot) -> tuple:
             definitions[symbol] = sp.expand(value)
         parameters += first + second
         links.append(dataclasses.replace(link, com=tuple(first), inertia=tuple(second)))
-    return Robot(robot.name, tuple(links), robot.gravity, tuple(parameters)), definitions
+    return dataclasses.replace(robot, links=tuple(links), parameters=tuple(parameters)), definitions
 
 
 _UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))

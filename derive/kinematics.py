@@ -32,8 +32,8 @@ def link_transforms(robot: Robot) -> tuple:
 
 @lru_cache(maxsize=None)
 def frame_transforms(robot: Robot) -> tuple:
-    """T_i^0 = A_1^0 ... A_i^{i-1} for i = 0..n (T_0^0 is the identity)."""
-    frames = [sp.ImmutableMatrix(sp.eye(4))]
+    """T_i^0 = base A_1^0 ... A_i^{i-1} for i = 0..n (T_0^0 is the base transform, usually the identity)."""
+    frames = [sp.ImmutableMatrix(robot.base)]
     for a in link_transforms(robot):
         frames.append(normal_matrix(frames[-1] * a, robot).as_immutable())
     return tuple(frames)

@@ -74,12 +74,15 @@ class Link:
 @dataclass(frozen=True)
 class Robot:
     """A serial robot: its links from base to tool, the base-frame gravity vector and the ordered
-    parameter symbols that the generated code takes as one flat vector."""
+    parameter symbols that the generated code takes as one flat vector. `base` is the constant
+    pose of DH frame 0 in the base frame (identity unless a modified-DH description put its first
+    row there, see derive.description)."""
 
     name: str
     links: tuple
     gravity: tuple
     parameters: tuple
+    base: sp.ImmutableMatrix = sp.ImmutableMatrix(sp.eye(4))
 
     def __post_init__(self):
         _check_robot(self)

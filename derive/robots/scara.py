@@ -1,50 +1,47 @@
-"""The SCARA of Padhy (1992), exactly as in `shared/contract/scara.md`.
+"""The SCARA of Padhy (1992), exactly as in `shared/contract/scara.md`, read from scara.toml.
 
-Standard DH, q = (theta1, theta2, d3, theta4), with d_3 = -q3 so that d3 > 0 lowers the tool.
+Standard DH, q = (theta1, theta2, d3, theta4), with d_3 = -q3 so that d3 > 0 lowers the tool. The
+symbols below are the ones the file's names denote, for the modules that write the paper's
+equations (derive.paper, derive.errata).
 """
+from functools import lru_cache
+
 import sympy as sp
 
-from derive.model import LINK_FIELDS, Robot, link_symbols, symbolic_link
+from derive.description import ROBOTS, Description, load
 
 l1, l2, d2, g = sp.symbols("l1 l2 d2 g", real=True)
 # Only the paper's assumptions use the length of link 3 (it places link 3's centre of mass).
 l3 = sp.Symbol("l3", real=True)
 q1, q2, q3, q4 = sp.symbols("q1 q2 q3 q4", real=True)
 
-GEOMETRY = (l1, l2, d2, g)
-PARAMETERS = GEOMETRY + tuple(link_symbols(i)[f] for i in range(1, 5) for f in LINK_FIELDS)
-PARAM_NAMES = tuple(p.name for p in PARAMETERS)
+
+@lru_cache(maxsize=None)
+def description() -> Description:
+    """The parsed derive/robots/scara.toml."""
+    return load(ROBOTS / "scara.toml")
 
 
-def scara() -> Robot:
+def scara():
     """The paper's 2R-P-R SCARA with the contract's 56 symbolic parameters."""
-    links = (
-        symbolic_link(1, "R", q1, theta=q1, d=0, a=l1, alpha=0),
-        symbolic_link(2, "R", q2, theta=q2, d=-d2, a=l2, alpha=0),
-        symbolic_link(3, "P", q3, theta=0, d=-q3, a=0, alpha=0),
-        symbolic_link(4, "R", q4, theta=q4, d=0, a=0, alpha=0),
-    )
-    return Robot(name="scara", links=links, gravity=(0, 0, -g), parameters=PARAMETERS)
+    return description().robot
+
+
+def substitution(assumption) -> dict:
+    """An assumption as a substitution {parameter: value}: listed values, arguments kept, every
+    other parameter 0."""
+    robot = description().robot
+    return {p: assumption.values.get(p, sp.S.Zero) for p in robot.parameters
+            if p in assumption.values or p not in assumption.arguments}
 
 
 def paper_assumptions() -> dict:
-    """The paper's assumptions as a substitution {parameter symbol: value} (contract, section
-    "The paper's assumptions"): thin rods for links 1 and 2, point masses for links 3 and 4,
-    no friction and no armature. Lengths, d2, g and the four masses stay symbolic."""
-    s = {i: link_symbols(i) for i in range(1, 5)}
-    com = {1: (-l1 / 2, 0, 0), 2: (-l2 / 2, 0, d2), 3: (0, 0, l3 / 2), 4: (0, 0, 0)}
-    rod = {1: l1, 2: l2}
-    subs = {}
-    for i in range(1, 5):
-        for axis, value in zip(("cx", "cy", "cz"), com[i]):
-            subs[s[i][axis]] = sp.sympify(value)
-        izz = s[i]["m"] * rod[i] ** 2 / 12 if i in rod else sp.S.Zero
-        for field in ("Ixx", "Ixy", "Ixz", "Iyz", "fv", "fc", "Ia"):
-            subs[s[i][field]] = sp.S.Zero
-        subs[s[i]["Iyy"]] = izz
-        subs[s[i]["Izz"]] = izz
-    return subs
+    """The paper's assumptions (contract, "The paper's assumptions") as {parameter symbol: value}:
+    thin rods for links 1 and 2, point masses for links 3 and 4, no friction, no armature."""
+    (paper,) = (a for a in description().assumptions if a.name == "paper")
+    return substitution(paper)
 
 
-# Arguments of the generated paper_params(l1, l2, l3, d2, m1, m2, m3, m4, g=9.81), in the contract's order.
-PAPER_ARGUMENTS = (l1, l2, l3, d2) + tuple(link_symbols(i)["m"] for i in range(1, 5)) + (g,)
+PARAMETERS = scara().parameters
+PARAM_NAMES = tuple(p.name for p in PARAMETERS)
+PAPER_ARGUMENTS = next(a for a in description().assumptions if a.name == "paper").arguments
