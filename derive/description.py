@@ -26,6 +26,7 @@ A file (see derive/robots/*.toml and README.md):
     # ..., Ia1 of the contract; a bare new name becomes a parameter too, in order of appearance.
 
     [assumptions.paper]               # optional: generates <name>_params(...) -> parameter dict
+    doc = "What this parameter set is."
     arguments = ["l1", "l2", "m1", "m2", "g"]
     defaults = { g = 9.81 }
     values = { cx1 = "-l1/2", Izz1 = "m1*l1^2/12" }   # parameters not listed keep their argument or 0
@@ -67,6 +68,7 @@ class Assumption:
     arguments: tuple
     defaults: dict
     values: dict
+    doc: str = ""
 
 
 @dataclass(frozen=True)
@@ -353,8 +355,8 @@ def _rot_x(angle) -> sp.Matrix:
 
 
 def _assumption(name, table, where, robot) -> Assumption:
-    if not isinstance(table, dict) or set(table) - {"arguments", "defaults", "values"}:
-        raise ModelError(f"{where}: needs arguments, values and optional defaults")
+    if not isinstance(table, dict) or set(table) - {"arguments", "defaults", "values", "doc"}:
+        raise ModelError(f"{where}: needs arguments, values and optional defaults and doc")
     known = {p.name: p for p in robot.parameters}
     arguments = []
     for a in table.get("arguments", []):
@@ -378,4 +380,4 @@ def _assumption(name, table, where, robot) -> Assumption:
         if k not in by_name or isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ModelError(f"{where}.defaults: {k!r} must be an argument with a number")
         defaults[k] = v
-    return Assumption(name, tuple(arguments), defaults, values)
+    return Assumption(name, tuple(arguments), defaults, values, str(table.get("doc", f"The parameter set {name!r}.")))

@@ -17,6 +17,7 @@ from derive.errata import MATCHES, in_paper_groups
 from derive.kinematics import arm_matrix, link_transforms
 from derive.model import PRISMATIC, Robot
 from derive.printers import PaperLatexPrinter
+from derive.render import joints_doc
 from derive.robots.scara import paper_assumptions
 from derive.simplification import normal_form, trig_pairs
 
@@ -207,26 +208,38 @@ def _label(label: str) -> str:
     return "$" + label + "$"
 
 
-def latex_model(robot: Robot, dynamics, ik, derived, entries, verdicts, forms) -> dict:
-    """Render model of generated/latex/<robot>.tex."""
+def latex_model(robot: Robot, title: str, dynamics=None, ik=None, paper_results=None) -> dict:
+    """Render model of generated/latex/<robot>.tex: kinematics always; the inverse kinematics when
+    derived; M, c, g when the closed forms were derived (`dynamics`); the paper's recursion,
+    torques, errata and claims when `paper_results` = (derived, entries, verdicts, forms)."""
     tex = Latex(robot)
     transforms = [{"i": i, "matrix": tex.matrix(a)} for i, a in enumerate(link_transforms(robot), start=1)]
     arm = arm_matrix(robot).applyfunc(lambda e: recombine(e, robot))
+    model = {
+        "robot": robot.name,
+        "title": text(title),
+        "n": robot.n,
+        "joints": text(joints_doc(robot)),
+        "gravity": tex.matrix(sp.Matrix(robot.gravity).T),
+        "dh": dh_table(robot, tex),
+        "transforms": transforms,
+        "arm": tex.matrix(arm),
+        "ik": inverse_kinematics(ik, tex) if ik else None,
+        "general": general_split(robot, dynamics, tex) if dynamics else None,
+        "paper": _paper_sections(robot, dynamics, tex, *paper_results) if paper_results else None,
+    }
+    return model
+
+
+def _paper_sections(robot, dynamics, tex, derived, entries, verdicts, forms) -> dict:
     torques = [_equation(name, forms[key], tex) for name, key in
                ((r"\Gamma_1", "Gamma1"), (r"\Gamma_2", "Gamma2"), ("F_3", "F3"), (r"\Gamma_4", "Gamma4"))]
     tau_paper = [normal_form(e.xreplace(paper_assumptions()), robot) for e in dynamics.tau]
     return {
-        "robot": robot.name,
-        "n": robot.n,
-        "dh": dh_table(robot, tex),
-        "transforms": transforms,
-        "arm": tex.matrix(arm),
-        "ik": inverse_kinematics(ik, tex),
         "recursion": recursion(robot, derived, tex),
         "torques": torques,
         "tau3": tex.lines(tau_paper[2]),
         "groups": [{"lhs": tex.expr(k), "rhs": tex.expr(v)} for k, v in paper.GROUPS.items()],
-        "general": general_split(robot, dynamics, tex),
         "errata": errata_rows(entries, robot, tex),
         "claims": [{"claim": text(c["claim"]), "holds": c["holds"], "evidence": text(c["evidence"])} for c in verdicts],
     }

@@ -16,7 +16,10 @@ import io
 import types
 from pathlib import Path
 
+import matplotlib.style
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED_PYTHON = ROOT / "generated" / "python" / "scara.py"
@@ -43,7 +46,8 @@ def generated_module(source: str | None = None) -> types.ModuleType:
     disk), else from generated/python/scara.py in this repository."""
     if source is not None:
         module = types.ModuleType("scara_generated")
-        exec(compile(source, str(GENERATED_PYTHON), "exec"), module.__dict__)
+        # our own generated text, run as the module it will be once written
+        exec(compile(source, str(GENERATED_PYTHON), "exec"), module.__dict__)  # noqa: S102
         return module
     spec = importlib.util.spec_from_file_location("scara_generated", GENERATED_PYTHON)
     module = importlib.util.module_from_spec(spec)
@@ -103,9 +107,6 @@ def _decorate(ax, reading: str) -> None:
 
 def fig2_figure(scara=None):
     """Fig. 2 as a matplotlib Figure (Agg canvas, no pyplot state), under FIG2_READING."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     scara = scara or generated_module()
     t, tau = fig2_torques(scara)
     fig = Figure(figsize=SIZE_INCHES, dpi=DPI, layout="constrained")
@@ -119,8 +120,6 @@ def fig2_figure(scara=None):
 def fig2_png(scara_source: str | None = None) -> bytes:
     """The PNG bytes of Fig. 2 (generated/figures/fig2_torques.png), identical on every call.
     `scara_source` is the text of the generated numpy module (default: the file on disk)."""
-    import matplotlib.style
-
     with matplotlib.style.context("default"):
         fig = fig2_figure(generated_module(scara_source))
         buffer = io.BytesIO()

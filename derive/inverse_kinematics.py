@@ -110,10 +110,12 @@ def _solve_linear(expr, var):
 
 
 def _wrist(robot, t, q_last):
-    # The tool rotates about z only, so its yaw psi has a constant rate row in the Jacobian:
-    # psi = sum_j k_j q_j + psi0; solve psi = phi for the last revolute joint.
-    if any(normal_form(t[i, j] - v, robot) != 0 for (i, j), v in {(2, 2): 1, (0, 2): 0, (1, 2): 0}.items()):
-        raise ModelError(f"robot {robot.name!r}: the tool does not rotate about the base z axis only")
+    # The tool's z axis stays along the base's (up or down), so its yaw psi = atan2(T[1,0], T[0,0])
+    # has a constant rate row in the Jacobian: psi = sum_j k_j q_j + psi0; solve psi = phi for the
+    # last revolute joint.
+    tool_z = [normal_form(t[i, 2], robot) for i in range(3)]
+    if tool_z[0] != 0 or tool_z[1] != 0 or tool_z[2] not in (1, -1):
+        raise ModelError(f"robot {robot.name!r}: the tool's z axis does not stay along the base z axis")
     rates = geometric_jacobian(robot)[5, :]
     if any(not r.is_number for r in rates):
         raise ModelError(f"robot {robot.name!r}: tool yaw rate depends on the configuration")

@@ -14,12 +14,12 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive import document, render
+from derive import document, figures, render
 from derive.dynamics import derive_dynamics
 from derive.errata import claims, closed_forms, derived_quantities, errata
 from derive.inverse_kinematics import scara_inverse_kinematics
 from derive.kinematics import arm_matrix
-from derive.robots import scara as scara_module
+from derive.description import ROBOTS, Description, load
 from derive.specs import (cse_program, function_specs, grouped_inverse_dynamics, inverse_kinematics_program,
                           operation_count)
 
@@ -32,14 +32,15 @@ class Stages:
     verbose: bool = True
     times: dict = field(default_factory=dict)
     counts: dict = field(default_factory=dict)
+    robot: str = ""
 
     def run(self, name, fn, *args):
-        """Run fn(*args) as the stage `name`; returns its result."""
+        """Run fn(*args) as the stage `name` of the current robot; returns its result."""
         t0 = time.perf_counter()
         result = fn(*args)
-        self.times[name] = time.perf_counter() - t0
+        self.times[(self.robot, name)] = elapsed = time.perf_counter() - t0
         if self.verbose:
-            print(f"  {name:<24} {self.times[name]:6.2f} s", flush=True)
+            print(f"  {name:<24} {elapsed:6.2f} s", flush=True)
         return result
 
 
@@ -66,56 +67,85 @@ def errata_document(entries, verdicts, forms) -> str:
     return json.dumps(data, indent=1) + "\n"
 
 
-def derive_scara(stages: Stages) -> dict:
-    """Every generated file for the paper's SCARA, as {relative path: text}."""
-    robot = stages.run("model", scara_module.scara)
+CLOSED_FORM_JOINTS = 4  # expanded closed forms (for the document) up to this many joints
+
+
+def derive_robot(description: Description, stages: Stages) -> dict:
+    """Every generated file for one robot description, as {relative path: text}."""
+    robot = description.robot
     stages.run("forward kinematics", arm_matrix, robot)
-    ik = stages.run("inverse kinematics", scara_inverse_kinematics, robot)
-    dynamics = stages.run("newton-euler + M, c, g", derive_dynamics, robot)
-    derived = stages.run("paper's assumptions", derived_quantities, robot, dynamics)
-    entries = stages.run("errata", errata, robot, derived, ik)
-    verdicts = stages.run("claims", claims, robot, dynamics)
-    forms = stages.run("closed forms (x, y, L)", closed_forms, robot, derived)
+    ik = stages.run("inverse kinematics", scara_inverse_kinematics, robot) if description.inverse_kinematics else None
+    dynamics = None
+    if robot.n <= CLOSED_FORM_JOINTS or description.paper:
+        dynamics = stages.run("newton-euler + M, c, g", derive_dynamics, robot)
+    files, paper_results = {}, None
+    if description.paper == "padhy1992":
+        paper_results = _padhy1992(robot, dynamics, ik, stages)
+        files[f"errata/{robot.name}.json"] = errata_document(*paper_results[1:])
     specs = stages.run("function specs", function_specs, robot)
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
     programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
-    ik_program = inverse_kinematics_program(robot, ik)
-    paper = render.paper_parameters(robot, scara_module.paper_assumptions(), scara_module.PAPER_ARGUMENTS,
-                                    {"g": 9.81})
-    c = stages.run("print c", render.c_model, robot, programs, ik_program, paper, ("inverse_dynamics",))
-    py = stages.run("print python", render.python_model, robot, programs, ik_program, paper)
-    tex = stages.run("latex document", document.latex_model, robot, dynamics, ik, derived, entries, verdicts, forms)
-    files = {
+    ik_program = inverse_kinematics_program(robot, ik) if ik else None
+    assumptions = render.assumption_models(robot, description.assumptions)
+    c = stages.run("print c", render.c_model, robot, programs, ik_program, assumptions, ("inverse_dynamics",))
+    py = stages.run("print python", render.python_model, robot, programs, ik_program, assumptions)
+    tex = stages.run("latex document", document.latex_model, robot, description.title, dynamics, ik, paper_results)
+    files.update({
         f"c/{robot.name}.h": render.render("c/robot.h.j2", c),
         f"c/{robot.name}.c": render.render("c/robot.c.j2", c),
-        "c/example.c": render.render("c/example.c.j2", c),
         f"python/{robot.name}.py": render.render("python/robot.py.j2", py),
         f"latex/{robot.name}.tex": render.render("latex/robot.tex.j2", tex),
-        f"errata/{robot.name}.json": errata_document(entries, verdicts, forms),
-    }
+    })
+    if description.paper == "padhy1992":
+        files["c/example.c"] = render.render("c/example.c.j2", c)
+        # drawn from the freshly generated module, so --check sees a stale figure too
+        files["figures/fig2_torques.png"] = stages.run("figure 2", figures.fig2_png, files[f"python/{robot.name}.py"])
     return files
 
 
-def generate(verbose: bool = True) -> tuple:
-    """All generated files, MANIFEST.json included, and the Stages (times, operation counts)."""
+def _padhy1992(robot, dynamics, ik, stages) -> tuple:
+    # the paper's own results: its assumptions, the errata of every printed equation, its claims
+    derived = stages.run("paper's assumptions", derived_quantities, robot, dynamics)
+    entries = stages.run("errata", errata, robot, derived, ik)
+    verdicts = stages.run("claims", claims, robot, dynamics)
+    forms = stages.run("closed forms (x, y, L)", closed_forms, robot, derived)
+    return derived, entries, verdicts, forms
+
+
+def shipped_robots() -> list:
+    """The robot description files shipped in derive/robots/, by name."""
+    return sorted(ROBOTS.glob("*.toml"))
+
+
+def generate(paths=None, verbose: bool = True) -> tuple:
+    """All generated files for the given description files (default: every shipped robot),
+    MANIFEST.json included, and the Stages (times and operation counts, per robot)."""
     stages = Stages(verbose)
-    files = derive_scara(stages)
+    files = {}
+    for path in paths or shipped_robots():
+        stages.robot = Path(path).stem
+        if verbose:
+            print(f"{Path(path).name}", flush=True)
+        description = stages.run("read description", load, path)
+        files.update(derive_robot(description, stages))
     files["MANIFEST.json"] = render.manifest(list(files) + ["MANIFEST.json"])
     return files, stages
 
 
 def write_tree(out: Path, files: dict) -> None:
-    """Write `files` under `out` and delete every other file there, so the folder is exactly the output."""
+    """Write `files` (text, or bytes for images) under `out` and delete every other file there, so
+    the folder is exactly the output."""
     out.mkdir(parents=True, exist_ok=True)
     for path in sorted(p for p in out.rglob("*") if p.is_file()):
         if path.relative_to(out).as_posix() not in files:
             path.unlink()
-    for rel, text in sorted(files.items()):
+    for rel, content in sorted(files.items()):
         target = out / rel
         target.parent.mkdir(parents=True, exist_ok=True)
-        if not target.exists() or target.read_text() != text:
-            target.write_text(text)
+        data = content if isinstance(content, bytes) else content.encode()
+        if not target.exists() or target.read_bytes() != data:
+            target.write_bytes(data)
 
 
 def diff_tree(out: Path, files: dict) -> str:
@@ -124,6 +154,10 @@ def diff_tree(out: Path, files: dict) -> str:
     present = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()} if out.exists() else set()
     chunks = []
     for rel in sorted(present | set(files)):
+        if isinstance(files.get(rel), bytes):
+            if rel not in present or (out / rel).read_bytes() != files[rel]:
+                chunks.append(f"Binary file generated/{rel} differs from a fresh run\n")
+            continue
         old = (out / rel).read_text().splitlines(keepends=True) if rel in present else []
         new = files[rel].splitlines(keepends=True) if rel in files else []
         if old != new:

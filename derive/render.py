@@ -6,6 +6,7 @@ Templates only loop and place strings; every expression is printed here, by the 
 from __future__ import annotations
 
 import json
+import textwrap
 from importlib.metadata import version
 from pathlib import Path
 
@@ -51,7 +52,7 @@ def render(template: str, model: dict) -> str:
 def manifest(files: list) -> str:
     """generated/MANIFEST.json: the tool versions behind the generated files and the file list."""
     data = {"generator": f"python -m derive ({REGENERATE})",
-            "tools": {name: version(name) for name in ("sympy", "jinja2")},
+            "tools": {name: version(name) for name in ("sympy", "jinja2", "matplotlib")},
             "files": sorted(files)}
     return json.dumps(data, indent=1) + "\n"
 
@@ -80,7 +81,7 @@ def _vector_entry(robot: Robot, spec, index: int, symbol) -> str:
 
 def _locals_c(robot: Robot, program: Program, printer: CPrinter, real: str) -> list:
     spec, suffix = program.spec, "f" if real == "float" else ""
-    lines = [f"(void){name};" for name in program.unused_inputs]
+    lines = [f"(void){name};" for name in program.unused_inputs + (() if program.parameters else (spec.vector,))]
     lines += [f"const {real} {p.name} = {_vector_entry(robot, spec, k, p)};" for k, p in program.parameters]
     lines += [f"const {real} {s.name} = {fn}{suffix}({printer.doprint(q)});" for s, fn, q in program.trig]
     lines += [f"const {real} {t.name} = {printer.doprint(e)};" for t, e in program.temporaries]
@@ -131,7 +132,7 @@ def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str,
     }
 
 
-def c_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict, single=()) -> dict:
+def c_model(robot: Robot, programs, ik, assumptions, single=()) -> dict:
     """Render model of generated/c/<robot>.h and .c; `single` names the programs that also get a
     float variant (<name>_f)."""
     prefix = robot.name
@@ -145,9 +146,10 @@ def c_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict, s
         "parameters": [(_macro(prefix, p.name), k, p.name) for k, p in enumerate(robot.parameters)],
         "functions": [c_function(robot, p) for p in programs]
                      + [c_function(robot, p, "float") for p in programs if p.spec.name in single],
-        "ik": ik_model(robot, ik, lambda names: CPrinter(names, prefix), "pose[{}]",
-                       lambda p: f"const double {p.name} = p[{_macro(prefix, p.name)}];"),
-        "paper": _paper_c(robot, paper),
+        "ik": ik and ik_model(robot, ik, lambda names: CPrinter(names, prefix), "pose[{}]",
+                              lambda p: f"const double {p.name} = p[{_macro(prefix, p.name)}];"),
+        "assumptions": assumptions,
+        "joints": wrapped("Joint vector: " + joints_doc(robot) + "."),
         "checks": inertial_checks(robot),
     }
 
@@ -163,13 +165,6 @@ def inertial_checks(robot: Robot) -> list:
             checks.append({"link": i, "names": [e.name for e in entries], "indices": [index[e] for e in entries],
                            "macros": [_macro(robot.name, e.name) for e in entries]})
     return checks
-
-
-def _paper_c(robot: Robot, paper: dict) -> dict:
-    arguments = paper["arguments"]
-    printer = CPrinter({a: a.name for a in arguments}, robot.name)
-    return {"args": [a.name for a in arguments],
-            "entries": [(_macro(robot.name, p.name), printer.doprint(paper["values"][p])) for p in robot.parameters]}
 
 
 # ---------------------------------------------------------------------------- Python
@@ -210,25 +205,51 @@ def python_function(robot: Robot, program: Program) -> dict:
     }
 
 
-def python_model(robot: Robot, programs, ik: InverseKinematicsProgram, paper: dict) -> dict:
+def python_model(robot: Robot, programs, ik, assumptions) -> dict:
     """Render model of generated/python/<robot>.py."""
-    printer = NumpyPrinter({a: a.name for a in paper["arguments"]})
     return {
         "prefix": robot.name,
         "nq": robot.n,
         "nb": next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
         "param_names": [p.name for p in robot.parameters],
         "functions": [python_function(robot, p) for p in programs],
-        "ik": ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",
-                       lambda p: f"{p.name} = P[{robot.parameters.index(p)}]"),
-        "paper_args": [a.name + (f"={paper['defaults'][a.name]!r}" if a.name in paper["defaults"] else "")
-                       for a in paper["arguments"]],
-        "paper_values": [(p.name, printer.doprint(paper["values"][p])) for p in robot.parameters],
+        "ik": ik and ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",
+                              lambda p: f"{p.name} = P[{robot.parameters.index(p)}]"),
+        "assumptions": assumptions,
+        "joints": wrapped("Joint vector: " + joints_doc(robot) + "."),
         "checks": inertial_checks(robot),
     }
 
 
-def paper_parameters(robot: Robot, assumptions: dict, arguments: tuple, defaults: dict) -> dict:
-    """The paper_params function's data: its arguments and each parameter's value in them."""
-    values = {p: sp.sympify(assumptions.get(p, p)) for p in robot.parameters}
-    return {"arguments": arguments, "defaults": defaults, "values": values}
+def assumption_models(robot: Robot, assumptions) -> list:
+    """Per named parameter set (derive.description.Assumption): the generated function's name,
+    arguments, defaults and every parameter's value, printed for C and Python."""
+    out = []
+    for a in assumptions:
+        values = {p: a.values.get(p, p if p in a.arguments else sp.S.Zero) for p in robot.parameters}
+        c_printer = CPrinter({s: s.name for s in a.arguments}, robot.name)
+        py_printer = NumpyPrinter({s: s.name for s in a.arguments})
+        out.append({
+            "name": f"{a.name}_params",
+            "doc": a.doc,
+            "doc_lines": wrapped(a.doc),
+            "c_args": [s.name for s in a.arguments],
+            "py_args": [s.name + (f"={a.defaults[s.name]!r}" if s.name in a.defaults else "") for s in a.arguments],
+            "c_entries": [(_macro(robot.name, p.name), c_printer.doprint(values[p])) for p in robot.parameters],
+            "py_values": [(p.name, py_printer.doprint(values[p])) for p in robot.parameters],
+        })
+    return out
+
+
+def wrapped(text: str, width: int = 92) -> list:
+    """A comment's text as lines of at most `width` characters (templates prefix each line)."""
+    return textwrap.wrap(" ".join(text.split()), width) or [""]
+
+
+def joints_doc(robot: Robot) -> str:
+    """The joint vector in words, e.g. 'q1 (revolute, theta1 = q1), ..., q3 (prismatic, d3 = -q3)'."""
+    words = []
+    for i, link in enumerate(robot.links, start=1):
+        kind, slot = ("revolute", "theta") if link.joint != "P" else ("prismatic", "d")
+        words.append(f"q{i} ({kind}, {slot}{i} = {sp.sstr(link.joint_slot)})")
+    return ", ".join(words)

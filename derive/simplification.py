@@ -119,12 +119,13 @@ def time_derivative(expr, robot: Robot):
     return result
 
 
+@lru_cache(maxsize=65536)
 def factor_common(expr):
     """Pull common factors out of sums, greedily and recursively: a*x + b*x + c -> (a + b)*x + c.
 
     For generated code, not for people: each extraction of a factor shared by k terms saves k - 1
     multiplications, and the rewrite is an exact identity. Ties are broken by sympy's sort key so
-    the result does not depend on hashing.
+    the result does not depend on hashing. Cached: raw recursion trees share their subtrees.
     """
     if expr.is_Atom or not expr.args:
         return expr
@@ -162,16 +163,21 @@ def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
     """Replace every maximal non-atomic subexpression that depends on `constants` only by a new
     symbol beta0, beta1, ... (in order of first appearance); returns (new exprs, [(symbol, expr)]).
     Parameter-only subexpressions can then be computed once per parameter set instead of per call."""
-    table = {}
+    table, seen = {}, {}
 
     def visit(e):
+        if e in seen:  # raw recursion trees share their subtrees: visit each once
+            return seen[e]
         if e.is_Atom or (e.could_extract_minus_sign() and (-e).is_Atom):
-            return e
-        if e.free_symbols and e.free_symbols <= constants:
+            out = e
+        elif e.free_symbols and e.free_symbols <= constants:
             if e not in table:
                 table[e] = sp.Symbol(f"{prefix}{len(table)}", real=True)
-            return table[e]
-        return e.func(*[visit(a) for a in e.args])
+            out = table[e]
+        else:
+            out = e.func(*[visit(a) for a in e.args])
+        seen[e] = out
+        return out
 
     out = [visit(sp.sympify(e)) for e in exprs]
     return out, [(s, e) for e, s in table.items()]

@@ -112,13 +112,17 @@ def _mass_matrix_by_columns(robot: Robot, keep) -> sp.Matrix:
     return sp.Matrix(n, n, lambda i, j: columns[min(i, j)][max(i, j)])
 
 
+THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic' pre-optimizations
+
+
 def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     """One CSE over all of the spec's outputs (temporaries _tmp0, _tmp1, ...), then common factors
-    pulled out of every sum (`factor_common`), which CSE alone does not do. sympy's CSE with and
-    without its 'basic' pre-optimizations wins on different functions: the cheaper one is kept."""
+    pulled out of every sum (`factor_common`), which CSE alone does not do. For small robots sympy's
+    CSE runs with and without its 'basic' pre-optimizations (each wins on some functions) and the
+    cheaper result is kept; for larger ones 'basic' costs minutes and is skipped."""
     entries = [e for out in spec.outputs for e in out.value]
     candidates = []
-    for optimizations in (None, "basic"):
+    for optimizations in (None, "basic") if robot.n <= THOROUGH_JOINTS else (None,):
         temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical",
                                       optimizations=optimizations)
         program = _program(spec, robot, [(t, factor_common(e)) for t, e in temporaries],
@@ -156,14 +160,34 @@ def _program(spec, robot, temporaries, reduced) -> Program:
 def grouped_inverse_dynamics(robot: Robot) -> tuple:
     """Inverse dynamics split into a once-per-parameter-set part and a per-call part.
 
-    The recursion runs in barycentric parameters (first moments and inertias about the link
-    origins, in which it is linear). Every subexpression of parameters alone, found before and
-    after CSE, is hoisted into the grouped vector beta, and so is every parameter the per-call part
-    still reads. Returns (base_parameters: p -> beta, inverse_dynamics_grouped: beta, q, qd, qdd -> tau).
+    Every subexpression of parameters alone, found before and after CSE, is hoisted into the
+    grouped vector beta, and so is every parameter the per-call part still reads. The recursion
+    runs both in the robot's own parameters and in barycentric ones (first moments and inertias
+    about the link origins, in which it is linear and usually cheaper when they are symbols); the
+    cheaper per-call part is kept. Returns (base_parameters: p -> beta, inverse_dynamics_grouped:
+    beta, q, qd, qdd -> tau).
     """
     bary, definitions = barycentric_robot(robot)
-    constants = set(bary.parameters)
-    tau = [factor_common(e) for e in rnea(bary, keep=lambda v: v, barycentric=True).tau]
+    variants = [(robot, False, {}, False), (robot, False, {}, True), (bary, True, definitions, False),
+                (bary, True, definitions, True)]
+    if robot.n > THOROUGH_JOINTS:
+        # each variant costs seconds on a large robot: barycentric parameters only pay when the
+        # inertial parameters are symbols, and factoring before CSE only on small robots
+        symbolic = any(isinstance(link.m, sp.Symbol) for link in robot.links)
+        variants = [variants[0]] + ([variants[3]] if symbolic else [])
+    candidates = [_grouped(robot, *variant) for variant in variants]
+    return min(candidates, key=lambda c: _cost(c[1]))
+
+
+def _cost(program) -> tuple:
+    counts = operation_count(program)
+    return counts["mul"] + counts["div"], counts["add"]
+
+
+def _grouped(robot, model, barycentric, definitions, prefactor) -> tuple:
+    # prefactor: pull common factors out before CSE as well (it can expose parameter groups, or hide sharing)
+    constants = set(model.parameters)
+    tau = [factor_common(e) if prefactor else e for e in rnea(model, keep=lambda v: v, barycentric=barycentric).tau]
     tau, first = hoist_constants(tau, constants, prefix="_g")
     temporaries, reduced = sp.cse(tau, symbols=sp.numbered_symbols("_tmp"), order="canonical")
     exprs = [factor_common(e) for _, e in temporaries] + [factor_common(e) for e in reduced]

@@ -34,7 +34,7 @@ def test_errata_file_names_the_misprints():
     statuses = {e["label"]: e["status"] for e in document["entries"]}
     assert statuses["Gamma_1"] == "misprint" and statuses["Gamma_2"] == "matches"
     manifest = json.loads((GENERATED / "MANIFEST.json").read_text())
-    assert set(manifest["tools"]) == {"sympy", "jinja2"}
+    assert set(manifest["tools"]) == {"sympy", "jinja2", "matplotlib"}
     assert sorted(p.relative_to(GENERATED).as_posix() for p in GENERATED.rglob("*") if p.is_file()) == manifest["files"]
 
 

@@ -611,6 +611,7 @@ int scara_check_parameters(const double p[SCARA_NP], int *bad_link)
     return SCARA_OK;
 }
 
+
 void scara_paper_params(double l1, double l2, double l3, double d2, double m1, double m2, double m3, double m4, double g, double p[SCARA_NP])
 {
     p[SCARA_P_L1] = l1;

@@ -6,9 +6,10 @@
  * Closed-form kinematics and dynamics of the scara robot (C99, no allocation, only <math.h>).
  *
  * Units: SI throughout (m, rad, kg, kg m^2, s; forces in N, torques in N m). Matrices are
- * row-major: T[4*i + j] is row i, column j. Joint vector order: q = (theta1, theta2, d3, theta4)
- * for the SCARA, d3 > 0 lowering the tool. The parameter vector p has SCARA_NP entries,
- * indexed by the SCARA_P_* macros below (see shared/contract/scara.md).
+ * row-major: T[4*i + j] is row i, column j.
+ * Joint vector: q1 (revolute, theta1 = q1), q2 (revolute, theta2 = q2), q3 (prismatic, d3 =
+ * -q3), q4 (revolute, theta4 = q4).
+ * The parameter vector p has SCARA_NP entries, indexed by the SCARA_P_* macros below.
  * All functions are reentrant: no globals, no allocation; outputs are written only on success.
  */
 #ifndef SCARA_H
@@ -161,8 +162,11 @@ int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const do
  * of a NON_PHYSICAL failure (0 otherwise). */
 int scara_check_parameters(const double p[SCARA_NP], int *bad_link);
 
-/* The parameter vector under the paper's assumptions (thin rods for links 1 and 2, point masses
- * for links 3 and 4, no friction, no armature). Under them M is singular: link 4 has no inertia. */
+/*
+ * The parameters under the paper's assumptions: thin rods for links 1 and 2 (Ixx = 0, Iyy =
+ * Izz = m l^2 / 12), point masses for links 3 and 4, no friction, no armature. Under them the
+ * mass matrix is singular (link 4 has no inertia), so forward dynamics refuses them.
+ */
 void scara_paper_params(double l1, double l2, double l3, double d2, double m1, double m2, double m3, double m4, double g, double p[SCARA_NP]);
 
 #endif /* SCARA_H */

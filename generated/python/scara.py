@@ -2,9 +2,11 @@
 # change the derivation or the template and run `make derive`.
 """Closed-form kinematics and dynamics of the scara robot, vectorised with numpy.
 
+Joint vector: q1 (revolute, theta1 = q1), q2 (revolute, theta2 = q2), q3 (prismatic, d3 =
+-q3), q4 (revolute, theta4 = q4).
 Every function broadcasts over leading batch axes: q of shape (..., 4) gives results of shape
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
-a wrong shape or a non-finite value raises ValueError. See shared/contract/scara.md.
+a wrong shape or a non-finite value raises ValueError.
 """
 import numpy
 
@@ -154,9 +156,9 @@ def check_parameters(p):
 
 
 def paper_params(l1, l2, l3, d2, m1, m2, m3, m4, g=9.81):
-    """The parameter dict under the paper's assumptions: thin rods for links 1 and 2 (Ixx = 0,
-    Iyy = Izz = m l^2 / 12), point masses for links 3 and 4, no friction, no armature. Under them
-    the mass matrix is singular (link 4 has no inertia), so forward_dynamics refuses them."""
+    """The parameters under the paper's assumptions: thin rods for links 1 and 2 (Ixx = 0, Iyy =
+    Izz = m l^2 / 12), point masses for links 3 and 4, no friction, no armature. Under them the
+    mass matrix is singular (link 4 has no inertia), so forward dynamics refuses them."""
     return {
         "l1": l1,
         "l2": l2,
@@ -215,6 +217,8 @@ def paper_params(l1, l2, l3, d2, m1, m2, m3, m4, g=9.81):
         "fc4": 0,
         "Ia4": 0,
     }
+
+
 
 
 def forward_kinematics(q, p):
@@ -706,8 +710,7 @@ def inverse_kinematics(pose, p, elbow=+1):
 def forward_dynamics(q, qd, tau, p):
     """Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve (no inverse).
 
-    Raises ValueError when the mass matrix is singular or not positive definite (for instance
-    under paper_params, where link 4 has neither inertia nor armature).
+    Raises ValueError when the mass matrix is singular or not positive definite.
     """
     (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     m = numpy.broadcast_to(mass_matrix(q, p), batch + (NQ, NQ))
