@@ -113,6 +113,17 @@ class Robot:
         return tuple(p.name for p in self.parameters)
 
 
+def expression(value, where: str):
+    """A model entry as a sympy expression. Strings are refused: a model is built from numbers and
+    sympy objects, never by evaluating text (description files have their own grammar)."""
+    if isinstance(value, str):
+        raise ModelError(f"{where}: must be a number or a sympy expression, not the string {value!r}")
+    try:
+        return sp.sympify(value, strict=True)
+    except (sp.SympifyError, TypeError):
+        raise ModelError(f"{where}: must be a number or a sympy expression, got {type(value).__name__}") from None
+
+
 def _check_robot(robot: Robot) -> None:
     if not robot.links:
         raise ModelError(f"robot {robot.name!r}: no links")
@@ -122,6 +133,9 @@ def _check_robot(robot: Robot) -> None:
     duplicated = sorted({n for n in names if names.count(n) > 1})
     if duplicated:
         raise ModelError(f"robot {robot.name!r}: duplicated parameter(s) {', '.join(duplicated)}")
+    for i, link in enumerate(robot.links, start=1):
+        if not isinstance(link.q, sp.Symbol):
+            raise ModelError(f"link {i}.q: the joint variable must be a sympy Symbol, got {link.q!r}")
     joint_vars = {link.q for link in robot.links}
     if len(joint_vars) != robot.n:
         raise ModelError(f"robot {robot.name!r}: two links share a joint variable")
@@ -142,15 +156,19 @@ def _check_link(i: int, link: Link, joint_vars: set, known: set) -> None:
         raise ModelError(f"{where}: inertia must have 6 entries {INERTIA_FIELDS}, got {len(link.inertia)}")
     slot_name = "theta" if link.joint == REVOLUTE else "d"
     for field in ("theta", "d", "a", "alpha"):
-        value = sp.sympify(getattr(link, field))
+        value = expression(getattr(link, field), f"{where}.{field}")
         if field == slot_name:
             _check_joint_slot(where, field, value, link.q, known)
         else:
             _check_constant(f"{where}.{field}", value, known)
     for field, value in link.values().items():
-        _check_constant(f"{where}.{field}", value, known)
+        _check_constant(f"{where}.{field}", expression(value, f"{where}.{field}"), known)
     if all(sp.sympify(v).is_number for v in (link.m, *link.inertia)):
         check_inertial(where, float(link.m), [float(v) for v in link.inertia])
+    for field in ("fv", "fc", "Ia"):
+        value = sp.sympify(getattr(link, field))
+        if value.is_number and float(value) < 0:
+            raise ModelError(f"{where}.{field}: friction and armature cannot be negative, got {value}")
 
 
 def _check_joint_slot(where, field, value, q, known) -> None:
@@ -162,7 +180,7 @@ def _check_joint_slot(where, field, value, q, known) -> None:
 
 
 def _check_constant(where: str, value, known: set) -> None:
-    value = sp.sympify(value)
+    value = expression(value, where)
     stray = value.free_symbols - known
     if stray:
         names = ", ".join(sorted(s.name for s in stray))
@@ -178,6 +196,8 @@ def check_inertial(where: str, mass: float, inertia: Sequence[float], rtol: floa
     of mass must be positive semi-definite with principal moments obeying the triangle inequality
     (each at most the sum of the other two), which holds for every real mass distribution.
     """
+    if len(inertia) != 6:
+        raise ModelError(f"{where}: inertia must have 6 entries {INERTIA_FIELDS}, got {len(inertia)}")
     values = [mass, *inertia]
     if not all(math.isfinite(v) for v in values):
         raise ModelError(f"{where}: mass and inertia must be finite, got m={mass}, inertia={tuple(inertia)}")
@@ -213,14 +233,23 @@ def check_parameters(robot: Robot, values: Mapping[str, float]) -> None:
         raise ModelError(f"missing parameter(s): {', '.join(missing)}")
     if unknown:
         raise ModelError(f"unknown parameter(s): {', '.join(unknown)}")
-    bad = [n for n in names if not math.isfinite(float(values[n]))]
+    numbers = {}
+    for n in names:
+        try:
+            numbers[n] = float(values[n])
+        except (TypeError, ValueError):
+            raise ModelError(f"parameter {n} must be a number, got {values[n]!r}") from None
+    bad = [n for n in names if not math.isfinite(numbers[n])]
     if bad:
         raise ModelError(f"non-finite parameter(s): {', '.join(bad)}")
-    subs = {p: float(values[p.name]) for p in robot.parameters}
+    subs = {p: numbers[p.name] for p in robot.parameters}
     for i, link in enumerate(robot.links, start=1):
         mass = float(sp.sympify(link.m).xreplace(subs))
         inertia = [float(sp.sympify(v).xreplace(subs)) for v in link.inertia]
         check_inertial(f"link {i}", mass, inertia)
+        for field in ("fv", "fc", "Ia"):
+            if float(sp.sympify(getattr(link, field)).xreplace(subs)) < 0:
+                raise ModelError(f"link {i}.{field}: friction and armature cannot be negative")
 
 
 def link_symbols(i: int) -> dict:

@@ -151,7 +151,15 @@ def c_model(robot: Robot, programs, ik, assumptions, single=()) -> dict:
         "assumptions": assumptions,
         "joints": wrapped("Joint vector: " + joints_doc(robot) + "."),
         "checks": inertial_checks(robot),
+        "nonnegative": [(i, _macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
+        "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
     }
+
+
+def nonnegative_parameters(robot: Robot) -> list:
+    """(link, parameter) for every friction or armature entry that is a parameter."""
+    names = set(robot.parameters)
+    return [(i, v) for i, link in enumerate(robot.links, start=1) for v in (link.fv, link.fc, link.Ia) if v in names]
 
 
 def inertial_checks(robot: Robot) -> list:
@@ -218,6 +226,8 @@ def python_model(robot: Robot, programs, ik, assumptions) -> dict:
         "assumptions": assumptions,
         "joints": wrapped("Joint vector: " + joints_doc(robot) + "."),
         "checks": inertial_checks(robot),
+        "nonnegative": [(i, _macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
+        "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
     }
 
 

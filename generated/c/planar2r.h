@@ -52,7 +52,7 @@
 /* Return codes. */
 #define PLANAR2R_OK 0            /* success */
 #define PLANAR2R_UNREACHABLE 1   /* inverse kinematics: pose outside the reachable annulus */
-#define PLANAR2R_SINGULAR 2      /* forward dynamics: mass matrix singular or not positive definite */
+#define PLANAR2R_SINGULAR 2      /* forward dynamics: M singular, not positive definite, or the solve overflows */
 #define PLANAR2R_INVALID_INPUT 3 /* non-finite input, or elbow not +1 / -1 */
 #define PLANAR2R_NON_PHYSICAL 4  /* check_parameters: a mass <= 0 or an inertia tensor no body has */
 
@@ -125,8 +125,8 @@ int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], co
 
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns PLANAR2R_OK, PLANAR2R_INVALID_INPUT if an entry is not finite, or PLANAR2R_NON_PHYSICAL
- * if a link's mass is not positive or its inertia tensor is not positive semi-definite or breaks
- * the triangle inequality of principal moments. If bad_link is not NULL it receives the 1-based link
+ * if a link's mass is not positive, its inertia tensor is not positive semi-definite or breaks
+ * the triangle inequality of principal moments, or a friction or armature entry is negative. If bad_link is not NULL it receives the 1-based link
  * of a NON_PHYSICAL failure (0 otherwise). */
 int planar2r_check_parameters(const double p[PLANAR2R_NP], int *bad_link);
 

@@ -1243,7 +1243,7 @@ int puma560_forward_dynamics(const double p[PUMA560_NP], const double q[6], cons
         x[i] /= M[6 * i + i];
     }
     if (!puma560_all_finite(x, 6)) {
-        return PUMA560_SINGULAR;
+        return PUMA560_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 6; ++i) {
         qdd[i] = x[i];
@@ -1259,6 +1259,78 @@ int puma560_check_parameters(const double p[PUMA560_NP], int *bad_link)
     }
     if (!puma560_all_finite(p, PUMA560_NP)) {
         return PUMA560_INVALID_INPUT;
+    }
+    if (p[PUMA560_P_FV1] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 1;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FC1] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 1;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FV2] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 2;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FC2] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 2;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FV3] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 3;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FC3] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 3;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FV4] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 4;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FC4] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 4;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FV5] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 5;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FC5] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 5;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FV6] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 6;
+        }
+        return PUMA560_NON_PHYSICAL;
+    }
+    if (p[PUMA560_P_FC6] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 6;
+        }
+        return PUMA560_NON_PHYSICAL;
     }
     return PUMA560_OK;
 }

@@ -548,7 +548,7 @@ int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const do
         x[i] /= M[4 * i + i];
     }
     if (!scara_all_finite(x, 4)) {
-        return SCARA_SINGULAR;
+        return SCARA_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 4; ++i) {
         qdd[i] = x[i];
@@ -556,27 +556,26 @@ int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const do
     return SCARA_OK;
 }
 
-/* Principal moments of a symmetric 3x3 tensor (xx, xy, xz, yy, yz, zz), ascending, by the
- * trigonometric closed form for the eigenvalues of a symmetric matrix. */
-static void scara_principal_moments(const double t[6], double e[3])
+/* Positive semi-definite, by all of its principal minors (rounding slack relative to `scale`), for
+ * a symmetric tensor t = (xx, xy, xz, yy, yz, zz). No eigenvalues: they are ill-conditioned at the
+ * repeated moments of a thin rod, the minors are not. */
+static int scara_semi_definite(const double t[6], double scale)
 {
     const double xx = t[0], xy = t[1], xz = t[2], yy = t[3], yz = t[4], zz = t[5];
-    const double off = xy * xy + xz * xz + yz * yz;
-    const double mean = (xx + yy + zz) / 3.0;
-    const double a = xx - mean, b = yy - mean, c = zz - mean;
-    const double spread = sqrt((a * a + b * b + c * c + 2.0 * off) / 6.0);
-    double r, phi, hi, lo;
-    if (spread == 0.0) {
-        e[0] = e[1] = e[2] = mean;
-        return;
-    }
-    r = (a * (b * c - yz * yz) - xy * (xy * c - yz * xz) + xz * (xy * yz - b * xz)) / (2.0 * spread * spread * spread);
-    phi = acos(fmin(1.0, fmax(-1.0, r))) / 3.0;
-    hi = mean + 2.0 * spread * cos(phi);
-    lo = mean + 2.0 * spread * cos(phi + 2.0 * SCARA_PI / 3.0);
-    e[0] = lo;
-    e[1] = 3.0 * mean - hi - lo;
-    e[2] = hi;
+    const double e1 = 1e-12 * scale, e2 = e1 * scale, e3 = e2 * scale;
+    const double det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    return xx >= -e1 && yy >= -e1 && zz >= -e1 && xx * yy - xy * xy >= -e2 && xx * zz - xz * xz >= -e2
+           && yy * zz - yz * yz >= -e2 && det >= -e3;
+}
+
+/* A rigid body's inertia: semi-definite, and so is (trace/2) 1 - I, whose eigenvalues are the
+ * triangle-inequality margins (I_j + I_k - I_i) / 2 of the principal moments. */
+static int scara_physical_inertia(const double t[6])
+{
+    const double half = 0.5 * (t[0] + t[3] + t[5]);
+    const double margins[6] = {half - t[0], -t[1], -t[2], half - t[3], -t[4], half - t[5]};
+    const double scale = fmax(1e-300, fmax(fabs(t[0]), fmax(fabs(t[3]), fabs(t[5]))));
+    return scara_semi_definite(t, scale) && scara_semi_definite(margins, scale);
 }
 
 int scara_check_parameters(const double p[SCARA_NP], int *bad_link)
@@ -595,18 +594,88 @@ int scara_check_parameters(const double p[SCARA_NP], int *bad_link)
         return SCARA_INVALID_INPUT;
     }
     for (k = 0; k < (int)(sizeof links / sizeof links[0]); ++k) {
-        double t[6], e[3], scale;
+        double t[6];
         for (j = 0; j < 6; ++j) {
             t[j] = p[links[k][2 + j]];
         }
-        scara_principal_moments(t, e);
-        scale = fmax(1.0, fmax(fabs(e[0]), fabs(e[2])));
-        if (!(p[links[k][1]] > 0.0) || e[0] < -1e-12 * scale || e[2] > e[0] + e[1] + 1e-12 * scale) {
+        if (!(p[links[k][1]] > 0.0) || !scara_physical_inertia(t)) {
             if (bad_link) {
                 *bad_link = links[k][0];
             }
             return SCARA_NON_PHYSICAL;
         }
+    }
+    if (p[SCARA_P_FV1] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 1;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_FC1] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 1;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_IA1] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 1;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_FV2] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 2;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_FC2] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 2;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_IA2] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 2;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_FV3] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 3;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_FC3] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 3;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_IA3] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 3;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_FV4] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 4;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_FC4] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 4;
+        }
+        return SCARA_NON_PHYSICAL;
+    }
+    if (p[SCARA_P_IA4] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 4;
+        }
+        return SCARA_NON_PHYSICAL;
     }
     return SCARA_OK;
 }

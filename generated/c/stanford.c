@@ -1024,7 +1024,7 @@ int stanford_forward_dynamics(const double p[STANFORD_NP], const double q[6], co
         x[i] /= M[6 * i + i];
     }
     if (!stanford_all_finite(x, 6)) {
-        return STANFORD_SINGULAR;
+        return STANFORD_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 6; ++i) {
         qdd[i] = x[i];
@@ -1040,6 +1040,78 @@ int stanford_check_parameters(const double p[STANFORD_NP], int *bad_link)
     }
     if (!stanford_all_finite(p, STANFORD_NP)) {
         return STANFORD_INVALID_INPUT;
+    }
+    if (p[STANFORD_P_FV1] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 1;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FC1] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 1;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FV2] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 2;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FC2] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 2;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FV3] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 3;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FC3] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 3;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FV4] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 4;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FC4] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 4;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FV5] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 5;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FC5] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 5;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FV6] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 6;
+        }
+        return STANFORD_NON_PHYSICAL;
+    }
+    if (p[STANFORD_P_FC6] < 0.0) { /* friction and armature cannot be negative */
+        if (bad_link) {
+            *bad_link = 6;
+        }
+        return STANFORD_NON_PHYSICAL;
     }
     return STANFORD_OK;
 }

@@ -8,6 +8,8 @@ Every function broadcasts over leading batch axes: q of shape (..., 4) gives res
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
 a wrong shape or a non-finite value raises ValueError.
 """
+from collections.abc import Mapping
+
 import numpy
 
 PARAM_NAMES = (
@@ -79,17 +81,22 @@ PIVOT_TOLERANCE = 1e-12
 
 def _parameters(p):
     """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value."""
-    try:
-        names = set(p)
-    except TypeError:
-        raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}") from None
+    if not isinstance(p, Mapping):
+        raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
+    names = set(p)
     missing = [n for n in PARAM_NAMES if n not in names]
     unknown = sorted(str(n) for n in names - set(PARAM_NAMES))
     if missing:
         raise ValueError(f"missing parameter(s): {', '.join(missing)}")
     if unknown:
         raise ValueError(f"unknown parameter(s): {', '.join(unknown)}")
-    values = tuple(float(p[n]) for n in PARAM_NAMES)
+    values = []
+    for n in PARAM_NAMES:
+        try:
+            values.append(float(p[n]))
+        except (TypeError, ValueError):
+            raise ValueError(f"parameter {n} must be a number, got {p[n]!r}") from None
+    values = tuple(values)
     bad = [n for n, v in zip(PARAM_NAMES, values) if not numpy.isfinite(v)]
     if bad:
         raise ValueError(f"non-finite parameter(s): {', '.join(bad)}")
@@ -137,11 +144,27 @@ _INERTIAL = (
 )
 
 
+_NONNEGATIVE = (
+    (1, "fv1"),
+    (1, "fc1"),
+    (1, "Ia1"),
+    (2, "fv2"),
+    (2, "fc2"),
+    (2, "Ia2"),
+    (3, "fv3"),
+    (3, "fc3"),
+    (3, "Ia3"),
+    (4, "fv4"),
+    (4, "fc4"),
+    (4, "Ia4"),
+)
+
+
 def check_parameters(p):
     """Check a parameter mapping once, before use (the other functions check names, shapes and
     finiteness but not physics, for speed): raises ValueError naming the link and the problem if a
-    mass is not positive or an inertia tensor is not positive semi-definite or breaks the triangle
-    inequality of its principal moments."""
+    mass is not positive, an inertia tensor is not positive semi-definite or breaks the triangle
+    inequality of its principal moments, or a friction or armature entry is negative."""
     P = dict(zip(PARAM_NAMES, _parameters(p)))
     for link, m, ixx, ixy, ixz, iyy, iyz, izz in _INERTIAL:
         if not P[m] > 0:
@@ -153,6 +176,9 @@ def check_parameters(p):
             raise ValueError(f"link {link}: inertia tensor is not positive semi-definite (principal moments {e})")
         if e[2] > e[0] + e[1] + 1e-12 * scale:
             raise ValueError(f"link {link}: principal moments {e} break the triangle inequality")
+    for link, name in _NONNEGATIVE:
+        if P[name] < 0:
+            raise ValueError(f"link {link}: {name} (friction or armature) cannot be negative, got {P[name]}")
 
 
 def paper_params(l1, l2, l3, d2, m1, m2, m3, m4, g=9.81):
@@ -680,7 +706,7 @@ def inverse_kinematics(pose, p, elbow=+1):
     elbow = +1 picks sin(theta2) >= 0, elbow = -1 sin(theta2) <= 0; theta4 is wrapped to
     [-pi, pi]. Raises ValueError for a pose outside the reachable annulus, naming it.
     """
-    if elbow not in (1, -1):
+    if numpy.ndim(elbow) != 0 or elbow not in (1, -1):
         raise ValueError(f"elbow must be +1 or -1, got {elbow!r}")
     (pose,), batch = _arrays(4, pose=pose)
     P = _parameters(p)
@@ -724,4 +750,7 @@ def forward_dynamics(q, qd, tau, p):
     if not (pivots > PIVOT_TOLERANCE * scale).all():
         raise ValueError("mass matrix is singular (a Cholesky pivot is below "
                          f"{PIVOT_TOLERANCE:g} of its largest diagonal entry)")
-    return numpy.linalg.solve(m, rhs[..., None])[..., 0]
+    qdd = numpy.linalg.solve(m, rhs[..., None])[..., 0]
+    if not numpy.isfinite(qdd).all():
+        raise ValueError("forward dynamics overflowed: the mass matrix is too ill-conditioned for these torques")
+    return qdd

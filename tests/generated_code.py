@@ -1,0 +1,100 @@
+"""The checked-in generated code as a user gets it: the numpy module imported from its file and the C
+compiled into a shared library and called through ctypes (numpy in, numpy out, return codes kept).
+
+Shared by the bad-input, property and accuracy tests; tests/test_generated.py has its own copy of
+the same idea. Fixtures are imported by name into the test modules that use them.
+"""
+import ctypes
+import importlib.util
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from paths import GENERATED
+
+DOUBLE_P = ctypes.POINTER(ctypes.c_double)
+ON_CI = bool(os.environ.get("CI"))
+
+# The header's return codes (generated/c/scara.h), spelled out so that a renumbering fails here.
+SCARA_OK, SCARA_UNREACHABLE, SCARA_SINGULAR, SCARA_INVALID_INPUT, SCARA_NON_PHYSICAL = range(5)
+RETURNS_CODE = ("inverse_kinematics", "forward_dynamics")
+
+
+def load_python():
+    """generated/python/scara.py imported from its path, as a user's copy would be."""
+    spec = importlib.util.spec_from_file_location("scara_generated", GENERATED / "python" / "scara.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def find_tool(name):
+    """The path of a tool; where it is missing, a skip with the reason (a failure on CI)."""
+    path = shutil.which(name)
+    if path is None:
+        if ON_CI:
+            pytest.fail(f"{name} is missing on CI: .ci/run must install it")
+        pytest.skip(f"{name} is not installed here (.ci/run installs it)")
+    return path
+
+
+class CLibrary:
+    """ctypes front of the generated C. Outputs start as NaN, so an untouched output is visible."""
+
+    def __init__(self, path):
+        self.lib = ctypes.CDLL(str(path))
+        self.lib.scara_check_parameters.restype = ctypes.c_int
+        for name in RETURNS_CODE:
+            getattr(self.lib, f"scara_{name}").restype = ctypes.c_int
+
+    def call(self, name, p, *inputs, out_size, elbow=None):
+        """(return code or None, output array) of scara_<name>(p, *inputs[, elbow], out)."""
+        fn = getattr(self.lib, f"scara_{name}")
+        arrays = [np.ascontiguousarray(x, float) for x in (p, *inputs)]
+        out = np.full(out_size, np.nan)
+        args = [a.ctypes.data_as(DOUBLE_P) for a in arrays]
+        if elbow is not None:
+            args.append(ctypes.c_int(elbow))
+        args.append(out.ctypes.data_as(DOUBLE_P))
+        if name not in RETURNS_CODE:
+            fn.restype = None
+        return fn(*args), out
+
+    def check_parameters(self, p):
+        """(return code, bad_link) of scara_check_parameters."""
+        bad_link = ctypes.c_int(-1)
+        p = np.ascontiguousarray(p, float)
+        return self.lib.scara_check_parameters(p.ctypes.data_as(DOUBLE_P), ctypes.byref(bad_link)), bad_link.value
+
+    def paper_params(self, l1, l2, l3, d2, m1, m2, m3, m4, g=9.81):
+        """The 56-vector of scara_paper_params."""
+        p = np.empty(56)
+        self.lib.scara_paper_params(*(ctypes.c_double(v) for v in (l1, l2, l3, d2, m1, m2, m3, m4, g)),
+                                    p.ctypes.data_as(DOUBLE_P))
+        return p
+
+
+def compile_library(directory, compiler="cc", flags=("-O2",)):
+    """generated/c/scara.c as a shared library built by `compiler` in `directory`."""
+    lib = directory / "libscara.so"
+    subprocess.run([find_tool(compiler), "-std=c99", *flags, "-shared", "-fPIC", "-o", str(lib),
+                    str(GENERATED / "c" / "scara.c"), "-lm"], check=True)
+    return CLibrary(lib)
+
+
+def vector(py, p):
+    """A parameter mapping as the C's flat vector, in PARAM_NAMES order."""
+    return np.array([float(p[name]) for name in py.PARAM_NAMES])
+
+
+@pytest.fixture(scope="module")
+def py():
+    return load_python()
+
+
+@pytest.fixture(scope="module")
+def c(tmp_path_factory):
+    return compile_library(tmp_path_factory.mktemp("c"))
