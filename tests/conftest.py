@@ -5,6 +5,7 @@ from derive.dynamics import derive_dynamics
 from derive.errata import derived_quantities
 from derive.inverse_kinematics import scara_inverse_kinematics
 from derive.robots.scara import scara
+from generated_code import c, py  # noqa: F401  (fixtures: the generated C library and Python module)
 
 
 @pytest.fixture(scope="session")

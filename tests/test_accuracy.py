@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 
 import reference as ref
-from generated_code import SCARA_OK, c, py, vector  # noqa: F401 (fixtures)
+from generated_code import SCARA_OK, vector
 
 DIGITS = 40
 EPS = float(np.finfo(float).eps)

@@ -2,16 +2,13 @@
 numeric Newton-Euler of tests/reference.py and Pinocchio, on 1000 random states with random
 physical parameters and under the paper's parameters."""
 import ctypes
-import importlib.util
-import shutil
-import subprocess
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
-from paths import GENERATED
+from generated_code import vector
 
 RTOL = 1e-10
 N_SETS, STATES_PER_SET = 100, 10
@@ -21,47 +18,6 @@ DOUBLE_P = ctypes.POINTER(ctypes.c_double)
 def rel_err(a, b) -> float:
     a, b = np.asarray(a, float), np.asarray(b, float)
     return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-9))
-
-
-@pytest.fixture(scope="module")
-def py():
-    spec = importlib.util.spec_from_file_location("scara_generated", GENERATED / "python" / "scara.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-class CLibrary:
-    """ctypes front of the generated C: numpy in, numpy out, return codes kept."""
-
-    def __init__(self, path):
-        self.lib = ctypes.CDLL(str(path))
-
-    def call(self, name, p, *inputs, out_size, scalar=None):
-        fn = getattr(self.lib, f"scara_{name}")
-        arrays = [np.ascontiguousarray(p, float)] + [np.ascontiguousarray(x, float) for x in inputs]
-        out = np.full(out_size, np.nan)
-        args = [a.ctypes.data_as(DOUBLE_P) for a in arrays]
-        if scalar is not None:
-            args.append(ctypes.c_int(scalar))
-        args.append(out.ctypes.data_as(DOUBLE_P))
-        fn.restype = ctypes.c_int if name in ("inverse_kinematics", "forward_dynamics") else None
-        return fn(*args), out
-
-
-@pytest.fixture(scope="module")
-def c(tmp_path_factory):
-    compiler = shutil.which("cc") or shutil.which("gcc")
-    if compiler is None:
-        pytest.skip("no C compiler on this machine")
-    lib = tmp_path_factory.mktemp("c") / "libscara.so"
-    subprocess.run([compiler, "-std=c99", "-O2", "-shared", "-fPIC", "-o", str(lib), str(GENERATED / "c" / "scara.c"),
-                    "-lm"], check=True)
-    return CLibrary(lib)
-
-
-def vector(py, p):
-    return np.array([p[name] for name in py.PARAM_NAMES])
 
 
 def states(rng, n):
@@ -214,7 +170,7 @@ def test_inverse_kinematics_both_branches(py, c):
         np.testing.assert_allclose(t[:, :3, 3], pose[:, :3], atol=1e-12)
         np.testing.assert_allclose(_wrap(np.arctan2(t[:, 1, 0], t[:, 0, 0]) - pose[:, 3]), 0, atol=1e-12)
         for k in range(0, 500, 25):
-            code, sol_c = c.call("inverse_kinematics", pv, pose[k], out_size=4, scalar=elbow)
+            code, sol_c = c.call("inverse_kinematics", pv, pose[k], out_size=4, elbow=elbow)
             assert code == 0
             np.testing.assert_allclose(sol_c, sol[k], atol=1e-12)
     same = np.sin(q[:, 1]) >= 0
@@ -229,7 +185,7 @@ def test_unreachable_pose_is_refused(py, c):
         pose = np.array([r, 0.0, -0.2, 0.0])
         with pytest.raises(ValueError, match="unreachable pose"):
             py.inverse_kinematics(pose, p)
-        code, out = c.call("inverse_kinematics", pv, pose, out_size=4, scalar=1)
+        code, out = c.call("inverse_kinematics", pv, pose, out_size=4, elbow=1)
         assert code == 1 and np.isnan(out).all()  # SCARA_UNREACHABLE, q untouched
     with pytest.raises(ValueError, match=r"index \(1,\)"):
         py.inverse_kinematics(np.array([[0.5, 0, 0, 0], [0.9, 0, 0, 0]]), p)

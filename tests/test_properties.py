@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import reference as ref
-from generated_code import SCARA_OK, SCARA_UNREACHABLE, c, py, vector  # noqa: F401 (fixtures)
+from generated_code import SCARA_OK, SCARA_UNREACHABLE, vector
 
 EPS = np.finfo(float).eps
 PI = math.pi
