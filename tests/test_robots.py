@@ -245,3 +245,26 @@ def test_a_newcomers_description_file_gives_working_code(tmp_path):
         assert run.returncode == 0, run.stdout[-2000:]
     elif os.environ.get("CI"):
         pytest.fail("pdflatex is missing on CI")
+
+
+@pytest.mark.parametrize("name", [n for n in SHIPPED if load(ROBOTS / f"{n}.toml").inverse_kinematics])
+def test_derived_inverse_kinematics_of_each_scara_type_robot(name, tmp_path):
+    robot = load(ROBOTS / f"{name}.toml").robot
+    py = import_generated(GENERATED / "python" / f"{name}.py", f"{name}_ik")
+    lib = compile_shared(GENERATED / "c" / f"{name}.c", tmp_path)
+    fn = getattr(lib, f"{name}_inverse_kinematics")
+    rng = np.random.default_rng(3)
+    p = ref.random_chain_parameters(rng, robot)
+    pv = np.array([p[k] for k in py.PARAM_NAMES])
+    q = np.column_stack([rng.uniform(-np.pi, np.pi, 200), rng.uniform(-3.0, 3.0, 200), rng.uniform(0, 0.2, 200),
+                         rng.uniform(-np.pi, np.pi, 200)])
+    t = py.forward_kinematics(q, p)
+    pose = np.column_stack([t[:, 0, 3], t[:, 1, 3], t[:, 2, 3], np.arctan2(t[:, 1, 0], t[:, 0, 0])])
+    for elbow in (1, -1):
+        back = py.forward_kinematics(py.inverse_kinematics(pose, p, elbow), p)
+        np.testing.assert_allclose(back, t, atol=1e-12)  # both branches reach the same position and yaw
+        out = np.zeros(4)
+        code = fn(np.ascontiguousarray(pv).ctypes.data_as(DOUBLE_P), np.ascontiguousarray(pose[0]).ctypes.data_as(DOUBLE_P),
+                  ctypes.c_int(elbow), out.ctypes.data_as(DOUBLE_P))
+        assert code == 0
+        np.testing.assert_allclose(out, py.inverse_kinematics(pose[0], p, elbow), atol=1e-12)
