@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.kinematics import Z0, frame_transforms, geometric_jacobian, link_offsets, link_transforms, rotation
+from derive.kinematics import (Z0, frame_transforms, geometric_jacobian, link_offsets, link_transforms, origin,
+                               rotation)
 from derive.model import PRISMATIC, Robot
 from derive.simplification import diff_joint, normal_matrix
 
@@ -34,7 +35,7 @@ class NewtonEuler:
 
 
 def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, keep=None,
-         barycentric: bool = False) -> NewtonEuler:
+         barycentric: bool = False, parent_frame: frozenset = frozenset()) -> NewtonEuler:
     """Recursive Newton-Euler inverse dynamics, symbolic in q (C_i, S_i), qd and qdd.
 
     `qd`, `qdd` default to the robot's symbols; pass zeros to specialise. Gravity enters as the base
@@ -43,6 +44,9 @@ def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool =
     (default: the normal form, for closed forms; code generation passes a cheaper one).
     With `barycentric` each link's `com` holds its first moment m c and `inertia` its inertia about
     the link-frame origin (see `barycentric_robot`): the same recursion, linear in those parameters.
+    Links (0-based) in `parent_frame` have their loads computed and carried in the frame of the
+    previous link, so f[i], n[i] are in frame i-1 for them: code generation uses it for wrists (links
+    with a zero DH offset), whose loads would otherwise be rotated into frame i and straight back.
     """
     qd = robot.qd if qd is None else tuple(qd)
     qdd = robot.qdd if qdd is None else tuple(qdd)
@@ -50,8 +54,8 @@ def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool =
     # the base acceleration that stands for gravity, in DH frame 0
     vdot0 = -rotation(robot.base).T * sp.Matrix(robot.gravity) if gravity else sp.zeros(3, 1)
     forward = _forward_pass(robot, qd, qdd, vdot0, keep)
-    f, n = _backward_pass(robot, forward, keep, barycentric)
-    tau = keep(sp.Matrix([_joint_force(robot, i, f[i], n[i]) for i in range(robot.n)]))
+    f, n = _backward_pass(robot, forward, keep, barycentric, parent_frame, (qd, qdd, vdot0))
+    tau = keep(sp.Matrix([_joint_force(robot, i, f[i], n[i], i in parent_frame) for i in range(robot.n)]))
     if friction:
         tau += friction_forces(robot, qd) + sp.Matrix([l.Ia * a for l, a in zip(robot.links, qdd)])
     return NewtonEuler(*forward, f=tuple(f), n=tuple(n), tau=tau)
@@ -78,30 +82,56 @@ def _forward_pass(robot, qd, qdd, vdot0, keep):
     return tuple(tuple(v) for v in out)
 
 
-def _backward_pass(robot, forward, keep, barycentric):
+def _backward_pass(robot, forward, keep, barycentric, parent_frame, rates):
     omega, omegad, vdot, acom = forward
     transforms = link_transforms(robot)
-    n_links = robot.n
-    f, n = [None] * n_links, [None] * n_links
-    f_next, n_next = sp.zeros(3, 1), sp.zeros(3, 1)  # no load at the tool: f_{n+1} = n_{n+1} = 0
-    for i in reversed(range(n_links)):
-        link = robot.links[i]
-        r_next = rotation(transforms[i + 1]) if i + 1 < n_links else sp.eye(3)  # R_{i+1}^i
-        p_star = link_offsets(robot)[i]
-        force, moment = _link_loads(link, omega[i], omegad[i], vdot[i], acom[i], barycentric)
-        f_carried = r_next * f_next
+    f, n = [None] * robot.n, [None] * robot.n
+    f_carried, n_carried = sp.zeros(3, 1), sp.zeros(3, 1)  # loads of the links beyond, in this link's frame
+    for i in reversed(range(robot.n)):
+        link, rotation_i = robot.links[i], rotation(transforms[i])  # R_i^{i-1}
+        if i in parent_frame:
+            p = normal_matrix(origin(transforms[i]), robot)  # p_i^* in frame i-1
+            kinematics = _parent_kinematics(robot, i, forward, rates)
+            force, moment = _link_loads(link, kinematics, barycentric, rotation_i)
+            f_carried, n_carried = rotation_i * f_carried, rotation_i * n_carried
+        else:
+            p = link_offsets(robot)[i]
+            force, moment = _link_loads(link, (omega[i], omegad[i], vdot[i], acom[i]), barycentric)
         f[i] = keep(f_carried + force)
-        n[i] = keep(r_next * n_next + p_star.cross(f_carried) + p_star.cross(force) + moment)
-        f_next, n_next = f[i], n[i]
+        n[i] = keep(n_carried + p.cross(f_carried) + p.cross(force) + moment)
+        f_carried, n_carried = (f[i], n[i]) if i in parent_frame else (rotation_i * f[i], rotation_i * n[i])
     return f, n
 
 
-def _link_loads(link, omega, omegad, vdot, acom, barycentric):
-    # the inertial force of link i and its moment about the origin of frame i
+def _parent_kinematics(robot, i, forward, rates):
+    # omega_i, omegadot_i, vdot_i (and the centre-of-mass acceleration slot, unused) of link i,
+    # expressed in frame i-1: the forward pass's step without its final rotation
+    omega, omegad, vdot, _ = forward
+    qd, qdd, vdot0 = rates
+    link, zero = robot.links[i], sp.zeros(3, 1)
+    w, wd, v = (omega[i - 1], omegad[i - 1], vdot[i - 1]) if i else (zero, zero, vdot0)
+    p = normal_matrix(origin(link_transforms(robot)[i]), robot)
+    rate, accel = link.joint_gain * qd[i], link.joint_gain * qdd[i]
+    if link.joint == PRISMATIC:
+        v = v + Z0 * accel + wd.cross(p) + 2 * w.cross(Z0 * rate) + w.cross(w.cross(p))
+    else:
+        w, wd = w + Z0 * rate, wd + Z0 * accel + w.cross(Z0 * rate)
+        v = v + wd.cross(p) + w.cross(w.cross(p))
+    return w, wd, v, None
+
+
+def _link_loads(link, kinematics, barycentric, rotation_i=None):
+    # the inertial force of link i and its moment about the origin of frame i, in the frame of the
+    # kinematics; with rotation_i the link's data are first turned from frame i into frame i-1
+    omega, omegad, vdot, acom = kinematics
     inertia, com = link.inertia_matrix, sp.Matrix(link.com)
+    if rotation_i is not None:
+        com, inertia = rotation_i * com, rotation_i * inertia * rotation_i.T
     if barycentric:  # com is the first moment h = m c, inertia is about the frame origin
         force = link.m * vdot + omegad.cross(com) + omega.cross(omega.cross(com))
         return force, inertia * omegad + omega.cross(inertia * omega) + com.cross(vdot)
+    if acom is None:
+        acom = vdot + omegad.cross(com) + omega.cross(omega.cross(com))
     force = link.m * acom
     return force, com.cross(force) + inertia * omegad + omega.cross(inertia * omega)
 
@@ -128,10 +158,11 @@ def barycentric_robot(robot: Robot) -> tuple:
 _UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
-def _joint_force(robot, i, f_i, n_i):
-    # the joint axis z_{i-1} seen from frame i; the gain maps the DH entry's force to q's
+def _joint_force(robot, i, f_i, n_i, in_parent_frame=False):
+    # the joint axis z_{i-1}, seen from the frame the loads are in; the gain maps the DH entry's
+    # force to q's
     link = robot.links[i]
-    axis = rotation(link_transforms(robot)[i]).T * Z0
+    axis = Z0 if in_parent_frame else rotation(link_transforms(robot)[i]).T * Z0
     load = f_i if link.joint == PRISMATIC else n_i
     return link.joint_gain * (load.T * axis)[0]
 

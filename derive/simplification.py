@@ -159,6 +159,20 @@ def _most_shared_factor(terms):
     return max(shared, key=lambda f: (counts[f], sp.default_sort_key(f))) if shared else None
 
 
+def distribute_constants(expr, constants: set):
+    """c (a + x) -> c a + c x where c and a depend on `constants` only: exposes the product c a,
+    a constant, to `hoist_constants` (and x's coefficient to merging with others)."""
+    if expr.is_Atom:
+        return expr
+    expr = expr.func(*[distribute_constants(a, constants) for a in expr.args])
+    if expr.is_Mul and any(f.free_symbols <= constants for f in expr.args):
+        for factor in expr.args:
+            if factor.is_Add and any(t.free_symbols <= constants for t in factor.args):
+                rest = sp.Mul(*[f for f in expr.args if f is not factor])
+                return sp.Add(*[rest * t for t in factor.args])
+    return expr
+
+
 def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
     """Replace every maximal non-atomic subexpression that depends on `constants` only by a new
     symbol beta0, beta1, ... (in order of first appearance); returns (new exprs, [(symbol, expr)]).

@@ -7,16 +7,17 @@ results, whose normal forms are compact.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import sympy as sp
 
 from derive.dynamics import barycentric_robot, rnea
 from derive.inverse_kinematics import InverseKinematics, elbow, phi, px, py, pz
-from derive.kinematics import arm_matrix, geometric_jacobian
+from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.model import Robot
 from derive.printers import WrapAngle
-from derive.simplification import factor_common, hoist_constants, trig_pairs
+from derive.simplification import distribute_constants, factor_common, hoist_constants, normal_form, trig_pairs
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,7 @@ class FunctionSpec:
     outputs: tuple
     vector: str = "p"
     vector_symbols: tuple = ()
+    alternatives: tuple = ()  # other output tuples with the same values (other recursion variants)
 
 
 @dataclass(frozen=True)
@@ -79,36 +81,50 @@ def _args(robot: Robot) -> dict:
     }
 
 
+def wrists(robot: Robot) -> frozenset:
+    """Links (0-based) whose frame origin coincides with the previous one (zero DH offset): their
+    loads are cheaper in the previous frame (see `rnea`'s parent_frame)."""
+    return frozenset(i for i, a in enumerate(link_transforms(robot))
+                     if all(normal_form(x, robot) == 0 for x in origin(a)))
+
+
 def function_specs(robot: Robot) -> tuple:
     """The generated functions of the contract (and a few more) for `robot`."""
     a = _args(robot)
     n = robot.n
     zeros = [0] * n
-    raw = lambda v: v  # noqa: E731  (no per-step simplification: CSE does the sharing)
+    wrist = wrists(robot)
+
+    def raw(v):  # no per-step simplification: CSE does the sharing
+        return v
+
+    def dynamic(name, doc, inputs, output, doc_out, build):
+        # the recursion with wrists in their parent frame, and without: cse_program keeps the cheaper
+        variants = [(Output(output, build(lambda **kw: rnea(robot, keep=raw, parent_frame=pf, **kw).tau), doc_out),)
+                    for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
+        return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))
     return (
         FunctionSpec("forward_kinematics", "Arm matrix T = A_1 ... A_n: tool pose in the base frame.", (a["q"],),
                      (Output("T", arm_matrix(robot), "4x4 homogeneous transform, row-major"),)),
         FunctionSpec("jacobian", "Geometric Jacobian of the tool-frame origin in the base frame.", (a["q"],),
                      (Output("J", geometric_jacobian(robot), f"6x{n}: rows vx, vy, vz, wx, wy, wz; row-major"),)),
-        FunctionSpec("inverse_dynamics", "Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
-                     (a["q"], a["qd"], a["qdd"]),
-                     (Output("tau", rnea(robot, keep=raw).tau, "generalized forces (N m, N)"),)),
-        FunctionSpec("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],),
-                     (Output("M", _mass_matrix_by_columns(robot, raw), f"{n}x{n} symmetric, row-major"),)),
-        FunctionSpec("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
-                     (a["q"], a["qd"]), (Output("h", rnea(robot, qdd=zeros, keep=raw).tau, "N m, N"),)),
-        FunctionSpec("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],),
-                     (Output("tau_g", rnea(robot, qd=zeros, qdd=zeros, friction=False, keep=raw).tau, "N m, N"),)),
+        dynamic("inverse_dynamics", "Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
+                (a["q"], a["qd"], a["qdd"]), "tau", "generalized forces (N m, N)", lambda rec: rec()),
+        dynamic("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],), "M",
+                f"{n}x{n} symmetric, row-major", lambda rec: _mass_matrix_by_columns(robot, rec)),
+        dynamic("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
+                (a["q"], a["qd"]), "h", "N m, N", lambda rec: rec(qdd=zeros)),
+        dynamic("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N",
+                lambda rec: rec(qd=zeros, qdd=zeros, friction=False)),
     )
 
 
-def _mass_matrix_by_columns(robot: Robot, keep) -> sp.Matrix:
+def _mass_matrix_by_columns(robot: Robot, recursion) -> sp.Matrix:
     # column j is the recursion at rest with qdd = e_j and no gravity (the armature enters through
     # the friction-and-armature term); the upper triangle mirrors the lower one, which is cheaper
     # to evaluate than the expanded closed form
     n = robot.n
-    columns = [rnea(robot, qd=[0] * n, qdd=[int(k == j) for k in range(n)], gravity=False, keep=keep).tau
-               for j in range(n)]
+    columns = [recursion(qd=[0] * n, qdd=[int(k == j) for k in range(n)], gravity=False) for j in range(n)]
     return sp.Matrix(n, n, lambda i, j: columns[min(i, j)][max(i, j)])
 
 
@@ -120,15 +136,16 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     pulled out of every sum (`factor_common`), which CSE alone does not do. For small robots sympy's
     CSE runs with and without its 'basic' pre-optimizations (each wins on some functions) and the
     cheaper result is kept; for larger ones 'basic' costs minutes and is skipped."""
-    entries = [e for out in spec.outputs for e in out.value]
     candidates = []
-    for optimizations in (None, "basic") if robot.n <= THOROUGH_JOINTS else (None,):
-        temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical",
-                                      optimizations=optimizations)
-        program = _program(spec, robot, [(t, factor_common(e)) for t, e in temporaries],
-                           [factor_common(sp.sympify(e)) for e in reduced])
-        counts = operation_count(program)
-        candidates.append(((counts["mul"] + counts["div"], counts["add"]), len(candidates), program))
+    for outputs in (spec.outputs, *spec.alternatives):
+        variant = dataclasses.replace(spec, outputs=outputs, alternatives=())
+        entries = [e for out in outputs for e in out.value]
+        for optimizations in (None, "basic") if robot.n <= THOROUGH_JOINTS else (None,):
+            temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical",
+                                          optimizations=optimizations)
+            program = _program(variant, robot, [(t, factor_common(e)) for t, e in temporaries],
+                               [factor_common(sp.sympify(e)) for e in reduced])
+            candidates.append((_cost(program), len(candidates), program))
     return min(candidates, key=lambda c: c[:2])[2]
 
 
@@ -168,13 +185,15 @@ def grouped_inverse_dynamics(robot: Robot) -> tuple:
     beta, q, qd, qdd -> tau).
     """
     bary, definitions = barycentric_robot(robot)
-    variants = [(robot, False, {}, False), (robot, False, {}, True), (bary, True, definitions, False),
-                (bary, True, definitions, True)]
+    frames = (wrists(robot), frozenset()) if wrists(robot) else (frozenset(),)
+    variants = [(model, barycentric, defs, prefactor, pf)
+                for model, barycentric, defs in ((robot, False, {}), (bary, True, definitions))
+                for prefactor in (False, True) for pf in frames]
     if robot.n > THOROUGH_JOINTS:
         # each variant costs seconds on a large robot: barycentric parameters only pay when the
         # inertial parameters are symbols, and factoring before CSE only on small robots
         symbolic = any(isinstance(link.m, sp.Symbol) for link in robot.links)
-        variants = [variants[0]] + ([variants[3]] if symbolic else [])
+        variants = [v for v in variants if not v[3] and (not v[1] or symbolic)]
     candidates = [_grouped(robot, *variant) for variant in variants]
     return min(candidates, key=lambda c: _cost(c[1]))
 
@@ -184,14 +203,16 @@ def _cost(program) -> tuple:
     return counts["mul"] + counts["div"], counts["add"]
 
 
-def _grouped(robot, model, barycentric, definitions, prefactor) -> tuple:
+def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) -> tuple:
     # prefactor: pull common factors out before CSE as well (it can expose parameter groups, or hide sharing)
     constants = set(model.parameters)
-    tau = [factor_common(e) if prefactor else e for e in rnea(model, keep=lambda v: v, barycentric=barycentric).tau]
+    recursion = rnea(model, keep=lambda v: v, barycentric=barycentric, parent_frame=parent_frame).tau
+    tau = [factor_common(e) if prefactor else e for e in recursion]
     tau, first = hoist_constants(tau, constants, prefix="_g")
     temporaries, reduced = sp.cse(tau, symbols=sp.numbered_symbols("_tmp"), order="canonical")
-    exprs = [factor_common(e) for _, e in temporaries] + [factor_common(e) for e in reduced]
-    exprs, second = hoist_constants(exprs, constants | {g for g, _ in first}, prefix="_h")
+    grouped = constants | {g for g, _ in first}
+    exprs = [factor_common(distribute_constants(e, grouped)) for e in [e for _, e in temporaries] + list(reduced)]
+    exprs, second = hoist_constants(exprs, grouped, prefix="_h")
     groups = dict(first + second)
     used = set().union(*(e.free_symbols for e in exprs))
     kept = [g for g in groups if g in used] + sorted(used & constants, key=lambda p: p.name)

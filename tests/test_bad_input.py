@@ -482,10 +482,11 @@ def test_py_non_numeric_parameter_value(py, regular, value):
 
 def test_py_grouped_parameters_wrong_shape_and_non_finite(py, regular):
     beta = py.base_parameters(regular)
-    with pytest.raises(ValueError, match=r"beta must have shape \(26,\).*got \(25,\)"):
+    nb = py.NB
+    with pytest.raises(ValueError, match=rf"beta must have shape \({nb},\).*got \({nb - 1},\)"):
         py.inverse_dynamics_grouped(ZERO, ZERO, ZERO, beta[:-1])
     with pytest.raises(ValueError, match=r"beta contains non-finite values"):
-        py.inverse_dynamics_grouped(ZERO, ZERO, ZERO, np.where(np.arange(26) == 3, np.nan, beta))
+        py.inverse_dynamics_grouped(ZERO, ZERO, ZERO, np.where(np.arange(nb) == 3, np.nan, beta))
 
 
 @pytest.mark.parametrize("overrides, link, words", [

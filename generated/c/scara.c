@@ -132,22 +132,23 @@ void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const d
     const double _tmp7 = m2*(_tmp0*cx2 - _tmp2*cy2 + _tmp6);
     const double _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6);
     const double _tmp9 = _tmp0 + qdd[3];
-    const double _tmp10 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const double _tmp11 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
-    const double _tmp12 = m4*(C4*_tmp6 + S4*_tmp11 - _tmp10*cy4 + _tmp9*cx4);
-    const double _tmp13 = C4*_tmp11 - S4*_tmp6 + _tmp10*cx4 + _tmp9*cy4;
-    const double _tmp14 = _tmp13*m4;
-    const double _tmp15 = C4*_tmp12 - S4*_tmp14 + _tmp8;
-    const double _tmp16 = m2*(_tmp0*cy2 + _tmp11 + _tmp2*cx2);
-    const double _tmp17 = m3*(_tmp0*cy3 + _tmp11 + _tmp2*cx3);
-    const double _tmp18 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
-    const double _tmp19 = Izz4*_tmp9 + _tmp12*cx4 + _tmp14*cy4;
-    const double _tmp20 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp19 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7);
-    const double _tmp21 = g - qdd[2];
-    tau[0] = _tmp18*cx1 + _tmp20 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp15 + _tmp7) - S2*(C4*_tmp13*m4 + S4*_tmp12 + _tmp16 + _tmp17) + _tmp18) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp20 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp21*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp19 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const double _tmp10 = C4*cx4 - S4*cy4;
+    const double _tmp11 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
+    const double _tmp12 = C4*cy4 + S4*cx4;
+    const double _tmp13 = m4*(_tmp10*_tmp9 - _tmp11*_tmp12 + _tmp6);
+    const double _tmp14 = _tmp13 + _tmp8;
+    const double _tmp15 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
+    const double _tmp16 = m2*(_tmp0*cy2 + _tmp15 + _tmp2*cx2);
+    const double _tmp17 = m3*(_tmp0*cy3 + _tmp15 + _tmp2*cx3);
+    const double _tmp18 = m4*(_tmp10*_tmp11 + _tmp12*_tmp9 + _tmp15);
+    const double _tmp19 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
+    const double _tmp20 = Izz4*_tmp9 + _tmp10*_tmp13 + _tmp12*_tmp18;
+    const double _tmp21 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp20 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp14 + _tmp7);
+    const double _tmp22 = g - qdd[2];
+    tau[0] = _tmp19*cx1 + _tmp21 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp14 + _tmp7) - S2*(_tmp16 + _tmp17 + _tmp18) + _tmp19) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] + _tmp21 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[2] = Ia3*qdd[2] + _tmp22*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
+    tau[3] = Ia4*qdd[3] + _tmp20 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16])
@@ -178,35 +179,35 @@ void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16]
     const double S2 = sin(q[1]);
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
-    const double _tmp0 = C2*l1 + l2;
-    const double _tmp1 = m2*(_tmp0 + cx2);
-    const double _tmp2 = m3*(_tmp0 + cx3);
-    const double _tmp3 = S2*l1;
-    const double _tmp4 = C4*_tmp0 - S4*_tmp3 + cx4;
-    const double _tmp5 = C4*m4;
-    const double _tmp6 = -cy4;
-    const double _tmp7 = C4*_tmp3 + S4*_tmp0 + _tmp6;
-    const double _tmp8 = S4*m4;
-    const double _tmp9 = _tmp2 + _tmp4*_tmp5 + _tmp7*_tmp8;
-    const double _tmp10 = m2*(_tmp3 - cy2);
-    const double _tmp11 = m3*(_tmp3 - cy3);
-    const double _tmp12 = m1*(cx1 + l1);
-    const double _tmp13 = cx4*m4;
-    const double _tmp14 = cy4*m4;
-    const double _tmp15 = Izz4 + _tmp13*_tmp4 - _tmp14*_tmp7;
+    const double _tmp0 = C2*l1;
+    const double _tmp1 = cx2 + l2;
+    const double _tmp2 = m2*(_tmp0 + _tmp1);
+    const double _tmp3 = cx3 + l2;
+    const double _tmp4 = m3*(_tmp0 + _tmp3);
+    const double _tmp5 = C4*cx4 - S4*cy4;
+    const double _tmp6 = _tmp5 + l2;
+    const double _tmp7 = m4*(_tmp0 + _tmp6);
+    const double _tmp8 = _tmp4 + _tmp7;
+    const double _tmp9 = S2*l1;
+    const double _tmp10 = m2*(_tmp9 - cy2);
+    const double _tmp11 = m3*(_tmp9 - cy3);
+    const double _tmp12 = C4*cy4 + S4*cx4;
+    const double _tmp13 = m4*(_tmp12 - _tmp9);
+    const double _tmp14 = m1*(cx1 + l1);
+    const double _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7;
     const double _tmp16 = Izz2 + Izz3;
-    const double _tmp17 = _tmp1*cx2 - _tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx3 + l2*(_tmp1 + _tmp9);
-    const double _tmp18 = m3*(cx3 + l2);
-    const double _tmp19 = C4*l2 + cx4;
-    const double _tmp20 = S4*l2 + _tmp6;
-    const double _tmp21 = m2*(cx2 + l2);
-    const double _tmp22 = Izz4 + _tmp13*_tmp19 - _tmp14*_tmp20;
-    M[0] = Ia1 + Izz1 + _tmp12*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp1 + _tmp9) + S2*(_tmp10 + _tmp11 - _tmp4*_tmp8 + _tmp5*_tmp7) + _tmp12);
+    const double _tmp17 = -_tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8);
+    const double _tmp18 = _tmp3*m3;
+    const double _tmp19 = _tmp6*m4;
+    const double _tmp20 = _tmp1*m2;
+    const double _tmp21 = Izz4 + (_tmp12*_tmp12)*m4;
+    const double _tmp22 = _tmp19*_tmp5 + _tmp21;
+    M[0] = Ia1 + Izz1 + _tmp14*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp2 + _tmp8) + S2*(_tmp10 + _tmp11 - _tmp13) + _tmp14);
     M[1] = _tmp17;
     M[2] = 0.0;
     M[3] = _tmp15;
     M[4] = _tmp17;
-    M[5] = Ia2 + _tmp16 + _tmp18*cx3 + _tmp21*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19*_tmp5 + _tmp20*_tmp8 + _tmp21);
+    M[5] = Ia2 + _tmp16 + _tmp18*cx3 + _tmp20*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19 + _tmp20);
     M[6] = 0.0;
     M[7] = _tmp22;
     M[8] = 0.0;
@@ -216,7 +217,7 @@ void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16]
     M[12] = _tmp15;
     M[13] = _tmp22;
     M[14] = 0.0;
-    M[15] = Ia4 + Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    M[15] = Ia4 + _tmp21 + (_tmp5*_tmp5)*m4;
 }
 
 void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const double qd[4], double h[4])
@@ -253,21 +254,20 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
     const double _tmp5 = m2*(_tmp2 - _tmp4*cy2);
     const double _tmp6 = m3*(_tmp2 - _tmp4*cy3);
     const double _tmp7 = ((_tmp3 + qd[3])*(_tmp3 + qd[3]));
-    const double _tmp8 = C2*_tmp1 + _tmp4*l2;
-    const double _tmp9 = -_tmp8;
-    const double _tmp10 = C4*_tmp9 + S4*_tmp2 - _tmp7*cx4;
-    const double _tmp11 = S4*m4;
-    const double _tmp12 = C4*S2*_tmp0*l1 - S4*_tmp9 - _tmp7*cy4;
-    const double _tmp13 = C4*m4;
-    const double _tmp14 = _tmp10*_tmp11 + _tmp12*_tmp13 + _tmp6;
-    const double _tmp15 = m2*(-_tmp4*cx2 - _tmp8);
-    const double _tmp16 = m3*(-_tmp4*cx3 - _tmp8);
-    const double _tmp19 = m4*(-_tmp10*cy4 + _tmp12*cx4);
-    const double _tmp20 = -_tmp15*cy2 - _tmp16*cy3 + _tmp19 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp14 + _tmp5);
-    h[0] = _tmp20 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp14 + _tmp5) + S2*(_tmp10*_tmp13 - _tmp11*_tmp12 + _tmp15 + _tmp16));
-    h[1] = _tmp20 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp8 = C4*cy4 + S4*cx4;
+    const double _tmp9 = m4*(_tmp2 - _tmp7*_tmp8);
+    const double _tmp10 = _tmp6 + _tmp9;
+    const double _tmp11 = C2*_tmp1 + _tmp4*l2;
+    const double _tmp12 = m2*(-_tmp11 - _tmp4*cx2);
+    const double _tmp13 = m3*(-_tmp11 - _tmp4*cx3);
+    const double _tmp14 = C4*cx4 - S4*cy4;
+    const double _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7);
+    const double _tmp18 = _tmp14*_tmp9 - _tmp15*_tmp8;
+    const double _tmp19 = -_tmp12*cy2 - _tmp13*cy3 + _tmp18 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5);
+    h[0] = _tmp19 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15));
+    h[1] = _tmp19 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
     h[2] = fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2] + g*(-m3 - m4);
-    h[3] = _tmp19 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    h[3] = _tmp18 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
@@ -282,7 +282,7 @@ void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
     tau_g[3] = 0.0;
 }
 
-void scara_base_parameters(const double p[SCARA_NP], double beta[26])
+void scara_base_parameters(const double p[SCARA_NP], double beta[28])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -315,33 +315,40 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[26])
     const double fv4 = p[SCARA_P_FV4];
     const double fc4 = p[SCARA_P_FC4];
     const double Ia4 = p[SCARA_P_IA4];
-    const double _tmp0 = cx2*m2 + cx3*m3;
-    beta[0] = -cy2*m2 - cy3*m3;
-    beta[1] = _tmp0;
-    beta[2] = m2 + m3;
-    beta[3] = -_tmp0;
+    const double _tmp0 = cy2*m2;
+    const double _tmp1 = cy3*m3;
+    const double _tmp2 = cx2*m2;
+    const double _tmp3 = cx3*m3;
+    const double _tmp4 = _tmp2 + _tmp3;
+    const double _tmp5 = m3 + m4;
+    beta[0] = -_tmp0 - _tmp1;
+    beta[1] = _tmp4;
+    beta[2] = _tmp5 + m2;
+    beta[3] = -_tmp4;
     beta[4] = m1*(2.0*cx1 + l1);
     beta[5] = Ia1 + Izz1 + m1*((cx1*cx1) + (cy1*cy1));
     beta[6] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
-    beta[7] = -m3 - m4;
-    beta[8] = Ia2;
-    beta[9] = Ia3;
+    beta[7] = -_tmp5*g;
+    beta[8] = Ia3 + _tmp5;
+    beta[9] = Ia2;
     beta[10] = Ia4;
-    beta[11] = cx4*m4;
-    beta[12] = cy4*m4;
-    beta[13] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
-    beta[14] = fc1;
-    beta[15] = fc2;
-    beta[16] = fc3;
-    beta[17] = fc4;
-    beta[18] = fv1;
-    beta[19] = fv2;
-    beta[20] = fv3;
-    beta[21] = fv4;
-    beta[22] = g;
-    beta[23] = l1;
-    beta[24] = l2;
-    beta[25] = m4;
+    beta[11] = _tmp2;
+    beta[12] = _tmp3;
+    beta[13] = cx4*m4;
+    beta[14] = _tmp0;
+    beta[15] = _tmp1;
+    beta[16] = cy4*m4;
+    beta[17] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    beta[18] = fc1;
+    beta[19] = fc2;
+    beta[20] = fc3;
+    beta[21] = fc4;
+    beta[22] = fv1;
+    beta[23] = fv2;
+    beta[24] = fv3;
+    beta[25] = fv4;
+    beta[26] = l1;
+    beta[27] = l2;
 }
 
 void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
@@ -372,6 +379,8 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double beta23 = beta[23];
     const double beta24 = beta[24];
     const double beta25 = beta[25];
+    const double beta26 = beta[26];
+    const double beta27 = beta[27];
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
     const double C4 = cos(q[3]);
@@ -379,22 +388,20 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double _tmp0 = qdd[0] + qdd[1];
     const double _tmp1 = qd[0] + qd[1];
     const double _tmp2 = (_tmp1*_tmp1);
-    const double _tmp3 = (qd[0]*qd[0]);
-    const double _tmp4 = _tmp0*beta24 + beta23*(C2*qdd[0] + S2*_tmp3);
-    const double _tmp5 = _tmp0 + qdd[3];
-    const double _tmp6 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const double _tmp7 = -_tmp2*beta24 + beta23*(-C2*_tmp3 + S2*qdd[0]);
-    const double _tmp8 = C4*_tmp4 - S4*_tmp7;
-    const double _tmp9 = _tmp5*beta11 - _tmp6*beta12 + _tmp8*beta25;
-    const double _tmp10 = C4*_tmp7 + S4*_tmp4;
-    const double _tmp11 = _tmp10*beta25 - _tmp5*beta12 - _tmp6*beta11;
-    const double _tmp12 = C4*_tmp9 + S4*_tmp11 + _tmp0*beta1 + _tmp2*beta0 + _tmp4*beta2;
-    const double _tmp13 = -_tmp10*beta12 + _tmp5*beta13 + _tmp8*beta11;
-    const double _tmp14 = _tmp0*beta6 + _tmp12*beta24 + _tmp13 + _tmp4*beta1 + _tmp7*beta0;
-    tau[0] = _tmp14 + beta14*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta18*qd[0] + beta23*(C2*_tmp12 + S2*(C4*_tmp11 - S4*_tmp9 + _tmp0*beta0 + _tmp2*beta3 + _tmp7*beta2) + beta4*qdd[0]) + beta5*qdd[0];
-    tau[1] = _tmp14 + beta15*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta19*qd[1] + beta8*qdd[1];
-    tau[2] = beta16*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta20*qd[2] + beta7*(beta22 - qdd[2]) + beta9*qdd[2];
-    tau[3] = _tmp13 + beta10*qdd[3] + beta17*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta21*qd[3];
+    const double _tmp3 = _tmp0 + qdd[3];
+    const double _tmp4 = C4*beta13 - S4*beta16;
+    const double _tmp5 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
+    const double _tmp6 = C4*beta16 + S4*beta13;
+    const double _tmp7 = (qd[0]*qd[0]);
+    const double _tmp8 = _tmp0*beta27 + beta26*(C2*qdd[0] + S2*_tmp7);
+    const double _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2;
+    const double _tmp10 = -_tmp2*beta27 + beta26*(-C2*_tmp7 + S2*qdd[0]);
+    const double _tmp11 = _tmp3*beta17;
+    const double _tmp12 = _tmp0*beta6 + _tmp10*(-_tmp6 - beta14 - beta15) + _tmp11 + _tmp8*(_tmp4 + beta11 + beta12) + _tmp9*beta27;
+    tau[0] = _tmp12 + beta18*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta22*qd[0] + beta26*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5) + beta4*qdd[0]) + beta5*qdd[0];
+    tau[1] = _tmp12 + beta19*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta23*qd[1] + beta9*qdd[1];
+    tau[2] = beta20*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta24*qd[2] + beta7 + beta8*qdd[2];
+    tau[3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta10*qdd[3] + beta21*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta25*qd[3];
 }
 
 void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])
@@ -444,22 +451,23 @@ void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const f
     const float _tmp7 = m2*(_tmp0*cx2 - _tmp2*cy2 + _tmp6);
     const float _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6);
     const float _tmp9 = _tmp0 + qdd[3];
-    const float _tmp10 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const float _tmp11 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
-    const float _tmp12 = m4*(C4*_tmp6 + S4*_tmp11 - _tmp10*cy4 + _tmp9*cx4);
-    const float _tmp13 = C4*_tmp11 - S4*_tmp6 + _tmp10*cx4 + _tmp9*cy4;
-    const float _tmp14 = _tmp13*m4;
-    const float _tmp15 = C4*_tmp12 - S4*_tmp14 + _tmp8;
-    const float _tmp16 = m2*(_tmp0*cy2 + _tmp11 + _tmp2*cx2);
-    const float _tmp17 = m3*(_tmp0*cy3 + _tmp11 + _tmp2*cx3);
-    const float _tmp18 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
-    const float _tmp19 = Izz4*_tmp9 + _tmp12*cx4 + _tmp14*cy4;
-    const float _tmp20 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp19 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7);
-    const float _tmp21 = g - qdd[2];
-    tau[0] = _tmp18*cx1 + _tmp20 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp15 + _tmp7) - S2*(C4*_tmp13*m4 + S4*_tmp12 + _tmp16 + _tmp17) + _tmp18) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp20 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp21*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp19 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const float _tmp10 = C4*cx4 - S4*cy4;
+    const float _tmp11 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
+    const float _tmp12 = C4*cy4 + S4*cx4;
+    const float _tmp13 = m4*(_tmp10*_tmp9 - _tmp11*_tmp12 + _tmp6);
+    const float _tmp14 = _tmp13 + _tmp8;
+    const float _tmp15 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
+    const float _tmp16 = m2*(_tmp0*cy2 + _tmp15 + _tmp2*cx2);
+    const float _tmp17 = m3*(_tmp0*cy3 + _tmp15 + _tmp2*cx3);
+    const float _tmp18 = m4*(_tmp10*_tmp11 + _tmp12*_tmp9 + _tmp15);
+    const float _tmp19 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
+    const float _tmp20 = Izz4*_tmp9 + _tmp10*_tmp13 + _tmp12*_tmp18;
+    const float _tmp21 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp20 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp14 + _tmp7);
+    const float _tmp22 = g - qdd[2];
+    tau[0] = _tmp19*cx1 + _tmp21 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp14 + _tmp7) - S2*(_tmp16 + _tmp17 + _tmp18) + _tmp19) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] + _tmp21 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[2] = Ia3*qdd[2] + _tmp22*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
+    tau[3] = Ia4*qdd[3] + _tmp20 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 static int scara_all_finite(const double *x, int n)

@@ -69,7 +69,7 @@ PARAM_NAMES = (
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
-NB = 26  # length of the grouped parameter vector beta
+NB = 29  # length of the grouped parameter vector beta
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
@@ -318,29 +318,25 @@ def inverse_dynamics(q, qd, qdd, p):
     _tmp7 = C2*_tmp6 - 0.325*S2*qdd[..., 0] + _tmp1*(-0.275*qd[..., 0] - 0.275*qd[..., 1])
     _tmp8 = -_tmp2*cx2 - _tmp4*cy2 - _tmp7
     _tmp9 = -_tmp2*cx3 - _tmp4*cy3 - _tmp7
-    _tmp10 = -_tmp3 + qdd[..., 3]
+    _tmp10 = C4*cx4 - S4*cy4
     _tmp11 = ((-_tmp0 + qd[..., 3])*(-_tmp0 + qd[..., 3]))
-    _tmp12 = (0.325)*qdd[..., 0]
-    _tmp13 = C2*_tmp12 + S2*_tmp6 + (0.275)*qdd[..., 0] + (0.275)*qdd[..., 1]
-    _tmp14 = -_tmp13
-    _tmp15 = -_tmp7
-    _tmp16 = C4*_tmp15 + S4*_tmp14 - _tmp10*cy4 - _tmp11*cx4
-    _tmp17 = C4*m4
-    _tmp18 = C4*_tmp14 - S4*_tmp15 + _tmp10*cx4 - _tmp11*cy4
-    _tmp19 = S4*m4
-    _tmp20 = _tmp12 - _tmp5*cy1 + cx1*qdd[..., 0]
-    _tmp21 = m2*(-_tmp13 - _tmp2*cy2 + _tmp4*cx2)
-    _tmp22 = m3*(-_tmp13 - _tmp2*cy3 + _tmp4*cx3)
-    _tmp23 = _tmp17*_tmp18
-    _tmp24 = _tmp16*_tmp19
-    _tmp25 = Izz4*_tmp10 + m4*(-_tmp16*cy4 + _tmp18*cx4)
-    _tmp26 = _tmp21*(cx2 + 0.275) + _tmp22*(cx3 + 0.275) + (0.275)*_tmp23 + (0.275)*_tmp24 + _tmp25 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3
-    _tmp27 = -g + qdd[..., 2]
+    _tmp12 = C4*cy4 + S4*cx4
+    _tmp13 = -_tmp3 + qdd[..., 3]
+    _tmp14 = m4*(-_tmp10*_tmp11 - _tmp12*_tmp13 - _tmp7)
+    _tmp15 = (0.325)*qdd[..., 0]
+    _tmp16 = _tmp15 - _tmp5*cy1 + cx1*qdd[..., 0]
+    _tmp17 = C2*_tmp15 + S2*_tmp6 + (0.275)*qdd[..., 0] + (0.275)*qdd[..., 1]
+    _tmp18 = m2*(-_tmp17 - _tmp2*cy2 + _tmp4*cx2)
+    _tmp19 = m3*(-_tmp17 - _tmp2*cy3 + _tmp4*cx3)
+    _tmp20 = m4*(_tmp10*_tmp13 - _tmp11*_tmp12 - _tmp17)
+    _tmp21 = Izz4*_tmp13 + _tmp10*_tmp20 - _tmp12*_tmp14
+    _tmp22 = _tmp18*(cx2 + 0.275) + _tmp19*(cx3 + 0.275) + (0.275)*_tmp20 + _tmp21 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3
+    _tmp23 = -g + qdd[..., 2]
     out = numpy.empty(batch + (4,))
-    out[..., 0] = -0.325*C2*(_tmp21 + _tmp22 + _tmp23 + _tmp24) + (0.325)*S2*(_tmp16*_tmp17 - _tmp18*_tmp19 + _tmp8*m2 + _tmp9*m3) - _tmp26 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + m1*(_tmp20*(cx1 + 0.325) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[..., 0])) + qdd[..., 0]*(Ia1 + Izz1)
-    out[..., 1] = Ia2*qdd[..., 1] - _tmp26 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
-    out[..., 2] = Ia3*qdd[..., 2] + _tmp27*(m3 + m4) + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
-    out[..., 3] = Ia4*qdd[..., 3] + _tmp25 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 0] = -0.325*C2*(_tmp18 + _tmp19 + _tmp20) + (0.325)*S2*(_tmp14 + _tmp8*m2 + _tmp9*m3) - _tmp22 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + m1*(_tmp16*(cx1 + 0.325) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[..., 0])) + qdd[..., 0]*(Ia1 + Izz1)
+    out[..., 1] = Ia2*qdd[..., 1] - _tmp22 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 2] = Ia3*qdd[..., 2] + _tmp23*(m3 + m4) + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
+    out[..., 3] = Ia4*qdd[..., 3] + _tmp21 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -377,62 +373,45 @@ def mass_matrix(q, p):
     C4 = numpy.cos(q[..., 3])
     S4 = numpy.sin(q[..., 3])
     _tmp0 = (0.325)*C2
-    _tmp1 = _tmp0 + 0.275
-    _tmp2 = m2*(-_tmp1 - cx2)
-    _tmp3 = m3*(-_tmp1 - cx3)
-    _tmp4 = (0.325)*S2
-    _tmp5 = -_tmp1
-    _tmp6 = C4*_tmp4 + S4*_tmp5 + cy4
-    _tmp7 = S4*m4
-    _tmp8 = C4*_tmp5 - S4*_tmp4 - cx4
-    _tmp9 = C4*m4
-    _tmp10 = (0.275)*_tmp2
-    _tmp11 = (0.275)*_tmp3
-    _tmp12 = _tmp4 + cy2
-    _tmp13 = _tmp12*m2
-    _tmp14 = _tmp4 + cy3
-    _tmp15 = _tmp14*m3
-    _tmp16 = m1*(cx1 + 0.325)
-    _tmp17 = _tmp2*cx2
-    _tmp18 = _tmp3*cx3
-    _tmp19 = (0.275)*C4
-    _tmp20 = _tmp19*m4
-    _tmp21 = _tmp20*_tmp8
-    _tmp22 = (0.275)*S4
-    _tmp23 = _tmp22*m4
-    _tmp24 = _tmp23*_tmp6
-    _tmp25 = cy4*m4
-    _tmp26 = _tmp25*_tmp6
-    _tmp27 = cx4*m4
-    _tmp28 = _tmp27*_tmp8
-    _tmp29 = Izz4 + _tmp26 - _tmp28
-    _tmp30 = -Izz2 - Izz3 - Izz4
-    _tmp31 = -_tmp10 - _tmp11 + _tmp12*cy2*m2 + _tmp14*cy3*m3 - _tmp17 - _tmp18 - _tmp21 - _tmp24 + _tmp26 - _tmp28 - _tmp30
-    _tmp32 = -_tmp29
-    _tmp33 = m2*(-cx2 - 0.275)
-    _tmp34 = m3*(-cx3 - 0.275)
-    _tmp35 = -_tmp19 - cx4
-    _tmp36 = _tmp27*_tmp35
-    _tmp37 = -_tmp22 + cy4
-    _tmp38 = _tmp25*_tmp37
-    _tmp39 = -Izz4 + _tmp36 - _tmp38
+    _tmp1 = cx2 + 0.275
+    _tmp2 = m2*(-_tmp0 - _tmp1)
+    _tmp3 = cx3 + 0.275
+    _tmp4 = m3*(-_tmp0 - _tmp3)
+    _tmp5 = C4*cx4 - S4*cy4
+    _tmp6 = _tmp5 + 0.275
+    _tmp7 = m4*(-_tmp0 - _tmp6)
+    _tmp8 = (0.325)*S2
+    _tmp9 = m2*(_tmp8 + cy2)
+    _tmp10 = m3*(_tmp8 + cy3)
+    _tmp11 = C4*cy4 + S4*cx4
+    _tmp12 = m4*(_tmp11 + _tmp8)
+    _tmp13 = m1*(cx1 + 0.325)
+    _tmp14 = Izz4 + _tmp11*_tmp12 - _tmp5*_tmp7
+    _tmp15 = Izz2 + Izz3
+    _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-cx2 - 0.275) + _tmp4*(-cx3 - 0.275) - 0.275*_tmp7 + _tmp9*cy2
+    _tmp17 = -_tmp14
+    _tmp18 = -_tmp1*m2
+    _tmp19 = -_tmp3*m3
+    _tmp20 = -_tmp6*m4
+    _tmp21 = Izz4 + (_tmp11*_tmp11)*m4 - _tmp20*_tmp5
+    _tmp22 = -_tmp21
     out = numpy.empty(batch + (4, 4))
-    out[..., 0, 0] = Ia1 + Izz1 + Izz2 + Izz3 - _tmp0*(_tmp2 + _tmp3 + _tmp6*_tmp7 + _tmp8*_tmp9) - _tmp10 - _tmp11 + _tmp13*cy2 + _tmp15*cy3 + _tmp16*(cx1 + 0.325) - _tmp17 - _tmp18 - _tmp21 - _tmp24 + _tmp29 + _tmp4*(_tmp13 + _tmp15 + _tmp6*_tmp9 - _tmp7*_tmp8) + (cy1*cy1)*m1
-    out[..., 0, 1] = _tmp31
+    out[..., 0, 0] = Ia1 + Izz1 - _tmp0*(_tmp2 + _tmp4 + _tmp7) + _tmp13*(cx1 + 0.325) + _tmp16 + _tmp8*(_tmp10 + _tmp12 + _tmp9) + (cy1*cy1)*m1
+    out[..., 0, 1] = _tmp16
     out[..., 0, 2] = 0
-    out[..., 0, 3] = _tmp32
-    out[..., 1, 0] = _tmp31
-    out[..., 1, 1] = Ia2 - _tmp20*_tmp35 - _tmp23*_tmp37 - _tmp30 + _tmp33*(-cx2 - 0.275) + _tmp34*(-cx3 - 0.275) - _tmp36 + _tmp38 + (cy2*cy2)*m2 + (cy3*cy3)*m3
+    out[..., 0, 3] = _tmp17
+    out[..., 1, 0] = _tmp16
+    out[..., 1, 1] = Ia2 + _tmp15 + _tmp18*(-cx2 - 0.275) + _tmp19*(-cx3 - 0.275) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3
     out[..., 1, 2] = 0
-    out[..., 1, 3] = _tmp39
+    out[..., 1, 3] = _tmp22
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = Ia3 + m3 + m4
     out[..., 2, 3] = 0
-    out[..., 3, 0] = _tmp32
-    out[..., 3, 1] = _tmp39
+    out[..., 3, 0] = _tmp17
+    out[..., 3, 1] = _tmp22
     out[..., 3, 2] = 0
-    out[..., 3, 3] = Ia4 + Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 3, 3] = Ia4 + Izz4 + m4*((_tmp11*_tmp11) + (_tmp5*_tmp5))
     return out
 
 
@@ -475,24 +454,21 @@ def nonlinear_effects(q, qd, p):
     _tmp5 = C2*_tmp4 + _tmp1*(-0.275*qd[..., 0] - 0.275*qd[..., 1])
     _tmp6 = -_tmp2*cx2 - _tmp5
     _tmp7 = -_tmp2*cx3 - _tmp5
-    _tmp8 = S2*_tmp4
+    _tmp8 = C4*cx4 - S4*cy4
     _tmp9 = ((-_tmp0 + qd[..., 3])*(-_tmp0 + qd[..., 3]))
-    _tmp10 = -_tmp5
-    _tmp11 = C4*_tmp10 - S4*_tmp8 - _tmp9*cx4
-    _tmp12 = C4*m4
-    _tmp13 = -C4*_tmp8 - S4*_tmp10 - _tmp9*cy4
-    _tmp14 = S4*m4
-    _tmp15 = m2*(-_tmp2*cy2 - _tmp8)
-    _tmp16 = m3*(-_tmp2*cy3 - _tmp8)
-    _tmp17 = _tmp11*_tmp14
-    _tmp18 = _tmp12*_tmp13
-    _tmp21 = m4*(-_tmp11*cy4 + _tmp13*cx4)
-    _tmp22 = _tmp15*(cx2 + 0.275) + _tmp16*(cx3 + 0.275) + (0.275)*_tmp17 + (0.275)*_tmp18 + _tmp21 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp10 = m4*(-_tmp5 - _tmp8*_tmp9)
+    _tmp11 = S2*_tmp4
+    _tmp12 = m2*(-_tmp11 - _tmp2*cy2)
+    _tmp13 = m3*(-_tmp11 - _tmp2*cy3)
+    _tmp14 = C4*cy4 + S4*cx4
+    _tmp15 = m4*(-_tmp11 - _tmp14*_tmp9)
+    _tmp18 = -_tmp10*_tmp14 + _tmp15*_tmp8
+    _tmp19 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp18 - _tmp6*cy2*m2 - _tmp7*cy3*m3
     out = numpy.empty(batch + (4,))
-    out[..., 0] = -0.325*C2*(_tmp15 + _tmp16 + _tmp17 + _tmp18) + (0.325)*S2*(_tmp11*_tmp12 - _tmp13*_tmp14 + _tmp6*m2 + _tmp7*m3) - _tmp22 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0]
-    out[..., 1] = -_tmp22 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 0] = -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp19 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0]
+    out[..., 1] = -_tmp19 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
     out[..., 2] = fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + g*(-m3 - m4)
-    out[..., 3] = _tmp21 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 3] = _tmp18 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -518,7 +494,7 @@ def gravity(q, p):
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 26) 26 grouped parameters
+    returns beta: (..., 29) 29 grouped parameters
     """
     batch = ()
     P = _parameters(p)
@@ -551,37 +527,45 @@ def base_parameters(p):
     fv4 = P[50]
     fc4 = P[51]
     Ia4 = P[52]
-    _tmp0 = cy2*m2 + cy3*m3
-    _tmp1 = (0.275)*m2
-    _tmp2 = (0.275)*m3
-    _tmp3 = cx2*m2 + cx3*m3
-    out = numpy.empty(batch + (26,))
+    _tmp0 = cy2*m2
+    _tmp1 = cy3*m3
+    _tmp2 = _tmp0 + _tmp1
+    _tmp3 = (0.275)*m2
+    _tmp4 = (0.275)*m3
+    _tmp5 = cx2*m2
+    _tmp6 = cx3*m3
+    _tmp7 = _tmp5 + _tmp6
+    _tmp8 = m3 + m4
+    out = numpy.empty(batch + (29,))
     out[..., 0] = Ia1 + Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625)
-    out[..., 1] = (0.275)*_tmp0
-    out[..., 2] = _tmp0
-    out[..., 3] = -Izz2 - Izz3 - _tmp1*cx2 - _tmp2*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3))
-    out[..., 4] = -_tmp1 - _tmp2 - _tmp3
-    out[..., 5] = -_tmp0
-    out[..., 6] = _tmp3
-    out[..., 7] = m2 + m3
-    out[..., 8] = -_tmp3
-    out[..., 9] = m3 + m4
-    out[..., 10] = Ia2
-    out[..., 11] = Ia3
-    out[..., 12] = Ia4
-    out[..., 13] = cx4*m4
-    out[..., 14] = cy4*m4
-    out[..., 15] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
-    out[..., 16] = fc1
-    out[..., 17] = fc2
-    out[..., 18] = fc3
-    out[..., 19] = fc4
-    out[..., 20] = fv1
-    out[..., 21] = fv2
-    out[..., 22] = fv3
-    out[..., 23] = fv4
-    out[..., 24] = g
-    out[..., 25] = m4
+    out[..., 1] = (0.275)*_tmp2
+    out[..., 2] = -Izz2 - Izz3 - _tmp3*cx2 - _tmp4*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3))
+    out[..., 3] = -_tmp3
+    out[..., 4] = -_tmp4
+    out[..., 5] = -0.275*m4
+    out[..., 6] = -_tmp2
+    out[..., 7] = _tmp7
+    out[..., 8] = _tmp8 + m2
+    out[..., 9] = -_tmp7
+    out[..., 10] = Ia3 + _tmp8
+    out[..., 11] = -_tmp8*g
+    out[..., 12] = Ia2
+    out[..., 13] = Ia4
+    out[..., 14] = _tmp5
+    out[..., 15] = _tmp6
+    out[..., 16] = cx4*m4
+    out[..., 17] = _tmp0
+    out[..., 18] = _tmp1
+    out[..., 19] = cy4*m4
+    out[..., 20] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 21] = fc1
+    out[..., 22] = fc2
+    out[..., 23] = fc3
+    out[..., 24] = fc4
+    out[..., 25] = fv1
+    out[..., 26] = fv2
+    out[..., 27] = fv3
+    out[..., 28] = fv4
     return out
 
 
@@ -591,7 +575,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 4) joint velocities (rad/s, m/s)
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
-    beta: (26,) grouped parameters from base_parameters(p)
+    beta: (29,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
     (q, qd, qdd,), batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
@@ -622,6 +606,9 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta23 = P[23]
     beta24 = P[24]
     beta25 = P[25]
+    beta26 = P[26]
+    beta27 = P[27]
+    beta28 = P[28]
     C2 = numpy.cos(q[..., 1])
     S2 = numpy.sin(q[..., 1])
     C4 = numpy.cos(q[..., 3])
@@ -631,28 +618,24 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     _tmp2 = qd[..., 0] + qd[..., 1]
     _tmp3 = -_tmp2
     _tmp4 = (_tmp3*_tmp3)
-    _tmp5 = (qd[..., 0]*qd[..., 0])
-    _tmp6 = (0.325)*S2
-    _tmp7 = (0.325)*C2
-    _tmp8 = -_tmp5*_tmp6 + qdd[..., 0]*(-_tmp7 - 0.275) - 0.275*qdd[..., 1]
-    _tmp9 = -_tmp0 + qdd[..., 3]
-    _tmp10 = ((-_tmp2 + qd[..., 3])*(-_tmp2 + qd[..., 3]))
-    _tmp11 = (0.325)*S2*qdd[..., 0] - _tmp3*(-0.275*qd[..., 0] - 0.275*qd[..., 1]) - _tmp5*_tmp7
-    _tmp12 = C4*_tmp8 - S4*_tmp11
-    _tmp13 = -_tmp10*beta14 + _tmp12*beta25 + _tmp9*beta13
-    _tmp14 = C4*_tmp13
-    _tmp15 = C4*_tmp11 + S4*_tmp8
-    _tmp16 = -_tmp10*beta13 + _tmp15*beta25 - _tmp9*beta14
-    _tmp17 = S4*_tmp16
-    _tmp18 = _tmp15*beta14
-    _tmp19 = _tmp12*beta13
-    _tmp20 = _tmp9*beta15
-    _tmp21 = _tmp1*beta3 + _tmp11*beta2 - 0.275*_tmp14 - 0.275*_tmp17 + _tmp18 - _tmp19 - _tmp20 + _tmp4*beta1 + _tmp8*beta4
+    _tmp5 = C4*beta16
+    _tmp6 = S4*beta19
+    _tmp7 = _tmp5 - _tmp6
+    _tmp8 = -_tmp0 + qdd[..., 3]
+    _tmp9 = (qd[..., 0]*qd[..., 0])
+    _tmp10 = (0.325)*S2
+    _tmp11 = (0.325)*C2
+    _tmp12 = -_tmp10*_tmp9 + qdd[..., 0]*(-_tmp11 - 0.275) - 0.275*qdd[..., 1]
+    _tmp13 = C4*beta19 + S4*beta16
+    _tmp14 = ((-_tmp2 + qd[..., 3])*(-_tmp2 + qd[..., 3]))
+    _tmp15 = _tmp13*_tmp14
+    _tmp16 = (0.325)*S2*qdd[..., 0] - _tmp11*_tmp9 - _tmp3*(-0.275*qd[..., 0] - 0.275*qd[..., 1])
+    _tmp17 = _tmp1*beta2 + _tmp12*(-_tmp5 + _tmp6 - beta14 - beta15 + beta3 + beta4 + beta5) + (0.275)*_tmp15 + _tmp16*(_tmp13 + beta17 + beta18) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta19 - 0.275*_tmp5 - beta20)
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp21 + _tmp6*(C4*_tmp16 - S4*_tmp13 + _tmp1*beta5 + _tmp11*beta7 + _tmp4*beta8) - _tmp7*(_tmp1*beta6 + _tmp14 + _tmp17 + _tmp4*beta5 + _tmp8*beta7) + beta0*qdd[..., 0] + beta16*numpy.sign(qd[..., 0]) + beta20*qd[..., 0]
-    out[..., 1] = _tmp21 + beta10*qdd[..., 1] + beta17*numpy.sign(qd[..., 1]) + beta21*qd[..., 1]
-    out[..., 2] = beta11*qdd[..., 2] + beta18*numpy.sign(qd[..., 2]) + beta22*qd[..., 2] + beta9*(-beta24 + qdd[..., 2])
-    out[..., 3] = -_tmp18 + _tmp19 + _tmp20 + beta12*qdd[..., 3] + beta19*numpy.sign(qd[..., 3]) + beta23*qd[..., 3]
+    out[..., 0] = _tmp10*(_tmp1*beta6 - _tmp13*_tmp8 - _tmp14*_tmp7 + _tmp16*beta8 + _tmp4*beta9) - _tmp11*(_tmp1*beta7 + _tmp12*beta8 - _tmp15 + _tmp4*beta6 + _tmp7*_tmp8) + _tmp17 + beta0*qdd[..., 0] + beta21*numpy.sign(qd[..., 0]) + beta25*qd[..., 0]
+    out[..., 1] = _tmp17 + beta12*qdd[..., 1] + beta22*numpy.sign(qd[..., 1]) + beta26*qd[..., 1]
+    out[..., 2] = beta10*qdd[..., 2] + beta11 + beta23*numpy.sign(qd[..., 2]) + beta27*qd[..., 2]
+    out[..., 3] = _tmp12*_tmp7 - _tmp13*_tmp16 + _tmp8*beta20 + beta13*qdd[..., 3] + beta24*numpy.sign(qd[..., 3]) + beta28*qd[..., 3]
     return out
 
 

@@ -72,7 +72,7 @@ PARAM_NAMES = (
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
-NB = 26  # length of the grouped parameter vector beta
+NB = 28  # length of the grouped parameter vector beta
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
@@ -391,23 +391,24 @@ def inverse_dynamics(q, qd, qdd, p):
     _tmp7 = m2*(_tmp0*cx2 - _tmp2*cy2 + _tmp6)
     _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6)
     _tmp9 = _tmp0 + qdd[..., 3]
-    _tmp10 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
-    _tmp11 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2
-    _tmp12 = m4*(C4*_tmp6 + S4*_tmp11 - _tmp10*cy4 + _tmp9*cx4)
-    _tmp13 = C4*_tmp11 - S4*_tmp6 + _tmp10*cx4 + _tmp9*cy4
-    _tmp14 = _tmp13*m4
-    _tmp15 = C4*_tmp12 - S4*_tmp14 + _tmp8
-    _tmp16 = m2*(_tmp0*cy2 + _tmp11 + _tmp2*cx2)
-    _tmp17 = m3*(_tmp0*cy3 + _tmp11 + _tmp2*cx3)
-    _tmp18 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[..., 0])
-    _tmp19 = Izz4*_tmp9 + _tmp12*cx4 + _tmp14*cy4
-    _tmp20 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp19 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7)
-    _tmp21 = g - qdd[..., 2]
+    _tmp10 = C4*cx4 - S4*cy4
+    _tmp11 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
+    _tmp12 = C4*cy4 + S4*cx4
+    _tmp13 = m4*(_tmp10*_tmp9 - _tmp11*_tmp12 + _tmp6)
+    _tmp14 = _tmp13 + _tmp8
+    _tmp15 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2
+    _tmp16 = m2*(_tmp0*cy2 + _tmp15 + _tmp2*cx2)
+    _tmp17 = m3*(_tmp0*cy3 + _tmp15 + _tmp2*cx3)
+    _tmp18 = m4*(_tmp10*_tmp11 + _tmp12*_tmp9 + _tmp15)
+    _tmp19 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[..., 0])
+    _tmp20 = Izz4*_tmp9 + _tmp10*_tmp13 + _tmp12*_tmp18
+    _tmp21 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp20 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp14 + _tmp7)
+    _tmp22 = g - qdd[..., 2]
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp18*cx1 + _tmp20 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[..., 0]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp15 + _tmp7) - S2*(C4*_tmp13*m4 + S4*_tmp12 + _tmp16 + _tmp17) + _tmp18) + qdd[..., 0]*(Ia1 + Izz1)
-    out[..., 1] = Ia2*qdd[..., 1] + _tmp20 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
-    out[..., 2] = Ia3*qdd[..., 2] + _tmp21*(-m3 - m4) + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
-    out[..., 3] = Ia4*qdd[..., 3] + _tmp19 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 0] = _tmp19*cx1 + _tmp21 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[..., 0]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp14 + _tmp7) - S2*(_tmp16 + _tmp17 + _tmp18) + _tmp19) + qdd[..., 0]*(Ia1 + Izz1)
+    out[..., 1] = Ia2*qdd[..., 1] + _tmp21 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 2] = Ia3*qdd[..., 2] + _tmp22*(-m3 - m4) + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
+    out[..., 3] = Ia4*qdd[..., 3] + _tmp20 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -445,36 +446,36 @@ def mass_matrix(q, p):
     S2 = numpy.sin(q[..., 1])
     C4 = numpy.cos(q[..., 3])
     S4 = numpy.sin(q[..., 3])
-    _tmp0 = C2*l1 + l2
-    _tmp1 = m2*(_tmp0 + cx2)
-    _tmp2 = m3*(_tmp0 + cx3)
-    _tmp3 = S2*l1
-    _tmp4 = C4*_tmp0 - S4*_tmp3 + cx4
-    _tmp5 = C4*m4
-    _tmp6 = -cy4
-    _tmp7 = C4*_tmp3 + S4*_tmp0 + _tmp6
-    _tmp8 = S4*m4
-    _tmp9 = _tmp2 + _tmp4*_tmp5 + _tmp7*_tmp8
-    _tmp10 = m2*(_tmp3 - cy2)
-    _tmp11 = m3*(_tmp3 - cy3)
-    _tmp12 = m1*(cx1 + l1)
-    _tmp13 = cx4*m4
-    _tmp14 = cy4*m4
-    _tmp15 = Izz4 + _tmp13*_tmp4 - _tmp14*_tmp7
+    _tmp0 = C2*l1
+    _tmp1 = cx2 + l2
+    _tmp2 = m2*(_tmp0 + _tmp1)
+    _tmp3 = cx3 + l2
+    _tmp4 = m3*(_tmp0 + _tmp3)
+    _tmp5 = C4*cx4 - S4*cy4
+    _tmp6 = _tmp5 + l2
+    _tmp7 = m4*(_tmp0 + _tmp6)
+    _tmp8 = _tmp4 + _tmp7
+    _tmp9 = S2*l1
+    _tmp10 = m2*(_tmp9 - cy2)
+    _tmp11 = m3*(_tmp9 - cy3)
+    _tmp12 = C4*cy4 + S4*cx4
+    _tmp13 = m4*(_tmp12 - _tmp9)
+    _tmp14 = m1*(cx1 + l1)
+    _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7
     _tmp16 = Izz2 + Izz3
-    _tmp17 = _tmp1*cx2 - _tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx3 + l2*(_tmp1 + _tmp9)
-    _tmp18 = m3*(cx3 + l2)
-    _tmp19 = C4*l2 + cx4
-    _tmp20 = S4*l2 + _tmp6
-    _tmp21 = m2*(cx2 + l2)
-    _tmp22 = Izz4 + _tmp13*_tmp19 - _tmp14*_tmp20
+    _tmp17 = -_tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
+    _tmp18 = _tmp3*m3
+    _tmp19 = _tmp6*m4
+    _tmp20 = _tmp1*m2
+    _tmp21 = Izz4 + (_tmp12*_tmp12)*m4
+    _tmp22 = _tmp19*_tmp5 + _tmp21
     out = numpy.empty(batch + (4, 4))
-    out[..., 0, 0] = Ia1 + Izz1 + _tmp12*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp1 + _tmp9) + S2*(_tmp10 + _tmp11 - _tmp4*_tmp8 + _tmp5*_tmp7) + _tmp12)
+    out[..., 0, 0] = Ia1 + Izz1 + _tmp14*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp2 + _tmp8) + S2*(_tmp10 + _tmp11 - _tmp13) + _tmp14)
     out[..., 0, 1] = _tmp17
     out[..., 0, 2] = 0
     out[..., 0, 3] = _tmp15
     out[..., 1, 0] = _tmp17
-    out[..., 1, 1] = Ia2 + _tmp16 + _tmp18*cx3 + _tmp21*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19*_tmp5 + _tmp20*_tmp8 + _tmp21)
+    out[..., 1, 1] = Ia2 + _tmp16 + _tmp18*cx3 + _tmp20*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19 + _tmp20)
     out[..., 1, 2] = 0
     out[..., 1, 3] = _tmp22
     out[..., 2, 0] = 0
@@ -484,7 +485,7 @@ def mass_matrix(q, p):
     out[..., 3, 0] = _tmp15
     out[..., 3, 1] = _tmp22
     out[..., 3, 2] = 0
-    out[..., 3, 3] = Ia4 + Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 3, 3] = Ia4 + _tmp21 + (_tmp5*_tmp5)*m4
     return out
 
 
@@ -529,22 +530,21 @@ def nonlinear_effects(q, qd, p):
     _tmp5 = m2*(_tmp2 - _tmp4*cy2)
     _tmp6 = m3*(_tmp2 - _tmp4*cy3)
     _tmp7 = ((_tmp3 + qd[..., 3])*(_tmp3 + qd[..., 3]))
-    _tmp8 = C2*_tmp1 + _tmp4*l2
-    _tmp9 = -_tmp8
-    _tmp10 = C4*_tmp9 + S4*_tmp2 - _tmp7*cx4
-    _tmp11 = S4*m4
-    _tmp12 = C4*S2*_tmp0*l1 - S4*_tmp9 - _tmp7*cy4
-    _tmp13 = C4*m4
-    _tmp14 = _tmp10*_tmp11 + _tmp12*_tmp13 + _tmp6
-    _tmp15 = m2*(-_tmp4*cx2 - _tmp8)
-    _tmp16 = m3*(-_tmp4*cx3 - _tmp8)
-    _tmp19 = m4*(-_tmp10*cy4 + _tmp12*cx4)
-    _tmp20 = -_tmp15*cy2 - _tmp16*cy3 + _tmp19 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp14 + _tmp5)
+    _tmp8 = C4*cy4 + S4*cx4
+    _tmp9 = m4*(_tmp2 - _tmp7*_tmp8)
+    _tmp10 = _tmp6 + _tmp9
+    _tmp11 = C2*_tmp1 + _tmp4*l2
+    _tmp12 = m2*(-_tmp11 - _tmp4*cx2)
+    _tmp13 = m3*(-_tmp11 - _tmp4*cx3)
+    _tmp14 = C4*cx4 - S4*cy4
+    _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7)
+    _tmp18 = _tmp14*_tmp9 - _tmp15*_tmp8
+    _tmp19 = -_tmp12*cy2 - _tmp13*cy3 + _tmp18 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5)
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp20 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp14 + _tmp5) + S2*(_tmp10*_tmp13 - _tmp11*_tmp12 + _tmp15 + _tmp16))
-    out[..., 1] = _tmp20 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 0] = _tmp19 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15))
+    out[..., 1] = _tmp19 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
     out[..., 2] = fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + g*(-m3 - m4)
-    out[..., 3] = _tmp19 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 3] = _tmp18 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -570,7 +570,7 @@ def gravity(q, p):
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 26) 26 grouped parameters
+    returns beta: (..., 28) 28 grouped parameters
     """
     batch = ()
     P = _parameters(p)
@@ -605,34 +605,41 @@ def base_parameters(p):
     fv4 = P[53]
     fc4 = P[54]
     Ia4 = P[55]
-    _tmp0 = cx2*m2 + cx3*m3
-    out = numpy.empty(batch + (26,))
-    out[..., 0] = -cy2*m2 - cy3*m3
-    out[..., 1] = _tmp0
-    out[..., 2] = m2 + m3
-    out[..., 3] = -_tmp0
+    _tmp0 = cy2*m2
+    _tmp1 = cy3*m3
+    _tmp2 = cx2*m2
+    _tmp3 = cx3*m3
+    _tmp4 = _tmp2 + _tmp3
+    _tmp5 = m3 + m4
+    out = numpy.empty(batch + (28,))
+    out[..., 0] = -_tmp0 - _tmp1
+    out[..., 1] = _tmp4
+    out[..., 2] = _tmp5 + m2
+    out[..., 3] = -_tmp4
     out[..., 4] = m1*(2*cx1 + l1)
     out[..., 5] = Ia1 + Izz1 + m1*((cx1*cx1) + (cy1*cy1))
     out[..., 6] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
-    out[..., 7] = -m3 - m4
-    out[..., 8] = Ia2
-    out[..., 9] = Ia3
+    out[..., 7] = -_tmp5*g
+    out[..., 8] = Ia3 + _tmp5
+    out[..., 9] = Ia2
     out[..., 10] = Ia4
-    out[..., 11] = cx4*m4
-    out[..., 12] = cy4*m4
-    out[..., 13] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
-    out[..., 14] = fc1
-    out[..., 15] = fc2
-    out[..., 16] = fc3
-    out[..., 17] = fc4
-    out[..., 18] = fv1
-    out[..., 19] = fv2
-    out[..., 20] = fv3
-    out[..., 21] = fv4
-    out[..., 22] = g
-    out[..., 23] = l1
-    out[..., 24] = l2
-    out[..., 25] = m4
+    out[..., 11] = _tmp2
+    out[..., 12] = _tmp3
+    out[..., 13] = cx4*m4
+    out[..., 14] = _tmp0
+    out[..., 15] = _tmp1
+    out[..., 16] = cy4*m4
+    out[..., 17] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 18] = fc1
+    out[..., 19] = fc2
+    out[..., 20] = fc3
+    out[..., 21] = fc4
+    out[..., 22] = fv1
+    out[..., 23] = fv2
+    out[..., 24] = fv3
+    out[..., 25] = fv4
+    out[..., 26] = l1
+    out[..., 27] = l2
     return out
 
 
@@ -642,7 +649,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 4) joint velocities (rad/s, m/s)
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
-    beta: (26,) grouped parameters from base_parameters(p)
+    beta: (28,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
     (q, qd, qdd,), batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
@@ -673,6 +680,8 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta23 = P[23]
     beta24 = P[24]
     beta25 = P[25]
+    beta26 = P[26]
+    beta27 = P[27]
     C2 = numpy.cos(q[..., 1])
     S2 = numpy.sin(q[..., 1])
     C4 = numpy.cos(q[..., 3])
@@ -680,23 +689,21 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     _tmp0 = qdd[..., 0] + qdd[..., 1]
     _tmp1 = qd[..., 0] + qd[..., 1]
     _tmp2 = (_tmp1*_tmp1)
-    _tmp3 = (qd[..., 0]*qd[..., 0])
-    _tmp4 = _tmp0*beta24 + beta23*(C2*qdd[..., 0] + S2*_tmp3)
-    _tmp5 = _tmp0 + qdd[..., 3]
-    _tmp6 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
-    _tmp7 = -_tmp2*beta24 + beta23*(-C2*_tmp3 + S2*qdd[..., 0])
-    _tmp8 = C4*_tmp4 - S4*_tmp7
-    _tmp9 = _tmp5*beta11 - _tmp6*beta12 + _tmp8*beta25
-    _tmp10 = C4*_tmp7 + S4*_tmp4
-    _tmp11 = _tmp10*beta25 - _tmp5*beta12 - _tmp6*beta11
-    _tmp12 = C4*_tmp9 + S4*_tmp11 + _tmp0*beta1 + _tmp2*beta0 + _tmp4*beta2
-    _tmp13 = -_tmp10*beta12 + _tmp5*beta13 + _tmp8*beta11
-    _tmp14 = _tmp0*beta6 + _tmp12*beta24 + _tmp13 + _tmp4*beta1 + _tmp7*beta0
+    _tmp3 = _tmp0 + qdd[..., 3]
+    _tmp4 = C4*beta13 - S4*beta16
+    _tmp5 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
+    _tmp6 = C4*beta16 + S4*beta13
+    _tmp7 = (qd[..., 0]*qd[..., 0])
+    _tmp8 = _tmp0*beta27 + beta26*(C2*qdd[..., 0] + S2*_tmp7)
+    _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2
+    _tmp10 = -_tmp2*beta27 + beta26*(-C2*_tmp7 + S2*qdd[..., 0])
+    _tmp11 = _tmp3*beta17
+    _tmp12 = _tmp0*beta6 + _tmp10*(-_tmp6 - beta14 - beta15) + _tmp11 + _tmp8*(_tmp4 + beta11 + beta12) + _tmp9*beta27
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp14 + beta14*numpy.sign(qd[..., 0]) + beta18*qd[..., 0] + beta23*(C2*_tmp12 + S2*(C4*_tmp11 - S4*_tmp9 + _tmp0*beta0 + _tmp2*beta3 + _tmp7*beta2) + beta4*qdd[..., 0]) + beta5*qdd[..., 0]
-    out[..., 1] = _tmp14 + beta15*numpy.sign(qd[..., 1]) + beta19*qd[..., 1] + beta8*qdd[..., 1]
-    out[..., 2] = beta16*numpy.sign(qd[..., 2]) + beta20*qd[..., 2] + beta7*(beta22 - qdd[..., 2]) + beta9*qdd[..., 2]
-    out[..., 3] = _tmp13 + beta10*qdd[..., 3] + beta17*numpy.sign(qd[..., 3]) + beta21*qd[..., 3]
+    out[..., 0] = _tmp12 + beta18*numpy.sign(qd[..., 0]) + beta22*qd[..., 0] + beta26*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5) + beta4*qdd[..., 0]) + beta5*qdd[..., 0]
+    out[..., 1] = _tmp12 + beta19*numpy.sign(qd[..., 1]) + beta23*qd[..., 1] + beta9*qdd[..., 1]
+    out[..., 2] = beta20*numpy.sign(qd[..., 2]) + beta24*qd[..., 2] + beta7 + beta8*qdd[..., 2]
+    out[..., 3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta10*qdd[..., 3] + beta21*numpy.sign(qd[..., 3]) + beta25*qd[..., 3]
     return out
 
 
