@@ -159,37 +159,58 @@ def _most_shared_factor(terms):
     return max(shared, key=lambda f: (counts[f], sp.default_sort_key(f))) if shared else None
 
 
-def distribute_constants(expr, constants: set):
+def distribute_constants(expr, constants: set, eager: bool = False):
     """c (a + x) -> c a + c x where c and a depend on `constants` only: exposes the product c a,
-    a constant, to `hoist_constants` (and x's coefficient to merging with others)."""
+    a constant, to `hoist_constants` (and x's coefficient to merging with others). `eager` also
+    distributes c over sums whose terms merely have a constant factor (c (b y + z) -> c b y + c z),
+    so that c b becomes one constant; `factor_common` then takes c out of the rest again."""
     if expr.is_Atom:
         return expr
-    expr = expr.func(*[distribute_constants(a, constants) for a in expr.args])
+    expr = expr.func(*[distribute_constants(a, constants, eager) for a in expr.args])
+
+    def exposes(term):
+        return term.free_symbols <= constants or eager and any(f.free_symbols <= constants
+                                                               for f in sp.Mul.make_args(term))
+
     if expr.is_Mul and any(f.free_symbols <= constants for f in expr.args):
         for factor in expr.args:
-            if factor.is_Add and any(t.free_symbols <= constants for t in factor.args):
+            if factor.is_Add and any(exposes(t) for t in factor.args):
                 rest = sp.Mul(*[f for f in expr.args if f is not factor])
                 return sp.Add(*[rest * t for t in factor.args])
     return expr
 
 
 def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
-    """Replace every maximal non-atomic subexpression that depends on `constants` only by a new
-    symbol beta0, beta1, ... (in order of first appearance); returns (new exprs, [(symbol, expr)]).
-    Parameter-only subexpressions can then be computed once per parameter set instead of per call."""
+    """Replace every subexpression that depends on `constants` only by a new symbol beta0, beta1, ...
+    (in order of first appearance), including the constant part of a sum or product with other
+    terms (c1 c2 x -> beta0 x); returns (new exprs, [(symbol, expr)]). Parameter-only
+    subexpressions can then be computed once per parameter set instead of per call."""
     table, seen = {}, {}
+
+    def hoisted(e):
+        if e not in table:
+            table[e] = sp.Symbol(f"{prefix}{len(table)}", real=True)
+        return table[e]
+
+    def constant(e):
+        return bool(e.free_symbols) and e.free_symbols <= constants
 
     def visit(e):
         if e in seen:  # raw recursion trees share their subtrees: visit each once
             return seen[e]
         if e.is_Atom or (e.could_extract_minus_sign() and (-e).is_Atom):
             out = e
-        elif e.free_symbols and e.free_symbols <= constants:
-            if e not in table:
-                table[e] = sp.Symbol(f"{prefix}{len(table)}", real=True)
-            out = table[e]
+        elif constant(e):
+            out = hoisted(e)
         else:
-            out = e.func(*[visit(a) for a in e.args])
+            args = [visit(a) for a in e.args]
+            fixed = [a for a in e.args if constant(a)]
+            if (e.is_Add or e.is_Mul) and len(fixed) >= 2:
+                # the constant part of a sum or product with other terms: one hoisted constant
+                part = e.func(*fixed)
+                out = e.func(hoisted(part), *[visit(a) for a in e.args if not constant(a)])
+            else:
+                out = e.func(*args)
         seen[e] = out
         return out
 

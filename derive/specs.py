@@ -211,8 +211,8 @@ def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) ->
     tau, first = hoist_constants(tau, constants, prefix="_g")
     temporaries, reduced = sp.cse(tau, symbols=sp.numbered_symbols("_tmp"), order="canonical")
     grouped = constants | {g for g, _ in first}
-    exprs = [factor_common(distribute_constants(e, grouped)) for e in [e for _, e in temporaries] + list(reduced)]
-    exprs, second = hoist_constants(exprs, grouped, prefix="_h")
+    exprs, second = min((_factored(temporaries, reduced, grouped, eager) for eager in (False, True)),
+                        key=lambda c: _cost_of_exprs(robot, c[0], len(temporaries)))
     groups = dict(first + second)
     used = set().union(*(e.free_symbols for e in exprs))
     kept = [g for g in groups if g in used] + sorted(used & constants, key=lambda p: p.name)
@@ -230,6 +230,23 @@ def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) ->
                         "parameter set.", (), (Output("beta", sp.Matrix(values), f"{len(beta)} grouped parameters"),))
     per_call_program = _program(per_call, robot, [(t, e) for (t, _), e in zip(temporaries, exprs[:n])], exprs[n:])
     return cse_program(once, robot), per_call_program
+
+
+def _factored(temporaries, reduced, grouped, eager) -> tuple:
+    # after CSE: distribute constants, pull common factors out, hoist what depends on parameters only;
+    # eagerly distributed products of constants are hoisted before factoring, which would undo them
+    exprs = [distribute_constants(e, grouped, eager) for e in [e for _, e in temporaries] + list(reduced)]
+    early = []
+    if eager:
+        exprs, early = hoist_constants(exprs, grouped, prefix="_e")
+        grouped = grouped | {s for s, _ in early}
+    exprs, late = hoist_constants([factor_common(e) for e in exprs], grouped, prefix="_h")
+    return exprs, early + late
+
+
+def _cost_of_exprs(robot, exprs, n) -> tuple:
+    spec = FunctionSpec("cost", "", (), (Output("x", sp.Matrix(exprs[n:]), ""),))
+    return _cost(_program(spec, robot, [(sp.Symbol(f"_tmp{k}"), e) for k, e in enumerate(exprs[:n])], exprs[n:]))
 
 
 def _in_parameters(symbol, groups: dict, definitions: dict):

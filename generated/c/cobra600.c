@@ -275,7 +275,7 @@ void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau
     tau_g[3] = 0.0;
 }
 
-void cobra600_base_parameters(const double p[COBRA600_NP], double beta[29])
+void cobra600_base_parameters(const double p[COBRA600_NP], double beta[24])
 {
     const double g = p[COBRA600_P_G];
     const double m1 = p[COBRA600_P_M1];
@@ -306,44 +306,35 @@ void cobra600_base_parameters(const double p[COBRA600_NP], double beta[29])
     const double fv4 = p[COBRA600_P_FV4];
     const double fc4 = p[COBRA600_P_FC4];
     const double Ia4 = p[COBRA600_P_IA4];
-    const double _tmp0 = cy2*m2;
-    const double _tmp1 = cy3*m3;
-    const double _tmp2 = _tmp0 + _tmp1;
-    const double _tmp3 = (0.275)*m2;
-    const double _tmp4 = (0.275)*m3;
-    const double _tmp5 = cx2*m2;
-    const double _tmp6 = cx3*m3;
-    const double _tmp7 = _tmp5 + _tmp6;
-    const double _tmp8 = m3 + m4;
+    const double _tmp0 = cy2*m2 + cy3*m3;
+    const double _tmp1 = (0.275)*m2;
+    const double _tmp2 = (0.275)*m3;
+    const double _tmp3 = cx2*m2 + cx3*m3;
+    const double _tmp4 = m3 + m4;
     beta[0] = Ia1 + Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625);
-    beta[1] = (0.275)*_tmp2;
-    beta[2] = -Izz2 - Izz3 - _tmp3*cx2 - _tmp4*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3));
-    beta[3] = -_tmp3;
-    beta[4] = -_tmp4;
-    beta[5] = -0.275*m4;
-    beta[6] = -_tmp2;
-    beta[7] = _tmp7;
-    beta[8] = _tmp8 + m2;
-    beta[9] = -_tmp7;
-    beta[10] = Ia3 + _tmp8;
-    beta[11] = -_tmp8*g;
-    beta[12] = Ia2;
-    beta[13] = Ia4;
-    beta[14] = _tmp5;
-    beta[15] = _tmp6;
-    beta[16] = cx4*m4;
-    beta[17] = _tmp0;
-    beta[18] = _tmp1;
-    beta[19] = cy4*m4;
-    beta[20] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
-    beta[21] = fc1;
-    beta[22] = fc2;
-    beta[23] = fc3;
-    beta[24] = fc4;
-    beta[25] = fv1;
-    beta[26] = fv2;
-    beta[27] = fv3;
-    beta[28] = fv4;
+    beta[1] = (0.275)*_tmp0;
+    beta[2] = -Izz2 - Izz3 - _tmp1*cx2 - _tmp2*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3));
+    beta[3] = -_tmp1 - _tmp2 - _tmp3 - 0.275*m4;
+    beta[4] = _tmp0;
+    beta[5] = -_tmp0;
+    beta[6] = _tmp3;
+    beta[7] = _tmp4 + m2;
+    beta[8] = -_tmp3;
+    beta[9] = Ia3 + _tmp4;
+    beta[10] = -_tmp4*g;
+    beta[11] = Ia2;
+    beta[12] = Ia4;
+    beta[13] = cx4*m4;
+    beta[14] = cy4*m4;
+    beta[15] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    beta[16] = fc1;
+    beta[17] = fc2;
+    beta[18] = fc3;
+    beta[19] = fc4;
+    beta[20] = fv1;
+    beta[21] = fv2;
+    beta[22] = fv3;
+    beta[23] = fv4;
 }
 
 void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
@@ -372,11 +363,6 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
     const double beta21 = beta[21];
     const double beta22 = beta[22];
     const double beta23 = beta[23];
-    const double beta24 = beta[24];
-    const double beta25 = beta[25];
-    const double beta26 = beta[26];
-    const double beta27 = beta[27];
-    const double beta28 = beta[28];
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
     const double C4 = cos(q[3]);
@@ -386,23 +372,23 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
     const double _tmp2 = qd[0] + qd[1];
     const double _tmp3 = -_tmp2;
     const double _tmp4 = (_tmp3*_tmp3);
-    const double _tmp5 = C4*beta16;
-    const double _tmp6 = S4*beta19;
+    const double _tmp5 = C4*beta13;
+    const double _tmp6 = S4*beta14;
     const double _tmp7 = _tmp5 - _tmp6;
     const double _tmp8 = -_tmp0 + qdd[3];
     const double _tmp9 = (qd[0]*qd[0]);
     const double _tmp10 = (0.325)*S2;
     const double _tmp11 = (0.325)*C2;
     const double _tmp12 = -_tmp10*_tmp9 + qdd[0]*(-_tmp11 - 0.275) - 0.275*qdd[1];
-    const double _tmp13 = C4*beta19 + S4*beta16;
+    const double _tmp13 = C4*beta14 + S4*beta13;
     const double _tmp14 = ((-_tmp2 + qd[3])*(-_tmp2 + qd[3]));
     const double _tmp15 = _tmp13*_tmp14;
     const double _tmp16 = (0.325)*S2*qdd[0] - _tmp11*_tmp9 - _tmp3*(-0.275*qd[0] - 0.275*qd[1]);
-    const double _tmp17 = _tmp1*beta2 + _tmp12*(-_tmp5 + _tmp6 - beta14 - beta15 + beta3 + beta4 + beta5) + (0.275)*_tmp15 + _tmp16*(_tmp13 + beta17 + beta18) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta19 - 0.275*_tmp5 - beta20);
-    tau[0] = _tmp10*(_tmp1*beta6 - _tmp13*_tmp8 - _tmp14*_tmp7 + _tmp16*beta8 + _tmp4*beta9) - _tmp11*(_tmp1*beta7 + _tmp12*beta8 - _tmp15 + _tmp4*beta6 + _tmp7*_tmp8) + _tmp17 + beta0*qdd[0] + beta21*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta25*qd[0];
-    tau[1] = _tmp17 + beta12*qdd[1] + beta22*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta26*qd[1];
-    tau[2] = beta10*qdd[2] + beta11 + beta23*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta27*qd[2];
-    tau[3] = _tmp12*_tmp7 - _tmp13*_tmp16 + _tmp8*beta20 + beta13*qdd[3] + beta24*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta28*qd[3];
+    const double _tmp17 = _tmp1*beta2 + _tmp12*(-_tmp5 + _tmp6 + beta3) + (0.275)*_tmp15 + _tmp16*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta14 - 0.275*_tmp5 - beta15);
+    tau[0] = _tmp10*(_tmp1*beta5 - _tmp13*_tmp8 - _tmp14*_tmp7 + _tmp16*beta7 + _tmp4*beta8) - _tmp11*(_tmp1*beta6 + _tmp12*beta7 - _tmp15 + _tmp4*beta5 + _tmp7*_tmp8) + _tmp17 + beta0*qdd[0] + beta16*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta20*qd[0];
+    tau[1] = _tmp17 + beta11*qdd[1] + beta17*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta21*qd[1];
+    tau[2] = beta10 + beta18*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta22*qd[2] + beta9*qdd[2];
+    tau[3] = _tmp12*_tmp7 - _tmp13*_tmp16 + _tmp8*beta15 + beta12*qdd[3] + beta19*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta23*qd[3];
 }
 
 void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])

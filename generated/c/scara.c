@@ -282,7 +282,7 @@ void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
     tau_g[3] = 0.0;
 }
 
-void scara_base_parameters(const double p[SCARA_NP], double beta[28])
+void scara_base_parameters(const double p[SCARA_NP], double beta[23])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -315,40 +315,31 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[28])
     const double fv4 = p[SCARA_P_FV4];
     const double fc4 = p[SCARA_P_FC4];
     const double Ia4 = p[SCARA_P_IA4];
-    const double _tmp0 = cy2*m2;
-    const double _tmp1 = cy3*m3;
-    const double _tmp2 = cx2*m2;
-    const double _tmp3 = cx3*m3;
-    const double _tmp4 = _tmp2 + _tmp3;
-    const double _tmp5 = m3 + m4;
-    beta[0] = -_tmp0 - _tmp1;
-    beta[1] = _tmp4;
-    beta[2] = _tmp5 + m2;
-    beta[3] = -_tmp4;
-    beta[4] = m1*(2.0*cx1 + l1);
-    beta[5] = Ia1 + Izz1 + m1*((cx1*cx1) + (cy1*cy1));
-    beta[6] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
-    beta[7] = -_tmp5*g;
-    beta[8] = Ia3 + _tmp5;
-    beta[9] = Ia2;
-    beta[10] = Ia4;
-    beta[11] = _tmp2;
-    beta[12] = _tmp3;
-    beta[13] = cx4*m4;
-    beta[14] = _tmp0;
-    beta[15] = _tmp1;
-    beta[16] = cy4*m4;
-    beta[17] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
-    beta[18] = fc1;
-    beta[19] = fc2;
-    beta[20] = fc3;
-    beta[21] = fc4;
-    beta[22] = fv1;
-    beta[23] = fv2;
-    beta[24] = fv3;
-    beta[25] = fv4;
-    beta[26] = l1;
-    beta[27] = l2;
+    const double _tmp0 = cx2*m2 + cx3*m3;
+    const double _tmp1 = m3 + m4;
+    beta[0] = -cy2*m2 - cy3*m3;
+    beta[1] = _tmp0;
+    beta[2] = _tmp1 + m2;
+    beta[3] = -_tmp0;
+    beta[4] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
+    beta[5] = -_tmp1*g;
+    beta[6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1));
+    beta[7] = Ia3 + _tmp1;
+    beta[8] = Ia2;
+    beta[9] = Ia4;
+    beta[10] = cx4*m4;
+    beta[11] = cy4*m4;
+    beta[12] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    beta[13] = fc1;
+    beta[14] = fc2;
+    beta[15] = fc3;
+    beta[16] = fc4;
+    beta[17] = fv1;
+    beta[18] = fv2;
+    beta[19] = fv3;
+    beta[20] = fv4;
+    beta[21] = l1;
+    beta[22] = l2;
 }
 
 void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
@@ -376,11 +367,6 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double beta20 = beta[20];
     const double beta21 = beta[21];
     const double beta22 = beta[22];
-    const double beta23 = beta[23];
-    const double beta24 = beta[24];
-    const double beta25 = beta[25];
-    const double beta26 = beta[26];
-    const double beta27 = beta[27];
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
     const double C4 = cos(q[3]);
@@ -389,19 +375,19 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double _tmp1 = qd[0] + qd[1];
     const double _tmp2 = (_tmp1*_tmp1);
     const double _tmp3 = _tmp0 + qdd[3];
-    const double _tmp4 = C4*beta13 - S4*beta16;
+    const double _tmp4 = C4*beta10 - S4*beta11;
     const double _tmp5 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const double _tmp6 = C4*beta16 + S4*beta13;
+    const double _tmp6 = C4*beta11 + S4*beta10;
     const double _tmp7 = (qd[0]*qd[0]);
-    const double _tmp8 = _tmp0*beta27 + beta26*(C2*qdd[0] + S2*_tmp7);
+    const double _tmp8 = _tmp0*beta22 + beta21*(C2*qdd[0] + S2*_tmp7);
     const double _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2;
-    const double _tmp10 = -_tmp2*beta27 + beta26*(-C2*_tmp7 + S2*qdd[0]);
-    const double _tmp11 = _tmp3*beta17;
-    const double _tmp12 = _tmp0*beta6 + _tmp10*(-_tmp6 - beta14 - beta15) + _tmp11 + _tmp8*(_tmp4 + beta11 + beta12) + _tmp9*beta27;
-    tau[0] = _tmp12 + beta18*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta22*qd[0] + beta26*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5) + beta4*qdd[0]) + beta5*qdd[0];
-    tau[1] = _tmp12 + beta19*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta23*qd[1] + beta9*qdd[1];
-    tau[2] = beta20*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta24*qd[2] + beta7 + beta8*qdd[2];
-    tau[3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta10*qdd[3] + beta21*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta25*qd[3];
+    const double _tmp10 = -_tmp2*beta22 + beta21*(-C2*_tmp7 + S2*qdd[0]);
+    const double _tmp11 = _tmp3*beta12;
+    const double _tmp12 = _tmp0*beta4 + _tmp10*(-_tmp6 + beta0) + _tmp11 + _tmp8*(_tmp4 + beta1) + _tmp9*beta22;
+    tau[0] = _tmp12 + beta13*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta17*qd[0] + beta21*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5)) + beta6*qdd[0];
+    tau[1] = _tmp12 + beta14*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta18*qd[1] + beta8*qdd[1];
+    tau[2] = beta15*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta19*qd[2] + beta5 + beta7*qdd[2];
+    tau[3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta16*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta20*qd[3] + beta9*qdd[3];
 }
 
 void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])

@@ -69,7 +69,7 @@ PARAM_NAMES = (
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
-NB = 29  # length of the grouped parameter vector beta
+NB = 24  # length of the grouped parameter vector beta
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
@@ -494,7 +494,7 @@ def gravity(q, p):
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 29) 29 grouped parameters
+    returns beta: (..., 24) 24 grouped parameters
     """
     batch = ()
     P = _parameters(p)
@@ -527,45 +527,36 @@ def base_parameters(p):
     fv4 = P[50]
     fc4 = P[51]
     Ia4 = P[52]
-    _tmp0 = cy2*m2
-    _tmp1 = cy3*m3
-    _tmp2 = _tmp0 + _tmp1
-    _tmp3 = (0.275)*m2
-    _tmp4 = (0.275)*m3
-    _tmp5 = cx2*m2
-    _tmp6 = cx3*m3
-    _tmp7 = _tmp5 + _tmp6
-    _tmp8 = m3 + m4
-    out = numpy.empty(batch + (29,))
+    _tmp0 = cy2*m2 + cy3*m3
+    _tmp1 = (0.275)*m2
+    _tmp2 = (0.275)*m3
+    _tmp3 = cx2*m2 + cx3*m3
+    _tmp4 = m3 + m4
+    out = numpy.empty(batch + (24,))
     out[..., 0] = Ia1 + Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625)
-    out[..., 1] = (0.275)*_tmp2
-    out[..., 2] = -Izz2 - Izz3 - _tmp3*cx2 - _tmp4*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3))
-    out[..., 3] = -_tmp3
-    out[..., 4] = -_tmp4
-    out[..., 5] = -0.275*m4
-    out[..., 6] = -_tmp2
-    out[..., 7] = _tmp7
-    out[..., 8] = _tmp8 + m2
-    out[..., 9] = -_tmp7
-    out[..., 10] = Ia3 + _tmp8
-    out[..., 11] = -_tmp8*g
-    out[..., 12] = Ia2
-    out[..., 13] = Ia4
-    out[..., 14] = _tmp5
-    out[..., 15] = _tmp6
-    out[..., 16] = cx4*m4
-    out[..., 17] = _tmp0
-    out[..., 18] = _tmp1
-    out[..., 19] = cy4*m4
-    out[..., 20] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
-    out[..., 21] = fc1
-    out[..., 22] = fc2
-    out[..., 23] = fc3
-    out[..., 24] = fc4
-    out[..., 25] = fv1
-    out[..., 26] = fv2
-    out[..., 27] = fv3
-    out[..., 28] = fv4
+    out[..., 1] = (0.275)*_tmp0
+    out[..., 2] = -Izz2 - Izz3 - _tmp1*cx2 - _tmp2*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3))
+    out[..., 3] = -_tmp1 - _tmp2 - _tmp3 - 0.275*m4
+    out[..., 4] = _tmp0
+    out[..., 5] = -_tmp0
+    out[..., 6] = _tmp3
+    out[..., 7] = _tmp4 + m2
+    out[..., 8] = -_tmp3
+    out[..., 9] = Ia3 + _tmp4
+    out[..., 10] = -_tmp4*g
+    out[..., 11] = Ia2
+    out[..., 12] = Ia4
+    out[..., 13] = cx4*m4
+    out[..., 14] = cy4*m4
+    out[..., 15] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 16] = fc1
+    out[..., 17] = fc2
+    out[..., 18] = fc3
+    out[..., 19] = fc4
+    out[..., 20] = fv1
+    out[..., 21] = fv2
+    out[..., 22] = fv3
+    out[..., 23] = fv4
     return out
 
 
@@ -575,7 +566,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 4) joint velocities (rad/s, m/s)
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
-    beta: (29,) grouped parameters from base_parameters(p)
+    beta: (24,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
     (q, qd, qdd,), batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
@@ -604,11 +595,6 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta21 = P[21]
     beta22 = P[22]
     beta23 = P[23]
-    beta24 = P[24]
-    beta25 = P[25]
-    beta26 = P[26]
-    beta27 = P[27]
-    beta28 = P[28]
     C2 = numpy.cos(q[..., 1])
     S2 = numpy.sin(q[..., 1])
     C4 = numpy.cos(q[..., 3])
@@ -618,24 +604,24 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     _tmp2 = qd[..., 0] + qd[..., 1]
     _tmp3 = -_tmp2
     _tmp4 = (_tmp3*_tmp3)
-    _tmp5 = C4*beta16
-    _tmp6 = S4*beta19
+    _tmp5 = C4*beta13
+    _tmp6 = S4*beta14
     _tmp7 = _tmp5 - _tmp6
     _tmp8 = -_tmp0 + qdd[..., 3]
     _tmp9 = (qd[..., 0]*qd[..., 0])
     _tmp10 = (0.325)*S2
     _tmp11 = (0.325)*C2
     _tmp12 = -_tmp10*_tmp9 + qdd[..., 0]*(-_tmp11 - 0.275) - 0.275*qdd[..., 1]
-    _tmp13 = C4*beta19 + S4*beta16
+    _tmp13 = C4*beta14 + S4*beta13
     _tmp14 = ((-_tmp2 + qd[..., 3])*(-_tmp2 + qd[..., 3]))
     _tmp15 = _tmp13*_tmp14
     _tmp16 = (0.325)*S2*qdd[..., 0] - _tmp11*_tmp9 - _tmp3*(-0.275*qd[..., 0] - 0.275*qd[..., 1])
-    _tmp17 = _tmp1*beta2 + _tmp12*(-_tmp5 + _tmp6 - beta14 - beta15 + beta3 + beta4 + beta5) + (0.275)*_tmp15 + _tmp16*(_tmp13 + beta17 + beta18) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta19 - 0.275*_tmp5 - beta20)
+    _tmp17 = _tmp1*beta2 + _tmp12*(-_tmp5 + _tmp6 + beta3) + (0.275)*_tmp15 + _tmp16*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta14 - 0.275*_tmp5 - beta15)
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp10*(_tmp1*beta6 - _tmp13*_tmp8 - _tmp14*_tmp7 + _tmp16*beta8 + _tmp4*beta9) - _tmp11*(_tmp1*beta7 + _tmp12*beta8 - _tmp15 + _tmp4*beta6 + _tmp7*_tmp8) + _tmp17 + beta0*qdd[..., 0] + beta21*numpy.sign(qd[..., 0]) + beta25*qd[..., 0]
-    out[..., 1] = _tmp17 + beta12*qdd[..., 1] + beta22*numpy.sign(qd[..., 1]) + beta26*qd[..., 1]
-    out[..., 2] = beta10*qdd[..., 2] + beta11 + beta23*numpy.sign(qd[..., 2]) + beta27*qd[..., 2]
-    out[..., 3] = _tmp12*_tmp7 - _tmp13*_tmp16 + _tmp8*beta20 + beta13*qdd[..., 3] + beta24*numpy.sign(qd[..., 3]) + beta28*qd[..., 3]
+    out[..., 0] = _tmp10*(_tmp1*beta5 - _tmp13*_tmp8 - _tmp14*_tmp7 + _tmp16*beta7 + _tmp4*beta8) - _tmp11*(_tmp1*beta6 + _tmp12*beta7 - _tmp15 + _tmp4*beta5 + _tmp7*_tmp8) + _tmp17 + beta0*qdd[..., 0] + beta16*numpy.sign(qd[..., 0]) + beta20*qd[..., 0]
+    out[..., 1] = _tmp17 + beta11*qdd[..., 1] + beta17*numpy.sign(qd[..., 1]) + beta21*qd[..., 1]
+    out[..., 2] = beta10 + beta18*numpy.sign(qd[..., 2]) + beta22*qd[..., 2] + beta9*qdd[..., 2]
+    out[..., 3] = _tmp12*_tmp7 - _tmp13*_tmp16 + _tmp8*beta15 + beta12*qdd[..., 3] + beta19*numpy.sign(qd[..., 3]) + beta23*qd[..., 3]
     return out
 
 

@@ -404,25 +404,24 @@ def base_parameters(p):
     fv2 = P[26]
     fc2 = P[27]
     Ia2 = P[28]
-    _tmp0 = cx1 + l1
-    _tmp1 = cx2 + l2
+    _tmp0 = cx2 + l2
     out = numpy.empty(batch + (17,))
     out[..., 0] = _tmp0
     out[..., 1] = -_tmp0
-    out[..., 2] = _tmp1
-    out[..., 3] = -_tmp1
-    out[..., 4] = Ia1 + Izz1
-    out[..., 5] = Ia2
-    out[..., 6] = Izz2
-    out[..., 7] = cy1
-    out[..., 8] = cy2
-    out[..., 9] = fc1
-    out[..., 10] = fc2
-    out[..., 11] = fv1
-    out[..., 12] = fv2
-    out[..., 13] = g
-    out[..., 14] = l1
-    out[..., 15] = m1
+    out[..., 2] = m1*(cx1 + l1)
+    out[..., 3] = l1*m2
+    out[..., 4] = cy1*m1
+    out[..., 5] = 0
+    out[..., 6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
+    out[..., 7] = Ia2
+    out[..., 8] = Izz2
+    out[..., 9] = cy2
+    out[..., 10] = fc1
+    out[..., 11] = fc2
+    out[..., 12] = fv1
+    out[..., 13] = fv2
+    out[..., 14] = g
+    out[..., 15] = l1
     out[..., 16] = m2
     return out
 
@@ -460,19 +459,19 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     C2 = numpy.cos(q[..., 1])
     S2 = numpy.sin(q[..., 1])
     _tmp0 = qdd[..., 0] + qdd[..., 1]
-    _tmp1 = _tmp0*beta6
-    _tmp2 = C1*beta13
+    _tmp1 = _tmp0*beta8
+    _tmp2 = C1*beta14
     _tmp3 = (qd[..., 0]*qd[..., 0])
-    _tmp4 = S1*beta13
+    _tmp4 = S1*beta14
     _tmp5 = ((qd[..., 0] + qd[..., 1])*(qd[..., 0] + qd[..., 1]))
-    _tmp6 = _tmp2 + beta14*qdd[..., 0]
-    _tmp7 = -_tmp3*beta14 + _tmp4
-    _tmp8 = C2*_tmp7 + S2*_tmp6 - _tmp0*beta8 + _tmp5*beta3
-    _tmp9 = C2*_tmp6 - S2*_tmp7 + _tmp0*beta2 - _tmp5*beta8
-    _tmp10 = -_tmp8*beta8 + _tmp9*beta2
+    _tmp6 = _tmp2 + beta15*qdd[..., 0]
+    _tmp7 = -_tmp3*beta15 + _tmp4
+    _tmp8 = C2*_tmp7 + S2*_tmp6 - _tmp0*beta9 + _tmp5*beta1
+    _tmp9 = C2*_tmp6 - S2*_tmp7 + _tmp0*beta0 - _tmp5*beta9
+    _tmp10 = -_tmp8*beta9 + _tmp9*beta0
     out = numpy.empty(batch + (2,))
-    out[..., 0] = _tmp1 + beta11*qd[..., 0] + beta15*(beta0*(_tmp2 - _tmp3*beta7 + beta0*qdd[..., 0]) - beta7*(_tmp3*beta1 + _tmp4 - beta7*qdd[..., 0])) + beta16*(_tmp10 + beta14*(C2*_tmp9 + S2*_tmp8)) + beta4*qdd[..., 0] + beta9*numpy.sign(qd[..., 0])
-    out[..., 1] = _tmp1 + _tmp10*beta16 + beta10*numpy.sign(qd[..., 1]) + beta12*qd[..., 1] + beta5*qdd[..., 1]
+    out[..., 0] = _tmp1 + _tmp10*beta16 + _tmp2*beta2 + _tmp3*beta5 - _tmp4*beta4 + beta10*numpy.sign(qd[..., 0]) + beta12*qd[..., 0] + beta3*(C2*_tmp9 + S2*_tmp8) + beta6*qdd[..., 0]
+    out[..., 1] = _tmp1 + _tmp10*beta16 + beta11*numpy.sign(qd[..., 1]) + beta13*qd[..., 1] + beta7*qdd[..., 1]
     return out
 
 

@@ -72,7 +72,7 @@ PARAM_NAMES = (
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
-NB = 28  # length of the grouped parameter vector beta
+NB = 23  # length of the grouped parameter vector beta
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
@@ -570,7 +570,7 @@ def gravity(q, p):
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 28) 28 grouped parameters
+    returns beta: (..., 23) 23 grouped parameters
     """
     batch = ()
     P = _parameters(p)
@@ -605,41 +605,32 @@ def base_parameters(p):
     fv4 = P[53]
     fc4 = P[54]
     Ia4 = P[55]
-    _tmp0 = cy2*m2
-    _tmp1 = cy3*m3
-    _tmp2 = cx2*m2
-    _tmp3 = cx3*m3
-    _tmp4 = _tmp2 + _tmp3
-    _tmp5 = m3 + m4
-    out = numpy.empty(batch + (28,))
-    out[..., 0] = -_tmp0 - _tmp1
-    out[..., 1] = _tmp4
-    out[..., 2] = _tmp5 + m2
-    out[..., 3] = -_tmp4
-    out[..., 4] = m1*(2*cx1 + l1)
-    out[..., 5] = Ia1 + Izz1 + m1*((cx1*cx1) + (cy1*cy1))
-    out[..., 6] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
-    out[..., 7] = -_tmp5*g
-    out[..., 8] = Ia3 + _tmp5
-    out[..., 9] = Ia2
-    out[..., 10] = Ia4
-    out[..., 11] = _tmp2
-    out[..., 12] = _tmp3
-    out[..., 13] = cx4*m4
-    out[..., 14] = _tmp0
-    out[..., 15] = _tmp1
-    out[..., 16] = cy4*m4
-    out[..., 17] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
-    out[..., 18] = fc1
-    out[..., 19] = fc2
-    out[..., 20] = fc3
-    out[..., 21] = fc4
-    out[..., 22] = fv1
-    out[..., 23] = fv2
-    out[..., 24] = fv3
-    out[..., 25] = fv4
-    out[..., 26] = l1
-    out[..., 27] = l2
+    _tmp0 = cx2*m2 + cx3*m3
+    _tmp1 = m3 + m4
+    out = numpy.empty(batch + (23,))
+    out[..., 0] = -cy2*m2 - cy3*m3
+    out[..., 1] = _tmp0
+    out[..., 2] = _tmp1 + m2
+    out[..., 3] = -_tmp0
+    out[..., 4] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    out[..., 5] = -_tmp1*g
+    out[..., 6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
+    out[..., 7] = Ia3 + _tmp1
+    out[..., 8] = Ia2
+    out[..., 9] = Ia4
+    out[..., 10] = cx4*m4
+    out[..., 11] = cy4*m4
+    out[..., 12] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 13] = fc1
+    out[..., 14] = fc2
+    out[..., 15] = fc3
+    out[..., 16] = fc4
+    out[..., 17] = fv1
+    out[..., 18] = fv2
+    out[..., 19] = fv3
+    out[..., 20] = fv4
+    out[..., 21] = l1
+    out[..., 22] = l2
     return out
 
 
@@ -649,7 +640,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 4) joint velocities (rad/s, m/s)
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
-    beta: (28,) grouped parameters from base_parameters(p)
+    beta: (23,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
     (q, qd, qdd,), batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
@@ -677,11 +668,6 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta20 = P[20]
     beta21 = P[21]
     beta22 = P[22]
-    beta23 = P[23]
-    beta24 = P[24]
-    beta25 = P[25]
-    beta26 = P[26]
-    beta27 = P[27]
     C2 = numpy.cos(q[..., 1])
     S2 = numpy.sin(q[..., 1])
     C4 = numpy.cos(q[..., 3])
@@ -690,20 +676,20 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     _tmp1 = qd[..., 0] + qd[..., 1]
     _tmp2 = (_tmp1*_tmp1)
     _tmp3 = _tmp0 + qdd[..., 3]
-    _tmp4 = C4*beta13 - S4*beta16
+    _tmp4 = C4*beta10 - S4*beta11
     _tmp5 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
-    _tmp6 = C4*beta16 + S4*beta13
+    _tmp6 = C4*beta11 + S4*beta10
     _tmp7 = (qd[..., 0]*qd[..., 0])
-    _tmp8 = _tmp0*beta27 + beta26*(C2*qdd[..., 0] + S2*_tmp7)
+    _tmp8 = _tmp0*beta22 + beta21*(C2*qdd[..., 0] + S2*_tmp7)
     _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2
-    _tmp10 = -_tmp2*beta27 + beta26*(-C2*_tmp7 + S2*qdd[..., 0])
-    _tmp11 = _tmp3*beta17
-    _tmp12 = _tmp0*beta6 + _tmp10*(-_tmp6 - beta14 - beta15) + _tmp11 + _tmp8*(_tmp4 + beta11 + beta12) + _tmp9*beta27
+    _tmp10 = -_tmp2*beta22 + beta21*(-C2*_tmp7 + S2*qdd[..., 0])
+    _tmp11 = _tmp3*beta12
+    _tmp12 = _tmp0*beta4 + _tmp10*(-_tmp6 + beta0) + _tmp11 + _tmp8*(_tmp4 + beta1) + _tmp9*beta22
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp12 + beta18*numpy.sign(qd[..., 0]) + beta22*qd[..., 0] + beta26*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5) + beta4*qdd[..., 0]) + beta5*qdd[..., 0]
-    out[..., 1] = _tmp12 + beta19*numpy.sign(qd[..., 1]) + beta23*qd[..., 1] + beta9*qdd[..., 1]
-    out[..., 2] = beta20*numpy.sign(qd[..., 2]) + beta24*qd[..., 2] + beta7 + beta8*qdd[..., 2]
-    out[..., 3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta10*qdd[..., 3] + beta21*numpy.sign(qd[..., 3]) + beta25*qd[..., 3]
+    out[..., 0] = _tmp12 + beta13*numpy.sign(qd[..., 0]) + beta17*qd[..., 0] + beta21*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5)) + beta6*qdd[..., 0]
+    out[..., 1] = _tmp12 + beta14*numpy.sign(qd[..., 1]) + beta18*qd[..., 1] + beta8*qdd[..., 1]
+    out[..., 2] = beta15*numpy.sign(qd[..., 2]) + beta19*qd[..., 2] + beta5 + beta7*qdd[..., 2]
+    out[..., 3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta16*numpy.sign(qd[..., 3]) + beta20*qd[..., 3] + beta9*qdd[..., 3]
     return out
 
 
