@@ -79,6 +79,12 @@ def _vector_entry(robot: Robot, spec, index: int, symbol) -> str:
     return f"{spec.vector}[{_macro(robot.name, symbol.name) if spec.vector == 'p' else index}]"
 
 
+def _output_size(robot: Robot, output) -> str:
+    # the grouped vector's length has its own macro, like the parameter vector's
+    size = output.value.rows * output.value.cols
+    return f"{robot.name.upper()}_NB" if output.name == "beta" else str(size)
+
+
 def _locals_c(robot: Robot, program: Program, printer: CPrinter, real: str) -> list:
     spec, suffix = program.spec, "f" if real == "float" else ""
     lines = [f"(void){name};" for name in program.unused_inputs + (() if program.parameters else (spec.vector,))]
@@ -104,7 +110,7 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     n = robot.n
     args = [f"const {real} {spec.vector}[{_vector_size(robot, spec)}]"]
     args += [f"const {real} {a.name}[{n}]" for a in spec.inputs]
-    args += [f"{real} {o.name}[{o.value.rows * o.value.cols}]" for o in spec.outputs]
+    args += [f"{real} {o.name}[{_output_size(robot, o)}]" for o in spec.outputs]
     return {
         "name": f"{robot.name}_{spec.name}" + ("_f" if real == "float" else ""),
         "doc": spec.doc + (" Single precision." if real == "float" else ""),

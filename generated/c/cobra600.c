@@ -275,7 +275,7 @@ void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau
     tau_g[3] = 0.0;
 }
 
-void cobra600_base_parameters(const double p[COBRA600_NP], double beta[24])
+void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_NB])
 {
     const double g = p[COBRA600_P_G];
     const double m1 = p[COBRA600_P_M1];

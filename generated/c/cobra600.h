@@ -123,7 +123,7 @@ void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 24 grouped parameters
  */
-void cobra600_base_parameters(const double p[COBRA600_NP], double beta[24]);
+void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_NB]);
 
 /* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)

@@ -194,7 +194,7 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau
     tau_g[1] = _tmp5;
 }
 
-void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[17])
+void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];

@@ -98,7 +98,7 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 17 grouped parameters
  */
-void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[17]);
+void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB]);
 
 /* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)

@@ -687,7 +687,7 @@ void puma560_gravity(const double p[PUMA560_NP], const double q[6], double tau_g
     tau_g[5] = 0.0;
 }
 
-void puma560_base_parameters(const double p[PUMA560_NP], double beta[13])
+void puma560_base_parameters(const double p[PUMA560_NP], double beta[PUMA560_NB])
 {
     const double g = p[PUMA560_P_G];
     const double fv1 = p[PUMA560_P_FV1];

@@ -83,7 +83,7 @@ void puma560_gravity(const double p[PUMA560_NP], const double q[6], double tau_g
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters
  */
-void puma560_base_parameters(const double p[PUMA560_NP], double beta[13]);
+void puma560_base_parameters(const double p[PUMA560_NP], double beta[PUMA560_NB]);
 
 /* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)

@@ -282,7 +282,7 @@ void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
     tau_g[3] = 0.0;
 }
 
-void scara_base_parameters(const double p[SCARA_NP], double beta[23])
+void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];

@@ -126,7 +126,7 @@ void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 23 grouped parameters
  */
-void scara_base_parameters(const double p[SCARA_NP], double beta[23]);
+void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB]);
 
 /* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)

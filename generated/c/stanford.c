@@ -588,7 +588,7 @@ void stanford_gravity(const double p[STANFORD_NP], const double q[6], double tau
     tau_g[5] = 0.0;
 }
 
-void stanford_base_parameters(const double p[STANFORD_NP], double beta[13])
+void stanford_base_parameters(const double p[STANFORD_NP], double beta[STANFORD_NB])
 {
     const double g = p[STANFORD_P_G];
     const double fv1 = p[STANFORD_P_FV1];

@@ -83,7 +83,7 @@ void stanford_gravity(const double p[STANFORD_NP], const double q[6], double tau
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters
  */
-void stanford_base_parameters(const double p[STANFORD_NP], double beta[13]);
+void stanford_base_parameters(const double p[STANFORD_NP], double beta[STANFORD_NB]);
 
 /* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)

@@ -8,6 +8,7 @@ Every function broadcasts over leading batch axes: q of shape (..., 4) gives res
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
 a wrong shape or a non-finite value raises ValueError.
 """
+import math
 from collections.abc import Mapping
 
 import numpy
@@ -73,6 +74,7 @@ PARAM_NAMES = (
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
 NB = 23  # length of the grouped parameter vector beta
+CHUNK = 16384  # samples per chunk in batch evaluation (see _evaluate)
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
@@ -80,9 +82,21 @@ PIVOT_TOLERANCE = 1e-12
 
 
 def _parameters(p):
-    """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value."""
+    """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value.
+    The common case (all names, all finite numbers) takes one pass; any problem takes the slow path
+    that says exactly what is wrong."""
     if not isinstance(p, Mapping):
         raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
+    try:
+        values = tuple(map(float, map(p.__getitem__, PARAM_NAMES)))
+    except (KeyError, TypeError, ValueError):
+        values = None
+    if values is None or len(p) != len(PARAM_NAMES) or not all(map(math.isfinite, values)):
+        _explain_parameters(p)
+    return values
+
+
+def _explain_parameters(p):
     names = set(p)
     missing = [n for n in PARAM_NAMES if n not in names]
     unknown = sorted(str(n) for n in names - set(PARAM_NAMES))
@@ -90,17 +104,13 @@ def _parameters(p):
         raise ValueError(f"missing parameter(s): {', '.join(missing)}")
     if unknown:
         raise ValueError(f"unknown parameter(s): {', '.join(unknown)}")
-    values = []
     for n in PARAM_NAMES:
         try:
-            values.append(float(p[n]))
+            float(p[n])
         except (TypeError, ValueError):
             raise ValueError(f"parameter {n} must be a number, got {p[n]!r}") from None
-    values = tuple(values)
-    bad = [n for n, v in zip(PARAM_NAMES, values) if not numpy.isfinite(v)]
-    if bad:
-        raise ValueError(f"non-finite parameter(s): {', '.join(bad)}")
-    return values
+    bad = [n for n in PARAM_NAMES if not math.isfinite(float(p[n]))]
+    raise ValueError(f"non-finite parameter(s): {', '.join(bad)}")
 
 
 def _grouped(beta):
@@ -129,6 +139,19 @@ def _arrays(n, **arrays):
         shapes = ", ".join(f"{k} {a.shape}" for k, a in zip(arrays, out))
         raise ValueError(f"batch shapes do not broadcast: {shapes}") from None
     return out, batch
+
+
+def _evaluate(kernel, arrays, batch, P, shape):
+    """kernel(*arrays, P) over the batch, in chunks of CHUNK samples when the batch is larger:
+    temporaries of a million samples do not fit in cache, chunks of this size do."""
+    size = math.prod(batch)
+    if size <= CHUNK:
+        return kernel(*arrays, P)
+    flat = [numpy.broadcast_to(a, batch + a.shape[-1:]).reshape(size, a.shape[-1]) for a in arrays]
+    out = numpy.empty((size,) + shape)
+    for start in range(0, size, CHUNK):
+        out[start:start + CHUNK] = kernel(*(a[start:start + CHUNK] for a in flat), P)
+    return out.reshape(batch + shape)
 
 
 def _wrap_angle(angle):
@@ -253,8 +276,12 @@ def forward_kinematics(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns T: (..., 4, 4) 4x4 homogeneous transform, row-major
     """
-    (q,), batch = _arrays(NQ, q=q)
-    P = _parameters(p)
+    arrays, batch = _arrays(NQ, q=q)
+    return _evaluate(_forward_kinematics, arrays, batch, _parameters(p), (4, 4))
+
+
+def _forward_kinematics(q, P):
+    batch = numpy.broadcast_shapes(q.shape[:-1], )
     l1 = P[0]
     l2 = P[1]
     d2 = P[2]
@@ -296,8 +323,12 @@ def jacobian(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns J: (..., 6, 4) 6x4: rows vx, vy, vz, wx, wy, wz; row-major
     """
-    (q,), batch = _arrays(NQ, q=q)
-    P = _parameters(p)
+    arrays, batch = _arrays(NQ, q=q)
+    return _evaluate(_jacobian, arrays, batch, _parameters(p), (6, 4))
+
+
+def _jacobian(q, P):
+    batch = numpy.broadcast_shapes(q.shape[:-1], )
     l1 = P[0]
     l2 = P[1]
     C1 = numpy.cos(q[..., 0])
@@ -344,8 +375,12 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 4) generalized forces (N m, N)
     """
-    (q, qd, qdd,), batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
-    P = _parameters(p)
+    arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+    return _evaluate(_inverse_dynamics, arrays, batch, _parameters(p), (4,))
+
+
+def _inverse_dynamics(q, qd, qdd, P):
+    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
     l1 = P[0]
     l2 = P[1]
     g = P[3]
@@ -418,8 +453,12 @@ def mass_matrix(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns M: (..., 4, 4) 4x4 symmetric, row-major
     """
-    (q,), batch = _arrays(NQ, q=q)
-    P = _parameters(p)
+    arrays, batch = _arrays(NQ, q=q)
+    return _evaluate(_mass_matrix, arrays, batch, _parameters(p), (4, 4))
+
+
+def _mass_matrix(q, P):
+    batch = numpy.broadcast_shapes(q.shape[:-1], )
     l1 = P[0]
     l2 = P[1]
     m1 = P[4]
@@ -496,8 +535,12 @@ def nonlinear_effects(q, qd, p):
     qd: (..., 4) joint velocities (rad/s, m/s)
     returns h: (..., 4) N m, N
     """
-    (q, qd,), batch = _arrays(NQ, q=q, qd=qd)
-    P = _parameters(p)
+    arrays, batch = _arrays(NQ, q=q, qd=qd)
+    return _evaluate(_nonlinear_effects, arrays, batch, _parameters(p), (4,))
+
+
+def _nonlinear_effects(q, qd, P):
+    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], )
     l1 = P[0]
     l2 = P[1]
     g = P[3]
@@ -554,8 +597,12 @@ def gravity(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns tau_g: (..., 4) N m, N
     """
-    (q,), batch = _arrays(NQ, q=q)
-    P = _parameters(p)
+    arrays, batch = _arrays(NQ, q=q)
+    return _evaluate(_gravity, arrays, batch, _parameters(p), (4,))
+
+
+def _gravity(q, P):
+    batch = numpy.broadcast_shapes(q.shape[:-1], )
     g = P[3]
     m3 = P[30]
     m4 = P[43]
@@ -643,8 +690,12 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta: (23,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
-    (q, qd, qdd,), batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
-    P = _grouped(beta)
+    arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+    return _evaluate(_inverse_dynamics_grouped, arrays, batch, _grouped(beta), (4,))
+
+
+def _inverse_dynamics_grouped(q, qd, qdd, P):
+    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
     beta0 = P[0]
     beta1 = P[1]
     beta2 = P[2]
