@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 BUILD  := build
 
-.PHONY: derive test check-generated pdf example clean
+.PHONY: derive test check-generated pdf example clean bench
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -41,3 +41,8 @@ $(BUILD)/scara_example: generated/c/example.c generated/c/scara.c generated/c/sc
 
 clean:
 	rm -rf $(VENV) $(BUILD) *.egg-info .pytest_cache
+
+# Build the C/C++ benchmarks (generated C against Pinocchio's C++, same flags) and run every benchmark:
+# C per call, numpy per sample, operation counts, derivation time; writes benchmarks/RESULTS.md.
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py

@@ -1,0 +1,121 @@
+"""Operation counts of the generated SCARA functions (after CSE, as printed; and before CSE) beside
+the textbook recursive Newton-Euler, and the derivation time of the SCARA, stage by stage; the
+derivation time and the counts of inverse dynamics and mass matrix of every shipped robot."""
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+import tempfile
+import time
+from types import SimpleNamespace
+
+import harness
+import sympy as sp
+
+
+# Luh, Walker and Paul (1980), general recursive Newton-Euler for n joints.
+def textbook_rnea(n: int) -> dict:
+    """Multiplications and additions of the general recursive Newton-Euler for n joints."""
+    return {"mul": 150 * n - 48, "add": 131 * n - 48}
+
+
+# The Cholesky solve of scara_forward_dynamics (templates/c/robot.c.j2) for n = 4, counted from
+# its loops: tau - h, the factorisation, L y = x and L^T qdd = y.
+CHOLESKY_SOLVE_4 = {"mul": 22, "add": 26, "div": 14, "sqrt": 4}
+
+
+def derivation(robot: str = "scara") -> dict:
+    """One in-process run of the pipeline for the robot: {"stages": {stage: s}, "total": s,
+    "counts": {function: counts}, "files": {file: text} of its C and Python code}."""
+    from derive.description import ROBOTS
+    from derive.pipeline import generate
+
+    t0 = time.perf_counter()
+    files, stages = generate([ROBOTS / f"{robot}.toml"], verbose=False)
+    total = time.perf_counter() - t0
+    times = {(k[1] if isinstance(k, tuple) else k): t for k, t in stages.times.items()
+             if not isinstance(k, tuple) or k[0] == robot}
+    code = {rel: files[rel] for rel in (f"c/{robot}.h", f"c/{robot}.c", f"python/{robot}.py")}
+    counts = {k: v for k, v in stages.counts.items() if k.startswith(f"{robot}_")}
+    return {"stages": times, "total": total, "counts": counts, "files": code}
+
+
+def cli_seconds(robot: str = "scara") -> float:
+    """Wall time of `python -m derive derive/robots/ROBOT.toml` in a fresh interpreter (imports
+    included), writing into a scratch folder so generated/ is left alone."""
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "derive", str(harness.ROOT / "derive" / "robots" / f"{robot}.toml"),
+                        "--out", out], cwd=harness.ROOT, check=True, capture_output=True)
+        return time.perf_counter() - t0
+
+
+def _inlined(program):
+    # the same function with every CSE temporary substituted back: a tree with no sharing
+    subs = {}
+    for symbol, expr in program.temporaries:
+        subs[symbol] = sp.sympify(expr).xreplace(subs)
+    outputs = tuple((out, tuple(sp.sympify(e).xreplace(subs) for e in out.value)) for out in program.spec.outputs)
+    return dataclasses.replace(program, temporaries=(), outputs=outputs)
+
+
+def before_cse(robot) -> dict:
+    """{function: counts} of each generated function's spec outputs without CSE (the grouped per-call
+    part, whose spec is written in its temporaries, with them substituted back)."""
+    from derive import specs
+
+    programs = [specs.cse_program(s, robot) for s in specs.function_specs(robot)]
+    if hasattr(specs, "grouped_inverse_dynamics"):
+        programs += list(specs.grouped_inverse_dynamics(robot))
+    return {f"{robot.name}_{p.spec.name}": specs.operation_count(_inlined(p)) for p in programs}
+
+
+def inverse_kinematics(robot) -> dict:
+    """Counts of the printed steps of the closed-form inverse kinematics (reach test and clamping
+    aside)."""
+    from derive.inverse_kinematics import scara_inverse_kinematics
+    from derive.specs import inverse_kinematics_program, operation_count
+
+    program = inverse_kinematics_program(robot, scara_inverse_kinematics(robot))
+    return operation_count(SimpleNamespace(temporaries=program.steps, outputs=(), trig=()))
+
+
+def forward_dynamics(counts: dict, robot: str = "scara") -> dict:
+    """mass_matrix + nonlinear_effects + the 4x4 Cholesky solve."""
+    total = {}
+    for part in (counts[f"{robot}_mass_matrix"], counts[f"{robot}_nonlinear_effects"], CHOLESKY_SOLVE_4):
+        for k, v in part.items():
+            total[k] = total.get(k, 0) + v
+    return total
+
+
+def robot_row(name: str, scara: dict | None = None) -> dict:
+    """One shipped robot: n, its derivation time (the sum of its stages in one in-process
+    `generate([path])`, and `python -m derive path` in a fresh interpreter), the counts of
+    NAME_inverse_dynamics and NAME_mass_matrix, the textbook recursion for its n and the files of
+    the fresh derivation. `scara`: table()'s result, reused for the SCARA instead of deriving again."""
+    from derive.description import ROBOTS, load
+
+    result = scara if name == "scara" and scara is not None else derivation(name)
+    cli = scara["cli_seconds"] if name == "scara" and scara is not None else cli_seconds(name)
+    n = load(ROBOTS / f"{name}.toml").robot.n
+    return {"name": name, "n": n, "derive_seconds": sum(result["stages"].values()), "cli_seconds": cli,
+            "inverse_dynamics": result["counts"].get(f"{name}_inverse_dynamics"),
+            "mass_matrix": result["counts"].get(f"{name}_mass_matrix"), "textbook": textbook_rnea(n),
+            "files": result["files"]}
+
+
+def table() -> dict:
+    """Everything the report needs: the derivation (stages, counts, freshness), the SCARA's
+    `python -m derive` wall time, counts before CSE, and the inverse/forward dynamics extras."""
+    from derive.robots.scara import scara
+
+    robot = scara()
+    result = derivation()
+    result["cli_seconds"] = cli_seconds()
+    result["before_cse"] = before_cse(robot)
+    result["counts"]["scara_inverse_kinematics"] = inverse_kinematics(robot)
+    result["counts"]["scara_forward_dynamics"] = forward_dynamics(result["counts"])
+    result["textbook"] = textbook_rnea(robot.n)
+    return result

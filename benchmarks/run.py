@@ -1,0 +1,462 @@
+"""`make bench`: build and run every benchmark of the generated SCARA code, print one report and
+write it to benchmarks/RESULTS.md.
+
+1. C, per call: the generated functions against Pinocchio's C++ algorithms on the same robot, both
+   compiled with the same flags (-O3 -march=native, then -O2; NDEBUG on both), checked against
+   each other on the whole input pool before anything is timed (scara_bench, see harness.py).
+2. Python, per sample: the generated numpy module over trajectories against a Python loop over
+   pinocchio.rnea and against the tests' numpy recursion (bench_python.py).
+3. Operation counts of every generated function, before CSE, and the textbook recursion (counts.py).
+4. The SCARA's derivation time, stage by stage.
+5. Every shipped robot (derive/robots/*.toml): joints, derivation time (in process, and `python -m
+   derive` in a fresh interpreter), operation counts of inverse dynamics and mass matrix beside the
+   textbook recursion, and C per call against Pinocchio's C++ rnea and crba on the same robot, from
+   the same scara_bench binaries (its per-robot mode), checked before timing as for the SCARA.
+"""
+from __future__ import annotations
+
+import datetime
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_python
+import counts
+import harness
+
+POOL_SIZE = 512  # random inputs the C loops cycle through (all of them fit in L2)
+REPS = 41        # timed repetitions per C benchmark; medians are reported
+REP_MS = 4.0     # length of one repetition
+RESULTS = harness.HERE / "RESULTS.md"
+ROBOT_SEED = 5   # parameters of every shipped robot (tests/reference.py::random_chain_parameters)
+ROBOT_TOLERANCE = 1e-10  # the per-robot check of bench_pinocchio.cpp (kRobotTolerance), for the text
+
+# (generated, peer, row label, peer label) of table 1; None: no peer
+C_ROWS = (
+    ("gen.inverse_dynamics", "pin.rnea", "scara_inverse_dynamics", "rnea"),
+    ("gen.inverse_dynamics_f", "pin.rnea", "scara_inverse_dynamics_f (float)", "rnea (double)"),
+    ("gen.inverse_dynamics_grouped", "pin.rnea", "scara_inverse_dynamics_grouped (beta once)", "rnea"),
+    ("gen.sincos_floor", "pin.rnea", "floor: cos, sin of q2 and q4 alone (double)", "rnea"),
+    ("gen.sincos_floor_f", "pin.rnea", "floor: cosf, sinf of q2 and q4 alone (float)", "rnea"),
+    ("gen.mass_matrix", "pin.crba", "scara_mass_matrix", "crba"),
+    ("gen.forward_kinematics", "pin.forward_kinematics", "scara_forward_kinematics",
+     "forwardKinematics + updateFramePlacement"),
+    ("gen.jacobian", "pin.jacobian", "scara_jacobian", "computeFrameJacobian (LOCAL_WORLD_ALIGNED)"),
+    ("gen.nonlinear_effects", "pin.nonlinear_effects", "scara_nonlinear_effects", "nonLinearEffects"),
+    ("gen.forward_dynamics", "pin.aba", "scara_forward_dynamics", "aba"),
+    ("gen.inverse_kinematics", None, "scara_inverse_kinematics", "(no closed-form IK in Pinocchio)"),
+)
+
+
+def ensure_toolchain() -> harness.Toolchain:
+    """The C/C++ toolchain. Without any Eigen, cmeel-eigen is installed from PyPI into the
+    virtualenv; missing compilers stop the run with the Debian packages to install."""
+    if harness.eigen_include() is None:
+        print("Eigen not found: installing cmeel-eigen from PyPI into the virtualenv", flush=True)
+        subprocess.run([sys.executable, "-m", "pip", "install", "-q", "cmeel-eigen"], check=True)
+    try:
+        return harness.toolchain()
+    except harness.ToolchainMissing as missing:
+        sys.exit(f"make bench: {missing} (Debian: apt-get install g++ libeigen3-dev)")
+
+
+def machine(tools: harness.Toolchain) -> dict:
+    """Date and machine: CPU model, cores, load, OS, compilers and library versions."""
+    import pinocchio
+
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")), platform.processor())
+    os_name = next((line.split("=", 1)[1].strip('"') for line in Path("/etc/os-release").read_text().splitlines()
+                    if line.startswith("PRETTY_NAME=")), platform.platform()) if Path("/etc/os-release").exists() \
+        else platform.platform()
+    eigen = tools.eigen
+    return {"date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"), "cpu": cpu,
+            "cores": os.cpu_count(), "load": os.getloadavg(), "os": os_name, **tools.versions(),
+            "eigen": f"{harness.eigen_version(eigen)} ({eigen})", "pinocchio": pinocchio.__version__,
+            "numpy": np.__version__, "python": platform.python_version()}
+
+
+def run_c(tools: harness.Toolchain, code: dict, notes: list) -> tuple:
+    """Build both flag sets from `code`, then time the SCARA on them one after the other:
+    ({label: scara_bench's result}, {label: (binary, features)})."""
+    t0 = time.perf_counter()
+    binaries = harness.build_all(tools, harness.FLAG_SETS, notes, code)
+    print(f"  built scara_bench for {', '.join(binaries)} in {time.perf_counter() - t0:.0f} s", flush=True)
+    _, p, model, _, chain = harness.robot_and_parameters()
+    model_file = harness.write_model(harness.BUILD / "model.txt", model, p, chain)
+    pool = harness.write_pool(harness.BUILD / "pool.txt", harness.random_inputs(np.random.default_rng(11), POOL_SIZE))
+    results = {}
+    for label, (binary, _) in binaries.items():
+        results[label] = harness.run_timing(binary, model_file, pool, REPS, REP_MS)
+        print(f"  timed {label}", flush=True)
+    return results, binaries
+
+
+def run_robots(binaries: dict, code: dict, notes: list) -> dict:
+    """Every shipped robot in scara_bench's per-robot mode, each flag set one after the other:
+    {robot: {label: result}}; a result with "refused" set is a robot whose two sides disagreed on
+    the pool (nothing timed)."""
+    built = [harness.built_robots(binary) for binary, _ in binaries.values()]
+    results = {}
+    for name in harness.robot_names():
+        if not all(name in b for b in built):
+            continue  # no generated code, or it did not build: build() left a note
+        robot, p, model, _, chain = harness.shipped_robot(name, ROBOT_SEED)
+        try:
+            vector = harness.parameter_vector(robot, p, code[f"c/{name}.h"])
+        except ValueError as stale:
+            notes.append(f"{name}: not benchmarked: {stale}")
+            continue
+        if any(b[name] != (robot.n, len(vector)) for b in built):
+            notes.append(f"{name}: the built code has (nq, np) = {built[0][name]}, the description "
+                         f"({robot.n}, {len(vector)}): not benchmarked")
+            continue
+        folder = harness.BUILD / "robots"
+        model_file = harness.write_model(folder / f"{name}.model.txt", model, vector, chain)
+        pool = harness.write_pool(folder / f"{name}.pool.txt",
+                                  harness.random_robot_inputs(robot, np.random.default_rng(11), POOL_SIZE))
+        results[name] = {}
+        for label, (binary, _) in binaries.items():
+            try:
+                results[name][label] = harness.run_timing(binary, model_file, pool, REPS, REP_MS, robot=name)
+            except harness.Disagreement as refused:
+                results[name][label] = {**refused.result, "refused": True}
+                notes.append(f"{name} ({harness.FLAG_TEXT[label]}): {refused}")
+        print(f"  timed {name}", flush=True)
+    return results
+
+
+# ---------------------------------------------------------------------------------------------
+# the report
+# ---------------------------------------------------------------------------------------------
+
+
+def _ns(timings: dict, name: str | None) -> float | None:
+    return timings[name]["median_ns"] if name in timings else None
+
+
+def _fmt(x: float | None, digits: int = 1) -> str:
+    return "—" if x is None else f"{x:.{digits}f}"
+
+
+def _ratio(peer: float | None, ours: float | None) -> str:
+    return "—" if peer is None or ours is None else f"{peer / ours:.3g}x"
+
+
+def c_table(c: dict) -> list:
+    """Table 1: medians per call, each flag set's generated time, Pinocchio's and their ratio."""
+    labels = list(c)
+    head = "| generated C | Pinocchio C++ | " + " | ".join(
+        f"gen. ns ({harness.FLAG_TEXT[l]}) | Pinocchio ns | Pinocchio / gen." for l in labels) + " |"
+    lines = [head, "|" + "---|" * (2 + 3 * len(labels))]
+    for ours, peer, row, peer_row in C_ROWS:
+        if not any(ours in c[l]["timings"] for l in labels):
+            continue
+        cells = []
+        for l in labels:
+            t = c[l]["timings"]
+            cells += [_fmt(_ns(t, ours)), _fmt(_ns(t, peer)), _ratio(_ns(t, peer), _ns(t, ours))]
+        lines.append(f"| {row} | {peer_row} | " + " | ".join(cells) + " |")
+    return lines
+
+
+PEER_TEXT = {"pool.q": "the pool's q (pose from Pinocchio's kinematics)"}
+
+
+def c_checks(c: dict) -> list:
+    """What was compared before timing, with the largest difference of each pair."""
+    lines = []
+    for label, result in c.items():
+        worst = ", ".join(f"{k.removeprefix('gen.')} vs {PEER_TEXT.get(v['against'], v['against'])} {v['error']:.1e}"
+                          for k, v in result["checks"].items())
+        spread = max((v["q3_ns"] - v["q1_ns"]) / v["median_ns"] for v in result["timings"].values())
+        lines.append(f"- {harness.FLAG_TEXT[label]}: all {result['pool']} pool rows agree (largest difference "
+                     f"relative to max(1, |Pinocchio|): {worst}); {result['reps']} repetitions per benchmark, "
+                     f"widest interquartile range {100 * spread:.0f}% of its median")
+    return lines
+
+
+def python_table(py: dict) -> list:
+    """Table 2: microseconds per sample and the Python pinocchio.rnea loop's cost over each."""
+    loop = next(us for name, n, us in py["rows"] if name.startswith("pinocchio.rnea"))
+    lines = ["| method | samples timed | µs per sample | pinocchio.rnea loop / this |", "|---|---|---|---|"]
+    for name, n, us in py["rows"]:
+        lines.append(f"| {name} | {n:.0e} | {us:.3f} | {_ratio(loop, us)} |".replace("e+0", "e"))
+    return lines
+
+
+def single_table(py: dict, c: dict) -> list:
+    """The cost of one sample, what a control loop pays per cycle."""
+    t = c[next(iter(c))]["timings"]
+    lines = ["| single-sample call | µs per call |", "|---|---|"]
+    lines += [f"| {name} (Python) | {us:.2f} |" for name, us in py["single"].items()]
+    first = harness.FLAG_TEXT[next(iter(c))]
+    lines += [f"| scara_inverse_dynamics (C, {first}) | {t['gen.inverse_dynamics']['median_ns'] / 1000:.3f} |",
+              f"| Pinocchio rnea (C++, {first}) | {t['pin.rnea']['median_ns'] / 1000:.3f} |"]
+    return lines
+
+
+CALLS = ("sin", "cos", "sqrt", "atan2")
+
+
+def counts_table(k: dict) -> list:
+    """Table 3: operations per call after CSE (as printed), before CSE, and the textbook recursion."""
+    lines = ["| function | mul | add | div | " + " | ".join(CALLS) + " | other calls | before CSE: mul | add | div "
+             "| textbook RNE (Luh, Walker, Paul): mul | add |", "|" + "---|" * (10 + len(CALLS))]
+    for name, after in k["counts"].items():
+        before = k["before_cse"].get(name)
+        other = ", ".join(f"{f} {v}" for f, v in sorted(after.items()) if f not in ("mul", "add", "div", *CALLS))
+        textbook = k["textbook"] if name.endswith("_inverse_dynamics") else None
+        cells = [after["mul"], after["add"], after["div"], *(after.get(f, 0) for f in CALLS), other or "—",
+                 *((before[f] for f in ("mul", "add", "div")) if before else ("—",) * 3),
+                 *((textbook["mul"], textbook["add"]) if textbook else ("—", "—"))]
+        lines.append(f"| {name} | " + " | ".join(str(x) for x in cells) + " |")
+    return lines
+
+
+def derivation_table(k: dict) -> list:
+    """Table 4: the SCARA's derivation, stage by stage (one in-process run)."""
+    lines = ["| stage | s |", "|---|---|"]
+    lines += [f"| {stage} | {s:.2f} |" for stage, s in k["stages"].items()]
+    lines.append(f"| **total (in process)** | **{k['total']:.2f}** |")
+    lines.append(f"| `python -m derive derive/robots/scara.toml` (fresh interpreter, imports included) | "
+                 f"{k['cli_seconds']:.2f} |")
+    return lines
+
+
+def headline(c: dict, py: dict, k: dict) -> list:
+    """The headline ratios against the issue's targets."""
+    t = c["O3-native"]["timings"]
+    rnea = t["pin.rnea"]["median_ns"]
+    loop = next(us for name, _, us in py["rows"] if name.startswith("pinocchio.rnea"))
+    big = max(n for _, n, _ in py["rows"])
+    chunked = min(us for name, n, us in py["rows"] if n == big and "chunks" in name and "grouped" not in name)
+    lines = [(f"- C inverse dynamics (double): {rnea / t['gen.inverse_dynamics']['median_ns']:.1f}x faster per call than "
+             f"Pinocchio's C++ rnea (-O3 -march=native; target 10x): {t['gen.inverse_dynamics']['median_ns']:.0f} ns vs "
+             f"{rnea:.0f} ns, of which the sin/cos floor is {t['gen.sincos_floor']['median_ns']:.0f} ns")]
+    if "gen.inverse_dynamics_f" in t:
+        lines.append(f"- C inverse dynamics (float): {rnea / t['gen.inverse_dynamics_f']['median_ns']:.1f}x (target 13x): "
+                     f"{t['gen.inverse_dynamics_f']['median_ns']:.0f} ns, float sin/cos floor "
+                     f"{t['gen.sincos_floor_f']['median_ns']:.0f} ns")
+    if "gen.inverse_dynamics_grouped" in t:
+        lines.append(f"- C grouped inverse dynamics: {rnea / t['gen.inverse_dynamics_grouped']['median_ns']:.1f}x")
+    lines.append(f"- numpy, {big:.0e} samples in chunks of {bench_python.CHUNK}: {loop / chunked:.1f}x faster per sample "
+                 f"than a Python loop over pinocchio.rnea (target 10x): {chunked:.3f} vs {loop:.2f} µs".replace("e+0", "e"))
+    grouped = [us for name, n, us in py["rows"] if n == big and "grouped" in name]
+    if grouped:
+        lines.append(f"- numpy grouped, same trajectory and chunks: {loop / grouped[0]:.1f}x")
+    lines.append(f"- derivation of the SCARA: {k['total']:.1f} s in process, {k['cli_seconds']:.1f} s as "
+                 f"`python -m derive derive/robots/scara.toml` (target: under 10 s)")
+    return lines
+
+
+def header_section(info: dict) -> list:
+    """Title, date and machine."""
+    return ["# Benchmarks of the generated SCARA code", "",
+            "Written by `make bench` (benchmarks/run.py); do not edit by hand.", "",
+            f"**Date:** {info['date']}  ",
+            (f"**Machine:** {info['cpu']}, {info['cores']} cores, {info['os']} (load average at start "
+             f"{info['load'][0]:.2f}; the machine may be shared, hence medians of interleaved repetitions)  "),
+            f"**Compilers:** {info['cc']}; {info['cxx']}  ",
+            (f"**Libraries:** Pinocchio {info['pinocchio']} (C++ headers of the `pin` wheel), Eigen {info['eigen']}, "
+             f"numpy {info['numpy']}, Python {info['python']}"), ""]
+
+
+def c_section(c: dict) -> list:
+    """Section 1: the C benchmark."""
+    return ["## 1. C, per call", "",
+            (f"Median nanoseconds per call over {REPS} interleaved repetitions of ~{REP_MS:.0f} ms, each cycling "
+             f"through a pool of {POOL_SIZE} random inputs (results stored per input and checksummed after timing). "
+             "The generated C (`scara.c`, its own translation unit) and Pinocchio (compiled from its headers in "
+             "`bench_pinocchio.cpp`, joint collection restricted to this robot's joint kinds) get the same gcc/g++ "
+             "flags, `-DNDEBUG` included. Pinocchio's rnea, nonLinearEffects and aba are timed without the friction "
+             "terms the generated functions include (the check adds them). The floor rows time the sin/cos calls "
+             "of inverse dynamics alone; their ratio is the most any code calling them could reach."), "",
+            *c_table(c), "", "Checked before timing:", "", *c_checks(c), ""]
+
+
+def python_section(py: dict, c: dict) -> list:
+    """Section 2: the Python benchmark."""
+    sweep = ", ".join(f"{chunk}: {us:.3f}" for chunk, us in py["sweep"].items())
+    checks = ", ".join(f"{name} {err:.1e}" for name, err in py["checks"].items())
+    return ["## 2. Python, per sample", "",
+            ("Median of repeated runs over one smooth trajectory (sums of sines). The Python loop over "
+             "`pinocchio.rnea` is timed on the trajectory's first samples only and reported per sample; the numeric "
+             "recursion is the tests' `tests/reference.py::rnea_numeric`. Every caller is checked first against "
+             f"pinocchio.rnea + friction (largest relative difference): {checks}."), "",
+            *python_table(py), "", f"Chunk size sweep over the longest trajectory (µs per sample): {sweep}.", "",
+            "Single-sample calls (one control-loop cycle):", "", *single_table(py, c), ""]
+
+
+def counts_section(k: dict) -> list:
+    """Section 3: operation counts."""
+    return ["## 3. Operation counts", "",
+            ("Per call, as printed after CSE (`derive.specs.operation_count`; a subtraction or negation counts as "
+             "an addition); before CSE: the same function's expressions with every temporary substituted back. "
+             "Inverse kinematics: its printed steps (reach test and clamping aside); forward dynamics: mass matrix "
+             f"+ nonlinear effects + the 4x4 Cholesky solve ({counts.CHOLESKY_SOLVE_4}). The float variant runs "
+             "the program of scara_inverse_dynamics. Textbook: 150n - 48 multiplications and 131n - 48 additions, "
+             "n = 4."), "", *counts_table(k), ""]
+
+
+def _ops(counts: dict | None) -> str:
+    return "—" if counts is None else f"{counts['mul']} / {counts['add']}"
+
+
+def _worst(result: dict) -> float:
+    return max(v["error"] for v in result["checks"].values())
+
+
+def _robot_timings(result: dict | None) -> list:
+    # gen. ns, Pinocchio ns, ratio for inverse dynamics vs rnea and mass matrix vs crba
+    if result is None:
+        return ["—"] * 6
+    if result.get("refused"):
+        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * 5
+    t = result["timings"]
+    cells = []
+    for ours, peer in (("gen.inverse_dynamics", "pin.rnea"), ("gen.mass_matrix", "pin.crba")):
+        cells += [_fmt(_ns(t, ours)), _fmt(_ns(t, peer)), _ratio(_ns(t, peer), _ns(t, ours))]
+    return cells
+
+
+def robots_table(rows: list, timings: dict, label: str) -> list:
+    """Table 5: one row per shipped robot; the C columns for the flag set `label`."""
+    head = ("| robot | n | derive, in process (s) | `python -m derive` (s) | inverse_dynamics mul / add "
+            "| mass_matrix mul / add | textbook RNE mul / add | inverse_dynamics ns | Pinocchio rnea ns "
+            "| rnea / gen. | mass_matrix ns | Pinocchio crba ns | crba / gen. |")
+    lines = [head, "|" + "---|" * 13]
+    for row in rows:
+        cells = [row["n"], f"{row['derive_seconds']:.2f}", f"{row['cli_seconds']:.2f}", _ops(row["inverse_dynamics"]),
+                 _ops(row["mass_matrix"]), _ops(row["textbook"]),
+                 *_robot_timings(timings.get(row["name"], {}).get(label))]
+        lines.append(f"| {row['name']} | " + " | ".join(str(x) for x in cells) + " |")
+    return lines
+
+
+def robots_timing_table(rows: list, timings: dict, label: str) -> list:
+    """The C columns of table 5 for another flag set."""
+    head = ("| robot | inverse_dynamics ns | Pinocchio rnea ns | rnea / gen. | mass_matrix ns | Pinocchio crba ns "
+            "| crba / gen. |")
+    lines = [head, "|" + "---|" * 7]
+    for row in rows:
+        lines.append(f"| {row['name']} | " + " | ".join(_robot_timings(timings.get(row["name"], {}).get(label))) + " |")
+    return lines
+
+
+def robots_checks(rows: list, timings: dict) -> list:
+    """What was compared before timing, per robot and flag set."""
+    lines = []
+    for row in rows:
+        per_flag = []
+        for label, result in timings.get(row["name"], {}).items():
+            errors = ", ".join(f"{k.removeprefix('gen.')} vs {v['against']} {v['error']:.1e}"
+                               for k, v in result["checks"].items())
+            verdict = "REFUSED, nothing timed" if result.get("refused") else f"all {result['pool']} rows agree"
+            per_flag.append(f"{harness.FLAG_TEXT[label]}: {verdict} ({errors})")
+        lines.append(f"- {row['name']}: " + ("; ".join(per_flag) if per_flag else "not benchmarked (see the notes)"))
+    return lines
+
+
+def robots_summary(rows: list, timings: dict, label: str) -> list:
+    """One line: the range of the C speed-ups and of the derivation times."""
+    ratios = {"rnea": [], "crba": []}
+    for result in (timings.get(row["name"], {}).get(label) for row in rows):
+        if result and not result.get("refused"):
+            t = result["timings"]
+            ratios["rnea"].append(t["pin.rnea"]["median_ns"] / t["gen.inverse_dynamics"]["median_ns"])
+            ratios["crba"].append(t["pin.crba"]["median_ns"] / t["gen.mass_matrix"]["median_ns"])
+    if not ratios["rnea"]:
+        return []
+    slow = max(rows, key=lambda r: r["cli_seconds"])
+    return [(f"Over the {len(ratios['rnea'])} robots timed ({harness.FLAG_TEXT[label]}), the generated inverse dynamics "
+             f"is {min(ratios['rnea']):.1f}x to {max(ratios['rnea']):.1f}x faster per call than Pinocchio's rnea and the "
+             f"generated mass matrix {min(ratios['crba']):.1f}x to {max(ratios['crba']):.1f}x faster than crba; the "
+             f"slowest derivation is {slow['name']}'s, {slow['cli_seconds']:.1f} s as `python -m derive`."), ""]
+
+
+def robots_section(rows: list, timings: dict) -> list:
+    """Section 5: every shipped robot."""
+    labels = list(dict.fromkeys(label for per_robot in timings.values() for label in per_robot))
+    first, others = (labels[0], labels[1:]) if labels else ("O3-native", [])
+    parts = ["## 5. Every shipped robot", "",
+             ("One row per description file in `derive/robots/`. Derive: the sum of the robot's stage times in one "
+              "in-process `derive.pipeline.generate([path])`, and the wall time of `python -m derive path --out TMP` in "
+              "a fresh interpreter (imports included). Operations per call as printed after CSE (`stages.counts`; a "
+              "subtraction or negation counts as an addition), beside the textbook recursive Newton-Euler of Luh, "
+              "Walker and Paul, 150n - 48 multiplications and 131n - 48 additions. C per call: medians as in section 1 "
+              f"({REPS} interleaved repetitions of ~{REP_MS:.0f} ms over a pool of {POOL_SIZE} random inputs), "
+              "NAME_inverse_dynamics and NAME_mass_matrix (each robot's generated C its own translation unit, the same "
+              "flags) against Pinocchio's C++ rnea and crba on the same robot, built from the same description "
+              "(`tests/reference.py::pinocchio_model`, parameters from `random_chain_parameters`; the robots with "
+              "published inertial data have only g and friction as parameters). Both sides are compared on the whole "
+              f"pool first (rnea plus friction, crba mirrored) and a robot is not timed if they differ by more than "
+              f"{ROBOT_TOLERANCE:.0e} relative to max(1, |Pinocchio|). The SCARA's row uses its own random parameters "
+              f"and pool, not those of section 1. C columns: {harness.FLAG_TEXT[first]}."), "",
+             *robots_table(rows, timings, first), ""]
+    for label in others:
+        parts += [f"The same at {harness.FLAG_TEXT[label]}:", "", *robots_timing_table(rows, timings, label), ""]
+    parts += [*robots_summary(rows, timings, first),
+              "Checked before timing (largest difference relative to max(1, |Pinocchio|)):", "",
+              *robots_checks(rows, timings), ""]
+    return parts
+
+
+def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, notes: list) -> str:
+    """The whole markdown report; `timed` holds the generated code as it was when the run started,
+    `robots` the rows of section 5 (counts.robot_row) and their C timings (run_robots)."""
+    rows, timings = robots
+    fresh = {**{rel: text for row in rows for rel, text in row["files"].items()}, **k["files"]}
+    stale = [rel for rel, text in timed.items() if rel in fresh and fresh[rel] != text]
+    if stale:
+        notes.append(f"the timed generated/{', generated/'.join(stale)} differ from what a fresh derivation gives "
+                     "(stale, or regenerated during the run): the timings are for the files as they were at the "
+                     "start, the counts for the fresh derivation")
+    parts = [*header_section(info), "## Headline", "", *headline(c, py, k), "", *c_section(c),
+             *python_section(py, c), *counts_section(k), "## 4. Derivation time of the SCARA", "",
+             *derivation_table(k), "", *robots_section(rows, timings)]
+    if notes:
+        parts += ["## Notes", "", *(f"- {n}" for n in dict.fromkeys(notes)), ""]
+    return "\n".join(parts)
+
+
+def main() -> int:
+    """Run everything and write RESULTS.md."""
+    t0 = time.perf_counter()
+    notes = []
+    timed = harness.all_generated_code(notes)
+    tools = ensure_toolchain()
+    info = machine(tools)
+    print("C benchmark (generated C vs Pinocchio C++)", flush=True)
+    c, binaries = run_c(tools, timed, notes)
+    print("C benchmark of every shipped robot (inverse dynamics vs rnea, mass matrix vs crba)", flush=True)
+    robot_timings = run_robots(binaries, timed, notes)
+    print("Python benchmark (generated numpy vs pinocchio.rnea loop vs numeric recursion)", flush=True)
+    py = bench_python.run(timed["python/scara.py"])
+    print("Operation counts and derivation time", flush=True)
+    k = counts.table()
+    rows = []
+    for name in harness.robot_names():
+        rows.append(counts.robot_row(name, k))
+        print(f"  derived {name}: {rows[-1]['derive_seconds']:.1f} s in process, {rows[-1]['cli_seconds']:.1f} s "
+              "as python -m derive", flush=True)
+    text = report(info, c, py, k, (rows, robot_timings), timed, notes)
+    RESULTS.write_text(text)
+    print(text)
+    print(f"wrote {RESULTS.relative_to(harness.ROOT)} in {time.perf_counter() - t0:.0f} s")
+    refused = sorted(name for name, per_flag in robot_timings.items() if any(r.get("refused") for r in per_flag.values()))
+    if refused:
+        print(f"make bench: generated C and Pinocchio disagree on {', '.join(refused)}: not timed", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,254 @@
+"""The benchmark harness (benchmarks/) computes what Pinocchio computes, so `make bench` cannot
+silently time different things: scara_bench, built once as make bench builds it (-O2), runs in its
+check modes on a few inputs (the SCARA's every function, and every shipped robot's inverse dynamics
+and mass matrix), and both of its sides (the generated C, and Pinocchio's C++ on the model file
+written from tests/reference.py::pinocchio_model) are compared with Python's pinocchio; the timing
+modes check before timing and refuse to time a disagreement; the Python benchmark's callers are
+compared with pinocchio.rnea. Nothing here is timed."""
+import os
+import sys
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from paths import ROOT
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import bench_python
+import harness
+import reference
+
+ON_CI = bool(os.environ.get("CI"))
+TOL = 1e-9
+
+
+SHIPPED = harness.robot_names()
+
+
+@pytest.fixture(scope="module")
+def built():
+    """scara_bench built once for this module (-O2, as make bench builds it; its objects are reused
+    from an earlier build of the same sources): (binary, features, notes)."""
+    try:
+        tools = harness.toolchain()
+    except harness.ToolchainMissing as missing:
+        if ON_CI:
+            pytest.fail(f"{missing}: .ci/run must install it")
+        pytest.skip(f"{missing} (.ci/run installs it)")
+    notes = []
+    binary, features = harness.build(tools, "O2", harness.FLAG_SETS["O2"], notes)
+    return binary, features, notes
+
+
+@pytest.fixture(scope="module")
+def bench(built, tmp_path_factory):
+    """scara_bench's check-mode results on 12 rows (two with zero velocities, for sign(0))."""
+    binary, features, notes = built
+    _robot, p, model, data, chain = harness.robot_and_parameters(seed=3)
+    inputs = harness.random_inputs(np.random.default_rng(4), 12)
+    inputs["qd"][0] = 0.0
+    inputs["qd"][1, 1] = 0.0
+    folder = tmp_path_factory.mktemp("bench")
+    model_file = harness.write_model(folder / "model.txt", model, p, chain)
+    pool_file = harness.write_pool(folder / "pool.txt", inputs)
+    return SimpleNamespace(binary=binary, features=features, notes=notes, p=p, model=model, data=data,
+                           links=chain.links, model_file=model_file, pool_file=pool_file, **inputs,
+                           results=harness.run_check(binary, model_file, pool_file))
+
+
+@pytest.fixture(scope="module")
+def robots(built, tmp_path_factory):
+    """{name: the per-robot check mode's results on 8 rows (two with zero velocities)} of every
+    shipped robot, with its own random parameters (other seeds than make bench's)."""
+    binary, _, _ = built
+    folder = tmp_path_factory.mktemp("robots")
+    out = {}
+    for name in SHIPPED:
+        robot, p, model, data, chain = harness.shipped_robot(name, seed=3)
+        vector = harness.parameter_vector(robot, p, harness.generated_code(name)["c/" + name + ".h"])
+        inputs = harness.random_robot_inputs(robot, np.random.default_rng(4), 8)
+        inputs["qd"][0] = 0.0
+        inputs["qd"][1, -1] = 0.0
+        model_file = harness.write_model(folder / f"{name}.model.txt", model, vector, chain)
+        pool_file = harness.write_pool(folder / f"{name}.pool.txt", inputs)
+        out[name] = SimpleNamespace(robot=robot, vector=vector, model=model, data=data, links=chain.links,
+                                    model_file=model_file, pool_file=pool_file, **inputs,
+                                    results=harness.run_check(binary, model_file, pool_file, robot=name))
+    return out
+
+
+def _rows(b):
+    return range(len(b.q))
+
+
+def _friction(b, i):
+    return reference.friction_numeric(b.links, b.qd[i], np.zeros(4))
+
+
+def _close(actual, expected, tol=TOL):
+    expected = np.asarray(expected)
+    np.testing.assert_allclose(actual, expected, rtol=0, atol=tol * max(1.0, float(np.max(np.abs(expected)))))
+
+
+def test_every_declared_variant_is_benchmarked(bench):
+    # a float or grouped variant the header declares but the harness cannot call would be skipped
+    assert bench.features == harness.declared_features(harness.generated_code()["c/scara.h"]), bench.notes
+
+
+@pytest.mark.parametrize("side", ["gen.inverse_dynamics", "pin.rnea"])
+def test_inverse_dynamics_is_pinocchio_rnea_plus_friction(bench, side):
+    for i in _rows(bench):
+        expected = reference.pinocchio_inverse_dynamics(bench.model, bench.data, bench.links, bench.q[i], bench.qd[i],
+                                                        bench.qdd[i])
+        _close(bench.results[side][i], expected)
+
+
+@pytest.mark.parametrize("variant, tol", [("inverse_dynamics_f", 1e-4), ("inverse_dynamics_grouped", TOL)])
+def test_optional_variants_match_pinocchio(bench, variant, tol):
+    if not bench.features[{"inverse_dynamics_f": "float", "inverse_dynamics_grouped": "grouped"}[variant]]:
+        pytest.skip(f"scara_{variant} is not in generated/c/scara.h")
+    for i in _rows(bench):
+        expected = reference.pinocchio_inverse_dynamics(bench.model, bench.data, bench.links, bench.q[i], bench.qd[i],
+                                                        bench.qdd[i])
+        _close(bench.results[f"gen.{variant}"][i], expected, tol)
+
+
+@pytest.mark.parametrize("side", ["gen.mass_matrix", "pin.crba"])
+def test_mass_matrix_is_pinocchio_crba(bench, side):
+    for i in _rows(bench):
+        expected = reference.pinocchio_mass_matrix(bench.model, bench.data, bench.q[i])
+        _close(bench.results[side][i].reshape(4, 4), expected)
+
+
+def _tool_pose(b, q):
+    import pinocchio as pin
+
+    pin.forwardKinematics(b.model, b.data, q)
+    return pin.updateFramePlacement(b.model, b.data, b.model.getFrameId("tool"))
+
+
+@pytest.mark.parametrize("side", ["gen.forward_kinematics", "pin.forward_kinematics"])
+def test_forward_kinematics_is_pinocchio_tool_frame(bench, side):
+    for i in _rows(bench):
+        _close(bench.results[side][i].reshape(4, 4), _tool_pose(bench, bench.q[i]).homogeneous)
+
+
+@pytest.mark.parametrize("side", ["gen.jacobian", "pin.jacobian"])
+def test_jacobian_is_pinocchio_frame_jacobian(bench, side):
+    import pinocchio as pin
+
+    for i in _rows(bench):
+        expected = pin.computeFrameJacobian(bench.model, bench.data, bench.q[i], bench.model.getFrameId("tool"),
+                                            pin.LOCAL_WORLD_ALIGNED)
+        _close(bench.results[side][i].reshape(6, 4), expected)
+
+
+@pytest.mark.parametrize("side", ["gen.nonlinear_effects", "pin.nonlinear_effects"])
+def test_nonlinear_effects_are_pinocchio_plus_friction(bench, side):
+    import pinocchio as pin
+
+    for i in _rows(bench):
+        expected = pin.nonLinearEffects(bench.model, bench.data, bench.q[i], bench.qd[i]) + _friction(bench, i)
+        _close(bench.results[side][i], expected)
+
+
+@pytest.mark.parametrize("side", ["gen.forward_dynamics", "pin.aba"])
+def test_forward_dynamics_is_pinocchio_aba(bench, side):
+    import pinocchio as pin
+
+    for i in _rows(bench):
+        expected = pin.aba(bench.model, bench.data, bench.q[i], bench.qd[i], bench.tau[i] - _friction(bench, i))
+        assert bench.results[side][i][4] == 0  # SCARA_OK
+        _close(bench.results[side][i][:4], expected, 1e-7)
+
+
+def test_inverse_kinematics_recovers_q_from_the_pinocchio_pose(bench):
+    for i in _rows(bench):
+        tool = _tool_pose(bench, bench.q[i])
+        yaw = np.arctan2(tool.rotation[1, 0], tool.rotation[0, 0])
+        _close(bench.results["pin.pose"][i], [*tool.translation, yaw])
+        solved = bench.results["gen.inverse_kinematics"][i]
+        assert solved[4] == 0  # SCARA_OK
+        difference = solved[:4] - bench.q[i]
+        difference[[0, 1, 3]] = np.remainder(difference[[0, 1, 3]] + np.pi, 2 * np.pi) - np.pi
+        _close(difference, np.zeros(4), 1e-7)
+
+
+def test_timing_mode_checks_both_sides_before_timing(bench):
+    result = harness.run_timing(bench.binary, bench.model_file, bench.pool_file, reps=1, ms=0.05)
+    assert result["checked"] and all(c["error"] <= c["tolerance"] for c in result["checks"].values())
+    assert {"gen.inverse_dynamics", "pin.rnea", "gen.sincos_floor", "pin.aba"} <= set(result["timings"])
+
+
+def test_every_shipped_robot_is_built_in(built):
+    binary, _, notes = built
+    expected = {}
+    for name in SHIPPED:
+        robot, p, *_ = harness.shipped_robot(name)
+        expected[name] = (robot.n, len(harness.parameter_vector(robot, p, harness.generated_code(name)[f"c/{name}.h"])))
+    assert harness.built_robots(binary) == expected, notes
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("side", ["gen.inverse_dynamics", "pin.rnea"])
+def test_every_robot_inverse_dynamics_is_pinocchio_rnea_plus_friction(robots, name, side):
+    b = robots[name]
+    assert len(b.results[side]) == len(b.q)
+    for i in range(len(b.q)):
+        expected = reference.pinocchio_inverse_dynamics(b.model, b.data, b.links, b.q[i], b.qd[i], b.qdd[i])
+        _close(b.results[side][i], expected)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("side", ["gen.mass_matrix", "pin.crba"])
+def test_every_robot_mass_matrix_is_pinocchio_crba(robots, name, side):
+    b = robots[name]
+    n = b.robot.n
+    assert len(b.results[side]) == len(b.q)
+    for i in range(len(b.q)):
+        _close(b.results[side][i].reshape(n, n), reference.pinocchio_mass_matrix(b.model, b.data, b.q[i]))
+
+
+def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
+    for name, b in robots.items():
+        result = harness.run_timing(built[0], b.model_file, b.pool_file, reps=1, ms=0.05, robot=name)
+        assert result["checked"] and set(result["checks"]) == {"gen.inverse_dynamics", "gen.mass_matrix"}
+        assert all(c["error"] <= c["tolerance"] == 1e-10 for c in result["checks"].values()), (name, result["checks"])
+        assert set(result["timings"]) == {"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"}
+
+
+def test_robot_timing_mode_refuses_a_disagreement(robots, built, tmp_path):
+    # the generated side gets g off by 1e-6 relative: the torques differ by far more than 1e-10
+    # relative, the mass matrices not at all; nothing is timed
+    b = robots["puma560"]
+    vector = list(b.vector)
+    g = b.robot.parameter_names.index("g")
+    vector[g] *= 1 + 1e-6
+    model_file = harness.write_model(tmp_path / "model.txt", b.model, vector,
+                                     SimpleNamespace(links=b.links))
+    with pytest.raises(harness.Disagreement) as refused:
+        harness.run_timing(built[0], model_file, b.pool_file, reps=1, ms=0.05, robot="puma560")
+    checks = refused.value.result["checks"]
+    assert checks["gen.inverse_dynamics"]["error"] > 1e-10 >= checks["gen.mass_matrix"]["error"]
+    assert "timings" not in refused.value.result
+
+
+def test_robot_parameter_order_is_the_generated_headers():
+    for name in SHIPPED:
+        header = harness.generated_code(name)[f"c/{name}.h"]
+        robot = harness.shipped_robot(name)[0]
+        assert harness.parameter_order(header, name) == [n.upper() for n in robot.parameter_names]
+    robot = harness.shipped_robot("puma560")[0]
+    renamed = harness.generated_code("puma560")["c/puma560.h"].replace("PUMA560_P_G 0", "PUMA560_P_GRAVITY 0")
+    with pytest.raises(ValueError, match="orders the parameters"):
+        harness.parameter_vector(robot, dict.fromkeys(robot.parameter_names, 1.0), renamed)
+
+
+def test_python_benchmark_callers_match_pinocchio():
+    scara = bench_python.generated_module()
+    _, p, model, data, chain = harness.robot_and_parameters()
+    errors = bench_python.check(scara, p, model, data, chain, n=200)
+    assert {"whole", "chunked", "numeric recursion"} <= set(errors)
+    assert max(errors.values()) < TOL, errors
