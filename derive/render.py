@@ -63,10 +63,12 @@ def _macro(prefix: str, name: str) -> str:
     return f"{prefix.upper()}_P_{name.upper()}"
 
 
-def _c_names(robot: Robot, program_symbols) -> dict:
+def _names(robot: Robot, program_symbols, entry: str) -> dict:
+    # joint symbols as entries of the q, qd, qdd arrays (`entry` formats array and index), every
+    # other symbol of the program as a local of its own name
     names = {}
     for i, (q, qd, qdd) in enumerate(zip(robot.q, robot.qd, robot.qdd)):
-        names.update({q: f"q[{i}]", qd: f"qd[{i}]", qdd: f"qdd[{i}]"})
+        names.update({q: entry.format("q", i), qd: entry.format("qd", i), qdd: entry.format("qdd", i)})
     names.update({s: s.name for s in program_symbols})
     return names
 
@@ -106,7 +108,7 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     """Render model of one generated C function; `real` is double, or float for the _f variant."""
     spec = program.spec
     symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + [p for _, p in program.parameters]
-    printer = CPrinter(_c_names(robot, symbols), robot.name, single=real == "float")
+    printer = CPrinter(_names(robot, symbols, "{}[{}]"), robot.name, single=real == "float")
     n = robot.n
     args = [f"const {real} {spec.vector}[{_vector_size(robot, spec)}]"]
     args += [f"const {real} {a.name}[{n}]" for a in spec.inputs]
@@ -183,19 +185,11 @@ def inertial_checks(robot: Robot) -> list:
 
 # ---------------------------------------------------------------------------- Python
 
-def _py_names(robot: Robot, program_symbols) -> dict:
-    names = {}
-    for i, (q, qd, qdd) in enumerate(zip(robot.q, robot.qd, robot.qdd)):
-        names.update({q: f"q[..., {i}]", qd: f"qd[..., {i}]", qdd: f"qdd[..., {i}]"})
-    names.update({s: s.name for s in program_symbols})
-    return names
-
-
 def python_function(robot: Robot, program: Program) -> dict:
     """Render model of one generated numpy function."""
     spec = program.spec
     symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + [p for _, p in program.parameters]
-    printer = NumpyPrinter(_py_names(robot, symbols))
+    printer = NumpyPrinter(_names(robot, symbols, "{}[..., {}]"))
     (out,) = spec.outputs
     shape = (out.value.rows,) if out.value.cols == 1 else (out.value.rows, out.value.cols)
 

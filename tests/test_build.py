@@ -2,7 +2,6 @@
 nothing but <math.h>, the example program builds with the README's one command and prints the
 paper's torques, and the LaTeX document compiles with pdflatex."""
 import importlib.util
-import os
 import re
 import shutil
 import subprocess
@@ -10,24 +9,15 @@ import subprocess
 import numpy as np
 import pytest
 
+from generated_code import find_tool
 from paths import GENERATED, ROOT
 
 FLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic"]
-ON_CI = bool(os.environ.get("CI"))
-
-
-def _tool(name):
-    path = shutil.which(name)
-    if path is None:
-        if ON_CI:
-            pytest.fail(f"{name} is missing on CI: .ci/run must install it")
-        pytest.skip(f"{name} is not installed here (.ci/run installs it)")
-    return path
 
 
 @pytest.mark.parametrize("compiler", ["gcc", "clang"])
 def test_c_compiles_without_a_warning(compiler, tmp_path):
-    cc = _tool(compiler)
+    cc = find_tool(compiler)
     for source in ("scara.c", "example.c"):
         subprocess.run([cc, *FLAGS, "-I", str(GENERATED / "c"), "-c", str(GENERATED / "c" / source),
                         "-o", str(tmp_path / (source + ".o"))], check=True, capture_output=True, text=True)
@@ -40,7 +30,7 @@ def test_c_includes_only_math_h():
 
 
 def test_example_builds_with_the_readme_command_and_prints_the_paper_torques(tmp_path):
-    _tool("cc")
+    find_tool("cc")
     readme = (ROOT / "README.md").read_text()
     command = re.search(r"^(cc -std=c99 .*example\.c.*)$", readme, re.M).group(1)
     subprocess.run(command.replace("-o scara_example", f"-o {tmp_path / 'scara_example'}"), shell=True, cwd=ROOT,
@@ -61,7 +51,7 @@ def test_example_builds_with_the_readme_command_and_prints_the_paper_torques(tmp
 
 
 def test_latex_document_compiles(tmp_path):
-    pdflatex = _tool("pdflatex")
+    pdflatex = find_tool("pdflatex")
     shutil.copy(GENERATED / "latex" / "scara.tex", tmp_path)
     run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", "scara.tex"], cwd=tmp_path,
                          capture_output=True, text=True)
