@@ -54,6 +54,7 @@ def _text(matrix):
 def errata_document(entries, verdicts, forms) -> str:
     """The errata as JSON text: every printed result with status, printed, derived and difference."""
     data = {
+        "generated": f"by scara-derive (python -m derive); do not edit: run `{render.REGENERATE}`",
         "paper": "S. K. Padhy, On the dynamics of SCARA robot, Robotics and Autonomous Systems 10 (1992) 71-78",
         "convention": "printed and derived under the paper's assumptions (paper_params); vectors R_0^i v in frame i",
         "entries": [

@@ -51,7 +51,7 @@ def render(template: str, model: dict) -> str:
 
 def manifest(files: list) -> str:
     """generated/MANIFEST.json: the tool versions behind the generated files and the file list."""
-    data = {"generator": f"python -m derive ({REGENERATE})",
+    data = {"generator": f"python -m derive ({REGENERATE}); generated files are never edited by hand",
             "tools": {name: version(name) for name in ("sympy", "jinja2", "matplotlib")},
             "files": sorted(files)}
     return json.dumps(data, indent=1) + "\n"
