@@ -36,13 +36,6 @@ class InverseKinematics:
     N: sp.Expr
     M: sp.Expr
 
-    def solution(self) -> dict:
-        """Each step's symbol mapped to its expression in the pose and `elbow` alone."""
-        done = {}
-        for symbol, expr in self.steps:
-            done[symbol] = expr.subs(done)
-        return done
-
 
 def scara_inverse_kinematics(robot: Robot) -> InverseKinematics:
     """Derive the closed-form inverse kinematics of a SCARA-type robot from its arm matrix."""

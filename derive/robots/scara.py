@@ -44,4 +44,3 @@ def paper_assumptions() -> dict:
 
 PARAMETERS = scara().parameters
 PARAM_NAMES = tuple(p.name for p in PARAMETERS)
-PAPER_ARGUMENTS = next(a for a in description().assumptions if a.name == "paper").arguments
