@@ -188,6 +188,8 @@ def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
     table, seen = {}, {}
 
     def hoisted(e):
+        if e.could_extract_minus_sign():  # -x and x: one constant, not two
+            return -hoisted(-e)
         if e not in table:
             table[e] = sp.Symbol(f"{prefix}{len(table)}", real=True)
         return table[e]
@@ -216,3 +218,161 @@ def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
 
     out = [visit(sp.sympify(e)) for e in exprs]
     return out, [(s, e) for e, s in table.items()]
+
+
+def gauss_products(assignments, constants: set) -> list:
+    """Rotate-and-scale pairs in 3 multiplications instead of 4 (Gauss's complex product).
+
+    A pair of sums holding s1 a c + s2 b d and s3 a d + s4 b c with s1 s2 s3 s4 = -1 is the real and
+    imaginary part of a complex product (a + i b)(c + i d), up to conjugation and sign: a planar
+    rotation, or a first moment turned by a joint angle. With k1 = c (a - s b), k2 = a (d - c) and
+    k3 = b (c + d), where s = s1 s2, the pair is s1 (k1 + s k3) and s3 (k1 + k2). Only pairs whose
+    side (c, d) depends on `constants` alone are rewritten: its two sums are then computed once per
+    parameter set, so each rewrite trades one multiplication per call for one addition.
+
+    `assignments` is a list of (symbol or None, expr) in evaluation order; each rewrite inserts
+    its k1, k2, k3 (symbols _k0, _k1, ...) before the first assignment that reads the pair.
+    """
+    assignments = list(assignments)
+    names = (sp.Symbol(f"_k{i}", real=True) for i in range(10 ** 6))
+    while (match := _complex_pair(assignments, constants)) is not None:
+        assignments = _rewrite_pair(assignments, match, names)
+    return assignments
+
+
+def _bilinear_terms(add, constants):
+    # {frozenset((x, y)): (sign, x, y)} for the terms of `add` that are +-x*y, the constant
+    # factors of a term taken together as one factor
+    terms = {}
+    for term in add.args:
+        coeff, rest = term.as_coeff_Mul()
+        if coeff not in (1, -1):
+            continue
+        factors = sp.Mul.make_args(rest)
+        fixed = [f for f in factors if f.free_symbols <= constants]
+        varying = [f for f in factors if not f.free_symbols <= constants]
+        pair = varying + ([sp.Mul(*fixed)] if fixed else [])
+        if len(pair) == 2 and pair[0] != pair[1] and not any(f.is_number for f in pair):
+            terms[frozenset(pair)] = (int(coeff), term)
+    return terms
+
+
+def _complex_pair(assignments, constants):
+    # the first (in a deterministic order) pair of sums that hold a complex product with a constant side
+    adds = []
+    for _, expr in assignments:
+        for node in sp.preorder_traversal(expr):
+            if node.is_Add and node not in adds:
+                adds.append(node)
+    terms = [_bilinear_terms(a, constants) for a in adds]
+    for i, first in enumerate(terms):
+        keys = sorted(first, key=lambda k: sp.default_sort_key(sp.Mul(*k)))
+        for u, v in ((u, v) for n, u in enumerate(keys) for v in keys[n + 1:] if not u & v):
+            for j, second in enumerate(terms):
+                match = i != j and _roles(u, v, first, second, constants)
+                if match:
+                    return (adds[i], adds[j]) + match
+    return None
+
+
+def _roles(u, v, first, second, constants):
+    # u = {a, c}, v = {b, d} in the first sum; {a, d}, {b, c} must be in the second, c and d constant
+    for x in sorted(u, key=sp.default_sort_key):
+        (y,) = u - {x}
+        for w in sorted(v, key=sp.default_sort_key):
+            (z,) = v - {w}
+            a, c, b, d = x, y, w, z
+            if not (c.free_symbols <= constants and d.free_symbols <= constants):
+                continue
+            ad, bc = frozenset((a, d)), frozenset((b, c))
+            if ad in second and bc in second and first[u][0] * first[v][0] * second[ad][0] * second[bc][0] == -1:
+                return (a, b, c, d, first[u], first[v], second[ad], second[bc])
+    return None
+
+
+def _rewrite_pair(assignments, match, names):
+    first, second, a, b, c, d, (s1, ac), (s2, bd), (s3, ad), (_, bc) = match
+    s = s1 * s2
+    (k1, e1, u1), (k2, e2, u2), (k3, e3, u3) = [_signed_product(next(names), x, y) for x, y in
+                                                ((c, a - s * b), (a, d - c), (b, c + d))]
+    table = {first: first - ac - bd + s1 * (u1 * k1 + s * u3 * k3),
+             second: second - ad - bc + s3 * (u1 * k1 + u2 * k2)}
+    out, placed = [], False
+    for target, expr in assignments:
+        rewritten = expr.xreplace(table)
+        if not placed and rewritten != expr:
+            out += [(k1, e1), (k2, e2), (k3, e3)]
+            placed = True
+        out.append((target, rewritten))
+    return out
+
+
+def _signed_product(name, factor, total):
+    # (name, value, sign) with name * sign = factor * total and no negation in value: a sum that
+    # would print with a leading minus is turned around and its sign carried to where it is used
+    if total.could_extract_minus_sign():
+        return name, factor * -total, -1
+    return name, factor * total, 1
+
+
+def scaled_trig(assignments, trig: set) -> list:
+    """k (C x + S y) -> (k C) x + (k S) y wherever one factor k scales several sums in C_i, S_i.
+
+    Hand derivations write l1 C2 and l1 S2 for the same reason: when k multiplies m sums whose terms
+    each hold one trigonometric symbol, taking the t distinct products k C_i, k S_i once costs t
+    multiplications and saves m. Rewrites the factor with the largest saving first, while any saves.
+    `assignments` as for `gauss_products`; the products are inserted as _c0, _c1, ...
+    """
+    assignments = list(assignments)
+    names = (sp.Symbol(f"_c{i}", real=True) for i in range(10 ** 6))
+    while (best := _best_scale(assignments, trig)) is not None:
+        assignments = _rewrite_scale(assignments, *best, names)
+    return assignments
+
+
+def _trig_factor(term, trig):
+    # the one trigonometric symbol among the factors of `term`, and the term without it
+    factors = list(sp.Mul.make_args(term))
+    (x,) = [f for f in factors if f in trig]
+    factors.remove(x)
+    return x, sp.Mul(*factors)
+
+
+def _scaled_sums(assignments, trig) -> dict:
+    # {k: [k*(sum) nodes]} for the products of one symbol k and one sum whose every term holds one trig symbol
+    found = {}
+    for _, expr in assignments:
+        for node in sp.preorder_traversal(expr):
+            if node.is_Mul and len(node.args) == 2 and any(a.is_Add for a in node.args):
+                k, total = sorted(node.args, key=lambda a: a.is_Add)
+                if k.is_Symbol and all(len(trig & set(sp.Mul.make_args(t))) == 1 for t in total.args):
+                    nodes = found.setdefault(k, [])
+                    if node not in nodes:
+                        nodes.append(node)
+    return found
+
+
+def _best_scale(assignments, trig):
+    best = None
+    for k, nodes in sorted(_scaled_sums(assignments, trig).items(), key=lambda kv: kv[0].name):
+        used = sorted({_trig_factor(t, trig)[0] for n in nodes for a in n.args if a.is_Add for t in a.args}, key=str)
+        saving = len(nodes) - len(used)
+        if saving > 0 and (best is None or saving > best[0]):
+            best = (saving, k, nodes, used)
+    return best and best[1:]
+
+
+def _rewrite_scale(assignments, k, nodes, used, names):
+    products = {x: next(names) for x in used}
+    table = {}
+    for node in nodes:
+        (total,) = [a for a in node.args if a.is_Add]
+        table[node] = sp.Add(*[products[x] * rest for x, rest in (_trig_factor(t, set(used)) for t in total.args)])
+    out, placed = [], False
+    for target, expr in assignments:
+        rewritten = expr.xreplace(table)
+        if not placed and rewritten != expr:
+            out += [(products[x], k * x) for x in used]
+            placed = True
+        out.append((target, rewritten))
+    return out

@@ -17,7 +17,8 @@ from derive.inverse_kinematics import InverseKinematics, elbow, phi, px, py, pz
 from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.model import Robot
 from derive.printers import WrapAngle
-from derive.simplification import distribute_constants, factor_common, hoist_constants, normal_form, trig_pairs
+from derive.simplification import (distribute_constants, factor_common, gauss_products, hoist_constants, normal_form,
+                                   scaled_trig, trig_pairs)
 
 
 @dataclass(frozen=True)
@@ -143,8 +144,10 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
         for optimizations in (None, "basic") if robot.n <= THOROUGH_JOINTS else (None,):
             temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical",
                                           optimizations=optimizations)
-            program = _program(variant, robot, [(t, factor_common(e)) for t, e in temporaries],
-                               [factor_common(sp.sympify(e)) for e in reduced])
+            assignments = scaled_trig([(t, factor_common(e)) for t, e in temporaries]
+                                      + [(None, factor_common(sp.sympify(e))) for e in reduced], _trig_symbols(robot))
+            program = _program(variant, robot, [a for a in assignments if a[0] is not None],
+                               [e for t, e in assignments if t is None])
             candidates.append((_cost(program), len(candidates), program))
     return min(candidates, key=lambda c: c[:2])[2]
 
@@ -160,8 +163,14 @@ def _live(temporaries, reduced) -> list:
     return live[::-1]
 
 
+def _renumbered(temporaries, reduced) -> tuple:
+    # temporaries named _tmp0, _tmp1, ... in evaluation order, whichever passes made or dropped them
+    table = {t: sp.Symbol(f"_tmp{k}") for k, (t, _) in enumerate(temporaries)}
+    return [(table[t], e.xreplace(table)) for t, e in temporaries], [sp.sympify(e).xreplace(table) for e in reduced]
+
+
 def _program(spec, robot, temporaries, reduced) -> Program:
-    temporaries = _live(temporaries, reduced)
+    temporaries, reduced = _renumbered(_live(temporaries, reduced), reduced)
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in temporaries))
     trig = tuple((sym, fn, q) for q, c, s in trig_pairs(robot) for sym, fn in ((c, "cos"), (s, "sin")) if sym in used)
     vector = spec.vector_symbols or robot.parameters
@@ -213,7 +222,8 @@ def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) ->
     grouped = constants | {g for g, _ in first}
     exprs, second = min((_factored(temporaries, reduced, grouped, eager) for eager in (False, True)),
                         key=lambda c: _cost_of_exprs(robot, c[0], len(temporaries)))
-    groups = dict(first + second)
+    temporaries, exprs, third = _gauss(robot, temporaries, exprs, grouped | {g for g, _ in first + second})
+    groups = dict(first + second + third)
     used = set().union(*(e.free_symbols for e in exprs))
     kept = [g for g in groups if g in used] + sorted(used & constants, key=lambda p: p.name)
     beta = [sp.Symbol(f"beta{k}", real=True) for k in range(len(kept))]
@@ -242,6 +252,23 @@ def _factored(temporaries, reduced, grouped, eager) -> tuple:
         grouped = grouped | {s for s, _ in early}
     exprs, late = hoist_constants([factor_common(e) for e in exprs], grouped, prefix="_h")
     return exprs, early + late
+
+
+def _trig_symbols(robot) -> set:
+    return {x for _, c, s in trig_pairs(robot) for x in (c, s)}
+
+
+def _gauss(robot, temporaries, exprs, constants) -> tuple:
+    # complex products with a constant side in 3 multiplications (their new constant sums hoisted),
+    # scale factors folded into C_i, S_i
+    n = len(temporaries)
+    assignments = gauss_products([(t, e) for (t, _), e in zip(temporaries, exprs[:n])] + [(None, e) for e in exprs[n:]],
+                                 constants)
+    assignments = scaled_trig(assignments, _trig_symbols(robot))
+    hoisted, sums = hoist_constants([e for _, e in assignments], constants, prefix="_s")
+    temporaries = [(t, e) for (t, _), e in zip(assignments, hoisted) if t is not None]
+    outputs = [e for (t, _), e in zip(assignments, hoisted) if t is None]
+    return temporaries, [e for _, e in temporaries] + outputs, sums
 
 
 def _cost_of_exprs(robot, exprs, n) -> tuple:
@@ -280,7 +307,8 @@ def inverse_kinematics_program(robot: Robot, ik: InverseKinematics) -> InverseKi
 
 def operation_count(program: Program) -> dict:
     """Floating-point operations of a generated function as printed: multiplications (x**2 counts
-    one, a rational coefficient one), additions (subtractions and negations included), divisions
+    one, a rational coefficient one), additions (a subtraction counts one, and so does a negation
+    that is not a subtraction: -x alone, or the leading term of a sum of negative terms), divisions
     (x**-1) and calls by function name (cos, sin, sign, sqrt, ...)."""
     counts = {"mul": 0, "add": 0, "div": 0}
     exprs = [e for _, e in program.temporaries] + [e for _, es in program.outputs for e in es]
@@ -290,15 +318,22 @@ def operation_count(program: Program) -> dict:
     return counts
 
 
-def _count(e, counts) -> None:
+def _negated(e) -> bool:
+    return e.is_Mul and sp.S.NegativeOne in e.args
+
+
+def _count(e, counts, term: bool = False) -> None:
+    # term: e is a term of a sum, where a factor -1 prints as a subtraction
     if e.is_Atom:
         return
     if e.is_Add:
-        counts["add"] += len(e.args) - 1
-    elif e.is_Mul:
-        factors = [a for a in e.args if a not in (sp.S.NegativeOne,)]
-        if len(factors) < len(e.args):
-            counts["add"] += 1  # a negation
+        counts["add"] += len(e.args) - 1 + all(_negated(a) for a in e.args)
+        for arg in e.args:
+            _count(arg, counts, term=True)
+        return
+    if e.is_Mul:
+        factors = [a for a in e.args if a is not sp.S.NegativeOne]
+        counts["add"] += len(factors) < len(e.args) and not term  # a negation
         counts["mul"] += max(len(factors) - 1, 0)  # a rational coefficient prints as a float factor
     elif e.is_Pow:
         exp = e.exp

@@ -255,12 +255,12 @@ void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], 
     const double _tmp13 = m3*(-_tmp11 - _tmp2*cy3);
     const double _tmp14 = C4*cy4 + S4*cx4;
     const double _tmp15 = m4*(-_tmp11 - _tmp14*_tmp9);
-    const double _tmp18 = -_tmp10*_tmp14 + _tmp15*_tmp8;
-    const double _tmp19 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp18 - _tmp6*cy2*m2 - _tmp7*cy3*m3;
-    h[0] = -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp19 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
-    h[1] = -_tmp19 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp16 = -_tmp10*_tmp14 + _tmp15*_tmp8;
+    const double _tmp17 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp16 - _tmp6*cy2*m2 - _tmp7*cy3*m3;
+    h[0] = -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp17 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    h[1] = -_tmp17 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
     h[2] = fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2] + g*(-m3 - m4);
-    h[3] = _tmp18 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    h[3] = _tmp16 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau_g[4])
@@ -271,7 +271,7 @@ void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau
     const double m4 = p[COBRA600_P_M4];
     tau_g[0] = 0.0;
     tau_g[1] = 0.0;
-    tau_g[2] = -g*(m3 + m4);
+    tau_g[2] = g*(-m3 - m4);
     tau_g[3] = 0.0;
 }
 
@@ -313,28 +313,27 @@ void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_
     const double _tmp4 = m3 + m4;
     beta[0] = Ia1 + Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625);
     beta[1] = (0.275)*_tmp0;
-    beta[2] = -Izz2 - Izz3 - _tmp1*cx2 - _tmp2*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3));
-    beta[3] = -_tmp1 - _tmp2 - _tmp3 - 0.275*m4;
+    beta[2] = Izz2 + Izz3 + _tmp1*cx2 + _tmp2*cx3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
+    beta[3] = _tmp1 + _tmp2 + _tmp3 + (0.275)*m4;
     beta[4] = _tmp0;
-    beta[5] = -_tmp0;
-    beta[6] = _tmp3;
-    beta[7] = _tmp4 + m2;
-    beta[8] = -_tmp3;
-    beta[9] = Ia3 + _tmp4;
-    beta[10] = -_tmp4*g;
-    beta[11] = Ia2;
-    beta[12] = Ia4;
-    beta[13] = cx4*m4;
-    beta[14] = cy4*m4;
-    beta[15] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
-    beta[16] = fc1;
-    beta[17] = fc2;
-    beta[18] = fc3;
-    beta[19] = fc4;
-    beta[20] = fv1;
-    beta[21] = fv2;
-    beta[22] = fv3;
-    beta[23] = fv4;
+    beta[5] = _tmp4 + m2;
+    beta[6] = Ia3 + _tmp4;
+    beta[7] = _tmp4*g;
+    beta[8] = -_tmp3 + cy2*m2 + cy3*m3;
+    beta[9] = _tmp0 + _tmp3;
+    beta[10] = Ia2;
+    beta[11] = Ia4;
+    beta[12] = cx4*m4;
+    beta[13] = cy4*m4;
+    beta[14] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    beta[15] = fc1;
+    beta[16] = fc2;
+    beta[17] = fc3;
+    beta[18] = fc4;
+    beta[19] = fv1;
+    beta[20] = fv2;
+    beta[21] = fv3;
+    beta[22] = fv4;
 }
 
 void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
@@ -362,7 +361,6 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
     const double beta20 = beta[20];
     const double beta21 = beta[21];
     const double beta22 = beta[22];
-    const double beta23 = beta[23];
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
     const double C4 = cos(q[3]);
@@ -372,23 +370,25 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
     const double _tmp2 = qd[0] + qd[1];
     const double _tmp3 = -_tmp2;
     const double _tmp4 = (_tmp3*_tmp3);
-    const double _tmp5 = C4*beta13;
-    const double _tmp6 = S4*beta14;
-    const double _tmp7 = _tmp5 - _tmp6;
-    const double _tmp8 = -_tmp0 + qdd[3];
-    const double _tmp9 = (qd[0]*qd[0]);
-    const double _tmp10 = (0.325)*S2;
-    const double _tmp11 = (0.325)*C2;
-    const double _tmp12 = -_tmp10*_tmp9 + qdd[0]*(-_tmp11 - 0.275) - 0.275*qdd[1];
-    const double _tmp13 = C4*beta14 + S4*beta13;
-    const double _tmp14 = ((-_tmp2 + qd[3])*(-_tmp2 + qd[3]));
-    const double _tmp15 = _tmp13*_tmp14;
-    const double _tmp16 = (0.325)*S2*qdd[0] - _tmp11*_tmp9 - _tmp3*(-0.275*qd[0] - 0.275*qd[1]);
-    const double _tmp17 = _tmp1*beta2 + _tmp12*(-_tmp5 + _tmp6 + beta3) + (0.275)*_tmp15 + _tmp16*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta14 - 0.275*_tmp5 - beta15);
-    tau[0] = _tmp10*(_tmp1*beta5 - _tmp13*_tmp8 - _tmp14*_tmp7 + _tmp16*beta7 + _tmp4*beta8) - _tmp11*(_tmp1*beta6 + _tmp12*beta7 - _tmp15 + _tmp4*beta5 + _tmp7*_tmp8) + _tmp17 + beta0*qdd[0] + beta16*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta20*qd[0];
-    tau[1] = _tmp17 + beta11*qdd[1] + beta17*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta21*qd[1];
-    tau[2] = beta10 + beta18*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta22*qd[2] + beta9*qdd[2];
-    tau[3] = _tmp12*_tmp7 - _tmp13*_tmp16 + _tmp8*beta15 + beta12*qdd[3] + beta19*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta23*qd[3];
+    const double _tmp5 = C4*beta12;
+    const double _tmp6 = -S4*beta13 + _tmp5;
+    const double _tmp7 = -_tmp0 + qdd[3];
+    const double _tmp8 = (qd[0]*qd[0]);
+    const double _tmp9 = (0.325)*S2;
+    const double _tmp10 = (0.325)*C2;
+    const double _tmp11 = -_tmp8*_tmp9 + qdd[0]*(-_tmp10 - 0.275) - 0.275*qdd[1];
+    const double _tmp12 = C4*beta13 + S4*beta12;
+    const double _tmp13 = ((-_tmp2 + qd[3])*(-_tmp2 + qd[3]));
+    const double _tmp14 = _tmp12*_tmp13;
+    const double _tmp15 = (0.325)*S2*qdd[0] - _tmp10*_tmp8 - _tmp3*(-0.275*qd[0] - 0.275*qd[1]);
+    const double _tmp16 = -_tmp1*beta2 + _tmp11*(-_tmp6 - beta3) + (0.275)*_tmp14 + _tmp15*(_tmp12 + beta4) + _tmp4*beta1 + _tmp7*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14);
+    const double _tmp17 = beta4*(_tmp1 - _tmp4);
+    const double _tmp18 = _tmp1*beta8;
+    const double _tmp19 = _tmp4*beta9;
+    tau[0] = -_tmp10*(_tmp11*beta5 - _tmp14 + _tmp17 - _tmp18 + _tmp6*_tmp7) + _tmp16 + _tmp9*(-_tmp12*_tmp7 - _tmp13*_tmp6 + _tmp15*beta5 - _tmp17 - _tmp19) + beta0*qdd[0] + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0];
+    tau[1] = _tmp16 + beta10*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
+    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] + beta6*qdd[2] - beta7;
+    tau[3] = _tmp11*_tmp6 - _tmp12*_tmp15 + _tmp7*beta14 + beta11*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
 }
 
 void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])

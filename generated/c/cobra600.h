@@ -17,7 +17,7 @@
 
 #define COBRA600_NQ 4
 #define COBRA600_NP 53
-#define COBRA600_NB 24 /* grouped parameters beta of cobra600_base_parameters */
+#define COBRA600_NB 23 /* grouped parameters beta of cobra600_base_parameters */
 
 /* Indices into the parameter vector. */
 #define COBRA600_P_G 0
@@ -121,7 +121,7 @@ void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], 
 void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau_g[4]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
- *   beta (out): 24 grouped parameters
+ *   beta (out): 23 grouped parameters
  */
 void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_NB]);
 

@@ -215,12 +215,12 @@ void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_
     const double Ia2 = p[PLANAR2R_P_IA2];
     const double _tmp0 = cx2 + l2;
     beta[0] = _tmp0;
-    beta[1] = -_tmp0;
-    beta[2] = m1*(cx1 + l1);
-    beta[3] = l1*m2;
-    beta[4] = cy1*m1;
-    beta[5] = 0.0;
-    beta[6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1));
+    beta[1] = m1*(cx1 + l1);
+    beta[2] = l1*m2;
+    beta[3] = cy1*g*m1;
+    beta[4] = Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1));
+    beta[5] = _tmp0 - cy2;
+    beta[6] = _tmp0 + cy2;
     beta[7] = Ia2;
     beta[8] = Izz2;
     beta[9] = cy2;
@@ -260,15 +260,17 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
     const double _tmp1 = _tmp0*beta8;
     const double _tmp2 = C1*beta14;
     const double _tmp3 = (qd[0]*qd[0]);
-    const double _tmp4 = S1*beta14;
-    const double _tmp5 = ((qd[0] + qd[1])*(qd[0] + qd[1]));
-    const double _tmp6 = _tmp2 + beta15*qdd[0];
-    const double _tmp7 = -_tmp3*beta15 + _tmp4;
-    const double _tmp8 = C2*_tmp7 + S2*_tmp6 - _tmp0*beta9 + _tmp5*beta1;
-    const double _tmp9 = C2*_tmp6 - S2*_tmp7 + _tmp0*beta0 - _tmp5*beta9;
-    const double _tmp10 = -_tmp8*beta9 + _tmp9*beta0;
-    tau[0] = _tmp1 + _tmp10*beta16 + _tmp2*beta2 + _tmp3*beta5 - _tmp4*beta4 + beta10*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta12*qd[0] + beta3*(C2*_tmp9 + S2*_tmp8) + beta6*qdd[0];
-    tau[1] = _tmp1 + _tmp10*beta16 + beta11*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta13*qd[1] + beta7*qdd[1];
+    const double _tmp4 = ((qd[0] + qd[1])*(qd[0] + qd[1]));
+    const double _tmp5 = _tmp2 + beta15*qdd[0];
+    const double _tmp6 = S1*beta14 - _tmp3*beta15;
+    const double _tmp7 = beta0*(_tmp0 + _tmp4);
+    const double _tmp8 = _tmp0*beta5;
+    const double _tmp9 = _tmp4*beta6;
+    const double _tmp10 = C2*_tmp5 - S2*_tmp6 + _tmp7 - _tmp9;
+    const double _tmp11 = C2*_tmp6 + S2*_tmp5 - _tmp7 + _tmp8;
+    const double _tmp12 = _tmp10*beta0 - _tmp11*beta9;
+    tau[0] = -S1*beta3 + _tmp1 + _tmp12*beta16 + _tmp2*beta1 + beta10*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta12*qd[0] + beta2*(C2*_tmp10 + S2*_tmp11) + beta4*qdd[0];
+    tau[1] = _tmp1 + _tmp12*beta16 + beta11*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta13*qd[1] + beta7*qdd[1];
 }
 
 void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], const float qd[2], const float qdd[2], float tau[2])

@@ -262,12 +262,12 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
     const double _tmp13 = m3*(-_tmp11 - _tmp4*cx3);
     const double _tmp14 = C4*cx4 - S4*cy4;
     const double _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7);
-    const double _tmp18 = _tmp14*_tmp9 - _tmp15*_tmp8;
-    const double _tmp19 = -_tmp12*cy2 - _tmp13*cy3 + _tmp18 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5);
-    h[0] = _tmp19 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15));
-    h[1] = _tmp19 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp16 = _tmp14*_tmp9 - _tmp15*_tmp8;
+    const double _tmp17 = -_tmp12*cy2 - _tmp13*cy3 + _tmp16 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5);
+    h[0] = _tmp17 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15));
+    h[1] = _tmp17 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
     h[2] = fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2] + g*(-m3 - m4);
-    h[3] = _tmp18 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    h[3] = _tmp16 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
@@ -278,7 +278,7 @@ void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
     const double m4 = p[SCARA_P_M4];
     tau_g[0] = 0.0;
     tau_g[1] = 0.0;
-    tau_g[2] = -g*(m3 + m4);
+    tau_g[2] = g*(-m3 - m4);
     tau_g[3] = 0.0;
 }
 
@@ -315,31 +315,36 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB])
     const double fv4 = p[SCARA_P_FV4];
     const double fc4 = p[SCARA_P_FC4];
     const double Ia4 = p[SCARA_P_IA4];
-    const double _tmp0 = cx2*m2 + cx3*m3;
-    const double _tmp1 = m3 + m4;
-    beta[0] = -cy2*m2 - cy3*m3;
-    beta[1] = _tmp0;
-    beta[2] = _tmp1 + m2;
-    beta[3] = -_tmp0;
-    beta[4] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
-    beta[5] = -_tmp1*g;
-    beta[6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1));
-    beta[7] = Ia3 + _tmp1;
-    beta[8] = Ia2;
-    beta[9] = Ia4;
-    beta[10] = cx4*m4;
-    beta[11] = cy4*m4;
-    beta[12] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
-    beta[13] = fc1;
-    beta[14] = fc2;
-    beta[15] = fc3;
-    beta[16] = fc4;
-    beta[17] = fv1;
-    beta[18] = fv2;
-    beta[19] = fv3;
-    beta[20] = fv4;
-    beta[21] = l1;
-    beta[22] = l2;
+    const double _tmp0 = cy2*m2 + cy3*m3;
+    const double _tmp1 = cx2*m2 + cx3*m3;
+    const double _tmp2 = m3 + m4;
+    const double _tmp3 = cx4*m4;
+    const double _tmp4 = cy4*m4;
+    beta[0] = _tmp0;
+    beta[1] = _tmp1;
+    beta[2] = _tmp2 + m2;
+    beta[3] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
+    beta[4] = g*(m3 + m4);
+    beta[5] = Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1));
+    beta[6] = Ia3 + _tmp2;
+    beta[7] = _tmp3 - _tmp4;
+    beta[8] = _tmp3 + _tmp4;
+    beta[9] = -_tmp1 + cy2*m2 + cy3*m3;
+    beta[10] = _tmp0 + _tmp1;
+    beta[11] = Ia2;
+    beta[12] = Ia4;
+    beta[13] = _tmp3;
+    beta[14] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    beta[15] = fc1;
+    beta[16] = fc2;
+    beta[17] = fc3;
+    beta[18] = fc4;
+    beta[19] = fv1;
+    beta[20] = fv2;
+    beta[21] = fv3;
+    beta[22] = fv4;
+    beta[23] = l1;
+    beta[24] = l2;
 }
 
 void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
@@ -367,6 +372,8 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double beta20 = beta[20];
     const double beta21 = beta[21];
     const double beta22 = beta[22];
+    const double beta23 = beta[23];
+    const double beta24 = beta[24];
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
     const double C4 = cos(q[3]);
@@ -375,19 +382,27 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double _tmp1 = qd[0] + qd[1];
     const double _tmp2 = (_tmp1*_tmp1);
     const double _tmp3 = _tmp0 + qdd[3];
-    const double _tmp4 = C4*beta10 - S4*beta11;
-    const double _tmp5 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const double _tmp6 = C4*beta11 + S4*beta10;
-    const double _tmp7 = (qd[0]*qd[0]);
-    const double _tmp8 = _tmp0*beta22 + beta21*(C2*qdd[0] + S2*_tmp7);
-    const double _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2;
-    const double _tmp10 = -_tmp2*beta22 + beta21*(-C2*_tmp7 + S2*qdd[0]);
-    const double _tmp11 = _tmp3*beta12;
-    const double _tmp12 = _tmp0*beta4 + _tmp10*(-_tmp6 + beta0) + _tmp11 + _tmp8*(_tmp4 + beta1) + _tmp9*beta22;
-    tau[0] = _tmp12 + beta13*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta17*qd[0] + beta21*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5)) + beta6*qdd[0];
-    tau[1] = _tmp12 + beta14*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta18*qd[1] + beta8*qdd[1];
-    tau[2] = beta15*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta19*qd[2] + beta5 + beta7*qdd[2];
-    tau[3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta16*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta20*qd[3] + beta9*qdd[3];
+    const double _tmp4 = beta13*(C4 + S4);
+    const double _tmp5 = C4*beta7;
+    const double _tmp6 = S4*beta8;
+    const double _tmp7 = _tmp4 - _tmp6;
+    const double _tmp8 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
+    const double _tmp9 = _tmp4 - _tmp5;
+    const double _tmp10 = (qd[0]*qd[0]);
+    const double _tmp11 = C2*beta23;
+    const double _tmp12 = S2*beta23;
+    const double _tmp13 = _tmp0*beta24 + _tmp10*_tmp12 + _tmp11*qdd[0];
+    const double _tmp14 = beta0*(_tmp0 + _tmp2);
+    const double _tmp15 = _tmp2*beta9;
+    const double _tmp16 = _tmp0*beta10;
+    const double _tmp17 = _tmp13*beta2 - _tmp14 + _tmp16 + _tmp3*_tmp7 - _tmp8*_tmp9;
+    const double _tmp18 = -_tmp10*_tmp11 + _tmp12*qdd[0] - _tmp2*beta24;
+    const double _tmp19 = _tmp3*beta14;
+    const double _tmp20 = _tmp0*beta3 + _tmp13*(_tmp7 + beta1) + _tmp17*beta24 + _tmp18*(-_tmp9 - beta0) + _tmp19;
+    tau[0] = _tmp11*_tmp17 + _tmp12*(-_tmp14 + _tmp15 + _tmp18*beta2 - _tmp3*_tmp9 - _tmp7*_tmp8) + _tmp20 + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0] + beta5*qdd[0];
+    tau[1] = _tmp20 + beta11*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
+    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] - beta4 + beta6*qdd[2];
+    tau[3] = _tmp13*_tmp7 - _tmp18*_tmp9 + _tmp19 + beta12*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
 }
 
 void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])

@@ -17,7 +17,7 @@
 
 #define SCARA_NQ 4
 #define SCARA_NP 56
-#define SCARA_NB 23 /* grouped parameters beta of scara_base_parameters */
+#define SCARA_NB 25 /* grouped parameters beta of scara_base_parameters */
 
 /* Indices into the parameter vector. */
 #define SCARA_P_L1 0
@@ -124,7 +124,7 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
 void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
- *   beta (out): 23 grouped parameters
+ *   beta (out): 25 grouped parameters
  */
 void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB]);
 

@@ -70,7 +70,7 @@ PARAM_NAMES = (
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
-NB = 24  # length of the grouped parameter vector beta
+NB = 23  # length of the grouped parameter vector beta
 CHUNK = 16384  # samples per chunk in batch evaluation (see _evaluate)
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -505,13 +505,13 @@ def _nonlinear_effects(q, qd, P):
     _tmp13 = m3*(-_tmp11 - _tmp2*cy3)
     _tmp14 = C4*cy4 + S4*cx4
     _tmp15 = m4*(-_tmp11 - _tmp14*_tmp9)
-    _tmp18 = -_tmp10*_tmp14 + _tmp15*_tmp8
-    _tmp19 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp18 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp16 = -_tmp10*_tmp14 + _tmp15*_tmp8
+    _tmp17 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp16 - _tmp6*cy2*m2 - _tmp7*cy3*m3
     out = numpy.empty(batch + (4,))
-    out[..., 0] = -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp19 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0]
-    out[..., 1] = -_tmp19 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 0] = -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp17 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0]
+    out[..., 1] = -_tmp17 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
     out[..., 2] = fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + g*(-m3 - m4)
-    out[..., 3] = _tmp18 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 3] = _tmp16 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -533,7 +533,7 @@ def _gravity(q, P):
     out = numpy.empty(batch + (4,))
     out[..., 0] = 0
     out[..., 1] = 0
-    out[..., 2] = -g*(m3 + m4)
+    out[..., 2] = g*(-m3 - m4)
     out[..., 3] = 0
     return out
 
@@ -541,7 +541,7 @@ def _gravity(q, P):
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 24) 24 grouped parameters
+    returns beta: (..., 23) 23 grouped parameters
     """
     batch = ()
     P = _parameters(p)
@@ -579,31 +579,30 @@ def base_parameters(p):
     _tmp2 = (0.275)*m3
     _tmp3 = cx2*m2 + cx3*m3
     _tmp4 = m3 + m4
-    out = numpy.empty(batch + (24,))
+    out = numpy.empty(batch + (23,))
     out[..., 0] = Ia1 + Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625)
     out[..., 1] = (0.275)*_tmp0
-    out[..., 2] = -Izz2 - Izz3 - _tmp1*cx2 - _tmp2*cx3 + m2*(-(cx2*cx2) - (cy2*cy2)) + m3*(-(cx3*cx3) - (cy3*cy3))
-    out[..., 3] = -_tmp1 - _tmp2 - _tmp3 - 0.275*m4
+    out[..., 2] = Izz2 + Izz3 + _tmp1*cx2 + _tmp2*cx3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    out[..., 3] = _tmp1 + _tmp2 + _tmp3 + (0.275)*m4
     out[..., 4] = _tmp0
-    out[..., 5] = -_tmp0
-    out[..., 6] = _tmp3
-    out[..., 7] = _tmp4 + m2
-    out[..., 8] = -_tmp3
-    out[..., 9] = Ia3 + _tmp4
-    out[..., 10] = -_tmp4*g
-    out[..., 11] = Ia2
-    out[..., 12] = Ia4
-    out[..., 13] = cx4*m4
-    out[..., 14] = cy4*m4
-    out[..., 15] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
-    out[..., 16] = fc1
-    out[..., 17] = fc2
-    out[..., 18] = fc3
-    out[..., 19] = fc4
-    out[..., 20] = fv1
-    out[..., 21] = fv2
-    out[..., 22] = fv3
-    out[..., 23] = fv4
+    out[..., 5] = _tmp4 + m2
+    out[..., 6] = Ia3 + _tmp4
+    out[..., 7] = _tmp4*g
+    out[..., 8] = -_tmp3 + cy2*m2 + cy3*m3
+    out[..., 9] = _tmp0 + _tmp3
+    out[..., 10] = Ia2
+    out[..., 11] = Ia4
+    out[..., 12] = cx4*m4
+    out[..., 13] = cy4*m4
+    out[..., 14] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 15] = fc1
+    out[..., 16] = fc2
+    out[..., 17] = fc3
+    out[..., 18] = fc4
+    out[..., 19] = fv1
+    out[..., 20] = fv2
+    out[..., 21] = fv3
+    out[..., 22] = fv4
     return out
 
 
@@ -613,7 +612,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 4) joint velocities (rad/s, m/s)
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
-    beta: (24,) grouped parameters from base_parameters(p)
+    beta: (23,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
@@ -645,7 +644,6 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta20 = P[20]
     beta21 = P[21]
     beta22 = P[22]
-    beta23 = P[23]
     C2 = numpy.cos(q[..., 1])
     S2 = numpy.sin(q[..., 1])
     C4 = numpy.cos(q[..., 3])
@@ -655,24 +653,26 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp2 = qd[..., 0] + qd[..., 1]
     _tmp3 = -_tmp2
     _tmp4 = (_tmp3*_tmp3)
-    _tmp5 = C4*beta13
-    _tmp6 = S4*beta14
-    _tmp7 = _tmp5 - _tmp6
-    _tmp8 = -_tmp0 + qdd[..., 3]
-    _tmp9 = (qd[..., 0]*qd[..., 0])
-    _tmp10 = (0.325)*S2
-    _tmp11 = (0.325)*C2
-    _tmp12 = -_tmp10*_tmp9 + qdd[..., 0]*(-_tmp11 - 0.275) - 0.275*qdd[..., 1]
-    _tmp13 = C4*beta14 + S4*beta13
-    _tmp14 = ((-_tmp2 + qd[..., 3])*(-_tmp2 + qd[..., 3]))
-    _tmp15 = _tmp13*_tmp14
-    _tmp16 = (0.325)*S2*qdd[..., 0] - _tmp11*_tmp9 - _tmp3*(-0.275*qd[..., 0] - 0.275*qd[..., 1])
-    _tmp17 = _tmp1*beta2 + _tmp12*(-_tmp5 + _tmp6 + beta3) + (0.275)*_tmp15 + _tmp16*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta14 - 0.275*_tmp5 - beta15)
+    _tmp5 = C4*beta12
+    _tmp6 = -S4*beta13 + _tmp5
+    _tmp7 = -_tmp0 + qdd[..., 3]
+    _tmp8 = (qd[..., 0]*qd[..., 0])
+    _tmp9 = (0.325)*S2
+    _tmp10 = (0.325)*C2
+    _tmp11 = -_tmp8*_tmp9 + qdd[..., 0]*(-_tmp10 - 0.275) - 0.275*qdd[..., 1]
+    _tmp12 = C4*beta13 + S4*beta12
+    _tmp13 = ((-_tmp2 + qd[..., 3])*(-_tmp2 + qd[..., 3]))
+    _tmp14 = _tmp12*_tmp13
+    _tmp15 = (0.325)*S2*qdd[..., 0] - _tmp10*_tmp8 - _tmp3*(-0.275*qd[..., 0] - 0.275*qd[..., 1])
+    _tmp16 = -_tmp1*beta2 + _tmp11*(-_tmp6 - beta3) + (0.275)*_tmp14 + _tmp15*(_tmp12 + beta4) + _tmp4*beta1 + _tmp7*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14)
+    _tmp17 = beta4*(_tmp1 - _tmp4)
+    _tmp18 = _tmp1*beta8
+    _tmp19 = _tmp4*beta9
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp10*(_tmp1*beta5 - _tmp13*_tmp8 - _tmp14*_tmp7 + _tmp16*beta7 + _tmp4*beta8) - _tmp11*(_tmp1*beta6 + _tmp12*beta7 - _tmp15 + _tmp4*beta5 + _tmp7*_tmp8) + _tmp17 + beta0*qdd[..., 0] + beta16*numpy.sign(qd[..., 0]) + beta20*qd[..., 0]
-    out[..., 1] = _tmp17 + beta11*qdd[..., 1] + beta17*numpy.sign(qd[..., 1]) + beta21*qd[..., 1]
-    out[..., 2] = beta10 + beta18*numpy.sign(qd[..., 2]) + beta22*qd[..., 2] + beta9*qdd[..., 2]
-    out[..., 3] = _tmp12*_tmp7 - _tmp13*_tmp16 + _tmp8*beta15 + beta12*qdd[..., 3] + beta19*numpy.sign(qd[..., 3]) + beta23*qd[..., 3]
+    out[..., 0] = -_tmp10*(_tmp11*beta5 - _tmp14 + _tmp17 - _tmp18 + _tmp6*_tmp7) + _tmp16 + _tmp9*(-_tmp12*_tmp7 - _tmp13*_tmp6 + _tmp15*beta5 - _tmp17 - _tmp19) + beta0*qdd[..., 0] + beta15*numpy.sign(qd[..., 0]) + beta19*qd[..., 0]
+    out[..., 1] = _tmp16 + beta10*qdd[..., 1] + beta16*numpy.sign(qd[..., 1]) + beta20*qd[..., 1]
+    out[..., 2] = beta17*numpy.sign(qd[..., 2]) + beta21*qd[..., 2] + beta6*qdd[..., 2] - beta7
+    out[..., 3] = _tmp11*_tmp6 - _tmp12*_tmp15 + _tmp7*beta14 + beta11*qdd[..., 3] + beta18*numpy.sign(qd[..., 3]) + beta22*qd[..., 3]
     return out
 
 

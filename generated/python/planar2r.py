@@ -454,12 +454,12 @@ def base_parameters(p):
     _tmp0 = cx2 + l2
     out = numpy.empty(batch + (17,))
     out[..., 0] = _tmp0
-    out[..., 1] = -_tmp0
-    out[..., 2] = m1*(cx1 + l1)
-    out[..., 3] = l1*m2
-    out[..., 4] = cy1*m1
-    out[..., 5] = 0
-    out[..., 6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
+    out[..., 1] = m1*(cx1 + l1)
+    out[..., 2] = l1*m2
+    out[..., 3] = cy1*g*m1
+    out[..., 4] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
+    out[..., 5] = _tmp0 - cy2
+    out[..., 6] = _tmp0 + cy2
     out[..., 7] = Ia2
     out[..., 8] = Izz2
     out[..., 9] = cy2
@@ -513,16 +513,18 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp1 = _tmp0*beta8
     _tmp2 = C1*beta14
     _tmp3 = (qd[..., 0]*qd[..., 0])
-    _tmp4 = S1*beta14
-    _tmp5 = ((qd[..., 0] + qd[..., 1])*(qd[..., 0] + qd[..., 1]))
-    _tmp6 = _tmp2 + beta15*qdd[..., 0]
-    _tmp7 = -_tmp3*beta15 + _tmp4
-    _tmp8 = C2*_tmp7 + S2*_tmp6 - _tmp0*beta9 + _tmp5*beta1
-    _tmp9 = C2*_tmp6 - S2*_tmp7 + _tmp0*beta0 - _tmp5*beta9
-    _tmp10 = -_tmp8*beta9 + _tmp9*beta0
+    _tmp4 = ((qd[..., 0] + qd[..., 1])*(qd[..., 0] + qd[..., 1]))
+    _tmp5 = _tmp2 + beta15*qdd[..., 0]
+    _tmp6 = S1*beta14 - _tmp3*beta15
+    _tmp7 = beta0*(_tmp0 + _tmp4)
+    _tmp8 = _tmp0*beta5
+    _tmp9 = _tmp4*beta6
+    _tmp10 = C2*_tmp5 - S2*_tmp6 + _tmp7 - _tmp9
+    _tmp11 = C2*_tmp6 + S2*_tmp5 - _tmp7 + _tmp8
+    _tmp12 = _tmp10*beta0 - _tmp11*beta9
     out = numpy.empty(batch + (2,))
-    out[..., 0] = _tmp1 + _tmp10*beta16 + _tmp2*beta2 + _tmp3*beta5 - _tmp4*beta4 + beta10*numpy.sign(qd[..., 0]) + beta12*qd[..., 0] + beta3*(C2*_tmp9 + S2*_tmp8) + beta6*qdd[..., 0]
-    out[..., 1] = _tmp1 + _tmp10*beta16 + beta11*numpy.sign(qd[..., 1]) + beta13*qd[..., 1] + beta7*qdd[..., 1]
+    out[..., 0] = -S1*beta3 + _tmp1 + _tmp12*beta16 + _tmp2*beta1 + beta10*numpy.sign(qd[..., 0]) + beta12*qd[..., 0] + beta2*(C2*_tmp10 + S2*_tmp11) + beta4*qdd[..., 0]
+    out[..., 1] = _tmp1 + _tmp12*beta16 + beta11*numpy.sign(qd[..., 1]) + beta13*qd[..., 1] + beta7*qdd[..., 1]
     return out
 
 

@@ -73,7 +73,7 @@ PARAM_NAMES = (
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
-NB = 23  # length of the grouped parameter vector beta
+NB = 25  # length of the grouped parameter vector beta
 CHUNK = 16384  # samples per chunk in batch evaluation (see _evaluate)
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -581,13 +581,13 @@ def _nonlinear_effects(q, qd, P):
     _tmp13 = m3*(-_tmp11 - _tmp4*cx3)
     _tmp14 = C4*cx4 - S4*cy4
     _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7)
-    _tmp18 = _tmp14*_tmp9 - _tmp15*_tmp8
-    _tmp19 = -_tmp12*cy2 - _tmp13*cy3 + _tmp18 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5)
+    _tmp16 = _tmp14*_tmp9 - _tmp15*_tmp8
+    _tmp17 = -_tmp12*cy2 - _tmp13*cy3 + _tmp16 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5)
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp19 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15))
-    out[..., 1] = _tmp19 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out[..., 0] = _tmp17 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15))
+    out[..., 1] = _tmp17 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
     out[..., 2] = fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + g*(-m3 - m4)
-    out[..., 3] = _tmp18 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out[..., 3] = _tmp16 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
     return out
 
 
@@ -609,7 +609,7 @@ def _gravity(q, P):
     out = numpy.empty(batch + (4,))
     out[..., 0] = 0
     out[..., 1] = 0
-    out[..., 2] = -g*(m3 + m4)
+    out[..., 2] = g*(-m3 - m4)
     out[..., 3] = 0
     return out
 
@@ -617,7 +617,7 @@ def _gravity(q, P):
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 23) 23 grouped parameters
+    returns beta: (..., 25) 25 grouped parameters
     """
     batch = ()
     P = _parameters(p)
@@ -652,32 +652,37 @@ def base_parameters(p):
     fv4 = P[53]
     fc4 = P[54]
     Ia4 = P[55]
-    _tmp0 = cx2*m2 + cx3*m3
-    _tmp1 = m3 + m4
-    out = numpy.empty(batch + (23,))
-    out[..., 0] = -cy2*m2 - cy3*m3
-    out[..., 1] = _tmp0
-    out[..., 2] = _tmp1 + m2
-    out[..., 3] = -_tmp0
-    out[..., 4] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
-    out[..., 5] = -_tmp1*g
-    out[..., 6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
-    out[..., 7] = Ia3 + _tmp1
-    out[..., 8] = Ia2
-    out[..., 9] = Ia4
-    out[..., 10] = cx4*m4
-    out[..., 11] = cy4*m4
-    out[..., 12] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
-    out[..., 13] = fc1
-    out[..., 14] = fc2
-    out[..., 15] = fc3
-    out[..., 16] = fc4
-    out[..., 17] = fv1
-    out[..., 18] = fv2
-    out[..., 19] = fv3
-    out[..., 20] = fv4
-    out[..., 21] = l1
-    out[..., 22] = l2
+    _tmp0 = cy2*m2 + cy3*m3
+    _tmp1 = cx2*m2 + cx3*m3
+    _tmp2 = m3 + m4
+    _tmp3 = cx4*m4
+    _tmp4 = cy4*m4
+    out = numpy.empty(batch + (25,))
+    out[..., 0] = _tmp0
+    out[..., 1] = _tmp1
+    out[..., 2] = _tmp2 + m2
+    out[..., 3] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    out[..., 4] = g*(m3 + m4)
+    out[..., 5] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
+    out[..., 6] = Ia3 + _tmp2
+    out[..., 7] = _tmp3 - _tmp4
+    out[..., 8] = _tmp3 + _tmp4
+    out[..., 9] = -_tmp1 + cy2*m2 + cy3*m3
+    out[..., 10] = _tmp0 + _tmp1
+    out[..., 11] = Ia2
+    out[..., 12] = Ia4
+    out[..., 13] = _tmp3
+    out[..., 14] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    out[..., 15] = fc1
+    out[..., 16] = fc2
+    out[..., 17] = fc3
+    out[..., 18] = fc4
+    out[..., 19] = fv1
+    out[..., 20] = fv2
+    out[..., 21] = fv3
+    out[..., 22] = fv4
+    out[..., 23] = l1
+    out[..., 24] = l2
     return out
 
 
@@ -687,7 +692,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 4) joint velocities (rad/s, m/s)
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
-    beta: (23,) grouped parameters from base_parameters(p)
+    beta: (25,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
@@ -719,6 +724,8 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta20 = P[20]
     beta21 = P[21]
     beta22 = P[22]
+    beta23 = P[23]
+    beta24 = P[24]
     C2 = numpy.cos(q[..., 1])
     S2 = numpy.sin(q[..., 1])
     C4 = numpy.cos(q[..., 3])
@@ -727,20 +734,28 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp1 = qd[..., 0] + qd[..., 1]
     _tmp2 = (_tmp1*_tmp1)
     _tmp3 = _tmp0 + qdd[..., 3]
-    _tmp4 = C4*beta10 - S4*beta11
-    _tmp5 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
-    _tmp6 = C4*beta11 + S4*beta10
-    _tmp7 = (qd[..., 0]*qd[..., 0])
-    _tmp8 = _tmp0*beta22 + beta21*(C2*qdd[..., 0] + S2*_tmp7)
-    _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2
-    _tmp10 = -_tmp2*beta22 + beta21*(-C2*_tmp7 + S2*qdd[..., 0])
-    _tmp11 = _tmp3*beta12
-    _tmp12 = _tmp0*beta4 + _tmp10*(-_tmp6 + beta0) + _tmp11 + _tmp8*(_tmp4 + beta1) + _tmp9*beta22
+    _tmp4 = beta13*(C4 + S4)
+    _tmp5 = C4*beta7
+    _tmp6 = S4*beta8
+    _tmp7 = _tmp4 - _tmp6
+    _tmp8 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
+    _tmp9 = _tmp4 - _tmp5
+    _tmp10 = (qd[..., 0]*qd[..., 0])
+    _tmp11 = C2*beta23
+    _tmp12 = S2*beta23
+    _tmp13 = _tmp0*beta24 + _tmp10*_tmp12 + _tmp11*qdd[..., 0]
+    _tmp14 = beta0*(_tmp0 + _tmp2)
+    _tmp15 = _tmp2*beta9
+    _tmp16 = _tmp0*beta10
+    _tmp17 = _tmp13*beta2 - _tmp14 + _tmp16 + _tmp3*_tmp7 - _tmp8*_tmp9
+    _tmp18 = -_tmp10*_tmp11 + _tmp12*qdd[..., 0] - _tmp2*beta24
+    _tmp19 = _tmp3*beta14
+    _tmp20 = _tmp0*beta3 + _tmp13*(_tmp7 + beta1) + _tmp17*beta24 + _tmp18*(-_tmp9 - beta0) + _tmp19
     out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp12 + beta13*numpy.sign(qd[..., 0]) + beta17*qd[..., 0] + beta21*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5)) + beta6*qdd[..., 0]
-    out[..., 1] = _tmp12 + beta14*numpy.sign(qd[..., 1]) + beta18*qd[..., 1] + beta8*qdd[..., 1]
-    out[..., 2] = beta15*numpy.sign(qd[..., 2]) + beta19*qd[..., 2] + beta5 + beta7*qdd[..., 2]
-    out[..., 3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta16*numpy.sign(qd[..., 3]) + beta20*qd[..., 3] + beta9*qdd[..., 3]
+    out[..., 0] = _tmp11*_tmp17 + _tmp12*(-_tmp14 + _tmp15 + _tmp18*beta2 - _tmp3*_tmp9 - _tmp7*_tmp8) + _tmp20 + beta15*numpy.sign(qd[..., 0]) + beta19*qd[..., 0] + beta5*qdd[..., 0]
+    out[..., 1] = _tmp20 + beta11*qdd[..., 1] + beta16*numpy.sign(qd[..., 1]) + beta20*qd[..., 1]
+    out[..., 2] = beta17*numpy.sign(qd[..., 2]) + beta21*qd[..., 2] - beta4 + beta6*qdd[..., 2]
+    out[..., 3] = _tmp13*_tmp7 - _tmp18*_tmp9 + _tmp19 + beta12*qdd[..., 3] + beta18*numpy.sign(qd[..., 3]) + beta22*qd[..., 3]
     return out
 
 
