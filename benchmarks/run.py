@@ -252,6 +252,10 @@ def headline(c: dict, py: dict, k: dict) -> list:
     grouped = [us for name, n, us in py["rows"] if n == big and "grouped" in name]
     if grouped:
         lines.append(f"- numpy grouped, same trajectory and chunks: {loop / grouped[0]:.1f}x")
+    ops = k["counts"]
+    lines.append(f"- multiplications per call: scara_inverse_dynamics {ops['scara_inverse_dynamics']['mul']} (target 72); "
+                 f"scara_inverse_dynamics_grouped {ops['scara_inverse_dynamics_grouped']['mul']} (target 45), plus "
+                 f"{ops['scara_base_parameters']['mul']} once per parameter set in scara_base_parameters")
     lines.append(f"- derivation of the SCARA: {k['total']:.1f} s in process, {k['cli_seconds']:.1f} s as "
                  f"`python -m derive derive/robots/scara.toml` (target: under 10 s)")
     return lines
