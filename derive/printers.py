@@ -1,8 +1,9 @@
 """Sympy printers for the generated code and the LaTeX document.
 
 Each printer is a subclass that overrides `_print_<Class>`: input symbols become array accessors
-(`q[0]` in C, `q[..., 0]` in numpy), small integer powers become products, rationals become
-exact float literals, and the LaTeX printer writes the paper's notation.
+(`q[0]` in C) or the Python kernels' locals, small integer powers become products, rationals become
+exact float literals, and the LaTeX printer writes the paper's notation. The numpy printer writes
+the Python module's chunk kernels, the scalar printer its single-sample kernels in plain floats.
 """
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from sympy.codegen.ast import float32, real
 from sympy.printing.c import C99CodePrinter
 from sympy.printing.latex import LatexPrinter
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.pycode import PythonCodePrinter
 from sympy.printing.precedence import PRECEDENCE
 
 from derive.model import INERTIA_FIELDS
@@ -82,6 +84,28 @@ class NumpyPrinter(_CodePrinterMixin, NumPyPrinter):
 
     def _print_WrapAngle(self, expr):
         return f"_wrap_angle({self._print(expr.args[0])})"
+
+
+class ScalarPrinter(_CodePrinterMixin, PythonCodePrinter):
+    """Python printer for one sample in plain floats (`math.cos`, no numpy); `names` maps symbols
+    to Python text."""
+
+    def __init__(self, names: dict, settings=None):
+        super().__init__(settings or {})
+        self.names = names
+
+    def _print_Integer(self, expr):
+        # float literals keep every operation float by float, which CPython runs fastest
+        return _float_literal(expr) if abs(int(expr)) < 2 ** 53 else super()._print_Integer(expr)
+
+    def _print_sign(self, expr):
+        # numpy.sign's values (0.0 at 0) without a call; the argument is a pure expression
+        x = self.parenthesize(expr.args[0], PRECEDENCE["Relational"])
+        return f"(1.0 if {x} > 0.0 else -1.0 if {x} < 0.0 else 0.0)"
+
+    def _print_WrapAngle(self, expr):
+        # as C's remainder(): the result lies in [-pi, pi]
+        return f"math.remainder({self._print(expr.args[0])}, 2.0*math.pi)"
 
 
 _JOINT = re.compile(r"^q(\d+)(_d|_dd)?$")

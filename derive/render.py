@@ -6,6 +6,7 @@ Templates only loop and place strings; every expression is printed here, by the 
 from __future__ import annotations
 
 import json
+import keyword
 import textwrap
 from importlib.metadata import version
 from pathlib import Path
@@ -13,9 +14,9 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
-from derive.model import Robot
-from derive.printers import CPrinter, NumpyPrinter
-from derive.specs import InverseKinematicsProgram, Program
+from derive.model import ModelError, Robot
+from derive.printers import CPrinter, NumpyPrinter, ScalarPrinter
+from derive.specs import InverseKinematicsProgram, Program, operation_count
 
 TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
 REGENERATE = "make derive"
@@ -185,20 +186,50 @@ def inertial_checks(robot: Robot) -> list:
 
 # ---------------------------------------------------------------------------- Python
 
+# Names the generated kernels use themselves: a symbol of one of these names would shadow them.
+PYTHON_KERNEL_NAMES = frozenset({"q", "qd", "qdd", "P", "out", "math", "numpy"})
+
+
+def _python_names(program: Program) -> dict:
+    # every symbol a kernel reads is a local of its own name, the joint entries included (`q2 = q[1]`
+    # reads an entry of a sample and a contiguous column of a chunk alike)
+    used = _used_symbols(program)
+    clashes = sorted(s.name for s in used if s.name in PYTHON_KERNEL_NAMES or not s.name.isidentifier()
+                     or keyword.iskeyword(s.name))
+    if clashes:
+        raise ModelError(f"{program.spec.name}: symbol name(s) {', '.join(clashes)} cannot be Python locals")
+    return {s: s.name for s in used}
+
+
+def _used_symbols(program: Program) -> set:
+    return set().union(*(sp.sympify(e).free_symbols for _, es in program.outputs for e in es),
+                       *(e.free_symbols for _, e in program.temporaries), *(q.free_symbols for _, _, q in program.trig))
+
+
+def _python_locals(program: Program, printer, module: str) -> list:
+    # what both kernels compute before their outputs; `module` provides cos and sin (numpy or math)
+    used = _used_symbols(program)
+    lines = [f"{s.name} = {a.name}[{k}]" for a in program.spec.inputs for k, s in enumerate(a.symbols) if s in used]
+    lines += [f"{p.name} = P[{k}]" for k, p in program.parameters]
+    lines += [f"{s.name} = {module}.{fn}({printer.doprint(q)})" for s, fn, q in program.trig]
+    lines += [f"{t.name} = {printer.doprint(e)}" for t, e in program.temporaries]
+    return lines
+
+
 def python_function(robot: Robot, program: Program) -> dict:
-    """Render model of one generated numpy function."""
+    """Render model of one generated numpy function and its two kernels: `_<name>` over a chunk of
+    samples in numpy, `_<name>_scalar` over one sample in Python floats. Which kernels the public
+    function calls, and with which parameter vector, is python_model's choice."""
     spec = program.spec
-    symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + [p for _, p in program.parameters]
-    printer = NumpyPrinter(_names(robot, symbols, "{}[..., {}]"))
+    names = _python_names(program)
+    numpy_printer, scalar_printer = NumpyPrinter(names), ScalarPrinter(names)
     (out,) = spec.outputs
     shape = (out.value.rows,) if out.value.cols == 1 else (out.value.rows, out.value.cols)
 
     def index(o, k):
         return f"..., {k}" if o.value.cols == 1 else f"..., {k // o.value.cols}, {k % o.value.cols}"
 
-    lines = [f"{p.name} = P[{k}]" for k, p in program.parameters]
-    lines += [f"{s.name} = numpy.{fn}({printer.doprint(q)})" for s, fn, q in program.trig]
-    lines += [f"{t.name} = {printer.doprint(e)}" for t, e in program.temporaries]
+    own = "_parameters(p)" if spec.vector == "p" else "_grouped(beta)"
     return {
         "name": spec.name,
         "doc": spec.doc,
@@ -207,20 +238,63 @@ def python_function(robot: Robot, program: Program) -> dict:
         "input_docs": [(a.name, a.doc) for a in spec.inputs],
         "output_doc": (out.name, out.doc),
         "shape": repr(shape),
-        "shape_doc": "(..., " + ", ".join(map(str, shape)) + ")",
-        "locals": lines,
-        "assignments": [f"out[{k}] = {rhs}" for _, k, rhs in _assignments(program, printer, index)],
+        "shape_doc": "(..., " + ", ".join(map(str, shape)) + ")" if spec.inputs else repr(shape),
+        "reshape": f".reshape{shape}" if len(shape) > 1 else "",
+        "locals": _python_locals(program, numpy_printer, "numpy"),
+        "assignments": [f"out[{k}] = {rhs}" for _, k, rhs in _assignments(program, numpy_printer, index)],
+        "scalar_locals": _python_locals(program, scalar_printer, "math"),
+        "scalar_outputs": [rhs for _, _, rhs in _assignments(program, scalar_printer, index)],
+        "scalar_comment": _scalar_comment(spec, shape),
+        # the kernels the public function calls and their parameter vectors (python_model may reroute)
+        "note": "",
+        "scalar_kernel": f"_{spec.name}_scalar",
+        "scalar_vector": own,
+        "batch_kernel": f"_{spec.name}" if spec.inputs else None,
+        "batch_vector": own,
     }
+
+
+def _scalar_comment(spec, shape) -> str:
+    inputs = f"one sample in Python floats ({', '.join(a.name for a in spec.inputs)}: NQ floats each)"
+    entries = "the entries row-major" if len(shape) > 1 else "the entries in order"
+    return f"{inputs if spec.inputs else 'in Python floats, from P = _parameters(p)'}; returns {entries}"
+
+
+def _flops(program: Program) -> int:
+    counts = operation_count(program)
+    return counts["mul"] + counts["add"] + counts["div"]
+
+
+def _route_to_grouped(functions: dict, programs: dict) -> bool:
+    # inverse_dynamics through beta = base_parameters(p) (remembered per parameter set by _beta) and
+    # the grouped kernels, when they have fewer operations per sample than the function's own
+    own, grouped = programs.get("inverse_dynamics"), programs.get("inverse_dynamics_grouped")
+    if own is None or grouped is None or _flops(grouped) >= _flops(own):
+        return False
+    functions["inverse_dynamics"].update(
+        note=f"beta once per parameter set, then the grouped kernels: {_flops(grouped)} operations per sample "
+             f"instead of {_flops(own)}",
+        scalar_kernel="_inverse_dynamics_grouped_scalar", scalar_vector="_beta(_parameters(p))",
+        batch_kernel="_inverse_dynamics_grouped", batch_vector="_beta(_parameters(p))")
+    return True
 
 
 def python_model(robot: Robot, programs, ik, assumptions) -> dict:
     """Render model of generated/python/<robot>.py."""
+    functions = {p.spec.name: python_function(robot, p) for p in programs}
+    grouped = _route_to_grouped(functions, {p.spec.name: p for p in programs})
+    # only the kernels some public function calls are written
+    called = {f[k] for f in functions.values() for k in ("scalar_kernel", "batch_kernel")}
+    for f in functions.values():
+        f["writes_kernel"] = f"_{f['name']}" in called
+        f["writes_scalar_kernel"] = f"_{f['name']}_scalar" in called
     return {
         "prefix": robot.name,
         "nq": robot.n,
         "nb": next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
         "param_names": [p.name for p in robot.parameters],
-        "functions": [python_function(robot, p) for p in programs],
+        "functions": list(functions.values()),
+        "beta": grouped,
         "ik": ik and ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",
                               lambda p: f"{p.name} = P[{robot.parameters.index(p)}]"),
         "assumptions": assumptions,

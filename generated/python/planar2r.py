@@ -6,6 +6,10 @@ Joint vector: q1 (revolute, theta1 = q1), q2 (revolute, theta2 = q2).
 Every function broadcasts over leading batch axes: q of shape (..., 2) gives results of shape
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
 a wrong shape or a non-finite value raises ValueError.
+
+One sample (each array argument a list, tuple or array of shape (2,), as in a control loop) is
+evaluated in plain Python floats, where numpy's per-call overhead would dominate; batches are
+evaluated by numpy in chunks. Both give the same results, up to rounding.
 """
 import math
 from collections.abc import Mapping
@@ -46,26 +50,47 @@ PARAM_NAMES = (
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 2
 NB = 17  # length of the grouped parameter vector beta
-CHUNK = 16384  # samples per chunk in batch evaluation (see _evaluate)
+CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
 PIVOT_TOLERANCE = 1e-12
+# One sample (shape (NQ,)) takes the Python path when it is a float64 array, or a list or tuple
+# of these numbers; anything else takes numpy's.
+_NDARRAY, _FLOAT64, _SAMPLE_SHAPE, _BETA_SHAPE = numpy.ndarray, numpy.dtype(float), (NQ,), (NB,)
+_NUMBERS = frozenset((float, int, numpy.float64, numpy.float32, numpy.int64, numpy.int32))
+_FLOATS = frozenset((float,))
 
 
 def _parameters(p):
     """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value.
     The common case (all names, all finite numbers) takes one pass; any problem takes the slow path
-    that says exactly what is wrong."""
+    that says exactly what is wrong. The last mapping that passed is remembered, as floats: a
+    control loop passes the same one every cycle, and comparing it costs a fifth of checking it."""
+    global _RECENT_PARAMETERS
+    recent, values = _RECENT_PARAMETERS
+    try:
+        # dict equality: the same names, and values equal to the remembered floats (a float is
+        # compared with itself by identity first)
+        if type(p) is dict and p == recent:
+            return values
+    except Exception:  # a value that cannot be compared (an array): checked below
+        pass
     if not isinstance(p, Mapping):
         raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
     try:
         values = tuple(map(float, map(p.__getitem__, PARAM_NAMES)))
     except (KeyError, TypeError, ValueError):
         values = None
-    if values is None or len(p) != len(PARAM_NAMES) or not all(map(math.isfinite, values)):
+    # a sum is finite only if every entry is (a sum that overflows is looked at entry by entry)
+    if (values is None or len(p) != len(PARAM_NAMES)
+            or not math.isfinite(sum(values)) and not all(map(math.isfinite, values))):
         _explain_parameters(p)
+    _RECENT_PARAMETERS = (dict(zip(PARAM_NAMES, values)), values)
     return values
+
+
+_RECENT_PARAMETERS = (None, None)  # (mapping of floats, their tuple), replaced as one object
 
 
 def _explain_parameters(p):
@@ -87,12 +112,65 @@ def _explain_parameters(p):
 
 def _grouped(beta):
     """The grouped parameter vector from base_parameters(p), checked."""
+    if type(beta) is _NDARRAY and beta.shape == _BETA_SHAPE and beta.dtype is _FLOAT64:
+        values = beta.tolist()  # what base_parameters returns: checked without numpy's per-call cost
+        if math.isfinite(sum(values)):
+            return values
     b = numpy.asarray(beta, dtype=float)
     if b.shape != (NB,):
         raise ValueError(f"beta must have shape ({NB},) as returned by base_parameters(p), got {b.shape}")
     if not numpy.isfinite(b).all():
         raise ValueError("beta contains non-finite values")
     return tuple(b.tolist())
+
+
+def _beta(P):
+    """beta = base_parameters(p) from P = _parameters(p); remembered for the last P, which is the
+    same tuple while the mapping stays the same."""
+    global _RECENT_BETA
+    recent, beta = _RECENT_BETA
+    if P is not recent:
+        beta = _base_parameters_scalar(P)
+        _RECENT_BETA = (P, beta)
+    return beta
+
+
+_RECENT_BETA = (None, None)  # (P, beta), replaced as one object
+
+
+def _sample(*values):
+    """The arguments as sequences of NQ floats when each one is a single finite sample (a list,
+    tuple or array of shape (NQ,) of numbers), else None: the caller then takes the numpy path,
+    whose checks name any problem."""
+    sample, total = [], 0.0
+    for v in values:
+        if type(v) is _NDARRAY and v.dtype is _FLOAT64 and v.ndim == 1 and len(v) == NQ:
+            v = v.tolist()
+        else:
+            v = _entries(v)
+            if v is None:
+                return None
+        total += sum(v)
+        sample.append(v)
+    # a sum is finite only if every entry is (one that overflows takes the numpy path, which is exact)
+    return sample if math.isfinite(total) else None
+
+
+def _entries(v):
+    # a sample other than a float64 array of shape (NQ,), as NQ floats, or None
+    if type(v) is _NDARRAY:
+        v = v.tolist() if v.shape == _SAMPLE_SHAPE else None
+    if type(v) not in (list, tuple) or len(v) != NQ:
+        return None
+    kinds = set(map(type, v))
+    if kinds <= _FLOATS:
+        return v
+    if not kinds <= _NUMBERS:
+        return None
+    try:
+        return [*map(float, v)]
+    except OverflowError:  # an integer beyond float range: numpy's path raises it
+        return None
 
 
 def _arrays(n, **arrays):
@@ -114,16 +192,23 @@ def _arrays(n, **arrays):
 
 
 def _evaluate(kernel, arrays, batch, P, shape):
-    """kernel(*arrays, P) over the batch, in chunks of CHUNK samples when the batch is larger:
-    temporaries of a million samples do not fit in cache, chunks of this size do."""
+    """kernel(*columns, P) over the batch, in chunks of CHUNK samples (temporaries of a million
+    samples do not fit in cache, chunks of this size do). The kernel gets each argument as one
+    contiguous array per entry (shape (n, chunk)), which numpy reads faster than strided columns."""
     size = math.prod(batch)
-    if size <= CHUNK:
-        return kernel(*arrays, P)
-    flat = [numpy.broadcast_to(a, batch + a.shape[-1:]).reshape(size, a.shape[-1]) for a in arrays]
+    flat = [_flat(a, batch, size) for a in arrays]
     out = numpy.empty((size,) + shape)
     for start in range(0, size, CHUNK):
-        out[start:start + CHUNK] = kernel(*(a[start:start + CHUNK] for a in flat), P)
+        columns = [numpy.ascontiguousarray(a[start:start + CHUNK].T) for a in flat]
+        out[start:start + CHUNK] = kernel(*columns, P)
     return out.reshape(batch + shape)
+
+
+def _flat(a, batch, size):
+    # a as (size, n), broadcast to the batch only where it needs it (broadcast_to costs microseconds)
+    if a.shape[:-1] != batch:
+        a = numpy.broadcast_to(a, batch + a.shape[-1:])
+    return a.reshape(size, a.shape[-1])
 
 
 def _wrap_angle(angle):
@@ -176,25 +261,30 @@ def forward_kinematics(q, p):
     q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
     returns T: (..., 4, 4) 4x4 homogeneous transform, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_forward_kinematics_scalar(*sample, _parameters(p)), dtype=float).reshape(4, 4)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_forward_kinematics, arrays, batch, _parameters(p), (4, 4))
 
 
 def _forward_kinematics(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
     l1 = P[0]
     l2 = P[1]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
     _tmp0 = C1*C2
     _tmp1 = S1*S2
     _tmp2 = _tmp0 - _tmp1
     _tmp3 = C1*S2
     _tmp4 = C2*S1
     _tmp5 = _tmp3 + _tmp4
-    out = numpy.empty(batch + (4, 4))
+    out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = _tmp2
     out[..., 0, 1] = -_tmp5
     out[..., 0, 2] = 0
@@ -214,29 +304,70 @@ def _forward_kinematics(q, P):
     return out
 
 
+def _forward_kinematics_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = C1*C2
+    _tmp1 = S1*S2
+    _tmp2 = _tmp0 - _tmp1
+    _tmp3 = C1*S2
+    _tmp4 = C2*S1
+    _tmp5 = _tmp3 + _tmp4
+    return (
+        _tmp2,
+        -_tmp5,
+        0.0,
+        C1*l1 + l2*(_tmp0 - _tmp1),
+        _tmp5,
+        _tmp2,
+        0.0,
+        S1*l1 + l2*(_tmp3 + _tmp4),
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    )
+
+
 def jacobian(q, p):
     """Geometric Jacobian of the tool-frame origin in the base frame.
 
     q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
     returns J: (..., 6, 2) 6x2: rows vx, vy, vz, wx, wy, wz; row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_jacobian_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 2)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_jacobian, arrays, batch, _parameters(p), (6, 2))
 
 
 def _jacobian(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
     l1 = P[0]
     l2 = P[1]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
     _tmp0 = C1*l2
     _tmp1 = S1*l2
     _tmp2 = C2*_tmp1 + S2*_tmp0
     _tmp3 = C2*_tmp0 - S2*_tmp1
-    out = numpy.empty(batch + (6, 2))
+    out = numpy.empty(q.shape[1:] + (6, 2))
     out[..., 0, 0] = -S1*l1 - _tmp2
     out[..., 0, 1] = -_tmp2
     out[..., 1, 0] = C1*l1 + _tmp3
@@ -252,6 +383,36 @@ def _jacobian(q, P):
     return out
 
 
+def _jacobian_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = C1*l2
+    _tmp1 = S1*l2
+    _tmp2 = C2*_tmp1 + S2*_tmp0
+    _tmp3 = C2*_tmp0 - S2*_tmp1
+    return (
+        -S1*l1 - _tmp2,
+        -_tmp2,
+        C1*l1 + _tmp3,
+        _tmp3,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        1.0,
+    )
+
+
 def inverse_dynamics(q, qd, qdd, p):
     """Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
 
@@ -260,49 +421,12 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 2) generalized forces (N m, N)
     """
+    # beta once per parameter set, then the grouped kernels: 61 operations per sample instead of 77
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
-    return _evaluate(_inverse_dynamics, arrays, batch, _parameters(p), (2,))
-
-
-def _inverse_dynamics(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
-    l1 = P[0]
-    l2 = P[1]
-    g = P[2]
-    m1 = P[3]
-    cx1 = P[4]
-    cy1 = P[5]
-    Izz1 = P[12]
-    fv1 = P[13]
-    fc1 = P[14]
-    Ia1 = P[15]
-    m2 = P[16]
-    cx2 = P[17]
-    cy2 = P[18]
-    Izz2 = P[25]
-    fv2 = P[26]
-    fc2 = P[27]
-    Ia2 = P[28]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    _tmp0 = (qd[..., 0]*qd[..., 0])
-    _tmp1 = C1*g + l1*qdd[..., 0]
-    _tmp2 = m1*(-_tmp0*cy1 + _tmp1 + cx1*qdd[..., 0])
-    _tmp3 = S1*g
-    _tmp4 = _tmp0*l1
-    _tmp5 = qdd[..., 0] + qdd[..., 1]
-    _tmp6 = ((qd[..., 0] + qd[..., 1])*(qd[..., 0] + qd[..., 1]))
-    _tmp7 = _tmp3 - _tmp4
-    _tmp8 = C2*_tmp1 - S2*_tmp7 + _tmp5*(cx2 + l2) - _tmp6*cy2
-    _tmp9 = -C2*_tmp7 - S2*_tmp1 + _tmp5*cy2 + _tmp6*(cx2 + l2)
-    _tmp10 = _tmp8*m2
-    _tmp11 = Izz2*_tmp5 + _tmp10*(cx2 + l2) + _tmp9*cy2*m2
-    out = numpy.empty(batch + (2,))
-    out[..., 0] = _tmp11 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[..., 0]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(_tmp2 + m2*(C2*_tmp8 - S2*_tmp9)) + qdd[..., 0]*(Ia1 + Izz1)
-    out[..., 1] = Ia2*qdd[..., 1] + _tmp11 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
-    return out
+    return _evaluate(_inverse_dynamics_grouped, arrays, batch, _beta(_parameters(p)), (2,))
 
 
 def mass_matrix(q, p):
@@ -311,12 +435,16 @@ def mass_matrix(q, p):
     q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
     returns M: (..., 2, 2) 2x2 symmetric, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_mass_matrix_scalar(*sample, _parameters(p)), dtype=float).reshape(2, 2)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_mass_matrix, arrays, batch, _parameters(p), (2, 2))
 
 
 def _mass_matrix(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
     l1 = P[0]
     l2 = P[1]
     m1 = P[3]
@@ -329,20 +457,51 @@ def _mass_matrix(q, P):
     cy2 = P[18]
     Izz2 = P[25]
     Ia2 = P[28]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
     _tmp0 = cx2 + l2
     _tmp1 = m2*(C2*l1 + _tmp0)
     _tmp2 = m2*(S2*l1 - cy2)
     _tmp3 = m1*(cx1 + l1)
     _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
     _tmp5 = _tmp0*m2
-    out = numpy.empty(batch + (2, 2))
+    out = numpy.empty(q.shape[1:] + (2, 2))
     out[..., 0, 0] = Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3)
     out[..., 0, 1] = _tmp4
     out[..., 1, 0] = _tmp4
     out[..., 1, 1] = Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2
     return out
+
+
+def _mass_matrix_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    Ia2 = P[28]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = cx2 + l2
+    _tmp1 = m2*(C2*l1 + _tmp0)
+    _tmp2 = m2*(S2*l1 - cy2)
+    _tmp3 = m1*(cx1 + l1)
+    _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
+    _tmp5 = _tmp0*m2
+    return (
+        Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3),
+        _tmp4,
+        _tmp4,
+        Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2,
+    )
 
 
 def nonlinear_effects(q, qd, p):
@@ -352,12 +511,19 @@ def nonlinear_effects(q, qd, p):
     qd: (..., 2) joint velocities (rad/s, m/s)
     returns h: (..., 2) N m, N
     """
+    sample = _sample(q, qd)
+    if sample is not None:
+        return numpy.array(_nonlinear_effects_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd)
     return _evaluate(_nonlinear_effects, arrays, batch, _parameters(p), (2,))
 
 
 def _nonlinear_effects(q, qd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], )
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
     l1 = P[0]
     l2 = P[1]
     g = P[2]
@@ -371,12 +537,12 @@ def _nonlinear_effects(q, qd, P):
     cy2 = P[18]
     fv2 = P[26]
     fc2 = P[27]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    _tmp0 = ((qd[..., 0] + qd[..., 1])*(qd[..., 0] + qd[..., 1]))
-    _tmp1 = (qd[..., 0]*qd[..., 0])
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = ((q1_d + q2_d)*(q1_d + q2_d))
+    _tmp1 = (q1_d*q1_d)
     _tmp2 = _tmp1*l1
     _tmp3 = S1*g - _tmp2
     _tmp4 = m2*(C1*C2*g - S2*_tmp3 - _tmp0*cy2)
@@ -384,10 +550,48 @@ def _nonlinear_effects(q, qd, P):
     _tmp6 = m2*(C2*_tmp3 + S2*_tmp5 + _tmp0*(-cx2 - l2))
     _tmp7 = m1*(-_tmp1*cy1 + _tmp5)
     _tmp8 = _tmp4*(cx2 + l2) - _tmp6*cy2
-    out = numpy.empty(batch + (2,))
-    out[..., 0] = _tmp7*cx1 + _tmp8 - cy1*m1*(S1*g - _tmp1*cx1 - _tmp2) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*_tmp4 + S2*_tmp6 + _tmp7)
-    out[..., 1] = _tmp8 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
+    out = numpy.empty(q.shape[1:] + (2,))
+    out[..., 0] = _tmp7*cx1 + _tmp8 - cy1*m1*(S1*g - _tmp1*cx1 - _tmp2) + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*_tmp4 + S2*_tmp6 + _tmp7)
+    out[..., 1] = _tmp8 + fc2*numpy.sign(q2_d) + fv2*q2_d
     return out
+
+
+def _nonlinear_effects_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries in order
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    fv1 = P[13]
+    fc1 = P[14]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    fv2 = P[26]
+    fc2 = P[27]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = ((q1_d + q2_d)*(q1_d + q2_d))
+    _tmp1 = (q1_d*q1_d)
+    _tmp2 = _tmp1*l1
+    _tmp3 = S1*g - _tmp2
+    _tmp4 = m2*(C1*C2*g - S2*_tmp3 - _tmp0*cy2)
+    _tmp5 = C1*g
+    _tmp6 = m2*(C2*_tmp3 + S2*_tmp5 + _tmp0*(-cx2 - l2))
+    _tmp7 = m1*(-_tmp1*cy1 + _tmp5)
+    _tmp8 = _tmp4*(cx2 + l2) - _tmp6*cy2
+    return (
+        _tmp7*cx1 + _tmp8 - cy1*m1*(S1*g - _tmp1*cx1 - _tmp2) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*_tmp4 + S2*_tmp6 + _tmp7),
+        _tmp8 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+    )
 
 
 def gravity(q, p):
@@ -396,12 +600,17 @@ def gravity(q, p):
     q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
     returns tau_g: (..., 2) N m, N
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_gravity_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_gravity, arrays, batch, _parameters(p), (2,))
 
 
 def _gravity(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
     l1 = P[0]
     l2 = P[1]
     g = P[2]
@@ -411,29 +620,61 @@ def _gravity(q, P):
     m2 = P[16]
     cx2 = P[17]
     cy2 = P[18]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
     _tmp0 = C1*g
     _tmp1 = S1*g
     _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
     _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
     _tmp4 = _tmp0*m1
     _tmp5 = -_tmp2*cy2 + _tmp3*(cx2 + l2)
-    out = numpy.empty(batch + (2,))
+    out = numpy.empty(q.shape[1:] + (2,))
     out[..., 0] = -_tmp1*cy1*m1 + _tmp4*cx1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4)
     out[..., 1] = _tmp5
     return out
 
 
+def _gravity_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q1 = q[0]
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = C1*g
+    _tmp1 = S1*g
+    _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
+    _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
+    _tmp4 = _tmp0*m1
+    _tmp5 = -_tmp2*cy2 + _tmp3*(cx2 + l2)
+    return (
+        -_tmp1*cy1*m1 + _tmp4*cx1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4),
+        _tmp5,
+    )
+
+
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 17) 17 grouped parameters
+    returns beta: (17,) 17 grouped parameters
     """
-    batch = ()
-    P = _parameters(p)
+    return numpy.array(_base_parameters_scalar(_parameters(p)), dtype=float)
+
+
+def _base_parameters_scalar(P):
+    # in Python floats, from P = _parameters(p); returns the entries in order
     l1 = P[0]
     l2 = P[1]
     g = P[2]
@@ -452,25 +693,25 @@ def base_parameters(p):
     fc2 = P[27]
     Ia2 = P[28]
     _tmp0 = cx2 + l2
-    out = numpy.empty(batch + (17,))
-    out[..., 0] = _tmp0
-    out[..., 1] = -_tmp0
-    out[..., 2] = m1*(cx1 + l1)
-    out[..., 3] = l1*m2
-    out[..., 4] = cy1*m1
-    out[..., 5] = 0
-    out[..., 6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
-    out[..., 7] = Ia2
-    out[..., 8] = Izz2
-    out[..., 9] = cy2
-    out[..., 10] = fc1
-    out[..., 11] = fc2
-    out[..., 12] = fv1
-    out[..., 13] = fv2
-    out[..., 14] = g
-    out[..., 15] = l1
-    out[..., 16] = m2
-    return out
+    return (
+        _tmp0,
+        -_tmp0,
+        m1*(cx1 + l1),
+        l1*m2,
+        cy1*m1,
+        0.0,
+        Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1)),
+        Ia2,
+        Izz2,
+        cy2,
+        fc1,
+        fc2,
+        fv1,
+        fv2,
+        g,
+        l1,
+        m2,
+    )
 
 
 def inverse_dynamics_grouped(q, qd, qdd, beta):
@@ -482,12 +723,21 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta: (17,) grouped parameters from base_parameters(p)
     returns tau: (..., 2) generalized forces (N m, N)
     """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _grouped(beta)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
     return _evaluate(_inverse_dynamics_grouped, arrays, batch, _grouped(beta), (2,))
 
 
 def _inverse_dynamics_grouped(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
     beta0 = P[0]
     beta1 = P[1]
     beta2 = P[2]
@@ -505,25 +755,71 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta14 = P[14]
     beta15 = P[15]
     beta16 = P[16]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    _tmp0 = qdd[..., 0] + qdd[..., 1]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = q1_dd + q2_dd
     _tmp1 = _tmp0*beta8
     _tmp2 = C1*beta14
-    _tmp3 = (qd[..., 0]*qd[..., 0])
+    _tmp3 = (q1_d*q1_d)
     _tmp4 = S1*beta14
-    _tmp5 = ((qd[..., 0] + qd[..., 1])*(qd[..., 0] + qd[..., 1]))
-    _tmp6 = _tmp2 + beta15*qdd[..., 0]
+    _tmp5 = ((q1_d + q2_d)*(q1_d + q2_d))
+    _tmp6 = _tmp2 + beta15*q1_dd
     _tmp7 = -_tmp3*beta15 + _tmp4
     _tmp8 = C2*_tmp7 + S2*_tmp6 - _tmp0*beta9 + _tmp5*beta1
     _tmp9 = C2*_tmp6 - S2*_tmp7 + _tmp0*beta0 - _tmp5*beta9
     _tmp10 = -_tmp8*beta9 + _tmp9*beta0
-    out = numpy.empty(batch + (2,))
-    out[..., 0] = _tmp1 + _tmp10*beta16 + _tmp2*beta2 + _tmp3*beta5 - _tmp4*beta4 + beta10*numpy.sign(qd[..., 0]) + beta12*qd[..., 0] + beta3*(C2*_tmp9 + S2*_tmp8) + beta6*qdd[..., 0]
-    out[..., 1] = _tmp1 + _tmp10*beta16 + beta11*numpy.sign(qd[..., 1]) + beta13*qd[..., 1] + beta7*qdd[..., 1]
+    out = numpy.empty(q.shape[1:] + (2,))
+    out[..., 0] = _tmp1 + _tmp10*beta16 + _tmp2*beta2 + _tmp3*beta5 - _tmp4*beta4 + beta10*numpy.sign(q1_d) + beta12*q1_d + beta3*(C2*_tmp9 + S2*_tmp8) + beta6*q1_dd
+    out[..., 1] = _tmp1 + _tmp10*beta16 + beta11*numpy.sign(q2_d) + beta13*q2_d + beta7*q2_dd
     return out
+
+
+def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    beta0 = P[0]
+    beta1 = P[1]
+    beta2 = P[2]
+    beta3 = P[3]
+    beta4 = P[4]
+    beta5 = P[5]
+    beta6 = P[6]
+    beta7 = P[7]
+    beta8 = P[8]
+    beta9 = P[9]
+    beta10 = P[10]
+    beta11 = P[11]
+    beta12 = P[12]
+    beta13 = P[13]
+    beta14 = P[14]
+    beta15 = P[15]
+    beta16 = P[16]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = q1_dd + q2_dd
+    _tmp1 = _tmp0*beta8
+    _tmp2 = C1*beta14
+    _tmp3 = (q1_d*q1_d)
+    _tmp4 = S1*beta14
+    _tmp5 = ((q1_d + q2_d)*(q1_d + q2_d))
+    _tmp6 = _tmp2 + beta15*q1_dd
+    _tmp7 = -_tmp3*beta15 + _tmp4
+    _tmp8 = C2*_tmp7 + S2*_tmp6 - _tmp0*beta9 + _tmp5*beta1
+    _tmp9 = C2*_tmp6 - S2*_tmp7 + _tmp0*beta0 - _tmp5*beta9
+    _tmp10 = -_tmp8*beta9 + _tmp9*beta0
+    return (
+        _tmp1 + _tmp10*beta16 + _tmp2*beta2 + _tmp3*beta5 - _tmp4*beta4 + beta10*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta12*q1_d + beta3*(C2*_tmp9 + S2*_tmp8) + beta6*q1_dd,
+        _tmp1 + _tmp10*beta16 + beta11*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta13*q2_d + beta7*q2_dd,
+    )
 
 
 def forward_dynamics(q, qd, tau, p):
@@ -531,7 +827,11 @@ def forward_dynamics(q, qd, tau, p):
 
     Raises ValueError when the mass matrix is singular or not positive definite.
     """
-    (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+    sample = _sample(q, qd, tau)
+    if sample is not None:  # one sample: M and h from the Python-float kernels
+        (q, qd, tau), batch = sample, ()
+    else:
+        (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     m = numpy.broadcast_to(mass_matrix(q, p), batch + (NQ, NQ))
     rhs = numpy.broadcast_to(tau - nonlinear_effects(q, qd, p), batch + (NQ,))
     try:

@@ -7,6 +7,10 @@ q3), q4 (revolute, theta4 = q4), q5 (revolute, theta5 = q5), q6 (revolute, theta
 Every function broadcasts over leading batch axes: q of shape (..., 6) gives results of shape
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
 a wrong shape or a non-finite value raises ValueError.
+
+One sample (each array argument a list, tuple or array of shape (6,), as in a control loop) is
+evaluated in plain Python floats, where numpy's per-call overhead would dominate; batches are
+evaluated by numpy in chunks. Both give the same results, up to rounding.
 """
 import math
 from collections.abc import Mapping
@@ -31,26 +35,47 @@ PARAM_NAMES = (
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 6
 NB = 13  # length of the grouped parameter vector beta
-CHUNK = 16384  # samples per chunk in batch evaluation (see _evaluate)
+CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
 PIVOT_TOLERANCE = 1e-12
+# One sample (shape (NQ,)) takes the Python path when it is a float64 array, or a list or tuple
+# of these numbers; anything else takes numpy's.
+_NDARRAY, _FLOAT64, _SAMPLE_SHAPE, _BETA_SHAPE = numpy.ndarray, numpy.dtype(float), (NQ,), (NB,)
+_NUMBERS = frozenset((float, int, numpy.float64, numpy.float32, numpy.int64, numpy.int32))
+_FLOATS = frozenset((float,))
 
 
 def _parameters(p):
     """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value.
     The common case (all names, all finite numbers) takes one pass; any problem takes the slow path
-    that says exactly what is wrong."""
+    that says exactly what is wrong. The last mapping that passed is remembered, as floats: a
+    control loop passes the same one every cycle, and comparing it costs a fifth of checking it."""
+    global _RECENT_PARAMETERS
+    recent, values = _RECENT_PARAMETERS
+    try:
+        # dict equality: the same names, and values equal to the remembered floats (a float is
+        # compared with itself by identity first)
+        if type(p) is dict and p == recent:
+            return values
+    except Exception:  # a value that cannot be compared (an array): checked below
+        pass
     if not isinstance(p, Mapping):
         raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
     try:
         values = tuple(map(float, map(p.__getitem__, PARAM_NAMES)))
     except (KeyError, TypeError, ValueError):
         values = None
-    if values is None or len(p) != len(PARAM_NAMES) or not all(map(math.isfinite, values)):
+    # a sum is finite only if every entry is (a sum that overflows is looked at entry by entry)
+    if (values is None or len(p) != len(PARAM_NAMES)
+            or not math.isfinite(sum(values)) and not all(map(math.isfinite, values))):
         _explain_parameters(p)
+    _RECENT_PARAMETERS = (dict(zip(PARAM_NAMES, values)), values)
     return values
+
+
+_RECENT_PARAMETERS = (None, None)  # (mapping of floats, their tuple), replaced as one object
 
 
 def _explain_parameters(p):
@@ -72,12 +97,51 @@ def _explain_parameters(p):
 
 def _grouped(beta):
     """The grouped parameter vector from base_parameters(p), checked."""
+    if type(beta) is _NDARRAY and beta.shape == _BETA_SHAPE and beta.dtype is _FLOAT64:
+        values = beta.tolist()  # what base_parameters returns: checked without numpy's per-call cost
+        if math.isfinite(sum(values)):
+            return values
     b = numpy.asarray(beta, dtype=float)
     if b.shape != (NB,):
         raise ValueError(f"beta must have shape ({NB},) as returned by base_parameters(p), got {b.shape}")
     if not numpy.isfinite(b).all():
         raise ValueError("beta contains non-finite values")
     return tuple(b.tolist())
+
+
+def _sample(*values):
+    """The arguments as sequences of NQ floats when each one is a single finite sample (a list,
+    tuple or array of shape (NQ,) of numbers), else None: the caller then takes the numpy path,
+    whose checks name any problem."""
+    sample, total = [], 0.0
+    for v in values:
+        if type(v) is _NDARRAY and v.dtype is _FLOAT64 and v.ndim == 1 and len(v) == NQ:
+            v = v.tolist()
+        else:
+            v = _entries(v)
+            if v is None:
+                return None
+        total += sum(v)
+        sample.append(v)
+    # a sum is finite only if every entry is (one that overflows takes the numpy path, which is exact)
+    return sample if math.isfinite(total) else None
+
+
+def _entries(v):
+    # a sample other than a float64 array of shape (NQ,), as NQ floats, or None
+    if type(v) is _NDARRAY:
+        v = v.tolist() if v.shape == _SAMPLE_SHAPE else None
+    if type(v) not in (list, tuple) or len(v) != NQ:
+        return None
+    kinds = set(map(type, v))
+    if kinds <= _FLOATS:
+        return v
+    if not kinds <= _NUMBERS:
+        return None
+    try:
+        return [*map(float, v)]
+    except OverflowError:  # an integer beyond float range: numpy's path raises it
+        return None
 
 
 def _arrays(n, **arrays):
@@ -99,16 +163,23 @@ def _arrays(n, **arrays):
 
 
 def _evaluate(kernel, arrays, batch, P, shape):
-    """kernel(*arrays, P) over the batch, in chunks of CHUNK samples when the batch is larger:
-    temporaries of a million samples do not fit in cache, chunks of this size do."""
+    """kernel(*columns, P) over the batch, in chunks of CHUNK samples (temporaries of a million
+    samples do not fit in cache, chunks of this size do). The kernel gets each argument as one
+    contiguous array per entry (shape (n, chunk)), which numpy reads faster than strided columns."""
     size = math.prod(batch)
-    if size <= CHUNK:
-        return kernel(*arrays, P)
-    flat = [numpy.broadcast_to(a, batch + a.shape[-1:]).reshape(size, a.shape[-1]) for a in arrays]
+    flat = [_flat(a, batch, size) for a in arrays]
     out = numpy.empty((size,) + shape)
     for start in range(0, size, CHUNK):
-        out[start:start + CHUNK] = kernel(*(a[start:start + CHUNK] for a in flat), P)
+        columns = [numpy.ascontiguousarray(a[start:start + CHUNK].T) for a in flat]
+        out[start:start + CHUNK] = kernel(*columns, P)
     return out.reshape(batch + shape)
+
+
+def _flat(a, batch, size):
+    # a as (size, n), broadcast to the batch only where it needs it (broadcast_to costs microseconds)
+    if a.shape[:-1] != batch:
+        a = numpy.broadcast_to(a, batch + a.shape[-1:])
+    return a.reshape(size, a.shape[-1])
 
 
 def _wrap_angle(angle):
@@ -165,24 +236,33 @@ def forward_kinematics(q, p):
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns T: (..., 4, 4) 4x4 homogeneous transform, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_forward_kinematics_scalar(*sample, _parameters(p)), dtype=float).reshape(4, 4)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_forward_kinematics, arrays, batch, _parameters(p), (4, 4))
 
 
 def _forward_kinematics(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C3 = numpy.cos(q[..., 2])
-    S3 = numpy.sin(q[..., 2])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C3 = numpy.cos(q3)
+    S3 = numpy.sin(q3)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = C4*S1
     _tmp1 = S6*_tmp0
     _tmp2 = C5*S4
@@ -223,7 +303,7 @@ def _forward_kinematics(q, P):
     _tmp37 = C3*_tmp14
     _tmp38 = C4*S6
     _tmp39 = C4*S5
-    out = numpy.empty(batch + (4, 4))
+    out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = C1*(C2*C3*C4*C5*C6 + S2*S3*S4*S6) - _tmp1 - _tmp10*_tmp11 - _tmp13*_tmp15 - _tmp2*_tmp3 - _tmp4*_tmp6 - _tmp7*_tmp9
     out[..., 0, 1] = C1*_tmp19 + S1*_tmp17 + _tmp11*_tmp18 - _tmp16 + _tmp21*_tmp7 - _tmp22*_tmp6 + _tmp23*(_tmp15 - _tmp25)
     out[..., 0, 2] = -C1*_tmp26 + S5*(C1*C4*S2*S3 + S1*S4 - _tmp12*_tmp27) - _tmp14*_tmp5
@@ -243,28 +323,116 @@ def _forward_kinematics(q, P):
     return out
 
 
+def _forward_kinematics_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C3 = math.cos(q3)
+    S3 = math.sin(q3)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = C4*S1
+    _tmp1 = S6*_tmp0
+    _tmp2 = C5*S4
+    _tmp3 = C6*S1
+    _tmp4 = S4*S6
+    _tmp5 = C1*C3
+    _tmp6 = C2*_tmp5
+    _tmp7 = C1*C6
+    _tmp8 = C2*S3
+    _tmp9 = S5*_tmp8
+    _tmp10 = C6*S5
+    _tmp11 = S2*_tmp5
+    _tmp12 = C1*C4
+    _tmp13 = C6*_tmp12
+    _tmp14 = C5*S2
+    _tmp15 = S3*_tmp14
+    _tmp16 = C6*_tmp0
+    _tmp17 = S6*_tmp2
+    _tmp18 = S5*S6
+    _tmp19 = _tmp18*_tmp8
+    _tmp20 = S2*S3
+    _tmp21 = S4*_tmp20
+    _tmp22 = C6*S4
+    _tmp23 = S6*_tmp12
+    _tmp24 = C2*C5
+    _tmp25 = C3*_tmp24
+    _tmp26 = S3*_tmp24
+    _tmp27 = C2*C3
+    _tmp28 = (0.4318)*C2
+    _tmp29 = C1*_tmp28
+    _tmp30 = (0.0203)*C3
+    _tmp31 = (0.4318)*S2
+    _tmp32 = (0.0203)*S3
+    _tmp33 = S2*_tmp32
+    _tmp34 = C3*S1
+    _tmp35 = C3*S2
+    _tmp36 = C4*C6
+    _tmp37 = C3*_tmp14
+    _tmp38 = C4*S6
+    _tmp39 = C4*S5
+    return (
+        C1*(C2*C3*C4*C5*C6 + S2*S3*S4*S6) - _tmp1 - _tmp10*_tmp11 - _tmp13*_tmp15 - _tmp2*_tmp3 - _tmp4*_tmp6 - _tmp7*_tmp9,
+        C1*_tmp19 + S1*_tmp17 + _tmp11*_tmp18 - _tmp16 + _tmp21*_tmp7 - _tmp22*_tmp6 + _tmp23*(_tmp15 - _tmp25),
+        -C1*_tmp26 + S5*(C1*C4*S2*S3 + S1*S4 - _tmp12*_tmp27) - _tmp14*_tmp5,
+        C1*(C2*_tmp30 - _tmp33) + (0.15005)*S1 + _tmp29*(1.0 - S3) - _tmp31*_tmp5,
+        _tmp16*(-_tmp15 + _tmp25) + _tmp2*_tmp7 + _tmp23 + _tmp3*(-S5*_tmp35 - _tmp9) + _tmp4*(-C2*_tmp34 + S1*_tmp20),
+        -C1*_tmp17 + S1*_tmp19 + S2*_tmp18*_tmp34 + _tmp1*(_tmp15 - _tmp25) + _tmp13 + _tmp3*(-S4*_tmp27 + _tmp21),
+        -S1*_tmp26 + S5*(-C1*S4 + C4*S1*S2*S3 - _tmp0*_tmp27) - _tmp14*_tmp34,
+        -0.15005*C1 + S1*(C2*((0.0203)*C3 + 0.4318) - S3*_tmp28 - _tmp33) - _tmp31*_tmp34,
+        _tmp10*(-_tmp20 + _tmp27) + _tmp36*(_tmp26 + _tmp37) + _tmp4*(-_tmp35 - _tmp8),
+        S2*S3*S5*S6 - _tmp18*_tmp27 + _tmp22*(-_tmp35 - _tmp8) + _tmp38*(-_tmp26 - _tmp37),
+        C2*C3*C5 - _tmp15 + _tmp39*(-_tmp35 - _tmp8),
+        C2*_tmp32 + C3*_tmp28 + S2*_tmp30 + _tmp31*(1.0 - S3) + 0.672,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    )
+
+
 def jacobian(q, p):
     """Geometric Jacobian of the tool-frame origin in the base frame.
 
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns J: (..., 6, 6) 6x6: rows vx, vy, vz, wx, wy, wz; row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_jacobian_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 6)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_jacobian, arrays, batch, _parameters(p), (6, 6))
 
 
 def _jacobian(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C3 = numpy.cos(q[..., 2])
-    S3 = numpy.sin(q[..., 2])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C3 = numpy.cos(q3)
+    S3 = numpy.sin(q3)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
     _tmp0 = (0.4318)*C2
     _tmp1 = S1*_tmp0
     _tmp2 = C2*C3
@@ -289,7 +457,7 @@ def _jacobian(q, P):
     _tmp21 = C1*C4
     _tmp22 = -C1
     _tmp23 = C4*S5
-    out = numpy.empty(batch + (6, 6))
+    out = numpy.empty(q.shape[1:] + (6, 6))
     out[..., 0, 0] = (0.15005)*C1 + C3*_tmp5 + S1*(-_tmp3 + _tmp7) + _tmp1*(S3 - 1)
     out[..., 0, 1] = -_tmp14 - _tmp8
     out[..., 0, 2] = -_tmp14
@@ -329,6 +497,87 @@ def _jacobian(q, P):
     return out
 
 
+def _jacobian_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C3 = math.cos(q3)
+    S3 = math.sin(q3)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    _tmp0 = (0.4318)*C2
+    _tmp1 = S1*_tmp0
+    _tmp2 = C2*C3
+    _tmp3 = (0.0203)*_tmp2
+    _tmp4 = (0.4318)*S2
+    _tmp5 = S1*_tmp4
+    _tmp6 = S2*S3
+    _tmp7 = (0.0203)*_tmp6
+    _tmp8 = C1*_tmp4
+    _tmp9 = C1*_tmp0
+    _tmp10 = C2*S3
+    _tmp11 = C1*_tmp10
+    _tmp12 = C3*S2
+    _tmp13 = C1*_tmp12
+    _tmp14 = -0.4318*C1*S2*S3 + C3*_tmp9 + (0.0203)*_tmp11 + (0.0203)*_tmp13
+    _tmp15 = S1*_tmp10
+    _tmp16 = S1*_tmp12
+    _tmp17 = C3*_tmp1 - 0.4318*S1*S2*S3 + (0.0203)*_tmp15 + (0.0203)*_tmp16
+    _tmp18 = C3*(-0.0203*C2 + _tmp4) + S3*_tmp0 + _tmp7
+    _tmp19 = C4*S1
+    _tmp20 = C1*S4
+    _tmp21 = C1*C4
+    _tmp22 = -C1
+    _tmp23 = C4*S5
+    return (
+        (0.15005)*C1 + C3*_tmp5 + S1*(-_tmp3 + _tmp7) + _tmp1*(S3 - 1.0),
+        -_tmp14 - _tmp8,
+        -_tmp14,
+        0.0,
+        0.0,
+        0.0,
+        C1*(_tmp3 - _tmp7) - C3*_tmp8 + (0.15005)*S1 + _tmp9*(1.0 - S3),
+        -_tmp17 - _tmp5,
+        -_tmp17,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        (0.4318)*C2 - _tmp18,
+        -_tmp18,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        S1,
+        S1,
+        -_tmp11 - _tmp13,
+        _tmp19 + _tmp20*(_tmp2 - _tmp6),
+        C5*(-_tmp11 - _tmp13) + S5*(C1*C4*S2*S3 + S1*S4 - _tmp2*_tmp21),
+        0.0,
+        _tmp22,
+        _tmp22,
+        -_tmp15 - _tmp16,
+        S1*S4*(C2*C3 - _tmp6) - _tmp21,
+        C5*(-_tmp15 - _tmp16) + S5*(-C1*S4 + C4*S1*S2*S3 - _tmp19*_tmp2),
+        1.0,
+        0.0,
+        0.0,
+        _tmp2 - _tmp6,
+        S4*(_tmp10 + _tmp12),
+        C5*(C2*C3 - _tmp6) + _tmp23*(-_tmp10 - _tmp12),
+    )
+
+
 def inverse_dynamics(q, qd, qdd, p):
     """Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
 
@@ -337,12 +586,32 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 6) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 6) generalized forces (N m, N)
     """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
     return _evaluate(_inverse_dynamics, arrays, batch, _parameters(p), (6,))
 
 
 def _inverse_dynamics(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
     g = P[0]
     fv1 = P[1]
     fc1 = P[2]
@@ -356,36 +625,36 @@ def _inverse_dynamics(q, qd, qdd, P):
     fc5 = P[10]
     fv6 = P[11]
     fc6 = P[12]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C3 = numpy.cos(q[..., 2])
-    S3 = numpy.sin(q[..., 2])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C3 = numpy.cos(q3)
+    S3 = numpy.sin(q3)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = C2*g
-    _tmp1 = C2*qdd[..., 0]
-    _tmp2 = (qd[..., 0]*qd[..., 0])
+    _tmp1 = C2*q1_dd
+    _tmp2 = (q1_d*q1_d)
     _tmp3 = C2*S2*_tmp2
-    _tmp4 = C2*qd[..., 0]
-    _tmp5 = (0.2275)*_tmp4 - 0.006*qd[..., 1]
-    _tmp6 = (3.9585)*qd[..., 1]
+    _tmp4 = C2*q1_d
+    _tmp5 = (0.2275)*_tmp4 - 0.006*q2_d
+    _tmp6 = (3.9585)*q2_d
     _tmp7 = (0.1044)*_tmp4
-    _tmp8 = S2*qd[..., 0]
-    _tmp9 = -0.2275*_tmp8 - 0.3638*qd[..., 1]
+    _tmp8 = S2*q1_d
+    _tmp9 = -0.2275*_tmp8 - 0.3638*q2_d
     _tmp10 = (0.3638)*_tmp4 + (0.006)*_tmp8
-    _tmp11 = -0.086*qd[..., 1] - 0.086*qd[..., 2]
+    _tmp11 = -0.086*q2_d - 0.086*q3_d
     _tmp12 = S3*_tmp4
     _tmp13 = C3*_tmp8
     _tmp14 = _tmp12 + _tmp13
-    _tmp15 = -qd[..., 1] - qd[..., 2]
+    _tmp15 = -q2_d - q3_d
     _tmp16 = (0.066)*_tmp12 + (0.066)*_tmp13
-    _tmp17 = S2*qdd[..., 0]
-    _tmp18 = _tmp4*qd[..., 1]
-    _tmp19 = _tmp17 + _tmp18 + _tmp4*qd[..., 2]
+    _tmp17 = S2*q1_dd
+    _tmp18 = _tmp4*q2_d
+    _tmp19 = _tmp17 + _tmp18 + _tmp4*q3_d
     _tmp20 = S3*_tmp19
     _tmp21 = C3*_tmp4
     _tmp22 = S3*_tmp8
@@ -394,48 +663,48 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp25 = _tmp23*_tmp24
     _tmp26 = -0.07*_tmp12 - 0.07*_tmp13 - _tmp24
     _tmp27 = (0.78792)*_tmp26
-    _tmp28 = -_tmp14*qd[..., 3] - qdd[..., 1] - qdd[..., 2]
+    _tmp28 = -_tmp14*q4_d - q2_dd - q3_dd
     _tmp29 = S4*_tmp28
     _tmp30 = C4*_tmp15
     _tmp31 = S4*_tmp14
-    _tmp32 = -_tmp30 + _tmp31 + qd[..., 4]
+    _tmp32 = -_tmp30 + _tmp31 + q5_d
     _tmp33 = -_tmp32
-    _tmp34 = _tmp33*qd[..., 5]
+    _tmp34 = _tmp33*q6_d
     _tmp35 = (0.019)*_tmp30 - 0.019*_tmp31
-    _tmp36 = _tmp23 + qd[..., 3]
+    _tmp36 = _tmp23 + q4_d
     _tmp37 = (0.82)*_tmp36
     _tmp38 = (0.4318)*_tmp30 - 0.4318*_tmp31
     _tmp39 = _tmp36*_tmp38
     _tmp40 = C3*_tmp19
-    _tmp41 = _tmp8*qd[..., 1]
-    _tmp42 = C2*qdd[..., 0] - _tmp41 - _tmp8*qd[..., 2]
+    _tmp41 = _tmp8*q2_d
+    _tmp42 = C2*q1_dd - _tmp41 - _tmp8*q3_d
     _tmp43 = S3*_tmp42
-    _tmp44 = _tmp15*qd[..., 3] + _tmp40 + _tmp43
+    _tmp44 = _tmp15*q4_d + _tmp40 + _tmp43
     _tmp45 = C4*_tmp44
     _tmp46 = C3*_tmp42
     _tmp47 = S4*_tmp15
     _tmp48 = C4*_tmp14
     _tmp49 = _tmp47 + _tmp48
-    _tmp50 = -_tmp20 + _tmp46 - _tmp49*qd[..., 4] + qdd[..., 3]
+    _tmp50 = -_tmp20 + _tmp46 - _tmp49*q5_d + q4_dd
     _tmp51 = S5*_tmp50
     _tmp52 = C5*_tmp36
     _tmp53 = S5*_tmp49
-    _tmp54 = _tmp52 - _tmp53 + qd[..., 5]
-    _tmp55 = (0.032)*C4*_tmp15 - 0.032*_tmp31 - 0.032*qd[..., 4]
+    _tmp54 = _tmp52 - _tmp53 + q6_d
+    _tmp55 = (0.032)*C4*_tmp15 - 0.032*_tmp31 - 0.032*q5_d
     _tmp56 = _tmp54*_tmp55
-    _tmp57 = _tmp29 + _tmp36*qd[..., 4] + _tmp45
+    _tmp57 = _tmp29 + _tmp36*q5_d + _tmp45
     _tmp58 = C5*_tmp57
     _tmp59 = (0.15005)*_tmp21 - 0.15005*_tmp22
     _tmp60 = _tmp23*_tmp59
-    _tmp61 = (0.0203)*qd[..., 1]
-    _tmp62 = (0.0203)*qd[..., 2]
+    _tmp61 = (0.0203)*q2_d
+    _tmp62 = (0.0203)*q3_d
     _tmp63 = -0.15005*_tmp12 - 0.15005*_tmp13 + _tmp61 + _tmp62
     _tmp64 = _tmp14*_tmp63
     _tmp65 = (0.4318)*_tmp1 - 0.0203*_tmp20 - 0.8636*_tmp41 + (0.0203)*_tmp46 + _tmp60 - _tmp64
     _tmp66 = C4*_tmp65
-    _tmp67 = _tmp0 + (0.4318)*_tmp3 + (0.4318)*qdd[..., 1]
+    _tmp67 = _tmp0 + (0.4318)*_tmp3 + (0.4318)*q2_dd
     _tmp68 = S3*_tmp67
-    _tmp69 = (qd[..., 1]*qd[..., 1])
+    _tmp69 = (q2_d*q2_d)
     _tmp70 = (C2*C2)*_tmp2
     _tmp71 = S2*g - 0.4318*_tmp69 - 0.4318*_tmp70
     _tmp72 = C3*_tmp71
@@ -463,56 +732,247 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp94 = -_tmp30 + _tmp31
     _tmp95 = _tmp38*_tmp94
     _tmp96 = _tmp49*_tmp80
-    _tmp97 = -0.15005*_tmp40 - 0.15005*_tmp43 + _tmp90 - _tmp91 - _tmp92 + _tmp93 + _tmp95 - _tmp96 + (0.0203)*qdd[..., 1] + (0.0203)*qdd[..., 2]
+    _tmp97 = -0.15005*_tmp40 - 0.15005*_tmp43 + _tmp90 - _tmp91 - _tmp92 + _tmp93 + _tmp95 - _tmp96 + (0.0203)*q2_dd + (0.0203)*q3_dd
     _tmp98 = (0.4318)*_tmp78 + _tmp81 - 0.4318*_tmp82 + _tmp83 + _tmp84
     _tmp99 = (0.09)*C5*_tmp97 - 0.09*S5*_tmp98 - 0.09*_tmp33*_tmp55 + _tmp87*_tmp89
-    _tmp100 = _tmp87*qd[..., 5]
-    _tmp101 = (0.00288)*C4*_tmp28 + (0.09)*C5*_tmp98 + (0.09)*S5*_tmp97 - 0.00288*_tmp100 - _tmp54*_tmp89 - 0.00288*_tmp82 - 0.00288*qdd[..., 4]
+    _tmp100 = _tmp87*q6_d
+    _tmp101 = (0.00288)*C4*_tmp28 + (0.09)*C5*_tmp98 + (0.09)*S5*_tmp97 - 0.00288*_tmp100 - _tmp54*_tmp89 - 0.00288*_tmp82 - 0.00288*q5_dd
     _tmp102 = C5*_tmp101
     _tmp103 = -S5*_tmp99 + _tmp102 + _tmp37*_tmp79 + (0.516468)*_tmp78 + (1.16)*_tmp81 - 0.516468*_tmp82 + (1.16)*_tmp83 + (1.16)*_tmp84
     _tmp104 = C4*_tmp103
     _tmp105 = S4*_tmp76
     _tmp106 = -0.0141*_tmp12 - 0.0141*_tmp13 - _tmp61 - _tmp62
     _tmp107 = (4e-05)*C5*_tmp50 - 4e-05*S5*_tmp57
-    _tmp108 = _tmp107 + (4e-05)*qdd[..., 5]
-    _tmp109 = (4e-05)*_tmp52 - 4e-05*_tmp53 + (4e-05)*qd[..., 5]
+    _tmp108 = _tmp107 + (4e-05)*q6_dd
+    _tmp109 = (4e-05)*_tmp52 - 4e-05*_tmp53 + (4e-05)*q6_d
     _tmp110 = (0.00015)*(C6*C6) + (0.00015)*(S6*S6)
     _tmp111 = _tmp110*_tmp54
     _tmp112 = _tmp110*(_tmp34 + _tmp51 + _tmp58) + (0.001243584)*_tmp29 + _tmp33*(_tmp109 - _tmp111) + (9.216e-05)*_tmp34 - 0.00288*_tmp39 + (0.001243584)*_tmp45 + (9.216e-05)*_tmp51 - 0.00288*_tmp56 + (9.216e-05)*_tmp58 - 0.00288*_tmp66 + (0.00288)*_tmp75
     _tmp113 = (0.0003)*(C5*C5) + (0.0003)*(S5*S5)
     _tmp114 = (0.0018)*_tmp47 + (0.0018)*_tmp48
     _tmp115 = (0.0018)*S4*_tmp14 - 0.0018*_tmp30
-    _tmp116 = -0.0004*_tmp30 + (0.0004)*_tmp31 + (0.0004)*qd[..., 4]
+    _tmp116 = -0.0004*_tmp30 + (0.0004)*_tmp31 + (0.0004)*q5_d
     _tmp117 = _tmp113*_tmp32
     _tmp118 = C5*_tmp108 + S5*_tmp112 + _tmp113*_tmp50 + _tmp114*_tmp94 + _tmp49*(-_tmp115 - _tmp116 + _tmp117)
-    _tmp119 = (0.0203)*S4*_tmp103 + (0.15005)*_tmp104 + (0.15005)*_tmp105 + _tmp11*_tmp14 + _tmp118 + _tmp15*((0.78792)*_tmp106 - _tmp16) - 0.150637068*_tmp20 - _tmp23*_tmp27 - 0.78792*_tmp25 + (0.150637068)*_tmp46 + (0.78792)*_tmp68 + (0.78792)*_tmp72 + (0.78792)*_tmp73 - 0.0203*_tmp77 - 0.0551544*qdd[..., 1] - 0.0551544*qdd[..., 2] + (0.0013)*qdd[..., 3]
+    _tmp119 = (0.0203)*S4*_tmp103 + (0.15005)*_tmp104 + (0.15005)*_tmp105 + _tmp11*_tmp14 + _tmp118 + _tmp15*((0.78792)*_tmp106 - _tmp16) - 0.150637068*_tmp20 - _tmp23*_tmp27 - 0.78792*_tmp25 + (0.150637068)*_tmp46 + (0.78792)*_tmp68 + (0.78792)*_tmp72 + (0.78792)*_tmp73 - 0.0203*_tmp77 - 0.0551544*q2_dd - 0.0551544*q3_dd + (0.0013)*q4_dd
     _tmp120 = (0.02)*_tmp21 - 0.02*_tmp22
-    _tmp121 = (0.0141)*C2*C3*qd[..., 0] - 0.0141*_tmp22 - 0.07*qd[..., 1] - 0.07*qd[..., 2]
+    _tmp121 = (0.0141)*C2*C3*q1_d - 0.0141*_tmp22 - 0.07*q2_d - 0.07*q3_d
     _tmp122 = _tmp35*_tmp94
     _tmp123 = C5*_tmp99
     _tmp124 = S5*_tmp101
     _tmp125 = (0.369656)*_tmp36
-    _tmp126 = (0.0013)*_tmp21 - 0.0013*_tmp22 + (0.0013)*qd[..., 3]
+    _tmp126 = (0.0013)*_tmp21 - 0.0013*_tmp22 + (0.0013)*q4_d
     _tmp127 = C5*_tmp112 - S5*_tmp108 + _tmp113*_tmp57 - _tmp125*_tmp35 - _tmp126*_tmp94 + (0.248614958)*_tmp29 + (0.001243584)*_tmp34 + _tmp36*(_tmp115 + _tmp116 - _tmp117) - 0.55533*_tmp39 + (0.248614958)*_tmp45 + (0.001243584)*_tmp51 - 0.038862*_tmp56 + (0.001243584)*_tmp58 - 0.55533*_tmp66 + (0.55533)*_tmp75
     _tmp128 = _tmp111*_tmp87
-    _tmp129 = _tmp110*(C4*_tmp28 - _tmp100 - _tmp82 - qdd[..., 4])
+    _tmp129 = _tmp110*(C4*_tmp28 - _tmp100 - _tmp82 - q5_dd)
     _tmp130 = (0.00288)*S5*_tmp97
     _tmp131 = (0.00288)*C5*_tmp98
-    _tmp132 = (0.2323265064)*S4*_tmp44 + (0.4318)*S5*_tmp99 - 0.4318*_tmp102 - _tmp114*_tmp36 - _tmp125*_tmp79 + _tmp126*_tmp49 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.2323265064*_tmp78 - 0.516468*_tmp81 - 0.516468*_tmp83 - 0.516468*_tmp84 + _tmp87*(_tmp109 + (9.216e-05)*qd[..., 5]) + (0.00049216)*qdd[..., 4]
-    _tmp133 = (0.2449744709)*C3*_tmp19 + C4*_tmp127 + (0.2901696)*S2*qd[..., 0]*qd[..., 1] + S3*((0.2449744709)*_tmp42 + (0.961978)*_tmp71) + S4*_tmp132 - 0.1450848*_tmp1 - 0.123041*_tmp122 - 0.15005*_tmp123 - 0.15005*_tmp124 + _tmp14*((0.336)*_tmp106 - _tmp27 + (0.336)*_tmp63) + _tmp15*(_tmp120 + (0.78792)*_tmp121 + (0.961978)*_tmp59) + _tmp23*(-_tmp11 - 0.336*_tmp121) + _tmp49*((0.123041)*_tmp79 + (0.174058)*_tmp80) - 0.336*_tmp60 - 0.961978*_tmp90 - 0.961978*_tmp93 - 0.174058*_tmp95 - 0.0035333774*qdd[..., 1] - 0.0035333774*qdd[..., 2]
+    _tmp132 = (0.2323265064)*S4*_tmp44 + (0.4318)*S5*_tmp99 - 0.4318*_tmp102 - _tmp114*_tmp36 - _tmp125*_tmp79 + _tmp126*_tmp49 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.2323265064*_tmp78 - 0.516468*_tmp81 - 0.516468*_tmp83 - 0.516468*_tmp84 + _tmp87*(_tmp109 + (9.216e-05)*q6_d) + (0.00049216)*q5_dd
+    _tmp133 = (0.2449744709)*C3*_tmp19 + C4*_tmp127 + (0.2901696)*S2*q1_d*q2_d + S3*((0.2449744709)*_tmp42 + (0.961978)*_tmp71) + S4*_tmp132 - 0.1450848*_tmp1 - 0.123041*_tmp122 - 0.15005*_tmp123 - 0.15005*_tmp124 + _tmp14*((0.336)*_tmp106 - _tmp27 + (0.336)*_tmp63) + _tmp15*(_tmp120 + (0.78792)*_tmp121 + (0.961978)*_tmp59) + _tmp23*(-_tmp11 - 0.336*_tmp121) + _tmp49*((0.123041)*_tmp79 + (0.174058)*_tmp80) - 0.336*_tmp60 - 0.961978*_tmp90 - 0.961978*_tmp93 - 0.174058*_tmp95 - 0.0035333774*q2_dd - 0.0035333774*q3_dd
     _tmp134 = (1.1832)*_tmp8
     _tmp135 = _tmp49*_tmp79
     _tmp136 = _tmp106*_tmp15
     _tmp137 = _tmp23*_tmp26
     _tmp138 = C4*_tmp132 - S4*_tmp127 + _tmp120*_tmp14 + (0.016646)*_tmp122 + (0.0203)*_tmp123 + (0.0203)*_tmp124 - 0.016646*_tmp135 - 0.336*_tmp136 + (0.336)*_tmp137 - _tmp16*_tmp23 + (0.0551544)*_tmp20 + (0.336)*_tmp25 - 0.0035333774*_tmp40 - 0.0035333774*_tmp43 - 0.0551544*_tmp46 - 0.336*_tmp68 - 0.336*_tmp72 - 0.336*_tmp73 + (0.023548)*_tmp90 - 0.023548*_tmp91 - 0.023548*_tmp92 + (0.023548)*_tmp93 + (0.023548)*_tmp95 - 0.023548*_tmp96
-    out = numpy.empty(batch + (6,))
-    out[..., 0] = C2*(C2*(qd[..., 0]*((3.9585)*_tmp10 + (1.1832)*_tmp5) + (2.399982302)*qdd[..., 0]) + C3*_tmp119 + (3.9585)*S2*g + S3*_tmp133 + (0.4318)*S4*_tmp103 - 2.07264*_tmp106*_tmp14 - 0.0070992*_tmp17 - 0.0070992*_tmp18 + _tmp23*((2.07264)*_tmp121 + (2.07264)*_tmp59) - 0.1450848*_tmp40 - 4.214854014*_tmp41 - 0.1450848*_tmp43 - 2.07264*_tmp64 - 1.7092803*_tmp69 - 1.7092803*_tmp70 - 0.4318*_tmp77 + _tmp9*(-_tmp134 - _tmp6) - 0.023751*qdd[..., 1]) + S2*(C3*_tmp133 + (1.03118515)*S2*qdd[..., 0] - S3*_tmp119 - 3.9585*_tmp0 - 0.0070992*_tmp1 - 1.7092803*_tmp3 + _tmp5*(-_tmp6 - _tmp7) + qd[..., 0]*((1.04618515)*C2*qd[..., 1] + S2*((3.9585)*_tmp10 + (0.1044)*_tmp9 + (0.05217912)*qd[..., 1])) - 0.269178*qdd[..., 1]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + (1.134029968642)*qdd[..., 0]
-    out[..., 1] = (0.4318)*C3*(-4.8*_tmp121*_tmp15 + (0.82)*_tmp122 + _tmp123 + _tmp124 - 0.82*_tmp135 + (4.8)*_tmp14*_tmp26 - 0.961978*_tmp40 - 0.961978*_tmp43 + (5.96)*_tmp90 - 5.96*_tmp91 - 5.96*_tmp92 + (5.96)*_tmp93 + (1.16)*_tmp95 - 1.16*_tmp96 + (0.023548)*qdd[..., 1] + (0.023548)*qdd[..., 2]) - 0.1044*S2*g + (0.4318)*S3*(_tmp104 + _tmp105 + (4.8)*_tmp136 - 4.8*_tmp137 - 0.78792*_tmp20 - 4.8*_tmp25 + (0.78792)*_tmp46 + (4.8)*_tmp68 + (4.8)*_tmp72 + (4.8)*_tmp73 - 0.336*qdd[..., 1] - 0.336*qdd[..., 2]) + (1.1832)*_tmp0 - 0.023751*_tmp1 + _tmp10*(-_tmp134 - _tmp7) + _tmp138 - 0.269178*_tmp17 - 0.269178*_tmp18 + (0.90490576)*_tmp3 + (0.023751)*_tmp41 + (0.04507992)*_tmp69 + (0.04507992)*_tmp70 + fc2*numpy.sign(qd[..., 1]) + qd[..., 1]*((1.1832)*_tmp5 + (0.1044)*_tmp9 + fv2) + (3.0548968694)*qdd[..., 1] + (0.1099980244)*qdd[..., 2]
-    out[..., 2] = _tmp138 + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + (0.1099980244)*qdd[..., 1] + (0.686871356338)*qdd[..., 2]
-    out[..., 3] = _tmp118 - 0.0013*_tmp20 + (0.0013)*_tmp46 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3] + (0.19209062612368)*qdd[..., 3]
-    out[..., 4] = (9.216e-05)*_tmp100 + _tmp109*_tmp87 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.00049216*_tmp78 + (0.00049216)*_tmp82 + fc5*numpy.sign(qd[..., 4]) + fv5*qd[..., 4] + (0.171198451657)*qdd[..., 4]
-    out[..., 5] = _tmp107 + fc6*numpy.sign(qd[..., 5]) + fv6*qd[..., 5] + (0.194104505668)*qdd[..., 5]
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = C2*(C2*(q1_d*((3.9585)*_tmp10 + (1.1832)*_tmp5) + (2.399982302)*q1_dd) + C3*_tmp119 + (3.9585)*S2*g + S3*_tmp133 + (0.4318)*S4*_tmp103 - 2.07264*_tmp106*_tmp14 - 0.0070992*_tmp17 - 0.0070992*_tmp18 + _tmp23*((2.07264)*_tmp121 + (2.07264)*_tmp59) - 0.1450848*_tmp40 - 4.214854014*_tmp41 - 0.1450848*_tmp43 - 2.07264*_tmp64 - 1.7092803*_tmp69 - 1.7092803*_tmp70 - 0.4318*_tmp77 + _tmp9*(-_tmp134 - _tmp6) - 0.023751*q2_dd) + S2*(C3*_tmp133 + (1.03118515)*S2*q1_dd - S3*_tmp119 - 3.9585*_tmp0 - 0.0070992*_tmp1 - 1.7092803*_tmp3 + _tmp5*(-_tmp6 - _tmp7) + q1_d*((1.04618515)*C2*q2_d + S2*((3.9585)*_tmp10 + (0.1044)*_tmp9 + (0.05217912)*q2_d)) - 0.269178*q2_dd) + fc1*numpy.sign(q1_d) + fv1*q1_d + (1.134029968642)*q1_dd
+    out[..., 1] = (0.4318)*C3*(-4.8*_tmp121*_tmp15 + (0.82)*_tmp122 + _tmp123 + _tmp124 - 0.82*_tmp135 + (4.8)*_tmp14*_tmp26 - 0.961978*_tmp40 - 0.961978*_tmp43 + (5.96)*_tmp90 - 5.96*_tmp91 - 5.96*_tmp92 + (5.96)*_tmp93 + (1.16)*_tmp95 - 1.16*_tmp96 + (0.023548)*q2_dd + (0.023548)*q3_dd) - 0.1044*S2*g + (0.4318)*S3*(_tmp104 + _tmp105 + (4.8)*_tmp136 - 4.8*_tmp137 - 0.78792*_tmp20 - 4.8*_tmp25 + (0.78792)*_tmp46 + (4.8)*_tmp68 + (4.8)*_tmp72 + (4.8)*_tmp73 - 0.336*q2_dd - 0.336*q3_dd) + (1.1832)*_tmp0 - 0.023751*_tmp1 + _tmp10*(-_tmp134 - _tmp7) + _tmp138 - 0.269178*_tmp17 - 0.269178*_tmp18 + (0.90490576)*_tmp3 + (0.023751)*_tmp41 + (0.04507992)*_tmp69 + (0.04507992)*_tmp70 + fc2*numpy.sign(q2_d) + q2_d*((1.1832)*_tmp5 + (0.1044)*_tmp9 + fv2) + (3.0548968694)*q2_dd + (0.1099980244)*q3_dd
+    out[..., 2] = _tmp138 + fc3*numpy.sign(q3_d) + fv3*q3_d + (0.1099980244)*q2_dd + (0.686871356338)*q3_dd
+    out[..., 3] = _tmp118 - 0.0013*_tmp20 + (0.0013)*_tmp46 + fc4*numpy.sign(q4_d) + fv4*q4_d + (0.19209062612368)*q4_dd
+    out[..., 4] = (9.216e-05)*_tmp100 + _tmp109*_tmp87 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.00049216*_tmp78 + (0.00049216)*_tmp82 + fc5*numpy.sign(q5_d) + fv5*q5_d + (0.171198451657)*q5_dd
+    out[..., 5] = _tmp107 + fc6*numpy.sign(q6_d) + fv6*q6_d + (0.194104505668)*q6_dd
     return out
+
+
+def _inverse_dynamics_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
+    g = P[0]
+    fv1 = P[1]
+    fc1 = P[2]
+    fv2 = P[3]
+    fc2 = P[4]
+    fv3 = P[5]
+    fc3 = P[6]
+    fv4 = P[7]
+    fc4 = P[8]
+    fv5 = P[9]
+    fc5 = P[10]
+    fv6 = P[11]
+    fc6 = P[12]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C3 = math.cos(q3)
+    S3 = math.sin(q3)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = C2*g
+    _tmp1 = C2*q1_dd
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = C2*S2*_tmp2
+    _tmp4 = C2*q1_d
+    _tmp5 = (0.2275)*_tmp4 - 0.006*q2_d
+    _tmp6 = (3.9585)*q2_d
+    _tmp7 = (0.1044)*_tmp4
+    _tmp8 = S2*q1_d
+    _tmp9 = -0.2275*_tmp8 - 0.3638*q2_d
+    _tmp10 = (0.3638)*_tmp4 + (0.006)*_tmp8
+    _tmp11 = -0.086*q2_d - 0.086*q3_d
+    _tmp12 = S3*_tmp4
+    _tmp13 = C3*_tmp8
+    _tmp14 = _tmp12 + _tmp13
+    _tmp15 = -q2_d - q3_d
+    _tmp16 = (0.066)*_tmp12 + (0.066)*_tmp13
+    _tmp17 = S2*q1_dd
+    _tmp18 = _tmp4*q2_d
+    _tmp19 = _tmp17 + _tmp18 + _tmp4*q3_d
+    _tmp20 = S3*_tmp19
+    _tmp21 = C3*_tmp4
+    _tmp22 = S3*_tmp8
+    _tmp23 = _tmp21 - _tmp22
+    _tmp24 = (0.0203)*_tmp21 - 0.0203*_tmp22
+    _tmp25 = _tmp23*_tmp24
+    _tmp26 = -0.07*_tmp12 - 0.07*_tmp13 - _tmp24
+    _tmp27 = (0.78792)*_tmp26
+    _tmp28 = -_tmp14*q4_d - q2_dd - q3_dd
+    _tmp29 = S4*_tmp28
+    _tmp30 = C4*_tmp15
+    _tmp31 = S4*_tmp14
+    _tmp32 = -_tmp30 + _tmp31 + q5_d
+    _tmp33 = -_tmp32
+    _tmp34 = _tmp33*q6_d
+    _tmp35 = (0.019)*_tmp30 - 0.019*_tmp31
+    _tmp36 = _tmp23 + q4_d
+    _tmp37 = (0.82)*_tmp36
+    _tmp38 = (0.4318)*_tmp30 - 0.4318*_tmp31
+    _tmp39 = _tmp36*_tmp38
+    _tmp40 = C3*_tmp19
+    _tmp41 = _tmp8*q2_d
+    _tmp42 = C2*q1_dd - _tmp41 - _tmp8*q3_d
+    _tmp43 = S3*_tmp42
+    _tmp44 = _tmp15*q4_d + _tmp40 + _tmp43
+    _tmp45 = C4*_tmp44
+    _tmp46 = C3*_tmp42
+    _tmp47 = S4*_tmp15
+    _tmp48 = C4*_tmp14
+    _tmp49 = _tmp47 + _tmp48
+    _tmp50 = -_tmp20 + _tmp46 - _tmp49*q5_d + q4_dd
+    _tmp51 = S5*_tmp50
+    _tmp52 = C5*_tmp36
+    _tmp53 = S5*_tmp49
+    _tmp54 = _tmp52 - _tmp53 + q6_d
+    _tmp55 = (0.032)*C4*_tmp15 - 0.032*_tmp31 - 0.032*q5_d
+    _tmp56 = _tmp54*_tmp55
+    _tmp57 = _tmp29 + _tmp36*q5_d + _tmp45
+    _tmp58 = C5*_tmp57
+    _tmp59 = (0.15005)*_tmp21 - 0.15005*_tmp22
+    _tmp60 = _tmp23*_tmp59
+    _tmp61 = (0.0203)*q2_d
+    _tmp62 = (0.0203)*q3_d
+    _tmp63 = -0.15005*_tmp12 - 0.15005*_tmp13 + _tmp61 + _tmp62
+    _tmp64 = _tmp14*_tmp63
+    _tmp65 = (0.4318)*_tmp1 - 0.0203*_tmp20 - 0.8636*_tmp41 + (0.0203)*_tmp46 + _tmp60 - _tmp64
+    _tmp66 = C4*_tmp65
+    _tmp67 = _tmp0 + (0.4318)*_tmp3 + (0.4318)*q2_dd
+    _tmp68 = S3*_tmp67
+    _tmp69 = (q2_d*q2_d)
+    _tmp70 = (C2*C2)*_tmp2
+    _tmp71 = S2*g - 0.4318*_tmp69 - 0.4318*_tmp70
+    _tmp72 = C3*_tmp71
+    _tmp73 = _tmp15*_tmp63
+    _tmp74 = -0.15005*_tmp20 - _tmp25 + (0.15005)*_tmp46 + _tmp68 + _tmp72 + _tmp73
+    _tmp75 = S4*_tmp74
+    _tmp76 = (0.55533)*_tmp29 + (0.00288)*_tmp34 - _tmp35*_tmp37 - 1.25*_tmp39 + (0.55533)*_tmp45 + (0.00288)*_tmp51 - 0.09*_tmp56 + (0.00288)*_tmp58 - 1.25*_tmp66 + (1.25)*_tmp75
+    _tmp77 = C4*_tmp76
+    _tmp78 = C4*_tmp28
+    _tmp79 = (0.019)*_tmp47 + (0.019)*_tmp48
+    _tmp80 = (0.4318)*_tmp47 + (0.4318)*_tmp48
+    _tmp81 = _tmp36*_tmp80
+    _tmp82 = S4*_tmp44
+    _tmp83 = S4*_tmp65
+    _tmp84 = C4*_tmp74
+    _tmp85 = S5*_tmp36
+    _tmp86 = C5*_tmp49
+    _tmp87 = _tmp85 + _tmp86
+    _tmp88 = -0.032*_tmp85 - 0.032*_tmp86
+    _tmp89 = (0.09)*_tmp88
+    _tmp90 = C3*_tmp67
+    _tmp91 = S3*_tmp71
+    _tmp92 = _tmp15*_tmp59
+    _tmp93 = _tmp14*_tmp24
+    _tmp94 = -_tmp30 + _tmp31
+    _tmp95 = _tmp38*_tmp94
+    _tmp96 = _tmp49*_tmp80
+    _tmp97 = -0.15005*_tmp40 - 0.15005*_tmp43 + _tmp90 - _tmp91 - _tmp92 + _tmp93 + _tmp95 - _tmp96 + (0.0203)*q2_dd + (0.0203)*q3_dd
+    _tmp98 = (0.4318)*_tmp78 + _tmp81 - 0.4318*_tmp82 + _tmp83 + _tmp84
+    _tmp99 = (0.09)*C5*_tmp97 - 0.09*S5*_tmp98 - 0.09*_tmp33*_tmp55 + _tmp87*_tmp89
+    _tmp100 = _tmp87*q6_d
+    _tmp101 = (0.00288)*C4*_tmp28 + (0.09)*C5*_tmp98 + (0.09)*S5*_tmp97 - 0.00288*_tmp100 - _tmp54*_tmp89 - 0.00288*_tmp82 - 0.00288*q5_dd
+    _tmp102 = C5*_tmp101
+    _tmp103 = -S5*_tmp99 + _tmp102 + _tmp37*_tmp79 + (0.516468)*_tmp78 + (1.16)*_tmp81 - 0.516468*_tmp82 + (1.16)*_tmp83 + (1.16)*_tmp84
+    _tmp104 = C4*_tmp103
+    _tmp105 = S4*_tmp76
+    _tmp106 = -0.0141*_tmp12 - 0.0141*_tmp13 - _tmp61 - _tmp62
+    _tmp107 = (4e-05)*C5*_tmp50 - 4e-05*S5*_tmp57
+    _tmp108 = _tmp107 + (4e-05)*q6_dd
+    _tmp109 = (4e-05)*_tmp52 - 4e-05*_tmp53 + (4e-05)*q6_d
+    _tmp110 = (0.00015)*(C6*C6) + (0.00015)*(S6*S6)
+    _tmp111 = _tmp110*_tmp54
+    _tmp112 = _tmp110*(_tmp34 + _tmp51 + _tmp58) + (0.001243584)*_tmp29 + _tmp33*(_tmp109 - _tmp111) + (9.216e-05)*_tmp34 - 0.00288*_tmp39 + (0.001243584)*_tmp45 + (9.216e-05)*_tmp51 - 0.00288*_tmp56 + (9.216e-05)*_tmp58 - 0.00288*_tmp66 + (0.00288)*_tmp75
+    _tmp113 = (0.0003)*(C5*C5) + (0.0003)*(S5*S5)
+    _tmp114 = (0.0018)*_tmp47 + (0.0018)*_tmp48
+    _tmp115 = (0.0018)*S4*_tmp14 - 0.0018*_tmp30
+    _tmp116 = -0.0004*_tmp30 + (0.0004)*_tmp31 + (0.0004)*q5_d
+    _tmp117 = _tmp113*_tmp32
+    _tmp118 = C5*_tmp108 + S5*_tmp112 + _tmp113*_tmp50 + _tmp114*_tmp94 + _tmp49*(-_tmp115 - _tmp116 + _tmp117)
+    _tmp119 = (0.0203)*S4*_tmp103 + (0.15005)*_tmp104 + (0.15005)*_tmp105 + _tmp11*_tmp14 + _tmp118 + _tmp15*((0.78792)*_tmp106 - _tmp16) - 0.150637068*_tmp20 - _tmp23*_tmp27 - 0.78792*_tmp25 + (0.150637068)*_tmp46 + (0.78792)*_tmp68 + (0.78792)*_tmp72 + (0.78792)*_tmp73 - 0.0203*_tmp77 - 0.0551544*q2_dd - 0.0551544*q3_dd + (0.0013)*q4_dd
+    _tmp120 = (0.02)*_tmp21 - 0.02*_tmp22
+    _tmp121 = (0.0141)*C2*C3*q1_d - 0.0141*_tmp22 - 0.07*q2_d - 0.07*q3_d
+    _tmp122 = _tmp35*_tmp94
+    _tmp123 = C5*_tmp99
+    _tmp124 = S5*_tmp101
+    _tmp125 = (0.369656)*_tmp36
+    _tmp126 = (0.0013)*_tmp21 - 0.0013*_tmp22 + (0.0013)*q4_d
+    _tmp127 = C5*_tmp112 - S5*_tmp108 + _tmp113*_tmp57 - _tmp125*_tmp35 - _tmp126*_tmp94 + (0.248614958)*_tmp29 + (0.001243584)*_tmp34 + _tmp36*(_tmp115 + _tmp116 - _tmp117) - 0.55533*_tmp39 + (0.248614958)*_tmp45 + (0.001243584)*_tmp51 - 0.038862*_tmp56 + (0.001243584)*_tmp58 - 0.55533*_tmp66 + (0.55533)*_tmp75
+    _tmp128 = _tmp111*_tmp87
+    _tmp129 = _tmp110*(C4*_tmp28 - _tmp100 - _tmp82 - q5_dd)
+    _tmp130 = (0.00288)*S5*_tmp97
+    _tmp131 = (0.00288)*C5*_tmp98
+    _tmp132 = (0.2323265064)*S4*_tmp44 + (0.4318)*S5*_tmp99 - 0.4318*_tmp102 - _tmp114*_tmp36 - _tmp125*_tmp79 + _tmp126*_tmp49 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.2323265064*_tmp78 - 0.516468*_tmp81 - 0.516468*_tmp83 - 0.516468*_tmp84 + _tmp87*(_tmp109 + (9.216e-05)*q6_d) + (0.00049216)*q5_dd
+    _tmp133 = (0.2449744709)*C3*_tmp19 + C4*_tmp127 + (0.2901696)*S2*q1_d*q2_d + S3*((0.2449744709)*_tmp42 + (0.961978)*_tmp71) + S4*_tmp132 - 0.1450848*_tmp1 - 0.123041*_tmp122 - 0.15005*_tmp123 - 0.15005*_tmp124 + _tmp14*((0.336)*_tmp106 - _tmp27 + (0.336)*_tmp63) + _tmp15*(_tmp120 + (0.78792)*_tmp121 + (0.961978)*_tmp59) + _tmp23*(-_tmp11 - 0.336*_tmp121) + _tmp49*((0.123041)*_tmp79 + (0.174058)*_tmp80) - 0.336*_tmp60 - 0.961978*_tmp90 - 0.961978*_tmp93 - 0.174058*_tmp95 - 0.0035333774*q2_dd - 0.0035333774*q3_dd
+    _tmp134 = (1.1832)*_tmp8
+    _tmp135 = _tmp49*_tmp79
+    _tmp136 = _tmp106*_tmp15
+    _tmp137 = _tmp23*_tmp26
+    _tmp138 = C4*_tmp132 - S4*_tmp127 + _tmp120*_tmp14 + (0.016646)*_tmp122 + (0.0203)*_tmp123 + (0.0203)*_tmp124 - 0.016646*_tmp135 - 0.336*_tmp136 + (0.336)*_tmp137 - _tmp16*_tmp23 + (0.0551544)*_tmp20 + (0.336)*_tmp25 - 0.0035333774*_tmp40 - 0.0035333774*_tmp43 - 0.0551544*_tmp46 - 0.336*_tmp68 - 0.336*_tmp72 - 0.336*_tmp73 + (0.023548)*_tmp90 - 0.023548*_tmp91 - 0.023548*_tmp92 + (0.023548)*_tmp93 + (0.023548)*_tmp95 - 0.023548*_tmp96
+    return (
+        C2*(C2*(q1_d*((3.9585)*_tmp10 + (1.1832)*_tmp5) + (2.399982302)*q1_dd) + C3*_tmp119 + (3.9585)*S2*g + S3*_tmp133 + (0.4318)*S4*_tmp103 - 2.07264*_tmp106*_tmp14 - 0.0070992*_tmp17 - 0.0070992*_tmp18 + _tmp23*((2.07264)*_tmp121 + (2.07264)*_tmp59) - 0.1450848*_tmp40 - 4.214854014*_tmp41 - 0.1450848*_tmp43 - 2.07264*_tmp64 - 1.7092803*_tmp69 - 1.7092803*_tmp70 - 0.4318*_tmp77 + _tmp9*(-_tmp134 - _tmp6) - 0.023751*q2_dd) + S2*(C3*_tmp133 + (1.03118515)*S2*q1_dd - S3*_tmp119 - 3.9585*_tmp0 - 0.0070992*_tmp1 - 1.7092803*_tmp3 + _tmp5*(-_tmp6 - _tmp7) + q1_d*((1.04618515)*C2*q2_d + S2*((3.9585)*_tmp10 + (0.1044)*_tmp9 + (0.05217912)*q2_d)) - 0.269178*q2_dd) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + (1.134029968642)*q1_dd,
+        (0.4318)*C3*(-4.8*_tmp121*_tmp15 + (0.82)*_tmp122 + _tmp123 + _tmp124 - 0.82*_tmp135 + (4.8)*_tmp14*_tmp26 - 0.961978*_tmp40 - 0.961978*_tmp43 + (5.96)*_tmp90 - 5.96*_tmp91 - 5.96*_tmp92 + (5.96)*_tmp93 + (1.16)*_tmp95 - 1.16*_tmp96 + (0.023548)*q2_dd + (0.023548)*q3_dd) - 0.1044*S2*g + (0.4318)*S3*(_tmp104 + _tmp105 + (4.8)*_tmp136 - 4.8*_tmp137 - 0.78792*_tmp20 - 4.8*_tmp25 + (0.78792)*_tmp46 + (4.8)*_tmp68 + (4.8)*_tmp72 + (4.8)*_tmp73 - 0.336*q2_dd - 0.336*q3_dd) + (1.1832)*_tmp0 - 0.023751*_tmp1 + _tmp10*(-_tmp134 - _tmp7) + _tmp138 - 0.269178*_tmp17 - 0.269178*_tmp18 + (0.90490576)*_tmp3 + (0.023751)*_tmp41 + (0.04507992)*_tmp69 + (0.04507992)*_tmp70 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + q2_d*((1.1832)*_tmp5 + (0.1044)*_tmp9 + fv2) + (3.0548968694)*q2_dd + (0.1099980244)*q3_dd,
+        _tmp138 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + (0.1099980244)*q2_dd + (0.686871356338)*q3_dd,
+        _tmp118 - 0.0013*_tmp20 + (0.0013)*_tmp46 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d + (0.19209062612368)*q4_dd,
+        (9.216e-05)*_tmp100 + _tmp109*_tmp87 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.00049216*_tmp78 + (0.00049216)*_tmp82 + fc5*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + fv5*q5_d + (0.171198451657)*q5_dd,
+        _tmp107 + fc6*(1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0) + fv6*q6_d + (0.194104505668)*q6_dd,
+    )
 
 
 def mass_matrix(q, p):
@@ -521,22 +981,30 @@ def mass_matrix(q, p):
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns M: (..., 6, 6) 6x6 symmetric, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_mass_matrix_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 6)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_mass_matrix, arrays, batch, _parameters(p), (6, 6))
 
 
 def _mass_matrix(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C3 = numpy.cos(q[..., 2])
-    S3 = numpy.sin(q[..., 2])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C3 = numpy.cos(q3)
+    S3 = numpy.sin(q3)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = C2*S3
     _tmp1 = C3*S2
     _tmp2 = -0.15005*_tmp0 - 0.15005*_tmp1
@@ -622,7 +1090,7 @@ def _mass_matrix(q, P):
     _tmp82 = -_tmp65
     _tmp83 = S5*_tmp82 + _tmp72
     _tmp84 = _tmp75 + _tmp81
-    out = numpy.empty(batch + (6, 6))
+    out = numpy.empty(q.shape[1:] + (6, 6))
     out[..., 0, 0] = C2*((2.399982302)*C2 + C3*_tmp43 - 0.0070992*S2 + S3*_tmp37 + (0.4318)*S4*_tmp39 - 0.1450848*_tmp0 - 0.1450848*_tmp1 - _tmp38*_tmp44) + S2*(-0.0070992*C2 + C3*_tmp37 + (1.03118515)*S2 - S3*_tmp43) + 1.134029968642
     out[..., 0, 1] = _tmp46
     out[..., 0, 2] = _tmp47
@@ -662,6 +1130,148 @@ def _mass_matrix(q, P):
     return out
 
 
+def _mass_matrix_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C3 = math.cos(q3)
+    S3 = math.sin(q3)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = C2*S3
+    _tmp1 = C3*S2
+    _tmp2 = -0.15005*_tmp0 - 0.15005*_tmp1
+    _tmp3 = (0.09)*_tmp2
+    _tmp4 = _tmp0 + _tmp1
+    _tmp5 = S4*_tmp4
+    _tmp6 = C2*C3
+    _tmp7 = S2*S3
+    _tmp8 = (0.15005)*_tmp6 - 0.15005*_tmp7
+    _tmp9 = C4*_tmp8
+    _tmp10 = (0.4318)*C2 + (0.0203)*_tmp6 - 0.0203*_tmp7
+    _tmp11 = S4*_tmp10
+    _tmp12 = _tmp11 - 0.4318*_tmp5 + _tmp9
+    _tmp13 = (0.09)*_tmp12
+    _tmp14 = C5*_tmp3 - S5*_tmp13
+    _tmp15 = C5*_tmp13 + S5*_tmp3 - 0.00288*_tmp5
+    _tmp16 = C4*_tmp4
+    _tmp17 = _tmp6 - _tmp7
+    _tmp18 = S5*_tmp17
+    _tmp19 = C5*_tmp16
+    _tmp20 = (0.55533)*S4
+    _tmp21 = C4*_tmp10
+    _tmp22 = (C5*C5)
+    _tmp23 = (S5*S5)
+    _tmp24 = (0.0003)*_tmp23
+    _tmp25 = (0.0003)*_tmp22 + _tmp24
+    _tmp26 = (4e-05)*C5*_tmp17 - 4e-05*S5*_tmp16
+    _tmp27 = S4*_tmp8
+    _tmp28 = (0.00288)*C4
+    _tmp29 = (0.00015)*(C6*C6) + (0.00015)*(S6*S6)
+    _tmp30 = -_tmp10*_tmp28 + (0.001243584)*_tmp16 + (9.216e-05)*_tmp18 + (9.216e-05)*_tmp19 + (0.00288)*_tmp27 + _tmp29*(_tmp18 + _tmp19)
+    _tmp31 = C5*_tmp30 - S5*_tmp26 + _tmp16*(_tmp25 + 0.248614958) + (0.001243584)*_tmp18 + (0.001243584)*_tmp19 + _tmp20*_tmp8 - 0.55533*_tmp21
+    _tmp32 = C5*_tmp15
+    _tmp33 = (0.00288)*C5
+    _tmp34 = (0.00288)*S5
+    _tmp35 = -S4*_tmp29*_tmp4 + _tmp12*_tmp33 + _tmp2*_tmp34
+    _tmp36 = (0.2323265064)*S4*_tmp4 + (0.4318)*S5*_tmp14 - 0.516468*_tmp11 - 0.4318*_tmp32 - _tmp35 - 0.516468*_tmp9
+    _tmp37 = -0.1450848*C2 + C4*_tmp31 - 0.15005*C5*_tmp14 + S4*_tmp36 - 0.15005*S5*_tmp15 + (0.2449744709)*_tmp0 + (0.2449744709)*_tmp1
+    _tmp38 = C5*_tmp28*_tmp4 + (0.55533)*_tmp16 + (0.00288)*_tmp18 - 1.25*_tmp21 + (1.25)*_tmp27
+    _tmp39 = -S5*_tmp14 + (1.16)*_tmp11 + _tmp32 - 0.516468*_tmp5 + (1.16)*_tmp9
+    _tmp40 = C4*_tmp39
+    _tmp41 = S4*_tmp38
+    _tmp42 = C5*_tmp26 + S5*_tmp30 + _tmp17*_tmp25
+    _tmp43 = -0.0203*C4*_tmp38 + (0.0203)*S4*_tmp39 + (0.15005)*_tmp40 + (0.15005)*_tmp41 + _tmp42 + (0.150637068)*_tmp6 - 0.150637068*_tmp7
+    _tmp44 = (0.4318)*C4
+    _tmp45 = -C4*_tmp36 - 0.0203*C5*_tmp14 - 0.0551544*S2*S3 + S4*_tmp31 - 0.0203*S5*_tmp15 + (0.0035333774)*_tmp0 + (0.0035333774)*_tmp1 + (0.0551544)*_tmp6
+    _tmp46 = -0.023751*C2 + (0.4318)*C3*(C5*_tmp14 + S5*_tmp15 - 0.961978*_tmp0 - 0.961978*_tmp1) - 0.269178*S2 + (0.4318)*S3*(_tmp40 + _tmp41 + (0.78792)*_tmp6 - 0.78792*_tmp7) - _tmp45
+    _tmp47 = -_tmp45
+    _tmp48 = _tmp42 + (0.0013)*_tmp6 - 0.0013*_tmp7
+    _tmp49 = (0.00049216)*S4*_tmp4 - _tmp35
+    _tmp50 = (0.4318)*C3
+    _tmp51 = _tmp50 + 0.0203
+    _tmp52 = (0.09)*_tmp51
+    _tmp53 = _tmp44*(S3 - 1.0)
+    _tmp54 = (0.09)*_tmp53
+    _tmp55 = C5*_tmp52 - S5*_tmp54
+    _tmp56 = C5*_tmp55
+    _tmp57 = C5*_tmp54 + S5*_tmp52 - _tmp28
+    _tmp58 = S5*_tmp57
+    _tmp59 = C4*S3
+    _tmp60 = C5*_tmp57
+    _tmp61 = _tmp34*_tmp51
+    _tmp62 = _tmp33*_tmp53
+    _tmp63 = (0.001243584)*S4
+    _tmp64 = C5*S4
+    _tmp65 = _tmp63 + _tmp64*(_tmp29 + 9.216e-05)
+    _tmp66 = (0.001243584)*S3*S4 - _tmp65
+    _tmp67 = (4e-05)*S4
+    _tmp68 = C5*_tmp63 + S4*(_tmp25 + 0.248614958) + _tmp23*_tmp67
+    _tmp69 = (0.0101680264)*C3 + C4*(C4*(_tmp29 + 0.2323265064) + (0.4318)*S5*_tmp55 - 0.2230108824*_tmp59 - 0.4318*_tmp60 - _tmp61 - _tmp62) - 0.1450848*S3 - S4*(C5*_tmp66 + (0.239791494)*S3*S4 - _tmp68) + (0.0203)*_tmp56 + (0.0203)*_tmp58
+    _tmp70 = _tmp69 + 0.1099980244
+    _tmp71 = (4e-05)*C5
+    _tmp72 = S4*S5*_tmp71
+    _tmp73 = S5*_tmp66 + _tmp72
+    _tmp74 = C4*_tmp29
+    _tmp75 = (0.00049216)*C4 + _tmp74
+    _tmp76 = -_tmp61 - _tmp62 + _tmp75
+    _tmp77 = S5*_tmp67
+    _tmp78 = (0.038862)*C4
+    _tmp79 = (0.001827)*C5 + S5*_tmp78
+    _tmp80 = -C5*_tmp78 + (0.001827)*S5 - _tmp28
+    _tmp81 = (0.001243584)*C4*C5 - 5.8464e-05*S5
+    _tmp82 = -_tmp65
+    _tmp83 = S5*_tmp82 + _tmp72
+    _tmp84 = _tmp75 + _tmp81
+    return (
+        C2*((2.399982302)*C2 + C3*_tmp43 - 0.0070992*S2 + S3*_tmp37 + (0.4318)*S4*_tmp39 - 0.1450848*_tmp0 - 0.1450848*_tmp1 - _tmp38*_tmp44) + S2*(-0.0070992*C2 + C3*_tmp37 + (1.03118515)*S2 - S3*_tmp43) + 1.134029968642,
+        _tmp46,
+        _tmp47,
+        _tmp48,
+        _tmp49,
+        _tmp26,
+        _tmp46,
+        (0.4318)*S3*(C4*(-0.516468*C4 - S5*_tmp55 + (0.500888)*_tmp59 + _tmp60) + (2.07264)*S3 + S4*(S4*((0.53975)*S3 - _tmp33) - _tmp20) - 0.336) + _tmp50*((2.573528)*C3 + _tmp56 + _tmp58 + 0.023548) + _tmp69 + 3.0548968694,
+        _tmp70,
+        _tmp73,
+        _tmp76,
+        _tmp77,
+        _tmp47,
+        _tmp70,
+        C4*((0.2323265064)*C4 - 0.4318*C5*_tmp80 + (0.4318)*S5*_tmp79 + _tmp74 + _tmp81) + (0.0203)*C5*_tmp79 - S4*(C5*_tmp82 - _tmp68) + (0.0203)*S5*_tmp80 + 0.686871356338,
+        _tmp83,
+        _tmp84,
+        _tmp77,
+        _tmp48,
+        _tmp73,
+        _tmp83,
+        (S5*S5)*(_tmp29 + 9.216e-05) + (0.00034)*_tmp22 + _tmp24 + 0.19209062612368,
+        0.0,
+        _tmp71,
+        _tmp49,
+        _tmp76,
+        _tmp84,
+        0.0,
+        _tmp29 + 0.171198451657,
+        0.0,
+        _tmp26,
+        _tmp77,
+        _tmp77,
+        _tmp71,
+        0.0,
+        0.194104505668,
+    )
+
+
 def nonlinear_effects(q, qd, p):
     """Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.
 
@@ -669,12 +1279,26 @@ def nonlinear_effects(q, qd, p):
     qd: (..., 6) joint velocities (rad/s, m/s)
     returns h: (..., 6) N m, N
     """
+    sample = _sample(q, qd)
+    if sample is not None:
+        return numpy.array(_nonlinear_effects_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd)
     return _evaluate(_nonlinear_effects, arrays, batch, _parameters(p), (6,))
 
 
 def _nonlinear_effects(q, qd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], )
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
     g = P[0]
     fv1 = P[1]
     fc1 = P[2]
@@ -688,34 +1312,34 @@ def _nonlinear_effects(q, qd, P):
     fc5 = P[10]
     fv6 = P[11]
     fc6 = P[12]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C3 = numpy.cos(q[..., 2])
-    S3 = numpy.sin(q[..., 2])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C3 = numpy.cos(q3)
+    S3 = numpy.sin(q3)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = C2*g
-    _tmp1 = (qd[..., 0]*qd[..., 0])
+    _tmp1 = (q1_d*q1_d)
     _tmp2 = C2*S2*_tmp1
-    _tmp3 = C2*qd[..., 0]
-    _tmp4 = (0.2275)*_tmp3 - 0.006*qd[..., 1]
-    _tmp5 = (3.9585)*qd[..., 1]
+    _tmp3 = C2*q1_d
+    _tmp4 = (0.2275)*_tmp3 - 0.006*q2_d
+    _tmp5 = (3.9585)*q2_d
     _tmp6 = (0.1044)*_tmp3
-    _tmp7 = S2*qd[..., 0]
-    _tmp8 = -0.2275*_tmp7 - 0.3638*qd[..., 1]
+    _tmp7 = S2*q1_d
+    _tmp8 = -0.2275*_tmp7 - 0.3638*q2_d
     _tmp9 = (0.3638)*_tmp3 + (0.006)*_tmp7
-    _tmp10 = -0.086*qd[..., 1] - 0.086*qd[..., 2]
+    _tmp10 = -0.086*q2_d - 0.086*q3_d
     _tmp11 = S3*_tmp3
     _tmp12 = C3*_tmp7
     _tmp13 = _tmp11 + _tmp12
-    _tmp14 = -qd[..., 1] - qd[..., 2]
+    _tmp14 = -q2_d - q3_d
     _tmp15 = (0.066)*_tmp11 + (0.066)*_tmp12
-    _tmp16 = _tmp3*qd[..., 1]
-    _tmp17 = _tmp16 + _tmp3*qd[..., 2]
+    _tmp16 = _tmp3*q2_d
+    _tmp17 = _tmp16 + _tmp3*q3_d
     _tmp18 = S3*_tmp17
     _tmp19 = C3*_tmp3
     _tmp20 = S3*_tmp7
@@ -725,37 +1349,37 @@ def _nonlinear_effects(q, qd, P):
     _tmp24 = -0.07*_tmp11 - 0.07*_tmp12 - _tmp22
     _tmp25 = (0.78792)*_tmp24
     _tmp26 = S4*_tmp13
-    _tmp27 = _tmp26*qd[..., 3]
+    _tmp27 = _tmp26*q4_d
     _tmp28 = C4*_tmp14
-    _tmp29 = _tmp26 - _tmp28 + qd[..., 4]
+    _tmp29 = _tmp26 - _tmp28 + q5_d
     _tmp30 = -_tmp29
-    _tmp31 = _tmp30*qd[..., 5]
+    _tmp31 = _tmp30*q6_d
     _tmp32 = -0.019*_tmp26 + (0.019)*_tmp28
-    _tmp33 = _tmp21 + qd[..., 3]
+    _tmp33 = _tmp21 + q4_d
     _tmp34 = (0.82)*_tmp33
     _tmp35 = -0.4318*_tmp26 + (0.4318)*_tmp28
     _tmp36 = _tmp33*_tmp35
     _tmp37 = C3*_tmp17
-    _tmp38 = _tmp7*qd[..., 1]
-    _tmp39 = -_tmp38 - _tmp7*qd[..., 2]
+    _tmp38 = _tmp7*q2_d
+    _tmp39 = -_tmp38 - _tmp7*q3_d
     _tmp40 = S3*_tmp39
-    _tmp41 = _tmp14*qd[..., 3] + _tmp37 + _tmp40
+    _tmp41 = _tmp14*q4_d + _tmp37 + _tmp40
     _tmp42 = C4*_tmp41
     _tmp43 = S4*_tmp14
     _tmp44 = C4*_tmp13
     _tmp45 = _tmp43 + _tmp44
-    _tmp46 = C3*_tmp39 - _tmp18 - _tmp45*qd[..., 4]
+    _tmp46 = C3*_tmp39 - _tmp18 - _tmp45*q5_d
     _tmp47 = S5*_tmp46
-    _tmp48 = -_tmp27 + _tmp33*qd[..., 4] + _tmp42
+    _tmp48 = -_tmp27 + _tmp33*q5_d + _tmp42
     _tmp49 = C5*_tmp48
     _tmp50 = C5*_tmp33
     _tmp51 = S5*_tmp45
-    _tmp52 = _tmp50 - _tmp51 + qd[..., 5]
-    _tmp53 = (0.032)*C4*_tmp14 - 0.032*_tmp26 - 0.032*qd[..., 4]
+    _tmp52 = _tmp50 - _tmp51 + q6_d
+    _tmp53 = (0.032)*C4*_tmp14 - 0.032*_tmp26 - 0.032*q5_d
     _tmp54 = _tmp52*_tmp53
     _tmp55 = (0.15005)*_tmp19 - 0.15005*_tmp20
-    _tmp56 = (0.0203)*qd[..., 1]
-    _tmp57 = (0.0203)*qd[..., 2]
+    _tmp56 = (0.0203)*q2_d
+    _tmp57 = (0.0203)*q3_d
     _tmp58 = -0.15005*_tmp11 - 0.15005*_tmp12 + _tmp56 + _tmp57
     _tmp59 = _tmp13*_tmp58
     _tmp60 = (0.0203)*C3*_tmp39 - 0.0203*_tmp18 + _tmp21*_tmp55 - 0.8636*_tmp38 - _tmp59
@@ -763,7 +1387,7 @@ def _nonlinear_effects(q, qd, P):
     _tmp62 = _tmp0 + (0.4318)*_tmp2
     _tmp63 = S3*_tmp62
     _tmp64 = C3*_tmp39
-    _tmp65 = (qd[..., 1]*qd[..., 1])
+    _tmp65 = (q2_d*q2_d)
     _tmp66 = (C2*C2)*_tmp1
     _tmp67 = S2*g - 0.4318*_tmp65 - 0.4318*_tmp66
     _tmp68 = C3*_tmp67
@@ -772,7 +1396,7 @@ def _nonlinear_effects(q, qd, P):
     _tmp71 = S4*_tmp70
     _tmp72 = -0.55533*_tmp27 + (0.00288)*_tmp31 - _tmp32*_tmp34 - 1.25*_tmp36 + (0.55533)*_tmp42 + (0.00288)*_tmp47 + (0.00288)*_tmp49 - 0.09*_tmp54 - 1.25*_tmp61 + (1.25)*_tmp71
     _tmp73 = C4*_tmp72
-    _tmp74 = _tmp44*qd[..., 3]
+    _tmp74 = _tmp44*q4_d
     _tmp75 = (0.019)*_tmp43 + (0.019)*_tmp44
     _tmp76 = (0.4318)*_tmp44
     _tmp77 = (0.4318)*_tmp43 + _tmp76
@@ -790,9 +1414,9 @@ def _nonlinear_effects(q, qd, P):
     _tmp89 = _tmp45*_tmp77
     _tmp90 = _tmp26 - _tmp28
     _tmp91 = C3*_tmp62 + _tmp13*_tmp22 + _tmp35*_tmp90 - 0.15005*_tmp37 - 0.15005*_tmp40 - _tmp87 - _tmp88 - _tmp89
-    _tmp92 = -_tmp76*qd[..., 3] + _tmp78 - 0.4318*_tmp79 + _tmp80 + _tmp81
+    _tmp92 = -_tmp76*q4_d + _tmp78 - 0.4318*_tmp79 + _tmp80 + _tmp81
     _tmp93 = (0.09)*C5*_tmp91 - 0.09*S5*_tmp92 - 0.09*_tmp30*_tmp53 + _tmp84*_tmp86
-    _tmp94 = _tmp84*qd[..., 5]
+    _tmp94 = _tmp84*q6_d
     _tmp95 = (0.09)*C5*_tmp92 + (0.09)*S5*_tmp91 - _tmp52*_tmp86 - 0.00288*_tmp74 - 0.00288*_tmp79 - 0.00288*_tmp94
     _tmp96 = C5*_tmp95
     _tmp97 = -S5*_tmp93 + _tmp34*_tmp75 - 0.516468*_tmp74 + (1.16)*_tmp78 - 0.516468*_tmp79 + (1.16)*_tmp80 + (1.16)*_tmp81 + _tmp96
@@ -801,21 +1425,21 @@ def _nonlinear_effects(q, qd, P):
     _tmp100 = -0.0141*_tmp11 - 0.0141*_tmp12 - _tmp56 - _tmp57
     _tmp101 = (0.78792)*_tmp14
     _tmp102 = (4e-05)*C5*_tmp46 - 4e-05*S5*_tmp48
-    _tmp103 = (4e-05)*_tmp50 - 4e-05*_tmp51 + (4e-05)*qd[..., 5]
+    _tmp103 = (4e-05)*_tmp50 - 4e-05*_tmp51 + (4e-05)*q6_d
     _tmp104 = (0.00015)*(C6*C6) + (0.00015)*(S6*S6)
     _tmp105 = _tmp104*_tmp52
     _tmp106 = _tmp104*(_tmp31 + _tmp47 + _tmp49) - 0.001243584*_tmp27 + _tmp30*(_tmp103 - _tmp105) + (9.216e-05)*_tmp31 - 0.00288*_tmp36 + (0.001243584)*_tmp42 + (9.216e-05)*_tmp47 + (9.216e-05)*_tmp49 - 0.00288*_tmp54 - 0.00288*_tmp61 + (0.00288)*_tmp71
     _tmp107 = (0.0003)*(C5*C5) + (0.0003)*(S5*S5)
     _tmp108 = (0.0018)*_tmp43 + (0.0018)*_tmp44
     _tmp109 = (0.0018)*S4*_tmp13 - 0.0018*_tmp28
-    _tmp110 = (0.0004)*_tmp26 - 0.0004*_tmp28 + (0.0004)*qd[..., 4]
+    _tmp110 = (0.0004)*_tmp26 - 0.0004*_tmp28 + (0.0004)*q5_d
     _tmp111 = _tmp107*_tmp29
     _tmp112 = C5*_tmp102 + S5*_tmp106 + _tmp107*_tmp46 + _tmp108*_tmp90 + _tmp45*(-_tmp109 - _tmp110 + _tmp111)
     _tmp113 = (0.0203)*S4*_tmp97 + _tmp10*_tmp13 + _tmp100*_tmp101 + _tmp112 - _tmp14*_tmp15 - 0.150637068*_tmp18 - _tmp21*_tmp25 - 0.78792*_tmp23 + (0.78792)*_tmp63 + (0.150637068)*_tmp64 + (0.78792)*_tmp68 + (0.78792)*_tmp69 - 0.0203*_tmp73 + (0.15005)*_tmp98 + (0.15005)*_tmp99
     _tmp114 = C3*_tmp62
     _tmp115 = (0.02)*_tmp19 - 0.02*_tmp20
     _tmp116 = _tmp13*_tmp22
-    _tmp117 = (0.0141)*C2*C3*qd[..., 0] - 0.0141*_tmp20 - 0.07*qd[..., 1] - 0.07*qd[..., 2]
+    _tmp117 = (0.0141)*C2*C3*q1_d - 0.0141*_tmp20 - 0.07*q2_d - 0.07*q3_d
     _tmp118 = _tmp100*_tmp13
     _tmp119 = _tmp45*_tmp75
     _tmp120 = _tmp32*_tmp90
@@ -823,26 +1447,209 @@ def _nonlinear_effects(q, qd, P):
     _tmp122 = C5*_tmp93
     _tmp123 = S5*_tmp95
     _tmp124 = (0.369656)*_tmp33
-    _tmp125 = (0.0013)*_tmp19 - 0.0013*_tmp20 + (0.0013)*qd[..., 3]
+    _tmp125 = (0.0013)*_tmp19 - 0.0013*_tmp20 + (0.0013)*q4_d
     _tmp126 = C5*_tmp106 - S5*_tmp102 + _tmp107*_tmp48 - _tmp124*_tmp32 - _tmp125*_tmp90 - 0.248614958*_tmp27 + (0.001243584)*_tmp31 + _tmp33*(_tmp109 + _tmp110 - _tmp111) - 0.55533*_tmp36 + (0.248614958)*_tmp42 + (0.001243584)*_tmp47 + (0.001243584)*_tmp49 - 0.038862*_tmp54 - 0.55533*_tmp61 + (0.55533)*_tmp71
     _tmp127 = _tmp105*_tmp84
     _tmp128 = _tmp104*(-_tmp74 - _tmp79 - _tmp94)
     _tmp129 = (0.00288)*S5*_tmp91
     _tmp130 = (0.00288)*C5*_tmp92
-    _tmp131 = (0.2323265064)*C4*_tmp13*qd[..., 3] + (0.2323265064)*S4*_tmp41 + (0.4318)*S5*_tmp93 - _tmp108*_tmp33 - _tmp124*_tmp75 + _tmp125*_tmp45 - _tmp127 - _tmp128 - _tmp129 - _tmp130 + (0.00288)*_tmp52*_tmp85 - 0.516468*_tmp78 - 0.516468*_tmp80 - 0.516468*_tmp81 + _tmp84*(_tmp103 + (9.216e-05)*qd[..., 5]) - 0.4318*_tmp96
+    _tmp131 = (0.2323265064)*C4*_tmp13*q4_d + (0.2323265064)*S4*_tmp41 + (0.4318)*S5*_tmp93 - _tmp108*_tmp33 - _tmp124*_tmp75 + _tmp125*_tmp45 - _tmp127 - _tmp128 - _tmp129 - _tmp130 + (0.00288)*_tmp52*_tmp85 - 0.516468*_tmp78 - 0.516468*_tmp80 - 0.516468*_tmp81 + _tmp84*(_tmp103 + (9.216e-05)*q6_d) - 0.4318*_tmp96
     _tmp132 = C4*_tmp126 + S4*_tmp131 + _tmp101*_tmp117 - 0.961978*_tmp114 + _tmp115*_tmp14 - 0.961978*_tmp116 + (0.336)*_tmp118 + (0.123041)*_tmp119 - 0.123041*_tmp120 - 0.174058*_tmp121 - 0.15005*_tmp122 - 0.15005*_tmp123 - _tmp13*_tmp25 + _tmp21*(-_tmp10 - 0.336*_tmp117 - 0.336*_tmp55) + (0.2449744709)*_tmp37 + (0.2901696)*_tmp38 + (0.2449744709)*_tmp40 + (0.336)*_tmp59 + (0.961978)*_tmp87 + (0.961978)*_tmp88 + (0.174058)*_tmp89
     _tmp133 = (1.1832)*_tmp7
     _tmp134 = _tmp100*_tmp14
     _tmp135 = _tmp21*_tmp24
     _tmp136 = C4*_tmp131 - S4*_tmp126 + (0.023548)*_tmp114 + _tmp115*_tmp13 + (0.023548)*_tmp116 - 0.016646*_tmp119 + (0.016646)*_tmp120 + (0.023548)*_tmp121 + (0.0203)*_tmp122 + (0.0203)*_tmp123 - 0.336*_tmp134 + (0.336)*_tmp135 - _tmp15*_tmp21 + (0.0551544)*_tmp18 + (0.336)*_tmp23 - 0.0035333774*_tmp37 - 0.0035333774*_tmp40 - 0.336*_tmp63 - 0.0551544*_tmp64 - 0.336*_tmp68 - 0.336*_tmp69 - 0.023548*_tmp87 - 0.023548*_tmp88 - 0.023548*_tmp89
-    out = numpy.empty(batch + (6,))
-    out[..., 0] = C2*(C2*qd[..., 0]*((1.1832)*_tmp4 + (3.9585)*_tmp9) + C3*_tmp113 + (3.9585)*S2*g + S3*_tmp132 + (0.4318)*S4*_tmp97 - 2.07264*_tmp118 - 0.0070992*_tmp16 + _tmp21*((2.07264)*_tmp117 + (2.07264)*_tmp55) - 0.1450848*_tmp37 - 4.214854014*_tmp38 - 0.1450848*_tmp40 - 2.07264*_tmp59 - 1.7092803*_tmp65 - 1.7092803*_tmp66 - 0.4318*_tmp73 + _tmp8*(-_tmp133 - _tmp5)) + S2*(C3*_tmp132 - S3*_tmp113 - 3.9585*_tmp0 - 1.7092803*_tmp2 + _tmp4*(-_tmp5 - _tmp6) + qd[..., 0]*((1.04618515)*C2*qd[..., 1] + S2*((0.1044)*_tmp8 + (3.9585)*_tmp9 + (0.05217912)*qd[..., 1]))) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0]
-    out[..., 1] = (0.4318)*C3*((5.96)*_tmp114 + (5.96)*_tmp116 - 4.8*_tmp117*_tmp14 - 0.82*_tmp119 + (0.82)*_tmp120 + (1.16)*_tmp121 + _tmp122 + _tmp123 + (4.8)*_tmp13*_tmp24 - 0.961978*_tmp37 - 0.961978*_tmp40 - 5.96*_tmp87 - 5.96*_tmp88 - 1.16*_tmp89) - 0.1044*S2*g + (0.4318)*S3*((4.8)*_tmp134 - 4.8*_tmp135 - 0.78792*_tmp18 - 4.8*_tmp23 + (4.8)*_tmp63 + (0.78792)*_tmp64 + (4.8)*_tmp68 + (4.8)*_tmp69 + _tmp98 + _tmp99) + (1.1832)*_tmp0 + _tmp136 - 0.269178*_tmp16 + (0.90490576)*_tmp2 + (0.023751)*_tmp38 + (0.04507992)*_tmp65 + (0.04507992)*_tmp66 + _tmp9*(-_tmp133 - _tmp6) + fc2*numpy.sign(qd[..., 1]) + qd[..., 1]*((1.1832)*_tmp4 + (0.1044)*_tmp8 + fv2)
-    out[..., 2] = _tmp136 + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
-    out[..., 3] = _tmp112 - 0.0013*_tmp18 + (0.0013)*_tmp64 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
-    out[..., 4] = _tmp103*_tmp84 - _tmp127 - _tmp128 - _tmp129 - _tmp130 + (0.00288)*_tmp52*_tmp85 + (0.00049216)*_tmp74 + (0.00049216)*_tmp79 + (9.216e-05)*_tmp94 + fc5*numpy.sign(qd[..., 4]) + fv5*qd[..., 4]
-    out[..., 5] = _tmp102 + fc6*numpy.sign(qd[..., 5]) + fv6*qd[..., 5]
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = C2*(C2*q1_d*((1.1832)*_tmp4 + (3.9585)*_tmp9) + C3*_tmp113 + (3.9585)*S2*g + S3*_tmp132 + (0.4318)*S4*_tmp97 - 2.07264*_tmp118 - 0.0070992*_tmp16 + _tmp21*((2.07264)*_tmp117 + (2.07264)*_tmp55) - 0.1450848*_tmp37 - 4.214854014*_tmp38 - 0.1450848*_tmp40 - 2.07264*_tmp59 - 1.7092803*_tmp65 - 1.7092803*_tmp66 - 0.4318*_tmp73 + _tmp8*(-_tmp133 - _tmp5)) + S2*(C3*_tmp132 - S3*_tmp113 - 3.9585*_tmp0 - 1.7092803*_tmp2 + _tmp4*(-_tmp5 - _tmp6) + q1_d*((1.04618515)*C2*q2_d + S2*((0.1044)*_tmp8 + (3.9585)*_tmp9 + (0.05217912)*q2_d))) + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = (0.4318)*C3*((5.96)*_tmp114 + (5.96)*_tmp116 - 4.8*_tmp117*_tmp14 - 0.82*_tmp119 + (0.82)*_tmp120 + (1.16)*_tmp121 + _tmp122 + _tmp123 + (4.8)*_tmp13*_tmp24 - 0.961978*_tmp37 - 0.961978*_tmp40 - 5.96*_tmp87 - 5.96*_tmp88 - 1.16*_tmp89) - 0.1044*S2*g + (0.4318)*S3*((4.8)*_tmp134 - 4.8*_tmp135 - 0.78792*_tmp18 - 4.8*_tmp23 + (4.8)*_tmp63 + (0.78792)*_tmp64 + (4.8)*_tmp68 + (4.8)*_tmp69 + _tmp98 + _tmp99) + (1.1832)*_tmp0 + _tmp136 - 0.269178*_tmp16 + (0.90490576)*_tmp2 + (0.023751)*_tmp38 + (0.04507992)*_tmp65 + (0.04507992)*_tmp66 + _tmp9*(-_tmp133 - _tmp6) + fc2*numpy.sign(q2_d) + q2_d*((1.1832)*_tmp4 + (0.1044)*_tmp8 + fv2)
+    out[..., 2] = _tmp136 + fc3*numpy.sign(q3_d) + fv3*q3_d
+    out[..., 3] = _tmp112 - 0.0013*_tmp18 + (0.0013)*_tmp64 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 4] = _tmp103*_tmp84 - _tmp127 - _tmp128 - _tmp129 - _tmp130 + (0.00288)*_tmp52*_tmp85 + (0.00049216)*_tmp74 + (0.00049216)*_tmp79 + (9.216e-05)*_tmp94 + fc5*numpy.sign(q5_d) + fv5*q5_d
+    out[..., 5] = _tmp102 + fc6*numpy.sign(q6_d) + fv6*q6_d
     return out
+
+
+def _nonlinear_effects_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    g = P[0]
+    fv1 = P[1]
+    fc1 = P[2]
+    fv2 = P[3]
+    fc2 = P[4]
+    fv3 = P[5]
+    fc3 = P[6]
+    fv4 = P[7]
+    fc4 = P[8]
+    fv5 = P[9]
+    fc5 = P[10]
+    fv6 = P[11]
+    fc6 = P[12]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C3 = math.cos(q3)
+    S3 = math.sin(q3)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = C2*g
+    _tmp1 = (q1_d*q1_d)
+    _tmp2 = C2*S2*_tmp1
+    _tmp3 = C2*q1_d
+    _tmp4 = (0.2275)*_tmp3 - 0.006*q2_d
+    _tmp5 = (3.9585)*q2_d
+    _tmp6 = (0.1044)*_tmp3
+    _tmp7 = S2*q1_d
+    _tmp8 = -0.2275*_tmp7 - 0.3638*q2_d
+    _tmp9 = (0.3638)*_tmp3 + (0.006)*_tmp7
+    _tmp10 = -0.086*q2_d - 0.086*q3_d
+    _tmp11 = S3*_tmp3
+    _tmp12 = C3*_tmp7
+    _tmp13 = _tmp11 + _tmp12
+    _tmp14 = -q2_d - q3_d
+    _tmp15 = (0.066)*_tmp11 + (0.066)*_tmp12
+    _tmp16 = _tmp3*q2_d
+    _tmp17 = _tmp16 + _tmp3*q3_d
+    _tmp18 = S3*_tmp17
+    _tmp19 = C3*_tmp3
+    _tmp20 = S3*_tmp7
+    _tmp21 = _tmp19 - _tmp20
+    _tmp22 = (0.0203)*_tmp19 - 0.0203*_tmp20
+    _tmp23 = _tmp21*_tmp22
+    _tmp24 = -0.07*_tmp11 - 0.07*_tmp12 - _tmp22
+    _tmp25 = (0.78792)*_tmp24
+    _tmp26 = S4*_tmp13
+    _tmp27 = _tmp26*q4_d
+    _tmp28 = C4*_tmp14
+    _tmp29 = _tmp26 - _tmp28 + q5_d
+    _tmp30 = -_tmp29
+    _tmp31 = _tmp30*q6_d
+    _tmp32 = -0.019*_tmp26 + (0.019)*_tmp28
+    _tmp33 = _tmp21 + q4_d
+    _tmp34 = (0.82)*_tmp33
+    _tmp35 = -0.4318*_tmp26 + (0.4318)*_tmp28
+    _tmp36 = _tmp33*_tmp35
+    _tmp37 = C3*_tmp17
+    _tmp38 = _tmp7*q2_d
+    _tmp39 = -_tmp38 - _tmp7*q3_d
+    _tmp40 = S3*_tmp39
+    _tmp41 = _tmp14*q4_d + _tmp37 + _tmp40
+    _tmp42 = C4*_tmp41
+    _tmp43 = S4*_tmp14
+    _tmp44 = C4*_tmp13
+    _tmp45 = _tmp43 + _tmp44
+    _tmp46 = C3*_tmp39 - _tmp18 - _tmp45*q5_d
+    _tmp47 = S5*_tmp46
+    _tmp48 = -_tmp27 + _tmp33*q5_d + _tmp42
+    _tmp49 = C5*_tmp48
+    _tmp50 = C5*_tmp33
+    _tmp51 = S5*_tmp45
+    _tmp52 = _tmp50 - _tmp51 + q6_d
+    _tmp53 = (0.032)*C4*_tmp14 - 0.032*_tmp26 - 0.032*q5_d
+    _tmp54 = _tmp52*_tmp53
+    _tmp55 = (0.15005)*_tmp19 - 0.15005*_tmp20
+    _tmp56 = (0.0203)*q2_d
+    _tmp57 = (0.0203)*q3_d
+    _tmp58 = -0.15005*_tmp11 - 0.15005*_tmp12 + _tmp56 + _tmp57
+    _tmp59 = _tmp13*_tmp58
+    _tmp60 = (0.0203)*C3*_tmp39 - 0.0203*_tmp18 + _tmp21*_tmp55 - 0.8636*_tmp38 - _tmp59
+    _tmp61 = C4*_tmp60
+    _tmp62 = _tmp0 + (0.4318)*_tmp2
+    _tmp63 = S3*_tmp62
+    _tmp64 = C3*_tmp39
+    _tmp65 = (q2_d*q2_d)
+    _tmp66 = (C2*C2)*_tmp1
+    _tmp67 = S2*g - 0.4318*_tmp65 - 0.4318*_tmp66
+    _tmp68 = C3*_tmp67
+    _tmp69 = _tmp14*_tmp58
+    _tmp70 = -0.15005*_tmp18 - _tmp23 + _tmp63 + (0.15005)*_tmp64 + _tmp68 + _tmp69
+    _tmp71 = S4*_tmp70
+    _tmp72 = -0.55533*_tmp27 + (0.00288)*_tmp31 - _tmp32*_tmp34 - 1.25*_tmp36 + (0.55533)*_tmp42 + (0.00288)*_tmp47 + (0.00288)*_tmp49 - 0.09*_tmp54 - 1.25*_tmp61 + (1.25)*_tmp71
+    _tmp73 = C4*_tmp72
+    _tmp74 = _tmp44*q4_d
+    _tmp75 = (0.019)*_tmp43 + (0.019)*_tmp44
+    _tmp76 = (0.4318)*_tmp44
+    _tmp77 = (0.4318)*_tmp43 + _tmp76
+    _tmp78 = _tmp33*_tmp77
+    _tmp79 = S4*_tmp41
+    _tmp80 = S4*_tmp60
+    _tmp81 = C4*_tmp70
+    _tmp82 = S5*_tmp33
+    _tmp83 = C5*_tmp45
+    _tmp84 = _tmp82 + _tmp83
+    _tmp85 = -0.032*_tmp82 - 0.032*_tmp83
+    _tmp86 = (0.09)*_tmp85
+    _tmp87 = S3*_tmp67
+    _tmp88 = _tmp14*_tmp55
+    _tmp89 = _tmp45*_tmp77
+    _tmp90 = _tmp26 - _tmp28
+    _tmp91 = C3*_tmp62 + _tmp13*_tmp22 + _tmp35*_tmp90 - 0.15005*_tmp37 - 0.15005*_tmp40 - _tmp87 - _tmp88 - _tmp89
+    _tmp92 = -_tmp76*q4_d + _tmp78 - 0.4318*_tmp79 + _tmp80 + _tmp81
+    _tmp93 = (0.09)*C5*_tmp91 - 0.09*S5*_tmp92 - 0.09*_tmp30*_tmp53 + _tmp84*_tmp86
+    _tmp94 = _tmp84*q6_d
+    _tmp95 = (0.09)*C5*_tmp92 + (0.09)*S5*_tmp91 - _tmp52*_tmp86 - 0.00288*_tmp74 - 0.00288*_tmp79 - 0.00288*_tmp94
+    _tmp96 = C5*_tmp95
+    _tmp97 = -S5*_tmp93 + _tmp34*_tmp75 - 0.516468*_tmp74 + (1.16)*_tmp78 - 0.516468*_tmp79 + (1.16)*_tmp80 + (1.16)*_tmp81 + _tmp96
+    _tmp98 = C4*_tmp97
+    _tmp99 = S4*_tmp72
+    _tmp100 = -0.0141*_tmp11 - 0.0141*_tmp12 - _tmp56 - _tmp57
+    _tmp101 = (0.78792)*_tmp14
+    _tmp102 = (4e-05)*C5*_tmp46 - 4e-05*S5*_tmp48
+    _tmp103 = (4e-05)*_tmp50 - 4e-05*_tmp51 + (4e-05)*q6_d
+    _tmp104 = (0.00015)*(C6*C6) + (0.00015)*(S6*S6)
+    _tmp105 = _tmp104*_tmp52
+    _tmp106 = _tmp104*(_tmp31 + _tmp47 + _tmp49) - 0.001243584*_tmp27 + _tmp30*(_tmp103 - _tmp105) + (9.216e-05)*_tmp31 - 0.00288*_tmp36 + (0.001243584)*_tmp42 + (9.216e-05)*_tmp47 + (9.216e-05)*_tmp49 - 0.00288*_tmp54 - 0.00288*_tmp61 + (0.00288)*_tmp71
+    _tmp107 = (0.0003)*(C5*C5) + (0.0003)*(S5*S5)
+    _tmp108 = (0.0018)*_tmp43 + (0.0018)*_tmp44
+    _tmp109 = (0.0018)*S4*_tmp13 - 0.0018*_tmp28
+    _tmp110 = (0.0004)*_tmp26 - 0.0004*_tmp28 + (0.0004)*q5_d
+    _tmp111 = _tmp107*_tmp29
+    _tmp112 = C5*_tmp102 + S5*_tmp106 + _tmp107*_tmp46 + _tmp108*_tmp90 + _tmp45*(-_tmp109 - _tmp110 + _tmp111)
+    _tmp113 = (0.0203)*S4*_tmp97 + _tmp10*_tmp13 + _tmp100*_tmp101 + _tmp112 - _tmp14*_tmp15 - 0.150637068*_tmp18 - _tmp21*_tmp25 - 0.78792*_tmp23 + (0.78792)*_tmp63 + (0.150637068)*_tmp64 + (0.78792)*_tmp68 + (0.78792)*_tmp69 - 0.0203*_tmp73 + (0.15005)*_tmp98 + (0.15005)*_tmp99
+    _tmp114 = C3*_tmp62
+    _tmp115 = (0.02)*_tmp19 - 0.02*_tmp20
+    _tmp116 = _tmp13*_tmp22
+    _tmp117 = (0.0141)*C2*C3*q1_d - 0.0141*_tmp20 - 0.07*q2_d - 0.07*q3_d
+    _tmp118 = _tmp100*_tmp13
+    _tmp119 = _tmp45*_tmp75
+    _tmp120 = _tmp32*_tmp90
+    _tmp121 = _tmp35*_tmp90
+    _tmp122 = C5*_tmp93
+    _tmp123 = S5*_tmp95
+    _tmp124 = (0.369656)*_tmp33
+    _tmp125 = (0.0013)*_tmp19 - 0.0013*_tmp20 + (0.0013)*q4_d
+    _tmp126 = C5*_tmp106 - S5*_tmp102 + _tmp107*_tmp48 - _tmp124*_tmp32 - _tmp125*_tmp90 - 0.248614958*_tmp27 + (0.001243584)*_tmp31 + _tmp33*(_tmp109 + _tmp110 - _tmp111) - 0.55533*_tmp36 + (0.248614958)*_tmp42 + (0.001243584)*_tmp47 + (0.001243584)*_tmp49 - 0.038862*_tmp54 - 0.55533*_tmp61 + (0.55533)*_tmp71
+    _tmp127 = _tmp105*_tmp84
+    _tmp128 = _tmp104*(-_tmp74 - _tmp79 - _tmp94)
+    _tmp129 = (0.00288)*S5*_tmp91
+    _tmp130 = (0.00288)*C5*_tmp92
+    _tmp131 = (0.2323265064)*C4*_tmp13*q4_d + (0.2323265064)*S4*_tmp41 + (0.4318)*S5*_tmp93 - _tmp108*_tmp33 - _tmp124*_tmp75 + _tmp125*_tmp45 - _tmp127 - _tmp128 - _tmp129 - _tmp130 + (0.00288)*_tmp52*_tmp85 - 0.516468*_tmp78 - 0.516468*_tmp80 - 0.516468*_tmp81 + _tmp84*(_tmp103 + (9.216e-05)*q6_d) - 0.4318*_tmp96
+    _tmp132 = C4*_tmp126 + S4*_tmp131 + _tmp101*_tmp117 - 0.961978*_tmp114 + _tmp115*_tmp14 - 0.961978*_tmp116 + (0.336)*_tmp118 + (0.123041)*_tmp119 - 0.123041*_tmp120 - 0.174058*_tmp121 - 0.15005*_tmp122 - 0.15005*_tmp123 - _tmp13*_tmp25 + _tmp21*(-_tmp10 - 0.336*_tmp117 - 0.336*_tmp55) + (0.2449744709)*_tmp37 + (0.2901696)*_tmp38 + (0.2449744709)*_tmp40 + (0.336)*_tmp59 + (0.961978)*_tmp87 + (0.961978)*_tmp88 + (0.174058)*_tmp89
+    _tmp133 = (1.1832)*_tmp7
+    _tmp134 = _tmp100*_tmp14
+    _tmp135 = _tmp21*_tmp24
+    _tmp136 = C4*_tmp131 - S4*_tmp126 + (0.023548)*_tmp114 + _tmp115*_tmp13 + (0.023548)*_tmp116 - 0.016646*_tmp119 + (0.016646)*_tmp120 + (0.023548)*_tmp121 + (0.0203)*_tmp122 + (0.0203)*_tmp123 - 0.336*_tmp134 + (0.336)*_tmp135 - _tmp15*_tmp21 + (0.0551544)*_tmp18 + (0.336)*_tmp23 - 0.0035333774*_tmp37 - 0.0035333774*_tmp40 - 0.336*_tmp63 - 0.0551544*_tmp64 - 0.336*_tmp68 - 0.336*_tmp69 - 0.023548*_tmp87 - 0.023548*_tmp88 - 0.023548*_tmp89
+    return (
+        C2*(C2*q1_d*((1.1832)*_tmp4 + (3.9585)*_tmp9) + C3*_tmp113 + (3.9585)*S2*g + S3*_tmp132 + (0.4318)*S4*_tmp97 - 2.07264*_tmp118 - 0.0070992*_tmp16 + _tmp21*((2.07264)*_tmp117 + (2.07264)*_tmp55) - 0.1450848*_tmp37 - 4.214854014*_tmp38 - 0.1450848*_tmp40 - 2.07264*_tmp59 - 1.7092803*_tmp65 - 1.7092803*_tmp66 - 0.4318*_tmp73 + _tmp8*(-_tmp133 - _tmp5)) + S2*(C3*_tmp132 - S3*_tmp113 - 3.9585*_tmp0 - 1.7092803*_tmp2 + _tmp4*(-_tmp5 - _tmp6) + q1_d*((1.04618515)*C2*q2_d + S2*((0.1044)*_tmp8 + (3.9585)*_tmp9 + (0.05217912)*q2_d))) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        (0.4318)*C3*((5.96)*_tmp114 + (5.96)*_tmp116 - 4.8*_tmp117*_tmp14 - 0.82*_tmp119 + (0.82)*_tmp120 + (1.16)*_tmp121 + _tmp122 + _tmp123 + (4.8)*_tmp13*_tmp24 - 0.961978*_tmp37 - 0.961978*_tmp40 - 5.96*_tmp87 - 5.96*_tmp88 - 1.16*_tmp89) - 0.1044*S2*g + (0.4318)*S3*((4.8)*_tmp134 - 4.8*_tmp135 - 0.78792*_tmp18 - 4.8*_tmp23 + (4.8)*_tmp63 + (0.78792)*_tmp64 + (4.8)*_tmp68 + (4.8)*_tmp69 + _tmp98 + _tmp99) + (1.1832)*_tmp0 + _tmp136 - 0.269178*_tmp16 + (0.90490576)*_tmp2 + (0.023751)*_tmp38 + (0.04507992)*_tmp65 + (0.04507992)*_tmp66 + _tmp9*(-_tmp133 - _tmp6) + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + q2_d*((1.1832)*_tmp4 + (0.1044)*_tmp8 + fv2),
+        _tmp136 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
+        _tmp112 - 0.0013*_tmp18 + (0.0013)*_tmp64 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        _tmp103*_tmp84 - _tmp127 - _tmp128 - _tmp129 - _tmp130 + (0.00288)*_tmp52*_tmp85 + (0.00049216)*_tmp74 + (0.00049216)*_tmp79 + (9.216e-05)*_tmp94 + fc5*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + fv5*q5_d,
+        _tmp102 + fc6*(1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0) + fv6*q6_d,
+    )
 
 
 def gravity(q, p):
@@ -851,21 +1658,28 @@ def gravity(q, p):
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns tau_g: (..., 6) N m, N
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_gravity_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_gravity, arrays, batch, _parameters(p), (6,))
 
 
 def _gravity(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
     g = P[0]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C3 = numpy.cos(q[..., 2])
-    S3 = numpy.sin(q[..., 2])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C3 = numpy.cos(q3)
+    S3 = numpy.sin(q3)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
     _tmp0 = C2*g
     _tmp1 = C3*_tmp0
     _tmp2 = S3*_tmp0
@@ -896,7 +1710,7 @@ def _gravity(q, P):
     _tmp27 = S4*_tmp25
     _tmp28 = (0.78792)*_tmp2 - 0.025375*_tmp22 + _tmp23 + (0.1875625)*_tmp24 + (0.15005)*_tmp26 + (0.0203)*_tmp27 + (0.78792)*_tmp4
     _tmp29 = C4*_tmp20 - S4*_tmp8 + (0.023548)*_tmp1 + (0.0203)*_tmp14 + (0.0203)*_tmp16 - 0.336*_tmp2 - 0.336*_tmp4 - 0.023548*_tmp9
-    out = numpy.empty(batch + (6,))
+    out = numpy.empty(q.shape[1:] + (6,))
     out[..., 0] = C2*(C3*_tmp28 + S3*_tmp21 - 0.53975*_tmp22 + (0.4318)*_tmp27 + (3.9585)*_tmp3) + S2*(C3*_tmp21 - S3*_tmp28 - 3.9585*_tmp0)
     out[..., 1] = (0.4318)*C3*((5.96)*_tmp1 + _tmp14 + _tmp16 - 5.96*_tmp9) + (0.4318)*S3*((4.8)*_tmp2 + (1.25)*_tmp24 + _tmp26 + (4.8)*_tmp4) + (1.1832)*_tmp0 + _tmp29 - 0.1044*_tmp3
     out[..., 2] = _tmp29
@@ -906,13 +1720,71 @@ def _gravity(q, P):
     return out
 
 
+def _gravity_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    g = P[0]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C3 = math.cos(q3)
+    S3 = math.sin(q3)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    _tmp0 = C2*g
+    _tmp1 = C3*_tmp0
+    _tmp2 = S3*_tmp0
+    _tmp3 = S2*g
+    _tmp4 = C3*_tmp3
+    _tmp5 = _tmp2 + _tmp4
+    _tmp6 = S4*_tmp5
+    _tmp7 = (0.00288)*C5
+    _tmp8 = _tmp6*(_tmp7 + 0.55533)
+    _tmp9 = S3*_tmp3
+    _tmp10 = _tmp1 - _tmp9
+    _tmp11 = C4*_tmp5
+    _tmp12 = (0.09)*_tmp11
+    _tmp13 = (0.09)*C5*_tmp10 - S5*_tmp12
+    _tmp14 = C5*_tmp13
+    _tmp15 = C5*_tmp12 + (0.09)*S5*_tmp10
+    _tmp16 = S5*_tmp15
+    _tmp17 = C5*_tmp15
+    _tmp18 = (0.00288)*S5
+    _tmp19 = _tmp10*_tmp18 + _tmp11*_tmp7
+    _tmp20 = (0.4318)*S5*_tmp13 - 0.516468*_tmp11 - 0.4318*_tmp17 - _tmp19
+    _tmp21 = C4*_tmp8 + (0.961978)*S2*S3*g + S4*_tmp20 - 0.961978*_tmp1 - 0.15005*_tmp14 - 0.15005*_tmp16
+    _tmp22 = S4*_tmp11
+    _tmp23 = _tmp18*_tmp6
+    _tmp24 = (S4*S4)*_tmp5
+    _tmp25 = -S5*_tmp13 + (1.16)*_tmp11 + _tmp17
+    _tmp26 = C4*_tmp25
+    _tmp27 = S4*_tmp25
+    _tmp28 = (0.78792)*_tmp2 - 0.025375*_tmp22 + _tmp23 + (0.1875625)*_tmp24 + (0.15005)*_tmp26 + (0.0203)*_tmp27 + (0.78792)*_tmp4
+    _tmp29 = C4*_tmp20 - S4*_tmp8 + (0.023548)*_tmp1 + (0.0203)*_tmp14 + (0.0203)*_tmp16 - 0.336*_tmp2 - 0.336*_tmp4 - 0.023548*_tmp9
+    return (
+        C2*(C3*_tmp28 + S3*_tmp21 - 0.53975*_tmp22 + (0.4318)*_tmp27 + (3.9585)*_tmp3) + S2*(C3*_tmp21 - S3*_tmp28 - 3.9585*_tmp0),
+        (0.4318)*C3*((5.96)*_tmp1 + _tmp14 + _tmp16 - 5.96*_tmp9) + (0.4318)*S3*((4.8)*_tmp2 + (1.25)*_tmp24 + _tmp26 + (4.8)*_tmp4) + (1.1832)*_tmp0 + _tmp29 - 0.1044*_tmp3,
+        _tmp29,
+        _tmp23,
+        -_tmp19,
+        0.0,
+    )
+
+
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 13) 13 grouped parameters
+    returns beta: (13,) 13 grouped parameters
     """
-    batch = ()
-    P = _parameters(p)
+    return numpy.array(_base_parameters_scalar(_parameters(p)), dtype=float)
+
+
+def _base_parameters_scalar(P):
+    # in Python floats, from P = _parameters(p); returns the entries in order
     g = P[0]
     fv1 = P[1]
     fc1 = P[2]
@@ -926,21 +1798,21 @@ def base_parameters(p):
     fc5 = P[10]
     fv6 = P[11]
     fc6 = P[12]
-    out = numpy.empty(batch + (13,))
-    out[..., 0] = fc1
-    out[..., 1] = fc2
-    out[..., 2] = fc3
-    out[..., 3] = fc4
-    out[..., 4] = fc5
-    out[..., 5] = fc6
-    out[..., 6] = fv1
-    out[..., 7] = fv2
-    out[..., 8] = fv3
-    out[..., 9] = fv4
-    out[..., 10] = fv5
-    out[..., 11] = fv6
-    out[..., 12] = g
-    return out
+    return (
+        fc1,
+        fc2,
+        fc3,
+        fc4,
+        fc5,
+        fc6,
+        fv1,
+        fv2,
+        fv3,
+        fv4,
+        fv5,
+        fv6,
+        g,
+    )
 
 
 def inverse_dynamics_grouped(q, qd, qdd, beta):
@@ -952,12 +1824,32 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta: (13,) grouped parameters from base_parameters(p)
     returns tau: (..., 6) generalized forces (N m, N)
     """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _grouped(beta)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
     return _evaluate(_inverse_dynamics_grouped, arrays, batch, _grouped(beta), (6,))
 
 
 def _inverse_dynamics_grouped(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
     beta0 = P[0]
     beta1 = P[1]
     beta2 = P[2]
@@ -971,36 +1863,36 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta10 = P[10]
     beta11 = P[11]
     beta12 = P[12]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C3 = numpy.cos(q[..., 2])
-    S3 = numpy.sin(q[..., 2])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C3 = numpy.cos(q3)
+    S3 = numpy.sin(q3)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = C2*beta12
-    _tmp1 = C2*qdd[..., 0]
-    _tmp2 = (qd[..., 0]*qd[..., 0])
+    _tmp1 = C2*q1_dd
+    _tmp2 = (q1_d*q1_d)
     _tmp3 = C2*S2*_tmp2
-    _tmp4 = C2*qd[..., 0]
-    _tmp5 = (0.2275)*_tmp4 - 0.006*qd[..., 1]
-    _tmp6 = (3.9585)*qd[..., 1]
+    _tmp4 = C2*q1_d
+    _tmp5 = (0.2275)*_tmp4 - 0.006*q2_d
+    _tmp6 = (3.9585)*q2_d
     _tmp7 = (0.1044)*_tmp4
-    _tmp8 = S2*qd[..., 0]
-    _tmp9 = -0.2275*_tmp8 - 0.3638*qd[..., 1]
+    _tmp8 = S2*q1_d
+    _tmp9 = -0.2275*_tmp8 - 0.3638*q2_d
     _tmp10 = (0.3638)*_tmp4 + (0.006)*_tmp8
-    _tmp11 = -0.086*qd[..., 1] - 0.086*qd[..., 2]
+    _tmp11 = -0.086*q2_d - 0.086*q3_d
     _tmp12 = S3*_tmp4
     _tmp13 = C3*_tmp8
     _tmp14 = _tmp12 + _tmp13
-    _tmp15 = -qd[..., 1] - qd[..., 2]
+    _tmp15 = -q2_d - q3_d
     _tmp16 = (0.066)*_tmp12 + (0.066)*_tmp13
-    _tmp17 = S2*qdd[..., 0]
-    _tmp18 = _tmp4*qd[..., 1]
-    _tmp19 = _tmp17 + _tmp18 + _tmp4*qd[..., 2]
+    _tmp17 = S2*q1_dd
+    _tmp18 = _tmp4*q2_d
+    _tmp19 = _tmp17 + _tmp18 + _tmp4*q3_d
     _tmp20 = S3*_tmp19
     _tmp21 = C3*_tmp4
     _tmp22 = S3*_tmp8
@@ -1009,48 +1901,48 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp25 = _tmp23*_tmp24
     _tmp26 = -0.07*_tmp12 - 0.07*_tmp13 - _tmp24
     _tmp27 = (0.78792)*_tmp26
-    _tmp28 = -_tmp14*qd[..., 3] - qdd[..., 1] - qdd[..., 2]
+    _tmp28 = -_tmp14*q4_d - q2_dd - q3_dd
     _tmp29 = S4*_tmp28
     _tmp30 = C4*_tmp15
     _tmp31 = S4*_tmp14
-    _tmp32 = -_tmp30 + _tmp31 + qd[..., 4]
+    _tmp32 = -_tmp30 + _tmp31 + q5_d
     _tmp33 = -_tmp32
-    _tmp34 = _tmp33*qd[..., 5]
+    _tmp34 = _tmp33*q6_d
     _tmp35 = (0.019)*_tmp30 - 0.019*_tmp31
-    _tmp36 = _tmp23 + qd[..., 3]
+    _tmp36 = _tmp23 + q4_d
     _tmp37 = (0.82)*_tmp36
     _tmp38 = (0.4318)*_tmp30 - 0.4318*_tmp31
     _tmp39 = _tmp36*_tmp38
     _tmp40 = C3*_tmp19
-    _tmp41 = _tmp8*qd[..., 1]
-    _tmp42 = C2*qdd[..., 0] - _tmp41 - _tmp8*qd[..., 2]
+    _tmp41 = _tmp8*q2_d
+    _tmp42 = C2*q1_dd - _tmp41 - _tmp8*q3_d
     _tmp43 = S3*_tmp42
-    _tmp44 = _tmp15*qd[..., 3] + _tmp40 + _tmp43
+    _tmp44 = _tmp15*q4_d + _tmp40 + _tmp43
     _tmp45 = C4*_tmp44
     _tmp46 = C3*_tmp42
     _tmp47 = S4*_tmp15
     _tmp48 = C4*_tmp14
     _tmp49 = _tmp47 + _tmp48
-    _tmp50 = -_tmp20 + _tmp46 - _tmp49*qd[..., 4] + qdd[..., 3]
+    _tmp50 = -_tmp20 + _tmp46 - _tmp49*q5_d + q4_dd
     _tmp51 = S5*_tmp50
     _tmp52 = C5*_tmp36
     _tmp53 = S5*_tmp49
-    _tmp54 = _tmp52 - _tmp53 + qd[..., 5]
-    _tmp55 = (0.032)*C4*_tmp15 - 0.032*_tmp31 - 0.032*qd[..., 4]
+    _tmp54 = _tmp52 - _tmp53 + q6_d
+    _tmp55 = (0.032)*C4*_tmp15 - 0.032*_tmp31 - 0.032*q5_d
     _tmp56 = _tmp54*_tmp55
-    _tmp57 = _tmp29 + _tmp36*qd[..., 4] + _tmp45
+    _tmp57 = _tmp29 + _tmp36*q5_d + _tmp45
     _tmp58 = C5*_tmp57
     _tmp59 = (0.15005)*_tmp21 - 0.15005*_tmp22
     _tmp60 = _tmp23*_tmp59
-    _tmp61 = (0.0203)*qd[..., 1]
-    _tmp62 = (0.0203)*qd[..., 2]
+    _tmp61 = (0.0203)*q2_d
+    _tmp62 = (0.0203)*q3_d
     _tmp63 = -0.15005*_tmp12 - 0.15005*_tmp13 + _tmp61 + _tmp62
     _tmp64 = _tmp14*_tmp63
     _tmp65 = (0.4318)*_tmp1 - 0.0203*_tmp20 - 0.8636*_tmp41 + (0.0203)*_tmp46 + _tmp60 - _tmp64
     _tmp66 = C4*_tmp65
-    _tmp67 = _tmp0 + (0.4318)*_tmp3 + (0.4318)*qdd[..., 1]
+    _tmp67 = _tmp0 + (0.4318)*_tmp3 + (0.4318)*q2_dd
     _tmp68 = S3*_tmp67
-    _tmp69 = (qd[..., 1]*qd[..., 1])
+    _tmp69 = (q2_d*q2_d)
     _tmp70 = (C2*C2)*_tmp2
     _tmp71 = S2*beta12 - 0.4318*_tmp69 - 0.4318*_tmp70
     _tmp72 = C3*_tmp71
@@ -1078,56 +1970,247 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp94 = -_tmp30 + _tmp31
     _tmp95 = _tmp38*_tmp94
     _tmp96 = _tmp49*_tmp80
-    _tmp97 = -0.15005*_tmp40 - 0.15005*_tmp43 + _tmp90 - _tmp91 - _tmp92 + _tmp93 + _tmp95 - _tmp96 + (0.0203)*qdd[..., 1] + (0.0203)*qdd[..., 2]
+    _tmp97 = -0.15005*_tmp40 - 0.15005*_tmp43 + _tmp90 - _tmp91 - _tmp92 + _tmp93 + _tmp95 - _tmp96 + (0.0203)*q2_dd + (0.0203)*q3_dd
     _tmp98 = (0.4318)*_tmp78 + _tmp81 - 0.4318*_tmp82 + _tmp83 + _tmp84
     _tmp99 = (0.09)*C5*_tmp97 - 0.09*S5*_tmp98 - 0.09*_tmp33*_tmp55 + _tmp87*_tmp89
-    _tmp100 = _tmp87*qd[..., 5]
-    _tmp101 = (0.00288)*C4*_tmp28 + (0.09)*C5*_tmp98 + (0.09)*S5*_tmp97 - 0.00288*_tmp100 - _tmp54*_tmp89 - 0.00288*_tmp82 - 0.00288*qdd[..., 4]
+    _tmp100 = _tmp87*q6_d
+    _tmp101 = (0.00288)*C4*_tmp28 + (0.09)*C5*_tmp98 + (0.09)*S5*_tmp97 - 0.00288*_tmp100 - _tmp54*_tmp89 - 0.00288*_tmp82 - 0.00288*q5_dd
     _tmp102 = C5*_tmp101
     _tmp103 = -S5*_tmp99 + _tmp102 + _tmp37*_tmp79 + (0.516468)*_tmp78 + (1.16)*_tmp81 - 0.516468*_tmp82 + (1.16)*_tmp83 + (1.16)*_tmp84
     _tmp104 = C4*_tmp103
     _tmp105 = S4*_tmp76
     _tmp106 = -0.0141*_tmp12 - 0.0141*_tmp13 - _tmp61 - _tmp62
     _tmp107 = (4e-05)*C5*_tmp50 - 4e-05*S5*_tmp57
-    _tmp108 = _tmp107 + (4e-05)*qdd[..., 5]
-    _tmp109 = (4e-05)*_tmp52 - 4e-05*_tmp53 + (4e-05)*qd[..., 5]
+    _tmp108 = _tmp107 + (4e-05)*q6_dd
+    _tmp109 = (4e-05)*_tmp52 - 4e-05*_tmp53 + (4e-05)*q6_d
     _tmp110 = (0.00015)*(C6*C6) + (0.00015)*(S6*S6)
     _tmp111 = _tmp110*_tmp54
     _tmp112 = _tmp110*(_tmp34 + _tmp51 + _tmp58) + (0.001243584)*_tmp29 + _tmp33*(_tmp109 - _tmp111) + (9.216e-05)*_tmp34 - 0.00288*_tmp39 + (0.001243584)*_tmp45 + (9.216e-05)*_tmp51 - 0.00288*_tmp56 + (9.216e-05)*_tmp58 - 0.00288*_tmp66 + (0.00288)*_tmp75
     _tmp113 = (0.0003)*(C5*C5) + (0.0003)*(S5*S5)
     _tmp114 = (0.0018)*_tmp47 + (0.0018)*_tmp48
     _tmp115 = (0.0018)*S4*_tmp14 - 0.0018*_tmp30
-    _tmp116 = -0.0004*_tmp30 + (0.0004)*_tmp31 + (0.0004)*qd[..., 4]
+    _tmp116 = -0.0004*_tmp30 + (0.0004)*_tmp31 + (0.0004)*q5_d
     _tmp117 = _tmp113*_tmp32
     _tmp118 = C5*_tmp108 + S5*_tmp112 + _tmp113*_tmp50 + _tmp114*_tmp94 + _tmp49*(-_tmp115 - _tmp116 + _tmp117)
-    _tmp119 = (0.0203)*S4*_tmp103 + (0.15005)*_tmp104 + (0.15005)*_tmp105 + _tmp11*_tmp14 + _tmp118 + _tmp15*((0.78792)*_tmp106 - _tmp16) - 0.150637068*_tmp20 - _tmp23*_tmp27 - 0.78792*_tmp25 + (0.150637068)*_tmp46 + (0.78792)*_tmp68 + (0.78792)*_tmp72 + (0.78792)*_tmp73 - 0.0203*_tmp77 - 0.0551544*qdd[..., 1] - 0.0551544*qdd[..., 2] + (0.0013)*qdd[..., 3]
+    _tmp119 = (0.0203)*S4*_tmp103 + (0.15005)*_tmp104 + (0.15005)*_tmp105 + _tmp11*_tmp14 + _tmp118 + _tmp15*((0.78792)*_tmp106 - _tmp16) - 0.150637068*_tmp20 - _tmp23*_tmp27 - 0.78792*_tmp25 + (0.150637068)*_tmp46 + (0.78792)*_tmp68 + (0.78792)*_tmp72 + (0.78792)*_tmp73 - 0.0203*_tmp77 - 0.0551544*q2_dd - 0.0551544*q3_dd + (0.0013)*q4_dd
     _tmp120 = (0.02)*_tmp21 - 0.02*_tmp22
-    _tmp121 = (0.0141)*C2*C3*qd[..., 0] - 0.0141*_tmp22 - 0.07*qd[..., 1] - 0.07*qd[..., 2]
+    _tmp121 = (0.0141)*C2*C3*q1_d - 0.0141*_tmp22 - 0.07*q2_d - 0.07*q3_d
     _tmp122 = _tmp35*_tmp94
     _tmp123 = C5*_tmp99
     _tmp124 = S5*_tmp101
     _tmp125 = (0.369656)*_tmp36
-    _tmp126 = (0.0013)*_tmp21 - 0.0013*_tmp22 + (0.0013)*qd[..., 3]
+    _tmp126 = (0.0013)*_tmp21 - 0.0013*_tmp22 + (0.0013)*q4_d
     _tmp127 = C5*_tmp112 - S5*_tmp108 + _tmp113*_tmp57 - _tmp125*_tmp35 - _tmp126*_tmp94 + (0.248614958)*_tmp29 + (0.001243584)*_tmp34 + _tmp36*(_tmp115 + _tmp116 - _tmp117) - 0.55533*_tmp39 + (0.248614958)*_tmp45 + (0.001243584)*_tmp51 - 0.038862*_tmp56 + (0.001243584)*_tmp58 - 0.55533*_tmp66 + (0.55533)*_tmp75
     _tmp128 = _tmp111*_tmp87
-    _tmp129 = _tmp110*(C4*_tmp28 - _tmp100 - _tmp82 - qdd[..., 4])
+    _tmp129 = _tmp110*(C4*_tmp28 - _tmp100 - _tmp82 - q5_dd)
     _tmp130 = (0.00288)*S5*_tmp97
     _tmp131 = (0.00288)*C5*_tmp98
-    _tmp132 = (0.2323265064)*S4*_tmp44 + (0.4318)*S5*_tmp99 - 0.4318*_tmp102 - _tmp114*_tmp36 - _tmp125*_tmp79 + _tmp126*_tmp49 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.2323265064*_tmp78 - 0.516468*_tmp81 - 0.516468*_tmp83 - 0.516468*_tmp84 + _tmp87*(_tmp109 + (9.216e-05)*qd[..., 5]) + (0.00049216)*qdd[..., 4]
-    _tmp133 = (0.2449744709)*C3*_tmp19 + C4*_tmp127 + (0.2901696)*S2*qd[..., 0]*qd[..., 1] + S3*((0.2449744709)*_tmp42 + (0.961978)*_tmp71) + S4*_tmp132 - 0.1450848*_tmp1 - 0.123041*_tmp122 - 0.15005*_tmp123 - 0.15005*_tmp124 + _tmp14*((0.336)*_tmp106 - _tmp27 + (0.336)*_tmp63) + _tmp15*(_tmp120 + (0.78792)*_tmp121 + (0.961978)*_tmp59) + _tmp23*(-_tmp11 - 0.336*_tmp121) + _tmp49*((0.123041)*_tmp79 + (0.174058)*_tmp80) - 0.336*_tmp60 - 0.961978*_tmp90 - 0.961978*_tmp93 - 0.174058*_tmp95 - 0.0035333774*qdd[..., 1] - 0.0035333774*qdd[..., 2]
+    _tmp132 = (0.2323265064)*S4*_tmp44 + (0.4318)*S5*_tmp99 - 0.4318*_tmp102 - _tmp114*_tmp36 - _tmp125*_tmp79 + _tmp126*_tmp49 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.2323265064*_tmp78 - 0.516468*_tmp81 - 0.516468*_tmp83 - 0.516468*_tmp84 + _tmp87*(_tmp109 + (9.216e-05)*q6_d) + (0.00049216)*q5_dd
+    _tmp133 = (0.2449744709)*C3*_tmp19 + C4*_tmp127 + (0.2901696)*S2*q1_d*q2_d + S3*((0.2449744709)*_tmp42 + (0.961978)*_tmp71) + S4*_tmp132 - 0.1450848*_tmp1 - 0.123041*_tmp122 - 0.15005*_tmp123 - 0.15005*_tmp124 + _tmp14*((0.336)*_tmp106 - _tmp27 + (0.336)*_tmp63) + _tmp15*(_tmp120 + (0.78792)*_tmp121 + (0.961978)*_tmp59) + _tmp23*(-_tmp11 - 0.336*_tmp121) + _tmp49*((0.123041)*_tmp79 + (0.174058)*_tmp80) - 0.336*_tmp60 - 0.961978*_tmp90 - 0.961978*_tmp93 - 0.174058*_tmp95 - 0.0035333774*q2_dd - 0.0035333774*q3_dd
     _tmp134 = (1.1832)*_tmp8
     _tmp135 = _tmp49*_tmp79
     _tmp136 = _tmp106*_tmp15
     _tmp137 = _tmp23*_tmp26
     _tmp138 = C4*_tmp132 - S4*_tmp127 + _tmp120*_tmp14 + (0.016646)*_tmp122 + (0.0203)*_tmp123 + (0.0203)*_tmp124 - 0.016646*_tmp135 - 0.336*_tmp136 + (0.336)*_tmp137 - _tmp16*_tmp23 + (0.0551544)*_tmp20 + (0.336)*_tmp25 - 0.0035333774*_tmp40 - 0.0035333774*_tmp43 - 0.0551544*_tmp46 - 0.336*_tmp68 - 0.336*_tmp72 - 0.336*_tmp73 + (0.023548)*_tmp90 - 0.023548*_tmp91 - 0.023548*_tmp92 + (0.023548)*_tmp93 + (0.023548)*_tmp95 - 0.023548*_tmp96
-    out = numpy.empty(batch + (6,))
-    out[..., 0] = C2*(C2*(qd[..., 0]*((3.9585)*_tmp10 + (1.1832)*_tmp5) + (2.399982302)*qdd[..., 0]) + C3*_tmp119 + (3.9585)*S2*beta12 + S3*_tmp133 + (0.4318)*S4*_tmp103 - 2.07264*_tmp106*_tmp14 - 0.0070992*_tmp17 - 0.0070992*_tmp18 + _tmp23*((2.07264)*_tmp121 + (2.07264)*_tmp59) - 0.1450848*_tmp40 - 4.214854014*_tmp41 - 0.1450848*_tmp43 - 2.07264*_tmp64 - 1.7092803*_tmp69 - 1.7092803*_tmp70 - 0.4318*_tmp77 + _tmp9*(-_tmp134 - _tmp6) - 0.023751*qdd[..., 1]) + S2*(C3*_tmp133 + (1.03118515)*S2*qdd[..., 0] - S3*_tmp119 - 3.9585*_tmp0 - 0.0070992*_tmp1 - 1.7092803*_tmp3 + _tmp5*(-_tmp6 - _tmp7) + qd[..., 0]*((1.04618515)*C2*qd[..., 1] + S2*((3.9585)*_tmp10 + (0.1044)*_tmp9 + (0.05217912)*qd[..., 1])) - 0.269178*qdd[..., 1]) + beta0*numpy.sign(qd[..., 0]) + beta6*qd[..., 0] + (1.134029968642)*qdd[..., 0]
-    out[..., 1] = (0.4318)*C3*(-4.8*_tmp121*_tmp15 + (0.82)*_tmp122 + _tmp123 + _tmp124 - 0.82*_tmp135 + (4.8)*_tmp14*_tmp26 - 0.961978*_tmp40 - 0.961978*_tmp43 + (5.96)*_tmp90 - 5.96*_tmp91 - 5.96*_tmp92 + (5.96)*_tmp93 + (1.16)*_tmp95 - 1.16*_tmp96 + (0.023548)*qdd[..., 1] + (0.023548)*qdd[..., 2]) - 0.1044*S2*beta12 + (0.4318)*S3*(_tmp104 + _tmp105 + (4.8)*_tmp136 - 4.8*_tmp137 - 0.78792*_tmp20 - 4.8*_tmp25 + (0.78792)*_tmp46 + (4.8)*_tmp68 + (4.8)*_tmp72 + (4.8)*_tmp73 - 0.336*qdd[..., 1] - 0.336*qdd[..., 2]) + (1.1832)*_tmp0 - 0.023751*_tmp1 + _tmp10*(-_tmp134 - _tmp7) + _tmp138 - 0.269178*_tmp17 - 0.269178*_tmp18 + (0.90490576)*_tmp3 + (0.023751)*_tmp41 + (0.04507992)*_tmp69 + (0.04507992)*_tmp70 + beta1*numpy.sign(qd[..., 1]) + qd[..., 1]*((1.1832)*_tmp5 + (0.1044)*_tmp9 + beta7) + (3.0548968694)*qdd[..., 1] + (0.1099980244)*qdd[..., 2]
-    out[..., 2] = _tmp138 + beta2*numpy.sign(qd[..., 2]) + beta8*qd[..., 2] + (0.1099980244)*qdd[..., 1] + (0.686871356338)*qdd[..., 2]
-    out[..., 3] = _tmp118 - 0.0013*_tmp20 + (0.0013)*_tmp46 + beta3*numpy.sign(qd[..., 3]) + beta9*qd[..., 3] + (0.19209062612368)*qdd[..., 3]
-    out[..., 4] = (9.216e-05)*_tmp100 + _tmp109*_tmp87 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.00049216*_tmp78 + (0.00049216)*_tmp82 + beta10*qd[..., 4] + beta4*numpy.sign(qd[..., 4]) + (0.171198451657)*qdd[..., 4]
-    out[..., 5] = _tmp107 + beta11*qd[..., 5] + beta5*numpy.sign(qd[..., 5]) + (0.194104505668)*qdd[..., 5]
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = C2*(C2*(q1_d*((3.9585)*_tmp10 + (1.1832)*_tmp5) + (2.399982302)*q1_dd) + C3*_tmp119 + (3.9585)*S2*beta12 + S3*_tmp133 + (0.4318)*S4*_tmp103 - 2.07264*_tmp106*_tmp14 - 0.0070992*_tmp17 - 0.0070992*_tmp18 + _tmp23*((2.07264)*_tmp121 + (2.07264)*_tmp59) - 0.1450848*_tmp40 - 4.214854014*_tmp41 - 0.1450848*_tmp43 - 2.07264*_tmp64 - 1.7092803*_tmp69 - 1.7092803*_tmp70 - 0.4318*_tmp77 + _tmp9*(-_tmp134 - _tmp6) - 0.023751*q2_dd) + S2*(C3*_tmp133 + (1.03118515)*S2*q1_dd - S3*_tmp119 - 3.9585*_tmp0 - 0.0070992*_tmp1 - 1.7092803*_tmp3 + _tmp5*(-_tmp6 - _tmp7) + q1_d*((1.04618515)*C2*q2_d + S2*((3.9585)*_tmp10 + (0.1044)*_tmp9 + (0.05217912)*q2_d)) - 0.269178*q2_dd) + beta0*numpy.sign(q1_d) + beta6*q1_d + (1.134029968642)*q1_dd
+    out[..., 1] = (0.4318)*C3*(-4.8*_tmp121*_tmp15 + (0.82)*_tmp122 + _tmp123 + _tmp124 - 0.82*_tmp135 + (4.8)*_tmp14*_tmp26 - 0.961978*_tmp40 - 0.961978*_tmp43 + (5.96)*_tmp90 - 5.96*_tmp91 - 5.96*_tmp92 + (5.96)*_tmp93 + (1.16)*_tmp95 - 1.16*_tmp96 + (0.023548)*q2_dd + (0.023548)*q3_dd) - 0.1044*S2*beta12 + (0.4318)*S3*(_tmp104 + _tmp105 + (4.8)*_tmp136 - 4.8*_tmp137 - 0.78792*_tmp20 - 4.8*_tmp25 + (0.78792)*_tmp46 + (4.8)*_tmp68 + (4.8)*_tmp72 + (4.8)*_tmp73 - 0.336*q2_dd - 0.336*q3_dd) + (1.1832)*_tmp0 - 0.023751*_tmp1 + _tmp10*(-_tmp134 - _tmp7) + _tmp138 - 0.269178*_tmp17 - 0.269178*_tmp18 + (0.90490576)*_tmp3 + (0.023751)*_tmp41 + (0.04507992)*_tmp69 + (0.04507992)*_tmp70 + beta1*numpy.sign(q2_d) + q2_d*((1.1832)*_tmp5 + (0.1044)*_tmp9 + beta7) + (3.0548968694)*q2_dd + (0.1099980244)*q3_dd
+    out[..., 2] = _tmp138 + beta2*numpy.sign(q3_d) + beta8*q3_d + (0.1099980244)*q2_dd + (0.686871356338)*q3_dd
+    out[..., 3] = _tmp118 - 0.0013*_tmp20 + (0.0013)*_tmp46 + beta3*numpy.sign(q4_d) + beta9*q4_d + (0.19209062612368)*q4_dd
+    out[..., 4] = (9.216e-05)*_tmp100 + _tmp109*_tmp87 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.00049216*_tmp78 + (0.00049216)*_tmp82 + beta10*q5_d + beta4*numpy.sign(q5_d) + (0.171198451657)*q5_dd
+    out[..., 5] = _tmp107 + beta11*q6_d + beta5*numpy.sign(q6_d) + (0.194104505668)*q6_dd
     return out
+
+
+def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
+    beta0 = P[0]
+    beta1 = P[1]
+    beta2 = P[2]
+    beta3 = P[3]
+    beta4 = P[4]
+    beta5 = P[5]
+    beta6 = P[6]
+    beta7 = P[7]
+    beta8 = P[8]
+    beta9 = P[9]
+    beta10 = P[10]
+    beta11 = P[11]
+    beta12 = P[12]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C3 = math.cos(q3)
+    S3 = math.sin(q3)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = C2*beta12
+    _tmp1 = C2*q1_dd
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = C2*S2*_tmp2
+    _tmp4 = C2*q1_d
+    _tmp5 = (0.2275)*_tmp4 - 0.006*q2_d
+    _tmp6 = (3.9585)*q2_d
+    _tmp7 = (0.1044)*_tmp4
+    _tmp8 = S2*q1_d
+    _tmp9 = -0.2275*_tmp8 - 0.3638*q2_d
+    _tmp10 = (0.3638)*_tmp4 + (0.006)*_tmp8
+    _tmp11 = -0.086*q2_d - 0.086*q3_d
+    _tmp12 = S3*_tmp4
+    _tmp13 = C3*_tmp8
+    _tmp14 = _tmp12 + _tmp13
+    _tmp15 = -q2_d - q3_d
+    _tmp16 = (0.066)*_tmp12 + (0.066)*_tmp13
+    _tmp17 = S2*q1_dd
+    _tmp18 = _tmp4*q2_d
+    _tmp19 = _tmp17 + _tmp18 + _tmp4*q3_d
+    _tmp20 = S3*_tmp19
+    _tmp21 = C3*_tmp4
+    _tmp22 = S3*_tmp8
+    _tmp23 = _tmp21 - _tmp22
+    _tmp24 = (0.0203)*_tmp21 - 0.0203*_tmp22
+    _tmp25 = _tmp23*_tmp24
+    _tmp26 = -0.07*_tmp12 - 0.07*_tmp13 - _tmp24
+    _tmp27 = (0.78792)*_tmp26
+    _tmp28 = -_tmp14*q4_d - q2_dd - q3_dd
+    _tmp29 = S4*_tmp28
+    _tmp30 = C4*_tmp15
+    _tmp31 = S4*_tmp14
+    _tmp32 = -_tmp30 + _tmp31 + q5_d
+    _tmp33 = -_tmp32
+    _tmp34 = _tmp33*q6_d
+    _tmp35 = (0.019)*_tmp30 - 0.019*_tmp31
+    _tmp36 = _tmp23 + q4_d
+    _tmp37 = (0.82)*_tmp36
+    _tmp38 = (0.4318)*_tmp30 - 0.4318*_tmp31
+    _tmp39 = _tmp36*_tmp38
+    _tmp40 = C3*_tmp19
+    _tmp41 = _tmp8*q2_d
+    _tmp42 = C2*q1_dd - _tmp41 - _tmp8*q3_d
+    _tmp43 = S3*_tmp42
+    _tmp44 = _tmp15*q4_d + _tmp40 + _tmp43
+    _tmp45 = C4*_tmp44
+    _tmp46 = C3*_tmp42
+    _tmp47 = S4*_tmp15
+    _tmp48 = C4*_tmp14
+    _tmp49 = _tmp47 + _tmp48
+    _tmp50 = -_tmp20 + _tmp46 - _tmp49*q5_d + q4_dd
+    _tmp51 = S5*_tmp50
+    _tmp52 = C5*_tmp36
+    _tmp53 = S5*_tmp49
+    _tmp54 = _tmp52 - _tmp53 + q6_d
+    _tmp55 = (0.032)*C4*_tmp15 - 0.032*_tmp31 - 0.032*q5_d
+    _tmp56 = _tmp54*_tmp55
+    _tmp57 = _tmp29 + _tmp36*q5_d + _tmp45
+    _tmp58 = C5*_tmp57
+    _tmp59 = (0.15005)*_tmp21 - 0.15005*_tmp22
+    _tmp60 = _tmp23*_tmp59
+    _tmp61 = (0.0203)*q2_d
+    _tmp62 = (0.0203)*q3_d
+    _tmp63 = -0.15005*_tmp12 - 0.15005*_tmp13 + _tmp61 + _tmp62
+    _tmp64 = _tmp14*_tmp63
+    _tmp65 = (0.4318)*_tmp1 - 0.0203*_tmp20 - 0.8636*_tmp41 + (0.0203)*_tmp46 + _tmp60 - _tmp64
+    _tmp66 = C4*_tmp65
+    _tmp67 = _tmp0 + (0.4318)*_tmp3 + (0.4318)*q2_dd
+    _tmp68 = S3*_tmp67
+    _tmp69 = (q2_d*q2_d)
+    _tmp70 = (C2*C2)*_tmp2
+    _tmp71 = S2*beta12 - 0.4318*_tmp69 - 0.4318*_tmp70
+    _tmp72 = C3*_tmp71
+    _tmp73 = _tmp15*_tmp63
+    _tmp74 = -0.15005*_tmp20 - _tmp25 + (0.15005)*_tmp46 + _tmp68 + _tmp72 + _tmp73
+    _tmp75 = S4*_tmp74
+    _tmp76 = (0.55533)*_tmp29 + (0.00288)*_tmp34 - _tmp35*_tmp37 - 1.25*_tmp39 + (0.55533)*_tmp45 + (0.00288)*_tmp51 - 0.09*_tmp56 + (0.00288)*_tmp58 - 1.25*_tmp66 + (1.25)*_tmp75
+    _tmp77 = C4*_tmp76
+    _tmp78 = C4*_tmp28
+    _tmp79 = (0.019)*_tmp47 + (0.019)*_tmp48
+    _tmp80 = (0.4318)*_tmp47 + (0.4318)*_tmp48
+    _tmp81 = _tmp36*_tmp80
+    _tmp82 = S4*_tmp44
+    _tmp83 = S4*_tmp65
+    _tmp84 = C4*_tmp74
+    _tmp85 = S5*_tmp36
+    _tmp86 = C5*_tmp49
+    _tmp87 = _tmp85 + _tmp86
+    _tmp88 = -0.032*_tmp85 - 0.032*_tmp86
+    _tmp89 = (0.09)*_tmp88
+    _tmp90 = C3*_tmp67
+    _tmp91 = S3*_tmp71
+    _tmp92 = _tmp15*_tmp59
+    _tmp93 = _tmp14*_tmp24
+    _tmp94 = -_tmp30 + _tmp31
+    _tmp95 = _tmp38*_tmp94
+    _tmp96 = _tmp49*_tmp80
+    _tmp97 = -0.15005*_tmp40 - 0.15005*_tmp43 + _tmp90 - _tmp91 - _tmp92 + _tmp93 + _tmp95 - _tmp96 + (0.0203)*q2_dd + (0.0203)*q3_dd
+    _tmp98 = (0.4318)*_tmp78 + _tmp81 - 0.4318*_tmp82 + _tmp83 + _tmp84
+    _tmp99 = (0.09)*C5*_tmp97 - 0.09*S5*_tmp98 - 0.09*_tmp33*_tmp55 + _tmp87*_tmp89
+    _tmp100 = _tmp87*q6_d
+    _tmp101 = (0.00288)*C4*_tmp28 + (0.09)*C5*_tmp98 + (0.09)*S5*_tmp97 - 0.00288*_tmp100 - _tmp54*_tmp89 - 0.00288*_tmp82 - 0.00288*q5_dd
+    _tmp102 = C5*_tmp101
+    _tmp103 = -S5*_tmp99 + _tmp102 + _tmp37*_tmp79 + (0.516468)*_tmp78 + (1.16)*_tmp81 - 0.516468*_tmp82 + (1.16)*_tmp83 + (1.16)*_tmp84
+    _tmp104 = C4*_tmp103
+    _tmp105 = S4*_tmp76
+    _tmp106 = -0.0141*_tmp12 - 0.0141*_tmp13 - _tmp61 - _tmp62
+    _tmp107 = (4e-05)*C5*_tmp50 - 4e-05*S5*_tmp57
+    _tmp108 = _tmp107 + (4e-05)*q6_dd
+    _tmp109 = (4e-05)*_tmp52 - 4e-05*_tmp53 + (4e-05)*q6_d
+    _tmp110 = (0.00015)*(C6*C6) + (0.00015)*(S6*S6)
+    _tmp111 = _tmp110*_tmp54
+    _tmp112 = _tmp110*(_tmp34 + _tmp51 + _tmp58) + (0.001243584)*_tmp29 + _tmp33*(_tmp109 - _tmp111) + (9.216e-05)*_tmp34 - 0.00288*_tmp39 + (0.001243584)*_tmp45 + (9.216e-05)*_tmp51 - 0.00288*_tmp56 + (9.216e-05)*_tmp58 - 0.00288*_tmp66 + (0.00288)*_tmp75
+    _tmp113 = (0.0003)*(C5*C5) + (0.0003)*(S5*S5)
+    _tmp114 = (0.0018)*_tmp47 + (0.0018)*_tmp48
+    _tmp115 = (0.0018)*S4*_tmp14 - 0.0018*_tmp30
+    _tmp116 = -0.0004*_tmp30 + (0.0004)*_tmp31 + (0.0004)*q5_d
+    _tmp117 = _tmp113*_tmp32
+    _tmp118 = C5*_tmp108 + S5*_tmp112 + _tmp113*_tmp50 + _tmp114*_tmp94 + _tmp49*(-_tmp115 - _tmp116 + _tmp117)
+    _tmp119 = (0.0203)*S4*_tmp103 + (0.15005)*_tmp104 + (0.15005)*_tmp105 + _tmp11*_tmp14 + _tmp118 + _tmp15*((0.78792)*_tmp106 - _tmp16) - 0.150637068*_tmp20 - _tmp23*_tmp27 - 0.78792*_tmp25 + (0.150637068)*_tmp46 + (0.78792)*_tmp68 + (0.78792)*_tmp72 + (0.78792)*_tmp73 - 0.0203*_tmp77 - 0.0551544*q2_dd - 0.0551544*q3_dd + (0.0013)*q4_dd
+    _tmp120 = (0.02)*_tmp21 - 0.02*_tmp22
+    _tmp121 = (0.0141)*C2*C3*q1_d - 0.0141*_tmp22 - 0.07*q2_d - 0.07*q3_d
+    _tmp122 = _tmp35*_tmp94
+    _tmp123 = C5*_tmp99
+    _tmp124 = S5*_tmp101
+    _tmp125 = (0.369656)*_tmp36
+    _tmp126 = (0.0013)*_tmp21 - 0.0013*_tmp22 + (0.0013)*q4_d
+    _tmp127 = C5*_tmp112 - S5*_tmp108 + _tmp113*_tmp57 - _tmp125*_tmp35 - _tmp126*_tmp94 + (0.248614958)*_tmp29 + (0.001243584)*_tmp34 + _tmp36*(_tmp115 + _tmp116 - _tmp117) - 0.55533*_tmp39 + (0.248614958)*_tmp45 + (0.001243584)*_tmp51 - 0.038862*_tmp56 + (0.001243584)*_tmp58 - 0.55533*_tmp66 + (0.55533)*_tmp75
+    _tmp128 = _tmp111*_tmp87
+    _tmp129 = _tmp110*(C4*_tmp28 - _tmp100 - _tmp82 - q5_dd)
+    _tmp130 = (0.00288)*S5*_tmp97
+    _tmp131 = (0.00288)*C5*_tmp98
+    _tmp132 = (0.2323265064)*S4*_tmp44 + (0.4318)*S5*_tmp99 - 0.4318*_tmp102 - _tmp114*_tmp36 - _tmp125*_tmp79 + _tmp126*_tmp49 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.2323265064*_tmp78 - 0.516468*_tmp81 - 0.516468*_tmp83 - 0.516468*_tmp84 + _tmp87*(_tmp109 + (9.216e-05)*q6_d) + (0.00049216)*q5_dd
+    _tmp133 = (0.2449744709)*C3*_tmp19 + C4*_tmp127 + (0.2901696)*S2*q1_d*q2_d + S3*((0.2449744709)*_tmp42 + (0.961978)*_tmp71) + S4*_tmp132 - 0.1450848*_tmp1 - 0.123041*_tmp122 - 0.15005*_tmp123 - 0.15005*_tmp124 + _tmp14*((0.336)*_tmp106 - _tmp27 + (0.336)*_tmp63) + _tmp15*(_tmp120 + (0.78792)*_tmp121 + (0.961978)*_tmp59) + _tmp23*(-_tmp11 - 0.336*_tmp121) + _tmp49*((0.123041)*_tmp79 + (0.174058)*_tmp80) - 0.336*_tmp60 - 0.961978*_tmp90 - 0.961978*_tmp93 - 0.174058*_tmp95 - 0.0035333774*q2_dd - 0.0035333774*q3_dd
+    _tmp134 = (1.1832)*_tmp8
+    _tmp135 = _tmp49*_tmp79
+    _tmp136 = _tmp106*_tmp15
+    _tmp137 = _tmp23*_tmp26
+    _tmp138 = C4*_tmp132 - S4*_tmp127 + _tmp120*_tmp14 + (0.016646)*_tmp122 + (0.0203)*_tmp123 + (0.0203)*_tmp124 - 0.016646*_tmp135 - 0.336*_tmp136 + (0.336)*_tmp137 - _tmp16*_tmp23 + (0.0551544)*_tmp20 + (0.336)*_tmp25 - 0.0035333774*_tmp40 - 0.0035333774*_tmp43 - 0.0551544*_tmp46 - 0.336*_tmp68 - 0.336*_tmp72 - 0.336*_tmp73 + (0.023548)*_tmp90 - 0.023548*_tmp91 - 0.023548*_tmp92 + (0.023548)*_tmp93 + (0.023548)*_tmp95 - 0.023548*_tmp96
+    return (
+        C2*(C2*(q1_d*((3.9585)*_tmp10 + (1.1832)*_tmp5) + (2.399982302)*q1_dd) + C3*_tmp119 + (3.9585)*S2*beta12 + S3*_tmp133 + (0.4318)*S4*_tmp103 - 2.07264*_tmp106*_tmp14 - 0.0070992*_tmp17 - 0.0070992*_tmp18 + _tmp23*((2.07264)*_tmp121 + (2.07264)*_tmp59) - 0.1450848*_tmp40 - 4.214854014*_tmp41 - 0.1450848*_tmp43 - 2.07264*_tmp64 - 1.7092803*_tmp69 - 1.7092803*_tmp70 - 0.4318*_tmp77 + _tmp9*(-_tmp134 - _tmp6) - 0.023751*q2_dd) + S2*(C3*_tmp133 + (1.03118515)*S2*q1_dd - S3*_tmp119 - 3.9585*_tmp0 - 0.0070992*_tmp1 - 1.7092803*_tmp3 + _tmp5*(-_tmp6 - _tmp7) + q1_d*((1.04618515)*C2*q2_d + S2*((3.9585)*_tmp10 + (0.1044)*_tmp9 + (0.05217912)*q2_d)) - 0.269178*q2_dd) + beta0*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta6*q1_d + (1.134029968642)*q1_dd,
+        (0.4318)*C3*(-4.8*_tmp121*_tmp15 + (0.82)*_tmp122 + _tmp123 + _tmp124 - 0.82*_tmp135 + (4.8)*_tmp14*_tmp26 - 0.961978*_tmp40 - 0.961978*_tmp43 + (5.96)*_tmp90 - 5.96*_tmp91 - 5.96*_tmp92 + (5.96)*_tmp93 + (1.16)*_tmp95 - 1.16*_tmp96 + (0.023548)*q2_dd + (0.023548)*q3_dd) - 0.1044*S2*beta12 + (0.4318)*S3*(_tmp104 + _tmp105 + (4.8)*_tmp136 - 4.8*_tmp137 - 0.78792*_tmp20 - 4.8*_tmp25 + (0.78792)*_tmp46 + (4.8)*_tmp68 + (4.8)*_tmp72 + (4.8)*_tmp73 - 0.336*q2_dd - 0.336*q3_dd) + (1.1832)*_tmp0 - 0.023751*_tmp1 + _tmp10*(-_tmp134 - _tmp7) + _tmp138 - 0.269178*_tmp17 - 0.269178*_tmp18 + (0.90490576)*_tmp3 + (0.023751)*_tmp41 + (0.04507992)*_tmp69 + (0.04507992)*_tmp70 + beta1*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + q2_d*((1.1832)*_tmp5 + (0.1044)*_tmp9 + beta7) + (3.0548968694)*q2_dd + (0.1099980244)*q3_dd,
+        _tmp138 + beta2*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta8*q3_d + (0.1099980244)*q2_dd + (0.686871356338)*q3_dd,
+        _tmp118 - 0.0013*_tmp20 + (0.0013)*_tmp46 + beta3*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta9*q4_d + (0.19209062612368)*q4_dd,
+        (9.216e-05)*_tmp100 + _tmp109*_tmp87 - _tmp128 - _tmp129 - _tmp130 - _tmp131 + (0.00288)*_tmp54*_tmp88 - 0.00049216*_tmp78 + (0.00049216)*_tmp82 + beta10*q5_d + beta4*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + (0.171198451657)*q5_dd,
+        _tmp107 + beta11*q6_d + beta5*(1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0) + (0.194104505668)*q6_dd,
+    )
 
 
 def forward_dynamics(q, qd, tau, p):
@@ -1135,7 +2218,11 @@ def forward_dynamics(q, qd, tau, p):
 
     Raises ValueError when the mass matrix is singular or not positive definite.
     """
-    (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+    sample = _sample(q, qd, tau)
+    if sample is not None:  # one sample: M and h from the Python-float kernels
+        (q, qd, tau), batch = sample, ()
+    else:
+        (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     m = numpy.broadcast_to(mass_matrix(q, p), batch + (NQ, NQ))
     rhs = numpy.broadcast_to(tau - nonlinear_effects(q, qd, p), batch + (NQ,))
     try:

@@ -7,6 +7,10 @@ Joint vector: q1 (revolute, theta1 = q1), q2 (revolute, theta2 = q2), q3 (prisma
 Every function broadcasts over leading batch axes: q of shape (..., 4) gives results of shape
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
 a wrong shape or a non-finite value raises ValueError.
+
+One sample (each array argument a list, tuple or array of shape (4,), as in a control loop) is
+evaluated in plain Python floats, where numpy's per-call overhead would dominate; batches are
+evaluated by numpy in chunks. Both give the same results, up to rounding.
 """
 import math
 from collections.abc import Mapping
@@ -74,26 +78,47 @@ PARAM_NAMES = (
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 4
 NB = 23  # length of the grouped parameter vector beta
-CHUNK = 16384  # samples per chunk in batch evaluation (see _evaluate)
+CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
 PIVOT_TOLERANCE = 1e-12
+# One sample (shape (NQ,)) takes the Python path when it is a float64 array, or a list or tuple
+# of these numbers; anything else takes numpy's.
+_NDARRAY, _FLOAT64, _SAMPLE_SHAPE, _BETA_SHAPE = numpy.ndarray, numpy.dtype(float), (NQ,), (NB,)
+_NUMBERS = frozenset((float, int, numpy.float64, numpy.float32, numpy.int64, numpy.int32))
+_FLOATS = frozenset((float,))
 
 
 def _parameters(p):
     """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value.
     The common case (all names, all finite numbers) takes one pass; any problem takes the slow path
-    that says exactly what is wrong."""
+    that says exactly what is wrong. The last mapping that passed is remembered, as floats: a
+    control loop passes the same one every cycle, and comparing it costs a fifth of checking it."""
+    global _RECENT_PARAMETERS
+    recent, values = _RECENT_PARAMETERS
+    try:
+        # dict equality: the same names, and values equal to the remembered floats (a float is
+        # compared with itself by identity first)
+        if type(p) is dict and p == recent:
+            return values
+    except Exception:  # a value that cannot be compared (an array): checked below
+        pass
     if not isinstance(p, Mapping):
         raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
     try:
         values = tuple(map(float, map(p.__getitem__, PARAM_NAMES)))
     except (KeyError, TypeError, ValueError):
         values = None
-    if values is None or len(p) != len(PARAM_NAMES) or not all(map(math.isfinite, values)):
+    # a sum is finite only if every entry is (a sum that overflows is looked at entry by entry)
+    if (values is None or len(p) != len(PARAM_NAMES)
+            or not math.isfinite(sum(values)) and not all(map(math.isfinite, values))):
         _explain_parameters(p)
+    _RECENT_PARAMETERS = (dict(zip(PARAM_NAMES, values)), values)
     return values
+
+
+_RECENT_PARAMETERS = (None, None)  # (mapping of floats, their tuple), replaced as one object
 
 
 def _explain_parameters(p):
@@ -115,12 +140,65 @@ def _explain_parameters(p):
 
 def _grouped(beta):
     """The grouped parameter vector from base_parameters(p), checked."""
+    if type(beta) is _NDARRAY and beta.shape == _BETA_SHAPE and beta.dtype is _FLOAT64:
+        values = beta.tolist()  # what base_parameters returns: checked without numpy's per-call cost
+        if math.isfinite(sum(values)):
+            return values
     b = numpy.asarray(beta, dtype=float)
     if b.shape != (NB,):
         raise ValueError(f"beta must have shape ({NB},) as returned by base_parameters(p), got {b.shape}")
     if not numpy.isfinite(b).all():
         raise ValueError("beta contains non-finite values")
     return tuple(b.tolist())
+
+
+def _beta(P):
+    """beta = base_parameters(p) from P = _parameters(p); remembered for the last P, which is the
+    same tuple while the mapping stays the same."""
+    global _RECENT_BETA
+    recent, beta = _RECENT_BETA
+    if P is not recent:
+        beta = _base_parameters_scalar(P)
+        _RECENT_BETA = (P, beta)
+    return beta
+
+
+_RECENT_BETA = (None, None)  # (P, beta), replaced as one object
+
+
+def _sample(*values):
+    """The arguments as sequences of NQ floats when each one is a single finite sample (a list,
+    tuple or array of shape (NQ,) of numbers), else None: the caller then takes the numpy path,
+    whose checks name any problem."""
+    sample, total = [], 0.0
+    for v in values:
+        if type(v) is _NDARRAY and v.dtype is _FLOAT64 and v.ndim == 1 and len(v) == NQ:
+            v = v.tolist()
+        else:
+            v = _entries(v)
+            if v is None:
+                return None
+        total += sum(v)
+        sample.append(v)
+    # a sum is finite only if every entry is (one that overflows takes the numpy path, which is exact)
+    return sample if math.isfinite(total) else None
+
+
+def _entries(v):
+    # a sample other than a float64 array of shape (NQ,), as NQ floats, or None
+    if type(v) is _NDARRAY:
+        v = v.tolist() if v.shape == _SAMPLE_SHAPE else None
+    if type(v) not in (list, tuple) or len(v) != NQ:
+        return None
+    kinds = set(map(type, v))
+    if kinds <= _FLOATS:
+        return v
+    if not kinds <= _NUMBERS:
+        return None
+    try:
+        return [*map(float, v)]
+    except OverflowError:  # an integer beyond float range: numpy's path raises it
+        return None
 
 
 def _arrays(n, **arrays):
@@ -142,16 +220,23 @@ def _arrays(n, **arrays):
 
 
 def _evaluate(kernel, arrays, batch, P, shape):
-    """kernel(*arrays, P) over the batch, in chunks of CHUNK samples when the batch is larger:
-    temporaries of a million samples do not fit in cache, chunks of this size do."""
+    """kernel(*columns, P) over the batch, in chunks of CHUNK samples (temporaries of a million
+    samples do not fit in cache, chunks of this size do). The kernel gets each argument as one
+    contiguous array per entry (shape (n, chunk)), which numpy reads faster than strided columns."""
     size = math.prod(batch)
-    if size <= CHUNK:
-        return kernel(*arrays, P)
-    flat = [numpy.broadcast_to(a, batch + a.shape[-1:]).reshape(size, a.shape[-1]) for a in arrays]
+    flat = [_flat(a, batch, size) for a in arrays]
     out = numpy.empty((size,) + shape)
     for start in range(0, size, CHUNK):
-        out[start:start + CHUNK] = kernel(*(a[start:start + CHUNK] for a in flat), P)
+        columns = [numpy.ascontiguousarray(a[start:start + CHUNK].T) for a in flat]
+        out[start:start + CHUNK] = kernel(*columns, P)
     return out.reshape(batch + shape)
+
+
+def _flat(a, batch, size):
+    # a as (size, n), broadcast to the batch only where it needs it (broadcast_to costs microseconds)
+    if a.shape[:-1] != batch:
+        a = numpy.broadcast_to(a, batch + a.shape[-1:])
+    return a.reshape(size, a.shape[-1])
 
 
 def _wrap_angle(angle):
@@ -276,28 +361,35 @@ def forward_kinematics(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns T: (..., 4, 4) 4x4 homogeneous transform, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_forward_kinematics_scalar(*sample, _parameters(p)), dtype=float).reshape(4, 4)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_forward_kinematics, arrays, batch, _parameters(p), (4, 4))
 
 
 def _forward_kinematics(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
     l1 = P[0]
     l2 = P[1]
     d2 = P[2]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
     _tmp0 = C2*S1
     _tmp1 = C4*S2
     _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0)
     _tmp3 = C1*C2
     _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(-S1*S2 + _tmp3)
     _tmp5 = S2*l2
-    out = numpy.empty(batch + (4, 4))
+    out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = _tmp2
     out[..., 0, 1] = -_tmp4
     out[..., 0, 2] = 0
@@ -309,12 +401,53 @@ def _forward_kinematics(q, P):
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = 1
-    out[..., 2, 3] = -d2 - q[..., 2]
+    out[..., 2, 3] = -d2 - q3
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
     out[..., 3, 2] = 0
     out[..., 3, 3] = 1
     return out
+
+
+def _forward_kinematics_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    l1 = P[0]
+    l2 = P[1]
+    d2 = P[2]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = C2*S1
+    _tmp1 = C4*S2
+    _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0)
+    _tmp3 = C1*C2
+    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(-S1*S2 + _tmp3)
+    _tmp5 = S2*l2
+    return (
+        _tmp2,
+        -_tmp4,
+        0.0,
+        C1*l1 - S1*_tmp5 + _tmp3*l2,
+        _tmp4,
+        _tmp2,
+        0.0,
+        C1*_tmp5 + S1*l1 + _tmp0*l2,
+        0.0,
+        0.0,
+        1.0,
+        -d2 - q3,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    )
 
 
 def jacobian(q, p):
@@ -323,23 +456,28 @@ def jacobian(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns J: (..., 6, 4) 6x4: rows vx, vy, vz, wx, wy, wz; row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_jacobian_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 4)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_jacobian, arrays, batch, _parameters(p), (6, 4))
 
 
 def _jacobian(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
     l1 = P[0]
     l2 = P[1]
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
     _tmp0 = C1*l2
     _tmp1 = S1*l2
     _tmp2 = C2*_tmp1 + S2*_tmp0
     _tmp3 = C2*_tmp0 - S2*_tmp1
-    out = numpy.empty(batch + (6, 4))
+    out = numpy.empty(q.shape[1:] + (6, 4))
     out[..., 0, 0] = -S1*l1 - _tmp2
     out[..., 0, 1] = -_tmp2
     out[..., 0, 2] = 0
@@ -367,6 +505,48 @@ def _jacobian(q, P):
     return out
 
 
+def _jacobian_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = C1*l2
+    _tmp1 = S1*l2
+    _tmp2 = C2*_tmp1 + S2*_tmp0
+    _tmp3 = C2*_tmp0 - S2*_tmp1
+    return (
+        -S1*l1 - _tmp2,
+        -_tmp2,
+        0.0,
+        0.0,
+        C1*l1 + _tmp3,
+        _tmp3,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        1.0,
+        0.0,
+        1.0,
+    )
+
+
 def inverse_dynamics(q, qd, qdd, p):
     """Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
 
@@ -375,76 +555,12 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 4) generalized forces (N m, N)
     """
+    # beta once per parameter set, then the grouped kernels: 95 operations per sample instead of 136
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
-    return _evaluate(_inverse_dynamics, arrays, batch, _parameters(p), (4,))
-
-
-def _inverse_dynamics(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
-    l1 = P[0]
-    l2 = P[1]
-    g = P[3]
-    m1 = P[4]
-    cx1 = P[5]
-    cy1 = P[6]
-    Izz1 = P[13]
-    fv1 = P[14]
-    fc1 = P[15]
-    Ia1 = P[16]
-    m2 = P[17]
-    cx2 = P[18]
-    cy2 = P[19]
-    Izz2 = P[26]
-    fv2 = P[27]
-    fc2 = P[28]
-    Ia2 = P[29]
-    m3 = P[30]
-    cx3 = P[31]
-    cy3 = P[32]
-    Izz3 = P[39]
-    fv3 = P[40]
-    fc3 = P[41]
-    Ia3 = P[42]
-    m4 = P[43]
-    cx4 = P[44]
-    cy4 = P[45]
-    Izz4 = P[52]
-    fv4 = P[53]
-    fc4 = P[54]
-    Ia4 = P[55]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    _tmp0 = qdd[..., 0] + qdd[..., 1]
-    _tmp1 = qd[..., 0] + qd[..., 1]
-    _tmp2 = (_tmp1*_tmp1)
-    _tmp3 = l1*qdd[..., 0]
-    _tmp4 = (qd[..., 0]*qd[..., 0])
-    _tmp5 = _tmp4*l1
-    _tmp6 = C2*_tmp3 + S2*_tmp5 + _tmp0*l2
-    _tmp7 = m2*(_tmp0*cx2 - _tmp2*cy2 + _tmp6)
-    _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6)
-    _tmp9 = _tmp0 + qdd[..., 3]
-    _tmp10 = C4*cx4 - S4*cy4
-    _tmp11 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
-    _tmp12 = C4*cy4 + S4*cx4
-    _tmp13 = m4*(_tmp10*_tmp9 - _tmp11*_tmp12 + _tmp6)
-    _tmp14 = _tmp13 + _tmp8
-    _tmp15 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2
-    _tmp16 = m2*(_tmp0*cy2 + _tmp15 + _tmp2*cx2)
-    _tmp17 = m3*(_tmp0*cy3 + _tmp15 + _tmp2*cx3)
-    _tmp18 = m4*(_tmp10*_tmp11 + _tmp12*_tmp9 + _tmp15)
-    _tmp19 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[..., 0])
-    _tmp20 = Izz4*_tmp9 + _tmp10*_tmp13 + _tmp12*_tmp18
-    _tmp21 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp20 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp14 + _tmp7)
-    _tmp22 = g - qdd[..., 2]
-    out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp19*cx1 + _tmp21 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[..., 0]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp14 + _tmp7) - S2*(_tmp16 + _tmp17 + _tmp18) + _tmp19) + qdd[..., 0]*(Ia1 + Izz1)
-    out[..., 1] = Ia2*qdd[..., 1] + _tmp21 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
-    out[..., 2] = Ia3*qdd[..., 2] + _tmp22*(-m3 - m4) + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
-    out[..., 3] = Ia4*qdd[..., 3] + _tmp20 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
-    return out
+    return _evaluate(_inverse_dynamics_grouped, arrays, batch, _beta(_parameters(p)), (4,))
 
 
 def mass_matrix(q, p):
@@ -453,12 +569,17 @@ def mass_matrix(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns M: (..., 4, 4) 4x4 symmetric, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_mass_matrix_scalar(*sample, _parameters(p)), dtype=float).reshape(4, 4)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_mass_matrix, arrays, batch, _parameters(p), (4, 4))
 
 
 def _mass_matrix(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
     l1 = P[0]
     l2 = P[1]
     m1 = P[4]
@@ -481,10 +602,10 @@ def _mass_matrix(q, P):
     cy4 = P[45]
     Izz4 = P[52]
     Ia4 = P[55]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
     _tmp0 = C2*l1
     _tmp1 = cx2 + l2
     _tmp2 = m2*(_tmp0 + _tmp1)
@@ -508,7 +629,7 @@ def _mass_matrix(q, P):
     _tmp20 = _tmp1*m2
     _tmp21 = Izz4 + (_tmp12*_tmp12)*m4
     _tmp22 = _tmp19*_tmp5 + _tmp21
-    out = numpy.empty(batch + (4, 4))
+    out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = Ia1 + Izz1 + _tmp14*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp2 + _tmp8) + S2*(_tmp10 + _tmp11 - _tmp13) + _tmp14)
     out[..., 0, 1] = _tmp17
     out[..., 0, 2] = 0
@@ -528,6 +649,79 @@ def _mass_matrix(q, P):
     return out
 
 
+def _mass_matrix_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q4 = q[3]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    Ia4 = P[55]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = C2*l1
+    _tmp1 = cx2 + l2
+    _tmp2 = m2*(_tmp0 + _tmp1)
+    _tmp3 = cx3 + l2
+    _tmp4 = m3*(_tmp0 + _tmp3)
+    _tmp5 = C4*cx4 - S4*cy4
+    _tmp6 = _tmp5 + l2
+    _tmp7 = m4*(_tmp0 + _tmp6)
+    _tmp8 = _tmp4 + _tmp7
+    _tmp9 = S2*l1
+    _tmp10 = m2*(_tmp9 - cy2)
+    _tmp11 = m3*(_tmp9 - cy3)
+    _tmp12 = C4*cy4 + S4*cx4
+    _tmp13 = m4*(_tmp12 - _tmp9)
+    _tmp14 = m1*(cx1 + l1)
+    _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7
+    _tmp16 = Izz2 + Izz3
+    _tmp17 = -_tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
+    _tmp18 = _tmp3*m3
+    _tmp19 = _tmp6*m4
+    _tmp20 = _tmp1*m2
+    _tmp21 = Izz4 + (_tmp12*_tmp12)*m4
+    _tmp22 = _tmp19*_tmp5 + _tmp21
+    return (
+        Ia1 + Izz1 + _tmp14*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp2 + _tmp8) + S2*(_tmp10 + _tmp11 - _tmp13) + _tmp14),
+        _tmp17,
+        0.0,
+        _tmp15,
+        _tmp17,
+        Ia2 + _tmp16 + _tmp18*cx3 + _tmp20*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19 + _tmp20),
+        0.0,
+        _tmp22,
+        0.0,
+        0.0,
+        Ia3 + m3 + m4,
+        0.0,
+        _tmp15,
+        _tmp22,
+        0.0,
+        Ia4 + _tmp21 + (_tmp5*_tmp5)*m4,
+    )
+
+
 def nonlinear_effects(q, qd, p):
     """Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.
 
@@ -535,12 +729,21 @@ def nonlinear_effects(q, qd, p):
     qd: (..., 4) joint velocities (rad/s, m/s)
     returns h: (..., 4) N m, N
     """
+    sample = _sample(q, qd)
+    if sample is not None:
+        return numpy.array(_nonlinear_effects_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd)
     return _evaluate(_nonlinear_effects, arrays, batch, _parameters(p), (4,))
 
 
 def _nonlinear_effects(q, qd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], )
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
     l1 = P[0]
     l2 = P[1]
     g = P[3]
@@ -561,18 +764,18 @@ def _nonlinear_effects(q, qd, P):
     cy4 = P[45]
     fv4 = P[53]
     fc4 = P[54]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    _tmp0 = (qd[..., 0]*qd[..., 0])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = (q1_d*q1_d)
     _tmp1 = _tmp0*l1
     _tmp2 = S2*_tmp1
-    _tmp3 = qd[..., 0] + qd[..., 1]
+    _tmp3 = q1_d + q2_d
     _tmp4 = (_tmp3*_tmp3)
     _tmp5 = m2*(_tmp2 - _tmp4*cy2)
     _tmp6 = m3*(_tmp2 - _tmp4*cy3)
-    _tmp7 = ((_tmp3 + qd[..., 3])*(_tmp3 + qd[..., 3]))
+    _tmp7 = ((_tmp3 + q4_d)*(_tmp3 + q4_d))
     _tmp8 = C4*cy4 + S4*cx4
     _tmp9 = m4*(_tmp2 - _tmp7*_tmp8)
     _tmp10 = _tmp6 + _tmp9
@@ -583,12 +786,70 @@ def _nonlinear_effects(q, qd, P):
     _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7)
     _tmp18 = _tmp14*_tmp9 - _tmp15*_tmp8
     _tmp19 = -_tmp12*cy2 - _tmp13*cy3 + _tmp18 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5)
-    out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp19 + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15))
-    out[..., 1] = _tmp19 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1]
-    out[..., 2] = fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + g*(-m3 - m4)
-    out[..., 3] = _tmp18 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
+    out = numpy.empty(q.shape[1:] + (4,))
+    out[..., 0] = _tmp19 + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15))
+    out[..., 1] = _tmp19 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = fc3*numpy.sign(q3_d) + fv3*q3_d + g*(-m3 - m4)
+    out[..., 3] = _tmp18 + fc4*numpy.sign(q4_d) + fv4*q4_d
     return out
+
+
+def _nonlinear_effects_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    fv1 = P[14]
+    fc1 = P[15]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    fv2 = P[27]
+    fc2 = P[28]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    fv3 = P[40]
+    fc3 = P[41]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    fv4 = P[53]
+    fc4 = P[54]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = _tmp0*l1
+    _tmp2 = S2*_tmp1
+    _tmp3 = q1_d + q2_d
+    _tmp4 = (_tmp3*_tmp3)
+    _tmp5 = m2*(_tmp2 - _tmp4*cy2)
+    _tmp6 = m3*(_tmp2 - _tmp4*cy3)
+    _tmp7 = ((_tmp3 + q4_d)*(_tmp3 + q4_d))
+    _tmp8 = C4*cy4 + S4*cx4
+    _tmp9 = m4*(_tmp2 - _tmp7*_tmp8)
+    _tmp10 = _tmp6 + _tmp9
+    _tmp11 = C2*_tmp1 + _tmp4*l2
+    _tmp12 = m2*(-_tmp11 - _tmp4*cx2)
+    _tmp13 = m3*(-_tmp11 - _tmp4*cx3)
+    _tmp14 = C4*cx4 - S4*cy4
+    _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7)
+    _tmp18 = _tmp14*_tmp9 - _tmp15*_tmp8
+    _tmp19 = -_tmp12*cy2 - _tmp13*cy3 + _tmp18 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5)
+    return (
+        _tmp19 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15)),
+        _tmp19 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + g*(-m3 - m4),
+        _tmp18 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+    )
 
 
 def gravity(q, p):
@@ -597,16 +858,19 @@ def gravity(q, p):
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     returns tau_g: (..., 4) N m, N
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_gravity_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_gravity, arrays, batch, _parameters(p), (4,))
 
 
 def _gravity(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
     g = P[3]
     m3 = P[30]
     m4 = P[43]
-    out = numpy.empty(batch + (4,))
+    out = numpy.empty(q.shape[1:] + (4,))
     out[..., 0] = 0
     out[..., 1] = 0
     out[..., 2] = -g*(m3 + m4)
@@ -614,13 +878,29 @@ def _gravity(q, P):
     return out
 
 
+def _gravity_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    g = P[3]
+    m3 = P[30]
+    m4 = P[43]
+    return (
+        0.0,
+        0.0,
+        -g*(m3 + m4),
+        0.0,
+    )
+
+
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 23) 23 grouped parameters
+    returns beta: (23,) 23 grouped parameters
     """
-    batch = ()
-    P = _parameters(p)
+    return numpy.array(_base_parameters_scalar(_parameters(p)), dtype=float)
+
+
+def _base_parameters_scalar(P):
+    # in Python floats, from P = _parameters(p); returns the entries in order
     l1 = P[0]
     l2 = P[1]
     g = P[3]
@@ -654,31 +934,31 @@ def base_parameters(p):
     Ia4 = P[55]
     _tmp0 = cx2*m2 + cx3*m3
     _tmp1 = m3 + m4
-    out = numpy.empty(batch + (23,))
-    out[..., 0] = -cy2*m2 - cy3*m3
-    out[..., 1] = _tmp0
-    out[..., 2] = _tmp1 + m2
-    out[..., 3] = -_tmp0
-    out[..., 4] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
-    out[..., 5] = -_tmp1*g
-    out[..., 6] = Ia1 + Izz1 + m1*((cx1*cx1) + 2*cx1*l1 + (cy1*cy1) + (l1*l1))
-    out[..., 7] = Ia3 + _tmp1
-    out[..., 8] = Ia2
-    out[..., 9] = Ia4
-    out[..., 10] = cx4*m4
-    out[..., 11] = cy4*m4
-    out[..., 12] = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
-    out[..., 13] = fc1
-    out[..., 14] = fc2
-    out[..., 15] = fc3
-    out[..., 16] = fc4
-    out[..., 17] = fv1
-    out[..., 18] = fv2
-    out[..., 19] = fv3
-    out[..., 20] = fv4
-    out[..., 21] = l1
-    out[..., 22] = l2
-    return out
+    return (
+        -cy2*m2 - cy3*m3,
+        _tmp0,
+        _tmp1 + m2,
+        -_tmp0,
+        Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3)),
+        -_tmp1*g,
+        Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1)),
+        Ia3 + _tmp1,
+        Ia2,
+        Ia4,
+        cx4*m4,
+        cy4*m4,
+        Izz4 + m4*((cx4*cx4) + (cy4*cy4)),
+        fc1,
+        fc2,
+        fc3,
+        fc4,
+        fv1,
+        fv2,
+        fv3,
+        fv4,
+        l1,
+        l2,
+    )
 
 
 def inverse_dynamics_grouped(q, qd, qdd, beta):
@@ -690,12 +970,25 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta: (23,) grouped parameters from base_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _grouped(beta)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
     return _evaluate(_inverse_dynamics_grouped, arrays, batch, _grouped(beta), (4,))
 
 
 def _inverse_dynamics_grouped(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
     beta0 = P[0]
     beta1 = P[1]
     beta2 = P[2]
@@ -719,29 +1012,89 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta20 = P[20]
     beta21 = P[21]
     beta22 = P[22]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    _tmp0 = qdd[..., 0] + qdd[..., 1]
-    _tmp1 = qd[..., 0] + qd[..., 1]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = q1_dd + q2_dd
+    _tmp1 = q1_d + q2_d
     _tmp2 = (_tmp1*_tmp1)
-    _tmp3 = _tmp0 + qdd[..., 3]
+    _tmp3 = _tmp0 + q4_dd
     _tmp4 = C4*beta10 - S4*beta11
-    _tmp5 = ((_tmp1 + qd[..., 3])*(_tmp1 + qd[..., 3]))
+    _tmp5 = ((_tmp1 + q4_d)*(_tmp1 + q4_d))
     _tmp6 = C4*beta11 + S4*beta10
-    _tmp7 = (qd[..., 0]*qd[..., 0])
-    _tmp8 = _tmp0*beta22 + beta21*(C2*qdd[..., 0] + S2*_tmp7)
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = _tmp0*beta22 + beta21*(C2*q1_dd + S2*_tmp7)
     _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2
-    _tmp10 = -_tmp2*beta22 + beta21*(-C2*_tmp7 + S2*qdd[..., 0])
+    _tmp10 = -_tmp2*beta22 + beta21*(-C2*_tmp7 + S2*q1_dd)
     _tmp11 = _tmp3*beta12
     _tmp12 = _tmp0*beta4 + _tmp10*(-_tmp6 + beta0) + _tmp11 + _tmp8*(_tmp4 + beta1) + _tmp9*beta22
-    out = numpy.empty(batch + (4,))
-    out[..., 0] = _tmp12 + beta13*numpy.sign(qd[..., 0]) + beta17*qd[..., 0] + beta21*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5)) + beta6*qdd[..., 0]
-    out[..., 1] = _tmp12 + beta14*numpy.sign(qd[..., 1]) + beta18*qd[..., 1] + beta8*qdd[..., 1]
-    out[..., 2] = beta15*numpy.sign(qd[..., 2]) + beta19*qd[..., 2] + beta5 + beta7*qdd[..., 2]
-    out[..., 3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta16*numpy.sign(qd[..., 3]) + beta20*qd[..., 3] + beta9*qdd[..., 3]
+    out = numpy.empty(q.shape[1:] + (4,))
+    out[..., 0] = _tmp12 + beta13*numpy.sign(q1_d) + beta17*q1_d + beta21*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5)) + beta6*q1_dd
+    out[..., 1] = _tmp12 + beta14*numpy.sign(q2_d) + beta18*q2_d + beta8*q2_dd
+    out[..., 2] = beta15*numpy.sign(q3_d) + beta19*q3_d + beta5 + beta7*q3_dd
+    out[..., 3] = -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta16*numpy.sign(q4_d) + beta20*q4_d + beta9*q4_dd
     return out
+
+
+def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    beta0 = P[0]
+    beta1 = P[1]
+    beta2 = P[2]
+    beta3 = P[3]
+    beta4 = P[4]
+    beta5 = P[5]
+    beta6 = P[6]
+    beta7 = P[7]
+    beta8 = P[8]
+    beta9 = P[9]
+    beta10 = P[10]
+    beta11 = P[11]
+    beta12 = P[12]
+    beta13 = P[13]
+    beta14 = P[14]
+    beta15 = P[15]
+    beta16 = P[16]
+    beta17 = P[17]
+    beta18 = P[18]
+    beta19 = P[19]
+    beta20 = P[20]
+    beta21 = P[21]
+    beta22 = P[22]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = q1_dd + q2_dd
+    _tmp1 = q1_d + q2_d
+    _tmp2 = (_tmp1*_tmp1)
+    _tmp3 = _tmp0 + q4_dd
+    _tmp4 = C4*beta10 - S4*beta11
+    _tmp5 = ((_tmp1 + q4_d)*(_tmp1 + q4_d))
+    _tmp6 = C4*beta11 + S4*beta10
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = _tmp0*beta22 + beta21*(C2*q1_dd + S2*_tmp7)
+    _tmp9 = _tmp0*beta1 + _tmp2*beta0 + _tmp3*_tmp4 - _tmp5*_tmp6 + _tmp8*beta2
+    _tmp10 = -_tmp2*beta22 + beta21*(-C2*_tmp7 + S2*q1_dd)
+    _tmp11 = _tmp3*beta12
+    _tmp12 = _tmp0*beta4 + _tmp10*(-_tmp6 + beta0) + _tmp11 + _tmp8*(_tmp4 + beta1) + _tmp9*beta22
+    return (
+        _tmp12 + beta13*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta17*q1_d + beta21*(C2*_tmp9 + S2*(_tmp0*beta0 + _tmp10*beta2 + _tmp2*beta3 - _tmp3*_tmp6 - _tmp4*_tmp5)) + beta6*q1_dd,
+        _tmp12 + beta14*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta18*q2_d + beta8*q2_dd,
+        beta15*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta19*q3_d + beta5 + beta7*q3_dd,
+        -_tmp10*_tmp6 + _tmp11 + _tmp4*_tmp8 + beta16*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta20*q4_d + beta9*q4_dd,
+    )
 
 
 def inverse_kinematics(pose, p, elbow=+1):
@@ -782,7 +1135,11 @@ def forward_dynamics(q, qd, tau, p):
 
     Raises ValueError when the mass matrix is singular or not positive definite.
     """
-    (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+    sample = _sample(q, qd, tau)
+    if sample is not None:  # one sample: M and h from the Python-float kernels
+        (q, qd, tau), batch = sample, ()
+    else:
+        (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     m = numpy.broadcast_to(mass_matrix(q, p), batch + (NQ, NQ))
     rhs = numpy.broadcast_to(tau - nonlinear_effects(q, qd, p), batch + (NQ,))
     try:

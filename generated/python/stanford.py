@@ -7,6 +7,10 @@ q3), q4 (revolute, theta4 = q4), q5 (revolute, theta5 = q5), q6 (revolute, theta
 Every function broadcasts over leading batch axes: q of shape (..., 6) gives results of shape
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
 a wrong shape or a non-finite value raises ValueError.
+
+One sample (each array argument a list, tuple or array of shape (6,), as in a control loop) is
+evaluated in plain Python floats, where numpy's per-call overhead would dominate; batches are
+evaluated by numpy in chunks. Both give the same results, up to rounding.
 """
 import math
 from collections.abc import Mapping
@@ -31,26 +35,47 @@ PARAM_NAMES = (
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 NQ = 6
 NB = 13  # length of the grouped parameter vector beta
-CHUNK = 16384  # samples per chunk in batch evaluation (see _evaluate)
+CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
 PIVOT_TOLERANCE = 1e-12
+# One sample (shape (NQ,)) takes the Python path when it is a float64 array, or a list or tuple
+# of these numbers; anything else takes numpy's.
+_NDARRAY, _FLOAT64, _SAMPLE_SHAPE, _BETA_SHAPE = numpy.ndarray, numpy.dtype(float), (NQ,), (NB,)
+_NUMBERS = frozenset((float, int, numpy.float64, numpy.float32, numpy.int64, numpy.int32))
+_FLOATS = frozenset((float,))
 
 
 def _parameters(p):
     """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value.
     The common case (all names, all finite numbers) takes one pass; any problem takes the slow path
-    that says exactly what is wrong."""
+    that says exactly what is wrong. The last mapping that passed is remembered, as floats: a
+    control loop passes the same one every cycle, and comparing it costs a fifth of checking it."""
+    global _RECENT_PARAMETERS
+    recent, values = _RECENT_PARAMETERS
+    try:
+        # dict equality: the same names, and values equal to the remembered floats (a float is
+        # compared with itself by identity first)
+        if type(p) is dict and p == recent:
+            return values
+    except Exception:  # a value that cannot be compared (an array): checked below
+        pass
     if not isinstance(p, Mapping):
         raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
     try:
         values = tuple(map(float, map(p.__getitem__, PARAM_NAMES)))
     except (KeyError, TypeError, ValueError):
         values = None
-    if values is None or len(p) != len(PARAM_NAMES) or not all(map(math.isfinite, values)):
+    # a sum is finite only if every entry is (a sum that overflows is looked at entry by entry)
+    if (values is None or len(p) != len(PARAM_NAMES)
+            or not math.isfinite(sum(values)) and not all(map(math.isfinite, values))):
         _explain_parameters(p)
+    _RECENT_PARAMETERS = (dict(zip(PARAM_NAMES, values)), values)
     return values
+
+
+_RECENT_PARAMETERS = (None, None)  # (mapping of floats, their tuple), replaced as one object
 
 
 def _explain_parameters(p):
@@ -72,12 +97,51 @@ def _explain_parameters(p):
 
 def _grouped(beta):
     """The grouped parameter vector from base_parameters(p), checked."""
+    if type(beta) is _NDARRAY and beta.shape == _BETA_SHAPE and beta.dtype is _FLOAT64:
+        values = beta.tolist()  # what base_parameters returns: checked without numpy's per-call cost
+        if math.isfinite(sum(values)):
+            return values
     b = numpy.asarray(beta, dtype=float)
     if b.shape != (NB,):
         raise ValueError(f"beta must have shape ({NB},) as returned by base_parameters(p), got {b.shape}")
     if not numpy.isfinite(b).all():
         raise ValueError("beta contains non-finite values")
     return tuple(b.tolist())
+
+
+def _sample(*values):
+    """The arguments as sequences of NQ floats when each one is a single finite sample (a list,
+    tuple or array of shape (NQ,) of numbers), else None: the caller then takes the numpy path,
+    whose checks name any problem."""
+    sample, total = [], 0.0
+    for v in values:
+        if type(v) is _NDARRAY and v.dtype is _FLOAT64 and v.ndim == 1 and len(v) == NQ:
+            v = v.tolist()
+        else:
+            v = _entries(v)
+            if v is None:
+                return None
+        total += sum(v)
+        sample.append(v)
+    # a sum is finite only if every entry is (one that overflows takes the numpy path, which is exact)
+    return sample if math.isfinite(total) else None
+
+
+def _entries(v):
+    # a sample other than a float64 array of shape (NQ,), as NQ floats, or None
+    if type(v) is _NDARRAY:
+        v = v.tolist() if v.shape == _SAMPLE_SHAPE else None
+    if type(v) not in (list, tuple) or len(v) != NQ:
+        return None
+    kinds = set(map(type, v))
+    if kinds <= _FLOATS:
+        return v
+    if not kinds <= _NUMBERS:
+        return None
+    try:
+        return [*map(float, v)]
+    except OverflowError:  # an integer beyond float range: numpy's path raises it
+        return None
 
 
 def _arrays(n, **arrays):
@@ -99,16 +163,23 @@ def _arrays(n, **arrays):
 
 
 def _evaluate(kernel, arrays, batch, P, shape):
-    """kernel(*arrays, P) over the batch, in chunks of CHUNK samples when the batch is larger:
-    temporaries of a million samples do not fit in cache, chunks of this size do."""
+    """kernel(*columns, P) over the batch, in chunks of CHUNK samples (temporaries of a million
+    samples do not fit in cache, chunks of this size do). The kernel gets each argument as one
+    contiguous array per entry (shape (n, chunk)), which numpy reads faster than strided columns."""
     size = math.prod(batch)
-    if size <= CHUNK:
-        return kernel(*arrays, P)
-    flat = [numpy.broadcast_to(a, batch + a.shape[-1:]).reshape(size, a.shape[-1]) for a in arrays]
+    flat = [_flat(a, batch, size) for a in arrays]
     out = numpy.empty((size,) + shape)
     for start in range(0, size, CHUNK):
-        out[start:start + CHUNK] = kernel(*(a[start:start + CHUNK] for a in flat), P)
+        columns = [numpy.ascontiguousarray(a[start:start + CHUNK].T) for a in flat]
+        out[start:start + CHUNK] = kernel(*columns, P)
     return out.reshape(batch + shape)
+
+
+def _flat(a, batch, size):
+    # a as (size, n), broadcast to the batch only where it needs it (broadcast_to costs microseconds)
+    if a.shape[:-1] != batch:
+        a = numpy.broadcast_to(a, batch + a.shape[-1:])
+    return a.reshape(size, a.shape[-1])
 
 
 def _wrap_angle(angle):
@@ -165,22 +236,31 @@ def forward_kinematics(q, p):
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns T: (..., 4, 4) 4x4 homogeneous transform, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_forward_kinematics_scalar(*sample, _parameters(p)), dtype=float).reshape(4, 4)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_forward_kinematics, arrays, batch, _parameters(p), (4, 4))
 
 
 def _forward_kinematics(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = S1*S4
     _tmp1 = S6*_tmp0
     _tmp2 = C4*S6
@@ -201,24 +281,82 @@ def _forward_kinematics(q, P):
     _tmp17 = C4*S2
     _tmp18 = S2*S4
     _tmp19 = C5*_tmp18
-    out = numpy.empty(batch + (4, 4))
+    out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = C1*C2*_tmp2 - C6*S5*_tmp5 - _tmp1 + _tmp3*_tmp4 + _tmp6*_tmp8
     out[..., 0, 1] = C1*(C2*C4*C6 + S2*S5*S6) - _tmp10*_tmp6 - _tmp2*_tmp4 - _tmp9
     out[..., 0, 2] = C5*_tmp5 + S1*_tmp11 + _tmp12*_tmp7
-    out[..., 0, 3] = -0.1337*S1 + _tmp5*q[..., 2]
+    out[..., 0, 3] = -0.1337*S1 + _tmp5*q3
     out[..., 1, 0] = -C6*_tmp16 + _tmp10 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9
     out[..., 1, 1] = S6*_tmp16 - _tmp1*_tmp6 + _tmp13*_tmp3 + _tmp14*_tmp2 + _tmp8
     out[..., 1, 2] = -C1*_tmp11 + C5*_tmp15 + _tmp0*_tmp12
-    out[..., 1, 3] = (0.1337)*C1 + _tmp15*q[..., 2]
+    out[..., 1, 3] = (0.1337)*C1 + _tmp15*q3
     out[..., 2, 0] = C6*(-_tmp12 - _tmp19) - S6*_tmp17
     out[..., 2, 1] = -C6*_tmp17 + S6*(_tmp12 + _tmp19)
     out[..., 2, 2] = -S5*_tmp18 + _tmp6
-    out[..., 2, 3] = C2*q[..., 2] + 0.412
+    out[..., 2, 3] = C2*q3 + 0.412
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
     out[..., 3, 2] = 0
     out[..., 3, 3] = 1
     return out
+
+
+def _forward_kinematics_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = S1*S4
+    _tmp1 = S6*_tmp0
+    _tmp2 = C4*S6
+    _tmp3 = C4*C6
+    _tmp4 = C5*S1
+    _tmp5 = C1*S2
+    _tmp6 = C2*C5
+    _tmp7 = C1*S4
+    _tmp8 = C6*_tmp7
+    _tmp9 = C6*_tmp0
+    _tmp10 = S6*_tmp7
+    _tmp11 = C4*S5
+    _tmp12 = C2*S5
+    _tmp13 = C2*S1
+    _tmp14 = C1*C5
+    _tmp15 = S1*S2
+    _tmp16 = S5*_tmp15
+    _tmp17 = C4*S2
+    _tmp18 = S2*S4
+    _tmp19 = C5*_tmp18
+    return (
+        C1*C2*_tmp2 - C6*S5*_tmp5 - _tmp1 + _tmp3*_tmp4 + _tmp6*_tmp8,
+        C1*(C2*C4*C6 + S2*S5*S6) - _tmp10*_tmp6 - _tmp2*_tmp4 - _tmp9,
+        C5*_tmp5 + S1*_tmp11 + _tmp12*_tmp7,
+        -0.1337*S1 + _tmp5*q3,
+        -C6*_tmp16 + _tmp10 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9,
+        S6*_tmp16 - _tmp1*_tmp6 + _tmp13*_tmp3 + _tmp14*_tmp2 + _tmp8,
+        -C1*_tmp11 + C5*_tmp15 + _tmp0*_tmp12,
+        (0.1337)*C1 + _tmp15*q3,
+        C6*(-_tmp12 - _tmp19) - S6*_tmp17,
+        -C6*_tmp17 + S6*(_tmp12 + _tmp19),
+        -S5*_tmp18 + _tmp6,
+        C2*q3 + 0.412,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    )
 
 
 def jacobian(q, p):
@@ -227,43 +365,51 @@ def jacobian(q, p):
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns J: (..., 6, 6) 6x6: rows vx, vy, vz, wx, wy, wz; row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_jacobian_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 6)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_jacobian, arrays, batch, _parameters(p), (6, 6))
 
 
 def _jacobian(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
-    C1 = numpy.cos(q[..., 0])
-    S1 = numpy.sin(q[..., 0])
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
     _tmp0 = S1*S2
-    _tmp1 = C2*q[..., 2]
+    _tmp1 = C2*q3
     _tmp2 = C1*S2
     _tmp3 = S1*S4
     _tmp4 = C2*C4
     _tmp5 = C4*S5
     _tmp6 = C1*S4
     _tmp7 = C2*S5
-    out = numpy.empty(batch + (6, 6))
-    out[..., 0, 0] = -0.1337*C1 - _tmp0*q[..., 2]
+    out = numpy.empty(q.shape[1:] + (6, 6))
+    out[..., 0, 0] = -0.1337*C1 - _tmp0*q3
     out[..., 0, 1] = C1*_tmp1
     out[..., 0, 2] = _tmp2
     out[..., 0, 3] = 0
     out[..., 0, 4] = 0
     out[..., 0, 5] = 0
-    out[..., 1, 0] = -0.1337*S1 + _tmp2*q[..., 2]
+    out[..., 1, 0] = -0.1337*S1 + _tmp2*q3
     out[..., 1, 1] = S1*_tmp1
     out[..., 1, 2] = _tmp0
     out[..., 1, 3] = 0
     out[..., 1, 4] = 0
     out[..., 1, 5] = 0
     out[..., 2, 0] = 0
-    out[..., 2, 1] = -S2*q[..., 2]
+    out[..., 2, 1] = -S2*q3
     out[..., 2, 2] = C2
     out[..., 2, 3] = 0
     out[..., 2, 4] = 0
@@ -289,6 +435,69 @@ def _jacobian(q, P):
     return out
 
 
+def _jacobian_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    _tmp0 = S1*S2
+    _tmp1 = C2*q3
+    _tmp2 = C1*S2
+    _tmp3 = S1*S4
+    _tmp4 = C2*C4
+    _tmp5 = C4*S5
+    _tmp6 = C1*S4
+    _tmp7 = C2*S5
+    return (
+        -0.1337*C1 - _tmp0*q3,
+        C1*_tmp1,
+        _tmp2,
+        0.0,
+        0.0,
+        0.0,
+        -0.1337*S1 + _tmp2*q3,
+        S1*_tmp1,
+        _tmp0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -S2*q3,
+        C2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -S1,
+        0.0,
+        _tmp2,
+        C1*_tmp4 - _tmp3,
+        C5*_tmp2 + S1*_tmp5 + _tmp6*_tmp7,
+        0.0,
+        C1,
+        0.0,
+        _tmp0,
+        S1*_tmp4 + _tmp6,
+        -C1*_tmp5 + C5*_tmp0 + _tmp3*_tmp7,
+        1.0,
+        0.0,
+        0.0,
+        C2,
+        -C4*S2,
+        C2*C5 - S2*S4*S5,
+    )
+
+
 def inverse_dynamics(q, qd, qdd, p):
     """Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
 
@@ -297,12 +506,32 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 6) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 6) generalized forces (N m, N)
     """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
     return _evaluate(_inverse_dynamics, arrays, batch, _parameters(p), (6,))
 
 
 def _inverse_dynamics(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
     g = P[0]
     fv1 = P[1]
     fc1 = P[2]
@@ -316,70 +545,70 @@ def _inverse_dynamics(q, qd, qdd, P):
     fc5 = P[10]
     fv6 = P[11]
     fc6 = P[12]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = S2*g
-    _tmp1 = qd[..., 1]*qd[..., 2]
-    _tmp2 = qdd[..., 1]*q[..., 2]
-    _tmp3 = S2*qd[..., 0]
-    _tmp4 = _tmp3*qd[..., 1]
-    _tmp5 = (qd[..., 0]*qd[..., 0])
+    _tmp1 = q2_d*q3_d
+    _tmp2 = q2_dd*q3
+    _tmp3 = S2*q1_d
+    _tmp4 = _tmp3*q2_d
+    _tmp5 = (q1_d*q1_d)
     _tmp6 = C2*S2*_tmp5
-    _tmp7 = -_tmp3*qd[..., 3] - qdd[..., 1]
-    _tmp8 = S2*qdd[..., 0]
-    _tmp9 = C2*qd[..., 0]
-    _tmp10 = _tmp9*qd[..., 1]
+    _tmp7 = -_tmp3*q4_d - q2_dd
+    _tmp8 = S2*q1_dd
+    _tmp9 = C2*q1_d
+    _tmp10 = _tmp9*q2_d
     _tmp11 = _tmp10 + _tmp8
-    _tmp12 = -_tmp11 + qd[..., 1]*qd[..., 3]
+    _tmp12 = -_tmp11 + q2_d*q4_d
     _tmp13 = C4*_tmp12
     _tmp14 = (0.00536544)*_tmp13
-    _tmp15 = -_tmp9 - qd[..., 3]
-    _tmp16 = C4*qd[..., 1]
+    _tmp15 = -_tmp9 - q4_d
+    _tmp16 = C4*q2_d
     _tmp17 = S4*_tmp3
     _tmp18 = -0.092*_tmp16 - 0.092*_tmp17
     _tmp19 = C4*_tmp3
-    _tmp20 = S4*qd[..., 1] - _tmp19
+    _tmp20 = S4*q2_d - _tmp19
     _tmp21 = -0.002*_tmp16 - 0.002*_tmp17
     _tmp22 = _tmp20*_tmp21
     _tmp23 = -0.054*_tmp16 - 0.054*_tmp17
     _tmp24 = _tmp20*_tmp23
     _tmp25 = (0.05832)*_tmp24
     _tmp26 = -_tmp16 - _tmp17
-    _tmp27 = (0.001)*S4*qd[..., 1] - 0.001*_tmp19
-    _tmp28 = C2*qdd[..., 0]
-    _tmp29 = _tmp6*q[..., 2]
-    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2*qd[..., 1]*qd[..., 2] + qdd[..., 1]*q[..., 2]
-    _tmp31 = _tmp3*qd[..., 2]
+    _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
+    _tmp28 = C2*q1_dd
+    _tmp29 = _tmp6*q3
+    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2*q2_d*q3_d + q2_dd*q3
+    _tmp31 = _tmp3*q3_d
     _tmp32 = (C2*C2)*_tmp5
     _tmp33 = (S2*S2)
     _tmp34 = _tmp33*_tmp5
-    _tmp35 = -_tmp11*q[..., 2]
-    _tmp36 = (0.0203)*_tmp9 + qd[..., 1]*q[..., 2]
+    _tmp35 = -_tmp11*q3
+    _tmp36 = (0.0203)*_tmp9 + q2_d*q3
     _tmp37 = _tmp36*_tmp9
     _tmp38 = -2*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
-    _tmp39 = S2*qd[..., 0]*qd[..., 1] - _tmp26*qd[..., 4] - _tmp28 - qdd[..., 3]
+    _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
     _tmp40 = C5*_tmp39
-    _tmp41 = S4*qd[..., 1]
-    _tmp42 = -_tmp19 + _tmp41 + qd[..., 4]
+    _tmp41 = S4*q2_d
+    _tmp42 = -_tmp19 + _tmp41 + q5_d
     _tmp43 = S5*_tmp15
     _tmp44 = C5*_tmp26
     _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
     _tmp46 = (0.566)*_tmp43 + (0.566)*_tmp44
     _tmp47 = (0.35658)*_tmp42
     _tmp48 = C2*g
-    _tmp49 = (0.1337)*S2*qdd[..., 0] - 0.0203*_tmp10 + _tmp33*_tmp5*q[..., 2] + _tmp36*qd[..., 1] - _tmp48 - qdd[..., 2]
+    _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
     _tmp50 = S5*_tmp49
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*qd[..., 4]
+    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
     _tmp52 = _tmp43 + _tmp44
     _tmp53 = C4*_tmp7
     _tmp54 = S4*_tmp12
-    _tmp55 = _tmp15*qd[..., 4] + _tmp53 + _tmp54
+    _tmp55 = _tmp15*q5_d + _tmp53 + _tmp54
     _tmp56 = C5*_tmp15
     _tmp57 = S5*_tmp26 - _tmp56
     _tmp58 = -_tmp45
@@ -396,25 +625,25 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp69 = _tmp65*_tmp68
     _tmp70 = _tmp66 + _tmp67
     _tmp71 = (0.013)*_tmp63 - 0.013*_tmp64
-    _tmp72 = (0.00106974)*S4*_tmp7 + (0.20472428)*S5*_tmp55 - 0.00106974*_tmp13 - 0.20472428*_tmp40 - _tmp42*_tmp45 - _tmp46*_tmp47 - 0.35658*_tmp50 + _tmp51*_tmp52 + (0.35658)*_tmp57*_tmp58 - 0.35658*_tmp62 - _tmp69 + _tmp70*_tmp71 - 0.00106974*qdd[..., 4] + (0.0003)*qdd[..., 5]
+    _tmp72 = (0.00106974)*S4*_tmp7 + (0.20472428)*S5*_tmp55 - 0.00106974*_tmp13 - 0.20472428*_tmp40 - _tmp42*_tmp45 - _tmp46*_tmp47 - 0.35658*_tmp50 + _tmp51*_tmp52 + (0.35658)*_tmp57*_tmp58 - 0.35658*_tmp62 - _tmp69 + _tmp70*_tmp71 - 0.00106974*q5_dd + (0.0003)*q6_dd
     _tmp73 = (1.08)*_tmp23
     _tmp74 = C4*_tmp30
-    _tmp75 = (0.092)*_tmp19 - 0.092*_tmp41 + (0.054)*_tmp9 + (0.054)*qd[..., 3]
+    _tmp75 = (0.092)*_tmp19 - 0.092*_tmp41 + (0.054)*_tmp9 + (0.054)*q4_d
     _tmp76 = (1.08)*_tmp15
     _tmp77 = S5*_tmp39
     _tmp78 = C5*_tmp55
     _tmp79 = S4*_tmp38
     _tmp80 = _tmp46*_tmp52
     _tmp81 = S5*_tmp26
-    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*qd[..., 4]
+    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
     _tmp83 = _tmp57*_tmp82
     _tmp84 = S4*_tmp7
-    _tmp85 = _tmp13 - _tmp52*qd[..., 5] - _tmp84 + qdd[..., 4]
+    _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
     _tmp86 = (0.79254)*S6
-    _tmp87 = -_tmp56 + _tmp81 + qd[..., 5]
+    _tmp87 = -_tmp56 + _tmp81 + q6_d
     _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
     _tmp89 = _tmp74 - _tmp79
-    _tmp90 = _tmp42*qd[..., 5] + _tmp77 + _tmp78
+    _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
     _tmp91 = (0.79254)*C6
     _tmp92 = _tmp50 + _tmp62
     _tmp93 = (0.51)*_tmp92
@@ -428,7 +657,7 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp101 = S5*_tmp61
     _tmp102 = (1.24460716)*_tmp85
     _tmp103 = (0.79254)*_tmp87
-    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*qd[..., 5]
+    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
     _tmp105 = (1.24460716)*_tmp90
     _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
     _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
@@ -438,28 +667,206 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp111 = (0.63)*_tmp58
     _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
     _tmp113 = S5*_tmp55
-    _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*qdd[..., 4]
-    _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*qdd[..., 3]
+    _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
+    _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
     _tmp116 = S4*_tmp115
-    _tmp117 = (qd[..., 1]*qd[..., 1])
-    _tmp118 = _tmp34*q[..., 2]
-    _tmp119 = _tmp36*qd[..., 1]
+    _tmp117 = (q2_d*q2_d)
+    _tmp118 = _tmp34*q3
+    _tmp119 = _tmp36*q2_d
     _tmp120 = _tmp20*_tmp75
     _tmp121 = S5*_tmp114
-    _tmp122 = -0.001*_tmp9 - 0.001*qd[..., 3]
+    _tmp122 = -0.001*_tmp9 - 0.001*q4_d
     _tmp123 = _tmp15*_tmp18
     _tmp124 = C6*_tmp107 + S6*_tmp106 - 0.00106974*_tmp113 + (0.00106974)*_tmp40 + (0.00189)*_tmp42*_tmp46 + (0.00189)*_tmp50 - _tmp52*_tmp99 + _tmp57*(_tmp45 - 0.00189*_tmp58) + (0.00189)*_tmp62
-    _tmp125 = _tmp122*_tmp26 - 0.09936*_tmp123 + _tmp124 + (0.01054679)*_tmp13 - _tmp15*_tmp21 + (0.09936)*_tmp24 - 0.00536544*_tmp28 + (0.00536544)*_tmp4 - 0.09936*_tmp59 - 0.09936*_tmp60 - 0.01054679*_tmp84 - 0.00536544*qdd[..., 3] + (0.00040567)*qdd[..., 4]
+    _tmp125 = _tmp122*_tmp26 - 0.09936*_tmp123 + _tmp124 + (0.01054679)*_tmp13 - _tmp15*_tmp21 + (0.09936)*_tmp24 - 0.00536544*_tmp28 + (0.00536544)*_tmp4 - 0.09936*_tmp59 - 0.09936*_tmp60 - 0.01054679*_tmp84 - 0.00536544*q4_dd + (0.00040567)*q5_dd
     _tmp126 = _tmp18*_tmp26
-    _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*qdd[..., 2]
-    out = numpy.empty(batch + (6,))
-    out[..., 0] = C2*(C2*((0.568225)*S2*_tmp5*q[..., 2] + (4.2442209625)*qdd[..., 0]) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*qdd[..., 1] + (0.00414928)*qdd[..., 3]) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + qd[..., 0]*((27.39975)*C2*_tmp36 + (54.7995)*S2*qd[..., 2]) + q[..., 2]*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*qdd[..., 2]) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0] + (1.3214332225)*qdd[..., 0]
-    out[..., 1] = -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1] + (181.36718825)*qdd[..., 1] + q[..., 2]*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*qd[..., 1]*qd[..., 2] + qdd[..., 1]*((4.25)*q[..., 2] - 27.39975))
-    out[..., 2] = C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2] + (6.112)*qdd[..., 2]
-    out[..., 3] = C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3] + (0.11014928)*qdd[..., 3]
-    out[..., 4] = _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + fc5*numpy.sign(qd[..., 4]) + fv5*qd[..., 4] + (0.09740567)*qdd[..., 4]
-    out[..., 5] = (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + fc6*numpy.sign(qd[..., 5]) + fv6*qd[..., 5] + (0.0203)*qdd[..., 5]
+    _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + fc1*numpy.sign(q1_d) + fv1*q1_d + (1.3214332225)*q1_dd
+    out[..., 1] = -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + fc2*numpy.sign(q2_d) + fv2*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975))
+    out[..., 2] = C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + fc3*numpy.sign(q3_d) + fv3*q3_d + (6.112)*q3_dd
+    out[..., 3] = C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + fc4*numpy.sign(q4_d) + fv4*q4_d + (0.11014928)*q4_dd
+    out[..., 4] = _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + fc5*numpy.sign(q5_d) + fv5*q5_d + (0.09740567)*q5_dd
+    out[..., 5] = (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + fc6*numpy.sign(q6_d) + fv6*q6_d + (0.0203)*q6_dd
     return out
+
+
+def _inverse_dynamics_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
+    g = P[0]
+    fv1 = P[1]
+    fc1 = P[2]
+    fv2 = P[3]
+    fc2 = P[4]
+    fv3 = P[5]
+    fc3 = P[6]
+    fv4 = P[7]
+    fc4 = P[8]
+    fv5 = P[9]
+    fc5 = P[10]
+    fv6 = P[11]
+    fc6 = P[12]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = S2*g
+    _tmp1 = q2_d*q3_d
+    _tmp2 = q2_dd*q3
+    _tmp3 = S2*q1_d
+    _tmp4 = _tmp3*q2_d
+    _tmp5 = (q1_d*q1_d)
+    _tmp6 = C2*S2*_tmp5
+    _tmp7 = -_tmp3*q4_d - q2_dd
+    _tmp8 = S2*q1_dd
+    _tmp9 = C2*q1_d
+    _tmp10 = _tmp9*q2_d
+    _tmp11 = _tmp10 + _tmp8
+    _tmp12 = -_tmp11 + q2_d*q4_d
+    _tmp13 = C4*_tmp12
+    _tmp14 = (0.00536544)*_tmp13
+    _tmp15 = -_tmp9 - q4_d
+    _tmp16 = C4*q2_d
+    _tmp17 = S4*_tmp3
+    _tmp18 = -0.092*_tmp16 - 0.092*_tmp17
+    _tmp19 = C4*_tmp3
+    _tmp20 = S4*q2_d - _tmp19
+    _tmp21 = -0.002*_tmp16 - 0.002*_tmp17
+    _tmp22 = _tmp20*_tmp21
+    _tmp23 = -0.054*_tmp16 - 0.054*_tmp17
+    _tmp24 = _tmp20*_tmp23
+    _tmp25 = (0.05832)*_tmp24
+    _tmp26 = -_tmp16 - _tmp17
+    _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
+    _tmp28 = C2*q1_dd
+    _tmp29 = _tmp6*q3
+    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2.0*q2_d*q3_d + q2_dd*q3
+    _tmp31 = _tmp3*q3_d
+    _tmp32 = (C2*C2)*_tmp5
+    _tmp33 = (S2*S2)
+    _tmp34 = _tmp33*_tmp5
+    _tmp35 = -_tmp11*q3
+    _tmp36 = (0.0203)*_tmp9 + q2_d*q3
+    _tmp37 = _tmp36*_tmp9
+    _tmp38 = -2.0*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
+    _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
+    _tmp40 = C5*_tmp39
+    _tmp41 = S4*q2_d
+    _tmp42 = -_tmp19 + _tmp41 + q5_d
+    _tmp43 = S5*_tmp15
+    _tmp44 = C5*_tmp26
+    _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
+    _tmp46 = (0.566)*_tmp43 + (0.566)*_tmp44
+    _tmp47 = (0.35658)*_tmp42
+    _tmp48 = C2*g
+    _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
+    _tmp50 = S5*_tmp49
+    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
+    _tmp52 = _tmp43 + _tmp44
+    _tmp53 = C4*_tmp7
+    _tmp54 = S4*_tmp12
+    _tmp55 = _tmp15*q5_d + _tmp53 + _tmp54
+    _tmp56 = C5*_tmp15
+    _tmp57 = S5*_tmp26 - _tmp56
+    _tmp58 = -_tmp45
+    _tmp59 = S4*_tmp30
+    _tmp60 = C4*_tmp38
+    _tmp61 = _tmp59 + _tmp60
+    _tmp62 = C5*_tmp61
+    _tmp63 = C6*_tmp42
+    _tmp64 = S6*_tmp52
+    _tmp65 = _tmp63 - _tmp64
+    _tmp66 = S6*_tmp42
+    _tmp67 = C6*_tmp52
+    _tmp68 = (0.013)*_tmp66 + (0.013)*_tmp67
+    _tmp69 = _tmp65*_tmp68
+    _tmp70 = _tmp66 + _tmp67
+    _tmp71 = (0.013)*_tmp63 - 0.013*_tmp64
+    _tmp72 = (0.00106974)*S4*_tmp7 + (0.20472428)*S5*_tmp55 - 0.00106974*_tmp13 - 0.20472428*_tmp40 - _tmp42*_tmp45 - _tmp46*_tmp47 - 0.35658*_tmp50 + _tmp51*_tmp52 + (0.35658)*_tmp57*_tmp58 - 0.35658*_tmp62 - _tmp69 + _tmp70*_tmp71 - 0.00106974*q5_dd + (0.0003)*q6_dd
+    _tmp73 = (1.08)*_tmp23
+    _tmp74 = C4*_tmp30
+    _tmp75 = (0.092)*_tmp19 - 0.092*_tmp41 + (0.054)*_tmp9 + (0.054)*q4_d
+    _tmp76 = (1.08)*_tmp15
+    _tmp77 = S5*_tmp39
+    _tmp78 = C5*_tmp55
+    _tmp79 = S4*_tmp38
+    _tmp80 = _tmp46*_tmp52
+    _tmp81 = S5*_tmp26
+    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
+    _tmp83 = _tmp57*_tmp82
+    _tmp84 = S4*_tmp7
+    _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
+    _tmp86 = (0.79254)*S6
+    _tmp87 = -_tmp56 + _tmp81 + q6_d
+    _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
+    _tmp89 = _tmp74 - _tmp79
+    _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
+    _tmp91 = (0.79254)*C6
+    _tmp92 = _tmp50 + _tmp62
+    _tmp93 = (0.51)*_tmp92
+    _tmp94 = (0.51)*C6*_tmp89 - S6*_tmp93 - _tmp85*_tmp86 + (0.51)*_tmp87*_tmp88 - _tmp90*_tmp91
+    _tmp95 = -1.554*_tmp66 - 1.554*_tmp67
+    _tmp96 = C6*_tmp93 + (0.51)*S6*_tmp89 + _tmp85*_tmp91 - _tmp86*_tmp90 - 0.51*_tmp87*_tmp95
+    _tmp97 = C6*_tmp94 + S6*_tmp96 + _tmp26*_tmp73 + (0.09936)*_tmp53 + (0.09936)*_tmp54 + (1.71)*_tmp74 - _tmp75*_tmp76 - 0.00189*_tmp77 - 0.00189*_tmp78 - 1.71*_tmp79 - 0.63*_tmp80 + (0.63)*_tmp83
+    _tmp98 = C4*_tmp97
+    _tmp99 = (0.0026)*S5*_tmp26 - 0.0026*_tmp56
+    _tmp100 = C5*_tmp49
+    _tmp101 = S5*_tmp61
+    _tmp102 = (1.24460716)*_tmp85
+    _tmp103 = (0.79254)*_tmp87
+    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
+    _tmp105 = (1.24460716)*_tmp90
+    _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
+    _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
+    _tmp108 = C6*_tmp106 - S6*_tmp107 - 0.35658*_tmp100 + (0.35658)*_tmp101 + _tmp42*_tmp99 - _tmp47*_tmp82 - _tmp51*_tmp57 + (0.35658)*_tmp52*_tmp58 - 0.00189*_tmp74 + (0.20482995)*_tmp77 + (0.20482995)*_tmp78 + (0.00189)*_tmp79 + (0.00189)*_tmp80 - 0.00189*_tmp83
+    _tmp109 = S5*_tmp108
+    _tmp110 = (0.63)*_tmp42
+    _tmp111 = (0.63)*_tmp58
+    _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
+    _tmp113 = S5*_tmp55
+    _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
+    _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
+    _tmp116 = S4*_tmp115
+    _tmp117 = (q2_d*q2_d)
+    _tmp118 = _tmp34*q3
+    _tmp119 = _tmp36*q2_d
+    _tmp120 = _tmp20*_tmp75
+    _tmp121 = S5*_tmp114
+    _tmp122 = -0.001*_tmp9 - 0.001*q4_d
+    _tmp123 = _tmp15*_tmp18
+    _tmp124 = C6*_tmp107 + S6*_tmp106 - 0.00106974*_tmp113 + (0.00106974)*_tmp40 + (0.00189)*_tmp42*_tmp46 + (0.00189)*_tmp50 - _tmp52*_tmp99 + _tmp57*(_tmp45 - 0.00189*_tmp58) + (0.00189)*_tmp62
+    _tmp125 = _tmp122*_tmp26 - 0.09936*_tmp123 + _tmp124 + (0.01054679)*_tmp13 - _tmp15*_tmp21 + (0.09936)*_tmp24 - 0.00536544*_tmp28 + (0.00536544)*_tmp4 - 0.09936*_tmp59 - 0.09936*_tmp60 - 0.01054679*_tmp84 - 0.00536544*q4_dd + (0.00040567)*q5_dd
+    _tmp126 = _tmp18*_tmp26
+    _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
+    return (
+        C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + (1.3214332225)*q1_dd,
+        -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975)),
+        C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + (6.112)*q3_dd,
+        C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d + (0.11014928)*q4_dd,
+        _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + fc5*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + fv5*q5_d + (0.09740567)*q5_dd,
+        (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + fc6*(1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0) + fv6*q6_d + (0.0203)*q6_dd,
+    )
 
 
 def mass_matrix(q, p):
@@ -468,31 +875,39 @@ def mass_matrix(q, p):
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns M: (..., 6, 6) 6x6 symmetric, row-major
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_mass_matrix_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 6)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_mass_matrix, arrays, batch, _parameters(p), (6, 6))
 
 
 def _mass_matrix(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = C2*C4
     _tmp1 = C2*S5
     _tmp2 = C5*S2
     _tmp3 = S4*_tmp2
     _tmp4 = S2*S4
-    _tmp5 = -0.152418*_tmp0 + (0.79443)*_tmp1 + (0.79443)*_tmp3 + (1.14)*_tmp4*q[..., 2]
+    _tmp5 = -0.152418*_tmp0 + (0.79443)*_tmp1 + (0.79443)*_tmp3 + (1.14)*_tmp4*q3
     _tmp6 = C4*_tmp5
     _tmp7 = C4*S2
     _tmp8 = S2*S5
     _tmp9 = C2*S4
-    _tmp10 = _tmp7*q[..., 2]
+    _tmp10 = _tmp7*q3
     _tmp11 = -_tmp10 - 0.1337*_tmp9
     _tmp12 = (0.51)*C5*_tmp11 - 0.79254*_tmp7 + (0.068187)*_tmp8
     _tmp13 = (0.51)*S5*_tmp11 - 0.068187*_tmp2
@@ -504,13 +919,13 @@ def _mass_matrix(q, P):
     _tmp19 = (0.0003)*C5
     _tmp20 = C2*_tmp19 - 0.0003*S4*_tmp8
     _tmp21 = (0.79254)*S4
-    _tmp22 = S2*q[..., 2]
+    _tmp22 = S2*q3
     _tmp23 = (0.013)*(C6*C6) + (0.013)*(S6*S6)
     _tmp24 = (0.105962598)*C2*C4 - 1.23160716*_tmp1 - _tmp21*_tmp22 + _tmp23*(-_tmp1 - _tmp3) - 1.23160716*_tmp3
-    _tmp25 = (0.63)*q[..., 2]
+    _tmp25 = (0.63)*q3
     _tmp26 = -0.084231*_tmp0 + (0.00189)*_tmp1 + _tmp25*_tmp4 + (0.00189)*_tmp3
     _tmp27 = (0.003)*S5
-    _tmp28 = (1.08)*q[..., 2]
+    _tmp28 = (1.08)*q3
     _tmp29 = S2*(0.09936 - _tmp28) + (0.05832)*_tmp0
     _tmp30 = (0.054)*C4
     _tmp31 = -0.144396*C2 + (0.05832)*_tmp9
@@ -518,9 +933,9 @@ def _mass_matrix(q, P):
     _tmp33 = (0.35658)*C4
     _tmp34 = (0.00106974)*C5
     _tmp35 = C2*((0.0026)*_tmp17 + (0.003)*_tmp18) + C5*_tmp20 + S5*(-_tmp24 + (0.0004)*_tmp3) + _tmp22*_tmp33 + _tmp26*_tmp27 + _tmp29*_tmp30 + _tmp31*_tmp32 + _tmp34*_tmp7
-    _tmp36 = (27.49911)*q[..., 2]
+    _tmp36 = (27.49911)*q3
     _tmp37 = S5*_tmp7
-    _tmp38 = (4.25)*q[..., 2]
+    _tmp38 = (4.25)*q3
     _tmp39 = -0.144396*S2 + (0.05832)*_tmp4
     _tmp40 = (C4*C4)
     _tmp41 = (S4*S4)
@@ -530,36 +945,36 @@ def _mass_matrix(q, P):
     _tmp45 = (0.79254)*C5*_tmp11 - _tmp14*_tmp44 + _tmp27*((0.084231)*S2 + (0.35658)*_tmp4 + _tmp43) + _tmp7*(-_tmp23 - 1.23200716) + (0.105962598)*_tmp8
     _tmp46 = (0.003)*_tmp17 + (0.0026)*_tmp18
     _tmp47 = C5*(-0.0004*_tmp1 + _tmp24) - 0.047674746*S2 + S5*((0.00106974)*C4*S2 + _tmp20) - _tmp26*_tmp44 + _tmp4*(-_tmp46 - 0.20182428)
-    _tmp48 = (3.676631007)*C2 - C4*_tmp47 + S4*(_tmp45 + (0.001)*_tmp7) + _tmp30*_tmp39 - 0.00536544*_tmp9 + q[..., 2]*(-0.568225*C2 + _tmp16 + _tmp31 + _tmp6)
+    _tmp48 = (3.676631007)*C2 - C4*_tmp47 + S4*(_tmp45 + (0.001)*_tmp7) + _tmp30*_tmp39 - 0.00536544*_tmp9 + q3*(-0.568225*C2 + _tmp16 + _tmp31 + _tmp6)
     _tmp49 = C5*_tmp13 - 0.796852*S2 - 0.29826*_tmp4 - _tmp42 - _tmp43
     _tmp50 = (0.20282428)*C2 + _tmp35 + (0.047674746)*_tmp9
     _tmp51 = (0.00189)*S4
     _tmp52 = S5*_tmp51
     _tmp53 = C5*_tmp51 + S4*_tmp25
-    _tmp54 = C5*_tmp21*q[..., 2] + S4*(_tmp23 + 1.23200716) + _tmp27*(_tmp33 + _tmp52) + _tmp44*_tmp53
+    _tmp54 = C5*_tmp21*q3 + S4*(_tmp23 + 1.23200716) + _tmp27*(_tmp33 + _tmp52) + _tmp44*_tmp53
     _tmp55 = C4*C5
-    _tmp56 = C4*q[..., 2]
-    _tmp57 = S4*q[..., 2]
+    _tmp56 = C4*q3
+    _tmp57 = S4*q3
     _tmp58 = (0.51)*C5*_tmp57 + _tmp21
     _tmp59 = (0.51)*_tmp18
     _tmp60 = _tmp28 - 0.09936
     _tmp61 = (0.0003)*C4
     _tmp62 = C4*_tmp25 + (0.00189)*_tmp55
     _tmp63 = _tmp55*(-_tmp23 - 1.23160716) - 0.79254*_tmp56
-    _tmp64 = -0.29826*C4 + S5*((0.51)*C5*S4*q[..., 2] - _tmp58) - _tmp52
+    _tmp64 = -0.29826*C4 + S5*((0.51)*C5*S4*q3 - _tmp58) - _tmp52
     _tmp65 = -S4*_tmp34 + S5*((0.0001)*_tmp55 - _tmp63) + _tmp27*_tmp62 + _tmp32*_tmp60 - 0.35658*_tmp57
     _tmp66 = -S5*_tmp61
     _tmp67 = -0.79443*S5
     _tmp68 = -_tmp34
-    out = numpy.empty(batch + (6, 6))
-    out[..., 0, 0] = C2*((4.4622017077)*C2 - 0.1337*_tmp16 + _tmp35 - 0.1337*_tmp6 + (0.039877362)*_tmp9) - S2*(C4*_tmp45 + (0.1337)*C5*_tmp13 + S2*(_tmp36 - 0.001*_tmp40 - 0.002*_tmp41 + q[..., 2]*(27.39975 - _tmp38) - 183.4379684824) + S4*_tmp47 - 0.00536544*_tmp0 - _tmp32*_tmp39 + (0.000252693)*_tmp37 - 0.039877362*_tmp4 - 0.1337*_tmp42 + q[..., 2]*(C4*_tmp15 - S4*_tmp5 + _tmp29)) + 1.3214332225
+    out = numpy.empty(q.shape[1:] + (6, 6))
+    out[..., 0, 0] = C2*((4.4622017077)*C2 - 0.1337*_tmp16 + _tmp35 - 0.1337*_tmp6 + (0.039877362)*_tmp9) - S2*(C4*_tmp45 + (0.1337)*C5*_tmp13 + S2*(_tmp36 - 0.001*_tmp40 - 0.002*_tmp41 + q3*(27.39975 - _tmp38) - 183.4379684824) + S4*_tmp47 - 0.00536544*_tmp0 - _tmp32*_tmp39 + (0.000252693)*_tmp37 - 0.039877362*_tmp4 - 0.1337*_tmp42 + q3*(C4*_tmp15 - S4*_tmp5 + _tmp29)) + 1.3214332225
     out[..., 0, 1] = _tmp48
     out[..., 0, 2] = _tmp49
     out[..., 0, 3] = _tmp50
     out[..., 0, 4] = _tmp45
     out[..., 0, 5] = _tmp20
     out[..., 1, 0] = _tmp48
-    out[..., 1, 1] = -C4*(C4*(-_tmp46 - 0.20182428) + C5*_tmp63 - 0.00106974*S4*S5 - _tmp18*_tmp61 - _tmp44*_tmp62) + S4*_tmp54 - _tmp36 + (0.00514928)*_tmp40 + (0.001)*_tmp41 + q[..., 2]*(C4*((0.79443)*_tmp55 + (1.14)*_tmp56) + S4*(C5*_tmp58 + _tmp53 + _tmp57*_tmp59) + _tmp38 + _tmp60 - 27.39975) + 181.37632937
+    out[..., 1, 1] = -C4*(C4*(-_tmp46 - 0.20182428) + C5*_tmp63 - 0.00106974*S4*S5 - _tmp18*_tmp61 - _tmp44*_tmp62) + S4*_tmp54 - _tmp36 + (0.00514928)*_tmp40 + (0.001)*_tmp41 + q3*(C4*((0.79443)*_tmp55 + (1.14)*_tmp56) + S4*(C5*_tmp58 + _tmp53 + _tmp57*_tmp59) + _tmp38 + _tmp60 - 27.39975) + 181.37632937
     out[..., 1, 2] = _tmp64
     out[..., 1, 3] = _tmp65
     out[..., 1, 4] = _tmp54
@@ -591,6 +1006,130 @@ def _mass_matrix(q, P):
     return out
 
 
+def _mass_matrix_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = C2*C4
+    _tmp1 = C2*S5
+    _tmp2 = C5*S2
+    _tmp3 = S4*_tmp2
+    _tmp4 = S2*S4
+    _tmp5 = -0.152418*_tmp0 + (0.79443)*_tmp1 + (0.79443)*_tmp3 + (1.14)*_tmp4*q3
+    _tmp6 = C4*_tmp5
+    _tmp7 = C4*S2
+    _tmp8 = S2*S5
+    _tmp9 = C2*S4
+    _tmp10 = _tmp7*q3
+    _tmp11 = -_tmp10 - 0.1337*_tmp9
+    _tmp12 = (0.51)*C5*_tmp11 - 0.79254*_tmp7 + (0.068187)*_tmp8
+    _tmp13 = (0.51)*S5*_tmp11 - 0.068187*_tmp2
+    _tmp14 = (0.35658)*C2 + (0.00189)*C4*_tmp2 + (0.63)*_tmp10 + (0.084231)*_tmp9
+    _tmp15 = C5*_tmp12 + S5*_tmp13 - _tmp14
+    _tmp16 = S4*_tmp15
+    _tmp17 = (C5*C5)
+    _tmp18 = (S5*S5)
+    _tmp19 = (0.0003)*C5
+    _tmp20 = C2*_tmp19 - 0.0003*S4*_tmp8
+    _tmp21 = (0.79254)*S4
+    _tmp22 = S2*q3
+    _tmp23 = (0.013)*(C6*C6) + (0.013)*(S6*S6)
+    _tmp24 = (0.105962598)*C2*C4 - 1.23160716*_tmp1 - _tmp21*_tmp22 + _tmp23*(-_tmp1 - _tmp3) - 1.23160716*_tmp3
+    _tmp25 = (0.63)*q3
+    _tmp26 = -0.084231*_tmp0 + (0.00189)*_tmp1 + _tmp25*_tmp4 + (0.00189)*_tmp3
+    _tmp27 = (0.003)*S5
+    _tmp28 = (1.08)*q3
+    _tmp29 = S2*(0.09936 - _tmp28) + (0.05832)*_tmp0
+    _tmp30 = (0.054)*C4
+    _tmp31 = -0.144396*C2 + (0.05832)*_tmp9
+    _tmp32 = (0.054)*S4
+    _tmp33 = (0.35658)*C4
+    _tmp34 = (0.00106974)*C5
+    _tmp35 = C2*((0.0026)*_tmp17 + (0.003)*_tmp18) + C5*_tmp20 + S5*(-_tmp24 + (0.0004)*_tmp3) + _tmp22*_tmp33 + _tmp26*_tmp27 + _tmp29*_tmp30 + _tmp31*_tmp32 + _tmp34*_tmp7
+    _tmp36 = (27.49911)*q3
+    _tmp37 = S5*_tmp7
+    _tmp38 = (4.25)*q3
+    _tmp39 = -0.144396*S2 + (0.05832)*_tmp4
+    _tmp40 = (C4*C4)
+    _tmp41 = (S4*S4)
+    _tmp42 = S5*_tmp12
+    _tmp43 = -0.00189*_tmp37
+    _tmp44 = (0.003)*C5
+    _tmp45 = (0.79254)*C5*_tmp11 - _tmp14*_tmp44 + _tmp27*((0.084231)*S2 + (0.35658)*_tmp4 + _tmp43) + _tmp7*(-_tmp23 - 1.23200716) + (0.105962598)*_tmp8
+    _tmp46 = (0.003)*_tmp17 + (0.0026)*_tmp18
+    _tmp47 = C5*(-0.0004*_tmp1 + _tmp24) - 0.047674746*S2 + S5*((0.00106974)*C4*S2 + _tmp20) - _tmp26*_tmp44 + _tmp4*(-_tmp46 - 0.20182428)
+    _tmp48 = (3.676631007)*C2 - C4*_tmp47 + S4*(_tmp45 + (0.001)*_tmp7) + _tmp30*_tmp39 - 0.00536544*_tmp9 + q3*(-0.568225*C2 + _tmp16 + _tmp31 + _tmp6)
+    _tmp49 = C5*_tmp13 - 0.796852*S2 - 0.29826*_tmp4 - _tmp42 - _tmp43
+    _tmp50 = (0.20282428)*C2 + _tmp35 + (0.047674746)*_tmp9
+    _tmp51 = (0.00189)*S4
+    _tmp52 = S5*_tmp51
+    _tmp53 = C5*_tmp51 + S4*_tmp25
+    _tmp54 = C5*_tmp21*q3 + S4*(_tmp23 + 1.23200716) + _tmp27*(_tmp33 + _tmp52) + _tmp44*_tmp53
+    _tmp55 = C4*C5
+    _tmp56 = C4*q3
+    _tmp57 = S4*q3
+    _tmp58 = (0.51)*C5*_tmp57 + _tmp21
+    _tmp59 = (0.51)*_tmp18
+    _tmp60 = _tmp28 - 0.09936
+    _tmp61 = (0.0003)*C4
+    _tmp62 = C4*_tmp25 + (0.00189)*_tmp55
+    _tmp63 = _tmp55*(-_tmp23 - 1.23160716) - 0.79254*_tmp56
+    _tmp64 = -0.29826*C4 + S5*((0.51)*C5*S4*q3 - _tmp58) - _tmp52
+    _tmp65 = -S4*_tmp34 + S5*((0.0001)*_tmp55 - _tmp63) + _tmp27*_tmp62 + _tmp32*_tmp60 - 0.35658*_tmp57
+    _tmp66 = -S5*_tmp61
+    _tmp67 = -0.79443*S5
+    _tmp68 = -_tmp34
+    return (
+        C2*((4.4622017077)*C2 - 0.1337*_tmp16 + _tmp35 - 0.1337*_tmp6 + (0.039877362)*_tmp9) - S2*(C4*_tmp45 + (0.1337)*C5*_tmp13 + S2*(_tmp36 - 0.001*_tmp40 - 0.002*_tmp41 + q3*(27.39975 - _tmp38) - 183.4379684824) + S4*_tmp47 - 0.00536544*_tmp0 - _tmp32*_tmp39 + (0.000252693)*_tmp37 - 0.039877362*_tmp4 - 0.1337*_tmp42 + q3*(C4*_tmp15 - S4*_tmp5 + _tmp29)) + 1.3214332225,
+        _tmp48,
+        _tmp49,
+        _tmp50,
+        _tmp45,
+        _tmp20,
+        _tmp48,
+        -C4*(C4*(-_tmp46 - 0.20182428) + C5*_tmp63 - 0.00106974*S4*S5 - _tmp18*_tmp61 - _tmp44*_tmp62) + S4*_tmp54 - _tmp36 + (0.00514928)*_tmp40 + (0.001)*_tmp41 + q3*(C4*((0.79443)*_tmp55 + (1.14)*_tmp56) + S4*(C5*_tmp58 + _tmp53 + _tmp57*_tmp59) + _tmp38 + _tmp60 - 27.39975) + 181.37632937,
+        _tmp64,
+        _tmp65,
+        _tmp54,
+        _tmp66,
+        _tmp49,
+        _tmp64,
+        (0.51)*_tmp17 + _tmp59 + 6.742,
+        0.0,
+        _tmp67,
+        0.0,
+        _tmp50,
+        _tmp65,
+        0.0,
+        -(S5*S5)*(-_tmp23 - 1.23160716) + (0.0029)*_tmp17 + (0.00300567)*_tmp18 + (0.00314928)*_tmp40 + (0.00314928)*_tmp41 + 0.30882428,
+        _tmp68,
+        _tmp19,
+        _tmp45,
+        _tmp54,
+        _tmp67,
+        _tmp68,
+        (5.67e-06)*_tmp17 + (5.67e-06)*_tmp18 + _tmp23 + 1.32900716,
+        0.0,
+        _tmp20,
+        _tmp66,
+        0.0,
+        _tmp19,
+        0.0,
+        0.0203,
+    )
+
+
 def nonlinear_effects(q, qd, p):
     """Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.
 
@@ -598,12 +1137,26 @@ def nonlinear_effects(q, qd, p):
     qd: (..., 6) joint velocities (rad/s, m/s)
     returns h: (..., 6) N m, N
     """
+    sample = _sample(q, qd)
+    if sample is not None:
+        return numpy.array(_nonlinear_effects_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd)
     return _evaluate(_nonlinear_effects, arrays, batch, _parameters(p), (6,))
 
 
 def _nonlinear_effects(q, qd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], )
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
     g = P[0]
     fv1 = P[1]
     fc1 = P[2]
@@ -617,66 +1170,66 @@ def _nonlinear_effects(q, qd, P):
     fc5 = P[10]
     fv6 = P[11]
     fc6 = P[12]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = S2*g
-    _tmp1 = qd[..., 1]*qd[..., 2]
-    _tmp2 = S2*qd[..., 0]
-    _tmp3 = _tmp2*qd[..., 1]
+    _tmp1 = q2_d*q3_d
+    _tmp2 = S2*q1_d
+    _tmp3 = _tmp2*q2_d
     _tmp4 = S4*_tmp2
-    _tmp5 = _tmp4*qd[..., 3]
+    _tmp5 = _tmp4*q4_d
     _tmp6 = (0.00536544)*_tmp5
-    _tmp7 = (qd[..., 0]*qd[..., 0])
+    _tmp7 = (q1_d*q1_d)
     _tmp8 = C2*S2*_tmp7
-    _tmp9 = C2*qd[..., 0]
-    _tmp10 = _tmp9*qd[..., 1]
-    _tmp11 = -_tmp10 + qd[..., 1]*qd[..., 3]
+    _tmp9 = C2*q1_d
+    _tmp10 = _tmp9*q2_d
+    _tmp11 = -_tmp10 + q2_d*q4_d
     _tmp12 = C4*_tmp11
     _tmp13 = (0.00536544)*_tmp12
-    _tmp14 = _tmp8*q[..., 2]
-    _tmp15 = -_tmp0 - _tmp14 + 2*qd[..., 1]*qd[..., 2]
-    _tmp16 = -_tmp9 - qd[..., 3]
-    _tmp17 = C4*qd[..., 1]
+    _tmp14 = _tmp8*q3
+    _tmp15 = -_tmp0 - _tmp14 + 2*q2_d*q3_d
+    _tmp16 = -_tmp9 - q4_d
+    _tmp17 = C4*q2_d
     _tmp18 = -0.092*_tmp17 - 0.092*_tmp4
     _tmp19 = C4*_tmp2
-    _tmp20 = S4*qd[..., 1] - _tmp19
+    _tmp20 = S4*q2_d - _tmp19
     _tmp21 = -0.002*_tmp17 - 0.002*_tmp4
     _tmp22 = _tmp20*_tmp21
     _tmp23 = -0.054*_tmp17 - 0.054*_tmp4
     _tmp24 = _tmp20*_tmp23
     _tmp25 = (0.05832)*_tmp24
     _tmp26 = -_tmp17 - _tmp4
-    _tmp27 = (0.001)*S4*qd[..., 1] - 0.001*_tmp19
-    _tmp28 = _tmp2*qd[..., 2]
-    _tmp29 = qd[..., 1]*q[..., 2]
+    _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
+    _tmp28 = _tmp2*q3_d
+    _tmp29 = q2_d*q3
     _tmp30 = _tmp29*_tmp9
     _tmp31 = (C2*C2)
     _tmp32 = (S2*S2)
     _tmp33 = _tmp29 + (0.0203)*_tmp9
     _tmp34 = _tmp33*_tmp9
     _tmp35 = -2*_tmp28 - _tmp30 - _tmp34 + _tmp7*((0.154)*_tmp31 + (0.1337)*_tmp32)
-    _tmp36 = -_tmp26*qd[..., 4] + _tmp3
+    _tmp36 = -_tmp26*q5_d + _tmp3
     _tmp37 = C5*_tmp36
-    _tmp38 = _tmp19*qd[..., 3]
+    _tmp38 = _tmp19*q4_d
     _tmp39 = S4*_tmp11
-    _tmp40 = _tmp16*qd[..., 4] - _tmp38 + _tmp39
+    _tmp40 = _tmp16*q5_d - _tmp38 + _tmp39
     _tmp41 = C2*g
-    _tmp42 = -0.0203*_tmp10 + _tmp32*_tmp7*q[..., 2] + _tmp33*qd[..., 1] - _tmp41
+    _tmp42 = -0.0203*_tmp10 + _tmp32*_tmp7*q3 + _tmp33*q2_d - _tmp41
     _tmp43 = S5*_tmp42
-    _tmp44 = S4*qd[..., 1]
-    _tmp45 = -_tmp19 + _tmp44 + qd[..., 4]
+    _tmp44 = S4*q2_d
+    _tmp45 = -_tmp19 + _tmp44 + q5_d
     _tmp46 = S5*_tmp16
     _tmp47 = C5*_tmp26
     _tmp48 = (0.003)*_tmp46 + (0.003)*_tmp47
     _tmp49 = (0.566)*_tmp46 + (0.566)*_tmp47
     _tmp50 = (0.35658)*_tmp45
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp44 + (0.0004)*qd[..., 4]
+    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp44 + (0.0004)*q5_d
     _tmp52 = _tmp46 + _tmp47
     _tmp53 = C5*_tmp16
     _tmp54 = S5*_tmp26 - _tmp53
@@ -696,20 +1249,20 @@ def _nonlinear_effects(q, qd, P):
     _tmp68 = (0.013)*_tmp60 - 0.013*_tmp61
     _tmp69 = (0.20472428)*S5*_tmp40 - 0.00106974*_tmp12 - 0.20472428*_tmp37 - 0.35658*_tmp43 - _tmp45*_tmp48 - _tmp49*_tmp50 - 0.00106974*_tmp5 + _tmp51*_tmp52 + (0.35658)*_tmp54*_tmp55 - 0.35658*_tmp59 - _tmp66 + _tmp67*_tmp68
     _tmp70 = S5*_tmp36
-    _tmp71 = (0.092)*_tmp19 - 0.092*_tmp44 + (0.054)*_tmp9 + (0.054)*qd[..., 3]
+    _tmp71 = (0.092)*_tmp19 - 0.092*_tmp44 + (0.054)*_tmp9 + (0.054)*q4_d
     _tmp72 = (1.08)*_tmp16
     _tmp73 = C5*_tmp40
     _tmp74 = S4*_tmp35
     _tmp75 = _tmp49*_tmp52
     _tmp76 = S5*_tmp26
-    _tmp77 = -0.003*_tmp19 + (0.003)*_tmp44 + (0.566)*_tmp53 - 0.566*_tmp76 + (0.003)*qd[..., 4]
-    _tmp78 = _tmp12 + _tmp5 - _tmp52*qd[..., 5]
+    _tmp77 = -0.003*_tmp19 + (0.003)*_tmp44 + (0.566)*_tmp53 - 0.566*_tmp76 + (0.003)*q5_d
+    _tmp78 = _tmp12 + _tmp5 - _tmp52*q6_d
     _tmp79 = (0.79254)*S6
     _tmp80 = C4*_tmp15
     _tmp81 = -_tmp74 + _tmp80
-    _tmp82 = _tmp45*qd[..., 5] + _tmp70 + _tmp73
+    _tmp82 = _tmp45*q6_d + _tmp70 + _tmp73
     _tmp83 = (0.79254)*C6
-    _tmp84 = -_tmp53 + _tmp76 + qd[..., 5]
+    _tmp84 = -_tmp53 + _tmp76 + q6_d
     _tmp85 = (1.554)*_tmp60 - 1.554*_tmp61
     _tmp86 = _tmp43 + _tmp59
     _tmp87 = (0.51)*_tmp86
@@ -724,7 +1277,7 @@ def _nonlinear_effects(q, qd, P):
     _tmp96 = (1.24460716)*_tmp78
     _tmp97 = (1.24460716)*_tmp82
     _tmp98 = (0.79254)*_tmp84
-    _tmp99 = -0.0003*_tmp53 + (0.0003)*_tmp76 + (0.0003)*qd[..., 5]
+    _tmp99 = -0.0003*_tmp53 + (0.0003)*_tmp76 + (0.0003)*q6_d
     _tmp100 = C6*_tmp97 + S6*_tmp96 + _tmp62*_tmp99 - _tmp68*_tmp84 + _tmp79*_tmp86 - _tmp81*_tmp83 - _tmp85*_tmp98
     _tmp101 = C6*_tmp96 - S6*_tmp97 + _tmp65*_tmp84 - _tmp67*_tmp99 + _tmp79*_tmp81 + _tmp83*_tmp86 - _tmp89*_tmp98
     _tmp102 = C6*_tmp100 - S6*_tmp101 + _tmp45*_tmp94 - _tmp51*_tmp54 + (0.35658)*_tmp52*_tmp55 + (0.20482995)*_tmp70 + (0.20482995)*_tmp73 + (0.00189)*_tmp74 + (0.00189)*_tmp75 + _tmp77*(-_tmp50 - 0.00189*_tmp54) - 0.00189*_tmp80 - 0.35658*_tmp93 + (0.35658)*_tmp95
@@ -736,28 +1289,197 @@ def _nonlinear_effects(q, qd, P):
     _tmp108 = C6*_tmp90 - S6*_tmp88 + _tmp104*_tmp49 - _tmp105*_tmp54 - 0.35658*_tmp107 + (0.00189)*_tmp12 + (0.35658)*_tmp37 + (0.63)*_tmp43 + (0.00189)*_tmp5 + (0.63)*_tmp59
     _tmp109 = C5*_tmp108 + S5*_tmp106 - 0.09936*_tmp12 + _tmp18*_tmp72 - 1.08*_tmp20*_tmp23 - 0.05832*_tmp3 - 0.09936*_tmp5 + (1.08)*_tmp56 + (1.08)*_tmp57
     _tmp110 = S4*_tmp109
-    _tmp111 = (qd[..., 1]*qd[..., 1])
+    _tmp111 = (q2_d*q2_d)
     _tmp112 = _tmp31*_tmp7
     _tmp113 = _tmp32*_tmp7
-    _tmp114 = _tmp113*q[..., 2]
-    _tmp115 = _tmp33*qd[..., 1]
+    _tmp114 = _tmp113*q3
+    _tmp115 = _tmp33*q2_d
     _tmp116 = _tmp18*_tmp26
     _tmp117 = _tmp20*_tmp71
     _tmp118 = C5*_tmp106
     _tmp119 = S5*_tmp108
-    _tmp120 = -0.001*_tmp9 - 0.001*qd[..., 3]
+    _tmp120 = -0.001*_tmp9 - 0.001*q4_d
     _tmp121 = _tmp16*_tmp18
     _tmp122 = C6*_tmp101 + S6*_tmp100 - 0.00106974*_tmp107 + (0.00106974)*_tmp37 + (0.00189)*_tmp43 + (0.00189)*_tmp45*_tmp49 - _tmp52*_tmp94 + _tmp54*(_tmp48 - 0.00189*_tmp55) + (0.00189)*_tmp59
     _tmp123 = (0.01054679)*_tmp12 + _tmp120*_tmp26 - 0.09936*_tmp121 + _tmp122 - _tmp16*_tmp21 + (0.09936)*_tmp24 + (0.00536544)*_tmp3 + (0.01054679)*_tmp5 - 0.09936*_tmp56 - 0.09936*_tmp57
     _tmp124 = C5*_tmp102 + S5*_tmp69 - 0.001183896*_tmp10 + (0.05832)*_tmp114 + (0.05832)*_tmp115 - 0.05832*_tmp116 + (0.05832)*_tmp117 - _tmp120*_tmp20 + _tmp16*(_tmp27 - 0.09936*_tmp71) + (0.09936)*_tmp23*_tmp26 - 0.0142904*_tmp38 + (0.0142904)*_tmp39 - 0.05832*_tmp41 - 0.09936*_tmp74 + (0.09936)*_tmp80
-    out = numpy.empty(batch + (6,))
-    out[..., 0] = C2*((0.568225)*C2*S2*_tmp7*q[..., 2] + (0.05832)*C4*_tmp35 + C5*_tmp69 + (0.05832)*S4*_tmp15 - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp103 - 0.1337*_tmp110 - _tmp13 + (0.05832)*_tmp16*_tmp18 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp3 - _tmp6 - 3.663346575*_tmp8 - 0.1337*_tmp92) - S2*(C4*_tmp123 + S4*_tmp124 - 358.3179102937*_tmp10 + (3.663346575)*_tmp111 - 4.2195615*_tmp112 - 0.712621*_tmp114 - 0.712621*_tmp115 + (0.144396)*_tmp116 - 0.144396*_tmp117 + (0.1337)*_tmp118 - 0.1337*_tmp119 + (54.7995)*_tmp28 + (27.39975)*_tmp30 + (27.39975)*_tmp34 + (0.007797384)*_tmp38 - 0.007797384*_tmp39 - 3.796379*_tmp41 + q[..., 2]*(C4*_tmp109 - S4*_tmp91 + (54.7995)*_tmp10 + (0.6545)*_tmp112 + (0.568225)*_tmp113 - 8.5*_tmp28 - 4.25*_tmp30 - 4.25*_tmp34)) + fc1*numpy.sign(qd[..., 0]) + fv1*qd[..., 0]
-    out[..., 1] = -C4*_tmp124 + S4*_tmp123 + (27.39975)*_tmp0 - 54.7995*_tmp1 + (27.39975)*_tmp14 - 179.15818825*_tmp8 + fc2*numpy.sign(qd[..., 1]) + fv2*qd[..., 1] + q[..., 2]*((27.39975)*C2*S2*_tmp7 - 4.25*_tmp0 + _tmp110 - 4.25*_tmp14 + _tmp92 + (8.5)*qd[..., 1]*qd[..., 2])
-    out[..., 2] = (0.108199)*_tmp10 + (27.39975)*_tmp111 + (27.39975)*_tmp113 - 5.33*_tmp114 - 5.33*_tmp115 + (1.08)*_tmp116 - 1.08*_tmp117 + _tmp118 - _tmp119 + (0.05832)*_tmp38 - 0.05832*_tmp39 + (5.33)*_tmp41 + fc3*numpy.sign(qd[..., 2]) + fv3*qd[..., 2]
-    out[..., 3] = C5*_tmp69 - _tmp103 + (0.05832)*_tmp121 - _tmp13 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.00414928*_tmp3 + (0.05832)*_tmp56 + (0.05832)*_tmp57 - _tmp6 + fc4*numpy.sign(qd[..., 3]) + fv4*qd[..., 3]
-    out[..., 4] = (0.00040567)*_tmp12 + _tmp122 + (0.00040567)*_tmp5 + fc5*numpy.sign(qd[..., 4]) + fv5*qd[..., 4]
-    out[..., 5] = (0.0003)*_tmp107 - 0.0003*_tmp37 - _tmp66 + _tmp67*_tmp68 + fc6*numpy.sign(qd[..., 5]) + fv6*qd[..., 5]
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = C2*((0.568225)*C2*S2*_tmp7*q3 + (0.05832)*C4*_tmp35 + C5*_tmp69 + (0.05832)*S4*_tmp15 - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp103 - 0.1337*_tmp110 - _tmp13 + (0.05832)*_tmp16*_tmp18 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp3 - _tmp6 - 3.663346575*_tmp8 - 0.1337*_tmp92) - S2*(C4*_tmp123 + S4*_tmp124 - 358.3179102937*_tmp10 + (3.663346575)*_tmp111 - 4.2195615*_tmp112 - 0.712621*_tmp114 - 0.712621*_tmp115 + (0.144396)*_tmp116 - 0.144396*_tmp117 + (0.1337)*_tmp118 - 0.1337*_tmp119 + (54.7995)*_tmp28 + (27.39975)*_tmp30 + (27.39975)*_tmp34 + (0.007797384)*_tmp38 - 0.007797384*_tmp39 - 3.796379*_tmp41 + q3*(C4*_tmp109 - S4*_tmp91 + (54.7995)*_tmp10 + (0.6545)*_tmp112 + (0.568225)*_tmp113 - 8.5*_tmp28 - 4.25*_tmp30 - 4.25*_tmp34)) + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = -C4*_tmp124 + S4*_tmp123 + (27.39975)*_tmp0 - 54.7995*_tmp1 + (27.39975)*_tmp14 - 179.15818825*_tmp8 + fc2*numpy.sign(q2_d) + fv2*q2_d + q3*((27.39975)*C2*S2*_tmp7 - 4.25*_tmp0 + _tmp110 - 4.25*_tmp14 + _tmp92 + (8.5)*q2_d*q3_d)
+    out[..., 2] = (0.108199)*_tmp10 + (27.39975)*_tmp111 + (27.39975)*_tmp113 - 5.33*_tmp114 - 5.33*_tmp115 + (1.08)*_tmp116 - 1.08*_tmp117 + _tmp118 - _tmp119 + (0.05832)*_tmp38 - 0.05832*_tmp39 + (5.33)*_tmp41 + fc3*numpy.sign(q3_d) + fv3*q3_d
+    out[..., 3] = C5*_tmp69 - _tmp103 + (0.05832)*_tmp121 - _tmp13 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.00414928*_tmp3 + (0.05832)*_tmp56 + (0.05832)*_tmp57 - _tmp6 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 4] = (0.00040567)*_tmp12 + _tmp122 + (0.00040567)*_tmp5 + fc5*numpy.sign(q5_d) + fv5*q5_d
+    out[..., 5] = (0.0003)*_tmp107 - 0.0003*_tmp37 - _tmp66 + _tmp67*_tmp68 + fc6*numpy.sign(q6_d) + fv6*q6_d
     return out
+
+
+def _nonlinear_effects_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    g = P[0]
+    fv1 = P[1]
+    fc1 = P[2]
+    fv2 = P[3]
+    fc2 = P[4]
+    fv3 = P[5]
+    fc3 = P[6]
+    fv4 = P[7]
+    fc4 = P[8]
+    fv5 = P[9]
+    fc5 = P[10]
+    fv6 = P[11]
+    fc6 = P[12]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = S2*g
+    _tmp1 = q2_d*q3_d
+    _tmp2 = S2*q1_d
+    _tmp3 = _tmp2*q2_d
+    _tmp4 = S4*_tmp2
+    _tmp5 = _tmp4*q4_d
+    _tmp6 = (0.00536544)*_tmp5
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = C2*S2*_tmp7
+    _tmp9 = C2*q1_d
+    _tmp10 = _tmp9*q2_d
+    _tmp11 = -_tmp10 + q2_d*q4_d
+    _tmp12 = C4*_tmp11
+    _tmp13 = (0.00536544)*_tmp12
+    _tmp14 = _tmp8*q3
+    _tmp15 = -_tmp0 - _tmp14 + 2.0*q2_d*q3_d
+    _tmp16 = -_tmp9 - q4_d
+    _tmp17 = C4*q2_d
+    _tmp18 = -0.092*_tmp17 - 0.092*_tmp4
+    _tmp19 = C4*_tmp2
+    _tmp20 = S4*q2_d - _tmp19
+    _tmp21 = -0.002*_tmp17 - 0.002*_tmp4
+    _tmp22 = _tmp20*_tmp21
+    _tmp23 = -0.054*_tmp17 - 0.054*_tmp4
+    _tmp24 = _tmp20*_tmp23
+    _tmp25 = (0.05832)*_tmp24
+    _tmp26 = -_tmp17 - _tmp4
+    _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
+    _tmp28 = _tmp2*q3_d
+    _tmp29 = q2_d*q3
+    _tmp30 = _tmp29*_tmp9
+    _tmp31 = (C2*C2)
+    _tmp32 = (S2*S2)
+    _tmp33 = _tmp29 + (0.0203)*_tmp9
+    _tmp34 = _tmp33*_tmp9
+    _tmp35 = -2.0*_tmp28 - _tmp30 - _tmp34 + _tmp7*((0.154)*_tmp31 + (0.1337)*_tmp32)
+    _tmp36 = -_tmp26*q5_d + _tmp3
+    _tmp37 = C5*_tmp36
+    _tmp38 = _tmp19*q4_d
+    _tmp39 = S4*_tmp11
+    _tmp40 = _tmp16*q5_d - _tmp38 + _tmp39
+    _tmp41 = C2*g
+    _tmp42 = -0.0203*_tmp10 + _tmp32*_tmp7*q3 + _tmp33*q2_d - _tmp41
+    _tmp43 = S5*_tmp42
+    _tmp44 = S4*q2_d
+    _tmp45 = -_tmp19 + _tmp44 + q5_d
+    _tmp46 = S5*_tmp16
+    _tmp47 = C5*_tmp26
+    _tmp48 = (0.003)*_tmp46 + (0.003)*_tmp47
+    _tmp49 = (0.566)*_tmp46 + (0.566)*_tmp47
+    _tmp50 = (0.35658)*_tmp45
+    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp44 + (0.0004)*q5_d
+    _tmp52 = _tmp46 + _tmp47
+    _tmp53 = C5*_tmp16
+    _tmp54 = S5*_tmp26 - _tmp53
+    _tmp55 = -_tmp48
+    _tmp56 = S4*_tmp15
+    _tmp57 = C4*_tmp35
+    _tmp58 = _tmp56 + _tmp57
+    _tmp59 = C5*_tmp58
+    _tmp60 = C6*_tmp45
+    _tmp61 = S6*_tmp52
+    _tmp62 = _tmp60 - _tmp61
+    _tmp63 = S6*_tmp45
+    _tmp64 = C6*_tmp52
+    _tmp65 = (0.013)*_tmp63 + (0.013)*_tmp64
+    _tmp66 = _tmp62*_tmp65
+    _tmp67 = _tmp63 + _tmp64
+    _tmp68 = (0.013)*_tmp60 - 0.013*_tmp61
+    _tmp69 = (0.20472428)*S5*_tmp40 - 0.00106974*_tmp12 - 0.20472428*_tmp37 - 0.35658*_tmp43 - _tmp45*_tmp48 - _tmp49*_tmp50 - 0.00106974*_tmp5 + _tmp51*_tmp52 + (0.35658)*_tmp54*_tmp55 - 0.35658*_tmp59 - _tmp66 + _tmp67*_tmp68
+    _tmp70 = S5*_tmp36
+    _tmp71 = (0.092)*_tmp19 - 0.092*_tmp44 + (0.054)*_tmp9 + (0.054)*q4_d
+    _tmp72 = (1.08)*_tmp16
+    _tmp73 = C5*_tmp40
+    _tmp74 = S4*_tmp35
+    _tmp75 = _tmp49*_tmp52
+    _tmp76 = S5*_tmp26
+    _tmp77 = -0.003*_tmp19 + (0.003)*_tmp44 + (0.566)*_tmp53 - 0.566*_tmp76 + (0.003)*q5_d
+    _tmp78 = _tmp12 + _tmp5 - _tmp52*q6_d
+    _tmp79 = (0.79254)*S6
+    _tmp80 = C4*_tmp15
+    _tmp81 = -_tmp74 + _tmp80
+    _tmp82 = _tmp45*q6_d + _tmp70 + _tmp73
+    _tmp83 = (0.79254)*C6
+    _tmp84 = -_tmp53 + _tmp76 + q6_d
+    _tmp85 = (1.554)*_tmp60 - 1.554*_tmp61
+    _tmp86 = _tmp43 + _tmp59
+    _tmp87 = (0.51)*_tmp86
+    _tmp88 = (0.51)*C6*_tmp81 - S6*_tmp87 - _tmp78*_tmp79 - _tmp82*_tmp83 + (0.51)*_tmp84*_tmp85
+    _tmp89 = -1.554*_tmp63 - 1.554*_tmp64
+    _tmp90 = C6*_tmp87 + (0.51)*S6*_tmp81 + _tmp78*_tmp83 - _tmp79*_tmp82 - 0.51*_tmp84*_tmp89
+    _tmp91 = (1.71)*C4*_tmp15 + C6*_tmp88 + (0.09936)*S4*_tmp11 + S6*_tmp90 + (1.08)*_tmp23*_tmp26 - 0.09936*_tmp38 + (0.63)*_tmp54*_tmp77 - 0.00189*_tmp70 - _tmp71*_tmp72 - 0.00189*_tmp73 - 1.71*_tmp74 - 0.63*_tmp75
+    _tmp92 = C4*_tmp91
+    _tmp93 = C5*_tmp42
+    _tmp94 = (0.0026)*S5*_tmp26 - 0.0026*_tmp53
+    _tmp95 = S5*_tmp58
+    _tmp96 = (1.24460716)*_tmp78
+    _tmp97 = (1.24460716)*_tmp82
+    _tmp98 = (0.79254)*_tmp84
+    _tmp99 = -0.0003*_tmp53 + (0.0003)*_tmp76 + (0.0003)*q6_d
+    _tmp100 = C6*_tmp97 + S6*_tmp96 + _tmp62*_tmp99 - _tmp68*_tmp84 + _tmp79*_tmp86 - _tmp81*_tmp83 - _tmp85*_tmp98
+    _tmp101 = C6*_tmp96 - S6*_tmp97 + _tmp65*_tmp84 - _tmp67*_tmp99 + _tmp79*_tmp81 + _tmp83*_tmp86 - _tmp89*_tmp98
+    _tmp102 = C6*_tmp100 - S6*_tmp101 + _tmp45*_tmp94 - _tmp51*_tmp54 + (0.35658)*_tmp52*_tmp55 + (0.20482995)*_tmp70 + (0.20482995)*_tmp73 + (0.00189)*_tmp74 + (0.00189)*_tmp75 + _tmp77*(-_tmp50 - 0.00189*_tmp54) - 0.00189*_tmp80 - 0.35658*_tmp93 + (0.35658)*_tmp95
+    _tmp103 = S5*_tmp102
+    _tmp104 = (0.63)*_tmp45
+    _tmp105 = (0.63)*_tmp55
+    _tmp106 = -_tmp104*_tmp77 + _tmp105*_tmp52 - 0.51*_tmp62*_tmp85 + (0.51)*_tmp67*_tmp89 + (0.35658)*_tmp70 + (0.35658)*_tmp73 - 1.14*_tmp93 + (1.14)*_tmp95
+    _tmp107 = S5*_tmp40
+    _tmp108 = C6*_tmp90 - S6*_tmp88 + _tmp104*_tmp49 - _tmp105*_tmp54 - 0.35658*_tmp107 + (0.00189)*_tmp12 + (0.35658)*_tmp37 + (0.63)*_tmp43 + (0.00189)*_tmp5 + (0.63)*_tmp59
+    _tmp109 = C5*_tmp108 + S5*_tmp106 - 0.09936*_tmp12 + _tmp18*_tmp72 - 1.08*_tmp20*_tmp23 - 0.05832*_tmp3 - 0.09936*_tmp5 + (1.08)*_tmp56 + (1.08)*_tmp57
+    _tmp110 = S4*_tmp109
+    _tmp111 = (q2_d*q2_d)
+    _tmp112 = _tmp31*_tmp7
+    _tmp113 = _tmp32*_tmp7
+    _tmp114 = _tmp113*q3
+    _tmp115 = _tmp33*q2_d
+    _tmp116 = _tmp18*_tmp26
+    _tmp117 = _tmp20*_tmp71
+    _tmp118 = C5*_tmp106
+    _tmp119 = S5*_tmp108
+    _tmp120 = -0.001*_tmp9 - 0.001*q4_d
+    _tmp121 = _tmp16*_tmp18
+    _tmp122 = C6*_tmp101 + S6*_tmp100 - 0.00106974*_tmp107 + (0.00106974)*_tmp37 + (0.00189)*_tmp43 + (0.00189)*_tmp45*_tmp49 - _tmp52*_tmp94 + _tmp54*(_tmp48 - 0.00189*_tmp55) + (0.00189)*_tmp59
+    _tmp123 = (0.01054679)*_tmp12 + _tmp120*_tmp26 - 0.09936*_tmp121 + _tmp122 - _tmp16*_tmp21 + (0.09936)*_tmp24 + (0.00536544)*_tmp3 + (0.01054679)*_tmp5 - 0.09936*_tmp56 - 0.09936*_tmp57
+    _tmp124 = C5*_tmp102 + S5*_tmp69 - 0.001183896*_tmp10 + (0.05832)*_tmp114 + (0.05832)*_tmp115 - 0.05832*_tmp116 + (0.05832)*_tmp117 - _tmp120*_tmp20 + _tmp16*(_tmp27 - 0.09936*_tmp71) + (0.09936)*_tmp23*_tmp26 - 0.0142904*_tmp38 + (0.0142904)*_tmp39 - 0.05832*_tmp41 - 0.09936*_tmp74 + (0.09936)*_tmp80
+    return (
+        C2*((0.568225)*C2*S2*_tmp7*q3 + (0.05832)*C4*_tmp35 + C5*_tmp69 + (0.05832)*S4*_tmp15 - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp103 - 0.1337*_tmp110 - _tmp13 + (0.05832)*_tmp16*_tmp18 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp3 - _tmp6 - 3.663346575*_tmp8 - 0.1337*_tmp92) - S2*(C4*_tmp123 + S4*_tmp124 - 358.3179102937*_tmp10 + (3.663346575)*_tmp111 - 4.2195615*_tmp112 - 0.712621*_tmp114 - 0.712621*_tmp115 + (0.144396)*_tmp116 - 0.144396*_tmp117 + (0.1337)*_tmp118 - 0.1337*_tmp119 + (54.7995)*_tmp28 + (27.39975)*_tmp30 + (27.39975)*_tmp34 + (0.007797384)*_tmp38 - 0.007797384*_tmp39 - 3.796379*_tmp41 + q3*(C4*_tmp109 - S4*_tmp91 + (54.7995)*_tmp10 + (0.6545)*_tmp112 + (0.568225)*_tmp113 - 8.5*_tmp28 - 4.25*_tmp30 - 4.25*_tmp34)) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        -C4*_tmp124 + S4*_tmp123 + (27.39975)*_tmp0 - 54.7995*_tmp1 + (27.39975)*_tmp14 - 179.15818825*_tmp8 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d + q3*((27.39975)*C2*S2*_tmp7 - 4.25*_tmp0 + _tmp110 - 4.25*_tmp14 + _tmp92 + (8.5)*q2_d*q3_d),
+        (0.108199)*_tmp10 + (27.39975)*_tmp111 + (27.39975)*_tmp113 - 5.33*_tmp114 - 5.33*_tmp115 + (1.08)*_tmp116 - 1.08*_tmp117 + _tmp118 - _tmp119 + (0.05832)*_tmp38 - 0.05832*_tmp39 + (5.33)*_tmp41 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
+        C5*_tmp69 - _tmp103 + (0.05832)*_tmp121 - _tmp13 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.00414928*_tmp3 + (0.05832)*_tmp56 + (0.05832)*_tmp57 - _tmp6 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        (0.00040567)*_tmp12 + _tmp122 + (0.00040567)*_tmp5 + fc5*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + fv5*q5_d,
+        (0.0003)*_tmp107 - 0.0003*_tmp37 - _tmp66 + _tmp67*_tmp68 + fc6*(1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0) + fv6*q6_d,
+    )
 
 
 def gravity(q, p):
@@ -766,19 +1488,26 @@ def gravity(q, p):
     q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
     returns tau_g: (..., 6) N m, N
     """
+    sample = _sample(q)
+    if sample is not None:
+        return numpy.array(_gravity_scalar(*sample, _parameters(p)), dtype=float)
     arrays, batch = _arrays(NQ, q=q)
     return _evaluate(_gravity, arrays, batch, _parameters(p), (6,))
 
 
 def _gravity(q, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], )
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
     g = P[0]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
     _tmp0 = S2*g
     _tmp1 = S4*_tmp0
     _tmp2 = C2*g
@@ -797,9 +1526,9 @@ def _gravity(q, P):
     _tmp15 = -_tmp1*_tmp13 - _tmp2*_tmp9
     _tmp16 = C5*_tmp6
     _tmp17 = S5*_tmp5
-    out = numpy.empty(batch + (6,))
-    out[..., 0] = C2*((0.152418)*S2*_tmp8*g - 0.1337*S4*_tmp7 - 3.796379*_tmp0 - _tmp11) - S2*(C4*(_tmp15 + q[..., 2]*((1.14)*_tmp1 + _tmp7)) + S4*(-_tmp12 + _tmp14) + (0.1337)*_tmp16 - 0.1337*_tmp17 - 3.712148*_tmp2)
-    out[..., 1] = C4*(_tmp12 - _tmp14) + S4*_tmp15 + (27.49911)*_tmp0 + q[..., 2]*(S4*_tmp7 + _tmp0*(-1.14*_tmp8 - 5.33))
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = C2*((0.152418)*S2*_tmp8*g - 0.1337*S4*_tmp7 - 3.796379*_tmp0 - _tmp11) - S2*(C4*(_tmp15 + q3*((1.14)*_tmp1 + _tmp7)) + S4*(-_tmp12 + _tmp14) + (0.1337)*_tmp16 - 0.1337*_tmp17 - 3.712148*_tmp2)
+    out[..., 1] = C4*(_tmp12 - _tmp14) + S4*_tmp15 + (27.49911)*_tmp0 + q3*(S4*_tmp7 + _tmp0*(-1.14*_tmp8 - 5.33))
     out[..., 2] = _tmp16 - _tmp17 + (5.96)*_tmp2
     out[..., 3] = -_tmp11
     out[..., 4] = _tmp15
@@ -807,13 +1536,57 @@ def _gravity(q, P):
     return out
 
 
+def _gravity_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    g = P[0]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    _tmp0 = S2*g
+    _tmp1 = S4*_tmp0
+    _tmp2 = C2*g
+    _tmp3 = (0.51)*_tmp2
+    _tmp4 = (0.51)*_tmp1
+    _tmp5 = -C5*_tmp4 - S5*_tmp3
+    _tmp6 = C5*_tmp3 - S5*_tmp4
+    _tmp7 = C5*_tmp5 + S5*_tmp6 - 0.63*_tmp1
+    _tmp8 = (C4*C4)
+    _tmp9 = (0.79443)*S5
+    _tmp10 = C4*_tmp0
+    _tmp11 = -0.29826*S2*S4*g + _tmp10*_tmp9
+    _tmp12 = (0.05832)*_tmp2
+    _tmp13 = (0.79443)*C5
+    _tmp14 = _tmp10*_tmp13 + (0.35658)*_tmp2
+    _tmp15 = -_tmp1*_tmp13 - _tmp2*_tmp9
+    _tmp16 = C5*_tmp6
+    _tmp17 = S5*_tmp5
+    return (
+        C2*((0.152418)*S2*_tmp8*g - 0.1337*S4*_tmp7 - 3.796379*_tmp0 - _tmp11) - S2*(C4*(_tmp15 + q3*((1.14)*_tmp1 + _tmp7)) + S4*(-_tmp12 + _tmp14) + (0.1337)*_tmp16 - 0.1337*_tmp17 - 3.712148*_tmp2),
+        C4*(_tmp12 - _tmp14) + S4*_tmp15 + (27.49911)*_tmp0 + q3*(S4*_tmp7 + _tmp0*(-1.14*_tmp8 - 5.33)),
+        _tmp16 - _tmp17 + (5.96)*_tmp2,
+        -_tmp11,
+        _tmp15,
+        0.0,
+    )
+
+
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (..., 13) 13 grouped parameters
+    returns beta: (13,) 13 grouped parameters
     """
-    batch = ()
-    P = _parameters(p)
+    return numpy.array(_base_parameters_scalar(_parameters(p)), dtype=float)
+
+
+def _base_parameters_scalar(P):
+    # in Python floats, from P = _parameters(p); returns the entries in order
     g = P[0]
     fv1 = P[1]
     fc1 = P[2]
@@ -827,21 +1600,21 @@ def base_parameters(p):
     fc5 = P[10]
     fv6 = P[11]
     fc6 = P[12]
-    out = numpy.empty(batch + (13,))
-    out[..., 0] = fc1
-    out[..., 1] = fc2
-    out[..., 2] = fc3
-    out[..., 3] = fc4
-    out[..., 4] = fc5
-    out[..., 5] = fc6
-    out[..., 6] = fv1
-    out[..., 7] = fv2
-    out[..., 8] = fv3
-    out[..., 9] = fv4
-    out[..., 10] = fv5
-    out[..., 11] = fv6
-    out[..., 12] = g
-    return out
+    return (
+        fc1,
+        fc2,
+        fc3,
+        fc4,
+        fc5,
+        fc6,
+        fv1,
+        fv2,
+        fv3,
+        fv4,
+        fv5,
+        fv6,
+        g,
+    )
 
 
 def inverse_dynamics_grouped(q, qd, qdd, beta):
@@ -853,12 +1626,32 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     beta: (13,) grouped parameters from base_parameters(p)
     returns tau: (..., 6) generalized forces (N m, N)
     """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _grouped(beta)), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
     return _evaluate(_inverse_dynamics_grouped, arrays, batch, _grouped(beta), (6,))
 
 
 def _inverse_dynamics_grouped(q, qd, qdd, P):
-    batch = numpy.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1], )
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
     beta0 = P[0]
     beta1 = P[1]
     beta2 = P[2]
@@ -872,70 +1665,70 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta10 = P[10]
     beta11 = P[11]
     beta12 = P[12]
-    C2 = numpy.cos(q[..., 1])
-    S2 = numpy.sin(q[..., 1])
-    C4 = numpy.cos(q[..., 3])
-    S4 = numpy.sin(q[..., 3])
-    C5 = numpy.cos(q[..., 4])
-    S5 = numpy.sin(q[..., 4])
-    C6 = numpy.cos(q[..., 5])
-    S6 = numpy.sin(q[..., 5])
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
     _tmp0 = S2*beta12
-    _tmp1 = qd[..., 1]*qd[..., 2]
-    _tmp2 = qdd[..., 1]*q[..., 2]
-    _tmp3 = S2*qd[..., 0]
-    _tmp4 = _tmp3*qd[..., 1]
-    _tmp5 = (qd[..., 0]*qd[..., 0])
+    _tmp1 = q2_d*q3_d
+    _tmp2 = q2_dd*q3
+    _tmp3 = S2*q1_d
+    _tmp4 = _tmp3*q2_d
+    _tmp5 = (q1_d*q1_d)
     _tmp6 = C2*S2*_tmp5
-    _tmp7 = -_tmp3*qd[..., 3] - qdd[..., 1]
-    _tmp8 = S2*qdd[..., 0]
-    _tmp9 = C2*qd[..., 0]
-    _tmp10 = _tmp9*qd[..., 1]
+    _tmp7 = -_tmp3*q4_d - q2_dd
+    _tmp8 = S2*q1_dd
+    _tmp9 = C2*q1_d
+    _tmp10 = _tmp9*q2_d
     _tmp11 = _tmp10 + _tmp8
-    _tmp12 = -_tmp11 + qd[..., 1]*qd[..., 3]
+    _tmp12 = -_tmp11 + q2_d*q4_d
     _tmp13 = C4*_tmp12
     _tmp14 = (0.00536544)*_tmp13
-    _tmp15 = -_tmp9 - qd[..., 3]
-    _tmp16 = C4*qd[..., 1]
+    _tmp15 = -_tmp9 - q4_d
+    _tmp16 = C4*q2_d
     _tmp17 = S4*_tmp3
     _tmp18 = -0.092*_tmp16 - 0.092*_tmp17
     _tmp19 = C4*_tmp3
-    _tmp20 = S4*qd[..., 1] - _tmp19
+    _tmp20 = S4*q2_d - _tmp19
     _tmp21 = -0.002*_tmp16 - 0.002*_tmp17
     _tmp22 = _tmp20*_tmp21
     _tmp23 = -0.054*_tmp16 - 0.054*_tmp17
     _tmp24 = _tmp20*_tmp23
     _tmp25 = (0.05832)*_tmp24
     _tmp26 = -_tmp16 - _tmp17
-    _tmp27 = (0.001)*S4*qd[..., 1] - 0.001*_tmp19
-    _tmp28 = C2*qdd[..., 0]
-    _tmp29 = _tmp6*q[..., 2]
-    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2*qd[..., 1]*qd[..., 2] + qdd[..., 1]*q[..., 2]
-    _tmp31 = _tmp3*qd[..., 2]
+    _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
+    _tmp28 = C2*q1_dd
+    _tmp29 = _tmp6*q3
+    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2*q2_d*q3_d + q2_dd*q3
+    _tmp31 = _tmp3*q3_d
     _tmp32 = (C2*C2)*_tmp5
     _tmp33 = (S2*S2)
     _tmp34 = _tmp33*_tmp5
-    _tmp35 = -_tmp11*q[..., 2]
-    _tmp36 = (0.0203)*_tmp9 + qd[..., 1]*q[..., 2]
+    _tmp35 = -_tmp11*q3
+    _tmp36 = (0.0203)*_tmp9 + q2_d*q3
     _tmp37 = _tmp36*_tmp9
     _tmp38 = -2*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
-    _tmp39 = S2*qd[..., 0]*qd[..., 1] - _tmp26*qd[..., 4] - _tmp28 - qdd[..., 3]
+    _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
     _tmp40 = C5*_tmp39
-    _tmp41 = S4*qd[..., 1]
-    _tmp42 = -_tmp19 + _tmp41 + qd[..., 4]
+    _tmp41 = S4*q2_d
+    _tmp42 = -_tmp19 + _tmp41 + q5_d
     _tmp43 = S5*_tmp15
     _tmp44 = C5*_tmp26
     _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
     _tmp46 = (0.566)*_tmp43 + (0.566)*_tmp44
     _tmp47 = (0.35658)*_tmp42
     _tmp48 = C2*beta12
-    _tmp49 = (0.1337)*S2*qdd[..., 0] - 0.0203*_tmp10 + _tmp33*_tmp5*q[..., 2] + _tmp36*qd[..., 1] - _tmp48 - qdd[..., 2]
+    _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
     _tmp50 = S5*_tmp49
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*qd[..., 4]
+    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
     _tmp52 = _tmp43 + _tmp44
     _tmp53 = C4*_tmp7
     _tmp54 = S4*_tmp12
-    _tmp55 = _tmp15*qd[..., 4] + _tmp53 + _tmp54
+    _tmp55 = _tmp15*q5_d + _tmp53 + _tmp54
     _tmp56 = C5*_tmp15
     _tmp57 = S5*_tmp26 - _tmp56
     _tmp58 = -_tmp45
@@ -952,25 +1745,25 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp69 = _tmp65*_tmp68
     _tmp70 = _tmp66 + _tmp67
     _tmp71 = (0.013)*_tmp63 - 0.013*_tmp64
-    _tmp72 = (0.00106974)*S4*_tmp7 + (0.20472428)*S5*_tmp55 - 0.00106974*_tmp13 - 0.20472428*_tmp40 - _tmp42*_tmp45 - _tmp46*_tmp47 - 0.35658*_tmp50 + _tmp51*_tmp52 + (0.35658)*_tmp57*_tmp58 - 0.35658*_tmp62 - _tmp69 + _tmp70*_tmp71 - 0.00106974*qdd[..., 4] + (0.0003)*qdd[..., 5]
+    _tmp72 = (0.00106974)*S4*_tmp7 + (0.20472428)*S5*_tmp55 - 0.00106974*_tmp13 - 0.20472428*_tmp40 - _tmp42*_tmp45 - _tmp46*_tmp47 - 0.35658*_tmp50 + _tmp51*_tmp52 + (0.35658)*_tmp57*_tmp58 - 0.35658*_tmp62 - _tmp69 + _tmp70*_tmp71 - 0.00106974*q5_dd + (0.0003)*q6_dd
     _tmp73 = (1.08)*_tmp23
     _tmp74 = C4*_tmp30
-    _tmp75 = (0.092)*_tmp19 - 0.092*_tmp41 + (0.054)*_tmp9 + (0.054)*qd[..., 3]
+    _tmp75 = (0.092)*_tmp19 - 0.092*_tmp41 + (0.054)*_tmp9 + (0.054)*q4_d
     _tmp76 = (1.08)*_tmp15
     _tmp77 = S5*_tmp39
     _tmp78 = C5*_tmp55
     _tmp79 = S4*_tmp38
     _tmp80 = _tmp46*_tmp52
     _tmp81 = S5*_tmp26
-    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*qd[..., 4]
+    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
     _tmp83 = _tmp57*_tmp82
     _tmp84 = S4*_tmp7
-    _tmp85 = _tmp13 - _tmp52*qd[..., 5] - _tmp84 + qdd[..., 4]
+    _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
     _tmp86 = (0.79254)*S6
-    _tmp87 = -_tmp56 + _tmp81 + qd[..., 5]
+    _tmp87 = -_tmp56 + _tmp81 + q6_d
     _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
     _tmp89 = _tmp74 - _tmp79
-    _tmp90 = _tmp42*qd[..., 5] + _tmp77 + _tmp78
+    _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
     _tmp91 = (0.79254)*C6
     _tmp92 = _tmp50 + _tmp62
     _tmp93 = (0.51)*_tmp92
@@ -984,7 +1777,7 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp101 = S5*_tmp61
     _tmp102 = (1.24460716)*_tmp85
     _tmp103 = (0.79254)*_tmp87
-    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*qd[..., 5]
+    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
     _tmp105 = (1.24460716)*_tmp90
     _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
     _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
@@ -994,28 +1787,206 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp111 = (0.63)*_tmp58
     _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
     _tmp113 = S5*_tmp55
-    _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*qdd[..., 4]
-    _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*qdd[..., 3]
+    _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
+    _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
     _tmp116 = S4*_tmp115
-    _tmp117 = (qd[..., 1]*qd[..., 1])
-    _tmp118 = _tmp34*q[..., 2]
-    _tmp119 = _tmp36*qd[..., 1]
+    _tmp117 = (q2_d*q2_d)
+    _tmp118 = _tmp34*q3
+    _tmp119 = _tmp36*q2_d
     _tmp120 = _tmp20*_tmp75
     _tmp121 = S5*_tmp114
-    _tmp122 = -0.001*_tmp9 - 0.001*qd[..., 3]
+    _tmp122 = -0.001*_tmp9 - 0.001*q4_d
     _tmp123 = _tmp15*_tmp18
     _tmp124 = C6*_tmp107 + S6*_tmp106 - 0.00106974*_tmp113 + (0.00106974)*_tmp40 + (0.00189)*_tmp42*_tmp46 + (0.00189)*_tmp50 - _tmp52*_tmp99 + _tmp57*(_tmp45 - 0.00189*_tmp58) + (0.00189)*_tmp62
-    _tmp125 = _tmp122*_tmp26 - 0.09936*_tmp123 + _tmp124 + (0.01054679)*_tmp13 - _tmp15*_tmp21 + (0.09936)*_tmp24 - 0.00536544*_tmp28 + (0.00536544)*_tmp4 - 0.09936*_tmp59 - 0.09936*_tmp60 - 0.01054679*_tmp84 - 0.00536544*qdd[..., 3] + (0.00040567)*qdd[..., 4]
+    _tmp125 = _tmp122*_tmp26 - 0.09936*_tmp123 + _tmp124 + (0.01054679)*_tmp13 - _tmp15*_tmp21 + (0.09936)*_tmp24 - 0.00536544*_tmp28 + (0.00536544)*_tmp4 - 0.09936*_tmp59 - 0.09936*_tmp60 - 0.01054679*_tmp84 - 0.00536544*q4_dd + (0.00040567)*q5_dd
     _tmp126 = _tmp18*_tmp26
-    _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*qdd[..., 2]
-    out = numpy.empty(batch + (6,))
-    out[..., 0] = C2*(C2*((0.568225)*S2*_tmp5*q[..., 2] + (4.2442209625)*qdd[..., 0]) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*qdd[..., 1] + (0.00414928)*qdd[..., 3]) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + qd[..., 0]*((27.39975)*C2*_tmp36 + (54.7995)*S2*qd[..., 2]) + q[..., 2]*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*qdd[..., 2]) + beta0*numpy.sign(qd[..., 0]) + beta6*qd[..., 0] + (1.3214332225)*qdd[..., 0]
-    out[..., 1] = -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + beta1*numpy.sign(qd[..., 1]) + beta7*qd[..., 1] + (181.36718825)*qdd[..., 1] + q[..., 2]*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*qd[..., 1]*qd[..., 2] + qdd[..., 1]*((4.25)*q[..., 2] - 27.39975))
-    out[..., 2] = C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + beta2*numpy.sign(qd[..., 2]) + beta8*qd[..., 2] + (6.112)*qdd[..., 2]
-    out[..., 3] = C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + beta3*numpy.sign(qd[..., 3]) + beta9*qd[..., 3] + (0.11014928)*qdd[..., 3]
-    out[..., 4] = _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + beta10*qd[..., 4] + beta4*numpy.sign(qd[..., 4]) + (0.09740567)*qdd[..., 4]
-    out[..., 5] = (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + beta11*qd[..., 5] + beta5*numpy.sign(qd[..., 5]) + (0.0203)*qdd[..., 5]
+    _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + beta0*numpy.sign(q1_d) + beta6*q1_d + (1.3214332225)*q1_dd
+    out[..., 1] = -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + beta1*numpy.sign(q2_d) + beta7*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975))
+    out[..., 2] = C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + beta2*numpy.sign(q3_d) + beta8*q3_d + (6.112)*q3_dd
+    out[..., 3] = C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + beta3*numpy.sign(q4_d) + beta9*q4_d + (0.11014928)*q4_dd
+    out[..., 4] = _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + beta10*q5_d + beta4*numpy.sign(q5_d) + (0.09740567)*q5_dd
+    out[..., 5] = (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + beta11*q6_d + beta5*numpy.sign(q6_d) + (0.0203)*q6_dd
     return out
+
+
+def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
+    beta0 = P[0]
+    beta1 = P[1]
+    beta2 = P[2]
+    beta3 = P[3]
+    beta4 = P[4]
+    beta5 = P[5]
+    beta6 = P[6]
+    beta7 = P[7]
+    beta8 = P[8]
+    beta9 = P[9]
+    beta10 = P[10]
+    beta11 = P[11]
+    beta12 = P[12]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = S2*beta12
+    _tmp1 = q2_d*q3_d
+    _tmp2 = q2_dd*q3
+    _tmp3 = S2*q1_d
+    _tmp4 = _tmp3*q2_d
+    _tmp5 = (q1_d*q1_d)
+    _tmp6 = C2*S2*_tmp5
+    _tmp7 = -_tmp3*q4_d - q2_dd
+    _tmp8 = S2*q1_dd
+    _tmp9 = C2*q1_d
+    _tmp10 = _tmp9*q2_d
+    _tmp11 = _tmp10 + _tmp8
+    _tmp12 = -_tmp11 + q2_d*q4_d
+    _tmp13 = C4*_tmp12
+    _tmp14 = (0.00536544)*_tmp13
+    _tmp15 = -_tmp9 - q4_d
+    _tmp16 = C4*q2_d
+    _tmp17 = S4*_tmp3
+    _tmp18 = -0.092*_tmp16 - 0.092*_tmp17
+    _tmp19 = C4*_tmp3
+    _tmp20 = S4*q2_d - _tmp19
+    _tmp21 = -0.002*_tmp16 - 0.002*_tmp17
+    _tmp22 = _tmp20*_tmp21
+    _tmp23 = -0.054*_tmp16 - 0.054*_tmp17
+    _tmp24 = _tmp20*_tmp23
+    _tmp25 = (0.05832)*_tmp24
+    _tmp26 = -_tmp16 - _tmp17
+    _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
+    _tmp28 = C2*q1_dd
+    _tmp29 = _tmp6*q3
+    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2.0*q2_d*q3_d + q2_dd*q3
+    _tmp31 = _tmp3*q3_d
+    _tmp32 = (C2*C2)*_tmp5
+    _tmp33 = (S2*S2)
+    _tmp34 = _tmp33*_tmp5
+    _tmp35 = -_tmp11*q3
+    _tmp36 = (0.0203)*_tmp9 + q2_d*q3
+    _tmp37 = _tmp36*_tmp9
+    _tmp38 = -2.0*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
+    _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
+    _tmp40 = C5*_tmp39
+    _tmp41 = S4*q2_d
+    _tmp42 = -_tmp19 + _tmp41 + q5_d
+    _tmp43 = S5*_tmp15
+    _tmp44 = C5*_tmp26
+    _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
+    _tmp46 = (0.566)*_tmp43 + (0.566)*_tmp44
+    _tmp47 = (0.35658)*_tmp42
+    _tmp48 = C2*beta12
+    _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
+    _tmp50 = S5*_tmp49
+    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
+    _tmp52 = _tmp43 + _tmp44
+    _tmp53 = C4*_tmp7
+    _tmp54 = S4*_tmp12
+    _tmp55 = _tmp15*q5_d + _tmp53 + _tmp54
+    _tmp56 = C5*_tmp15
+    _tmp57 = S5*_tmp26 - _tmp56
+    _tmp58 = -_tmp45
+    _tmp59 = S4*_tmp30
+    _tmp60 = C4*_tmp38
+    _tmp61 = _tmp59 + _tmp60
+    _tmp62 = C5*_tmp61
+    _tmp63 = C6*_tmp42
+    _tmp64 = S6*_tmp52
+    _tmp65 = _tmp63 - _tmp64
+    _tmp66 = S6*_tmp42
+    _tmp67 = C6*_tmp52
+    _tmp68 = (0.013)*_tmp66 + (0.013)*_tmp67
+    _tmp69 = _tmp65*_tmp68
+    _tmp70 = _tmp66 + _tmp67
+    _tmp71 = (0.013)*_tmp63 - 0.013*_tmp64
+    _tmp72 = (0.00106974)*S4*_tmp7 + (0.20472428)*S5*_tmp55 - 0.00106974*_tmp13 - 0.20472428*_tmp40 - _tmp42*_tmp45 - _tmp46*_tmp47 - 0.35658*_tmp50 + _tmp51*_tmp52 + (0.35658)*_tmp57*_tmp58 - 0.35658*_tmp62 - _tmp69 + _tmp70*_tmp71 - 0.00106974*q5_dd + (0.0003)*q6_dd
+    _tmp73 = (1.08)*_tmp23
+    _tmp74 = C4*_tmp30
+    _tmp75 = (0.092)*_tmp19 - 0.092*_tmp41 + (0.054)*_tmp9 + (0.054)*q4_d
+    _tmp76 = (1.08)*_tmp15
+    _tmp77 = S5*_tmp39
+    _tmp78 = C5*_tmp55
+    _tmp79 = S4*_tmp38
+    _tmp80 = _tmp46*_tmp52
+    _tmp81 = S5*_tmp26
+    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
+    _tmp83 = _tmp57*_tmp82
+    _tmp84 = S4*_tmp7
+    _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
+    _tmp86 = (0.79254)*S6
+    _tmp87 = -_tmp56 + _tmp81 + q6_d
+    _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
+    _tmp89 = _tmp74 - _tmp79
+    _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
+    _tmp91 = (0.79254)*C6
+    _tmp92 = _tmp50 + _tmp62
+    _tmp93 = (0.51)*_tmp92
+    _tmp94 = (0.51)*C6*_tmp89 - S6*_tmp93 - _tmp85*_tmp86 + (0.51)*_tmp87*_tmp88 - _tmp90*_tmp91
+    _tmp95 = -1.554*_tmp66 - 1.554*_tmp67
+    _tmp96 = C6*_tmp93 + (0.51)*S6*_tmp89 + _tmp85*_tmp91 - _tmp86*_tmp90 - 0.51*_tmp87*_tmp95
+    _tmp97 = C6*_tmp94 + S6*_tmp96 + _tmp26*_tmp73 + (0.09936)*_tmp53 + (0.09936)*_tmp54 + (1.71)*_tmp74 - _tmp75*_tmp76 - 0.00189*_tmp77 - 0.00189*_tmp78 - 1.71*_tmp79 - 0.63*_tmp80 + (0.63)*_tmp83
+    _tmp98 = C4*_tmp97
+    _tmp99 = (0.0026)*S5*_tmp26 - 0.0026*_tmp56
+    _tmp100 = C5*_tmp49
+    _tmp101 = S5*_tmp61
+    _tmp102 = (1.24460716)*_tmp85
+    _tmp103 = (0.79254)*_tmp87
+    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
+    _tmp105 = (1.24460716)*_tmp90
+    _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
+    _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
+    _tmp108 = C6*_tmp106 - S6*_tmp107 - 0.35658*_tmp100 + (0.35658)*_tmp101 + _tmp42*_tmp99 - _tmp47*_tmp82 - _tmp51*_tmp57 + (0.35658)*_tmp52*_tmp58 - 0.00189*_tmp74 + (0.20482995)*_tmp77 + (0.20482995)*_tmp78 + (0.00189)*_tmp79 + (0.00189)*_tmp80 - 0.00189*_tmp83
+    _tmp109 = S5*_tmp108
+    _tmp110 = (0.63)*_tmp42
+    _tmp111 = (0.63)*_tmp58
+    _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
+    _tmp113 = S5*_tmp55
+    _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
+    _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
+    _tmp116 = S4*_tmp115
+    _tmp117 = (q2_d*q2_d)
+    _tmp118 = _tmp34*q3
+    _tmp119 = _tmp36*q2_d
+    _tmp120 = _tmp20*_tmp75
+    _tmp121 = S5*_tmp114
+    _tmp122 = -0.001*_tmp9 - 0.001*q4_d
+    _tmp123 = _tmp15*_tmp18
+    _tmp124 = C6*_tmp107 + S6*_tmp106 - 0.00106974*_tmp113 + (0.00106974)*_tmp40 + (0.00189)*_tmp42*_tmp46 + (0.00189)*_tmp50 - _tmp52*_tmp99 + _tmp57*(_tmp45 - 0.00189*_tmp58) + (0.00189)*_tmp62
+    _tmp125 = _tmp122*_tmp26 - 0.09936*_tmp123 + _tmp124 + (0.01054679)*_tmp13 - _tmp15*_tmp21 + (0.09936)*_tmp24 - 0.00536544*_tmp28 + (0.00536544)*_tmp4 - 0.09936*_tmp59 - 0.09936*_tmp60 - 0.01054679*_tmp84 - 0.00536544*q4_dd + (0.00040567)*q5_dd
+    _tmp126 = _tmp18*_tmp26
+    _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
+    return (
+        C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + beta0*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta6*q1_d + (1.3214332225)*q1_dd,
+        -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + beta1*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta7*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975)),
+        C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + beta2*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta8*q3_d + (6.112)*q3_dd,
+        C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + beta3*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta9*q4_d + (0.11014928)*q4_dd,
+        _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + beta10*q5_d + beta4*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + (0.09740567)*q5_dd,
+        (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + beta11*q6_d + beta5*(1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0) + (0.0203)*q6_dd,
+    )
 
 
 def forward_dynamics(q, qd, tau, p):
@@ -1023,7 +1994,11 @@ def forward_dynamics(q, qd, tau, p):
 
     Raises ValueError when the mass matrix is singular or not positive definite.
     """
-    (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+    sample = _sample(q, qd, tau)
+    if sample is not None:  # one sample: M and h from the Python-float kernels
+        (q, qd, tau), batch = sample, ()
+    else:
+        (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     m = numpy.broadcast_to(mass_matrix(q, p), batch + (NQ, NQ))
     rhs = numpy.broadcast_to(tau - nonlinear_effects(q, qd, p), batch + (NQ,))
     try:
