@@ -3,8 +3,10 @@ trajectories, against pinocchio.rnea called in a Python loop and against the num
 Newton-Euler of the tests (tests/reference.py::rnea_numeric).
 
 The generated module broadcasts over batch axes, so a trajectory can go in whole or in chunks
-(`chunked`), which keeps its temporaries in cache. Every caller here returns the joint forces it
-computed, so tests/test_benchmark_harness.py can check that they agree with Pinocchio.
+(`chunked`), which keeps its temporaries in cache; one sample (arrays of shape (4,), lists or
+tuples) takes its Python-float path instead of numpy (`one_at_a_time`, and the single-sample
+timings). Every caller here returns the joint forces it computed, so
+tests/test_benchmark_harness.py can check that they agree with Pinocchio.
 """
 from __future__ import annotations
 
@@ -70,6 +72,12 @@ def grouped_chunked(scara, beta, q, qd, qdd, chunk: int = CHUNK) -> np.ndarray:
     return tau
 
 
+def one_at_a_time(scara, p, q, qd, qdd, form=np.asarray) -> np.ndarray:
+    """The generated inverse dynamics, one call per sample (its Python-float path), each argument
+    converted by `form` (np.asarray: arrays of shape (4,); list: lists of floats)."""
+    return np.array([scara.inverse_dynamics(form(x), form(y), form(z), p) for x, y, z in zip(q, qd, qdd)])
+
+
 def pinocchio_loop(model, data, q, qd, qdd) -> list:
     """pinocchio.rnea, one Python call per sample, its results kept as a list (the quickest loop we
     found: no per-sample store into an array). Pinocchio's rnea has no friction: it is left out."""
@@ -104,6 +112,8 @@ def check(scara, p, model, data, chain, n: int = 256) -> dict:
     q, qd, qdd = trajectory(n)
     reference = np.array(pinocchio_loop(model, data, q, qd, qdd)) + friction(p, qd)
     results = {"whole": whole(scara, p, q, qd, qdd), "chunked": chunked(scara, p, q, qd, qdd, 64),
+               "one sample per call": one_at_a_time(scara, p, q, qd, qdd),
+               "one sample per call, lists": one_at_a_time(scara, p, q, qd, qdd, list),
                "numeric recursion": numeric_loop(chain, q[:32], qd[:32], qdd[:32])}
     if hasattr(scara, "inverse_dynamics_grouped"):
         results["grouped chunked"] = grouped_chunked(scara, scara.base_parameters(p), q, qd, qdd, 64)
@@ -149,15 +159,24 @@ def trajectory_jobs(scara, p, beta, model, data, chain, sizes, pinocchio_samples
 
 
 def single_jobs(scara, p, beta, model, data, chain, calls: int = 200) -> dict:
-    """{method: fn} running `calls` single-sample calls each (what a control loop pays per cycle)."""
+    """{method: fn} running `calls` single-sample calls each (what a control loop pays per cycle):
+    the generated module's Python-float path with arrays of shape (4,) and with lists, and for
+    comparison its numpy path on a batch of one sample."""
     import pinocchio as pin
 
+    def repeated(fn, *args):
+        return lambda: [fn(*args) for _ in range(calls)]
+
     one = tuple(x[0] for x in trajectory(1))
-    jobs = {"generated numpy inverse_dynamics": lambda: [scara.inverse_dynamics(*one, p) for _ in range(calls)]}
+    lists, batch_of_one = tuple(x.tolist() for x in one), tuple(x[None] for x in one)
+    jobs = {"generated inverse_dynamics, one sample as arrays of shape (4,)": repeated(scara.inverse_dynamics, *one, p),
+            "generated inverse_dynamics, one sample as lists": repeated(scara.inverse_dynamics, *lists, p)}
     if beta is not None:
-        jobs["generated numpy inverse_dynamics_grouped"] = (
-            lambda: [scara.inverse_dynamics_grouped(*one, beta) for _ in range(calls)])
-    jobs["pinocchio.rnea"] = lambda: [pin.rnea(model, data, *one) for _ in range(calls)]
+        jobs["generated inverse_dynamics_grouped, one sample as arrays of shape (4,)"] = (
+            repeated(scara.inverse_dynamics_grouped, *one, beta))
+    jobs["generated inverse_dynamics, a batch of one sample, shape (1, 4): the numpy path"] = (
+        repeated(scara.inverse_dynamics, *batch_of_one, p))
+    jobs["pinocchio.rnea"] = repeated(pin.rnea, model, data, *one)
     jobs["numeric recursion"] = lambda: [chain_call(chain, one) for _ in range(calls // 10)]
     return jobs
 

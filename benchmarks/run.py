@@ -252,9 +252,21 @@ def headline(c: dict, py: dict, k: dict) -> list:
     grouped = [us for name, n, us in py["rows"] if n == big and "grouped" in name]
     if grouped:
         lines.append(f"- numpy grouped, same trajectory and chunks: {loop / grouped[0]:.1f}x")
+    lines += single_headline(py["single"])
     lines.append(f"- derivation of the SCARA: {k['total']:.1f} s in process, {k['cli_seconds']:.1f} s as "
                  f"`python -m derive derive/robots/scara.toml` (target: under 10 s)")
     return lines
+
+
+def single_headline(single: dict) -> list:
+    """The single-sample call of the generated module (its Python-float path) against pinocchio.rnea
+    called from Python."""
+    one = [us for name, us in single.items() if name.startswith("generated inverse_dynamics, one sample as arrays")]
+    if not one or "pinocchio.rnea" not in single:
+        return []
+    rnea = single["pinocchio.rnea"]
+    return [f"- numpy module, one sample per call (arrays of shape (4,), its Python-float path): {one[0]:.1f} µs, "
+            f"{one[0] / rnea:.1f}x the {rnea:.2f} µs of pinocchio.rnea from Python (target: within 3-4x)"]
 
 
 def header_section(info: dict) -> list:
@@ -292,7 +304,9 @@ def python_section(py: dict, c: dict) -> list:
              "recursion is the tests' `tests/reference.py::rnea_numeric`. Every caller is checked first against "
              f"pinocchio.rnea + friction (largest relative difference): {checks}."), "",
             *python_table(py), "", f"Chunk size sweep over the longest trajectory (µs per sample): {sweep}.", "",
-            "Single-sample calls (one control-loop cycle):", "", *single_table(py, c), ""]
+            ("Single-sample calls (one control-loop cycle): one sample, as arrays of shape (4,) or as lists, takes "
+             "the generated module's Python-float path; a batch of one sample (shape (1, 4)) takes its numpy path."),
+            "", *single_table(py, c), ""]
 
 
 def counts_section(k: dict) -> list:
