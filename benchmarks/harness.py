@@ -97,7 +97,7 @@ def toolchain(cc: str = "gcc", cxx: str = "g++") -> Toolchain:
     missing = [name for name in (cc, cxx) if shutil.which(name) is None]
     eigen = eigen_include()
     if eigen is None:
-        missing.append("Eigen (Debian libeigen3-dev, or PyPI cmeel-eigen)")
+        missing.append("Eigen (PyPI cmeel-eigen, in the dev extras; or Debian libeigen3-dev)")
     if not (cmeel_prefix() / "include" / "pinocchio").exists():
         missing.append("Pinocchio headers (PyPI pin)")
     if missing:

@@ -18,7 +18,6 @@ from __future__ import annotations
 import datetime
 import os
 import platform
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -56,15 +55,12 @@ C_ROWS = (
 
 
 def ensure_toolchain() -> harness.Toolchain:
-    """The C/C++ toolchain. Without any Eigen, cmeel-eigen is installed from PyPI into the
-    virtualenv; missing compilers stop the run with the Debian packages to install."""
-    if harness.eigen_include() is None:
-        print("Eigen not found: installing cmeel-eigen from PyPI into the virtualenv", flush=True)
-        subprocess.run([sys.executable, "-m", "pip", "install", "-q", "cmeel-eigen"], check=True)
+    """The C/C++ toolchain (Eigen comes with the dev extras, as cmeel-eigen); missing compilers stop
+    the run with the Debian packages to install."""
     try:
         return harness.toolchain()
     except harness.ToolchainMissing as missing:
-        sys.exit(f"make bench: {missing} (Debian: apt-get install g++ libeigen3-dev)")
+        sys.exit(f"make bench: {missing} (Debian: apt-get install gcc g++; or pip install -e '.[dev]')")
 
 
 def machine(tools: harness.Toolchain) -> dict:
