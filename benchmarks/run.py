@@ -248,7 +248,7 @@ def headline(c: dict, py: dict, k: dict) -> list:
     grouped = [us for name, n, us in py["rows"] if n == big and "grouped" in name]
     if grouped:
         lines.append(f"- numpy grouped, same trajectory and chunks: {loop / grouped[0]:.1f}x")
-    lines += single_headline(py["single"])
+    lines += single_headline(py["single"], t["gen.inverse_dynamics"]["median_ns"])
     ops = k["counts"]
     lines.append(f"- multiplications per call: scara_inverse_dynamics {ops['scara_inverse_dynamics']['mul']} (target 72); "
                  f"scara_inverse_dynamics_grouped {ops['scara_inverse_dynamics_grouped']['mul']} (target 45), plus "
@@ -258,15 +258,16 @@ def headline(c: dict, py: dict, k: dict) -> list:
     return lines
 
 
-def single_headline(single: dict) -> list:
+def single_headline(single: dict, c_ns: float) -> list:
     """The single-sample call of the generated module (its Python-float path) against pinocchio.rnea
-    called from Python."""
+    called from Python, and the generated C's call (c_ns nanoseconds)."""
     one = [us for name, us in single.items() if name.startswith("generated inverse_dynamics, one sample as arrays")]
     if not one or "pinocchio.rnea" not in single:
         return []
     rnea = single["pinocchio.rnea"]
     return [f"- numpy module, one sample per call (arrays of shape (4,), its Python-float path): {one[0]:.1f} µs, "
-            f"{one[0] / rnea:.1f}x the {rnea:.2f} µs of pinocchio.rnea from Python (target: within 3-4x)"]
+            f"{one[0] / rnea:.1f}x the {rnea:.2f} µs of pinocchio.rnea from Python; the generated C takes "
+            f"{c_ns / 1000:.3f} µs"]
 
 
 def header_section(info: dict) -> list:
