@@ -1,8 +1,8 @@
 """The generated numpy modules' two paths, for every shipped robot: one sample (a list, tuple or
 array of shape (n,) per argument) is evaluated in Python floats, a batch by numpy in chunks. Both
 agree with Pinocchio and with each other; a single sample never reaches numpy's batch code; bad
-input through the single-sample path raises what the numpy path raises; the remembered parameter
-mapping never outlives a change of the mapping."""
+input through the single-sample path raises what the numpy path raises; the remembered grouped
+parameters never outlive a change of the mapping, and every call checks the mapping afresh."""
 import math
 from types import MappingProxyType, SimpleNamespace
 
@@ -206,7 +206,7 @@ def test_bad_beta_with_one_sample(case):
             py.inverse_dynamics_grouped(*args, np.where(np.arange(py.NB) == 0, np.nan, beta))
 
 
-# ------------------------------------------------------------------------------- the remembered mapping
+# ------------------------------------------------------------------------------- the remembered beta
 
 def test_a_changed_mapping_is_never_served_from_memory(case):
     py, p = case.py, dict(case.p)
@@ -228,8 +228,18 @@ def test_a_changed_mapping_is_never_served_from_memory(case):
         py.inverse_dynamics(*args, p)
 
 
+def test_a_bad_value_equal_to_a_good_one_is_refused_after_a_good_call(case):
+    # every call checks the mapping: what passed before does not wave through a complex number
+    # standing for the same value
+    py, p = case.py, dict(case.p)
+    args = arguments(case, "inverse_dynamics", 2, FORMS["list"])
+    py.inverse_dynamics(*args, p)
+    with pytest.raises(ValueError, match=r"^parameter g must be a number"):
+        py.inverse_dynamics(*args, {**p, "g": complex(p["g"], 0.0)})
+
+
 class DictSubclass(dict):
-    """A mapping the module does not compare with the one it remembers (only plain dicts)."""
+    """A mapping other than a plain dict."""
 
 
 def test_equal_mappings_of_other_kinds_give_the_same_result(case):

@@ -13,6 +13,7 @@ evaluated in plain Python floats, where numpy's per-call overhead would dominate
 evaluated by numpy in chunks. Both give the same results, up to rounding.
 """
 import math
+import operator
 from collections.abc import Mapping
 
 import numpy
@@ -33,6 +34,8 @@ PARAM_NAMES = (
     "fc6",
 )
 _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
+# p's values in PARAM_NAMES order, in one call (itemgetter returns a bare value for a single name)
+_VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 6
 NB = 13  # length of the grouped parameter vector beta
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
@@ -50,32 +53,18 @@ _FLOATS = frozenset((float,))
 def _parameters(p):
     """The parameter mapping as a tuple in PARAM_NAMES order, after checking every name and value.
     The common case (all names, all finite numbers) takes one pass; any problem takes the slow path
-    that says exactly what is wrong. The last mapping that passed is remembered, as floats: a
-    control loop passes the same one every cycle, and comparing it costs a fifth of checking it."""
-    global _RECENT_PARAMETERS
-    recent, values = _RECENT_PARAMETERS
-    try:
-        # dict equality: the same names, and values equal to the remembered floats (a float is
-        # compared with itself by identity first)
-        if type(p) is dict and p == recent:
-            return values
-    except Exception:  # a value that cannot be compared (an array): checked below
-        pass
+    that says exactly what is wrong."""
     if not isinstance(p, Mapping):
         raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
     try:
-        values = tuple(map(float, map(p.__getitem__, PARAM_NAMES)))
+        values = tuple(map(float, _VALUES(p)))
     except (KeyError, TypeError, ValueError):
         values = None
     # a sum is finite only if every entry is (a sum that overflows is looked at entry by entry)
     if (values is None or len(p) != len(PARAM_NAMES)
             or not math.isfinite(sum(values)) and not all(map(math.isfinite, values))):
         _explain_parameters(p)
-    _RECENT_PARAMETERS = (dict(zip(PARAM_NAMES, values)), values)
     return values
-
-
-_RECENT_PARAMETERS = (None, None)  # (mapping of floats, their tuple), replaced as one object
 
 
 def _explain_parameters(p):
