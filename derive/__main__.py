@@ -18,6 +18,14 @@ from derive.pipeline import diff_tree, generate, write_tree
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def print_counts(stages) -> None:
+    """The operation counts of every generated function, one line each."""
+    print("\noperations per call of the generated functions (mul, add, div; calls):")
+    for name, counts in stages.counts.items():
+        calls = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k not in ("mul", "add", "div"))
+        print(f"  {name:<32} {counts['mul']:4d} {counts['add']:4d} {counts['div']:3d}   {calls}")
+
+
 def main(argv=None) -> int:
     """Regenerate every output into --out (default generated/); returns the exit code."""
     parser = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
@@ -42,6 +50,7 @@ def main(argv=None) -> int:
             sys.stdout.write(diff)
             print(f"\n{args.out} is stale or not reproducible: run `make derive` and commit the result.")
             return 1
+        print_counts(stages)
         print(f"{args.out} is up to date ({len(files)} files).")
         return 0
     write_tree(args.out, files)
@@ -53,10 +62,7 @@ def main(argv=None) -> int:
         print(f"\n{len(errata['entries'])} printed results of the paper checked, {len(wrong)} differ from the derivation:")
         for e in wrong:
             print(f"  {e['label']:<18} {e['status']}")
-    print("\noperations per call of the generated functions (mul, add, div; calls):")
-    for name, counts in stages.counts.items():
-        calls = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k not in ("mul", "add", "div"))
-        print(f"  {name:<32} {counts['mul']:4d} {counts['add']:4d} {counts['div']:3d}   {calls}")
+    print_counts(stages)
     print(f"wrote {len(files)} files to {args.out}")
     return 0
 

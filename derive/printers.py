@@ -18,6 +18,7 @@ from sympy.printing.pycode import PythonCodePrinter
 from sympy.printing.precedence import PRECEDENCE
 
 from derive.model import INERTIA_FIELDS
+from derive.simplification import leading_term
 
 
 class WrapAngle(sp.Function):
@@ -37,7 +38,14 @@ def _product(base: str, exponent: int) -> str:
 
 class _CodePrinterMixin:
     """What the C and numpy printers share: symbols mapped to accessors (`names`), exact float
-    literals for rationals, small integer powers as products and 1/x for x**-1."""
+    literals for rationals, small integer powers as products, 1/x for x**-1, and sums that start
+    with a positive term where they have one."""
+
+    def _as_ordered_terms(self, expr, order=None):
+        # -a*b + c would print a negation and an addition, c - a*b one subtraction
+        terms = super()._as_ordered_terms(expr, order=order)
+        first = leading_term(terms)
+        return [terms[first]] + terms[:first] + terms[first + 1:]
 
     def _print_Symbol(self, expr):
         return self.names.get(expr, super()._print_Symbol(expr))

@@ -188,8 +188,8 @@ def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
     table, seen = {}, {}
 
     def hoisted(e):
-        if e.could_extract_minus_sign():  # -x and x: one constant, not two
-            return -hoisted(-e)
+        if e not in table and -e in table:  # -x and x: one constant, not two
+            return -table[-e]
         if e not in table:
             table[e] = sp.Symbol(f"{prefix}{len(table)}", real=True)
         return table[e]
@@ -235,9 +235,21 @@ def gauss_products(assignments, constants: set) -> list:
     """
     assignments = list(assignments)
     names = (sp.Symbol(f"_k{i}", real=True) for i in range(10 ** 6))
-    while (match := _complex_pair(assignments, constants)) is not None:
-        assignments = _rewrite_pair(assignments, match, names)
-    return assignments
+    while True:
+        # a rewrite that would cost more than it saves (nested sums, signs) is not taken
+        candidates = (_rewrite_pair(assignments, m, names) for m in _complex_pairs(assignments, constants))
+        better = next((c for c in candidates if _saves(c, assignments, constants, extra_adds=1)), None)
+        if better is None:
+            return assignments
+        assignments = better
+
+
+def _saves(new, old, constants, extra_adds: int) -> bool:
+    # fewer multiplications per call, and at most `extra_adds` more additions per multiplication saved
+    n = operation_counts([e for _, e in new], constants)
+    o = operation_counts([e for _, e in old], constants)
+    saved = o["mul"] - n["mul"]
+    return saved > 0 and n["add"] - o["add"] <= extra_adds * saved
 
 
 def _bilinear_terms(add, constants):
@@ -257,8 +269,8 @@ def _bilinear_terms(add, constants):
     return terms
 
 
-def _complex_pair(assignments, constants):
-    # the first (in a deterministic order) pair of sums that hold a complex product with a constant side
+def _complex_pairs(assignments, constants):
+    # every pair of sums that holds a complex product with a constant side, in a deterministic order
     adds = []
     for _, expr in assignments:
         for node in sp.preorder_traversal(expr):
@@ -271,8 +283,7 @@ def _complex_pair(assignments, constants):
             for j, second in enumerate(terms):
                 match = i != j and _roles(u, v, first, second, constants)
                 if match:
-                    return (adds[i], adds[j]) + match
-    return None
+                    yield (adds[i], adds[j]) + match
 
 
 def _roles(u, v, first, second, constants):
@@ -308,25 +319,32 @@ def _rewrite_pair(assignments, match, names):
 
 
 def _signed_product(name, factor, total):
-    # (name, value, sign) with name * sign = factor * total and no negation in value: a sum that
-    # would print with a leading minus is turned around and its sign carried to where it is used
+    # (name, value, sign) with name * sign = factor * total and no negation in value: a factor or
+    # sum that would print with a leading minus is turned around and its sign carried to its uses
+    sign = 1
+    if factor.could_extract_minus_sign():
+        factor, sign = -factor, -sign
     if total.could_extract_minus_sign():
-        return name, factor * -total, -1
-    return name, factor * total, 1
+        total, sign = -total, -sign
+    return name, factor * total, sign
 
 
-def scaled_trig(assignments, trig: set) -> list:
+def scaled_trig(assignments, trig: set, constants: frozenset = frozenset()) -> list:
     """k (C x + S y) -> (k C) x + (k S) y wherever one factor k scales several sums in C_i, S_i.
 
     Hand derivations write l1 C2 and l1 S2 for the same reason: when k multiplies m sums whose terms
     each hold one trigonometric symbol, taking the t distinct products k C_i, k S_i once costs t
     multiplications and saves m. Rewrites the factor with the largest saving first, while any saves.
-    `assignments` as for `gauss_products`; the products are inserted as _c0, _c1, ...
+    `assignments` as for `gauss_products`; the products are inserted as _c0, _c1, ... A rewrite
+    is kept only if it saves multiplications without adding additions (`constants` as there).
     """
     assignments = list(assignments)
     names = (sp.Symbol(f"_c{i}", real=True) for i in range(10 ** 6))
     while (best := _best_scale(assignments, trig)) is not None:
-        assignments = _rewrite_scale(assignments, *best, names)
+        rewritten = _rewrite_scale(assignments, *best, names)
+        if not _saves(rewritten, assignments, constants, extra_adds=0):
+            return assignments
+        assignments = rewritten
     return assignments
 
 
@@ -376,3 +394,62 @@ def _rewrite_scale(assignments, k, nodes, used, names):
             placed = True
         out.append((target, rewritten))
     return out
+
+
+def operation_counts(exprs, constants: frozenset = frozenset()) -> dict:
+    """Floating-point operations of straight-line code as the code printers print it:
+    multiplications (x**2 counts one, a rational coefficient one), additions (a subtraction counts
+    one, and so does a negation that is not a subtraction: -x alone, or the leading term of a sum
+    of negative terms), divisions (x**-1) and calls by function name (cos, sin, sign, ...).
+    Subexpressions of `constants` alone count nothing: they are computed once per parameter set."""
+    counts = {"mul": 0, "add": 0, "div": 0}
+    for e in exprs:
+        _count(sp.sympify(e), counts, frozenset(constants))
+    return counts
+
+
+def leading_term(terms) -> int:
+    """Index of the term a sum should print first so that it needs no unary minus: a positive
+    term, else one whose negative coefficient prints as a literal (-0.5*x), else the first."""
+    def literal(t):
+        coeff = t.as_coeff_Mul()[0]
+        return coeff.is_negative and coeff != -1
+    for test in (lambda t: not t.could_extract_minus_sign(), literal):
+        found = next((k for k, t in enumerate(terms) if test(t)), None)
+        if found is not None:
+            return found
+    return 0
+
+
+def _count(e, counts, constants, term: bool = False) -> None:
+    # term: e is a term of a sum, where a leading minus prints as a subtraction
+    if e.is_Atom or (constants and e.free_symbols <= constants):
+        return
+    if e.is_Add:
+        first = e.args[leading_term(e.args)]
+        counts["add"] += len(e.args) - 1 + (first.could_extract_minus_sign() and first.as_coeff_Mul()[0] == -1)
+        for arg in e.args:
+            _count(arg, counts, constants, term=True)
+        return
+    if e.is_Mul:
+        factors = [a for a in e.args if a is not sp.S.NegativeOne]
+        counts["add"] += len(factors) < len(e.args) and not term  # a negation
+        counts["mul"] += max(len(factors) - 1, 0)  # a rational coefficient prints as a float factor
+    elif e.is_Pow:
+        _count_power(e, counts)
+    else:
+        name = type(e).__name__.lower()
+        counts[name] = counts.get(name, 0) + 1
+    for arg in e.args:
+        _count(arg, counts, constants)
+
+
+def _count_power(e, counts) -> None:
+    exp = e.exp
+    if exp.is_Integer and exp > 0:
+        counts["mul"] += int(exp) - 1
+    elif exp == -1:
+        counts["div"] += 1
+    else:
+        name = "sqrt" if exp == sp.S.Half else "pow"
+        counts[name] = counts.get(name, 0) + 1

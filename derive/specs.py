@@ -18,7 +18,7 @@ from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, o
 from derive.model import Robot
 from derive.printers import WrapAngle
 from derive.simplification import (distribute_constants, factor_common, gauss_products, hoist_constants, normal_form,
-                                   scaled_trig, trig_pairs)
+                                   operation_counts, scaled_trig, trig_pairs)
 
 
 @dataclass(frozen=True)
@@ -169,8 +169,27 @@ def _renumbered(temporaries, reduced) -> tuple:
     return [(table[t], e.xreplace(table)) for t, e in temporaries], [sp.sympify(e).xreplace(table) for e in reduced]
 
 
+def _power_bases(temporaries, reduced) -> tuple:
+    # (a + b)**2 prints as (a + b)*(a + b): C compilers share the base, Python would add twice
+    table, out = {}, []
+
+    def named(e):
+        for node in sp.postorder_traversal(e):  # inner bases first: an outer one may use them
+            if node.is_Pow and node.exp.is_Integer and node.exp > 1 and not node.base.is_Atom and node.base not in table:
+                value = node.base.xreplace(table)
+                table[node.base] = sp.Symbol(f"_b{len(table)}")
+                out.append((table[node.base], value))
+        return e.xreplace(table)
+
+    for t, e in temporaries:
+        e = named(e)
+        out.append((t, e))
+    reduced = [named(sp.sympify(e)) for e in reduced]
+    return out, reduced
+
+
 def _program(spec, robot, temporaries, reduced) -> Program:
-    temporaries, reduced = _renumbered(_live(temporaries, reduced), reduced)
+    temporaries, reduced = _renumbered(*_power_bases(_live(temporaries, reduced), reduced))
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in temporaries))
     trig = tuple((sym, fn, q) for q, c, s in trig_pairs(robot) for sym, fn in ((c, "cos"), (s, "sin")) if sym in used)
     vector = spec.vector_symbols or robot.parameters
@@ -264,7 +283,7 @@ def _gauss(robot, temporaries, exprs, constants) -> tuple:
     n = len(temporaries)
     assignments = gauss_products([(t, e) for (t, _), e in zip(temporaries, exprs[:n])] + [(None, e) for e in exprs[n:]],
                                  constants)
-    assignments = scaled_trig(assignments, _trig_symbols(robot))
+    assignments = scaled_trig(assignments, _trig_symbols(robot), frozenset(constants))
     hoisted, sums = hoist_constants([e for _, e in assignments], constants, prefix="_s")
     temporaries = [(t, e) for (t, _), e in zip(assignments, hoisted) if t is not None]
     outputs = [e for (t, _), e in zip(assignments, hoisted) if t is None]
@@ -306,46 +325,7 @@ def inverse_kinematics_program(robot: Robot, ik: InverseKinematics) -> InverseKi
 
 
 def operation_count(program: Program) -> dict:
-    """Floating-point operations of a generated function as printed: multiplications (x**2 counts
-    one, a rational coefficient one), additions (a subtraction counts one, and so does a negation
-    that is not a subtraction: -x alone, or the leading term of a sum of negative terms), divisions
-    (x**-1) and calls by function name (cos, sin, sign, sqrt, ...)."""
-    counts = {"mul": 0, "add": 0, "div": 0}
+    """Floating-point operations of a generated function as printed (see
+    `derive.simplification.operation_counts`), its sin/cos calls included."""
     exprs = [e for _, e in program.temporaries] + [e for _, es in program.outputs for e in es]
-    exprs += [sp.Function(fn)(q) for _, fn, q in program.trig]
-    for e in exprs:
-        _count(sp.sympify(e), counts)
-    return counts
-
-
-def _negated(e) -> bool:
-    return e.is_Mul and sp.S.NegativeOne in e.args
-
-
-def _count(e, counts, term: bool = False) -> None:
-    # term: e is a term of a sum, where a factor -1 prints as a subtraction
-    if e.is_Atom:
-        return
-    if e.is_Add:
-        counts["add"] += len(e.args) - 1 + all(_negated(a) for a in e.args)
-        for arg in e.args:
-            _count(arg, counts, term=True)
-        return
-    if e.is_Mul:
-        factors = [a for a in e.args if a is not sp.S.NegativeOne]
-        counts["add"] += len(factors) < len(e.args) and not term  # a negation
-        counts["mul"] += max(len(factors) - 1, 0)  # a rational coefficient prints as a float factor
-    elif e.is_Pow:
-        exp = e.exp
-        if exp.is_Integer and exp > 0:
-            counts["mul"] += int(exp) - 1
-        elif exp == -1:
-            counts["div"] += 1
-        else:
-            name = "sqrt" if exp == sp.S.Half else "pow"
-            counts[name] = counts.get(name, 0) + 1
-    else:
-        name = type(e).__name__.lower()
-        counts[name] = counts.get(name, 0) + 1
-    for arg in e.args:
-        _count(arg, counts)
+    return operation_counts(exprs + [sp.Function(fn)(q) for _, fn, q in program.trig])

@@ -1,7 +1,10 @@
 """`make derive` output is fresh and byte-identical under any hash seed: `python -m derive --check`
 regenerates in memory and diffs against generated/, file set included."""
+import ast
+import functools
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -11,11 +14,44 @@ from derive.pipeline import diff_tree
 from paths import GENERATED, ROOT
 
 
+@functools.cache
+def check_run(seed: str) -> subprocess.CompletedProcess:
+    """`python -m derive --check` under PYTHONHASHSEED=seed (it also prints the operation counts)."""
+    env = {**os.environ, "PYTHONHASHSEED": seed}
+    return subprocess.run([sys.executable, "-m", "derive", "--check"], cwd=ROOT, env=env, capture_output=True, text=True)
+
+
 @pytest.mark.parametrize("seed", ["1", "4242"])
 def test_generated_tree_is_fresh_under_any_hash_seed(seed):
-    env = {**os.environ, "PYTHONHASHSEED": seed}
-    run = subprocess.run([sys.executable, "-m", "derive", "--check"], cwd=ROOT, env=env, capture_output=True, text=True)
+    run = check_run(seed)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
+
+
+def printed_operations(function: ast.FunctionDef) -> tuple:
+    """(multiplications, additions) in the source of a generated single-sample kernel: binary *,
+    binary + and -, and unary minus on anything but a literal."""
+    mul = add = 0
+    for node in ast.walk(function):
+        if isinstance(node, ast.BinOp):
+            mul += isinstance(node.op, ast.Mult)
+            add += isinstance(node.op, (ast.Add, ast.Sub))
+        elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            add += not isinstance(node.operand, ast.Constant)
+    return mul, add
+
+
+def test_operation_counts_are_those_of_the_generated_code():
+    # the table make derive prints, against an independent count: the operators in the generated
+    # Python of every function that has a single-sample kernel, for every shipped robot
+    table = {m[1]: (int(m[2]), int(m[3])) for m in re.finditer(r"^  (\w+?) +(\d+) +(\d+) +\d+", check_run("1").stdout, re.M)}
+    compared = 0
+    for path in sorted((GENERATED / "python").glob("*.py")):
+        for node in ast.parse(path.read_text()).body:
+            if isinstance(node, ast.FunctionDef) and node.name.endswith("_scalar"):
+                name = f"{path.stem}_{node.name[1:-len('_scalar')]}"
+                assert table[name] == printed_operations(node), name
+                compared += 1
+    assert compared >= 30
 
 
 def test_check_reports_a_unified_diff_and_the_file_set(tmp_path):

@@ -82,3 +82,26 @@ def test_scaled_trig_folds_a_length_into_the_rotation():
 def test_scaled_trig_keeps_a_factor_that_scales_one_sum():
     before = [(None, k * (C * x + S * y))]
     assert scaled_trig(before, {C, S}) == before
+
+
+def test_rewrites_that_would_cost_more_are_not_taken():
+    # the review's cases: a k*(sum) nested in another, a pair nested in its partner, a negated constant side
+    a, b, c, d, z, p1, p2 = sp.symbols("a b c d z p1 p2", real=True)
+    nested = [(None, k * (C * (k * (C * x + S * y) + w) + S * (k * (C * u + S * a) + b)))]
+    assert multiplications(scaled_trig(nested, {C, S})) <= multiplications(nested)
+    agree(nested, scaled_trig(nested, {C, S}), (C, S, x, y, u, w, a, b, k))
+    inner = [(None, a * c + b * d + y * (a * d - b * c + z))]
+    assert gauss_products(inner, {c, d}) == inner
+    negated = [(None, C * (-p1 - p2) - S * my + x), (None, S * (-p1 - p2) + C * my)]
+    after = gauss_products(negated, {p1, p2, my})
+    agree(negated, after, (C, S, x, p1, p2, my))
+    hoisted, _ = hoist_constants([e for _, e in after], {p1, p2, my}, prefix="_s")
+    assert not any(e.could_extract_minus_sign() for e in hoisted[:3] if e.is_Mul)  # no bare negation per call
+
+
+def test_hoisting_shares_a_constant_with_its_negation_only_when_both_occur():
+    p1, p2 = sp.symbols("p1 p2", real=True)
+    one, table = hoist_constants([x * (p2 - p1)], {p1, p2})
+    assert not one[0].could_extract_minus_sign() and len(table) == 1
+    both, table = hoist_constants([x * (p1 - p2), y * (p2 - p1)], {p1, p2})
+    assert len(table) == 1 and both[1] == -both[0].subs(x, y)

@@ -129,23 +129,24 @@ void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[4], c
     const double _tmp8 = -_tmp2*cx2 - _tmp4*cy2 - _tmp7;
     const double _tmp9 = -_tmp2*cx3 - _tmp4*cy3 - _tmp7;
     const double _tmp10 = C4*cx4 - S4*cy4;
-    const double _tmp11 = ((-_tmp0 + qd[3])*(-_tmp0 + qd[3]));
-    const double _tmp12 = C4*cy4 + S4*cx4;
-    const double _tmp13 = -_tmp3 + qdd[3];
-    const double _tmp14 = m4*(-_tmp10*_tmp11 - _tmp12*_tmp13 - _tmp7);
-    const double _tmp15 = (0.325)*qdd[0];
-    const double _tmp16 = _tmp15 - _tmp5*cy1 + cx1*qdd[0];
-    const double _tmp17 = C2*_tmp15 + S2*_tmp6 + (0.275)*qdd[0] + (0.275)*qdd[1];
-    const double _tmp18 = m2*(-_tmp17 - _tmp2*cy2 + _tmp4*cx2);
-    const double _tmp19 = m3*(-_tmp17 - _tmp2*cy3 + _tmp4*cx3);
-    const double _tmp20 = m4*(_tmp10*_tmp13 - _tmp11*_tmp12 - _tmp17);
-    const double _tmp21 = Izz4*_tmp13 + _tmp10*_tmp20 - _tmp12*_tmp14;
-    const double _tmp22 = _tmp18*(cx2 + 0.275) + _tmp19*(cx3 + 0.275) + (0.275)*_tmp20 + _tmp21 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3;
-    const double _tmp23 = -g + qdd[2];
-    tau[0] = -0.325*C2*(_tmp18 + _tmp19 + _tmp20) + (0.325)*S2*(_tmp14 + _tmp8*m2 + _tmp9*m3) - _tmp22 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + m1*(_tmp16*(cx1 + 0.325) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[0])) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] - _tmp22 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp23*(m3 + m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp21 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const double _tmp11 = qd[3] - _tmp0;
+    const double _tmp12 = (_tmp11*_tmp11);
+    const double _tmp13 = C4*cy4 + S4*cx4;
+    const double _tmp14 = qdd[3] - _tmp3;
+    const double _tmp15 = m4*(-_tmp10*_tmp12 - _tmp13*_tmp14 - _tmp7);
+    const double _tmp16 = (0.325)*qdd[0];
+    const double _tmp17 = _tmp16 - _tmp5*cy1 + cx1*qdd[0];
+    const double _tmp18 = C2*_tmp16 + S2*_tmp6 + (0.275)*qdd[0] + (0.275)*qdd[1];
+    const double _tmp19 = m2*(_tmp4*cx2 - _tmp18 - _tmp2*cy2);
+    const double _tmp20 = m3*(_tmp4*cx3 - _tmp18 - _tmp2*cy3);
+    const double _tmp21 = m4*(_tmp10*_tmp14 - _tmp12*_tmp13 - _tmp18);
+    const double _tmp22 = Izz4*_tmp14 + _tmp10*_tmp21 - _tmp13*_tmp15;
+    const double _tmp23 = _tmp19*(cx2 + 0.275) + _tmp20*(cx3 + 0.275) + (0.275)*_tmp21 + _tmp22 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3;
+    const double _tmp24 = qdd[2] - g;
+    tau[0] = (0.325)*S2*(_tmp15 + _tmp8*m2 + _tmp9*m3) - 0.325*C2*(_tmp19 + _tmp20 + _tmp21) - _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + m1*(_tmp17*(cx1 + 0.325) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[0])) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] - _tmp23 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[2] = Ia3*qdd[2] + _tmp24*(m3 + m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
+    tau[3] = Ia4*qdd[3] + _tmp22 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double M[16])
@@ -190,7 +191,7 @@ void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double
     const double _tmp13 = m1*(cx1 + 0.325);
     const double _tmp14 = Izz4 + _tmp11*_tmp12 - _tmp5*_tmp7;
     const double _tmp15 = Izz2 + Izz3;
-    const double _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-cx2 - 0.275) + _tmp4*(-cx3 - 0.275) - 0.275*_tmp7 + _tmp9*cy2;
+    const double _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-0.275 - cx2) + _tmp4*(-0.275 - cx3) - 0.275*_tmp7 + _tmp9*cy2;
     const double _tmp17 = -_tmp14;
     const double _tmp18 = -_tmp1*m2;
     const double _tmp19 = -_tmp3*m3;
@@ -202,7 +203,7 @@ void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double
     M[2] = 0.0;
     M[3] = _tmp17;
     M[4] = _tmp16;
-    M[5] = Ia2 + _tmp15 + _tmp18*(-cx2 - 0.275) + _tmp19*(-cx3 - 0.275) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3;
+    M[5] = Ia2 + _tmp15 + _tmp18*(-0.275 - cx2) + _tmp19*(-0.275 - cx3) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3;
     M[6] = 0.0;
     M[7] = _tmp22;
     M[8] = 0.0;
@@ -248,19 +249,20 @@ void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], 
     const double _tmp6 = -_tmp2*cx2 - _tmp5;
     const double _tmp7 = -_tmp2*cx3 - _tmp5;
     const double _tmp8 = C4*cx4 - S4*cy4;
-    const double _tmp9 = ((-_tmp0 + qd[3])*(-_tmp0 + qd[3]));
-    const double _tmp10 = m4*(-_tmp5 - _tmp8*_tmp9);
-    const double _tmp11 = S2*_tmp4;
-    const double _tmp12 = m2*(-_tmp11 - _tmp2*cy2);
-    const double _tmp13 = m3*(-_tmp11 - _tmp2*cy3);
-    const double _tmp14 = C4*cy4 + S4*cx4;
-    const double _tmp15 = m4*(-_tmp11 - _tmp14*_tmp9);
-    const double _tmp16 = -_tmp10*_tmp14 + _tmp15*_tmp8;
-    const double _tmp17 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp16 - _tmp6*cy2*m2 - _tmp7*cy3*m3;
-    h[0] = -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp17 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
-    h[1] = -_tmp17 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp9 = qd[3] - _tmp0;
+    const double _tmp10 = (_tmp9*_tmp9);
+    const double _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5);
+    const double _tmp12 = S2*_tmp4;
+    const double _tmp13 = m2*(-_tmp12 - _tmp2*cy2);
+    const double _tmp14 = m3*(-_tmp12 - _tmp2*cy3);
+    const double _tmp15 = C4*cy4 + S4*cx4;
+    const double _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12);
+    const double _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15;
+    const double _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3;
+    h[0] = (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    h[1] = fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) - _tmp18 + fv2*qd[1];
     h[2] = fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2] + g*(-m3 - m4);
-    h[3] = _tmp16 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    h[3] = _tmp17 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau_g[4])
@@ -313,13 +315,13 @@ void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_
     const double _tmp4 = m3 + m4;
     beta[0] = Ia1 + Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625);
     beta[1] = (0.275)*_tmp0;
-    beta[2] = Izz2 + Izz3 + _tmp1*cx2 + _tmp2*cx3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
-    beta[3] = _tmp1 + _tmp2 + _tmp3 + (0.275)*m4;
+    beta[2] = m2*(-(cx2*cx2) - (cy2*cy2)) - Izz2 - Izz3 - _tmp1*cx2 - _tmp2*cx3 + m3*(-(cx3*cx3) - (cy3*cy3));
+    beta[3] = -0.275*m4 - _tmp1 - _tmp2 - _tmp3;
     beta[4] = _tmp0;
     beta[5] = _tmp4 + m2;
     beta[6] = Ia3 + _tmp4;
-    beta[7] = _tmp4*g;
-    beta[8] = -_tmp3 + cy2*m2 + cy3*m3;
+    beta[7] = -_tmp4*g;
+    beta[8] = cy2*m2 - _tmp3 + cy3*m3;
     beta[9] = _tmp0 + _tmp3;
     beta[10] = Ia2;
     beta[11] = Ia4;
@@ -371,24 +373,26 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
     const double _tmp3 = -_tmp2;
     const double _tmp4 = (_tmp3*_tmp3);
     const double _tmp5 = C4*beta12;
-    const double _tmp6 = -S4*beta13 + _tmp5;
-    const double _tmp7 = -_tmp0 + qdd[3];
-    const double _tmp8 = (qd[0]*qd[0]);
-    const double _tmp9 = (0.325)*S2;
-    const double _tmp10 = (0.325)*C2;
-    const double _tmp11 = -_tmp8*_tmp9 + qdd[0]*(-_tmp10 - 0.275) - 0.275*qdd[1];
-    const double _tmp12 = C4*beta13 + S4*beta12;
-    const double _tmp13 = ((-_tmp2 + qd[3])*(-_tmp2 + qd[3]));
-    const double _tmp14 = _tmp12*_tmp13;
-    const double _tmp15 = (0.325)*S2*qdd[0] - _tmp10*_tmp8 - _tmp3*(-0.275*qd[0] - 0.275*qd[1]);
-    const double _tmp16 = -_tmp1*beta2 + _tmp11*(-_tmp6 - beta3) + (0.275)*_tmp14 + _tmp15*(_tmp12 + beta4) + _tmp4*beta1 + _tmp7*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14);
-    const double _tmp17 = beta4*(_tmp1 - _tmp4);
-    const double _tmp18 = _tmp1*beta8;
-    const double _tmp19 = _tmp4*beta9;
-    tau[0] = -_tmp10*(_tmp11*beta5 - _tmp14 + _tmp17 - _tmp18 + _tmp6*_tmp7) + _tmp16 + _tmp9*(-_tmp12*_tmp7 - _tmp13*_tmp6 + _tmp15*beta5 - _tmp17 - _tmp19) + beta0*qdd[0] + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0];
-    tau[1] = _tmp16 + beta10*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
-    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] + beta6*qdd[2] - beta7;
-    tau[3] = _tmp11*_tmp6 - _tmp12*_tmp15 + _tmp7*beta14 + beta11*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
+    const double _tmp6 = S4*beta13;
+    const double _tmp7 = _tmp5 - _tmp6;
+    const double _tmp8 = qdd[3] - _tmp0;
+    const double _tmp9 = (qd[0]*qd[0]);
+    const double _tmp10 = (0.325)*S2;
+    const double _tmp11 = (0.325)*C2;
+    const double _tmp12 = qdd[0]*(-0.275 - _tmp11) - _tmp10*_tmp9 - 0.275*qdd[1];
+    const double _tmp13 = C4*beta13 + S4*beta12;
+    const double _tmp14 = qd[3] - _tmp2;
+    const double _tmp15 = (_tmp14*_tmp14);
+    const double _tmp16 = _tmp13*_tmp15;
+    const double _tmp17 = (0.325)*S2*qdd[0] - _tmp11*_tmp9 - _tmp3*(-0.275*qd[0] - 0.275*qd[1]);
+    const double _tmp18 = _tmp1*beta2 + _tmp12*(_tmp6 - _tmp5 + beta3) + (0.275)*_tmp16 + _tmp17*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14);
+    const double _tmp19 = beta4*(_tmp1 - _tmp4);
+    const double _tmp20 = _tmp1*beta8;
+    const double _tmp21 = _tmp4*beta9;
+    tau[0] = _tmp10*(_tmp17*beta5 - _tmp13*_tmp8 - _tmp15*_tmp7 - _tmp19 - _tmp21) - _tmp11*(_tmp12*beta5 - _tmp16 + _tmp19 - _tmp20 + _tmp7*_tmp8) + _tmp18 + beta0*qdd[0] + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0];
+    tau[1] = _tmp18 + beta10*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
+    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] + beta6*qdd[2] + beta7;
+    tau[3] = _tmp12*_tmp7 - _tmp13*_tmp17 + _tmp8*beta14 + beta11*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
 }
 
 void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])
@@ -437,23 +441,24 @@ void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], c
     const float _tmp8 = -_tmp2*cx2 - _tmp4*cy2 - _tmp7;
     const float _tmp9 = -_tmp2*cx3 - _tmp4*cy3 - _tmp7;
     const float _tmp10 = C4*cx4 - S4*cy4;
-    const float _tmp11 = ((-_tmp0 + qd[3])*(-_tmp0 + qd[3]));
-    const float _tmp12 = C4*cy4 + S4*cx4;
-    const float _tmp13 = -_tmp3 + qdd[3];
-    const float _tmp14 = m4*(-_tmp10*_tmp11 - _tmp12*_tmp13 - _tmp7);
-    const float _tmp15 = (0.325F)*qdd[0];
-    const float _tmp16 = _tmp15 - _tmp5*cy1 + cx1*qdd[0];
-    const float _tmp17 = C2*_tmp15 + S2*_tmp6 + (0.275F)*qdd[0] + (0.275F)*qdd[1];
-    const float _tmp18 = m2*(-_tmp17 - _tmp2*cy2 + _tmp4*cx2);
-    const float _tmp19 = m3*(-_tmp17 - _tmp2*cy3 + _tmp4*cx3);
-    const float _tmp20 = m4*(_tmp10*_tmp13 - _tmp11*_tmp12 - _tmp17);
-    const float _tmp21 = Izz4*_tmp13 + _tmp10*_tmp20 - _tmp12*_tmp14;
-    const float _tmp22 = _tmp18*(cx2 + 0.275F) + _tmp19*(cx3 + 0.275F) + (0.275F)*_tmp20 + _tmp21 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3;
-    const float _tmp23 = -g + qdd[2];
-    tau[0] = -0.325F*C2*(_tmp18 + _tmp19 + _tmp20) + (0.325F)*S2*(_tmp14 + _tmp8*m2 + _tmp9*m3) - _tmp22 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + m1*(_tmp16*(cx1 + 0.325F) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[0])) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] - _tmp22 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp23*(m3 + m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp21 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const float _tmp11 = qd[3] - _tmp0;
+    const float _tmp12 = (_tmp11*_tmp11);
+    const float _tmp13 = C4*cy4 + S4*cx4;
+    const float _tmp14 = qdd[3] - _tmp3;
+    const float _tmp15 = m4*(-_tmp10*_tmp12 - _tmp13*_tmp14 - _tmp7);
+    const float _tmp16 = (0.325F)*qdd[0];
+    const float _tmp17 = _tmp16 - _tmp5*cy1 + cx1*qdd[0];
+    const float _tmp18 = C2*_tmp16 + S2*_tmp6 + (0.275F)*qdd[0] + (0.275F)*qdd[1];
+    const float _tmp19 = m2*(_tmp4*cx2 - _tmp18 - _tmp2*cy2);
+    const float _tmp20 = m3*(_tmp4*cx3 - _tmp18 - _tmp2*cy3);
+    const float _tmp21 = m4*(_tmp10*_tmp14 - _tmp12*_tmp13 - _tmp18);
+    const float _tmp22 = Izz4*_tmp14 + _tmp10*_tmp21 - _tmp13*_tmp15;
+    const float _tmp23 = _tmp19*(cx2 + 0.275F) + _tmp20*(cx3 + 0.275F) + (0.275F)*_tmp21 + _tmp22 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3;
+    const float _tmp24 = qdd[2] - g;
+    tau[0] = (0.325F)*S2*(_tmp15 + _tmp8*m2 + _tmp9*m3) - 0.325F*C2*(_tmp19 + _tmp20 + _tmp21) - _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + m1*(_tmp17*(cx1 + 0.325F) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[0])) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] - _tmp23 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[2] = Ia3*qdd[2] + _tmp24*(m3 + m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
+    tau[3] = Ia4*qdd[3] + _tmp22 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 static int cobra600_all_finite(const double *x, int n)
@@ -485,7 +490,7 @@ int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4
     q1 = atan2((0.275)*C2*pose[1] - 0.275*S2*pose[0] + (0.325)*pose[1], (0.275)*C2*pose[0] + (0.275)*S2*pose[1] + (0.325)*pose[0]);
     q2 = atan2(S2, C2);
     q3 = (0.001)*(387.0 - 1000.0*pose[2]);
-    q4 = remainder(-pose[3] + q1 + q2, 2.0*COBRA600_PI);
+    q4 = remainder(q1 - pose[3] + q2, 2.0*COBRA600_PI);
     q[0] = q1;
     q[1] = q2;
     q[2] = q3;

@@ -95,18 +95,19 @@ void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], c
     const double S2 = sin(q[1]);
     const double _tmp0 = (qd[0]*qd[0]);
     const double _tmp1 = C1*g + l1*qdd[0];
-    const double _tmp2 = m1*(-_tmp0*cy1 + _tmp1 + cx1*qdd[0]);
+    const double _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*qdd[0]);
     const double _tmp3 = S1*g;
     const double _tmp4 = _tmp0*l1;
     const double _tmp5 = qdd[0] + qdd[1];
-    const double _tmp6 = ((qd[0] + qd[1])*(qd[0] + qd[1]));
-    const double _tmp7 = _tmp3 - _tmp4;
-    const double _tmp8 = C2*_tmp1 - S2*_tmp7 + _tmp5*(cx2 + l2) - _tmp6*cy2;
-    const double _tmp9 = -C2*_tmp7 - S2*_tmp1 + _tmp5*cy2 + _tmp6*(cx2 + l2);
-    const double _tmp10 = _tmp8*m2;
-    const double _tmp11 = Izz2*_tmp5 + _tmp10*(cx2 + l2) + _tmp9*cy2*m2;
-    tau[0] = _tmp11 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp8 - S2*_tmp9)) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp11 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp6 = qd[0] + qd[1];
+    const double _tmp7 = (_tmp6*_tmp6);
+    const double _tmp8 = _tmp3 - _tmp4;
+    const double _tmp9 = C2*_tmp1 - S2*_tmp8 + _tmp5*(cx2 + l2) - _tmp7*cy2;
+    const double _tmp10 = _tmp5*cy2 - C2*_tmp8 - S2*_tmp1 + _tmp7*(cx2 + l2);
+    const double _tmp11 = _tmp9*m2;
+    const double _tmp12 = Izz2*_tmp5 + _tmp10*cy2*m2 + _tmp11*(cx2 + l2);
+    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] + _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double M[4])
@@ -156,17 +157,18 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], 
     const double S1 = sin(q[0]);
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double _tmp0 = ((qd[0] + qd[1])*(qd[0] + qd[1]));
-    const double _tmp1 = (qd[0]*qd[0]);
-    const double _tmp2 = _tmp1*l1;
-    const double _tmp3 = S1*g - _tmp2;
-    const double _tmp4 = m2*(C1*C2*g - S2*_tmp3 - _tmp0*cy2);
-    const double _tmp5 = C1*g;
-    const double _tmp6 = m2*(C2*_tmp3 + S2*_tmp5 + _tmp0*(-cx2 - l2));
-    const double _tmp7 = m1*(-_tmp1*cy1 + _tmp5);
-    const double _tmp8 = _tmp4*(cx2 + l2) - _tmp6*cy2;
-    h[0] = _tmp7*cx1 + _tmp8 - cy1*m1*(S1*g - _tmp1*cx1 - _tmp2) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*_tmp4 + S2*_tmp6 + _tmp7);
-    h[1] = _tmp8 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp0 = qd[0] + qd[1];
+    const double _tmp1 = (_tmp0*_tmp0);
+    const double _tmp2 = (qd[0]*qd[0]);
+    const double _tmp3 = _tmp2*l1;
+    const double _tmp4 = S1*g - _tmp3;
+    const double _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2);
+    const double _tmp6 = C1*g;
+    const double _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2));
+    const double _tmp8 = m1*(_tmp6 - _tmp2*cy1);
+    const double _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2;
+    h[0] = _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8);
+    h[1] = _tmp9 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau_g[2])
@@ -189,8 +191,8 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau
     const double _tmp2 = m2*(C2*_tmp1 + S2*_tmp0);
     const double _tmp3 = m2*(C2*_tmp0 - S2*_tmp1);
     const double _tmp4 = _tmp0*m1;
-    const double _tmp5 = -_tmp2*cy2 + _tmp3*(cx2 + l2);
-    tau_g[0] = -_tmp1*cy1*m1 + _tmp4*cx1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4);
+    const double _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2;
+    tau_g[0] = _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4);
     tau_g[1] = _tmp5;
 }
 
@@ -260,17 +262,18 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
     const double _tmp1 = _tmp0*beta8;
     const double _tmp2 = C1*beta14;
     const double _tmp3 = (qd[0]*qd[0]);
-    const double _tmp4 = ((qd[0] + qd[1])*(qd[0] + qd[1]));
-    const double _tmp5 = _tmp2 + beta15*qdd[0];
-    const double _tmp6 = S1*beta14 - _tmp3*beta15;
-    const double _tmp7 = beta0*(_tmp0 + _tmp4);
-    const double _tmp8 = _tmp0*beta5;
-    const double _tmp9 = _tmp4*beta6;
-    const double _tmp10 = C2*_tmp5 - S2*_tmp6 + _tmp7 - _tmp9;
-    const double _tmp11 = C2*_tmp6 + S2*_tmp5 - _tmp7 + _tmp8;
-    const double _tmp12 = _tmp10*beta0 - _tmp11*beta9;
-    tau[0] = -S1*beta3 + _tmp1 + _tmp12*beta16 + _tmp2*beta1 + beta10*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta12*qd[0] + beta2*(C2*_tmp10 + S2*_tmp11) + beta4*qdd[0];
-    tau[1] = _tmp1 + _tmp12*beta16 + beta11*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta13*qd[1] + beta7*qdd[1];
+    const double _tmp4 = qd[0] + qd[1];
+    const double _tmp5 = (_tmp4*_tmp4);
+    const double _tmp6 = _tmp2 + beta15*qdd[0];
+    const double _tmp7 = S1*beta14 - _tmp3*beta15;
+    const double _tmp8 = beta0*(_tmp0 + _tmp5);
+    const double _tmp9 = _tmp0*beta5;
+    const double _tmp10 = _tmp5*beta6;
+    const double _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8;
+    const double _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9;
+    const double _tmp13 = _tmp11*beta0 - _tmp12*beta9;
+    tau[0] = _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta12*qd[0] + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*qdd[0];
+    tau[1] = _tmp1 + _tmp13*beta16 + beta11*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta13*qd[1] + beta7*qdd[1];
 }
 
 void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], const float qd[2], const float qdd[2], float tau[2])
@@ -298,18 +301,19 @@ void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], c
     const float S2 = sinf(q[1]);
     const float _tmp0 = (qd[0]*qd[0]);
     const float _tmp1 = C1*g + l1*qdd[0];
-    const float _tmp2 = m1*(-_tmp0*cy1 + _tmp1 + cx1*qdd[0]);
+    const float _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*qdd[0]);
     const float _tmp3 = S1*g;
     const float _tmp4 = _tmp0*l1;
     const float _tmp5 = qdd[0] + qdd[1];
-    const float _tmp6 = ((qd[0] + qd[1])*(qd[0] + qd[1]));
-    const float _tmp7 = _tmp3 - _tmp4;
-    const float _tmp8 = C2*_tmp1 - S2*_tmp7 + _tmp5*(cx2 + l2) - _tmp6*cy2;
-    const float _tmp9 = -C2*_tmp7 - S2*_tmp1 + _tmp5*cy2 + _tmp6*(cx2 + l2);
-    const float _tmp10 = _tmp8*m2;
-    const float _tmp11 = Izz2*_tmp5 + _tmp10*(cx2 + l2) + _tmp9*cy2*m2;
-    tau[0] = _tmp11 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp8 - S2*_tmp9)) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp11 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const float _tmp6 = qd[0] + qd[1];
+    const float _tmp7 = (_tmp6*_tmp6);
+    const float _tmp8 = _tmp3 - _tmp4;
+    const float _tmp9 = C2*_tmp1 - S2*_tmp8 + _tmp5*(cx2 + l2) - _tmp7*cy2;
+    const float _tmp10 = _tmp5*cy2 - C2*_tmp8 - S2*_tmp1 + _tmp7*(cx2 + l2);
+    const float _tmp11 = _tmp9*m2;
+    const float _tmp12 = Izz2*_tmp5 + _tmp10*cy2*m2 + _tmp11*(cx2 + l2);
+    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] + _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 static int planar2r_all_finite(const double *x, int n)

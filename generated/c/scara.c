@@ -27,7 +27,7 @@ void scara_forward_kinematics(const double p[SCARA_NP], const double q[4], doubl
     const double _tmp1 = C4*S2;
     const double _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0);
     const double _tmp3 = C1*C2;
-    const double _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(-S1*S2 + _tmp3);
+    const double _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(_tmp3 - S1*S2);
     const double _tmp5 = S2*l2;
     T[0] = _tmp2;
     T[1] = -_tmp4;
@@ -133,22 +133,23 @@ void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const d
     const double _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6);
     const double _tmp9 = _tmp0 + qdd[3];
     const double _tmp10 = C4*cx4 - S4*cy4;
-    const double _tmp11 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const double _tmp12 = C4*cy4 + S4*cx4;
-    const double _tmp13 = m4*(_tmp10*_tmp9 - _tmp11*_tmp12 + _tmp6);
-    const double _tmp14 = _tmp13 + _tmp8;
-    const double _tmp15 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
-    const double _tmp16 = m2*(_tmp0*cy2 + _tmp15 + _tmp2*cx2);
-    const double _tmp17 = m3*(_tmp0*cy3 + _tmp15 + _tmp2*cx3);
-    const double _tmp18 = m4*(_tmp10*_tmp11 + _tmp12*_tmp9 + _tmp15);
-    const double _tmp19 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
-    const double _tmp20 = Izz4*_tmp9 + _tmp10*_tmp13 + _tmp12*_tmp18;
-    const double _tmp21 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp20 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp14 + _tmp7);
-    const double _tmp22 = g - qdd[2];
-    tau[0] = _tmp19*cx1 + _tmp21 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp14 + _tmp7) - S2*(_tmp16 + _tmp17 + _tmp18) + _tmp19) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp21 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp22*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp20 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const double _tmp11 = _tmp1 + qd[3];
+    const double _tmp12 = (_tmp11*_tmp11);
+    const double _tmp13 = C4*cy4 + S4*cx4;
+    const double _tmp14 = m4*(_tmp10*_tmp9 - _tmp12*_tmp13 + _tmp6);
+    const double _tmp15 = _tmp14 + _tmp8;
+    const double _tmp16 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
+    const double _tmp17 = m2*(_tmp0*cy2 + _tmp16 + _tmp2*cx2);
+    const double _tmp18 = m3*(_tmp0*cy3 + _tmp16 + _tmp2*cx3);
+    const double _tmp19 = m4*(_tmp10*_tmp12 + _tmp13*_tmp9 + _tmp16);
+    const double _tmp20 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
+    const double _tmp21 = Izz4*_tmp9 + _tmp10*_tmp14 + _tmp13*_tmp19;
+    const double _tmp22 = _tmp0*(Izz2 + Izz3) + _tmp17*cy2 + _tmp18*cy3 + _tmp21 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7);
+    const double _tmp23 = g - qdd[2];
+    tau[0] = _tmp20*cx1 + _tmp22 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp15 + _tmp7) - S2*(_tmp17 + _tmp18 + _tmp19) + _tmp20) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] + _tmp22 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[2] = Ia3*qdd[2] + _tmp23*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
+    tau[3] = Ia4*qdd[3] + _tmp21 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16])
@@ -196,7 +197,7 @@ void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16]
     const double _tmp14 = m1*(cx1 + l1);
     const double _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7;
     const double _tmp16 = Izz2 + Izz3;
-    const double _tmp17 = -_tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8);
+    const double _tmp17 = _tmp15 - _tmp10*cy2 - _tmp11*cy3 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8);
     const double _tmp18 = _tmp3*m3;
     const double _tmp19 = _tmp6*m4;
     const double _tmp20 = _tmp1*m2;
@@ -253,21 +254,22 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
     const double _tmp4 = (_tmp3*_tmp3);
     const double _tmp5 = m2*(_tmp2 - _tmp4*cy2);
     const double _tmp6 = m3*(_tmp2 - _tmp4*cy3);
-    const double _tmp7 = ((_tmp3 + qd[3])*(_tmp3 + qd[3]));
-    const double _tmp8 = C4*cy4 + S4*cx4;
-    const double _tmp9 = m4*(_tmp2 - _tmp7*_tmp8);
-    const double _tmp10 = _tmp6 + _tmp9;
-    const double _tmp11 = C2*_tmp1 + _tmp4*l2;
-    const double _tmp12 = m2*(-_tmp11 - _tmp4*cx2);
-    const double _tmp13 = m3*(-_tmp11 - _tmp4*cx3);
-    const double _tmp14 = C4*cx4 - S4*cy4;
-    const double _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7);
-    const double _tmp16 = _tmp14*_tmp9 - _tmp15*_tmp8;
-    const double _tmp17 = -_tmp12*cy2 - _tmp13*cy3 + _tmp16 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5);
-    h[0] = _tmp17 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15));
-    h[1] = _tmp17 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp7 = _tmp3 + qd[3];
+    const double _tmp8 = (_tmp7*_tmp7);
+    const double _tmp9 = C4*cy4 + S4*cx4;
+    const double _tmp10 = m4*(_tmp2 - _tmp8*_tmp9);
+    const double _tmp11 = _tmp10 + _tmp6;
+    const double _tmp12 = C2*_tmp1 + _tmp4*l2;
+    const double _tmp13 = m2*(-_tmp12 - _tmp4*cx2);
+    const double _tmp14 = m3*(-_tmp12 - _tmp4*cx3);
+    const double _tmp15 = C4*cx4 - S4*cy4;
+    const double _tmp16 = m4*(-_tmp12 - _tmp15*_tmp8);
+    const double _tmp17 = _tmp10*_tmp15 - _tmp16*_tmp9;
+    const double _tmp18 = _tmp17 - _tmp13*cy2 - _tmp14*cy3 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp11 + _tmp5);
+    h[0] = _tmp18 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp11 + _tmp5) + S2*(_tmp13 + _tmp14 + _tmp16));
+    h[1] = _tmp18 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
     h[2] = fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2] + g*(-m3 - m4);
-    h[3] = _tmp16 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    h[3] = _tmp17 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
@@ -315,25 +317,27 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB])
     const double fv4 = p[SCARA_P_FV4];
     const double fc4 = p[SCARA_P_FC4];
     const double Ia4 = p[SCARA_P_IA4];
-    const double _tmp0 = cy2*m2 + cy3*m3;
-    const double _tmp1 = cx2*m2 + cx3*m3;
-    const double _tmp2 = m3 + m4;
-    const double _tmp3 = cx4*m4;
-    const double _tmp4 = cy4*m4;
-    beta[0] = _tmp0;
-    beta[1] = _tmp1;
-    beta[2] = _tmp2 + m2;
+    const double _tmp0 = cy2*m2;
+    const double _tmp1 = cy3*m3;
+    const double _tmp2 = _tmp0 + _tmp1;
+    const double _tmp3 = cx2*m2 + cx3*m3;
+    const double _tmp4 = m3 + m4;
+    const double _tmp5 = cx4*m4;
+    const double _tmp6 = cy4*m4;
+    beta[0] = -_tmp2;
+    beta[1] = _tmp3;
+    beta[2] = _tmp4 + m2;
     beta[3] = Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
-    beta[4] = g*(m3 + m4);
+    beta[4] = g*(-m3 - m4);
     beta[5] = Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1));
-    beta[6] = Ia3 + _tmp2;
-    beta[7] = _tmp3 - _tmp4;
-    beta[8] = _tmp3 + _tmp4;
-    beta[9] = -_tmp1 + cy2*m2 + cy3*m3;
-    beta[10] = _tmp0 + _tmp1;
+    beta[6] = Ia3 + _tmp4;
+    beta[7] = _tmp5 - _tmp6;
+    beta[8] = _tmp5 + _tmp6;
+    beta[9] = -_tmp2 - _tmp3;
+    beta[10] = _tmp3 - _tmp0 - _tmp1;
     beta[11] = Ia2;
     beta[12] = Ia4;
-    beta[13] = _tmp3;
+    beta[13] = _tmp5;
     beta[14] = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
     beta[15] = fc1;
     beta[16] = fc2;
@@ -386,23 +390,24 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double _tmp5 = C4*beta7;
     const double _tmp6 = S4*beta8;
     const double _tmp7 = _tmp4 - _tmp6;
-    const double _tmp8 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const double _tmp9 = _tmp4 - _tmp5;
-    const double _tmp10 = (qd[0]*qd[0]);
-    const double _tmp11 = C2*beta23;
-    const double _tmp12 = S2*beta23;
-    const double _tmp13 = _tmp0*beta24 + _tmp10*_tmp12 + _tmp11*qdd[0];
-    const double _tmp14 = beta0*(_tmp0 + _tmp2);
-    const double _tmp15 = _tmp2*beta9;
-    const double _tmp16 = _tmp0*beta10;
-    const double _tmp17 = _tmp13*beta2 - _tmp14 + _tmp16 + _tmp3*_tmp7 - _tmp8*_tmp9;
-    const double _tmp18 = -_tmp10*_tmp11 + _tmp12*qdd[0] - _tmp2*beta24;
-    const double _tmp19 = _tmp3*beta14;
-    const double _tmp20 = _tmp0*beta3 + _tmp13*(_tmp7 + beta1) + _tmp17*beta24 + _tmp18*(-_tmp9 - beta0) + _tmp19;
-    tau[0] = _tmp11*_tmp17 + _tmp12*(-_tmp14 + _tmp15 + _tmp18*beta2 - _tmp3*_tmp9 - _tmp7*_tmp8) + _tmp20 + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0] + beta5*qdd[0];
-    tau[1] = _tmp20 + beta11*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
-    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] - beta4 + beta6*qdd[2];
-    tau[3] = _tmp13*_tmp7 - _tmp18*_tmp9 + _tmp19 + beta12*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
+    const double _tmp8 = _tmp1 + qd[3];
+    const double _tmp9 = (_tmp8*_tmp8);
+    const double _tmp10 = _tmp4 - _tmp5;
+    const double _tmp11 = (qd[0]*qd[0]);
+    const double _tmp12 = C2*beta23;
+    const double _tmp13 = S2*beta23;
+    const double _tmp14 = _tmp0*beta24 + _tmp11*_tmp13 + _tmp12*qdd[0];
+    const double _tmp15 = beta0*(_tmp0 - _tmp2);
+    const double _tmp16 = _tmp2*beta9;
+    const double _tmp17 = _tmp0*beta10;
+    const double _tmp18 = _tmp14*beta2 - _tmp10*_tmp9 - _tmp15 + _tmp17 + _tmp3*_tmp7;
+    const double _tmp19 = _tmp13*qdd[0] - _tmp11*_tmp12 - _tmp2*beta24;
+    const double _tmp20 = _tmp3*beta14;
+    const double _tmp21 = _tmp0*beta3 + _tmp14*(_tmp7 + beta1) + _tmp18*beta24 + _tmp19*(beta0 - _tmp10) + _tmp20;
+    tau[0] = _tmp12*_tmp18 + _tmp13*(_tmp15 - _tmp10*_tmp3 + _tmp16 + _tmp19*beta2 - _tmp7*_tmp9) + _tmp21 + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0] + beta5*qdd[0];
+    tau[1] = _tmp21 + beta11*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
+    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] + beta4 + beta6*qdd[2];
+    tau[3] = _tmp14*_tmp7 - _tmp10*_tmp19 + _tmp20 + beta12*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
 }
 
 void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])
@@ -453,22 +458,23 @@ void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const f
     const float _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6);
     const float _tmp9 = _tmp0 + qdd[3];
     const float _tmp10 = C4*cx4 - S4*cy4;
-    const float _tmp11 = ((_tmp1 + qd[3])*(_tmp1 + qd[3]));
-    const float _tmp12 = C4*cy4 + S4*cx4;
-    const float _tmp13 = m4*(_tmp10*_tmp9 - _tmp11*_tmp12 + _tmp6);
-    const float _tmp14 = _tmp13 + _tmp8;
-    const float _tmp15 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
-    const float _tmp16 = m2*(_tmp0*cy2 + _tmp15 + _tmp2*cx2);
-    const float _tmp17 = m3*(_tmp0*cy3 + _tmp15 + _tmp2*cx3);
-    const float _tmp18 = m4*(_tmp10*_tmp11 + _tmp12*_tmp9 + _tmp15);
-    const float _tmp19 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
-    const float _tmp20 = Izz4*_tmp9 + _tmp10*_tmp13 + _tmp12*_tmp18;
-    const float _tmp21 = _tmp0*(Izz2 + Izz3) + _tmp16*cy2 + _tmp17*cy3 + _tmp20 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp14 + _tmp7);
-    const float _tmp22 = g - qdd[2];
-    tau[0] = _tmp19*cx1 + _tmp21 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp14 + _tmp7) - S2*(_tmp16 + _tmp17 + _tmp18) + _tmp19) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp21 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp22*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp20 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const float _tmp11 = _tmp1 + qd[3];
+    const float _tmp12 = (_tmp11*_tmp11);
+    const float _tmp13 = C4*cy4 + S4*cx4;
+    const float _tmp14 = m4*(_tmp10*_tmp9 - _tmp12*_tmp13 + _tmp6);
+    const float _tmp15 = _tmp14 + _tmp8;
+    const float _tmp16 = C2*_tmp5 - S2*_tmp3 + _tmp2*l2;
+    const float _tmp17 = m2*(_tmp0*cy2 + _tmp16 + _tmp2*cx2);
+    const float _tmp18 = m3*(_tmp0*cy3 + _tmp16 + _tmp2*cx3);
+    const float _tmp19 = m4*(_tmp10*_tmp12 + _tmp13*_tmp9 + _tmp16);
+    const float _tmp20 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
+    const float _tmp21 = Izz4*_tmp9 + _tmp10*_tmp14 + _tmp13*_tmp19;
+    const float _tmp22 = _tmp0*(Izz2 + Izz3) + _tmp17*cy2 + _tmp18*cy3 + _tmp21 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7);
+    const float _tmp23 = g - qdd[2];
+    tau[0] = _tmp20*cx1 + _tmp22 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp15 + _tmp7) - S2*(_tmp17 + _tmp18 + _tmp19) + _tmp20) + qdd[0]*(Ia1 + Izz1);
+    tau[1] = Ia2*qdd[1] + _tmp22 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[2] = Ia3*qdd[2] + _tmp23*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
+    tau[3] = Ia4*qdd[3] + _tmp21 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
 static int scara_all_finite(const double *x, int n)
@@ -494,7 +500,7 @@ int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int
     }
     s_elbow = (double)elbow;
     r2 = (pose[0]*pose[0]) + (pose[1]*pose[1]);
-    C2 = (0.5)*(-(l1*l1) - (l2*l2) + r2)/(l1*l2);
+    C2 = (0.5)*(r2 - (l1*l1) - (l2*l2))/(l1*l2);
     if (!(fabs(C2) <= 1.0 + SCARA_REACH_TOLERANCE)) {
         return SCARA_UNREACHABLE; /* r2 outside [((l1 - l2)*(l1 - l2)), ((l1 + l2)*(l1 + l2))] */
     }

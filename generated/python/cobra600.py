@@ -535,7 +535,7 @@ def _mass_matrix(q, P):
     _tmp13 = m1*(cx1 + 0.325)
     _tmp14 = Izz4 + _tmp11*_tmp12 - _tmp5*_tmp7
     _tmp15 = Izz2 + Izz3
-    _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-cx2 - 0.275) + _tmp4*(-cx3 - 0.275) - 0.275*_tmp7 + _tmp9*cy2
+    _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-0.275 - cx2) + _tmp4*(-0.275 - cx3) - 0.275*_tmp7 + _tmp9*cy2
     _tmp17 = -_tmp14
     _tmp18 = -_tmp1*m2
     _tmp19 = -_tmp3*m3
@@ -548,7 +548,7 @@ def _mass_matrix(q, P):
     out[..., 0, 2] = 0
     out[..., 0, 3] = _tmp17
     out[..., 1, 0] = _tmp16
-    out[..., 1, 1] = Ia2 + _tmp15 + _tmp18*(-cx2 - 0.275) + _tmp19*(-cx3 - 0.275) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3
+    out[..., 1, 1] = Ia2 + _tmp15 + _tmp18*(-0.275 - cx2) + _tmp19*(-0.275 - cx3) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3
     out[..., 1, 2] = 0
     out[..., 1, 3] = _tmp22
     out[..., 2, 0] = 0
@@ -606,7 +606,7 @@ def _mass_matrix_scalar(q, P):
     _tmp13 = m1*(cx1 + 0.325)
     _tmp14 = Izz4 + _tmp11*_tmp12 - _tmp5*_tmp7
     _tmp15 = Izz2 + Izz3
-    _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-cx2 - 0.275) + _tmp4*(-cx3 - 0.275) - 0.275*_tmp7 + _tmp9*cy2
+    _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-0.275 - cx2) + _tmp4*(-0.275 - cx3) - 0.275*_tmp7 + _tmp9*cy2
     _tmp17 = -_tmp14
     _tmp18 = -_tmp1*m2
     _tmp19 = -_tmp3*m3
@@ -619,7 +619,7 @@ def _mass_matrix_scalar(q, P):
         0.0,
         _tmp17,
         _tmp16,
-        Ia2 + _tmp15 + _tmp18*(-cx2 - 0.275) + _tmp19*(-cx3 - 0.275) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3,
+        Ia2 + _tmp15 + _tmp18*(-0.275 - cx2) + _tmp19*(-0.275 - cx3) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3,
         0.0,
         _tmp22,
         0.0,
@@ -686,20 +686,21 @@ def _nonlinear_effects(q, qd, P):
     _tmp6 = -_tmp2*cx2 - _tmp5
     _tmp7 = -_tmp2*cx3 - _tmp5
     _tmp8 = C4*cx4 - S4*cy4
-    _tmp9 = ((-_tmp0 + q4_d)*(-_tmp0 + q4_d))
-    _tmp10 = m4*(-_tmp5 - _tmp8*_tmp9)
-    _tmp11 = S2*_tmp4
-    _tmp12 = m2*(-_tmp11 - _tmp2*cy2)
-    _tmp13 = m3*(-_tmp11 - _tmp2*cy3)
-    _tmp14 = C4*cy4 + S4*cx4
-    _tmp15 = m4*(-_tmp11 - _tmp14*_tmp9)
-    _tmp16 = -_tmp10*_tmp14 + _tmp15*_tmp8
-    _tmp17 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp16 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp9 = q4_d - _tmp0
+    _tmp10 = (_tmp9*_tmp9)
+    _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5)
+    _tmp12 = S2*_tmp4
+    _tmp13 = m2*(-_tmp12 - _tmp2*cy2)
+    _tmp14 = m3*(-_tmp12 - _tmp2*cy3)
+    _tmp15 = C4*cy4 + S4*cx4
+    _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12)
+    _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15
+    _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp17 + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = -_tmp17 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 0] = (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = fc2*numpy.sign(q2_d) - _tmp18 + fv2*q2_d
     out[..., 2] = fc3*numpy.sign(q3_d) + fv3*q3_d + g*(-m3 - m4)
-    out[..., 3] = _tmp16 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 3] = _tmp17 + fc4*numpy.sign(q4_d) + fv4*q4_d
     return out
 
 
@@ -742,20 +743,21 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp6 = -_tmp2*cx2 - _tmp5
     _tmp7 = -_tmp2*cx3 - _tmp5
     _tmp8 = C4*cx4 - S4*cy4
-    _tmp9 = ((-_tmp0 + q4_d)*(-_tmp0 + q4_d))
-    _tmp10 = m4*(-_tmp5 - _tmp8*_tmp9)
-    _tmp11 = S2*_tmp4
-    _tmp12 = m2*(-_tmp11 - _tmp2*cy2)
-    _tmp13 = m3*(-_tmp11 - _tmp2*cy3)
-    _tmp14 = C4*cy4 + S4*cx4
-    _tmp15 = m4*(-_tmp11 - _tmp14*_tmp9)
-    _tmp16 = -_tmp10*_tmp14 + _tmp15*_tmp8
-    _tmp17 = _tmp12*(cx2 + 0.275) + _tmp13*(cx3 + 0.275) + (0.275)*_tmp15 + _tmp16 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp9 = q4_d - _tmp0
+    _tmp10 = (_tmp9*_tmp9)
+    _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5)
+    _tmp12 = S2*_tmp4
+    _tmp13 = m2*(-_tmp12 - _tmp2*cy2)
+    _tmp14 = m3*(-_tmp12 - _tmp2*cy3)
+    _tmp15 = C4*cy4 + S4*cx4
+    _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12)
+    _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15
+    _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3
     return (
-        -0.325*C2*(_tmp12 + _tmp13 + _tmp15) + (0.325)*S2*(_tmp10 + _tmp6*m2 + _tmp7*m3) - _tmp17 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        -_tmp17 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - _tmp18 + fv2*q2_d,
         fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + g*(-m3 - m4),
-        _tmp16 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        _tmp17 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
     )
 
 
@@ -845,13 +847,13 @@ def _base_parameters_scalar(P):
     return (
         Ia1 + Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625),
         (0.275)*_tmp0,
-        Izz2 + Izz3 + _tmp1*cx2 + _tmp2*cx3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3)),
-        _tmp1 + _tmp2 + _tmp3 + (0.275)*m4,
+        m2*(-(cx2*cx2) - (cy2*cy2)) - Izz2 - Izz3 - _tmp1*cx2 - _tmp2*cx3 + m3*(-(cx3*cx3) - (cy3*cy3)),
+        -0.275*m4 - _tmp1 - _tmp2 - _tmp3,
         _tmp0,
         _tmp4 + m2,
         Ia3 + _tmp4,
-        _tmp4*g,
-        -_tmp3 + cy2*m2 + cy3*m3,
+        -_tmp4*g,
+        cy2*m2 - _tmp3 + cy3*m3,
         _tmp0 + _tmp3,
         Ia2,
         Ia4,
@@ -930,25 +932,27 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp3 = -_tmp2
     _tmp4 = (_tmp3*_tmp3)
     _tmp5 = C4*beta12
-    _tmp6 = -S4*beta13 + _tmp5
-    _tmp7 = -_tmp0 + q4_dd
-    _tmp8 = (q1_d*q1_d)
-    _tmp9 = (0.325)*S2
-    _tmp10 = (0.325)*C2
-    _tmp11 = -_tmp8*_tmp9 + q1_dd*(-_tmp10 - 0.275) - 0.275*q2_dd
-    _tmp12 = C4*beta13 + S4*beta12
-    _tmp13 = ((-_tmp2 + q4_d)*(-_tmp2 + q4_d))
-    _tmp14 = _tmp12*_tmp13
-    _tmp15 = (0.325)*S2*q1_dd - _tmp10*_tmp8 - _tmp3*(-0.275*q1_d - 0.275*q2_d)
-    _tmp16 = -_tmp1*beta2 + _tmp11*(-_tmp6 - beta3) + (0.275)*_tmp14 + _tmp15*(_tmp12 + beta4) + _tmp4*beta1 + _tmp7*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14)
-    _tmp17 = beta4*(_tmp1 - _tmp4)
-    _tmp18 = _tmp1*beta8
-    _tmp19 = _tmp4*beta9
+    _tmp6 = S4*beta13
+    _tmp7 = _tmp5 - _tmp6
+    _tmp8 = q4_dd - _tmp0
+    _tmp9 = (q1_d*q1_d)
+    _tmp10 = (0.325)*S2
+    _tmp11 = (0.325)*C2
+    _tmp12 = q1_dd*(-0.275 - _tmp11) - _tmp10*_tmp9 - 0.275*q2_dd
+    _tmp13 = C4*beta13 + S4*beta12
+    _tmp14 = q4_d - _tmp2
+    _tmp15 = (_tmp14*_tmp14)
+    _tmp16 = _tmp13*_tmp15
+    _tmp17 = (0.325)*S2*q1_dd - _tmp11*_tmp9 - _tmp3*(-0.275*q1_d - 0.275*q2_d)
+    _tmp18 = _tmp1*beta2 + _tmp12*(_tmp6 - _tmp5 + beta3) + (0.275)*_tmp16 + _tmp17*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14)
+    _tmp19 = beta4*(_tmp1 - _tmp4)
+    _tmp20 = _tmp1*beta8
+    _tmp21 = _tmp4*beta9
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = -_tmp10*(_tmp11*beta5 - _tmp14 + _tmp17 - _tmp18 + _tmp6*_tmp7) + _tmp16 + _tmp9*(-_tmp12*_tmp7 - _tmp13*_tmp6 + _tmp15*beta5 - _tmp17 - _tmp19) + beta0*q1_dd + beta15*numpy.sign(q1_d) + beta19*q1_d
-    out[..., 1] = _tmp16 + beta10*q2_dd + beta16*numpy.sign(q2_d) + beta20*q2_d
-    out[..., 2] = beta17*numpy.sign(q3_d) + beta21*q3_d + beta6*q3_dd - beta7
-    out[..., 3] = _tmp11*_tmp6 - _tmp12*_tmp15 + _tmp7*beta14 + beta11*q4_dd + beta18*numpy.sign(q4_d) + beta22*q4_d
+    out[..., 0] = _tmp10*(_tmp17*beta5 - _tmp13*_tmp8 - _tmp15*_tmp7 - _tmp19 - _tmp21) - _tmp11*(_tmp12*beta5 - _tmp16 + _tmp19 - _tmp20 + _tmp7*_tmp8) + _tmp18 + beta0*q1_dd + beta15*numpy.sign(q1_d) + beta19*q1_d
+    out[..., 1] = _tmp18 + beta10*q2_dd + beta16*numpy.sign(q2_d) + beta20*q2_d
+    out[..., 2] = beta17*numpy.sign(q3_d) + beta21*q3_d + beta6*q3_dd + beta7
+    out[..., 3] = _tmp12*_tmp7 - _tmp13*_tmp17 + _tmp8*beta14 + beta11*q4_dd + beta18*numpy.sign(q4_d) + beta22*q4_d
     return out
 
 
@@ -997,25 +1001,27 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp3 = -_tmp2
     _tmp4 = (_tmp3*_tmp3)
     _tmp5 = C4*beta12
-    _tmp6 = -S4*beta13 + _tmp5
-    _tmp7 = -_tmp0 + q4_dd
-    _tmp8 = (q1_d*q1_d)
-    _tmp9 = (0.325)*S2
-    _tmp10 = (0.325)*C2
-    _tmp11 = -_tmp8*_tmp9 + q1_dd*(-_tmp10 - 0.275) - 0.275*q2_dd
-    _tmp12 = C4*beta13 + S4*beta12
-    _tmp13 = ((-_tmp2 + q4_d)*(-_tmp2 + q4_d))
-    _tmp14 = _tmp12*_tmp13
-    _tmp15 = (0.325)*S2*q1_dd - _tmp10*_tmp8 - _tmp3*(-0.275*q1_d - 0.275*q2_d)
-    _tmp16 = -_tmp1*beta2 + _tmp11*(-_tmp6 - beta3) + (0.275)*_tmp14 + _tmp15*(_tmp12 + beta4) + _tmp4*beta1 + _tmp7*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14)
-    _tmp17 = beta4*(_tmp1 - _tmp4)
-    _tmp18 = _tmp1*beta8
-    _tmp19 = _tmp4*beta9
+    _tmp6 = S4*beta13
+    _tmp7 = _tmp5 - _tmp6
+    _tmp8 = q4_dd - _tmp0
+    _tmp9 = (q1_d*q1_d)
+    _tmp10 = (0.325)*S2
+    _tmp11 = (0.325)*C2
+    _tmp12 = q1_dd*(-0.275 - _tmp11) - _tmp10*_tmp9 - 0.275*q2_dd
+    _tmp13 = C4*beta13 + S4*beta12
+    _tmp14 = q4_d - _tmp2
+    _tmp15 = (_tmp14*_tmp14)
+    _tmp16 = _tmp13*_tmp15
+    _tmp17 = (0.325)*S2*q1_dd - _tmp11*_tmp9 - _tmp3*(-0.275*q1_d - 0.275*q2_d)
+    _tmp18 = _tmp1*beta2 + _tmp12*(_tmp6 - _tmp5 + beta3) + (0.275)*_tmp16 + _tmp17*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14)
+    _tmp19 = beta4*(_tmp1 - _tmp4)
+    _tmp20 = _tmp1*beta8
+    _tmp21 = _tmp4*beta9
     return (
-        -_tmp10*(_tmp11*beta5 - _tmp14 + _tmp17 - _tmp18 + _tmp6*_tmp7) + _tmp16 + _tmp9*(-_tmp12*_tmp7 - _tmp13*_tmp6 + _tmp15*beta5 - _tmp17 - _tmp19) + beta0*q1_dd + beta15*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta19*q1_d,
-        _tmp16 + beta10*q2_dd + beta16*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta20*q2_d,
-        beta17*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta21*q3_d + beta6*q3_dd - beta7,
-        _tmp11*_tmp6 - _tmp12*_tmp15 + _tmp7*beta14 + beta11*q4_dd + beta18*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta22*q4_d,
+        _tmp10*(_tmp17*beta5 - _tmp13*_tmp8 - _tmp15*_tmp7 - _tmp19 - _tmp21) - _tmp11*(_tmp12*beta5 - _tmp16 + _tmp19 - _tmp20 + _tmp7*_tmp8) + _tmp18 + beta0*q1_dd + beta15*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta19*q1_d,
+        _tmp18 + beta10*q2_dd + beta16*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta20*q2_d,
+        beta17*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta21*q3_d + beta6*q3_dd + beta7,
+        _tmp12*_tmp7 - _tmp13*_tmp17 + _tmp8*beta14 + beta11*q4_dd + beta18*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta22*q4_d,
     )
 
 
@@ -1045,7 +1051,7 @@ def inverse_kinematics(pose, p, elbow=+1):
     q1 = numpy.arctan2((0.275)*C2*pose[..., 1] - 0.275*S2*pose[..., 0] + (0.325)*pose[..., 1], (0.275)*C2*pose[..., 0] + (0.275)*S2*pose[..., 1] + (0.325)*pose[..., 0])
     q2 = numpy.arctan2(S2, C2)
     q3 = (0.001)*(387 - 1000*pose[..., 2])
-    q4 = _wrap_angle(-pose[..., 3] + q1 + q2)
+    q4 = _wrap_angle(q1 - pose[..., 3] + q2)
     return numpy.stack(numpy.broadcast_arrays(q1, q2, q3, q4), axis=-1).reshape(batch + (NQ,))
 
 

@@ -531,18 +531,19 @@ def _nonlinear_effects(q, qd, P):
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = ((q1_d + q2_d)*(q1_d + q2_d))
-    _tmp1 = (q1_d*q1_d)
-    _tmp2 = _tmp1*l1
-    _tmp3 = S1*g - _tmp2
-    _tmp4 = m2*(C1*C2*g - S2*_tmp3 - _tmp0*cy2)
-    _tmp5 = C1*g
-    _tmp6 = m2*(C2*_tmp3 + S2*_tmp5 + _tmp0*(-cx2 - l2))
-    _tmp7 = m1*(-_tmp1*cy1 + _tmp5)
-    _tmp8 = _tmp4*(cx2 + l2) - _tmp6*cy2
+    _tmp0 = q1_d + q2_d
+    _tmp1 = (_tmp0*_tmp0)
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp2*l1
+    _tmp4 = S1*g - _tmp3
+    _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2)
+    _tmp6 = C1*g
+    _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2))
+    _tmp8 = m1*(_tmp6 - _tmp2*cy1)
+    _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp7*cx1 + _tmp8 - cy1*m1*(S1*g - _tmp1*cx1 - _tmp2) + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*_tmp4 + S2*_tmp6 + _tmp7)
-    out[..., 1] = _tmp8 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 0] = _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8)
+    out[..., 1] = _tmp9 + fc2*numpy.sign(q2_d) + fv2*q2_d
     return out
 
 
@@ -569,18 +570,19 @@ def _nonlinear_effects_scalar(q, qd, P):
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = ((q1_d + q2_d)*(q1_d + q2_d))
-    _tmp1 = (q1_d*q1_d)
-    _tmp2 = _tmp1*l1
-    _tmp3 = S1*g - _tmp2
-    _tmp4 = m2*(C1*C2*g - S2*_tmp3 - _tmp0*cy2)
-    _tmp5 = C1*g
-    _tmp6 = m2*(C2*_tmp3 + S2*_tmp5 + _tmp0*(-cx2 - l2))
-    _tmp7 = m1*(-_tmp1*cy1 + _tmp5)
-    _tmp8 = _tmp4*(cx2 + l2) - _tmp6*cy2
+    _tmp0 = q1_d + q2_d
+    _tmp1 = (_tmp0*_tmp0)
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp2*l1
+    _tmp4 = S1*g - _tmp3
+    _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2)
+    _tmp6 = C1*g
+    _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2))
+    _tmp8 = m1*(_tmp6 - _tmp2*cy1)
+    _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2
     return (
-        _tmp7*cx1 + _tmp8 - cy1*m1*(S1*g - _tmp1*cx1 - _tmp2) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*_tmp4 + S2*_tmp6 + _tmp7),
-        _tmp8 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8),
+        _tmp9 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
     )
 
 
@@ -619,9 +621,9 @@ def _gravity(q, P):
     _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
     _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
     _tmp4 = _tmp0*m1
-    _tmp5 = -_tmp2*cy2 + _tmp3*(cx2 + l2)
+    _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = -_tmp1*cy1*m1 + _tmp4*cx1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4)
+    out[..., 0] = _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4)
     out[..., 1] = _tmp5
     return out
 
@@ -648,9 +650,9 @@ def _gravity_scalar(q, P):
     _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
     _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
     _tmp4 = _tmp0*m1
-    _tmp5 = -_tmp2*cy2 + _tmp3*(cx2 + l2)
+    _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2
     return (
-        -_tmp1*cy1*m1 + _tmp4*cx1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4),
+        _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4),
         _tmp5,
     )
 
@@ -753,18 +755,19 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp1 = _tmp0*beta8
     _tmp2 = C1*beta14
     _tmp3 = (q1_d*q1_d)
-    _tmp4 = ((q1_d + q2_d)*(q1_d + q2_d))
-    _tmp5 = _tmp2 + beta15*q1_dd
-    _tmp6 = S1*beta14 - _tmp3*beta15
-    _tmp7 = beta0*(_tmp0 + _tmp4)
-    _tmp8 = _tmp0*beta5
-    _tmp9 = _tmp4*beta6
-    _tmp10 = C2*_tmp5 - S2*_tmp6 + _tmp7 - _tmp9
-    _tmp11 = C2*_tmp6 + S2*_tmp5 - _tmp7 + _tmp8
-    _tmp12 = _tmp10*beta0 - _tmp11*beta9
+    _tmp4 = q1_d + q2_d
+    _tmp5 = (_tmp4*_tmp4)
+    _tmp6 = _tmp2 + beta15*q1_dd
+    _tmp7 = S1*beta14 - _tmp3*beta15
+    _tmp8 = beta0*(_tmp0 + _tmp5)
+    _tmp9 = _tmp0*beta5
+    _tmp10 = _tmp5*beta6
+    _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8
+    _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9
+    _tmp13 = _tmp11*beta0 - _tmp12*beta9
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = -S1*beta3 + _tmp1 + _tmp12*beta16 + _tmp2*beta1 + beta10*numpy.sign(q1_d) + beta12*q1_d + beta2*(C2*_tmp10 + S2*_tmp11) + beta4*q1_dd
-    out[..., 1] = _tmp1 + _tmp12*beta16 + beta11*numpy.sign(q2_d) + beta13*q2_d + beta7*q2_dd
+    out[..., 0] = _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*numpy.sign(q1_d) + beta12*q1_d + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*q1_dd
+    out[..., 1] = _tmp1 + _tmp13*beta16 + beta11*numpy.sign(q2_d) + beta13*q2_d + beta7*q2_dd
     return out
 
 
@@ -801,18 +804,19 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp1 = _tmp0*beta8
     _tmp2 = C1*beta14
     _tmp3 = (q1_d*q1_d)
-    _tmp4 = ((q1_d + q2_d)*(q1_d + q2_d))
-    _tmp5 = _tmp2 + beta15*q1_dd
-    _tmp6 = S1*beta14 - _tmp3*beta15
-    _tmp7 = beta0*(_tmp0 + _tmp4)
-    _tmp8 = _tmp0*beta5
-    _tmp9 = _tmp4*beta6
-    _tmp10 = C2*_tmp5 - S2*_tmp6 + _tmp7 - _tmp9
-    _tmp11 = C2*_tmp6 + S2*_tmp5 - _tmp7 + _tmp8
-    _tmp12 = _tmp10*beta0 - _tmp11*beta9
+    _tmp4 = q1_d + q2_d
+    _tmp5 = (_tmp4*_tmp4)
+    _tmp6 = _tmp2 + beta15*q1_dd
+    _tmp7 = S1*beta14 - _tmp3*beta15
+    _tmp8 = beta0*(_tmp0 + _tmp5)
+    _tmp9 = _tmp0*beta5
+    _tmp10 = _tmp5*beta6
+    _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8
+    _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9
+    _tmp13 = _tmp11*beta0 - _tmp12*beta9
     return (
-        -S1*beta3 + _tmp1 + _tmp12*beta16 + _tmp2*beta1 + beta10*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta12*q1_d + beta2*(C2*_tmp10 + S2*_tmp11) + beta4*q1_dd,
-        _tmp1 + _tmp12*beta16 + beta11*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta13*q2_d + beta7*q2_dd,
+        _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta12*q1_d + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*q1_dd,
+        _tmp1 + _tmp13*beta16 + beta11*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta13*q2_d + beta7*q2_dd,
     )
 
 

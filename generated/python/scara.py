@@ -377,7 +377,7 @@ def _forward_kinematics(q, P):
     _tmp1 = C4*S2
     _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0)
     _tmp3 = C1*C2
-    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(-S1*S2 + _tmp3)
+    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(_tmp3 - S1*S2)
     _tmp5 = S2*l2
     out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = _tmp2
@@ -418,7 +418,7 @@ def _forward_kinematics_scalar(q, P):
     _tmp1 = C4*S2
     _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0)
     _tmp3 = C1*C2
-    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(-S1*S2 + _tmp3)
+    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(_tmp3 - S1*S2)
     _tmp5 = S2*l2
     return (
         _tmp2,
@@ -545,7 +545,7 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 4) generalized forces (N m, N)
     """
-    # beta once per parameter set, then the grouped kernels: 87 operations per sample instead of 127
+    # beta once per parameter set, then the grouped kernels: 86 operations per sample instead of 127
     sample = _sample(q, qd, qdd)
     if sample is not None:
         return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
@@ -613,7 +613,7 @@ def _mass_matrix(q, P):
     _tmp14 = m1*(cx1 + l1)
     _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7
     _tmp16 = Izz2 + Izz3
-    _tmp17 = -_tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
+    _tmp17 = _tmp15 - _tmp10*cy2 - _tmp11*cy3 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
     _tmp18 = _tmp3*m3
     _tmp19 = _tmp6*m4
     _tmp20 = _tmp1*m2
@@ -686,7 +686,7 @@ def _mass_matrix_scalar(q, P):
     _tmp14 = m1*(cx1 + l1)
     _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7
     _tmp16 = Izz2 + Izz3
-    _tmp17 = -_tmp10*cy2 - _tmp11*cy3 + _tmp15 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
+    _tmp17 = _tmp15 - _tmp10*cy2 - _tmp11*cy3 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
     _tmp18 = _tmp3*m3
     _tmp19 = _tmp6*m4
     _tmp20 = _tmp1*m2
@@ -765,22 +765,23 @@ def _nonlinear_effects(q, qd, P):
     _tmp4 = (_tmp3*_tmp3)
     _tmp5 = m2*(_tmp2 - _tmp4*cy2)
     _tmp6 = m3*(_tmp2 - _tmp4*cy3)
-    _tmp7 = ((_tmp3 + q4_d)*(_tmp3 + q4_d))
-    _tmp8 = C4*cy4 + S4*cx4
-    _tmp9 = m4*(_tmp2 - _tmp7*_tmp8)
-    _tmp10 = _tmp6 + _tmp9
-    _tmp11 = C2*_tmp1 + _tmp4*l2
-    _tmp12 = m2*(-_tmp11 - _tmp4*cx2)
-    _tmp13 = m3*(-_tmp11 - _tmp4*cx3)
-    _tmp14 = C4*cx4 - S4*cy4
-    _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7)
-    _tmp16 = _tmp14*_tmp9 - _tmp15*_tmp8
-    _tmp17 = -_tmp12*cy2 - _tmp13*cy3 + _tmp16 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5)
+    _tmp7 = _tmp3 + q4_d
+    _tmp8 = (_tmp7*_tmp7)
+    _tmp9 = C4*cy4 + S4*cx4
+    _tmp10 = m4*(_tmp2 - _tmp8*_tmp9)
+    _tmp11 = _tmp10 + _tmp6
+    _tmp12 = C2*_tmp1 + _tmp4*l2
+    _tmp13 = m2*(-_tmp12 - _tmp4*cx2)
+    _tmp14 = m3*(-_tmp12 - _tmp4*cx3)
+    _tmp15 = C4*cx4 - S4*cy4
+    _tmp16 = m4*(-_tmp12 - _tmp15*_tmp8)
+    _tmp17 = _tmp10*_tmp15 - _tmp16*_tmp9
+    _tmp18 = _tmp17 - _tmp13*cy2 - _tmp14*cy3 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp11 + _tmp5)
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = _tmp17 + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15))
-    out[..., 1] = _tmp17 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 0] = _tmp18 + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*(_tmp11 + _tmp5) + S2*(_tmp13 + _tmp14 + _tmp16))
+    out[..., 1] = _tmp18 + fc2*numpy.sign(q2_d) + fv2*q2_d
     out[..., 2] = fc3*numpy.sign(q3_d) + fv3*q3_d + g*(-m3 - m4)
-    out[..., 3] = _tmp16 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 3] = _tmp17 + fc4*numpy.sign(q4_d) + fv4*q4_d
     return out
 
 
@@ -823,22 +824,23 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp4 = (_tmp3*_tmp3)
     _tmp5 = m2*(_tmp2 - _tmp4*cy2)
     _tmp6 = m3*(_tmp2 - _tmp4*cy3)
-    _tmp7 = ((_tmp3 + q4_d)*(_tmp3 + q4_d))
-    _tmp8 = C4*cy4 + S4*cx4
-    _tmp9 = m4*(_tmp2 - _tmp7*_tmp8)
-    _tmp10 = _tmp6 + _tmp9
-    _tmp11 = C2*_tmp1 + _tmp4*l2
-    _tmp12 = m2*(-_tmp11 - _tmp4*cx2)
-    _tmp13 = m3*(-_tmp11 - _tmp4*cx3)
-    _tmp14 = C4*cx4 - S4*cy4
-    _tmp15 = m4*(-_tmp11 - _tmp14*_tmp7)
-    _tmp16 = _tmp14*_tmp9 - _tmp15*_tmp8
-    _tmp17 = -_tmp12*cy2 - _tmp13*cy3 + _tmp16 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp10 + _tmp5)
+    _tmp7 = _tmp3 + q4_d
+    _tmp8 = (_tmp7*_tmp7)
+    _tmp9 = C4*cy4 + S4*cx4
+    _tmp10 = m4*(_tmp2 - _tmp8*_tmp9)
+    _tmp11 = _tmp10 + _tmp6
+    _tmp12 = C2*_tmp1 + _tmp4*l2
+    _tmp13 = m2*(-_tmp12 - _tmp4*cx2)
+    _tmp14 = m3*(-_tmp12 - _tmp4*cx3)
+    _tmp15 = C4*cx4 - S4*cy4
+    _tmp16 = m4*(-_tmp12 - _tmp15*_tmp8)
+    _tmp17 = _tmp10*_tmp15 - _tmp16*_tmp9
+    _tmp18 = _tmp17 - _tmp13*cy2 - _tmp14*cy3 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp11 + _tmp5)
     return (
-        _tmp17 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*(_tmp10 + _tmp5) + S2*(_tmp12 + _tmp13 + _tmp15)),
-        _tmp17 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp18 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*(_tmp11 + _tmp5) + S2*(_tmp13 + _tmp14 + _tmp16)),
+        _tmp18 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
         fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + g*(-m3 - m4),
-        _tmp16 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        _tmp17 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
     )
 
 
@@ -922,26 +924,28 @@ def _base_parameters_scalar(P):
     fv4 = P[53]
     fc4 = P[54]
     Ia4 = P[55]
-    _tmp0 = cy2*m2 + cy3*m3
-    _tmp1 = cx2*m2 + cx3*m3
-    _tmp2 = m3 + m4
-    _tmp3 = cx4*m4
-    _tmp4 = cy4*m4
+    _tmp0 = cy2*m2
+    _tmp1 = cy3*m3
+    _tmp2 = _tmp0 + _tmp1
+    _tmp3 = cx2*m2 + cx3*m3
+    _tmp4 = m3 + m4
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
     return (
-        _tmp0,
-        _tmp1,
-        _tmp2 + m2,
+        -_tmp2,
+        _tmp3,
+        _tmp4 + m2,
         Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3)),
-        g*(m3 + m4),
+        g*(-m3 - m4),
         Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1)),
-        Ia3 + _tmp2,
-        _tmp3 - _tmp4,
-        _tmp3 + _tmp4,
-        -_tmp1 + cy2*m2 + cy3*m3,
-        _tmp0 + _tmp1,
+        Ia3 + _tmp4,
+        _tmp5 - _tmp6,
+        _tmp5 + _tmp6,
+        -_tmp2 - _tmp3,
+        _tmp3 - _tmp0 - _tmp1,
         Ia2,
         Ia4,
-        _tmp3,
+        _tmp5,
         Izz4 + m4*((cx4*cx4) + (cy4*cy4)),
         fc1,
         fc2,
@@ -1021,24 +1025,25 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp5 = C4*beta7
     _tmp6 = S4*beta8
     _tmp7 = _tmp4 - _tmp6
-    _tmp8 = ((_tmp1 + q4_d)*(_tmp1 + q4_d))
-    _tmp9 = _tmp4 - _tmp5
-    _tmp10 = (q1_d*q1_d)
-    _tmp11 = C2*beta23
-    _tmp12 = S2*beta23
-    _tmp13 = _tmp0*beta24 + _tmp10*_tmp12 + _tmp11*q1_dd
-    _tmp14 = beta0*(_tmp0 + _tmp2)
-    _tmp15 = _tmp2*beta9
-    _tmp16 = _tmp0*beta10
-    _tmp17 = _tmp13*beta2 - _tmp14 + _tmp16 + _tmp3*_tmp7 - _tmp8*_tmp9
-    _tmp18 = -_tmp10*_tmp11 + _tmp12*q1_dd - _tmp2*beta24
-    _tmp19 = _tmp3*beta14
-    _tmp20 = _tmp0*beta3 + _tmp13*(_tmp7 + beta1) + _tmp17*beta24 + _tmp18*(-_tmp9 - beta0) + _tmp19
+    _tmp8 = _tmp1 + q4_d
+    _tmp9 = (_tmp8*_tmp8)
+    _tmp10 = _tmp4 - _tmp5
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = C2*beta23
+    _tmp13 = S2*beta23
+    _tmp14 = _tmp0*beta24 + _tmp11*_tmp13 + _tmp12*q1_dd
+    _tmp15 = beta0*(_tmp0 - _tmp2)
+    _tmp16 = _tmp2*beta9
+    _tmp17 = _tmp0*beta10
+    _tmp18 = _tmp14*beta2 - _tmp10*_tmp9 - _tmp15 + _tmp17 + _tmp3*_tmp7
+    _tmp19 = _tmp13*q1_dd - _tmp11*_tmp12 - _tmp2*beta24
+    _tmp20 = _tmp3*beta14
+    _tmp21 = _tmp0*beta3 + _tmp14*(_tmp7 + beta1) + _tmp18*beta24 + _tmp19*(beta0 - _tmp10) + _tmp20
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = _tmp11*_tmp17 + _tmp12*(-_tmp14 + _tmp15 + _tmp18*beta2 - _tmp3*_tmp9 - _tmp7*_tmp8) + _tmp20 + beta15*numpy.sign(q1_d) + beta19*q1_d + beta5*q1_dd
-    out[..., 1] = _tmp20 + beta11*q2_dd + beta16*numpy.sign(q2_d) + beta20*q2_d
-    out[..., 2] = beta17*numpy.sign(q3_d) + beta21*q3_d - beta4 + beta6*q3_dd
-    out[..., 3] = _tmp13*_tmp7 - _tmp18*_tmp9 + _tmp19 + beta12*q4_dd + beta18*numpy.sign(q4_d) + beta22*q4_d
+    out[..., 0] = _tmp12*_tmp18 + _tmp13*(_tmp15 - _tmp10*_tmp3 + _tmp16 + _tmp19*beta2 - _tmp7*_tmp9) + _tmp21 + beta15*numpy.sign(q1_d) + beta19*q1_d + beta5*q1_dd
+    out[..., 1] = _tmp21 + beta11*q2_dd + beta16*numpy.sign(q2_d) + beta20*q2_d
+    out[..., 2] = beta17*numpy.sign(q3_d) + beta21*q3_d + beta4 + beta6*q3_dd
+    out[..., 3] = _tmp14*_tmp7 - _tmp10*_tmp19 + _tmp20 + beta12*q4_dd + beta18*numpy.sign(q4_d) + beta22*q4_d
     return out
 
 
@@ -1091,24 +1096,25 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp5 = C4*beta7
     _tmp6 = S4*beta8
     _tmp7 = _tmp4 - _tmp6
-    _tmp8 = ((_tmp1 + q4_d)*(_tmp1 + q4_d))
-    _tmp9 = _tmp4 - _tmp5
-    _tmp10 = (q1_d*q1_d)
-    _tmp11 = C2*beta23
-    _tmp12 = S2*beta23
-    _tmp13 = _tmp0*beta24 + _tmp10*_tmp12 + _tmp11*q1_dd
-    _tmp14 = beta0*(_tmp0 + _tmp2)
-    _tmp15 = _tmp2*beta9
-    _tmp16 = _tmp0*beta10
-    _tmp17 = _tmp13*beta2 - _tmp14 + _tmp16 + _tmp3*_tmp7 - _tmp8*_tmp9
-    _tmp18 = -_tmp10*_tmp11 + _tmp12*q1_dd - _tmp2*beta24
-    _tmp19 = _tmp3*beta14
-    _tmp20 = _tmp0*beta3 + _tmp13*(_tmp7 + beta1) + _tmp17*beta24 + _tmp18*(-_tmp9 - beta0) + _tmp19
+    _tmp8 = _tmp1 + q4_d
+    _tmp9 = (_tmp8*_tmp8)
+    _tmp10 = _tmp4 - _tmp5
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = C2*beta23
+    _tmp13 = S2*beta23
+    _tmp14 = _tmp0*beta24 + _tmp11*_tmp13 + _tmp12*q1_dd
+    _tmp15 = beta0*(_tmp0 - _tmp2)
+    _tmp16 = _tmp2*beta9
+    _tmp17 = _tmp0*beta10
+    _tmp18 = _tmp14*beta2 - _tmp10*_tmp9 - _tmp15 + _tmp17 + _tmp3*_tmp7
+    _tmp19 = _tmp13*q1_dd - _tmp11*_tmp12 - _tmp2*beta24
+    _tmp20 = _tmp3*beta14
+    _tmp21 = _tmp0*beta3 + _tmp14*(_tmp7 + beta1) + _tmp18*beta24 + _tmp19*(beta0 - _tmp10) + _tmp20
     return (
-        _tmp11*_tmp17 + _tmp12*(-_tmp14 + _tmp15 + _tmp18*beta2 - _tmp3*_tmp9 - _tmp7*_tmp8) + _tmp20 + beta15*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta19*q1_d + beta5*q1_dd,
-        _tmp20 + beta11*q2_dd + beta16*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta20*q2_d,
-        beta17*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta21*q3_d - beta4 + beta6*q3_dd,
-        _tmp13*_tmp7 - _tmp18*_tmp9 + _tmp19 + beta12*q4_dd + beta18*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta22*q4_d,
+        _tmp12*_tmp18 + _tmp13*(_tmp15 - _tmp10*_tmp3 + _tmp16 + _tmp19*beta2 - _tmp7*_tmp9) + _tmp21 + beta15*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta19*q1_d + beta5*q1_dd,
+        _tmp21 + beta11*q2_dd + beta16*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta20*q2_d,
+        beta17*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta21*q3_d + beta4 + beta6*q3_dd,
+        _tmp14*_tmp7 - _tmp10*_tmp19 + _tmp20 + beta12*q4_dd + beta18*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta22*q4_d,
     )
 
 
@@ -1127,7 +1133,7 @@ def inverse_kinematics(pose, p, elbow=+1):
     d2 = P[2]
     s_elbow = float(elbow)
     r2 = (pose[..., 0]*pose[..., 0]) + (pose[..., 1]*pose[..., 1])
-    C2 = (0.5)*(-(l1*l1) - (l2*l2) + r2)/(l1*l2)
+    C2 = (0.5)*(r2 - (l1*l1) - (l2*l2))/(l1*l2)
     outside = ~(numpy.abs(C2) <= 1.0 + REACH_TOLERANCE)
     if outside.any():
         k = numpy.argwhere(outside)[0]

@@ -274,14 +274,14 @@ def _forward_kinematics(q, P):
     out[..., 0, 0] = C1*C2*_tmp2 - C6*S5*_tmp5 - _tmp1 + _tmp3*_tmp4 + _tmp6*_tmp8
     out[..., 0, 1] = C1*(C2*C4*C6 + S2*S5*S6) - _tmp10*_tmp6 - _tmp2*_tmp4 - _tmp9
     out[..., 0, 2] = C5*_tmp5 + S1*_tmp11 + _tmp12*_tmp7
-    out[..., 0, 3] = -0.1337*S1 + _tmp5*q3
-    out[..., 1, 0] = -C6*_tmp16 + _tmp10 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9
+    out[..., 0, 3] = _tmp5*q3 - 0.1337*S1
+    out[..., 1, 0] = _tmp10 - C6*_tmp16 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9
     out[..., 1, 1] = S6*_tmp16 - _tmp1*_tmp6 + _tmp13*_tmp3 + _tmp14*_tmp2 + _tmp8
-    out[..., 1, 2] = -C1*_tmp11 + C5*_tmp15 + _tmp0*_tmp12
+    out[..., 1, 2] = C5*_tmp15 - C1*_tmp11 + _tmp0*_tmp12
     out[..., 1, 3] = (0.1337)*C1 + _tmp15*q3
     out[..., 2, 0] = C6*(-_tmp12 - _tmp19) - S6*_tmp17
-    out[..., 2, 1] = -C6*_tmp17 + S6*(_tmp12 + _tmp19)
-    out[..., 2, 2] = -S5*_tmp18 + _tmp6
+    out[..., 2, 1] = S6*(_tmp12 + _tmp19) - C6*_tmp17
+    out[..., 2, 2] = _tmp6 - S5*_tmp18
     out[..., 2, 3] = C2*q3 + 0.412
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
@@ -332,14 +332,14 @@ def _forward_kinematics_scalar(q, P):
         C1*C2*_tmp2 - C6*S5*_tmp5 - _tmp1 + _tmp3*_tmp4 + _tmp6*_tmp8,
         C1*(C2*C4*C6 + S2*S5*S6) - _tmp10*_tmp6 - _tmp2*_tmp4 - _tmp9,
         C5*_tmp5 + S1*_tmp11 + _tmp12*_tmp7,
-        -0.1337*S1 + _tmp5*q3,
-        -C6*_tmp16 + _tmp10 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9,
+        _tmp5*q3 - 0.1337*S1,
+        _tmp10 - C6*_tmp16 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9,
         S6*_tmp16 - _tmp1*_tmp6 + _tmp13*_tmp3 + _tmp14*_tmp2 + _tmp8,
-        -C1*_tmp11 + C5*_tmp15 + _tmp0*_tmp12,
+        C5*_tmp15 - C1*_tmp11 + _tmp0*_tmp12,
         (0.1337)*C1 + _tmp15*q3,
         C6*(-_tmp12 - _tmp19) - S6*_tmp17,
-        -C6*_tmp17 + S6*(_tmp12 + _tmp19),
-        -S5*_tmp18 + _tmp6,
+        S6*(_tmp12 + _tmp19) - C6*_tmp17,
+        _tmp6 - S5*_tmp18,
         C2*q3 + 0.412,
         0.0,
         0.0,
@@ -391,7 +391,7 @@ def _jacobian(q, P):
     out[..., 0, 3] = 0
     out[..., 0, 4] = 0
     out[..., 0, 5] = 0
-    out[..., 1, 0] = -0.1337*S1 + _tmp2*q3
+    out[..., 1, 0] = _tmp2*q3 - 0.1337*S1
     out[..., 1, 1] = S1*_tmp1
     out[..., 1, 2] = _tmp0
     out[..., 1, 3] = 0
@@ -414,7 +414,7 @@ def _jacobian(q, P):
     out[..., 4, 2] = 0
     out[..., 4, 3] = _tmp0
     out[..., 4, 4] = S1*_tmp4 + _tmp6
-    out[..., 4, 5] = -C1*_tmp5 + C5*_tmp0 + _tmp3*_tmp7
+    out[..., 4, 5] = C5*_tmp0 - C1*_tmp5 + _tmp3*_tmp7
     out[..., 5, 0] = 1
     out[..., 5, 1] = 0
     out[..., 5, 2] = 0
@@ -454,7 +454,7 @@ def _jacobian_scalar(q, P):
         0.0,
         0.0,
         0.0,
-        -0.1337*S1 + _tmp2*q3,
+        _tmp2*q3 - 0.1337*S1,
         S1*_tmp1,
         _tmp0,
         0.0,
@@ -477,7 +477,7 @@ def _jacobian_scalar(q, P):
         0.0,
         _tmp0,
         S1*_tmp4 + _tmp6,
-        -C1*_tmp5 + C5*_tmp0 + _tmp3*_tmp7,
+        C5*_tmp0 - C1*_tmp5 + _tmp3*_tmp7,
         1.0,
         0.0,
         0.0,
@@ -554,7 +554,7 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp9 = C2*q1_d
     _tmp10 = _tmp9*q2_d
     _tmp11 = _tmp10 + _tmp8
-    _tmp12 = -_tmp11 + q2_d*q4_d
+    _tmp12 = q2_d*q4_d - _tmp11
     _tmp13 = C4*_tmp12
     _tmp14 = (0.00536544)*_tmp13
     _tmp15 = -_tmp9 - q4_d
@@ -572,7 +572,7 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
     _tmp28 = C2*q1_dd
     _tmp29 = _tmp6*q3
-    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2*q2_d*q3_d + q2_dd*q3
+    _tmp30 = 2*q2_d*q3_d - _tmp0 - 0.1337*_tmp28 - _tmp29 + q2_dd*q3
     _tmp31 = _tmp3*q3_d
     _tmp32 = (C2*C2)*_tmp5
     _tmp33 = (S2*S2)
@@ -580,11 +580,11 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp35 = -_tmp11*q3
     _tmp36 = (0.0203)*_tmp9 + q2_d*q3
     _tmp37 = _tmp36*_tmp9
-    _tmp38 = -2*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
+    _tmp38 = (0.154)*_tmp32 - 2*_tmp31 + (0.1337)*_tmp34 + _tmp35 - _tmp37
     _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
     _tmp40 = C5*_tmp39
     _tmp41 = S4*q2_d
-    _tmp42 = -_tmp19 + _tmp41 + q5_d
+    _tmp42 = _tmp41 - _tmp19 + q5_d
     _tmp43 = S5*_tmp15
     _tmp44 = C5*_tmp26
     _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
@@ -593,7 +593,7 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp48 = C2*g
     _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
     _tmp50 = S5*_tmp49
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
+    _tmp51 = (0.0004)*_tmp41 - 0.0004*_tmp19 + (0.0004)*q5_d
     _tmp52 = _tmp43 + _tmp44
     _tmp53 = C4*_tmp7
     _tmp54 = S4*_tmp12
@@ -624,12 +624,12 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp79 = S4*_tmp38
     _tmp80 = _tmp46*_tmp52
     _tmp81 = S5*_tmp26
-    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
+    _tmp82 = (0.003)*_tmp41 - 0.003*_tmp19 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
     _tmp83 = _tmp57*_tmp82
     _tmp84 = S4*_tmp7
     _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
     _tmp86 = (0.79254)*S6
-    _tmp87 = -_tmp56 + _tmp81 + q6_d
+    _tmp87 = _tmp81 - _tmp56 + q6_d
     _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
     _tmp89 = _tmp74 - _tmp79
     _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
@@ -646,7 +646,7 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp101 = S5*_tmp61
     _tmp102 = (1.24460716)*_tmp85
     _tmp103 = (0.79254)*_tmp87
-    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
+    _tmp104 = (0.0003)*_tmp81 - 0.0003*_tmp56 + (0.0003)*q6_d
     _tmp105 = (1.24460716)*_tmp90
     _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
     _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
@@ -654,7 +654,7 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp109 = S5*_tmp108
     _tmp110 = (0.63)*_tmp42
     _tmp111 = (0.63)*_tmp58
-    _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
+    _tmp112 = (1.14)*_tmp101 - 1.14*_tmp100 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
     _tmp113 = S5*_tmp55
     _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
     _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
@@ -672,7 +672,7 @@ def _inverse_dynamics(q, qd, qdd, P):
     _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
     out = numpy.empty(q.shape[1:] + (6,))
     out[..., 0] = C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + fc1*numpy.sign(q1_d) + fv1*q1_d + (1.3214332225)*q1_dd
-    out[..., 1] = -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + fc2*numpy.sign(q2_d) + fv2*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975))
+    out[..., 1] = S4*_tmp125 - C4*_tmp127 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + fc2*numpy.sign(q2_d) + fv2*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975))
     out[..., 2] = C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + fc3*numpy.sign(q3_d) + fv3*q3_d + (6.112)*q3_dd
     out[..., 3] = C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + fc4*numpy.sign(q4_d) + fv4*q4_d + (0.11014928)*q4_dd
     out[..., 4] = _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + fc5*numpy.sign(q5_d) + fv5*q5_d + (0.09740567)*q5_dd
@@ -732,7 +732,7 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp9 = C2*q1_d
     _tmp10 = _tmp9*q2_d
     _tmp11 = _tmp10 + _tmp8
-    _tmp12 = -_tmp11 + q2_d*q4_d
+    _tmp12 = q2_d*q4_d - _tmp11
     _tmp13 = C4*_tmp12
     _tmp14 = (0.00536544)*_tmp13
     _tmp15 = -_tmp9 - q4_d
@@ -750,7 +750,7 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
     _tmp28 = C2*q1_dd
     _tmp29 = _tmp6*q3
-    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2.0*q2_d*q3_d + q2_dd*q3
+    _tmp30 = 2.0*q2_d*q3_d - _tmp0 - 0.1337*_tmp28 - _tmp29 + q2_dd*q3
     _tmp31 = _tmp3*q3_d
     _tmp32 = (C2*C2)*_tmp5
     _tmp33 = (S2*S2)
@@ -758,11 +758,11 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp35 = -_tmp11*q3
     _tmp36 = (0.0203)*_tmp9 + q2_d*q3
     _tmp37 = _tmp36*_tmp9
-    _tmp38 = -2.0*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
+    _tmp38 = (0.154)*_tmp32 - 2.0*_tmp31 + (0.1337)*_tmp34 + _tmp35 - _tmp37
     _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
     _tmp40 = C5*_tmp39
     _tmp41 = S4*q2_d
-    _tmp42 = -_tmp19 + _tmp41 + q5_d
+    _tmp42 = _tmp41 - _tmp19 + q5_d
     _tmp43 = S5*_tmp15
     _tmp44 = C5*_tmp26
     _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
@@ -771,7 +771,7 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp48 = C2*g
     _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
     _tmp50 = S5*_tmp49
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
+    _tmp51 = (0.0004)*_tmp41 - 0.0004*_tmp19 + (0.0004)*q5_d
     _tmp52 = _tmp43 + _tmp44
     _tmp53 = C4*_tmp7
     _tmp54 = S4*_tmp12
@@ -802,12 +802,12 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp79 = S4*_tmp38
     _tmp80 = _tmp46*_tmp52
     _tmp81 = S5*_tmp26
-    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
+    _tmp82 = (0.003)*_tmp41 - 0.003*_tmp19 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
     _tmp83 = _tmp57*_tmp82
     _tmp84 = S4*_tmp7
     _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
     _tmp86 = (0.79254)*S6
-    _tmp87 = -_tmp56 + _tmp81 + q6_d
+    _tmp87 = _tmp81 - _tmp56 + q6_d
     _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
     _tmp89 = _tmp74 - _tmp79
     _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
@@ -824,7 +824,7 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp101 = S5*_tmp61
     _tmp102 = (1.24460716)*_tmp85
     _tmp103 = (0.79254)*_tmp87
-    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
+    _tmp104 = (0.0003)*_tmp81 - 0.0003*_tmp56 + (0.0003)*q6_d
     _tmp105 = (1.24460716)*_tmp90
     _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
     _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
@@ -832,7 +832,7 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp109 = S5*_tmp108
     _tmp110 = (0.63)*_tmp42
     _tmp111 = (0.63)*_tmp58
-    _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
+    _tmp112 = (1.14)*_tmp101 - 1.14*_tmp100 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
     _tmp113 = S5*_tmp55
     _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
     _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
@@ -850,7 +850,7 @@ def _inverse_dynamics_scalar(q, qd, qdd, P):
     _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
     return (
         C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + (1.3214332225)*q1_dd,
-        -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975)),
+        S4*_tmp125 - C4*_tmp127 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975)),
         C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + (6.112)*q3_dd,
         C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d + (0.11014928)*q4_dd,
         _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + fc5*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + fv5*q5_d + (0.09740567)*q5_dd,
@@ -891,13 +891,13 @@ def _mass_matrix(q, P):
     _tmp2 = C5*S2
     _tmp3 = S4*_tmp2
     _tmp4 = S2*S4
-    _tmp5 = -0.152418*_tmp0 + (0.79443)*_tmp1 + (0.79443)*_tmp3 + (1.14)*_tmp4*q3
+    _tmp5 = (0.79443)*_tmp1 - 0.152418*_tmp0 + (0.79443)*_tmp3 + (1.14)*_tmp4*q3
     _tmp6 = C4*_tmp5
     _tmp7 = C4*S2
     _tmp8 = S2*S5
     _tmp9 = C2*S4
     _tmp10 = _tmp7*q3
-    _tmp11 = -_tmp10 - 0.1337*_tmp9
+    _tmp11 = -0.1337*_tmp9 - _tmp10
     _tmp12 = (0.51)*C5*_tmp11 - 0.79254*_tmp7 + (0.068187)*_tmp8
     _tmp13 = (0.51)*S5*_tmp11 - 0.068187*_tmp2
     _tmp14 = (0.35658)*C2 + (0.00189)*C4*_tmp2 + (0.63)*_tmp10 + (0.084231)*_tmp9
@@ -912,29 +912,29 @@ def _mass_matrix(q, P):
     _tmp23 = (0.013)*(C6*C6) + (0.013)*(S6*S6)
     _tmp24 = (0.105962598)*C2*C4 - 1.23160716*_tmp1 - _tmp21*_tmp22 + _tmp23*(-_tmp1 - _tmp3) - 1.23160716*_tmp3
     _tmp25 = (0.63)*q3
-    _tmp26 = -0.084231*_tmp0 + (0.00189)*_tmp1 + _tmp25*_tmp4 + (0.00189)*_tmp3
+    _tmp26 = (0.00189)*_tmp1 - 0.084231*_tmp0 + _tmp25*_tmp4 + (0.00189)*_tmp3
     _tmp27 = (0.003)*S5
     _tmp28 = (1.08)*q3
     _tmp29 = S2*(0.09936 - _tmp28) + (0.05832)*_tmp0
     _tmp30 = (0.054)*C4
-    _tmp31 = -0.144396*C2 + (0.05832)*_tmp9
+    _tmp31 = (0.05832)*_tmp9 - 0.144396*C2
     _tmp32 = (0.054)*S4
     _tmp33 = (0.35658)*C4
     _tmp34 = (0.00106974)*C5
-    _tmp35 = C2*((0.0026)*_tmp17 + (0.003)*_tmp18) + C5*_tmp20 + S5*(-_tmp24 + (0.0004)*_tmp3) + _tmp22*_tmp33 + _tmp26*_tmp27 + _tmp29*_tmp30 + _tmp31*_tmp32 + _tmp34*_tmp7
+    _tmp35 = C2*((0.0026)*_tmp17 + (0.003)*_tmp18) + C5*_tmp20 + S5*((0.0004)*_tmp3 - _tmp24) + _tmp22*_tmp33 + _tmp26*_tmp27 + _tmp29*_tmp30 + _tmp31*_tmp32 + _tmp34*_tmp7
     _tmp36 = (27.49911)*q3
     _tmp37 = S5*_tmp7
     _tmp38 = (4.25)*q3
-    _tmp39 = -0.144396*S2 + (0.05832)*_tmp4
+    _tmp39 = (0.05832)*_tmp4 - 0.144396*S2
     _tmp40 = (C4*C4)
     _tmp41 = (S4*S4)
     _tmp42 = S5*_tmp12
     _tmp43 = -0.00189*_tmp37
     _tmp44 = (0.003)*C5
-    _tmp45 = (0.79254)*C5*_tmp11 - _tmp14*_tmp44 + _tmp27*((0.084231)*S2 + (0.35658)*_tmp4 + _tmp43) + _tmp7*(-_tmp23 - 1.23200716) + (0.105962598)*_tmp8
+    _tmp45 = (0.79254)*C5*_tmp11 - _tmp14*_tmp44 + _tmp27*((0.084231)*S2 + (0.35658)*_tmp4 + _tmp43) + _tmp7*(-1.23200716 - _tmp23) + (0.105962598)*_tmp8
     _tmp46 = (0.003)*_tmp17 + (0.0026)*_tmp18
-    _tmp47 = C5*(-0.0004*_tmp1 + _tmp24) - 0.047674746*S2 + S5*((0.00106974)*C4*S2 + _tmp20) - _tmp26*_tmp44 + _tmp4*(-_tmp46 - 0.20182428)
-    _tmp48 = (3.676631007)*C2 - C4*_tmp47 + S4*(_tmp45 + (0.001)*_tmp7) + _tmp30*_tmp39 - 0.00536544*_tmp9 + q3*(-0.568225*C2 + _tmp16 + _tmp31 + _tmp6)
+    _tmp47 = C5*(_tmp24 - 0.0004*_tmp1) - 0.047674746*S2 + S5*((0.00106974)*C4*S2 + _tmp20) - _tmp26*_tmp44 + _tmp4*(-0.20182428 - _tmp46)
+    _tmp48 = (3.676631007)*C2 - C4*_tmp47 + S4*(_tmp45 + (0.001)*_tmp7) + _tmp30*_tmp39 - 0.00536544*_tmp9 + q3*(_tmp16 - 0.568225*C2 + _tmp31 + _tmp6)
     _tmp49 = C5*_tmp13 - 0.796852*S2 - 0.29826*_tmp4 - _tmp42 - _tmp43
     _tmp50 = (0.20282428)*C2 + _tmp35 + (0.047674746)*_tmp9
     _tmp51 = (0.00189)*S4
@@ -949,9 +949,9 @@ def _mass_matrix(q, P):
     _tmp60 = _tmp28 - 0.09936
     _tmp61 = (0.0003)*C4
     _tmp62 = C4*_tmp25 + (0.00189)*_tmp55
-    _tmp63 = _tmp55*(-_tmp23 - 1.23160716) - 0.79254*_tmp56
-    _tmp64 = -0.29826*C4 + S5*((0.51)*C5*S4*q3 - _tmp58) - _tmp52
-    _tmp65 = -S4*_tmp34 + S5*((0.0001)*_tmp55 - _tmp63) + _tmp27*_tmp62 + _tmp32*_tmp60 - 0.35658*_tmp57
+    _tmp63 = _tmp55*(-1.23160716 - _tmp23) - 0.79254*_tmp56
+    _tmp64 = S5*((0.51)*C5*S4*q3 - _tmp58) - 0.29826*C4 - _tmp52
+    _tmp65 = S5*((0.0001)*_tmp55 - _tmp63) - S4*_tmp34 + _tmp27*_tmp62 + _tmp32*_tmp60 - 0.35658*_tmp57
     _tmp66 = -S5*_tmp61
     _tmp67 = -0.79443*S5
     _tmp68 = -_tmp34
@@ -963,7 +963,7 @@ def _mass_matrix(q, P):
     out[..., 0, 4] = _tmp45
     out[..., 0, 5] = _tmp20
     out[..., 1, 0] = _tmp48
-    out[..., 1, 1] = -C4*(C4*(-_tmp46 - 0.20182428) + C5*_tmp63 - 0.00106974*S4*S5 - _tmp18*_tmp61 - _tmp44*_tmp62) + S4*_tmp54 - _tmp36 + (0.00514928)*_tmp40 + (0.001)*_tmp41 + q3*(C4*((0.79443)*_tmp55 + (1.14)*_tmp56) + S4*(C5*_tmp58 + _tmp53 + _tmp57*_tmp59) + _tmp38 + _tmp60 - 27.39975) + 181.37632937
+    out[..., 1, 1] = S4*_tmp54 - C4*(C4*(-0.20182428 - _tmp46) + C5*_tmp63 - 0.00106974*S4*S5 - _tmp18*_tmp61 - _tmp44*_tmp62) - _tmp36 + (0.00514928)*_tmp40 + (0.001)*_tmp41 + q3*(C4*((0.79443)*_tmp55 + (1.14)*_tmp56) + S4*(C5*_tmp58 + _tmp53 + _tmp57*_tmp59) + _tmp38 + _tmp60 - 27.39975) + 181.37632937
     out[..., 1, 2] = _tmp64
     out[..., 1, 3] = _tmp65
     out[..., 1, 4] = _tmp54
@@ -977,7 +977,7 @@ def _mass_matrix(q, P):
     out[..., 3, 0] = _tmp50
     out[..., 3, 1] = _tmp65
     out[..., 3, 2] = 0
-    out[..., 3, 3] = -(S5*S5)*(-_tmp23 - 1.23160716) + (0.0029)*_tmp17 + (0.00300567)*_tmp18 + (0.00314928)*_tmp40 + (0.00314928)*_tmp41 + 0.30882428
+    out[..., 3, 3] = (0.0029)*_tmp17 - (S5*S5)*(-1.23160716 - _tmp23) + (0.00300567)*_tmp18 + (0.00314928)*_tmp40 + (0.00314928)*_tmp41 + 0.30882428
     out[..., 3, 4] = _tmp68
     out[..., 3, 5] = _tmp19
     out[..., 4, 0] = _tmp45
@@ -1015,13 +1015,13 @@ def _mass_matrix_scalar(q, P):
     _tmp2 = C5*S2
     _tmp3 = S4*_tmp2
     _tmp4 = S2*S4
-    _tmp5 = -0.152418*_tmp0 + (0.79443)*_tmp1 + (0.79443)*_tmp3 + (1.14)*_tmp4*q3
+    _tmp5 = (0.79443)*_tmp1 - 0.152418*_tmp0 + (0.79443)*_tmp3 + (1.14)*_tmp4*q3
     _tmp6 = C4*_tmp5
     _tmp7 = C4*S2
     _tmp8 = S2*S5
     _tmp9 = C2*S4
     _tmp10 = _tmp7*q3
-    _tmp11 = -_tmp10 - 0.1337*_tmp9
+    _tmp11 = -0.1337*_tmp9 - _tmp10
     _tmp12 = (0.51)*C5*_tmp11 - 0.79254*_tmp7 + (0.068187)*_tmp8
     _tmp13 = (0.51)*S5*_tmp11 - 0.068187*_tmp2
     _tmp14 = (0.35658)*C2 + (0.00189)*C4*_tmp2 + (0.63)*_tmp10 + (0.084231)*_tmp9
@@ -1036,29 +1036,29 @@ def _mass_matrix_scalar(q, P):
     _tmp23 = (0.013)*(C6*C6) + (0.013)*(S6*S6)
     _tmp24 = (0.105962598)*C2*C4 - 1.23160716*_tmp1 - _tmp21*_tmp22 + _tmp23*(-_tmp1 - _tmp3) - 1.23160716*_tmp3
     _tmp25 = (0.63)*q3
-    _tmp26 = -0.084231*_tmp0 + (0.00189)*_tmp1 + _tmp25*_tmp4 + (0.00189)*_tmp3
+    _tmp26 = (0.00189)*_tmp1 - 0.084231*_tmp0 + _tmp25*_tmp4 + (0.00189)*_tmp3
     _tmp27 = (0.003)*S5
     _tmp28 = (1.08)*q3
     _tmp29 = S2*(0.09936 - _tmp28) + (0.05832)*_tmp0
     _tmp30 = (0.054)*C4
-    _tmp31 = -0.144396*C2 + (0.05832)*_tmp9
+    _tmp31 = (0.05832)*_tmp9 - 0.144396*C2
     _tmp32 = (0.054)*S4
     _tmp33 = (0.35658)*C4
     _tmp34 = (0.00106974)*C5
-    _tmp35 = C2*((0.0026)*_tmp17 + (0.003)*_tmp18) + C5*_tmp20 + S5*(-_tmp24 + (0.0004)*_tmp3) + _tmp22*_tmp33 + _tmp26*_tmp27 + _tmp29*_tmp30 + _tmp31*_tmp32 + _tmp34*_tmp7
+    _tmp35 = C2*((0.0026)*_tmp17 + (0.003)*_tmp18) + C5*_tmp20 + S5*((0.0004)*_tmp3 - _tmp24) + _tmp22*_tmp33 + _tmp26*_tmp27 + _tmp29*_tmp30 + _tmp31*_tmp32 + _tmp34*_tmp7
     _tmp36 = (27.49911)*q3
     _tmp37 = S5*_tmp7
     _tmp38 = (4.25)*q3
-    _tmp39 = -0.144396*S2 + (0.05832)*_tmp4
+    _tmp39 = (0.05832)*_tmp4 - 0.144396*S2
     _tmp40 = (C4*C4)
     _tmp41 = (S4*S4)
     _tmp42 = S5*_tmp12
     _tmp43 = -0.00189*_tmp37
     _tmp44 = (0.003)*C5
-    _tmp45 = (0.79254)*C5*_tmp11 - _tmp14*_tmp44 + _tmp27*((0.084231)*S2 + (0.35658)*_tmp4 + _tmp43) + _tmp7*(-_tmp23 - 1.23200716) + (0.105962598)*_tmp8
+    _tmp45 = (0.79254)*C5*_tmp11 - _tmp14*_tmp44 + _tmp27*((0.084231)*S2 + (0.35658)*_tmp4 + _tmp43) + _tmp7*(-1.23200716 - _tmp23) + (0.105962598)*_tmp8
     _tmp46 = (0.003)*_tmp17 + (0.0026)*_tmp18
-    _tmp47 = C5*(-0.0004*_tmp1 + _tmp24) - 0.047674746*S2 + S5*((0.00106974)*C4*S2 + _tmp20) - _tmp26*_tmp44 + _tmp4*(-_tmp46 - 0.20182428)
-    _tmp48 = (3.676631007)*C2 - C4*_tmp47 + S4*(_tmp45 + (0.001)*_tmp7) + _tmp30*_tmp39 - 0.00536544*_tmp9 + q3*(-0.568225*C2 + _tmp16 + _tmp31 + _tmp6)
+    _tmp47 = C5*(_tmp24 - 0.0004*_tmp1) - 0.047674746*S2 + S5*((0.00106974)*C4*S2 + _tmp20) - _tmp26*_tmp44 + _tmp4*(-0.20182428 - _tmp46)
+    _tmp48 = (3.676631007)*C2 - C4*_tmp47 + S4*(_tmp45 + (0.001)*_tmp7) + _tmp30*_tmp39 - 0.00536544*_tmp9 + q3*(_tmp16 - 0.568225*C2 + _tmp31 + _tmp6)
     _tmp49 = C5*_tmp13 - 0.796852*S2 - 0.29826*_tmp4 - _tmp42 - _tmp43
     _tmp50 = (0.20282428)*C2 + _tmp35 + (0.047674746)*_tmp9
     _tmp51 = (0.00189)*S4
@@ -1073,9 +1073,9 @@ def _mass_matrix_scalar(q, P):
     _tmp60 = _tmp28 - 0.09936
     _tmp61 = (0.0003)*C4
     _tmp62 = C4*_tmp25 + (0.00189)*_tmp55
-    _tmp63 = _tmp55*(-_tmp23 - 1.23160716) - 0.79254*_tmp56
-    _tmp64 = -0.29826*C4 + S5*((0.51)*C5*S4*q3 - _tmp58) - _tmp52
-    _tmp65 = -S4*_tmp34 + S5*((0.0001)*_tmp55 - _tmp63) + _tmp27*_tmp62 + _tmp32*_tmp60 - 0.35658*_tmp57
+    _tmp63 = _tmp55*(-1.23160716 - _tmp23) - 0.79254*_tmp56
+    _tmp64 = S5*((0.51)*C5*S4*q3 - _tmp58) - 0.29826*C4 - _tmp52
+    _tmp65 = S5*((0.0001)*_tmp55 - _tmp63) - S4*_tmp34 + _tmp27*_tmp62 + _tmp32*_tmp60 - 0.35658*_tmp57
     _tmp66 = -S5*_tmp61
     _tmp67 = -0.79443*S5
     _tmp68 = -_tmp34
@@ -1087,7 +1087,7 @@ def _mass_matrix_scalar(q, P):
         _tmp45,
         _tmp20,
         _tmp48,
-        -C4*(C4*(-_tmp46 - 0.20182428) + C5*_tmp63 - 0.00106974*S4*S5 - _tmp18*_tmp61 - _tmp44*_tmp62) + S4*_tmp54 - _tmp36 + (0.00514928)*_tmp40 + (0.001)*_tmp41 + q3*(C4*((0.79443)*_tmp55 + (1.14)*_tmp56) + S4*(C5*_tmp58 + _tmp53 + _tmp57*_tmp59) + _tmp38 + _tmp60 - 27.39975) + 181.37632937,
+        S4*_tmp54 - C4*(C4*(-0.20182428 - _tmp46) + C5*_tmp63 - 0.00106974*S4*S5 - _tmp18*_tmp61 - _tmp44*_tmp62) - _tmp36 + (0.00514928)*_tmp40 + (0.001)*_tmp41 + q3*(C4*((0.79443)*_tmp55 + (1.14)*_tmp56) + S4*(C5*_tmp58 + _tmp53 + _tmp57*_tmp59) + _tmp38 + _tmp60 - 27.39975) + 181.37632937,
         _tmp64,
         _tmp65,
         _tmp54,
@@ -1101,7 +1101,7 @@ def _mass_matrix_scalar(q, P):
         _tmp50,
         _tmp65,
         0.0,
-        -(S5*S5)*(-_tmp23 - 1.23160716) + (0.0029)*_tmp17 + (0.00300567)*_tmp18 + (0.00314928)*_tmp40 + (0.00314928)*_tmp41 + 0.30882428,
+        (0.0029)*_tmp17 - (S5*S5)*(-1.23160716 - _tmp23) + (0.00300567)*_tmp18 + (0.00314928)*_tmp40 + (0.00314928)*_tmp41 + 0.30882428,
         _tmp68,
         _tmp19,
         _tmp45,
@@ -1178,11 +1178,11 @@ def _nonlinear_effects(q, qd, P):
     _tmp8 = C2*S2*_tmp7
     _tmp9 = C2*q1_d
     _tmp10 = _tmp9*q2_d
-    _tmp11 = -_tmp10 + q2_d*q4_d
+    _tmp11 = q2_d*q4_d - _tmp10
     _tmp12 = C4*_tmp11
     _tmp13 = (0.00536544)*_tmp12
     _tmp14 = _tmp8*q3
-    _tmp15 = -_tmp0 - _tmp14 + 2*q2_d*q3_d
+    _tmp15 = 2*q2_d*q3_d - _tmp0 - _tmp14
     _tmp16 = -_tmp9 - q4_d
     _tmp17 = C4*q2_d
     _tmp18 = -0.092*_tmp17 - 0.092*_tmp4
@@ -1202,23 +1202,23 @@ def _nonlinear_effects(q, qd, P):
     _tmp32 = (S2*S2)
     _tmp33 = _tmp29 + (0.0203)*_tmp9
     _tmp34 = _tmp33*_tmp9
-    _tmp35 = -2*_tmp28 - _tmp30 - _tmp34 + _tmp7*((0.154)*_tmp31 + (0.1337)*_tmp32)
-    _tmp36 = -_tmp26*q5_d + _tmp3
+    _tmp35 = _tmp7*((0.154)*_tmp31 + (0.1337)*_tmp32) - 2*_tmp28 - _tmp30 - _tmp34
+    _tmp36 = _tmp3 - _tmp26*q5_d
     _tmp37 = C5*_tmp36
     _tmp38 = _tmp19*q4_d
     _tmp39 = S4*_tmp11
     _tmp40 = _tmp16*q5_d - _tmp38 + _tmp39
     _tmp41 = C2*g
-    _tmp42 = -0.0203*_tmp10 + _tmp32*_tmp7*q3 + _tmp33*q2_d - _tmp41
+    _tmp42 = _tmp32*_tmp7*q3 - 0.0203*_tmp10 + _tmp33*q2_d - _tmp41
     _tmp43 = S5*_tmp42
     _tmp44 = S4*q2_d
-    _tmp45 = -_tmp19 + _tmp44 + q5_d
+    _tmp45 = _tmp44 - _tmp19 + q5_d
     _tmp46 = S5*_tmp16
     _tmp47 = C5*_tmp26
     _tmp48 = (0.003)*_tmp46 + (0.003)*_tmp47
     _tmp49 = (0.566)*_tmp46 + (0.566)*_tmp47
     _tmp50 = (0.35658)*_tmp45
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp44 + (0.0004)*q5_d
+    _tmp51 = (0.0004)*_tmp44 - 0.0004*_tmp19 + (0.0004)*q5_d
     _tmp52 = _tmp46 + _tmp47
     _tmp53 = C5*_tmp16
     _tmp54 = S5*_tmp26 - _tmp53
@@ -1244,14 +1244,14 @@ def _nonlinear_effects(q, qd, P):
     _tmp74 = S4*_tmp35
     _tmp75 = _tmp49*_tmp52
     _tmp76 = S5*_tmp26
-    _tmp77 = -0.003*_tmp19 + (0.003)*_tmp44 + (0.566)*_tmp53 - 0.566*_tmp76 + (0.003)*q5_d
+    _tmp77 = (0.003)*_tmp44 - 0.003*_tmp19 + (0.566)*_tmp53 - 0.566*_tmp76 + (0.003)*q5_d
     _tmp78 = _tmp12 + _tmp5 - _tmp52*q6_d
     _tmp79 = (0.79254)*S6
     _tmp80 = C4*_tmp15
-    _tmp81 = -_tmp74 + _tmp80
+    _tmp81 = _tmp80 - _tmp74
     _tmp82 = _tmp45*q6_d + _tmp70 + _tmp73
     _tmp83 = (0.79254)*C6
-    _tmp84 = -_tmp53 + _tmp76 + q6_d
+    _tmp84 = _tmp76 - _tmp53 + q6_d
     _tmp85 = (1.554)*_tmp60 - 1.554*_tmp61
     _tmp86 = _tmp43 + _tmp59
     _tmp87 = (0.51)*_tmp86
@@ -1266,14 +1266,14 @@ def _nonlinear_effects(q, qd, P):
     _tmp96 = (1.24460716)*_tmp78
     _tmp97 = (1.24460716)*_tmp82
     _tmp98 = (0.79254)*_tmp84
-    _tmp99 = -0.0003*_tmp53 + (0.0003)*_tmp76 + (0.0003)*q6_d
+    _tmp99 = (0.0003)*_tmp76 - 0.0003*_tmp53 + (0.0003)*q6_d
     _tmp100 = C6*_tmp97 + S6*_tmp96 + _tmp62*_tmp99 - _tmp68*_tmp84 + _tmp79*_tmp86 - _tmp81*_tmp83 - _tmp85*_tmp98
     _tmp101 = C6*_tmp96 - S6*_tmp97 + _tmp65*_tmp84 - _tmp67*_tmp99 + _tmp79*_tmp81 + _tmp83*_tmp86 - _tmp89*_tmp98
-    _tmp102 = C6*_tmp100 - S6*_tmp101 + _tmp45*_tmp94 - _tmp51*_tmp54 + (0.35658)*_tmp52*_tmp55 + (0.20482995)*_tmp70 + (0.20482995)*_tmp73 + (0.00189)*_tmp74 + (0.00189)*_tmp75 + _tmp77*(-_tmp50 - 0.00189*_tmp54) - 0.00189*_tmp80 - 0.35658*_tmp93 + (0.35658)*_tmp95
+    _tmp102 = C6*_tmp100 - S6*_tmp101 + _tmp45*_tmp94 - _tmp51*_tmp54 + (0.35658)*_tmp52*_tmp55 + (0.20482995)*_tmp70 + (0.20482995)*_tmp73 + (0.00189)*_tmp74 + (0.00189)*_tmp75 + _tmp77*(-0.00189*_tmp54 - _tmp50) - 0.00189*_tmp80 - 0.35658*_tmp93 + (0.35658)*_tmp95
     _tmp103 = S5*_tmp102
     _tmp104 = (0.63)*_tmp45
     _tmp105 = (0.63)*_tmp55
-    _tmp106 = -_tmp104*_tmp77 + _tmp105*_tmp52 - 0.51*_tmp62*_tmp85 + (0.51)*_tmp67*_tmp89 + (0.35658)*_tmp70 + (0.35658)*_tmp73 - 1.14*_tmp93 + (1.14)*_tmp95
+    _tmp106 = _tmp105*_tmp52 - _tmp104*_tmp77 - 0.51*_tmp62*_tmp85 + (0.51)*_tmp67*_tmp89 + (0.35658)*_tmp70 + (0.35658)*_tmp73 - 1.14*_tmp93 + (1.14)*_tmp95
     _tmp107 = S5*_tmp40
     _tmp108 = C6*_tmp90 - S6*_tmp88 + _tmp104*_tmp49 - _tmp105*_tmp54 - 0.35658*_tmp107 + (0.00189)*_tmp12 + (0.35658)*_tmp37 + (0.63)*_tmp43 + (0.00189)*_tmp5 + (0.63)*_tmp59
     _tmp109 = C5*_tmp108 + S5*_tmp106 - 0.09936*_tmp12 + _tmp18*_tmp72 - 1.08*_tmp20*_tmp23 - 0.05832*_tmp3 - 0.09936*_tmp5 + (1.08)*_tmp56 + (1.08)*_tmp57
@@ -1294,7 +1294,7 @@ def _nonlinear_effects(q, qd, P):
     _tmp124 = C5*_tmp102 + S5*_tmp69 - 0.001183896*_tmp10 + (0.05832)*_tmp114 + (0.05832)*_tmp115 - 0.05832*_tmp116 + (0.05832)*_tmp117 - _tmp120*_tmp20 + _tmp16*(_tmp27 - 0.09936*_tmp71) + (0.09936)*_tmp23*_tmp26 - 0.0142904*_tmp38 + (0.0142904)*_tmp39 - 0.05832*_tmp41 - 0.09936*_tmp74 + (0.09936)*_tmp80
     out = numpy.empty(q.shape[1:] + (6,))
     out[..., 0] = C2*((0.568225)*C2*S2*_tmp7*q3 + (0.05832)*C4*_tmp35 + C5*_tmp69 + (0.05832)*S4*_tmp15 - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp103 - 0.1337*_tmp110 - _tmp13 + (0.05832)*_tmp16*_tmp18 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp3 - _tmp6 - 3.663346575*_tmp8 - 0.1337*_tmp92) - S2*(C4*_tmp123 + S4*_tmp124 - 358.3179102937*_tmp10 + (3.663346575)*_tmp111 - 4.2195615*_tmp112 - 0.712621*_tmp114 - 0.712621*_tmp115 + (0.144396)*_tmp116 - 0.144396*_tmp117 + (0.1337)*_tmp118 - 0.1337*_tmp119 + (54.7995)*_tmp28 + (27.39975)*_tmp30 + (27.39975)*_tmp34 + (0.007797384)*_tmp38 - 0.007797384*_tmp39 - 3.796379*_tmp41 + q3*(C4*_tmp109 - S4*_tmp91 + (54.7995)*_tmp10 + (0.6545)*_tmp112 + (0.568225)*_tmp113 - 8.5*_tmp28 - 4.25*_tmp30 - 4.25*_tmp34)) + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = -C4*_tmp124 + S4*_tmp123 + (27.39975)*_tmp0 - 54.7995*_tmp1 + (27.39975)*_tmp14 - 179.15818825*_tmp8 + fc2*numpy.sign(q2_d) + fv2*q2_d + q3*((27.39975)*C2*S2*_tmp7 - 4.25*_tmp0 + _tmp110 - 4.25*_tmp14 + _tmp92 + (8.5)*q2_d*q3_d)
+    out[..., 1] = S4*_tmp123 - C4*_tmp124 + (27.39975)*_tmp0 - 54.7995*_tmp1 + (27.39975)*_tmp14 - 179.15818825*_tmp8 + fc2*numpy.sign(q2_d) + fv2*q2_d + q3*((27.39975)*C2*S2*_tmp7 - 4.25*_tmp0 + _tmp110 - 4.25*_tmp14 + _tmp92 + (8.5)*q2_d*q3_d)
     out[..., 2] = (0.108199)*_tmp10 + (27.39975)*_tmp111 + (27.39975)*_tmp113 - 5.33*_tmp114 - 5.33*_tmp115 + (1.08)*_tmp116 - 1.08*_tmp117 + _tmp118 - _tmp119 + (0.05832)*_tmp38 - 0.05832*_tmp39 + (5.33)*_tmp41 + fc3*numpy.sign(q3_d) + fv3*q3_d
     out[..., 3] = C5*_tmp69 - _tmp103 + (0.05832)*_tmp121 - _tmp13 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.00414928*_tmp3 + (0.05832)*_tmp56 + (0.05832)*_tmp57 - _tmp6 + fc4*numpy.sign(q4_d) + fv4*q4_d
     out[..., 4] = (0.00040567)*_tmp12 + _tmp122 + (0.00040567)*_tmp5 + fc5*numpy.sign(q5_d) + fv5*q5_d
@@ -1347,11 +1347,11 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp8 = C2*S2*_tmp7
     _tmp9 = C2*q1_d
     _tmp10 = _tmp9*q2_d
-    _tmp11 = -_tmp10 + q2_d*q4_d
+    _tmp11 = q2_d*q4_d - _tmp10
     _tmp12 = C4*_tmp11
     _tmp13 = (0.00536544)*_tmp12
     _tmp14 = _tmp8*q3
-    _tmp15 = -_tmp0 - _tmp14 + 2.0*q2_d*q3_d
+    _tmp15 = 2.0*q2_d*q3_d - _tmp0 - _tmp14
     _tmp16 = -_tmp9 - q4_d
     _tmp17 = C4*q2_d
     _tmp18 = -0.092*_tmp17 - 0.092*_tmp4
@@ -1371,23 +1371,23 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp32 = (S2*S2)
     _tmp33 = _tmp29 + (0.0203)*_tmp9
     _tmp34 = _tmp33*_tmp9
-    _tmp35 = -2.0*_tmp28 - _tmp30 - _tmp34 + _tmp7*((0.154)*_tmp31 + (0.1337)*_tmp32)
-    _tmp36 = -_tmp26*q5_d + _tmp3
+    _tmp35 = _tmp7*((0.154)*_tmp31 + (0.1337)*_tmp32) - 2.0*_tmp28 - _tmp30 - _tmp34
+    _tmp36 = _tmp3 - _tmp26*q5_d
     _tmp37 = C5*_tmp36
     _tmp38 = _tmp19*q4_d
     _tmp39 = S4*_tmp11
     _tmp40 = _tmp16*q5_d - _tmp38 + _tmp39
     _tmp41 = C2*g
-    _tmp42 = -0.0203*_tmp10 + _tmp32*_tmp7*q3 + _tmp33*q2_d - _tmp41
+    _tmp42 = _tmp32*_tmp7*q3 - 0.0203*_tmp10 + _tmp33*q2_d - _tmp41
     _tmp43 = S5*_tmp42
     _tmp44 = S4*q2_d
-    _tmp45 = -_tmp19 + _tmp44 + q5_d
+    _tmp45 = _tmp44 - _tmp19 + q5_d
     _tmp46 = S5*_tmp16
     _tmp47 = C5*_tmp26
     _tmp48 = (0.003)*_tmp46 + (0.003)*_tmp47
     _tmp49 = (0.566)*_tmp46 + (0.566)*_tmp47
     _tmp50 = (0.35658)*_tmp45
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp44 + (0.0004)*q5_d
+    _tmp51 = (0.0004)*_tmp44 - 0.0004*_tmp19 + (0.0004)*q5_d
     _tmp52 = _tmp46 + _tmp47
     _tmp53 = C5*_tmp16
     _tmp54 = S5*_tmp26 - _tmp53
@@ -1413,14 +1413,14 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp74 = S4*_tmp35
     _tmp75 = _tmp49*_tmp52
     _tmp76 = S5*_tmp26
-    _tmp77 = -0.003*_tmp19 + (0.003)*_tmp44 + (0.566)*_tmp53 - 0.566*_tmp76 + (0.003)*q5_d
+    _tmp77 = (0.003)*_tmp44 - 0.003*_tmp19 + (0.566)*_tmp53 - 0.566*_tmp76 + (0.003)*q5_d
     _tmp78 = _tmp12 + _tmp5 - _tmp52*q6_d
     _tmp79 = (0.79254)*S6
     _tmp80 = C4*_tmp15
-    _tmp81 = -_tmp74 + _tmp80
+    _tmp81 = _tmp80 - _tmp74
     _tmp82 = _tmp45*q6_d + _tmp70 + _tmp73
     _tmp83 = (0.79254)*C6
-    _tmp84 = -_tmp53 + _tmp76 + q6_d
+    _tmp84 = _tmp76 - _tmp53 + q6_d
     _tmp85 = (1.554)*_tmp60 - 1.554*_tmp61
     _tmp86 = _tmp43 + _tmp59
     _tmp87 = (0.51)*_tmp86
@@ -1435,14 +1435,14 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp96 = (1.24460716)*_tmp78
     _tmp97 = (1.24460716)*_tmp82
     _tmp98 = (0.79254)*_tmp84
-    _tmp99 = -0.0003*_tmp53 + (0.0003)*_tmp76 + (0.0003)*q6_d
+    _tmp99 = (0.0003)*_tmp76 - 0.0003*_tmp53 + (0.0003)*q6_d
     _tmp100 = C6*_tmp97 + S6*_tmp96 + _tmp62*_tmp99 - _tmp68*_tmp84 + _tmp79*_tmp86 - _tmp81*_tmp83 - _tmp85*_tmp98
     _tmp101 = C6*_tmp96 - S6*_tmp97 + _tmp65*_tmp84 - _tmp67*_tmp99 + _tmp79*_tmp81 + _tmp83*_tmp86 - _tmp89*_tmp98
-    _tmp102 = C6*_tmp100 - S6*_tmp101 + _tmp45*_tmp94 - _tmp51*_tmp54 + (0.35658)*_tmp52*_tmp55 + (0.20482995)*_tmp70 + (0.20482995)*_tmp73 + (0.00189)*_tmp74 + (0.00189)*_tmp75 + _tmp77*(-_tmp50 - 0.00189*_tmp54) - 0.00189*_tmp80 - 0.35658*_tmp93 + (0.35658)*_tmp95
+    _tmp102 = C6*_tmp100 - S6*_tmp101 + _tmp45*_tmp94 - _tmp51*_tmp54 + (0.35658)*_tmp52*_tmp55 + (0.20482995)*_tmp70 + (0.20482995)*_tmp73 + (0.00189)*_tmp74 + (0.00189)*_tmp75 + _tmp77*(-0.00189*_tmp54 - _tmp50) - 0.00189*_tmp80 - 0.35658*_tmp93 + (0.35658)*_tmp95
     _tmp103 = S5*_tmp102
     _tmp104 = (0.63)*_tmp45
     _tmp105 = (0.63)*_tmp55
-    _tmp106 = -_tmp104*_tmp77 + _tmp105*_tmp52 - 0.51*_tmp62*_tmp85 + (0.51)*_tmp67*_tmp89 + (0.35658)*_tmp70 + (0.35658)*_tmp73 - 1.14*_tmp93 + (1.14)*_tmp95
+    _tmp106 = _tmp105*_tmp52 - _tmp104*_tmp77 - 0.51*_tmp62*_tmp85 + (0.51)*_tmp67*_tmp89 + (0.35658)*_tmp70 + (0.35658)*_tmp73 - 1.14*_tmp93 + (1.14)*_tmp95
     _tmp107 = S5*_tmp40
     _tmp108 = C6*_tmp90 - S6*_tmp88 + _tmp104*_tmp49 - _tmp105*_tmp54 - 0.35658*_tmp107 + (0.00189)*_tmp12 + (0.35658)*_tmp37 + (0.63)*_tmp43 + (0.00189)*_tmp5 + (0.63)*_tmp59
     _tmp109 = C5*_tmp108 + S5*_tmp106 - 0.09936*_tmp12 + _tmp18*_tmp72 - 1.08*_tmp20*_tmp23 - 0.05832*_tmp3 - 0.09936*_tmp5 + (1.08)*_tmp56 + (1.08)*_tmp57
@@ -1463,7 +1463,7 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp124 = C5*_tmp102 + S5*_tmp69 - 0.001183896*_tmp10 + (0.05832)*_tmp114 + (0.05832)*_tmp115 - 0.05832*_tmp116 + (0.05832)*_tmp117 - _tmp120*_tmp20 + _tmp16*(_tmp27 - 0.09936*_tmp71) + (0.09936)*_tmp23*_tmp26 - 0.0142904*_tmp38 + (0.0142904)*_tmp39 - 0.05832*_tmp41 - 0.09936*_tmp74 + (0.09936)*_tmp80
     return (
         C2*((0.568225)*C2*S2*_tmp7*q3 + (0.05832)*C4*_tmp35 + C5*_tmp69 + (0.05832)*S4*_tmp15 - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp103 - 0.1337*_tmp110 - _tmp13 + (0.05832)*_tmp16*_tmp18 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp3 - _tmp6 - 3.663346575*_tmp8 - 0.1337*_tmp92) - S2*(C4*_tmp123 + S4*_tmp124 - 358.3179102937*_tmp10 + (3.663346575)*_tmp111 - 4.2195615*_tmp112 - 0.712621*_tmp114 - 0.712621*_tmp115 + (0.144396)*_tmp116 - 0.144396*_tmp117 + (0.1337)*_tmp118 - 0.1337*_tmp119 + (54.7995)*_tmp28 + (27.39975)*_tmp30 + (27.39975)*_tmp34 + (0.007797384)*_tmp38 - 0.007797384*_tmp39 - 3.796379*_tmp41 + q3*(C4*_tmp109 - S4*_tmp91 + (54.7995)*_tmp10 + (0.6545)*_tmp112 + (0.568225)*_tmp113 - 8.5*_tmp28 - 4.25*_tmp30 - 4.25*_tmp34)) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        -C4*_tmp124 + S4*_tmp123 + (27.39975)*_tmp0 - 54.7995*_tmp1 + (27.39975)*_tmp14 - 179.15818825*_tmp8 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d + q3*((27.39975)*C2*S2*_tmp7 - 4.25*_tmp0 + _tmp110 - 4.25*_tmp14 + _tmp92 + (8.5)*q2_d*q3_d),
+        S4*_tmp123 - C4*_tmp124 + (27.39975)*_tmp0 - 54.7995*_tmp1 + (27.39975)*_tmp14 - 179.15818825*_tmp8 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d + q3*((27.39975)*C2*S2*_tmp7 - 4.25*_tmp0 + _tmp110 - 4.25*_tmp14 + _tmp92 + (8.5)*q2_d*q3_d),
         (0.108199)*_tmp10 + (27.39975)*_tmp111 + (27.39975)*_tmp113 - 5.33*_tmp114 - 5.33*_tmp115 + (1.08)*_tmp116 - 1.08*_tmp117 + _tmp118 - _tmp119 + (0.05832)*_tmp38 - 0.05832*_tmp39 + (5.33)*_tmp41 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
         C5*_tmp69 - _tmp103 + (0.05832)*_tmp121 - _tmp13 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.00414928*_tmp3 + (0.05832)*_tmp56 + (0.05832)*_tmp57 - _tmp6 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
         (0.00040567)*_tmp12 + _tmp122 + (0.00040567)*_tmp5 + fc5*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + fv5*q5_d,
@@ -1508,7 +1508,7 @@ def _gravity(q, P):
     _tmp8 = (C4*C4)
     _tmp9 = (0.79443)*S5
     _tmp10 = C4*_tmp0
-    _tmp11 = -0.29826*S2*S4*g + _tmp10*_tmp9
+    _tmp11 = _tmp10*_tmp9 - 0.29826*S2*S4*g
     _tmp12 = (0.05832)*_tmp2
     _tmp13 = (0.79443)*C5
     _tmp14 = _tmp10*_tmp13 + (0.35658)*_tmp2
@@ -1516,7 +1516,7 @@ def _gravity(q, P):
     _tmp16 = C5*_tmp6
     _tmp17 = S5*_tmp5
     out = numpy.empty(q.shape[1:] + (6,))
-    out[..., 0] = C2*((0.152418)*S2*_tmp8*g - 0.1337*S4*_tmp7 - 3.796379*_tmp0 - _tmp11) - S2*(C4*(_tmp15 + q3*((1.14)*_tmp1 + _tmp7)) + S4*(-_tmp12 + _tmp14) + (0.1337)*_tmp16 - 0.1337*_tmp17 - 3.712148*_tmp2)
+    out[..., 0] = C2*((0.152418)*S2*_tmp8*g - 0.1337*S4*_tmp7 - 3.796379*_tmp0 - _tmp11) - S2*(C4*(_tmp15 + q3*((1.14)*_tmp1 + _tmp7)) + S4*(_tmp14 - _tmp12) + (0.1337)*_tmp16 - 0.1337*_tmp17 - 3.712148*_tmp2)
     out[..., 1] = C4*(_tmp12 - _tmp14) + S4*_tmp15 + (27.49911)*_tmp0 + q3*(S4*_tmp7 + _tmp0*(-1.14*_tmp8 - 5.33))
     out[..., 2] = _tmp16 - _tmp17 + (5.96)*_tmp2
     out[..., 3] = -_tmp11
@@ -1549,7 +1549,7 @@ def _gravity_scalar(q, P):
     _tmp8 = (C4*C4)
     _tmp9 = (0.79443)*S5
     _tmp10 = C4*_tmp0
-    _tmp11 = -0.29826*S2*S4*g + _tmp10*_tmp9
+    _tmp11 = _tmp10*_tmp9 - 0.29826*S2*S4*g
     _tmp12 = (0.05832)*_tmp2
     _tmp13 = (0.79443)*C5
     _tmp14 = _tmp10*_tmp13 + (0.35658)*_tmp2
@@ -1557,7 +1557,7 @@ def _gravity_scalar(q, P):
     _tmp16 = C5*_tmp6
     _tmp17 = S5*_tmp5
     return (
-        C2*((0.152418)*S2*_tmp8*g - 0.1337*S4*_tmp7 - 3.796379*_tmp0 - _tmp11) - S2*(C4*(_tmp15 + q3*((1.14)*_tmp1 + _tmp7)) + S4*(-_tmp12 + _tmp14) + (0.1337)*_tmp16 - 0.1337*_tmp17 - 3.712148*_tmp2),
+        C2*((0.152418)*S2*_tmp8*g - 0.1337*S4*_tmp7 - 3.796379*_tmp0 - _tmp11) - S2*(C4*(_tmp15 + q3*((1.14)*_tmp1 + _tmp7)) + S4*(_tmp14 - _tmp12) + (0.1337)*_tmp16 - 0.1337*_tmp17 - 3.712148*_tmp2),
         C4*(_tmp12 - _tmp14) + S4*_tmp15 + (27.49911)*_tmp0 + q3*(S4*_tmp7 + _tmp0*(-1.14*_tmp8 - 5.33)),
         _tmp16 - _tmp17 + (5.96)*_tmp2,
         -_tmp11,
@@ -1674,7 +1674,7 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp9 = C2*q1_d
     _tmp10 = _tmp9*q2_d
     _tmp11 = _tmp10 + _tmp8
-    _tmp12 = -_tmp11 + q2_d*q4_d
+    _tmp12 = q2_d*q4_d - _tmp11
     _tmp13 = C4*_tmp12
     _tmp14 = (0.00536544)*_tmp13
     _tmp15 = -_tmp9 - q4_d
@@ -1692,7 +1692,7 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
     _tmp28 = C2*q1_dd
     _tmp29 = _tmp6*q3
-    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2*q2_d*q3_d + q2_dd*q3
+    _tmp30 = 2*q2_d*q3_d - _tmp0 - 0.1337*_tmp28 - _tmp29 + q2_dd*q3
     _tmp31 = _tmp3*q3_d
     _tmp32 = (C2*C2)*_tmp5
     _tmp33 = (S2*S2)
@@ -1700,11 +1700,11 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp35 = -_tmp11*q3
     _tmp36 = (0.0203)*_tmp9 + q2_d*q3
     _tmp37 = _tmp36*_tmp9
-    _tmp38 = -2*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
+    _tmp38 = (0.154)*_tmp32 - 2*_tmp31 + (0.1337)*_tmp34 + _tmp35 - _tmp37
     _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
     _tmp40 = C5*_tmp39
     _tmp41 = S4*q2_d
-    _tmp42 = -_tmp19 + _tmp41 + q5_d
+    _tmp42 = _tmp41 - _tmp19 + q5_d
     _tmp43 = S5*_tmp15
     _tmp44 = C5*_tmp26
     _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
@@ -1713,7 +1713,7 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp48 = C2*beta12
     _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
     _tmp50 = S5*_tmp49
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
+    _tmp51 = (0.0004)*_tmp41 - 0.0004*_tmp19 + (0.0004)*q5_d
     _tmp52 = _tmp43 + _tmp44
     _tmp53 = C4*_tmp7
     _tmp54 = S4*_tmp12
@@ -1744,12 +1744,12 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp79 = S4*_tmp38
     _tmp80 = _tmp46*_tmp52
     _tmp81 = S5*_tmp26
-    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
+    _tmp82 = (0.003)*_tmp41 - 0.003*_tmp19 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
     _tmp83 = _tmp57*_tmp82
     _tmp84 = S4*_tmp7
     _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
     _tmp86 = (0.79254)*S6
-    _tmp87 = -_tmp56 + _tmp81 + q6_d
+    _tmp87 = _tmp81 - _tmp56 + q6_d
     _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
     _tmp89 = _tmp74 - _tmp79
     _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
@@ -1766,7 +1766,7 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp101 = S5*_tmp61
     _tmp102 = (1.24460716)*_tmp85
     _tmp103 = (0.79254)*_tmp87
-    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
+    _tmp104 = (0.0003)*_tmp81 - 0.0003*_tmp56 + (0.0003)*q6_d
     _tmp105 = (1.24460716)*_tmp90
     _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
     _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
@@ -1774,7 +1774,7 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp109 = S5*_tmp108
     _tmp110 = (0.63)*_tmp42
     _tmp111 = (0.63)*_tmp58
-    _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
+    _tmp112 = (1.14)*_tmp101 - 1.14*_tmp100 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
     _tmp113 = S5*_tmp55
     _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
     _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
@@ -1792,7 +1792,7 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
     out = numpy.empty(q.shape[1:] + (6,))
     out[..., 0] = C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + beta0*numpy.sign(q1_d) + beta6*q1_d + (1.3214332225)*q1_dd
-    out[..., 1] = -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + beta1*numpy.sign(q2_d) + beta7*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975))
+    out[..., 1] = S4*_tmp125 - C4*_tmp127 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + beta1*numpy.sign(q2_d) + beta7*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975))
     out[..., 2] = C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + beta2*numpy.sign(q3_d) + beta8*q3_d + (6.112)*q3_dd
     out[..., 3] = C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + beta3*numpy.sign(q4_d) + beta9*q4_d + (0.11014928)*q4_dd
     out[..., 4] = _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + beta10*q5_d + beta4*numpy.sign(q5_d) + (0.09740567)*q5_dd
@@ -1852,7 +1852,7 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp9 = C2*q1_d
     _tmp10 = _tmp9*q2_d
     _tmp11 = _tmp10 + _tmp8
-    _tmp12 = -_tmp11 + q2_d*q4_d
+    _tmp12 = q2_d*q4_d - _tmp11
     _tmp13 = C4*_tmp12
     _tmp14 = (0.00536544)*_tmp13
     _tmp15 = -_tmp9 - q4_d
@@ -1870,7 +1870,7 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp27 = (0.001)*S4*q2_d - 0.001*_tmp19
     _tmp28 = C2*q1_dd
     _tmp29 = _tmp6*q3
-    _tmp30 = -_tmp0 - 0.1337*_tmp28 - _tmp29 + 2.0*q2_d*q3_d + q2_dd*q3
+    _tmp30 = 2.0*q2_d*q3_d - _tmp0 - 0.1337*_tmp28 - _tmp29 + q2_dd*q3
     _tmp31 = _tmp3*q3_d
     _tmp32 = (C2*C2)*_tmp5
     _tmp33 = (S2*S2)
@@ -1878,11 +1878,11 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp35 = -_tmp11*q3
     _tmp36 = (0.0203)*_tmp9 + q2_d*q3
     _tmp37 = _tmp36*_tmp9
-    _tmp38 = -2.0*_tmp31 + (0.154)*_tmp32 + (0.1337)*_tmp34 + _tmp35 - _tmp37
+    _tmp38 = (0.154)*_tmp32 - 2.0*_tmp31 + (0.1337)*_tmp34 + _tmp35 - _tmp37
     _tmp39 = S2*q1_d*q2_d - _tmp26*q5_d - _tmp28 - q4_dd
     _tmp40 = C5*_tmp39
     _tmp41 = S4*q2_d
-    _tmp42 = -_tmp19 + _tmp41 + q5_d
+    _tmp42 = _tmp41 - _tmp19 + q5_d
     _tmp43 = S5*_tmp15
     _tmp44 = C5*_tmp26
     _tmp45 = (0.003)*_tmp43 + (0.003)*_tmp44
@@ -1891,7 +1891,7 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp48 = C2*beta12
     _tmp49 = (0.1337)*S2*q1_dd - 0.0203*_tmp10 + _tmp33*_tmp5*q3 + _tmp36*q2_d - _tmp48 - q3_dd
     _tmp50 = S5*_tmp49
-    _tmp51 = -0.0004*_tmp19 + (0.0004)*_tmp41 + (0.0004)*q5_d
+    _tmp51 = (0.0004)*_tmp41 - 0.0004*_tmp19 + (0.0004)*q5_d
     _tmp52 = _tmp43 + _tmp44
     _tmp53 = C4*_tmp7
     _tmp54 = S4*_tmp12
@@ -1922,12 +1922,12 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp79 = S4*_tmp38
     _tmp80 = _tmp46*_tmp52
     _tmp81 = S5*_tmp26
-    _tmp82 = -0.003*_tmp19 + (0.003)*_tmp41 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
+    _tmp82 = (0.003)*_tmp41 - 0.003*_tmp19 + (0.566)*_tmp56 - 0.566*_tmp81 + (0.003)*q5_d
     _tmp83 = _tmp57*_tmp82
     _tmp84 = S4*_tmp7
     _tmp85 = _tmp13 - _tmp52*q6_d - _tmp84 + q5_dd
     _tmp86 = (0.79254)*S6
-    _tmp87 = -_tmp56 + _tmp81 + q6_d
+    _tmp87 = _tmp81 - _tmp56 + q6_d
     _tmp88 = (1.554)*_tmp63 - 1.554*_tmp64
     _tmp89 = _tmp74 - _tmp79
     _tmp90 = _tmp42*q6_d + _tmp77 + _tmp78
@@ -1944,7 +1944,7 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp101 = S5*_tmp61
     _tmp102 = (1.24460716)*_tmp85
     _tmp103 = (0.79254)*_tmp87
-    _tmp104 = -0.0003*_tmp56 + (0.0003)*_tmp81 + (0.0003)*q6_d
+    _tmp104 = (0.0003)*_tmp81 - 0.0003*_tmp56 + (0.0003)*q6_d
     _tmp105 = (1.24460716)*_tmp90
     _tmp106 = C6*_tmp105 + S6*_tmp102 - _tmp103*_tmp88 + _tmp104*_tmp65 - _tmp71*_tmp87 + _tmp86*_tmp92 - _tmp89*_tmp91
     _tmp107 = C6*_tmp102 - S6*_tmp105 - _tmp103*_tmp95 - _tmp104*_tmp70 + _tmp68*_tmp87 + _tmp86*_tmp89 + _tmp91*_tmp92
@@ -1952,7 +1952,7 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp109 = S5*_tmp108
     _tmp110 = (0.63)*_tmp42
     _tmp111 = (0.63)*_tmp58
-    _tmp112 = -1.14*_tmp100 + (1.14)*_tmp101 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
+    _tmp112 = (1.14)*_tmp101 - 1.14*_tmp100 - _tmp110*_tmp82 + _tmp111*_tmp52 - 0.51*_tmp65*_tmp88 + (0.51)*_tmp70*_tmp95 + (0.35658)*_tmp77 + (0.35658)*_tmp78
     _tmp113 = S5*_tmp55
     _tmp114 = C6*_tmp96 - S6*_tmp94 + _tmp110*_tmp46 - _tmp111*_tmp57 - 0.35658*_tmp113 + (0.00189)*_tmp13 + (0.35658)*_tmp40 + (0.63)*_tmp50 + (0.63)*_tmp62 - 0.00189*_tmp84 + (0.00189)*q5_dd
     _tmp115 = C5*_tmp114 + S5*_tmp112 - 0.09936*_tmp13 + _tmp18*_tmp76 - _tmp20*_tmp73 + (0.05832)*_tmp28 - 0.05832*_tmp4 + (1.08)*_tmp59 + (1.08)*_tmp60 + (0.09936)*_tmp84 + (0.05832)*q4_dd
@@ -1970,7 +1970,7 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp127 = C5*_tmp108 + S5*_tmp72 - 0.001183896*_tmp10 + (0.05832)*_tmp118 + (0.05832)*_tmp119 + (0.05832)*_tmp120 - _tmp122*_tmp20 - 0.05832*_tmp126 + _tmp15*(_tmp27 - 0.09936*_tmp75) + (0.09936)*_tmp23*_tmp26 - 0.05832*_tmp48 + (0.0142904)*_tmp53 + (0.0142904)*_tmp54 + (0.09936)*_tmp74 - 0.09936*_tmp79 + (0.007797384)*_tmp8 - 0.05832*q3_dd
     return (
         C2*(C2*((0.568225)*S2*_tmp5*q3 + (4.2442209625)*q1_dd) + (0.05832)*C4*_tmp38 + C5*_tmp72 + S4*((0.05832)*_tmp30 + (0.00536544)*_tmp7) - 3.940775*_tmp0 - 1.13645*_tmp1 - _tmp109 - 0.1337*_tmp116 - _tmp14 + (0.05832)*_tmp15*_tmp18 - 0.568225*_tmp2 - _tmp22 - _tmp25 + _tmp26*_tmp27 - 0.02014928*_tmp4 - 3.663346575*_tmp6 - 0.1337*_tmp98 + (3.663346575)*q2_dd + (0.00414928)*q4_dd) - S2*(C4*_tmp125 + (0.1337)*C5*_tmp112 + S4*_tmp127 - 358.3179102937*_tmp10 + (3.663346575)*_tmp117 - 0.712621*_tmp118 - 0.712621*_tmp119 - 0.144396*_tmp120 - 0.1337*_tmp121 + (0.144396)*_tmp18*_tmp26 - 4.2195615*_tmp32 - 27.39975*_tmp35 - 3.796379*_tmp48 - 0.007797384*_tmp53 - 0.007797384*_tmp54 - 183.4175656777*_tmp8 + q1_d*((27.39975)*C2*_tmp36 + (54.7995)*S2*q3_d) + q3*(C4*_tmp115 - S4*_tmp97 + (54.7995)*_tmp10 - 8.5*_tmp31 + (0.6545)*_tmp32 + (0.568225)*_tmp34 + (4.25)*_tmp35 - 4.25*_tmp37 + (27.39975)*_tmp8) + (0.712621)*q3_dd) + beta0*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta6*q1_d + (1.3214332225)*q1_dd,
-        -C4*_tmp127 + S4*_tmp125 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + beta1*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta7*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975)),
+        S4*_tmp125 - C4*_tmp127 + (27.39975)*_tmp0 - 54.7995*_tmp1 - 27.39975*_tmp2 + (3.663346575)*_tmp28 + (27.39975)*_tmp29 - 179.15818825*_tmp6 + beta1*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta7*q2_d + (181.36718825)*q2_dd + q3*((27.39975)*C2*S2*_tmp5 - 4.25*_tmp0 + _tmp116 - 0.568225*_tmp28 - 4.25*_tmp29 + _tmp98 + (8.5)*q2_d*q3_d + q2_dd*((4.25)*q3 - 27.39975)),
         C5*_tmp112 + (0.108199)*_tmp10 + (27.39975)*_tmp117 - 5.33*_tmp118 - 5.33*_tmp119 - 1.08*_tmp120 - _tmp121 + (1.08)*_tmp126 + (27.39975)*_tmp34 + (5.33)*_tmp48 - 0.05832*_tmp53 - 0.05832*_tmp54 - 0.712621*_tmp8 + beta2*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + beta8*q3_d + (6.112)*q3_dd,
         C5*_tmp72 - _tmp109 + (0.05832)*_tmp123 - _tmp14 - _tmp22 - _tmp25 + _tmp26*_tmp27 + (0.00414928)*_tmp28 - 0.00414928*_tmp4 + (0.05832)*_tmp59 + (0.05832)*_tmp60 + (0.00536544)*_tmp84 + beta3*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + beta9*q4_d + (0.11014928)*q4_dd,
         _tmp124 + (0.00040567)*_tmp13 - 0.00040567*_tmp84 + beta10*q5_d + beta4*(1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0) + (0.09740567)*q5_dd,
