@@ -17,8 +17,8 @@ import time
 import harness
 import numpy as np
 
-CHUNK = 16384  # samples per call of the chunked evaluation: 4 inputs x 128 KiB, temporaries in L2
-CHUNK_SWEEP = (4096, 16384, 65536)
+CHUNK = 16384  # samples per call when the caller cuts the trajectory itself (the module cuts it again)
+CHUNK_SWEEP = (2048, 4096, 8192, 16384, 65536)  # values of the module's own CHUNK, over one call
 
 
 def generated_module(text: str | None = None):
@@ -62,6 +62,15 @@ def chunked(scara, p, q, qd, qdd, chunk: int = CHUNK) -> np.ndarray:
     for s in range(0, len(q), chunk):
         tau[s:s + chunk] = scara.inverse_dynamics(q[s:s + chunk], qd[s:s + chunk], qdd[s:s + chunk], p)
     return tau
+
+
+def with_module_chunk(scara, chunk: int, fn):
+    """fn() with the generated module's CHUNK (the samples it evaluates at a time) set to `chunk`."""
+    saved, scara.CHUNK = scara.CHUNK, chunk
+    try:
+        return fn()
+    finally:
+        scara.CHUNK = saved
 
 
 def grouped_chunked(scara, beta, q, qd, qdd, chunk: int = CHUNK) -> np.ndarray:
@@ -150,7 +159,8 @@ def trajectory_jobs(scara, p, beta, model, data, chain, sizes, pinocchio_samples
             jobs[(f"generated numpy grouped, chunks of {CHUNK}", n)] = (
                 lambda args=args: grouped_chunked(scara, beta, *args))
     for chunk in CHUNK_SWEEP:
-        jobs[(f"sweep {chunk}", max(sizes))] = lambda chunk=chunk: chunked(scara, p, q, qd, qdd, chunk)
+        jobs[(f"sweep {chunk}", max(sizes))] = lambda chunk=chunk: with_module_chunk(
+            scara, chunk, lambda: whole(scara, p, q, qd, qdd))
     a = (q[:pinocchio_samples], qd[:pinocchio_samples], qdd[:pinocchio_samples])
     jobs[("pinocchio.rnea in a Python loop", pinocchio_samples)] = lambda: pinocchio_loop(model, data, *a)
     b = (q[:numeric_samples], qd[:numeric_samples], qdd[:numeric_samples])
@@ -189,7 +199,8 @@ def run(code: str | None = None, sizes=(100_000, 1_000_000), pinocchio_samples=2
     scara = generated_module(code)
     _, p, model, data, chain = harness.robot_and_parameters()
     beta = scara.base_parameters(p) if hasattr(scara, "base_parameters") else None
-    result = {"checks": check(scara, p, model, data, chain), "rows": [], "single": {}, "sweep": {}}
+    result = {"checks": check(scara, p, model, data, chain), "rows": [], "single": {}, "sweep": {},
+              "module_chunk": scara.CHUNK}
     medians = interleaved_medians(
         trajectory_jobs(scara, p, beta, model, data, chain, sizes, pinocchio_samples, numeric_samples), repeats)
     for (name, n), seconds in medians.items():

@@ -233,7 +233,7 @@ def headline(c: dict, py: dict, k: dict) -> list:
     rnea = t["pin.rnea"]["median_ns"]
     loop = next(us for name, _, us in py["rows"] if name.startswith("pinocchio.rnea"))
     big = max(n for _, n, _ in py["rows"])
-    chunked = min(us for name, n, us in py["rows"] if n == big and "chunks" in name and "grouped" not in name)
+    one_call = next(us for name, n, us in py["rows"] if n == big and name == "generated numpy, one call")
     lines = [(f"- C inverse dynamics (double): {rnea / t['gen.inverse_dynamics']['median_ns']:.1f}x faster per call than "
              f"Pinocchio's C++ rnea (-O3 -march=native; target 10x): {t['gen.inverse_dynamics']['median_ns']:.0f} ns vs "
              f"{rnea:.0f} ns, of which the sin/cos floor is {t['gen.sincos_floor']['median_ns']:.0f} ns")]
@@ -243,11 +243,13 @@ def headline(c: dict, py: dict, k: dict) -> list:
                      f"{t['gen.sincos_floor_f']['median_ns']:.0f} ns")
     if "gen.inverse_dynamics_grouped" in t:
         lines.append(f"- C grouped inverse dynamics: {rnea / t['gen.inverse_dynamics_grouped']['median_ns']:.1f}x")
-    lines.append(f"- numpy, {big:.0e} samples in chunks of {bench_python.CHUNK}: {loop / chunked:.1f}x faster per sample "
-                 f"than a Python loop over pinocchio.rnea (target 10x): {chunked:.3f} vs {loop:.2f} µs".replace("e+0", "e"))
+    lines.append(f"- numpy, {big:.0e} samples in one call (the module evaluates them {py['module_chunk']} at a time): "
+                 f"{loop / one_call:.1f}x faster per sample than a Python loop over pinocchio.rnea (target 10x): "
+                 f"{one_call:.3f} vs {loop:.2f} µs".replace("e+0", "e"))
     grouped = [us for name, n, us in py["rows"] if n == big and "grouped" in name]
     if grouped:
-        lines.append(f"- numpy grouped, same trajectory and chunks: {loop / grouped[0]:.1f}x")
+        lines.append(f"- numpy grouped, same trajectory in the caller's chunks of {bench_python.CHUNK}: "
+                     f"{loop / grouped[0]:.1f}x")
     lines += single_headline(py["single"], t["gen.inverse_dynamics"]["median_ns"])
     ops = k["counts"]
     lines.append(f"- multiplications per call: scara_inverse_dynamics {ops['scara_inverse_dynamics']['mul']} (target 72); "
@@ -304,7 +306,8 @@ def python_section(py: dict, c: dict) -> list:
              "`pinocchio.rnea` is timed on the trajectory's first samples only and reported per sample; the numeric "
              "recursion is the tests' `tests/reference.py::rnea_numeric`. Every caller is checked first against "
              f"pinocchio.rnea + friction (largest relative difference): {checks}."), "",
-            *python_table(py), "", f"Chunk size sweep over the longest trajectory (µs per sample): {sweep}.", "",
+            *python_table(py), "", (f"The module's CHUNK (samples it evaluates at a time), swept over the longest "
+                                    f"trajectory in one call (µs per sample): {sweep}."), "",
             ("Single-sample calls (one control-loop cycle): one sample, as arrays of shape (4,) or as lists, takes "
              "the generated module's Python-float path; a batch of one sample (shape (1, 4)) takes its numpy path."),
             "", *single_table(py, c), ""]
