@@ -40,10 +40,22 @@ def printed_operations(function: ast.FunctionDef) -> tuple:
     return mul, add
 
 
+def printed_counts() -> dict:
+    """{function: (mul, add)} from the table `python -m derive --check` prints."""
+    return {m[1]: (int(m[2]), int(m[3])) for m in re.finditer(r"^  (\w+?) +(\d+) +(\d+) +\d+", check_run("1").stdout, re.M)}
+
+
+def test_operation_count_targets_hold():
+    # issue 5's size targets; counts are deterministic, so this is not a timed test
+    counts = printed_counts()
+    assert counts["scara_inverse_dynamics"][0] <= 72
+    assert counts["scara_inverse_dynamics_grouped"][0] <= 45
+
+
 def test_operation_counts_are_those_of_the_generated_code():
     # the table make derive prints, against an independent count: the operators in the generated
     # Python of every function that has a single-sample kernel, for every shipped robot
-    table = {m[1]: (int(m[2]), int(m[3])) for m in re.finditer(r"^  (\w+?) +(\d+) +(\d+) +\d+", check_run("1").stdout, re.M)}
+    table = printed_counts()
     compared = 0
     for path in sorted((GENERATED / "python").glob("*.py")):
         for node in ast.parse(path.read_text()).body:
