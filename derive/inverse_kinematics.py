@@ -14,7 +14,7 @@ import sympy as sp
 
 from derive.kinematics import arm_matrix, geometric_jacobian
 from derive.model import PRISMATIC, REVOLUTE, ModelError, Robot
-from derive.simplification import normal_form, trig_pairs
+from derive.simplification import normal_form, trig_pairs, trig_symbols
 
 px, py, pz, phi = sp.symbols("p_x p_y p_z phi", real=True)
 elbow = sp.Symbol("elbow", real=True)  # +1: sin(theta2) >= 0, -1: sin(theta2) <= 0
@@ -67,7 +67,7 @@ def _planar_reach(robot, t):
 def _cos_elbow(robot, t, c2):
     # Squaring and adding px, py leaves a function of C2 alone (the paper's "algebraic manipulation").
     reach = _planar_reach(robot, t)
-    trig = {x for _, c, s in trig_pairs(robot) for x in (c, s)}
+    trig = trig_symbols(robot)
     if reach.free_symbols & trig != {c2} or sp.degree(reach, c2) != 1:
         raise ModelError(f"robot {robot.name!r}: px^2 + py^2 = {reach} is not linear in C2 alone")
     return _solve_linear(reach - r2, c2)

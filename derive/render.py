@@ -193,7 +193,7 @@ PYTHON_KERNEL_NAMES = frozenset({"q", "qd", "qdd", "P", "out", "math", "numpy"})
 def _python_names(program: Program) -> dict:
     # every symbol a kernel reads is a local of its own name, the joint entries included (`q2 = q[1]`
     # reads an entry of a sample and a contiguous column of a chunk alike)
-    used = _used_symbols(program)
+    used = program.used_symbols
     clashes = sorted(s.name for s in used if s.name in PYTHON_KERNEL_NAMES or not s.name.isidentifier()
                      or keyword.iskeyword(s.name))
     if clashes:
@@ -201,14 +201,9 @@ def _python_names(program: Program) -> dict:
     return {s: s.name for s in used}
 
 
-def _used_symbols(program: Program) -> set:
-    return set().union(*(sp.sympify(e).free_symbols for _, es in program.outputs for e in es),
-                       *(e.free_symbols for _, e in program.temporaries), *(q.free_symbols for _, _, q in program.trig))
-
-
 def _python_locals(program: Program, printer, module: str) -> list:
     # what both kernels compute before their outputs; `module` provides cos and sin (numpy or math)
-    used = _used_symbols(program)
+    used = program.used_symbols
     lines = [f"{s.name} = {a.name}[{k}]" for a in program.spec.inputs for k, s in enumerate(a.symbols) if s in used]
     lines += [f"{p.name} = P[{k}]" for k, p in program.parameters]
     lines += [f"{s.name} = {module}.{fn}({printer.doprint(q)})" for s, fn, q in program.trig]

@@ -9,6 +9,7 @@ applied at each step of the recursions to keep intermediate results small.
 """
 from __future__ import annotations
 
+import itertools
 from functools import lru_cache
 
 import sympy as sp
@@ -24,6 +25,11 @@ def trig_pairs(robot: Robot) -> tuple:
     """(q_i, C_i, S_i) for every revolute joint of `robot`."""
     return tuple((link.q, sp.Symbol(f"C{_index(link.q)}", real=True), sp.Symbol(f"S{_index(link.q)}", real=True))
                  for link in robot.links if link.joint == REVOLUTE)
+
+
+def trig_symbols(robot: Robot) -> set:
+    """Every C_i and S_i of `robot`."""
+    return {x for _, c, s in trig_pairs(robot) for x in (c, s)}
 
 
 def _index(q: sp.Symbol) -> str:
@@ -60,7 +66,7 @@ def normal_form(expr, robot: Robot):
     expr = sp.sympify(expr)
     pairs = trig_pairs(robot)
     known = robot.parameters + robot.q + robot.qd + robot.qdd
-    extra = expr.free_symbols - set(known) - {x for _, c, s in pairs for x in (c, s)}
+    extra = expr.free_symbols - set(known) - trig_symbols(robot)
     symbols = known + tuple(sorted(extra, key=lambda x: x.name))
     ring, basis = _trig_ring(tuple((c, s) for _, c, s in pairs), symbols)
     try:
@@ -234,7 +240,7 @@ def gauss_products(assignments, constants: set) -> list:
     its k1, k2, k3 (symbols _k0, _k1, ...) before the first assignment that reads the pair.
     """
     assignments = list(assignments)
-    names = (sp.Symbol(f"_k{i}", real=True) for i in range(10 ** 6))
+    names = (sp.Symbol(f"_k{i}", real=True) for i in itertools.count())
     while True:
         # a rewrite that would cost more than it saves (nested sums, signs) is not taken
         candidates = (_rewrite_pair(assignments, m, names) for m in _complex_pairs(assignments, constants))
@@ -253,7 +259,7 @@ def _saves(new, old, constants, extra_adds: int) -> bool:
 
 
 def _bilinear_terms(add, constants):
-    # {frozenset((x, y)): (sign, x, y)} for the terms of `add` that are +-x*y, the constant
+    # {frozenset((x, y)): (sign, term)} for the terms of `add` that are +-x*y, the constant
     # factors of a term taken together as one factor
     terms = {}
     for term in add.args:
@@ -308,11 +314,17 @@ def _rewrite_pair(assignments, match, names):
                                                 ((c, a - s * b), (a, d - c), (b, c + d))]
     table = {first: first - ac - bd + s1 * (u1 * k1 + s * u3 * k3),
              second: second - ad - bc + s3 * (u1 * k1 + u2 * k2)}
+    return _replaced(assignments, table, [(k1, e1), (k2, e2), (k3, e3)])
+
+
+def _replaced(assignments, table: dict, definitions: list) -> list:
+    # the assignments with `table` applied, and the new temporaries defined just before the first
+    # assignment that reads one (every symbol they read is defined by then: it occurs there too)
     out, placed = [], False
     for target, expr in assignments:
         rewritten = expr.xreplace(table)
         if not placed and rewritten != expr:
-            out += [(k1, e1), (k2, e2), (k3, e3)]
+            out += definitions
             placed = True
         out.append((target, rewritten))
     return out
@@ -339,7 +351,7 @@ def scaled_trig(assignments, trig: set, constants: frozenset = frozenset()) -> l
     is kept only if it saves multiplications without adding additions (`constants` as there).
     """
     assignments = list(assignments)
-    names = (sp.Symbol(f"_c{i}", real=True) for i in range(10 ** 6))
+    names = (sp.Symbol(f"_c{i}", real=True) for i in itertools.count())
     while (best := _best_scale(assignments, trig)) is not None:
         rewritten = _rewrite_scale(assignments, *best, names)
         if not _saves(rewritten, assignments, constants, extra_adds=0):
@@ -386,14 +398,7 @@ def _rewrite_scale(assignments, k, nodes, used, names):
     for node in nodes:
         (total,) = [a for a in node.args if a.is_Add]
         table[node] = sp.Add(*[products[x] * rest for x, rest in (_trig_factor(t, set(used)) for t in total.args)])
-    out, placed = [], False
-    for target, expr in assignments:
-        rewritten = expr.xreplace(table)
-        if not placed and rewritten != expr:
-            out += [(products[x], k * x) for x in used]
-            placed = True
-        out.append((target, rewritten))
-    return out
+    return _replaced(assignments, table, [(products[x], k * x) for x in used])
 
 
 def operation_counts(exprs, constants: frozenset = frozenset()) -> dict:

@@ -18,7 +18,7 @@ from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, o
 from derive.model import Robot
 from derive.printers import WrapAngle
 from derive.simplification import (distribute_constants, factor_common, gauss_products, hoist_constants, normal_form,
-                                   operation_counts, scaled_trig, trig_pairs)
+                                   operation_counts, scaled_trig, trig_pairs, trig_symbols)
 
 
 @dataclass(frozen=True)
@@ -67,10 +67,15 @@ class Program:
     outputs: tuple
 
     @property
+    def used_symbols(self) -> set:
+        """Every symbol the function reads: inputs, parameters, trig symbols' joint variables, temporaries."""
+        return set().union(*(sp.sympify(e).free_symbols for _, es in self.outputs for e in es),
+                           *(e.free_symbols for _, e in self.temporaries), *(q.free_symbols for _, _, q in self.trig))
+
+    @property
     def unused_inputs(self) -> tuple:
         """Names of inputs the outputs do not depend on (C must say so to compile warning-free)."""
-        used = set().union(*(sp.sympify(e).free_symbols for _, es in self.outputs for e in es),
-                           *(e.free_symbols for _, e in self.temporaries), {q for _, _, q in self.trig})
+        used = self.used_symbols
         return tuple(a.name for a in self.spec.inputs if not used & set(a.symbols))
 
 
@@ -145,7 +150,7 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
             temporaries, reduced = sp.cse(entries, symbols=sp.numbered_symbols("_tmp"), order="canonical",
                                           optimizations=optimizations)
             assignments = scaled_trig([(t, factor_common(e)) for t, e in temporaries]
-                                      + [(None, factor_common(sp.sympify(e))) for e in reduced], _trig_symbols(robot))
+                                      + [(None, factor_common(sp.sympify(e))) for e in reduced], trig_symbols(robot))
             program = _program(variant, robot, [a for a in assignments if a[0] is not None],
                                [e for t, e in assignments if t is None])
             candidates.append((_cost(program), len(candidates), program))
@@ -241,7 +246,7 @@ def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) ->
     grouped = constants | {g for g, _ in first}
     exprs, second = min((_factored(temporaries, reduced, grouped, eager) for eager in (False, True)),
                         key=lambda c: _cost_of_exprs(robot, c[0], len(temporaries)))
-    temporaries, exprs, third = _gauss(robot, temporaries, exprs, grouped | {g for g, _ in first + second})
+    temporaries, exprs, third = _fewer_multiplications(robot, temporaries, exprs, grouped | {g for g, _ in first + second})
     groups = dict(first + second + third)
     used = set().union(*(e.free_symbols for e in exprs))
     kept = [g for g in groups if g in used] + sorted(used & constants, key=lambda p: p.name)
@@ -273,17 +278,13 @@ def _factored(temporaries, reduced, grouped, eager) -> tuple:
     return exprs, early + late
 
 
-def _trig_symbols(robot) -> set:
-    return {x for _, c, s in trig_pairs(robot) for x in (c, s)}
-
-
-def _gauss(robot, temporaries, exprs, constants) -> tuple:
+def _fewer_multiplications(robot, temporaries, exprs, constants) -> tuple:
     # complex products with a constant side in 3 multiplications (their new constant sums hoisted),
     # scale factors folded into C_i, S_i
     n = len(temporaries)
     assignments = gauss_products([(t, e) for (t, _), e in zip(temporaries, exprs[:n])] + [(None, e) for e in exprs[n:]],
                                  constants)
-    assignments = scaled_trig(assignments, _trig_symbols(robot), frozenset(constants))
+    assignments = scaled_trig(assignments, trig_symbols(robot), frozenset(constants))
     hoisted, sums = hoist_constants([e for _, e in assignments], constants, prefix="_s")
     temporaries = [(t, e) for (t, _), e in zip(assignments, hoisted) if t is not None]
     outputs = [e for (t, _), e in zip(assignments, hoisted) if t is None]

@@ -94,6 +94,7 @@ def test_rewrites_that_would_cost_more_are_not_taken():
     assert gauss_products(inner, {c, d}) == inner
     negated = [(None, C * (-p1 - p2) - S * my + x), (None, S * (-p1 - p2) + C * my)]
     after = gauss_products(negated, {p1, p2, my})
+    assert len(after) == len(negated) + 3  # rewritten: k1, k2, k3
     agree(negated, after, (C, S, x, p1, p2, my))
     hoisted, _ = hoist_constants([e for _, e in after], {p1, p2, my}, prefix="_s")
     assert not any(e.could_extract_minus_sign() for e in hoisted[:3] if e.is_Mul)  # no bare negation per call
