@@ -1,8 +1,11 @@
-"""`python -m derive [ROBOT.toml ...] [--out DIR] [--check]`: derive robots and write their code.
+"""`scara-derive [ROBOT.toml ...] [--out DIR] [--check] [--force]` (or `python -m derive`): derive
+robots and write their C, Python and LaTeX.
 
-Without files it regenerates every robot shipped in derive/robots/ into generated/ (`make
-derive`). Prints one line per stage with its time, the errata of the paper when the SCARA is
-among them, and the operation counts. Output is byte-identical from run to run.
+Without files it derives every robot shipped with the toolkit (`make derive`). Prints one line per
+stage with its time, the errata of the paper when the SCARA is among them, and the operation
+counts. Output is byte-identical from run to run. It writes only the files it generates, each
+atomically, and replaces or removes only files that its record in DIR/MANIFEST.json says it wrote
+and that nobody changed since; a run that fails writes nothing.
 """
 from __future__ import annotations
 
@@ -13,9 +16,21 @@ import time
 from pathlib import Path
 
 from derive.model import ModelError
-from derive.pipeline import diff_tree, generate, write_tree
+from derive.pipeline import OutputError, derive_all, diff_tree, plan_tree, write_tree
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def source_checkout() -> Path | None:
+    """The repository this package runs from, if it runs from one (not from an installed wheel)."""
+    return ROOT if (ROOT / "pyproject.toml").is_file() and (ROOT / "templates").is_dir() else None
+
+
+def default_out(robots: list) -> Path:
+    """Where output goes without --out: ./generated; for the shipped robots run from a source
+    checkout, the checkout's generated/ (what `make derive` regenerates)."""
+    checkout = source_checkout()
+    return checkout / "generated" if checkout and not robots else Path("generated")
 
 
 def print_counts(stages) -> None:
@@ -26,44 +41,71 @@ def print_counts(stages) -> None:
         print(f"  {name:<32} {counts['mul']:4d} {counts['add']:4d} {counts['div']:3d}   {calls}")
 
 
-def main(argv=None) -> int:
-    """Regenerate every output into --out (default generated/); returns the exit code."""
-    parser = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
-    parser.add_argument("robots", nargs="*", type=Path, help="robot description files (default: every shipped robot)")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default: generated/, or ./generated "
-                        "next to the given files)")
-    parser.add_argument("--check", action="store_true",
-                        help="write nothing; fail with a unified diff if the output folder is not what a fresh run gives")
-    args = parser.parse_args(argv)
-
-    out = args.out or (ROOT / "generated" if not args.robots else Path.cwd() / "generated")
-    start = time.perf_counter()
-    try:
-        files, stages = generate(args.robots or None)
-    except ModelError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    args.out = out
-    if args.check:
-        diff = diff_tree(args.out, files)
-        if diff:
-            sys.stdout.write(diff)
-            print(f"\n{args.out} is stale or not reproducible: run `make derive` and commit the result.")
-            return 1
-        print_counts(stages)
-        print(f"{args.out} is up to date ({len(files)} files).")
-        return 0
-    write_tree(args.out, files)
-    print(f"  {'total':<24} {time.perf_counter() - start:6.2f} s")
-
+def print_errata(files: dict) -> None:
+    """The printed results of the paper that differ from the derivation, when the SCARA was derived."""
     if "errata/scara.json" in files:
         errata = json.loads(files["errata/scara.json"])
         wrong = [e for e in errata["entries"] if e["status"] != "matches"]
         print(f"\n{len(errata['entries'])} printed results of the paper checked, {len(wrong)} differ from the derivation:")
         for e in wrong:
             print(f"  {e['label']:<18} {e['status']}")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command line, its help stating the real default output folder."""
+    shipped_out = default_out([])
+    shipped_out = shipped_out if shipped_out.is_absolute() else f"./{shipped_out}"
+    parser = argparse.ArgumentParser(prog="scara-derive", description="Derive robots' kinematics and dynamics and "
+                                     "write their C, Python and LaTeX (also run as `python -m derive`).",
+                                     epilog=__doc__.split("\n\n")[1].replace("\n", " "))
+    parser.add_argument("robots", nargs="*", type=Path, help="robot description files (default: every shipped robot)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help=f"output folder (default: ./generated; without files: {shipped_out}). Other files "
+                        "there, and other robots' files, are left alone")
+    parser.add_argument("--check", action="store_true",
+                        help="write nothing; fail with a unified diff if writing would change the output folder")
+    parser.add_argument("--force", action="store_true",
+                        help="overwrite files at the output paths that the tool does not recognise as its own")
+    return parser
+
+
+def main(argv=None) -> int:
+    """Derive, then write into (or --check) the output folder; returns the exit code."""
+    args = parser().parse_args(argv)
+    out = args.out or default_out(args.robots)
+    start = time.perf_counter()
+    try:
+        if out.exists() and not out.is_dir():
+            raise OutputError(f"--out {out} is a file, not a folder")
+        run, stages = derive_all(args.robots or None)
+        plan = plan_tree(out, run, force=args.force or args.check)  # --check reports what is in the way
+        if args.check:
+            return check(plan, stages)
+        write_tree(plan)
+    except (ModelError, OutputError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:  # e.g. no permission or a full disk: every file is either old or new
+        print(f"error: writing {out}: {err}", file=sys.stderr)
+        return 1
+    print(f"  {'total':<24} {time.perf_counter() - start:6.2f} s")
+    print_errata(run.files)
     print_counts(stages)
-    print(f"wrote {len(files)} files to {args.out}")
+    for rel in plan.kept:
+        print(f"kept {out / rel}: no longer generated, but changed since it was written (no longer recorded)")
+    print(f"wrote {len(plan.writes)} of {len(run.files) + 1} files to {out}, removed {len(plan.removals)} stale")
+    return 0
+
+
+def check(plan, stages) -> int:
+    """--check: 0 if writing the plan would change nothing in its folder, else 1 with the diff."""
+    diff = diff_tree(plan.out, plan.tree)
+    if diff:
+        sys.stdout.write(diff)
+        print(f"\n{plan.out} is stale or not reproducible: run `make derive` and commit the result.")
+        return 1
+    print_counts(stages)
+    print(f"{plan.out} is up to date ({len(plan.tree)} files).")
     return 0
 
 

@@ -1,13 +1,17 @@
 """The whole derivation for one robot, stage by stage, and the files it produces under generated/.
 
 model -> kinematics, inverse kinematics, dynamics -> errata (paper) -> specs + CSE -> printers ->
-templates -> files. Each stage is timed; `write_tree` makes the output folder hold exactly the
-produced files.
+templates -> files. Each stage is timed. `write_tree` puts a run's files into an output folder
+without losing anyone's data: MANIFEST.json there records, per robot, the SHA-256 of every file
+the tool wrote, and only files it still recognises by that record are replaced or removed.
 """
 from __future__ import annotations
 
 import difflib
+import hashlib
 import json
+import os
+import secrets
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +24,7 @@ from derive.errata import claims, closed_forms, derived_quantities, errata
 from derive.inverse_kinematics import scara_inverse_kinematics
 from derive.kinematics import arm_matrix
 from derive.description import ROBOTS, Description, load
+from derive.model import ModelError
 from derive.specs import (cse_program, function_specs, grouped_inverse_dynamics, inverse_kinematics_program,
                           operation_count)
 
@@ -119,34 +124,191 @@ def shipped_robots() -> list:
     return sorted(ROBOTS.glob("*.toml"))
 
 
-def generate(paths=None, verbose: bool = True) -> tuple:
-    """All generated files for the given description files (default: every shipped robot),
-    MANIFEST.json included, and the Stages (times and operation counts, per robot)."""
+@dataclass
+class Run:
+    """What one run derived, in memory: {robot: {relative path: text, or bytes for images}}, the
+    names of the shipped robots among them, and whether the run is of every shipped robot."""
+
+    outputs: dict
+    shipped: set
+    all_shipped: bool
+
+    @property
+    def files(self) -> dict:
+        """Every produced file, of every robot of the run."""
+        return {rel: content for files in self.outputs.values() for rel, content in files.items()}
+
+
+def derive_all(paths=None, verbose: bool = True) -> tuple:
+    """(Run, Stages) for the given description files (default: every shipped robot)."""
     stages = Stages(verbose)
-    files = {}
+    run = Run({}, set(), not paths)
+    owner = {}
     for path in paths or shipped_robots():
         stages.robot = Path(path).stem
         if verbose:
             print(f"{Path(path).name}", flush=True)
         description = stages.run("read description", load, path)
-        files.update(derive_robot(description, stages))
-    files["MANIFEST.json"] = render.manifest(list(files) + ["MANIFEST.json"])
-    return files, stages
+        name = description.robot.name
+        files = derive_robot(description, stages)
+        for rel in files:
+            if rel in owner or rel == MANIFEST:
+                # two robots of one run would overwrite each other's file
+                raise ModelError(f"{path}: robot {name!r} produces {rel}, as {owner.get(rel, 'the manifest')!r} does")
+            owner[rel] = name
+        run.outputs[name] = files
+        if Path(path).resolve().parent == ROBOTS.resolve():
+            run.shipped.add(name)
+    return run, stages
 
 
-def write_tree(out: Path, files: dict) -> None:
-    """Write `files` (text, or bytes for images) under `out` and delete every other file there, so
-    the folder is exactly the output."""
-    out.mkdir(parents=True, exist_ok=True)
-    for path in sorted(p for p in out.rglob("*") if p.is_file()):
-        if path.relative_to(out).as_posix() not in files:
-            path.unlink()
-    for rel, content in sorted(files.items()):
-        target = out / rel
-        target.parent.mkdir(parents=True, exist_ok=True)
-        data = content if isinstance(content, bytes) else content.encode()
-        if not target.exists() or target.read_bytes() != data:
-            target.write_bytes(data)
+def generate(paths=None, verbose: bool = True) -> tuple:
+    """All generated files for the given description files (default: every shipped robot), without
+    MANIFEST.json (which depends on the output folder), and the Stages (times and operation
+    counts, per robot)."""
+    run, stages = derive_all(paths, verbose)
+    return run.files, stages
+
+
+# ---------------------------------------------------------------------------- the output folder
+
+MANIFEST = "MANIFEST.json"
+
+
+class OutputError(Exception):
+    """The output folder cannot take a run's files without losing data that is not the tool's."""
+
+
+@dataclass
+class Plan:
+    """What writing a run into `out` does: the files to (re)write ({relative path: bytes}), the stale
+    files of the tool's own to remove, the stale ones kept because they were changed since, and
+    `tree`, the folder's files afterwards (for --check)."""
+
+    out: Path
+    writes: dict
+    removals: list
+    kept: list
+    tree: dict
+
+
+def _sha(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _bytes(content) -> bytes:
+    return content if isinstance(content, bytes) else content.encode()
+
+
+def _read(path: Path):
+    # a file's bytes, None if there is none; a folder (or a file in the way of one) is an error
+    if path.is_dir():
+        raise OutputError(f"{path} is a folder, where the tool writes a file")
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        return None
+    except NotADirectoryError:
+        raise OutputError(f"{path}: a file is in the way of its folder") from None
+
+
+def read_manifest(out: Path, force: bool = False) -> tuple:
+    """(records, known) of the tool's MANIFEST.json in `out`: records {robot: {"shipped", "tools",
+    "files": {path: SHA-256}}} and known {path: SHA-256, or None for a path the tool listed without
+    a hash (the format before hashes)}. ({}, {}) without a manifest; a MANIFEST.json that is not the
+    tool's is an error, unless `force` (then it is overwritten)."""
+    data = _read(out / MANIFEST)
+    if data is None:
+        return {}, {}
+    try:
+        manifest = json.loads(data)
+        generator = manifest["generator"]
+        ours = generator.startswith(("scara-derive", "python -m derive"))
+    except (ValueError, TypeError, KeyError, AttributeError):
+        ours = False
+    if not ours:
+        if force:
+            return {}, {}
+        raise OutputError(f"{out / MANIFEST} is not scara-derive's (it records what the tool wrote there): "
+                          "move it away, choose another --out, or rerun with --force to overwrite it")
+    if "robots" not in manifest:  # the format before hashes: a file list
+        return {}, {rel: None for rel in manifest.get("files", [])}
+    records = manifest["robots"]
+    return records, {rel: sha for record in records.values() for rel, sha in record["files"].items()}
+
+
+def plan_tree(out: Path, run: Run, force: bool = False) -> Plan:
+    """How `run` goes into `out`, decided before anything is written. The run replaces the records
+    of its robots (and, when it is of every shipped robot, of every robot recorded as shipped);
+    files recorded for them that it no longer produces are removed while their content is the
+    recorded one. A produced file is written where there is none, or where the one there is the
+    tool's own by the record; any other file in the way is an error (nothing is written), unless
+    `force`. Other files, and other robots' records, stay as they are."""
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"--out {out} is a file, not a folder")
+    records, known = read_manifest(out, force)
+    produced = {rel: _bytes(content) for rel, content in run.files.items()}
+    current = {rel: _read(out / rel) for rel in set(produced) | set(known)}
+
+    def recognised(rel):
+        return current[rel] is not None and rel in known and known[rel] in (None, _sha(current[rel]))
+
+    writes = {rel: data for rel, data in produced.items() if current[rel] != data}
+    foreign = sorted(rel for rel in writes if current[rel] is not None and not recognised(rel))
+    if foreign and not force:
+        raise OutputError(f"{len(foreign)} file(s) in {out} are not scara-derive's, or were changed since it wrote "
+                          f"them: {', '.join(foreign[:8])}{', ...' if len(foreign) > 8 else ''}. Nothing was "
+                          "written: move them away, choose another --out, or rerun with --force to overwrite them")
+    covered = set(run.outputs) | ({r for r, rec in records.items() if rec["shipped"]} if run.all_shipped else set())
+    stale = sorted({rel for r in covered & set(records) for rel in records[r]["files"]} - set(produced))
+    removals = [rel for rel in stale if recognised(rel)]
+    kept = [rel for rel in stale if current[rel] is not None and rel not in removals]
+    new_records = {r: {**rec, "files": {rel: sha for rel, sha in rec["files"].items() if rel not in produced}}
+                   for r, rec in records.items() if r not in covered}
+    versions = render.tool_versions()
+    new_records.update({r: {"shipped": r in run.shipped, "tools": versions,
+                            "files": {rel: _sha(produced[rel]) for rel in sorted(files)}}
+                        for r, files in run.outputs.items()})
+    manifest = render.manifest(new_records).encode()
+    if manifest != _read(out / MANIFEST):
+        writes[MANIFEST] = manifest
+    tree = {**_present(out, exclude=set(removals)), **run.files, MANIFEST: manifest.decode()}
+    return Plan(out, writes, removals, kept, tree)
+
+
+def _present(out: Path, exclude: set) -> dict:
+    # the folder's files as they are (bytes), but for `exclude` and Python's caches, which are nobody's output
+    if not out.is_dir():
+        return {}
+    paths = (p for p in out.rglob("*") if p.is_file() and "__pycache__" not in p.relative_to(out).parts)
+    return {rel: p.read_bytes() for p in paths if (rel := p.relative_to(out).as_posix()) not in exclude}
+
+
+def write_atomically(target: Path, data: bytes) -> None:
+    """Write `data` to `target` through a temporary file in its folder and os.replace, so that the
+    file is either the old or the new one, whatever happens."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    temporary = target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp")
+    # O_EXCL: never reuse someone's file; mode 0o666 under the umask, as a plain open() would
+    fd = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(temporary, target)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def write_tree(plan: Plan) -> None:
+    """Carry out a Plan: the files first, then the removals, the manifest last (so that it never
+    records a file that is not written yet)."""
+    for rel in sorted(plan.writes, key=lambda rel: rel == MANIFEST):
+        write_atomically(plan.out / rel, plan.writes[rel])
+    for rel in plan.removals:
+        (plan.out / rel).unlink(missing_ok=True)
 
 
 def diff_tree(out: Path, files: dict) -> str:

@@ -82,8 +82,13 @@ def test_errata_file_names_the_misprints():
     statuses = {e["label"]: e["status"] for e in document["entries"]}
     assert statuses["Gamma_1"] == "misprint" and statuses["Gamma_2"] == "matches"
     manifest = json.loads((GENERATED / "MANIFEST.json").read_text())
-    assert set(manifest["tools"]) == {"sympy", "jinja2", "matplotlib"}
-    assert sorted(p.relative_to(GENERATED).as_posix() for p in GENERATED.rglob("*") if p.is_file()) == manifest["files"]
+    shipped = {name: record for name, record in manifest["robots"].items() if record["shipped"]}
+    assert all(set(record["tools"]) == {"sympy", "jinja2", "matplotlib"} for record in shipped.values())
+    # every file in generated/ is a shipped robot's (Python's caches and a user's own robots aside)
+    others = {rel for record in manifest["robots"].values() if not record["shipped"] for rel in record["files"]}
+    present = {p.relative_to(GENERATED).as_posix() for p in GENERATED.rglob("*")
+               if p.is_file() and "__pycache__" not in p.parts}
+    assert sorted(present - others) == sorted({"MANIFEST.json"}.union(*(r["files"] for r in shipped.values())))
 
 
 def test_operation_count_counts_what_is_printed(robot):

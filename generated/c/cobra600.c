@@ -12,7 +12,7 @@
 /* Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded). */
 #define COBRA600_REACH_TOLERANCE 1e-12
 
-void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[4], double T[16])
+void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[COBRA600_NQ], double T[16])
 {
     (void)p;
     const double C1 = cos(q[0]);
@@ -46,7 +46,7 @@ void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[4],
     T[15] = 1.0;
 }
 
-void cobra600_jacobian(const double p[COBRA600_NP], const double q[4], double J[24])
+void cobra600_jacobian(const double p[COBRA600_NP], const double q[COBRA600_NQ], double J[6 * COBRA600_NQ])
 {
     (void)p;
     const double C1 = cos(q[0]);
@@ -83,7 +83,7 @@ void cobra600_jacobian(const double p[COBRA600_NP], const double q[4], double J[
     J[23] = -1.0;
 }
 
-void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[4], const double qd[4], const double qdd[4], double tau[4])
+void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ])
 {
     const double g = p[COBRA600_P_G];
     const double m1 = p[COBRA600_P_M1];
@@ -149,7 +149,7 @@ void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[4], c
     tau[3] = Ia4*qdd[3] + _tmp22 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
-void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double M[16])
+void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[COBRA600_NQ], double M[COBRA600_NQ * COBRA600_NQ])
 {
     const double m1 = p[COBRA600_P_M1];
     const double cx1 = p[COBRA600_P_CX1];
@@ -216,7 +216,7 @@ void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double
     M[15] = Ia4 + Izz4 + m4*((_tmp11*_tmp11) + (_tmp5*_tmp5));
 }
 
-void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], const double qd[4], double h[4])
+void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], double h[COBRA600_NQ])
 {
     const double g = p[COBRA600_P_G];
     const double fv1 = p[COBRA600_P_FV1];
@@ -265,7 +265,7 @@ void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], 
     h[3] = _tmp17 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
-void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau_g[4])
+void cobra600_gravity(const double p[COBRA600_NP], const double q[COBRA600_NQ], double tau_g[COBRA600_NQ])
 {
     (void)q;
     const double g = p[COBRA600_P_G];
@@ -338,7 +338,7 @@ void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_
     beta[22] = fv4;
 }
 
-void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
+void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ])
 {
     const double beta0 = beta[0];
     const double beta1 = beta[1];
@@ -395,7 +395,7 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
     tau[3] = _tmp12*_tmp7 - _tmp13*_tmp17 + _tmp8*beta14 + beta11*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
 }
 
-void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])
+void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[COBRA600_NQ], const float qd[COBRA600_NQ], const float qdd[COBRA600_NQ], float tau[COBRA600_NQ])
 {
     const float g = p[COBRA600_P_G];
     const float m1 = p[COBRA600_P_M1];

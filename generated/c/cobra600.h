@@ -15,6 +15,10 @@
 #ifndef COBRA600_H
 #define COBRA600_H
 
+#ifdef __cplusplus
+extern "C" { /* C linkage, so that C++ code can include this header and link the C object */
+#endif
+
 #define COBRA600_NQ 4
 #define COBRA600_NP 53
 #define COBRA600_NB 23 /* grouped parameters beta of cobra600_base_parameters */
@@ -85,13 +89,13 @@
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   T (out): 4x4 homogeneous transform, row-major
  */
-void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[4], double T[16]);
+void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[COBRA600_NQ], double T[16]);
 
 /* Geometric Jacobian of the tool-frame origin in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   J (out): 6x4: rows vx, vy, vz, wx, wy, wz; row-major
  */
-void cobra600_jacobian(const double p[COBRA600_NP], const double q[4], double J[24]);
+void cobra600_jacobian(const double p[COBRA600_NP], const double q[COBRA600_NQ], double J[6 * COBRA600_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -99,26 +103,26 @@ void cobra600_jacobian(const double p[COBRA600_NP], const double q[4], double J[
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[4], const double qd[4], const double qdd[4], double tau[4]);
+void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ]);
 
 /* Joint-space mass matrix M(q), armature included.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   M (out): 4x4 symmetric, row-major
  */
-void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double M[16]);
+void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[COBRA600_NQ], double M[COBRA600_NQ * COBRA600_NQ]);
 
 /* Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   h (out): N m, N
  */
-void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], const double qd[4], double h[4]);
+void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], double h[COBRA600_NQ]);
 
 /* Gravity forces g(q) = tau(q, 0, 0) without friction.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   tau_g (out): N m, N
  */
-void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau_g[4]);
+void cobra600_gravity(const double p[COBRA600_NP], const double q[COBRA600_NQ], double tau_g[COBRA600_NQ]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 23 grouped parameters
@@ -131,7 +135,7 @@ void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4]);
+void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -139,18 +143,20 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4]);
+void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[COBRA600_NQ], const float qd[COBRA600_NQ], const float qdd[COBRA600_NQ], float tau[COBRA600_NQ]);
 
 /* Inverse kinematics: joint positions q for the tool pose (px, py, pz, phi) (m, m, m, rad), on the
  * elbow branch elbow = +1 (sin(theta2) >= 0) or -1 (sin(theta2) <= 0). theta4 is wrapped to
  * [-pi, pi]. Returns COBRA600_OK, COBRA600_UNREACHABLE (q untouched) or COBRA600_INVALID_INPUT. */
-int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4], int elbow, double q[4]);
+int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4], int elbow, double q[COBRA600_NQ]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
  * Returns COBRA600_OK, or COBRA600_SINGULAR when M is singular or not positive definite
- * (qdd untouched), or COBRA600_INVALID_INPUT for non-finite input. */
-int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[4], const double qd[4],
-                       const double tau[4], double qdd[4]);
+ * (qdd untouched), or COBRA600_INVALID_INPUT for non-finite input. M is singular when a joint
+ * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
+ * (e.g. Izz of its link), or the joint an armature Ia > 0. */
+int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ],
+                       const double tau[COBRA600_NQ], double qdd[COBRA600_NQ]);
 
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns COBRA600_OK, COBRA600_INVALID_INPUT if an entry is not finite, or COBRA600_NON_PHYSICAL
@@ -158,5 +164,9 @@ int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[4], co
  * the triangle inequality of principal moments, or a friction or armature entry is negative. If bad_link is not NULL it receives the 1-based link
  * of a NON_PHYSICAL failure (0 otherwise). */
 int cobra600_check_parameters(const double p[COBRA600_NP], int *bad_link);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* COBRA600_H */

@@ -12,7 +12,7 @@
 /* Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded). */
 #define PLANAR2R_REACH_TOLERANCE 1e-12
 
-void planar2r_forward_kinematics(const double p[PLANAR2R_NP], const double q[2], double T[16])
+void planar2r_forward_kinematics(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double T[16])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
@@ -44,7 +44,7 @@ void planar2r_forward_kinematics(const double p[PLANAR2R_NP], const double q[2],
     T[15] = 1.0;
 }
 
-void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[2], double J[12])
+void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double J[6 * PLANAR2R_NQ])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
@@ -70,7 +70,7 @@ void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[2], double J[
     J[11] = 1.0;
 }
 
-void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], const double qd[2], const double qdd[2], double tau[2])
+void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
@@ -110,7 +110,7 @@ void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], c
     tau[1] = Ia2*qdd[1] + _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
-void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double M[4])
+void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double M[PLANAR2R_NQ * PLANAR2R_NQ])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
@@ -138,7 +138,7 @@ void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double
     M[3] = Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2;
 }
 
-void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], const double qd[2], double h[2])
+void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], double h[PLANAR2R_NQ])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
@@ -171,7 +171,7 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], 
     h[1] = _tmp9 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
-void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau_g[2])
+void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double tau_g[PLANAR2R_NQ])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
@@ -235,7 +235,7 @@ void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_
     beta[16] = m2;
 }
 
-void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[2], const double qd[2], const double qdd[2], double tau[2])
+void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ])
 {
     const double beta0 = beta[0];
     const double beta1 = beta[1];
@@ -276,7 +276,7 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
     tau[1] = _tmp1 + _tmp13*beta16 + beta11*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta13*qd[1] + beta7*qdd[1];
 }
 
-void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], const float qd[2], const float qdd[2], float tau[2])
+void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[PLANAR2R_NQ], const float qd[PLANAR2R_NQ], const float qdd[PLANAR2R_NQ], float tau[PLANAR2R_NQ])
 {
     const float l1 = p[PLANAR2R_P_L1];
     const float l2 = p[PLANAR2R_P_L2];

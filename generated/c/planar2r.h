@@ -14,6 +14,10 @@
 #ifndef PLANAR2R_H
 #define PLANAR2R_H
 
+#ifdef __cplusplus
+extern "C" { /* C linkage, so that C++ code can include this header and link the C object */
+#endif
+
 #define PLANAR2R_NQ 2
 #define PLANAR2R_NP 29
 #define PLANAR2R_NB 17 /* grouped parameters beta of planar2r_base_parameters */
@@ -60,13 +64,13 @@
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   T (out): 4x4 homogeneous transform, row-major
  */
-void planar2r_forward_kinematics(const double p[PLANAR2R_NP], const double q[2], double T[16]);
+void planar2r_forward_kinematics(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double T[16]);
 
 /* Geometric Jacobian of the tool-frame origin in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   J (out): 6x2: rows vx, vy, vz, wx, wy, wz; row-major
  */
-void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[2], double J[12]);
+void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double J[6 * PLANAR2R_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -74,26 +78,26 @@ void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[2], double J[
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], const double qd[2], const double qdd[2], double tau[2]);
+void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ]);
 
 /* Joint-space mass matrix M(q), armature included.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   M (out): 2x2 symmetric, row-major
  */
-void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double M[4]);
+void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double M[PLANAR2R_NQ * PLANAR2R_NQ]);
 
 /* Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   h (out): N m, N
  */
-void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], const double qd[2], double h[2]);
+void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], double h[PLANAR2R_NQ]);
 
 /* Gravity forces g(q) = tau(q, 0, 0) without friction.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   tau_g (out): N m, N
  */
-void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau_g[2]);
+void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double tau_g[PLANAR2R_NQ]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 17 grouped parameters
@@ -106,7 +110,7 @@ void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[2], const double qd[2], const double qdd[2], double tau[2]);
+void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -114,14 +118,16 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], const float qd[2], const float qdd[2], float tau[2]);
+void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[PLANAR2R_NQ], const float qd[PLANAR2R_NQ], const float qdd[PLANAR2R_NQ], float tau[PLANAR2R_NQ]);
 
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
  * Returns PLANAR2R_OK, or PLANAR2R_SINGULAR when M is singular or not positive definite
- * (qdd untouched), or PLANAR2R_INVALID_INPUT for non-finite input. */
-int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], const double qd[2],
-                       const double tau[2], double qdd[2]);
+ * (qdd untouched), or PLANAR2R_INVALID_INPUT for non-finite input. M is singular when a joint
+ * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
+ * (e.g. Izz of its link), or the joint an armature Ia > 0. */
+int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ],
+                       const double tau[PLANAR2R_NQ], double qdd[PLANAR2R_NQ]);
 
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns PLANAR2R_OK, PLANAR2R_INVALID_INPUT if an entry is not finite, or PLANAR2R_NON_PHYSICAL
@@ -129,5 +135,9 @@ int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], co
  * the triangle inequality of principal moments, or a friction or armature entry is negative. If bad_link is not NULL it receives the 1-based link
  * of a NON_PHYSICAL failure (0 otherwise). */
 int planar2r_check_parameters(const double p[PLANAR2R_NP], int *bad_link);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* PLANAR2R_H */

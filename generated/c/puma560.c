@@ -12,7 +12,7 @@
 /* Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded). */
 #define PUMA560_REACH_TOLERANCE 1e-12
 
-void puma560_forward_kinematics(const double p[PUMA560_NP], const double q[6], double T[16])
+void puma560_forward_kinematics(const double p[PUMA560_NP], const double q[PUMA560_NQ], double T[16])
 {
     (void)p;
     const double C1 = cos(q[0]);
@@ -85,7 +85,7 @@ void puma560_forward_kinematics(const double p[PUMA560_NP], const double q[6], d
     T[15] = 1.0;
 }
 
-void puma560_jacobian(const double p[PUMA560_NP], const double q[6], double J[36])
+void puma560_jacobian(const double p[PUMA560_NP], const double q[PUMA560_NQ], double J[6 * PUMA560_NQ])
 {
     (void)p;
     const double C1 = cos(q[0]);
@@ -160,7 +160,7 @@ void puma560_jacobian(const double p[PUMA560_NP], const double q[6], double J[36
     J[35] = C5*(C2*C3 - _tmp6) + _tmp23*(-_tmp10 - _tmp12);
 }
 
-void puma560_inverse_dynamics(const double p[PUMA560_NP], const double q[6], const double qd[6], const double qdd[6], double tau[6])
+void puma560_inverse_dynamics(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double tau[PUMA560_NQ])
 {
     const double g = p[PUMA560_P_G];
     const double fv1 = p[PUMA560_P_FV1];
@@ -332,7 +332,7 @@ void puma560_inverse_dynamics(const double p[PUMA560_NP], const double q[6], con
     tau[5] = _tmp107 + fc6*(((qd[5]) > 0) - ((qd[5]) < 0)) + fv6*qd[5] + (0.194104505668)*qdd[5];
 }
 
-void puma560_mass_matrix(const double p[PUMA560_NP], const double q[6], double M[36])
+void puma560_mass_matrix(const double p[PUMA560_NP], const double q[PUMA560_NQ], double M[PUMA560_NQ * PUMA560_NQ])
 {
     (void)p;
     const double C2 = cos(q[1]);
@@ -468,7 +468,7 @@ void puma560_mass_matrix(const double p[PUMA560_NP], const double q[6], double M
     M[35] = 0.194104505668;
 }
 
-void puma560_nonlinear_effects(const double p[PUMA560_NP], const double q[6], const double qd[6], double h[6])
+void puma560_nonlinear_effects(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], double h[PUMA560_NQ])
 {
     const double g = p[PUMA560_P_G];
     const double fv1 = p[PUMA560_P_FV1];
@@ -638,7 +638,7 @@ void puma560_nonlinear_effects(const double p[PUMA560_NP], const double q[6], co
     h[5] = _tmp102 + fc6*(((qd[5]) > 0) - ((qd[5]) < 0)) + fv6*qd[5];
 }
 
-void puma560_gravity(const double p[PUMA560_NP], const double q[6], double tau_g[6])
+void puma560_gravity(const double p[PUMA560_NP], const double q[PUMA560_NQ], double tau_g[PUMA560_NQ])
 {
     const double g = p[PUMA560_P_G];
     const double C2 = cos(q[1]);
@@ -717,7 +717,7 @@ void puma560_base_parameters(const double p[PUMA560_NP], double beta[PUMA560_NB]
     beta[12] = g;
 }
 
-void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NB], const double q[6], const double qd[6], const double qdd[6], double tau[6])
+void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NB], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double tau[PUMA560_NQ])
 {
     const double beta0 = beta[0];
     const double beta1 = beta[1];
@@ -889,7 +889,7 @@ void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NB], const doubl
     tau[5] = _tmp107 + beta11*qd[5] + beta5*(((qd[5]) > 0) - ((qd[5]) < 0)) + (0.194104505668)*qdd[5];
 }
 
-void puma560_inverse_dynamics_f(const float p[PUMA560_NP], const float q[6], const float qd[6], const float qdd[6], float tau[6])
+void puma560_inverse_dynamics_f(const float p[PUMA560_NP], const float q[PUMA560_NQ], const float qd[PUMA560_NQ], const float qdd[PUMA560_NQ], float tau[PUMA560_NQ])
 {
     const float g = p[PUMA560_P_G];
     const float fv1 = p[PUMA560_P_FV1];

@@ -12,7 +12,7 @@
 /* Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded). */
 #define SCARA_REACH_TOLERANCE 1e-12
 
-void scara_forward_kinematics(const double p[SCARA_NP], const double q[4], double T[16])
+void scara_forward_kinematics(const double p[SCARA_NP], const double q[SCARA_NQ], double T[16])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -47,7 +47,7 @@ void scara_forward_kinematics(const double p[SCARA_NP], const double q[4], doubl
     T[15] = 1.0;
 }
 
-void scara_jacobian(const double p[SCARA_NP], const double q[4], double J[24])
+void scara_jacobian(const double p[SCARA_NP], const double q[SCARA_NQ], double J[6 * SCARA_NQ])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -85,7 +85,7 @@ void scara_jacobian(const double p[SCARA_NP], const double q[4], double J[24])
     J[23] = 1.0;
 }
 
-void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4], const double qdd[4], double tau[4])
+void scara_inverse_dynamics(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -152,7 +152,7 @@ void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const d
     tau[3] = Ia4*qdd[3] + _tmp21 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
-void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16])
+void scara_mass_matrix(const double p[SCARA_NP], const double q[SCARA_NQ], double M[SCARA_NQ * SCARA_NQ])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -221,7 +221,7 @@ void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16]
     M[15] = Ia4 + _tmp21 + (_tmp5*_tmp5)*m4;
 }
 
-void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const double qd[4], double h[4])
+void scara_nonlinear_effects(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], double h[SCARA_NQ])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -272,7 +272,7 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
     h[3] = _tmp17 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
 }
 
-void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
+void scara_gravity(const double p[SCARA_NP], const double q[SCARA_NQ], double tau_g[SCARA_NQ])
 {
     (void)q;
     const double g = p[SCARA_P_G];
@@ -351,7 +351,7 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB])
     beta[24] = l2;
 }
 
-void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
+void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ])
 {
     const double beta0 = beta[0];
     const double beta1 = beta[1];
@@ -410,7 +410,7 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     tau[3] = _tmp14*_tmp7 - _tmp10*_tmp19 + _tmp20 + beta12*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
 }
 
-void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])
+void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[SCARA_NQ], const float qd[SCARA_NQ], const float qdd[SCARA_NQ], float tau[SCARA_NQ])
 {
     const float l1 = p[SCARA_P_L1];
     const float l2 = p[SCARA_P_L2];

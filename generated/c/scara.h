@@ -15,6 +15,10 @@
 #ifndef SCARA_H
 #define SCARA_H
 
+#ifdef __cplusplus
+extern "C" { /* C linkage, so that C++ code can include this header and link the C object */
+#endif
+
 #define SCARA_NQ 4
 #define SCARA_NP 56
 #define SCARA_NB 25 /* grouped parameters beta of scara_base_parameters */
@@ -88,13 +92,13 @@
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   T (out): 4x4 homogeneous transform, row-major
  */
-void scara_forward_kinematics(const double p[SCARA_NP], const double q[4], double T[16]);
+void scara_forward_kinematics(const double p[SCARA_NP], const double q[SCARA_NQ], double T[16]);
 
 /* Geometric Jacobian of the tool-frame origin in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   J (out): 6x4: rows vx, vy, vz, wx, wy, wz; row-major
  */
-void scara_jacobian(const double p[SCARA_NP], const double q[4], double J[24]);
+void scara_jacobian(const double p[SCARA_NP], const double q[SCARA_NQ], double J[6 * SCARA_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -102,26 +106,26 @@ void scara_jacobian(const double p[SCARA_NP], const double q[4], double J[24]);
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4], const double qdd[4], double tau[4]);
+void scara_inverse_dynamics(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ]);
 
 /* Joint-space mass matrix M(q), armature included.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   M (out): 4x4 symmetric, row-major
  */
-void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16]);
+void scara_mass_matrix(const double p[SCARA_NP], const double q[SCARA_NQ], double M[SCARA_NQ * SCARA_NQ]);
 
 /* Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   h (out): N m, N
  */
-void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const double qd[4], double h[4]);
+void scara_nonlinear_effects(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], double h[SCARA_NQ]);
 
 /* Gravity forces g(q) = tau(q, 0, 0) without friction.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   tau_g (out): N m, N
  */
-void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4]);
+void scara_gravity(const double p[SCARA_NP], const double q[SCARA_NQ], double tau_g[SCARA_NQ]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 25 grouped parameters
@@ -134,7 +138,7 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB]);
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4]);
+void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -142,18 +146,20 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4]);
+void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[SCARA_NQ], const float qd[SCARA_NQ], const float qdd[SCARA_NQ], float tau[SCARA_NQ]);
 
 /* Inverse kinematics: joint positions q for the tool pose (px, py, pz, phi) (m, m, m, rad), on the
  * elbow branch elbow = +1 (sin(theta2) >= 0) or -1 (sin(theta2) <= 0). theta4 is wrapped to
  * [-pi, pi]. Returns SCARA_OK, SCARA_UNREACHABLE (q untouched) or SCARA_INVALID_INPUT. */
-int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int elbow, double q[4]);
+int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int elbow, double q[SCARA_NQ]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
  * Returns SCARA_OK, or SCARA_SINGULAR when M is singular or not positive definite
- * (qdd untouched), or SCARA_INVALID_INPUT for non-finite input. */
-int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4],
-                       const double tau[4], double qdd[4]);
+ * (qdd untouched), or SCARA_INVALID_INPUT for non-finite input. M is singular when a joint
+ * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
+ * (e.g. Izz of its link), or the joint an armature Ia > 0. */
+int scara_forward_dynamics(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ],
+                       const double tau[SCARA_NQ], double qdd[SCARA_NQ]);
 
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns SCARA_OK, SCARA_INVALID_INPUT if an entry is not finite, or SCARA_NON_PHYSICAL
@@ -168,5 +174,9 @@ int scara_check_parameters(const double p[SCARA_NP], int *bad_link);
  * mass matrix is singular (link 4 has no inertia), so forward dynamics refuses them.
  */
 void scara_paper_params(double l1, double l2, double l3, double d2, double m1, double m2, double m3, double m4, double g, double p[SCARA_NP]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* SCARA_H */

@@ -12,7 +12,7 @@
 /* Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded). */
 #define STANFORD_REACH_TOLERANCE 1e-12
 
-void stanford_forward_kinematics(const double p[STANFORD_NP], const double q[6], double T[16])
+void stanford_forward_kinematics(const double p[STANFORD_NP], const double q[STANFORD_NQ], double T[16])
 {
     (void)p;
     const double C1 = cos(q[0]);
@@ -63,7 +63,7 @@ void stanford_forward_kinematics(const double p[STANFORD_NP], const double q[6],
     T[15] = 1.0;
 }
 
-void stanford_jacobian(const double p[STANFORD_NP], const double q[6], double J[36])
+void stanford_jacobian(const double p[STANFORD_NP], const double q[STANFORD_NQ], double J[6 * STANFORD_NQ])
 {
     (void)p;
     const double C1 = cos(q[0]);
@@ -120,7 +120,7 @@ void stanford_jacobian(const double p[STANFORD_NP], const double q[6], double J[
     J[35] = C2*C5 - S2*S4*S5;
 }
 
-void stanford_inverse_dynamics(const double p[STANFORD_NP], const double q[6], const double qd[6], const double qdd[6], double tau[6])
+void stanford_inverse_dynamics(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ])
 {
     const double g = p[STANFORD_P_G];
     const double fv1 = p[STANFORD_P_FV1];
@@ -279,7 +279,7 @@ void stanford_inverse_dynamics(const double p[STANFORD_NP], const double q[6], c
     tau[5] = (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + fc6*(((qd[5]) > 0) - ((qd[5]) < 0)) + fv6*qd[5] + (0.0203)*qdd[5];
 }
 
-void stanford_mass_matrix(const double p[STANFORD_NP], const double q[6], double M[36])
+void stanford_mass_matrix(const double p[STANFORD_NP], const double q[STANFORD_NQ], double M[STANFORD_NQ * STANFORD_NQ])
 {
     (void)p;
     const double C2 = cos(q[1]);
@@ -397,7 +397,7 @@ void stanford_mass_matrix(const double p[STANFORD_NP], const double q[6], double
     M[35] = 0.0203;
 }
 
-void stanford_nonlinear_effects(const double p[STANFORD_NP], const double q[6], const double qd[6], double h[6])
+void stanford_nonlinear_effects(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], double h[STANFORD_NQ])
 {
     const double g = p[STANFORD_P_G];
     const double fv1 = p[STANFORD_P_FV1];
@@ -553,7 +553,7 @@ void stanford_nonlinear_effects(const double p[STANFORD_NP], const double q[6], 
     h[5] = (0.0003)*_tmp107 - 0.0003*_tmp37 - _tmp66 + _tmp67*_tmp68 + fc6*(((qd[5]) > 0) - ((qd[5]) < 0)) + fv6*qd[5];
 }
 
-void stanford_gravity(const double p[STANFORD_NP], const double q[6], double tau_g[6])
+void stanford_gravity(const double p[STANFORD_NP], const double q[STANFORD_NQ], double tau_g[STANFORD_NQ])
 {
     const double g = p[STANFORD_P_G];
     const double C2 = cos(q[1]);
@@ -618,7 +618,7 @@ void stanford_base_parameters(const double p[STANFORD_NP], double beta[STANFORD_
     beta[12] = g;
 }
 
-void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const double q[6], const double qd[6], const double qdd[6], double tau[6])
+void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ])
 {
     const double beta0 = beta[0];
     const double beta1 = beta[1];
@@ -777,7 +777,7 @@ void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const dou
     tau[5] = (0.0003)*_tmp113 - 0.0003*_tmp40 - _tmp69 + _tmp70*_tmp71 + beta11*qd[5] + beta5*(((qd[5]) > 0) - ((qd[5]) < 0)) + (0.0203)*qdd[5];
 }
 
-void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[6], const float qd[6], const float qdd[6], float tau[6])
+void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANFORD_NQ], const float qd[STANFORD_NQ], const float qdd[STANFORD_NQ], float tau[STANFORD_NQ])
 {
     const float g = p[STANFORD_P_G];
     const float fv1 = p[STANFORD_P_FV1];

@@ -15,6 +15,10 @@
 #ifndef STANFORD_H
 #define STANFORD_H
 
+#ifdef __cplusplus
+extern "C" { /* C linkage, so that C++ code can include this header and link the C object */
+#endif
+
 #define STANFORD_NQ 6
 #define STANFORD_NP 13
 #define STANFORD_NB 13 /* grouped parameters beta of stanford_base_parameters */
@@ -45,13 +49,13 @@
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   T (out): 4x4 homogeneous transform, row-major
  */
-void stanford_forward_kinematics(const double p[STANFORD_NP], const double q[6], double T[16]);
+void stanford_forward_kinematics(const double p[STANFORD_NP], const double q[STANFORD_NQ], double T[16]);
 
 /* Geometric Jacobian of the tool-frame origin in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   J (out): 6x6: rows vx, vy, vz, wx, wy, wz; row-major
  */
-void stanford_jacobian(const double p[STANFORD_NP], const double q[6], double J[36]);
+void stanford_jacobian(const double p[STANFORD_NP], const double q[STANFORD_NQ], double J[6 * STANFORD_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -59,26 +63,26 @@ void stanford_jacobian(const double p[STANFORD_NP], const double q[6], double J[
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void stanford_inverse_dynamics(const double p[STANFORD_NP], const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+void stanford_inverse_dynamics(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ]);
 
 /* Joint-space mass matrix M(q), armature included.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   M (out): 6x6 symmetric, row-major
  */
-void stanford_mass_matrix(const double p[STANFORD_NP], const double q[6], double M[36]);
+void stanford_mass_matrix(const double p[STANFORD_NP], const double q[STANFORD_NQ], double M[STANFORD_NQ * STANFORD_NQ]);
 
 /* Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   h (out): N m, N
  */
-void stanford_nonlinear_effects(const double p[STANFORD_NP], const double q[6], const double qd[6], double h[6]);
+void stanford_nonlinear_effects(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], double h[STANFORD_NQ]);
 
 /* Gravity forces g(q) = tau(q, 0, 0) without friction.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   tau_g (out): N m, N
  */
-void stanford_gravity(const double p[STANFORD_NP], const double q[6], double tau_g[6]);
+void stanford_gravity(const double p[STANFORD_NP], const double q[STANFORD_NQ], double tau_g[STANFORD_NQ]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters
@@ -91,7 +95,7 @@ void stanford_base_parameters(const double p[STANFORD_NP], double beta[STANFORD_
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -99,14 +103,16 @@ void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const dou
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[6], const float qd[6], const float qdd[6], float tau[6]);
+void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANFORD_NQ], const float qd[STANFORD_NQ], const float qdd[STANFORD_NQ], float tau[STANFORD_NQ]);
 
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
  * Returns STANFORD_OK, or STANFORD_SINGULAR when M is singular or not positive definite
- * (qdd untouched), or STANFORD_INVALID_INPUT for non-finite input. */
-int stanford_forward_dynamics(const double p[STANFORD_NP], const double q[6], const double qd[6],
-                       const double tau[6], double qdd[6]);
+ * (qdd untouched), or STANFORD_INVALID_INPUT for non-finite input. M is singular when a joint
+ * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
+ * (e.g. Izz of its link), or the joint an armature Ia > 0. */
+int stanford_forward_dynamics(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ],
+                       const double tau[STANFORD_NQ], double qdd[STANFORD_NQ]);
 
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns STANFORD_OK, STANFORD_INVALID_INPUT if an entry is not finite, or STANFORD_NON_PHYSICAL
@@ -114,5 +120,9 @@ int stanford_forward_dynamics(const double p[STANFORD_NP], const double q[6], co
  * the triangle inequality of principal moments, or a friction or armature entry is negative. If bad_link is not NULL it receives the 1-based link
  * of a NON_PHYSICAL failure (0 otherwise). */
 int stanford_check_parameters(const double p[STANFORD_NP], int *bad_link);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* STANFORD_H */

@@ -58,6 +58,11 @@ CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 
 REACH_TOLERANCE = 1e-12
 # Relative pivot below which the mass matrix counts as singular in forward dynamics.
 PIVOT_TOLERANCE = 1e-12
+# Per joint, what to give when nothing it moves has inertia about its axis (M singular there).
+_INERTIA_HINTS = (
+    "Izz1 or Ia1 > 0",
+    "Izz2 or Ia2 > 0",
+)
 # One sample (shape (NQ,)) takes the Python path when it is a float64 array, or a list or tuple
 # of these numbers; anything else takes numpy's.
 _NDARRAY, _FLOAT64, _SAMPLE_SHAPE, _BETA_SHAPE = numpy.ndarray, numpy.dtype(float), (NQ,), (NB,)
@@ -820,10 +825,24 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     )
 
 
+def _singular(m, scale, otherwise):
+    """The ValueError for a mass matrix M that is not clearly positive definite: it names the first
+    joint whose diagonal entry of M vanishes (nothing it moves has inertia about its axis, as under
+    paper_params, where link 4 has none) and the parameters that would give it some; else it says
+    `otherwise`."""
+    empty = (numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)) <= PIVOT_TOLERANCE * scale).reshape(-1, NQ).any(axis=0)
+    if not empty.any():
+        return ValueError(otherwise)
+    joint = int(numpy.argmax(empty))
+    return ValueError(f"mass matrix is singular: nothing joint {joint + 1} moves has inertia about its axis; "
+                      f"give {_INERTIA_HINTS[joint]}")
+
+
 def forward_dynamics(q, qd, tau, p):
     """Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve (no inverse).
 
-    Raises ValueError when the mass matrix is singular or not positive definite.
+    Raises ValueError when the mass matrix is singular or not positive definite; where a joint moves
+    no inertia about its axis, the message names the parameters to give.
     """
     sample = _sample(q, qd, tau)
     if sample is not None:  # one sample: M and h from the Python-float kernels
@@ -832,15 +851,15 @@ def forward_dynamics(q, qd, tau, p):
         (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     m = numpy.broadcast_to(mass_matrix(q, p), batch + (NQ, NQ))
     rhs = numpy.broadcast_to(tau - nonlinear_effects(q, qd, p), batch + (NQ,))
+    scale = numpy.max(numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)), axis=-1, keepdims=True)
     try:
         lower = numpy.linalg.cholesky(m)  # only to prove M positive definite before solving
     except numpy.linalg.LinAlgError:
-        raise ValueError("mass matrix is singular or not positive definite") from None
+        raise _singular(m, scale, "mass matrix is singular or not positive definite") from None
     pivots = numpy.diagonal(lower, axis1=-2, axis2=-1) ** 2
-    scale = numpy.max(numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)), axis=-1, keepdims=True)
     if not (pivots > PIVOT_TOLERANCE * scale).all():
-        raise ValueError("mass matrix is singular (a Cholesky pivot is below "
-                         f"{PIVOT_TOLERANCE:g} of its largest diagonal entry)")
+        raise _singular(m, scale, "mass matrix is singular (a Cholesky pivot is below "
+                        f"{PIVOT_TOLERANCE:g} of its largest diagonal entry)")
     qdd = numpy.linalg.solve(m, rhs[..., None])[..., 0]
     if not numpy.isfinite(qdd).all():
         raise ValueError("forward dynamics overflowed: the mass matrix is too ill-conditioned for these torques")
