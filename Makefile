@@ -26,12 +26,19 @@ check-generated: $(STAMP)
 
 pdf: $(BUILD)/scara.pdf
 
+# pdflatex until the cross-references and table widths settle (no "Rerun" left in the log), at most
+# four times; only what TeX Live's base packages provide, so no latexmk is needed.
 $(BUILD)/scara.pdf: generated/latex/scara.tex
 	mkdir -p $(BUILD)
-	cd $(BUILD) && pdflatex -interaction=nonstopmode -halt-on-error ../generated/latex/scara.tex > pdflatex.log \
-		|| (tail -30 pdflatex.log; exit 1)
+	cd $(BUILD) && for run in 1 2 3 4; do \
+		pdflatex -interaction=nonstopmode -halt-on-error $(CURDIR)/generated/latex/scara.tex > pdflatex.log \
+			|| { tail -30 pdflatex.log; exit 1; }; \
+		grep -q Rerun scara.log || break; \
+	done; \
+	if grep Rerun scara.log; then echo "cross-references did not settle after 4 runs"; exit 1; fi
 	@echo "wrote $@"
 
+# The example program, built into build/ (not the repository root) and run.
 example: $(BUILD)/scara_example
 	$(BUILD)/scara_example
 

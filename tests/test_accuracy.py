@@ -75,7 +75,7 @@ def _dh(theta, d, a, alpha):
 
 
 def _contract_rows(p):
-    """(joint, theta offset, d offset, a, alpha, gain): shared/contract/scara.md's DH table."""
+    """(joint, theta offset, d offset, a, alpha, gain): docs/conventions.md's DH table."""
     m = {k: mpmath.mpf(v) for k, v in p.items()}
     return [("R", 0, 0, m["l1"], 0, 1), ("R", 0, -m["d2"], m["l2"], 0, 1), ("P", 0, 0, 0, 0, -1),
             ("R", 0, 0, 0, 0, 1)]

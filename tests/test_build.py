@@ -33,7 +33,7 @@ def test_example_builds_with_the_readme_command_and_prints_the_paper_torques(tmp
     find_tool("cc")
     readme = (ROOT / "README.md").read_text()
     command = re.search(r"^(cc -std=c99 .*example\.c.*)$", readme, re.M).group(1)
-    subprocess.run(command.replace("-o scara_example", f"-o {tmp_path / 'scara_example'}"), shell=True, cwd=ROOT,
+    subprocess.run(command.replace("-o build/scara_example", f"-o {tmp_path / 'scara_example'}"), shell=True, cwd=ROOT,
                    check=True)
     out = subprocess.run([str(tmp_path / "scara_example")], check=True, capture_output=True, text=True).stdout
     tau = np.array([float(v) for v in re.search(r"tau = \[(.*?)\]", out).group(1).split(",")])

@@ -1,6 +1,6 @@
 """The Newton-Euler engine against an independent Lagrange derivation (tests/lagrange.py), and the
 structural identities of tau = M(q) qdd + c(q, qd) + g(q) + friction(qd), for the full 56-parameter
-SCARA of the contract (shared/contract/scara.md)."""
+SCARA of the contract (docs/conventions.md)."""
 from __future__ import annotations
 
 import dataclasses

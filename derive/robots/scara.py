@@ -1,4 +1,4 @@
-"""The SCARA of Padhy (1992), exactly as in `shared/contract/scara.md`, read from scara.toml.
+"""The SCARA of Padhy (1992), exactly as in `docs/conventions.md`, read from scara.toml.
 
 Standard DH, q = (theta1, theta2, d3, theta4), with d_3 = -q3 so that d3 > 0 lowers the tool. The
 symbols below are the ones the file's names denote, for the modules that write the paper's
