@@ -75,7 +75,7 @@ def main(argv=None) -> int:
     out = args.out or default_out(args.robots)
     start = time.perf_counter()
     try:
-        if out.exists() and not out.is_dir():
+        if out.exists() and not out.is_dir():  # before deriving, which takes seconds (plan_tree checks it too)
             raise OutputError(f"--out {out} is a file, not a folder")
         run, stages = derive_all(args.robots or None)
         plan = plan_tree(out, run, force=args.force or args.check)  # --check reports what is in the way

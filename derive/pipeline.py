@@ -200,16 +200,20 @@ def _bytes(content) -> bytes:
     return content if isinstance(content, bytes) else content.encode()
 
 
-def _read(path: Path):
-    # a file's bytes, None if there is none; a folder (or a file in the way of one) is an error
-    if path.is_dir():
-        raise OutputError(f"{path} is a folder, where the tool writes a file")
+def _read(path: Path, strict: bool = True):
+    # a file's bytes, None if there is none; where the tool is to write, a folder in its place (or
+    # a file in place of its folder) is an error, elsewhere (`strict` false) as good as no file
     try:
         return path.read_bytes()
     except FileNotFoundError:
         return None
+    except IsADirectoryError:
+        if strict:
+            raise OutputError(f"{path} is a folder, where the tool writes a file") from None
     except NotADirectoryError:
-        raise OutputError(f"{path}: a file is in the way of its folder") from None
+        if strict:
+            raise OutputError(f"{path}: a file is in the way of its folder") from None
+    return None
 
 
 def read_manifest(out: Path, force: bool = False) -> tuple:
@@ -234,6 +238,12 @@ def read_manifest(out: Path, force: bool = False) -> tuple:
     if "robots" not in manifest:  # the format before hashes: a file list
         return {}, {rel: None for rel in manifest.get("files", [])}
     records = manifest["robots"]
+    if not (isinstance(records, dict) and all(isinstance(r, dict) and isinstance(r.get("files"), dict)
+                                              and isinstance(r.get("shipped"), bool) for r in records.values())):
+        if force:
+            return {}, {}
+        raise OutputError(f"{out / MANIFEST} is damaged (it was edited): restore it, or rerun with --force to "
+                          "overwrite it (stale files it recorded then stay)")
     return records, {rel: sha for record in records.values() for rel, sha in record["files"].items()}
 
 
@@ -248,7 +258,7 @@ def plan_tree(out: Path, run: Run, force: bool = False) -> Plan:
         raise OutputError(f"--out {out} is a file, not a folder")
     records, known = read_manifest(out, force)
     produced = {rel: _bytes(content) for rel, content in run.files.items()}
-    current = {rel: _read(out / rel) for rel in set(produced) | set(known)}
+    current = {rel: _read(out / rel, strict=rel in produced) for rel in set(produced) | set(known)}
 
     def recognised(rel):
         return current[rel] is not None and rel in known and known[rel] in (None, _sha(current[rel]))
@@ -303,12 +313,14 @@ def write_atomically(target: Path, data: bytes) -> None:
 
 
 def write_tree(plan: Plan) -> None:
-    """Carry out a Plan: the files first, then the removals, the manifest last (so that it never
-    records a file that is not written yet)."""
-    for rel in sorted(plan.writes, key=lambda rel: rel == MANIFEST):
+    """Carry out a Plan: the files, then the removals, the manifest last, so that an interrupted run
+    leaves the old manifest, whose records still cover every file of the tool's that is left."""
+    for rel in sorted(plan.writes.keys() - {MANIFEST}):
         write_atomically(plan.out / rel, plan.writes[rel])
     for rel in plan.removals:
         (plan.out / rel).unlink(missing_ok=True)
+    if MANIFEST in plan.writes:
+        write_atomically(plan.out / MANIFEST, plan.writes[MANIFEST])
 
 
 def diff_tree(out: Path, files: dict) -> str:

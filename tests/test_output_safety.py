@@ -235,3 +235,23 @@ def test_plan_refuses_nothing_it_need_not(tmp_path):
     assert sorted(plan.writes) == [MANIFEST]
     with pytest.raises(OutputError):
         plan_tree(tmp_path, Run({"x": {"c/x.h": "other\n"}}, set(), False))
+
+
+def test_a_folder_of_the_format_before_hashes_is_taken_over(tmp_path):
+    # MANIFEST.json listed the files without hashes: those files are the tool's, to replace
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "x.h").write_text("old output\n")
+    (tmp_path / MANIFEST).write_text(json.dumps({"generator": "python -m derive (make derive)",
+                                                 "files": ["MANIFEST.json", "c/x.h"]}))
+    write_tree(plan_tree(tmp_path, Run({"x": {"c/x.h": "new output\n"}}, set(), False)))
+    assert (tmp_path / "c" / "x.h").read_text() == "new output\n"
+    assert json.loads((tmp_path / MANIFEST).read_text())["robots"]["x"]["shipped"] is False
+
+
+def test_a_damaged_manifest_is_an_error_unless_forced(tmp_path):
+    write_tree(plan_tree(tmp_path, Run({"x": {"c/x.h": "out\n"}}, set(), False)))
+    (tmp_path / MANIFEST).write_text(json.dumps({"generator": render.MANIFEST_GENERATOR, "robots": {"x": []}}))
+    with pytest.raises(OutputError, match="damaged"):
+        plan_tree(tmp_path, Run({"x": {"c/x.h": "out\n"}}, set(), False))
+    write_tree(plan_tree(tmp_path, Run({"x": {"c/x.h": "out\n"}}, set(), False), force=True))
+    assert json.loads((tmp_path / MANIFEST).read_text())["robots"]["x"]["files"]
