@@ -47,7 +47,7 @@ $(BUILD)/scara_example: generated/c/example.c generated/c/scara.c generated/c/sc
 	cc -std=c99 -O2 -Igenerated/c -o $@ generated/c/example.c generated/c/scara.c -lm
 
 clean:
-	rm -rf $(VENV) $(BUILD) *.egg-info .pytest_cache
+	rm -rf $(VENV) $(BUILD) dist *.egg-info .pytest_cache
 
 # Build the C/C++ benchmarks (generated C against Pinocchio's C++, same flags) and run every benchmark:
 # C per call, numpy per sample, operation counts, derivation time; writes benchmarks/RESULTS.md.
