@@ -1,6 +1,7 @@
 """The tool never loses a user's data: it writes only its own files, atomically, replaces or removes
 only what its record (MANIFEST.json, a SHA-256 per file) says it wrote and nobody changed since, and
 a run that fails writes nothing. Also where output goes without --out."""
+import hashlib
 import json
 import os
 import shutil
@@ -66,7 +67,7 @@ def test_the_readmes_command_adds_a_robot_beside_the_shipped_files(tmp_path, mon
     monkeypatch.chdir(tmp_path)
     assert main(["tiny.toml"]) == 0  # no --out: ./generated
     after = snapshot(tmp_path / "generated")
-    assert {rel: after[rel] for rel in shipped if rel != MANIFEST} == {k: v for k, v in shipped.items() if k != MANIFEST}
+    assert all(after[rel] == data for rel, data in shipped.items() if rel != MANIFEST)
     assert set(after) - set(shipped) == set(TINY_FILES) - {MANIFEST}
     records = json.loads(after[MANIFEST])["robots"]
     assert records["tiny"]["shipped"] is False
@@ -106,7 +107,7 @@ def test_a_shipped_robot_that_is_gone_has_its_unchanged_files_removed(tmp_path):
 def record(folder, robot, rel, recorded: bytes, content: bytes):
     """Add `rel` to `robot`'s record in folder's manifest with the hash of `recorded`, the file holding `content`."""
     manifest = json.loads((folder / MANIFEST).read_text())
-    manifest["robots"][robot]["files"][rel] = __import__("hashlib").sha256(recorded).hexdigest()
+    manifest["robots"][robot]["files"][rel] = hashlib.sha256(recorded).hexdigest()
     (folder / MANIFEST).write_text(json.dumps(manifest))
     (folder / rel).parent.mkdir(parents=True, exist_ok=True)
     (folder / rel).write_bytes(content)
