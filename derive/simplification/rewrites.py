@@ -1,11 +1,8 @@
-"""The simplification policy: the one place that decides how expressions are kept small and how
-two expressions are proved equal.
+"""Rewrites for code: straight-line programs made cheaper without changing their values.
 
-Every revolute joint angle enters through symbols C_i = cos(q_i), S_i = sin(q_i), so that the
-derivation works on polynomials, never on trigonometric functions. The normal form of a polynomial
-is its expansion with every S_i**2 replaced by 1 - C_i**2: unique, so two expressions are equal
-exactly when their normal forms are identical. This is cheap (no `simplify`, no `trigsimp`) and is
-applied at each step of the recursions to keep intermediate results small.
+Common factors pulled out of sums, constants distributed and hoisted into once-per-parameter-set
+groups, complex products with a constant side in three multiplications (Gauss), scale factors
+folded into C_i, S_i. Each rewrite is kept only where `derive.simplification.cost` says it saves.
 """
 from __future__ import annotations
 
@@ -13,116 +10,8 @@ import itertools
 from functools import lru_cache
 
 import sympy as sp
-from sympy.polys.domains import QQ
-from sympy.polys.orderings import lex
-from sympy.polys.polyerrors import CoercionFailed, PolynomialError
-from sympy.polys.rings import PolyRing
 
-from derive.model import REVOLUTE, Robot
-
-
-def trig_pairs(robot: Robot) -> tuple:
-    """(q_i, C_i, S_i) for every revolute joint of `robot`."""
-    return tuple((link.q, sp.Symbol(f"C{_index(link.q)}", real=True), sp.Symbol(f"S{_index(link.q)}", real=True))
-                 for link in robot.links if link.joint == REVOLUTE)
-
-
-def trig_symbols(robot: Robot) -> set:
-    """Every C_i and S_i of `robot`."""
-    return {x for _, c, s in trig_pairs(robot) for x in (c, s)}
-
-
-def _index(q: sp.Symbol) -> str:
-    # q1 -> "1": the paper's C_1, S_1; a joint variable named otherwise keeps its whole name
-    return q.name[1:] if q.name.startswith("q") and q.name[1:].isdigit() else q.name
-
-
-def to_trig_symbols(expr, robot: Robot):
-    """Rewrite sin/cos of joint angles (and of their sums and offsets) with the symbols C_i, S_i."""
-    expr = sp.expand_trig(sp.sympify(expr))
-    table = {}
-    for q, c, s in trig_pairs(robot):
-        table[sp.cos(q)] = c
-        table[sp.sin(q)] = s
-    return expr.xreplace(table)
-
-
-def from_trig_symbols(expr, robot: Robot):
-    """Replace C_i, S_i by cos(q_i), sin(q_i) (for numeric evaluation or differentiation in time)."""
-    table = {}
-    for q, c, s in trig_pairs(robot):
-        table[c] = sp.cos(q)
-        table[s] = sp.sin(q)
-    return sp.sympify(expr).xreplace(table)
-
-
-def normal_form(expr, robot: Robot):
-    """The unique expanded form of a polynomial in C_i, S_i with S_i of degree at most one.
-
-    Rational polynomials (all of the recursion) are reduced in a sparse polynomial ring by the
-    Groebner basis {S_i**2 + C_i**2 - 1}, which is orders of magnitude faster than `expand`;
-    anything else (floats, sign, sqrt) takes the slower expand-and-replace route.
-    """
-    expr = sp.sympify(expr)
-    pairs = trig_pairs(robot)
-    known = robot.parameters + robot.q + robot.qd + robot.qdd
-    extra = expr.free_symbols - set(known) - trig_symbols(robot)
-    symbols = known + tuple(sorted(extra, key=lambda x: x.name))
-    ring, basis = _trig_ring(tuple((c, s) for _, c, s in pairs), symbols)
-    try:
-        return ring.from_expr(expr).rem(basis).as_expr()
-    except (PolynomialError, ValueError, TypeError, CoercionFailed):
-        return _normal_form_by_expand(expr, pairs)
-
-
-@lru_cache(maxsize=256)
-def _trig_ring(trig: tuple, symbols: tuple):
-    # lex order with every S_i first makes S_i**2 the leading term of S_i**2 + C_i**2 - 1, so the
-    # relations form a Groebner basis and the remainder is the unique normal form
-    gens = tuple(s for _, s in trig) + tuple(c for c, _ in trig) + symbols
-    ring = PolyRing(gens, QQ, lex)
-    basis = [ring(s) ** 2 + ring(c) ** 2 - 1 for c, s in trig]
-    return ring, basis
-
-
-def _normal_form_by_expand(expr, pairs):
-    expr = sp.expand(expr)
-    for _, c, s in pairs:
-        if expr.has(s):
-            expr = sp.expand(expr.replace(
-                lambda e, s=s: e.is_Pow and e.base == s and e.exp.is_Integer and e.exp >= 2,
-                lambda e, s=s, c=c: s ** (e.exp % 2) * (1 - c ** 2) ** (e.exp // 2)))
-    return expr
-
-
-def normal_matrix(matrix: sp.Matrix, robot: Robot) -> sp.Matrix:
-    """`normal_form` applied to every entry."""
-    return matrix.applyfunc(lambda e: normal_form(e, robot))
-
-
-def equal(a, b, robot: Robot) -> bool:
-    """True when a and b (which may use sin/cos of joint angles or C_i, S_i) are identically equal.
-
-    Exact for joint angles with numeric offsets; a symbolic offset (theta = q + delta) leaves
-    sin(delta)**2 + cos(delta)**2 unreduced, so such expressions may be reported unequal."""
-    return normal_form(to_trig_symbols(sp.sympify(a) - sp.sympify(b), robot), robot) == 0
-
-
-def diff_joint(expr, robot: Robot, j: int):
-    """Partial derivative with respect to joint variable q_j (0-based) of an expression in C_i, S_i."""
-    q = robot.links[j].q
-    result = sp.diff(expr, q)
-    for qi, c, s in trig_pairs(robot):
-        if qi == q:
-            result += sp.diff(expr, c) * (-s) + sp.diff(expr, s) * c
-    return result
-
-
-def time_derivative(expr, robot: Robot):
-    """d/dt of an expression in q (through C_i, S_i) and qd: sum_j (d/dq_j) qd_j + (d/dqd_j) qdd_j."""
-    result = sum(diff_joint(expr, robot, j) * qd for j, qd in enumerate(robot.qd))
-    result += sum(sp.diff(expr, qd) * qdd for qd, qdd in zip(robot.qd, robot.qdd))
-    return result
+from derive.simplification.cost import operation_counts
 
 
 @lru_cache(maxsize=65536)
@@ -399,62 +288,3 @@ def _rewrite_scale(assignments, k, nodes, used, names):
         (total,) = [a for a in node.args if a.is_Add]
         table[node] = sp.Add(*[products[x] * rest for x, rest in (_trig_factor(t, set(used)) for t in total.args)])
     return _replaced(assignments, table, [(products[x], k * x) for x in used])
-
-
-def operation_counts(exprs, constants: frozenset = frozenset()) -> dict:
-    """Floating-point operations of straight-line code as the code printers print it:
-    multiplications (x**2 counts one, a rational coefficient one), additions (a subtraction counts
-    one, and so does a negation that is not a subtraction: -x alone, or the leading term of a sum
-    of negative terms), divisions (x**-1) and calls by function name (cos, sin, sign, ...).
-    Subexpressions of `constants` alone count nothing: they are computed once per parameter set."""
-    counts = {"mul": 0, "add": 0, "div": 0}
-    for e in exprs:
-        _count(sp.sympify(e), counts, frozenset(constants))
-    return counts
-
-
-def leading_term(terms) -> int:
-    """Index of the term a sum should print first so that it needs no unary minus: a positive
-    term, else one whose negative coefficient prints as a literal (-0.5*x), else the first."""
-    def literal(t):
-        coeff = t.as_coeff_Mul()[0]
-        return coeff.is_negative and coeff != -1
-    for test in (lambda t: not t.could_extract_minus_sign(), literal):
-        found = next((k for k, t in enumerate(terms) if test(t)), None)
-        if found is not None:
-            return found
-    return 0
-
-
-def _count(e, counts, constants, term: bool = False) -> None:
-    # term: e is a term of a sum, where a leading minus prints as a subtraction
-    if e.is_Atom or (constants and e.free_symbols <= constants):
-        return
-    if e.is_Add:
-        first = e.args[leading_term(e.args)]
-        counts["add"] += len(e.args) - 1 + (first.could_extract_minus_sign() and first.as_coeff_Mul()[0] == -1)
-        for arg in e.args:
-            _count(arg, counts, constants, term=True)
-        return
-    if e.is_Mul:
-        factors = [a for a in e.args if a is not sp.S.NegativeOne]
-        counts["add"] += len(factors) < len(e.args) and not term  # a negation
-        counts["mul"] += max(len(factors) - 1, 0)  # a rational coefficient prints as a float factor
-    elif e.is_Pow:
-        _count_power(e, counts)
-    else:
-        name = type(e).__name__.lower()
-        counts[name] = counts.get(name, 0) + 1
-    for arg in e.args:
-        _count(arg, counts, constants)
-
-
-def _count_power(e, counts) -> None:
-    exp = e.exp
-    if exp.is_Integer and exp > 0:
-        counts["mul"] += int(exp) - 1
-    elif exp == -1:
-        counts["div"] += 1
-    else:
-        name = "sqrt" if exp == sp.S.Half else "pow"
-        counts[name] = counts.get(name, 0) + 1
