@@ -1,27 +1,31 @@
-"""The LaTeX document's render model: the derivation in the paper's notation, every formula
-printed here by `PaperLatexPrinter` and placed by templates/latex/robot.tex.j2.
+"""The LaTeX document's render model: the derivation of any robot description, every formula
+printed here by `DocumentLatexPrinter` and placed by templates/latex/robot.tex.j2.
 
 Display forms are rewritten for people, never for code: products C_a C_b - S_a S_b become C_ab
-(the paper's C_12, C_124, ...) whenever that shortens the expression, and long sums are broken
-into lines.
+whenever that shortens the expression, long sums are broken into lines and wide vectors and
+matrices into their entries, so that every display fits the text width.
+
+Knowledge of one source (a paper's assumptions, groupings, errata, its own notation) is no part of
+this module: it comes in as a `Supplement`, plain data and a builder of extra sections, each placed
+by the template the supplement names.
 """
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from dataclasses import dataclass, field
+from typing import Callable
 
 import sympy as sp
 
-from derive import paper
-from derive.errata import MATCHES, in_paper_groups
 from derive.kinematics import arm_matrix, link_transforms
 from derive.model import PRISMATIC, Robot
-from derive.printers import PaperLatexPrinter
-from derive.render import joints_doc
-from derive.robots.scara import paper_assumptions
-from derive.simplification import normal_form, trig_pairs
+from derive.printers import DocumentLatexPrinter
+from derive.simplification import trig_pairs
 
-LINE = 170  # characters of LaTeX source per displayed line, a proxy for its printed width
+# Width of a displayed line, in "letters" (about one math-italic letter, 5 pt at 10 pt): the
+# text block of the template is 48 em, about 92 letters; the margin absorbs the estimate's error.
+BUDGET = 72
+EQUALS = 2.0  # " = " or the \quad of a continuation line
 
 
 def _angle_symbols(name: str) -> tuple:
@@ -59,52 +63,177 @@ def _combine(expr, a: str, b: str):
     return sp.expand(out.subs(ca * sb, sab - sa * cb))
 
 
-class Latex:
-    """Prints display forms: single expressions, broken sums, vectors and matrices."""
+# ---------------------------------------------------------------------------- width of LaTeX
 
-    def __init__(self, robot: Robot):
+_COMMAND = re.compile(r"\\([A-Za-z]+|.)")
+_ACCENTS = {"dot", "ddot", "hat", "bar", "tilde", "vec", "mathbf", "boldsymbol"}
+_DELIMITED = {"left", "right", "bigl", "bigr", "Bigl", "Bigr"}
+_WORDS = {"operatorname", "mathrm", "text", "texttt"}
+_SPACES = {",": 0.3, ";": 0.5, ":": 0.4, "!": -0.3, "quad": 2.0, "qquad": 4.0}
+
+
+def _group(s: str, i: int) -> tuple:
+    # the argument at s[i]: a braced group's content, a command or one character; and the index after it
+    while i < len(s) and s[i] == " ":
+        i += 1
+    if i >= len(s):
+        return "", i
+    if s[i] == "{":
+        depth = 0
+        for j in range(i, len(s)):
+            depth += {"{": 1, "}": -1}.get(s[j], 0)
+            if depth == 0:
+                return s[i + 1:j], j + 1
+        return s[i + 1:], len(s)
+    if s[i] == "\\":
+        m = _COMMAND.match(s, i)
+        return m.group(0), m.end()
+    return s[i], i + 1
+
+
+def _command_width(name: str, s: str, i: int) -> tuple:
+    if name in _DELIMITED:
+        _, i = _group(s, i)
+        return 0.6, i
+    if name == "frac":
+        top, i = _group(s, i)
+        bottom, i = _group(s, i)
+        return max(width(top), width(bottom)) + 0.4, i
+    if name in _WORDS:
+        word, i = _group(s, i)
+        return 0.9 * len(word), i
+    if name == "sqrt":
+        body, i = _group(s, i)
+        return 1.0 + width(body), i
+    if name in _ACCENTS or name == "\\":
+        return 0.0, i
+    if name in _SPACES:
+        return _SPACES[name], i
+    if name in ("sin", "cos", "tan"):
+        return 2.7, i
+    return 1.0, i
+
+
+def width(s: str) -> float:
+    """The printed width of LaTeX math `s` in letters, estimated (fractions take the wider of their
+    parts, sub- and superscripts 70 %, binary operators their spacing), for breaking displays."""
+    w, i = 0.0, 0
+    while i < len(s):
+        c = s[i]
+        if c == "\\":
+            m = _COMMAND.match(s, i)
+            extra, i = _command_width(m.group(1), s, m.end())
+            w += extra
+            continue
+        if c in "_^":
+            script, i = _group(s, i + 1)
+            w += 0.7 * width(script)
+            continue
+        if c == "{":
+            body, i = _group(s, i)
+            w += width(body)
+            continue
+        w += 1.8 if c in "+-=<>" else 0.0 if c in " &}" else 0.6 if c in "()[],.;" else 1.0
+        i += 1
+    return w
+
+
+# ---------------------------------------------------------------------------- printing
+
+class Latex:
+    """Prints display forms: single expressions, sums broken into lines, and equations, vectors and
+    matrices as rows {"lhs", "lines"} (one align* row each, continuation lines after the first)."""
+
+    def __init__(self, robot: Robot, notation=None):
         self.robot = robot
         prismatic = {i for i, link in enumerate(robot.links, start=1) if link.joint == PRISMATIC}
-        self.printer = PaperLatexPrinter(prismatic)
+        self.printer = DocumentLatexPrinter(prismatic, notation)
 
     def expr(self, e) -> str:
         """One expression."""
         return self.printer.doprint(e)
 
-    def lines(self, e) -> list:
-        """A sum split into lines of about LINE characters: the first line, then '+ ...' lines."""
-        e = sp.sympify(e)
-        if not e.is_Add:
-            return [self.expr(e)]
-        terms = self.printer._as_ordered_terms(e)
+    def lines(self, e, lead: float = 0.0) -> list:
+        """The sum e split into lines that fit BUDGET after a left-hand side `lead` letters wide:
+        the first line, then lines starting with + or -."""
+        room = BUDGET - lead - EQUALS
         lines, current = [], ""
-        for term in terms:
-            negative = term.could_extract_minus_sign()
-            text = self.expr(-term if negative else term)
-            piece = (" - " if negative else " + ") + text
-            if not current:
-                piece = ("-" if negative else "") + text
-            if current and len(current) + len(piece) > LINE:
+        for negative, text in self._pieces(sp.sympify(e), room):
+            sign = "-" if negative else "+"
+            piece = f" {sign} {text}" if current else ("-" if negative else "") + text
+            if current and width(current + piece) > room:
                 lines.append(current)
-                piece = piece.lstrip()
-                current = piece
+                current = f"{sign} {text}"
             else:
                 current += piece
         lines.append(current)
         return lines
 
+    def _terms(self, e) -> list:
+        # (negative, term with the sign taken out) for each term of a sum, in print order
+        terms = self.printer._as_ordered_terms(e) if e.is_Add else [e]
+        return [(t.could_extract_minus_sign(), -t if t.could_extract_minus_sign() else t) for t in terms]
+
+    def _pieces(self, e, room: float) -> list:
+        """(negative, text) per term of e. A term too wide for a line is opened up so that lines can
+        break inside it: its other factors and \\bigl( before the first term of its widest sum, then
+        that sum's terms, the last one closed by \\bigr)."""
+        pieces = []
+        for negative, term in self._terms(e):
+            text = self.expr(term)
+            sums = [f for f in sp.Mul.make_args(term) if f.is_Add]
+            if width(text) <= room or not sums:
+                pieces.append((negative, text))
+                continue
+            inner = max(sums, key=lambda f: width(self.expr(f)))
+            rest = self.expr(sp.Mul(*[f for f in sp.Mul.make_args(term) if f is not inner]))
+            head = "" if rest == "1" else rest + " "
+            (first_negative, first), *others = [(n, self.expr(t)) for n, t in self._terms(inner)]
+            opened = [(negative, head + r"\bigl(" + ("-" if first_negative else "") + first)] + others
+            opened[-1] = (opened[-1][0], opened[-1][1] + r" \bigr)")
+            pieces += opened
+        return pieces
+
+    def equation(self, lhs: str, e) -> dict:
+        """lhs = e, broken into lines."""
+        return {"lhs": lhs, "lines": self.lines(e, width(lhs))}
+
+    def fits(self, lhs: str, rhs_width: float) -> bool:
+        """Whether lhs = (something rhs_width letters wide) fits one displayed line."""
+        return width(lhs) + EQUALS + rhs_width <= BUDGET
+
+    def matrix_width(self, m) -> float:
+        """The printed width of `matrix(m)`: the widest entry of each column, plus the space
+        between columns and the brackets."""
+        m = sp.Matrix(m)
+        columns = [max(width(self.expr(m[i, j])) for i in range(m.rows)) for j in range(m.cols)]
+        return sum(columns) + 2.0 * m.cols
+
     def matrix(self, m) -> str:
-        """A small matrix as a bmatrix."""
+        """A matrix as a bmatrix (for matrices known to be small)."""
         rows = [" & ".join(self.expr(m[i, j]) for j in range(m.cols)) for i in range(m.rows)]
         return r"\begin{bmatrix} " + r" \\ ".join(rows) + r" \end{bmatrix}"
 
-    def vector(self, v) -> dict:
-        """A column vector: `inline` LaTeX when short, else `components` (each a list of lines)."""
+    def row_vector(self, v) -> str:
+        """A column vector written as a transposed row."""
+        return r"\begin{bmatrix} " + " & ".join(self.expr(e) for e in v) + r" \end{bmatrix}^{T}"
+
+    def vector(self, lhs: str, v, axes: str = "xyz") -> list:
+        """lhs = v: one row when it fits, else one row per component, (lhs)_x, (lhs)_y, ..."""
         entries = list(v)
-        inline = r"\begin{bmatrix} " + " & ".join(self.expr(e) for e in entries) + r" \end{bmatrix}^{T}"
-        if len(inline) <= 2 * LINE:
-            return {"inline": inline, "components": []}
-        return {"inline": "", "components": [self.lines(e) for e in entries]}
+        if self.fits(lhs, self.matrix_width(sp.Matrix([entries])) + 1.0):
+            return [{"lhs": lhs, "lines": [self.row_vector(entries)]}]
+        names = axes if len(entries) <= len(axes) else [str(k) for k in range(1, len(entries) + 1)]
+        return [self.equation(rf"\left({lhs}\right)_{name}", e) for name, e in zip(names, entries)]
+
+    def transform(self, lhs: str, m) -> list:
+        """lhs = m for a 4x4 homogeneous transform: the matrix when it fits, else the columns
+        n, o, a, p of Paul's notation entry by entry."""
+        if self.fits(lhs, self.matrix_width(m)):
+            return [{"lhs": lhs, "lines": [self.matrix(m)]}]
+        head = {"lhs": lhs, "lines": [r"\begin{bmatrix} n & o & a & p \\ 0 & 0 & 0 & 1 \end{bmatrix}"]}
+        return [head] + [self.equation(f"{column}_{axis}", m[i, j])
+                         for j, column in enumerate("noap") for i, axis in enumerate("xyz")]
 
 
 _TEXT_ESCAPES = {"\\": r"\textbackslash{}", "_": r"\_", "^": r"\textasciicircum{}", "&": r"\&", "%": r"\%",
@@ -116,23 +245,26 @@ def text(s: str) -> str:
     return "".join(_TEXT_ESCAPES.get(ch, ch) for ch in s)
 
 
-@lru_cache(maxsize=None)
-def _display(expr, robot):
-    """The display form of a result under the paper's assumptions: angles recombined, masses in
-    the paper's groupings, terms collected by rate (and g) with each coefficient factored."""
-    return collect_rates(in_paper_groups(recombine(expr, robot), robot), robot)
-
-
 def collect_rates(expr, robot: Robot):
     """expr as a sum over monomials of the joint rates, accelerations and g, each coefficient
-    factored: the way the paper writes its torques."""
+    factored: the way torques are written in the literature."""
     gravity = sorted(set().union(*(sp.sympify(c).free_symbols for c in robot.gravity)), key=lambda s: s.name)
     rates = [s for s in (*robot.qd, *robot.qdd, *gravity) if s in sp.sympify(expr).free_symbols]
     if not rates:
         return sp.factor(expr)
     poly = sp.Poly(sp.expand(expr), *rates)
-    return sp.Add(*[sp.factor(coeff) * sp.Mul(*[r ** k for r, k in zip(rates, monom)]) for monom, coeff in poly.terms()])
+    return sp.Add(*[_times(sp.factor(coeff), sp.Mul(*[r ** k for r, k in zip(rates, monom)]))
+                    for monom, coeff in poly.terms()])
 
+
+def _times(coeff, monomial):
+    # -(a + b) g, not (-a - b) g: sympy distributes a bare -1 over a sum
+    if coeff.could_extract_minus_sign():
+        return -sp.Mul(-coeff, monomial)
+    return coeff * monomial
+
+
+# ---------------------------------------------------------------------------- sections
 
 def dh_table(robot: Robot, tex: Latex) -> list:
     """Rows of the DH table: index, joint type, theta, d, a, alpha."""
@@ -141,105 +273,94 @@ def dh_table(robot: Robot, tex: Latex) -> list:
             for i, link in enumerate(robot.links, start=1)]
 
 
-def recursion(robot: Robot, derived: dict, tex: Latex) -> list:
-    """Per link, the forward and backward recursion vectors under the paper's assumptions."""
-    names = (("omega", r"\omega"), ("omegad", r"\dot{\omega}"), ("vdot", r"\dot{v}"), ("a", "a"),
-             ("f", "f"), ("n", "n"))
-    out = []
-    for i in range(1, robot.n + 1):
-        vectors = []
-        for key, symbol in names:
-            v = derived[f"{key}{i}"].applyfunc(lambda e: _display(e, robot))
-            vectors.append({"lhs": f"R_0^{{{i}}} {symbol}_{{{i}}}", **tex.vector(v)})
-        out.append({"i": i, "vectors": vectors})
-    return out
-
-
-def _equation(lhs: str, expr, tex: Latex) -> dict:
-    return {"lhs": lhs, "lines": tex.lines(expr)}
+def forward_kinematics(robot: Robot, tex: Latex) -> dict:
+    """The link transforms A_i^{i-1} and the arm matrix T = A_n^0, as rows."""
+    links = [tex.transform(f"A_{{{i}}}^{{{i - 1}}}", a) for i, a in enumerate(link_transforms(robot), start=1)]
+    arm = arm_matrix(robot).applyfunc(lambda e: recombine(e, robot))
+    return {"links": links, "arm": tex.transform(f"T = A_{{{robot.n}}}^{{0}}", arm)}
 
 
 def general_split(robot: Robot, dynamics, tex: Latex) -> dict:
     """M, c, g and friction for general parameters, entry by entry (upper triangle of M)."""
     m = dynamics.mass_matrix
-    entries = [_equation(f"M_{{{i + 1}{j + 1}}}", recombine(m[i, j], robot), tex)
+    entries = [tex.equation(f"M_{{{i + 1}{j + 1}}}", recombine(m[i, j], robot))
                for i in range(robot.n) for j in range(i, robot.n) if m[i, j] != 0]
     zeros = [f"M_{{{i + 1}{j + 1}}}" for i in range(robot.n) for j in range(i, robot.n) if m[i, j] == 0]
-    c = [_equation(f"c_{{{i + 1}}}", recombine(e, robot), tex) for i, e in enumerate(dynamics.coriolis)]
-    g = [_equation(f"g_{{{i + 1}}}", e, tex) for i, e in enumerate(dynamics.gravity)]
-    f = [_equation(rf"\tau_{{f,{i + 1}}}", e, tex) for i, e in enumerate(dynamics.friction)]
-    return {"mass": entries, "mass_zero": zeros, "coriolis": c, "gravity": g, "friction": f}
+    # c and g collected by rates (and g) as in the literature, each coefficient factored
+    c = [tex.equation(f"c_{{{i + 1}}}", collect_rates(recombine(e, robot), robot)) for i, e in enumerate(dynamics.coriolis)]
+    g = [tex.equation(f"g_{{{i + 1}}}", collect_rates(recombine(e, robot), robot)) for i, e in enumerate(dynamics.gravity)]
+    f = [tex.equation(rf"\tau_{{f,{i + 1}}}", e) for i, e in enumerate(dynamics.friction)]
+    return {"mass": entries, "mass_zero": zeros, "forces": c + g + f}
 
 
 def inverse_kinematics(ik, tex: Latex) -> dict:
     """The inverse kinematics steps and the reachable annulus."""
-    steps = [{"lhs": tex.expr(s), "rhs": tex.expr(e)} for s, e in ik.steps]
+    steps = [tex.equation(tex.expr(s), e) for s, e in ik.steps]
     return {"steps": steps, "reach": [tex.expr(b) for b in ik.reach], "N": tex.expr(ik.N), "M": tex.expr(ik.M)}
 
 
-def errata_rows(entries, robot: Robot, tex: Latex) -> dict:
-    """The errata table and, for each entry that differs, the printed and derived forms."""
-    table, details = [], []
-    for e in entries:
-        table.append({"label": _label(e.label), "section": e.section, "status": e.status})
-        if e.status == MATCHES:
-            continue
-        printed = tex.vector(e.printed) if e.printed is not None else None
-        derived = tex.vector(e.derived.applyfunc(lambda x: _display_any(x, robot)))
-        details.append({"label": _label(e.label), "status": e.status, "note": text(e.note),
-                        "printed": printed, "derived": derived})
-    return {"table": table, "details": details}
+def joint_variables(robot: Robot, tex: Latex) -> str:
+    """The joint vector in the document's notation, e.g. (\\theta_1, \\theta_2, d_3, \\theta_4)^T."""
+    return r"\left(" + ", ".join(tex.expr(q) for q in robot.q) + r"\right)^{T}"
 
 
-def _display_any(expr, robot):
-    # derived values of the inverse kinematics carry sqrt and atan2: leave those as they are
-    return _display(expr, robot) if expr.is_polynomial() else expr
+# The textbook sources every document cites (the template's introduction): key and entry.
+REFERENCES = (
+    ("denavit1955", r"J.~Denavit and R.\,S.~Hartenberg, A kinematic notation for lower-pair mechanisms based on "
+                    r"matrices, \emph{ASME Journal of Applied Mechanics} 22 (1955) 215--221."),
+    ("paul1981", r"R.\,P.~Paul, \emph{Robot Manipulators: Mathematics, Programming, and Control} "
+                 r"(MIT Press, Cambridge, MA, 1981)."),
+    ("luh1980", r"J.\,Y.\,S.~Luh, M.\,W.~Walker and R.\,P.\,C.~Paul, On-line computational scheme for mechanical "
+                r"manipulators, \emph{ASME Journal of Dynamic Systems, Measurement, and Control} 102 (1980) 69--76."),
+    ("featherstone2008", r"R.~Featherstone, \emph{Rigid Body Dynamics Algorithms} (Springer, New York, 2008)."),
+    ("khalil2002", r"W.~Khalil and E.~Dombre, \emph{Modeling, Identification and Control of Robots} "
+                   r"(Hermes Penton Science, London, 2002)."),
+    ("carpentier2019", r"J.~Carpentier, G.~Saurel, G.~Buondonno, J.~Mirabel, F.~Lamiraux, O.~Stasse and N.~Mansard, "
+                       r"The Pinocchio C++ library: a fast and flexible implementation of rigid body dynamics "
+                       r"algorithms and their analytical derivatives, in: \emph{IEEE/SICE International Symposium "
+                       r"on System Integration} (2019) 614--619."),
+)
 
 
-_LABEL_WORDS = ((r"omegadot", r"\\dot{\\omega}"), (r"(?<!\\)omega", r"\\omega"), (r"vdot", r"\\dot{v}"),
-                (r"Gamma", r"\\Gamma"), (r"theta(\d)", r"\\theta_\1"), (r"\btan\b", r"\\tan"),
-                (r"^C(\d)$", r"C_\1"), (r"^d(\d)$", r"d_\1"))
+@dataclass(frozen=True)
+class Supplement:
+    """What one source adds to a robot's document, as plain data: `notation` (symbol name ->
+    LaTeX, for the printer), `title_lines` and `date` for the title page (LaTeX, fixed by the
+    source so the output is deterministic), `parts(tex)` -> extra sections (dicts whose `template`
+    names the template that places them, after the generic sections) and `references` ((key,
+    entry) pairs for the bibliography)."""
+
+    notation: dict = field(default_factory=dict)
+    title_lines: tuple = ()
+    date: str = ""
+    parts: Callable = lambda tex: []
+    references: tuple = ()
 
 
-def _label(label: str) -> str:
-    """The errata label in LaTeX math: 'R_0^4 vdot_4' -> $R_0^4 \\dot{v}_4$, 'tan theta2' -> $\\tan \\theta_2$."""
-    for pattern, replacement in _LABEL_WORDS:
-        label = re.sub(pattern, replacement, label)
-    return "$" + label + "$"
+def title_page(robot: Robot, title: str, supplement: Supplement) -> dict:
+    """The title page: the description's title, the source's lines (or the description file) and date."""
+    lines = supplement.title_lines or (r"derived symbolically from the robot description "
+                                       rf"\texttt{{{text(robot.name)}.toml}}",)
+    return {"title": text(title), "lines": list(lines), "date": supplement.date}
 
 
-def latex_model(robot: Robot, title: str, dynamics=None, ik=None, paper_results=None) -> dict:
+def latex_model(robot: Robot, title: str, dynamics=None, ik=None, supplement: Supplement | None = None) -> dict:
     """Render model of generated/latex/<robot>.tex: kinematics always; the inverse kinematics when
-    derived; M, c, g when the closed forms were derived (`dynamics`); the paper's recursion,
-    torques, errata and claims when `paper_results` = (derived, entries, verdicts, forms)."""
-    tex = Latex(robot)
-    transforms = [{"i": i, "matrix": tex.matrix(a)} for i, a in enumerate(link_transforms(robot), start=1)]
-    arm = arm_matrix(robot).applyfunc(lambda e: recombine(e, robot))
-    model = {
+    derived; M, c, g when the closed forms were derived (`dynamics`); and whatever sections a
+    `supplement` (e.g. a paper's) adds, in its notation."""
+    supplement = supplement or Supplement()
+    tex = Latex(robot, supplement.notation)
+    return {
         "robot": robot.name,
-        "title": text(title),
+        "front": title_page(robot, title, supplement),
         "n": robot.n,
-        "joints": text(joints_doc(robot)),
-        "gravity": tex.matrix(sp.Matrix(robot.gravity).T),
+        "joints": joint_variables(robot, tex),
+        "gravity": r"\left(" + ", ".join(tex.expr(c) for c in robot.gravity) + r"\right)^{T}",
         "dh": dh_table(robot, tex),
-        "transforms": transforms,
-        "arm": tex.matrix(arm),
+        "kinematics": forward_kinematics(robot, tex),
         "ik": inverse_kinematics(ik, tex) if ik else None,
         "general": general_split(robot, dynamics, tex) if dynamics else None,
-        "paper": _paper_sections(robot, dynamics, tex, *paper_results) if paper_results else None,
-    }
-    return model
-
-
-def _paper_sections(robot, dynamics, tex, derived, entries, verdicts, forms) -> dict:
-    torques = [_equation(name, forms[key], tex) for name, key in
-               ((r"\Gamma_1", "Gamma1"), (r"\Gamma_2", "Gamma2"), ("F_3", "F3"), (r"\Gamma_4", "Gamma4"))]
-    tau_paper = [normal_form(e.xreplace(paper_assumptions()), robot) for e in dynamics.tau]
-    return {
-        "recursion": recursion(robot, derived, tex),
-        "torques": torques,
-        "tau3": tex.lines(tau_paper[2]),
-        "groups": [{"lhs": tex.expr(k), "rhs": tex.expr(v)} for k, v in paper.GROUPS.items()],
-        "errata": errata_rows(entries, robot, tex),
-        "claims": [{"claim": text(c["claim"]), "holds": c["holds"], "evidence": text(c["evidence"])} for c in verdicts],
+        "parts": supplement.parts(tex),
+        # the source's own references first: the document is about it
+        "references": [{"key": k, "entry": e} for k, e in tuple(supplement.references) + REFERENCES],
     }

@@ -19,6 +19,7 @@ from derive.dynamics import derive_dynamics
 from derive.errata import claims, closed_forms, derived_quantities, errata
 from derive.inverse_kinematics import scara_inverse_kinematics
 from derive.kinematics import arm_matrix
+from derive.padhy1992 import document as padhy1992_document
 from derive.description import ROBOTS, Description, load
 from derive.specs import (cse_program, function_specs, grouped_inverse_dynamics, inverse_kinematics_program,
                           operation_count)
@@ -91,7 +92,8 @@ def derive_robot(description: Description, stages: Stages) -> dict:
     assumptions = render.assumption_models(robot, description.assumptions)
     c = stages.run("print c", render.c_model, robot, programs, ik_program, assumptions, ("inverse_dynamics",))
     py = stages.run("print python", render.python_model, robot, programs, ik_program, assumptions)
-    tex = stages.run("latex document", document.latex_model, robot, description.title, dynamics, ik, paper_results)
+    supplement = padhy1992_document.supplement(robot, dynamics, *paper_results) if paper_results else None
+    tex = stages.run("latex document", document.latex_model, robot, description.title, dynamics, ik, supplement)
     files.update({
         f"c/{robot.name}.h": render.render("c/robot.h.j2", c),
         f"c/{robot.name}.c": render.render("c/robot.c.j2", c),

@@ -2,8 +2,9 @@
 
 Each printer is a subclass that overrides `_print_<Class>`: input symbols become array accessors
 (`q[0]` in C) or the Python kernels' locals, small integer powers become products, rationals become
-exact float literals, and the LaTeX printer writes the paper's notation. The numpy printer writes
-the Python module's chunk kernels, the scalar printer its single-sample kernels in plain floats.
+exact float literals, and the LaTeX printer writes the textbook notation (plus the names a
+supplement of the document hands it as data). The numpy printer writes the Python module's chunk
+kernels, the scalar printer its single-sample kernels in plain floats.
 """
 from __future__ import annotations
 
@@ -119,19 +120,27 @@ class ScalarPrinter(_CodePrinterMixin, PythonCodePrinter):
 _JOINT = re.compile(r"^q(\d+)(_d|_dd)?$")
 _TRIG = re.compile(r"^([CS])(\d+)$")
 _LINK = re.compile(r"^(m|cx|cy|cz|Ixx|Ixy|Ixz|Iyy|Iyz|Izz|fv|fc|Ia)(\d+)$")
+# Names of the inverse kinematics (derive.inverse_kinematics) and the tool pose.
+_SPECIAL = {"phi": r"\phi", "p_x": "p_x", "p_y": "p_y", "p_z": "p_z", "r2": "r^2", "elbow": r"\epsilon"}
 
 
-def paper_symbol_name(name: str, prismatic: set) -> str:
-    """The paper's LaTeX for a symbol name: q1 -> theta_1 (d_3 for a prismatic joint), q1_d -> its
-    dot, C12 -> C_{12}, Ixx2 -> I_{xx2}, m_eff -> m_{eff}, Lambda -> Lambda."""
+def _indexed(base: str, index: str) -> str:
+    # \theta_1 reads as the textbook's; braces only where the index has several characters
+    return f"{base}_{index}" if len(index) == 1 else f"{base}_{{{index}}}"
+
+
+def latex_symbol_name(name: str, prismatic=frozenset()) -> str:
+    """The textbook LaTeX for a symbol name: q1 -> \\theta_1 (d_3 for a prismatic joint 3),
+    q1_d -> \\dot\\theta_1, C12 -> C_{12}, Ixx2 -> I_{xx2}, Ia1 -> I_{a1}, phi -> \\phi, l1 -> l_1."""
     joint = _JOINT.match(name)
     if joint:
         index, rate = joint.groups()
-        base = f"d_{{{index}}}" if int(index) in prismatic else f"\\theta_{{{index}}}"
-        return {None: base, "_d": f"\\dot{{{base}}}", "_dd": f"\\ddot{{{base}}}"}[rate]
+        base = _indexed("d" if int(index) in prismatic else r"\theta", index)
+        space = "" if base.startswith("\\") else " "  # \dot\theta_1, \dot d_3
+        return {None: base, "_d": r"\dot" + space + base, "_dd": r"\ddot" + space + base}[rate]
     trig = _TRIG.match(name)
     if trig:
-        return f"{trig.group(1)}_{{{trig.group(2)}}}"
+        return _indexed(*trig.groups())
     link = _LINK.match(name)
     if link:
         field, index = link.groups()
@@ -139,24 +148,37 @@ def paper_symbol_name(name: str, prismatic: set) -> str:
             return f"I_{{{field[1:]}{index}}}"
         if field == "Ia":
             return f"I_{{a{index}}}"
-        return f"{field[0]}_{{{field[1:]}{index}}}" if len(field) == 2 else f"{field}_{{{index}}}"
-    special = {"m_eff": "m_{\\mathrm{eff}}", "Lambda": "\\Lambda", "Omega": "\\Omega", "phi": "\\phi",
-               "p_x": "p_x", "p_y": "p_y", "p_z": "p_z", "r2": "r^2", "elbow": "\\epsilon"}
-    if name in special:
-        return special[name]
+        return f"{field[0]}_{{{field[1:]}{index}}}" if len(field) == 2 else _indexed(field, index)
+    if name in _SPECIAL:
+        return _SPECIAL[name]
     plain = re.match(r"^([a-z])(\d+)$", name)
-    return f"{plain.group(1)}_{{{plain.group(2)}}}" if plain else name
+    return _indexed(*plain.groups()) if plain else name
 
 
-class PaperLatexPrinter(LatexPrinter):
-    """LaTeX in the paper's notation; `prismatic` is the set of 1-based prismatic joint indices."""
+class DocumentLatexPrinter(LatexPrinter):
+    """LaTeX in the textbook notation of the document: `prismatic` is the set of 1-based prismatic
+    joint indices; `notation` maps further symbol names to LaTeX (a paper's own groupings, e.g.
+    {"Lambda": r"\\Lambda"}), supplied as data by whoever writes those symbols."""
 
-    def __init__(self, prismatic=frozenset(), settings=None):
+    def __init__(self, prismatic=frozenset(), notation=None, settings=None):
         super().__init__({"mul_symbol": None, "order": "none", **(settings or {})})
         self.prismatic = set(prismatic)
+        self.notation = dict(notation or {})
 
     def _print_Symbol(self, expr, style="plain"):
-        return paper_symbol_name(expr.name, self.prismatic)
+        if expr.name in self.notation:
+            return self.notation[expr.name]
+        return latex_symbol_name(expr.name, self.prismatic)
+
+    def _function(self, name: str, *args) -> str:
+        # f(a, b): a named operator with plain parentheses (its arguments hold no fractions)
+        return rf"\operatorname{{{name}}}(" + ", ".join(self._print(a) for a in args) + ")"
+
+    def _print_atan2(self, expr):
+        return self._function("atan2", *expr.args)
+
+    def _print_sign(self, expr):
+        return self._function("sgn", *expr.args)
 
     def _print_WrapAngle(self, expr):
-        return r"\operatorname{wrap}\left(" + self._print(expr.args[0]) + r"\right)"
+        return self._function("wrap", *expr.args)
