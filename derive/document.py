@@ -219,8 +219,11 @@ class Latex:
         return r"\begin{bmatrix} " + " & ".join(self.expr(e) for e in v) + r" \end{bmatrix}^{T}"
 
     def vector(self, lhs: str, v, axes: str = "xyz") -> list:
-        """lhs = v: one row when it fits, else one row per component, (lhs)_x, (lhs)_y, ..."""
+        """lhs = v: one row when it fits, else one row per component, (lhs)_x, (lhs)_y, ...; a
+        vector of one entry is that entry."""
         entries = list(v)
+        if len(entries) == 1:
+            return [self.equation(lhs, entries[0])]
         if self.fits(lhs, self.matrix_width(sp.Matrix([entries])) + 1.0):
             return [{"lhs": lhs, "lines": [self.row_vector(entries)]}]
         names = axes if len(entries) <= len(axes) else [str(k) for k in range(1, len(entries) + 1)]

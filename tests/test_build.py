@@ -1,9 +1,8 @@
 """The generated C compiles warning-free under gcc and clang with the contract's flags, includes
 nothing but <math.h>, the example program builds with the README's one command and prints the
-paper's torques, and the LaTeX document compiles with pdflatex."""
+paper's torques (the LaTeX documents' build: tests/test_document.py)."""
 import importlib.util
 import re
-import shutil
 import subprocess
 
 import numpy as np
@@ -48,12 +47,3 @@ def test_example_builds_with_the_readme_command_and_prints_the_paper_torques(tmp
     gamma2 = (l1 * l2 * y + l2 ** 2 * lam) + l2 ** 2 * lam
     np.testing.assert_allclose(tau, [gamma1, gamma2, -(m3 + m4) * g, 0.0], atol=5e-7)
     np.testing.assert_allclose(tau, py.inverse_dynamics([0, 0, 0.1, 0], [0] * 4, [1, 1, 0, 0], p), atol=5e-7)
-
-
-def test_latex_document_compiles(tmp_path):
-    pdflatex = find_tool("pdflatex")
-    shutil.copy(GENERATED / "latex" / "scara.tex", tmp_path)
-    run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", "scara.tex"], cwd=tmp_path,
-                         capture_output=True, text=True)
-    assert run.returncode == 0, run.stdout[-3000:]
-    assert (tmp_path / "scara.pdf").stat().st_size > 10000

@@ -1,0 +1,148 @@
+"""The LaTeX documents under generated/latex/: each builds with pdflatex to a clean log (no overfull
+line wider than 10 pt, no rerun or undefined-reference warning) and keeps every formula inside the
+text block; they hold mathematics, not program text; the generic document names no paper, whose
+notation reaches the printer as data."""
+import json
+import os
+import re
+import shutil
+import subprocess
+
+import pytest
+import sympy as sp
+
+from derive import errata
+from derive.document import BUDGET, Latex, width
+from derive.padhy1992 import document as padhy
+from derive.printers import DocumentLatexPrinter
+from derive.robots.scara import d2, l3, scara
+from paths import GENERATED, ROOT
+
+DOCUMENTS = sorted(p.stem for p in (GENERATED / "latex").glob("*.tex"))
+MARGIN_PT = 2 / 2.54 * 72  # the template's geometry margin, 2 cm
+OVERFULL = re.compile(r"Overfull \\hbox \(([\d.]+)pt too wide\)")
+PROBLEMS = re.compile(r"Rerun|undefined|There were multiply-defined", re.I)
+PROGRAM_TEXT = re.compile(r"\bTrue\b|\bFalse\b|_dd|theta\d|_d\b|d3dd|\bm_eff\b|\bsqrt\(|\*\*")
+
+
+def _tool(name):
+    # a skip where a tool is missing here, a failure on CI (which must install it)
+    path = shutil.which(name)
+    if path is None:
+        if os.environ.get("CI"):
+            pytest.fail(f"{name} is missing on CI")
+        pytest.skip(f"{name} is not installed here")
+    return path
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """Every generated document built with pdflatex, in a copy of generated/'s layout (figures
+    next to latex/, as the documents' \\graphicspath expects); run until the cross-references settle,
+    as latexmk would. Returns {name: (log text, pdf path)}."""
+    pdflatex = _tool("pdflatex")
+    root = tmp_path_factory.mktemp("documents")
+    shutil.copytree(GENERATED / "latex", root / "latex")
+    shutil.copytree(GENERATED / "figures", root / "figures")
+    out = {}
+    for name in DOCUMENTS:
+        for _ in range(4):
+            run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", f"{name}.tex"],
+                                 cwd=root / "latex", capture_output=True, text=True)
+            assert run.returncode == 0, f"{name}.tex: pdflatex failed\n{run.stdout[-3000:]}"
+            log = (root / "latex" / f"{name}.log").read_text(errors="replace")
+            if "Rerun" not in log:
+                break
+        out[name] = (log, root / "latex" / f"{name}.pdf")
+    return out
+
+
+@pytest.mark.parametrize("name", DOCUMENTS)
+def test_document_builds_with_a_clean_log(built, name):
+    log, pdf = built[name]
+    assert pdf.stat().st_size > 10000
+    wide = [float(w) for w in OVERFULL.findall(log)]
+    assert not [w for w in wide if w > 10.0], f"{name}: overfull lines {wide} pt"
+    assert not PROBLEMS.findall(log), f"{name}: " + "; ".join(line for line in log.splitlines() if PROBLEMS.search(line))
+
+
+@pytest.mark.parametrize("name", DOCUMENTS)
+def test_every_formula_lies_inside_the_text_block(built, name):
+    # amsmath's align* moves a too-wide display into the margin without an overfull warning: the
+    # words' boxes in the PDF show it
+    pdftotext = _tool("pdftotext")
+    _, pdf = built[name]
+    boxes = subprocess.run([pdftotext, "-bbox", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
+    for number, page in enumerate(boxes.split("<page ")[1:], start=1):
+        page_width = float(re.search(r'width="([\d.]+)"', page).group(1))
+        for x_min, x_max in re.findall(r'xMin="([\d.]+)" yMin="[\d.]+" xMax="([\d.]+)"', page):
+            assert float(x_min) > MARGIN_PT - 10 and float(x_max) < page_width - MARGIN_PT + 10, \
+                f"{name}, page {number}: a word at x = {x_min}..{x_max} pt lies outside the text block"
+
+
+@pytest.mark.parametrize("name", DOCUMENTS)
+def test_document_holds_no_program_text(name):
+    body = (GENERATED / "latex" / f"{name}.tex").read_text()
+    found = sorted({m.group(0) for m in PROGRAM_TEXT.finditer(body)})
+    assert not found, f"{name}.tex: program text {found}"
+
+
+def test_scara_document_has_the_paper_title_page_figure_and_bibliography():
+    tex = (GENERATED / "latex" / "scara.tex").read_text()
+    assert "Robotics and Autonomous Systems 10 (1992) 71--78" in tex.split(r"\end{titlepage}")[0]
+    assert r"\tableofcontents" in tex
+    assert r"\includegraphics[width=0.9\textwidth]{fig2_torques.png}" in tex
+    assert (GENERATED / "figures" / "fig2_torques.png").is_file()
+    cited = set(re.findall(r"\\cite\{([^}]+)\}", tex))
+    listed = set(re.findall(r"\\bibitem\{([^}]+)\}", tex))
+    assert {"padhy1992", "luh1980", "featherstone2008", "khalil2002"} <= cited == listed
+    # Omega wherever the moments carry its definition (links 1 and 2)
+    recursion = tex.split(r"\section{Newton--Euler recursion")[1].split(r"\section{Joint forces}")[0]
+    assert recursion.count(r"\Omega") >= 4 and "2 d_2 m_{\\mathrm{eff}} + 2 m_{\\mathrm{eff}} d_3" not in recursion
+
+
+def test_other_documents_take_their_title_from_the_description_and_name_no_paper():
+    for name in set(DOCUMENTS) - {"scara"}:
+        tex = (GENERATED / "latex" / f"{name}.tex").read_text()
+        assert "padhy" not in tex.lower(), name
+        assert rf"\texttt{{{name}.toml}}" in tex
+
+
+def test_generic_document_code_names_no_paper():
+    for rel in ("derive/document.py", "derive/printers.py", "templates/latex/robot.tex.j2",
+                "templates/latex/macros.tex.j2"):
+        assert "padhy" not in (ROOT / rel).read_text().lower(), rel
+
+
+def test_notation_reaches_the_printer_as_data():
+    lam, q1d, q3dd, q1 = sp.symbols("Lambda q1_d q3_dd q1")
+    assert DocumentLatexPrinter().doprint(lam) == "Lambda"
+    printer = DocumentLatexPrinter({3}, {"Lambda": r"\Lambda"})
+    assert printer.doprint(lam * q1d) == r"\Lambda \dot\theta_1"
+    assert printer.doprint(q3dd) == r"\ddot d_3"
+    assert printer.doprint(sp.atan2(q1, q1d)) == r"\operatorname{atan2}(\theta_1, \dot\theta_1)"
+
+
+def test_long_sums_break_into_lines_that_fit():
+    robot = scara()
+    tex = Latex(robot)
+    long_sum = sp.Add(*[sp.Symbol(f"m{i}") * sp.Symbol(f"l{i}") * q for i in range(1, 5) for q in robot.qd + robot.qdd])
+    lines = tex.lines(long_sum, width("M_{11}"))
+    assert len(lines) > 1 and all(width(line) <= BUDGET for line in lines)
+    assert width(r"\frac{a + b}{c}") == pytest.approx(width("a + b") + 0.4)
+
+
+def test_omega_replaces_its_definition_only_where_it_is_defined():
+    m_eff, d3, m3, om, x = padhy.paper.m_eff, padhy.paper.d3, padhy.paper.m3, padhy.paper.Omega, sp.Symbol("x")
+    assert padhy.with_omega(sp.expand(x * ((d2 + d3) * m_eff - m3 * l3 / 2))) == om * x
+    third = sp.expand(x * (d3 * m_eff - m3 * l3 / 2))  # link 3's moment has no d2: no Omega there
+    assert padhy.with_omega(third) == third
+
+
+def test_every_erratum_note_and_claim_has_its_latex_form():
+    data = json.loads((GENERATED / "errata" / "scara.json").read_text())
+    for entry in data["entries"]:
+        own = entry["note"].replace(errata.STATIC_NOTE, "").strip("; ")
+        assert not own or entry["label"] in padhy.NOTES, entry["label"]
+    assert [c["claim"] for c in data["claims"]] == list(padhy.CLAIMS)
+    assert set(padhy.STATUS) == {errata.MATCHES, errata.MISPRINT, errata.STATIC_ONLY, errata.OMITTED}
