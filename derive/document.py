@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from decimal import Decimal
 from typing import Callable
 
 import sympy as sp
@@ -140,6 +141,24 @@ def width(s: str) -> float:
 
 # ---------------------------------------------------------------------------- printing
 
+def _is_decimal(x) -> bool:
+    # a rational with a finite decimal expansion and a denominator of 10 or more (0.672 = 84/125,
+    # 0.275 = 11/40), not 1/2 or 1/4, which read better as fractions
+    if not x.is_Rational or x.is_Integer or x.q < 10:
+        return False
+    q = int(x.q)
+    for prime in (2, 5):
+        while q % prime == 0:
+            q //= prime
+    return q == 1
+
+
+def as_decimals(e):
+    """e with every rational of a finite decimal expansion (the lengths and offsets of a robot
+    description, 0.4318 m, read as 2159/5000) as the decimal number it was written as."""
+    return e.replace(_is_decimal, lambda x: sp.Float(str(Decimal(int(x.p)) / Decimal(int(x.q))), 15))
+
+
 class Latex:
     """Prints display forms: single expressions, sums broken into lines, and equations, vectors and
     matrices as rows {"lhs", "lines"} (one align* row each, continuation lines after the first)."""
@@ -150,8 +169,8 @@ class Latex:
         self.printer = DocumentLatexPrinter(prismatic, notation)
 
     def expr(self, e) -> str:
-        """One expression."""
-        return self.printer.doprint(e)
+        """One expression, the description's decimal numbers written as decimals."""
+        return self.printer.doprint(as_decimals(sp.sympify(e)))
 
     def lines(self, e, lead: float = 0.0) -> list:
         """The sum e split into lines that fit BUDGET after a left-hand side `lead` letters wide:
