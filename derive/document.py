@@ -27,6 +27,7 @@ from derive.simplification import trig_pairs
 # text block of the template is 48 em, about 92 letters; the margin absorbs the estimate's error.
 BUDGET = 72
 EQUALS = 2.0  # " = " or the \quad of a continuation line
+ROW_SLACK = 12.0  # a vector prints as a row only when that leaves this much of the line free
 
 
 def _angle_symbols(name: str) -> tuple:
@@ -243,10 +244,11 @@ class Latex:
         entries = list(v)
         if len(entries) == 1:
             return [self.equation(lhs, entries[0])]
-        if self.fits(lhs, self.matrix_width(sp.Matrix([entries])) + 1.0):
+        # a row that spans most of the line reads worse than its components
+        if self.fits(lhs, self.matrix_width(sp.Matrix([entries])) + ROW_SLACK):
             return [{"lhs": lhs, "lines": [self.row_vector(entries)]}]
         names = axes if len(entries) <= len(axes) else [str(k) for k in range(1, len(entries) + 1)]
-        return [self.equation(rf"\left({lhs}\right)_{name}", e) for name, e in zip(names, entries)]
+        return [self.equation(f"({lhs})_{name}", e) for name, e in zip(names, entries)]
 
     def transform(self, lhs: str, m) -> list:
         """lhs = m for a 4x4 homogeneous transform: the matrix when it fits, else the columns
