@@ -24,7 +24,9 @@ from derive.printers import DocumentLatexPrinter
 from derive.simplification import trig_pairs
 
 # Width of a displayed line, in "letters" (about one math-italic letter, 5 pt at 10 pt): the
-# text block of the template is 48 em, about 92 letters; the margin absorbs the estimate's error.
+# text block of the template is 48 em, about 92 letters; `width` counts every letter alike and
+# runs low on wide ones (m, M), which the 20 letters to spare absorb (tests/test_document.py
+# checks the PDF for anything outside the text block).
 BUDGET = 72
 EQUALS = 2.0  # " = " or the \quad of a continuation line
 ROW_SLACK = 12.0  # a vector prints as a row only when that leaves this much of the line free
