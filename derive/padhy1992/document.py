@@ -153,7 +153,12 @@ def note(entry) -> str:
         raise KeyError(f"no LaTeX note for the erratum {entry.label!r}: add it to derive.padhy1992.document.NOTES")
     parts = [NOTES[entry.label]] if own else []
     parts += [STATIC] if STATIC_NOTE in entry.note else []
-    return "; ".join(parts)
+    return sentence("; ".join(parts))
+
+
+def sentence(s: str) -> str:
+    """s as the start of a sentence: its first letter a capital (math such as $l_1$ stays as it is)."""
+    return s[:1].upper() + s[1:] if s[:1].isalpha() else s
 
 
 def errata_rows(entries, robot: Robot, tex: Latex) -> dict:
@@ -191,7 +196,7 @@ def claims(verdicts, forms: dict) -> list:
         r"$\tau_3 = (m_3 + m_4)(\ddot d_3 - g) + I_{a3}\,\ddot d_3$ plus friction, so $F_3 = -\tau_3$ only "
         r"at $\ddot d_3 = 0$ (the paper drops the prismatic acceleration)",
     )
-    return [{"claim": CLAIMS[v["claim"]], "verdict": "holds" if v["holds"] else "does not hold", "evidence": ev}
+    return [{"claim": CLAIMS[v["claim"]], "verdict": "holds" if v["holds"] else "does not hold", "evidence": sentence(ev)}
             for v, ev in zip(verdicts, evidence, strict=True)]
 
 
