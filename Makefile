@@ -28,7 +28,7 @@ pdf: $(BUILD)/scara.pdf
 
 # pdflatex until the cross-references and table widths settle (no "Rerun" left in the log), at most
 # four times; only what TeX Live's base packages provide, so no latexmk is needed.
-$(BUILD)/scara.pdf: generated/latex/scara.tex
+$(BUILD)/scara.pdf: generated/latex/scara.tex generated/figures/fig2_torques.png
 	mkdir -p $(BUILD)
 	cd $(BUILD) && for run in 1 2 3 4; do \
 		pdflatex -interaction=nonstopmode -halt-on-error $(CURDIR)/generated/latex/scara.tex > pdflatex.log \
