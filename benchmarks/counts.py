@@ -74,10 +74,10 @@ def before_cse(robot) -> dict:
 def inverse_kinematics(robot) -> dict:
     """Counts of the printed steps of the closed-form inverse kinematics (reach test and clamping
     aside)."""
-    from derive.inverse_kinematics import scara_inverse_kinematics
-    from derive.specs import inverse_kinematics_program, operation_count
+    from derive import inverse_kinematics as family
+    from derive.specs import operation_count
 
-    program = inverse_kinematics_program(robot, scara_inverse_kinematics(robot))
+    program = family.program(robot, family.derive(robot))
     return operation_count(SimpleNamespace(temporaries=program.steps, outputs=(), trig=()))
 
 
@@ -109,7 +109,7 @@ def robot_row(name: str, scara: dict | None = None) -> dict:
 def table() -> dict:
     """Everything the report needs: the derivation (stages, counts, freshness), the SCARA's
     `python -m derive` wall time, counts before CSE, and the inverse/forward dynamics extras."""
-    from derive.robots.scara import scara
+    from derive.padhy1992.scara import scara
 
     robot = scara()
     result = derivation()

@@ -323,7 +323,7 @@ def robot_and_parameters(seed: int = 5):
     order), the Pinocchio model of tests/reference.py built from its DH rows, and its NumericChain."""
     import reference
 
-    from derive.robots.scara import scara
+    from derive.padhy1992.scara import scara
 
     robot = scara()
     p = reference.random_parameters(np.random.default_rng(seed))
@@ -387,7 +387,7 @@ def write_model(path: Path, model, p, chain) -> Path:
     vector (a dict in the SCARA's PARAM_NAMES order, or the list of parameter_vector) into the text
     format bench_pinocchio.cpp reads."""
     if isinstance(p, dict):
-        from derive.robots.scara import PARAM_NAMES
+        from derive.padhy1992.scara import PARAM_NAMES
 
         p = [float(p[name]) for name in PARAM_NAMES]
     tool = model.frames[model.getFrameId("tool")]

@@ -2,15 +2,14 @@
 robots and write their C, Python and LaTeX.
 
 Without files it derives every robot shipped with the toolkit (`make derive`). Prints one line per
-stage with its time, the errata of the paper when the SCARA is among them, and the operation
-counts. Output is byte-identical from run to run. It writes only the files it generates, each
-atomically, and replaces or removes only files that its record in DIR/MANIFEST.json says it wrote
-and that nobody changed since; a run that fails writes nothing.
+stage with its time, what plug-ins report (a paper's errata) and the operation counts. Output is
+byte-identical from run to run. It writes only the files it generates, each atomically, and
+replaces or removes only files that its record in DIR/MANIFEST.json says it wrote and that nobody
+changed since; a run that fails writes nothing.
 """
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -39,16 +38,6 @@ def print_counts(stages) -> None:
     for name, counts in stages.counts.items():
         calls = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k not in ("mul", "add", "div"))
         print(f"  {name:<32} {counts['mul']:4d} {counts['add']:4d} {counts['div']:3d}   {calls}")
-
-
-def print_errata(files: dict) -> None:
-    """The printed results of the paper that differ from the derivation, when the SCARA was derived."""
-    if "errata/scara.json" in files:
-        errata = json.loads(files["errata/scara.json"])
-        wrong = [e for e in errata["entries"] if e["status"] != "matches"]
-        print(f"\n{len(errata['entries'])} printed results of the paper checked, {len(wrong)} differ from the derivation:")
-        for e in wrong:
-            print(f"  {e['label']:<18} {e['status']}")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -89,7 +78,8 @@ def main(argv=None) -> int:
         print(f"error: writing {out}: {err}", file=sys.stderr)
         return 1
     print(f"  {'total':<24} {time.perf_counter() - start:6.2f} s")
-    print_errata(run.files)
+    if stages.notes:
+        print("\n" + "\n".join(stages.notes))
     print_counts(stages)
     for rel in plan.kept:
         print(f"kept {out / rel}: no longer generated, but changed since it was written (no longer recorded)")

@@ -42,6 +42,7 @@ from pathlib import Path
 
 import sympy as sp
 
+from derive import plugins
 from derive.model import INERTIA_FIELDS, LINK_FIELDS, PRISMATIC, REVOLUTE, Link, ModelError, Robot
 from derive.kinematics import dh_transform
 
@@ -267,7 +268,16 @@ def parse(data: dict, source: str = "<description>") -> Description:
     assumptions = tuple(_assumption(k, v, f"{where}: assumptions.{k}", robot)
                         for k, v in sorted(data.get("assumptions", {}).items()))
     return Description(robot, str(data.get("title", name)), convention, assumptions,
-                       data.get("inverse_kinematics"), data.get("paper"), source)
+                       _registered(data, "inverse_kinematics", plugins.INVERSE_KINEMATICS, where),
+                       _registered(data, "paper", plugins.PAPERS, where), source)
+
+
+def _registered(data, key, registry, where):
+    # a plug-in's name (derive.plugins), or None when the key is absent
+    value = data.get(key)
+    if value is not None and value not in registry:
+        raise ModelError(f"{where}: {key} must be one of {', '.join(sorted(registry))}, got {value!r}")
+    return value
 
 
 def _link(i, row, where, names, options) -> Link:

@@ -14,6 +14,7 @@ import sympy as sp
 
 from derive.kinematics import arm_matrix, geometric_jacobian
 from derive.model import PRISMATIC, REVOLUTE, ModelError, Robot
+from derive.printers import WrapAngle
 from derive.simplification import normal_form, trig_pairs, trig_symbols
 
 px, py, pz, phi = sp.symbols("p_x p_y p_z phi", real=True)
@@ -116,3 +117,28 @@ def _wrist(robot, t, q_last):
     psi0 = sp.atan2(t[1, 0].xreplace(at_zero), t[0, 0].xreplace(at_zero))
     yaw = psi0 + sum(k * link.q for k, link in zip(rates, robot.links))
     return _solve_linear(yaw - phi, q_last)
+
+
+@dataclass(frozen=True)
+class InverseKinematicsProgram:
+    """The SCARA inverse kinematics for code: the pose and elbow inputs and each named step
+    (r2, C2, S2, theta1, theta2, d3, theta4) with theta4 wrapped to [-pi, pi]."""
+
+    pose: tuple
+    elbow: sp.Symbol
+    steps: tuple
+    reach: tuple
+    parameters: tuple
+
+
+def program(robot: Robot, ik: InverseKinematics) -> InverseKinematicsProgram:
+    """Steps of the derived inverse kinematics, ready to print; the last angle is wrapped so that
+    the solution stays in [-pi, pi] whatever the yaw's range."""
+    steps = [(s, WrapAngle(e) if s == robot.q[3] else e) for s, e in ik.steps]
+    used = set().union(*(e.free_symbols for _, e in steps), *(b.free_symbols for b in ik.reach))
+    parameters = tuple(p for p in robot.parameters if p in used)
+    return InverseKinematicsProgram((px, py, pz, phi), elbow, tuple(steps), ik.reach, parameters)
+
+
+# The family's entry point as derive.plugins calls it.
+derive = scara_inverse_kinematics

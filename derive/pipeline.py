@@ -16,28 +16,25 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import sympy as sp
 
-from derive import document, figures, render
-from derive.dynamics import derive_dynamics
-from derive.errata import claims, closed_forms, derived_quantities, errata
-from derive.inverse_kinematics import scara_inverse_kinematics
-from derive.kinematics import arm_matrix
-from derive.padhy1992 import document as padhy1992_document
+from derive import document, plugins, render
 from derive.description import ROBOTS, Description, load
+from derive.dynamics import derive_dynamics
+from derive.kinematics import arm_matrix
 from derive.model import ModelError
-from derive.specs import (cse_program, function_specs, grouped_inverse_dynamics, inverse_kinematics_program,
-                          operation_count)
+from derive.specs import cse_program, function_specs, grouped_inverse_dynamics, operation_count
 
 
 @dataclass
 class Stages:
     """Runs named stages, recording (and optionally printing) each one's wall time; `counts` holds
-    the operation count of each generated function."""
+    the operation count of each generated function, `notes` the lines plug-ins report (a paper's
+    errata)."""
 
     verbose: bool = True
     times: dict = field(default_factory=dict)
     counts: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
     robot: str = ""
 
     def run(self, name, fn, *args):
@@ -50,75 +47,42 @@ class Stages:
         return result
 
 
-def _text(matrix):
-    if matrix is None:
-        return None
-    rows = [[sp.sstr(e) for e in matrix.row(i)] for i in range(matrix.rows)]
-    return [r[0] for r in rows] if matrix.cols == 1 else rows
-
-
-def errata_document(entries, verdicts, forms) -> str:
-    """The errata as JSON text: every printed result with status, printed, derived and difference."""
-    data = {
-        "generated": f"by scara-derive (python -m derive); do not edit: run `{render.REGENERATE}`",
-        "paper": "S. K. Padhy, On the dynamics of SCARA robot, Robotics and Autonomous Systems 10 (1992) 71-78",
-        "convention": "printed and derived under the paper's assumptions (paper_params); vectors R_0^i v in frame i",
-        "entries": [
-            {"label": e.label, "section": e.section, "status": e.status, "note": e.note,
-             "printed": _text(e.printed), "derived": _text(e.derived), "difference": _text(e.difference)}
-            for e in entries
-        ],
-        "claims": verdicts,
-        "closed_forms": {k: sp.sstr(v) for k, v in forms.items()},
-    }
-    return json.dumps(data, indent=1) + "\n"
-
-
 CLOSED_FORM_JOINTS = 4  # expanded closed forms (for the document) up to this many joints
 
 
 def derive_robot(description: Description, stages: Stages) -> dict:
     """Every generated file for one robot description, as {relative path: text}."""
     robot = description.robot
+    paper = plugins.paper(description.paper) if description.paper else None
+    family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
+    if paper:
+        paper.check(robot, description.source)
     stages.run("forward kinematics", arm_matrix, robot)
-    ik = stages.run("inverse kinematics", scara_inverse_kinematics, robot) if description.inverse_kinematics else None
+    ik = stages.run("inverse kinematics", family.derive, robot) if family else None
     dynamics = None
-    if robot.n <= CLOSED_FORM_JOINTS or description.paper:
+    if robot.n <= CLOSED_FORM_JOINTS or paper:
         dynamics = stages.run("newton-euler + M, c, g", derive_dynamics, robot)
-    files, paper_results = {}, None
-    if description.paper == "padhy1992":
-        paper_results = _padhy1992(robot, dynamics, ik, stages)
-        files[f"errata/{robot.name}.json"] = errata_document(*paper_results[1:])
+    results = paper.derive(robot, dynamics, ik, stages) if paper else None
     specs = stages.run("function specs", function_specs, robot)
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
     programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
-    ik_program = inverse_kinematics_program(robot, ik) if ik else None
+    ik_program = family.program(robot, ik) if family else None
     assumptions = render.assumption_models(robot, description.assumptions)
     c = stages.run("print c", render.c_model, robot, programs, ik_program, assumptions, ("inverse_dynamics",))
     py = stages.run("print python", render.python_model, robot, programs, ik_program, assumptions)
-    supplement = padhy1992_document.supplement(robot, dynamics, *paper_results) if paper_results else None
+    supplement = paper.supplement(robot, dynamics, results) if paper else None
     tex = stages.run("latex document", document.latex_model, robot, description.title, dynamics, ik, supplement)
-    files.update({
+    files = {
         f"c/{robot.name}.h": render.render("c/robot.h.j2", c),
         f"c/{robot.name}.c": render.render("c/robot.c.j2", c),
         f"python/{robot.name}.py": render.render("python/robot.py.j2", py),
         f"latex/{robot.name}.tex": render.render("latex/robot.tex.j2", tex),
-    })
-    if description.paper == "padhy1992":
-        files["c/example.c"] = render.render("c/example.c.j2", c)
-        # drawn from the freshly generated module, so --check sees a stale figure too
-        files["figures/fig2_torques.png"] = stages.run("figure 2", figures.fig2_png, files[f"python/{robot.name}.py"])
+    }
+    if paper:
+        files.update(paper.files(robot, results, files, c, stages))
+        stages.notes.extend(paper.summary(results))
     return files
-
-
-def _padhy1992(robot, dynamics, ik, stages) -> tuple:
-    # the paper's own results: its assumptions, the errata of every printed equation, its claims
-    derived = stages.run("paper's assumptions", derived_quantities, robot, dynamics)
-    entries = stages.run("errata", errata, robot, derived, ik)
-    verdicts = stages.run("claims", claims, robot, dynamics)
-    forms = stages.run("closed forms (x, y, L)", closed_forms, robot, derived)
-    return derived, entries, verdicts, forms
 
 
 def shipped_robots() -> list:

@@ -16,7 +16,8 @@ import sympy as sp
 
 from derive.model import ModelError, Robot
 from derive.printers import CPrinter, NumpyPrinter, ScalarPrinter
-from derive.specs import InverseKinematicsProgram, Program, operation_count
+from derive.inverse_kinematics import InverseKinematicsProgram
+from derive.specs import Program, operation_count
 
 # templates/ of the source tree is their one copy; a wheel carries it as the package derive.templates
 _PACKAGE = Path(__file__).resolve().parent

@@ -13,10 +13,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from derive.dynamics import barycentric_robot, rnea
-from derive.inverse_kinematics import InverseKinematics, elbow, phi, px, py, pz
 from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.model import Robot
-from derive.printers import WrapAngle
 from derive.simplification import (distribute_constants, factor_common, gauss_products, hoist_constants, normal_form,
                                    operation_counts, scaled_trig, trig_pairs, trig_symbols)
 
@@ -302,27 +300,6 @@ def _in_parameters(symbol, groups: dict, definitions: dict):
     while value.free_symbols & set(groups):
         value = value.xreplace(groups)
     return sp.expand(value.xreplace(definitions))
-
-
-@dataclass(frozen=True)
-class InverseKinematicsProgram:
-    """The SCARA inverse kinematics for code: the pose and elbow inputs and each named step
-    (r2, C2, S2, theta1, theta2, d3, theta4) with theta4 wrapped to [-pi, pi]."""
-
-    pose: tuple
-    elbow: sp.Symbol
-    steps: tuple
-    reach: tuple
-    parameters: tuple
-
-
-def inverse_kinematics_program(robot: Robot, ik: InverseKinematics) -> InverseKinematicsProgram:
-    """Steps of the derived inverse kinematics, ready to print; the last angle is wrapped so that
-    the solution stays in [-pi, pi] whatever the yaw's range."""
-    steps = [(s, WrapAngle(e) if s == robot.q[3] else e) for s, e in ik.steps]
-    used = set().union(*(e.free_symbols for _, e in steps), *(b.free_symbols for b in ik.reach))
-    parameters = tuple(p for p in robot.parameters if p in used)
-    return InverseKinematicsProgram((px, py, pz, phi), elbow, tuple(steps), ik.reach, parameters)
 
 
 def operation_count(program: Program) -> dict:

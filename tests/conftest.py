@@ -2,9 +2,9 @@
 import pytest
 
 from derive.dynamics import derive_dynamics
-from derive.errata import derived_quantities
+from derive.padhy1992.errata import derived_quantities
 from derive.inverse_kinematics import scara_inverse_kinematics
-from derive.robots.scara import scara
+from derive.padhy1992.scara import scara
 from generated_code import c, py  # noqa: F401  (fixtures: the generated C library and Python module)
 
 

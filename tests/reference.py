@@ -374,7 +374,7 @@ def random_link_parameters(rng: np.random.Generator, i: int) -> dict:
 
 def random_parameters(rng: np.random.Generator) -> dict:
     """All 56 PARAM_NAMES of the SCARA with physically valid random values (contract order)."""
-    from derive.robots.scara import PARAM_NAMES
+    from derive.padhy1992.scara import PARAM_NAMES
 
     params = {
         "l1": rng.uniform(0.2, 0.5),
@@ -406,7 +406,7 @@ def paper_parameters(rng: np.random.Generator) -> tuple:
     """(free, params): random values of the symbols the paper's assumptions leave free (PAPER_FREE,
     l3 included) and the full 56-entry parameter set they imply, `paper_assumptions()` substituted
     numerically."""
-    from derive.robots.scara import PARAM_NAMES, paper_assumptions
+    from derive.padhy1992.scara import PARAM_NAMES, paper_assumptions
 
     free = {"l1": rng.uniform(0.2, 0.5), "l2": rng.uniform(0.2, 0.5), "l3": rng.uniform(0.2, 0.5),
             "d2": rng.uniform(0.05, 0.4), "g": rng.uniform(9.7, 9.9),

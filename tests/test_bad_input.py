@@ -19,7 +19,7 @@ import sympy as sp
 
 import reference as ref
 from derive.model import Link, ModelError, Robot, check_inertial, check_parameters
-from derive.robots.scara import PARAM_NAMES, scara
+from derive.padhy1992.scara import PARAM_NAMES, scara
 from generated_code import SCARA_INVALID_INPUT, SCARA_NON_PHYSICAL, SCARA_OK, SCARA_SINGULAR, SCARA_UNREACHABLE, vector
 
 q = sp.Symbol("q1", real=True)

@@ -5,7 +5,7 @@ import sympy as sp
 
 from derive.description import ROBOTS, load, parse
 from derive.model import ModelError
-from derive.robots.scara import PARAM_NAMES, scara
+from derive.padhy1992.scara import PARAM_NAMES, scara
 
 ARM = {
     "name": "arm",

@@ -11,11 +11,11 @@ import subprocess
 import pytest
 import sympy as sp
 
-from derive import errata
+from derive.padhy1992 import errata
 from derive.document import BUDGET, Latex, width
 from derive.padhy1992 import document as padhy
 from derive.printers import DocumentLatexPrinter
-from derive.robots.scara import d2, l3, scara
+from derive.padhy1992.scara import d2, l3, scara
 from paths import GENERATED, ROOT
 
 DOCUMENTS = sorted(p.stem for p in (GENERATED / "latex").glob("*.tex"))

@@ -16,7 +16,7 @@ import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
 from derive.dynamics import derive_dynamics
 from derive.kinematics import arm_matrix, frame_transforms
 from derive.model import LINK_FIELDS, Robot, check_parameters, link_symbols, symbolic_link
-from derive.robots.scara import PARAM_NAMES, paper_assumptions
+from derive.padhy1992.scara import PARAM_NAMES, paper_assumptions
 from derive.simplification import from_trig_symbols
 
 TOL = 1e-10

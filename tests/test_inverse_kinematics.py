@@ -6,7 +6,7 @@ import sympy as sp
 
 from derive.inverse_kinematics import elbow, phi, px, py, pz, r2
 from derive.kinematics import arm_matrix
-from derive.robots.scara import d2, l1, l2, q1, q2, q3, q4
+from derive.padhy1992.scara import d2, l1, l2, q1, q2, q3, q4
 from derive.simplification import normal_form
 
 C1, S1, C2, S2 = sp.symbols("C1 S1 C2 S2", real=True)

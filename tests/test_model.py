@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 from derive.model import Link, ModelError, Robot, check_inertial, check_parameters, symbolic_link
-from derive.robots.scara import PARAM_NAMES, PARAMETERS, g, l1, q1, q2, scara
+from derive.padhy1992.scara import PARAM_NAMES, PARAMETERS, g, l1, q1, q2, scara
 
 q = sp.Symbol("q1", real=True)
 

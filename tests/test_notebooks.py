@@ -10,7 +10,7 @@ import pytest
 from nbclient import NotebookClient
 from paths import ROOT
 
-from derive.figures import fig2_png
+from derive.padhy1992.figures import fig2_png
 
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 KERNEL = "scara-venv"

@@ -1,13 +1,15 @@
 """The derivation reduces to the paper's closed forms under its assumptions, and every misprint the
 errata list names is confirmed by a hand-corrected form that matches the derivation exactly."""
+import dataclasses
+
 import pytest
 import sympy as sp
 
-from derive import paper
-from derive.errata import MATCHES, MISPRINT, OMITTED, STATIC_ONLY, claims, closed_forms, compare, errata
-from derive.paper import (C2, C4, C12, C24, S2, S4, S12, S24, Lambda, d3, m1, m3, m4, m_eff, t1d, t1dd, t2d, t2dd,
+from derive.padhy1992 import paper
+from derive.padhy1992.errata import MATCHES, MISPRINT, OMITTED, STATIC_ONLY, claims, closed_forms, compare, errata
+from derive.padhy1992.paper import (C2, C4, C12, C24, S2, S4, S12, S24, Lambda, d3, m1, m3, m4, m_eff, t1d, t1dd, t2d, t2dd,
                           x, y)
-from derive.robots.scara import d2, g, l1, l2, l3, paper_assumptions
+from derive.padhy1992.scara import d2, g, l1, l2, l3, paper_assumptions
 from derive.simplification import normal_form
 
 w, a = t1d + t2d, t1dd + t2dd
@@ -113,3 +115,12 @@ def test_paper_claims(robot, dynamics):
         "the mass of link 4 can be added to that of link 3": True,
         "no torque drives link 3, a force F3 = (m3 + m4) g does": True,
     }
+
+
+def test_f3_claim_is_computed_from_the_joint_forces(robot, dynamics):
+    # a static force on link 3 that is not its weight (here, twice the weight) must refute the claim
+    tau = dynamics.recursion.tau.copy()
+    tau[2] = tau[2] - (m3 + m4) * g
+    wrong = dataclasses.replace(dynamics, recursion=dataclasses.replace(dynamics.recursion, tau=tau))
+    verdicts = {c["claim"]: c["holds"] for c in claims(robot, wrong)}
+    assert verdicts["no torque drives link 3, a force F3 = (m3 + m4) g does"] is False

@@ -3,7 +3,7 @@ what the toolkit knows of this one paper, kept apart from the generic derivation
 
 `document` writes the paper's sections of the SCARA's LaTeX document (its assumptions and
 groupings, the recursion in its notation, its torques and Fig. 2, the errata and its claims). The
-paper's transcription, errata and figure (derive.paper, derive.errata, derive.figures) are to move
+paper's transcription, errata and figure (derive.padhy1992.paper, derive.padhy1992.errata, derive.padhy1992.figures) are to move
 here too.
 """
 

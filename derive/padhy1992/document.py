@@ -3,7 +3,7 @@ notation (x, y, Lambda, Omega, m_eff), the title page with its reference, and on
 by templates/latex/padhy1992.tex.j2 (its model, the recursion in its notation, its torques,
 Fig. 2, the errata of every printed result and the verdict on each of its claims).
 
-Prose about the paper is written here in LaTeX: the errata and claims of derive.errata carry
+Prose about the paper is written here in LaTeX: the errata and claims of derive.padhy1992.errata carry
 plain-text notes, which a document for people must not show as program text.
 """
 from __future__ import annotations
@@ -13,12 +13,12 @@ from functools import lru_cache
 
 import sympy as sp
 
-from derive import figures, paper
+from derive.padhy1992 import figures, paper
 from derive.document import Latex, Supplement, collect_rates, recombine, text
-from derive.errata import MATCHES, MISPRINT, OMITTED, STATIC_NOTE, STATIC_ONLY, in_paper_groups
+from derive.padhy1992.errata import MATCHES, MISPRINT, OMITTED, STATIC_NOTE, STATIC_ONLY, in_paper_groups
 from derive.model import Robot
 from derive.padhy1992 import CITATION, JOURNAL, PAGES, TITLE, VOLUME, YEAR
-from derive.robots.scara import d2, l3, paper_assumptions
+from derive.padhy1992.scara import d2, l3, paper_assumptions
 from derive.simplification import normal_form
 
 TEMPLATE = "latex/padhy1992.tex.j2"
@@ -29,7 +29,7 @@ NOTATION = {"x": "x", "y": "y", "Lambda": r"\Lambda", "Omega": r"\Omega", "m_eff
 STATUS = {MATCHES: "matches", MISPRINT: "misprint", STATIC_ONLY: r"holds only for $\ddot d_3 = 0$",
           OMITTED: "not printed"}
 
-# derive.errata's note of each printed result, in LaTeX (tests/test_document.py checks that every
+# derive.padhy1992.errata's note of each printed result, in LaTeX (tests/test_document.py checks that every
 # note there has its counterpart here).
 NOTES = {
     "p_2^*": r"$l_1$ printed for $l_2$: the origin of frame 2 lies $l_2$ from the origin of frame 1",
@@ -51,7 +51,7 @@ NOTES = {
 }
 STATIC = r"the paper's recursion drops the prismatic joint's acceleration: $z$-components carry $g - \ddot d_3$"
 
-# Each claim of derive.errata.claims (by its text) in LaTeX.
+# Each claim of derive.padhy1992.errata.claims (by its text) in LaTeX.
 CLAIMS = {
     "the torques are independent of the angular positions":
         r"the torques are independent of the angular positions",

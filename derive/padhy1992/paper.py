@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.robots.scara import d2, g, l1, l2, l3, q1, q2, q3, q4
-from derive.robots.scara import scara as _scara
+from derive.padhy1992.scara import d2, g, l1, l2, l3, q1, q2, q3, q4
+from derive.padhy1992.scara import scara as _scara
 
 m1, m2, m3, m4 = sp.symbols("m1 m2 m3 m4", real=True)
 x, y, Lambda, Omega, m_eff = sp.symbols("x y Lambda Omega m_eff", real=True)
@@ -47,7 +47,7 @@ def expand_abbreviations(expr):
 @dataclass(frozen=True)
 class Printed:
     """One equation as printed: a label in the paper's notation, the quantity it gives (a key of
-    `derive.errata.derived_quantities`), where it is (section), and the printed right-hand side."""
+    `derive.padhy1992.errata.derived_quantities`), where it is (section), and the printed right-hand side."""
 
     label: str
     quantity: str
@@ -141,7 +141,7 @@ PRINTED = (
 )
 
 # Section 3.1 prints the inverse kinematics as tangents; atan loses the quadrant, so these are
-# compared as tangents (and the quadrant noted) in derive.errata.
+# compared as tangents (and the quadrant noted) in derive.padhy1992.errata.
 PRINTED_IK = {
     "C2": (px ** 2 + py ** 2 - l1 ** 2 - l2 ** 2) / (2 * l1 * l2),
     "tan theta2": sp.sqrt((1 - C2 ** 2) / C2),  # printed: tan^-1[ +- sqrt((1 - C2^2) / C2) ]

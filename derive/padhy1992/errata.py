@@ -10,13 +10,13 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive import paper
+from derive.padhy1992 import paper
 from derive.dynamics import Dynamics
 from derive.inverse_kinematics import InverseKinematics, elbow, r2
 from derive.kinematics import Z0, frame_transforms, link_transforms, origin, rotation
 from derive.model import Robot
-from derive.robots.scara import paper_assumptions
-from derive.simplification import normal_matrix, to_trig_symbols, trig_pairs
+from derive.padhy1992.scara import g, paper_assumptions
+from derive.simplification import normal_form, normal_matrix, to_trig_symbols, trig_pairs
 
 MATCHES = "matches"
 MISPRINT = "misprint"
@@ -187,7 +187,14 @@ def claims(robot: Robot, dynamics: Dynamics) -> list:
         dict(claim="the mass of link 4 can be added to that of link 3", holds=m4 not in merged.free_symbols,
              evidence="with m3 = m_eff - m4 the torques under the paper's assumptions do not contain m4; with "
                       f"general parameters they still do: {m4 in merged_general.free_symbols}"),
-        dict(claim="no torque drives link 3, a force F3 = (m3 + m4) g does", holds=True,
+        dict(claim="no torque drives link 3, a force F3 = (m3 + m4) g does", holds=_f3_is_weight(robot, tau_paper),
              evidence="tau3 = (m3 + m4)(d3dd - g) + Ia3 d3dd + friction: F3 = -tau3 only at d3dd = 0 "
                       "(the paper drops the prismatic acceleration)"),
     ]
+
+
+def _f3_is_weight(robot: Robot, tau_paper) -> bool:
+    # F3 = -tau3 at rest (qd = qdd = 0, the paper's static reading) against (m3 + m4) g
+    rest = {v: 0 for v in robot.qd + robot.qdd}
+    f3 = -tau_paper[2].xreplace(rest)
+    return normal_form(f3 - (paper.m3 + paper.m4) * g, robot) == 0

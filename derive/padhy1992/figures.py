@@ -21,7 +21,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 GENERATED_PYTHON = ROOT / "generated" / "python" / "scara.py"
 
 FIG2_LENGTHS = (0.35, 0.3)  # l1, l2 (m)

@@ -2,7 +2,7 @@
 
 Standard DH, q = (theta1, theta2, d3, theta4), with d_3 = -q3 so that d3 > 0 lowers the tool. The
 symbols below are the ones the file's names denote, for the modules that write the paper's
-equations (derive.paper, derive.errata).
+equations (derive.padhy1992.paper, derive.padhy1992.errata).
 """
 from functools import lru_cache
 
