@@ -27,11 +27,12 @@ check-generated: $(STAMP)
 pdf: $(BUILD)/scara.pdf
 
 # pdflatex until the cross-references and table widths settle (no "Rerun" left in the log), at most
-# four times; only what TeX Live's base packages provide, so no latexmk is needed.
+# four times; only what TeX Live's base packages provide, so no latexmk is needed. TEXINPUTS finds Fig. 2
+# wherever BUILD is.
 $(BUILD)/scara.pdf: generated/latex/scara.tex generated/figures/fig2_torques.png
 	mkdir -p $(BUILD)
 	cd $(BUILD) && for run in 1 2 3 4; do \
-		pdflatex -interaction=nonstopmode -halt-on-error $(CURDIR)/generated/latex/scara.tex > pdflatex.log \
+		TEXINPUTS=$(CURDIR)/generated/figures: pdflatex -interaction=nonstopmode -halt-on-error $(CURDIR)/generated/latex/scara.tex > pdflatex.log \
 			|| { tail -30 pdflatex.log; exit 1; }; \
 		grep -q Rerun scara.log || break; \
 	done; \
