@@ -149,19 +149,46 @@ def write_tree(out: Path, files: dict) -> None:
             target.write_bytes(data)
 
 
+IGNORED = frozenset({"__pycache__"})  # folders Python writes beside an imported generated module: not output
+
+
+def _output_files(out: Path) -> set:
+    # the files under `out` that count as output (bytecode caches do not)
+    if not out.exists():
+        return set()
+    return {p.relative_to(out).as_posix() for p in out.rglob("*")
+            if p.is_file() and not IGNORED.intersection(p.relative_to(out).parts)}
+
+
 def diff_tree(out: Path, files: dict) -> str:
     """A unified diff from the files under `out` to `files` (missing and extra files included);
-    empty when `out` holds exactly `files`."""
-    present = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()} if out.exists() else set()
+    empty when `out` holds exactly `files`. Files are compared as bytes (a PNG or a stray binary
+    is never decoded as text); `__pycache__` folders are ignored."""
+    present = _output_files(out)
     chunks = []
     for rel in sorted(present | set(files)):
-        if isinstance(files.get(rel), bytes):
-            if rel not in present or (out / rel).read_bytes() != files[rel]:
-                chunks.append(f"Binary file generated/{rel} differs from a fresh run\n")
+        old = (out / rel).read_bytes() if rel in present else None
+        new = files.get(rel)
+        new = new.encode() if isinstance(new, str) else new
+        if old == new:
             continue
-        old = (out / rel).read_text().splitlines(keepends=True) if rel in present else []
-        new = files[rel].splitlines(keepends=True) if rel in files else []
-        if old != new:
-            chunks.extend(difflib.unified_diff(old, new, f"generated/{rel}" if rel in present else "/dev/null",
-                                               f"fresh/{rel}" if rel in files else "/dev/null"))
+        if not _is_text(old) or not _is_text(new):
+            chunks.append(f"Binary file generated/{rel} differs from a fresh run\n")
+            continue
+        chunks.extend(difflib.unified_diff(_lines(old), _lines(new), f"generated/{rel}" if old is not None else "/dev/null",
+                                           f"fresh/{rel}" if new is not None else "/dev/null"))
     return "".join(chunks)
+
+
+def _is_text(data) -> bool:
+    if data is None:
+        return True
+    try:
+        data.decode()
+    except UnicodeDecodeError:
+        return False
+    return True
+
+
+def _lines(data) -> list:
+    return data.decode().splitlines(keepends=True) if data is not None else []

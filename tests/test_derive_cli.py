@@ -77,13 +77,29 @@ def test_check_reports_a_unified_diff_and_the_file_set(tmp_path):
     assert diff_tree(tmp_path, {"c/scara.h": "old\n", "stray.txt": "x\n"}) == ""
 
 
+def test_check_compares_bytes_and_ignores_bytecode(tmp_path):
+    # issue 12: once a generated module is imported in place, Python writes __pycache__/*.pyc beside
+    # it; a PNG or a stray binary must be reported, never decoded as text
+    (tmp_path / "python" / "__pycache__").mkdir(parents=True)
+    (tmp_path / "python" / "__pycache__" / "scara.cpython-311.pyc").write_bytes(b"\xa7\r\r\n\x00\xff")
+    (tmp_path / "python" / "scara.py").write_text("x = 1\n")
+    (tmp_path / "fig.png").write_bytes(b"\x89PNG\xff\x00")
+    assert diff_tree(tmp_path, {"python/scara.py": "x = 1\n", "fig.png": b"\x89PNG\xff\x00"}) == ""
+    assert "Binary file generated/fig.png differs" in diff_tree(tmp_path, {"python/scara.py": "x = 1\n",
+                                                                           "fig.png": b"\x89PNG"})
+    (tmp_path / "stray.bin").write_bytes(b"\xff\xfe")
+    assert "Binary file generated/stray.bin" in diff_tree(tmp_path, {"python/scara.py": "x = 1\n",
+                                                                     "fig.png": b"\x89PNG\xff\x00"})
+
+
 def test_errata_file_names_the_misprints():
     document = json.loads((GENERATED / "errata" / "scara.json").read_text())
     statuses = {e["label"]: e["status"] for e in document["entries"]}
     assert statuses["Gamma_1"] == "misprint" and statuses["Gamma_2"] == "matches"
     manifest = json.loads((GENERATED / "MANIFEST.json").read_text())
     assert set(manifest["tools"]) == {"sympy", "jinja2", "matplotlib"}
-    assert sorted(p.relative_to(GENERATED).as_posix() for p in GENERATED.rglob("*") if p.is_file()) == manifest["files"]
+    files = [p.relative_to(GENERATED) for p in GENERATED.rglob("*") if p.is_file()]
+    assert sorted(f.as_posix() for f in files if "__pycache__" not in f.parts) == manifest["files"]
 
 
 def test_operation_count_counts_what_is_printed(robot):
