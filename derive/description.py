@@ -33,7 +33,7 @@ A file (see derive/robots/*.toml and README.md):
 """
 from __future__ import annotations
 
-import keyword
+import difflib
 import re
 import tomllib
 from dataclasses import dataclass
@@ -42,19 +42,28 @@ from pathlib import Path
 
 import sympy as sp
 
-from derive.model import INERTIA_FIELDS, LINK_FIELDS, PRISMATIC, REVOLUTE, Link, ModelError, Robot
+from derive import backends
+from derive.inverse_kinematics import scara_inverse_kinematics
 from derive.kinematics import dh_transform
+from derive.model import INERTIA_FIELDS, LINK_FIELDS, PRISMATIC, REVOLUTE, Link, ModelError, Robot
 
 ROBOTS = Path(__file__).resolve().parent / "robots"
-_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-# Names the generated code uses for itself: a parameter may not take them.
-_RESERVED = {"q", "qd", "qdd", "tau", "p", "P", "M", "T", "J", "h", "out", "batch", "beta", "numpy", "pi", "g_",
-             "pose", "elbow", "s_elbow", "r2", "cos", "sin", "sqrt", "atan2", "remainder", "fmin", "fmax", "fabs",
-             "isfinite", "main", "int", "double", "float", "const", "void", "return", "if", "else", "for", "while",
-             "static", "auto", "char", "long", "short", "signed", "unsigned", "struct", "union", "enum", "sizeof",
-             "typedef", "extern", "register", "volatile", "switch", "case", "default", "break", "continue", "goto",
-             "do", "inline", "restrict"}
-_GENERATED_NAME = re.compile(r"^(q\d+(_d|_dd)?|[CS]\d+|beta\d+|_.*|tau_g|M[XYZ]\d+|(XX|XY|XZ|YY|YZ|ZZ)\d+)$")
+_ROBOT_NAME = re.compile(r"[a-z][a-z0-9_]*")
+_LINK_NAME = re.compile(r"(?:" + "|".join(LINK_FIELDS) + r")([1-9][0-9]*)")
+
+# Limits: a description is input from anyone, and no valid one may make the reader or the derivation
+# hang. Each is far beyond what a robot needs; a value past one gets a ModelError naming it.
+MAX_FILE_BYTES = 1 << 20       # a description file
+MAX_LINKS = 8                  # joints (the derivation's cost grows steeply with them)
+MAX_NAMES = 64                 # declared parameters, assumption arguments, assumptions
+MAX_TEXT = 2000                # characters of a title or a doc string
+MAX_EXPRESSION = 256           # characters of one expression
+MAX_DEPTH = 32                 # nesting of parentheses, signs and powers in one expression
+MAX_EXPONENT = 16              # |n| of an integer power x^n
+MAX_TERMS = 1024               # terms of an expression once expanded (bounded while it is read)
+MAX_MAGNITUDE = 10 ** 30       # every number, written or computed, is 0 or within [1e-30, 1e30]
+KNOWN_IK = ("scara",)
+KNOWN_PAPERS = ("padhy1992",)
 _TOP = {"name", "title", "convention", "parameters", "gravity", "friction", "armature", "links", "assumptions",
         "inverse_kinematics", "paper"}
 _LINK = {"joint", "theta", "d", "a", "alpha", "m", "com", "inertia", "fv", "fc", "Ia"}
@@ -90,6 +99,8 @@ _TOKEN = re.compile(r"\s*(?:(\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?)|
 
 
 def _tokens(text: str, where: str) -> list:
+    if len(text) > MAX_EXPRESSION:
+        raise ModelError(f"{where}: expression longer than {MAX_EXPRESSION} characters (the grammar's length limit)")
     out, pos = [], 0
     text = text.rstrip()
     while pos < len(text):
@@ -103,16 +114,19 @@ def _tokens(text: str, where: str) -> list:
 
 
 class _Parser:
-    """Recursive descent over + - * / ^ ( ) for one field value."""
+    """Recursive descent over + - * / ^ ( ) for one field value. Every step returns (value, terms):
+    `terms` bounds the number of terms of the value once expanded, so that a power of a long sum is
+    refused before anything expands it; every number met is checked against MAX_MAGNITUDE."""
 
     def __init__(self, text: str, where: str, names, joint_variable):
         self.tokens, self.k, self.where = _tokens(text, where), 0, where
         self.names, self.joint_variable, self.text = names, joint_variable, text
+        self.depth = 0
 
     def parse(self):
         if not self.tokens:
             raise ModelError(f"{self.where}: empty expression")
-        value = self.sum()
+        value, _ = self.sum()
         if self.k != len(self.tokens):
             raise ModelError(f"{self.where}: unexpected {self.tokens[self.k][1]!r} in {self.text!r}")
         return value
@@ -125,46 +139,72 @@ class _Parser:
         self.k += 1
         return token
 
+    def nested(self, step):
+        # every recursion passes here: a bounded depth instead of Python's RecursionError
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise ModelError(f"{self.where}: expression nested deeper than {MAX_DEPTH} levels (the grammar's "
+                             f"nesting limit)")
+        try:
+            return step()
+        finally:
+            self.depth -= 1
+
+    def checked(self, value, terms):
+        if terms > MAX_TERMS:
+            raise ModelError(f"{self.where}: expression would expand to more than {MAX_TERMS} terms (the grammar's "
+                             f"size limit) in {self.text!r}")
+        _check_magnitude(value, self.where, self.text)
+        return value, terms
+
     def sum(self):
-        value = self.product()
+        value, terms = self.product()
         while self.peek() in (("op", "+"), ("op", "-")):
             op = self.take()[1]
-            value = value + self.product() if op == "+" else value - self.product()
-        return value
+            right, more = self.product()
+            value, terms = self.checked(value + right if op == "+" else value - right, terms + more)
+        return value, terms
 
     def product(self):
-        value = self.unary()
+        value, terms = self.unary()
         while self.peek() in (("op", "*"), ("op", "/")):
             op = self.take()[1]
-            right = self.unary()
+            right, more = self.unary()
             if op == "/" and right == 0:
                 raise ModelError(f"{self.where}: division by zero in {self.text!r}")
-            value = value * right if op == "*" else value / right
-        return value
+            value, terms = self.checked(value * right if op == "*" else value / right, terms * more)
+        return value, terms
 
     def unary(self):
         if self.peek() in (("op", "-"), ("op", "+")):
-            return -self.unary() if self.take()[1] == "-" else self.unary()
+            sign = self.take()[1]
+            value, terms = self.nested(self.unary)
+            return (-value if sign == "-" else value), terms
         return self.power()
 
     def power(self):
-        base = self.atom()
+        base, terms = self.atom()
         if self.peek() == ("op", "^"):
             self.take()
-            exponent = self.unary()
+            exponent, _ = self.nested(self.unary)
             if not exponent.is_Integer:
                 raise ModelError(f"{self.where}: only integer powers are allowed in {self.text!r}")
-            return base ** exponent
-        return base
+            if abs(exponent) > MAX_EXPONENT:
+                raise ModelError(f"{self.where}: power {exponent} beyond the grammar's limit |n| <= {MAX_EXPONENT} "
+                                 f"in {self.text!r}")
+            if base == 0 and exponent < 0:
+                raise ModelError(f"{self.where}: division by zero in {self.text!r}")
+            return self.checked(base ** exponent, terms ** int(abs(exponent)))
+        return base, terms
 
     def atom(self):
         kind, value = self.take()
         if kind == "num":
-            return _exact(value)
+            return self.checked(_literal(value, self.where), 1)
         if kind == "name":
-            return self.name(value)
+            return self.name(value), 1
         if value == "(":
-            inner = self.sum()
+            inner = self.nested(self.sum)
             if self.take() != ("op", ")"):
                 raise ModelError(f"{self.where}: missing ')' in {self.text!r}")
             return inner
@@ -180,6 +220,24 @@ class _Parser:
         return self.names(name, self.where)
 
 
+def _literal(text: str, where: str) -> sp.Rational:
+    # the exponent is looked at before Fraction builds 10**exponent (1e999999999 would never return)
+    mantissa, _, exponent = text.lower().partition("e")
+    if exponent and abs(int(exponent)) > 400:
+        raise ModelError(f"{where}: the number {text} is out of range (every number is 0 or within [1e-30, 1e30])")
+    return _exact(text)
+
+
+def _check_magnitude(value, where, text) -> None:
+    # every number of the value, alone or as a coefficient: 0 or within [1e-30, 1e30]
+    for number in ({value} if value.is_Rational else value.atoms(sp.Rational)):
+        p, q = abs(number.p), number.q
+        if p and (p > MAX_MAGNITUDE * q or p * MAX_MAGNITUDE < q):
+            shown = f"{float(number):.3g}" if p < 10 ** 300 * q else "beyond 1e300"
+            raise ModelError(f"{where}: the number {shown} in {text!r} is out of range (every number, written or "
+                             f"computed, is 0 or within [1e-30, 1e30])")
+
+
 def _exact(text) -> sp.Rational:
     fraction = Fraction(str(text))
     return sp.Rational(fraction.numerator, fraction.denominator)
@@ -188,18 +246,23 @@ def _exact(text) -> sp.Rational:
 # ---------------------------------------------------------------------------- loading
 
 class _Names:
-    """The parameter vector as it is discovered: declared names first, then new names in order."""
+    """The parameter vector as it is discovered: declared names first, then new names in order.
 
-    def __init__(self, declared, where):
-        self.symbols = []
+    When the file declares `parameters`, a name in an expression must be declared or one of the
+    per-link names (m1, cx1, ..., Ia<n>): anything else is a typo, reported with the closest name."""
+
+    def __init__(self, declared, where, n_links, prefix):
+        self.symbols, self.n_links, self.prefix = [], n_links, prefix
+        self.closed = declared is not None
+        declared = _list(declared, f"{where}: parameters", str) if declared is not None else []
+        if len(declared) > MAX_NAMES:
+            raise ModelError(f"{where}: parameters: more than {MAX_NAMES} names")
         for name in declared:
             self.declare(name, f"{where}: parameters")
+        self.declared = tuple(declared)
 
     def declare(self, name, where):
-        if not isinstance(name, str) or not _NAME.match(name):
-            raise ModelError(f"{where}: {name!r} is not a valid parameter name")
-        if name in _RESERVED or keyword.iskeyword(name) or _GENERATED_NAME.match(name):
-            raise ModelError(f"{where}: {name!r} is reserved for the generated code; choose another name")
+        backends.check_identifier(name, where, self.prefix)
         if any(s.name == name for s in self.symbols):
             raise ModelError(f"{where}: parameter {name!r} is declared twice")
         symbol = sp.Symbol(name, real=True)
@@ -210,7 +273,43 @@ class _Names:
         for s in self.symbols:
             if s.name == name:
                 return s
+        if self.closed and not self.per_link(name):
+            candidates = list(self.declared) + [s.name for s in self.symbols]
+            close = difflib.get_close_matches(name, candidates, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else f" (declared: {', '.join(self.declared) or 'none'})"
+            raise ModelError(f"{where}: unknown parameter {name!r}{hint}")
         return self.declare(name, where)
+
+    def per_link(self, name) -> bool:
+        """Whether `name` is a per-link parameter of one of the links (m1, cx1, ..., Ia<n>)."""
+        m = _LINK_NAME.fullmatch(name)
+        return bool(m) and int(m.group(1)) <= self.n_links
+
+
+def _list(raw, where, kind=None, size=None) -> list:
+    # a TOML array (of `kind` entries, of `size` entries), or a ModelError saying what it is instead
+    if not isinstance(raw, list) or size is not None and len(raw) != size:
+        length = f"{size} entries" if size is not None else "entries"
+        raise ModelError(f"{where}: must be a list of {length}, got {raw!r}"[:300])
+    if kind is not None:
+        for k, v in enumerate(raw):
+            if not isinstance(v, kind):
+                raise ModelError(f"{where}[{k}]: must be a {kind.__name__}, got {type(v).__name__} {v!r}"[:300])
+    return raw
+
+
+def _table(raw, where) -> dict:
+    if not isinstance(raw, dict):
+        raise ModelError(f"{where}: must be a table, got {type(raw).__name__} {raw!r}"[:300])
+    return raw
+
+
+def _text(raw, where) -> str:
+    if not isinstance(raw, str):
+        raise ModelError(f"{where}: must be a string, got {type(raw).__name__} {raw!r}"[:300])
+    if len(raw) > MAX_TEXT:
+        raise ModelError(f"{where}: longer than {MAX_TEXT} characters")
+    return raw
 
 
 def _value(raw, where, names, joint_variable=None):
@@ -219,7 +318,9 @@ def _value(raw, where, names, joint_variable=None):
     if isinstance(raw, (int, float)):
         if isinstance(raw, float) and (raw != raw or raw in (float("inf"), float("-inf"))):
             raise ModelError(f"{where}: not a finite number ({raw})")
-        return _exact(repr(raw) if isinstance(raw, float) else raw)
+        value = _exact(repr(raw) if isinstance(raw, float) else raw)
+        _check_magnitude(value, where, str(raw)[:40])
+        return value
     if isinstance(raw, str):
         return _Parser(raw, where, names, joint_variable).parse()
     raise ModelError(f"{where}: expected a number or an expression, got {type(raw).__name__}")
@@ -229,28 +330,36 @@ def load(path) -> Description:
     """Read a robot description file; raises ModelError naming the file, link and field at fault."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
-    except (OSError, tomllib.TOMLDecodeError) as err:
-        raise ModelError(f"{path}: {err}") from None
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise ModelError(f"{path}: larger than {MAX_FILE_BYTES} bytes")
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError) as err:  # TOMLDecodeError and UnicodeDecodeError are ValueErrors
+        if isinstance(err, ModelError):
+            raise
+        raise ModelError(f"{path}: {type(err).__name__ if isinstance(err, RecursionError) else err}") from None
     return parse(data, str(path))
 
 
 def parse(data: dict, source: str = "<description>") -> Description:
     """Build the Description of already-parsed TOML data (see `load`)."""
     where = source
-    unknown = sorted(set(data) - _TOP)
+    _table(data, where)
+    unknown = sorted(map(str, set(data) - _TOP))
     if unknown:
         raise ModelError(f"{where}: unknown key(s) {', '.join(unknown)} (known: {', '.join(sorted(_TOP))})")
     name = data.get("name")
-    if not isinstance(name, str) or not re.match(r"^[a-z][a-z0-9_]*$", name):
+    if not isinstance(name, str) or not _ROBOT_NAME.fullmatch(name):
         raise ModelError(f"{where}: name must be a lower-case identifier (the generated code's prefix), got {name!r}")
+    backends.check_robot_name(name, f"{where}: name")
     convention = data.get("convention", "standard")
     if convention not in ("standard", "modified"):
         raise ModelError(f"{where}: convention must be 'standard' or 'modified', got {convention!r}")
-    names = _Names(data.get("parameters", []), where)
     rows = data.get("links")
     if not isinstance(rows, list) or not rows:
         raise ModelError(f"{where}: at least one [[links]] table is needed")
+    if len(rows) > MAX_LINKS:
+        raise ModelError(f"{where}: {len(rows)} links; at most {MAX_LINKS} are supported")
+    names = _Names(data.get("parameters"), where, len(rows), name)
     options = {k: data.get(k, True) for k in ("friction", "armature")}
     for k, v in options.items():
         if not isinstance(v, bool):
@@ -258,16 +367,57 @@ def parse(data: dict, source: str = "<description>") -> Description:
     links = [_link(i, row, f"{where}: link {i}", names, options) for i, row in enumerate(rows, start=1)]
     gravity = data.get("gravity")
     if not isinstance(gravity, list) or len(gravity) != 3:
-        raise ModelError(f"{where}: gravity must be a list of 3 entries (base frame), got {gravity!r}")
+        raise ModelError(f"{where}: gravity must be a list of 3 entries (base frame), got {gravity!r}"[:300])
     gravity = tuple(_value(g, f"{where}: gravity[{k}]", names) for k, g in enumerate(gravity))
+    backends.check_case_clashes([s.name for s in names.symbols], f"{where}: parameters")
     base = sp.ImmutableMatrix(sp.eye(4))
     if convention == "modified":
         base, links = _modified_to_standard(links, rows)
-    robot = Robot(name=name, links=tuple(links), gravity=gravity, parameters=tuple(names.symbols), base=base)
-    assumptions = tuple(_assumption(k, v, f"{where}: assumptions.{k}", robot)
-                        for k, v in sorted(data.get("assumptions", {}).items()))
-    return Description(robot, str(data.get("title", name)), convention, assumptions,
-                       data.get("inverse_kinematics"), data.get("paper"), source)
+    try:
+        robot = Robot(name=name, links=tuple(links), gravity=gravity, parameters=tuple(names.symbols), base=base)
+    except ModelError as err:  # the model's checks name the link and field; the file is added here
+        raise ModelError(f"{where}: {err}") from None
+    tables = _table(data.get("assumptions", {}), f"{where}: assumptions")
+    if len(tables) > MAX_NAMES:
+        raise ModelError(f"{where}: assumptions: more than {MAX_NAMES} sets")
+    assumptions = tuple(_assumption(k, v, f"{where}: assumptions.{k}", robot) for k, v in sorted(tables.items()))
+    title = _text(data.get("title", name), f"{where}: title")
+    ik = _inverse_kinematics(data.get("inverse_kinematics"), robot, f"{where}: inverse_kinematics")
+    paper = _paper(data.get("paper"), robot, f"{where}: paper")
+    return Description(robot, title, convention, assumptions, ik, paper, source)
+
+
+def _inverse_kinematics(value, robot, where):
+    # only a known solver, and only for a robot it solves: derived here (0.05 s) so that a robot
+    # without the SCARA's structure is refused with the file's name, not in the middle of the pipeline
+    if value is None:
+        return None
+    if value not in KNOWN_IK:
+        raise ModelError(f"{where}: unknown solver {value!r} (known: {', '.join(KNOWN_IK)})")
+    try:
+        scara_inverse_kinematics(robot)
+    except ModelError as err:
+        raise ModelError(f"{where}: {value!r} does not fit this robot: {err}") from None
+    return value
+
+
+def contract_parameter_names(n: int = 4) -> tuple:
+    """The parameter names of the paper's SCARA (l1, l2, d2, g, then m1, cx1, ..., Ia4)."""
+    return ("l1", "l2", "d2", "g") + tuple(f"{f}{i}" for i in range(1, n + 1) for f in LINK_FIELDS)
+
+
+def _paper(value, robot, where):
+    # the paper's errata compare against the shipped SCARA's symbols: only that robot's structure fits
+    if value is None:
+        return None
+    if value not in KNOWN_PAPERS:
+        raise ModelError(f"{where}: unknown paper {value!r} (known: {', '.join(KNOWN_PAPERS)})")
+    joints = tuple(link.joint for link in robot.links)
+    if joints != ("R", "R", "P", "R") or robot.parameter_names != contract_parameter_names():
+        raise ModelError(f"{where}: {value!r} describes the paper's SCARA: joints R R P R and the parameters "
+                         f"l1, l2, d2, g, m1, ..., Ia4; this robot has joints {' '.join(joints)} and "
+                         f"{len(robot.parameters)} parameters")
+    return value
 
 
 def _link(i, row, where, names, options) -> Link:
@@ -355,29 +505,42 @@ def _rot_x(angle) -> sp.Matrix:
 
 
 def _assumption(name, table, where, robot) -> Assumption:
-    if not isinstance(table, dict) or set(table) - {"arguments", "defaults", "values", "doc"}:
-        raise ModelError(f"{where}: needs arguments, values and optional defaults and doc")
+    # the key becomes <robot>_<key>_params in C and <key>_params in Python
+    backends.check_identifier(name, where, robot.name)
+    backends.check_identifier(f"{name}_params", where, robot.name)
+    table = _table(table, where)
+    extra = sorted(map(str, set(table) - {"arguments", "defaults", "values", "doc"}))
+    if extra:
+        raise ModelError(f"{where}: unknown key(s) {', '.join(extra)} (known: arguments, defaults, doc, values)")
     known = {p.name: p for p in robot.parameters}
     arguments = []
-    for a in table.get("arguments", []):
-        if not isinstance(a, str) or not _NAME.match(a):
-            raise ModelError(f"{where}.arguments: {a!r} is not a valid name")
+    raw_arguments = _list(table.get("arguments", []), f"{where}.arguments", str)
+    if len(raw_arguments) > MAX_NAMES:
+        raise ModelError(f"{where}.arguments: more than {MAX_NAMES} names")
+    for k, a in enumerate(raw_arguments):
+        backends.check_identifier(a, f"{where}.arguments[{k}]", robot.name)
+        if a in (x.name for x in arguments):
+            raise ModelError(f"{where}.arguments: {a!r} is listed twice")
         arguments.append(known.get(a, sp.Symbol(a, real=True)))  # a name of the assumption alone, like l3
     by_name = {a.name: a for a in arguments}
 
     def names(n, w):
         if n not in by_name:
-            raise ModelError(f"{w}: {n!r} is not an argument of this assumption")
+            close = difflib.get_close_matches(n, list(by_name), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ModelError(f"{w}: {n!r} is not an argument of this assumption{hint}")
         return by_name[n]
 
     values = {}
-    for k, v in table.get("values", {}).items():
+    for k, v in _table(table.get("values", {}), f"{where}.values").items():
         if k not in known:
             raise ModelError(f"{where}.values: {k!r} is not a parameter of the robot")
         values[known[k]] = _value(v, f"{where}.values.{k}", names)
     defaults = {}
-    for k, v in table.get("defaults", {}).items():
+    for k, v in _table(table.get("defaults", {}), f"{where}.defaults").items():
         if k not in by_name or isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ModelError(f"{where}.defaults: {k!r} must be an argument with a number")
-        defaults[k] = v
-    return Assumption(name, tuple(arguments), defaults, values, str(table.get("doc", f"The parameter set {name!r}.")))
+            raise ModelError(f"{where}.defaults.{k}: must be an argument with a number")
+        # the default is printed as a Python float literal: finite and in range like every number
+        defaults[k] = float(_value(v, f"{where}.defaults.{k}", names))
+    doc = _text(table.get("doc", f"The parameter set {name!r}."), f"{where}.doc")
+    return Assumption(name, tuple(arguments), defaults, values, doc)

@@ -172,6 +172,10 @@ def _check_link(i: int, link: Link, joint_vars: set, known: set) -> None:
 
 
 def _check_joint_slot(where, field, value, q, known) -> None:
+    if q not in value.free_symbols:
+        kind = "revolute joint turns about z by theta" if field == "theta" else "prismatic joint slides along z by d"
+        raise ModelError(f"{where}.{field}: the joint variable is missing: a {kind}, so {field} must contain it "
+                         f"(q in a description file, e.g. {field} = \"q\"), got {value}")
     gain = sp.diff(value, q)
     if gain == 0 or not gain.is_number or sp.diff(gain, q) != 0:
         raise ModelError(f"{where}.{field}: must be affine in the joint variable {q} with a constant "
@@ -200,19 +204,20 @@ def check_inertial(where: str, mass: float, inertia: Sequence[float], rtol: floa
         raise ModelError(f"{where}: inertia must have 6 entries {INERTIA_FIELDS}, got {len(inertia)}")
     values = [mass, *inertia]
     if not all(math.isfinite(v) for v in values):
-        raise ModelError(f"{where}: mass and inertia must be finite, got m={mass}, inertia={tuple(inertia)}")
+        raise ModelError(f"{where}.inertia: mass and inertia must be finite, got m={mass}, inertia={tuple(inertia)}")
     if mass <= 0:
         raise ModelError(f"{where}.m: mass must be positive, got {mass}")
     ixx, ixy, ixz, iyy, iyz, izz = inertia
     tensor = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
     principal = _symmetric_eigenvalues(tensor)
-    scale = max(1.0, max(abs(v) for v in principal))
+    # relative slack, as in the generated checks: a tiny body is judged like a scaled-up one
+    scale = max(abs(v) for v in principal)
     if min(principal) < -rtol * scale:
-        raise ModelError(f"{where}: inertia tensor is not positive semi-definite "
+        raise ModelError(f"{where}.inertia: inertia tensor is not positive semi-definite "
                          f"(principal moments {tuple(round(v, 12) for v in principal)})")
     a, b, c = principal
     if c > a + b + rtol * scale:
-        raise ModelError(f"{where}: principal moments {tuple(round(v, 12) for v in principal)} violate the "
+        raise ModelError(f"{where}.inertia: principal moments {tuple(round(v, 12) for v in principal)} violate the "
                          f"triangle inequality (largest exceeds the sum of the other two)")
 
 

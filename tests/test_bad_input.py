@@ -98,12 +98,12 @@ def test_model_negative_mass_in_check_inertial():
 
 def test_model_inertia_not_positive_definite_by_its_products():
     # positive diagonal, but the product Ixy makes a negative principal moment
-    with pytest.raises(ModelError, match=r"link 1: inertia tensor is not positive semi-definite"):
+    with pytest.raises(ModelError, match=r"link 1\.inertia: inertia tensor is not positive semi-definite"):
         robot_of(numeric_link(inertia=(1.0, 2.0, 0, 1.0, 0, 1.0)))
 
 
 def test_model_inertia_not_positive_definite_in_a_parameter_set(scara_robot):
-    with pytest.raises(ModelError, match=r"link 2: inertia tensor is not positive semi-definite"):
+    with pytest.raises(ModelError, match=r"link 2\.inertia: inertia tensor is not positive semi-definite"):
         check_parameters(scara_robot, model_values(Ixy2=0.02))
 
 
@@ -112,7 +112,7 @@ def test_model_rotated_inertia_breaking_the_triangle_inequality():
     c45 = math.sqrt(0.5)
     r = np.array([[c45, -c45, 0], [c45, c45, 0], [0, 0, 1]])
     t = r @ np.diag([1.0, 3.0, 1.0]) @ r.T
-    with pytest.raises(ModelError, match=r"link 1: principal moments .* violate the triangle inequality"):
+    with pytest.raises(ModelError, match=r"link 1\.inertia: principal moments .* violate the triangle inequality"):
         robot_of(numeric_link(inertia=(t[0, 0], t[0, 1], t[0, 2], t[1, 1], t[1, 2], t[2, 2])))
 
 
@@ -139,7 +139,7 @@ def test_model_non_finite_gravity():
 
 
 def test_model_non_finite_inertia_in_check_inertial():
-    with pytest.raises(ModelError, match=r"link 2: mass and inertia must be finite"):
+    with pytest.raises(ModelError, match=r"link 2\.inertia: mass and inertia must be finite"):
         check_inertial("link 2", 1.0, [1.0, 0, 0, math.inf, 0, 1.0])
 
 

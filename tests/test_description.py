@@ -67,7 +67,7 @@ def test_options_drop_friction_and_armature():
     (dict(link2_colour=1), ["link 2", "unknown field", "colour"]),
     (dict(link2_a="q"), ["link 2.a", "joint variable q may only appear"]),
     (dict(link2_d="q^2"), ["link 2.d", "affine in the joint variable"]),
-    (dict(link2_d=0), ["link 2.d", "affine in the joint variable"]),
+    (dict(link2_d=0), ["link 2.d", "joint variable is missing", "prismatic joint slides"]),
     (dict(link2_a="l1 +"), ["link 2.a", "l1 +"]),
     (dict(link2_a="l1/0"), ["link 2.a", "division by zero"]),
     (dict(link2_a="2^l1"), ["link 2.a", "only integer powers"]),

@@ -37,7 +37,7 @@ def test_contract_parameter_order():
     (dict(inertia=(1.0, 0, 0, 1.0, 0, 3.0)), ["link 1", "triangle inequality"]),
     (dict(inertia=(1.0, 0, 0, 1.0, 0)), ["link 1", "inertia must have 6"]),
     (dict(com=(0, 0)), ["link 1", "com must have 3"]),
-    (dict(theta=sp.Integer(0)), ["link 1.theta", "affine in the joint variable"]),
+    (dict(theta=sp.Integer(0)), ["link 1.theta", "joint variable is missing", "revolute"]),
     (dict(theta=q ** 2), ["link 1.theta", "affine"]),
     (dict(a=sp.Symbol("mystery")), ["link 1.a", "mystery"]),
     (dict(alpha=q), ["link 1.alpha", "q1"]),
@@ -91,7 +91,7 @@ def test_numeric_parameter_set_checks():
         check_parameters(robot, {**_valid_values(), "Izz2": math.nan})
     with pytest.raises(ModelError, match="link 2.m"):
         check_parameters(robot, {**_valid_values(), "m2": -1.0})
-    with pytest.raises(ModelError, match="link 4: .*triangle"):
+    with pytest.raises(ModelError, match="link 4.inertia: .*triangle"):
         check_parameters(robot, {**_valid_values(), "Izz4": 0.05})
 
 
