@@ -7,7 +7,9 @@ the Python module's chunk kernels, the scalar printer its single-sample kernels 
 """
 from __future__ import annotations
 
+import math
 import re
+import struct
 
 import sympy as sp
 from sympy.codegen.ast import float32, real
@@ -17,7 +19,7 @@ from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 from sympy.printing.precedence import PRECEDENCE
 
-from derive.model import INERTIA_FIELDS
+from derive.model import INERTIA_FIELDS, ModelError
 from derive.simplification import leading_term
 
 
@@ -28,8 +30,29 @@ class WrapAngle(sp.Function):
 
 
 def _float_literal(value) -> str:
-    text = repr(float(value))
-    return text if ("." in text or "e" in text or "inf" in text or "nan" in text) else text + ".0"
+    """The double nearest to an exact number, as a literal that reads back as that double in C and
+    Python (`1e+20`, `0.5`, `3.0`): never an integer literal, which would overflow past 2^63."""
+    try:
+        number = float(value)  # sympy rounds a Rational correctly to 53 bits
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise ModelError(f"the constant {sp.sstr(value)[:40]} of the generated code is beyond double range")
+    text = repr(number)
+    return text if ("." in text or "e" in text) else text + ".0"
+
+
+def _single_literal(value) -> str:
+    """A float (single-precision) literal: `0.5F`, or `(float)1e+60` where the number is beyond
+    float's range or below its smallest subnormal (a suffixed literal would not compile warning-free;
+    the cast gives what float arithmetic would, inf or 0)."""
+    text = _float_literal(value)
+    number = float(text)
+    try:
+        rounded = struct.unpack("f", struct.pack("f", number))[0]
+    except OverflowError:
+        rounded = math.inf
+    return f"((float){text})" if math.isinf(rounded) or (rounded == 0.0) != (number == 0.0) else text + "F"
 
 
 def _product(base: str, exponent: int) -> str:
@@ -53,6 +76,10 @@ class _CodePrinterMixin:
     def _print_Rational(self, expr):
         return _float_literal(expr)
 
+    def _print_Integer(self, expr):
+        # small integers as the language prints them; past 2^53 a float literal (exact or nearest)
+        return _float_literal(expr) if abs(int(expr)) >= 2 ** 53 else super()._print_Integer(expr)
+
     def _print_Pow(self, expr):
         base, exp = expr.as_base_exp()
         if exp.is_Integer and 2 <= exp <= 4:
@@ -73,11 +100,11 @@ class CPrinter(_CodePrinterMixin, C99CodePrinter):
         self.suffix = "F" if single else ""
 
     def _print_Rational(self, expr):
-        return _float_literal(expr) + self.suffix
+        return _single_literal(expr) if self.suffix else _float_literal(expr)
 
     def _print_Integer(self, expr):
-        # floating literals everywhere: 2 must not become an int division partner
-        return _float_literal(expr) + self.suffix if abs(int(expr)) < 2 ** 53 else super()._print_Integer(expr)
+        # floating literals everywhere: 2 must not become an int division partner, 1e20 no integer
+        return self._print_Rational(expr)
 
     def _print_WrapAngle(self, expr):
         return f"remainder({self._print(expr.args[0])}, 2.0*{self.prefix.upper()}_PI)"
@@ -104,7 +131,7 @@ class ScalarPrinter(_CodePrinterMixin, PythonCodePrinter):
 
     def _print_Integer(self, expr):
         # float literals keep every operation float by float, which CPython runs fastest
-        return _float_literal(expr) if abs(int(expr)) < 2 ** 53 else super()._print_Integer(expr)
+        return _float_literal(expr)
 
     def _print_sign(self, expr):
         # numpy.sign's values (0.0 at 0) without a call; the argument is a pure expression

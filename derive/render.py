@@ -14,6 +14,7 @@ from pathlib import Path
 import jinja2
 import sympy as sp
 
+from derive import backends
 from derive.model import ModelError, Robot
 from derive.printers import CPrinter, NumpyPrinter, ScalarPrinter
 from derive.specs import InverseKinematicsProgram, Program, operation_count
@@ -64,16 +65,6 @@ def _macro(prefix: str, name: str) -> str:
     return f"{prefix.upper()}_P_{name.upper()}"
 
 
-def _names(robot: Robot, program_symbols, entry: str) -> dict:
-    # joint symbols as entries of the q, qd, qdd arrays (`entry` formats array and index), every
-    # other symbol of the program as a local of its own name
-    names = {}
-    for i, (q, qd, qdd) in enumerate(zip(robot.q, robot.qd, robot.qdd)):
-        names.update({q: entry.format("q", i), qd: entry.format("qd", i), qdd: entry.format("qdd", i)})
-    names.update({s: s.name for s in program_symbols})
-    return names
-
-
 def _vector_size(robot: Robot, spec) -> str:
     return f"{robot.name.upper()}_{'NP' if spec.vector == 'p' else 'NB'}"
 
@@ -89,8 +80,11 @@ def _output_size(robot: Robot, output) -> str:
 
 
 def _locals_c(robot: Robot, program: Program, printer: CPrinter, real: str) -> list:
-    spec, suffix = program.spec, "f" if real == "float" else ""
+    # every input entry is read into a const local before any output is written: the function is
+    # alias-safe (an output may be the same array as an input) at no cost in operations
+    spec, suffix, used = program.spec, "f" if real == "float" else "", program.used_symbols
     lines = [f"(void){name};" for name in program.unused_inputs + (() if program.parameters else (spec.vector,))]
+    lines += [f"const {real} {s.name} = {a.name}[{k}];" for a in spec.inputs for k, s in enumerate(a.symbols) if s in used]
     lines += [f"const {real} {p.name} = {_vector_entry(robot, spec, k, p)};" for k, p in program.parameters]
     lines += [f"const {real} {s.name} = {fn}{suffix}({printer.doprint(q)});" for s, fn, q in program.trig]
     lines += [f"const {real} {t.name} = {printer.doprint(e)};" for t, e in program.temporaries]
@@ -109,7 +103,8 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     """Render model of one generated C function; `real` is double, or float for the _f variant."""
     spec = program.spec
     symbols = [s for s, _, _ in program.trig] + [t for t, _ in program.temporaries] + [p for _, p in program.parameters]
-    printer = CPrinter(_names(robot, symbols, "{}[{}]"), robot.name, single=real == "float")
+    symbols += [s for a in spec.inputs for s in a.symbols]
+    printer = CPrinter({s: s.name for s in symbols}, robot.name, single=real == "float")
     n = robot.n
     args = [f"const {real} {spec.vector}[{_vector_size(robot, spec)}]"]
     args += [f"const {real} {a.name}[{n}]" for a in spec.inputs]
@@ -133,9 +128,14 @@ def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str,
     names.update({s: s.name for s, _ in ik.steps})
     names.update({p: p.name for p in ik.parameters})
     printer = printer_for(names)
+    (c2, c2_value), = [(s, e) for s, e in ik.steps if s.name == "C2"]
+    num, den = sp.fraction(sp.together(c2_value))
     return {
         "params": [parameter_line(p) for p in ik.parameters],
         "steps": {s.name: printer.doprint(e) for s, e in ik.steps},
+        # C2 = num / den; den (parameters only) is 0 when a link length is 0 and the reach a circle
+        "c2_num": printer.doprint(num),
+        "c2_den": printer.doprint(den),
         "reach": [printer.doprint(b) for b in ik.reach],
         "joints": [q.name for q in robot.q],
     }
@@ -145,6 +145,7 @@ def c_model(robot: Robot, programs, ik, assumptions, single=()) -> dict:
     """Render model of generated/c/<robot>.h and .c; `single` names the programs that also get a
     float variant (<name>_f)."""
     prefix = robot.name
+    _check_names(backends.C, robot, assumptions)
     grouped = [p for p in programs if p.spec.vector != "p"]
     return {
         "prefix": prefix,
@@ -163,6 +164,20 @@ def c_model(robot: Robot, programs, ik, assumptions, single=()) -> dict:
         "nonnegative": [(i, _macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
     }
+
+
+def _check_names(backend, robot: Robot, assumptions) -> None:
+    # the last gate before text: every name a description (or the model API) put in the robot is an
+    # identifier of this backend, whichever reader built it
+    backend.check_identifier(robot.name, f"robot {robot.name!r}")
+    names = [p.name for p in robot.parameters]
+    for name in names:
+        backend.check_identifier(name, f"robot {robot.name!r}: parameter")
+    for a in assumptions:
+        for name in [a["name"], *a["c_args"]]:
+            backend.check_identifier(name, f"robot {robot.name!r}: assumption {a['name']!r}")
+    if backend.folds_case:
+        backends.check_case_clashes(names, f"robot {robot.name!r}: parameters")
 
 
 def nonnegative_parameters(robot: Robot) -> list:
@@ -276,6 +291,7 @@ def _route_to_grouped(functions: dict, programs: dict) -> bool:
 
 def python_model(robot: Robot, programs, ik, assumptions) -> dict:
     """Render model of generated/python/<robot>.py."""
+    _check_names(backends.PYTHON, robot, assumptions)
     functions = {p.spec.name: python_function(robot, p) for p in programs}
     grouped = _route_to_grouped(functions, {p.spec.name: p for p in programs})
     # only the kernels some public function calls are written
@@ -310,10 +326,12 @@ def assumption_models(robot: Robot, assumptions) -> list:
         py_printer = NumpyPrinter({s: s.name for s in a.arguments})
         out.append({
             "name": f"{a.name}_params",
-            "doc": a.doc,
-            "doc_lines": wrapped(a.doc),
+            # free text, escaped for where it lands: a C comment (the header) and a Python docstring
+            "doc_lines": wrapped(backends.c_comment(a.doc)),
+            "py_doc_lines": wrapped(backends.python_docstring(a.doc)),
             "c_args": [s.name for s in a.arguments],
-            "py_args": [s.name + (f"={a.defaults[s.name]!r}" if s.name in a.defaults else "") for s in a.arguments],
+            "py_args": [s.name + (f"={float(a.defaults[s.name])!r}" if s.name in a.defaults else "")
+                        for s in a.arguments],
             "c_entries": [(_macro(robot.name, p.name), c_printer.doprint(values[p])) for p in robot.parameters],
             "py_values": [(p.name, py_printer.doprint(values[p])) for p in robot.parameters],
         })

@@ -149,9 +149,13 @@ def _bad_samples(n):
         ("nan in a list", [0.0] * (n - 1) + [math.nan], ValueError, r"^{name} contains non-finite values$"),
         ("inf in a tuple", (math.inf,) + (0.0,) * (n - 1), ValueError, r"^{name} contains non-finite values$"),
         ("-inf in an array", np.array([0.0] * (n - 1) + [-math.inf]), ValueError, r"^{name} contains non-finite values$"),
-        ("None in a list", [None] + [0.0] * (n - 1), ValueError, r"^{name} contains non-finite values$"),
-        ("text in a list", ["abc"] + [0.0] * (n - 1), ValueError, r"could not convert string to float: 'abc'"),
-        ("huge integer", [10 ** 400] + [0] * (n - 1), OverflowError, r"too large"),
+        # issue 12: what float conversion would change silently is refused, with one message
+        ("None in a list", [None] + [0.0] * (n - 1), ValueError, r"^{name} must hold real numbers"),
+        ("text in a list", ["abc"] + [0.0] * (n - 1), ValueError, r"^{name} must hold real numbers"),
+        ("a number as text", ["1.5"] + [0.0] * (n - 1), ValueError, r"^{name} must hold real numbers"),
+        ("a complex entry", [1 + 2j] + [0.0] * (n - 1), ValueError, r"^{name} must hold real numbers"),
+        ("a complex array", np.zeros(n, complex), ValueError, r"^{name} must hold real numbers"),
+        ("huge integer", [10 ** 400] + [0] * (n - 1), ValueError, r"^{name} must hold real numbers"),
     ]
 
 
@@ -175,8 +179,8 @@ def test_finite_entries_whose_sum_overflows_are_evaluated(case, fn):
     with np.errstate(all="ignore"):
         try:
             assert isinstance(getattr(py, fn)(*args, beta), np.ndarray)
-        except ValueError as err:  # forward dynamics refuses what it cannot solve, with its own words
-            assert fn == "forward_dynamics" and "mass matrix" in str(err) or "overflowed" in str(err), err
+        except ValueError as err:  # refused, with its own words: an unsolvable M, or a result that overflows
+            assert fn == "forward_dynamics" and "mass matrix" in str(err) or "overflow" in str(err), err
 
 
 @pytest.mark.parametrize("fn", [f for f in FUNCTIONS if f != "inverse_dynamics_grouped"])

@@ -15,12 +15,16 @@
 void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[4], double T[16])
 {
     (void)p;
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
     const double _tmp0 = C1*C4;
     const double _tmp1 = S2*S4;
     const double _tmp2 = C2*S1;
@@ -39,7 +43,7 @@ void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[4],
     T[8] = 0.0;
     T[9] = 0.0;
     T[10] = -1.0;
-    T[11] = 0.387 - q[2];
+    T[11] = 0.387 - q3;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -49,10 +53,12 @@ void cobra600_forward_kinematics(const double p[COBRA600_NP], const double q[4],
 void cobra600_jacobian(const double p[COBRA600_NP], const double q[4], double J[24])
 {
     (void)p;
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
     const double _tmp0 = (0.275)*S2;
     const double _tmp1 = (0.275)*C2;
     const double _tmp2 = C1*_tmp0 + S1*_tmp1;
@@ -85,6 +91,16 @@ void cobra600_jacobian(const double p[COBRA600_NP], const double q[4], double J[
 
 void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[4], const double qd[4], const double qdd[4], double tau[4])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
+    const double q3_dd = qdd[2];
+    const double q4_dd = qdd[3];
     const double g = p[COBRA600_P_G];
     const double m1 = p[COBRA600_P_M1];
     const double cx1 = p[COBRA600_P_CX1];
@@ -114,43 +130,45 @@ void cobra600_inverse_dynamics(const double p[COBRA600_NP], const double q[4], c
     const double fv4 = p[COBRA600_P_FV4];
     const double fc4 = p[COBRA600_P_FC4];
     const double Ia4 = p[COBRA600_P_IA4];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
-    const double _tmp0 = qd[0] + qd[1];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = q1_d + q2_d;
     const double _tmp1 = -_tmp0;
     const double _tmp2 = (_tmp1*_tmp1);
-    const double _tmp3 = qdd[0] + qdd[1];
+    const double _tmp3 = q1_dd + q2_dd;
     const double _tmp4 = -_tmp3;
-    const double _tmp5 = (qd[0]*qd[0]);
+    const double _tmp5 = (q1_d*q1_d);
     const double _tmp6 = (0.325)*_tmp5;
-    const double _tmp7 = C2*_tmp6 - 0.325*S2*qdd[0] + _tmp1*(-0.275*qd[0] - 0.275*qd[1]);
+    const double _tmp7 = C2*_tmp6 - 0.325*S2*q1_dd + _tmp1*(-0.275*q1_d - 0.275*q2_d);
     const double _tmp8 = -_tmp2*cx2 - _tmp4*cy2 - _tmp7;
     const double _tmp9 = -_tmp2*cx3 - _tmp4*cy3 - _tmp7;
     const double _tmp10 = C4*cx4 - S4*cy4;
-    const double _tmp11 = qd[3] - _tmp0;
+    const double _tmp11 = q4_d - _tmp0;
     const double _tmp12 = (_tmp11*_tmp11);
     const double _tmp13 = C4*cy4 + S4*cx4;
-    const double _tmp14 = qdd[3] - _tmp3;
+    const double _tmp14 = q4_dd - _tmp3;
     const double _tmp15 = m4*(-_tmp10*_tmp12 - _tmp13*_tmp14 - _tmp7);
-    const double _tmp16 = (0.325)*qdd[0];
-    const double _tmp17 = _tmp16 - _tmp5*cy1 + cx1*qdd[0];
-    const double _tmp18 = C2*_tmp16 + S2*_tmp6 + (0.275)*qdd[0] + (0.275)*qdd[1];
+    const double _tmp16 = (0.325)*q1_dd;
+    const double _tmp17 = _tmp16 - _tmp5*cy1 + cx1*q1_dd;
+    const double _tmp18 = C2*_tmp16 + S2*_tmp6 + (0.275)*q1_dd + (0.275)*q2_dd;
     const double _tmp19 = m2*(_tmp4*cx2 - _tmp18 - _tmp2*cy2);
     const double _tmp20 = m3*(_tmp4*cx3 - _tmp18 - _tmp2*cy3);
     const double _tmp21 = m4*(_tmp10*_tmp14 - _tmp12*_tmp13 - _tmp18);
     const double _tmp22 = Izz4*_tmp14 + _tmp10*_tmp21 - _tmp13*_tmp15;
     const double _tmp23 = _tmp19*(cx2 + 0.275) + _tmp20*(cx3 + 0.275) + (0.275)*_tmp21 + _tmp22 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3;
-    const double _tmp24 = qdd[2] - g;
-    tau[0] = (0.325)*S2*(_tmp15 + _tmp8*m2 + _tmp9*m3) - 0.325*C2*(_tmp19 + _tmp20 + _tmp21) - _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + m1*(_tmp17*(cx1 + 0.325) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[0])) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] - _tmp23 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp24*(m3 + m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp22 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const double _tmp24 = q3_dd - g;
+    tau[0] = (0.325)*S2*(_tmp15 + _tmp8*m2 + _tmp9*m3) - 0.325*C2*(_tmp19 + _tmp20 + _tmp21) - _tmp23 + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + m1*(_tmp17*(cx1 + 0.325) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*q1_dd)) + q1_dd*(Ia1 + Izz1);
+    tau[1] = Ia2*q2_dd - _tmp23 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
+    tau[2] = Ia3*q3_dd + _tmp24*(m3 + m4) + fc3*(((q3_d) > 0) - ((q3_d) < 0)) + fv3*q3_d;
+    tau[3] = Ia4*q4_dd + _tmp22 + fc4*(((q4_d) > 0) - ((q4_d) < 0)) + fv4*q4_d;
 }
 
 void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double M[16])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
     const double m1 = p[COBRA600_P_M1];
     const double cx1 = p[COBRA600_P_CX1];
     const double cy1 = p[COBRA600_P_CY1];
@@ -171,10 +189,10 @@ void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double
     const double cy4 = p[COBRA600_P_CY4];
     const double Izz4 = p[COBRA600_P_IZZ4];
     const double Ia4 = p[COBRA600_P_IA4];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
     const double _tmp0 = (0.325)*C2;
     const double _tmp1 = cx2 + 0.275;
     const double _tmp2 = m2*(-_tmp0 - _tmp1);
@@ -218,6 +236,12 @@ void cobra600_mass_matrix(const double p[COBRA600_NP], const double q[4], double
 
 void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], const double qd[4], double h[4])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
     const double g = p[COBRA600_P_G];
     const double fv1 = p[COBRA600_P_FV1];
     const double fc1 = p[COBRA600_P_FC1];
@@ -236,20 +260,20 @@ void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], 
     const double cy4 = p[COBRA600_P_CY4];
     const double fv4 = p[COBRA600_P_FV4];
     const double fc4 = p[COBRA600_P_FC4];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
-    const double _tmp0 = qd[0] + qd[1];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = q1_d + q2_d;
     const double _tmp1 = -_tmp0;
     const double _tmp2 = (_tmp1*_tmp1);
-    const double _tmp3 = (qd[0]*qd[0]);
+    const double _tmp3 = (q1_d*q1_d);
     const double _tmp4 = (0.325)*_tmp3;
-    const double _tmp5 = C2*_tmp4 + _tmp1*(-0.275*qd[0] - 0.275*qd[1]);
+    const double _tmp5 = C2*_tmp4 + _tmp1*(-0.275*q1_d - 0.275*q2_d);
     const double _tmp6 = -_tmp2*cx2 - _tmp5;
     const double _tmp7 = -_tmp2*cx3 - _tmp5;
     const double _tmp8 = C4*cx4 - S4*cy4;
-    const double _tmp9 = qd[3] - _tmp0;
+    const double _tmp9 = q4_d - _tmp0;
     const double _tmp10 = (_tmp9*_tmp9);
     const double _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5);
     const double _tmp12 = S2*_tmp4;
@@ -259,10 +283,10 @@ void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[4], 
     const double _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12);
     const double _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15;
     const double _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3;
-    h[0] = (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
-    h[1] = fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) - _tmp18 + fv2*qd[1];
-    h[2] = fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2] + g*(-m3 - m4);
-    h[3] = _tmp17 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    h[0] = (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d;
+    h[1] = fc2*(((q2_d) > 0) - ((q2_d) < 0)) - _tmp18 + fv2*q2_d;
+    h[2] = fc3*(((q3_d) > 0) - ((q3_d) < 0)) + fv3*q3_d + g*(-m3 - m4);
+    h[3] = _tmp17 + fc4*(((q4_d) > 0) - ((q4_d) < 0)) + fv4*q4_d;
 }
 
 void cobra600_gravity(const double p[COBRA600_NP], const double q[4], double tau_g[4])
@@ -340,6 +364,16 @@ void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_
 
 void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
+    const double q3_dd = qdd[2];
+    const double q4_dd = qdd[3];
     const double beta0 = beta[0];
     const double beta1 = beta[1];
     const double beta2 = beta[2];
@@ -363,40 +397,50 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const dou
     const double beta20 = beta[20];
     const double beta21 = beta[21];
     const double beta22 = beta[22];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
-    const double _tmp0 = qdd[0] + qdd[1];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = q1_dd + q2_dd;
     const double _tmp1 = -_tmp0;
-    const double _tmp2 = qd[0] + qd[1];
+    const double _tmp2 = q1_d + q2_d;
     const double _tmp3 = -_tmp2;
     const double _tmp4 = (_tmp3*_tmp3);
     const double _tmp5 = C4*beta12;
     const double _tmp6 = S4*beta13;
     const double _tmp7 = _tmp5 - _tmp6;
-    const double _tmp8 = qdd[3] - _tmp0;
-    const double _tmp9 = (qd[0]*qd[0]);
+    const double _tmp8 = q4_dd - _tmp0;
+    const double _tmp9 = (q1_d*q1_d);
     const double _tmp10 = (0.325)*S2;
     const double _tmp11 = (0.325)*C2;
-    const double _tmp12 = qdd[0]*(-0.275 - _tmp11) - _tmp10*_tmp9 - 0.275*qdd[1];
+    const double _tmp12 = q1_dd*(-0.275 - _tmp11) - _tmp10*_tmp9 - 0.275*q2_dd;
     const double _tmp13 = C4*beta13 + S4*beta12;
-    const double _tmp14 = qd[3] - _tmp2;
+    const double _tmp14 = q4_d - _tmp2;
     const double _tmp15 = (_tmp14*_tmp14);
     const double _tmp16 = _tmp13*_tmp15;
-    const double _tmp17 = (0.325)*S2*qdd[0] - _tmp11*_tmp9 - _tmp3*(-0.275*qd[0] - 0.275*qd[1]);
+    const double _tmp17 = (0.325)*S2*q1_dd - _tmp11*_tmp9 - _tmp3*(-0.275*q1_d - 0.275*q2_d);
     const double _tmp18 = _tmp1*beta2 + _tmp12*(_tmp6 - _tmp5 + beta3) + (0.275)*_tmp16 + _tmp17*(_tmp13 + beta4) + _tmp4*beta1 + _tmp8*((0.275)*S4*beta13 - 0.275*_tmp5 - beta14);
     const double _tmp19 = beta4*(_tmp1 - _tmp4);
     const double _tmp20 = _tmp1*beta8;
     const double _tmp21 = _tmp4*beta9;
-    tau[0] = _tmp10*(_tmp17*beta5 - _tmp13*_tmp8 - _tmp15*_tmp7 - _tmp19 - _tmp21) - _tmp11*(_tmp12*beta5 - _tmp16 + _tmp19 - _tmp20 + _tmp7*_tmp8) + _tmp18 + beta0*qdd[0] + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0];
-    tau[1] = _tmp18 + beta10*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
-    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] + beta6*qdd[2] + beta7;
-    tau[3] = _tmp12*_tmp7 - _tmp13*_tmp17 + _tmp8*beta14 + beta11*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
+    tau[0] = _tmp10*(_tmp17*beta5 - _tmp13*_tmp8 - _tmp15*_tmp7 - _tmp19 - _tmp21) - _tmp11*(_tmp12*beta5 - _tmp16 + _tmp19 - _tmp20 + _tmp7*_tmp8) + _tmp18 + beta0*q1_dd + beta15*(((q1_d) > 0) - ((q1_d) < 0)) + beta19*q1_d;
+    tau[1] = _tmp18 + beta10*q2_dd + beta16*(((q2_d) > 0) - ((q2_d) < 0)) + beta20*q2_d;
+    tau[2] = beta17*(((q3_d) > 0) - ((q3_d) < 0)) + beta21*q3_d + beta6*q3_dd + beta7;
+    tau[3] = _tmp12*_tmp7 - _tmp13*_tmp17 + _tmp8*beta14 + beta11*q4_dd + beta18*(((q4_d) > 0) - ((q4_d) < 0)) + beta22*q4_d;
 }
 
 void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])
 {
+    const float q2 = q[1];
+    const float q4 = q[3];
+    const float q1_d = qd[0];
+    const float q2_d = qd[1];
+    const float q3_d = qd[2];
+    const float q4_d = qd[3];
+    const float q1_dd = qdd[0];
+    const float q2_dd = qdd[1];
+    const float q3_dd = qdd[2];
+    const float q4_dd = qdd[3];
     const float g = p[COBRA600_P_G];
     const float m1 = p[COBRA600_P_M1];
     const float cx1 = p[COBRA600_P_CX1];
@@ -426,39 +470,39 @@ void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[4], c
     const float fv4 = p[COBRA600_P_FV4];
     const float fc4 = p[COBRA600_P_FC4];
     const float Ia4 = p[COBRA600_P_IA4];
-    const float C2 = cosf(q[1]);
-    const float S2 = sinf(q[1]);
-    const float C4 = cosf(q[3]);
-    const float S4 = sinf(q[3]);
-    const float _tmp0 = qd[0] + qd[1];
+    const float C2 = cosf(q2);
+    const float S2 = sinf(q2);
+    const float C4 = cosf(q4);
+    const float S4 = sinf(q4);
+    const float _tmp0 = q1_d + q2_d;
     const float _tmp1 = -_tmp0;
     const float _tmp2 = (_tmp1*_tmp1);
-    const float _tmp3 = qdd[0] + qdd[1];
+    const float _tmp3 = q1_dd + q2_dd;
     const float _tmp4 = -_tmp3;
-    const float _tmp5 = (qd[0]*qd[0]);
+    const float _tmp5 = (q1_d*q1_d);
     const float _tmp6 = (0.325F)*_tmp5;
-    const float _tmp7 = C2*_tmp6 - 0.325F*S2*qdd[0] + _tmp1*(-0.275F*qd[0] - 0.275F*qd[1]);
+    const float _tmp7 = C2*_tmp6 - 0.325F*S2*q1_dd + _tmp1*(-0.275F*q1_d - 0.275F*q2_d);
     const float _tmp8 = -_tmp2*cx2 - _tmp4*cy2 - _tmp7;
     const float _tmp9 = -_tmp2*cx3 - _tmp4*cy3 - _tmp7;
     const float _tmp10 = C4*cx4 - S4*cy4;
-    const float _tmp11 = qd[3] - _tmp0;
+    const float _tmp11 = q4_d - _tmp0;
     const float _tmp12 = (_tmp11*_tmp11);
     const float _tmp13 = C4*cy4 + S4*cx4;
-    const float _tmp14 = qdd[3] - _tmp3;
+    const float _tmp14 = q4_dd - _tmp3;
     const float _tmp15 = m4*(-_tmp10*_tmp12 - _tmp13*_tmp14 - _tmp7);
-    const float _tmp16 = (0.325F)*qdd[0];
-    const float _tmp17 = _tmp16 - _tmp5*cy1 + cx1*qdd[0];
-    const float _tmp18 = C2*_tmp16 + S2*_tmp6 + (0.275F)*qdd[0] + (0.275F)*qdd[1];
+    const float _tmp16 = (0.325F)*q1_dd;
+    const float _tmp17 = _tmp16 - _tmp5*cy1 + cx1*q1_dd;
+    const float _tmp18 = C2*_tmp16 + S2*_tmp6 + (0.275F)*q1_dd + (0.275F)*q2_dd;
     const float _tmp19 = m2*(_tmp4*cx2 - _tmp18 - _tmp2*cy2);
     const float _tmp20 = m3*(_tmp4*cx3 - _tmp18 - _tmp2*cy3);
     const float _tmp21 = m4*(_tmp10*_tmp14 - _tmp12*_tmp13 - _tmp18);
     const float _tmp22 = Izz4*_tmp14 + _tmp10*_tmp21 - _tmp13*_tmp15;
     const float _tmp23 = _tmp19*(cx2 + 0.275F) + _tmp20*(cx3 + 0.275F) + (0.275F)*_tmp21 + _tmp22 + _tmp4*(Izz2 + Izz3) - _tmp8*cy2*m2 - _tmp9*cy3*m3;
-    const float _tmp24 = qdd[2] - g;
-    tau[0] = (0.325F)*S2*(_tmp15 + _tmp8*m2 + _tmp9*m3) - 0.325F*C2*(_tmp19 + _tmp20 + _tmp21) - _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + m1*(_tmp17*(cx1 + 0.325F) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*qdd[0])) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] - _tmp23 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp24*(m3 + m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp22 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const float _tmp24 = q3_dd - g;
+    tau[0] = (0.325F)*S2*(_tmp15 + _tmp8*m2 + _tmp9*m3) - 0.325F*C2*(_tmp19 + _tmp20 + _tmp21) - _tmp23 + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + m1*(_tmp17*(cx1 + 0.325F) - cy1*(-_tmp5*cx1 - _tmp6 - cy1*q1_dd)) + q1_dd*(Ia1 + Izz1);
+    tau[1] = Ia2*q2_dd - _tmp23 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
+    tau[2] = Ia3*q3_dd + _tmp24*(m3 + m4) + fc3*(((q3_d) > 0) - ((q3_d) < 0)) + fv3*q3_d;
+    tau[3] = Ia4*q4_dd + _tmp22 + fc4*(((q4_d) > 0) - ((q4_d) < 0)) + fv4*q4_d;
 }
 
 static int cobra600_all_finite(const double *x, int n)
@@ -474,14 +518,20 @@ static int cobra600_all_finite(const double *x, int n)
 
 int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4], int elbow, double q[4])
 {
-    double r2, C2, S2, s_elbow;
+    double r2, C2, S2, s_elbow, C2_num, C2_den;
     double q1, q2, q3, q4;
     if ((elbow != 1 && elbow != -1) || !cobra600_all_finite(pose, 4) || !cobra600_all_finite(p, COBRA600_NP)) {
         return COBRA600_INVALID_INPUT;
     }
     s_elbow = (double)elbow;
     r2 = (pose[0]*pose[0]) + (pose[1]*pose[1]);
-    C2 = (0.03496503496503497)*(160.0*r2 - 29.0);
+    C2_num = (5.594405594405594)*r2 - 1.013986013986014;
+    C2_den = 1.0;
+    if (C2_den != 0.0) {
+        C2 = C2_num / C2_den;
+    } else { /* a link length is 0: the reach is a circle, on which any theta2 does (take 0) */
+        C2 = fabs(C2_num) <= COBRA600_REACH_TOLERANCE * (r2 + fabs(r2 - C2_num)) ? 1.0 : HUGE_VAL;
+    }
     if (!(fabs(C2) <= 1.0 + COBRA600_REACH_TOLERANCE)) {
         return COBRA600_UNREACHABLE; /* r2 outside [0.0025, 0.36] */
     }

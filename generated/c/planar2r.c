@@ -14,12 +14,14 @@
 
 void planar2r_forward_kinematics(const double p[PLANAR2R_NP], const double q[2], double T[16])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
     const double _tmp0 = C1*C2;
     const double _tmp1 = S1*S2;
     const double _tmp2 = _tmp0 - _tmp1;
@@ -46,12 +48,14 @@ void planar2r_forward_kinematics(const double p[PLANAR2R_NP], const double q[2],
 
 void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[2], double J[12])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
     const double _tmp0 = C1*l2;
     const double _tmp1 = S1*l2;
     const double _tmp2 = C2*_tmp1 + S2*_tmp0;
@@ -72,6 +76,12 @@ void planar2r_jacobian(const double p[PLANAR2R_NP], const double q[2], double J[
 
 void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], const double qd[2], const double qdd[2], double tau[2])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
     const double g = p[PLANAR2R_P_G];
@@ -89,29 +99,30 @@ void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], c
     const double fv2 = p[PLANAR2R_P_FV2];
     const double fc2 = p[PLANAR2R_P_FC2];
     const double Ia2 = p[PLANAR2R_P_IA2];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double _tmp0 = (qd[0]*qd[0]);
-    const double _tmp1 = C1*g + l1*qdd[0];
-    const double _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*qdd[0]);
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = (q1_d*q1_d);
+    const double _tmp1 = C1*g + l1*q1_dd;
+    const double _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*q1_dd);
     const double _tmp3 = S1*g;
     const double _tmp4 = _tmp0*l1;
-    const double _tmp5 = qdd[0] + qdd[1];
-    const double _tmp6 = qd[0] + qd[1];
+    const double _tmp5 = q1_dd + q2_dd;
+    const double _tmp6 = q1_d + q2_d;
     const double _tmp7 = (_tmp6*_tmp6);
     const double _tmp8 = _tmp3 - _tmp4;
     const double _tmp9 = C2*_tmp1 - S2*_tmp8 + _tmp5*(cx2 + l2) - _tmp7*cy2;
     const double _tmp10 = _tmp5*cy2 - C2*_tmp8 - S2*_tmp1 + _tmp7*(cx2 + l2);
     const double _tmp11 = _tmp9*m2;
     const double _tmp12 = Izz2*_tmp5 + _tmp10*cy2*m2 + _tmp11*(cx2 + l2);
-    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*q1_dd) + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + q1_dd*(Ia1 + Izz1);
+    tau[1] = Ia2*q2_dd + _tmp12 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
 }
 
 void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double M[4])
 {
+    const double q2 = q[1];
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
     const double m1 = p[PLANAR2R_P_M1];
@@ -124,8 +135,8 @@ void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double
     const double cy2 = p[PLANAR2R_P_CY2];
     const double Izz2 = p[PLANAR2R_P_IZZ2];
     const double Ia2 = p[PLANAR2R_P_IA2];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
     const double _tmp0 = cx2 + l2;
     const double _tmp1 = m2*(C2*l1 + _tmp0);
     const double _tmp2 = m2*(S2*l1 - cy2);
@@ -140,6 +151,10 @@ void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double
 
 void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], const double qd[2], double h[2])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
     const double g = p[PLANAR2R_P_G];
@@ -153,13 +168,13 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], 
     const double cy2 = p[PLANAR2R_P_CY2];
     const double fv2 = p[PLANAR2R_P_FV2];
     const double fc2 = p[PLANAR2R_P_FC2];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double _tmp0 = qd[0] + qd[1];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = q1_d + q2_d;
     const double _tmp1 = (_tmp0*_tmp0);
-    const double _tmp2 = (qd[0]*qd[0]);
+    const double _tmp2 = (q1_d*q1_d);
     const double _tmp3 = _tmp2*l1;
     const double _tmp4 = S1*g - _tmp3;
     const double _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2);
@@ -167,12 +182,14 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], 
     const double _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2));
     const double _tmp8 = m1*(_tmp6 - _tmp2*cy1);
     const double _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2;
-    h[0] = _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8);
-    h[1] = _tmp9 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    h[0] = _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8);
+    h[1] = _tmp9 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
 }
 
 void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau_g[2])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
     const double g = p[PLANAR2R_P_G];
@@ -182,10 +199,10 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau
     const double m2 = p[PLANAR2R_P_M2];
     const double cx2 = p[PLANAR2R_P_CX2];
     const double cy2 = p[PLANAR2R_P_CY2];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
     const double _tmp0 = C1*g;
     const double _tmp1 = S1*g;
     const double _tmp2 = m2*(C2*_tmp1 + S2*_tmp0);
@@ -237,6 +254,12 @@ void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_
 
 void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[2], const double qd[2], const double qdd[2], double tau[2])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
     const double beta0 = beta[0];
     const double beta1 = beta[1];
     const double beta2 = beta[2];
@@ -254,17 +277,17 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
     const double beta14 = beta[14];
     const double beta15 = beta[15];
     const double beta16 = beta[16];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double _tmp0 = qdd[0] + qdd[1];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = q1_dd + q2_dd;
     const double _tmp1 = _tmp0*beta8;
     const double _tmp2 = C1*beta14;
-    const double _tmp3 = (qd[0]*qd[0]);
-    const double _tmp4 = qd[0] + qd[1];
+    const double _tmp3 = (q1_d*q1_d);
+    const double _tmp4 = q1_d + q2_d;
     const double _tmp5 = (_tmp4*_tmp4);
-    const double _tmp6 = _tmp2 + beta15*qdd[0];
+    const double _tmp6 = _tmp2 + beta15*q1_dd;
     const double _tmp7 = S1*beta14 - _tmp3*beta15;
     const double _tmp8 = beta0*(_tmp0 + _tmp5);
     const double _tmp9 = _tmp0*beta5;
@@ -272,12 +295,18 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
     const double _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8;
     const double _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9;
     const double _tmp13 = _tmp11*beta0 - _tmp12*beta9;
-    tau[0] = _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta12*qd[0] + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*qdd[0];
-    tau[1] = _tmp1 + _tmp13*beta16 + beta11*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta13*qd[1] + beta7*qdd[1];
+    tau[0] = _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*(((q1_d) > 0) - ((q1_d) < 0)) + beta12*q1_d + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*q1_dd;
+    tau[1] = _tmp1 + _tmp13*beta16 + beta11*(((q2_d) > 0) - ((q2_d) < 0)) + beta13*q2_d + beta7*q2_dd;
 }
 
 void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], const float qd[2], const float qdd[2], float tau[2])
 {
+    const float q1 = q[0];
+    const float q2 = q[1];
+    const float q1_d = qd[0];
+    const float q2_d = qd[1];
+    const float q1_dd = qdd[0];
+    const float q2_dd = qdd[1];
     const float l1 = p[PLANAR2R_P_L1];
     const float l2 = p[PLANAR2R_P_L2];
     const float g = p[PLANAR2R_P_G];
@@ -295,25 +324,25 @@ void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], c
     const float fv2 = p[PLANAR2R_P_FV2];
     const float fc2 = p[PLANAR2R_P_FC2];
     const float Ia2 = p[PLANAR2R_P_IA2];
-    const float C1 = cosf(q[0]);
-    const float S1 = sinf(q[0]);
-    const float C2 = cosf(q[1]);
-    const float S2 = sinf(q[1]);
-    const float _tmp0 = (qd[0]*qd[0]);
-    const float _tmp1 = C1*g + l1*qdd[0];
-    const float _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*qdd[0]);
+    const float C1 = cosf(q1);
+    const float S1 = sinf(q1);
+    const float C2 = cosf(q2);
+    const float S2 = sinf(q2);
+    const float _tmp0 = (q1_d*q1_d);
+    const float _tmp1 = C1*g + l1*q1_dd;
+    const float _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*q1_dd);
     const float _tmp3 = S1*g;
     const float _tmp4 = _tmp0*l1;
-    const float _tmp5 = qdd[0] + qdd[1];
-    const float _tmp6 = qd[0] + qd[1];
+    const float _tmp5 = q1_dd + q2_dd;
+    const float _tmp6 = q1_d + q2_d;
     const float _tmp7 = (_tmp6*_tmp6);
     const float _tmp8 = _tmp3 - _tmp4;
     const float _tmp9 = C2*_tmp1 - S2*_tmp8 + _tmp5*(cx2 + l2) - _tmp7*cy2;
     const float _tmp10 = _tmp5*cy2 - C2*_tmp8 - S2*_tmp1 + _tmp7*(cx2 + l2);
     const float _tmp11 = _tmp9*m2;
     const float _tmp12 = Izz2*_tmp5 + _tmp10*cy2*m2 + _tmp11*(cx2 + l2);
-    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*q1_dd) + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + q1_dd*(Ia1 + Izz1);
+    tau[1] = Ia2*q2_dd + _tmp12 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
 }
 
 static int planar2r_all_finite(const double *x, int n)

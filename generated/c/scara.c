@@ -14,15 +14,19 @@
 
 void scara_forward_kinematics(const double p[SCARA_NP], const double q[4], double T[16])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
     const double d2 = p[SCARA_P_D2];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
     const double _tmp0 = C2*S1;
     const double _tmp1 = C4*S2;
     const double _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0);
@@ -40,7 +44,7 @@ void scara_forward_kinematics(const double p[SCARA_NP], const double q[4], doubl
     T[8] = 0.0;
     T[9] = 0.0;
     T[10] = 1.0;
-    T[11] = -d2 - q[2];
+    T[11] = -d2 - q3;
     T[12] = 0.0;
     T[13] = 0.0;
     T[14] = 0.0;
@@ -49,12 +53,14 @@ void scara_forward_kinematics(const double p[SCARA_NP], const double q[4], doubl
 
 void scara_jacobian(const double p[SCARA_NP], const double q[4], double J[24])
 {
+    const double q1 = q[0];
+    const double q2 = q[1];
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
     const double _tmp0 = C1*l2;
     const double _tmp1 = S1*l2;
     const double _tmp2 = C2*_tmp1 + S2*_tmp0;
@@ -87,6 +93,16 @@ void scara_jacobian(const double p[SCARA_NP], const double q[4], double J[24])
 
 void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4], const double qdd[4], double tau[4])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
+    const double q3_dd = qdd[2];
+    const double q4_dd = qdd[3];
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
     const double g = p[SCARA_P_G];
@@ -118,22 +134,22 @@ void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const d
     const double fv4 = p[SCARA_P_FV4];
     const double fc4 = p[SCARA_P_FC4];
     const double Ia4 = p[SCARA_P_IA4];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
-    const double _tmp0 = qdd[0] + qdd[1];
-    const double _tmp1 = qd[0] + qd[1];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = q1_dd + q2_dd;
+    const double _tmp1 = q1_d + q2_d;
     const double _tmp2 = (_tmp1*_tmp1);
-    const double _tmp3 = l1*qdd[0];
-    const double _tmp4 = (qd[0]*qd[0]);
+    const double _tmp3 = l1*q1_dd;
+    const double _tmp4 = (q1_d*q1_d);
     const double _tmp5 = _tmp4*l1;
     const double _tmp6 = C2*_tmp3 + S2*_tmp5 + _tmp0*l2;
     const double _tmp7 = m2*(_tmp0*cx2 - _tmp2*cy2 + _tmp6);
     const double _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6);
-    const double _tmp9 = _tmp0 + qdd[3];
+    const double _tmp9 = _tmp0 + q4_dd;
     const double _tmp10 = C4*cx4 - S4*cy4;
-    const double _tmp11 = _tmp1 + qd[3];
+    const double _tmp11 = _tmp1 + q4_d;
     const double _tmp12 = (_tmp11*_tmp11);
     const double _tmp13 = C4*cy4 + S4*cx4;
     const double _tmp14 = m4*(_tmp10*_tmp9 - _tmp12*_tmp13 + _tmp6);
@@ -142,18 +158,20 @@ void scara_inverse_dynamics(const double p[SCARA_NP], const double q[4], const d
     const double _tmp17 = m2*(_tmp0*cy2 + _tmp16 + _tmp2*cx2);
     const double _tmp18 = m3*(_tmp0*cy3 + _tmp16 + _tmp2*cx3);
     const double _tmp19 = m4*(_tmp10*_tmp12 + _tmp13*_tmp9 + _tmp16);
-    const double _tmp20 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
+    const double _tmp20 = m1*(_tmp3 - _tmp4*cy1 + cx1*q1_dd);
     const double _tmp21 = Izz4*_tmp9 + _tmp10*_tmp14 + _tmp13*_tmp19;
     const double _tmp22 = _tmp0*(Izz2 + Izz3) + _tmp17*cy2 + _tmp18*cy3 + _tmp21 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7);
-    const double _tmp23 = g - qdd[2];
-    tau[0] = _tmp20*cx1 + _tmp22 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp15 + _tmp7) - S2*(_tmp17 + _tmp18 + _tmp19) + _tmp20) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp22 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp23*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp21 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const double _tmp23 = g - q3_dd;
+    tau[0] = _tmp20*cx1 + _tmp22 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*q1_dd) + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + l1*(C2*(_tmp15 + _tmp7) - S2*(_tmp17 + _tmp18 + _tmp19) + _tmp20) + q1_dd*(Ia1 + Izz1);
+    tau[1] = Ia2*q2_dd + _tmp22 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
+    tau[2] = Ia3*q3_dd + _tmp23*(-m3 - m4) + fc3*(((q3_d) > 0) - ((q3_d) < 0)) + fv3*q3_d;
+    tau[3] = Ia4*q4_dd + _tmp21 + fc4*(((q4_d) > 0) - ((q4_d) < 0)) + fv4*q4_d;
 }
 
 void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
     const double m1 = p[SCARA_P_M1];
@@ -176,10 +194,10 @@ void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16]
     const double cy4 = p[SCARA_P_CY4];
     const double Izz4 = p[SCARA_P_IZZ4];
     const double Ia4 = p[SCARA_P_IA4];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
     const double _tmp0 = C2*l1;
     const double _tmp1 = cx2 + l2;
     const double _tmp2 = m2*(_tmp0 + _tmp1);
@@ -223,6 +241,12 @@ void scara_mass_matrix(const double p[SCARA_NP], const double q[4], double M[16]
 
 void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const double qd[4], double h[4])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
     const double g = p[SCARA_P_G];
@@ -243,18 +267,18 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
     const double cy4 = p[SCARA_P_CY4];
     const double fv4 = p[SCARA_P_FV4];
     const double fc4 = p[SCARA_P_FC4];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
-    const double _tmp0 = (qd[0]*qd[0]);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = (q1_d*q1_d);
     const double _tmp1 = _tmp0*l1;
     const double _tmp2 = S2*_tmp1;
-    const double _tmp3 = qd[0] + qd[1];
+    const double _tmp3 = q1_d + q2_d;
     const double _tmp4 = (_tmp3*_tmp3);
     const double _tmp5 = m2*(_tmp2 - _tmp4*cy2);
     const double _tmp6 = m3*(_tmp2 - _tmp4*cy3);
-    const double _tmp7 = _tmp3 + qd[3];
+    const double _tmp7 = _tmp3 + q4_d;
     const double _tmp8 = (_tmp7*_tmp7);
     const double _tmp9 = C4*cy4 + S4*cx4;
     const double _tmp10 = m4*(_tmp2 - _tmp8*_tmp9);
@@ -266,10 +290,10 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[4], const 
     const double _tmp16 = m4*(-_tmp12 - _tmp15*_tmp8);
     const double _tmp17 = _tmp10*_tmp15 - _tmp16*_tmp9;
     const double _tmp18 = _tmp17 - _tmp13*cy2 - _tmp14*cy3 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp11 + _tmp5);
-    h[0] = _tmp18 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp11 + _tmp5) + S2*(_tmp13 + _tmp14 + _tmp16));
-    h[1] = _tmp18 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    h[2] = fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2] + g*(-m3 - m4);
-    h[3] = _tmp17 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    h[0] = _tmp18 + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + l1*(C2*(_tmp11 + _tmp5) + S2*(_tmp13 + _tmp14 + _tmp16));
+    h[1] = _tmp18 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
+    h[2] = fc3*(((q3_d) > 0) - ((q3_d) < 0)) + fv3*q3_d + g*(-m3 - m4);
+    h[3] = _tmp17 + fc4*(((q4_d) > 0) - ((q4_d) < 0)) + fv4*q4_d;
 }
 
 void scara_gravity(const double p[SCARA_NP], const double q[4], double tau_g[4])
@@ -353,6 +377,16 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB])
 
 void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4], const double qdd[4], double tau[4])
 {
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
+    const double q3_dd = qdd[2];
+    const double q4_dd = qdd[3];
     const double beta0 = beta[0];
     const double beta1 = beta[1];
     const double beta2 = beta[2];
@@ -378,40 +412,50 @@ void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[
     const double beta22 = beta[22];
     const double beta23 = beta[23];
     const double beta24 = beta[24];
-    const double C2 = cos(q[1]);
-    const double S2 = sin(q[1]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
-    const double _tmp0 = qdd[0] + qdd[1];
-    const double _tmp1 = qd[0] + qd[1];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = q1_dd + q2_dd;
+    const double _tmp1 = q1_d + q2_d;
     const double _tmp2 = (_tmp1*_tmp1);
-    const double _tmp3 = _tmp0 + qdd[3];
+    const double _tmp3 = _tmp0 + q4_dd;
     const double _tmp4 = beta13*(C4 + S4);
     const double _tmp5 = C4*beta7;
     const double _tmp6 = S4*beta8;
     const double _tmp7 = _tmp4 - _tmp6;
-    const double _tmp8 = _tmp1 + qd[3];
+    const double _tmp8 = _tmp1 + q4_d;
     const double _tmp9 = (_tmp8*_tmp8);
     const double _tmp10 = _tmp4 - _tmp5;
-    const double _tmp11 = (qd[0]*qd[0]);
+    const double _tmp11 = (q1_d*q1_d);
     const double _tmp12 = C2*beta23;
     const double _tmp13 = S2*beta23;
-    const double _tmp14 = _tmp0*beta24 + _tmp11*_tmp13 + _tmp12*qdd[0];
+    const double _tmp14 = _tmp0*beta24 + _tmp11*_tmp13 + _tmp12*q1_dd;
     const double _tmp15 = beta0*(_tmp0 - _tmp2);
     const double _tmp16 = _tmp2*beta9;
     const double _tmp17 = _tmp0*beta10;
     const double _tmp18 = _tmp14*beta2 - _tmp10*_tmp9 - _tmp15 + _tmp17 + _tmp3*_tmp7;
-    const double _tmp19 = _tmp13*qdd[0] - _tmp11*_tmp12 - _tmp2*beta24;
+    const double _tmp19 = _tmp13*q1_dd - _tmp11*_tmp12 - _tmp2*beta24;
     const double _tmp20 = _tmp3*beta14;
     const double _tmp21 = _tmp0*beta3 + _tmp14*(_tmp7 + beta1) + _tmp18*beta24 + _tmp19*(beta0 - _tmp10) + _tmp20;
-    tau[0] = _tmp12*_tmp18 + _tmp13*(_tmp15 - _tmp10*_tmp3 + _tmp16 + _tmp19*beta2 - _tmp7*_tmp9) + _tmp21 + beta15*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta19*qd[0] + beta5*qdd[0];
-    tau[1] = _tmp21 + beta11*qdd[1] + beta16*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta20*qd[1];
-    tau[2] = beta17*(((qd[2]) > 0) - ((qd[2]) < 0)) + beta21*qd[2] + beta4 + beta6*qdd[2];
-    tau[3] = _tmp14*_tmp7 - _tmp10*_tmp19 + _tmp20 + beta12*qdd[3] + beta18*(((qd[3]) > 0) - ((qd[3]) < 0)) + beta22*qd[3];
+    tau[0] = _tmp12*_tmp18 + _tmp13*(_tmp15 - _tmp10*_tmp3 + _tmp16 + _tmp19*beta2 - _tmp7*_tmp9) + _tmp21 + beta15*(((q1_d) > 0) - ((q1_d) < 0)) + beta19*q1_d + beta5*q1_dd;
+    tau[1] = _tmp21 + beta11*q2_dd + beta16*(((q2_d) > 0) - ((q2_d) < 0)) + beta20*q2_d;
+    tau[2] = beta17*(((q3_d) > 0) - ((q3_d) < 0)) + beta21*q3_d + beta4 + beta6*q3_dd;
+    tau[3] = _tmp14*_tmp7 - _tmp10*_tmp19 + _tmp20 + beta12*q4_dd + beta18*(((q4_d) > 0) - ((q4_d) < 0)) + beta22*q4_d;
 }
 
 void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const float qd[4], const float qdd[4], float tau[4])
 {
+    const float q2 = q[1];
+    const float q4 = q[3];
+    const float q1_d = qd[0];
+    const float q2_d = qd[1];
+    const float q3_d = qd[2];
+    const float q4_d = qd[3];
+    const float q1_dd = qdd[0];
+    const float q2_dd = qdd[1];
+    const float q3_dd = qdd[2];
+    const float q4_dd = qdd[3];
     const float l1 = p[SCARA_P_L1];
     const float l2 = p[SCARA_P_L2];
     const float g = p[SCARA_P_G];
@@ -443,22 +487,22 @@ void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const f
     const float fv4 = p[SCARA_P_FV4];
     const float fc4 = p[SCARA_P_FC4];
     const float Ia4 = p[SCARA_P_IA4];
-    const float C2 = cosf(q[1]);
-    const float S2 = sinf(q[1]);
-    const float C4 = cosf(q[3]);
-    const float S4 = sinf(q[3]);
-    const float _tmp0 = qdd[0] + qdd[1];
-    const float _tmp1 = qd[0] + qd[1];
+    const float C2 = cosf(q2);
+    const float S2 = sinf(q2);
+    const float C4 = cosf(q4);
+    const float S4 = sinf(q4);
+    const float _tmp0 = q1_dd + q2_dd;
+    const float _tmp1 = q1_d + q2_d;
     const float _tmp2 = (_tmp1*_tmp1);
-    const float _tmp3 = l1*qdd[0];
-    const float _tmp4 = (qd[0]*qd[0]);
+    const float _tmp3 = l1*q1_dd;
+    const float _tmp4 = (q1_d*q1_d);
     const float _tmp5 = _tmp4*l1;
     const float _tmp6 = C2*_tmp3 + S2*_tmp5 + _tmp0*l2;
     const float _tmp7 = m2*(_tmp0*cx2 - _tmp2*cy2 + _tmp6);
     const float _tmp8 = m3*(_tmp0*cx3 - _tmp2*cy3 + _tmp6);
-    const float _tmp9 = _tmp0 + qdd[3];
+    const float _tmp9 = _tmp0 + q4_dd;
     const float _tmp10 = C4*cx4 - S4*cy4;
-    const float _tmp11 = _tmp1 + qd[3];
+    const float _tmp11 = _tmp1 + q4_d;
     const float _tmp12 = (_tmp11*_tmp11);
     const float _tmp13 = C4*cy4 + S4*cx4;
     const float _tmp14 = m4*(_tmp10*_tmp9 - _tmp12*_tmp13 + _tmp6);
@@ -467,14 +511,14 @@ void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[4], const f
     const float _tmp17 = m2*(_tmp0*cy2 + _tmp16 + _tmp2*cx2);
     const float _tmp18 = m3*(_tmp0*cy3 + _tmp16 + _tmp2*cx3);
     const float _tmp19 = m4*(_tmp10*_tmp12 + _tmp13*_tmp9 + _tmp16);
-    const float _tmp20 = m1*(_tmp3 - _tmp4*cy1 + cx1*qdd[0]);
+    const float _tmp20 = m1*(_tmp3 - _tmp4*cy1 + cx1*q1_dd);
     const float _tmp21 = Izz4*_tmp9 + _tmp10*_tmp14 + _tmp13*_tmp19;
     const float _tmp22 = _tmp0*(Izz2 + Izz3) + _tmp17*cy2 + _tmp18*cy3 + _tmp21 + _tmp7*cx2 + _tmp8*cx3 + l2*(_tmp15 + _tmp7);
-    const float _tmp23 = g - qdd[2];
-    tau[0] = _tmp20*cx1 + _tmp22 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*(_tmp15 + _tmp7) - S2*(_tmp17 + _tmp18 + _tmp19) + _tmp20) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp22 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
-    tau[2] = Ia3*qdd[2] + _tmp23*(-m3 - m4) + fc3*(((qd[2]) > 0) - ((qd[2]) < 0)) + fv3*qd[2];
-    tau[3] = Ia4*qdd[3] + _tmp21 + fc4*(((qd[3]) > 0) - ((qd[3]) < 0)) + fv4*qd[3];
+    const float _tmp23 = g - q3_dd;
+    tau[0] = _tmp20*cx1 + _tmp22 + cy1*m1*(_tmp4*cx1 + _tmp5 + cy1*q1_dd) + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d + l1*(C2*(_tmp15 + _tmp7) - S2*(_tmp17 + _tmp18 + _tmp19) + _tmp20) + q1_dd*(Ia1 + Izz1);
+    tau[1] = Ia2*q2_dd + _tmp22 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
+    tau[2] = Ia3*q3_dd + _tmp23*(-m3 - m4) + fc3*(((q3_d) > 0) - ((q3_d) < 0)) + fv3*q3_d;
+    tau[3] = Ia4*q4_dd + _tmp21 + fc4*(((q4_d) > 0) - ((q4_d) < 0)) + fv4*q4_d;
 }
 
 static int scara_all_finite(const double *x, int n)
@@ -493,14 +537,20 @@ int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
     const double d2 = p[SCARA_P_D2];
-    double r2, C2, S2, s_elbow;
+    double r2, C2, S2, s_elbow, C2_num, C2_den;
     double q1, q2, q3, q4;
     if ((elbow != 1 && elbow != -1) || !scara_all_finite(pose, 4) || !scara_all_finite(p, SCARA_NP)) {
         return SCARA_INVALID_INPUT;
     }
     s_elbow = (double)elbow;
     r2 = (pose[0]*pose[0]) + (pose[1]*pose[1]);
-    C2 = (0.5)*(r2 - (l1*l1) - (l2*l2))/(l1*l2);
+    C2_num = r2 - (l1*l1) - (l2*l2);
+    C2_den = 2.0*l1*l2;
+    if (C2_den != 0.0) {
+        C2 = C2_num / C2_den;
+    } else { /* a link length is 0: the reach is a circle, on which any theta2 does (take 0) */
+        C2 = fabs(C2_num) <= SCARA_REACH_TOLERANCE * (r2 + fabs(r2 - C2_num)) ? 1.0 : HUGE_VAL;
+    }
     if (!(fabs(C2) <= 1.0 + SCARA_REACH_TOLERANCE)) {
         return SCARA_UNREACHABLE; /* r2 outside [((l1 - l2)*(l1 - l2)), ((l1 + l2)*(l1 + l2))] */
     }

@@ -6,7 +6,9 @@ Joint vector: q1 (revolute, theta1 = q1), q2 (revolute, theta2 = q2), q3 (revolu
 q3), q4 (revolute, theta4 = q4), q5 (revolute, theta5 = q5), q6 (revolute, theta6 = q6).
 Every function broadcasts over leading batch axes: q of shape (..., 6) gives results of shape
 (..., ...). `p` is a mapping from PARAM_NAMES to floats (SI units); a missing or unknown name,
-a wrong shape or a non-finite value raises ValueError.
+a wrong shape, a non-finite value, a complex value, a string given as a number or an integer
+beyond float range raises ValueError, and so does a result that overflows (inf or NaN from finite
+inputs), on the single-sample and the batch path alike.
 
 One sample (each array argument a list, tuple or array of shape (6,), as in a control loop) is
 evaluated in plain Python floats, where numpy's per-call overhead would dominate; batches are
@@ -57,17 +59,21 @@ def _parameters(p):
     if not isinstance(p, Mapping):
         raise ValueError(f"p must be a mapping from PARAM_NAMES to floats, got {type(p).__name__}")
     try:
-        values = tuple(map(float, _VALUES(p)))
-    except (KeyError, TypeError, ValueError):
-        values = None
+        raw = _VALUES(p)
+        # fsum takes real numbers only: a string (which float() would parse) or a complex fails here
+        total = math.fsum(raw)
+        values = tuple(map(float, raw))
+    except (KeyError, TypeError, ValueError, OverflowError):
+        values = total = None
     # a sum is finite only if every entry is (a sum that overflows is looked at entry by entry)
-    if (values is None or len(p) != len(PARAM_NAMES)
-            or not math.isfinite(sum(values)) and not all(map(math.isfinite, values))):
-        _explain_parameters(p)
+    if values is None or len(p) != len(PARAM_NAMES) or not math.isfinite(total):
+        return _explain_parameters(p)
     return values
 
 
 def _explain_parameters(p):
+    """Raise the ValueError that says what is wrong with p, or return its values if nothing is (a
+    sum of finite values that overflowed)."""
     names = set(p)
     missing = [n for n in PARAM_NAMES if n not in names]
     unknown = sorted(str(n) for n in names - set(PARAM_NAMES))
@@ -77,11 +83,16 @@ def _explain_parameters(p):
         raise ValueError(f"unknown parameter(s): {', '.join(unknown)}")
     for n in PARAM_NAMES:
         try:
-            float(p[n])
+            math.fsum((p[n],))
         except (TypeError, ValueError):
             raise ValueError(f"parameter {n} must be a number, got {p[n]!r}") from None
-    bad = [n for n in PARAM_NAMES if not math.isfinite(float(p[n]))]
-    raise ValueError(f"non-finite parameter(s): {', '.join(bad)}")
+        except OverflowError:
+            raise ValueError(f"parameter {n} is beyond float range: {p[n]!r}") from None
+    values = tuple(float(p[n]) for n in PARAM_NAMES)
+    bad = [n for n, v in zip(PARAM_NAMES, values) if not math.isfinite(v)]
+    if bad:
+        raise ValueError(f"non-finite parameter(s): {', '.join(bad)}")
+    return values
 
 
 def _grouped(beta):
@@ -90,7 +101,7 @@ def _grouped(beta):
         values = beta.tolist()  # what base_parameters returns: checked without numpy's per-call cost
         if math.isfinite(sum(values)):
             return values
-    b = numpy.asarray(beta, dtype=float)
+    b = _real_array("beta", beta)
     if b.shape != (NB,):
         raise ValueError(f"beta must have shape ({NB},) as returned by base_parameters(p), got {b.shape}")
     if not numpy.isfinite(b).all():
@@ -133,11 +144,32 @@ def _entries(v):
         return None
 
 
+def _real_array(name, value):
+    """value as a float array, refusing what float conversion would silently change: complex values
+    (their imaginary part dropped), strings parsed as numbers, objects such as huge integers."""
+    a = numpy.asarray(value)
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"{name} must hold real numbers (no complex values, strings or integers beyond float "
+                         f"range), got {a.dtype} values")
+    return a.astype(float, copy=False)
+
+
+def _finite(result, name):
+    """result, if every entry is finite: finite inputs whose result overflows (to inf, or NaN from
+    inf - inf) raise ValueError on the single-sample and the batch path alike."""
+    if type(result) is tuple:
+        if math.isfinite(sum(result)) or all(map(math.isfinite, result)):
+            return result
+    elif numpy.isfinite(result).all():
+        return result
+    raise ValueError(f"{name}: the result overflows (inf or NaN) for these finite inputs")
+
+
 def _arrays(n, **arrays):
     """Each argument as a float array of shape (..., n), and the common batch shape."""
     out = []
     for name, value in arrays.items():
-        a = numpy.asarray(value, dtype=float)
+        a = _real_array(name, value)
         if a.ndim == 0 or a.shape[-1] != n:
             raise ValueError(f"{name} must have shape (..., {n}), got {a.shape}")
         if not numpy.isfinite(a).all():
@@ -151,16 +183,17 @@ def _arrays(n, **arrays):
     return out, batch
 
 
-def _evaluate(kernel, arrays, batch, P, shape):
+def _evaluate(kernel, arrays, batch, P, shape, name):
     """kernel(*columns, P) over the batch, in chunks of CHUNK samples (temporaries of a million
     samples do not fit in cache, chunks of this size do). The kernel gets each argument as one
     contiguous array per entry (shape (n, chunk)), which numpy reads faster than strided columns."""
     size = math.prod(batch)
     flat = [_flat(a, batch, size) for a in arrays]
     out = numpy.empty((size,) + shape)
-    for start in range(0, size, CHUNK):
-        columns = [numpy.ascontiguousarray(a[start:start + CHUNK].T) for a in flat]
-        out[start:start + CHUNK] = kernel(*columns, P)
+    with numpy.errstate(all="ignore"):  # an overflow is reported by _finite, as on the single-sample path
+        for start in range(0, size, CHUNK):
+            columns = [numpy.ascontiguousarray(a[start:start + CHUNK].T) for a in flat]
+            out[start:start + CHUNK] = _finite(kernel(*columns, P), name)
     return out.reshape(batch + shape)
 
 
@@ -207,7 +240,8 @@ def check_parameters(p):
             raise ValueError(f"link {link}: mass {m} must be positive, got {P[m]}")
         tensor = numpy.array([[P[ixx], P[ixy], P[ixz]], [P[ixy], P[iyy], P[iyz]], [P[ixz], P[iyz], P[izz]]])
         e = numpy.linalg.eigvalsh(tensor)
-        scale = max(1.0, float(numpy.abs(e).max()))
+        # relative slack, as the C check's: a tiny body is judged like the same body scaled up
+        scale = float(numpy.abs(e).max())
         if e[0] < -1e-12 * scale:
             raise ValueError(f"link {link}: inertia tensor is not positive semi-definite (principal moments {e})")
         if e[2] > e[0] + e[1] + 1e-12 * scale:
@@ -227,9 +261,10 @@ def forward_kinematics(q, p):
     """
     sample = _sample(q)
     if sample is not None:
-        return numpy.array(_forward_kinematics_scalar(*sample, _parameters(p)), dtype=float).reshape(4, 4)
+        return numpy.array(_finite(_forward_kinematics_scalar(*sample, _parameters(p)), "forward_kinematics"),
+                           dtype=float).reshape(4, 4)
     arrays, batch = _arrays(NQ, q=q)
-    return _evaluate(_forward_kinematics, arrays, batch, _parameters(p), (4, 4))
+    return _evaluate(_forward_kinematics, arrays, batch, _parameters(p), (4, 4), "forward_kinematics")
 
 
 def _forward_kinematics(q, P):
@@ -400,9 +435,10 @@ def jacobian(q, p):
     """
     sample = _sample(q)
     if sample is not None:
-        return numpy.array(_jacobian_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 6)
+        return numpy.array(_finite(_jacobian_scalar(*sample, _parameters(p)), "jacobian"),
+                           dtype=float).reshape(6, 6)
     arrays, batch = _arrays(NQ, q=q)
-    return _evaluate(_jacobian, arrays, batch, _parameters(p), (6, 6))
+    return _evaluate(_jacobian, arrays, batch, _parameters(p), (6, 6), "jacobian")
 
 
 def _jacobian(q, P):
@@ -577,9 +613,10 @@ def inverse_dynamics(q, qd, qdd, p):
     """
     sample = _sample(q, qd, qdd)
     if sample is not None:
-        return numpy.array(_inverse_dynamics_scalar(*sample, _parameters(p)), dtype=float)
+        return numpy.array(_finite(_inverse_dynamics_scalar(*sample, _parameters(p)), "inverse_dynamics"),
+                           dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
-    return _evaluate(_inverse_dynamics, arrays, batch, _parameters(p), (6,))
+    return _evaluate(_inverse_dynamics, arrays, batch, _parameters(p), (6,), "inverse_dynamics")
 
 
 def _inverse_dynamics(q, qd, qdd, P):
@@ -972,9 +1009,10 @@ def mass_matrix(q, p):
     """
     sample = _sample(q)
     if sample is not None:
-        return numpy.array(_mass_matrix_scalar(*sample, _parameters(p)), dtype=float).reshape(6, 6)
+        return numpy.array(_finite(_mass_matrix_scalar(*sample, _parameters(p)), "mass_matrix"),
+                           dtype=float).reshape(6, 6)
     arrays, batch = _arrays(NQ, q=q)
-    return _evaluate(_mass_matrix, arrays, batch, _parameters(p), (6, 6))
+    return _evaluate(_mass_matrix, arrays, batch, _parameters(p), (6, 6), "mass_matrix")
 
 
 def _mass_matrix(q, P):
@@ -1270,9 +1308,10 @@ def nonlinear_effects(q, qd, p):
     """
     sample = _sample(q, qd)
     if sample is not None:
-        return numpy.array(_nonlinear_effects_scalar(*sample, _parameters(p)), dtype=float)
+        return numpy.array(_finite(_nonlinear_effects_scalar(*sample, _parameters(p)), "nonlinear_effects"),
+                           dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd)
-    return _evaluate(_nonlinear_effects, arrays, batch, _parameters(p), (6,))
+    return _evaluate(_nonlinear_effects, arrays, batch, _parameters(p), (6,), "nonlinear_effects")
 
 
 def _nonlinear_effects(q, qd, P):
@@ -1649,9 +1688,10 @@ def gravity(q, p):
     """
     sample = _sample(q)
     if sample is not None:
-        return numpy.array(_gravity_scalar(*sample, _parameters(p)), dtype=float)
+        return numpy.array(_finite(_gravity_scalar(*sample, _parameters(p)), "gravity"),
+                           dtype=float)
     arrays, batch = _arrays(NQ, q=q)
-    return _evaluate(_gravity, arrays, batch, _parameters(p), (6,))
+    return _evaluate(_gravity, arrays, batch, _parameters(p), (6,), "gravity")
 
 
 def _gravity(q, P):
@@ -1769,7 +1809,7 @@ def base_parameters(p):
 
     returns beta: (13,) 13 grouped parameters
     """
-    return numpy.array(_base_parameters_scalar(_parameters(p)), dtype=float)
+    return numpy.array(_finite(_base_parameters_scalar(_parameters(p)), "base_parameters"), dtype=float)
 
 
 def _base_parameters_scalar(P):
@@ -1815,9 +1855,10 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     """
     sample = _sample(q, qd, qdd)
     if sample is not None:
-        return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _grouped(beta)), dtype=float)
+        return numpy.array(_finite(_inverse_dynamics_grouped_scalar(*sample, _grouped(beta)), "inverse_dynamics_grouped"),
+                           dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
-    return _evaluate(_inverse_dynamics_grouped, arrays, batch, _grouped(beta), (6,))
+    return _evaluate(_inverse_dynamics_grouped, arrays, batch, _grouped(beta), (6,), "inverse_dynamics_grouped")
 
 
 def _inverse_dynamics_grouped(q, qd, qdd, P):
@@ -2205,15 +2246,25 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
 def forward_dynamics(q, qd, tau, p):
     """Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve (no inverse).
 
-    Raises ValueError when the mass matrix is singular or not positive definite.
+    Raises ValueError when the mass matrix is singular or not positive definite. A batch is solved
+    in chunks of CHUNK samples, so that memory beyond the result stays bounded.
     """
     sample = _sample(q, qd, tau)
     if sample is not None:  # one sample: M and h from the Python-float kernels
-        (q, qd, tau), batch = sample, ()
-    else:
-        (q, qd, tau), batch = _arrays(NQ, q=q, qd=qd, tau=tau)
-    m = numpy.broadcast_to(mass_matrix(q, p), batch + (NQ, NQ))
-    rhs = numpy.broadcast_to(tau - nonlinear_effects(q, qd, p), batch + (NQ,))
+        q, qd, tau = sample
+        return _solve(mass_matrix(q, p), tau - nonlinear_effects(q, qd, p))
+    arrays, batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+    return _evaluate(_forward_dynamics, arrays, batch, _parameters(p), (NQ,), "forward_dynamics")
+
+
+def _forward_dynamics(q, qd, tau, P):
+    # a chunk: q, qd, tau of shape (NQ, samples), M and h from the chunk kernels
+    with numpy.errstate(all="ignore"):
+        return _solve(_mass_matrix(q, P), tau.T - _nonlinear_effects(q, qd, P))
+
+
+def _solve(m, rhs):
+    """qdd from M (..., NQ, NQ) and tau - h (..., NQ), refusing a singular or ill-conditioned M."""
     try:
         lower = numpy.linalg.cholesky(m)  # only to prove M positive definite before solving
     except numpy.linalg.LinAlgError:
