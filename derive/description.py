@@ -380,11 +380,16 @@ def parse(data: dict, source: str = "<description>") -> Description:
     tables = _table(data.get("assumptions", {}), f"{where}: assumptions")
     if len(tables) > MAX_NAMES:
         raise ModelError(f"{where}: assumptions: more than {MAX_NAMES} sets")
-    assumptions = tuple(_assumption(k, v, f"{where}: assumptions.{k}", robot) for k, v in sorted(tables.items()))
+    assumptions = tuple(_assumption(k, v, f"{where}: assumptions.{_shown(k)}", robot) for k, v in sorted(tables.items()))
     title = _text(data.get("title", name), f"{where}: title")
     ik = _inverse_kinematics(data.get("inverse_kinematics"), robot, f"{where}: inverse_kinematics")
     paper = _paper(data.get("paper"), robot, f"{where}: paper")
     return Description(robot, title, convention, assumptions, ik, paper, source)
+
+
+def _shown(key: str) -> str:
+    # a table key as a message shows it: bare when it is a name, quoted (newlines escaped) otherwise
+    return key if backends.IDENTIFIER.fullmatch(key) else repr(key)
 
 
 def _inverse_kinematics(value, robot, where):
