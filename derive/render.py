@@ -330,6 +330,9 @@ def assumption_models(robot: Robot, assumptions) -> list:
             "doc_lines": wrapped(backends.c_comment(a.doc)),
             "py_doc_lines": wrapped(backends.python_docstring(a.doc)),
             "c_args": [s.name for s in a.arguments],
+            # an argument no value uses (a C parameter -Wextra would call unused)
+            "c_unused": [s.name for s in a.arguments
+                         if not any(s in sp.sympify(v).free_symbols for v in values.values())],
             "py_args": [s.name + (f"={float(a.defaults[s.name])!r}" if s.name in a.defaults else "")
                         for s in a.arguments],
             "c_entries": [(_macro(robot.name, p.name), c_printer.doprint(values[p])) for p in robot.parameters],
