@@ -2,8 +2,10 @@
 
 Nothing from a file reaches `eval`, `exec` or `sympify`: values are TOML numbers, or strings read
 by the small arithmetic grammar below (numbers, parameter names, `q`, `pi`, + - * / ^ and
-parentheses), numbers becoming exact rationals. Every error is a `ModelError` naming the file,
-the link and the field.
+parentheses), numbers becoming exact rationals, within the limits below (MAX_EXPRESSION, MAX_DEPTH,
+MAX_EXPONENT, MAX_TERMS, MAX_MAGNITUDE). Names are checked against every backend's reserved words
+(derive.backends). Every error, whatever the TOML holds, is a `ModelError` naming the file, the
+link and the field.
 
 A file (see derive/robots/*.toml and README.md):
 
