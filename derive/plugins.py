@@ -2,8 +2,8 @@
 the generic pipeline never names a paper or a robot.
 
 - `PAPERS`: a description's `paper = "NAME"`, found as the subpackage derive/NAME/ with a module
-  `plugin`, which gives `check(robot, where)` (is this the paper's robot?), `derive(robot, dynamics,
-  ik, stages)` (its results), `supplement(robot, dynamics, results)` (its sections of the document),
+  `plugin`; the package gives `check(robot, where)` (is this the paper's robot?), the plug-in
+  `derive(robot, dynamics, ik, stages)` (its results), `supplement(robot, dynamics, results)` (its sections of the document),
   `files(robot, results, rendered, c_model, stages)` (its own outputs) and `summary(results)` (lines
   for the command line).
 - `INVERSE_KINEMATICS`: a description's `inverse_kinematics = "FAMILY"`. The module gives
@@ -30,6 +30,12 @@ INVERSE_KINEMATICS = {"scara": "derive.inverse_kinematics"}
 def paper(name: str) -> ModuleType:
     """The plug-in of the paper `name` (a key of PAPERS)."""
     return import_module(PAPERS[name])
+
+
+def paper_check(name: str):
+    """The check of the paper `name`, `check(robot, where)`: from its package, which imports nothing
+    of the derivation, so that the description reader can ask it while it reads."""
+    return import_module(f"derive.{name}").check
 
 
 def inverse_kinematics(family: str) -> ModuleType:

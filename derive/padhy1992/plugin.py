@@ -9,12 +9,11 @@ from dataclasses import dataclass
 import sympy as sp
 
 from derive import render
-from derive.model import ModelError, PRISMATIC, REVOLUTE, Robot
+from derive.model import Robot
 from derive.padhy1992 import document, figures
 from derive.padhy1992.errata import claims, closed_forms, derived_quantities, errata
 
 REFERENCE = "S. K. Padhy, On the dynamics of SCARA robot, Robotics and Autonomous Systems 10 (1992) 71-78"
-JOINTS = (REVOLUTE, REVOLUTE, PRISMATIC, REVOLUTE)
 
 
 @dataclass(frozen=True)
@@ -26,14 +25,6 @@ class Results:
     entries: list
     verdicts: list
     forms: dict
-
-
-def check(robot: Robot, where: str) -> None:
-    """The paper's results are about its 2R-P-R SCARA: refuse any other chain."""
-    joints = tuple(link.joint for link in robot.links)
-    if joints != JOINTS:
-        raise ModelError(f"{where}: paper = 'padhy1992' needs the paper's SCARA (joints R, R, P, R), "
-                         f"got {', '.join(joints) or 'none'}")
 
 
 def derive(robot: Robot, dynamics, ik, stages) -> Results:

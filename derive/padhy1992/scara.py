@@ -9,6 +9,7 @@ from functools import lru_cache
 import sympy as sp
 
 from derive.description import ROBOTS, Description, load
+from derive.padhy1992 import PARAM_NAMES  # noqa: F401  (the contract's names, for the tests)
 
 l1, l2, d2, g = sp.symbols("l1 l2 d2 g", real=True)
 # Only the paper's assumptions use the length of link 3 (it places link 3's centre of mass).
@@ -41,6 +42,3 @@ def paper_assumptions() -> dict:
     (paper,) = (a for a in description().assumptions if a.name == "paper")
     return substitution(paper)
 
-
-PARAMETERS = scara().parameters
-PARAM_NAMES = tuple(p.name for p in PARAMETERS)

@@ -11,6 +11,8 @@
  * q3), q4 (revolute, theta4 = q4).
  * The parameter vector p has COBRA600_NP entries, indexed by the COBRA600_P_* macros below.
  * All functions are reentrant: no globals, no allocation; outputs are written only on success.
+ * All functions are alias-safe (an output may be the same array as an input); pointers are not
+ * checked for NULL (undefined behaviour), except bad_link of cobra600_check_parameters.
  */
 #ifndef COBRA600_H
 #define COBRA600_H

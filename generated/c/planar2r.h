@@ -10,6 +10,8 @@
  * Joint vector: q1 (revolute, theta1 = q1), q2 (revolute, theta2 = q2).
  * The parameter vector p has PLANAR2R_NP entries, indexed by the PLANAR2R_P_* macros below.
  * All functions are reentrant: no globals, no allocation; outputs are written only on success.
+ * All functions are alias-safe (an output may be the same array as an input); pointers are not
+ * checked for NULL (undefined behaviour), except bad_link of planar2r_check_parameters.
  */
 #ifndef PLANAR2R_H
 #define PLANAR2R_H

@@ -11,6 +11,8 @@
  * -q3), q4 (revolute, theta4 = q4).
  * The parameter vector p has SCARA_NP entries, indexed by the SCARA_P_* macros below.
  * All functions are reentrant: no globals, no allocation; outputs are written only on success.
+ * All functions are alias-safe (an output may be the same array as an input); pointers are not
+ * checked for NULL (undefined behaviour), except bad_link of scara_check_parameters.
  */
 #ifndef SCARA_H
 #define SCARA_H

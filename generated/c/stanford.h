@@ -11,6 +11,8 @@
  * q3), q4 (revolute, theta4 = q4), q5 (revolute, theta5 = q5), q6 (revolute, theta6 = q6).
  * The parameter vector p has STANFORD_NP entries, indexed by the STANFORD_P_* macros below.
  * All functions are reentrant: no globals, no allocation; outputs are written only on success.
+ * All functions are alias-safe (an output may be the same array as an input); pointers are not
+ * checked for NULL (undefined behaviour), except bad_link of stanford_check_parameters.
  */
 #ifndef STANFORD_H
 #define STANFORD_H
