@@ -11,6 +11,8 @@ import builtins
 import keyword
 import re
 from dataclasses import dataclass
+from importlib import import_module
+from pathlib import Path
 
 from derive.model import ModelError
 
@@ -49,12 +51,26 @@ PYTHON_RESERVED = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | fr
 
 @dataclass(frozen=True)
 class Backend:
-    """One output language: its reserved identifiers and whether its generated names fold case (C's
-    parameter macros are upper case, so two names differing only in case would be one)."""
+    """One output language, declared as data: its reserved identifiers, whether its generated names
+    fold case (C's parameter macros are upper case, so two names differing only in case would be
+    one), the render model it needs and the templates it renders with, each with its output path.
+
+    `model` is the "module:function" that builds the render model from a derive.pipeline.Derivation
+    (resolved when first used, so that the description reader imports no printer), `context` its
+    extra keyword arguments, `outputs` pairs (template, path) with `{robot}` for the robot's name,
+    `templates` an extra template folder for a backend that lives outside the package, and `comment`
+    its comment syntax for the generated-file preamble (first, middle, last line) where the file's
+    suffix is not one the renderer knows.
+    """
 
     name: str
     reserved: frozenset
     folds_case: bool
+    model: str = ""
+    context: tuple = ()
+    outputs: tuple = ()
+    templates: Path | None = None
+    comment: tuple | None = None
 
     def check_identifier(self, name: str, where: str) -> None:
         """Refuse a name that is not an identifier of the description grammar or is reserved here."""
@@ -63,10 +79,27 @@ class Backend:
         if name in self.reserved:
             raise ModelError(f"{where}: {name!r} is reserved in the generated {self.name}; choose another name")
 
+    def render_model(self, derivation) -> dict:
+        """The render model of `derivation` for this backend's templates."""
+        module, function = self.model.split(":")
+        return getattr(import_module(module), function)(derivation, **dict(self.context))
 
-C = Backend("C", C_RESERVED, folds_case=True)
-PYTHON = Backend("Python", PYTHON_RESERVED, folds_case=False)
-BACKENDS = (C, PYTHON)
+    def files(self, robot: str, model: dict) -> dict:
+        """{output path: text} of every template of this backend, rendered with `model`."""
+        from derive.render import render  # the renderer imports this module's tables
+
+        return {path.format(robot=robot): render(template, model, self.templates, self.comment)
+                for template, path in self.outputs}
+
+
+C = Backend("C", C_RESERVED, folds_case=True, model="derive.render:c_model", context=(("single", ("inverse_dynamics",)),),
+            outputs=(("c/robot.h.j2", "c/{robot}.h"), ("c/robot.c.j2", "c/{robot}.c")))
+PYTHON = Backend("Python", PYTHON_RESERVED, folds_case=False, model="derive.render:python_model",
+                 outputs=(("python/robot.py.j2", "python/{robot}.py"),))
+# LaTeX has no identifiers of its own to reserve: names reach it through the document's printer
+LATEX = Backend("LaTeX", frozenset(), folds_case=False, model="derive.document:latex_model",
+                outputs=(("latex/robot.tex.j2", "latex/{robot}.tex"),))
+BACKENDS = (C, PYTHON, LATEX)
 
 
 # Names the generated code uses for its own arrays and locals (both backends): a parameter or an

@@ -370,11 +370,12 @@ def title_page(robot: Robot, title: str, supplement: Supplement) -> dict:
     return {"title": text(title), "lines": list(lines), "date": supplement.date}
 
 
-def latex_model(robot: Robot, title: str, dynamics=None, ik=None, supplement: Supplement | None = None) -> dict:
-    """Render model of generated/latex/<robot>.tex: kinematics always; the inverse kinematics when
-    derived; M, c, g when the closed forms were derived (`dynamics`); and whatever sections a
-    `supplement` (e.g. a paper's) adds, in its notation."""
-    supplement = supplement or Supplement()
+def latex_model(derivation) -> dict:
+    """Render model of generated/latex/<robot>.tex from a derive.pipeline.Derivation: kinematics
+    always; the inverse kinematics when derived; M, c, g when the closed forms were derived
+    (`dynamics`); and whatever sections a `supplement` (e.g. a paper's) adds, in its notation."""
+    robot, title, dynamics, ik = derivation.robot, derivation.title, derivation.dynamics, derivation.closed_ik
+    supplement = derivation.supplement or Supplement()
     tex = Latex(robot, supplement.notation)
     return {
         "robot": robot.name,

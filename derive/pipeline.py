@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 
-from derive import document, plugins, render
+from derive import backends, plugins, render
 from derive.description import ROBOTS, Description, load
 from derive.dynamics import derive_dynamics
 from derive.kinematics import arm_matrix
@@ -50,8 +50,26 @@ class Stages:
 CLOSED_FORM_JOINTS = 4  # expanded closed forms (for the document) up to this many joints
 
 
-def derive_robot(description: Description, stages: Stages) -> dict:
-    """Every generated file for one robot description, as {relative path: text}."""
+@dataclass(frozen=True)
+class Derivation:
+    """Everything derived for one robot that a backend may print: the lowered programs of every
+    generated function, the inverse kinematics (`closed_ik` its closed form, `ik` its program), the
+    assumptions' parameter sets, the closed-form dynamics (small robots) and a plug-in's supplement
+    of the document."""
+
+    robot: object
+    title: str
+    programs: list
+    assumptions: list
+    ik: object = None
+    closed_ik: object = None
+    dynamics: object = None
+    supplement: object = None
+
+
+def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:
+    """Every generated file for one robot description, as {relative path: text}: each backend of
+    `targets` renders its templates, then a paper plug-in adds its own outputs."""
     robot = description.robot
     paper = plugins.paper(description.paper) if description.paper else None
     family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
@@ -65,20 +83,15 @@ def derive_robot(description: Description, stages: Stages) -> dict:
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
     programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
-    ik_program = family.program(robot, ik) if family else None
-    assumptions = render.assumption_models(robot, description.assumptions)
-    c = stages.run("print c", render.c_model, robot, programs, ik_program, assumptions, ("inverse_dynamics",))
-    py = stages.run("print python", render.python_model, robot, programs, ik_program, assumptions)
-    supplement = paper.supplement(robot, dynamics, results) if paper else None
-    tex = stages.run("latex document", document.latex_model, robot, description.title, dynamics, ik, supplement)
-    files = {
-        f"c/{robot.name}.h": render.render("c/robot.h.j2", c),
-        f"c/{robot.name}.c": render.render("c/robot.c.j2", c),
-        f"python/{robot.name}.py": render.render("python/robot.py.j2", py),
-        f"latex/{robot.name}.tex": render.render("latex/robot.tex.j2", tex),
-    }
+    derivation = Derivation(robot, description.title, programs, render.assumption_models(robot, description.assumptions),
+                            family.program(robot, ik) if family else None, ik, dynamics,
+                            paper.supplement(robot, dynamics, results) if paper else None)
+    files, models = {}, {}
+    for backend in targets:
+        models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)
+        files.update(backend.files(robot.name, models[backend.name]))
     if paper:
-        files.update(paper.files(robot, results, files, c, stages))
+        files.update(paper.files(robot, results, files, models, stages))
         stages.notes.extend(paper.summary(results))
     return files
 

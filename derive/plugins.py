@@ -4,7 +4,7 @@ the generic pipeline never names a paper or a robot.
 - `PAPERS`: a description's `paper = "NAME"`, found as the subpackage derive/NAME/ with a module
   `plugin`; the package gives `check(robot, where)` (is this the paper's robot?), the plug-in
   `derive(robot, dynamics, ik, stages)` (its results), `supplement(robot, dynamics, results)` (its sections of the document),
-  `files(robot, results, rendered, c_model, stages)` (its own outputs) and `summary(results)` (lines
+  `files(robot, results, rendered, models, stages)` (its own outputs) and `summary(results)` (lines
   for the command line).
 - `INVERSE_KINEMATICS`: a description's `inverse_kinematics = "FAMILY"`. The module gives
   `derive(robot)` (the closed form; ModelError when the robot is not of the family) and

@@ -41,12 +41,13 @@ def supplement(robot: Robot, dynamics, results: Results):
     return document.supplement(robot, dynamics, results.derived, results.entries, results.verdicts, results.forms)
 
 
-def files(robot: Robot, results: Results, rendered: dict, c_model: dict, stages) -> dict:
-    """The paper's own outputs: the errata as JSON, the example program of its section 3.2, and
-    Fig. 2 drawn from the freshly generated module (so a stale figure shows in --check too)."""
+def files(robot: Robot, results: Results, rendered: dict, models: dict, stages) -> dict:
+    """The paper's own outputs: the errata as JSON, the example program of its section 3.2 (from the
+    C backend's render model, in `models` by backend name), and Fig. 2 drawn from the freshly
+    generated module in `rendered` (so a stale figure shows in --check too)."""
     return {
         f"errata/{robot.name}.json": errata_document(results),
-        "c/example.c": render.render("c/example.c.j2", c_model),
+        "c/example.c": render.render("c/example.c.j2", models["C"]),
         "figures/fig2_torques.png": stages.run("figure 2", figures.fig2_png, rendered[f"python/{robot.name}.py"]),
     }
 
