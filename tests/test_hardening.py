@@ -3,7 +3,6 @@ No code injection through it, no silently wrong C, no hang, no traceback; the ge
 refuses what it cannot compute honestly. One regression test per example of the issue."""
 import ctypes
 import math
-import re
 import time
 import tracemalloc
 

@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 from derive.model import Link, ModelError, Robot, check_inertial, check_parameters, symbolic_link
-from derive.padhy1992.scara import PARAM_NAMES, PARAMETERS, g, l1, q1, q2, scara
+from derive.padhy1992.scara import PARAM_NAMES, g, l1, q1, q2, scara
 
 q = sp.Symbol("q1", real=True)
 
@@ -99,4 +99,4 @@ def test_thin_rod_and_point_mass_are_physical():
     # the paper's assumptions: a thin rod (Ixx = 0) sits on the triangle inequality's boundary
     check_inertial("rod", 2.0, [0.0, 0, 0, 2.0 / 12, 0, 2.0 / 12])
     check_inertial("point", 0.5, [0.0] * 6)
-    assert PARAMETERS[0] is l1
+    assert scara().parameters[0] is l1
