@@ -170,9 +170,9 @@ def _steady_state(b, a):
 
 def filtfilt(b, a, x, pad: int | None = None):
     """Zero-phase filtering along axis 0: forward, then backward, with odd reflection of `pad`
-    samples at each end (default 3 (len(a) - 1) as scipy) and steady-state initial conditions."""
+    samples at each end (default 3 max(len(a), len(b)), as scipy) and steady-state initial conditions."""
     x = np.asarray(x, float)
-    pad = 3 * (len(a) - 1) if pad is None else pad
+    pad = 3 * max(len(a), len(b)) if pad is None else pad
     if x.shape[0] <= pad:
         raise ValueError(f"{x.shape[0]} samples: need more than the padding {pad}")
     ext = np.concatenate([2 * x[:1] - x[pad:0:-1], x, 2 * x[-1:] - x[-2:-pad - 2:-1]])
