@@ -27,8 +27,11 @@ import numpy as np
 
 STANDARD_FIELDS = ("M", "MX", "MY", "MZ", "XX", "XY", "XZ", "YY", "YZ", "ZZ", "FV", "FC", "IA")
 NSL = len(STANDARD_FIELDS)  # standard parameters per link
-PIN_ORDER = (0, 1, 2, 3, 4, 5, 7, 6, 8, 9)  # Pinocchio's (m, mc, Ixx, Ixy, Iyy, Ixz, Iyz, Izz) from ours
-RANK_TOLERANCE = 1e-8  # |R_kk| / |R_00| below this (columns scaled to unit norm) is a dependent column
+PIN_ORDER = (0, 1, 2, 3, 4, 5, 7, 6, 8, 9)  # ours -> Pinocchio's (m, mc, Ixx, Ixy, Iyy, Ixz, Iyz, Izz); a swap, so also back
+# |R_kk| / |R_00| below this (columns scaled to unit norm) is a dependent column. For the shipped robots the
+# smallest kept ratio is about 0.5 (400 random states) and the largest dropped one about 1e-15: the tolerance
+# sits deep in the gap.
+RANK_TOLERANCE = 1e-8
 
 
 def standard_names(nq: int) -> tuple:
@@ -222,8 +225,9 @@ def pinocchio_standard_regressor(model, link_frames=None) -> Callable:
 
 
 def numeric_model(model, fv, fc, link_frames=None, samples: int = 400, seed: int = 0) -> IdentificationModel:
-    """The numeric stand-in: a Pinocchio model (inertias and armature set) plus friction fv, fc -> the
-    base parameters by `base_reduction` of the standard regressor over `samples` random states."""
+    """The numeric stand-in: a Pinocchio chain (one joint of one degree of freedom per link, link i's inertia
+    on joint i, armature set; as tests/reference.py builds it) plus friction fv, fc -> the base parameters by
+    `base_reduction` of the standard regressor over `samples` random states. phi_true from the model."""
     ys = pinocchio_standard_regressor(model, link_frames)
     nq = model.nv
     phi = []
@@ -240,7 +244,8 @@ def numeric_model(model, fv, fc, link_frames=None, samples: int = 400, seed: int
 
 def model_from_generated(module, params: Mapping[str, float]) -> IdentificationModel:
     """Adapter for a generated module with regressor(q, qd, qdd, p) -> (..., NQ, NB), base_parameters(p) -> (NB,),
-    BASE_PARAM_NAMES, NB, NQ, PARAM_NAMES; `params` fixes the geometry (and is the truth for simulation).
+    BASE_PARAM_NAMES, NB, NQ, PARAM_NAMES; `params` fixes the geometry (and is the truth for simulation; its
+    masses must be nonzero, K is found around it).
 
     If PARAM_NAMES holds every link's m{i}, ..., Ia{i}, K is found from base_parameters: beta(phi) is linear in
     phi (a base parameter is a combination of barycentric parameters with geometric coefficients), so column k
@@ -387,6 +392,9 @@ def physical_margin(model: IdentificationModel, beta) -> float:
     """max t <= 0 such that some phi with K phi = beta has every pseudo-inertia >= t 1 and FV, FC, IA >= t:
     0 if beta is physically realisable, negative (by how much, in the parameters' units) if no phi is."""
     import cvxpy as cp
+
+    if model.K is None:
+        raise ValueError("the model has no K (beta = K phi): physicality of beta is undefined")
 
     phi, t = cp.Variable(model.K.shape[1]), cp.Variable()
     cons = [model.K @ phi == np.asarray(beta, float), t <= 0] + _link_constraints(cp, phi, model.nq, margin=t)

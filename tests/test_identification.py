@@ -205,3 +205,21 @@ def test_adapter_for_generated_modules():
     geometry_only = _fake_generated(model, params)
     geometry_only.PARAM_NAMES = ("l1", "l2", "d2", "g")
     assert model_from_generated(geometry_only, params).K is None
+
+
+def test_velocity_reversals_must_be_left_out():
+    """Without the guard around velocity reversals, the filtered Coulomb steps that sign(qd) cannot follow
+    bias the estimate beyond its sigmas: the 3-sigma test above can fail."""
+    model, limits, _ = shipped("scara")
+    traj, _, _ = optimize_excitation(model, limits, candidates=10, iterations=0, seed=1)
+    z = _z(wls(model, measure(model, traj, 20.0, guard=0.0, seed=2)), model)
+    assert np.abs(z).max() > 4  # (5.7 here; sigma grows too, from the misfit in the residuals)
+
+
+def test_regularisation_picks_the_phi_nearest_the_prior(setup):
+    """A prior only chooses among the phi with the same beta: beta stays, phi moves to the prior's side."""
+    m = setup.model
+    free, near = consistent(m, setup.data), consistent(m, setup.data, prior=m.phi_true, regularization=1e-3)
+    np.testing.assert_allclose(near.beta, free.beta, atol=0.1 * free.std.min())
+    assert (violations(near.phi, m.nq) >= -PHYSICAL_TOL).all()
+    assert np.linalg.norm(near.phi - m.phi_true) < np.linalg.norm(free.phi - m.phi_true)
