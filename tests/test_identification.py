@@ -2,6 +2,8 @@
 the numeric base parameters are exact and minimal, the filters are zero-phase, the excitation stays in
 its limits, least squares recovers every base parameter within 3 sigma from 1 % noise, and on poor data
 the physically consistent estimate is physical where least squares is not."""
+import importlib.util
+import os
 import types
 
 import numpy as np
@@ -15,15 +17,29 @@ from derive.identification import NSL, consistent, link_parameters, model_from_g
     pivoted_qr, prediction_error, random_states, standard_parameters, violations, wls
 from robot_models import shipped
 
-pytest.importorskip("cvxpy")
 ROBOT_NAMES = ("scara", "puma560")
 PHYSICAL_TOL = 1e-7  # solver tolerance on eigenvalues, friction and armature (SI units)
+HAVE_CVXPY = importlib.util.find_spec("cvxpy") is not None
+
+
+@pytest.fixture
+def cvxpy():
+    """The consistent estimate's solver front end (the dev extra has it): skipped where it is missing,
+    a failure on CI."""
+    if not HAVE_CVXPY:
+        if os.environ.get("CI"):
+            pytest.fail("cvxpy is missing on CI (pip install -e '.[dev]')")
+        pytest.skip("cvxpy is not installed (pip install -e '.[dev]' or '.[identification]')")
 
 
 @pytest.fixture(scope="module", autouse=True)
 def one_blas_thread():
     """Small matrices on shared cores: BLAS threads only wait for each other (100x slower under load)."""
-    threadpoolctl = pytest.importorskip("threadpoolctl")
+    if importlib.util.find_spec("threadpoolctl") is None:
+        yield
+        return
+    import threadpoolctl
+
     with threadpoolctl.threadpool_limits(1, user_api="blas"):
         yield
 
@@ -148,7 +164,7 @@ def test_least_squares_recovers_base_parameters_within_3_sigma(setup):
     assert (violations(m.phi_true, m.nq) >= -1e-12).all()  # the truth is physical
 
 
-def test_consistent_estimate_on_good_data(setup):
+def test_consistent_estimate_on_good_data(setup, cvxpy):
     """With good data the constraints hardly act: the consistent estimate is physical, within 3 WLS sigma
     of the truth and predicts as well."""
     m = setup.model
@@ -158,7 +174,7 @@ def test_consistent_estimate_on_good_data(setup):
     assert (prediction_error(m, setup.validation, est.beta) < 1.1).all()
 
 
-def test_consistent_estimate_is_physical_where_least_squares_is_not():
+def test_consistent_estimate_is_physical_where_least_squares_is_not(cvxpy):
     """A short, timid trajectory with 5 % noise: no phi at all realises the WLS estimate (every phi with
     K phi = beta_WLS breaks a constraint), the consistent estimate satisfies them all within the solver's
     tolerance and predicts a second trajectory's torques about as well (here: better on joint 3)."""
@@ -216,7 +232,7 @@ def test_velocity_reversals_must_be_left_out():
     assert np.abs(z).max() > 4  # (5.7 here; sigma grows too, from the misfit in the residuals)
 
 
-def test_regularisation_picks_the_phi_nearest_the_prior(setup):
+def test_regularisation_picks_the_phi_nearest_the_prior(setup, cvxpy):
     """A prior only chooses among the phi with the same beta: beta stays, phi moves to the prior's side."""
     m = setup.model
     free, near = consistent(m, setup.data), consistent(m, setup.data, prior=m.phi_true, regularization=1e-3)
