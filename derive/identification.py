@@ -265,8 +265,10 @@ def model_from_generated(module, params: Mapping[str, float]) -> IdentificationM
 
         b0, steps = beta(phi0), np.maximum(np.abs(phi0), 1e-2) * 0.5
         k = np.column_stack([(beta(phi0 + h * e) - b0) / h for h, e in zip(steps, np.eye(len(phi0)))])
-        if np.linalg.norm(k @ phi0 - b0) > 1e-8 * max(np.linalg.norm(b0), 1.0):
-            raise ValueError("base_parameters is not linear in the barycentric parameters: no K")
+        offset = np.abs(k @ phi0 - b0) > 1e-8 * max(np.linalg.norm(b0), 1.0)
+        if offset.any():
+            raise ValueError(f"base_parameters is not linear in the barycentric parameters (entries "
+                             f"{[names[i] for i in np.flatnonzero(offset)]}): no K")
     return IdentificationModel(nq=nq, regressor=lambda q, qd, qdd: np.asarray(module.regressor(q, qd, qdd, p)),
                                base_names=names, beta_true=np.asarray(module.base_parameters(p), float), K=k,
                                phi_true=phi0)
