@@ -16,7 +16,7 @@ from paths import ROOT
 
 # Not part of the source a user gets: local environments, caches and build output.
 IGNORED = shutil.ignore_patterns(".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".pytest_cache",
-                                 ".hypothesis", ".ipynb_checkpoints")
+                                 ".hypothesis", ".ipynb_checkpoints", ".mypy_cache", ".ruff_cache")
 
 
 def venv(path):
@@ -58,7 +58,7 @@ def test_the_sdist_carries_the_whole_source_tree(dist):
     src, sdist, _ = dist
     with tarfile.open(sdist) as tar:
         members = {name.split("/", 1)[1] for name in tar.getnames() if "/" in name}
-    expected = {p.relative_to(src).as_posix() for p in src.rglob("*") if p.is_file()} - {".gitignore"}
+    expected = {p.relative_to(src).as_posix() for p in src.rglob("*") if p.is_file()} - {".gitignore", ".gitattributes"}
     assert sorted(expected - members) == []
     assert {"tests/test_install.py", "generated/MANIFEST.json", "templates/c/robot.h.j2", "docs/conventions.md",
             "LICENSE"} <= members
