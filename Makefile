@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 BUILD  := build
 
-.PHONY: derive test check-generated pdf example clean bench
+.PHONY: derive test test-fast lint check-generated pdf example clean bench
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -19,6 +19,16 @@ derive: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# Everything but the slow tier (wheel install, fuzzing, freshness under several hash seeds, notebooks,
+# PDF builds): the loop while developing.
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow"
+
+# ruff (style, imports, likely bugs) and mypy (types) over the toolkit, its tests and benchmarks.
+lint: $(STAMP)
+	$(BIN)/python -m ruff check derive tests benchmarks
+	$(BIN)/python -m mypy
 
 # Regenerate in memory and fail with a unified diff if generated/ differs (file set included).
 check-generated: $(STAMP)

@@ -12,9 +12,9 @@ by the template the supplement names.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from decimal import Decimal
-from typing import Callable
 
 import sympy as sp
 

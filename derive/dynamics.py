@@ -13,8 +13,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.kinematics import (Z0, frame_transforms, geometric_jacobian, link_offsets, link_transforms, origin,
-                               rotation)
+from derive.kinematics import Z0, frame_transforms, geometric_jacobian, link_offsets, link_transforms, origin, rotation
 from derive.model import PRISMATIC, Robot
 from derive.simplification import diff_joint, normal_matrix
 

@@ -2,7 +2,7 @@
 matrix T = A_n^0 and the geometric Jacobian. Angles enter through C_i, S_i (see simplification)."""
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -23,14 +23,14 @@ def dh_transform(theta, d, a, alpha) -> sp.Matrix:
     ])
 
 
-@lru_cache(maxsize=None)
+@cache
 def link_transforms(robot: Robot) -> tuple:
     """A_i^{i-1} for i = 1..n, in C_i, S_i."""
     return tuple(to_trig_symbols(dh_transform(l.theta, l.d, l.a, l.alpha), robot).as_immutable()
                  for l in robot.links)
 
 
-@lru_cache(maxsize=None)
+@cache
 def frame_transforms(robot: Robot) -> tuple:
     """T_i^0 = base A_1^0 ... A_i^{i-1} for i = 0..n (T_0^0 is the base transform, usually the identity)."""
     frames = [sp.ImmutableMatrix(robot.base)]
@@ -39,7 +39,7 @@ def frame_transforms(robot: Robot) -> tuple:
     return tuple(frames)
 
 
-@lru_cache(maxsize=None)
+@cache
 def link_offsets(robot: Robot) -> tuple:
     """p_i^*: the origin of frame i seen from frame i-1, expressed in frame i (a, d sin alpha,
     d cos alpha), as the recursion uses it."""

@@ -16,7 +16,6 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-
 from derive import backends, plugins, render
 from derive.description import ROBOTS, Description, load
 from derive.dynamics import derive_dynamics

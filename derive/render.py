@@ -15,9 +15,9 @@ import jinja2
 import sympy as sp
 
 from derive import backends
+from derive.inverse_kinematics import InverseKinematicsProgram
 from derive.model import ModelError, Robot
 from derive.printers import CPrinter, NumpyPrinter, ScalarPrinter
-from derive.inverse_kinematics import InverseKinematicsProgram
 from derive.specs import Program, operation_count
 
 # templates/ of the source tree is their one copy; a wheel carries it as the package derive.templates
@@ -30,11 +30,13 @@ COMMENT = {".c": ("/*", " *", " */"), ".h": ("/*", " *", " */"), ".py": ("", "#"
 def environment(latex: bool = False, extra: Path | None = None) -> jinja2.Environment:
     """The one strict Jinja environment; LaTeX templates use <% %>, << >> and <# #> so that TeX's
     braces need no escaping. `extra` is a backend's own template folder, searched first."""
-    delimiters = dict(block_start_string="<%", block_end_string="%>", variable_start_string="<<",
-                      variable_end_string=">>", comment_start_string="<#", comment_end_string="#>") if latex else {}
-    return jinja2.Environment(loader=jinja2.FileSystemLoader([*([extra] if extra else []), TEMPLATES]), undefined=jinja2.StrictUndefined,
+    delimiters: dict[str, str] = dict(
+        block_start_string="<%", block_end_string="%>", variable_start_string="<<", variable_end_string=">>",
+        comment_start_string="<#", comment_end_string="#>") if latex else {}
+    folders = [*([extra] if extra else []), TEMPLATES]
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(folders), undefined=jinja2.StrictUndefined,
                               trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
-                              autoescape=False, **delimiters)
+                              autoescape=False, **delimiters)  # type: ignore[arg-type]
 
 
 def preamble(template: str, suffix: str, comment: tuple | None = None) -> str:

@@ -1,11 +1,11 @@
 """Shared fixtures: the SCARA and its derivation, computed once per test session."""
 import pytest
+from generated_code import c, py  # noqa: F401  (fixtures: the generated C library and Python module)
 
 from derive.dynamics import derive_dynamics
-from derive.padhy1992.errata import derived_quantities
 from derive.inverse_kinematics import scara_inverse_kinematics
+from derive.padhy1992.errata import derived_quantities
 from derive.padhy1992.scara import scara
-from generated_code import c, py  # noqa: F401  (fixtures: the generated C library and Python module)
 
 
 @pytest.fixture(scope="session")

@@ -1,13 +1,13 @@
 """Description files written from Python data and run through the whole pipeline, for the hardening
 and fuzz tests: TOML text, the derived files, the C compiled with -Werror, the Python imported."""
 import importlib.util
+import io
 import json
 import re
 import shutil
 import subprocess
 import sys
 import tokenize
-import io
 
 from derive.pipeline import generate
 

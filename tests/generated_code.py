@@ -12,7 +12,6 @@ import subprocess
 
 import numpy as np
 import pytest
-
 from paths import GENERATED
 
 DOUBLE_P = ctypes.POINTER(ctypes.c_double)

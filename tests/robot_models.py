@@ -4,8 +4,8 @@ tests/test_robots.py does), joint limits, and the `derive.identification` stand-
 from __future__ import annotations
 
 import numpy as np
-
 import reference as ref
+
 from derive.description import ROBOTS, load
 from derive.excitation import Limits
 from derive.identification import numeric_model

@@ -24,7 +24,6 @@ import math
 import mpmath
 import numpy as np
 import pytest
-
 import reference as ref
 from generated_code import SCARA_OK, vector
 
@@ -339,7 +338,7 @@ def test_dynamics_at_boundary_configurations_and_high_speed(py, c, parameter_set
     rng = np.random.default_rng(65)
     worst = {"mass_matrix": 0.0, "inverse_dynamics": 0.0, "forward_dynamics": 0.0, "forward_dynamics raw": 0.0}
     conds = []
-    for p, pose, elbow, depth in _boundary_configurations(py, parameter_sets, rng)[::3]:
+    for p, pose, elbow, _depth in _boundary_configurations(py, parameter_sets, rng)[::3]:
         q = py.inverse_kinematics(pose, p, elbow)
         qd, qdd = rng.uniform(-1e3, 1e3, 4), rng.uniform(-10, 10, 4)
         pv = vector(py, p)

@@ -15,12 +15,12 @@ import re
 
 import numpy as np
 import pytest
-import sympy as sp
-
 import reference as ref
+import sympy as sp
+from generated_code import SCARA_INVALID_INPUT, SCARA_NON_PHYSICAL, SCARA_OK, SCARA_SINGULAR, SCARA_UNREACHABLE, vector
+
 from derive.model import Link, ModelError, Robot, check_inertial, check_parameters
 from derive.padhy1992.scara import PARAM_NAMES, scara
-from generated_code import SCARA_INVALID_INPUT, SCARA_NON_PHYSICAL, SCARA_OK, SCARA_SINGULAR, SCARA_UNREACHABLE, vector
 
 q = sp.Symbol("q1", real=True)
 ZERO = np.zeros(4)

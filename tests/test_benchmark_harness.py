@@ -11,7 +11,6 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
 from paths import ROOT
 
 sys.path.insert(0, str(ROOT / "benchmarks"))

@@ -7,7 +7,6 @@ import subprocess
 
 import numpy as np
 import pytest
-
 from generated_code import find_tool
 from paths import GENERATED, ROOT
 

@@ -10,13 +10,13 @@ import subprocess
 
 import pytest
 import sympy as sp
+from paths import GENERATED, ROOT
 
-from derive.padhy1992 import errata
 from derive.document import BUDGET, Latex, width
 from derive.padhy1992 import document as padhy
-from derive.printers import DocumentLatexPrinter
+from derive.padhy1992 import errata
 from derive.padhy1992.scara import d2, l3, scara
-from paths import GENERATED, ROOT
+from derive.printers import DocumentLatexPrinter
 
 DOCUMENTS = sorted(p.stem for p in (GENERATED / "latex").glob("*.tex"))
 MARGIN_PT = 2 / 2.54 * 72  # the template's geometry margin, 2 cm

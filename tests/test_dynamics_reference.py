@@ -9,9 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-import sympy as sp
-
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
+import sympy as sp
 
 from derive.dynamics import derive_dynamics
 from derive.kinematics import arm_matrix, frame_transforms

@@ -5,12 +5,12 @@ import shutil
 import time
 
 import pytest
+from descriptions import c_code, compile_c, derive, import_python, python_code_tokens, write
 from hypothesis import HealthCheck, Phase, given, note, settings
 from hypothesis import strategies as st
 
 from derive.description import load
 from derive.model import ModelError
-from descriptions import c_code, compile_c, derive, import_python, python_code_tokens, write
 
 pytestmark = pytest.mark.slow
 

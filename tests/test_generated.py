@@ -6,7 +6,6 @@ import ctypes
 import numpy as np
 import pinocchio as pin
 import pytest
-
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
 from generated_code import vector
 
@@ -77,7 +76,7 @@ def test_forward_dynamics_matches_pinocchio_aba(py, c, cases):
 
 def test_forward_kinematics_matches_pinocchio(py, c, cases):
     worst = 0.0
-    for p, model, data, chain, qs, _, _ in cases:
+    for p, model, data, _chain, qs, _, _ in cases:
         tool = model.getFrameId("tool")
         t_py = py.forward_kinematics(qs, p)
         for k, q in enumerate(qs):
@@ -90,7 +89,7 @@ def test_forward_kinematics_matches_pinocchio(py, c, cases):
 
 def test_jacobian_matches_pinocchio(py, c, cases):
     worst = 0.0
-    for p, model, data, chain, qs, _, _ in cases[:20]:
+    for p, model, data, _chain, qs, _, _ in cases[:20]:
         tool = model.getFrameId("tool")
         for q in qs:
             want = pin.computeFrameJacobian(model, data, q, tool, pin.LOCAL_WORLD_ALIGNED)

@@ -8,13 +8,13 @@ import tracemalloc
 
 import numpy as np
 import pytest
-
 import reference as ref
+from descriptions import c_code, compile_c, derive, import_python, python_code_tokens, write
+from generated_code import DOUBLE_P, SCARA_OK, SCARA_UNREACHABLE, vector
+
 from derive import description as desc
 from derive.description import load, parse
 from derive.model import ModelError
-from descriptions import c_code, compile_c, derive, import_python, python_code_tokens, write
-from generated_code import DOUBLE_P, SCARA_OK, SCARA_UNREACHABLE, vector
 
 ARM = {
     "name": "arm",

@@ -8,14 +8,33 @@ import types
 
 import numpy as np
 import pytest
-
 import reference as ref
-from derive.description import ROBOTS, load
-from derive.excitation import FourierTrajectory, Limits, butterworth, filtfilt, fit_to_limits, measure, \
-    optimize_excitation
-from derive.identification import NSL, consistent, link_parameters, model_from_generated, ols, physical_margin, \
-    pivoted_qr, prediction_error, random_states, standard_parameters, violations, wls
 from robot_models import shipped
+
+from derive.description import ROBOTS, load
+from derive.excitation import (
+    FourierTrajectory,
+    Limits,
+    butterworth,
+    filtfilt,
+    fit_to_limits,
+    measure,
+    optimize_excitation,
+)
+from derive.identification import (
+    NSL,
+    consistent,
+    link_parameters,
+    model_from_generated,
+    ols,
+    physical_margin,
+    pivoted_qr,
+    prediction_error,
+    random_states,
+    standard_parameters,
+    violations,
+    wls,
+)
 
 ROBOT_NAMES = ("scara", "puma560")
 PHYSICAL_TOL = 1e-7  # solver tolerance on eigenvalues, friction and armature (SI units)

@@ -10,7 +10,6 @@ import sys
 import tarfile
 
 import pytest
-
 from generated_code import find_tool
 from paths import ROOT
 

@@ -40,8 +40,8 @@ def test_jacobian_equals_derivative_of_the_arm_matrix(robot):
     p, r = origin(t), rotation(t)
     jac = geometric_jacobian(robot)
     for j in range(robot.n):
-        dp = p.applyfunc(lambda e: diff_joint(e, robot, j))
-        skew = normal_matrix(r.applyfunc(lambda e: diff_joint(e, robot, j)) * r.T, robot)
+        dp = p.applyfunc(lambda e, j=j: diff_joint(e, robot, j))
+        skew = normal_matrix(r.applyfunc(lambda e, j=j: diff_joint(e, robot, j)) * r.T, robot)
         w = sp.Matrix([skew[2, 1], skew[0, 2], skew[1, 0]])
         assert normal_matrix(jac[:3, j] - dp, robot).is_zero_matrix, j
         assert normal_matrix(jac[3:, j] - w, robot).is_zero_matrix, j
@@ -53,6 +53,6 @@ def test_jacobian_of_a_point_on_link_2(robot):
     p = origin(frames[2]) + rotation(frames[2]) * point
     jac = geometric_jacobian(robot, link=2, point=point)
     for j in range(robot.n):
-        dp = p.applyfunc(lambda e: diff_joint(e, robot, j))
+        dp = p.applyfunc(lambda e, j=j: diff_joint(e, robot, j))
         assert normal_matrix(jac[:3, j] - dp, robot).is_zero_matrix, j
     assert jac[:, 2:].is_zero_matrix

@@ -8,14 +8,13 @@ import dataclasses
 import numpy as np
 import pytest
 import sympy as sp
+from lagrange import lagrange_dynamics  # tests/ is on sys.path (pytest's rootdir conftest)
+from reference import random_parameters
 
 from derive.dynamics import coriolis_matrix, derive_dynamics, rnea
 from derive.model import LINK_FIELDS, Robot, check_parameters, link_symbols, symbolic_link
 from derive.padhy1992.scara import PARAM_NAMES
 from derive.simplification import equal, from_trig_symbols, time_derivative
-
-from lagrange import lagrange_dynamics  # tests/ is on sys.path (pytest's rootdir conftest)
-from reference import random_parameters
 
 N_POINTS = 300
 RTOL = 1e-10

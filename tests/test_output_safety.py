@@ -7,11 +7,11 @@ import os
 import shutil
 
 import pytest
+from paths import GENERATED, ROOT
 
 from derive import render
 from derive.__main__ import default_out, main, parser
 from derive.pipeline import MANIFEST, OutputError, Run, diff_tree, plan_tree, write_tree
-from paths import GENERATED, ROOT
 
 TINY = """
 name = "tiny"

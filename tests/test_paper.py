@@ -7,8 +7,28 @@ import sympy as sp
 
 from derive.padhy1992 import paper
 from derive.padhy1992.errata import MATCHES, MISPRINT, OMITTED, STATIC_ONLY, claims, closed_forms, compare, errata
-from derive.padhy1992.paper import (C2, C4, C12, C24, S2, S4, S12, S24, Lambda, d3, m1, m3, m4, m_eff, t1d, t1dd, t2d, t2dd,
-                          x, y)
+from derive.padhy1992.paper import (
+    C2,
+    C4,
+    C12,
+    C24,
+    S2,
+    S4,
+    S12,
+    S24,
+    Lambda,
+    d3,
+    m1,
+    m3,
+    m4,
+    m_eff,
+    t1d,
+    t1dd,
+    t2d,
+    t2dd,
+    x,
+    y,
+)
 from derive.padhy1992.scara import d2, g, l1, l2, l3, paper_assumptions
 from derive.simplification import normal_form
 

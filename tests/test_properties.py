@@ -13,11 +13,10 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
-from hypothesis import strategies as st
-
 import reference as ref
 from generated_code import SCARA_OK, SCARA_UNREACHABLE, vector
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 EPS = np.finfo(float).eps
 PI = math.pi

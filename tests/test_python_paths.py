@@ -9,11 +9,11 @@ from types import MappingProxyType, SimpleNamespace
 import numpy as np
 import pinocchio as pin
 import pytest
-
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
-from derive.description import ROBOTS, load
 from paths import GENERATED
 from test_robots import import_generated, rel_err
+
+from derive.description import ROBOTS, load
 
 SHIPPED = sorted(p.stem for p in ROBOTS.glob("*.toml"))
 RTOL = 1e-10  # against Pinocchio, as tests/test_robots.py
@@ -139,7 +139,7 @@ def test_integer_and_numpy_scalar_entries_are_numbers(case):
 def _bad_samples(n):
     """(what, one bad argument, error type, message pattern with {name} for the argument's name):
     the numpy path's errors, which the single-sample path must leave unchanged."""
-    shape = r"^{name} must have shape \(\.\.\., %d\), got " % n
+    shape = rf"^{{name}} must have shape \(\.\.\., {n}\), got "
     return [
         ("short list", [0.0] * (n - 1), ValueError, shape + rf"\({n - 1},\)$"),
         ("long tuple", (0.0,) * (n + 1), ValueError, shape + rf"\({n + 1},\)$"),
@@ -163,7 +163,7 @@ def _bad_samples(n):
 def test_bad_one_sample_raises_what_numpy_raises(case, fn):
     py, beta = case.py, vector(case, fn)
     for position, name in enumerate(FUNCTIONS[fn]):
-        for what, bad, error, message in _bad_samples(case.n):
+        for _what, bad, error, message in _bad_samples(case.n):
             args = arguments(case, fn, 2)
             args[position] = bad
             with pytest.raises(error, match=message.format(name=name)):

@@ -11,13 +11,13 @@ import sys
 import numpy as np
 import pinocchio as pin
 import pytest
-import sympy as sp
-
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
+import sympy as sp
+from paths import GENERATED, ROOT
+
 from derive.description import ROBOTS, load
 from derive.dynamics import derive_dynamics
 from derive.simplification import equal
-from paths import GENERATED, ROOT
 
 RTOL = 1e-10
 DOUBLE_P = ctypes.POINTER(ctypes.c_double)

@@ -11,7 +11,6 @@ import re
 import subprocess
 
 import pytest
-
 from generated_code import ON_CI, find_tool
 from paths import GENERATED, ROOT
 

@@ -9,15 +9,14 @@ plain-text notes, which a document for people must not show as program text.
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
-from derive.padhy1992 import figures, paper
 from derive.document import Latex, Supplement, collect_rates, recombine, text
-from derive.padhy1992.errata import MATCHES, MISPRINT, OMITTED, STATIC_NOTE, STATIC_ONLY, in_paper_groups
 from derive.model import Robot
-from derive.padhy1992 import CITATION, JOURNAL, PAGES, TITLE, VOLUME, YEAR
+from derive.padhy1992 import CITATION, JOURNAL, PAGES, TITLE, VOLUME, YEAR, figures, paper
+from derive.padhy1992.errata import MATCHES, MISPRINT, OMITTED, STATIC_NOTE, STATIC_ONLY, in_paper_groups
 from derive.padhy1992.scara import d2, l3, paper_assumptions
 from derive.simplification import normal_form
 
@@ -91,7 +90,7 @@ def with_omega(expr):
     return candidate if sp.count_ops(candidate) <= sp.count_ops(expr) else expr
 
 
-@lru_cache(maxsize=None)
+@cache
 def display(expr, robot: Robot):
     """The display form of a result under the paper's assumptions: angles recombined, masses in
     the paper's groupings (x, y, Lambda, m_eff, Omega), terms collected by rate (and g), each

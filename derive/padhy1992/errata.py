@@ -10,11 +10,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.padhy1992 import paper
 from derive.dynamics import Dynamics
 from derive.inverse_kinematics import InverseKinematics, elbow, r2
 from derive.kinematics import Z0, frame_transforms, link_transforms, origin, rotation
 from derive.model import Robot
+from derive.padhy1992 import paper
 from derive.padhy1992.scara import g, paper_assumptions
 from derive.simplification import normal_form, normal_matrix, to_trig_symbols, trig_pairs
 

@@ -4,7 +4,7 @@ Standard DH, q = (theta1, theta2, d3, theta4), with d_3 = -q3 so that d3 > 0 low
 symbols below are the ones the file's names denote, for the modules that write the paper's
 equations (derive.padhy1992.paper, derive.padhy1992.errata).
 """
-from functools import lru_cache
+from functools import cache
 
 import sympy as sp
 
@@ -17,7 +17,7 @@ l3 = sp.Symbol("l3", real=True)
 q1, q2, q3, q4 = sp.symbols("q1 q2 q3 q4", real=True)
 
 
-@lru_cache(maxsize=None)
+@cache
 def description() -> Description:
     """The parsed derive/robots/scara.toml."""
     return load(ROBOTS / "scara.toml")
