@@ -134,10 +134,10 @@ def test_a_failing_run_writes_nothing(tmp_path, monkeypatch):
     before = snapshot(folder)
     original = render.render
 
-    def broken(template, model):
+    def broken(template, model, *args):
         if template.startswith("latex/"):  # the last file of the robot: the others are rendered already
             raise RuntimeError("template error injected by the test")
-        return original(template, model)
+        return original(template, model, *args)
 
     monkeypatch.setattr(render, "render", broken)
     with pytest.raises(RuntimeError, match="injected"):
