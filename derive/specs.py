@@ -12,10 +12,12 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from derive import customized
 from derive.dynamics import barycentric_robot, rnea
 from derive.inverse_kinematics import InverseKinematics, elbow, phi, px, py, pz
 from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.model import Robot
+from derive.placement import is_right_angled
 from derive.printers import WrapAngle
 from derive.simplification import (distribute_constants, factor_common, gauss_products, hoist_constants, normal_form,
                                    operation_counts, scaled_trig, trig_pairs, trig_symbols)
@@ -106,6 +108,9 @@ def function_specs(robot: Robot) -> tuple:
 
     def dynamic(name, doc, inputs, output, doc_out, build):
         # the recursion with wrists in their parent frame, and without: cse_program keeps the cheaper
+        if not expanded_pays(robot):  # only the customized recursion (cse_program) builds these
+            shape = (n, n) if name == "mass_matrix" else (n, 1)
+            return FunctionSpec(name, doc, inputs, (Output(output, sp.zeros(*shape), doc_out),))
         variants = [(Output(output, build(lambda **kw: rnea(robot, keep=raw, parent_frame=pf, **kw).tau), doc_out),)
                     for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
         return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))
@@ -137,13 +142,36 @@ def _mass_matrix_by_columns(robot: Robot, recursion) -> sp.Matrix:
 THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic' pre-optimizations
 
 
+def expanded_pays(robot: Robot) -> bool:
+    """Whether the expanded derivation (whole recursion trees, one CSE) is worth trying beside the
+    customized recursion: on small chains with right angles only, where it is quick and sometimes
+    cheaper (the SCARA). Elsewhere its cost in time grows exponentially, and so does its code."""
+    chain = customized.customizable_chain(robot)
+    return chain is None or (robot.n <= THOROUGH_JOINTS and is_right_angled(chain))
+
+
+def _customized_programs(spec: FunctionSpec, robot: Robot) -> list:
+    # the customized recursion's candidates for the dynamics functions, as Programs
+    chain = customized.customizable_chain(robot)
+    if chain is None:
+        return []
+    programs = []
+    for temporaries, reduced in customized.function_candidates(spec.name, robot, chain):
+        value = spec.outputs[0].value
+        output = dataclasses.replace(spec.outputs[0], value=sp.Matrix(value.rows, value.cols, reduced))
+        variant = dataclasses.replace(spec, outputs=(output,), alternatives=())
+        programs.append(_program(variant, robot, temporaries, reduced))
+    return programs
+
+
 def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     """One CSE over all of the spec's outputs (temporaries _tmp0, _tmp1, ...), then common factors
     pulled out of every sum (`factor_common`), which CSE alone does not do. For small robots sympy's
     CSE runs with and without its 'basic' pre-optimizations (each wins on some functions) and the
     cheaper result is kept; for larger ones 'basic' costs minutes and is skipped."""
     candidates = []
-    for outputs in (spec.outputs, *spec.alternatives):
+    old_path = not (spec.name in customized.ENGINE_FUNCTIONS and not expanded_pays(robot))
+    for outputs in (spec.outputs, *spec.alternatives) if old_path else ():
         variant = dataclasses.replace(spec, outputs=outputs, alternatives=())
         entries = [e for out in outputs for e in out.value]
         for optimizations in (None, "basic") if robot.n <= THOROUGH_JOINTS else (None,):
@@ -154,6 +182,8 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
             program = _program(variant, robot, [a for a in assignments if a[0] is not None],
                                [e for t, e in assignments if t is None])
             candidates.append((_cost(program), len(candidates), program))
+    if spec.name in customized.ENGINE_FUNCTIONS:  # after the expanded ones: a tie keeps those
+        candidates += [(_cost(p), len(candidates) + k, p) for k, p in enumerate(_customized_programs(spec, robot))]
     return min(candidates, key=lambda c: c[:2])[2]
 
 
@@ -222,13 +252,42 @@ def grouped_inverse_dynamics(robot: Robot) -> tuple:
     variants = [(model, barycentric, defs, prefactor, pf)
                 for model, barycentric, defs in ((robot, False, {}), (bary, True, definitions))
                 for prefactor in (False, True) for pf in frames]
-    if robot.n > THOROUGH_JOINTS:
+    if not expanded_pays(robot):
+        variants = []
+    elif robot.n > THOROUGH_JOINTS:
         # each variant costs seconds on a large robot: barycentric parameters only pay when the
         # inertial parameters are symbols, and factoring before CSE only on small robots
         symbolic = any(isinstance(link.m, sp.Symbol) for link in robot.links)
         variants = [v for v in variants if not v[3] and (not v[1] or symbolic)]
     candidates = [_grouped(robot, *variant) for variant in variants]
+    chain = customized.customizable_chain(robot)
+    if chain is not None:
+        candidates.append(_grouped_customized(robot, chain))
     return min(candidates, key=lambda c: _cost(c[1]))
+
+
+def _grouped_customized(robot, chain) -> tuple:
+    # the customized recursion on regrouped barycentric parameters, each non-trivial one a group
+    bodies = customized.regrouped(chain, customized.Recursion(chain, robot).bodies)
+    groups, names = [], {}
+
+    def group(e):
+        if e.is_number or e.is_Symbol:
+            return e
+        if -e in names:
+            return -names[-e]
+        if e not in names:
+            names[e] = sp.Symbol(f"_q{len(names)}", real=True)
+            groups.append((names[e], e))
+        return names[e]
+
+    bodies = tuple((group(m), h.applyfunc(group), i.applyfunc(group)) for m, h, i in bodies)
+    recursion = customized.Recursion(chain, robot, barycentric=True, bodies=bodies)
+    rec, tau = customized.inverse_dynamics(chain, robot, recursion)
+    temporaries, reduced = customized.program_parts(rec, tau)
+    constants = set(robot.parameters) | set(names.values())
+    exprs, hoisted = hoist_constants([e for _, e in temporaries] + list(reduced), constants, prefix="_h")
+    return _grouped_programs(robot, temporaries, exprs, set(robot.parameters), dict(groups + hoisted), {})
 
 
 def _cost(program) -> tuple:
@@ -247,7 +306,12 @@ def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) ->
     exprs, second = min((_factored(temporaries, reduced, grouped, eager) for eager in (False, True)),
                         key=lambda c: _cost_of_exprs(robot, c[0], len(temporaries)))
     temporaries, exprs, third = _fewer_multiplications(robot, temporaries, exprs, grouped | {g for g, _ in first + second})
-    groups = dict(first + second + third)
+    return _grouped_programs(robot, temporaries, exprs, constants, dict(first + second + third), definitions)
+
+
+def _grouped_programs(robot, temporaries, exprs, constants, groups, definitions) -> tuple:
+    # (base_parameters, inverse_dynamics_grouped) from the per-call assignments and outputs (exprs:
+    # the temporaries' values, then the outputs) and the groups they read
     used = set().union(*(e.free_symbols for e in exprs))
     kept = [g for g in groups if g in used] + sorted(used & constants, key=lambda p: p.name)
     beta = [sp.Symbol(f"beta{k}", real=True) for k in range(len(kept))]

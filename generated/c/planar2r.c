@@ -93,21 +93,32 @@ void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], c
     const double S1 = sin(q[0]);
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double _tmp0 = (qd[0]*qd[0]);
-    const double _tmp1 = C1*g + l1*qdd[0];
-    const double _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*qdd[0]);
-    const double _tmp3 = S1*g;
-    const double _tmp4 = _tmp0*l1;
-    const double _tmp5 = qdd[0] + qdd[1];
-    const double _tmp6 = qd[0] + qd[1];
-    const double _tmp7 = (_tmp6*_tmp6);
-    const double _tmp8 = _tmp3 - _tmp4;
-    const double _tmp9 = C2*_tmp1 - S2*_tmp8 + _tmp5*(cx2 + l2) - _tmp7*cy2;
-    const double _tmp10 = _tmp5*cy2 - C2*_tmp8 - S2*_tmp1 + _tmp7*(cx2 + l2);
-    const double _tmp11 = _tmp9*m2;
-    const double _tmp12 = Izz2*_tmp5 + _tmp10*cy2*m2 + _tmp11*(cx2 + l2);
-    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp0 = S1*g;
+    const double _tmp1 = C1*g;
+    const double _tmp2 = (qd[0]*qd[0]);
+    const double _tmp3 = _tmp0 - _tmp2*l1;
+    const double _tmp4 = _tmp1 + l1*qdd[0];
+    const double _tmp5 = C2*_tmp3 + S2*_tmp4;
+    const double _tmp6 = C2*_tmp4 - S2*_tmp3;
+    const double _tmp7 = qdd[0] + qdd[1];
+    const double _tmp8 = qd[0] + qd[1];
+    const double _tmp9 = (_tmp8*_tmp8);
+    const double _tmp10 = cx2 + l2;
+    const double _tmp11 = _tmp5 - _tmp10*_tmp9 - _tmp7*cy2;
+    const double _tmp12 = _tmp10*_tmp7 + _tmp6 - _tmp9*cy2;
+    const double _tmp13 = _tmp11*m2;
+    const double _tmp14 = _tmp12*m2;
+    const double _tmp15 = Izz2*_tmp7 + _tmp10*_tmp14 - _tmp13*cy2;
+    const double _tmp16 = cx1 + l1;
+    const double _tmp17 = _tmp0 - _tmp16*_tmp2 - cy1*qdd[0];
+    const double _tmp18 = _tmp1 + _tmp16*qdd[0] - _tmp2*cy1;
+    const double _tmp19 = _tmp17*m1;
+    const double _tmp20 = _tmp18*m1;
+    const double _tmp21 = Izz1*qdd[0] + _tmp16*_tmp20 - _tmp19*cy1;
+    const double _tmp22 = C2*_tmp14 + S2*_tmp13;
+    const double _tmp23 = _tmp15 + _tmp21 + _tmp22*l1;
+    tau[0] = Ia1*qdd[0] + _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    tau[1] = Ia2*qdd[1] + _tmp15 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double M[4])
@@ -126,16 +137,27 @@ void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double
     const double Ia2 = p[PLANAR2R_P_IA2];
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double _tmp0 = cx2 + l2;
-    const double _tmp1 = m2*(C2*l1 + _tmp0);
-    const double _tmp2 = m2*(S2*l1 - cy2);
-    const double _tmp3 = m1*(cx1 + l1);
-    const double _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2;
-    const double _tmp5 = _tmp0*m2;
-    M[0] = Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3);
-    M[1] = _tmp4;
-    M[2] = _tmp4;
-    M[3] = Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2;
+    const double _tmp0 = S2*l1;
+    const double _tmp1 = C2*l1;
+    const double _tmp2 = cx2 + l2;
+    const double _tmp3 = _tmp0 - cy2;
+    const double _tmp4 = _tmp1 + _tmp2;
+    const double _tmp5 = _tmp3*m2;
+    const double _tmp6 = _tmp4*m2;
+    const double _tmp7 = Izz2 + _tmp2*_tmp6 - _tmp5*cy2;
+    const double _tmp8 = cx1 + l1;
+    const double _tmp9 = -cy1*m1;
+    const double _tmp10 = _tmp8*m1;
+    const double _tmp11 = Izz1 + _tmp10*_tmp8 - _tmp9*cy1;
+    const double _tmp12 = C2*_tmp6 + S2*_tmp5;
+    const double _tmp13 = _tmp11 + _tmp12*l1 + _tmp7;
+    const double _tmp14 = -cy2*m2;
+    const double _tmp15 = _tmp2*m2;
+    const double _tmp16 = Izz2 - _tmp14*cy2 + _tmp15*_tmp2;
+    M[0] = Ia1 + _tmp13;
+    M[1] = _tmp7;
+    M[2] = _tmp7;
+    M[3] = Ia2 + _tmp16;
 }
 
 void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], const double qd[2], double h[2])
@@ -157,18 +179,24 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], 
     const double S1 = sin(q[0]);
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double _tmp0 = qd[0] + qd[1];
-    const double _tmp1 = (_tmp0*_tmp0);
+    const double _tmp0 = S1*g;
+    const double _tmp1 = C1*g;
     const double _tmp2 = (qd[0]*qd[0]);
-    const double _tmp3 = _tmp2*l1;
-    const double _tmp4 = S1*g - _tmp3;
-    const double _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2);
-    const double _tmp6 = C1*g;
-    const double _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2));
-    const double _tmp8 = m1*(_tmp6 - _tmp2*cy1);
-    const double _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2;
-    h[0] = _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8);
-    h[1] = _tmp9 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp3 = _tmp0 - _tmp2*l1;
+    const double _tmp4 = C2*_tmp3 + S2*_tmp1;
+    const double _tmp5 = C2*_tmp1 - S2*_tmp3;
+    const double _tmp6 = qd[0] + qd[1];
+    const double _tmp7 = (_tmp6*_tmp6);
+    const double _tmp8 = m2*(cx2 + l2);
+    const double _tmp9 = -_tmp7*_tmp8;
+    const double _tmp10 = cy2*m2;
+    const double _tmp11 = -_tmp10*_tmp7;
+    const double _tmp12 = _tmp5*_tmp8 - _tmp10*_tmp4;
+    const double _tmp13 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1;
+    const double _tmp14 = C2*_tmp11 + S2*_tmp9;
+    const double _tmp15 = _tmp12 + _tmp13 + _tmp14*l1;
+    h[0] = _tmp15 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    h[1] = _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau_g[2])
@@ -186,14 +214,15 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau
     const double S1 = sin(q[0]);
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double _tmp0 = C1*g;
-    const double _tmp1 = S1*g;
-    const double _tmp2 = m2*(C2*_tmp1 + S2*_tmp0);
-    const double _tmp3 = m2*(C2*_tmp0 - S2*_tmp1);
-    const double _tmp4 = _tmp0*m1;
-    const double _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2;
-    tau_g[0] = _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4);
-    tau_g[1] = _tmp5;
+    const double _tmp0 = S1*g;
+    const double _tmp1 = C1*g;
+    const double _tmp2 = C2*_tmp0 + S2*_tmp1;
+    const double _tmp3 = C2*_tmp1 - S2*_tmp0;
+    const double _tmp4 = m2*(_tmp3*(cx2 + l2) - _tmp2*cy2);
+    const double _tmp5 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1;
+    const double _tmp6 = _tmp4 + _tmp5;
+    tau_g[0] = _tmp6;
+    tau_g[1] = _tmp4;
 }
 
 void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB])
@@ -215,24 +244,22 @@ void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_
     const double fv2 = p[PLANAR2R_P_FV2];
     const double fc2 = p[PLANAR2R_P_FC2];
     const double Ia2 = p[PLANAR2R_P_IA2];
-    const double _tmp0 = cx2 + l2;
-    beta[0] = _tmp0;
-    beta[1] = m1*(cx1 + l1);
-    beta[2] = l1*m2;
-    beta[3] = cy1*g*m1;
-    beta[4] = Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1));
-    beta[5] = _tmp0 - cy2;
-    beta[6] = _tmp0 + cy2;
+    const double _tmp0 = cx1*m1;
+    const double _tmp1 = (l1*l1);
+    beta[0] = _tmp0 + l1*(m1 + m2);
+    beta[1] = cy1*m1;
+    beta[2] = Izz1 + 2.0*_tmp0*l1 + _tmp1*m2 + m1*(_tmp1 + (cx1*cx1) + (cy1*cy1));
+    beta[3] = m2*(cx2 + l2);
+    beta[4] = cy2*m2;
+    beta[5] = Izz2 + m2*((cx2*cx2) + 2.0*cx2*l2 + (cy2*cy2) + (l2*l2));
+    beta[6] = Ia1;
     beta[7] = Ia2;
-    beta[8] = Izz2;
-    beta[9] = cy2;
-    beta[10] = fc1;
-    beta[11] = fc2;
-    beta[12] = fv1;
-    beta[13] = fv2;
-    beta[14] = g;
-    beta[15] = l1;
-    beta[16] = m2;
+    beta[8] = fc1;
+    beta[9] = fc2;
+    beta[10] = fv1;
+    beta[11] = fv2;
+    beta[12] = g;
+    beta[13] = l1;
 }
 
 void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[2], const double qd[2], const double qdd[2], double tau[2])
@@ -251,29 +278,28 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
     const double beta11 = beta[11];
     const double beta12 = beta[12];
     const double beta13 = beta[13];
-    const double beta14 = beta[14];
-    const double beta15 = beta[15];
-    const double beta16 = beta[16];
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double _tmp0 = qdd[0] + qdd[1];
-    const double _tmp1 = _tmp0*beta8;
-    const double _tmp2 = C1*beta14;
-    const double _tmp3 = (qd[0]*qd[0]);
-    const double _tmp4 = qd[0] + qd[1];
-    const double _tmp5 = (_tmp4*_tmp4);
-    const double _tmp6 = _tmp2 + beta15*qdd[0];
-    const double _tmp7 = S1*beta14 - _tmp3*beta15;
-    const double _tmp8 = beta0*(_tmp0 + _tmp5);
-    const double _tmp9 = _tmp0*beta5;
-    const double _tmp10 = _tmp5*beta6;
-    const double _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8;
-    const double _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9;
-    const double _tmp13 = _tmp11*beta0 - _tmp12*beta9;
-    tau[0] = _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*(((qd[0]) > 0) - ((qd[0]) < 0)) + beta12*qd[0] + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*qdd[0];
-    tau[1] = _tmp1 + _tmp13*beta16 + beta11*(((qd[1]) > 0) - ((qd[1]) < 0)) + beta13*qd[1] + beta7*qdd[1];
+    const double _tmp0 = S1*beta12;
+    const double _tmp1 = C1*beta12;
+    const double _tmp2 = (qd[0]*qd[0]);
+    const double _tmp3 = _tmp0 - _tmp2*beta13;
+    const double _tmp4 = _tmp1 + beta13*qdd[0];
+    const double _tmp5 = C2*_tmp3 + S2*_tmp4;
+    const double _tmp6 = C2*_tmp4 - S2*_tmp3;
+    const double _tmp7 = qdd[0] + qdd[1];
+    const double _tmp8 = qd[0] + qd[1];
+    const double _tmp9 = (_tmp8*_tmp8);
+    const double _tmp10 = -_tmp7*beta4 - _tmp9*beta3;
+    const double _tmp11 = _tmp7*beta3 - _tmp9*beta4;
+    const double _tmp12 = _tmp6*beta3 - _tmp5*beta4 + _tmp7*beta5;
+    const double _tmp13 = _tmp1*beta0 - _tmp0*beta1 + beta2*qdd[0];
+    const double _tmp14 = C2*_tmp11 + S2*_tmp10;
+    const double _tmp15 = _tmp12 + _tmp13 + _tmp14*beta13;
+    tau[0] = _tmp15 + beta10*qd[0] + beta6*qdd[0] + beta8*(((qd[0]) > 0) - ((qd[0]) < 0));
+    tau[1] = _tmp12 + beta11*qd[1] + beta7*qdd[1] + beta9*(((qd[1]) > 0) - ((qd[1]) < 0));
 }
 
 void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], const float qd[2], const float qdd[2], float tau[2])
@@ -299,21 +325,32 @@ void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], c
     const float S1 = sinf(q[0]);
     const float C2 = cosf(q[1]);
     const float S2 = sinf(q[1]);
-    const float _tmp0 = (qd[0]*qd[0]);
-    const float _tmp1 = C1*g + l1*qdd[0];
-    const float _tmp2 = m1*(_tmp1 - _tmp0*cy1 + cx1*qdd[0]);
-    const float _tmp3 = S1*g;
-    const float _tmp4 = _tmp0*l1;
-    const float _tmp5 = qdd[0] + qdd[1];
-    const float _tmp6 = qd[0] + qd[1];
-    const float _tmp7 = (_tmp6*_tmp6);
-    const float _tmp8 = _tmp3 - _tmp4;
-    const float _tmp9 = C2*_tmp1 - S2*_tmp8 + _tmp5*(cx2 + l2) - _tmp7*cy2;
-    const float _tmp10 = _tmp5*cy2 - C2*_tmp8 - S2*_tmp1 + _tmp7*(cx2 + l2);
-    const float _tmp11 = _tmp9*m2;
-    const float _tmp12 = Izz2*_tmp5 + _tmp10*cy2*m2 + _tmp11*(cx2 + l2);
-    tau[0] = _tmp12 + _tmp2*cx1 + cy1*m1*(_tmp0*cx1 - _tmp3 + _tmp4 + cy1*qdd[0]) + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0] + l1*(_tmp2 + m2*(C2*_tmp9 - S2*_tmp10)) + qdd[0]*(Ia1 + Izz1);
-    tau[1] = Ia2*qdd[1] + _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const float _tmp0 = S1*g;
+    const float _tmp1 = C1*g;
+    const float _tmp2 = (qd[0]*qd[0]);
+    const float _tmp3 = _tmp0 - _tmp2*l1;
+    const float _tmp4 = _tmp1 + l1*qdd[0];
+    const float _tmp5 = C2*_tmp3 + S2*_tmp4;
+    const float _tmp6 = C2*_tmp4 - S2*_tmp3;
+    const float _tmp7 = qdd[0] + qdd[1];
+    const float _tmp8 = qd[0] + qd[1];
+    const float _tmp9 = (_tmp8*_tmp8);
+    const float _tmp10 = cx2 + l2;
+    const float _tmp11 = _tmp5 - _tmp10*_tmp9 - _tmp7*cy2;
+    const float _tmp12 = _tmp10*_tmp7 + _tmp6 - _tmp9*cy2;
+    const float _tmp13 = _tmp11*m2;
+    const float _tmp14 = _tmp12*m2;
+    const float _tmp15 = Izz2*_tmp7 + _tmp10*_tmp14 - _tmp13*cy2;
+    const float _tmp16 = cx1 + l1;
+    const float _tmp17 = _tmp0 - _tmp16*_tmp2 - cy1*qdd[0];
+    const float _tmp18 = _tmp1 + _tmp16*qdd[0] - _tmp2*cy1;
+    const float _tmp19 = _tmp17*m1;
+    const float _tmp20 = _tmp18*m1;
+    const float _tmp21 = Izz1*qdd[0] + _tmp16*_tmp20 - _tmp19*cy1;
+    const float _tmp22 = C2*_tmp14 + S2*_tmp13;
+    const float _tmp23 = _tmp15 + _tmp21 + _tmp22*l1;
+    tau[0] = Ia1*qdd[0] + _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    tau[1] = Ia2*qdd[1] + _tmp15 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 static int planar2r_all_finite(const double *x, int n)

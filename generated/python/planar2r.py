@@ -52,7 +52,7 @@ _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 # p's values in PARAM_NAMES order, in one call (itemgetter returns a bare value for a single name)
 _VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 2
-NB = 17  # length of the grouped parameter vector beta
+NB = 14  # length of the grouped parameter vector beta
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -411,7 +411,7 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 2) generalized forces (N m, N)
     """
-    # beta once per parameter set, then the grouped kernels: 53 operations per sample instead of 69
+    # beta once per parameter set, then the grouped kernels: 51 operations per sample instead of 66
     sample = _sample(q, qd, qdd)
     if sample is not None:
         return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
@@ -449,17 +449,28 @@ def _mass_matrix(q, P):
     Ia2 = P[28]
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = cx2 + l2
-    _tmp1 = m2*(C2*l1 + _tmp0)
-    _tmp2 = m2*(S2*l1 - cy2)
-    _tmp3 = m1*(cx1 + l1)
-    _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
-    _tmp5 = _tmp0*m2
+    _tmp0 = S2*l1
+    _tmp1 = C2*l1
+    _tmp2 = cx2 + l2
+    _tmp3 = _tmp0 - cy2
+    _tmp4 = _tmp1 + _tmp2
+    _tmp5 = _tmp3*m2
+    _tmp6 = _tmp4*m2
+    _tmp7 = Izz2 + _tmp2*_tmp6 - _tmp5*cy2
+    _tmp8 = cx1 + l1
+    _tmp9 = -cy1*m1
+    _tmp10 = _tmp8*m1
+    _tmp11 = Izz1 + _tmp10*_tmp8 - _tmp9*cy1
+    _tmp12 = C2*_tmp6 + S2*_tmp5
+    _tmp13 = _tmp11 + _tmp12*l1 + _tmp7
+    _tmp14 = -cy2*m2
+    _tmp15 = _tmp2*m2
+    _tmp16 = Izz2 - _tmp14*cy2 + _tmp15*_tmp2
     out = numpy.empty(q.shape[1:] + (2, 2))
-    out[..., 0, 0] = Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3)
-    out[..., 0, 1] = _tmp4
-    out[..., 1, 0] = _tmp4
-    out[..., 1, 1] = Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2
+    out[..., 0, 0] = Ia1 + _tmp13
+    out[..., 0, 1] = _tmp7
+    out[..., 1, 0] = _tmp7
+    out[..., 1, 1] = Ia2 + _tmp16
     return out
 
 
@@ -480,17 +491,28 @@ def _mass_matrix_scalar(q, P):
     Ia2 = P[28]
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = cx2 + l2
-    _tmp1 = m2*(C2*l1 + _tmp0)
-    _tmp2 = m2*(S2*l1 - cy2)
-    _tmp3 = m1*(cx1 + l1)
-    _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
-    _tmp5 = _tmp0*m2
+    _tmp0 = S2*l1
+    _tmp1 = C2*l1
+    _tmp2 = cx2 + l2
+    _tmp3 = _tmp0 - cy2
+    _tmp4 = _tmp1 + _tmp2
+    _tmp5 = _tmp3*m2
+    _tmp6 = _tmp4*m2
+    _tmp7 = Izz2 + _tmp2*_tmp6 - _tmp5*cy2
+    _tmp8 = cx1 + l1
+    _tmp9 = -cy1*m1
+    _tmp10 = _tmp8*m1
+    _tmp11 = Izz1 + _tmp10*_tmp8 - _tmp9*cy1
+    _tmp12 = C2*_tmp6 + S2*_tmp5
+    _tmp13 = _tmp11 + _tmp12*l1 + _tmp7
+    _tmp14 = -cy2*m2
+    _tmp15 = _tmp2*m2
+    _tmp16 = Izz2 - _tmp14*cy2 + _tmp15*_tmp2
     return (
-        Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3),
-        _tmp4,
-        _tmp4,
-        Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2,
+        Ia1 + _tmp13,
+        _tmp7,
+        _tmp7,
+        Ia2 + _tmp16,
     )
 
 
@@ -531,19 +553,25 @@ def _nonlinear_effects(q, qd, P):
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = (_tmp0*_tmp0)
+    _tmp0 = S1*g
+    _tmp1 = C1*g
     _tmp2 = (q1_d*q1_d)
-    _tmp3 = _tmp2*l1
-    _tmp4 = S1*g - _tmp3
-    _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2)
-    _tmp6 = C1*g
-    _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2))
-    _tmp8 = m1*(_tmp6 - _tmp2*cy1)
-    _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2
+    _tmp3 = _tmp0 - _tmp2*l1
+    _tmp4 = C2*_tmp3 + S2*_tmp1
+    _tmp5 = C2*_tmp1 - S2*_tmp3
+    _tmp6 = q1_d + q2_d
+    _tmp7 = (_tmp6*_tmp6)
+    _tmp8 = m2*(cx2 + l2)
+    _tmp9 = -_tmp7*_tmp8
+    _tmp10 = cy2*m2
+    _tmp11 = -_tmp10*_tmp7
+    _tmp12 = _tmp5*_tmp8 - _tmp10*_tmp4
+    _tmp13 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp14 = C2*_tmp11 + S2*_tmp9
+    _tmp15 = _tmp12 + _tmp13 + _tmp14*l1
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8)
-    out[..., 1] = _tmp9 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 0] = _tmp15 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = _tmp12 + fc2*numpy.sign(q2_d) + fv2*q2_d
     return out
 
 
@@ -570,19 +598,25 @@ def _nonlinear_effects_scalar(q, qd, P):
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = (_tmp0*_tmp0)
+    _tmp0 = S1*g
+    _tmp1 = C1*g
     _tmp2 = (q1_d*q1_d)
-    _tmp3 = _tmp2*l1
-    _tmp4 = S1*g - _tmp3
-    _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2)
-    _tmp6 = C1*g
-    _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2))
-    _tmp8 = m1*(_tmp6 - _tmp2*cy1)
-    _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2
+    _tmp3 = _tmp0 - _tmp2*l1
+    _tmp4 = C2*_tmp3 + S2*_tmp1
+    _tmp5 = C2*_tmp1 - S2*_tmp3
+    _tmp6 = q1_d + q2_d
+    _tmp7 = (_tmp6*_tmp6)
+    _tmp8 = m2*(cx2 + l2)
+    _tmp9 = -_tmp7*_tmp8
+    _tmp10 = cy2*m2
+    _tmp11 = -_tmp10*_tmp7
+    _tmp12 = _tmp5*_tmp8 - _tmp10*_tmp4
+    _tmp13 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp14 = C2*_tmp11 + S2*_tmp9
+    _tmp15 = _tmp12 + _tmp13 + _tmp14*l1
     return (
-        _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8),
-        _tmp9 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp15 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        _tmp12 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
     )
 
 
@@ -616,15 +650,16 @@ def _gravity(q, P):
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = C1*g
-    _tmp1 = S1*g
-    _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
-    _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
-    _tmp4 = _tmp0*m1
-    _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2
+    _tmp0 = S1*g
+    _tmp1 = C1*g
+    _tmp2 = C2*_tmp0 + S2*_tmp1
+    _tmp3 = C2*_tmp1 - S2*_tmp0
+    _tmp4 = m2*(_tmp3*(cx2 + l2) - _tmp2*cy2)
+    _tmp5 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp6 = _tmp4 + _tmp5
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4)
-    out[..., 1] = _tmp5
+    out[..., 0] = _tmp6
+    out[..., 1] = _tmp4
     return out
 
 
@@ -645,22 +680,23 @@ def _gravity_scalar(q, P):
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = C1*g
-    _tmp1 = S1*g
-    _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
-    _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
-    _tmp4 = _tmp0*m1
-    _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2
+    _tmp0 = S1*g
+    _tmp1 = C1*g
+    _tmp2 = C2*_tmp0 + S2*_tmp1
+    _tmp3 = C2*_tmp1 - S2*_tmp0
+    _tmp4 = m2*(_tmp3*(cx2 + l2) - _tmp2*cy2)
+    _tmp5 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp6 = _tmp4 + _tmp5
     return (
-        _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4),
-        _tmp5,
+        _tmp6,
+        _tmp4,
     )
 
 
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (17,) 17 grouped parameters
+    returns beta: (14,) 14 grouped parameters
     """
     return numpy.array(_base_parameters_scalar(_parameters(p)), dtype=float)
 
@@ -684,25 +720,23 @@ def _base_parameters_scalar(P):
     fv2 = P[26]
     fc2 = P[27]
     Ia2 = P[28]
-    _tmp0 = cx2 + l2
+    _tmp0 = cx1*m1
+    _tmp1 = (l1*l1)
     return (
-        _tmp0,
-        m1*(cx1 + l1),
-        l1*m2,
-        cy1*g*m1,
-        Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1)),
-        _tmp0 - cy2,
-        _tmp0 + cy2,
+        _tmp0 + l1*(m1 + m2),
+        cy1*m1,
+        Izz1 + 2.0*_tmp0*l1 + _tmp1*m2 + m1*(_tmp1 + (cx1*cx1) + (cy1*cy1)),
+        m2*(cx2 + l2),
+        cy2*m2,
+        Izz2 + m2*((cx2*cx2) + 2.0*cx2*l2 + (cy2*cy2) + (l2*l2)),
+        Ia1,
         Ia2,
-        Izz2,
-        cy2,
         fc1,
         fc2,
         fv1,
         fv2,
         g,
         l1,
-        m2,
     )
 
 
@@ -712,7 +746,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 2) joint velocities (rad/s, m/s)
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
-    beta: (17,) grouped parameters from base_parameters(p)
+    beta: (14,) grouped parameters from base_parameters(p)
     returns tau: (..., 2) generalized forces (N m, N)
     """
     sample = _sample(q, qd, qdd)
@@ -744,30 +778,29 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta11 = P[11]
     beta12 = P[12]
     beta13 = P[13]
-    beta14 = P[14]
-    beta15 = P[15]
-    beta16 = P[16]
     C1 = numpy.cos(q1)
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = q1_dd + q2_dd
-    _tmp1 = _tmp0*beta8
-    _tmp2 = C1*beta14
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = q1_d + q2_d
-    _tmp5 = (_tmp4*_tmp4)
-    _tmp6 = _tmp2 + beta15*q1_dd
-    _tmp7 = S1*beta14 - _tmp3*beta15
-    _tmp8 = beta0*(_tmp0 + _tmp5)
-    _tmp9 = _tmp0*beta5
-    _tmp10 = _tmp5*beta6
-    _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8
-    _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9
-    _tmp13 = _tmp11*beta0 - _tmp12*beta9
+    _tmp0 = S1*beta12
+    _tmp1 = C1*beta12
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp0 - _tmp2*beta13
+    _tmp4 = _tmp1 + beta13*q1_dd
+    _tmp5 = C2*_tmp3 + S2*_tmp4
+    _tmp6 = C2*_tmp4 - S2*_tmp3
+    _tmp7 = q1_dd + q2_dd
+    _tmp8 = q1_d + q2_d
+    _tmp9 = (_tmp8*_tmp8)
+    _tmp10 = -_tmp7*beta4 - _tmp9*beta3
+    _tmp11 = _tmp7*beta3 - _tmp9*beta4
+    _tmp12 = _tmp6*beta3 - _tmp5*beta4 + _tmp7*beta5
+    _tmp13 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
+    _tmp14 = C2*_tmp11 + S2*_tmp10
+    _tmp15 = _tmp12 + _tmp13 + _tmp14*beta13
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*numpy.sign(q1_d) + beta12*q1_d + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*q1_dd
-    out[..., 1] = _tmp1 + _tmp13*beta16 + beta11*numpy.sign(q2_d) + beta13*q2_d + beta7*q2_dd
+    out[..., 0] = _tmp15 + beta10*q1_d + beta6*q1_dd + beta8*numpy.sign(q1_d)
+    out[..., 1] = _tmp12 + beta11*q2_d + beta7*q2_dd + beta9*numpy.sign(q2_d)
     return out
 
 
@@ -793,30 +826,29 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     beta11 = P[11]
     beta12 = P[12]
     beta13 = P[13]
-    beta14 = P[14]
-    beta15 = P[15]
-    beta16 = P[16]
     C1 = math.cos(q1)
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = q1_dd + q2_dd
-    _tmp1 = _tmp0*beta8
-    _tmp2 = C1*beta14
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = q1_d + q2_d
-    _tmp5 = (_tmp4*_tmp4)
-    _tmp6 = _tmp2 + beta15*q1_dd
-    _tmp7 = S1*beta14 - _tmp3*beta15
-    _tmp8 = beta0*(_tmp0 + _tmp5)
-    _tmp9 = _tmp0*beta5
-    _tmp10 = _tmp5*beta6
-    _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8
-    _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9
-    _tmp13 = _tmp11*beta0 - _tmp12*beta9
+    _tmp0 = S1*beta12
+    _tmp1 = C1*beta12
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp0 - _tmp2*beta13
+    _tmp4 = _tmp1 + beta13*q1_dd
+    _tmp5 = C2*_tmp3 + S2*_tmp4
+    _tmp6 = C2*_tmp4 - S2*_tmp3
+    _tmp7 = q1_dd + q2_dd
+    _tmp8 = q1_d + q2_d
+    _tmp9 = (_tmp8*_tmp8)
+    _tmp10 = -_tmp7*beta4 - _tmp9*beta3
+    _tmp11 = _tmp7*beta3 - _tmp9*beta4
+    _tmp12 = _tmp6*beta3 - _tmp5*beta4 + _tmp7*beta5
+    _tmp13 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
+    _tmp14 = C2*_tmp11 + S2*_tmp10
+    _tmp15 = _tmp12 + _tmp13 + _tmp14*beta13
     return (
-        _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta12*q1_d + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*q1_dd,
-        _tmp1 + _tmp13*beta16 + beta11*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta13*q2_d + beta7*q2_dd,
+        _tmp15 + beta10*q1_d + beta6*q1_dd + beta8*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
+        _tmp12 + beta11*q2_d + beta7*q2_dd + beta9*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
     )
 
 
