@@ -383,7 +383,58 @@ def _tidy(e):
 
 # -- the generated functions the engine builds ----------------------------------------------------
 
-ENGINE_FUNCTIONS = ("inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity")
+ENGINE_FUNCTIONS = ("forward_kinematics", "jacobian", "inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity")
+
+
+def joint_frames(chain: Chain, robot, rec: Recorder) -> list:
+    """(R, o) of every joint frame in the base frame, as names: R_i = R_{i-1} R Rz(angle),
+    o_i = o_{i-1} + R_{i-1} p (+ the slide of a prismatic joint along its axis)."""
+    recursion = Recursion(chain, robot, rec, barycentric=False, bodies=((0, 0, 0),) * chain.n)
+    rotation, origin, frames = sp.eye(3), sp.zeros(3, 1), []
+    for i, p in enumerate(chain.placements):
+        origin = rec.vector(origin + rotation * sp.Matrix(p.origin))
+        rotation = _named_matrix(rec, rotation * sp.Matrix(p.rotation))
+        if p.joint == PRISMATIC:
+            origin = rec.vector(origin + rotation[:, 2] * p.gain * robot.q[i])
+        else:
+            c, s = recursion.joint_trig(i)
+            rotation = sp.Matrix.hstack(rec.vector(c * rotation[:, 0] + s * rotation[:, 1]),
+                                        rec.vector(c * rotation[:, 1] - s * rotation[:, 0]), rotation[:, 2])
+        frames.append((rotation, origin))
+    return frames
+
+
+def _named_matrix(rec, m):
+    return sp.Matrix(m.rows, m.cols, [rec.name(e) for e in m])
+
+
+def forward_kinematics(chain: Chain, robot) -> tuple:
+    """(recorder, T): the tool pose in the base frame, a product of named factors."""
+    rec = Recorder()
+    rotation, origin = joint_frames(chain, robot, rec)[-1]
+    tool = sp.Matrix(chain.tool)
+    pose = sp.eye(4)
+    pose[:3, :3] = _named_matrix(rec, rotation * tool[:3, :3])
+    pose[:3, 3] = rec.vector(origin + rotation * tool[:3, 3])
+    return rec, pose
+
+
+def jacobian(chain: Chain, robot) -> tuple:
+    """(recorder, J): the geometric Jacobian [J_v; J_omega] of the tool origin in the base frame;
+    joint j moves along or about the z axis of its joint frame."""
+    rec = Recorder()
+    frames = joint_frames(chain, robot, rec)
+    rotation, origin = frames[-1]
+    tool = rec.vector(origin + rotation * sp.Matrix(chain.tool)[:3, 3])
+    out = sp.zeros(6, chain.n)
+    for j, (p, (r, o)) in enumerate(zip(chain.placements, frames)):
+        z = r[:, 2] * p.gain
+        if p.joint == PRISMATIC:
+            out[:3, j] = z
+        else:
+            out[:3, j] = rec.vector(z.cross(rec.vector(tool - o)))
+            out[3:, j] = z
+    return rec, out
 
 def customizable_chain(robot):
     """The robot's chain, or None when the engine cannot take it (a parameter as an angle)."""
@@ -414,6 +465,9 @@ def function_candidates(name: str, robot, chain: Chain) -> list:
     n, zeros = chain.n, [0] * chain.n
     calls = {"inverse_dynamics": {}, "nonlinear_effects": {"qdd": zeros},
              "gravity": {"qd": zeros, "qdd": zeros, "friction": False}}
+    if name in ("forward_kinematics", "jacobian"):
+        rec, value = (forward_kinematics if name == "forward_kinematics" else jacobian)(chain, robot)
+        return [program_parts(rec, list(value))]
     out = []
     for barycentric, bodies in body_variants(chain, robot):
         if name in calls:

@@ -139,6 +139,7 @@ class Chain:
     bodies: tuple
     gravity: sp.ImmutableMatrix
     parameters: tuple = field(default=())
+    tool: sp.ImmutableMatrix = sp.ImmutableMatrix(sp.eye(4))  # last joint frame -> tool (DH frame n)
 
     @property
     def n(self) -> int:
@@ -159,7 +160,7 @@ def chain(robot: Robot, values: dict | None = None) -> Chain:
         bodies.append(_body(link, to_dh, subs))
         previous = to_dh
     gravity = sp.ImmutableMatrix([folded(sp.sympify(g).xreplace(subs)) for g in robot.gravity])
-    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters)
+    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters, sp.ImmutableMatrix(previous))
 
 
 def _standard_row(link, previous: sp.Matrix, subs) -> tuple:

@@ -13,7 +13,7 @@ import itertools
 from functools import lru_cache
 
 import sympy as sp
-from sympy.polys.domains import QQ
+from sympy.polys.domains import QQ, RR
 from sympy.polys.orderings import lex
 from sympy.polys.polyerrors import CoercionFailed, PolynomialError
 from sympy.polys.rings import PolyRing
@@ -68,19 +68,41 @@ def normal_form(expr, robot: Robot):
     known = robot.parameters + robot.q + robot.qd + robot.qdd
     extra = expr.free_symbols - set(known) - trig_symbols(robot)
     symbols = known + tuple(sorted(extra, key=lambda x: x.name))
-    ring, basis = _trig_ring(tuple((c, s) for _, c, s in pairs), symbols)
+    floats = _irrational_constants(expr)
+    if floats:  # calibrated angles: numbers in double precision, the ring over the reals
+        expr = expr.xreplace(floats)
+    ring, basis = _trig_ring(tuple((c, s) for _, c, s in pairs), symbols, bool(floats) or bool(expr.atoms(sp.Float)))
     try:
         return ring.from_expr(expr).rem(basis).as_expr()
     except (PolynomialError, ValueError, TypeError, CoercionFailed):
         return _normal_form_by_expand(expr, pairs)
 
 
+def _irrational_constants(expr) -> dict:
+    # {cos(1/10): 0.995..., sqrt(3): 1.73...}: the constants that keep a polynomial out of QQ
+    table = {}
+
+    def visit(e):
+        if e.is_Rational or e.is_Float or e.is_Symbol:
+            return
+        if e.is_Pow and e.exp.is_Integer:
+            visit(e.base)
+        elif e.is_number:
+            table[e] = sp.Float(float(sp.N(e, 40)))
+        else:
+            for a in e.args:
+                visit(a)
+
+    visit(expr)
+    return table
+
+
 @lru_cache(maxsize=256)
-def _trig_ring(trig: tuple, symbols: tuple):
+def _trig_ring(trig: tuple, symbols: tuple, real: bool = False):
     # lex order with every S_i first makes S_i**2 the leading term of S_i**2 + C_i**2 - 1, so the
     # relations form a Groebner basis and the remainder is the unique normal form
     gens = tuple(s for _, s in trig) + tuple(c for c, _ in trig) + symbols
-    ring = PolyRing(gens, QQ, lex)
+    ring = PolyRing(gens, RR if real else QQ, lex)
     basis = [ring(s) ** 2 + ring(c) ** 2 - 1 for c, s in trig]
     return ring, basis
 

@@ -114,11 +114,14 @@ def function_specs(robot: Robot) -> tuple:
         variants = [(Output(output, build(lambda **kw: rnea(robot, keep=raw, parent_frame=pf, **kw).tau), doc_out),)
                     for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
         return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))
+    expanded = expanded_pays(robot)  # else placeholders of the right shape: cse_program builds them
     return (
         FunctionSpec("forward_kinematics", "Arm matrix T = A_1 ... A_n: tool pose in the base frame.", (a["q"],),
-                     (Output("T", arm_matrix(robot), "4x4 homogeneous transform, row-major"),)),
+                     (Output("T", arm_matrix(robot) if expanded else sp.zeros(4, 4),
+                             "4x4 homogeneous transform, row-major"),)),
         FunctionSpec("jacobian", "Geometric Jacobian of the tool-frame origin in the base frame.", (a["q"],),
-                     (Output("J", geometric_jacobian(robot), f"6x{n}: rows vx, vy, vz, wx, wy, wz; row-major"),)),
+                     (Output("J", geometric_jacobian(robot) if expanded else sp.zeros(6, n),
+                             f"6x{n}: rows vx, vy, vz, wx, wy, wz; row-major"),)),
         dynamic("inverse_dynamics", "Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
                 (a["q"], a["qd"], a["qdd"]), "tau", "generalized forces (N m, N)", lambda rec: rec()),
         dynamic("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],), "M",

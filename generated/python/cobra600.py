@@ -303,26 +303,28 @@ def _forward_kinematics(q, P):
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = C1*C4
-    _tmp1 = S2*S4
-    _tmp2 = C2*S1
-    _tmp3 = S1*S2
-    _tmp4 = C1*_tmp1 + C2*_tmp0 - C4*_tmp3 + S4*_tmp2
-    _tmp5 = C1*C2
-    _tmp6 = C4*_tmp2 + S1*_tmp1 + S2*_tmp0 - S4*_tmp5
+    _tmp0 = (0.325)*C1
+    _tmp1 = (0.325)*S1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + (0.275)*_tmp2
+    _tmp5 = _tmp1 + (0.275)*_tmp3
+    _tmp6 = 0.387 - q3
+    _tmp7 = C4*_tmp2 + S4*_tmp3
+    _tmp8 = C4*_tmp3 - S4*_tmp2
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = _tmp4
-    out[..., 0, 1] = _tmp6
+    out[..., 0, 0] = _tmp7
+    out[..., 0, 1] = _tmp8
     out[..., 0, 2] = 0
-    out[..., 0, 3] = (0.325)*C1 - 0.275*_tmp3 + (0.275)*_tmp5
-    out[..., 1, 0] = _tmp6
-    out[..., 1, 1] = -_tmp4
+    out[..., 0, 3] = _tmp4
+    out[..., 1, 0] = _tmp8
+    out[..., 1, 1] = -_tmp7
     out[..., 1, 2] = 0
-    out[..., 1, 3] = (0.275)*C1*S2 + (0.325)*S1 + (0.275)*_tmp2
+    out[..., 1, 3] = _tmp5
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = -1
-    out[..., 2, 3] = 0.387 - q3
+    out[..., 2, 3] = _tmp6
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
     out[..., 3, 2] = 0
@@ -342,26 +344,28 @@ def _forward_kinematics_scalar(q, P):
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = C1*C4
-    _tmp1 = S2*S4
-    _tmp2 = C2*S1
-    _tmp3 = S1*S2
-    _tmp4 = C1*_tmp1 + C2*_tmp0 - C4*_tmp3 + S4*_tmp2
-    _tmp5 = C1*C2
-    _tmp6 = C4*_tmp2 + S1*_tmp1 + S2*_tmp0 - S4*_tmp5
+    _tmp0 = (0.325)*C1
+    _tmp1 = (0.325)*S1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + (0.275)*_tmp2
+    _tmp5 = _tmp1 + (0.275)*_tmp3
+    _tmp6 = 0.387 - q3
+    _tmp7 = C4*_tmp2 + S4*_tmp3
+    _tmp8 = C4*_tmp3 - S4*_tmp2
     return (
+        _tmp7,
+        _tmp8,
+        0.0,
         _tmp4,
-        _tmp6,
+        _tmp8,
+        -_tmp7,
         0.0,
-        (0.325)*C1 - 0.275*_tmp3 + (0.275)*_tmp5,
-        _tmp6,
-        -_tmp4,
-        0.0,
-        (0.275)*C1*S2 + (0.325)*S1 + (0.275)*_tmp2,
+        _tmp5,
         0.0,
         0.0,
         -1.0,
-        0.387 - q3,
+        _tmp6,
         0.0,
         0.0,
         0.0,

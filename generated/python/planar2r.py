@@ -268,21 +268,21 @@ def _forward_kinematics(q, P):
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = C1*C2
-    _tmp1 = S1*S2
-    _tmp2 = _tmp0 - _tmp1
-    _tmp3 = C1*S2
-    _tmp4 = C2*S1
-    _tmp5 = _tmp3 + _tmp4
+    _tmp0 = C1*l1
+    _tmp1 = S1*l1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + _tmp2*l2
+    _tmp5 = _tmp1 + _tmp3*l2
     out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = _tmp2
-    out[..., 0, 1] = -_tmp5
+    out[..., 0, 1] = -_tmp3
     out[..., 0, 2] = 0
-    out[..., 0, 3] = C1*l1 + l2*(_tmp0 - _tmp1)
-    out[..., 1, 0] = _tmp5
+    out[..., 0, 3] = _tmp4
+    out[..., 1, 0] = _tmp3
     out[..., 1, 1] = _tmp2
     out[..., 1, 2] = 0
-    out[..., 1, 3] = S1*l1 + l2*(_tmp3 + _tmp4)
+    out[..., 1, 3] = _tmp5
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = 1
@@ -304,21 +304,21 @@ def _forward_kinematics_scalar(q, P):
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = C1*C2
-    _tmp1 = S1*S2
-    _tmp2 = _tmp0 - _tmp1
-    _tmp3 = C1*S2
-    _tmp4 = C2*S1
-    _tmp5 = _tmp3 + _tmp4
+    _tmp0 = C1*l1
+    _tmp1 = S1*l1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + _tmp2*l2
+    _tmp5 = _tmp1 + _tmp3*l2
     return (
         _tmp2,
-        -_tmp5,
+        -_tmp3,
         0.0,
-        C1*l1 + l2*(_tmp0 - _tmp1),
-        _tmp5,
+        _tmp4,
+        _tmp3,
         _tmp2,
         0.0,
-        S1*l1 + l2*(_tmp3 + _tmp4),
+        _tmp5,
         0.0,
         0.0,
         1.0,

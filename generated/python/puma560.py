@@ -252,59 +252,53 @@ def _forward_kinematics(q, P):
     S5 = numpy.sin(q5)
     C6 = numpy.cos(q6)
     S6 = numpy.sin(q6)
-    _tmp0 = C4*S1
-    _tmp1 = S6*_tmp0
-    _tmp2 = C5*S4
-    _tmp3 = C6*S1
-    _tmp4 = S4*S6
-    _tmp5 = C1*C3
-    _tmp6 = C2*_tmp5
-    _tmp7 = C1*C6
-    _tmp8 = C2*S3
-    _tmp9 = S5*_tmp8
-    _tmp10 = C6*S5
-    _tmp11 = S2*_tmp5
-    _tmp12 = C1*C4
-    _tmp13 = C6*_tmp12
-    _tmp14 = C5*S2
-    _tmp15 = S3*_tmp14
-    _tmp16 = C6*_tmp0
-    _tmp17 = S6*_tmp2
-    _tmp18 = S5*S6
-    _tmp19 = _tmp18*_tmp8
-    _tmp20 = S2*S3
-    _tmp21 = S4*_tmp20
-    _tmp22 = C6*S4
-    _tmp23 = S6*_tmp12
-    _tmp24 = C2*C5
-    _tmp25 = C3*_tmp24
-    _tmp26 = S3*_tmp24
-    _tmp27 = C2*C3
-    _tmp28 = (0.4318)*C2
-    _tmp29 = C1*_tmp28
-    _tmp30 = (0.0203)*C3
-    _tmp31 = (0.4318)*S2
-    _tmp32 = (0.0203)*S3
-    _tmp33 = S2*_tmp32
-    _tmp34 = C3*S1
-    _tmp35 = C3*S2
-    _tmp36 = C4*C6
-    _tmp37 = C3*_tmp14
-    _tmp38 = C4*S6
-    _tmp39 = C4*S5
+    _tmp0 = C1*C2
+    _tmp1 = C2*S1
+    _tmp2 = -C1*S2
+    _tmp3 = -S1*S2
+    _tmp4 = (0.15005)*S1 + (0.4318)*_tmp0
+    _tmp5 = (0.4318)*_tmp1 - 0.15005*C1
+    _tmp6 = (0.4318)*S2 + 0.672
+    _tmp7 = C3*_tmp0 + S3*_tmp2
+    _tmp8 = C3*_tmp1 + S3*_tmp3
+    _tmp9 = C2*S3 + C3*S2
+    _tmp10 = C3*_tmp2 - S3*_tmp0
+    _tmp11 = C3*_tmp3 - S3*_tmp1
+    _tmp12 = C2*C3 - S2*S3
+    _tmp13 = (0.4318)*_tmp10 + _tmp4 + (0.0203)*_tmp7
+    _tmp14 = (0.4318)*_tmp11 + _tmp5 + (0.0203)*_tmp8
+    _tmp15 = (0.4318)*_tmp12 + _tmp6 + (0.0203)*_tmp9
+    _tmp16 = C4*_tmp7 - S1*S4
+    _tmp17 = C1*S4 + C4*_tmp8
+    _tmp18 = C4*_tmp9
+    _tmp19 = -C4*S1 - S4*_tmp7
+    _tmp20 = C1*C4 - S4*_tmp8
+    _tmp21 = -S4*_tmp9
+    _tmp22 = C5*_tmp16 + S5*_tmp10
+    _tmp23 = C5*_tmp17 + S5*_tmp11
+    _tmp24 = C5*_tmp18 + S5*_tmp12
+    _tmp25 = C5*_tmp10 - S5*_tmp16
+    _tmp26 = C5*_tmp11 - S5*_tmp17
+    _tmp27 = C5*_tmp12 - S5*_tmp18
+    _tmp28 = C6*_tmp22 + S6*_tmp19
+    _tmp29 = C6*_tmp23 + S6*_tmp20
+    _tmp30 = C6*_tmp24 + S6*_tmp21
+    _tmp31 = C6*_tmp19 - S6*_tmp22
+    _tmp32 = C6*_tmp20 - S6*_tmp23
+    _tmp33 = C6*_tmp21 - S6*_tmp24
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = C1*(C2*C3*C4*C5*C6 + S2*S3*S4*S6) - _tmp1 - _tmp10*_tmp11 - _tmp13*_tmp15 - _tmp2*_tmp3 - _tmp4*_tmp6 - _tmp7*_tmp9
-    out[..., 0, 1] = C1*_tmp19 + S1*_tmp17 + _tmp11*_tmp18 - _tmp16 + _tmp21*_tmp7 - _tmp22*_tmp6 + _tmp23*(_tmp15 - _tmp25)
-    out[..., 0, 2] = S5*(C1*C4*S2*S3 + S1*S4 - _tmp12*_tmp27) - C1*_tmp26 - _tmp14*_tmp5
-    out[..., 0, 3] = C1*(C2*_tmp30 - _tmp33) + (0.15005)*S1 + _tmp29*(1 - S3) - _tmp31*_tmp5
-    out[..., 1, 0] = _tmp16*(_tmp25 - _tmp15) + _tmp2*_tmp7 + _tmp23 + _tmp3*(-S5*_tmp35 - _tmp9) + _tmp4*(S1*_tmp20 - C2*_tmp34)
-    out[..., 1, 1] = S1*_tmp19 - C1*_tmp17 + S2*_tmp18*_tmp34 + _tmp1*(_tmp15 - _tmp25) + _tmp13 + _tmp3*(_tmp21 - S4*_tmp27)
-    out[..., 1, 2] = S5*(C4*S1*S2*S3 - C1*S4 - _tmp0*_tmp27) - S1*_tmp26 - _tmp14*_tmp34
-    out[..., 1, 3] = S1*(C2*((0.0203)*C3 + 0.4318) - S3*_tmp28 - _tmp33) - 0.15005*C1 - _tmp31*_tmp34
-    out[..., 2, 0] = _tmp10*(_tmp27 - _tmp20) + _tmp36*(_tmp26 + _tmp37) + _tmp4*(-_tmp35 - _tmp8)
-    out[..., 2, 1] = S2*S3*S5*S6 - _tmp18*_tmp27 + _tmp22*(-_tmp35 - _tmp8) + _tmp38*(-_tmp26 - _tmp37)
-    out[..., 2, 2] = C2*C3*C5 - _tmp15 + _tmp39*(-_tmp35 - _tmp8)
-    out[..., 2, 3] = C2*_tmp32 + C3*_tmp28 + S2*_tmp30 + _tmp31*(1 - S3) + 0.672
+    out[..., 0, 0] = _tmp28
+    out[..., 0, 1] = _tmp31
+    out[..., 0, 2] = _tmp25
+    out[..., 0, 3] = _tmp13
+    out[..., 1, 0] = _tmp29
+    out[..., 1, 1] = _tmp32
+    out[..., 1, 2] = _tmp26
+    out[..., 1, 3] = _tmp14
+    out[..., 2, 0] = _tmp30
+    out[..., 2, 1] = _tmp33
+    out[..., 2, 2] = _tmp27
+    out[..., 2, 3] = _tmp15
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
     out[..., 3, 2] = 0
@@ -332,59 +326,53 @@ def _forward_kinematics_scalar(q, P):
     S5 = math.sin(q5)
     C6 = math.cos(q6)
     S6 = math.sin(q6)
-    _tmp0 = C4*S1
-    _tmp1 = S6*_tmp0
-    _tmp2 = C5*S4
-    _tmp3 = C6*S1
-    _tmp4 = S4*S6
-    _tmp5 = C1*C3
-    _tmp6 = C2*_tmp5
-    _tmp7 = C1*C6
-    _tmp8 = C2*S3
-    _tmp9 = S5*_tmp8
-    _tmp10 = C6*S5
-    _tmp11 = S2*_tmp5
-    _tmp12 = C1*C4
-    _tmp13 = C6*_tmp12
-    _tmp14 = C5*S2
-    _tmp15 = S3*_tmp14
-    _tmp16 = C6*_tmp0
-    _tmp17 = S6*_tmp2
-    _tmp18 = S5*S6
-    _tmp19 = _tmp18*_tmp8
-    _tmp20 = S2*S3
-    _tmp21 = S4*_tmp20
-    _tmp22 = C6*S4
-    _tmp23 = S6*_tmp12
-    _tmp24 = C2*C5
-    _tmp25 = C3*_tmp24
-    _tmp26 = S3*_tmp24
-    _tmp27 = C2*C3
-    _tmp28 = (0.4318)*C2
-    _tmp29 = C1*_tmp28
-    _tmp30 = (0.0203)*C3
-    _tmp31 = (0.4318)*S2
-    _tmp32 = (0.0203)*S3
-    _tmp33 = S2*_tmp32
-    _tmp34 = C3*S1
-    _tmp35 = C3*S2
-    _tmp36 = C4*C6
-    _tmp37 = C3*_tmp14
-    _tmp38 = C4*S6
-    _tmp39 = C4*S5
+    _tmp0 = C1*C2
+    _tmp1 = C2*S1
+    _tmp2 = -C1*S2
+    _tmp3 = -S1*S2
+    _tmp4 = (0.15005)*S1 + (0.4318)*_tmp0
+    _tmp5 = (0.4318)*_tmp1 - 0.15005*C1
+    _tmp6 = (0.4318)*S2 + 0.672
+    _tmp7 = C3*_tmp0 + S3*_tmp2
+    _tmp8 = C3*_tmp1 + S3*_tmp3
+    _tmp9 = C2*S3 + C3*S2
+    _tmp10 = C3*_tmp2 - S3*_tmp0
+    _tmp11 = C3*_tmp3 - S3*_tmp1
+    _tmp12 = C2*C3 - S2*S3
+    _tmp13 = (0.4318)*_tmp10 + _tmp4 + (0.0203)*_tmp7
+    _tmp14 = (0.4318)*_tmp11 + _tmp5 + (0.0203)*_tmp8
+    _tmp15 = (0.4318)*_tmp12 + _tmp6 + (0.0203)*_tmp9
+    _tmp16 = C4*_tmp7 - S1*S4
+    _tmp17 = C1*S4 + C4*_tmp8
+    _tmp18 = C4*_tmp9
+    _tmp19 = -C4*S1 - S4*_tmp7
+    _tmp20 = C1*C4 - S4*_tmp8
+    _tmp21 = -S4*_tmp9
+    _tmp22 = C5*_tmp16 + S5*_tmp10
+    _tmp23 = C5*_tmp17 + S5*_tmp11
+    _tmp24 = C5*_tmp18 + S5*_tmp12
+    _tmp25 = C5*_tmp10 - S5*_tmp16
+    _tmp26 = C5*_tmp11 - S5*_tmp17
+    _tmp27 = C5*_tmp12 - S5*_tmp18
+    _tmp28 = C6*_tmp22 + S6*_tmp19
+    _tmp29 = C6*_tmp23 + S6*_tmp20
+    _tmp30 = C6*_tmp24 + S6*_tmp21
+    _tmp31 = C6*_tmp19 - S6*_tmp22
+    _tmp32 = C6*_tmp20 - S6*_tmp23
+    _tmp33 = C6*_tmp21 - S6*_tmp24
     return (
-        C1*(C2*C3*C4*C5*C6 + S2*S3*S4*S6) - _tmp1 - _tmp10*_tmp11 - _tmp13*_tmp15 - _tmp2*_tmp3 - _tmp4*_tmp6 - _tmp7*_tmp9,
-        C1*_tmp19 + S1*_tmp17 + _tmp11*_tmp18 - _tmp16 + _tmp21*_tmp7 - _tmp22*_tmp6 + _tmp23*(_tmp15 - _tmp25),
-        S5*(C1*C4*S2*S3 + S1*S4 - _tmp12*_tmp27) - C1*_tmp26 - _tmp14*_tmp5,
-        C1*(C2*_tmp30 - _tmp33) + (0.15005)*S1 + _tmp29*(1.0 - S3) - _tmp31*_tmp5,
-        _tmp16*(_tmp25 - _tmp15) + _tmp2*_tmp7 + _tmp23 + _tmp3*(-S5*_tmp35 - _tmp9) + _tmp4*(S1*_tmp20 - C2*_tmp34),
-        S1*_tmp19 - C1*_tmp17 + S2*_tmp18*_tmp34 + _tmp1*(_tmp15 - _tmp25) + _tmp13 + _tmp3*(_tmp21 - S4*_tmp27),
-        S5*(C4*S1*S2*S3 - C1*S4 - _tmp0*_tmp27) - S1*_tmp26 - _tmp14*_tmp34,
-        S1*(C2*((0.0203)*C3 + 0.4318) - S3*_tmp28 - _tmp33) - 0.15005*C1 - _tmp31*_tmp34,
-        _tmp10*(_tmp27 - _tmp20) + _tmp36*(_tmp26 + _tmp37) + _tmp4*(-_tmp35 - _tmp8),
-        S2*S3*S5*S6 - _tmp18*_tmp27 + _tmp22*(-_tmp35 - _tmp8) + _tmp38*(-_tmp26 - _tmp37),
-        C2*C3*C5 - _tmp15 + _tmp39*(-_tmp35 - _tmp8),
-        C2*_tmp32 + C3*_tmp28 + S2*_tmp30 + _tmp31*(1.0 - S3) + 0.672,
+        _tmp28,
+        _tmp31,
+        _tmp25,
+        _tmp13,
+        _tmp29,
+        _tmp32,
+        _tmp26,
+        _tmp14,
+        _tmp30,
+        _tmp33,
+        _tmp27,
+        _tmp15,
         0.0,
         0.0,
         0.0,
@@ -422,67 +410,79 @@ def _jacobian(q, P):
     S4 = numpy.sin(q4)
     C5 = numpy.cos(q5)
     S5 = numpy.sin(q5)
-    _tmp0 = (0.4318)*C2
-    _tmp1 = S1*_tmp0
-    _tmp2 = C2*C3
-    _tmp3 = (0.0203)*_tmp2
-    _tmp4 = (0.4318)*S2
-    _tmp5 = S1*_tmp4
-    _tmp6 = S2*S3
-    _tmp7 = (0.0203)*_tmp6
-    _tmp8 = C1*_tmp4
-    _tmp9 = C1*_tmp0
-    _tmp10 = C2*S3
-    _tmp11 = C1*_tmp10
-    _tmp12 = C3*S2
-    _tmp13 = C1*_tmp12
-    _tmp14 = C3*_tmp9 - 0.4318*C1*S2*S3 + (0.0203)*_tmp11 + (0.0203)*_tmp13
-    _tmp15 = S1*_tmp10
-    _tmp16 = S1*_tmp12
-    _tmp17 = C3*_tmp1 - 0.4318*S1*S2*S3 + (0.0203)*_tmp15 + (0.0203)*_tmp16
-    _tmp18 = C3*(_tmp4 - 0.0203*C2) + S3*_tmp0 + _tmp7
-    _tmp19 = C4*S1
-    _tmp20 = C1*S4
-    _tmp21 = C1*C4
-    _tmp22 = -C1
-    _tmp23 = C4*S5
+    _tmp0 = C1*C2
+    _tmp1 = C2*S1
+    _tmp2 = -C1*S2
+    _tmp3 = -S1*S2
+    _tmp4 = (0.15005)*S1 + (0.4318)*_tmp0
+    _tmp5 = (0.4318)*_tmp1 - 0.15005*C1
+    _tmp6 = (0.4318)*S2 + 0.672
+    _tmp7 = C3*_tmp0 + S3*_tmp2
+    _tmp8 = C3*_tmp1 + S3*_tmp3
+    _tmp9 = C2*S3 + C3*S2
+    _tmp10 = C3*_tmp2 - S3*_tmp0
+    _tmp11 = C3*_tmp3 - S3*_tmp1
+    _tmp12 = C2*C3 - S2*S3
+    _tmp13 = (0.4318)*_tmp10 + _tmp4 + (0.0203)*_tmp7
+    _tmp14 = (0.4318)*_tmp11 + _tmp5 + (0.0203)*_tmp8
+    _tmp15 = (0.4318)*_tmp12 + _tmp6 + (0.0203)*_tmp9
+    _tmp16 = C4*_tmp7 - S1*S4
+    _tmp17 = C1*S4 + C4*_tmp8
+    _tmp18 = C4*_tmp9
+    _tmp19 = -C4*S1 - S4*_tmp7
+    _tmp20 = C1*C4 - S4*_tmp8
+    _tmp21 = -S4*_tmp9
+    _tmp22 = C5*_tmp10 - S5*_tmp16
+    _tmp23 = C5*_tmp11 - S5*_tmp17
+    _tmp24 = C5*_tmp12 - S5*_tmp18
+    _tmp25 = _tmp15 - 0.672
+    _tmp26 = -C1*_tmp25
+    _tmp27 = -S1*_tmp25
+    _tmp28 = C1*_tmp13 + S1*_tmp14
+    _tmp29 = _tmp13 - _tmp4
+    _tmp30 = _tmp14 - _tmp5
+    _tmp31 = _tmp15 - _tmp6
+    _tmp32 = -C1*_tmp31
+    _tmp33 = -S1*_tmp31
+    _tmp34 = C1*_tmp29 + S1*_tmp30
+    _tmp35 = -C1
     out = numpy.empty(q.shape[1:] + (6, 6))
-    out[..., 0, 0] = (0.15005)*C1 + C3*_tmp5 + S1*(_tmp7 - _tmp3) + _tmp1*(S3 - 1)
-    out[..., 0, 1] = -_tmp14 - _tmp8
-    out[..., 0, 2] = -_tmp14
+    out[..., 0, 0] = -_tmp14
+    out[..., 0, 1] = _tmp26
+    out[..., 0, 2] = _tmp32
     out[..., 0, 3] = 0
     out[..., 0, 4] = 0
     out[..., 0, 5] = 0
-    out[..., 1, 0] = C1*(_tmp3 - _tmp7) - C3*_tmp8 + (0.15005)*S1 + _tmp9*(1 - S3)
-    out[..., 1, 1] = -_tmp17 - _tmp5
-    out[..., 1, 2] = -_tmp17
+    out[..., 1, 0] = _tmp13
+    out[..., 1, 1] = _tmp27
+    out[..., 1, 2] = _tmp33
     out[..., 1, 3] = 0
     out[..., 1, 4] = 0
     out[..., 1, 5] = 0
     out[..., 2, 0] = 0
-    out[..., 2, 1] = (0.4318)*C2 - _tmp18
-    out[..., 2, 2] = -_tmp18
+    out[..., 2, 1] = _tmp28
+    out[..., 2, 2] = _tmp34
     out[..., 2, 3] = 0
     out[..., 2, 4] = 0
     out[..., 2, 5] = 0
     out[..., 3, 0] = 0
     out[..., 3, 1] = S1
     out[..., 3, 2] = S1
-    out[..., 3, 3] = -_tmp11 - _tmp13
-    out[..., 3, 4] = _tmp19 + _tmp20*(_tmp2 - _tmp6)
-    out[..., 3, 5] = C5*(-_tmp11 - _tmp13) + S5*(C1*C4*S2*S3 + S1*S4 - _tmp2*_tmp21)
+    out[..., 3, 3] = _tmp10
+    out[..., 3, 4] = -_tmp19
+    out[..., 3, 5] = _tmp22
     out[..., 4, 0] = 0
-    out[..., 4, 1] = _tmp22
-    out[..., 4, 2] = _tmp22
-    out[..., 4, 3] = -_tmp15 - _tmp16
-    out[..., 4, 4] = S1*S4*(C2*C3 - _tmp6) - _tmp21
-    out[..., 4, 5] = C5*(-_tmp15 - _tmp16) + S5*(C4*S1*S2*S3 - C1*S4 - _tmp19*_tmp2)
+    out[..., 4, 1] = _tmp35
+    out[..., 4, 2] = _tmp35
+    out[..., 4, 3] = _tmp11
+    out[..., 4, 4] = -_tmp20
+    out[..., 4, 5] = _tmp23
     out[..., 5, 0] = 1
     out[..., 5, 1] = 0
     out[..., 5, 2] = 0
-    out[..., 5, 3] = _tmp2 - _tmp6
-    out[..., 5, 4] = S4*(_tmp10 + _tmp12)
-    out[..., 5, 5] = C5*(C2*C3 - _tmp6) + _tmp23*(-_tmp10 - _tmp12)
+    out[..., 5, 3] = _tmp12
+    out[..., 5, 4] = -_tmp21
+    out[..., 5, 5] = _tmp24
     return out
 
 
@@ -503,67 +503,79 @@ def _jacobian_scalar(q, P):
     S4 = math.sin(q4)
     C5 = math.cos(q5)
     S5 = math.sin(q5)
-    _tmp0 = (0.4318)*C2
-    _tmp1 = S1*_tmp0
-    _tmp2 = C2*C3
-    _tmp3 = (0.0203)*_tmp2
-    _tmp4 = (0.4318)*S2
-    _tmp5 = S1*_tmp4
-    _tmp6 = S2*S3
-    _tmp7 = (0.0203)*_tmp6
-    _tmp8 = C1*_tmp4
-    _tmp9 = C1*_tmp0
-    _tmp10 = C2*S3
-    _tmp11 = C1*_tmp10
-    _tmp12 = C3*S2
-    _tmp13 = C1*_tmp12
-    _tmp14 = C3*_tmp9 - 0.4318*C1*S2*S3 + (0.0203)*_tmp11 + (0.0203)*_tmp13
-    _tmp15 = S1*_tmp10
-    _tmp16 = S1*_tmp12
-    _tmp17 = C3*_tmp1 - 0.4318*S1*S2*S3 + (0.0203)*_tmp15 + (0.0203)*_tmp16
-    _tmp18 = C3*(_tmp4 - 0.0203*C2) + S3*_tmp0 + _tmp7
-    _tmp19 = C4*S1
-    _tmp20 = C1*S4
-    _tmp21 = C1*C4
-    _tmp22 = -C1
-    _tmp23 = C4*S5
+    _tmp0 = C1*C2
+    _tmp1 = C2*S1
+    _tmp2 = -C1*S2
+    _tmp3 = -S1*S2
+    _tmp4 = (0.15005)*S1 + (0.4318)*_tmp0
+    _tmp5 = (0.4318)*_tmp1 - 0.15005*C1
+    _tmp6 = (0.4318)*S2 + 0.672
+    _tmp7 = C3*_tmp0 + S3*_tmp2
+    _tmp8 = C3*_tmp1 + S3*_tmp3
+    _tmp9 = C2*S3 + C3*S2
+    _tmp10 = C3*_tmp2 - S3*_tmp0
+    _tmp11 = C3*_tmp3 - S3*_tmp1
+    _tmp12 = C2*C3 - S2*S3
+    _tmp13 = (0.4318)*_tmp10 + _tmp4 + (0.0203)*_tmp7
+    _tmp14 = (0.4318)*_tmp11 + _tmp5 + (0.0203)*_tmp8
+    _tmp15 = (0.4318)*_tmp12 + _tmp6 + (0.0203)*_tmp9
+    _tmp16 = C4*_tmp7 - S1*S4
+    _tmp17 = C1*S4 + C4*_tmp8
+    _tmp18 = C4*_tmp9
+    _tmp19 = -C4*S1 - S4*_tmp7
+    _tmp20 = C1*C4 - S4*_tmp8
+    _tmp21 = -S4*_tmp9
+    _tmp22 = C5*_tmp10 - S5*_tmp16
+    _tmp23 = C5*_tmp11 - S5*_tmp17
+    _tmp24 = C5*_tmp12 - S5*_tmp18
+    _tmp25 = _tmp15 - 0.672
+    _tmp26 = -C1*_tmp25
+    _tmp27 = -S1*_tmp25
+    _tmp28 = C1*_tmp13 + S1*_tmp14
+    _tmp29 = _tmp13 - _tmp4
+    _tmp30 = _tmp14 - _tmp5
+    _tmp31 = _tmp15 - _tmp6
+    _tmp32 = -C1*_tmp31
+    _tmp33 = -S1*_tmp31
+    _tmp34 = C1*_tmp29 + S1*_tmp30
+    _tmp35 = -C1
     return (
-        (0.15005)*C1 + C3*_tmp5 + S1*(_tmp7 - _tmp3) + _tmp1*(S3 - 1.0),
-        -_tmp14 - _tmp8,
         -_tmp14,
+        _tmp26,
+        _tmp32,
         0.0,
         0.0,
         0.0,
-        C1*(_tmp3 - _tmp7) - C3*_tmp8 + (0.15005)*S1 + _tmp9*(1.0 - S3),
-        -_tmp17 - _tmp5,
-        -_tmp17,
+        _tmp13,
+        _tmp27,
+        _tmp33,
         0.0,
         0.0,
         0.0,
         0.0,
-        (0.4318)*C2 - _tmp18,
-        -_tmp18,
+        _tmp28,
+        _tmp34,
         0.0,
         0.0,
         0.0,
         0.0,
         S1,
         S1,
-        -_tmp11 - _tmp13,
-        _tmp19 + _tmp20*(_tmp2 - _tmp6),
-        C5*(-_tmp11 - _tmp13) + S5*(C1*C4*S2*S3 + S1*S4 - _tmp2*_tmp21),
+        _tmp10,
+        -_tmp19,
+        _tmp22,
         0.0,
-        _tmp22,
-        _tmp22,
-        -_tmp15 - _tmp16,
-        S1*S4*(C2*C3 - _tmp6) - _tmp21,
-        C5*(-_tmp15 - _tmp16) + S5*(C4*S1*S2*S3 - C1*S4 - _tmp19*_tmp2),
+        _tmp35,
+        _tmp35,
+        _tmp11,
+        -_tmp20,
+        _tmp23,
         1.0,
         0.0,
         0.0,
-        _tmp2 - _tmp6,
-        S4*(_tmp10 + _tmp12),
-        C5*(C2*C3 - _tmp6) + _tmp23*(-_tmp10 - _tmp12),
+        _tmp12,
+        -_tmp21,
+        _tmp24,
     )
 
 

@@ -373,25 +373,28 @@ def _forward_kinematics(q, P):
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = C2*S1
-    _tmp1 = C4*S2
-    _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0)
-    _tmp3 = C1*C2
-    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(_tmp3 - S1*S2)
-    _tmp5 = S2*l2
+    _tmp0 = C1*l1
+    _tmp1 = S1*l1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + _tmp2*l2
+    _tmp5 = _tmp1 + _tmp3*l2
+    _tmp6 = -d2 - q3
+    _tmp7 = C4*_tmp2 - S4*_tmp3
+    _tmp8 = C4*_tmp3 + S4*_tmp2
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = _tmp2
-    out[..., 0, 1] = -_tmp4
+    out[..., 0, 0] = _tmp7
+    out[..., 0, 1] = -_tmp8
     out[..., 0, 2] = 0
-    out[..., 0, 3] = C1*l1 - S1*_tmp5 + _tmp3*l2
-    out[..., 1, 0] = _tmp4
-    out[..., 1, 1] = _tmp2
+    out[..., 0, 3] = _tmp4
+    out[..., 1, 0] = _tmp8
+    out[..., 1, 1] = _tmp7
     out[..., 1, 2] = 0
-    out[..., 1, 3] = C1*_tmp5 + S1*l1 + _tmp0*l2
+    out[..., 1, 3] = _tmp5
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = 1
-    out[..., 2, 3] = -d2 - q3
+    out[..., 2, 3] = _tmp6
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
     out[..., 3, 2] = 0
@@ -414,25 +417,28 @@ def _forward_kinematics_scalar(q, P):
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = C2*S1
-    _tmp1 = C4*S2
-    _tmp2 = C1*C2*C4 - S1*_tmp1 + S4*(-C1*S2 - _tmp0)
-    _tmp3 = C1*C2
-    _tmp4 = C1*_tmp1 + C4*_tmp0 + S4*(_tmp3 - S1*S2)
-    _tmp5 = S2*l2
+    _tmp0 = C1*l1
+    _tmp1 = S1*l1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + _tmp2*l2
+    _tmp5 = _tmp1 + _tmp3*l2
+    _tmp6 = -d2 - q3
+    _tmp7 = C4*_tmp2 - S4*_tmp3
+    _tmp8 = C4*_tmp3 + S4*_tmp2
     return (
-        _tmp2,
-        -_tmp4,
+        _tmp7,
+        -_tmp8,
         0.0,
-        C1*l1 - S1*_tmp5 + _tmp3*l2,
         _tmp4,
-        _tmp2,
+        _tmp8,
+        _tmp7,
         0.0,
-        C1*_tmp5 + S1*l1 + _tmp0*l2,
+        _tmp5,
         0.0,
         0.0,
         1.0,
-        -d2 - q3,
+        _tmp6,
         0.0,
         0.0,
         0.0,

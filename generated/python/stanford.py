@@ -250,39 +250,48 @@ def _forward_kinematics(q, P):
     S5 = numpy.sin(q5)
     C6 = numpy.cos(q6)
     S6 = numpy.sin(q6)
-    _tmp0 = S1*S4
-    _tmp1 = S6*_tmp0
-    _tmp2 = C4*S6
-    _tmp3 = C4*C6
-    _tmp4 = C5*S1
-    _tmp5 = C1*S2
-    _tmp6 = C2*C5
-    _tmp7 = C1*S4
-    _tmp8 = C6*_tmp7
-    _tmp9 = C6*_tmp0
-    _tmp10 = S6*_tmp7
-    _tmp11 = C4*S5
-    _tmp12 = C2*S5
-    _tmp13 = C2*S1
-    _tmp14 = C1*C5
-    _tmp15 = S1*S2
-    _tmp16 = S5*_tmp15
-    _tmp17 = C4*S2
-    _tmp18 = S2*S4
-    _tmp19 = C5*_tmp18
+    _tmp0 = -0.154*S1
+    _tmp1 = (0.154)*C1
+    _tmp2 = C1*C2
+    _tmp3 = C2*S1
+    _tmp4 = -C1*S2
+    _tmp5 = -S1*S2
+    _tmp6 = _tmp0 - _tmp4*q3
+    _tmp7 = _tmp1 - _tmp5*q3
+    _tmp8 = C2*q3 + 0.412
+    _tmp9 = (0.0203)*S1 + _tmp6
+    _tmp10 = _tmp7 - 0.0203*C1
+    _tmp11 = C4*S1 + S4*_tmp2
+    _tmp12 = S4*_tmp3 - C1*C4
+    _tmp13 = -S2*S4
+    _tmp14 = C4*_tmp2 - S1*S4
+    _tmp15 = C1*S4 + C4*_tmp3
+    _tmp16 = -C4*S2
+    _tmp17 = C5*_tmp11 + S5*_tmp4
+    _tmp18 = C5*_tmp12 + S5*_tmp5
+    _tmp19 = C5*_tmp13 - C2*S5
+    _tmp20 = C5*_tmp4 - S5*_tmp11
+    _tmp21 = C5*_tmp5 - S5*_tmp12
+    _tmp22 = -C2*C5 - S5*_tmp13
+    _tmp23 = C6*_tmp17 + S6*_tmp14
+    _tmp24 = C6*_tmp18 + S6*_tmp15
+    _tmp25 = C6*_tmp19 + S6*_tmp16
+    _tmp26 = C6*_tmp14 - S6*_tmp17
+    _tmp27 = C6*_tmp15 - S6*_tmp18
+    _tmp28 = C6*_tmp16 - S6*_tmp19
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = C1*C2*_tmp2 - C6*S5*_tmp5 - _tmp1 + _tmp3*_tmp4 + _tmp6*_tmp8
-    out[..., 0, 1] = C1*(C2*C4*C6 + S2*S5*S6) - _tmp10*_tmp6 - _tmp2*_tmp4 - _tmp9
-    out[..., 0, 2] = C5*_tmp5 + S1*_tmp11 + _tmp12*_tmp7
-    out[..., 0, 3] = _tmp5*q3 - 0.1337*S1
-    out[..., 1, 0] = _tmp10 - C6*_tmp16 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9
-    out[..., 1, 1] = S6*_tmp16 - _tmp1*_tmp6 + _tmp13*_tmp3 + _tmp14*_tmp2 + _tmp8
-    out[..., 1, 2] = C5*_tmp15 - C1*_tmp11 + _tmp0*_tmp12
-    out[..., 1, 3] = (0.1337)*C1 + _tmp15*q3
-    out[..., 2, 0] = C6*(-_tmp12 - _tmp19) - S6*_tmp17
-    out[..., 2, 1] = S6*(_tmp12 + _tmp19) - C6*_tmp17
-    out[..., 2, 2] = _tmp6 - S5*_tmp18
-    out[..., 2, 3] = C2*q3 + 0.412
+    out[..., 0, 0] = _tmp23
+    out[..., 0, 1] = _tmp26
+    out[..., 0, 2] = -_tmp20
+    out[..., 0, 3] = _tmp9
+    out[..., 1, 0] = _tmp24
+    out[..., 1, 1] = _tmp27
+    out[..., 1, 2] = -_tmp21
+    out[..., 1, 3] = _tmp10
+    out[..., 2, 0] = _tmp25
+    out[..., 2, 1] = _tmp28
+    out[..., 2, 2] = -_tmp22
+    out[..., 2, 3] = _tmp8
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
     out[..., 3, 2] = 0
@@ -308,39 +317,48 @@ def _forward_kinematics_scalar(q, P):
     S5 = math.sin(q5)
     C6 = math.cos(q6)
     S6 = math.sin(q6)
-    _tmp0 = S1*S4
-    _tmp1 = S6*_tmp0
-    _tmp2 = C4*S6
-    _tmp3 = C4*C6
-    _tmp4 = C5*S1
-    _tmp5 = C1*S2
-    _tmp6 = C2*C5
-    _tmp7 = C1*S4
-    _tmp8 = C6*_tmp7
-    _tmp9 = C6*_tmp0
-    _tmp10 = S6*_tmp7
-    _tmp11 = C4*S5
-    _tmp12 = C2*S5
-    _tmp13 = C2*S1
-    _tmp14 = C1*C5
-    _tmp15 = S1*S2
-    _tmp16 = S5*_tmp15
-    _tmp17 = C4*S2
-    _tmp18 = S2*S4
-    _tmp19 = C5*_tmp18
+    _tmp0 = -0.154*S1
+    _tmp1 = (0.154)*C1
+    _tmp2 = C1*C2
+    _tmp3 = C2*S1
+    _tmp4 = -C1*S2
+    _tmp5 = -S1*S2
+    _tmp6 = _tmp0 - _tmp4*q3
+    _tmp7 = _tmp1 - _tmp5*q3
+    _tmp8 = C2*q3 + 0.412
+    _tmp9 = (0.0203)*S1 + _tmp6
+    _tmp10 = _tmp7 - 0.0203*C1
+    _tmp11 = C4*S1 + S4*_tmp2
+    _tmp12 = S4*_tmp3 - C1*C4
+    _tmp13 = -S2*S4
+    _tmp14 = C4*_tmp2 - S1*S4
+    _tmp15 = C1*S4 + C4*_tmp3
+    _tmp16 = -C4*S2
+    _tmp17 = C5*_tmp11 + S5*_tmp4
+    _tmp18 = C5*_tmp12 + S5*_tmp5
+    _tmp19 = C5*_tmp13 - C2*S5
+    _tmp20 = C5*_tmp4 - S5*_tmp11
+    _tmp21 = C5*_tmp5 - S5*_tmp12
+    _tmp22 = -C2*C5 - S5*_tmp13
+    _tmp23 = C6*_tmp17 + S6*_tmp14
+    _tmp24 = C6*_tmp18 + S6*_tmp15
+    _tmp25 = C6*_tmp19 + S6*_tmp16
+    _tmp26 = C6*_tmp14 - S6*_tmp17
+    _tmp27 = C6*_tmp15 - S6*_tmp18
+    _tmp28 = C6*_tmp16 - S6*_tmp19
     return (
-        C1*C2*_tmp2 - C6*S5*_tmp5 - _tmp1 + _tmp3*_tmp4 + _tmp6*_tmp8,
-        C1*(C2*C4*C6 + S2*S5*S6) - _tmp10*_tmp6 - _tmp2*_tmp4 - _tmp9,
-        C5*_tmp5 + S1*_tmp11 + _tmp12*_tmp7,
-        _tmp5*q3 - 0.1337*S1,
-        _tmp10 - C6*_tmp16 + _tmp13*_tmp2 - _tmp14*_tmp3 + _tmp6*_tmp9,
-        S6*_tmp16 - _tmp1*_tmp6 + _tmp13*_tmp3 + _tmp14*_tmp2 + _tmp8,
-        C5*_tmp15 - C1*_tmp11 + _tmp0*_tmp12,
-        (0.1337)*C1 + _tmp15*q3,
-        C6*(-_tmp12 - _tmp19) - S6*_tmp17,
-        S6*(_tmp12 + _tmp19) - C6*_tmp17,
-        _tmp6 - S5*_tmp18,
-        C2*q3 + 0.412,
+        _tmp23,
+        _tmp26,
+        -_tmp20,
+        _tmp9,
+        _tmp24,
+        _tmp27,
+        -_tmp21,
+        _tmp10,
+        _tmp25,
+        _tmp28,
+        -_tmp22,
+        _tmp8,
         0.0,
         0.0,
         0.0,
@@ -376,29 +394,50 @@ def _jacobian(q, P):
     S4 = numpy.sin(q4)
     C5 = numpy.cos(q5)
     S5 = numpy.sin(q5)
-    _tmp0 = S1*S2
-    _tmp1 = C2*q3
-    _tmp2 = C1*S2
-    _tmp3 = S1*S4
-    _tmp4 = C2*C4
-    _tmp5 = C4*S5
-    _tmp6 = C1*S4
-    _tmp7 = C2*S5
+    _tmp0 = -0.154*S1
+    _tmp1 = (0.154)*C1
+    _tmp2 = C1*C2
+    _tmp3 = C2*S1
+    _tmp4 = -C1*S2
+    _tmp5 = -S1*S2
+    _tmp6 = _tmp0 - _tmp4*q3
+    _tmp7 = _tmp1 - _tmp5*q3
+    _tmp8 = C2*q3 + 0.412
+    _tmp9 = (0.0203)*S1 + _tmp6
+    _tmp10 = _tmp7 - 0.0203*C1
+    _tmp11 = C4*S1 + S4*_tmp2
+    _tmp12 = S4*_tmp3 - C1*C4
+    _tmp13 = -S2*S4
+    _tmp14 = C4*_tmp2 - S1*S4
+    _tmp15 = C1*S4 + C4*_tmp3
+    _tmp16 = -C4*S2
+    _tmp17 = C5*_tmp4 - S5*_tmp11
+    _tmp18 = C5*_tmp5 - S5*_tmp12
+    _tmp19 = -C2*C5 - S5*_tmp13
+    _tmp20 = _tmp8 - 0.412
+    _tmp21 = _tmp9 - _tmp0
+    _tmp22 = -_tmp10
+    _tmp23 = -_tmp1 - _tmp22
+    _tmp24 = C1*_tmp20
+    _tmp25 = S1*_tmp20
+    _tmp26 = -C1*_tmp21 - S1*_tmp23
+    _tmp27 = -_tmp4
+    _tmp28 = -_tmp5
     out = numpy.empty(q.shape[1:] + (6, 6))
-    out[..., 0, 0] = -0.1337*C1 - _tmp0*q3
-    out[..., 0, 1] = C1*_tmp1
-    out[..., 0, 2] = _tmp2
+    out[..., 0, 0] = _tmp22
+    out[..., 0, 1] = _tmp24
+    out[..., 0, 2] = _tmp27
     out[..., 0, 3] = 0
     out[..., 0, 4] = 0
     out[..., 0, 5] = 0
-    out[..., 1, 0] = _tmp2*q3 - 0.1337*S1
-    out[..., 1, 1] = S1*_tmp1
-    out[..., 1, 2] = _tmp0
+    out[..., 1, 0] = _tmp9
+    out[..., 1, 1] = _tmp25
+    out[..., 1, 2] = _tmp28
     out[..., 1, 3] = 0
     out[..., 1, 4] = 0
     out[..., 1, 5] = 0
     out[..., 2, 0] = 0
-    out[..., 2, 1] = -S2*q3
+    out[..., 2, 1] = _tmp26
     out[..., 2, 2] = C2
     out[..., 2, 3] = 0
     out[..., 2, 4] = 0
@@ -406,21 +445,21 @@ def _jacobian(q, P):
     out[..., 3, 0] = 0
     out[..., 3, 1] = -S1
     out[..., 3, 2] = 0
-    out[..., 3, 3] = _tmp2
-    out[..., 3, 4] = C1*_tmp4 - _tmp3
-    out[..., 3, 5] = C5*_tmp2 + S1*_tmp5 + _tmp6*_tmp7
+    out[..., 3, 3] = _tmp27
+    out[..., 3, 4] = _tmp14
+    out[..., 3, 5] = -_tmp17
     out[..., 4, 0] = 0
     out[..., 4, 1] = C1
     out[..., 4, 2] = 0
-    out[..., 4, 3] = _tmp0
-    out[..., 4, 4] = S1*_tmp4 + _tmp6
-    out[..., 4, 5] = C5*_tmp0 - C1*_tmp5 + _tmp3*_tmp7
+    out[..., 4, 3] = _tmp28
+    out[..., 4, 4] = _tmp15
+    out[..., 4, 5] = -_tmp18
     out[..., 5, 0] = 1
     out[..., 5, 1] = 0
     out[..., 5, 2] = 0
     out[..., 5, 3] = C2
-    out[..., 5, 4] = -C4*S2
-    out[..., 5, 5] = C2*C5 - S2*S4*S5
+    out[..., 5, 4] = _tmp16
+    out[..., 5, 5] = -_tmp19
     return out
 
 
@@ -439,29 +478,50 @@ def _jacobian_scalar(q, P):
     S4 = math.sin(q4)
     C5 = math.cos(q5)
     S5 = math.sin(q5)
-    _tmp0 = S1*S2
-    _tmp1 = C2*q3
-    _tmp2 = C1*S2
-    _tmp3 = S1*S4
-    _tmp4 = C2*C4
-    _tmp5 = C4*S5
-    _tmp6 = C1*S4
-    _tmp7 = C2*S5
+    _tmp0 = -0.154*S1
+    _tmp1 = (0.154)*C1
+    _tmp2 = C1*C2
+    _tmp3 = C2*S1
+    _tmp4 = -C1*S2
+    _tmp5 = -S1*S2
+    _tmp6 = _tmp0 - _tmp4*q3
+    _tmp7 = _tmp1 - _tmp5*q3
+    _tmp8 = C2*q3 + 0.412
+    _tmp9 = (0.0203)*S1 + _tmp6
+    _tmp10 = _tmp7 - 0.0203*C1
+    _tmp11 = C4*S1 + S4*_tmp2
+    _tmp12 = S4*_tmp3 - C1*C4
+    _tmp13 = -S2*S4
+    _tmp14 = C4*_tmp2 - S1*S4
+    _tmp15 = C1*S4 + C4*_tmp3
+    _tmp16 = -C4*S2
+    _tmp17 = C5*_tmp4 - S5*_tmp11
+    _tmp18 = C5*_tmp5 - S5*_tmp12
+    _tmp19 = -C2*C5 - S5*_tmp13
+    _tmp20 = _tmp8 - 0.412
+    _tmp21 = _tmp9 - _tmp0
+    _tmp22 = -_tmp10
+    _tmp23 = -_tmp1 - _tmp22
+    _tmp24 = C1*_tmp20
+    _tmp25 = S1*_tmp20
+    _tmp26 = -C1*_tmp21 - S1*_tmp23
+    _tmp27 = -_tmp4
+    _tmp28 = -_tmp5
     return (
-        -0.1337*C1 - _tmp0*q3,
-        C1*_tmp1,
-        _tmp2,
+        _tmp22,
+        _tmp24,
+        _tmp27,
         0.0,
         0.0,
         0.0,
-        _tmp2*q3 - 0.1337*S1,
-        S1*_tmp1,
-        _tmp0,
+        _tmp9,
+        _tmp25,
+        _tmp28,
         0.0,
         0.0,
         0.0,
         0.0,
-        -S2*q3,
+        _tmp26,
         C2,
         0.0,
         0.0,
@@ -469,21 +529,21 @@ def _jacobian_scalar(q, P):
         0.0,
         -S1,
         0.0,
-        _tmp2,
-        C1*_tmp4 - _tmp3,
-        C5*_tmp2 + S1*_tmp5 + _tmp6*_tmp7,
+        _tmp27,
+        _tmp14,
+        -_tmp17,
         0.0,
         C1,
         0.0,
-        _tmp0,
-        S1*_tmp4 + _tmp6,
-        C5*_tmp0 - C1*_tmp5 + _tmp3*_tmp7,
+        _tmp28,
+        _tmp15,
+        -_tmp18,
         1.0,
         0.0,
         0.0,
         C2,
-        -C4*S2,
-        C2*C5 - S2*S4*S5,
+        _tmp16,
+        -_tmp19,
     )
 
 
