@@ -37,9 +37,10 @@ class Recorder:
             return expr
         if expr in self._names:
             return self._names[expr]
-        if -expr in self._names:
-            return -self._names[-expr]
-        symbol = sp.Symbol(f"{self.prefix}{len(self.assignments)}", real=True)
+        negated = -expr if expr.is_Mul else None  # negating a sum is dear; CSE shares those later
+        if negated is not None and negated in self._names:
+            return -self._names[negated]
+        symbol = sp.Symbol(f"{self.prefix}{len(self.assignments)}")  # no assumptions: cheaper arithmetic
         self._names[expr] = symbol
         self.assignments.append((symbol, expr))
         return symbol
@@ -76,6 +77,7 @@ class Recursion:
         self.chain, self.robot = chain, robot
         self.rec = recorder or Recorder()
         self.barycentric = barycentric
+        self.gauss = True
         self.bodies = bodies or tuple(self._body_form(b) for b in chain.bodies)
         self._trig = {}
 
@@ -102,15 +104,24 @@ class Recursion:
         u = self.rec.vector(p.rotation.T * v)
         if p.joint == PRISMATIC:
             return u
+        return self.rec.vector([*self._turned(i, u[0], u[1], -1), u[2]])
+
+    def _turned(self, i: int, x, y, sense: int) -> tuple:
+        """(x, y) turned by joint i's angle (sense 1) or back (sense -1). With both entries
+        non-zero, Gauss's product in 3 multiplications: k = c (x + y), then x' = k -+ y (c +- s),
+        y' = k + x (+-s - c), the two sums named once per joint."""
         c, s = self.joint_trig(i)
-        return self.rec.vector([c * u[0] + s * u[1], c * u[1] - s * u[0], u[2]])
+        s = sense * s
+        if x == 0 or y == 0 or not self.gauss:
+            return c * x - s * y, s * x + c * y
+        k = self.rec.name(c * (x + y))
+        return k - y * self.rec.name(c + s), k + x * self.rec.name(s - c)
 
     def outward(self, i: int, v: sp.Matrix) -> sp.Matrix:
         """A vector of joint frame i expressed in frame i-1: R Rz(angle) v."""
         p = self.chain.placements[i]
         if p.joint != PRISMATIC:
-            c, s = self.joint_trig(i)
-            v = self.rec.vector([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+            v = self.rec.vector([*self._turned(i, v[0], v[1], 1), v[2]])
         return self.rec.vector(p.rotation * v)
 
     # -- the two passes ---------------------------------------------------------------------------
@@ -313,9 +324,26 @@ def program_parts(recorder: Recorder, outputs, thorough: bool = False) -> tuple:
     found, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_c"), order="none",
                             optimizations="basic" if thorough else None)
     named = [(s, e) for (s, _), e in zip(live, reduced[:len(live)])]
-    ordered = _before_first_use(found, named + [(None, e) for e in reduced[len(live):]])
+    ordered = _without_aliases(_before_first_use(found, named + [(None, e) for e in reduced[len(live):]]))
     return ([(s, factor_common(e)) for s, e in ordered if s is not None],
             [factor_common(e) for s, e in ordered if s is None])
+
+
+def _without_aliases(ordered) -> list:
+    # an assignment of a name, a negated name or an expression already named is a copy: read
+    # the original instead
+    table, seen, out = {}, {}, []
+    for s, e in ordered:
+        e = sp.sympify(e).xreplace(table)
+        negated = -e
+        if s is not None and negated in seen:
+            table[s] = -seen[negated]
+        elif s is not None and (e.is_Atom or negated.is_Atom or e in seen):
+            table[s] = seen.get(e, e)
+        else:
+            out.append((s, e))
+            seen.setdefault(e, s)
+    return out
 
 
 def _live(assignments, outputs) -> list:

@@ -98,27 +98,31 @@ void planar2r_inverse_dynamics(const double p[PLANAR2R_NP], const double q[2], c
     const double _tmp2 = (qd[0]*qd[0]);
     const double _tmp3 = _tmp0 - _tmp2*l1;
     const double _tmp4 = _tmp1 + l1*qdd[0];
-    const double _tmp5 = C2*_tmp3 + S2*_tmp4;
-    const double _tmp6 = C2*_tmp4 - S2*_tmp3;
-    const double _tmp7 = qdd[0] + qdd[1];
-    const double _tmp8 = qd[0] + qd[1];
-    const double _tmp9 = (_tmp8*_tmp8);
-    const double _tmp10 = cx2 + l2;
-    const double _tmp11 = _tmp5 - _tmp10*_tmp9 - _tmp7*cy2;
-    const double _tmp12 = _tmp10*_tmp7 + _tmp6 - _tmp9*cy2;
-    const double _tmp13 = _tmp11*m2;
-    const double _tmp14 = _tmp12*m2;
-    const double _tmp15 = Izz2*_tmp7 + _tmp10*_tmp14 - _tmp13*cy2;
-    const double _tmp16 = cx1 + l1;
-    const double _tmp17 = _tmp0 - _tmp16*_tmp2 - cy1*qdd[0];
-    const double _tmp18 = _tmp1 + _tmp16*qdd[0] - _tmp2*cy1;
-    const double _tmp19 = _tmp17*m1;
-    const double _tmp20 = _tmp18*m1;
-    const double _tmp21 = Izz1*qdd[0] + _tmp16*_tmp20 - _tmp19*cy1;
-    const double _tmp22 = C2*_tmp14 + S2*_tmp13;
-    const double _tmp23 = _tmp15 + _tmp21 + _tmp22*l1;
-    tau[0] = Ia1*qdd[0] + _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
-    tau[1] = Ia2*qdd[1] + _tmp15 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp5 = C2*(_tmp3 + _tmp4);
+    const double _tmp6 = C2 - S2;
+    const double _tmp7 = -C2 - S2;
+    const double _tmp8 = _tmp5 - _tmp4*_tmp6;
+    const double _tmp9 = _tmp3*_tmp7 + _tmp5;
+    const double _tmp10 = qdd[0] + qdd[1];
+    const double _tmp11 = qd[0] + qd[1];
+    const double _tmp12 = (_tmp11*_tmp11);
+    const double _tmp13 = cx2 + l2;
+    const double _tmp14 = _tmp8 - _tmp10*cy2 - _tmp12*_tmp13;
+    const double _tmp15 = _tmp10*_tmp13 - _tmp12*cy2 + _tmp9;
+    const double _tmp16 = _tmp14*m2;
+    const double _tmp17 = _tmp15*m2;
+    const double _tmp18 = Izz2*_tmp10 + _tmp13*_tmp17 - _tmp16*cy2;
+    const double _tmp19 = cx1 + l1;
+    const double _tmp20 = _tmp0 - _tmp19*_tmp2 - cy1*qdd[0];
+    const double _tmp21 = _tmp1 + _tmp19*qdd[0] - _tmp2*cy1;
+    const double _tmp22 = _tmp20*m1;
+    const double _tmp23 = _tmp21*m1;
+    const double _tmp24 = Izz1*qdd[0] + _tmp19*_tmp23 - _tmp22*cy1;
+    const double _tmp25 = C2*(_tmp16 + _tmp17);
+    const double _tmp26 = _tmp25 - _tmp16*_tmp6;
+    const double _tmp27 = _tmp18 + _tmp24 + _tmp26*l1;
+    tau[0] = Ia1*qdd[0] + _tmp27 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    tau[1] = Ia2*qdd[1] + _tmp18 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double M[4])
@@ -137,27 +141,16 @@ void planar2r_mass_matrix(const double p[PLANAR2R_NP], const double q[2], double
     const double Ia2 = p[PLANAR2R_P_IA2];
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double _tmp0 = S2*l1;
-    const double _tmp1 = C2*l1;
-    const double _tmp2 = cx2 + l2;
-    const double _tmp3 = _tmp0 - cy2;
-    const double _tmp4 = _tmp1 + _tmp2;
-    const double _tmp5 = _tmp3*m2;
-    const double _tmp6 = _tmp4*m2;
-    const double _tmp7 = Izz2 + _tmp2*_tmp6 - _tmp5*cy2;
-    const double _tmp8 = cx1 + l1;
-    const double _tmp9 = -cy1*m1;
-    const double _tmp10 = _tmp8*m1;
-    const double _tmp11 = Izz1 + _tmp10*_tmp8 - _tmp9*cy1;
-    const double _tmp12 = C2*_tmp6 + S2*_tmp5;
-    const double _tmp13 = _tmp11 + _tmp12*l1 + _tmp7;
-    const double _tmp14 = -cy2*m2;
-    const double _tmp15 = _tmp2*m2;
-    const double _tmp16 = Izz2 - _tmp14*cy2 + _tmp15*_tmp2;
-    M[0] = Ia1 + _tmp13;
-    M[1] = _tmp7;
-    M[2] = _tmp7;
-    M[3] = Ia2 + _tmp16;
+    const double _tmp0 = cx2 + l2;
+    const double _tmp1 = m2*(C2*l1 + _tmp0);
+    const double _tmp2 = m2*(S2*l1 - cy2);
+    const double _tmp3 = m1*(cx1 + l1);
+    const double _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2;
+    const double _tmp5 = _tmp0*m2;
+    M[0] = Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3);
+    M[1] = _tmp4;
+    M[2] = _tmp4;
+    M[3] = Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2;
 }
 
 void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], const double qd[2], double h[2])
@@ -183,20 +176,24 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], 
     const double _tmp1 = C1*g;
     const double _tmp2 = (qd[0]*qd[0]);
     const double _tmp3 = _tmp0 - _tmp2*l1;
-    const double _tmp4 = C2*_tmp3 + S2*_tmp1;
-    const double _tmp5 = C2*_tmp1 - S2*_tmp3;
-    const double _tmp6 = qd[0] + qd[1];
-    const double _tmp7 = (_tmp6*_tmp6);
-    const double _tmp8 = m2*(cx2 + l2);
-    const double _tmp9 = -_tmp7*_tmp8;
-    const double _tmp10 = cy2*m2;
-    const double _tmp11 = -_tmp10*_tmp7;
-    const double _tmp12 = _tmp5*_tmp8 - _tmp10*_tmp4;
-    const double _tmp13 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1;
-    const double _tmp14 = C2*_tmp11 + S2*_tmp9;
-    const double _tmp15 = _tmp12 + _tmp13 + _tmp14*l1;
-    h[0] = _tmp15 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
-    h[1] = _tmp12 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const double _tmp4 = C2*(_tmp1 + _tmp3);
+    const double _tmp5 = C2 - S2;
+    const double _tmp6 = -C2 - S2;
+    const double _tmp7 = _tmp4 - _tmp1*_tmp5;
+    const double _tmp8 = _tmp3*_tmp6 + _tmp4;
+    const double _tmp9 = qd[0] + qd[1];
+    const double _tmp10 = (_tmp9*_tmp9);
+    const double _tmp11 = m2*(cx2 + l2);
+    const double _tmp12 = -_tmp10*_tmp11;
+    const double _tmp13 = cy2*m2;
+    const double _tmp14 = -_tmp10*_tmp13;
+    const double _tmp15 = _tmp11*_tmp8 - _tmp13*_tmp7;
+    const double _tmp16 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1;
+    const double _tmp17 = C2*(_tmp12 + _tmp14);
+    const double _tmp18 = _tmp17 - _tmp12*_tmp5;
+    const double _tmp19 = _tmp15 + _tmp16 + _tmp18*l1;
+    h[0] = _tmp19 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    h[1] = _tmp15 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau_g[2])
@@ -216,13 +213,16 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau
     const double S2 = sin(q[1]);
     const double _tmp0 = S1*g;
     const double _tmp1 = C1*g;
-    const double _tmp2 = C2*_tmp0 + S2*_tmp1;
-    const double _tmp3 = C2*_tmp1 - S2*_tmp0;
-    const double _tmp4 = m2*(_tmp3*(cx2 + l2) - _tmp2*cy2);
-    const double _tmp5 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1;
-    const double _tmp6 = _tmp4 + _tmp5;
-    tau_g[0] = _tmp6;
-    tau_g[1] = _tmp4;
+    const double _tmp2 = C2*(_tmp0 + _tmp1);
+    const double _tmp3 = C2 - S2;
+    const double _tmp4 = -C2 - S2;
+    const double _tmp5 = _tmp2 - _tmp1*_tmp3;
+    const double _tmp6 = _tmp0*_tmp4 + _tmp2;
+    const double _tmp7 = m2*(_tmp6*(cx2 + l2) - _tmp5*cy2);
+    const double _tmp8 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1;
+    const double _tmp9 = _tmp7 + _tmp8;
+    tau_g[0] = _tmp9;
+    tau_g[1] = _tmp7;
 }
 
 void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB])
@@ -287,19 +287,23 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const dou
     const double _tmp2 = (qd[0]*qd[0]);
     const double _tmp3 = _tmp0 - _tmp2*beta13;
     const double _tmp4 = _tmp1 + beta13*qdd[0];
-    const double _tmp5 = C2*_tmp3 + S2*_tmp4;
-    const double _tmp6 = C2*_tmp4 - S2*_tmp3;
-    const double _tmp7 = qdd[0] + qdd[1];
-    const double _tmp8 = qd[0] + qd[1];
-    const double _tmp9 = (_tmp8*_tmp8);
-    const double _tmp10 = -_tmp7*beta4 - _tmp9*beta3;
-    const double _tmp11 = _tmp7*beta3 - _tmp9*beta4;
-    const double _tmp12 = _tmp6*beta3 - _tmp5*beta4 + _tmp7*beta5;
-    const double _tmp13 = _tmp1*beta0 - _tmp0*beta1 + beta2*qdd[0];
-    const double _tmp14 = C2*_tmp11 + S2*_tmp10;
-    const double _tmp15 = _tmp12 + _tmp13 + _tmp14*beta13;
-    tau[0] = _tmp15 + beta10*qd[0] + beta6*qdd[0] + beta8*(((qd[0]) > 0) - ((qd[0]) < 0));
-    tau[1] = _tmp12 + beta11*qd[1] + beta7*qdd[1] + beta9*(((qd[1]) > 0) - ((qd[1]) < 0));
+    const double _tmp5 = C2*(_tmp3 + _tmp4);
+    const double _tmp6 = C2 - S2;
+    const double _tmp7 = -C2 - S2;
+    const double _tmp8 = _tmp5 - _tmp4*_tmp6;
+    const double _tmp9 = _tmp3*_tmp7 + _tmp5;
+    const double _tmp10 = qdd[0] + qdd[1];
+    const double _tmp11 = qd[0] + qd[1];
+    const double _tmp12 = (_tmp11*_tmp11);
+    const double _tmp13 = -_tmp10*beta4 - _tmp12*beta3;
+    const double _tmp14 = _tmp10*beta3 - _tmp12*beta4;
+    const double _tmp15 = _tmp10*beta5 - _tmp8*beta4 + _tmp9*beta3;
+    const double _tmp16 = _tmp1*beta0 - _tmp0*beta1 + beta2*qdd[0];
+    const double _tmp17 = C2*(_tmp13 + _tmp14);
+    const double _tmp18 = _tmp17 - _tmp13*_tmp6;
+    const double _tmp19 = _tmp15 + _tmp16 + _tmp18*beta13;
+    tau[0] = _tmp19 + beta10*qd[0] + beta6*qdd[0] + beta8*(((qd[0]) > 0) - ((qd[0]) < 0));
+    tau[1] = _tmp15 + beta11*qd[1] + beta7*qdd[1] + beta9*(((qd[1]) > 0) - ((qd[1]) < 0));
 }
 
 void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], const float qd[2], const float qdd[2], float tau[2])
@@ -330,27 +334,31 @@ void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[2], c
     const float _tmp2 = (qd[0]*qd[0]);
     const float _tmp3 = _tmp0 - _tmp2*l1;
     const float _tmp4 = _tmp1 + l1*qdd[0];
-    const float _tmp5 = C2*_tmp3 + S2*_tmp4;
-    const float _tmp6 = C2*_tmp4 - S2*_tmp3;
-    const float _tmp7 = qdd[0] + qdd[1];
-    const float _tmp8 = qd[0] + qd[1];
-    const float _tmp9 = (_tmp8*_tmp8);
-    const float _tmp10 = cx2 + l2;
-    const float _tmp11 = _tmp5 - _tmp10*_tmp9 - _tmp7*cy2;
-    const float _tmp12 = _tmp10*_tmp7 + _tmp6 - _tmp9*cy2;
-    const float _tmp13 = _tmp11*m2;
-    const float _tmp14 = _tmp12*m2;
-    const float _tmp15 = Izz2*_tmp7 + _tmp10*_tmp14 - _tmp13*cy2;
-    const float _tmp16 = cx1 + l1;
-    const float _tmp17 = _tmp0 - _tmp16*_tmp2 - cy1*qdd[0];
-    const float _tmp18 = _tmp1 + _tmp16*qdd[0] - _tmp2*cy1;
-    const float _tmp19 = _tmp17*m1;
-    const float _tmp20 = _tmp18*m1;
-    const float _tmp21 = Izz1*qdd[0] + _tmp16*_tmp20 - _tmp19*cy1;
-    const float _tmp22 = C2*_tmp14 + S2*_tmp13;
-    const float _tmp23 = _tmp15 + _tmp21 + _tmp22*l1;
-    tau[0] = Ia1*qdd[0] + _tmp23 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
-    tau[1] = Ia2*qdd[1] + _tmp15 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
+    const float _tmp5 = C2*(_tmp3 + _tmp4);
+    const float _tmp6 = C2 - S2;
+    const float _tmp7 = -C2 - S2;
+    const float _tmp8 = _tmp5 - _tmp4*_tmp6;
+    const float _tmp9 = _tmp3*_tmp7 + _tmp5;
+    const float _tmp10 = qdd[0] + qdd[1];
+    const float _tmp11 = qd[0] + qd[1];
+    const float _tmp12 = (_tmp11*_tmp11);
+    const float _tmp13 = cx2 + l2;
+    const float _tmp14 = _tmp8 - _tmp10*cy2 - _tmp12*_tmp13;
+    const float _tmp15 = _tmp10*_tmp13 - _tmp12*cy2 + _tmp9;
+    const float _tmp16 = _tmp14*m2;
+    const float _tmp17 = _tmp15*m2;
+    const float _tmp18 = Izz2*_tmp10 + _tmp13*_tmp17 - _tmp16*cy2;
+    const float _tmp19 = cx1 + l1;
+    const float _tmp20 = _tmp0 - _tmp19*_tmp2 - cy1*qdd[0];
+    const float _tmp21 = _tmp1 + _tmp19*qdd[0] - _tmp2*cy1;
+    const float _tmp22 = _tmp20*m1;
+    const float _tmp23 = _tmp21*m1;
+    const float _tmp24 = Izz1*qdd[0] + _tmp19*_tmp23 - _tmp22*cy1;
+    const float _tmp25 = C2*(_tmp16 + _tmp17);
+    const float _tmp26 = _tmp25 - _tmp16*_tmp6;
+    const float _tmp27 = _tmp18 + _tmp24 + _tmp26*l1;
+    tau[0] = Ia1*qdd[0] + _tmp27 + fc1*(((qd[0]) > 0) - ((qd[0]) < 0)) + fv1*qd[0];
+    tau[1] = Ia2*qdd[1] + _tmp18 + fc2*(((qd[1]) > 0) - ((qd[1]) < 0)) + fv2*qd[1];
 }
 
 static int planar2r_all_finite(const double *x, int n)

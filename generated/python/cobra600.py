@@ -310,15 +310,17 @@ def _forward_kinematics(q, P):
     _tmp4 = _tmp0 + (0.275)*_tmp2
     _tmp5 = _tmp1 + (0.275)*_tmp3
     _tmp6 = 0.387 - q3
-    _tmp7 = C4*_tmp2 + S4*_tmp3
-    _tmp8 = C4*_tmp3 - S4*_tmp2
+    _tmp7 = C4*_tmp2
+    _tmp8 = S4*_tmp3 + _tmp7
+    _tmp9 = S4*_tmp2
+    _tmp10 = C4*_tmp3 - _tmp9
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = _tmp7
-    out[..., 0, 1] = _tmp8
+    out[..., 0, 0] = _tmp8
+    out[..., 0, 1] = _tmp10
     out[..., 0, 2] = 0
     out[..., 0, 3] = _tmp4
-    out[..., 1, 0] = _tmp8
-    out[..., 1, 1] = -_tmp7
+    out[..., 1, 0] = _tmp10
+    out[..., 1, 1] = -_tmp8
     out[..., 1, 2] = 0
     out[..., 1, 3] = _tmp5
     out[..., 2, 0] = 0
@@ -351,15 +353,17 @@ def _forward_kinematics_scalar(q, P):
     _tmp4 = _tmp0 + (0.275)*_tmp2
     _tmp5 = _tmp1 + (0.275)*_tmp3
     _tmp6 = 0.387 - q3
-    _tmp7 = C4*_tmp2 + S4*_tmp3
-    _tmp8 = C4*_tmp3 - S4*_tmp2
+    _tmp7 = C4*_tmp2
+    _tmp8 = S4*_tmp3 + _tmp7
+    _tmp9 = S4*_tmp2
+    _tmp10 = C4*_tmp3 - _tmp9
     return (
-        _tmp7,
         _tmp8,
+        _tmp10,
         0.0,
         _tmp4,
-        _tmp8,
-        -_tmp7,
+        _tmp10,
+        -_tmp8,
         0.0,
         _tmp5,
         0.0,
@@ -681,29 +685,52 @@ def _nonlinear_effects(q, qd, P):
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = -_tmp0
-    _tmp2 = (_tmp1*_tmp1)
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = (0.325)*_tmp3
-    _tmp5 = C2*_tmp4 + _tmp1*(-0.275*q1_d - 0.275*q2_d)
-    _tmp6 = -_tmp2*cx2 - _tmp5
-    _tmp7 = -_tmp2*cx3 - _tmp5
-    _tmp8 = C4*cx4 - S4*cy4
-    _tmp9 = q4_d - _tmp0
-    _tmp10 = (_tmp9*_tmp9)
-    _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5)
-    _tmp12 = S2*_tmp4
-    _tmp13 = m2*(-_tmp12 - _tmp2*cy2)
-    _tmp14 = m3*(-_tmp12 - _tmp2*cy3)
-    _tmp15 = C4*cy4 + S4*cx4
-    _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12)
-    _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15
-    _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = -0.325*_tmp0
+    _tmp2 = C2*_tmp1
+    _tmp3 = -S2*_tmp1
+    _tmp4 = q1_d + q2_d
+    _tmp5 = (_tmp4*_tmp4)
+    _tmp6 = _tmp2 - 0.275*_tmp5
+    _tmp7 = C4*(_tmp6 - _tmp3)
+    _tmp8 = C4 - S4
+    _tmp9 = C4 + S4
+    _tmp10 = _tmp3*_tmp8 + _tmp7
+    _tmp11 = _tmp7 - _tmp6*_tmp9
+    _tmp12 = q4_d - _tmp4
+    _tmp13 = (_tmp12*_tmp12)
+    _tmp14 = _tmp13*m4
+    _tmp15 = -_tmp14*cx4
+    _tmp16 = -_tmp14*cy4
+    _tmp17 = m4*(_tmp11*cx4 - _tmp10*cy4)
+    _tmp18 = m3 + m4
+    _tmp19 = _tmp5*m3
+    _tmp20 = _tmp18*_tmp6 - _tmp19*cx3
+    _tmp21 = -_tmp18*_tmp3 - _tmp19*cy3
+    _tmp22 = -_tmp18*g
+    _tmp23 = m3*(-_tmp3*cx3 - _tmp6*cy3)
+    _tmp24 = C4*(_tmp15 + _tmp16)
+    _tmp25 = _tmp24 - _tmp16*_tmp9
+    _tmp26 = _tmp24 - _tmp15*_tmp8
+    _tmp27 = _tmp20 + _tmp25
+    _tmp28 = _tmp21 + _tmp26
+    _tmp29 = _tmp17 + _tmp23
+    _tmp30 = m2*(cx2 + 0.275)
+    _tmp31 = -_tmp30*_tmp5
+    _tmp32 = cy2*m2
+    _tmp33 = _tmp32*_tmp5
+    _tmp34 = _tmp2*_tmp32 + _tmp3*_tmp30
+    _tmp35 = _tmp27 + _tmp31
+    _tmp36 = _tmp33 - _tmp28
+    _tmp37 = _tmp34 - 0.275*_tmp28 - _tmp29
+    _tmp38 = C2*(_tmp35 + _tmp36)
+    _tmp39 = S2 - C2
+    _tmp40 = _tmp35*_tmp39 + _tmp38
+    _tmp41 = _tmp37 + (0.325)*_tmp40
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = fc2*numpy.sign(q2_d) - _tmp18 + fv2*q2_d
-    out[..., 2] = fc3*numpy.sign(q3_d) + fv3*q3_d + g*(-m3 - m4)
+    out[..., 0] = _tmp41 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = _tmp37 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = _tmp22 + fc3*numpy.sign(q3_d) + fv3*q3_d
     out[..., 3] = _tmp17 + fc4*numpy.sign(q4_d) + fv4*q4_d
     return out
 
@@ -738,29 +765,52 @@ def _nonlinear_effects_scalar(q, qd, P):
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = -_tmp0
-    _tmp2 = (_tmp1*_tmp1)
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = (0.325)*_tmp3
-    _tmp5 = C2*_tmp4 + _tmp1*(-0.275*q1_d - 0.275*q2_d)
-    _tmp6 = -_tmp2*cx2 - _tmp5
-    _tmp7 = -_tmp2*cx3 - _tmp5
-    _tmp8 = C4*cx4 - S4*cy4
-    _tmp9 = q4_d - _tmp0
-    _tmp10 = (_tmp9*_tmp9)
-    _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5)
-    _tmp12 = S2*_tmp4
-    _tmp13 = m2*(-_tmp12 - _tmp2*cy2)
-    _tmp14 = m3*(-_tmp12 - _tmp2*cy3)
-    _tmp15 = C4*cy4 + S4*cx4
-    _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12)
-    _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15
-    _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = -0.325*_tmp0
+    _tmp2 = C2*_tmp1
+    _tmp3 = -S2*_tmp1
+    _tmp4 = q1_d + q2_d
+    _tmp5 = (_tmp4*_tmp4)
+    _tmp6 = _tmp2 - 0.275*_tmp5
+    _tmp7 = C4*(_tmp6 - _tmp3)
+    _tmp8 = C4 - S4
+    _tmp9 = C4 + S4
+    _tmp10 = _tmp3*_tmp8 + _tmp7
+    _tmp11 = _tmp7 - _tmp6*_tmp9
+    _tmp12 = q4_d - _tmp4
+    _tmp13 = (_tmp12*_tmp12)
+    _tmp14 = _tmp13*m4
+    _tmp15 = -_tmp14*cx4
+    _tmp16 = -_tmp14*cy4
+    _tmp17 = m4*(_tmp11*cx4 - _tmp10*cy4)
+    _tmp18 = m3 + m4
+    _tmp19 = _tmp5*m3
+    _tmp20 = _tmp18*_tmp6 - _tmp19*cx3
+    _tmp21 = -_tmp18*_tmp3 - _tmp19*cy3
+    _tmp22 = -_tmp18*g
+    _tmp23 = m3*(-_tmp3*cx3 - _tmp6*cy3)
+    _tmp24 = C4*(_tmp15 + _tmp16)
+    _tmp25 = _tmp24 - _tmp16*_tmp9
+    _tmp26 = _tmp24 - _tmp15*_tmp8
+    _tmp27 = _tmp20 + _tmp25
+    _tmp28 = _tmp21 + _tmp26
+    _tmp29 = _tmp17 + _tmp23
+    _tmp30 = m2*(cx2 + 0.275)
+    _tmp31 = -_tmp30*_tmp5
+    _tmp32 = cy2*m2
+    _tmp33 = _tmp32*_tmp5
+    _tmp34 = _tmp2*_tmp32 + _tmp3*_tmp30
+    _tmp35 = _tmp27 + _tmp31
+    _tmp36 = _tmp33 - _tmp28
+    _tmp37 = _tmp34 - 0.275*_tmp28 - _tmp29
+    _tmp38 = C2*(_tmp35 + _tmp36)
+    _tmp39 = S2 - C2
+    _tmp40 = _tmp35*_tmp39 + _tmp38
+    _tmp41 = _tmp37 + (0.325)*_tmp40
     return (
-        (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - _tmp18 + fv2*q2_d,
-        fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + g*(-m3 - m4),
+        _tmp41 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        _tmp37 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp22 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
         _tmp17 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
     )
 

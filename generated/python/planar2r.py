@@ -411,7 +411,7 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 2) generalized forces (N m, N)
     """
-    # beta once per parameter set, then the grouped kernels: 51 operations per sample instead of 66
+    # beta once per parameter set, then the grouped kernels: 55 operations per sample instead of 70
     sample = _sample(q, qd, qdd)
     if sample is not None:
         return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
@@ -449,28 +449,17 @@ def _mass_matrix(q, P):
     Ia2 = P[28]
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = S2*l1
-    _tmp1 = C2*l1
-    _tmp2 = cx2 + l2
-    _tmp3 = _tmp0 - cy2
-    _tmp4 = _tmp1 + _tmp2
-    _tmp5 = _tmp3*m2
-    _tmp6 = _tmp4*m2
-    _tmp7 = Izz2 + _tmp2*_tmp6 - _tmp5*cy2
-    _tmp8 = cx1 + l1
-    _tmp9 = -cy1*m1
-    _tmp10 = _tmp8*m1
-    _tmp11 = Izz1 + _tmp10*_tmp8 - _tmp9*cy1
-    _tmp12 = C2*_tmp6 + S2*_tmp5
-    _tmp13 = _tmp11 + _tmp12*l1 + _tmp7
-    _tmp14 = -cy2*m2
-    _tmp15 = _tmp2*m2
-    _tmp16 = Izz2 - _tmp14*cy2 + _tmp15*_tmp2
+    _tmp0 = cx2 + l2
+    _tmp1 = m2*(C2*l1 + _tmp0)
+    _tmp2 = m2*(S2*l1 - cy2)
+    _tmp3 = m1*(cx1 + l1)
+    _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
+    _tmp5 = _tmp0*m2
     out = numpy.empty(q.shape[1:] + (2, 2))
-    out[..., 0, 0] = Ia1 + _tmp13
-    out[..., 0, 1] = _tmp7
-    out[..., 1, 0] = _tmp7
-    out[..., 1, 1] = Ia2 + _tmp16
+    out[..., 0, 0] = Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3)
+    out[..., 0, 1] = _tmp4
+    out[..., 1, 0] = _tmp4
+    out[..., 1, 1] = Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2
     return out
 
 
@@ -491,28 +480,17 @@ def _mass_matrix_scalar(q, P):
     Ia2 = P[28]
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = S2*l1
-    _tmp1 = C2*l1
-    _tmp2 = cx2 + l2
-    _tmp3 = _tmp0 - cy2
-    _tmp4 = _tmp1 + _tmp2
-    _tmp5 = _tmp3*m2
-    _tmp6 = _tmp4*m2
-    _tmp7 = Izz2 + _tmp2*_tmp6 - _tmp5*cy2
-    _tmp8 = cx1 + l1
-    _tmp9 = -cy1*m1
-    _tmp10 = _tmp8*m1
-    _tmp11 = Izz1 + _tmp10*_tmp8 - _tmp9*cy1
-    _tmp12 = C2*_tmp6 + S2*_tmp5
-    _tmp13 = _tmp11 + _tmp12*l1 + _tmp7
-    _tmp14 = -cy2*m2
-    _tmp15 = _tmp2*m2
-    _tmp16 = Izz2 - _tmp14*cy2 + _tmp15*_tmp2
+    _tmp0 = cx2 + l2
+    _tmp1 = m2*(C2*l1 + _tmp0)
+    _tmp2 = m2*(S2*l1 - cy2)
+    _tmp3 = m1*(cx1 + l1)
+    _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
+    _tmp5 = _tmp0*m2
     return (
-        Ia1 + _tmp13,
-        _tmp7,
-        _tmp7,
-        Ia2 + _tmp16,
+        Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3),
+        _tmp4,
+        _tmp4,
+        Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2,
     )
 
 
@@ -557,21 +535,25 @@ def _nonlinear_effects(q, qd, P):
     _tmp1 = C1*g
     _tmp2 = (q1_d*q1_d)
     _tmp3 = _tmp0 - _tmp2*l1
-    _tmp4 = C2*_tmp3 + S2*_tmp1
-    _tmp5 = C2*_tmp1 - S2*_tmp3
-    _tmp6 = q1_d + q2_d
-    _tmp7 = (_tmp6*_tmp6)
-    _tmp8 = m2*(cx2 + l2)
-    _tmp9 = -_tmp7*_tmp8
-    _tmp10 = cy2*m2
-    _tmp11 = -_tmp10*_tmp7
-    _tmp12 = _tmp5*_tmp8 - _tmp10*_tmp4
-    _tmp13 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
-    _tmp14 = C2*_tmp11 + S2*_tmp9
-    _tmp15 = _tmp12 + _tmp13 + _tmp14*l1
+    _tmp4 = C2*(_tmp1 + _tmp3)
+    _tmp5 = C2 - S2
+    _tmp6 = -C2 - S2
+    _tmp7 = _tmp4 - _tmp1*_tmp5
+    _tmp8 = _tmp3*_tmp6 + _tmp4
+    _tmp9 = q1_d + q2_d
+    _tmp10 = (_tmp9*_tmp9)
+    _tmp11 = m2*(cx2 + l2)
+    _tmp12 = -_tmp10*_tmp11
+    _tmp13 = cy2*m2
+    _tmp14 = -_tmp10*_tmp13
+    _tmp15 = _tmp11*_tmp8 - _tmp13*_tmp7
+    _tmp16 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp17 = C2*(_tmp12 + _tmp14)
+    _tmp18 = _tmp17 - _tmp12*_tmp5
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*l1
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp15 + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = _tmp12 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 0] = _tmp19 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = _tmp15 + fc2*numpy.sign(q2_d) + fv2*q2_d
     return out
 
 
@@ -602,21 +584,25 @@ def _nonlinear_effects_scalar(q, qd, P):
     _tmp1 = C1*g
     _tmp2 = (q1_d*q1_d)
     _tmp3 = _tmp0 - _tmp2*l1
-    _tmp4 = C2*_tmp3 + S2*_tmp1
-    _tmp5 = C2*_tmp1 - S2*_tmp3
-    _tmp6 = q1_d + q2_d
-    _tmp7 = (_tmp6*_tmp6)
-    _tmp8 = m2*(cx2 + l2)
-    _tmp9 = -_tmp7*_tmp8
-    _tmp10 = cy2*m2
-    _tmp11 = -_tmp10*_tmp7
-    _tmp12 = _tmp5*_tmp8 - _tmp10*_tmp4
-    _tmp13 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
-    _tmp14 = C2*_tmp11 + S2*_tmp9
-    _tmp15 = _tmp12 + _tmp13 + _tmp14*l1
+    _tmp4 = C2*(_tmp1 + _tmp3)
+    _tmp5 = C2 - S2
+    _tmp6 = -C2 - S2
+    _tmp7 = _tmp4 - _tmp1*_tmp5
+    _tmp8 = _tmp3*_tmp6 + _tmp4
+    _tmp9 = q1_d + q2_d
+    _tmp10 = (_tmp9*_tmp9)
+    _tmp11 = m2*(cx2 + l2)
+    _tmp12 = -_tmp10*_tmp11
+    _tmp13 = cy2*m2
+    _tmp14 = -_tmp10*_tmp13
+    _tmp15 = _tmp11*_tmp8 - _tmp13*_tmp7
+    _tmp16 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp17 = C2*(_tmp12 + _tmp14)
+    _tmp18 = _tmp17 - _tmp12*_tmp5
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*l1
     return (
-        _tmp15 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        _tmp12 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp19 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        _tmp15 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
     )
 
 
@@ -652,14 +638,17 @@ def _gravity(q, P):
     S2 = numpy.sin(q2)
     _tmp0 = S1*g
     _tmp1 = C1*g
-    _tmp2 = C2*_tmp0 + S2*_tmp1
-    _tmp3 = C2*_tmp1 - S2*_tmp0
-    _tmp4 = m2*(_tmp3*(cx2 + l2) - _tmp2*cy2)
-    _tmp5 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
-    _tmp6 = _tmp4 + _tmp5
+    _tmp2 = C2*(_tmp0 + _tmp1)
+    _tmp3 = C2 - S2
+    _tmp4 = -C2 - S2
+    _tmp5 = _tmp2 - _tmp1*_tmp3
+    _tmp6 = _tmp0*_tmp4 + _tmp2
+    _tmp7 = m2*(_tmp6*(cx2 + l2) - _tmp5*cy2)
+    _tmp8 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp9 = _tmp7 + _tmp8
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp6
-    out[..., 1] = _tmp4
+    out[..., 0] = _tmp9
+    out[..., 1] = _tmp7
     return out
 
 
@@ -682,14 +671,17 @@ def _gravity_scalar(q, P):
     S2 = math.sin(q2)
     _tmp0 = S1*g
     _tmp1 = C1*g
-    _tmp2 = C2*_tmp0 + S2*_tmp1
-    _tmp3 = C2*_tmp1 - S2*_tmp0
-    _tmp4 = m2*(_tmp3*(cx2 + l2) - _tmp2*cy2)
-    _tmp5 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
-    _tmp6 = _tmp4 + _tmp5
+    _tmp2 = C2*(_tmp0 + _tmp1)
+    _tmp3 = C2 - S2
+    _tmp4 = -C2 - S2
+    _tmp5 = _tmp2 - _tmp1*_tmp3
+    _tmp6 = _tmp0*_tmp4 + _tmp2
+    _tmp7 = m2*(_tmp6*(cx2 + l2) - _tmp5*cy2)
+    _tmp8 = _tmp1*(l1*m2 + m1*(cx1 + l1)) - _tmp0*cy1*m1
+    _tmp9 = _tmp7 + _tmp8
     return (
-        _tmp6,
-        _tmp4,
+        _tmp9,
+        _tmp7,
     )
 
 
@@ -787,20 +779,24 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp2 = (q1_d*q1_d)
     _tmp3 = _tmp0 - _tmp2*beta13
     _tmp4 = _tmp1 + beta13*q1_dd
-    _tmp5 = C2*_tmp3 + S2*_tmp4
-    _tmp6 = C2*_tmp4 - S2*_tmp3
-    _tmp7 = q1_dd + q2_dd
-    _tmp8 = q1_d + q2_d
-    _tmp9 = (_tmp8*_tmp8)
-    _tmp10 = -_tmp7*beta4 - _tmp9*beta3
-    _tmp11 = _tmp7*beta3 - _tmp9*beta4
-    _tmp12 = _tmp6*beta3 - _tmp5*beta4 + _tmp7*beta5
-    _tmp13 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
-    _tmp14 = C2*_tmp11 + S2*_tmp10
-    _tmp15 = _tmp12 + _tmp13 + _tmp14*beta13
+    _tmp5 = C2*(_tmp3 + _tmp4)
+    _tmp6 = C2 - S2
+    _tmp7 = -C2 - S2
+    _tmp8 = _tmp5 - _tmp4*_tmp6
+    _tmp9 = _tmp3*_tmp7 + _tmp5
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = -_tmp10*beta4 - _tmp12*beta3
+    _tmp14 = _tmp10*beta3 - _tmp12*beta4
+    _tmp15 = _tmp10*beta5 - _tmp8*beta4 + _tmp9*beta3
+    _tmp16 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
+    _tmp17 = C2*(_tmp13 + _tmp14)
+    _tmp18 = _tmp17 - _tmp13*_tmp6
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta13
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp15 + beta10*q1_d + beta6*q1_dd + beta8*numpy.sign(q1_d)
-    out[..., 1] = _tmp12 + beta11*q2_d + beta7*q2_dd + beta9*numpy.sign(q2_d)
+    out[..., 0] = _tmp19 + beta10*q1_d + beta6*q1_dd + beta8*numpy.sign(q1_d)
+    out[..., 1] = _tmp15 + beta11*q2_d + beta7*q2_dd + beta9*numpy.sign(q2_d)
     return out
 
 
@@ -835,20 +831,24 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp2 = (q1_d*q1_d)
     _tmp3 = _tmp0 - _tmp2*beta13
     _tmp4 = _tmp1 + beta13*q1_dd
-    _tmp5 = C2*_tmp3 + S2*_tmp4
-    _tmp6 = C2*_tmp4 - S2*_tmp3
-    _tmp7 = q1_dd + q2_dd
-    _tmp8 = q1_d + q2_d
-    _tmp9 = (_tmp8*_tmp8)
-    _tmp10 = -_tmp7*beta4 - _tmp9*beta3
-    _tmp11 = _tmp7*beta3 - _tmp9*beta4
-    _tmp12 = _tmp6*beta3 - _tmp5*beta4 + _tmp7*beta5
-    _tmp13 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
-    _tmp14 = C2*_tmp11 + S2*_tmp10
-    _tmp15 = _tmp12 + _tmp13 + _tmp14*beta13
+    _tmp5 = C2*(_tmp3 + _tmp4)
+    _tmp6 = C2 - S2
+    _tmp7 = -C2 - S2
+    _tmp8 = _tmp5 - _tmp4*_tmp6
+    _tmp9 = _tmp3*_tmp7 + _tmp5
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = -_tmp10*beta4 - _tmp12*beta3
+    _tmp14 = _tmp10*beta3 - _tmp12*beta4
+    _tmp15 = _tmp10*beta5 - _tmp8*beta4 + _tmp9*beta3
+    _tmp16 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
+    _tmp17 = C2*(_tmp13 + _tmp14)
+    _tmp18 = _tmp17 - _tmp13*_tmp6
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta13
     return (
-        _tmp15 + beta10*q1_d + beta6*q1_dd + beta8*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
-        _tmp12 + beta11*q2_d + beta7*q2_dd + beta9*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
+        _tmp19 + beta10*q1_d + beta6*q1_dd + beta8*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
+        _tmp15 + beta11*q2_d + beta7*q2_dd + beta9*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
     )
 
 

@@ -380,15 +380,17 @@ def _forward_kinematics(q, P):
     _tmp4 = _tmp0 + _tmp2*l2
     _tmp5 = _tmp1 + _tmp3*l2
     _tmp6 = -d2 - q3
-    _tmp7 = C4*_tmp2 - S4*_tmp3
-    _tmp8 = C4*_tmp3 + S4*_tmp2
+    _tmp7 = C4*_tmp2
+    _tmp8 = _tmp7 - S4*_tmp3
+    _tmp9 = S4*_tmp2
+    _tmp10 = C4*_tmp3 + _tmp9
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = _tmp7
-    out[..., 0, 1] = -_tmp8
+    out[..., 0, 0] = _tmp8
+    out[..., 0, 1] = -_tmp10
     out[..., 0, 2] = 0
     out[..., 0, 3] = _tmp4
-    out[..., 1, 0] = _tmp8
-    out[..., 1, 1] = _tmp7
+    out[..., 1, 0] = _tmp10
+    out[..., 1, 1] = _tmp8
     out[..., 1, 2] = 0
     out[..., 1, 3] = _tmp5
     out[..., 2, 0] = 0
@@ -424,15 +426,17 @@ def _forward_kinematics_scalar(q, P):
     _tmp4 = _tmp0 + _tmp2*l2
     _tmp5 = _tmp1 + _tmp3*l2
     _tmp6 = -d2 - q3
-    _tmp7 = C4*_tmp2 - S4*_tmp3
-    _tmp8 = C4*_tmp3 + S4*_tmp2
+    _tmp7 = C4*_tmp2
+    _tmp8 = _tmp7 - S4*_tmp3
+    _tmp9 = S4*_tmp2
+    _tmp10 = C4*_tmp3 + _tmp9
     return (
-        _tmp7,
-        -_tmp8,
+        _tmp8,
+        -_tmp10,
         0.0,
         _tmp4,
+        _tmp10,
         _tmp8,
-        _tmp7,
         0.0,
         _tmp5,
         0.0,
