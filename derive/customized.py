@@ -12,6 +12,7 @@ function, over all its outputs, finds the products the steps share (`program_par
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import sympy as sp
 
@@ -56,6 +57,26 @@ def _integral_floats(expr):
     return expr.xreplace(floats) if floats else expr
 
 
+_INERTIA = sp.symbols("_Ixx _Ixy _Ixz _Iyy _Iyz _Izz")
+
+
+@lru_cache(maxsize=None)
+def _gyroscopic() -> tuple:
+    # w x (I w) for a generic symmetric I: per entry, (coefficient in I, index of the monomial
+    # among w_x^2, w_y^2, w_z^2, w_x w_y, w_x w_z, w_y w_z)
+    x, y, z = sp.symbols("_wx _wy _wz")
+    ixx, ixy, ixz, iyy, iyz, izz = _INERTIA
+    tensor = sp.Matrix([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    w = sp.Matrix([x, y, z])
+    monomials = (x ** 2, y ** 2, z ** 2, x * y, x * z, y * z)
+    rows = []
+    for e in w.cross(tensor * w).applyfunc(sp.expand):
+        poly = sp.Poly(e, x, y, z)
+        rows.append(tuple((sp.factor_terms(c), monomials.index(sp.Mul(*[v ** k for v, k in zip((x, y, z), m)])))
+                          for m, c in poly.terms()))
+    return tuple(rows)
+
+
 @dataclass
 class _Link:
     """Forward-pass results of one link, all in its joint frame (columns of names)."""
@@ -78,8 +99,15 @@ class Recursion:
         self.rec = recorder or Recorder()
         self.barycentric = barycentric
         self.gauss = True
-        self.bodies = bodies or tuple(self._body_form(b) for b in chain.bodies)
+        self.bodies = tuple(self._named_body(b) for b in (bodies or tuple(self._body_form(b) for b in chain.bodies)))
         self._trig = {}
+
+    def _named_body(self, body) -> tuple:
+        # parameter expressions (a regrouped inertia in symbols) become names: the recursion then
+        # multiplies atoms only, and each expression is computed once
+        m, h, inertia = body
+        name = self.rec.name
+        return name(m), sp.Matrix(h).applyfunc(name), _symmetric(self.rec, sp.Matrix(inertia))
 
     def _body_form(self, body: Body) -> tuple:
         if self.barycentric:
@@ -164,20 +192,9 @@ class Recursion:
     def gyroscopic(self, w, inertia) -> sp.Matrix:
         """omega x (I omega) as combinations of omega's quadratic monomials: with a diagonal I
         one product per entry instead of three."""
-        x, y, z = sp.symbols("_wx _wy _wz")
-        local = sp.Matrix([x, y, z])
-        expanded = local.cross(sp.Matrix(inertia) * local).applyfunc(sp.expand)
-        table = dict(zip((x ** 2, y ** 2, z ** 2, x * y, x * z, y * z), self._products(w)))
-        out = []
-        for e in expanded:
-            if e == 0:
-                out.append(e)
-                continue
-            poly = sp.Poly(e, x, y, z)
-            terms = [sp.factor_terms(c) * table[sp.Mul(*[v ** k for v, k in zip((x, y, z), mon)])]
-                     for mon, c in poly.terms()]
-            out.append(sp.Add(*terms))
-        return sp.Matrix(out)
+        entries = dict(zip(_INERTIA, (inertia[r, c] for r, c in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)))))
+        products = self._products(w)
+        return sp.Matrix([sp.Add(*[coeff.xreplace(entries) * products[k] for coeff, k in row]) for row in _gyroscopic()])
 
     def loads(self, i: int, link: _Link) -> tuple:
         """The force and the moment about the joint origin that link i needs (inertial loads)."""
@@ -417,7 +434,7 @@ ENGINE_FUNCTIONS = ("forward_kinematics", "jacobian", "inverse_dynamics", "mass_
 def joint_frames(chain: Chain, robot, rec: Recorder) -> list:
     """(R, o) of every joint frame in the base frame, as names: R_i = R_{i-1} R Rz(angle),
     o_i = o_{i-1} + R_{i-1} p (+ the slide of a prismatic joint along its axis)."""
-    recursion = Recursion(chain, robot, rec, barycentric=False, bodies=((0, 0, 0),) * chain.n)
+    recursion = Recursion(chain, robot, rec, barycentric=False, bodies=((0, sp.zeros(3, 1), sp.zeros(3, 3)),) * chain.n)
     rotation, origin, frames = sp.eye(3), sp.zeros(3, 1), []
     for i, p in enumerate(chain.placements):
         origin = rec.vector(origin + rotation * sp.Matrix(p.origin))
@@ -464,6 +481,7 @@ def jacobian(chain: Chain, robot) -> tuple:
             out[3:, j] = z
     return rec, out
 
+@lru_cache(maxsize=16)
 def customizable_chain(robot):
     """The robot's chain, or None when the engine cannot take it (a parameter as an angle)."""
     from derive.placement import NotCustomizable, chain
@@ -477,14 +495,15 @@ def _symbolic_inertia(chain: Chain) -> bool:
     return any(not sp.sympify(x).is_number for b in chain.bodies for x in (b.m, *b.com, *b.inertia))
 
 
-def body_variants(chain: Chain, robot) -> list:
+@lru_cache(maxsize=16)
+def body_variants(chain: Chain, robot) -> tuple:
     """(barycentric, bodies) forms worth trying: regrouped barycentric data always; with symbolic
     inertial parameters also the centre-of-mass form, which reads the parameters as they are."""
     bary = Recursion(chain, robot).bodies
     variants = [(True, regrouped(chain, bary))]
     if _symbolic_inertia(chain):
         variants.append((False, None))
-    return variants
+    return tuple(variants)
 
 
 def function_candidates(name: str, robot, chain: Chain) -> list:

@@ -271,7 +271,7 @@ def grouped_inverse_dynamics(robot: Robot) -> tuple:
 
 def _grouped_customized(robot, chain) -> tuple:
     # the customized recursion on regrouped barycentric parameters, each non-trivial one a group
-    bodies = customized.regrouped(chain, customized.Recursion(chain, robot).bodies)
+    bodies = customized.body_variants(chain, robot)[0][1]  # regrouped barycentric
     groups, names = [], {}
 
     def group(e):
