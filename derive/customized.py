@@ -77,6 +77,13 @@ def _gyroscopic() -> tuple:
     return tuple(rows)
 
 
+def body_form(body: Body, barycentric: bool) -> tuple:
+    """(m, h, I about the joint origin) if barycentric, else (m, centre of mass, I about it)."""
+    if barycentric:
+        return body.barycentric()
+    return body.m, sp.Matrix(body.com), sp.Matrix(body.inertia)
+
+
 @dataclass
 class _Link:
     """Forward-pass results of one link, all in its joint frame (columns of names)."""
@@ -99,7 +106,8 @@ class Recursion:
         self.rec = recorder or Recorder()
         self.barycentric = barycentric
         self.gauss = True
-        self.bodies = tuple(self._named_body(b) for b in (bodies or tuple(self._body_form(b) for b in chain.bodies)))
+        self.bodies = tuple(self._named_body(b) for b in (bodies or tuple(body_form(b, barycentric)
+                                                                          for b in chain.bodies)))
         self._trig = {}
 
     def _named_body(self, body) -> tuple:
@@ -108,12 +116,6 @@ class Recursion:
         m, h, inertia = body
         name = self.rec.name
         return name(m), sp.Matrix(h).applyfunc(name), _symmetric(self.rec, sp.Matrix(inertia))
-
-    def _body_form(self, body: Body) -> tuple:
-        if self.barycentric:
-            m, h, inertia = body.barycentric()
-            return m, h, inertia
-        return body.m, sp.Matrix(body.com), sp.Matrix(body.inertia)
 
     # -- rotations between joint frames ---------------------------------------------------------
     def joint_trig(self, i: int) -> tuple:
@@ -499,7 +501,7 @@ def _symbolic_inertia(chain: Chain) -> bool:
 def body_variants(chain: Chain, robot) -> tuple:
     """(barycentric, bodies) forms worth trying: regrouped barycentric data always; with symbolic
     inertial parameters also the centre-of-mass form, which reads the parameters as they are."""
-    bary = Recursion(chain, robot).bodies
+    bary = tuple(body_form(b, True) for b in chain.bodies)
     variants = [(True, regrouped(chain, bary))]
     if _symbolic_inertia(chain):
         variants.append((False, None))

@@ -126,7 +126,7 @@ def test_grouping_changes_no_joint_force_and_drops_what_reaches_the_base():
     rng = np.random.default_rng(9)
     robot = calibrated_robot(rng, 4, True, prismatic=(2,))
     chain = placement.chain(robot)
-    bary = customized.Recursion(chain, robot).bodies
+    bary = tuple(customized.body_form(b, True) for b in chain.bodies)
     grouped = customized.regrouped(chain, bary)
     assert grouped[0][0] == 0 and grouped[0][1][2] == 0  # link 1's mass and MZ went to the base
     params = chain_parameters(rng, robot)

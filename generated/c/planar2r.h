@@ -16,7 +16,7 @@
 
 #define PLANAR2R_NQ 2
 #define PLANAR2R_NP 29
-#define PLANAR2R_NB 10 /* grouped parameters beta of planar2r_base_parameters */
+#define PLANAR2R_NB 14 /* grouped parameters beta of planar2r_base_parameters */
 
 /* Indices into the parameter vector. */
 #define PLANAR2R_P_L1 0
@@ -96,7 +96,7 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[2], 
 void planar2r_gravity(const double p[PLANAR2R_NP], const double q[2], double tau_g[2]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
- *   beta (out): 10 grouped parameters
+ *   beta (out): 14 grouped parameters
  */
 void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB]);
 

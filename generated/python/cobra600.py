@@ -478,7 +478,7 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 4) generalized forces (N m, N)
     """
-    # beta once per parameter set, then the grouped kernels: 102 operations per sample instead of 121
+    # beta once per parameter set, then the grouped kernels: 102 operations per sample instead of 141
     sample = _sample(q, qd, qdd)
     if sample is not None:
         return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
@@ -503,72 +503,70 @@ def _mass_matrix(q, P):
     # a chunk in numpy: q of shape (NQ, samples)
     q2 = q[1]
     q4 = q[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
     Ia1 = P[13]
     m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
     Ia2 = P[26]
     m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
     Ia3 = P[39]
     m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
     Ia4 = P[52]
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = _tmp1 + (0.105625)*m2
-    _tmp1 = _tmp16 + _v17
-    _tmp2 = m3 + m4
-    _tmp3 = _tmp12 + _tmp17
-    _tmp4 = (0.325)*S2
-    _tmp5 = (0.325)*C2
+    _tmp0 = (0.325)*C2
+    _tmp1 = cx2 + 0.275
+    _tmp2 = m2*(-_tmp0 - _tmp1)
+    _tmp3 = cx3 + 0.275
+    _tmp4 = m3*(-_tmp0 - _tmp3)
+    _tmp5 = C4*cx4 - S4*cy4
     _tmp6 = _tmp5 + 0.275
-    _tmp7 = C4*(_tmp4 - _tmp6)
-    _tmp8 = C4 - S4
-    _tmp9 = C4 + S4
-    _tmp10 = _tmp6*_tmp8 + _tmp7
-    _tmp11 = _tmp7 - _tmp4*_tmp9
-    _tmp12 = _tmp11*_v27 - _tmp10*_v28 - _tmp20
-    _tmp13 = _tmp11 + _tmp2*_tmp4
-    _tmp14 = -_tmp10 - _tmp2*_tmp6
-    _tmp15 = -_tmp10*_tmp6 - _tmp11*_tmp4
-    _tmp16 = C4*(_v28 - _v27)
-    _tmp17 = _tmp16 + (_tmp9*_tmp9)
-    _tmp18 = _tmp16 + (_tmp8*_tmp8)
-    _tmp19 = _tmp13 + _tmp17
-    _tmp20 = _tmp14 + _tmp18
-    _tmp21 = _tmp12 + _tmp15
-    _tmp22 = _tmp1 + _tmp2*_tmp5 - _tmp3*_tmp4
-    _tmp23 = _tmp19 - _tmp3
-    _tmp24 = _tmp2 - _tmp20
-    _tmp25 = _tmp22 - 0.275*_tmp20 - _tmp21
-    _tmp26 = C2*(_tmp23 + _tmp24)
-    _tmp27 = S2 - C2
-    _tmp28 = _tmp23*_tmp27 + _tmp26
-    _tmp29 = _tmp0 + _tmp25 + (0.325)*_tmp28
-    _tmp30 = -0.275*S4
-    _tmp31 = -0.275*C4
-    _tmp32 = _tmp30*_tmp8 - _tmp20 + _tmp31*_tmp9
-    _tmp33 = -0.275*_tmp2 - _tmp10
-    _tmp34 = -0.275*_tmp10
-    _tmp35 = _tmp18 + _tmp33
-    _tmp36 = _tmp32 + _tmp34
-    _tmp37 = _tmp1 - 0.275*_tmp35 - _tmp36
+    _tmp7 = m4*(-_tmp0 - _tmp6)
+    _tmp8 = (0.325)*S2
+    _tmp9 = m2*(_tmp8 + cy2)
+    _tmp10 = m3*(_tmp8 + cy3)
+    _tmp11 = C4*cy4 + S4*cx4
+    _tmp12 = m4*(_tmp11 + _tmp8)
+    _tmp13 = m1*(cx1 + 0.325)
+    _tmp14 = Izz4 + _tmp11*_tmp12 - _tmp5*_tmp7
+    _tmp15 = Izz2 + Izz3
+    _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-0.275 - cx2) + _tmp4*(-0.275 - cx3) - 0.275*_tmp7 + _tmp9*cy2
+    _tmp17 = -_tmp14
+    _tmp18 = -_tmp1*m2
+    _tmp19 = -_tmp3*m3
+    _tmp20 = -_tmp6*m4
+    _tmp21 = Izz4 + (_tmp11*_tmp11)*m4 - _tmp20*_tmp5
+    _tmp22 = -_tmp21
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = Ia1 + _tmp29
-    out[..., 0, 1] = _tmp25
+    out[..., 0, 0] = Ia1 + Izz1 - _tmp0*(_tmp2 + _tmp4 + _tmp7) + _tmp13*(cx1 + 0.325) + _tmp16 + _tmp8*(_tmp10 + _tmp12 + _tmp9) + (cy1*cy1)*m1
+    out[..., 0, 1] = _tmp16
     out[..., 0, 2] = 0
-    out[..., 0, 3] = _tmp12
-    out[..., 1, 0] = _tmp25
-    out[..., 1, 1] = Ia2 + _tmp37
+    out[..., 0, 3] = _tmp17
+    out[..., 1, 0] = _tmp16
+    out[..., 1, 1] = Ia2 + _tmp15 + _tmp18*(-0.275 - cx2) + _tmp19*(-0.275 - cx3) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3
     out[..., 1, 2] = 0
-    out[..., 1, 3] = _tmp32
+    out[..., 1, 3] = _tmp22
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
-    out[..., 2, 2] = Ia3 + _tmp2
+    out[..., 2, 2] = Ia3 + m3 + m4
     out[..., 2, 3] = 0
-    out[..., 3, 0] = _tmp12
-    out[..., 3, 1] = _tmp32
+    out[..., 3, 0] = _tmp17
+    out[..., 3, 1] = _tmp22
     out[..., 3, 2] = 0
-    out[..., 3, 3] = Ia4 + _tmp20
+    out[..., 3, 3] = Ia4 + Izz4 + m4*((_tmp11*_tmp11) + (_tmp5*_tmp5))
     return out
 
 
@@ -576,72 +574,70 @@ def _mass_matrix_scalar(q, P):
     # one sample in Python floats (q: NQ floats each); returns the entries row-major
     q2 = q[1]
     q4 = q[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
     Ia1 = P[13]
     m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
     Ia2 = P[26]
     m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
     Ia3 = P[39]
     m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
     Ia4 = P[52]
     C2 = math.cos(q2)
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = _tmp1 + (0.105625)*m2
-    _tmp1 = _tmp16 + _v17
-    _tmp2 = m3 + m4
-    _tmp3 = _tmp12 + _tmp17
-    _tmp4 = (0.325)*S2
-    _tmp5 = (0.325)*C2
+    _tmp0 = (0.325)*C2
+    _tmp1 = cx2 + 0.275
+    _tmp2 = m2*(-_tmp0 - _tmp1)
+    _tmp3 = cx3 + 0.275
+    _tmp4 = m3*(-_tmp0 - _tmp3)
+    _tmp5 = C4*cx4 - S4*cy4
     _tmp6 = _tmp5 + 0.275
-    _tmp7 = C4*(_tmp4 - _tmp6)
-    _tmp8 = C4 - S4
-    _tmp9 = C4 + S4
-    _tmp10 = _tmp6*_tmp8 + _tmp7
-    _tmp11 = _tmp7 - _tmp4*_tmp9
-    _tmp12 = _tmp11*_v27 - _tmp10*_v28 - _tmp20
-    _tmp13 = _tmp11 + _tmp2*_tmp4
-    _tmp14 = -_tmp10 - _tmp2*_tmp6
-    _tmp15 = -_tmp10*_tmp6 - _tmp11*_tmp4
-    _tmp16 = C4*(_v28 - _v27)
-    _tmp17 = _tmp16 + (_tmp9*_tmp9)
-    _tmp18 = _tmp16 + (_tmp8*_tmp8)
-    _tmp19 = _tmp13 + _tmp17
-    _tmp20 = _tmp14 + _tmp18
-    _tmp21 = _tmp12 + _tmp15
-    _tmp22 = _tmp1 + _tmp2*_tmp5 - _tmp3*_tmp4
-    _tmp23 = _tmp19 - _tmp3
-    _tmp24 = _tmp2 - _tmp20
-    _tmp25 = _tmp22 - 0.275*_tmp20 - _tmp21
-    _tmp26 = C2*(_tmp23 + _tmp24)
-    _tmp27 = S2 - C2
-    _tmp28 = _tmp23*_tmp27 + _tmp26
-    _tmp29 = _tmp0 + _tmp25 + (0.325)*_tmp28
-    _tmp30 = -0.275*S4
-    _tmp31 = -0.275*C4
-    _tmp32 = _tmp30*_tmp8 - _tmp20 + _tmp31*_tmp9
-    _tmp33 = -0.275*_tmp2 - _tmp10
-    _tmp34 = -0.275*_tmp10
-    _tmp35 = _tmp18 + _tmp33
-    _tmp36 = _tmp32 + _tmp34
-    _tmp37 = _tmp1 - 0.275*_tmp35 - _tmp36
+    _tmp7 = m4*(-_tmp0 - _tmp6)
+    _tmp8 = (0.325)*S2
+    _tmp9 = m2*(_tmp8 + cy2)
+    _tmp10 = m3*(_tmp8 + cy3)
+    _tmp11 = C4*cy4 + S4*cx4
+    _tmp12 = m4*(_tmp11 + _tmp8)
+    _tmp13 = m1*(cx1 + 0.325)
+    _tmp14 = Izz4 + _tmp11*_tmp12 - _tmp5*_tmp7
+    _tmp15 = Izz2 + Izz3
+    _tmp16 = _tmp10*cy3 + _tmp14 + _tmp15 + _tmp2*(-0.275 - cx2) + _tmp4*(-0.275 - cx3) - 0.275*_tmp7 + _tmp9*cy2
+    _tmp17 = -_tmp14
+    _tmp18 = -_tmp1*m2
+    _tmp19 = -_tmp3*m3
+    _tmp20 = -_tmp6*m4
+    _tmp21 = Izz4 + (_tmp11*_tmp11)*m4 - _tmp20*_tmp5
+    _tmp22 = -_tmp21
     return (
-        Ia1 + _tmp29,
-        _tmp25,
+        Ia1 + Izz1 - _tmp0*(_tmp2 + _tmp4 + _tmp7) + _tmp13*(cx1 + 0.325) + _tmp16 + _tmp8*(_tmp10 + _tmp12 + _tmp9) + (cy1*cy1)*m1,
+        _tmp16,
         0.0,
-        _tmp12,
-        _tmp25,
-        Ia2 + _tmp37,
+        _tmp17,
+        _tmp16,
+        Ia2 + _tmp15 + _tmp18*(-0.275 - cx2) + _tmp19*(-0.275 - cx3) - 0.275*_tmp20 + _tmp21 + (cy2*cy2)*m2 + (cy3*cy3)*m3,
         0.0,
-        _tmp32,
+        _tmp22,
         0.0,
         0.0,
-        Ia3 + _tmp2,
+        Ia3 + m3 + m4,
         0.0,
-        _tmp12,
-        _tmp32,
+        _tmp17,
+        _tmp22,
         0.0,
-        Ia4 + _tmp20,
+        Ia4 + Izz4 + m4*((_tmp11*_tmp11) + (_tmp5*_tmp5)),
     )
 
 
@@ -670,64 +666,74 @@ def _nonlinear_effects(q, qd, P):
     g = P[0]
     fv1 = P[11]
     fc1 = P[12]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
     fv2 = P[24]
     fc2 = P[25]
     m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
     fv3 = P[37]
     fc3 = P[38]
     m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
     fv4 = P[50]
     fc4 = P[51]
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = m3 + m4
-    _tmp1 = _v20 + _v29
-    _tmp2 = (q1_d*q1_d)
-    _tmp3 = -0.325*_tmp2
-    _tmp4 = C2*_tmp3
-    _tmp5 = -S2*_tmp3
-    _tmp6 = q1_d + q2_d
-    _tmp7 = (_tmp6*_tmp6)
-    _tmp8 = _tmp4 - 0.275*_tmp7
-    _tmp9 = C4*(_tmp8 - _tmp5)
-    _tmp10 = C4 - S4
-    _tmp11 = C4 + S4
-    _tmp12 = _tmp10*_tmp5 + _tmp9
-    _tmp13 = _tmp9 - _tmp11*_tmp8
-    _tmp14 = q4_d - _tmp6
-    _tmp15 = (_tmp14*_tmp14)
-    _tmp16 = -_tmp15*_tmp17
-    _tmp17 = -_tmp15*_tmp18
-    _tmp18 = -_tmp15*_v34 - _tmp18*g
-    _tmp19 = _tmp13*_tmp17 - _tmp12*_tmp18
-    _tmp20 = _tmp8*(_tmp0 - _tmp7)
-    _tmp21 = _tmp0*_tmp5
-    _tmp22 = -_tmp21 - _tmp7*_tmp9
-    _tmp23 = -_tmp0*g
-    _tmp24 = _tmp8*(-_tmp5 - _tmp9)
-    _tmp25 = C4*(_tmp16 + _tmp17)
-    _tmp26 = _tmp25 - _tmp11*_tmp17
-    _tmp27 = _tmp25 - _tmp10*_tmp16
-    _tmp28 = _tmp20 + _tmp26
-    _tmp29 = _tmp22 + _tmp27
-    _tmp30 = _tmp19 + _tmp24
-    _tmp31 = -_tmp0*_tmp7
-    _tmp32 = -_tmp1*_tmp7
-    _tmp33 = _tmp21 - _tmp1*_tmp4
-    _tmp34 = _tmp28 + _tmp31
-    _tmp35 = _tmp32 - _tmp29
-    _tmp36 = _tmp33 - 0.275*_tmp29 - _tmp30
-    _tmp37 = C2*(_tmp34 + _tmp35)
-    _tmp38 = S2 - C2
-    _tmp39 = _tmp34*_tmp38 + _tmp37
-    _tmp40 = _tmp36 + (0.325)*_tmp39
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -0.325*_tmp7
+    _tmp9 = C2*_tmp8
+    _tmp10 = -S2*_tmp8
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = _tmp9 - 0.275*_tmp12
+    _tmp14 = C4*(_tmp13 - _tmp10)
+    _tmp15 = C4 - S4
+    _tmp16 = C4 + S4
+    _tmp17 = _tmp10*_tmp15 + _tmp14
+    _tmp18 = _tmp14 - _tmp13*_tmp16
+    _tmp19 = q4_d - _tmp11
+    _tmp20 = (_tmp19*_tmp19)
+    _tmp21 = -_tmp20*_tmp5
+    _tmp22 = -_tmp20*_tmp6
+    _tmp23 = _tmp18*_tmp5 - _tmp17*_tmp6
+    _tmp24 = _tmp13*_tmp2 - _tmp12*_tmp3
+    _tmp25 = -_tmp10*_tmp2 - _tmp12*_tmp4
+    _tmp26 = -_tmp2*g
+    _tmp27 = -_tmp10*_tmp3 - _tmp13*_tmp4
+    _tmp28 = C4*(_tmp21 + _tmp22)
+    _tmp29 = _tmp28 - _tmp16*_tmp22
+    _tmp30 = _tmp28 - _tmp15*_tmp21
+    _tmp31 = _tmp24 + _tmp29
+    _tmp32 = _tmp25 + _tmp30
+    _tmp33 = _tmp23 + _tmp27
+    _tmp34 = -_tmp0*_tmp12
+    _tmp35 = -_tmp1*_tmp12
+    _tmp36 = _tmp0*_tmp10 - _tmp1*_tmp9
+    _tmp37 = _tmp31 + _tmp34
+    _tmp38 = _tmp35 - _tmp32
+    _tmp39 = _tmp36 - 0.275*_tmp32 - _tmp33
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = S2 - C2
+    _tmp42 = _tmp37*_tmp41 + _tmp40
+    _tmp43 = _tmp39 + (0.325)*_tmp42
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = _tmp40 + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = _tmp36 + fc2*numpy.sign(q2_d) + fv2*q2_d
-    out[..., 2] = _tmp23 + fc3*numpy.sign(q3_d) + fv3*q3_d
-    out[..., 3] = _tmp19 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 0] = _tmp43 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = _tmp39 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = _tmp26 + fc3*numpy.sign(q3_d) + fv3*q3_d
+    out[..., 3] = _tmp23 + fc4*numpy.sign(q4_d) + fv4*q4_d
     return out
 
 
@@ -742,64 +748,74 @@ def _nonlinear_effects_scalar(q, qd, P):
     g = P[0]
     fv1 = P[11]
     fc1 = P[12]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
     fv2 = P[24]
     fc2 = P[25]
     m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
     fv3 = P[37]
     fc3 = P[38]
     m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
     fv4 = P[50]
     fc4 = P[51]
     C2 = math.cos(q2)
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = m3 + m4
-    _tmp1 = _v20 + _v29
-    _tmp2 = (q1_d*q1_d)
-    _tmp3 = -0.325*_tmp2
-    _tmp4 = C2*_tmp3
-    _tmp5 = -S2*_tmp3
-    _tmp6 = q1_d + q2_d
-    _tmp7 = (_tmp6*_tmp6)
-    _tmp8 = _tmp4 - 0.275*_tmp7
-    _tmp9 = C4*(_tmp8 - _tmp5)
-    _tmp10 = C4 - S4
-    _tmp11 = C4 + S4
-    _tmp12 = _tmp10*_tmp5 + _tmp9
-    _tmp13 = _tmp9 - _tmp11*_tmp8
-    _tmp14 = q4_d - _tmp6
-    _tmp15 = (_tmp14*_tmp14)
-    _tmp16 = -_tmp15*_tmp17
-    _tmp17 = -_tmp15*_tmp18
-    _tmp18 = -_tmp15*_v34 - _tmp18*g
-    _tmp19 = _tmp13*_tmp17 - _tmp12*_tmp18
-    _tmp20 = _tmp8*(_tmp0 - _tmp7)
-    _tmp21 = _tmp0*_tmp5
-    _tmp22 = -_tmp21 - _tmp7*_tmp9
-    _tmp23 = -_tmp0*g
-    _tmp24 = _tmp8*(-_tmp5 - _tmp9)
-    _tmp25 = C4*(_tmp16 + _tmp17)
-    _tmp26 = _tmp25 - _tmp11*_tmp17
-    _tmp27 = _tmp25 - _tmp10*_tmp16
-    _tmp28 = _tmp20 + _tmp26
-    _tmp29 = _tmp22 + _tmp27
-    _tmp30 = _tmp19 + _tmp24
-    _tmp31 = -_tmp0*_tmp7
-    _tmp32 = -_tmp1*_tmp7
-    _tmp33 = _tmp21 - _tmp1*_tmp4
-    _tmp34 = _tmp28 + _tmp31
-    _tmp35 = _tmp32 - _tmp29
-    _tmp36 = _tmp33 - 0.275*_tmp29 - _tmp30
-    _tmp37 = C2*(_tmp34 + _tmp35)
-    _tmp38 = S2 - C2
-    _tmp39 = _tmp34*_tmp38 + _tmp37
-    _tmp40 = _tmp36 + (0.325)*_tmp39
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -0.325*_tmp7
+    _tmp9 = C2*_tmp8
+    _tmp10 = -S2*_tmp8
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = _tmp9 - 0.275*_tmp12
+    _tmp14 = C4*(_tmp13 - _tmp10)
+    _tmp15 = C4 - S4
+    _tmp16 = C4 + S4
+    _tmp17 = _tmp10*_tmp15 + _tmp14
+    _tmp18 = _tmp14 - _tmp13*_tmp16
+    _tmp19 = q4_d - _tmp11
+    _tmp20 = (_tmp19*_tmp19)
+    _tmp21 = -_tmp20*_tmp5
+    _tmp22 = -_tmp20*_tmp6
+    _tmp23 = _tmp18*_tmp5 - _tmp17*_tmp6
+    _tmp24 = _tmp13*_tmp2 - _tmp12*_tmp3
+    _tmp25 = -_tmp10*_tmp2 - _tmp12*_tmp4
+    _tmp26 = -_tmp2*g
+    _tmp27 = -_tmp10*_tmp3 - _tmp13*_tmp4
+    _tmp28 = C4*(_tmp21 + _tmp22)
+    _tmp29 = _tmp28 - _tmp16*_tmp22
+    _tmp30 = _tmp28 - _tmp15*_tmp21
+    _tmp31 = _tmp24 + _tmp29
+    _tmp32 = _tmp25 + _tmp30
+    _tmp33 = _tmp23 + _tmp27
+    _tmp34 = -_tmp0*_tmp12
+    _tmp35 = -_tmp1*_tmp12
+    _tmp36 = _tmp0*_tmp10 - _tmp1*_tmp9
+    _tmp37 = _tmp31 + _tmp34
+    _tmp38 = _tmp35 - _tmp32
+    _tmp39 = _tmp36 - 0.275*_tmp32 - _tmp33
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = S2 - C2
+    _tmp42 = _tmp37*_tmp41 + _tmp40
+    _tmp43 = _tmp39 + (0.325)*_tmp42
     return (
-        _tmp40 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        _tmp36 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
-        _tmp23 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
-        _tmp19 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        _tmp43 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        _tmp39 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp26 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
+        _tmp23 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
     )
 
 

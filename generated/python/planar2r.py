@@ -52,7 +52,7 @@ _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 # p's values in PARAM_NAMES order, in one call (itemgetter returns a bare value for a single name)
 _VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 2
-NB = 10  # length of the grouped parameter vector beta
+NB = 14  # length of the grouped parameter vector beta
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -411,7 +411,7 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 2) generalized forces (N m, N)
     """
-    # beta once per parameter set, then the grouped kernels: 52 operations per sample instead of 62
+    # beta once per parameter set, then the grouped kernels: 55 operations per sample instead of 70
     sample = _sample(q, qd, qdd)
     if sample is not None:
         return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
@@ -436,26 +436,30 @@ def _mass_matrix(q, P):
     # a chunk in numpy: q of shape (NQ, samples)
     q2 = q[1]
     l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
     Ia1 = P[15]
     m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
     Ia2 = P[28]
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = _tmp0 + l1*m2
-    _tmp1 = _tmp5 + (l1*l1)*m2
-    _tmp2 = S2*l1
-    _tmp3 = C2*l1
-    _tmp4 = _tmp3*_v9 - _tmp2*_tmp6 + _tmp8
-    _tmp5 = C2*(_v9 - _tmp6)
-    _tmp6 = S2 - C2
-    _tmp7 = _tmp5 - (_tmp6*_tmp6)
-    _tmp8 = _tmp0 + _tmp7
-    _tmp9 = _tmp1 + _tmp4 + _tmp7*l1
+    _tmp0 = cx2 + l2
+    _tmp1 = m2*(C2*l1 + _tmp0)
+    _tmp2 = m2*(S2*l1 - cy2)
+    _tmp3 = m1*(cx1 + l1)
+    _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
+    _tmp5 = _tmp0*m2
     out = numpy.empty(q.shape[1:] + (2, 2))
-    out[..., 0, 0] = Ia1 + _tmp9
+    out[..., 0, 0] = Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3)
     out[..., 0, 1] = _tmp4
     out[..., 1, 0] = _tmp4
-    out[..., 1, 1] = Ia2 + _tmp8
+    out[..., 1, 1] = Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2
     return out
 
 
@@ -463,26 +467,30 @@ def _mass_matrix_scalar(q, P):
     # one sample in Python floats (q: NQ floats each); returns the entries row-major
     q2 = q[1]
     l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
     Ia1 = P[15]
     m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
     Ia2 = P[28]
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = _tmp0 + l1*m2
-    _tmp1 = _tmp5 + (l1*l1)*m2
-    _tmp2 = S2*l1
-    _tmp3 = C2*l1
-    _tmp4 = _tmp3*_v9 - _tmp2*_tmp6 + _tmp8
-    _tmp5 = C2*(_v9 - _tmp6)
-    _tmp6 = S2 - C2
-    _tmp7 = _tmp5 - (_tmp6*_tmp6)
-    _tmp8 = _tmp0 + _tmp7
-    _tmp9 = _tmp1 + _tmp4 + _tmp7*l1
+    _tmp0 = cx2 + l2
+    _tmp1 = m2*(C2*l1 + _tmp0)
+    _tmp2 = m2*(S2*l1 - cy2)
+    _tmp3 = m1*(cx1 + l1)
+    _tmp4 = Izz2 + _tmp1*(cx2 + l2) - _tmp2*cy2
+    _tmp5 = _tmp0*m2
     return (
-        Ia1 + _tmp9,
+        Ia1 + Izz1 + _tmp3*cx1 + _tmp4 + (cy1*cy1)*m1 + l1*(C2*_tmp1 + S2*_tmp2 + _tmp3),
         _tmp4,
         _tmp4,
-        Ia2 + _tmp8,
+        Ia2 + Izz2 + _tmp5*(cx2 + l2) + (cy2*cy2)*m2,
     )
 
 
@@ -507,39 +515,47 @@ def _nonlinear_effects(q, qd, P):
     q1_d = qd[0]
     q2_d = qd[1]
     l1 = P[0]
+    l2 = P[1]
     g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
     fv1 = P[13]
     fc1 = P[14]
     m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
     fv2 = P[26]
     fc2 = P[27]
     C1 = numpy.cos(q1)
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = _tmp0 + l1*m2
-    _tmp1 = _v3 - _tmp3 - (l1*l1)*m2
-    _tmp2 = S1*g
-    _tmp3 = C1*g
-    _tmp4 = (q1_d*q1_d)
-    _tmp5 = _tmp2 - _tmp4*l1
-    _tmp6 = C2*(_tmp3 + _tmp5)
-    _tmp7 = C2 - S2
-    _tmp8 = -C2 - S2
-    _tmp9 = _tmp6 - _tmp3*_tmp7
-    _tmp10 = _tmp5*_tmp8 + _tmp6
-    _tmp11 = q1_d + q2_d
-    _tmp12 = (_tmp11*_tmp11)
-    _tmp13 = -_tmp12*_tmp6
-    _tmp14 = -_tmp12*_tmp7
-    _tmp15 = _tmp10*_tmp6 - _tmp7*_tmp9
-    _tmp16 = _tmp0*_tmp3 - _tmp1*_tmp2
-    _tmp17 = C2*(_tmp13 + _tmp14)
-    _tmp18 = _tmp17 - _tmp13*_tmp7
-    _tmp19 = _tmp15 + _tmp16 + _tmp18*l1
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp4 - _tmp6*l1
+    _tmp8 = C2*(_tmp5 + _tmp7)
+    _tmp9 = C2 - S2
+    _tmp10 = -C2 - S2
+    _tmp11 = _tmp8 - _tmp5*_tmp9
+    _tmp12 = _tmp10*_tmp7 + _tmp8
+    _tmp13 = q1_d + q2_d
+    _tmp14 = (_tmp13*_tmp13)
+    _tmp15 = -_tmp14*_tmp2
+    _tmp16 = -_tmp14*_tmp3
+    _tmp17 = _tmp12*_tmp2 - _tmp11*_tmp3
+    _tmp18 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp19 = C2*(_tmp15 + _tmp16)
+    _tmp20 = _tmp19 - _tmp15*_tmp9
+    _tmp21 = _tmp17 + _tmp18 + _tmp20*l1
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp19 + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = _tmp15 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 0] = _tmp21 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = _tmp17 + fc2*numpy.sign(q2_d) + fv2*q2_d
     return out
 
 
@@ -550,39 +566,47 @@ def _nonlinear_effects_scalar(q, qd, P):
     q1_d = qd[0]
     q2_d = qd[1]
     l1 = P[0]
+    l2 = P[1]
     g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
     fv1 = P[13]
     fc1 = P[14]
     m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
     fv2 = P[26]
     fc2 = P[27]
     C1 = math.cos(q1)
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = _tmp0 + l1*m2
-    _tmp1 = _v3 - _tmp3 - (l1*l1)*m2
-    _tmp2 = S1*g
-    _tmp3 = C1*g
-    _tmp4 = (q1_d*q1_d)
-    _tmp5 = _tmp2 - _tmp4*l1
-    _tmp6 = C2*(_tmp3 + _tmp5)
-    _tmp7 = C2 - S2
-    _tmp8 = -C2 - S2
-    _tmp9 = _tmp6 - _tmp3*_tmp7
-    _tmp10 = _tmp5*_tmp8 + _tmp6
-    _tmp11 = q1_d + q2_d
-    _tmp12 = (_tmp11*_tmp11)
-    _tmp13 = -_tmp12*_tmp6
-    _tmp14 = -_tmp12*_tmp7
-    _tmp15 = _tmp10*_tmp6 - _tmp7*_tmp9
-    _tmp16 = _tmp0*_tmp3 - _tmp1*_tmp2
-    _tmp17 = C2*(_tmp13 + _tmp14)
-    _tmp18 = _tmp17 - _tmp13*_tmp7
-    _tmp19 = _tmp15 + _tmp16 + _tmp18*l1
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp4 - _tmp6*l1
+    _tmp8 = C2*(_tmp5 + _tmp7)
+    _tmp9 = C2 - S2
+    _tmp10 = -C2 - S2
+    _tmp11 = _tmp8 - _tmp5*_tmp9
+    _tmp12 = _tmp10*_tmp7 + _tmp8
+    _tmp13 = q1_d + q2_d
+    _tmp14 = (_tmp13*_tmp13)
+    _tmp15 = -_tmp14*_tmp2
+    _tmp16 = -_tmp14*_tmp3
+    _tmp17 = _tmp12*_tmp2 - _tmp11*_tmp3
+    _tmp18 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp19 = C2*(_tmp15 + _tmp16)
+    _tmp20 = _tmp19 - _tmp15*_tmp9
+    _tmp21 = _tmp17 + _tmp18 + _tmp20*l1
     return (
-        _tmp19 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        _tmp15 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp21 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        _tmp17 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
     )
 
 
@@ -604,27 +628,35 @@ def _gravity(q, P):
     q1 = q[0]
     q2 = q[1]
     l1 = P[0]
+    l2 = P[1]
     g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
     m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
     C1 = numpy.cos(q1)
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = _tmp0 + l1*m2
-    _tmp1 = _v3 - _tmp3 - (l1*l1)*m2
-    _tmp2 = S1*g
-    _tmp3 = C1*g
-    _tmp4 = C2*(_tmp2 + _tmp3)
-    _tmp5 = C2 - S2
-    _tmp6 = -C2 - S2
-    _tmp7 = _tmp4 - _tmp3*_tmp5
-    _tmp8 = _tmp2*_tmp6 + _tmp4
-    _tmp9 = _tmp6*_tmp8 - (_tmp7*_tmp7)
-    _tmp10 = _tmp0*_tmp3 - _tmp1*_tmp2
-    _tmp11 = _tmp10 + _tmp9
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = C2*(_tmp4 + _tmp5)
+    _tmp7 = C2 - S2
+    _tmp8 = -C2 - S2
+    _tmp9 = _tmp6 - _tmp5*_tmp7
+    _tmp10 = _tmp4*_tmp8 + _tmp6
+    _tmp11 = _tmp10*_tmp2 - _tmp3*_tmp9
+    _tmp12 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp13 = _tmp11 + _tmp12
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp11
-    out[..., 1] = _tmp9
+    out[..., 0] = _tmp13
+    out[..., 1] = _tmp11
     return out
 
 
@@ -633,34 +665,42 @@ def _gravity_scalar(q, P):
     q1 = q[0]
     q2 = q[1]
     l1 = P[0]
+    l2 = P[1]
     g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
     m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
     C1 = math.cos(q1)
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = _tmp0 + l1*m2
-    _tmp1 = _v3 - _tmp3 - (l1*l1)*m2
-    _tmp2 = S1*g
-    _tmp3 = C1*g
-    _tmp4 = C2*(_tmp2 + _tmp3)
-    _tmp5 = C2 - S2
-    _tmp6 = -C2 - S2
-    _tmp7 = _tmp4 - _tmp3*_tmp5
-    _tmp8 = _tmp2*_tmp6 + _tmp4
-    _tmp9 = _tmp6*_tmp8 - (_tmp7*_tmp7)
-    _tmp10 = _tmp0*_tmp3 - _tmp1*_tmp2
-    _tmp11 = _tmp10 + _tmp9
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = C2*(_tmp4 + _tmp5)
+    _tmp7 = C2 - S2
+    _tmp8 = -C2 - S2
+    _tmp9 = _tmp6 - _tmp5*_tmp7
+    _tmp10 = _tmp4*_tmp8 + _tmp6
+    _tmp11 = _tmp10*_tmp2 - _tmp3*_tmp9
+    _tmp12 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp13 = _tmp11 + _tmp12
     return (
+        _tmp13,
         _tmp11,
-        _tmp9,
     )
 
 
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (10,) 10 grouped parameters
+    returns beta: (14,) 14 grouped parameters
     """
     return numpy.array(_base_parameters_scalar(_parameters(p)), dtype=float)
 
@@ -668,17 +708,31 @@ def base_parameters(p):
 def _base_parameters_scalar(P):
     # in Python floats, from P = _parameters(p); returns the entries in order
     l1 = P[0]
+    l2 = P[1]
     g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
     fv1 = P[13]
     fc1 = P[14]
     Ia1 = P[15]
     m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
     fv2 = P[26]
     fc2 = P[27]
     Ia2 = P[28]
+    _tmp0 = cx1*m1
+    _tmp1 = (l1*l1)
     return (
-        _v0 + l1*m2,
-        _v8 + (l1*l1)*m2,
+        _tmp0 + l1*(m1 + m2),
+        cy1*m1,
+        Izz1 + 2.0*_tmp0*l1 + _tmp1*m2 + m1*(_tmp1 + (cx1*cx1) + (cy1*cy1)),
+        m2*(cx2 + l2),
+        cy2*m2,
+        Izz2 + m2*((cx2*cx2) + 2.0*cx2*l2 + (cy2*cy2) + (l2*l2)),
         Ia1,
         Ia2,
         fc1,
@@ -696,7 +750,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 2) joint velocities (rad/s, m/s)
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
-    beta: (10,) grouped parameters from base_parameters(p)
+    beta: (14,) grouped parameters from base_parameters(p)
     returns tau: (..., 2) generalized forces (N m, N)
     """
     sample = _sample(q, qd, qdd)
@@ -724,15 +778,19 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta7 = P[7]
     beta8 = P[8]
     beta9 = P[9]
+    beta10 = P[10]
+    beta11 = P[11]
+    beta12 = P[12]
+    beta13 = P[13]
     C1 = numpy.cos(q1)
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = S1*beta8
-    _tmp1 = C1*beta8
+    _tmp0 = S1*beta12
+    _tmp1 = C1*beta12
     _tmp2 = (q1_d*q1_d)
-    _tmp3 = _tmp0 - _tmp2*beta9
-    _tmp4 = _tmp1 + beta9*q1_dd
+    _tmp3 = _tmp0 - _tmp2*beta13
+    _tmp4 = _tmp1 + beta13*q1_dd
     _tmp5 = C2*(_tmp3 + _tmp4)
     _tmp6 = C2 - S2
     _tmp7 = -C2 - S2
@@ -741,16 +799,16 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     _tmp10 = q1_dd + q2_dd
     _tmp11 = q1_d + q2_d
     _tmp12 = (_tmp11*_tmp11)
-    _tmp13 = -(_tmp10*_tmp10) - _tmp12*_tmp9
-    _tmp14 = _tmp10*(_tmp9 - _tmp12)
-    _tmp15 = _tmp10*(_tmp15 - _tmp8) + (_tmp9*_tmp9)
-    _tmp16 = _tmp1*(beta0 - _tmp0) + beta1*q1_dd
+    _tmp13 = -_tmp10*beta4 - _tmp12*beta3
+    _tmp14 = _tmp10*beta3 - _tmp12*beta4
+    _tmp15 = _tmp10*beta5 - _tmp8*beta4 + _tmp9*beta3
+    _tmp16 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
     _tmp17 = C2*(_tmp13 + _tmp14)
     _tmp18 = _tmp17 - _tmp13*_tmp6
-    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta9
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta13
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp19 + beta2*q1_dd + beta4*numpy.sign(q1_d) + beta6*q1_d
-    out[..., 1] = _tmp15 + beta3*q2_dd + beta5*numpy.sign(q2_d) + beta7*q2_d
+    out[..., 0] = _tmp19 + beta10*q1_d + beta6*q1_dd + beta8*numpy.sign(q1_d)
+    out[..., 1] = _tmp15 + beta11*q2_d + beta7*q2_dd + beta9*numpy.sign(q2_d)
     return out
 
 
@@ -772,15 +830,19 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     beta7 = P[7]
     beta8 = P[8]
     beta9 = P[9]
+    beta10 = P[10]
+    beta11 = P[11]
+    beta12 = P[12]
+    beta13 = P[13]
     C1 = math.cos(q1)
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = S1*beta8
-    _tmp1 = C1*beta8
+    _tmp0 = S1*beta12
+    _tmp1 = C1*beta12
     _tmp2 = (q1_d*q1_d)
-    _tmp3 = _tmp0 - _tmp2*beta9
-    _tmp4 = _tmp1 + beta9*q1_dd
+    _tmp3 = _tmp0 - _tmp2*beta13
+    _tmp4 = _tmp1 + beta13*q1_dd
     _tmp5 = C2*(_tmp3 + _tmp4)
     _tmp6 = C2 - S2
     _tmp7 = -C2 - S2
@@ -789,16 +851,16 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     _tmp10 = q1_dd + q2_dd
     _tmp11 = q1_d + q2_d
     _tmp12 = (_tmp11*_tmp11)
-    _tmp13 = -(_tmp10*_tmp10) - _tmp12*_tmp9
-    _tmp14 = _tmp10*(_tmp9 - _tmp12)
-    _tmp15 = _tmp10*(_tmp15 - _tmp8) + (_tmp9*_tmp9)
-    _tmp16 = _tmp1*(beta0 - _tmp0) + beta1*q1_dd
+    _tmp13 = -_tmp10*beta4 - _tmp12*beta3
+    _tmp14 = _tmp10*beta3 - _tmp12*beta4
+    _tmp15 = _tmp10*beta5 - _tmp8*beta4 + _tmp9*beta3
+    _tmp16 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
     _tmp17 = C2*(_tmp13 + _tmp14)
     _tmp18 = _tmp17 - _tmp13*_tmp6
-    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta9
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta13
     return (
-        _tmp19 + beta2*q1_dd + beta4*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta6*q1_d,
-        _tmp15 + beta3*q2_dd + beta5*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta7*q2_d,
+        _tmp19 + beta10*q1_d + beta6*q1_dd + beta8*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
+        _tmp15 + beta11*q2_d + beta7*q2_dd + beta9*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
     )
 
 

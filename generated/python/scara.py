@@ -555,7 +555,7 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 4) generalized forces (N m, N)
     """
-    # beta once per parameter set, then the grouped kernels: 86 operations per sample instead of 121
+    # beta once per parameter set, then the grouped kernels: 86 operations per sample instead of 127
     sample = _sample(q, qd, qdd)
     if sample is not None:
         return numpy.array(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), dtype=float)
@@ -582,72 +582,70 @@ def _mass_matrix(q, P):
     q4 = q[3]
     l1 = P[0]
     l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
     Ia1 = P[16]
     m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
     Ia2 = P[29]
     m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
     Ia3 = P[42]
     m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
     Ia4 = P[55]
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = _tmp1 + (l1*l1)*m2
-    _tmp1 = _tmp16 + _v17
-    _tmp2 = m3 + m4
-    _tmp3 = _tmp12 + _tmp17
-    _tmp4 = S2*l1
-    _tmp5 = C2*l1
+    _tmp0 = C2*l1
+    _tmp1 = cx2 + l2
+    _tmp2 = m2*(_tmp0 + _tmp1)
+    _tmp3 = cx3 + l2
+    _tmp4 = m3*(_tmp0 + _tmp3)
+    _tmp5 = C4*cx4 - S4*cy4
     _tmp6 = _tmp5 + l2
-    _tmp7 = C4*(_tmp4 + _tmp6)
-    _tmp8 = C4 - S4
-    _tmp9 = C4 + S4
-    _tmp10 = _tmp7 - _tmp6*_tmp8
-    _tmp11 = _tmp7 - _tmp4*_tmp9
-    _tmp12 = _tmp11*_v27 - _tmp10*_v28 + _tmp20
-    _tmp13 = _tmp2*_tmp4 - _tmp11
-    _tmp14 = _tmp10 + _tmp2*_tmp6
-    _tmp15 = _tmp10*_tmp6 - _tmp11*_tmp4
-    _tmp16 = C4*(_v27 - _v28)
-    _tmp17 = _tmp16 - (_tmp9*_tmp9)
-    _tmp18 = _tmp16 - (_tmp8*_tmp8)
-    _tmp19 = _tmp13 + _tmp17
-    _tmp20 = _tmp14 + _tmp18
-    _tmp21 = _tmp12 + _tmp15
-    _tmp22 = _tmp1 + _tmp2*_tmp5 - _tmp3*_tmp4
-    _tmp23 = _tmp19 - _tmp3
-    _tmp24 = _tmp2 + _tmp20
-    _tmp25 = _tmp20*l2 + _tmp21 + _tmp22
-    _tmp26 = C2*(_tmp23 + _tmp24)
-    _tmp27 = S2 - C2
-    _tmp28 = _tmp23*_tmp27 + _tmp26
-    _tmp29 = _tmp0 + _tmp25 + _tmp28*l1
-    _tmp30 = S4*l2
-    _tmp31 = C4*l2
-    _tmp32 = _tmp20 + _tmp30*_tmp8 + _tmp31*_tmp9
-    _tmp33 = _tmp10 + _tmp2*l2
-    _tmp34 = _tmp10*l2
-    _tmp35 = _tmp18 + _tmp33
-    _tmp36 = _tmp32 + _tmp34
-    _tmp37 = _tmp1 + _tmp35*l2 + _tmp36
+    _tmp7 = m4*(_tmp0 + _tmp6)
+    _tmp8 = _tmp4 + _tmp7
+    _tmp9 = S2*l1
+    _tmp10 = m2*(_tmp9 - cy2)
+    _tmp11 = m3*(_tmp9 - cy3)
+    _tmp12 = C4*cy4 + S4*cx4
+    _tmp13 = m4*(_tmp12 - _tmp9)
+    _tmp14 = m1*(cx1 + l1)
+    _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7
+    _tmp16 = Izz2 + Izz3
+    _tmp17 = _tmp15 - _tmp10*cy2 - _tmp11*cy3 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
+    _tmp18 = _tmp3*m3
+    _tmp19 = _tmp6*m4
+    _tmp20 = _tmp1*m2
+    _tmp21 = Izz4 + (_tmp12*_tmp12)*m4
+    _tmp22 = _tmp19*_tmp5 + _tmp21
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = Ia1 + _tmp29
-    out[..., 0, 1] = _tmp25
+    out[..., 0, 0] = Ia1 + Izz1 + _tmp14*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp2 + _tmp8) + S2*(_tmp10 + _tmp11 - _tmp13) + _tmp14)
+    out[..., 0, 1] = _tmp17
     out[..., 0, 2] = 0
-    out[..., 0, 3] = _tmp12
-    out[..., 1, 0] = _tmp25
-    out[..., 1, 1] = Ia2 + _tmp37
+    out[..., 0, 3] = _tmp15
+    out[..., 1, 0] = _tmp17
+    out[..., 1, 1] = Ia2 + _tmp16 + _tmp18*cx3 + _tmp20*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19 + _tmp20)
     out[..., 1, 2] = 0
-    out[..., 1, 3] = _tmp32
+    out[..., 1, 3] = _tmp22
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
-    out[..., 2, 2] = Ia3 + _tmp2
+    out[..., 2, 2] = Ia3 + m3 + m4
     out[..., 2, 3] = 0
-    out[..., 3, 0] = _tmp12
-    out[..., 3, 1] = _tmp32
+    out[..., 3, 0] = _tmp15
+    out[..., 3, 1] = _tmp22
     out[..., 3, 2] = 0
-    out[..., 3, 3] = Ia4 + _tmp20
+    out[..., 3, 3] = Ia4 + _tmp21 + (_tmp5*_tmp5)*m4
     return out
 
 
@@ -657,72 +655,70 @@ def _mass_matrix_scalar(q, P):
     q4 = q[3]
     l1 = P[0]
     l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
     Ia1 = P[16]
     m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
     Ia2 = P[29]
     m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
     Ia3 = P[42]
     m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
     Ia4 = P[55]
     C2 = math.cos(q2)
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = _tmp1 + (l1*l1)*m2
-    _tmp1 = _tmp16 + _v17
-    _tmp2 = m3 + m4
-    _tmp3 = _tmp12 + _tmp17
-    _tmp4 = S2*l1
-    _tmp5 = C2*l1
+    _tmp0 = C2*l1
+    _tmp1 = cx2 + l2
+    _tmp2 = m2*(_tmp0 + _tmp1)
+    _tmp3 = cx3 + l2
+    _tmp4 = m3*(_tmp0 + _tmp3)
+    _tmp5 = C4*cx4 - S4*cy4
     _tmp6 = _tmp5 + l2
-    _tmp7 = C4*(_tmp4 + _tmp6)
-    _tmp8 = C4 - S4
-    _tmp9 = C4 + S4
-    _tmp10 = _tmp7 - _tmp6*_tmp8
-    _tmp11 = _tmp7 - _tmp4*_tmp9
-    _tmp12 = _tmp11*_v27 - _tmp10*_v28 + _tmp20
-    _tmp13 = _tmp2*_tmp4 - _tmp11
-    _tmp14 = _tmp10 + _tmp2*_tmp6
-    _tmp15 = _tmp10*_tmp6 - _tmp11*_tmp4
-    _tmp16 = C4*(_v27 - _v28)
-    _tmp17 = _tmp16 - (_tmp9*_tmp9)
-    _tmp18 = _tmp16 - (_tmp8*_tmp8)
-    _tmp19 = _tmp13 + _tmp17
-    _tmp20 = _tmp14 + _tmp18
-    _tmp21 = _tmp12 + _tmp15
-    _tmp22 = _tmp1 + _tmp2*_tmp5 - _tmp3*_tmp4
-    _tmp23 = _tmp19 - _tmp3
-    _tmp24 = _tmp2 + _tmp20
-    _tmp25 = _tmp20*l2 + _tmp21 + _tmp22
-    _tmp26 = C2*(_tmp23 + _tmp24)
-    _tmp27 = S2 - C2
-    _tmp28 = _tmp23*_tmp27 + _tmp26
-    _tmp29 = _tmp0 + _tmp25 + _tmp28*l1
-    _tmp30 = S4*l2
-    _tmp31 = C4*l2
-    _tmp32 = _tmp20 + _tmp30*_tmp8 + _tmp31*_tmp9
-    _tmp33 = _tmp10 + _tmp2*l2
-    _tmp34 = _tmp10*l2
-    _tmp35 = _tmp18 + _tmp33
-    _tmp36 = _tmp32 + _tmp34
-    _tmp37 = _tmp1 + _tmp35*l2 + _tmp36
+    _tmp7 = m4*(_tmp0 + _tmp6)
+    _tmp8 = _tmp4 + _tmp7
+    _tmp9 = S2*l1
+    _tmp10 = m2*(_tmp9 - cy2)
+    _tmp11 = m3*(_tmp9 - cy3)
+    _tmp12 = C4*cy4 + S4*cx4
+    _tmp13 = m4*(_tmp12 - _tmp9)
+    _tmp14 = m1*(cx1 + l1)
+    _tmp15 = Izz4 + _tmp12*_tmp13 + _tmp5*_tmp7
+    _tmp16 = Izz2 + Izz3
+    _tmp17 = _tmp15 - _tmp10*cy2 - _tmp11*cy3 + _tmp16 + _tmp2*cx2 + _tmp4*cx3 + l2*(_tmp2 + _tmp8)
+    _tmp18 = _tmp3*m3
+    _tmp19 = _tmp6*m4
+    _tmp20 = _tmp1*m2
+    _tmp21 = Izz4 + (_tmp12*_tmp12)*m4
+    _tmp22 = _tmp19*_tmp5 + _tmp21
     return (
-        Ia1 + _tmp29,
-        _tmp25,
+        Ia1 + Izz1 + _tmp14*cx1 + _tmp17 + (cy1*cy1)*m1 + l1*(C2*(_tmp2 + _tmp8) + S2*(_tmp10 + _tmp11 - _tmp13) + _tmp14),
+        _tmp17,
         0.0,
-        _tmp12,
-        _tmp25,
-        Ia2 + _tmp37,
+        _tmp15,
+        _tmp17,
+        Ia2 + _tmp16 + _tmp18*cx3 + _tmp20*cx2 + _tmp22 + (cy2*cy2)*m2 + (cy3*cy3)*m3 + l2*(_tmp18 + _tmp19 + _tmp20),
         0.0,
-        _tmp32,
+        _tmp22,
         0.0,
         0.0,
-        Ia3 + _tmp2,
+        Ia3 + m3 + m4,
         0.0,
-        _tmp12,
-        _tmp32,
+        _tmp15,
+        _tmp22,
         0.0,
-        Ia4 + _tmp20,
+        Ia4 + _tmp21 + (_tmp5*_tmp5)*m4,
     )
 
 
@@ -753,63 +749,49 @@ def _nonlinear_effects(q, qd, P):
     g = P[3]
     fv1 = P[14]
     fc1 = P[15]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
     fv2 = P[27]
     fc2 = P[28]
     m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
     fv3 = P[40]
     fc3 = P[41]
     m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
     fv4 = P[53]
     fc4 = P[54]
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = m3 + m4
-    _tmp1 = _v20 + _v29
-    _tmp2 = (q1_d*q1_d)
-    _tmp3 = -_tmp2*l1
-    _tmp4 = C2*_tmp3
-    _tmp5 = -S2*_tmp3
-    _tmp6 = q1_d + q2_d
-    _tmp7 = (_tmp6*_tmp6)
-    _tmp8 = _tmp4 - _tmp7*l2
-    _tmp9 = C4*(_tmp5 + _tmp8)
-    _tmp10 = C4 - S4
-    _tmp11 = C4 + S4
-    _tmp12 = _tmp9 - _tmp10*_tmp5
-    _tmp13 = _tmp9 - _tmp11*_tmp8
-    _tmp14 = _tmp6 + q4_d
-    _tmp15 = (_tmp14*_tmp14)
-    _tmp16 = -_tmp15*_tmp17
-    _tmp17 = -_tmp15*_tmp18
-    _tmp18 = _tmp18*g - _tmp15*_v34
-    _tmp19 = _tmp13*_tmp17 - _tmp12*_tmp18
-    _tmp20 = _tmp8*(_tmp0 - _tmp7)
-    _tmp21 = _tmp0*_tmp5 - _tmp7*_tmp9
-    _tmp22 = _tmp0*g
-    _tmp23 = _tmp8*(_tmp5 - _tmp9)
-    _tmp24 = C4*(_tmp16 + _tmp17)
-    _tmp25 = _tmp24 - _tmp11*_tmp17
-    _tmp26 = _tmp24 - _tmp10*_tmp16
-    _tmp27 = _tmp20 + _tmp25
-    _tmp28 = _tmp21 + _tmp26
-    _tmp29 = _tmp19 + _tmp23
-    _tmp30 = -_tmp0*_tmp7
-    _tmp31 = -_tmp1*_tmp7
-    _tmp32 = _tmp0*_tmp5 - _tmp1*_tmp4
-    _tmp33 = _tmp27 + _tmp30
-    _tmp34 = _tmp28 + _tmp31
-    _tmp35 = _tmp28*l2 + _tmp29 + _tmp32
-    _tmp36 = C2*(_tmp33 + _tmp34)
-    _tmp37 = S2 - C2
-    _tmp38 = _tmp33*_tmp37 + _tmp36
-    _tmp39 = _tmp35 + _tmp38*l1
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = _tmp0*l1
+    _tmp2 = S2*_tmp1
+    _tmp3 = q1_d + q2_d
+    _tmp4 = (_tmp3*_tmp3)
+    _tmp5 = m2*(_tmp2 - _tmp4*cy2)
+    _tmp6 = m3*(_tmp2 - _tmp4*cy3)
+    _tmp7 = _tmp3 + q4_d
+    _tmp8 = (_tmp7*_tmp7)
+    _tmp9 = C4*cy4 + S4*cx4
+    _tmp10 = m4*(_tmp2 - _tmp8*_tmp9)
+    _tmp11 = _tmp10 + _tmp6
+    _tmp12 = C2*_tmp1 + _tmp4*l2
+    _tmp13 = m2*(-_tmp12 - _tmp4*cx2)
+    _tmp14 = m3*(-_tmp12 - _tmp4*cx3)
+    _tmp15 = C4*cx4 - S4*cy4
+    _tmp16 = m4*(-_tmp12 - _tmp15*_tmp8)
+    _tmp17 = _tmp10*_tmp15 - _tmp16*_tmp9
+    _tmp18 = _tmp17 - _tmp13*cy2 - _tmp14*cy3 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp11 + _tmp5)
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = _tmp39 + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = _tmp35 + fc2*numpy.sign(q2_d) + fv2*q2_d
-    out[..., 2] = fc3*numpy.sign(q3_d) - _tmp22 + fv3*q3_d
-    out[..., 3] = _tmp19 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 0] = _tmp18 + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*(_tmp11 + _tmp5) + S2*(_tmp13 + _tmp14 + _tmp16))
+    out[..., 1] = _tmp18 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = fc3*numpy.sign(q3_d) + fv3*q3_d + g*(-m3 - m4)
+    out[..., 3] = _tmp17 + fc4*numpy.sign(q4_d) + fv4*q4_d
     return out
 
 
@@ -826,63 +808,49 @@ def _nonlinear_effects_scalar(q, qd, P):
     g = P[3]
     fv1 = P[14]
     fc1 = P[15]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
     fv2 = P[27]
     fc2 = P[28]
     m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
     fv3 = P[40]
     fc3 = P[41]
     m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
     fv4 = P[53]
     fc4 = P[54]
     C2 = math.cos(q2)
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = m3 + m4
-    _tmp1 = _v20 + _v29
-    _tmp2 = (q1_d*q1_d)
-    _tmp3 = -_tmp2*l1
-    _tmp4 = C2*_tmp3
-    _tmp5 = -S2*_tmp3
-    _tmp6 = q1_d + q2_d
-    _tmp7 = (_tmp6*_tmp6)
-    _tmp8 = _tmp4 - _tmp7*l2
-    _tmp9 = C4*(_tmp5 + _tmp8)
-    _tmp10 = C4 - S4
-    _tmp11 = C4 + S4
-    _tmp12 = _tmp9 - _tmp10*_tmp5
-    _tmp13 = _tmp9 - _tmp11*_tmp8
-    _tmp14 = _tmp6 + q4_d
-    _tmp15 = (_tmp14*_tmp14)
-    _tmp16 = -_tmp15*_tmp17
-    _tmp17 = -_tmp15*_tmp18
-    _tmp18 = _tmp18*g - _tmp15*_v34
-    _tmp19 = _tmp13*_tmp17 - _tmp12*_tmp18
-    _tmp20 = _tmp8*(_tmp0 - _tmp7)
-    _tmp21 = _tmp0*_tmp5 - _tmp7*_tmp9
-    _tmp22 = _tmp0*g
-    _tmp23 = _tmp8*(_tmp5 - _tmp9)
-    _tmp24 = C4*(_tmp16 + _tmp17)
-    _tmp25 = _tmp24 - _tmp11*_tmp17
-    _tmp26 = _tmp24 - _tmp10*_tmp16
-    _tmp27 = _tmp20 + _tmp25
-    _tmp28 = _tmp21 + _tmp26
-    _tmp29 = _tmp19 + _tmp23
-    _tmp30 = -_tmp0*_tmp7
-    _tmp31 = -_tmp1*_tmp7
-    _tmp32 = _tmp0*_tmp5 - _tmp1*_tmp4
-    _tmp33 = _tmp27 + _tmp30
-    _tmp34 = _tmp28 + _tmp31
-    _tmp35 = _tmp28*l2 + _tmp29 + _tmp32
-    _tmp36 = C2*(_tmp33 + _tmp34)
-    _tmp37 = S2 - C2
-    _tmp38 = _tmp33*_tmp37 + _tmp36
-    _tmp39 = _tmp35 + _tmp38*l1
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = _tmp0*l1
+    _tmp2 = S2*_tmp1
+    _tmp3 = q1_d + q2_d
+    _tmp4 = (_tmp3*_tmp3)
+    _tmp5 = m2*(_tmp2 - _tmp4*cy2)
+    _tmp6 = m3*(_tmp2 - _tmp4*cy3)
+    _tmp7 = _tmp3 + q4_d
+    _tmp8 = (_tmp7*_tmp7)
+    _tmp9 = C4*cy4 + S4*cx4
+    _tmp10 = m4*(_tmp2 - _tmp8*_tmp9)
+    _tmp11 = _tmp10 + _tmp6
+    _tmp12 = C2*_tmp1 + _tmp4*l2
+    _tmp13 = m2*(-_tmp12 - _tmp4*cx2)
+    _tmp14 = m3*(-_tmp12 - _tmp4*cx3)
+    _tmp15 = C4*cx4 - S4*cy4
+    _tmp16 = m4*(-_tmp12 - _tmp15*_tmp8)
+    _tmp17 = _tmp10*_tmp15 - _tmp16*_tmp9
+    _tmp18 = _tmp17 - _tmp13*cy2 - _tmp14*cy3 + _tmp5*cx2 + _tmp6*cx3 + l2*(_tmp11 + _tmp5)
     return (
-        _tmp39 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        _tmp35 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
-        fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) - _tmp22 + fv3*q3_d,
-        _tmp19 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        _tmp18 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*(_tmp11 + _tmp5) + S2*(_tmp13 + _tmp14 + _tmp16)),
+        _tmp18 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + g*(-m3 - m4),
+        _tmp17 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
     )
 
 
