@@ -6,7 +6,7 @@ write it to benchmarks/RESULTS.md.
    each other on the whole input pool before anything is timed (scara_bench, see harness.py).
 2. Python, per sample: the generated numpy module over trajectories against a Python loop over
    pinocchio.rnea and against the tests' numpy recursion (bench_python.py).
-3. Operation counts of every generated function, before CSE, and the textbook recursion (counts.py).
+3. Operation counts of every generated function, before CSE, and the CasADi peer (casadi_peer.py).
 4. The SCARA's derivation time, stage by stage.
 5. Every shipped robot (derive/robots/*.toml): joints, derivation time (in process, and `python -m
    derive` in a fresh interpreter), operation counts of inverse dynamics and mass matrix beside the
@@ -29,11 +29,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_python
 import counts
 import harness
+import scaling
 
 POOL_SIZE = 512  # random inputs the C loops cycle through (all of them fit in L2)
 REPS = 41        # timed repetitions per C benchmark; medians are reported
 REP_MS = 4.0     # length of one repetition
 RESULTS = harness.HERE / "RESULTS.md"
+SCALING_SIZES = (2, 3, 5, 7, 9, 12)  # joints of the synthetic chains in the scaling table
 ROBOT_SEED = 5   # parameters of every shipped robot (tests/reference.py::random_chain_parameters)
 ROBOT_TOLERANCE = 1e-10  # the per-robot check of bench_pinocchio.cpp (kRobotTolerance), for the text
 
@@ -205,14 +207,13 @@ CALLS = ("sin", "cos", "sqrt", "atan2")
 def counts_table(k: dict) -> list:
     """Table 3: operations per call after CSE (as printed), before CSE, and the textbook recursion."""
     lines = ["| function | mul | add | div | " + " | ".join(CALLS) + " | other calls | before CSE: mul | add | div "
-             "| textbook RNE (Luh, Walker, Paul): mul | add |", "|" + "---|" * (10 + len(CALLS))]
+             "| CasADi SX textbook RNE, generated C: mul |", "|" + "---|" * (9 + len(CALLS))]
     for name, after in k["counts"].items():
         before = k["before_cse"].get(name)
         other = ", ".join(f"{f} {v}" for f, v in sorted(after.items()) if f not in ("mul", "add", "div", *CALLS))
-        textbook = k["textbook"] if name.endswith("_inverse_dynamics") else None
+        peer = k.get("peers", {}).get(name[:-len("_inverse_dynamics")]) if name.endswith("_inverse_dynamics") else None
         cells = [after["mul"], after["add"], after["div"], *(after.get(f, 0) for f in CALLS), other or "—",
-                 *((before[f] for f in ("mul", "add", "div")) if before else ("—",) * 3),
-                 *((textbook["mul"], textbook["add"]) if textbook else ("—", "—"))]
+                 *((before[f] for f in ("mul", "add", "div")) if before else ("—",) * 3), peer or "—"]
         lines.append(f"| {name} | " + " | ".join(str(x) for x in cells) + " |")
     return lines
 
@@ -320,8 +321,31 @@ def counts_section(k: dict) -> list:
              "an addition); before CSE: the same function's expressions with every temporary substituted back. "
              "Inverse kinematics: its printed steps (reach test and clamping aside); forward dynamics: mass matrix "
              f"+ nonlinear effects + the 4x4 Cholesky solve ({counts.CHOLESKY_SOLVE_4}). The float variant runs "
-             "the program of scara_inverse_dynamics. Textbook: 150n - 48 multiplications and 131n - 48 additions, "
-             "n = 4."), "", *counts_table(k), ""]
+             "the program of scara_inverse_dynamics. CasADi: benchmarks/casadi_peer.py, a textbook recursion traced "
+             "in SX with the constants folded, multiplications in the C of CasADi's code generator."), "",
+            *counts_table(k), ""]
+
+
+def peers_section(k: dict) -> list:
+    """Section 5: inverse-dynamics multiplications of every shipped robot against the CasADi peer,
+    and the scaling table of synthetic chains (benchmarks/scaling.py)."""
+    lines = ["## 5. Peers and scaling", "", "| robot | inverse_dynamics mul (generated) | CasADi SX textbook RNE mul |",
+             "|---|---|---|"]
+    lines += [f"| {name} | {k.get('robot_mul', {}).get(name, '—')} | {mul} |" for name, mul in k.get("peers", {}).items()]
+    lines += ["", ("Synthetic chains (benchmarks/chains.py), one fresh process each: seconds of the code-generation "
+                   "stages (function specs, CSE, grouped parameters), inverse_dynamics multiplications "
+                   "(inverse_dynamics_grouped in brackets), peak RSS."), "", *k.get("scaling", ["(not run)"]), ""]
+    return lines
+
+
+def peer_counts(notes: list) -> dict:
+    """{robot: CasADi multiplications}, empty (with a note) when casadi is not installed."""
+    try:
+        import casadi_peer
+    except ImportError:
+        notes.append("casadi is not installed (dev extras): no CasADi peer")
+        return {}
+    return casadi_peer.counts()
 
 
 def _ops(counts: dict | None) -> str:
@@ -348,12 +372,12 @@ def _robot_timings(result: dict | None) -> list:
 def robots_table(rows: list, timings: dict, label: str) -> list:
     """Table 5: one row per shipped robot; the C columns for the flag set `label`."""
     head = ("| robot | n | derive, in process (s) | `python -m derive` (s) | inverse_dynamics mul / add "
-            "| mass_matrix mul / add | textbook RNE mul / add | inverse_dynamics ns | Pinocchio rnea ns "
+            "| mass_matrix mul / add | CasADi SX RNE mul | inverse_dynamics ns | Pinocchio rnea ns "
             "| rnea / gen. | mass_matrix ns | Pinocchio crba ns | crba / gen. |")
     lines = [head, "|" + "---|" * 13]
     for row in rows:
         cells = [row["n"], f"{row['derive_seconds']:.2f}", f"{row['cli_seconds']:.2f}", _ops(row["inverse_dynamics"]),
-                 _ops(row["mass_matrix"]), _ops(row["textbook"]),
+                 _ops(row["mass_matrix"]), row.get("casadi") or "—",
                  *_robot_timings(timings.get(row["name"], {}).get(label))]
         lines.append(f"| {row['name']} | " + " | ".join(str(x) for x in cells) + " |")
     return lines
@@ -408,8 +432,8 @@ def robots_section(rows: list, timings: dict) -> list:
              ("One row per description file in `derive/robots/`. Derive: the sum of the robot's stage times in one "
               "in-process `derive.pipeline.generate([path])`, and the wall time of `python -m derive path --out TMP` in "
               "a fresh interpreter (imports included). Operations per call as printed after CSE (`stages.counts`; a "
-              "subtraction or negation counts as an addition), beside the textbook recursive Newton-Euler of Luh, "
-              "Walker and Paul, 150n - 48 multiplications and 131n - 48 additions. C per call: medians as in section 1 "
+              "subtraction or negation counts as an addition), beside the multiplications of a textbook recursion traced "
+              "in CasADi SX, constants folded (benchmarks/casadi_peer.py). C per call: medians as in section 1 "
               f"({REPS} interleaved repetitions of ~{REP_MS:.0f} ms over a pool of {POOL_SIZE} random inputs), "
               "NAME_inverse_dynamics and NAME_mass_matrix (each robot's generated C its own translation unit, the same "
               "flags) against Pinocchio's C++ rnea and crba on the same robot, built from the same description "
@@ -439,7 +463,7 @@ def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, n
                      "start, the counts for the fresh derivation")
     parts = [*header_section(info), "## Headline", "", *headline(c, py, k), "", *c_section(c),
              *python_section(py, c), *counts_section(k), "## 4. Derivation time of the SCARA", "",
-             *derivation_table(k), "", *robots_section(rows, timings)]
+             *derivation_table(k), "", *robots_section(rows, timings), *peers_section(k)]
     if notes:
         parts += ["## Notes", "", *(f"- {n}" for n in dict.fromkeys(notes)), ""]
     return "\n".join(parts)
@@ -465,6 +489,12 @@ def main() -> int:
         rows.append(counts.robot_row(name, k))
         print(f"  derived {name}: {rows[-1]['derive_seconds']:.1f} s in process, {rows[-1]['cli_seconds']:.1f} s "
               "as python -m derive", flush=True)
+    print("Peers (CasADi) and the scaling table of synthetic chains", flush=True)
+    k["peers"] = peer_counts(notes)
+    k["robot_mul"] = {r["name"]: (r.get("inverse_dynamics") or {}).get("mul", "—") for r in rows}
+    for r in rows:
+        r["casadi"] = k["peers"].get(r["name"])
+    k["scaling"] = scaling.table(SCALING_SIZES).splitlines()
     text = report(info, c, py, k, (rows, robot_timings), timed, notes)
     RESULTS.write_text(text)
     print(text)

@@ -6,7 +6,7 @@ generated code, numeric data never costlier than symbolic, and the grouping of p
 changing no joint force."""
 from __future__ import annotations
 
-import dataclasses
+import sys
 
 import numpy as np
 import pytest
@@ -15,10 +15,12 @@ import sympy as sp
 import reference
 from derive import customized, placement
 from derive.description import load, parse
-from derive.model import PRISMATIC, REVOLUTE, Link, Robot, symbolic_link
+from derive.model import PRISMATIC, REVOLUTE, Robot, symbolic_link
 from derive.simplification import operation_counts, trig_pairs
 from derive.specs import cse_program, function_specs, grouped_inverse_dynamics
 from paths import ROOT
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
 RTOL = 1e-10
 
@@ -193,3 +195,20 @@ def test_puma_inverse_dynamics_is_below_the_traced_recursion():
     program = cse_program(spec, robot)
     assert operation_counts([e for _, e in program.temporaries] + list(program.outputs[0][1]))["mul"] < 280
     assert grouped_inverse_dynamics(robot)[1].spec.name == "inverse_dynamics_grouped"
+
+
+def test_the_casadi_peer_is_the_same_recursion_and_costs_more():
+    # the benchmark's peer (benchmarks/casadi_peer.py) must compute the same joint forces, else
+    # its count is no floor
+    casadi_peer = pytest.importorskip("casadi_peer", reason="casadi is a benchmark (dev) dependency")
+    robot = load(ROOT / "derive" / "robots" / "puma560.toml").robot
+    rng = np.random.default_rng(2)
+    params = reference.random_chain_parameters(rng, robot)
+    function = casadi_peer.textbook_rnea(robot)
+    q, qd, qdd = rng.uniform(-2, 2, (3, robot.n))
+    peer = np.array(function(q, qd, qdd, [params[n] for n in robot.parameter_names])).ravel()
+    assert rel_err(peer, reference.rnea_numeric(robot, params, q, qd, qdd)) < RTOL
+    spec = next(s for s in function_specs(robot) if s.name == "inverse_dynamics")
+    program = cse_program(spec, robot)
+    ours = operation_counts([e for _, e in program.temporaries] + list(program.outputs[0][1]))["mul"]
+    assert ours < casadi_peer.multiplications(casadi_peer.generated_c(function))
