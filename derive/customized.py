@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import sympy as sp
+from sympy.simplify.cse_main import tree_cse
 
 from derive.placement import PRISMATIC, Body, Chain, constant_cos_sin
 from derive.simplification import factor_common, to_trig_symbols
@@ -335,13 +336,19 @@ def _shifted(inertia, h, m, r):
     return inertia + m * (rr * sp.eye(3) - r * r.T) + 2 * rh * sp.eye(3) - r * h.T - h * r.T
 
 
+FULL_CSE_LIMIT = 1500  # expressions per function beyond which CSE looks for repeated trees only
+
+
 def program_parts(recorder: Recorder, outputs, thorough: bool = False) -> tuple:
     """(temporaries, reduced): the live assignments and the outputs after one CSE over all of them
     (temporaries placed before their first use), common factors pulled out of each sum."""
     live = _live(recorder.assignments, outputs)
     exprs = [e for _, e in live] + [sp.sympify(e) for e in outputs]
-    found, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_c"), order="none",
-                            optimizations="basic" if thorough else None)
+    if len(exprs) > FULL_CSE_LIMIT:  # sympy's commutative subset matching is quadratic: repeated trees only
+        found, reduced = tree_cse(exprs, sp.numbered_symbols("_c"), order="none")
+    else:
+        found, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_c"), order="none",
+                                optimizations="basic" if thorough else None)
     named = [(s, e) for (s, _), e in zip(live, reduced[:len(live)])]
     ordered = _without_aliases(_before_first_use(found, named + [(None, e) for e in reduced[len(live):]]))
     return ([(s, factor_common(e)) for s, e in ordered if s is not None],
@@ -354,10 +361,10 @@ def _without_aliases(ordered) -> list:
     table, seen, out = {}, {}, []
     for s, e in ordered:
         e = sp.sympify(e).xreplace(table)
-        negated = -e
-        if s is not None and negated in seen:
+        negated = -e if not e.is_Add or len(e.args) <= 4 else None  # negating a long sum is dear
+        if s is not None and negated is not None and negated in seen:
             table[s] = -seen[negated]
-        elif s is not None and (e.is_Atom or negated.is_Atom or e in seen):
+        elif s is not None and (e.is_Atom or (negated is not None and negated.is_Atom) or e in seen):
             table[s] = seen.get(e, e)
         else:
             out.append((s, e))
