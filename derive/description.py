@@ -55,7 +55,7 @@ _LINK_NAME = re.compile(r"(?:" + "|".join(LINK_FIELDS) + r")([1-9][0-9]*)")
 # Limits: a description is input from anyone, and no valid one may make the reader or the derivation
 # hang. Each is far beyond what a robot needs; a value past one gets a ModelError naming it.
 MAX_FILE_BYTES = 1 << 20       # a description file
-MAX_LINKS = 8                  # joints (the derivation's cost grows steeply with them)
+MAX_LINKS = 32                 # joints (the customized recursion grows linearly with them)
 MAX_NAMES = 64                 # declared parameters, assumption arguments, assumptions
 MAX_TEXT = 2000                # characters of a title or a doc string
 MAX_EXPRESSION = 256           # characters of one expression

@@ -22,7 +22,7 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 
 #define PLANAR2R_NQ 2
 #define PLANAR2R_NP 29
-#define PLANAR2R_NB 17 /* grouped parameters beta of planar2r_base_parameters */
+#define PLANAR2R_NB 14 /* grouped parameters beta of planar2r_base_parameters */
 
 /* Indices into the parameter vector. */
 #define PLANAR2R_P_L1 0
@@ -102,7 +102,7 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[PLAN
 void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double tau_g[PLANAR2R_NQ]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
- *   beta (out): 17 grouped parameters
+ *   beta (out): 14 grouped parameters
  */
 void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB]);
 

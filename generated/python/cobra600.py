@@ -345,26 +345,30 @@ def _forward_kinematics(q, P):
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = C1*C4
-    _tmp1 = S2*S4
-    _tmp2 = C2*S1
-    _tmp3 = S1*S2
-    _tmp4 = C1*_tmp1 + C2*_tmp0 - C4*_tmp3 + S4*_tmp2
-    _tmp5 = C1*C2
-    _tmp6 = C4*_tmp2 + S1*_tmp1 + S2*_tmp0 - S4*_tmp5
+    _tmp0 = (0.325)*C1
+    _tmp1 = (0.325)*S1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + (0.275)*_tmp2
+    _tmp5 = _tmp1 + (0.275)*_tmp3
+    _tmp6 = 0.387 - q3
+    _tmp7 = C4*_tmp2
+    _tmp8 = S4*_tmp3 + _tmp7
+    _tmp9 = S4*_tmp2
+    _tmp10 = C4*_tmp3 - _tmp9
     out = numpy.empty(q.shape[1:] + (4, 4))
-    out[..., 0, 0] = _tmp4
-    out[..., 0, 1] = _tmp6
+    out[..., 0, 0] = _tmp8
+    out[..., 0, 1] = _tmp10
     out[..., 0, 2] = 0
-    out[..., 0, 3] = (0.325)*C1 - 0.275*_tmp3 + (0.275)*_tmp5
-    out[..., 1, 0] = _tmp6
-    out[..., 1, 1] = -_tmp4
+    out[..., 0, 3] = _tmp4
+    out[..., 1, 0] = _tmp10
+    out[..., 1, 1] = -_tmp8
     out[..., 1, 2] = 0
-    out[..., 1, 3] = (0.275)*C1*S2 + (0.325)*S1 + (0.275)*_tmp2
+    out[..., 1, 3] = _tmp5
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = -1
-    out[..., 2, 3] = 0.387 - q3
+    out[..., 2, 3] = _tmp6
     out[..., 3, 0] = 0
     out[..., 3, 1] = 0
     out[..., 3, 2] = 0
@@ -384,26 +388,30 @@ def _forward_kinematics_scalar(q, P):
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = C1*C4
-    _tmp1 = S2*S4
-    _tmp2 = C2*S1
-    _tmp3 = S1*S2
-    _tmp4 = C1*_tmp1 + C2*_tmp0 - C4*_tmp3 + S4*_tmp2
-    _tmp5 = C1*C2
-    _tmp6 = C4*_tmp2 + S1*_tmp1 + S2*_tmp0 - S4*_tmp5
+    _tmp0 = (0.325)*C1
+    _tmp1 = (0.325)*S1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + (0.275)*_tmp2
+    _tmp5 = _tmp1 + (0.275)*_tmp3
+    _tmp6 = 0.387 - q3
+    _tmp7 = C4*_tmp2
+    _tmp8 = S4*_tmp3 + _tmp7
+    _tmp9 = S4*_tmp2
+    _tmp10 = C4*_tmp3 - _tmp9
     return (
+        _tmp8,
+        _tmp10,
+        0.0,
         _tmp4,
-        _tmp6,
+        _tmp10,
+        -_tmp8,
         0.0,
-        (0.325)*C1 - 0.275*_tmp3 + (0.275)*_tmp5,
-        _tmp6,
-        -_tmp4,
-        0.0,
-        (0.275)*C1*S2 + (0.325)*S1 + (0.275)*_tmp2,
+        _tmp5,
         0.0,
         0.0,
         -1.0,
-        0.387 - q3,
+        _tmp6,
         0.0,
         0.0,
         0.0,
@@ -723,30 +731,55 @@ def _nonlinear_effects(q, qd, P):
     S2 = numpy.sin(q2)
     C4 = numpy.cos(q4)
     S4 = numpy.sin(q4)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = -_tmp0
-    _tmp2 = (_tmp1*_tmp1)
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = (0.325)*_tmp3
-    _tmp5 = C2*_tmp4 + _tmp1*(-0.275*q1_d - 0.275*q2_d)
-    _tmp6 = -_tmp2*cx2 - _tmp5
-    _tmp7 = -_tmp2*cx3 - _tmp5
-    _tmp8 = C4*cx4 - S4*cy4
-    _tmp9 = q4_d - _tmp0
-    _tmp10 = (_tmp9*_tmp9)
-    _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5)
-    _tmp12 = S2*_tmp4
-    _tmp13 = m2*(-_tmp12 - _tmp2*cy2)
-    _tmp14 = m3*(-_tmp12 - _tmp2*cy3)
-    _tmp15 = C4*cy4 + S4*cx4
-    _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12)
-    _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15
-    _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -0.325*_tmp7
+    _tmp9 = C2*_tmp8
+    _tmp10 = -S2*_tmp8
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = _tmp9 - 0.275*_tmp12
+    _tmp14 = C4*(_tmp13 - _tmp10)
+    _tmp15 = C4 - S4
+    _tmp16 = C4 + S4
+    _tmp17 = _tmp10*_tmp15 + _tmp14
+    _tmp18 = _tmp14 - _tmp13*_tmp16
+    _tmp19 = q4_d - _tmp11
+    _tmp20 = (_tmp19*_tmp19)
+    _tmp21 = -_tmp20*_tmp5
+    _tmp22 = -_tmp20*_tmp6
+    _tmp23 = _tmp18*_tmp5 - _tmp17*_tmp6
+    _tmp24 = _tmp13*_tmp2 - _tmp12*_tmp3
+    _tmp25 = -_tmp10*_tmp2 - _tmp12*_tmp4
+    _tmp26 = -_tmp2*g
+    _tmp27 = -_tmp10*_tmp3 - _tmp13*_tmp4
+    _tmp28 = C4*(_tmp21 + _tmp22)
+    _tmp29 = _tmp28 - _tmp16*_tmp22
+    _tmp30 = _tmp28 - _tmp15*_tmp21
+    _tmp31 = _tmp24 + _tmp29
+    _tmp32 = _tmp25 + _tmp30
+    _tmp33 = _tmp23 + _tmp27
+    _tmp34 = -_tmp0*_tmp12
+    _tmp35 = -_tmp1*_tmp12
+    _tmp36 = _tmp0*_tmp10 - _tmp1*_tmp9
+    _tmp37 = _tmp31 + _tmp34
+    _tmp38 = _tmp35 - _tmp32
+    _tmp39 = _tmp36 - 0.275*_tmp32 - _tmp33
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = S2 - C2
+    _tmp42 = _tmp37*_tmp41 + _tmp40
+    _tmp43 = _tmp39 + (0.325)*_tmp42
     out = numpy.empty(q.shape[1:] + (4,))
-    out[..., 0] = (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*numpy.sign(q1_d) + fv1*q1_d
-    out[..., 1] = fc2*numpy.sign(q2_d) - _tmp18 + fv2*q2_d
-    out[..., 2] = fc3*numpy.sign(q3_d) + fv3*q3_d + g*(-m3 - m4)
-    out[..., 3] = _tmp17 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 0] = _tmp43 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = _tmp39 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = _tmp26 + fc3*numpy.sign(q3_d) + fv3*q3_d
+    out[..., 3] = _tmp23 + fc4*numpy.sign(q4_d) + fv4*q4_d
     return out
 
 
@@ -780,30 +813,55 @@ def _nonlinear_effects_scalar(q, qd, P):
     S2 = math.sin(q2)
     C4 = math.cos(q4)
     S4 = math.sin(q4)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = -_tmp0
-    _tmp2 = (_tmp1*_tmp1)
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = (0.325)*_tmp3
-    _tmp5 = C2*_tmp4 + _tmp1*(-0.275*q1_d - 0.275*q2_d)
-    _tmp6 = -_tmp2*cx2 - _tmp5
-    _tmp7 = -_tmp2*cx3 - _tmp5
-    _tmp8 = C4*cx4 - S4*cy4
-    _tmp9 = q4_d - _tmp0
-    _tmp10 = (_tmp9*_tmp9)
-    _tmp11 = m4*(-_tmp10*_tmp8 - _tmp5)
-    _tmp12 = S2*_tmp4
-    _tmp13 = m2*(-_tmp12 - _tmp2*cy2)
-    _tmp14 = m3*(-_tmp12 - _tmp2*cy3)
-    _tmp15 = C4*cy4 + S4*cx4
-    _tmp16 = m4*(-_tmp10*_tmp15 - _tmp12)
-    _tmp17 = _tmp16*_tmp8 - _tmp11*_tmp15
-    _tmp18 = _tmp13*(cx2 + 0.275) + _tmp14*(cx3 + 0.275) + (0.275)*_tmp16 + _tmp17 - _tmp6*cy2*m2 - _tmp7*cy3*m3
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -0.325*_tmp7
+    _tmp9 = C2*_tmp8
+    _tmp10 = -S2*_tmp8
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = _tmp9 - 0.275*_tmp12
+    _tmp14 = C4*(_tmp13 - _tmp10)
+    _tmp15 = C4 - S4
+    _tmp16 = C4 + S4
+    _tmp17 = _tmp10*_tmp15 + _tmp14
+    _tmp18 = _tmp14 - _tmp13*_tmp16
+    _tmp19 = q4_d - _tmp11
+    _tmp20 = (_tmp19*_tmp19)
+    _tmp21 = -_tmp20*_tmp5
+    _tmp22 = -_tmp20*_tmp6
+    _tmp23 = _tmp18*_tmp5 - _tmp17*_tmp6
+    _tmp24 = _tmp13*_tmp2 - _tmp12*_tmp3
+    _tmp25 = -_tmp10*_tmp2 - _tmp12*_tmp4
+    _tmp26 = -_tmp2*g
+    _tmp27 = -_tmp10*_tmp3 - _tmp13*_tmp4
+    _tmp28 = C4*(_tmp21 + _tmp22)
+    _tmp29 = _tmp28 - _tmp16*_tmp22
+    _tmp30 = _tmp28 - _tmp15*_tmp21
+    _tmp31 = _tmp24 + _tmp29
+    _tmp32 = _tmp25 + _tmp30
+    _tmp33 = _tmp23 + _tmp27
+    _tmp34 = -_tmp0*_tmp12
+    _tmp35 = -_tmp1*_tmp12
+    _tmp36 = _tmp0*_tmp10 - _tmp1*_tmp9
+    _tmp37 = _tmp31 + _tmp34
+    _tmp38 = _tmp35 - _tmp32
+    _tmp39 = _tmp36 - 0.275*_tmp32 - _tmp33
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = S2 - C2
+    _tmp42 = _tmp37*_tmp41 + _tmp40
+    _tmp43 = _tmp39 + (0.325)*_tmp42
     return (
-        (0.325)*S2*(_tmp11 + _tmp6*m2 + _tmp7*m3) - 0.325*C2*(_tmp13 + _tmp14 + _tmp16) - _tmp18 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
-        fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - _tmp18 + fv2*q2_d,
-        fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d + g*(-m3 - m4),
-        _tmp17 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        _tmp43 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        _tmp39 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp26 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
+        _tmp23 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
     )
 
 

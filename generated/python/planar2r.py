@@ -54,7 +54,7 @@ _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 # p's values in PARAM_NAMES order, in one call (itemgetter returns a bare value for a single name)
 _VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 2
-NB = 17  # length of the grouped parameter vector beta
+NB = 14  # length of the grouped parameter vector beta
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -308,21 +308,21 @@ def _forward_kinematics(q, P):
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = C1*C2
-    _tmp1 = S1*S2
-    _tmp2 = _tmp0 - _tmp1
-    _tmp3 = C1*S2
-    _tmp4 = C2*S1
-    _tmp5 = _tmp3 + _tmp4
+    _tmp0 = C1*l1
+    _tmp1 = S1*l1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + _tmp2*l2
+    _tmp5 = _tmp1 + _tmp3*l2
     out = numpy.empty(q.shape[1:] + (4, 4))
     out[..., 0, 0] = _tmp2
-    out[..., 0, 1] = -_tmp5
+    out[..., 0, 1] = -_tmp3
     out[..., 0, 2] = 0
-    out[..., 0, 3] = C1*l1 + l2*(_tmp0 - _tmp1)
-    out[..., 1, 0] = _tmp5
+    out[..., 0, 3] = _tmp4
+    out[..., 1, 0] = _tmp3
     out[..., 1, 1] = _tmp2
     out[..., 1, 2] = 0
-    out[..., 1, 3] = S1*l1 + l2*(_tmp3 + _tmp4)
+    out[..., 1, 3] = _tmp5
     out[..., 2, 0] = 0
     out[..., 2, 1] = 0
     out[..., 2, 2] = 1
@@ -344,21 +344,21 @@ def _forward_kinematics_scalar(q, P):
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = C1*C2
-    _tmp1 = S1*S2
-    _tmp2 = _tmp0 - _tmp1
-    _tmp3 = C1*S2
-    _tmp4 = C2*S1
-    _tmp5 = _tmp3 + _tmp4
+    _tmp0 = C1*l1
+    _tmp1 = S1*l1
+    _tmp2 = C1*C2 - S1*S2
+    _tmp3 = C1*S2 + C2*S1
+    _tmp4 = _tmp0 + _tmp2*l2
+    _tmp5 = _tmp1 + _tmp3*l2
     return (
         _tmp2,
-        -_tmp5,
+        -_tmp3,
         0.0,
-        C1*l1 + l2*(_tmp0 - _tmp1),
-        _tmp5,
+        _tmp4,
+        _tmp3,
         _tmp2,
         0.0,
-        S1*l1 + l2*(_tmp3 + _tmp4),
+        _tmp5,
         0.0,
         0.0,
         1.0,
@@ -452,7 +452,7 @@ def inverse_dynamics(q, qd, qdd, p):
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
     returns tau: (..., 2) generalized forces (N m, N)
     """
-    # beta once per parameter set, then the grouped kernels: 53 operations per sample instead of 69
+    # beta once per parameter set, then the grouped kernels: 55 operations per sample instead of 70
     sample = _sample(q, qd, qdd)
     if sample is not None:
         return numpy.array(_finite(_inverse_dynamics_grouped_scalar(*sample, _beta(_parameters(p))), "inverse_dynamics"),
@@ -575,19 +575,31 @@ def _nonlinear_effects(q, qd, P):
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = (_tmp0*_tmp0)
-    _tmp2 = (q1_d*q1_d)
-    _tmp3 = _tmp2*l1
-    _tmp4 = S1*g - _tmp3
-    _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2)
-    _tmp6 = C1*g
-    _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2))
-    _tmp8 = m1*(_tmp6 - _tmp2*cy1)
-    _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp4 - _tmp6*l1
+    _tmp8 = C2*(_tmp5 + _tmp7)
+    _tmp9 = C2 - S2
+    _tmp10 = -C2 - S2
+    _tmp11 = _tmp8 - _tmp5*_tmp9
+    _tmp12 = _tmp10*_tmp7 + _tmp8
+    _tmp13 = q1_d + q2_d
+    _tmp14 = (_tmp13*_tmp13)
+    _tmp15 = -_tmp14*_tmp2
+    _tmp16 = -_tmp14*_tmp3
+    _tmp17 = _tmp12*_tmp2 - _tmp11*_tmp3
+    _tmp18 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp19 = C2*(_tmp15 + _tmp16)
+    _tmp20 = _tmp19 - _tmp15*_tmp9
+    _tmp21 = _tmp17 + _tmp18 + _tmp20*l1
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*numpy.sign(q1_d) + fv1*q1_d + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8)
-    out[..., 1] = _tmp9 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 0] = _tmp21 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = _tmp17 + fc2*numpy.sign(q2_d) + fv2*q2_d
     return out
 
 
@@ -614,19 +626,31 @@ def _nonlinear_effects_scalar(q, qd, P):
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = q1_d + q2_d
-    _tmp1 = (_tmp0*_tmp0)
-    _tmp2 = (q1_d*q1_d)
-    _tmp3 = _tmp2*l1
-    _tmp4 = S1*g - _tmp3
-    _tmp5 = m2*(C1*C2*g - S2*_tmp4 - _tmp1*cy2)
-    _tmp6 = C1*g
-    _tmp7 = m2*(C2*_tmp4 + S2*_tmp6 + _tmp1*(-cx2 - l2))
-    _tmp8 = m1*(_tmp6 - _tmp2*cy1)
-    _tmp9 = _tmp5*(cx2 + l2) - _tmp7*cy2
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp4 - _tmp6*l1
+    _tmp8 = C2*(_tmp5 + _tmp7)
+    _tmp9 = C2 - S2
+    _tmp10 = -C2 - S2
+    _tmp11 = _tmp8 - _tmp5*_tmp9
+    _tmp12 = _tmp10*_tmp7 + _tmp8
+    _tmp13 = q1_d + q2_d
+    _tmp14 = (_tmp13*_tmp13)
+    _tmp15 = -_tmp14*_tmp2
+    _tmp16 = -_tmp14*_tmp3
+    _tmp17 = _tmp12*_tmp2 - _tmp11*_tmp3
+    _tmp18 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp19 = C2*(_tmp15 + _tmp16)
+    _tmp20 = _tmp19 - _tmp15*_tmp9
+    _tmp21 = _tmp17 + _tmp18 + _tmp20*l1
     return (
-        _tmp8*cx1 + _tmp9 - cy1*m1*(S1*g - _tmp2*cx1 - _tmp3) + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d + l1*(C2*_tmp5 + S2*_tmp7 + _tmp8),
-        _tmp9 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp21 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        _tmp17 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
     )
 
 
@@ -661,15 +685,23 @@ def _gravity(q, P):
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = C1*g
-    _tmp1 = S1*g
-    _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
-    _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
-    _tmp4 = _tmp0*m1
-    _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = C2*(_tmp4 + _tmp5)
+    _tmp7 = C2 - S2
+    _tmp8 = -C2 - S2
+    _tmp9 = _tmp6 - _tmp5*_tmp7
+    _tmp10 = _tmp4*_tmp8 + _tmp6
+    _tmp11 = _tmp10*_tmp2 - _tmp3*_tmp9
+    _tmp12 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp13 = _tmp11 + _tmp12
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4)
-    out[..., 1] = _tmp5
+    out[..., 0] = _tmp13
+    out[..., 1] = _tmp11
     return out
 
 
@@ -690,22 +722,30 @@ def _gravity_scalar(q, P):
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = C1*g
-    _tmp1 = S1*g
-    _tmp2 = m2*(C2*_tmp1 + S2*_tmp0)
-    _tmp3 = m2*(C2*_tmp0 - S2*_tmp1)
-    _tmp4 = _tmp0*m1
-    _tmp5 = _tmp3*(cx2 + l2) - _tmp2*cy2
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = C2*(_tmp4 + _tmp5)
+    _tmp7 = C2 - S2
+    _tmp8 = -C2 - S2
+    _tmp9 = _tmp6 - _tmp5*_tmp7
+    _tmp10 = _tmp4*_tmp8 + _tmp6
+    _tmp11 = _tmp10*_tmp2 - _tmp3*_tmp9
+    _tmp12 = _tmp0*_tmp5 - _tmp1*_tmp4
+    _tmp13 = _tmp11 + _tmp12
     return (
-        _tmp4*cx1 - _tmp1*cy1*m1 + _tmp5 + l1*(C2*_tmp3 + S2*_tmp2 + _tmp4),
-        _tmp5,
+        _tmp13,
+        _tmp11,
     )
 
 
 def base_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
-    returns beta: (17,) 17 grouped parameters
+    returns beta: (14,) 14 grouped parameters
     """
     return numpy.array(_finite(_base_parameters_scalar(_parameters(p)), "base_parameters"), dtype=float)
 
@@ -729,25 +769,23 @@ def _base_parameters_scalar(P):
     fv2 = P[26]
     fc2 = P[27]
     Ia2 = P[28]
-    _tmp0 = cx2 + l2
+    _tmp0 = cx1*m1
+    _tmp1 = (l1*l1)
     return (
-        _tmp0,
-        m1*(cx1 + l1),
-        l1*m2,
-        cy1*g*m1,
-        Ia1 + Izz1 + m1*((cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1) + (l1*l1)),
-        _tmp0 - cy2,
-        _tmp0 + cy2,
+        _tmp0 + l1*(m1 + m2),
+        cy1*m1,
+        Izz1 + 2.0*_tmp0*l1 + _tmp1*m2 + m1*(_tmp1 + (cx1*cx1) + (cy1*cy1)),
+        m2*(cx2 + l2),
+        cy2*m2,
+        Izz2 + m2*((cx2*cx2) + 2.0*cx2*l2 + (cy2*cy2) + (l2*l2)),
+        Ia1,
         Ia2,
-        Izz2,
-        cy2,
         fc1,
         fc2,
         fv1,
         fv2,
         g,
         l1,
-        m2,
     )
 
 
@@ -757,7 +795,7 @@ def inverse_dynamics_grouped(q, qd, qdd, beta):
     q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 2) joint velocities (rad/s, m/s)
     qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
-    beta: (17,) grouped parameters from base_parameters(p)
+    beta: (14,) grouped parameters from base_parameters(p)
     returns tau: (..., 2) generalized forces (N m, N)
     """
     sample = _sample(q, qd, qdd)
@@ -790,30 +828,33 @@ def _inverse_dynamics_grouped(q, qd, qdd, P):
     beta11 = P[11]
     beta12 = P[12]
     beta13 = P[13]
-    beta14 = P[14]
-    beta15 = P[15]
-    beta16 = P[16]
     C1 = numpy.cos(q1)
     S1 = numpy.sin(q1)
     C2 = numpy.cos(q2)
     S2 = numpy.sin(q2)
-    _tmp0 = q1_dd + q2_dd
-    _tmp1 = _tmp0*beta8
-    _tmp2 = C1*beta14
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = q1_d + q2_d
-    _tmp5 = (_tmp4*_tmp4)
-    _tmp6 = _tmp2 + beta15*q1_dd
-    _tmp7 = S1*beta14 - _tmp3*beta15
-    _tmp8 = beta0*(_tmp0 + _tmp5)
-    _tmp9 = _tmp0*beta5
-    _tmp10 = _tmp5*beta6
-    _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8
-    _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9
-    _tmp13 = _tmp11*beta0 - _tmp12*beta9
+    _tmp0 = S1*beta12
+    _tmp1 = C1*beta12
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp0 - _tmp2*beta13
+    _tmp4 = _tmp1 + beta13*q1_dd
+    _tmp5 = C2*(_tmp3 + _tmp4)
+    _tmp6 = C2 - S2
+    _tmp7 = -C2 - S2
+    _tmp8 = _tmp5 - _tmp4*_tmp6
+    _tmp9 = _tmp3*_tmp7 + _tmp5
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = -_tmp10*beta4 - _tmp12*beta3
+    _tmp14 = _tmp10*beta3 - _tmp12*beta4
+    _tmp15 = _tmp10*beta5 - _tmp8*beta4 + _tmp9*beta3
+    _tmp16 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
+    _tmp17 = C2*(_tmp13 + _tmp14)
+    _tmp18 = _tmp17 - _tmp13*_tmp6
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta13
     out = numpy.empty(q.shape[1:] + (2,))
-    out[..., 0] = _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*numpy.sign(q1_d) + beta12*q1_d + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*q1_dd
-    out[..., 1] = _tmp1 + _tmp13*beta16 + beta11*numpy.sign(q2_d) + beta13*q2_d + beta7*q2_dd
+    out[..., 0] = _tmp19 + beta10*q1_d + beta6*q1_dd + beta8*numpy.sign(q1_d)
+    out[..., 1] = _tmp15 + beta11*q2_d + beta7*q2_dd + beta9*numpy.sign(q2_d)
     return out
 
 
@@ -839,30 +880,33 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     beta11 = P[11]
     beta12 = P[12]
     beta13 = P[13]
-    beta14 = P[14]
-    beta15 = P[15]
-    beta16 = P[16]
     C1 = math.cos(q1)
     S1 = math.sin(q1)
     C2 = math.cos(q2)
     S2 = math.sin(q2)
-    _tmp0 = q1_dd + q2_dd
-    _tmp1 = _tmp0*beta8
-    _tmp2 = C1*beta14
-    _tmp3 = (q1_d*q1_d)
-    _tmp4 = q1_d + q2_d
-    _tmp5 = (_tmp4*_tmp4)
-    _tmp6 = _tmp2 + beta15*q1_dd
-    _tmp7 = S1*beta14 - _tmp3*beta15
-    _tmp8 = beta0*(_tmp0 + _tmp5)
-    _tmp9 = _tmp0*beta5
-    _tmp10 = _tmp5*beta6
-    _tmp11 = C2*_tmp6 - S2*_tmp7 - _tmp10 + _tmp8
-    _tmp12 = C2*_tmp7 + S2*_tmp6 - _tmp8 + _tmp9
-    _tmp13 = _tmp11*beta0 - _tmp12*beta9
+    _tmp0 = S1*beta12
+    _tmp1 = C1*beta12
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp0 - _tmp2*beta13
+    _tmp4 = _tmp1 + beta13*q1_dd
+    _tmp5 = C2*(_tmp3 + _tmp4)
+    _tmp6 = C2 - S2
+    _tmp7 = -C2 - S2
+    _tmp8 = _tmp5 - _tmp4*_tmp6
+    _tmp9 = _tmp3*_tmp7 + _tmp5
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = -_tmp10*beta4 - _tmp12*beta3
+    _tmp14 = _tmp10*beta3 - _tmp12*beta4
+    _tmp15 = _tmp10*beta5 - _tmp8*beta4 + _tmp9*beta3
+    _tmp16 = _tmp1*beta0 - _tmp0*beta1 + beta2*q1_dd
+    _tmp17 = C2*(_tmp13 + _tmp14)
+    _tmp18 = _tmp17 - _tmp13*_tmp6
+    _tmp19 = _tmp15 + _tmp16 + _tmp18*beta13
     return (
-        _tmp1 - S1*beta3 + _tmp13*beta16 + _tmp2*beta1 + beta10*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + beta12*q1_d + beta2*(C2*_tmp11 + S2*_tmp12) + beta4*q1_dd,
-        _tmp1 + _tmp13*beta16 + beta11*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + beta13*q2_d + beta7*q2_dd,
+        _tmp19 + beta10*q1_d + beta6*q1_dd + beta8*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
+        _tmp15 + beta11*q2_d + beta7*q2_dd + beta9*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
     )
 
 
