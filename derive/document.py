@@ -22,6 +22,7 @@ from derive.kinematics import arm_matrix, link_transforms
 from derive.model import PRISMATIC, Robot
 from derive.printers import DocumentLatexPrinter
 from derive.simplification import trig_pairs
+from derive.specs import operation_count
 
 # Width of a displayed line, in "letters" (about one math-italic letter, 5 pt at 10 pt): the
 # text block of the template is 48 em, about 92 letters; `width` counts every letter alike and
@@ -299,11 +300,28 @@ def dh_table(robot: Robot, tex: Latex) -> list:
             for i, link in enumerate(robot.links, start=1)]
 
 
-def forward_kinematics(robot: Robot, tex: Latex) -> dict:
-    """The link transforms A_i^{i-1} and the arm matrix T = A_n^0, as rows."""
+def forward_kinematics(robot: Robot, tex: Latex, expanded_arm: bool = True) -> dict:
+    """The link transforms A_i^{i-1} and, when `expanded_arm`, the arm matrix T = A_n^0, as rows
+    (else "arm" is None: the product is left unexpanded)."""
     links = [tex.transform(f"A_{{{i}}}^{{{i - 1}}}", a) for i, a in enumerate(link_transforms(robot), start=1)]
+    if not expanded_arm:
+        return {"links": links, "arm": None}
     arm = arm_matrix(robot).applyfunc(lambda e: recombine(e, robot))
     return {"links": links, "arm": tex.transform(f"T = A_{{{robot.n}}}^{{0}}", arm)}
+
+
+_COUNTED = ("mul", "add", "div", "sin", "cos", "sqrt")
+
+
+def generated_functions(robot: Robot, programs) -> list:
+    """One row per generated function: its C name (TeX-escaped) and the operations per call after
+    CSE (`derive.specs.operation_count`), the other calls (sign, atan2, ...) summed in "other"."""
+    rows = []
+    for program in programs:
+        count = dict(operation_count(program))
+        cells = [str(count.pop(k, 0)) for k in _COUNTED]
+        rows.append({"name": text(f"{robot.name}_{program.spec.name}"), "cells": cells + [str(sum(count.values()))]})
+    return rows
 
 
 def general_split(robot: Robot, dynamics, tex: Latex) -> dict:
@@ -377,6 +395,7 @@ def latex_model(derivation) -> dict:
     robot, title, dynamics, ik = derivation.robot, derivation.title, derivation.dynamics, derivation.closed_ik
     supplement = derivation.supplement or Supplement()
     tex = Latex(robot, supplement.notation)
+    expanded = getattr(derivation, "expanded_arm", True)
     return {
         "robot": robot.name,
         "front": title_page(robot, title, supplement),
@@ -384,9 +403,11 @@ def latex_model(derivation) -> dict:
         "joints": joint_variables(robot, tex),
         "gravity": r"\left(" + ", ".join(tex.expr(c) for c in robot.gravity) + r"\right)^{T}",
         "dh": dh_table(robot, tex),
-        "kinematics": forward_kinematics(robot, tex),
+        "kinematics": forward_kinematics(robot, tex, expanded),
         "ik": inverse_kinematics(ik, tex) if ik else None,
         "general": general_split(robot, dynamics, tex) if dynamics else None,
+        # where neither T nor the closed forms are printed, what the generated code computes, and at what cost
+        "functions": None if expanded else generated_functions(robot, derivation.programs),
         "parts": supplement.parts(tex),
         # the source's own references first: the document is about it
         "references": [{"key": k, "entry": e} for k, e in tuple(supplement.references) + REFERENCES],

@@ -20,8 +20,10 @@ from derive import backends, plugins, render
 from derive.description import ROBOTS, Description, load
 from derive.dynamics import derive_dynamics
 from derive.kinematics import arm_matrix
+from derive.customized import customizable_chain
 from derive.model import ModelError
-from derive.specs import cse_program, function_specs, grouped_inverse_dynamics, operation_count
+from derive.placement import is_right_angled
+from derive.specs import cse_program, expanded_pays, function_specs, grouped_inverse_dynamics, operation_count
 
 
 @dataclass
@@ -47,6 +49,20 @@ class Stages:
 
 
 CLOSED_FORM_JOINTS = 4  # expanded closed forms (for the document) up to this many joints
+EXPANDED_ARM_JOINTS = 6  # the expanded arm matrix (for the document) of right-angled chains up to this many joints
+
+
+def arm_matrix_pays(robot) -> bool:
+    """Whether the expanded arm matrix T = A_n^0 is derived (and printed in the document): where the
+    expanded code paths run anyway (`specs.expanded_pays`), and on right-angled chains of up to
+    EXPANDED_ARM_JOINTS joints (the PUMA's takes 1 s). Calibrated twists and offsets make every entry
+    of the product a sum that doubles with each joint (a 7-joint calibrated arm: 18 s for T alone,
+    and the document's recombination of it did not finish in 300 s); the generated code never needs
+    it, the customized recursion evaluates the product link by link."""
+    if expanded_pays(robot):
+        return True
+    chain = customizable_chain(robot)
+    return chain is not None and robot.n <= EXPANDED_ARM_JOINTS and is_right_angled(chain)
 
 
 @dataclass(frozen=True)
@@ -64,6 +80,7 @@ class Derivation:
     closed_ik: object = None
     dynamics: object = None
     supplement: object = None
+    expanded_arm: bool = True
 
 
 def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:
@@ -72,10 +89,12 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
     robot = description.robot
     paper = plugins.paper(description.paper) if description.paper else None
     family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
-    stages.run("forward kinematics", arm_matrix, robot)
+    expanded_arm = arm_matrix_pays(robot)
+    if expanded_arm:
+        stages.run("forward kinematics", arm_matrix, robot)
     ik = stages.run("inverse kinematics", family.derive, robot) if family else None
     dynamics = None
-    if robot.n <= CLOSED_FORM_JOINTS or paper:
+    if (robot.n <= CLOSED_FORM_JOINTS and expanded_arm) or paper:
         dynamics = stages.run("newton-euler + M, c, g", derive_dynamics, robot)
     results = paper.derive(robot, dynamics, ik, stages) if paper else None
     specs = stages.run("function specs", function_specs, robot)
@@ -84,7 +103,7 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
     derivation = Derivation(robot, description.title, programs, render.assumption_models(robot, description.assumptions),
                             family.program(robot, ik) if family else None, ik, dynamics,
-                            paper.supplement(robot, dynamics, results) if paper else None)
+                            paper.supplement(robot, dynamics, results) if paper else None, expanded_arm)
     files, models = {}, {}
     for backend in targets:
         models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)
