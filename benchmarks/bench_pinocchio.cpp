@@ -594,6 +594,10 @@ Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotP
         out["gen.inverse_dynamics"].push_back(std::vector<double>(v.begin(), v.begin() + nq));
         robot.eval_mass_matrix(&pool.c, i, v.data());
         out["gen.mass_matrix"].push_back(v);
+        if (robot.eval_casadi_inverse_dynamics) {
+            robot.eval_casadi_inverse_dynamics(&pool.c, i, v.data());
+            out["casadi.rnea"].push_back(std::vector<double>(v.begin(), v.begin() + nq));
+        }
         const InX q(pool.c.q + nq * i, nq), qd(pool.c.qd + nq * i, nq), qdd(pool.c.qdd + nq * i, nq);
         const Eigen::VectorXd tau = pinocchio::rnea(peer.model, data, q, qd, qdd) + friction(peer, pool.c.qd + nq * i);
         out["pin.rnea"].push_back(row_major(tau.transpose()));
@@ -614,8 +618,8 @@ std::vector<Benchmark> robot_benchmarks(const BenchRobot & robot, const Peer & p
     const int nq = robot.nq, n = pool.c.n, stride = nq * nq;
     const double *q = pool.c.q, *qd = pool.c.qd, *qdd = pool.c.qdd;
     const BenchRobotPool * c = &pool.c;
-    const BenchRobotLoop id = robot.inverse_dynamics, mm = robot.mass_matrix;
-    return {
+    const BenchRobotLoop id = robot.inverse_dynamics, mm = robot.mass_matrix, cas = robot.casadi_inverse_dynamics;
+    std::vector<Benchmark> out_benchmarks = {
         {"gen.inverse_dynamics", [c, id, out](long passes) { return id(c, passes, out); }},
         {"gen.mass_matrix", [c, mm, out](long passes) { return mm(c, passes, out); }},
         {"pin.rnea", pinocchio_loop(n, stride, out, [&m, &data, q, qd, qdd, nq](int i, double * o) {
@@ -626,6 +630,10 @@ std::vector<Benchmark> robot_benchmarks(const BenchRobot & robot, const Peer & p
              Eigen::Map<Eigen::MatrixXd>{o, nq, nq} = pinocchio::crba(m, data, InX(q + nq * i, nq));
          })},
     };
+    // the CasADi peer's C, timed in the same interleaved repetitions
+    if (cas)
+        out_benchmarks.push_back({"casadi.rnea", [c, cas, out](long passes) { return cas(c, passes, out); }});
+    return out_benchmarks;
 }
 
 int robot_main(const std::string & name, const std::string & model_path, const std::string & pool_path,
@@ -642,8 +650,10 @@ int robot_main(const std::string & name, const std::string & model_path, const s
     }
     if (mode != "--time" || nrest != 2)
         throw std::runtime_error("usage: scara_bench --robot NAME MODEL POOL --check | --time REPS MS");
-    const std::vector<Check> robot_checks = {{"gen.inverse_dynamics", "pin.rnea", kRobotTolerance, false},
-                                             {"gen.mass_matrix", "pin.crba", kRobotTolerance, false}};
+    std::vector<Check> robot_checks = {{"gen.inverse_dynamics", "pin.rnea", kRobotTolerance, false},
+                                       {"gen.mass_matrix", "pin.crba", kRobotTolerance, false}};
+    if (robot.eval_casadi_inverse_dynamics)
+        robot_checks.push_back({"casadi.rnea", "pin.rnea", kRobotTolerance, false});
     Data data(peer.model);
     return check_and_time(
         results, robot_checks, pool.c.n, std::stoi(rest[0]), std::stod(rest[1]),

@@ -34,6 +34,10 @@ typedef struct {
     int nq, np;       /* <PREFIX>_NQ, <PREFIX>_NP */
     BenchRobotLoop inverse_dynamics, mass_matrix;
     BenchRobotEval eval_inverse_dynamics, eval_mass_matrix;
+    /* The CasADi peer's C (benchmarks/casadi_peer.py, NAME_casadi_rnea(q, qd, qdd, p)), the same
+     * inputs and output as NAME_inverse_dynamics; null pointers when it was not built. */
+    BenchRobotLoop casadi_inverse_dynamics;
+    BenchRobotEval eval_casadi_inverse_dynamics;
 } BenchRobot;
 
 /* Monotonic wall clock in seconds (bench_generated.c). */

@@ -234,11 +234,30 @@ def _snapshot(folder: Path, code: dict) -> None:
             target.write_text(text)
 
 
-def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | None = None) -> tuple:
+def casadi_sources(robots: list, notes: list) -> dict:
+    """{robot: (C source, work vector size)} of the CasADi peer (casadi_peer.py) of each robot,
+    traced from its description; empty, with a note, when casadi is not installed."""
+    try:
+        import casadi_peer
+    except ImportError:
+        notes.append("casadi is not installed (dev extras): no CasADi peer in the C benchmark")
+        return {}
+    from derive.description import ROBOTS, load
+
+    out = {}
+    for name in robots:
+        function = casadi_peer.textbook_rnea(load(ROBOTS / f"{name}.toml").robot)
+        out[name] = (casadi_peer.generated_c(function), int(function.sz_w()))
+    return out
+
+
+def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | None = None,
+          casadi: dict | None = None) -> tuple:
     """Compile and link scara_bench for one flag set under build/bench/LABEL from `code` (default:
     generated/ now, every shipped robot); returns (binary, features). Each object built from the
     same sources, flags and compilers is reused; a robot whose generated C does not compile with
-    bench_robot.c gets a note and is left out of the per-robot mode (`built_robots`)."""
+    bench_robot.c gets a note and is left out of the per-robot mode (`built_robots`). `casadi`
+    (casadi_sources) adds each robot's CasADi peer, compiled with the same flags."""
     folder = BUILD / label
     code = code or all_generated_code(notes)
     _snapshot(folder, code)
@@ -258,12 +277,19 @@ def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | N
             [HERE / "bench_generated.c", HERE / "bench_generated.h", folder / "bench_config.h", folder / "scara.h"],
             folder / "bench_generated.o"),
     }
+    casadi = {name: peer for name, peer in (casadi or {}).items() if name in robots}
+    for name, (source, _) in casadi.items():
+        path = folder / f"{name}_casadi.c"
+        if not path.exists() or path.read_text() != source:
+            path.write_text(source)
+        jobs[name, f"{name}_casadi"] = (_c_command(tools, flags, folder, path), [path], folder / f"{name}_casadi.o")
     for name in robots:
         jobs[name, name] = (_c_command(tools, flags, folder, folder / f"{name}.c"),
                             [folder / f"{name}.c", folder / f"{name}.h"], folder / f"{name}.o")
+        peer = [f"-DBENCH_CASADI_W={casadi[name][1]}"] if name in casadi else []
         jobs[name, f"bench_robot_{name}"] = (
             [tools.cc, "-std=c99", *flags, f"-DBENCH_ROBOT={name}", f"-DBENCH_ROBOT_UPPER={name.upper()}",
-             f'-DBENCH_HEADER="{name}.h"', "-I", folder, "-I", HERE, "-c", HERE / "bench_robot.c",
+             f'-DBENCH_HEADER="{name}.h"', *peer, "-I", folder, "-I", HERE, "-c", HERE / "bench_robot.c",
              "-o", folder / f"bench_robot_{name}.o"],
             [HERE / "bench_robot.c", HERE / "bench_robot.h", folder / f"{name}.h"], folder / f"bench_robot_{name}.o")
     with ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1)) as pool:
@@ -284,7 +310,8 @@ def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | N
     if done is not None and done.returncode != 0:
         raise RuntimeError(f"build failed: {' '.join(map(str, done.args))}\n{done.stderr[-4000:]}")
     objects = [folder / "bench_pinocchio.o", folder / "bench_generated.o", folder / "bench_robots.o",
-               *(folder / f"{name}.o" for name in robots), *(folder / f"bench_robot_{name}.o" for name in robots)]
+               *(folder / f"{name}.o" for name in robots), *(folder / f"bench_robot_{name}.o" for name in robots),
+               *(folder / f"{name}_casadi.o" for name in robots if name in casadi)]
     binary = folder / "scara_bench"
     link = [tools.cxx, *flags, *objects, "-lm", "-o", binary]
     stamp = folder / "scara_bench.key"
@@ -307,9 +334,11 @@ def built_robots(binary: Path) -> dict:
 
 
 def build_all(tools: Toolchain, flag_sets: dict, notes: list, code: dict) -> dict:
-    """{label: (binary, features)} for every flag set, built side by side (one C++ compile per core)."""
+    """{label: (binary, features)} for every flag set, built side by side (one C++ compile per core),
+    each robot with its CasADi peer where casadi is installed."""
+    casadi = casadi_sources(snapshot_robots(code), notes)
     with ThreadPoolExecutor(max_workers=len(flag_sets)) as pool:
-        jobs = {label: pool.submit(build, tools, label, flags, notes, code) for label, flags in flag_sets.items()}
+        jobs = {label: pool.submit(build, tools, label, flags, notes, code, casadi) for label, flags in flag_sets.items()}
         return {label: job.result() for label, job in jobs.items()}
 
 

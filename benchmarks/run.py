@@ -36,6 +36,10 @@ REPS = 41        # timed repetitions per C benchmark; medians are reported
 REP_MS = 4.0     # length of one repetition
 RESULTS = harness.HERE / "RESULTS.md"
 SCALING_SIZES = (2, 3, 5, 7, 9, 12)  # joints of the synthetic chains in the scaling table
+# The scaling table takes about 15 minutes (24 fresh processes, the 12-joint symbolic chains minutes
+# each): `make bench` includes the one last measured (benchmarks/SCALING.md, written by
+# `BENCH_SCALING=1 make bench` or `.venv/bin/python benchmarks/scaling.py --write`).
+SCALING = harness.HERE / "SCALING.md"
 ROBOT_SEED = 5   # parameters of every shipped robot (tests/reference.py::random_chain_parameters)
 ROBOT_TOLERANCE = 1e-10  # the per-robot check of bench_pinocchio.cpp (kRobotTolerance), for the text
 
@@ -77,8 +81,16 @@ def machine(tools: harness.Toolchain) -> dict:
     eigen = tools.eigen
     return {"date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"), "cpu": cpu,
             "cores": os.cpu_count(), "load": os.getloadavg(), "os": os_name, **tools.versions(),
-            "eigen": f"{harness.eigen_version(eigen)} ({eigen})", "pinocchio": pinocchio.__version__,
+            "eigen": f"{harness.eigen_version(eigen)} ({_where(eigen)})", "pinocchio": pinocchio.__version__,
             "numpy": np.__version__, "python": platform.python_version()}
+
+
+def _where(folder: Path) -> str:
+    # where headers come from, without naming a path outside the repository
+    try:
+        return folder.resolve().relative_to(harness.ROOT).as_posix()
+    except ValueError:
+        return "headers of the `cmeel-eigen` wheel" if "cmeel.prefix" in folder.parts else "system headers"
 
 
 def run_c(tools: harness.Toolchain, code: dict, notes: list) -> tuple:
@@ -334,7 +346,10 @@ def peers_section(k: dict) -> list:
     lines += [f"| {name} | {k.get('robot_mul', {}).get(name, '—')} | {mul} |" for name, mul in k.get("peers", {}).items()]
     lines += ["", ("Synthetic chains (benchmarks/chains.py), one fresh process each: seconds of the code-generation "
                    "stages (function specs, CSE, grouped parameters), inverse_dynamics multiplications "
-                   "(inverse_dynamics_grouped in brackets), peak RSS."), "", *k.get("scaling", ["(not run)"]), ""]
+                   "(inverse_dynamics_grouped in brackets), peak RSS. It takes about 15 minutes, so `make bench` "
+                   "copies the last measured table from benchmarks/SCALING.md; `BENCH_SCALING=1 make bench` (or "
+                   "`.venv/bin/python benchmarks/scaling.py --write`) measures it again."), "",
+              *(k.get("scaling") or ["(not measured: benchmarks/SCALING.md is missing)"]), ""]
     return lines
 
 
@@ -357,24 +372,29 @@ def _worst(result: dict) -> float:
 
 
 def _robot_timings(result: dict | None) -> list:
-    # gen. ns, Pinocchio ns, ratio for inverse dynamics vs rnea and mass matrix vs crba
+    # gen. ns, CasADi ns, ratio, Pinocchio ns, ratio for inverse dynamics; gen. ns, Pinocchio ns, ratio
+    # for the mass matrix vs crba
     if result is None:
-        return ["—"] * 6
+        return ["—"] * 8
     if result.get("refused"):
-        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * 5
+        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * 7
     t = result["timings"]
-    cells = []
-    for ours, peer in (("gen.inverse_dynamics", "pin.rnea"), ("gen.mass_matrix", "pin.crba")):
-        cells += [_fmt(_ns(t, ours)), _fmt(_ns(t, peer)), _ratio(_ns(t, peer), _ns(t, ours))]
-    return cells
+    ours = _ns(t, "gen.inverse_dynamics")
+    cells = [_fmt(ours), _fmt(_ns(t, "casadi.rnea")), _ratio(_ns(t, "casadi.rnea"), ours), _fmt(_ns(t, "pin.rnea")),
+             _ratio(_ns(t, "pin.rnea"), ours)]
+    return cells + [_fmt(_ns(t, "gen.mass_matrix")), _fmt(_ns(t, "pin.crba")),
+                    _ratio(_ns(t, "pin.crba"), _ns(t, "gen.mass_matrix"))]
+
+
+_TIMING_HEAD = ("inverse_dynamics ns | CasADi C ns | CasADi / gen. | Pinocchio rnea ns | rnea / gen. | mass_matrix ns "
+                "| Pinocchio crba ns | crba / gen.")
 
 
 def robots_table(rows: list, timings: dict, label: str) -> list:
     """Table 5: one row per shipped robot; the C columns for the flag set `label`."""
     head = ("| robot | n | derive, in process (s) | `python -m derive` (s) | inverse_dynamics mul / add "
-            "| mass_matrix mul / add | CasADi SX RNE mul | inverse_dynamics ns | Pinocchio rnea ns "
-            "| rnea / gen. | mass_matrix ns | Pinocchio crba ns | crba / gen. |")
-    lines = [head, "|" + "---|" * 13]
+            f"| mass_matrix mul / add | CasADi SX RNE mul | {_TIMING_HEAD} |")
+    lines = [head, "|" + "---|" * 15]
     for row in rows:
         cells = [row["n"], f"{row['derive_seconds']:.2f}", f"{row['cli_seconds']:.2f}", _ops(row["inverse_dynamics"]),
                  _ops(row["mass_matrix"]), row.get("casadi") or "—",
@@ -385,9 +405,8 @@ def robots_table(rows: list, timings: dict, label: str) -> list:
 
 def robots_timing_table(rows: list, timings: dict, label: str) -> list:
     """The C columns of table 5 for another flag set."""
-    head = ("| robot | inverse_dynamics ns | Pinocchio rnea ns | rnea / gen. | mass_matrix ns | Pinocchio crba ns "
-            "| crba / gen. |")
-    lines = [head, "|" + "---|" * 7]
+    head = f"| robot | {_TIMING_HEAD} |"
+    lines = [head, "|" + "---|" * 9]
     for row in rows:
         lines.append(f"| {row['name']} | " + " | ".join(_robot_timings(timings.get(row["name"], {}).get(label))) + " |")
     return lines
@@ -409,19 +428,23 @@ def robots_checks(rows: list, timings: dict) -> list:
 
 def robots_summary(rows: list, timings: dict, label: str) -> list:
     """One line: the range of the C speed-ups and of the derivation times."""
-    ratios = {"rnea": [], "crba": []}
+    ratios = {"rnea": [], "crba": [], "casadi": []}
     for result in (timings.get(row["name"], {}).get(label) for row in rows):
         if result and not result.get("refused"):
             t = result["timings"]
             ratios["rnea"].append(t["pin.rnea"]["median_ns"] / t["gen.inverse_dynamics"]["median_ns"])
             ratios["crba"].append(t["pin.crba"]["median_ns"] / t["gen.mass_matrix"]["median_ns"])
+            if "casadi.rnea" in t:
+                ratios["casadi"].append(t["casadi.rnea"]["median_ns"] / t["gen.inverse_dynamics"]["median_ns"])
     if not ratios["rnea"]:
         return []
     slow = max(rows, key=lambda r: r["cli_seconds"])
+    casadi = (f" and {min(ratios['casadi']):.2f}x to {max(ratios['casadi']):.2f}x faster than the CasADi peer's C"
+              if ratios["casadi"] else "")
     return [(f"Over the {len(ratios['rnea'])} robots timed ({harness.FLAG_TEXT[label]}), the generated inverse dynamics "
-             f"is {min(ratios['rnea']):.1f}x to {max(ratios['rnea']):.1f}x faster per call than Pinocchio's rnea and the "
-             f"generated mass matrix {min(ratios['crba']):.1f}x to {max(ratios['crba']):.1f}x faster than crba; the "
-             f"slowest derivation is {slow['name']}'s, {slow['cli_seconds']:.1f} s as `python -m derive`."), ""]
+             f"is {min(ratios['rnea']):.1f}x to {max(ratios['rnea']):.1f}x faster per call than Pinocchio's rnea{casadi}, "
+             f"and the generated mass matrix {min(ratios['crba']):.1f}x to {max(ratios['crba']):.1f}x faster than crba; "
+             f"the slowest derivation is {slow['name']}'s, {slow['cli_seconds']:.1f} s as `python -m derive`."), ""]
 
 
 def robots_section(rows: list, timings: dict) -> list:
@@ -436,9 +459,12 @@ def robots_section(rows: list, timings: dict) -> list:
               "in CasADi SX, constants folded (benchmarks/casadi_peer.py). C per call: medians as in section 1 "
               f"({REPS} interleaved repetitions of ~{REP_MS:.0f} ms over a pool of {POOL_SIZE} random inputs), "
               "NAME_inverse_dynamics and NAME_mass_matrix (each robot's generated C its own translation unit, the same "
-              "flags) against Pinocchio's C++ rnea and crba on the same robot, built from the same description "
+              "flags) against the CasADi peer's generated C (NAME_casadi_rnea, its own translation unit, the same flags, "
+              "the same runtime parameter vector, timed in the same process and interleaved repetitions) and "
+              "Pinocchio's C++ rnea and crba on the same robot, built from the same description "
               "(`tests/reference.py::pinocchio_model`, parameters from `random_chain_parameters`; the robots with "
-              "published inertial data have only g and friction as parameters). Both sides are compared on the whole "
+              "published inertial data have only g and friction as parameters). Generated C and CasADi's C are both "
+              "compared with Pinocchio on the whole "
               f"pool first (rnea plus friction, crba mirrored) and a robot is not timed if they differ by more than "
               f"{ROBOT_TOLERANCE:.0e} relative to max(1, |Pinocchio|). The SCARA's row uses its own random parameters "
               f"and pool, not those of section 1. C columns: {harness.FLAG_TEXT[first]}."), "",
@@ -494,7 +520,9 @@ def main() -> int:
     k["robot_mul"] = {r["name"]: (r.get("inverse_dynamics") or {}).get("mul", "—") for r in rows}
     for r in rows:
         r["casadi"] = k["peers"].get(r["name"])
-    k["scaling"] = scaling.table(SCALING_SIZES).splitlines()
+    if os.environ.get("BENCH_SCALING"):
+        scaling.write(SCALING_SIZES)
+    k["scaling"] = SCALING.read_text().splitlines() if SCALING.exists() else None
     text = report(info, c, py, k, (rows, robot_timings), timed, notes)
     RESULTS.write_text(text)
     print(text)

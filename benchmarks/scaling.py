@@ -8,6 +8,7 @@ caches and memory of one chain out of the next one's figures.
 
     .venv/bin/python benchmarks/scaling.py            # 2..12 joints, all four kinds
     .venv/bin/python benchmarks/scaling.py 3 7 12     # chosen sizes
+    .venv/bin/python benchmarks/scaling.py --write    # 2, 3, 5, 7, 9, 12 into benchmarks/SCALING.md (make bench shows it)
 """
 from __future__ import annotations
 
@@ -63,6 +64,18 @@ def table(sizes) -> str:
     return "\n".join(lines)
 
 
+def write(sizes) -> None:
+    """Measure the table and write it, dated, to benchmarks/SCALING.md (make bench includes it)."""
+    import datetime
+
+    text = table(sizes)
+    date = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    (ROOT / "benchmarks" / "SCALING.md").write_text(f"Measured {date} by `benchmarks/scaling.py --write`:\n\n{text}\n")
+
+
 if __name__ == "__main__":
-    sizes = [int(a) for a in sys.argv[1:]] or list(range(2, 13))
-    print(table(sizes))
+    if sys.argv[1:] == ["--write"]:
+        write((2, 3, 5, 7, 9, 12))
+    else:
+        sizes = [int(a) for a in sys.argv[1:]] or list(range(2, 13))
+        print(table(sizes))

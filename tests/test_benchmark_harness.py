@@ -37,7 +37,8 @@ def built():
             pytest.fail(f"{missing}: .ci/run must install it")
         pytest.skip(f"{missing} (.ci/run installs it)")
     notes = []
-    binary, features = harness.build(tools, "O2", harness.FLAG_SETS["O2"], notes)
+    casadi = harness.casadi_sources(harness.robot_names(), notes)  # each robot's CasADi peer, as make bench builds it
+    binary, features = harness.build(tools, "O2", harness.FLAG_SETS["O2"], notes, casadi=casadi)
     return binary, features, notes
 
 
@@ -191,9 +192,12 @@ def test_every_shipped_robot_is_built_in(built):
 
 
 @pytest.mark.parametrize("name", SHIPPED)
-@pytest.mark.parametrize("side", ["gen.inverse_dynamics", "pin.rnea"])
+@pytest.mark.parametrize("side", ["gen.inverse_dynamics", "pin.rnea", "casadi.rnea"])
 def test_every_robot_inverse_dynamics_is_pinocchio_rnea_plus_friction(robots, name, side):
     b = robots[name]
+    if side == "casadi.rnea" and side not in b.results:
+        pytest.importorskip("casadi")  # else the peer should have been built
+        pytest.fail(f"{name}: the CasADi peer was not built")
     assert len(b.results[side]) == len(b.q)
     for i in range(len(b.q)):
         expected = reference.pinocchio_inverse_dynamics(b.model, b.data, b.links, b.q[i], b.qd[i], b.qdd[i])
@@ -213,9 +217,10 @@ def test_every_robot_mass_matrix_is_pinocchio_crba(robots, name, side):
 def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
     for name, b in robots.items():
         result = harness.run_timing(built[0], b.model_file, b.pool_file, reps=1, ms=0.05, robot=name)
-        assert result["checked"] and set(result["checks"]) == {"gen.inverse_dynamics", "gen.mass_matrix"}
+        peer = {"casadi.rnea"} if "casadi.rnea" in b.results else set()  # the CasADi peer, checked and timed alike
+        assert result["checked"] and set(result["checks"]) == {"gen.inverse_dynamics", "gen.mass_matrix"} | peer
         assert all(c["error"] <= c["tolerance"] == 1e-10 for c in result["checks"].values()), (name, result["checks"])
-        assert set(result["timings"]) == {"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"}
+        assert set(result["timings"]) == {"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"} | peer
 
 
 def test_robot_timing_mode_refuses_a_disagreement(robots, built, tmp_path):

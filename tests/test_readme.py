@@ -45,9 +45,8 @@ def test_make_example_and_make_pdf_build_into_build(tmp_path):
     assert sorted(p.name for p in ROOT.iterdir()) == before
 
 
-# this test's own patterns; the benchmark report, which `make bench` writes with the Eigen path of the
-# machine that ran it (benchmarks/ has its own owner)
-KNOWN = {"tests/test_readme.py", "benchmarks/RESULTS.md"}
+# this test's own patterns
+KNOWN = {"tests/test_readme.py"}
 
 
 def test_no_file_names_a_path_outside_the_repository():
