@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from derive import backends, plugins, render
+from derive.customized import customizable_chain
 from derive.description import ROBOTS, Description, load
 from derive.dynamics import derive_dynamics
 from derive.kinematics import arm_matrix
-from derive.customized import customizable_chain
 from derive.model import ModelError
 from derive.placement import is_right_angled
 from derive.specs import cse_program, expanded_pays, function_specs, grouped_inverse_dynamics, operation_count
