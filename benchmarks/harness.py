@@ -29,6 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 HERE = ROOT / "benchmarks"
 BUILD = ROOT / "build" / "bench"
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT))  # derive, from this checkout (as an editable install gives it)
 
 # Both sides get the same flags; NDEBUG as in any release build (Eigen's and Pinocchio's asserts off).
 FLAG_SETS = {"O3-native": ["-O3", "-march=native", "-DNDEBUG"], "O2": ["-O2", "-DNDEBUG"]}

@@ -339,9 +339,9 @@ def counts_section(k: dict) -> list:
 
 
 def peers_section(k: dict) -> list:
-    """Section 5: inverse-dynamics multiplications of every shipped robot against the CasADi peer,
+    """Section 6: inverse-dynamics multiplications of every shipped robot against the CasADi peer,
     and the scaling table of synthetic chains (benchmarks/scaling.py)."""
-    lines = ["## 5. Peers and scaling", "", "| robot | inverse_dynamics mul (generated) | CasADi SX textbook RNE mul |",
+    lines = ["## 6. Peers and scaling", "", "| robot | inverse_dynamics mul (generated) | CasADi SX textbook RNE mul |",
              "|---|---|---|"]
     lines += [f"| {name} | {k.get('robot_mul', {}).get(name, '—')} | {mul} |" for name, mul in k.get("peers", {}).items()]
     lines += ["", ("Synthetic chains (benchmarks/chains.py), one fresh process each: seconds of the code-generation "
