@@ -69,8 +69,9 @@ def arm_matrix_pays(robot) -> bool:
 class Derivation:
     """Everything derived for one robot that a backend may print: the lowered programs of every
     generated function, the inverse kinematics (`closed_ik` its closed form, `ik` its program), the
-    assumptions' parameter sets, the closed-form dynamics (small robots) and a plug-in's supplement
-    of the document."""
+    assumptions' parameter sets, the closed-form dynamics (small robots), a plug-in's supplement
+    of the document and whether the arm matrix was expanded (`arm_matrix_pays`; the document prints
+    it, or else the table of generated functions)."""
 
     robot: object
     title: str
