@@ -28,6 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_python
 import counts
+import gauss_variant
 import harness
 import scaling
 
@@ -353,6 +354,17 @@ def peers_section(k: dict) -> list:
     return lines
 
 
+def gauss_section(k: dict) -> list:
+    """Section 7: the customized recursion's 3-multiplication rotations against the plain ones."""
+    if not k.get("gauss"):
+        return []
+    return ["## 7. Gauss's rotations", "",
+            ("The customized recursion turns vectors by a joint angle with Gauss's three-multiplication product "
+             "(`derive.customized.Recursion.gauss`, on in the shipped code). Both ways, generated and timed in one "
+             "C process (benchmarks/gauss_variant.py; 41 interleaved repetitions of ~4 ms over 512 random inputs, medians):"),
+            "", *k["gauss"], ""]
+
+
 def peer_counts(notes: list) -> dict:
     """{robot: CasADi multiplications}, empty (with a note) when casadi is not installed."""
     try:
@@ -489,7 +501,7 @@ def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, n
                      "start, the counts for the fresh derivation")
     parts = [*header_section(info), "## Headline", "", *headline(c, py, k), "", *c_section(c),
              *python_section(py, c), *counts_section(k), "## 4. Derivation time of the SCARA", "",
-             *derivation_table(k), "", *robots_section(rows, timings), *peers_section(k)]
+             *derivation_table(k), "", *robots_section(rows, timings), *peers_section(k), *gauss_section(k)]
     if notes:
         parts += ["## Notes", "", *(f"- {n}" for n in dict.fromkeys(notes)), ""]
     return "\n".join(parts)
@@ -523,6 +535,8 @@ def main() -> int:
     if os.environ.get("BENCH_SCALING"):
         scaling.write(SCALING_SIZES)
     k["scaling"] = SCALING.read_text().splitlines() if SCALING.exists() else None
+    print("Gauss's rotations against the plain ones (PUMA 560)", flush=True)
+    k["gauss"] = gauss_variant.lines("puma560", gauss_variant.measure("puma560"))
     text = report(info, c, py, k, (rows, robot_timings), timed, notes)
     RESULTS.write_text(text)
     print(text)
