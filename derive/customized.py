@@ -6,7 +6,7 @@ The recursion runs on a `derive.placement.Chain` in joint frames, in its textboo
 non-trivial entry of every vector is given its own name as soon as it is built (`Recorder`), so
 each step is a few products of names and constants: zeros and ones vanish by sympy's own
 arithmetic, numeric constants are already folded in the chain, and nothing is ever expanded.
-What is built and not read is dropped later (`derive.specs._program`); one CSE per generated
+What is built and not read is dropped later (`derive.specs.lowering`); one CSE per generated
 function, over all its outputs, finds the products the steps share (`program_parts`).
 """
 from __future__ import annotations

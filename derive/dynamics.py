@@ -33,13 +33,13 @@ class NewtonEuler:
     tau: sp.Matrix
 
 
-def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, keep=None,
+def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, simplify_step=None,
          barycentric: bool = False, parent_frame: frozenset = frozenset()) -> NewtonEuler:
     """Recursive Newton-Euler inverse dynamics, symbolic in q (C_i, S_i), qd and qdd.
 
     `qd`, `qdd` default to the robot's symbols; pass zeros to specialise. Gravity enters as the base
     acceleration vdot_0 = -gravity, as in the paper. With `friction` the joint forces include
-    fv qd + fc sign(qd) + Ia qdd. `keep` is the hook applied to every vector as it is built
+    fv qd + fc sign(qd) + Ia qdd. `simplify_step` is the hook applied to every vector as it is built
     (default: the normal form, for closed forms; code generation passes a cheaper one).
     With `barycentric` each link's `com` holds its first moment m c and `inertia` its inertia about
     the link-frame origin (see `barycentric_robot`): the same recursion, linear in those parameters.
@@ -49,39 +49,39 @@ def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool =
     """
     qd = robot.qd if qd is None else tuple(qd)
     qdd = robot.qdd if qdd is None else tuple(qdd)
-    keep = keep or (lambda v: normal_matrix(v, robot))
+    simplify_step = simplify_step or (lambda v: normal_matrix(v, robot))
     # the base acceleration that stands for gravity, in DH frame 0
     vdot0 = -rotation(robot.base).T * sp.Matrix(robot.gravity) if gravity else sp.zeros(3, 1)
-    forward = _forward_pass(robot, qd, qdd, vdot0, keep)
-    f, n = _backward_pass(robot, forward, keep, barycentric, parent_frame, (qd, qdd, vdot0))
-    tau = keep(sp.Matrix([_joint_force(robot, i, f[i], n[i], i in parent_frame) for i in range(robot.n)]))
+    forward = _forward_pass(robot, qd, qdd, vdot0, simplify_step)
+    f, n = _backward_pass(robot, forward, simplify_step, barycentric, parent_frame, (qd, qdd, vdot0))
+    tau = simplify_step(sp.Matrix([_joint_force(robot, i, f[i], n[i], i in parent_frame) for i in range(robot.n)]))
     if friction:
         tau += friction_forces(robot, qd) + sp.Matrix([l.Ia * a for l, a in zip(robot.links, qdd)])
     return NewtonEuler(*forward, f=tuple(f), n=tuple(n), tau=tau)
 
 
-def _forward_pass(robot, qd, qdd, vdot0, keep):
+def _forward_pass(robot, qd, qdd, vdot0, simplify_step):
     omega, omegad, vdot = sp.zeros(3, 1), sp.zeros(3, 1), vdot0
     out = ([], [], [], [])
     for link, a_i, p_star, rate, accel in zip(robot.links, link_transforms(robot), link_offsets(robot), qd, qdd):
         rt = rotation(a_i).T  # R_{i-1}^i
         rate, accel = link.joint_gain * rate, link.joint_gain * accel
         if link.joint == PRISMATIC:
-            omega, omegad = keep(rt * omega), keep(rt * omegad)
-            vdot = keep(rt * (Z0 * accel + vdot) + omegad.cross(p_star)
+            omega, omegad = simplify_step(rt * omega), simplify_step(rt * omegad)
+            vdot = simplify_step(rt * (Z0 * accel + vdot) + omegad.cross(p_star)
                         + 2 * omega.cross(rt * Z0 * rate) + omega.cross(omega.cross(p_star)))
         else:
-            omegad = keep(rt * (omegad + Z0 * accel + omega.cross(Z0 * rate)))
-            omega = keep(rt * (omega + Z0 * rate))
-            vdot = keep(omegad.cross(p_star) + omega.cross(omega.cross(p_star)) + rt * vdot)
+            omegad = simplify_step(rt * (omegad + Z0 * accel + omega.cross(Z0 * rate)))
+            omega = simplify_step(rt * (omega + Z0 * rate))
+            vdot = simplify_step(omegad.cross(p_star) + omega.cross(omega.cross(p_star)) + rt * vdot)
         com = sp.Matrix(link.com)
-        acom = keep(omegad.cross(com) + omega.cross(omega.cross(com)) + vdot)
+        acom = simplify_step(omegad.cross(com) + omega.cross(omega.cross(com)) + vdot)
         for store, value in zip(out, (omega, omegad, vdot, acom)):
             store.append(value)
     return tuple(tuple(v) for v in out)
 
 
-def _backward_pass(robot, forward, keep, barycentric, parent_frame, rates):
+def _backward_pass(robot, forward, simplify_step, barycentric, parent_frame, rates):
     omega, omegad, vdot, acom = forward
     transforms = link_transforms(robot)
     f, n = [None] * robot.n, [None] * robot.n
@@ -96,8 +96,8 @@ def _backward_pass(robot, forward, keep, barycentric, parent_frame, rates):
         else:
             p = link_offsets(robot)[i]
             force, moment = _link_loads(link, (omega[i], omegad[i], vdot[i], acom[i]), barycentric)
-        f[i] = keep(f_carried + force)
-        n[i] = keep(n_carried + p.cross(f_carried) + p.cross(force) + moment)
+        f[i] = simplify_step(f_carried + force)
+        n[i] = simplify_step(n_carried + p.cross(f_carried) + p.cross(force) + moment)
         f_carried, n_carried = (f[i], n[i]) if i in parent_frame else (rotation_i * f[i], rotation_i * n[i])
     return f, n
 
@@ -172,7 +172,7 @@ def friction_forces(robot: Robot, qd=None) -> sp.Matrix:
     return sp.Matrix([l.fv * v + l.fc * sp.sign(v) for l, v in zip(robot.links, qd)])
 
 
-def mass_matrix(robot: Robot) -> sp.Matrix:
+def mass_matrix_from_jacobians(robot: Robot) -> sp.Matrix:
     """M(q) = sum_i m_i Jv_i^T Jv_i + Jw_i^T R_i I_i R_i^T Jw_i + diag(Ia), from the Jacobians of the
     centres of mass: an energy derivation that shares nothing with the Newton-Euler recursion."""
     frames = frame_transforms(robot)
@@ -198,12 +198,13 @@ def coriolis_matrix(robot: Robot, m: sp.Matrix) -> sp.Matrix:
 
 @dataclass(frozen=True)
 class Dynamics:
-    """tau = mass_matrix qdd + coriolis + gravity + friction, all symbolic (coriolis is c(q, qd),
-    the velocity-product forces; gravity is g(q); friction is fv qd + fc sign(qd))."""
+    """tau = mass_matrix qdd + coriolis_forces + gravity + friction, all symbolic: coriolis_forces is
+    the vector c(q, qd) of velocity-product forces (the matrix C with c = C qd is `coriolis_matrix`),
+    gravity is g(q), friction is fv qd + fc sign(qd)."""
 
     recursion: NewtonEuler
     mass_matrix: sp.Matrix
-    coriolis: sp.Matrix
+    coriolis_forces: sp.Matrix
     gravity: sp.Matrix
     friction: sp.Matrix
 
@@ -219,7 +220,7 @@ def derive_dynamics(robot: Robot) -> Dynamics:
     zero_rates = {v: 0 for v in robot.qd + robot.qdd}
     gravity = normal_matrix(recursion.tau.xreplace(zero_rates), robot)
     friction = friction_forces(robot)
-    m = mass_matrix(robot)
+    m = mass_matrix_from_jacobians(robot)
     no_accel = {v: 0 for v in robot.qdd}
     coriolis = normal_matrix(recursion.tau.xreplace(no_accel) - gravity - friction, robot)
     return Dynamics(recursion, m, coriolis, gravity, friction)

@@ -14,15 +14,15 @@ def test_dtau_dqdd_is_the_mass_matrix(robot, dynamics):
 
 def test_split_adds_up_and_each_part_has_its_arguments(robot, dynamics):
     qdd = sp.Matrix(robot.qdd)
-    total = dynamics.mass_matrix * qdd + dynamics.coriolis + dynamics.gravity + dynamics.friction
+    total = dynamics.mass_matrix * qdd + dynamics.coriolis_forces + dynamics.gravity + dynamics.friction
     assert normal_matrix(total - dynamics.tau, robot).is_zero_matrix
     rates = set(robot.qd) | set(robot.qdd)
     assert not dynamics.gravity.free_symbols & rates
     assert not dynamics.mass_matrix.free_symbols & rates
-    assert not dynamics.coriolis.free_symbols & set(robot.qdd)
+    assert not dynamics.coriolis_forces.free_symbols & set(robot.qdd)
     # c is quadratic in the rates: c(q, 2 qd) = 4 c(q, qd)
-    doubled = dynamics.coriolis.xreplace({v: 2 * v for v in robot.qd})
-    assert normal_matrix(doubled - 4 * dynamics.coriolis, robot).is_zero_matrix
+    doubled = dynamics.coriolis_forces.xreplace({v: 2 * v for v in robot.qd})
+    assert normal_matrix(doubled - 4 * dynamics.coriolis_forces, robot).is_zero_matrix
 
 
 def test_gravity_is_the_recursion_at_rest(robot, dynamics):
@@ -55,7 +55,7 @@ def test_barycentric_recursion_is_the_same_dynamics(robot, dynamics):
 def test_code_rewrites_are_identities(robot, dynamics):
     from derive.simplification import factor_common, hoist_constants
 
-    raw = rnea(robot, keep=lambda v: v).tau
+    raw = rnea(robot, simplify_step=lambda v: v).tau
     factored = raw.applyfunc(factor_common)
     assert normal_matrix(factored - dynamics.tau, robot).is_zero_matrix
     hoisted, table = hoist_constants(list(factored), set(robot.parameters))

@@ -59,7 +59,7 @@ class Compiled:
         self._tau = compile_(self.dyn.tau)
         self._mass = compile_(self.dyn.mass_matrix)
         self._gravity = compile_(self.dyn.gravity)
-        self._coriolis = compile_(self.dyn.coriolis)
+        self._coriolis = compile_(self.dyn.coriolis_forces)
         self._friction = compile_(self.dyn.friction)
         self.tau_expr = self.dyn.tau.xreplace(subs)
 
@@ -191,7 +191,7 @@ def test_references_agree(evaluated):
 
 
 def test_split_terms_match_pinocchio(robot, derived):
-    """dyn.gravity = g(q), dyn.coriolis = c(q, qd), dyn.friction, and M qdd + c + g + friction = tau."""
+    """dyn.gravity = g(q), dyn.coriolis_forces = c(q, qd), dyn.friction, and M qdd + c + g + friction = tau."""
     rng = np.random.default_rng(SEED + 2)
     errs = {"gravity": [], "coriolis": [], "friction": [], "sum": []}
     for k in range(200):
@@ -202,9 +202,9 @@ def test_split_terms_match_pinocchio(robot, derived):
         nle = np.array(pin.nonLinearEffects(case.model, case.data, q, qd))
         fric = ref.friction_numeric(case.chain.links, qd, np.zeros(4))
         errs["gravity"].append(rel_err(derived.gravity(case.p, q), grav))
-        errs["coriolis"].append(rel_err(derived.coriolis(case.p, q, qd), nle - grav))
+        errs["coriolis"].append(rel_err(derived.coriolis_forces(case.p, q, qd), nle - grav))
         errs["friction"].append(rel_err(derived.friction(case.p, qd), fric))
-        split = (derived.mass(case.p, q) @ qdd + derived.coriolis(case.p, q, qd) + derived.gravity(case.p, q)
+        split = (derived.mass(case.p, q) @ qdd + derived.coriolis_forces(case.p, q, qd) + derived.gravity(case.p, q)
                  + derived.friction(case.p, qd))
         errs["sum"].append(rel_err(split, derived.tau(case.p, q, qd, qdd)))
     for name, e in errs.items():

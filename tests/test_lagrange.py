@@ -53,7 +53,7 @@ def test_tau_equals_lagrange(robot, dyn, lag):
 
 def test_split_equals_lagrange(robot, dyn, lag):
     """Lagrange's velocity-and-gravity forces are the engine's c + g; its dV/dq is the engine's g."""
-    assert _mismatches(lag.bias, dyn.coriolis + dyn.gravity, robot) == []
+    assert _mismatches(lag.bias, dyn.coriolis_forces + dyn.gravity, robot) == []
     assert _mismatches(lag.gravity, dyn.gravity, robot) == []
     assert _mismatches(lag.friction, dyn.friction, robot) == []
 
@@ -98,7 +98,7 @@ def christoffel(robot, dyn):
 
 
 def test_coriolis_is_christoffel_times_qd(robot, dyn, christoffel):
-    assert _mismatches(dyn.coriolis, christoffel * sp.Matrix(robot.qd), robot) == []
+    assert _mismatches(dyn.coriolis_forces, christoffel * sp.Matrix(robot.qd), robot) == []
 
 
 def test_mdot_minus_2c_skew(robot, dyn, christoffel):

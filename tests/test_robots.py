@@ -109,7 +109,7 @@ def test_planar_2r_is_the_textbook_closed_form():
     c_book = sp.Matrix([h * (2 * qd1 * qd2 + qd2 ** 2), -h * qd1 ** 2])
     g_book = sp.Matrix([(m1 * lc1 + m2 * l1) * g * sp.cos(q1) + m2 * lc2 * g * sp.cos(q1 + q2),
                         m2 * lc2 * g * sp.cos(q1 + q2)])
-    for derived, book in ((dyn.mass_matrix, m_book), (dyn.coriolis, c_book), (dyn.gravity, g_book)):
+    for derived, book in ((dyn.mass_matrix, m_book), (dyn.coriolis_forces, c_book), (dyn.gravity, g_book)):
         assert all(equal(a.xreplace(subs), b, robot) for a, b in zip(derived, book))
     assert not equal(dyn.gravity[0].xreplace(subs), -g_book[0], robot)  # the test can tell a sign
 

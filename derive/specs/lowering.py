@@ -1,154 +1,29 @@
-"""Function specs: what each generated function takes and returns, as sympy expressions, and the
-one CSE pass per function over all of its outputs.
-
-Expressions for code come from the recursion run without normal forms (its structure is already a
-good evaluation order; expanding would multiply the operation count), except for small kinematic
-results, whose normal forms are compact.
+"""The lowering: each spec to its cheapest `Program`, one CSE per function over all of its
+outputs. Candidates are the expanded path (small right-angled robots) and the customized
+Newton-Euler engine (derive.customized), each with its variants (wrists in the parent frame, CSE
+pre-optimizations); the operation count chooses. Inverse dynamics is also split into a
+once-per-parameter-set part (grouped parameters beta) and a per-call part.
 """
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 
 import sympy as sp
 
 from derive import customized
 from derive.dynamics import barycentric_robot, rnea
-from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.model import Robot
-from derive.placement import is_right_angled
-from derive.simplification import (distribute_constants, factor_common, gauss_products, hoist_constants, normal_form,
-                                   operation_counts, scaled_trig, trig_pairs, trig_symbols)
-
-
-@dataclass(frozen=True)
-class Argument:
-    """An input array: its name, the symbols of its entries in order, and what it is."""
-
-    name: str
-    symbols: tuple
-    doc: str
-
-
-@dataclass(frozen=True)
-class Output:
-    """An output array: its name, its value (a matrix; a column for vectors) and what it is."""
-
-    name: str
-    value: sp.Matrix
-    doc: str
-
-
-@dataclass(frozen=True)
-class FunctionSpec:
-    """One generated function: name (without the robot prefix), summary, inputs besides the
-    parameter vector, and outputs. The parameter vector is the robot's `p` unless `vector` names
-    another one (its entries `vector_symbols`), such as the grouped parameters `beta`."""
-
-    name: str
-    doc: str
-    inputs: tuple
-    outputs: tuple
-    vector: str = "p"
-    vector_symbols: tuple = ()
-    alternatives: tuple = ()  # other output tuples with the same values (other recursion variants)
-
-
-@dataclass(frozen=True)
-class Program:
-    """A spec after CSE: the trigonometric inputs it needs (symbol, function, joint variable), the
-    entries of its parameter vector it reads (as (index, symbol), in vector order), temporaries
-    (symbol, expr) in evaluation order, and each output's entries (row-major) in terms of them."""
-
-    spec: FunctionSpec
-    trig: tuple
-    parameters: tuple
-    temporaries: tuple
-    outputs: tuple
-
-    @property
-    def used_symbols(self) -> set:
-        """Every symbol the function reads: inputs, parameters, trig symbols' joint variables, temporaries."""
-        return set().union(*(sp.sympify(e).free_symbols for _, es in self.outputs for e in es),
-                           *(e.free_symbols for _, e in self.temporaries), *(q.free_symbols for _, _, q in self.trig))
-
-    @property
-    def unused_inputs(self) -> tuple:
-        """Names of inputs the outputs do not depend on (C must say so to compile warning-free)."""
-        used = self.used_symbols
-        return tuple(a.name for a in self.spec.inputs if not used & set(a.symbols))
-
-
-def _args(robot: Robot) -> dict:
-    return {
-        "q": Argument("q", robot.q, "joint positions (rad for revolute joints, m for prismatic)"),
-        "qd": Argument("qd", robot.qd, "joint velocities (rad/s, m/s)"),
-        "qdd": Argument("qdd", robot.qdd, "joint accelerations (rad/s^2, m/s^2)"),
-    }
-
-
-def wrists(robot: Robot) -> frozenset:
-    """Links (0-based) whose frame origin coincides with the previous one (zero DH offset): their
-    loads are cheaper in the previous frame (see `rnea`'s parent_frame)."""
-    return frozenset(i for i, a in enumerate(link_transforms(robot))
-                     if all(normal_form(x, robot) == 0 for x in origin(a)))
-
-
-def function_specs(robot: Robot) -> tuple:
-    """The generated functions of the contract (and a few more) for `robot`."""
-    a = _args(robot)
-    n = robot.n
-    zeros = [0] * n
-    wrist = wrists(robot)
-
-    def raw(v):  # no per-step simplification: CSE does the sharing
-        return v
-
-    def dynamic(name, doc, inputs, output, doc_out, build):
-        # the recursion with wrists in their parent frame, and without: cse_program keeps the cheaper
-        if not expanded_pays(robot):  # only the customized recursion (cse_program) builds these
-            shape = (n, n) if name == "mass_matrix" else (n, 1)
-            return FunctionSpec(name, doc, inputs, (Output(output, sp.zeros(*shape), doc_out),))
-        variants = [(Output(output, build(lambda **kw: rnea(robot, keep=raw, parent_frame=pf, **kw).tau), doc_out),)
-                    for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
-        return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))
-    expanded = expanded_pays(robot)  # else placeholders of the right shape: cse_program builds them
-    return (
-        FunctionSpec("forward_kinematics", "Arm matrix T = A_1 ... A_n: tool pose in the base frame.", (a["q"],),
-                     (Output("T", arm_matrix(robot) if expanded else sp.zeros(4, 4),
-                             "4x4 homogeneous transform, row-major"),)),
-        FunctionSpec("jacobian", "Geometric Jacobian of the tool-frame origin in the base frame.", (a["q"],),
-                     (Output("J", geometric_jacobian(robot) if expanded else sp.zeros(6, n),
-                             f"6x{n}: rows vx, vy, vz, wx, wy, wz; row-major"),)),
-        dynamic("inverse_dynamics", "Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
-                (a["q"], a["qd"], a["qdd"]), "tau", "generalized forces (N m, N)", lambda rec: rec()),
-        dynamic("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],), "M",
-                f"{n}x{n} symmetric, row-major", lambda rec: _mass_matrix_by_columns(robot, rec)),
-        dynamic("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
-                (a["q"], a["qd"]), "h", "N m, N", lambda rec: rec(qdd=zeros)),
-        dynamic("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N",
-                lambda rec: rec(qd=zeros, qdd=zeros, friction=False)),
-    )
-
-
-def _mass_matrix_by_columns(robot: Robot, recursion) -> sp.Matrix:
-    # column j is the recursion at rest with qdd = e_j and no gravity (the armature enters through
-    # the friction-and-armature term); the upper triangle mirrors the lower one, which is cheaper
-    # to evaluate than the expanded closed form
-    n = robot.n
-    columns = [recursion(qd=[0] * n, qdd=[int(k == j) for k in range(n)], gravity=False) for j in range(n)]
-    return sp.Matrix(n, n, lambda i, j: columns[min(i, j)][max(i, j)])
-
-
-THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic' pre-optimizations
-
-
-def expanded_pays(robot: Robot) -> bool:
-    """Whether the expanded derivation (whole recursion trees, one CSE) is worth trying beside the
-    customized recursion: on small chains with right angles only, where it is quick and sometimes
-    cheaper (the SCARA). Elsewhere its cost in time grows exponentially, and so does its code."""
-    chain = customized.customizable_chain(robot)
-    return chain is None or (robot.n <= THOROUGH_JOINTS and is_right_angled(chain))
+from derive.simplification import (
+    distribute_constants,
+    factor_common,
+    gauss_products,
+    hoist_constants,
+    scaled_trig,
+    trig_pairs,
+    trig_symbols,
+)
+from derive.specs.catalogue import THOROUGH_JOINTS, arguments, expanded_pays, wrists
+from derive.specs.types import FunctionSpec, Output, Program, operation_count
 
 
 def _customized_programs(spec: FunctionSpec, robot: Robot) -> list:
@@ -299,7 +174,7 @@ def _cost(program) -> tuple:
 def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) -> tuple:
     # prefactor: pull common factors out before CSE as well (it can expose parameter groups, or hide sharing)
     constants = set(model.parameters)
-    recursion = rnea(model, keep=lambda v: v, barycentric=barycentric, parent_frame=parent_frame).tau
+    recursion = rnea(model, simplify_step=lambda v: v, barycentric=barycentric, parent_frame=parent_frame).tau
     tau = [factor_common(e) if prefactor else e for e in recursion]
     tau, first = hoist_constants(tau, constants, prefix="_g")
     temporaries, reduced = sp.cse(tau, symbols=sp.numbered_symbols("_tmp"), order="canonical")
@@ -320,7 +195,7 @@ def _grouped_programs(robot, temporaries, exprs, constants, groups, definitions)
     exprs = [e.xreplace(rename) for e in exprs]
     values = [_in_parameters(g, groups, definitions) for g in kept]
 
-    a, n = _args(robot), len(temporaries)
+    a, n = arguments(robot), len(temporaries)
     per_call = FunctionSpec(
         "inverse_dynamics_grouped", "Joint forces tau from the grouped parameters beta = base_parameters(p): the "
         "per-call part of inverse_dynamics.", (a["q"], a["qd"], a["qdd"]),
@@ -367,10 +242,3 @@ def _in_parameters(symbol, groups: dict, definitions: dict):
     while value.free_symbols & set(groups):
         value = value.xreplace(groups)
     return sp.expand(value.xreplace(definitions))
-
-
-def operation_count(program: Program) -> dict:
-    """Floating-point operations of a generated function as printed (see
-    `derive.simplification.operation_counts`), its sin/cos calls included."""
-    exprs = [e for _, e in program.temporaries] + [e for _, es in program.outputs for e in es]
-    return operation_counts(exprs + [sp.Function(fn)(q) for _, fn, q in program.trig])

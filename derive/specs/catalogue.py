@@ -1,0 +1,88 @@
+"""The catalogue of generated functions: the one place to add an algorithm. Each entry is a
+`FunctionSpec` with its inputs and any number of outputs, as sympy expressions from the recursion
+run without normal forms (its structure is already a good evaluation order; expanding would
+multiply the operation count), except for small kinematic results, whose normal forms are compact.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from derive import customized
+from derive.dynamics import rnea
+from derive.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
+from derive.model import Robot
+from derive.placement import is_right_angled
+from derive.simplification import normal_form
+from derive.specs.types import Argument, FunctionSpec, Output
+
+THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic' pre-optimizations
+
+
+def expanded_pays(robot: Robot) -> bool:
+    """Whether the expanded derivation (whole recursion trees, one CSE) is worth trying beside the
+    customized recursion: on small chains with right angles only, where it is quick and sometimes
+    cheaper (the SCARA). Elsewhere its cost in time grows exponentially, and so does its code."""
+    chain = customized.customizable_chain(robot)
+    return chain is None or (robot.n <= THOROUGH_JOINTS and is_right_angled(chain))
+
+
+def arguments(robot: Robot) -> dict:
+    """The joint-vector arguments q, qd, qdd of the generated functions, by name."""
+    return {
+        "q": Argument("q", robot.q, "joint positions (rad for revolute joints, m for prismatic)"),
+        "qd": Argument("qd", robot.qd, "joint velocities (rad/s, m/s)"),
+        "qdd": Argument("qdd", robot.qdd, "joint accelerations (rad/s^2, m/s^2)"),
+    }
+
+
+def wrists(robot: Robot) -> frozenset:
+    """Links (0-based) whose frame origin coincides with the previous one (zero DH offset): their
+    loads are cheaper in the previous frame (see `rnea`'s parent_frame)."""
+    return frozenset(i for i, a in enumerate(link_transforms(robot))
+                     if all(normal_form(x, robot) == 0 for x in origin(a)))
+
+
+def function_specs(robot: Robot) -> tuple:
+    """The generated functions of the contract (and a few more) for `robot`."""
+    a = arguments(robot)
+    n = robot.n
+    zeros = [0] * n
+    wrist = wrists(robot)
+
+    def raw(v):  # no per-step simplification: CSE does the sharing
+        return v
+
+    def dynamic(name, doc, inputs, output, doc_out, build):
+        # the recursion with wrists in their parent frame, and without: cse_program keeps the cheaper
+        if not expanded_pays(robot):  # only the customized recursion (cse_program) builds these
+            shape = (n, n) if name == "mass_matrix" else (n, 1)
+            return FunctionSpec(name, doc, inputs, (Output(output, sp.zeros(*shape), doc_out),))
+        variants = [(Output(output, build(lambda pf=pf, **kw: rnea(robot, simplify_step=raw, parent_frame=pf, **kw).tau), doc_out),)
+                    for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
+        return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))
+    expanded = expanded_pays(robot)  # else placeholders of the right shape: cse_program builds them
+    return (
+        FunctionSpec("forward_kinematics", "Arm matrix T = A_1 ... A_n: tool pose in the base frame.", (a["q"],),
+                     (Output("T", arm_matrix(robot) if expanded else sp.zeros(4, 4),
+                             "4x4 homogeneous transform, row-major"),)),
+        FunctionSpec("jacobian", "Geometric Jacobian of the tool-frame origin in the base frame.", (a["q"],),
+                     (Output("J", geometric_jacobian(robot) if expanded else sp.zeros(6, n),
+                             f"6x{n}: rows vx, vy, vz, wx, wy, wz; row-major"),)),
+        dynamic("inverse_dynamics", "Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
+                (a["q"], a["qd"], a["qdd"]), "tau", "generalized forces (N m, N)", lambda rec: rec()),
+        dynamic("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],), "M",
+                f"{n}x{n} symmetric, row-major", lambda rec: _mass_matrix_by_columns(robot, rec)),
+        dynamic("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
+                (a["q"], a["qd"]), "h", "N m, N", lambda rec: rec(qdd=zeros)),
+        dynamic("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N",
+                lambda rec: rec(qd=zeros, qdd=zeros, friction=False)),
+    )
+
+
+def _mass_matrix_by_columns(robot: Robot, recursion) -> sp.Matrix:
+    # column j is the recursion at rest with qdd = e_j and no gravity (the armature enters through
+    # the friction-and-armature term); the upper triangle mirrors the lower one, which is cheaper
+    # to evaluate than the expanded closed form
+    n = robot.n
+    columns = [recursion(qd=[0] * n, qdd=[int(k == j) for k in range(n)], gravity=False) for j in range(n)]
+    return sp.Matrix(n, n, lambda i, j: columns[min(i, j)][max(i, j)])
