@@ -5,6 +5,7 @@ Templates only loop and place strings; every expression is printed here, by the 
 """
 from __future__ import annotations
 
+import itertools
 import json
 import keyword
 import textwrap
@@ -265,10 +266,17 @@ def python_function(robot: Robot, program: Program) -> dict:
     spec = program.spec
     names = _python_names(program)
     numpy_printer, scalar_printer = NumpyPrinter(names), ScalarPrinter(names)
-    (out,) = spec.outputs
-    shape = (out.value.rows,) if out.value.cols == 1 else (out.value.rows, out.value.cols)
+    outputs = spec.outputs
+    shapes = [_shape(o) for o in outputs]
+    # one output keeps its shape; several are evaluated as one flat vector (their entries in order)
+    # and split into a tuple by the public function
+    shape = shapes[0] if len(outputs) == 1 else (sum(o.value.rows * o.value.cols for o in outputs),)
+    offsets = dict(zip((o.name for o in outputs), itertools.accumulate(
+        (o.value.rows * o.value.cols for o in outputs[:-1]), initial=0)))
 
     def index(o, k):
+        if len(outputs) > 1:
+            return f"..., {offsets[o.name] + k}"
         return f"..., {k}" if o.value.cols == 1 else f"..., {k // o.value.cols}, {k % o.value.cols}"
 
     own = "_parameters(p)" if spec.vector == "p" else "_grouped(beta)"
@@ -278,10 +286,11 @@ def python_function(robot: Robot, program: Program) -> dict:
         "vector": spec.vector,
         "inputs": [a.name for a in spec.inputs],
         "input_docs": [(a.name, a.doc) for a in spec.inputs],
-        "output_doc": (out.name, out.doc),
+        "output_docs": [(o.name, _shape_doc(s, spec), o.doc) for o, s in zip(outputs, shapes)],
         "shape": repr(shape),
-        "shape_doc": "(..., " + ", ".join(map(str, shape)) + ")" if spec.inputs else repr(shape),
         "reshape": f".reshape{shape}" if len(shape) > 1 else "",
+        "splits": repr(tuple((offsets[o.name], offsets[o.name] + o.value.rows * o.value.cols, s)
+                             for o, s in zip(outputs, shapes))) if len(outputs) > 1 else "",
         "locals": _python_locals(program, numpy_printer),
         "assignments": [(k, rhs) for _, k, rhs in _assignments(program, numpy_printer, index)],
         "scalar_locals": _python_locals(program, scalar_printer),
@@ -294,6 +303,14 @@ def python_function(robot: Robot, program: Program) -> dict:
         "batch_kernel": f"_{spec.name}" if spec.inputs else None,
         "batch_vector": own,
     }
+
+
+def _shape(output) -> tuple:
+    return (output.value.rows,) if output.value.cols == 1 else (output.value.rows, output.value.cols)
+
+
+def _shape_doc(shape, spec) -> str:
+    return "(..., " + ", ".join(map(str, shape)) + ")" if spec.inputs else repr(shape)
 
 
 def _scalar_comment(spec, shape) -> str:

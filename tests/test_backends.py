@@ -1,14 +1,17 @@
 """A backend is one declaration and its templates: a small Markdown backend, declared here and
-nowhere else, gets its file from the unchanged pipeline."""
+nowhere else, gets its file from the unchanged pipeline. A catalogue entry may have any number of
+outputs."""
+import importlib.util
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from derive import backends
 from derive.description import ROBOTS, load
 from derive.model import ModelError
 from derive.pipeline import Stages, derive_robot
-from derive.specs import operation_count
+from derive.specs import FunctionSpec, catalogue, operation_count
 
 SUMMARY = backends.Backend("Markdown", frozenset({"table"}), folds_case=False, model="test_backends:summary_model",
                            outputs=(("summary/robot.md.j2", "summary/{robot}.md"),),
@@ -36,3 +39,32 @@ def test_a_backend_refuses_its_reserved_words():
     with pytest.raises(ModelError, match="reserved in the generated Markdown"):
         SUMMARY.check_identifier("table", "test")
     SUMMARY.check_identifier("l1", "test")
+
+
+def test_a_function_with_several_outputs_returns_them_as_a_tuple(monkeypatch, tmp_path):
+    # a catalogue entry with two outputs (tau and M of the same sample), through every backend
+    from derive import pipeline
+
+    def with_pair(robot):
+        specs = catalogue.function_specs(robot)
+        by_name = {s.name: s for s in specs}
+        tau, m = by_name["inverse_dynamics"], by_name["mass_matrix"]
+        pair = FunctionSpec("tau_and_mass_matrix", "tau and M at one state.", tau.inputs,
+                            tau.outputs + m.outputs)
+        return (*specs, pair)
+
+    monkeypatch.setattr(pipeline, "function_specs", with_pair)
+    files = derive_robot(load(ROBOTS / "planar2r.toml"), Stages(verbose=False))
+    assert "double tau[PLANAR2R_NQ], double M[PLANAR2R_NQ * PLANAR2R_NQ]" in files["c/planar2r.c"]
+    path = tmp_path / "planar2r.py"
+    path.write_text(files["python/planar2r.py"])
+    spec = importlib.util.spec_from_file_location("planar2r_pair", path)
+    py = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(py)
+    p = dict.fromkeys(py.PARAM_NAMES, 0.3)
+    rng = np.random.default_rng(3)
+    for q, qd, qdd in (rng.normal(size=(3, 2)), rng.normal(size=(3, 5, 2))):  # one sample, and a batch
+        tau, m = py.tau_and_mass_matrix(q, qd, qdd, p)
+        np.testing.assert_allclose(tau, py.inverse_dynamics(q, qd, qdd, p), rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(m, py.mass_matrix(q, p), rtol=1e-13, atol=1e-13)
+        assert m.shape == q.shape[:-1] + (2, 2)
