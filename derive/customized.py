@@ -18,7 +18,7 @@ import sympy as sp
 from sympy.simplify.cse_main import tree_cse
 
 from derive.placement import PRISMATIC, Body, Chain, constant_cos_sin
-from derive.simplification import factor_common, to_trig_symbols
+from derive.simplification import drop_dead, factor_common, to_trig_symbols
 
 
 class Recorder:
@@ -342,7 +342,7 @@ FULL_CSE_LIMIT = 1500  # expressions per function beyond which CSE looks for rep
 def program_parts(recorder: Recorder, outputs, thorough: bool = False) -> tuple:
     """(temporaries, reduced): the live assignments and the outputs after one CSE over all of them
     (temporaries placed before their first use), common factors pulled out of each sum."""
-    live = _live(recorder.assignments, outputs)
+    live = drop_dead(recorder.assignments, outputs)
     exprs = [e for _, e in live] + [sp.sympify(e) for e in outputs]
     if len(exprs) > FULL_CSE_LIMIT:  # sympy's commutative subset matching is quadratic: repeated trees only
         found, reduced = tree_cse(exprs, sp.numbered_symbols("_c"), order="none")
@@ -370,16 +370,6 @@ def _without_aliases(ordered) -> list:
             out.append((s, e))
             seen.setdefault(e, s)
     return out
-
-
-def _live(assignments, outputs) -> list:
-    needed = set().union(*(sp.sympify(e).free_symbols for e in outputs))
-    live = []
-    for s, e in reversed(assignments):
-        if s in needed:
-            live.append((s, e))
-            needed |= e.free_symbols
-    return live[::-1]
 
 
 def _before_first_use(found, named) -> list:

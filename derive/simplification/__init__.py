@@ -10,9 +10,9 @@ two expressions are proved equal.
 from derive.simplification.cost import leading_term, operation_counts
 from derive.simplification.normal_form import (diff_joint, equal, from_trig_symbols, normal_form, normal_matrix,
                                                 time_derivative, to_trig_symbols, trig_pairs, trig_symbols)
-from derive.simplification.rewrites import (distribute_constants, factor_common, gauss_products, hoist_constants,
-                                            scaled_trig)
+from derive.simplification.rewrites import (distribute_constants, drop_dead, factor_common, gauss_products,
+                                            hoist_constants, scaled_trig)
 
-__all__ = ["diff_joint", "distribute_constants", "equal", "factor_common", "from_trig_symbols", "gauss_products",
+__all__ = ["diff_joint", "distribute_constants", "drop_dead", "equal", "factor_common", "from_trig_symbols", "gauss_products",
            "hoist_constants", "leading_term", "normal_form", "normal_matrix", "operation_counts", "scaled_trig",
            "time_derivative", "to_trig_symbols", "trig_pairs", "trig_symbols"]

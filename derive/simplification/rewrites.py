@@ -288,3 +288,15 @@ def _rewrite_scale(assignments, k, nodes, used, names):
         (total,) = [a for a in node.args if a.is_Add]
         table[node] = sp.Add(*[products[x] * rest for x, rest in (_trig_factor(t, set(used)) for t in total.args)])
     return _replaced(assignments, table, [(products[x], k * x) for x in used])
+
+
+def drop_dead(assignments, outputs) -> list:
+    """The assignments (symbol, expr) that `outputs` read, directly or through one another, in their
+    order: dead code elimination, after a rewrite or a factoring has cancelled a reader."""
+    needed = set().union(*(sp.sympify(e).free_symbols for e in outputs))
+    live = []
+    for s, e in reversed(assignments):
+        if s in needed:
+            live.append((s, e))
+            needed |= e.free_symbols
+    return live[::-1]

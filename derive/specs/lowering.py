@@ -15,6 +15,7 @@ from derive.dynamics import barycentric_robot, rnea
 from derive.model import Robot
 from derive.simplification import (
     distribute_constants,
+    drop_dead,
     factor_common,
     gauss_products,
     hoist_constants,
@@ -63,17 +64,6 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     return min(candidates, key=lambda c: c[:2])[2]
 
 
-def _live(temporaries, reduced) -> list:
-    # factoring can cancel terms (a x - a x), leaving temporaries nothing reads: drop them
-    needed = set().union(*(e.free_symbols for e in reduced))
-    live = []
-    for t, e in reversed(temporaries):
-        if t in needed:
-            live.append((t, e))
-            needed |= e.free_symbols
-    return live[::-1]
-
-
 def _renumbered(temporaries, reduced) -> tuple:
     # temporaries named _tmp0, _tmp1, ... in evaluation order, whichever passes made or dropped them
     table = {t: sp.Symbol(f"_tmp{k}") for k, (t, _) in enumerate(temporaries)}
@@ -100,7 +90,7 @@ def _power_bases(temporaries, reduced) -> tuple:
 
 
 def _program(spec, robot, temporaries, reduced) -> Program:
-    temporaries, reduced = _renumbered(*_power_bases(_live(temporaries, reduced), reduced))
+    temporaries, reduced = _renumbered(*_power_bases(drop_dead(temporaries, reduced), reduced))
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in temporaries))
     trig = tuple((sym, fn, q) for q, c, s in trig_pairs(robot) for sym, fn in ((c, "cos"), (s, "sin")) if sym in used)
     vector = spec.vector_symbols or robot.parameters
