@@ -77,14 +77,14 @@ def variant(name: str, gauss: bool, folder: pathlib.Path) -> dict:
     def patched(self, *args, **kwargs):
         init(self, *args, **kwargs)
         self.gauss = gauss
-    customized.Recursion.__init__ = patched
+    setattr(customized.Recursion, "__init__", patched)  # noqa: B010 (mypy forbids assigning a method)
     try:
         data = tomllib.loads((ROBOTS / f"{name}.toml").read_text())
         data["name"] = prefix = f"{name}{'gauss' if gauss else 'plain'}"
         stages = Stages(verbose=False)
         files = derive_robot(parse(data), stages, targets=[b for b in backends.BACKENDS if b.name == "C"])
     finally:
-        customized.Recursion.__init__ = init
+        setattr(customized.Recursion, "__init__", init)  # noqa: B010
     for suffix in ("c", "h"):
         (folder / f"{prefix}.{suffix}").write_text(files[f"c/{prefix}.{suffix}"])
     return stages.counts[f"{prefix}_inverse_dynamics"]
@@ -94,10 +94,12 @@ def measure(name: str = "puma560") -> dict:
     """{"counts": {True: Gauss's, False: plain inverse_dynamics counts}, "ns": {flag label: (Gauss,
     plain, shipped) medians}, "worst": largest relative difference between them}."""
     tools = harness.toolchain()
-    result = {"counts": {}, "ns": {}, "worst": 0.0}
+    counts: dict = {}
+    ns: dict = {}
+    worst_seen = 0.0
     with tempfile.TemporaryDirectory() as tmp:
         folder = pathlib.Path(tmp)
-        result["counts"] = {g: variant(name, g, folder) for g in (True, False)}
+        counts.update({g: variant(name, g, folder) for g in (True, False)})
         for suffix in ("c", "h"):
             (folder / f"{name}.{suffix}").write_text((ROOT / "generated" / "c" / f"{name}.{suffix}").read_text())
         upper = name.upper()
@@ -117,9 +119,9 @@ def measure(name: str = "puma560") -> dict:
                             "-o", binary], check=True)
             worst, gauss, plain, shipped = subprocess.run([binary], capture_output=True, text=True,
                                                           check=True).stdout.split()
-            result["ns"][label] = (float(gauss), float(plain), float(shipped))
-            result["worst"] = max(result["worst"], float(worst))
-    return result
+            ns[label] = (float(gauss), float(plain), float(shipped))
+            worst_seen = max(worst_seen, float(worst))
+    return {"counts": counts, "ns": ns, "worst": worst_seen}
 
 
 def lines(name: str, result: dict) -> list:
