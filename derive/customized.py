@@ -12,7 +12,7 @@ function, over all its outputs, finds the products the steps share (`program_par
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import sympy as sp
 from sympy.simplify.cse_main import tree_cse
@@ -61,7 +61,7 @@ def _integral_floats(expr):
 _INERTIA = sp.symbols("_Ixx _Ixy _Ixz _Iyy _Iyz _Izz")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _gyroscopic() -> tuple:
     # w x (I w) for a generic symmetric I: per entry, (coefficient in I, index of the monomial
     # among w_x^2, w_y^2, w_z^2, w_x w_y, w_x w_z, w_y w_z)

@@ -313,7 +313,8 @@ def general_split(robot: Robot, dynamics, tex: Latex) -> dict:
                for i in range(robot.n) for j in range(i, robot.n) if m[i, j] != 0]
     zeros = [f"M_{{{i + 1}{j + 1}}}" for i in range(robot.n) for j in range(i, robot.n) if m[i, j] == 0]
     # c and g collected by rates (and g) as in the literature, each coefficient factored
-    c = [tex.equation(f"c_{{{i + 1}}}", collect_rates(recombine(e, robot), robot)) for i, e in enumerate(dynamics.coriolis_forces)]
+    c = [tex.equation(f"c_{{{i + 1}}}", collect_rates(recombine(e, robot), robot))
+         for i, e in enumerate(dynamics.coriolis_forces)]
     g = [tex.equation(f"g_{{{i + 1}}}", collect_rates(recombine(e, robot), robot)) for i, e in enumerate(dynamics.gravity)]
     f = [tex.equation(rf"\tau_{{f,{i + 1}}}", e) for i, e in enumerate(dynamics.friction)]
     return {"mass": entries, "mass_zero": zeros, "forces": c + g + f}

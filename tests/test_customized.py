@@ -10,15 +10,15 @@ import sys
 
 import numpy as np
 import pytest
-import sympy as sp
-
 import reference
+import sympy as sp
+from paths import ROOT
+
 from derive import customized, placement
 from derive.description import load, parse
 from derive.model import PRISMATIC, REVOLUTE, Robot, symbolic_link
 from derive.simplification import operation_counts, trig_pairs
 from derive.specs import cse_program, function_specs, grouped_inverse_dynamics
-from paths import ROOT
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 

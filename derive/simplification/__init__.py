@@ -8,10 +8,18 @@ two expressions are proved equal.
 - `cost`: the operation counts that judge every rewrite and every choice between programs.
 """
 from derive.simplification.cost import leading_term, operation_counts
-from derive.simplification.normal_form import (diff_joint, equal, from_trig_symbols, normal_form, normal_matrix,
-                                                time_derivative, to_trig_symbols, trig_pairs, trig_symbols)
-from derive.simplification.rewrites import (distribute_constants, factor_common, gauss_products, hoist_constants,
-                                            scaled_trig)
+from derive.simplification.normal_form import (
+                                                diff_joint,
+                                                equal,
+                                                from_trig_symbols,
+                                                normal_form,
+                                                normal_matrix,
+                                                time_derivative,
+                                                to_trig_symbols,
+                                                trig_pairs,
+                                                trig_symbols,
+)
+from derive.simplification.rewrites import distribute_constants, factor_common, gauss_products, hoist_constants, scaled_trig
 
 __all__ = ["diff_joint", "distribute_constants", "equal", "factor_common", "from_trig_symbols", "gauss_products",
            "hoist_constants", "leading_term", "normal_form", "normal_matrix", "operation_counts", "scaled_trig",

@@ -57,7 +57,8 @@ def function_specs(robot: Robot) -> tuple:
         if not expanded_pays(robot):  # only the customized recursion (cse_program) builds these
             shape = (n, n) if name == "mass_matrix" else (n, 1)
             return FunctionSpec(name, doc, inputs, (Output(output, sp.zeros(*shape), doc_out),))
-        variants = [(Output(output, build(lambda pf=pf, **kw: rnea(robot, simplify_step=raw, parent_frame=pf, **kw).tau), doc_out),)
+        variants = [(Output(output, build(lambda pf=pf, **kw: rnea(robot, simplify_step=raw, parent_frame=pf, **kw).tau),
+                            doc_out),)
                     for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
         return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))
     expanded = expanded_pays(robot)  # else placeholders of the right shape: cse_program builds them
