@@ -10,9 +10,11 @@ tests/test_benchmark_harness.py can check that they agree with Pinocchio.
 """
 from __future__ import annotations
 
+import functools
 import importlib.util
 import statistics
 import time
+from collections.abc import Callable
 
 import harness
 import numpy as np
@@ -30,6 +32,8 @@ def generated_module(text: str | None = None):
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
     spec = importlib.util.spec_from_file_location("scara_generated", path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot import {spec and spec.origin} as a module")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -138,7 +142,7 @@ def _seconds(fn) -> float:
 def interleaved_medians(jobs: dict, repeats: int) -> dict:
     """{key: median seconds of fn()} for jobs {key: fn}, timed in rounds (one run of every job per
     round, the order rotating), so that a slow spell of a shared machine hits all of them alike."""
-    times = {key: [] for key in jobs}
+    times: dict[object, list[float]] = {key: [] for key in jobs}
     keys = list(jobs)
     for r in range(repeats):
         for k in range(len(keys)):
@@ -150,17 +154,16 @@ def interleaved_medians(jobs: dict, repeats: int) -> dict:
 def trajectory_jobs(scara, p, beta, model, data, chain, sizes, pinocchio_samples, numeric_samples) -> dict:
     """{(method, samples): fn} of every per-sample measurement, the chunk sweep included."""
     q, qd, qdd = trajectory(max(sizes))
-    jobs = {}
+    jobs: dict[tuple[str, int], Callable[[], object]] = {}
     for n in sizes:
         args = (q[:n], qd[:n], qdd[:n])
-        jobs[("generated numpy, one call", n)] = lambda args=args: whole(scara, p, *args)
-        jobs[(f"generated numpy, chunks of {CHUNK}", n)] = lambda args=args: chunked(scara, p, *args)
+        jobs[("generated numpy, one call", n)] = functools.partial(whole, scara, p, *args)
+        jobs[(f"generated numpy, chunks of {CHUNK}", n)] = functools.partial(chunked, scara, p, *args)
         if beta is not None:
-            jobs[(f"generated numpy grouped, chunks of {CHUNK}", n)] = (
-                lambda args=args: grouped_chunked(scara, beta, *args))
+            jobs[(f"generated numpy grouped, chunks of {CHUNK}", n)] = functools.partial(grouped_chunked, scara, beta, *args)
     for chunk in CHUNK_SWEEP:
-        jobs[(f"sweep {chunk}", max(sizes))] = lambda chunk=chunk: with_module_chunk(
-            scara, chunk, lambda: whole(scara, p, q, qd, qdd))
+        jobs[(f"sweep {chunk}", max(sizes))] = functools.partial(
+            with_module_chunk, scara, chunk, lambda: whole(scara, p, q, qd, qdd))
     a = (q[:pinocchio_samples], qd[:pinocchio_samples], qdd[:pinocchio_samples])
     jobs[("pinocchio.rnea in a Python loop", pinocchio_samples)] = lambda: pinocchio_loop(model, data, *a)
     b = (q[:numeric_samples], qd[:numeric_samples], qdd[:numeric_samples])

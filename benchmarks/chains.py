@@ -27,7 +27,7 @@ def chain_description(n: int, twists: str = "right", inertia: str = "numeric", s
             alpha = f"pi/2 + {_number(rng.uniform(-0.002, 0.002))}" if i % 2 else _number(rng.uniform(-3, 3))
             offset = _number(rng.uniform(-0.01, 0.01))
             a, d = rng.uniform(0.0, 0.4), rng.uniform(0.0, 0.3)
-        row = {"joint": joint, "alpha": alpha, "a": _number(a)}
+        row: dict[str, object] = {"joint": joint, "alpha": alpha, "a": _number(a)}
         if joint == "R":
             row.update(theta=f"q + {offset}", d=_number(d))
         else:

@@ -8,7 +8,6 @@ import subprocess
 import sys
 import tempfile
 import time
-from types import SimpleNamespace
 
 import harness
 import sympy as sp
@@ -75,15 +74,15 @@ def inverse_kinematics(robot) -> dict:
     """Counts of the printed steps of the closed-form inverse kinematics (reach test and clamping
     aside)."""
     from derive import inverse_kinematics as family
-    from derive.specs import operation_count
+    from derive.simplification import operation_counts
 
     program = family.program(robot, family.derive(robot))
-    return operation_count(SimpleNamespace(temporaries=program.steps, outputs=(), trig=()))
+    return operation_counts([e for _, e in program.steps])
 
 
 def forward_dynamics(counts: dict, robot: str = "scara") -> dict:
     """mass_matrix + nonlinear_effects + the 4x4 Cholesky solve."""
-    total = {}
+    total: dict[str, int] = {}
     for part in (counts[f"{robot}_mass_matrix"], counts[f"{robot}_nonlinear_effects"], CHOLESKY_SOLVE_4):
         for k, v in part.items():
             total[k] = total.get(k, 0) + v

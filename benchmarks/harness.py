@@ -100,9 +100,10 @@ def toolchain(cc: str = "gcc", cxx: str = "g++") -> Toolchain:
         missing.append("Eigen (PyPI cmeel-eigen, in the dev extras; or Debian libeigen3-dev)")
     if not (cmeel_prefix() / "include" / "pinocchio").exists():
         missing.append("Pinocchio headers (PyPI pin)")
-    if missing:
+    cc_path, cxx_path = shutil.which(cc), shutil.which(cxx)
+    if missing or cc_path is None or cxx_path is None or eigen is None:
         raise ToolchainMissing("missing: " + ", ".join(missing))
-    return Toolchain(shutil.which(cc), shutil.which(cxx), cmeel_prefix() / "include", eigen)
+    return Toolchain(cc_path, cxx_path, cmeel_prefix() / "include", eigen)
 
 
 def generated_code(robot: str = "scara") -> dict:
@@ -445,7 +446,7 @@ def run_check(binary: Path, model: Path, pool: Path, robot: str | None = None) -
     done = _run([binary, *_robot_args(robot), model, pool, "--check"])
     if done.returncode != 0:
         raise RuntimeError(f"{binary} --check failed: {done.stderr}")
-    rows = {}
+    rows: dict[str, dict[int, list[float]]] = {}
     for line in done.stdout.splitlines():
         name, index, *values = line.split()
         rows.setdefault(name, {})[int(index)] = [float(v) for v in values]

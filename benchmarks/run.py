@@ -102,7 +102,7 @@ def run_robots(binaries: dict, code: dict, notes: list) -> dict:
     {robot: {label: result}}; a result with "refused" set is a robot whose two sides disagreed on
     the pool (nothing timed)."""
     built = [harness.built_robots(binary) for binary, _ in binaries.values()]
-    results = {}
+    results: dict[str, dict] = {}
     for name in harness.robot_names():
         if not all(name in b for b in built):
             continue  # no generated code, or it did not build: build() left a note
@@ -409,7 +409,7 @@ def robots_checks(rows: list, timings: dict) -> list:
 
 def robots_summary(rows: list, timings: dict, label: str) -> list:
     """One line: the range of the C speed-ups and of the derivation times."""
-    ratios = {"rnea": [], "crba": []}
+    ratios: dict[str, list[float]] = {"rnea": [], "crba": []}
     for result in (timings.get(row["name"], {}).get(label) for row in rows):
         if result and not result.get("refused"):
             t = result["timings"]
@@ -472,7 +472,7 @@ def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, n
 def main() -> int:
     """Run everything and write RESULTS.md."""
     t0 = time.perf_counter()
-    notes = []
+    notes: list[str] = []
     timed = harness.all_generated_code(notes)
     tools = ensure_toolchain()
     info = machine(tools)

@@ -42,8 +42,8 @@ def print_counts(stages) -> None:
 
 def parser() -> argparse.ArgumentParser:
     """The command line, its help stating the real default output folder."""
-    shipped_out = default_out([])
-    shipped_out = shipped_out if shipped_out.is_absolute() else f"./{shipped_out}"
+    out = default_out([])
+    shipped_out = str(out) if out.is_absolute() else f"./{out}"
     parser = argparse.ArgumentParser(prog="scara-derive", description="Derive robots' kinematics and dynamics and "
                                      "write their C, Python and LaTeX (also run as `python -m derive`).",
                                      epilog=__doc__.split("\n\n")[1].replace("\n", " "))

@@ -136,7 +136,7 @@ def check_robot_name(name: str, where: str) -> None:
 
 def check_case_clashes(names, where: str) -> None:
     """Refuse two names that differ only in case: C's macros upper-case them into one."""
-    seen = {}
+    seen: dict[str, str] = {}
     for name in names:
         other = seen.setdefault(name.upper(), name)
         if other != name:

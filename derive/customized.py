@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache, lru_cache
+from typing import Any
 
 import sympy as sp
 from sympy.simplify.cse_main import tree_cse
@@ -28,8 +29,8 @@ class Recorder:
 
     def __init__(self, prefix: str = "_v"):
         self.prefix = prefix
-        self.assignments = []
-        self._names = {}
+        self.assignments: list[tuple[sp.Symbol, sp.Expr]] = []
+        self._names: dict[sp.Expr, sp.Symbol] = {}
 
     def name(self, expr):
         """A name (or the atom itself) for `expr`, recording the assignment if it is new."""
@@ -109,7 +110,7 @@ class Recursion:
         self.gauss = True
         self.bodies = tuple(self._named_body(b) for b in (bodies or tuple(body_form(b, barycentric)
                                                                           for b in chain.bodies)))
-        self._trig = {}
+        self._trig: dict[sp.Expr, tuple] = {}
 
     def _named_body(self, body) -> tuple:
         # parameter expressions (a regrouped inertia in symbols) become names: the recursion then
@@ -215,7 +216,7 @@ class Recursion:
 
     def backward(self, q, links) -> list:
         """f_i, n_i (force and moment on link i at its joint origin, joint frame i)."""
-        out = [None] * self.chain.n
+        out: list[tuple | None] = [None] * self.chain.n
         f_next = n_next = None
         for i in reversed(range(self.chain.n)):
             force, moment = self.loads(i, links[i])
@@ -261,7 +262,7 @@ def mass_matrix_composite(chain: Chain, robot, bodies=None) -> tuple:
     rec = Recorder()
     recursion = Recursion(chain, robot, rec, barycentric=True, bodies=bodies)
     n = chain.n
-    composite = [None] * n
+    composite: list[tuple | None] = [None] * n
     mass, first, inertia = None, None, None
     for i in reversed(range(n)):
         m, h, j = recursion.bodies[i]
@@ -358,7 +359,9 @@ def program_parts(recorder: Recorder, outputs, thorough: bool = False) -> tuple:
 def _without_aliases(ordered) -> list:
     # an assignment of a name, a negated name or an expression already named is a copy: read
     # the original instead
-    table, seen, out = {}, {}, []
+    table: dict[sp.Symbol, sp.Expr] = {}
+    seen: dict[sp.Expr, sp.Symbol] = {}
+    out = []
     for s, e in ordered:
         e = sp.sympify(e).xreplace(table)
         negated = -e if not e.is_Add or len(e.args) <= 4 else None  # negating a long sum is dear
@@ -368,7 +371,8 @@ def _without_aliases(ordered) -> list:
             table[s] = seen.get(e, e)
         else:
             out.append((s, e))
-            seen.setdefault(e, s)
+            if s is not None:  # the outputs (s None) come last: nothing reads them
+                seen.setdefault(e, s)
     return out
 
 
@@ -509,7 +513,7 @@ def body_variants(chain: Chain, robot) -> tuple:
     """(barycentric, bodies) forms worth trying: regrouped barycentric data always; with symbolic
     inertial parameters also the centre-of-mass form, which reads the parameters as they are."""
     bary = tuple(body_form(b, True) for b in chain.bodies)
-    variants = [(True, regrouped(chain, bary))]
+    variants: list[tuple[bool, tuple | None]] = [(True, regrouped(chain, bary))]
     if _symbolic_inertia(chain):
         variants.append((False, None))
     return tuple(variants)
@@ -519,7 +523,7 @@ def function_candidates(name: str, robot, chain: Chain) -> list:
     """[(temporaries, reduced)] for the generated function `name` (inverse_dynamics, mass_matrix,
     nonlinear_effects, gravity), one per variant; [] for other functions."""
     zeros = [0] * chain.n
-    calls = {"inverse_dynamics": {}, "nonlinear_effects": {"qdd": zeros},
+    calls: dict[str, dict[str, Any]] = {"inverse_dynamics": {}, "nonlinear_effects": {"qdd": zeros},
              "gravity": {"qd": zeros, "qdd": zeros, "friction": False}}
     if name in ("forward_kinematics", "jacobian"):
         rec, value = (forward_kinematics if name == "forward_kinematics" else jacobian)(chain, robot)

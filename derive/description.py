@@ -282,7 +282,7 @@ class _Names:
     def per_link(self, name) -> bool:
         """Whether `name` is a per-link parameter of one of the links (m1, cx1, ..., Ia<n>)."""
         m = _LINK_NAME.fullmatch(name)
-        return bool(m) and int(m.group(1)) <= self.n_links
+        return m is not None and int(m.group(1)) <= self.n_links
 
 
 def _list(raw, where, kind=None, size=None) -> list:
@@ -508,7 +508,7 @@ def _assumption(name, table, where, robot) -> Assumption:
     if extra:
         raise ModelError(f"{where}: unknown key(s) {', '.join(extra)} (known: arguments, defaults, doc, values)")
     known = {p.name: p for p in robot.parameters}
-    arguments = []
+    arguments: list[sp.Symbol] = []
     raw_arguments = _list(table.get("arguments", []), f"{where}.arguments", str)
     if len(raw_arguments) > MAX_NAMES:
         raise ModelError(f"{where}.arguments: more than {MAX_NAMES} names")

@@ -89,8 +89,7 @@ def _group(s: str, i: int) -> tuple:
             if depth == 0:
                 return s[i + 1:j], j + 1
         return s[i + 1:], len(s)
-    if s[i] == "\\":
-        m = _COMMAND.match(s, i)
+    if s[i] == "\\" and (m := _COMMAND.match(s, i)) is not None:  # a trailing backslash is itself
         return m.group(0), m.end()
     return s[i], i + 1
 
@@ -124,8 +123,7 @@ def width(s: str) -> float:
     w, i = 0.0, 0
     while i < len(s):
         c = s[i]
-        if c == "\\":
-            m = _COMMAND.match(s, i)
+        if c == "\\" and (m := _COMMAND.match(s, i)) is not None:
             extra, i = _command_width(m.group(1), s, m.end())
             w += extra
             continue

@@ -60,9 +60,9 @@ def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool =
     return NewtonEuler(*forward, f=tuple(f), n=tuple(n), tau=tau)
 
 
-def _forward_pass(robot, qd, qdd, vdot0, simplify_step):
+def _forward_pass(robot, qd, qdd, vdot0, simplify_step) -> tuple[tuple, tuple, tuple, tuple]:
     omega, omegad, vdot = sp.zeros(3, 1), sp.zeros(3, 1), vdot0
-    out = ([], [], [], [])
+    out: tuple[list, list, list, list] = ([], [], [], [])
     for link, a_i, p_star, rate, accel in zip(robot.links, link_transforms(robot), link_offsets(robot), qd, qdd):
         rt = rotation(a_i).T  # R_{i-1}^i
         rate, accel = link.joint_gain * rate, link.joint_gain * accel
@@ -78,7 +78,8 @@ def _forward_pass(robot, qd, qdd, vdot0, simplify_step):
         acom = simplify_step(omegad.cross(com) + omega.cross(omega.cross(com)) + vdot)
         for store, value in zip(out, (omega, omegad, vdot, acom)):
             store.append(value)
-    return tuple(tuple(v) for v in out)
+    omegas, omegads, vdots, acoms = out
+    return tuple(omegas), tuple(omegads), tuple(vdots), tuple(acoms)
 
 
 def _backward_pass(robot, forward, simplify_step, barycentric, parent_frame, rates):

@@ -109,6 +109,8 @@ def optimize_excitation(model, limits: Limits, harmonics: int = 5, wf: float = 2
         c, traj = cost(x)
         if c < best_c:
             best_x, best_c, best_t = x, c, traj
+    if best_x is None:
+        raise ValueError(f"no finite-cost candidate among {candidates} (candidates must be >= 1)")
     history = [best_c]
     step = 0.3
     for _ in range(iterations):

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -146,7 +147,8 @@ def violations(phi, nq: int) -> np.ndarray:
 
 def pivoted_qr(a) -> tuple:
     """(R, perm): Householder QR with column pivoting (Businger-Golub) of a (m >= n), a[:, perm] = Q R."""
-    r = np.linalg.qr(np.asarray(a, float), mode="r").copy()  # same R up to signs, a square problem
+    # same R up to signs, a square problem; numpy's stubs type mode="r" as the (Q, R) pair, it returns R alone
+    r = cast(np.ndarray, np.linalg.qr(np.asarray(a, float), mode="r")).copy()
     n = r.shape[1]
     perm = np.arange(n)
     for k in range(min(r.shape)):
@@ -192,7 +194,18 @@ def random_states(nq: int, n: int, seed: int = 0) -> tuple:
     return rng.uniform(-np.pi, np.pi, (n, nq)), rng.standard_normal((n, nq)), rng.standard_normal((n, nq))
 
 
-def pinocchio_standard_regressor(model, link_frames=None) -> Callable:
+class StandardRegressor:
+    """Y(q, qd, qdd) as returned by `pinocchio_standard_regressor`, with the link frames it was built for."""
+
+    def __init__(self, function: Callable[..., np.ndarray], link_frames: list):
+        self.function = function
+        self.link_frames = link_frames
+
+    def __call__(self, q, qd, qdd) -> np.ndarray:
+        return self.function(q, qd, qdd)
+
+
+def pinocchio_standard_regressor(model, link_frames=None) -> StandardRegressor:
     """Y(q, qd, qdd) (..., nq, ns) for phi of link frames placed at `link_frames[i]` (SE3, x_joint =
     R x_link + p; default: Pinocchio frames "dh{i}" if the model has them, else the joint frames).
 
@@ -220,8 +233,7 @@ def pinocchio_standard_regressor(model, link_frames=None) -> Callable:
                              eye * flat[2][:, None, :]], axis=-1)
         return np.concatenate([y, friction], axis=-1).reshape(*shape, nq, nq * NSL)
 
-    regressor.link_frames = link_frames
-    return regressor
+    return StandardRegressor(regressor, link_frames)
 
 
 def numeric_model(model, fv, fc, link_frames=None, samples: int = 400, seed: int = 0) -> IdentificationModel:
@@ -230,12 +242,12 @@ def numeric_model(model, fv, fc, link_frames=None, samples: int = 400, seed: int
     `base_reduction` of the standard regressor over `samples` random states. phi_true from the model."""
     ys = pinocchio_standard_regressor(model, link_frames)
     nq = model.nv
-    phi = []
+    standard: list[float] = []
     for i, frame in enumerate(ys.link_frames, start=1):
         pi_joint = np.asarray(model.inertias[i].toDynamicParameters())[list(PIN_ORDER)]  # our order
         inv = frame.inverse()
-        phi += [*move_inertia(pi_joint, inv.rotation, inv.translation), fv[i - 1], fc[i - 1], model.armature[i - 1]]
-    phi = np.array(phi)
+        standard += [*move_inertia(pi_joint, inv.rotation, inv.translation), fv[i - 1], fc[i - 1], model.armature[i - 1]]
+    phi = np.array(standard)
     cols, k = base_reduction(ys(*random_states(nq, samples, seed)).reshape(-1, nq * NSL))
     names = tuple(standard_names(nq)[c] for c in cols)
     return IdentificationModel(nq=nq, regressor=lambda q, qd, qdd: ys(q, qd, qdd)[..., cols], base_names=names,
@@ -265,7 +277,7 @@ def model_from_generated(module, params: Mapping[str, float]) -> IdentificationM
 
         b0, steps = beta(phi0), np.maximum(np.abs(phi0), 1e-2) * 0.5
         k = np.column_stack([(beta(phi0 + h * e) - b0) / h for h, e in zip(steps, np.eye(len(phi0)))])
-        offset = np.abs(k @ phi0 - b0) > 1e-8 * max(np.linalg.norm(b0), 1.0)
+        offset = np.abs(k @ phi0 - b0) > 1e-8 * max(float(np.linalg.norm(b0)), 1.0)
         if offset.any():
             raise ValueError(f"base_parameters is not linear in the barycentric parameters (entries "
                              f"{[names[i] for i in np.flatnonzero(offset)]}): no K")

@@ -119,7 +119,7 @@ def derive_all(paths=None, verbose: bool = True) -> tuple:
     """(Run, Stages) for the given description files (default: every shipped robot)."""
     stages = Stages(verbose)
     run = Run({}, set(), not paths)
-    owner = {}
+    owner: dict[str, str] = {}
     for path in paths or shipped_robots():
         stages.robot = Path(path).stem
         if verbose:

@@ -1,6 +1,5 @@
 """Description files written from Python data and run through the whole pipeline, for the hardening
 and fuzz tests: TOML text, the derived files, the C compiled with -Werror, the Python imported."""
-import importlib.util
 import io
 import json
 import re
@@ -8,6 +7,8 @@ import shutil
 import subprocess
 import sys
 import tokenize
+
+from generated_code import import_module_from
 
 from derive.pipeline import generate
 
@@ -32,8 +33,8 @@ def toml(data: dict) -> str:
     lines = []
     for key, value in data.items():
         if key not in ("links", "assumptions") or not isinstance(value, (list, dict)) or key == "links" and not all(
-                isinstance(r, dict) for r in value) or key == "assumptions" and not all(
-                isinstance(t, dict) for t in value.values()):
+                isinstance(r, dict) for r in value) or key == "assumptions" and not (isinstance(value, dict) and all(
+                isinstance(t, dict) for t in value.values())):
             lines.append(f"{json.dumps(key)} = {toml_value(value)}")
     for row in data.get("links", []) if isinstance(data.get("links"), list) else []:
         if isinstance(row, dict):
@@ -76,10 +77,9 @@ def import_python(tmp_path, files, robot, module_name=None):
     """The robot's generated Python module, imported from its file."""
     path = tmp_path / f"{robot}.py"
     path.write_text(files[f"python/{robot}.py"])
-    spec = importlib.util.spec_from_file_location(module_name or f"{robot}_hardening", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    sys.modules.pop(spec.name, None)
+    name = module_name or f"{robot}_hardening"
+    module = import_module_from(path, name)
+    sys.modules.pop(name, None)
     return module
 
 

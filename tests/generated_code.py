@@ -1,14 +1,17 @@
 """The checked-in generated code as a user gets it: the numpy module imported from its file and the C
 compiled into a shared library and called through ctypes (numpy in, numpy out, return codes kept).
 
-Shared by the bad-input, property and accuracy tests; tests/test_generated.py has its own copy of
-the same idea. Fixtures are imported by name into the test modules that use them.
+Shared by the tests that load generated code, which import every module of it through
+`import_module_from` and find every compiler and TeX tool through `find_tool`. Fixtures are imported
+by name into the test modules that use them.
 """
 import ctypes
 import importlib.util
 import os
 import shutil
 import subprocess
+import types
+from typing import NoReturn
 
 import numpy as np
 import pytest
@@ -22,21 +25,36 @@ SCARA_OK, SCARA_UNREACHABLE, SCARA_SINGULAR, SCARA_INVALID_INPUT, SCARA_NON_PHYS
 RETURNS_CODE = ("inverse_kinematics", "forward_dynamics")
 
 
-def load_python():
-    """generated/python/scara.py imported from its path, as a user's copy would be."""
-    spec = importlib.util.spec_from_file_location("scara_generated", GENERATED / "python" / "scara.py")
+def import_module_from(path, name: str) -> types.ModuleType:
+    """The Python file at `path` imported as module `name` (not entered in sys.modules), as a user's
+    copy of a generated module would be."""
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot import {path} as a module")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
-def find_tool(name):
-    """The path of a tool; where it is missing, a skip with the reason (a failure on CI)."""
+def load_python() -> types.ModuleType:
+    """generated/python/scara.py imported from its path."""
+    return import_module_from(GENERATED / "python" / "scara.py", "scara_generated")
+
+
+def unavailable(reason: str, remedy: str = ".ci/run installs it") -> NoReturn:
+    """The rule for whatever CI provides (compilers, TeX, sanitizer runtimes, dev extras) and is
+    missing: a failure on CI (env CI set), where .ci/run must provide it; a skip with the reason on a
+    developer's machine."""
+    if ON_CI:
+        pytest.fail(f"{reason} on CI ({remedy})")
+    pytest.skip(f"{reason} ({remedy})")
+
+
+def find_tool(name: str) -> str:
+    """The path of a tool; where it is missing, `unavailable`."""
     path = shutil.which(name)
     if path is None:
-        if ON_CI:
-            pytest.fail(f"{name} is missing on CI: .ci/run must install it")
-        pytest.skip(f"{name} is not installed here (.ci/run installs it)")
+        unavailable(f"{name} is not installed")
     return path
 
 

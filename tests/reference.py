@@ -61,8 +61,15 @@ class LinkData:
     Ia: float
 
 
-def _subs(robot: Robot, params: Mapping[str, float]) -> dict:
-    return {p: float(params[p.name]) for p in robot.parameters}
+def _given(params: Mapping[str, float] | None) -> Mapping[str, float]:
+    # None stands for "already numbers" (a NumericChain); a Robot or bare rows need the values
+    if params is None:
+        raise TypeError("params are needed unless the robot is a NumericChain")
+    return params
+
+
+def _subs(robot: Robot, params: Mapping[str, float] | None) -> dict:
+    return {p: float(_given(params)[p.name]) for p in robot.parameters}
 
 
 def _num(expr, subs) -> float:
@@ -82,7 +89,7 @@ def dh_rows(robot: Robot, params: Mapping[str, float]) -> list:
     return rows
 
 
-def link_data(robot_or_rows, params: Mapping[str, float]) -> list:
+def link_data(robot_or_rows, params: Mapping[str, float] | None) -> list:
     """Numeric link data: from the robot's own entries, or (for bare DH rows) from the contract's
     parameter names m{i}, cx{i}, ..., Ia{i}."""
     if isinstance(robot_or_rows, NumericChain):
@@ -91,7 +98,7 @@ def link_data(robot_or_rows, params: Mapping[str, float]) -> list:
         subs = _subs(robot_or_rows, params)
         values = [{f: _num(v, subs) for f, v in link.values().items()} for link in robot_or_rows.links]
     else:
-        values = [{f: float(params[f"{f}{i}"]) for f in LINK_FIELDS} for i in range(1, len(robot_or_rows) + 1)]
+        values = [{f: float(_given(params)[f"{f}{i}"]) for f in LINK_FIELDS} for i in range(1, len(robot_or_rows) + 1)]
     out = []
     for v in values:
         ixx, ixy, ixz, iyy, iyz, izz = (v[f] for f in INERTIA_FIELDS)
@@ -101,14 +108,14 @@ def link_data(robot_or_rows, params: Mapping[str, float]) -> list:
     return out
 
 
-def gravity_vector(robot_or_rows, params: Mapping[str, float]) -> np.ndarray:
+def gravity_vector(robot_or_rows, params: Mapping[str, float] | None) -> np.ndarray:
     """Base-frame gravitational acceleration: the robot's own, or (0, 0, -g) for bare rows."""
     if isinstance(robot_or_rows, NumericChain):
         return np.array(robot_or_rows.gravity, float)
     if isinstance(robot_or_rows, Robot):
         subs = _subs(robot_or_rows, params)
         return np.array([_num(gk, subs) for gk in robot_or_rows.gravity])
-    return np.array([0.0, 0.0, -float(params["g"])])
+    return np.array([0.0, 0.0, -float(_given(params)["g"])])
 
 
 @dataclass(frozen=True)
@@ -192,7 +199,7 @@ def friction_numeric(links: Sequence[LinkData], qd, qdd) -> np.ndarray:
     return np.array([l.fv * v + l.fc * np.sign(v) + l.Ia * a for l, v, a in zip(links, qd, qdd)])
 
 
-def rnea_numeric(robot_or_dh_rows, params: Mapping[str, float], q, qd, qdd, gravity=None,
+def rnea_numeric(robot_or_dh_rows, params: Mapping[str, float] | None, q, qd, qdd, gravity=None,
                  friction: bool = True) -> np.ndarray:
     """Inverse dynamics by Newton-Euler with all vectors in the base frame.
 
@@ -274,7 +281,7 @@ def mass_matrix_numeric(robot_or_dh_rows, params, q) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 
 
-def pinocchio_model(robot_or_rows, params: Mapping[str, float]):
+def pinocchio_model(robot_or_rows, params: Mapping[str, float] | None):
     """(model, data): the same chain in Pinocchio.
 
     Pinocchio's joint i frame J_i is DH frame i-1 turned by the constant part of row i that sits

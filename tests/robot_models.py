@@ -52,11 +52,11 @@ def puma_parameters() -> dict:
 PARAMETERS = {"scara": scara_parameters, "puma560": puma_parameters}
 
 LIMITS = {  # positions (rad or m), |velocity|, |acceleration|
-    "scara": Limits(lower=[-2.0, -2.4, 0.02, -3.0], upper=[2.0, 2.4, 0.18, 3.0], velocity=[2.0, 3.0, 0.4, 5.0],
-                    acceleration=[8.0, 12.0, 2.0, 20.0]),
+    "scara": Limits(lower=np.array([-2.0, -2.4, 0.02, -3.0]), upper=np.array([2.0, 2.4, 0.18, 3.0]),
+                    velocity=np.array([2.0, 3.0, 0.4, 5.0]), acceleration=np.array([8.0, 12.0, 2.0, 20.0])),
     "puma560": Limits(lower=np.radians([-160, -225, -45, -110, -100, -266]),
-                      upper=np.radians([160, 45, 225, 170, 100, 266]), velocity=[1.5, 1.5, 1.5, 3.0, 3.0, 3.0],
-                      acceleration=[4.0, 4.0, 4.0, 10.0, 10.0, 10.0]),
+                      upper=np.radians([160, 45, 225, 170, 100, 266]), velocity=np.array([1.5, 1.5, 1.5, 3.0, 3.0, 3.0]),
+                      acceleration=np.array([4.0, 4.0, 4.0, 10.0, 10.0, 10.0])),
 }
 
 

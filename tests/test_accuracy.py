@@ -183,7 +183,7 @@ def inverse_kinematics_mp(p, pose, elbow):
     return [q1, q2, -d2 - pz, phi - q1 - q2]
 
 
-def rel_err(got, want) -> float:
+def extended_rel_err(got, want) -> float:
     """max |got - want| / max |want|, computed in extended precision."""
     diff = max(abs(mpmath.mpf(float(g)) - w) for g, w in zip(np.ravel(got), want))
     return float(diff / max(max(abs(w) for w in want), mpmath.mpf(1e-300)))
@@ -243,8 +243,8 @@ def test_the_extended_precision_recursion_is_the_reference_recursion(parameter_s
                 ref.DHRow("P", 0.0, 0.0, 0.0, 0.0, -1.0), ref.DHRow("R", 0.0, 0.0, 0.0, 0.0)]
         qs, qds, qdds = fast_states(rng, 3, 3.0)
         for q, qd, qdd in zip(qs, qds, qdds):
-            assert rel_err(ref.rnea_numeric(rows, p, q, qd, qdd), rnea_mp(p, q, qd, qdd)) < 1e-13
-            assert rel_err(ref.mass_matrix_numeric(rows, p, q), list(mass_matrix_mp(p, q))) < 1e-13
+            assert extended_rel_err(ref.rnea_numeric(rows, p, q, qd, qdd), rnea_mp(p, q, qd, qdd)) < 1e-13
+            assert extended_rel_err(ref.mass_matrix_numeric(rows, p, q), list(mass_matrix_mp(p, q))) < 1e-13
 
 
 def test_inverse_dynamics_at_large_joint_velocities(py, c, parameter_sets, capsys):
@@ -265,7 +265,7 @@ def test_inverse_dynamics_at_large_joint_velocities(py, c, parameter_sets, capsy
                            "inverse_dynamics_grouped c":
                                (c.call("inverse_dynamics_grouped", beta, q, qd, qdd, out_size=4)[1], tau)}
                 for name, (got, want) in results.items():
-                    worst[name] = max(worst.get(name, 0.0), rel_err(got, want))
+                    worst[name] = max(worst.get(name, 0.0), extended_rel_err(got, want))
     report(capsys, "|qd| up to 1e4 rad/s, worst relative error (max-norm) "
            + ", ".join(f"{k} {v:.1e}" for k, v in worst.items()) + f"; bound {TAU_BOUND:g}")
     assert max(worst.values()) <= TAU_BOUND, worst
@@ -354,10 +354,10 @@ def test_dynamics_at_boundary_configurations_and_high_speed(py, c, parameter_set
                                 ("mass_matrix", c.call("mass_matrix", pv, q, out_size=16)[1], m_want),
                                 ("inverse_dynamics", py.inverse_dynamics(q, qd, qdd, p), tau),
                                 ("inverse_dynamics", c.call("inverse_dynamics", pv, q, qd, qdd, out_size=4)[1], tau)):
-            worst[name] = max(worst[name], rel_err(got, want))
+            worst[name] = max(worst[name], extended_rel_err(got, want))
         for got in (py.forward_dynamics(q, qd, tau_f, p), fd_c):
             worst["forward_dynamics"] = max(worst["forward_dynamics"], fd_err(got, want_qdd, cond, scale))
-            worst["forward_dynamics raw"] = max(worst["forward_dynamics raw"], rel_err(got, want_qdd))
+            worst["forward_dynamics raw"] = max(worst["forward_dynamics raw"], extended_rel_err(got, want_qdd))
     report(capsys, "stretched/folded arm at |qd| up to 1e3 rad/s: "
            + ", ".join(f"{k} {v:.1e}" for k, v in worst.items())
            + f" (forward dynamics: error / (cond(M) (|qdd| + |M^-1 h|)), cond(M) {min(conds):.0f}.."
@@ -380,7 +380,7 @@ def test_forward_dynamics_at_large_joint_velocities(py, c, parameter_sets, capsy
                 code, fd_c = c.call("forward_dynamics", pv, q, qd, tau, out_size=4)
                 assert code == SCARA_OK
                 for got in (fd_py[k], fd_c):
-                    worst_rel = max(worst_rel, rel_err(got, want))
+                    worst_rel = max(worst_rel, extended_rel_err(got, want))
                     worst = max(worst, fd_err(got, want, cond, scale))
     report(capsys, f"forward dynamics at |qd| up to 1e4 rad/s: worst relative error {worst_rel:.1e}, "
            f"error / (cond(M) (|qdd| + |M^-1 h|)) {worst:.1e} (bound {FD_BOUND:g})")

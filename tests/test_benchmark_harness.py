@@ -5,12 +5,12 @@ and mass matrix), and both of its sides (the generated C, and Pinocchio's C++ on
 written from tests/reference.py::pinocchio_model) are compared with Python's pinocchio; the timing
 modes check before timing and refuse to time a disagreement; the Python benchmark's callers are
 compared with pinocchio.rnea. Nothing here is timed."""
-import os
 import sys
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from generated_code import unavailable
 from paths import ROOT
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -19,7 +19,6 @@ import bench_python
 import harness
 import reference
 
-ON_CI = bool(os.environ.get("CI"))
 TOL = 1e-9
 
 
@@ -33,9 +32,7 @@ def built():
     try:
         tools = harness.toolchain()
     except harness.ToolchainMissing as missing:
-        if ON_CI:
-            pytest.fail(f"{missing}: .ci/run must install it")
-        pytest.skip(f"{missing} (.ci/run installs it)")
+        unavailable(str(missing))
     notes = []
     binary, features = harness.build(tools, "O2", harness.FLAG_SETS["O2"], notes)
     return binary, features, notes

@@ -1,13 +1,12 @@
 """The generated C compiles warning-free under gcc and clang with the contract's flags, includes
 nothing but <math.h>, the example program builds with the README's one command and prints the
 paper's torques (the LaTeX documents' build: tests/test_document.py)."""
-import importlib.util
 import re
 import subprocess
 
 import numpy as np
 import pytest
-from generated_code import find_tool
+from generated_code import find_tool, import_module_from
 from paths import GENERATED, ROOT
 
 FLAGS = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic"]
@@ -35,9 +34,7 @@ def test_example_builds_with_the_readme_command_and_prints_the_paper_torques(tmp
                    check=True)
     out = subprocess.run([str(tmp_path / "scara_example")], check=True, capture_output=True, text=True).stdout
     tau = np.array([float(v) for v in re.search(r"tau = \[(.*?)\]", out).group(1).split(",")])
-    spec = importlib.util.spec_from_file_location("scara_py", GENERATED / "python" / "scara.py")
-    py = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(py)
+    py = import_module_from(GENERATED / "python" / "scara.py", "scara_py")
     p = py.paper_params(0.35, 0.3, 0.2, 0.1, 10.0, 5.0, 0.5, 0.5, 9.81)
     # the paper's closed forms at rest, theta = 0, both accelerations 1 rad/s^2 (section 3.2):
     l1, l2, m1, m2, m3, m4, g = 0.35, 0.3, 10.0, 5.0, 0.5, 0.5, 9.81

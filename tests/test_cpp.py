@@ -1,12 +1,11 @@
 """C++ code includes every generated header (extern "C" guards) and links against the C objects,
 under g++ and clang++: one program calls each robot's mass matrix, sized by its NQ and NP macros,
 and agrees with the generated Python."""
-import importlib.util
 import subprocess
 
 import numpy as np
 import pytest
-from generated_code import find_tool
+from generated_code import find_tool, import_module_from
 from paths import GENERATED
 
 ROBOTS = sorted(p.stem for p in (GENERATED / "c").glob("*.h"))
@@ -32,9 +31,7 @@ def program() -> str:
 
 def python_mass_matrix(robot: str) -> np.ndarray:
     """The generated Python's M at the program's q and parameters, row-major."""
-    spec = importlib.util.spec_from_file_location(f"{robot}_cpp_check", GENERATED / "python" / f"{robot}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = import_module_from(GENERATED / "python" / f"{robot}.py", f"{robot}_cpp_check")
     p = {name: 0.5 + 0.01 * k for k, name in enumerate(module.PARAM_NAMES)}
     return module.mass_matrix(0.1 * np.arange(1, module.NQ + 1), p).ravel()
 

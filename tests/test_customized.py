@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import reference
 import sympy as sp
+from generated_code import unavailable
 from paths import ROOT
 
 from derive import customized, placement
@@ -40,8 +41,10 @@ def evaluate(robot, parts, params, q, qd=None, qdd=None):
     return np.array([float(sp.sympify(e).xreplace(env)) for e in outputs])
 
 
-def rel_err(a, b) -> float:
-    return float(np.max(np.abs(a - b)) / max(1.0, np.max(np.abs(b))))
+def scaled_max_err(a, b) -> float:
+    """max |a - b| / max(1, max |b|): relative, and absolute below unit size (max norm, unlike
+    numerics.rel_err)."""
+    return float(np.max(np.abs(a - b))) / max(1.0, float(np.max(np.abs(b))))
 
 
 def calibrated_robot(rng, n, symbolic_inertia, prismatic=()):
@@ -92,11 +95,11 @@ def check_against_references(robot, chain, params, rng, variants=None, states=3)
         for _ in range(states):
             q, qd, qdd = rng.uniform(-2, 2, (3, n))
             ours = evaluate(robot, parts, params, q, qd, qdd)
-            assert rel_err(ours, reference.rnea_numeric(nc, params, q, qd, qdd)) < RTOL
+            assert scaled_max_err(ours, reference.rnea_numeric(nc, params, q, qd, qdd)) < RTOL
             pin = reference.pinocchio_inverse_dynamics(model, data, nc.links, q, qd, qdd)
-            assert rel_err(ours, pin) < RTOL
+            assert scaled_max_err(ours, pin) < RTOL
             mass = evaluate(robot, columns, params, q).reshape(n, n)
-            assert rel_err(mass, reference.pinocchio_mass_matrix(model, data, q)) < RTOL
+            assert scaled_max_err(mass, reference.pinocchio_mass_matrix(model, data, q)) < RTOL
 
 
 def _flat(rec_matrix):
@@ -135,7 +138,7 @@ def test_grouping_changes_no_joint_force_and_drops_what_reaches_the_base():
     q, qd, qdd = rng.uniform(-2, 2, (3, robot.n))
     results = [evaluate(robot, customized.program_parts(*customized.inverse_dynamics(
         chain, robot, customized.Recursion(chain, robot, bodies=b))), params, q, qd, qdd) for b in (bary, grouped)]
-    assert rel_err(results[1], results[0]) < RTOL
+    assert scaled_max_err(results[1], results[0]) < RTOL
 
 
 def test_a_mutated_recursion_is_caught(monkeypatch):
@@ -200,14 +203,17 @@ def test_puma_inverse_dynamics_is_below_the_traced_recursion():
 def test_the_casadi_peer_is_the_same_recursion_and_costs_more():
     # the benchmark's peer (benchmarks/casadi_peer.py) must compute the same joint forces, else
     # its count is no floor
-    casadi_peer = pytest.importorskip("casadi_peer", reason="casadi is a benchmark (dev) dependency")
+    try:
+        import casadi_peer
+    except ImportError:
+        unavailable("casadi is not installed", "pip install -e '.[dev]'")
     robot = load(ROOT / "derive" / "robots" / "puma560.toml").robot
     rng = np.random.default_rng(2)
     params = reference.random_chain_parameters(rng, robot)
     function = casadi_peer.textbook_rnea(robot)
     q, qd, qdd = rng.uniform(-2, 2, (3, robot.n))
     peer = np.array(function(q, qd, qdd, [params[n] for n in robot.parameter_names])).ravel()
-    assert rel_err(peer, reference.rnea_numeric(robot, params, q, qd, qdd)) < RTOL
+    assert scaled_max_err(peer, reference.rnea_numeric(robot, params, q, qd, qdd)) < RTOL
     spec = next(s for s in function_specs(robot) if s.name == "inverse_dynamics")
     program = cse_program(spec, robot)
     ours = operation_counts([e for _, e in program.temporaries] + list(program.outputs[0][1]))["mul"]

@@ -3,13 +3,13 @@ line wider than 10 pt, no rerun or undefined-reference warning) and keeps every 
 text block; they hold mathematics, not program text; the generic document names no paper, whose
 notation reaches the printer as data."""
 import json
-import os
 import re
 import shutil
 import subprocess
 
 import pytest
 import sympy as sp
+from generated_code import find_tool
 from paths import GENERATED, ROOT
 
 from derive.document import BUDGET, Latex, width
@@ -25,22 +25,12 @@ PROBLEMS = re.compile(r"Rerun|undefined|There were multiply-defined", re.I)
 PROGRAM_TEXT = re.compile(r"\bTrue\b|\bFalse\b|_dd|theta\d|_d\b|d3dd|\bm_eff\b|\bsqrt\(|\*\*")
 
 
-def _tool(name):
-    # a skip where a tool is missing here, a failure on CI (which must install it)
-    path = shutil.which(name)
-    if path is None:
-        if os.environ.get("CI"):
-            pytest.fail(f"{name} is missing on CI")
-        pytest.skip(f"{name} is not installed here")
-    return path
-
-
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
     """Every generated document built with pdflatex, in a copy of generated/'s layout (figures
     next to latex/, as the documents' \\graphicspath expects); run until the cross-references settle,
     as latexmk would. Returns {name: (log text, pdf path)}."""
-    pdflatex = _tool("pdflatex")
+    pdflatex = find_tool("pdflatex")
     root = tmp_path_factory.mktemp("documents")
     shutil.copytree(GENERATED / "latex", root / "latex")
     shutil.copytree(GENERATED / "figures", root / "figures")
@@ -70,7 +60,7 @@ def test_document_builds_with_a_clean_log(built, name):
 def test_every_formula_lies_inside_the_text_block(built, name):
     # amsmath's align* moves a too-wide display into the margin without an overfull warning: the
     # words' boxes in the PDF show it
-    pdftotext = _tool("pdftotext")
+    pdftotext = find_tool("pdftotext")
     _, pdf = built[name]
     boxes = subprocess.run([pdftotext, "-bbox", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
     for number, page in enumerate(boxes.split("<page ")[1:], start=1):

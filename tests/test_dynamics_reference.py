@@ -11,6 +11,7 @@ import pinocchio as pin
 import pytest
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
 import sympy as sp
+from numerics import rel_err
 
 from derive.dynamics import derive_dynamics
 from derive.kinematics import arm_matrix, frame_transforms
@@ -19,16 +20,9 @@ from derive.padhy1992.scara import PARAM_NAMES, paper_assumptions
 from derive.simplification import from_trig_symbols
 
 TOL = 1e-10
-FLOOR = 1e-9  # absolute floor of the relative error's denominator
 N_STATES = 1000
 STATES_PER_PARAMETER_SET = 10
 SEED = 19920601
-
-
-def rel_err(actual, expected, floor: float = FLOOR) -> float:
-    """||actual - expected|| / max(||expected||, floor) (Frobenius norm for matrices)."""
-    actual, expected = np.asarray(actual, float), np.asarray(expected, float)
-    return float(np.linalg.norm(actual - expected) / max(np.linalg.norm(expected), floor))
 
 
 def assert_close(errors, what: str, tol: float = TOL):

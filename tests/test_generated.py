@@ -8,15 +8,11 @@ import pinocchio as pin
 import pytest
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
 from generated_code import vector
+from numerics import rel_err
 
 RTOL = 1e-10
 N_SETS, STATES_PER_SET = 100, 10
 DOUBLE_P = ctypes.POINTER(ctypes.c_double)
-
-
-def rel_err(a, b) -> float:
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    return float(np.linalg.norm(a - b) / max(np.linalg.norm(b), 1e-9))
 
 
 def states(rng, n):

@@ -3,12 +3,12 @@ the numeric base parameters are exact and minimal, the filters are zero-phase, t
 its limits, least squares recovers every base parameter within 3 sigma from 1 % noise, and on poor data
 the physically consistent estimate is physical where least squares is not."""
 import importlib.util
-import os
 import types
 
 import numpy as np
 import pytest
 import reference as ref
+from generated_code import unavailable
 from robot_models import shipped
 
 from derive.description import ROBOTS, load
@@ -46,9 +46,7 @@ def cvxpy():
     """The consistent estimate's solver front end (the dev extra has it): skipped where it is missing,
     a failure on CI."""
     if not HAVE_CVXPY:
-        if os.environ.get("CI"):
-            pytest.fail("cvxpy is missing on CI (pip install -e '.[dev]')")
-        pytest.skip("cvxpy is not installed (pip install -e '.[dev]' or '.[identification]')")
+        unavailable("cvxpy is not installed", "pip install -e '.[dev]' or '.[identification]'")
 
 
 @pytest.fixture(scope="module", autouse=True)

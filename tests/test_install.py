@@ -30,7 +30,9 @@ def pip(bin_, *args):
 
 def readme_description() -> str:
     """The README's myarm.toml."""
-    return re.search(r"```toml\n(# myarm\.toml\n.*?)```", (ROOT / "README.md").read_text(), re.S).group(1)
+    found = re.search(r"```toml\n(# myarm\.toml\n.*?)```", (ROOT / "README.md").read_text(), re.S)
+    assert found is not None, "the README has no myarm.toml block"
+    return found.group(1)
 
 
 def clean_env() -> dict:

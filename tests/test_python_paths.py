@@ -10,8 +10,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
+from generated_code import import_module_from
+from numerics import rel_err
 from paths import GENERATED
-from test_robots import import_generated, rel_err
 
 from derive.description import ROBOTS, load
 
@@ -33,7 +34,7 @@ def case(request):
     (one at rest, so that sign(0) = 0 is exercised)."""
     name = request.param
     robot = load(ROBOTS / f"{name}.toml").robot
-    py = import_generated(GENERATED / "python" / f"{name}.py", f"{name}_paths")
+    py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_paths")
     rng = np.random.default_rng(len(name) + 100)
     p = ref.random_chain_parameters(rng, robot)
     model, data = ref.pinocchio_model(robot, p)

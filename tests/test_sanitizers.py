@@ -11,7 +11,7 @@ import re
 import subprocess
 
 import pytest
-from generated_code import ON_CI, find_tool
+from generated_code import find_tool, unavailable
 from paths import GENERATED, ROOT
 
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g", "-fno-omit-frame-pointer"]
@@ -49,9 +49,7 @@ def _sanitizing_compiler(name, directory):
     if build.returncode != 0 or run.returncode != 0:
         log = (build.stderr if build.returncode != 0 else run.stderr).strip().splitlines()
         reason = f"{name} cannot build or run with {SANITIZE[0]}: {log[0] if log else '?'}"
-        if ON_CI:
-            pytest.fail(reason + " (.ci/run must install the sanitizer runtime, e.g. libclang-rt-dev)")
-        pytest.skip(reason + " (install libclang-rt-dev, as .ci/run does)")
+        unavailable(reason, "install libclang-rt-dev, as .ci/run does")
     return cc
 
 

@@ -50,6 +50,8 @@ def generated_module(source: str | None = None) -> types.ModuleType:
         exec(compile(source, str(GENERATED_PYTHON), "exec"), module.__dict__)  # noqa: S102
         return module
     spec = importlib.util.spec_from_file_location("scara_generated", GENERATED_PYTHON)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot import {spec and spec.origin} as a module")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

@@ -80,7 +80,8 @@ def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
     (in order of first appearance), including the constant part of a sum or product with other
     terms (c1 c2 x -> beta0 x); returns (new exprs, [(symbol, expr)]). Parameter-only
     subexpressions can then be computed once per parameter set instead of per call."""
-    table, seen = {}, {}
+    table: dict[sp.Expr, sp.Symbol] = {}
+    seen: dict[sp.Expr, sp.Expr] = {}
 
     def hoisted(e):
         if e not in table and -e in table:  # -x and x: one constant, not two
@@ -259,7 +260,7 @@ def _trig_factor(term, trig):
 
 def _scaled_sums(assignments, trig) -> dict:
     # {k: [k*(sum) nodes]} for the products of one symbol k and one sum whose every term holds one trig symbol
-    found = {}
+    found: dict[sp.Symbol, list[sp.Expr]] = {}
     for _, expr in assignments:
         for node in sp.preorder_traversal(expr):
             if node.is_Mul and len(node.args) == 2 and any(a.is_Add for a in node.args):
@@ -271,14 +272,15 @@ def _scaled_sums(assignments, trig) -> dict:
     return found
 
 
-def _best_scale(assignments, trig):
+def _best_scale(assignments, trig) -> tuple[sp.Symbol, list, list] | None:
+    # (k, nodes, used) of the factor whose rewrite saves the most multiplications, None if none saves
     best = None
     for k, nodes in sorted(_scaled_sums(assignments, trig).items(), key=lambda kv: kv[0].name):
         used = sorted({_trig_factor(t, trig)[0] for n in nodes for a in n.args if a.is_Add for t in a.args}, key=str)
         saving = len(nodes) - len(used)
         if saving > 0 and (best is None or saving > best[0]):
             best = (saving, k, nodes, used)
-    return best and best[1:]
+    return None if best is None else best[1:]
 
 
 def _rewrite_scale(assignments, k, nodes, used, names):

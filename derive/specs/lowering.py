@@ -45,7 +45,7 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     pulled out of every sum (`factor_common`), which CSE alone does not do. For small robots sympy's
     CSE runs with and without its 'basic' pre-optimizations (each wins on some functions) and the
     cheaper result is kept; for larger ones 'basic' costs minutes and is skipped."""
-    candidates = []
+    candidates: list[tuple[tuple, int, Program]] = []
     old_path = not (spec.name in customized.ENGINE_FUNCTIONS and not expanded_pays(robot))
     for outputs in (spec.outputs, *spec.alternatives) if old_path else ():
         variant = dataclasses.replace(spec, outputs=outputs, alternatives=())
@@ -82,7 +82,8 @@ def _renumbered(temporaries, reduced) -> tuple:
 
 def _power_bases(temporaries, reduced) -> tuple:
     # (a + b)**2 prints as (a + b)*(a + b): C compilers share the base, Python would add twice
-    table, out = {}, []
+    table: dict[sp.Expr, sp.Symbol] = {}
+    out = []
 
     def named(e):
         for node in sp.postorder_traversal(e):  # inner bases first: an outer one may use them
@@ -125,7 +126,7 @@ def grouped_inverse_dynamics(robot: Robot) -> tuple:
     """
     bary, definitions = barycentric_robot(robot)
     frames = (wrists(robot), frozenset()) if wrists(robot) else (frozenset(),)
-    variants = [(model, barycentric, defs, prefactor, pf)
+    variants: list[tuple[Robot, bool, dict, bool, frozenset]] = [(model, barycentric, defs, prefactor, pf)
                 for model, barycentric, defs in ((robot, False, {}), (bary, True, definitions))
                 for prefactor in (False, True) for pf in frames]
     if not expanded_pays(robot):
@@ -145,7 +146,8 @@ def grouped_inverse_dynamics(robot: Robot) -> tuple:
 def _grouped_customized(robot, chain) -> tuple:
     # the customized recursion on regrouped barycentric parameters, each non-trivial one a group
     bodies = customized.body_variants(chain, robot)[0][1]  # regrouped barycentric
-    groups, names = [], {}
+    groups: list[tuple[sp.Symbol, sp.Expr]] = []
+    names: dict[sp.Expr, sp.Symbol] = {}
 
     def group(e):
         if e.is_number or e.is_Symbol:
