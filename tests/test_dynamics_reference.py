@@ -73,7 +73,7 @@ class Compiled:
     def gravity(self, p, q):
         return self._call(self._gravity, p, q)
 
-    def coriolis(self, p, q, qd):
+    def coriolis_forces(self, p, q, qd):
         return self._call(self._coriolis, p, q, qd)
 
     def friction(self, p, qd):

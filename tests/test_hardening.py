@@ -244,7 +244,7 @@ def test_the_limits_leave_real_robots_room():
     (dict(parameters=[1]), ["parameters[0]", "must be a str"]),
     (dict(links=[1]), ["link 1", "must be a table"]),
     (dict(links={"joint": "R"}), ["at least one [[links]]"]),
-    (dict(links=[ARM["links"][0]] * 9), ["9 links", "at most 8"]),
+    (dict(links=[ARM["links"][0]] * (desc.MAX_LINKS + 1)), [f"{desc.MAX_LINKS + 1} links", f"at most {desc.MAX_LINKS}"]),
     (dict(title=5), ["title", "must be a string"]),
     (dict(title="x" * 3000), ["title", "longer than"]),
     (dict(gravity="g"), ["gravity must be a list"]),
