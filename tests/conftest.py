@@ -26,8 +26,3 @@ def ik(robot):
 @pytest.fixture(scope="session")
 def derived(robot, dynamics):
     return derived_quantities(robot, dynamics)
-
-
-def pytest_configure(config):
-    # slow: the description fuzz test (about a minute); `-m "not slow"` skips it
-    config.addinivalue_line("markers", "slow: a long-running test (the description fuzz test)")

@@ -25,6 +25,8 @@ TOL = 1e-9
 SHIPPED = harness.robot_names()
 
 
+# Every test that runs scara_bench is in the slow tier: building it compiles Pinocchio's templates
+# (a minute and a half on a fresh build/; marking one test alone would move that setup to the next)
 @pytest.fixture(scope="module")
 def built():
     """scara_bench built once for this module (-O2, as make bench builds it; its objects are reused
@@ -88,11 +90,13 @@ def _close(actual, expected, tol=TOL):
     np.testing.assert_allclose(actual, expected, rtol=0, atol=tol * max(1.0, float(np.max(np.abs(expected)))))
 
 
+@pytest.mark.slow
 def test_every_declared_variant_is_benchmarked(bench):
     # a float or grouped variant the header declares but the harness cannot call would be skipped
     assert bench.features == harness.declared_features(harness.generated_code()["c/scara.h"]), bench.notes
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", ["gen.inverse_dynamics", "pin.rnea"])
 def test_inverse_dynamics_is_pinocchio_rnea_plus_friction(bench, side):
     for i in _rows(bench):
@@ -101,6 +105,7 @@ def test_inverse_dynamics_is_pinocchio_rnea_plus_friction(bench, side):
         _close(bench.results[side][i], expected)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant, tol", [("inverse_dynamics_f", 1e-4), ("inverse_dynamics_grouped", TOL)])
 def test_optional_variants_match_pinocchio(bench, variant, tol):
     if not bench.features[{"inverse_dynamics_f": "float", "inverse_dynamics_grouped": "grouped"}[variant]]:
@@ -111,6 +116,7 @@ def test_optional_variants_match_pinocchio(bench, variant, tol):
         _close(bench.results[f"gen.{variant}"][i], expected, tol)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", ["gen.mass_matrix", "pin.crba"])
 def test_mass_matrix_is_pinocchio_crba(bench, side):
     for i in _rows(bench):
@@ -125,12 +131,14 @@ def _tool_pose(b, q):
     return pin.updateFramePlacement(b.model, b.data, b.model.getFrameId("tool"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", ["gen.forward_kinematics", "pin.forward_kinematics"])
 def test_forward_kinematics_is_pinocchio_tool_frame(bench, side):
     for i in _rows(bench):
         _close(bench.results[side][i].reshape(4, 4), _tool_pose(bench, bench.q[i]).homogeneous)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", ["gen.jacobian", "pin.jacobian"])
 def test_jacobian_is_pinocchio_frame_jacobian(bench, side):
     import pinocchio as pin
@@ -141,6 +149,7 @@ def test_jacobian_is_pinocchio_frame_jacobian(bench, side):
         _close(bench.results[side][i].reshape(6, 4), expected)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", ["gen.nonlinear_effects", "pin.nonlinear_effects"])
 def test_nonlinear_effects_are_pinocchio_plus_friction(bench, side):
     import pinocchio as pin
@@ -150,6 +159,7 @@ def test_nonlinear_effects_are_pinocchio_plus_friction(bench, side):
         _close(bench.results[side][i], expected)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", ["gen.forward_dynamics", "pin.aba"])
 def test_forward_dynamics_is_pinocchio_aba(bench, side):
     import pinocchio as pin
@@ -160,6 +170,7 @@ def test_forward_dynamics_is_pinocchio_aba(bench, side):
         _close(bench.results[side][i][:4], expected, 1e-7)
 
 
+@pytest.mark.slow
 def test_inverse_kinematics_recovers_q_from_the_pinocchio_pose(bench):
     for i in _rows(bench):
         tool = _tool_pose(bench, bench.q[i])
@@ -172,12 +183,14 @@ def test_inverse_kinematics_recovers_q_from_the_pinocchio_pose(bench):
         _close(difference, np.zeros(4), 1e-7)
 
 
+@pytest.mark.slow
 def test_timing_mode_checks_both_sides_before_timing(bench):
     result = harness.run_timing(bench.binary, bench.model_file, bench.pool_file, reps=1, ms=0.05)
     assert result["checked"] and all(c["error"] <= c["tolerance"] for c in result["checks"].values())
     assert {"gen.inverse_dynamics", "pin.rnea", "gen.sincos_floor", "pin.aba"} <= set(result["timings"])
 
 
+@pytest.mark.slow
 def test_every_shipped_robot_is_built_in(built):
     binary, _, notes = built
     expected = {}
@@ -187,6 +200,7 @@ def test_every_shipped_robot_is_built_in(built):
     assert harness.built_robots(binary) == expected, notes
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SHIPPED)
 @pytest.mark.parametrize("side", ["gen.inverse_dynamics", "pin.rnea"])
 def test_every_robot_inverse_dynamics_is_pinocchio_rnea_plus_friction(robots, name, side):
@@ -197,6 +211,7 @@ def test_every_robot_inverse_dynamics_is_pinocchio_rnea_plus_friction(robots, na
         _close(b.results[side][i], expected)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SHIPPED)
 @pytest.mark.parametrize("side", ["gen.mass_matrix", "pin.crba"])
 def test_every_robot_mass_matrix_is_pinocchio_crba(robots, name, side):
@@ -207,6 +222,7 @@ def test_every_robot_mass_matrix_is_pinocchio_crba(robots, name, side):
         _close(b.results[side][i].reshape(n, n), reference.pinocchio_mass_matrix(b.model, b.data, b.q[i]))
 
 
+@pytest.mark.slow
 def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
     for name, b in robots.items():
         result = harness.run_timing(built[0], b.model_file, b.pool_file, reps=1, ms=0.05, robot=name)
@@ -215,6 +231,7 @@ def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
         assert set(result["timings"]) == {"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"}
 
 
+@pytest.mark.slow
 def test_robot_timing_mode_refuses_a_disagreement(robots, built, tmp_path):
     # the generated side gets g off by 1e-6 relative: the torques differ by far more than 1e-10
     # relative, the mass matrices not at all; nothing is timed

@@ -21,7 +21,9 @@ def check_run(seed: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "derive", "--check"], cwd=ROOT, env=env, capture_output=True, text=True)
 
 
-@pytest.mark.parametrize("seed", ["1", "4242"])
+# seed 1's run is shared with the operation-count tests below, so it costs the fast tier nothing more;
+# a second seed is a second full derivation (about 30 s): the slow tier
+@pytest.mark.parametrize("seed", ["1", pytest.param("4242", marks=pytest.mark.slow)])
 def test_generated_tree_is_fresh_under_any_hash_seed(seed):
     run = check_run(seed)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]

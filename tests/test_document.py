@@ -47,6 +47,7 @@ def built(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow  # every generated document through pdflatex (the module's `built`)
 @pytest.mark.parametrize("name", DOCUMENTS)
 def test_document_builds_with_a_clean_log(built, name):
     log, pdf = built[name]
@@ -56,6 +57,7 @@ def test_document_builds_with_a_clean_log(built, name):
     assert not PROBLEMS.findall(log), f"{name}: " + "; ".join(line for line in log.splitlines() if PROBLEMS.search(line))
 
 
+@pytest.mark.slow  # every generated document through pdflatex (the module's `built`)
 @pytest.mark.parametrize("name", DOCUMENTS)
 def test_every_formula_lies_inside_the_text_block(built, name):
     # amsmath's align* moves a too-wide display into the margin without an overfull warning: the

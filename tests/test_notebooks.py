@@ -63,6 +63,7 @@ def _errors(nb) -> list:
     return found
 
 
+@pytest.mark.slow  # a kernel per notebook; the identification one alone is about a minute
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_runs(path, kernel_dir):
     nb = nbformat.read(path, as_version=4)

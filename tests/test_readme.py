@@ -7,6 +7,7 @@ import shutil
 import subprocess
 import sys
 
+import pytest
 from generated_code import find_tool
 from paths import GENERATED, ROOT
 
@@ -34,6 +35,7 @@ def test_the_c_example_commands_run_as_written(tmp_path):
     assert (tmp_path / "build" / "scara_example").is_file()
 
 
+@pytest.mark.slow  # pdflatex two to four times on a clean build/
 def test_make_example_and_make_pdf_build_into_build(tmp_path):
     make, _, _ = find_tool("make"), find_tool("cc"), find_tool("pdflatex")
     before = sorted(p.name for p in ROOT.iterdir())

@@ -148,6 +148,7 @@ def _pinocchio_modified(rows, links, gravity):
     return model, model.createData()
 
 
+@pytest.mark.slow  # derives a calibrated modified-DH arm symbolically (about 30 s)
 def test_modified_dh_matches_craig_and_pinocchio(tmp_path):
     from derive.pipeline import generate
 
