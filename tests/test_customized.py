@@ -115,8 +115,11 @@ def test_shipped_robots_match_the_references(name):
     check_against_references(robot, placement.chain(robot), params, rng)
 
 
-@pytest.mark.parametrize("n, prismatic, massless, seed", [(3, (), (), 1), (4, (1,), (2,), 2), (5, (0, 3), (4,), 3),
-                                                          (6, (2,), (0, 3), 4), (8, (5,), (6,), 5)])
+# 3 and 6 joints (a prismatic joint, massless links) in the fast tier; the others 3-5 s each
+@pytest.mark.parametrize("n, prismatic, massless, seed", [
+    (3, (), (), 1), pytest.param(4, (1,), (2,), 2, marks=pytest.mark.slow),
+    pytest.param(5, (0, 3), (4,), 3, marks=pytest.mark.slow), (6, (2,), (0, 3), 4),
+    pytest.param(8, (5,), (6,), 5, marks=pytest.mark.slow)])
 def test_random_calibrated_chains_match_the_references(n, prismatic, massless, seed):
     rng = np.random.default_rng(seed)
     robot = calibrated_robot(rng, n, True, prismatic)

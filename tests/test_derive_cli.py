@@ -21,9 +21,11 @@ def check_run(seed: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "derive", "--check"], cwd=ROOT, env=env, capture_output=True, text=True)
 
 
-# seed 1's run is shared with the operation-count tests below, so it costs the fast tier nothing more;
-# a second seed is a second full derivation (about 30 s): the slow tier
-@pytest.mark.parametrize("seed", ["1", pytest.param("4242", marks=pytest.mark.slow)])
+# Each seed is a full derivation of every robot in a subprocess (25-30 s), more than the fast tier's
+# budget allows: this test, and the operation-count tests that read seed 1's run, are the slow tier
+# (`make check-generated` is the quick freshness check while developing)
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", ["1", "4242"])
 def test_generated_tree_is_fresh_under_any_hash_seed(seed):
     run = check_run(seed)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
@@ -47,6 +49,7 @@ def printed_counts() -> dict:
     return {m[1]: (int(m[2]), int(m[3])) for m in re.finditer(r"^  (\w+?) +(\d+) +(\d+) +\d+", check_run("1").stdout, re.M)}
 
 
+@pytest.mark.slow  # reads check_run("1")
 def test_operation_count_targets_hold():
     # issue 5's size targets; counts are deterministic, so this is not a timed test
     counts = printed_counts()
@@ -54,6 +57,7 @@ def test_operation_count_targets_hold():
     assert counts["scara_inverse_dynamics_grouped"][0] <= 45
 
 
+@pytest.mark.slow  # reads check_run("1")
 def test_operation_counts_are_those_of_the_generated_code():
     # the table make derive prints, against an independent count: the operators in the generated
     # Python of every function that has a single-sample kernel, for every shipped robot

@@ -67,6 +67,7 @@ def test_contract_prismatic_row(robot, dyn):
     assert equal(dyn.tau[2], expected, robot)
 
 
+@pytest.mark.slow  # a second robot's Lagrangian, symbolically (about 4 s)
 def test_spatial_robot_equals_lagrange():
     """The SCARA has every axis vertical, so its joint forces ignore alpha, the products of inertia,
     Ixx, Iyy and cz; a small spatial RRP arm (twists, a joint offset, the d = -q prismatic sign)
@@ -168,6 +169,7 @@ def _mutant(robot, k, **changes):
     return dataclasses.replace(robot, links=tuple(links))
 
 
+@pytest.mark.slow  # a whole wrong-sign Lagrangian (about 3 s)
 def test_comparison_detects_a_wrong_prismatic_sign(robot, dyn):
     """Lagrange on d3 = +q3 (the opposite of the contract) must disagree with the engine's tau3."""
     q3 = robot.q[2]

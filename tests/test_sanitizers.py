@@ -20,6 +20,7 @@ ENV = {**os.environ, "ASAN_OPTIONS": "detect_leaks=1:halt_on_error=1:abort_on_er
        "UBSAN_OPTIONS": "print_stacktrace=1:halt_on_error=1"}
 EXERCISE = ROOT / "tests" / "sanitize" / "exercise.c"
 COMPILERS = ["gcc", "clang"]
+pytestmark = pytest.mark.slow  # instrumented builds with two compilers: CI's rigour, not the developer's loop
 
 PROBE = "int main(void) { return 0; }\n"
 # inverse dynamics reads p[SCARA_P_IA4], the last entry, from a block one double short:
