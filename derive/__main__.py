@@ -9,6 +9,11 @@ changed since; a run that fails writes nothing.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from derive.pipeline import Plan, Stages
+
 import argparse
 import sys
 import time
@@ -32,7 +37,7 @@ def default_out(robots: list) -> Path:
     return checkout / "generated" if checkout and not robots else Path("generated")
 
 
-def print_counts(stages) -> None:
+def print_counts(stages: Stages) -> None:
     """The operation counts of every generated function, one line each."""
     print("\noperations per call of the generated functions (mul, add, div; calls):")
     for name, counts in stages.counts.items():
@@ -58,7 +63,7 @@ def parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
     """Derive, then write into (or --check) the output folder; returns the exit code."""
     args = parser().parse_args(argv)
     out = args.out or default_out(args.robots)
@@ -87,7 +92,7 @@ def main(argv=None) -> int:
     return 0
 
 
-def check(plan, stages) -> int:
+def check(plan: Plan, stages: Stages) -> int:
     """--check: 0 if writing the plan would change nothing in its folder, else 1 with the diff."""
     diff = diff_tree(plan.out, plan.tree)
     if diff:

@@ -7,6 +7,12 @@ or `comment_text` (free text) of the backend it lands in, once, at render time. 
 """
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from derive.pipeline import Derivation
+
 import builtins
 import keyword
 import re
@@ -79,7 +85,7 @@ class Backend:
         if name in self.reserved:
             raise ModelError(f"{where}: {name!r} is reserved in the generated {self.name}; choose another name")
 
-    def render_model(self, derivation) -> dict:
+    def render_model(self, derivation: Derivation) -> dict:
         """The render model of `derivation` for this backend's templates."""
         module, function = self.model.split(":")
         return getattr(import_module(module), function)(derivation, **dict(self.context))
@@ -134,7 +140,7 @@ def check_robot_name(name: str, where: str) -> None:
         raise ModelError(f"{where}: {name!r} would define {clash[0]}, reserved in C; choose another name")
 
 
-def check_case_clashes(names, where: str) -> None:
+def check_case_clashes(names: Iterable[str], where: str) -> None:
     """Refuse two names that differ only in case: C's macros upper-case them into one."""
     seen: dict[str, str] = {}
     for name in names:

@@ -11,6 +11,7 @@ function, over all its outputs, finds the products the steps share (`program_par
 """
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cache, lru_cache
 from typing import Any
@@ -18,6 +19,7 @@ from typing import Any
 import sympy as sp
 from sympy.simplify.cse_main import tree_cse
 
+from derive.model import Robot
 from derive.placement import PRISMATIC, Body, Chain, constant_cos_sin
 from derive.simplification import factor_common, to_trig_symbols
 
@@ -32,7 +34,7 @@ class Recorder:
         self.assignments: list[tuple[sp.Symbol, sp.Expr]] = []
         self._names: dict[sp.Expr, sp.Symbol] = {}
 
-    def name(self, expr):
+    def name(self, expr: sp.Expr) -> sp.Expr:
         """A name (or the atom itself) for `expr`, recording the assignment if it is new."""
         expr = _integral_floats(sp.sympify(expr))
         if expr.is_Atom or (expr.is_Mul and len(expr.args) == 2 and expr.args[0] is sp.S.NegativeOne
@@ -48,7 +50,7 @@ class Recorder:
         self.assignments.append((symbol, expr))
         return symbol
 
-    def vector(self, entries) -> sp.Matrix:
+    def vector(self, entries: Iterable[sp.Expr]) -> sp.Matrix:
         """A column of names for `entries`."""
         return sp.Matrix([self.name(e) for e in entries])
 
@@ -102,7 +104,7 @@ class Recursion:
     loads (first moments and inertia about the joint origin, or centre of mass and inertia about it);
     `bodies` may replace the chain's (the grouped function passes symbols for them)."""
 
-    def __init__(self, chain: Chain, robot, recorder: Recorder | None = None, barycentric: bool = True,
+    def __init__(self, chain: Chain, robot: Robot, recorder: Recorder | None = None, barycentric: bool = True,
                  bodies: tuple | None = None):
         self.chain, self.robot = chain, robot
         self.rec = recorder or Recorder()
@@ -157,7 +159,7 @@ class Recursion:
         return self.rec.vector(p.rotation * v)
 
     # -- the two passes ---------------------------------------------------------------------------
-    def forward(self, q, qd, qdd, gravity: bool = True) -> list:
+    def forward(self, q: Sequence, qd: Sequence, qdd: Sequence, gravity: bool = True) -> list:
         """omega, omegadot, vdot (gravity as the base acceleration -g) and U of every link."""
         zero = sp.zeros(3, 1)
         vdot = self.rec.vector(-sp.Matrix(self.chain.gravity)) if gravity else zero
@@ -193,7 +195,7 @@ class Recursion:
         n = self.rec.name
         return n(w[0] ** 2), n(w[1] ** 2), n(w[2] ** 2), n(w[0] * w[1]), n(w[0] * w[2]), n(w[1] * w[2])
 
-    def gyroscopic(self, w, inertia) -> sp.Matrix:
+    def gyroscopic(self, w: sp.Matrix, inertia: sp.Matrix) -> sp.Matrix:
         """omega x (I omega) as combinations of omega's quadratic monomials: with a diagonal I
         one product per entry instead of three."""
         entries = dict(zip(_INERTIA, (inertia[r, c] for r, c in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)))))
@@ -214,7 +216,7 @@ class Recursion:
         moment = self.rec.vector(inertia * wd + self.gyroscopic(w, inertia) + c.cross(force))
         return force, moment
 
-    def backward(self, q, links) -> list:
+    def backward(self, q: Sequence, links: Sequence) -> list:
         """f_i, n_i (force and moment on link i at its joint origin, joint frame i)."""
         out: list[tuple | None] = [None] * self.chain.n
         f_next = n_next = None
@@ -232,7 +234,7 @@ class Recursion:
             f_next, n_next = force, moment
         return out
 
-    def joint_forces(self, q, qd, qdd, gravity=True, friction=True) -> list:
+    def joint_forces(self, q: Sequence, qd: Sequence, qdd: Sequence, gravity: bool = True, friction: bool = True) -> list:
         """tau_i = gain (axis . n_i or axis . f_i), plus friction and armature."""
         loads = self.backward(q, self.forward(q, qd, qdd, gravity))
         tau = []
@@ -245,7 +247,7 @@ class Recursion:
         return tau
 
 
-def inverse_dynamics(chain: Chain, robot, recursion=None, **kw) -> tuple:
+def inverse_dynamics(chain: Chain, robot: Robot, recursion: Recursion | None = None, **kw: Any) -> tuple:
     """(recorder, tau) for the robot's q, qd, qdd; keywords as `Recursion.joint_forces`
     (`qd`, `qdd` may be given as zeros)."""
     recursion = recursion or Recursion(chain, robot)
@@ -255,7 +257,7 @@ def inverse_dynamics(chain: Chain, robot, recursion=None, **kw) -> tuple:
     return recursion.rec, tau
 
 
-def mass_matrix_composite(chain: Chain, robot, bodies=None) -> tuple:
+def mass_matrix_composite(chain: Chain, robot: Robot, bodies: tuple | None = None) -> tuple:
     """(recorder, M) by the composite-rigid-body algorithm: the inertia of links i..n about joint
     i's origin, accumulated from the tool inwards; M_ij is joint j's unit motion against it,
     carried from frame i to frame j. Cheaper than n recursions for long chains."""
@@ -340,7 +342,7 @@ def _shifted(inertia, h, m, r):
 FULL_CSE_LIMIT = 1500  # expressions per function beyond which CSE looks for repeated trees only
 
 
-def program_parts(recorder: Recorder, outputs, thorough: bool = False) -> tuple:
+def program_parts(recorder: Recorder, outputs: Sequence[sp.Expr], thorough: bool = False) -> tuple:
     """(temporaries, reduced): the live assignments and the outputs after one CSE over all of them
     (temporaries placed before their first use), common factors pulled out of each sum."""
     live = _live(recorder.assignments, outputs)
@@ -444,7 +446,7 @@ def _tidy(e):
 ENGINE_FUNCTIONS = ("forward_kinematics", "jacobian", "inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity")
 
 
-def joint_frames(chain: Chain, robot, rec: Recorder) -> list:
+def joint_frames(chain: Chain, robot: Robot, rec: Recorder) -> list:
     """(R, o) of every joint frame in the base frame, as names: R_i = R_{i-1} R Rz(angle),
     o_i = o_{i-1} + R_{i-1} p (+ the slide of a prismatic joint along its axis)."""
     recursion = Recursion(chain, robot, rec, barycentric=False, bodies=((0, sp.zeros(3, 1), sp.zeros(3, 3)),) * chain.n)
@@ -466,7 +468,7 @@ def _named_matrix(rec, m):
     return sp.Matrix(m.rows, m.cols, [rec.name(e) for e in m])
 
 
-def forward_kinematics(chain: Chain, robot) -> tuple:
+def forward_kinematics(chain: Chain, robot: Robot) -> tuple:
     """(recorder, T): the tool pose in the base frame, a product of named factors."""
     rec = Recorder()
     rotation, origin = joint_frames(chain, robot, rec)[-1]
@@ -477,7 +479,7 @@ def forward_kinematics(chain: Chain, robot) -> tuple:
     return rec, pose
 
 
-def jacobian(chain: Chain, robot) -> tuple:
+def jacobian(chain: Chain, robot: Robot) -> tuple:
     """(recorder, J): the geometric Jacobian [J_v; J_omega] of the tool origin in the base frame;
     joint j moves along or about the z axis of its joint frame."""
     rec = Recorder()
@@ -495,7 +497,7 @@ def jacobian(chain: Chain, robot) -> tuple:
     return rec, out
 
 @lru_cache(maxsize=16)
-def customizable_chain(robot):
+def customizable_chain(robot: Robot) -> Chain | None:
     """The robot's chain, or None when the engine cannot take it (a parameter as an angle)."""
     from derive.placement import NotCustomizable, chain
     try:
@@ -509,7 +511,7 @@ def _symbolic_inertia(chain: Chain) -> bool:
 
 
 @lru_cache(maxsize=16)
-def body_variants(chain: Chain, robot) -> tuple:
+def body_variants(chain: Chain, robot: Robot) -> tuple:
     """(barycentric, bodies) forms worth trying: regrouped barycentric data always; with symbolic
     inertial parameters also the centre-of-mass form, which reads the parameters as they are."""
     bary = tuple(body_form(b, True) for b in chain.bodies)
@@ -519,7 +521,7 @@ def body_variants(chain: Chain, robot) -> tuple:
     return tuple(variants)
 
 
-def function_candidates(name: str, robot, chain: Chain) -> list:
+def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
     """[(temporaries, reduced)] for the generated function `name` (inverse_dynamics, mass_matrix,
     nonlinear_effects, gravity), one per variant; [] for other functions."""
     zeros = [0] * chain.n

@@ -325,7 +325,7 @@ def _value(raw, where, names, joint_variable=None):
     raise ModelError(f"{where}: expected a number or an expression, got {type(raw).__name__}")
 
 
-def load(path) -> Description:
+def load(path: str | Path) -> Description:
     """Read a robot description file; raises ModelError naming the file, link and field at fault."""
     path = Path(path)
     try:

@@ -9,6 +9,7 @@ second, independent way, from the link Jacobians, so that dtau/dqdd = M is a rea
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import sympy as sp
@@ -33,8 +34,9 @@ class NewtonEuler:
     tau: sp.Matrix
 
 
-def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, simplify_step=None,
-         barycentric: bool = False, parent_frame: frozenset = frozenset()) -> NewtonEuler:
+def rnea(robot: Robot, qd: Sequence | None = None, qdd: Sequence | None = None, gravity: bool = True, friction: bool = True,
+         simplify_step: Callable[[sp.Matrix], sp.Matrix] | None = None, barycentric: bool = False,
+         parent_frame: frozenset = frozenset()) -> NewtonEuler:
     """Recursive Newton-Euler inverse dynamics, symbolic in q (C_i, S_i), qd and qdd.
 
     `qd`, `qdd` default to the robot's symbols; pass zeros to specialise. Gravity enters as the base
@@ -167,7 +169,7 @@ def _joint_force(robot, i, f_i, n_i, in_parent_frame=False):
     return link.joint_gain * (load.T * axis)[0]
 
 
-def friction_forces(robot: Robot, qd=None) -> sp.Matrix:
+def friction_forces(robot: Robot, qd: Sequence | None = None) -> sp.Matrix:
     """Viscous plus Coulomb friction, fv qd + fc sign(qd), per joint (sign(0) = 0)."""
     qd = robot.qd if qd is None else qd
     return sp.Matrix([l.fv * v + l.fc * sp.sign(v) for l, v in zip(robot.links, qd)])

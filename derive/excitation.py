@@ -16,6 +16,11 @@ numpy only (no scipy: the package's dependencies do not include it), determinist
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from derive.identification import IdentificationModel
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,12 +65,13 @@ class Limits:
         for f in ("lower", "upper", "velocity", "acceleration"):
             object.__setattr__(self, f, np.asarray(getattr(self, f), float))
 
-    def satisfied_by(self, q, qd, qdd, slack=1e-9) -> bool:
+    def satisfied_by(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, slack: float = 1e-9) -> bool:
         return bool((q >= self.lower - slack).all() and (q <= self.upper + slack).all()
                     and (np.abs(qd) <= self.velocity + slack).all() and (np.abs(qdd) <= self.acceleration + slack).all())
 
 
-def fit_to_limits(a, b, wf: float, limits: Limits, margin: float = 0.95, grid: int = 2000) -> FourierTrajectory:
+def fit_to_limits(a: np.ndarray, b: np.ndarray, wf: float, limits: Limits, margin: float = 0.95,
+                  grid: int = 2000) -> FourierTrajectory:
     """The trajectory with q0 at the middle of each joint's range and joint j's coefficients scaled
     by one factor <= 1 so that, on a fine grid of one period, it stays within `margin` of every
     limit (position about q0, velocity, acceleration). Velocity and acceleration are linear in the
@@ -80,7 +86,7 @@ def fit_to_limits(a, b, wf: float, limits: Limits, margin: float = 0.95, grid: i
     return FourierTrajectory(q0, a * scale[:, None], b * scale[:, None], wf)
 
 
-def condition_number(model, trajectory: FourierTrajectory, samples: int = 100) -> float:
+def condition_number(model: IdentificationModel, trajectory: FourierTrajectory, samples: int = 100) -> float:
     """cond(W): W the base regressor stacked over `samples` instants of one period."""
     t = np.linspace(0.0, trajectory.period, samples, endpoint=False)
     w = model.regressor(*trajectory(t)).reshape(-1, model.nb)
@@ -88,7 +94,7 @@ def condition_number(model, trajectory: FourierTrajectory, samples: int = 100) -
     return float(s[0] / s[-1]) if s[-1] > 0 else np.inf
 
 
-def optimize_excitation(model, limits: Limits, harmonics: int = 5, wf: float = 2 * np.pi * 0.1,
+def optimize_excitation(model: IdentificationModel, limits: Limits, harmonics: int = 5, wf: float = 2 * np.pi * 0.1,
                         candidates: int = 40, iterations: int = 150, samples: int = 100,
                         seed: int = 0) -> tuple:
     """(trajectory, cond, history): minimise cond(W) over the Fourier coefficients.
@@ -144,7 +150,7 @@ def butterworth(order: int, cutoff: float, rate: float) -> tuple:
     return b * (a.sum() / b.sum()), a
 
 
-def lfilter(b, a, x, zi=None):
+def lfilter(b: np.ndarray, a: np.ndarray, x: np.ndarray, zi: np.ndarray | None = None) -> np.ndarray:
     """Direct form II transposed IIR filter along axis 0 of x; zi: (len(a) - 1, ...) state."""
     b, a = np.asarray(b, float) / a[0], np.asarray(a, float) / a[0]
     x = np.asarray(x, float)
@@ -170,7 +176,7 @@ def _steady_state(b, a):
     return np.linalg.solve(np.eye(n - 1) - companion, b[1:] - a[1:] * b[0])
 
 
-def filtfilt(b, a, x, pad: int | None = None):
+def filtfilt(b: np.ndarray, a: np.ndarray, x: np.ndarray, pad: int | None = None) -> np.ndarray:
     """Zero-phase filtering along axis 0: forward, then backward, with odd reflection of `pad`
     samples at each end (default 3 max(len(a), len(b)), as scipy) and steady-state initial conditions."""
     x = np.asarray(x, float)
@@ -203,7 +209,7 @@ class Measurements:
     noise_std: np.ndarray  # the simulated torque noise's standard deviation per joint, before filtering
 
 
-def reversal_mask(qd, guard: int) -> np.ndarray:
+def reversal_mask(qd: np.ndarray, guard: int) -> np.ndarray:
     """(N, nq): False within `guard` samples of a sign change of qd[:, j]. The filtered torque's Coulomb
     part fc sign(qd) passes the filter as a smoothed step that the regressor's sign(qd) cannot follow, so
     the equations near a reversal are left out (as on a real robot, where stiction rules there too)."""
@@ -214,7 +220,7 @@ def reversal_mask(qd, guard: int) -> np.ndarray:
     return valid
 
 
-def measure(model, trajectory: FourierTrajectory, duration: float, rate: float = 1000.0,
+def measure(model: IdentificationModel, trajectory: FourierTrajectory, duration: float, rate: float = 1000.0,
             torque_noise: float = 0.01, encoder_resolution: float = 2 * np.pi / 2 ** 20,
             encoder_noise: float | None = None, cutoff: float = 20.0, order: int = 4,
             decimation: int | None = None, edge: float = 0.5, guard: float | None = None,
@@ -234,6 +240,8 @@ def measure(model, trajectory: FourierTrajectory, duration: float, rate: float =
     dt = 1.0 / rate
     t = np.arange(int(round(duration * rate))) * dt
     q, qd, qdd = trajectory(t)
+    if model.beta_true is None:
+        raise ValueError("measure simulates the torques from beta_true, which this model does not have")
     tau = np.einsum("nij,j->ni", model.regressor(q, qd, qdd), model.beta_true)
     noise_std = torque_noise * np.sqrt((tau ** 2).mean(0))
     tau_m = tau + rng.standard_normal(tau.shape) * noise_std

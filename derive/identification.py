@@ -20,7 +20,13 @@ cvxpy over phi with beta = K phi); `physical_margin` tells whether any phi reali
 """
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from types import ModuleType
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from derive.excitation import Measurements
+
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import cast
 
@@ -83,7 +89,7 @@ def _entries(t) -> np.ndarray:
     return np.array([t[0, 0], t[0, 1], t[0, 2], t[1, 1], t[1, 2], t[2, 2]])
 
 
-def move_inertia(phi10, rotation, translation) -> np.ndarray:
+def move_inertia(phi10: np.ndarray, rotation: np.ndarray, translation: np.ndarray) -> np.ndarray:
     """The barycentric parameters (our order) of a body in frame B from those in frame A, where
     x_B = R x_A + p: h' = R h + m p, I' = R I R^T + 2 (p.Rh) 1 - (Rh p^T + p (Rh)^T) + m (|p|^2 1 - p p^T).
     Linear in phi10 (for any vector, physical or not)."""
@@ -107,7 +113,7 @@ def standard_parameters(params: Mapping[str, float], nq: int) -> np.ndarray:
     return np.array(phi, float)
 
 
-def link_parameters(phi, nq: int) -> dict:
+def link_parameters(phi: np.ndarray, nq: int) -> dict:
     """The inverse of `standard_parameters` (every mass must be nonzero)."""
     out = {}
     for i in range(1, nq + 1):
@@ -120,7 +126,7 @@ def link_parameters(phi, nq: int) -> dict:
     return out
 
 
-def pseudo_inertia(phi10) -> np.ndarray:
+def pseudo_inertia(phi10: np.ndarray) -> np.ndarray:
     """J = [[Sigma, h], [h^T, m]], Sigma = tr(I)/2 1 - I: positive semi-definite iff some mass distribution has
     these parameters (Wensing, Kim, Slotine 2017)."""
     m, h, inertia = phi10[0], np.asarray(phi10[1:4]), _tensor(phi10[4:10])
@@ -131,7 +137,7 @@ def pseudo_inertia(phi10) -> np.ndarray:
     return j
 
 
-def violations(phi, nq: int) -> np.ndarray:
+def violations(phi: np.ndarray, nq: int) -> np.ndarray:
     """Per link: (smallest eigenvalue of J, FV, FC, IA); a physical phi has all >= 0 (nq, 4)."""
     out = []
     for i in range(nq):
@@ -145,7 +151,7 @@ def violations(phi, nq: int) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 
 
-def pivoted_qr(a) -> tuple:
+def pivoted_qr(a: np.ndarray) -> tuple:
     """(R, perm): Householder QR with column pivoting (Businger-Golub) of a (m >= n), a[:, perm] = Q R."""
     # same R up to signs, a square problem; numpy's stubs type mode="r" as the (Q, R) pair, it returns R alone
     r = cast(np.ndarray, np.linalg.qr(np.asarray(a, float), mode="r")).copy()
@@ -166,7 +172,7 @@ def pivoted_qr(a) -> tuple:
     return r, perm
 
 
-def base_reduction(stacked, tolerance: float = RANK_TOLERANCE) -> tuple:
+def base_reduction(stacked: np.ndarray, tolerance: float = RANK_TOLERANCE) -> tuple:
     """(independent columns, K) of a stacked standard regressor (rows, ns): Y phi = Y[:, cols] K phi.
 
     Columns are scaled to unit norm (zero columns kept), then QR with column pivoting; the rank is the
@@ -205,7 +211,7 @@ class StandardRegressor:
         return self.function(q, qd, qdd)
 
 
-def pinocchio_standard_regressor(model, link_frames=None) -> StandardRegressor:
+def pinocchio_standard_regressor(model: Any, link_frames: list | None = None) -> StandardRegressor:
     """Y(q, qd, qdd) (..., nq, ns) for phi of link frames placed at `link_frames[i]` (SE3, x_joint =
     R x_link + p; default: Pinocchio frames "dh{i}" if the model has them, else the joint frames).
 
@@ -236,7 +242,8 @@ def pinocchio_standard_regressor(model, link_frames=None) -> StandardRegressor:
     return StandardRegressor(regressor, link_frames)
 
 
-def numeric_model(model, fv, fc, link_frames=None, samples: int = 400, seed: int = 0) -> IdentificationModel:
+def numeric_model(model: Any, fv: Sequence[float], fc: Sequence[float], link_frames: list | None = None, samples: int = 400,
+                  seed: int = 0) -> IdentificationModel:
     """The numeric stand-in: a Pinocchio chain (one joint of one degree of freedom per link, link i's inertia
     on joint i, armature set; as tests/reference.py builds it) plus friction fv, fc -> the base parameters by
     `base_reduction` of the standard regressor over `samples` random states. phi_true from the model."""
@@ -254,7 +261,7 @@ def numeric_model(model, fv, fc, link_frames=None, samples: int = 400, seed: int
                                beta_true=k @ phi, K=k, phi_true=phi, standard_regressor=ys)
 
 
-def model_from_generated(module, params: Mapping[str, float]) -> IdentificationModel:
+def model_from_generated(module: ModuleType, params: Mapping[str, float]) -> IdentificationModel:
     """Adapter for a generated module with regressor(q, qd, qdd, p) -> (..., NQ, NB), base_parameters(p) -> (NB,),
     BASE_PARAM_NAMES, NB, NQ, PARAM_NAMES; `params` fixes the geometry (and is the truth for simulation; its
     masses must be nonzero, K is found around it).
@@ -324,7 +331,7 @@ def _weighted_ls(a, b, weights) -> tuple:
     return beta, s2 * np.linalg.inv(a.T @ a)
 
 
-def ols(model: IdentificationModel, meas) -> Estimate:
+def ols(model: IdentificationModel, meas: Measurements) -> Estimate:
     """Ordinary least squares, cov = sigma^2 (W^T W)^-1, sigma^2 = |residual|^2 / (rows - nb)."""
     a, b, joint = _rows(model, meas)
     beta, cov = _weighted_ls(a, b, np.ones(len(b)))
@@ -332,7 +339,7 @@ def ols(model: IdentificationModel, meas) -> Estimate:
     return Estimate("OLS", beta, cov, sigma)
 
 
-def joint_noise(model: IdentificationModel, meas, beta) -> np.ndarray:
+def joint_noise(model: IdentificationModel, meas: Measurements, beta: np.ndarray) -> np.ndarray:
     """Gautier's per-joint noise estimate: sigma_j^2 = |rho_j|^2 / (r_j - c_j), r_j the rows of joint j and
     c_j the base parameters they see (nonzero columns)."""
     a, b, joint = _rows(model, meas)
@@ -345,7 +352,7 @@ def joint_noise(model: IdentificationModel, meas, beta) -> np.ndarray:
     return sigma
 
 
-def wls(model: IdentificationModel, meas) -> Estimate:
+def wls(model: IdentificationModel, meas: Measurements) -> Estimate:
     """Weighted least squares: rows of joint j weighted by 1/sigma_j (from the OLS residuals), then
     cov = s^2 (W_w^T W_w)^-1 with s^2 the weighted residual variance (close to 1)."""
     sigma = joint_noise(model, meas, ols(model, meas).beta)
@@ -375,7 +382,8 @@ def _solve(cp, problem):
     raise RuntimeError(f"no solver solved the problem (status {problem.status})")
 
 
-def consistent(model: IdentificationModel, meas, sigma=None, prior=None, regularization: float = 0.0) -> Estimate:
+def consistent(model: IdentificationModel, meas: Measurements, sigma: np.ndarray | None = None,
+               prior: np.ndarray | None = None, regularization: float = 0.0) -> Estimate:
     """The physically consistent estimate: phi minimising |L (W K phi - tau)|^2 + lambda |N (phi - phi0)|^2 subject
     to every link's pseudo-inertia >= 0 (so m >= 0) and FV, FC, IA >= 0; L weights joint j's rows by 1/sigma_j
     (default: from the OLS residuals, as WLS), so the first term is a chi-square (about the number of rows at
@@ -402,7 +410,7 @@ def consistent(model: IdentificationModel, meas, sigma=None, prior=None, regular
     return Estimate("consistent", model.K @ phi.value, ref.cov, sigma, phi=np.array(phi.value))
 
 
-def physical_margin(model: IdentificationModel, beta) -> float:
+def physical_margin(model: IdentificationModel, beta: np.ndarray) -> float:
     """max t <= 0 such that some phi with K phi = beta has every pseudo-inertia >= t 1 and FV, FC, IA >= t:
     0 if beta is physically realisable, negative (by how much, in the parameters' units) if no phi is."""
     import cvxpy as cp
@@ -416,7 +424,7 @@ def physical_margin(model: IdentificationModel, beta) -> float:
     return float(problem.value)
 
 
-def prediction_error(model: IdentificationModel, meas, beta) -> np.ndarray:
+def prediction_error(model: IdentificationModel, meas: Measurements, beta: np.ndarray) -> np.ndarray:
     """Per joint, the RMS of tau - W beta over that of tau - W beta_true (the noise left in the processed
     measurements): 1 for a perfect estimate, slightly above for a good one."""
     a, b, joint = _rows(model, meas)

@@ -113,7 +113,7 @@ class Robot:
         return tuple(p.name for p in self.parameters)
 
 
-def expression(value, where: str):
+def expression(value, where: str) -> sp.Expr:
     """A model entry as a sympy expression. Strings are refused: a model is built from numbers and
     sympy objects, never by evaluating text (description files have their own grammar)."""
     if isinstance(value, str):
@@ -262,7 +262,7 @@ def link_symbols(i: int) -> dict:
     return {field: sp.Symbol(f"{field}{i}", real=True) for field in LINK_FIELDS}
 
 
-def symbolic_link(i: int, joint: str, q: sp.Symbol, theta, d, a, alpha) -> Link:
+def symbolic_link(i: int, joint: str, q: sp.Symbol, theta: sp.Expr, d: sp.Expr, a: sp.Expr, alpha: sp.Expr) -> Link:
     """A link whose inertial, friction and armature parameters are all free symbols."""
     s = link_symbols(i)
     return Link(joint=joint, q=q, theta=sp.sympify(theta), d=sp.sympify(d), a=sp.sympify(a),

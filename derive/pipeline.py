@@ -19,8 +19,9 @@ from pathlib import Path
 from derive import backends, plugins, render
 from derive.description import ROBOTS, Description, load
 from derive.dynamics import derive_dynamics
+from derive.inverse_kinematics import InverseKinematicsProgram
 from derive.kinematics import arm_matrix
-from derive.model import ModelError
+from derive.model import ModelError, Robot
 from derive.specs import cse_program, function_specs, grouped_inverse_dynamics, operation_count
 
 
@@ -56,11 +57,11 @@ class Derivation:
     assumptions' parameter sets, the closed-form dynamics (small robots) and a plug-in's supplement
     of the document."""
 
-    robot: object
+    robot: Robot
     title: str
     programs: list
     assumptions: list
-    ik: object = None
+    ik: InverseKinematicsProgram | None = None
     closed_ik: object = None
     dynamics: object = None
     supplement: object = None

@@ -26,7 +26,7 @@ class NotCustomizable(ValueError):
     the caller falls back to the expanded derivation."""
 
 
-def folded(expr):
+def folded(expr: sp.Expr) -> sp.Expr:
     """`expr` with every numeric subexpression evaluated: rationals stay exact, anything else
     (sqrt(3)/2, cos(1/10)) becomes the double nearest to its value."""
     expr = sp.sympify(expr)
@@ -37,7 +37,7 @@ def folded(expr):
     return expr.func(*[folded(a) for a in expr.args])
 
 
-def constant_cos_sin(angle) -> tuple:
+def constant_cos_sin(angle: sp.Expr) -> tuple:
     """(cos, sin) of a constant angle, folded (see `folded`); a symbolic angle is not customizable."""
     angle = sp.sympify(angle)
     if angle.free_symbols:
@@ -55,12 +55,12 @@ def _exact_or_double(value):
     return sp.Float(float(exact))
 
 
-def rot_x(c, s) -> sp.Matrix:
+def rot_x(c: sp.Expr, s: sp.Expr) -> sp.Matrix:
     """Rotation about x with cosine c and sine s."""
     return sp.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
 
 
-def rot_z(c, s) -> sp.Matrix:
+def rot_z(c: sp.Expr, s: sp.Expr) -> sp.Matrix:
     """Rotation about z with cosine c and sine s."""
     return sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 

@@ -16,6 +16,7 @@ its module. The description reader accepts exactly these names.
 from __future__ import annotations
 
 import pkgutil
+from collections.abc import Callable
 from importlib import import_module
 from pathlib import Path
 from types import ModuleType
@@ -32,7 +33,7 @@ def paper(name: str) -> ModuleType:
     return import_module(PAPERS[name])
 
 
-def paper_check(name: str):
+def paper_check(name: str) -> Callable:
     """The check of the paper `name`, `check(robot, where)`: from its package, which imports nothing
     of the derivation, so that the description reader can ask it while it reads."""
     return import_module(f"derive.{name}").check

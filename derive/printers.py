@@ -93,7 +93,7 @@ class _CodePrinterMixin:
 class CPrinter(_CodePrinterMixin, C99CodePrinter):
     """C99 printer; `names` maps symbols to C text, `prefix` names the file's macros (<PREFIX>_PI)."""
 
-    def __init__(self, names: dict, prefix: str = "robot", single: bool = False, settings=None):
+    def __init__(self, names: dict, prefix: str = "robot", single: bool = False, settings: dict | None = None):
         # single: float arithmetic (cosf, 0.5F), for the _f variants
         super().__init__({**({"type_aliases": {real: float32}} if single else {}), **(settings or {})})
         self.names = names
@@ -114,7 +114,7 @@ class CPrinter(_CodePrinterMixin, C99CodePrinter):
 class NumpyPrinter(_CodePrinterMixin, NumPyPrinter):
     """numpy printer; `names` maps symbols to Python text."""
 
-    def __init__(self, names: dict, settings=None):
+    def __init__(self, names: dict, settings: dict | None = None):
         super().__init__(settings or {})
         self.names = names
 
@@ -126,7 +126,7 @@ class ScalarPrinter(_CodePrinterMixin, PythonCodePrinter):
     """Python printer for one sample in plain floats (`math.cos`, no numpy); `names` maps symbols
     to Python text."""
 
-    def __init__(self, names: dict, settings=None):
+    def __init__(self, names: dict, settings: dict | None = None):
         super().__init__(settings or {})
         self.names = names
 
@@ -156,7 +156,7 @@ def _indexed(base: str, index: str) -> str:
     return f"{base}_{index}" if len(index) == 1 else f"{base}_{{{index}}}"
 
 
-def latex_symbol_name(name: str, prismatic=frozenset()) -> str:
+def latex_symbol_name(name: str, prismatic: frozenset | set = frozenset()) -> str:
     """The textbook LaTeX for a symbol name: q1 -> \\theta_1 (d_3 for a prismatic joint 3),
     q1_d -> \\dot\\theta_1, C12 -> C_{12}, Ixx2 -> I_{xx2}, Ia1 -> I_{a1}, phi -> \\phi, l1 -> l_1."""
     joint = _JOINT.match(name)
@@ -187,7 +187,7 @@ class DocumentLatexPrinter(LatexPrinter):
     joint indices; `notation` maps further symbol names to LaTeX (a paper's own groupings, e.g.
     {"Lambda": r"\\Lambda"}), supplied as data by whoever writes those symbols."""
 
-    def __init__(self, prismatic=frozenset(), notation=None, settings=None):
+    def __init__(self, prismatic: frozenset | set = frozenset(), notation: dict | None = None, settings: dict | None = None):
         super().__init__({"mul_symbol": None, "order": "none", **(settings or {})})
         self.prismatic = set(prismatic)
         self.notation = dict(notation or {})

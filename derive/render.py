@@ -5,6 +5,12 @@ Templates only loop and place strings; every expression is printed here, by the 
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from derive.pipeline import Derivation
+
 import json
 import keyword
 import textwrap
@@ -151,7 +157,7 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     }
 
 
-def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str, parameter_line) -> dict:
+def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for: Callable, pose: str, parameter_line: Callable) -> dict:
     """Render model of the inverse kinematics in one language: each step printed, by symbol name.
     `pose` formats the k-th pose entry, `parameter_line` the statement that reads a parameter."""
     names = {s: pose.format(k) for k, s in enumerate(ik.pose)}
@@ -172,7 +178,7 @@ def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str,
     }
 
 
-def c_model(derivation, single=()) -> dict:
+def c_model(derivation: Derivation, single: tuple = ()) -> dict:
     """Render model of generated/c/<robot>.h and .c from a derive.pipeline.Derivation; `single`
     names the programs that also get a float variant (<name>_f)."""
     robot, programs, ik, assumptions = derivation.robot, derivation.programs, derivation.ik, derivation.assumptions
@@ -321,7 +327,7 @@ def _route_to_grouped(functions: dict, programs: dict) -> bool:
     return True
 
 
-def python_model(derivation) -> dict:
+def python_model(derivation: Derivation) -> dict:
     """Render model of generated/python/<robot>.py from a derive.pipeline.Derivation."""
     robot, programs, ik, assumptions = derivation.robot, derivation.programs, derivation.ik, derivation.assumptions
     _check_names(backends.PYTHON, robot, assumptions)
@@ -349,7 +355,7 @@ def python_model(derivation) -> dict:
     }
 
 
-def assumption_models(robot: Robot, assumptions) -> list:
+def assumption_models(robot: Robot, assumptions: Iterable) -> list:
     """Per named parameter set (derive.description.Assumption): the generated function's name,
     arguments, defaults and every parameter's value, printed for C and Python."""
     out = []

@@ -122,7 +122,7 @@ def inverse_kinematics_errata(ik: InverseKinematics) -> list:
     return entries
 
 
-def in_paper_groups(expr, robot: Robot):
+def in_paper_groups(expr: sp.Expr, robot: Robot) -> sp.Expr:
     """Rewrite a closed form under the paper's assumptions with x, y, Lambda and m_eff.
 
     Each coefficient of a kinematic monomial (lengths, C_i, S_i, rates) is linear in the masses;

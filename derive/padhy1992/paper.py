@@ -39,7 +39,7 @@ _ABBREVIATIONS = {
 }
 
 
-def expand_abbreviations(expr):
+def expand_abbreviations(expr: sp.Expr) -> sp.Expr:
     """Replace the paper's groupings and C_ijk, S_ijk abbreviations by their definitions."""
     return sp.sympify(expr).xreplace(GROUPS).xreplace(_ABBREVIATIONS)
 

@@ -8,7 +8,8 @@ from functools import cache
 
 import sympy as sp
 
-from derive.description import ROBOTS, Description, load
+from derive.description import ROBOTS, Assumption, Description, load
+from derive.model import Robot
 from derive.padhy1992 import PARAM_NAMES  # noqa: F401  (the contract's names, for the tests)
 
 l1, l2, d2, g = sp.symbols("l1 l2 d2 g", real=True)
@@ -23,12 +24,12 @@ def description() -> Description:
     return load(ROBOTS / "scara.toml")
 
 
-def scara():
+def scara() -> Robot:
     """The paper's 2R-P-R SCARA with the contract's 56 symbolic parameters."""
     return description().robot
 
 
-def substitution(assumption) -> dict:
+def substitution(assumption: Assumption) -> dict:
     """An assumption as a substitution {parameter: value}: listed values, arguments kept, every
     other parameter 0."""
     robot = description().robot

@@ -3,10 +3,12 @@ it. Every choice between two programs (variants, rewrites, engines) is made by t
 """
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import sympy as sp
 
 
-def operation_counts(exprs, constants: frozenset = frozenset()) -> dict:
+def operation_counts(exprs: Iterable[sp.Expr], constants: frozenset = frozenset()) -> dict:
     """Floating-point operations of straight-line code as the code printers print it:
     multiplications (x**2 counts one, a rational coefficient one), additions (a subtraction counts
     one, and so does a negation that is not a subtraction: -x alone, or the leading term of a sum
@@ -18,7 +20,7 @@ def operation_counts(exprs, constants: frozenset = frozenset()) -> dict:
     return counts
 
 
-def leading_term(terms) -> int:
+def leading_term(terms: Iterable[sp.Expr]) -> int:
     """Index of the term a sum should print first so that it needs no unary minus: a positive
     term, else one whose negative coefficient prints as a literal (-0.5*x), else the first."""
     def literal(t):

@@ -36,7 +36,7 @@ def _index(q: sp.Symbol) -> str:
     return q.name[1:] if q.name.startswith("q") and q.name[1:].isdigit() else q.name
 
 
-def to_trig_symbols(expr, robot: Robot):
+def to_trig_symbols(expr: sp.Expr, robot: Robot) -> sp.Expr:
     """Rewrite sin/cos of joint angles (and of their sums and offsets) with the symbols C_i, S_i."""
     expr = sp.expand_trig(sp.sympify(expr))
     table = {}
@@ -46,7 +46,7 @@ def to_trig_symbols(expr, robot: Robot):
     return expr.xreplace(table)
 
 
-def from_trig_symbols(expr, robot: Robot):
+def from_trig_symbols(expr: sp.Expr, robot: Robot) -> sp.Expr:
     """Replace C_i, S_i by cos(q_i), sin(q_i) (for numeric evaluation or differentiation in time)."""
     table = {}
     for q, c, s in trig_pairs(robot):
@@ -55,7 +55,7 @@ def from_trig_symbols(expr, robot: Robot):
     return sp.sympify(expr).xreplace(table)
 
 
-def normal_form(expr, robot: Robot):
+def normal_form(expr: sp.Expr, robot: Robot) -> sp.Expr:
     """The unique expanded form of a polynomial in C_i, S_i with S_i of degree at most one.
 
     Rational polynomials (all of the recursion) are reduced in a sparse polynomial ring by the
@@ -121,7 +121,7 @@ def normal_matrix(matrix: sp.Matrix, robot: Robot) -> sp.Matrix:
     return matrix.applyfunc(lambda e: normal_form(e, robot))
 
 
-def equal(a, b, robot: Robot) -> bool:
+def equal(a: sp.Expr, b: sp.Expr, robot: Robot) -> bool:
     """True when a and b (which may use sin/cos of joint angles or C_i, S_i) are identically equal.
 
     Exact for joint angles with numeric offsets; a symbolic offset (theta = q + delta) leaves
@@ -129,7 +129,7 @@ def equal(a, b, robot: Robot) -> bool:
     return normal_form(to_trig_symbols(sp.sympify(a) - sp.sympify(b), robot), robot) == 0
 
 
-def diff_joint(expr, robot: Robot, j: int):
+def diff_joint(expr: sp.Expr, robot: Robot, j: int) -> sp.Expr:
     """Partial derivative with respect to joint variable q_j (0-based) of an expression in C_i, S_i."""
     q = robot.links[j].q
     result = sp.diff(expr, q)
@@ -139,7 +139,7 @@ def diff_joint(expr, robot: Robot, j: int):
     return result
 
 
-def time_derivative(expr, robot: Robot):
+def time_derivative(expr: sp.Expr, robot: Robot) -> sp.Expr:
     """d/dt of an expression in q (through C_i, S_i) and qd: sum_j (d/dq_j) qd_j + (d/dqd_j) qdd_j."""
     result = sum(diff_joint(expr, robot, j) * qd for j, qd in enumerate(robot.qd))
     result += sum(sp.diff(expr, qd) * qdd for qd, qdd in zip(robot.qd, robot.qdd))

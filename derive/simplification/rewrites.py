@@ -7,6 +7,7 @@ folded into C_i, S_i. Each rewrite is kept only where `derive.simplification.cos
 from __future__ import annotations
 
 import itertools
+from collections.abc import Iterable
 from functools import lru_cache
 
 import sympy as sp
@@ -15,7 +16,7 @@ from derive.simplification.cost import operation_counts
 
 
 @lru_cache(maxsize=65536)
-def factor_common(expr):
+def factor_common(expr: sp.Expr) -> sp.Expr:
     """Pull common factors out of sums, greedily and recursively: a*x + b*x + c -> (a + b)*x + c.
 
     For generated code, not for people: each extraction of a factor shared by k terms saves k - 1
@@ -54,7 +55,7 @@ def _most_shared_factor(terms):
     return max(shared, key=lambda f: (counts[f], sp.default_sort_key(f))) if shared else None
 
 
-def distribute_constants(expr, constants: set, eager: bool = False):
+def distribute_constants(expr: sp.Expr, constants: set, eager: bool = False) -> sp.Expr:
     """c (a + x) -> c a + c x where c and a depend on `constants` only: exposes the product c a,
     a constant, to `hoist_constants` (and x's coefficient to merging with others). `eager` also
     distributes c over sums whose terms merely have a constant factor (c (b y + z) -> c b y + c z),
@@ -75,7 +76,7 @@ def distribute_constants(expr, constants: set, eager: bool = False):
     return expr
 
 
-def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
+def hoist_constants(exprs: Iterable[sp.Expr], constants: set, prefix: str = "beta") -> tuple:
     """Replace every subexpression that depends on `constants` only by a new symbol beta0, beta1, ...
     (in order of first appearance), including the constant part of a sum or product with other
     terms (c1 c2 x -> beta0 x); returns (new exprs, [(symbol, expr)]). Parameter-only
@@ -116,7 +117,7 @@ def hoist_constants(exprs, constants: set, prefix: str = "beta") -> tuple:
     return out, [(s, e) for e, s in table.items()]
 
 
-def gauss_products(assignments, constants: set) -> list:
+def gauss_products(assignments: list[tuple], constants: set) -> list:
     """Rotate-and-scale pairs in 3 multiplications instead of 4 (Gauss's complex product).
 
     A pair of sums holding s1 a c + s2 b d and s3 a d + s4 b c with s1 s2 s3 s4 = -1 is the real and
@@ -231,7 +232,7 @@ def _signed_product(name, factor, total):
     return name, factor * total, sign
 
 
-def scaled_trig(assignments, trig: set, constants: frozenset = frozenset()) -> list:
+def scaled_trig(assignments: list[tuple], trig: set, constants: frozenset = frozenset()) -> list:
     """k (C x + S y) -> (k C) x + (k S) y wherever one factor k scales several sums in C_i, S_i.
 
     Hand derivations write l1 C2 and l1 S2 for the same reason: when k multiplies m sums whose terms
