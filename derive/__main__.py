@@ -9,18 +9,17 @@ changed since; a run that fails writes nothing.
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from derive.pipeline import Plan, Stages
-
 import argparse
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from derive.model import ModelError
 from derive.pipeline import OutputError, derive_all, diff_tree, plan_tree, write_tree
+
+if TYPE_CHECKING:
+    from derive.pipeline import Plan, Stages
 
 ROOT = Path(__file__).resolve().parent.parent
 

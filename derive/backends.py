@@ -7,20 +7,19 @@ or `comment_text` (free text) of the backend it lands in, once, at render time. 
 """
 from __future__ import annotations
 
-from collections.abc import Iterable
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from derive.pipeline import Derivation
-
 import builtins
 import keyword
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from importlib import import_module
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from derive.model import ModelError
+
+if TYPE_CHECKING:
+    from derive.pipeline import Derivation
 
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # the names a description may use (used with fullmatch)
 

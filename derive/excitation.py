@@ -16,14 +16,13 @@ numpy only (no scipy: the package's dependencies do not include it), determinist
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 if TYPE_CHECKING:
     from derive.identification import IdentificationModel
-
-from dataclasses import dataclass
-
-import numpy as np
 
 
 @dataclass(frozen=True)

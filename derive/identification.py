@@ -20,17 +20,15 @@ cvxpy over phi with beta = K phi); `physical_margin` tells whether any phi reali
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from types import ModuleType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
+
+import numpy as np
 
 if TYPE_CHECKING:
     from derive.excitation import Measurements
-
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
-from typing import cast
-
-import numpy as np
 
 STANDARD_FIELDS = ("M", "MX", "MY", "MZ", "XX", "XY", "XZ", "YY", "YZ", "ZZ", "FV", "FC", "IA")
 NSL = len(STANDARD_FIELDS)  # standard parameters per link
