@@ -13,9 +13,13 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from derive.model import ModelError
 from derive.pipeline import OutputError, derive_all, diff_tree, plan_tree, write_tree
+
+if TYPE_CHECKING:
+    from derive.pipeline import Plan, Stages
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -32,7 +36,7 @@ def default_out(robots: list) -> Path:
     return checkout / "generated" if checkout and not robots else Path("generated")
 
 
-def print_counts(stages) -> None:
+def print_counts(stages: Stages) -> None:
     """The operation counts of every generated function, one line each."""
     print("\noperations per call of the generated functions (mul, add, div; calls):")
     for name, counts in stages.counts.items():
@@ -42,8 +46,8 @@ def print_counts(stages) -> None:
 
 def parser() -> argparse.ArgumentParser:
     """The command line, its help stating the real default output folder."""
-    shipped_out = default_out([])
-    shipped_out = shipped_out if shipped_out.is_absolute() else f"./{shipped_out}"
+    out = default_out([])
+    shipped_out = str(out) if out.is_absolute() else f"./{out}"
     parser = argparse.ArgumentParser(prog="scara-derive", description="Derive robots' kinematics and dynamics and "
                                      "write their C, Python and LaTeX (also run as `python -m derive`).",
                                      epilog=__doc__.split("\n\n")[1].replace("\n", " "))
@@ -58,7 +62,7 @@ def parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
+def main(argv: list[str] | None = None) -> int:
     """Derive, then write into (or --check) the output folder; returns the exit code."""
     args = parser().parse_args(argv)
     out = args.out or default_out(args.robots)
@@ -87,7 +91,7 @@ def main(argv=None) -> int:
     return 0
 
 
-def check(plan, stages) -> int:
+def check(plan: Plan, stages: Stages) -> int:
     """--check: 0 if writing the plan would change nothing in its folder, else 1 with the diff."""
     diff = diff_tree(plan.out, plan.tree)
     if diff:

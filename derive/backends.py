@@ -10,11 +10,16 @@ from __future__ import annotations
 import builtins
 import keyword
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from importlib import import_module
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from derive.model import ModelError
+
+if TYPE_CHECKING:
+    from derive.pipeline import Derivation
 
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # the names a description may use (used with fullmatch)
 
@@ -79,7 +84,7 @@ class Backend:
         if name in self.reserved:
             raise ModelError(f"{where}: {name!r} is reserved in the generated {self.name}; choose another name")
 
-    def render_model(self, derivation) -> dict:
+    def render_model(self, derivation: Derivation) -> dict:
         """The render model of `derivation` for this backend's templates."""
         module, function = self.model.split(":")
         return getattr(import_module(module), function)(derivation, **dict(self.context))
@@ -134,9 +139,9 @@ def check_robot_name(name: str, where: str) -> None:
         raise ModelError(f"{where}: {name!r} would define {clash[0]}, reserved in C; choose another name")
 
 
-def check_case_clashes(names, where: str) -> None:
+def check_case_clashes(names: Iterable[str], where: str) -> None:
     """Refuse two names that differ only in case: C's macros upper-case them into one."""
-    seen = {}
+    seen: dict[str, str] = {}
     for name in names:
         other = seen.setdefault(name.upper(), name)
         if other != name:

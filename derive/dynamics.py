@@ -9,6 +9,7 @@ second, independent way, from the link Jacobians, so that dtau/dqdd = M is a rea
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import sympy as sp
@@ -33,8 +34,9 @@ class NewtonEuler:
     tau: sp.Matrix
 
 
-def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool = True, simplify_step=None,
-         barycentric: bool = False, parent_frame: frozenset = frozenset()) -> NewtonEuler:
+def rnea(robot: Robot, qd: Sequence | None = None, qdd: Sequence | None = None, gravity: bool = True, friction: bool = True,
+         simplify_step: Callable[[sp.Matrix], sp.Matrix] | None = None, barycentric: bool = False,
+         parent_frame: frozenset = frozenset()) -> NewtonEuler:
     """Recursive Newton-Euler inverse dynamics, symbolic in q (C_i, S_i), qd and qdd.
 
     `qd`, `qdd` default to the robot's symbols; pass zeros to specialise. Gravity enters as the base
@@ -60,9 +62,9 @@ def rnea(robot: Robot, qd=None, qdd=None, gravity: bool = True, friction: bool =
     return NewtonEuler(*forward, f=tuple(f), n=tuple(n), tau=tau)
 
 
-def _forward_pass(robot, qd, qdd, vdot0, simplify_step):
+def _forward_pass(robot, qd, qdd, vdot0, simplify_step) -> tuple[tuple, tuple, tuple, tuple]:
     omega, omegad, vdot = sp.zeros(3, 1), sp.zeros(3, 1), vdot0
-    out = ([], [], [], [])
+    out: tuple[list, list, list, list] = ([], [], [], [])
     for link, a_i, p_star, rate, accel in zip(robot.links, link_transforms(robot), link_offsets(robot), qd, qdd):
         rt = rotation(a_i).T  # R_{i-1}^i
         rate, accel = link.joint_gain * rate, link.joint_gain * accel
@@ -78,7 +80,8 @@ def _forward_pass(robot, qd, qdd, vdot0, simplify_step):
         acom = simplify_step(omegad.cross(com) + omega.cross(omega.cross(com)) + vdot)
         for store, value in zip(out, (omega, omegad, vdot, acom)):
             store.append(value)
-    return tuple(tuple(v) for v in out)
+    omegas, omegads, vdots, acoms = out
+    return tuple(omegas), tuple(omegads), tuple(vdots), tuple(acoms)
 
 
 def _backward_pass(robot, forward, simplify_step, barycentric, parent_frame, rates):
@@ -166,7 +169,7 @@ def _joint_force(robot, i, f_i, n_i, in_parent_frame=False):
     return link.joint_gain * (load.T * axis)[0]
 
 
-def friction_forces(robot: Robot, qd=None) -> sp.Matrix:
+def friction_forces(robot: Robot, qd: Sequence | None = None) -> sp.Matrix:
     """Viscous plus Coulomb friction, fv qd + fc sign(qd), per joint (sign(0) = 0)."""
     qd = robot.qd if qd is None else qd
     return sp.Matrix([l.fv * v + l.fc * sp.sign(v) for l, v in zip(robot.links, qd)])

@@ -20,8 +20,9 @@ from derive import backends, plugins, render
 from derive.customized import customizable_chain
 from derive.description import ROBOTS, Description, load
 from derive.dynamics import derive_dynamics
+from derive.inverse_kinematics import InverseKinematicsProgram
 from derive.kinematics import arm_matrix
-from derive.model import ModelError
+from derive.model import ModelError, Robot
 from derive.placement import is_right_angled
 from derive.specs import cse_program, expanded_pays, function_specs, grouped_inverse_dynamics, operation_count
 
@@ -73,11 +74,11 @@ class Derivation:
     of the document and whether the arm matrix was expanded (`arm_matrix_pays`; the document prints
     it, or else the table of generated functions)."""
 
-    robot: object
+    robot: Robot
     title: str
     programs: list
     assumptions: list
-    ik: object = None
+    ik: InverseKinematicsProgram | None = None
     closed_ik: object = None
     dynamics: object = None
     supplement: object = None
@@ -139,7 +140,7 @@ def derive_all(paths=None, verbose: bool = True) -> tuple:
     """(Run, Stages) for the given description files (default: every shipped robot)."""
     stages = Stages(verbose)
     run = Run({}, set(), not paths)
-    owner = {}
+    owner: dict[str, str] = {}
     for path in paths or shipped_robots():
         stages.robot = Path(path).stem
         if verbose:

@@ -9,8 +9,10 @@ import itertools
 import json
 import keyword
 import textwrap
+from collections.abc import Callable, Iterable
 from importlib.metadata import version
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import jinja2
 import sympy as sp
@@ -20,6 +22,9 @@ from derive.inverse_kinematics import InverseKinematicsProgram
 from derive.model import ModelError, Robot
 from derive.printers import CPrinter, NumpyPrinter, ScalarPrinter
 from derive.specs import Program, operation_count
+
+if TYPE_CHECKING:
+    from derive.pipeline import Derivation
 
 # templates/ of the source tree is their one copy; a wheel carries it as the package derive.templates
 _PACKAGE = Path(__file__).resolve().parent
@@ -152,7 +157,7 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     }
 
 
-def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str, parameter_line) -> dict:
+def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for: Callable, pose: str, parameter_line: Callable) -> dict:
     """Render model of the inverse kinematics in one language: each step printed, by symbol name.
     `pose` formats the k-th pose entry, `parameter_line` the statement that reads a parameter."""
     names = {s: pose.format(k) for k, s in enumerate(ik.pose)}
@@ -173,7 +178,7 @@ def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for, pose: str,
     }
 
 
-def c_model(derivation, single=()) -> dict:
+def c_model(derivation: Derivation, single: tuple = ()) -> dict:
     """Render model of generated/c/<robot>.h and .c from a derive.pipeline.Derivation; `single`
     names the programs that also get a float variant (<name>_f)."""
     robot, programs, ik, assumptions = derivation.robot, derivation.programs, derivation.ik, derivation.assumptions
@@ -338,7 +343,7 @@ def _route_to_grouped(functions: dict, programs: dict) -> bool:
     return True
 
 
-def python_model(derivation) -> dict:
+def python_model(derivation: Derivation) -> dict:
     """Render model of generated/python/<robot>.py from a derive.pipeline.Derivation."""
     robot, programs, ik, assumptions = derivation.robot, derivation.programs, derivation.ik, derivation.assumptions
     _check_names(backends.PYTHON, robot, assumptions)
@@ -366,7 +371,7 @@ def python_model(derivation) -> dict:
     }
 
 
-def assumption_models(robot: Robot, assumptions) -> list:
+def assumption_models(robot: Robot, assumptions: Iterable) -> list:
     """Per named parameter set (derive.description.Assumption): the generated function's name,
     arguments, defaults and every parameter's value, printed for C and Python."""
     out = []

@@ -1,11 +1,11 @@
 """A backend is one declaration and its templates: a small Markdown backend, declared here and
 nowhere else, gets its file from the unchanged pipeline. A catalogue entry may have any number of
 outputs."""
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 import pytest
+from generated_code import import_module_from
 
 from derive import backends
 from derive.description import ROBOTS, load
@@ -58,9 +58,7 @@ def test_a_function_with_several_outputs_returns_them_as_a_tuple(monkeypatch, tm
     assert "double tau[PLANAR2R_NQ], double M[PLANAR2R_NQ * PLANAR2R_NQ]" in files["c/planar2r.c"]
     path = tmp_path / "planar2r.py"
     path.write_text(files["python/planar2r.py"])
-    spec = importlib.util.spec_from_file_location("planar2r_pair", path)
-    py = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(py)
+    py = import_module_from(path, "planar2r_pair")
     p = dict.fromkeys(py.PARAM_NAMES, 0.3)
     rng = np.random.default_rng(3)
     for q, qd, qdd in (rng.normal(size=(3, 2)), rng.normal(size=(3, 5, 2))):  # one sample, and a batch

@@ -8,8 +8,9 @@ import time
 
 import numpy as np
 import pytest
-from test_document import OVERFULL, PROBLEMS, _tool
-from test_robots import RTOL, compare_with_pinocchio, compile_shared, import_generated
+from generated_code import find_tool, import_module_from
+from test_document import OVERFULL, PROBLEMS
+from test_robots import RTOL, compare_with_pinocchio, compile_shared
 
 from derive.description import load
 from derive.pipeline import arm_matrix_pays, derive_all
@@ -64,7 +65,7 @@ def test_the_calibrated_arm_derives_within_the_budget(arm7):
 
 def test_the_calibrated_arm_matches_pinocchio(arm7, tmp_path):
     robot, out, _ = arm7
-    py = import_generated(out / "python" / "arm7.py", "arm7_generated")
+    py = import_module_from(out / "python" / "arm7.py", "arm7_generated")
     lib = compile_shared(out / "c" / "arm7.c", tmp_path)
     worst = compare_with_pinocchio(robot, py, lib, np.random.default_rng(7), parameter_sets=2, states=10)
     assert max(worst.values()) < RTOL, worst
@@ -75,7 +76,7 @@ def test_the_calibrated_arms_document_builds_clean(arm7, tmp_path):
     tex = (out / "latex" / "arm7.tex").read_text()
     assert r"\section{Generated functions}" in tex and r"\texttt{arm7\_inverse\_dynamics}" in tex
     assert "T = A_{7}^{0}" not in tex and r"A_{7}^{6}" in tex  # the link transforms, not their product
-    pdflatex = _tool("pdflatex")
+    pdflatex = find_tool("pdflatex")
     for _ in range(4):
         run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", str(out / "latex" / "arm7.tex")],
                              cwd=tmp_path, capture_output=True, text=True)

@@ -11,7 +11,7 @@ import re
 import subprocess
 
 import pytest
-from generated_code import ON_CI, find_tool
+from generated_code import find_tool, unavailable
 from paths import GENERATED, ROOT
 
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g", "-fno-omit-frame-pointer"]
@@ -20,6 +20,7 @@ ENV = {**os.environ, "ASAN_OPTIONS": "detect_leaks=1:halt_on_error=1:abort_on_er
        "UBSAN_OPTIONS": "print_stacktrace=1:halt_on_error=1"}
 EXERCISE = ROOT / "tests" / "sanitize" / "exercise.c"
 COMPILERS = ["gcc", "clang"]
+pytestmark = pytest.mark.slow  # instrumented builds with two compilers: CI's rigour, not the developer's loop
 
 PROBE = "int main(void) { return 0; }\n"
 # inverse dynamics reads p[SCARA_P_IA4], the last entry, from a block one double short:
@@ -49,9 +50,7 @@ def _sanitizing_compiler(name, directory):
     if build.returncode != 0 or run.returncode != 0:
         log = (build.stderr if build.returncode != 0 else run.stderr).strip().splitlines()
         reason = f"{name} cannot build or run with {SANITIZE[0]}: {log[0] if log else '?'}"
-        if ON_CI:
-            pytest.fail(reason + " (.ci/run must install the sanitizer runtime, e.g. libclang-rt-dev)")
-        pytest.skip(reason + " (install libclang-rt-dev, as .ci/run does)")
+        unavailable(reason, "install libclang-rt-dev, as .ci/run does")
     return cc
 
 
