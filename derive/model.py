@@ -196,7 +196,8 @@ def _check_constant(where: str, value, known: set) -> None:
 def check_inertial(where: str, mass: float, inertia: Sequence[float], rtol: float = 1e-12) -> None:
     """Reject a mass or inertia tensor that no rigid body has.
 
-    The mass must be positive and finite; the tensor (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) about the centre
+    The mass must be finite and positive, or zero together with the whole tensor (a massless link,
+    such as a frame between two joints); the tensor (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) about the centre
     of mass must be positive semi-definite with principal moments obeying the triangle inequality
     (each at most the sum of the other two), which holds for every real mass distribution.
     """
@@ -205,8 +206,11 @@ def check_inertial(where: str, mass: float, inertia: Sequence[float], rtol: floa
     values = [mass, *inertia]
     if not all(math.isfinite(v) for v in values):
         raise ModelError(f"{where}.inertia: mass and inertia must be finite, got m={mass}, inertia={tuple(inertia)}")
+    if mass == 0 and not any(inertia):
+        return  # a massless link: nothing to check
     if mass <= 0:
-        raise ModelError(f"{where}.m: mass must be positive, got {mass}")
+        raise ModelError(f"{where}.m: mass must be positive, got {mass}"
+                         + (" (a massless link has no inertia either)" if mass == 0 else ""))
     ixx, ixy, ixz, iyy, iyz, izz = inertia
     tensor = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
     principal = _symmetric_eigenvalues(tensor)

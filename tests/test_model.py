@@ -100,3 +100,9 @@ def test_thin_rod_and_point_mass_are_physical():
     check_inertial("rod", 2.0, [0.0, 0, 0, 2.0 / 12, 0, 2.0 / 12])
     check_inertial("point", 0.5, [0.0] * 6)
     assert scara().parameters[0] is l1
+
+
+def test_a_massless_link_is_physical_but_inertia_without_mass_is_not():
+    check_inertial("frame", 0.0, [0.0] * 6)
+    with pytest.raises(ModelError, match=r"frame\.m: mass must be positive, got 0\.0 \(a massless link has no inertia"):
+        check_inertial("frame", 0.0, [0.01, 0, 0, 0.01, 0, 0.01])

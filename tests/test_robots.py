@@ -256,3 +256,48 @@ def test_derived_inverse_kinematics_of_each_scara_type_robot(name, tmp_path):
                   ctypes.c_int(elbow), out.ctypes.data_as(DOUBLE_P))
         assert code == 0
         np.testing.assert_allclose(out, py.inverse_kinematics(pose[0], p, elbow), atol=1e-12)
+
+
+MASSLESS = """name = "frame3"
+parameters = ["l1", "g"]
+gravity = [0, 0, "-g"]
+
+[[links]]
+joint = "R"
+theta = "q"
+d = 0.3
+a = "l1"
+alpha = "pi/2"
+
+[[links]]                  # a massless link: a frame between two joints, no inertia
+joint = "R"
+theta = "q"
+d = 0
+a = 0.25
+alpha = 0
+m = 0
+com = [0, 0, 0]
+inertia = [0, 0, 0, 0, 0, 0]
+
+[[links]]
+joint = "P"
+theta = 0
+d = "q"
+a = 0
+alpha = 0
+"""
+
+
+def test_a_massless_link_is_valid_and_its_code_matches_pinocchio(tmp_path):
+    from derive.pipeline import derive_all
+
+    (tmp_path / "frame3.toml").write_text(MASSLESS)
+    run, _ = derive_all([tmp_path / "frame3.toml"], verbose=False)
+    for rel, content in run.outputs["frame3"].items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(content)
+    robot = load(tmp_path / "frame3.toml").robot
+    py = import_module_from(tmp_path / "python" / "frame3.py", "frame3_generated")
+    lib = compile_shared(tmp_path / "c" / "frame3.c", tmp_path)
+    worst = compare_with_pinocchio(robot, py, lib, np.random.default_rng(5))
+    assert max(worst.values()) < RTOL, worst
