@@ -258,39 +258,16 @@ def test_derived_inverse_kinematics_of_each_scara_type_robot(name, tmp_path):
         np.testing.assert_allclose(out, py.inverse_kinematics(pose[0], p, elbow), atol=1e-12)
 
 
-MASSLESS = """name = "frame3"
-parameters = ["l1", "g"]
-gravity = [0, 0, "-g"]
-
-[[links]]
-joint = "R"
-theta = "q"
-d = 0.3
-a = "l1"
-alpha = "pi/2"
-
-[[links]]                  # a massless link: a frame between two joints, no inertia
-joint = "R"
-theta = "q"
-d = 0
-a = 0.25
-alpha = 0
-m = 0
-com = [0, 0, 0]
-inertia = [0, 0, 0, 0, 0, 0]
-
-[[links]]
-joint = "P"
-theta = 0
-d = "q"
-a = 0
-alpha = 0
-"""
+# the newcomer's arm with its shoulder link massless: a frame between two joints, no inertia
+MASSLESS = NEWCOMER.replace('name = "myarm"', 'name = "frame3"').replace(
+    "m = 2.5\ncom = [-0.2, 0, 0]\ninertia = [0.002, 0, 0, 0.035, 0, 0.035]",
+    "m = 0\ncom = [0, 0, 0]\ninertia = [0, 0, 0, 0, 0, 0]")
 
 
 def test_a_massless_link_is_valid_and_its_code_matches_pinocchio(tmp_path):
     from derive.pipeline import derive_all
 
+    assert "m = 0\n" in MASSLESS and "m = 2.5" not in MASSLESS
     (tmp_path / "frame3.toml").write_text(MASSLESS)
     run, _ = derive_all([tmp_path / "frame3.toml"], verbose=False)
     for rel, content in run.outputs["frame3"].items():
