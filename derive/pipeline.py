@@ -1,7 +1,8 @@
 """The whole derivation for one robot, stage by stage, and the files it produces under generated/.
 
-model -> kinematics, inverse kinematics, dynamics -> errata (paper) -> specs + CSE -> printers ->
-templates -> files. Each stage is timed. `write_tree` puts a run's files into an output folder
+model -> kinematics, inverse kinematics (a registered family), dynamics -> a paper plug-in's results
+-> specs lowered to programs -> each declared backend's render model and templates -> files, plus
+the plug-in's own outputs. Each stage is timed. `write_tree` puts a run's files into an output folder
 without losing anyone's data: MANIFEST.json there records, per robot, the SHA-256 of every file
 the tool wrote, and only files it still recognises by that record are replaced or removed.
 """
