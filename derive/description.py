@@ -81,7 +81,9 @@ class Assumption:
 
 @dataclass(frozen=True)
 class Description:
-    """A parsed robot file: the robot and the options that pick the derived extras."""
+    """A parsed robot file: the robot and the options that pick the derived extras. `convention` is
+    "standard" or "modified" (DH tables) or "urdf"; `source` names the file, `sha256` is the
+    SHA-256 of its bytes (recorded in the output's manifest)."""
 
     robot: Robot
     title: str
@@ -90,6 +92,7 @@ class Description:
     inverse_kinematics: str | None = None
     paper: str | None = None
     source: str = ""
+    sha256: str = ""
 
 
 # ---------------------------------------------------------------------------- expressions

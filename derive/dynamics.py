@@ -14,7 +14,16 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.kinematics import Z0, frame_transforms, geometric_jacobian, link_offsets, link_transforms, origin, rotation
+from derive.kinematics import (
+    Z0,
+    frame_transforms,
+    geometric_jacobian,
+    link_offsets,
+    link_transforms,
+    origin,
+    require_dh,
+    rotation,
+)
 from derive.model import PRISMATIC, Robot
 from derive.simplification import diff_joint, normal_matrix
 
@@ -49,6 +58,7 @@ def rnea(robot: Robot, qd: Sequence | None = None, qdd: Sequence | None = None, 
     previous link, so f[i], n[i] are in frame i-1 for them: code generation uses it for wrists (links
     with a zero DH offset), whose loads would otherwise be rotated into frame i and straight back.
     """
+    require_dh(robot)
     qd = robot.qd if qd is None else tuple(qd)
     qdd = robot.qdd if qdd is None else tuple(qdd)
     simplify_step = simplify_step or (lambda v: normal_matrix(v, robot))

@@ -1,5 +1,6 @@
-"""Robots as data: a serial chain of links, each a standard Denavit-Hartenberg row, its joint and
-its inertial parameters.
+"""Robots as data: a serial chain of links, each placed by a standard Denavit-Hartenberg row or by
+a generic joint origin (a URDF joint: constant pose, then motion about or along an axis), with its
+joint and its inertial parameters.
 
 The model holds constants only (symbols or numbers); algorithms live in the other modules. Every
 check raises `ModelError` naming the link and the field, so a bad description never reaches the
@@ -27,11 +28,31 @@ class ModelError(ValueError):
 
 
 @dataclass(frozen=True)
-class Link:
-    """One link of a serial chain: its DH row (standard convention), joint and inertial data.
+class JointOrigin:
+    """Where a joint sits when it is not a DH row (a URDF joint): the constant pose of the link's
+    frame at q = 0 in the previous link's frame (`rotation`, 3x3 numbers, and `xyz`), and the joint
+    `axis` there, a unit vector of numbers; the joint turns about it, or slides along it, by q.
+    `name` and `frame` are the joint's and the link's names in the source; `merged` lists the
+    links lumped rigidly into this one; `rpy` (roll, pitch, yaw) is the rotation as written, for
+    the document, when the pose is a single joint's origin."""
 
-    The joint variable `q` must appear in `theta` (revolute) or `d` (prismatic), affinely and with
-    a constant non-zero coefficient (e.g. ``d = -q3``); the other DH entries are constants.
+    rotation: sp.ImmutableMatrix
+    xyz: sp.ImmutableMatrix
+    axis: sp.ImmutableMatrix
+    name: str = ""
+    frame: str = ""
+    rpy: tuple = ()
+    merged: tuple = ()
+
+
+@dataclass(frozen=True)
+class Link:
+    """One link of a serial chain: its placement, joint and inertial data.
+
+    A DH link (`origin` None) is a standard DH row: the joint variable `q` must appear in `theta`
+    (revolute) or `d` (prismatic), affinely and with a constant non-zero coefficient (e.g.
+    ``d = -q3``); the other DH entries are constants; frame i is DH frame i. A generic link has
+    `origin` (a JointOrigin) and no DH entries (all None); frame i is then the link's own frame.
     `com` is the centre of mass in frame i; `inertia` is (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) about the
     centre of mass in frame-i axes. `fv`, `fc`, `Ia` are viscous and Coulomb friction and armature
     of the joint, all in the joint variable's units.
@@ -39,20 +60,29 @@ class Link:
 
     joint: str
     q: sp.Symbol
-    theta: sp.Expr
-    d: sp.Expr
-    a: sp.Expr
-    alpha: sp.Expr
+    theta: sp.Expr | None
+    d: sp.Expr | None
+    a: sp.Expr | None
+    alpha: sp.Expr | None
     m: sp.Expr
     com: tuple
     inertia: tuple
     fv: sp.Expr = sp.S.Zero
     fc: sp.Expr = sp.S.Zero
     Ia: sp.Expr = sp.S.Zero
+    origin: JointOrigin | None = None
+
+    @property
+    def is_dh(self) -> bool:
+        """True for a DH row, False for a generic joint origin."""
+        return self.origin is None
 
     @property
     def joint_slot(self) -> sp.Expr:
-        """The DH entry the joint variable drives: theta for a revolute joint, d for a prismatic one."""
+        """The DH entry the joint variable drives: theta for a revolute joint, d for a prismatic one
+        (for a generic link, the joint variable itself)."""
+        if not self.is_dh:
+            return self.q
         return self.theta if self.joint == REVOLUTE else self.d
 
     @property
@@ -76,13 +106,18 @@ class Robot:
     """A serial robot: its links from base to tool, the base-frame gravity vector and the ordered
     parameter symbols that the generated code takes as one flat vector. `base` is the constant
     pose of DH frame 0 in the base frame (identity unless a modified-DH description put its first
-    row there, see derive.description)."""
+    row there, see derive.description). `tool` is the constant pose of the tool frame in the last
+    link's frame (identity for DH robots, whose tool frame is DH frame n); `base_frame` and
+    `tool_frame` name the two frames in the source, where it names them (a URDF's links)."""
 
     name: str
     links: tuple
     gravity: tuple
     parameters: tuple
     base: sp.ImmutableMatrix = sp.ImmutableMatrix(sp.eye(4))
+    tool: sp.ImmutableMatrix = sp.ImmutableMatrix(sp.eye(4))
+    base_frame: str = ""
+    tool_frame: str = ""
 
     def __post_init__(self):
         _check_robot(self)
@@ -106,6 +141,11 @@ class Robot:
     def qdd(self) -> tuple:
         """Joint accelerations (symbols ``qdd_<name>``)."""
         return tuple(sp.Symbol(f"{q.name}_dd", real=True) for q in self.q)
+
+    @property
+    def is_dh(self) -> bool:
+        """True when every link is a DH row (the expanded derivation's chains)."""
+        return all(link.is_dh for link in self.links)
 
     @property
     def parameter_names(self) -> tuple:
@@ -154,13 +194,10 @@ def _check_link(i: int, link: Link, joint_vars: set, known: set) -> None:
         raise ModelError(f"{where}: com must have 3 entries, got {len(link.com)}")
     if len(link.inertia) != 6:
         raise ModelError(f"{where}: inertia must have 6 entries {INERTIA_FIELDS}, got {len(link.inertia)}")
-    slot_name = "theta" if link.joint == REVOLUTE else "d"
-    for field in ("theta", "d", "a", "alpha"):
-        value = expression(getattr(link, field), f"{where}.{field}")
-        if field == slot_name:
-            _check_joint_slot(where, field, value, link.q, known)
-        else:
-            _check_constant(f"{where}.{field}", value, known)
+    if link.is_dh:
+        _check_dh_row(where, link, known)
+    else:
+        _check_origin(where, link, known)
     for field, value in link.values().items():
         _check_constant(f"{where}.{field}", expression(value, f"{where}.{field}"), known)
     if all(sp.sympify(v).is_number for v in (link.m, *link.inertia)):
@@ -169,6 +206,39 @@ def _check_link(i: int, link: Link, joint_vars: set, known: set) -> None:
         value = sp.sympify(getattr(link, field))
         if value.is_number and float(value) < 0:
             raise ModelError(f"{where}.{field}: friction and armature cannot be negative, got {value}")
+
+
+def _check_dh_row(where: str, link: Link, known: set) -> None:
+    slot_name = "theta" if link.joint == REVOLUTE else "d"
+    for field in ("theta", "d", "a", "alpha"):
+        value = expression(getattr(link, field), f"{where}.{field}")
+        if field == slot_name:
+            _check_joint_slot(where, field, value, link.q, known)
+        else:
+            _check_constant(f"{where}.{field}", value, known)
+
+
+def _check_origin(where: str, link: Link, known: set) -> None:
+    # a generic joint: no DH entries, a numeric rotation and unit axis, constant xyz
+    origin = link.origin
+    if not isinstance(origin, JointOrigin):
+        raise ModelError(f"{where}.origin: must be a JointOrigin, got {type(origin).__name__}")
+    dh = [f for f in ("theta", "d", "a", "alpha") if getattr(link, f) is not None]
+    if dh:
+        raise ModelError(f"{where}: a link placed by a joint origin has no DH entries, got {', '.join(dh)}")
+    rotation, axis = sp.Matrix(origin.rotation), sp.Matrix(origin.axis)
+    if rotation.shape != (3, 3) or axis.shape != (3, 1) or sp.Matrix(origin.xyz).shape != (3, 1):
+        raise ModelError(f"{where}.origin: rotation must be 3x3, xyz and axis 3-vectors")
+    if not all(e.is_number for e in (*rotation, *axis)):
+        raise ModelError(f"{where}.origin: rotation and axis must be numbers")
+    r = [[float(e) for e in rotation.row(k)] for k in range(3)]
+    gram = [[sum(r[k][i] * r[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    if any(abs(gram[i][j] - (i == j)) > 1e-9 for i in range(3) for j in range(3)):
+        raise ModelError(f"{where}.origin: rotation is not orthonormal")
+    if abs(sum(float(e) ** 2 for e in axis) - 1) > 1e-9:
+        raise ModelError(f"{where}.origin: axis must be a unit vector, got {tuple(axis)}")
+    for k, value in enumerate(origin.xyz):
+        _check_constant(f"{where}.origin.xyz[{k}]", value, known)
 
 
 def _check_joint_slot(where, field, value, q, known) -> None:

@@ -64,7 +64,7 @@ def arm_matrix_pays(robot) -> bool:
     if expanded_pays(robot):
         return True
     chain = customizable_chain(robot)
-    return chain is not None and robot.n <= EXPANDED_ARM_JOINTS and is_right_angled(chain)
+    return robot.is_dh and chain is not None and robot.n <= EXPANDED_ARM_JOINTS and is_right_angled(chain)
 
 
 @dataclass(frozen=True)

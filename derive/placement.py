@@ -155,12 +155,28 @@ def chain(robot: Robot, values: dict | None = None) -> Chain:
     placements, bodies = [], []
     previous = sp.Matrix(robot.base).xreplace(subs)
     for link in robot.links:
-        placement, to_dh = _standard_row(link, previous, subs)
+        placement, to_frame = (_standard_row if link.is_dh else _joint_origin)(link, previous, subs)
         placements.append(placement)
-        bodies.append(_body(link, to_dh, subs))
-        previous = to_dh
+        bodies.append(_body(link, to_frame, subs))
+        previous = to_frame
     gravity = sp.ImmutableMatrix([folded(sp.sympify(g).xreplace(subs)) for g in robot.gravity])
-    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters, sp.ImmutableMatrix(previous))
+    tool = (previous * sp.Matrix(robot.tool).xreplace(subs)).applyfunc(_tidy)
+    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters, sp.ImmutableMatrix(tool))
+
+
+def _joint_origin(link, previous: sp.Matrix, subs) -> tuple:
+    # a URDF-style joint: the link frame is placed by (R, xyz) and then moved about or along the
+    # axis; the joint frame is the link frame turned by Q (axis = Q z), so the link frame is the
+    # joint frame followed by Q^T, which starts the next placement (as `to_dh` does for DH rows)
+    fixed = sp.eye(4)
+    fixed[:3, :3] = sp.Matrix(link.origin.rotation)
+    fixed[:3, 3] = sp.Matrix(link.origin.xyz).xreplace(subs)
+    start = (previous * fixed).applyfunc(_tidy)
+    placement, q = Placement(link.joint, link.q, sp.S.One, sp.ImmutableMatrix(start[:3, :3]),
+                             sp.ImmutableMatrix(start[:3, 3]), sp.S.Zero, sp.ImmutableMatrix(link.origin.axis)).along_z()
+    to_frame = sp.eye(4)
+    to_frame[:3, :3] = q.T
+    return placement, to_frame
 
 
 def _standard_row(link, previous: sp.Matrix, subs) -> tuple:
@@ -189,9 +205,9 @@ def _standard_row(link, previous: sp.Matrix, subs) -> tuple:
     return placement, to_dh
 
 
-def _body(link, to_dh: sp.Matrix, subs) -> Body:
-    # DH frame i = joint frame i * to_dh: c_joint = E c + t, I_joint = E I E^T
-    e, t = to_dh[:3, :3], to_dh[:3, 3]
+def _body(link, to_frame: sp.Matrix, subs) -> Body:
+    # frame i (DH or the link's) = joint frame i * to_frame: c_joint = E c + t, I_joint = E I E^T
+    e, t = to_frame[:3, :3], to_frame[:3, 3]
     c = sp.Matrix(link.com).xreplace(subs)
     inertia = link.inertia_matrix.xreplace(subs)
     m, fv, fc, ia = (folded(sp.sympify(x).xreplace(subs)) for x in (link.m, link.fv, link.fc, link.Ia))

@@ -22,6 +22,8 @@ def expanded_pays(robot: Robot) -> bool:
     """Whether the expanded derivation (whole recursion trees, one CSE) is worth trying beside the
     customized recursion: on small chains with right angles only, where it is quick and sometimes
     cheaper (the SCARA). Elsewhere its cost in time grows exponentially, and so does its code."""
+    if not robot.is_dh:  # generic joint origins (URDF): the expanded recursion takes DH rows only
+        return False
     chain = customized.customizable_chain(robot)
     return chain is None or (robot.n <= THOROUGH_JOINTS and is_right_angled(chain))
 
@@ -47,7 +49,7 @@ def function_specs(robot: Robot) -> tuple:
     a = arguments(robot)
     n = robot.n
     zeros = [0] * n
-    wrist = wrists(robot)
+    wrist = wrists(robot) if expanded_pays(robot) else frozenset()
 
     def raw(v):  # no per-step simplification: CSE does the sharing
         return v

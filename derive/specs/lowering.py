@@ -114,14 +114,14 @@ def grouped_inverse_dynamics(robot: Robot) -> tuple:
     cheaper per-call part is kept. Returns (base_parameters: p -> beta, inverse_dynamics_grouped:
     beta, q, qd, qdd -> tau).
     """
-    bary, definitions = barycentric_robot(robot)
-    frames = (wrists(robot), frozenset()) if wrists(robot) else (frozenset(),)
-    variants: list[tuple[Robot, bool, dict, bool, frozenset]] = [(model, barycentric, defs, prefactor, pf)
-                for model, barycentric, defs in ((robot, False, {}), (bary, True, definitions))
-                for prefactor in (False, True) for pf in frames]
-    if not expanded_pays(robot):
-        variants = []
-    elif robot.n > THOROUGH_JOINTS:
+    variants: list[tuple[Robot, bool, dict, bool, frozenset]] = []
+    if expanded_pays(robot):
+        bary, definitions = barycentric_robot(robot)
+        frames = (wrists(robot), frozenset()) if wrists(robot) else (frozenset(),)
+        variants = [(model, barycentric, defs, prefactor, pf)
+                    for model, barycentric, defs in ((robot, False, {}), (bary, True, definitions))
+                    for prefactor in (False, True) for pf in frames]
+    if robot.n > THOROUGH_JOINTS:
         # each variant costs seconds on a large robot: barycentric parameters only pay when the
         # inertial parameters are symbols, and factoring before CSE only on small robots
         symbolic = any(isinstance(link.m, sp.Symbol) for link in robot.links)
