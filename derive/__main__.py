@@ -1,5 +1,6 @@
-"""`scara-derive [ROBOT.toml ...] [--out DIR] [--check] [--force]` (or `python -m derive`): derive
-robots and write their C, Python and LaTeX.
+"""`scara-derive [ROBOT.toml | ROBOT.urdf ...] [--out DIR] [--check] [--force] [--name NAME]
+[--base LINK] [--tip LINK] [--lock JOINT]...` (or `python -m derive`): derive robots and write
+their C, Python and LaTeX.
 
 Without files it derives every robot shipped with the toolkit (`make derive`). Prints one line per
 stage with its time, what plug-ins report (a paper's errata) and the operation counts. Output is
@@ -59,7 +60,19 @@ def parser() -> argparse.ArgumentParser:
                         help="write nothing; fail with a unified diff if writing would change the output folder")
     parser.add_argument("--force", action="store_true",
                         help="overwrite files at the output paths that the tool does not recognise as its own")
+    urdf = parser.add_argument_group("URDF files", "the serial chain to derive from a URDF's tree")
+    urdf.add_argument("--name", help="prefix of the generated code (default: the URDF's robot name, made an identifier)")
+    urdf.add_argument("--base", metavar="LINK", help="the chain's first link, fixed (default: the root link)")
+    urdf.add_argument("--tip", metavar="LINK", help="the chain's last link, whose frame the kinematics give "
+                      "(default: the one leaf the moving joints reach)")
+    urdf.add_argument("--lock", metavar="JOINT", action="append", default=[],
+                      help="hold this joint at 0, lumping what it carries into its parent (repeatable)")
     return parser
+
+
+def urdf_options(args: argparse.Namespace) -> dict:
+    """The URDF options given on the command line (derive.pipeline.read_description)."""
+    return {k: getattr(args, k) for k in ("name", "base", "tip", "lock") if getattr(args, k)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -70,7 +83,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if out.exists() and not out.is_dir():  # before deriving, which takes seconds (plan_tree checks it too)
             raise OutputError(f"--out {out} is a file, not a folder")
-        run, stages = derive_all(args.robots or None)
+        options = urdf_options(args)
+        if options and len(args.robots) != 1:
+            raise ModelError(f"{', '.join('--' + k for k in options)} apply to one URDF file; "
+                             f"{len(args.robots)} files were given")
+        run, stages = derive_all(args.robots or None, urdf=options)
         plan = plan_tree(out, run, force=args.force or args.check)  # --check reports what is in the way
         if args.check:
             return check(plan, stages)

@@ -35,7 +35,9 @@ A file (see derive/robots/*.toml and README.md):
 """
 from __future__ import annotations
 
+import dataclasses
 import difflib
+import hashlib
 import re
 import tomllib
 from dataclasses import dataclass
@@ -334,12 +336,13 @@ def load(path: str | Path) -> Description:
     try:
         if path.stat().st_size > MAX_FILE_BYTES:
             raise ModelError(f"{path}: larger than {MAX_FILE_BYTES} bytes")
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        raw = path.read_bytes()
+        data = tomllib.loads(raw.decode("utf-8"))
     except (OSError, ValueError, RecursionError) as err:  # TOMLDecodeError and UnicodeDecodeError are ValueErrors
         if isinstance(err, ModelError):
             raise
         raise ModelError(f"{path}: {type(err).__name__ if isinstance(err, RecursionError) else err}") from None
-    return parse(data, str(path))
+    return dataclasses.replace(parse(data, str(path)), sha256=hashlib.sha256(raw).hexdigest())
 
 
 def parse(data: dict, source: str = "<description>") -> Description:

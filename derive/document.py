@@ -298,6 +298,24 @@ def dh_table(robot: Robot, tex: Latex) -> list:
             for i, link in enumerate(robot.links, start=1)]
 
 
+def joint_table(robot: Robot, tex: Latex) -> dict:
+    """For joints placed by joint origins (a URDF): per joint its index, type, name and link (TeX-
+    escaped), origin xyz, rpy as written (or "composed" where fixed joints were merged into it) and
+    axis; the base and tool frames and the tool's constant pose."""
+    rows = []
+    for i, link in enumerate(robot.links, start=1):
+        o = link.origin
+        merged = ", ".join(o.merged)
+        rows.append({"i": i, "joint": "R" if link.joint != PRISMATIC else "P", "name": text(o.name),
+                     "link": text(o.frame) + (f" (with {text(merged)})" if merged else ""),
+                     "xyz": [tex.expr(x) for x in o.xyz],
+                     "rpy": [tex.expr(x) for x in o.rpy] if o.rpy else None,
+                     "axis": [tex.expr(x) for x in o.axis]})
+    return {"rows": rows, "base": text(robot.base_frame), "tool": text(robot.tool_frame),
+            "tool_pose": tex.transform(r"T_{\mathrm{tool}}", sp.Matrix(robot.tool))
+            if sp.Matrix(robot.tool) != sp.eye(4) else None}
+
+
 def forward_kinematics(robot: Robot, tex: Latex, expanded_arm: bool = True) -> dict:
     """The link transforms A_i^{i-1} and, when `expanded_arm`, the arm matrix T = A_n^0, as rows
     (else "arm" is None: the product is left unexpanded)."""
@@ -380,10 +398,10 @@ class Supplement:
     references: tuple = ()
 
 
-def title_page(robot: Robot, title: str, supplement: Supplement) -> dict:
+def title_page(robot: Robot, title: str, supplement: Supplement, source: str = "") -> dict:
     """The title page: the description's title, the source's lines (or the description file) and date."""
     lines = supplement.title_lines or (r"derived symbolically from the robot description "
-                                       rf"\texttt{{{text(robot.name)}.toml}}",)
+                                       rf"\texttt{{{text(source or robot.name + '.toml')}}}",)
     return {"title": text(title), "lines": list(lines), "date": supplement.date}
 
 
@@ -397,11 +415,12 @@ def latex_model(derivation) -> dict:
     expanded = getattr(derivation, "expanded_arm", True)
     return {
         "robot": robot.name,
-        "front": title_page(robot, title, supplement),
+        "front": title_page(robot, title, supplement, getattr(derivation, "source", "")),
         "n": robot.n,
         "joints": joint_variables(robot, tex),
         "gravity": r"\left(" + ", ".join(tex.expr(c) for c in robot.gravity) + r"\right)^{T}",
-        "dh": dh_table(robot, tex),
+        "dh": dh_table(robot, tex) if robot.is_dh else None,
+        "origins": None if robot.is_dh else joint_table(robot, tex),
         "kinematics": forward_kinematics(robot, tex, expanded),
         "ik": inverse_kinematics(ik, tex) if ik else None,
         "general": general_split(robot, dynamics, tex) if dynamics else None,

@@ -84,6 +84,7 @@ class Derivation:
     dynamics: object = None
     supplement: object = None
     expanded_arm: bool = True
+    source: str = ""  # the description file's name, for the document
 
 
 def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:
@@ -106,7 +107,8 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
     derivation = Derivation(robot, description.title, programs, render.assumption_models(robot, description.assumptions),
                             family.program(robot, ik) if family else None, ik, dynamics,
-                            paper.supplement(robot, dynamics, results) if paper else None, expanded_arm)
+                            paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
+                            Path(description.source).name)
     files, models = {}, {}
     for backend in targets:
         models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)
@@ -125,11 +127,13 @@ def shipped_robots() -> list:
 @dataclass
 class Run:
     """What one run derived, in memory: {robot: {relative path: text, or bytes for images}}, the
-    names of the shipped robots among them, and whether the run is of every shipped robot."""
+    names of the shipped robots among them, whether the run is of every shipped robot, and the
+    description file each robot was read from."""
 
     outputs: dict
     shipped: set
     all_shipped: bool
+    sources: dict = field(default_factory=dict)  # {robot: (description file name, its SHA-256)}
 
     @property
     def files(self) -> dict:
@@ -137,8 +141,22 @@ class Run:
         return {rel: content for files in self.outputs.values() for rel, content in files.items()}
 
 
-def derive_all(paths=None, verbose: bool = True) -> tuple:
-    """(Run, Stages) for the given description files (default: every shipped robot)."""
+def read_description(path, urdf: dict | None = None) -> Description:
+    """A robot description file: TOML (derive.description) or, by its suffix, URDF (derive.urdf),
+    which takes the options `urdf` ({name, base, tip, lock}, see derive.urdf.load_urdf)."""
+    if Path(path).suffix.lower() == ".urdf":
+        from derive.urdf import load_urdf
+
+        return load_urdf(path, **(urdf or {}))
+    given = sorted(k for k, v in (urdf or {}).items() if v)
+    if given:
+        raise ModelError(f"{path}: {', '.join('--' + k for k in given)} apply to URDF files only")
+    return load(path)
+
+
+def derive_all(paths=None, verbose: bool = True, urdf: dict | None = None) -> tuple:
+    """(Run, Stages) for the given description files (default: every shipped robot); `urdf` holds
+    the options of URDF files (see `read_description`)."""
     stages = Stages(verbose)
     run = Run({}, set(), not paths)
     owner: dict[str, str] = {}
@@ -146,8 +164,9 @@ def derive_all(paths=None, verbose: bool = True) -> tuple:
         stages.robot = Path(path).stem
         if verbose:
             print(f"{Path(path).name}", flush=True)
-        description = stages.run("read description", load, path)
+        description = stages.run("read description", read_description, path, urdf)
         name = description.robot.name
+        run.sources[name] = (Path(path).name, description.sha256)
         files = derive_robot(description, stages)
         for rel in files:
             if rel in owner or rel == MANIFEST:
@@ -274,7 +293,7 @@ def plan_tree(out: Path, run: Run, force: bool = False) -> Plan:
     new_records = {r: {**rec, "files": {rel: sha for rel, sha in rec["files"].items() if rel not in produced}}
                    for r, rec in records.items() if r not in covered}
     versions = render.tool_versions()
-    new_records.update({r: {"shipped": r in run.shipped, "tools": versions,
+    new_records.update({r: {"shipped": r in run.shipped, "tools": versions, **_source(run, r),
                             "files": {rel: _sha(produced[rel]) for rel in sorted(files)}}
                         for r, files in run.outputs.items()})
     manifest = render.manifest(new_records).encode()
@@ -282,6 +301,14 @@ def plan_tree(out: Path, run: Run, force: bool = False) -> Plan:
         writes[MANIFEST] = manifest
     tree = {**_present(out, exclude=set(removals)), **run.files, MANIFEST: manifest.decode()}
     return Plan(out, writes, removals, kept, tree)
+
+
+def _source(run: Run, robot: str) -> dict:
+    # the description a robot's files were derived from, by name and SHA-256 of its bytes
+    if robot not in run.sources:
+        return {}
+    name, sha = run.sources[robot]
+    return {"source": name, "source_sha256": sha}
 
 
 def _present(out: Path, exclude: set) -> dict:

@@ -197,7 +197,7 @@ def c_model(derivation: Derivation, single: tuple = ()) -> dict:
         "ik": ik and ik_model(robot, ik, lambda names: CPrinter(names, prefix), "pose[{}]",
                               lambda p: f"const double {p.name} = p[{_macro(prefix, p.name)}];"),
         "assumptions": assumptions,
-        "joints": wrapped("Joint vector: " + joints_doc(robot) + "."),
+        "joints": wrapped(backends.c_comment("Joint vector: " + joints_doc(robot) + ".")),
         "checks": inertial_checks(robot),
         "nonnegative": [(i, _macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
@@ -364,7 +364,7 @@ def python_model(derivation: Derivation) -> dict:
         "ik": ik and ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",
                               lambda p: f"{p.name} = P[{robot.parameters.index(p)}]"),
         "assumptions": assumptions,
-        "joints": wrapped("Joint vector: " + joints_doc(robot) + "."),
+        "joints": wrapped(backends.python_docstring("Joint vector: " + joints_doc(robot) + ".")),
         "checks": inertial_checks(robot),
         "nonnegative": [(i, _macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
@@ -402,9 +402,15 @@ def wrapped(text: str, width: int = 92) -> list:
 
 
 def joints_doc(robot: Robot) -> str:
-    """The joint vector in words, e.g. 'q1 (revolute, theta1 = q1), ..., q3 (prismatic, d3 = -q3)'."""
+    """The joint vector in words, e.g. 'q1 (revolute, theta1 = q1), ..., q3 (prismatic, d3 = -q3)';
+    for joints from a URDF, their names there: 'q1 (revolute joint shoulder_pan_joint, moves
+    shoulder_link), ...', and the frames the kinematics are of. Free text: escape it per backend."""
     words = []
     for i, link in enumerate(robot.links, start=1):
         kind, slot = ("revolute", "theta") if link.joint != "P" else ("prismatic", "d")
-        words.append(f"q{i} ({kind}, {slot}{i} = {sp.sstr(link.joint_slot)})")
-    return ", ".join(words)
+        if link.is_dh:
+            words.append(f"q{i} ({kind}, {slot}{i} = {sp.sstr(link.joint_slot)})")
+        else:
+            words.append(f"q{i} ({kind} joint {link.origin.name}, moves {link.origin.frame})")
+    frames = f". Kinematics: frame {robot.tool_frame} in frame {robot.base_frame}" if robot.tool_frame else ""
+    return ", ".join(words) + frames

@@ -80,7 +80,9 @@ def shipped_run() -> Run:
     records = json.loads((GENERATED / MANIFEST).read_text())["robots"]
     outputs = {name: {rel: (GENERATED / rel).read_bytes() if rel.endswith(".png") else (GENERATED / rel).read_text()
                       for rel in record["files"]} for name, record in records.items() if record["shipped"]}
-    return Run(outputs, set(outputs), all_shipped=True)
+    sources = {name: (record["source"], record["source_sha256"]) for name, record in records.items()
+               if record["shipped"]}
+    return Run(outputs, set(outputs), all_shipped=True, sources=sources)
 
 
 def test_check_of_the_shipped_robots_ignores_other_robots_but_not_stale_shipped_files(tmp_path):
