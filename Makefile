@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 BUILD  := build
 
-.PHONY: derive test test-fast lint check-generated pdf example clean bench
+.PHONY: derive test test-fast lint check-generated pdf example ur5 clean bench
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -56,6 +56,18 @@ example: $(BUILD)/scara_example
 $(BUILD)/scara_example: generated/c/example.c generated/c/scara.c generated/c/scara.h
 	mkdir -p $(BUILD)
 	cc -std=c99 -O2 -Igenerated/c -o $@ generated/c/example.c generated/c/scara.c -lm
+
+# The README's URDF example: the UR5 of example-robot-data (a dev extra) to C, Python and PDF in
+# $(BUILD)/ur5/.
+UR5_URDF = $(shell $(BIN)/python -c "from importlib.metadata import distribution as d; print(d('example-robot-data').locate_file('cmeel.prefix/share/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf'))")
+
+ur5: $(STAMP)
+	$(BIN)/python -m derive "$(UR5_URDF)" --out $(BUILD)/ur5 --name ur5
+	cd $(BUILD)/ur5/latex && for run in 1 2 3 4; do \
+		pdflatex -interaction=nonstopmode -halt-on-error ur5.tex > pdflatex.log || { tail -30 pdflatex.log; exit 1; }; \
+		grep -q Rerun ur5.log || break; \
+	done
+	@echo "wrote $(BUILD)/ur5/{c,python,latex}/ur5.* and $(BUILD)/ur5/latex/ur5.pdf"
 
 clean:
 	rm -rf $(VENV) $(BUILD) dist *.egg-info .pytest_cache
