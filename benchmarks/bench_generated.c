@@ -28,7 +28,7 @@ void bench_pool_derive(BenchPool *pool)
         pool->qddf[k] = (float)pool->qdd[k];
     }
 #if BENCH_HAVE_GROUPED
-    scara_base_parameters(pool->p, pool->beta);
+    scara_grouped_parameters(pool->p, pool->beta);
 #endif
 }
 

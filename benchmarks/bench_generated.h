@@ -28,7 +28,7 @@ typedef struct {
     float pf[SCARA_NP];
     float *qf, *qdf, *qddf, *outf;
 #if BENCH_HAVE_GROUPED
-    double beta[SCARA_NB];
+    double beta[SCARA_NG];
 #endif
 } BenchPool;
 

@@ -78,7 +78,7 @@ def with_module_chunk(scara, chunk: int, fn):
 
 
 def grouped_chunked(scara, beta, q, qd, qdd, chunk: int = CHUNK) -> np.ndarray:
-    """The generated grouped inverse dynamics (beta = base_parameters(p) once), in chunks."""
+    """The generated grouped inverse dynamics (beta = grouped_parameters(p) once), in chunks."""
     tau = np.empty(q.shape)
     for s in range(0, len(q), chunk):
         tau[s:s + chunk] = scara.inverse_dynamics_grouped(q[s:s + chunk], qd[s:s + chunk], qdd[s:s + chunk], beta)
@@ -129,7 +129,7 @@ def check(scara, p, model, data, chain, n: int = 256) -> dict:
                "one sample per call, lists": one_at_a_time(scara, p, q, qd, qdd, list),
                "numeric recursion": numeric_loop(chain, q[:32], qd[:32], qdd[:32])}
     if hasattr(scara, "inverse_dynamics_grouped"):
-        results["grouped chunked"] = grouped_chunked(scara, scara.base_parameters(p), q, qd, qdd, 64)
+        results["grouped chunked"] = grouped_chunked(scara, scara.grouped_parameters(p), q, qd, qdd, 64)
     return {name: mismatch(tau, reference[:len(tau)]) for name, tau in results.items()}
 
 
@@ -201,7 +201,7 @@ def run(code: str | None = None, sizes=(100_000, 1_000_000), pinocchio_samples=2
     "sweep": {chunk: us/sample}}, medians over `repeats` rounds."""
     scara = generated_module(code)
     _, p, model, data, chain = harness.robot_and_parameters()
-    beta = scara.base_parameters(p) if hasattr(scara, "base_parameters") else None
+    beta = scara.grouped_parameters(p) if hasattr(scara, "grouped_parameters") else None
     result = {"checks": check(scara, p, model, data, chain), "rows": [], "single": {}, "sweep": {},
               "module_chunk": scara.CHUNK}
     medians = interleaved_medians(

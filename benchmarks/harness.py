@@ -40,7 +40,7 @@ PINOCCHIO_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR
 # Optional generated functions: the header declares all the names of one feature, or it is skipped.
 FEATURES = {
     "float": ("scara_inverse_dynamics_f",),
-    "grouped": ("scara_base_parameters", "scara_inverse_dynamics_grouped"),
+    "grouped": ("scara_grouped_parameters", "scara_inverse_dynamics_grouped"),
 }
 
 

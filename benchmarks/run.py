@@ -268,7 +268,7 @@ def headline(c: dict, py: dict, k: dict) -> list:
     ops = k["counts"]
     lines.append(f"- multiplications per call: scara_inverse_dynamics {ops['scara_inverse_dynamics']['mul']} (target 72); "
                  f"scara_inverse_dynamics_grouped {ops['scara_inverse_dynamics_grouped']['mul']} (target 45), plus "
-                 f"{ops['scara_base_parameters']['mul']} once per parameter set in scara_base_parameters")
+                 f"{ops['scara_grouped_parameters']['mul']} once per parameter set in scara_grouped_parameters")
     lines.append(f"- derivation of the SCARA: {k['total']:.1f} s in process, {k['cli_seconds']:.1f} s as "
                  f"`python -m derive derive/robots/scara.toml` (target: under 10 s)")
     return lines

@@ -88,7 +88,7 @@ def _macro(prefix: str, name: str) -> str:
 
 
 def _vector_size(robot: Robot, spec) -> str:
-    return f"{robot.name.upper()}_{'NP' if spec.vector == 'p' else 'NB'}"
+    return f"{robot.name.upper()}_{'NP' if spec.vector == 'p' else 'NG'}"
 
 
 def _vector_entry(robot: Robot, spec, index: int, symbol) -> str:
@@ -105,7 +105,7 @@ def _output_size(robot: Robot, output) -> str:
     # robot; the grouped vector's length has its own macro, like the parameter vector's
     prefix = robot.name.upper()
     if output.name == "beta":
-        return f"{prefix}_NB"
+        return f"{prefix}_NG"
     rows, cols = _FIXED_DIMENSIONS.get(output.name, (None, None))
     dimensions = [rows or f"{prefix}_NQ"] + ([cols or f"{prefix}_NQ"] if output.value.cols > 1 else [])
     entries = 1
@@ -190,7 +190,7 @@ def c_model(derivation: Derivation, single: tuple = ()) -> dict:
         "PREFIX": prefix.upper(),
         "nq": robot.n,
         "np": len(robot.parameters),
-        "nb": len(grouped[0].spec.vector_symbols) if grouped else 0,
+        "ng": len(grouped[0].spec.vector_symbols) if grouped else 0,
         "parameters": [(_macro(prefix, p.name), k, p.name) for k, p in enumerate(robot.parameters)],
         "functions": [c_function(robot, p) for p in programs]
                      + [c_function(robot, p, "float") for p in programs if p.spec.name in single],
@@ -330,7 +330,7 @@ def _flops(program: Program) -> int:
 
 
 def _route_to_grouped(functions: dict, programs: dict) -> bool:
-    # inverse_dynamics through beta = base_parameters(p) (remembered per parameter set by _beta) and
+    # inverse_dynamics through beta = grouped_parameters(p) (remembered per parameter set by _beta) and
     # the grouped kernels, when they have fewer operations per sample than the function's own
     own, grouped = programs.get("inverse_dynamics"), programs.get("inverse_dynamics_grouped")
     if own is None or grouped is None or _flops(grouped) >= _flops(own):
@@ -357,7 +357,7 @@ def python_model(derivation: Derivation) -> dict:
     return {
         "prefix": robot.name,
         "nq": robot.n,
-        "nb": next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
+        "ng": next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
         "param_names": [p.name for p in robot.parameters],
         "functions": list(functions.values()),
         "beta": grouped,

@@ -252,7 +252,7 @@ def test_inverse_dynamics_at_large_joint_velocities(py, c, parameter_sets, capsy
     worst = {}
     for speed in (1e2, 1e3, 1e4):
         for p in parameter_sets:
-            pv, beta = vector(py, p), py.base_parameters(p)
+            pv, beta = vector(py, p), py.grouped_parameters(p)
             qs, qds, qdds = fast_states(rng, 4, speed)
             tau_py, h_py = py.inverse_dynamics(qs, qds, qdds, p), py.nonlinear_effects(qs, qds, p)
             grouped_py = py.inverse_dynamics_grouped(qs, qds, qdds, beta)

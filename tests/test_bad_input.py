@@ -446,18 +446,18 @@ def test_py_non_finite_array(py, regular, fn, bad):
         _call(py, fn, regular, **{arg: value})
 
 
-@pytest.mark.parametrize("fn", list(CALLS) + ["check_parameters", "base_parameters"])
+@pytest.mark.parametrize("fn", list(CALLS) + ["check_parameters", "grouped_parameters"])
 def test_py_missing_parameter(py, regular, fn):
     p = {k: v for k, v in regular.items() if k not in ("m2", "Izz4")}
     with pytest.raises(ValueError, match=r"^missing parameter\(s\): m2, Izz4$"):
-        getattr(py, fn)(p) if fn in ("check_parameters", "base_parameters") else _call(py, fn, p)
+        getattr(py, fn)(p) if fn in ("check_parameters", "grouped_parameters") else _call(py, fn, p)
 
 
-@pytest.mark.parametrize("fn", list(CALLS) + ["check_parameters", "base_parameters"])
+@pytest.mark.parametrize("fn", list(CALLS) + ["check_parameters", "grouped_parameters"])
 def test_py_unknown_parameter(py, regular, fn):
     p = {**regular, "m5": 1.0, "Izz": 0.1}
     with pytest.raises(ValueError, match=r"^unknown parameter\(s\): Izz, m5$"):
-        getattr(py, fn)(p) if fn in ("check_parameters", "base_parameters") else _call(py, fn, p)
+        getattr(py, fn)(p) if fn in ("check_parameters", "grouped_parameters") else _call(py, fn, p)
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
@@ -481,12 +481,12 @@ def test_py_non_numeric_parameter_value(py, regular, value):
 
 
 def test_py_grouped_parameters_wrong_shape_and_non_finite(py, regular):
-    beta = py.base_parameters(regular)
-    nb = py.NB
-    with pytest.raises(ValueError, match=rf"beta must have shape \({nb},\).*got \({nb - 1},\)"):
+    beta = py.grouped_parameters(regular)
+    ng = py.NG
+    with pytest.raises(ValueError, match=rf"beta must have shape \({ng},\).*got \({ng - 1},\)"):
         py.inverse_dynamics_grouped(ZERO, ZERO, ZERO, beta[:-1])
     with pytest.raises(ValueError, match=r"beta contains non-finite values"):
-        py.inverse_dynamics_grouped(ZERO, ZERO, ZERO, np.where(np.arange(nb) == 3, np.nan, beta))
+        py.inverse_dynamics_grouped(ZERO, ZERO, ZERO, np.where(np.arange(ng) == 3, np.nan, beta))
 
 
 @pytest.mark.parametrize("overrides, link, words", [

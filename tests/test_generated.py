@@ -191,8 +191,8 @@ def test_grouped_and_float_variants_agree_with_pinocchio(py, c, cases):
     fn = c.lib.scara_inverse_dynamics_f
     float_p = ctypes.POINTER(ctypes.c_float)
     for p, model, data, chain, qs, qds, qdds in cases[:30]:
-        beta = py.base_parameters(p)
-        _, beta_c = c.call("base_parameters", vector(py, p), out_size=py.NB)
+        beta = py.grouped_parameters(p)
+        _, beta_c = c.call("grouped_parameters", vector(py, p), out_size=py.NG)
         np.testing.assert_allclose(beta_c, beta, rtol=1e-15, atol=0)
         tau_grouped = py.inverse_dynamics_grouped(qs, qds, qdds, beta)
         for k, (q, qd, qdd) in enumerate(zip(qs, qds, qdds)):

@@ -151,7 +151,7 @@ ALIASED = [  # function, inputs (by name), output name, output size; the output 
     ("mass_matrix", ("q",), 16, "q"),
     ("nonlinear_effects", ("q", "qd"), 4, "qd"),
     ("gravity", ("q",), 4, "q"),
-    ("base_parameters", (), None, "p"),
+    ("grouped_parameters", (), None, "p"),
     ("inverse_dynamics_grouped", ("q", "qd", "qdd"), 4, "qdd"),
     ("forward_dynamics", ("q", "qd", "tau"), 4, "tau"),
     ("forward_dynamics", ("q", "qd", "tau"), 4, "q"),
@@ -166,9 +166,9 @@ def test_c_functions_are_alias_safe(c, py, fn, inputs, size, alias):
     p = {**ref.random_parameters(rng)}
     single = fn.endswith("_f")
     real, pointer = (np.float32, ctypes.POINTER(ctypes.c_float)) if single else (np.float64, DOUBLE_P)
-    nb = py.NB
-    vec = py.base_parameters(p) if fn == "inverse_dynamics_grouped" else vector(py, p)
-    size = size or nb
+    ng = py.NG
+    vec = py.grouped_parameters(p) if fn == "inverse_dynamics_grouped" else vector(py, p)
+    size = size or ng
     values = {"p": vec, "q": rng.uniform(-1, 1, 4), "qd": rng.uniform(-1, 1, 4), "qdd": rng.uniform(-1, 1, 4),
               "tau": rng.uniform(-1, 1, 4), "pose": np.array([0.3, 0.25, -0.2, 0.4])}
     names = ("p",) + inputs

@@ -49,7 +49,7 @@ def case(request):
 
 def vector(case, fn):
     """The parameter argument of `fn`: p, or beta for the grouped inverse dynamics."""
-    return case.py.base_parameters(case.p) if fn == "inverse_dynamics_grouped" else case.p
+    return case.py.grouped_parameters(case.p) if fn == "inverse_dynamics_grouped" else case.p
 
 
 def pinocchio(case, fn, *args):
@@ -115,8 +115,8 @@ def test_one_sample_never_takes_the_numpy_path(case, fn, monkeypatch):
 
 
 def test_inverse_dynamics_is_the_grouped_kernel_with_remembered_beta(case):
-    # inverse_dynamics(q, qd, qdd, p) and inverse_dynamics_grouped(q, qd, qdd, base_parameters(p))
-    py, beta = case.py, case.py.base_parameters(case.p)
+    # inverse_dynamics(q, qd, qdd, p) and inverse_dynamics_grouped(q, qd, qdd, grouped_parameters(p))
+    py, beta = case.py, case.py.grouped_parameters(case.p)
     for form in FORMS.values():
         for k in range(STATES):
             args = arguments(case, "inverse_dynamics", k, form)
@@ -202,13 +202,13 @@ def test_bad_parameters_with_one_sample(case, fn):
 
 
 def test_bad_beta_with_one_sample(case):
-    py, beta = case.py, case.py.base_parameters(case.p)
+    py, beta = case.py, case.py.grouped_parameters(case.p)
     args = arguments(case, "inverse_dynamics_grouped", 0)
-    with pytest.raises(ValueError, match=rf"beta must have shape \({py.NB},\).*got \({py.NB - 1},\)"):
+    with pytest.raises(ValueError, match=rf"beta must have shape \({py.NG},\).*got \({py.NG - 1},\)"):
         py.inverse_dynamics_grouped(*args, beta[:-1])
-    if py.NB:
+    if py.NG:
         with pytest.raises(ValueError, match=r"^beta contains non-finite values$"):
-            py.inverse_dynamics_grouped(*args, np.where(np.arange(py.NB) == 0, np.nan, beta))
+            py.inverse_dynamics_grouped(*args, np.where(np.arange(py.NG) == 0, np.nan, beta))
 
 
 # ------------------------------------------------------------------------------- the remembered beta

@@ -111,7 +111,7 @@ def grouped_inverse_dynamics(robot: Robot) -> tuple:
     grouped vector beta, and so is every parameter the per-call part still reads. The recursion
     runs both in the robot's own parameters and in barycentric ones (first moments and inertias
     about the link origins, in which it is linear and usually cheaper when they are symbols); the
-    cheaper per-call part is kept. Returns (base_parameters: p -> beta, inverse_dynamics_grouped:
+    cheaper per-call part is kept. Returns (grouped_parameters: p -> beta, inverse_dynamics_grouped:
     beta, q, qd, qdd -> tau).
     """
     variants: list[tuple[Robot, bool, dict, bool, frozenset]] = []
@@ -178,7 +178,7 @@ def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) ->
 
 
 def _grouped_programs(robot, temporaries, exprs, constants, groups, definitions) -> tuple:
-    # (base_parameters, inverse_dynamics_grouped) from the per-call assignments and outputs (exprs:
+    # (grouped_parameters, inverse_dynamics_grouped) from the per-call assignments and outputs (exprs:
     # the temporaries' values, then the outputs) and the groups they read
     used = set().union(*(e.free_symbols for e in exprs))
     kept = [g for g in groups if g in used] + sorted(used & constants, key=lambda p: p.name)
@@ -189,10 +189,10 @@ def _grouped_programs(robot, temporaries, exprs, constants, groups, definitions)
 
     a, n = arguments(robot), len(temporaries)
     per_call = FunctionSpec(
-        "inverse_dynamics_grouped", "Joint forces tau from the grouped parameters beta = base_parameters(p): the "
+        "inverse_dynamics_grouped", "Joint forces tau from the grouped parameters beta = grouped_parameters(p): the "
         "per-call part of inverse_dynamics.", (a["q"], a["qd"], a["qdd"]),
         (Output("tau", sp.Matrix(exprs[n:]), "generalized forces (N m, N)"),), vector="beta", vector_symbols=tuple(beta))
-    once = FunctionSpec("base_parameters", "Grouped parameters beta of inverse_dynamics_grouped, computed once per "
+    once = FunctionSpec("grouped_parameters", "Grouped parameters beta of inverse_dynamics_grouped, computed once per "
                         "parameter set.", (), (Output("beta", sp.Matrix(values), f"{len(beta)} grouped parameters"),))
     per_call_program = _program(per_call, robot, [(t, e) for (t, _), e in zip(temporaries, exprs[:n])], exprs[n:])
     return cse_program(once, robot), per_call_program

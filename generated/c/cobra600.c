@@ -367,7 +367,7 @@ void cobra600_gravity(const double p[COBRA600_NP], const double q[COBRA600_NQ], 
     tau_g[3] = 0.0;
 }
 
-void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_NB])
+void cobra600_grouped_parameters(const double p[COBRA600_NP], double beta[COBRA600_NG])
 {
     const double g = p[COBRA600_P_G];
     const double m1 = p[COBRA600_P_M1];
@@ -428,7 +428,7 @@ void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_
     beta[22] = fv4;
 }
 
-void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ])
+void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NG], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ])
 {
     const double q2 = q[1];
     const double q4 = q[3];

@@ -23,7 +23,7 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 
 #define COBRA600_NQ 4
 #define COBRA600_NP 53
-#define COBRA600_NB 23 /* grouped parameters beta of cobra600_base_parameters */
+#define COBRA600_NG 23 /* grouped parameters beta of cobra600_grouped_parameters */
 
 /* Indices into the parameter vector. */
 #define COBRA600_P_G 0
@@ -129,15 +129,15 @@ void cobra600_gravity(const double p[COBRA600_NP], const double q[COBRA600_NQ], 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 23 grouped parameters
  */
-void cobra600_base_parameters(const double p[COBRA600_NP], double beta[COBRA600_NB]);
+void cobra600_grouped_parameters(const double p[COBRA600_NP], double beta[COBRA600_NG]);
 
-/* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+/* Joint forces tau from the grouped parameters beta = grouped_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NB], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ]);
+void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NG], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)

@@ -251,7 +251,7 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], 
     tau_g[1] = _tmp11;
 }
 
-void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB])
+void planar2r_grouped_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NG])
 {
     const double l1 = p[PLANAR2R_P_L1];
     const double l2 = p[PLANAR2R_P_L2];
@@ -288,7 +288,7 @@ void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_
     beta[13] = l1;
 }
 
-void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ])
+void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NG], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ])
 {
     const double q1 = q[0];
     const double q2 = q[1];

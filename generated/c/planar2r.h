@@ -22,7 +22,7 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 
 #define PLANAR2R_NQ 2
 #define PLANAR2R_NP 29
-#define PLANAR2R_NB 14 /* grouped parameters beta of planar2r_base_parameters */
+#define PLANAR2R_NG 14 /* grouped parameters beta of planar2r_grouped_parameters */
 
 /* Indices into the parameter vector. */
 #define PLANAR2R_P_L1 0
@@ -104,15 +104,15 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 14 grouped parameters
  */
-void planar2r_base_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NB]);
+void planar2r_grouped_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NG]);
 
-/* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+/* Joint forces tau from the grouped parameters beta = grouped_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NB], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ]);
+void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NG], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)

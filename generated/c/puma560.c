@@ -823,7 +823,7 @@ void puma560_gravity(const double p[PUMA560_NP], const double q[PUMA560_NQ], dou
     tau_g[5] = 0.0;
 }
 
-void puma560_base_parameters(const double p[PUMA560_NP], double beta[PUMA560_NB])
+void puma560_grouped_parameters(const double p[PUMA560_NP], double beta[PUMA560_NG])
 {
     const double g = p[PUMA560_P_G];
     const double fv1 = p[PUMA560_P_FV1];
@@ -853,7 +853,7 @@ void puma560_base_parameters(const double p[PUMA560_NP], double beta[PUMA560_NB]
     beta[12] = g;
 }
 
-void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NB], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double tau[PUMA560_NQ])
+void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NG], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double tau[PUMA560_NQ])
 {
     const double q2 = q[1];
     const double q3 = q[2];

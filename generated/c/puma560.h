@@ -23,7 +23,7 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 
 #define PUMA560_NQ 6
 #define PUMA560_NP 13
-#define PUMA560_NB 13 /* grouped parameters beta of puma560_base_parameters */
+#define PUMA560_NG 13 /* grouped parameters beta of puma560_grouped_parameters */
 
 /* Indices into the parameter vector. */
 #define PUMA560_P_G 0
@@ -89,15 +89,15 @@ void puma560_gravity(const double p[PUMA560_NP], const double q[PUMA560_NQ], dou
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters
  */
-void puma560_base_parameters(const double p[PUMA560_NP], double beta[PUMA560_NB]);
+void puma560_grouped_parameters(const double p[PUMA560_NP], double beta[PUMA560_NG]);
 
-/* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+/* Joint forces tau from the grouped parameters beta = grouped_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NB], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double tau[PUMA560_NQ]);
+void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NG], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double tau[PUMA560_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)

@@ -316,7 +316,7 @@ void scara_gravity(const double p[SCARA_NP], const double q[SCARA_NQ], double ta
     tau_g[3] = 0.0;
 }
 
-void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB])
+void scara_grouped_parameters(const double p[SCARA_NP], double beta[SCARA_NG])
 {
     const double l1 = p[SCARA_P_L1];
     const double l2 = p[SCARA_P_L2];
@@ -383,7 +383,7 @@ void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB])
     beta[24] = l2;
 }
 
-void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ])
+void scara_inverse_dynamics_grouped(const double beta[SCARA_NG], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ])
 {
     const double q2 = q[1];
     const double q4 = q[3];

@@ -23,7 +23,7 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 
 #define SCARA_NQ 4
 #define SCARA_NP 56
-#define SCARA_NB 25 /* grouped parameters beta of scara_base_parameters */
+#define SCARA_NG 25 /* grouped parameters beta of scara_grouped_parameters */
 
 /* Indices into the parameter vector. */
 #define SCARA_P_L1 0
@@ -132,15 +132,15 @@ void scara_gravity(const double p[SCARA_NP], const double q[SCARA_NQ], double ta
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 25 grouped parameters
  */
-void scara_base_parameters(const double p[SCARA_NP], double beta[SCARA_NB]);
+void scara_grouped_parameters(const double p[SCARA_NP], double beta[SCARA_NG]);
 
-/* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+/* Joint forces tau from the grouped parameters beta = grouped_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void scara_inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ]);
+void scara_inverse_dynamics_grouped(const double beta[SCARA_NG], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)

@@ -747,7 +747,7 @@ void stanford_gravity(const double p[STANFORD_NP], const double q[STANFORD_NQ], 
     tau_g[5] = 0.0;
 }
 
-void stanford_base_parameters(const double p[STANFORD_NP], double beta[STANFORD_NB])
+void stanford_grouped_parameters(const double p[STANFORD_NP], double beta[STANFORD_NG])
 {
     const double g = p[STANFORD_P_G];
     const double fv1 = p[STANFORD_P_FV1];
@@ -777,7 +777,7 @@ void stanford_base_parameters(const double p[STANFORD_NP], double beta[STANFORD_
     beta[12] = g;
 }
 
-void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ])
+void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NG], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ])
 {
     const double q2 = q[1];
     const double q3 = q[2];

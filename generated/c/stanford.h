@@ -23,7 +23,7 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 
 #define STANFORD_NQ 6
 #define STANFORD_NP 13
-#define STANFORD_NB 13 /* grouped parameters beta of stanford_base_parameters */
+#define STANFORD_NG 13 /* grouped parameters beta of stanford_grouped_parameters */
 
 /* Indices into the parameter vector. */
 #define STANFORD_P_G 0
@@ -89,15 +89,15 @@ void stanford_gravity(const double p[STANFORD_NP], const double q[STANFORD_NQ], 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters
  */
-void stanford_base_parameters(const double p[STANFORD_NP], double beta[STANFORD_NB]);
+void stanford_grouped_parameters(const double p[STANFORD_NP], double beta[STANFORD_NG]);
 
-/* Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+/* Joint forces tau from the grouped parameters beta = grouped_parameters(p): the per-call part of inverse_dynamics.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)
  *   qdd: joint accelerations (rad/s^2, m/s^2)
  *   tau (out): generalized forces (N m, N)
  */
-void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NB], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ]);
+void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NG], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ]);
 
 /* Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). Single precision.
  *   q: joint positions (rad for revolute joints, m for prismatic)

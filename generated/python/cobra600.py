@@ -79,7 +79,7 @@ _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 # p's values in PARAM_NAMES order, in one call (itemgetter returns a bare value for a single name)
 _VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 4
-NB = 23  # length of the grouped parameter vector beta
+NG = 23  # length of the grouped parameter vector beta
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -94,7 +94,7 @@ _INERTIA_HINTS = (
 )
 # One sample (shape (NQ,)) takes the Python path when it is a float64 array, or a list or tuple
 # of these numbers; anything else takes numpy's.
-_NDARRAY, _FLOAT64, _SAMPLE_SHAPE, _BETA_SHAPE = numpy.ndarray, numpy.dtype(float), (NQ,), (NB,)
+_NDARRAY, _FLOAT64, _SAMPLE_SHAPE, _BETA_SHAPE = numpy.ndarray, numpy.dtype(float), (NQ,), (NG,)
 _NUMBERS = frozenset((float, int, numpy.float64, numpy.float32, numpy.int64, numpy.int32))
 _FLOATS = frozenset((float,))
 
@@ -143,27 +143,27 @@ def _explain_parameters(p):
 
 
 def _grouped(beta):
-    """The grouped parameter vector from base_parameters(p), checked."""
+    """The grouped parameter vector from grouped_parameters(p), checked."""
     if type(beta) is _NDARRAY and beta.shape == _BETA_SHAPE and beta.dtype is _FLOAT64:
-        values = beta.tolist()  # what base_parameters returns: checked without numpy's per-call cost
+        values = beta.tolist()  # what grouped_parameters returns: checked without numpy's per-call cost
         if math.isfinite(sum(values)):
             return values
     b = _real_array("beta", beta)
-    if b.shape != (NB,):
-        raise ValueError(f"beta must have shape ({NB},) as returned by base_parameters(p), got {b.shape}")
+    if b.shape != (NG,):
+        raise ValueError(f"beta must have shape ({NG},) as returned by grouped_parameters(p), got {b.shape}")
     if not numpy.isfinite(b).all():
         raise ValueError("beta contains non-finite values")
     return tuple(b.tolist())
 
 
 def _beta(P):
-    """beta = base_parameters(p) from P = _parameters(p), in Python floats; remembered for the last
+    """beta = grouped_parameters(p) from P = _parameters(p), in Python floats; remembered for the last
     P (a control loop passes the same parameters every cycle). Equal tuples of floats hold the same
     numbers, so a remembered beta is never stale (only the sign of a zero parameter may differ)."""
     global _RECENT_BETA
     recent, beta = _RECENT_BETA
     if P != recent:
-        beta = _base_parameters_scalar(P)
+        beta = _grouped_parameters_scalar(P)
         _RECENT_BETA = (P, beta)
     return beta
 
@@ -905,15 +905,15 @@ def _gravity_scalar(q, P):
     )
 
 
-def base_parameters(p):
+def grouped_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
     returns beta: (23,) 23 grouped parameters
     """
-    return numpy.array(_finite(_base_parameters_scalar(_parameters(p)), "base_parameters"), dtype=float)
+    return numpy.array(_finite(_grouped_parameters_scalar(_parameters(p)), "grouped_parameters"), dtype=float)
 
 
-def _base_parameters_scalar(P):
+def _grouped_parameters_scalar(P):
     # in Python floats, from P = _parameters(p); returns the entries in order
     g = P[0]
     m1 = P[1]
@@ -977,12 +977,12 @@ def _base_parameters_scalar(P):
 
 
 def inverse_dynamics_grouped(q, qd, qdd, beta):
-    """Joint forces tau from the grouped parameters beta = base_parameters(p): the per-call part of inverse_dynamics.
+    """Joint forces tau from the grouped parameters beta = grouped_parameters(p): the per-call part of inverse_dynamics.
 
     q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
     qd: (..., 4) joint velocities (rad/s, m/s)
     qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
-    beta: (23,) grouped parameters from base_parameters(p)
+    beta: (23,) grouped parameters from grouped_parameters(p)
     returns tau: (..., 4) generalized forces (N m, N)
     """
     sample = _sample(q, qd, qdd)

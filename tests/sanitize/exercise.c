@@ -159,20 +159,20 @@ static void gravity(const double *p, const double q[4], double g[4])
     release_output(hg, g, 4);
 }
 
-static void base_parameters(const double *p, double beta[SCARA_NB])
+static void grouped_parameters(const double *p, double beta[SCARA_NG])
 {
-    double *hp = copy(p, SCARA_NP), *hb = blank(SCARA_NB);
-    scara_base_parameters(hp, hb);
-    release_input(hp, p, SCARA_NP, "base_parameters p");
-    release_output(hb, beta, SCARA_NB);
+    double *hp = copy(p, SCARA_NP), *hb = blank(SCARA_NG);
+    scara_grouped_parameters(hp, hb);
+    release_input(hp, p, SCARA_NP, "grouped_parameters p");
+    release_output(hb, beta, SCARA_NG);
 }
 
-static void inverse_dynamics_grouped(const double beta[SCARA_NB], const double q[4], const double qd[4],
+static void inverse_dynamics_grouped(const double beta[SCARA_NG], const double q[4], const double qd[4],
                                      const double qdd[4], double tau[4])
 {
-    double *hb = copy(beta, SCARA_NB), *hq = copy(q, 4), *hqd = copy(qd, 4), *hqdd = copy(qdd, 4), *ht = blank(4);
+    double *hb = copy(beta, SCARA_NG), *hq = copy(q, 4), *hqd = copy(qd, 4), *hqdd = copy(qdd, 4), *ht = blank(4);
     scara_inverse_dynamics_grouped(hb, hq, hqd, hqdd, ht);
-    release_input(hb, beta, SCARA_NB, "grouped beta");
+    release_input(hb, beta, SCARA_NG, "grouped beta");
     release_input(hq, q, 4, "grouped q");
     release_input(hqd, qd, 4, "grouped qd");
     release_input(hqdd, qdd, 4, "grouped qdd");
@@ -334,13 +334,13 @@ static double wrap(double a)
 /* Valid inputs: identities between the functions, and FK(IK(pose)) = pose on both branches. */
 static void valid_inputs(void)
 {
-    double p[SCARA_NP], beta[SCARA_NB];
+    double p[SCARA_NP], beta[SCARA_NG];
     int k, bad = -1;
     physical_params(p);
     CHECK(check_parameters(p, &bad) == SCARA_OK && bad == 0, "regular parameters are physical");
     CHECK(check_parameters(p, NULL) == SCARA_OK, "bad_link may be NULL");
-    base_parameters(p, beta);
-    CHECK(all_finite(beta, SCARA_NB), "base_parameters");
+    grouped_parameters(p, beta);
+    CHECK(all_finite(beta, SCARA_NG), "grouped_parameters");
     for (k = 0; k < 200; ++k) {
         double q[4], qd[4], qdd[4], zero[4] = {0.0, 0.0, 0.0, 0.0};
         double T[16], J[24], M[16], h[4], g[4], tau[4], tau0[4], tau_b[4], tau_f[4], back[4], Mq[4];
@@ -455,7 +455,7 @@ static void boundary_inputs(void)
 static void non_finite_inputs(void)
 {
     const double bads[3] = {NAN, INFINITY, -INFINITY};
-    double p[SCARA_NP], good_p[SCARA_NP], beta[SCARA_NB], T[16], J[24], M[16], h[4], g[4], tau[4], out[4];
+    double p[SCARA_NP], good_p[SCARA_NP], beta[SCARA_NG], T[16], J[24], M[16], h[4], g[4], tau[4], out[4];
     double pose[4] = {0.4, 0.2, -0.3, 0.5}, q[4] = {0.1, 0.2, 0.05, 0.3}, qd[4] = {1, 2, 3, 4};
     double tau_in[4] = {1, 1, 1, 1};
     int b, k, bad;
@@ -487,7 +487,7 @@ static void non_finite_inputs(void)
             CHECK(check_parameters(p, &bad) == SCARA_INVALID_INPUT && bad == 0, "check_parameters non-finite");
             CHECK(inverse_kinematics(p, pose, -1, out) == SCARA_INVALID_INPUT && untouched(out, 4), "IK p");
             CHECK(forward_dynamics(p, q, qd, tau_in, out) == SCARA_INVALID_INPUT && untouched(out, 4), "FD p");
-            base_parameters(p, beta);
+            grouped_parameters(p, beta);
             inverse_dynamics_grouped(beta, q, qd, q, tau);
             inverse_dynamics(p, q, qd, q, tau);
         }
