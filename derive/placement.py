@@ -140,6 +140,7 @@ class Chain:
     gravity: sp.ImmutableMatrix
     parameters: tuple = field(default=())
     tool: sp.ImmutableMatrix = sp.ImmutableMatrix(sp.eye(4))  # last joint frame -> tool (DH frame n)
+    frames: tuple = ()  # per link, the pose of its frame (DH frame i, or the URDF link's) in joint frame i
 
     @property
     def n(self) -> int:
@@ -152,16 +153,17 @@ def chain(robot: Robot, values: dict | None = None) -> Chain:
     moved from DH frame i into joint frame i. `values` ({symbol: number}) substitutes parameters
     first (tests use it for massless links, which the Robot itself refuses)."""
     subs = values or {}
-    placements, bodies = [], []
+    placements, bodies, frames = [], [], []
     previous = sp.Matrix(robot.base).xreplace(subs)
     for link in robot.links:
         placement, to_frame = (_standard_row if link.is_dh else _joint_origin)(link, previous, subs)
         placements.append(placement)
         bodies.append(_body(link, to_frame, subs))
+        frames.append(sp.ImmutableMatrix(to_frame))
         previous = to_frame
     gravity = sp.ImmutableMatrix([folded(sp.sympify(g).xreplace(subs)) for g in robot.gravity])
     tool = (previous * sp.Matrix(robot.tool).xreplace(subs)).applyfunc(_tidy)
-    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters, sp.ImmutableMatrix(tool))
+    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters, sp.ImmutableMatrix(tool), tuple(frames))
 
 
 def _joint_origin(link, previous: sp.Matrix, subs) -> tuple:

@@ -97,7 +97,8 @@ def _vector_entry(robot: Robot, spec, index: int, symbol) -> str:
 
 # Output dimensions that do not count joints: the arm matrix is 4x4 and the Jacobian has 6 rows
 # whatever the robot (every other dimension is NQ).
-_FIXED_DIMENSIONS = {"T": ("4", "4"), "J": ("6", None)}
+_FIXED_DIMENSIONS = {"T": ("4", "4"), "J": ("6", None), "kinetic": ("1", None), "potential": ("1", None)}
+_SCALARS = ("kinetic", "potential")  # outputs that are one number per sample
 
 
 def _output_size(robot: Robot, output) -> str:
@@ -273,14 +274,15 @@ def python_function(robot: Robot, program: Program) -> dict:
     numpy_printer, scalar_printer = NumpyPrinter(names), ScalarPrinter(names)
     outputs = spec.outputs
     shapes = [_shape(o) for o in outputs]
-    # one output keeps its shape; several are evaluated as one flat vector (their entries in order)
-    # and split into a tuple by the public function
-    shape = shapes[0] if len(outputs) == 1 else (sum(o.value.rows * o.value.cols for o in outputs),)
+    # one output keeps its shape; several (or one scalar, an energy) are evaluated as one flat
+    # vector (their entries in order) and split by the public function into a tuple (or the scalar)
+    split = len(outputs) > 1 or shapes[0] == ()
+    shape = shapes[0] if not split else (sum(o.value.rows * o.value.cols for o in outputs),)
     offsets = dict(zip((o.name for o in outputs), itertools.accumulate(
         (o.value.rows * o.value.cols for o in outputs[:-1]), initial=0)))
 
     def index(o, k):
-        if len(outputs) > 1:
+        if split:
             return f"..., {offsets[o.name] + k}"
         return f"..., {k}" if o.value.cols == 1 else f"..., {k // o.value.cols}, {k % o.value.cols}"
 
@@ -295,7 +297,8 @@ def python_function(robot: Robot, program: Program) -> dict:
         "shape": repr(shape),
         "reshape": f".reshape{shape}" if len(shape) > 1 else "",
         "splits": repr(tuple((offsets[o.name], offsets[o.name] + o.value.rows * o.value.cols, s)
-                             for o, s in zip(outputs, shapes))) if len(outputs) > 1 else "",
+                             for o, s in zip(outputs, shapes))) if split else "",
+        "single": len(outputs) == 1,
         "locals": _python_locals(program, numpy_printer),
         "assignments": [(k, rhs) for _, k, rhs in _assignments(program, numpy_printer, index)],
         "scalar_locals": _python_locals(program, scalar_printer),
@@ -311,11 +314,16 @@ def python_function(robot: Robot, program: Program) -> dict:
 
 
 def _shape(output) -> tuple:
+    # a 1x1 output is a scalar per sample: shape ()
+    if output.value.rows * output.value.cols == 1 and output.name in _SCALARS:
+        return ()
     return (output.value.rows,) if output.value.cols == 1 else (output.value.rows, output.value.cols)
 
 
 def _shape_doc(shape, spec) -> str:
-    return "(..., " + ", ".join(map(str, shape)) + ")" if spec.inputs else repr(shape)
+    if not spec.inputs:
+        return repr(shape)
+    return "(" + ", ".join(("...", *map(str, shape))) + ")"
 
 
 def _scalar_comment(spec, shape) -> str:

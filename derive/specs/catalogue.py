@@ -79,6 +79,25 @@ def function_specs(robot: Robot) -> tuple:
                 (a["q"], a["qd"]), "h", "N m, N", lambda rec: rec(qdd=zeros)),
         dynamic("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N",
                 lambda rec: rec(qd=zeros, qdd=zeros, friction=False)),
+    ) + (derivative_specs(robot) if customized.customizable_chain(robot) is not None else ())
+
+
+def derivative_specs(robot: Robot) -> tuple:
+    """The derivatives and energies (derive.derivatives; the customized engine builds them, so the
+    values here are placeholders of the right shape)."""
+    a, n = arguments(robot), robot.n
+    square = f"{n}x{n}, row-major, [i, j] = d tau_i / d x_j"
+    return (
+        FunctionSpec("inverse_dynamics_derivatives", "Partial derivatives of inverse_dynamics with respect to q and "
+                     "qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.",
+                     (a["q"], a["qd"], a["qdd"]), (Output("dtau_dq", sp.zeros(n, n), square.replace("x_j", "q_j")),
+                                                   Output("dtau_dqd", sp.zeros(n, n), square.replace("x_j", "qd_j")))),
+        FunctionSpec("coriolis_matrix", "Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is "
+                     "skew-symmetric.", (a["q"], a["qd"]), (Output("C", sp.zeros(n, n), f"{n}x{n}, row-major"),)),
+        FunctionSpec("kinetic_energy", "Kinetic energy T = qd^T M qd / 2 (armature included).", (a["q"], a["qd"]),
+                     (Output("kinetic", sp.zeros(1, 1), "J"),)),
+        FunctionSpec("potential_energy", "Potential energy of gravity, zero at q = 0.", (a["q"],),
+                     (Output("potential", sp.zeros(1, 1), "J"),)),
     )
 
 

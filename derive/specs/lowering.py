@@ -10,7 +10,7 @@ import dataclasses
 
 import sympy as sp
 
-from derive import customized
+from derive import customized, derivatives
 from derive.dynamics import barycentric_robot, rnea
 from derive.model import Robot
 from derive.simplification import (
@@ -33,10 +33,15 @@ def _customized_programs(spec: FunctionSpec, robot: Robot) -> list:
     if chain is None:
         return []
     programs = []
-    for temporaries, reduced in customized.function_candidates(spec.name, robot, chain):
-        value = spec.outputs[0].value
-        output = dataclasses.replace(spec.outputs[0], value=sp.Matrix(value.rows, value.cols, reduced))
-        variant = dataclasses.replace(spec, outputs=(output,), alternatives=())
+    candidates = (customized.function_candidates(spec.name, robot, chain)
+                  or derivatives.function_candidates(spec.name, robot, chain))
+    for temporaries, reduced in candidates:
+        outputs, k = [], 0
+        for out in spec.outputs:  # the reduced entries, output after output
+            size = out.value.rows * out.value.cols
+            outputs.append(dataclasses.replace(out, value=sp.Matrix(out.value.rows, out.value.cols, reduced[k:k + size])))
+            k += size
+        variant = dataclasses.replace(spec, outputs=tuple(outputs), alternatives=())
         programs.append(_program(variant, robot, temporaries, reduced))
     return programs
 
@@ -47,7 +52,8 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     CSE runs with and without its 'basic' pre-optimizations (each wins on some functions) and the
     cheaper result is kept; for larger ones 'basic' costs minutes and is skipped."""
     candidates: list[tuple[tuple, int, Program]] = []
-    old_path = not (spec.name in customized.ENGINE_FUNCTIONS and not expanded_pays(robot))
+    old_path = spec.name not in derivatives.FUNCTIONS and not (spec.name in customized.ENGINE_FUNCTIONS
+                                                                  and not expanded_pays(robot))
     for outputs in (spec.outputs, *spec.alternatives) if old_path else ():
         variant = dataclasses.replace(spec, outputs=outputs, alternatives=())
         entries = [e for out in outputs for e in out.value]
@@ -59,7 +65,7 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
             program = _program(variant, robot, [a for a in assignments if a[0] is not None],
                                [e for t, e in assignments if t is None])
             candidates.append((_cost(program), len(candidates), program))
-    if spec.name in customized.ENGINE_FUNCTIONS:  # after the expanded ones: a tie keeps those
+    if spec.name in customized.ENGINE_FUNCTIONS + derivatives.FUNCTIONS:  # after the expanded ones: a tie keeps those
         candidates += [(_cost(p), len(candidates) + k, p) for k, p in enumerate(_customized_programs(spec, robot))]
     return min(candidates, key=lambda c: c[:2])[2]
 

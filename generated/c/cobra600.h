@@ -126,6 +126,35 @@ void cobra600_nonlinear_effects(const double p[COBRA600_NP], const double q[COBR
  */
 void cobra600_gravity(const double p[COBRA600_NP], const double q[COBRA600_NQ], double tau_g[COBRA600_NQ]);
 
+/* Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   dtau_dq (out): 4x4, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 4x4, row-major, [i, j] = d tau_i / d qd_j
+ */
+void cobra600_inverse_dynamics_derivatives(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double dtau_dq[COBRA600_NQ * COBRA600_NQ], double dtau_dqd[COBRA600_NQ * COBRA600_NQ]);
+
+/* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   C (out): 4x4, row-major
+ */
+void cobra600_coriolis_matrix(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], double C[COBRA600_NQ * COBRA600_NQ]);
+
+/* Kinetic energy T = qd^T M qd / 2 (armature included).
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   kinetic (out): J
+ */
+void cobra600_kinetic_energy(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], double kinetic[1]);
+
+/* Potential energy of gravity, zero at q = 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   potential (out): J
+ */
+void cobra600_potential_energy(const double p[COBRA600_NP], const double q[COBRA600_NQ], double potential[1]);
+
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 23 grouped parameters
  */

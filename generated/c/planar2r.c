@@ -251,6 +251,177 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], 
     tau_g[1] = _tmp11;
 }
 
+void planar2r_inverse_dynamics_derivatives(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double dtau_dq[PLANAR2R_NQ * PLANAR2R_NQ], double dtau_dqd[PLANAR2R_NQ * PLANAR2R_NQ])
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double g = p[PLANAR2R_P_G];
+    const double m1 = p[PLANAR2R_P_M1];
+    const double cx1 = p[PLANAR2R_P_CX1];
+    const double cy1 = p[PLANAR2R_P_CY1];
+    const double fv1 = p[PLANAR2R_P_FV1];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double fv2 = p[PLANAR2R_P_FV2];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = l1*m2 + m1*(cx1 + l1);
+    const double _tmp1 = cy1*m1;
+    const double _tmp2 = m2*(cx2 + l2);
+    const double _tmp3 = cy2*m2;
+    const double _tmp4 = S1*g;
+    const double _tmp5 = C1*g;
+    const double _tmp6 = (q1_d*q1_d);
+    const double _tmp7 = _tmp4 - _tmp6*l1;
+    const double _tmp8 = _tmp5 + l1*q1_dd;
+    const double _tmp9 = C2 - S2;
+    const double _tmp10 = C2 + S2;
+    const double _tmp11 = q1_dd + q2_dd;
+    const double _tmp12 = q1_d + q2_d;
+    const double _tmp13 = (_tmp12*_tmp12);
+    const double _tmp14 = -_tmp11*_tmp3 - _tmp13*_tmp2;
+    const double _tmp15 = _tmp11*_tmp2 - _tmp13*_tmp3;
+    const double _tmp16 = -S2*(_tmp7 + _tmp8);
+    const double _tmp17 = C2*(_tmp5 - _tmp4);
+    const double _tmp18 = _tmp17 + _tmp4*_tmp9;
+    const double _tmp19 = _tmp10*_tmp8 + _tmp16;
+    const double _tmp20 = _tmp17 - _tmp10*_tmp5;
+    const double _tmp21 = _tmp16 - _tmp7*_tmp9;
+    const double _tmp22 = _tmp2*_tmp20 - _tmp18*_tmp3;
+    const double _tmp23 = _tmp2*_tmp21 - _tmp19*_tmp3;
+    const double _tmp24 = -_tmp0*_tmp4 - _tmp1*_tmp5;
+    const double _tmp25 = -S2*(_tmp14 + _tmp15);
+    const double _tmp26 = _tmp10*_tmp14 + _tmp25;
+    const double _tmp27 = _tmp22 + _tmp24;
+    const double _tmp28 = _tmp23 + _tmp26*l1;
+    const double _tmp29 = 2.0*q1_d;
+    const double _tmp30 = -_tmp29*l1;
+    const double _tmp31 = C2*_tmp30;
+    const double _tmp32 = _tmp31 - _tmp10*_tmp30;
+    const double _tmp33 = 2.0*_tmp12;
+    const double _tmp34 = -_tmp2*_tmp33;
+    const double _tmp35 = -_tmp3*_tmp33;
+    const double _tmp36 = _tmp2*_tmp32 - _tmp3*_tmp31;
+    const double _tmp37 = C2*(_tmp34 + _tmp35);
+    const double _tmp38 = _tmp37 - _tmp34*_tmp9;
+    const double _tmp39 = _tmp38*l1;
+    const double _tmp40 = _tmp36 + _tmp39;
+    const double _tmp41 = _tmp40 + fv1;
+    dtau_dq[0] = _tmp27;
+    dtau_dq[1] = _tmp28;
+    dtau_dq[2] = _tmp22;
+    dtau_dq[3] = _tmp23;
+    dtau_dqd[0] = _tmp41;
+    dtau_dqd[1] = _tmp39;
+    dtau_dqd[2] = _tmp36;
+    dtau_dqd[3] = fv2;
+}
+
+void planar2r_coriolis_matrix(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], double C[PLANAR2R_NQ * PLANAR2R_NQ])
+{
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = m2*(cx2 + l2);
+    const double _tmp1 = cy2*m2;
+    const double _tmp2 = C2 + S2;
+    const double _tmp3 = C2 - S2;
+    const double _tmp4 = -S2*(_tmp0 + _tmp1);
+    const double _tmp5 = _tmp4 - _tmp1*_tmp3;
+    const double _tmp6 = 2.0*_tmp5*l1;
+    const double _tmp7 = -S2*(_tmp0 - _tmp1);
+    const double _tmp8 = _tmp7 - _tmp1*_tmp2;
+    const double _tmp9 = _tmp8*l1;
+    const double _tmp10 = (0.5)*_tmp6;
+    const double _tmp11 = _tmp10*q2_d;
+    const double _tmp12 = _tmp10*q1_d;
+    const double _tmp13 = _tmp12 + _tmp9*q2_d;
+    C[0] = _tmp11;
+    C[1] = _tmp13;
+    C[2] = -_tmp12;
+    C[3] = 0.0;
+}
+
+void planar2r_kinetic_energy(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], double kinetic[1])
+{
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double m1 = p[PLANAR2R_P_M1];
+    const double cx1 = p[PLANAR2R_P_CX1];
+    const double cy1 = p[PLANAR2R_P_CY1];
+    const double Izz1 = p[PLANAR2R_P_IZZ1];
+    const double Ia1 = p[PLANAR2R_P_IA1];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double Izz2 = p[PLANAR2R_P_IZZ2];
+    const double Ia2 = p[PLANAR2R_P_IA2];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = (l1*l1);
+    const double _tmp1 = Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1));
+    const double _tmp2 = cx2*m2;
+    const double _tmp3 = _tmp2 + l2*m2;
+    const double _tmp4 = cy2*m2;
+    const double _tmp5 = Izz2 + 2.0*_tmp2*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2));
+    const double _tmp6 = (q1_d*q1_d);
+    const double _tmp7 = _tmp6*(Ia1 + _tmp1);
+    const double _tmp8 = l1*q1_d;
+    const double _tmp9 = S2*_tmp8;
+    const double _tmp10 = C2*_tmp8;
+    const double _tmp11 = q1_d + q2_d;
+    const double _tmp12 = 2.0*_tmp11;
+    const double _tmp13 = Ia2*(q2_d*q2_d) + (_tmp11*_tmp11)*_tmp5 + _tmp12*(_tmp10*_tmp3 - _tmp4*_tmp9);
+    const double _tmp14 = (0.5)*_tmp13 + (0.5)*_tmp7;
+    kinetic[0] = _tmp14;
+}
+
+void planar2r_potential_energy(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double potential[1])
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double g = p[PLANAR2R_P_G];
+    const double m1 = p[PLANAR2R_P_M1];
+    const double cx1 = p[PLANAR2R_P_CX1];
+    const double cy1 = p[PLANAR2R_P_CY1];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = C1*C2 - S1*S2;
+    const double _tmp1 = C1*S2 + C2*S1;
+    const double _tmp2 = cy1*m1;
+    const double _tmp3 = g*(C1*_tmp2 + S1*(l1*m2 + m1*(cx1 + l1)));
+    const double _tmp4 = cy2*m2;
+    const double _tmp5 = g*(_tmp0*_tmp4 + _tmp1*m2*(cx2 + l2));
+    const double _tmp6 = _tmp3 + _tmp5 + g*(-_tmp2 - _tmp4);
+    potential[0] = _tmp6;
+}
+
 void planar2r_grouped_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NG])
 {
     const double l1 = p[PLANAR2R_P_L1];

@@ -101,6 +101,35 @@ void planar2r_nonlinear_effects(const double p[PLANAR2R_NP], const double q[PLAN
  */
 void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double tau_g[PLANAR2R_NQ]);
 
+/* Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   dtau_dq (out): 2x2, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 2x2, row-major, [i, j] = d tau_i / d qd_j
+ */
+void planar2r_inverse_dynamics_derivatives(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double dtau_dq[PLANAR2R_NQ * PLANAR2R_NQ], double dtau_dqd[PLANAR2R_NQ * PLANAR2R_NQ]);
+
+/* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   C (out): 2x2, row-major
+ */
+void planar2r_coriolis_matrix(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], double C[PLANAR2R_NQ * PLANAR2R_NQ]);
+
+/* Kinetic energy T = qd^T M qd / 2 (armature included).
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   kinetic (out): J
+ */
+void planar2r_kinetic_energy(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], double kinetic[1]);
+
+/* Potential energy of gravity, zero at q = 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   potential (out): J
+ */
+void planar2r_potential_energy(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double potential[1]);
+
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 14 grouped parameters
  */

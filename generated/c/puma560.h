@@ -86,6 +86,35 @@ void puma560_nonlinear_effects(const double p[PUMA560_NP], const double q[PUMA56
  */
 void puma560_gravity(const double p[PUMA560_NP], const double q[PUMA560_NQ], double tau_g[PUMA560_NQ]);
 
+/* Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   dtau_dq (out): 6x6, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 6x6, row-major, [i, j] = d tau_i / d qd_j
+ */
+void puma560_inverse_dynamics_derivatives(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double dtau_dq[PUMA560_NQ * PUMA560_NQ], double dtau_dqd[PUMA560_NQ * PUMA560_NQ]);
+
+/* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   C (out): 6x6, row-major
+ */
+void puma560_coriolis_matrix(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], double C[PUMA560_NQ * PUMA560_NQ]);
+
+/* Kinetic energy T = qd^T M qd / 2 (armature included).
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   kinetic (out): J
+ */
+void puma560_kinetic_energy(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], double kinetic[1]);
+
+/* Potential energy of gravity, zero at q = 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   potential (out): J
+ */
+void puma560_potential_energy(const double p[PUMA560_NP], const double q[PUMA560_NQ], double potential[1]);
+
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters
  */

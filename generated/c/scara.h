@@ -129,6 +129,35 @@ void scara_nonlinear_effects(const double p[SCARA_NP], const double q[SCARA_NQ],
  */
 void scara_gravity(const double p[SCARA_NP], const double q[SCARA_NQ], double tau_g[SCARA_NQ]);
 
+/* Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   dtau_dq (out): 4x4, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 4x4, row-major, [i, j] = d tau_i / d qd_j
+ */
+void scara_inverse_dynamics_derivatives(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double dtau_dq[SCARA_NQ * SCARA_NQ], double dtau_dqd[SCARA_NQ * SCARA_NQ]);
+
+/* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   C (out): 4x4, row-major
+ */
+void scara_coriolis_matrix(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], double C[SCARA_NQ * SCARA_NQ]);
+
+/* Kinetic energy T = qd^T M qd / 2 (armature included).
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   kinetic (out): J
+ */
+void scara_kinetic_energy(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], double kinetic[1]);
+
+/* Potential energy of gravity, zero at q = 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   potential (out): J
+ */
+void scara_potential_energy(const double p[SCARA_NP], const double q[SCARA_NQ], double potential[1]);
+
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 25 grouped parameters
  */

@@ -86,6 +86,35 @@ void stanford_nonlinear_effects(const double p[STANFORD_NP], const double q[STAN
  */
 void stanford_gravity(const double p[STANFORD_NP], const double q[STANFORD_NQ], double tau_g[STANFORD_NQ]);
 
+/* Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   dtau_dq (out): 6x6, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 6x6, row-major, [i, j] = d tau_i / d qd_j
+ */
+void stanford_inverse_dynamics_derivatives(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double dtau_dq[STANFORD_NQ * STANFORD_NQ], double dtau_dqd[STANFORD_NQ * STANFORD_NQ]);
+
+/* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   C (out): 6x6, row-major
+ */
+void stanford_coriolis_matrix(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], double C[STANFORD_NQ * STANFORD_NQ]);
+
+/* Kinetic energy T = qd^T M qd / 2 (armature included).
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   kinetic (out): J
+ */
+void stanford_kinetic_energy(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], double kinetic[1]);
+
+/* Potential energy of gravity, zero at q = 0.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   potential (out): J
+ */
+void stanford_potential_energy(const double p[STANFORD_NP], const double q[STANFORD_NQ], double potential[1]);
+
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters
  */

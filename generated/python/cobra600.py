@@ -905,6 +905,840 @@ def _gravity_scalar(q, P):
     )
 
 
+def inverse_dynamics_derivatives(q, qd, qdd, p):
+    """Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
+    returns dtau_dq: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d q_j
+    returns dtau_dqd: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d qd_j
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        flat = numpy.array(_finite(_inverse_dynamics_derivatives_scalar(*sample, _parameters(p)), "inverse_dynamics_derivatives"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+        flat = _evaluate(_inverse_dynamics_derivatives, arrays, batch, _parameters(p), (32,), "inverse_dynamics_derivatives")
+    return tuple(flat[..., start:stop].reshape(flat.shape[:-1] + shape) for start, stop, shape in ((0, 16, (4, 4)), (16, 32, (4, 4))))
+
+
+def _inverse_dynamics_derivatives(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q4_dd = qdd[3]
+    fv1 = P[11]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    fv2 = P[24]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    fv3 = P[37]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    fv4 = P[50]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -0.325*_tmp7
+    _tmp9 = (0.325)*q1_dd
+    _tmp10 = _tmp8 + _tmp9
+    _tmp11 = C2*_tmp10
+    _tmp12 = C2 - S2
+    _tmp13 = C2 + S2
+    _tmp14 = _tmp11 - _tmp12*_tmp9
+    _tmp15 = _tmp11 - _tmp13*_tmp8
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = _tmp14 - 0.275*_tmp18
+    _tmp20 = _tmp15 + (0.275)*_tmp16
+    _tmp21 = C4 - S4
+    _tmp22 = C4 + S4
+    _tmp23 = q4_dd - _tmp16
+    _tmp24 = q4_d - _tmp17
+    _tmp25 = (_tmp24*_tmp24)
+    _tmp26 = -_tmp23*_tmp6 - _tmp25*_tmp5
+    _tmp27 = _tmp23*_tmp5 - _tmp25*_tmp6
+    _tmp28 = _tmp16*_tmp4 - _tmp18*_tmp3 + _tmp19*_tmp2
+    _tmp29 = -_tmp16*_tmp3 - _tmp18*_tmp4 - _tmp2*_tmp20
+    _tmp30 = _tmp26 + _tmp27
+    _tmp31 = C4*_tmp30
+    _tmp32 = _tmp31 - _tmp22*_tmp27
+    _tmp33 = _tmp31 - _tmp21*_tmp26
+    _tmp34 = _tmp28 + _tmp32
+    _tmp35 = _tmp29 + _tmp33
+    _tmp36 = -_tmp0*_tmp18 - _tmp1*_tmp16
+    _tmp37 = _tmp0*_tmp16 - _tmp1*_tmp18
+    _tmp38 = _tmp34 + _tmp36
+    _tmp39 = _tmp37 - _tmp35
+    _tmp40 = -S2*_tmp10
+    _tmp41 = _tmp13*_tmp9 + _tmp40
+    _tmp42 = _tmp40 - _tmp12*_tmp8
+    _tmp43 = -S4*(_tmp19 - _tmp20)
+    _tmp44 = C4*(_tmp41 - _tmp42)
+    _tmp45 = _tmp21*_tmp42 + _tmp44
+    _tmp46 = _tmp43 - _tmp20*_tmp22
+    _tmp47 = _tmp44 - _tmp22*_tmp41
+    _tmp48 = _tmp43 - _tmp19*_tmp21
+    _tmp49 = _tmp47*_tmp5 - _tmp45*_tmp6
+    _tmp50 = _tmp48*_tmp5 - _tmp46*_tmp6
+    _tmp51 = _tmp2*_tmp41
+    _tmp52 = -_tmp2*_tmp42
+    _tmp53 = -_tmp3*_tmp42 - _tmp4*_tmp41
+    _tmp54 = -S4*_tmp30
+    _tmp55 = _tmp54 - _tmp21*_tmp27
+    _tmp56 = _tmp22*_tmp26 + _tmp54
+    _tmp57 = _tmp49 + _tmp53
+    _tmp58 = _tmp0*_tmp42 - _tmp1*_tmp41
+    _tmp59 = _tmp58 - 0.275*_tmp52 - _tmp57
+    _tmp60 = -0.275*_tmp56 - _tmp50
+    _tmp61 = C2*(_tmp51 - _tmp52) - S2*(_tmp38 + _tmp39)
+    _tmp62 = C2*(_tmp55 - _tmp56)
+    _tmp63 = _tmp13*_tmp38 - _tmp12*_tmp51 + _tmp61
+    _tmp64 = _tmp62 - _tmp12*_tmp55
+    _tmp65 = _tmp59 + (0.325)*_tmp63
+    _tmp66 = _tmp60 + (0.325)*_tmp64
+    _tmp67 = 2*q1_d
+    _tmp68 = -0.325*_tmp67
+    _tmp69 = C2*_tmp68
+    _tmp70 = _tmp69 - _tmp13*_tmp68
+    _tmp71 = 2*_tmp17
+    _tmp72 = -0.275*_tmp71
+    _tmp73 = _tmp69 + _tmp72
+    _tmp74 = C4*(_tmp73 - _tmp70)
+    _tmp75 = C4*_tmp72
+    _tmp76 = _tmp21*_tmp70 + _tmp74
+    _tmp77 = _tmp74 - _tmp22*_tmp73
+    _tmp78 = _tmp75 - _tmp22*_tmp72
+    _tmp79 = -2*_tmp24
+    _tmp80 = -_tmp5*_tmp79
+    _tmp81 = -_tmp6*_tmp79
+    _tmp82 = _tmp5*_tmp77 - _tmp6*_tmp76
+    _tmp83 = _tmp5*_tmp78 - _tmp6*_tmp75
+    _tmp84 = -_tmp3*_tmp71
+    _tmp85 = _tmp2*_tmp73 + _tmp84
+    _tmp86 = _tmp2*_tmp72 + _tmp84
+    _tmp87 = _tmp4*_tmp71
+    _tmp88 = -_tmp2*_tmp70 - _tmp87
+    _tmp89 = -_tmp3*_tmp70 - _tmp4*_tmp73
+    _tmp90 = -_tmp4*_tmp72
+    _tmp91 = C4*(_tmp80 + _tmp81)
+    _tmp92 = _tmp22*_tmp81
+    _tmp93 = _tmp91 - _tmp92
+    _tmp94 = -_tmp21*_tmp80
+    _tmp95 = _tmp91 + _tmp94
+    _tmp96 = _tmp85 + _tmp93
+    _tmp97 = _tmp86 + _tmp93
+    _tmp98 = _tmp88 + _tmp95
+    _tmp99 = _tmp95 - _tmp87
+    _tmp100 = _tmp82 + _tmp89
+    _tmp101 = _tmp83 + _tmp90
+    _tmp102 = -_tmp0*_tmp71
+    _tmp103 = -_tmp1*_tmp71
+    _tmp104 = _tmp0*_tmp70 - _tmp1*_tmp69
+    _tmp105 = _tmp102 + _tmp96
+    _tmp106 = _tmp102 + _tmp97
+    _tmp107 = _tmp103 - _tmp98
+    _tmp108 = _tmp103 - _tmp99
+    _tmp109 = _tmp104 - _tmp100 - 0.275*_tmp98
+    _tmp110 = -0.275*_tmp99 - _tmp101
+    _tmp111 = (0.275)*_tmp95
+    _tmp112 = C2*(_tmp105 + _tmp107)
+    _tmp113 = C2*(_tmp106 + _tmp108)
+    _tmp114 = C2*(_tmp95 - _tmp93)
+    _tmp115 = _tmp112 - _tmp105*_tmp12
+    _tmp116 = _tmp113 - _tmp106*_tmp12
+    _tmp117 = _tmp114 + _tmp12*_tmp93
+    _tmp118 = _tmp109 + (0.325)*_tmp115
+    _tmp119 = _tmp110 + (0.325)*_tmp116
+    _tmp120 = _tmp111 + (0.325)*_tmp117
+    _tmp121 = _tmp118 + fv1
+    _tmp122 = _tmp110 + fv2
+    out = numpy.empty(q.shape[1:] + (32,))
+    out[..., 0] = 0
+    out[..., 1] = _tmp65
+    out[..., 2] = 0
+    out[..., 3] = _tmp66
+    out[..., 4] = 0
+    out[..., 5] = _tmp59
+    out[..., 6] = 0
+    out[..., 7] = _tmp60
+    out[..., 8] = 0
+    out[..., 9] = 0
+    out[..., 10] = 0
+    out[..., 11] = 0
+    out[..., 12] = 0
+    out[..., 13] = _tmp49
+    out[..., 14] = 0
+    out[..., 15] = _tmp50
+    out[..., 16] = _tmp121
+    out[..., 17] = _tmp119
+    out[..., 18] = 0
+    out[..., 19] = _tmp120
+    out[..., 20] = _tmp109
+    out[..., 21] = _tmp122
+    out[..., 22] = 0
+    out[..., 23] = _tmp111
+    out[..., 24] = 0
+    out[..., 25] = 0
+    out[..., 26] = fv3
+    out[..., 27] = 0
+    out[..., 28] = _tmp82
+    out[..., 29] = _tmp83
+    out[..., 30] = 0
+    out[..., 31] = fv4
+    return out
+
+
+def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q4_dd = qdd[3]
+    fv1 = P[11]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    fv2 = P[24]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    fv3 = P[37]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    fv4 = P[50]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -0.325*_tmp7
+    _tmp9 = (0.325)*q1_dd
+    _tmp10 = _tmp8 + _tmp9
+    _tmp11 = C2*_tmp10
+    _tmp12 = C2 - S2
+    _tmp13 = C2 + S2
+    _tmp14 = _tmp11 - _tmp12*_tmp9
+    _tmp15 = _tmp11 - _tmp13*_tmp8
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = _tmp14 - 0.275*_tmp18
+    _tmp20 = _tmp15 + (0.275)*_tmp16
+    _tmp21 = C4 - S4
+    _tmp22 = C4 + S4
+    _tmp23 = q4_dd - _tmp16
+    _tmp24 = q4_d - _tmp17
+    _tmp25 = (_tmp24*_tmp24)
+    _tmp26 = -_tmp23*_tmp6 - _tmp25*_tmp5
+    _tmp27 = _tmp23*_tmp5 - _tmp25*_tmp6
+    _tmp28 = _tmp16*_tmp4 - _tmp18*_tmp3 + _tmp19*_tmp2
+    _tmp29 = -_tmp16*_tmp3 - _tmp18*_tmp4 - _tmp2*_tmp20
+    _tmp30 = _tmp26 + _tmp27
+    _tmp31 = C4*_tmp30
+    _tmp32 = _tmp31 - _tmp22*_tmp27
+    _tmp33 = _tmp31 - _tmp21*_tmp26
+    _tmp34 = _tmp28 + _tmp32
+    _tmp35 = _tmp29 + _tmp33
+    _tmp36 = -_tmp0*_tmp18 - _tmp1*_tmp16
+    _tmp37 = _tmp0*_tmp16 - _tmp1*_tmp18
+    _tmp38 = _tmp34 + _tmp36
+    _tmp39 = _tmp37 - _tmp35
+    _tmp40 = -S2*_tmp10
+    _tmp41 = _tmp13*_tmp9 + _tmp40
+    _tmp42 = _tmp40 - _tmp12*_tmp8
+    _tmp43 = -S4*(_tmp19 - _tmp20)
+    _tmp44 = C4*(_tmp41 - _tmp42)
+    _tmp45 = _tmp21*_tmp42 + _tmp44
+    _tmp46 = _tmp43 - _tmp20*_tmp22
+    _tmp47 = _tmp44 - _tmp22*_tmp41
+    _tmp48 = _tmp43 - _tmp19*_tmp21
+    _tmp49 = _tmp47*_tmp5 - _tmp45*_tmp6
+    _tmp50 = _tmp48*_tmp5 - _tmp46*_tmp6
+    _tmp51 = _tmp2*_tmp41
+    _tmp52 = -_tmp2*_tmp42
+    _tmp53 = -_tmp3*_tmp42 - _tmp4*_tmp41
+    _tmp54 = -S4*_tmp30
+    _tmp55 = _tmp54 - _tmp21*_tmp27
+    _tmp56 = _tmp22*_tmp26 + _tmp54
+    _tmp57 = _tmp49 + _tmp53
+    _tmp58 = _tmp0*_tmp42 - _tmp1*_tmp41
+    _tmp59 = _tmp58 - 0.275*_tmp52 - _tmp57
+    _tmp60 = -0.275*_tmp56 - _tmp50
+    _tmp61 = C2*(_tmp51 - _tmp52) - S2*(_tmp38 + _tmp39)
+    _tmp62 = C2*(_tmp55 - _tmp56)
+    _tmp63 = _tmp13*_tmp38 - _tmp12*_tmp51 + _tmp61
+    _tmp64 = _tmp62 - _tmp12*_tmp55
+    _tmp65 = _tmp59 + (0.325)*_tmp63
+    _tmp66 = _tmp60 + (0.325)*_tmp64
+    _tmp67 = 2.0*q1_d
+    _tmp68 = -0.325*_tmp67
+    _tmp69 = C2*_tmp68
+    _tmp70 = _tmp69 - _tmp13*_tmp68
+    _tmp71 = 2.0*_tmp17
+    _tmp72 = -0.275*_tmp71
+    _tmp73 = _tmp69 + _tmp72
+    _tmp74 = C4*(_tmp73 - _tmp70)
+    _tmp75 = C4*_tmp72
+    _tmp76 = _tmp21*_tmp70 + _tmp74
+    _tmp77 = _tmp74 - _tmp22*_tmp73
+    _tmp78 = _tmp75 - _tmp22*_tmp72
+    _tmp79 = -2.0*_tmp24
+    _tmp80 = -_tmp5*_tmp79
+    _tmp81 = -_tmp6*_tmp79
+    _tmp82 = _tmp5*_tmp77 - _tmp6*_tmp76
+    _tmp83 = _tmp5*_tmp78 - _tmp6*_tmp75
+    _tmp84 = -_tmp3*_tmp71
+    _tmp85 = _tmp2*_tmp73 + _tmp84
+    _tmp86 = _tmp2*_tmp72 + _tmp84
+    _tmp87 = _tmp4*_tmp71
+    _tmp88 = -_tmp2*_tmp70 - _tmp87
+    _tmp89 = -_tmp3*_tmp70 - _tmp4*_tmp73
+    _tmp90 = -_tmp4*_tmp72
+    _tmp91 = C4*(_tmp80 + _tmp81)
+    _tmp92 = _tmp22*_tmp81
+    _tmp93 = _tmp91 - _tmp92
+    _tmp94 = -_tmp21*_tmp80
+    _tmp95 = _tmp91 + _tmp94
+    _tmp96 = _tmp85 + _tmp93
+    _tmp97 = _tmp86 + _tmp93
+    _tmp98 = _tmp88 + _tmp95
+    _tmp99 = _tmp95 - _tmp87
+    _tmp100 = _tmp82 + _tmp89
+    _tmp101 = _tmp83 + _tmp90
+    _tmp102 = -_tmp0*_tmp71
+    _tmp103 = -_tmp1*_tmp71
+    _tmp104 = _tmp0*_tmp70 - _tmp1*_tmp69
+    _tmp105 = _tmp102 + _tmp96
+    _tmp106 = _tmp102 + _tmp97
+    _tmp107 = _tmp103 - _tmp98
+    _tmp108 = _tmp103 - _tmp99
+    _tmp109 = _tmp104 - _tmp100 - 0.275*_tmp98
+    _tmp110 = -0.275*_tmp99 - _tmp101
+    _tmp111 = (0.275)*_tmp95
+    _tmp112 = C2*(_tmp105 + _tmp107)
+    _tmp113 = C2*(_tmp106 + _tmp108)
+    _tmp114 = C2*(_tmp95 - _tmp93)
+    _tmp115 = _tmp112 - _tmp105*_tmp12
+    _tmp116 = _tmp113 - _tmp106*_tmp12
+    _tmp117 = _tmp114 + _tmp12*_tmp93
+    _tmp118 = _tmp109 + (0.325)*_tmp115
+    _tmp119 = _tmp110 + (0.325)*_tmp116
+    _tmp120 = _tmp111 + (0.325)*_tmp117
+    _tmp121 = _tmp118 + fv1
+    _tmp122 = _tmp110 + fv2
+    return (
+        0.0,
+        _tmp65,
+        0.0,
+        _tmp66,
+        0.0,
+        _tmp59,
+        0.0,
+        _tmp60,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp49,
+        0.0,
+        _tmp50,
+        _tmp121,
+        _tmp119,
+        0.0,
+        _tmp120,
+        _tmp109,
+        _tmp122,
+        0.0,
+        _tmp111,
+        0.0,
+        0.0,
+        fv3,
+        0.0,
+        _tmp82,
+        _tmp83,
+        0.0,
+        fv4,
+    )
+
+
+def coriolis_matrix(q, qd, p):
+    """Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    returns C: (..., 4, 4) 4x4, row-major
+    """
+    sample = _sample(q, qd)
+    if sample is not None:
+        return numpy.array(_finite(_coriolis_matrix_scalar(*sample, _parameters(p)), "coriolis_matrix"),
+                           dtype=float).reshape(4, 4)
+    arrays, batch = _arrays(NQ, q=q, qd=qd)
+    return _evaluate(_coriolis_matrix, arrays, batch, _parameters(p), (4, 4), "coriolis_matrix")
+
+
+def _coriolis_matrix(q, qd, P):
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = C4 + S4
+    _tmp8 = C4 - S4
+    _tmp9 = _tmp5 + _tmp6
+    _tmp10 = C4*_tmp9
+    _tmp11 = _tmp6*_tmp7
+    _tmp12 = _tmp10 - _tmp11
+    _tmp13 = _tmp10 - _tmp5*_tmp8
+    _tmp14 = _tmp12 + _tmp3
+    _tmp15 = _tmp13 + _tmp4
+    _tmp16 = _tmp14 + (0.275)*_tmp2
+    _tmp17 = _tmp0 + _tmp16
+    _tmp18 = _tmp1 - _tmp15
+    _tmp19 = C2 + S2
+    _tmp20 = C2 - S2
+    _tmp21 = _tmp5 - _tmp6
+    _tmp22 = C4*_tmp21
+    _tmp23 = _tmp5*_tmp7
+    _tmp24 = _tmp22 - _tmp23
+    _tmp25 = _tmp22 + _tmp6*_tmp8
+    _tmp26 = -S4*_tmp9
+    _tmp27 = _tmp26 - _tmp6*_tmp8
+    _tmp28 = _tmp23 + _tmp26
+    _tmp29 = (0.55)*_tmp27
+    _tmp30 = -S2*(_tmp17 + _tmp18)
+    _tmp31 = C2*_tmp27
+    _tmp32 = C2*_tmp28
+    _tmp33 = _tmp31 - _tmp32
+    _tmp34 = _tmp19*_tmp28 + _tmp33
+    _tmp35 = _tmp30 - _tmp18*_tmp20
+    _tmp36 = _tmp29 + (0.65)*_tmp34
+    _tmp37 = (0.65)*_tmp35
+    _tmp38 = -S2*(_tmp17 - _tmp18)
+    _tmp39 = _tmp31 + _tmp32
+    _tmp40 = _tmp39 - _tmp20*_tmp28
+    _tmp41 = _tmp38 - _tmp18*_tmp19
+    _tmp42 = _tmp29 + (0.325)*_tmp40
+    _tmp43 = (0.325)*_tmp41
+    _tmp44 = -S4*_tmp21
+    _tmp45 = _tmp44 - _tmp5*_tmp8
+    _tmp46 = _tmp44 - _tmp11
+    _tmp47 = -0.275*_tmp46
+    _tmp48 = -S2*(_tmp24 - _tmp25)
+    _tmp49 = C2*(_tmp45 - _tmp46)
+    _tmp50 = _tmp49 - _tmp20*_tmp45
+    _tmp51 = _tmp19*_tmp24 + _tmp48
+    _tmp52 = _tmp47 + (0.325)*_tmp50
+    _tmp53 = (0.325)*_tmp51
+    _tmp54 = (0.5)*q4_d
+    _tmp55 = (0.5)*_tmp37
+    _tmp56 = _tmp36*_tmp54 + _tmp55*q2_d
+    _tmp57 = _tmp55*q1_d
+    _tmp58 = _tmp42 + _tmp53
+    _tmp59 = _tmp43*q2_d + _tmp54*_tmp58 + _tmp57
+    _tmp60 = (0.5)*q1_d
+    _tmp61 = _tmp36*_tmp60
+    _tmp62 = (0.5)*q2_d
+    _tmp63 = _tmp52*q4_d + _tmp58*_tmp62 + _tmp61
+    _tmp64 = _tmp42 - _tmp53
+    _tmp65 = (0.5)*_tmp64*q4_d - _tmp57
+    _tmp66 = _tmp29*_tmp54
+    _tmp67 = _tmp29*_tmp62
+    _tmp68 = _tmp47*q4_d + _tmp60*_tmp64 + _tmp67
+    _tmp69 = -0.5*_tmp64*q2_d - _tmp61
+    _tmp70 = -0.5*_tmp64*q1_d - _tmp67
+    out = numpy.empty(q.shape[1:] + (4, 4))
+    out[..., 0, 0] = _tmp56
+    out[..., 0, 1] = _tmp59
+    out[..., 0, 2] = 0
+    out[..., 0, 3] = _tmp63
+    out[..., 1, 0] = _tmp65
+    out[..., 1, 1] = _tmp66
+    out[..., 1, 2] = 0
+    out[..., 1, 3] = _tmp68
+    out[..., 2, 0] = 0
+    out[..., 2, 1] = 0
+    out[..., 2, 2] = 0
+    out[..., 2, 3] = 0
+    out[..., 3, 0] = _tmp69
+    out[..., 3, 1] = _tmp70
+    out[..., 3, 2] = 0
+    out[..., 3, 3] = 0
+    return out
+
+
+def _coriolis_matrix_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = m2*(cx2 + 0.275)
+    _tmp1 = -cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = C4 + S4
+    _tmp8 = C4 - S4
+    _tmp9 = _tmp5 + _tmp6
+    _tmp10 = C4*_tmp9
+    _tmp11 = _tmp6*_tmp7
+    _tmp12 = _tmp10 - _tmp11
+    _tmp13 = _tmp10 - _tmp5*_tmp8
+    _tmp14 = _tmp12 + _tmp3
+    _tmp15 = _tmp13 + _tmp4
+    _tmp16 = _tmp14 + (0.275)*_tmp2
+    _tmp17 = _tmp0 + _tmp16
+    _tmp18 = _tmp1 - _tmp15
+    _tmp19 = C2 + S2
+    _tmp20 = C2 - S2
+    _tmp21 = _tmp5 - _tmp6
+    _tmp22 = C4*_tmp21
+    _tmp23 = _tmp5*_tmp7
+    _tmp24 = _tmp22 - _tmp23
+    _tmp25 = _tmp22 + _tmp6*_tmp8
+    _tmp26 = -S4*_tmp9
+    _tmp27 = _tmp26 - _tmp6*_tmp8
+    _tmp28 = _tmp23 + _tmp26
+    _tmp29 = (0.55)*_tmp27
+    _tmp30 = -S2*(_tmp17 + _tmp18)
+    _tmp31 = C2*_tmp27
+    _tmp32 = C2*_tmp28
+    _tmp33 = _tmp31 - _tmp32
+    _tmp34 = _tmp19*_tmp28 + _tmp33
+    _tmp35 = _tmp30 - _tmp18*_tmp20
+    _tmp36 = _tmp29 + (0.65)*_tmp34
+    _tmp37 = (0.65)*_tmp35
+    _tmp38 = -S2*(_tmp17 - _tmp18)
+    _tmp39 = _tmp31 + _tmp32
+    _tmp40 = _tmp39 - _tmp20*_tmp28
+    _tmp41 = _tmp38 - _tmp18*_tmp19
+    _tmp42 = _tmp29 + (0.325)*_tmp40
+    _tmp43 = (0.325)*_tmp41
+    _tmp44 = -S4*_tmp21
+    _tmp45 = _tmp44 - _tmp5*_tmp8
+    _tmp46 = _tmp44 - _tmp11
+    _tmp47 = -0.275*_tmp46
+    _tmp48 = -S2*(_tmp24 - _tmp25)
+    _tmp49 = C2*(_tmp45 - _tmp46)
+    _tmp50 = _tmp49 - _tmp20*_tmp45
+    _tmp51 = _tmp19*_tmp24 + _tmp48
+    _tmp52 = _tmp47 + (0.325)*_tmp50
+    _tmp53 = (0.325)*_tmp51
+    _tmp54 = (0.5)*q4_d
+    _tmp55 = (0.5)*_tmp37
+    _tmp56 = _tmp36*_tmp54 + _tmp55*q2_d
+    _tmp57 = _tmp55*q1_d
+    _tmp58 = _tmp42 + _tmp53
+    _tmp59 = _tmp43*q2_d + _tmp54*_tmp58 + _tmp57
+    _tmp60 = (0.5)*q1_d
+    _tmp61 = _tmp36*_tmp60
+    _tmp62 = (0.5)*q2_d
+    _tmp63 = _tmp52*q4_d + _tmp58*_tmp62 + _tmp61
+    _tmp64 = _tmp42 - _tmp53
+    _tmp65 = (0.5)*_tmp64*q4_d - _tmp57
+    _tmp66 = _tmp29*_tmp54
+    _tmp67 = _tmp29*_tmp62
+    _tmp68 = _tmp47*q4_d + _tmp60*_tmp64 + _tmp67
+    _tmp69 = -0.5*_tmp64*q2_d - _tmp61
+    _tmp70 = -0.5*_tmp64*q1_d - _tmp67
+    return (
+        _tmp56,
+        _tmp59,
+        0.0,
+        _tmp63,
+        _tmp65,
+        _tmp66,
+        0.0,
+        _tmp68,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp69,
+        _tmp70,
+        0.0,
+        0.0,
+    )
+
+
+def kinetic_energy(q, qd, p):
+    """Kinetic energy T = qd^T M qd / 2 (armature included).
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    returns kinetic: (...) J
+    """
+    sample = _sample(q, qd)
+    if sample is not None:
+        flat = numpy.array(_finite(_kinetic_energy_scalar(*sample, _parameters(p)), "kinetic_energy"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd)
+        flat = _evaluate(_kinetic_energy, arrays, batch, _parameters(p), (1,), "kinetic_energy")
+    return flat[..., 0]
+
+
+def _kinetic_energy(q, qd, P):
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    Ia4 = P[52]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = _tmp11*(Ia1 + _tmp0)
+    _tmp13 = (0.325)*q1_d
+    _tmp14 = S2*_tmp13
+    _tmp15 = C2*_tmp13
+    _tmp16 = q1_d + q2_d
+    _tmp17 = 2*_tmp16
+    _tmp18 = _tmp14*_tmp17
+    _tmp19 = Ia2*(q2_d*q2_d) + _tmp15*_tmp17*_tmp2 + (_tmp16*_tmp16)*_tmp4 - _tmp18*_tmp3
+    _tmp20 = _tmp15 + (0.275)*_tmp16
+    _tmp21 = (q3_d*q3_d)
+    _tmp22 = Ia3*_tmp21 + _tmp17*_tmp20*_tmp6 + _tmp18*_tmp7 + _tmp5*((_tmp14*_tmp14) + (_tmp20*_tmp20) + _tmp21)
+    _tmp23 = C4*(_tmp14 - _tmp20)
+    _tmp24 = C4 - S4
+    _tmp25 = -C4 - S4
+    _tmp26 = _tmp20*_tmp24 + _tmp23
+    _tmp27 = _tmp14*_tmp25 + _tmp23
+    _tmp28 = q4_d - _tmp16
+    _tmp29 = 2*_tmp28
+    _tmp30 = Ia4*(q4_d*q4_d) + _tmp10*(_tmp28*_tmp28) + _tmp29*(_tmp27*_tmp8 - _tmp26*_tmp9)
+    _tmp31 = (0.5)*_tmp12 + (0.5)*_tmp19 + (0.5)*_tmp22 + (0.5)*_tmp30
+    out = numpy.empty(q.shape[1:] + (1,))
+    out[..., 0] = _tmp31
+    return out
+
+
+def _kinetic_energy_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    Ia4 = P[52]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = _tmp11*(Ia1 + _tmp0)
+    _tmp13 = (0.325)*q1_d
+    _tmp14 = S2*_tmp13
+    _tmp15 = C2*_tmp13
+    _tmp16 = q1_d + q2_d
+    _tmp17 = 2.0*_tmp16
+    _tmp18 = _tmp14*_tmp17
+    _tmp19 = Ia2*(q2_d*q2_d) + _tmp15*_tmp17*_tmp2 + (_tmp16*_tmp16)*_tmp4 - _tmp18*_tmp3
+    _tmp20 = _tmp15 + (0.275)*_tmp16
+    _tmp21 = (q3_d*q3_d)
+    _tmp22 = Ia3*_tmp21 + _tmp17*_tmp20*_tmp6 + _tmp18*_tmp7 + _tmp5*((_tmp14*_tmp14) + (_tmp20*_tmp20) + _tmp21)
+    _tmp23 = C4*(_tmp14 - _tmp20)
+    _tmp24 = C4 - S4
+    _tmp25 = -C4 - S4
+    _tmp26 = _tmp20*_tmp24 + _tmp23
+    _tmp27 = _tmp14*_tmp25 + _tmp23
+    _tmp28 = q4_d - _tmp16
+    _tmp29 = 2.0*_tmp28
+    _tmp30 = Ia4*(q4_d*q4_d) + _tmp10*(_tmp28*_tmp28) + _tmp29*(_tmp27*_tmp8 - _tmp26*_tmp9)
+    _tmp31 = (0.5)*_tmp12 + (0.5)*_tmp19 + (0.5)*_tmp22 + (0.5)*_tmp30
+    return (
+        _tmp31,
+    )
+
+
+def potential_energy(q, p):
+    """Potential energy of gravity, zero at q = 0.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    returns potential: (...) J
+    """
+    sample = _sample(q)
+    if sample is not None:
+        flat = numpy.array(_finite(_potential_energy_scalar(*sample, _parameters(p)), "potential_energy"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q)
+        flat = _evaluate(_potential_energy, arrays, batch, _parameters(p), (1,), "potential_energy")
+    return flat[..., 0]
+
+
+def _potential_energy(q, P):
+    # a chunk in numpy: q of shape (NQ, samples)
+    q3 = q[2]
+    g = P[0]
+    m3 = P[27]
+    cz3 = P[30]
+    m4 = P[40]
+    cz4 = P[43]
+    _tmp0 = 0.387 - q3
+    _tmp1 = cz3*m3
+    _tmp2 = cz4*m4
+    _tmp3 = g*(_tmp0*(m3 + m4) - _tmp1 - _tmp2)
+    _tmp4 = (0.387)*g
+    _tmp5 = _tmp3 + _tmp4*(-m3 - m4) + g*(_tmp1 + _tmp2)
+    out = numpy.empty(q.shape[1:] + (1,))
+    out[..., 0] = _tmp5
+    return out
+
+
+def _potential_energy_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q3 = q[2]
+    g = P[0]
+    m3 = P[27]
+    cz3 = P[30]
+    m4 = P[40]
+    cz4 = P[43]
+    _tmp0 = 0.387 - q3
+    _tmp1 = cz3*m3
+    _tmp2 = cz4*m4
+    _tmp3 = g*(_tmp0*(m3 + m4) - _tmp1 - _tmp2)
+    _tmp4 = (0.387)*g
+    _tmp5 = _tmp3 + _tmp4*(-m3 - m4) + g*(_tmp1 + _tmp2)
+    return (
+        _tmp5,
+    )
+
+
 def grouped_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 

@@ -742,6 +742,428 @@ def _gravity_scalar(q, P):
     )
 
 
+def inverse_dynamics_derivatives(q, qd, qdd, p):
+    """Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+
+    q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 2) joint velocities (rad/s, m/s)
+    qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
+    returns dtau_dq: (..., 2, 2) 2x2, row-major, [i, j] = d tau_i / d q_j
+    returns dtau_dqd: (..., 2, 2) 2x2, row-major, [i, j] = d tau_i / d qd_j
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        flat = numpy.array(_finite(_inverse_dynamics_derivatives_scalar(*sample, _parameters(p)), "inverse_dynamics_derivatives"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+        flat = _evaluate(_inverse_dynamics_derivatives, arrays, batch, _parameters(p), (8,), "inverse_dynamics_derivatives")
+    return tuple(flat[..., start:stop].reshape(flat.shape[:-1] + shape) for start, stop, shape in ((0, 4, (2, 2)), (4, 8, (2, 2))))
+
+
+def _inverse_dynamics_derivatives(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    fv1 = P[13]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    fv2 = P[26]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp4 - _tmp6*l1
+    _tmp8 = _tmp5 + l1*q1_dd
+    _tmp9 = C2 - S2
+    _tmp10 = C2 + S2
+    _tmp11 = q1_dd + q2_dd
+    _tmp12 = q1_d + q2_d
+    _tmp13 = (_tmp12*_tmp12)
+    _tmp14 = -_tmp11*_tmp3 - _tmp13*_tmp2
+    _tmp15 = _tmp11*_tmp2 - _tmp13*_tmp3
+    _tmp16 = -S2*(_tmp7 + _tmp8)
+    _tmp17 = C2*(_tmp5 - _tmp4)
+    _tmp18 = _tmp17 + _tmp4*_tmp9
+    _tmp19 = _tmp10*_tmp8 + _tmp16
+    _tmp20 = _tmp17 - _tmp10*_tmp5
+    _tmp21 = _tmp16 - _tmp7*_tmp9
+    _tmp22 = _tmp2*_tmp20 - _tmp18*_tmp3
+    _tmp23 = _tmp2*_tmp21 - _tmp19*_tmp3
+    _tmp24 = -_tmp0*_tmp4 - _tmp1*_tmp5
+    _tmp25 = -S2*(_tmp14 + _tmp15)
+    _tmp26 = _tmp10*_tmp14 + _tmp25
+    _tmp27 = _tmp22 + _tmp24
+    _tmp28 = _tmp23 + _tmp26*l1
+    _tmp29 = 2*q1_d
+    _tmp30 = -_tmp29*l1
+    _tmp31 = C2*_tmp30
+    _tmp32 = _tmp31 - _tmp10*_tmp30
+    _tmp33 = 2*_tmp12
+    _tmp34 = -_tmp2*_tmp33
+    _tmp35 = -_tmp3*_tmp33
+    _tmp36 = _tmp2*_tmp32 - _tmp3*_tmp31
+    _tmp37 = C2*(_tmp34 + _tmp35)
+    _tmp38 = _tmp37 - _tmp34*_tmp9
+    _tmp39 = _tmp38*l1
+    _tmp40 = _tmp36 + _tmp39
+    _tmp41 = _tmp40 + fv1
+    out = numpy.empty(q.shape[1:] + (8,))
+    out[..., 0] = _tmp27
+    out[..., 1] = _tmp28
+    out[..., 2] = _tmp22
+    out[..., 3] = _tmp23
+    out[..., 4] = _tmp41
+    out[..., 5] = _tmp39
+    out[..., 6] = _tmp36
+    out[..., 7] = fv2
+    return out
+
+
+def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    fv1 = P[13]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    fv2 = P[26]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = l1*m2 + m1*(cx1 + l1)
+    _tmp1 = cy1*m1
+    _tmp2 = m2*(cx2 + l2)
+    _tmp3 = cy2*m2
+    _tmp4 = S1*g
+    _tmp5 = C1*g
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp4 - _tmp6*l1
+    _tmp8 = _tmp5 + l1*q1_dd
+    _tmp9 = C2 - S2
+    _tmp10 = C2 + S2
+    _tmp11 = q1_dd + q2_dd
+    _tmp12 = q1_d + q2_d
+    _tmp13 = (_tmp12*_tmp12)
+    _tmp14 = -_tmp11*_tmp3 - _tmp13*_tmp2
+    _tmp15 = _tmp11*_tmp2 - _tmp13*_tmp3
+    _tmp16 = -S2*(_tmp7 + _tmp8)
+    _tmp17 = C2*(_tmp5 - _tmp4)
+    _tmp18 = _tmp17 + _tmp4*_tmp9
+    _tmp19 = _tmp10*_tmp8 + _tmp16
+    _tmp20 = _tmp17 - _tmp10*_tmp5
+    _tmp21 = _tmp16 - _tmp7*_tmp9
+    _tmp22 = _tmp2*_tmp20 - _tmp18*_tmp3
+    _tmp23 = _tmp2*_tmp21 - _tmp19*_tmp3
+    _tmp24 = -_tmp0*_tmp4 - _tmp1*_tmp5
+    _tmp25 = -S2*(_tmp14 + _tmp15)
+    _tmp26 = _tmp10*_tmp14 + _tmp25
+    _tmp27 = _tmp22 + _tmp24
+    _tmp28 = _tmp23 + _tmp26*l1
+    _tmp29 = 2.0*q1_d
+    _tmp30 = -_tmp29*l1
+    _tmp31 = C2*_tmp30
+    _tmp32 = _tmp31 - _tmp10*_tmp30
+    _tmp33 = 2.0*_tmp12
+    _tmp34 = -_tmp2*_tmp33
+    _tmp35 = -_tmp3*_tmp33
+    _tmp36 = _tmp2*_tmp32 - _tmp3*_tmp31
+    _tmp37 = C2*(_tmp34 + _tmp35)
+    _tmp38 = _tmp37 - _tmp34*_tmp9
+    _tmp39 = _tmp38*l1
+    _tmp40 = _tmp36 + _tmp39
+    _tmp41 = _tmp40 + fv1
+    return (
+        _tmp27,
+        _tmp28,
+        _tmp22,
+        _tmp23,
+        _tmp41,
+        _tmp39,
+        _tmp36,
+        fv2,
+    )
+
+
+def coriolis_matrix(q, qd, p):
+    """Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+
+    q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 2) joint velocities (rad/s, m/s)
+    returns C: (..., 2, 2) 2x2, row-major
+    """
+    sample = _sample(q, qd)
+    if sample is not None:
+        return numpy.array(_finite(_coriolis_matrix_scalar(*sample, _parameters(p)), "coriolis_matrix"),
+                           dtype=float).reshape(2, 2)
+    arrays, batch = _arrays(NQ, q=q, qd=qd)
+    return _evaluate(_coriolis_matrix, arrays, batch, _parameters(p), (2, 2), "coriolis_matrix")
+
+
+def _coriolis_matrix(q, qd, P):
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    l1 = P[0]
+    l2 = P[1]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = m2*(cx2 + l2)
+    _tmp1 = cy2*m2
+    _tmp2 = C2 + S2
+    _tmp3 = C2 - S2
+    _tmp4 = -S2*(_tmp0 + _tmp1)
+    _tmp5 = _tmp4 - _tmp1*_tmp3
+    _tmp6 = 2*_tmp5*l1
+    _tmp7 = -S2*(_tmp0 - _tmp1)
+    _tmp8 = _tmp7 - _tmp1*_tmp2
+    _tmp9 = _tmp8*l1
+    _tmp10 = (0.5)*_tmp6
+    _tmp11 = _tmp10*q2_d
+    _tmp12 = _tmp10*q1_d
+    _tmp13 = _tmp12 + _tmp9*q2_d
+    out = numpy.empty(q.shape[1:] + (2, 2))
+    out[..., 0, 0] = _tmp11
+    out[..., 0, 1] = _tmp13
+    out[..., 1, 0] = -_tmp12
+    out[..., 1, 1] = 0
+    return out
+
+
+def _coriolis_matrix_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    l1 = P[0]
+    l2 = P[1]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = m2*(cx2 + l2)
+    _tmp1 = cy2*m2
+    _tmp2 = C2 + S2
+    _tmp3 = C2 - S2
+    _tmp4 = -S2*(_tmp0 + _tmp1)
+    _tmp5 = _tmp4 - _tmp1*_tmp3
+    _tmp6 = 2.0*_tmp5*l1
+    _tmp7 = -S2*(_tmp0 - _tmp1)
+    _tmp8 = _tmp7 - _tmp1*_tmp2
+    _tmp9 = _tmp8*l1
+    _tmp10 = (0.5)*_tmp6
+    _tmp11 = _tmp10*q2_d
+    _tmp12 = _tmp10*q1_d
+    _tmp13 = _tmp12 + _tmp9*q2_d
+    return (
+        _tmp11,
+        _tmp13,
+        -_tmp12,
+        0.0,
+    )
+
+
+def kinetic_energy(q, qd, p):
+    """Kinetic energy T = qd^T M qd / 2 (armature included).
+
+    q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 2) joint velocities (rad/s, m/s)
+    returns kinetic: (...) J
+    """
+    sample = _sample(q, qd)
+    if sample is not None:
+        flat = numpy.array(_finite(_kinetic_energy_scalar(*sample, _parameters(p)), "kinetic_energy"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd)
+        flat = _evaluate(_kinetic_energy, arrays, batch, _parameters(p), (1,), "kinetic_energy")
+    return flat[..., 0]
+
+
+def _kinetic_energy(q, qd, P):
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    Ia2 = P[28]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = (l1*l1)
+    _tmp1 = Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2*cx1*l1 + (cy1*cy1))
+    _tmp2 = cx2*m2
+    _tmp3 = _tmp2 + l2*m2
+    _tmp4 = cy2*m2
+    _tmp5 = Izz2 + 2*_tmp2*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp6*(Ia1 + _tmp1)
+    _tmp8 = l1*q1_d
+    _tmp9 = S2*_tmp8
+    _tmp10 = C2*_tmp8
+    _tmp11 = q1_d + q2_d
+    _tmp12 = 2*_tmp11
+    _tmp13 = Ia2*(q2_d*q2_d) + (_tmp11*_tmp11)*_tmp5 + _tmp12*(_tmp10*_tmp3 - _tmp4*_tmp9)
+    _tmp14 = (0.5)*_tmp13 + (0.5)*_tmp7
+    out = numpy.empty(q.shape[1:] + (1,))
+    out[..., 0] = _tmp14
+    return out
+
+
+def _kinetic_energy_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    Ia2 = P[28]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = (l1*l1)
+    _tmp1 = Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1))
+    _tmp2 = cx2*m2
+    _tmp3 = _tmp2 + l2*m2
+    _tmp4 = cy2*m2
+    _tmp5 = Izz2 + 2.0*_tmp2*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp6 = (q1_d*q1_d)
+    _tmp7 = _tmp6*(Ia1 + _tmp1)
+    _tmp8 = l1*q1_d
+    _tmp9 = S2*_tmp8
+    _tmp10 = C2*_tmp8
+    _tmp11 = q1_d + q2_d
+    _tmp12 = 2.0*_tmp11
+    _tmp13 = Ia2*(q2_d*q2_d) + (_tmp11*_tmp11)*_tmp5 + _tmp12*(_tmp10*_tmp3 - _tmp4*_tmp9)
+    _tmp14 = (0.5)*_tmp13 + (0.5)*_tmp7
+    return (
+        _tmp14,
+    )
+
+
+def potential_energy(q, p):
+    """Potential energy of gravity, zero at q = 0.
+
+    q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
+    returns potential: (...) J
+    """
+    sample = _sample(q)
+    if sample is not None:
+        flat = numpy.array(_finite(_potential_energy_scalar(*sample, _parameters(p)), "potential_energy"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q)
+        flat = _evaluate(_potential_energy, arrays, batch, _parameters(p), (1,), "potential_energy")
+    return flat[..., 0]
+
+
+def _potential_energy(q, P):
+    # a chunk in numpy: q of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = C1*C2 - S1*S2
+    _tmp1 = C1*S2 + C2*S1
+    _tmp2 = cy1*m1
+    _tmp3 = g*(C1*_tmp2 + S1*(l1*m2 + m1*(cx1 + l1)))
+    _tmp4 = cy2*m2
+    _tmp5 = g*(_tmp0*_tmp4 + _tmp1*m2*(cx2 + l2))
+    _tmp6 = _tmp3 + _tmp5 + g*(-_tmp2 - _tmp4)
+    out = numpy.empty(q.shape[1:] + (1,))
+    out[..., 0] = _tmp6
+    return out
+
+
+def _potential_energy_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q1 = q[0]
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = C1*C2 - S1*S2
+    _tmp1 = C1*S2 + C2*S1
+    _tmp2 = cy1*m1
+    _tmp3 = g*(C1*_tmp2 + S1*(l1*m2 + m1*(cx1 + l1)))
+    _tmp4 = cy2*m2
+    _tmp5 = g*(_tmp0*_tmp4 + _tmp1*m2*(cx2 + l2))
+    _tmp6 = _tmp3 + _tmp5 + g*(-_tmp2 - _tmp4)
+    return (
+        _tmp6,
+    )
+
+
 def grouped_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 

@@ -940,6 +940,854 @@ def _gravity_scalar(q, P):
     )
 
 
+def inverse_dynamics_derivatives(q, qd, qdd, p):
+    """Partial derivatives of inverse_dynamics with respect to q and qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
+    returns dtau_dq: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d q_j
+    returns dtau_dqd: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d qd_j
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        flat = numpy.array(_finite(_inverse_dynamics_derivatives_scalar(*sample, _parameters(p)), "inverse_dynamics_derivatives"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+        flat = _evaluate(_inverse_dynamics_derivatives, arrays, batch, _parameters(p), (32,), "inverse_dynamics_derivatives")
+    return tuple(flat[..., start:stop].reshape(flat.shape[:-1] + shape) for start, stop, shape in ((0, 16, (4, 4)), (16, 32, (4, 4))))
+
+
+def _inverse_dynamics_derivatives(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q4_dd = qdd[3]
+    l1 = P[0]
+    l2 = P[1]
+    fv1 = P[14]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    fv2 = P[27]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    fv3 = P[40]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    fv4 = P[53]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = m2*(cx2 + l2)
+    _tmp1 = cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -_tmp7*l1
+    _tmp9 = l1*q1_dd
+    _tmp10 = _tmp8 + _tmp9
+    _tmp11 = C2*_tmp10
+    _tmp12 = C2 - S2
+    _tmp13 = C2 + S2
+    _tmp14 = _tmp11 - _tmp12*_tmp9
+    _tmp15 = _tmp11 - _tmp13*_tmp8
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = _tmp14 - _tmp18*l2
+    _tmp20 = _tmp15 + _tmp16*l2
+    _tmp21 = C4 - S4
+    _tmp22 = C4 + S4
+    _tmp23 = _tmp16 + q4_dd
+    _tmp24 = _tmp17 + q4_d
+    _tmp25 = (_tmp24*_tmp24)
+    _tmp26 = -_tmp23*_tmp6 - _tmp25*_tmp5
+    _tmp27 = _tmp23*_tmp5 - _tmp25*_tmp6
+    _tmp28 = _tmp19*_tmp2 - _tmp16*_tmp4 - _tmp18*_tmp3
+    _tmp29 = _tmp16*_tmp3 - _tmp18*_tmp4 + _tmp2*_tmp20
+    _tmp30 = _tmp26 + _tmp27
+    _tmp31 = C4*_tmp30
+    _tmp32 = _tmp31 - _tmp22*_tmp27
+    _tmp33 = _tmp31 - _tmp21*_tmp26
+    _tmp34 = _tmp28 + _tmp32
+    _tmp35 = _tmp29 + _tmp33
+    _tmp36 = -_tmp0*_tmp18 - _tmp1*_tmp16
+    _tmp37 = _tmp0*_tmp16 - _tmp1*_tmp18
+    _tmp38 = _tmp34 + _tmp36
+    _tmp39 = _tmp35 + _tmp37
+    _tmp40 = -S2*_tmp10
+    _tmp41 = _tmp13*_tmp9 + _tmp40
+    _tmp42 = _tmp40 - _tmp12*_tmp8
+    _tmp43 = -S4*(_tmp19 + _tmp20)
+    _tmp44 = C4*(_tmp41 + _tmp42)
+    _tmp45 = _tmp44 - _tmp21*_tmp42
+    _tmp46 = _tmp20*_tmp22 + _tmp43
+    _tmp47 = _tmp44 - _tmp22*_tmp41
+    _tmp48 = _tmp43 - _tmp19*_tmp21
+    _tmp49 = _tmp47*_tmp5 - _tmp45*_tmp6
+    _tmp50 = _tmp48*_tmp5 - _tmp46*_tmp6
+    _tmp51 = _tmp2*_tmp41
+    _tmp52 = _tmp2*_tmp42
+    _tmp53 = _tmp3*_tmp42 - _tmp4*_tmp41
+    _tmp54 = -S4*_tmp30
+    _tmp55 = _tmp54 - _tmp21*_tmp27
+    _tmp56 = _tmp22*_tmp26 + _tmp54
+    _tmp57 = _tmp49 + _tmp53
+    _tmp58 = _tmp0*_tmp42 - _tmp1*_tmp41
+    _tmp59 = _tmp52*l2 + _tmp57 + _tmp58
+    _tmp60 = _tmp50 + _tmp56*l2
+    _tmp61 = C2*(_tmp51 + _tmp52) - S2*(_tmp38 + _tmp39)
+    _tmp62 = C2*(_tmp55 + _tmp56)
+    _tmp63 = _tmp13*_tmp38 - _tmp12*_tmp51 + _tmp61
+    _tmp64 = _tmp62 - _tmp12*_tmp55
+    _tmp65 = _tmp59 + _tmp63*l1
+    _tmp66 = _tmp60 + _tmp64*l1
+    _tmp67 = 2*q1_d
+    _tmp68 = -_tmp67*l1
+    _tmp69 = C2*_tmp68
+    _tmp70 = _tmp69 - _tmp13*_tmp68
+    _tmp71 = 2*_tmp17
+    _tmp72 = -_tmp71*l2
+    _tmp73 = _tmp69 + _tmp72
+    _tmp74 = C4*(_tmp70 + _tmp73)
+    _tmp75 = C4*_tmp72
+    _tmp76 = _tmp74 - _tmp21*_tmp70
+    _tmp77 = _tmp74 - _tmp22*_tmp73
+    _tmp78 = _tmp75 - _tmp22*_tmp72
+    _tmp79 = 2*_tmp24
+    _tmp80 = -_tmp5*_tmp79
+    _tmp81 = -_tmp6*_tmp79
+    _tmp82 = _tmp5*_tmp77 - _tmp6*_tmp76
+    _tmp83 = _tmp5*_tmp78 - _tmp6*_tmp75
+    _tmp84 = -_tmp3*_tmp71
+    _tmp85 = _tmp2*_tmp73 + _tmp84
+    _tmp86 = _tmp2*_tmp72 + _tmp84
+    _tmp87 = -_tmp4*_tmp71
+    _tmp88 = _tmp2*_tmp70 + _tmp87
+    _tmp89 = _tmp3*_tmp70 - _tmp4*_tmp73
+    _tmp90 = -_tmp4*_tmp72
+    _tmp91 = C4*(_tmp80 + _tmp81)
+    _tmp92 = _tmp91 - _tmp22*_tmp81
+    _tmp93 = _tmp91 - _tmp21*_tmp80
+    _tmp94 = _tmp85 + _tmp92
+    _tmp95 = _tmp86 + _tmp92
+    _tmp96 = _tmp88 + _tmp93
+    _tmp97 = _tmp87 + _tmp93
+    _tmp98 = _tmp82 + _tmp89
+    _tmp99 = _tmp83 + _tmp90
+    _tmp100 = -_tmp0*_tmp71
+    _tmp101 = -_tmp1*_tmp71
+    _tmp102 = _tmp0*_tmp70 - _tmp1*_tmp69
+    _tmp103 = _tmp100 + _tmp94
+    _tmp104 = _tmp100 + _tmp95
+    _tmp105 = _tmp101 + _tmp96
+    _tmp106 = _tmp101 + _tmp97
+    _tmp107 = _tmp102 + _tmp96*l2 + _tmp98
+    _tmp108 = _tmp97*l2 + _tmp99
+    _tmp109 = _tmp93*l2
+    _tmp110 = C2*(_tmp103 + _tmp105)
+    _tmp111 = C2*(_tmp104 + _tmp106)
+    _tmp112 = C2*(_tmp92 + _tmp93)
+    _tmp113 = _tmp110 - _tmp103*_tmp12
+    _tmp114 = _tmp111 - _tmp104*_tmp12
+    _tmp115 = _tmp112 - _tmp12*_tmp92
+    _tmp116 = _tmp107 + _tmp113*l1
+    _tmp117 = _tmp108 + _tmp114*l1
+    _tmp118 = _tmp109 + _tmp115*l1
+    _tmp119 = _tmp116 + fv1
+    _tmp120 = _tmp108 + fv2
+    out = numpy.empty(q.shape[1:] + (32,))
+    out[..., 0] = 0
+    out[..., 1] = _tmp65
+    out[..., 2] = 0
+    out[..., 3] = _tmp66
+    out[..., 4] = 0
+    out[..., 5] = _tmp59
+    out[..., 6] = 0
+    out[..., 7] = _tmp60
+    out[..., 8] = 0
+    out[..., 9] = 0
+    out[..., 10] = 0
+    out[..., 11] = 0
+    out[..., 12] = 0
+    out[..., 13] = _tmp49
+    out[..., 14] = 0
+    out[..., 15] = _tmp50
+    out[..., 16] = _tmp119
+    out[..., 17] = _tmp117
+    out[..., 18] = 0
+    out[..., 19] = _tmp118
+    out[..., 20] = _tmp107
+    out[..., 21] = _tmp120
+    out[..., 22] = 0
+    out[..., 23] = _tmp109
+    out[..., 24] = 0
+    out[..., 25] = 0
+    out[..., 26] = fv3
+    out[..., 27] = 0
+    out[..., 28] = _tmp82
+    out[..., 29] = _tmp83
+    out[..., 30] = 0
+    out[..., 31] = fv4
+    return out
+
+
+def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q4_dd = qdd[3]
+    l1 = P[0]
+    l2 = P[1]
+    fv1 = P[14]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    fv2 = P[27]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    fv3 = P[40]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    fv4 = P[53]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = m2*(cx2 + l2)
+    _tmp1 = cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = (q1_d*q1_d)
+    _tmp8 = -_tmp7*l1
+    _tmp9 = l1*q1_dd
+    _tmp10 = _tmp8 + _tmp9
+    _tmp11 = C2*_tmp10
+    _tmp12 = C2 - S2
+    _tmp13 = C2 + S2
+    _tmp14 = _tmp11 - _tmp12*_tmp9
+    _tmp15 = _tmp11 - _tmp13*_tmp8
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = _tmp14 - _tmp18*l2
+    _tmp20 = _tmp15 + _tmp16*l2
+    _tmp21 = C4 - S4
+    _tmp22 = C4 + S4
+    _tmp23 = _tmp16 + q4_dd
+    _tmp24 = _tmp17 + q4_d
+    _tmp25 = (_tmp24*_tmp24)
+    _tmp26 = -_tmp23*_tmp6 - _tmp25*_tmp5
+    _tmp27 = _tmp23*_tmp5 - _tmp25*_tmp6
+    _tmp28 = _tmp19*_tmp2 - _tmp16*_tmp4 - _tmp18*_tmp3
+    _tmp29 = _tmp16*_tmp3 - _tmp18*_tmp4 + _tmp2*_tmp20
+    _tmp30 = _tmp26 + _tmp27
+    _tmp31 = C4*_tmp30
+    _tmp32 = _tmp31 - _tmp22*_tmp27
+    _tmp33 = _tmp31 - _tmp21*_tmp26
+    _tmp34 = _tmp28 + _tmp32
+    _tmp35 = _tmp29 + _tmp33
+    _tmp36 = -_tmp0*_tmp18 - _tmp1*_tmp16
+    _tmp37 = _tmp0*_tmp16 - _tmp1*_tmp18
+    _tmp38 = _tmp34 + _tmp36
+    _tmp39 = _tmp35 + _tmp37
+    _tmp40 = -S2*_tmp10
+    _tmp41 = _tmp13*_tmp9 + _tmp40
+    _tmp42 = _tmp40 - _tmp12*_tmp8
+    _tmp43 = -S4*(_tmp19 + _tmp20)
+    _tmp44 = C4*(_tmp41 + _tmp42)
+    _tmp45 = _tmp44 - _tmp21*_tmp42
+    _tmp46 = _tmp20*_tmp22 + _tmp43
+    _tmp47 = _tmp44 - _tmp22*_tmp41
+    _tmp48 = _tmp43 - _tmp19*_tmp21
+    _tmp49 = _tmp47*_tmp5 - _tmp45*_tmp6
+    _tmp50 = _tmp48*_tmp5 - _tmp46*_tmp6
+    _tmp51 = _tmp2*_tmp41
+    _tmp52 = _tmp2*_tmp42
+    _tmp53 = _tmp3*_tmp42 - _tmp4*_tmp41
+    _tmp54 = -S4*_tmp30
+    _tmp55 = _tmp54 - _tmp21*_tmp27
+    _tmp56 = _tmp22*_tmp26 + _tmp54
+    _tmp57 = _tmp49 + _tmp53
+    _tmp58 = _tmp0*_tmp42 - _tmp1*_tmp41
+    _tmp59 = _tmp52*l2 + _tmp57 + _tmp58
+    _tmp60 = _tmp50 + _tmp56*l2
+    _tmp61 = C2*(_tmp51 + _tmp52) - S2*(_tmp38 + _tmp39)
+    _tmp62 = C2*(_tmp55 + _tmp56)
+    _tmp63 = _tmp13*_tmp38 - _tmp12*_tmp51 + _tmp61
+    _tmp64 = _tmp62 - _tmp12*_tmp55
+    _tmp65 = _tmp59 + _tmp63*l1
+    _tmp66 = _tmp60 + _tmp64*l1
+    _tmp67 = 2.0*q1_d
+    _tmp68 = -_tmp67*l1
+    _tmp69 = C2*_tmp68
+    _tmp70 = _tmp69 - _tmp13*_tmp68
+    _tmp71 = 2.0*_tmp17
+    _tmp72 = -_tmp71*l2
+    _tmp73 = _tmp69 + _tmp72
+    _tmp74 = C4*(_tmp70 + _tmp73)
+    _tmp75 = C4*_tmp72
+    _tmp76 = _tmp74 - _tmp21*_tmp70
+    _tmp77 = _tmp74 - _tmp22*_tmp73
+    _tmp78 = _tmp75 - _tmp22*_tmp72
+    _tmp79 = 2.0*_tmp24
+    _tmp80 = -_tmp5*_tmp79
+    _tmp81 = -_tmp6*_tmp79
+    _tmp82 = _tmp5*_tmp77 - _tmp6*_tmp76
+    _tmp83 = _tmp5*_tmp78 - _tmp6*_tmp75
+    _tmp84 = -_tmp3*_tmp71
+    _tmp85 = _tmp2*_tmp73 + _tmp84
+    _tmp86 = _tmp2*_tmp72 + _tmp84
+    _tmp87 = -_tmp4*_tmp71
+    _tmp88 = _tmp2*_tmp70 + _tmp87
+    _tmp89 = _tmp3*_tmp70 - _tmp4*_tmp73
+    _tmp90 = -_tmp4*_tmp72
+    _tmp91 = C4*(_tmp80 + _tmp81)
+    _tmp92 = _tmp91 - _tmp22*_tmp81
+    _tmp93 = _tmp91 - _tmp21*_tmp80
+    _tmp94 = _tmp85 + _tmp92
+    _tmp95 = _tmp86 + _tmp92
+    _tmp96 = _tmp88 + _tmp93
+    _tmp97 = _tmp87 + _tmp93
+    _tmp98 = _tmp82 + _tmp89
+    _tmp99 = _tmp83 + _tmp90
+    _tmp100 = -_tmp0*_tmp71
+    _tmp101 = -_tmp1*_tmp71
+    _tmp102 = _tmp0*_tmp70 - _tmp1*_tmp69
+    _tmp103 = _tmp100 + _tmp94
+    _tmp104 = _tmp100 + _tmp95
+    _tmp105 = _tmp101 + _tmp96
+    _tmp106 = _tmp101 + _tmp97
+    _tmp107 = _tmp102 + _tmp96*l2 + _tmp98
+    _tmp108 = _tmp97*l2 + _tmp99
+    _tmp109 = _tmp93*l2
+    _tmp110 = C2*(_tmp103 + _tmp105)
+    _tmp111 = C2*(_tmp104 + _tmp106)
+    _tmp112 = C2*(_tmp92 + _tmp93)
+    _tmp113 = _tmp110 - _tmp103*_tmp12
+    _tmp114 = _tmp111 - _tmp104*_tmp12
+    _tmp115 = _tmp112 - _tmp12*_tmp92
+    _tmp116 = _tmp107 + _tmp113*l1
+    _tmp117 = _tmp108 + _tmp114*l1
+    _tmp118 = _tmp109 + _tmp115*l1
+    _tmp119 = _tmp116 + fv1
+    _tmp120 = _tmp108 + fv2
+    return (
+        0.0,
+        _tmp65,
+        0.0,
+        _tmp66,
+        0.0,
+        _tmp59,
+        0.0,
+        _tmp60,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp49,
+        0.0,
+        _tmp50,
+        _tmp119,
+        _tmp117,
+        0.0,
+        _tmp118,
+        _tmp107,
+        _tmp120,
+        0.0,
+        _tmp109,
+        0.0,
+        0.0,
+        fv3,
+        0.0,
+        _tmp82,
+        _tmp83,
+        0.0,
+        fv4,
+    )
+
+
+def coriolis_matrix(q, qd, p):
+    """Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    returns C: (..., 4, 4) 4x4, row-major
+    """
+    sample = _sample(q, qd)
+    if sample is not None:
+        return numpy.array(_finite(_coriolis_matrix_scalar(*sample, _parameters(p)), "coriolis_matrix"),
+                           dtype=float).reshape(4, 4)
+    arrays, batch = _arrays(NQ, q=q, qd=qd)
+    return _evaluate(_coriolis_matrix, arrays, batch, _parameters(p), (4, 4), "coriolis_matrix")
+
+
+def _coriolis_matrix(q, qd, P):
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    l1 = P[0]
+    l2 = P[1]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = m2*(cx2 + l2)
+    _tmp1 = cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = C4 + S4
+    _tmp8 = C4 - S4
+    _tmp9 = _tmp5 + _tmp6
+    _tmp10 = C4*_tmp9
+    _tmp11 = _tmp6*_tmp7
+    _tmp12 = _tmp10 - _tmp11
+    _tmp13 = _tmp10 - _tmp5*_tmp8
+    _tmp14 = _tmp12 + _tmp3
+    _tmp15 = _tmp13 + _tmp4
+    _tmp16 = _tmp14 + _tmp2*l2
+    _tmp17 = _tmp0 + _tmp16
+    _tmp18 = _tmp1 + _tmp15
+    _tmp19 = C2 + S2
+    _tmp20 = C2 - S2
+    _tmp21 = _tmp5 - _tmp6
+    _tmp22 = C4*_tmp21
+    _tmp23 = _tmp5*_tmp7
+    _tmp24 = _tmp22 - _tmp23
+    _tmp25 = _tmp22 + _tmp6*_tmp8
+    _tmp26 = -S4*_tmp9
+    _tmp27 = _tmp26 - _tmp6*_tmp8
+    _tmp28 = _tmp23 + _tmp26
+    _tmp29 = 2*_tmp27*l2
+    _tmp30 = -S2*(_tmp17 + _tmp18)
+    _tmp31 = C2*_tmp27
+    _tmp32 = C2*_tmp28
+    _tmp33 = _tmp31 + _tmp32
+    _tmp34 = _tmp33 - _tmp19*_tmp28
+    _tmp35 = _tmp30 - _tmp18*_tmp20
+    _tmp36 = 2*l1
+    _tmp37 = _tmp29 + _tmp34*_tmp36
+    _tmp38 = _tmp35*_tmp36
+    _tmp39 = -S2*(_tmp17 - _tmp18)
+    _tmp40 = _tmp31 - _tmp32
+    _tmp41 = _tmp20*_tmp28 + _tmp40
+    _tmp42 = _tmp39 - _tmp18*_tmp19
+    _tmp43 = _tmp29 + _tmp41*l1
+    _tmp44 = _tmp42*l1
+    _tmp45 = -S4*_tmp21
+    _tmp46 = _tmp45 - _tmp5*_tmp8
+    _tmp47 = _tmp45 - _tmp11
+    _tmp48 = _tmp47*l2
+    _tmp49 = -S2*(_tmp24 + _tmp25)
+    _tmp50 = C2*(_tmp46 + _tmp47)
+    _tmp51 = _tmp50 - _tmp20*_tmp46
+    _tmp52 = _tmp19*_tmp24 + _tmp49
+    _tmp53 = _tmp48 + _tmp51*l1
+    _tmp54 = _tmp52*l1
+    _tmp55 = (0.5)*q4_d
+    _tmp56 = (0.5)*_tmp38
+    _tmp57 = _tmp37*_tmp55 + _tmp56*q2_d
+    _tmp58 = _tmp56*q1_d
+    _tmp59 = _tmp43 + _tmp54
+    _tmp60 = _tmp44*q2_d + _tmp55*_tmp59 + _tmp58
+    _tmp61 = (0.5)*q1_d
+    _tmp62 = _tmp37*_tmp61
+    _tmp63 = (0.5)*q2_d
+    _tmp64 = _tmp53*q4_d + _tmp59*_tmp63 + _tmp62
+    _tmp65 = _tmp43 - _tmp54
+    _tmp66 = (0.5)*_tmp65*q4_d - _tmp58
+    _tmp67 = _tmp29*_tmp55
+    _tmp68 = _tmp29*_tmp63
+    _tmp69 = _tmp48*q4_d + _tmp61*_tmp65 + _tmp68
+    _tmp70 = -0.5*_tmp65*q2_d - _tmp62
+    _tmp71 = -0.5*_tmp65*q1_d - _tmp68
+    out = numpy.empty(q.shape[1:] + (4, 4))
+    out[..., 0, 0] = _tmp57
+    out[..., 0, 1] = _tmp60
+    out[..., 0, 2] = 0
+    out[..., 0, 3] = _tmp64
+    out[..., 1, 0] = _tmp66
+    out[..., 1, 1] = _tmp67
+    out[..., 1, 2] = 0
+    out[..., 1, 3] = _tmp69
+    out[..., 2, 0] = 0
+    out[..., 2, 1] = 0
+    out[..., 2, 2] = 0
+    out[..., 2, 3] = 0
+    out[..., 3, 0] = _tmp70
+    out[..., 3, 1] = _tmp71
+    out[..., 3, 2] = 0
+    out[..., 3, 3] = 0
+    return out
+
+
+def _coriolis_matrix_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    l1 = P[0]
+    l2 = P[1]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = m2*(cx2 + l2)
+    _tmp1 = cy2*m2
+    _tmp2 = m3 + m4
+    _tmp3 = cx3*m3
+    _tmp4 = cy3*m3
+    _tmp5 = cx4*m4
+    _tmp6 = cy4*m4
+    _tmp7 = C4 + S4
+    _tmp8 = C4 - S4
+    _tmp9 = _tmp5 + _tmp6
+    _tmp10 = C4*_tmp9
+    _tmp11 = _tmp6*_tmp7
+    _tmp12 = _tmp10 - _tmp11
+    _tmp13 = _tmp10 - _tmp5*_tmp8
+    _tmp14 = _tmp12 + _tmp3
+    _tmp15 = _tmp13 + _tmp4
+    _tmp16 = _tmp14 + _tmp2*l2
+    _tmp17 = _tmp0 + _tmp16
+    _tmp18 = _tmp1 + _tmp15
+    _tmp19 = C2 + S2
+    _tmp20 = C2 - S2
+    _tmp21 = _tmp5 - _tmp6
+    _tmp22 = C4*_tmp21
+    _tmp23 = _tmp5*_tmp7
+    _tmp24 = _tmp22 - _tmp23
+    _tmp25 = _tmp22 + _tmp6*_tmp8
+    _tmp26 = -S4*_tmp9
+    _tmp27 = _tmp26 - _tmp6*_tmp8
+    _tmp28 = _tmp23 + _tmp26
+    _tmp29 = 2.0*_tmp27*l2
+    _tmp30 = -S2*(_tmp17 + _tmp18)
+    _tmp31 = C2*_tmp27
+    _tmp32 = C2*_tmp28
+    _tmp33 = _tmp31 + _tmp32
+    _tmp34 = _tmp33 - _tmp19*_tmp28
+    _tmp35 = _tmp30 - _tmp18*_tmp20
+    _tmp36 = 2.0*l1
+    _tmp37 = _tmp29 + _tmp34*_tmp36
+    _tmp38 = _tmp35*_tmp36
+    _tmp39 = -S2*(_tmp17 - _tmp18)
+    _tmp40 = _tmp31 - _tmp32
+    _tmp41 = _tmp20*_tmp28 + _tmp40
+    _tmp42 = _tmp39 - _tmp18*_tmp19
+    _tmp43 = _tmp29 + _tmp41*l1
+    _tmp44 = _tmp42*l1
+    _tmp45 = -S4*_tmp21
+    _tmp46 = _tmp45 - _tmp5*_tmp8
+    _tmp47 = _tmp45 - _tmp11
+    _tmp48 = _tmp47*l2
+    _tmp49 = -S2*(_tmp24 + _tmp25)
+    _tmp50 = C2*(_tmp46 + _tmp47)
+    _tmp51 = _tmp50 - _tmp20*_tmp46
+    _tmp52 = _tmp19*_tmp24 + _tmp49
+    _tmp53 = _tmp48 + _tmp51*l1
+    _tmp54 = _tmp52*l1
+    _tmp55 = (0.5)*q4_d
+    _tmp56 = (0.5)*_tmp38
+    _tmp57 = _tmp37*_tmp55 + _tmp56*q2_d
+    _tmp58 = _tmp56*q1_d
+    _tmp59 = _tmp43 + _tmp54
+    _tmp60 = _tmp44*q2_d + _tmp55*_tmp59 + _tmp58
+    _tmp61 = (0.5)*q1_d
+    _tmp62 = _tmp37*_tmp61
+    _tmp63 = (0.5)*q2_d
+    _tmp64 = _tmp53*q4_d + _tmp59*_tmp63 + _tmp62
+    _tmp65 = _tmp43 - _tmp54
+    _tmp66 = (0.5)*_tmp65*q4_d - _tmp58
+    _tmp67 = _tmp29*_tmp55
+    _tmp68 = _tmp29*_tmp63
+    _tmp69 = _tmp48*q4_d + _tmp61*_tmp65 + _tmp68
+    _tmp70 = -0.5*_tmp65*q2_d - _tmp62
+    _tmp71 = -0.5*_tmp65*q1_d - _tmp68
+    return (
+        _tmp57,
+        _tmp60,
+        0.0,
+        _tmp64,
+        _tmp66,
+        _tmp67,
+        0.0,
+        _tmp69,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp70,
+        _tmp71,
+        0.0,
+        0.0,
+    )
+
+
+def kinetic_energy(q, qd, p):
+    """Kinetic energy T = qd^T M qd / 2 (armature included).
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    returns kinetic: (...) J
+    """
+    sample = _sample(q, qd)
+    if sample is not None:
+        flat = numpy.array(_finite(_kinetic_energy_scalar(*sample, _parameters(p)), "kinetic_energy"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd)
+        flat = _evaluate(_kinetic_energy, arrays, batch, _parameters(p), (1,), "kinetic_energy")
+    return flat[..., 0]
+
+
+def _kinetic_energy(q, qd, P):
+    # a chunk in numpy: q, qd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    Ia4 = P[55]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2*cx1*l1 + (cy1*cy1))
+    _tmp2 = cx2*m2
+    _tmp3 = _tmp2 + l2*m2
+    _tmp4 = cy2*m2
+    _tmp5 = Izz2 + Izz3 + 2*_tmp2*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp6 = m3 + m4
+    _tmp7 = cx3*m3
+    _tmp8 = cy3*m3
+    _tmp9 = cx4*m4
+    _tmp10 = cy4*m4
+    _tmp11 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp12 = (q1_d*q1_d)
+    _tmp13 = _tmp12*(Ia1 + _tmp1)
+    _tmp14 = l1*q1_d
+    _tmp15 = S2*_tmp14
+    _tmp16 = C2*_tmp14
+    _tmp17 = q1_d + q2_d
+    _tmp18 = 2*_tmp17
+    _tmp19 = _tmp15*_tmp18
+    _tmp20 = Ia2*(q2_d*q2_d) + _tmp16*_tmp18*_tmp3 + (_tmp17*_tmp17)*_tmp5 - _tmp19*_tmp4
+    _tmp21 = _tmp16 + _tmp17*l2
+    _tmp22 = (q3_d*q3_d)
+    _tmp23 = Ia3*_tmp22 + _tmp18*_tmp21*_tmp7 - _tmp19*_tmp8 + _tmp6*((_tmp15*_tmp15) + (_tmp21*_tmp21) + _tmp22)
+    _tmp24 = C4*(_tmp15 + _tmp21)
+    _tmp25 = C4 - S4
+    _tmp26 = -C4 - S4
+    _tmp27 = _tmp24 - _tmp21*_tmp25
+    _tmp28 = _tmp15*_tmp26 + _tmp24
+    _tmp29 = _tmp17 + q4_d
+    _tmp30 = 2*_tmp29
+    _tmp31 = Ia4*(q4_d*q4_d) + _tmp11*(_tmp29*_tmp29) + _tmp30*(_tmp28*_tmp9 - _tmp10*_tmp27)
+    _tmp32 = (0.5)*_tmp13 + (0.5)*_tmp20 + (0.5)*_tmp23 + (0.5)*_tmp31
+    out = numpy.empty(q.shape[1:] + (1,))
+    out[..., 0] = _tmp32
+    return out
+
+
+def _kinetic_energy_scalar(q, qd, P):
+    # one sample in Python floats (q, qd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    Ia4 = P[55]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1))
+    _tmp2 = cx2*m2
+    _tmp3 = _tmp2 + l2*m2
+    _tmp4 = cy2*m2
+    _tmp5 = Izz2 + Izz3 + 2.0*_tmp2*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp6 = m3 + m4
+    _tmp7 = cx3*m3
+    _tmp8 = cy3*m3
+    _tmp9 = cx4*m4
+    _tmp10 = cy4*m4
+    _tmp11 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp12 = (q1_d*q1_d)
+    _tmp13 = _tmp12*(Ia1 + _tmp1)
+    _tmp14 = l1*q1_d
+    _tmp15 = S2*_tmp14
+    _tmp16 = C2*_tmp14
+    _tmp17 = q1_d + q2_d
+    _tmp18 = 2.0*_tmp17
+    _tmp19 = _tmp15*_tmp18
+    _tmp20 = Ia2*(q2_d*q2_d) + _tmp16*_tmp18*_tmp3 + (_tmp17*_tmp17)*_tmp5 - _tmp19*_tmp4
+    _tmp21 = _tmp16 + _tmp17*l2
+    _tmp22 = (q3_d*q3_d)
+    _tmp23 = Ia3*_tmp22 + _tmp18*_tmp21*_tmp7 - _tmp19*_tmp8 + _tmp6*((_tmp15*_tmp15) + (_tmp21*_tmp21) + _tmp22)
+    _tmp24 = C4*(_tmp15 + _tmp21)
+    _tmp25 = C4 - S4
+    _tmp26 = -C4 - S4
+    _tmp27 = _tmp24 - _tmp21*_tmp25
+    _tmp28 = _tmp15*_tmp26 + _tmp24
+    _tmp29 = _tmp17 + q4_d
+    _tmp30 = 2.0*_tmp29
+    _tmp31 = Ia4*(q4_d*q4_d) + _tmp11*(_tmp29*_tmp29) + _tmp30*(_tmp28*_tmp9 - _tmp10*_tmp27)
+    _tmp32 = (0.5)*_tmp13 + (0.5)*_tmp20 + (0.5)*_tmp23 + (0.5)*_tmp31
+    return (
+        _tmp32,
+    )
+
+
+def potential_energy(q, p):
+    """Potential energy of gravity, zero at q = 0.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    returns potential: (...) J
+    """
+    sample = _sample(q)
+    if sample is not None:
+        flat = numpy.array(_finite(_potential_energy_scalar(*sample, _parameters(p)), "potential_energy"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q)
+        flat = _evaluate(_potential_energy, arrays, batch, _parameters(p), (1,), "potential_energy")
+    return flat[..., 0]
+
+
+def _potential_energy(q, P):
+    # a chunk in numpy: q of shape (NQ, samples)
+    q3 = q[2]
+    d2 = P[2]
+    g = P[3]
+    m3 = P[30]
+    cz3 = P[33]
+    m4 = P[43]
+    cz4 = P[46]
+    _tmp0 = -d2 - q3
+    _tmp1 = cz3*m3
+    _tmp2 = cz4*m4
+    _tmp3 = g*(_tmp0*(m3 + m4) + _tmp1 + _tmp2)
+    _tmp4 = d2*g
+    _tmp5 = _tmp3 + _tmp4*(m3 + m4) + g*(-_tmp1 - _tmp2)
+    out = numpy.empty(q.shape[1:] + (1,))
+    out[..., 0] = _tmp5
+    return out
+
+
+def _potential_energy_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q3 = q[2]
+    d2 = P[2]
+    g = P[3]
+    m3 = P[30]
+    cz3 = P[33]
+    m4 = P[43]
+    cz4 = P[46]
+    _tmp0 = -d2 - q3
+    _tmp1 = cz3*m3
+    _tmp2 = cz4*m4
+    _tmp3 = g*(_tmp0*(m3 + m4) + _tmp1 + _tmp2)
+    _tmp4 = d2*g
+    _tmp5 = _tmp3 + _tmp4*(m3 + m4) + g*(-_tmp1 - _tmp2)
+    return (
+        _tmp5,
+    )
+
+
 def grouped_parameters(p):
     """Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
 
