@@ -1,0 +1,418 @@
+"""derive.urdf: the refusals (one per way a URDF can be wrong or hostile), the chains read from
+example-robot-data's URDFs, and their placements and lumped inertias against Pinocchio's reading
+of the same files (forward kinematics at random configurations, mass, lever and inertia)."""
+import importlib.metadata
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from derive.model import PRISMATIC, REVOLUTE, ModelError
+from derive.urdf import MAX_URDF_BYTES, load_urdf
+
+pin = pytest.importorskip("pinocchio")
+
+
+def _robots() -> Path:
+    try:
+        found = importlib.metadata.distribution("example-robot-data").locate_file(
+            "cmeel.prefix/share/example-robot-data/robots")
+    except importlib.metadata.PackageNotFoundError:
+        pytest.skip("example-robot-data is not installed")
+    return Path(str(found))
+
+
+HERE = Path(__file__).resolve().parent
+ROBOTS = {
+    "branched": (str(HERE / "urdf" / "branched.urdf"), ("finger_joint",)),
+    "ur5": ("ur_description/urdf/ur5_robot.urdf", ()),
+    "ur10": ("ur_description/urdf/ur10_robot.urdf", ()),
+    "xarm7": ("xarm_description/urdf/xarm7.urdf", ()),
+    "z1": ("z1_description/urdf/z1.urdf", ()),
+    "so100": ("so_arm_description/urdf/so100.urdf", ()),
+    "kinova": ("kinova_description/robots/kinova.urdf", ()),
+    "double_pendulum": ("double_pendulum_description/urdf/double_pendulum.urdf", ()),
+    "panda": ("panda_description/urdf/panda.urdf", ("panda_finger_joint1", "panda_finger_joint2")),
+}
+
+
+def robot_file(key: str) -> Path:
+    path = Path(ROBOTS[key][0]) if key == "branched" else _robots() / ROBOTS[key][0]
+    if not path.is_file():
+        pytest.skip(f"{path} is missing")
+    return path
+
+
+# ---------------------------------------------------------------------------- small URDFs
+
+INERTIA = 'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"'
+
+
+def link(name, mass="1", inertia=INERTIA, origin=""):
+    return (f'<link name="{name}"><inertial>{origin}<mass value="{mass}"/><inertia {inertia}/></inertial>'
+            f'</link>')
+
+
+def joint(name, kind, parent, child, extra='<origin xyz="0 0 0.5" rpy="0 0 0"/><axis xyz="0 0 1"/>'):
+    return f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>{extra}</joint>'
+
+
+def document(*parts, name="test_arm"):
+    return '<?xml version="1.0"?>\n<robot name="' + name + '">\n' + "\n".join(parts) + "\n</robot>\n"
+
+
+ARM = (link("base"), link("l1"), link("l2"), joint("j1", "revolute", "base", "l1"), joint("j2", "revolute", "l1", "l2"))
+
+
+def write(tmp_path, text, name="robot.urdf") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def refused(tmp_path, text, *fragments, **options) -> str:
+    path = write(tmp_path, text)
+    with pytest.raises(ModelError) as info:
+        load_urdf(path, **options)
+    message = str(info.value)
+    assert message.startswith(str(path)), message
+    for fragment in fragments:
+        assert fragment in message, message
+    return message
+
+
+def test_a_small_arm_reads(tmp_path):
+    d = load_urdf(write(tmp_path, document(*ARM)))
+    r = d.robot
+    assert (r.name, d.title, d.convention, r.n, r.base_frame, r.tool_frame) == ("test_arm", "test_arm", "urdf", 2,
+                                                                                  "base", "l2")
+    assert [p.name for p in r.parameters] == ["g", "fv1", "fc1", "Ia1", "fv2", "fc2", "Ia2"]
+    assert r.gravity == (0, 0, -sp.Symbol("g", real=True))
+    assert r.links[0].origin.xyz == sp.ImmutableMatrix([0, 0, sp.Rational(1, 2)])
+    assert d.assumptions[0].name == "urdf" and d.assumptions[0].values == {}
+
+
+def test_floating_joint_refused(tmp_path):
+    refused(tmp_path, document(*ARM[:2], joint("j1", "floating", "base", "l1")), "joint 'j1'", "floating", "--lock")
+
+
+def test_planar_joint_refused(tmp_path):
+    refused(tmp_path, document(*ARM[:2], joint("j1", "planar", "base", "l1")), "joint 'j1'", "planar")
+
+
+def test_locked_floating_joint_is_rigid(tmp_path):
+    d = load_urdf(write(tmp_path, document(*ARM[:4], link("l3"), joint("j3", "floating", "l2", "l3"),
+                                           joint("j2", "revolute", "l1", "l2"))), lock=["j3"])
+    assert d.robot.n == 2 and d.robot.links[1].m == 2 and d.robot.links[1].origin.merged == ("l3",)
+
+
+def test_unlocked_mimic_refused(tmp_path):
+    mimic = '<axis xyz="0 0 1"/><mimic joint="j1" multiplier="1"/>'
+    refused(tmp_path, document(*ARM[:4], joint("j2", "revolute", "l1", "l2", mimic)), "joint 'j2'", "mimic", "--lock")
+
+
+def test_two_parents_refused(tmp_path):
+    refused(tmp_path, document(*ARM, joint("j3", "revolute", "base", "l2")), "joint 'j3'", "'l2'", "two parents",
+            "loop")
+
+
+def test_cycle_without_root_refused(tmp_path):
+    text = document(link("a"), link("b"), joint("ab", "revolute", "a", "b"), joint("ba", "revolute", "b", "a"))
+    refused(tmp_path, text, "no root", "cycle")
+
+
+def test_cycle_off_the_root_refused(tmp_path):
+    text = document(*ARM, link("a"), link("b"), joint("ab", "revolute", "a", "b"), joint("ba", "revolute", "b", "a"))
+    refused(tmp_path, text, "cycle", "'ab'", "'ba'")
+
+
+def test_two_roots_refused(tmp_path):
+    refused(tmp_path, document(*ARM, link("stray")), "2 root links", "'stray'")
+
+
+def test_missing_link_refused(tmp_path):
+    refused(tmp_path, document(*ARM[:2], joint("j1", "revolute", "base", "l11")), "joint 'j1'", "'l11' does not exist",
+            "did you mean 'l1'")
+
+
+def test_duplicate_name_refused(tmp_path):
+    refused(tmp_path, document(*ARM, link("l1")), "duplicate link name 'l1'")
+
+
+def test_tip_not_below_base_refused(tmp_path):
+    refused(tmp_path, document(*ARM), "'l1' is not below the base link 'l2'", base="l2", tip="l1")
+
+
+def test_moving_branch_off_chain_refused(tmp_path):
+    text = document(*ARM, link("side"), joint("js", "prismatic", "l1", "side"))
+    refused(tmp_path, text, "moving branch off the chain", "'js'", "--lock", tip="l2")
+    # without a tip, the two leaf bodies are the candidates
+    refused(tmp_path, text, "2 leaf bodies", "'l2'", "'side'", "--tip")
+    assert load_urdf(tmp_path / "robot.urdf", lock=["js"]).robot.links[0].origin.merged == ("side",)
+
+
+def test_negative_mass_refused(tmp_path):
+    refused(tmp_path, document(link("base"), link("l1", mass="-1"), joint("j1", "revolute", "base", "l1")),
+            "link 'l1'", "mass must be positive")
+
+
+def test_inertia_not_positive_semidefinite_refused(tmp_path):
+    bad = 'ixx="0.01" ixy="0.05" ixz="0" iyy="0.01" iyz="0" izz="0.01"'
+    refused(tmp_path, document(link("base"), link("l1", inertia=bad), joint("j1", "revolute", "base", "l1")),
+            "link 'l1'", "not positive semi-definite")
+
+
+def test_triangle_inequality_refused(tmp_path):
+    bad = 'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.03"'
+    refused(tmp_path, document(link("base"), link("l1", inertia=bad), joint("j1", "revolute", "base", "l1")),
+            "link 'l1'", "triangle inequality")
+
+
+def test_missing_inertial_data_refused(tmp_path):
+    partial = 'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0"'
+    refused(tmp_path, document(link("base"), link("l1", inertia=partial), joint("j1", "revolute", "base", "l1")),
+            "link 'l1'", "missing inertial data", "izz")
+    no_mass = '<link name="l1"><inertial><inertia ' + INERTIA + '/></inertial></link>'
+    refused(tmp_path, document(link("base"), no_mass, joint("j1", "revolute", "base", "l1")), "missing inertial data",
+            "<mass>")
+
+
+def test_a_link_without_inertial_is_massless(tmp_path):
+    d = load_urdf(write(tmp_path, document(link("base"), '<link name="l1"/>', joint("j1", "revolute", "base", "l1"))))
+    assert d.robot.links[0].m == 0 and d.robot.links[0].inertia == (0,) * 6
+
+
+def test_malformed_xml_refused_with_its_line(tmp_path):
+    text = document(*ARM).replace('<link name="l2">', '<link name="l2"', 1)
+    line = next(k for k, row in enumerate(text.splitlines(), start=1) if '<link name="l2"' in row)
+    refused(tmp_path, text, f"line {line}:")
+
+
+def test_unknown_joint_type_refused(tmp_path):
+    refused(tmp_path, document(*ARM[:4], joint("j2", "spherical", "l1", "l2")), "joint 'j2'", "unknown joint type",
+            "spherical")
+
+
+@pytest.mark.parametrize("option, value, fragment", [("lock", ["j22"], "--lock: no joint named 'j22'"),
+                                                     ("tip", "l22", "--tip: no link named 'l22'"),
+                                                     ("base", "bas", "--base: no link named 'bas'")])
+def test_unknown_names_refused_with_a_suggestion(tmp_path, option, value, fragment):
+    refused(tmp_path, document(*ARM), fragment, "did you mean", **{option: value})
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "1e999", "0x10", "1/2", "1,5", "1e-40", "2e30"])
+def test_numbers_outside_the_grammar_refused(tmp_path, value):
+    extra = f'<origin xyz="0 0 {value}"/><axis xyz="0 0 1"/>'
+    refused(tmp_path, document(*ARM[:4], joint("j2", "revolute", "l1", "l2", extra)), "joint 'j2'", "origin xyz")
+
+
+def test_vectors_need_three_numbers(tmp_path):
+    extra = '<origin xyz="0 0" rpy="0 0 0"/>'
+    refused(tmp_path, document(*ARM[:4], joint("j2", "revolute", "l1", "l2", extra)), "exactly 3 numbers")
+
+
+def test_zero_axis_and_negative_damping_refused(tmp_path):
+    refused(tmp_path, document(*ARM[:4], joint("j2", "revolute", "l1", "l2", '<axis xyz="0 0 0"/>')), "axis is zero")
+    refused(tmp_path, document(*ARM[:4], joint("j2", "revolute", "l1", "l2", '<dynamics damping="-1"/>')),
+            "damping", "negative")
+
+
+BILLION_LAUGHS = """<?xml version="1.0"?>
+<!DOCTYPE robot [
+  <!ENTITY lol "lol">
+  <!ENTITY lol2 "&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;">
+  <!ENTITY lol3 "&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;">
+  <!ENTITY lol9 "&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;">
+]>
+<robot name="&lol9;"><link name="base"/></robot>
+"""
+
+EXTERNAL = """<?xml version="1.0"?>
+<!DOCTYPE robot [<!ENTITY secret SYSTEM "file:///etc/passwd">]>
+<robot name="x"><link name="&secret;"/></robot>
+"""
+
+
+def test_billion_laughs_refused(tmp_path):
+    refused(tmp_path, BILLION_LAUGHS, "line 2:", "document type declaration")
+
+
+def test_external_entity_refused(tmp_path):
+    refused(tmp_path, EXTERNAL, "document type declaration")
+
+
+def test_entity_reference_without_declaration_refused(tmp_path):
+    refused(tmp_path, document(*ARM).replace('name="l2"', 'name="&x;"', 1), "undefined entity")
+
+
+def test_huge_file_refused_without_reading_it(tmp_path):
+    path = tmp_path / "huge.urdf"
+    with open(path, "wb") as f:
+        f.write(document(*ARM).encode())
+        f.truncate(10 << 20)  # sparse: 10 MB that take no disk space
+    start = time.perf_counter()
+    with pytest.raises(ModelError, match=str(MAX_URDF_BYTES)):
+        load_urdf(path)
+    assert time.perf_counter() - start < 0.5
+
+
+def test_too_many_elements_refused(tmp_path):
+    text = document(*ARM, "<x/>" * 100_001)
+    refused(tmp_path, text, "more than 100000 XML elements")
+
+
+@pytest.mark.parametrize("weird", ["${prefix}link 1", "Gelenk ä 3", "it's \"quoted\"", "a<b>&c"])
+def test_names_that_are_not_identifiers_are_kept_verbatim(tmp_path, weird):
+    from xml.sax.saxutils import quoteattr
+
+    attr = quoteattr(weird)
+    text = document(link("base"), f'<link name={attr}/>',
+                    f'<joint name={quoteattr(weird + " joint")} type="revolute"><parent link="base"/>'
+                    f'<child link={attr}/></joint>')
+    origin = load_urdf(write(tmp_path, text)).robot.links[0].origin
+    assert (origin.frame, origin.name) == (weird, weird + " joint")
+
+
+def test_robot_name_made_an_identifier(tmp_path):
+    assert load_urdf(write(tmp_path, document(*ARM, name="2-DOF Arm"))).robot.name == "robot_2_dof_arm"
+    assert load_urdf(write(tmp_path, document(*ARM, name="  "))).robot.name == "robot"
+    refused(tmp_path, document(*ARM, name="numpy"), "reserved")
+    refused(tmp_path, document(*ARM), "lower-case identifier", name="Arm")
+
+
+def test_damping_and_friction_become_the_urdf_assumption(tmp_path):
+    extra = '<axis xyz="0 1 0"/><dynamics damping="0.5" friction="0.25"/>'
+    d = load_urdf(write(tmp_path, document(*ARM[:4], joint("j2", "prismatic", "l1", "l2", extra))))
+    a = d.assumptions[0]
+    fv2, fc2 = sp.symbols("fv2 fc2", real=True)
+    assert a.values == {fv2: sp.Rational(1, 2), fc2: sp.Rational(1, 4)} and a.defaults == {"g": 9.81}
+    assert d.robot.links[1].joint == PRISMATIC and d.robot.links[1].origin.axis == sp.ImmutableMatrix([0, 1, 0])
+
+
+def test_a_tip_after_the_last_joint_is_the_tool(tmp_path):
+    tool = joint("jt", "fixed", "l2", "flange", '<origin xyz="0.1 0 0" rpy="0 0 0"/>')
+    d = load_urdf(write(tmp_path, document(*ARM, link("flange"), tool)), tip="flange")
+    assert d.robot.n == 2 and d.robot.tool_frame == "flange" and d.robot.tool[0, 3] == sp.Rational(1, 10)
+    assert d.robot.links[1].m == 2 and d.robot.links[1].com == (sp.Rational(1, 20), 0, 0)
+
+
+def test_sha256_and_source(tmp_path):
+    import hashlib
+
+    path = write(tmp_path, document(*ARM))
+    d = load_urdf(path)
+    assert d.source == str(path) and d.sha256 == hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+# ---------------------------------------------------------------------------- example-robot-data
+
+def test_ur5_chain():
+    r = load_urdf(robot_file("ur5")).robot
+    assert [l.origin.name for l in r.links] == ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
+                                                "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
+    assert all(l.joint == REVOLUTE for l in r.links) and r.tool_frame == "wrist_3_link" and r.base_frame == "world"
+    assert load_urdf(robot_file("ur5"), tip="tool0").robot.tool_frame == "tool0"
+
+
+def test_numbers_kept_as_written():
+    # shoulder_lift_joint: rpy="0.0 1.57079632679 0.0", not snapped to pi/2
+    origin = load_urdf(robot_file("ur5")).robot.links[1].origin
+    pitch = sp.Rational("1.57079632679")
+    assert origin.rpy == (0, pitch, 0)
+    assert origin.rotation[0, 0] == sp.Float(float(sp.N(sp.cos(pitch), 40))) and origin.rotation[0, 0] != 0
+
+
+def test_panda_needs_its_fingers_locked():
+    refused_message = pytest.raises(ModelError, load_urdf, robot_file("panda"))
+    assert "mimic" in str(refused_message.value) or "panda_finger_joint" in str(refused_message.value)
+    r = load_urdf(robot_file("panda"), lock=ROBOTS["panda"][1]).robot
+    assert r.n == 7 and r.tool_frame == "panda_link7"
+
+
+def test_the_branched_fixture_lumps_and_composes():
+    d = load_urdf(robot_file("branched"), lock=["finger_joint"], tip="flange")
+    r = d.robot
+    assert (r.name, d.title, r.base_frame, r.tool_frame) == ("branched_test_arm", "Branched Test-Arm", "world", "flange")
+    assert [l.joint for l in r.links] == [REVOLUTE, PRISMATIC, REVOLUTE]
+    assert [l.origin.merged for l in r.links] == [("l1b", "side", "side2"), (), ("finger", "flange")]
+    # composed poses (a fixed joint before the moving one) have no single rpy; j3's is as written
+    assert [l.origin.rpy for l in r.links] == [(), (), (sp.Rational(2, 5), 0, 0)]
+    fv1, fc1 = sp.symbols("fv1 fc1", real=True)
+    assert d.assumptions[0].values == {fv1: sp.Rational(1, 5), fc1: sp.Rational(1, 10)}
+
+
+def test_kinova_continuous_joints_are_revolute():
+    r = load_urdf(robot_file("kinova")).robot
+    assert r.n == 6 and all(l.joint == REVOLUTE for l in r.links)
+
+
+# ---------------------------------------------------------------------------- against Pinocchio
+
+def _rodrigues(axis, angle):
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+
+
+def _forward_kinematics(robot, q):
+    # the JointOrigins composed: T_i = T_{i-1} [R p] motion(axis, q_i), independently of derive
+    frames, t = [], np.eye(4)
+    for link, qi in zip(robot.links, q):
+        fixed, motion = np.eye(4), np.eye(4)
+        fixed[:3, :3] = np.array(link.origin.rotation.tolist(), dtype=float)
+        fixed[:3, 3] = np.array(link.origin.xyz, dtype=float).ravel()
+        axis = np.array(link.origin.axis, dtype=float).ravel()
+        if link.joint == REVOLUTE:
+            motion[:3, :3] = _rodrigues(axis, qi)
+        else:
+            motion[:3, 3] = axis * qi
+        t = t @ fixed @ motion
+        frames.append(t)
+    return frames
+
+
+def _pinocchio(key):
+    model = pin.buildModelFromUrdf(str(robot_file(key)))
+    locked = [model.getJointId(name) for name in ROBOTS[key][1]]
+    if locked:
+        model = pin.buildReducedModel(model, locked, pin.neutral(model))
+    return model
+
+
+def _configuration(model, robot, q):
+    # continuous joints take (cos q, sin q) in Pinocchio's configuration
+    config = pin.neutral(model)
+    for link, qi in zip(robot.links, q):
+        j = model.joints[model.getJointId(link.origin.name)]
+        config[j.idx_q:j.idx_q + j.nq] = [np.cos(qi), np.sin(qi)] if j.nq == 2 else [qi]
+    return config
+
+
+@pytest.mark.parametrize("key, tip", [(key, None) for key in ROBOTS] + [("branched", "flange"), ("ur5", "tool0")])
+def test_placements_match_pinocchio(key, tip):
+    robot = load_urdf(robot_file(key), lock=ROBOTS[key][1], tip=tip).robot
+    model = _pinocchio(key)
+    assert model.njoints - 1 == robot.n
+    data = model.createData()
+    rng = np.random.default_rng(7)
+    tip = model.getFrameId(robot.tool_frame)
+    for _ in range(3):
+        q = rng.uniform(-np.pi, np.pi, robot.n)
+        pin.framesForwardKinematics(model, data, _configuration(model, robot, q))
+        frames = _forward_kinematics(robot, q)
+        for link, t in zip(robot.links, frames):
+            np.testing.assert_allclose(t, data.oMi[model.getJointId(link.origin.name)].homogeneous, atol=1e-9)
+        tool = frames[-1] @ np.array(robot.tool.tolist(), dtype=float)
+        np.testing.assert_allclose(tool, data.oMf[tip].homogeneous, atol=1e-9)
+
+
+@pytest.mark.parametrize("key", list(ROBOTS))
+def test_lumped_inertias_match_pinocchio(key):
+    robot = load_urdf(robot_file(key), lock=ROBOTS[key][1]).robot
+    model = _pinocchio(key)
+    for link in robot.links:
+        inertia = model.inertias[model.getJointId(link.origin.name)]
+        assert float(link.m) == pytest.approx(inertia.mass, abs=1e-9)
+        np.testing.assert_allclose(np.array(link.com, dtype=float), inertia.lever, atol=1e-9)
+        np.testing.assert_allclose(np.array(link.inertia_matrix.tolist(), dtype=float), inertia.inertia, atol=1e-9)
