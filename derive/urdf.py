@@ -39,7 +39,7 @@ from derive.placement import folded
 # and a few thousand elements), so that no file makes the reader hang or exhaust memory.
 MAX_URDF_BYTES = 2 << 20   # a URDF file
 MAX_ELEMENTS = 100_000     # XML elements of one file
-MAX_TREE = 2000            # <link> and <joint> elements, each
+MAX_TREE = 1000            # <link> and <joint> elements, each (each costs a few ms of exact arithmetic)
 MAX_NAME = 256             # characters of a link's or joint's name
 MAX_NUMBER = 64            # characters of one number as written
 
@@ -168,9 +168,10 @@ def _scalar(element: _Element, attribute: str, where: str, default: int | None =
 
 @dataclass(frozen=True)
 class _Pose:
-    """A rigid transform x_parent = R x + p. Entries are exact (rationals, or trigonometric values
-    of rational angles) or, once composed, evaluated to _DIGITS digits so that long fixed chains
-    stay cheap; `_folded` rounds them once, at the end."""
+    """A rigid transform x_parent = R x + p. Every entry is an exact rational (lengths as written,
+    the cos and sin of a zero angle) or a Float of _DIGITS digits (the cos and sin of any other
+    angle, and what they make when composed): arithmetic on numbers, never on growing symbolic
+    products, so that long fixed chains stay cheap; `_folded` rounds each entry once, at the end."""
 
     R: sp.Matrix
     p: sp.Matrix
@@ -189,17 +190,18 @@ class _Pose:
             return other
         if other.is_identity():
             return self
-        return _Pose((self.R * other.R).applyfunc(_evaluated), (self.R * other.p + self.p).applyfunc(_evaluated))
+        return _Pose(self.R * other.R, self.R * other.p + self.p)
 
 
 def _evaluated(value) -> sp.Expr:
+    """An exact constant as a rational where it is one, else as a Float of _DIGITS digits."""
     value = sp.sympify(value)
     return value if value.is_Rational or value.is_Float else sp.Float(sp.N(value, _DIGITS), _DIGITS)
 
 
 def _folded(value) -> sp.Expr:
-    """A constant as the model holds it: `placement.folded` for an exact value; a composed one,
-    already evaluated to _DIGITS digits, rounded to the nearest double."""
+    """A constant as the model holds it, as `placement.folded` makes it: a rational stays exact,
+    any other value (here already evaluated to _DIGITS digits) becomes the nearest double."""
     value = sp.sympify(value)
     if value.is_Float:
         return sp.Float(float(value))
@@ -207,8 +209,9 @@ def _folded(value) -> sp.Expr:
 
 
 def rpy_matrix(roll, pitch, yaw) -> sp.Matrix:
-    """URDF's fixed-axis roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll), exact."""
-    cr, sr, cp, sp_, cy, sy = sp.cos(roll), sp.sin(roll), sp.cos(pitch), sp.sin(pitch), sp.cos(yaw), sp.sin(yaw)
+    """URDF's fixed-axis roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll), its cos and sin
+    evaluated (see _Pose)."""
+    (cr, sr), (cp, sp_), (cy, sy) = ((_evaluated(sp.cos(a)), _evaluated(sp.sin(a))) for a in (roll, pitch, yaw))
     rz = sp.Matrix([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
     ry = sp.Matrix([[cp, 0, sp_], [0, 1, 0], [-sp_, 0, cp]])
     rx = sp.Matrix([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
@@ -329,7 +332,7 @@ def _read_inertial(element: _Element, where: str) -> _Inertial:
     pose, _ = _origin(element, f"{where} inertial")
     # URDF's <inertial><origin rpy> turns the tensor's axes: I_link = R I R^T about the centre of mass
     inertia = sp.Matrix([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    return _Inertial(m, pose.p, (pose.R * inertia * pose.R.T).applyfunc(_evaluated))
+    return _Inertial(m, pose.p, pose.R * inertia * pose.R.T)
 
 
 def _read_joint(element: _Element, where: str) -> _Joint:
@@ -521,17 +524,17 @@ def _lumped(tree: _Tree, body: dict) -> tuple:
     for name, pose in body.items():
         inertial = tree.links[name].inertial
         if inertial is not None and inertial.m != 0:
-            com = (pose.R * inertial.com + pose.p).applyfunc(_evaluated)
-            parts.append((inertial.m, com, (pose.R * inertial.inertia * pose.R.T).applyfunc(_evaluated)))
+            com = pose.R * inertial.com + pose.p
+            parts.append((inertial.m, com, pose.R * inertial.inertia * pose.R.T))
     mass = sum((m for m, _, _ in parts), sp.S.Zero)
     if mass == 0:
         return sp.S.Zero, sp.zeros(3, 1), sp.zeros(3, 3)
-    com = (sum((m * c for m, c, _ in parts), sp.zeros(3, 1)) / mass).applyfunc(_evaluated)
+    com = sum((m * c for m, c, _ in parts), sp.zeros(3, 1)) / mass
     inertia = sp.zeros(3, 3)
     for m, c, i in parts:
         d = c - com
         inertia += i + m * ((d.T * d)[0] * sp.eye(3) - d * d.T)
-    return mass, com, inertia.applyfunc(_evaluated)
+    return mass, com, inertia
 
 
 def _unit(axis: tuple) -> sp.ImmutableMatrix:

@@ -145,6 +145,12 @@ def test_tip_not_below_base_refused(tmp_path):
     refused(tmp_path, document(*ARM), "'l1' is not below the base link 'l2'", base="l2", tip="l1")
 
 
+def test_a_base_below_the_root(tmp_path):
+    r = load_urdf(write(tmp_path, document(*ARM)), base="l1", lock="j1").robot
+    assert (r.n, r.base_frame, r.links[0].origin.name) == (1, "l1", "j2")
+    refused(tmp_path, document(*ARM), "'l1' is not below the base link 'l1'", base="l1", tip="l1")
+
+
 def test_moving_branch_off_chain_refused(tmp_path):
     text = document(*ARM, link("side"), joint("js", "prismatic", "l1", "side"))
     refused(tmp_path, text, "moving branch off the chain", "'js'", "--lock", tip="l2")
@@ -258,6 +264,21 @@ def test_huge_file_refused_without_reading_it(tmp_path):
     assert time.perf_counter() - start < 0.5
 
 
+@pytest.mark.slow
+def test_the_largest_tree_is_read_in_bounded_time(tmp_path):
+    # MAX_TREE links in one fixed chain, each with a turned origin and inertia: every pose and
+    # inertia composed and lumped into one body (a few seconds, not a hang)
+    from derive.urdf import MAX_TREE
+
+    chain = [link("base"), link("l1"), joint("j1", "revolute", "base", "l1")]
+    turned = '<origin xyz="0.1 0.2 0.3" rpy="0.3 0.2 0.1"/>'
+    for k in range(MAX_TREE - 2):
+        chain += [link(f"f{k}", origin=turned), joint(f"k{k}", "fixed", f"f{k - 1}" if k else "l1", f"f{k}", turned)]
+    start = time.perf_counter()
+    r = load_urdf(write(tmp_path, document(*chain))).robot
+    assert r.links[0].m == MAX_TREE - 1 and time.perf_counter() - start < 30
+
+
 def test_too_many_elements_refused(tmp_path):
     text = document(*ARM, "<x/>" * 100_001)
     refused(tmp_path, text, "more than 100000 XML elements")
@@ -325,8 +346,8 @@ def test_numbers_kept_as_written():
 
 
 def test_panda_needs_its_fingers_locked():
-    refused_message = pytest.raises(ModelError, load_urdf, robot_file("panda"))
-    assert "mimic" in str(refused_message.value) or "panda_finger_joint" in str(refused_message.value)
+    with pytest.raises(ModelError, match=r"joint 'panda_finger_joint2': a mimic joint .* --lock"):
+        load_urdf(robot_file("panda"))
     r = load_urdf(robot_file("panda"), lock=ROBOTS["panda"][1]).robot
     assert r.n == 7 and r.tool_frame == "panda_link7"
 
@@ -416,3 +437,22 @@ def test_lumped_inertias_match_pinocchio(key):
         assert float(link.m) == pytest.approx(inertia.mass, abs=1e-9)
         np.testing.assert_allclose(np.array(link.com, dtype=float), inertia.lever, atol=1e-9)
         np.testing.assert_allclose(np.array(link.inertia_matrix.tolist(), dtype=float), inertia.inertia, atol=1e-9)
+
+
+def test_the_generated_inverse_dynamics_match_pinocchio(tmp_path):
+    # end to end on the double pendulum: the generated Python module's inverse dynamics at the URDF's
+    # masses (friction off) against Pinocchio's RNEA; the LaTeX document is left out (it prints DH tables)
+    import types
+
+    from derive import backends
+    from derive.pipeline import Stages, derive_robot
+
+    description = load_urdf(robot_file("double_pendulum"), name="double_pendulum")
+    files = derive_robot(description, Stages(verbose=False), targets=(backends.C, backends.PYTHON))
+    module = types.ModuleType("double_pendulum")
+    exec(compile(files["python/double_pendulum.py"], "double_pendulum.py", "exec"), module.__dict__)
+    p = {k: 0.0 if k.startswith(("fv", "fc")) else v for k, v in module.urdf_params(g=9.81).items()}
+    model = pin.buildModelFromUrdf(str(robot_file("double_pendulum")))
+    data = model.createData()
+    for q, qd, qdd in np.random.default_rng(3).normal(size=(3, 3, 2)):
+        np.testing.assert_allclose(module.inverse_dynamics(q, qd, qdd, p), pin.rnea(model, data, q, qd, qdd), atol=1e-9)
