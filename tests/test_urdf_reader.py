@@ -346,7 +346,7 @@ def test_numbers_kept_as_written():
 
 
 def test_panda_needs_its_fingers_locked():
-    with pytest.raises(ModelError, match=r"joint 'panda_finger_joint2': a mimic joint .* --lock"):
+    with pytest.raises(ModelError, match=r"joint 'panda_finger_joint2': a mimic joint .*--lock panda_finger_joint2"):
         load_urdf(robot_file("panda"))
     r = load_urdf(robot_file("panda"), lock=ROBOTS["panda"][1]).robot
     assert r.n == 7 and r.tool_frame == "panda_link7"
