@@ -18,16 +18,25 @@ import sympy as sp
 
 from derive.customized import Recorder
 
-# sign(qd) is differentiated as 0 everywhere (Coulomb friction: its derivative at qd = 0 is defined as 0)
-_CONSTANT_CALLS = (sp.sign,)
 
-
-def _partials(expr: sp.Expr, known: set) -> list:
-    # (atom, d expr / d atom) for every atom of expr with derivatives; sign() is held constant
-    held = {c: sp.Dummy() for c in expr.atoms(*_CONSTANT_CALLS)}
-    plain = expr.xreplace(held) if held else expr
-    back = {v: k for k, v in held.items()}
-    return [(a, sp.diff(plain, a).xreplace(back)) for a in sorted(plain.free_symbols & known, key=sp.default_sort_key)]
+def derivative(expr: sp.Expr, atom: sp.Symbol) -> sp.Expr:
+    """d expr / d atom for the polynomial expressions a recorder holds (sums, products, integer
+    powers of names and numbers), by the sum, product and power rules, each sum and product built
+    once (sympy's diff rebuilds them term by term). sign() is constant: Coulomb friction's
+    derivative is taken as 0, also at qd = 0."""
+    if expr == atom:
+        return sp.S.One
+    if atom not in expr.free_symbols or isinstance(expr, sp.sign):
+        return sp.S.Zero
+    if expr.is_Add:
+        return sp.Add(*[derivative(a, atom) for a in expr.args if atom in a.free_symbols])
+    if expr.is_Mul:
+        factors = expr.args
+        return sp.Add(*[sp.Mul(*factors[:k], derivative(f, atom), *factors[k + 1:])
+                        for k, f in enumerate(factors) if atom in f.free_symbols])
+    if expr.is_Pow and expr.exp.is_Integer:
+        return expr.exp * expr.base ** (expr.exp - 1) * derivative(expr.base, atom)
+    return sp.diff(expr, atom)
 
 
 def forward_mode(recorder: Recorder, outputs: Sequence[sp.Expr], variables: Sequence, seeds: Mapping) -> sp.Matrix:
@@ -50,10 +59,11 @@ def forward_mode(recorder: Recorder, outputs: Sequence[sp.Expr], variables: Sequ
 
 def _tangent(expr: sp.Expr, tangent: Mapping) -> dict:
     # {variable index: d expr / d variable} by the chain rule over the atoms with tangents
-    row: dict[int, sp.Expr] = {}
-    for atom, partial in _partials(expr, set(tangent)):
-        if partial == 0:
-            continue
-        for k, d in tangent[atom].items():
-            row[k] = row.get(k, sp.S.Zero) + partial * d
+    terms: dict[int, list] = {}
+    for atom in sorted(expr.free_symbols & tangent.keys(), key=lambda a: a.name):
+        partial = derivative(expr, atom)
+        if partial != 0:
+            for k, d in tangent[atom].items():
+                terms.setdefault(k, []).append(partial * d)
+    row = {k: sp.Add(*t) for k, t in terms.items()}
     return {k: e for k, e in row.items() if e != 0}
