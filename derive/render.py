@@ -202,6 +202,7 @@ def c_model(derivation: Derivation, single: tuple = ()) -> dict:
         "checks": inertial_checks(robot),
         "nonnegative": [(i, _macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
+        "derivatives": any(p.spec.name == "inverse_dynamics_derivatives" for p in programs),
     }
 
 
@@ -376,6 +377,7 @@ def python_model(derivation: Derivation) -> dict:
         "checks": inertial_checks(robot),
         "nonnegative": [(i, _macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
+        "derivatives": any(p.spec.name == "inverse_dynamics_derivatives" for p in programs),
     }
 
 

@@ -1025,29 +1025,22 @@ int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4
     return COBRA600_OK;
 }
 
-int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[4], const double qd[4],
-                       const double tau[4], double qdd[4])
+/* In-place Cholesky M = L L^T (lower triangle); 0 when a pivot is not clearly positive (relative
+ * to M's largest diagonal entry), else 1. */
+static int cobra600_cholesky(double M[16])
 {
-    double M[16], h[4], x[4], scale = 0.0;
+    double scale = 0.0;
     int i, j, k;
-    if (!cobra600_all_finite(q, 4) || !cobra600_all_finite(qd, 4) || !cobra600_all_finite(tau, 4)
-        || !cobra600_all_finite(p, COBRA600_NP)) {
-        return COBRA600_INVALID_INPUT;
-    }
-    cobra600_mass_matrix(p, q, M);
-    cobra600_nonlinear_effects(p, q, qd, h);
     for (i = 0; i < 4; ++i) {
         scale = fmax(scale, fabs(M[4 * i + i]));
-        x[i] = tau[i] - h[i];
     }
-    /* In-place Cholesky M = L L^T (lower triangle), refusing pivots that are not clearly positive. */
     for (j = 0; j < 4; ++j) {
         double d = M[4 * j + j];
         for (k = 0; k < j; ++k) {
             d -= M[4 * j + k] * M[4 * j + k];
         }
         if (!(d > COBRA600_PIVOT_TOLERANCE * scale)) {
-            return COBRA600_SINGULAR;
+            return 0;
         }
         M[4 * j + j] = sqrt(d);
         for (i = j + 1; i < 4; ++i) {
@@ -1058,23 +1051,94 @@ int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[4], co
             M[4 * i + j] = s / M[4 * j + j];
         }
     }
+    return 1;
+}
+
+/* x = (L L^T)^-1 x in place, L from cobra600_cholesky. */
+static void cobra600_cholesky_solve(const double L[16], double x[4])
+{
+    int i, k;
     for (i = 0; i < 4; ++i) { /* L y = x */
         for (k = 0; k < i; ++k) {
-            x[i] -= M[4 * i + k] * x[k];
+            x[i] -= L[4 * i + k] * x[k];
         }
-        x[i] /= M[4 * i + i];
+        x[i] /= L[4 * i + i];
     }
     for (i = 3; i >= 0; --i) { /* L^T qdd = y */
         for (k = i + 1; k < 4; ++k) {
-            x[i] -= M[4 * k + i] * x[k];
+            x[i] -= L[4 * k + i] * x[k];
         }
-        x[i] /= M[4 * i + i];
+        x[i] /= L[4 * i + i];
     }
+}
+
+int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[4], const double qd[4],
+                       const double tau[4], double qdd[4])
+{
+    double M[16], h[4], x[4];
+    int i;
+    if (!cobra600_all_finite(q, 4) || !cobra600_all_finite(qd, 4) || !cobra600_all_finite(tau, 4)
+        || !cobra600_all_finite(p, COBRA600_NP)) {
+        return COBRA600_INVALID_INPUT;
+    }
+    cobra600_mass_matrix(p, q, M);
+    cobra600_nonlinear_effects(p, q, qd, h);
+    for (i = 0; i < 4; ++i) {
+        x[i] = tau[i] - h[i];
+    }
+    if (!cobra600_cholesky(M)) {
+        return COBRA600_SINGULAR;
+    }
+    cobra600_cholesky_solve(M, x);
     if (!cobra600_all_finite(x, 4)) {
         return COBRA600_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 4; ++i) {
         qdd[i] = x[i];
+    }
+    return COBRA600_OK;
+}
+
+int cobra600_forward_dynamics_derivatives(const double p[COBRA600_NP], const double q[4],
+                                   const double qd[4], const double tau[4],
+                                   double dqdd_dq[16], double dqdd_dqd[16],
+                                   double minv[16])
+{
+    double q0[4], qd0[4], tau0[4], qdd[4], L[16], dq[16],
+        dqd[16], x[4];
+    int i, j, code;
+    for (i = 0; i < 4; ++i) { /* inputs first: the outputs may alias them */
+        q0[i] = q[i];
+        qd0[i] = qd[i];
+        tau0[i] = tau[i];
+    }
+    code = cobra600_forward_dynamics(p, q0, qd0, tau0, qdd);
+    if (code != COBRA600_OK) {
+        return code;
+    }
+    cobra600_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
+    cobra600_mass_matrix(p, q0, L);
+    if (!cobra600_cholesky(L)) {
+        return COBRA600_SINGULAR;
+    }
+    for (j = 0; j < 4; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
+        for (i = 0; i < 4; ++i) {
+            x[i] = -dq[4 * i + j];
+        }
+        cobra600_cholesky_solve(L, x);
+        for (i = 0; i < 4; ++i) {
+            dqdd_dq[4 * i + j] = x[i];
+            x[i] = -dqd[4 * i + j];
+        }
+        cobra600_cholesky_solve(L, x);
+        for (i = 0; i < 4; ++i) {
+            dqdd_dqd[4 * i + j] = x[i];
+            x[i] = (double)(i == j);
+        }
+        cobra600_cholesky_solve(L, x);
+        for (i = 0; i < 4; ++i) {
+            minv[4 * i + j] = x[i];
+        }
     }
     return COBRA600_OK;
 }

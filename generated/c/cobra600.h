@@ -189,6 +189,15 @@ int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4
 int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ],
                        const double tau[COBRA600_NQ], double qdd[COBRA600_NQ]);
 
+/* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
+ * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
+ * Cholesky solves. Returns the codes of cobra600_forward_dynamics (outputs untouched on failure). */
+int cobra600_forward_dynamics_derivatives(const double p[COBRA600_NP], const double q[COBRA600_NQ],
+                                   const double qd[COBRA600_NQ], const double tau[COBRA600_NQ],
+                                   double dqdd_dq[COBRA600_NQ * COBRA600_NQ],
+                                   double dqdd_dqd[COBRA600_NQ * COBRA600_NQ],
+                                   double minv[COBRA600_NQ * COBRA600_NQ]);
+
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns COBRA600_OK, COBRA600_INVALID_INPUT if an entry is not finite, or COBRA600_NON_PHYSICAL
  * if a link's mass is not positive, its inertia tensor is not positive semi-definite or breaks

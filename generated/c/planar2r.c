@@ -581,29 +581,22 @@ static int planar2r_all_finite(const double *x, int n)
     return 1;
 }
 
-int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], const double qd[2],
-                       const double tau[2], double qdd[2])
+/* In-place Cholesky M = L L^T (lower triangle); 0 when a pivot is not clearly positive (relative
+ * to M's largest diagonal entry), else 1. */
+static int planar2r_cholesky(double M[4])
 {
-    double M[4], h[2], x[2], scale = 0.0;
+    double scale = 0.0;
     int i, j, k;
-    if (!planar2r_all_finite(q, 2) || !planar2r_all_finite(qd, 2) || !planar2r_all_finite(tau, 2)
-        || !planar2r_all_finite(p, PLANAR2R_NP)) {
-        return PLANAR2R_INVALID_INPUT;
-    }
-    planar2r_mass_matrix(p, q, M);
-    planar2r_nonlinear_effects(p, q, qd, h);
     for (i = 0; i < 2; ++i) {
         scale = fmax(scale, fabs(M[2 * i + i]));
-        x[i] = tau[i] - h[i];
     }
-    /* In-place Cholesky M = L L^T (lower triangle), refusing pivots that are not clearly positive. */
     for (j = 0; j < 2; ++j) {
         double d = M[2 * j + j];
         for (k = 0; k < j; ++k) {
             d -= M[2 * j + k] * M[2 * j + k];
         }
         if (!(d > PLANAR2R_PIVOT_TOLERANCE * scale)) {
-            return PLANAR2R_SINGULAR;
+            return 0;
         }
         M[2 * j + j] = sqrt(d);
         for (i = j + 1; i < 2; ++i) {
@@ -614,23 +607,94 @@ int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], co
             M[2 * i + j] = s / M[2 * j + j];
         }
     }
+    return 1;
+}
+
+/* x = (L L^T)^-1 x in place, L from planar2r_cholesky. */
+static void planar2r_cholesky_solve(const double L[4], double x[2])
+{
+    int i, k;
     for (i = 0; i < 2; ++i) { /* L y = x */
         for (k = 0; k < i; ++k) {
-            x[i] -= M[2 * i + k] * x[k];
+            x[i] -= L[2 * i + k] * x[k];
         }
-        x[i] /= M[2 * i + i];
+        x[i] /= L[2 * i + i];
     }
     for (i = 1; i >= 0; --i) { /* L^T qdd = y */
         for (k = i + 1; k < 2; ++k) {
-            x[i] -= M[2 * k + i] * x[k];
+            x[i] -= L[2 * k + i] * x[k];
         }
-        x[i] /= M[2 * i + i];
+        x[i] /= L[2 * i + i];
     }
+}
+
+int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], const double qd[2],
+                       const double tau[2], double qdd[2])
+{
+    double M[4], h[2], x[2];
+    int i;
+    if (!planar2r_all_finite(q, 2) || !planar2r_all_finite(qd, 2) || !planar2r_all_finite(tau, 2)
+        || !planar2r_all_finite(p, PLANAR2R_NP)) {
+        return PLANAR2R_INVALID_INPUT;
+    }
+    planar2r_mass_matrix(p, q, M);
+    planar2r_nonlinear_effects(p, q, qd, h);
+    for (i = 0; i < 2; ++i) {
+        x[i] = tau[i] - h[i];
+    }
+    if (!planar2r_cholesky(M)) {
+        return PLANAR2R_SINGULAR;
+    }
+    planar2r_cholesky_solve(M, x);
     if (!planar2r_all_finite(x, 2)) {
         return PLANAR2R_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 2; ++i) {
         qdd[i] = x[i];
+    }
+    return PLANAR2R_OK;
+}
+
+int planar2r_forward_dynamics_derivatives(const double p[PLANAR2R_NP], const double q[2],
+                                   const double qd[2], const double tau[2],
+                                   double dqdd_dq[4], double dqdd_dqd[4],
+                                   double minv[4])
+{
+    double q0[2], qd0[2], tau0[2], qdd[2], L[4], dq[4],
+        dqd[4], x[2];
+    int i, j, code;
+    for (i = 0; i < 2; ++i) { /* inputs first: the outputs may alias them */
+        q0[i] = q[i];
+        qd0[i] = qd[i];
+        tau0[i] = tau[i];
+    }
+    code = planar2r_forward_dynamics(p, q0, qd0, tau0, qdd);
+    if (code != PLANAR2R_OK) {
+        return code;
+    }
+    planar2r_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
+    planar2r_mass_matrix(p, q0, L);
+    if (!planar2r_cholesky(L)) {
+        return PLANAR2R_SINGULAR;
+    }
+    for (j = 0; j < 2; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
+        for (i = 0; i < 2; ++i) {
+            x[i] = -dq[2 * i + j];
+        }
+        planar2r_cholesky_solve(L, x);
+        for (i = 0; i < 2; ++i) {
+            dqdd_dq[2 * i + j] = x[i];
+            x[i] = -dqd[2 * i + j];
+        }
+        planar2r_cholesky_solve(L, x);
+        for (i = 0; i < 2; ++i) {
+            dqdd_dqd[2 * i + j] = x[i];
+            x[i] = (double)(i == j);
+        }
+        planar2r_cholesky_solve(L, x);
+        for (i = 0; i < 2; ++i) {
+            minv[2 * i + j] = x[i];
+        }
     }
     return PLANAR2R_OK;
 }

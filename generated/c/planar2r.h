@@ -160,6 +160,15 @@ void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[PLANA
 int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ],
                        const double tau[PLANAR2R_NQ], double qdd[PLANAR2R_NQ]);
 
+/* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
+ * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
+ * Cholesky solves. Returns the codes of planar2r_forward_dynamics (outputs untouched on failure). */
+int planar2r_forward_dynamics_derivatives(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ],
+                                   const double qd[PLANAR2R_NQ], const double tau[PLANAR2R_NQ],
+                                   double dqdd_dq[PLANAR2R_NQ * PLANAR2R_NQ],
+                                   double dqdd_dqd[PLANAR2R_NQ * PLANAR2R_NQ],
+                                   double minv[PLANAR2R_NQ * PLANAR2R_NQ]);
+
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns PLANAR2R_OK, PLANAR2R_INVALID_INPUT if an entry is not finite, or PLANAR2R_NON_PHYSICAL
  * if a link's mass is not positive, its inertia tensor is not positive semi-definite or breaks

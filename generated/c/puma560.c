@@ -3027,29 +3027,22 @@ static int puma560_all_finite(const double *x, int n)
     return 1;
 }
 
-int puma560_forward_dynamics(const double p[PUMA560_NP], const double q[6], const double qd[6],
-                       const double tau[6], double qdd[6])
+/* In-place Cholesky M = L L^T (lower triangle); 0 when a pivot is not clearly positive (relative
+ * to M's largest diagonal entry), else 1. */
+static int puma560_cholesky(double M[36])
 {
-    double M[36], h[6], x[6], scale = 0.0;
+    double scale = 0.0;
     int i, j, k;
-    if (!puma560_all_finite(q, 6) || !puma560_all_finite(qd, 6) || !puma560_all_finite(tau, 6)
-        || !puma560_all_finite(p, PUMA560_NP)) {
-        return PUMA560_INVALID_INPUT;
-    }
-    puma560_mass_matrix(p, q, M);
-    puma560_nonlinear_effects(p, q, qd, h);
     for (i = 0; i < 6; ++i) {
         scale = fmax(scale, fabs(M[6 * i + i]));
-        x[i] = tau[i] - h[i];
     }
-    /* In-place Cholesky M = L L^T (lower triangle), refusing pivots that are not clearly positive. */
     for (j = 0; j < 6; ++j) {
         double d = M[6 * j + j];
         for (k = 0; k < j; ++k) {
             d -= M[6 * j + k] * M[6 * j + k];
         }
         if (!(d > PUMA560_PIVOT_TOLERANCE * scale)) {
-            return PUMA560_SINGULAR;
+            return 0;
         }
         M[6 * j + j] = sqrt(d);
         for (i = j + 1; i < 6; ++i) {
@@ -3060,23 +3053,94 @@ int puma560_forward_dynamics(const double p[PUMA560_NP], const double q[6], cons
             M[6 * i + j] = s / M[6 * j + j];
         }
     }
+    return 1;
+}
+
+/* x = (L L^T)^-1 x in place, L from puma560_cholesky. */
+static void puma560_cholesky_solve(const double L[36], double x[6])
+{
+    int i, k;
     for (i = 0; i < 6; ++i) { /* L y = x */
         for (k = 0; k < i; ++k) {
-            x[i] -= M[6 * i + k] * x[k];
+            x[i] -= L[6 * i + k] * x[k];
         }
-        x[i] /= M[6 * i + i];
+        x[i] /= L[6 * i + i];
     }
     for (i = 5; i >= 0; --i) { /* L^T qdd = y */
         for (k = i + 1; k < 6; ++k) {
-            x[i] -= M[6 * k + i] * x[k];
+            x[i] -= L[6 * k + i] * x[k];
         }
-        x[i] /= M[6 * i + i];
+        x[i] /= L[6 * i + i];
     }
+}
+
+int puma560_forward_dynamics(const double p[PUMA560_NP], const double q[6], const double qd[6],
+                       const double tau[6], double qdd[6])
+{
+    double M[36], h[6], x[6];
+    int i;
+    if (!puma560_all_finite(q, 6) || !puma560_all_finite(qd, 6) || !puma560_all_finite(tau, 6)
+        || !puma560_all_finite(p, PUMA560_NP)) {
+        return PUMA560_INVALID_INPUT;
+    }
+    puma560_mass_matrix(p, q, M);
+    puma560_nonlinear_effects(p, q, qd, h);
+    for (i = 0; i < 6; ++i) {
+        x[i] = tau[i] - h[i];
+    }
+    if (!puma560_cholesky(M)) {
+        return PUMA560_SINGULAR;
+    }
+    puma560_cholesky_solve(M, x);
     if (!puma560_all_finite(x, 6)) {
         return PUMA560_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 6; ++i) {
         qdd[i] = x[i];
+    }
+    return PUMA560_OK;
+}
+
+int puma560_forward_dynamics_derivatives(const double p[PUMA560_NP], const double q[6],
+                                   const double qd[6], const double tau[6],
+                                   double dqdd_dq[36], double dqdd_dqd[36],
+                                   double minv[36])
+{
+    double q0[6], qd0[6], tau0[6], qdd[6], L[36], dq[36],
+        dqd[36], x[6];
+    int i, j, code;
+    for (i = 0; i < 6; ++i) { /* inputs first: the outputs may alias them */
+        q0[i] = q[i];
+        qd0[i] = qd[i];
+        tau0[i] = tau[i];
+    }
+    code = puma560_forward_dynamics(p, q0, qd0, tau0, qdd);
+    if (code != PUMA560_OK) {
+        return code;
+    }
+    puma560_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
+    puma560_mass_matrix(p, q0, L);
+    if (!puma560_cholesky(L)) {
+        return PUMA560_SINGULAR;
+    }
+    for (j = 0; j < 6; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
+        for (i = 0; i < 6; ++i) {
+            x[i] = -dq[6 * i + j];
+        }
+        puma560_cholesky_solve(L, x);
+        for (i = 0; i < 6; ++i) {
+            dqdd_dq[6 * i + j] = x[i];
+            x[i] = -dqd[6 * i + j];
+        }
+        puma560_cholesky_solve(L, x);
+        for (i = 0; i < 6; ++i) {
+            dqdd_dqd[6 * i + j] = x[i];
+            x[i] = (double)(i == j);
+        }
+        puma560_cholesky_solve(L, x);
+        for (i = 0; i < 6; ++i) {
+            minv[6 * i + j] = x[i];
+        }
     }
     return PUMA560_OK;
 }

@@ -145,6 +145,15 @@ void puma560_inverse_dynamics_f(const float p[PUMA560_NP], const float q[PUMA560
 int puma560_forward_dynamics(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ],
                        const double tau[PUMA560_NQ], double qdd[PUMA560_NQ]);
 
+/* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
+ * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
+ * Cholesky solves. Returns the codes of puma560_forward_dynamics (outputs untouched on failure). */
+int puma560_forward_dynamics_derivatives(const double p[PUMA560_NP], const double q[PUMA560_NQ],
+                                   const double qd[PUMA560_NQ], const double tau[PUMA560_NQ],
+                                   double dqdd_dq[PUMA560_NQ * PUMA560_NQ],
+                                   double dqdd_dqd[PUMA560_NQ * PUMA560_NQ],
+                                   double minv[PUMA560_NQ * PUMA560_NQ]);
+
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns PUMA560_OK, PUMA560_INVALID_INPUT if an entry is not finite, or PUMA560_NON_PHYSICAL
  * if a link's mass is not positive, its inertia tensor is not positive semi-definite or breaks

@@ -959,29 +959,22 @@ int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int
     return SCARA_OK;
 }
 
-int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4],
-                       const double tau[4], double qdd[4])
+/* In-place Cholesky M = L L^T (lower triangle); 0 when a pivot is not clearly positive (relative
+ * to M's largest diagonal entry), else 1. */
+static int scara_cholesky(double M[16])
 {
-    double M[16], h[4], x[4], scale = 0.0;
+    double scale = 0.0;
     int i, j, k;
-    if (!scara_all_finite(q, 4) || !scara_all_finite(qd, 4) || !scara_all_finite(tau, 4)
-        || !scara_all_finite(p, SCARA_NP)) {
-        return SCARA_INVALID_INPUT;
-    }
-    scara_mass_matrix(p, q, M);
-    scara_nonlinear_effects(p, q, qd, h);
     for (i = 0; i < 4; ++i) {
         scale = fmax(scale, fabs(M[4 * i + i]));
-        x[i] = tau[i] - h[i];
     }
-    /* In-place Cholesky M = L L^T (lower triangle), refusing pivots that are not clearly positive. */
     for (j = 0; j < 4; ++j) {
         double d = M[4 * j + j];
         for (k = 0; k < j; ++k) {
             d -= M[4 * j + k] * M[4 * j + k];
         }
         if (!(d > SCARA_PIVOT_TOLERANCE * scale)) {
-            return SCARA_SINGULAR;
+            return 0;
         }
         M[4 * j + j] = sqrt(d);
         for (i = j + 1; i < 4; ++i) {
@@ -992,23 +985,94 @@ int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const do
             M[4 * i + j] = s / M[4 * j + j];
         }
     }
+    return 1;
+}
+
+/* x = (L L^T)^-1 x in place, L from scara_cholesky. */
+static void scara_cholesky_solve(const double L[16], double x[4])
+{
+    int i, k;
     for (i = 0; i < 4; ++i) { /* L y = x */
         for (k = 0; k < i; ++k) {
-            x[i] -= M[4 * i + k] * x[k];
+            x[i] -= L[4 * i + k] * x[k];
         }
-        x[i] /= M[4 * i + i];
+        x[i] /= L[4 * i + i];
     }
     for (i = 3; i >= 0; --i) { /* L^T qdd = y */
         for (k = i + 1; k < 4; ++k) {
-            x[i] -= M[4 * k + i] * x[k];
+            x[i] -= L[4 * k + i] * x[k];
         }
-        x[i] /= M[4 * i + i];
+        x[i] /= L[4 * i + i];
     }
+}
+
+int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4],
+                       const double tau[4], double qdd[4])
+{
+    double M[16], h[4], x[4];
+    int i;
+    if (!scara_all_finite(q, 4) || !scara_all_finite(qd, 4) || !scara_all_finite(tau, 4)
+        || !scara_all_finite(p, SCARA_NP)) {
+        return SCARA_INVALID_INPUT;
+    }
+    scara_mass_matrix(p, q, M);
+    scara_nonlinear_effects(p, q, qd, h);
+    for (i = 0; i < 4; ++i) {
+        x[i] = tau[i] - h[i];
+    }
+    if (!scara_cholesky(M)) {
+        return SCARA_SINGULAR;
+    }
+    scara_cholesky_solve(M, x);
     if (!scara_all_finite(x, 4)) {
         return SCARA_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 4; ++i) {
         qdd[i] = x[i];
+    }
+    return SCARA_OK;
+}
+
+int scara_forward_dynamics_derivatives(const double p[SCARA_NP], const double q[4],
+                                   const double qd[4], const double tau[4],
+                                   double dqdd_dq[16], double dqdd_dqd[16],
+                                   double minv[16])
+{
+    double q0[4], qd0[4], tau0[4], qdd[4], L[16], dq[16],
+        dqd[16], x[4];
+    int i, j, code;
+    for (i = 0; i < 4; ++i) { /* inputs first: the outputs may alias them */
+        q0[i] = q[i];
+        qd0[i] = qd[i];
+        tau0[i] = tau[i];
+    }
+    code = scara_forward_dynamics(p, q0, qd0, tau0, qdd);
+    if (code != SCARA_OK) {
+        return code;
+    }
+    scara_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
+    scara_mass_matrix(p, q0, L);
+    if (!scara_cholesky(L)) {
+        return SCARA_SINGULAR;
+    }
+    for (j = 0; j < 4; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
+        for (i = 0; i < 4; ++i) {
+            x[i] = -dq[4 * i + j];
+        }
+        scara_cholesky_solve(L, x);
+        for (i = 0; i < 4; ++i) {
+            dqdd_dq[4 * i + j] = x[i];
+            x[i] = -dqd[4 * i + j];
+        }
+        scara_cholesky_solve(L, x);
+        for (i = 0; i < 4; ++i) {
+            dqdd_dqd[4 * i + j] = x[i];
+            x[i] = (double)(i == j);
+        }
+        scara_cholesky_solve(L, x);
+        for (i = 0; i < 4; ++i) {
+            minv[4 * i + j] = x[i];
+        }
     }
     return SCARA_OK;
 }

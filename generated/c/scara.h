@@ -192,6 +192,15 @@ int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int
 int scara_forward_dynamics(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ],
                        const double tau[SCARA_NQ], double qdd[SCARA_NQ]);
 
+/* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
+ * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
+ * Cholesky solves. Returns the codes of scara_forward_dynamics (outputs untouched on failure). */
+int scara_forward_dynamics_derivatives(const double p[SCARA_NP], const double q[SCARA_NQ],
+                                   const double qd[SCARA_NQ], const double tau[SCARA_NQ],
+                                   double dqdd_dq[SCARA_NQ * SCARA_NQ],
+                                   double dqdd_dqd[SCARA_NQ * SCARA_NQ],
+                                   double minv[SCARA_NQ * SCARA_NQ]);
+
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns SCARA_OK, SCARA_INVALID_INPUT if an entry is not finite, or SCARA_NON_PHYSICAL
  * if a link's mass is not positive, its inertia tensor is not positive semi-definite or breaks

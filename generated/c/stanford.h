@@ -145,6 +145,15 @@ void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANF
 int stanford_forward_dynamics(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ],
                        const double tau[STANFORD_NQ], double qdd[STANFORD_NQ]);
 
+/* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
+ * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
+ * Cholesky solves. Returns the codes of stanford_forward_dynamics (outputs untouched on failure). */
+int stanford_forward_dynamics_derivatives(const double p[STANFORD_NP], const double q[STANFORD_NQ],
+                                   const double qd[STANFORD_NQ], const double tau[STANFORD_NQ],
+                                   double dqdd_dq[STANFORD_NQ * STANFORD_NQ],
+                                   double dqdd_dqd[STANFORD_NQ * STANFORD_NQ],
+                                   double minv[STANFORD_NQ * STANFORD_NQ]);
+
 /* Checks a parameter vector once, before use (the void functions above do not check, for speed):
  * returns STANFORD_OK, STANFORD_INVALID_INPUT if an entry is not finite, or STANFORD_NON_PHYSICAL
  * if a link's mass is not positive, its inertia tensor is not positive semi-definite or breaks

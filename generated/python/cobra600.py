@@ -2028,6 +2028,17 @@ def forward_dynamics(q, qd, tau, p):
     return _evaluate(_forward_dynamics, arrays, batch, _parameters(p), (NQ,), "forward_dynamics")
 
 
+def forward_dynamics_derivatives(q, qd, tau, p):
+    """Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau, p): (dqdd_dq, dqdd_dqd,
+    dqdd_dtau), each (..., NQ, NQ) with [i, j] = d qdd_i / d x_j: -M^-1 dtau/dq, -M^-1 dtau/dqd and
+    M^-1 (from inverse_dynamics_derivatives and mass_matrix). Raises ValueError as forward_dynamics.
+    """
+    qdd = forward_dynamics(q, qd, tau, p)
+    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, p)
+    minv = numpy.linalg.inv(mass_matrix(q, p))  # M was proven positive definite by forward_dynamics
+    return -(minv @ dtau_dq), -(minv @ dtau_dqd), minv
+
+
 def _forward_dynamics(q, qd, tau, P):
     # a chunk: q, qd, tau of shape (NQ, samples), M and h from the chunk kernels
     with numpy.errstate(all="ignore"):
