@@ -18,6 +18,7 @@ from decimal import Decimal
 
 import sympy as sp
 
+from derive.dynamics import coriolis_matrix, potential_energy
 from derive.kinematics import arm_matrix, link_transforms
 from derive.model import PRISMATIC, Robot
 from derive.printers import DocumentLatexPrinter
@@ -354,6 +355,21 @@ def general_split(robot: Robot, dynamics, tex: Latex) -> dict:
     return {"mass": entries, "mass_zero": zeros, "forces": c + g + f}
 
 
+def coriolis_and_energies(robot: Robot, dynamics, tex: Latex) -> dict:
+    """The Coriolis matrix C (Christoffel symbols of M: c = C qd, dM/dt - 2C skew), its zero
+    entries, the kinetic energy T = qd^T M qd / 2 and the potential energy V (zero at q = 0)."""
+    c = coriolis_matrix(robot, dynamics.mass_matrix)
+    n = robot.n
+    entries = [tex.equation(f"C_{{{i + 1}{j + 1}}}", collect_rates(recombine(c[i, j], robot), robot))
+               for i in range(n) for j in range(n) if c[i, j] != 0]
+    zeros = [f"C_{{{i + 1}{j + 1}}}" for i in range(n) for j in range(n) if c[i, j] == 0]
+    qd = sp.Matrix(robot.qd)
+    kinetic = sp.expand((qd.T * dynamics.mass_matrix * qd)[0] / 2)
+    return {"coriolis": entries, "coriolis_zero": zeros,
+            "energies": [tex.equation("T", collect_rates(recombine(kinetic, robot), robot)),
+                         tex.equation("V", collect_rates(recombine(potential_energy(robot), robot), robot))]}
+
+
 def inverse_kinematics(ik, tex: Latex) -> dict:
     """The inverse kinematics steps and the reachable annulus."""
     steps = [tex.equation(tex.expr(s), e) for s, e in ik.steps]
@@ -424,6 +440,7 @@ def latex_model(derivation) -> dict:
         "kinematics": forward_kinematics(robot, tex, expanded),
         "ik": inverse_kinematics(ik, tex) if ik else None,
         "general": general_split(robot, dynamics, tex) if dynamics else None,
+        "energies": coriolis_and_energies(robot, dynamics, tex) if dynamics else None,
         # where neither T nor the closed forms are printed, what the generated code computes, and at what cost
         "functions": None if expanded else generated_functions(robot, derivation.programs),
         "parts": supplement.parts(tex),

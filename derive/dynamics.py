@@ -209,6 +209,24 @@ def coriolis_matrix(robot: Robot, m: sp.Matrix) -> sp.Matrix:
     return normal_matrix(c, robot)
 
 
+def potential_energy(robot: Robot) -> sp.Expr:
+    """V(q) = -gravity . sum_i m_i p_ci(q) (p_ci the centre of mass of link i in the base frame),
+    minus its value at q = 0, so that V(0) = 0 and dV/dq = g(q)."""
+    frames = frame_transforms(robot)[1:]
+    gravity = sp.Matrix(robot.gravity)
+    v = -sum((link.m * (gravity.T * (origin(t) + rotation(t) * sp.Matrix(link.com)))[0]
+              for link, t in zip(robot.links, frames)), sp.S.Zero)
+    v = normal_matrix(sp.Matrix([v]), robot)[0]
+    at_zero = v.xreplace({**{q: 0 for q in robot.q}, **_trig_at_zero(robot)})
+    return normal_matrix(sp.Matrix([v - at_zero]), robot)[0]
+
+
+def _trig_at_zero(robot: Robot) -> dict:
+    from derive.simplification import trig_pairs
+
+    return {x: value for _, c, s in trig_pairs(robot) for x, value in ((c, 1), (s, 0))}
+
+
 @dataclass(frozen=True)
 class Dynamics:
     """tau = mass_matrix qdd + coriolis_forces + gravity + friction, all symbolic: coriolis_forces is

@@ -15,6 +15,8 @@ from paths import GENERATED
 from test_robots import SHIPPED, compile_shared
 
 from derive.description import ROBOTS, load
+from derive.dynamics import coriolis_matrix, derive_dynamics, potential_energy
+from derive.simplification import trig_pairs
 
 RTOL = 1e-9
 STATES = 6
@@ -164,3 +166,19 @@ def test_batches_and_bad_input_as_the_other_functions(generated):
             getattr(py, fn)(*args, p)
     with pytest.raises(ValueError):
         py.inverse_dynamics_derivatives(q[0][:-1], qd[0], qdd[0], p)
+
+
+@pytest.mark.parametrize("name", ["scara", "planar2r"])
+def test_generated_coriolis_and_potential_match_the_closed_forms(name, generated):
+    # the document's closed forms: Christoffel symbols of the expanded M, and -g . sum m p_c from the
+    # DH frames, a derivation that shares nothing with the engine's recorded programs
+    robot, py, _ = generated(name)
+    dynamics = derive_dynamics(robot)
+    closed_c, closed_v = coriolis_matrix(robot, dynamics.mass_matrix), potential_energy(robot)
+    for p, _, _, _, _, q, qd, _ in _cases(robot, py, 6):
+        values = {s: p[s.name] for s in robot.parameters}
+        values.update({**dict(zip(robot.q, q)), **dict(zip(robot.qd, qd))})
+        values.update({x: f(q[robot.q.index(j)]) for j, c, s in trig_pairs(robot) for x, f in ((c, np.cos), (s, np.sin))})
+        c = np.array(closed_c.xreplace(values).evalf(), float)
+        assert rel_err(py.coriolis_matrix(q, qd, p), c) < RTOL
+        assert rel_err(py.potential_energy(q, p), float(closed_v.xreplace(values))) < RTOL
