@@ -10,8 +10,9 @@ import time
 import numpy as np
 import pinocchio as pin
 import pytest
-from generated_code import DOUBLE_P, import_module_from
+from generated_code import DOUBLE_P, find_tool, import_module_from
 from numerics import rel_err
+from test_document import OVERFULL, PROBLEMS
 from test_robots import c_call, compile_shared
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
@@ -163,3 +164,21 @@ def test_urdf_options_are_refused_for_a_toml_file(tmp_path):
     run = subprocess.run([sys.executable, "-m", "derive", str(ROBOTS / "planar2r.toml"), "--out", "out", "--tip", "x"],
                          cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert run.returncode == 2 and "--tip apply to URDF files only" in run.stderr, run.stderr
+
+
+@pytest.mark.slow
+def test_the_ur5_document_builds_clean_and_names_the_urdf(derived, tmp_path):
+    _, _, _, out = derived("ur5")
+    tex = (out / "latex" / "ur5.tex").read_text()
+    assert r"\section{Joints}" in tex and r"shoulder\_pan\_joint" in tex and "1.57079632679" in tex
+    assert r"\texttt{ur5\_robot.urdf}" in tex
+    pdflatex = find_tool("pdflatex")
+    for _ in range(4):
+        run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", str(out / "latex" / "ur5.tex")],
+                             cwd=tmp_path, capture_output=True, text=True)
+        assert run.returncode == 0, run.stdout[-3000:]
+        log = (tmp_path / "ur5.log").read_text(errors="replace")
+        if "Rerun" not in log:
+            break
+    assert not [float(w) for w in OVERFULL.findall(log) if float(w) > 10.0]
+    assert not PROBLEMS.findall(log)
