@@ -1,4 +1,5 @@
-"""The standard regressor: tau = Y(q, qd, qdd) phi, with phi the standard dynamic parameters.
+"""The regressor: tau = Y(q, qd, qdd) phi, with phi the standard dynamic parameters, and the base
+regressor Y_b = Y[:, independent] of the minimal base parameters (derive.base_parameters).
 
 phi holds, per link i (STANDARD_FIELDS, as `derive.identification`): the mass M, the first moments
 MX, MY, MZ (m c), the inertia XX ... ZZ about the origin of link frame i in its axes (DH frame i,
@@ -9,20 +10,30 @@ program is differentiated forward (`derive.differentiation`), which keeps the ki
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import sympy as sp
 
-from derive.customized import Recorder, Recursion
+from derive.base_parameters import BaseParameters, base_parameters
+from derive.customized import Recorder, Recursion, program_parts
 from derive.differentiation import forward_mode
+from derive.identification import STANDARD_FIELDS, standard_names
 from derive.model import Robot
 from derive.placement import Chain
 
-STANDARD_FIELDS = ("M", "MX", "MY", "MZ", "XX", "XY", "XZ", "YY", "YZ", "ZZ", "FV", "FC", "IA")
 INERTIAL = 10  # the first ten fields of each link: the rigid body's own
+FUNCTIONS = ("regressor",)
 
 
 def standard_symbols(n: int) -> tuple:
     """phi as symbols M1, MX1, ..., IA<n>, link by link."""
-    return tuple(sp.Symbol(f"{f}{i}", real=True) for i in range(1, n + 1) for f in STANDARD_FIELDS)
+    return tuple(sp.Symbol(name, real=True) for name in standard_names(n))
+
+
+@lru_cache(maxsize=16)
+def robot_base_parameters(robot: Robot) -> BaseParameters:
+    """The robot's base parameters (derive.base_parameters), derived once per robot."""
+    return base_parameters(robot)
 
 
 def moved_barycentric(m, h, inertia, pose) -> tuple:
@@ -63,3 +74,13 @@ def standard_regressor(chain: Chain, robot: Robot) -> tuple:
         base = len(STANDARD_FIELDS) * i
         y[i, base + 10], y[i, base + 11], y[i, base + 12] = robot.qd[i], sp.sign(robot.qd[i]), robot.qdd[i]
     return recursion.rec, y
+
+
+def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
+    """[(temporaries, reduced)] of the base regressor Y_b (NQ x NB, row-major) for `name` "regressor",
+    else []."""
+    if name not in FUNCTIONS:
+        return []
+    rec, y = standard_regressor(chain, robot)
+    kept = y[:, list(robot_base_parameters(robot).independent)]
+    return [program_parts(rec, list(kept))]

@@ -107,6 +107,10 @@ def _output_size(robot: Robot, output) -> str:
     prefix = robot.name.upper()
     if output.name == "beta":
         return f"{prefix}_NG"
+    if output.name == "base":
+        return f"{prefix}_NB"
+    if output.name == "Y":
+        return f"{prefix}_NQ * {prefix}_NB"
     rows, cols = _FIXED_DIMENSIONS.get(output.name, (None, None))
     dimensions = [rows or f"{prefix}_NQ"] + ([cols or f"{prefix}_NQ"] if output.value.cols > 1 else [])
     entries = 1
@@ -192,6 +196,7 @@ def c_model(derivation: Derivation, single: tuple = ()) -> dict:
         "nq": robot.n,
         "np": len(robot.parameters),
         "ng": len(grouped[0].spec.vector_symbols) if grouped else 0,
+        **_base_parameter_names(robot, programs),
         "parameters": [(_macro(prefix, p.name), k, p.name) for k, p in enumerate(robot.parameters)],
         "functions": [c_function(robot, p) for p in programs]
                      + [c_function(robot, p, "float") for p in programs if p.spec.name in single],
@@ -204,6 +209,16 @@ def c_model(derivation: Derivation, single: tuple = ()) -> dict:
         "nonnegative_names": [(i, v.name) for i, v in nonnegative_parameters(robot)],
         "derivatives": any(p.spec.name == "inverse_dynamics_derivatives" for p in programs),
     }
+
+
+def _base_parameter_names(robot: Robot, programs) -> dict:
+    # NB and the base parameters' names, where the base regressor is generated
+    from derive.regressor import robot_base_parameters
+
+    if not any(p.spec.name == "base_parameters" for p in programs):
+        return {"nb": 0, "base_names": [], "base_lines": []}
+    names = robot_base_parameters(robot).names
+    return {"nb": len(names), "base_names": list(names), "base_lines": wrapped(", ".join(names) + ".", 88)}
 
 
 def _check_names(backend, robot: Robot, assumptions) -> None:
@@ -367,6 +382,7 @@ def python_model(derivation: Derivation) -> dict:
         "prefix": robot.name,
         "nq": robot.n,
         "ng": next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
+        **_base_parameter_names(robot, programs),
         "param_names": [p.name for p in robot.parameters],
         "functions": list(functions.values()),
         "beta": grouped,

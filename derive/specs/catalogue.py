@@ -79,7 +79,25 @@ def function_specs(robot: Robot) -> tuple:
                 (a["q"], a["qd"]), "h", "N m, N", lambda rec: rec(qdd=zeros)),
         dynamic("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N",
                 lambda rec: rec(qd=zeros, qdd=zeros, friction=False)),
-    ) + (derivative_specs(robot) if customized.customizable_chain(robot) is not None else ())
+    ) + ((*derivative_specs(robot), *identification_specs(robot)) if customized.customizable_chain(robot) is not None
+         else ())
+
+
+def identification_specs(robot: Robot) -> tuple:
+    """The base regressor and the base parameters (derive.regressor, derive.base_parameters): tau =
+    regressor(q, qd, qdd) base_parameters(p), for every parameter value."""
+    from derive.regressor import robot_base_parameters
+
+    a, n = arguments(robot), robot.n
+    base = robot_base_parameters(robot)
+    return (
+        FunctionSpec("regressor", "Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only "
+                     "the geometric and gravity entries.", (a["q"], a["qd"], a["qdd"]),
+                     (Output("Y", sp.zeros(n, base.nb), f"{n}x{base.nb}, row-major, column k for base parameter k"),)),
+        FunctionSpec("base_parameters", "The minimal identifiable combinations beta of the standard parameters "
+                     "(BASE_PARAM_NAMES), from the parameter vector.", (),
+                     (Output("base", sp.Matrix(base.in_robot_parameters(robot)), f"{base.nb} base parameters"),)),
+    )
 
 
 def derivative_specs(robot: Robot) -> tuple:

@@ -10,7 +10,7 @@ import dataclasses
 
 import sympy as sp
 
-from derive import customized, derivatives
+from derive import customized, derivatives, regressor
 from derive.dynamics import barycentric_robot, rnea
 from derive.model import Robot
 from derive.simplification import (
@@ -27,6 +27,10 @@ from derive.specs.catalogue import THOROUGH_JOINTS, arguments, expanded_pays, wr
 from derive.specs.types import FunctionSpec, Output, Program, operation_count
 
 
+# the functions only the customized engine builds (derivatives, energies, the base regressor)
+ENGINE_ONLY = derivatives.FUNCTIONS + regressor.FUNCTIONS
+
+
 def _customized_programs(spec: FunctionSpec, robot: Robot) -> list:
     # the customized recursion's candidates for the dynamics functions, as Programs
     chain = customized.customizable_chain(robot)
@@ -34,7 +38,8 @@ def _customized_programs(spec: FunctionSpec, robot: Robot) -> list:
         return []
     programs = []
     candidates = (customized.function_candidates(spec.name, robot, chain)
-                  or derivatives.function_candidates(spec.name, robot, chain))
+                  or derivatives.function_candidates(spec.name, robot, chain)
+                  or regressor.function_candidates(spec.name, robot, chain))
     for temporaries, reduced in candidates:
         outputs, k = [], 0
         for out in spec.outputs:  # the reduced entries, output after output
@@ -52,8 +57,7 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     CSE runs with and without its 'basic' pre-optimizations (each wins on some functions) and the
     cheaper result is kept; for larger ones 'basic' costs minutes and is skipped."""
     candidates: list[tuple[tuple, int, Program]] = []
-    old_path = spec.name not in derivatives.FUNCTIONS and not (spec.name in customized.ENGINE_FUNCTIONS
-                                                                  and not expanded_pays(robot))
+    old_path = spec.name not in ENGINE_ONLY and not (spec.name in customized.ENGINE_FUNCTIONS and not expanded_pays(robot))
     for outputs in (spec.outputs, *spec.alternatives) if old_path else ():
         variant = dataclasses.replace(spec, outputs=outputs, alternatives=())
         entries = [e for out in outputs for e in out.value]
@@ -65,7 +69,7 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
             program = _program(variant, robot, [a for a in assignments if a[0] is not None],
                                [e for t, e in assignments if t is None])
             candidates.append((_cost(program), len(candidates), program))
-    if spec.name in customized.ENGINE_FUNCTIONS + derivatives.FUNCTIONS:  # after the expanded ones: a tie keeps those
+    if spec.name in customized.ENGINE_FUNCTIONS + ENGINE_ONLY:  # after the expanded ones: a tie keeps those
         candidates += [(_cost(p), len(candidates) + k, p) for k, p in enumerate(_customized_programs(spec, robot))]
     return min(candidates, key=lambda c: c[:2])[2]
 
