@@ -24,6 +24,12 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define COBRA600_NQ 4
 #define COBRA600_NP 53
 #define COBRA600_NG 23 /* grouped parameters beta of cobra600_grouped_parameters */
+/* Base parameters (the minimal identifiable combinations) of cobra600_base_parameters, the
+ * columns of cobra600_regressor:
+ *   ZZ1R, FV1, FC1, MX2R, MY2R, ZZ2R, FV2, FC2, IA2, M3R, FV3, FC3, IA3, MX4, MY4, ZZ4, FV4,
+ *   FC4, IA4.
+ */
+#define COBRA600_NB 19
 
 /* Indices into the parameter vector. */
 #define COBRA600_P_G 0
@@ -154,6 +160,19 @@ void cobra600_kinetic_energy(const double p[COBRA600_NP], const double q[COBRA60
  *   potential (out): J
  */
 void cobra600_potential_energy(const double p[COBRA600_NP], const double q[COBRA600_NQ], double potential[1]);
+
+/* Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   Y (out): 4x19, row-major, column k for base parameter k
+ */
+void cobra600_regressor(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double Y[COBRA600_NQ * COBRA600_NB]);
+
+/* The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+ *   base (out): 19 base parameters
+ */
+void cobra600_base_parameters(const double p[COBRA600_NP], double base[COBRA600_NB]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 23 grouped parameters

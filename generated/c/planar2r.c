@@ -422,6 +422,102 @@ void planar2r_potential_energy(const double p[PLANAR2R_NP], const double q[PLANA
     potential[0] = _tmp6;
 }
 
+void planar2r_regressor(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double Y[PLANAR2R_NQ * PLANAR2R_NB])
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double g = p[PLANAR2R_P_G];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = S1*g;
+    const double _tmp1 = C1*g;
+    const double _tmp2 = (q1_d*q1_d);
+    const double _tmp3 = _tmp0 - _tmp2*l1;
+    const double _tmp4 = _tmp1 + l1*q1_dd;
+    const double _tmp5 = C2*(_tmp3 + _tmp4);
+    const double _tmp6 = C2 - S2;
+    const double _tmp7 = -C2 - S2;
+    const double _tmp8 = _tmp5 - _tmp4*_tmp6;
+    const double _tmp9 = _tmp3*_tmp7 + _tmp5;
+    const double _tmp10 = q1_dd + q2_dd;
+    const double _tmp11 = q1_d + q2_d;
+    const double _tmp12 = (_tmp11*_tmp11);
+    const double _tmp13 = 2.0*l1;
+    const double _tmp14 = 2.0*l2;
+    const double _tmp15 = _tmp10*_tmp14 + _tmp9;
+    const double _tmp16 = _tmp1 + _tmp13*q1_dd;
+    const double _tmp17 = C2*_tmp10;
+    const double _tmp18 = C2*_tmp12;
+    const double _tmp19 = -_tmp17 - _tmp18;
+    const double _tmp20 = _tmp17 - _tmp18;
+    const double _tmp21 = _tmp10*_tmp6 + _tmp19;
+    const double _tmp22 = _tmp12*_tmp6 + _tmp20;
+    const double _tmp23 = _tmp21*l1 - _tmp8;
+    const double _tmp24 = _tmp15 + _tmp22*l1;
+    Y[0] = _tmp16;
+    Y[1] = -_tmp0;
+    Y[2] = q1_dd;
+    Y[3] = q1_d;
+    Y[4] = (((q1_d) > 0) - ((q1_d) < 0));
+    Y[5] = _tmp24;
+    Y[6] = _tmp23;
+    Y[7] = _tmp10;
+    Y[8] = 0.0;
+    Y[9] = 0.0;
+    Y[10] = 0.0;
+    Y[11] = 0.0;
+    Y[12] = 0.0;
+    Y[13] = 0.0;
+    Y[14] = 0.0;
+    Y[15] = 0.0;
+    Y[16] = _tmp15;
+    Y[17] = -_tmp8;
+    Y[18] = _tmp10;
+    Y[19] = q2_d;
+    Y[20] = (((q2_d) > 0) - ((q2_d) < 0));
+    Y[21] = q2_dd;
+}
+
+void planar2r_base_parameters(const double p[PLANAR2R_NP], double base[PLANAR2R_NB])
+{
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double m1 = p[PLANAR2R_P_M1];
+    const double cx1 = p[PLANAR2R_P_CX1];
+    const double cy1 = p[PLANAR2R_P_CY1];
+    const double Izz1 = p[PLANAR2R_P_IZZ1];
+    const double fv1 = p[PLANAR2R_P_FV1];
+    const double fc1 = p[PLANAR2R_P_FC1];
+    const double Ia1 = p[PLANAR2R_P_IA1];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double Izz2 = p[PLANAR2R_P_IZZ2];
+    const double fv2 = p[PLANAR2R_P_FV2];
+    const double fc2 = p[PLANAR2R_P_FC2];
+    const double Ia2 = p[PLANAR2R_P_IA2];
+    const double _tmp0 = (l1*l1);
+    base[0] = l1*m2 + m1*(cx1 + l1);
+    base[1] = cy1*m1;
+    base[2] = Ia1 + Izz1 - _tmp0*m2 + m1*((cx1*cx1) - _tmp0 + (cy1*cy1));
+    base[3] = fv1;
+    base[4] = fc1;
+    base[5] = m2*(cx2 + l2);
+    base[6] = cy2*m2;
+    base[7] = Izz2 + m2*((cx2*cx2) + (cy2*cy2) - (l2*l2));
+    base[8] = fv2;
+    base[9] = fc2;
+    base[10] = Ia2;
+}
+
 void planar2r_grouped_parameters(const double p[PLANAR2R_NP], double beta[PLANAR2R_NG])
 {
     const double l1 = p[PLANAR2R_P_L1];

@@ -23,6 +23,11 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define PLANAR2R_NQ 2
 #define PLANAR2R_NP 29
 #define PLANAR2R_NG 14 /* grouped parameters beta of planar2r_grouped_parameters */
+/* Base parameters (the minimal identifiable combinations) of planar2r_base_parameters, the
+ * columns of planar2r_regressor:
+ *   MX1R, MY1, ZZ1R, FV1, FC1, MX2R, MY2, ZZ2R, FV2, FC2, IA2.
+ */
+#define PLANAR2R_NB 11
 
 /* Indices into the parameter vector. */
 #define PLANAR2R_P_L1 0
@@ -129,6 +134,19 @@ void planar2r_kinetic_energy(const double p[PLANAR2R_NP], const double q[PLANAR2
  *   potential (out): J
  */
 void planar2r_potential_energy(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double potential[1]);
+
+/* Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   Y (out): 2x11, row-major, column k for base parameter k
+ */
+void planar2r_regressor(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double Y[PLANAR2R_NQ * PLANAR2R_NB]);
+
+/* The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+ *   base (out): 11 base parameters
+ */
+void planar2r_base_parameters(const double p[PLANAR2R_NP], double base[PLANAR2R_NB]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 14 grouped parameters

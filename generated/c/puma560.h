@@ -24,6 +24,14 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define PUMA560_NQ 6
 #define PUMA560_NP 13
 #define PUMA560_NG 13 /* grouped parameters beta of puma560_grouped_parameters */
+/* Base parameters (the minimal identifiable combinations) of puma560_base_parameters, the
+ * columns of puma560_regressor:
+ *   YY1R, FV1, FC1, MX2R, MY2, XX2R, XY2, XZ2R, YZ2, ZZ2R, FV2, FC2, MX3R, MZ3R, XY3R, XZ3,
+ *   YY3R, YZ3, ZZ3R, FV3, FC3, IA3, MX4, MZ4R, XY4, XZ4, YY4R, YZ4, ZZ4R, FV4, FC4, IA4,
+ *   MX5, MZ5R, XY5, XZ5, YY5R, YZ5, ZZ5R, FV5, FC5, IA5, MX6, MY6, XX6R, XY6, XZ6, YZ6, ZZ6,
+ *   FV6, FC6, IA6.
+ */
+#define PUMA560_NB 52
 
 /* Indices into the parameter vector. */
 #define PUMA560_P_G 0
@@ -114,6 +122,19 @@ void puma560_kinetic_energy(const double p[PUMA560_NP], const double q[PUMA560_N
  *   potential (out): J
  */
 void puma560_potential_energy(const double p[PUMA560_NP], const double q[PUMA560_NQ], double potential[1]);
+
+/* Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   Y (out): 6x52, row-major, column k for base parameter k
+ */
+void puma560_regressor(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double Y[PUMA560_NQ * PUMA560_NB]);
+
+/* The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+ *   base (out): 52 base parameters
+ */
+void puma560_base_parameters(const double p[PUMA560_NP], double base[PUMA560_NB]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters

@@ -24,6 +24,12 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define SCARA_NQ 4
 #define SCARA_NP 56
 #define SCARA_NG 25 /* grouped parameters beta of scara_grouped_parameters */
+/* Base parameters (the minimal identifiable combinations) of scara_base_parameters, the
+ * columns of scara_regressor:
+ *   ZZ1R, FV1, FC1, MX2R, MY2R, ZZ2R, FV2, FC2, IA2, M3R, FV3, FC3, IA3, MX4, MY4, ZZ4, FV4,
+ *   FC4, IA4.
+ */
+#define SCARA_NB 19
 
 /* Indices into the parameter vector. */
 #define SCARA_P_L1 0
@@ -157,6 +163,19 @@ void scara_kinetic_energy(const double p[SCARA_NP], const double q[SCARA_NQ], co
  *   potential (out): J
  */
 void scara_potential_energy(const double p[SCARA_NP], const double q[SCARA_NQ], double potential[1]);
+
+/* Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   Y (out): 4x19, row-major, column k for base parameter k
+ */
+void scara_regressor(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double Y[SCARA_NQ * SCARA_NB]);
+
+/* The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+ *   base (out): 19 base parameters
+ */
+void scara_base_parameters(const double p[SCARA_NP], double base[SCARA_NB]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 25 grouped parameters

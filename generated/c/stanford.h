@@ -24,6 +24,13 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define STANFORD_NQ 6
 #define STANFORD_NP 13
 #define STANFORD_NG 13 /* grouped parameters beta of stanford_grouped_parameters */
+/* Base parameters (the minimal identifiable combinations) of stanford_base_parameters, the
+ * columns of stanford_regressor:
+ *   YY1R, FV1, FC1, MX2, MZ2, XY2R, XZ2R, YY2R, YZ2R, ZZ2R, FV2, FC2, M3R, MX3, MY3, MZ3R,
+ *   FV3, FC3, IA3, MX4, MZ4R, XY4, XZ4, YY4R, YZ4, ZZ4R, FV4, FC4, IA4, MX5, MZ5R, XY5, XZ5,
+ *   YY5R, YZ5, ZZ5R, FV5, FC5, IA5, MX6, MY6, XX6R, XY6, XZ6, YZ6, ZZ6, FV6, FC6, IA6.
+ */
+#define STANFORD_NB 49
 
 /* Indices into the parameter vector. */
 #define STANFORD_P_G 0
@@ -114,6 +121,19 @@ void stanford_kinetic_energy(const double p[STANFORD_NP], const double q[STANFOR
  *   potential (out): J
  */
 void stanford_potential_energy(const double p[STANFORD_NP], const double q[STANFORD_NQ], double potential[1]);
+
+/* Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   Y (out): 6x49, row-major, column k for base parameter k
+ */
+void stanford_regressor(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double Y[STANFORD_NQ * STANFORD_NB]);
+
+/* The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+ *   base (out): 49 base parameters
+ */
+void stanford_base_parameters(const double p[STANFORD_NP], double base[STANFORD_NB]);
 
 /* Grouped parameters beta of inverse_dynamics_grouped, computed once per parameter set.
  *   beta (out): 13 grouped parameters

@@ -55,6 +55,20 @@ _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 _VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 2
 NG = 14  # length of the grouped parameter vector beta
+NB = 11  # base parameters: the minimal identifiable combinations, columns of regressor
+BASE_PARAM_NAMES = (
+    "MX1R",
+    "MY1",
+    "ZZ1R",
+    "FV1",
+    "FC1",
+    "MX2R",
+    "MY2",
+    "ZZ2R",
+    "FV2",
+    "FC2",
+    "IA2",
+)
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -1161,6 +1175,196 @@ def _potential_energy_scalar(q, P):
     _tmp6 = _tmp3 + _tmp5 + g*(-_tmp2 - _tmp4)
     return (
         _tmp6,
+    )
+
+
+def regressor(q, qd, qdd, p):
+    """Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+
+    q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 2) joint velocities (rad/s, m/s)
+    qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
+    returns Y: (..., 2, 11) 2x11, row-major, column k for base parameter k
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_finite(_regressor_scalar(*sample, _parameters(p)), "regressor"),
+                           dtype=float).reshape(2, 11)
+    arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+    return _evaluate(_regressor, arrays, batch, _parameters(p), (2, 11), "regressor")
+
+
+def _regressor(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = S1*g
+    _tmp1 = C1*g
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp0 - _tmp2*l1
+    _tmp4 = _tmp1 + l1*q1_dd
+    _tmp5 = C2*(_tmp3 + _tmp4)
+    _tmp6 = C2 - S2
+    _tmp7 = -C2 - S2
+    _tmp8 = _tmp5 - _tmp4*_tmp6
+    _tmp9 = _tmp3*_tmp7 + _tmp5
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = 2*l1
+    _tmp14 = 2*l2
+    _tmp15 = _tmp10*_tmp14 + _tmp9
+    _tmp16 = _tmp1 + _tmp13*q1_dd
+    _tmp17 = C2*_tmp10
+    _tmp18 = C2*_tmp12
+    _tmp19 = -_tmp17 - _tmp18
+    _tmp20 = _tmp17 - _tmp18
+    _tmp21 = _tmp10*_tmp6 + _tmp19
+    _tmp22 = _tmp12*_tmp6 + _tmp20
+    _tmp23 = _tmp21*l1 - _tmp8
+    _tmp24 = _tmp15 + _tmp22*l1
+    out = numpy.empty(q.shape[1:] + (2, 11))
+    out[..., 0, 0] = _tmp16
+    out[..., 0, 1] = -_tmp0
+    out[..., 0, 2] = q1_dd
+    out[..., 0, 3] = q1_d
+    out[..., 0, 4] = numpy.sign(q1_d)
+    out[..., 0, 5] = _tmp24
+    out[..., 0, 6] = _tmp23
+    out[..., 0, 7] = _tmp10
+    out[..., 0, 8] = 0
+    out[..., 0, 9] = 0
+    out[..., 0, 10] = 0
+    out[..., 1, 0] = 0
+    out[..., 1, 1] = 0
+    out[..., 1, 2] = 0
+    out[..., 1, 3] = 0
+    out[..., 1, 4] = 0
+    out[..., 1, 5] = _tmp15
+    out[..., 1, 6] = -_tmp8
+    out[..., 1, 7] = _tmp10
+    out[..., 1, 8] = q2_d
+    out[..., 1, 9] = numpy.sign(q2_d)
+    out[..., 1, 10] = q2_dd
+    return out
+
+
+def _regressor_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries row-major
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = S1*g
+    _tmp1 = C1*g
+    _tmp2 = (q1_d*q1_d)
+    _tmp3 = _tmp0 - _tmp2*l1
+    _tmp4 = _tmp1 + l1*q1_dd
+    _tmp5 = C2*(_tmp3 + _tmp4)
+    _tmp6 = C2 - S2
+    _tmp7 = -C2 - S2
+    _tmp8 = _tmp5 - _tmp4*_tmp6
+    _tmp9 = _tmp3*_tmp7 + _tmp5
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = 2.0*l1
+    _tmp14 = 2.0*l2
+    _tmp15 = _tmp10*_tmp14 + _tmp9
+    _tmp16 = _tmp1 + _tmp13*q1_dd
+    _tmp17 = C2*_tmp10
+    _tmp18 = C2*_tmp12
+    _tmp19 = -_tmp17 - _tmp18
+    _tmp20 = _tmp17 - _tmp18
+    _tmp21 = _tmp10*_tmp6 + _tmp19
+    _tmp22 = _tmp12*_tmp6 + _tmp20
+    _tmp23 = _tmp21*l1 - _tmp8
+    _tmp24 = _tmp15 + _tmp22*l1
+    return (
+        _tmp16,
+        -_tmp0,
+        q1_dd,
+        q1_d,
+        (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
+        _tmp24,
+        _tmp23,
+        _tmp10,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp15,
+        -_tmp8,
+        _tmp10,
+        q2_d,
+        (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
+        q2_dd,
+    )
+
+
+def base_parameters(p):
+    """The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+
+    returns base: (11,) 11 base parameters
+    """
+    return numpy.array(_finite(_base_parameters_scalar(_parameters(p)), "base_parameters"), dtype=float)
+
+
+def _base_parameters_scalar(P):
+    # in Python floats, from P = _parameters(p); returns the entries in order
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    fv1 = P[13]
+    fc1 = P[14]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    fv2 = P[26]
+    fc2 = P[27]
+    Ia2 = P[28]
+    _tmp0 = (l1*l1)
+    return (
+        l1*m2 + m1*(cx1 + l1),
+        cy1*m1,
+        Ia1 + Izz1 - _tmp0*m2 + m1*((cx1*cx1) - _tmp0 + (cy1*cy1)),
+        fv1,
+        fc1,
+        m2*(cx2 + l2),
+        cy2*m2,
+        Izz2 + m2*((cx2*cx2) + (cy2*cy2) - (l2*l2)),
+        fv2,
+        fc2,
+        Ia2,
     )
 
 

@@ -83,6 +83,28 @@ _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 _VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 4
 NG = 25  # length of the grouped parameter vector beta
+NB = 19  # base parameters: the minimal identifiable combinations, columns of regressor
+BASE_PARAM_NAMES = (
+    "ZZ1R",
+    "FV1",
+    "FC1",
+    "MX2R",
+    "MY2R",
+    "ZZ2R",
+    "FV2",
+    "FC2",
+    "IA2",
+    "M3R",
+    "FV3",
+    "FC3",
+    "IA3",
+    "MX4",
+    "MY4",
+    "ZZ4",
+    "FV4",
+    "FC4",
+    "IA4",
+)
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -1785,6 +1807,388 @@ def _potential_energy_scalar(q, P):
     _tmp5 = _tmp3 + _tmp4*(m3 + m4) + g*(-_tmp1 - _tmp2)
     return (
         _tmp5,
+    )
+
+
+def regressor(q, qd, qdd, p):
+    """Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
+    returns Y: (..., 4, 19) 4x19, row-major, column k for base parameter k
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_finite(_regressor_scalar(*sample, _parameters(p)), "regressor"),
+                           dtype=float).reshape(4, 19)
+    arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+    return _evaluate(_regressor, arrays, batch, _parameters(p), (4, 19), "regressor")
+
+
+def _regressor(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = -_tmp0*l1
+    _tmp2 = l1*q1_dd
+    _tmp3 = C2*(_tmp1 + _tmp2)
+    _tmp4 = C2 - S2
+    _tmp5 = -C2 - S2
+    _tmp6 = _tmp3 - _tmp2*_tmp4
+    _tmp7 = _tmp1*_tmp5 + _tmp3
+    _tmp8 = q1_dd + q2_dd
+    _tmp9 = q1_d + q2_d
+    _tmp10 = (_tmp9*_tmp9)
+    _tmp11 = _tmp6 - _tmp10*l2
+    _tmp12 = _tmp7 + _tmp8*l2
+    _tmp13 = g - q3_dd
+    _tmp14 = C4*(_tmp11 + _tmp12)
+    _tmp15 = C4 - S4
+    _tmp16 = C4 + S4
+    _tmp17 = _tmp14 - _tmp12*_tmp15
+    _tmp18 = _tmp14 - _tmp11*_tmp16
+    _tmp19 = _tmp8 + q4_dd
+    _tmp20 = _tmp9 + q4_d
+    _tmp21 = (_tmp20*_tmp20)
+    _tmp22 = 2*l2
+    _tmp23 = C4*_tmp19
+    _tmp24 = C4*_tmp21
+    _tmp25 = _tmp23 - _tmp24
+    _tmp26 = -_tmp23 - _tmp24
+    _tmp27 = _tmp25 - _tmp16*_tmp19
+    _tmp28 = _tmp16*_tmp21 + _tmp26
+    _tmp29 = _tmp15*_tmp21 + _tmp25
+    _tmp30 = _tmp15*_tmp19 + _tmp26
+    _tmp31 = _tmp22*_tmp8 + _tmp7
+    _tmp32 = _tmp12*l2
+    _tmp33 = _tmp18 + _tmp29*l2
+    _tmp34 = _tmp30*l2 - _tmp17
+    _tmp35 = C2*(_tmp11 + _tmp12)
+    _tmp36 = C2*_tmp8
+    _tmp37 = C2*_tmp10
+    _tmp38 = _tmp36 - _tmp37
+    _tmp39 = -_tmp36 - _tmp37
+    _tmp40 = C2*(_tmp27 + _tmp29)
+    _tmp41 = C2*(_tmp28 + _tmp30)
+    _tmp42 = _tmp35 - _tmp11*_tmp4
+    _tmp43 = _tmp10*_tmp4 + _tmp38
+    _tmp44 = _tmp39 + _tmp4*_tmp8
+    _tmp45 = _tmp40 - _tmp27*_tmp4
+    _tmp46 = _tmp41 - _tmp28*_tmp4
+    _tmp47 = _tmp32 + _tmp42*l1
+    _tmp48 = _tmp33 + _tmp45*l1
+    _tmp49 = _tmp34 + _tmp46*l1
+    _tmp50 = _tmp44*l1 - _tmp6
+    _tmp51 = _tmp31 + _tmp43*l1
+    out = numpy.empty(q.shape[1:] + (4, 19))
+    out[..., 0, 0] = q1_dd
+    out[..., 0, 1] = q1_d
+    out[..., 0, 2] = numpy.sign(q1_d)
+    out[..., 0, 3] = _tmp51
+    out[..., 0, 4] = _tmp50
+    out[..., 0, 5] = _tmp8
+    out[..., 0, 6] = 0
+    out[..., 0, 7] = 0
+    out[..., 0, 8] = 0
+    out[..., 0, 9] = _tmp47
+    out[..., 0, 10] = 0
+    out[..., 0, 11] = 0
+    out[..., 0, 12] = 0
+    out[..., 0, 13] = _tmp48
+    out[..., 0, 14] = _tmp49
+    out[..., 0, 15] = _tmp19
+    out[..., 0, 16] = 0
+    out[..., 0, 17] = 0
+    out[..., 0, 18] = 0
+    out[..., 1, 0] = 0
+    out[..., 1, 1] = 0
+    out[..., 1, 2] = 0
+    out[..., 1, 3] = _tmp31
+    out[..., 1, 4] = -_tmp6
+    out[..., 1, 5] = _tmp8
+    out[..., 1, 6] = q2_d
+    out[..., 1, 7] = numpy.sign(q2_d)
+    out[..., 1, 8] = q2_dd
+    out[..., 1, 9] = _tmp32
+    out[..., 1, 10] = 0
+    out[..., 1, 11] = 0
+    out[..., 1, 12] = 0
+    out[..., 1, 13] = _tmp33
+    out[..., 1, 14] = _tmp34
+    out[..., 1, 15] = _tmp19
+    out[..., 1, 16] = 0
+    out[..., 1, 17] = 0
+    out[..., 1, 18] = 0
+    out[..., 2, 0] = 0
+    out[..., 2, 1] = 0
+    out[..., 2, 2] = 0
+    out[..., 2, 3] = 0
+    out[..., 2, 4] = 0
+    out[..., 2, 5] = 0
+    out[..., 2, 6] = 0
+    out[..., 2, 7] = 0
+    out[..., 2, 8] = 0
+    out[..., 2, 9] = -_tmp13
+    out[..., 2, 10] = q3_d
+    out[..., 2, 11] = numpy.sign(q3_d)
+    out[..., 2, 12] = q3_dd
+    out[..., 2, 13] = 0
+    out[..., 2, 14] = 0
+    out[..., 2, 15] = 0
+    out[..., 2, 16] = 0
+    out[..., 2, 17] = 0
+    out[..., 2, 18] = 0
+    out[..., 3, 0] = 0
+    out[..., 3, 1] = 0
+    out[..., 3, 2] = 0
+    out[..., 3, 3] = 0
+    out[..., 3, 4] = 0
+    out[..., 3, 5] = 0
+    out[..., 3, 6] = 0
+    out[..., 3, 7] = 0
+    out[..., 3, 8] = 0
+    out[..., 3, 9] = 0
+    out[..., 3, 10] = 0
+    out[..., 3, 11] = 0
+    out[..., 3, 12] = 0
+    out[..., 3, 13] = _tmp18
+    out[..., 3, 14] = -_tmp17
+    out[..., 3, 15] = _tmp19
+    out[..., 3, 16] = q4_d
+    out[..., 3, 17] = numpy.sign(q4_d)
+    out[..., 3, 18] = q4_dd
+    return out
+
+
+def _regressor_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = -_tmp0*l1
+    _tmp2 = l1*q1_dd
+    _tmp3 = C2*(_tmp1 + _tmp2)
+    _tmp4 = C2 - S2
+    _tmp5 = -C2 - S2
+    _tmp6 = _tmp3 - _tmp2*_tmp4
+    _tmp7 = _tmp1*_tmp5 + _tmp3
+    _tmp8 = q1_dd + q2_dd
+    _tmp9 = q1_d + q2_d
+    _tmp10 = (_tmp9*_tmp9)
+    _tmp11 = _tmp6 - _tmp10*l2
+    _tmp12 = _tmp7 + _tmp8*l2
+    _tmp13 = g - q3_dd
+    _tmp14 = C4*(_tmp11 + _tmp12)
+    _tmp15 = C4 - S4
+    _tmp16 = C4 + S4
+    _tmp17 = _tmp14 - _tmp12*_tmp15
+    _tmp18 = _tmp14 - _tmp11*_tmp16
+    _tmp19 = _tmp8 + q4_dd
+    _tmp20 = _tmp9 + q4_d
+    _tmp21 = (_tmp20*_tmp20)
+    _tmp22 = 2.0*l2
+    _tmp23 = C4*_tmp19
+    _tmp24 = C4*_tmp21
+    _tmp25 = _tmp23 - _tmp24
+    _tmp26 = -_tmp23 - _tmp24
+    _tmp27 = _tmp25 - _tmp16*_tmp19
+    _tmp28 = _tmp16*_tmp21 + _tmp26
+    _tmp29 = _tmp15*_tmp21 + _tmp25
+    _tmp30 = _tmp15*_tmp19 + _tmp26
+    _tmp31 = _tmp22*_tmp8 + _tmp7
+    _tmp32 = _tmp12*l2
+    _tmp33 = _tmp18 + _tmp29*l2
+    _tmp34 = _tmp30*l2 - _tmp17
+    _tmp35 = C2*(_tmp11 + _tmp12)
+    _tmp36 = C2*_tmp8
+    _tmp37 = C2*_tmp10
+    _tmp38 = _tmp36 - _tmp37
+    _tmp39 = -_tmp36 - _tmp37
+    _tmp40 = C2*(_tmp27 + _tmp29)
+    _tmp41 = C2*(_tmp28 + _tmp30)
+    _tmp42 = _tmp35 - _tmp11*_tmp4
+    _tmp43 = _tmp10*_tmp4 + _tmp38
+    _tmp44 = _tmp39 + _tmp4*_tmp8
+    _tmp45 = _tmp40 - _tmp27*_tmp4
+    _tmp46 = _tmp41 - _tmp28*_tmp4
+    _tmp47 = _tmp32 + _tmp42*l1
+    _tmp48 = _tmp33 + _tmp45*l1
+    _tmp49 = _tmp34 + _tmp46*l1
+    _tmp50 = _tmp44*l1 - _tmp6
+    _tmp51 = _tmp31 + _tmp43*l1
+    return (
+        q1_dd,
+        q1_d,
+        (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
+        _tmp51,
+        _tmp50,
+        _tmp8,
+        0.0,
+        0.0,
+        0.0,
+        _tmp47,
+        0.0,
+        0.0,
+        0.0,
+        _tmp48,
+        _tmp49,
+        _tmp19,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp31,
+        -_tmp6,
+        _tmp8,
+        q2_d,
+        (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
+        q2_dd,
+        _tmp32,
+        0.0,
+        0.0,
+        0.0,
+        _tmp33,
+        _tmp34,
+        _tmp19,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp13,
+        q3_d,
+        (1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0),
+        q3_dd,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp18,
+        -_tmp17,
+        _tmp19,
+        q4_d,
+        (1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0),
+        q4_dd,
+    )
+
+
+def base_parameters(p):
+    """The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+
+    returns base: (19,) 19 base parameters
+    """
+    return numpy.array(_finite(_base_parameters_scalar(_parameters(p)), "base_parameters"), dtype=float)
+
+
+def _base_parameters_scalar(P):
+    # in Python floats, from P = _parameters(p); returns the entries in order
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    fc3 = P[41]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    _tmp0 = (l1*l1)
+    return (
+        Ia1 + Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1)),
+        fv1,
+        fc1,
+        cx3*m3 + m2*(cx2 + l2),
+        cy2*m2 + cy3*m3,
+        Izz2 + Izz3 + m2*((cx2*cx2) + (cy2*cy2) - (l2*l2)) + m3*((cx3*cx3) + (cy3*cy3)),
+        fv2,
+        fc2,
+        Ia2,
+        m3 + m4,
+        fv3,
+        fc3,
+        Ia3,
+        cx4*m4,
+        cy4*m4,
+        Izz4 + m4*((cx4*cx4) + (cy4*cy4)),
+        fv4,
+        fc4,
+        Ia4,
     )
 
 

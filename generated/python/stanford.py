@@ -40,6 +40,58 @@ _INDEX = {name: k for k, name in enumerate(PARAM_NAMES)}
 _VALUES = operator.itemgetter(*PARAM_NAMES) if len(PARAM_NAMES) > 1 else (lambda p: tuple(p[n] for n in PARAM_NAMES))
 NQ = 6
 NG = 13  # length of the grouped parameter vector beta
+NB = 49  # base parameters: the minimal identifiable combinations, columns of regressor
+BASE_PARAM_NAMES = (
+    "YY1R",
+    "FV1",
+    "FC1",
+    "MX2",
+    "MZ2",
+    "XY2R",
+    "XZ2R",
+    "YY2R",
+    "YZ2R",
+    "ZZ2R",
+    "FV2",
+    "FC2",
+    "M3R",
+    "MX3",
+    "MY3",
+    "MZ3R",
+    "FV3",
+    "FC3",
+    "IA3",
+    "MX4",
+    "MZ4R",
+    "XY4",
+    "XZ4",
+    "YY4R",
+    "YZ4",
+    "ZZ4R",
+    "FV4",
+    "FC4",
+    "IA4",
+    "MX5",
+    "MZ5R",
+    "XY5",
+    "XZ5",
+    "YY5R",
+    "YZ5",
+    "ZZ5R",
+    "FV5",
+    "FC5",
+    "IA5",
+    "MX6",
+    "MY6",
+    "XX6R",
+    "XY6",
+    "XZ6",
+    "YZ6",
+    "ZZ6",
+    "FV6",
+    "FC6",
+    "IA6",
+)
 CHUNK = 8192  # samples per chunk in batch evaluation (see _evaluate): of 4096, 8192 and 16384 the fastest
 # Rounding slack on cos(theta2) at the border of the workspace (fully stretched or folded).
 REACH_TOLERANCE = 1e-12
@@ -4686,6 +4738,1647 @@ def _potential_energy_scalar(q, P):
     _tmp7 = _tmp4 + _tmp5 + _tmp6 + (24.03904)*g
     return (
         _tmp7,
+    )
+
+
+def regressor(q, qd, qdd, p):
+    """Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
+
+    q: (..., 6) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 6) joint velocities (rad/s, m/s)
+    qdd: (..., 6) joint accelerations (rad/s^2, m/s^2)
+    returns Y: (..., 6, 49) 6x49, row-major, column k for base parameter k
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        return numpy.array(_finite(_regressor_scalar(*sample, _parameters(p)), "regressor"),
+                           dtype=float).reshape(6, 49)
+    arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+    return _evaluate(_regressor, arrays, batch, _parameters(p), (6, 49), "regressor")
+
+
+def _regressor(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
+    g = P[0]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    C5 = numpy.cos(q5)
+    S5 = numpy.sin(q5)
+    C6 = numpy.cos(q6)
+    S6 = numpy.sin(q6)
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = -0.154*q1_dd
+    _tmp2 = -0.154*_tmp0
+    _tmp3 = C2*(_tmp1 - g)
+    _tmp4 = C2 - S2
+    _tmp5 = C2 + S2
+    _tmp6 = _tmp3 + _tmp4*g
+    _tmp7 = _tmp3 - _tmp1*_tmp5
+    _tmp8 = -S2*q1_d
+    _tmp9 = -C2*q1_d
+    _tmp10 = -S2*q1_dd
+    _tmp11 = -C2*q1_dd
+    _tmp12 = _tmp9*q2_d
+    _tmp13 = _tmp10 + _tmp12
+    _tmp14 = _tmp8*q2_d
+    _tmp15 = _tmp11 - _tmp14
+    _tmp16 = (_tmp8*_tmp8)
+    _tmp17 = (_tmp9*_tmp9)
+    _tmp18 = (q2_d*q2_d)
+    _tmp19 = _tmp8*_tmp9
+    _tmp20 = -_tmp17 - _tmp18
+    _tmp21 = _tmp19 - q2_dd
+    _tmp22 = _tmp19 + q2_dd
+    _tmp23 = -_tmp16 - _tmp18
+    _tmp24 = _tmp13 - _tmp12
+    _tmp25 = _tmp15 - _tmp14
+    _tmp26 = _tmp12 + _tmp13
+    _tmp27 = -_tmp16 - _tmp17
+    _tmp28 = -_tmp14 - _tmp15
+    _tmp29 = _tmp26*q3
+    _tmp30 = 2*q3_d
+    _tmp31 = _tmp29 - _tmp2 + _tmp30*_tmp8
+    _tmp32 = -_tmp21*q3
+    _tmp33 = _tmp30*q2_d + _tmp32 + _tmp6
+    _tmp34 = _tmp23*q3 - _tmp7 + q3_dd
+    _tmp35 = (0.0203)*_tmp27 + _tmp31
+    _tmp36 = (0.0203)*_tmp28 + _tmp33
+    _tmp37 = _tmp34 - 0.0203*_tmp24
+    _tmp38 = C4*(_tmp35 + _tmp36)
+    _tmp39 = C4 - S4
+    _tmp40 = C4 + S4
+    _tmp41 = _tmp38 - _tmp36*_tmp39
+    _tmp42 = _tmp38 - _tmp35*_tmp40
+    _tmp43 = C4*(_tmp8 - q2_d)
+    _tmp44 = _tmp43 - _tmp39*_tmp8
+    _tmp45 = _tmp40*q2_d + _tmp43
+    _tmp46 = C4*(_tmp13 - q2_dd)
+    _tmp47 = _tmp46 - _tmp13*_tmp39
+    _tmp48 = _tmp40*q2_dd + _tmp46
+    _tmp49 = _tmp45*q4_d + _tmp47
+    _tmp50 = _tmp48 - _tmp44*q4_d
+    _tmp51 = q4_dd - _tmp15
+    _tmp52 = q4_d - _tmp9
+    _tmp53 = (_tmp44*_tmp44)
+    _tmp54 = (_tmp45*_tmp45)
+    _tmp55 = (_tmp52*_tmp52)
+    _tmp56 = _tmp44*_tmp45
+    _tmp57 = _tmp44*_tmp52
+    _tmp58 = _tmp45*_tmp52
+    _tmp59 = -_tmp54 - _tmp55
+    _tmp60 = _tmp56 - _tmp51
+    _tmp61 = _tmp51 + _tmp56
+    _tmp62 = -_tmp53 - _tmp55
+    _tmp63 = _tmp58 - _tmp49
+    _tmp64 = _tmp50 - _tmp57
+    _tmp65 = _tmp49 + _tmp58
+    _tmp66 = C5*(_tmp41 - _tmp37)
+    _tmp67 = C5 - S5
+    _tmp68 = C5 + S5
+    _tmp69 = _tmp37*_tmp67 + _tmp66
+    _tmp70 = _tmp66 - _tmp41*_tmp68
+    _tmp71 = C5*(_tmp44 - _tmp52)
+    _tmp72 = _tmp52*_tmp67 + _tmp71
+    _tmp73 = _tmp71 - _tmp44*_tmp68
+    _tmp74 = C5*(_tmp49 - _tmp51)
+    _tmp75 = _tmp51*_tmp67 + _tmp74
+    _tmp76 = _tmp74 - _tmp49*_tmp68
+    _tmp77 = _tmp73*q5_d + _tmp75
+    _tmp78 = _tmp76 - _tmp72*q5_d
+    _tmp79 = _tmp50 + q5_dd
+    _tmp80 = _tmp45 + q5_d
+    _tmp81 = (_tmp72*_tmp72)
+    _tmp82 = (_tmp73*_tmp73)
+    _tmp83 = (_tmp80*_tmp80)
+    _tmp84 = _tmp72*_tmp73
+    _tmp85 = _tmp72*_tmp80
+    _tmp86 = _tmp73*_tmp80
+    _tmp87 = -_tmp82 - _tmp83
+    _tmp88 = _tmp84 - _tmp79
+    _tmp89 = _tmp79 + _tmp84
+    _tmp90 = -_tmp81 - _tmp83
+    _tmp91 = _tmp85 - _tmp78
+    _tmp92 = _tmp77 + _tmp86
+    _tmp93 = C6*(_tmp42 + _tmp69)
+    _tmp94 = C6 - S6
+    _tmp95 = C6 + S6
+    _tmp96 = _tmp93 - _tmp42*_tmp94
+    _tmp97 = _tmp93 - _tmp69*_tmp95
+    _tmp98 = C6*(_tmp72 + _tmp80)
+    _tmp99 = _tmp98 - _tmp80*_tmp94
+    _tmp100 = _tmp98 - _tmp72*_tmp95
+    _tmp101 = C6*(_tmp77 + _tmp79)
+    _tmp102 = _tmp101 - _tmp79*_tmp94
+    _tmp103 = _tmp101 - _tmp77*_tmp95
+    _tmp104 = _tmp100*q6_d + _tmp102
+    _tmp105 = _tmp103 - _tmp99*q6_d
+    _tmp106 = q6_dd - _tmp78
+    _tmp107 = q6_d - _tmp73
+    _tmp108 = (_tmp99*_tmp99)
+    _tmp109 = (_tmp100*_tmp100)
+    _tmp110 = (_tmp107*_tmp107)
+    _tmp111 = _tmp100*_tmp99
+    _tmp112 = _tmp107*_tmp99
+    _tmp113 = _tmp100*_tmp107
+    _tmp114 = -_tmp109 - _tmp110
+    _tmp115 = _tmp106 - _tmp111
+    _tmp116 = _tmp105 + _tmp112
+    _tmp117 = _tmp106 + _tmp111
+    _tmp118 = -_tmp108 - _tmp110
+    _tmp119 = _tmp105 - _tmp112
+    _tmp120 = _tmp104 + _tmp113
+    _tmp121 = _tmp109 - _tmp110
+    _tmp122 = _tmp110 - _tmp108
+    _tmp123 = _tmp108 - _tmp109
+    _tmp124 = _tmp104 - _tmp113
+    _tmp125 = _tmp83 - _tmp82
+    _tmp126 = _tmp83 - _tmp81
+    _tmp127 = _tmp77 - _tmp86
+    _tmp128 = _tmp82 - _tmp81
+    _tmp129 = -_tmp78 - _tmp85
+    _tmp130 = C6*_tmp117
+    _tmp131 = C6*_tmp114 + _tmp130
+    _tmp132 = C6*(_tmp118 - _tmp115)
+    _tmp133 = _tmp131 - _tmp117*_tmp95
+    _tmp134 = _tmp132 - _tmp118*_tmp95
+    _tmp135 = _tmp131 - _tmp114*_tmp94
+    _tmp136 = _tmp115*_tmp94 + _tmp132
+    _tmp137 = -C6*_tmp70
+    _tmp138 = C6*_tmp112
+    _tmp139 = C6*_tmp104 + _tmp138
+    _tmp140 = C6*(_tmp119 + _tmp120)
+    _tmp141 = C6*_tmp122 + _tmp130
+    _tmp142 = C6*(_tmp115 + _tmp121)
+    _tmp143 = C6*_tmp113 - _tmp138
+    _tmp144 = -_tmp137 - _tmp70*_tmp95
+    _tmp145 = _tmp112*_tmp95
+    _tmp146 = _tmp139 - _tmp145
+    _tmp147 = _tmp140 - _tmp120*_tmp95
+    _tmp148 = _tmp141 - _tmp122*_tmp95
+    _tmp149 = _tmp142 - _tmp115*_tmp95
+    _tmp150 = _tmp143 + _tmp145
+    _tmp151 = _tmp137 + _tmp70*_tmp94
+    _tmp152 = _tmp139 - _tmp104*_tmp94
+    _tmp153 = _tmp140 - _tmp119*_tmp94
+    _tmp154 = _tmp141 - _tmp117*_tmp94
+    _tmp155 = _tmp142 - _tmp121*_tmp94
+    _tmp156 = _tmp143 - _tmp113*_tmp94
+    _tmp157 = _tmp55 - _tmp54
+    _tmp158 = _tmp53 - _tmp55
+    _tmp159 = _tmp53 - _tmp54
+    _tmp160 = -_tmp50 - _tmp57
+    _tmp161 = C5*_tmp89
+    _tmp162 = C5*_tmp87 + _tmp161
+    _tmp163 = C5*_tmp88
+    _tmp164 = -C5*_tmp90 - _tmp163
+    _tmp165 = C5*(_tmp119 + _tmp133)
+    _tmp166 = C5*(_tmp134 - _tmp120)
+    _tmp167 = _tmp165 - _tmp119*_tmp68
+    _tmp168 = _tmp120*_tmp68 + _tmp166
+    _tmp169 = _tmp162 - _tmp68*_tmp89
+    _tmp170 = _tmp164 + _tmp68*_tmp90
+    _tmp171 = _tmp162 - _tmp67*_tmp87
+    _tmp172 = _tmp164 + _tmp67*_tmp88
+    _tmp173 = _tmp165 - _tmp133*_tmp67
+    _tmp174 = _tmp166 - _tmp134*_tmp67
+    _tmp175 = -C5*_tmp42
+    _tmp176 = C5*_tmp126 + _tmp161
+    _tmp177 = C5*(_tmp91 - _tmp92)
+    _tmp178 = -C5*_tmp86
+    _tmp179 = -C5*_tmp85 - _tmp178
+    _tmp180 = C5*_tmp125 + _tmp163
+    _tmp181 = C5*_tmp78 + _tmp178
+    _tmp182 = C5*(_tmp144 - _tmp97)
+    _tmp183 = C5*(_tmp111 + _tmp146)
+    _tmp184 = C5*(_tmp147 - _tmp123)
+    _tmp185 = C5*(_tmp148 - _tmp124)
+    _tmp186 = C5*(_tmp149 - _tmp116)
+    _tmp187 = C5*(_tmp150 - _tmp106)
+    _tmp188 = C5*(_tmp137 + _tmp96)
+    _tmp189 = _tmp182 + _tmp68*_tmp97
+    _tmp190 = _tmp188 - _tmp68*_tmp96
+    _tmp191 = _tmp183 - _tmp111*_tmp68
+    _tmp192 = _tmp123*_tmp68 + _tmp184
+    _tmp193 = _tmp124*_tmp68 + _tmp185
+    _tmp194 = _tmp116*_tmp68 + _tmp186
+    _tmp195 = _tmp106*_tmp68 + _tmp187
+    _tmp196 = _tmp175 + _tmp42*_tmp68
+    _tmp197 = _tmp176 - _tmp126*_tmp68
+    _tmp198 = _tmp177 + _tmp68*_tmp92
+    _tmp199 = _tmp179 + _tmp68*_tmp85
+    _tmp200 = _tmp180 - _tmp68*_tmp88
+    _tmp201 = _tmp181 - _tmp68*_tmp78
+    _tmp202 = _tmp175 + _tmp42*_tmp67
+    _tmp203 = _tmp176 - _tmp67*_tmp89
+    _tmp204 = _tmp177 - _tmp67*_tmp91
+    _tmp205 = -_tmp67*_tmp86
+    _tmp206 = _tmp179 + _tmp205
+    _tmp207 = _tmp180 - _tmp125*_tmp67
+    _tmp208 = _tmp181 - _tmp205
+    _tmp209 = _tmp182 - _tmp144*_tmp67
+    _tmp210 = _tmp183 - _tmp146*_tmp67
+    _tmp211 = _tmp184 - _tmp147*_tmp67
+    _tmp212 = _tmp185 - _tmp148*_tmp67
+    _tmp213 = _tmp186 - _tmp149*_tmp67
+    _tmp214 = _tmp187 - _tmp150*_tmp67
+    _tmp215 = _tmp188 - _tmp137*_tmp67
+    _tmp216 = (0.0203)*_tmp12 - 0.0203*_tmp13 + _tmp34
+    _tmp217 = (0.0203)*_tmp14 + (0.0203)*_tmp15 - _tmp33
+    _tmp218 = (0.0203)*_tmp18 + _tmp31
+    _tmp219 = _tmp218 - 0.0203*_tmp17
+    _tmp220 = (0.00041209)*_tmp13 - 0.00041209*_tmp12 - 0.0203*_tmp34
+    _tmp221 = (0.0406)*_tmp13 - 0.0406*_tmp12 - _tmp34
+    _tmp222 = (0.0203)*_tmp19
+    _tmp223 = _tmp222 + (0.0203)*q2_dd
+    _tmp224 = (0.0203)*_tmp16 - _tmp218
+    _tmp225 = (0.0203)*_tmp33 - 0.00041209*_tmp14 - 0.00041209*_tmp15
+    _tmp226 = _tmp33 - 0.0406*_tmp14 - 0.0406*_tmp15
+    _tmp227 = _tmp18 - _tmp16
+    _tmp228 = (0.0203)*q2_dd - _tmp222
+    _tmp229 = C4*(_tmp59 + _tmp61)
+    _tmp230 = C4*_tmp60
+    _tmp231 = C4*_tmp62 + _tmp230
+    _tmp232 = C4*(_tmp135 + _tmp167)
+    _tmp233 = C4*(_tmp136 + _tmp168)
+    _tmp234 = C4*(_tmp169 + _tmp91)
+    _tmp235 = C4*(_tmp170 - _tmp92)
+    _tmp236 = _tmp234 - _tmp40*_tmp91
+    _tmp237 = _tmp235 + _tmp40*_tmp92
+    _tmp238 = _tmp232 - _tmp135*_tmp40
+    _tmp239 = _tmp233 - _tmp136*_tmp40
+    _tmp240 = _tmp229 - _tmp40*_tmp61
+    _tmp241 = _tmp231 - _tmp40*_tmp62
+    _tmp242 = _tmp229 - _tmp39*_tmp59
+    _tmp243 = _tmp231 - _tmp39*_tmp60
+    _tmp244 = _tmp232 - _tmp167*_tmp39
+    _tmp245 = _tmp233 - _tmp168*_tmp39
+    _tmp246 = _tmp234 - _tmp169*_tmp39
+    _tmp247 = _tmp235 - _tmp170*_tmp39
+    _tmp248 = C4*_tmp37
+    _tmp249 = C4*(_tmp158 - _tmp61)
+    _tmp250 = C4*(_tmp64 + _tmp65)
+    _tmp251 = -C4*_tmp58
+    _tmp252 = -C4*_tmp57 - _tmp251
+    _tmp253 = C4*_tmp157 + _tmp230
+    _tmp254 = C4*_tmp50 + _tmp251
+    _tmp255 = C4*(_tmp189 - _tmp137)
+    _tmp256 = C4*(_tmp151 + _tmp190)
+    _tmp257 = C4*(_tmp152 + _tmp191)
+    _tmp258 = C4*(_tmp153 + _tmp192)
+    _tmp259 = C4*(_tmp154 + _tmp193)
+    _tmp260 = C4*(_tmp155 + _tmp194)
+    _tmp261 = C4*(_tmp156 + _tmp195)
+    _tmp262 = C4*(_tmp196 + _tmp70)
+    _tmp263 = C4*(_tmp127 + _tmp197)
+    _tmp264 = C4*(_tmp128 + _tmp198)
+    _tmp265 = C4*(_tmp199 + _tmp79)
+    _tmp266 = C4*(_tmp129 + _tmp200)
+    _tmp267 = C4*(_tmp201 + _tmp84)
+    _tmp268 = C4*(_tmp175 + _tmp69)
+    _tmp269 = _tmp262 - _tmp40*_tmp70
+    _tmp270 = _tmp268 - _tmp40*_tmp69
+    _tmp271 = _tmp263 - _tmp127*_tmp40
+    _tmp272 = _tmp264 - _tmp128*_tmp40
+    _tmp273 = _tmp265 - _tmp40*_tmp79
+    _tmp274 = _tmp266 - _tmp129*_tmp40
+    _tmp275 = _tmp267 - _tmp40*_tmp84
+    _tmp276 = _tmp256 - _tmp151*_tmp40
+    _tmp277 = _tmp257 - _tmp152*_tmp40
+    _tmp278 = _tmp258 - _tmp153*_tmp40
+    _tmp279 = _tmp259 - _tmp154*_tmp40
+    _tmp280 = _tmp260 - _tmp155*_tmp40
+    _tmp281 = _tmp261 - _tmp156*_tmp40
+    _tmp282 = _tmp137*_tmp40 + _tmp255
+    _tmp283 = _tmp37*_tmp40 - _tmp248
+    _tmp284 = _tmp249 - _tmp158*_tmp40
+    _tmp285 = _tmp250 - _tmp40*_tmp65
+    _tmp286 = _tmp252 + _tmp40*_tmp57
+    _tmp287 = _tmp253 - _tmp40*_tmp60
+    _tmp288 = _tmp254 - _tmp40*_tmp50
+    _tmp289 = _tmp248 - _tmp37*_tmp39
+    _tmp290 = _tmp249 + _tmp39*_tmp61
+    _tmp291 = _tmp250 - _tmp39*_tmp64
+    _tmp292 = -_tmp39*_tmp58
+    _tmp293 = _tmp252 + _tmp292
+    _tmp294 = _tmp253 - _tmp157*_tmp39
+    _tmp295 = _tmp254 - _tmp292
+    _tmp296 = _tmp255 - _tmp189*_tmp39
+    _tmp297 = _tmp256 - _tmp190*_tmp39
+    _tmp298 = _tmp257 - _tmp191*_tmp39
+    _tmp299 = _tmp258 - _tmp192*_tmp39
+    _tmp300 = _tmp259 - _tmp193*_tmp39
+    _tmp301 = _tmp260 - _tmp194*_tmp39
+    _tmp302 = _tmp261 - _tmp195*_tmp39
+    _tmp303 = _tmp262 - _tmp196*_tmp39
+    _tmp304 = _tmp263 - _tmp197*_tmp39
+    _tmp305 = _tmp264 - _tmp198*_tmp39
+    _tmp306 = _tmp265 - _tmp199*_tmp39
+    _tmp307 = _tmp266 - _tmp200*_tmp39
+    _tmp308 = _tmp267 - _tmp201*_tmp39
+    _tmp309 = _tmp268 - _tmp175*_tmp39
+    _tmp310 = (0.0203)*_tmp64 - _tmp248
+    _tmp311 = _tmp289 - 0.0203*_tmp65
+    _tmp312 = (0.0203)*_tmp171 + _tmp303
+    _tmp313 = (0.0203)*_tmp172 + _tmp309
+    _tmp314 = (0.0203)*_tmp173 + _tmp296
+    _tmp315 = (0.0203)*_tmp174 + _tmp297
+    _tmp316 = (0.0203)*_tmp242 + _tmp42
+    _tmp317 = (0.0203)*_tmp243 - _tmp41
+    _tmp318 = (0.0203)*_tmp247 - _tmp202
+    _tmp319 = (0.0203)*_tmp244 - _tmp209
+    _tmp320 = (0.0203)*_tmp245 - _tmp215
+    _tmp321 = (0.0203)*_tmp246 - _tmp175
+    _tmp322 = _tmp18 - _tmp17
+    _tmp323 = _tmp17 - _tmp16
+    _tmp324 = -_tmp36*q3
+    _tmp325 = _tmp216 - _tmp20*q3
+    _tmp326 = _tmp217 - _tmp32
+    _tmp327 = -_tmp28*q3
+    _tmp328 = _tmp283 - _tmp242*q3
+    _tmp329 = _tmp248 - _tmp243*q3
+    _tmp330 = _tmp282 - _tmp244*q3
+    _tmp331 = _tmp276 - _tmp245*q3
+    _tmp332 = _tmp269 - _tmp246*q3
+    _tmp333 = _tmp270 - _tmp247*q3
+    _tmp334 = _tmp220 + _tmp35*q3
+    _tmp335 = _tmp223 + _tmp25*q3
+    _tmp336 = _tmp219 + _tmp29
+    _tmp337 = _tmp221 + _tmp27*q3
+    _tmp338 = _tmp236*q3 + _tmp312
+    _tmp339 = _tmp237*q3 + _tmp313
+    _tmp340 = _tmp238*q3 + _tmp314
+    _tmp341 = _tmp239*q3 + _tmp315
+    _tmp342 = _tmp240*q3 + _tmp310
+    _tmp343 = _tmp241*q3 + _tmp311
+    _tmp344 = C2*(_tmp36 - _tmp37)
+    _tmp345 = C2*_tmp20
+    _tmp346 = C2*_tmp22 + _tmp345
+    _tmp347 = C2*_tmp23
+    _tmp348 = -C2*_tmp21 - _tmp347
+    _tmp349 = C2*(_tmp24 + _tmp28)
+    _tmp350 = C2*(_tmp242 + _tmp64)
+    _tmp351 = C2*(_tmp243 - _tmp65)
+    _tmp352 = C2*(_tmp173 + _tmp244)
+    _tmp353 = C2*(_tmp174 + _tmp245)
+    _tmp354 = C2*(_tmp171 + _tmp246)
+    _tmp355 = C2*(_tmp172 + _tmp247)
+    _tmp356 = C2*_tmp22
+    _tmp357 = _tmp345 + _tmp356
+    _tmp358 = C2*_tmp21
+    _tmp359 = -_tmp347 - _tmp358
+    _tmp360 = _tmp350 - _tmp5*_tmp64
+    _tmp361 = _tmp351 + _tmp5*_tmp65
+    _tmp362 = _tmp354 - _tmp171*_tmp5
+    _tmp363 = _tmp355 - _tmp172*_tmp5
+    _tmp364 = _tmp352 - _tmp173*_tmp5
+    _tmp365 = _tmp353 - _tmp174*_tmp5
+    _tmp366 = _tmp344 + _tmp37*_tmp5
+    _tmp367 = _tmp346 - _tmp22*_tmp5
+    _tmp368 = _tmp23*_tmp5
+    _tmp369 = _tmp348 + _tmp368
+    _tmp370 = _tmp349 - _tmp24*_tmp5
+    _tmp371 = _tmp357 - _tmp22*_tmp5
+    _tmp372 = _tmp359 + _tmp368
+    _tmp373 = -C2*_tmp2
+    _tmp374 = C2*_tmp227 + _tmp356
+    _tmp375 = C2*(-_tmp25 - _tmp26)
+    _tmp376 = -C2*_tmp12
+    _tmp377 = -C2*_tmp14 - _tmp376
+    _tmp378 = C2*_tmp322 + _tmp358
+    _tmp379 = C2*_tmp15 + _tmp376
+    _tmp380 = C2*(_tmp334 - _tmp225)
+    _tmp381 = C2*(_tmp335 - _tmp224)
+    _tmp382 = C2*(_tmp336 - _tmp228)
+    _tmp383 = C2*(_tmp337 - _tmp226)
+    _tmp384 = C2*(_tmp338 - _tmp321)
+    _tmp385 = C2*(_tmp339 - _tmp318)
+    _tmp386 = C2*(_tmp340 - _tmp319)
+    _tmp387 = C2*(_tmp341 - _tmp320)
+    _tmp388 = C2*(_tmp342 - _tmp316)
+    _tmp389 = C2*(_tmp343 - _tmp317)
+    _tmp390 = C2*(_tmp290 - _tmp63)
+    _tmp391 = C2*(_tmp291 - _tmp159)
+    _tmp392 = C2*(_tmp293 - _tmp51)
+    _tmp393 = C2*(_tmp294 - _tmp160)
+    _tmp394 = C2*(_tmp295 - _tmp56)
+    _tmp395 = C2*(_tmp210 + _tmp298)
+    _tmp396 = C2*(_tmp211 + _tmp299)
+    _tmp397 = C2*(_tmp212 + _tmp300)
+    _tmp398 = C2*(_tmp213 + _tmp301)
+    _tmp399 = C2*(_tmp214 + _tmp302)
+    _tmp400 = C2*(_tmp203 + _tmp304)
+    _tmp401 = C2*(_tmp204 + _tmp305)
+    _tmp402 = C2*(_tmp206 + _tmp306)
+    _tmp403 = C2*(_tmp207 + _tmp307)
+    _tmp404 = C2*(_tmp208 + _tmp308)
+    _tmp405 = _tmp2*_tmp4 + _tmp373
+    _tmp406 = _tmp374 - _tmp22*_tmp4
+    _tmp407 = _tmp25*_tmp4 + _tmp375
+    _tmp408 = -_tmp12*_tmp4
+    _tmp409 = _tmp377 + _tmp408
+    _tmp410 = _tmp378 - _tmp322*_tmp4
+    _tmp411 = _tmp379 - _tmp408
+    _tmp412 = _tmp380 - _tmp334*_tmp4
+    _tmp413 = _tmp381 - _tmp335*_tmp4
+    _tmp414 = _tmp382 - _tmp336*_tmp4
+    _tmp415 = _tmp383 - _tmp337*_tmp4
+    _tmp416 = _tmp384 - _tmp338*_tmp4
+    _tmp417 = _tmp385 - _tmp339*_tmp4
+    _tmp418 = _tmp386 - _tmp340*_tmp4
+    _tmp419 = _tmp387 - _tmp341*_tmp4
+    _tmp420 = _tmp388 - _tmp342*_tmp4
+    _tmp421 = _tmp389 - _tmp343*_tmp4
+    _tmp422 = _tmp390 - _tmp290*_tmp4
+    _tmp423 = _tmp391 - _tmp291*_tmp4
+    _tmp424 = _tmp392 - _tmp293*_tmp4
+    _tmp425 = _tmp393 - _tmp294*_tmp4
+    _tmp426 = _tmp394 - _tmp295*_tmp4
+    _tmp427 = _tmp395 - _tmp298*_tmp4
+    _tmp428 = _tmp396 - _tmp299*_tmp4
+    _tmp429 = _tmp397 - _tmp300*_tmp4
+    _tmp430 = _tmp398 - _tmp301*_tmp4
+    _tmp431 = _tmp399 - _tmp302*_tmp4
+    _tmp432 = _tmp400 - _tmp304*_tmp4
+    _tmp433 = _tmp401 - _tmp305*_tmp4
+    _tmp434 = _tmp402 - _tmp306*_tmp4
+    _tmp435 = _tmp403 - _tmp307*_tmp4
+    _tmp436 = _tmp404 - _tmp308*_tmp4
+    _tmp437 = -0.154*_tmp360 - _tmp420
+    _tmp438 = -0.154*_tmp361 - _tmp421
+    _tmp439 = -0.154*_tmp362 - _tmp416
+    _tmp440 = -0.154*_tmp363 - _tmp417
+    _tmp441 = -0.154*_tmp364 - _tmp418
+    _tmp442 = -0.154*_tmp365 - _tmp419
+    _tmp443 = -0.154*_tmp366 - _tmp412
+    _tmp444 = -0.154*_tmp367 - _tmp413
+    _tmp445 = -0.154*_tmp369 - _tmp414
+    _tmp446 = -0.154*_tmp370 - _tmp415
+    _tmp447 = -0.154*_tmp371 - _tmp373
+    _tmp448 = -0.154*_tmp372 - _tmp405
+    out = numpy.empty(q.shape[1:] + (6, 49))
+    out[..., 0, 0] = q1_dd
+    out[..., 0, 1] = q1_d
+    out[..., 0, 2] = numpy.sign(q1_d)
+    out[..., 0, 3] = _tmp447
+    out[..., 0, 4] = _tmp448
+    out[..., 0, 5] = -_tmp406
+    out[..., 0, 6] = -_tmp407
+    out[..., 0, 7] = -_tmp409
+    out[..., 0, 8] = -_tmp410
+    out[..., 0, 9] = -_tmp411
+    out[..., 0, 10] = 0
+    out[..., 0, 11] = 0
+    out[..., 0, 12] = _tmp443
+    out[..., 0, 13] = _tmp446
+    out[..., 0, 14] = _tmp444
+    out[..., 0, 15] = _tmp445
+    out[..., 0, 16] = 0
+    out[..., 0, 17] = 0
+    out[..., 0, 18] = 0
+    out[..., 0, 19] = _tmp437
+    out[..., 0, 20] = _tmp438
+    out[..., 0, 21] = -_tmp422
+    out[..., 0, 22] = -_tmp423
+    out[..., 0, 23] = -_tmp424
+    out[..., 0, 24] = -_tmp425
+    out[..., 0, 25] = -_tmp426
+    out[..., 0, 26] = 0
+    out[..., 0, 27] = 0
+    out[..., 0, 28] = 0
+    out[..., 0, 29] = _tmp439
+    out[..., 0, 30] = _tmp440
+    out[..., 0, 31] = -_tmp432
+    out[..., 0, 32] = -_tmp433
+    out[..., 0, 33] = -_tmp434
+    out[..., 0, 34] = -_tmp435
+    out[..., 0, 35] = -_tmp436
+    out[..., 0, 36] = 0
+    out[..., 0, 37] = 0
+    out[..., 0, 38] = 0
+    out[..., 0, 39] = _tmp441
+    out[..., 0, 40] = _tmp442
+    out[..., 0, 41] = -_tmp427
+    out[..., 0, 42] = -_tmp428
+    out[..., 0, 43] = -_tmp429
+    out[..., 0, 44] = -_tmp430
+    out[..., 0, 45] = -_tmp431
+    out[..., 0, 46] = 0
+    out[..., 0, 47] = 0
+    out[..., 0, 48] = 0
+    out[..., 1, 0] = 0
+    out[..., 1, 1] = 0
+    out[..., 1, 2] = 0
+    out[..., 1, 3] = _tmp7
+    out[..., 1, 4] = _tmp6
+    out[..., 1, 5] = _tmp24
+    out[..., 1, 6] = _tmp323
+    out[..., 1, 7] = q2_dd
+    out[..., 1, 8] = _tmp28
+    out[..., 1, 9] = _tmp19
+    out[..., 1, 10] = q2_d
+    out[..., 1, 11] = numpy.sign(q2_d)
+    out[..., 1, 12] = -_tmp324
+    out[..., 1, 13] = -_tmp327
+    out[..., 1, 14] = -_tmp325
+    out[..., 1, 15] = -_tmp326
+    out[..., 1, 16] = 0
+    out[..., 1, 17] = 0
+    out[..., 1, 18] = 0
+    out[..., 1, 19] = -_tmp328
+    out[..., 1, 20] = -_tmp329
+    out[..., 1, 21] = -_tmp284
+    out[..., 1, 22] = -_tmp285
+    out[..., 1, 23] = -_tmp286
+    out[..., 1, 24] = -_tmp287
+    out[..., 1, 25] = -_tmp288
+    out[..., 1, 26] = 0
+    out[..., 1, 27] = 0
+    out[..., 1, 28] = 0
+    out[..., 1, 29] = -_tmp332
+    out[..., 1, 30] = -_tmp333
+    out[..., 1, 31] = -_tmp271
+    out[..., 1, 32] = -_tmp272
+    out[..., 1, 33] = -_tmp273
+    out[..., 1, 34] = -_tmp274
+    out[..., 1, 35] = -_tmp275
+    out[..., 1, 36] = 0
+    out[..., 1, 37] = 0
+    out[..., 1, 38] = 0
+    out[..., 1, 39] = -_tmp330
+    out[..., 1, 40] = -_tmp331
+    out[..., 1, 41] = -_tmp277
+    out[..., 1, 42] = -_tmp278
+    out[..., 1, 43] = -_tmp279
+    out[..., 1, 44] = -_tmp280
+    out[..., 1, 45] = -_tmp281
+    out[..., 1, 46] = 0
+    out[..., 1, 47] = 0
+    out[..., 1, 48] = 0
+    out[..., 2, 0] = 0
+    out[..., 2, 1] = 0
+    out[..., 2, 2] = 0
+    out[..., 2, 3] = 0
+    out[..., 2, 4] = 0
+    out[..., 2, 5] = 0
+    out[..., 2, 6] = 0
+    out[..., 2, 7] = 0
+    out[..., 2, 8] = 0
+    out[..., 2, 9] = 0
+    out[..., 2, 10] = 0
+    out[..., 2, 11] = 0
+    out[..., 2, 12] = _tmp37
+    out[..., 2, 13] = -_tmp24
+    out[..., 2, 14] = -_tmp22
+    out[..., 2, 15] = _tmp23
+    out[..., 2, 16] = q3_d
+    out[..., 2, 17] = numpy.sign(q3_d)
+    out[..., 2, 18] = q3_dd
+    out[..., 2, 19] = -_tmp64
+    out[..., 2, 20] = _tmp65
+    out[..., 2, 21] = 0
+    out[..., 2, 22] = 0
+    out[..., 2, 23] = 0
+    out[..., 2, 24] = 0
+    out[..., 2, 25] = 0
+    out[..., 2, 26] = 0
+    out[..., 2, 27] = 0
+    out[..., 2, 28] = 0
+    out[..., 2, 29] = -_tmp171
+    out[..., 2, 30] = -_tmp172
+    out[..., 2, 31] = 0
+    out[..., 2, 32] = 0
+    out[..., 2, 33] = 0
+    out[..., 2, 34] = 0
+    out[..., 2, 35] = 0
+    out[..., 2, 36] = 0
+    out[..., 2, 37] = 0
+    out[..., 2, 38] = 0
+    out[..., 2, 39] = -_tmp173
+    out[..., 2, 40] = -_tmp174
+    out[..., 2, 41] = 0
+    out[..., 2, 42] = 0
+    out[..., 2, 43] = 0
+    out[..., 2, 44] = 0
+    out[..., 2, 45] = 0
+    out[..., 2, 46] = 0
+    out[..., 2, 47] = 0
+    out[..., 2, 48] = 0
+    out[..., 3, 0] = 0
+    out[..., 3, 1] = 0
+    out[..., 3, 2] = 0
+    out[..., 3, 3] = 0
+    out[..., 3, 4] = 0
+    out[..., 3, 5] = 0
+    out[..., 3, 6] = 0
+    out[..., 3, 7] = 0
+    out[..., 3, 8] = 0
+    out[..., 3, 9] = 0
+    out[..., 3, 10] = 0
+    out[..., 3, 11] = 0
+    out[..., 3, 12] = 0
+    out[..., 3, 13] = 0
+    out[..., 3, 14] = 0
+    out[..., 3, 15] = 0
+    out[..., 3, 16] = 0
+    out[..., 3, 17] = 0
+    out[..., 3, 18] = 0
+    out[..., 3, 19] = _tmp42
+    out[..., 3, 20] = -_tmp41
+    out[..., 3, 21] = _tmp63
+    out[..., 3, 22] = _tmp159
+    out[..., 3, 23] = _tmp51
+    out[..., 3, 24] = _tmp160
+    out[..., 3, 25] = _tmp56
+    out[..., 3, 26] = q4_d
+    out[..., 3, 27] = numpy.sign(q4_d)
+    out[..., 3, 28] = q4_dd
+    out[..., 3, 29] = -_tmp175
+    out[..., 3, 30] = -_tmp202
+    out[..., 3, 31] = -_tmp203
+    out[..., 3, 32] = -_tmp204
+    out[..., 3, 33] = -_tmp206
+    out[..., 3, 34] = -_tmp207
+    out[..., 3, 35] = -_tmp208
+    out[..., 3, 36] = 0
+    out[..., 3, 37] = 0
+    out[..., 3, 38] = 0
+    out[..., 3, 39] = -_tmp209
+    out[..., 3, 40] = -_tmp215
+    out[..., 3, 41] = -_tmp210
+    out[..., 3, 42] = -_tmp211
+    out[..., 3, 43] = -_tmp212
+    out[..., 3, 44] = -_tmp213
+    out[..., 3, 45] = -_tmp214
+    out[..., 3, 46] = 0
+    out[..., 3, 47] = 0
+    out[..., 3, 48] = 0
+    out[..., 4, 0] = 0
+    out[..., 4, 1] = 0
+    out[..., 4, 2] = 0
+    out[..., 4, 3] = 0
+    out[..., 4, 4] = 0
+    out[..., 4, 5] = 0
+    out[..., 4, 6] = 0
+    out[..., 4, 7] = 0
+    out[..., 4, 8] = 0
+    out[..., 4, 9] = 0
+    out[..., 4, 10] = 0
+    out[..., 4, 11] = 0
+    out[..., 4, 12] = 0
+    out[..., 4, 13] = 0
+    out[..., 4, 14] = 0
+    out[..., 4, 15] = 0
+    out[..., 4, 16] = 0
+    out[..., 4, 17] = 0
+    out[..., 4, 18] = 0
+    out[..., 4, 19] = 0
+    out[..., 4, 20] = 0
+    out[..., 4, 21] = 0
+    out[..., 4, 22] = 0
+    out[..., 4, 23] = 0
+    out[..., 4, 24] = 0
+    out[..., 4, 25] = 0
+    out[..., 4, 26] = 0
+    out[..., 4, 27] = 0
+    out[..., 4, 28] = 0
+    out[..., 4, 29] = _tmp70
+    out[..., 4, 30] = _tmp69
+    out[..., 4, 31] = _tmp127
+    out[..., 4, 32] = _tmp128
+    out[..., 4, 33] = _tmp79
+    out[..., 4, 34] = _tmp129
+    out[..., 4, 35] = _tmp84
+    out[..., 4, 36] = q5_d
+    out[..., 4, 37] = numpy.sign(q5_d)
+    out[..., 4, 38] = q5_dd
+    out[..., 4, 39] = -_tmp137
+    out[..., 4, 40] = _tmp151
+    out[..., 4, 41] = _tmp152
+    out[..., 4, 42] = _tmp153
+    out[..., 4, 43] = _tmp154
+    out[..., 4, 44] = _tmp155
+    out[..., 4, 45] = _tmp156
+    out[..., 4, 46] = 0
+    out[..., 4, 47] = 0
+    out[..., 4, 48] = 0
+    out[..., 5, 0] = 0
+    out[..., 5, 1] = 0
+    out[..., 5, 2] = 0
+    out[..., 5, 3] = 0
+    out[..., 5, 4] = 0
+    out[..., 5, 5] = 0
+    out[..., 5, 6] = 0
+    out[..., 5, 7] = 0
+    out[..., 5, 8] = 0
+    out[..., 5, 9] = 0
+    out[..., 5, 10] = 0
+    out[..., 5, 11] = 0
+    out[..., 5, 12] = 0
+    out[..., 5, 13] = 0
+    out[..., 5, 14] = 0
+    out[..., 5, 15] = 0
+    out[..., 5, 16] = 0
+    out[..., 5, 17] = 0
+    out[..., 5, 18] = 0
+    out[..., 5, 19] = 0
+    out[..., 5, 20] = 0
+    out[..., 5, 21] = 0
+    out[..., 5, 22] = 0
+    out[..., 5, 23] = 0
+    out[..., 5, 24] = 0
+    out[..., 5, 25] = 0
+    out[..., 5, 26] = 0
+    out[..., 5, 27] = 0
+    out[..., 5, 28] = 0
+    out[..., 5, 29] = 0
+    out[..., 5, 30] = 0
+    out[..., 5, 31] = 0
+    out[..., 5, 32] = 0
+    out[..., 5, 33] = 0
+    out[..., 5, 34] = 0
+    out[..., 5, 35] = 0
+    out[..., 5, 36] = 0
+    out[..., 5, 37] = 0
+    out[..., 5, 38] = 0
+    out[..., 5, 39] = _tmp97
+    out[..., 5, 40] = -_tmp96
+    out[..., 5, 41] = -_tmp111
+    out[..., 5, 42] = _tmp123
+    out[..., 5, 43] = _tmp124
+    out[..., 5, 44] = _tmp116
+    out[..., 5, 45] = _tmp106
+    out[..., 5, 46] = q6_d
+    out[..., 5, 47] = numpy.sign(q6_d)
+    out[..., 5, 48] = q6_dd
+    return out
+
+
+def _regressor_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries row-major
+    q2 = q[1]
+    q3 = q[2]
+    q4 = q[3]
+    q5 = q[4]
+    q6 = q[5]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q5_d = qd[4]
+    q6_d = qd[5]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    q5_dd = qdd[4]
+    q6_dd = qdd[5]
+    g = P[0]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    C5 = math.cos(q5)
+    S5 = math.sin(q5)
+    C6 = math.cos(q6)
+    S6 = math.sin(q6)
+    _tmp0 = (q1_d*q1_d)
+    _tmp1 = -0.154*q1_dd
+    _tmp2 = -0.154*_tmp0
+    _tmp3 = C2*(_tmp1 - g)
+    _tmp4 = C2 - S2
+    _tmp5 = C2 + S2
+    _tmp6 = _tmp3 + _tmp4*g
+    _tmp7 = _tmp3 - _tmp1*_tmp5
+    _tmp8 = -S2*q1_d
+    _tmp9 = -C2*q1_d
+    _tmp10 = -S2*q1_dd
+    _tmp11 = -C2*q1_dd
+    _tmp12 = _tmp9*q2_d
+    _tmp13 = _tmp10 + _tmp12
+    _tmp14 = _tmp8*q2_d
+    _tmp15 = _tmp11 - _tmp14
+    _tmp16 = (_tmp8*_tmp8)
+    _tmp17 = (_tmp9*_tmp9)
+    _tmp18 = (q2_d*q2_d)
+    _tmp19 = _tmp8*_tmp9
+    _tmp20 = -_tmp17 - _tmp18
+    _tmp21 = _tmp19 - q2_dd
+    _tmp22 = _tmp19 + q2_dd
+    _tmp23 = -_tmp16 - _tmp18
+    _tmp24 = _tmp13 - _tmp12
+    _tmp25 = _tmp15 - _tmp14
+    _tmp26 = _tmp12 + _tmp13
+    _tmp27 = -_tmp16 - _tmp17
+    _tmp28 = -_tmp14 - _tmp15
+    _tmp29 = _tmp26*q3
+    _tmp30 = 2.0*q3_d
+    _tmp31 = _tmp29 - _tmp2 + _tmp30*_tmp8
+    _tmp32 = -_tmp21*q3
+    _tmp33 = _tmp30*q2_d + _tmp32 + _tmp6
+    _tmp34 = _tmp23*q3 - _tmp7 + q3_dd
+    _tmp35 = (0.0203)*_tmp27 + _tmp31
+    _tmp36 = (0.0203)*_tmp28 + _tmp33
+    _tmp37 = _tmp34 - 0.0203*_tmp24
+    _tmp38 = C4*(_tmp35 + _tmp36)
+    _tmp39 = C4 - S4
+    _tmp40 = C4 + S4
+    _tmp41 = _tmp38 - _tmp36*_tmp39
+    _tmp42 = _tmp38 - _tmp35*_tmp40
+    _tmp43 = C4*(_tmp8 - q2_d)
+    _tmp44 = _tmp43 - _tmp39*_tmp8
+    _tmp45 = _tmp40*q2_d + _tmp43
+    _tmp46 = C4*(_tmp13 - q2_dd)
+    _tmp47 = _tmp46 - _tmp13*_tmp39
+    _tmp48 = _tmp40*q2_dd + _tmp46
+    _tmp49 = _tmp45*q4_d + _tmp47
+    _tmp50 = _tmp48 - _tmp44*q4_d
+    _tmp51 = q4_dd - _tmp15
+    _tmp52 = q4_d - _tmp9
+    _tmp53 = (_tmp44*_tmp44)
+    _tmp54 = (_tmp45*_tmp45)
+    _tmp55 = (_tmp52*_tmp52)
+    _tmp56 = _tmp44*_tmp45
+    _tmp57 = _tmp44*_tmp52
+    _tmp58 = _tmp45*_tmp52
+    _tmp59 = -_tmp54 - _tmp55
+    _tmp60 = _tmp56 - _tmp51
+    _tmp61 = _tmp51 + _tmp56
+    _tmp62 = -_tmp53 - _tmp55
+    _tmp63 = _tmp58 - _tmp49
+    _tmp64 = _tmp50 - _tmp57
+    _tmp65 = _tmp49 + _tmp58
+    _tmp66 = C5*(_tmp41 - _tmp37)
+    _tmp67 = C5 - S5
+    _tmp68 = C5 + S5
+    _tmp69 = _tmp37*_tmp67 + _tmp66
+    _tmp70 = _tmp66 - _tmp41*_tmp68
+    _tmp71 = C5*(_tmp44 - _tmp52)
+    _tmp72 = _tmp52*_tmp67 + _tmp71
+    _tmp73 = _tmp71 - _tmp44*_tmp68
+    _tmp74 = C5*(_tmp49 - _tmp51)
+    _tmp75 = _tmp51*_tmp67 + _tmp74
+    _tmp76 = _tmp74 - _tmp49*_tmp68
+    _tmp77 = _tmp73*q5_d + _tmp75
+    _tmp78 = _tmp76 - _tmp72*q5_d
+    _tmp79 = _tmp50 + q5_dd
+    _tmp80 = _tmp45 + q5_d
+    _tmp81 = (_tmp72*_tmp72)
+    _tmp82 = (_tmp73*_tmp73)
+    _tmp83 = (_tmp80*_tmp80)
+    _tmp84 = _tmp72*_tmp73
+    _tmp85 = _tmp72*_tmp80
+    _tmp86 = _tmp73*_tmp80
+    _tmp87 = -_tmp82 - _tmp83
+    _tmp88 = _tmp84 - _tmp79
+    _tmp89 = _tmp79 + _tmp84
+    _tmp90 = -_tmp81 - _tmp83
+    _tmp91 = _tmp85 - _tmp78
+    _tmp92 = _tmp77 + _tmp86
+    _tmp93 = C6*(_tmp42 + _tmp69)
+    _tmp94 = C6 - S6
+    _tmp95 = C6 + S6
+    _tmp96 = _tmp93 - _tmp42*_tmp94
+    _tmp97 = _tmp93 - _tmp69*_tmp95
+    _tmp98 = C6*(_tmp72 + _tmp80)
+    _tmp99 = _tmp98 - _tmp80*_tmp94
+    _tmp100 = _tmp98 - _tmp72*_tmp95
+    _tmp101 = C6*(_tmp77 + _tmp79)
+    _tmp102 = _tmp101 - _tmp79*_tmp94
+    _tmp103 = _tmp101 - _tmp77*_tmp95
+    _tmp104 = _tmp100*q6_d + _tmp102
+    _tmp105 = _tmp103 - _tmp99*q6_d
+    _tmp106 = q6_dd - _tmp78
+    _tmp107 = q6_d - _tmp73
+    _tmp108 = (_tmp99*_tmp99)
+    _tmp109 = (_tmp100*_tmp100)
+    _tmp110 = (_tmp107*_tmp107)
+    _tmp111 = _tmp100*_tmp99
+    _tmp112 = _tmp107*_tmp99
+    _tmp113 = _tmp100*_tmp107
+    _tmp114 = -_tmp109 - _tmp110
+    _tmp115 = _tmp106 - _tmp111
+    _tmp116 = _tmp105 + _tmp112
+    _tmp117 = _tmp106 + _tmp111
+    _tmp118 = -_tmp108 - _tmp110
+    _tmp119 = _tmp105 - _tmp112
+    _tmp120 = _tmp104 + _tmp113
+    _tmp121 = _tmp109 - _tmp110
+    _tmp122 = _tmp110 - _tmp108
+    _tmp123 = _tmp108 - _tmp109
+    _tmp124 = _tmp104 - _tmp113
+    _tmp125 = _tmp83 - _tmp82
+    _tmp126 = _tmp83 - _tmp81
+    _tmp127 = _tmp77 - _tmp86
+    _tmp128 = _tmp82 - _tmp81
+    _tmp129 = -_tmp78 - _tmp85
+    _tmp130 = C6*_tmp117
+    _tmp131 = C6*_tmp114 + _tmp130
+    _tmp132 = C6*(_tmp118 - _tmp115)
+    _tmp133 = _tmp131 - _tmp117*_tmp95
+    _tmp134 = _tmp132 - _tmp118*_tmp95
+    _tmp135 = _tmp131 - _tmp114*_tmp94
+    _tmp136 = _tmp115*_tmp94 + _tmp132
+    _tmp137 = -C6*_tmp70
+    _tmp138 = C6*_tmp112
+    _tmp139 = C6*_tmp104 + _tmp138
+    _tmp140 = C6*(_tmp119 + _tmp120)
+    _tmp141 = C6*_tmp122 + _tmp130
+    _tmp142 = C6*(_tmp115 + _tmp121)
+    _tmp143 = C6*_tmp113 - _tmp138
+    _tmp144 = -_tmp137 - _tmp70*_tmp95
+    _tmp145 = _tmp112*_tmp95
+    _tmp146 = _tmp139 - _tmp145
+    _tmp147 = _tmp140 - _tmp120*_tmp95
+    _tmp148 = _tmp141 - _tmp122*_tmp95
+    _tmp149 = _tmp142 - _tmp115*_tmp95
+    _tmp150 = _tmp143 + _tmp145
+    _tmp151 = _tmp137 + _tmp70*_tmp94
+    _tmp152 = _tmp139 - _tmp104*_tmp94
+    _tmp153 = _tmp140 - _tmp119*_tmp94
+    _tmp154 = _tmp141 - _tmp117*_tmp94
+    _tmp155 = _tmp142 - _tmp121*_tmp94
+    _tmp156 = _tmp143 - _tmp113*_tmp94
+    _tmp157 = _tmp55 - _tmp54
+    _tmp158 = _tmp53 - _tmp55
+    _tmp159 = _tmp53 - _tmp54
+    _tmp160 = -_tmp50 - _tmp57
+    _tmp161 = C5*_tmp89
+    _tmp162 = C5*_tmp87 + _tmp161
+    _tmp163 = C5*_tmp88
+    _tmp164 = -C5*_tmp90 - _tmp163
+    _tmp165 = C5*(_tmp119 + _tmp133)
+    _tmp166 = C5*(_tmp134 - _tmp120)
+    _tmp167 = _tmp165 - _tmp119*_tmp68
+    _tmp168 = _tmp120*_tmp68 + _tmp166
+    _tmp169 = _tmp162 - _tmp68*_tmp89
+    _tmp170 = _tmp164 + _tmp68*_tmp90
+    _tmp171 = _tmp162 - _tmp67*_tmp87
+    _tmp172 = _tmp164 + _tmp67*_tmp88
+    _tmp173 = _tmp165 - _tmp133*_tmp67
+    _tmp174 = _tmp166 - _tmp134*_tmp67
+    _tmp175 = -C5*_tmp42
+    _tmp176 = C5*_tmp126 + _tmp161
+    _tmp177 = C5*(_tmp91 - _tmp92)
+    _tmp178 = -C5*_tmp86
+    _tmp179 = -C5*_tmp85 - _tmp178
+    _tmp180 = C5*_tmp125 + _tmp163
+    _tmp181 = C5*_tmp78 + _tmp178
+    _tmp182 = C5*(_tmp144 - _tmp97)
+    _tmp183 = C5*(_tmp111 + _tmp146)
+    _tmp184 = C5*(_tmp147 - _tmp123)
+    _tmp185 = C5*(_tmp148 - _tmp124)
+    _tmp186 = C5*(_tmp149 - _tmp116)
+    _tmp187 = C5*(_tmp150 - _tmp106)
+    _tmp188 = C5*(_tmp137 + _tmp96)
+    _tmp189 = _tmp182 + _tmp68*_tmp97
+    _tmp190 = _tmp188 - _tmp68*_tmp96
+    _tmp191 = _tmp183 - _tmp111*_tmp68
+    _tmp192 = _tmp123*_tmp68 + _tmp184
+    _tmp193 = _tmp124*_tmp68 + _tmp185
+    _tmp194 = _tmp116*_tmp68 + _tmp186
+    _tmp195 = _tmp106*_tmp68 + _tmp187
+    _tmp196 = _tmp175 + _tmp42*_tmp68
+    _tmp197 = _tmp176 - _tmp126*_tmp68
+    _tmp198 = _tmp177 + _tmp68*_tmp92
+    _tmp199 = _tmp179 + _tmp68*_tmp85
+    _tmp200 = _tmp180 - _tmp68*_tmp88
+    _tmp201 = _tmp181 - _tmp68*_tmp78
+    _tmp202 = _tmp175 + _tmp42*_tmp67
+    _tmp203 = _tmp176 - _tmp67*_tmp89
+    _tmp204 = _tmp177 - _tmp67*_tmp91
+    _tmp205 = -_tmp67*_tmp86
+    _tmp206 = _tmp179 + _tmp205
+    _tmp207 = _tmp180 - _tmp125*_tmp67
+    _tmp208 = _tmp181 - _tmp205
+    _tmp209 = _tmp182 - _tmp144*_tmp67
+    _tmp210 = _tmp183 - _tmp146*_tmp67
+    _tmp211 = _tmp184 - _tmp147*_tmp67
+    _tmp212 = _tmp185 - _tmp148*_tmp67
+    _tmp213 = _tmp186 - _tmp149*_tmp67
+    _tmp214 = _tmp187 - _tmp150*_tmp67
+    _tmp215 = _tmp188 - _tmp137*_tmp67
+    _tmp216 = (0.0203)*_tmp12 - 0.0203*_tmp13 + _tmp34
+    _tmp217 = (0.0203)*_tmp14 + (0.0203)*_tmp15 - _tmp33
+    _tmp218 = (0.0203)*_tmp18 + _tmp31
+    _tmp219 = _tmp218 - 0.0203*_tmp17
+    _tmp220 = (0.00041209)*_tmp13 - 0.00041209*_tmp12 - 0.0203*_tmp34
+    _tmp221 = (0.0406)*_tmp13 - 0.0406*_tmp12 - _tmp34
+    _tmp222 = (0.0203)*_tmp19
+    _tmp223 = _tmp222 + (0.0203)*q2_dd
+    _tmp224 = (0.0203)*_tmp16 - _tmp218
+    _tmp225 = (0.0203)*_tmp33 - 0.00041209*_tmp14 - 0.00041209*_tmp15
+    _tmp226 = _tmp33 - 0.0406*_tmp14 - 0.0406*_tmp15
+    _tmp227 = _tmp18 - _tmp16
+    _tmp228 = (0.0203)*q2_dd - _tmp222
+    _tmp229 = C4*(_tmp59 + _tmp61)
+    _tmp230 = C4*_tmp60
+    _tmp231 = C4*_tmp62 + _tmp230
+    _tmp232 = C4*(_tmp135 + _tmp167)
+    _tmp233 = C4*(_tmp136 + _tmp168)
+    _tmp234 = C4*(_tmp169 + _tmp91)
+    _tmp235 = C4*(_tmp170 - _tmp92)
+    _tmp236 = _tmp234 - _tmp40*_tmp91
+    _tmp237 = _tmp235 + _tmp40*_tmp92
+    _tmp238 = _tmp232 - _tmp135*_tmp40
+    _tmp239 = _tmp233 - _tmp136*_tmp40
+    _tmp240 = _tmp229 - _tmp40*_tmp61
+    _tmp241 = _tmp231 - _tmp40*_tmp62
+    _tmp242 = _tmp229 - _tmp39*_tmp59
+    _tmp243 = _tmp231 - _tmp39*_tmp60
+    _tmp244 = _tmp232 - _tmp167*_tmp39
+    _tmp245 = _tmp233 - _tmp168*_tmp39
+    _tmp246 = _tmp234 - _tmp169*_tmp39
+    _tmp247 = _tmp235 - _tmp170*_tmp39
+    _tmp248 = C4*_tmp37
+    _tmp249 = C4*(_tmp158 - _tmp61)
+    _tmp250 = C4*(_tmp64 + _tmp65)
+    _tmp251 = -C4*_tmp58
+    _tmp252 = -C4*_tmp57 - _tmp251
+    _tmp253 = C4*_tmp157 + _tmp230
+    _tmp254 = C4*_tmp50 + _tmp251
+    _tmp255 = C4*(_tmp189 - _tmp137)
+    _tmp256 = C4*(_tmp151 + _tmp190)
+    _tmp257 = C4*(_tmp152 + _tmp191)
+    _tmp258 = C4*(_tmp153 + _tmp192)
+    _tmp259 = C4*(_tmp154 + _tmp193)
+    _tmp260 = C4*(_tmp155 + _tmp194)
+    _tmp261 = C4*(_tmp156 + _tmp195)
+    _tmp262 = C4*(_tmp196 + _tmp70)
+    _tmp263 = C4*(_tmp127 + _tmp197)
+    _tmp264 = C4*(_tmp128 + _tmp198)
+    _tmp265 = C4*(_tmp199 + _tmp79)
+    _tmp266 = C4*(_tmp129 + _tmp200)
+    _tmp267 = C4*(_tmp201 + _tmp84)
+    _tmp268 = C4*(_tmp175 + _tmp69)
+    _tmp269 = _tmp262 - _tmp40*_tmp70
+    _tmp270 = _tmp268 - _tmp40*_tmp69
+    _tmp271 = _tmp263 - _tmp127*_tmp40
+    _tmp272 = _tmp264 - _tmp128*_tmp40
+    _tmp273 = _tmp265 - _tmp40*_tmp79
+    _tmp274 = _tmp266 - _tmp129*_tmp40
+    _tmp275 = _tmp267 - _tmp40*_tmp84
+    _tmp276 = _tmp256 - _tmp151*_tmp40
+    _tmp277 = _tmp257 - _tmp152*_tmp40
+    _tmp278 = _tmp258 - _tmp153*_tmp40
+    _tmp279 = _tmp259 - _tmp154*_tmp40
+    _tmp280 = _tmp260 - _tmp155*_tmp40
+    _tmp281 = _tmp261 - _tmp156*_tmp40
+    _tmp282 = _tmp137*_tmp40 + _tmp255
+    _tmp283 = _tmp37*_tmp40 - _tmp248
+    _tmp284 = _tmp249 - _tmp158*_tmp40
+    _tmp285 = _tmp250 - _tmp40*_tmp65
+    _tmp286 = _tmp252 + _tmp40*_tmp57
+    _tmp287 = _tmp253 - _tmp40*_tmp60
+    _tmp288 = _tmp254 - _tmp40*_tmp50
+    _tmp289 = _tmp248 - _tmp37*_tmp39
+    _tmp290 = _tmp249 + _tmp39*_tmp61
+    _tmp291 = _tmp250 - _tmp39*_tmp64
+    _tmp292 = -_tmp39*_tmp58
+    _tmp293 = _tmp252 + _tmp292
+    _tmp294 = _tmp253 - _tmp157*_tmp39
+    _tmp295 = _tmp254 - _tmp292
+    _tmp296 = _tmp255 - _tmp189*_tmp39
+    _tmp297 = _tmp256 - _tmp190*_tmp39
+    _tmp298 = _tmp257 - _tmp191*_tmp39
+    _tmp299 = _tmp258 - _tmp192*_tmp39
+    _tmp300 = _tmp259 - _tmp193*_tmp39
+    _tmp301 = _tmp260 - _tmp194*_tmp39
+    _tmp302 = _tmp261 - _tmp195*_tmp39
+    _tmp303 = _tmp262 - _tmp196*_tmp39
+    _tmp304 = _tmp263 - _tmp197*_tmp39
+    _tmp305 = _tmp264 - _tmp198*_tmp39
+    _tmp306 = _tmp265 - _tmp199*_tmp39
+    _tmp307 = _tmp266 - _tmp200*_tmp39
+    _tmp308 = _tmp267 - _tmp201*_tmp39
+    _tmp309 = _tmp268 - _tmp175*_tmp39
+    _tmp310 = (0.0203)*_tmp64 - _tmp248
+    _tmp311 = _tmp289 - 0.0203*_tmp65
+    _tmp312 = (0.0203)*_tmp171 + _tmp303
+    _tmp313 = (0.0203)*_tmp172 + _tmp309
+    _tmp314 = (0.0203)*_tmp173 + _tmp296
+    _tmp315 = (0.0203)*_tmp174 + _tmp297
+    _tmp316 = (0.0203)*_tmp242 + _tmp42
+    _tmp317 = (0.0203)*_tmp243 - _tmp41
+    _tmp318 = (0.0203)*_tmp247 - _tmp202
+    _tmp319 = (0.0203)*_tmp244 - _tmp209
+    _tmp320 = (0.0203)*_tmp245 - _tmp215
+    _tmp321 = (0.0203)*_tmp246 - _tmp175
+    _tmp322 = _tmp18 - _tmp17
+    _tmp323 = _tmp17 - _tmp16
+    _tmp324 = -_tmp36*q3
+    _tmp325 = _tmp216 - _tmp20*q3
+    _tmp326 = _tmp217 - _tmp32
+    _tmp327 = -_tmp28*q3
+    _tmp328 = _tmp283 - _tmp242*q3
+    _tmp329 = _tmp248 - _tmp243*q3
+    _tmp330 = _tmp282 - _tmp244*q3
+    _tmp331 = _tmp276 - _tmp245*q3
+    _tmp332 = _tmp269 - _tmp246*q3
+    _tmp333 = _tmp270 - _tmp247*q3
+    _tmp334 = _tmp220 + _tmp35*q3
+    _tmp335 = _tmp223 + _tmp25*q3
+    _tmp336 = _tmp219 + _tmp29
+    _tmp337 = _tmp221 + _tmp27*q3
+    _tmp338 = _tmp236*q3 + _tmp312
+    _tmp339 = _tmp237*q3 + _tmp313
+    _tmp340 = _tmp238*q3 + _tmp314
+    _tmp341 = _tmp239*q3 + _tmp315
+    _tmp342 = _tmp240*q3 + _tmp310
+    _tmp343 = _tmp241*q3 + _tmp311
+    _tmp344 = C2*(_tmp36 - _tmp37)
+    _tmp345 = C2*_tmp20
+    _tmp346 = C2*_tmp22 + _tmp345
+    _tmp347 = C2*_tmp23
+    _tmp348 = -C2*_tmp21 - _tmp347
+    _tmp349 = C2*(_tmp24 + _tmp28)
+    _tmp350 = C2*(_tmp242 + _tmp64)
+    _tmp351 = C2*(_tmp243 - _tmp65)
+    _tmp352 = C2*(_tmp173 + _tmp244)
+    _tmp353 = C2*(_tmp174 + _tmp245)
+    _tmp354 = C2*(_tmp171 + _tmp246)
+    _tmp355 = C2*(_tmp172 + _tmp247)
+    _tmp356 = C2*_tmp22
+    _tmp357 = _tmp345 + _tmp356
+    _tmp358 = C2*_tmp21
+    _tmp359 = -_tmp347 - _tmp358
+    _tmp360 = _tmp350 - _tmp5*_tmp64
+    _tmp361 = _tmp351 + _tmp5*_tmp65
+    _tmp362 = _tmp354 - _tmp171*_tmp5
+    _tmp363 = _tmp355 - _tmp172*_tmp5
+    _tmp364 = _tmp352 - _tmp173*_tmp5
+    _tmp365 = _tmp353 - _tmp174*_tmp5
+    _tmp366 = _tmp344 + _tmp37*_tmp5
+    _tmp367 = _tmp346 - _tmp22*_tmp5
+    _tmp368 = _tmp23*_tmp5
+    _tmp369 = _tmp348 + _tmp368
+    _tmp370 = _tmp349 - _tmp24*_tmp5
+    _tmp371 = _tmp357 - _tmp22*_tmp5
+    _tmp372 = _tmp359 + _tmp368
+    _tmp373 = -C2*_tmp2
+    _tmp374 = C2*_tmp227 + _tmp356
+    _tmp375 = C2*(-_tmp25 - _tmp26)
+    _tmp376 = -C2*_tmp12
+    _tmp377 = -C2*_tmp14 - _tmp376
+    _tmp378 = C2*_tmp322 + _tmp358
+    _tmp379 = C2*_tmp15 + _tmp376
+    _tmp380 = C2*(_tmp334 - _tmp225)
+    _tmp381 = C2*(_tmp335 - _tmp224)
+    _tmp382 = C2*(_tmp336 - _tmp228)
+    _tmp383 = C2*(_tmp337 - _tmp226)
+    _tmp384 = C2*(_tmp338 - _tmp321)
+    _tmp385 = C2*(_tmp339 - _tmp318)
+    _tmp386 = C2*(_tmp340 - _tmp319)
+    _tmp387 = C2*(_tmp341 - _tmp320)
+    _tmp388 = C2*(_tmp342 - _tmp316)
+    _tmp389 = C2*(_tmp343 - _tmp317)
+    _tmp390 = C2*(_tmp290 - _tmp63)
+    _tmp391 = C2*(_tmp291 - _tmp159)
+    _tmp392 = C2*(_tmp293 - _tmp51)
+    _tmp393 = C2*(_tmp294 - _tmp160)
+    _tmp394 = C2*(_tmp295 - _tmp56)
+    _tmp395 = C2*(_tmp210 + _tmp298)
+    _tmp396 = C2*(_tmp211 + _tmp299)
+    _tmp397 = C2*(_tmp212 + _tmp300)
+    _tmp398 = C2*(_tmp213 + _tmp301)
+    _tmp399 = C2*(_tmp214 + _tmp302)
+    _tmp400 = C2*(_tmp203 + _tmp304)
+    _tmp401 = C2*(_tmp204 + _tmp305)
+    _tmp402 = C2*(_tmp206 + _tmp306)
+    _tmp403 = C2*(_tmp207 + _tmp307)
+    _tmp404 = C2*(_tmp208 + _tmp308)
+    _tmp405 = _tmp2*_tmp4 + _tmp373
+    _tmp406 = _tmp374 - _tmp22*_tmp4
+    _tmp407 = _tmp25*_tmp4 + _tmp375
+    _tmp408 = -_tmp12*_tmp4
+    _tmp409 = _tmp377 + _tmp408
+    _tmp410 = _tmp378 - _tmp322*_tmp4
+    _tmp411 = _tmp379 - _tmp408
+    _tmp412 = _tmp380 - _tmp334*_tmp4
+    _tmp413 = _tmp381 - _tmp335*_tmp4
+    _tmp414 = _tmp382 - _tmp336*_tmp4
+    _tmp415 = _tmp383 - _tmp337*_tmp4
+    _tmp416 = _tmp384 - _tmp338*_tmp4
+    _tmp417 = _tmp385 - _tmp339*_tmp4
+    _tmp418 = _tmp386 - _tmp340*_tmp4
+    _tmp419 = _tmp387 - _tmp341*_tmp4
+    _tmp420 = _tmp388 - _tmp342*_tmp4
+    _tmp421 = _tmp389 - _tmp343*_tmp4
+    _tmp422 = _tmp390 - _tmp290*_tmp4
+    _tmp423 = _tmp391 - _tmp291*_tmp4
+    _tmp424 = _tmp392 - _tmp293*_tmp4
+    _tmp425 = _tmp393 - _tmp294*_tmp4
+    _tmp426 = _tmp394 - _tmp295*_tmp4
+    _tmp427 = _tmp395 - _tmp298*_tmp4
+    _tmp428 = _tmp396 - _tmp299*_tmp4
+    _tmp429 = _tmp397 - _tmp300*_tmp4
+    _tmp430 = _tmp398 - _tmp301*_tmp4
+    _tmp431 = _tmp399 - _tmp302*_tmp4
+    _tmp432 = _tmp400 - _tmp304*_tmp4
+    _tmp433 = _tmp401 - _tmp305*_tmp4
+    _tmp434 = _tmp402 - _tmp306*_tmp4
+    _tmp435 = _tmp403 - _tmp307*_tmp4
+    _tmp436 = _tmp404 - _tmp308*_tmp4
+    _tmp437 = -0.154*_tmp360 - _tmp420
+    _tmp438 = -0.154*_tmp361 - _tmp421
+    _tmp439 = -0.154*_tmp362 - _tmp416
+    _tmp440 = -0.154*_tmp363 - _tmp417
+    _tmp441 = -0.154*_tmp364 - _tmp418
+    _tmp442 = -0.154*_tmp365 - _tmp419
+    _tmp443 = -0.154*_tmp366 - _tmp412
+    _tmp444 = -0.154*_tmp367 - _tmp413
+    _tmp445 = -0.154*_tmp369 - _tmp414
+    _tmp446 = -0.154*_tmp370 - _tmp415
+    _tmp447 = -0.154*_tmp371 - _tmp373
+    _tmp448 = -0.154*_tmp372 - _tmp405
+    return (
+        q1_dd,
+        q1_d,
+        (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
+        _tmp447,
+        _tmp448,
+        -_tmp406,
+        -_tmp407,
+        -_tmp409,
+        -_tmp410,
+        -_tmp411,
+        0.0,
+        0.0,
+        _tmp443,
+        _tmp446,
+        _tmp444,
+        _tmp445,
+        0.0,
+        0.0,
+        0.0,
+        _tmp437,
+        _tmp438,
+        -_tmp422,
+        -_tmp423,
+        -_tmp424,
+        -_tmp425,
+        -_tmp426,
+        0.0,
+        0.0,
+        0.0,
+        _tmp439,
+        _tmp440,
+        -_tmp432,
+        -_tmp433,
+        -_tmp434,
+        -_tmp435,
+        -_tmp436,
+        0.0,
+        0.0,
+        0.0,
+        _tmp441,
+        _tmp442,
+        -_tmp427,
+        -_tmp428,
+        -_tmp429,
+        -_tmp430,
+        -_tmp431,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp7,
+        _tmp6,
+        _tmp24,
+        _tmp323,
+        q2_dd,
+        _tmp28,
+        _tmp19,
+        q2_d,
+        (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
+        -_tmp324,
+        -_tmp327,
+        -_tmp325,
+        -_tmp326,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp328,
+        -_tmp329,
+        -_tmp284,
+        -_tmp285,
+        -_tmp286,
+        -_tmp287,
+        -_tmp288,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp332,
+        -_tmp333,
+        -_tmp271,
+        -_tmp272,
+        -_tmp273,
+        -_tmp274,
+        -_tmp275,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp330,
+        -_tmp331,
+        -_tmp277,
+        -_tmp278,
+        -_tmp279,
+        -_tmp280,
+        -_tmp281,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp37,
+        -_tmp24,
+        -_tmp22,
+        _tmp23,
+        q3_d,
+        (1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0),
+        q3_dd,
+        -_tmp64,
+        _tmp65,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp171,
+        -_tmp172,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp173,
+        -_tmp174,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp42,
+        -_tmp41,
+        _tmp63,
+        _tmp159,
+        _tmp51,
+        _tmp160,
+        _tmp56,
+        q4_d,
+        (1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0),
+        q4_dd,
+        -_tmp175,
+        -_tmp202,
+        -_tmp203,
+        -_tmp204,
+        -_tmp206,
+        -_tmp207,
+        -_tmp208,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp209,
+        -_tmp215,
+        -_tmp210,
+        -_tmp211,
+        -_tmp212,
+        -_tmp213,
+        -_tmp214,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp70,
+        _tmp69,
+        _tmp127,
+        _tmp128,
+        _tmp79,
+        _tmp129,
+        _tmp84,
+        q5_d,
+        (1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0),
+        q5_dd,
+        -_tmp137,
+        _tmp151,
+        _tmp152,
+        _tmp153,
+        _tmp154,
+        _tmp155,
+        _tmp156,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp97,
+        -_tmp96,
+        -_tmp111,
+        _tmp123,
+        _tmp124,
+        _tmp116,
+        _tmp106,
+        q6_d,
+        (1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0),
+        q6_dd,
+    )
+
+
+def base_parameters(p):
+    """The minimal identifiable combinations beta of the standard parameters (BASE_PARAM_NAMES), from the parameter vector.
+
+    returns base: (49,) 49 base parameters
+    """
+    return numpy.array(_finite(_base_parameters_scalar(_parameters(p)), "base_parameters"), dtype=float)
+
+
+def _base_parameters_scalar(P):
+    # in Python floats, from P = _parameters(p); returns the entries in order
+    fv1 = P[1]
+    fc1 = P[2]
+    fv2 = P[3]
+    fc2 = P[4]
+    fv3 = P[5]
+    fc3 = P[6]
+    fv4 = P[7]
+    fc4 = P[8]
+    fv5 = P[9]
+    fc5 = P[10]
+    fv6 = P[11]
+    fc6 = P[12]
+    return (
+        186.1074489825,
+        fv1,
+        fc1,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        182.83091576,
+        0.0,
+        -180.62191576,
+        fv2,
+        fc2,
+        6.47,
+        0.0,
+        0.0,
+        -27.49911,
+        fv3,
+        fc3,
+        0.782,
+        0.0,
+        0.29826,
+        0.0,
+        0.0,
+        1.45358639,
+        0.00536544,
+        -1.45358639,
+        fv4,
+        fc4,
+        0.106,
+        0.0,
+        0.79443,
+        0.0,
+        0.0,
+        1.24501283,
+        -0.00106974,
+        -1.24501283,
+        fv5,
+        fc5,
+        0.097,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0003,
+        fv6,
+        fc6,
+        0.02,
     )
 
 
