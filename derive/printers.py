@@ -178,8 +178,15 @@ def latex_symbol_name(name: str, prismatic: frozenset | set = frozenset()) -> st
         return f"{field[0]}_{{{field[1:]}{index}}}" if len(field) == 2 else _indexed(field, index)
     if name in _SPECIAL:
         return _SPECIAL[name]
+    standard = _STANDARD.match(name)
+    if standard:  # a standard or base dynamic parameter (Khalil's notation): ZZ_{1}, MX_{2R}
+        field, index, grouped = standard.groups()
+        return rf"\mathit{{{field}}}_{{{index}{grouped}}}"
     plain = re.match(r"^([a-z])(\d+)$", name)
     return _indexed(*plain.groups()) if plain else name
+
+
+_STANDARD = re.compile(r"^(M|MX|MY|MZ|XX|XY|XZ|YY|YZ|ZZ|FV|FC|IA)([1-9][0-9]*)(R?)$")
 
 
 class DocumentLatexPrinter(LatexPrinter):

@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import reference as ref
+from generated_code import import_module_from
+from paths import GENERATED
 
 from derive.description import ROBOTS, load
 from derive.excitation import Limits
-from derive.identification import numeric_model
+from derive.identification import model_from_generated, numeric_model
 
 
 def scara_parameters() -> dict:
@@ -61,10 +63,19 @@ LIMITS = {  # positions (rad or m), |velocity|, |acceleration|
 
 
 def shipped(name: str, seed: int = 0):
-    """(IdentificationModel, Limits, params) of a shipped robot with the parameters above."""
+    """(IdentificationModel, Limits, params) of a shipped robot with the parameters above, from the
+    numeric stand-in (Pinocchio's regressor reduced by QR): the reference for the generated one."""
     robot = load(ROBOTS / f"{name}.toml").robot
     params = PARAMETERS[name]()
     chain = ref.numeric_chain(robot, params)
     model, _ = ref.pinocchio_model(chain, None)
     fv, fc = [lk.fv for lk in chain.links], [lk.fc for lk in chain.links]
     return numeric_model(model, fv, fc, seed=seed), LIMITS[name], params
+
+
+def shipped_generated(name: str):
+    """(IdentificationModel, Limits, params) of a shipped robot from its generated module's regressor and
+    base parameters (generated/python/<name>.py), as a user identifies it."""
+    module = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_identification")
+    params = PARAMETERS[name]()
+    return model_from_generated(module, params), LIMITS[name], params

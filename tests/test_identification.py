@@ -3,13 +3,14 @@ the numeric base parameters are exact and minimal, the filters are zero-phase, t
 its limits, least squares recovers every base parameter within 3 sigma from 1 % noise, and on poor data
 the physically consistent estimate is physical where least squares is not."""
 import importlib.util
+import statistics
 import types
 
 import numpy as np
 import pytest
 import reference as ref
 from generated_code import unavailable
-from robot_models import shipped
+from robot_models import shipped, shipped_generated
 
 from derive.description import ROBOTS, load
 from derive.excitation import (
@@ -256,3 +257,26 @@ def test_regularisation_picks_the_phi_nearest_the_prior(setup, cvxpy):
     np.testing.assert_allclose(near.beta, free.beta, atol=0.1 * free.std.min())
     assert (violations(near.phi, m.nq) >= -PHYSICAL_TOL).all()
     assert np.linalg.norm(near.phi - m.phi_true) < np.linalg.norm(free.phi - m.phi_true)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ROBOT_NAMES)
+def test_the_generated_regressor_identifies_every_base_parameter_within_3_sigma(name):
+    """The workflow on the generated module (regressor, base_parameters, symbolic base set): as many base
+    parameters as the numeric reference finds (Pinocchio's regressor reduced by QR), the same torques from
+    them, and with 1 % torque noise every estimate within 3 sigma of base_parameters(p) where that is a
+    sound test, else within the family-wise 1 % bound: of NB independent unit Gaussians, all fall within
+    3 sigma with probability 0.9973^NB (95 % for the SCARA's 19, 87 % for the PUMA's 52, whose z of one
+    seed reaches 3.5 in XY3R with mean z^2 = 1.06), and all within Phi^-1(1 - 0.005 / NB) (3.9 for 52)
+    with probability 99 %."""
+    model, limits, _ = shipped_generated(name)
+    reference, _, _ = shipped(name)
+    assert model.nb == reference.nb
+    q, qd, qdd = random_states(model.nq, 20, seed=4)
+    np.testing.assert_allclose(model.regressor(q, qd, qdd) @ model.beta_true,
+                               reference.regressor(q, qd, qdd) @ reference.beta_true, rtol=1e-9, atol=1e-9)
+    traj, _, _ = optimize_excitation(model, limits, iterations=60, seed=1)  # as the setup fixture
+    z = _z(wls(model, measure(model, traj, 20.0, seed=2)), model)
+    bound = max(3.0, statistics.NormalDist().inv_cdf(1 - 0.005 / model.nb)) if model.nb > 20 else 3.0
+    assert np.abs(z).max() < bound, dict(zip(model.base_names, np.round(z, 2)))
+    assert 0.3 < (z ** 2).mean() < 2.0, (z ** 2).mean()  # neither biased nor with inflated sigmas

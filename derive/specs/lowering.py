@@ -26,7 +26,6 @@ from derive.simplification import (
 from derive.specs.catalogue import THOROUGH_JOINTS, arguments, expanded_pays, wrists
 from derive.specs.types import FunctionSpec, Output, Program, operation_count
 
-
 # the functions only the customized engine builds (derivatives, energies, the base regressor)
 ENGINE_ONLY = derivatives.FUNCTIONS + regressor.FUNCTIONS
 
