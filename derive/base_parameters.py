@@ -45,7 +45,7 @@ import numpy as np
 import sympy as sp
 from sympy.polys.domains import GF, QQ
 from sympy.polys.matrices import DomainMatrix
-from sympy.polys.rings import PolyRing, ring
+from sympy.polys.rings import ring
 
 from derive.identification import NSL, STANDARD_FIELDS, standard_names
 from derive.model import REVOLUTE, Robot
@@ -309,88 +309,116 @@ def _exact_states(joints, rng: random.Random) -> tuple:
     return pos, qd, qdd, sgn
 
 
-def _to_ring(r: PolyRing, state):
-    # Fractions become ring constants (QQ elements), so that the arithmetic stays in the ring
-    def conv(x):
-        return r(QQ(x.numerator, x.denominator)) if isinstance(x, Fraction) else r(x)
-    pos = [tuple(conv(x) for x in p) if isinstance(p, tuple) else conv(p) for p in state[0]]
-    return pos, [conv(x) for x in state[1]], [conv(x) for x in state[2]], [conv(x) for x in state[3]]
+def _state_in(convert, state) -> tuple:
+    """A state of Fractions with every number passed through `convert` (into the ring or modulo the prime)."""
+    pos = [tuple(convert(x) for x in p) if isinstance(p, tuple) else convert(p) for p in state[0]]
+    return pos, [convert(x) for x in state[1]], [convert(x) for x in state[2]], [convert(x) for x in state[3]]
+
+
+def _joints_in(convert, joints) -> list:
+    return [replace(jt, gain=convert(jt.gain), rotation=tuple(map(convert, jt.rotation)),
+                    origin=tuple(map(convert, jt.origin)), offset=tuple(map(convert, jt.offset)),
+                    e=tuple(map(convert, jt.e)), t=tuple(map(convert, jt.t))) for jt in joints]
 
 
 def _exact(robot: Robot, joints, gravity) -> tuple:
+    """(independent, dependent, X as sympy rows): the exact path of the module docstring.
+
+    Two copies of the recursion run on the same exact states: one modulo PRIME with the geometry at a random
+    rational point (cheap integers: the rank, the greedy pivots, and X at that point, whose zero pattern is
+    the support of each dependent column's combination), one in QQ[geometry] (only for the rows needed). Each
+    dependent column is then solved on its own support over QQ(geometry): small systems, not one NB x NB one."""
     geometric, others = _geometry(joints, gravity)
     rng = random.Random(_SEED)
+    gravity_values = {s: sp.Rational(rng.randint(1, 50), rng.randint(1, 7)) for s in others}
+    point = {s: sp.Rational(rng.randint(2, 97), rng.randint(1, 13)) for s in geometric}
     had_float = False
 
-    # the ring's generators are the robot's own symbols (a ring needs one: a dummy for numeric geometry)
-    r, *gens = ring(list(geometric) or [sp.Dummy("unused")], QQ)
-    gravity_values = {s: sp.Rational(rng.randint(1, 50), rng.randint(1, 7)) for s in others}
-
-    def conv(x):
+    def rational(x) -> sp.Expr:
         nonlocal had_float
         x, f = _rational(sp.sympify(x).xreplace(gravity_values))
         had_float |= f
-        return r.from_expr(x) if x.free_symbols else r(QQ(int(sp.numer(x)), int(sp.denom(x))))
+        return x
 
-    ring_joints = [replace(jt, gain=conv(jt.gain), rotation=tuple(map(conv, jt.rotation)), origin=tuple(map(conv, jt.origin)),
-                           offset=tuple(map(conv, jt.offset)), e=tuple(map(conv, jt.e)), t=tuple(map(conv, jt.t)))
-                   for jt in joints]
-    g = [conv(x) for x in gravity]
-    point = [QQ(rng.randint(2, 97), rng.randint(1, 13)) for _ in gens]
-    n, ns = robot.n, robot.n * NSL
-
-    def at_point(p):
-        return p.evaluate(list(zip(gens, point))) if geometric else p.coeff(1) if p else QQ(0)
-
-    def sample(count):
-        out = []
-        for _ in range(count):
-            out += _regressor(ring_joints, g, _to_ring(r, _exact_states(joints, rng)), r(0))
-        return out
-
-    # rank and pivots at the point, modulo a large prime: exact integers, fast; a wrong answer (probability about
-    # rows / PRIME) could only make X fail the exact check below, never pass it wrongly
+    # the ring's generators are the robot's own symbols (a ring needs one: a dummy for numeric geometry)
+    r, *_ = ring(list(geometric) or [sp.Dummy("unused")], QQ)
     gf = GF(PRIME)
 
-    def reduced(x):
-        x = at_point(x)
-        return gf(int(x.numerator)) / gf(int(x.denominator))
+    def to_ring(x):
+        if isinstance(x, Fraction):
+            return r(QQ(x.numerator, x.denominator))
+        x = rational(x)
+        return r.from_expr(x) if x.free_symbols else r(QQ(int(sp.numer(x)), int(sp.denom(x))))
 
-    def pivots_of(matrix_rows, columns):
-        m = DomainMatrix([[reduced(row[c]) for c in columns] for row in matrix_rows], (len(matrix_rows), len(columns)), gf)
-        return m.rref()[1]
+    def to_gf(x):
+        x = sp.Rational(x.numerator, x.denominator) if isinstance(x, Fraction) else rational(x).xreplace(point)
+        return gf(int(sp.numer(x))) / gf(int(sp.denom(x)))
 
+    ring_joints, ring_gravity = _joints_in(to_ring, joints), [to_ring(x) for x in gravity]
+    gf_joints, gf_gravity = _joints_in(to_gf, joints), [to_gf(x) for x in gravity]
+    n, ns = robot.n, robot.n * NSL
+    states: list = []
+    gf_rows: list = []
+
+    def sample(count):
+        for _ in range(count):
+            states.append(_exact_states(joints, rng))
+            gf_rows.extend(_regressor(gf_joints, gf_gravity, _state_in(to_gf, states[-1]), gf(0)))
+
+    def rref(matrix_rows, columns):
+        m = DomainMatrix([[row[c] for c in columns] for row in matrix_rows], (len(matrix_rows), len(columns)), gf)
+        return m.rref()
+
+    # rank and pivots modulo the prime: a wrong answer (probability about rows / PRIME) could only make the
+    # exact check below fail, never pass wrongly
     order = list(priority(n))
-    rows = sample(ns // n + 3)
-    pivots = pivots_of(rows, order)
+    sample(ns // n + 3)
+    pivots = rref(gf_rows, order)[1]
     while True:  # add states until the generic rank stops growing
-        rows += sample(3)
-        more = pivots_of(rows, order)
+        sample(3)
+        more = rref(gf_rows, order)[1]
         if len(more) == len(pivots):
             break
         pivots = more
     independent = sorted(order[p] for p in pivots)
     dependent = [c for c in range(ns) if c not in set(independent)]
     nb = len(independent)
-    # NB rows on which Y_b is nonsingular at the point: the pivots of Y_b^T
-    chosen = pivots_of([[row[c] for row in rows] for c in independent], range(len(rows)))
+    reduced, _ = rref(gf_rows, independent + dependent)  # [I X_p; 0 0]: X at the point, modulo the prime
     field = r.to_domain().get_field() if geometric else QQ
 
-    def lift(x):
-        return field.convert(x) if geometric else at_point(x)
+    ring_rows: dict = {}
 
-    a = DomainMatrix([[lift(rows[k][c]) for c in independent] for k in chosen], (nb, nb), field)
-    b = DomainMatrix([[lift(rows[k][c]) for c in dependent] for k in chosen], (nb, len(dependent)), field)
-    x = a.lu_solve(b) if dependent else DomainMatrix.zeros((nb, 0), field)
-    # check on states not used: Y_dep = Y_b X exactly
-    for row in sample(2):
-        lhs = DomainMatrix([[lift(row[c]) for c in dependent]], (1, len(dependent)), field)
-        yb = DomainMatrix([[lift(row[c]) for c in independent]], (1, nb), field)
-        if dependent and (yb * x - lhs).to_Matrix() != sp.zeros(1, len(dependent)):
-            raise RuntimeError("base parameters: the exact dependencies fail on a fresh state (rank not generic?)")
-    coefficients = [[field.to_sympy(x.rep.getitem(k, j)) if dependent else 0 for j in range(len(dependent))]
-                    for k in range(nb)]
-    coefficients = [[_tidy(sp.sympify(c), had_float) for c in row] for row in coefficients]
+    def ring_row(k: int) -> list:
+        state = k // n
+        if state not in ring_rows:
+            ring_rows[state] = _regressor(ring_joints, ring_gravity, _state_in(to_ring, states[state]), r(0))
+        return ring_rows[state][k % n]
+
+    def lift(x):
+        return field.convert(x) if geometric else QQ.convert(x.coeff(1)) if x else QQ(0)
+
+    x = [[field.zero] * len(dependent) for _ in range(nb)]
+    for j, d in enumerate(dependent):
+        support = [k for k in range(nb) if reduced.rep.getitem(k, nb + j)]
+        if not support:
+            continue  # a zero column
+        columns = [independent[k] for k in support]
+        chosen = rref([[row[c] for row in gf_rows] for c in columns], range(len(gf_rows)))[1]
+        a = DomainMatrix([[lift(ring_row(k)[c]) for c in columns] for k in chosen], (len(support),) * 2, field)
+        b = DomainMatrix([[lift(ring_row(k)[d])] for k in chosen], (len(support), 1), field)
+        solution = a.lu_solve(b)
+        for i, k in enumerate(support):
+            x[k][j] = solution.rep.getitem(i, 0)
+    # the exact check, on states not used: Y_dep = Y_b X
+    for _ in range(3):
+        row_set = _regressor(ring_joints, ring_gravity, _state_in(to_ring, _exact_states(joints, rng)), r(0))
+        for row in row_set:
+            yb = [lift(row[c]) for c in independent]
+            for j, d in enumerate(dependent):
+                total = sum((yb[k] * x[k][j] for k in range(nb) if x[k][j]), field.zero)
+                if total != lift(row[d]):
+                    raise RuntimeError("base parameters: an exact dependency fails on a fresh state (rank not generic?)")
+    coefficients = [[_tidy(sp.sympify(field.to_sympy(c)), had_float) if c else sp.S.Zero for c in row] for row in x]
     return independent, dependent, coefficients
 
 
