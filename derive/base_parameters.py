@@ -21,8 +21,11 @@ Method (exact linear algebra, Gautier's numerical method made exact):
    Dombre's rules), YY, MZ and M are the first to go within a link, and armature is grouped into an
    inertia (ZZ1R = ZZ1 + IA1 + ...). The rank is the generic one (Schwartz-Zippel: a random point is
    generic with probability 1; states are added until the rank stops growing).
-3. X solves Y_std[:, dependent] = Y_b X exactly over the fraction field QQ(geometric parameters), on NB
-   stacked rows independent at that point; it is checked on fresh states before it is returned.
+3. X solves Y_std[:, dependent] = Y_b X exactly over the fraction field QQ(geometric parameters). Steps 1
+   and 2 run modulo a 61-bit prime (PRIME) at the random point, which also gives X there, so the support of
+   each dependent column's combination; each column is then solved on its support alone (small systems), on
+   rows independent at the point. X is checked exactly on fresh states before it is returned, so a bad
+   draw (a non-generic point or prime) raises instead of answering wrongly.
 
 Symbols in the gravity vector that are not geometric (g) are set to a nonzero rational: the gravity terms
 are linear in the gravity vector and of degree 0 in qd, qdd, so the dependencies cannot depend on them.

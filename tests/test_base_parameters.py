@@ -248,3 +248,83 @@ def test_float_rotations_fall_back_to_numerics():
     for q, qd, qdd in zip(*random_states(robot.n, 5, seed=3)):
         tau = pin.rnea(model, data, q, qd, qdd) + fv * qd + fc * np.sign(qd)
         assert np.allclose(ys(q, qd, qdd)[:, list(bp.independent)] @ beta, tau, atol=1e-9 * np.abs(tau).max())
+
+
+# ---------------------------------------------------------------------------------------------
+# more chains
+# ---------------------------------------------------------------------------------------------
+
+
+def symbolic_arm() -> Robot:
+    """A 7-joint arm of the KUKA iiwa's kind in standard DH, every length (d1, d3, d5, d7, a3) and every inertial
+    parameter symbolic."""
+    from derive.model import symbolic_link
+
+    d1, d3, d5, d7, a3, g = sp.symbols("d1 d3 d5 d7 a3 g", real=True)
+    rows = [(d1, 0, -sp.pi / 2), (0, 0, sp.pi / 2), (d3, a3, sp.pi / 2), (0, -a3, -sp.pi / 2), (d5, 0, -sp.pi / 2),
+            (0, 0, sp.pi / 2), (d7, 0, 0)]
+    links, params = [], [d1, d3, d5, d7, a3, g]
+    for i, (d, a, alpha) in enumerate(rows, start=1):
+        q = sp.Symbol(f"q{i}", real=True)
+        links.append(symbolic_link(i, "R", q, q, d, a, alpha))
+        params += list(link_symbols(i).values())
+    return Robot("arm7dh", tuple(links), (0, 0, -g), tuple(params))
+
+
+def test_symbolic_seven_joint_arm():
+    """Exact with five symbolic lengths in a few seconds; NB the rank of Pinocchio's regressor at random lengths,
+    Y_std = Y_b K there; d1 (along joint 1's axis, gravity's direction) is in no beta."""
+    robot = symbolic_arm()
+    start = time.perf_counter()
+    bp = base_parameters(robot)
+    assert time.perf_counter() - start < 10.0 and bp.exact
+    names = {s.name for b in bp.beta for s in b.free_symbols}
+    assert {"d3", "d5", "d7", "a3"} <= names and "d1" not in names
+    params = ref.random_chain_parameters(np.random.default_rng(8), robot)
+    ys = pinocchio_standard_regressor(ref.pinocchio_model(robot, params)[0])
+    y = stacked(ys, robot.n, samples=100)
+    assert bp.nb == numerical_rank(y)
+    assert np.allclose(y[:, list(bp.independent)] @ numeric_k(bp, params), y, rtol=0, atol=1e-9 * np.abs(y).max())
+
+
+def test_decimal_lengths_are_exact_and_given_as_floats():
+    """Float lengths (not rotations) keep the exact path: the same selection as with symbolic lengths, the same
+    beta at those lengths, coefficients as floats."""
+    from dataclasses import replace
+
+    robot = load(ROBOTS / "planar2r.toml").robot
+    lengths = (0.35, 0.3)
+    floats = replace(robot, links=tuple(replace(link, a=sp.Float(v)) for link, v in zip(robot.links, lengths)))
+    symbolic, numeric = base_parameters(robot), base_parameters(floats)
+    assert numeric.exact and numeric.names == symbolic.names and numeric.independent == symbolic.independent
+    at = {"l1": lengths[0], "l2": lengths[1]}
+    assert np.allclose(numeric_k(numeric, {}), numeric_k(symbolic, at), rtol=1e-14, atol=0)
+    assert not any(x.atoms(sp.Rational) - {sp.S.One, sp.S.NegativeOne, sp.Integer(2)} for x in numeric.beta)
+
+
+def test_float_rotations_with_symbolic_geometry_are_refused():
+    """The fallback needs numbers: a float rotation next to a symbolic length is refused, naming the length."""
+    from dataclasses import replace
+
+    robot, _ = urdf_arm()
+    length = sp.Symbol("l", real=True)
+    first = robot.links[0]
+    origin = replace(first.origin, xyz=sp.ImmutableMatrix([0, 0, length]))
+    robot = replace(robot, links=(replace(first, origin=origin), *robot.links[1:]), parameters=(*robot.parameters, length))
+    with pytest.raises(ValueError, match=r"\['l'\]"):
+        base_parameters(robot)
+
+
+@pytest.mark.slow
+def test_deterministic_across_hash_seeds(tmp_path):
+    """The same srepr of names and beta in fresh interpreters with different hash seeds (no set order leaks)."""
+    import os
+    import subprocess
+    import sys
+
+    script = ("from derive.base_parameters import base_parameters; from derive.description import ROBOTS, load; "
+              "import sympy; b = base_parameters(load(ROBOTS / 'puma560.toml').robot); "
+              "print(b.names, [sympy.srepr(x) for x in b.beta])")
+    outputs = {subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True,
+                              env={**os.environ, "PYTHONHASHSEED": seed}).stdout for seed in ("0", "1", "12345")}
+    assert len(outputs) == 1
