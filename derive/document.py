@@ -370,6 +370,24 @@ def coriolis_and_energies(robot: Robot, dynamics, tex: Latex) -> dict:
                          tex.equation("V", collect_rates(recombine(potential_energy(robot), robot), robot))]}
 
 
+def base_parameter_section(robot: Robot, tex: Latex) -> dict | None:
+    """The minimal base parameters of the generated regressor (derive.base_parameters): each grouped
+    one as its combination of standard parameters, the ones kept alone, and the standard parameters
+    no torque depends on; None where the engine, and so the regressor, does not take the robot."""
+    from derive.customized import customizable_chain
+    from derive.regressor import robot_base_parameters
+
+    if customizable_chain(robot) is None:
+        return None
+    base = robot_base_parameters(robot)
+    symbols = {name: sp.Symbol(name) for name in base.names}
+    grouped = [tex.equation(tex.expr(symbols[name]), beta) for name, beta in zip(base.names, base.beta)
+               if name.endswith("R")]
+    return {"nb": base.nb, "ns": len(base.standard), "grouped": grouped, "exact": base.exact,
+            "alone": [tex.expr(symbols[name]) for name in base.names if not name.endswith("R")],
+            "unidentifiable": [tex.expr(sp.Symbol(name)) for name in base.unidentifiable]}
+
+
 def inverse_kinematics(ik, tex: Latex) -> dict:
     """The inverse kinematics steps and the reachable annulus."""
     steps = [tex.equation(tex.expr(s), e) for s, e in ik.steps]
@@ -441,6 +459,7 @@ def latex_model(derivation) -> dict:
         "ik": inverse_kinematics(ik, tex) if ik else None,
         "general": general_split(robot, dynamics, tex) if dynamics else None,
         "energies": coriolis_and_energies(robot, dynamics, tex) if dynamics else None,
+        "base": base_parameter_section(robot, tex),
         # where neither T nor the closed forms are printed, what the generated code computes, and at what cost
         "functions": None if expanded else generated_functions(robot, derivation.programs),
         "parts": supplement.parts(tex),
