@@ -6,7 +6,10 @@
 //   scara_bench MODEL POOL --time REPS MS           check both sides against each other on the whole
 //                                                   pool (exit 3 on a mismatch), then time; prints JSON
 // Every robot of derive/robots/*.toml (bench_robot.c, one instance per robot): NAME_inverse_dynamics
-// and NAME_mass_matrix against rnea and crba, the same check first:
+// and NAME_mass_matrix against rnea and crba, and (where the generated header declares them)
+// NAME_inverse_dynamics_derivatives and NAME_forward_dynamics_derivatives against
+// computeRNEADerivatives and computeABADerivatives; the CasADi peers (its textbook recursion and
+// CasADi's Jacobian of it) beside them; the same check first:
 //   scara_bench --robot NAME MODEL POOL --check | --time REPS MS
 //   scara_bench --robots                            list the robots built in: name, nq, np
 //
@@ -18,11 +21,13 @@
 // robots (revolute and prismatic about z, and the unaligned ones for the joints about -z of a
 // negative joint gain; and the mimic joint, which Pinocchio's Model needs): the algorithms are
 // Pinocchio's own, only the compile time shrinks. One binary serves every robot: the robot is data.
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
 
@@ -553,7 +558,8 @@ int time_all(const Peer & peer, const Pool & pool, int reps, double ms)
 }
 
 // ---------------------------------------------------------------------------------------------
-// every robot: NAME_inverse_dynamics and NAME_mass_matrix against rnea and crba
+// every robot: NAME_inverse_dynamics and NAME_mass_matrix against rnea and crba, the derivatives
+// against computeRNEADerivatives and computeABADerivatives
 // ---------------------------------------------------------------------------------------------
 
 const BenchRobot & find_robot(const std::string & name)
@@ -579,6 +585,44 @@ void read_robot_pool(const std::string & path, const BenchRobot & robot, const P
     pool.c.q = pool.rows.q.data();
     pool.c.qd = pool.rows.qd.data();
     pool.c.qdd = pool.rows.qdd.data();
+    pool.c.tau = pool.rows.tau.data();
+}
+
+// The viscous friction coefficients fv as a diagonal matrix: d/dqd of the friction the generated code
+// adds (Coulomb's derivative is taken as 0, on both sides).
+Eigen::MatrixXd viscous(const Peer & peer)
+{
+    const int nq = peer.model.nv;
+    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(nq, nq);
+    for (int j = 0; j < nq; ++j)
+        d(j, j) = peer.friction[2 * j];
+    return d;
+}
+
+// Pinocchio's derivatives in the generated code's layout (row-major blocks, one after the other):
+// computeRNEADerivatives' dtau_dq, dtau_dv + diag(fv); computeABADerivatives at tau - friction (so
+// that it solves the generated forward dynamics' equation): ddq_dq, ddq_dv - Minv diag(fv) (the
+// chain rule through the friction), Minv mirrored from its upper triangle, then 0 (the generated
+// side's return code, NAME_OK).
+void add_pinocchio_derivatives(const Peer & peer, Data & data, const InX & q, const InX & qd, const InX & qdd,
+                               const InX & tau, const Eigen::MatrixXd & fv, Results & out)
+{
+    pinocchio::computeRNEADerivatives(peer.model, data, q, qd, qdd);
+    std::vector<double> d = row_major(data.dtau_dq);
+    const std::vector<double> dv = row_major(Eigen::MatrixXd(data.dtau_dv + fv));
+    d.insert(d.end(), dv.begin(), dv.end());
+    out["pin.rnea_derivatives"].push_back(d);
+    const Eigen::VectorXd f = friction(peer, qd.data());
+    pinocchio::computeABADerivatives(peer.model, data, q, qd, Eigen::VectorXd(tau - f));
+    Eigen::MatrixXd minv = data.Minv;
+    minv.triangularView<Eigen::StrictlyLower>() = minv.transpose();
+    d = row_major(data.ddq_dq);
+    const std::vector<double> ddv = row_major(Eigen::MatrixXd(data.ddq_dv - minv * fv));
+    const std::vector<double> mi = row_major(minv);
+    d.insert(d.end(), ddv.begin(), ddv.end());
+    d.insert(d.end(), mi.begin(), mi.end());
+    d.push_back(0.0);
+    out["pin.aba_derivatives"].push_back(d);
 }
 
 // Both sides' results in the generated code's layout (friction added to rnea, crba's upper triangle
@@ -588,7 +632,8 @@ Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotP
     const int nq = robot.nq;
     Results out;
     Data data(peer.model);
-    std::vector<double> v(static_cast<size_t>(nq) * nq);
+    const Eigen::MatrixXd fv = viscous(peer);
+    std::vector<double> v(static_cast<size_t>(nq) * nq), d(BENCH_ROBOT_SLOTS * static_cast<size_t>(nq) * nq + 1);
     for (int i = 0; i < pool.c.n; ++i) {
         robot.eval_inverse_dynamics(&pool.c, i, v.data());
         out["gen.inverse_dynamics"].push_back(std::vector<double>(v.begin(), v.begin() + nq));
@@ -598,25 +643,40 @@ Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotP
             robot.eval_casadi_inverse_dynamics(&pool.c, i, v.data());
             out["casadi.rnea"].push_back(std::vector<double>(v.begin(), v.begin() + nq));
         }
+        const size_t nn = static_cast<size_t>(nq) * nq;
+        if (robot.eval_inverse_dynamics_derivatives) {
+            robot.eval_inverse_dynamics_derivatives(&pool.c, i, d.data());
+            out["gen.inverse_dynamics_derivatives"].push_back(std::vector<double>(d.begin(), d.begin() + 2 * nn));
+            robot.eval_forward_dynamics_derivatives(&pool.c, i, d.data());
+            out["gen.forward_dynamics_derivatives"].push_back(std::vector<double>(d.begin(), d.begin() + 3 * nn + 1));
+        }
+        if (robot.eval_casadi_inverse_dynamics_derivatives) {
+            robot.eval_casadi_inverse_dynamics_derivatives(&pool.c, i, d.data());
+            out["casadi.rnea_derivatives"].push_back(std::vector<double>(d.begin(), d.begin() + 2 * nn));
+        }
         const InX q(pool.c.q + nq * i, nq), qd(pool.c.qd + nq * i, nq), qdd(pool.c.qdd + nq * i, nq);
         const Eigen::VectorXd tau = pinocchio::rnea(peer.model, data, q, qd, qdd) + friction(peer, pool.c.qd + nq * i);
         out["pin.rnea"].push_back(row_major(tau.transpose()));
         Eigen::MatrixXd m = pinocchio::crba(peer.model, data, q);
         m.triangularView<Eigen::StrictlyLower>() = m.transpose();
         out["pin.crba"].push_back(row_major(m));
+        add_pinocchio_derivatives(peer, data, q, qd, qdd, InX(pool.c.tau + nq * i, nq), fv, out);
     }
     return out;
 }
 
 // The tolerance of the per-robot check: relative to max(1, |Pinocchio|) per row.
 const double kRobotTolerance = 1e-10;
+// ... of the forward dynamics derivatives, which go through a factorisation of M (forward dynamics,
+// 1e-7 for the SCARA, is not in the per-robot mode)
+const double kRobotSolveTolerance = 1e-9;
 
 std::vector<Benchmark> robot_benchmarks(const BenchRobot & robot, const Peer & peer, Data & data,
                                         const RobotPool & pool, double * out)
 {
     const Model & m = peer.model;
-    const int nq = robot.nq, n = pool.c.n, stride = nq * nq;
-    const double *q = pool.c.q, *qd = pool.c.qd, *qdd = pool.c.qdd;
+    const int nq = robot.nq, n = pool.c.n, stride = nq * nq, wide = BENCH_ROBOT_SLOTS * nq * nq;
+    const double *q = pool.c.q, *qd = pool.c.qd, *qdd = pool.c.qdd, *tau = pool.c.tau;
     const BenchRobotPool * c = &pool.c;
     const BenchRobotLoop id = robot.inverse_dynamics, mm = robot.mass_matrix, cas = robot.casadi_inverse_dynamics;
     std::vector<Benchmark> out_benchmarks = {
@@ -633,6 +693,35 @@ std::vector<Benchmark> robot_benchmarks(const BenchRobot & robot, const Peer & p
     // the CasADi peer's C, timed in the same interleaved repetitions
     if (cas)
         out_benchmarks.push_back({"casadi.rnea", [c, cas, out](long passes) { return cas(c, passes, out); }});
+    // the derivatives: Pinocchio's results copied out of its Data as rnea's and crba's are
+    const BenchRobotLoop idd = robot.inverse_dynamics_derivatives, fdd = robot.forward_dynamics_derivatives,
+                         casd = robot.casadi_inverse_dynamics_derivatives;
+    if (idd) {
+        out_benchmarks.push_back(
+            {"gen.inverse_dynamics_derivatives", [c, idd, out](long passes) { return idd(c, passes, out); }});
+        out_benchmarks.push_back(
+            {"gen.forward_dynamics_derivatives", [c, fdd, out](long passes) { return fdd(c, passes, out); }});
+    }
+    if (casd)
+        out_benchmarks.push_back(
+            {"casadi.rnea_derivatives", [c, casd, out](long passes) { return casd(c, passes, out); }});
+    if (idd || casd) {
+        out_benchmarks.push_back(
+            {"pin.rnea_derivatives", pinocchio_loop(n, wide, out, [&m, &data, q, qd, qdd, nq](int i, double * o) {
+                 pinocchio::computeRNEADerivatives(m, data, InX(q + nq * i, nq), InX(qd + nq * i, nq),
+                                                   InX(qdd + nq * i, nq));
+                 Eigen::Map<Eigen::MatrixXd>{o, nq, nq} = data.dtau_dq;
+                 Eigen::Map<Eigen::MatrixXd>{o + nq * nq, nq, nq} = data.dtau_dv;
+             })});
+        out_benchmarks.push_back(
+            {"pin.aba_derivatives", pinocchio_loop(n, wide, out, [&m, &data, q, qd, tau, nq](int i, double * o) {
+                 pinocchio::computeABADerivatives(m, data, InX(q + nq * i, nq), InX(qd + nq * i, nq),
+                                                  InX(tau + nq * i, nq));
+                 Eigen::Map<Eigen::MatrixXd>{o, nq, nq} = data.ddq_dq;
+                 Eigen::Map<Eigen::MatrixXd>{o + nq * nq, nq, nq} = data.ddq_dv;
+                 Eigen::Map<Eigen::MatrixXd>{o + 2 * nq * nq, nq, nq} = data.Minv;
+             })});
+    }
     return out_benchmarks;
 }
 
@@ -654,11 +743,17 @@ int robot_main(const std::string & name, const std::string & model_path, const s
                                        {"gen.mass_matrix", "pin.crba", kRobotTolerance, false}};
     if (robot.eval_casadi_inverse_dynamics)
         robot_checks.push_back({"casadi.rnea", "pin.rnea", kRobotTolerance, false});
+    if (robot.eval_inverse_dynamics_derivatives) {
+        robot_checks.push_back({"gen.inverse_dynamics_derivatives", "pin.rnea_derivatives", kRobotTolerance, false});
+        robot_checks.push_back({"gen.forward_dynamics_derivatives", "pin.aba_derivatives", kRobotSolveTolerance, false});
+    }
+    if (robot.eval_casadi_inverse_dynamics_derivatives)
+        robot_checks.push_back({"casadi.rnea_derivatives", "pin.rnea_derivatives", kRobotTolerance, false});
     Data data(peer.model);
     return check_and_time(
         results, robot_checks, pool.c.n, std::stoi(rest[0]), std::stod(rest[1]),
         [&robot, &peer, &data, &pool](double * out) { return robot_benchmarks(robot, peer, data, pool, out); },
-        static_cast<size_t>(robot.nq) * robot.nq * pool.c.n, [] { return 0.0; });
+        static_cast<size_t>(BENCH_ROBOT_SLOTS) * robot.nq * robot.nq * pool.c.n, [] { return 0.0; });
 }
 
 }  // namespace

@@ -3,7 +3,10 @@
  *   -DBENCH_ROBOT=puma560 -DBENCH_ROBOT_UPPER=PUMA560 -DBENCH_HEADER="puma560.h"
  * Compiled as C99 with the same flags as the generated code and bench_pinocchio.cpp. With
  * -DBENCH_CASADI_W=size (the work vector of the CasADi peer, harness.py), the peer's C
- * NAME_casadi_rnea (its own translation unit, the same flags) is timed in the same loop.
+ * NAME_casadi_rnea (its own translation unit, the same flags) is timed in the same loop; with
+ * -DBENCH_CASADI_DERIVATIVES_W=size, CasADi's Jacobian of it, NAME_casadi_rnea_derivatives, likewise.
+ * With -DBENCH_DERIVATIVES=1 (the generated header declares them), NAME_inverse_dynamics_derivatives
+ * and NAME_forward_dynamics_derivatives.
  */
 #include "bench_robot.h"
 
@@ -16,11 +19,13 @@
 
 #define NQ BENCH_CAT(BENCH_ROBOT_UPPER, _NQ)
 #define NP BENCH_CAT(BENCH_ROBOT_UPPER, _NP)
+#define NN (NQ * NQ)
 #define GENERATED(function) BENCH_CAT(BENCH_ROBOT, BENCH_CAT(_, function))
 #define LOCAL(function) BENCH_CAT(BENCH_CAT(bench_, BENCH_ROBOT), BENCH_CAT(_, function))
 
-/* passes x n calls of BODY, with i the pool row, v = NQ i its vector offset and o its output slot. */
-#define BENCH_ROBOT_LOOP(NAME, BODY)                                                             \
+/* passes x n calls of BODY, with i the pool row, v = NQ i its vector offset and o its output slot
+ * (STRIDE doubles per row). */
+#define BENCH_ROBOT_LOOP_STRIDE(NAME, STRIDE, BODY)                                              \
     static double LOCAL(NAME)(const BenchRobotPool *b, long passes, double *out)                 \
     {                                                                                            \
         long r;                                                                                  \
@@ -29,12 +34,15 @@
         for (r = 0; r < passes; ++r) {                                                           \
             for (i = 0; i < b->n; ++i) {                                                         \
                 const int v = NQ * i;                                                            \
-                double *o = out + NQ * NQ * i;                                                   \
+                double *o = out + (STRIDE) * i;                                                  \
                 BODY;                                                                            \
             }                                                                                    \
         }                                                                                        \
         return bench_now() - t0;                                                                 \
     }
+#define BENCH_ROBOT_LOOP(NAME, BODY) BENCH_ROBOT_LOOP_STRIDE(NAME, NN, BODY)
+/* the derivative loops: BENCH_ROBOT_SLOTS nq x nq outputs per row */
+#define BENCH_ROBOT_WIDE_LOOP(NAME, BODY) BENCH_ROBOT_LOOP_STRIDE(NAME, BENCH_ROBOT_SLOTS * NN, BODY)
 
 BENCH_ROBOT_LOOP(inverse_dynamics, GENERATED(inverse_dynamics)(b->p, b->q + v, b->qd + v, b->qdd + v, o))
 BENCH_ROBOT_LOOP(mass_matrix, GENERATED(mass_matrix)(b->p, b->q + v, o))
@@ -49,9 +57,38 @@ static void LOCAL(eval_mass_matrix)(const BenchRobotPool *b, int i, double *M)
     GENERATED(mass_matrix)(b->p, b->q + NQ * i, M);
 }
 
-#ifdef BENCH_CASADI_W
-/* CasADi's generated entry point (casadi_int is long long int in its C); its inputs q, qd, qdd, p */
+#if defined(BENCH_DERIVATIVES) && BENCH_DERIVATIVES
+BENCH_ROBOT_WIDE_LOOP(inverse_dynamics_derivatives,
+                      GENERATED(inverse_dynamics_derivatives)(b->p, b->q + v, b->qd + v, b->qdd + v, o, o + NN))
+/* the return code is checked in eval_forward_dynamics_derivatives; the outputs the call writes keep it
+ * in the loop */
+BENCH_ROBOT_WIDE_LOOP(forward_dynamics_derivatives,
+                      (void)GENERATED(forward_dynamics_derivatives)(b->p, b->q + v, b->qd + v, b->tau + v, o, o + NN,
+                                                                    o + 2 * NN))
+
+/* dtau/dq, then dtau/dqd (2 nq^2) */
+static void LOCAL(eval_inverse_dynamics_derivatives)(const BenchRobotPool *b, int i, double *d)
+{
+    GENERATED(inverse_dynamics_derivatives)(b->p, b->q + NQ * i, b->qd + NQ * i, b->qdd + NQ * i, d, d + NN);
+}
+
+/* dqdd/dq, dqdd/dqd, M^-1 (3 nq^2), then the return code */
+static void LOCAL(eval_forward_dynamics_derivatives)(const BenchRobotPool *b, int i, double *d)
+{
+    d[3 * NN] = (double)GENERATED(forward_dynamics_derivatives)(b->p, b->q + NQ * i, b->qd + NQ * i, b->tau + NQ * i,
+                                                                d, d + NN, d + 2 * NN);
+}
+#define DERIVATIVE_LOOPS LOCAL(inverse_dynamics_derivatives), LOCAL(forward_dynamics_derivatives)
+#define DERIVATIVE_EVALS LOCAL(eval_inverse_dynamics_derivatives), LOCAL(eval_forward_dynamics_derivatives)
+#else
+#define DERIVATIVE_LOOPS 0, 0
+#define DERIVATIVE_EVALS 0, 0
+#endif
+
+/* CasADi's generated entry points (casadi_int is long long int in its C); their inputs q, qd, qdd, p */
 #define CASADI(suffix) BENCH_CAT(BENCH_ROBOT, BENCH_CAT(_casadi_rnea, suffix))
+
+#ifdef BENCH_CASADI_W
 int CASADI()(const double **arg, double **res, long long *iw, double *w, int mem);
 
 static double LOCAL(casadi_work)[BENCH_CASADI_W > 0 ? BENCH_CASADI_W : 1];
@@ -76,6 +113,34 @@ BENCH_ROBOT_LOOP(casadi_inverse_dynamics, LOCAL(casadi_call)(b, i, o))
 #define CASADI_EVAL 0
 #endif
 
+#ifdef BENCH_CASADI_DERIVATIVES_W
+int CASADI(_derivatives)(const double **arg, double **res, long long *iw, double *w, int mem);
+
+static double LOCAL(casadi_derivatives_work)[BENCH_CASADI_DERIVATIVES_W > 0 ? BENCH_CASADI_DERIVATIVES_W : 1];
+
+/* dtau/dq, then dtau/dqd (2 nq^2, row-major), as eval_inverse_dynamics_derivatives */
+static void LOCAL(casadi_derivatives_call)(const BenchRobotPool *b, int i, double *d)
+{
+    const double *arg[4];
+    double *res[2];
+    arg[0] = b->q + NQ * i;
+    arg[1] = b->qd + NQ * i;
+    arg[2] = b->qdd + NQ * i;
+    arg[3] = b->p;
+    res[0] = d;
+    res[1] = d + NN;
+    CASADI(_derivatives)(arg, res, 0, LOCAL(casadi_derivatives_work), 0);
+}
+
+BENCH_ROBOT_WIDE_LOOP(casadi_inverse_dynamics_derivatives, LOCAL(casadi_derivatives_call)(b, i, o))
+#define CASADI_DERIVATIVES_LOOP LOCAL(casadi_inverse_dynamics_derivatives)
+#define CASADI_DERIVATIVES_EVAL LOCAL(casadi_derivatives_call)
+#else
+#define CASADI_DERIVATIVES_LOOP 0
+#define CASADI_DERIVATIVES_EVAL 0
+#endif
+
 const BenchRobot BENCH_CAT(bench_robot_, BENCH_ROBOT) = {
     BENCH_STR(BENCH_ROBOT), NQ, NP, LOCAL(inverse_dynamics), LOCAL(mass_matrix),
-    LOCAL(eval_inverse_dynamics), LOCAL(eval_mass_matrix), CASADI_LOOP, CASADI_EVAL};
+    LOCAL(eval_inverse_dynamics), LOCAL(eval_mass_matrix), CASADI_LOOP, CASADI_EVAL,
+    DERIVATIVE_LOOPS, DERIVATIVE_EVALS, CASADI_DERIVATIVES_LOOP, CASADI_DERIVATIVES_EVAL};

@@ -1,5 +1,5 @@
 /*
- * Timing loops over any generated robot's inverse dynamics and mass matrix, called from
+ * Timing loops over any generated robot's inverse dynamics, mass matrix and derivatives, called from
  * bench_pinocchio.cpp in its per-robot mode (`--robot NAME`).
  *
  * bench_robot.c is compiled once per robot in derive/robots/*.toml, with -DBENCH_ROBOT=name
@@ -16,17 +16,25 @@
 extern "C" {
 #endif
 
-/* The input pool of one robot: n rows of q, qd, qdd (nq each, row-major) and its parameter vector p
- * (np entries, the generated code's order). */
+/* The input pool of one robot: n rows of q, qd, qdd and tau (nq each, row-major; tau is the joint
+ * force of forward dynamics) and its parameter vector p (np entries, the generated code's order). */
 typedef struct {
     int n;
     const double *p;
-    const double *q, *qd, *qdd;
+    const double *q, *qd, *qdd, *tau;
 } BenchRobotPool;
 
-/* passes x pool->n calls, the result of row i into out + nq * nq * i; returns the elapsed seconds. */
+/* Output slots per pool row, in units of nq * nq: the widest output is forward dynamics
+ * derivatives' dqdd/dq, dqdd/dqd and M^-1. The inverse dynamics and mass matrix loops use the first
+ * nq * nq slots of a stride of nq * nq (as before the derivatives were added), the derivative
+ * loops a stride of BENCH_ROBOT_SLOTS * nq * nq. */
+#define BENCH_ROBOT_SLOTS 3
+
+/* passes x pool->n calls, the result of row i into its output slot; returns the elapsed seconds. */
 typedef double (*BenchRobotLoop)(const BenchRobotPool *pool, long passes, double *out);
-/* The result for pool row i (tau: nq values; M: nq * nq, row-major). */
+/* The result for pool row i (tau: nq values; M: nq * nq, row-major; inverse dynamics derivatives:
+ * dtau/dq then dtau/dqd, row-major; forward dynamics derivatives: dqdd/dq, dqdd/dqd, M^-1, then the
+ * return code as a double). */
 typedef void (*BenchRobotEval)(const BenchRobotPool *pool, int i, double *out);
 
 typedef struct {
@@ -38,6 +46,15 @@ typedef struct {
      * inputs and output as NAME_inverse_dynamics; null pointers when it was not built. */
     BenchRobotLoop casadi_inverse_dynamics;
     BenchRobotEval eval_casadi_inverse_dynamics;
+    /* NAME_inverse_dynamics_derivatives and NAME_forward_dynamics_derivatives; null pointers when
+     * the generated header does not declare them (harness.py: -DBENCH_DERIVATIVES=1 when it does). */
+    BenchRobotLoop inverse_dynamics_derivatives, forward_dynamics_derivatives;
+    BenchRobotEval eval_inverse_dynamics_derivatives, eval_forward_dynamics_derivatives;
+    /* CasADi's Jacobian of its peer in q and qd (NAME_casadi_rnea_derivatives(q, qd, qdd, p) ->
+     * dtau/dq, dtau/dqd, row-major), the same layout as NAME_inverse_dynamics_derivatives; null
+     * pointers when it was not built. */
+    BenchRobotLoop casadi_inverse_dynamics_derivatives;
+    BenchRobotEval eval_casadi_inverse_dynamics_derivatives;
 } BenchRobot;
 
 /* Monotonic wall clock in seconds (bench_generated.c). */

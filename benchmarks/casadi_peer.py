@@ -7,6 +7,9 @@ vector p (the robot's parameters, in order). Its data come from the robot descri
 `derive.placement.chain` (placements and link data as numbers or parameter expressions), but the
 recursion below is written out here, independently of derive.customized.
 
+The derivative peer (`textbook_rnea_derivatives`) is CasADi's own Jacobian of that recursion's SX
+expression with respect to q and qd, the same inputs, C generated the same way.
+
     .venv/bin/python benchmarks/casadi_peer.py            # every shipped robot: mul in CasADi's C
 """
 from __future__ import annotations
@@ -92,6 +95,22 @@ def textbook_rnea(robot):
     return ca.Function(f"{robot.name}_casadi_rnea", [q, qd, qdd, p], [ca.vertcat(*tau)])
 
 
+def textbook_rnea_derivatives(robot, rnea=None):
+    """A CasADi Function (q, qd, qdd, p) -> (dtau_dq, dtau_dqd): `ca.jacobian` of the SX expression
+    of textbook_rnea (or of `rnea`, the same Function already traced) with respect to [q; qd], split
+    into the two n x n blocks, each dense (structural zeros written out) and row-major ([i, j] = d
+    tau_i / d x_j, as the generated NAME_inverse_dynamics_derivatives): CasADi writes a dense matrix
+    column by column, so it is given the transpose. Coulomb friction's sign() differentiates to 0,
+    viscous friction is in dtau_dqd."""
+    rnea = rnea or textbook_rnea(robot)
+    n = robot.n
+    q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n)
+    p = ca.SX.sym("p", rnea.size1_in(3))
+    jacobian = ca.jacobian(rnea(q, qd, qdd, p), ca.vertcat(q, qd))
+    blocks = [ca.densify(jacobian[:, :n]).T, ca.densify(jacobian[:, n:]).T]
+    return ca.Function(f"{robot.name}_casadi_rnea_derivatives", [q, qd, qdd, p], blocks)
+
+
 def generated_c(function) -> str:
     """CasADi's C for `function` (its code generator, default options)."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -119,6 +138,16 @@ def counts() -> dict:
     return out
 
 
+def derivative_counts() -> dict:
+    """{robot: multiplications in CasADi's C of textbook_rnea_derivatives} for every shipped robot."""
+    out = {}
+    for path in sorted((ROOT / "derive" / "robots").glob("*.toml")):
+        robot = load(path).robot
+        out[robot.name] = multiplications(generated_c(textbook_rnea_derivatives(robot)))
+    return out
+
+
 if __name__ == "__main__":
+    derivatives = derivative_counts()
     for name, mul in counts().items():
-        print(f"{name:<10} CasADi SX textbook RNEA, generated C: {mul} mul")
+        print(f"{name:<10} CasADi SX textbook RNEA, generated C: {mul} mul; its Jacobian (q, qd): {derivatives[name]} mul")

@@ -92,7 +92,8 @@ def forward_dynamics(counts: dict, robot: str = "scara") -> dict:
 def robot_row(name: str, scara: dict | None = None) -> dict:
     """One shipped robot: n, its derivation time (the sum of its stages in one in-process
     `generate([path])`, and `python -m derive path` in a fresh interpreter), the counts of
-    NAME_inverse_dynamics and NAME_mass_matrix, the textbook recursion for its n and the files of
+    NAME_inverse_dynamics, NAME_mass_matrix and NAME_inverse_dynamics_derivatives (None where the
+    derivation has none), the textbook recursion for its n and the files of
     the fresh derivation. `scara`: table()'s result, reused for the SCARA instead of deriving again."""
     from derive.description import ROBOTS, load
 
@@ -101,7 +102,9 @@ def robot_row(name: str, scara: dict | None = None) -> dict:
     n = load(ROBOTS / f"{name}.toml").robot.n
     return {"name": name, "n": n, "derive_seconds": sum(result["stages"].values()), "cli_seconds": cli,
             "inverse_dynamics": result["counts"].get(f"{name}_inverse_dynamics"),
-            "mass_matrix": result["counts"].get(f"{name}_mass_matrix"), "textbook": textbook_rnea(n),
+            "mass_matrix": result["counts"].get(f"{name}_mass_matrix"),
+            "inverse_dynamics_derivatives": result["counts"].get(f"{name}_inverse_dynamics_derivatives"),
+            "textbook": textbook_rnea(n),
             "files": result["files"]}
 
 

@@ -6,7 +6,8 @@ snapshot of every shipped robot's generated C, bench_generated.c for the SCARA a
 bench_robot.c per robot as C99, bench_pinocchio.cpp as C++17 once, all with one set of flags; each
 object is reused while its sources, flags and compilers are unchanged), writes the model and input
 files that it reads, and runs it in its check or timing mode, for the SCARA's full set of functions
-or for any robot's inverse dynamics and mass matrix (`robot=`).
+or for any robot's inverse dynamics, mass matrix and (where its header declares them) inverse and
+forward dynamics derivatives (`robot=`).
 """
 from __future__ import annotations
 
@@ -236,9 +237,15 @@ def _snapshot(folder: Path, code: dict) -> None:
             target.write_text(text)
 
 
+# The CasADi peers of each robot (casadi_peer.py): {kind: (entry point suffix, the -D of its work size)}
+CASADI_PEERS = {"rnea": ("casadi_rnea", "BENCH_CASADI_W"),
+                "rnea_derivatives": ("casadi_rnea_derivatives", "BENCH_CASADI_DERIVATIVES_W")}
+
+
 def casadi_sources(robots: list, notes: list) -> dict:
-    """{robot: (C source, work vector size)} of the CasADi peer (casadi_peer.py) of each robot,
-    traced from its description; empty, with a note, when casadi is not installed."""
+    """{robot: {kind: (C source, work vector size)}} of the CasADi peers (casadi_peer.py) of each
+    robot, traced from its description: "rnea" (the textbook recursion) and "rnea_derivatives" (its
+    Jacobian in q and qd); empty, with a note, when casadi is not installed."""
     try:
         import casadi_peer
     except ImportError:
@@ -248,9 +255,22 @@ def casadi_sources(robots: list, notes: list) -> dict:
 
     out = {}
     for name in robots:
-        function = casadi_peer.textbook_rnea(load(ROBOTS / f"{name}.toml").robot)
-        out[name] = (casadi_peer.generated_c(function), int(function.sz_w()))
+        robot = load(ROBOTS / f"{name}.toml").robot
+        rnea = casadi_peer.textbook_rnea(robot)
+        functions = {"rnea": rnea, "rnea_derivatives": casadi_peer.textbook_rnea_derivatives(robot, rnea)}
+        out[name] = {kind: (casadi_peer.generated_c(f), int(f.sz_w())) for kind, f in functions.items()}
     return out
+
+
+# The generated derivatives the per-robot mode times when the robot's header declares both
+# (bench_robot.c is compiled with -DBENCH_DERIVATIVES=1 then).
+DERIVATIVES = ("inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+
+
+def declares_derivatives(header: str, robot: str) -> bool:
+    """Whether the generated header text declares NAME_inverse_dynamics_derivatives and
+    NAME_forward_dynamics_derivatives."""
+    return all(re.search(rf"\b{robot}_{f}\s*\(", header) for f in DERIVATIVES)
 
 
 def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | None = None,
@@ -279,16 +299,25 @@ def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | N
             [HERE / "bench_generated.c", HERE / "bench_generated.h", folder / "bench_config.h", folder / "scara.h"],
             folder / "bench_generated.o"),
     }
-    casadi = {name: peer for name, peer in (casadi or {}).items() if name in robots}
-    for name, (source, _) in casadi.items():
-        path = folder / f"{name}_casadi.c"
-        if not path.exists() or path.read_text() != source:
-            path.write_text(source)
-        jobs[name, f"{name}_casadi"] = (_c_command(tools, flags, folder, path), [path], folder / f"{name}_casadi.o")
+    casadi = {name: peers for name, peers in (casadi or {}).items() if name in robots}
+    peer_objects = []
+    for name, peers in casadi.items():
+        for kind, (source, _) in peers.items():
+            stem = f"{name}_{CASADI_PEERS[kind][0]}"
+            path = folder / f"{stem}.c"
+            if not path.exists() or path.read_text() != source:
+                path.write_text(source)
+            jobs[name, stem] = (_c_command(tools, flags, folder, path), [path], folder / f"{stem}.o")
+            peer_objects.append((name, folder / f"{stem}.o"))
     for name in robots:
         jobs[name, name] = (_c_command(tools, flags, folder, folder / f"{name}.c"),
                             [folder / f"{name}.c", folder / f"{name}.h"], folder / f"{name}.o")
-        peer = [f"-DBENCH_CASADI_W={casadi[name][1]}"] if name in casadi else []
+        peer = [f"-D{CASADI_PEERS[kind][1]}={w}" for kind, (_, w) in casadi.get(name, {}).items()]
+        if declares_derivatives((folder / f"{name}.h").read_text(), name):
+            peer.append("-DBENCH_DERIVATIVES=1")
+        else:
+            notes.append(f"{name}: generated/c/{name}.h does not declare {' and '.join(f'{name}_{f}' for f in DERIVATIVES)}:"
+                         " its derivatives are not benchmarked")
         jobs[name, f"bench_robot_{name}"] = (
             [tools.cc, "-std=c99", *flags, f"-DBENCH_ROBOT={name}", f"-DBENCH_ROBOT_UPPER={name.upper()}",
              f'-DBENCH_HEADER="{name}.h"', *peer, "-I", folder, "-I", HERE, "-c", HERE / "bench_robot.c",
@@ -313,7 +342,7 @@ def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | N
         raise RuntimeError(f"build failed: {' '.join(map(str, done.args))}\n{done.stderr[-4000:]}")
     objects = [folder / "bench_pinocchio.o", folder / "bench_generated.o", folder / "bench_robots.o",
                *(folder / f"{name}.o" for name in robots), *(folder / f"bench_robot_{name}.o" for name in robots),
-               *(folder / f"{name}_casadi.o" for name in robots if name in casadi)]
+               *(path for name, path in peer_objects if name in robots)]
     binary = folder / "scara_bench"
     link = [tools.cxx, *flags, *objects, "-lm", "-o", binary]
     stamp = folder / "scara_bench.key"
@@ -472,7 +501,9 @@ def _robot_args(robot: str | None) -> list:
 
 def run_check(binary: Path, model: Path, pool: Path, robot: str | None = None) -> dict:
     """scara_bench --check: {result name: array (rows, values)} of both sides; with `robot`, the
-    per-robot mode (gen.inverse_dynamics, gen.mass_matrix, pin.rnea, pin.crba)."""
+    per-robot mode (gen.inverse_dynamics, gen.mass_matrix, pin.rnea, pin.crba, the derivatives'
+    gen.inverse_dynamics_derivatives, gen.forward_dynamics_derivatives, pin.rnea_derivatives,
+    pin.aba_derivatives, and the CasADi peers' casadi.rnea, casadi.rnea_derivatives)."""
     done = _run([binary, *_robot_args(robot), model, pool, "--check"])
     if done.returncode != 0:
         raise RuntimeError(f"{binary} --check failed: {done.stderr}")

@@ -12,6 +12,10 @@ write it to benchmarks/RESULTS.md.
    derive` in a fresh interpreter), operation counts of inverse dynamics and mass matrix beside the
    textbook recursion, and C per call against Pinocchio's C++ rnea and crba on the same robot, from
    the same scara_bench binaries (its per-robot mode), checked before timing as for the SCARA.
+6. Derivatives, every shipped robot: NAME_inverse_dynamics_derivatives against Pinocchio's
+   computeRNEADerivatives and CasADi's generated Jacobian of the textbook recursion (the same
+   parameter interface), NAME_forward_dynamics_derivatives against computeABADerivatives, from the
+   same per-robot runs (checked before timing), beside the multiplication counts.
 """
 from __future__ import annotations
 
@@ -59,6 +63,12 @@ C_ROWS = (
     ("gen.forward_dynamics", "pin.aba", "scara_forward_dynamics", "aba"),
     ("gen.inverse_kinematics", None, "scara_inverse_kinematics", "(no closed-form IK in Pinocchio)"),
 )
+# The issue's targets for NAME_inverse_dynamics_derivatives (C, -O3 -march=native): {robot: {peer
+# timing: least ratio peer / generated}}
+DERIVATIVE_TARGETS = {"puma560": {"pin.rnea_derivatives": 8.0, "casadi.rnea_derivatives": 1.5},
+                      "scara": {"pin.rnea_derivatives": 30.0}}
+DERIVATIVE_PEERS = {"pin.rnea_derivatives": "computeRNEADerivatives", "casadi.rnea_derivatives": "CasADi's Jacobian"}
+ROBOT_SOLVE_TOLERANCE = 1e-9  # the per-robot check of the forward dynamics derivatives (kRobotSolveTolerance)
 
 
 def ensure_toolchain() -> harness.Toolchain:
@@ -342,7 +352,7 @@ def counts_section(k: dict) -> list:
 def peers_section(k: dict) -> list:
     """Section 6: inverse-dynamics multiplications of every shipped robot against the CasADi peer,
     and the scaling table of synthetic chains (benchmarks/scaling.py)."""
-    lines = ["## 6. Peers and scaling", "", "| robot | inverse_dynamics mul (generated) | CasADi SX textbook RNE mul |",
+    lines = ["## 7. Peers and scaling", "", "| robot | inverse_dynamics mul (generated) | CasADi SX textbook RNE mul |",
              "|---|---|---|"]
     lines += [f"| {name} | {k.get('robot_mul', {}).get(name, '—')} | {mul} |" for name, mul in k.get("peers", {}).items()]
     lines += ["", ("Synthetic chains (benchmarks/chains.py), one fresh process each: seconds of the code-generation "
@@ -358,7 +368,7 @@ def gauss_section(k: dict) -> list:
     """Section 7: the customized recursion's 3-multiplication rotations against the plain ones."""
     if not k.get("gauss"):
         return []
-    return ["## 7. Gauss's rotations", "",
+    return ["## 8. Gauss's rotations", "",
             ("The customized recursion turns vectors by a joint angle with Gauss's three-multiplication product "
              "(`derive.customized.Recursion.gauss`, on in the shipped code). Both ways, generated and timed in one "
              "C process (benchmarks/gauss_variant.py; 41 interleaved repetitions of ~4 ms over 512 random inputs, medians):"),
@@ -373,6 +383,16 @@ def peer_counts(notes: list) -> dict:
         notes.append("casadi is not installed (dev extras): no CasADi peer")
         return {}
     return casadi_peer.counts()
+
+
+def peer_derivative_counts() -> dict:
+    """{robot: multiplications of CasADi's Jacobian}, empty when casadi is not installed (peer_counts
+    leaves the note)."""
+    try:
+        import casadi_peer
+    except ImportError:
+        return {}
+    return casadi_peer.derivative_counts()
 
 
 def _ops(counts: dict | None) -> str:
@@ -459,6 +479,113 @@ def robots_summary(rows: list, timings: dict, label: str) -> list:
              f"the slowest derivation is {slow['name']}'s, {slow['cli_seconds']:.1f} s as `python -m derive`."), ""]
 
 
+def _target_cells(name: str, t: dict) -> str:
+    # each target of the robot with its ratio, met or missed
+    out = []
+    for peer, least in DERIVATIVE_TARGETS.get(name, {}).items():
+        ours, theirs = _ns(t, "gen.inverse_dynamics_derivatives"), _ns(t, peer)
+        if ours is None or theirs is None:
+            out.append(f"{least:g}x vs {DERIVATIVE_PEERS[peer]}: not timed")
+        else:
+            out.append(f"{least:g}x vs {DERIVATIVE_PEERS[peer]}: {'met' if theirs / ours >= least else 'MISSED'}")
+    return "; ".join(out) or "—"
+
+
+def _derivative_timings(name: str, result: dict | None) -> list:
+    # gen., Pinocchio, ratio, CasADi, ratio, targets for inverse dynamics derivatives; gen., Pinocchio,
+    # ratio for forward dynamics derivatives
+    if result is None:
+        return ["—"] * 9
+    if result.get("refused"):
+        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * 8
+    t = result["timings"]
+    ours, fd = _ns(t, "gen.inverse_dynamics_derivatives"), _ns(t, "gen.forward_dynamics_derivatives")
+    rnea, casadi, aba = _ns(t, "pin.rnea_derivatives"), _ns(t, "casadi.rnea_derivatives"), _ns(t, "pin.aba_derivatives")
+    return [_fmt(ours), _fmt(rnea), _ratio(rnea, ours), _fmt(casadi), _ratio(casadi, ours), _target_cells(name, t),
+            _fmt(fd), _fmt(aba), _ratio(aba, fd)]
+
+
+_DERIVATIVE_HEAD = ("inverse_dynamics_derivatives ns | computeRNEADerivatives ns | Pinocchio / gen. | CasADi Jacobian C ns "
+                    "| CasADi / gen. | targets | forward_dynamics_derivatives ns | computeABADerivatives ns "
+                    "| Pinocchio / gen.")
+
+
+def derivatives_table(rows: list, timings: dict, k: dict, label: str) -> list:
+    """Table 6: per robot, the multiplications of NAME_inverse_dynamics_derivatives and of CasADi's
+    Jacobian, and the derivative timings of the flag set `label`."""
+    lines = [f"| robot | n | inverse_dynamics_derivatives mul / add | CasADi Jacobian mul | {_DERIVATIVE_HEAD} |",
+             "|" + "---|" * 13]
+    for row in rows:
+        cells = [row["n"], _ops(row.get("inverse_dynamics_derivatives")),
+                 k.get("peer_derivatives", {}).get(row["name"], "—"),
+                 *_derivative_timings(row["name"], timings.get(row["name"], {}).get(label))]
+        lines.append(f"| {row['name']} | " + " | ".join(str(x) for x in cells) + " |")
+    return lines
+
+
+def derivatives_timing_table(rows: list, timings: dict, label: str) -> list:
+    """The timing columns of table 6 for another flag set."""
+    lines = [f"| robot | {_DERIVATIVE_HEAD} |", "|" + "---|" * 10]
+    for row in rows:
+        cells = _derivative_timings(row["name"], timings.get(row["name"], {}).get(label))
+        lines.append(f"| {row['name']} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def derivatives_headline(timings: dict, rows: list, k: dict, label: str = "O3-native") -> list:
+    """The issue's derivative targets, one line per robot that has them."""
+    lines = []
+    mul = {row["name"]: (row.get("inverse_dynamics_derivatives") or {}).get("mul", "—") for row in rows}
+    for name, targets in DERIVATIVE_TARGETS.items():
+        result = timings.get(name, {}).get(label)
+        if not result or result.get("refused") or "gen.inverse_dynamics_derivatives" not in result["timings"]:
+            lines.append(f"- {name} inverse dynamics derivatives: not timed (see the notes)")
+            continue
+        t = result["timings"]
+        ours = _ns(t, "gen.inverse_dynamics_derivatives")
+        parts = []
+        for peer, least in targets.items():
+            theirs = _ns(t, peer)
+            if theirs is None or ours is None:
+                parts.append(f"{DERIVATIVE_PEERS[peer]} not timed (target {least:g}x)")
+            else:
+                verdict = "met" if theirs / ours >= least else "missed"
+                parts.append(f"{theirs / ours:.1f}x faster than {DERIVATIVE_PEERS[peer]} ({theirs:.0f} ns; target "
+                             f"{least:g}x, {verdict})")
+        lines.append(f"- {name}_inverse_dynamics_derivatives (C, {harness.FLAG_TEXT[label]}): {_fmt(ours, 0)} ns, "
+                     + ", ".join(parts) + f"; {mul.get(name, '—')} mul against CasADi's "
+                     f"{k.get('peer_derivatives', {}).get(name, '—')}")
+    return lines
+
+
+def derivatives_section(rows: list, timings: dict, k: dict) -> list:
+    """Section 6: the derivatives of every shipped robot."""
+    labels = list(dict.fromkeys(label for per_robot in timings.values() for label in per_robot))
+    first, others = (labels[0], labels[1:]) if labels else ("O3-native", [])
+    targets = "; ".join(f"{name}: " + ", ".join(f"{least:g}x vs {DERIVATIVE_PEERS[peer]}" for peer, least in t.items())
+                        for name, t in DERIVATIVE_TARGETS.items())
+    parts = ["## 6. Derivatives (C, per call)", "",
+             ("From the per-robot runs of section 5 (the same binaries, pool, parameters, repetitions and process): "
+              "NAME_inverse_dynamics_derivatives (d tau/dq and d tau/dqd, viscous friction included) against "
+              "Pinocchio's `computeRNEADerivatives` (its dtau_dq, dtau_dv copied out of Data) and against CasADi's "
+              "generated C of the Jacobian of the section 5 peer (`ca.jacobian` of the SX textbook recursion in "
+              "[q; qd], both blocks dense and row-major, the same (q, qd, qdd, p) interface, default code-generator "
+              "options, its own translation unit, the same flags: benchmarks/casadi_peer.py "
+              "`textbook_rnea_derivatives`); NAME_forward_dynamics_derivatives (d qdd/dq, d qdd/dqd and M^-1) "
+              "against `computeABADerivatives` (ddq_dq, ddq_dv, Minv copied out). Pinocchio is timed without "
+              "friction, as in section 5. Checked first on the whole pool: Pinocchio's dtau_dv plus diag(fv), its "
+              "ABA derivatives at tau minus friction with ddq_dv - Minv diag(fv) and Minv mirrored; a robot is not "
+              f"timed if any side differs by more than {ROBOT_TOLERANCE:.0e} (inverse dynamics derivatives, CasADi's "
+              f"Jacobian) or {ROBOT_SOLVE_TOLERANCE:.0e} (forward dynamics derivatives) relative to max(1, "
+              "|Pinocchio|). Multiplications: the generated function as printed after CSE (`stages.counts`), "
+              "CasADi's counted in its C as in section 3. The issue's targets (-O3 -march=native): "
+              f"{targets}. C columns: {harness.FLAG_TEXT[first]}."), "",
+             *derivatives_table(rows, timings, k, first), ""]
+    for label in others:
+        parts += [f"The same at {harness.FLAG_TEXT[label]}:", "", *derivatives_timing_table(rows, timings, label), ""]
+    return parts
+
+
 def robots_section(rows: list, timings: dict) -> list:
     """Section 5: every shipped robot."""
     labels = list(dict.fromkeys(label for per_robot in timings.values() for label in per_robot))
@@ -499,9 +626,11 @@ def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, n
         notes.append(f"the timed generated/{', generated/'.join(stale)} differ from what a fresh derivation gives "
                      "(stale, or regenerated during the run): the timings are for the files as they were at the "
                      "start, the counts for the fresh derivation")
-    parts = [*header_section(info), "## Headline", "", *headline(c, py, k), "", *c_section(c),
+    parts = [*header_section(info), "## Headline", "", *headline(c, py, k), *derivatives_headline(timings, rows, k), "",
+             *c_section(c),
              *python_section(py, c), *counts_section(k), "## 4. Derivation time of the SCARA", "",
-             *derivation_table(k), "", *robots_section(rows, timings), *peers_section(k), *gauss_section(k)]
+             *derivation_table(k), "", *robots_section(rows, timings), *derivatives_section(rows, timings, k),
+             *peers_section(k), *gauss_section(k)]
     if notes:
         parts += ["## Notes", "", *(f"- {n}" for n in dict.fromkeys(notes)), ""]
     return "\n".join(parts)
@@ -516,7 +645,8 @@ def main() -> int:
     info = machine(tools)
     print("C benchmark (generated C vs Pinocchio C++)", flush=True)
     c, binaries = run_c(tools, timed, notes)
-    print("C benchmark of every shipped robot (inverse dynamics vs rnea, mass matrix vs crba)", flush=True)
+    print("C benchmark of every shipped robot (inverse dynamics vs rnea, mass matrix vs crba, derivatives vs "
+          "computeRNEADerivatives, computeABADerivatives and CasADi's Jacobian)", flush=True)
     robot_timings = run_robots(binaries, timed, notes)
     print("Python benchmark (generated numpy vs pinocchio.rnea loop vs numeric recursion)", flush=True)
     py = bench_python.run(timed["python/scara.py"])
@@ -529,6 +659,7 @@ def main() -> int:
               "as python -m derive", flush=True)
     print("Peers (CasADi) and the scaling table of synthetic chains", flush=True)
     k["peers"] = peer_counts(notes)
+    k["peer_derivatives"] = peer_derivative_counts()
     k["robot_mul"] = {r["name"]: (r.get("inverse_dynamics") or {}).get("mul", "—") for r in rows}
     for r in rows:
         r["casadi"] = k["peers"].get(r["name"])

@@ -1,7 +1,8 @@
 """The benchmark harness (benchmarks/) computes what Pinocchio computes, so `make bench` cannot
 silently time different things: scara_bench, built once as make bench builds it (-O2), runs in its
-check modes on a few inputs (the SCARA's every function, and every shipped robot's inverse dynamics
-and mass matrix), and both of its sides (the generated C, and Pinocchio's C++ on the model file
+check modes on a few inputs (the SCARA's every function, and every shipped robot's inverse dynamics,
+mass matrix and inverse and forward dynamics derivatives), and all of its sides (the CasADi peers
+included) (the generated C, and Pinocchio's C++ on the model file
 written from tests/reference.py::pinocchio_model) are compared with Python's pinocchio; the timing
 modes check before timing and refuse to time a disagreement; the Python benchmark's callers are
 compared with pinocchio.rnea. Nothing here is timed."""
@@ -226,20 +227,69 @@ def test_every_robot_mass_matrix_is_pinocchio_crba(robots, name, side):
         _close(b.results[side][i].reshape(n, n), reference.pinocchio_mass_matrix(b.model, b.data, b.q[i]))
 
 
+def _derivative_sides(side):
+    if side.startswith("casadi."):
+        pytest.importorskip("casadi")  # else the peer should have been built
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("side", ["gen.inverse_dynamics_derivatives", "pin.rnea_derivatives",
+                                  "casadi.rnea_derivatives"])
+def test_every_robot_inverse_dynamics_derivatives_are_pinocchio_plus_viscous_friction(robots, name, side):
+    import pinocchio as pin
+
+    b = robots[name]
+    _derivative_sides(side)
+    n = b.robot.n
+    assert side in b.results, f"{name}: {side} was not built ({harness.DERIVATIVES} declared?)"
+    assert len(b.results[side]) == len(b.q)
+    for i in range(len(b.q)):
+        dq, dv, _ = pin.computeRNEADerivatives(b.model, b.data, b.q[i], b.qd[i], b.qdd[i])
+        dv = dv + np.diag([link.fv for link in b.links])
+        _close(b.results[side][i], np.concatenate([np.reshape(dq, n * n), np.reshape(dv, n * n)]))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("side", ["gen.forward_dynamics_derivatives", "pin.aba_derivatives"])
+def test_every_robot_forward_dynamics_derivatives_are_pinocchio_aba_derivatives(robots, name, side):
+    import pinocchio as pin
+
+    b = robots[name]
+    n = b.robot.n
+    assert side in b.results, f"{name}: {side} was not built"
+    assert len(b.results[side]) == len(b.q)
+    fv = np.diag([link.fv for link in b.links])
+    for i in range(len(b.q)):
+        tau = b.tau[i] - reference.friction_numeric(b.links, b.qd[i], np.zeros(n))
+        dq, dv, minv = (np.array(m) for m in pin.computeABADerivatives(b.model, b.data, b.q[i], b.qd[i], tau))
+        minv = np.triu(minv) + np.triu(minv, 1).T
+        expected = np.concatenate([dq.reshape(-1), (dv - minv @ fv).reshape(-1), minv.reshape(-1), [0.0]])  # NAME_OK
+        _close(b.results[side][i], expected, 1e-9)
+
+
 @pytest.mark.slow
 def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
     for name, b in robots.items():
         result = harness.run_timing(built[0], b.model_file, b.pool_file, reps=1, ms=0.05, robot=name)
-        peer = {"casadi.rnea"} if "casadi.rnea" in b.results else set()  # the CasADi peer, checked and timed alike
-        assert result["checked"] and set(result["checks"]) == {"gen.inverse_dynamics", "gen.mass_matrix"} | peer
-        assert all(c["error"] <= c["tolerance"] == 1e-10 for c in result["checks"].values()), (name, result["checks"])
-        assert set(result["timings"]) == {"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"} | peer
+        # the CasADi peers and the derivatives, checked and timed alike
+        peers = {"casadi.rnea", "casadi.rnea_derivatives"} & set(b.results)
+        derivatives = {"gen.inverse_dynamics_derivatives", "gen.forward_dynamics_derivatives"} & set(b.results)
+        checked = {"gen.inverse_dynamics", "gen.mass_matrix"} | peers | derivatives
+        assert result["checked"] and set(result["checks"]) == checked
+        tolerances = {k: 1e-9 if k == "gen.forward_dynamics_derivatives" else 1e-10 for k in checked}
+        assert all(c["error"] <= c["tolerance"] == tolerances[k] for k, c in result["checks"].items()), \
+            (name, result["checks"])
+        pinocchio = {"pin.rnea_derivatives", "pin.aba_derivatives"} if derivatives or peers - {"casadi.rnea"} else set()
+        assert set(result["timings"]) == ({"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"} | peers
+                                          | derivatives | pinocchio)
 
 
 @pytest.mark.slow
 def test_robot_timing_mode_refuses_a_disagreement(robots, built, tmp_path):
-    # the generated side gets g off by 1e-6 relative: the torques differ by far more than 1e-10
-    # relative, the mass matrices not at all; nothing is timed
+    # the generated side gets g off by 1e-6 relative: the torques and their derivatives in q differ
+    # by far more than 1e-10 relative, the mass matrices not at all; nothing is timed
     b = robots["puma560"]
     vector = list(b.vector)
     g = b.robot.parameter_names.index("g")
@@ -250,6 +300,8 @@ def test_robot_timing_mode_refuses_a_disagreement(robots, built, tmp_path):
         harness.run_timing(built[0], model_file, b.pool_file, reps=1, ms=0.05, robot="puma560")
     checks = refused.value.result["checks"]
     assert checks["gen.inverse_dynamics"]["error"] > 1e-10 >= checks["gen.mass_matrix"]["error"]
+    assert checks["gen.inverse_dynamics_derivatives"]["error"] > 1e-10
+    assert checks["gen.forward_dynamics_derivatives"]["error"] > 1e-10
     assert "timings" not in refused.value.result
 
 
