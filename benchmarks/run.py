@@ -453,6 +453,9 @@ def robots_checks(rows: list, timings: dict) -> list:
             errors = ", ".join(f"{k.removeprefix('gen.')} vs {v['against']} {v['error']:.1e}"
                                for k, v in result["checks"].items())
             verdict = "REFUSED, nothing timed" if result.get("refused") else f"all {result['pool']} rows agree"
+            if "timings" in result:
+                spread = max((v["q3_ns"] - v["q1_ns"]) / v["median_ns"] for v in result["timings"].values())
+                verdict += f", widest interquartile range {100 * spread:.0f}% of its median"
             per_flag.append(f"{harness.FLAG_TEXT[label]}: {verdict} ({errors})")
         lines.append(f"- {row['name']}: " + ("; ".join(per_flag) if per_flag else "not benchmarked (see the notes)"))
     return lines
@@ -491,29 +494,31 @@ def _target_cells(name: str, t: dict) -> str:
     return "; ".join(out) or "—"
 
 
-def _derivative_timings(name: str, result: dict | None) -> list:
-    # gen., Pinocchio, ratio, CasADi, ratio, targets for inverse dynamics derivatives; gen., Pinocchio,
-    # ratio for forward dynamics derivatives
+def _derivative_timings(name: str, result: dict | None, targets: bool = True) -> list:
+    # gen., Pinocchio, ratio, CasADi, ratio, (targets) for inverse dynamics derivatives; gen.,
+    # Pinocchio, ratio for forward dynamics derivatives
+    width = 9 if targets else 8
     if result is None:
-        return ["—"] * 9
+        return ["—"] * width
     if result.get("refused"):
-        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * 8
+        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * (width - 1)
     t = result["timings"]
     ours, fd = _ns(t, "gen.inverse_dynamics_derivatives"), _ns(t, "gen.forward_dynamics_derivatives")
     rnea, casadi, aba = _ns(t, "pin.rnea_derivatives"), _ns(t, "casadi.rnea_derivatives"), _ns(t, "pin.aba_derivatives")
-    return [_fmt(ours), _fmt(rnea), _ratio(rnea, ours), _fmt(casadi), _ratio(casadi, ours), _target_cells(name, t),
-            _fmt(fd), _fmt(aba), _ratio(aba, fd)]
+    return [_fmt(ours), _fmt(rnea), _ratio(rnea, ours), _fmt(casadi), _ratio(casadi, ours),
+            *([_target_cells(name, t)] if targets else []), _fmt(fd), _fmt(aba), _ratio(aba, fd)]
 
 
-_DERIVATIVE_HEAD = ("inverse_dynamics_derivatives ns | computeRNEADerivatives ns | Pinocchio / gen. | CasADi Jacobian C ns "
-                    "| CasADi / gen. | targets | forward_dynamics_derivatives ns | computeABADerivatives ns "
-                    "| Pinocchio / gen.")
+def _derivative_head(targets: bool = True) -> str:
+    return ("inverse_dynamics_derivatives ns | computeRNEADerivatives ns | Pinocchio / gen. | CasADi Jacobian C ns "
+            f"| CasADi / gen. | {'targets | ' if targets else ''}forward_dynamics_derivatives ns "
+            "| computeABADerivatives ns | Pinocchio / gen.")
 
 
 def derivatives_table(rows: list, timings: dict, k: dict, label: str) -> list:
     """Table 6: per robot, the multiplications of NAME_inverse_dynamics_derivatives and of CasADi's
     Jacobian, and the derivative timings of the flag set `label`."""
-    lines = [f"| robot | n | inverse_dynamics_derivatives mul / add | CasADi Jacobian mul | {_DERIVATIVE_HEAD} |",
+    lines = [f"| robot | n | inverse_dynamics_derivatives mul / add | CasADi Jacobian mul | {_derivative_head()} |",
              "|" + "---|" * 13]
     for row in rows:
         cells = [row["n"], _ops(row.get("inverse_dynamics_derivatives")),
@@ -524,10 +529,11 @@ def derivatives_table(rows: list, timings: dict, k: dict, label: str) -> list:
 
 
 def derivatives_timing_table(rows: list, timings: dict, label: str) -> list:
-    """The timing columns of table 6 for another flag set."""
-    lines = [f"| robot | {_DERIVATIVE_HEAD} |", "|" + "---|" * 10]
+    """The timing columns of table 6 for another flag set (the targets are the issue's for -O3
+    -march=native, so they are marked in table 6 only)."""
+    lines = [f"| robot | {_derivative_head(targets=False)} |", "|" + "---|" * 9]
     for row in rows:
-        cells = _derivative_timings(row["name"], timings.get(row["name"], {}).get(label))
+        cells = _derivative_timings(row["name"], timings.get(row["name"], {}).get(label), targets=False)
         lines.append(f"| {row['name']} | " + " | ".join(cells) + " |")
     return lines
 
@@ -579,7 +585,9 @@ def derivatives_section(rows: list, timings: dict, k: dict) -> list:
               f"Jacobian) or {ROBOT_SOLVE_TOLERANCE:.0e} (forward dynamics derivatives) relative to max(1, "
               "|Pinocchio|). Multiplications: the generated function as printed after CSE (`stages.counts`), "
               "CasADi's counted in its C as in section 3. The issue's targets (-O3 -march=native): "
-              f"{targets}. C columns: {harness.FLAG_TEXT[first]}."), "",
+              f"{targets}, marked in the first table only. The machine is shared: the spread of each robot's "
+              "repetitions is in section 5's checks. C columns: "
+              f"{harness.FLAG_TEXT[first]}."), "",
              *derivatives_table(rows, timings, k, first), ""]
     for label in others:
         parts += [f"The same at {harness.FLAG_TEXT[label]}:", "", *derivatives_timing_table(rows, timings, label), ""]
