@@ -8,6 +8,8 @@ expanded closed forms are not differentiated.
 """
 from __future__ import annotations
 
+import itertools
+
 import sympy as sp
 
 from derive.customized import (
@@ -39,8 +41,11 @@ def inverse_dynamics_derivatives(chain: Chain, robot: Robot) -> list:
     """[(recorder, outputs)] per body form: d tau / d q then d tau / d qd (row-major, [i, j] =
     d tau_i / d x_j), friction included (d sign(qd) / d qd is taken as 0)."""
     out = []
-    for barycentric, bodies in body_variants(chain, robot):
+    for (barycentric, bodies), gauss in itertools.product(body_variants(chain, robot), (True, False)):
+        # Gauss's 3-multiplication rotations save a product in the recursion, but their sums are
+        # differentiated too: both are tried, the lowering keeps the cheaper
         recursion = Recursion(chain, robot, barycentric=barycentric, bodies=bodies)
+        recursion.gauss = gauss
         tau = recursion.joint_forces(robot.q, robot.qd, robot.qdd)
         by_q = forward_mode(recursion.rec, tau, robot.q, joint_seeds(robot))
         by_qd = forward_mode(recursion.rec, tau, robot.qd, {v: {v: 1} for v in robot.qd})

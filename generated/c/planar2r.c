@@ -756,23 +756,32 @@ int planar2r_forward_dynamics_derivatives(const double p[PLANAR2R_NP], const dou
                                    double dqdd_dq[4], double dqdd_dqd[4],
                                    double minv[4])
 {
-    double q0[2], qd0[2], tau0[2], qdd[2], L[4], dq[4],
+    double q0[2], qd0[2], qdd[2], L[4], h[2], dq[4],
         dqd[4], x[2];
-    int i, j, code;
+    int i, j;
+    if (!planar2r_all_finite(q, 2) || !planar2r_all_finite(qd, 2) || !planar2r_all_finite(tau, 2)
+        || !planar2r_all_finite(p, PLANAR2R_NP)) {
+        return PLANAR2R_INVALID_INPUT;
+    }
     for (i = 0; i < 2; ++i) { /* inputs first: the outputs may alias them */
         q0[i] = q[i];
         qd0[i] = qd[i];
-        tau0[i] = tau[i];
+        qdd[i] = tau[i];
     }
-    code = planar2r_forward_dynamics(p, q0, qd0, tau0, qdd);
-    if (code != PLANAR2R_OK) {
-        return code;
-    }
-    planar2r_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
+    /* forward dynamics, keeping the Cholesky factor for the derivatives' solves */
     planar2r_mass_matrix(p, q0, L);
+    planar2r_nonlinear_effects(p, q0, qd0, h);
     if (!planar2r_cholesky(L)) {
         return PLANAR2R_SINGULAR;
     }
+    for (i = 0; i < 2; ++i) {
+        qdd[i] -= h[i];
+    }
+    planar2r_cholesky_solve(L, qdd);
+    if (!planar2r_all_finite(qdd, 2)) {
+        return PLANAR2R_SINGULAR;
+    }
+    planar2r_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
     for (j = 0; j < 2; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
         for (i = 0; i < 2; ++i) {
             x[i] = -dq[2 * i + j];

@@ -3500,23 +3500,32 @@ int stanford_forward_dynamics_derivatives(const double p[STANFORD_NP], const dou
                                    double dqdd_dq[36], double dqdd_dqd[36],
                                    double minv[36])
 {
-    double q0[6], qd0[6], tau0[6], qdd[6], L[36], dq[36],
+    double q0[6], qd0[6], qdd[6], L[36], h[6], dq[36],
         dqd[36], x[6];
-    int i, j, code;
+    int i, j;
+    if (!stanford_all_finite(q, 6) || !stanford_all_finite(qd, 6) || !stanford_all_finite(tau, 6)
+        || !stanford_all_finite(p, STANFORD_NP)) {
+        return STANFORD_INVALID_INPUT;
+    }
     for (i = 0; i < 6; ++i) { /* inputs first: the outputs may alias them */
         q0[i] = q[i];
         qd0[i] = qd[i];
-        tau0[i] = tau[i];
+        qdd[i] = tau[i];
     }
-    code = stanford_forward_dynamics(p, q0, qd0, tau0, qdd);
-    if (code != STANFORD_OK) {
-        return code;
-    }
-    stanford_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
+    /* forward dynamics, keeping the Cholesky factor for the derivatives' solves */
     stanford_mass_matrix(p, q0, L);
+    stanford_nonlinear_effects(p, q0, qd0, h);
     if (!stanford_cholesky(L)) {
         return STANFORD_SINGULAR;
     }
+    for (i = 0; i < 6; ++i) {
+        qdd[i] -= h[i];
+    }
+    stanford_cholesky_solve(L, qdd);
+    if (!stanford_all_finite(qdd, 6)) {
+        return STANFORD_SINGULAR;
+    }
+    stanford_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
     for (j = 0; j < 6; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
         for (i = 0; i < 6; ++i) {
             x[i] = -dq[6 * i + j];

@@ -1019,148 +1019,125 @@ def _inverse_dynamics_derivatives(q, qd, qdd, P):
     _tmp7 = (q1_d*q1_d)
     _tmp8 = -_tmp7*l1
     _tmp9 = l1*q1_dd
-    _tmp10 = _tmp8 + _tmp9
-    _tmp11 = C2*_tmp10
-    _tmp12 = C2 - S2
-    _tmp13 = C2 + S2
-    _tmp14 = _tmp11 - _tmp12*_tmp9
-    _tmp15 = _tmp11 - _tmp13*_tmp8
-    _tmp16 = q1_dd + q2_dd
-    _tmp17 = q1_d + q2_d
-    _tmp18 = (_tmp17*_tmp17)
-    _tmp19 = _tmp14 - _tmp18*l2
-    _tmp20 = _tmp15 + _tmp16*l2
-    _tmp21 = C4 - S4
-    _tmp22 = C4 + S4
-    _tmp23 = _tmp16 + q4_dd
-    _tmp24 = _tmp17 + q4_d
-    _tmp25 = (_tmp24*_tmp24)
-    _tmp26 = -_tmp23*_tmp6 - _tmp25*_tmp5
-    _tmp27 = _tmp23*_tmp5 - _tmp25*_tmp6
-    _tmp28 = _tmp19*_tmp2 - _tmp16*_tmp4 - _tmp18*_tmp3
-    _tmp29 = _tmp16*_tmp3 - _tmp18*_tmp4 + _tmp2*_tmp20
-    _tmp30 = _tmp26 + _tmp27
-    _tmp31 = C4*_tmp30
-    _tmp32 = _tmp31 - _tmp22*_tmp27
-    _tmp33 = _tmp31 - _tmp21*_tmp26
-    _tmp34 = _tmp28 + _tmp32
-    _tmp35 = _tmp29 + _tmp33
-    _tmp36 = -_tmp0*_tmp18 - _tmp1*_tmp16
-    _tmp37 = _tmp0*_tmp16 - _tmp1*_tmp18
-    _tmp38 = _tmp34 + _tmp36
-    _tmp39 = _tmp35 + _tmp37
-    _tmp40 = -S2*_tmp10
-    _tmp41 = _tmp13*_tmp9 + _tmp40
-    _tmp42 = _tmp40 - _tmp12*_tmp8
-    _tmp43 = -S4*(_tmp19 + _tmp20)
-    _tmp44 = C4*(_tmp41 + _tmp42)
-    _tmp45 = _tmp44 - _tmp21*_tmp42
-    _tmp46 = _tmp20*_tmp22 + _tmp43
-    _tmp47 = _tmp44 - _tmp22*_tmp41
-    _tmp48 = _tmp43 - _tmp19*_tmp21
-    _tmp49 = _tmp47*_tmp5 - _tmp45*_tmp6
-    _tmp50 = _tmp48*_tmp5 - _tmp46*_tmp6
-    _tmp51 = _tmp2*_tmp41
-    _tmp52 = _tmp2*_tmp42
-    _tmp53 = _tmp3*_tmp42 - _tmp4*_tmp41
-    _tmp54 = -S4*_tmp30
-    _tmp55 = _tmp54 - _tmp21*_tmp27
-    _tmp56 = _tmp22*_tmp26 + _tmp54
-    _tmp57 = _tmp49 + _tmp53
-    _tmp58 = _tmp0*_tmp42 - _tmp1*_tmp41
-    _tmp59 = _tmp52*l2 + _tmp57 + _tmp58
-    _tmp60 = _tmp50 + _tmp56*l2
-    _tmp61 = C2*(_tmp51 + _tmp52) - S2*(_tmp38 + _tmp39)
-    _tmp62 = C2*(_tmp55 + _tmp56)
-    _tmp63 = _tmp13*_tmp38 - _tmp12*_tmp51 + _tmp61
-    _tmp64 = _tmp62 - _tmp12*_tmp55
-    _tmp65 = _tmp59 + _tmp63*l1
-    _tmp66 = _tmp60 + _tmp64*l1
-    _tmp67 = 2*q1_d
-    _tmp68 = -_tmp67*l1
-    _tmp69 = C2*_tmp68
-    _tmp70 = _tmp69 - _tmp13*_tmp68
-    _tmp71 = 2*_tmp17
-    _tmp72 = -_tmp71*l2
-    _tmp73 = _tmp69 + _tmp72
-    _tmp74 = C4*(_tmp70 + _tmp73)
-    _tmp75 = C4*_tmp72
-    _tmp76 = _tmp74 - _tmp21*_tmp70
-    _tmp77 = _tmp74 - _tmp22*_tmp73
-    _tmp78 = _tmp75 - _tmp22*_tmp72
-    _tmp79 = 2*_tmp24
-    _tmp80 = -_tmp5*_tmp79
-    _tmp81 = -_tmp6*_tmp79
-    _tmp82 = _tmp5*_tmp77 - _tmp6*_tmp76
-    _tmp83 = _tmp5*_tmp78 - _tmp6*_tmp75
-    _tmp84 = -_tmp3*_tmp71
-    _tmp85 = _tmp2*_tmp73 + _tmp84
-    _tmp86 = _tmp2*_tmp72 + _tmp84
-    _tmp87 = -_tmp4*_tmp71
-    _tmp88 = _tmp2*_tmp70 + _tmp87
-    _tmp89 = _tmp3*_tmp70 - _tmp4*_tmp73
-    _tmp90 = -_tmp4*_tmp72
-    _tmp91 = C4*(_tmp80 + _tmp81)
-    _tmp92 = _tmp91 - _tmp22*_tmp81
-    _tmp93 = _tmp91 - _tmp21*_tmp80
-    _tmp94 = _tmp85 + _tmp92
-    _tmp95 = _tmp86 + _tmp92
-    _tmp96 = _tmp88 + _tmp93
-    _tmp97 = _tmp87 + _tmp93
-    _tmp98 = _tmp82 + _tmp89
-    _tmp99 = _tmp83 + _tmp90
-    _tmp100 = -_tmp0*_tmp71
-    _tmp101 = -_tmp1*_tmp71
-    _tmp102 = _tmp0*_tmp70 - _tmp1*_tmp69
-    _tmp103 = _tmp100 + _tmp94
-    _tmp104 = _tmp100 + _tmp95
-    _tmp105 = _tmp101 + _tmp96
-    _tmp106 = _tmp101 + _tmp97
-    _tmp107 = _tmp102 + _tmp96*l2 + _tmp98
-    _tmp108 = _tmp97*l2 + _tmp99
-    _tmp109 = _tmp93*l2
-    _tmp110 = C2*(_tmp103 + _tmp105)
-    _tmp111 = C2*(_tmp104 + _tmp106)
-    _tmp112 = C2*(_tmp92 + _tmp93)
-    _tmp113 = _tmp110 - _tmp103*_tmp12
-    _tmp114 = _tmp111 - _tmp104*_tmp12
-    _tmp115 = _tmp112 - _tmp12*_tmp92
-    _tmp116 = _tmp107 + _tmp113*l1
-    _tmp117 = _tmp108 + _tmp114*l1
-    _tmp118 = _tmp109 + _tmp115*l1
-    _tmp119 = _tmp116 + fv1
-    _tmp120 = _tmp108 + fv2
+    _tmp10 = C2*_tmp8 + S2*_tmp9
+    _tmp11 = C2*_tmp9 - S2*_tmp8
+    _tmp12 = q1_dd + q2_dd
+    _tmp13 = q1_d + q2_d
+    _tmp14 = (_tmp13*_tmp13)
+    _tmp15 = _tmp10 - _tmp14*l2
+    _tmp16 = _tmp11 + _tmp12*l2
+    _tmp17 = C4*_tmp16 - S4*_tmp15
+    _tmp18 = _tmp12 + q4_dd
+    _tmp19 = _tmp13 + q4_d
+    _tmp20 = (_tmp19*_tmp19)
+    _tmp21 = -_tmp18*_tmp6 - _tmp20*_tmp5
+    _tmp22 = _tmp18*_tmp5 - _tmp20*_tmp6
+    _tmp23 = _tmp15*_tmp2 - _tmp12*_tmp4 - _tmp14*_tmp3
+    _tmp24 = _tmp12*_tmp3 - _tmp14*_tmp4 + _tmp16*_tmp2
+    _tmp25 = C4*_tmp21 - S4*_tmp22
+    _tmp26 = C4*_tmp22 + S4*_tmp21
+    _tmp27 = _tmp23 + _tmp25
+    _tmp28 = _tmp24 + _tmp26
+    _tmp29 = -_tmp0*_tmp14 - _tmp1*_tmp12
+    _tmp30 = _tmp0*_tmp12 - _tmp1*_tmp14
+    _tmp31 = _tmp27 + _tmp29
+    _tmp32 = _tmp28 + _tmp30
+    _tmp33 = C4*_tmp11 - S4*_tmp10
+    _tmp34 = -C4*_tmp15 - S4*_tmp16
+    _tmp35 = -C4*_tmp10 - S4*_tmp11
+    _tmp36 = _tmp34*_tmp5 - _tmp17*_tmp6
+    _tmp37 = _tmp35*_tmp5 - _tmp33*_tmp6
+    _tmp38 = _tmp11*_tmp2
+    _tmp39 = -_tmp10*_tmp2
+    _tmp40 = -_tmp10*_tmp3 - _tmp11*_tmp4
+    _tmp41 = _tmp37 + _tmp40
+    _tmp42 = -_tmp0*_tmp10 - _tmp1*_tmp11
+    _tmp43 = _tmp39*l2 + _tmp41 + _tmp42
+    _tmp44 = _tmp25*l2 + _tmp36
+    _tmp45 = C2*(_tmp31 + _tmp39) + S2*(_tmp38 - _tmp32)
+    _tmp46 = C2*_tmp25 - S2*_tmp26
+    _tmp47 = _tmp43 + _tmp45*l1
+    _tmp48 = _tmp44 + _tmp46*l1
+    _tmp49 = 2*q1_d
+    _tmp50 = -_tmp49*l1
+    _tmp51 = C2*_tmp50
+    _tmp52 = -S2*_tmp50
+    _tmp53 = 2*_tmp13
+    _tmp54 = -_tmp53*l2
+    _tmp55 = _tmp51 + _tmp54
+    _tmp56 = C4*_tmp55 + S4*_tmp52
+    _tmp57 = C4*_tmp54
+    _tmp58 = C4*_tmp52 - S4*_tmp55
+    _tmp59 = -S4*_tmp54
+    _tmp60 = 2*_tmp19
+    _tmp61 = -_tmp5*_tmp60
+    _tmp62 = -_tmp6*_tmp60
+    _tmp63 = _tmp5*_tmp58 - _tmp56*_tmp6
+    _tmp64 = _tmp5*_tmp59 - _tmp57*_tmp6
+    _tmp65 = _tmp3*_tmp53
+    _tmp66 = _tmp2*_tmp55 - _tmp65
+    _tmp67 = _tmp2*_tmp54 - _tmp65
+    _tmp68 = -_tmp4*_tmp53
+    _tmp69 = _tmp2*_tmp52 + _tmp68
+    _tmp70 = _tmp3*_tmp52 - _tmp4*_tmp55
+    _tmp71 = -_tmp4*_tmp54
+    _tmp72 = C4*_tmp61 - S4*_tmp62
+    _tmp73 = C4*_tmp62 + S4*_tmp61
+    _tmp74 = _tmp66 + _tmp72
+    _tmp75 = _tmp67 + _tmp72
+    _tmp76 = _tmp69 + _tmp73
+    _tmp77 = _tmp68 + _tmp73
+    _tmp78 = _tmp63 + _tmp70
+    _tmp79 = _tmp64 + _tmp71
+    _tmp80 = -_tmp0*_tmp53
+    _tmp81 = -_tmp1*_tmp53
+    _tmp82 = _tmp0*_tmp52 - _tmp1*_tmp51
+    _tmp83 = _tmp74 + _tmp80
+    _tmp84 = _tmp75 + _tmp80
+    _tmp85 = _tmp76 + _tmp81
+    _tmp86 = _tmp77 + _tmp81
+    _tmp87 = _tmp76*l2 + _tmp78 + _tmp82
+    _tmp88 = _tmp77*l2 + _tmp79
+    _tmp89 = _tmp73*l2
+    _tmp90 = C2*_tmp85 + S2*_tmp83
+    _tmp91 = C2*_tmp86 + S2*_tmp84
+    _tmp92 = C2*_tmp73 + S2*_tmp72
+    _tmp93 = _tmp87 + _tmp90*l1
+    _tmp94 = _tmp88 + _tmp91*l1
+    _tmp95 = _tmp89 + _tmp92*l1
+    _tmp96 = _tmp93 + fv1
+    _tmp97 = _tmp88 + fv2
     out = numpy.empty(q.shape[1:] + (32,))
     out[..., 0] = 0
-    out[..., 1] = _tmp65
+    out[..., 1] = _tmp47
     out[..., 2] = 0
-    out[..., 3] = _tmp66
+    out[..., 3] = _tmp48
     out[..., 4] = 0
-    out[..., 5] = _tmp59
+    out[..., 5] = _tmp43
     out[..., 6] = 0
-    out[..., 7] = _tmp60
+    out[..., 7] = _tmp44
     out[..., 8] = 0
     out[..., 9] = 0
     out[..., 10] = 0
     out[..., 11] = 0
     out[..., 12] = 0
-    out[..., 13] = _tmp49
+    out[..., 13] = _tmp37
     out[..., 14] = 0
-    out[..., 15] = _tmp50
-    out[..., 16] = _tmp119
-    out[..., 17] = _tmp117
+    out[..., 15] = _tmp36
+    out[..., 16] = _tmp96
+    out[..., 17] = _tmp94
     out[..., 18] = 0
-    out[..., 19] = _tmp118
-    out[..., 20] = _tmp107
-    out[..., 21] = _tmp120
+    out[..., 19] = _tmp95
+    out[..., 20] = _tmp87
+    out[..., 21] = _tmp97
     out[..., 22] = 0
-    out[..., 23] = _tmp109
+    out[..., 23] = _tmp89
     out[..., 24] = 0
     out[..., 25] = 0
     out[..., 26] = fv3
     out[..., 27] = 0
-    out[..., 28] = _tmp82
-    out[..., 29] = _tmp83
+    out[..., 28] = _tmp63
+    out[..., 29] = _tmp64
     out[..., 30] = 0
     out[..., 31] = fv4
     return out
@@ -1205,148 +1182,125 @@ def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
     _tmp7 = (q1_d*q1_d)
     _tmp8 = -_tmp7*l1
     _tmp9 = l1*q1_dd
-    _tmp10 = _tmp8 + _tmp9
-    _tmp11 = C2*_tmp10
-    _tmp12 = C2 - S2
-    _tmp13 = C2 + S2
-    _tmp14 = _tmp11 - _tmp12*_tmp9
-    _tmp15 = _tmp11 - _tmp13*_tmp8
-    _tmp16 = q1_dd + q2_dd
-    _tmp17 = q1_d + q2_d
-    _tmp18 = (_tmp17*_tmp17)
-    _tmp19 = _tmp14 - _tmp18*l2
-    _tmp20 = _tmp15 + _tmp16*l2
-    _tmp21 = C4 - S4
-    _tmp22 = C4 + S4
-    _tmp23 = _tmp16 + q4_dd
-    _tmp24 = _tmp17 + q4_d
-    _tmp25 = (_tmp24*_tmp24)
-    _tmp26 = -_tmp23*_tmp6 - _tmp25*_tmp5
-    _tmp27 = _tmp23*_tmp5 - _tmp25*_tmp6
-    _tmp28 = _tmp19*_tmp2 - _tmp16*_tmp4 - _tmp18*_tmp3
-    _tmp29 = _tmp16*_tmp3 - _tmp18*_tmp4 + _tmp2*_tmp20
-    _tmp30 = _tmp26 + _tmp27
-    _tmp31 = C4*_tmp30
-    _tmp32 = _tmp31 - _tmp22*_tmp27
-    _tmp33 = _tmp31 - _tmp21*_tmp26
-    _tmp34 = _tmp28 + _tmp32
-    _tmp35 = _tmp29 + _tmp33
-    _tmp36 = -_tmp0*_tmp18 - _tmp1*_tmp16
-    _tmp37 = _tmp0*_tmp16 - _tmp1*_tmp18
-    _tmp38 = _tmp34 + _tmp36
-    _tmp39 = _tmp35 + _tmp37
-    _tmp40 = -S2*_tmp10
-    _tmp41 = _tmp13*_tmp9 + _tmp40
-    _tmp42 = _tmp40 - _tmp12*_tmp8
-    _tmp43 = -S4*(_tmp19 + _tmp20)
-    _tmp44 = C4*(_tmp41 + _tmp42)
-    _tmp45 = _tmp44 - _tmp21*_tmp42
-    _tmp46 = _tmp20*_tmp22 + _tmp43
-    _tmp47 = _tmp44 - _tmp22*_tmp41
-    _tmp48 = _tmp43 - _tmp19*_tmp21
-    _tmp49 = _tmp47*_tmp5 - _tmp45*_tmp6
-    _tmp50 = _tmp48*_tmp5 - _tmp46*_tmp6
-    _tmp51 = _tmp2*_tmp41
-    _tmp52 = _tmp2*_tmp42
-    _tmp53 = _tmp3*_tmp42 - _tmp4*_tmp41
-    _tmp54 = -S4*_tmp30
-    _tmp55 = _tmp54 - _tmp21*_tmp27
-    _tmp56 = _tmp22*_tmp26 + _tmp54
-    _tmp57 = _tmp49 + _tmp53
-    _tmp58 = _tmp0*_tmp42 - _tmp1*_tmp41
-    _tmp59 = _tmp52*l2 + _tmp57 + _tmp58
-    _tmp60 = _tmp50 + _tmp56*l2
-    _tmp61 = C2*(_tmp51 + _tmp52) - S2*(_tmp38 + _tmp39)
-    _tmp62 = C2*(_tmp55 + _tmp56)
-    _tmp63 = _tmp13*_tmp38 - _tmp12*_tmp51 + _tmp61
-    _tmp64 = _tmp62 - _tmp12*_tmp55
-    _tmp65 = _tmp59 + _tmp63*l1
-    _tmp66 = _tmp60 + _tmp64*l1
-    _tmp67 = 2.0*q1_d
-    _tmp68 = -_tmp67*l1
-    _tmp69 = C2*_tmp68
-    _tmp70 = _tmp69 - _tmp13*_tmp68
-    _tmp71 = 2.0*_tmp17
-    _tmp72 = -_tmp71*l2
-    _tmp73 = _tmp69 + _tmp72
-    _tmp74 = C4*(_tmp70 + _tmp73)
-    _tmp75 = C4*_tmp72
-    _tmp76 = _tmp74 - _tmp21*_tmp70
-    _tmp77 = _tmp74 - _tmp22*_tmp73
-    _tmp78 = _tmp75 - _tmp22*_tmp72
-    _tmp79 = 2.0*_tmp24
-    _tmp80 = -_tmp5*_tmp79
-    _tmp81 = -_tmp6*_tmp79
-    _tmp82 = _tmp5*_tmp77 - _tmp6*_tmp76
-    _tmp83 = _tmp5*_tmp78 - _tmp6*_tmp75
-    _tmp84 = -_tmp3*_tmp71
-    _tmp85 = _tmp2*_tmp73 + _tmp84
-    _tmp86 = _tmp2*_tmp72 + _tmp84
-    _tmp87 = -_tmp4*_tmp71
-    _tmp88 = _tmp2*_tmp70 + _tmp87
-    _tmp89 = _tmp3*_tmp70 - _tmp4*_tmp73
-    _tmp90 = -_tmp4*_tmp72
-    _tmp91 = C4*(_tmp80 + _tmp81)
-    _tmp92 = _tmp91 - _tmp22*_tmp81
-    _tmp93 = _tmp91 - _tmp21*_tmp80
-    _tmp94 = _tmp85 + _tmp92
-    _tmp95 = _tmp86 + _tmp92
-    _tmp96 = _tmp88 + _tmp93
-    _tmp97 = _tmp87 + _tmp93
-    _tmp98 = _tmp82 + _tmp89
-    _tmp99 = _tmp83 + _tmp90
-    _tmp100 = -_tmp0*_tmp71
-    _tmp101 = -_tmp1*_tmp71
-    _tmp102 = _tmp0*_tmp70 - _tmp1*_tmp69
-    _tmp103 = _tmp100 + _tmp94
-    _tmp104 = _tmp100 + _tmp95
-    _tmp105 = _tmp101 + _tmp96
-    _tmp106 = _tmp101 + _tmp97
-    _tmp107 = _tmp102 + _tmp96*l2 + _tmp98
-    _tmp108 = _tmp97*l2 + _tmp99
-    _tmp109 = _tmp93*l2
-    _tmp110 = C2*(_tmp103 + _tmp105)
-    _tmp111 = C2*(_tmp104 + _tmp106)
-    _tmp112 = C2*(_tmp92 + _tmp93)
-    _tmp113 = _tmp110 - _tmp103*_tmp12
-    _tmp114 = _tmp111 - _tmp104*_tmp12
-    _tmp115 = _tmp112 - _tmp12*_tmp92
-    _tmp116 = _tmp107 + _tmp113*l1
-    _tmp117 = _tmp108 + _tmp114*l1
-    _tmp118 = _tmp109 + _tmp115*l1
-    _tmp119 = _tmp116 + fv1
-    _tmp120 = _tmp108 + fv2
+    _tmp10 = C2*_tmp8 + S2*_tmp9
+    _tmp11 = C2*_tmp9 - S2*_tmp8
+    _tmp12 = q1_dd + q2_dd
+    _tmp13 = q1_d + q2_d
+    _tmp14 = (_tmp13*_tmp13)
+    _tmp15 = _tmp10 - _tmp14*l2
+    _tmp16 = _tmp11 + _tmp12*l2
+    _tmp17 = C4*_tmp16 - S4*_tmp15
+    _tmp18 = _tmp12 + q4_dd
+    _tmp19 = _tmp13 + q4_d
+    _tmp20 = (_tmp19*_tmp19)
+    _tmp21 = -_tmp18*_tmp6 - _tmp20*_tmp5
+    _tmp22 = _tmp18*_tmp5 - _tmp20*_tmp6
+    _tmp23 = _tmp15*_tmp2 - _tmp12*_tmp4 - _tmp14*_tmp3
+    _tmp24 = _tmp12*_tmp3 - _tmp14*_tmp4 + _tmp16*_tmp2
+    _tmp25 = C4*_tmp21 - S4*_tmp22
+    _tmp26 = C4*_tmp22 + S4*_tmp21
+    _tmp27 = _tmp23 + _tmp25
+    _tmp28 = _tmp24 + _tmp26
+    _tmp29 = -_tmp0*_tmp14 - _tmp1*_tmp12
+    _tmp30 = _tmp0*_tmp12 - _tmp1*_tmp14
+    _tmp31 = _tmp27 + _tmp29
+    _tmp32 = _tmp28 + _tmp30
+    _tmp33 = C4*_tmp11 - S4*_tmp10
+    _tmp34 = -C4*_tmp15 - S4*_tmp16
+    _tmp35 = -C4*_tmp10 - S4*_tmp11
+    _tmp36 = _tmp34*_tmp5 - _tmp17*_tmp6
+    _tmp37 = _tmp35*_tmp5 - _tmp33*_tmp6
+    _tmp38 = _tmp11*_tmp2
+    _tmp39 = -_tmp10*_tmp2
+    _tmp40 = -_tmp10*_tmp3 - _tmp11*_tmp4
+    _tmp41 = _tmp37 + _tmp40
+    _tmp42 = -_tmp0*_tmp10 - _tmp1*_tmp11
+    _tmp43 = _tmp39*l2 + _tmp41 + _tmp42
+    _tmp44 = _tmp25*l2 + _tmp36
+    _tmp45 = C2*(_tmp31 + _tmp39) + S2*(_tmp38 - _tmp32)
+    _tmp46 = C2*_tmp25 - S2*_tmp26
+    _tmp47 = _tmp43 + _tmp45*l1
+    _tmp48 = _tmp44 + _tmp46*l1
+    _tmp49 = 2.0*q1_d
+    _tmp50 = -_tmp49*l1
+    _tmp51 = C2*_tmp50
+    _tmp52 = -S2*_tmp50
+    _tmp53 = 2.0*_tmp13
+    _tmp54 = -_tmp53*l2
+    _tmp55 = _tmp51 + _tmp54
+    _tmp56 = C4*_tmp55 + S4*_tmp52
+    _tmp57 = C4*_tmp54
+    _tmp58 = C4*_tmp52 - S4*_tmp55
+    _tmp59 = -S4*_tmp54
+    _tmp60 = 2.0*_tmp19
+    _tmp61 = -_tmp5*_tmp60
+    _tmp62 = -_tmp6*_tmp60
+    _tmp63 = _tmp5*_tmp58 - _tmp56*_tmp6
+    _tmp64 = _tmp5*_tmp59 - _tmp57*_tmp6
+    _tmp65 = _tmp3*_tmp53
+    _tmp66 = _tmp2*_tmp55 - _tmp65
+    _tmp67 = _tmp2*_tmp54 - _tmp65
+    _tmp68 = -_tmp4*_tmp53
+    _tmp69 = _tmp2*_tmp52 + _tmp68
+    _tmp70 = _tmp3*_tmp52 - _tmp4*_tmp55
+    _tmp71 = -_tmp4*_tmp54
+    _tmp72 = C4*_tmp61 - S4*_tmp62
+    _tmp73 = C4*_tmp62 + S4*_tmp61
+    _tmp74 = _tmp66 + _tmp72
+    _tmp75 = _tmp67 + _tmp72
+    _tmp76 = _tmp69 + _tmp73
+    _tmp77 = _tmp68 + _tmp73
+    _tmp78 = _tmp63 + _tmp70
+    _tmp79 = _tmp64 + _tmp71
+    _tmp80 = -_tmp0*_tmp53
+    _tmp81 = -_tmp1*_tmp53
+    _tmp82 = _tmp0*_tmp52 - _tmp1*_tmp51
+    _tmp83 = _tmp74 + _tmp80
+    _tmp84 = _tmp75 + _tmp80
+    _tmp85 = _tmp76 + _tmp81
+    _tmp86 = _tmp77 + _tmp81
+    _tmp87 = _tmp76*l2 + _tmp78 + _tmp82
+    _tmp88 = _tmp77*l2 + _tmp79
+    _tmp89 = _tmp73*l2
+    _tmp90 = C2*_tmp85 + S2*_tmp83
+    _tmp91 = C2*_tmp86 + S2*_tmp84
+    _tmp92 = C2*_tmp73 + S2*_tmp72
+    _tmp93 = _tmp87 + _tmp90*l1
+    _tmp94 = _tmp88 + _tmp91*l1
+    _tmp95 = _tmp89 + _tmp92*l1
+    _tmp96 = _tmp93 + fv1
+    _tmp97 = _tmp88 + fv2
     return (
         0.0,
-        _tmp65,
+        _tmp47,
         0.0,
-        _tmp66,
+        _tmp48,
         0.0,
-        _tmp59,
+        _tmp43,
         0.0,
-        _tmp60,
-        0.0,
-        0.0,
+        _tmp44,
         0.0,
         0.0,
         0.0,
-        _tmp49,
         0.0,
-        _tmp50,
-        _tmp119,
-        _tmp117,
         0.0,
-        _tmp118,
-        _tmp107,
-        _tmp120,
+        _tmp37,
         0.0,
-        _tmp109,
+        _tmp36,
+        _tmp96,
+        _tmp94,
+        0.0,
+        _tmp95,
+        _tmp87,
+        _tmp97,
+        0.0,
+        _tmp89,
         0.0,
         0.0,
         fv3,
         0.0,
-        _tmp82,
-        _tmp83,
+        _tmp63,
+        _tmp64,
         0.0,
         fv4,
     )
