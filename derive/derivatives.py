@@ -8,8 +8,6 @@ expanded closed forms are not differentiated.
 """
 from __future__ import annotations
 
-import itertools
-
 import sympy as sp
 
 from derive.customized import (
@@ -41,11 +39,11 @@ def inverse_dynamics_derivatives(chain: Chain, robot: Robot) -> list:
     """[(recorder, outputs)] per body form: d tau / d q then d tau / d qd (row-major, [i, j] =
     d tau_i / d x_j), friction included (d sign(qd) / d qd is taken as 0)."""
     out = []
-    for (barycentric, bodies), gauss in itertools.product(body_variants(chain, robot), (True, False)):
-        # Gauss's 3-multiplication rotations save a product in the recursion, but their sums are
-        # differentiated too: both are tried, the lowering keeps the cheaper
+    for barycentric, bodies in body_variants(chain, robot):
+        # without Gauss's 3-multiplication rotations: they save a product in the recursion, but their
+        # sums are differentiated too (the PUMA: 987 mul with the plain rotations, 1078 with Gauss's)
         recursion = Recursion(chain, robot, barycentric=barycentric, bodies=bodies)
-        recursion.gauss = gauss
+        recursion.gauss = False
         tau = recursion.joint_forces(robot.q, robot.qd, robot.qdd)
         by_q = forward_mode(recursion.rec, tau, robot.q, joint_seeds(robot))
         by_qd = forward_mode(recursion.rec, tau, robot.qd, {v: {v: 1} for v in robot.qd})

@@ -271,6 +271,7 @@ def symbolic_arm() -> Robot:
     return Robot("arm7dh", tuple(links), (0, 0, -g), tuple(params))
 
 
+@pytest.mark.slow  # seconds of derivation: the full suite runs it
 def test_symbolic_seven_joint_arm():
     """Exact with five symbolic lengths in a few seconds; NB the rank of Pinocchio's regressor at random lengths,
     Y_std = Y_b K there; d1 (along joint 1's axis, gravity's direction) is in no beta."""

@@ -211,6 +211,7 @@ alpha = 0
 """
 
 
+@pytest.mark.slow  # seconds of derivation: the full suite runs it
 def test_a_newcomers_description_file_gives_working_code(tmp_path):
     (tmp_path / "myarm.toml").write_text(NEWCOMER)
     run = subprocess.run([sys.executable, "-m", "derive", "myarm.toml"], cwd=tmp_path, capture_output=True,
@@ -264,6 +265,7 @@ MASSLESS = NEWCOMER.replace('name = "myarm"', 'name = "frame3"').replace(
     "m = 0\ncom = [0, 0, 0]\ninertia = [0, 0, 0, 0, 0, 0]")
 
 
+@pytest.mark.slow  # seconds of derivation: the full suite runs it
 def test_a_massless_link_is_valid_and_its_code_matches_pinocchio(tmp_path):
     from derive.pipeline import derive_all
 

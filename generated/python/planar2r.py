@@ -806,47 +806,41 @@ def _inverse_dynamics_derivatives(q, qd, qdd, P):
     _tmp6 = (q1_d*q1_d)
     _tmp7 = _tmp4 - _tmp6*l1
     _tmp8 = _tmp5 + l1*q1_dd
-    _tmp9 = C2 - S2
-    _tmp10 = C2 + S2
-    _tmp11 = q1_dd + q2_dd
-    _tmp12 = q1_d + q2_d
-    _tmp13 = (_tmp12*_tmp12)
-    _tmp14 = -_tmp11*_tmp3 - _tmp13*_tmp2
-    _tmp15 = _tmp11*_tmp2 - _tmp13*_tmp3
-    _tmp16 = -S2*(_tmp7 + _tmp8)
-    _tmp17 = C2*(_tmp5 - _tmp4)
-    _tmp18 = _tmp17 + _tmp4*_tmp9
-    _tmp19 = _tmp10*_tmp8 + _tmp16
-    _tmp20 = _tmp17 - _tmp10*_tmp5
-    _tmp21 = _tmp16 - _tmp7*_tmp9
-    _tmp22 = _tmp2*_tmp20 - _tmp18*_tmp3
-    _tmp23 = _tmp2*_tmp21 - _tmp19*_tmp3
-    _tmp24 = -_tmp0*_tmp4 - _tmp1*_tmp5
-    _tmp25 = -S2*(_tmp14 + _tmp15)
-    _tmp26 = _tmp10*_tmp14 + _tmp25
-    _tmp27 = _tmp22 + _tmp24
-    _tmp28 = _tmp23 + _tmp26*l1
-    _tmp29 = 2*q1_d
-    _tmp30 = -_tmp29*l1
-    _tmp31 = C2*_tmp30
-    _tmp32 = _tmp31 - _tmp10*_tmp30
-    _tmp33 = 2*_tmp12
-    _tmp34 = -_tmp2*_tmp33
-    _tmp35 = -_tmp3*_tmp33
-    _tmp36 = _tmp2*_tmp32 - _tmp3*_tmp31
-    _tmp37 = C2*(_tmp34 + _tmp35)
-    _tmp38 = _tmp37 - _tmp34*_tmp9
-    _tmp39 = _tmp38*l1
-    _tmp40 = _tmp36 + _tmp39
-    _tmp41 = _tmp40 + fv1
+    _tmp9 = C2*_tmp8 - S2*_tmp7
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = -_tmp10*_tmp3 - _tmp12*_tmp2
+    _tmp14 = _tmp10*_tmp2 - _tmp12*_tmp3
+    _tmp15 = C2*_tmp13 - S2*_tmp14
+    _tmp16 = C2*_tmp5 - S2*_tmp4
+    _tmp17 = -C2*_tmp7 - S2*_tmp8
+    _tmp18 = -C2*_tmp4 - S2*_tmp5
+    _tmp19 = _tmp17*_tmp2 - _tmp3*_tmp9
+    _tmp20 = _tmp18*_tmp2 - _tmp16*_tmp3
+    _tmp21 = -_tmp0*_tmp4 - _tmp1*_tmp5
+    _tmp22 = _tmp15*l1 + _tmp19
+    _tmp23 = _tmp20 + _tmp21
+    _tmp24 = 2*q1_d
+    _tmp25 = -_tmp24*l1
+    _tmp26 = C2*_tmp25
+    _tmp27 = -S2*_tmp25
+    _tmp28 = 2*_tmp11
+    _tmp29 = -_tmp2*_tmp28
+    _tmp30 = -_tmp28*_tmp3
+    _tmp31 = _tmp2*_tmp27 - _tmp26*_tmp3
+    _tmp32 = C2*_tmp30 + S2*_tmp29
+    _tmp33 = _tmp32*l1
+    _tmp34 = _tmp31 + _tmp33
+    _tmp35 = _tmp34 + fv1
     out = numpy.empty(q.shape[1:] + (8,))
-    out[..., 0] = _tmp27
-    out[..., 1] = _tmp28
-    out[..., 2] = _tmp22
-    out[..., 3] = _tmp23
-    out[..., 4] = _tmp41
-    out[..., 5] = _tmp39
-    out[..., 6] = _tmp36
+    out[..., 0] = _tmp23
+    out[..., 1] = _tmp22
+    out[..., 2] = _tmp20
+    out[..., 3] = _tmp19
+    out[..., 4] = _tmp35
+    out[..., 5] = _tmp33
+    out[..., 6] = _tmp31
     out[..., 7] = fv2
     return out
 
@@ -883,47 +877,41 @@ def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
     _tmp6 = (q1_d*q1_d)
     _tmp7 = _tmp4 - _tmp6*l1
     _tmp8 = _tmp5 + l1*q1_dd
-    _tmp9 = C2 - S2
-    _tmp10 = C2 + S2
-    _tmp11 = q1_dd + q2_dd
-    _tmp12 = q1_d + q2_d
-    _tmp13 = (_tmp12*_tmp12)
-    _tmp14 = -_tmp11*_tmp3 - _tmp13*_tmp2
-    _tmp15 = _tmp11*_tmp2 - _tmp13*_tmp3
-    _tmp16 = -S2*(_tmp7 + _tmp8)
-    _tmp17 = C2*(_tmp5 - _tmp4)
-    _tmp18 = _tmp17 + _tmp4*_tmp9
-    _tmp19 = _tmp10*_tmp8 + _tmp16
-    _tmp20 = _tmp17 - _tmp10*_tmp5
-    _tmp21 = _tmp16 - _tmp7*_tmp9
-    _tmp22 = _tmp2*_tmp20 - _tmp18*_tmp3
-    _tmp23 = _tmp2*_tmp21 - _tmp19*_tmp3
-    _tmp24 = -_tmp0*_tmp4 - _tmp1*_tmp5
-    _tmp25 = -S2*(_tmp14 + _tmp15)
-    _tmp26 = _tmp10*_tmp14 + _tmp25
-    _tmp27 = _tmp22 + _tmp24
-    _tmp28 = _tmp23 + _tmp26*l1
-    _tmp29 = 2.0*q1_d
-    _tmp30 = -_tmp29*l1
-    _tmp31 = C2*_tmp30
-    _tmp32 = _tmp31 - _tmp10*_tmp30
-    _tmp33 = 2.0*_tmp12
-    _tmp34 = -_tmp2*_tmp33
-    _tmp35 = -_tmp3*_tmp33
-    _tmp36 = _tmp2*_tmp32 - _tmp3*_tmp31
-    _tmp37 = C2*(_tmp34 + _tmp35)
-    _tmp38 = _tmp37 - _tmp34*_tmp9
-    _tmp39 = _tmp38*l1
-    _tmp40 = _tmp36 + _tmp39
-    _tmp41 = _tmp40 + fv1
+    _tmp9 = C2*_tmp8 - S2*_tmp7
+    _tmp10 = q1_dd + q2_dd
+    _tmp11 = q1_d + q2_d
+    _tmp12 = (_tmp11*_tmp11)
+    _tmp13 = -_tmp10*_tmp3 - _tmp12*_tmp2
+    _tmp14 = _tmp10*_tmp2 - _tmp12*_tmp3
+    _tmp15 = C2*_tmp13 - S2*_tmp14
+    _tmp16 = C2*_tmp5 - S2*_tmp4
+    _tmp17 = -C2*_tmp7 - S2*_tmp8
+    _tmp18 = -C2*_tmp4 - S2*_tmp5
+    _tmp19 = _tmp17*_tmp2 - _tmp3*_tmp9
+    _tmp20 = _tmp18*_tmp2 - _tmp16*_tmp3
+    _tmp21 = -_tmp0*_tmp4 - _tmp1*_tmp5
+    _tmp22 = _tmp15*l1 + _tmp19
+    _tmp23 = _tmp20 + _tmp21
+    _tmp24 = 2.0*q1_d
+    _tmp25 = -_tmp24*l1
+    _tmp26 = C2*_tmp25
+    _tmp27 = -S2*_tmp25
+    _tmp28 = 2.0*_tmp11
+    _tmp29 = -_tmp2*_tmp28
+    _tmp30 = -_tmp28*_tmp3
+    _tmp31 = _tmp2*_tmp27 - _tmp26*_tmp3
+    _tmp32 = C2*_tmp30 + S2*_tmp29
+    _tmp33 = _tmp32*l1
+    _tmp34 = _tmp31 + _tmp33
+    _tmp35 = _tmp34 + fv1
     return (
-        _tmp27,
-        _tmp28,
-        _tmp22,
         _tmp23,
-        _tmp41,
-        _tmp39,
-        _tmp36,
+        _tmp22,
+        _tmp20,
+        _tmp19,
+        _tmp35,
+        _tmp33,
+        _tmp31,
         fv2,
     )
 
