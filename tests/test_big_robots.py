@@ -3,13 +3,12 @@ inertia) derived end to end like any description file: within issue 14's time bu
 generated C and Python agreeing with Pinocchio built from the same description, and its document
 (link transforms and the table of generated functions, not the expanded arm matrix) building with
 pdflatex to a clean log."""
-import subprocess
 import time
 
 import numpy as np
 import pytest
-from generated_code import find_tool, import_module_from
-from test_document import OVERFULL, PROBLEMS
+from generated_code import import_module_from
+from test_document import assert_clean, pdflatex_log
 from test_robots import RTOL, compare_with_pinocchio, compile_shared
 
 from derive.description import load
@@ -76,14 +75,4 @@ def test_the_calibrated_arms_document_builds_clean(arm7, tmp_path):
     tex = (out / "latex" / "arm7.tex").read_text()
     assert r"\section{Generated functions}" in tex and r"\texttt{arm7\_inverse\_dynamics}" in tex
     assert "T = A_{7}^{0}" not in tex and r"A_{7}^{6}" in tex  # the link transforms, not their product
-    pdflatex = find_tool("pdflatex")
-    for _ in range(4):
-        run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", str(out / "latex" / "arm7.tex")],
-                             cwd=tmp_path, capture_output=True, text=True)
-        assert run.returncode == 0, run.stdout[-3000:]
-        log = (tmp_path / "arm7.log").read_text(errors="replace")
-        if "Rerun" not in log:
-            break
-    wide = [float(w) for w in OVERFULL.findall(log)]
-    assert not [w for w in wide if w > 10.0], f"overfull lines {wide} pt"
-    assert not PROBLEMS.findall(log)
+    assert_clean(pdflatex_log(out / "latex" / "arm7.tex", tmp_path), "arm7")

@@ -182,3 +182,20 @@ def test_generated_coriolis_and_potential_match_the_closed_forms(name, generated
         c = np.array(closed_c.xreplace(values).evalf(), float)
         assert rel_err(py.coriolis_matrix(q, qd, p), c) < RTOL
         assert rel_err(py.potential_energy(q, p), float(closed_v.xreplace(values))) < RTOL
+
+
+def test_c_forward_dynamics_derivatives_refuses_what_forward_dynamics_refuses(generated):
+    robot, py, lib = generated("scara")
+    n = robot.n
+    p = ref.random_chain_parameters(np.random.default_rng(8), robot)
+    pv = np.array([p[k] for k in py.PARAM_NAMES])
+    fn = f"{robot.name}_forward_dynamics_derivatives"
+    rc, outs = c_outputs(lib, fn, (pv, [0.1, np.nan, 0.0, 0.0], np.zeros(n), np.zeros(n)), (n * n,) * 3, code=True)
+    assert rc == 3 and all(np.isnan(o).all() for o in outs)  # SCARA_INVALID_INPUT, outputs untouched
+    singular = {**p, "Izz4": 0.0, "Ia4": 0.0, "Ixx4": 0.0, "Iyy4": 0.0, "Ixy4": 0.0, "Ixz4": 0.0, "Iyz4": 0.0,
+                "cx4": 0.0, "cy4": 0.0}
+    pv = np.array([singular[k] for k in py.PARAM_NAMES])
+    rc, outs = c_outputs(lib, fn, (pv, np.zeros(n), np.zeros(n), np.zeros(n)), (n * n,) * 3, code=True)
+    assert rc == 2 and all(np.isnan(o).all() for o in outs)  # SCARA_SINGULAR: nothing joint 4 moves has inertia
+    with pytest.raises(ValueError, match="singular"):
+        py.forward_dynamics_derivatives(np.zeros(n), np.zeros(n), np.zeros(n), singular)

@@ -6,6 +6,7 @@ import json
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 import sympy as sp
@@ -25,26 +26,37 @@ PROBLEMS = re.compile(r"Rerun|undefined|There were multiply-defined", re.I)
 PROGRAM_TEXT = re.compile(r"\bTrue\b|\bFalse\b|_dd|theta\d|_d\b|d3dd|\bm_eff\b|\bsqrt\(|\*\*")
 
 
+def pdflatex_log(tex: Path, cwd: Path) -> str:
+    """The log of pdflatex on `tex`, run in `cwd` until the cross-references settle (at most four
+    times, as latexmk would); a failing run fails the test with pdflatex's last output."""
+    pdflatex = find_tool("pdflatex")
+    for _ in range(4):
+        run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", str(tex)], cwd=cwd,
+                             capture_output=True, text=True)
+        assert run.returncode == 0, f"{tex.name}: pdflatex failed\n{run.stdout[-3000:]}"
+        log = (cwd / f"{tex.stem}.log").read_text(errors="replace")
+        if "Rerun" not in log:
+            break
+    return log
+
+
+def assert_clean(log: str, name: str) -> None:
+    """No line overfull by more than 10 pt, no unsettled or undefined reference."""
+    wide = [float(w) for w in OVERFULL.findall(log)]
+    assert not [w for w in wide if w > 10.0], f"{name}: overfull lines {wide} pt"
+    assert not PROBLEMS.findall(log), f"{name}: " + "; ".join(line for line in log.splitlines() if PROBLEMS.search(line))
+
+
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
     """Every generated document built with pdflatex, in a copy of generated/'s layout (figures
     next to latex/, as the documents' \\graphicspath expects); run until the cross-references settle,
     as latexmk would. Returns {name: (log text, pdf path)}."""
-    pdflatex = find_tool("pdflatex")
     root = tmp_path_factory.mktemp("documents")
     shutil.copytree(GENERATED / "latex", root / "latex")
     shutil.copytree(GENERATED / "figures", root / "figures")
-    out = {}
-    for name in DOCUMENTS:
-        for _ in range(4):
-            run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", f"{name}.tex"],
-                                 cwd=root / "latex", capture_output=True, text=True)
-            assert run.returncode == 0, f"{name}.tex: pdflatex failed\n{run.stdout[-3000:]}"
-            log = (root / "latex" / f"{name}.log").read_text(errors="replace")
-            if "Rerun" not in log:
-                break
-        out[name] = (log, root / "latex" / f"{name}.pdf")
-    return out
+    return {name: (pdflatex_log(root / "latex" / f"{name}.tex", root / "latex"), root / "latex" / f"{name}.pdf")
+            for name in DOCUMENTS}
 
 
 @pytest.mark.slow  # every generated document through pdflatex (the module's `built`)
@@ -52,9 +64,7 @@ def built(tmp_path_factory):
 def test_document_builds_with_a_clean_log(built, name):
     log, pdf = built[name]
     assert pdf.stat().st_size > 10000
-    wide = [float(w) for w in OVERFULL.findall(log)]
-    assert not [w for w in wide if w > 10.0], f"{name}: overfull lines {wide} pt"
-    assert not PROBLEMS.findall(log), f"{name}: " + "; ".join(line for line in log.splitlines() if PROBLEMS.search(line))
+    assert_clean(log, name)
 
 
 @pytest.mark.slow  # every generated document through pdflatex (the module's `built`)

@@ -10,9 +10,9 @@ import time
 import numpy as np
 import pinocchio as pin
 import pytest
-from generated_code import DOUBLE_P, find_tool, import_module_from
+from generated_code import DOUBLE_P, import_module_from
 from numerics import rel_err
-from test_document import OVERFULL, PROBLEMS
+from test_document import assert_clean, pdflatex_log
 from test_robots import c_call, compile_shared
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
@@ -172,13 +172,4 @@ def test_the_ur5_document_builds_clean_and_names_the_urdf(derived, tmp_path):
     tex = (out / "latex" / "ur5.tex").read_text()
     assert r"\section{Joints}" in tex and r"shoulder\_pan\_joint" in tex and "1.57079632679" in tex
     assert r"\texttt{ur5\_robot.urdf}" in tex
-    pdflatex = find_tool("pdflatex")
-    for _ in range(4):
-        run = subprocess.run([pdflatex, "-interaction=nonstopmode", "-halt-on-error", str(out / "latex" / "ur5.tex")],
-                             cwd=tmp_path, capture_output=True, text=True)
-        assert run.returncode == 0, run.stdout[-3000:]
-        log = (tmp_path / "ur5.log").read_text(errors="replace")
-        if "Rerun" not in log:
-            break
-    assert not [float(w) for w in OVERFULL.findall(log) if float(w) > 10.0]
-    assert not PROBLEMS.findall(log)
+    assert_clean(pdflatex_log(out / "latex" / "ur5.tex", tmp_path), "ur5")
