@@ -8,8 +8,10 @@
 // Every robot of derive/robots/*.toml (bench_robot.c, one instance per robot): NAME_inverse_dynamics
 // and NAME_mass_matrix against rnea and crba, and (where the generated header declares them)
 // NAME_inverse_dynamics_derivatives and NAME_forward_dynamics_derivatives against
-// computeRNEADerivatives and computeABADerivatives; the CasADi peers (its textbook recursion and
-// CasADi's Jacobian of it) beside them; the same check first:
+// computeRNEADerivatives and computeABADerivatives, and NAME_regressor against
+// computeJointTorqueRegressor (where the header declares NAME_regressor and NAME_base_parameters);
+// the CasADi peers (its textbook recursion and CasADi's Jacobian of it) beside them; the same check
+// first:
 //   scara_bench --robot NAME MODEL POOL --check | --time REPS MS
 //   scara_bench --robots                            list the robots built in: name, nq, np
 //
@@ -27,6 +29,7 @@
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/regressor.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody.hpp>
@@ -559,7 +562,8 @@ int time_all(const Peer & peer, const Pool & pool, int reps, double ms)
 
 // ---------------------------------------------------------------------------------------------
 // every robot: NAME_inverse_dynamics and NAME_mass_matrix against rnea and crba, the derivatives
-// against computeRNEADerivatives and computeABADerivatives
+// against computeRNEADerivatives and computeABADerivatives, the base regressor against
+// computeJointTorqueRegressor
 // ---------------------------------------------------------------------------------------------
 
 const BenchRobot & find_robot(const std::string & name)
@@ -625,6 +629,37 @@ void add_pinocchio_derivatives(const Peer & peer, Data & data, const InX & q, co
     out["pin.aba_derivatives"].push_back(d);
 }
 
+// Pinocchio's dynamic parameters of every body (Inertia::toDynamicParameters: m, m c, the inertia
+// about the joint frame's origin), joint after joint: the columns of computeJointTorqueRegressor.
+Eigen::VectorXd dynamic_parameters(const Model & model)
+{
+    Eigen::VectorXd pi(10 * (model.njoints - 1));
+    for (pinocchio::JointIndex j = 1; j < static_cast<pinocchio::JointIndex>(model.njoints); ++j)
+        pi.segment<10>(10 * (j - 1)) = model.inertias[j].toDynamicParameters();
+    return pi;
+}
+
+// The base regressor on both sides: the generated Y (nq x nb, row-major, "gen.regressor"), its base
+// parameters (one row, "gen.base_parameters") and Y base ("gen.regressor_tau"); Pinocchio's
+// computeJointTorqueRegressor (nq x 10 nq, row-major, "pin.joint_torque_regressor") and its product
+// with the model's dynamic parameters plus the friction and armature terms it leaves out
+// ("pin.regressor_tau"). Both products are checked against NAME_inverse_dynamics.
+void add_regressors(const BenchRobot & robot, const Peer & peer, Data & data, const RobotPool & pool, int i,
+                    const Eigen::VectorXd & base, const Eigen::VectorXd & pi, Results & out)
+{
+    const int nq = robot.nq, nb = robot.nb;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> y(nq, nb);
+    robot.eval_regressor(&pool.c, i, y.data());
+    out["gen.regressor"].push_back(row_major(y));
+    out["gen.regressor_tau"].push_back(row_major(Eigen::VectorXd(y * base).transpose()));
+    const InX q(pool.c.q + nq * i, nq), qd(pool.c.qd + nq * i, nq), qdd(pool.c.qdd + nq * i, nq);
+    const Eigen::MatrixXd & regressor = pinocchio::computeJointTorqueRegressor(peer.model, data, q, qd, qdd);
+    out["pin.joint_torque_regressor"].push_back(row_major(regressor));
+    const Eigen::VectorXd tau = regressor * pi + friction(peer, pool.c.qd + nq * i) +
+                                Eigen::VectorXd(peer.model.armature.cwiseProduct(qdd));
+    out["pin.regressor_tau"].push_back(row_major(tau.transpose()));
+}
+
 // Both sides' results in the generated code's layout (friction added to rnea, crba's upper triangle
 // mirrored), as for the SCARA.
 Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotPool & pool)
@@ -633,6 +668,12 @@ Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotP
     Results out;
     Data data(peer.model);
     const Eigen::MatrixXd fv = viscous(peer);
+    Eigen::VectorXd base(robot.nb);
+    const Eigen::VectorXd pi = dynamic_parameters(peer.model);
+    if (robot.eval_base_parameters) {
+        robot.eval_base_parameters(&pool.c, 0, base.data());
+        out["gen.base_parameters"].push_back(row_major(base.transpose()));
+    }
     std::vector<double> v(static_cast<size_t>(nq) * nq), d(BENCH_ROBOT_SLOTS * static_cast<size_t>(nq) * nq + 1);
     for (int i = 0; i < pool.c.n; ++i) {
         robot.eval_inverse_dynamics(&pool.c, i, v.data());
@@ -661,8 +702,17 @@ Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotP
         m.triangularView<Eigen::StrictlyLower>() = m.transpose();
         out["pin.crba"].push_back(row_major(m));
         add_pinocchio_derivatives(peer, data, q, qd, qdd, InX(pool.c.tau + nq * i, nq), fv, out);
+        if (robot.eval_regressor)
+            add_regressors(robot, peer, data, pool, i, base, pi, out);
     }
     return out;
+}
+
+// Output doubles per pool row of the per-robot loops: the widest of the derivatives'
+// BENCH_ROBOT_SLOTS nq x nq, the generated regressor's nq x nb and Pinocchio's nq x 10 nq.
+size_t robot_stride(const BenchRobot & robot)
+{
+    return static_cast<size_t>(robot.nq) * std::max({BENCH_ROBOT_SLOTS * robot.nq, robot.nb, 10 * robot.nq});
 }
 
 // The tolerance of the per-robot check: relative to max(1, |Pinocchio|) per row.
@@ -705,6 +755,16 @@ std::vector<Benchmark> robot_benchmarks(const BenchRobot & robot, const Peer & p
     if (casd)
         out_benchmarks.push_back(
             {"casadi.rnea_derivatives", [c, casd, out](long passes) { return casd(c, passes, out); }});
+    // the base regressors: the generated Y (nq x nb) and Pinocchio's (nq x 10 nq) copied out of Data
+    const BenchRobotLoop reg = robot.regressor;
+    if (reg) {
+        out_benchmarks.push_back({"gen.regressor", [c, reg, out](long passes) { return reg(c, passes, out); }});
+        out_benchmarks.push_back({"pin.joint_torque_regressor",
+                                  pinocchio_loop(n, 10 * nq * nq, out, [&m, &data, q, qd, qdd, nq](int i, double * o) {
+                                      Eigen::Map<Eigen::MatrixXd>{o, nq, 10 * nq} = pinocchio::computeJointTorqueRegressor(
+                                          m, data, InX(q + nq * i, nq), InX(qd + nq * i, nq), InX(qdd + nq * i, nq));
+                                  })});
+    }
     if (idd || casd) {
         out_benchmarks.push_back(
             {"pin.rnea_derivatives", pinocchio_loop(n, wide, out, [&m, &data, q, qd, qdd, nq](int i, double * o) {
@@ -749,11 +809,16 @@ int robot_main(const std::string & name, const std::string & model_path, const s
     }
     if (robot.eval_casadi_inverse_dynamics_derivatives)
         robot_checks.push_back({"casadi.rnea_derivatives", "pin.rnea_derivatives", kRobotTolerance, false});
+    if (robot.eval_regressor) {
+        // tau = Y base on both sides, against the generated inverse dynamics (itself checked against rnea)
+        robot_checks.push_back({"gen.regressor_tau", "gen.inverse_dynamics", kRobotTolerance, false});
+        robot_checks.push_back({"pin.regressor_tau", "gen.inverse_dynamics", kRobotTolerance, false});
+    }
     Data data(peer.model);
     return check_and_time(
         results, robot_checks, pool.c.n, std::stoi(rest[0]), std::stod(rest[1]),
         [&robot, &peer, &data, &pool](double * out) { return robot_benchmarks(robot, peer, data, pool, out); },
-        static_cast<size_t>(BENCH_ROBOT_SLOTS) * robot.nq * robot.nq * pool.c.n, [] { return 0.0; });
+        robot_stride(robot) * pool.c.n, [] { return 0.0; });
 }
 
 }  // namespace

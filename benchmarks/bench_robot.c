@@ -6,7 +6,8 @@
  * NAME_casadi_rnea (its own translation unit, the same flags) is timed in the same loop; with
  * -DBENCH_CASADI_DERIVATIVES_W=size, CasADi's Jacobian of it, NAME_casadi_rnea_derivatives, likewise.
  * With -DBENCH_DERIVATIVES=1 (the generated header declares them), NAME_inverse_dynamics_derivatives
- * and NAME_forward_dynamics_derivatives.
+ * and NAME_forward_dynamics_derivatives. With -DBENCH_REGRESSOR=1 (the header declares NAME_regressor
+ * and NAME_base_parameters), the base regressor, its output NQ x NB row-major per pool row.
  */
 #include "bench_robot.h"
 
@@ -140,7 +141,28 @@ BENCH_ROBOT_WIDE_LOOP(casadi_inverse_dynamics_derivatives, LOCAL(casadi_derivati
 #define CASADI_DERIVATIVES_EVAL 0
 #endif
 
+#if defined(BENCH_REGRESSOR) && BENCH_REGRESSOR
+#define NB BENCH_CAT(BENCH_ROBOT_UPPER, _NB)
+BENCH_ROBOT_LOOP_STRIDE(regressor, NQ * NB, GENERATED(regressor)(b->p, b->q + v, b->qd + v, b->qdd + v, o))
+
+/* Y (NQ x NB, row-major) */
+static void LOCAL(eval_regressor)(const BenchRobotPool *b, int i, double *y)
+{
+    GENERATED(regressor)(b->p, b->q + NQ * i, b->qd + NQ * i, b->qdd + NQ * i, y);
+}
+
+/* the NB base parameters of the pool's p (the row is not used) */
+static void LOCAL(eval_base_parameters)(const BenchRobotPool *b, int i, double *base)
+{
+    (void)i;
+    GENERATED(base_parameters)(b->p, base);
+}
+#define REGRESSOR NB, LOCAL(regressor), LOCAL(eval_regressor), LOCAL(eval_base_parameters)
+#else
+#define REGRESSOR 0, 0, 0, 0
+#endif
+
 const BenchRobot BENCH_CAT(bench_robot_, BENCH_ROBOT) = {
     BENCH_STR(BENCH_ROBOT), NQ, NP, LOCAL(inverse_dynamics), LOCAL(mass_matrix),
     LOCAL(eval_inverse_dynamics), LOCAL(eval_mass_matrix), CASADI_LOOP, CASADI_EVAL,
-    DERIVATIVE_LOOPS, DERIVATIVE_EVALS, CASADI_DERIVATIVES_LOOP, CASADI_DERIVATIVES_EVAL};
+    DERIVATIVE_LOOPS, DERIVATIVE_EVALS, CASADI_DERIVATIVES_LOOP, CASADI_DERIVATIVES_EVAL, REGRESSOR};

@@ -1,6 +1,6 @@
 /*
- * Timing loops over any generated robot's inverse dynamics, mass matrix and derivatives, called from
- * bench_pinocchio.cpp in its per-robot mode (`--robot NAME`).
+ * Timing loops over any generated robot's inverse dynamics, mass matrix, derivatives and base
+ * regressor, called from bench_pinocchio.cpp in its per-robot mode (`--robot NAME`).
  *
  * bench_robot.c is compiled once per robot in derive/robots/*.toml, with -DBENCH_ROBOT=name
  * -DBENCH_ROBOT_UPPER=NAME -DBENCH_HEADER="name.h" (harness.py), and defines `bench_robot_name`:
@@ -55,6 +55,13 @@ typedef struct {
      * pointers when it was not built. */
     BenchRobotLoop casadi_inverse_dynamics_derivatives;
     BenchRobotEval eval_casadi_inverse_dynamics_derivatives;
+    /* NAME_regressor (the base regressor Y, nq x nb row-major, its loop a stride of nq * nb doubles
+     * per row) and NAME_base_parameters (nb values from the pool's p, whatever the row); nb = 0 and
+     * null pointers when the generated header does not declare them (harness.py:
+     * -DBENCH_REGRESSOR=1 when it does). */
+    int nb; /* <PREFIX>_NB */
+    BenchRobotLoop regressor;
+    BenchRobotEval eval_regressor, eval_base_parameters;
 } BenchRobot;
 
 /* Monotonic wall clock in seconds (bench_generated.c). */

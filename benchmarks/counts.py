@@ -92,8 +92,9 @@ def forward_dynamics(counts: dict, robot: str = "scara") -> dict:
 def robot_row(name: str, scara: dict | None = None) -> dict:
     """One shipped robot: n, its derivation time (the sum of its stages in one in-process
     `generate([path])`, and `python -m derive path` in a fresh interpreter), the counts of
-    NAME_inverse_dynamics, NAME_mass_matrix and NAME_inverse_dynamics_derivatives (None where the
-    derivation has none), the textbook recursion for its n and the files of
+    NAME_inverse_dynamics, NAME_mass_matrix, NAME_inverse_dynamics_derivatives and NAME_regressor
+    (None where the derivation has none), its number of base parameters NB (the generated header's
+    NAME_NB, None without), the textbook recursion for its n and the files of
     the fresh derivation. `scara`: table()'s result, reused for the SCARA instead of deriving again."""
     from derive.description import ROBOTS, load
 
@@ -104,6 +105,8 @@ def robot_row(name: str, scara: dict | None = None) -> dict:
             "inverse_dynamics": result["counts"].get(f"{name}_inverse_dynamics"),
             "mass_matrix": result["counts"].get(f"{name}_mass_matrix"),
             "inverse_dynamics_derivatives": result["counts"].get(f"{name}_inverse_dynamics_derivatives"),
+            "regressor": result["counts"].get(f"{name}_regressor"),
+            "nb": harness.base_parameter_count(result["files"][f"c/{name}.h"], name),
             "textbook": textbook_rnea(n),
             "files": result["files"]}
 

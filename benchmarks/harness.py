@@ -7,7 +7,7 @@ bench_robot.c per robot as C99, bench_pinocchio.cpp as C++17 once, all with one 
 object is reused while its sources, flags and compilers are unchanged), writes the model and input
 files that it reads, and runs it in its check or timing mode, for the SCARA's full set of functions
 or for any robot's inverse dynamics, mass matrix and (where its header declares them) inverse and
-forward dynamics derivatives (`robot=`).
+forward dynamics derivatives and base regressor (`robot=`).
 """
 from __future__ import annotations
 
@@ -273,6 +273,23 @@ def declares_derivatives(header: str, robot: str) -> bool:
     return all(re.search(rf"\b{robot}_{f}\s*\(", header) for f in DERIVATIVES)
 
 
+# The base regressor the per-robot mode times when the robot's header declares both (bench_robot.c is
+# compiled with -DBENCH_REGRESSOR=1 then): NAME_regressor (nq x NB) and NAME_base_parameters.
+REGRESSOR = ("regressor", "base_parameters")
+
+
+def declares_regressor(header: str, robot: str) -> bool:
+    """Whether the generated header text declares NAME_regressor and NAME_base_parameters."""
+    return all(re.search(rf"\b{robot}_{f}\s*\(", header) for f in REGRESSOR)
+
+
+def base_parameter_count(header: str, prefix: str) -> int | None:
+    """<PREFIX>_NB of the generated header (the base parameters, the columns of NAME_regressor), or
+    None where it has none."""
+    found = re.search(rf"#define {prefix.upper()}_NB (\d+)", header)
+    return int(found.group(1)) if found else None
+
+
 def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | None = None,
           casadi: dict | None = None) -> tuple:
     """Compile and link scara_bench for one flag set under build/bench/LABEL from `code` (default:
@@ -318,6 +335,11 @@ def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | N
         else:
             notes.append(f"{name}: generated/c/{name}.h does not declare {' and '.join(f'{name}_{f}' for f in DERIVATIVES)}:"
                          " its derivatives are not benchmarked")
+        if declares_regressor((folder / f"{name}.h").read_text(), name):
+            peer.append("-DBENCH_REGRESSOR=1")
+        else:
+            notes.append(f"{name}: generated/c/{name}.h does not declare {' and '.join(f'{name}_{f}' for f in REGRESSOR)}:"
+                         " its regressor is not benchmarked")
         jobs[name, f"bench_robot_{name}"] = (
             [tools.cc, "-std=c99", *flags, f"-DBENCH_ROBOT={name}", f"-DBENCH_ROBOT_UPPER={name.upper()}",
              f'-DBENCH_HEADER="{name}.h"', *peer, "-I", folder, "-I", HERE, "-c", HERE / "bench_robot.c",
@@ -503,7 +525,10 @@ def run_check(binary: Path, model: Path, pool: Path, robot: str | None = None) -
     """scara_bench --check: {result name: array (rows, values)} of both sides; with `robot`, the
     per-robot mode (gen.inverse_dynamics, gen.mass_matrix, pin.rnea, pin.crba, the derivatives'
     gen.inverse_dynamics_derivatives, gen.forward_dynamics_derivatives, pin.rnea_derivatives,
-    pin.aba_derivatives, and the CasADi peers' casadi.rnea, casadi.rnea_derivatives)."""
+    pin.aba_derivatives, the regressors' gen.regressor (Y, nq x NB row-major), gen.base_parameters
+    (one row), gen.regressor_tau (Y base), pin.joint_torque_regressor (nq x 10 nq row-major),
+    pin.regressor_tau (it times the model's dynamic parameters, plus friction and armature), and the
+    CasADi peers' casadi.rnea, casadi.rnea_derivatives)."""
     done = _run([binary, *_robot_args(robot), model, pool, "--check"])
     if done.returncode != 0:
         raise RuntimeError(f"{binary} --check failed: {done.stderr}")

@@ -16,6 +16,9 @@ write it to benchmarks/RESULTS.md.
    computeRNEADerivatives and CasADi's generated Jacobian of the textbook recursion (the same
    parameter interface), NAME_forward_dynamics_derivatives against computeABADerivatives, from the
    same per-robot runs (checked before timing), beside the multiplication counts.
+7. Regressor, every shipped robot: NAME_regressor (the base regressor, NQ x NB) against Pinocchio's
+   computeJointTorqueRegressor (NQ x 10 NQ), from the same per-robot runs, both checked first as
+   tau = Y beta against NAME_inverse_dynamics; beside NB and the multiplication counts.
 """
 from __future__ import annotations
 
@@ -69,6 +72,9 @@ DERIVATIVE_TARGETS = {"puma560": {"pin.rnea_derivatives": 8.0, "casadi.rnea_deri
                       "scara": {"pin.rnea_derivatives": 30.0}}
 DERIVATIVE_PEERS = {"pin.rnea_derivatives": "computeRNEADerivatives", "casadi.rnea_derivatives": "CasADi's Jacobian"}
 ROBOT_SOLVE_TOLERANCE = 1e-9  # the per-robot check of the forward dynamics derivatives (kRobotSolveTolerance)
+# The issue's targets for NAME_regressor (C, -O3 -march=native): {robot: least ratio
+# computeJointTorqueRegressor / generated}
+REGRESSOR_TARGETS = {"scara": 10.0, "puma560": 10.0}
 
 
 def ensure_toolchain() -> harness.Toolchain:
@@ -350,9 +356,9 @@ def counts_section(k: dict) -> list:
 
 
 def peers_section(k: dict) -> list:
-    """Section 6: inverse-dynamics multiplications of every shipped robot against the CasADi peer,
+    """Section 8: inverse-dynamics multiplications of every shipped robot against the CasADi peer,
     and the scaling table of synthetic chains (benchmarks/scaling.py)."""
-    lines = ["## 7. Peers and scaling", "", "| robot | inverse_dynamics mul (generated) | CasADi SX textbook RNE mul |",
+    lines = ["## 8. Peers and scaling", "", "| robot | inverse_dynamics mul (generated) | CasADi SX textbook RNE mul |",
              "|---|---|---|"]
     lines += [f"| {name} | {k.get('robot_mul', {}).get(name, '—')} | {mul} |" for name, mul in k.get("peers", {}).items()]
     lines += ["", ("Synthetic chains (benchmarks/chains.py), one fresh process each: seconds of the code-generation "
@@ -365,10 +371,10 @@ def peers_section(k: dict) -> list:
 
 
 def gauss_section(k: dict) -> list:
-    """Section 7: the customized recursion's 3-multiplication rotations against the plain ones."""
+    """Section 9: the customized recursion's 3-multiplication rotations against the plain ones."""
     if not k.get("gauss"):
         return []
-    return ["## 8. Gauss's rotations", "",
+    return ["## 9. Gauss's rotations", "",
             ("The customized recursion turns vectors by a joint angle with Gauss's three-multiplication product "
              "(`derive.customized.Recursion.gauss`, on in the shipped code). Both ways, generated and timed in one "
              "C process (benchmarks/gauss_variant.py; 41 interleaved repetitions of ~4 ms over 512 random inputs, medians):"),
@@ -594,6 +600,100 @@ def derivatives_section(rows: list, timings: dict, k: dict) -> list:
     return parts
 
 
+def _regressor_target(name: str, t: dict) -> str:
+    # the robot's target against computeJointTorqueRegressor, met or missed
+    least = REGRESSOR_TARGETS.get(name)
+    if least is None:
+        return "—"
+    ours, theirs = _ns(t, "gen.regressor"), _ns(t, "pin.joint_torque_regressor")
+    if ours is None or theirs is None:
+        return f"{least:g}x: not timed"
+    return f"{least:g}x: {'met' if theirs / ours >= least else 'MISSED'}"
+
+
+def _regressor_timings(name: str, result: dict | None, targets: bool = True) -> list:
+    # gen. ns, Pinocchio ns, ratio, (target)
+    width = 4 if targets else 3
+    if result is None:
+        return ["—"] * width
+    if result.get("refused"):
+        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * (width - 1)
+    t = result["timings"]
+    ours, theirs = _ns(t, "gen.regressor"), _ns(t, "pin.joint_torque_regressor")
+    return [_fmt(ours), _fmt(theirs), _ratio(theirs, ours), *([_regressor_target(name, t)] if targets else [])]
+
+
+_REGRESSOR_HEAD = "regressor ns | computeJointTorqueRegressor ns | Pinocchio / gen."
+
+
+def regressor_table(rows: list, timings: dict, label: str) -> list:
+    """Table 7: per robot, NB, the multiplications of NAME_regressor and the regressor timings of the
+    flag set `label`, with the issue's targets."""
+    lines = [f"| robot | n | NB | regressor mul / add | {_REGRESSOR_HEAD} | target |", "|" + "---|" * 8]
+    for row in rows:
+        cells = [row["n"], row.get("nb") or "—", _ops(row.get("regressor")),
+                 *_regressor_timings(row["name"], timings.get(row["name"], {}).get(label))]
+        lines.append(f"| {row['name']} | " + " | ".join(str(x) for x in cells) + " |")
+    return lines
+
+
+def regressor_timing_table(rows: list, timings: dict, label: str) -> list:
+    """The timing columns of table 7 for another flag set (no target marks: they are for -O3
+    -march=native)."""
+    lines = [f"| robot | {_REGRESSOR_HEAD} |", "|" + "---|" * 4]
+    for row in rows:
+        cells = _regressor_timings(row["name"], timings.get(row["name"], {}).get(label), targets=False)
+        lines.append(f"| {row['name']} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def regressor_headline(timings: dict, rows: list, label: str = "O3-native") -> list:
+    """The issue's regressor targets, one line per robot that has one."""
+    lines = []
+    by_name = {row["name"]: row for row in rows}
+    for name, least in REGRESSOR_TARGETS.items():
+        result = timings.get(name, {}).get(label)
+        if not result or result.get("refused") or "gen.regressor" not in result["timings"]:
+            lines.append(f"- {name} regressor: not timed (see the notes)")
+            continue
+        t = result["timings"]
+        ours, theirs = _ns(t, "gen.regressor"), _ns(t, "pin.joint_torque_regressor")
+        if ours is None or theirs is None:
+            lines.append(f"- {name}_regressor: computeJointTorqueRegressor not timed (target {least:g}x)")
+            continue
+        row = by_name.get(name, {})
+        mul = (row.get("regressor") or {}).get("mul", "—")
+        lines.append(f"- {name}_regressor (C, {harness.FLAG_TEXT[label]}, NB = {row.get('nb') or '—'}): {ours:.0f} ns, "
+                     f"{theirs / ours:.1f}x faster than computeJointTorqueRegressor ({theirs:.0f} ns; target "
+                     f"{least:g}x, {'met' if theirs / ours >= least else 'missed'}); {mul} mul")
+    return lines
+
+
+def regressor_section(rows: list, timings: dict) -> list:
+    """Section 7: the base regressor of every shipped robot."""
+    labels = list(dict.fromkeys(label for per_robot in timings.values() for label in per_robot))
+    first, others = (labels[0], labels[1:]) if labels else ("O3-native", [])
+    targets = ", ".join(f"{name} {least:g}x" for name, least in REGRESSOR_TARGETS.items())
+    parts = ["## 7. Regressor (C, per call)", "",
+             ("From the per-robot runs of section 5 (the same binaries, pool, parameters, repetitions and process): "
+              "NAME_regressor, the base regressor Y (NQ x NB, row-major, tau = Y beta with beta from "
+              "NAME_base_parameters(p), friction and armature included), against Pinocchio's "
+              "`computeJointTorqueRegressor(model, data, q, v, a)` (NQ x 10 NQ, the link frames' dynamic parameters, "
+              "no friction or armature columns: the peer a user has), its result copied out of Data as the other "
+              "Pinocchio rows are. NAME_base_parameters runs once per parameter set and is not timed. Checked first "
+              "on the whole pool: Y beta, and Pinocchio's regressor times its model's dynamic parameters "
+              "(`model.inertias[i].toDynamicParameters()`) plus friction and armature, both against "
+              f"NAME_inverse_dynamics (itself checked against rnea); a robot is not timed if either differs by more "
+              f"than {ROBOT_TOLERANCE:.0e} relative to max(1, |tau|). NB: the generated header's NAME_NB; "
+              "multiplications: NAME_regressor as printed after CSE (`stages.counts`). The issue's targets (-O3 "
+              f"-march=native, computeJointTorqueRegressor / generated): {targets}, marked in the first table only. "
+              f"C columns: {harness.FLAG_TEXT[first]}."), "",
+             *regressor_table(rows, timings, first), ""]
+    for label in others:
+        parts += [f"The same at {harness.FLAG_TEXT[label]}:", "", *regressor_timing_table(rows, timings, label), ""]
+    return parts
+
+
 def robots_section(rows: list, timings: dict) -> list:
     """Section 5: every shipped robot."""
     labels = list(dict.fromkeys(label for per_robot in timings.values() for label in per_robot))
@@ -634,11 +734,12 @@ def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, n
         notes.append(f"the timed generated/{', generated/'.join(stale)} differ from what a fresh derivation gives "
                      "(stale, or regenerated during the run): the timings are for the files as they were at the "
                      "start, the counts for the fresh derivation")
-    parts = [*header_section(info), "## Headline", "", *headline(c, py, k), *derivatives_headline(timings, rows, k), "",
+    parts = [*header_section(info), "## Headline", "", *headline(c, py, k), *derivatives_headline(timings, rows, k),
+             *regressor_headline(timings, rows), "",
              *c_section(c),
              *python_section(py, c), *counts_section(k), "## 4. Derivation time of the SCARA", "",
              *derivation_table(k), "", *robots_section(rows, timings), *derivatives_section(rows, timings, k),
-             *peers_section(k), *gauss_section(k)]
+             *regressor_section(rows, timings), *peers_section(k), *gauss_section(k)]
     if notes:
         parts += ["## Notes", "", *(f"- {n}" for n in dict.fromkeys(notes)), ""]
     return "\n".join(parts)
@@ -654,7 +755,8 @@ def main() -> int:
     print("C benchmark (generated C vs Pinocchio C++)", flush=True)
     c, binaries = run_c(tools, timed, notes)
     print("C benchmark of every shipped robot (inverse dynamics vs rnea, mass matrix vs crba, derivatives vs "
-          "computeRNEADerivatives, computeABADerivatives and CasADi's Jacobian)", flush=True)
+          "computeRNEADerivatives, computeABADerivatives and CasADi's Jacobian, regressor vs "
+          "computeJointTorqueRegressor)", flush=True)
     robot_timings = run_robots(binaries, timed, notes)
     print("Python benchmark (generated numpy vs pinocchio.rnea loop vs numeric recursion)", flush=True)
     py = bench_python.run(timed["python/scara.py"])

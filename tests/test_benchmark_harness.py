@@ -1,8 +1,8 @@
 """The benchmark harness (benchmarks/) computes what Pinocchio computes, so `make bench` cannot
 silently time different things: scara_bench, built once as make bench builds it (-O2), runs in its
 check modes on a few inputs (the SCARA's every function, and every shipped robot's inverse dynamics,
-mass matrix and inverse and forward dynamics derivatives), and all of its sides (the CasADi peers
-included) (the generated C, and Pinocchio's C++ on the model file
+mass matrix, inverse and forward dynamics derivatives and base regressor), and all of its sides (the
+CasADi peers and Pinocchio's computeJointTorqueRegressor included) (the generated C, and Pinocchio's C++ on the model file
 written from tests/reference.py::pinocchio_model) are compared with Python's pinocchio; the timing
 modes check before timing and refuse to time a disagreement; the Python benchmark's callers are
 compared with pinocchio.rnea. Nothing here is timed."""
@@ -269,6 +269,53 @@ def test_every_robot_forward_dynamics_derivatives_are_pinocchio_aba_derivatives(
         _close(b.results[side][i], expected, 1e-9)
 
 
+def test_every_shipped_robot_declares_its_regressor():
+    # else the per-robot mode would leave the regressor out, with only a note
+    for name in SHIPPED:
+        header = harness.generated_code(name)[f"c/{name}.h"]
+        assert harness.declares_regressor(header, name), name
+        assert harness.base_parameter_count(header, name) is not None, name
+    assert not harness.declares_regressor("void scara_regressor(const double p[1]);", "scara")
+    assert harness.base_parameter_count("#define SCARA_NQ 4", "scara") is None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_robot_generated_regressor_times_base_parameters_is_inverse_dynamics(robots, name):
+    b = robots[name]
+    n = b.robot.n
+    nb = harness.base_parameter_count(harness.generated_code(name)[f"c/{name}.h"], name)
+    for side in ("gen.regressor", "gen.regressor_tau", "gen.base_parameters"):
+        assert side in b.results, f"{name}: {side} was not built ({harness.REGRESSOR} declared?)"
+    base = b.results["gen.base_parameters"]
+    assert base.shape == (1, nb)  # one row: the pool's parameter vector
+    assert b.results["gen.regressor"].shape == (len(b.q), n * nb)
+    assert len(b.results["gen.regressor_tau"]) == len(b.q)
+    for i in range(len(b.q)):
+        expected = reference.pinocchio_inverse_dynamics(b.model, b.data, b.links, b.q[i], b.qd[i], b.qdd[i])
+        _close(b.results["gen.regressor"][i].reshape(n, nb) @ base[0], expected)
+        _close(b.results["gen.regressor_tau"][i], expected)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_robot_pinocchio_regressor_is_computeJointTorqueRegressor_plus_friction_and_armature(robots, name):
+    import pinocchio as pin
+
+    b = robots[name]
+    n = b.robot.n
+    assert "pin.joint_torque_regressor" in b.results and "pin.regressor_tau" in b.results, name
+    assert b.results["pin.joint_torque_regressor"].shape == (len(b.q), 10 * n * n)
+    pi = np.concatenate([b.model.inertias[j].toDynamicParameters() for j in range(1, b.model.njoints)])
+    for i in range(len(b.q)):
+        regressor = pin.computeJointTorqueRegressor(b.model, b.data, b.q[i], b.qd[i], b.qdd[i])
+        _close(b.results["pin.joint_torque_regressor"][i].reshape(n, 10 * n), regressor)
+        expected = reference.pinocchio_inverse_dynamics(b.model, b.data, b.links, b.q[i], b.qd[i], b.qdd[i])
+        _close(regressor @ pi + reference.friction_numeric(b.links, b.qd[i], np.zeros(n)) + b.model.armature * b.qdd[i],
+               expected)
+        _close(b.results["pin.regressor_tau"][i], expected)
+
+
 @pytest.mark.slow
 def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
     for name, b in robots.items():
@@ -276,20 +323,26 @@ def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
         # the CasADi peers and the derivatives, checked and timed alike
         peers = {"casadi.rnea", "casadi.rnea_derivatives"} & set(b.results)
         derivatives = {"gen.inverse_dynamics_derivatives", "gen.forward_dynamics_derivatives"} & set(b.results)
-        checked = {"gen.inverse_dynamics", "gen.mass_matrix"} | peers | derivatives
+        # the regressors: Y base and Pinocchio's regressor times its parameters, both against inverse dynamics
+        regressors = {"gen.regressor_tau", "pin.regressor_tau"} if "gen.regressor" in b.results else set()
+        checked = {"gen.inverse_dynamics", "gen.mass_matrix"} | peers | derivatives | regressors
         assert result["checked"] and set(result["checks"]) == checked
         tolerances = {k: 1e-9 if k == "gen.forward_dynamics_derivatives" else 1e-10 for k in checked}
         assert all(c["error"] <= c["tolerance"] == tolerances[k] for k, c in result["checks"].items()), \
             (name, result["checks"])
+        assert all(result["checks"][k]["against"] == "gen.inverse_dynamics" for k in regressors)
         pinocchio = {"pin.rnea_derivatives", "pin.aba_derivatives"} if derivatives or peers - {"casadi.rnea"} else set()
+        timed_regressors = {"gen.regressor", "pin.joint_torque_regressor"} if regressors else set()
         assert set(result["timings"]) == ({"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"} | peers
-                                          | derivatives | pinocchio)
+                                          | derivatives | pinocchio | timed_regressors)
 
 
 @pytest.mark.slow
 def test_robot_timing_mode_refuses_a_disagreement(robots, built, tmp_path):
     # the generated side gets g off by 1e-6 relative: the torques and their derivatives in q differ
-    # by far more than 1e-10 relative, the mass matrices not at all; nothing is timed
+    # by far more than 1e-10 relative, the mass matrices not at all; Pinocchio's regressor times its
+    # parameters differs from the generated torques, the generated Y base (the same wrong g on both
+    # factors) does not; nothing is timed
     b = robots["puma560"]
     vector = list(b.vector)
     g = b.robot.parameter_names.index("g")
@@ -302,6 +355,7 @@ def test_robot_timing_mode_refuses_a_disagreement(robots, built, tmp_path):
     assert checks["gen.inverse_dynamics"]["error"] > 1e-10 >= checks["gen.mass_matrix"]["error"]
     assert checks["gen.inverse_dynamics_derivatives"]["error"] > 1e-10
     assert checks["gen.forward_dynamics_derivatives"]["error"] > 1e-10
+    assert checks["pin.regressor_tau"]["error"] > 1e-10 >= checks["gen.regressor_tau"]["error"]
     assert "timings" not in refused.value.result
 
 
@@ -322,3 +376,27 @@ def test_python_benchmark_callers_match_pinocchio():
     errors = bench_python.check(scara, p, model, data, chain, n=200)
     assert {"whole", "chunked", "numeric recursion"} <= set(errors)
     assert max(errors.values()) < TOL, errors
+
+
+def test_regressor_table_marks_the_targets_in_the_first_flag_set_only():
+    # the report's rows from made-up medians: the ratios, met/MISSED in the -O3 table, none at -O2
+    import run
+
+    rows = [{"name": "scara", "n": 4, "nb": 19, "regressor": {"mul": 39, "add": 48}},
+            {"name": "puma560", "n": 6, "nb": 52, "regressor": {"mul": 400, "add": 300}},
+            {"name": "planar2r", "n": 2, "nb": 11, "regressor": None}]
+
+    def result(ours, theirs):
+        return {"timings": {"gen.regressor": {"median_ns": ours}, "pin.joint_torque_regressor": {"median_ns": theirs}}}
+
+    timings = {"scara": {"O3-native": result(50.0, 1000.0), "O2": result(60.0, 1200.0)},
+               "puma560": {"O3-native": result(400.0, 3000.0), "O2": result(500.0, 4000.0)},
+               "planar2r": {"O3-native": {"refused": True, "checks": {"gen.regressor_tau": {"error": 1e-3}}}}}
+    first = run.regressor_table(rows, timings, "O3-native")
+    assert first[2] == "| scara | 4 | 19 | 39 / 48 | 50.0 | 1000.0 | 20x | 10x: met |"
+    assert first[3] == "| puma560 | 6 | 52 | 400 / 300 | 400.0 | 3000.0 | 7.5x | 10x: MISSED |"
+    assert first[4].startswith("| planar2r | 2 | 11 | — | not timed: differs by 1.0e-03 |")
+    second = run.regressor_timing_table(rows, timings, "O2")
+    assert second[2] == "| scara | 60.0 | 1200.0 | 20x |" and "met" not in "".join(second)
+    headline = run.regressor_headline(timings, rows)
+    assert "target 10x, met" in headline[0] and "target 10x, missed" in headline[1]
