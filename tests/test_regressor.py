@@ -1,0 +1,47 @@
+"""The generated base regressor and base parameters of every shipped robot and of a URDF arm: its
+columns are those of Pinocchio's standard regressor (computeJointTorqueRegressor, moved into the
+description's link frames, with friction and armature columns) that derive.base_parameters keeps,
+and regressor(q, qd, qdd, p) @ base_parameters(p) is inverse_dynamics in C and Python, batched."""
+import numpy as np
+import pytest
+import reference as ref
+from numerics import rel_err
+from test_derivatives import c_outputs, generated  # noqa: F401 (generated is a fixture)
+from test_robots import SHIPPED
+
+from derive.identification import pinocchio_standard_regressor
+from derive.regressor import robot_base_parameters
+
+RTOL = 1e-9
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_the_generated_regressor_is_pinocchios_with_the_base_columns(name, generated):  # noqa: F811
+    robot, py, lib = generated(name)
+    n, base = robot.n, robot_base_parameters(robot)
+    rng = np.random.default_rng(len(name))
+    assert py.NB == base.nb and py.BASE_PARAM_NAMES == base.names
+    for _ in range(3):  # parameter sets: the geometry changes Y, the inertia only beta
+        p = ref.random_chain_parameters(rng, robot)
+        pv = np.array([p[k] for k in py.PARAM_NAMES])
+        model, _ = ref.pinocchio_model(robot, p)
+        standard = pinocchio_standard_regressor(model)
+        q, qd, qdd = rng.uniform(-np.pi, np.pi, (3, 5, n))
+        y = py.regressor(q, qd, qdd, p)
+        assert y.shape == (5, n, base.nb)
+        assert rel_err(y, standard(q, qd, qdd)[..., list(base.independent)]) < RTOL
+        beta = py.base_parameters(p)
+        assert rel_err(np.einsum("...ij,j->...i", y, beta), py.inverse_dynamics(q, qd, qdd, p)) < RTOL
+        y_c, = c_outputs(lib, f"{name}_regressor", (pv, q[0], qd[0], qdd[0]), (n * base.nb,))
+        beta_c, = c_outputs(lib, f"{name}_base_parameters", (pv,), (base.nb,))
+        assert rel_err(y_c.reshape(n, base.nb), y[0]) < RTOL and rel_err(beta_c, beta) < RTOL
+
+
+def test_the_regressor_reads_no_inertial_parameter(generated):  # noqa: F811
+    # identification exists to replace the inertial values: Y_b must not depend on them
+    robot, py, _ = generated("scara")
+    rng = np.random.default_rng(3)
+    p, other = (ref.random_chain_parameters(rng, robot) for _ in range(2))
+    geometry = {k: p[k] for k in ("l1", "l2", "d2", "g")}
+    q, qd, qdd = rng.normal(size=(3, robot.n))
+    assert np.array_equal(py.regressor(q, qd, qdd, p), py.regressor(q, qd, qdd, {**other, **geometry}))
