@@ -8,6 +8,8 @@ expanded closed forms are not differentiated.
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import sympy as sp
 
 from derive.customized import (
@@ -23,7 +25,8 @@ from derive.model import Robot
 from derive.placement import PRISMATIC, Chain
 from derive.simplification import trig_pairs
 
-FUNCTIONS = ("inverse_dynamics_derivatives", "coriolis_matrix", "kinetic_energy", "potential_energy")
+FUNCTIONS = ("inverse_dynamics_derivatives", "inverse_dynamics_and_derivatives", "coriolis_matrix", "kinetic_energy",
+             "potential_energy")
 
 
 def joint_seeds(robot: Robot) -> dict:
@@ -35,20 +38,33 @@ def joint_seeds(robot: Robot) -> dict:
     return seeds
 
 
-def inverse_dynamics_derivatives(chain: Chain, robot: Robot) -> list:
-    """[(recorder, outputs)] per body form: d tau / d q then d tau / d qd (row-major, [i, j] =
-    d tau_i / d x_j), friction included (d sign(qd) / d qd is taken as 0)."""
+@lru_cache(maxsize=4)
+def _differentiated(chain: Chain, robot: Robot) -> tuple:
+    # per body form (recorder, tau, d tau / d q, d tau / d qd), recorded once for the two functions
+    # that print them; without Gauss's 3-multiplication rotations: they save a product in the
+    # recursion, but their sums are differentiated too (the PUMA: 987 mul with the plain
+    # rotations, 1078 with Gauss's)
     out = []
     for barycentric, bodies in body_variants(chain, robot):
-        # without Gauss's 3-multiplication rotations: they save a product in the recursion, but their
-        # sums are differentiated too (the PUMA: 987 mul with the plain rotations, 1078 with Gauss's)
         recursion = Recursion(chain, robot, barycentric=barycentric, bodies=bodies)
         recursion.gauss = False
         tau = recursion.joint_forces(robot.q, robot.qd, robot.qdd)
         by_q = forward_mode(recursion.rec, tau, robot.q, joint_seeds(robot))
         by_qd = forward_mode(recursion.rec, tau, robot.qd, {v: {v: 1} for v in robot.qd})
-        out.append((recursion.rec, list(by_q) + list(by_qd)))
-    return out
+        out.append((recursion.rec, list(tau), list(by_q), list(by_qd)))
+    return tuple(out)
+
+
+def inverse_dynamics_derivatives(chain: Chain, robot: Robot) -> list:
+    """[(recorder, outputs)] per body form: d tau / d q then d tau / d qd (row-major, [i, j] =
+    d tau_i / d x_j), friction included (d sign(qd) / d qd is taken as 0)."""
+    return [(rec, by_q + by_qd) for rec, _, by_q, by_qd in _differentiated(chain, robot)]
+
+
+def inverse_dynamics_and_derivatives(chain: Chain, robot: Robot) -> list:
+    """[(recorder, outputs)] per body form: tau, then its derivatives as `inverse_dynamics_derivatives`:
+    one program, the joint forces nearly free beside their derivatives (iLQR and DDP need both)."""
+    return [(rec, tau + by_q + by_qd) for rec, tau, by_q, by_qd in _differentiated(chain, robot)]
 
 
 def coriolis_matrix(chain: Chain, robot: Robot) -> list:
@@ -118,7 +134,8 @@ def _at_zero(rec: Recorder, expr: sp.Expr, robot: Robot) -> sp.Expr:
 
 def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
     """[(temporaries, reduced)] of the generated function `name` if it is one of FUNCTIONS, else []."""
-    builders = {"inverse_dynamics_derivatives": inverse_dynamics_derivatives, "coriolis_matrix": coriolis_matrix,
+    builders = {"inverse_dynamics_derivatives": inverse_dynamics_derivatives,
+                "inverse_dynamics_and_derivatives": inverse_dynamics_and_derivatives, "coriolis_matrix": coriolis_matrix,
                 "kinetic_energy": kinetic_energy, "potential_energy": potential_energy}
     if name not in builders:
         return []

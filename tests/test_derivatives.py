@@ -199,3 +199,16 @@ def test_c_forward_dynamics_derivatives_refuses_what_forward_dynamics_refuses(ge
     assert rc == 2 and all(np.isnan(o).all() for o in outs)  # SCARA_SINGULAR: nothing joint 4 moves has inertia
     with pytest.raises(ValueError, match="singular"):
         py.forward_dynamics_derivatives(np.zeros(n), np.zeros(n), np.zeros(n), singular)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_the_combined_function_is_inverse_dynamics_and_its_derivatives(name, generated):
+    robot, py, lib = generated(name)
+    n = robot.n
+    for p, pv, _, _, _, q, qd, qdd in _cases(robot, py, 7):
+        tau, dq, dqd = py.inverse_dynamics_and_derivatives(q, qd, qdd, p)
+        tau_c, dq_c, dqd_c = c_outputs(lib, f"{name}_inverse_dynamics_and_derivatives", (pv, q, qd, qdd),
+                                       (n, n * n, n * n))
+        want = (py.inverse_dynamics(q, qd, qdd, p), *py.inverse_dynamics_derivatives(q, qd, qdd, p))
+        for got, got_c, w in zip((tau, dq, dqd), (tau_c, dq_c.reshape(n, n), dqd_c.reshape(n, n)), want):
+            assert rel_err(got, w) < 1e-12 and rel_err(got_c, w) < 1e-12

@@ -110,6 +110,11 @@ def derivative_specs(robot: Robot) -> tuple:
                      "qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.",
                      (a["q"], a["qd"], a["qdd"]), (Output("dtau_dq", sp.zeros(n, n), square.replace("x_j", "q_j")),
                                                    Output("dtau_dqd", sp.zeros(n, n), square.replace("x_j", "qd_j")))),
+        FunctionSpec("inverse_dynamics_and_derivatives", "inverse_dynamics and inverse_dynamics_derivatives in one "
+                     "program, which shares the recursion's intermediates.", (a["q"], a["qd"], a["qdd"]),
+                     (Output("tau", sp.zeros(n, 1), "generalized forces (N m, N)"),
+                      Output("dtau_dq", sp.zeros(n, n), square.replace("x_j", "q_j")),
+                      Output("dtau_dqd", sp.zeros(n, n), square.replace("x_j", "qd_j")))),
         FunctionSpec("coriolis_matrix", "Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is "
                      "skew-symmetric.", (a["q"], a["qd"]), (Output("C", sp.zeros(n, n), f"{n}x{n}, row-major"),)),
         FunctionSpec("kinetic_energy", "Kinetic energy T = qd^T M qd / 2 (armature included).", (a["q"], a["qd"]),

@@ -141,6 +141,16 @@ void cobra600_gravity(const double p[COBRA600_NP], const double q[COBRA600_NQ], 
  */
 void cobra600_inverse_dynamics_derivatives(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double dtau_dq[COBRA600_NQ * COBRA600_NQ], double dtau_dqd[COBRA600_NQ * COBRA600_NQ]);
 
+/* inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   tau (out): generalized forces (N m, N)
+ *   dtau_dq (out): 4x4, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 4x4, row-major, [i, j] = d tau_i / d qd_j
+ */
+void cobra600_inverse_dynamics_and_derivatives(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double tau[COBRA600_NQ], double dtau_dq[COBRA600_NQ * COBRA600_NQ], double dtau_dqd[COBRA600_NQ * COBRA600_NQ]);
+
 /* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)

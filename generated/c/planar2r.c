@@ -320,6 +320,92 @@ void planar2r_inverse_dynamics_derivatives(const double p[PLANAR2R_NP], const do
     dtau_dqd[3] = fv2;
 }
 
+void planar2r_inverse_dynamics_and_derivatives(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ], double dtau_dq[PLANAR2R_NQ * PLANAR2R_NQ], double dtau_dqd[PLANAR2R_NQ * PLANAR2R_NQ])
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q1_dd = qdd[0];
+    const double q2_dd = qdd[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double g = p[PLANAR2R_P_G];
+    const double m1 = p[PLANAR2R_P_M1];
+    const double cx1 = p[PLANAR2R_P_CX1];
+    const double cy1 = p[PLANAR2R_P_CY1];
+    const double Izz1 = p[PLANAR2R_P_IZZ1];
+    const double fv1 = p[PLANAR2R_P_FV1];
+    const double fc1 = p[PLANAR2R_P_FC1];
+    const double Ia1 = p[PLANAR2R_P_IA1];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double Izz2 = p[PLANAR2R_P_IZZ2];
+    const double fv2 = p[PLANAR2R_P_FV2];
+    const double fc2 = p[PLANAR2R_P_FC2];
+    const double Ia2 = p[PLANAR2R_P_IA2];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = cx1*m1;
+    const double _tmp1 = _tmp0 + l1*(m1 + m2);
+    const double _tmp2 = cy1*m1;
+    const double _tmp3 = (l1*l1);
+    const double _tmp4 = Izz1 + 2.0*_tmp0*l1 + _tmp3*m2 + m1*(_tmp3 + (cx1*cx1) + (cy1*cy1));
+    const double _tmp5 = cx2*m2;
+    const double _tmp6 = _tmp5 + l2*m2;
+    const double _tmp7 = cy2*m2;
+    const double _tmp8 = Izz2 + 2.0*_tmp5*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2));
+    const double _tmp9 = S1*g;
+    const double _tmp10 = C1*g;
+    const double _tmp11 = (q1_d*q1_d);
+    const double _tmp12 = _tmp9 - _tmp11*l1;
+    const double _tmp13 = _tmp10 + l1*q1_dd;
+    const double _tmp14 = C2*_tmp12 + S2*_tmp13;
+    const double _tmp15 = C2*_tmp13 - S2*_tmp12;
+    const double _tmp16 = q1_dd + q2_dd;
+    const double _tmp17 = q1_d + q2_d;
+    const double _tmp18 = (_tmp17*_tmp17);
+    const double _tmp19 = -_tmp16*_tmp7 - _tmp18*_tmp6;
+    const double _tmp20 = _tmp16*_tmp6 - _tmp18*_tmp7;
+    const double _tmp21 = _tmp15*_tmp6 - _tmp14*_tmp7 + _tmp16*_tmp8;
+    const double _tmp22 = _tmp1*_tmp10 - _tmp2*_tmp9 + _tmp4*q1_dd;
+    const double _tmp23 = C2*_tmp19 - S2*_tmp20;
+    const double _tmp24 = C2*_tmp20 + S2*_tmp19;
+    const double _tmp25 = _tmp21 + _tmp22 + _tmp24*l1;
+    const double _tmp26 = C2*_tmp10 - S2*_tmp9;
+    const double _tmp27 = -C2*_tmp9 - S2*_tmp10;
+    const double _tmp28 = -_tmp14*_tmp6 - _tmp15*_tmp7;
+    const double _tmp29 = _tmp27*_tmp6 - _tmp26*_tmp7;
+    const double _tmp30 = -_tmp1*_tmp9 - _tmp10*_tmp2;
+    const double _tmp31 = _tmp23*l1 + _tmp28;
+    const double _tmp32 = _tmp29 + _tmp30;
+    const double _tmp33 = 2.0*q1_d;
+    const double _tmp34 = -_tmp33*l1;
+    const double _tmp35 = C2*_tmp34;
+    const double _tmp36 = -S2*_tmp34;
+    const double _tmp37 = 2.0*_tmp17;
+    const double _tmp38 = -_tmp37*_tmp6;
+    const double _tmp39 = -_tmp37*_tmp7;
+    const double _tmp40 = _tmp36*_tmp6 - _tmp35*_tmp7;
+    const double _tmp41 = C2*_tmp39 + S2*_tmp38;
+    const double _tmp42 = _tmp41*l1;
+    const double _tmp43 = _tmp40 + _tmp42;
+    const double _tmp44 = _tmp43 + fv1;
+    tau[0] = Ia1*q1_dd + _tmp25 + fc1*(((q1_d) > 0) - ((q1_d) < 0)) + fv1*q1_d;
+    tau[1] = Ia2*q2_dd + _tmp21 + fc2*(((q2_d) > 0) - ((q2_d) < 0)) + fv2*q2_d;
+    dtau_dq[0] = _tmp32;
+    dtau_dq[1] = _tmp31;
+    dtau_dq[2] = _tmp29;
+    dtau_dq[3] = _tmp28;
+    dtau_dqd[0] = _tmp44;
+    dtau_dqd[1] = _tmp42;
+    dtau_dqd[2] = _tmp40;
+    dtau_dqd[3] = fv2;
+}
+
 void planar2r_coriolis_matrix(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], double C[PLANAR2R_NQ * PLANAR2R_NQ])
 {
     const double q2 = q[1];

@@ -115,6 +115,16 @@ void planar2r_gravity(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], 
  */
 void planar2r_inverse_dynamics_derivatives(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double dtau_dq[PLANAR2R_NQ * PLANAR2R_NQ], double dtau_dqd[PLANAR2R_NQ * PLANAR2R_NQ]);
 
+/* inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   tau (out): generalized forces (N m, N)
+ *   dtau_dq (out): 2x2, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 2x2, row-major, [i, j] = d tau_i / d qd_j
+ */
+void planar2r_inverse_dynamics_and_derivatives(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double tau[PLANAR2R_NQ], double dtau_dq[PLANAR2R_NQ * PLANAR2R_NQ], double dtau_dqd[PLANAR2R_NQ * PLANAR2R_NQ]);
+
 /* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)

@@ -103,6 +103,16 @@ void puma560_gravity(const double p[PUMA560_NP], const double q[PUMA560_NQ], dou
  */
 void puma560_inverse_dynamics_derivatives(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double dtau_dq[PUMA560_NQ * PUMA560_NQ], double dtau_dqd[PUMA560_NQ * PUMA560_NQ]);
 
+/* inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   tau (out): generalized forces (N m, N)
+ *   dtau_dq (out): 6x6, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 6x6, row-major, [i, j] = d tau_i / d qd_j
+ */
+void puma560_inverse_dynamics_and_derivatives(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ], const double qdd[PUMA560_NQ], double tau[PUMA560_NQ], double dtau_dq[PUMA560_NQ * PUMA560_NQ], double dtau_dqd[PUMA560_NQ * PUMA560_NQ]);
+
 /* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)

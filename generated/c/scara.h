@@ -144,6 +144,16 @@ void scara_gravity(const double p[SCARA_NP], const double q[SCARA_NQ], double ta
  */
 void scara_inverse_dynamics_derivatives(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double dtau_dq[SCARA_NQ * SCARA_NQ], double dtau_dqd[SCARA_NQ * SCARA_NQ]);
 
+/* inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   tau (out): generalized forces (N m, N)
+ *   dtau_dq (out): 4x4, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 4x4, row-major, [i, j] = d tau_i / d qd_j
+ */
+void scara_inverse_dynamics_and_derivatives(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double tau[SCARA_NQ], double dtau_dq[SCARA_NQ * SCARA_NQ], double dtau_dqd[SCARA_NQ * SCARA_NQ]);
+
 /* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)

@@ -102,6 +102,16 @@ void stanford_gravity(const double p[STANFORD_NP], const double q[STANFORD_NQ], 
  */
 void stanford_inverse_dynamics_derivatives(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double dtau_dq[STANFORD_NQ * STANFORD_NQ], double dtau_dqd[STANFORD_NQ * STANFORD_NQ]);
 
+/* inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+ *   q: joint positions (rad for revolute joints, m for prismatic)
+ *   qd: joint velocities (rad/s, m/s)
+ *   qdd: joint accelerations (rad/s^2, m/s^2)
+ *   tau (out): generalized forces (N m, N)
+ *   dtau_dq (out): 6x6, row-major, [i, j] = d tau_i / d q_j
+ *   dtau_dqd (out): 6x6, row-major, [i, j] = d tau_i / d qd_j
+ */
+void stanford_inverse_dynamics_and_derivatives(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ], const double qdd[STANFORD_NQ], double tau[STANFORD_NQ], double dtau_dq[STANFORD_NQ * STANFORD_NQ], double dtau_dqd[STANFORD_NQ * STANFORD_NQ]);
+
 /* Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
  *   q: joint positions (rad for revolute joints, m for prismatic)
  *   qd: joint velocities (rad/s, m/s)

@@ -1267,6 +1267,419 @@ def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
     )
 
 
+def inverse_dynamics_and_derivatives(q, qd, qdd, p):
+    """inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
+    returns tau: (..., 4) generalized forces (N m, N)
+    returns dtau_dq: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d q_j
+    returns dtau_dqd: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d qd_j
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        flat = numpy.array(_finite(_inverse_dynamics_and_derivatives_scalar(*sample, _parameters(p)), "inverse_dynamics_and_derivatives"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+        flat = _evaluate(_inverse_dynamics_and_derivatives, arrays, batch, _parameters(p), (36,), "inverse_dynamics_and_derivatives")
+    return tuple(flat[..., start:stop].reshape(flat.shape[:-1] + shape) for start, stop, shape in ((0, 4, (4,)), (4, 20, (4, 4)), (20, 36, (4, 4))))
+
+
+def _inverse_dynamics_and_derivatives(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    g = P[0]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    fv1 = P[11]
+    fc1 = P[12]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    fv2 = P[24]
+    fc2 = P[25]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    fv3 = P[37]
+    fc3 = P[38]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    fv4 = P[50]
+    fc4 = P[51]
+    Ia4 = P[52]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = -0.325*_tmp11
+    _tmp13 = (0.325)*q1_dd
+    _tmp14 = C2*_tmp12 + S2*_tmp13
+    _tmp15 = C2*_tmp13 - S2*_tmp12
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = _tmp14 - 0.275*_tmp18
+    _tmp20 = _tmp15 + (0.275)*_tmp16
+    _tmp21 = q3_dd - g
+    _tmp22 = C4*_tmp19 - S4*_tmp20
+    _tmp23 = -C4*_tmp20 - S4*_tmp19
+    _tmp24 = q4_dd - _tmp16
+    _tmp25 = q4_d - _tmp17
+    _tmp26 = (_tmp25*_tmp25)
+    _tmp27 = -_tmp24*_tmp9 - _tmp26*_tmp8
+    _tmp28 = _tmp24*_tmp8 - _tmp26*_tmp9
+    _tmp29 = _tmp10*_tmp24 - _tmp22*_tmp9 + _tmp23*_tmp8
+    _tmp30 = _tmp16*_tmp7 - _tmp18*_tmp6 + _tmp19*_tmp5
+    _tmp31 = -_tmp16*_tmp6 - _tmp18*_tmp7 - _tmp20*_tmp5
+    _tmp32 = _tmp21*_tmp5
+    _tmp33 = -_tmp19*_tmp7 - _tmp20*_tmp6
+    _tmp34 = C4*_tmp27 - S4*_tmp28
+    _tmp35 = C4*_tmp28 + S4*_tmp27
+    _tmp36 = _tmp30 + _tmp34
+    _tmp37 = _tmp31 + _tmp35
+    _tmp38 = _tmp29 + _tmp33
+    _tmp39 = -_tmp16*_tmp3 - _tmp18*_tmp2
+    _tmp40 = _tmp16*_tmp2 - _tmp18*_tmp3
+    _tmp41 = _tmp15*_tmp2 - _tmp14*_tmp3 + _tmp16*_tmp4
+    _tmp42 = _tmp36 + _tmp39
+    _tmp43 = _tmp40 - _tmp37
+    _tmp44 = _tmp41 - 0.275*_tmp37 - _tmp38
+    _tmp45 = _tmp0*q1_dd
+    _tmp46 = C2*_tmp43 + S2*_tmp42
+    _tmp47 = _tmp44 + _tmp45 + (0.325)*_tmp46
+    _tmp48 = C4*_tmp15 + S4*_tmp14
+    _tmp49 = C4*_tmp14 - S4*_tmp15
+    _tmp50 = -_tmp22*_tmp8 - _tmp23*_tmp9
+    _tmp51 = _tmp49*_tmp8 - _tmp48*_tmp9
+    _tmp52 = _tmp15*_tmp5
+    _tmp53 = _tmp14*_tmp5
+    _tmp54 = _tmp14*_tmp6 - _tmp15*_tmp7
+    _tmp55 = _tmp51 + _tmp54
+    _tmp56 = -_tmp14*_tmp2 - _tmp15*_tmp3
+    _tmp57 = _tmp56 - 0.275*_tmp53 - _tmp55
+    _tmp58 = -0.275*_tmp34 - _tmp50
+    _tmp59 = C2*(_tmp42 - _tmp53) + S2*(_tmp52 - _tmp43)
+    _tmp60 = -C2*_tmp34 - S2*_tmp35
+    _tmp61 = _tmp57 + (0.325)*_tmp59
+    _tmp62 = _tmp58 + (0.325)*_tmp60
+    _tmp63 = 2*q1_d
+    _tmp64 = -0.325*_tmp63
+    _tmp65 = C2*_tmp64
+    _tmp66 = -S2*_tmp64
+    _tmp67 = 2*_tmp17
+    _tmp68 = -0.275*_tmp67
+    _tmp69 = _tmp65 + _tmp68
+    _tmp70 = C4*_tmp69 - S4*_tmp66
+    _tmp71 = C4*_tmp68
+    _tmp72 = -C4*_tmp66 - S4*_tmp69
+    _tmp73 = -S4*_tmp68
+    _tmp74 = -2*_tmp25
+    _tmp75 = -_tmp74*_tmp8
+    _tmp76 = -_tmp74*_tmp9
+    _tmp77 = _tmp72*_tmp8 - _tmp70*_tmp9
+    _tmp78 = _tmp73*_tmp8 - _tmp71*_tmp9
+    _tmp79 = _tmp6*_tmp67
+    _tmp80 = _tmp5*_tmp69 - _tmp79
+    _tmp81 = _tmp5*_tmp68 - _tmp79
+    _tmp82 = _tmp67*_tmp7
+    _tmp83 = -_tmp5*_tmp66 - _tmp82
+    _tmp84 = -_tmp6*_tmp66 - _tmp69*_tmp7
+    _tmp85 = -_tmp68*_tmp7
+    _tmp86 = C4*_tmp75 - S4*_tmp76
+    _tmp87 = C4*_tmp76 + S4*_tmp75
+    _tmp88 = _tmp80 + _tmp86
+    _tmp89 = _tmp81 + _tmp86
+    _tmp90 = _tmp83 + _tmp87
+    _tmp91 = _tmp87 - _tmp82
+    _tmp92 = _tmp77 + _tmp84
+    _tmp93 = _tmp78 + _tmp85
+    _tmp94 = -_tmp2*_tmp67
+    _tmp95 = -_tmp3*_tmp67
+    _tmp96 = _tmp2*_tmp66 - _tmp3*_tmp65
+    _tmp97 = _tmp88 + _tmp94
+    _tmp98 = _tmp89 + _tmp94
+    _tmp99 = _tmp95 - _tmp90
+    _tmp100 = _tmp95 - _tmp91
+    _tmp101 = _tmp96 - 0.275*_tmp90 - _tmp92
+    _tmp102 = -0.275*_tmp91 - _tmp93
+    _tmp103 = (0.275)*_tmp87
+    _tmp104 = C2*_tmp99 + S2*_tmp97
+    _tmp105 = C2*_tmp100 + S2*_tmp98
+    _tmp106 = C2*_tmp87 - S2*_tmp86
+    _tmp107 = _tmp101 + (0.325)*_tmp104
+    _tmp108 = _tmp102 + (0.325)*_tmp105
+    _tmp109 = _tmp103 + (0.325)*_tmp106
+    _tmp110 = _tmp107 + fv1
+    _tmp111 = _tmp102 + fv2
+    out = numpy.empty(q.shape[1:] + (36,))
+    out[..., 0] = Ia1*q1_dd + _tmp47 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = Ia2*q2_dd + _tmp44 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = Ia3*q3_dd + _tmp32 + fc3*numpy.sign(q3_d) + fv3*q3_d
+    out[..., 3] = Ia4*q4_dd + _tmp29 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 4] = 0
+    out[..., 5] = _tmp61
+    out[..., 6] = 0
+    out[..., 7] = _tmp62
+    out[..., 8] = 0
+    out[..., 9] = _tmp57
+    out[..., 10] = 0
+    out[..., 11] = _tmp58
+    out[..., 12] = 0
+    out[..., 13] = 0
+    out[..., 14] = 0
+    out[..., 15] = 0
+    out[..., 16] = 0
+    out[..., 17] = _tmp51
+    out[..., 18] = 0
+    out[..., 19] = _tmp50
+    out[..., 20] = _tmp110
+    out[..., 21] = _tmp108
+    out[..., 22] = 0
+    out[..., 23] = _tmp109
+    out[..., 24] = _tmp101
+    out[..., 25] = _tmp111
+    out[..., 26] = 0
+    out[..., 27] = _tmp103
+    out[..., 28] = 0
+    out[..., 29] = 0
+    out[..., 30] = fv3
+    out[..., 31] = 0
+    out[..., 32] = _tmp77
+    out[..., 33] = _tmp78
+    out[..., 34] = 0
+    out[..., 35] = fv4
+    return out
+
+
+def _inverse_dynamics_and_derivatives_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    g = P[0]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    fv1 = P[11]
+    fc1 = P[12]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    fv2 = P[24]
+    fc2 = P[25]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    fv3 = P[37]
+    fc3 = P[38]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    fv4 = P[50]
+    fc4 = P[51]
+    Ia4 = P[52]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = -0.325*_tmp11
+    _tmp13 = (0.325)*q1_dd
+    _tmp14 = C2*_tmp12 + S2*_tmp13
+    _tmp15 = C2*_tmp13 - S2*_tmp12
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = _tmp14 - 0.275*_tmp18
+    _tmp20 = _tmp15 + (0.275)*_tmp16
+    _tmp21 = q3_dd - g
+    _tmp22 = C4*_tmp19 - S4*_tmp20
+    _tmp23 = -C4*_tmp20 - S4*_tmp19
+    _tmp24 = q4_dd - _tmp16
+    _tmp25 = q4_d - _tmp17
+    _tmp26 = (_tmp25*_tmp25)
+    _tmp27 = -_tmp24*_tmp9 - _tmp26*_tmp8
+    _tmp28 = _tmp24*_tmp8 - _tmp26*_tmp9
+    _tmp29 = _tmp10*_tmp24 - _tmp22*_tmp9 + _tmp23*_tmp8
+    _tmp30 = _tmp16*_tmp7 - _tmp18*_tmp6 + _tmp19*_tmp5
+    _tmp31 = -_tmp16*_tmp6 - _tmp18*_tmp7 - _tmp20*_tmp5
+    _tmp32 = _tmp21*_tmp5
+    _tmp33 = -_tmp19*_tmp7 - _tmp20*_tmp6
+    _tmp34 = C4*_tmp27 - S4*_tmp28
+    _tmp35 = C4*_tmp28 + S4*_tmp27
+    _tmp36 = _tmp30 + _tmp34
+    _tmp37 = _tmp31 + _tmp35
+    _tmp38 = _tmp29 + _tmp33
+    _tmp39 = -_tmp16*_tmp3 - _tmp18*_tmp2
+    _tmp40 = _tmp16*_tmp2 - _tmp18*_tmp3
+    _tmp41 = _tmp15*_tmp2 - _tmp14*_tmp3 + _tmp16*_tmp4
+    _tmp42 = _tmp36 + _tmp39
+    _tmp43 = _tmp40 - _tmp37
+    _tmp44 = _tmp41 - 0.275*_tmp37 - _tmp38
+    _tmp45 = _tmp0*q1_dd
+    _tmp46 = C2*_tmp43 + S2*_tmp42
+    _tmp47 = _tmp44 + _tmp45 + (0.325)*_tmp46
+    _tmp48 = C4*_tmp15 + S4*_tmp14
+    _tmp49 = C4*_tmp14 - S4*_tmp15
+    _tmp50 = -_tmp22*_tmp8 - _tmp23*_tmp9
+    _tmp51 = _tmp49*_tmp8 - _tmp48*_tmp9
+    _tmp52 = _tmp15*_tmp5
+    _tmp53 = _tmp14*_tmp5
+    _tmp54 = _tmp14*_tmp6 - _tmp15*_tmp7
+    _tmp55 = _tmp51 + _tmp54
+    _tmp56 = -_tmp14*_tmp2 - _tmp15*_tmp3
+    _tmp57 = _tmp56 - 0.275*_tmp53 - _tmp55
+    _tmp58 = -0.275*_tmp34 - _tmp50
+    _tmp59 = C2*(_tmp42 - _tmp53) + S2*(_tmp52 - _tmp43)
+    _tmp60 = -C2*_tmp34 - S2*_tmp35
+    _tmp61 = _tmp57 + (0.325)*_tmp59
+    _tmp62 = _tmp58 + (0.325)*_tmp60
+    _tmp63 = 2.0*q1_d
+    _tmp64 = -0.325*_tmp63
+    _tmp65 = C2*_tmp64
+    _tmp66 = -S2*_tmp64
+    _tmp67 = 2.0*_tmp17
+    _tmp68 = -0.275*_tmp67
+    _tmp69 = _tmp65 + _tmp68
+    _tmp70 = C4*_tmp69 - S4*_tmp66
+    _tmp71 = C4*_tmp68
+    _tmp72 = -C4*_tmp66 - S4*_tmp69
+    _tmp73 = -S4*_tmp68
+    _tmp74 = -2.0*_tmp25
+    _tmp75 = -_tmp74*_tmp8
+    _tmp76 = -_tmp74*_tmp9
+    _tmp77 = _tmp72*_tmp8 - _tmp70*_tmp9
+    _tmp78 = _tmp73*_tmp8 - _tmp71*_tmp9
+    _tmp79 = _tmp6*_tmp67
+    _tmp80 = _tmp5*_tmp69 - _tmp79
+    _tmp81 = _tmp5*_tmp68 - _tmp79
+    _tmp82 = _tmp67*_tmp7
+    _tmp83 = -_tmp5*_tmp66 - _tmp82
+    _tmp84 = -_tmp6*_tmp66 - _tmp69*_tmp7
+    _tmp85 = -_tmp68*_tmp7
+    _tmp86 = C4*_tmp75 - S4*_tmp76
+    _tmp87 = C4*_tmp76 + S4*_tmp75
+    _tmp88 = _tmp80 + _tmp86
+    _tmp89 = _tmp81 + _tmp86
+    _tmp90 = _tmp83 + _tmp87
+    _tmp91 = _tmp87 - _tmp82
+    _tmp92 = _tmp77 + _tmp84
+    _tmp93 = _tmp78 + _tmp85
+    _tmp94 = -_tmp2*_tmp67
+    _tmp95 = -_tmp3*_tmp67
+    _tmp96 = _tmp2*_tmp66 - _tmp3*_tmp65
+    _tmp97 = _tmp88 + _tmp94
+    _tmp98 = _tmp89 + _tmp94
+    _tmp99 = _tmp95 - _tmp90
+    _tmp100 = _tmp95 - _tmp91
+    _tmp101 = _tmp96 - 0.275*_tmp90 - _tmp92
+    _tmp102 = -0.275*_tmp91 - _tmp93
+    _tmp103 = (0.275)*_tmp87
+    _tmp104 = C2*_tmp99 + S2*_tmp97
+    _tmp105 = C2*_tmp100 + S2*_tmp98
+    _tmp106 = C2*_tmp87 - S2*_tmp86
+    _tmp107 = _tmp101 + (0.325)*_tmp104
+    _tmp108 = _tmp102 + (0.325)*_tmp105
+    _tmp109 = _tmp103 + (0.325)*_tmp106
+    _tmp110 = _tmp107 + fv1
+    _tmp111 = _tmp102 + fv2
+    return (
+        Ia1*q1_dd + _tmp47 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        Ia2*q2_dd + _tmp44 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        Ia3*q3_dd + _tmp32 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
+        Ia4*q4_dd + _tmp29 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        0.0,
+        _tmp61,
+        0.0,
+        _tmp62,
+        0.0,
+        _tmp57,
+        0.0,
+        _tmp58,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp51,
+        0.0,
+        _tmp50,
+        _tmp110,
+        _tmp108,
+        0.0,
+        _tmp109,
+        _tmp101,
+        _tmp111,
+        0.0,
+        _tmp103,
+        0.0,
+        0.0,
+        fv3,
+        0.0,
+        _tmp77,
+        _tmp78,
+        0.0,
+        fv4,
+    )
+
+
 def coriolis_matrix(q, qd, p):
     """Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
 

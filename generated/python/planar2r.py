@@ -916,6 +916,201 @@ def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
     )
 
 
+def inverse_dynamics_and_derivatives(q, qd, qdd, p):
+    """inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+
+    q: (..., 2) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 2) joint velocities (rad/s, m/s)
+    qdd: (..., 2) joint accelerations (rad/s^2, m/s^2)
+    returns tau: (..., 2) generalized forces (N m, N)
+    returns dtau_dq: (..., 2, 2) 2x2, row-major, [i, j] = d tau_i / d q_j
+    returns dtau_dqd: (..., 2, 2) 2x2, row-major, [i, j] = d tau_i / d qd_j
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        flat = numpy.array(_finite(_inverse_dynamics_and_derivatives_scalar(*sample, _parameters(p)), "inverse_dynamics_and_derivatives"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+        flat = _evaluate(_inverse_dynamics_and_derivatives, arrays, batch, _parameters(p), (10,), "inverse_dynamics_and_derivatives")
+    return tuple(flat[..., start:stop].reshape(flat.shape[:-1] + shape) for start, stop, shape in ((0, 2, (2,)), (2, 6, (2, 2)), (6, 10, (2, 2))))
+
+
+def _inverse_dynamics_and_derivatives(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    fv1 = P[13]
+    fc1 = P[14]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    fv2 = P[26]
+    fc2 = P[27]
+    Ia2 = P[28]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = cx1*m1
+    _tmp1 = _tmp0 + l1*(m1 + m2)
+    _tmp2 = cy1*m1
+    _tmp3 = (l1*l1)
+    _tmp4 = Izz1 + 2*_tmp0*l1 + _tmp3*m2 + m1*(_tmp3 + (cx1*cx1) + (cy1*cy1))
+    _tmp5 = cx2*m2
+    _tmp6 = _tmp5 + l2*m2
+    _tmp7 = cy2*m2
+    _tmp8 = Izz2 + 2*_tmp5*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp9 = S1*g
+    _tmp10 = C1*g
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = _tmp9 - _tmp11*l1
+    _tmp13 = _tmp10 + l1*q1_dd
+    _tmp14 = C2*_tmp12 + S2*_tmp13
+    _tmp15 = C2*_tmp13 - S2*_tmp12
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = -_tmp16*_tmp7 - _tmp18*_tmp6
+    _tmp20 = _tmp16*_tmp6 - _tmp18*_tmp7
+    _tmp21 = _tmp15*_tmp6 - _tmp14*_tmp7 + _tmp16*_tmp8
+    _tmp22 = _tmp1*_tmp10 - _tmp2*_tmp9 + _tmp4*q1_dd
+    _tmp23 = C2*_tmp19 - S2*_tmp20
+    _tmp24 = C2*_tmp20 + S2*_tmp19
+    _tmp25 = _tmp21 + _tmp22 + _tmp24*l1
+    _tmp26 = C2*_tmp10 - S2*_tmp9
+    _tmp27 = -C2*_tmp9 - S2*_tmp10
+    _tmp28 = -_tmp14*_tmp6 - _tmp15*_tmp7
+    _tmp29 = _tmp27*_tmp6 - _tmp26*_tmp7
+    _tmp30 = -_tmp1*_tmp9 - _tmp10*_tmp2
+    _tmp31 = _tmp23*l1 + _tmp28
+    _tmp32 = _tmp29 + _tmp30
+    _tmp33 = 2*q1_d
+    _tmp34 = -_tmp33*l1
+    _tmp35 = C2*_tmp34
+    _tmp36 = -S2*_tmp34
+    _tmp37 = 2*_tmp17
+    _tmp38 = -_tmp37*_tmp6
+    _tmp39 = -_tmp37*_tmp7
+    _tmp40 = _tmp36*_tmp6 - _tmp35*_tmp7
+    _tmp41 = C2*_tmp39 + S2*_tmp38
+    _tmp42 = _tmp41*l1
+    _tmp43 = _tmp40 + _tmp42
+    _tmp44 = _tmp43 + fv1
+    out = numpy.empty(q.shape[1:] + (10,))
+    out[..., 0] = Ia1*q1_dd + _tmp25 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = Ia2*q2_dd + _tmp21 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = _tmp32
+    out[..., 3] = _tmp31
+    out[..., 4] = _tmp29
+    out[..., 5] = _tmp28
+    out[..., 6] = _tmp44
+    out[..., 7] = _tmp42
+    out[..., 8] = _tmp40
+    out[..., 9] = fv2
+    return out
+
+
+def _inverse_dynamics_and_derivatives_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    fv1 = P[13]
+    fc1 = P[14]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    fv2 = P[26]
+    fc2 = P[27]
+    Ia2 = P[28]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = cx1*m1
+    _tmp1 = _tmp0 + l1*(m1 + m2)
+    _tmp2 = cy1*m1
+    _tmp3 = (l1*l1)
+    _tmp4 = Izz1 + 2.0*_tmp0*l1 + _tmp3*m2 + m1*(_tmp3 + (cx1*cx1) + (cy1*cy1))
+    _tmp5 = cx2*m2
+    _tmp6 = _tmp5 + l2*m2
+    _tmp7 = cy2*m2
+    _tmp8 = Izz2 + 2.0*_tmp5*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp9 = S1*g
+    _tmp10 = C1*g
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = _tmp9 - _tmp11*l1
+    _tmp13 = _tmp10 + l1*q1_dd
+    _tmp14 = C2*_tmp12 + S2*_tmp13
+    _tmp15 = C2*_tmp13 - S2*_tmp12
+    _tmp16 = q1_dd + q2_dd
+    _tmp17 = q1_d + q2_d
+    _tmp18 = (_tmp17*_tmp17)
+    _tmp19 = -_tmp16*_tmp7 - _tmp18*_tmp6
+    _tmp20 = _tmp16*_tmp6 - _tmp18*_tmp7
+    _tmp21 = _tmp15*_tmp6 - _tmp14*_tmp7 + _tmp16*_tmp8
+    _tmp22 = _tmp1*_tmp10 - _tmp2*_tmp9 + _tmp4*q1_dd
+    _tmp23 = C2*_tmp19 - S2*_tmp20
+    _tmp24 = C2*_tmp20 + S2*_tmp19
+    _tmp25 = _tmp21 + _tmp22 + _tmp24*l1
+    _tmp26 = C2*_tmp10 - S2*_tmp9
+    _tmp27 = -C2*_tmp9 - S2*_tmp10
+    _tmp28 = -_tmp14*_tmp6 - _tmp15*_tmp7
+    _tmp29 = _tmp27*_tmp6 - _tmp26*_tmp7
+    _tmp30 = -_tmp1*_tmp9 - _tmp10*_tmp2
+    _tmp31 = _tmp23*l1 + _tmp28
+    _tmp32 = _tmp29 + _tmp30
+    _tmp33 = 2.0*q1_d
+    _tmp34 = -_tmp33*l1
+    _tmp35 = C2*_tmp34
+    _tmp36 = -S2*_tmp34
+    _tmp37 = 2.0*_tmp17
+    _tmp38 = -_tmp37*_tmp6
+    _tmp39 = -_tmp37*_tmp7
+    _tmp40 = _tmp36*_tmp6 - _tmp35*_tmp7
+    _tmp41 = C2*_tmp39 + S2*_tmp38
+    _tmp42 = _tmp41*l1
+    _tmp43 = _tmp40 + _tmp42
+    _tmp44 = _tmp43 + fv1
+    return (
+        Ia1*q1_dd + _tmp25 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        Ia2*q2_dd + _tmp21 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        _tmp32,
+        _tmp31,
+        _tmp29,
+        _tmp28,
+        _tmp44,
+        _tmp42,
+        _tmp40,
+        fv2,
+    )
+
+
 def coriolis_matrix(q, qd, p):
     """Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
 

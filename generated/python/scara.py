@@ -1306,6 +1306,425 @@ def _inverse_dynamics_derivatives_scalar(q, qd, qdd, P):
     )
 
 
+def inverse_dynamics_and_derivatives(q, qd, qdd, p):
+    """inverse_dynamics and inverse_dynamics_derivatives in one program, which shares the recursion's intermediates.
+
+    q: (..., 4) joint positions (rad for revolute joints, m for prismatic)
+    qd: (..., 4) joint velocities (rad/s, m/s)
+    qdd: (..., 4) joint accelerations (rad/s^2, m/s^2)
+    returns tau: (..., 4) generalized forces (N m, N)
+    returns dtau_dq: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d q_j
+    returns dtau_dqd: (..., 4, 4) 4x4, row-major, [i, j] = d tau_i / d qd_j
+    """
+    sample = _sample(q, qd, qdd)
+    if sample is not None:
+        flat = numpy.array(_finite(_inverse_dynamics_and_derivatives_scalar(*sample, _parameters(p)), "inverse_dynamics_and_derivatives"), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, qdd=qdd)
+        flat = _evaluate(_inverse_dynamics_and_derivatives, arrays, batch, _parameters(p), (36,), "inverse_dynamics_and_derivatives")
+    return tuple(flat[..., start:stop].reshape(flat.shape[:-1] + shape) for start, stop, shape in ((0, 4, (4,)), (4, 20, (4, 4)), (20, 36, (4, 4))))
+
+
+def _inverse_dynamics_and_derivatives(q, qd, qdd, P):
+    # a chunk in numpy: q, qd, qdd of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    fc3 = P[41]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2*cx1*l1 + (cy1*cy1))
+    _tmp2 = cx2*m2
+    _tmp3 = _tmp2 + l2*m2
+    _tmp4 = cy2*m2
+    _tmp5 = Izz2 + Izz3 + 2*_tmp2*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp6 = m3 + m4
+    _tmp7 = cx3*m3
+    _tmp8 = cy3*m3
+    _tmp9 = cx4*m4
+    _tmp10 = cy4*m4
+    _tmp11 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp12 = (q1_d*q1_d)
+    _tmp13 = -_tmp12*l1
+    _tmp14 = l1*q1_dd
+    _tmp15 = C2*_tmp13 + S2*_tmp14
+    _tmp16 = C2*_tmp14 - S2*_tmp13
+    _tmp17 = q1_dd + q2_dd
+    _tmp18 = q1_d + q2_d
+    _tmp19 = (_tmp18*_tmp18)
+    _tmp20 = _tmp15 - _tmp19*l2
+    _tmp21 = _tmp16 + _tmp17*l2
+    _tmp22 = g - q3_dd
+    _tmp23 = C4*_tmp20 + S4*_tmp21
+    _tmp24 = C4*_tmp21 - S4*_tmp20
+    _tmp25 = _tmp17 + q4_dd
+    _tmp26 = _tmp18 + q4_d
+    _tmp27 = (_tmp26*_tmp26)
+    _tmp28 = -_tmp10*_tmp25 - _tmp27*_tmp9
+    _tmp29 = _tmp25*_tmp9 - _tmp10*_tmp27
+    _tmp30 = _tmp11*_tmp25 - _tmp10*_tmp23 + _tmp24*_tmp9
+    _tmp31 = _tmp20*_tmp6 - _tmp17*_tmp8 - _tmp19*_tmp7
+    _tmp32 = _tmp17*_tmp7 - _tmp19*_tmp8 + _tmp21*_tmp6
+    _tmp33 = _tmp22*_tmp6
+    _tmp34 = _tmp21*_tmp7 - _tmp20*_tmp8
+    _tmp35 = C4*_tmp28 - S4*_tmp29
+    _tmp36 = C4*_tmp29 + S4*_tmp28
+    _tmp37 = _tmp31 + _tmp35
+    _tmp38 = _tmp32 + _tmp36
+    _tmp39 = _tmp30 + _tmp34
+    _tmp40 = -_tmp17*_tmp4 - _tmp19*_tmp3
+    _tmp41 = _tmp17*_tmp3 - _tmp19*_tmp4
+    _tmp42 = _tmp16*_tmp3 - _tmp15*_tmp4 + _tmp17*_tmp5
+    _tmp43 = _tmp37 + _tmp40
+    _tmp44 = _tmp38 + _tmp41
+    _tmp45 = _tmp38*l2 + _tmp39 + _tmp42
+    _tmp46 = _tmp1*q1_dd
+    _tmp47 = C2*_tmp44 + S2*_tmp43
+    _tmp48 = _tmp45 + _tmp46 + _tmp47*l1
+    _tmp49 = C4*_tmp16 - S4*_tmp15
+    _tmp50 = -C4*_tmp15 - S4*_tmp16
+    _tmp51 = -_tmp10*_tmp24 - _tmp23*_tmp9
+    _tmp52 = _tmp50*_tmp9 - _tmp10*_tmp49
+    _tmp53 = _tmp16*_tmp6
+    _tmp54 = -_tmp15*_tmp6
+    _tmp55 = -_tmp15*_tmp7 - _tmp16*_tmp8
+    _tmp56 = _tmp52 + _tmp55
+    _tmp57 = -_tmp15*_tmp3 - _tmp16*_tmp4
+    _tmp58 = _tmp54*l2 + _tmp56 + _tmp57
+    _tmp59 = _tmp35*l2 + _tmp51
+    _tmp60 = C2*(_tmp43 + _tmp54) + S2*(_tmp53 - _tmp44)
+    _tmp61 = C2*_tmp35 - S2*_tmp36
+    _tmp62 = _tmp58 + _tmp60*l1
+    _tmp63 = _tmp59 + _tmp61*l1
+    _tmp64 = 2*q1_d
+    _tmp65 = -_tmp64*l1
+    _tmp66 = C2*_tmp65
+    _tmp67 = -S2*_tmp65
+    _tmp68 = 2*_tmp18
+    _tmp69 = -_tmp68*l2
+    _tmp70 = _tmp66 + _tmp69
+    _tmp71 = C4*_tmp70 + S4*_tmp67
+    _tmp72 = C4*_tmp69
+    _tmp73 = C4*_tmp67 - S4*_tmp70
+    _tmp74 = -S4*_tmp69
+    _tmp75 = 2*_tmp26
+    _tmp76 = -_tmp75*_tmp9
+    _tmp77 = -_tmp10*_tmp75
+    _tmp78 = _tmp73*_tmp9 - _tmp10*_tmp71
+    _tmp79 = _tmp74*_tmp9 - _tmp10*_tmp72
+    _tmp80 = _tmp68*_tmp7
+    _tmp81 = _tmp6*_tmp70 - _tmp80
+    _tmp82 = _tmp6*_tmp69 - _tmp80
+    _tmp83 = -_tmp68*_tmp8
+    _tmp84 = _tmp6*_tmp67 + _tmp83
+    _tmp85 = _tmp67*_tmp7 - _tmp70*_tmp8
+    _tmp86 = -_tmp69*_tmp8
+    _tmp87 = C4*_tmp76 - S4*_tmp77
+    _tmp88 = C4*_tmp77 + S4*_tmp76
+    _tmp89 = _tmp81 + _tmp87
+    _tmp90 = _tmp82 + _tmp87
+    _tmp91 = _tmp84 + _tmp88
+    _tmp92 = _tmp83 + _tmp88
+    _tmp93 = _tmp78 + _tmp85
+    _tmp94 = _tmp79 + _tmp86
+    _tmp95 = -_tmp3*_tmp68
+    _tmp96 = -_tmp4*_tmp68
+    _tmp97 = _tmp3*_tmp67 - _tmp4*_tmp66
+    _tmp98 = _tmp89 + _tmp95
+    _tmp99 = _tmp90 + _tmp95
+    _tmp100 = _tmp91 + _tmp96
+    _tmp101 = _tmp92 + _tmp96
+    _tmp102 = _tmp91*l2 + _tmp93 + _tmp97
+    _tmp103 = _tmp92*l2 + _tmp94
+    _tmp104 = _tmp88*l2
+    _tmp105 = C2*_tmp100 + S2*_tmp98
+    _tmp106 = C2*_tmp101 + S2*_tmp99
+    _tmp107 = C2*_tmp88 + S2*_tmp87
+    _tmp108 = _tmp102 + _tmp105*l1
+    _tmp109 = _tmp103 + _tmp106*l1
+    _tmp110 = _tmp104 + _tmp107*l1
+    _tmp111 = _tmp108 + fv1
+    _tmp112 = _tmp103 + fv2
+    out = numpy.empty(q.shape[1:] + (36,))
+    out[..., 0] = Ia1*q1_dd + _tmp48 + fc1*numpy.sign(q1_d) + fv1*q1_d
+    out[..., 1] = Ia2*q2_dd + _tmp45 + fc2*numpy.sign(q2_d) + fv2*q2_d
+    out[..., 2] = Ia3*q3_dd - _tmp33 + fc3*numpy.sign(q3_d) + fv3*q3_d
+    out[..., 3] = Ia4*q4_dd + _tmp30 + fc4*numpy.sign(q4_d) + fv4*q4_d
+    out[..., 4] = 0
+    out[..., 5] = _tmp62
+    out[..., 6] = 0
+    out[..., 7] = _tmp63
+    out[..., 8] = 0
+    out[..., 9] = _tmp58
+    out[..., 10] = 0
+    out[..., 11] = _tmp59
+    out[..., 12] = 0
+    out[..., 13] = 0
+    out[..., 14] = 0
+    out[..., 15] = 0
+    out[..., 16] = 0
+    out[..., 17] = _tmp52
+    out[..., 18] = 0
+    out[..., 19] = _tmp51
+    out[..., 20] = _tmp111
+    out[..., 21] = _tmp109
+    out[..., 22] = 0
+    out[..., 23] = _tmp110
+    out[..., 24] = _tmp102
+    out[..., 25] = _tmp112
+    out[..., 26] = 0
+    out[..., 27] = _tmp104
+    out[..., 28] = 0
+    out[..., 29] = 0
+    out[..., 30] = fv3
+    out[..., 31] = 0
+    out[..., 32] = _tmp78
+    out[..., 33] = _tmp79
+    out[..., 34] = 0
+    out[..., 35] = fv4
+    return out
+
+
+def _inverse_dynamics_and_derivatives_scalar(q, qd, qdd, P):
+    # one sample in Python floats (q, qd, qdd: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_dd = qdd[0]
+    q2_dd = qdd[1]
+    q3_dd = qdd[2]
+    q4_dd = qdd[3]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    fc3 = P[41]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = Izz1 + _tmp0*m2 + m1*(_tmp0 + (cx1*cx1) + 2.0*cx1*l1 + (cy1*cy1))
+    _tmp2 = cx2*m2
+    _tmp3 = _tmp2 + l2*m2
+    _tmp4 = cy2*m2
+    _tmp5 = Izz2 + Izz3 + 2.0*_tmp2*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp6 = m3 + m4
+    _tmp7 = cx3*m3
+    _tmp8 = cy3*m3
+    _tmp9 = cx4*m4
+    _tmp10 = cy4*m4
+    _tmp11 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp12 = (q1_d*q1_d)
+    _tmp13 = -_tmp12*l1
+    _tmp14 = l1*q1_dd
+    _tmp15 = C2*_tmp13 + S2*_tmp14
+    _tmp16 = C2*_tmp14 - S2*_tmp13
+    _tmp17 = q1_dd + q2_dd
+    _tmp18 = q1_d + q2_d
+    _tmp19 = (_tmp18*_tmp18)
+    _tmp20 = _tmp15 - _tmp19*l2
+    _tmp21 = _tmp16 + _tmp17*l2
+    _tmp22 = g - q3_dd
+    _tmp23 = C4*_tmp20 + S4*_tmp21
+    _tmp24 = C4*_tmp21 - S4*_tmp20
+    _tmp25 = _tmp17 + q4_dd
+    _tmp26 = _tmp18 + q4_d
+    _tmp27 = (_tmp26*_tmp26)
+    _tmp28 = -_tmp10*_tmp25 - _tmp27*_tmp9
+    _tmp29 = _tmp25*_tmp9 - _tmp10*_tmp27
+    _tmp30 = _tmp11*_tmp25 - _tmp10*_tmp23 + _tmp24*_tmp9
+    _tmp31 = _tmp20*_tmp6 - _tmp17*_tmp8 - _tmp19*_tmp7
+    _tmp32 = _tmp17*_tmp7 - _tmp19*_tmp8 + _tmp21*_tmp6
+    _tmp33 = _tmp22*_tmp6
+    _tmp34 = _tmp21*_tmp7 - _tmp20*_tmp8
+    _tmp35 = C4*_tmp28 - S4*_tmp29
+    _tmp36 = C4*_tmp29 + S4*_tmp28
+    _tmp37 = _tmp31 + _tmp35
+    _tmp38 = _tmp32 + _tmp36
+    _tmp39 = _tmp30 + _tmp34
+    _tmp40 = -_tmp17*_tmp4 - _tmp19*_tmp3
+    _tmp41 = _tmp17*_tmp3 - _tmp19*_tmp4
+    _tmp42 = _tmp16*_tmp3 - _tmp15*_tmp4 + _tmp17*_tmp5
+    _tmp43 = _tmp37 + _tmp40
+    _tmp44 = _tmp38 + _tmp41
+    _tmp45 = _tmp38*l2 + _tmp39 + _tmp42
+    _tmp46 = _tmp1*q1_dd
+    _tmp47 = C2*_tmp44 + S2*_tmp43
+    _tmp48 = _tmp45 + _tmp46 + _tmp47*l1
+    _tmp49 = C4*_tmp16 - S4*_tmp15
+    _tmp50 = -C4*_tmp15 - S4*_tmp16
+    _tmp51 = -_tmp10*_tmp24 - _tmp23*_tmp9
+    _tmp52 = _tmp50*_tmp9 - _tmp10*_tmp49
+    _tmp53 = _tmp16*_tmp6
+    _tmp54 = -_tmp15*_tmp6
+    _tmp55 = -_tmp15*_tmp7 - _tmp16*_tmp8
+    _tmp56 = _tmp52 + _tmp55
+    _tmp57 = -_tmp15*_tmp3 - _tmp16*_tmp4
+    _tmp58 = _tmp54*l2 + _tmp56 + _tmp57
+    _tmp59 = _tmp35*l2 + _tmp51
+    _tmp60 = C2*(_tmp43 + _tmp54) + S2*(_tmp53 - _tmp44)
+    _tmp61 = C2*_tmp35 - S2*_tmp36
+    _tmp62 = _tmp58 + _tmp60*l1
+    _tmp63 = _tmp59 + _tmp61*l1
+    _tmp64 = 2.0*q1_d
+    _tmp65 = -_tmp64*l1
+    _tmp66 = C2*_tmp65
+    _tmp67 = -S2*_tmp65
+    _tmp68 = 2.0*_tmp18
+    _tmp69 = -_tmp68*l2
+    _tmp70 = _tmp66 + _tmp69
+    _tmp71 = C4*_tmp70 + S4*_tmp67
+    _tmp72 = C4*_tmp69
+    _tmp73 = C4*_tmp67 - S4*_tmp70
+    _tmp74 = -S4*_tmp69
+    _tmp75 = 2.0*_tmp26
+    _tmp76 = -_tmp75*_tmp9
+    _tmp77 = -_tmp10*_tmp75
+    _tmp78 = _tmp73*_tmp9 - _tmp10*_tmp71
+    _tmp79 = _tmp74*_tmp9 - _tmp10*_tmp72
+    _tmp80 = _tmp68*_tmp7
+    _tmp81 = _tmp6*_tmp70 - _tmp80
+    _tmp82 = _tmp6*_tmp69 - _tmp80
+    _tmp83 = -_tmp68*_tmp8
+    _tmp84 = _tmp6*_tmp67 + _tmp83
+    _tmp85 = _tmp67*_tmp7 - _tmp70*_tmp8
+    _tmp86 = -_tmp69*_tmp8
+    _tmp87 = C4*_tmp76 - S4*_tmp77
+    _tmp88 = C4*_tmp77 + S4*_tmp76
+    _tmp89 = _tmp81 + _tmp87
+    _tmp90 = _tmp82 + _tmp87
+    _tmp91 = _tmp84 + _tmp88
+    _tmp92 = _tmp83 + _tmp88
+    _tmp93 = _tmp78 + _tmp85
+    _tmp94 = _tmp79 + _tmp86
+    _tmp95 = -_tmp3*_tmp68
+    _tmp96 = -_tmp4*_tmp68
+    _tmp97 = _tmp3*_tmp67 - _tmp4*_tmp66
+    _tmp98 = _tmp89 + _tmp95
+    _tmp99 = _tmp90 + _tmp95
+    _tmp100 = _tmp91 + _tmp96
+    _tmp101 = _tmp92 + _tmp96
+    _tmp102 = _tmp91*l2 + _tmp93 + _tmp97
+    _tmp103 = _tmp92*l2 + _tmp94
+    _tmp104 = _tmp88*l2
+    _tmp105 = C2*_tmp100 + S2*_tmp98
+    _tmp106 = C2*_tmp101 + S2*_tmp99
+    _tmp107 = C2*_tmp88 + S2*_tmp87
+    _tmp108 = _tmp102 + _tmp105*l1
+    _tmp109 = _tmp103 + _tmp106*l1
+    _tmp110 = _tmp104 + _tmp107*l1
+    _tmp111 = _tmp108 + fv1
+    _tmp112 = _tmp103 + fv2
+    return (
+        Ia1*q1_dd + _tmp48 + fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) + fv1*q1_d,
+        Ia2*q2_dd + _tmp45 + fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) + fv2*q2_d,
+        Ia3*q3_dd - _tmp33 + fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) + fv3*q3_d,
+        Ia4*q4_dd + _tmp30 + fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) + fv4*q4_d,
+        0.0,
+        _tmp62,
+        0.0,
+        _tmp63,
+        0.0,
+        _tmp58,
+        0.0,
+        _tmp59,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp52,
+        0.0,
+        _tmp51,
+        _tmp111,
+        _tmp109,
+        0.0,
+        _tmp110,
+        _tmp102,
+        _tmp112,
+        0.0,
+        _tmp104,
+        0.0,
+        0.0,
+        fv3,
+        0.0,
+        _tmp78,
+        _tmp79,
+        0.0,
+        fv4,
+    )
+
+
 def coriolis_matrix(q, qd, p):
     """Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is skew-symmetric.
 
