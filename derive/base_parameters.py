@@ -63,6 +63,11 @@ PRIME = 2 ** 61 - 1  # a Mersenne prime: the modulus of the rank computation
 _SEED = 20240611  # states and the generic point: fixed, so every run gives the same answer
 
 
+class NoBaseParameters(ValueError):
+    """A chain whose base parameters are not derived: float rotations (no exact path) with symbolic
+    geometry (which the numeric path cannot take)."""
+
+
 def priority(nq: int) -> tuple:
     """The standard indices in the order the greedy selection takes them: links base to tool, within a link
     LINK_PRIORITY."""
@@ -465,7 +470,7 @@ def _float_states(joints, rng: np.random.Generator) -> tuple:
 def _numeric(robot: Robot, joints, gravity) -> tuple:
     geometric, others = _geometry(joints, gravity)
     if geometric:
-        raise ValueError(f"base parameters: the chain has float rotations and symbolic geometry "
+        raise NoBaseParameters(f"base parameters: the chain has float rotations and symbolic geometry "
                          f"{[s.name for s in geometric]}: give them values first (no exact path, see the module doc)")
     rng = np.random.default_rng(_SEED)
     values = {s: float(rng.uniform(5, 15)) for s in others}
@@ -538,5 +543,14 @@ def standard_regressor_numeric(robot: Robot, values: Mapping[str, float], q: Seq
     return np.array(_regressor(fj, g, (pos, qd, qdd, [float(np.sign(v)) for v in qd]), 0.0), float)
 
 
-__all__ = ["BaseParameters", "COEFFICIENT_TOLERANCE", "LINK_PRIORITY", "RANK_TOLERANCE", "ZERO_COLUMN", "base_parameters",
-           "priority", "standard_regressor_numeric"]
+__all__ = [
+    "BaseParameters",
+    "COEFFICIENT_TOLERANCE",
+    "NoBaseParameters",
+    "LINK_PRIORITY",
+    "RANK_TOLERANCE",
+    "ZERO_COLUMN",
+    "base_parameters",
+    "priority",
+    "standard_regressor_numeric",
+]

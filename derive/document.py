@@ -377,9 +377,9 @@ def base_parameter_section(robot: Robot, tex: Latex) -> dict | None:
     from derive.customized import customizable_chain
     from derive.regressor import robot_base_parameters
 
-    if customizable_chain(robot) is None:
+    base = robot_base_parameters(robot) if customizable_chain(robot) is not None else None
+    if base is None:
         return None
-    base = robot_base_parameters(robot)
     symbols = {name: sp.Symbol(name) for name in base.names}
     grouped = [tex.equation(tex.expr(symbols[name]), beta) for name, beta in zip(base.names, base.beta)
                if name.endswith("R")]

@@ -14,7 +14,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from derive.base_parameters import BaseParameters, base_parameters
+from derive.base_parameters import BaseParameters, NoBaseParameters, base_parameters
 from derive.customized import Recorder, Recursion, program_parts
 from derive.differentiation import forward_mode
 from derive.identification import STANDARD_FIELDS, standard_names
@@ -31,9 +31,13 @@ def standard_symbols(n: int) -> tuple:
 
 
 @lru_cache(maxsize=16)
-def robot_base_parameters(robot: Robot) -> BaseParameters:
-    """The robot's base parameters (derive.base_parameters), derived once per robot."""
-    return base_parameters(robot)
+def robot_base_parameters(robot: Robot) -> BaseParameters | None:
+    """The robot's base parameters (derive.base_parameters), derived once per robot; None for a
+    chain with float rotations and symbolic geometry, which has neither path (no regressor then)."""
+    try:
+        return base_parameters(robot)
+    except NoBaseParameters:
+        return None
 
 
 def moved_barycentric(m, h, inertia, pose) -> tuple:
@@ -81,6 +85,9 @@ def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
     else []."""
     if name not in FUNCTIONS:
         return []
+    base = robot_base_parameters(robot)
+    if base is None:
+        return []
     rec, y = standard_regressor(chain, robot)
-    kept = y[:, list(robot_base_parameters(robot).independent)]
+    kept = y[:, list(base.independent)]
     return [program_parts(rec, list(kept))]

@@ -217,7 +217,9 @@ def _base_parameter_names(robot: Robot, programs) -> dict:
 
     if not any(p.spec.name == "base_parameters" for p in programs):
         return {"nb": 0, "base_names": [], "base_lines": []}
-    names = robot_base_parameters(robot).names
+    base = robot_base_parameters(robot)
+    assert base is not None  # the base_parameters program exists only when it does
+    names = base.names
     return {"nb": len(names), "base_names": list(names), "base_lines": wrapped(", ".join(names) + ".", 88)}
 
 

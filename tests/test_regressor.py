@@ -45,3 +45,18 @@ def test_the_regressor_reads_no_inertial_parameter(generated):  # noqa: F811
     geometry = {k: p[k] for k in ("l1", "l2", "d2", "g")}
     q, qd, qdd = rng.normal(size=(3, robot.n))
     assert np.array_equal(py.regressor(q, qd, qdd, p), py.regressor(q, qd, qdd, {**other, **geometry}))
+
+
+def test_float_rotations_with_symbolic_lengths_get_no_regressor_but_everything_else(tmp_path):
+    # Craig's 3-joint arm with a pi/3 offset (sin = 0.866..., a float) and symbolic lengths: no exact
+    # path and no numeric one for the base parameters, so no regressor; the rest is generated
+    from test_robots import MODIFIED
+
+    from derive.pipeline import generate
+
+    path = tmp_path / "craig3.toml"
+    path.write_text(MODIFIED)
+    files, _ = generate([path], verbose=False)
+    code = files["python/craig3.py"]
+    assert "def regressor(" not in code and "NB =" not in code and "CRAIG3_NB" not in files["c/craig3.h"]
+    assert "def inverse_dynamics_derivatives(" in code and "def coriolis_matrix(" in code

@@ -90,6 +90,8 @@ def identification_specs(robot: Robot) -> tuple:
 
     a, n = arguments(robot), robot.n
     base = robot_base_parameters(robot)
+    if base is None:  # float rotations with symbolic lengths: no base parameters, so no regressor
+        return ()
     return (
         FunctionSpec("regressor", "Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only "
                      "the geometric and gravity entries.", (a["q"], a["qd"], a["qdd"]),
