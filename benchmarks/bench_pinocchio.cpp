@@ -15,14 +15,17 @@
 //   scara_bench --robot NAME MODEL POOL --check | --time REPS MS
 //   scara_bench --robots                            list the robots built in: name, nq, np
 //
-// MODEL is the Pinocchio model that harness.py serialises from tests/reference.py::pinocchio_model
-// (joint kinds, placements, inertias, armature, gravity, the tool frame, the friction the generated
-// code adds) followed by the parameter vector p of the generated code; POOL has one input row per
-// line: q, qd, qdd, tau (4 nq numbers). Pinocchio is compiled here from its headers with the very
+// MODEL is the Pinocchio model that harness.py serialises from tests/reference.py::pinocchio_model,
+// or for a URDF arm from pinocchio.buildModelFromUrdf of the same file (joint kinds, placements,
+// inertias, armature, gravity, the tool frame, the friction the generated code adds) followed by
+// the parameter vector p of the generated code; POOL has one input row per line: q, qd, qdd, tau
+// (4 nq numbers). Pinocchio is compiled here from its headers with the very
 // flags of the generated code, over a joint collection holding only the joint kinds of serial DH
 // robots (revolute and prismatic about z, and the unaligned ones for the joints about -z of a
-// negative joint gain; and the mimic joint, which Pinocchio's Model needs): the algorithms are
-// Pinocchio's own, only the compile time shrinks. One binary serves every robot: the robot is data.
+// negative joint gain; and the mimic joint, which Pinocchio's Model needs) and of the URDF arms
+// (revolute about x and y, as pinocchio.buildModelFromUrdf makes them for axes along x or y; any
+// other axis is RevoluteUnaligned): the algorithms are Pinocchio's own, only the compile time
+// shrinks. One binary serves every robot: the robot is data.
 #include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
@@ -55,21 +58,25 @@ struct BenchJointCollection
 {
     typedef S Scalar;
     static constexpr int Options = O;
+    typedef pinocchio::JointModelRevoluteTpl<S, O, 0> JointModelRX;
+    typedef pinocchio::JointModelRevoluteTpl<S, O, 1> JointModelRY;
     typedef pinocchio::JointModelRevoluteTpl<S, O, 2> JointModelRZ;
     typedef pinocchio::JointModelPrismaticTpl<S, O, 2> JointModelPZ;
     typedef pinocchio::JointModelRevoluteUnalignedTpl<S, O> JointModelRevoluteUnaligned;
     typedef pinocchio::JointModelPrismaticUnalignedTpl<S, O> JointModelPrismaticUnaligned;
     typedef pinocchio::JointModelMimicTpl<S, O, BenchJointCollection> JointModelMimic;
     typedef boost::variant<JointModelRZ, JointModelPZ, JointModelRevoluteUnaligned, JointModelPrismaticUnaligned,
-                           boost::recursive_wrapper<JointModelMimic>>
+                           JointModelRX, JointModelRY, boost::recursive_wrapper<JointModelMimic>>
         JointModelVariant;
+    typedef pinocchio::JointDataRevoluteTpl<S, O, 0> JointDataRX;
+    typedef pinocchio::JointDataRevoluteTpl<S, O, 1> JointDataRY;
     typedef pinocchio::JointDataRevoluteTpl<S, O, 2> JointDataRZ;
     typedef pinocchio::JointDataPrismaticTpl<S, O, 2> JointDataPZ;
     typedef pinocchio::JointDataRevoluteUnalignedTpl<S, O> JointDataRevoluteUnaligned;
     typedef pinocchio::JointDataPrismaticUnalignedTpl<S, O> JointDataPrismaticUnaligned;
     typedef pinocchio::JointDataMimicTpl<S, O, BenchJointCollection> JointDataMimic;
     typedef boost::variant<JointDataRZ, JointDataPZ, JointDataRevoluteUnaligned, JointDataPrismaticUnaligned,
-                           boost::recursive_wrapper<JointDataMimic>>
+                           JointDataRX, JointDataRY, boost::recursive_wrapper<JointDataMimic>>
         JointDataVariant;
 };
 
@@ -116,6 +123,10 @@ JointModel joint_of_kind(const std::string & kind, const std::vector<double> & a
         return JointModel(pinocchio::JointModelRZ());
     if (kind == "PZ")
         return JointModel(pinocchio::JointModelPZ());
+    if (kind == "RX")
+        return JointModel(pinocchio::JointModelRX());
+    if (kind == "RY")
+        return JointModel(pinocchio::JointModelRY());
     if (kind == "RevoluteUnaligned")
         return JointModel(pinocchio::JointModelRevoluteUnaligned(axis[0], axis[1], axis[2]));
     if (kind == "PrismaticUnaligned")

@@ -129,6 +129,13 @@ def multiplications(c_source: str) -> int:
     return len(re.findall(r"\w\s*\*\s*[\w(]", body))
 
 
+def robot_counts(robot) -> tuple:
+    """(multiplications in CasADi's C of textbook_rnea, of textbook_rnea_derivatives) for any
+    derive.model.Robot (a URDF arm's description.robot too)."""
+    rnea = textbook_rnea(robot)
+    return multiplications(generated_c(rnea)), multiplications(generated_c(textbook_rnea_derivatives(robot, rnea)))
+
+
 def counts() -> dict:
     """{robot: multiplications in CasADi's C} for every shipped robot."""
     out = {}

@@ -40,14 +40,21 @@ def derivation(robot: str = "scara") -> dict:
     return {"stages": times, "total": total, "counts": counts, "files": code}
 
 
-def cli_seconds(robot: str = "scara") -> float:
-    """Wall time of `python -m derive derive/robots/ROBOT.toml` in a fresh interpreter (imports
-    included), writing into a scratch folder so generated/ is left alone."""
+def cli_seconds(robot: str = "scara", command: list | None = None) -> float:
+    """Wall time of `python -m derive derive/robots/ROBOT.toml` (or of `python -m derive COMMAND`)
+    in a fresh interpreter (imports included), writing into a scratch folder so generated/ is left
+    alone."""
+    args = command or [str(harness.ROOT / "derive" / "robots" / f"{robot}.toml")]
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "derive", str(harness.ROOT / "derive" / "robots" / f"{robot}.toml"),
-                        "--out", out], cwd=harness.ROOT, check=True, capture_output=True)
+        subprocess.run([sys.executable, "-m", "derive", *map(str, args), "--out", out], cwd=harness.ROOT, check=True,
+                       capture_output=True)
         return time.perf_counter() - t0
+
+
+def urdf_command(arm) -> list:
+    """The `python -m derive` arguments that derive the URDF arm (harness.UrdfArm) as its row does."""
+    return [arm.path, "--name", arm.name, *(x for joint in arm.lock for x in ("--lock", joint))]
 
 
 def _inlined(program):
@@ -109,6 +116,21 @@ def robot_row(name: str, scara: dict | None = None) -> dict:
             "nb": harness.base_parameter_count(result["files"][f"c/{name}.h"], name),
             "textbook": textbook_rnea(n),
             "files": result["files"]}
+
+
+def urdf_row(arm) -> dict:
+    """robot_row for a URDF arm (harness.UrdfArm, derived at bench time): the sum of its stage times
+    in the in-process derive_all, `python -m derive URDF --name NAME [--lock JOINT ...]` in a fresh
+    interpreter, the same counts, NB and files; "urdf" set (the tables mark its row)."""
+    name = arm.name
+    return {"name": name, "n": arm.robot.n, "urdf": True, "derive_seconds": arm.stage_seconds,
+            "derive_wall_seconds": arm.seconds, "cli_seconds": cli_seconds(name, urdf_command(arm)),
+            "inverse_dynamics": arm.counts.get(f"{name}_inverse_dynamics"),
+            "mass_matrix": arm.counts.get(f"{name}_mass_matrix"),
+            "inverse_dynamics_derivatives": arm.counts.get(f"{name}_inverse_dynamics_derivatives"),
+            "regressor": arm.counts.get(f"{name}_regressor"),
+            "nb": harness.base_parameter_count(arm.files[f"c/{name}.h"], name),
+            "textbook": textbook_rnea(arm.robot.n), "files": arm.code()}
 
 
 def table() -> dict:

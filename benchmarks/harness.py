@@ -20,9 +20,11 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -242,10 +244,12 @@ CASADI_PEERS = {"rnea": ("casadi_rnea", "BENCH_CASADI_W"),
                 "rnea_derivatives": ("casadi_rnea_derivatives", "BENCH_CASADI_DERIVATIVES_W")}
 
 
-def casadi_sources(robots: list, notes: list) -> dict:
+def casadi_sources(robots: list, notes: list, descriptions: dict | None = None) -> dict:
     """{robot: {kind: (C source, work vector size)}} of the CasADi peers (casadi_peer.py) of each
     robot, traced from its description: "rnea" (the textbook recursion) and "rnea_derivatives" (its
-    Jacobian in q and qd); empty, with a note, when casadi is not installed."""
+    Jacobian in q and qd); empty, with a note, when casadi is not installed. `descriptions`:
+    {name: derive.model.Robot} of robots that are not shipped (the URDF arms, `urdf_arms`); the
+    others are read from derive/robots/NAME.toml."""
     try:
         import casadi_peer
     except ImportError:
@@ -255,7 +259,7 @@ def casadi_sources(robots: list, notes: list) -> dict:
 
     out = {}
     for name in robots:
-        robot = load(ROBOTS / f"{name}.toml").robot
+        robot = (descriptions or {}).get(name) or load(ROBOTS / f"{name}.toml").robot
         rnea = casadi_peer.textbook_rnea(robot)
         functions = {"rnea": rnea, "rnea_derivatives": casadi_peer.textbook_rnea_derivatives(robot, rnea)}
         out[name] = {kind: (casadi_peer.generated_c(f), int(f.sz_w())) for kind, f in functions.items()}
@@ -386,10 +390,10 @@ def built_robots(binary: Path) -> dict:
     return {name: (int(nq), int(np_)) for name, nq, np_ in (line.split() for line in done.stdout.splitlines())}
 
 
-def build_all(tools: Toolchain, flag_sets: dict, notes: list, code: dict) -> dict:
+def build_all(tools: Toolchain, flag_sets: dict, notes: list, code: dict, descriptions: dict | None = None) -> dict:
     """{label: (binary, features)} for every flag set, built side by side (one C++ compile per core),
-    each robot with its CasADi peer where casadi is installed."""
-    casadi = casadi_sources(snapshot_robots(code), notes)
+    each robot with its CasADi peer where casadi is installed (`descriptions`: as casadi_sources)."""
+    casadi = casadi_sources(snapshot_robots(code), notes, descriptions)
     with ThreadPoolExecutor(max_workers=len(flag_sets)) as pool:
         jobs = {label: pool.submit(build, tools, label, flags, notes, code, casadi) for label, flags in flag_sets.items()}
         return {label: job.result() for label, job in jobs.items()}
@@ -428,6 +432,116 @@ def shipped_robot(name: str, seed: int = 5):
     return robot, p, model, data, reference.numeric_chain(robot, p)
 
 
+# The URDF arms of the per-robot mode, from example-robot-data (a dev extra): {name: (path under its
+# robots/, joints held at 0, the tip link: the default tip of derive.urdf, the generated code's
+# kinematics frame, and the model file's tool frame)}. The Panda's fingers are locked, its hand
+# lumped into panda_link7, as tests/urdf_robots.py derives it.
+URDF_ARMS = {
+    "ur5": ("ur_description/urdf/ur5_robot.urdf", (), "wrist_3_link"),
+    "panda": ("panda_description/urdf/panda.urdf", ("panda_finger_joint1", "panda_finger_joint2"), "panda_link7"),
+}
+
+
+@dataclass(frozen=True)
+class UrdfArm:
+    """One URDF arm derived at bench time: its file, locked joints, tip link, description, generated
+    files ({relative path: text}: c/NAME.c, c/NAME.h, python/NAME.py, latex/NAME.tex), operation
+    counts of its functions (`stages.counts`), the seconds of its derivation's stages and the wall
+    time of the in-process derive_all."""
+
+    name: str
+    path: Path
+    lock: tuple
+    tip: str
+    description: object
+    files: dict
+    counts: dict
+    stage_seconds: float
+    seconds: float
+
+    @property
+    def robot(self):
+        """The derive.model.Robot of the chain."""
+        return self.description.robot  # type: ignore[attr-defined]
+
+    def code(self) -> dict:
+        """Its C and Python, keyed as generated_code() keys a shipped robot's."""
+        return {rel: text for rel, text in self.files.items() if rel.startswith(("c/", "python/"))}
+
+
+def urdf_file(relative: str) -> Path | None:
+    """example-robot-data's robots/RELATIVE, or None where the wheel (or the file) is missing."""
+    from importlib import metadata
+
+    try:
+        root = metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share/example-robot-data/robots")
+    except metadata.PackageNotFoundError:
+        return None
+    path = Path(str(root)) / relative
+    return path if path.is_file() else None
+
+
+def derive_urdf_arm(name: str, out: Path | None = None) -> UrdfArm:
+    """Derive the URDF arm `name` of URDF_ARMS in process (derive.pipeline.derive_all, as a user's
+    file) and write its files under `out` (default: build/bench/urdf/NAME); FileNotFoundError where
+    example-robot-data is missing."""
+    from derive.pipeline import derive_all
+    from derive.urdf import load_urdf
+
+    relative, lock, tip = URDF_ARMS[name]
+    path = urdf_file(relative)
+    if path is None:
+        raise FileNotFoundError(f"example-robot-data's {relative}")
+    t0 = time.perf_counter()
+    run, stages = derive_all([path], verbose=False, urdf={"name": name, "lock": list(lock)})
+    seconds = time.perf_counter() - t0
+    files = dict(run.outputs[name])
+    folder = out or BUILD / "urdf" / name
+    for rel, text in files.items():
+        (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+        (folder / rel).write_text(text)
+    description = load_urdf(path, name=name, lock=list(lock))
+    # the stage times of this robot (keyed by the URDF's robot name, the stage name), or of the run
+    times = [t for k, t in stages.times.items() if isinstance(k, tuple)] or list(stages.times.values())
+    counts = {k: v for k, v in stages.counts.items() if k.startswith(f"{name}_")}
+    return UrdfArm(name, path, tuple(lock), tip, description, files, counts, sum(times), seconds)
+
+
+def urdf_arms(notes: list, names=tuple(URDF_ARMS)) -> dict:
+    """{name: UrdfArm} of the URDF arms, derived now into build/bench/urdf/; where
+    example-robot-data is missing, empty with a note (their rows are skipped, the bench goes on)."""
+    arms = {}
+    for name in names:
+        try:
+            arms[name] = derive_urdf_arm(name)
+        except FileNotFoundError as missing:
+            notes.append(f"{name} (URDF): {missing} is not installed (example-robot-data, a dev extra): not benchmarked")
+    return arms
+
+
+def urdf_robot(arm: UrdfArm, seed: int = 5):
+    """(robot, p, model, data, chain) for a URDF arm: g = 9.81 and random friction and armature
+    (fv, fc, Ia of each joint in [0.01, 0.5]; the inertia is the URDF's, baked into the generated
+    code), Pinocchio's model of the same file (pinocchio.buildModelFromUrdf, reduced with the locked
+    joints at 0 as tests/urdf_robots.py::pinocchio_reference builds it) with that armature and
+    gravity, and the per-joint friction and armature as `chain.links` (fv, fc, Ia), as
+    NumericChain gives them for a shipped robot."""
+    import pinocchio as pin
+
+    robot = arm.robot
+    rng = np.random.default_rng(seed)
+    p = {name: 9.81 if name == "g" else float(rng.uniform(0.01, 0.5)) for name in robot.parameter_names}
+    model = pin.buildModelFromUrdf(str(arm.path))
+    if arm.lock:
+        model = pin.buildReducedModel(model, [model.getJointId(j) for j in arm.lock], pin.neutral(model))
+    if model.nq != robot.n or model.nv != robot.n:
+        raise ValueError(f"{arm.name}: Pinocchio's model has nq {model.nq}, nv {model.nv}; the chain {robot.n} joints")
+    links = [SimpleNamespace(fv=p[f"fv{i}"], fc=p[f"fc{i}"], Ia=p[f"Ia{i}"]) for i in range(1, robot.n + 1)]
+    model.armature = np.array([link.Ia for link in links])
+    model.gravity.linear = np.array([0.0, 0.0, -p["g"]])
+    return robot, p, model, model.createData(), SimpleNamespace(links=links)
+
+
 def parameter_order(header: str, prefix: str) -> list:
     """The parameter vector's entries in the order of the generated header's <PREFIX>_P_<NAME>
     macros (upper-case names), checked against <PREFIX>_NP."""
@@ -463,21 +577,23 @@ def _body_line(inertia) -> str:
     return "body " + " ".join(f"{v:.17g}" for v in values)
 
 
-def write_model(path: Path, model, p, chain) -> Path:
-    """Serialise the Pinocchio model (joints, bodies, tool frame, armature, gravity), the friction
-    the generated code adds (fv, fc of each link of the NumericChain `chain`) and the parameter
-    vector (a dict in the SCARA's PARAM_NAMES order, or the list of parameter_vector) into the text
-    format bench_pinocchio.cpp reads."""
+def write_model(path: Path, model, p, chain, tool: str = "tool") -> Path:
+    """Serialise the Pinocchio model (joints, bodies, tool frame: the frame named `tool`, armature,
+    gravity), the friction the generated code adds (fv, fc of each link of the NumericChain `chain`)
+    and the parameter vector (a dict in the SCARA's PARAM_NAMES order, or the list of
+    parameter_vector) into the text format bench_pinocchio.cpp reads."""
     if isinstance(p, dict):
         from derive.padhy1992.scara import PARAM_NAMES
 
         p = [float(p[name]) for name in PARAM_NAMES]
-    tool = model.frames[model.getFrameId("tool")]
-    lines = ["# scara_bench model: written by benchmarks/harness.py from tests/reference.py::pinocchio_model"]
+    if not model.existFrame(tool):
+        raise ValueError(f"the Pinocchio model has no frame {tool!r}")
+    frame = model.frames[model.getFrameId(tool)]
+    lines = ["# scara_bench model: written by benchmarks/harness.py from a Pinocchio model"]
     for j in range(1, model.njoints):
         lines += [_joint_line(model, j), _body_line(model.inertias[j])]
-    lines.append(f"tool {tool.parentJoint} " + " ".join(
-        f"{v:.17g}" for v in [*tool.placement.rotation.reshape(-1), *tool.placement.translation]))
+    lines.append(f"tool {frame.parentJoint} " + " ".join(
+        f"{v:.17g}" for v in [*frame.placement.rotation.reshape(-1), *frame.placement.translation]))
     lines.append("armature " + " ".join(f"{v:.17g}" for v in model.armature))
     lines.append("friction " + " ".join(f"{v:.17g}" for link in chain.links for v in (link.fv, link.fc)))
     lines.append("gravity " + " ".join(f"{v:.17g}" for v in model.gravity.linear))

@@ -19,6 +19,11 @@ write it to benchmarks/RESULTS.md.
 7. Regressor, every shipped robot: NAME_regressor (the base regressor, NQ x NB) against Pinocchio's
    computeJointTorqueRegressor (NQ x 10 NQ), from the same per-robot runs, both checked first as
    tau = Y beta against NAME_inverse_dynamics; beside NB and the multiplication counts.
+Sections 5 to 7 also have the URDF arms (the UR5, and the Panda with its fingers locked) of
+example-robot-data, derived at bench time into build/bench/urdf/ and checked and timed as the
+shipped robots, against Pinocchio's model of the same URDF and the CasADi peer of the same chain;
+the headline compares them with CasADi's generated C. A URDF arm derived but not checked and timed
+fails the bench; without example-robot-data their rows are skipped with a note.
 """
 from __future__ import annotations
 
@@ -110,11 +115,12 @@ def _where(folder: Path) -> str:
         return "headers of the `cmeel-eigen` wheel" if "cmeel.prefix" in folder.parts else "system headers"
 
 
-def run_c(tools: harness.Toolchain, code: dict, notes: list) -> tuple:
-    """Build both flag sets from `code`, then time the SCARA on them one after the other:
-    ({label: scara_bench's result}, {label: (binary, features)})."""
+def run_c(tools: harness.Toolchain, code: dict, notes: list, descriptions: dict | None = None) -> tuple:
+    """Build both flag sets from `code` (`descriptions`: the robots of the URDF arms in it, for their
+    CasADi peers), then time the SCARA on them one after the other: ({label: scara_bench's result},
+    {label: (binary, features)})."""
     t0 = time.perf_counter()
-    binaries = harness.build_all(tools, harness.FLAG_SETS, notes, code)
+    binaries = harness.build_all(tools, harness.FLAG_SETS, notes, code, descriptions)
     print(f"  built scara_bench for {', '.join(binaries)} in {time.perf_counter() - t0:.0f} s", flush=True)
     _, p, model, _, chain = harness.robot_and_parameters()
     model_file = harness.write_model(harness.BUILD / "model.txt", model, p, chain)
@@ -126,16 +132,22 @@ def run_c(tools: harness.Toolchain, code: dict, notes: list) -> tuple:
     return results, binaries
 
 
-def run_robots(binaries: dict, code: dict, notes: list) -> dict:
-    """Every shipped robot in scara_bench's per-robot mode, each flag set one after the other:
-    {robot: {label: result}}; a result with "refused" set is a robot whose two sides disagreed on
-    the pool (nothing timed)."""
+def run_robots(binaries: dict, code: dict, notes: list, arms: dict | None = None) -> dict:
+    """Every shipped robot, then every URDF arm (`arms`: harness.urdf_arms), in scara_bench's
+    per-robot mode, each flag set one after the other: {robot: {label: result}}; a result with
+    "refused" set is a robot whose two sides disagreed on the pool (nothing timed)."""
     built = [harness.built_robots(binary) for binary, _ in binaries.values()]
     results: dict[str, dict] = {}
-    for name in harness.robot_names():
+    arms = arms or {}
+    for name in [*harness.robot_names(), *arms]:
         if not all(name in b for b in built):
             continue  # no generated code, or it did not build: build() left a note
-        robot, p, model, _, chain = harness.shipped_robot(name, ROBOT_SEED)
+        if name in arms:  # Pinocchio's model of the same URDF, g 9.81, random friction and armature
+            robot, p, model, _, chain = harness.urdf_robot(arms[name], ROBOT_SEED)
+            tool = arms[name].tip
+        else:
+            robot, p, model, _, chain = harness.shipped_robot(name, ROBOT_SEED)
+            tool = "tool"
         try:
             vector = harness.parameter_vector(robot, p, code[f"c/{name}.h"])
         except ValueError as stale:
@@ -146,7 +158,7 @@ def run_robots(binaries: dict, code: dict, notes: list) -> dict:
                          f"({robot.n}, {len(vector)}): not benchmarked")
             continue
         folder = harness.BUILD / "robots"
-        model_file = harness.write_model(folder / f"{name}.model.txt", model, vector, chain)
+        model_file = harness.write_model(folder / f"{name}.model.txt", model, vector, chain, tool)
         pool = harness.write_pool(folder / f"{name}.pool.txt",
                                   harness.random_robot_inputs(robot, np.random.default_rng(11), POOL_SIZE))
         results[name] = {}
@@ -401,6 +413,21 @@ def peer_derivative_counts() -> dict:
     return casadi_peer.derivative_counts()
 
 
+def urdf_peer_counts(arms: dict) -> dict:
+    """{name: (CasADi multiplications, of its Jacobian)} of the URDF arms, empty when casadi is not
+    installed (peer_counts leaves the note)."""
+    try:
+        import casadi_peer
+    except ImportError:
+        return {}
+    return {name: casadi_peer.robot_counts(arm.robot) for name, arm in arms.items()}
+
+
+def _label(row: dict) -> str:
+    # a robot's name in the tables; a URDF arm's marked as such
+    return f"{row['name']} (URDF)" if row.get("urdf") else row["name"]
+
+
 def _ops(counts: dict | None) -> str:
     return "—" if counts is None else f"{counts['mul']} / {counts['add']}"
 
@@ -437,7 +464,7 @@ def robots_table(rows: list, timings: dict, label: str) -> list:
         cells = [row["n"], f"{row['derive_seconds']:.2f}", f"{row['cli_seconds']:.2f}", _ops(row["inverse_dynamics"]),
                  _ops(row["mass_matrix"]), row.get("casadi") or "—",
                  *_robot_timings(timings.get(row["name"], {}).get(label))]
-        lines.append(f"| {row['name']} | " + " | ".join(str(x) for x in cells) + " |")
+        lines.append(f"| {_label(row)} | " + " | ".join(str(x) for x in cells) + " |")
     return lines
 
 
@@ -446,7 +473,7 @@ def robots_timing_table(rows: list, timings: dict, label: str) -> list:
     head = f"| robot | {_TIMING_HEAD} |"
     lines = [head, "|" + "---|" * 9]
     for row in rows:
-        lines.append(f"| {row['name']} | " + " | ".join(_robot_timings(timings.get(row["name"], {}).get(label))) + " |")
+        lines.append(f"| {_label(row)} | " + " | ".join(_robot_timings(timings.get(row["name"], {}).get(label))) + " |")
     return lines
 
 
@@ -463,7 +490,7 @@ def robots_checks(rows: list, timings: dict) -> list:
                 spread = max((v["q3_ns"] - v["q1_ns"]) / v["median_ns"] for v in result["timings"].values())
                 verdict += f", widest interquartile range {100 * spread:.0f}% of its median"
             per_flag.append(f"{harness.FLAG_TEXT[label]}: {verdict} ({errors})")
-        lines.append(f"- {row['name']}: " + ("; ".join(per_flag) if per_flag else "not benchmarked (see the notes)"))
+        lines.append(f"- {_label(row)}: " + ("; ".join(per_flag) if per_flag else "not benchmarked (see the notes)"))
     return lines
 
 
@@ -530,7 +557,7 @@ def derivatives_table(rows: list, timings: dict, k: dict, label: str) -> list:
         cells = [row["n"], _ops(row.get("inverse_dynamics_derivatives")),
                  k.get("peer_derivatives", {}).get(row["name"], "—"),
                  *_derivative_timings(row["name"], timings.get(row["name"], {}).get(label))]
-        lines.append(f"| {row['name']} | " + " | ".join(str(x) for x in cells) + " |")
+        lines.append(f"| {_label(row)} | " + " | ".join(str(x) for x in cells) + " |")
     return lines
 
 
@@ -540,7 +567,7 @@ def derivatives_timing_table(rows: list, timings: dict, label: str) -> list:
     lines = [f"| robot | {_derivative_head(targets=False)} |", "|" + "---|" * 9]
     for row in rows:
         cells = _derivative_timings(row["name"], timings.get(row["name"], {}).get(label), targets=False)
-        lines.append(f"| {row['name']} | " + " | ".join(cells) + " |")
+        lines.append(f"| {_label(row)} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -633,7 +660,7 @@ def regressor_table(rows: list, timings: dict, label: str) -> list:
     for row in rows:
         cells = [row["n"], row.get("nb") or "—", _ops(row.get("regressor")),
                  *_regressor_timings(row["name"], timings.get(row["name"], {}).get(label))]
-        lines.append(f"| {row['name']} | " + " | ".join(str(x) for x in cells) + " |")
+        lines.append(f"| {_label(row)} | " + " | ".join(str(x) for x in cells) + " |")
     return lines
 
 
@@ -643,7 +670,7 @@ def regressor_timing_table(rows: list, timings: dict, label: str) -> list:
     lines = [f"| robot | {_REGRESSOR_HEAD} |", "|" + "---|" * 4]
     for row in rows:
         cells = _regressor_timings(row["name"], timings.get(row["name"], {}).get(label), targets=False)
-        lines.append(f"| {row['name']} | " + " | ".join(cells) + " |")
+        lines.append(f"| {_label(row)} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -666,6 +693,49 @@ def regressor_headline(timings: dict, rows: list, label: str = "O3-native") -> l
         lines.append(f"- {name}_regressor (C, {harness.FLAG_TEXT[label]}, NB = {row.get('nb') or '—'}): {ours:.0f} ns, "
                      f"{theirs / ours:.1f}x faster than computeJointTorqueRegressor ({theirs:.0f} ns; target "
                      f"{least:g}x, {'met' if theirs / ours >= least else 'missed'}); {mul} mul")
+    return lines
+
+
+# The URDF arms of the headline (harness.URDF_ARMS), as the mission names them
+URDF_TITLES = {"ur5": "UR5", "panda": "Panda"}
+# (generated, CasADi peer, Pinocchio peer, what, Pinocchio's function) of the URDF headline lines
+URDF_HEADLINES = (("gen.inverse_dynamics", "casadi.rnea", "pin.rnea", "inverse dynamics", "rnea"),
+                  ("gen.inverse_dynamics_derivatives", "casadi.rnea_derivatives", "pin.rnea_derivatives",
+                   "inverse dynamics derivatives", "computeRNEADerivatives"))
+
+
+def _slash(values: list, digits: int | None = None, unit: str = "") -> str:
+    # "a / b", each value formatted (a ratio "1.32x", a time "152 ns"), "—" where missing
+    return " / ".join("—" if v is None else (f"{v:.3g}{unit}" if digits is None else f"{v:.{digits}f}{unit}")
+                      for v in values)
+
+
+def urdf_headline(timings: dict, rows: list, label: str = "O3-native") -> list:
+    """The URDF arms against the mission's "at 6-7 joints our generated code must beat what a user
+    gets from CasADi's code generation": one line for inverse dynamics, one for its derivatives,
+    each the CasADi and Pinocchio ratios of UR5 / Panda (-O3 -march=native)."""
+    names = [name for name in URDF_TITLES if any(row["name"] == name and row.get("urdf") for row in rows)]
+    if not names:
+        return [f"- {' / '.join(URDF_TITLES.values())} (URDF): not benchmarked (see the notes)"]
+    joints = {row["name"]: row["n"] for row in rows}
+    title = " / ".join(URDF_TITLES[n] for n in names)
+    lines = []
+    for ours, casadi, pin, what, function in URDF_HEADLINES:
+        gen, cas, pinocchio = [], [], []
+        for name in names:
+            result = timings.get(name, {}).get(label)
+            t = result["timings"] if result and not result.get("refused") else {}
+            gen.append(_ns(t, ours))
+            cas.append(_ns(t, casadi))
+            pinocchio.append(_ns(t, pin))
+        casadi_ratio = [None if c is None or g is None else c / g for c, g in zip(cas, gen)]
+        pin_ratio = [None if p is None or g is None else p / g for p, g in zip(pinocchio, gen)]
+        verdict = ["not timed" if r is None else ("beats CasADi" if r > 1 else "does NOT beat CasADi")
+                   for r in casadi_ratio]
+        lines.append(f"- {title} {what}: {_slash(casadi_ratio, unit='x')} CasADi-generated C, "
+                     f"{_slash(pin_ratio, unit='x')} Pinocchio ({function}) (URDF, {_slash([joints[n] for n in names], 0)} "
+                     f"joints, C, {harness.FLAG_TEXT[label]}: {_slash(gen, 0, ' ns')} generated, "
+                     f"{_slash(cas, 0, ' ns')} CasADi, {_slash(pinocchio, 0, ' ns')} Pinocchio; {' / '.join(verdict)})")
     return lines
 
 
@@ -694,11 +764,17 @@ def regressor_section(rows: list, timings: dict) -> list:
     return parts
 
 
+def _urdf_text() -> str:
+    # the URDF arms: name, file, locked joints, tip link
+    return "; ".join(f"{name}: {relative}" + (f", {' and '.join(lock)} locked" if lock else "") + f", tip {tip}"
+                     for name, (relative, lock, tip) in harness.URDF_ARMS.items())
+
+
 def robots_section(rows: list, timings: dict) -> list:
     """Section 5: every shipped robot."""
     labels = list(dict.fromkeys(label for per_robot in timings.values() for label in per_robot))
     first, others = (labels[0], labels[1:]) if labels else ("O3-native", [])
-    parts = ["## 5. Every shipped robot", "",
+    parts = ["## 5. Every shipped robot and the URDF arms", "",
              ("One row per description file in `derive/robots/`. Derive: the sum of the robot's stage times in one "
               "in-process `derive.pipeline.generate([path])`, and the wall time of `python -m derive path --out TMP` in "
               "a fresh interpreter (imports included). Operations per call as printed after CSE (`stages.counts`; a "
@@ -714,7 +790,17 @@ def robots_section(rows: list, timings: dict) -> list:
               "compared with Pinocchio on the whole "
               f"pool first (rnea plus friction, crba mirrored) and a robot is not timed if they differ by more than "
               f"{ROBOT_TOLERANCE:.0e} relative to max(1, |Pinocchio|). The SCARA's row uses its own random parameters "
-              f"and pool, not those of section 1. C columns: {harness.FLAG_TEXT[first]}."), "",
+              f"and pool, not those of section 1. "
+              "The rows marked (URDF) are real arms read from URDF files of example-robot-data (a dev extra; "
+              "skipped with a note where it is missing), derived at bench time into build/bench/urdf/ (not "
+              "generated/) by `derive.pipeline.derive_all([urdf], urdf={name, lock})` in process (derive: the sum "
+              "of its stages) and by `python -m derive URDF --name NAME [--lock JOINT]` in a fresh interpreter: "
+              f"{_urdf_text()}. Their Pinocchio peer is `pinocchio.buildModelFromUrdf` of the same file (the Panda's "
+              "`buildReducedModel` with the fingers at 0; its joints RX, RY, RZ as the parser makes them), their "
+              "CasADi peer the same textbook recursion traced from `derive.placement.chain` of the URDF's chain; "
+              "inertia is the URDF's, baked into the generated code; g = 9.81, friction and armature random in "
+              "[0.01, 0.5] (Pinocchio's model.armature), checked and timed as the other rows. "
+              f"C columns: {harness.FLAG_TEXT[first]}."), "",
              *robots_table(rows, timings, first), ""]
     for label in others:
         parts += [f"The same at {harness.FLAG_TEXT[label]}:", "", *robots_timing_table(rows, timings, label), ""]
@@ -735,7 +821,7 @@ def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, n
                      "(stale, or regenerated during the run): the timings are for the files as they were at the "
                      "start, the counts for the fresh derivation")
     parts = [*header_section(info), "## Headline", "", *headline(c, py, k), *derivatives_headline(timings, rows, k),
-             *regressor_headline(timings, rows), "",
+             *regressor_headline(timings, rows), *urdf_headline(timings, rows), "",
              *c_section(c),
              *python_section(py, c), *counts_section(k), "## 4. Derivation time of the SCARA", "",
              *derivation_table(k), "", *robots_section(rows, timings), *derivatives_section(rows, timings, k),
@@ -752,12 +838,17 @@ def main() -> int:
     timed = harness.all_generated_code(notes)
     tools = ensure_toolchain()
     info = machine(tools)
+    print("Deriving the URDF arms (example-robot-data) into build/bench/urdf/", flush=True)
+    arms = harness.urdf_arms(notes)
+    for arm in arms.values():
+        timed.update(arm.code())
+        print(f"  derived {arm.name} (URDF): {arm.seconds:.1f} s in process", flush=True)
     print("C benchmark (generated C vs Pinocchio C++)", flush=True)
-    c, binaries = run_c(tools, timed, notes)
+    c, binaries = run_c(tools, timed, notes, {name: arm.robot for name, arm in arms.items()})
     print("C benchmark of every shipped robot (inverse dynamics vs rnea, mass matrix vs crba, derivatives vs "
           "computeRNEADerivatives, computeABADerivatives and CasADi's Jacobian, regressor vs "
           "computeJointTorqueRegressor)", flush=True)
-    robot_timings = run_robots(binaries, timed, notes)
+    robot_timings = run_robots(binaries, timed, notes, arms)
     print("Python benchmark (generated numpy vs pinocchio.rnea loop vs numeric recursion)", flush=True)
     py = bench_python.run(timed["python/scara.py"])
     print("Operation counts and derivation time", flush=True)
@@ -767,9 +858,14 @@ def main() -> int:
         rows.append(counts.robot_row(name, k))
         print(f"  derived {name}: {rows[-1]['derive_seconds']:.1f} s in process, {rows[-1]['cli_seconds']:.1f} s "
               "as python -m derive", flush=True)
+    for arm in arms.values():
+        rows.append(counts.urdf_row(arm))
+        print(f"  derived {arm.name} (URDF): {rows[-1]['cli_seconds']:.1f} s as python -m derive", flush=True)
     print("Peers (CasADi) and the scaling table of synthetic chains", flush=True)
     k["peers"] = peer_counts(notes)
     k["peer_derivatives"] = peer_derivative_counts()
+    for name, (mul, derivative_mul) in urdf_peer_counts(arms).items():
+        k["peers"][name], k["peer_derivatives"][name] = mul, derivative_mul
     k["robot_mul"] = {r["name"]: (r.get("inverse_dynamics") or {}).get("mul", "—") for r in rows}
     for r in rows:
         r["casadi"] = k["peers"].get(r["name"])
@@ -785,6 +881,11 @@ def main() -> int:
     refused = sorted(name for name, per_flag in robot_timings.items() if any(r.get("refused") for r in per_flag.values()))
     if refused:
         print(f"make bench: generated C and Pinocchio disagree on {', '.join(refused)}: not timed", file=sys.stderr)
+        return 1
+    # a URDF arm that was derived must have been checked and timed (a shipped robot may be left out with a note)
+    untimed = sorted(name for name in arms if len(robot_timings.get(name, {})) != len(binaries))
+    if untimed:
+        print(f"make bench: the URDF arms {', '.join(untimed)} were derived but not timed (see the notes)", file=sys.stderr)
         return 1
     return 0
 

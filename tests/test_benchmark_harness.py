@@ -24,21 +24,48 @@ TOL = 1e-9
 
 
 SHIPPED = harness.robot_names()
+# the URDF arms make bench derives at bench time (example-robot-data, a dev extra), checked as the shipped robots
+ARMS = list(harness.URDF_ARMS)
+ROBOTS = [*SHIPPED, *ARMS]
+
+
+@pytest.fixture(scope="module")
+def arms():
+    """{name: harness.UrdfArm} of the URDF arms, derived once for this module as make bench derives
+    them (into build/bench/urdf/); empty where example-robot-data is missing."""
+    return harness.urdf_arms([])
+
+
+def _header(name, arms):
+    # the generated header of a shipped robot (generated/) or of a URDF arm (derived now)
+    if name in ARMS:
+        return _arm(arms, name).files[f"c/{name}.h"]
+    return harness.generated_code(name)[f"c/{name}.h"]
+
+
+def _arm(arms, name):
+    if name not in arms:
+        unavailable("example-robot-data is not installed", "pip install -e .[dev] installs it")
+    return arms[name]
 
 
 # Every test that runs scara_bench is in the slow tier: building it compiles Pinocchio's templates
 # (a minute and a half on a fresh build/; marking one test alone would move that setup to the next)
 @pytest.fixture(scope="module")
-def built():
-    """scara_bench built once for this module (-O2, as make bench builds it; its objects are reused
-    from an earlier build of the same sources): (binary, features, notes)."""
+def built(arms):
+    """scara_bench built once for this module (-O2, as make bench builds it, the URDF arms included;
+    its objects are reused from an earlier build of the same sources): (binary, features, notes)."""
     try:
         tools = harness.toolchain()
     except harness.ToolchainMissing as missing:
         unavailable(str(missing))
     notes = []
-    casadi = harness.casadi_sources(harness.robot_names(), notes)  # each robot's CasADi peer, as make bench builds it
-    binary, features = harness.build(tools, "O2", harness.FLAG_SETS["O2"], notes, casadi=casadi)
+    code = harness.all_generated_code(notes)
+    for arm in arms.values():
+        code.update(arm.code())
+    # each robot's CasADi peer, as make bench builds it
+    casadi = harness.casadi_sources(harness.snapshot_robots(code), notes, {n: a.robot for n, a in arms.items()})
+    binary, features = harness.build(tools, "O2", harness.FLAG_SETS["O2"], notes, code, casadi)
     return binary, features, notes
 
 
@@ -59,24 +86,37 @@ def bench(built, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def robots(built, tmp_path_factory):
+def robots(built, arms, tmp_path_factory):
     """{name: the per-robot check mode's results on 8 rows (two with zero velocities)} of every
-    shipped robot, with its own random parameters (other seeds than make bench's)."""
+    shipped robot, with its own random parameters (other seeds than make bench's), and of every URDF
+    arm derived (Pinocchio's model of the same URDF, g 9.81, random friction and armature)."""
     binary, _, _ = built
     folder = tmp_path_factory.mktemp("robots")
     out = {}
-    for name in SHIPPED:
-        robot, p, model, data, chain = harness.shipped_robot(name, seed=3)
-        vector = harness.parameter_vector(robot, p, harness.generated_code(name)["c/" + name + ".h"])
+    for name in [*SHIPPED, *arms]:
+        if name in arms:
+            robot, p, model, data, chain = harness.urdf_robot(arms[name], seed=3)
+            tool = arms[name].tip
+        else:
+            robot, p, model, data, chain = harness.shipped_robot(name, seed=3)
+            tool = "tool"
+        vector = harness.parameter_vector(robot, p, _header(name, arms))
         inputs = harness.random_robot_inputs(robot, np.random.default_rng(4), 8)
         inputs["qd"][0] = 0.0
         inputs["qd"][1, -1] = 0.0
-        model_file = harness.write_model(folder / f"{name}.model.txt", model, vector, chain)
+        model_file = harness.write_model(folder / f"{name}.model.txt", model, vector, chain, tool)
         pool_file = harness.write_pool(folder / f"{name}.pool.txt", inputs)
         out[name] = SimpleNamespace(robot=robot, vector=vector, model=model, data=data, links=chain.links,
                                     model_file=model_file, pool_file=pool_file, **inputs,
                                     results=harness.run_check(binary, model_file, pool_file, robot=name))
     return out
+
+
+def _robot(robots, arms, name):
+    # a robot's check-mode results; a URDF arm's skipped (unavailable) without example-robot-data
+    if name in ARMS:
+        _arm(arms, name)
+    return robots[name]
 
 
 def _rows(b):
@@ -193,20 +233,25 @@ def test_timing_mode_checks_both_sides_before_timing(bench):
 
 
 @pytest.mark.slow
-def test_every_shipped_robot_is_built_in(built):
+def test_every_shipped_robot_and_urdf_arm_is_built_in(built, arms):
     binary, _, notes = built
     expected = {}
     for name in SHIPPED:
         robot, p, *_ = harness.shipped_robot(name)
         expected[name] = (robot.n, len(harness.parameter_vector(robot, p, harness.generated_code(name)[f"c/{name}.h"])))
+    for name, arm in arms.items():
+        robot, p, *_ = harness.urdf_robot(arm)
+        expected[name] = (robot.n, len(harness.parameter_vector(robot, p, arm.files[f"c/{name}.h"])))
     assert harness.built_robots(binary) == expected, notes
+    if arms:  # the UR5's 6 joints, the Panda's 7 (fingers locked); g, then fv, fc, Ia of each joint
+        assert {name: expected[name] for name in ARMS} == {"ur5": (6, 19), "panda": (7, 22)}
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", ROBOTS)
 @pytest.mark.parametrize("side", ["gen.inverse_dynamics", "pin.rnea", "casadi.rnea"])
-def test_every_robot_inverse_dynamics_is_pinocchio_rnea_plus_friction(robots, name, side):
-    b = robots[name]
+def test_every_robot_inverse_dynamics_is_pinocchio_rnea_plus_friction(robots, arms, name, side):
+    b = _robot(robots, arms, name)
     if side == "casadi.rnea" and side not in b.results:
         pytest.importorskip("casadi")  # else the peer should have been built
         pytest.fail(f"{name}: the CasADi peer was not built")
@@ -217,10 +262,10 @@ def test_every_robot_inverse_dynamics_is_pinocchio_rnea_plus_friction(robots, na
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", ROBOTS)
 @pytest.mark.parametrize("side", ["gen.mass_matrix", "pin.crba"])
-def test_every_robot_mass_matrix_is_pinocchio_crba(robots, name, side):
-    b = robots[name]
+def test_every_robot_mass_matrix_is_pinocchio_crba(robots, arms, name, side):
+    b = _robot(robots, arms, name)
     n = b.robot.n
     assert len(b.results[side]) == len(b.q)
     for i in range(len(b.q)):
@@ -233,13 +278,13 @@ def _derivative_sides(side):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", ROBOTS)
 @pytest.mark.parametrize("side", ["gen.inverse_dynamics_derivatives", "pin.rnea_derivatives",
                                   "casadi.rnea_derivatives"])
-def test_every_robot_inverse_dynamics_derivatives_are_pinocchio_plus_viscous_friction(robots, name, side):
+def test_every_robot_inverse_dynamics_derivatives_are_pinocchio_plus_viscous_friction(robots, arms, name, side):
     import pinocchio as pin
 
-    b = robots[name]
+    b = _robot(robots, arms, name)
     _derivative_sides(side)
     n = b.robot.n
     assert side in b.results, f"{name}: {side} was not built ({harness.DERIVATIVES} declared?)"
@@ -251,12 +296,12 @@ def test_every_robot_inverse_dynamics_derivatives_are_pinocchio_plus_viscous_fri
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SHIPPED)
+@pytest.mark.parametrize("name", ROBOTS)
 @pytest.mark.parametrize("side", ["gen.forward_dynamics_derivatives", "pin.aba_derivatives"])
-def test_every_robot_forward_dynamics_derivatives_are_pinocchio_aba_derivatives(robots, name, side):
+def test_every_robot_forward_dynamics_derivatives_are_pinocchio_aba_derivatives(robots, arms, name, side):
     import pinocchio as pin
 
-    b = robots[name]
+    b = _robot(robots, arms, name)
     n = b.robot.n
     assert side in b.results, f"{name}: {side} was not built"
     assert len(b.results[side]) == len(b.q)
@@ -280,11 +325,11 @@ def test_every_shipped_robot_declares_its_regressor():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SHIPPED)
-def test_every_robot_generated_regressor_times_base_parameters_is_inverse_dynamics(robots, name):
-    b = robots[name]
+@pytest.mark.parametrize("name", ROBOTS)
+def test_every_robot_generated_regressor_times_base_parameters_is_inverse_dynamics(robots, arms, name):
+    b = _robot(robots, arms, name)
     n = b.robot.n
-    nb = harness.base_parameter_count(harness.generated_code(name)[f"c/{name}.h"], name)
+    nb = harness.base_parameter_count(_header(name, arms), name)
     for side in ("gen.regressor", "gen.regressor_tau", "gen.base_parameters"):
         assert side in b.results, f"{name}: {side} was not built ({harness.REGRESSOR} declared?)"
     base = b.results["gen.base_parameters"]
@@ -298,11 +343,12 @@ def test_every_robot_generated_regressor_times_base_parameters_is_inverse_dynami
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SHIPPED)
-def test_every_robot_pinocchio_regressor_is_computeJointTorqueRegressor_plus_friction_and_armature(robots, name):
+@pytest.mark.parametrize("name", ROBOTS)
+def test_every_robot_pinocchio_regressor_is_computeJointTorqueRegressor_plus_friction_and_armature(robots, arms,
+                                                                                                   name):
     import pinocchio as pin
 
-    b = robots[name]
+    b = _robot(robots, arms, name)
     n = b.robot.n
     assert "pin.joint_torque_regressor" in b.results and "pin.regressor_tau" in b.results, name
     assert b.results["pin.joint_torque_regressor"].shape == (len(b.q), 10 * n * n)
@@ -400,3 +446,67 @@ def test_regressor_table_marks_the_targets_in_the_first_flag_set_only():
     assert second[2] == "| scara | 60.0 | 1200.0 | 20x |" and "met" not in "".join(second)
     headline = run.regressor_headline(timings, rows)
     assert "target 10x, met" in headline[0] and "target 10x, missed" in headline[1]
+
+
+def test_urdf_arm_model_file_has_the_joint_kinds_scara_bench_reads(tmp_path):
+    # Pinocchio's URDF parser makes RX/RY/RZ of axes along x, y, z: bench_pinocchio.cpp's joint
+    # collection has them, the model file names them; the tool line is the tip link's frame
+    import pinocchio as pin
+
+    relative, lock, tip = harness.URDF_ARMS["ur5"]
+    path = harness.urdf_file(relative)
+    if path is None:
+        unavailable("example-robot-data is not installed", "pip install -e .[dev] installs it")
+    model = pin.buildModelFromUrdf(str(path))
+    assert not lock
+    links = [SimpleNamespace(fv=0.1, fc=0.2, Ia=0.3)] * model.nv
+    text = harness.write_model(tmp_path / "ur5.model.txt", model, [9.81] * 19, SimpleNamespace(links=links),
+                               tool=tip).read_text().splitlines()
+    kinds = [line.split()[1] for line in text if line.startswith("joint ")]
+    assert kinds == ["RZ", "RY", "RY", "RY", "RZ", "RY"]
+    assert set(kinds) <= {"RX", "RY", "RZ", "PZ", "RevoluteUnaligned", "PrismaticUnaligned"}
+    assert next(line for line in text if line.startswith("tool ")).split()[1] == str(
+        model.frames[model.getFrameId(tip)].parentJoint)
+    with pytest.raises(ValueError, match="no frame"):
+        harness.write_model(tmp_path / "bad.txt", model, [9.81] * 19, SimpleNamespace(links=links))
+
+
+def test_urdf_arms_are_marked_in_the_tables_and_the_headline():
+    # the report's rows from made-up medians: the URDF arms marked in every per-robot table, the
+    # headline's UR5 / Panda lines with the CasADi and Pinocchio ratios
+    import run
+
+    def row(name, n, urdf):
+        ops = {"mul": 100, "add": 90}
+        return {"name": name, "n": n, "derive_seconds": 5.0, "cli_seconds": 6.0, "inverse_dynamics": ops,
+                "mass_matrix": ops, "inverse_dynamics_derivatives": ops, "regressor": ops, "nb": 52, "casadi": 300,
+                **({"urdf": True} if urdf else {})}
+
+    def result(scale):
+        ns = {"gen.inverse_dynamics": 100.0, "casadi.rnea": 150.0, "pin.rnea": 800.0, "gen.mass_matrix": 50.0,
+              "pin.crba": 300.0, "gen.inverse_dynamics_derivatives": 400.0, "casadi.rnea_derivatives": 600.0,
+              "pin.rnea_derivatives": 3200.0, "gen.forward_dynamics_derivatives": 2000.0,
+              "pin.aba_derivatives": 4000.0, "gen.regressor": 300.0, "pin.joint_torque_regressor": 1800.0}
+        return {"checks": {}, "pool": 8,
+                "timings": {k: {"median_ns": v * scale, "q1_ns": v, "q3_ns": v} for k, v in ns.items()}}
+
+    rows = [row("puma560", 6, False), row("ur5", 6, True), row("panda", 7, True)]
+    timings = {"puma560": {"O3-native": result(1.0)}, "ur5": {"O3-native": result(1.0)}, "panda": {"O3-native": result(2.0)}}
+    tables = [run.robots_table(rows, timings, "O3-native"), run.robots_timing_table(rows, timings, "O3-native"),
+              run.derivatives_table(rows, timings, {}, "O3-native"),
+              run.derivatives_timing_table(rows, timings, "O3-native"), run.regressor_table(rows, timings, "O3-native"),
+              run.regressor_timing_table(rows, timings, "O3-native")]
+    for lines in tables:
+        assert [line.split(" | ")[0] for line in lines[2:]] == ["| puma560", "| ur5 (URDF)", "| panda (URDF)"]
+    assert "| 100.0 | 150.0 | 1.5x | 800.0 | 8x |" in tables[0][3]  # the CasADi ratio is in the table
+    headline = run.urdf_headline(timings, rows)
+    assert len(headline) == 2
+    assert headline[0].startswith("- UR5 / Panda inverse dynamics: 1.5x / 1.5x CasADi-generated C, 8x / 8x Pinocchio (rnea)")
+    assert "100 ns / 200 ns generated" in headline[0] and "beats CasADi / beats CasADi" in headline[0]
+    assert headline[1].startswith("- UR5 / Panda inverse dynamics derivatives: 1.5x / 1.5x CasADi-generated C, "
+                                  "8x / 8x Pinocchio (computeRNEADerivatives)")
+    # an arm that disagreed is not timed: its ratios are missing; without any arm, one line says so
+    timings["panda"]["O3-native"] = {"refused": True, "checks": {"gen.inverse_dynamics": {"error": 1e-3}}}
+    assert "1.5x / — CasADi-generated C" in run.urdf_headline(timings, rows)[0]
+    assert "not timed" in run.urdf_headline(timings, rows)[0]
+    assert run.urdf_headline(timings, rows[:1]) == ["- UR5 / Panda (URDF): not benchmarked (see the notes)"]
