@@ -14,7 +14,9 @@ MAX_URDF_BYTES and documents over MAX_ELEMENTS elements. No referenced file (mes
 ever opened and nothing is evaluated: numbers are read by a strict grammar as the exact rationals
 of their text (1.570796325 stays 1.570796325, it is not snapped to pi/2). Every constant of the
 model is then folded as `derive.placement.folded` does: exact where rational, else the correctly
-rounded double. Every error is a ModelError naming the file, the line, the joint or link, the field.
+rounded double; a rotation entry within the double's unit roundoff (2^-53) of 0 or +-1 is that
+number (`_rotation_entry`), which changes no double result by more than about one rounding.
+Every error is a ModelError naming the file, the line, the joint or link, the field.
 """
 from __future__ import annotations
 
@@ -206,6 +208,23 @@ def _folded(value) -> sp.Expr:
     if value.is_Float:
         return sp.Float(float(value))
     return folded(value)
+
+
+UNIT_ROUNDOFF = 2.0 ** -53  # a rotation entry this close to 0 or +-1 is that number (see _rotation_entry)
+
+
+def _rotation_entry(value) -> sp.Expr:
+    """A rotation entry as the model holds it: folded (`_folded`), and exactly 0, 1 or -1 when it is
+    within the double's unit roundoff of one. Multiplying by such an entry moves no double result
+    by more than about one rounding, and it makes the rotations written as the double nearest pi/2
+    (1.5707963267948966, whose cosine is 6.1e-17) the exact right angles they stand for, with
+    their sparse code. Anything larger is kept: UR's 1.57079632679 leaves 4.9e-12."""
+    value = _folded(value)
+    if value.is_Float:
+        for exact in (0, 1, -1):
+            if abs(float(value) - exact) <= UNIT_ROUNDOFF:
+                return sp.Integer(exact)
+    return value
 
 
 def rpy_matrix(roll, pitch, yaw) -> sp.Matrix:
@@ -544,7 +563,8 @@ def _unit(axis: tuple) -> sp.ImmutableMatrix:
 
 def _link(i: int, joint: _Joint, placement: _Pose, single: bool, body: dict, tree: _Tree) -> Link:
     m, com, inertia = _lumped(tree, body)
-    origin = JointOrigin(sp.ImmutableMatrix(placement.R.applyfunc(_folded)), sp.ImmutableMatrix(placement.p.applyfunc(_folded)),
+    origin = JointOrigin(sp.ImmutableMatrix(placement.R.applyfunc(_rotation_entry)),
+                         sp.ImmutableMatrix(placement.p.applyfunc(_folded)),
                          _unit(joint.axis), name=joint.name, frame=joint.child, rpy=joint.rpy if single else (),
                          merged=tuple(name for name in body if name != joint.child))
     return Link(joint=_MOVING[joint.type], q=sp.Symbol(f"q{i}", real=True), theta=None, d=None, a=None, alpha=None,
@@ -570,7 +590,7 @@ def _links(tree: _Tree, base: str, tip: str, chain: list) -> tuple:
 
 def _transform(pose: _Pose) -> sp.ImmutableMatrix:
     out = sp.eye(4)
-    out[:3, :3], out[:3, 3] = pose.R.applyfunc(_folded), pose.p.applyfunc(_folded)
+    out[:3, :3], out[:3, 3] = pose.R.applyfunc(_rotation_entry), pose.p.applyfunc(_folded)
     return sp.ImmutableMatrix(out)
 
 

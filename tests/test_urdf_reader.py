@@ -456,3 +456,15 @@ def test_the_generated_inverse_dynamics_match_pinocchio(tmp_path):
     data = model.createData()
     for q, qd, qdd in np.random.default_rng(3).normal(size=(3, 3, 2)):
         np.testing.assert_allclose(module.inverse_dynamics(q, qd, qdd, p), pin.rnea(model, data, q, qd, qdd), atol=1e-9)
+
+
+def test_rotation_entries_within_the_unit_roundoff_of_0_or_1_are_exact():
+    # the Panda writes pi/2 as the nearest double, whose cosine is 6.1e-17: the entries become the
+    # exact 0 and 1 it stands for; UR's 1.57079632679 leaves 4.9e-12, which is no rounding and stays
+    panda = load_urdf(robot_file("panda"), lock=ROBOTS["panda"][1]).robot
+    entries = [e for link in panda.links for e in link.origin.rotation]
+    assert all(e in (0, 1, -1) and isinstance(e, sp.Integer) for e in entries)
+    ur5 = load_urdf(robot_file("ur5")).robot
+    tiny = [float(e) for link in ur5.links for e in link.origin.rotation if e.is_Float and abs(e) < 1e-6]
+    exact = float(sp.cos(sp.Rational("1.57079632679")).evalf(30))  # 4.8966e-12, of the number as written
+    assert tiny and all(abs(t) == exact for t in tiny)
