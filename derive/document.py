@@ -357,16 +357,19 @@ def general_split(robot: Robot, dynamics, tex: Latex) -> dict:
 
 def coriolis_and_energies(robot: Robot, dynamics, tex: Latex) -> dict:
     """The Coriolis matrix C (Christoffel symbols of M: c = C qd, dM/dt - 2C skew), its zero
-    entries, the kinetic energy T = qd^T M qd / 2 and the potential energy V (zero at q = 0)."""
+    entries, the kinetic energy T = qd^T M qd / 2 in the entries of M and the potential energy V
+    (zero at q = 0)."""
     c = coriolis_matrix(robot, dynamics.mass_matrix)
     n = robot.n
     entries = [tex.equation(f"C_{{{i + 1}{j + 1}}}", collect_rates(recombine(c[i, j], robot), robot))
                for i in range(n) for j in range(n) if c[i, j] != 0]
     zeros = [f"C_{{{i + 1}{j + 1}}}" for i in range(n) for j in range(n) if c[i, j] == 0]
-    qd = sp.Matrix(robot.qd)
-    kinetic = sp.expand((qd.T * dynamics.mass_matrix * qd)[0] / 2)
+    # T in the entries of M printed above (expanded, the SCARA's alone takes seconds to recombine)
+    m, qd = dynamics.mass_matrix, robot.qd
+    kinetic = sp.Add(*[(sp.Rational(1, 2) if i == j else 1) * sp.Symbol(f"M_{{{i + 1}{j + 1}}}") * qd[i] * qd[j]
+                       for i in range(n) for j in range(i, n) if m[i, j] != 0])
     return {"coriolis": entries, "coriolis_zero": zeros,
-            "energies": [tex.equation("T", collect_rates(recombine(kinetic, robot), robot)),
+            "energies": [tex.equation("T", kinetic),
                          tex.equation("V", collect_rates(recombine(potential_energy(robot), robot), robot))]}
 
 
