@@ -47,6 +47,7 @@ def test_the_regressor_reads_no_inertial_parameter(generated):  # noqa: F811
     assert np.array_equal(py.regressor(q, qd, qdd, p), py.regressor(q, qd, qdd, {**other, **geometry}))
 
 
+@pytest.mark.slow  # a whole derivation (5 s)
 def test_float_rotations_with_symbolic_lengths_get_no_regressor_but_everything_else(tmp_path):
     # Craig's 3-joint arm with a pi/3 offset (sin = 0.866..., a float) and symbolic lengths: no exact
     # path and no numeric one for the base parameters, so no regressor; the rest is generated
