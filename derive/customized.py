@@ -321,7 +321,7 @@ def _carried(recursion, i, mass, first, inertia, q):
     if p.joint == PRISMATIC:
         slide = p.gain * q[i]
         shift = sp.Matrix([0, 0, slide])
-        inertia = _symmetric(rec, _shifted(inertia, first, mass, shift))
+        inertia = _symmetric(rec, shifted_inertia(inertia, first, mass, shift))
         first = rec.vector(first + mass * shift)
     columns = [recursion.outward(i, inertia[:, k]) for k in range(3)]
     rows = sp.Matrix.hstack(*columns).T
@@ -329,11 +329,12 @@ def _carried(recursion, i, mass, first, inertia, q):
     turned = _symmetric(rec, turned)
     h = recursion.outward(i, first)
     r = sp.Matrix(p.origin)
-    return mass, rec.vector(h + mass * r), _symmetric(rec, _shifted(turned, h, mass, r))
+    return mass, rec.vector(h + mass * r), _symmetric(rec, shifted_inertia(turned, h, mass, r))
 
 
-def _shifted(inertia, h, m, r):
-    # inertia about a point moved by -r: I + m(|r|^2 1 - r r^T) + 2 (r.h) 1 - r h^T - h r^T
+def shifted_inertia(inertia, h, m, r):
+    """A body's inertia about a new origin, the old one at r from it (parallel axes, with the first
+    moment h about the old origin): I + m (|r|^2 1 - r r^T) + 2 (r.h) 1 - r h^T - h r^T."""
     rr = (r.T * r)[0]
     rh = (r.T * h)[0]
     return inertia + m * (rr * sp.eye(3) - r * r.T) + 2 * rh * sp.eye(3) - r * h.T - h * r.T
@@ -421,7 +422,7 @@ def regrouped(chain: Chain, bodies: tuple) -> tuple:
             mm, mh, mi = moved
             r, t = sp.Matrix(p.rotation), sp.Matrix(p.origin)
             rh = r * mh
-            shifted = _shifted(r * mi * r.T, rh, mm, t)
+            shifted = shifted_inertia(r * mi * r.T, rh, mm, t)
             out[j - 1] = (_tidy(pm + mm), (ph + rh + mm * t).applyfunc(_tidy), (pi + shifted).applyfunc(_tidy))
     return tuple((_tidy(m), h.applyfunc(_tidy), i.applyfunc(_tidy)) for m, h, i in out)
 

@@ -15,7 +15,7 @@ from functools import lru_cache
 import sympy as sp
 
 from derive.base_parameters import BaseParameters, NoBaseParameters, base_parameters
-from derive.customized import Recorder, Recursion, program_parts
+from derive.customized import Recorder, Recursion, program_parts, shifted_inertia
 from derive.differentiation import forward_mode
 from derive.identification import STANDARD_FIELDS, standard_names
 from derive.model import Robot
@@ -47,8 +47,7 @@ def moved_barycentric(m, h, inertia, pose) -> tuple:
     pose = sp.Matrix(pose)
     e, t = pose[:3, :3], pose[:3, 3]
     u = e * sp.Matrix(h)
-    about = (e * sp.Matrix(inertia) * e.T + 2 * (t.T * u)[0] * sp.eye(3) - u * t.T - t * u.T
-             + m * ((t.T * t)[0] * sp.eye(3) - t * t.T))
+    about = shifted_inertia(e * sp.Matrix(inertia) * e.T, u, m, t)
     return m, (u + m * t).applyfunc(sp.expand), about.applyfunc(sp.expand)
 
 
