@@ -436,13 +436,29 @@ def _worst(result: dict) -> float:
     return max(v["error"] for v in result["checks"].values())
 
 
+def _untimed(result: dict | None, width: int) -> list | None:
+    """The cells of a robot row that has no timings (not run, or refused by its checks), else None."""
+    if result is None:
+        return ["—"] * width
+    if result.get("refused"):
+        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * (width - 1)
+    return None
+
+
+def _verdict(ours, theirs, least: float) -> str:
+    """met / MISSED for a target of `least` times faster than the peer, or not timed."""
+    if ours is None or theirs is None:
+        return "not timed"
+    return "met" if theirs / ours >= least else "MISSED"
+
+
 def _robot_timings(result: dict | None) -> list:
     # gen. ns, CasADi ns, ratio, Pinocchio ns, ratio for inverse dynamics; gen. ns, Pinocchio ns, ratio
     # for the mass matrix vs crba
-    if result is None:
-        return ["—"] * 8
-    if result.get("refused"):
-        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * 7
+    untimed = _untimed(result, 8)
+    if untimed is not None:
+        return untimed
+    assert result is not None
     t = result["timings"]
     ours = _ns(t, "gen.inverse_dynamics")
     cells = [_fmt(ours), _fmt(_ns(t, "casadi.rnea")), _ratio(_ns(t, "casadi.rnea"), ours), _fmt(_ns(t, "pin.rnea")),
@@ -519,22 +535,18 @@ def _target_cells(name: str, t: dict) -> str:
     # each target of the robot with its ratio, met or missed
     out = []
     for peer, least in DERIVATIVE_TARGETS.get(name, {}).items():
-        ours, theirs = _ns(t, "gen.inverse_dynamics_derivatives"), _ns(t, peer)
-        if ours is None or theirs is None:
-            out.append(f"{least:g}x vs {DERIVATIVE_PEERS[peer]}: not timed")
-        else:
-            out.append(f"{least:g}x vs {DERIVATIVE_PEERS[peer]}: {'met' if theirs / ours >= least else 'MISSED'}")
+        verdict = _verdict(_ns(t, "gen.inverse_dynamics_derivatives"), _ns(t, peer), least)
+        out.append(f"{least:g}x vs {DERIVATIVE_PEERS[peer]}: {verdict}")
     return "; ".join(out) or "—"
 
 
 def _derivative_timings(name: str, result: dict | None, targets: bool = True) -> list:
     # gen., Pinocchio, ratio, CasADi, ratio, (targets) for inverse dynamics derivatives; gen.,
     # Pinocchio, ratio for forward dynamics derivatives
-    width = 9 if targets else 8
-    if result is None:
-        return ["—"] * width
-    if result.get("refused"):
-        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * (width - 1)
+    untimed = _untimed(result, 9 if targets else 8)
+    if untimed is not None:
+        return untimed
+    assert result is not None
     t = result["timings"]
     ours, fd = _ns(t, "gen.inverse_dynamics_derivatives"), _ns(t, "gen.forward_dynamics_derivatives")
     rnea, casadi, aba = _ns(t, "pin.rnea_derivatives"), _ns(t, "casadi.rnea_derivatives"), _ns(t, "pin.aba_derivatives")
@@ -632,19 +644,15 @@ def _regressor_target(name: str, t: dict) -> str:
     least = REGRESSOR_TARGETS.get(name)
     if least is None:
         return "—"
-    ours, theirs = _ns(t, "gen.regressor"), _ns(t, "pin.joint_torque_regressor")
-    if ours is None or theirs is None:
-        return f"{least:g}x: not timed"
-    return f"{least:g}x: {'met' if theirs / ours >= least else 'MISSED'}"
+    return f"{least:g}x: {_verdict(_ns(t, 'gen.regressor'), _ns(t, 'pin.joint_torque_regressor'), least)}"
 
 
 def _regressor_timings(name: str, result: dict | None, targets: bool = True) -> list:
     # gen. ns, Pinocchio ns, ratio, (target)
-    width = 4 if targets else 3
-    if result is None:
-        return ["—"] * width
-    if result.get("refused"):
-        return [f"not timed: differs by {_worst(result):.1e}"] + ["—"] * (width - 1)
+    untimed = _untimed(result, 4 if targets else 3)
+    if untimed is not None:
+        return untimed
+    assert result is not None
     t = result["timings"]
     ours, theirs = _ns(t, "gen.regressor"), _ns(t, "pin.joint_torque_regressor")
     return [_fmt(ours), _fmt(theirs), _ratio(theirs, ours), *([_regressor_target(name, t)] if targets else [])]
