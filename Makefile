@@ -25,10 +25,12 @@ test: $(STAMP)
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not slow"
 
-# ruff (style, imports, likely bugs) and mypy (types) over the toolkit, its tests and benchmarks.
+# ruff (style, imports, likely bugs) and mypy (types) over the toolkit, its tests and benchmarks, and
+# the layers contract of derive/ (each layer imports only from those below it; no cycle).
 lint: $(STAMP)
 	$(BIN)/python -m ruff check derive tests benchmarks
 	$(BIN)/python -m mypy
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/test_layers.py
 
 # Regenerate in memory and fail with a unified diff if generated/ differs (file set included).
 check-generated: $(STAMP)

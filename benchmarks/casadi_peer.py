@@ -25,8 +25,8 @@ import sympy as sp
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from derive.description import load  # noqa: E402
-from derive.placement import PRISMATIC, chain  # noqa: E402
+from derive.algorithms.placement import PRISMATIC, chain  # noqa: E402
+from derive.readers.toml import load  # noqa: E402
 
 
 def _sx(expr, table):

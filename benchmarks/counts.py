@@ -27,8 +27,8 @@ CHOLESKY_SOLVE_4 = {"mul": 22, "add": 26, "div": 14, "sqrt": 4}
 def derivation(robot: str = "scara") -> dict:
     """One in-process run of the pipeline for the robot: {"stages": {stage: s}, "total": s,
     "counts": {function: counts}, "files": {file: text} of its C and Python code}."""
-    from derive.description import ROBOTS
-    from derive.pipeline import generate
+    from derive.app import generate
+    from derive.readers.toml import ROBOTS
 
     t0 = time.perf_counter()
     files, stages = generate([ROBOTS / f"{robot}.toml"], verbose=False)
@@ -69,18 +69,18 @@ def _inlined(program):
 def before_cse(robot) -> dict:
     """{function: counts} of each generated function's spec outputs without CSE (the grouped per-call
     part, whose spec is written in its temporaries, with them substituted back)."""
-    from derive import specs
+    from derive import lowering
+    from derive.ir import operation_count
 
-    programs = [specs.cse_program(s, robot) for s in specs.function_specs(robot)]
-    if hasattr(specs, "grouped_inverse_dynamics"):
-        programs += list(specs.grouped_inverse_dynamics(robot))
-    return {f"{robot.name}_{p.spec.name}": specs.operation_count(_inlined(p)) for p in programs}
+    programs = [lowering.cse_program(s, robot) for s in lowering.function_specs(robot)]
+    programs += list(lowering.grouped_inverse_dynamics(robot))
+    return {f"{robot.name}_{p.spec.name}": operation_count(_inlined(p)) for p in programs}
 
 
 def inverse_kinematics(robot) -> dict:
     """Counts of the printed steps of the closed-form inverse kinematics (reach test and clamping
     aside)."""
-    from derive import inverse_kinematics as family
+    from derive.algorithms.ik import scara as family
     from derive.simplification import operation_counts
 
     program = family.program(robot, family.derive(robot))
@@ -103,7 +103,7 @@ def robot_row(name: str, scara: dict | None = None) -> dict:
     (None where the derivation has none), its number of base parameters NB (the generated header's
     NAME_NB, None without), the textbook recursion for its n and the files of
     the fresh derivation. `scara`: table()'s result, reused for the SCARA instead of deriving again."""
-    from derive.description import ROBOTS, load
+    from derive.readers.toml import ROBOTS, load
 
     result = scara if name == "scara" and scara is not None else derivation(name)
     cli = scara["cli_seconds"] if name == "scara" and scara is not None else cli_seconds(name)

@@ -17,9 +17,10 @@ import tomllib
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from derive import backends, customized  # noqa: E402
-from derive.description import ROBOTS, parse  # noqa: E402
-from derive.pipeline import Stages, derive_robot  # noqa: E402
+from derive import backends  # noqa: E402
+from derive.algorithms import customized  # noqa: E402
+from derive.app import Stages, derive_robot  # noqa: E402
+from derive.readers.toml import ROBOTS, parse  # noqa: E402
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 import harness  # noqa: E402

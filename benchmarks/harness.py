@@ -118,7 +118,7 @@ def generated_code(robot: str = "scara") -> dict:
 
 def robot_names() -> list:
     """The shipped robots: the stems of derive/robots/*.toml, sorted."""
-    from derive.pipeline import shipped_robots
+    from derive.app import shipped_robots
 
     return [path.stem for path in shipped_robots()]
 
@@ -255,7 +255,7 @@ def casadi_sources(robots: list, notes: list, descriptions: dict | None = None) 
     except ImportError:
         notes.append("casadi is not installed (dev extras): no CasADi peer in the C benchmark")
         return {}
-    from derive.description import ROBOTS, load
+    from derive.readers.toml import ROBOTS, load
 
     out = {}
     for name in robots:
@@ -424,7 +424,7 @@ def shipped_robot(name: str, seed: int = 5):
     description (tests/reference.py::pinocchio_model), and its NumericChain."""
     import reference
 
-    from derive.description import ROBOTS, load
+    from derive.readers.toml import ROBOTS, load
 
     robot = load(ROBOTS / f"{name}.toml").robot
     p = reference.random_chain_parameters(np.random.default_rng(seed), robot)
@@ -485,8 +485,8 @@ def derive_urdf_arm(name: str, out: Path | None = None) -> UrdfArm:
     """Derive the URDF arm `name` of URDF_ARMS in process (derive.pipeline.derive_all, as a user's
     file) and write its files under `out` (default: build/bench/urdf/NAME); FileNotFoundError where
     example-robot-data is missing."""
-    from derive.pipeline import derive_all
-    from derive.urdf import load_urdf
+    from derive.app import derive_all
+    from derive.readers.urdf import load_urdf
 
     relative, lock, tip = URDF_ARMS[name]
     path = urdf_file(relative)

@@ -24,8 +24,9 @@ _CHILD = r"""
 import json, resource, sys, time
 sys.path.insert(0, "benchmarks")
 from chains import chain_description
-from derive.description import parse
-from derive.specs import cse_program, function_specs, grouped_inverse_dynamics, operation_count
+from derive.readers.toml import parse
+from derive.lowering import cse_program, function_specs, grouped_inverse_dynamics
+from derive.ir import operation_count
 n, twists, inertia = int(sys.argv[1]), sys.argv[2], sys.argv[3]
 robot = parse(chain_description(n, twists, inertia)).robot
 t0 = time.perf_counter()

@@ -14,13 +14,10 @@ import argparse
 import sys
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING
 
+from derive.app import Stages, derive_all
 from derive.model import ModelError
-from derive.pipeline import OutputError, derive_all, diff_tree, plan_tree, write_tree
-
-if TYPE_CHECKING:
-    from derive.pipeline import Plan, Stages
+from derive.output import OutputError, Plan, diff_tree, plan_tree, write_tree
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -6,12 +6,15 @@ the generic pipeline never names a paper or a robot.
   `derive(robot, dynamics, ik, stages)` (its results), `supplement(robot, dynamics, results)` (its sections of the document),
   `files(robot, results, rendered, models, stages)` (its own outputs) and `summary(results)` (lines
   for the command line).
-- `INVERSE_KINEMATICS`: a description's `inverse_kinematics = "FAMILY"`. The module gives
-  `derive(robot)` (the closed form; ModelError when the robot is not of the family) and
-  `program(robot, ik)` (its steps, ready to print).
+- `INVERSE_KINEMATICS`: a description's `inverse_kinematics = "FAMILY"`, found as the module
+  derive/algorithms/ik/FAMILY.py. It gives `derive(robot)` (the closed form; ModelError when the
+  robot is not of the family) and `program(robot, ik)` (its steps, ready to print, in the family's
+  templates templates/c/ik/FAMILY.j2 and templates/python/ik/FAMILY.py.j2).
 
-Adding a paper is adding its subpackage; adding an inverse-kinematics family is one entry here and
-its module. The description reader accepts exactly these names.
+Adding a paper is adding its subpackage; adding an inverse-kinematics family is adding its module
+and its two templates. The description reader accepts exactly these names. Plug-ins are imported
+by name when a description asks for one: the only imports the layers contract (tests/test_layers.py)
+does not read, since a plug-in may sit above the reader that looks it up.
 """
 from __future__ import annotations
 
@@ -25,7 +28,10 @@ from types import ModuleType
 _PACKAGE = Path(__file__).parent
 PAPERS = {info.name: f"derive.{info.name}.plugin" for info in pkgutil.iter_modules([str(_PACKAGE)])
           if info.ispkg and (_PACKAGE / info.name / "plugin.py").is_file()}
-INVERSE_KINEMATICS = {"scara": "derive.inverse_kinematics"}
+# An inverse-kinematics family is a module of derive/algorithms/ik/, named as descriptions name it.
+_FAMILIES = _PACKAGE / "algorithms" / "ik"
+INVERSE_KINEMATICS = {info.name: f"derive.algorithms.ik.{info.name}" for info in pkgutil.iter_modules([str(_FAMILIES)])
+                      if not info.ispkg}
 
 
 def paper(name: str) -> ModuleType:

@@ -2,8 +2,8 @@
 import pytest
 from generated_code import c, py  # noqa: F401  (fixtures: the generated C library and Python module)
 
-from derive.dynamics import derive_dynamics
-from derive.inverse_kinematics import scara_inverse_kinematics
+from derive.algorithms.dynamics import derive_dynamics
+from derive.algorithms.ik.scara import scara_inverse_kinematics
 from derive.padhy1992.errata import derived_quantities
 from derive.padhy1992.scara import scara
 

@@ -10,7 +10,7 @@ import tokenize
 
 from generated_code import import_module_from
 
-from derive.pipeline import generate
+from derive.app import generate
 
 WERROR = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-pedantic")
 

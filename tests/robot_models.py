@@ -8,9 +8,9 @@ import reference as ref
 from generated_code import import_module_from
 from paths import GENERATED
 
-from derive.description import ROBOTS, load
-from derive.excitation import Limits
 from derive.identification import model_from_generated, numeric_model
+from derive.identification.excitation import Limits
+from derive.readers.toml import ROBOTS, load
 
 
 def scara_parameters() -> dict:

@@ -1,24 +1,29 @@
 """A backend is one declaration and its templates: a small Markdown backend, declared here and
 nowhere else, gets its file from the unchanged pipeline. A catalogue entry may have any number of
 outputs."""
+import ctypes
+import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
-from generated_code import import_module_from
+import sympy as sp
+from generated_code import DOUBLE_P, find_tool, import_module_from, vector
 
 from derive import backends
-from derive.description import ROBOTS, load
+from derive.algorithms import customized
+from derive.app import Stages, derive_robot
+from derive.ir import FunctionSpec, Output, operation_count
+from derive.lowering import catalogue
 from derive.model import ModelError
-from derive.pipeline import Stages, derive_robot
-from derive.specs import FunctionSpec, catalogue, operation_count
+from derive.readers.toml import ROBOTS, load
 
 SUMMARY = backends.Backend("Markdown", frozenset({"table"}), folds_case=False, model="test_backends:summary_model",
                            outputs=(("summary/robot.md.j2", "summary/{robot}.md"),),
                            templates=Path(__file__).parent / "templates", comment=("<!--", "  ", "-->"))
 
 
-def summary_model(derivation) -> dict:
+def summary_model(derivation, backend) -> dict:
     """The Markdown backend's render model: each generated function, its outputs and its cost."""
     return {"name": derivation.robot.name,
             "functions": [{"name": p.spec.name, "outputs": ", ".join(o.name for o in p.spec.outputs),
@@ -43,7 +48,7 @@ def test_a_backend_refuses_its_reserved_words():
 
 def test_a_function_with_several_outputs_returns_them_as_a_tuple(monkeypatch, tmp_path):
     # a catalogue entry with two outputs (tau and M of the same sample), through every backend
-    from derive import pipeline
+    from derive import app
 
     def with_pair(robot):
         specs = catalogue.function_specs(robot)
@@ -53,7 +58,7 @@ def test_a_function_with_several_outputs_returns_them_as_a_tuple(monkeypatch, tm
                             tau.outputs + m.outputs)
         return (*specs, pair)
 
-    monkeypatch.setattr(pipeline, "function_specs", with_pair)
+    monkeypatch.setattr(app, "function_specs", with_pair)
     files = derive_robot(load(ROBOTS / "planar2r.toml"), Stages(verbose=False))
     assert "double tau[PLANAR2R_NQ], double M[PLANAR2R_NQ * PLANAR2R_NQ]" in files["c/planar2r.c"]
     path = tmp_path / "planar2r.py"
@@ -66,3 +71,45 @@ def test_a_function_with_several_outputs_returns_them_as_a_tuple(monkeypatch, tm
         np.testing.assert_allclose(tau, py.inverse_dynamics(q, qd, qdd, p), rtol=1e-13, atol=1e-13)
         np.testing.assert_allclose(m, py.mass_matrix(q, p), rtol=1e-13, atol=1e-13)
         assert m.shape == q.shape[:-1] + (2, 2)
+
+
+def test_a_registered_algorithm_reaches_c_and_python_from_the_unchanged_pipeline(monkeypatch, tmp_path):
+    # a toy algorithm: the squared tool twist |J qd|^2, built on the engine's chain from its Jacobian,
+    # registered in a few lines; its C is compiled and run, its Python imported, both checked against
+    # central differences of the generated forward_kinematics (another function's code)
+    def spec(robot):
+        a = catalogue.arguments(robot)
+        return FunctionSpec("twist_squared", "|J qd|^2: the tool's squared linear plus angular speed.",
+                            (a["q"], a["qd"]), (Output("speed2", None, "m^2/s^2 + rad^2/s^2", (), (1, 1)),))
+
+    def build(robot, chain):
+        rec, jac = customized.jacobian(chain, robot)
+        twist = jac * sp.Matrix(robot.qd)
+        return [customized.program_parts(rec, [(twist.T * twist)[0]])]
+
+    monkeypatch.setitem(catalogue.ENGINE, "twist_squared", build)
+    monkeypatch.setitem(catalogue.EXTRA, "twist_squared", spec)
+    files = derive_robot(load(ROBOTS / "planar2r.toml"), Stages(verbose=False))
+    assert "double speed2[1]" in files["c/planar2r.h"]
+    (tmp_path / "planar2r.py").write_text(files["python/planar2r.py"])
+    py = import_module_from(tmp_path / "planar2r.py", "planar2r_toy")
+    for rel in ("c/planar2r.c", "c/planar2r.h"):
+        (tmp_path / rel.split("/")[1]).write_text(files[rel])
+    lib = tmp_path / "libplanar2r.so"
+    subprocess.run([find_tool("cc"), "-std=c99", "-O2", "-shared", "-fPIC", "-o", str(lib), str(tmp_path / "planar2r.c"),
+                    "-lm"], check=True)
+    c = ctypes.CDLL(str(lib))
+    rng = np.random.default_rng(7)
+    p = {name: rng.uniform(0.2, 1.0) for name in py.PARAM_NAMES}
+    q, qd = rng.normal(size=(2, 2))
+    h = 1e-6
+    t_plus, t_minus = py.forward_kinematics(q + h * qd, p), py.forward_kinematics(q - h * qd, p)
+    velocity = (t_plus[:3, 3] - t_minus[:3, 3]) / (2 * h)
+    spin = (t_plus[:3, :3] - t_minus[:3, :3]) / (2 * h) @ py.forward_kinematics(q, p)[:3, :3].T  # [w]x
+    expected = velocity @ velocity + spin[2, 1] ** 2 + spin[0, 2] ** 2 + spin[1, 0] ** 2
+    np.testing.assert_allclose(py.twist_squared(q, qd, p), expected, rtol=1e-7)
+    out = np.empty(1)
+    c.planar2r_twist_squared(vector(py, p).ctypes.data_as(DOUBLE_P), q.ctypes.data_as(DOUBLE_P),
+                             qd.ctypes.data_as(DOUBLE_P), out.ctypes.data_as(DOUBLE_P))
+    np.testing.assert_allclose(out[0], py.twist_squared(q, qd, p), rtol=1e-13)
+    assert py.twist_squared(rng.normal(size=(4, 2)), rng.normal(size=(4, 2)), p).shape == (4,)

@@ -12,10 +12,11 @@ import sympy as sp
 from generated_code import import_module_from
 from paths import GENERATED
 
-from derive.base_parameters import base_parameters, standard_regressor_numeric
-from derive.description import ROBOTS, load
-from derive.identification import NSL, pinocchio_standard_regressor, random_states, standard_names, standard_parameters
+from derive.algorithms.base_parameters import base_parameters, standard_regressor_numeric
+from derive.identification import pinocchio_standard_regressor, random_states, standard_parameters
 from derive.model import REVOLUTE, JointOrigin, Link, Robot, link_symbols
+from derive.model.inertia import NSL, standard_names
+from derive.readers.toml import ROBOTS, load
 
 SHIPPED = tuple(sorted(p.stem for p in ROBOTS.glob("*.toml")))
 RANK_TOL = 1e-9  # singular values (columns scaled to unit norm) below this times the largest are zero
@@ -323,7 +324,7 @@ def test_deterministic_across_hash_seeds(tmp_path):
     import subprocess
     import sys
 
-    script = ("from derive.base_parameters import base_parameters; from derive.description import ROBOTS, load; "
+    script = ("from derive.algorithms.base_parameters import base_parameters; from derive.readers import ROBOTS, load; "
               "import sympy; b = base_parameters(load(ROBOTS / 'puma560.toml').robot); "
               "print(b.names, [sympy.srepr(x) for x in b.beta])")
     outputs = {subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True,

@@ -11,8 +11,8 @@ from generated_code import import_module_from
 from test_document import assert_clean, pdflatex_log
 from test_robots import RTOL, compare_with_pinocchio, compile_shared
 
-from derive.description import load
-from derive.pipeline import arm_matrix_pays, derive_all
+from derive.app import arm_matrix_pays, derive_all
+from derive.readers.toml import load
 
 pytestmark = pytest.mark.slow
 

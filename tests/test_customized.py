@@ -15,11 +15,11 @@ import sympy as sp
 from generated_code import unavailable
 from paths import ROOT
 
-from derive import customized, placement
-from derive.description import load, parse
+from derive.algorithms import customized, placement
+from derive.lowering import cse_program, function_specs, grouped_inverse_dynamics
 from derive.model import PRISMATIC, REVOLUTE, Robot, symbolic_link
+from derive.readers.toml import load, parse
 from derive.simplification import operation_counts, trig_pairs
-from derive.specs import cse_program, function_specs, grouped_inverse_dynamics
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 

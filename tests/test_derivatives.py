@@ -14,8 +14,8 @@ from numerics import rel_err
 from paths import GENERATED
 from test_robots import SHIPPED, compile_shared
 
-from derive.description import ROBOTS, load
-from derive.dynamics import coriolis_matrix, derive_dynamics, potential_energy
+from derive.algorithms.dynamics import coriolis_matrix, derive_dynamics, potential_energy
+from derive.readers.toml import ROBOTS, load
 from derive.simplification import trig_pairs
 
 RTOL = 1e-9

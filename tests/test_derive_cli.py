@@ -11,7 +11,7 @@ import sys
 import pytest
 from paths import GENERATED, ROOT
 
-from derive.pipeline import diff_tree
+from derive.output import diff_tree
 
 
 @functools.cache
@@ -115,7 +115,7 @@ def test_errata_file_names_the_misprints():
 def test_operation_count_counts_what_is_printed(robot):
     import sympy as sp
 
-    from derive.specs import FunctionSpec, Output, Program, operation_count
+    from derive.ir import FunctionSpec, Output, Program, operation_count
 
     x, y, z = sp.symbols("x y z")
     # x*y*z: 2 mul; -x: 1 add (negation); x**3/2: 2 mul + 1 mul (0.5); 1/y: 1 div; sqrt(z): call; x + y + z: 2 add

@@ -3,9 +3,9 @@ everything else. Strings are read by derive.description's own grammar, never eva
 import pytest
 import sympy as sp
 
-from derive.description import ROBOTS, load, parse
 from derive.model import ModelError
 from derive.padhy1992.scara import PARAM_NAMES, scara
+from derive.readers.toml import ROBOTS, load, parse
 
 ARM = {
     "name": "arm",

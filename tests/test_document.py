@@ -13,11 +13,11 @@ import sympy as sp
 from generated_code import find_tool
 from paths import GENERATED, ROOT
 
-from derive.document import BUDGET, Latex, width
+from derive.backends.latex.document import BUDGET, Latex, width
+from derive.backends.latex.printer import DocumentLatexPrinter
 from derive.padhy1992 import document as padhy
 from derive.padhy1992 import errata
 from derive.padhy1992.scara import d2, l3, scara
-from derive.printers import DocumentLatexPrinter
 
 DOCUMENTS = sorted(p.stem for p in (GENERATED / "latex").glob("*.tex"))
 MARGIN_PT = 2 / 2.54 * 72  # the template's geometry margin, 2 cm
@@ -111,7 +111,7 @@ def test_other_documents_take_their_title_from_the_description_and_name_no_paper
 
 
 def test_generic_document_code_names_no_paper():
-    for rel in ("derive/document.py", "derive/printers.py", "templates/latex/robot.tex.j2",
+    for rel in ("derive/backends/latex/document.py", "derive/backends/latex/printer.py", "templates/latex/robot.tex.j2",
                 "templates/latex/macros.tex.j2"):
         assert "padhy" not in (ROOT / rel).read_text().lower(), rel
 

@@ -2,7 +2,7 @@
 Jacobian-built mass matrix, and the split tau = M qdd + c + g + friction."""
 import sympy as sp
 
-from derive.dynamics import rnea
+from derive.algorithms.dynamics import rnea
 from derive.simplification import normal_matrix
 
 
@@ -45,7 +45,7 @@ def test_without_gravity_the_recursion_has_no_g(robot):
 
 
 def test_barycentric_recursion_is_the_same_dynamics(robot, dynamics):
-    from derive.dynamics import barycentric_robot
+    from derive.algorithms.dynamics import barycentric_robot
 
     bary, definitions = barycentric_robot(robot)
     tau = rnea(bary, barycentric=True).tau.xreplace(definitions)

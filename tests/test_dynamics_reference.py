@@ -13,8 +13,8 @@ import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
 import sympy as sp
 from numerics import rel_err
 
-from derive.dynamics import derive_dynamics
-from derive.kinematics import arm_matrix, frame_transforms
+from derive.algorithms.dynamics import derive_dynamics
+from derive.algorithms.kinematics import arm_matrix, frame_transforms
 from derive.model import LINK_FIELDS, Robot, check_parameters, link_symbols, symbolic_link
 from derive.padhy1992.scara import PARAM_NAMES, paper_assumptions
 from derive.simplification import from_trig_symbols

@@ -9,8 +9,8 @@ from descriptions import c_code, compile_c, derive, import_python, python_code_t
 from hypothesis import HealthCheck, Phase, given, note, settings
 from hypothesis import strategies as st
 
-from derive.description import load
 from derive.model import ModelError
+from derive.readers.toml import load
 
 pytestmark = pytest.mark.slow
 

@@ -12,9 +12,9 @@ import reference as ref
 from descriptions import c_code, compile_c, derive, import_python, python_code_tokens, write
 from generated_code import DOUBLE_P, SCARA_OK, SCARA_UNREACHABLE, vector
 
-from derive import description as desc
-from derive.description import load, parse
 from derive.model import ModelError
+from derive.readers import toml as desc
+from derive.readers.toml import load, parse
 
 ARM = {
     "name": "arm",

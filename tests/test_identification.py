@@ -12,18 +12,7 @@ import reference as ref
 from generated_code import unavailable
 from robot_models import shipped, shipped_generated
 
-from derive.description import ROBOTS, load
-from derive.excitation import (
-    FourierTrajectory,
-    Limits,
-    butterworth,
-    filtfilt,
-    fit_to_limits,
-    measure,
-    optimize_excitation,
-)
 from derive.identification import (
-    NSL,
     consistent,
     link_parameters,
     model_from_generated,
@@ -36,6 +25,17 @@ from derive.identification import (
     violations,
     wls,
 )
+from derive.identification.excitation import (
+    FourierTrajectory,
+    Limits,
+    butterworth,
+    filtfilt,
+    fit_to_limits,
+    measure,
+    optimize_excitation,
+)
+from derive.model.inertia import NSL
+from derive.readers.toml import ROBOTS, load
 
 ROBOT_NAMES = ("scara", "puma560")
 PHYSICAL_TOL = 1e-7  # solver tolerance on eigenvalues, friction and armature (SI units)

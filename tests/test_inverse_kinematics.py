@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derive.inverse_kinematics import elbow, phi, px, py, pz, r2
-from derive.kinematics import arm_matrix
+from derive.algorithms.ik.scara import elbow, phi, px, py, pz, r2
+from derive.algorithms.kinematics import arm_matrix
 from derive.padhy1992.scara import d2, l1, l2, q1, q2, q3, q4
 from derive.simplification import normal_form
 

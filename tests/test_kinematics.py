@@ -2,7 +2,7 @@
 differentiation of the arm matrix (a second method)."""
 import sympy as sp
 
-from derive.kinematics import arm_matrix, frame_transforms, geometric_jacobian, link_transforms, origin, rotation
+from derive.algorithms.kinematics import arm_matrix, frame_transforms, geometric_jacobian, link_transforms, origin, rotation
 from derive.padhy1992.scara import d2, l1, l2, q1, q2, q3, q4
 from derive.simplification import diff_joint, equal, normal_matrix
 

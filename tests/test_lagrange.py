@@ -11,7 +11,7 @@ import sympy as sp
 from lagrange import lagrange_dynamics  # tests/ is on sys.path (pytest's rootdir conftest)
 from reference import random_parameters
 
-from derive.dynamics import coriolis_matrix, derive_dynamics, rnea
+from derive.algorithms.dynamics import coriolis_matrix, derive_dynamics, rnea
 from derive.model import LINK_FIELDS, Robot, check_parameters, link_symbols, symbolic_link
 from derive.padhy1992.scara import PARAM_NAMES
 from derive.simplification import equal, from_trig_symbols, time_derivative

@@ -9,9 +9,10 @@ import shutil
 import pytest
 from paths import GENERATED, ROOT
 
-from derive import render
+from derive import output
 from derive.__main__ import default_out, main, parser
-from derive.pipeline import MANIFEST, OutputError, Run, diff_tree, plan_tree, write_tree
+from derive.backends import base as backend_base
+from derive.output import MANIFEST, OutputError, Run, diff_tree, plan_tree, write_tree
 
 TINY = """
 name = "tiny"
@@ -134,14 +135,14 @@ def test_a_failing_run_writes_nothing(tmp_path, monkeypatch):
     assert derive_tiny(folder) == 0
     (folder / "tiny.toml").write_text(TINY.replace("a = 0.5", "a = 0.7"))  # every output would change
     before = snapshot(folder)
-    original = render.render
+    original = backend_base.render
 
     def broken(template, model, *args):
         if template.startswith("latex/"):  # the last file of the robot: the others are rendered already
             raise RuntimeError("template error injected by the test")
         return original(template, model, *args)
 
-    monkeypatch.setattr(render, "render", broken)
+    monkeypatch.setattr(backend_base, "render", broken)
     with pytest.raises(RuntimeError, match="injected"):
         derive_tiny(folder)
     assert snapshot(folder) == before
@@ -253,7 +254,7 @@ def test_a_folder_of_the_format_before_hashes_is_taken_over(tmp_path):
 
 def test_a_damaged_manifest_is_an_error_unless_forced(tmp_path):
     write_tree(plan_tree(tmp_path, Run({"x": {"c/x.h": "out\n"}}, set(), False)))
-    (tmp_path / MANIFEST).write_text(json.dumps({"generator": render.MANIFEST_GENERATOR, "robots": {"x": []}}))
+    (tmp_path / MANIFEST).write_text(json.dumps({"generator": output.MANIFEST_GENERATOR, "robots": {"x": []}}))
     with pytest.raises(OutputError, match="damaged"):
         plan_tree(tmp_path, Run({"x": {"c/x.h": "out\n"}}, set(), False))
     write_tree(plan_tree(tmp_path, Run({"x": {"c/x.h": "out\n"}}, set(), False), force=True))

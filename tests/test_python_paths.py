@@ -14,7 +14,7 @@ from generated_code import import_module_from
 from numerics import rel_err
 from paths import GENERATED
 
-from derive.description import ROBOTS, load
+from derive.readers.toml import ROBOTS, load
 
 SHIPPED = sorted(p.stem for p in ROBOTS.glob("*.toml"))
 RTOL = 1e-10  # against Pinocchio, as tests/test_robots.py

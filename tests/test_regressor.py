@@ -9,8 +9,8 @@ from numerics import rel_err
 from test_derivatives import c_outputs, generated  # noqa: F401 (generated is a fixture)
 from test_robots import SHIPPED
 
+from derive.algorithms.regressor import robot_base_parameters
 from derive.identification import pinocchio_standard_regressor
-from derive.regressor import robot_base_parameters
 
 RTOL = 1e-9
 
@@ -53,7 +53,7 @@ def test_float_rotations_with_symbolic_lengths_get_no_regressor_but_everything_e
     # path and no numeric one for the base parameters, so no regressor; the rest is generated
     from test_robots import MODIFIED
 
-    from derive.pipeline import generate
+    from derive.app import generate
 
     path = tmp_path / "craig3.toml"
     path.write_text(MODIFIED)

@@ -16,8 +16,8 @@ from generated_code import ON_CI, find_tool, import_module_from, unavailable
 from numerics import rel_err
 from paths import GENERATED, ROOT
 
-from derive.description import ROBOTS, load
-from derive.dynamics import derive_dynamics
+from derive.algorithms.dynamics import derive_dynamics
+from derive.readers.toml import ROBOTS, load
 from derive.simplification import equal
 
 RTOL = 1e-10
@@ -150,7 +150,7 @@ def _pinocchio_modified(rows, links, gravity):
 
 @pytest.mark.slow  # derives a calibrated modified-DH arm symbolically (about 30 s)
 def test_modified_dh_matches_craig_and_pinocchio(tmp_path):
-    from derive.pipeline import generate
+    from derive.app import generate
 
     path = tmp_path / "craig3.toml"
     path.write_text(MODIFIED)
@@ -267,7 +267,7 @@ MASSLESS = NEWCOMER.replace('name = "myarm"', 'name = "frame3"').replace(
 
 @pytest.mark.slow  # seconds of derivation: the full suite runs it
 def test_a_massless_link_is_valid_and_its_code_matches_pinocchio(tmp_path):
-    from derive.pipeline import derive_all
+    from derive.app import derive_all
 
     assert "m = 0\n" in MASSLESS and "m = 2.5" not in MASSLESS
     (tmp_path / "frame3.toml").write_text(MASSLESS)

@@ -5,8 +5,8 @@ import random
 
 import sympy as sp
 
+from derive.ir import FunctionSpec, Output, Program, operation_count
 from derive.simplification import gauss_products, hoist_constants, scaled_trig
-from derive.specs import FunctionSpec, Output, Program, operation_count
 
 C, S, x, y, u, w, k = sp.symbols("C S x y u w k", real=True)
 mx, my = sp.symbols("mx my", real=True)  # constants: a first moment

@@ -16,8 +16,8 @@ from test_document import assert_clean, pdflatex_log
 from test_robots import c_call, compile_shared
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
-from derive.description import ROBOTS
-from derive.pipeline import derive_all
+from derive.app import derive_all
+from derive.readers.toml import ROBOTS
 
 RTOL = 1e-9
 STATES = 12

@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from derive.model import PRISMATIC, REVOLUTE, ModelError
-from derive.urdf import MAX_URDF_BYTES, load_urdf
+from derive.readers.urdf import MAX_URDF_BYTES, load_urdf
 
 pin = pytest.importorskip("pinocchio")
 
@@ -268,7 +268,7 @@ def test_huge_file_refused_without_reading_it(tmp_path):
 def test_the_largest_tree_is_read_in_bounded_time(tmp_path):
     # MAX_TREE links in one fixed chain, each with a turned origin and inertia: every pose and
     # inertia composed and lumped into one body (a few seconds, not a hang)
-    from derive.urdf import MAX_TREE
+    from derive.readers.urdf import MAX_TREE
 
     chain = [link("base"), link("l1"), joint("j1", "revolute", "base", "l1")]
     turned = '<origin xyz="0.1 0.2 0.3" rpy="0.3 0.2 0.1"/>'
@@ -445,7 +445,7 @@ def test_the_generated_inverse_dynamics_match_pinocchio(tmp_path):
     import types
 
     from derive import backends
-    from derive.pipeline import Stages, derive_robot
+    from derive.app import Stages, derive_robot
 
     description = load_urdf(robot_file("double_pendulum"), name="double_pendulum")
     files = derive_robot(description, Stages(verbose=False), targets=(backends.C, backends.PYTHON))

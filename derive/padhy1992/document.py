@@ -13,7 +13,8 @@ from functools import cache
 
 import sympy as sp
 
-from derive.document import Latex, Supplement, collect_rates, recombine, text
+from derive.backends.latex.document import Latex, collect_rates, recombine, text
+from derive.ir import Supplement
 from derive.model import Robot
 from derive.padhy1992 import CITATION, JOURNAL, PAGES, TITLE, VOLUME, YEAR, figures, paper
 from derive.padhy1992.errata import MATCHES, MISPRINT, OMITTED, STATIC_NOTE, STATIC_ONLY, in_paper_groups

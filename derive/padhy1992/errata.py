@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.dynamics import Dynamics
-from derive.inverse_kinematics import InverseKinematics, elbow, r2
-from derive.kinematics import Z0, frame_transforms, link_transforms, origin, rotation
+from derive.algorithms.ik.scara import elbow, r2
+from derive.algorithms.kinematics import Z0, frame_transforms, link_transforms, origin, rotation
+from derive.ir import Dynamics, InverseKinematics
 from derive.model import Robot
 from derive.padhy1992 import paper
 from derive.padhy1992.scara import g, paper_assumptions

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from derive.model.frames import rot_z
 from derive.padhy1992.scara import d2, g, l1, l2, l3, q1, q2, q3, q4
 from derive.padhy1992.scara import scara as _scara
 
@@ -59,10 +60,6 @@ def _vec(*entries) -> sp.Matrix:
     return sp.Matrix(entries)
 
 
-def _rot_z(c, s) -> sp.Matrix:
-    return sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
 def _dh(c, s, a_c, a_s, d) -> sp.Matrix:
     return sp.Matrix([[c, -s, 0, a_c], [s, c, 0, a_s], [0, 0, 1, d], [0, 0, 0, 1]])
 
@@ -82,9 +79,9 @@ PRINTED = (
     Printed("A_3^2", "A3", "3.1", _dh(1, 0, 0, 0, -d3)),
     Printed("A_4^3", "A4", "3.1", _dh(C4, S4, 0, 0, 0)),
     Printed("T = A_4^0", "T", "3.1", _dh(C124, S124, l1 * C1 + l2 * C12, l1 * S1 + l2 * S12, -d2 - d3)),
-    Printed("R_2^0", "R2_0", "3.2", _rot_z(C12, S12)),
-    Printed("R_4^0", "R4_0", "3.2", _rot_z(C124, S124)),
-    Printed("R_0^2", "R0_2", "3.2", _rot_z(C12, S12).T),
+    Printed("R_2^0", "R2_0", "3.2", rot_z(C12, S12)),
+    Printed("R_4^0", "R4_0", "3.2", rot_z(C124, S124)),
+    Printed("R_0^2", "R0_2", "3.2", rot_z(C12, S12).T),
     Printed("p_1^*", "p1", "3.2", _vec(l1 * C1, l1 * S1, 0)),
     Printed("p_2^*", "p2", "3.2", _vec(l1 * C12, l1 * S12, -d2)),
     Printed("p_3^*", "p3", "3.2", _vec(0, 0, -d3)),

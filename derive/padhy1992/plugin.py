@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive import render
+from derive.backends import render
 from derive.model import Robot
 from derive.padhy1992 import document, figures
 from derive.padhy1992.errata import claims, closed_forms, derived_quantities, errata

@@ -8,9 +8,10 @@ from functools import cache
 
 import sympy as sp
 
-from derive.description import ROBOTS, Assumption, Description, load
+from derive.ir import Assumption, Description
 from derive.model import Robot
 from derive.padhy1992 import PARAM_NAMES  # noqa: F401  (the contract's names, for the tests)
+from derive.readers.toml import ROBOTS, load
 
 l1, l2, d2, g = sp.symbols("l1 l2 d2 g", real=True)
 # Only the paper's assumptions use the length of link 3 (it places link 3's centre of mass).

@@ -1,0 +1,134 @@
+"""The stages in order, for one robot and for many: read (derive.readers) -> kinematics, inverse
+kinematics (a registered family), closed-form dynamics (small robots) -> a paper plug-in's results
+-> the catalogue's functions lowered to programs (derive.lowering) -> a typed Derivation -> each
+backend's render model and templates (derive.backends) -> files, plus the plug-in's own outputs.
+Each stage is timed. Writing the files is derive.output's transaction.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from derive import backends, plugins
+from derive.algorithms.customized import customizable_chain
+from derive.algorithms.dynamics import closed_form_energies, derive_dynamics
+from derive.algorithms.kinematics import arm_matrix, link_transforms
+from derive.algorithms.placement import is_right_angled
+from derive.algorithms.regressor import robot_base_parameters
+from derive.ir import Derivation, Description, operation_count
+from derive.lowering import cse_program, expanded_pays, function_specs, grouped_inverse_dynamics
+from derive.model import ModelError
+from derive.output import MANIFEST, Run
+from derive.readers import ROBOTS, read
+
+
+@dataclass
+class Stages:
+    """Runs named stages, recording (and optionally printing) each one's wall time; `counts` holds
+    the operation count of each generated function, `notes` the lines plug-ins report (a paper's
+    errata)."""
+
+    verbose: bool = True
+    times: dict = field(default_factory=dict)
+    counts: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+    robot: str = ""
+
+    def run(self, name, fn, *args):
+        """Run fn(*args) as the stage `name` of the current robot; returns its result."""
+        t0 = time.perf_counter()
+        result = fn(*args)
+        self.times[(self.robot, name)] = elapsed = time.perf_counter() - t0
+        if self.verbose:
+            print(f"  {name:<24} {elapsed:6.2f} s", flush=True)
+        return result
+
+
+CLOSED_FORM_JOINTS = 4  # expanded closed forms (for the document) up to this many joints
+EXPANDED_ARM_JOINTS = 6  # the expanded arm matrix (for the document) of right-angled chains up to this many joints
+
+
+def arm_matrix_pays(robot) -> bool:
+    """Whether the expanded arm matrix T = A_n^0 is derived (and printed in the document): where the
+    expanded code paths run anyway (`specs.expanded_pays`), and on right-angled chains of up to
+    EXPANDED_ARM_JOINTS joints (the PUMA's takes 1 s). Calibrated twists and offsets make every entry
+    of the product a sum that doubles with each joint (a 7-joint calibrated arm: 18 s for T alone,
+    and the document's recombination of it did not finish in 300 s); the generated code never needs
+    it, the customized recursion evaluates the product link by link."""
+    if expanded_pays(robot):
+        return True
+    chain = customizable_chain(robot)
+    return robot.is_dh and chain is not None and robot.n <= EXPANDED_ARM_JOINTS and is_right_angled(chain)
+
+
+def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:
+    """Every generated file for one robot description, as {relative path: text}: each backend of
+    `targets` renders its templates, then a paper plug-in adds its own outputs."""
+    robot = description.robot
+    paper = plugins.paper(description.paper) if description.paper else None
+    family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
+    expanded_arm = arm_matrix_pays(robot)
+    if expanded_arm:
+        stages.run("forward kinematics", arm_matrix, robot)
+    ik = stages.run("inverse kinematics", family.derive, robot) if family else None
+    dynamics = None
+    if (robot.n <= CLOSED_FORM_JOINTS and expanded_arm) or paper:
+        dynamics = stages.run("newton-euler + M, c, g", derive_dynamics, robot)
+    results = paper.derive(robot, dynamics, ik, stages) if paper else None
+    specs = stages.run("function specs", function_specs, robot)
+    programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
+    programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
+    stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
+    coriolis, potential = stages.run("coriolis, energies", closed_form_energies, robot, dynamics) if dynamics else (None, None)
+    derivation = Derivation(
+        robot, description.title, programs, tuple(description.assumptions), family.program(robot, ik) if family else None,
+        ik, dynamics, paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
+        Path(description.source).name, link_transforms(robot), arm_matrix(robot) if expanded_arm else None,
+        coriolis, potential, robot_base_parameters(robot) if customizable_chain(robot) is not None else None)
+    files, models = {}, {}
+    for backend in targets:
+        models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)
+        files.update(backend.files(robot.name, models[backend.name]))
+    if paper:
+        files.update(paper.files(robot, results, files, models, stages))
+        stages.notes.extend(paper.summary(results))
+    return files
+
+
+def shipped_robots() -> list:
+    """The robot description files shipped in derive/robots/, by name."""
+    return sorted(ROBOTS.glob("*.toml"))
+
+
+def derive_all(paths=None, verbose: bool = True, urdf: dict | None = None) -> tuple:
+    """(Run, Stages) for the given description files (default: every shipped robot); `urdf` holds
+    the options of URDF files (see `read_description`)."""
+    stages = Stages(verbose)
+    run = Run({}, set(), not paths)
+    owner: dict[str, str] = {}
+    for path in paths or shipped_robots():
+        stages.robot = Path(path).stem
+        if verbose:
+            print(f"{Path(path).name}", flush=True)
+        description = stages.run("read description", read, path, urdf)
+        name = description.robot.name
+        run.sources[name] = (Path(path).name, description.sha256)
+        files = derive_robot(description, stages)
+        for rel in files:
+            if rel in owner or rel == MANIFEST:
+                # two robots of one run would overwrite each other's file
+                raise ModelError(f"{path}: robot {name!r} produces {rel}, as {owner.get(rel, 'the manifest')!r} does")
+            owner[rel] = name
+        run.outputs[name] = files
+        if Path(path).resolve().parent == ROBOTS.resolve():
+            run.shipped.add(name)
+    return run, stages
+
+
+def generate(paths=None, verbose: bool = True) -> tuple:
+    """All generated files for the given description files (default: every shipped robot), without
+    MANIFEST.json (which depends on the output folder), and the Stages (times and operation
+    counts, per robot)."""
+    run, stages = derive_all(paths, verbose)
+    return run.files, stages

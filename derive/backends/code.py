@@ -1,0 +1,187 @@
+"""The parts of the C and Python render models they share: the parameter macros' names, the
+assumptions' parameter sets, the physical checks of the parameter vector, the base parameters'
+names, the inverse kinematics' steps and the joint vector in words, each printed by the backend's
+own printer.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from typing import TypedDict
+
+import sympy as sp
+
+from derive import naming
+from derive.algorithms.regressor import robot_base_parameters
+from derive.backends.c.printer import CPrinter
+from derive.backends.python.printer import NumpyPrinter
+from derive.backends.render import wrapped
+from derive.ir import Derivation, InverseKinematicsProgram, Program
+from derive.model import Robot
+
+
+def macro(prefix: str, name: str) -> str:
+    return f"{prefix.upper()}_P_{name.upper()}"
+
+
+def assignments(program: Program, printer, index) -> list:
+    lines = []
+    for out, entries in program.outputs:
+        for k, e in enumerate(entries):
+            lines.append((out.name, index(out, k), printer.doprint(e)))
+    return lines
+
+
+def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for: Callable, pose: str, parameter_line: Callable) -> dict:
+    """Render model of the inverse kinematics in one language: each step printed, by symbol name.
+    `pose` formats the k-th pose entry, `parameter_line` the statement that reads a parameter."""
+    names = {s: pose.format(k) for k, s in enumerate(ik.pose)}
+    names[ik.elbow] = "s_elbow"
+    names.update({s: s.name for s, _ in ik.steps})
+    names.update({p: p.name for p in ik.parameters})
+    printer = printer_for(names)
+    return {
+        "family": ik.family,
+        "params": [parameter_line(p) for p in ik.parameters],
+        "steps": {s.name: printer.doprint(e) for s, e in (*ik.steps, *ik.extras)},
+        "reach": [printer.doprint(b) for b in ik.reach],
+        "joints": [q.name for q in robot.q],
+    }
+
+
+def base_parameter_names(robot: Robot, programs) -> dict:
+    # NB and the base parameters' names, where the base regressor is generated
+
+    if not any(p.spec.name == "base_parameters" for p in programs):
+        return {"nb": 0, "base_names": [], "base_lines": []}
+    base = robot_base_parameters(robot)
+    assert base is not None  # the base_parameters program exists only when it does
+    names = base.names
+    return {"nb": len(names), "base_names": list(names), "base_lines": wrapped(", ".join(names) + ".", 88)}
+
+
+def check_names(backend, robot: Robot, assumptions) -> None:
+    # the last gate before text: every name a description (or the model API) put in the robot is an
+    # identifier of this backend, whichever reader built it
+    backend.check_identifier(robot.name, f"robot {robot.name!r}")
+    names = [p.name for p in robot.parameters]
+    for name in names:
+        backend.check_identifier(name, f"robot {robot.name!r}: parameter")
+    for a in assumptions:
+        for name in [a["name"], *a["c_args"]]:
+            backend.check_identifier(name, f"robot {robot.name!r}: assumption {a['name']!r}")
+    if backend.folds_case:
+        naming.check_case_clashes(names, f"robot {robot.name!r}: parameters")
+
+
+def nonnegative_parameters(robot: Robot) -> list:
+    """(link, parameter) for every friction or armature entry that is a parameter."""
+    names = set(robot.parameters)
+    return [(i, v) for i, link in enumerate(robot.links, start=1) for v in (link.fv, link.fc, link.Ia) if v in names]
+
+
+def inertial_checks(robot: Robot) -> list:
+    """Per link whose mass and inertia are parameters: its number and the parameter indices of
+    m, Ixx, Ixy, Ixz, Iyy, Iyz, Izz (for the generated check_parameters)."""
+    index = {p: k for k, p in enumerate(robot.parameters)}
+    checks = []
+    for i, link in enumerate(robot.links, start=1):
+        entries = (link.m, *link.inertia)
+        if all(e in index for e in entries):
+            checks.append({"link": i, "names": [e.name for e in entries], "indices": [index[e] for e in entries],
+                           "macros": [macro(robot.name, e.name) for e in entries]})
+    return checks
+
+
+def assumption_models(robot: Robot, assumptions: Iterable) -> list[AssumptionModel]:
+    """Per named parameter set (derive.description.Assumption): the generated function's name,
+    arguments, defaults and every parameter's value, printed for C and Python."""
+    out = []
+    for a in assumptions:
+        values = {p: a.values.get(p, p if p in a.arguments else sp.S.Zero) for p in robot.parameters}
+        c_printer = CPrinter({s: s.name for s in a.arguments}, robot.name)
+        py_printer = NumpyPrinter({s: s.name for s in a.arguments})
+        out.append(AssumptionModel(**{
+            "name": f"{a.name}_params",
+            # free text, escaped for where it lands: a C comment (the header) and a Python docstring
+            "doc_lines": wrapped(naming.c_comment(a.doc)),
+            "py_doc_lines": wrapped(naming.python_docstring(a.doc)),
+            "c_args": [s.name for s in a.arguments],
+            # an argument no value uses (a C parameter -Wextra would call unused)
+            "c_unused": [s.name for s in a.arguments
+                         if not any(s in sp.sympify(v).free_symbols for v in values.values())],
+            "py_args": [s.name + (f"={float(a.defaults[s.name])!r}" if s.name in a.defaults else "")
+                        for s in a.arguments],
+            "c_entries": [(macro(robot.name, p.name), c_printer.doprint(values[p])) for p in robot.parameters],
+            "py_values": [(p.name, py_printer.doprint(values[p])) for p in robot.parameters],
+        }))
+    return out
+
+
+def joints_doc(robot: Robot) -> str:
+    """The joint vector in words, e.g. 'q1 (revolute, theta1 = q1), ..., q3 (prismatic, d3 = -q3)';
+    for joints from a URDF, their names there: 'q1 (revolute joint shoulder_pan_joint, moves
+    shoulder_link), ...', and the frames the kinematics are of. Free text: escape it per backend."""
+    words = []
+    for i, link in enumerate(robot.links, start=1):
+        kind, slot = ("revolute", "theta") if link.joint != "P" else ("prismatic", "d")
+        if link.is_dh:
+            words.append(f"q{i} ({kind}, {slot}{i} = {sp.sstr(link.joint_slot)})")
+        else:
+            words.append(f"q{i} ({kind} joint {link.origin.name}, moves {link.origin.frame})")
+    frames = f". Kinematics: frame {robot.tool_frame} in frame {robot.base_frame}" if robot.tool_frame else ""
+    return ", ".join(words) + frames
+
+
+class AssumptionModel(TypedDict):
+    """One named parameter set, printed for C and Python (see `assumption_models`)."""
+
+    name: str
+    doc_lines: list
+    py_doc_lines: list
+    c_args: list
+    c_unused: list
+    py_args: list
+    c_entries: list
+    py_values: list
+
+
+@dataclass(frozen=True)
+class CodeModel:
+    """What the C and the Python render models share, built once by `code_model`: the robot's
+    prefix, the vector sizes, the base parameters' names, the assumptions' parameter sets, the joint
+    vector in words (escaped for the backend), the physical checks of the parameter vector and
+    whether the derivatives are generated."""
+
+    prefix: str
+    nq: int
+    ng: int
+    nb: int
+    base_names: list
+    base_lines: list
+    assumptions: list
+    joints: list
+    checks: list
+    nonnegative: list
+    nonnegative_names: list
+    derivatives: bool
+
+    def fields(self) -> dict:
+        """The model's fields by name, as the templates see them."""
+        return dict(vars(self))
+
+
+def code_model(derivation: Derivation, backend, escape: Callable[[str], str]) -> CodeModel:
+    """The shared part of a code backend's render model; `backend` checks the names (its reserved
+    words), `escape` makes free text safe where it lands (a C comment, a Python docstring)."""
+    robot, programs = derivation.robot, derivation.programs
+    assumptions = assumption_models(robot, derivation.assumptions)
+    check_names(backend, robot, assumptions)
+    return CodeModel(
+        prefix=robot.name, nq=robot.n,
+        ng=next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
+        **base_parameter_names(robot, programs), assumptions=assumptions,
+        joints=wrapped(escape("Joint vector: " + joints_doc(robot) + ".")), checks=inertial_checks(robot),
+        nonnegative=[(i, macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
+        nonnegative_names=[(i, v.name) for i, v in nonnegative_parameters(robot)],
+        derivatives=any(p.spec.name == "inverse_dynamics_derivatives" for p in programs))

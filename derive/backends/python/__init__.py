@@ -1,0 +1,1 @@
+"""The Python backend: one numpy module per robot, batched over leading axes."""

@@ -1,0 +1,155 @@
+"""The catalogue of generated functions: the one place to add an algorithm. Each entry is a
+`FunctionSpec` with its inputs and any number of outputs, as sympy expressions from the recursion
+run without normal forms (its structure is already a good evaluation order; expanding would
+multiply the operation count), except for small kinematic results, whose normal forms are compact.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from derive.algorithms import customized, derivatives, regressor
+from derive.algorithms.dynamics import rnea
+from derive.algorithms.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
+from derive.algorithms.placement import is_right_angled
+from derive.algorithms.regressor import robot_base_parameters
+from derive.ir import Argument, FunctionSpec, Output
+from derive.model import Robot
+from derive.simplification import normal_form
+
+THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic' pre-optimizations
+
+# Every function an algorithm module builds on the engine's chain, by name: builder(robot, chain) ->
+# [(temporaries, outputs)], one candidate per variant; the lowering costs them. Each module keeps
+# its own table (FUNCTIONS); this is their union.
+ENGINE: dict = {**customized.FUNCTIONS, **derivatives.FUNCTIONS, **regressor.FUNCTIONS}
+# Functions registered from outside the shipped modules (`register`): name -> spec(robot) -> FunctionSpec
+EXTRA: dict = {}
+
+
+def register(name: str, spec, build) -> None:
+    """Add a generated function: `spec(robot)` gives its FunctionSpec (inputs, outputs with their
+    shapes; values None) and `build(robot, chain)` its candidates [(temporaries, outputs)] on the
+    engine's chain, as the shipped modules' FUNCTIONS tables do. Every backend prints it."""
+    ENGINE[name] = build
+    EXTRA[name] = spec
+
+
+def expanded_pays(robot: Robot) -> bool:
+    """Whether the expanded derivation (whole recursion trees, one CSE) is worth trying beside the
+    customized recursion: on small chains with right angles only, where it is quick and sometimes
+    cheaper (the SCARA). Elsewhere its cost in time grows exponentially, and so does its code."""
+    if not robot.is_dh:  # generic joint origins (URDF): the expanded recursion takes DH rows only
+        return False
+    chain = customized.customizable_chain(robot)
+    return chain is None or (robot.n <= THOROUGH_JOINTS and is_right_angled(chain))
+
+
+def arguments(robot: Robot) -> dict:
+    """The joint-vector arguments q, qd, qdd of the generated functions, by name."""
+    return {
+        "q": Argument("q", robot.q, "joint positions (rad for revolute joints, m for prismatic)"),
+        "qd": Argument("qd", robot.qd, "joint velocities (rad/s, m/s)"),
+        "qdd": Argument("qdd", robot.qdd, "joint accelerations (rad/s^2, m/s^2)"),
+    }
+
+
+def wrists(robot: Robot) -> frozenset:
+    """Links (0-based) whose frame origin coincides with the previous one (zero DH offset): their
+    loads are cheaper in the previous frame (see `rnea`'s parent_frame)."""
+    return frozenset(i for i, a in enumerate(link_transforms(robot))
+                     if all(normal_form(x, robot) == 0 for x in origin(a)))
+
+
+def function_specs(robot: Robot) -> tuple:
+    """The generated functions of the contract (and a few more) for `robot`."""
+    a = arguments(robot)
+    n = robot.n
+    zeros = [0] * n
+    wrist = wrists(robot) if expanded_pays(robot) else frozenset()
+
+    def raw(v):  # no per-step simplification: CSE does the sharing
+        return v
+
+    def dynamic(name, doc, inputs, output, doc_out, build):
+        # the recursion with wrists in their parent frame, and without: cse_program keeps the cheaper
+        dims, shape = (("NQ", "NQ"), (n, n)) if name == "mass_matrix" else (("NQ",), (n, 1))
+        if not expanded_pays(robot):  # only the customized recursion builds these (ENGINE)
+            return FunctionSpec(name, doc, inputs, (Output(output, None, doc_out, dims, shape),))
+        variants = [(Output(output, build(lambda pf=pf, **kw: rnea(robot, simplify_step=raw, parent_frame=pf, **kw).tau),
+                            doc_out, dims),)
+                    for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
+        return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))
+    expanded = expanded_pays(robot)  # else the values come from ENGINE's builders alone
+    return (
+        FunctionSpec("forward_kinematics", "Arm matrix T = A_1 ... A_n: tool pose in the base frame.", (a["q"],),
+                     (Output("T", arm_matrix(robot) if expanded else None, "4x4 homogeneous transform, row-major",
+                             (4, 4), (4, 4)),)),
+        FunctionSpec("jacobian", "Geometric Jacobian of the tool-frame origin in the base frame.", (a["q"],),
+                     (Output("J", geometric_jacobian(robot) if expanded else None,
+                             f"6x{n}: rows vx, vy, vz, wx, wy, wz; row-major", (6, "NQ"), (6, n)),)),
+        dynamic("inverse_dynamics", "Joint forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
+                (a["q"], a["qd"], a["qdd"]), "tau", "generalized forces (N m, N)", lambda rec: rec()),
+        dynamic("mass_matrix", "Joint-space mass matrix M(q), armature included.", (a["q"],), "M",
+                f"{n}x{n} symmetric, row-major", lambda rec: _mass_matrix_by_columns(robot, rec)),
+        dynamic("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
+                (a["q"], a["qd"]), "h", "N m, N", lambda rec: rec(qdd=zeros)),
+        dynamic("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N",
+                lambda rec: rec(qd=zeros, qdd=zeros, friction=False)),
+    ) + ((*derivative_specs(robot), *identification_specs(robot), *(spec(robot) for spec in EXTRA.values()))
+         if customized.customizable_chain(robot) is not None else ())
+
+
+def identification_specs(robot: Robot) -> tuple:
+    """The base regressor and the base parameters (derive.algorithms.regressor and base_parameters):
+    tau = regressor(q, qd, qdd) base_parameters(p), for every parameter value."""
+    a, n = arguments(robot), robot.n
+    base = robot_base_parameters(robot)
+    if base is None:  # float rotations with symbolic lengths: no base parameters, so no regressor
+        return ()
+    return (
+        FunctionSpec("regressor", "Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only "
+                     "the geometric and gravity entries.", (a["q"], a["qd"], a["qdd"]),
+                     (Output("Y", None, f"{n}x{base.nb}, row-major, column k for base parameter k", ("NQ", "NB"),
+                             (n, base.nb)),)),
+        FunctionSpec("base_parameters", "The minimal identifiable combinations beta of the standard parameters "
+                     "(BASE_PARAM_NAMES), from the parameter vector.", (),
+                     (Output("base", sp.Matrix(base.in_robot_parameters(robot)), f"{base.nb} base parameters", ("NB",)),)),
+    )
+
+
+def derivative_specs(robot: Robot) -> tuple:
+    """The derivatives and energies (derive.algorithms.derivatives builds their values, ENGINE)."""
+    a, n = arguments(robot), robot.n
+    square = f"{n}x{n}, row-major, [i, j] = d tau_i / d x_j"
+
+    def matrix(name, doc):
+        return Output(name, None, doc, ("NQ", "NQ"), (n, n))
+
+    def scalar(name, doc):
+        return Output(name, None, doc, (), (1, 1))
+
+    return (
+        FunctionSpec("inverse_dynamics_derivatives", "Partial derivatives of inverse_dynamics with respect to q and "
+                     "qd (d tau / d qdd is M). Coulomb friction's derivative at qd_j = 0 is taken as 0.",
+                     (a["q"], a["qd"], a["qdd"]), (matrix("dtau_dq", square.replace("x_j", "q_j")),
+                                                   matrix("dtau_dqd", square.replace("x_j", "qd_j")))),
+        FunctionSpec("inverse_dynamics_and_derivatives", "inverse_dynamics and inverse_dynamics_derivatives in one "
+                     "program, which shares the recursion's intermediates.", (a["q"], a["qd"], a["qdd"]),
+                     (Output("tau", None, "generalized forces (N m, N)", ("NQ",), (n, 1)),
+                      matrix("dtau_dq", square.replace("x_j", "q_j")), matrix("dtau_dqd", square.replace("x_j", "qd_j")))),
+        FunctionSpec("coriolis_matrix", "Coriolis matrix C(q, qd) of Christoffel symbols: c = C qd and dM/dt - 2C is "
+                     "skew-symmetric.", (a["q"], a["qd"]), (matrix("C", f"{n}x{n}, row-major"),)),
+        FunctionSpec("kinetic_energy", "Kinetic energy T = qd^T M qd / 2 (armature included).", (a["q"], a["qd"]),
+                     (scalar("kinetic", "J"),)),
+        FunctionSpec("potential_energy", "Potential energy of gravity, zero at q = 0.", (a["q"],),
+                     (scalar("potential", "J"),)),
+    )
+
+
+def _mass_matrix_by_columns(robot: Robot, recursion) -> sp.Matrix:
+    # column j is the recursion at rest with qdd = e_j and no gravity (the armature enters through
+    # the friction-and-armature term); the upper triangle mirrors the lower one, which is cheaper
+    # to evaluate than the expanded closed form
+    n = robot.n
+    columns = [recursion(qd=[0] * n, qdd=[int(k == j) for k in range(n)], gravity=False) for j in range(n)]
+    return sp.Matrix(n, n, lambda i, j: columns[min(i, j)][max(i, j)])
