@@ -4,8 +4,8 @@ generator. Its multiplication count is the floor the customized recursion has to
 
 The recursion takes the same inputs as the generated code: q, qd, qdd and the runtime parameter
 vector p (the robot's parameters, in order). Its data come from the robot description through
-`derive.placement.chain` (placements and link data as numbers or parameter expressions), but the
-recursion below is written out here, independently of derive.customized.
+`derive.algorithms.placement.chain` (placements and link data as numbers or parameter expressions), but the
+recursion below is written out here, independently of derive.algorithms.customized.
 
 The derivative peer (`textbook_rnea_derivatives`) is CasADi's own Jacobian of that recursion's SX
 expression with respect to q and qd, the same inputs, C generated the same way.

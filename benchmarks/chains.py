@@ -12,7 +12,7 @@ def _number(x: float) -> str:
 
 def chain_description(n: int, twists: str = "right", inertia: str = "numeric", seed: int = 0,
                       prismatic: tuple = ()) -> dict:
-    """A description dict for `derive.description.parse`: `twists` 'right' (alpha alternating
+    """A description dict for `derive.readers.toml.parse`: `twists` 'right' (alpha alternating
     pi/2, -pi/2, 0, d and a round) or 'random' (alpha = pi/2 + small error or random, theta
     offsets, a and d random); `inertia` 'numeric' (a random physical body per link) or
     'symbolic' (the contract's m_i, cx_i, ... parameters); joints in `prismatic` (0-based) slide."""

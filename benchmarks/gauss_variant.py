@@ -1,4 +1,4 @@
-"""Gauss's three-multiplication rotations (`derive.customized.Recursion.gauss`) against the plain
+"""Gauss's three-multiplication rotations (`derive.algorithms.customized.Recursion.gauss`) against the plain
 four-multiplication ones: a robot's inverse dynamics generated both ways (prefixes NAMEgauss and
 NAMEplain), checked against each other and the shipped generated C, and timed in one C process
 (interleaved repetitions, medians) with the flag sets of make bench. Fewer multiplications are not

@@ -433,7 +433,7 @@ def shipped_robot(name: str, seed: int = 5):
 
 
 # The URDF arms of the per-robot mode, from example-robot-data (a dev extra): {name: (path under its
-# robots/, joints held at 0, the tip link: the default tip of derive.urdf, the generated code's
+# robots/, joints held at 0, the tip link: the default tip of derive.readers.urdf, the generated code's
 # kinematics frame, and the model file's tool frame)}. The Panda's fingers are locked, its hand
 # lumped into panda_link7, as tests/urdf_robots.py derives it.
 URDF_ARMS = {
@@ -482,7 +482,7 @@ def urdf_file(relative: str) -> Path | None:
 
 
 def derive_urdf_arm(name: str, out: Path | None = None) -> UrdfArm:
-    """Derive the URDF arm `name` of URDF_ARMS in process (derive.pipeline.derive_all, as a user's
+    """Derive the URDF arm `name` of URDF_ARMS in process (derive.app.derive_all, as a user's
     file) and write its files under `out` (default: build/bench/urdf/NAME); FileNotFoundError where
     example-robot-data is missing."""
     from derive.app import derive_all

@@ -358,7 +358,7 @@ def python_section(py: dict, c: dict) -> list:
 def counts_section(k: dict) -> list:
     """Section 3: operation counts."""
     return ["## 3. Operation counts", "",
-            ("Per call, as printed after CSE (`derive.specs.operation_count`; a subtraction or negation counts as "
+            ("Per call, as printed after CSE (`derive.ir.operation_count`; a subtraction or negation counts as "
              "an addition); before CSE: the same function's expressions with every temporary substituted back. "
              "Inverse kinematics: its printed steps (reach test and clamping aside); forward dynamics: mass matrix "
              f"+ nonlinear effects + the 4x4 Cholesky solve ({counts.CHOLESKY_SOLVE_4}). The float variant runs "
@@ -388,7 +388,7 @@ def gauss_section(k: dict) -> list:
         return []
     return ["## 9. Gauss's rotations", "",
             ("The customized recursion turns vectors by a joint angle with Gauss's three-multiplication product "
-             "(`derive.customized.Recursion.gauss`, on in the shipped code). Both ways, generated and timed in one "
+             "(`derive.algorithms.customized.Recursion.gauss`, on in the shipped code). Both ways, generated and timed in one "
              "C process (benchmarks/gauss_variant.py; 41 interleaved repetitions of ~4 ms over 512 random inputs, medians):"),
             "", *k["gauss"], ""]
 
@@ -784,7 +784,7 @@ def robots_section(rows: list, timings: dict) -> list:
     first, others = (labels[0], labels[1:]) if labels else ("O3-native", [])
     parts = ["## 5. Every shipped robot and the URDF arms", "",
              ("One row per description file in `derive/robots/`. Derive: the sum of the robot's stage times in one "
-              "in-process `derive.pipeline.generate([path])`, and the wall time of `python -m derive path --out TMP` in "
+              "in-process `derive.app.generate([path])`, and the wall time of `python -m derive path --out TMP` in "
               "a fresh interpreter (imports included). Operations per call as printed after CSE (`stages.counts`; a "
               "subtraction or negation counts as an addition), beside the multiplications of a textbook recursion traced "
               "in CasADi SX, constants folded (benchmarks/casadi_peer.py). C per call: medians as in section 1 "
@@ -801,11 +801,11 @@ def robots_section(rows: list, timings: dict) -> list:
               f"and pool, not those of section 1. "
               "The rows marked (URDF) are real arms read from URDF files of example-robot-data (a dev extra; "
               "skipped with a note where it is missing), derived at bench time into build/bench/urdf/ (not "
-              "generated/) by `derive.pipeline.derive_all([urdf], urdf={name, lock})` in process (derive: the sum "
+              "generated/) by `derive.app.derive_all([urdf], urdf={name, lock})` in process (derive: the sum "
               "of its stages) and by `python -m derive URDF --name NAME [--lock JOINT]` in a fresh interpreter: "
               f"{_urdf_text()}. Their Pinocchio peer is `pinocchio.buildModelFromUrdf` of the same file (the Panda's "
               "`buildReducedModel` with the fingers at 0; its joints RX, RY, RZ as the parser makes them), their "
-              "CasADi peer the same textbook recursion traced from `derive.placement.chain` of the URDF's chain; "
+              "CasADi peer the same textbook recursion traced from `derive.algorithms.placement.chain` of the URDF's chain; "
               "inertia is the URDF's, baked into the generated code; g = 9.81, friction and armature random in "
               "[0.01, 0.5] (Pinocchio's model.armature), checked and timed as the other rows. "
               f"C columns: {harness.FLAG_TEXT[first]}."), "",

@@ -1,5 +1,5 @@
 """Robot description files: what they may say, and a clear error naming file, link and field for
-everything else. Strings are read by derive.description's own grammar, never evaluated."""
+everything else. Strings are read by derive.readers.grammar, never evaluated."""
 import pytest
 import sympy as sp
 

@@ -144,3 +144,12 @@ def test_no_import_cycle():
 def test_the_cycle_finder_finds_a_cycle():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
     assert cycles({"a": {"b"}, "b": set()}) == []
+
+
+@pytest.mark.parametrize("reference", ["reference.py", "lagrange.py", "numerics.py", "robot_models.py", "urdf_robots.py"])
+def test_the_independent_references_import_nothing_they_check(reference):
+    # the numeric recursion, the Lagrange derivation and the Pinocchio models share no code with the
+    # algorithms, the lowering or the backends (they may read the model and the readers' output)
+    for line, target, _, _ in imports(Path(__file__).parent / reference):
+        assert not target.startswith(("derive.algorithms", "derive.lowering", "derive.backends")), \
+            f"{reference}:{line} imports {target}"

@@ -1,4 +1,4 @@
-"""derive.urdf: the refusals (one per way a URDF can be wrong or hostile), the chains read from
+"""derive.readers.urdf: the refusals (one per way a URDF can be wrong or hostile), the chains read from
 example-robot-data's URDFs, and their placements and lumped inertias against Pinocchio's reading
 of the same files (forward kinematics at random configurations, mass, lever and inertia)."""
 import importlib.metadata

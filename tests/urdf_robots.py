@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 from generated_code import unavailable
 
-# name: (path under example-robot-data's robots/, options of derive.urdf.load_urdf)
+# name: (path under example-robot-data's robots/, options of derive.readers.urdf.load_urdf)
 URDFS = {
     "ur5": ("ur_description/urdf/ur5_robot.urdf", {}),
     "ur10": ("ur_description/urdf/ur10_robot.urdf", {"tip": "tool0"}),
