@@ -44,7 +44,7 @@ FUNCTIONS = ("forward_dynamics", "mass_matrix_inverse", "forward_dynamics_deriva
 PIVOTS = "D"  # the trailing n reduced outputs of every candidate: the pivots of M = L^T D L
 METHODS = {"forward_dynamics": ("articulated_body", "ltdl_solve", "inverse_times_forces"),
            "mass_matrix_inverse": ("ltdl",),
-           "forward_dynamics_derivatives": ("ltdl_solve", "inverse_times_forces", "articulated_body")}
+           "forward_dynamics_derivatives": ("ltdl_solve", "inverse_times_forces")}
 
 
 class Candidate(NamedTuple):
@@ -127,19 +127,62 @@ def _shifted(rec: Recorder, big: sp.Matrix, p) -> sp.Matrix:
 
 def inertia_to_parent(recursion: Recursion, i: int, big: sp.Matrix, q: Sequence) -> sp.Matrix:
     """X^T I X: a 6x6 inertia (or articulated inertia) of joint frame i about its origin, in
-    frame i-1 about its origin (a prismatic joint's slide, the rotation, the placement's origin)."""
+    frame i-1 about its origin (a prismatic joint's slide, the joint's rotation, the placement's
+    constant rotation and origin)."""
     rec, p = recursion.rec, recursion.chain.placements[i]
     if p.joint == PRISMATIC:
         big = _shifted(rec, big, (0, 0, p.gain * q[i]))
+    else:
+        big = _turned_inertia(recursion, i, big)
+    rotation = sp.Matrix(p.rotation)
 
     def rotate(v):
-        return recursion.outward(i, sp.Matrix(v))
+        return rec.vector(rotation * sp.Matrix(v))
     out = sp.zeros(6, 6)
     out[:3, :3] = _named_symmetric(rec, _conjugated(rotate, big[:3, :3], True))
     out[:3, 3:] = _named(rec, _conjugated(rotate, big[:3, 3:], False))
     out[3:, :3] = out[:3, 3:].T
     out[3:, 3:] = _named_symmetric(rec, _conjugated(rotate, big[3:, 3:], True))
     return _shifted(rec, out, p.origin)
+
+
+def _turned_inertia(recursion: Recursion, i: int, big: sp.Matrix) -> sp.Matrix:
+    # Rz X Rz^T of each 3x3 block by joint i's angle: the xy block's symmetric part turns by the
+    # double angle (its antisymmetric part not at all), the z column and row by the angle
+    rec = recursion.rec
+    c, s = recursion.joint_trig(i)
+    double = (rec.name((c - s) * (c + s)), rec.name(2 * c * s))
+    out = sp.zeros(6, 6)
+    for rows, cols in ((slice(0, 3), slice(0, 3)), (slice(0, 3), slice(3, 6)), (slice(3, 6), slice(3, 6))):
+        block = big[rows, cols]
+        turned = _turned_block(recursion, i, double, block)
+        out[rows, cols] = turned
+        out[cols, rows] = turned.T
+    return out
+
+
+def _turned_block(recursion: Recursion, i: int, double: tuple, block: sp.Matrix) -> sp.Matrix:
+    rec, name = recursion.rec, recursion.rec.name
+    half = name((block[0, 0] - block[1, 1]) / 2)
+    mean = name((block[0, 1] + block[1, 0]) / 2)
+    twist = name((block[1, 0] - block[0, 1]) / 2)  # the antisymmetric part, which a rotation keeps
+    t, m = _rotated(rec, double, half, mean)
+    out = sp.zeros(3, 3)
+    out[0, 0], out[1, 1] = name(block[0, 0] - half + t), name(block[1, 1] + half - t)
+    out[0, 1], out[1, 0] = name(m - twist), name(m + twist)
+    out[0, 2], out[1, 2] = (name(e) for e in recursion._turned(i, block[0, 2], block[1, 2], 1))
+    out[2, 0], out[2, 1] = (name(e) for e in recursion._turned(i, block[2, 0], block[2, 1], 1))
+    out[2, 2] = block[2, 2]
+    return out
+
+
+def _rotated(rec: Recorder, cos_sin: tuple, x, y) -> tuple:
+    # (x, y) turned by the angle of (cos, sin); with both non-zero in Gauss's 3 multiplications
+    c, s = cos_sin
+    if x == 0 or y == 0:
+        return c * x - s * y, s * x + c * y
+    k = rec.name(c * (x + y))
+    return k - y * rec.name(c + s), k + x * rec.name(s - c)
 
 
 def force_to_parent(recursion: Recursion, i: int, wrench: sp.Matrix, q: Sequence) -> sp.Matrix:
@@ -329,6 +372,20 @@ def _mass_and_bias(chain: Chain, robot: Robot, gauss: bool = True) -> tuple:
     return rec, recursion, mass, bias
 
 
+def _composite_in(rec: Recorder, chain: Chain, robot: Robot, bodies: tuple) -> sp.Matrix:
+    # the composite-body M replayed into `rec`, its steps named there (shared where they repeat)
+    own, mass = mass_matrix_composite(chain, robot, bodies)
+    return replayed(rec, own, mass)
+
+
+def replayed(rec: Recorder, other: Recorder, value: sp.Matrix) -> sp.Matrix:
+    """`value` of the program recorded in `other`, with that program's steps named in `rec`."""
+    table: dict = {}
+    for symbol, expr in other.assignments:
+        table[symbol] = rec.name(expr.xreplace(table))
+    return value.xreplace(table)
+
+
 # -- the generated functions -------------------------------------------------------------------------
 
 def forward_dynamics(chain: Chain, robot: Robot, method: str) -> tuple:
@@ -355,33 +412,57 @@ def mass_matrix_inverse(chain: Chain, robot: Robot, method: str = "ltdl") -> tup
 
 def forward_dynamics_derivatives(chain: Chain, robot: Robot, method: str) -> tuple:
     """(recorder, dqdd/dq + dqdd/dqd + M^-1 (row-major) + D): -M^-1 dtau/dq and -M^-1 dtau/dqd
-    at qdd = forward_dynamics (by `method`, as `forward_dynamics`), the inverse-dynamics
-    derivatives differentiated forward on the same recorder. Their qdd are opaque symbols, assigned
-    the forward dynamics' values in the returned program, so that no derivative runs through FD."""
+    at qdd = forward_dynamics (by `method`: "ltdl_solve" or "inverse_times_forces", sharing M's
+    factors with M^-1). The inverse-dynamics derivatives are differentiated forward first, at
+    opaque accelerations, so that no derivative runs through M, its factors or the solve; the
+    forward dynamics recorded after them shares their names (sines, cosines, angular velocities),
+    and the opaque accelerations are assigned its qdd in the returned program."""
     n = chain.n
-    rec, _, mass, bias = _mass_and_bias(chain, robot, gauss=False)
-    factor = ltdl(rec, mass)
-    inverse = ltdl_inverse(rec, factor)
-    forces = [rec.name(t - b) for t, b in zip(tau_symbols(robot), bias)]
-    if method == "ltdl_solve":
-        qdd = ltdl_solve(rec, factor, forces)
-    elif method == "inverse_times_forces":
-        qdd = [rec.name((inverse[r, :] * sp.Matrix(forces))[0]) for r in range(n)]
-    else:
-        recursion = Recursion(chain, robot, rec, barycentric=True, bodies=_regrouped(chain, robot))
-        recursion.gauss = False
-        _, qdd, _ = articulated_body_algorithm(chain, robot, recursion)
-    split = len(rec.assignments)
+    bodies = _regrouped(chain, robot)
     accel = [sp.Symbol(f"_a{i}") for i in range(n)]
-    recursion = Recursion(chain, robot, rec, barycentric=True, bodies=_regrouped(chain, robot))
-    recursion.gauss = False
+    rec = Recorder()
+    recursion = Recursion(chain, robot, rec, barycentric=True, bodies=bodies)
+    recursion.gauss = False  # as derive.derivatives: Gauss's sums would be differentiated too
     tau = recursion.joint_forces(robot.q, robot.qd, accel)
     by_q = forward_mode(rec, tau, robot.q, joint_seeds(robot))
     by_qd = forward_mode(rec, tau, robot.qd, {v: {v: 1} for v in robot.qd})
+    mass = _composite_in(rec, chain, robot, bodies)
+    bias = Recursion(chain, robot, rec, barycentric=True, bodies=bodies)
+    bias.gauss = False
+    forces = [rec.name(t - b) for t, b in zip(tau_symbols(robot), bias.joint_forces(robot.q, robot.qd, [0] * n))]
+    factor = ltdl(rec, mass)
+    inverse = ltdl_inverse(rec, factor)
+    if method == "ltdl_solve":
+        qdd = ltdl_solve(rec, factor, forces)
+    else:
+        qdd = [rec.name((inverse[r, :] * sp.Matrix(forces))[0]) for r in range(n)]
     outputs = [rec.name(-(inverse[r, :] * by[:, c])[0]) for by in (by_q, by_qd) for r in range(n) for c in range(n)]
     program = Recorder(rec.prefix)
-    program.assignments = rec.assignments[:split] + list(zip(accel, qdd)) + rec.assignments[split:]
+    program.assignments = in_dependency_order(rec.assignments + list(zip(accel, qdd)))
     return program, outputs + list(inverse) + factor.D
+
+
+def in_dependency_order(assignments: Sequence) -> list:
+    """The assignments (symbol, expr) reordered so that each comes after those it reads, otherwise
+    in their order (a depth-first walk, without recursion: programs have thousands of steps)."""
+    table = dict(assignments)
+    done: set = set()
+    out = []
+    for symbol, _ in assignments:
+        stack = [symbol]
+        while stack:
+            top = stack[-1]
+            if top in done:
+                stack.pop()
+                continue
+            waiting = sorted((s for s in table[top].free_symbols if s in table and s not in done), key=str)
+            if waiting:
+                stack.extend(waiting)
+            else:
+                done.add(top)
+                out.append((top, table[top]))
+                stack.pop()
+    return out
 
 
 BUILDERS = {"forward_dynamics": forward_dynamics, "mass_matrix_inverse": mass_matrix_inverse,
