@@ -6,6 +6,7 @@ the engine's inverse dynamics; central differences of forward dynamics; the pivo
 M = L^T D L whichever method computes them, and a singular M caught by them."""
 from __future__ import annotations
 
+import sys
 from typing import NamedTuple
 
 import numpy as np
@@ -14,14 +15,18 @@ import pytest
 import reference as ref
 import sympy as sp
 from numerics import rel_err
+from paths import ROOT
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
 from derive import articulated, customized
 from derive.description import ROBOTS, load
 from derive.model import Robot
 from derive.placement import Chain
-from derive.simplification import operation_counts, trig_pairs
+from derive.simplification import trig_pairs
 from derive.urdf import load_urdf
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+import articulated_counts  # noqa: E402
 
 RTOL = 1e-9
 STATES = 4
@@ -234,30 +239,14 @@ def test_a_singular_mass_matrix_shows_in_the_pivots():
                 assert rel_err(out[:n], np.linalg.solve(m, tau - h)) < 1e-8
 
 
-def operation_table(names=("puma560", "ur5", "panda")) -> list:
-    """Rows (robot, function, method, mul, add, div) of every candidate, and the engine's
-    inverse dynamics for scale."""
-    rows = []
-    for name in names:
-        c = case(name)
-        ident = operation_counts([e for _, e in customized.function_candidates("inverse_dynamics", c.robot, c.chain)[0][0]]
-                                 + list(customized.function_candidates("inverse_dynamics", c.robot, c.chain)[0][1]))
-        rows.append((name, "inverse_dynamics", "customized", ident["mul"], ident["add"], ident["div"]))
-        for function in articulated.FUNCTIONS:
-            for method, _, k in built(name, function)[1]:
-                ops = operation_counts([e for _, e in k.temporaries] + list(k.reduced))
-                rows.append((name, function, method, ops["mul"], ops["add"], ops["div"]))
-    return rows
-
-
 @pytest.mark.slow
 def test_forward_dynamics_costs_under_two_and_a_half_inverse_dynamics(capsys):
-    rows = operation_table()
-    with capsys.disabled():
-        print("\n| robot | function | method | mul | add | div |\n|---|---|---|---|---|---|")
-        for row in rows:
-            print("| " + " | ".join(map(str, row)) + " |")
+    # operation counts, not time: the cheapest candidate within 2.5x the robot's own inverse dynamics
     for name in ("puma560", "ur5", "panda"):
-        ident = next(r[3] for r in rows if r[0] == name and r[1] == "inverse_dynamics")
-        cheapest = min(r[3] + r[5] for r in rows if r[0] == name and r[1] == "forward_dynamics")
+        found = articulated_counts.rows(name)
+        with capsys.disabled():
+            print("".join(f"\n{name} {f} {m}: {c}" for f, m, c in found))
+        ident = found[0][2]["mul"] + found[0][2]["div"]
+        cheapest = min(c["mul"] + c["div"] for f, m, c in found if f == "forward_dynamics" and m in
+                       articulated.METHODS["forward_dynamics"])
         assert cheapest <= 2.5 * ident, (name, cheapest, ident)
