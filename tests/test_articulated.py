@@ -18,7 +18,7 @@ from numerics import rel_err
 from paths import ROOT
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
-from derive import articulated, customized
+from derive import articulated, customized, placement
 from derive.description import ROBOTS, load
 from derive.model import Robot
 from derive.placement import Chain
@@ -250,3 +250,23 @@ def test_forward_dynamics_costs_under_two_and_a_half_inverse_dynamics(capsys):
         cheapest = min(c["mul"] + c["div"] for f, m, c in found if f == "forward_dynamics" and m in
                        articulated.METHODS["forward_dynamics"])
         assert cheapest <= 2.5 * ident, (name, cheapest, ident)
+
+
+@pytest.mark.parametrize("name", ["scara", "stanford"])
+def test_numeric_links_without_armature(name):
+    # link data as numbers and no armature: the articulated inertias passed on lose the joint's
+    # row and column exactly (revolute and prismatic), which the recursion then skips
+    c = shipped_case(name, 7)
+    params = {k: (0.0 if k.startswith("Ia") else v) for k, v in c.params.items()}
+    values = {p: sp.Float(params[p.name]) for p in c.robot.parameters if p.name != "g"}
+    model, _ = ref.pinocchio_model(c.robot, params)
+    c = c._replace(chain=placement.chain(c.robot, values), params=params, model=model)
+    n, data, robot = c.robot.n, c.model.createData(), c.robot
+    forward = [program(c, (k.temporaries, k.reduced), robot.q, robot.qd, articulated.tau_symbols(robot))
+               for k in articulated.candidates("forward_dynamics", robot, c.chain)]
+    inverse = [program(c, (k.temporaries, k.reduced), robot.q)
+               for k in articulated.candidates("mass_matrix_inverse", robot, c.chain)]
+    for q, qd, tau in states(c, 7):
+        want = pin.aba(c.model, data, q, qd, tau - friction(c, qd))
+        assert all(rel_err(fn(q, qd, tau)[:n], want) < RTOL for fn in forward)
+        assert all(rel_err(fn(q)[:n * n].reshape(n, n), pinocchio_minv(c, data, q)) < RTOL for fn in inverse)
