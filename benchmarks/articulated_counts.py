@@ -7,10 +7,10 @@ from __future__ import annotations
 import sys
 from importlib import metadata
 
-from derive import articulated, customized, derivatives
-from derive.description import ROBOTS, load
+from derive.algorithms import articulated, customized, derivatives
+from derive.readers.toml import ROBOTS, load
+from derive.readers.urdf import load_urdf
 from derive.simplification import operation_counts
-from derive.urdf import load_urdf
 
 ARMS = {"ur5": ("ur_description/urdf/ur5_robot.urdf", ()),
         "panda": ("panda_description/urdf/panda.urdf", ("panda_finger_joint1", "panda_finger_joint2"))}
@@ -60,7 +60,7 @@ def rows(name: str) -> list:
     ident = cheapest(customized.function_candidates("inverse_dynamics", robot, chain))
     mass = cheapest(customized.function_candidates("mass_matrix", robot, chain))
     bias = cheapest(customized.function_candidates("nonlinear_effects", robot, chain))
-    id_derivatives = cheapest(derivatives.function_candidates("inverse_dynamics_derivatives", robot, chain))
+    id_derivatives = cheapest(derivatives.FUNCTIONS["inverse_dynamics_derivatives"](robot, chain))
     out = [("inverse_dynamics", "customized", ident),
            ("forward_dynamics", "today: M, h, Cholesky", _plus(mass, bias, cholesky(n))),
            ("forward_dynamics_derivatives", "today: + 3n solves", _plus(mass, bias, cholesky(n, 1 + 3 * n),

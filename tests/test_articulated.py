@@ -18,12 +18,12 @@ from numerics import rel_err
 from paths import ROOT
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
-from derive import articulated, customized, placement
-from derive.description import ROBOTS, load
+from derive.algorithms import articulated, customized, placement
+from derive.algorithms.placement import Chain
 from derive.model import Robot
-from derive.placement import Chain
+from derive.readers.toml import ROBOTS, load
+from derive.readers.urdf import load_urdf
 from derive.simplification import trig_pairs
-from derive.urdf import load_urdf
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 import articulated_counts  # noqa: E402

@@ -9,10 +9,12 @@ Y_b = Y_std[:, independent] and beta_k = phi_{independent[k]} + sum_j X_kj phi_j
 
 Method (exact linear algebra, Gautier's numerical method made exact):
 
-1. Y_std is evaluated by a Newton-Euler recursion on `derive.placement.chain(robot)` (so DH rows and
-   URDF joints alike), with each entry in the polynomial ring QQ[geometric parameters], at exact
-   states: each revolute joint's (cos, sin) a rational point ((1 - t^2)/(1 + t^2), 2t/(1 + t^2)) of the
-   unit circle, every prismatic q, qd, qdd rational. Rows of many states are stacked.
+1. Y_std is the customized recursion's own (`standard_regressor`: the derivatives of its recorded
+   joint forces with respect to phi, on `derive.algorithms.placement.chain(robot)`, so DH rows and
+   URDF joints alike), recorded once and evaluated (derive.algorithms.evaluation) with each entry in
+   the polynomial ring QQ[geometric parameters], at exact states: each revolute joint's (cos, sin) a
+   rational point ((1 - t^2)/(1 + t^2), 2t/(1 + t^2)) of the unit circle, every prismatic q, qd, qdd
+   rational. Rows of many states are stacked.
 2. The independent columns are chosen at a random rational value of the geometric parameters by exact
    Gaussian elimination, greedily in a fixed priority order (`priority`): links from the base to the
    tool, within a link ZZ, XX, XY, XZ, YZ, MX, MY, MZ, YY, M, IA, FV, FC. A column is kept when it is
@@ -41,8 +43,9 @@ from __future__ import annotations
 
 import random
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 
 import numpy as np
 import sympy as sp
@@ -50,11 +53,14 @@ from sympy.polys.domains import GF, QQ
 from sympy.polys.matrices import DomainMatrix
 from sympy.polys.rings import ring
 
-from derive.algorithms.placement import Placement, chain
+from derive.algorithms.customized import Recorder, Recursion
+from derive.algorithms.differentiation import forward_mode
+from derive.algorithms.evaluation import CompiledProgram, compile_program, evaluate
+from derive.algorithms.placement import Chain, chain
 from derive.ir import BaseParameters
 from derive.model import REVOLUTE, Robot
-from derive.model.frames import constant_cos_sin, folded, rot_x
-from derive.model.inertia import NSL, STANDARD_FIELDS, standard_names
+from derive.model.inertia import NSL, STANDARD_FIELDS, moved_inertia, standard_names, tensor
+from derive.simplification import trig_pairs
 
 # the within-link order in which columns are offered to the greedy selection (first = kept if possible)
 LINK_PRIORITY = ("ZZ", "XX", "XY", "XZ", "YZ", "MX", "MY", "MZ", "YY", "M", "IA", "FV", "FC")
@@ -77,157 +83,107 @@ def priority(nq: int) -> tuple:
 
 
 # ---------------------------------------------------------------------------------------------
-# the chain's constants, and a Newton-Euler recursion over any number type
+# the standard regressor: the customized recursion, recorded once, evaluated over any number type
 # ---------------------------------------------------------------------------------------------
+
+INERTIAL = 10  # the first ten fields of each link: the rigid body's own
+
+
+def standard_symbols(n: int) -> tuple:
+    """phi as symbols M1, MX1, ..., IA<n>, link by link."""
+    return tuple(sp.Symbol(name, real=True) for name in standard_names(n))
+
+
+def moved_barycentric(m, h, inertia, pose) -> tuple:
+    """(m, h', I') of a body given in frame F by its mass, first moment h and inertia about F's
+    origin, in a frame J where F has `pose` (4x4, x_J = E x_F + t): h' = E h + m t and
+    I' = E I E^T + 2 (t . Eh) 1 - (Eh t^T + t Eh^T) + m (|t|^2 1 - t t^T) (parallel axes)."""
+    pose = sp.Matrix(pose)
+    first, about = moved_inertia(m, sp.Matrix(h), sp.Matrix(inertia), pose[:3, :3], pose[:3, 3])
+    return m, first.applyfunc(sp.expand), about.applyfunc(sp.expand)
+
+
+def _standard_bodies(chain: Chain, phi: tuple) -> tuple:
+    # each link's standard parameters (in its frame) as the engine's barycentric body (joint frame)
+    bodies = []
+    for i, pose in enumerate(chain.frames):
+        m, mx, my, mz, xx, xy, xz, yy, yz, zz = phi[NSL * i:NSL * i + INERTIAL]
+        bodies.append(moved_barycentric(m, sp.Matrix([mx, my, mz]), tensor((xx, xy, xz, yy, yz, zz)), pose))
+    return tuple(bodies)
+
+
+@lru_cache(maxsize=16)
+def standard_regressor(chain: Chain, robot: Robot) -> tuple:
+    """(recorder, Y): the n x 13n standard regressor of the robot's q, qd, qdd as names of one
+    recorded program of the customized recursion (columns in `standard_symbols` order): the
+    derivatives of its joint forces with respect to the standard parameters (forward mode). Built
+    once per robot, for the generated regressor and for the base parameters; read it, don't add to
+    its recorder."""
+    n = chain.n
+    phi = standard_symbols(n)
+    recursion = Recursion(chain, robot, Recorder(), barycentric=True, bodies=_standard_bodies(chain, phi))
+    tau = recursion.joint_forces(robot.q, robot.qd, robot.qdd, friction=False)
+    inertial = [s for k, s in enumerate(phi) if k % NSL < INERTIAL]
+    rigid = forward_mode(recursion.rec, tau, inertial, {s: {s: 1} for s in inertial})
+    y = sp.zeros(n, len(phi))
+    for k, s in enumerate(inertial):
+        y[:, phi.index(s)] = rigid[:, k]
+    for i in range(n):  # friction and armature act on their own joint alone
+        base = NSL * i
+        y[i, base + 10], y[i, base + 11], y[i, base + 12] = robot.qd[i], sp.sign(robot.qd[i]), robot.qdd[i]
+    return recursion.rec, y
 
 
 @dataclass(frozen=True)
-class _Joint:
-    """One joint and link with sympy constants: placement (R, p), joint type and gain, the constant
-    (cos, sin) of the offset, and link frame = joint frame * (E, t)."""
+class _Regressor:
+    """The standard regressor as a compiled program, its geometric symbols (sorted by name), the
+    symbols of the gravity vector alone (g), and whether the chain's constant rotations have floats."""
 
-    joint: str
-    gain: sp.Expr
-    rotation: tuple  # 3x3, row-major
-    origin: tuple
-    offset: tuple  # (cos, sin) of the revolute offset
-    e: tuple  # 3x3, row-major
-    t: tuple
+    program: CompiledProgram
+    robot: Robot
+    geometric: tuple
+    gravity_only: tuple
+    float_rotation: bool
 
 
-def _joints(robot: Robot) -> tuple:
+@lru_cache(maxsize=16)
+def _regressor_program(robot: Robot) -> _Regressor:
     c = chain(robot)
-    out = []
-    for link, placement in zip(robot.links, c.placements):
-        if link.is_dh:
-            # DH frame i = joint frame i * Tx(a) Rx(alpha) (derive.placement._standard_row)
-            e = rot_x(*constant_cos_sin(link.alpha))
-            t = sp.Matrix([folded(link.a), 0, 0])
-        else:
-            # the link frame is the joint frame turned back by Q (axis = Q z) (derive.placement._joint_origin)
-            _, q = Placement(link.joint, link.q, sp.S.One, sp.ImmutableMatrix(sp.eye(3)), sp.ImmutableMatrix([0, 0, 0]),
-                             sp.S.Zero, sp.ImmutableMatrix(link.origin.axis)).along_z()
-            e, t = q.T, sp.zeros(3, 1)
-        out.append(_Joint(placement.joint, placement.gain, tuple(placement.rotation), tuple(placement.origin),
-                          constant_cos_sin(placement.offset) if placement.joint == REVOLUTE else (1, 0),
-                          tuple(folded(x) for x in e), tuple(folded(x) for x in t)))
-    return tuple(out), c.gravity
+    rec, y = standard_regressor(c, robot)
+    program = compile_program(rec.assignments, list(y))
+    constants = [x for p in c.placements for x in (*p.rotation, *p.origin, p.offset, p.gain)]
+    constants += [x for frame in c.frames for x in frame]
+    geometric = set().union(*(sp.sympify(x).free_symbols for x in constants))
+    gravity = set().union(*(sp.sympify(x).free_symbols for x in c.gravity)) - geometric
+    rotations = [x for p in c.placements for x in (*p.rotation, p.offset)] + [x for f in c.frames for x in f[:3, :3]]
+    floats = any(sp.sympify(x).atoms(sp.Float) for x in rotations)
+    return _Regressor(program, robot, tuple(sorted(geometric, key=lambda s: s.name)),
+                      tuple(sorted(gravity, key=lambda s: s.name)), floats)
 
 
-def _matvec(m, v):
-    return [m[3 * r] * v[0] + m[3 * r + 1] * v[1] + m[3 * r + 2] * v[2] for r in range(3)]
-
-
-def _tmatvec(m, v):  # m^T v
-    return [m[c] * v[0] + m[3 + c] * v[1] + m[6 + c] * v[2] for c in range(3)]
-
-
-def _matmul(a, b):
-    return [sum((a[3 * r + k] * b[3 * k + c] for k in range(1, 3)), a[3 * r] * b[c]) for r in range(3) for c in range(3)]
-
-
-def _cross(u, v):
-    return [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
-
-
-def _add(u, v):
-    return [a + b for a, b in zip(u, v)]
-
-
-def _sub(u, v):
-    return [a - b for a, b in zip(u, v)]
-
-
-def _scale(u, k):
-    return [a * k for a in u]
-
-
-def _dot(u, v):
-    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
-
-
-# unit symmetric matrices of XX, XY, XZ, YY, YZ, ZZ (row-major index pairs)
-_UNIT_INERTIA = (((0, 0),), ((0, 1), (1, 0)), ((0, 2), (2, 0)), ((1, 1),), ((1, 2), (2, 1)), ((2, 2),))
-
-
-def _link_wrenches(u, ud, a, zero):
-    """(f, n) of a link about its frame's origin, in its axes, per unit barycentric parameter (M, MX, MY, MZ,
-    XX, XY, XZ, YY, YZ, ZZ): f = m a + ud x h + u x (u x h), n = I ud + u x (I u) + h x a."""
-    out = [(list(a), [zero, zero, zero])]
-    for k in range(3):
-        h = [zero, zero, zero]
-        h[k] = zero + 1
-        out.append((_add(_cross(ud, h), _cross(u, _cross(u, h))), _cross(h, a)))
-    for pairs in _UNIT_INERTIA:
-        iud, iu = [zero, zero, zero], [zero, zero, zero]
-        for r, c in pairs:
-            iud[r] = iud[r] + ud[c]
-            iu[r] = iu[r] + u[c]
-        out.append(([zero, zero, zero], _add(iud, _cross(u, iu))))
-    return out
-
-
-def _regressor(joints, gravity, state, zero) -> list:
-    """Y_std (n rows of 13 n entries) at one state: `joints` with entries in the number type, `state` per
-    joint (c, s) of the revolute angle or q of the prismatic one, then qd, qdd, sign(qd) lists.
-
-    Vectors in base axes; w, wd and a (acceleration of the joint frame's origin, gravity as the base's
-    acceleration -g) are propagated outward; each link's wrench per parameter is projected on the axes of
-    the joints before it: tau_i = gain_i z_i . (n + (O - o_i) x f) (revolute) or gain_i z_i . f."""
+def _rows(reg: _Regressor, state, symbol_value, number) -> list:
+    """Y_std (n rows of 13 n entries) at one state: per joint the (cos, sin) of a revolute q or the
+    prismatic q, then the qd, qdd and sign(qd) lists, all in the number type; `symbol_value` gives
+    each geometric or gravity symbol's value, `number` each constant's."""
+    robot = reg.robot
     pos, qd, qdd, sgn = state
-    n = len(joints)
-    rot = [zero + 1, zero, zero, zero, zero + 1, zero, zero, zero, zero + 1]
-    o, w, wd, acc = [zero] * 3, [zero] * 3, [zero] * 3, [-g for g in gravity]
-    axes, origins = [], []
-    rows = [[zero] * (n * NSL) for _ in range(n)]
-    for k, jt in enumerate(joints):
-        rk = _matmul(rot, jt.rotation)
-        ok = _add(o, _matvec(rot, jt.origin))
-        z = [rk[2], rk[5], rk[8]]
-        if jt.joint == REVOLUTE:
-            c, s = pos[k]
-            r = _sub(ok, o)
-            acc = _add(acc, _add(_cross(wd, r), _cross(w, _cross(w, r))))
-            wd = _add(_add(wd, _scale(z, jt.gain * qdd[k])), _cross(w, _scale(z, jt.gain * qd[k])))
-            w = _add(w, _scale(z, jt.gain * qd[k]))
-            # (c, s) is of the whole angle offset + gain q: Rz(offset) Rz(gain q) in one
-            rk = _matmul(rk, [c, -s, zero, s, c, zero, zero, zero, zero + 1])
+    values = {s: symbol_value(s) for s in (*reg.geometric, *reg.gravity_only)}
+    trig = {q: (c, s) for q, c, s in trig_pairs(robot)}
+    for k, link in enumerate(robot.links):
+        if link.q in trig:
+            c, s = trig[link.q]
+            values[c], values[s] = pos[k]
         else:
-            ok = _add(ok, _scale(z, jt.gain * pos[k]))
-            r = _sub(ok, o)
-            acc = _add(_add(acc, _add(_cross(wd, r), _cross(w, _cross(w, r)))),
-                       _add(_scale(_cross(w, z), 2 * jt.gain * qd[k]), _scale(z, jt.gain * qdd[k])))
-        rot, o = rk, ok
-        axes.append(z)
-        origins.append(o)
-        rl = _matmul(rot, jt.e)
-        arm = _matvec(rot, jt.t)  # link-frame origin - joint-frame origin
-        big_o = _add(o, arm)
-        al = _tmatvec(rl, _add(acc, _add(_cross(wd, arm), _cross(w, _cross(w, arm)))))
-        ul, udl = _tmatvec(rl, w), _tmatvec(rl, wd)
-        wrenches = _link_wrenches(ul, udl, al, zero)
-        for i in range(k + 1):
-            zl = _tmatvec(rl, axes[i])
-            gain = joints[i].gain
-            if joints[i].joint == REVOLUTE:
-                lever = _cross(zl, _tmatvec(rl, _sub(big_o, origins[i])))
-                values = [(_dot(zl, nn) + _dot(f, lever)) * gain for f, nn in wrenches]
-            else:
-                values = [_dot(zl, f) * gain for f, _ in wrenches]
-            rows[i][k * NSL:k * NSL + 10] = values
-        rows[k][k * NSL + 10] = zero + qd[k]
-        rows[k][k * NSL + 11] = zero + sgn[k]
-        rows[k][k * NSL + 12] = zero + qdd[k]
-    return rows
+            values[link.q] = pos[k]
+        values[robot.qd[k]], values[robot.qdd[k]], values[sp.sign(robot.qd[k])] = qd[k], qdd[k], sgn[k]
+    flat = evaluate(reg.program, values, number)
+    n = robot.n
+    return [flat[i * n * NSL:(i + 1) * n * NSL] for i in range(n)]
 
 
 # ---------------------------------------------------------------------------------------------
 # exact path
 # ---------------------------------------------------------------------------------------------
-
-
-def _has_float_rotation(joints) -> bool:
-    return any(sp.sympify(x).atoms(sp.Float) for jt in joints for x in (*jt.rotation, *jt.offset, *jt.e))
 
 
 def _rational(expr: sp.Expr) -> tuple:
@@ -237,30 +193,16 @@ def _rational(expr: sp.Expr) -> tuple:
     return expr.xreplace({f: sp.Rational(str(f)) for f in floats}), bool(floats)
 
 
-def _geometry(joints, gravity) -> tuple:
-    """(geometric symbols sorted by name, gravity-only symbols sorted by name)."""
-    geometric: set = set()
-    for jt in joints:
-        for x in (*jt.rotation, *jt.origin, *jt.offset, *jt.e, *jt.t, jt.gain):
-            geometric |= sp.sympify(x).free_symbols
-    other: set = set()
-    for g in gravity:
-        other |= sp.sympify(g).free_symbols - geometric
-    return tuple(sorted(geometric, key=lambda s: s.name)), tuple(sorted(other, key=lambda s: s.name))
-
-
-# tangents of half angles whose points of the unit circle ((1 - t^2)/(1 + t^2), 2t/(1 + t^2)) have denominators
-# 1, 2, 5, 10 only: with decimal lengths the rationals stay short (elimination cost grows with their size)
 _TANGENTS = tuple(Fraction(a, b) for a, b in ((0, 1), (1, 1), (-1, 1), (2, 1), (-2, 1), (1, 2), (-1, 2), (3, 1), (-3, 1),
                                               (1, 3), (-1, 3)))
 
 
-def _exact_states(joints, rng: random.Random) -> tuple:
-    # per joint: (cos, sin) of a revolute angle, or q of a prismatic joint
+def _exact_states(robot: Robot, rng: random.Random) -> tuple:
+    # per joint: (cos, sin) of a revolute q, or q of a prismatic joint; qd, qdd, sign(qd)
     pos: list[tuple | Fraction] = []
     qd, qdd, sgn = [], [], []
-    for jt in joints:
-        if jt.joint == REVOLUTE:
+    for link in robot.links:
+        if link.joint == REVOLUTE:
             t = rng.choice(_TANGENTS)
             pos.append(((1 - t * t) / (1 + t * t), 2 * t / (1 + t * t)))
         else:
@@ -272,26 +214,14 @@ def _exact_states(joints, rng: random.Random) -> tuple:
     return pos, qd, qdd, sgn
 
 
-def _state_in(convert, state) -> tuple:
-    """A state of Fractions with every number passed through `convert` (into the ring or modulo the prime)."""
-    pos = [tuple(convert(x) for x in p) if isinstance(p, tuple) else convert(p) for p in state[0]]
-    return pos, [convert(x) for x in state[1]], [convert(x) for x in state[2]], [convert(x) for x in state[3]]
-
-
-def _joints_in(convert, joints) -> list:
-    return [replace(jt, gain=convert(jt.gain), rotation=tuple(map(convert, jt.rotation)),
-                    origin=tuple(map(convert, jt.origin)), offset=tuple(map(convert, jt.offset)),
-                    e=tuple(map(convert, jt.e)), t=tuple(map(convert, jt.t))) for jt in joints]
-
-
-def _exact(robot: Robot, joints, gravity) -> tuple:
+def _exact(reg: _Regressor) -> tuple:
     """(independent, dependent, X as sympy rows): the exact path of the module docstring.
 
-    Two copies of the recursion run on the same exact states: one modulo PRIME with the geometry at a random
+    The recorded recursion is evaluated on the same exact states twice: modulo PRIME with the geometry at a random
     rational point (cheap integers: the rank, the greedy pivots, and X at that point, whose zero pattern is
     the support of each dependent column's combination), one in QQ[geometry] (only for the rows needed). Each
     dependent column is then solved on its own support over QQ(geometry): small systems, not one NB x NB one."""
-    geometric, others = _geometry(joints, gravity)
+    robot, geometric, others = reg.robot, reg.geometric, reg.gravity_only
     rng = random.Random(_SEED)
     gravity_values = {s: sp.Rational(rng.randint(1, 50), rng.randint(1, 7)) for s in others}
     point = {s: sp.Rational(rng.randint(2, 97), rng.randint(1, 13)) for s in geometric}
@@ -317,16 +247,17 @@ def _exact(robot: Robot, joints, gravity) -> tuple:
         x = sp.Rational(x.numerator, x.denominator) if isinstance(x, Fraction) else rational(x).xreplace(point)
         return gf(int(sp.numer(x))) / gf(int(sp.denom(x)))
 
-    ring_joints, ring_gravity = _joints_in(to_ring, joints), [to_ring(x) for x in gravity]
-    gf_joints, gf_gravity = _joints_in(to_gf, joints), [to_gf(x) for x in gravity]
+    def ring_rows_at(state) -> list:
+        return _rows(reg, _state_in(to_ring, state), to_ring, to_ring)
+
     n, ns = robot.n, robot.n * NSL
     states: list = []
     gf_rows: list = []
 
     def sample(count):
         for _ in range(count):
-            states.append(_exact_states(joints, rng))
-            gf_rows.extend(_regressor(gf_joints, gf_gravity, _state_in(to_gf, states[-1]), gf(0)))
+            states.append(_exact_states(robot, rng))
+            gf_rows.extend(_rows(reg, _state_in(to_gf, states[-1]), to_gf, to_gf))
 
     def rref(matrix_rows, columns):
         m = DomainMatrix([[row[c] for c in columns] for row in matrix_rows], (len(matrix_rows), len(columns)), gf)
@@ -354,7 +285,7 @@ def _exact(robot: Robot, joints, gravity) -> tuple:
     def ring_row(k: int) -> list:
         state = k // n
         if state not in ring_rows:
-            ring_rows[state] = _regressor(ring_joints, ring_gravity, _state_in(to_ring, states[state]), r(0))
+            ring_rows[state] = ring_rows_at(states[state])
         return ring_rows[state][k % n]
 
     def lift(x):
@@ -374,7 +305,7 @@ def _exact(robot: Robot, joints, gravity) -> tuple:
             x[k][j] = solution.rep.getitem(i, 0)
     # the exact check, on states not used: Y_dep = Y_b X
     for _ in range(3):
-        row_set = _regressor(ring_joints, ring_gravity, _state_in(to_ring, _exact_states(joints, rng)), r(0))
+        row_set = ring_rows_at(_exact_states(robot, rng))
         for row in row_set:
             yb = [lift(row[c]) for c in independent]
             for j, d in enumerate(dependent):
@@ -397,42 +328,43 @@ def _tidy(c: sp.Expr, as_float: bool) -> sp.Expr:
 # ---------------------------------------------------------------------------------------------
 
 
-def _float_joints(joints, values: Mapping) -> list:
-    def num(x):
-        x = sp.sympify(sp.sympify(x).xreplace(values))  # xreplace may hand back the value itself (a float)
-        if x.free_symbols:
-            raise ValueError(f"base parameters: no value for {sorted(s.name for s in x.free_symbols)} "
-                             f"(a chain with float rotations is treated numerically: its geometry must be numbers)")
-        return float(x)
-    return [replace(jt, gain=num(jt.gain), rotation=tuple(map(num, jt.rotation)), origin=tuple(map(num, jt.origin)),
-                    offset=tuple(map(num, jt.offset)), e=tuple(map(num, jt.e)), t=tuple(map(num, jt.t)))
-            for jt in joints]
-
-
-def _float_states(joints, rng: np.random.Generator) -> tuple:
+def _float_states(robot: Robot, rng: np.random.Generator) -> tuple:
     pos: list[tuple | float] = []
-    for jt in joints:
-        if jt.joint == REVOLUTE:
+    for link in robot.links:
+        if link.joint == REVOLUTE:
             angle = rng.uniform(-np.pi, np.pi)
             pos.append((float(np.cos(angle)), float(np.sin(angle))))
         else:
             pos.append(float(rng.uniform(-1, 1)))
-    qd = [float(v) for v in rng.standard_normal(len(joints))]
-    qdd = [float(v) for v in rng.standard_normal(len(joints))]
+    qd = [float(v) for v in rng.standard_normal(robot.n)]
+    qdd = [float(v) for v in rng.standard_normal(robot.n)]
     return pos, qd, qdd, [float(np.sign(v)) for v in qd]
 
 
-def _numeric(robot: Robot, joints, gravity) -> tuple:
-    geometric, others = _geometry(joints, gravity)
+def _stacked(reg: _Regressor, states: list, values: Mapping) -> np.ndarray:
+    """Y_std of every state, stacked state by state (rows n k .. n k + n - 1 for state k): one
+    evaluation of the program over numpy arrays of all the states at once."""
+    def column(entries):
+        return np.array(entries, float)
+
+    pos = [tuple(column(x) for x in zip(*p)) if isinstance(p[0], tuple) else column(p) for p in zip(*[s[0] for s in states])]
+    batch = (pos, *([column(x) for x in zip(*[s[k] for s in states])] for k in (1, 2, 3)))
+    rows = _rows(reg, batch, values.__getitem__, float)
+    count = len(states)
+    # an entry the program leaves constant (0, or qd_i alone) is a number: broadcast it to every state
+    table = np.array([[np.broadcast_to(np.asarray(e, float), (count,)) for e in row] for row in rows])  # (n, ns, count)
+    return table.transpose(2, 0, 1).reshape(count * reg.robot.n, -1)
+
+
+def _numeric(reg: _Regressor) -> tuple:
+    robot, geometric, others = reg.robot, reg.geometric, reg.gravity_only
     if geometric:
         raise NoBaseParameters(f"base parameters: the chain has float rotations and symbolic geometry "
                          f"{[s.name for s in geometric]}: give them values first (no exact path, see the module doc)")
     rng = np.random.default_rng(_SEED)
     values = {s: float(rng.uniform(5, 15)) for s in others}
-    fj = _float_joints(joints, values)
-    g = [float(sp.sympify(x).xreplace(values)) for x in gravity]
     n, ns = robot.n, robot.n * NSL
-    a = np.array([row for _ in range(3 * ns // n + 10) for row in _regressor(fj, g, _float_states(fj, rng), 0.0)])
+    a = _stacked(reg, [_float_states(robot, rng) for _ in range(3 * ns // n + 10)], values)
     norms = np.linalg.norm(a, axis=0)
     # a column of rounding noise (cos(pi/2) = 6e-17 where 0 is meant) is a zero column, not a direction
     norms[norms <= ZERO_COLUMN * norms.max()] = 0.0
@@ -460,14 +392,20 @@ def _numeric(robot: Robot, joints, gravity) -> tuple:
 # ---------------------------------------------------------------------------------------------
 
 
+def _state_in(convert, state) -> tuple:
+    """A state of Fractions with every number passed through `convert` (into the ring or modulo the prime)."""
+    pos = [tuple(convert(x) for x in p) if isinstance(p, tuple) else convert(p) for p in state[0]]
+    return pos, [convert(x) for x in state[1]], [convert(x) for x in state[2]], [convert(x) for x in state[3]]
+
+
 def base_parameters(robot: Robot) -> BaseParameters:
     """The base parameters of `robot` (see the module docstring for the method and the selection rule):
     exact, with the geometric parameters symbolic, unless the chain's rotations have float entries (then the
     numerical fallback, `exact` False)."""
-    joints, gravity = _joints(robot)
-    exact = not _has_float_rotation(joints)
-    independent, dependent, x = (_exact if exact else _numeric)(robot, joints, gravity)
-    standard = tuple(sp.Symbol(name, real=True) for name in standard_names(robot.n))
+    reg = _regressor_program(robot)
+    exact = not reg.float_rotation
+    independent, dependent, x = (_exact if exact else _numeric)(reg)
+    standard = standard_symbols(robot.n)
     beta, names = [], []
     for k, c in enumerate(independent):
         terms = [coef * standard[d] for coef, d in zip(x[k], dependent) if coef != 0]
@@ -482,30 +420,10 @@ def standard_regressor_numeric(robot: Robot, values: Mapping[str, float], q: Seq
                                qdd: Sequence[float]) -> np.ndarray:
     """Y_std (n, 13 n) at one state, in floats: tau = Y_std phi (phi in `derive.identification`'s order).
     `values` gives the robot's geometric parameters and g by name (others are ignored)."""
-    joints, gravity = _joints(robot)
-    subs = {p: float(values[p.name]) for p in robot.parameters if p.name in values}
-    fj = _float_joints(joints, subs)
-    g = [float(sp.sympify(x).xreplace(subs)) for x in gravity]
-    pos: list[tuple | float] = []
-    for jt, qi in zip(fj, q):
-        if jt.joint == REVOLUTE:
-            c0, s0 = jt.offset
-            angle = jt.gain * float(qi)
-            pos.append((c0 * np.cos(angle) - s0 * np.sin(angle), s0 * np.cos(angle) + c0 * np.sin(angle)))
-        else:
-            pos.append(float(qi))
-    qd, qdd = [float(v) for v in qd], [float(v) for v in qdd]
-    return np.array(_regressor(fj, g, (pos, qd, qdd, [float(np.sign(v)) for v in qd]), 0.0), float)
-
-
-__all__ = [
-    "BaseParameters",
-    "COEFFICIENT_TOLERANCE",
-    "NoBaseParameters",
-    "LINK_PRIORITY",
-    "RANK_TOLERANCE",
-    "ZERO_COLUMN",
-    "base_parameters",
-    "priority",
-    "standard_regressor_numeric",
-]
+    reg = _regressor_program(robot)
+    missing = [s.name for s in (*reg.geometric, *reg.gravity_only) if s.name not in values]
+    if missing:
+        raise ValueError(f"standard_regressor_numeric: no value for {missing}")
+    pos = [(float(np.cos(qi)), float(np.sin(qi))) if link.joint == REVOLUTE else float(qi) for link, qi in zip(robot.links, q)]
+    state = (pos, [float(v) for v in qd], [float(v) for v in qdd], [float(np.sign(v)) for v in qd])
+    return np.array(_rows(reg, state, lambda s: float(values[s.name]), float), float)

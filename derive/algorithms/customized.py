@@ -140,9 +140,9 @@ class Recursion:
         u = self.rec.vector(p.rotation.T * v)
         if p.joint == PRISMATIC:
             return u
-        return self.rec.vector([*self._turned(i, u[0], u[1], -1), u[2]])
+        return self.rec.vector([*self.turned(i, u[0], u[1], -1), u[2]])
 
-    def _turned(self, i: int, x, y, sense: int) -> tuple:
+    def turned(self, i: int, x, y, sense: int) -> tuple:
         """(x, y) turned by joint i's angle (sense 1) or back (sense -1). With both entries
         non-zero, Gauss's product in 3 multiplications: k = c (x + y), then x' = k -+ y (c +- s),
         y' = k + x (+-s - c), the two sums named once per joint."""
@@ -157,7 +157,7 @@ class Recursion:
         """A vector of joint frame i expressed in frame i-1: R Rz(angle) v."""
         p = self.chain.placements[i]
         if p.joint != PRISMATIC:
-            v = self.rec.vector([*self._turned(i, v[0], v[1], 1), v[2]])
+            v = self.rec.vector([*self.turned(i, v[0], v[1], 1), v[2]])
         return self.rec.vector(p.rotation * v)
 
     # -- the two passes ---------------------------------------------------------------------------
@@ -187,12 +187,12 @@ class Recursion:
     def _u(self, w, wd) -> sp.Matrix:
         # skew(wd) + skew(w) skew(w): vdot of a point r of the link is vdot_origin + U r
         n = self.rec.name
-        xx, yy, zz, xy, xz, yz = self._products(w)
+        xx, yy, zz, xy, xz, yz = self.products(w)
         return sp.Matrix([[n(-yy - zz), n(xy - wd[2]), n(xz + wd[1])],
                           [n(xy + wd[2]), n(-xx - zz), n(yz - wd[0])],
                           [n(xz - wd[1]), n(yz + wd[0]), n(-xx - yy)]])
 
-    def _products(self, w) -> tuple:
+    def products(self, w) -> tuple:
         # the quadratic monomials of omega, named once: U and omega x (I omega) both use them
         n = self.rec.name
         return n(w[0] ** 2), n(w[1] ** 2), n(w[2] ** 2), n(w[0] * w[1]), n(w[0] * w[2]), n(w[1] * w[2])
@@ -201,7 +201,7 @@ class Recursion:
         """omega x (I omega) as combinations of omega's quadratic monomials: with a diagonal I
         one product per entry instead of three."""
         entries = dict(zip(_INERTIA, (inertia[r, c] for r, c in INERTIA_ENTRIES)))
-        products = self._products(w)
+        products = self.products(w)
         return sp.Matrix([sp.Add(*[coeff.xreplace(entries) * products[k] for coeff, k in row]) for row in _gyroscopic()])
 
     def loads(self, i: int, link: _Link) -> tuple:

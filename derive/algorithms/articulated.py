@@ -34,11 +34,11 @@ from typing import NamedTuple
 
 import sympy as sp
 
-from derive.customized import Recorder, Recursion, body_variants, mass_matrix_composite, program_parts
-from derive.derivatives import joint_seeds
-from derive.differentiation import forward_mode
+from derive.algorithms.customized import Recorder, Recursion, body_variants, mass_matrix_composite, program_parts
+from derive.algorithms.derivatives import joint_seeds
+from derive.algorithms.differentiation import forward_mode
+from derive.algorithms.placement import PRISMATIC, Chain
 from derive.model import Robot
-from derive.placement import PRISMATIC, Chain
 
 FUNCTIONS = ("forward_dynamics", "mass_matrix_inverse", "forward_dynamics_derivatives")
 PIVOTS = "D"  # the trailing n reduced outputs of every candidate: the pivots of M = L^T D L
@@ -170,8 +170,8 @@ def _turned_block(recursion: Recursion, i: int, double: tuple, block: sp.Matrix)
     out = sp.zeros(3, 3)
     out[0, 0], out[1, 1] = name(block[0, 0] - half + t), name(block[1, 1] + half - t)
     out[0, 1], out[1, 0] = name(m - twist), name(m + twist)
-    out[0, 2], out[1, 2] = (name(e) for e in recursion._turned(i, block[0, 2], block[1, 2], 1))
-    out[2, 0], out[2, 1] = (name(e) for e in recursion._turned(i, block[2, 0], block[2, 1], 1))
+    out[0, 2], out[1, 2] = (name(e) for e in recursion.turned(i, block[0, 2], block[1, 2], 1))
+    out[2, 0], out[2, 1] = (name(e) for e in recursion.turned(i, block[2, 0], block[2, 1], 1))
     out[2, 2] = block[2, 2]
     return out
 
@@ -213,7 +213,7 @@ def _centripetal(recursion: Recursion, w: sp.Matrix, r) -> sp.Matrix:
     # w x (w x r) from w's quadratic monomials (the engine's, shared with omega x I omega)
     if w == sp.zeros(3, 1) or sp.Matrix(r) == sp.zeros(3, 1):
         return sp.zeros(3, 1)
-    xx, yy, zz, xy, xz, yz = recursion._products(w)
+    xx, yy, zz, xy, xz, yz = recursion.products(w)
     square = sp.Matrix([[-yy - zz, xy, xz], [xy, -xx - zz, yz], [xz, yz, -xx - yy]])
     return recursion.rec.vector(square * sp.Matrix(r))
 
