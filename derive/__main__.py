@@ -1,6 +1,6 @@
 """`scara-derive [ROBOT.toml | ROBOT.urdf ...] [--out DIR] [--check] [--force] [--name NAME]
-[--base LINK] [--tip LINK] [--lock JOINT]...` (or `python -m derive`): derive robots and write
-their C, Python and LaTeX.
+[--base LINK] [--tip LINK] [--lock JOINT]... [--strict | --repair]` (or `python -m derive`): derive
+robots and write their C, Python and LaTeX.
 
 Without files it derives every robot shipped with the toolkit (`make derive`). Prints one line per
 stage with its time, what plug-ins report (a paper's errata) and the operation counts. Output is
@@ -67,12 +67,19 @@ def parser() -> argparse.ArgumentParser:
                       "(default: the one leaf the moving joints reach)")
     urdf.add_argument("--lock", metavar="JOINT", action="append", default=[],
                       help="hold this joint at 0, lumping what it carries into its parent (repeatable)")
+    judging = urdf.add_mutually_exclusive_group()
+    judging.add_argument("--strict", action="store_true",
+                         help="refuse non-physical inertial data on a lumped link (default: lump it, with a "
+                         "warning; clamp it when it is within 1e-6 of physical)")
+    judging.add_argument("--repair", action="store_true",
+                         help="clamp every non-physical inertia the chain uses to the nearest physical one, a "
+                         "moving link's included (default: refuse a moving link's), and report it")
     return parser
 
 
 def urdf_options(args: argparse.Namespace) -> dict:
     """The URDF options given on the command line (derive.pipeline.read_description)."""
-    return {k: getattr(args, k) for k in ("name", "base", "tip", "lock") if getattr(args, k)}
+    return {k: getattr(args, k) for k in ("name", "base", "tip", "lock", "strict", "repair") if getattr(args, k)}
 
 
 def main(argv: list[str] | None = None) -> int:

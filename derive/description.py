@@ -52,6 +52,9 @@ from derive.model import INERTIA_FIELDS, LINK_FIELDS, PRISMATIC, REVOLUTE, Link,
 
 ROBOTS = Path(__file__).resolve().parent / "robots"
 _ROBOT_NAME = re.compile(r"[a-z][a-z0-9_]*")
+# characters of a robot name: it names files (c/NAME.c, ...) and prefixes every C identifier, so
+# far below a file system's 255 bytes, with room for the longest suffix
+MAX_ROBOT_NAME = 64
 _LINK_NAME = re.compile(r"(?:" + "|".join(LINK_FIELDS) + r")([1-9][0-9]*)")
 
 # Limits: a description is input from anyone, and no valid one may make the reader or the derivation
@@ -95,6 +98,38 @@ class Description:
     paper: str | None = None
     source: str = ""
     sha256: str = ""
+    repairs: tuple = ()  # Repair, one per link whose non-physical inertial data the reader let through
+
+
+@dataclass(frozen=True)
+class Repair:
+    """What a reader did about a link's non-physical inertial data: `link` is the link, `body` the
+    chain's moving link whose dynamics it enters (itself, or the one it is lumped into), `defect`
+    what is wrong and by how much, `action` one of "clamped" (to the nearest physical inertia),
+    "dropped" (a mass that is not positive: the link left out) or "kept as written"."""
+
+    link: str
+    body: str
+    defect: str
+    action: str
+
+    @property
+    def message(self) -> str:
+        """One line for a person: the link, where it goes, the defect and what was done."""
+        into = "a moving link of the chain" if self.link == self.body else f"lumped into '{self.body}'"
+        return f"link '{self.link}' ({into}): {self.defect}; {self.action}"
+
+    def record(self) -> dict:
+        """The manifest's entry (derive.pipeline)."""
+        return dataclasses.asdict(self)
+
+
+def check_robot_name_length(name: str, where: str) -> None:
+    """Refuse a robot name longer than MAX_ROBOT_NAME while reading, rather than at write time with
+    the file system's "File name too long"."""
+    if len(name) > MAX_ROBOT_NAME:
+        raise ModelError(f"{where}: the robot name has {len(name)} characters; at most {MAX_ROBOT_NAME} (it names "
+                         f"the generated files and prefixes every C identifier)")
 
 
 # ---------------------------------------------------------------------------- expressions
@@ -355,6 +390,7 @@ def parse(data: dict, source: str = "<description>") -> Description:
     name = data.get("name")
     if not isinstance(name, str) or not _ROBOT_NAME.fullmatch(name):
         raise ModelError(f"{where}: name must be a lower-case identifier (the generated code's prefix), got {name!r}")
+    check_robot_name_length(name, f"{where}: name")
     backends.check_robot_name(name, f"{where}: name")
     convention = data.get("convention", "standard")
     if convention not in ("standard", "modified"):

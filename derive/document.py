@@ -299,10 +299,11 @@ def dh_table(robot: Robot, tex: Latex) -> list:
             for i, link in enumerate(robot.links, start=1)]
 
 
-def joint_table(robot: Robot, tex: Latex) -> dict:
+def joint_table(robot: Robot, tex: Latex, repairs: tuple = ()) -> dict:
     """For joints placed by joint origins (a URDF): per joint its index, type, name and link (TeX-
     escaped), origin xyz, rpy as written (or "composed" where fixed joints were merged into it) and
-    axis; the base and tool frames and the tool's constant pose."""
+    axis; the base and tool frames and the tool's constant pose; what the reader did about
+    non-physical inertial data (`repairs`, description.Repair records)."""
     rows = []
     for i, link in enumerate(robot.links, start=1):
         o = link.origin
@@ -313,6 +314,9 @@ def joint_table(robot: Robot, tex: Latex) -> dict:
                      "rpy": [tex.expr(x) for x in o.rpy] if o.rpy else None,
                      "axis": [tex.expr(x) for x in o.axis]})
     return {"rows": rows, "base": text(robot.base_frame), "tool": text(robot.tool_frame),
+            "repairs": [{"link": text(r.link), "into": "a moving link" if r.link == r.body else
+                         rf"lumped into \texttt{{{text(r.body)}}}", "defect": text(r.defect), "action": text(r.action)}
+                        for r in repairs],
             "tool_pose": tex.transform(r"T_{\mathrm{tool}}", sp.Matrix(robot.tool))
             if sp.Matrix(robot.tool) != sp.eye(4) else None}
 
@@ -457,7 +461,7 @@ def latex_model(derivation) -> dict:
         "joints": joint_variables(robot, tex),
         "gravity": r"\left(" + ", ".join(tex.expr(c) for c in robot.gravity) + r"\right)^{T}",
         "dh": dh_table(robot, tex) if robot.is_dh else None,
-        "origins": None if robot.is_dh else joint_table(robot, tex),
+        "origins": None if robot.is_dh else joint_table(robot, tex, getattr(derivation, "repairs", ())),
         "kinematics": forward_kinematics(robot, tex, expanded),
         "ik": inverse_kinematics(ik, tex) if ik else None,
         "general": general_split(robot, dynamics, tex) if dynamics else None,

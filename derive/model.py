@@ -276,23 +276,74 @@ def check_inertial(where: str, mass: float, inertia: Sequence[float], rtol: floa
     values = [mass, *inertia]
     if not all(math.isfinite(v) for v in values):
         raise ModelError(f"{where}.inertia: mass and inertia must be finite, got m={mass}, inertia={tuple(inertia)}")
+    defect = inertial_defect(mass, inertia, rtol)
+    if defect is not None:
+        raise ModelError(f"{where}.{defect[0]}: {defect[1]}")
+
+
+def inertial_defect(mass: float, inertia: Sequence[float], rtol: float = 1e-12) -> tuple | None:
+    """(field, reason) of what makes finite (mass, inertia) no rigid body's, as `check_inertial`
+    judges it ("m" for the mass, "inertia" for the tensor), or None for a physical one."""
     if mass == 0 and not any(inertia):
-        return  # a massless link: nothing to check
+        return None  # a massless link: nothing to check
     if mass <= 0:
-        raise ModelError(f"{where}.m: mass must be positive, got {mass}"
-                         + (" (a massless link has no inertia either)" if mass == 0 else ""))
-    ixx, ixy, ixz, iyy, iyz, izz = inertia
-    tensor = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
-    principal = _symmetric_eigenvalues(tensor)
+        return "m", f"mass must be positive, got {mass}" + (" (a massless link has no inertia either)"
+                                                             if mass == 0 else "")
+    principal = _symmetric_eigenvalues(_tensor(inertia))
     # relative slack, as in the generated checks: a tiny body is judged like a scaled-up one
     scale = max(abs(v) for v in principal)
+    shown = tuple(round(v, 12) for v in principal)
     if min(principal) < -rtol * scale:
-        raise ModelError(f"{where}.inertia: inertia tensor is not positive semi-definite "
-                         f"(principal moments {tuple(round(v, 12) for v in principal)})")
+        return "inertia", f"inertia tensor is not positive semi-definite (principal moments {shown})"
     a, b, c = principal
     if c > a + b + rtol * scale:
-        raise ModelError(f"{where}.inertia: principal moments {tuple(round(v, 12) for v in principal)} violate the "
-                         f"triangle inequality (largest exceeds the sum of the other two)")
+        return "inertia", (f"principal moments {shown} violate the triangle inequality (largest exceeds the sum "
+                           f"of the other two)")
+    return None
+
+
+# the three triangle inequalities of principal moments (a, b, c) as rows of A x >= 0; they imply
+# that every moment is non-negative, so they are the whole cone of physical principal moments
+_TRIANGLE = ((1, 1, -1), (1, -1, 1), (-1, 1, 1))
+
+
+def nearest_physical_inertia(inertia: Sequence[float]) -> tuple:
+    """(inertia, distance): the physical inertia tensor (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) nearest to
+    `inertia` in the Frobenius norm, and that norm of the change. The principal axes are kept and
+    the principal moments projected onto the cone of the triangle inequalities (nearest in the
+    Frobenius norm because the constraint depends on the eigenvalues only): a negative moment
+    becomes 0 and a largest moment beyond the sum of the others is shared out minimally."""
+    import numpy as np
+
+    moments, axes = np.linalg.eigh(np.array(_tensor(inertia), dtype=float))
+    projected = _projected_on_triangle_cone(moments)
+    tensor = axes @ np.diag(projected) @ axes.T
+    entries = tuple(float(tensor[r, c]) for r, c in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)))
+    return entries, float(np.linalg.norm(projected - moments))
+
+
+def _projected_on_triangle_cone(x):
+    # the projection onto the polyhedral cone {A x >= 0} lies on one of its faces: try every set of
+    # active rows (8), keep the feasible projections and take the nearest
+    import itertools
+
+    import numpy as np
+
+    a = np.array(_TRIANGLE, dtype=float)
+    best = None
+    for k in range(4):
+        for rows in itertools.combinations(range(3), k):
+            sub = a[list(rows)]
+            y = x - sub.T @ np.linalg.solve(sub @ sub.T, sub @ x) if rows else x.copy()
+            if np.all(a @ y >= -1e-15 * max(1.0, float(np.abs(x).max()))) and (
+                    best is None or np.linalg.norm(y - x) < np.linalg.norm(best - x)):
+                best = y
+    return np.maximum(best, 0.0)  # roundoff may leave -1e-30 where the projection is 0
+
+
+def _tensor(inertia: Sequence[float]) -> list:
+    ixx, ixy, ixz, iyy, iyz, izz = inertia
+    return [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
 
 
 def _symmetric_eigenvalues(tensor) -> list:

@@ -13,6 +13,7 @@ import hashlib
 import json
 import os
 import secrets
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -85,6 +86,7 @@ class Derivation:
     supplement: object = None
     expanded_arm: bool = True
     source: str = ""  # the description file's name, for the document
+    repairs: tuple = ()  # the reader's description.Repair records, for the document
 
 
 def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:
@@ -108,7 +110,7 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
     derivation = Derivation(robot, description.title, programs, render.assumption_models(robot, description.assumptions),
                             family.program(robot, ik) if family else None, ik, dynamics,
                             paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
-                            Path(description.source).name)
+                            Path(description.source).name, description.repairs)
     files, models = {}, {}
     for backend in targets:
         models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)
@@ -134,6 +136,7 @@ class Run:
     shipped: set
     all_shipped: bool
     sources: dict = field(default_factory=dict)  # {robot: (description file name, its SHA-256)}
+    reports: dict = field(default_factory=dict)  # {robot: reader_report}, for the manifest
 
     @property
     def files(self) -> dict:
@@ -143,7 +146,8 @@ class Run:
 
 def read_description(path, urdf: dict | None = None) -> Description:
     """A robot description file: TOML (derive.description) or, by its suffix, URDF (derive.urdf),
-    which takes the options `urdf` ({name, base, tip, lock}, see derive.urdf.load_urdf)."""
+    which takes the options `urdf` ({name, base, tip, lock, strict, repair}, see
+    derive.urdf.load_urdf)."""
     if Path(path).suffix.lower() == ".urdf":
         from derive.urdf import load_urdf
 
@@ -167,6 +171,10 @@ def derive_all(paths=None, verbose: bool = True, urdf: dict | None = None) -> tu
         description = stages.run("read description", read_description, path, urdf)
         name = description.robot.name
         run.sources[name] = (Path(path).name, description.sha256)
+        run.reports[name] = reader_report(description)
+        for repair in description.repairs:  # a warning, whether or not the stages are printed
+            print(f"warning: {path}: {repair.message}", file=sys.stderr, flush=True)
+        stages.notes.extend(report_lines(name, run.reports[name]))
         files = derive_robot(description, stages)
         for rel in files:
             if rel in owner or rel == MANIFEST:
@@ -177,6 +185,26 @@ def derive_all(paths=None, verbose: bool = True, urdf: dict | None = None) -> tu
         if Path(path).resolve().parent == ROBOTS.resolve():
             run.shipped.add(name)
     return run, stages
+
+
+def reader_report(description: Description) -> dict:
+    """What the reader did beyond reading, for the manifest and the summary: "lumped" {moving link:
+    [the links lumped into it]} and "repairs" [each description.Repair as a record], each key only
+    when it is not empty (so a DH robot's record stays as it was)."""
+    lumped = {link.origin.frame: list(link.origin.merged) for link in description.robot.links
+              if link.origin is not None and link.origin.merged}
+    report: dict = {"lumped": lumped} if lumped else {}
+    if description.repairs:
+        report["repairs"] = [repair.record() for repair in description.repairs]
+    return report
+
+
+def report_lines(robot: str, report: dict) -> list:
+    """The summary's lines of a reader_report: every lumped link and every repair."""
+    lines = [f"{robot}: link '{head}' carries (lumped): {', '.join(links)}" for head, links in
+             report.get("lumped", {}).items()]
+    return lines + [f"{robot}: link '{r['link']}' (into '{r['body']}'): {r['defect']}; {r['action']}"
+                    for r in report.get("repairs", [])]
 
 
 def generate(paths=None, verbose: bool = True) -> tuple:
@@ -308,7 +336,7 @@ def _source(run: Run, robot: str) -> dict:
     if robot not in run.sources:
         return {}
     name, sha = run.sources[robot]
-    return {"source": name, "source_sha256": sha}
+    return {"source": name, "source_sha256": sha, **run.reports.get(robot, {})}
 
 
 def _present(out: Path, exclude: set) -> dict:

@@ -12,29 +12,42 @@ The file is input from anyone. It is parsed with pyexpat into a small element tr
 entity declaration is refused (no "billion laughs", no external entity), and so are files over
 MAX_URDF_BYTES and documents over MAX_ELEMENTS elements. No referenced file (mesh, package://) is
 ever opened and nothing is evaluated: numbers are read by a strict grammar as the exact rationals
-of their text (1.570796325 stays 1.570796325, it is not snapped to pi/2). Every constant of the
+of their text (1.570796325 stays 1.570796325, it is not snapped to pi/2); any number that reads as
+a finite double is accepted (2.40741e-35 is a number). Every constant of the
 model is then folded as `derive.placement.folded` does: exact where rational, else the correctly
 rounded double; a rotation entry within the double's unit roundoff (2^-53) of 0 or +-1 is that
 number (`_rotation_entry`), which changes no double result by more than about one rounding.
 Every error is a ModelError naming the file, the line, the joint or link, the field.
+
+Inertial data is judged only where it enters the derivation: the moving links of the chain and the
+links lumped into them (`_judged`); the fixed base's own links and branches the chain does not
+carry are never read for dynamics. Real files carry placeholder inertias on sensors and cameras, so
+a lumped link's non-physical data is let through and reported (a `Repair`): clamped to the nearest
+physical inertia when that is within CLAMP_RTOL of the body it enters, else kept as written;
+`strict` refuses it instead. A moving link's own non-physical data is refused unless `repair`,
+which clamps every non-physical inertia that enters (and drops a link whose mass is not positive).
 """
 from __future__ import annotations
 
 import difflib
 import hashlib
+import math
 import os
 import re
+import shlex
 import stat
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from xml.parsers import expat
 
 import sympy as sp
 
 from derive import backends
-from derive.description import _ROBOT_NAME, MAX_LINKS, MAX_MAGNITUDE, MAX_TEXT, Assumption, Description
-from derive.model import PRISMATIC, REVOLUTE, JointOrigin, Link, ModelError, Robot, check_inertial
+from derive.description import (_ROBOT_NAME, MAX_LINKS, MAX_TEXT, Assumption, Description, Repair,
+                                check_robot_name_length)
+from derive.model import (PRISMATIC, REVOLUTE, JointOrigin, Link, ModelError, Robot, check_inertial, inertial_defect,
+                          nearest_physical_inertia)
 from derive.placement import folded
 
 # Limits: each far beyond a real robot (example-robot-data's largest URDFs have a few hundred links
@@ -51,6 +64,10 @@ _MOVING = {"revolute": REVOLUTE, "continuous": REVOLUTE, "prismatic": PRISMATIC}
 _JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 _INERTIA_ATTRIBUTES = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _DIGITS = 60  # working precision of composed constants, well past the 40 digits `folded` rounds from
+# A lumped link's non-physical inertia is clamped by default when the change (Frobenius norm) is at
+# most this fraction of the largest principal moment of the body it is lumped into: then the chain's
+# dynamics move by no more than that fraction (Tiago's antennas: 3.5e-08 kg m^2 on a mobile base)
+CLAMP_RTOL = 1e-6
 
 
 # ---------------------------------------------------------------------------- XML
@@ -136,13 +153,14 @@ def _shown(text: str) -> str:
 # ---------------------------------------------------------------------------- numbers
 
 def _number(text: str, where: str) -> sp.Rational:
-    """The exact rational of a number as written; anything else (nan, inf, 0x10, 1/2) is refused."""
+    """The exact rational of a number as written; anything else (nan, inf, 0x10, 1/2) is refused,
+    and so is a number beyond the largest double (1e999). The TOML grammar's bounds are not applied:
+    they keep an expression grammar's results small, while a URDF number is a float as written."""
     if len(text) > MAX_NUMBER or not _NUMBER.fullmatch(text):
         raise ModelError(f"{where}: {_shown(text)} is not a number (decimal or scientific notation)")
     value = sp.Rational(text)
-    p, q = abs(value.p), value.q
-    if p and (p > MAX_MAGNITUDE * q or p * MAX_MAGNITUDE < q):
-        raise ModelError(f"{where}: the number {text} is out of range (every number is 0 or within [1e-30, 1e30])")
+    if not math.isfinite(float(value)):
+        raise ModelError(f"{where}: the number {text} is beyond the range of a double (about 1.8e308)")
     return value
 
 
@@ -256,11 +274,30 @@ def _single(parent: _Element, tag: str, where: str) -> _Element | None:
 
 @dataclass(frozen=True)
 class _Inertial:
-    """A URDF link's own <inertial>: mass, centre of mass and inertia about it, in the link frame."""
+    """A URDF link's own <inertial>: mass, centre of mass in the link frame, the tensor as written
+    (Ixx, Ixy, Ixz, Iyy, Iyz, Izz about the centre of mass, in the axes `rotation` turns into the
+    link frame's) and `where`, how messages name it."""
 
     m: sp.Rational
     com: sp.Matrix
-    inertia: sp.Matrix
+    rotation: sp.Matrix
+    written: tuple
+    where: str
+
+    @property
+    def inertia(self) -> sp.Matrix:
+        """The inertia about the centre of mass in link-frame axes: I_link = R I R^T."""
+        ixx, ixy, ixz, iyy, iyz, izz = self.written
+        tensor = sp.Matrix([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+        return tensor if self.rotation == sp.eye(3) else self.rotation * tensor * self.rotation.T
+
+    def is_massless(self) -> bool:
+        """No mass and no inertia: nothing to lump."""
+        return self.m == 0 and not any(self.written)
+
+    def defect(self) -> tuple | None:
+        """(field, reason) of what makes the data no rigid body's (model.inertial_defect), or None."""
+        return inertial_defect(float(self.m), [float(v) for v in self.written])
 
 
 @dataclass(frozen=True)
@@ -346,12 +383,11 @@ def _read_inertial(element: _Element, where: str) -> _Inertial:
         raise ModelError(f"{where}: missing inertial data: {', '.join(missing)} (line {element.line})")
     assert mass is not None and tensor is not None
     m = _scalar(mass, "value", f"{where} inertial")
-    ixx, ixy, ixz, iyy, iyz, izz = (_scalar(tensor, a, f"{where} inertial") for a in _INERTIA_ATTRIBUTES)
-    check_inertial(f"{where} inertial", float(m), [float(v) for v in (ixx, ixy, ixz, iyy, iyz, izz)])
+    written = tuple(_scalar(tensor, a, f"{where} inertial") for a in _INERTIA_ATTRIBUTES)
+    # whether it is physical is judged only if the chain uses it (_judged)
     pose, _ = _origin(element, f"{where} inertial")
     # URDF's <inertial><origin rpy> turns the tensor's axes: I_link = R I R^T about the centre of mass
-    inertia = sp.Matrix([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    return _Inertial(m, pose.p, pose.R * inertia * pose.R.T)
+    return _Inertial(m, pose.p, pose.R, written, f"{where} inertial")
 
 
 def _read_joint(element: _Element, where: str) -> _Joint:
@@ -445,6 +481,11 @@ def _listed(names, limit: int = 12) -> str:
     return ", ".join(shown) + (f" and {len(names) - limit} more" if len(names) > limit else "")
 
 
+def _lock_options(names) -> str:
+    """Every name as one `--lock NAME ...` list, quoted for a shell, ready to paste."""
+    return " ".join(f"--lock {shlex.quote(n) if n.isprintable() else _shown(n)}" for n in names)
+
+
 def _suggestion(name: str, known) -> str:
     close = difflib.get_close_matches(name, list(known), n=3)
     return f"; did you mean {_listed(close)}?" if close else ""
@@ -466,21 +507,20 @@ def _check_names(tree: _Tree, base, tip, lock) -> None:
 
 
 def _moving(tree: _Tree, links: list, locked: set) -> list:
-    """The joints below `links` that move: every non-fixed joint not locked, refusing those the
-    chain cannot take (floating, planar, mimic)."""
-    moving = []
-    for name in links:
-        for joint in tree.children_of[name]:
-            if joint.type == "fixed" or joint.name in locked:
-                continue
-            if joint.type in ("floating", "planar"):
-                raise ModelError(f"{tree.where}: {joint.where}: a {joint.type} joint is not a 1-dof joint of a serial "
-                                 f"chain; lock it (--lock {_shown(joint.name)}) or choose a base below it")
-            if joint.mimic:
-                raise ModelError(f"{tree.where}: {joint.where}: a mimic joint (it follows another joint) is not "
-                                 f"an independent joint of the chain; lock it (--lock {_shown(joint.name)})")
-            moving.append(joint)
-    return moving
+    """The joints below `links` that move: every non-fixed joint not locked, those the chain cannot
+    take (floating, planar, mimic: `_check_joint`) included, so that a branch off the chain names
+    them with the rest."""
+    return [j for name in links for j in tree.children_of[name] if j.type != "fixed" and j.name not in locked]
+
+
+def _check_joint(tree: _Tree, joint: _Joint) -> None:
+    """Refuse a moving joint that is no 1-dof joint of the chain (floating, planar, mimic)."""
+    if joint.type in ("floating", "planar"):
+        raise ModelError(f"{tree.where}: {joint.where}: a {joint.type} joint is not a 1-dof joint of a serial "
+                         f"chain; lock it (--lock {_shown(joint.name)}) or choose a base below it")
+    if joint.mimic:
+        raise ModelError(f"{tree.where}: {joint.where}: a mimic joint (it follows another joint) is not "
+                         f"an independent joint of the chain; lock it (--lock {_shown(joint.name)})")
 
 
 def _default_tip(tree: _Tree, base: str, moving: list) -> str:
@@ -488,6 +528,8 @@ def _default_tip(tree: _Tree, base: str, moving: list) -> str:
     # joint; the chain's tip is the head of the only leaf body
     if not moving:
         raise ModelError(f"{tree.where}: no moving joint below the base link '{_shown(base)}'")
+    for joint in moving:
+        _check_joint(tree, joint)
     heads = {j.child for j in moving}
     carrying = {_body_head(tree, j.parent, heads, base) for j in moving}
     leaves = [j.child for j in moving if j.child not in carrying]
@@ -515,10 +557,14 @@ def _chain(tree: _Tree, base: str, tip: str, moving: list) -> list:
     chain = [j for j in path if j in moving]
     off = [j.name for j in moving if j.name not in on_path]
     if off:
+        # every joint, not the first few: the user pastes the list rather than rerunning to learn the rest
         raise ModelError(f"{tree.where}: a moving branch off the chain '{_shown(base)}' -> '{_shown(tip)}' that is "
-                         f"not locked: joint(s) {_listed(off)}; pass them to --lock (held at 0) or choose another tip")
+                         f"not locked: {len(off)} joint(s); hold them at 0 with {_lock_options(off)} "
+                         f"(or choose another base or tip)")
     if not chain:
         raise ModelError(f"{tree.where}: no moving joint between '{_shown(base)}' and '{_shown(tip)}'")
+    for joint in chain:
+        _check_joint(tree, joint)
     if len(chain) > MAX_LINKS:
         raise ModelError(f"{tree.where}: {len(chain)} moving joints; at most {MAX_LINKS} are supported")
     return chain
@@ -536,18 +582,19 @@ def _rigid_body(tree: _Tree, head: str, moving: set) -> dict:
     return poses
 
 
-def _lumped(tree: _Tree, body: dict) -> tuple:
-    """(m, com, inertia about com) of the links of `body` in its head's frame, by the parallel-axis
-    theorem; massless (zeros) when none of them has an <inertial>."""
+def _lumped(body: dict, inertials: dict) -> tuple:
+    """(m, com, inertia about com) of the links of `body` ({link: pose in the head's frame}) with
+    their `inertials` ({link: _Inertial or None}) in the head's frame, by the parallel-axis theorem;
+    massless (zeros) when none of them has mass or inertia."""
     parts = []
     for name, pose in body.items():
-        inertial = tree.links[name].inertial
-        if inertial is not None and inertial.m != 0:
+        inertial = inertials[name]
+        if inertial is not None and not inertial.is_massless():
             com = pose.R * inertial.com + pose.p
             parts.append((inertial.m, com, pose.R * inertial.inertia * pose.R.T))
     mass = sum((m for m, _, _ in parts), sp.S.Zero)
     if mass == 0:
-        return sp.S.Zero, sp.zeros(3, 1), sp.zeros(3, 3)
+        return sp.S.Zero, sp.zeros(3, 1), sum((i for _, _, i in parts), sp.zeros(3, 3))
     com = sum((m * c for m, c, _ in parts), sp.zeros(3, 1)) / mass
     inertia = sp.zeros(3, 3)
     for m, c, i in parts:
@@ -556,36 +603,117 @@ def _lumped(tree: _Tree, body: dict) -> tuple:
     return mass, com, inertia
 
 
+# ---------------------------------------------------------------------------- judging inertial data
+
+def _judged(tree: _Tree, body: dict, head: str, strict: bool, repair: bool) -> tuple:
+    """(inertials, repairs) of one body of the chain: the moving link `head` and the links lumped
+    into it (`body`), each link's <inertial> as the derivation takes it ({link: _Inertial or None})
+    and a Repair for each non-physical one let through. Refuses (ModelError) the head's own
+    non-physical data unless `repair`, and a lumped link's when `strict`."""
+    inertials = {name: tree.links[name].inertial for name in body}
+    defects = {name: d for name, i in inertials.items() if i is not None and (d := i.defect()) is not None}
+    if not defects:
+        return inertials, []
+    scale = _largest_moment(_lumped(body, inertials)[2])
+    repairs = []
+    for name, (field_name, reason) in defects.items():
+        inertial = inertials[name]
+        lumped = name != head
+        if (strict and lumped) or not (lumped or repair):
+            _refuse(inertial, head, lumped)
+        if field_name == "m":
+            inertials[name], found = _mass_repair(inertial, name, head, reason, repair)
+        else:
+            inertials[name], found = _inertia_repair(inertial, name, head, reason, scale, repair)
+        repairs.append(found)
+    return inertials, repairs
+
+
+def _refuse(inertial: _Inertial, head: str, lumped: bool) -> None:
+    # today's message (check_inertial's), and for a moving link the way out
+    try:
+        check_inertial(inertial.where, float(inertial.m), [float(v) for v in inertial.written])
+    except ModelError as err:
+        if lumped:
+            raise
+        raise ModelError(f"{err}; '{_shown(head)}' is a moving link of the chain, so this changes its dynamics: "
+                         f"correct the file, or pass --repair to clamp it to the nearest physical inertia") from None
+
+
+def _mass_repair(inertial: _Inertial, name: str, head: str, reason: str, repair: bool) -> tuple:
+    # a mass that is not positive cannot be clamped to a nearby body; under --repair the link is left out
+    if repair:
+        return None, Repair(name, head, reason, "dropped")
+    return inertial, Repair(name, head, reason, "kept as written")
+
+
+def _inertia_repair(inertial: _Inertial, name: str, head: str, reason: str, scale: float, repair: bool) -> tuple:
+    nearest, distance = nearest_physical_inertia([float(v) for v in inertial.written])
+    relative = distance / scale if scale > 0 else math.inf
+    defect = (f"{reason}, {distance:.3g} kg m^2 from the nearest physical inertia"
+              + (f" ({relative:.2g} of the largest principal moment of '{head}')" if scale > 0 else ""))
+    if repair or relative <= CLAMP_RTOL:
+        clamped = replace(inertial, written=tuple(sp.Float(v) for v in nearest))
+        return clamped, Repair(name, head, defect, "clamped")
+    return inertial, Repair(name, head, defect, "kept as written")
+
+
+def _largest_moment(inertia: sp.Matrix) -> float:
+    import numpy as np
+
+    return float(max(abs(np.linalg.eigvalsh(np.array(inertia.tolist(), dtype=float)))))
+
+
+def _check_lumped(where: str, head: str, lumped: tuple, repairs: list) -> None:
+    """Refuse a body whose total is no rigid body's because of the lumped data kept as written."""
+    kept = [r.link for r in repairs if r.action == "kept as written"]
+    if not kept:
+        return
+    m, _, inertia = lumped
+    defect = inertial_defect(float(m), [float(inertia[r, c]) for r, c in _UPPER])
+    if defect is not None:
+        raise ModelError(f"{where}: link '{_shown(head)}' with the non-physical data of {_listed(kept)} lumped into "
+                         f"it as written: {defect[1]}; pass --repair to clamp them")
+
+
+_UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))  # a symmetric matrix's entries in INERTIA_FIELDS order
+
+
 def _unit(axis: tuple) -> sp.ImmutableMatrix:
     norm = sp.sqrt(sum(a * a for a in axis))
     return sp.ImmutableMatrix([folded(a / norm) for a in axis])
 
 
-def _link(i: int, joint: _Joint, placement: _Pose, single: bool, body: dict, tree: _Tree) -> Link:
-    m, com, inertia = _lumped(tree, body)
+def _link(i: int, joint: _Joint, placement: _Pose, single: bool, body: dict, lumped: tuple) -> Link:
+    m, com, inertia = lumped
     origin = JointOrigin(sp.ImmutableMatrix(placement.R.applyfunc(_rotation_entry)),
                          sp.ImmutableMatrix(placement.p.applyfunc(_folded)),
                          _unit(joint.axis), name=joint.name, frame=joint.child, rpy=joint.rpy if single else (),
                          merged=tuple(name for name in body if name != joint.child))
     return Link(joint=_MOVING[joint.type], q=sp.Symbol(f"q{i}", real=True), theta=None, d=None, a=None, alpha=None,
                 m=_folded(m), com=tuple(_folded(c) for c in com),
-                inertia=tuple(_folded(inertia[r, c]) for r, c in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))),
+                inertia=tuple(_folded(inertia[r, c]) for r, c in _UPPER),
                 fv=sp.Symbol(f"fv{i}", real=True), fc=sp.Symbol(f"fc{i}", real=True), Ia=sp.Symbol(f"Ia{i}", real=True),
                 origin=origin)
 
 
-def _links(tree: _Tree, base: str, tip: str, chain: list) -> tuple:
-    """(links, tool): each moving joint's link with its placement and lumped body; the tool is the
-    tip link's frame in the last link's frame."""
+def _links(tree: _Tree, base: str, tip: str, chain: list, strict: bool = False, repair: bool = False) -> tuple:
+    """(links, tool, repairs): each moving joint's link with its placement and lumped body, its
+    inertial data judged (`_judged`); the tool is the tip link's frame in the last link's frame.
+    The base's own body is fixed: its inertial data is never read."""
     moving = {j.name for j in chain}
     body = _rigid_body(tree, base, moving)
-    links = []
+    links, repairs = [], []
     for i, joint in enumerate(chain, start=1):
         before = body[joint.parent]  # the joint's parent link in the previous link's frame
         placement = before * joint.origin
         body = _rigid_body(tree, joint.child, moving)
-        links.append(_link(i, joint, placement, before.is_identity(), body, tree))
-    return links, _transform(body[tip])
+        inertials, found = _judged(tree, body, joint.child, strict, repair)
+        lumped = _lumped(body, inertials)
+        _check_lumped(f"{tree.where}: {joint.where}", joint.child, lumped, found)
+        links.append(_link(i, joint, placement, before.is_identity(), body, lumped))
+        repairs += found
+    return links, _transform(body[tip]), repairs
 
 
 def _transform(pose: _Pose) -> sp.ImmutableMatrix:
@@ -612,6 +740,7 @@ def _checked_name(name: str | None, root: _Element, where: str) -> str:
         origin = "name"
     if not isinstance(name, str) or not _ROBOT_NAME.fullmatch(name):
         raise ModelError(f"{where}: {origin}: {name!r} must be a lower-case identifier (the generated code's prefix)")
+    check_robot_name_length(name, f"{where}: {origin}" + (" (pass --name)" if origin != "name" else ""))
     backends.check_robot_name(name, f"{where}: {origin}")
     return name
 
@@ -628,13 +757,19 @@ def _assumption(chain: list, links: list, g: sp.Symbol) -> Assumption:
 
 
 def load_urdf(path, name: str | None = None, base: str | None = None, tip: str | None = None,
-              lock: Sequence[str] = ()) -> Description:
+              lock: Sequence[str] = (), strict: bool = False, repair: bool = False) -> Description:
     """Read the serial chain `base` -> `tip` of a URDF file as a Description.
 
     `base` defaults to the root link, `tip` to the one leaf body below it; the joints named in
     `lock` are held at 0 (rigid). `name` is the generated code's prefix (default: the <robot
-    name>, made an identifier). Raises ModelError naming the file, joint or link, and field.
+    name>, made an identifier). Only the inertial data the chain uses is judged: a lumped link's
+    non-physical data is let through and reported in the Description's `repairs` (refused when
+    `strict`); a moving link's is refused unless `repair`, which clamps every non-physical inertia
+    that enters (see the module's docstring). Raises ModelError naming the file, joint or link, and
+    field.
     """
+    if strict and repair:
+        raise ModelError(f"{path}: --strict refuses what --repair would clamp; pass one of them")
     path = Path(os.fspath(path))
     where = str(path)
     data = _read_bytes(path)
@@ -647,7 +782,7 @@ def load_urdf(path, name: str | None = None, base: str | None = None, tip: str |
     moving = _moving(tree, tree.subtree(base), set(lock))
     tip = tip if tip is not None else _default_tip(tree, base, moving)
     chain = _chain(tree, base, tip, moving)
-    links, tool = _links(tree, base, tip, chain)
+    links, tool, repairs = _links(tree, base, tip, chain, strict, repair)
     g = sp.Symbol("g", real=True)
     parameters = (g, *(s for link in links for s in (link.fv, link.fc, link.Ia)))
     try:
@@ -659,4 +794,4 @@ def load_urdf(path, name: str | None = None, base: str | None = None, tip: str |
     if len(title) > MAX_TEXT:
         raise ModelError(f"{where}: the <robot name> is longer than {MAX_TEXT} characters")
     return Description(robot, title, "urdf", (_assumption(chain, links, g),), source=where,
-                       sha256=hashlib.sha256(data).hexdigest())
+                       sha256=hashlib.sha256(data).hexdigest(), repairs=tuple(repairs))

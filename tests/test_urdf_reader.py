@@ -153,7 +153,7 @@ def test_a_base_below_the_root(tmp_path):
 
 def test_moving_branch_off_chain_refused(tmp_path):
     text = document(*ARM, link("side"), joint("js", "prismatic", "l1", "side"))
-    refused(tmp_path, text, "moving branch off the chain", "'js'", "--lock", tip="l2")
+    refused(tmp_path, text, "moving branch off the chain", "1 joint(s)", "with --lock js (", tip="l2")
     # without a tip, the two leaf bodies are the candidates
     refused(tmp_path, text, "2 leaf bodies", "'l2'", "'side'", "--tip")
     assert load_urdf(tmp_path / "robot.urdf", lock=["js"]).robot.links[0].origin.merged == ("side",)
