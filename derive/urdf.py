@@ -673,7 +673,7 @@ def _check_lumped(where: str, head: str, lumped: tuple, repairs: list) -> None:
     defect = inertial_defect(float(m), [float(inertia[r, c]) for r, c in _UPPER])
     if defect is not None:
         raise ModelError(f"{where}: link '{_shown(head)}' with the non-physical data of {_listed(kept)} lumped into "
-                         f"it as written: {defect[1]}; pass --repair to clamp them")
+                         f"it as written: {defect[1]}; pass --repair to clamp them (or drop a mass that is not positive)")
 
 
 _UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))  # a symmetric matrix's entries in INERTIA_FIELDS order

@@ -106,3 +106,20 @@ def test_a_massless_link_is_physical_but_inertia_without_mass_is_not():
     check_inertial("frame", 0.0, [0.0] * 6)
     with pytest.raises(ModelError, match=r"frame\.m: mass must be positive, got 0\.0 \(a massless link has no inertia"):
         check_inertial("frame", 0.0, [0.01, 0, 0, 0.01, 0, 0.01])
+
+
+def test_the_nearest_physical_inertia_by_hand():
+    from derive.model import inertial_defect, nearest_physical_inertia
+
+    # principal moments (1, 1, 4): only the triangle inequality fails, by 2; a third of it moves
+    # each moment (the projection onto a + b = c): (5/3, 5/3, 10/3), 2/sqrt(3) away
+    entries, distance = nearest_physical_inertia([1.0, 0, 0, 1.0, 0, 4.0])
+    assert entries == pytest.approx((5 / 3, 0, 0, 5 / 3, 0, 10 / 3)) and distance == pytest.approx(2 / 3 ** 0.5)
+    # (-1, 2, 3): that projection, (-1/3, 8/3, 7/3), breaks a + c >= b; the nearest lies on both
+    # faces: a = 0, b = c = 2.5, sqrt(1.5) away
+    entries, distance = nearest_physical_inertia([-1.0, 0, 0, 2.0, 0, 3.0])
+    assert entries == pytest.approx((0, 0, 0, 2.5, 0, 2.5)) and distance == pytest.approx(1.5 ** 0.5)
+    assert inertial_defect(1.0, entries) is None
+    # a physical tensor, turned off its axes, is its own nearest
+    entries, distance = nearest_physical_inertia([0.02, 0.003, -0.001, 0.03, 0.002, 0.04])
+    assert entries == pytest.approx((0.02, 0.003, -0.001, 0.03, 0.002, 0.04), abs=1e-15) and distance < 1e-15

@@ -1,7 +1,9 @@
 """URDF in, closed-form code out: each robot of example-robot-data derived like a user's file, its
 generated C and Python checked against Pinocchio built from the same URDF (rnea, crba, the tip
 frame's pose and Jacobian, aba) at 1e-9 relative over random states, with the Panda's fingers
-locked; and the command line of the README."""
+locked, and the chains of robots as they are (PR2, Tiago, iCub arms, ANYmal C and HyQ legs: a base
+below the root, everything off the chain locked, placeholder inertias in the file); and the command
+line of the README."""
 import hashlib
 import subprocess
 import sys
@@ -14,7 +16,7 @@ from generated_code import DOUBLE_P, import_module_from
 from numerics import rel_err
 from test_document import assert_clean, pdflatex_log
 from test_robots import c_call, compile_shared
-from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
+from urdf_robots import ALL_URDFS, URDFS, configuration, pinocchio_chain, urdf_path
 
 from derive.description import ROBOTS
 from derive.pipeline import derive_all
@@ -24,7 +26,7 @@ STATES = 12
 
 
 def _derive(name, root):
-    relative, options = URDFS[name]
+    relative, options = ALL_URDFS[name]
     path = urdf_path(relative)
     t0 = time.perf_counter()
     run, _ = derive_all([path], verbose=False, urdf={**options, "name": name})
@@ -74,16 +76,26 @@ def _joint_terms(py, p, qd, qdd):
     return fv * qd + fc * np.sign(qd) + ia * qdd, ia
 
 
+def _in_base_frame(model, base):
+    # the derived chain's world is its base link's frame: gravity (0, 0, -g) there is R_b (0, 0, -g)
+    # in Pinocchio's world; poses are taken relative to the base, Jacobians turned into its axes
+    model.gravity = pin.Motion(np.concatenate([base.rotation @ [0, 0, -9.81], np.zeros(3)]))
+    turn = np.kron(np.eye(2), base.rotation.T)
+    return lambda pose: (base.inverse() * pose).homogeneous, lambda jac: turn @ jac
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("name", sorted(URDFS))
+@pytest.mark.parametrize("name", sorted(ALL_URDFS))
 def test_generated_code_matches_pinocchio(name, derived, tmp_path):
     path, options, _, out = derived(name)
-    model, data = pinocchio_reference(path, options.get("lock", ()))
+    tip_name = options.get("tip") or py_tip(out, name)
+    model, data, base = pinocchio_chain(path, tip_name, options.get("base"))
+    in_base_pose, in_base_axes = _in_base_frame(model, base)
     py = import_module_from(out / "python" / f"{name}.py", f"{name}_urdf")
     lib = compile_shared(out / "c" / f"{name}.c", tmp_path)
     n = py.NQ
     assert n == model.nv, (n, model.nv)
-    tip = model.getFrameId(options.get("tip") or py_tip(out, name))
+    tip = model.getFrameId(tip_name, pin.BODY)
     rng = np.random.default_rng(n)
     p = _parameters(py, rng)
     pv = np.array([p[k] for k in py.PARAM_NAMES])
@@ -95,8 +107,8 @@ def test_generated_code_matches_pinocchio(name, derived, tmp_path):
         m = pin.crba(model, data, x)
         m = np.triu(m) + np.triu(m, 1).T + np.diag(ia)
         pin.framesForwardKinematics(model, data, x)
-        pose = data.oMf[tip].homogeneous
-        jac = pin.computeFrameJacobian(model, data, x, tip, pin.LOCAL_WORLD_ALIGNED)
+        pose = in_base_pose(data.oMf[tip])
+        jac = in_base_axes(pin.computeFrameJacobian(model, data, x, tip, pin.LOCAL_WORLD_ALIGNED))
         applied = rng.normal(size=n)
         qdd_aba = np.linalg.solve(m, applied - (pin.rnea(model, data, x, qd, np.zeros(n)) + _joint_terms(py, p, qd,
                                                                                                        0 * qd)[0]))
@@ -112,6 +124,7 @@ def test_generated_code_matches_pinocchio(name, derived, tmp_path):
         }
         for key, (got_py, got_c, want) in checks.items():
             worst[key] = max(worst.get(key, 0.0), rel_err(got_py, want), rel_err(got_c, want))
+    print(name, {k: f"{v:.1e}" for k, v in worst.items()})  # the agreement, for the record (pytest -s)
     assert max(worst.values()) < RTOL, worst
     # and without friction or armature, aba is Pinocchio's own
     zero = {k: (9.81 if k == "g" else 0.0) for k in py.PARAM_NAMES}

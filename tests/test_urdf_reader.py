@@ -159,21 +159,153 @@ def test_moving_branch_off_chain_refused(tmp_path):
     assert load_urdf(tmp_path / "robot.urdf", lock=["js"]).robot.links[0].origin.merged == ("side",)
 
 
-def test_negative_mass_refused(tmp_path):
-    refused(tmp_path, document(link("base"), link("l1", mass="-1"), joint("j1", "revolute", "base", "l1")),
-            "link 'l1'", "mass must be positive")
+def test_every_joint_to_lock_is_named_ready_to_paste(tmp_path):
+    # fifteen branches (a mimic one and a name with a space among them): the message names all
+    # fifteen as one --lock list, which a shell splits back into exactly these names
+    import shlex
+
+    names = [f"side {k}" if k == 3 else f"s{k}" for k in range(15)]
+    branches = [part for k, name in enumerate(names) for part in (
+        link(f"b{k}"), joint(name, "revolute", "l1", f"b{k}",
+                             '<axis xyz="0 0 1"/>' + ('<mimic joint="j1"/>' if k == 5 else "")))]
+    path = write(tmp_path, document(*ARM, *branches))
+    message = refused(tmp_path, document(*ARM, *branches), "15 joint(s)", tip="l2")
+    assert "more" not in message
+    pasted = shlex.split(message.split(" with ", 1)[1].split(" (or choose", 1)[0])
+    assert pasted == [w for name in names for w in ("--lock", name)] or sorted(pasted[1::2]) == sorted(names)
+    assert load_urdf(path, tip="l2", lock=pasted[1::2]).robot.links[0].origin.merged == tuple(f"b{k}"
+                                                                                           for k in range(15))
 
 
-def test_inertia_not_positive_semidefinite_refused(tmp_path):
-    bad = 'ixx="0.01" ixy="0.05" ixz="0" iyy="0.01" iyz="0" izz="0.01"'
-    refused(tmp_path, document(link("base"), link("l1", inertia=bad), joint("j1", "revolute", "base", "l1")),
-            "link 'l1'", "not positive semi-definite")
+BAD_INERTIAL = {  # non-physical data, each as today's refusal words it; lumped into l2, the body stays physical
+    "negative mass": ({"mass": "-0.5"}, "mass must be positive"),
+    "not positive semi-definite": ({"inertia": 'ixx="0.01" ixy="0.012" ixz="0" iyy="0.01" iyz="0" izz="0.01"'},
+                                   "not positive semi-definite"),
+    "triangle inequality": ({"inertia": 'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.025"'},
+                            "triangle inequality"),
+}
+CAMERA = '<origin xyz="0.1 0 0" rpy="0 0 0"/>'  # a fixed joint's origin: the camera sits off l2's centre
 
 
-def test_triangle_inequality_refused(tmp_path):
-    bad = 'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.03"'
-    refused(tmp_path, document(link("base"), link("l1", inertia=bad), joint("j1", "revolute", "base", "l1")),
-            "link 'l1'", "triangle inequality")
+def _on_l1(bad):
+    return document(link("base"), link("l1", **bad), joint("j1", "revolute", "base", "l1"))
+
+
+def _lumped_into_l2(bad, camera_extra=CAMERA):
+    return document(*ARM, link("cam", **bad), joint("jc", "fixed", "l2", "cam", camera_extra))
+
+
+@pytest.mark.parametrize("defect", list(BAD_INERTIAL))
+def test_a_moving_links_non_physical_data_is_refused(tmp_path, defect):
+    bad, words = BAD_INERTIAL[defect]
+    refused(tmp_path, _on_l1(bad), "link 'l1'", words, "moving link of the chain", "--repair")
+
+
+@pytest.mark.parametrize("defect", list(BAD_INERTIAL))
+def test_a_lumped_links_non_physical_data_is_refused_when_strict(tmp_path, defect):
+    bad, words = BAD_INERTIAL[defect]
+    message = refused(tmp_path, _lumped_into_l2(bad), "link 'cam'", words, strict=True)
+    assert "--repair" not in message  # today's refusal, word for word
+
+
+@pytest.mark.parametrize("defect", list(BAD_INERTIAL))
+def test_a_lumped_links_non_physical_data_is_kept_and_reported(tmp_path, defect):
+    bad, words = BAD_INERTIAL[defect]
+    d = load_urdf(write(tmp_path, _lumped_into_l2(bad)))
+    assert [(r.link, r.body, r.action) for r in d.repairs] == [("cam", "l2", "kept as written")]
+    assert words in d.repairs[0].defect and "'cam' (lumped into 'l2')" in d.repairs[0].message
+    # as written, as Pinocchio lumps it: mass and inertia are the sums of the file's numbers (its
+    # parser wants limits on a revolute joint; a continuous one has the same inertias)
+    text = (tmp_path / "robot.urdf").read_text().replace('type="revolute"', 'type="continuous"')
+    model = pin.buildModelFromUrdf(str(write(tmp_path, text, "continuous.urdf")))
+    inertia = model.inertias[model.getJointId("j2")]
+    link2 = d.robot.links[1]
+    assert float(link2.m) == pytest.approx(inertia.mass, abs=1e-12)
+    np.testing.assert_allclose(np.array(link2.inertia_matrix.tolist(), dtype=float), inertia.inertia, atol=1e-12)
+
+
+def test_a_non_physical_total_is_refused_naming_the_lumped_link(tmp_path):
+    # 1 kg m^2 about one axis, lumped as written into l2's 0.01: the body breaks the triangle inequality
+    bad = {"inertia": 'ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="1"'}
+    refused(tmp_path, _lumped_into_l2(bad, ""), "joint 'j2'", "link 'l2'", "'cam' lumped into it as written",
+            "triangle inequality", "--repair")
+    d = load_urdf(tmp_path / "robot.urdf", repair=True)
+    assert [r.action for r in d.repairs] == ["clamped"] and _physical(d.robot.links[1].inertia)
+
+
+# Tiago's antenna (base_antenna_left_link): principal moments (-3.5e-08, 3.5e-08, 9.1e-08)
+ANTENNA = {"mass": "0.000001", "inertia": 'ixx="0.00000002371" ixy="0.00000006119" ixz="0.00000001179" '
+                                          'iyy="0.00000002833" iyz="0.00000000774" izz="0.00000003849"'}
+
+
+def _tensor(entries):
+    ixx, ixy, ixz, iyy, iyz, izz = (float(v) for v in entries)
+    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+
+def _physical(entries) -> bool:
+    a, b, c = np.linalg.eigvalsh(_tensor(entries))
+    return a >= -1e-15 * c and c <= a + b + 1e-15 * c
+
+
+def _antenna_on_l2():
+    # the antenna at the origin of an l2 of 0.1 kg m^2 about each axis: 5.3e-8 from physical is
+    # 5.3e-7 of l2's moments, within CLAMP_RTOL (1e-6)
+    heavy = 'ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"'
+    return document(*ARM[:2], link("l2", inertia=heavy), *ARM[3:], link("cam", **ANTENNA),
+                    joint("jc", "fixed", "l2", "cam", ""))
+
+
+def test_a_degenerate_lumped_inertia_is_clamped_to_the_nearest_physical_one(tmp_path):
+    # l2's lumped inertia is l2's own plus the clamped antenna's
+    d = load_urdf(write(tmp_path, _antenna_on_l2()))
+    (repair,) = d.repairs
+    assert (repair.link, repair.body, repair.action) == ("cam", "l2", "clamped")
+    assert "not positive semi-definite" in repair.defect and "5.3e-08 kg m^2" in repair.defect
+    written = _tensor(ANTENNA["inertia"].replace('"', " ").split()[1::2])
+    clamped = _tensor(d.robot.links[1].inertia) - 0.1 * np.eye(3)
+    # (0.1 + 1e-7 is rounded to 16 digits: the antenna's part is known to about 1e-17)
+    assert np.all(np.linalg.eigvalsh(clamped) >= -1e-16) and _physical(_upper(clamped + 1e-15 * np.eye(3)))
+    assert np.linalg.norm(clamped @ written - written @ clamped) < 1e-22  # principal axes kept
+    assert 5e-8 < np.linalg.norm(clamped - written) < 5.5e-8  # the nearest: 5.3e-8 away, not more
+    # beyond the tolerance (l2 ten times lighter) it is kept as written
+    assert [r.action for r in load_urdf(write(tmp_path, _lumped_into_l2(ANTENNA, ""), "light.urdf")).repairs] == [
+        "kept as written"]
+    # --strict refuses it as today; on a moving link it is refused, and --repair clamps it
+    refused(tmp_path, _antenna_on_l2(), "link 'cam'", "not positive semi-definite", strict=True)
+    refused(tmp_path, _on_l1(ANTENNA), "link 'l1'", "moving link", "--repair")
+    (repair,) = load_urdf(tmp_path / "robot.urdf", repair=True).repairs
+    assert (repair.link, repair.body, repair.action) == ("l1", "l1", "clamped")
+    assert _physical(load_urdf(tmp_path / "robot.urdf", repair=True).robot.links[0].inertia)
+
+
+def _upper(m):
+    return [m[0, 0], m[0, 1], m[0, 2], m[1, 1], m[1, 2], m[2, 2]]
+
+
+def test_repair_drops_a_link_whose_mass_is_not_positive(tmp_path):
+    d = load_urdf(write(tmp_path, _lumped_into_l2({"mass": "-0.5"})), repair=True)
+    assert [(r.link, r.action) for r in d.repairs] == [("cam", "dropped")]
+    assert d.robot.links[1].m == 1 and d.robot.links[1].com == (0, 0, 0)  # l2 alone
+    assert load_urdf(tmp_path / "robot.urdf").robot.links[1].m == sp.Rational(1, 2)  # as written
+
+
+def test_strict_and_repair_exclude_each_other(tmp_path):
+    refused(tmp_path, document(*ARM), "--strict", "--repair", strict=True, repair=True)
+
+
+def test_only_what_the_chain_uses_is_judged(tmp_path):
+    # HyQ's case: the fixed base's own inertia; a sensor on the base; a link above --base: none of
+    # them enters the dynamics, so none is refused or reported, even under --strict
+    bad = {"inertia": 'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0.000003"'}
+    text = document(link("world", **bad), link("base", **bad), joint("jw", "revolute", "world", "base"),
+                    *ARM[1:], link("sensor", **bad), joint("js", "fixed", "base", "sensor"),
+                    link("stand", **bad), joint("jst", "revolute", "base", "stand"))
+    path = write(tmp_path, text)
+    for options in ({}, {"strict": True}):
+        d = load_urdf(path, base="base", tip="l2", lock=["jst"], **options)
+        assert d.repairs == () and d.robot.n == 2 and d.robot.links[0].m == 1
+    refused(tmp_path, text, "link 'base'", "moving link", lock=["jst"], tip="l2")  # from the root, base moves
 
 
 def test_missing_inertial_data_refused(tmp_path):
@@ -208,10 +340,30 @@ def test_unknown_names_refused_with_a_suggestion(tmp_path, option, value, fragme
     refused(tmp_path, document(*ARM), fragment, "did you mean", **{option: value})
 
 
-@pytest.mark.parametrize("value", ["nan", "inf", "1e999", "0x10", "1/2", "1,5", "1e-40", "2e30"])
+@pytest.mark.parametrize("value", ["nan", "inf", "1e999", "-2e308", "0x10", "1/2", "1,5"])
 def test_numbers_outside_the_grammar_refused(tmp_path, value):
     extra = f'<origin xyz="0 0 {value}"/><axis xyz="0 0 1"/>'
     refused(tmp_path, document(*ARM[:4], joint("j2", "revolute", "l1", "l2", extra)), "joint 'j2'", "origin xyz")
+
+
+def test_non_finite_inertial_numbers_refused_naming_link_and_field(tmp_path):
+    refused(tmp_path, _on_l1({"inertia": INERTIA.replace('ixz="0"', 'ixz="nan"')}), "link 'l1'", "<inertia ixz>",
+            "not a number")
+    refused(tmp_path, _on_l1({"mass": "1e400"}), "link 'l1'", "<mass value>", "beyond the range of a double")
+
+
+@pytest.mark.parametrize("value", ["2.40741e-35", "1e-40", "2e30", "1.7e308", "4.9e-324"])
+def test_any_finite_double_is_a_number(tmp_path, value):
+    # iCub's head: <inertia ixz="2.40741e-35">; kept exactly as written
+    inertia = INERTIA.replace('ixz="0"', f'ixz="{value}"') if float(value) < 1e-3 else INERTIA
+    extra = f'<origin xyz="0 0 {value}"/><axis xyz="0 0 1"/>' if float(value) >= 1e-3 else None
+    arm = document(*ARM[:2], link("l2", inertia=inertia), ARM[3],
+                   joint("j2", "revolute", "l1", "l2", *([extra] if extra else [])))
+    r = load_urdf(write(tmp_path, arm)).robot
+    if extra:
+        assert r.links[1].origin.xyz[2] == sp.Rational(value)
+    else:
+        assert r.links[1].inertia[2] == sp.Rational(value)
 
 
 def test_vectors_need_three_numbers(tmp_path):
@@ -294,6 +446,15 @@ def test_names_that_are_not_identifiers_are_kept_verbatim(tmp_path, weird):
                     f'<child link={attr}/></joint>')
     origin = load_urdf(write(tmp_path, text)).robot.links[0].origin
     assert (origin.frame, origin.name) == (weird, weird + " joint")
+
+
+def test_a_robot_name_too_long_for_a_file_name_is_refused_while_reading(tmp_path):
+    from derive.description import MAX_ROBOT_NAME
+
+    refused(tmp_path, document(*ARM, name="a" * 252), "the <robot name>", "252 characters", f"at most {MAX_ROBOT_NAME}",
+            "--name")
+    refused(tmp_path, document(*ARM), f"{MAX_ROBOT_NAME + 1} characters", name="b" * (MAX_ROBOT_NAME + 1))
+    assert load_urdf(tmp_path / "robot.urdf", name="b" * MAX_ROBOT_NAME).robot.name == "b" * MAX_ROBOT_NAME
 
 
 def test_robot_name_made_an_identifier(tmp_path):
@@ -468,3 +629,46 @@ def test_rotation_entries_within_the_unit_roundoff_of_0_or_1_are_exact():
     tiny = [float(e) for link in ur5.links for e in link.origin.rotation if e.is_Float and abs(e) < 1e-6]
     exact = float(sp.cos(sp.Rational("1.57079632679")).evalf(30))  # 4.8966e-12, of the number as written
     assert tiny and all(abs(t) == exact for t in tiny)
+
+
+# ---------------------------------------------------------------------------- robots as they are (issue 24)
+
+@pytest.mark.parametrize("key", ["pr2_right_arm", "tiago_arm", "icub_left_arm", "anymal_c_lf_leg", "hyq_lf_leg"])
+def test_robots_as_they_are_load_and_lump_as_pinocchio_does(key):
+    # each was refused for a link with no say in its chain; the lumped inertias of the chain against
+    # Pinocchio's reduced model of the same file (derived code: tests/test_urdf.py)
+    from urdf_robots import AS_THEY_ARE, pinocchio_chain
+
+    relative, options = AS_THEY_ARE[key]
+    path = _robots() / relative
+    d = load_urdf(path, **options)
+    model, _, _ = pinocchio_chain(path, options["tip"], options.get("base"))
+    assert [model.names[j] for j in range(1, model.njoints)] == [l.origin.name for l in d.robot.links]
+    for link in d.robot.links:
+        inertia = model.inertias[model.getJointId(link.origin.name)]
+        assert float(link.m) == pytest.approx(inertia.mass, rel=1e-12)
+        np.testing.assert_allclose(np.array(link.com, dtype=float), inertia.lever, atol=1e-12)
+        np.testing.assert_allclose(np.array(link.inertia_matrix.tolist(), dtype=float), inertia.inertia, atol=1e-12)
+    # HyQ's foot (lumped into the lower leg) is the one repair: kept as written, as Pinocchio keeps it
+    expected = [("lf_foot", "lf_lowerleg", "kept as written")] if key == "hyq_lf_leg" else []
+    assert [(r.link, r.body, r.action) for r in d.repairs] == expected
+
+
+def test_strict_refuses_a_lumped_placeholder_in_a_real_file():
+    # PR2's head: sensor_mount_link (principal moments 0.001, 0.001, 0.01) and double_stereo_link
+    # are fixed to the tilting head, so they are lumped into it: kept and reported by default,
+    # refused (as today) when strict
+    from urdf_robots import AS_THEY_ARE
+
+    relative, options = AS_THEY_ARE["pr2_right_arm"]
+    arm = ["r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint",
+           "r_forearm_roll_joint", "r_wrist_flex_joint", "r_wrist_roll_joint"]
+    head = {"base": "torso_lift_link", "tip": "head_tilt_link",
+            "lock": [j for j in options["lock"] if not j.startswith("head_")] + arm}
+    path = _robots() / relative
+    with pytest.raises(ModelError, match="link 'sensor_mount_link' inertial.inertia: .* triangle inequality"):
+        load_urdf(path, strict=True, **head)
+    d = load_urdf(path, **head)
+    assert sorted((r.link, r.body, r.action) for r in d.repairs) == [
+        ("double_stereo_link", "head_tilt_link", "kept as written"),
+        ("sensor_mount_link", "head_tilt_link", "kept as written")]
