@@ -44,10 +44,18 @@ from xml.parsers import expat
 import sympy as sp
 
 from derive import backends
-from derive.description import (_ROBOT_NAME, MAX_LINKS, MAX_TEXT, Assumption, Description, Repair,
-                                check_robot_name_length)
-from derive.model import (PRISMATIC, REVOLUTE, JointOrigin, Link, ModelError, Robot, check_inertial, inertial_defect,
-                          nearest_physical_inertia)
+from derive.description import _ROBOT_NAME, MAX_LINKS, MAX_TEXT, Assumption, Description, Repair, check_robot_name_length
+from derive.model import (
+    PRISMATIC,
+    REVOLUTE,
+    JointOrigin,
+    Link,
+    ModelError,
+    Robot,
+    check_inertial,
+    inertial_defect,
+    nearest_physical_inertia,
+)
 from derive.placement import folded
 
 # Limits: each far beyond a real robot (example-robot-data's largest URDFs have a few hundred links

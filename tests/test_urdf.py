@@ -5,6 +5,7 @@ locked, and the chains of robots as they are (PR2, Tiago, iCub arms, ANYmal C an
 below the root, everything off the chain locked, placeholder inertias in the file); and the command
 line of the README."""
 import hashlib
+import json
 import subprocess
 import sys
 import time
@@ -186,3 +187,38 @@ def test_the_ur5_document_builds_clean_and_names_the_urdf(derived, tmp_path):
     assert r"\section{Joints}" in tex and r"shoulder\_pan\_joint" in tex and "1.57079632679" in tex
     assert r"\texttt{ur5\_robot.urdf}" in tex
     assert_clean(pdflatex_log(out / "latex" / "ur5.tex", tmp_path), "ur5")
+
+
+CAMERA_ARM = """<?xml version="1.0"?>
+<robot name="camera_arm">
+<link name="base"/>
+<link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<link name="cam"><inertial><mass value="0.1"/>
+  <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.01"/></inertial></link>
+<joint name="j1" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+<joint name="jc" type="fixed"><parent link="l1"/><child link="cam"/><origin xyz="0.1 0 0"/></joint>
+</robot>
+"""
+
+
+def test_the_command_line_says_what_it_lumped_and_let_through(tmp_path):
+    # a placeholder camera lumped into l1: a warning on stderr, the summary, the manifest and the
+    # document name it; --strict refuses it
+    (tmp_path / "arm.urdf").write_text(CAMERA_ARM)
+    command = [sys.executable, "-m", "derive", "arm.urdf", "--out", "out"]
+    run = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "warning: arm.urdf: link 'cam' (lumped into 'l1'): principal moments" in run.stderr
+    assert "camera_arm: link 'l1' carries (lumped): cam" in run.stdout
+    assert "camera_arm: link 'cam' (into 'l1'): principal moments" in run.stdout and "kept as written" in run.stdout
+    record = json.loads((tmp_path / "out" / "MANIFEST.json").read_text())["robots"]["camera_arm"]
+    assert record["lumped"] == {"l1": ["cam"]}
+    (repair,) = record["repairs"]
+    assert (repair["link"], repair["body"], repair["action"]) == ("cam", "l1", "kept as written")
+    assert "triangle inequality" in repair["defect"]
+    tex = (tmp_path / "out" / "latex" / "camera_arm.tex").read_text()
+    assert r"\item \texttt{cam} (lumped into \texttt{l1}): principal moments" in tex and "kept as written" in tex
+    strict = subprocess.run([*command, "--strict"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert strict.returncode == 2 and "link 'cam' inertial.inertia" in strict.stderr, strict.stderr
+    both = subprocess.run([*command, "--strict", "--repair"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert both.returncode == 2 and "not allowed with argument" in both.stderr, both.stderr
