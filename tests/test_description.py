@@ -108,3 +108,15 @@ def test_unreadable_file(tmp_path):
     bad.write_text("name = \n")
     with pytest.raises(ModelError, match="bad.toml"):
         load(bad)
+
+
+def test_a_robot_name_too_long_for_a_file_name_is_refused():
+    # the limit URDF names have too: refused while reading, not at write time with Errno 36
+    import tomllib
+
+    from derive.description import MAX_ROBOT_NAME
+
+    data = tomllib.loads((ROBOTS / "planar2r.toml").read_text())
+    with pytest.raises(ModelError, match=f"252 characters; at most {MAX_ROBOT_NAME}"):
+        parse({**data, "name": "a" * 252}, "long.toml")
+    assert parse({**data, "name": "a" * MAX_ROBOT_NAME}, "long.toml").robot.name == "a" * MAX_ROBOT_NAME
