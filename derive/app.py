@@ -6,6 +6,7 @@ Each stage is timed. Writing the files is derive.output's transaction.
 """
 from __future__ import annotations
 
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -85,7 +86,8 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
         robot, description.title, programs, tuple(description.assumptions), family.program(robot, ik) if family else None,
         ik, dynamics, paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
         Path(description.source).name, link_transforms(robot), arm_matrix(robot) if expanded_arm else None,
-        coriolis, potential, robot_base_parameters(robot) if customizable_chain(robot) is not None else None)
+        coriolis, potential, robot_base_parameters(robot) if customizable_chain(robot) is not None else None,
+        description.repairs)
     files, models = {}, {}
     for backend in targets:
         models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)
@@ -114,6 +116,10 @@ def derive_all(paths=None, verbose: bool = True, urdf: dict | None = None) -> tu
         description = stages.run("read description", read, path, urdf)
         name = description.robot.name
         run.sources[name] = (Path(path).name, description.sha256)
+        run.reports[name] = reader_report(description)
+        for repair in description.repairs:  # a warning, whether or not the stages are printed
+            print(f"warning: {path}: {repair.message}", file=sys.stderr, flush=True)
+        stages.notes.extend(report_lines(name, run.reports[name]))
         files = derive_robot(description, stages)
         for rel in files:
             if rel in owner or rel == MANIFEST:
@@ -124,6 +130,26 @@ def derive_all(paths=None, verbose: bool = True, urdf: dict | None = None) -> tu
         if Path(path).resolve().parent == ROBOTS.resolve():
             run.shipped.add(name)
     return run, stages
+
+
+def reader_report(description: Description) -> dict:
+    """What the reader did beyond reading, for the manifest and the summary: "lumped" {moving link:
+    [the links lumped into it]} and "repairs" [each Repair as a record], each key only when it is
+    not empty (so a DH robot's record stays as it was)."""
+    lumped = {link.origin.frame: list(link.origin.merged) for link in description.robot.links
+              if link.origin is not None and link.origin.merged}
+    report: dict = {"lumped": lumped} if lumped else {}
+    if description.repairs:
+        report["repairs"] = [repair.record() for repair in description.repairs]
+    return report
+
+
+def report_lines(robot: str, report: dict) -> list:
+    """The summary's lines of a reader_report: every lumped link and every repair."""
+    lines = [f"{robot}: link '{head}' carries (lumped): {', '.join(links)}" for head, links in
+             report.get("lumped", {}).items()]
+    return lines + [f"{robot}: link '{r['link']}' (into '{r['body']}'): {r['defect']}; {r['action']}"
+                    for r in report.get("repairs", [])]
 
 
 def generate(paths=None, verbose: bool = True) -> tuple:

@@ -131,6 +131,30 @@ class Description:
     paper: str | None = None
     source: str = ""
     sha256: str = ""
+    repairs: tuple = ()  # Repair, one per link whose non-physical inertial data the reader let through
+
+
+@dataclass(frozen=True)
+class Repair:
+    """What a reader did about a link's non-physical inertial data: `link` is the link, `body` the
+    chain's moving link whose dynamics it enters (itself, or the one it is lumped into), `defect`
+    what is wrong and by how much, `action` one of "clamped" (to the nearest physical inertia),
+    "dropped" (a mass that is not positive: the link left out) or "kept as written"."""
+
+    link: str
+    body: str
+    defect: str
+    action: str
+
+    @property
+    def message(self) -> str:
+        """One line for a person: the link, where it goes, the defect and what was done."""
+        into = "a moving link of the chain" if self.link == self.body else f"lumped into '{self.body}'"
+        return f"link '{self.link}' ({into}): {self.defect}; {self.action}"
+
+    def record(self) -> dict:
+        """The manifest's entry (derive.output)."""
+        return {"link": self.link, "body": self.body, "defect": self.defect, "action": self.action}
 
 
 class WrapAngle(sp.Function):
@@ -289,3 +313,4 @@ class Derivation:
     coriolis: sp.Matrix | None = None  # C(q, qd) in closed form, where `dynamics` is
     potential: sp.Expr | None = None  # V(q), zero at q = 0, where `dynamics` is
     base: BaseParameters | None = None  # the base parameters, where the regressor is generated
+    repairs: tuple = ()  # the reader's Repair records, for the document

@@ -18,6 +18,9 @@ from derive.model import ModelError
 
 IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # the names a description may use (used with fullmatch)
 ROBOT_NAME = re.compile(r"[a-z][a-z0-9_]*")  # a robot's name: its C prefix and its Python module
+# characters of a robot name: it names files (c/NAME.c, ...) and prefixes every C identifier, so
+# far below a file system's 255 bytes, with room for the longest suffix
+MAX_ROBOT_NAME = 64
 
 _C_KEYWORDS = frozenset("""
 auto break case char const continue default do double else enum extern float for goto if inline int long
@@ -81,6 +84,14 @@ def check_identifier(name: str, where: str, prefix: str = "") -> None:
 # the macros every generated header defines as <PREFIX>_<suffix>
 C_MACRO_SUFFIXES = ("H", "PI", "PIVOT_TOLERANCE", "REACH_TOLERANCE", "NQ", "NP", "NB", "NG", "OK", "UNREACHABLE",
                     "SINGULAR", "INVALID_INPUT", "NON_PHYSICAL")
+
+
+def check_robot_name_length(name: str, where: str) -> None:
+    """Refuse a robot name longer than MAX_ROBOT_NAME while reading, rather than at write time with
+    the file system's "File name too long"."""
+    if len(name) > MAX_ROBOT_NAME:
+        raise ModelError(f"{where}: the robot name has {len(name)} characters; at most {MAX_ROBOT_NAME} (it names "
+                         f"the generated files and prefixes every C identifier)")
 
 
 def check_robot_name(name: str, where: str) -> None:

@@ -94,7 +94,7 @@ def inertial_checks(robot: Robot) -> list:
 
 
 def assumption_models(robot: Robot, assumptions: Iterable) -> list[AssumptionModel]:
-    """Per named parameter set (derive.description.Assumption): the generated function's name,
+    """Per named parameter set (derive.ir.Assumption): the generated function's name,
     arguments, defaults and every parameter's value, printed for C and Python."""
     out = []
     for a in assumptions:

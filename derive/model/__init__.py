@@ -12,10 +12,12 @@ from derive.model.robot import (
     check_inertial,
     check_parameters,
     expression,
+    inertial_defect,
     link_symbols,
+    nearest_physical_inertia,
     symbolic_link,
 )
 
 __all__ = ["INERTIA_FIELDS", "LINK_FIELDS", "NSL", "PRISMATIC", "REVOLUTE", "STANDARD_FIELDS", "JointOrigin", "Link",
-           "ModelError", "Robot", "check_inertial", "check_parameters", "expression", "link_symbols", "standard_names",
-           "symbolic_link"]
+           "ModelError", "Robot", "check_inertial", "check_parameters", "expression", "inertial_defect",
+           "link_symbols", "nearest_physical_inertia", "standard_names", "symbolic_link"]

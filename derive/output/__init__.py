@@ -29,6 +29,7 @@ class Run:
     shipped: set
     all_shipped: bool
     sources: dict = field(default_factory=dict)  # {robot: (description file name, its SHA-256)}
+    reports: dict = field(default_factory=dict)  # {robot: what the reader lumped and repaired}, for the manifest
 
     @property
     def files(self) -> dict:
@@ -48,7 +49,7 @@ def tool_versions() -> dict:
 
 def manifest_text(records: dict) -> str:
     """MANIFEST.json: per robot, whether it is shipped, the tool versions and {file: SHA-256} of what
-    was written for it (see derive.pipeline.write_tree)."""
+    was written for it (see write_tree)."""
     data = {"generator": MANIFEST_GENERATOR, "robots": {name: records[name] for name in sorted(records)}}
     return json.dumps(data, indent=1, sort_keys=True) + "\n"
 
@@ -172,7 +173,7 @@ def _source(run: Run, robot: str) -> dict:
     if robot not in run.sources:
         return {}
     name, sha = run.sources[robot]
-    return {"source": name, "source_sha256": sha}
+    return {"source": name, "source_sha256": sha, **run.reports.get(robot, {})}
 
 
 def _present(out: Path, exclude: set) -> dict:

@@ -173,6 +173,7 @@ def parse(data: dict, source: str = "<description>") -> Description:
     name = data.get("name")
     if not isinstance(name, str) or not naming.ROBOT_NAME.fullmatch(name):
         raise ModelError(f"{where}: name must be a lower-case identifier (the generated code's prefix), got {name!r}")
+    naming.check_robot_name_length(name, f"{where}: name")
     naming.check_robot_name(name, f"{where}: name")
     convention = data.get("convention", "standard")
     if convention not in ("standard", "modified"):
