@@ -10,11 +10,14 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from derive import backends, plugins
+from derive.algorithms.closed_forms import short_forms
 from derive.algorithms.customized import customizable_chain
 from derive.algorithms.dynamics import closed_form_energies, derive_dynamics
 from derive.algorithms.kinematics import arm_matrix, link_transforms
+from derive.algorithms.listing import inverse_dynamics_listing
 from derive.algorithms.placement import is_right_angled
 from derive.algorithms.regressor import robot_base_parameters
 from derive.ir import Derivation, Description, operation_count
@@ -63,9 +66,19 @@ def arm_matrix_pays(robot) -> bool:
     return robot.is_dh and chain is not None and robot.n <= EXPANDED_ARM_JOINTS and is_right_angled(chain)
 
 
-def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:
-    """Every generated file for one robot description, as {relative path: text}: each backend of
-    `targets` renders its templates, then a paper plug-in adds its own outputs."""
+@dataclass(frozen=True)
+class Derived:
+    """What the stages before printing make of one description: the Derivation the backends print,
+    and the paper plug-in with its results (None without a paper), which writes its own files."""
+
+    derivation: Derivation
+    paper: Any = None
+    results: Any = None
+
+
+def derive_description(description: Description, stages: Stages) -> Derived:
+    """Every stage up to printing for one robot description: kinematics, inverse kinematics, the
+    closed forms the document prints, a paper's results, and each generated function lowered."""
     robot = description.robot
     paper = plugins.paper(description.paper) if description.paper else None
     family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
@@ -81,13 +94,23 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
     programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
+    chain = customizable_chain(robot)
     coriolis, potential = stages.run("coriolis, energies", closed_form_energies, robot, dynamics) if dynamics else (None, None)
     derivation = Derivation(
         robot, description.title, programs, tuple(description.assumptions), family.program(robot, ik) if family else None,
         ik, dynamics, paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
         Path(description.source).name, link_transforms(robot), arm_matrix(robot) if expanded_arm else None,
-        coriolis, potential, robot_base_parameters(robot) if customizable_chain(robot) is not None else None,
-        description.repairs)
+        coriolis, potential, robot_base_parameters(robot) if chain is not None else None, description.repairs,
+        stages.run("listing", inverse_dynamics_listing, chain, robot) if chain is not None else None,
+        None if dynamics else stages.run("short closed forms", short_forms, robot, programs))
+    return Derived(derivation, paper, results)
+
+
+def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:
+    """Every generated file for one robot description, as {relative path: text}: each backend of
+    `targets` renders its templates, then a paper plug-in adds its own outputs."""
+    derived = derive_description(description, stages)
+    derivation, paper, results, robot = derived.derivation, derived.paper, derived.results, description.robot
     files, models = {}, {}
     for backend in targets:
         models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)

@@ -289,6 +289,34 @@ class Supplement:
 
 
 @dataclass(frozen=True)
+class Listing:
+    """A recorded program as the document prints it (derive.algorithms.listing): `blocks` in
+    evaluation order, each (kind, link index or None, ((symbol, expression), ...)); `labels` names
+    the entries of the recursion's vectors ({symbol: (quantity, link index, component)}, the
+    quantities "omega", "omegad", "vdot", "u", "F", "N", "f", "n"); `outputs` ((symbol,
+    expression), ...) the function's results; `counts` the operations of the listing as printed."""
+
+    blocks: tuple
+    labels: dict
+    outputs: tuple
+    counts: dict
+
+
+@dataclass(frozen=True)
+class ShortForms:
+    """The entries of the dynamics that are short in closed form (derive.algorithms.closed_forms),
+    each an expression or None where it is long: the gravity vector g, the mass matrix M (row-major,
+    None below the diagonal), the Coriolis matrix C (row-major), the potential energy V; `limit` is
+    the most terms a short entry has."""
+
+    gravity: tuple
+    mass: tuple
+    coriolis: tuple
+    potential: sp.Expr | None
+    limit: int
+
+
+@dataclass(frozen=True)
 class Derivation:
     """Everything derived for one robot that a backend may print: the lowered programs of every
     generated function, the inverse kinematics (`closed_ik` its closed form, `ik` its program), the
@@ -314,3 +342,5 @@ class Derivation:
     potential: sp.Expr | None = None  # V(q), zero at q = 0, where `dynamics` is
     base: BaseParameters | None = None  # the base parameters, where the regressor is generated
     repairs: tuple = ()  # the reader's Repair records, for the document
+    listing: Listing | None = None  # the inverse dynamics as the customized recursion, for the document
+    short: ShortForms | None = None  # the dynamics' entries that are short in closed form, for the document

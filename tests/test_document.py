@@ -148,3 +148,110 @@ def test_every_erratum_note_and_claim_has_its_latex_form():
         assert not own or entry["label"] in padhy.NOTES, entry["label"]
     assert [c["claim"] for c in data["claims"]] == list(padhy.CLAIMS)
     assert set(padhy.STATUS) == {errata.MATCHES, errata.MISPRINT, errata.STATIC_ONLY, errata.OMITTED}
+
+
+def _recursion_section(name: str) -> dict:
+    # the document's own model of the recursion section, from a fresh derivation of the shipped robot
+    from derive.app import Stages, derive_description
+    from derive.backends.latex.model import latex_model
+    from derive.readers import ROBOTS, load
+
+    derived = derive_description(load(ROBOTS / f"{name}.toml"), Stages(verbose=False))
+    return latex_model(derived.derivation)["recursion"]
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "planar2r" else pytest.mark.slow)
+                                  for n in sorted(p.stem for p in (ROOT / "derive" / "robots").glob("*.toml"))])
+def test_the_printed_recursion_gives_pinocchios_joint_forces(name):
+    # every printed intermediate evaluated in order from the very expressions the document prints
+    # (not the generated code), at random states and parameters: the printed tau against pinocchio.rnea
+    import numpy as np
+    import reference as ref
+
+    from derive.readers import ROBOTS, load
+    from derive.simplification import trig_pairs
+
+    section = _recursion_section(name)
+    robot = load(ROBOTS / f"{name}.toml").robot
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        p = ref.random_chain_parameters(rng, robot)
+        if name == "scara":
+            p["Ia4"] = 1e-3  # the paper's link 4 has no inertia; any value works for inverse dynamics
+        q, qd, qdd = rng.uniform(-np.pi, np.pi, robot.n), rng.normal(size=robot.n), rng.normal(size=robot.n)
+        values: dict = {s: p[s.name] for s in robot.parameters}
+        for k in range(robot.n):
+            values.update({robot.q[k]: q[k], robot.qd[k]: qd[k], robot.qdd[k]: qdd[k],
+                           sp.sign(robot.qd[k]): float(np.sign(qd[k]))})
+        for joint, c, s in trig_pairs(robot):
+            values[c], values[s] = np.cos(values[joint]), np.sin(values[joint])
+        for symbol, expr in section["equations"]:
+            values[symbol] = float(sp.sympify(expr).xreplace(values))
+        tau = np.array([values[sp.Symbol(f"tau{i + 1}")] for i in range(robot.n)])
+        model, data = ref.pinocchio_model(robot, p)
+        want = ref.pinocchio_inverse_dynamics(model, data, ref.numeric_chain(robot, p).links, q, qd, qdd)
+        np.testing.assert_allclose(tau, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
+    assert section["lines"] == len(section["equations"]) and section["mul"] > 0
+
+
+def _section_pages(toc: str, title: str) -> int:
+    # the pages a section spans, from the table of contents: its first page to the next section's
+    entries = re.findall(r"\\contentsline \{section\}\{\\numberline \{\d+\}(.*?)\}\{(\d+)\}", toc)
+    pages = [(name, int(page)) for name, page in entries]
+    k = next(i for i, (name, _) in enumerate(pages) if name.startswith(title))
+    return pages[k + 1][1] - pages[k][1] + 1 if k + 1 < len(pages) else 1
+
+
+@pytest.mark.slow  # the built PDFs (the module's `built`)
+def test_the_pumas_inverse_dynamics_fits_six_pages(built):
+    _, pdf = built["puma560"]
+    toc = pdf.with_suffix(".toc").read_text()
+    assert _section_pages(toc, "Inverse dynamics: the customized recursion") <= 6
+
+
+@pytest.mark.slow  # derives the PUMA and the Stanford arm
+@pytest.mark.parametrize("name", ["puma560", "stanford"])
+def test_the_short_closed_forms_are_pinocchios(name):
+    # every entry the document prints in closed form (gravity, M, C, V) against Pinocchio at random
+    # states: computeGeneralizedGravity, crba (armature added), the Coriolis matrix, and the potential
+    # energy relative to q = 0
+    import numpy as np
+    import pinocchio as pin
+    import reference as ref
+
+    from derive.app import Stages, derive_description
+    from derive.readers import ROBOTS, load
+    from derive.simplification import trig_pairs
+
+    robot = load(ROBOTS / f"{name}.toml").robot
+    short = derive_description(load(ROBOTS / f"{name}.toml"), Stages(verbose=False)).derivation.short
+    assert short is not None and any(e is not None for e in short.mass) and all(e is not None for e in short.gravity)
+    rng = np.random.default_rng(5)
+    n = robot.n
+    for _ in range(3):
+        p = ref.random_chain_parameters(rng, robot)
+        q, qd = rng.uniform(-np.pi, np.pi, n), rng.normal(size=n)
+        values: dict = {s: p[s.name] for s in robot.parameters}
+        values.update({**dict(zip(robot.q, q)), **dict(zip(robot.qd, qd))})
+        for joint, c, s in trig_pairs(robot):
+            values[c], values[s] = np.cos(values[joint]), np.sin(values[joint])
+
+        def value(e):
+            return float(sp.sympify(e).xreplace(values))
+
+        model, data = ref.pinocchio_model(robot, p)
+        gravity = pin.computeGeneralizedGravity(model, data, q)
+        mass = ref.pinocchio_mass_matrix(model, data, q)
+        coriolis = pin.computeCoriolisMatrix(model, data, q, qd)
+        energy = pin.computePotentialEnergy(model, data, q) - pin.computePotentialEnergy(model, data, np.zeros(n))
+        scale = max(np.abs(mass).max(), np.abs(gravity).max())
+        for k, e in enumerate(short.gravity):
+            assert abs(value(e) - gravity[k]) <= 1e-9 * scale, (k, e)
+        for k, e in enumerate(short.mass):
+            if e is not None:
+                assert abs(value(e) - mass[k // n, k % n]) <= 1e-9 * scale, (k, e)
+        for k, e in enumerate(short.coriolis):
+            if e is not None:
+                assert abs(value(e) - coriolis[k // n, k % n]) <= 1e-9 * scale, (k, e)
+        if short.potential is not None:
+            assert abs(value(short.potential) - energy) <= 1e-9 * max(1.0, abs(energy))

@@ -115,6 +115,20 @@ class Recursion:
         self.bodies = tuple(self._named_body(b) for b in (bodies or tuple(body_form(b, barycentric)
                                                                           for b in chain.bodies)))
         self._trig: dict[sp.Expr, tuple] = {}
+        # for the document (derive.algorithms.listing): where each pass's link ends in the recording
+        # and what each named entry is; None while generating code
+        self.marks: list | None = None
+        self.labels: dict | None = None
+
+    def _mark(self, kind: str, i: int, **quantities) -> None:
+        # the recording's length after link i of a pass, and the entries of its quantities by name
+        if self.marks is None or self.labels is None:
+            return
+        self.marks.append((kind, i, len(self.rec.assignments)))
+        for quantity, value in quantities.items():
+            for k, entry in enumerate(value):
+                if entry.is_Symbol:
+                    self.labels.setdefault(entry, (quantity, i, k))
 
     def _named_body(self, body) -> tuple:
         # parameter expressions (a regrouped inertia in symbols) become names: the recursion then
@@ -182,6 +196,7 @@ class Recursion:
                 omega = self.rec.vector(turned + sp.Matrix([0, 0, rate]))
                 u = self._u(omega, omegad)
             links.append(_Link(omega, omegad, vdot, u))
+            self._mark("forward", i, omega=omega, omegad=omegad, vdot=vdot, u=u)
         return links
 
     def _u(self, w, wd) -> sp.Matrix:
@@ -224,6 +239,7 @@ class Recursion:
         f_next = n_next = None
         for i in reversed(range(self.chain.n)):
             force, moment = self.loads(i, links[i])
+            self._mark("loads", i, F=force, N=moment)
             if f_next is not None:
                 child = self.chain.placements[i + 1]
                 if child.joint == PRISMATIC:  # the child's origin slides along its axis
@@ -233,6 +249,7 @@ class Recursion:
                 force = self.rec.vector(force + f_out)
                 moment = self.rec.vector(moment + n_out + sp.Matrix(child.origin).cross(f_out))
             out[i] = (force, moment)
+            self._mark("backward", i, f=force, n=moment)
             f_next, n_next = force, moment
         return out
 

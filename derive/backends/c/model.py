@@ -22,10 +22,10 @@ def _vector_entry(robot: Robot, spec, index: int, symbol) -> str:
     return f"{spec.vector}[{macro(robot.name, symbol.name) if spec.vector == 'p' else index}]"
 
 
-def _output_size(robot: Robot, output) -> str:
-    # array sizes in the header's macros (SCARA_NQ * SCARA_NQ, 6 * SCARA_NQ), from the spec's
-    # dimensions, so that they follow the robot; one number per sample (dims ()) is one entry.
-    # Numbers multiply out (4 * 4 is 16); NQ must match the output's own shape
+def output_size(robot: Robot, output) -> str:
+    """An output array's size in the header's macros (SCARA_NQ * SCARA_NQ, 6 * SCARA_NQ), from the
+    spec's dimensions, so that it follows the robot; one number per sample (dims ()) is one entry.
+    Numbers multiply out (4 * 4 is 16); NQ must match the output's own shape."""
     dims = output.dims or (1,)
     numbers = [d for d in dims if isinstance(d, int)]
     size = 1
@@ -59,7 +59,7 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     printer = CPrinter({s: s.name for s in symbols}, robot.name, single=real == "float")
     args = [f"const {real} {spec.vector}[{_vector_size(robot, spec)}]"]
     args += [f"const {real} {a.name}[{robot.name.upper()}_NQ]" for a in spec.inputs]
-    args += [f"{real} {o.name}[{_output_size(robot, o)}]" for o in spec.outputs]
+    args += [f"{real} {o.name}[{output_size(robot, o)}]" for o in spec.outputs]
     return {
         "name": f"{robot.name}_{spec.name}" + ("_f" if real == "float" else ""),
         "doc": spec.doc + (" Single precision." if real == "float" else ""),

@@ -17,7 +17,7 @@ from decimal import Decimal
 import sympy as sp
 
 from derive.backends.latex.printer import DocumentLatexPrinter
-from derive.ir import BaseParameters, Derivation, Supplement, operation_count
+from derive.ir import BaseParameters, ShortForms, Supplement, operation_count
 from derive.model import PRISMATIC, Robot
 from derive.simplification import trig_pairs
 
@@ -188,9 +188,19 @@ class Latex:
         return lines
 
     def _terms(self, e) -> list:
-        # (negative, term with the sign taken out) for each term of a sum, in print order
+        # (negative, term with the sign taken out) for each term of a sum, in print order; a term
+        # that is a negated sum, -(a + b), gives its own terms with their signs flipped (a minus
+        # printed before the sum's text would lose its brackets)
         terms = self.printer._as_ordered_terms(e) if e.is_Add else [e]
-        return [(t.could_extract_minus_sign(), -t if t.could_extract_minus_sign() else t) for t in terms]
+        out = []
+        for t in terms:
+            negative = t.could_extract_minus_sign()
+            magnitude = -t if negative else t
+            if magnitude.is_Add:
+                out += [(n != negative, u) for n, u in self._terms(magnitude)]
+            else:
+                out.append((negative, magnitude))
+        return out
 
     def _pieces(self, e, room: float) -> list:
         """(negative, text) per term of e. A term too wide for a line is opened up so that lines can
@@ -317,6 +327,15 @@ def joint_table(robot: Robot, tex: Latex, repairs: tuple = ()) -> dict:
             if sp.Matrix(robot.tool) != sp.eye(4) else None}
 
 
+def inertial_table(robot: Robot, tex: Latex) -> list:
+    """Per moving link the inertial data the dynamics use, after lumping (a URDF's fixed links merged
+    into the moving link that carries them): mass, centre of mass and inertia about it, in the
+    link's frame, so that a reader can check the lumping."""
+    return [{"i": i, "link": text(link.origin.frame), "m": tex.expr(link.m),
+             "com": [tex.expr(c) for c in link.com], "inertia": [tex.expr(v) for v in link.inertia]}
+            for i, link in enumerate(robot.links, start=1)]
+
+
 def forward_kinematics(robot: Robot, tex: Latex, transforms: tuple, arm_matrix: sp.Matrix | None) -> dict:
     """The link transforms A_i^{i-1} and, where it was expanded, the arm matrix T = A_n^0, as rows
     (else "arm" is None: the product is left unexpanded)."""
@@ -372,6 +391,36 @@ def coriolis_and_energies(robot: Robot, dynamics, c: sp.Matrix, potential: sp.Ex
                          tex.equation("V", collect_rates(recombine(potential, robot), robot))]}
 
 
+def short_forms_section(robot: Robot, short: ShortForms | None, tex: Latex) -> dict | None:
+    """The dynamics' entries that are short in closed form (derive.algorithms.closed_forms), each
+    printed as the general split prints its entries; the zero ones and the long ones named."""
+    if short is None:
+        return None
+    n = robot.n
+
+    def entries(values, name, indices):
+        shown, zero, long = [], [], []
+        for value, index in zip(values, indices):
+            if index is None:
+                continue
+            label = f"{name}_{{{index}}}"
+            if value is None:
+                long.append(label)
+            elif value == 0:
+                zero.append(label)
+            else:
+                shown.append(tex.equation(label, recombine(value, robot)))  # numbers as they are, not factored
+        return {"shown": shown, "zero": zero, "long": long}
+
+    pairs = [f"{i + 1}{j + 1}" if j >= i else None for i in range(n) for j in range(n)]
+    return {"limit": short.limit,
+            "gravity": entries(short.gravity, "g", [str(i + 1) for i in range(n)]),
+            "mass": entries(short.mass, "M", pairs),
+            "coriolis": entries(short.coriolis, "C", [f"{i + 1}{j + 1}" for i in range(n) for j in range(n)]),
+            "potential": None if short.potential is None else
+            [tex.equation("V", recombine(short.potential, robot))]}
+
+
 def base_parameter_section(base: BaseParameters | None, tex: Latex) -> dict | None:
     """The minimal base parameters of the generated regressor (derive.algorithms.base_parameters):
     each grouped one as its combination of standard parameters, the ones kept alone, and the
@@ -420,33 +469,3 @@ def title_page(robot: Robot, title: str, supplement: Supplement, source: str = "
     lines = supplement.title_lines or (r"derived symbolically from the robot description "
                                        rf"\texttt{{{text(source or robot.name + '.toml')}}}",)
     return {"title": text(title), "lines": list(lines), "date": supplement.date}
-
-
-def latex_model(derivation: Derivation, backend=None) -> dict:
-    """Render model of generated/latex/<robot>.tex from a derive.ir.Derivation: kinematics
-    always; the inverse kinematics when derived; M, c, g when the closed forms were derived
-    (`dynamics`); and whatever sections a `supplement` (e.g. a paper's) adds, in its notation."""
-    robot, title, dynamics, ik = derivation.robot, derivation.title, derivation.dynamics, derivation.closed_ik
-    supplement = derivation.supplement or Supplement()
-    tex = Latex(robot, supplement.notation)
-    expanded = derivation.expanded_arm
-    return {
-        "robot": robot.name,
-        "front": title_page(robot, title, supplement, derivation.source),
-        "n": robot.n,
-        "joints": joint_variables(robot, tex),
-        "gravity": r"\left(" + ", ".join(tex.expr(c) for c in robot.gravity) + r"\right)^{T}",
-        "dh": dh_table(robot, tex) if robot.is_dh else None,
-        "origins": None if robot.is_dh else joint_table(robot, tex, derivation.repairs),
-        "kinematics": forward_kinematics(robot, tex, derivation.link_transforms, derivation.arm),
-        "ik": inverse_kinematics(ik, tex) if ik else None,
-        "general": general_split(robot, dynamics, tex) if dynamics else None,
-        "energies": coriolis_and_energies(robot, dynamics, derivation.coriolis, derivation.potential, tex)
-        if dynamics and derivation.coriolis is not None and derivation.potential is not None else None,
-        "base": base_parameter_section(derivation.base, tex),
-        # where neither T nor the closed forms are printed, what the generated code computes, and at what cost
-        "functions": None if expanded else generated_functions(robot, derivation.programs),
-        "parts": supplement.parts(tex),
-        # the source's own references first: the document is about it
-        "references": [{"key": k, "entry": e} for k, e in tuple(supplement.references) + REFERENCES],
-    }

@@ -1,0 +1,119 @@
+"""The document's sections for every robot whatever its size: the inverse dynamics as the customized
+recursion's listing (derive.algorithms.listing), printed link by link, forward then backward, each
+named intermediate on its own short equation; and "Using the code", each generated function with its
+C and Python signature.
+"""
+from __future__ import annotations
+
+from derive.backends.c.model import output_size
+from derive.backends.latex.document import BUDGET, EQUALS, Latex, text, width
+from derive.ir import Listing, Program, operation_count
+from derive.model import Robot
+
+# the LaTeX of each labelled quantity of the recursion (derive.ir.Listing.labels), link i in frame i
+QUANTITIES = {"omega": r"\omega", "omegad": r"\dot\omega", "vdot": r"\dot v", "u": "U", "F": "F", "N": "N",
+              "f": "f", "n": "n"}
+AXES = "xyz"
+PER_ROW = 3  # equations side by side, when they are short enough
+GAP = 4.0  # the \qquad between two equations of a row, in letters
+
+
+def notation(listing: Listing) -> dict:
+    """{symbol name: LaTeX} of every name in the listing: the recursion's vectors by quantity, link
+    and axis (omega_{3,z}, U_{2,xy}); the parameter groups K_k; the other intermediates W_k."""
+    names, helpers, groups = {}, 0, 0
+    for kind, _, lines in listing.blocks:
+        for symbol, _ in lines:
+            if symbol in listing.labels:
+                quantity, link, k = listing.labels[symbol]
+                axis = AXES[k] if quantity != "u" else AXES[k // 3] + AXES[k % 3]
+                names[symbol.name] = f"{QUANTITIES[quantity]}_{{{link + 1},{axis}}}"
+            elif kind == "parameters":
+                groups += 1
+                names[symbol.name] = f"K_{{{groups}}}"
+            else:
+                helpers += 1
+                names[symbol.name] = f"W_{{{helpers}}}"
+    names.update({s.name: rf"\tau_{{{s.name[3:]}}}" for s, _ in listing.outputs})
+    return names
+
+
+def _rows(tex: Latex, lines) -> list:
+    """The equations packed into align* rows: up to PER_ROW short ones side by side while the row
+    fits the line (a \\qquad between them), a long one on its own row, broken into lines after its
+    first."""
+    rows: list[dict] = []
+    for symbol, expr in lines:
+        lhs, rhs = tex.expr(symbol), tex.expr(expr)
+        size = width(lhs) + EQUALS + width(rhs)
+        last = rows[-1] if rows else None
+        if (last and not last["more"] and len(last["cells"]) < PER_ROW
+                and last["width"] + GAP + size <= BUDGET - GAP):
+            # side by side, aligned with nothing: align* would add up every column's widest entry
+            last["cells"][-1] += rf" \qquad {lhs} = {rhs}"
+            last["width"] += GAP + size
+        elif size <= BUDGET:
+            rows.append({"cells": [f"{lhs} &= {rhs}"], "more": [], "width": size})
+        else:
+            first, *more = tex.lines(expr, width(lhs))
+            rows.append({"cells": [f"{lhs} &= {first}"], "more": more, "width": BUDGET})
+    return rows
+
+
+def _title(kind: str, link: int | None) -> str:
+    if kind == "parameters" or link is None:
+        return "Parameter groups"
+    i = link + 1
+    if kind == "forward":
+        return rf"Forward, link {i}: $\omega_{{{i}}}$, $\dot\omega_{{{i}}}$, $\dot v_{{{i}}}$, $U_{{{i}}}$"
+    return rf"Backward, link {i}: $F_{{{i}}}$, $N_{{{i}}}$, $f_{{{i}}}$, $n_{{{i}}}$"
+
+
+def listing_section(listing: Listing | None, robot: Robot, extra: dict, program: Program | None) -> dict | None:
+    """The listing as the template places it: blocks {"title", "rows"} (a link's loads and backward
+    pass in one block), the joint forces, the operation counts of the listing and of the generated
+    code (`program`, after CSE); and `equations` ((symbol, expression), ...) in the order printed,
+    the very expressions behind the text (tests/test_document.py evaluates them)."""
+    if listing is None:
+        return None
+    tex = Latex(robot, {**extra, **notation(listing)})
+    blocks: list[dict] = []
+    for kind, link, lines in listing.blocks:
+        title = _title("backward" if kind == "loads" else kind, link)
+        if blocks and blocks[-1]["title"] == title:
+            blocks[-1]["lines"] += lines
+        else:
+            blocks.append({"title": title, "lines": list(lines)})
+    equations = tuple(e for block in blocks for e in block["lines"]) + listing.outputs
+    counts = dict(listing.counts)
+    return {"blocks": [{"title": b["title"], "rows": _rows(tex, b["lines"])} for b in blocks],
+            "tau": _rows(tex, listing.outputs), "mul": counts.get("mul", 0), "add": counts.get("add", 0),
+            "lines": len(equations), "code": _code_counts(program), "equations": equations}
+
+
+def _code_counts(program: Program | None) -> dict | None:
+    # the generated inverse_dynamics after CSE, for comparison with the listing
+    if program is None:
+        return None
+    counts = operation_count(program)
+    return {"mul": counts["mul"], "add": counts["add"]}
+
+
+def using_the_code(robot: Robot, programs) -> list:
+    """One row per generated function: its C prototype and Python call (TeX-escaped), and what it
+    returns with its units (the spec's own words)."""
+    rows = []
+    for program in programs:
+        spec = program.spec
+        vector = "p" if spec.vector == "p" else spec.vector
+        size = f"{robot.name.upper()}_{'NP' if spec.vector == 'p' else 'NG'}"
+        c_args = [f"const double {vector}[{size}]"] + [f"const double {a.name}[{robot.name.upper()}_NQ]" for a in spec.inputs]
+        c_args += [f"double {o.name}[{output_size(robot, o)}]" for o in spec.outputs]
+        py_args = [a.name for a in spec.inputs] + [vector]
+        # a prototype breaks after its commas (\\allowbreak), so that a long one fits the page
+        rows.append({"c": text(f"void {robot.name}_{spec.name}(") + r",\allowbreak{} ".join(map(text, c_args)) + ")",
+                     "python": text(f"{spec.name}(") + r",\allowbreak{} ".join(map(text, py_args)) + ")",
+                     "returns": text("; ".join(f"{o.name}: {o.doc}" for o in spec.outputs)),
+                     "doc": text(spec.doc)})
+    return rows
+

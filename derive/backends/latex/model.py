@@ -1,0 +1,57 @@
+"""The LaTeX backend's render model: the document's sections (derive.backends.latex.document, and the
+recursion's listing, derive.backends.latex.listing) in the order the template places them."""
+from __future__ import annotations
+
+from derive.backends.latex.document import (
+    REFERENCES,
+    Latex,
+    base_parameter_section,
+    coriolis_and_energies,
+    dh_table,
+    forward_kinematics,
+    general_split,
+    generated_functions,
+    inertial_table,
+    inverse_kinematics,
+    joint_table,
+    joint_variables,
+    short_forms_section,
+    title_page,
+)
+from derive.backends.latex.listing import listing_section, using_the_code
+from derive.ir import Derivation, Supplement
+
+
+def latex_model(derivation: Derivation, backend=None) -> dict:
+    """Render model of generated/latex/<robot>.tex from a derive.ir.Derivation: kinematics
+    always; the inverse kinematics when derived; M, c, g when the closed forms were derived
+    (`dynamics`); and whatever sections a `supplement` (e.g. a paper's) adds, in its notation."""
+    robot, title, dynamics, ik = derivation.robot, derivation.title, derivation.dynamics, derivation.closed_ik
+    supplement = derivation.supplement or Supplement()
+    tex = Latex(robot, supplement.notation)
+    expanded = derivation.expanded_arm
+    return {
+        "robot": robot.name,
+        "front": title_page(robot, title, supplement, derivation.source),
+        "n": robot.n,
+        "joints": joint_variables(robot, tex),
+        "gravity": r"\left(" + ", ".join(tex.expr(c) for c in robot.gravity) + r"\right)^{T}",
+        "dh": dh_table(robot, tex) if robot.is_dh else None,
+        "origins": None if robot.is_dh else joint_table(robot, tex, derivation.repairs),
+        "kinematics": forward_kinematics(robot, tex, derivation.link_transforms, derivation.arm),
+        "ik": inverse_kinematics(ik, tex) if ik else None,
+        "general": general_split(robot, dynamics, tex) if dynamics else None,
+        "energies": coriolis_and_energies(robot, dynamics, derivation.coriolis, derivation.potential, tex)
+        if dynamics and derivation.coriolis is not None and derivation.potential is not None else None,
+        "short": short_forms_section(robot, derivation.short, tex),
+        "base": base_parameter_section(derivation.base, tex),
+        "recursion": listing_section(derivation.listing, robot, supplement.notation,
+                                     next((p for p in derivation.programs if p.spec.name == "inverse_dynamics"), None)),
+        "inertials": None if robot.is_dh else inertial_table(robot, tex),
+        "api": using_the_code(robot, derivation.programs),
+        # where neither T nor the closed forms are printed, what the generated code computes, and at what cost
+        "functions": None if expanded else generated_functions(robot, derivation.programs),
+        "parts": supplement.parts(tex),
+        # the source's own references first: the document is about it
+        "references": [{"key": k, "entry": e} for k, e in tuple(supplement.references) + REFERENCES],
+    }
