@@ -236,7 +236,7 @@ def test_the_short_closed_forms_are_pinocchios(name):
         for joint, c, s in trig_pairs(robot):
             values[c], values[s] = np.cos(values[joint]), np.sin(values[joint])
 
-        def value(e):
+        def value(e, values=values):
             return float(sp.sympify(e).xreplace(values))
 
         model, data = ref.pinocchio_model(robot, p)
