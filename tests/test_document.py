@@ -157,7 +157,9 @@ def _recursion_section(name: str) -> dict:
     from derive.readers import ROBOTS, load
 
     derived = derive_description(load(ROBOTS / f"{name}.toml"), Stages(verbose=False))
-    return latex_model(derived.derivation)["recursion"]
+    section = latex_model(derived.derivation).recursion
+    assert section is not None, name
+    return section
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "planar2r" else pytest.mark.slow)

@@ -2,6 +2,8 @@
 recursion's listing, derive.backends.latex.listing) in the order the template places them."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from derive.backends.latex.document import (
     REFERENCES,
     Latex,
@@ -22,7 +24,37 @@ from derive.backends.latex.listing import listing_section, using_the_code
 from derive.ir import Derivation, Supplement
 
 
-def latex_model(derivation: Derivation, backend=None) -> dict:
+@dataclass(frozen=True)
+class LatexModel:
+    """Render model of generated/latex/<robot>.tex, section by section (None where a robot has no
+    such section): the title page, the joint vector and gravity, the DH table or the URDF joints,
+    the kinematics, the inverse kinematics, the closed-form dynamics of small robots (`general`,
+    `energies`), the short closed forms of larger ones (`short`), the base parameters, the
+    recursion's listing, the inertial data after lumping, the generated functions' signatures
+    (`api`) and operation counts (`functions`), a supplement's parts and the references."""
+
+    robot: str
+    front: dict
+    n: int
+    joints: str
+    gravity: str
+    dh: list | None
+    origins: dict | None
+    kinematics: dict
+    ik: dict | None
+    general: dict | None
+    energies: dict | None
+    short: dict | None
+    base: dict | None
+    recursion: dict | None
+    inertials: list | None
+    api: list
+    functions: list | None
+    parts: list
+    references: list
+
+
+def latex_model(derivation: Derivation, backend=None) -> LatexModel:
     """Render model of generated/latex/<robot>.tex from a derive.ir.Derivation: kinematics
     always; the inverse kinematics when derived; M, c, g when the closed forms were derived
     (`dynamics`); and whatever sections a `supplement` (e.g. a paper's) adds, in its notation."""
@@ -30,7 +62,7 @@ def latex_model(derivation: Derivation, backend=None) -> dict:
     supplement = derivation.supplement or Supplement()
     tex = Latex(robot, supplement.notation)
     expanded = derivation.expanded_arm
-    return {
+    return LatexModel(**{
         "robot": robot.name,
         "front": title_page(robot, title, supplement, derivation.source),
         "n": robot.n,
@@ -54,4 +86,4 @@ def latex_model(derivation: Derivation, backend=None) -> dict:
         "parts": supplement.parts(tex),
         # the source's own references first: the document is about it
         "references": [{"key": k, "entry": e} for k, e in tuple(supplement.references) + REFERENCES],
-    }
+    })
