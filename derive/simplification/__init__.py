@@ -7,7 +7,7 @@ two expressions are proved equal.
   product, scale factors folded into C_i/S_i);
 - `cost`: the operation counts that judge every rewrite and every choice between programs.
 """
-from derive.simplification.cost import leading_term, operation_counts
+from derive.simplification.cost import leading_term, minus_sign, operation_counts
 from derive.simplification.normal_form import (
                                                 diff_joint,
                                                 equal,
@@ -29,5 +29,5 @@ from derive.simplification.rewrites import (
 )
 
 __all__ = ["diff_joint", "distribute_constants", "drop_dead", "equal", "factor_common", "from_trig_symbols", "gauss_products",
-           "hoist_constants", "leading_term", "normal_form", "normal_matrix", "operation_counts", "scaled_trig",
+           "hoist_constants", "leading_term", "minus_sign", "normal_form", "normal_matrix", "operation_counts", "scaled_trig",
            "time_derivative", "to_trig_symbols", "trig_pairs", "trig_symbols"]

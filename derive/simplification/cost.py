@@ -20,13 +20,26 @@ def operation_counts(exprs: Iterable[sp.Expr], constants: frozenset = frozenset(
     return counts
 
 
+def minus_sign(term: sp.Expr) -> bool:
+    """`term.could_extract_minus_sign()`, without building -term for a product with a finite
+    numeric coefficient (sympy's test compares the product with its negation, which such a product
+    never equals): the printers and the cost model ask it of every term of every sum."""
+    if term.is_Mul:
+        c = term.args[0]
+        if not c.is_Number:
+            return False
+        if c.is_Rational or c.is_Float:
+            return bool(c.is_extended_negative)
+    return term.could_extract_minus_sign()
+
+
 def leading_term(terms: Iterable[sp.Expr]) -> int:
     """Index of the term a sum should print first so that it needs no unary minus: a positive
     term, else one whose negative coefficient prints as a literal (-0.5*x), else the first."""
     def literal(t):
         coeff = t.as_coeff_Mul()[0]
         return coeff.is_negative and coeff != -1
-    for test in (lambda t: not t.could_extract_minus_sign(), literal):
+    for test in (lambda t: not minus_sign(t), literal):
         found = next((k for k, t in enumerate(terms) if test(t)), None)
         if found is not None:
             return found
@@ -39,7 +52,7 @@ def _count(e, counts, constants, term: bool = False) -> None:
         return
     if e.is_Add:
         first = e.args[leading_term(e.args)]
-        counts["add"] += len(e.args) - 1 + (first.could_extract_minus_sign() and first.as_coeff_Mul()[0] == -1)
+        counts["add"] += len(e.args) - 1 + (minus_sign(first) and first.as_coeff_Mul()[0] == -1)
         for arg in e.args:
             _count(arg, counts, constants, term=True)
         return
