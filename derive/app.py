@@ -6,7 +6,9 @@ Each stage is timed. Writing the files is derive.output's transaction.
 """
 from __future__ import annotations
 
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -43,6 +45,16 @@ class Stages:
         if self.verbose:
             print(f"  {name:<24} {elapsed:6.2f} s", flush=True)
         return result
+
+    def merge(self, other: Stages) -> None:
+        """Take in another run's times, counts and notes (a robot derived in a worker process), in
+        its order, printing its stage lines as `run` would have where the other run did not."""
+        for (robot, name), elapsed in other.times.items():
+            self.times[(robot, name)] = elapsed
+            if self.verbose and not other.verbose:
+                print(f"  {name:<24} {elapsed:6.2f} s", flush=True)
+        self.counts.update(other.counts)
+        self.notes.extend(other.notes)
 
 
 CLOSED_FORM_JOINTS = 4  # expanded closed forms (for the document) up to this many joints
@@ -101,20 +113,56 @@ def shipped_robots() -> list:
     return sorted(ROBOTS.glob("*.toml"))
 
 
+def derive_one(path, urdf: dict | None = None, verbose: bool = False) -> tuple:
+    """(description's name, source, files, Stages) of one description file: the unit of work of
+    derive_all, run in a worker process when there are several files."""
+    stages = Stages(verbose)
+    stages.robot = Path(path).stem
+    description = stages.run("read description", read, path, urdf)
+    files = derive_robot(description, stages)
+    return description.robot.name, (Path(path).name, description.sha256), files, stages
+
+
+def _workers(paths: list) -> int:
+    # one process per core, at most one per robot; one robot (or one core) derives in process, so
+    # that its stage lines stream as they finish
+    return min(len(paths), len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
+
+
+def _derived(paths: list, urdf: dict | None, verbose: bool):
+    # derive_one of each path, in the paths' order (whatever order the workers finish in): the
+    # output and the messages do not depend on the scheduling. A worker's error is raised here,
+    # for its file, after the files before it are reported
+    workers = _workers(paths)
+    if workers <= 1:
+        for path in paths:
+            if verbose:
+                print(f"{Path(path).name}", flush=True)
+            yield derive_one(path, urdf, verbose)
+        return
+    with ProcessPoolExecutor(workers) as pool:
+        futures = [pool.submit(derive_one, path, urdf) for path in paths]
+        try:
+            for path, future in zip(paths, futures):
+                if verbose:
+                    print(f"{Path(path).name}", flush=True)
+                yield future.result()
+        finally:  # an error (or a caller that stops early) need not wait for the robots not started
+            for future in futures:
+                future.cancel()
+
+
 def derive_all(paths=None, verbose: bool = True, urdf: dict | None = None) -> tuple:
     """(Run, Stages) for the given description files (default: every shipped robot); `urdf` holds
-    the options of URDF files (see `read_description`)."""
-    stages = Stages(verbose)
+    the options of URDF files (see `read_description`). Several files are derived in parallel,
+    one process per core; the result is the same as one after the other."""
     run = Run({}, set(), not paths)
+    paths = list(paths or shipped_robots())
+    stages = Stages(verbose)
     owner: dict[str, str] = {}
-    for path in paths or shipped_robots():
-        stages.robot = Path(path).stem
-        if verbose:
-            print(f"{Path(path).name}", flush=True)
-        description = stages.run("read description", read, path, urdf)
-        name = description.robot.name
-        run.sources[name] = (Path(path).name, description.sha256)
-        files = derive_robot(description, stages)
+    for path, (name, source, files, robot_stages) in zip(paths, _derived(paths, urdf, verbose)):
+        stages.merge(robot_stages)
+        run.sources[name] = source
         for rel in files:
             if rel in owner or rel == MANIFEST:
                 # two robots of one run would overwrite each other's file
