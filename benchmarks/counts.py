@@ -4,6 +4,7 @@ derivation time and the counts of inverse dynamics and mass matrix of every ship
 from __future__ import annotations
 
 import dataclasses
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -24,32 +25,44 @@ def textbook_rnea(n: int) -> dict:
 CHOLESKY_SOLVE_4 = {"mul": 22, "add": 26, "div": 14, "sqrt": 4}
 
 
+# Every derive time of the report is the median of this many runs: one run on a shared machine can
+# be twice another.
+RUNS = 3
+
+
 def derivation(robot: str = "scara") -> dict:
-    """One in-process run of the pipeline for the robot: {"stages": {stage: s}, "total": s,
-    "counts": {function: counts}, "files": {file: text} of its C and Python code}."""
+    """RUNS in-process runs of the pipeline for the robot: {"stages": {stage: median s}, "total":
+    median s, "counts": {function: counts}, "files": {file: text} of its C and Python code}."""
     from derive.app import generate
     from derive.readers.toml import ROBOTS
 
-    t0 = time.perf_counter()
-    files, stages = generate([ROBOTS / f"{robot}.toml"], verbose=False)
-    total = time.perf_counter() - t0
-    times = {(k[1] if isinstance(k, tuple) else k): t for k, t in stages.times.items()
-             if not isinstance(k, tuple) or k[0] == robot}
+    totals, runs = [], []
+    for _ in range(RUNS):
+        t0 = time.perf_counter()
+        files, stages = generate([ROBOTS / f"{robot}.toml"], verbose=False)
+        totals.append(time.perf_counter() - t0)
+        runs.append({(k[1] if isinstance(k, tuple) else k): t for k, t in stages.times.items()
+                     if not isinstance(k, tuple) or k[0] == robot})
+    times = {stage: statistics.median(run[stage] for run in runs) for stage in runs[0]}
+    total = statistics.median(totals)
     code = {rel: files[rel] for rel in (f"c/{robot}.h", f"c/{robot}.c", f"python/{robot}.py")}
     counts = {k: v for k, v in stages.counts.items() if k.startswith(f"{robot}_")}
     return {"stages": times, "total": total, "counts": counts, "files": code}
 
 
 def cli_seconds(robot: str = "scara", command: list | None = None) -> float:
-    """Wall time of `python -m derive derive/robots/ROBOT.toml` (or of `python -m derive COMMAND`)
-    in a fresh interpreter (imports included), writing into a scratch folder so generated/ is left
-    alone."""
+    """Median wall time of RUNS runs of `python -m derive derive/robots/ROBOT.toml` (or of `python
+    -m derive COMMAND`), each in a fresh interpreter (imports included), writing into a scratch
+    folder so generated/ is left alone."""
     args = command or [str(harness.ROOT / "derive" / "robots" / f"{robot}.toml")]
-    with tempfile.TemporaryDirectory() as out:
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "derive", *map(str, args), "--out", out], cwd=harness.ROOT, check=True,
-                       capture_output=True)
-        return time.perf_counter() - t0
+    seconds = []
+    for _ in range(RUNS):
+        with tempfile.TemporaryDirectory() as out:
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "derive", *map(str, args), "--out", out], cwd=harness.ROOT,
+                           check=True, capture_output=True)
+            seconds.append(time.perf_counter() - t0)
+    return statistics.median(seconds)
 
 
 def urdf_command(arm) -> list:

@@ -18,6 +18,7 @@ import math
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -436,6 +437,9 @@ def shipped_robot(name: str, seed: int = 5):
 # robots/, joints held at 0, the tip link: the default tip of derive.readers.urdf, the generated code's
 # kinematics frame, and the model file's tool frame)}. The Panda's fingers are locked, its hand
 # lumped into panda_link7, as tests/urdf_robots.py derives it.
+# The URDF arms' derive times are medians of this many in-process runs (as counts.RUNS).
+DERIVE_RUNS = 3
+
 URDF_ARMS = {
     "ur5": ("ur_description/urdf/ur5_robot.urdf", (), "wrist_3_link"),
     "panda": ("panda_description/urdf/panda.urdf", ("panda_finger_joint1", "panda_finger_joint2"), "panda_link7"),
@@ -447,7 +451,7 @@ class UrdfArm:
     """One URDF arm derived at bench time: its file, locked joints, tip link, description, generated
     files ({relative path: text}: c/NAME.c, c/NAME.h, python/NAME.py, latex/NAME.tex), operation
     counts of its functions (`stages.counts`), the seconds of its derivation's stages and the wall
-    time of the in-process derive_all."""
+    time of the in-process derive_all (each the median of DERIVE_RUNS runs)."""
 
     name: str
     path: Path
@@ -492,19 +496,22 @@ def derive_urdf_arm(name: str, out: Path | None = None) -> UrdfArm:
     path = urdf_file(relative)
     if path is None:
         raise FileNotFoundError(f"example-robot-data's {relative}")
-    t0 = time.perf_counter()
-    run, stages = derive_all([path], verbose=False, urdf={"name": name, "lock": list(lock)})
-    seconds = time.perf_counter() - t0
+    walls, sums = [], []
+    for _ in range(DERIVE_RUNS):  # the median of several: one run on a shared machine can be twice another
+        t0 = time.perf_counter()
+        run, stages = derive_all([path], verbose=False, urdf={"name": name, "lock": list(lock)})
+        walls.append(time.perf_counter() - t0)
+        # the stage times of this robot (keyed by the URDF's robot name, the stage name), or of the run
+        sums.append(sum([t for k, t in stages.times.items() if isinstance(k, tuple)] or list(stages.times.values())))
+    seconds = statistics.median(walls)
     files = dict(run.outputs[name])
     folder = out or BUILD / "urdf" / name
     for rel, text in files.items():
         (folder / rel).parent.mkdir(parents=True, exist_ok=True)
         (folder / rel).write_text(text)
     description = load_urdf(path, name=name, lock=list(lock))
-    # the stage times of this robot (keyed by the URDF's robot name, the stage name), or of the run
-    times = [t for k, t in stages.times.items() if isinstance(k, tuple)] or list(stages.times.values())
     counts = {k: v for k, v in stages.counts.items() if k.startswith(f"{name}_")}
-    return UrdfArm(name, path, tuple(lock), tip, description, files, counts, sum(times), seconds)
+    return UrdfArm(name, path, tuple(lock), tip, description, files, counts, statistics.median(sums), seconds)
 
 
 def urdf_arms(notes: list, names=tuple(URDF_ARMS)) -> dict:

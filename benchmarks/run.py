@@ -9,9 +9,10 @@ write it to benchmarks/RESULTS.md.
 3. Operation counts of every generated function, before CSE, and the CasADi peer (casadi_peer.py).
 4. The SCARA's derivation time, stage by stage.
 5. Every shipped robot (derive/robots/*.toml): joints, derivation time (in process, and `python -m
-   derive` in a fresh interpreter), operation counts of inverse dynamics and mass matrix beside the
-   textbook recursion, and C per call against Pinocchio's C++ rnea and crba on the same robot, from
-   the same scara_bench binaries (its per-robot mode), checked before timing as for the SCARA.
+   derive` in a fresh interpreter; every derive time the median of counts.RUNS = 3 runs), operation
+   counts of inverse dynamics and mass matrix beside the textbook recursion, and C per call against
+   Pinocchio's C++ rnea and crba on the same robot, from the same scara_bench binaries (its
+   per-robot mode), checked before timing as for the SCARA.
 6. Derivatives, every shipped robot: NAME_inverse_dynamics_derivatives against Pinocchio's
    computeRNEADerivatives and CasADi's generated Jacobian of the textbook recursion (the same
    parameter interface), NAME_forward_dynamics_derivatives against computeABADerivatives, from the
@@ -260,7 +261,7 @@ def counts_table(k: dict) -> list:
 
 
 def derivation_table(k: dict) -> list:
-    """Table 4: the SCARA's derivation, stage by stage (one in-process run)."""
+    """Table 4: the SCARA's derivation, stage by stage (medians of counts.RUNS in-process runs)."""
     lines = ["| stage | s |", "|---|---|"]
     lines += [f"| {stage} | {s:.2f} |" for stage, s in k["stages"].items()]
     lines.append(f"| **total (in process)** | **{k['total']:.2f}** |")
