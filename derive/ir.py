@@ -4,7 +4,8 @@ above it):
 - `Description`, `Assumption`: what a reader (derive.readers) makes of a robot file;
 - `Argument`, `Output`, `FunctionSpec`: what a generated function takes and returns, and
   `Program`, the straight-line code it is lowered to (derive.lowering), with its operation count;
-- `InverseKinematicsProgram`, `WrapAngle`: the steps of a closed-form inverse kinematics;
+- `InverseKinematicsProgram`, `Branch`, `WrapAngle`: the steps of a closed-form inverse kinematics
+  (`Decomposition`: one with every branch, as the document explains it);
 - `NewtonEuler`, `Dynamics`, `InverseKinematics`, `BaseParameters`: closed forms the algorithms
   derive and the document prints; `Supplement`: a plug-in's sections of the document;
 - `Derivation`: everything derived for one robot, which the backends only print.
@@ -140,19 +141,57 @@ class WrapAngle(sp.Function):
 
 
 @dataclass(frozen=True)
+class Branch:
+    """One binary choice of a closed form with every branch: the square root it takes, of
+    `radicand` (the branch exists when radicand >= -tolerance * scale, and the root is that of
+    max(radicand, 0) then), named `root`; `sign` (+1, then -1) picks the root's sign; `steps`
+    (symbol, expression) follow the choice, in evaluation order."""
+
+    radicand: sp.Expr
+    scale: sp.Expr
+    root: sp.Symbol
+    sign: sp.Symbol
+    steps: tuple
+
+
+@dataclass(frozen=True)
 class InverseKinematicsProgram:
     """A closed-form inverse kinematics for code: its family (which names its templates), the pose
     and elbow inputs, each named step (symbol, expression) in evaluation order, the reachable set's
     bounds, the parameters it reads, and `extras`, further named expressions its templates print
-    (the SCARA's C2 as numerator and denominator)."""
+    (the SCARA's C2 as numerator and denominator).
+
+    A closed form with every branch (inverse_kinematics_all) has `branches`, nested in order (the
+    steps of each follow its parent's), `steps` the part before the first choice, `pose` the tip
+    pose's entries T[i][j] (rows 0-2), no elbow, and `joints`, the symbols of the joint values that
+    the innermost steps define; solution k takes branch b's sign -1 where bit (len - 1 - b) of k is set."""
 
     family: str
     pose: tuple
-    elbow: sp.Symbol
+    elbow: sp.Symbol | None
     steps: tuple
     reach: tuple
     parameters: tuple
     extras: tuple = ()
+    branches: tuple = ()
+    joints: tuple = ()
+
+    @property
+    def solutions(self) -> int:
+        """The most solutions (branches) there are: 2 per binary choice."""
+        return 2 ** len(self.branches)
+
+
+@dataclass(frozen=True)
+class Decomposition:
+    """A closed form with every branch, for the document: the family, the facts about the axes
+    that put the chain in it, each joint's step in words (joint index, subproblem, what it solves),
+    and the program (InverseKinematicsProgram) whose steps are the formulas."""
+
+    family: str
+    facts: tuple
+    solved: tuple
+    program: InverseKinematicsProgram
 
 
 @dataclass(frozen=True)
@@ -279,7 +318,7 @@ class Derivation:
     programs: list
     assumptions: tuple
     ik: InverseKinematicsProgram | None = None
-    closed_ik: InverseKinematics | None = None
+    closed_ik: InverseKinematics | Decomposition | None = None
     dynamics: Dynamics | None = None
     supplement: Supplement | None = None
     expanded_arm: bool = True

@@ -1,0 +1,103 @@
+"""Every closed-form solution of a 6R arm with a spherical wrist (revolute axes 4, 5, 6 meeting
+at the wrist centre W) and parallel axes 2, 3 (PUMA-, KUKA KR- and ABB IRB-type arms, shoulder
+and elbow offsets included), by Paden-Kahan subproblems, derived from the robot's axes at q = 0
+(derive.algorithms.axes).
+
+With the tip pose (R, p), R_d = R R_T0^T = R1 ... R6 (R_i = rot(h_i, theta_i), R_T0 the tip's
+rotation at q = 0) and o_i points on the axes, the wrist centre is at W_p = p - R_d (p_T0 - W)
+whatever theta4, theta5, theta6; e = W_p - o1 = R1 ((o2 - o1) + R2 (a + R3 b)), a = o3 - o2,
+b = W - o3:
+
+- theta1 (subproblem 4, branch 1): the component of R1^T e along h2 is h2 . (W - o1) (theta2 and
+  theta3 turn about h2);
+- theta3 (subproblem 3, branch 2): |a + R3 b| = |u|, u = R1^T e - (o2 - o1);
+- theta2 (subproblem 1): R2 (a + R3 b) = u;
+- theta5 (subproblem 4, branch 3): h4 . R5 h6 = h4 . y, y = (R1 R2 R3)^T R_d h6;
+- theta4 (subproblem 1): R4 (R5 h6) = y;
+- theta6 (subproblem 1): R6 v = (R1 ... R5)^T R_d v for a constant v across h6.
+
+Up to 8 solutions. Singular sets: theta5 = 0 (h4 parallel to h6: theta4 and theta6 are one
+rotation, split as theta4 = atan2(0, 0) = 0 up to rounding), the wrist centre on axis 1 (no
+theta1 distinguished), the elbow stretched or folded (branch 2's two solutions coincide). At a
+singular pose the solutions that coincide are reported once.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from derive.algorithms.axes import classify, intersection, zero_configuration
+from derive.algorithms.subproblems import (Recorder, dot, foot, joint_values, pose_symbols, rotate, subproblem1,
+                                           subproblem3, subproblem4)
+from derive.ir import Decomposition, InverseKinematicsProgram
+from derive.model import ModelError, Robot
+
+FAMILY = "spherical_wrist"
+
+SOLVED = (
+    (1, "subproblem 4", r"the component of $R_1^{T} e$ along $h_2$ is $h_2 \cdot (W - o_1)$"),
+    (3, "subproblem 3", r"$\lvert a + R_3 b\rvert = \lvert u\rvert$, the elbow"),
+    (2, "subproblem 1", r"$R_2 (a + R_3 b) = u$"),
+    (5, "subproblem 4", r"$h_4 \cdot R_5 h_6 = h_4 \cdot y$, $y = (R_1 R_2 R_3)^{T} R_d h_6$"),
+    (4, "subproblem 1", r"$R_4 (R_5 h_6) = y$"),
+    (6, "subproblem 1", r"$R_6 v = (R_1 \cdots R_5)^{T} R_d v$, $v \perp h_6$"),
+)
+
+
+def derive(robot: Robot) -> Decomposition:
+    """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family."""
+    found = classify(robot)
+    if found.family != FAMILY:
+        raise ModelError(f"robot {robot.name!r}: not of the {FAMILY} family ({found.summary()})")
+    return Decomposition(FAMILY, found.facts, SOLVED, _program(robot))
+
+
+def _program(robot: Robot) -> InverseKinematicsProgram:
+    axes, tool = zero_configuration(robot)
+    h = [a.direction for a in axes]
+    wrist = intersection(axes[3], axes[4])
+    o1, o2 = axes[0].point, axes[1].point
+    o3 = foot(o2, axes[2].point, h[2])
+    rot, pos, entries = pose_symbols()
+    rec = Recorder()
+    r_d = sp.Matrix(3, 3, [rec.scalar(f"Rd{i}{j}", e) for (i, j), e in
+                           zip([(i, j) for i in range(3) for j in range(3)], rot * sp.Matrix(tool[:3, :3]).T)])
+    v = _across(h[5])
+    g6, gv = rec.vector("g6_", r_d * h[5]), rec.vector("gv_", r_d * v)
+    e = rec.vector("e", pos - r_d * (tool[:3, 3] - wrist) - o1)
+    theta1, cs1 = rec.angle("th1", subproblem4(rec, "1", e, h[0], h[1], dot(h[1], wrist - o1)))
+    u = rec.vector("u", rotate(h[0], (cs1[0], -cs1[1]), e) - (o2 - o1))
+    a, b = o3 - o2, wrist - o3
+    theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], b, -a, dot(u, u)))
+    theta2, cs2 = rec.angle("th2", subproblem1(h[1], a + rotate(h[2], cs3, b), u))
+    y, z = g6, gv
+    for k, cs in ((0, cs1), (1, cs2), (2, cs3)):
+        y = rec.vector(f"y{k + 1}_", rotate(h[k], (cs[0], -cs[1]), y))
+        z = rec.vector(f"z{k + 1}_", rotate(h[k], (cs[0], -cs[1]), z))
+    theta5, cs5 = rec.angle("th5", subproblem4(rec, "5", h[3], h[4], h[5], dot(h[3], y)))
+    theta4, cs4 = rec.angle("th4", subproblem1(h[3], rotate(h[4], cs5, h[5]), y))
+    z = rec.vector("z4_", rotate(h[3], (cs4[0], -cs4[1]), z))
+    theta6 = rec.scalar("th6", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z)))
+    joints = joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6))
+    prelude, branches = rec.program()
+    return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), _parameters(robot, prelude, branches), (),
+                                    branches, joints)
+
+
+def _across(direction) -> sp.Matrix:
+    # a constant vector across the axis: the base axis least aligned with it, minus its part along it
+    k = sp.Matrix(direction)
+    base = min((sp.Matrix([1, 0, 0]), sp.Matrix([0, 1, 0]), sp.Matrix([0, 0, 1])), key=lambda b: abs(float(dot(b, k))))
+    return (base - dot(base, k) * k).applyfunc(sp.expand)
+
+
+def _parameters(robot: Robot, prelude, branches) -> tuple:
+    """The robot's parameters the steps read (symbolic lengths), in the parameter vector's order."""
+    used = set().union(*(e.free_symbols for _, e in prelude),
+                       *(e.free_symbols for b in branches for _, e in b.steps),
+                       *(b.radicand.free_symbols | b.scale.free_symbols for b in branches))
+    return tuple(p for p in robot.parameters if p in used)
+
+
+def program(robot: Robot, ik: Decomposition) -> InverseKinematicsProgram:
+    """The steps of every branch, ready to print (templates c/ik/spherical_wrist.j2, python/ik/spherical_wrist.py.j2)."""
+    return ik.program

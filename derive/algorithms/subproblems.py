@@ -1,0 +1,138 @@
+"""The Paden-Kahan subproblems in SymPy, and a recorder that turns a decomposition into named
+steps with binary branches (derive.ir.Branch), the shape in which generated code evaluates every
+solution of a closed-form inverse kinematics.
+
+rot(k, theta) is the rotation by theta about the unit vector k (Rodrigues):
+rot(k, theta) v = cos(theta) v + sin(theta) k x v + (1 - cos(theta)) (k . v) k.
+
+- Subproblem 1: rot(k, theta) p = q. theta = atan2(k . (p x q), p . q - (k . p)(k . q)); at p or q
+  on the axis every theta does and atan2(0, 0) = 0 is taken.
+- Subproblem 4 (IK-Geo's numbering): h . rot(k, theta) p = d, i.e. A cos(theta) + B sin(theta) = C
+  with A = h . p - (k . h)(k . p), B = h . (k x p), C = d - (k . h)(k . p): theta =
+  atan2(B, A) +- atan2(sqrt(A^2 + B^2 - C^2), C), two solutions when the radicand is positive, one
+  (both branches equal) on its boundary, none below. No division, so no branch ever gives NaN.
+- Subproblem 3: |q - rot(k, theta) p| = delta, i.e. q . rot(k, theta) p = (|q|^2 + |p|^2 - delta^2)/2,
+  a subproblem 4.
+- Subproblem 2: rot(k1, theta1) rot(k2, theta2) p = q: theta2 from subproblem 4,
+  k1 . rot(k2, theta2) p = k1 . q, then theta1 from subproblem 1.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from derive.ir import Branch, WrapAngle
+
+
+def dot(a, b) -> sp.Expr:
+    """a . b of two 3-vectors (sympy matrices)."""
+    return sp.expand(sum((x * y for x, y in zip(a, b)), sp.S.Zero))
+
+
+def rotate(k, cos_sin: tuple, v) -> sp.Matrix:
+    """rot(k, theta) v for theta given by (cos theta, sin theta); (c, -s) rotates back."""
+    c, s = cos_sin
+    k, v = sp.Matrix(k), sp.Matrix(v)
+    return (c * v + s * k.cross(v) + (1 - c) * dot(k, v) * k).applyfunc(sp.expand)
+
+
+def subproblem1(k, p, q) -> sp.Expr:
+    """theta with rot(k, theta) p = q (p, q with equal components along and across k)."""
+    k, p, q = sp.Matrix(k), sp.Matrix(p), sp.Matrix(q)
+    return sp.atan2(dot(k, p.cross(q)), dot(p, q) - dot(k, p) * dot(k, q))
+
+
+class Recorder:
+    """Collects named steps (symbol, expression): scalars and vectors that are not constants get a
+    symbol `prefix + name`; `branch` opens a binary choice (its steps are recorded into it from then
+    on). `program()` gives (steps before the first choice, branches)."""
+
+    def __init__(self, prefix: str = "ik_"):
+        self.prefix = prefix
+        self.prelude: list = []
+        self.open: list = []  # (radicand, scale, root, sign, steps) of the branches opened so far
+        self.names: set = set()
+
+    def _steps(self) -> list:
+        return self.open[-1][4] if self.open else self.prelude
+
+    def symbol(self, name: str) -> sp.Symbol:
+        """A fresh real symbol `prefix + name` (each name once)."""
+        if name in self.names:
+            raise ValueError(f"step {name} recorded twice")
+        self.names.add(name)
+        return sp.Symbol(self.prefix + name, real=True)
+
+    def scalar(self, name: str, value) -> sp.Expr:
+        """value, recorded as the step `name` unless it is a number or a symbol already."""
+        value = sp.expand(sp.sympify(value))
+        if value.is_number or value.is_Symbol:
+            return value
+        s = self.symbol(name)
+        self._steps().append((s, value))
+        return s
+
+    def define(self, symbol: sp.Symbol, value) -> None:
+        """Record the step symbol = value as it is (a result the code must name, such as a joint)."""
+        self._steps().append((symbol, value))
+
+    def vector(self, name: str, value) -> sp.Matrix:
+        """A 3-vector, each entry recorded as `name` + x, y or z."""
+        return sp.Matrix([self.scalar(name + axis, e) for axis, e in zip("xyz", value)])
+
+    def angle(self, name: str, value) -> tuple:
+        """The angle `name` (recorded) and its cosine and sine (recorded as c + name, s + name)."""
+        theta = self.scalar(name, value)
+        return theta, (self.scalar("c" + name, sp.cos(theta)), self.scalar("s" + name, sp.sin(theta)))
+
+    def branch(self, name: str, radicand, scale) -> tuple:
+        """Open the binary choice `name` on the square root of radicand: (root, sign) symbols."""
+        radicand = self.scalar("rad_" + name, radicand)
+        scale = self.scalar("scale_" + name, scale)
+        root, sign = self.symbol("root_" + name), self.symbol("sign_" + name)
+        self.open.append((radicand, scale, root, sign, []))
+        return root, sign
+
+    def program(self) -> tuple:
+        """(steps before the first choice, the branches in nesting order)."""
+        return tuple(self.prelude), tuple(Branch(r, sc, root, sign, tuple(steps)) for r, sc, root, sign, steps in self.open)
+
+
+def subproblem4(rec: Recorder, name: str, h, k, p, d) -> sp.Expr:
+    """theta with h . rot(k, theta) p = d, both branches: records A, B, C and the branch `name`;
+    returns the angle atan2(B, A) + sign atan2(root, C) in terms of the branch's symbols."""
+    h, k, p = sp.Matrix(h), sp.Matrix(k), sp.Matrix(p)
+    a = rec.scalar(f"A_{name}", dot(h, p) - dot(k, h) * dot(k, p))
+    b = rec.scalar(f"B_{name}", dot(h, k.cross(p)))
+    c = rec.scalar(f"C_{name}", d - dot(k, h) * dot(k, p))
+    root, sign = rec.branch(name, a ** 2 + b ** 2 - c ** 2, a ** 2 + b ** 2 + c ** 2)
+    return sp.atan2(b, a) + sign * sp.atan2(root, c)
+
+
+def subproblem3(rec: Recorder, name: str, k, p, q, distance_squared) -> sp.Expr:
+    """theta with |q - rot(k, theta) p|^2 = distance_squared, both branches (a subproblem 4)."""
+    return subproblem4(rec, name, q, k, p, (dot(q, q) + dot(p, p) - distance_squared) / 2)
+
+
+def foot(point, axis_point, direction) -> sp.Matrix:
+    """The point of the line (axis_point, unit direction) nearest to `point`."""
+    a, u = sp.Matrix(axis_point), sp.Matrix(direction)
+    return (a + dot(sp.Matrix(point) - a, u) * u).applyfunc(sp.expand)
+
+
+def pose_symbols(prefix: str = "ik_") -> tuple:
+    """(R, p, entries): the tip pose's rotation and position as symbols T_ij, and the 12 entries of
+    rows 0-2 in row-major order (the generated code reads them from T[4 i + j])."""
+    entries = tuple(sp.Symbol(f"{prefix}T{i}{j}", real=True) for i in range(3) for j in range(4))
+    m = sp.Matrix(3, 4, entries)
+    return m[:, :3], m[:, 3], entries
+
+
+def joint_values(rec: Recorder, axes, thetas) -> tuple:
+    """Record q_i = theta_i / gain_i (revolute ones wrapped to [-pi, pi]) as the last steps; their symbols."""
+    out = []
+    for axis, theta in zip(axes, thetas):
+        q = rec.symbol(f"q{axis.index}")
+        value = sp.expand(theta / axis.gain)
+        rec.define(q, WrapAngle(value) if axis.kind == "R" else value)
+        out.append(q)
+    return tuple(out)
