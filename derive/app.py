@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from derive import backends, plugins
+from derive.algorithms.axes import classify
 from derive.algorithms.customized import customizable_chain
 from derive.algorithms.dynamics import closed_form_energies, derive_dynamics
 from derive.algorithms.kinematics import arm_matrix, link_transforms
@@ -67,7 +68,11 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
     `targets` renders its templates, then a paper plug-in adds its own outputs."""
     robot = description.robot
     paper = plugins.paper(description.paper) if description.paper else None
-    family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
+    geometry = stages.run("classify axes", classify, robot)
+    stages.notes.append(f"{robot.name}: " + (f"closed-form family {description.inverse_kinematics} (named by the "
+                                              f"description)" if description.inverse_kinematics else geometry.summary()))
+    named = description.inverse_kinematics or geometry.family
+    family = plugins.inverse_kinematics(named) if named else None
     expanded_arm = arm_matrix_pays(robot)
     if expanded_arm:
         stages.run("forward kinematics", arm_matrix, robot)
@@ -85,7 +90,8 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
         robot, description.title, programs, tuple(description.assumptions), family.program(robot, ik) if family else None,
         ik, dynamics, paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
         Path(description.source).name, link_transforms(robot), arm_matrix(robot) if expanded_arm else None,
-        coriolis, potential, robot_base_parameters(robot) if customizable_chain(robot) is not None else None)
+        coriolis, potential, robot_base_parameters(robot) if customizable_chain(robot) is not None else None,
+        geometry.summary())
     files, models = {}, {}
     for backend in targets:
         models[backend.name] = stages.run(f"print {backend.name}", backend.render_model, derivation)

@@ -328,3 +328,4 @@ class Derivation:
     coriolis: sp.Matrix | None = None  # C(q, qd) in closed form, where `dynamics` is
     potential: sp.Expr | None = None  # V(q), zero at q = 0, where `dynamics` is
     base: BaseParameters | None = None  # the base parameters, where the regressor is generated
+    axes: str = ""  # the axes' classification in words (derive.algorithms.axes): the family, or why none

@@ -35,10 +35,7 @@ def rotate(k, cos_sin: tuple, v) -> sp.Matrix:
     return (c * v + s * k.cross(v) + (1 - c) * dot(k, v) * k).applyfunc(sp.expand)
 
 
-def subproblem1(k, p, q) -> sp.Expr:
-    """theta with rot(k, theta) p = q (p, q with equal components along and across k)."""
-    k, p, q = sp.Matrix(k), sp.Matrix(p), sp.Matrix(q)
-    return sp.atan2(dot(k, p.cross(q)), dot(p, q) - dot(k, p) * dot(k, q))
+
 
 
 class Recorder:
@@ -97,15 +94,43 @@ class Recorder:
         return tuple(self.prelude), tuple(Branch(r, sc, root, sign, tuple(steps)) for r, sc, root, sign, steps in self.open)
 
 
-def subproblem4(rec: Recorder, name: str, h, k, p, d) -> sp.Expr:
+def subproblem1(k, p, q, rec: Recorder | None = None, name: str = "") -> sp.Expr:
+    """theta with rot(k, theta) p = q (p, q with equal components along and across k); with a
+    recorder, atan2's two arguments are recorded as Y_name and X_name."""
+    k, p, q = sp.Matrix(k), sp.Matrix(p), sp.Matrix(q)
+    y, x = dot(k, p.cross(q)), dot(p, q) - dot(k, p) * dot(k, q)
+    if rec is not None:
+        y, x = rec.scalar(f"Y_{name}", y), rec.scalar(f"X_{name}", x)
+    return sp.atan2(y, x)
+
+
+def subproblem4(rec: Recorder, name: str, h, k, p, d, units: tuple | None = None) -> sp.Expr:
     """theta with h . rot(k, theta) p = d, both branches: records A, B, C and the branch `name`;
-    returns the angle atan2(B, A) + sign atan2(root, C) in terms of the branch's symbols."""
+    returns the angle atan2(B, A) + sign atan2(root, C) in terms of the branch's symbols.
+
+    `units` = (u, v): d = u . v of two unit vectors. Where h and p are unit vectors across k (a
+    wrist: A^2 + B^2 = 1, C = d), the radicand 1 - (u . v)^2 is taken as |u x v|^2, which has no
+    cancellation: near a stretched wrist (theta -> 0) 1 - d^2 would leave theta only to sqrt(eps)."""
     h, k, p = sp.Matrix(h), sp.Matrix(k), sp.Matrix(p)
     a = rec.scalar(f"A_{name}", dot(h, p) - dot(k, h) * dot(k, p))
     b = rec.scalar(f"B_{name}", dot(h, k.cross(p)))
     c = rec.scalar(f"C_{name}", d - dot(k, h) * dot(k, p))
-    root, sign = rec.branch(name, a ** 2 + b ** 2 - c ** 2, a ** 2 + b ** 2 + c ** 2)
-    return sp.atan2(b, a) + sign * sp.atan2(root, c)
+    radicand = a ** 2 + b ** 2 - c ** 2
+    if units is not None and _wrist_like(h, k, p, a, b):
+        u, v = (sp.Matrix(x) for x in units)
+        n = rec.vector(f"n{name}_", u.cross(v))
+        radicand = dot(n, n)
+    root, sign = rec.branch(name, radicand, a ** 2 + b ** 2 + c ** 2)
+    centre = sp.atan2(b, a)
+    if centre.is_number and not centre.is_Rational:  # constant A, B: the angle as the nearest double
+        centre = sp.Float(centre.evalf(30), 17)
+    return centre + sign * sp.atan2(root, c)
+
+
+def _wrist_like(h, k, p, a, b) -> bool:
+    # h, p unit and across k: A^2 + B^2 = 1 and C = d (exactly, or to rounding for float geometry)
+    values = (dot(k, h), dot(k, p), sp.expand(a ** 2 + b ** 2 - 1))
+    return all(v.is_number and abs(float(v)) <= 1e-12 for v in values)
 
 
 def subproblem3(rec: Recorder, name: str, k, p, q, distance_squared) -> sp.Expr:

@@ -17,7 +17,7 @@ from derive.backends.c.printer import CPrinter
 from derive.backends.python.printer import NumpyPrinter
 from derive.backends.render import wrapped
 from derive.ir import Derivation, InverseKinematicsProgram, Program
-from derive.model import Robot
+from derive.model import REVOLUTE, Robot
 
 
 def macro(prefix: str, name: str) -> str:
@@ -35,6 +35,8 @@ def assignments(program: Program, printer, index) -> list:
 def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for: Callable, pose: str, parameter_line: Callable) -> dict:
     """Render model of the inverse kinematics in one language: each step printed, by symbol name.
     `pose` formats the k-th pose entry, `parameter_line` the statement that reads a parameter."""
+    if ik.branches:
+        return all_solutions_model(robot, ik, printer_for, parameter_line)
     names = {s: pose.format(k) for k, s in enumerate(ik.pose)}
     names[ik.elbow] = "s_elbow"
     names.update({s: s.name for s, _ in ik.steps})
@@ -46,6 +48,37 @@ def ik_model(robot: Robot, ik: InverseKinematicsProgram, printer_for: Callable, 
         "steps": {s.name: printer.doprint(e) for s, e in (*ik.steps, *ik.extras)},
         "reach": [printer.doprint(b) for b in ik.reach],
         "joints": [q.name for q in robot.q],
+    }
+
+
+def all_solutions_model(robot: Robot, ik: InverseKinematicsProgram, printer_for: Callable,
+                        parameter_line: Callable) -> dict:
+    """Render model of a closed form with every branch (inverse_kinematics_all): the pose entries
+    (name, row, column) that the code reads into locals, the steps before the first choice, and per
+    branch (outermost first) its radicand, scale, root, sign and steps, each (name, printed value);
+    `joints` the joint values' names, `solutions` how many branches there are."""
+    symbols = [*ik.pose, *ik.parameters, *(s for s, _ in ik.steps),
+               *(s for b in ik.branches for s in (b.root, b.sign, *(t for t, _ in b.steps)))]
+    printer = printer_for({s: s.name for s in symbols})
+    used = set().union(*(e.free_symbols for _, e in ik.steps),
+                       *(e.free_symbols for b in ik.branches for _, e in b.steps),
+                       *(b.radicand.free_symbols | b.scale.free_symbols for b in ik.branches))
+
+    def printed(steps):
+        return [(s.name, printer.doprint(e)) for s, e in steps]
+
+    return {
+        "family": ik.family,
+        "params": [parameter_line(p) for p in ik.parameters],
+        "pose": [(s.name, k // 4, k % 4) for k, s in enumerate(ik.pose) if s in used],
+        "prelude": printed(ik.steps),
+        "branches": [{"radicand": printer.doprint(b.radicand), "scale": printer.doprint(b.scale),
+                      "root": b.root.name, "sign": b.sign.name, "steps": printed(b.steps)} for b in ik.branches],
+        "joints": [q.name for q in ik.joints],
+        "revolute": [link.joint == REVOLUTE for link in robot.links],
+        "solutions": ik.solutions,
+        # the solution's slot: branch i's bit, the outermost most significant
+        "slot": " + ".join(f"{2 ** (len(ik.branches) - 1 - i)} * b{i}" for i in range(len(ik.branches))),
     }
 
 

@@ -4629,6 +4629,183 @@ static int puma560_all_finite(const double *x, int n)
     return 1;
 }
 
+/* Rounding slack of the closed form's radicands, relative to their scale (a pose on the border of
+ * the workspace, stretched or folded, stays reachable); the rigid-transform check of its pose;
+ * the joint distance under which two solutions are one. */
+#define PUMA560_IK_RADICAND_TOLERANCE 1e-12
+#define PUMA560_IK_RIGID_TOLERANCE 1e-9
+#define PUMA560_IK_SAME_SOLUTION 1e-9
+
+/* 1 when T is a rigid transform: R^T R = I and the last row (0, 0, 0, 1) to the tolerance, det R > 0. */
+static int puma560_is_rigid(const double T[16])
+{
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            double d = i == j ? -1.0 : 0.0;
+            for (k = 0; k < 3; ++k) {
+                d += T[4 * k + i] * T[4 * k + j];
+            }
+            if (!(fabs(d) <= PUMA560_IK_RIGID_TOLERANCE)) {
+                return 0;
+            }
+        }
+    }
+    if (!(fabs(T[12]) <= PUMA560_IK_RIGID_TOLERANCE && fabs(T[13]) <= PUMA560_IK_RIGID_TOLERANCE
+          && fabs(T[14]) <= PUMA560_IK_RIGID_TOLERANCE && fabs(T[15] - 1.0) <= PUMA560_IK_RIGID_TOLERANCE)) {
+        return 0;
+    }
+    return T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8])
+           + T[2] * (T[4] * T[9] - T[5] * T[8]) > 0.0;
+}
+
+/* 1 when two solutions are the same joint positions (revolute joints modulo 2 pi). */
+static int puma560_same_solution(const double a[6], const double b[6])
+{
+    if (!(fabs(remainder(a[0] - b[0], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(remainder(a[1] - b[1], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(remainder(a[2] - b[2], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(remainder(a[3] - b[3], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(remainder(a[4] - b[4], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(remainder(a[5] - b[5], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    return 1;
+}
+
+int puma560_inverse_kinematics_all(const double p[PUMA560_NP], const double T[16], double free,
+                               double q[PUMA560_IK_SOLUTIONS * PUMA560_NQ], int ok[PUMA560_IK_SOLUTIONS])
+{
+    double sol[PUMA560_IK_SOLUTIONS * 6] = {0.0};
+    int good[PUMA560_IK_SOLUTIONS] = {0};
+    int i, j, count = 0;
+    (void)free;
+    if (!puma560_all_finite(T, 16) || !puma560_all_finite(p, PUMA560_NP) || !puma560_is_rigid(T)) {
+        return -PUMA560_INVALID_INPUT;
+    }
+    {
+        const double ik_T00 = T[0];
+        const double ik_T02 = T[2];
+        const double ik_T03 = T[3];
+        const double ik_T10 = T[4];
+        const double ik_T12 = T[6];
+        const double ik_T13 = T[7];
+        const double ik_T20 = T[8];
+        const double ik_T22 = T[10];
+        const double ik_T23 = T[11];
+        const double ik_ez = ik_T23 - 0.672;
+        const double ik_A_1 = -ik_T13;
+        const double ik_rad_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) - 0.0225150025;
+        const double ik_scale_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) + 0.0225150025;
+        if (ik_rad_1 >= -PUMA560_IK_RADICAND_TOLERANCE * ik_scale_1) {
+            const double ik_root_1 = sqrt(fmax(ik_rad_1, 0.0));
+            int b0;
+            for (b0 = 0; b0 < 2; ++b0) {
+                const double ik_sign_1 = b0 ? -1.0 : 1.0;
+                const double ik_th1 = ik_sign_1*atan((6.664445184938354)*ik_root_1) + atan2(ik_T03, ik_A_1);
+                const double ik_cth1 = cos(ik_th1);
+                const double ik_sth1 = sin(ik_th1);
+                const double ik_ux = ik_T03*ik_cth1 + ik_T13*ik_sth1;
+                const double ik_uy = ik_T13*ik_cth1 - ik_T03*ik_sth1;
+                const double ik_C_3 = 0.19791478625 - 0.5*(ik_ez*ik_ez) - 0.5*(ik_ux*ik_ux) - 0.5*(ik_uy*ik_uy);
+                const double ik_rad_3 = 0.0348408995890292 - (ik_C_3*ik_C_3);
+                const double ik_scale_3 = (ik_C_3*ik_C_3) + 0.0348408995890292;
+                if (ik_rad_3 >= -PUMA560_IK_RADICAND_TOLERANCE * ik_scale_3) {
+                    const double ik_root_3 = sqrt(fmax(ik_rad_3, 0.0));
+                    int b1;
+                    for (b1 = 0; b1 < 2; ++b1) {
+                        const double ik_sign_3 = b1 ? -1.0 : 1.0;
+                        const double ik_th3 = ik_sign_3*atan2(ik_root_3, ik_C_3) + 1.6177742431429796;
+                        const double ik_cth3 = cos(ik_th3);
+                        const double ik_sth3 = sin(ik_th3);
+                        const double ik_Y_2 = (0.0203)*ik_cth3*ik_ez - 0.4318*ik_cth3*ik_ux - 0.4318*ik_ez*ik_sth3 + (0.4318)*ik_ez - 0.0203*ik_sth3*ik_ux;
+                        const double ik_X_2 = (0.4318)*ik_cth3*ik_ez + (0.0203)*ik_cth3*ik_ux + (0.0203)*ik_ez*ik_sth3 - 0.4318*ik_sth3*ik_ux + (0.4318)*ik_ux;
+                        const double ik_th2 = atan2(ik_Y_2, ik_X_2);
+                        const double ik_cth2 = cos(ik_th2);
+                        const double ik_sth2 = sin(ik_th2);
+                        const double ik_y1_x = ik_T02*ik_cth1 + ik_T12*ik_sth1;
+                        const double ik_y1_y = ik_T12*ik_cth1 - ik_T02*ik_sth1;
+                        const double ik_z1_x = ik_T00*ik_cth1 + ik_T10*ik_sth1;
+                        const double ik_z1_y = ik_T10*ik_cth1 - ik_T00*ik_sth1;
+                        const double ik_y2_x = ik_T22*ik_sth2 + ik_cth2*ik_y1_x;
+                        const double ik_y2_z = ik_T22*ik_cth2 - ik_sth2*ik_y1_x;
+                        const double ik_z2_x = ik_T20*ik_sth2 + ik_cth2*ik_z1_x;
+                        const double ik_z2_z = ik_T20*ik_cth2 - ik_sth2*ik_z1_x;
+                        const double ik_y3_x = ik_cth3*ik_y2_x + ik_sth3*ik_y2_z;
+                        const double ik_y3_z = ik_cth3*ik_y2_z - ik_sth3*ik_y2_x;
+                        const double ik_z3_x = ik_cth3*ik_z2_x + ik_sth3*ik_z2_z;
+                        const double ik_z3_z = ik_cth3*ik_z2_z - ik_sth3*ik_z2_x;
+                        const double ik_n5_x = -ik_y1_y;
+                        const double ik_rad_5 = (ik_n5_x*ik_n5_x) + (ik_y3_x*ik_y3_x);
+                        const double ik_scale_5 = (ik_y3_z*ik_y3_z) + 1.0;
+                        if (ik_rad_5 >= -PUMA560_IK_RADICAND_TOLERANCE * ik_scale_5) {
+                            const double ik_root_5 = sqrt(fmax(ik_rad_5, 0.0));
+                            int b2;
+                            for (b2 = 0; b2 < 2; ++b2) {
+                                const double ik_sign_5 = b2 ? -1.0 : 1.0;
+                                const double ik_th5 = ik_sign_5*atan2(ik_root_5, ik_y3_z);
+                                const double ik_cth5 = cos(ik_th5);
+                                const double ik_sth5 = sin(ik_th5);
+                                const double ik_Y_4 = -ik_sth5*ik_y1_y;
+                                const double ik_X_4 = -ik_sth5*ik_y3_x;
+                                const double ik_th4 = atan2(ik_Y_4, ik_X_4);
+                                const double ik_cth4 = cos(ik_th4);
+                                const double ik_sth4 = sin(ik_th4);
+                                const double ik_z4_x = ik_cth4*ik_z3_x + ik_sth4*ik_z1_y;
+                                const double ik_z4_y = ik_cth4*ik_z1_y - ik_sth4*ik_z3_x;
+                                const double ik_X_6 = ik_cth5*ik_z4_x + ik_sth5*ik_z3_z;
+                                const double ik_th6 = atan2(ik_z4_y, ik_X_6);
+                                const double ik_q1 = remainder(ik_th1, 2.0*PUMA560_PI);
+                                const double ik_q2 = remainder(ik_th2, 2.0*PUMA560_PI);
+                                const double ik_q3 = remainder(ik_th3, 2.0*PUMA560_PI);
+                                const double ik_q4 = remainder(ik_th4, 2.0*PUMA560_PI);
+                                const double ik_q5 = remainder(ik_th5, 2.0*PUMA560_PI);
+                                const double ik_q6 = remainder(ik_th6, 2.0*PUMA560_PI);
+                                const int k = 4 * b0 + 2 * b1 + 1 * b2;
+                                sol[6 * k + 0] = ik_q1;
+                                sol[6 * k + 1] = ik_q2;
+                                sol[6 * k + 2] = ik_q3;
+                                sol[6 * k + 3] = ik_q4;
+                                sol[6 * k + 4] = ik_q5;
+                                sol[6 * k + 5] = ik_q6;
+                                good[k] = 1;
+                            }
+                        }
+
+                    }
+                }
+
+            }
+        }
+
+    }
+    for (i = 0; i < PUMA560_IK_SOLUTIONS; ++i) { /* coinciding branches (a singular pose) count once */
+        for (j = 0; j < i && good[i]; ++j) {
+            if (good[j] && puma560_same_solution(&sol[6 * j], &sol[6 * i])) {
+                good[i] = 0;
+            }
+        }
+        count += good[i];
+    }
+    for (i = 0; i < PUMA560_IK_SOLUTIONS * 6; ++i) {
+        q[i] = good[i / 6] ? sol[i] : 0.0;
+    }
+    for (i = 0; i < PUMA560_IK_SOLUTIONS; ++i) {
+        ok[i] = good[i];
+    }
+    return count;
+}
+
 /* In-place Cholesky M = L L^T (lower triangle); 0 when a pivot is not clearly positive (relative
  * to M's largest diagonal entry), else 1. */
 static int puma560_cholesky(double M[36])

@@ -167,6 +167,18 @@ void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NG], const doubl
  */
 void puma560_inverse_dynamics_f(const float p[PUMA560_NP], const float q[PUMA560_NQ], const float qd[PUMA560_NQ], const float qdd[PUMA560_NQ], float tau[PUMA560_NQ]);
 
+#define PUMA560_IK_SOLUTIONS 8 /* the most solutions of puma560_inverse_kinematics_all */
+
+/* Inverse kinematics, every solution in closed form (spherical wrist family,
+ * Paden-Kahan subproblems): the joint positions q of each solution for the tip pose T (4x4,
+ * row-major, as puma560_forward_kinematics gives it). Solution k is q[k * PUMA560_NQ ...], valid
+ * where ok[k] is 1; revolute joints are wrapped to [-pi, pi], joint limits are not applied. Each
+ * distinct solution appears once (at a singular pose the coinciding branches give one
+ * representative, never NaN); invalid slots hold zeros. `free` is unused (no free joint). Returns
+ * the number of solutions (0 when T is out of reach) or -PUMA560_INVALID_INPUT (non-finite
+ * input, or T not a rigid transform to PUMA560_IK_RIGID_TOLERANCE; q and ok untouched). */
+int puma560_inverse_kinematics_all(const double p[PUMA560_NP], const double T[16], double free,
+                               double q[PUMA560_IK_SOLUTIONS * PUMA560_NQ], int ok[PUMA560_IK_SOLUTIONS]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
  * Returns PUMA560_OK, or PUMA560_SINGULAR when M is singular or not positive definite

@@ -9262,6 +9262,144 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     )
 
 
+IK_SOLUTIONS = 8  # the most solutions of inverse_kinematics_all
+# Rounding slack of the closed form's radicands, relative to their scale (a pose on the border of
+# the workspace, stretched or folded, stays reachable); the rigid-transform check of its pose; the
+# joint distance under which two solutions are one.
+IK_RADICAND_TOLERANCE = 1e-12
+IK_RIGID_TOLERANCE = 1e-9
+IK_SAME_SOLUTION = 1e-9
+_REVOLUTE = numpy.array([True, True, True, True, True, True])
+
+
+def inverse_kinematics_all(T, p, free=None):
+    """Every closed-form solution of the inverse kinematics (spherical wrist family,
+    Paden-Kahan subproblems) for the tip pose T, shape (..., 4, 4), as forward_kinematics gives it.
+
+    Returns (q, ok): q of shape (..., IK_SOLUTIONS, NQ), ok of shape (..., IK_SOLUTIONS), True
+    where the slot holds a solution (revolute joints wrapped to [-pi, pi], joint limits not
+    applied; invalid slots hold zeros). Each distinct solution appears once: at a singular pose the
+    coinciding branches give one representative, never NaN. A pose out of reach gives ok all
+    False. `free` is unused (no free joint). Raises ValueError for non-finite input or a T that
+    is not a rigid transform to IK_RIGID_TOLERANCE.
+    """
+    T, batch = _rigid_poses(T)
+    P = _parameters(p)
+    ik_T00 = T[..., 0, 0]
+    ik_T02 = T[..., 0, 2]
+    ik_T03 = T[..., 0, 3]
+    ik_T10 = T[..., 1, 0]
+    ik_T12 = T[..., 1, 2]
+    ik_T13 = T[..., 1, 3]
+    ik_T20 = T[..., 2, 0]
+    ik_T22 = T[..., 2, 2]
+    ik_T23 = T[..., 2, 3]
+    ik_ez = ik_T23 - 0.672
+    ik_A_1 = -ik_T13
+    ik_rad_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) - 0.0225150025
+    ik_scale_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) + 0.0225150025
+    q = numpy.zeros(batch + (IK_SOLUTIONS, NQ))
+    ok = numpy.zeros(batch + (IK_SOLUTIONS,), dtype=bool)
+    good0 = (ik_rad_1 >= -IK_RADICAND_TOLERANCE * ik_scale_1)
+    ik_root_1 = numpy.sqrt(numpy.maximum(ik_rad_1, 0.0))
+    for b0 in (0, 1):
+        ik_sign_1 = -1.0 if b0 else 1.0
+        ik_th1 = ik_sign_1*numpy.arctan((6.664445184938354)*ik_root_1) + numpy.arctan2(ik_T03, ik_A_1)
+        ik_cth1 = numpy.cos(ik_th1)
+        ik_sth1 = numpy.sin(ik_th1)
+        ik_ux = ik_T03*ik_cth1 + ik_T13*ik_sth1
+        ik_uy = ik_T13*ik_cth1 - ik_T03*ik_sth1
+        ik_C_3 = 0.19791478625 - 0.5*(ik_ez*ik_ez) - 0.5*(ik_ux*ik_ux) - 0.5*(ik_uy*ik_uy)
+        ik_rad_3 = 0.0348408995890292 - (ik_C_3*ik_C_3)
+        ik_scale_3 = (ik_C_3*ik_C_3) + 0.0348408995890292
+        good1 = good0 & (ik_rad_3 >= -IK_RADICAND_TOLERANCE * ik_scale_3)
+        ik_root_3 = numpy.sqrt(numpy.maximum(ik_rad_3, 0.0))
+        for b1 in (0, 1):
+            ik_sign_3 = -1.0 if b1 else 1.0
+            ik_th3 = ik_sign_3*numpy.arctan2(ik_root_3, ik_C_3) + 1.6177742431429796
+            ik_cth3 = numpy.cos(ik_th3)
+            ik_sth3 = numpy.sin(ik_th3)
+            ik_Y_2 = (0.0203)*ik_cth3*ik_ez - 0.4318*ik_cth3*ik_ux - 0.4318*ik_ez*ik_sth3 + (0.4318)*ik_ez - 0.0203*ik_sth3*ik_ux
+            ik_X_2 = (0.4318)*ik_cth3*ik_ez + (0.0203)*ik_cth3*ik_ux + (0.0203)*ik_ez*ik_sth3 - 0.4318*ik_sth3*ik_ux + (0.4318)*ik_ux
+            ik_th2 = numpy.arctan2(ik_Y_2, ik_X_2)
+            ik_cth2 = numpy.cos(ik_th2)
+            ik_sth2 = numpy.sin(ik_th2)
+            ik_y1_x = ik_T02*ik_cth1 + ik_T12*ik_sth1
+            ik_y1_y = ik_T12*ik_cth1 - ik_T02*ik_sth1
+            ik_z1_x = ik_T00*ik_cth1 + ik_T10*ik_sth1
+            ik_z1_y = ik_T10*ik_cth1 - ik_T00*ik_sth1
+            ik_y2_x = ik_T22*ik_sth2 + ik_cth2*ik_y1_x
+            ik_y2_z = ik_T22*ik_cth2 - ik_sth2*ik_y1_x
+            ik_z2_x = ik_T20*ik_sth2 + ik_cth2*ik_z1_x
+            ik_z2_z = ik_T20*ik_cth2 - ik_sth2*ik_z1_x
+            ik_y3_x = ik_cth3*ik_y2_x + ik_sth3*ik_y2_z
+            ik_y3_z = ik_cth3*ik_y2_z - ik_sth3*ik_y2_x
+            ik_z3_x = ik_cth3*ik_z2_x + ik_sth3*ik_z2_z
+            ik_z3_z = ik_cth3*ik_z2_z - ik_sth3*ik_z2_x
+            ik_n5_x = -ik_y1_y
+            ik_rad_5 = (ik_n5_x*ik_n5_x) + (ik_y3_x*ik_y3_x)
+            ik_scale_5 = (ik_y3_z*ik_y3_z) + 1
+            good2 = good1 & (ik_rad_5 >= -IK_RADICAND_TOLERANCE * ik_scale_5)
+            ik_root_5 = numpy.sqrt(numpy.maximum(ik_rad_5, 0.0))
+            for b2 in (0, 1):
+                ik_sign_5 = -1.0 if b2 else 1.0
+                ik_th5 = ik_sign_5*numpy.arctan2(ik_root_5, ik_y3_z)
+                ik_cth5 = numpy.cos(ik_th5)
+                ik_sth5 = numpy.sin(ik_th5)
+                ik_Y_4 = -ik_sth5*ik_y1_y
+                ik_X_4 = -ik_sth5*ik_y3_x
+                ik_th4 = numpy.arctan2(ik_Y_4, ik_X_4)
+                ik_cth4 = numpy.cos(ik_th4)
+                ik_sth4 = numpy.sin(ik_th4)
+                ik_z4_x = ik_cth4*ik_z3_x + ik_sth4*ik_z1_y
+                ik_z4_y = ik_cth4*ik_z1_y - ik_sth4*ik_z3_x
+                ik_X_6 = ik_cth5*ik_z4_x + ik_sth5*ik_z3_z
+                ik_th6 = numpy.arctan2(ik_z4_y, ik_X_6)
+                ik_q1 = _wrap_angle(ik_th1)
+                ik_q2 = _wrap_angle(ik_th2)
+                ik_q3 = _wrap_angle(ik_th3)
+                ik_q4 = _wrap_angle(ik_th4)
+                ik_q5 = _wrap_angle(ik_th5)
+                ik_q6 = _wrap_angle(ik_th6)
+                k = 4 * b0 + 2 * b1 + 1 * b2
+                q[..., k, :] = numpy.stack(numpy.broadcast_arrays(ik_q1, ik_q2, ik_q3, ik_q4, ik_q5, ik_q6), axis=-1)
+                ok[..., k] = good2
+
+
+
+    _distinct(q, ok)
+    return numpy.where(ok[..., None], q, 0.0), ok
+
+
+def _rigid_poses(T):
+    """T as a float array of shape (..., 4, 4) and its batch shape, after checking that it is finite
+    and a rigid transform (R^T R = I, det R > 0, last row (0, 0, 0, 1), to IK_RIGID_TOLERANCE)."""
+    T = _real_array("T", T)
+    if T.ndim < 2 or T.shape[-2:] != (4, 4):
+        raise ValueError(f"T must have shape (..., 4, 4), got {T.shape}")
+    if not numpy.isfinite(T).all():
+        raise ValueError("T contains non-finite values")
+    R = T[..., :3, :3]
+    gram = numpy.abs(numpy.swapaxes(R, -1, -2) @ R - numpy.eye(3)).max(axis=(-1, -2))
+    last = numpy.abs(T[..., 3, :] - numpy.array([0.0, 0.0, 0.0, 1.0])).max(axis=-1)
+    bad = ~((gram <= IK_RIGID_TOLERANCE) & (last <= IK_RIGID_TOLERANCE) & (numpy.linalg.det(R) > 0.0))
+    if bad.any():
+        k = numpy.argwhere(bad)[0]
+        where = f" at index {tuple(int(i) for i in k)}" if bad.ndim else ""
+        raise ValueError(f"T{where} is not a rigid transform (R^T R - I up to {float(gram[tuple(k)]):.3g}, last row "
+                         f"off by {float(last[tuple(k)]):.3g}, tolerance {IK_RIGID_TOLERANCE:g})")
+    return T, T.shape[:-2]
+
+
+def _distinct(q, ok):
+    """Clear ok[..., j] where solution j repeats an earlier valid one (revolute joints modulo 2 pi)."""
+    for j in range(1, IK_SOLUTIONS):
+        for i in range(j):
+            d = q[..., j, :] - q[..., i, :]
+            d = numpy.where(_REVOLUTE, _wrap_angle(d), d)
+            ok[..., j] &= ~(ok[..., i] & (numpy.abs(d) <= IK_SAME_SOLUTION).all(axis=-1))
+
+
 def _singular(m, scale, otherwise):
     """The ValueError for a mass matrix M that is not clearly positive definite: it names the first
     joint whose diagonal entry of M vanishes (nothing it moves has inertia about its axis, as under

@@ -68,15 +68,15 @@ def _program(robot: Robot) -> InverseKinematicsProgram:
     u = rec.vector("u", rotate(h[0], (cs1[0], -cs1[1]), e) - (o2 - o1))
     a, b = o3 - o2, wrist - o3
     theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], b, -a, dot(u, u)))
-    theta2, cs2 = rec.angle("th2", subproblem1(h[1], a + rotate(h[2], cs3, b), u))
+    theta2, cs2 = rec.angle("th2", subproblem1(h[1], a + rotate(h[2], cs3, b), u, rec, "2"))
     y, z = g6, gv
     for k, cs in ((0, cs1), (1, cs2), (2, cs3)):
         y = rec.vector(f"y{k + 1}_", rotate(h[k], (cs[0], -cs[1]), y))
         z = rec.vector(f"z{k + 1}_", rotate(h[k], (cs[0], -cs[1]), z))
-    theta5, cs5 = rec.angle("th5", subproblem4(rec, "5", h[3], h[4], h[5], dot(h[3], y)))
-    theta4, cs4 = rec.angle("th4", subproblem1(h[3], rotate(h[4], cs5, h[5]), y))
+    theta5, cs5 = rec.angle("th5", subproblem4(rec, "5", h[3], h[4], h[5], dot(h[3], y), (h[3], y)))
+    theta4, cs4 = rec.angle("th4", subproblem1(h[3], rotate(h[4], cs5, h[5]), y, rec, "4"))
     z = rec.vector("z4_", rotate(h[3], (cs4[0], -cs4[1]), z))
-    theta6 = rec.scalar("th6", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z)))
+    theta6 = rec.scalar("th6", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, "6"))
     joints = joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6))
     prelude, branches = rec.program()
     return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), _parameters(robot, prelude, branches), (),

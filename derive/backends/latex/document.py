@@ -17,7 +17,7 @@ from decimal import Decimal
 import sympy as sp
 
 from derive.backends.latex.printer import DocumentLatexPrinter
-from derive.ir import BaseParameters, Derivation, Supplement, operation_count
+from derive.ir import BaseParameters, Decomposition, Derivation, Supplement, operation_count
 from derive.model import PRISMATIC, Robot
 from derive.simplification import trig_pairs
 
@@ -388,6 +388,58 @@ def inverse_kinematics(ik, tex: Latex) -> dict:
     return {"steps": steps, "reach": [tex.expr(b) for b in ik.reach], "N": tex.expr(ik.N), "M": tex.expr(ik.M)}
 
 
+_IK_NAME = re.compile(r"^ik_(?:(c|s)?th(\d+)|(A|B|C|X|Y|rad|scale|root|sign)_(\d+)|T(\d)(\d)|Rd(\d)(\d)|q(\d+)|(.*?)_?([xyz]))$")
+
+
+def _ik_symbol(name: str) -> str | None:
+    """LaTeX for a step of a closed form with every branch (derive.algorithms.subproblems names
+    them ik_...): th1 -> theta_1 (c, s: its cosine and sine), A_1 -> A_1, rad_1 -> Delta_1,
+    root_1 -> sqrt(Delta_1), sign_1 -> sigma_1, T01 -> T_{01}, Rd01 -> R_{d,01}, e1_x -> (e_1)_x."""
+    m = _IK_NAME.match(name)
+    if not m:
+        return None
+    trig, angle, kind, index, ti, tj, ri, rj, q, vector, axis = m.groups()
+    if angle:
+        theta = _indexed_tex(r"\theta", angle)
+        return {None: theta, "c": rf"\cos{theta}", "s": rf"\sin{theta}"}[trig]
+    if kind:
+        return {"rad": rf"\Delta_{{{index}}}", "root": rf"\sqrt{{\Delta_{{{index}}}}}", "sign": rf"\sigma_{{{index}}}",
+                "scale": rf"\Sigma_{{{index}}}"}.get(kind, rf"{kind}_{{{index}}}")
+    if ti:
+        return f"T_{{{ti}{tj}}}"
+    if ri:
+        return f"R_{{d,{ri}{rj}}}"
+    if q:
+        return f"q_{{{q}}}"
+    base = vector.rstrip("_")
+    head = base[0] if base else "v"
+    sub = base[1:]
+    return f"({head}_{{{sub}}})_{axis}" if sub else f"{head}_{axis}"
+
+
+def _indexed_tex(base: str, index: str) -> str:
+    return f"{base}_{{{index}}}"
+
+
+def all_solutions(derivation: Derivation, tex: Latex) -> dict | None:
+    """The inverse kinematics with every branch (a Decomposition): the family, the axes' facts,
+    each joint's subproblem, and the steps in order, branch by branch."""
+    ik = derivation.closed_ik
+    if not isinstance(ik, Decomposition):
+        return None
+    program = ik.program
+    symbols = [*(s for s, _ in program.steps), *program.pose,
+               *(s for b in program.branches for s in (b.root, b.sign, *(t for t, _ in b.steps)))]
+    notation = {s.name: _ik_symbol(s.name) for s in symbols if _ik_symbol(s.name)}
+    printer = Latex(derivation.robot, {**tex.printer.notation, **notation})
+    branches = [{"sign": printer.expr(b.sign), "radicand": printer.expr(b.radicand), "scale": printer.expr(b.scale),
+                 "steps": [printer.equation(printer.expr(s), e) for s, e in b.steps]} for b in program.branches]
+    return {"family": text(ik.family.replace("_", " ")), "facts": [text(f) for f in ik.facts],
+            "solved": [{"joint": j, "how": text(how), "what": what} for j, how, what in ik.solved],
+            "prelude": [printer.equation(printer.expr(s), e) for s, e in program.steps],
+            "branches": branches, "solutions": program.solutions}
+
+
 def joint_variables(robot: Robot, tex: Latex) -> str:
     """The joint vector in the document's notation, e.g. (\\theta_1, \\theta_2, d_3, \\theta_4)^T."""
     return r"\left(" + ", ".join(tex.expr(q) for q in robot.q) + r"\right)^{T}"
@@ -423,6 +475,7 @@ def latex_model(derivation: Derivation, backend=None) -> dict:
     always; the inverse kinematics when derived; M, c, g when the closed forms were derived
     (`dynamics`); and whatever sections a `supplement` (e.g. a paper's) adds, in its notation."""
     robot, title, dynamics, ik = derivation.robot, derivation.title, derivation.dynamics, derivation.closed_ik
+    ik = None if isinstance(ik, Decomposition) else ik
     supplement = derivation.supplement or Supplement()
     tex = Latex(robot, supplement.notation)
     expanded = derivation.expanded_arm
@@ -436,6 +489,8 @@ def latex_model(derivation: Derivation, backend=None) -> dict:
         "origins": None if robot.is_dh else joint_table(robot, tex),
         "kinematics": forward_kinematics(robot, tex, derivation.link_transforms, derivation.arm),
         "ik": inverse_kinematics(ik, tex) if ik else None,
+        "ik_all": all_solutions(derivation, tex),
+        "axes": text(derivation.axes),
         "general": general_split(robot, dynamics, tex) if dynamics else None,
         "energies": coriolis_and_energies(robot, dynamics, derivation.coriolis, derivation.potential, tex)
         if dynamics and derivation.coriolis is not None and derivation.potential is not None else None,

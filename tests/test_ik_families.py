@@ -1,0 +1,264 @@
+"""Every closed-form inverse-kinematics solution of the arms in a family (derive.algorithms.ik:
+spherical_wrist, three_parallel), generated in C and Python, against references that share none
+of the derivation:
+
+- Pinocchio's forward kinematics, built from the same description (the PUMA 560's DH table via
+  tests/reference.py, the URDFs by Pinocchio's own parser), takes random q within the joint
+  limits to a pose and checks every solution returned for it;
+- EAIK (PyPI `eaik`, a test-only peer: IK-Geo's subproblems at run time) counts the real
+  solutions of the same pose, on axes and offsets read off Pinocchio at q = 0 (its least-squares
+  "solutions" and repeats are not counted);
+- the C and the Python give the same solutions.
+"""
+import ctypes
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import reference as ref
+from generated_code import DOUBLE_P, import_module_from
+from paths import GENERATED
+from robot_models import LIMITS, PARAMETERS
+from test_robots import compile_shared
+from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
+
+from derive.algorithms.axes import classify
+from derive.app import derive_all
+from derive.readers import read
+from derive.readers.toml import ROBOTS
+
+INVALID_INPUT = 3
+POSITION = 1e-10  # of the reach
+ROTATION = 1e-10
+SAME = 1e-6  # rad: solutions closer than this are one
+FAST, SLOW = 60, 1000  # random configurations per robot in the fast and the slow tier
+# robot -> family, as classification must find it; the URDFs are derived at test time
+FAMILIES = {"puma560": "spherical_wrist", "ur5": "three_parallel", "ur10": "three_parallel", "kinova": "spherical_wrist"}
+FAST_ROBOTS = ("puma560", "ur5")
+
+
+@dataclass
+class Arm:
+    """A robot in a family: its generated Python and C, Pinocchio's model and tip frame, the
+    parameter vector, the joint limits, the EAIK peer and the reach (the length scale of errors)."""
+
+    name: str
+    py: object
+    lib: object
+    model: object
+    data: object
+    tip: int
+    p: dict
+    pv: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    peer: object
+    tip0: np.ndarray
+    reach: float
+
+    def pose(self, q) -> np.ndarray:
+        """Pinocchio's tip pose at q."""
+        pin.framesForwardKinematics(self.model, self.data, configuration(self.model, q))
+        return self.data.oMf[self.tip].homogeneous.copy()
+
+    def c_solve(self, T, q_out=None):
+        """(count, q (IK_SOLUTIONS, NQ), ok) of the C inverse_kinematics_all."""
+        n, k = self.py.NQ, self.py.IK_SOLUTIONS
+        q = np.full(k * n, np.nan) if q_out is None else q_out
+        ok = (ctypes.c_int * k)(*([-1] * k))
+        t = np.ascontiguousarray(T, float).reshape(16) if q_out is None else q_out
+        fn = getattr(self.lib, f"{self.name}_inverse_kinematics_all")
+        fn.restype = ctypes.c_int
+        count = fn(self.pv.ctypes.data_as(DOUBLE_P), t.ctypes.data_as(DOUBLE_P), ctypes.c_double(0.0),
+                   q.ctypes.data_as(DOUBLE_P), ok)
+        return count, q.reshape(k, n), np.array(ok[:], dtype=bool)
+
+    def eaik_count(self, T) -> int:
+        """The number of distinct exact solutions EAIK finds for the pose T."""
+        target = T.copy()
+        target[:3, :3] = T[:3, :3] @ self.tip0[:3, :3].T  # EAIK's tip has the base's orientation at q = 0
+        found = self.peer.IK(target)
+        exact = [np.asarray(q) for q, ls in zip(found.Q, found.is_LS) if not ls]
+        distinct: list = []
+        for q in exact:
+            if all(_joint_distance(q, other) > SAME for other in distinct):
+                distinct.append(q)
+        return len(distinct)
+
+
+def _joint_distance(a, b) -> float:
+    return float(np.abs(np.remainder(np.asarray(a) - b + np.pi, 2 * np.pi) - np.pi).max())
+
+
+def _eaik_peer(model, data, tip):
+    """EAIK's robot from Pinocchio's axes (world Jacobian at q = 0) and joint origins there, and the
+    tip's pose at q = 0; the reach is the sum of the offsets."""
+    from eaik.IK_HP import HPRobot
+
+    q0 = pin.neutral(model)
+    pin.computeJointJacobians(model, data, q0)
+    pin.framesForwardKinematics(model, data, q0)
+    h = pin.getJointJacobian(model, data, model.njoints - 1, pin.WORLD)[3:].T
+    o = np.array([data.oMi[j].translation for j in range(1, model.njoints)])
+    tip0 = data.oMf[tip].homogeneous.copy()
+    offsets = np.vstack([o[0], np.diff(o, axis=0), tip0[:3, 3] - o[-1]])
+    return HPRobot(h, offsets), tip0, float(np.linalg.norm(offsets, axis=1).sum())
+
+
+def _limits(model, n):
+    low, high = model.lowerPositionLimit, model.upperPositionLimit
+    if model.nq != n:  # continuous joints: a full turn
+        return np.full(n, -np.pi), np.full(n, np.pi)
+    return np.maximum(low, -np.pi), np.minimum(high, np.pi)
+
+
+def _shipped(name, tmp_path):
+    robot = read(ROBOTS / f"{name}.toml", None).robot
+    p = PARAMETERS[name]()
+    model, data = ref.pinocchio_model(robot, p)
+    tip = model.getFrameId("tool")
+    py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_ik")
+    lib = compile_shared(GENERATED / "c" / f"{name}.c", tmp_path)
+    limits = LIMITS[name]
+    return py, lib, model, data, tip, p, limits.lower, limits.upper
+
+
+def _urdf(name, tmp_path):
+    relative, options = URDFS[name]
+    path = urdf_path(relative)
+    run, _ = derive_all([path], verbose=False, urdf={**options, "name": name})
+    for rel, content in run.outputs[name].items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(content)
+    model, data = pinocchio_reference(path, options.get("lock", ()))
+    py = import_module_from(tmp_path / "python" / f"{name}.py", f"{name}_ik")
+    doc = (tmp_path / "python" / f"{name}.py").read_text()
+    tip_name = options.get("tip") or doc.split("Kinematics: frame ", 1)[1].split(" in frame ", 1)[0].split()[0]
+    lib = compile_shared(tmp_path / "c" / f"{name}.c", tmp_path)
+    p = py.urdf_params()
+    return (py, lib, model, data, model.getFrameId(tip_name), p, *_limits(model, py.NQ))
+
+
+@pytest.fixture(scope="module")
+def arms(tmp_path_factory):
+    """name -> Arm, each robot derived (URDFs) or loaded (shipped) once per module."""
+    cache: dict = {}
+
+    def get(name):
+        if name not in cache:
+            pytest.importorskip("eaik")
+            folder = tmp_path_factory.mktemp(name)
+            py, lib, model, data, tip, p, lower, upper = (_urdf if name in URDFS else _shipped)(name, folder)
+            peer, tip0, reach = _eaik_peer(model, data, tip)
+            pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
+            cache[name] = Arm(name, py, lib, model, data, tip, p, pv, lower, upper, peer, tip0, reach)
+        return cache[name]
+    return get
+
+
+def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
+    """Random q within the limits -> Pinocchio's pose -> every solution; the worst errors and the counts."""
+    rng = np.random.default_rng(seed)
+    qs = rng.uniform(arm.lower, arm.upper, (samples, arm.py.NQ))
+    poses = np.array([arm.pose(q) for q in qs])
+    q_all, ok = arm.py.inverse_kinematics_all(poses, arm.p)
+    assert q_all.shape == (samples, arm.py.IK_SOLUTIONS, arm.py.NQ) and ok.shape == (samples, arm.py.IK_SOLUTIONS)
+    worst = {"position": 0.0, "rotation": 0.0, "original": 0.0, "closest pair": np.inf, "c vs python": 0.0}
+    counts = {}
+    for q, T, sols, good in zip(qs, poses, q_all, ok):
+        found = sols[good]
+        assert np.isfinite(sols).all()
+        for s in found:
+            got = arm.pose(s)
+            worst["position"] = max(worst["position"], np.abs(got[:3, 3] - T[:3, 3]).max() / arm.reach)
+            worst["rotation"] = max(worst["rotation"], np.abs(got[:3, :3] - T[:3, :3]).max())
+        worst["original"] = max(worst["original"], min(_joint_distance(s, q) for s in found))
+        for i in range(len(found)):
+            for j in range(i):
+                worst["closest pair"] = min(worst["closest pair"], _joint_distance(found[i], found[j]))
+        n, c_q, c_ok = arm.c_solve(T)
+        assert n == good.sum() and (c_ok == good).all()
+        worst["c vs python"] = max(worst["c vs python"], np.abs(c_q - sols).max())
+        key = (int(good.sum()), arm.eaik_count(T))
+        counts[key] = counts.get(key, 0) + 1
+    return {"worst": worst, "counts": counts}
+
+
+def _assert_good(arm: Arm, result: dict):
+    worst, counts = result["worst"], result["counts"]
+    assert worst["position"] <= POSITION and worst["rotation"] <= ROTATION, worst
+    assert worst["original"] <= 1e-8, worst  # the configuration the pose came from is among the solutions
+    assert worst["closest pair"] > SAME, worst  # no solution twice
+    # the same formulas in two libms (C's, numpy's): rounding, amplified near a singular set (a
+    # wrist almost stretched splits theta4, theta6 by 1/sin(theta5))
+    assert worst["c vs python"] <= 1e-9, worst
+    assert all(ours == peer for ours, peer in counts), counts  # as many as EAIK finds, pose by pose
+
+
+def test_the_families_are_recognised():
+    """Classification from the descriptions: the PUMA has a spherical wrist, the UR arms three
+    parallel axes; the others say why they are in no family."""
+    for name, family in FAMILIES.items():
+        path = ROBOTS / f"{name}.toml" if name not in URDFS else urdf_path(URDFS[name][0])
+        assert classify(read(path, URDFS[name][1] if name in URDFS else None).robot).family == family, name
+    stanford = classify(read(ROBOTS / "stanford.toml", None).robot)
+    assert stanford.family is None and "3 prismatic" in stanford.summary() and "4, 5, 6 meet" in stanford.summary()
+    so100 = classify(read(urdf_path(URDFS["so100"][0]), {}).robot)
+    assert so100.family is None and "axes 5, 6 are 0.0202 apart" in so100.summary()
+
+
+@pytest.mark.parametrize("name", FAST_ROBOTS)
+def test_every_solution_reproduces_the_pose(name, arms):
+    arm = arms(name)
+    _assert_good(arm, _check(arm, FAST))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(FAMILIES))
+def test_every_solution_reproduces_the_pose_many_samples(name, arms):
+    arm = arms(name)
+    result = _check(arm, SLOW, seed=1)
+    print(name, result, file=sys.stderr)
+    _assert_good(arm, result)
+
+
+@pytest.mark.parametrize("name", FAST_ROBOTS)
+def test_unreachable_singular_and_bad_poses(name, arms):
+    arm = arms(name)
+    py, k = arm.py, arm.py.IK_SOLUTIONS
+    far = arm.pose(np.zeros(py.NQ))
+    far[:3, 3] += 10 * arm.reach
+    q, ok = py.inverse_kinematics_all(far, arm.p)
+    assert not ok.any() and (q == 0).all() and arm.c_solve(far)[0] == 0
+    # the wrist singularity (q5 = 0) and next to it: representatives, each reproducing the pose,
+    # never NaN (the radicand of theta5 is |u x v|^2, which keeps theta5 to rounding near 0)
+    for q5 in (0.0, 1e-9, -3e-7):
+        T = arm.pose(np.array([0.3, -0.7, 0.9, 0.4, q5, -0.2]))
+        q, ok = py.inverse_kinematics_all(T, arm.p)
+        assert np.isfinite(q).all() and 0 < ok.sum() <= k
+        for s in q[ok]:
+            assert np.abs(arm.pose(s) - T).max() <= 1e-12 * max(1.0, arm.reach)
+    # batches broadcast, one pose's answer as alone
+    batch = np.stack([T, far, arm.pose(np.full(py.NQ, 0.5))]).reshape(3, 1, 4, 4)
+    qb, okb = py.inverse_kinematics_all(batch, arm.p)
+    assert qb.shape == (3, 1, k, py.NQ) and (okb[0, 0] == ok).all() and not okb[1].any()
+    # bad input
+    for bad in (np.full((4, 4), np.nan), 1.01 * T, np.eye(3), np.diag([1.0, 1.0, -1.0, 1.0])):
+        with pytest.raises(ValueError):
+            py.inverse_kinematics_all(bad, arm.p)
+        if bad.shape == (4, 4):
+            assert arm.c_solve(bad)[0] == -INVALID_INPUT
+
+
+@pytest.mark.parametrize("name", FAST_ROBOTS)
+def test_the_c_is_alias_safe(name, arms):
+    """q may be the same array as T (its first 16 entries)."""
+    arm = arms(name)
+    T = arm.pose(np.array([0.1, -0.4, 0.8, 1.2, -0.6, 2.0]))
+    count, want, ok = arm.c_solve(T)
+    shared = np.zeros(arm.py.IK_SOLUTIONS * arm.py.NQ)
+    shared[:16] = T.reshape(16)
+    got = arm.c_solve(T, q_out=shared)
+    assert got[0] == count and (got[2] == ok).all() and np.array_equal(got[1], want)
