@@ -13,6 +13,7 @@ of the derivation:
 import ctypes
 import sys
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -45,16 +46,16 @@ class Arm:
     parameter vector, the joint limits, the EAIK peer and the reach (the length scale of errors)."""
 
     name: str
-    py: object
-    lib: object
-    model: object
-    data: object
+    py: Any
+    lib: Any
+    model: Any
+    data: Any
     tip: int
     p: dict
     pv: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
-    peer: object
+    peer: Any
     tip0: np.ndarray
     reach: float
 
@@ -166,7 +167,7 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
     q_all, ok = arm.py.inverse_kinematics_all(poses, arm.p)
     assert q_all.shape == (samples, arm.py.IK_SOLUTIONS, arm.py.NQ) and ok.shape == (samples, arm.py.IK_SOLUTIONS)
     worst = {"position": 0.0, "rotation": 0.0, "original": 0.0, "closest pair": np.inf, "c vs python": 0.0}
-    counts = {}
+    counts: dict = {}
     for q, T, sols, good in zip(qs, poses, q_all, ok):
         found = sols[good]
         assert np.isfinite(sols).all()

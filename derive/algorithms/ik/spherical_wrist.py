@@ -26,8 +26,17 @@ from __future__ import annotations
 import sympy as sp
 
 from derive.algorithms.axes import classify, intersection, zero_configuration
-from derive.algorithms.subproblems import (Recorder, dot, foot, joint_values, pose_symbols, rotate, subproblem1,
-                                           subproblem3, subproblem4)
+from derive.algorithms.subproblems import (
+    Recorder,
+    dot,
+    foot,
+    joint_values,
+    pose_symbols,
+    rotate,
+    subproblem1,
+    subproblem3,
+    subproblem4,
+)
 from derive.ir import Decomposition, InverseKinematicsProgram
 from derive.model import ModelError, Robot
 

@@ -25,8 +25,17 @@ from __future__ import annotations
 import sympy as sp
 
 from derive.algorithms.axes import classify, intersection, zero_configuration
-from derive.algorithms.subproblems import (Recorder, dot, foot, joint_values, pose_symbols, rotate, subproblem1,
-                                           subproblem3, subproblem4)
+from derive.algorithms.subproblems import (
+    Recorder,
+    dot,
+    foot,
+    joint_values,
+    pose_symbols,
+    rotate,
+    subproblem1,
+    subproblem3,
+    subproblem4,
+)
 from derive.ir import Decomposition, InverseKinematicsProgram
 from derive.model import ModelError, Robot
 
@@ -38,7 +47,8 @@ SOLVED = (
     (6, "subproblem 1", r"$R_6 (R_d^{T} R_1 h_2) = R_5^{T} h_2$"),
     (3, "subproblem 3", r"$\lvert a + R_3 b\rvert = \lvert u\rvert$, the planar elbow"),
     (2, "subproblem 1", r"$R_2 (a + R_3 b) = u$"),
-    (4, "difference", r"$\theta_4 = (\theta_2 + \theta_3 + \theta_4) - \theta_2 - \theta_3$, the sum from subproblem 1 on $R_2 R_3 R_4$"),
+    (4, "difference", r"$\theta_4 = (\theta_2 + \theta_3 + \theta_4) - \theta_2 - \theta_3$, the sum by "
+                      r"subproblem 1 on $R_2 R_3 R_4$"),
 )
 
 
