@@ -14,7 +14,7 @@ b = W - o3:
 - theta2 (subproblem 1): R2 (a + R3 b) = u;
 - theta5 (subproblem 4, branch 3): h4 . R5 h6 = h4 . y, y = (R1 R2 R3)^T R_d h6;
 - theta4 (subproblem 1): R4 (R5 h6) = y;
-- theta6 (subproblem 1): R6 v = (R1 ... R5)^T R_d v for a constant v across h6.
+- theta6 (subproblem 1): R6 v = (R1 ... R5)^T R_{d} v for a constant v across h6.
 
 Up to 8 solutions. Singular sets: theta5 = 0 (h4 parallel to h6: theta4 and theta6 are one
 rotation, split as theta4 = atan2(0, 0) = 0 up to rounding), the wrist centre on axis 1 (no
@@ -46,9 +46,9 @@ SOLVED = (
     (1, "subproblem 4", r"the component of $R_1^{T} e$ along $h_2$ is $h_2 \cdot (W - o_1)$"),
     (3, "subproblem 3", r"$\lvert a + R_3 b\rvert = \lvert u\rvert$, the elbow"),
     (2, "subproblem 1", r"$R_2 (a + R_3 b) = u$"),
-    (5, "subproblem 4", r"$h_4 \cdot R_5 h_6 = h_4 \cdot y$, $y = (R_1 R_2 R_3)^{T} R_d h_6$"),
+    (5, "subproblem 4", r"$h_4 \cdot R_5 h_6 = h_4 \cdot y$, $y = (R_1 R_2 R_3)^{T} R_{d} h_6$"),
     (4, "subproblem 1", r"$R_4 (R_5 h_6) = y$"),
-    (6, "subproblem 1", r"$R_6 v = (R_1 \cdots R_5)^{T} R_d v$, $v \perp h_6$"),
+    (6, "subproblem 1", r"$R_6 v = (R_1 \cdots R_5)^{T} R_{d} v$, $v \perp h_6$"),
 )
 
 

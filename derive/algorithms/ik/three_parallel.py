@@ -43,8 +43,8 @@ FAMILY = "three_parallel"
 
 SOLVED = (
     (1, "subproblem 4", r"the component of $R_1^{T} e$ along $h_2$ is $h_2 \cdot (X - o_1)$"),
-    (5, "subproblem 4", r"$h_2 \cdot R_5 h_6 = (R_1 h_2) \cdot (R_d h_6)$"),
-    (6, "subproblem 1", r"$R_6 (R_d^{T} R_1 h_2) = R_5^{T} h_2$"),
+    (5, "subproblem 4", r"$h_2 \cdot R_5 h_6 = (R_1 h_2) \cdot (R_{d} h_6)$"),
+    (6, "subproblem 1", r"$R_6 (R_{d}^{T} R_1 h_2) = R_5^{T} h_2$"),
     (3, "subproblem 3", r"$\lvert a + R_3 b\rvert = \lvert u\rvert$, the planar elbow"),
     (2, "subproblem 1", r"$R_2 (a + R_3 b) = u$"),
     (4, "difference", r"$\theta_4 = (\theta_2 + \theta_3 + \theta_4) - \theta_2 - \theta_3$, the sum by "
