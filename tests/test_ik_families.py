@@ -11,7 +11,6 @@ of the derivation:
 - the C and the Python give the same solutions.
 """
 import ctypes
-import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -175,7 +174,11 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
             got = arm.pose(s)
             worst["position"] = max(worst["position"], np.abs(got[:3, 3] - T[:3, 3]).max() / arm.reach)
             worst["rotation"] = max(worst["rotation"], np.abs(got[:3, :3] - T[:3, :3]).max())
-        worst["original"] = max(worst["original"], min(_joint_distance(s, q) for s in found))
+        # the configuration the pose came from is among the solutions, to 1e-8 rad, and to
+        # 1e-11 / |sin q5| next to the wrist singularity (where only q4 + q6, or q6 +- q2 + q3 + q4,
+        # is well conditioned)
+        allowed = 1e-8 + 1e-11 / max(abs(np.sin(q[4])), 1e-300)
+        worst["original"] = max(worst["original"], min(_joint_distance(s, q) for s in found) / allowed)
         for i in range(len(found)):
             for j in range(i):
                 worst["closest pair"] = min(worst["closest pair"], _joint_distance(found[i], found[j]))
@@ -190,7 +193,7 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
 def _assert_good(arm: Arm, result: dict):
     worst, counts = result["worst"], result["counts"]
     assert worst["position"] <= POSITION and worst["rotation"] <= ROTATION, worst
-    assert worst["original"] <= 1e-8, worst  # the configuration the pose came from is among the solutions
+    assert worst["original"] <= 1.0, worst  # in units of the allowed distance
     assert worst["closest pair"] > SAME, worst  # no solution twice
     # the same formulas in two libms (C's, numpy's): rounding, amplified near a singular set (a
     # wrist almost stretched splits theta4, theta6 by 1/sin(theta5))
@@ -220,9 +223,7 @@ def test_every_solution_reproduces_the_pose(name, arms):
 @pytest.mark.parametrize("name", sorted(FAMILIES))
 def test_every_solution_reproduces_the_pose_many_samples(name, arms):
     arm = arms(name)
-    result = _check(arm, SLOW, seed=1)
-    print(name, result, file=sys.stderr)
-    _assert_good(arm, result)
+    _assert_good(arm, _check(arm, SLOW, seed=1))
 
 
 @pytest.mark.parametrize("name", FAST_ROBOTS)
