@@ -140,6 +140,13 @@ class WrapAngle(sp.Function):
     nargs = 1
 
 
+class FoldAngle(sp.Function):
+    """An angle known to lie in [-3 pi, 3 pi] brought into [-pi, pi] by at most one turn (a
+    comparison instead of WrapAngle's remainder); printed per language."""
+
+    nargs = 1
+
+
 @dataclass(frozen=True)
 class Branch:
     """One binary choice of a closed form with every branch: the square root it takes, of

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.ir import Branch, WrapAngle
+from derive.ir import Branch, FoldAngle, WrapAngle
 
 
 def dot(a, b) -> sp.Expr:
@@ -120,10 +120,11 @@ def subproblem4(rec: Recorder, name: str, h, k, p, d, units: tuple | None = None
         u, v = (sp.Matrix(x) for x in units)
         n = rec.vector(f"n{name}_", u.cross(v))
         radicand = dot(n, n)
-    root, sign = rec.branch(name, radicand, a ** 2 + b ** 2 + c ** 2)
     centre = sp.atan2(b, a)
     if centre.is_number and not centre.is_Rational:  # constant A, B: the angle as the nearest double
         centre = sp.Float(centre.evalf(30), 17)
+    centre = rec.scalar(f"phi_{name}", centre)  # before the choice: both branches share it
+    root, sign = rec.branch(name, radicand, a ** 2 + b ** 2 + c ** 2)
     return centre + sign * sp.atan2(root, c)
 
 
@@ -153,11 +154,14 @@ def pose_symbols(prefix: str = "ik_") -> tuple:
 
 
 def joint_values(rec: Recorder, axes, thetas) -> tuple:
-    """Record q_i = theta_i / gain_i (revolute ones wrapped to [-pi, pi]) as the last steps; their symbols."""
+    """Record q_i = theta_i / gain_i (revolute ones wrapped to [-pi, pi]) as the last steps; their
+    symbols. Each theta_i lies in [-2 pi, 2 pi] (an atan2, or the sum of two), so a joint of gain
+    +-1 needs one fold, not a remainder."""
     out = []
     for axis, theta in zip(axes, thetas):
         q = rec.symbol(f"q{axis.index}")
         value = sp.expand(theta / axis.gain)
-        rec.define(q, WrapAngle(value) if axis.kind == "R" else value)
+        wrap = FoldAngle if abs(axis.gain) == 1 else WrapAngle
+        rec.define(q, wrap(value) if axis.kind == "R" else value)
         out.append(q)
     return tuple(out)

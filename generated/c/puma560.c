@@ -4636,6 +4636,12 @@ static int puma560_all_finite(const double *x, int n)
 #define PUMA560_IK_RIGID_TOLERANCE 1e-9
 #define PUMA560_IK_SAME_SOLUTION 1e-9
 
+/* An angle in [-3 pi, 3 pi] brought into [-pi, pi] by at most one turn. */
+static double puma560_fold_angle(double a)
+{
+    return a > PUMA560_PI ? a - 2.0 * PUMA560_PI : (a < -PUMA560_PI ? a + 2.0 * PUMA560_PI : a);
+}
+
 /* 1 when T is a rigid transform: R^T R = I and the last row (0, 0, 0, 1) to the tolerance, det R > 0. */
 static int puma560_is_rigid(const double T[16])
 {
@@ -4659,25 +4665,25 @@ static int puma560_is_rigid(const double T[16])
            + T[2] * (T[4] * T[9] - T[5] * T[8]) > 0.0;
 }
 
-/* 1 when two solutions are the same joint positions (revolute joints modulo 2 pi). */
+/* 1 when two solutions are the same joint positions (revolute joints, in [-pi, pi], modulo 2 pi). */
 static int puma560_same_solution(const double a[6], const double b[6])
 {
-    if (!(fabs(remainder(a[0] - b[0], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+    if (!(fabs(puma560_fold_angle(a[0] - b[0])) <= PUMA560_IK_SAME_SOLUTION)) {
         return 0;
     }
-    if (!(fabs(remainder(a[1] - b[1], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+    if (!(fabs(puma560_fold_angle(a[1] - b[1])) <= PUMA560_IK_SAME_SOLUTION)) {
         return 0;
     }
-    if (!(fabs(remainder(a[2] - b[2], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+    if (!(fabs(puma560_fold_angle(a[2] - b[2])) <= PUMA560_IK_SAME_SOLUTION)) {
         return 0;
     }
-    if (!(fabs(remainder(a[3] - b[3], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+    if (!(fabs(puma560_fold_angle(a[3] - b[3])) <= PUMA560_IK_SAME_SOLUTION)) {
         return 0;
     }
-    if (!(fabs(remainder(a[4] - b[4], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+    if (!(fabs(puma560_fold_angle(a[4] - b[4])) <= PUMA560_IK_SAME_SOLUTION)) {
         return 0;
     }
-    if (!(fabs(remainder(a[5] - b[5], 2.0*PUMA560_PI)) <= PUMA560_IK_SAME_SOLUTION)) {
+    if (!(fabs(puma560_fold_angle(a[5] - b[5])) <= PUMA560_IK_SAME_SOLUTION)) {
         return 0;
     }
     return 1;
@@ -4705,6 +4711,7 @@ int puma560_inverse_kinematics_all(const double p[PUMA560_NP], const double T[16
         const double ik_T23 = T[11];
         const double ik_ez = ik_T23 - 0.672;
         const double ik_A_1 = -ik_T13;
+        const double ik_phi_1 = atan2(ik_T03, ik_A_1);
         const double ik_rad_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) - 0.0225150025;
         const double ik_scale_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) + 0.0225150025;
         if (ik_rad_1 >= -PUMA560_IK_RADICAND_TOLERANCE * ik_scale_1) {
@@ -4712,7 +4719,7 @@ int puma560_inverse_kinematics_all(const double p[PUMA560_NP], const double T[16
             int b0;
             for (b0 = 0; b0 < 2; ++b0) {
                 const double ik_sign_1 = b0 ? -1.0 : 1.0;
-                const double ik_th1 = ik_sign_1*atan((6.664445184938354)*ik_root_1) + atan2(ik_T03, ik_A_1);
+                const double ik_th1 = ik_phi_1 + ik_sign_1*atan((6.664445184938354)*ik_root_1);
                 const double ik_cth1 = cos(ik_th1);
                 const double ik_sth1 = sin(ik_th1);
                 const double ik_ux = ik_T03*ik_cth1 + ik_T13*ik_sth1;
@@ -4765,12 +4772,12 @@ int puma560_inverse_kinematics_all(const double p[PUMA560_NP], const double T[16
                                 const double ik_z4_y = ik_cth4*ik_z1_y - ik_sth4*ik_z3_x;
                                 const double ik_X_6 = ik_cth5*ik_z4_x + ik_sth5*ik_z3_z;
                                 const double ik_th6 = atan2(ik_z4_y, ik_X_6);
-                                const double ik_q1 = remainder(ik_th1, 2.0*PUMA560_PI);
-                                const double ik_q2 = remainder(ik_th2, 2.0*PUMA560_PI);
-                                const double ik_q3 = remainder(ik_th3, 2.0*PUMA560_PI);
-                                const double ik_q4 = remainder(ik_th4, 2.0*PUMA560_PI);
-                                const double ik_q5 = remainder(ik_th5, 2.0*PUMA560_PI);
-                                const double ik_q6 = remainder(ik_th6, 2.0*PUMA560_PI);
+                                const double ik_q1 = puma560_fold_angle(ik_th1);
+                                const double ik_q2 = puma560_fold_angle(ik_th2);
+                                const double ik_q3 = puma560_fold_angle(ik_th3);
+                                const double ik_q4 = puma560_fold_angle(ik_th4);
+                                const double ik_q5 = puma560_fold_angle(ik_th5);
+                                const double ik_q6 = puma560_fold_angle(ik_th6);
                                 const int k = 4 * b0 + 2 * b1 + 1 * b2;
                                 sol[6 * k + 0] = ik_q1;
                                 sol[6 * k + 1] = ik_q2;

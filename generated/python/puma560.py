@@ -9296,6 +9296,7 @@ def inverse_kinematics_all(T, p, free=None):
     ik_T23 = T[..., 2, 3]
     ik_ez = ik_T23 - 0.672
     ik_A_1 = -ik_T13
+    ik_phi_1 = numpy.arctan2(ik_T03, ik_A_1)
     ik_rad_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) - 0.0225150025
     ik_scale_1 = (ik_A_1*ik_A_1) + (ik_T03*ik_T03) + 0.0225150025
     q = numpy.zeros(batch + (IK_SOLUTIONS, NQ))
@@ -9304,7 +9305,7 @@ def inverse_kinematics_all(T, p, free=None):
     ik_root_1 = numpy.sqrt(numpy.maximum(ik_rad_1, 0.0))
     for b0 in (0, 1):
         ik_sign_1 = -1.0 if b0 else 1.0
-        ik_th1 = ik_sign_1*numpy.arctan((6.664445184938354)*ik_root_1) + numpy.arctan2(ik_T03, ik_A_1)
+        ik_th1 = ik_phi_1 + ik_sign_1*numpy.arctan((6.664445184938354)*ik_root_1)
         ik_cth1 = numpy.cos(ik_th1)
         ik_sth1 = numpy.sin(ik_th1)
         ik_ux = ik_T03*ik_cth1 + ik_T13*ik_sth1
@@ -9355,12 +9356,12 @@ def inverse_kinematics_all(T, p, free=None):
                 ik_z4_y = ik_cth4*ik_z1_y - ik_sth4*ik_z3_x
                 ik_X_6 = ik_cth5*ik_z4_x + ik_sth5*ik_z3_z
                 ik_th6 = numpy.arctan2(ik_z4_y, ik_X_6)
-                ik_q1 = _wrap_angle(ik_th1)
-                ik_q2 = _wrap_angle(ik_th2)
-                ik_q3 = _wrap_angle(ik_th3)
-                ik_q4 = _wrap_angle(ik_th4)
-                ik_q5 = _wrap_angle(ik_th5)
-                ik_q6 = _wrap_angle(ik_th6)
+                ik_q1 = _fold_angle(ik_th1)
+                ik_q2 = _fold_angle(ik_th2)
+                ik_q3 = _fold_angle(ik_th3)
+                ik_q4 = _fold_angle(ik_th4)
+                ik_q5 = _fold_angle(ik_th5)
+                ik_q6 = _fold_angle(ik_th6)
                 k = 4 * b0 + 2 * b1 + 1 * b2
                 q[..., k, :] = numpy.stack(numpy.broadcast_arrays(ik_q1, ik_q2, ik_q3, ik_q4, ik_q5, ik_q6), axis=-1)
                 ok[..., k] = good2
@@ -9391,12 +9392,17 @@ def _rigid_poses(T):
     return T, T.shape[:-2]
 
 
+def _fold_angle(angle):
+    """An angle in [-3 pi, 3 pi] brought into [-pi, pi] by at most one turn (as the C's fold)."""
+    return numpy.where(angle > numpy.pi, angle - 2.0 * numpy.pi, numpy.where(angle < -numpy.pi, angle + 2.0 * numpy.pi, angle))
+
+
 def _distinct(q, ok):
     """Clear ok[..., j] where solution j repeats an earlier valid one (revolute joints modulo 2 pi)."""
     for j in range(1, IK_SOLUTIONS):
         for i in range(j):
             d = q[..., j, :] - q[..., i, :]
-            d = numpy.where(_REVOLUTE, _wrap_angle(d), d)
+            d = numpy.where(_REVOLUTE, _fold_angle(d), d)
             ok[..., j] &= ~(ok[..., i] & (numpy.abs(d) <= IK_SAME_SOLUTION).all(axis=-1))
 
 

@@ -36,7 +36,7 @@ from derive.algorithms.subproblems import (
     subproblem3,
     subproblem4,
 )
-from derive.ir import Decomposition, InverseKinematicsProgram
+from derive.ir import Decomposition, FoldAngle, InverseKinematicsProgram
 from derive.model import ModelError, Robot
 
 FAMILY = "three_parallel"
@@ -86,7 +86,7 @@ def _program(robot: Robot) -> InverseKinematicsProgram:
     a, b = o3 - o2, o4 - o3
     theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], b, -a, dot(u, u)))
     theta2 = rec.scalar("th2", subproblem1(h[1], a + rotate(h[2], cs3, b), u, rec, "2"))
-    theta4 = rec.scalar("th4", sum234 - theta2 - theta3)
+    theta4 = rec.scalar("th4", FoldAngle(FoldAngle(sum234 - theta2) - theta3))  # each fold from [-3 pi, 3 pi]
     joints = joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6))
     prelude, branches = rec.program()
     return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), _parameters(robot, prelude, branches), (),

@@ -25,5 +25,8 @@ class CPrinter(CodePrinterMixin, C99CodePrinter):
         # floating literals everywhere: 2 must not become an int division partner, 1e20 no integer
         return self._print_Rational(expr)
 
+    def _print_FoldAngle(self, expr):
+        return f"{self.prefix}_fold_angle({self._print(expr.args[0])})"
+
     def _print_WrapAngle(self, expr):
         return f"remainder({self._print(expr.args[0])}, 2.0*{self.prefix.upper()}_PI)"

@@ -388,7 +388,8 @@ def inverse_kinematics(ik, tex: Latex) -> dict:
     return {"steps": steps, "reach": [tex.expr(b) for b in ik.reach], "N": tex.expr(ik.N), "M": tex.expr(ik.M)}
 
 
-_IK_NAME = re.compile(r"^ik_(?:(c|s)?th(\d+)|(A|B|C|X|Y|rad|scale|root|sign)_(\d+)|T(\d)(\d)|Rd(\d)(\d)|q(\d+)|(.*?)_?([xyz]))$")
+_IK_NAME = re.compile(r"^ik_(?:(c|s)?th(\d+)|(A|B|C|X|Y|phi|rad|scale|root|sign)_(\d+)|T(\d)(\d)|Rd(\d)(\d)|q(\d+)"
+                      r"|(.*?)_?([xyz]))$")
 
 
 def _ik_symbol(name: str) -> str | None:
@@ -404,7 +405,7 @@ def _ik_symbol(name: str) -> str | None:
         return {None: theta, "c": rf"\cos{theta}", "s": rf"\sin{theta}"}[trig]
     if kind:
         return {"rad": rf"\Delta_{{{index}}}", "root": rf"\sqrt{{\Delta_{{{index}}}}}", "sign": rf"\sigma_{{{index}}}",
-                "scale": rf"\Sigma_{{{index}}}"}.get(kind, rf"{kind}_{{{index}}}")
+                "scale": rf"\Sigma_{{{index}}}", "phi": rf"\varphi_{{{index}}}"}.get(kind, rf"{kind}_{{{index}}}")
     if ti:
         return f"T_{{{ti}{tj}}}"
     if ri:

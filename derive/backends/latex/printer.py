@@ -81,3 +81,6 @@ class DocumentLatexPrinter(LatexPrinter):
 
     def _print_WrapAngle(self, expr):
         return self._function("wrap", *expr.args)
+
+    def _print_FoldAngle(self, expr):
+        return self._function("wrap", *expr.args)

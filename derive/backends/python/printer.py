@@ -19,6 +19,9 @@ class NumpyPrinter(CodePrinterMixin, NumPyPrinter):
     def _print_WrapAngle(self, expr):
         return f"_wrap_angle({self._print(expr.args[0])})"
 
+    def _print_FoldAngle(self, expr):
+        return f"_fold_angle({self._print(expr.args[0])})"
+
 
 class ScalarPrinter(CodePrinterMixin, PythonCodePrinter):
     """Python printer for one sample in plain floats (`math.cos`, no numpy); `names` maps symbols
