@@ -11,6 +11,7 @@ of the derivation:
 - the C and the Python give the same solutions.
 """
 import ctypes
+import subprocess
 from dataclasses import dataclass
 from typing import Any
 
@@ -18,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import reference as ref
-from generated_code import DOUBLE_P, import_module_from
+from generated_code import DOUBLE_P, find_tool, import_module_from
 from paths import GENERATED
 from robot_models import LIMITS, PARAMETERS
 from test_robots import compile_shared
@@ -264,3 +265,47 @@ def test_the_c_is_alias_safe(name, arms):
     shared[:16] = T.reshape(16)
     got = arm.c_solve(T, q_out=shared)
     assert got[0] == count and (got[2] == ok).all() and np.array_equal(got[1], want)
+
+
+SANITIZED_DRIVER = r"""#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "puma560.h"
+/* every argument in a heap block of exactly its size: valid, singular, unreachable, NaN, non-rigid and aliased */
+int main(void) {
+    double *p = calloc(PUMA560_NP, sizeof *p), *T = malloc(16 * sizeof *T);
+    double *q = malloc(PUMA560_IK_SOLUTIONS * PUMA560_NQ * sizeof *q), *joints = malloc(PUMA560_NQ * sizeof *joints);
+    int *ok = malloc(PUMA560_IK_SOLUTIONS * sizeof *ok), k, bad = 0;
+    const double cases[3][6] = {{0.3, -0.7, 0.9, 0.4, 0.5, -0.2}, {0.3, -0.7, 0.9, 0.4, 0.0, -0.2},
+                                {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+    p[PUMA560_P_G] = 9.81;
+    for (k = 0; k < 3; ++k) {
+        memcpy(joints, cases[k], PUMA560_NQ * sizeof *joints);
+        puma560_forward_kinematics(p, joints, T);
+        bad |= puma560_inverse_kinematics_all(p, T, 0.0, q, ok) < 1;
+        memcpy(q, T, 16 * sizeof *T);
+        bad |= puma560_inverse_kinematics_all(p, q, 0.0, q, ok) < 1; /* q aliases T */
+    }
+    T[3] += 100.0;
+    bad |= puma560_inverse_kinematics_all(p, T, 0.0, q, ok) != 0;
+    T[0] = NAN;
+    bad |= puma560_inverse_kinematics_all(p, T, 0.0, q, ok) != -PUMA560_INVALID_INPUT;
+    T[0] = 2.0;
+    bad |= puma560_inverse_kinematics_all(p, T, 0.0, q, ok) != -PUMA560_INVALID_INPUT;
+    free(p); free(T); free(q); free(joints); free(ok);
+    return bad;
+}
+"""
+
+
+@pytest.mark.slow
+def test_the_c_is_clean_under_the_sanitizers(tmp_path):
+    """The PUMA's inverse_kinematics_all under AddressSanitizer and UndefinedBehaviorSanitizer (gcc)."""
+    driver = tmp_path / "driver.c"
+    driver.write_text(SANITIZED_DRIVER)
+    exe = tmp_path / "driver"
+    subprocess.run([find_tool("gcc"), "-std=c99", "-O1", "-Wall", "-Wextra", "-pedantic", "-Werror",
+                    "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g", f"-I{GENERATED / 'c'}",
+                    str(driver), str(GENERATED / "c" / "puma560.c"), "-lm", "-o", str(exe)], check=True)
+    run = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
