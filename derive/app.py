@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from derive import backends, plugins
+from derive.algorithms.axes import classify
 from derive.algorithms.closed_forms import short_forms
 from derive.algorithms.customized import customizable_chain
 from derive.algorithms.dynamics import closed_form_energies, derive_dynamics
@@ -93,7 +94,11 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     closed forms the document prints, a paper's results, and each generated function lowered."""
     robot = description.robot
     paper = plugins.paper(description.paper) if description.paper else None
-    family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
+    geometry = stages.run("classify axes", classify, robot)
+    stages.notes.append(f"{robot.name}: " + (f"closed-form family {description.inverse_kinematics} (named by the "
+                                              f"description)" if description.inverse_kinematics else geometry.summary()))
+    named = description.inverse_kinematics or geometry.family
+    family = plugins.inverse_kinematics(named) if named else None
     expanded_arm = arm_matrix_pays(robot)
     if expanded_arm:
         stages.run("forward kinematics", arm_matrix, robot)
@@ -114,7 +119,8 @@ def derive_description(description: Description, stages: Stages) -> Derived:
         Path(description.source).name, link_transforms(robot), arm_matrix(robot) if expanded_arm else None,
         coriolis, potential, robot_base_parameters(robot) if chain is not None else None, description.repairs,
         stages.run("listing", inverse_dynamics_listing, chain, robot) if chain is not None else None,
-        None if dynamics else stages.run("short closed forms", short_forms, robot, programs))
+        None if dynamics else stages.run("short closed forms", short_forms, robot, programs),
+        geometry.summary())
     return Derived(derivation, paper, results)
 
 

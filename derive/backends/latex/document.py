@@ -17,7 +17,7 @@ from decimal import Decimal
 import sympy as sp
 
 from derive.backends.latex.printer import DocumentLatexPrinter
-from derive.ir import BaseParameters, ShortForms, Supplement, operation_count
+from derive.ir import BaseParameters, Decomposition, Derivation, ShortForms, Supplement, operation_count
 from derive.model import PRISMATIC, Robot
 from derive.simplification import trig_pairs
 
@@ -439,6 +439,59 @@ def inverse_kinematics(ik, tex: Latex) -> dict:
     """The inverse kinematics steps and the reachable annulus."""
     steps = [tex.equation(tex.expr(s), e) for s, e in ik.steps]
     return {"steps": steps, "reach": [tex.expr(b) for b in ik.reach], "N": tex.expr(ik.N), "M": tex.expr(ik.M)}
+
+
+_IK_NAME = re.compile(r"^ik_(?:(c|s)?th(\d+)|(A|B|C|X|Y|phi|rad|scale|root|sign)_(\d+)|T(\d)(\d)|Rd(\d)(\d)|q(\d+)"
+                      r"|(.*?)_?([xyz]))$")
+
+
+def _ik_symbol(name: str) -> str | None:
+    """LaTeX for a step of a closed form with every branch (derive.algorithms.subproblems names
+    them ik_...): th1 -> theta_1 (c, s: its cosine and sine), A_1 -> A_1, rad_1 -> Delta_1,
+    root_1 -> sqrt(Delta_1), sign_1 -> sigma_1, T01 -> T_{01}, Rd01 -> R_{d,01}, e1_x -> (e_1)_x."""
+    m = _IK_NAME.match(name)
+    if not m:
+        return None
+    trig, angle, kind, index, ti, tj, ri, rj, q, vector, axis = m.groups()
+    if angle:
+        theta = _indexed_tex(r"\theta", angle)
+        return {None: theta, "c": rf"\cos{theta}", "s": rf"\sin{theta}"}[trig]
+    if kind:
+        return {"rad": rf"\Delta_{{{index}}}", "root": rf"\sqrt{{\Delta_{{{index}}}}}", "sign": rf"\sigma_{{{index}}}",
+                "scale": rf"\Sigma_{{{index}}}", "phi": rf"\varphi_{{{index}}}"}.get(kind, rf"{kind}_{{{index}}}")
+    if ti:
+        return f"T_{{{ti}{tj}}}"
+    if ri:
+        return f"R_{{d,{ri}{rj}}}"
+    if q:
+        return f"q_{{{q}}}"
+    base = vector.rstrip("_")
+    head = base[0] if base else "v"
+    sub = base[1:]
+    return f"({head}_{{{sub}}})_{axis}" if sub else f"{head}_{axis}"
+
+
+def _indexed_tex(base: str, index: str) -> str:
+    return f"{base}_{{{index}}}"
+
+
+def all_solutions(derivation: Derivation, tex: Latex) -> dict | None:
+    """The inverse kinematics with every branch (a Decomposition): the family, the axes' facts,
+    each joint's subproblem, and the steps in order, branch by branch."""
+    ik = derivation.closed_ik
+    if not isinstance(ik, Decomposition):
+        return None
+    program = ik.program
+    symbols = [*(s for s, _ in program.steps), *program.pose,
+               *(s for b in program.branches for s in (b.root, b.sign, *(t for t, _ in b.steps)))]
+    notation = {s.name: _ik_symbol(s.name) for s in symbols if _ik_symbol(s.name)}
+    printer = Latex(derivation.robot, {**tex.printer.notation, **notation})
+    branches = [{"sign": printer.expr(b.sign), "radicand": printer.expr(b.radicand), "scale": printer.expr(b.scale),
+                 "steps": [printer.equation(printer.expr(s), e) for s, e in b.steps]} for b in program.branches]
+    return {"family": text(ik.family.replace("_", " ")), "facts": [text(f) for f in ik.facts],
+            "solved": [{"joint": j, "how": text(how), "what": what} for j, how, what in ik.solved],
+            "prelude": [printer.equation(printer.expr(s), e) for s, e in program.steps],
+            "branches": branches, "solutions": program.solutions}
 
 
 def joint_variables(robot: Robot, tex: Latex) -> str:

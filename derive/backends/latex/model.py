@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from derive.backends.latex.document import (
     REFERENCES,
     Latex,
+    all_solutions,
     base_parameter_section,
     coriolis_and_energies,
     dh_table,
@@ -18,10 +19,11 @@ from derive.backends.latex.document import (
     joint_table,
     joint_variables,
     short_forms_section,
+    text,
     title_page,
 )
 from derive.backends.latex.listing import listing_section, using_the_code
-from derive.ir import Derivation, Supplement
+from derive.ir import Decomposition, Derivation, Supplement
 
 
 @dataclass(frozen=True)
@@ -42,6 +44,8 @@ class LatexModel:
     origins: dict | None
     kinematics: dict
     ik: dict | None
+    ik_all: dict | None
+    axes: str
     general: dict | None
     energies: dict | None
     short: dict | None
@@ -59,6 +63,7 @@ def latex_model(derivation: Derivation, backend=None) -> LatexModel:
     always; the inverse kinematics when derived; M, c, g when the closed forms were derived
     (`dynamics`); and whatever sections a `supplement` (e.g. a paper's) adds, in its notation."""
     robot, title, dynamics, ik = derivation.robot, derivation.title, derivation.dynamics, derivation.closed_ik
+    ik = None if isinstance(ik, Decomposition) else ik  # a family with every branch: `ik_all`
     supplement = derivation.supplement or Supplement()
     tex = Latex(robot, supplement.notation)
     expanded = derivation.expanded_arm
@@ -72,6 +77,8 @@ def latex_model(derivation: Derivation, backend=None) -> LatexModel:
         "origins": None if robot.is_dh else joint_table(robot, tex, derivation.repairs),
         "kinematics": forward_kinematics(robot, tex, derivation.link_transforms, derivation.arm),
         "ik": inverse_kinematics(ik, tex) if ik else None,
+        "ik_all": all_solutions(derivation, tex),
+        "axes": text(derivation.axes),
         "general": general_split(robot, dynamics, tex) if dynamics else None,
         "energies": coriolis_and_energies(robot, dynamics, derivation.coriolis, derivation.potential, tex)
         if dynamics and derivation.coriolis is not None and derivation.potential is not None else None,
