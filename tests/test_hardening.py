@@ -428,3 +428,10 @@ def test_ik_with_a_zero_link_length(py, c, regular, l1, l2):
         py.inverse_kinematics(off, p)
     code, _ = c.call("inverse_kinematics", vector(py, p), off, out_size=4, elbow=1)
     assert code == SCARA_UNREACHABLE
+
+
+@pytest.mark.parametrize("field, value", [("inverse_kinematics", {"free": 3}), ("inverse_kinematics", 7),
+                                          ("paper", {"name": "padhy1992"}), ("paper", ["padhy1992"])])
+def test_a_table_where_a_plug_ins_name_belongs_is_an_error_naming_the_field(field, value):
+    # once a TypeError (unhashable type: 'dict') from the plug-in lookup
+    refused(arm(**{field: value}), f"arm.toml: {field}", "must be the name of")

@@ -221,6 +221,10 @@ def _inverse_kinematics(value, robot, where):
     # so that a robot without the family's structure is refused with the file's name
     if value is None:
         return None
+    if not isinstance(value, str):  # a table ({free = 3}) or a number: not a family's name
+        raise ModelError(f"{where}: must be the name of an inverse-kinematics family (a string, one of "
+                         f"{', '.join(sorted(plugins.INVERSE_KINEMATICS))}), got {type(value).__name__} {value!r}"[:300]
+                         + "; a free joint for 7-joint arms is not supported yet")
     if value not in plugins.INVERSE_KINEMATICS:
         raise ModelError(f"{where}: unknown solver {value!r} (known: {', '.join(sorted(plugins.INVERSE_KINEMATICS))})")
     try:
@@ -234,6 +238,9 @@ def _paper(value, robot, where):
     # only a registered paper, and only for the robot it is about (its plug-in's check)
     if value is None:
         return None
+    if not isinstance(value, str):
+        raise ModelError(f"{where}: must be the name of a paper (a string, one of {', '.join(sorted(plugins.PAPERS))}), "
+                         f"got {type(value).__name__} {value!r}"[:300])
     if value not in plugins.PAPERS:
         raise ModelError(f"{where}: unknown paper {value!r} (known: {', '.join(sorted(plugins.PAPERS))})")
     plugins.paper_check(value)(robot, where)
