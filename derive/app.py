@@ -18,7 +18,7 @@ from derive.algorithms.kinematics import arm_matrix, link_transforms
 from derive.algorithms.placement import is_right_angled
 from derive.algorithms.regressor import robot_base_parameters
 from derive.ir import Derivation, Description, operation_count
-from derive.lowering import cse_program, expanded_pays, function_specs, grouped_inverse_dynamics
+from derive.lowering import cheapest_forward_dynamics, cse_program, expanded_pays, function_specs, grouped_inverse_dynamics
 from derive.model import ModelError
 from derive.output import MANIFEST, Run
 from derive.readers import ROBOTS, read
@@ -79,6 +79,7 @@ def derive_robot(description: Description, stages: Stages, targets=backends.BACK
     results = paper.derive(robot, dynamics, ik, stages) if paper else None
     specs = stages.run("function specs", function_specs, robot)
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
+    programs = cheapest_forward_dynamics(programs, robot)  # or the templates' Cholesky, where cheaper
     programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
     coriolis, potential = stages.run("coriolis, energies", closed_form_energies, robot, dynamics) if dynamics else (None, None)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import sympy as sp
 
@@ -72,6 +73,19 @@ class FunctionSpec:
     vector: str = "p"
     vector_symbols: tuple = ()
     alternatives: tuple = ()  # other output tuples with the same values (other recursion variants)
+    # a kernel of a hand-written public function of the code templates, which checks what it returns
+    # (forward dynamics: the pivots D): C emits it static and undeclared, Python only as private kernels
+    internal: bool = False
+
+
+class Candidate(NamedTuple):
+    """One recorded program for a generated function, as an algorithm's builder gives it: the
+    temporaries (symbol, expr) in evaluation order, the reduced outputs (row-major, output after
+    output), and the method that built it where a function has several (`Program.method`)."""
+
+    temporaries: list
+    reduced: list
+    method: str = ""
 
 
 @dataclass(frozen=True)
@@ -85,6 +99,7 @@ class Program:
     parameters: tuple
     temporaries: tuple
     outputs: tuple
+    method: str = ""  # the Candidate's method, where its builder names one
 
     @property
     def used_symbols(self) -> set:

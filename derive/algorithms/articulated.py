@@ -38,23 +38,23 @@ from derive.algorithms.customized import Recorder, Recursion, body_variants, mas
 from derive.algorithms.derivatives import joint_seeds
 from derive.algorithms.differentiation import forward_mode
 from derive.algorithms.placement import PRISMATIC, Chain
+from derive.ir import Candidate
 from derive.model import Robot
 
-FUNCTIONS = ("forward_dynamics", "mass_matrix_inverse", "forward_dynamics_derivatives")
 PIVOTS = "D"  # the trailing n reduced outputs of every candidate: the pivots of M = L^T D L
 METHODS = {"forward_dynamics": ("articulated_body", "ltdl_solve", "inverse_times_forces"),
            "mass_matrix_inverse": ("ltdl",),
            "forward_dynamics_derivatives": ("ltdl_solve", "inverse_times_forces")}
-
-
-class Candidate(NamedTuple):
-    """One program for a generated function: the method that built it, the temporaries (symbol,
-    expr) in evaluation order, and the reduced outputs (the function's outputs, row-major, then
-    the n pivots D_i)."""
-
-    method: str
-    temporaries: list
-    reduced: list
+# Each method in words, for the generated code's documentation ("cholesky": the code templates' own
+# factorization over the generated mass_matrix and nonlinear_effects, where it is cheaper)
+METHOD_WORDS = {"articulated_body": "the articulated-body algorithm in closed form",
+                "ltdl_solve": "an LTDL solve (M = L^T D L factored in closed form)",
+                "inverse_times_forces": "M^-1 (tau - h) with M^-1 in closed form",
+                "ltdl": "M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form",
+                "cholesky": "a Cholesky solve over mass_matrix and nonlinear_effects",
+                "cholesky_inverse": "Cholesky solves over mass_matrix",
+                "cholesky_derivatives": "Cholesky solves over mass_matrix, nonlinear_effects and "
+                                        "inverse_dynamics_derivatives"}
 
 
 class Factor(NamedTuple):
@@ -473,10 +473,21 @@ def candidates(name: str, robot: Robot, chain: Chain) -> list:
     """[Candidate] of the generated function `name` (one of FUNCTIONS, else []), one per method."""
     if name not in BUILDERS:
         return []
-    return [Candidate(method, *program_parts(*BUILDERS[name](chain, robot, method))) for method in METHODS[name]]
+    return [Candidate(*program_parts(*BUILDERS[name](chain, robot, method)), method) for method in METHODS[name]]
 
 
 def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
     """[(temporaries, reduced)] as `derive.customized.function_candidates`: the reduced outputs are
     the function's (row-major), then the n pivots D_i (see the module's docstring)."""
     return [(c.temporaries, c.reduced) for c in candidates(name, robot, chain)]
+
+
+def _builder(name: str):
+    return lambda robot, chain: candidates(name, robot, chain)
+
+
+# The generated functions this module builds: name -> builder(robot, chain) -> [Candidate], one per
+# method (derive.lowering.catalogue collects the tables, the lowering costs them). Their programs are
+# kernels: the code templates' forward_dynamics, mass_matrix_inverse and forward_dynamics_derivatives
+# check the trailing pivots before they write any output.
+FUNCTIONS = {name: _builder(name) for name in BUILDERS}

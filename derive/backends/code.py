@@ -12,6 +12,7 @@ from typing import TypedDict
 import sympy as sp
 
 from derive import naming
+from derive.algorithms.articulated import METHOD_WORDS
 from derive.algorithms.regressor import robot_base_parameters
 from derive.backends.c.printer import CPrinter
 from derive.backends.python.printer import NumpyPrinter
@@ -147,11 +148,43 @@ class AssumptionModel(TypedDict):
 
 
 @dataclass(frozen=True)
+class ForwardDynamics:
+    """How the templates' hand-written forward_dynamics, mass_matrix_inverse and
+    forward_dynamics_derivatives compute: each wraps its generated kernel (checking its pivots
+    before it writes) where one was kept, else factors the generated M by Cholesky; `method` and
+    `inverse_method`, `derivatives_method` say how, in words, for the header and the docstrings."""
+
+    method: str
+    inverse_method: str
+    derivatives_method: str
+    kernel: bool
+    inverse: bool
+    derivatives: bool
+
+    @property
+    def cholesky(self) -> bool:
+        """Whether some function still needs the templates' Cholesky factorization."""
+        return not (self.kernel and self.inverse and self.derivatives)
+
+
+def forward_dynamics_model(programs) -> ForwardDynamics:
+    """The ForwardDynamics of a robot's lowered programs (see derive.lowering.cheapest_forward_dynamics)."""
+    kernels = {p.spec.name: p for p in programs if p.spec.internal}
+
+    def method(name, otherwise="cholesky"):
+        return METHOD_WORDS[kernels[name].method if name in kernels else otherwise]
+    return ForwardDynamics(method("forward_dynamics"), method("mass_matrix_inverse", "cholesky_inverse"),
+                           method("forward_dynamics_derivatives", "cholesky_derivatives"),
+                           "forward_dynamics" in kernels, "mass_matrix_inverse" in kernels,
+                           "forward_dynamics_derivatives" in kernels)
+
+
+@dataclass(frozen=True)
 class CodeModel:
     """What the C and the Python render models share, built once by `code_model`: the robot's
     prefix, the vector sizes, the base parameters' names, the assumptions' parameter sets, the joint
-    vector in words (escaped for the backend), the physical checks of the parameter vector and
-    whether the derivatives are generated."""
+    vector in words (escaped for the backend), the physical checks of the parameter vector,
+    whether the derivatives are generated and how forward dynamics is computed (`forward`)."""
 
     prefix: str
     nq: int
@@ -165,6 +198,7 @@ class CodeModel:
     nonnegative: list
     nonnegative_names: list
     derivatives: bool
+    forward: ForwardDynamics
 
     def fields(self) -> dict:
         """The model's fields by name, as the templates see them."""
@@ -184,4 +218,5 @@ def code_model(derivation: Derivation, backend, escape: Callable[[str], str]) ->
         joints=wrapped(escape("Joint vector: " + joints_doc(robot) + ".")), checks=inertial_checks(robot),
         nonnegative=[(i, macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         nonnegative_names=[(i, v.name) for i, v in nonnegative_parameters(robot)],
-        derivatives=any(p.spec.name == "inverse_dynamics_derivatives" for p in programs))
+        derivatives=any(p.spec.name == "inverse_dynamics_derivatives" for p in programs),
+        forward=forward_dynamics_model(programs))

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms import customized, derivatives, regressor
+from derive.algorithms import articulated, customized, derivatives, regressor
 from derive.algorithms.dynamics import rnea
 from derive.algorithms.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.algorithms.placement import is_right_angled
@@ -21,7 +21,7 @@ THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic'
 # Every function an algorithm module builds on the engine's chain, by name: builder(robot, chain) ->
 # [(temporaries, outputs)], one candidate per variant; the lowering costs them. Each module keeps
 # its own table (FUNCTIONS); this is their union.
-ENGINE: dict = {**customized.FUNCTIONS, **derivatives.FUNCTIONS, **regressor.FUNCTIONS}
+ENGINE: dict = {**customized.FUNCTIONS, **derivatives.FUNCTIONS, **regressor.FUNCTIONS, **articulated.FUNCTIONS}
 # Functions registered from outside the shipped modules (`register`): name -> spec(robot) -> FunctionSpec
 EXTRA: dict = {}
 
@@ -45,11 +45,12 @@ def expanded_pays(robot: Robot) -> bool:
 
 
 def arguments(robot: Robot) -> dict:
-    """The joint-vector arguments q, qd, qdd of the generated functions, by name."""
+    """The joint-vector arguments q, qd, qdd, tau of the generated functions, by name."""
     return {
         "q": Argument("q", robot.q, "joint positions (rad for revolute joints, m for prismatic)"),
         "qd": Argument("qd", robot.qd, "joint velocities (rad/s, m/s)"),
         "qdd": Argument("qdd", robot.qdd, "joint accelerations (rad/s^2, m/s^2)"),
+        "tau": Argument("tau", articulated.tau_symbols(robot), "joint forces (N m, N)"),
     }
 
 
@@ -95,7 +96,8 @@ def function_specs(robot: Robot) -> tuple:
                 (a["q"], a["qd"]), "h", "N m, N", lambda rec: rec(qdd=zeros)),
         dynamic("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N",
                 lambda rec: rec(qd=zeros, qdd=zeros, friction=False)),
-    ) + ((*derivative_specs(robot), *identification_specs(robot), *(spec(robot) for spec in EXTRA.values()))
+    ) + ((*derivative_specs(robot), *forward_dynamics_specs(robot), *identification_specs(robot),
+          *(spec(robot) for spec in EXTRA.values()))
          if customized.customizable_chain(robot) is not None else ())
 
 
@@ -143,6 +145,30 @@ def derivative_specs(robot: Robot) -> tuple:
                      (scalar("kinetic", "J"),)),
         FunctionSpec("potential_energy", "Potential energy of gravity, zero at q = 0.", (a["q"],),
                      (scalar("potential", "J"),)),
+    )
+
+
+def forward_dynamics_specs(robot: Robot) -> tuple:
+    """The kernels of forward dynamics, M^-1 and the derivatives of forward dynamics
+    (derive.algorithms.articulated builds their values, ENGINE): internal, each with the pivots D of
+    M = L^T D L as its last output, which the templates' public functions check before they write."""
+    a, n = arguments(robot), robot.n
+    dynamics = (a["q"], a["qd"], a["tau"])
+
+    def matrix(name, doc):
+        return Output(name, None, f"{n}x{n}, row-major, {doc}", ("NQ", "NQ"), (n, n))
+
+    pivots = Output(articulated.PIVOTS, None, "pivots of M = L^T D L, from the tool inwards", ("NQ",), (n, 1))
+    inverse = matrix("minv", "M^-1 = d qdd / d tau")
+    return (
+        FunctionSpec("forward_dynamics", "Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)) and the pivots of M.",
+                     dynamics, (Output("qdd", None, "joint accelerations (rad/s^2, m/s^2)", ("NQ",), (n, 1)), pivots),
+                     internal=True),
+        FunctionSpec("mass_matrix_inverse", "M(q)^-1 and the pivots of M.", (a["q"],), (inverse, pivots), internal=True),
+        FunctionSpec("forward_dynamics_derivatives", "Derivatives of forward dynamics, -M^-1 dtau/dq and -M^-1 dtau/dqd "
+                     "at qdd = forward_dynamics, M^-1 and the pivots of M.", dynamics,
+                     (matrix("dqdd_dq", "[i, j] = d qdd_i / d q_j"), matrix("dqdd_dqd", "[i, j] = d qdd_i / d qd_j"),
+                      inverse, pivots), internal=True),
     )
 
 

@@ -12,7 +12,7 @@ import sympy as sp
 
 from derive.algorithms import customized
 from derive.algorithms.dynamics import barycentric_robot, rnea
-from derive.ir import FunctionSpec, Output, Program, operation_count
+from derive.ir import Candidate, FunctionSpec, Output, Program, operation_count
 from derive.lowering.catalogue import ENGINE, THOROUGH_JOINTS, arguments, expanded_pays, wrists
 from derive.model import Robot
 from derive.simplification import (
@@ -33,13 +33,14 @@ def _customized_programs(spec: FunctionSpec, robot: Robot) -> list:
     if chain is None:
         return []
     programs = []
-    for temporaries, reduced in ENGINE[spec.name](robot, chain):
+    for candidate in ENGINE[spec.name](robot, chain):
+        temporaries, reduced, method = candidate if isinstance(candidate, Candidate) else Candidate(*candidate)
         outputs, k = [], 0
         for out in spec.outputs:  # the reduced entries, output after output
             outputs.append(dataclasses.replace(out, value=sp.Matrix(out.rows, out.cols, reduced[k:k + out.size])))
             k += out.size
         variant = dataclasses.replace(spec, outputs=tuple(outputs), alternatives=())
-        programs.append(_program(variant, robot, temporaries, reduced))
+        programs.append(dataclasses.replace(_program(variant, robot, temporaries, reduced), method=method))
     return programs
 
 
@@ -65,6 +66,36 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
     if spec.name in ENGINE:  # after the expanded ones: a tie keeps those
         candidates += [(_cost(p), len(candidates) + k, p) for k, p in enumerate(_customized_programs(spec, robot))]
     return min(candidates, key=lambda c: c[:2])[2]
+
+
+def cholesky_counts(n: int, solves: int = 1) -> dict:
+    """Operations of the code templates' Cholesky path besides M and h: tau - h, M = L L^T (and n
+    square roots, not counted), then `solves` pairs of triangular solves."""
+    factor = sum(j * (n - j) for j in range(n))
+    solve = n * (n - 1)
+    return {"mul": factor + solves * solve, "add": factor + solves * solve + n,
+            "div": n * (n - 1) // 2 + solves * 2 * n}
+
+
+def cheapest_forward_dynamics(programs: list, robot: Robot) -> list:
+    """`programs` without the forward_dynamics and forward_dynamics_derivatives kernels that cost
+    more than the templates' Cholesky path over the generated mass_matrix and nonlinear_effects
+    (for the derivatives, inverse_dynamics_derivatives and 3n more pairs of solves), which the
+    templates then use instead: the cheapest method per robot, by the lowering's count."""
+    named = {p.spec.name: p for p in programs}
+    if "mass_matrix" not in named or "nonlinear_effects" not in named:
+        return programs
+    base = [operation_count(named[k]) for k in ("mass_matrix", "nonlinear_effects")]
+    paths = {"forward_dynamics": (base, 1), "forward_dynamics_derivatives": (
+        base + [operation_count(named["inverse_dynamics_derivatives"])] if "inverse_dynamics_derivatives" in named
+        else [], 1 + 3 * robot.n)}
+    dropped = set()
+    for name, (parts, solves) in paths.items():
+        if name in named and parts:
+            total = {k: sum(c.get(k, 0) for c in parts + [cholesky_counts(robot.n, solves)]) for k in ("mul", "add", "div")}
+            if (total["mul"] + total["div"], total["add"]) < _cost(named[name]):
+                dropped.add(name)
+    return [p for p in programs if p.spec.name not in dropped]
 
 
 def _renumbered(temporaries, reduced) -> tuple:

@@ -61,7 +61,9 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     args += [f"const {real} {a.name}[{robot.name.upper()}_NQ]" for a in spec.inputs]
     args += [f"{real} {o.name}[{_output_size(robot, o)}]" for o in spec.outputs]
     return {
-        "name": f"{robot.name}_{spec.name}" + ("_f" if real == "float" else ""),
+        # an internal kernel is static, beside the public function of the same name that wraps it
+        "name": f"{robot.name}_{spec.name}" + ("_kernel" if spec.internal else "") + ("_f" if real == "float" else ""),
+        "static": spec.internal,
         "doc": spec.doc + (" Single precision." if real == "float" else ""),
         "args": args,
         "inputs": [(a.name, a.doc) for a in spec.inputs],

@@ -62,8 +62,12 @@ def python_function(robot: Robot, program: Program) -> dict:
         return f"..., {k}" if o.cols == 1 else f"..., {k // o.cols}, {k % o.cols}"
 
     own = "_parameters(p)" if spec.vector == "p" else "_grouped(beta)"
+    # an internal program gets only its kernels, which the template's public function wraps
+    kernel = f"_{spec.name}_kernel" if spec.internal else f"_{spec.name}"
     return {
         "name": spec.name,
+        "internal": spec.internal,
+        "kernel": kernel,
         "doc": spec.doc,
         "vector": spec.vector,
         "inputs": [a.name for a in spec.inputs],
@@ -81,9 +85,9 @@ def python_function(robot: Robot, program: Program) -> dict:
         "scalar_comment": _scalar_comment(spec, shape),
         # the kernels the public function calls and their parameter vectors (python_model may reroute)
         "note": "",
-        "scalar_kernel": f"_{spec.name}_scalar",
+        "scalar_kernel": f"{kernel}_scalar",
         "scalar_vector": own,
-        "batch_kernel": f"_{spec.name}" if spec.inputs else None,
+        "batch_kernel": kernel if spec.inputs else None,
         "batch_vector": own,
     }
 
@@ -147,9 +151,9 @@ def python_model(derivation: Derivation, backend) -> PythonModel:
     grouped = _route_to_grouped(functions, {p.spec.name: p for p in programs})
     # only the kernels some public function calls are written
     called = {f[k] for f in functions.values() for k in ("scalar_kernel", "batch_kernel")}
-    for f in functions.values():
-        f["writes_kernel"] = f"_{f['name']}" in called
-        f["writes_scalar_kernel"] = f"_{f['name']}_scalar" in called
+    for f in functions.values():  # the templates' public functions call the internal ones
+        f["writes_kernel"] = f["internal"] or f["kernel"] in called
+        f["writes_scalar_kernel"] = f["internal"] or f"{f['kernel']}_scalar" in called
     return PythonModel(
         **common.fields(), param_names=tuple(p.name for p in robot.parameters), functions=tuple(functions.values()),
         beta=grouped, ik=None if ik is None else ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",
