@@ -914,6 +914,568 @@ void cobra600_potential_energy(const double p[COBRA600_NP], const double q[COBRA
     potential[0] = _tmp5;
 }
 
+static void cobra600_forward_dynamics_kernel(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double tau[COBRA600_NQ], double qdd[COBRA600_NQ], double D[COBRA600_NQ])
+{
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
+    const double q1_tau = tau[0];
+    const double q2_tau = tau[1];
+    const double q3_tau = tau[2];
+    const double q4_tau = tau[3];
+    const double g = p[COBRA600_P_G];
+    const double m1 = p[COBRA600_P_M1];
+    const double cx1 = p[COBRA600_P_CX1];
+    const double cy1 = p[COBRA600_P_CY1];
+    const double Izz1 = p[COBRA600_P_IZZ1];
+    const double fv1 = p[COBRA600_P_FV1];
+    const double fc1 = p[COBRA600_P_FC1];
+    const double Ia1 = p[COBRA600_P_IA1];
+    const double m2 = p[COBRA600_P_M2];
+    const double cx2 = p[COBRA600_P_CX2];
+    const double cy2 = p[COBRA600_P_CY2];
+    const double Izz2 = p[COBRA600_P_IZZ2];
+    const double fv2 = p[COBRA600_P_FV2];
+    const double fc2 = p[COBRA600_P_FC2];
+    const double Ia2 = p[COBRA600_P_IA2];
+    const double m3 = p[COBRA600_P_M3];
+    const double cx3 = p[COBRA600_P_CX3];
+    const double cy3 = p[COBRA600_P_CY3];
+    const double Izz3 = p[COBRA600_P_IZZ3];
+    const double fv3 = p[COBRA600_P_FV3];
+    const double fc3 = p[COBRA600_P_FC3];
+    const double Ia3 = p[COBRA600_P_IA3];
+    const double m4 = p[COBRA600_P_M4];
+    const double cx4 = p[COBRA600_P_CX4];
+    const double cy4 = p[COBRA600_P_CY4];
+    const double Izz4 = p[COBRA600_P_IZZ4];
+    const double fv4 = p[COBRA600_P_FV4];
+    const double fc4 = p[COBRA600_P_FC4];
+    const double Ia4 = p[COBRA600_P_IA4];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2;
+    const double _tmp1 = cx2*m2;
+    const double _tmp2 = _tmp1 + (0.275)*m2;
+    const double _tmp3 = -cy2*m2;
+    const double _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3));
+    const double _tmp5 = m3 + m4;
+    const double _tmp6 = cx3*m3;
+    const double _tmp7 = cy3*m3;
+    const double _tmp8 = cx4*m4;
+    const double _tmp9 = cy4*m4;
+    const double _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    const double _tmp11 = C4 + S4;
+    const double _tmp12 = C4 - S4;
+    const double _tmp13 = C4*(_tmp8 + _tmp9);
+    const double _tmp14 = _tmp13 - _tmp11*_tmp9;
+    const double _tmp15 = _tmp13 - _tmp12*_tmp8;
+    const double _tmp16 = _tmp14 + _tmp6;
+    const double _tmp17 = _tmp15 + _tmp7;
+    const double _tmp18 = _tmp16 + (0.275)*_tmp5;
+    const double _tmp19 = _tmp10 + (0.55)*_tmp16 + (0.075625)*_tmp5;
+    const double _tmp20 = _tmp18 + _tmp2;
+    const double _tmp21 = _tmp3 - _tmp17;
+    const double _tmp22 = _tmp19 + _tmp4;
+    const double _tmp23 = C2 + S2;
+    const double _tmp24 = S2 - C2;
+    const double _tmp25 = C2*(_tmp20 + _tmp21);
+    const double _tmp26 = _tmp25 - _tmp21*_tmp23;
+    const double _tmp27 = _tmp22 + (0.65)*_tmp26 + (0.105625)*_tmp5;
+    const double _tmp28 = _tmp0 + _tmp27;
+    const double _tmp29 = C2*(_tmp20 - _tmp21);
+    const double _tmp30 = _tmp29 - _tmp21*_tmp24;
+    const double _tmp31 = _tmp22 + (0.325)*_tmp30;
+    const double _tmp32 = C4*(_tmp8 - _tmp9);
+    const double _tmp33 = _tmp32 - _tmp11*_tmp8;
+    const double _tmp34 = _tmp12*_tmp9 + _tmp32;
+    const double _tmp35 = -0.275*_tmp34 - _tmp10;
+    const double _tmp36 = C2*(_tmp33 - _tmp34);
+    const double _tmp37 = _tmp24*_tmp33 + _tmp36;
+    const double _tmp38 = _tmp35 + (0.325)*_tmp37;
+    const double _tmp39 = (q1_d*q1_d);
+    const double _tmp40 = -0.325*_tmp39;
+    const double _tmp41 = C2*_tmp40;
+    const double _tmp42 = -S2*_tmp40;
+    const double _tmp43 = q1_d + q2_d;
+    const double _tmp44 = (_tmp43*_tmp43);
+    const double _tmp45 = _tmp41 - 0.275*_tmp44;
+    const double _tmp46 = C4*(_tmp45 - _tmp42);
+    const double _tmp47 = _tmp12*_tmp42 + _tmp46;
+    const double _tmp48 = _tmp46 - _tmp11*_tmp45;
+    const double _tmp49 = q4_d - _tmp43;
+    const double _tmp50 = (_tmp49*_tmp49);
+    const double _tmp51 = -_tmp50*_tmp8;
+    const double _tmp52 = -_tmp50*_tmp9;
+    const double _tmp53 = _tmp48*_tmp8 - _tmp47*_tmp9;
+    const double _tmp54 = _tmp45*_tmp5 - _tmp44*_tmp6;
+    const double _tmp55 = -_tmp42*_tmp5 - _tmp44*_tmp7;
+    const double _tmp56 = -_tmp5*g;
+    const double _tmp57 = -_tmp42*_tmp6 - _tmp45*_tmp7;
+    const double _tmp58 = C4*(_tmp51 + _tmp52);
+    const double _tmp59 = _tmp58 - _tmp11*_tmp52;
+    const double _tmp60 = _tmp58 - _tmp12*_tmp51;
+    const double _tmp61 = _tmp54 + _tmp59;
+    const double _tmp62 = _tmp55 + _tmp60;
+    const double _tmp63 = _tmp53 + _tmp57;
+    const double _tmp64 = -_tmp2*_tmp44;
+    const double _tmp65 = -_tmp3*_tmp44;
+    const double _tmp66 = _tmp2*_tmp42 - _tmp3*_tmp41;
+    const double _tmp67 = _tmp61 + _tmp64;
+    const double _tmp68 = _tmp65 - _tmp62;
+    const double _tmp69 = _tmp66 - 0.275*_tmp62 - _tmp63;
+    const double _tmp70 = C2*(_tmp67 + _tmp68);
+    const double _tmp71 = _tmp24*_tmp67 + _tmp70;
+    const double _tmp72 = _tmp69 + (0.325)*_tmp71;
+    const double _tmp73 = Ia1 + _tmp28;
+    const double _tmp74 = Ia2 + _tmp22;
+    const double _tmp75 = Ia3 + _tmp5;
+    const double _tmp76 = Ia4 + _tmp10;
+    const double _tmp77 = 1.0/_tmp76;
+    const double _tmp78 = _tmp35*_tmp77;
+    const double _tmp79 = _tmp31 - _tmp38*_tmp78;
+    const double _tmp80 = _tmp74 - _tmp35*_tmp78;
+    const double _tmp81 = _tmp38*_tmp77;
+    const double _tmp82 = _tmp73 - _tmp38*_tmp81;
+    const double _tmp83 = 1.0/_tmp75;
+    const double _tmp84 = 1.0/_tmp80;
+    const double _tmp85 = _tmp79*_tmp84;
+    const double _tmp86 = _tmp82 - _tmp79*_tmp85;
+    const double _tmp87 = 1.0/_tmp86;
+    const double _tmp88 = q1_tau - _tmp72 - fc1*(((q1_d) > 0) - ((q1_d) < 0)) - fv1*q1_d;
+    const double _tmp89 = q2_tau - _tmp69 - fc2*(((q2_d) > 0) - ((q2_d) < 0)) - fv2*q2_d;
+    const double _tmp90 = q3_tau - _tmp56 - fc3*(((q3_d) > 0) - ((q3_d) < 0)) - fv3*q3_d;
+    const double _tmp91 = q4_tau - _tmp53 - fc4*(((q4_d) > 0) - ((q4_d) < 0)) - fv4*q4_d;
+    const double _tmp92 = _tmp89 - _tmp78*_tmp91;
+    const double _tmp93 = _tmp88 - _tmp81*_tmp91 - _tmp85*_tmp92;
+    const double _tmp94 = _tmp87*_tmp93;
+    const double _tmp95 = _tmp84*_tmp92 - _tmp85*_tmp94;
+    const double _tmp96 = _tmp83*_tmp90;
+    const double _tmp97 = _tmp77*_tmp91 - _tmp78*_tmp95 - _tmp81*_tmp94;
+    qdd[0] = _tmp94;
+    qdd[1] = _tmp95;
+    qdd[2] = _tmp96;
+    qdd[3] = _tmp97;
+    D[0] = _tmp86;
+    D[1] = _tmp80;
+    D[2] = _tmp75;
+    D[3] = _tmp76;
+}
+
+static void cobra600_mass_matrix_inverse_kernel(const double p[COBRA600_NP], const double q[COBRA600_NQ], double minv[COBRA600_NQ * COBRA600_NQ], double D[COBRA600_NQ])
+{
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double m1 = p[COBRA600_P_M1];
+    const double cx1 = p[COBRA600_P_CX1];
+    const double cy1 = p[COBRA600_P_CY1];
+    const double Izz1 = p[COBRA600_P_IZZ1];
+    const double Ia1 = p[COBRA600_P_IA1];
+    const double m2 = p[COBRA600_P_M2];
+    const double cx2 = p[COBRA600_P_CX2];
+    const double cy2 = p[COBRA600_P_CY2];
+    const double Izz2 = p[COBRA600_P_IZZ2];
+    const double Ia2 = p[COBRA600_P_IA2];
+    const double m3 = p[COBRA600_P_M3];
+    const double cx3 = p[COBRA600_P_CX3];
+    const double cy3 = p[COBRA600_P_CY3];
+    const double Izz3 = p[COBRA600_P_IZZ3];
+    const double Ia3 = p[COBRA600_P_IA3];
+    const double m4 = p[COBRA600_P_M4];
+    const double cx4 = p[COBRA600_P_CX4];
+    const double cy4 = p[COBRA600_P_CY4];
+    const double Izz4 = p[COBRA600_P_IZZ4];
+    const double Ia4 = p[COBRA600_P_IA4];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2;
+    const double _tmp1 = cx2*m2;
+    const double _tmp2 = _tmp1 + (0.275)*m2;
+    const double _tmp3 = -cy2*m2;
+    const double _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3));
+    const double _tmp5 = m3 + m4;
+    const double _tmp6 = cx3*m3;
+    const double _tmp7 = cy3*m3;
+    const double _tmp8 = cx4*m4;
+    const double _tmp9 = cy4*m4;
+    const double _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    const double _tmp11 = C4 + S4;
+    const double _tmp12 = S4 - C4;
+    const double _tmp13 = C4*(_tmp8 + _tmp9);
+    const double _tmp14 = _tmp13 - _tmp11*_tmp9;
+    const double _tmp15 = _tmp12*_tmp8 + _tmp13;
+    const double _tmp16 = _tmp14 + _tmp6;
+    const double _tmp17 = _tmp15 + _tmp7;
+    const double _tmp18 = _tmp16 + (0.275)*_tmp5;
+    const double _tmp19 = _tmp10 + (0.55)*_tmp16 + (0.075625)*_tmp5;
+    const double _tmp20 = _tmp18 + _tmp2;
+    const double _tmp21 = _tmp3 - _tmp17;
+    const double _tmp22 = _tmp19 + _tmp4;
+    const double _tmp23 = C2 + S2;
+    const double _tmp24 = S2 - C2;
+    const double _tmp25 = C2*(_tmp20 + _tmp21);
+    const double _tmp26 = _tmp25 - _tmp21*_tmp23;
+    const double _tmp27 = _tmp22 + (0.65)*_tmp26 + (0.105625)*_tmp5;
+    const double _tmp28 = _tmp0 + _tmp27;
+    const double _tmp29 = C2*(_tmp20 - _tmp21);
+    const double _tmp30 = _tmp29 - _tmp21*_tmp24;
+    const double _tmp31 = _tmp22 + (0.325)*_tmp30;
+    const double _tmp32 = C4*(_tmp8 - _tmp9);
+    const double _tmp33 = _tmp32 - _tmp11*_tmp8;
+    const double _tmp34 = _tmp32 - _tmp12*_tmp9;
+    const double _tmp35 = -0.275*_tmp34 - _tmp10;
+    const double _tmp36 = C2*(_tmp33 - _tmp34);
+    const double _tmp37 = _tmp24*_tmp33 + _tmp36;
+    const double _tmp38 = _tmp35 + (0.325)*_tmp37;
+    const double _tmp39 = Ia1 + _tmp28;
+    const double _tmp40 = Ia2 + _tmp22;
+    const double _tmp41 = Ia3 + _tmp5;
+    const double _tmp42 = Ia4 + _tmp10;
+    const double _tmp43 = 1.0/_tmp42;
+    const double _tmp44 = _tmp35*_tmp43;
+    const double _tmp45 = _tmp31 - _tmp38*_tmp44;
+    const double _tmp46 = _tmp40 - _tmp35*_tmp44;
+    const double _tmp47 = _tmp38*_tmp43;
+    const double _tmp48 = _tmp39 - _tmp38*_tmp47;
+    const double _tmp49 = 1.0/_tmp41;
+    const double _tmp50 = 1.0/_tmp46;
+    const double _tmp51 = _tmp45*_tmp50;
+    const double _tmp52 = _tmp48 - _tmp45*_tmp51;
+    const double _tmp53 = 1.0/_tmp52;
+    const double _tmp54 = _tmp44*_tmp51 - _tmp47;
+    const double _tmp55 = -_tmp51*_tmp53;
+    const double _tmp56 = _tmp53*_tmp54;
+    const double _tmp57 = _tmp44*_tmp50;
+    const double _tmp58 = _tmp50 - _tmp51*_tmp55;
+    const double _tmp59 = _tmp54*_tmp55 - _tmp57;
+    const double _tmp60 = _tmp43 + _tmp44*_tmp57 + _tmp54*_tmp56;
+    minv[0] = _tmp53;
+    minv[1] = _tmp55;
+    minv[2] = 0.0;
+    minv[3] = _tmp56;
+    minv[4] = _tmp55;
+    minv[5] = _tmp58;
+    minv[6] = 0.0;
+    minv[7] = _tmp59;
+    minv[8] = 0.0;
+    minv[9] = 0.0;
+    minv[10] = _tmp49;
+    minv[11] = 0.0;
+    minv[12] = _tmp56;
+    minv[13] = _tmp59;
+    minv[14] = 0.0;
+    minv[15] = _tmp60;
+    D[0] = _tmp52;
+    D[1] = _tmp46;
+    D[2] = _tmp41;
+    D[3] = _tmp42;
+}
+
+static void cobra600_forward_dynamics_derivatives_kernel(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double tau[COBRA600_NQ], double dqdd_dq[COBRA600_NQ * COBRA600_NQ], double dqdd_dqd[COBRA600_NQ * COBRA600_NQ], double minv[COBRA600_NQ * COBRA600_NQ], double D[COBRA600_NQ])
+{
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q4_d = qd[3];
+    const double q1_tau = tau[0];
+    const double q2_tau = tau[1];
+    const double q4_tau = tau[3];
+    const double m1 = p[COBRA600_P_M1];
+    const double cx1 = p[COBRA600_P_CX1];
+    const double cy1 = p[COBRA600_P_CY1];
+    const double Izz1 = p[COBRA600_P_IZZ1];
+    const double fv1 = p[COBRA600_P_FV1];
+    const double fc1 = p[COBRA600_P_FC1];
+    const double Ia1 = p[COBRA600_P_IA1];
+    const double m2 = p[COBRA600_P_M2];
+    const double cx2 = p[COBRA600_P_CX2];
+    const double cy2 = p[COBRA600_P_CY2];
+    const double Izz2 = p[COBRA600_P_IZZ2];
+    const double fv2 = p[COBRA600_P_FV2];
+    const double fc2 = p[COBRA600_P_FC2];
+    const double Ia2 = p[COBRA600_P_IA2];
+    const double m3 = p[COBRA600_P_M3];
+    const double cx3 = p[COBRA600_P_CX3];
+    const double cy3 = p[COBRA600_P_CY3];
+    const double Izz3 = p[COBRA600_P_IZZ3];
+    const double fv3 = p[COBRA600_P_FV3];
+    const double Ia3 = p[COBRA600_P_IA3];
+    const double m4 = p[COBRA600_P_M4];
+    const double cx4 = p[COBRA600_P_CX4];
+    const double cy4 = p[COBRA600_P_CY4];
+    const double Izz4 = p[COBRA600_P_IZZ4];
+    const double fv4 = p[COBRA600_P_FV4];
+    const double fc4 = p[COBRA600_P_FC4];
+    const double Ia4 = p[COBRA600_P_IA4];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2;
+    const double _tmp1 = cx2*m2;
+    const double _tmp2 = _tmp1 + (0.275)*m2;
+    const double _tmp3 = -cy2*m2;
+    const double _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3));
+    const double _tmp5 = m3 + m4;
+    const double _tmp6 = cx3*m3;
+    const double _tmp7 = cy3*m3;
+    const double _tmp8 = cx4*m4;
+    const double _tmp9 = cy4*m4;
+    const double _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    const double _tmp11 = (q1_d*q1_d);
+    const double _tmp12 = -0.325*_tmp11;
+    const double _tmp13 = Ia4 + _tmp10;
+    const double _tmp14 = 1.0/_tmp13;
+    const double _tmp15 = C4*(_tmp8 - _tmp9);
+    const double _tmp16 = S4 - C4;
+    const double _tmp17 = _tmp15 - _tmp16*_tmp9;
+    const double _tmp18 = -0.275*_tmp17 - _tmp10;
+    const double _tmp19 = _tmp14*_tmp18;
+    const double _tmp20 = C2*_tmp12;
+    const double _tmp21 = q1_d + q2_d;
+    const double _tmp22 = (_tmp21*_tmp21);
+    const double _tmp23 = (0.275)*_tmp22;
+    const double _tmp24 = _tmp20 - _tmp23;
+    const double _tmp25 = -S2*_tmp12;
+    const double _tmp26 = -C4*_tmp25 - S4*_tmp24;
+    const double _tmp27 = C4*_tmp24 - S4*_tmp25;
+    const double _tmp28 = _tmp26*_tmp8 - _tmp27*_tmp9;
+    const double _tmp29 = q4_tau - _tmp28 - fc4*(((q4_d) > 0) - ((q4_d) < 0)) - fv4*q4_d;
+    const double _tmp30 = _tmp2*_tmp25 - _tmp20*_tmp3;
+    const double _tmp31 = -_tmp24*_tmp7 - _tmp25*_tmp6;
+    const double _tmp32 = _tmp28 + _tmp31;
+    const double _tmp33 = q4_d - _tmp21;
+    const double _tmp34 = (_tmp33*_tmp33);
+    const double _tmp35 = -_tmp34*_tmp9;
+    const double _tmp36 = _tmp34*_tmp8;
+    const double _tmp37 = C4*_tmp35 - S4*_tmp36;
+    const double _tmp38 = _tmp22*_tmp7;
+    const double _tmp39 = -_tmp25*_tmp5 - _tmp38;
+    const double _tmp40 = _tmp37 + _tmp39;
+    const double _tmp41 = _tmp30 - _tmp32 - 0.275*_tmp40;
+    const double _tmp42 = q2_tau - _tmp41 - fc2*(((q2_d) > 0) - ((q2_d) < 0)) - fv2*q2_d;
+    const double _tmp43 = _tmp42 - _tmp19*_tmp29;
+    const double _tmp44 = C4*(_tmp8 + _tmp9);
+    const double _tmp45 = C4 + S4;
+    const double _tmp46 = _tmp44 - _tmp45*_tmp9;
+    const double _tmp47 = _tmp46 + _tmp6;
+    const double _tmp48 = _tmp10 + (0.55)*_tmp47 + (0.075625)*_tmp5;
+    const double _tmp49 = _tmp4 + _tmp48;
+    const double _tmp50 = Ia2 + _tmp49;
+    const double _tmp51 = _tmp50 - _tmp18*_tmp19;
+    const double _tmp52 = 1.0/_tmp51;
+    const double _tmp53 = _tmp15 - _tmp45*_tmp8;
+    const double _tmp54 = C2*(_tmp53 - _tmp17);
+    const double _tmp55 = S2 - C2;
+    const double _tmp56 = _tmp53*_tmp55 + _tmp54;
+    const double _tmp57 = _tmp18 + (0.325)*_tmp56;
+    const double _tmp58 = _tmp16*_tmp8 + _tmp44;
+    const double _tmp59 = _tmp58 + _tmp7;
+    const double _tmp60 = _tmp3 - _tmp59;
+    const double _tmp61 = _tmp47 + (0.275)*_tmp5;
+    const double _tmp62 = _tmp2 + _tmp61;
+    const double _tmp63 = C2*(_tmp62 - _tmp60);
+    const double _tmp64 = _tmp63 - _tmp55*_tmp60;
+    const double _tmp65 = _tmp49 + (0.325)*_tmp64;
+    const double _tmp66 = _tmp65 - _tmp19*_tmp57;
+    const double _tmp67 = _tmp52*_tmp66;
+    const double _tmp68 = _tmp14*_tmp57;
+    const double _tmp69 = -_tmp22*_tmp3;
+    const double _tmp70 = _tmp69 - _tmp40;
+    const double _tmp71 = _tmp2*_tmp22;
+    const double _tmp72 = -C4*_tmp36 - S4*_tmp35;
+    const double _tmp73 = -_tmp22*_tmp6;
+    const double _tmp74 = _tmp24*_tmp5 + _tmp73;
+    const double _tmp75 = _tmp72 + _tmp74;
+    const double _tmp76 = _tmp75 - _tmp71;
+    const double _tmp77 = C2*_tmp70 + S2*_tmp76;
+    const double _tmp78 = _tmp41 + (0.325)*_tmp77;
+    const double _tmp79 = q1_tau - _tmp78 - fc1*(((q1_d) > 0) - ((q1_d) < 0)) - fv1*q1_d;
+    const double _tmp80 = _tmp79 - _tmp29*_tmp68 - _tmp43*_tmp67;
+    const double _tmp81 = C2*(_tmp60 + _tmp62);
+    const double _tmp82 = C2 + S2;
+    const double _tmp83 = _tmp81 - _tmp60*_tmp82;
+    const double _tmp84 = _tmp49 + (0.105625)*_tmp5 + (0.65)*_tmp83;
+    const double _tmp85 = _tmp0 + _tmp84;
+    const double _tmp86 = Ia1 + _tmp85;
+    const double _tmp87 = _tmp86 - _tmp57*_tmp68;
+    const double _tmp88 = _tmp87 - _tmp66*_tmp67;
+    const double _tmp89 = 1.0/_tmp88;
+    const double _tmp90 = _tmp80*_tmp89;
+    const double _tmp91 = (0.325)*_tmp90;
+    const double _tmp92 = S2*_tmp91 + _tmp20;
+    const double _tmp93 = C2*_tmp91 + _tmp25;
+    const double _tmp94 = _tmp43*_tmp52 - _tmp67*_tmp90;
+    const double _tmp95 = _tmp90 + _tmp94;
+    const double _tmp96 = _tmp92 - _tmp23;
+    const double _tmp97 = _tmp93 + (0.275)*_tmp95;
+    const double _tmp98 = Ia3 + _tmp5;
+    const double _tmp99 = 1.0/_tmp98;
+    const double _tmp100 = -C4*_tmp97 - S4*_tmp96;
+    const double _tmp101 = _tmp14*_tmp29 - _tmp19*_tmp94 - _tmp68*_tmp90;
+    const double _tmp102 = _tmp101 - _tmp95;
+    const double _tmp103 = -_tmp102*_tmp9 - _tmp36;
+    const double _tmp104 = _tmp102*_tmp8 + _tmp35;
+    const double _tmp105 = _tmp5*_tmp96 + _tmp7*_tmp95 + _tmp73;
+    const double _tmp106 = -_tmp38 - _tmp5*_tmp97 - _tmp6*_tmp95;
+    const double _tmp107 = C4*_tmp103 - S4*_tmp104;
+    const double _tmp108 = C4*_tmp104 + S4*_tmp103;
+    const double _tmp109 = _tmp105 + _tmp107;
+    const double _tmp110 = _tmp106 + _tmp108;
+    const double _tmp111 = -_tmp3*_tmp95 - _tmp71;
+    const double _tmp112 = _tmp2*_tmp95 + _tmp69;
+    const double _tmp113 = _tmp109 + _tmp111;
+    const double _tmp114 = _tmp112 - _tmp110;
+    const double _tmp115 = C4*_tmp93 + S4*_tmp92;
+    const double _tmp116 = S4*_tmp97 - C4*_tmp96;
+    const double _tmp117 = C4*_tmp92 - S4*_tmp93;
+    const double _tmp118 = _tmp116*_tmp8 - _tmp100*_tmp9;
+    const double _tmp119 = _tmp117*_tmp8 - _tmp115*_tmp9;
+    const double _tmp120 = _tmp5*_tmp93;
+    const double _tmp121 = _tmp5*_tmp92;
+    const double _tmp122 = _tmp6*_tmp92 - _tmp7*_tmp93;
+    const double _tmp123 = _tmp119 + _tmp122;
+    const double _tmp124 = -_tmp2*_tmp92 - _tmp3*_tmp93;
+    const double _tmp125 = _tmp124 - 0.275*_tmp121 - _tmp123;
+    const double _tmp126 = -0.275*_tmp107 - _tmp118;
+    const double _tmp127 = C2*(_tmp113 - _tmp121) + S2*(_tmp120 - _tmp114);
+    const double _tmp128 = -C2*_tmp107 - S2*_tmp108;
+    const double _tmp129 = _tmp125 + (0.325)*_tmp127;
+    const double _tmp130 = _tmp126 + (0.325)*_tmp128;
+    const double _tmp131 = 2.0*q1_d;
+    const double _tmp132 = -0.325*_tmp131;
+    const double _tmp133 = C2*_tmp132;
+    const double _tmp134 = -S2*_tmp132;
+    const double _tmp135 = 2.0*_tmp21;
+    const double _tmp136 = -0.275*_tmp135;
+    const double _tmp137 = _tmp133 + _tmp136;
+    const double _tmp138 = C4*_tmp137 - S4*_tmp134;
+    const double _tmp139 = C4*_tmp136;
+    const double _tmp140 = -C4*_tmp134 - S4*_tmp137;
+    const double _tmp141 = -S4*_tmp136;
+    const double _tmp142 = -2.0*_tmp33;
+    const double _tmp143 = -_tmp142*_tmp8;
+    const double _tmp144 = -_tmp142*_tmp9;
+    const double _tmp145 = _tmp140*_tmp8 - _tmp138*_tmp9;
+    const double _tmp146 = _tmp141*_tmp8 - _tmp139*_tmp9;
+    const double _tmp147 = _tmp135*_tmp6;
+    const double _tmp148 = _tmp137*_tmp5 - _tmp147;
+    const double _tmp149 = _tmp136*_tmp5 - _tmp147;
+    const double _tmp150 = _tmp135*_tmp7;
+    const double _tmp151 = -_tmp134*_tmp5 - _tmp150;
+    const double _tmp152 = -_tmp134*_tmp6 - _tmp137*_tmp7;
+    const double _tmp153 = -_tmp136*_tmp7;
+    const double _tmp154 = C4*_tmp143 - S4*_tmp144;
+    const double _tmp155 = C4*_tmp144 + S4*_tmp143;
+    const double _tmp156 = _tmp148 + _tmp154;
+    const double _tmp157 = _tmp149 + _tmp154;
+    const double _tmp158 = _tmp151 + _tmp155;
+    const double _tmp159 = _tmp155 - _tmp150;
+    const double _tmp160 = _tmp145 + _tmp152;
+    const double _tmp161 = _tmp146 + _tmp153;
+    const double _tmp162 = -_tmp135*_tmp2;
+    const double _tmp163 = -_tmp135*_tmp3;
+    const double _tmp164 = _tmp134*_tmp2 - _tmp133*_tmp3;
+    const double _tmp165 = _tmp156 + _tmp162;
+    const double _tmp166 = _tmp157 + _tmp162;
+    const double _tmp167 = _tmp163 - _tmp158;
+    const double _tmp168 = _tmp163 - _tmp159;
+    const double _tmp169 = _tmp164 - 0.275*_tmp158 - _tmp160;
+    const double _tmp170 = -0.275*_tmp159 - _tmp161;
+    const double _tmp171 = (0.275)*_tmp155;
+    const double _tmp172 = C2*_tmp167 + S2*_tmp165;
+    const double _tmp173 = C2*_tmp168 + S2*_tmp166;
+    const double _tmp174 = C2*_tmp155 - S2*_tmp154;
+    const double _tmp175 = _tmp169 + (0.325)*_tmp172;
+    const double _tmp176 = _tmp170 + (0.325)*_tmp173;
+    const double _tmp177 = _tmp171 + (0.325)*_tmp174;
+    const double _tmp178 = _tmp175 + fv1;
+    const double _tmp179 = _tmp170 + fv2;
+    const double _tmp180 = _tmp19*_tmp67 - _tmp68;
+    const double _tmp181 = -_tmp67*_tmp89;
+    const double _tmp182 = _tmp180*_tmp89;
+    const double _tmp183 = _tmp19*_tmp52;
+    const double _tmp184 = _tmp52 - _tmp181*_tmp67;
+    const double _tmp185 = _tmp180*_tmp181 - _tmp183;
+    const double _tmp186 = _tmp14 + _tmp180*_tmp182 + _tmp183*_tmp19;
+    const double _tmp187 = -_tmp119*_tmp182 - _tmp125*_tmp181 - _tmp129*_tmp89;
+    const double _tmp188 = -_tmp118*_tmp182 - _tmp126*_tmp181 - _tmp130*_tmp89;
+    const double _tmp189 = -_tmp119*_tmp185 - _tmp125*_tmp184 - _tmp129*_tmp181;
+    const double _tmp190 = -_tmp118*_tmp185 - _tmp126*_tmp184 - _tmp130*_tmp181;
+    const double _tmp191 = -_tmp119*_tmp186 - _tmp125*_tmp185 - _tmp129*_tmp182;
+    const double _tmp192 = -_tmp118*_tmp186 - _tmp126*_tmp185 - _tmp130*_tmp182;
+    const double _tmp193 = -_tmp145*_tmp182 - _tmp169*_tmp181 - _tmp178*_tmp89;
+    const double _tmp194 = -_tmp146*_tmp182 - _tmp176*_tmp89 - _tmp179*_tmp181;
+    const double _tmp195 = -_tmp171*_tmp181 - _tmp177*_tmp89 - _tmp182*fv4;
+    const double _tmp196 = -_tmp145*_tmp185 - _tmp169*_tmp184 - _tmp178*_tmp181;
+    const double _tmp197 = -_tmp146*_tmp185 - _tmp176*_tmp181 - _tmp179*_tmp184;
+    const double _tmp198 = -_tmp171*_tmp184 - _tmp177*_tmp181 - _tmp185*fv4;
+    const double _tmp199 = -_tmp99*fv3;
+    const double _tmp200 = -_tmp145*_tmp186 - _tmp169*_tmp185 - _tmp178*_tmp182;
+    const double _tmp201 = -_tmp146*_tmp186 - _tmp176*_tmp182 - _tmp179*_tmp185;
+    const double _tmp202 = -_tmp171*_tmp185 - _tmp177*_tmp182 - _tmp186*fv4;
+    dqdd_dq[0] = 0.0;
+    dqdd_dq[1] = _tmp187;
+    dqdd_dq[2] = 0.0;
+    dqdd_dq[3] = _tmp188;
+    dqdd_dq[4] = 0.0;
+    dqdd_dq[5] = _tmp189;
+    dqdd_dq[6] = 0.0;
+    dqdd_dq[7] = _tmp190;
+    dqdd_dq[8] = 0.0;
+    dqdd_dq[9] = 0.0;
+    dqdd_dq[10] = 0.0;
+    dqdd_dq[11] = 0.0;
+    dqdd_dq[12] = 0.0;
+    dqdd_dq[13] = _tmp191;
+    dqdd_dq[14] = 0.0;
+    dqdd_dq[15] = _tmp192;
+    dqdd_dqd[0] = _tmp193;
+    dqdd_dqd[1] = _tmp194;
+    dqdd_dqd[2] = 0.0;
+    dqdd_dqd[3] = _tmp195;
+    dqdd_dqd[4] = _tmp196;
+    dqdd_dqd[5] = _tmp197;
+    dqdd_dqd[6] = 0.0;
+    dqdd_dqd[7] = _tmp198;
+    dqdd_dqd[8] = 0.0;
+    dqdd_dqd[9] = 0.0;
+    dqdd_dqd[10] = _tmp199;
+    dqdd_dqd[11] = 0.0;
+    dqdd_dqd[12] = _tmp200;
+    dqdd_dqd[13] = _tmp201;
+    dqdd_dqd[14] = 0.0;
+    dqdd_dqd[15] = _tmp202;
+    minv[0] = _tmp89;
+    minv[1] = _tmp181;
+    minv[2] = 0.0;
+    minv[3] = _tmp182;
+    minv[4] = _tmp181;
+    minv[5] = _tmp184;
+    minv[6] = 0.0;
+    minv[7] = _tmp185;
+    minv[8] = 0.0;
+    minv[9] = 0.0;
+    minv[10] = _tmp99;
+    minv[11] = 0.0;
+    minv[12] = _tmp182;
+    minv[13] = _tmp185;
+    minv[14] = 0.0;
+    minv[15] = _tmp186;
+    D[0] = _tmp88;
+    D[1] = _tmp51;
+    D[2] = _tmp98;
+    D[3] = _tmp13;
+}
+
 void cobra600_regressor(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ], const double qdd[COBRA600_NQ], double Y[COBRA600_NQ * COBRA600_NB])
 {
     const double q2 = q[1];
@@ -1392,76 +1954,55 @@ int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4
     return COBRA600_OK;
 }
 
-/* In-place Cholesky M = L L^T (lower triangle); 0 when a pivot is not clearly positive (relative
- * to M's largest diagonal entry), else 1. */
-static int cobra600_cholesky(double M[16])
+/* 1 when every pivot D_i of M = L^T D L is clearly positive (above the relative tolerance of the
+ * largest |D_j|; NaN fails), else 0: a kernel's check before its function writes any output. */
+static int cobra600_regular_pivots(const double D[4])
 {
     double scale = 0.0;
-    int i, j, k;
+    int i;
     for (i = 0; i < 4; ++i) {
-        scale = fmax(scale, fabs(M[4 * i + i]));
+        scale = fmax(scale, fabs(D[i]));
     }
-    for (j = 0; j < 4; ++j) {
-        double d = M[4 * j + j];
-        for (k = 0; k < j; ++k) {
-            d -= M[4 * j + k] * M[4 * j + k];
-        }
-        if (!(d > COBRA600_PIVOT_TOLERANCE * scale)) {
+    for (i = 0; i < 4; ++i) {
+        if (!(D[i] > COBRA600_PIVOT_TOLERANCE * scale)) {
             return 0;
-        }
-        M[4 * j + j] = sqrt(d);
-        for (i = j + 1; i < 4; ++i) {
-            double s = M[4 * i + j];
-            for (k = 0; k < j; ++k) {
-                s -= M[4 * i + k] * M[4 * j + k];
-            }
-            M[4 * i + j] = s / M[4 * j + j];
         }
     }
     return 1;
 }
 
-/* x = (L L^T)^-1 x in place, L from cobra600_cholesky. */
-static void cobra600_cholesky_solve(const double L[16], double x[4])
-{
-    int i, k;
-    for (i = 0; i < 4; ++i) { /* L y = x */
-        for (k = 0; k < i; ++k) {
-            x[i] -= L[4 * i + k] * x[k];
-        }
-        x[i] /= L[4 * i + i];
-    }
-    for (i = 3; i >= 0; --i) { /* L^T qdd = y */
-        for (k = i + 1; k < 4; ++k) {
-            x[i] -= L[4 * k + i] * x[k];
-        }
-        x[i] /= L[4 * i + i];
-    }
-}
-
 int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[4], const double qd[4],
                        const double tau[4], double qdd[4])
 {
-    double M[16], h[4], x[4];
+    double x[4], D[4];
     int i;
     if (!cobra600_all_finite(q, 4) || !cobra600_all_finite(qd, 4) || !cobra600_all_finite(tau, 4)
         || !cobra600_all_finite(p, COBRA600_NP)) {
         return COBRA600_INVALID_INPUT;
     }
-    cobra600_mass_matrix(p, q, M);
-    cobra600_nonlinear_effects(p, q, qd, h);
-    for (i = 0; i < 4; ++i) {
-        x[i] = tau[i] - h[i];
-    }
-    if (!cobra600_cholesky(M)) {
-        return COBRA600_SINGULAR;
-    }
-    cobra600_cholesky_solve(M, x);
-    if (!cobra600_all_finite(x, 4)) {
-        return COBRA600_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
+    cobra600_forward_dynamics_kernel(p, q, qd, tau, x, D);
+    if (!cobra600_regular_pivots(D) || !cobra600_all_finite(x, 4)) {
+        return COBRA600_SINGULAR; /* or M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 4; ++i) {
         qdd[i] = x[i];
+    }
+    return COBRA600_OK;
+}
+
+int cobra600_mass_matrix_inverse(const double p[COBRA600_NP], const double q[4], double minv[16])
+{
+    double x[16], D[4];
+    int i;
+    if (!cobra600_all_finite(q, 4) || !cobra600_all_finite(p, COBRA600_NP)) {
+        return COBRA600_INVALID_INPUT;
+    }
+    cobra600_mass_matrix_inverse_kernel(p, q, x, D);
+    if (!cobra600_regular_pivots(D) || !cobra600_all_finite(x, 16)) {
+        return COBRA600_SINGULAR;
+    }
+    for (i = 0; i < 16; ++i) {
+        minv[i] = x[i];
     }
     return COBRA600_OK;
 }
@@ -1471,50 +2012,21 @@ int cobra600_forward_dynamics_derivatives(const double p[COBRA600_NP], const dou
                                    double dqdd_dq[16], double dqdd_dqd[16],
                                    double minv[16])
 {
-    double q0[4], qd0[4], qdd[4], L[16], h[4], dq[16],
-        dqd[16], x[4];
-    int i, j;
+    double dq[16], dqd[16], x[16], D[4];
+    int i;
     if (!cobra600_all_finite(q, 4) || !cobra600_all_finite(qd, 4) || !cobra600_all_finite(tau, 4)
         || !cobra600_all_finite(p, COBRA600_NP)) {
         return COBRA600_INVALID_INPUT;
     }
-    for (i = 0; i < 4; ++i) { /* inputs first: the outputs may alias them */
-        q0[i] = q[i];
-        qd0[i] = qd[i];
-        qdd[i] = tau[i];
-    }
-    /* forward dynamics, keeping the Cholesky factor for the derivatives' solves */
-    cobra600_mass_matrix(p, q0, L);
-    cobra600_nonlinear_effects(p, q0, qd0, h);
-    if (!cobra600_cholesky(L)) {
+    cobra600_forward_dynamics_derivatives_kernel(p, q, qd, tau, dq, dqd, x, D);
+    if (!cobra600_regular_pivots(D) || !cobra600_all_finite(dq, 16)
+        || !cobra600_all_finite(dqd, 16) || !cobra600_all_finite(x, 16)) {
         return COBRA600_SINGULAR;
     }
-    for (i = 0; i < 4; ++i) {
-        qdd[i] -= h[i];
-    }
-    cobra600_cholesky_solve(L, qdd);
-    if (!cobra600_all_finite(qdd, 4)) {
-        return COBRA600_SINGULAR;
-    }
-    cobra600_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
-    for (j = 0; j < 4; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
-        for (i = 0; i < 4; ++i) {
-            x[i] = -dq[4 * i + j];
-        }
-        cobra600_cholesky_solve(L, x);
-        for (i = 0; i < 4; ++i) {
-            dqdd_dq[4 * i + j] = x[i];
-            x[i] = -dqd[4 * i + j];
-        }
-        cobra600_cholesky_solve(L, x);
-        for (i = 0; i < 4; ++i) {
-            dqdd_dqd[4 * i + j] = x[i];
-            x[i] = (double)(i == j);
-        }
-        cobra600_cholesky_solve(L, x);
-        for (i = 0; i < 4; ++i) {
-            minv[4 * i + j] = x[i];
-        }
+    for (i = 0; i < 16; ++i) {
+        dqdd_dq[i] = dq[i];
+        dqdd_dqd[i] = dqd[i];
+        minv[i] = x[i];
     }
     return COBRA600_OK;
 }

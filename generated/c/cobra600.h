@@ -210,7 +210,7 @@ void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[COBRA
  * [-pi, pi]. Returns COBRA600_OK, COBRA600_UNREACHABLE (q untouched) or COBRA600_INVALID_INPUT. */
 int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4], int elbow, double q[COBRA600_NQ]);
 
-/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
+/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
  * Returns COBRA600_OK, or COBRA600_SINGULAR when M is singular or not positive definite
  * (qdd untouched), or COBRA600_INVALID_INPUT for non-finite input. M is singular when a joint
  * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
@@ -218,9 +218,14 @@ int cobra600_inverse_kinematics(const double p[COBRA600_NP], const double pose[4
 int cobra600_forward_dynamics(const double p[COBRA600_NP], const double q[COBRA600_NQ], const double qd[COBRA600_NQ],
                        const double tau[COBRA600_NQ], double qdd[COBRA600_NQ]);
 
+/* The inverse of the mass matrix, minv = M(q)^-1 (row-major, symmetric), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+ * Returns the codes of cobra600_forward_dynamics (minv untouched on failure). */
+int cobra600_mass_matrix_inverse(const double p[COBRA600_NP], const double q[COBRA600_NQ],
+                                     double minv[COBRA600_NQ * COBRA600_NQ]);
+
 /* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
  * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
- * Cholesky solves. Returns the codes of cobra600_forward_dynamics (outputs untouched on failure). */
+ * an LTDL solve (M = L^T D L factored in closed form). Returns the codes of cobra600_forward_dynamics (outputs untouched on failure). */
 int cobra600_forward_dynamics_derivatives(const double p[COBRA600_NP], const double q[COBRA600_NQ],
                                    const double qd[COBRA600_NQ], const double tau[COBRA600_NQ],
                                    double dqdd_dq[COBRA600_NQ * COBRA600_NQ],

@@ -502,6 +502,184 @@ void planar2r_potential_energy(const double p[PLANAR2R_NP], const double q[PLANA
     potential[0] = _tmp6;
 }
 
+static void planar2r_mass_matrix_inverse_kernel(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], double minv[PLANAR2R_NQ * PLANAR2R_NQ], double D[PLANAR2R_NQ])
+{
+    const double q2 = q[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double m1 = p[PLANAR2R_P_M1];
+    const double cx1 = p[PLANAR2R_P_CX1];
+    const double cy1 = p[PLANAR2R_P_CY1];
+    const double Izz1 = p[PLANAR2R_P_IZZ1];
+    const double Ia1 = p[PLANAR2R_P_IA1];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double Izz2 = p[PLANAR2R_P_IZZ2];
+    const double Ia2 = p[PLANAR2R_P_IA2];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = (l1*l1);
+    const double _tmp1 = 2.0*l1;
+    const double _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1));
+    const double _tmp3 = cx2*m2;
+    const double _tmp4 = _tmp3 + l2*m2;
+    const double _tmp5 = cy2*m2;
+    const double _tmp6 = Izz2 + 2.0*_tmp3*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2));
+    const double _tmp7 = C2 + S2;
+    const double _tmp8 = S2 - C2;
+    const double _tmp9 = C2*(_tmp4 + _tmp5);
+    const double _tmp10 = _tmp9 - _tmp5*_tmp7;
+    const double _tmp11 = _tmp1*_tmp10 + _tmp6;
+    const double _tmp12 = _tmp11 + _tmp2;
+    const double _tmp13 = C2*(_tmp4 - _tmp5);
+    const double _tmp14 = _tmp13 - _tmp5*_tmp8;
+    const double _tmp15 = _tmp14*l1 + _tmp6;
+    const double _tmp16 = Ia1 + _tmp12;
+    const double _tmp17 = Ia2 + _tmp6;
+    const double _tmp18 = 1.0/_tmp17;
+    const double _tmp19 = _tmp15*_tmp18;
+    const double _tmp20 = _tmp16 - _tmp15*_tmp19;
+    const double _tmp21 = 1.0/_tmp20;
+    const double _tmp22 = -_tmp19*_tmp21;
+    const double _tmp23 = _tmp18 - _tmp19*_tmp22;
+    minv[0] = _tmp21;
+    minv[1] = _tmp22;
+    minv[2] = _tmp22;
+    minv[3] = _tmp23;
+    D[0] = _tmp20;
+    D[1] = _tmp17;
+}
+
+static void planar2r_forward_dynamics_derivatives_kernel(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double tau[PLANAR2R_NQ], double dqdd_dq[PLANAR2R_NQ * PLANAR2R_NQ], double dqdd_dqd[PLANAR2R_NQ * PLANAR2R_NQ], double minv[PLANAR2R_NQ * PLANAR2R_NQ], double D[PLANAR2R_NQ])
+{
+    const double q1 = q[0];
+    const double q2 = q[1];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q1_tau = tau[0];
+    const double q2_tau = tau[1];
+    const double l1 = p[PLANAR2R_P_L1];
+    const double l2 = p[PLANAR2R_P_L2];
+    const double g = p[PLANAR2R_P_G];
+    const double m1 = p[PLANAR2R_P_M1];
+    const double cx1 = p[PLANAR2R_P_CX1];
+    const double cy1 = p[PLANAR2R_P_CY1];
+    const double Izz1 = p[PLANAR2R_P_IZZ1];
+    const double fv1 = p[PLANAR2R_P_FV1];
+    const double fc1 = p[PLANAR2R_P_FC1];
+    const double Ia1 = p[PLANAR2R_P_IA1];
+    const double m2 = p[PLANAR2R_P_M2];
+    const double cx2 = p[PLANAR2R_P_CX2];
+    const double cy2 = p[PLANAR2R_P_CY2];
+    const double Izz2 = p[PLANAR2R_P_IZZ2];
+    const double fv2 = p[PLANAR2R_P_FV2];
+    const double fc2 = p[PLANAR2R_P_FC2];
+    const double Ia2 = p[PLANAR2R_P_IA2];
+    const double C1 = cos(q1);
+    const double S1 = sin(q1);
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double _tmp0 = cx1*m1;
+    const double _tmp1 = _tmp0 + l1*(m1 + m2);
+    const double _tmp2 = cy1*m1;
+    const double _tmp3 = (l1*l1);
+    const double _tmp4 = 2.0*l1;
+    const double _tmp5 = Izz1 + _tmp0*_tmp4 + _tmp3*m2 + m1*(_tmp3 + (cx1*cx1) + (cy1*cy1));
+    const double _tmp6 = cx2*m2;
+    const double _tmp7 = _tmp6 + l2*m2;
+    const double _tmp8 = cy2*m2;
+    const double _tmp9 = Izz2 + 2.0*_tmp6*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2));
+    const double _tmp10 = S1*g;
+    const double _tmp11 = C1*g;
+    const double _tmp12 = (q1_d*q1_d);
+    const double _tmp13 = _tmp10 - _tmp12*l1;
+    const double _tmp14 = Ia2 + _tmp9;
+    const double _tmp15 = 1.0/_tmp14;
+    const double _tmp16 = S2 - C2;
+    const double _tmp17 = C2*(_tmp7 - _tmp8);
+    const double _tmp18 = _tmp17 - _tmp16*_tmp8;
+    const double _tmp19 = _tmp18*l1 + _tmp9;
+    const double _tmp20 = _tmp15*_tmp19;
+    const double _tmp21 = C2*_tmp11;
+    const double _tmp22 = -S2*_tmp13;
+    const double _tmp23 = _tmp21 + _tmp22;
+    const double _tmp24 = S2*_tmp11;
+    const double _tmp25 = C2*_tmp13;
+    const double _tmp26 = _tmp24 + _tmp25;
+    const double _tmp27 = _tmp23*_tmp7 - _tmp26*_tmp8;
+    const double _tmp28 = q2_tau - _tmp27 - fc2*(((q2_d) > 0) - ((q2_d) < 0)) - fv2*q2_d;
+    const double _tmp29 = q1_d + q2_d;
+    const double _tmp30 = (_tmp29*_tmp29);
+    const double _tmp31 = -_tmp30*_tmp8;
+    const double _tmp32 = _tmp30*_tmp7;
+    const double _tmp33 = C2*_tmp31 - S2*_tmp32;
+    const double _tmp34 = _tmp1*_tmp11 - _tmp10*_tmp2;
+    const double _tmp35 = _tmp27 + _tmp33*l1 + _tmp34;
+    const double _tmp36 = q1_tau - _tmp35 - fc1*(((q1_d) > 0) - ((q1_d) < 0)) - fv1*q1_d;
+    const double _tmp37 = _tmp36 - _tmp20*_tmp28;
+    const double _tmp38 = C2*(_tmp7 + _tmp8);
+    const double _tmp39 = C2 + S2;
+    const double _tmp40 = _tmp38 - _tmp39*_tmp8;
+    const double _tmp41 = _tmp4*_tmp40 + _tmp9;
+    const double _tmp42 = _tmp41 + _tmp5;
+    const double _tmp43 = Ia1 + _tmp42;
+    const double _tmp44 = _tmp43 - _tmp19*_tmp20;
+    const double _tmp45 = 1.0/_tmp44;
+    const double _tmp46 = _tmp37*_tmp45;
+    const double _tmp47 = _tmp11 + _tmp46*l1;
+    const double _tmp48 = C2*_tmp47 + _tmp22;
+    const double _tmp49 = _tmp15*_tmp28 - _tmp20*_tmp46;
+    const double _tmp50 = _tmp46 + _tmp49;
+    const double _tmp51 = -_tmp32 - _tmp50*_tmp8;
+    const double _tmp52 = _tmp31 + _tmp50*_tmp7;
+    const double _tmp53 = C2*_tmp51 - S2*_tmp52;
+    const double _tmp54 = _tmp21 - S2*_tmp10;
+    const double _tmp55 = -S2*_tmp47 - _tmp25;
+    const double _tmp56 = -C2*_tmp10 - _tmp24;
+    const double _tmp57 = _tmp55*_tmp7 - _tmp48*_tmp8;
+    const double _tmp58 = _tmp56*_tmp7 - _tmp54*_tmp8;
+    const double _tmp59 = -_tmp1*_tmp10 - _tmp11*_tmp2;
+    const double _tmp60 = _tmp53*l1 + _tmp57;
+    const double _tmp61 = _tmp58 + _tmp59;
+    const double _tmp62 = 2.0*q1_d;
+    const double _tmp63 = -_tmp62*l1;
+    const double _tmp64 = C2*_tmp63;
+    const double _tmp65 = -S2*_tmp63;
+    const double _tmp66 = 2.0*_tmp29;
+    const double _tmp67 = -_tmp66*_tmp7;
+    const double _tmp68 = -_tmp66*_tmp8;
+    const double _tmp69 = _tmp65*_tmp7 - _tmp64*_tmp8;
+    const double _tmp70 = C2*_tmp68 + S2*_tmp67;
+    const double _tmp71 = _tmp70*l1;
+    const double _tmp72 = _tmp69 + _tmp71;
+    const double _tmp73 = _tmp72 + fv1;
+    const double _tmp74 = -_tmp20*_tmp45;
+    const double _tmp75 = _tmp15 - _tmp20*_tmp74;
+    const double _tmp76 = -_tmp45*_tmp61 - _tmp58*_tmp74;
+    const double _tmp77 = -_tmp45*_tmp60 - _tmp57*_tmp74;
+    const double _tmp78 = -_tmp58*_tmp75 - _tmp61*_tmp74;
+    const double _tmp79 = -_tmp57*_tmp75 - _tmp60*_tmp74;
+    const double _tmp80 = -_tmp45*_tmp73 - _tmp69*_tmp74;
+    const double _tmp81 = -_tmp45*_tmp71 - _tmp74*fv2;
+    const double _tmp82 = -_tmp69*_tmp75 - _tmp73*_tmp74;
+    const double _tmp83 = -_tmp71*_tmp74 - _tmp75*fv2;
+    dqdd_dq[0] = _tmp76;
+    dqdd_dq[1] = _tmp77;
+    dqdd_dq[2] = _tmp78;
+    dqdd_dq[3] = _tmp79;
+    dqdd_dqd[0] = _tmp80;
+    dqdd_dqd[1] = _tmp81;
+    dqdd_dqd[2] = _tmp82;
+    dqdd_dqd[3] = _tmp83;
+    minv[0] = _tmp45;
+    minv[1] = _tmp74;
+    minv[2] = _tmp74;
+    minv[3] = _tmp75;
+    D[0] = _tmp44;
+    D[1] = _tmp14;
+}
+
 void planar2r_regressor(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ], const double qdd[PLANAR2R_NQ], double Y[PLANAR2R_NQ * PLANAR2R_NB])
 {
     const double q1 = q[0];
@@ -804,6 +982,23 @@ static void planar2r_cholesky_solve(const double L[4], double x[2])
     }
 }
 
+/* 1 when every pivot D_i of M = L^T D L is clearly positive (above the relative tolerance of the
+ * largest |D_j|; NaN fails), else 0: a kernel's check before its function writes any output. */
+static int planar2r_regular_pivots(const double D[2])
+{
+    double scale = 0.0;
+    int i;
+    for (i = 0; i < 2; ++i) {
+        scale = fmax(scale, fabs(D[i]));
+    }
+    for (i = 0; i < 2; ++i) {
+        if (!(D[i] > PLANAR2R_PIVOT_TOLERANCE * scale)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], const double qd[2],
                        const double tau[2], double qdd[2])
 {
@@ -831,55 +1026,43 @@ int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[2], co
     return PLANAR2R_OK;
 }
 
+int planar2r_mass_matrix_inverse(const double p[PLANAR2R_NP], const double q[2], double minv[4])
+{
+    double x[4], D[2];
+    int i;
+    if (!planar2r_all_finite(q, 2) || !planar2r_all_finite(p, PLANAR2R_NP)) {
+        return PLANAR2R_INVALID_INPUT;
+    }
+    planar2r_mass_matrix_inverse_kernel(p, q, x, D);
+    if (!planar2r_regular_pivots(D) || !planar2r_all_finite(x, 4)) {
+        return PLANAR2R_SINGULAR;
+    }
+    for (i = 0; i < 4; ++i) {
+        minv[i] = x[i];
+    }
+    return PLANAR2R_OK;
+}
+
 int planar2r_forward_dynamics_derivatives(const double p[PLANAR2R_NP], const double q[2],
                                    const double qd[2], const double tau[2],
                                    double dqdd_dq[4], double dqdd_dqd[4],
                                    double minv[4])
 {
-    double q0[2], qd0[2], qdd[2], L[4], h[2], dq[4],
-        dqd[4], x[2];
-    int i, j;
+    double dq[4], dqd[4], x[4], D[2];
+    int i;
     if (!planar2r_all_finite(q, 2) || !planar2r_all_finite(qd, 2) || !planar2r_all_finite(tau, 2)
         || !planar2r_all_finite(p, PLANAR2R_NP)) {
         return PLANAR2R_INVALID_INPUT;
     }
-    for (i = 0; i < 2; ++i) { /* inputs first: the outputs may alias them */
-        q0[i] = q[i];
-        qd0[i] = qd[i];
-        qdd[i] = tau[i];
-    }
-    /* forward dynamics, keeping the Cholesky factor for the derivatives' solves */
-    planar2r_mass_matrix(p, q0, L);
-    planar2r_nonlinear_effects(p, q0, qd0, h);
-    if (!planar2r_cholesky(L)) {
+    planar2r_forward_dynamics_derivatives_kernel(p, q, qd, tau, dq, dqd, x, D);
+    if (!planar2r_regular_pivots(D) || !planar2r_all_finite(dq, 4)
+        || !planar2r_all_finite(dqd, 4) || !planar2r_all_finite(x, 4)) {
         return PLANAR2R_SINGULAR;
     }
-    for (i = 0; i < 2; ++i) {
-        qdd[i] -= h[i];
-    }
-    planar2r_cholesky_solve(L, qdd);
-    if (!planar2r_all_finite(qdd, 2)) {
-        return PLANAR2R_SINGULAR;
-    }
-    planar2r_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
-    for (j = 0; j < 2; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
-        for (i = 0; i < 2; ++i) {
-            x[i] = -dq[2 * i + j];
-        }
-        planar2r_cholesky_solve(L, x);
-        for (i = 0; i < 2; ++i) {
-            dqdd_dq[2 * i + j] = x[i];
-            x[i] = -dqd[2 * i + j];
-        }
-        planar2r_cholesky_solve(L, x);
-        for (i = 0; i < 2; ++i) {
-            dqdd_dqd[2 * i + j] = x[i];
-            x[i] = (double)(i == j);
-        }
-        planar2r_cholesky_solve(L, x);
-        for (i = 0; i < 2; ++i) {
-            minv[2 * i + j] = x[i];
-        }
+    for (i = 0; i < 4; ++i) {
+        dqdd_dq[i] = dq[i];
+        dqdd_dqd[i] = dqd[i];
+        minv[i] = x[i];
     }
     return PLANAR2R_OK;
 }

@@ -180,7 +180,7 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NG], const dou
 void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[PLANAR2R_NQ], const float qd[PLANAR2R_NQ], const float qdd[PLANAR2R_NQ], float tau[PLANAR2R_NQ]);
 
 
-/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
+/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve over mass_matrix and nonlinear_effects.
  * Returns PLANAR2R_OK, or PLANAR2R_SINGULAR when M is singular or not positive definite
  * (qdd untouched), or PLANAR2R_INVALID_INPUT for non-finite input. M is singular when a joint
  * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
@@ -188,9 +188,14 @@ void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[PLANA
 int planar2r_forward_dynamics(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ], const double qd[PLANAR2R_NQ],
                        const double tau[PLANAR2R_NQ], double qdd[PLANAR2R_NQ]);
 
+/* The inverse of the mass matrix, minv = M(q)^-1 (row-major, symmetric), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+ * Returns the codes of planar2r_forward_dynamics (minv untouched on failure). */
+int planar2r_mass_matrix_inverse(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ],
+                                     double minv[PLANAR2R_NQ * PLANAR2R_NQ]);
+
 /* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
  * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
- * Cholesky solves. Returns the codes of planar2r_forward_dynamics (outputs untouched on failure). */
+ * an LTDL solve (M = L^T D L factored in closed form). Returns the codes of planar2r_forward_dynamics (outputs untouched on failure). */
 int planar2r_forward_dynamics_derivatives(const double p[PLANAR2R_NP], const double q[PLANAR2R_NQ],
                                    const double qd[PLANAR2R_NQ], const double tau[PLANAR2R_NQ],
                                    double dqdd_dq[PLANAR2R_NQ * PLANAR2R_NQ],

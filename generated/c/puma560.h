@@ -168,7 +168,7 @@ void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NG], const doubl
 void puma560_inverse_dynamics_f(const float p[PUMA560_NP], const float q[PUMA560_NQ], const float qd[PUMA560_NQ], const float qdd[PUMA560_NQ], float tau[PUMA560_NQ]);
 
 
-/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
+/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
  * Returns PUMA560_OK, or PUMA560_SINGULAR when M is singular or not positive definite
  * (qdd untouched), or PUMA560_INVALID_INPUT for non-finite input. M is singular when a joint
  * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
@@ -176,9 +176,14 @@ void puma560_inverse_dynamics_f(const float p[PUMA560_NP], const float q[PUMA560
 int puma560_forward_dynamics(const double p[PUMA560_NP], const double q[PUMA560_NQ], const double qd[PUMA560_NQ],
                        const double tau[PUMA560_NQ], double qdd[PUMA560_NQ]);
 
+/* The inverse of the mass matrix, minv = M(q)^-1 (row-major, symmetric), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+ * Returns the codes of puma560_forward_dynamics (minv untouched on failure). */
+int puma560_mass_matrix_inverse(const double p[PUMA560_NP], const double q[PUMA560_NQ],
+                                     double minv[PUMA560_NQ * PUMA560_NQ]);
+
 /* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
  * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
- * Cholesky solves. Returns the codes of puma560_forward_dynamics (outputs untouched on failure). */
+ * an LTDL solve (M = L^T D L factored in closed form). Returns the codes of puma560_forward_dynamics (outputs untouched on failure). */
 int puma560_forward_dynamics_derivatives(const double p[PUMA560_NP], const double q[PUMA560_NQ],
                                    const double qd[PUMA560_NQ], const double tau[PUMA560_NQ],
                                    double dqdd_dq[PUMA560_NQ * PUMA560_NQ],

@@ -875,6 +875,586 @@ void scara_potential_energy(const double p[SCARA_NP], const double q[SCARA_NQ], 
     potential[0] = _tmp5;
 }
 
+static void scara_forward_dynamics_kernel(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double tau[SCARA_NQ], double qdd[SCARA_NQ], double D[SCARA_NQ])
+{
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q3_d = qd[2];
+    const double q4_d = qd[3];
+    const double q1_tau = tau[0];
+    const double q2_tau = tau[1];
+    const double q3_tau = tau[2];
+    const double q4_tau = tau[3];
+    const double l1 = p[SCARA_P_L1];
+    const double l2 = p[SCARA_P_L2];
+    const double g = p[SCARA_P_G];
+    const double m1 = p[SCARA_P_M1];
+    const double cx1 = p[SCARA_P_CX1];
+    const double cy1 = p[SCARA_P_CY1];
+    const double Izz1 = p[SCARA_P_IZZ1];
+    const double fv1 = p[SCARA_P_FV1];
+    const double fc1 = p[SCARA_P_FC1];
+    const double Ia1 = p[SCARA_P_IA1];
+    const double m2 = p[SCARA_P_M2];
+    const double cx2 = p[SCARA_P_CX2];
+    const double cy2 = p[SCARA_P_CY2];
+    const double Izz2 = p[SCARA_P_IZZ2];
+    const double fv2 = p[SCARA_P_FV2];
+    const double fc2 = p[SCARA_P_FC2];
+    const double Ia2 = p[SCARA_P_IA2];
+    const double m3 = p[SCARA_P_M3];
+    const double cx3 = p[SCARA_P_CX3];
+    const double cy3 = p[SCARA_P_CY3];
+    const double Izz3 = p[SCARA_P_IZZ3];
+    const double fv3 = p[SCARA_P_FV3];
+    const double fc3 = p[SCARA_P_FC3];
+    const double Ia3 = p[SCARA_P_IA3];
+    const double m4 = p[SCARA_P_M4];
+    const double cx4 = p[SCARA_P_CX4];
+    const double cy4 = p[SCARA_P_CY4];
+    const double Izz4 = p[SCARA_P_IZZ4];
+    const double fv4 = p[SCARA_P_FV4];
+    const double fc4 = p[SCARA_P_FC4];
+    const double Ia4 = p[SCARA_P_IA4];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = (l1*l1);
+    const double _tmp1 = 2.0*l1;
+    const double _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1));
+    const double _tmp3 = cx2*m2;
+    const double _tmp4 = _tmp3 + l2*m2;
+    const double _tmp5 = cy2*m2;
+    const double _tmp6 = (l2*l2);
+    const double _tmp7 = 2.0*l2;
+    const double _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
+    const double _tmp9 = m3 + m4;
+    const double _tmp10 = cx3*m3;
+    const double _tmp11 = cy3*m3;
+    const double _tmp12 = cx4*m4;
+    const double _tmp13 = cy4*m4;
+    const double _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    const double _tmp15 = C4 + S4;
+    const double _tmp16 = C4 - S4;
+    const double _tmp17 = C4*(_tmp12 + _tmp13);
+    const double _tmp18 = _tmp17 - _tmp13*_tmp15;
+    const double _tmp19 = _tmp17 - _tmp12*_tmp16;
+    const double _tmp20 = _tmp10 + _tmp18;
+    const double _tmp21 = _tmp11 + _tmp19;
+    const double _tmp22 = _tmp20 + _tmp9*l2;
+    const double _tmp23 = _tmp14 + _tmp20*_tmp7 + _tmp6*_tmp9;
+    const double _tmp24 = _tmp22 + _tmp4;
+    const double _tmp25 = _tmp21 + _tmp5;
+    const double _tmp26 = _tmp23 + _tmp8;
+    const double _tmp27 = C2 + S2;
+    const double _tmp28 = S2 - C2;
+    const double _tmp29 = C2*(_tmp24 + _tmp25);
+    const double _tmp30 = _tmp29 - _tmp25*_tmp27;
+    const double _tmp31 = _tmp0*_tmp9 + _tmp1*_tmp30 + _tmp26;
+    const double _tmp32 = _tmp2 + _tmp31;
+    const double _tmp33 = C2*(_tmp24 - _tmp25);
+    const double _tmp34 = _tmp33 - _tmp25*_tmp28;
+    const double _tmp35 = _tmp26 + _tmp34*l1;
+    const double _tmp36 = C4*(_tmp12 - _tmp13);
+    const double _tmp37 = _tmp36 - _tmp12*_tmp15;
+    const double _tmp38 = _tmp13*_tmp16 + _tmp36;
+    const double _tmp39 = _tmp14 + _tmp38*l2;
+    const double _tmp40 = C2*(_tmp37 + _tmp38);
+    const double _tmp41 = _tmp28*_tmp37 + _tmp40;
+    const double _tmp42 = _tmp39 + _tmp41*l1;
+    const double _tmp43 = (q1_d*q1_d);
+    const double _tmp44 = -_tmp43*l1;
+    const double _tmp45 = C2*_tmp44;
+    const double _tmp46 = -S2*_tmp44;
+    const double _tmp47 = q1_d + q2_d;
+    const double _tmp48 = (_tmp47*_tmp47);
+    const double _tmp49 = _tmp45 - _tmp48*l2;
+    const double _tmp50 = C4*(_tmp46 + _tmp49);
+    const double _tmp51 = _tmp50 - _tmp16*_tmp46;
+    const double _tmp52 = _tmp50 - _tmp15*_tmp49;
+    const double _tmp53 = _tmp47 + q4_d;
+    const double _tmp54 = (_tmp53*_tmp53);
+    const double _tmp55 = -_tmp12*_tmp54;
+    const double _tmp56 = -_tmp13*_tmp54;
+    const double _tmp57 = _tmp12*_tmp52 - _tmp13*_tmp51;
+    const double _tmp58 = _tmp49*_tmp9 - _tmp10*_tmp48;
+    const double _tmp59 = _tmp46*_tmp9 - _tmp11*_tmp48;
+    const double _tmp60 = _tmp9*g;
+    const double _tmp61 = _tmp10*_tmp46 - _tmp11*_tmp49;
+    const double _tmp62 = C4*(_tmp55 + _tmp56);
+    const double _tmp63 = _tmp62 - _tmp15*_tmp56;
+    const double _tmp64 = _tmp62 - _tmp16*_tmp55;
+    const double _tmp65 = _tmp58 + _tmp63;
+    const double _tmp66 = _tmp59 + _tmp64;
+    const double _tmp67 = _tmp57 + _tmp61;
+    const double _tmp68 = -_tmp4*_tmp48;
+    const double _tmp69 = -_tmp48*_tmp5;
+    const double _tmp70 = _tmp4*_tmp46 - _tmp45*_tmp5;
+    const double _tmp71 = _tmp65 + _tmp68;
+    const double _tmp72 = _tmp66 + _tmp69;
+    const double _tmp73 = _tmp66*l2 + _tmp67 + _tmp70;
+    const double _tmp74 = C2*(_tmp71 + _tmp72);
+    const double _tmp75 = _tmp28*_tmp71 + _tmp74;
+    const double _tmp76 = _tmp73 + _tmp75*l1;
+    const double _tmp77 = Ia1 + _tmp32;
+    const double _tmp78 = Ia2 + _tmp26;
+    const double _tmp79 = Ia3 + _tmp9;
+    const double _tmp80 = Ia4 + _tmp14;
+    const double _tmp81 = 1.0/_tmp80;
+    const double _tmp82 = _tmp39*_tmp81;
+    const double _tmp83 = _tmp35 - _tmp42*_tmp82;
+    const double _tmp84 = _tmp78 - _tmp39*_tmp82;
+    const double _tmp85 = _tmp42*_tmp81;
+    const double _tmp86 = _tmp77 - _tmp42*_tmp85;
+    const double _tmp87 = 1.0/_tmp79;
+    const double _tmp88 = 1.0/_tmp84;
+    const double _tmp89 = _tmp83*_tmp88;
+    const double _tmp90 = _tmp86 - _tmp83*_tmp89;
+    const double _tmp91 = 1.0/_tmp90;
+    const double _tmp92 = q1_tau - _tmp76 - fc1*(((q1_d) > 0) - ((q1_d) < 0)) - fv1*q1_d;
+    const double _tmp93 = q2_tau - _tmp73 - fc2*(((q2_d) > 0) - ((q2_d) < 0)) - fv2*q2_d;
+    const double _tmp94 = _tmp60 - fc3*(((q3_d) > 0) - ((q3_d) < 0)) - fv3*q3_d + q3_tau;
+    const double _tmp95 = q4_tau - _tmp57 - fc4*(((q4_d) > 0) - ((q4_d) < 0)) - fv4*q4_d;
+    const double _tmp96 = _tmp93 - _tmp82*_tmp95;
+    const double _tmp97 = _tmp92 - _tmp85*_tmp95 - _tmp89*_tmp96;
+    const double _tmp98 = _tmp91*_tmp97;
+    const double _tmp99 = _tmp88*_tmp96 - _tmp89*_tmp98;
+    const double _tmp100 = _tmp87*_tmp94;
+    const double _tmp101 = _tmp81*_tmp95 - _tmp82*_tmp99 - _tmp85*_tmp98;
+    qdd[0] = _tmp98;
+    qdd[1] = _tmp99;
+    qdd[2] = _tmp100;
+    qdd[3] = _tmp101;
+    D[0] = _tmp90;
+    D[1] = _tmp84;
+    D[2] = _tmp79;
+    D[3] = _tmp80;
+}
+
+static void scara_mass_matrix_inverse_kernel(const double p[SCARA_NP], const double q[SCARA_NQ], double minv[SCARA_NQ * SCARA_NQ], double D[SCARA_NQ])
+{
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double l1 = p[SCARA_P_L1];
+    const double l2 = p[SCARA_P_L2];
+    const double m1 = p[SCARA_P_M1];
+    const double cx1 = p[SCARA_P_CX1];
+    const double cy1 = p[SCARA_P_CY1];
+    const double Izz1 = p[SCARA_P_IZZ1];
+    const double Ia1 = p[SCARA_P_IA1];
+    const double m2 = p[SCARA_P_M2];
+    const double cx2 = p[SCARA_P_CX2];
+    const double cy2 = p[SCARA_P_CY2];
+    const double Izz2 = p[SCARA_P_IZZ2];
+    const double Ia2 = p[SCARA_P_IA2];
+    const double m3 = p[SCARA_P_M3];
+    const double cx3 = p[SCARA_P_CX3];
+    const double cy3 = p[SCARA_P_CY3];
+    const double Izz3 = p[SCARA_P_IZZ3];
+    const double Ia3 = p[SCARA_P_IA3];
+    const double m4 = p[SCARA_P_M4];
+    const double cx4 = p[SCARA_P_CX4];
+    const double cy4 = p[SCARA_P_CY4];
+    const double Izz4 = p[SCARA_P_IZZ4];
+    const double Ia4 = p[SCARA_P_IA4];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = (l1*l1);
+    const double _tmp1 = 2.0*l1;
+    const double _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1));
+    const double _tmp3 = cx2*m2;
+    const double _tmp4 = _tmp3 + l2*m2;
+    const double _tmp5 = cy2*m2;
+    const double _tmp6 = (l2*l2);
+    const double _tmp7 = 2.0*l2;
+    const double _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
+    const double _tmp9 = m3 + m4;
+    const double _tmp10 = cx3*m3;
+    const double _tmp11 = cy3*m3;
+    const double _tmp12 = cx4*m4;
+    const double _tmp13 = cy4*m4;
+    const double _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    const double _tmp15 = C4 + S4;
+    const double _tmp16 = S4 - C4;
+    const double _tmp17 = C4*(_tmp12 + _tmp13);
+    const double _tmp18 = _tmp17 - _tmp13*_tmp15;
+    const double _tmp19 = _tmp12*_tmp16 + _tmp17;
+    const double _tmp20 = _tmp10 + _tmp18;
+    const double _tmp21 = _tmp11 + _tmp19;
+    const double _tmp22 = _tmp20 + _tmp9*l2;
+    const double _tmp23 = _tmp14 + _tmp20*_tmp7 + _tmp6*_tmp9;
+    const double _tmp24 = _tmp22 + _tmp4;
+    const double _tmp25 = _tmp21 + _tmp5;
+    const double _tmp26 = _tmp23 + _tmp8;
+    const double _tmp27 = C2 + S2;
+    const double _tmp28 = S2 - C2;
+    const double _tmp29 = C2*(_tmp24 + _tmp25);
+    const double _tmp30 = _tmp29 - _tmp25*_tmp27;
+    const double _tmp31 = _tmp0*_tmp9 + _tmp1*_tmp30 + _tmp26;
+    const double _tmp32 = _tmp2 + _tmp31;
+    const double _tmp33 = C2*(_tmp24 - _tmp25);
+    const double _tmp34 = _tmp33 - _tmp25*_tmp28;
+    const double _tmp35 = _tmp26 + _tmp34*l1;
+    const double _tmp36 = C4*(_tmp12 - _tmp13);
+    const double _tmp37 = _tmp36 - _tmp12*_tmp15;
+    const double _tmp38 = _tmp36 - _tmp13*_tmp16;
+    const double _tmp39 = _tmp14 + _tmp38*l2;
+    const double _tmp40 = C2*(_tmp37 + _tmp38);
+    const double _tmp41 = _tmp28*_tmp37 + _tmp40;
+    const double _tmp42 = _tmp39 + _tmp41*l1;
+    const double _tmp43 = Ia1 + _tmp32;
+    const double _tmp44 = Ia2 + _tmp26;
+    const double _tmp45 = Ia3 + _tmp9;
+    const double _tmp46 = Ia4 + _tmp14;
+    const double _tmp47 = 1.0/_tmp46;
+    const double _tmp48 = _tmp39*_tmp47;
+    const double _tmp49 = _tmp35 - _tmp42*_tmp48;
+    const double _tmp50 = _tmp44 - _tmp39*_tmp48;
+    const double _tmp51 = _tmp42*_tmp47;
+    const double _tmp52 = _tmp43 - _tmp42*_tmp51;
+    const double _tmp53 = 1.0/_tmp45;
+    const double _tmp54 = 1.0/_tmp50;
+    const double _tmp55 = _tmp49*_tmp54;
+    const double _tmp56 = _tmp52 - _tmp49*_tmp55;
+    const double _tmp57 = 1.0/_tmp56;
+    const double _tmp58 = _tmp48*_tmp55 - _tmp51;
+    const double _tmp59 = -_tmp55*_tmp57;
+    const double _tmp60 = _tmp57*_tmp58;
+    const double _tmp61 = _tmp48*_tmp54;
+    const double _tmp62 = _tmp54 - _tmp55*_tmp59;
+    const double _tmp63 = _tmp58*_tmp59 - _tmp61;
+    const double _tmp64 = _tmp47 + _tmp48*_tmp61 + _tmp58*_tmp60;
+    minv[0] = _tmp57;
+    minv[1] = _tmp59;
+    minv[2] = 0.0;
+    minv[3] = _tmp60;
+    minv[4] = _tmp59;
+    minv[5] = _tmp62;
+    minv[6] = 0.0;
+    minv[7] = _tmp63;
+    minv[8] = 0.0;
+    minv[9] = 0.0;
+    minv[10] = _tmp53;
+    minv[11] = 0.0;
+    minv[12] = _tmp60;
+    minv[13] = _tmp63;
+    minv[14] = 0.0;
+    minv[15] = _tmp64;
+    D[0] = _tmp56;
+    D[1] = _tmp50;
+    D[2] = _tmp45;
+    D[3] = _tmp46;
+}
+
+static void scara_forward_dynamics_derivatives_kernel(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double tau[SCARA_NQ], double dqdd_dq[SCARA_NQ * SCARA_NQ], double dqdd_dqd[SCARA_NQ * SCARA_NQ], double minv[SCARA_NQ * SCARA_NQ], double D[SCARA_NQ])
+{
+    const double q2 = q[1];
+    const double q4 = q[3];
+    const double q1_d = qd[0];
+    const double q2_d = qd[1];
+    const double q4_d = qd[3];
+    const double q1_tau = tau[0];
+    const double q2_tau = tau[1];
+    const double q4_tau = tau[3];
+    const double l1 = p[SCARA_P_L1];
+    const double l2 = p[SCARA_P_L2];
+    const double m1 = p[SCARA_P_M1];
+    const double cx1 = p[SCARA_P_CX1];
+    const double cy1 = p[SCARA_P_CY1];
+    const double Izz1 = p[SCARA_P_IZZ1];
+    const double fv1 = p[SCARA_P_FV1];
+    const double fc1 = p[SCARA_P_FC1];
+    const double Ia1 = p[SCARA_P_IA1];
+    const double m2 = p[SCARA_P_M2];
+    const double cx2 = p[SCARA_P_CX2];
+    const double cy2 = p[SCARA_P_CY2];
+    const double Izz2 = p[SCARA_P_IZZ2];
+    const double fv2 = p[SCARA_P_FV2];
+    const double fc2 = p[SCARA_P_FC2];
+    const double Ia2 = p[SCARA_P_IA2];
+    const double m3 = p[SCARA_P_M3];
+    const double cx3 = p[SCARA_P_CX3];
+    const double cy3 = p[SCARA_P_CY3];
+    const double Izz3 = p[SCARA_P_IZZ3];
+    const double fv3 = p[SCARA_P_FV3];
+    const double Ia3 = p[SCARA_P_IA3];
+    const double m4 = p[SCARA_P_M4];
+    const double cx4 = p[SCARA_P_CX4];
+    const double cy4 = p[SCARA_P_CY4];
+    const double Izz4 = p[SCARA_P_IZZ4];
+    const double fv4 = p[SCARA_P_FV4];
+    const double fc4 = p[SCARA_P_FC4];
+    const double Ia4 = p[SCARA_P_IA4];
+    const double C2 = cos(q2);
+    const double S2 = sin(q2);
+    const double C4 = cos(q4);
+    const double S4 = sin(q4);
+    const double _tmp0 = (l1*l1);
+    const double _tmp1 = 2.0*l1;
+    const double _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1));
+    const double _tmp3 = cx2*m2;
+    const double _tmp4 = _tmp3 + l2*m2;
+    const double _tmp5 = cy2*m2;
+    const double _tmp6 = (l2*l2);
+    const double _tmp7 = 2.0*l2;
+    const double _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3));
+    const double _tmp9 = m3 + m4;
+    const double _tmp10 = cx3*m3;
+    const double _tmp11 = cy3*m3;
+    const double _tmp12 = cx4*m4;
+    const double _tmp13 = cy4*m4;
+    const double _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4));
+    const double _tmp15 = (q1_d*q1_d);
+    const double _tmp16 = -_tmp15*l1;
+    const double _tmp17 = Ia4 + _tmp14;
+    const double _tmp18 = 1.0/_tmp17;
+    const double _tmp19 = C4*(_tmp12 - _tmp13);
+    const double _tmp20 = S4 - C4;
+    const double _tmp21 = _tmp19 - _tmp13*_tmp20;
+    const double _tmp22 = _tmp14 + _tmp21*l2;
+    const double _tmp23 = _tmp18*_tmp22;
+    const double _tmp24 = C2*_tmp16;
+    const double _tmp25 = q1_d + q2_d;
+    const double _tmp26 = (_tmp25*_tmp25);
+    const double _tmp27 = _tmp26*l2;
+    const double _tmp28 = _tmp24 - _tmp27;
+    const double _tmp29 = -S2*_tmp16;
+    const double _tmp30 = C4*_tmp29 - S4*_tmp28;
+    const double _tmp31 = C4*_tmp28 + S4*_tmp29;
+    const double _tmp32 = _tmp12*_tmp30 - _tmp13*_tmp31;
+    const double _tmp33 = q4_tau - _tmp32 - fc4*(((q4_d) > 0) - ((q4_d) < 0)) - fv4*q4_d;
+    const double _tmp34 = _tmp29*_tmp4 - _tmp24*_tmp5;
+    const double _tmp35 = _tmp10*_tmp29 - _tmp11*_tmp28;
+    const double _tmp36 = _tmp32 + _tmp35;
+    const double _tmp37 = _tmp25 + q4_d;
+    const double _tmp38 = (_tmp37*_tmp37);
+    const double _tmp39 = -_tmp13*_tmp38;
+    const double _tmp40 = _tmp12*_tmp38;
+    const double _tmp41 = C4*_tmp39 - S4*_tmp40;
+    const double _tmp42 = -_tmp11*_tmp26;
+    const double _tmp43 = _tmp29*_tmp9 + _tmp42;
+    const double _tmp44 = _tmp41 + _tmp43;
+    const double _tmp45 = _tmp34 + _tmp36 + _tmp44*l2;
+    const double _tmp46 = q2_tau - _tmp45 - fc2*(((q2_d) > 0) - ((q2_d) < 0)) - fv2*q2_d;
+    const double _tmp47 = _tmp46 - _tmp23*_tmp33;
+    const double _tmp48 = C4*(_tmp12 + _tmp13);
+    const double _tmp49 = C4 + S4;
+    const double _tmp50 = _tmp48 - _tmp13*_tmp49;
+    const double _tmp51 = _tmp10 + _tmp50;
+    const double _tmp52 = _tmp14 + _tmp51*_tmp7 + _tmp6*_tmp9;
+    const double _tmp53 = _tmp52 + _tmp8;
+    const double _tmp54 = Ia2 + _tmp53;
+    const double _tmp55 = _tmp54 - _tmp22*_tmp23;
+    const double _tmp56 = 1.0/_tmp55;
+    const double _tmp57 = _tmp19 - _tmp12*_tmp49;
+    const double _tmp58 = C2*(_tmp21 + _tmp57);
+    const double _tmp59 = S2 - C2;
+    const double _tmp60 = _tmp57*_tmp59 + _tmp58;
+    const double _tmp61 = _tmp22 + _tmp60*l1;
+    const double _tmp62 = _tmp12*_tmp20 + _tmp48;
+    const double _tmp63 = _tmp11 + _tmp62;
+    const double _tmp64 = _tmp5 + _tmp63;
+    const double _tmp65 = _tmp51 + _tmp9*l2;
+    const double _tmp66 = _tmp4 + _tmp65;
+    const double _tmp67 = C2*(_tmp66 - _tmp64);
+    const double _tmp68 = _tmp67 - _tmp59*_tmp64;
+    const double _tmp69 = _tmp53 + _tmp68*l1;
+    const double _tmp70 = _tmp69 - _tmp23*_tmp61;
+    const double _tmp71 = _tmp56*_tmp70;
+    const double _tmp72 = _tmp18*_tmp61;
+    const double _tmp73 = -_tmp26*_tmp5;
+    const double _tmp74 = _tmp44 + _tmp73;
+    const double _tmp75 = _tmp26*_tmp4;
+    const double _tmp76 = -C4*_tmp40 - S4*_tmp39;
+    const double _tmp77 = _tmp10*_tmp26;
+    const double _tmp78 = _tmp28*_tmp9 - _tmp77;
+    const double _tmp79 = _tmp76 + _tmp78;
+    const double _tmp80 = _tmp79 - _tmp75;
+    const double _tmp81 = C2*_tmp74 + S2*_tmp80;
+    const double _tmp82 = _tmp45 + _tmp81*l1;
+    const double _tmp83 = q1_tau - _tmp82 - fc1*(((q1_d) > 0) - ((q1_d) < 0)) - fv1*q1_d;
+    const double _tmp84 = _tmp83 - _tmp33*_tmp72 - _tmp47*_tmp71;
+    const double _tmp85 = C2*(_tmp64 + _tmp66);
+    const double _tmp86 = C2 + S2;
+    const double _tmp87 = _tmp85 - _tmp64*_tmp86;
+    const double _tmp88 = _tmp0*_tmp9 + _tmp1*_tmp87 + _tmp53;
+    const double _tmp89 = _tmp2 + _tmp88;
+    const double _tmp90 = Ia1 + _tmp89;
+    const double _tmp91 = _tmp90 - _tmp61*_tmp72;
+    const double _tmp92 = _tmp91 - _tmp70*_tmp71;
+    const double _tmp93 = 1.0/_tmp92;
+    const double _tmp94 = _tmp84*_tmp93;
+    const double _tmp95 = _tmp94*l1;
+    const double _tmp96 = S2*_tmp95 + _tmp24;
+    const double _tmp97 = C2*_tmp95 + _tmp29;
+    const double _tmp98 = _tmp47*_tmp56 - _tmp71*_tmp94;
+    const double _tmp99 = _tmp94 + _tmp98;
+    const double _tmp100 = _tmp96 - _tmp27;
+    const double _tmp101 = _tmp97 + _tmp99*l2;
+    const double _tmp102 = Ia3 + _tmp9;
+    const double _tmp103 = 1.0/_tmp102;
+    const double _tmp104 = C4*_tmp101 - S4*_tmp100;
+    const double _tmp105 = _tmp18*_tmp33 - _tmp23*_tmp98 - _tmp72*_tmp94;
+    const double _tmp106 = _tmp105 + _tmp99;
+    const double _tmp107 = -_tmp106*_tmp13 - _tmp40;
+    const double _tmp108 = _tmp106*_tmp12 + _tmp39;
+    const double _tmp109 = _tmp100*_tmp9 - _tmp11*_tmp99 - _tmp77;
+    const double _tmp110 = _tmp10*_tmp99 + _tmp101*_tmp9 + _tmp42;
+    const double _tmp111 = C4*_tmp107 - S4*_tmp108;
+    const double _tmp112 = C4*_tmp108 + S4*_tmp107;
+    const double _tmp113 = _tmp109 + _tmp111;
+    const double _tmp114 = _tmp110 + _tmp112;
+    const double _tmp115 = -_tmp5*_tmp99 - _tmp75;
+    const double _tmp116 = _tmp4*_tmp99 + _tmp73;
+    const double _tmp117 = _tmp113 + _tmp115;
+    const double _tmp118 = _tmp114 + _tmp116;
+    const double _tmp119 = C4*_tmp97 - S4*_tmp96;
+    const double _tmp120 = -C4*_tmp100 - S4*_tmp101;
+    const double _tmp121 = -C4*_tmp96 - S4*_tmp97;
+    const double _tmp122 = _tmp12*_tmp120 - _tmp104*_tmp13;
+    const double _tmp123 = _tmp12*_tmp121 - _tmp119*_tmp13;
+    const double _tmp124 = _tmp9*_tmp97;
+    const double _tmp125 = -_tmp9*_tmp96;
+    const double _tmp126 = -_tmp10*_tmp96 - _tmp11*_tmp97;
+    const double _tmp127 = _tmp123 + _tmp126;
+    const double _tmp128 = -_tmp4*_tmp96 - _tmp5*_tmp97;
+    const double _tmp129 = _tmp125*l2 + _tmp127 + _tmp128;
+    const double _tmp130 = _tmp111*l2 + _tmp122;
+    const double _tmp131 = C2*(_tmp117 + _tmp125) + S2*(_tmp124 - _tmp118);
+    const double _tmp132 = C2*_tmp111 - S2*_tmp112;
+    const double _tmp133 = _tmp129 + _tmp131*l1;
+    const double _tmp134 = _tmp130 + _tmp132*l1;
+    const double _tmp135 = 2.0*q1_d;
+    const double _tmp136 = -_tmp135*l1;
+    const double _tmp137 = C2*_tmp136;
+    const double _tmp138 = -S2*_tmp136;
+    const double _tmp139 = 2.0*_tmp25;
+    const double _tmp140 = -_tmp139*l2;
+    const double _tmp141 = _tmp137 + _tmp140;
+    const double _tmp142 = C4*_tmp141 + S4*_tmp138;
+    const double _tmp143 = C4*_tmp140;
+    const double _tmp144 = C4*_tmp138 - S4*_tmp141;
+    const double _tmp145 = -S4*_tmp140;
+    const double _tmp146 = 2.0*_tmp37;
+    const double _tmp147 = -_tmp12*_tmp146;
+    const double _tmp148 = -_tmp13*_tmp146;
+    const double _tmp149 = _tmp12*_tmp144 - _tmp13*_tmp142;
+    const double _tmp150 = _tmp12*_tmp145 - _tmp13*_tmp143;
+    const double _tmp151 = _tmp10*_tmp139;
+    const double _tmp152 = _tmp141*_tmp9 - _tmp151;
+    const double _tmp153 = _tmp140*_tmp9 - _tmp151;
+    const double _tmp154 = -_tmp11*_tmp139;
+    const double _tmp155 = _tmp138*_tmp9 + _tmp154;
+    const double _tmp156 = _tmp10*_tmp138 - _tmp11*_tmp141;
+    const double _tmp157 = -_tmp11*_tmp140;
+    const double _tmp158 = C4*_tmp147 - S4*_tmp148;
+    const double _tmp159 = C4*_tmp148 + S4*_tmp147;
+    const double _tmp160 = _tmp152 + _tmp158;
+    const double _tmp161 = _tmp153 + _tmp158;
+    const double _tmp162 = _tmp155 + _tmp159;
+    const double _tmp163 = _tmp154 + _tmp159;
+    const double _tmp164 = _tmp149 + _tmp156;
+    const double _tmp165 = _tmp150 + _tmp157;
+    const double _tmp166 = -_tmp139*_tmp4;
+    const double _tmp167 = -_tmp139*_tmp5;
+    const double _tmp168 = _tmp138*_tmp4 - _tmp137*_tmp5;
+    const double _tmp169 = _tmp160 + _tmp166;
+    const double _tmp170 = _tmp161 + _tmp166;
+    const double _tmp171 = _tmp162 + _tmp167;
+    const double _tmp172 = _tmp163 + _tmp167;
+    const double _tmp173 = _tmp162*l2 + _tmp164 + _tmp168;
+    const double _tmp174 = _tmp163*l2 + _tmp165;
+    const double _tmp175 = _tmp159*l2;
+    const double _tmp176 = C2*_tmp171 + S2*_tmp169;
+    const double _tmp177 = C2*_tmp172 + S2*_tmp170;
+    const double _tmp178 = C2*_tmp159 + S2*_tmp158;
+    const double _tmp179 = _tmp173 + _tmp176*l1;
+    const double _tmp180 = _tmp174 + _tmp177*l1;
+    const double _tmp181 = _tmp175 + _tmp178*l1;
+    const double _tmp182 = _tmp179 + fv1;
+    const double _tmp183 = _tmp174 + fv2;
+    const double _tmp184 = _tmp23*_tmp71 - _tmp72;
+    const double _tmp185 = -_tmp71*_tmp93;
+    const double _tmp186 = _tmp184*_tmp93;
+    const double _tmp187 = _tmp23*_tmp56;
+    const double _tmp188 = _tmp56 - _tmp185*_tmp71;
+    const double _tmp189 = _tmp184*_tmp185 - _tmp187;
+    const double _tmp190 = _tmp18 + _tmp184*_tmp186 + _tmp187*_tmp23;
+    const double _tmp191 = -_tmp123*_tmp186 - _tmp129*_tmp185 - _tmp133*_tmp93;
+    const double _tmp192 = -_tmp122*_tmp186 - _tmp130*_tmp185 - _tmp134*_tmp93;
+    const double _tmp193 = -_tmp123*_tmp189 - _tmp129*_tmp188 - _tmp133*_tmp185;
+    const double _tmp194 = -_tmp122*_tmp189 - _tmp130*_tmp188 - _tmp134*_tmp185;
+    const double _tmp195 = -_tmp123*_tmp190 - _tmp129*_tmp189 - _tmp133*_tmp186;
+    const double _tmp196 = -_tmp122*_tmp190 - _tmp130*_tmp189 - _tmp134*_tmp186;
+    const double _tmp197 = -_tmp149*_tmp186 - _tmp173*_tmp185 - _tmp182*_tmp93;
+    const double _tmp198 = -_tmp150*_tmp186 - _tmp180*_tmp93 - _tmp183*_tmp185;
+    const double _tmp199 = -_tmp175*_tmp185 - _tmp181*_tmp93 - _tmp186*fv4;
+    const double _tmp200 = -_tmp149*_tmp189 - _tmp173*_tmp188 - _tmp182*_tmp185;
+    const double _tmp201 = -_tmp150*_tmp189 - _tmp180*_tmp185 - _tmp183*_tmp188;
+    const double _tmp202 = -_tmp175*_tmp188 - _tmp181*_tmp185 - _tmp189*fv4;
+    const double _tmp203 = -_tmp103*fv3;
+    const double _tmp204 = -_tmp149*_tmp190 - _tmp173*_tmp189 - _tmp182*_tmp186;
+    const double _tmp205 = -_tmp150*_tmp190 - _tmp180*_tmp186 - _tmp183*_tmp189;
+    const double _tmp206 = -_tmp175*_tmp189 - _tmp181*_tmp186 - _tmp190*fv4;
+    dqdd_dq[0] = 0.0;
+    dqdd_dq[1] = _tmp191;
+    dqdd_dq[2] = 0.0;
+    dqdd_dq[3] = _tmp192;
+    dqdd_dq[4] = 0.0;
+    dqdd_dq[5] = _tmp193;
+    dqdd_dq[6] = 0.0;
+    dqdd_dq[7] = _tmp194;
+    dqdd_dq[8] = 0.0;
+    dqdd_dq[9] = 0.0;
+    dqdd_dq[10] = 0.0;
+    dqdd_dq[11] = 0.0;
+    dqdd_dq[12] = 0.0;
+    dqdd_dq[13] = _tmp195;
+    dqdd_dq[14] = 0.0;
+    dqdd_dq[15] = _tmp196;
+    dqdd_dqd[0] = _tmp197;
+    dqdd_dqd[1] = _tmp198;
+    dqdd_dqd[2] = 0.0;
+    dqdd_dqd[3] = _tmp199;
+    dqdd_dqd[4] = _tmp200;
+    dqdd_dqd[5] = _tmp201;
+    dqdd_dqd[6] = 0.0;
+    dqdd_dqd[7] = _tmp202;
+    dqdd_dqd[8] = 0.0;
+    dqdd_dqd[9] = 0.0;
+    dqdd_dqd[10] = _tmp203;
+    dqdd_dqd[11] = 0.0;
+    dqdd_dqd[12] = _tmp204;
+    dqdd_dqd[13] = _tmp205;
+    dqdd_dqd[14] = 0.0;
+    dqdd_dqd[15] = _tmp206;
+    minv[0] = _tmp93;
+    minv[1] = _tmp185;
+    minv[2] = 0.0;
+    minv[3] = _tmp186;
+    minv[4] = _tmp185;
+    minv[5] = _tmp188;
+    minv[6] = 0.0;
+    minv[7] = _tmp189;
+    minv[8] = 0.0;
+    minv[9] = 0.0;
+    minv[10] = _tmp103;
+    minv[11] = 0.0;
+    minv[12] = _tmp186;
+    minv[13] = _tmp189;
+    minv[14] = 0.0;
+    minv[15] = _tmp190;
+    D[0] = _tmp92;
+    D[1] = _tmp55;
+    D[2] = _tmp102;
+    D[3] = _tmp17;
+}
+
 void scara_regressor(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ], const double qdd[SCARA_NQ], double Y[SCARA_NQ * SCARA_NB])
 {
     const double q2 = q[1];
@@ -1337,76 +1917,55 @@ int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int
     return SCARA_OK;
 }
 
-/* In-place Cholesky M = L L^T (lower triangle); 0 when a pivot is not clearly positive (relative
- * to M's largest diagonal entry), else 1. */
-static int scara_cholesky(double M[16])
+/* 1 when every pivot D_i of M = L^T D L is clearly positive (above the relative tolerance of the
+ * largest |D_j|; NaN fails), else 0: a kernel's check before its function writes any output. */
+static int scara_regular_pivots(const double D[4])
 {
     double scale = 0.0;
-    int i, j, k;
+    int i;
     for (i = 0; i < 4; ++i) {
-        scale = fmax(scale, fabs(M[4 * i + i]));
+        scale = fmax(scale, fabs(D[i]));
     }
-    for (j = 0; j < 4; ++j) {
-        double d = M[4 * j + j];
-        for (k = 0; k < j; ++k) {
-            d -= M[4 * j + k] * M[4 * j + k];
-        }
-        if (!(d > SCARA_PIVOT_TOLERANCE * scale)) {
+    for (i = 0; i < 4; ++i) {
+        if (!(D[i] > SCARA_PIVOT_TOLERANCE * scale)) {
             return 0;
-        }
-        M[4 * j + j] = sqrt(d);
-        for (i = j + 1; i < 4; ++i) {
-            double s = M[4 * i + j];
-            for (k = 0; k < j; ++k) {
-                s -= M[4 * i + k] * M[4 * j + k];
-            }
-            M[4 * i + j] = s / M[4 * j + j];
         }
     }
     return 1;
 }
 
-/* x = (L L^T)^-1 x in place, L from scara_cholesky. */
-static void scara_cholesky_solve(const double L[16], double x[4])
-{
-    int i, k;
-    for (i = 0; i < 4; ++i) { /* L y = x */
-        for (k = 0; k < i; ++k) {
-            x[i] -= L[4 * i + k] * x[k];
-        }
-        x[i] /= L[4 * i + i];
-    }
-    for (i = 3; i >= 0; --i) { /* L^T qdd = y */
-        for (k = i + 1; k < 4; ++k) {
-            x[i] -= L[4 * k + i] * x[k];
-        }
-        x[i] /= L[4 * i + i];
-    }
-}
-
 int scara_forward_dynamics(const double p[SCARA_NP], const double q[4], const double qd[4],
                        const double tau[4], double qdd[4])
 {
-    double M[16], h[4], x[4];
+    double x[4], D[4];
     int i;
     if (!scara_all_finite(q, 4) || !scara_all_finite(qd, 4) || !scara_all_finite(tau, 4)
         || !scara_all_finite(p, SCARA_NP)) {
         return SCARA_INVALID_INPUT;
     }
-    scara_mass_matrix(p, q, M);
-    scara_nonlinear_effects(p, q, qd, h);
-    for (i = 0; i < 4; ++i) {
-        x[i] = tau[i] - h[i];
-    }
-    if (!scara_cholesky(M)) {
-        return SCARA_SINGULAR;
-    }
-    scara_cholesky_solve(M, x);
-    if (!scara_all_finite(x, 4)) {
-        return SCARA_SINGULAR; /* M too ill-conditioned for these torques: the solution overflows */
+    scara_forward_dynamics_kernel(p, q, qd, tau, x, D);
+    if (!scara_regular_pivots(D) || !scara_all_finite(x, 4)) {
+        return SCARA_SINGULAR; /* or M too ill-conditioned for these torques: the solution overflows */
     }
     for (i = 0; i < 4; ++i) {
         qdd[i] = x[i];
+    }
+    return SCARA_OK;
+}
+
+int scara_mass_matrix_inverse(const double p[SCARA_NP], const double q[4], double minv[16])
+{
+    double x[16], D[4];
+    int i;
+    if (!scara_all_finite(q, 4) || !scara_all_finite(p, SCARA_NP)) {
+        return SCARA_INVALID_INPUT;
+    }
+    scara_mass_matrix_inverse_kernel(p, q, x, D);
+    if (!scara_regular_pivots(D) || !scara_all_finite(x, 16)) {
+        return SCARA_SINGULAR;
+    }
+    for (i = 0; i < 16; ++i) {
+        minv[i] = x[i];
     }
     return SCARA_OK;
 }
@@ -1416,50 +1975,21 @@ int scara_forward_dynamics_derivatives(const double p[SCARA_NP], const double q[
                                    double dqdd_dq[16], double dqdd_dqd[16],
                                    double minv[16])
 {
-    double q0[4], qd0[4], qdd[4], L[16], h[4], dq[16],
-        dqd[16], x[4];
-    int i, j;
+    double dq[16], dqd[16], x[16], D[4];
+    int i;
     if (!scara_all_finite(q, 4) || !scara_all_finite(qd, 4) || !scara_all_finite(tau, 4)
         || !scara_all_finite(p, SCARA_NP)) {
         return SCARA_INVALID_INPUT;
     }
-    for (i = 0; i < 4; ++i) { /* inputs first: the outputs may alias them */
-        q0[i] = q[i];
-        qd0[i] = qd[i];
-        qdd[i] = tau[i];
-    }
-    /* forward dynamics, keeping the Cholesky factor for the derivatives' solves */
-    scara_mass_matrix(p, q0, L);
-    scara_nonlinear_effects(p, q0, qd0, h);
-    if (!scara_cholesky(L)) {
+    scara_forward_dynamics_derivatives_kernel(p, q, qd, tau, dq, dqd, x, D);
+    if (!scara_regular_pivots(D) || !scara_all_finite(dq, 16)
+        || !scara_all_finite(dqd, 16) || !scara_all_finite(x, 16)) {
         return SCARA_SINGULAR;
     }
-    for (i = 0; i < 4; ++i) {
-        qdd[i] -= h[i];
-    }
-    scara_cholesky_solve(L, qdd);
-    if (!scara_all_finite(qdd, 4)) {
-        return SCARA_SINGULAR;
-    }
-    scara_inverse_dynamics_derivatives(p, q0, qd0, qdd, dq, dqd);
-    for (j = 0; j < 4; ++j) { /* column j of each: -M^-1 dtau/dq_j, -M^-1 dtau/dqd_j, M^-1 e_j */
-        for (i = 0; i < 4; ++i) {
-            x[i] = -dq[4 * i + j];
-        }
-        scara_cholesky_solve(L, x);
-        for (i = 0; i < 4; ++i) {
-            dqdd_dq[4 * i + j] = x[i];
-            x[i] = -dqd[4 * i + j];
-        }
-        scara_cholesky_solve(L, x);
-        for (i = 0; i < 4; ++i) {
-            dqdd_dqd[4 * i + j] = x[i];
-            x[i] = (double)(i == j);
-        }
-        scara_cholesky_solve(L, x);
-        for (i = 0; i < 4; ++i) {
-            minv[4 * i + j] = x[i];
-        }
+    for (i = 0; i < 16; ++i) {
+        dqdd_dq[i] = dq[i];
+        dqdd_dqd[i] = dqd[i];
+        minv[i] = x[i];
     }
     return SCARA_OK;
 }

@@ -213,7 +213,7 @@ void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[SCARA_NQ], 
  * [-pi, pi]. Returns SCARA_OK, SCARA_UNREACHABLE (q untouched) or SCARA_INVALID_INPUT. */
 int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int elbow, double q[SCARA_NQ]);
 
-/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
+/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
  * Returns SCARA_OK, or SCARA_SINGULAR when M is singular or not positive definite
  * (qdd untouched), or SCARA_INVALID_INPUT for non-finite input. M is singular when a joint
  * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
@@ -221,9 +221,14 @@ int scara_inverse_kinematics(const double p[SCARA_NP], const double pose[4], int
 int scara_forward_dynamics(const double p[SCARA_NP], const double q[SCARA_NQ], const double qd[SCARA_NQ],
                        const double tau[SCARA_NQ], double qdd[SCARA_NQ]);
 
+/* The inverse of the mass matrix, minv = M(q)^-1 (row-major, symmetric), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+ * Returns the codes of scara_forward_dynamics (minv untouched on failure). */
+int scara_mass_matrix_inverse(const double p[SCARA_NP], const double q[SCARA_NQ],
+                                     double minv[SCARA_NQ * SCARA_NQ]);
+
 /* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
  * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
- * Cholesky solves. Returns the codes of scara_forward_dynamics (outputs untouched on failure). */
+ * an LTDL solve (M = L^T D L factored in closed form). Returns the codes of scara_forward_dynamics (outputs untouched on failure). */
 int scara_forward_dynamics_derivatives(const double p[SCARA_NP], const double q[SCARA_NQ],
                                    const double qd[SCARA_NQ], const double tau[SCARA_NQ],
                                    double dqdd_dq[SCARA_NQ * SCARA_NQ],

@@ -167,7 +167,7 @@ void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NG], const dou
 void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANFORD_NQ], const float qd[STANFORD_NQ], const float qdd[STANFORD_NQ], float tau[STANFORD_NQ]);
 
 
-/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)) by a Cholesky solve (never an explicit inverse).
+/* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
  * Returns STANFORD_OK, or STANFORD_SINGULAR when M is singular or not positive definite
  * (qdd untouched), or STANFORD_INVALID_INPUT for non-finite input. M is singular when a joint
  * moves nothing with inertia about its axis: give the links from that joint outward inertia about it
@@ -175,9 +175,14 @@ void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANF
 int stanford_forward_dynamics(const double p[STANFORD_NP], const double q[STANFORD_NQ], const double qd[STANFORD_NQ],
                        const double tau[STANFORD_NQ], double qdd[STANFORD_NQ]);
 
+/* The inverse of the mass matrix, minv = M(q)^-1 (row-major, symmetric), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+ * Returns the codes of stanford_forward_dynamics (minv untouched on failure). */
+int stanford_mass_matrix_inverse(const double p[STANFORD_NP], const double q[STANFORD_NQ],
+                                     double minv[STANFORD_NQ * STANFORD_NQ]);
+
 /* Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau): dqdd_dq = -M^-1 dtau/dq,
  * dqdd_dqd = -M^-1 dtau/dqd (row-major, [i, j] = d qdd_i / d x_j) and minv = M^-1 = dqdd/dtau, by
- * Cholesky solves. Returns the codes of stanford_forward_dynamics (outputs untouched on failure). */
+ * an LTDL solve (M = L^T D L factored in closed form). Returns the codes of stanford_forward_dynamics (outputs untouched on failure). */
 int stanford_forward_dynamics_derivatives(const double p[STANFORD_NP], const double q[STANFORD_NQ],
                                    const double qd[STANFORD_NQ], const double tau[STANFORD_NQ],
                                    double dqdd_dq[STANFORD_NQ * STANFORD_NQ],

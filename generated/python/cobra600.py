@@ -2124,6 +2124,1142 @@ def _potential_energy_scalar(q, P):
     )
 
 
+def _forward_dynamics_kernel(q, qd, tau, P):
+    # a chunk in numpy: q, qd, tau of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q3_tau = tau[2]
+    q4_tau = tau[3]
+    g = P[0]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    fv1 = P[11]
+    fc1 = P[12]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    fv2 = P[24]
+    fc2 = P[25]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    fv3 = P[37]
+    fc3 = P[38]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    fv4 = P[50]
+    fc4 = P[51]
+    Ia4 = P[52]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = C4 + S4
+    _tmp12 = C4 - S4
+    _tmp13 = C4*(_tmp8 + _tmp9)
+    _tmp14 = _tmp13 - _tmp11*_tmp9
+    _tmp15 = _tmp13 - _tmp12*_tmp8
+    _tmp16 = _tmp14 + _tmp6
+    _tmp17 = _tmp15 + _tmp7
+    _tmp18 = _tmp16 + (0.275)*_tmp5
+    _tmp19 = _tmp10 + (0.55)*_tmp16 + (0.075625)*_tmp5
+    _tmp20 = _tmp18 + _tmp2
+    _tmp21 = _tmp3 - _tmp17
+    _tmp22 = _tmp19 + _tmp4
+    _tmp23 = C2 + S2
+    _tmp24 = S2 - C2
+    _tmp25 = C2*(_tmp20 + _tmp21)
+    _tmp26 = _tmp25 - _tmp21*_tmp23
+    _tmp27 = _tmp22 + (0.65)*_tmp26 + (0.105625)*_tmp5
+    _tmp28 = _tmp0 + _tmp27
+    _tmp29 = C2*(_tmp20 - _tmp21)
+    _tmp30 = _tmp29 - _tmp21*_tmp24
+    _tmp31 = _tmp22 + (0.325)*_tmp30
+    _tmp32 = C4*(_tmp8 - _tmp9)
+    _tmp33 = _tmp32 - _tmp11*_tmp8
+    _tmp34 = _tmp12*_tmp9 + _tmp32
+    _tmp35 = -0.275*_tmp34 - _tmp10
+    _tmp36 = C2*(_tmp33 - _tmp34)
+    _tmp37 = _tmp24*_tmp33 + _tmp36
+    _tmp38 = _tmp35 + (0.325)*_tmp37
+    _tmp39 = (q1_d*q1_d)
+    _tmp40 = -0.325*_tmp39
+    _tmp41 = C2*_tmp40
+    _tmp42 = -S2*_tmp40
+    _tmp43 = q1_d + q2_d
+    _tmp44 = (_tmp43*_tmp43)
+    _tmp45 = _tmp41 - 0.275*_tmp44
+    _tmp46 = C4*(_tmp45 - _tmp42)
+    _tmp47 = _tmp12*_tmp42 + _tmp46
+    _tmp48 = _tmp46 - _tmp11*_tmp45
+    _tmp49 = q4_d - _tmp43
+    _tmp50 = (_tmp49*_tmp49)
+    _tmp51 = -_tmp50*_tmp8
+    _tmp52 = -_tmp50*_tmp9
+    _tmp53 = _tmp48*_tmp8 - _tmp47*_tmp9
+    _tmp54 = _tmp45*_tmp5 - _tmp44*_tmp6
+    _tmp55 = -_tmp42*_tmp5 - _tmp44*_tmp7
+    _tmp56 = -_tmp5*g
+    _tmp57 = -_tmp42*_tmp6 - _tmp45*_tmp7
+    _tmp58 = C4*(_tmp51 + _tmp52)
+    _tmp59 = _tmp58 - _tmp11*_tmp52
+    _tmp60 = _tmp58 - _tmp12*_tmp51
+    _tmp61 = _tmp54 + _tmp59
+    _tmp62 = _tmp55 + _tmp60
+    _tmp63 = _tmp53 + _tmp57
+    _tmp64 = -_tmp2*_tmp44
+    _tmp65 = -_tmp3*_tmp44
+    _tmp66 = _tmp2*_tmp42 - _tmp3*_tmp41
+    _tmp67 = _tmp61 + _tmp64
+    _tmp68 = _tmp65 - _tmp62
+    _tmp69 = _tmp66 - 0.275*_tmp62 - _tmp63
+    _tmp70 = C2*(_tmp67 + _tmp68)
+    _tmp71 = _tmp24*_tmp67 + _tmp70
+    _tmp72 = _tmp69 + (0.325)*_tmp71
+    _tmp73 = Ia1 + _tmp28
+    _tmp74 = Ia2 + _tmp22
+    _tmp75 = Ia3 + _tmp5
+    _tmp76 = Ia4 + _tmp10
+    _tmp77 = 1.0/_tmp76
+    _tmp78 = _tmp35*_tmp77
+    _tmp79 = _tmp31 - _tmp38*_tmp78
+    _tmp80 = _tmp74 - _tmp35*_tmp78
+    _tmp81 = _tmp38*_tmp77
+    _tmp82 = _tmp73 - _tmp38*_tmp81
+    _tmp83 = 1.0/_tmp75
+    _tmp84 = 1.0/_tmp80
+    _tmp85 = _tmp79*_tmp84
+    _tmp86 = _tmp82 - _tmp79*_tmp85
+    _tmp87 = 1.0/_tmp86
+    _tmp88 = q1_tau - _tmp72 - fc1*numpy.sign(q1_d) - fv1*q1_d
+    _tmp89 = q2_tau - _tmp69 - fc2*numpy.sign(q2_d) - fv2*q2_d
+    _tmp90 = q3_tau - _tmp56 - fc3*numpy.sign(q3_d) - fv3*q3_d
+    _tmp91 = q4_tau - _tmp53 - fc4*numpy.sign(q4_d) - fv4*q4_d
+    _tmp92 = _tmp89 - _tmp78*_tmp91
+    _tmp93 = _tmp88 - _tmp81*_tmp91 - _tmp85*_tmp92
+    _tmp94 = _tmp87*_tmp93
+    _tmp95 = _tmp84*_tmp92 - _tmp85*_tmp94
+    _tmp96 = _tmp83*_tmp90
+    _tmp97 = _tmp77*_tmp91 - _tmp78*_tmp95 - _tmp81*_tmp94
+    out = numpy.empty(q.shape[1:] + (8,))
+    out[..., 0] = _tmp94
+    out[..., 1] = _tmp95
+    out[..., 2] = _tmp96
+    out[..., 3] = _tmp97
+    out[..., 4] = _tmp86
+    out[..., 5] = _tmp80
+    out[..., 6] = _tmp75
+    out[..., 7] = _tmp76
+    return out
+
+
+def _forward_dynamics_kernel_scalar(q, qd, tau, P):
+    # one sample in Python floats (q, qd, tau: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q3_tau = tau[2]
+    q4_tau = tau[3]
+    g = P[0]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    fv1 = P[11]
+    fc1 = P[12]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    fv2 = P[24]
+    fc2 = P[25]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    fv3 = P[37]
+    fc3 = P[38]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    fv4 = P[50]
+    fc4 = P[51]
+    Ia4 = P[52]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = C4 + S4
+    _tmp12 = C4 - S4
+    _tmp13 = C4*(_tmp8 + _tmp9)
+    _tmp14 = _tmp13 - _tmp11*_tmp9
+    _tmp15 = _tmp13 - _tmp12*_tmp8
+    _tmp16 = _tmp14 + _tmp6
+    _tmp17 = _tmp15 + _tmp7
+    _tmp18 = _tmp16 + (0.275)*_tmp5
+    _tmp19 = _tmp10 + (0.55)*_tmp16 + (0.075625)*_tmp5
+    _tmp20 = _tmp18 + _tmp2
+    _tmp21 = _tmp3 - _tmp17
+    _tmp22 = _tmp19 + _tmp4
+    _tmp23 = C2 + S2
+    _tmp24 = S2 - C2
+    _tmp25 = C2*(_tmp20 + _tmp21)
+    _tmp26 = _tmp25 - _tmp21*_tmp23
+    _tmp27 = _tmp22 + (0.65)*_tmp26 + (0.105625)*_tmp5
+    _tmp28 = _tmp0 + _tmp27
+    _tmp29 = C2*(_tmp20 - _tmp21)
+    _tmp30 = _tmp29 - _tmp21*_tmp24
+    _tmp31 = _tmp22 + (0.325)*_tmp30
+    _tmp32 = C4*(_tmp8 - _tmp9)
+    _tmp33 = _tmp32 - _tmp11*_tmp8
+    _tmp34 = _tmp12*_tmp9 + _tmp32
+    _tmp35 = -0.275*_tmp34 - _tmp10
+    _tmp36 = C2*(_tmp33 - _tmp34)
+    _tmp37 = _tmp24*_tmp33 + _tmp36
+    _tmp38 = _tmp35 + (0.325)*_tmp37
+    _tmp39 = (q1_d*q1_d)
+    _tmp40 = -0.325*_tmp39
+    _tmp41 = C2*_tmp40
+    _tmp42 = -S2*_tmp40
+    _tmp43 = q1_d + q2_d
+    _tmp44 = (_tmp43*_tmp43)
+    _tmp45 = _tmp41 - 0.275*_tmp44
+    _tmp46 = C4*(_tmp45 - _tmp42)
+    _tmp47 = _tmp12*_tmp42 + _tmp46
+    _tmp48 = _tmp46 - _tmp11*_tmp45
+    _tmp49 = q4_d - _tmp43
+    _tmp50 = (_tmp49*_tmp49)
+    _tmp51 = -_tmp50*_tmp8
+    _tmp52 = -_tmp50*_tmp9
+    _tmp53 = _tmp48*_tmp8 - _tmp47*_tmp9
+    _tmp54 = _tmp45*_tmp5 - _tmp44*_tmp6
+    _tmp55 = -_tmp42*_tmp5 - _tmp44*_tmp7
+    _tmp56 = -_tmp5*g
+    _tmp57 = -_tmp42*_tmp6 - _tmp45*_tmp7
+    _tmp58 = C4*(_tmp51 + _tmp52)
+    _tmp59 = _tmp58 - _tmp11*_tmp52
+    _tmp60 = _tmp58 - _tmp12*_tmp51
+    _tmp61 = _tmp54 + _tmp59
+    _tmp62 = _tmp55 + _tmp60
+    _tmp63 = _tmp53 + _tmp57
+    _tmp64 = -_tmp2*_tmp44
+    _tmp65 = -_tmp3*_tmp44
+    _tmp66 = _tmp2*_tmp42 - _tmp3*_tmp41
+    _tmp67 = _tmp61 + _tmp64
+    _tmp68 = _tmp65 - _tmp62
+    _tmp69 = _tmp66 - 0.275*_tmp62 - _tmp63
+    _tmp70 = C2*(_tmp67 + _tmp68)
+    _tmp71 = _tmp24*_tmp67 + _tmp70
+    _tmp72 = _tmp69 + (0.325)*_tmp71
+    _tmp73 = Ia1 + _tmp28
+    _tmp74 = Ia2 + _tmp22
+    _tmp75 = Ia3 + _tmp5
+    _tmp76 = Ia4 + _tmp10
+    _tmp77 = 1.0/_tmp76
+    _tmp78 = _tmp35*_tmp77
+    _tmp79 = _tmp31 - _tmp38*_tmp78
+    _tmp80 = _tmp74 - _tmp35*_tmp78
+    _tmp81 = _tmp38*_tmp77
+    _tmp82 = _tmp73 - _tmp38*_tmp81
+    _tmp83 = 1.0/_tmp75
+    _tmp84 = 1.0/_tmp80
+    _tmp85 = _tmp79*_tmp84
+    _tmp86 = _tmp82 - _tmp79*_tmp85
+    _tmp87 = 1.0/_tmp86
+    _tmp88 = q1_tau - _tmp72 - fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) - fv1*q1_d
+    _tmp89 = q2_tau - _tmp69 - fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - fv2*q2_d
+    _tmp90 = q3_tau - _tmp56 - fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) - fv3*q3_d
+    _tmp91 = q4_tau - _tmp53 - fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) - fv4*q4_d
+    _tmp92 = _tmp89 - _tmp78*_tmp91
+    _tmp93 = _tmp88 - _tmp81*_tmp91 - _tmp85*_tmp92
+    _tmp94 = _tmp87*_tmp93
+    _tmp95 = _tmp84*_tmp92 - _tmp85*_tmp94
+    _tmp96 = _tmp83*_tmp90
+    _tmp97 = _tmp77*_tmp91 - _tmp78*_tmp95 - _tmp81*_tmp94
+    return (
+        _tmp94,
+        _tmp95,
+        _tmp96,
+        _tmp97,
+        _tmp86,
+        _tmp80,
+        _tmp75,
+        _tmp76,
+    )
+
+
+def _mass_matrix_inverse_kernel(q, P):
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    Ia4 = P[52]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = C4 + S4
+    _tmp12 = S4 - C4
+    _tmp13 = C4*(_tmp8 + _tmp9)
+    _tmp14 = _tmp13 - _tmp11*_tmp9
+    _tmp15 = _tmp12*_tmp8 + _tmp13
+    _tmp16 = _tmp14 + _tmp6
+    _tmp17 = _tmp15 + _tmp7
+    _tmp18 = _tmp16 + (0.275)*_tmp5
+    _tmp19 = _tmp10 + (0.55)*_tmp16 + (0.075625)*_tmp5
+    _tmp20 = _tmp18 + _tmp2
+    _tmp21 = _tmp3 - _tmp17
+    _tmp22 = _tmp19 + _tmp4
+    _tmp23 = C2 + S2
+    _tmp24 = S2 - C2
+    _tmp25 = C2*(_tmp20 + _tmp21)
+    _tmp26 = _tmp25 - _tmp21*_tmp23
+    _tmp27 = _tmp22 + (0.65)*_tmp26 + (0.105625)*_tmp5
+    _tmp28 = _tmp0 + _tmp27
+    _tmp29 = C2*(_tmp20 - _tmp21)
+    _tmp30 = _tmp29 - _tmp21*_tmp24
+    _tmp31 = _tmp22 + (0.325)*_tmp30
+    _tmp32 = C4*(_tmp8 - _tmp9)
+    _tmp33 = _tmp32 - _tmp11*_tmp8
+    _tmp34 = _tmp32 - _tmp12*_tmp9
+    _tmp35 = -0.275*_tmp34 - _tmp10
+    _tmp36 = C2*(_tmp33 - _tmp34)
+    _tmp37 = _tmp24*_tmp33 + _tmp36
+    _tmp38 = _tmp35 + (0.325)*_tmp37
+    _tmp39 = Ia1 + _tmp28
+    _tmp40 = Ia2 + _tmp22
+    _tmp41 = Ia3 + _tmp5
+    _tmp42 = Ia4 + _tmp10
+    _tmp43 = 1.0/_tmp42
+    _tmp44 = _tmp35*_tmp43
+    _tmp45 = _tmp31 - _tmp38*_tmp44
+    _tmp46 = _tmp40 - _tmp35*_tmp44
+    _tmp47 = _tmp38*_tmp43
+    _tmp48 = _tmp39 - _tmp38*_tmp47
+    _tmp49 = 1.0/_tmp41
+    _tmp50 = 1.0/_tmp46
+    _tmp51 = _tmp45*_tmp50
+    _tmp52 = _tmp48 - _tmp45*_tmp51
+    _tmp53 = 1.0/_tmp52
+    _tmp54 = _tmp44*_tmp51 - _tmp47
+    _tmp55 = -_tmp51*_tmp53
+    _tmp56 = _tmp53*_tmp54
+    _tmp57 = _tmp44*_tmp50
+    _tmp58 = _tmp50 - _tmp51*_tmp55
+    _tmp59 = _tmp54*_tmp55 - _tmp57
+    _tmp60 = _tmp43 + _tmp44*_tmp57 + _tmp54*_tmp56
+    out = numpy.empty(q.shape[1:] + (20,))
+    out[..., 0] = _tmp53
+    out[..., 1] = _tmp55
+    out[..., 2] = 0
+    out[..., 3] = _tmp56
+    out[..., 4] = _tmp55
+    out[..., 5] = _tmp58
+    out[..., 6] = 0
+    out[..., 7] = _tmp59
+    out[..., 8] = 0
+    out[..., 9] = 0
+    out[..., 10] = _tmp49
+    out[..., 11] = 0
+    out[..., 12] = _tmp56
+    out[..., 13] = _tmp59
+    out[..., 14] = 0
+    out[..., 15] = _tmp60
+    out[..., 16] = _tmp52
+    out[..., 17] = _tmp46
+    out[..., 18] = _tmp41
+    out[..., 19] = _tmp42
+    return out
+
+
+def _mass_matrix_inverse_kernel_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    Ia4 = P[52]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = C4 + S4
+    _tmp12 = S4 - C4
+    _tmp13 = C4*(_tmp8 + _tmp9)
+    _tmp14 = _tmp13 - _tmp11*_tmp9
+    _tmp15 = _tmp12*_tmp8 + _tmp13
+    _tmp16 = _tmp14 + _tmp6
+    _tmp17 = _tmp15 + _tmp7
+    _tmp18 = _tmp16 + (0.275)*_tmp5
+    _tmp19 = _tmp10 + (0.55)*_tmp16 + (0.075625)*_tmp5
+    _tmp20 = _tmp18 + _tmp2
+    _tmp21 = _tmp3 - _tmp17
+    _tmp22 = _tmp19 + _tmp4
+    _tmp23 = C2 + S2
+    _tmp24 = S2 - C2
+    _tmp25 = C2*(_tmp20 + _tmp21)
+    _tmp26 = _tmp25 - _tmp21*_tmp23
+    _tmp27 = _tmp22 + (0.65)*_tmp26 + (0.105625)*_tmp5
+    _tmp28 = _tmp0 + _tmp27
+    _tmp29 = C2*(_tmp20 - _tmp21)
+    _tmp30 = _tmp29 - _tmp21*_tmp24
+    _tmp31 = _tmp22 + (0.325)*_tmp30
+    _tmp32 = C4*(_tmp8 - _tmp9)
+    _tmp33 = _tmp32 - _tmp11*_tmp8
+    _tmp34 = _tmp32 - _tmp12*_tmp9
+    _tmp35 = -0.275*_tmp34 - _tmp10
+    _tmp36 = C2*(_tmp33 - _tmp34)
+    _tmp37 = _tmp24*_tmp33 + _tmp36
+    _tmp38 = _tmp35 + (0.325)*_tmp37
+    _tmp39 = Ia1 + _tmp28
+    _tmp40 = Ia2 + _tmp22
+    _tmp41 = Ia3 + _tmp5
+    _tmp42 = Ia4 + _tmp10
+    _tmp43 = 1.0/_tmp42
+    _tmp44 = _tmp35*_tmp43
+    _tmp45 = _tmp31 - _tmp38*_tmp44
+    _tmp46 = _tmp40 - _tmp35*_tmp44
+    _tmp47 = _tmp38*_tmp43
+    _tmp48 = _tmp39 - _tmp38*_tmp47
+    _tmp49 = 1.0/_tmp41
+    _tmp50 = 1.0/_tmp46
+    _tmp51 = _tmp45*_tmp50
+    _tmp52 = _tmp48 - _tmp45*_tmp51
+    _tmp53 = 1.0/_tmp52
+    _tmp54 = _tmp44*_tmp51 - _tmp47
+    _tmp55 = -_tmp51*_tmp53
+    _tmp56 = _tmp53*_tmp54
+    _tmp57 = _tmp44*_tmp50
+    _tmp58 = _tmp50 - _tmp51*_tmp55
+    _tmp59 = _tmp54*_tmp55 - _tmp57
+    _tmp60 = _tmp43 + _tmp44*_tmp57 + _tmp54*_tmp56
+    return (
+        _tmp53,
+        _tmp55,
+        0.0,
+        _tmp56,
+        _tmp55,
+        _tmp58,
+        0.0,
+        _tmp59,
+        0.0,
+        0.0,
+        _tmp49,
+        0.0,
+        _tmp56,
+        _tmp59,
+        0.0,
+        _tmp60,
+        _tmp52,
+        _tmp46,
+        _tmp41,
+        _tmp42,
+    )
+
+
+def _forward_dynamics_derivatives_kernel(q, qd, tau, P):
+    # a chunk in numpy: q, qd, tau of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q4_tau = tau[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    fv1 = P[11]
+    fc1 = P[12]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    fv2 = P[24]
+    fc2 = P[25]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    fv3 = P[37]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    fv4 = P[50]
+    fc4 = P[51]
+    Ia4 = P[52]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = -0.325*_tmp11
+    _tmp13 = Ia4 + _tmp10
+    _tmp14 = 1.0/_tmp13
+    _tmp15 = C4*(_tmp8 - _tmp9)
+    _tmp16 = S4 - C4
+    _tmp17 = _tmp15 - _tmp16*_tmp9
+    _tmp18 = -0.275*_tmp17 - _tmp10
+    _tmp19 = _tmp14*_tmp18
+    _tmp20 = C2*_tmp12
+    _tmp21 = q1_d + q2_d
+    _tmp22 = (_tmp21*_tmp21)
+    _tmp23 = (0.275)*_tmp22
+    _tmp24 = _tmp20 - _tmp23
+    _tmp25 = -S2*_tmp12
+    _tmp26 = -C4*_tmp25 - S4*_tmp24
+    _tmp27 = C4*_tmp24 - S4*_tmp25
+    _tmp28 = _tmp26*_tmp8 - _tmp27*_tmp9
+    _tmp29 = q4_tau - _tmp28 - fc4*numpy.sign(q4_d) - fv4*q4_d
+    _tmp30 = _tmp2*_tmp25 - _tmp20*_tmp3
+    _tmp31 = -_tmp24*_tmp7 - _tmp25*_tmp6
+    _tmp32 = _tmp28 + _tmp31
+    _tmp33 = q4_d - _tmp21
+    _tmp34 = (_tmp33*_tmp33)
+    _tmp35 = -_tmp34*_tmp9
+    _tmp36 = _tmp34*_tmp8
+    _tmp37 = C4*_tmp35 - S4*_tmp36
+    _tmp38 = _tmp22*_tmp7
+    _tmp39 = -_tmp25*_tmp5 - _tmp38
+    _tmp40 = _tmp37 + _tmp39
+    _tmp41 = _tmp30 - _tmp32 - 0.275*_tmp40
+    _tmp42 = q2_tau - _tmp41 - fc2*numpy.sign(q2_d) - fv2*q2_d
+    _tmp43 = _tmp42 - _tmp19*_tmp29
+    _tmp44 = C4*(_tmp8 + _tmp9)
+    _tmp45 = C4 + S4
+    _tmp46 = _tmp44 - _tmp45*_tmp9
+    _tmp47 = _tmp46 + _tmp6
+    _tmp48 = _tmp10 + (0.55)*_tmp47 + (0.075625)*_tmp5
+    _tmp49 = _tmp4 + _tmp48
+    _tmp50 = Ia2 + _tmp49
+    _tmp51 = _tmp50 - _tmp18*_tmp19
+    _tmp52 = 1.0/_tmp51
+    _tmp53 = _tmp15 - _tmp45*_tmp8
+    _tmp54 = C2*(_tmp53 - _tmp17)
+    _tmp55 = S2 - C2
+    _tmp56 = _tmp53*_tmp55 + _tmp54
+    _tmp57 = _tmp18 + (0.325)*_tmp56
+    _tmp58 = _tmp16*_tmp8 + _tmp44
+    _tmp59 = _tmp58 + _tmp7
+    _tmp60 = _tmp3 - _tmp59
+    _tmp61 = _tmp47 + (0.275)*_tmp5
+    _tmp62 = _tmp2 + _tmp61
+    _tmp63 = C2*(_tmp62 - _tmp60)
+    _tmp64 = _tmp63 - _tmp55*_tmp60
+    _tmp65 = _tmp49 + (0.325)*_tmp64
+    _tmp66 = _tmp65 - _tmp19*_tmp57
+    _tmp67 = _tmp52*_tmp66
+    _tmp68 = _tmp14*_tmp57
+    _tmp69 = -_tmp22*_tmp3
+    _tmp70 = _tmp69 - _tmp40
+    _tmp71 = _tmp2*_tmp22
+    _tmp72 = -C4*_tmp36 - S4*_tmp35
+    _tmp73 = -_tmp22*_tmp6
+    _tmp74 = _tmp24*_tmp5 + _tmp73
+    _tmp75 = _tmp72 + _tmp74
+    _tmp76 = _tmp75 - _tmp71
+    _tmp77 = C2*_tmp70 + S2*_tmp76
+    _tmp78 = _tmp41 + (0.325)*_tmp77
+    _tmp79 = q1_tau - _tmp78 - fc1*numpy.sign(q1_d) - fv1*q1_d
+    _tmp80 = _tmp79 - _tmp29*_tmp68 - _tmp43*_tmp67
+    _tmp81 = C2*(_tmp60 + _tmp62)
+    _tmp82 = C2 + S2
+    _tmp83 = _tmp81 - _tmp60*_tmp82
+    _tmp84 = _tmp49 + (0.105625)*_tmp5 + (0.65)*_tmp83
+    _tmp85 = _tmp0 + _tmp84
+    _tmp86 = Ia1 + _tmp85
+    _tmp87 = _tmp86 - _tmp57*_tmp68
+    _tmp88 = _tmp87 - _tmp66*_tmp67
+    _tmp89 = 1.0/_tmp88
+    _tmp90 = _tmp80*_tmp89
+    _tmp91 = (0.325)*_tmp90
+    _tmp92 = S2*_tmp91 + _tmp20
+    _tmp93 = C2*_tmp91 + _tmp25
+    _tmp94 = _tmp43*_tmp52 - _tmp67*_tmp90
+    _tmp95 = _tmp90 + _tmp94
+    _tmp96 = _tmp92 - _tmp23
+    _tmp97 = _tmp93 + (0.275)*_tmp95
+    _tmp98 = Ia3 + _tmp5
+    _tmp99 = 1.0/_tmp98
+    _tmp100 = -C4*_tmp97 - S4*_tmp96
+    _tmp101 = _tmp14*_tmp29 - _tmp19*_tmp94 - _tmp68*_tmp90
+    _tmp102 = _tmp101 - _tmp95
+    _tmp103 = -_tmp102*_tmp9 - _tmp36
+    _tmp104 = _tmp102*_tmp8 + _tmp35
+    _tmp105 = _tmp5*_tmp96 + _tmp7*_tmp95 + _tmp73
+    _tmp106 = -_tmp38 - _tmp5*_tmp97 - _tmp6*_tmp95
+    _tmp107 = C4*_tmp103 - S4*_tmp104
+    _tmp108 = C4*_tmp104 + S4*_tmp103
+    _tmp109 = _tmp105 + _tmp107
+    _tmp110 = _tmp106 + _tmp108
+    _tmp111 = -_tmp3*_tmp95 - _tmp71
+    _tmp112 = _tmp2*_tmp95 + _tmp69
+    _tmp113 = _tmp109 + _tmp111
+    _tmp114 = _tmp112 - _tmp110
+    _tmp115 = C4*_tmp93 + S4*_tmp92
+    _tmp116 = S4*_tmp97 - C4*_tmp96
+    _tmp117 = C4*_tmp92 - S4*_tmp93
+    _tmp118 = _tmp116*_tmp8 - _tmp100*_tmp9
+    _tmp119 = _tmp117*_tmp8 - _tmp115*_tmp9
+    _tmp120 = _tmp5*_tmp93
+    _tmp121 = _tmp5*_tmp92
+    _tmp122 = _tmp6*_tmp92 - _tmp7*_tmp93
+    _tmp123 = _tmp119 + _tmp122
+    _tmp124 = -_tmp2*_tmp92 - _tmp3*_tmp93
+    _tmp125 = _tmp124 - 0.275*_tmp121 - _tmp123
+    _tmp126 = -0.275*_tmp107 - _tmp118
+    _tmp127 = C2*(_tmp113 - _tmp121) + S2*(_tmp120 - _tmp114)
+    _tmp128 = -C2*_tmp107 - S2*_tmp108
+    _tmp129 = _tmp125 + (0.325)*_tmp127
+    _tmp130 = _tmp126 + (0.325)*_tmp128
+    _tmp131 = 2*q1_d
+    _tmp132 = -0.325*_tmp131
+    _tmp133 = C2*_tmp132
+    _tmp134 = -S2*_tmp132
+    _tmp135 = 2*_tmp21
+    _tmp136 = -0.275*_tmp135
+    _tmp137 = _tmp133 + _tmp136
+    _tmp138 = C4*_tmp137 - S4*_tmp134
+    _tmp139 = C4*_tmp136
+    _tmp140 = -C4*_tmp134 - S4*_tmp137
+    _tmp141 = -S4*_tmp136
+    _tmp142 = -2*_tmp33
+    _tmp143 = -_tmp142*_tmp8
+    _tmp144 = -_tmp142*_tmp9
+    _tmp145 = _tmp140*_tmp8 - _tmp138*_tmp9
+    _tmp146 = _tmp141*_tmp8 - _tmp139*_tmp9
+    _tmp147 = _tmp135*_tmp6
+    _tmp148 = _tmp137*_tmp5 - _tmp147
+    _tmp149 = _tmp136*_tmp5 - _tmp147
+    _tmp150 = _tmp135*_tmp7
+    _tmp151 = -_tmp134*_tmp5 - _tmp150
+    _tmp152 = -_tmp134*_tmp6 - _tmp137*_tmp7
+    _tmp153 = -_tmp136*_tmp7
+    _tmp154 = C4*_tmp143 - S4*_tmp144
+    _tmp155 = C4*_tmp144 + S4*_tmp143
+    _tmp156 = _tmp148 + _tmp154
+    _tmp157 = _tmp149 + _tmp154
+    _tmp158 = _tmp151 + _tmp155
+    _tmp159 = _tmp155 - _tmp150
+    _tmp160 = _tmp145 + _tmp152
+    _tmp161 = _tmp146 + _tmp153
+    _tmp162 = -_tmp135*_tmp2
+    _tmp163 = -_tmp135*_tmp3
+    _tmp164 = _tmp134*_tmp2 - _tmp133*_tmp3
+    _tmp165 = _tmp156 + _tmp162
+    _tmp166 = _tmp157 + _tmp162
+    _tmp167 = _tmp163 - _tmp158
+    _tmp168 = _tmp163 - _tmp159
+    _tmp169 = _tmp164 - 0.275*_tmp158 - _tmp160
+    _tmp170 = -0.275*_tmp159 - _tmp161
+    _tmp171 = (0.275)*_tmp155
+    _tmp172 = C2*_tmp167 + S2*_tmp165
+    _tmp173 = C2*_tmp168 + S2*_tmp166
+    _tmp174 = C2*_tmp155 - S2*_tmp154
+    _tmp175 = _tmp169 + (0.325)*_tmp172
+    _tmp176 = _tmp170 + (0.325)*_tmp173
+    _tmp177 = _tmp171 + (0.325)*_tmp174
+    _tmp178 = _tmp175 + fv1
+    _tmp179 = _tmp170 + fv2
+    _tmp180 = _tmp19*_tmp67 - _tmp68
+    _tmp181 = -_tmp67*_tmp89
+    _tmp182 = _tmp180*_tmp89
+    _tmp183 = _tmp19*_tmp52
+    _tmp184 = _tmp52 - _tmp181*_tmp67
+    _tmp185 = _tmp180*_tmp181 - _tmp183
+    _tmp186 = _tmp14 + _tmp180*_tmp182 + _tmp183*_tmp19
+    _tmp187 = -_tmp119*_tmp182 - _tmp125*_tmp181 - _tmp129*_tmp89
+    _tmp188 = -_tmp118*_tmp182 - _tmp126*_tmp181 - _tmp130*_tmp89
+    _tmp189 = -_tmp119*_tmp185 - _tmp125*_tmp184 - _tmp129*_tmp181
+    _tmp190 = -_tmp118*_tmp185 - _tmp126*_tmp184 - _tmp130*_tmp181
+    _tmp191 = -_tmp119*_tmp186 - _tmp125*_tmp185 - _tmp129*_tmp182
+    _tmp192 = -_tmp118*_tmp186 - _tmp126*_tmp185 - _tmp130*_tmp182
+    _tmp193 = -_tmp145*_tmp182 - _tmp169*_tmp181 - _tmp178*_tmp89
+    _tmp194 = -_tmp146*_tmp182 - _tmp176*_tmp89 - _tmp179*_tmp181
+    _tmp195 = -_tmp171*_tmp181 - _tmp177*_tmp89 - _tmp182*fv4
+    _tmp196 = -_tmp145*_tmp185 - _tmp169*_tmp184 - _tmp178*_tmp181
+    _tmp197 = -_tmp146*_tmp185 - _tmp176*_tmp181 - _tmp179*_tmp184
+    _tmp198 = -_tmp171*_tmp184 - _tmp177*_tmp181 - _tmp185*fv4
+    _tmp199 = -_tmp99*fv3
+    _tmp200 = -_tmp145*_tmp186 - _tmp169*_tmp185 - _tmp178*_tmp182
+    _tmp201 = -_tmp146*_tmp186 - _tmp176*_tmp182 - _tmp179*_tmp185
+    _tmp202 = -_tmp171*_tmp185 - _tmp177*_tmp182 - _tmp186*fv4
+    out = numpy.empty(q.shape[1:] + (52,))
+    out[..., 0] = 0
+    out[..., 1] = _tmp187
+    out[..., 2] = 0
+    out[..., 3] = _tmp188
+    out[..., 4] = 0
+    out[..., 5] = _tmp189
+    out[..., 6] = 0
+    out[..., 7] = _tmp190
+    out[..., 8] = 0
+    out[..., 9] = 0
+    out[..., 10] = 0
+    out[..., 11] = 0
+    out[..., 12] = 0
+    out[..., 13] = _tmp191
+    out[..., 14] = 0
+    out[..., 15] = _tmp192
+    out[..., 16] = _tmp193
+    out[..., 17] = _tmp194
+    out[..., 18] = 0
+    out[..., 19] = _tmp195
+    out[..., 20] = _tmp196
+    out[..., 21] = _tmp197
+    out[..., 22] = 0
+    out[..., 23] = _tmp198
+    out[..., 24] = 0
+    out[..., 25] = 0
+    out[..., 26] = _tmp199
+    out[..., 27] = 0
+    out[..., 28] = _tmp200
+    out[..., 29] = _tmp201
+    out[..., 30] = 0
+    out[..., 31] = _tmp202
+    out[..., 32] = _tmp89
+    out[..., 33] = _tmp181
+    out[..., 34] = 0
+    out[..., 35] = _tmp182
+    out[..., 36] = _tmp181
+    out[..., 37] = _tmp184
+    out[..., 38] = 0
+    out[..., 39] = _tmp185
+    out[..., 40] = 0
+    out[..., 41] = 0
+    out[..., 42] = _tmp99
+    out[..., 43] = 0
+    out[..., 44] = _tmp182
+    out[..., 45] = _tmp185
+    out[..., 46] = 0
+    out[..., 47] = _tmp186
+    out[..., 48] = _tmp88
+    out[..., 49] = _tmp51
+    out[..., 50] = _tmp98
+    out[..., 51] = _tmp13
+    return out
+
+
+def _forward_dynamics_derivatives_kernel_scalar(q, qd, tau, P):
+    # one sample in Python floats (q, qd, tau: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q4_tau = tau[3]
+    m1 = P[1]
+    cx1 = P[2]
+    cy1 = P[3]
+    Izz1 = P[10]
+    fv1 = P[11]
+    fc1 = P[12]
+    Ia1 = P[13]
+    m2 = P[14]
+    cx2 = P[15]
+    cy2 = P[16]
+    Izz2 = P[23]
+    fv2 = P[24]
+    fc2 = P[25]
+    Ia2 = P[26]
+    m3 = P[27]
+    cx3 = P[28]
+    cy3 = P[29]
+    Izz3 = P[36]
+    fv3 = P[37]
+    Ia3 = P[39]
+    m4 = P[40]
+    cx4 = P[41]
+    cy4 = P[42]
+    Izz4 = P[49]
+    fv4 = P[50]
+    fc4 = P[51]
+    Ia4 = P[52]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = Izz1 + m1*((cx1*cx1) + (0.65)*cx1 + (cy1*cy1) + 0.105625) + (0.105625)*m2
+    _tmp1 = cx2*m2
+    _tmp2 = _tmp1 + (0.275)*m2
+    _tmp3 = -cy2*m2
+    _tmp4 = Izz2 + Izz3 + (0.55)*_tmp1 + m2*((cx2*cx2) + (cy2*cy2) + 0.075625) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp5 = m3 + m4
+    _tmp6 = cx3*m3
+    _tmp7 = cy3*m3
+    _tmp8 = cx4*m4
+    _tmp9 = cy4*m4
+    _tmp10 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp11 = (q1_d*q1_d)
+    _tmp12 = -0.325*_tmp11
+    _tmp13 = Ia4 + _tmp10
+    _tmp14 = 1.0/_tmp13
+    _tmp15 = C4*(_tmp8 - _tmp9)
+    _tmp16 = S4 - C4
+    _tmp17 = _tmp15 - _tmp16*_tmp9
+    _tmp18 = -0.275*_tmp17 - _tmp10
+    _tmp19 = _tmp14*_tmp18
+    _tmp20 = C2*_tmp12
+    _tmp21 = q1_d + q2_d
+    _tmp22 = (_tmp21*_tmp21)
+    _tmp23 = (0.275)*_tmp22
+    _tmp24 = _tmp20 - _tmp23
+    _tmp25 = -S2*_tmp12
+    _tmp26 = -C4*_tmp25 - S4*_tmp24
+    _tmp27 = C4*_tmp24 - S4*_tmp25
+    _tmp28 = _tmp26*_tmp8 - _tmp27*_tmp9
+    _tmp29 = q4_tau - _tmp28 - fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) - fv4*q4_d
+    _tmp30 = _tmp2*_tmp25 - _tmp20*_tmp3
+    _tmp31 = -_tmp24*_tmp7 - _tmp25*_tmp6
+    _tmp32 = _tmp28 + _tmp31
+    _tmp33 = q4_d - _tmp21
+    _tmp34 = (_tmp33*_tmp33)
+    _tmp35 = -_tmp34*_tmp9
+    _tmp36 = _tmp34*_tmp8
+    _tmp37 = C4*_tmp35 - S4*_tmp36
+    _tmp38 = _tmp22*_tmp7
+    _tmp39 = -_tmp25*_tmp5 - _tmp38
+    _tmp40 = _tmp37 + _tmp39
+    _tmp41 = _tmp30 - _tmp32 - 0.275*_tmp40
+    _tmp42 = q2_tau - _tmp41 - fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - fv2*q2_d
+    _tmp43 = _tmp42 - _tmp19*_tmp29
+    _tmp44 = C4*(_tmp8 + _tmp9)
+    _tmp45 = C4 + S4
+    _tmp46 = _tmp44 - _tmp45*_tmp9
+    _tmp47 = _tmp46 + _tmp6
+    _tmp48 = _tmp10 + (0.55)*_tmp47 + (0.075625)*_tmp5
+    _tmp49 = _tmp4 + _tmp48
+    _tmp50 = Ia2 + _tmp49
+    _tmp51 = _tmp50 - _tmp18*_tmp19
+    _tmp52 = 1.0/_tmp51
+    _tmp53 = _tmp15 - _tmp45*_tmp8
+    _tmp54 = C2*(_tmp53 - _tmp17)
+    _tmp55 = S2 - C2
+    _tmp56 = _tmp53*_tmp55 + _tmp54
+    _tmp57 = _tmp18 + (0.325)*_tmp56
+    _tmp58 = _tmp16*_tmp8 + _tmp44
+    _tmp59 = _tmp58 + _tmp7
+    _tmp60 = _tmp3 - _tmp59
+    _tmp61 = _tmp47 + (0.275)*_tmp5
+    _tmp62 = _tmp2 + _tmp61
+    _tmp63 = C2*(_tmp62 - _tmp60)
+    _tmp64 = _tmp63 - _tmp55*_tmp60
+    _tmp65 = _tmp49 + (0.325)*_tmp64
+    _tmp66 = _tmp65 - _tmp19*_tmp57
+    _tmp67 = _tmp52*_tmp66
+    _tmp68 = _tmp14*_tmp57
+    _tmp69 = -_tmp22*_tmp3
+    _tmp70 = _tmp69 - _tmp40
+    _tmp71 = _tmp2*_tmp22
+    _tmp72 = -C4*_tmp36 - S4*_tmp35
+    _tmp73 = -_tmp22*_tmp6
+    _tmp74 = _tmp24*_tmp5 + _tmp73
+    _tmp75 = _tmp72 + _tmp74
+    _tmp76 = _tmp75 - _tmp71
+    _tmp77 = C2*_tmp70 + S2*_tmp76
+    _tmp78 = _tmp41 + (0.325)*_tmp77
+    _tmp79 = q1_tau - _tmp78 - fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) - fv1*q1_d
+    _tmp80 = _tmp79 - _tmp29*_tmp68 - _tmp43*_tmp67
+    _tmp81 = C2*(_tmp60 + _tmp62)
+    _tmp82 = C2 + S2
+    _tmp83 = _tmp81 - _tmp60*_tmp82
+    _tmp84 = _tmp49 + (0.105625)*_tmp5 + (0.65)*_tmp83
+    _tmp85 = _tmp0 + _tmp84
+    _tmp86 = Ia1 + _tmp85
+    _tmp87 = _tmp86 - _tmp57*_tmp68
+    _tmp88 = _tmp87 - _tmp66*_tmp67
+    _tmp89 = 1.0/_tmp88
+    _tmp90 = _tmp80*_tmp89
+    _tmp91 = (0.325)*_tmp90
+    _tmp92 = S2*_tmp91 + _tmp20
+    _tmp93 = C2*_tmp91 + _tmp25
+    _tmp94 = _tmp43*_tmp52 - _tmp67*_tmp90
+    _tmp95 = _tmp90 + _tmp94
+    _tmp96 = _tmp92 - _tmp23
+    _tmp97 = _tmp93 + (0.275)*_tmp95
+    _tmp98 = Ia3 + _tmp5
+    _tmp99 = 1.0/_tmp98
+    _tmp100 = -C4*_tmp97 - S4*_tmp96
+    _tmp101 = _tmp14*_tmp29 - _tmp19*_tmp94 - _tmp68*_tmp90
+    _tmp102 = _tmp101 - _tmp95
+    _tmp103 = -_tmp102*_tmp9 - _tmp36
+    _tmp104 = _tmp102*_tmp8 + _tmp35
+    _tmp105 = _tmp5*_tmp96 + _tmp7*_tmp95 + _tmp73
+    _tmp106 = -_tmp38 - _tmp5*_tmp97 - _tmp6*_tmp95
+    _tmp107 = C4*_tmp103 - S4*_tmp104
+    _tmp108 = C4*_tmp104 + S4*_tmp103
+    _tmp109 = _tmp105 + _tmp107
+    _tmp110 = _tmp106 + _tmp108
+    _tmp111 = -_tmp3*_tmp95 - _tmp71
+    _tmp112 = _tmp2*_tmp95 + _tmp69
+    _tmp113 = _tmp109 + _tmp111
+    _tmp114 = _tmp112 - _tmp110
+    _tmp115 = C4*_tmp93 + S4*_tmp92
+    _tmp116 = S4*_tmp97 - C4*_tmp96
+    _tmp117 = C4*_tmp92 - S4*_tmp93
+    _tmp118 = _tmp116*_tmp8 - _tmp100*_tmp9
+    _tmp119 = _tmp117*_tmp8 - _tmp115*_tmp9
+    _tmp120 = _tmp5*_tmp93
+    _tmp121 = _tmp5*_tmp92
+    _tmp122 = _tmp6*_tmp92 - _tmp7*_tmp93
+    _tmp123 = _tmp119 + _tmp122
+    _tmp124 = -_tmp2*_tmp92 - _tmp3*_tmp93
+    _tmp125 = _tmp124 - 0.275*_tmp121 - _tmp123
+    _tmp126 = -0.275*_tmp107 - _tmp118
+    _tmp127 = C2*(_tmp113 - _tmp121) + S2*(_tmp120 - _tmp114)
+    _tmp128 = -C2*_tmp107 - S2*_tmp108
+    _tmp129 = _tmp125 + (0.325)*_tmp127
+    _tmp130 = _tmp126 + (0.325)*_tmp128
+    _tmp131 = 2.0*q1_d
+    _tmp132 = -0.325*_tmp131
+    _tmp133 = C2*_tmp132
+    _tmp134 = -S2*_tmp132
+    _tmp135 = 2.0*_tmp21
+    _tmp136 = -0.275*_tmp135
+    _tmp137 = _tmp133 + _tmp136
+    _tmp138 = C4*_tmp137 - S4*_tmp134
+    _tmp139 = C4*_tmp136
+    _tmp140 = -C4*_tmp134 - S4*_tmp137
+    _tmp141 = -S4*_tmp136
+    _tmp142 = -2.0*_tmp33
+    _tmp143 = -_tmp142*_tmp8
+    _tmp144 = -_tmp142*_tmp9
+    _tmp145 = _tmp140*_tmp8 - _tmp138*_tmp9
+    _tmp146 = _tmp141*_tmp8 - _tmp139*_tmp9
+    _tmp147 = _tmp135*_tmp6
+    _tmp148 = _tmp137*_tmp5 - _tmp147
+    _tmp149 = _tmp136*_tmp5 - _tmp147
+    _tmp150 = _tmp135*_tmp7
+    _tmp151 = -_tmp134*_tmp5 - _tmp150
+    _tmp152 = -_tmp134*_tmp6 - _tmp137*_tmp7
+    _tmp153 = -_tmp136*_tmp7
+    _tmp154 = C4*_tmp143 - S4*_tmp144
+    _tmp155 = C4*_tmp144 + S4*_tmp143
+    _tmp156 = _tmp148 + _tmp154
+    _tmp157 = _tmp149 + _tmp154
+    _tmp158 = _tmp151 + _tmp155
+    _tmp159 = _tmp155 - _tmp150
+    _tmp160 = _tmp145 + _tmp152
+    _tmp161 = _tmp146 + _tmp153
+    _tmp162 = -_tmp135*_tmp2
+    _tmp163 = -_tmp135*_tmp3
+    _tmp164 = _tmp134*_tmp2 - _tmp133*_tmp3
+    _tmp165 = _tmp156 + _tmp162
+    _tmp166 = _tmp157 + _tmp162
+    _tmp167 = _tmp163 - _tmp158
+    _tmp168 = _tmp163 - _tmp159
+    _tmp169 = _tmp164 - 0.275*_tmp158 - _tmp160
+    _tmp170 = -0.275*_tmp159 - _tmp161
+    _tmp171 = (0.275)*_tmp155
+    _tmp172 = C2*_tmp167 + S2*_tmp165
+    _tmp173 = C2*_tmp168 + S2*_tmp166
+    _tmp174 = C2*_tmp155 - S2*_tmp154
+    _tmp175 = _tmp169 + (0.325)*_tmp172
+    _tmp176 = _tmp170 + (0.325)*_tmp173
+    _tmp177 = _tmp171 + (0.325)*_tmp174
+    _tmp178 = _tmp175 + fv1
+    _tmp179 = _tmp170 + fv2
+    _tmp180 = _tmp19*_tmp67 - _tmp68
+    _tmp181 = -_tmp67*_tmp89
+    _tmp182 = _tmp180*_tmp89
+    _tmp183 = _tmp19*_tmp52
+    _tmp184 = _tmp52 - _tmp181*_tmp67
+    _tmp185 = _tmp180*_tmp181 - _tmp183
+    _tmp186 = _tmp14 + _tmp180*_tmp182 + _tmp183*_tmp19
+    _tmp187 = -_tmp119*_tmp182 - _tmp125*_tmp181 - _tmp129*_tmp89
+    _tmp188 = -_tmp118*_tmp182 - _tmp126*_tmp181 - _tmp130*_tmp89
+    _tmp189 = -_tmp119*_tmp185 - _tmp125*_tmp184 - _tmp129*_tmp181
+    _tmp190 = -_tmp118*_tmp185 - _tmp126*_tmp184 - _tmp130*_tmp181
+    _tmp191 = -_tmp119*_tmp186 - _tmp125*_tmp185 - _tmp129*_tmp182
+    _tmp192 = -_tmp118*_tmp186 - _tmp126*_tmp185 - _tmp130*_tmp182
+    _tmp193 = -_tmp145*_tmp182 - _tmp169*_tmp181 - _tmp178*_tmp89
+    _tmp194 = -_tmp146*_tmp182 - _tmp176*_tmp89 - _tmp179*_tmp181
+    _tmp195 = -_tmp171*_tmp181 - _tmp177*_tmp89 - _tmp182*fv4
+    _tmp196 = -_tmp145*_tmp185 - _tmp169*_tmp184 - _tmp178*_tmp181
+    _tmp197 = -_tmp146*_tmp185 - _tmp176*_tmp181 - _tmp179*_tmp184
+    _tmp198 = -_tmp171*_tmp184 - _tmp177*_tmp181 - _tmp185*fv4
+    _tmp199 = -_tmp99*fv3
+    _tmp200 = -_tmp145*_tmp186 - _tmp169*_tmp185 - _tmp178*_tmp182
+    _tmp201 = -_tmp146*_tmp186 - _tmp176*_tmp182 - _tmp179*_tmp185
+    _tmp202 = -_tmp171*_tmp185 - _tmp177*_tmp182 - _tmp186*fv4
+    return (
+        0.0,
+        _tmp187,
+        0.0,
+        _tmp188,
+        0.0,
+        _tmp189,
+        0.0,
+        _tmp190,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp191,
+        0.0,
+        _tmp192,
+        _tmp193,
+        _tmp194,
+        0.0,
+        _tmp195,
+        _tmp196,
+        _tmp197,
+        0.0,
+        _tmp198,
+        0.0,
+        0.0,
+        _tmp199,
+        0.0,
+        _tmp200,
+        _tmp201,
+        0.0,
+        _tmp202,
+        _tmp89,
+        _tmp181,
+        0.0,
+        _tmp182,
+        _tmp181,
+        _tmp184,
+        0.0,
+        _tmp185,
+        0.0,
+        0.0,
+        _tmp99,
+        0.0,
+        _tmp182,
+        _tmp185,
+        0.0,
+        _tmp186,
+        _tmp88,
+        _tmp51,
+        _tmp98,
+        _tmp13,
+    )
+
+
 def regressor(q, qd, qdd, p):
     """Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
 
@@ -2772,49 +3908,106 @@ def _singular(m, scale, otherwise):
 
 
 def forward_dynamics(q, qd, tau, p):
-    """Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve (no inverse).
+    """Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
 
-    Raises ValueError when the mass matrix is singular or not positive definite; where a joint moves
-    no inertia about its axis, the message names the parameters to give. A batch is solved in chunks
-    of CHUNK samples, so that memory beyond the result stays bounded.
+    Raises ValueError when the mass matrix is singular or not positive definite (a pivot of M = L^T D L
+    not above PIVOT_TOLERANCE of the largest); where a joint moves no inertia about its axis, the
+    message names the parameters to give. A batch is solved in chunks of CHUNK samples, so that
+    memory beyond the result stays bounded.
     """
     sample = _sample(q, qd, tau)
-    if sample is not None:  # one sample: M and h from the Python-float kernels
-        q, qd, tau = sample
-        return _solve(mass_matrix(q, p), tau - nonlinear_effects(q, qd, p))
+    if sample is not None:  # one sample: the Python-float kernel
+        return numpy.array(_checked_sample(_forward_dynamics_kernel_scalar, _forward_dynamics, sample,
+                                           _parameters(p), NQ), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     return _evaluate(_forward_dynamics, arrays, batch, _parameters(p), (NQ,), "forward_dynamics")
+
+
+def _forward_dynamics(q, qd, tau, P):
+    # a chunk: q, qd, tau of shape (NQ, samples), through the kernel, its pivots checked (the parameters
+    # as numpy floats, whose division by a zero pivot gives inf where Python's raises)
+    return _checked(_forward_dynamics_kernel(q, qd, tau, _float64(P)), NQ, q, P)
 
 
 def forward_dynamics_derivatives(q, qd, tau, p):
     """Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau, p): (dqdd_dq, dqdd_dqd,
     dqdd_dtau), each (..., NQ, NQ) with [i, j] = d qdd_i / d x_j: -M^-1 dtau/dq, -M^-1 dtau/dqd and
-    M^-1 (from inverse_dynamics_derivatives and mass_matrix). Raises ValueError as forward_dynamics.
+    M^-1 (by an LTDL solve (M = L^T D L factored in closed form), in one program with the inverse dynamics derivatives).
+    Raises ValueError as forward_dynamics.
     """
-    qdd = forward_dynamics(q, qd, tau, p)
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, p)
-    minv = numpy.linalg.inv(mass_matrix(q, p))  # M was proven positive definite by forward_dynamics
-    return -(minv @ dtau_dq), -(minv @ dtau_dqd), minv
+    sample = _sample(q, qd, tau)
+    if sample is not None:
+        flat = numpy.array(_checked_sample(_forward_dynamics_derivatives_kernel_scalar,
+                                           _forward_dynamics_derivatives, sample, _parameters(p), 3 * NQ * NQ),
+                           dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+        flat = _evaluate(_forward_dynamics_derivatives, arrays, batch, _parameters(p), (3 * NQ * NQ,),
+                         "forward_dynamics_derivatives")
+    return tuple(flat[..., k * NQ * NQ:(k + 1) * NQ * NQ].reshape(flat.shape[:-1] + (NQ, NQ)) for k in range(3))
 
 
-def _forward_dynamics(q, qd, tau, P):
-    # a chunk: q, qd, tau of shape (NQ, samples), M and h from the chunk kernels
-    with numpy.errstate(all="ignore"):
-        return _solve(_mass_matrix(q, P), tau.T - _nonlinear_effects(q, qd, P))
+def _forward_dynamics_derivatives(q, qd, tau, P):
+    # a chunk, through the kernel, its pivots checked
+    return _checked(_forward_dynamics_derivatives_kernel(q, qd, tau, _float64(P)), 3 * NQ * NQ, q, P)
 
 
-def _solve(m, rhs):
-    """qdd from M (..., NQ, NQ) and tau - h (..., NQ), refusing a singular or ill-conditioned M."""
-    scale = numpy.max(numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)), axis=-1, keepdims=True)
-    try:
-        lower = numpy.linalg.cholesky(m)  # only to prove M positive definite before solving
-    except numpy.linalg.LinAlgError:
-        raise _singular(m, scale, "mass matrix is singular or not positive definite") from None
-    pivots = numpy.diagonal(lower, axis1=-2, axis2=-1) ** 2
-    if not (pivots > PIVOT_TOLERANCE * scale).all():
-        raise _singular(m, scale, "mass matrix is singular (a Cholesky pivot is below "
-                        f"{PIVOT_TOLERANCE:g} of its largest diagonal entry)")
-    qdd = numpy.linalg.solve(m, rhs[..., None])[..., 0]
-    if not numpy.isfinite(qdd).all():
+def mass_matrix_inverse(q, p):
+    """The inverse of the mass matrix, M(q)^-1 (..., NQ, NQ), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+
+    Raises ValueError as forward_dynamics where M is singular or not positive definite.
+    """
+    sample = _sample(q)
+    if sample is not None:
+        flat = numpy.array(_checked_sample(_mass_matrix_inverse_kernel_scalar, _mass_matrix_inverse, sample,
+                                           _parameters(p), NQ * NQ), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q)
+        flat = _evaluate(_mass_matrix_inverse, arrays, batch, _parameters(p), (NQ * NQ,), "mass_matrix_inverse")
+    return flat.reshape(flat.shape[:-1] + (NQ, NQ))
+
+
+def _mass_matrix_inverse(q, P):
+    # a chunk, through the kernel, its pivots checked
+    return _checked(_mass_matrix_inverse_kernel(q, _float64(P)), NQ * NQ, q, P)
+
+
+def _checked(values, size, q, P):
+    """The first `size` entries of a kernel's values over a chunk (its outputs, then the pivots D of
+    M = L^T D L), refusing a singular or ill-conditioned M (a pivot not above PIVOT_TOLERANCE of the
+    largest, or NaN) and a result that overflows; q and P give M for the message."""
+    pivots = values[:, size:]
+    if not (pivots > PIVOT_TOLERANCE * numpy.max(numpy.abs(pivots), axis=-1, keepdims=True)).all():
+        m = _mass_matrix(q, P)
+        scale = numpy.max(numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)), axis=-1, keepdims=True)
+        raise _singular(m, scale, "mass matrix is singular (a pivot of M = L^T D L is below "
+                        f"{PIVOT_TOLERANCE:g} of the largest)" if (pivots > 0).all() else
+                        "mass matrix is singular or not positive definite")
+    out = values[:, :size]
+    if not numpy.isfinite(out).all():
         raise ValueError("forward dynamics overflowed: the mass matrix is too ill-conditioned for these torques")
-    return qdd
+    return out
+
+
+def _float64(P):
+    # the parameters as numpy floats: a kernel's division by a zero pivot then gives inf or NaN,
+    # which _checked refuses, instead of Python's ZeroDivisionError
+    return tuple(map(numpy.float64, P))
+
+
+def _checked_sample(kernel, chunk, sample, P, size):
+    """One sample through a kernel in Python floats, checked as `_checked` checks a chunk. A sample it
+    would refuse (or whose zero pivot Python's division refuses) is evaluated again as a chunk of
+    one by `chunk`, so that both paths raise the same error."""
+    try:
+        values = kernel(*sample, P)
+    except ZeroDivisionError:
+        values = None
+    if values is not None:
+        pivots = values[size:]
+        least = PIVOT_TOLERANCE * max(map(abs, pivots))  # NaN fails every comparison below
+        if all(d > least for d in pivots) and math.isfinite(sum(values)):
+            return values[:size]
+    columns = [numpy.array(v, dtype=float)[:, None] for v in sample]
+    with numpy.errstate(all="ignore"):
+        return chunk(*columns, P)[0]

@@ -1361,6 +1361,370 @@ def _potential_energy_scalar(q, P):
     )
 
 
+def _mass_matrix_inverse_kernel(q, P):
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    Ia2 = P[28]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = Izz2 + 2*_tmp3*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp7 = C2 + S2
+    _tmp8 = S2 - C2
+    _tmp9 = C2*(_tmp4 + _tmp5)
+    _tmp10 = _tmp9 - _tmp5*_tmp7
+    _tmp11 = _tmp1*_tmp10 + _tmp6
+    _tmp12 = _tmp11 + _tmp2
+    _tmp13 = C2*(_tmp4 - _tmp5)
+    _tmp14 = _tmp13 - _tmp5*_tmp8
+    _tmp15 = _tmp14*l1 + _tmp6
+    _tmp16 = Ia1 + _tmp12
+    _tmp17 = Ia2 + _tmp6
+    _tmp18 = 1.0/_tmp17
+    _tmp19 = _tmp15*_tmp18
+    _tmp20 = _tmp16 - _tmp15*_tmp19
+    _tmp21 = 1.0/_tmp20
+    _tmp22 = -_tmp19*_tmp21
+    _tmp23 = _tmp18 - _tmp19*_tmp22
+    out = numpy.empty(q.shape[1:] + (6,))
+    out[..., 0] = _tmp21
+    out[..., 1] = _tmp22
+    out[..., 2] = _tmp22
+    out[..., 3] = _tmp23
+    out[..., 4] = _tmp20
+    out[..., 5] = _tmp17
+    return out
+
+
+def _mass_matrix_inverse_kernel_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q2 = q[1]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    Ia2 = P[28]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2.0*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = Izz2 + 2.0*_tmp3*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp7 = C2 + S2
+    _tmp8 = S2 - C2
+    _tmp9 = C2*(_tmp4 + _tmp5)
+    _tmp10 = _tmp9 - _tmp5*_tmp7
+    _tmp11 = _tmp1*_tmp10 + _tmp6
+    _tmp12 = _tmp11 + _tmp2
+    _tmp13 = C2*(_tmp4 - _tmp5)
+    _tmp14 = _tmp13 - _tmp5*_tmp8
+    _tmp15 = _tmp14*l1 + _tmp6
+    _tmp16 = Ia1 + _tmp12
+    _tmp17 = Ia2 + _tmp6
+    _tmp18 = 1.0/_tmp17
+    _tmp19 = _tmp15*_tmp18
+    _tmp20 = _tmp16 - _tmp15*_tmp19
+    _tmp21 = 1.0/_tmp20
+    _tmp22 = -_tmp19*_tmp21
+    _tmp23 = _tmp18 - _tmp19*_tmp22
+    return (
+        _tmp21,
+        _tmp22,
+        _tmp22,
+        _tmp23,
+        _tmp20,
+        _tmp17,
+    )
+
+
+def _forward_dynamics_derivatives_kernel(q, qd, tau, P):
+    # a chunk in numpy: q, qd, tau of shape (NQ, samples)
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    fv1 = P[13]
+    fc1 = P[14]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    fv2 = P[26]
+    fc2 = P[27]
+    Ia2 = P[28]
+    C1 = numpy.cos(q1)
+    S1 = numpy.sin(q1)
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    _tmp0 = cx1*m1
+    _tmp1 = _tmp0 + l1*(m1 + m2)
+    _tmp2 = cy1*m1
+    _tmp3 = (l1*l1)
+    _tmp4 = 2*l1
+    _tmp5 = Izz1 + _tmp0*_tmp4 + _tmp3*m2 + m1*(_tmp3 + (cx1*cx1) + (cy1*cy1))
+    _tmp6 = cx2*m2
+    _tmp7 = _tmp6 + l2*m2
+    _tmp8 = cy2*m2
+    _tmp9 = Izz2 + 2*_tmp6*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp10 = S1*g
+    _tmp11 = C1*g
+    _tmp12 = (q1_d*q1_d)
+    _tmp13 = _tmp10 - _tmp12*l1
+    _tmp14 = Ia2 + _tmp9
+    _tmp15 = 1.0/_tmp14
+    _tmp16 = S2 - C2
+    _tmp17 = C2*(_tmp7 - _tmp8)
+    _tmp18 = _tmp17 - _tmp16*_tmp8
+    _tmp19 = _tmp18*l1 + _tmp9
+    _tmp20 = _tmp15*_tmp19
+    _tmp21 = C2*_tmp11
+    _tmp22 = -S2*_tmp13
+    _tmp23 = _tmp21 + _tmp22
+    _tmp24 = S2*_tmp11
+    _tmp25 = C2*_tmp13
+    _tmp26 = _tmp24 + _tmp25
+    _tmp27 = _tmp23*_tmp7 - _tmp26*_tmp8
+    _tmp28 = q2_tau - _tmp27 - fc2*numpy.sign(q2_d) - fv2*q2_d
+    _tmp29 = q1_d + q2_d
+    _tmp30 = (_tmp29*_tmp29)
+    _tmp31 = -_tmp30*_tmp8
+    _tmp32 = _tmp30*_tmp7
+    _tmp33 = C2*_tmp31 - S2*_tmp32
+    _tmp34 = _tmp1*_tmp11 - _tmp10*_tmp2
+    _tmp35 = _tmp27 + _tmp33*l1 + _tmp34
+    _tmp36 = q1_tau - _tmp35 - fc1*numpy.sign(q1_d) - fv1*q1_d
+    _tmp37 = _tmp36 - _tmp20*_tmp28
+    _tmp38 = C2*(_tmp7 + _tmp8)
+    _tmp39 = C2 + S2
+    _tmp40 = _tmp38 - _tmp39*_tmp8
+    _tmp41 = _tmp4*_tmp40 + _tmp9
+    _tmp42 = _tmp41 + _tmp5
+    _tmp43 = Ia1 + _tmp42
+    _tmp44 = _tmp43 - _tmp19*_tmp20
+    _tmp45 = 1.0/_tmp44
+    _tmp46 = _tmp37*_tmp45
+    _tmp47 = _tmp11 + _tmp46*l1
+    _tmp48 = C2*_tmp47 + _tmp22
+    _tmp49 = _tmp15*_tmp28 - _tmp20*_tmp46
+    _tmp50 = _tmp46 + _tmp49
+    _tmp51 = -_tmp32 - _tmp50*_tmp8
+    _tmp52 = _tmp31 + _tmp50*_tmp7
+    _tmp53 = C2*_tmp51 - S2*_tmp52
+    _tmp54 = _tmp21 - S2*_tmp10
+    _tmp55 = -S2*_tmp47 - _tmp25
+    _tmp56 = -C2*_tmp10 - _tmp24
+    _tmp57 = _tmp55*_tmp7 - _tmp48*_tmp8
+    _tmp58 = _tmp56*_tmp7 - _tmp54*_tmp8
+    _tmp59 = -_tmp1*_tmp10 - _tmp11*_tmp2
+    _tmp60 = _tmp53*l1 + _tmp57
+    _tmp61 = _tmp58 + _tmp59
+    _tmp62 = 2*q1_d
+    _tmp63 = -_tmp62*l1
+    _tmp64 = C2*_tmp63
+    _tmp65 = -S2*_tmp63
+    _tmp66 = 2*_tmp29
+    _tmp67 = -_tmp66*_tmp7
+    _tmp68 = -_tmp66*_tmp8
+    _tmp69 = _tmp65*_tmp7 - _tmp64*_tmp8
+    _tmp70 = C2*_tmp68 + S2*_tmp67
+    _tmp71 = _tmp70*l1
+    _tmp72 = _tmp69 + _tmp71
+    _tmp73 = _tmp72 + fv1
+    _tmp74 = -_tmp20*_tmp45
+    _tmp75 = _tmp15 - _tmp20*_tmp74
+    _tmp76 = -_tmp45*_tmp61 - _tmp58*_tmp74
+    _tmp77 = -_tmp45*_tmp60 - _tmp57*_tmp74
+    _tmp78 = -_tmp58*_tmp75 - _tmp61*_tmp74
+    _tmp79 = -_tmp57*_tmp75 - _tmp60*_tmp74
+    _tmp80 = -_tmp45*_tmp73 - _tmp69*_tmp74
+    _tmp81 = -_tmp45*_tmp71 - _tmp74*fv2
+    _tmp82 = -_tmp69*_tmp75 - _tmp73*_tmp74
+    _tmp83 = -_tmp71*_tmp74 - _tmp75*fv2
+    out = numpy.empty(q.shape[1:] + (14,))
+    out[..., 0] = _tmp76
+    out[..., 1] = _tmp77
+    out[..., 2] = _tmp78
+    out[..., 3] = _tmp79
+    out[..., 4] = _tmp80
+    out[..., 5] = _tmp81
+    out[..., 6] = _tmp82
+    out[..., 7] = _tmp83
+    out[..., 8] = _tmp45
+    out[..., 9] = _tmp74
+    out[..., 10] = _tmp74
+    out[..., 11] = _tmp75
+    out[..., 12] = _tmp44
+    out[..., 13] = _tmp14
+    return out
+
+
+def _forward_dynamics_derivatives_kernel_scalar(q, qd, tau, P):
+    # one sample in Python floats (q, qd, tau: NQ floats each); returns the entries in order
+    q1 = q[0]
+    q2 = q[1]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[2]
+    m1 = P[3]
+    cx1 = P[4]
+    cy1 = P[5]
+    Izz1 = P[12]
+    fv1 = P[13]
+    fc1 = P[14]
+    Ia1 = P[15]
+    m2 = P[16]
+    cx2 = P[17]
+    cy2 = P[18]
+    Izz2 = P[25]
+    fv2 = P[26]
+    fc2 = P[27]
+    Ia2 = P[28]
+    C1 = math.cos(q1)
+    S1 = math.sin(q1)
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    _tmp0 = cx1*m1
+    _tmp1 = _tmp0 + l1*(m1 + m2)
+    _tmp2 = cy1*m1
+    _tmp3 = (l1*l1)
+    _tmp4 = 2.0*l1
+    _tmp5 = Izz1 + _tmp0*_tmp4 + _tmp3*m2 + m1*(_tmp3 + (cx1*cx1) + (cy1*cy1))
+    _tmp6 = cx2*m2
+    _tmp7 = _tmp6 + l2*m2
+    _tmp8 = cy2*m2
+    _tmp9 = Izz2 + 2.0*_tmp6*l2 + m2*((cx2*cx2) + (cy2*cy2) + (l2*l2))
+    _tmp10 = S1*g
+    _tmp11 = C1*g
+    _tmp12 = (q1_d*q1_d)
+    _tmp13 = _tmp10 - _tmp12*l1
+    _tmp14 = Ia2 + _tmp9
+    _tmp15 = 1.0/_tmp14
+    _tmp16 = S2 - C2
+    _tmp17 = C2*(_tmp7 - _tmp8)
+    _tmp18 = _tmp17 - _tmp16*_tmp8
+    _tmp19 = _tmp18*l1 + _tmp9
+    _tmp20 = _tmp15*_tmp19
+    _tmp21 = C2*_tmp11
+    _tmp22 = -S2*_tmp13
+    _tmp23 = _tmp21 + _tmp22
+    _tmp24 = S2*_tmp11
+    _tmp25 = C2*_tmp13
+    _tmp26 = _tmp24 + _tmp25
+    _tmp27 = _tmp23*_tmp7 - _tmp26*_tmp8
+    _tmp28 = q2_tau - _tmp27 - fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - fv2*q2_d
+    _tmp29 = q1_d + q2_d
+    _tmp30 = (_tmp29*_tmp29)
+    _tmp31 = -_tmp30*_tmp8
+    _tmp32 = _tmp30*_tmp7
+    _tmp33 = C2*_tmp31 - S2*_tmp32
+    _tmp34 = _tmp1*_tmp11 - _tmp10*_tmp2
+    _tmp35 = _tmp27 + _tmp33*l1 + _tmp34
+    _tmp36 = q1_tau - _tmp35 - fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) - fv1*q1_d
+    _tmp37 = _tmp36 - _tmp20*_tmp28
+    _tmp38 = C2*(_tmp7 + _tmp8)
+    _tmp39 = C2 + S2
+    _tmp40 = _tmp38 - _tmp39*_tmp8
+    _tmp41 = _tmp4*_tmp40 + _tmp9
+    _tmp42 = _tmp41 + _tmp5
+    _tmp43 = Ia1 + _tmp42
+    _tmp44 = _tmp43 - _tmp19*_tmp20
+    _tmp45 = 1.0/_tmp44
+    _tmp46 = _tmp37*_tmp45
+    _tmp47 = _tmp11 + _tmp46*l1
+    _tmp48 = C2*_tmp47 + _tmp22
+    _tmp49 = _tmp15*_tmp28 - _tmp20*_tmp46
+    _tmp50 = _tmp46 + _tmp49
+    _tmp51 = -_tmp32 - _tmp50*_tmp8
+    _tmp52 = _tmp31 + _tmp50*_tmp7
+    _tmp53 = C2*_tmp51 - S2*_tmp52
+    _tmp54 = _tmp21 - S2*_tmp10
+    _tmp55 = -S2*_tmp47 - _tmp25
+    _tmp56 = -C2*_tmp10 - _tmp24
+    _tmp57 = _tmp55*_tmp7 - _tmp48*_tmp8
+    _tmp58 = _tmp56*_tmp7 - _tmp54*_tmp8
+    _tmp59 = -_tmp1*_tmp10 - _tmp11*_tmp2
+    _tmp60 = _tmp53*l1 + _tmp57
+    _tmp61 = _tmp58 + _tmp59
+    _tmp62 = 2.0*q1_d
+    _tmp63 = -_tmp62*l1
+    _tmp64 = C2*_tmp63
+    _tmp65 = -S2*_tmp63
+    _tmp66 = 2.0*_tmp29
+    _tmp67 = -_tmp66*_tmp7
+    _tmp68 = -_tmp66*_tmp8
+    _tmp69 = _tmp65*_tmp7 - _tmp64*_tmp8
+    _tmp70 = C2*_tmp68 + S2*_tmp67
+    _tmp71 = _tmp70*l1
+    _tmp72 = _tmp69 + _tmp71
+    _tmp73 = _tmp72 + fv1
+    _tmp74 = -_tmp20*_tmp45
+    _tmp75 = _tmp15 - _tmp20*_tmp74
+    _tmp76 = -_tmp45*_tmp61 - _tmp58*_tmp74
+    _tmp77 = -_tmp45*_tmp60 - _tmp57*_tmp74
+    _tmp78 = -_tmp58*_tmp75 - _tmp61*_tmp74
+    _tmp79 = -_tmp57*_tmp75 - _tmp60*_tmp74
+    _tmp80 = -_tmp45*_tmp73 - _tmp69*_tmp74
+    _tmp81 = -_tmp45*_tmp71 - _tmp74*fv2
+    _tmp82 = -_tmp69*_tmp75 - _tmp73*_tmp74
+    _tmp83 = -_tmp71*_tmp74 - _tmp75*fv2
+    return (
+        _tmp76,
+        _tmp77,
+        _tmp78,
+        _tmp79,
+        _tmp80,
+        _tmp81,
+        _tmp82,
+        _tmp83,
+        _tmp45,
+        _tmp74,
+        _tmp74,
+        _tmp75,
+        _tmp44,
+        _tmp14,
+    )
+
+
 def regressor(q, qd, qdd, p):
     """Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
 
@@ -1747,21 +2111,94 @@ def forward_dynamics(q, qd, tau, p):
     return _evaluate(_forward_dynamics, arrays, batch, _parameters(p), (NQ,), "forward_dynamics")
 
 
-def forward_dynamics_derivatives(q, qd, tau, p):
-    """Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau, p): (dqdd_dq, dqdd_dqd,
-    dqdd_dtau), each (..., NQ, NQ) with [i, j] = d qdd_i / d x_j: -M^-1 dtau/dq, -M^-1 dtau/dqd and
-    M^-1 (from inverse_dynamics_derivatives and mass_matrix). Raises ValueError as forward_dynamics.
-    """
-    qdd = forward_dynamics(q, qd, tau, p)
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, p)
-    minv = numpy.linalg.inv(mass_matrix(q, p))  # M was proven positive definite by forward_dynamics
-    return -(minv @ dtau_dq), -(minv @ dtau_dqd), minv
-
-
 def _forward_dynamics(q, qd, tau, P):
     # a chunk: q, qd, tau of shape (NQ, samples), M and h from the chunk kernels
     with numpy.errstate(all="ignore"):
         return _solve(_mass_matrix(q, P), tau.T - _nonlinear_effects(q, qd, P))
+
+
+def forward_dynamics_derivatives(q, qd, tau, p):
+    """Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau, p): (dqdd_dq, dqdd_dqd,
+    dqdd_dtau), each (..., NQ, NQ) with [i, j] = d qdd_i / d x_j: -M^-1 dtau/dq, -M^-1 dtau/dqd and
+    M^-1 (by an LTDL solve (M = L^T D L factored in closed form), in one program with the inverse dynamics derivatives).
+    Raises ValueError as forward_dynamics.
+    """
+    sample = _sample(q, qd, tau)
+    if sample is not None:
+        flat = numpy.array(_checked_sample(_forward_dynamics_derivatives_kernel_scalar,
+                                           _forward_dynamics_derivatives, sample, _parameters(p), 3 * NQ * NQ),
+                           dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+        flat = _evaluate(_forward_dynamics_derivatives, arrays, batch, _parameters(p), (3 * NQ * NQ,),
+                         "forward_dynamics_derivatives")
+    return tuple(flat[..., k * NQ * NQ:(k + 1) * NQ * NQ].reshape(flat.shape[:-1] + (NQ, NQ)) for k in range(3))
+
+
+def _forward_dynamics_derivatives(q, qd, tau, P):
+    # a chunk, through the kernel, its pivots checked
+    return _checked(_forward_dynamics_derivatives_kernel(q, qd, tau, _float64(P)), 3 * NQ * NQ, q, P)
+
+
+def mass_matrix_inverse(q, p):
+    """The inverse of the mass matrix, M(q)^-1 (..., NQ, NQ), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+
+    Raises ValueError as forward_dynamics where M is singular or not positive definite.
+    """
+    sample = _sample(q)
+    if sample is not None:
+        flat = numpy.array(_checked_sample(_mass_matrix_inverse_kernel_scalar, _mass_matrix_inverse, sample,
+                                           _parameters(p), NQ * NQ), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q)
+        flat = _evaluate(_mass_matrix_inverse, arrays, batch, _parameters(p), (NQ * NQ,), "mass_matrix_inverse")
+    return flat.reshape(flat.shape[:-1] + (NQ, NQ))
+
+
+def _mass_matrix_inverse(q, P):
+    # a chunk, through the kernel, its pivots checked
+    return _checked(_mass_matrix_inverse_kernel(q, _float64(P)), NQ * NQ, q, P)
+
+
+def _checked(values, size, q, P):
+    """The first `size` entries of a kernel's values over a chunk (its outputs, then the pivots D of
+    M = L^T D L), refusing a singular or ill-conditioned M (a pivot not above PIVOT_TOLERANCE of the
+    largest, or NaN) and a result that overflows; q and P give M for the message."""
+    pivots = values[:, size:]
+    if not (pivots > PIVOT_TOLERANCE * numpy.max(numpy.abs(pivots), axis=-1, keepdims=True)).all():
+        m = _mass_matrix(q, P)
+        scale = numpy.max(numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)), axis=-1, keepdims=True)
+        raise _singular(m, scale, "mass matrix is singular (a pivot of M = L^T D L is below "
+                        f"{PIVOT_TOLERANCE:g} of the largest)" if (pivots > 0).all() else
+                        "mass matrix is singular or not positive definite")
+    out = values[:, :size]
+    if not numpy.isfinite(out).all():
+        raise ValueError("forward dynamics overflowed: the mass matrix is too ill-conditioned for these torques")
+    return out
+
+
+def _float64(P):
+    # the parameters as numpy floats: a kernel's division by a zero pivot then gives inf or NaN,
+    # which _checked refuses, instead of Python's ZeroDivisionError
+    return tuple(map(numpy.float64, P))
+
+
+def _checked_sample(kernel, chunk, sample, P, size):
+    """One sample through a kernel in Python floats, checked as `_checked` checks a chunk. A sample it
+    would refuse (or whose zero pivot Python's division refuses) is evaluated again as a chunk of
+    one by `chunk`, so that both paths raise the same error."""
+    try:
+        values = kernel(*sample, P)
+    except ZeroDivisionError:
+        values = None
+    if values is not None:
+        pivots = values[size:]
+        least = PIVOT_TOLERANCE * max(map(abs, pivots))  # NaN fails every comparison below
+        if all(d > least for d in pivots) and math.isfinite(sum(values)):
+            return values[:size]
+    columns = [numpy.array(v, dtype=float)[:, None] for v in sample]
+    with numpy.errstate(all="ignore"):
+        return chunk(*columns, P)[0]
 
 
 def _solve(m, rhs):

@@ -2183,6 +2183,1178 @@ def _potential_energy_scalar(q, P):
     )
 
 
+def _forward_dynamics_kernel(q, qd, tau, P):
+    # a chunk in numpy: q, qd, tau of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q3_tau = tau[2]
+    q4_tau = tau[3]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    fc3 = P[41]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = (l2*l2)
+    _tmp7 = 2*l2
+    _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp9 = m3 + m4
+    _tmp10 = cx3*m3
+    _tmp11 = cy3*m3
+    _tmp12 = cx4*m4
+    _tmp13 = cy4*m4
+    _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp15 = C4 + S4
+    _tmp16 = C4 - S4
+    _tmp17 = C4*(_tmp12 + _tmp13)
+    _tmp18 = _tmp17 - _tmp13*_tmp15
+    _tmp19 = _tmp17 - _tmp12*_tmp16
+    _tmp20 = _tmp10 + _tmp18
+    _tmp21 = _tmp11 + _tmp19
+    _tmp22 = _tmp20 + _tmp9*l2
+    _tmp23 = _tmp14 + _tmp20*_tmp7 + _tmp6*_tmp9
+    _tmp24 = _tmp22 + _tmp4
+    _tmp25 = _tmp21 + _tmp5
+    _tmp26 = _tmp23 + _tmp8
+    _tmp27 = C2 + S2
+    _tmp28 = S2 - C2
+    _tmp29 = C2*(_tmp24 + _tmp25)
+    _tmp30 = _tmp29 - _tmp25*_tmp27
+    _tmp31 = _tmp0*_tmp9 + _tmp1*_tmp30 + _tmp26
+    _tmp32 = _tmp2 + _tmp31
+    _tmp33 = C2*(_tmp24 - _tmp25)
+    _tmp34 = _tmp33 - _tmp25*_tmp28
+    _tmp35 = _tmp26 + _tmp34*l1
+    _tmp36 = C4*(_tmp12 - _tmp13)
+    _tmp37 = _tmp36 - _tmp12*_tmp15
+    _tmp38 = _tmp13*_tmp16 + _tmp36
+    _tmp39 = _tmp14 + _tmp38*l2
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = _tmp28*_tmp37 + _tmp40
+    _tmp42 = _tmp39 + _tmp41*l1
+    _tmp43 = (q1_d*q1_d)
+    _tmp44 = -_tmp43*l1
+    _tmp45 = C2*_tmp44
+    _tmp46 = -S2*_tmp44
+    _tmp47 = q1_d + q2_d
+    _tmp48 = (_tmp47*_tmp47)
+    _tmp49 = _tmp45 - _tmp48*l2
+    _tmp50 = C4*(_tmp46 + _tmp49)
+    _tmp51 = _tmp50 - _tmp16*_tmp46
+    _tmp52 = _tmp50 - _tmp15*_tmp49
+    _tmp53 = _tmp47 + q4_d
+    _tmp54 = (_tmp53*_tmp53)
+    _tmp55 = -_tmp12*_tmp54
+    _tmp56 = -_tmp13*_tmp54
+    _tmp57 = _tmp12*_tmp52 - _tmp13*_tmp51
+    _tmp58 = _tmp49*_tmp9 - _tmp10*_tmp48
+    _tmp59 = _tmp46*_tmp9 - _tmp11*_tmp48
+    _tmp60 = _tmp9*g
+    _tmp61 = _tmp10*_tmp46 - _tmp11*_tmp49
+    _tmp62 = C4*(_tmp55 + _tmp56)
+    _tmp63 = _tmp62 - _tmp15*_tmp56
+    _tmp64 = _tmp62 - _tmp16*_tmp55
+    _tmp65 = _tmp58 + _tmp63
+    _tmp66 = _tmp59 + _tmp64
+    _tmp67 = _tmp57 + _tmp61
+    _tmp68 = -_tmp4*_tmp48
+    _tmp69 = -_tmp48*_tmp5
+    _tmp70 = _tmp4*_tmp46 - _tmp45*_tmp5
+    _tmp71 = _tmp65 + _tmp68
+    _tmp72 = _tmp66 + _tmp69
+    _tmp73 = _tmp66*l2 + _tmp67 + _tmp70
+    _tmp74 = C2*(_tmp71 + _tmp72)
+    _tmp75 = _tmp28*_tmp71 + _tmp74
+    _tmp76 = _tmp73 + _tmp75*l1
+    _tmp77 = Ia1 + _tmp32
+    _tmp78 = Ia2 + _tmp26
+    _tmp79 = Ia3 + _tmp9
+    _tmp80 = Ia4 + _tmp14
+    _tmp81 = 1.0/_tmp80
+    _tmp82 = _tmp39*_tmp81
+    _tmp83 = _tmp35 - _tmp42*_tmp82
+    _tmp84 = _tmp78 - _tmp39*_tmp82
+    _tmp85 = _tmp42*_tmp81
+    _tmp86 = _tmp77 - _tmp42*_tmp85
+    _tmp87 = 1.0/_tmp79
+    _tmp88 = 1.0/_tmp84
+    _tmp89 = _tmp83*_tmp88
+    _tmp90 = _tmp86 - _tmp83*_tmp89
+    _tmp91 = 1.0/_tmp90
+    _tmp92 = q1_tau - _tmp76 - fc1*numpy.sign(q1_d) - fv1*q1_d
+    _tmp93 = q2_tau - _tmp73 - fc2*numpy.sign(q2_d) - fv2*q2_d
+    _tmp94 = _tmp60 - fc3*numpy.sign(q3_d) - fv3*q3_d + q3_tau
+    _tmp95 = q4_tau - _tmp57 - fc4*numpy.sign(q4_d) - fv4*q4_d
+    _tmp96 = _tmp93 - _tmp82*_tmp95
+    _tmp97 = _tmp92 - _tmp85*_tmp95 - _tmp89*_tmp96
+    _tmp98 = _tmp91*_tmp97
+    _tmp99 = _tmp88*_tmp96 - _tmp89*_tmp98
+    _tmp100 = _tmp87*_tmp94
+    _tmp101 = _tmp81*_tmp95 - _tmp82*_tmp99 - _tmp85*_tmp98
+    out = numpy.empty(q.shape[1:] + (8,))
+    out[..., 0] = _tmp98
+    out[..., 1] = _tmp99
+    out[..., 2] = _tmp100
+    out[..., 3] = _tmp101
+    out[..., 4] = _tmp90
+    out[..., 5] = _tmp84
+    out[..., 6] = _tmp79
+    out[..., 7] = _tmp80
+    return out
+
+
+def _forward_dynamics_kernel_scalar(q, qd, tau, P):
+    # one sample in Python floats (q, qd, tau: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q3_d = qd[2]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q3_tau = tau[2]
+    q4_tau = tau[3]
+    l1 = P[0]
+    l2 = P[1]
+    g = P[3]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    fc3 = P[41]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2.0*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = (l2*l2)
+    _tmp7 = 2.0*l2
+    _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp9 = m3 + m4
+    _tmp10 = cx3*m3
+    _tmp11 = cy3*m3
+    _tmp12 = cx4*m4
+    _tmp13 = cy4*m4
+    _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp15 = C4 + S4
+    _tmp16 = C4 - S4
+    _tmp17 = C4*(_tmp12 + _tmp13)
+    _tmp18 = _tmp17 - _tmp13*_tmp15
+    _tmp19 = _tmp17 - _tmp12*_tmp16
+    _tmp20 = _tmp10 + _tmp18
+    _tmp21 = _tmp11 + _tmp19
+    _tmp22 = _tmp20 + _tmp9*l2
+    _tmp23 = _tmp14 + _tmp20*_tmp7 + _tmp6*_tmp9
+    _tmp24 = _tmp22 + _tmp4
+    _tmp25 = _tmp21 + _tmp5
+    _tmp26 = _tmp23 + _tmp8
+    _tmp27 = C2 + S2
+    _tmp28 = S2 - C2
+    _tmp29 = C2*(_tmp24 + _tmp25)
+    _tmp30 = _tmp29 - _tmp25*_tmp27
+    _tmp31 = _tmp0*_tmp9 + _tmp1*_tmp30 + _tmp26
+    _tmp32 = _tmp2 + _tmp31
+    _tmp33 = C2*(_tmp24 - _tmp25)
+    _tmp34 = _tmp33 - _tmp25*_tmp28
+    _tmp35 = _tmp26 + _tmp34*l1
+    _tmp36 = C4*(_tmp12 - _tmp13)
+    _tmp37 = _tmp36 - _tmp12*_tmp15
+    _tmp38 = _tmp13*_tmp16 + _tmp36
+    _tmp39 = _tmp14 + _tmp38*l2
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = _tmp28*_tmp37 + _tmp40
+    _tmp42 = _tmp39 + _tmp41*l1
+    _tmp43 = (q1_d*q1_d)
+    _tmp44 = -_tmp43*l1
+    _tmp45 = C2*_tmp44
+    _tmp46 = -S2*_tmp44
+    _tmp47 = q1_d + q2_d
+    _tmp48 = (_tmp47*_tmp47)
+    _tmp49 = _tmp45 - _tmp48*l2
+    _tmp50 = C4*(_tmp46 + _tmp49)
+    _tmp51 = _tmp50 - _tmp16*_tmp46
+    _tmp52 = _tmp50 - _tmp15*_tmp49
+    _tmp53 = _tmp47 + q4_d
+    _tmp54 = (_tmp53*_tmp53)
+    _tmp55 = -_tmp12*_tmp54
+    _tmp56 = -_tmp13*_tmp54
+    _tmp57 = _tmp12*_tmp52 - _tmp13*_tmp51
+    _tmp58 = _tmp49*_tmp9 - _tmp10*_tmp48
+    _tmp59 = _tmp46*_tmp9 - _tmp11*_tmp48
+    _tmp60 = _tmp9*g
+    _tmp61 = _tmp10*_tmp46 - _tmp11*_tmp49
+    _tmp62 = C4*(_tmp55 + _tmp56)
+    _tmp63 = _tmp62 - _tmp15*_tmp56
+    _tmp64 = _tmp62 - _tmp16*_tmp55
+    _tmp65 = _tmp58 + _tmp63
+    _tmp66 = _tmp59 + _tmp64
+    _tmp67 = _tmp57 + _tmp61
+    _tmp68 = -_tmp4*_tmp48
+    _tmp69 = -_tmp48*_tmp5
+    _tmp70 = _tmp4*_tmp46 - _tmp45*_tmp5
+    _tmp71 = _tmp65 + _tmp68
+    _tmp72 = _tmp66 + _tmp69
+    _tmp73 = _tmp66*l2 + _tmp67 + _tmp70
+    _tmp74 = C2*(_tmp71 + _tmp72)
+    _tmp75 = _tmp28*_tmp71 + _tmp74
+    _tmp76 = _tmp73 + _tmp75*l1
+    _tmp77 = Ia1 + _tmp32
+    _tmp78 = Ia2 + _tmp26
+    _tmp79 = Ia3 + _tmp9
+    _tmp80 = Ia4 + _tmp14
+    _tmp81 = 1.0/_tmp80
+    _tmp82 = _tmp39*_tmp81
+    _tmp83 = _tmp35 - _tmp42*_tmp82
+    _tmp84 = _tmp78 - _tmp39*_tmp82
+    _tmp85 = _tmp42*_tmp81
+    _tmp86 = _tmp77 - _tmp42*_tmp85
+    _tmp87 = 1.0/_tmp79
+    _tmp88 = 1.0/_tmp84
+    _tmp89 = _tmp83*_tmp88
+    _tmp90 = _tmp86 - _tmp83*_tmp89
+    _tmp91 = 1.0/_tmp90
+    _tmp92 = q1_tau - _tmp76 - fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) - fv1*q1_d
+    _tmp93 = q2_tau - _tmp73 - fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - fv2*q2_d
+    _tmp94 = _tmp60 - fc3*(1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0) - fv3*q3_d + q3_tau
+    _tmp95 = q4_tau - _tmp57 - fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) - fv4*q4_d
+    _tmp96 = _tmp93 - _tmp82*_tmp95
+    _tmp97 = _tmp92 - _tmp85*_tmp95 - _tmp89*_tmp96
+    _tmp98 = _tmp91*_tmp97
+    _tmp99 = _tmp88*_tmp96 - _tmp89*_tmp98
+    _tmp100 = _tmp87*_tmp94
+    _tmp101 = _tmp81*_tmp95 - _tmp82*_tmp99 - _tmp85*_tmp98
+    return (
+        _tmp98,
+        _tmp99,
+        _tmp100,
+        _tmp101,
+        _tmp90,
+        _tmp84,
+        _tmp79,
+        _tmp80,
+    )
+
+
+def _mass_matrix_inverse_kernel(q, P):
+    # a chunk in numpy: q of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    Ia4 = P[55]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = (l2*l2)
+    _tmp7 = 2*l2
+    _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp9 = m3 + m4
+    _tmp10 = cx3*m3
+    _tmp11 = cy3*m3
+    _tmp12 = cx4*m4
+    _tmp13 = cy4*m4
+    _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp15 = C4 + S4
+    _tmp16 = S4 - C4
+    _tmp17 = C4*(_tmp12 + _tmp13)
+    _tmp18 = _tmp17 - _tmp13*_tmp15
+    _tmp19 = _tmp12*_tmp16 + _tmp17
+    _tmp20 = _tmp10 + _tmp18
+    _tmp21 = _tmp11 + _tmp19
+    _tmp22 = _tmp20 + _tmp9*l2
+    _tmp23 = _tmp14 + _tmp20*_tmp7 + _tmp6*_tmp9
+    _tmp24 = _tmp22 + _tmp4
+    _tmp25 = _tmp21 + _tmp5
+    _tmp26 = _tmp23 + _tmp8
+    _tmp27 = C2 + S2
+    _tmp28 = S2 - C2
+    _tmp29 = C2*(_tmp24 + _tmp25)
+    _tmp30 = _tmp29 - _tmp25*_tmp27
+    _tmp31 = _tmp0*_tmp9 + _tmp1*_tmp30 + _tmp26
+    _tmp32 = _tmp2 + _tmp31
+    _tmp33 = C2*(_tmp24 - _tmp25)
+    _tmp34 = _tmp33 - _tmp25*_tmp28
+    _tmp35 = _tmp26 + _tmp34*l1
+    _tmp36 = C4*(_tmp12 - _tmp13)
+    _tmp37 = _tmp36 - _tmp12*_tmp15
+    _tmp38 = _tmp36 - _tmp13*_tmp16
+    _tmp39 = _tmp14 + _tmp38*l2
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = _tmp28*_tmp37 + _tmp40
+    _tmp42 = _tmp39 + _tmp41*l1
+    _tmp43 = Ia1 + _tmp32
+    _tmp44 = Ia2 + _tmp26
+    _tmp45 = Ia3 + _tmp9
+    _tmp46 = Ia4 + _tmp14
+    _tmp47 = 1.0/_tmp46
+    _tmp48 = _tmp39*_tmp47
+    _tmp49 = _tmp35 - _tmp42*_tmp48
+    _tmp50 = _tmp44 - _tmp39*_tmp48
+    _tmp51 = _tmp42*_tmp47
+    _tmp52 = _tmp43 - _tmp42*_tmp51
+    _tmp53 = 1.0/_tmp45
+    _tmp54 = 1.0/_tmp50
+    _tmp55 = _tmp49*_tmp54
+    _tmp56 = _tmp52 - _tmp49*_tmp55
+    _tmp57 = 1.0/_tmp56
+    _tmp58 = _tmp48*_tmp55 - _tmp51
+    _tmp59 = -_tmp55*_tmp57
+    _tmp60 = _tmp57*_tmp58
+    _tmp61 = _tmp48*_tmp54
+    _tmp62 = _tmp54 - _tmp55*_tmp59
+    _tmp63 = _tmp58*_tmp59 - _tmp61
+    _tmp64 = _tmp47 + _tmp48*_tmp61 + _tmp58*_tmp60
+    out = numpy.empty(q.shape[1:] + (20,))
+    out[..., 0] = _tmp57
+    out[..., 1] = _tmp59
+    out[..., 2] = 0
+    out[..., 3] = _tmp60
+    out[..., 4] = _tmp59
+    out[..., 5] = _tmp62
+    out[..., 6] = 0
+    out[..., 7] = _tmp63
+    out[..., 8] = 0
+    out[..., 9] = 0
+    out[..., 10] = _tmp53
+    out[..., 11] = 0
+    out[..., 12] = _tmp60
+    out[..., 13] = _tmp63
+    out[..., 14] = 0
+    out[..., 15] = _tmp64
+    out[..., 16] = _tmp56
+    out[..., 17] = _tmp50
+    out[..., 18] = _tmp45
+    out[..., 19] = _tmp46
+    return out
+
+
+def _mass_matrix_inverse_kernel_scalar(q, P):
+    # one sample in Python floats (q: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    Ia4 = P[55]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2.0*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = (l2*l2)
+    _tmp7 = 2.0*l2
+    _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp9 = m3 + m4
+    _tmp10 = cx3*m3
+    _tmp11 = cy3*m3
+    _tmp12 = cx4*m4
+    _tmp13 = cy4*m4
+    _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp15 = C4 + S4
+    _tmp16 = S4 - C4
+    _tmp17 = C4*(_tmp12 + _tmp13)
+    _tmp18 = _tmp17 - _tmp13*_tmp15
+    _tmp19 = _tmp12*_tmp16 + _tmp17
+    _tmp20 = _tmp10 + _tmp18
+    _tmp21 = _tmp11 + _tmp19
+    _tmp22 = _tmp20 + _tmp9*l2
+    _tmp23 = _tmp14 + _tmp20*_tmp7 + _tmp6*_tmp9
+    _tmp24 = _tmp22 + _tmp4
+    _tmp25 = _tmp21 + _tmp5
+    _tmp26 = _tmp23 + _tmp8
+    _tmp27 = C2 + S2
+    _tmp28 = S2 - C2
+    _tmp29 = C2*(_tmp24 + _tmp25)
+    _tmp30 = _tmp29 - _tmp25*_tmp27
+    _tmp31 = _tmp0*_tmp9 + _tmp1*_tmp30 + _tmp26
+    _tmp32 = _tmp2 + _tmp31
+    _tmp33 = C2*(_tmp24 - _tmp25)
+    _tmp34 = _tmp33 - _tmp25*_tmp28
+    _tmp35 = _tmp26 + _tmp34*l1
+    _tmp36 = C4*(_tmp12 - _tmp13)
+    _tmp37 = _tmp36 - _tmp12*_tmp15
+    _tmp38 = _tmp36 - _tmp13*_tmp16
+    _tmp39 = _tmp14 + _tmp38*l2
+    _tmp40 = C2*(_tmp37 + _tmp38)
+    _tmp41 = _tmp28*_tmp37 + _tmp40
+    _tmp42 = _tmp39 + _tmp41*l1
+    _tmp43 = Ia1 + _tmp32
+    _tmp44 = Ia2 + _tmp26
+    _tmp45 = Ia3 + _tmp9
+    _tmp46 = Ia4 + _tmp14
+    _tmp47 = 1.0/_tmp46
+    _tmp48 = _tmp39*_tmp47
+    _tmp49 = _tmp35 - _tmp42*_tmp48
+    _tmp50 = _tmp44 - _tmp39*_tmp48
+    _tmp51 = _tmp42*_tmp47
+    _tmp52 = _tmp43 - _tmp42*_tmp51
+    _tmp53 = 1.0/_tmp45
+    _tmp54 = 1.0/_tmp50
+    _tmp55 = _tmp49*_tmp54
+    _tmp56 = _tmp52 - _tmp49*_tmp55
+    _tmp57 = 1.0/_tmp56
+    _tmp58 = _tmp48*_tmp55 - _tmp51
+    _tmp59 = -_tmp55*_tmp57
+    _tmp60 = _tmp57*_tmp58
+    _tmp61 = _tmp48*_tmp54
+    _tmp62 = _tmp54 - _tmp55*_tmp59
+    _tmp63 = _tmp58*_tmp59 - _tmp61
+    _tmp64 = _tmp47 + _tmp48*_tmp61 + _tmp58*_tmp60
+    return (
+        _tmp57,
+        _tmp59,
+        0.0,
+        _tmp60,
+        _tmp59,
+        _tmp62,
+        0.0,
+        _tmp63,
+        0.0,
+        0.0,
+        _tmp53,
+        0.0,
+        _tmp60,
+        _tmp63,
+        0.0,
+        _tmp64,
+        _tmp56,
+        _tmp50,
+        _tmp45,
+        _tmp46,
+    )
+
+
+def _forward_dynamics_derivatives_kernel(q, qd, tau, P):
+    # a chunk in numpy: q, qd, tau of shape (NQ, samples)
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q4_tau = tau[3]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    C2 = numpy.cos(q2)
+    S2 = numpy.sin(q2)
+    C4 = numpy.cos(q4)
+    S4 = numpy.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = (l2*l2)
+    _tmp7 = 2*l2
+    _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp9 = m3 + m4
+    _tmp10 = cx3*m3
+    _tmp11 = cy3*m3
+    _tmp12 = cx4*m4
+    _tmp13 = cy4*m4
+    _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp15 = (q1_d*q1_d)
+    _tmp16 = -_tmp15*l1
+    _tmp17 = Ia4 + _tmp14
+    _tmp18 = 1.0/_tmp17
+    _tmp19 = C4*(_tmp12 - _tmp13)
+    _tmp20 = S4 - C4
+    _tmp21 = _tmp19 - _tmp13*_tmp20
+    _tmp22 = _tmp14 + _tmp21*l2
+    _tmp23 = _tmp18*_tmp22
+    _tmp24 = C2*_tmp16
+    _tmp25 = q1_d + q2_d
+    _tmp26 = (_tmp25*_tmp25)
+    _tmp27 = _tmp26*l2
+    _tmp28 = _tmp24 - _tmp27
+    _tmp29 = -S2*_tmp16
+    _tmp30 = C4*_tmp29 - S4*_tmp28
+    _tmp31 = C4*_tmp28 + S4*_tmp29
+    _tmp32 = _tmp12*_tmp30 - _tmp13*_tmp31
+    _tmp33 = q4_tau - _tmp32 - fc4*numpy.sign(q4_d) - fv4*q4_d
+    _tmp34 = _tmp29*_tmp4 - _tmp24*_tmp5
+    _tmp35 = _tmp10*_tmp29 - _tmp11*_tmp28
+    _tmp36 = _tmp32 + _tmp35
+    _tmp37 = _tmp25 + q4_d
+    _tmp38 = (_tmp37*_tmp37)
+    _tmp39 = -_tmp13*_tmp38
+    _tmp40 = _tmp12*_tmp38
+    _tmp41 = C4*_tmp39 - S4*_tmp40
+    _tmp42 = -_tmp11*_tmp26
+    _tmp43 = _tmp29*_tmp9 + _tmp42
+    _tmp44 = _tmp41 + _tmp43
+    _tmp45 = _tmp34 + _tmp36 + _tmp44*l2
+    _tmp46 = q2_tau - _tmp45 - fc2*numpy.sign(q2_d) - fv2*q2_d
+    _tmp47 = _tmp46 - _tmp23*_tmp33
+    _tmp48 = C4*(_tmp12 + _tmp13)
+    _tmp49 = C4 + S4
+    _tmp50 = _tmp48 - _tmp13*_tmp49
+    _tmp51 = _tmp10 + _tmp50
+    _tmp52 = _tmp14 + _tmp51*_tmp7 + _tmp6*_tmp9
+    _tmp53 = _tmp52 + _tmp8
+    _tmp54 = Ia2 + _tmp53
+    _tmp55 = _tmp54 - _tmp22*_tmp23
+    _tmp56 = 1.0/_tmp55
+    _tmp57 = _tmp19 - _tmp12*_tmp49
+    _tmp58 = C2*(_tmp21 + _tmp57)
+    _tmp59 = S2 - C2
+    _tmp60 = _tmp57*_tmp59 + _tmp58
+    _tmp61 = _tmp22 + _tmp60*l1
+    _tmp62 = _tmp12*_tmp20 + _tmp48
+    _tmp63 = _tmp11 + _tmp62
+    _tmp64 = _tmp5 + _tmp63
+    _tmp65 = _tmp51 + _tmp9*l2
+    _tmp66 = _tmp4 + _tmp65
+    _tmp67 = C2*(_tmp66 - _tmp64)
+    _tmp68 = _tmp67 - _tmp59*_tmp64
+    _tmp69 = _tmp53 + _tmp68*l1
+    _tmp70 = _tmp69 - _tmp23*_tmp61
+    _tmp71 = _tmp56*_tmp70
+    _tmp72 = _tmp18*_tmp61
+    _tmp73 = -_tmp26*_tmp5
+    _tmp74 = _tmp44 + _tmp73
+    _tmp75 = _tmp26*_tmp4
+    _tmp76 = -C4*_tmp40 - S4*_tmp39
+    _tmp77 = _tmp10*_tmp26
+    _tmp78 = _tmp28*_tmp9 - _tmp77
+    _tmp79 = _tmp76 + _tmp78
+    _tmp80 = _tmp79 - _tmp75
+    _tmp81 = C2*_tmp74 + S2*_tmp80
+    _tmp82 = _tmp45 + _tmp81*l1
+    _tmp83 = q1_tau - _tmp82 - fc1*numpy.sign(q1_d) - fv1*q1_d
+    _tmp84 = _tmp83 - _tmp33*_tmp72 - _tmp47*_tmp71
+    _tmp85 = C2*(_tmp64 + _tmp66)
+    _tmp86 = C2 + S2
+    _tmp87 = _tmp85 - _tmp64*_tmp86
+    _tmp88 = _tmp0*_tmp9 + _tmp1*_tmp87 + _tmp53
+    _tmp89 = _tmp2 + _tmp88
+    _tmp90 = Ia1 + _tmp89
+    _tmp91 = _tmp90 - _tmp61*_tmp72
+    _tmp92 = _tmp91 - _tmp70*_tmp71
+    _tmp93 = 1.0/_tmp92
+    _tmp94 = _tmp84*_tmp93
+    _tmp95 = _tmp94*l1
+    _tmp96 = S2*_tmp95 + _tmp24
+    _tmp97 = C2*_tmp95 + _tmp29
+    _tmp98 = _tmp47*_tmp56 - _tmp71*_tmp94
+    _tmp99 = _tmp94 + _tmp98
+    _tmp100 = _tmp96 - _tmp27
+    _tmp101 = _tmp97 + _tmp99*l2
+    _tmp102 = Ia3 + _tmp9
+    _tmp103 = 1.0/_tmp102
+    _tmp104 = C4*_tmp101 - S4*_tmp100
+    _tmp105 = _tmp18*_tmp33 - _tmp23*_tmp98 - _tmp72*_tmp94
+    _tmp106 = _tmp105 + _tmp99
+    _tmp107 = -_tmp106*_tmp13 - _tmp40
+    _tmp108 = _tmp106*_tmp12 + _tmp39
+    _tmp109 = _tmp100*_tmp9 - _tmp11*_tmp99 - _tmp77
+    _tmp110 = _tmp10*_tmp99 + _tmp101*_tmp9 + _tmp42
+    _tmp111 = C4*_tmp107 - S4*_tmp108
+    _tmp112 = C4*_tmp108 + S4*_tmp107
+    _tmp113 = _tmp109 + _tmp111
+    _tmp114 = _tmp110 + _tmp112
+    _tmp115 = -_tmp5*_tmp99 - _tmp75
+    _tmp116 = _tmp4*_tmp99 + _tmp73
+    _tmp117 = _tmp113 + _tmp115
+    _tmp118 = _tmp114 + _tmp116
+    _tmp119 = C4*_tmp97 - S4*_tmp96
+    _tmp120 = -C4*_tmp100 - S4*_tmp101
+    _tmp121 = -C4*_tmp96 - S4*_tmp97
+    _tmp122 = _tmp12*_tmp120 - _tmp104*_tmp13
+    _tmp123 = _tmp12*_tmp121 - _tmp119*_tmp13
+    _tmp124 = _tmp9*_tmp97
+    _tmp125 = -_tmp9*_tmp96
+    _tmp126 = -_tmp10*_tmp96 - _tmp11*_tmp97
+    _tmp127 = _tmp123 + _tmp126
+    _tmp128 = -_tmp4*_tmp96 - _tmp5*_tmp97
+    _tmp129 = _tmp125*l2 + _tmp127 + _tmp128
+    _tmp130 = _tmp111*l2 + _tmp122
+    _tmp131 = C2*(_tmp117 + _tmp125) + S2*(_tmp124 - _tmp118)
+    _tmp132 = C2*_tmp111 - S2*_tmp112
+    _tmp133 = _tmp129 + _tmp131*l1
+    _tmp134 = _tmp130 + _tmp132*l1
+    _tmp135 = 2*q1_d
+    _tmp136 = -_tmp135*l1
+    _tmp137 = C2*_tmp136
+    _tmp138 = -S2*_tmp136
+    _tmp139 = 2*_tmp25
+    _tmp140 = -_tmp139*l2
+    _tmp141 = _tmp137 + _tmp140
+    _tmp142 = C4*_tmp141 + S4*_tmp138
+    _tmp143 = C4*_tmp140
+    _tmp144 = C4*_tmp138 - S4*_tmp141
+    _tmp145 = -S4*_tmp140
+    _tmp146 = 2*_tmp37
+    _tmp147 = -_tmp12*_tmp146
+    _tmp148 = -_tmp13*_tmp146
+    _tmp149 = _tmp12*_tmp144 - _tmp13*_tmp142
+    _tmp150 = _tmp12*_tmp145 - _tmp13*_tmp143
+    _tmp151 = _tmp10*_tmp139
+    _tmp152 = _tmp141*_tmp9 - _tmp151
+    _tmp153 = _tmp140*_tmp9 - _tmp151
+    _tmp154 = -_tmp11*_tmp139
+    _tmp155 = _tmp138*_tmp9 + _tmp154
+    _tmp156 = _tmp10*_tmp138 - _tmp11*_tmp141
+    _tmp157 = -_tmp11*_tmp140
+    _tmp158 = C4*_tmp147 - S4*_tmp148
+    _tmp159 = C4*_tmp148 + S4*_tmp147
+    _tmp160 = _tmp152 + _tmp158
+    _tmp161 = _tmp153 + _tmp158
+    _tmp162 = _tmp155 + _tmp159
+    _tmp163 = _tmp154 + _tmp159
+    _tmp164 = _tmp149 + _tmp156
+    _tmp165 = _tmp150 + _tmp157
+    _tmp166 = -_tmp139*_tmp4
+    _tmp167 = -_tmp139*_tmp5
+    _tmp168 = _tmp138*_tmp4 - _tmp137*_tmp5
+    _tmp169 = _tmp160 + _tmp166
+    _tmp170 = _tmp161 + _tmp166
+    _tmp171 = _tmp162 + _tmp167
+    _tmp172 = _tmp163 + _tmp167
+    _tmp173 = _tmp162*l2 + _tmp164 + _tmp168
+    _tmp174 = _tmp163*l2 + _tmp165
+    _tmp175 = _tmp159*l2
+    _tmp176 = C2*_tmp171 + S2*_tmp169
+    _tmp177 = C2*_tmp172 + S2*_tmp170
+    _tmp178 = C2*_tmp159 + S2*_tmp158
+    _tmp179 = _tmp173 + _tmp176*l1
+    _tmp180 = _tmp174 + _tmp177*l1
+    _tmp181 = _tmp175 + _tmp178*l1
+    _tmp182 = _tmp179 + fv1
+    _tmp183 = _tmp174 + fv2
+    _tmp184 = _tmp23*_tmp71 - _tmp72
+    _tmp185 = -_tmp71*_tmp93
+    _tmp186 = _tmp184*_tmp93
+    _tmp187 = _tmp23*_tmp56
+    _tmp188 = _tmp56 - _tmp185*_tmp71
+    _tmp189 = _tmp184*_tmp185 - _tmp187
+    _tmp190 = _tmp18 + _tmp184*_tmp186 + _tmp187*_tmp23
+    _tmp191 = -_tmp123*_tmp186 - _tmp129*_tmp185 - _tmp133*_tmp93
+    _tmp192 = -_tmp122*_tmp186 - _tmp130*_tmp185 - _tmp134*_tmp93
+    _tmp193 = -_tmp123*_tmp189 - _tmp129*_tmp188 - _tmp133*_tmp185
+    _tmp194 = -_tmp122*_tmp189 - _tmp130*_tmp188 - _tmp134*_tmp185
+    _tmp195 = -_tmp123*_tmp190 - _tmp129*_tmp189 - _tmp133*_tmp186
+    _tmp196 = -_tmp122*_tmp190 - _tmp130*_tmp189 - _tmp134*_tmp186
+    _tmp197 = -_tmp149*_tmp186 - _tmp173*_tmp185 - _tmp182*_tmp93
+    _tmp198 = -_tmp150*_tmp186 - _tmp180*_tmp93 - _tmp183*_tmp185
+    _tmp199 = -_tmp175*_tmp185 - _tmp181*_tmp93 - _tmp186*fv4
+    _tmp200 = -_tmp149*_tmp189 - _tmp173*_tmp188 - _tmp182*_tmp185
+    _tmp201 = -_tmp150*_tmp189 - _tmp180*_tmp185 - _tmp183*_tmp188
+    _tmp202 = -_tmp175*_tmp188 - _tmp181*_tmp185 - _tmp189*fv4
+    _tmp203 = -_tmp103*fv3
+    _tmp204 = -_tmp149*_tmp190 - _tmp173*_tmp189 - _tmp182*_tmp186
+    _tmp205 = -_tmp150*_tmp190 - _tmp180*_tmp186 - _tmp183*_tmp189
+    _tmp206 = -_tmp175*_tmp189 - _tmp181*_tmp186 - _tmp190*fv4
+    out = numpy.empty(q.shape[1:] + (52,))
+    out[..., 0] = 0
+    out[..., 1] = _tmp191
+    out[..., 2] = 0
+    out[..., 3] = _tmp192
+    out[..., 4] = 0
+    out[..., 5] = _tmp193
+    out[..., 6] = 0
+    out[..., 7] = _tmp194
+    out[..., 8] = 0
+    out[..., 9] = 0
+    out[..., 10] = 0
+    out[..., 11] = 0
+    out[..., 12] = 0
+    out[..., 13] = _tmp195
+    out[..., 14] = 0
+    out[..., 15] = _tmp196
+    out[..., 16] = _tmp197
+    out[..., 17] = _tmp198
+    out[..., 18] = 0
+    out[..., 19] = _tmp199
+    out[..., 20] = _tmp200
+    out[..., 21] = _tmp201
+    out[..., 22] = 0
+    out[..., 23] = _tmp202
+    out[..., 24] = 0
+    out[..., 25] = 0
+    out[..., 26] = _tmp203
+    out[..., 27] = 0
+    out[..., 28] = _tmp204
+    out[..., 29] = _tmp205
+    out[..., 30] = 0
+    out[..., 31] = _tmp206
+    out[..., 32] = _tmp93
+    out[..., 33] = _tmp185
+    out[..., 34] = 0
+    out[..., 35] = _tmp186
+    out[..., 36] = _tmp185
+    out[..., 37] = _tmp188
+    out[..., 38] = 0
+    out[..., 39] = _tmp189
+    out[..., 40] = 0
+    out[..., 41] = 0
+    out[..., 42] = _tmp103
+    out[..., 43] = 0
+    out[..., 44] = _tmp186
+    out[..., 45] = _tmp189
+    out[..., 46] = 0
+    out[..., 47] = _tmp190
+    out[..., 48] = _tmp92
+    out[..., 49] = _tmp55
+    out[..., 50] = _tmp102
+    out[..., 51] = _tmp17
+    return out
+
+
+def _forward_dynamics_derivatives_kernel_scalar(q, qd, tau, P):
+    # one sample in Python floats (q, qd, tau: NQ floats each); returns the entries in order
+    q2 = q[1]
+    q4 = q[3]
+    q1_d = qd[0]
+    q2_d = qd[1]
+    q4_d = qd[3]
+    q1_tau = tau[0]
+    q2_tau = tau[1]
+    q4_tau = tau[3]
+    l1 = P[0]
+    l2 = P[1]
+    m1 = P[4]
+    cx1 = P[5]
+    cy1 = P[6]
+    Izz1 = P[13]
+    fv1 = P[14]
+    fc1 = P[15]
+    Ia1 = P[16]
+    m2 = P[17]
+    cx2 = P[18]
+    cy2 = P[19]
+    Izz2 = P[26]
+    fv2 = P[27]
+    fc2 = P[28]
+    Ia2 = P[29]
+    m3 = P[30]
+    cx3 = P[31]
+    cy3 = P[32]
+    Izz3 = P[39]
+    fv3 = P[40]
+    Ia3 = P[42]
+    m4 = P[43]
+    cx4 = P[44]
+    cy4 = P[45]
+    Izz4 = P[52]
+    fv4 = P[53]
+    fc4 = P[54]
+    Ia4 = P[55]
+    C2 = math.cos(q2)
+    S2 = math.sin(q2)
+    C4 = math.cos(q4)
+    S4 = math.sin(q4)
+    _tmp0 = (l1*l1)
+    _tmp1 = 2.0*l1
+    _tmp2 = Izz1 + _tmp0*m2 + m1*(_tmp0 + _tmp1*cx1 + (cx1*cx1) + (cy1*cy1))
+    _tmp3 = cx2*m2
+    _tmp4 = _tmp3 + l2*m2
+    _tmp5 = cy2*m2
+    _tmp6 = (l2*l2)
+    _tmp7 = 2.0*l2
+    _tmp8 = Izz2 + Izz3 + _tmp3*_tmp7 + m2*(_tmp6 + (cx2*cx2) + (cy2*cy2)) + m3*((cx3*cx3) + (cy3*cy3))
+    _tmp9 = m3 + m4
+    _tmp10 = cx3*m3
+    _tmp11 = cy3*m3
+    _tmp12 = cx4*m4
+    _tmp13 = cy4*m4
+    _tmp14 = Izz4 + m4*((cx4*cx4) + (cy4*cy4))
+    _tmp15 = (q1_d*q1_d)
+    _tmp16 = -_tmp15*l1
+    _tmp17 = Ia4 + _tmp14
+    _tmp18 = 1.0/_tmp17
+    _tmp19 = C4*(_tmp12 - _tmp13)
+    _tmp20 = S4 - C4
+    _tmp21 = _tmp19 - _tmp13*_tmp20
+    _tmp22 = _tmp14 + _tmp21*l2
+    _tmp23 = _tmp18*_tmp22
+    _tmp24 = C2*_tmp16
+    _tmp25 = q1_d + q2_d
+    _tmp26 = (_tmp25*_tmp25)
+    _tmp27 = _tmp26*l2
+    _tmp28 = _tmp24 - _tmp27
+    _tmp29 = -S2*_tmp16
+    _tmp30 = C4*_tmp29 - S4*_tmp28
+    _tmp31 = C4*_tmp28 + S4*_tmp29
+    _tmp32 = _tmp12*_tmp30 - _tmp13*_tmp31
+    _tmp33 = q4_tau - _tmp32 - fc4*(1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0) - fv4*q4_d
+    _tmp34 = _tmp29*_tmp4 - _tmp24*_tmp5
+    _tmp35 = _tmp10*_tmp29 - _tmp11*_tmp28
+    _tmp36 = _tmp32 + _tmp35
+    _tmp37 = _tmp25 + q4_d
+    _tmp38 = (_tmp37*_tmp37)
+    _tmp39 = -_tmp13*_tmp38
+    _tmp40 = _tmp12*_tmp38
+    _tmp41 = C4*_tmp39 - S4*_tmp40
+    _tmp42 = -_tmp11*_tmp26
+    _tmp43 = _tmp29*_tmp9 + _tmp42
+    _tmp44 = _tmp41 + _tmp43
+    _tmp45 = _tmp34 + _tmp36 + _tmp44*l2
+    _tmp46 = q2_tau - _tmp45 - fc2*(1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0) - fv2*q2_d
+    _tmp47 = _tmp46 - _tmp23*_tmp33
+    _tmp48 = C4*(_tmp12 + _tmp13)
+    _tmp49 = C4 + S4
+    _tmp50 = _tmp48 - _tmp13*_tmp49
+    _tmp51 = _tmp10 + _tmp50
+    _tmp52 = _tmp14 + _tmp51*_tmp7 + _tmp6*_tmp9
+    _tmp53 = _tmp52 + _tmp8
+    _tmp54 = Ia2 + _tmp53
+    _tmp55 = _tmp54 - _tmp22*_tmp23
+    _tmp56 = 1.0/_tmp55
+    _tmp57 = _tmp19 - _tmp12*_tmp49
+    _tmp58 = C2*(_tmp21 + _tmp57)
+    _tmp59 = S2 - C2
+    _tmp60 = _tmp57*_tmp59 + _tmp58
+    _tmp61 = _tmp22 + _tmp60*l1
+    _tmp62 = _tmp12*_tmp20 + _tmp48
+    _tmp63 = _tmp11 + _tmp62
+    _tmp64 = _tmp5 + _tmp63
+    _tmp65 = _tmp51 + _tmp9*l2
+    _tmp66 = _tmp4 + _tmp65
+    _tmp67 = C2*(_tmp66 - _tmp64)
+    _tmp68 = _tmp67 - _tmp59*_tmp64
+    _tmp69 = _tmp53 + _tmp68*l1
+    _tmp70 = _tmp69 - _tmp23*_tmp61
+    _tmp71 = _tmp56*_tmp70
+    _tmp72 = _tmp18*_tmp61
+    _tmp73 = -_tmp26*_tmp5
+    _tmp74 = _tmp44 + _tmp73
+    _tmp75 = _tmp26*_tmp4
+    _tmp76 = -C4*_tmp40 - S4*_tmp39
+    _tmp77 = _tmp10*_tmp26
+    _tmp78 = _tmp28*_tmp9 - _tmp77
+    _tmp79 = _tmp76 + _tmp78
+    _tmp80 = _tmp79 - _tmp75
+    _tmp81 = C2*_tmp74 + S2*_tmp80
+    _tmp82 = _tmp45 + _tmp81*l1
+    _tmp83 = q1_tau - _tmp82 - fc1*(1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0) - fv1*q1_d
+    _tmp84 = _tmp83 - _tmp33*_tmp72 - _tmp47*_tmp71
+    _tmp85 = C2*(_tmp64 + _tmp66)
+    _tmp86 = C2 + S2
+    _tmp87 = _tmp85 - _tmp64*_tmp86
+    _tmp88 = _tmp0*_tmp9 + _tmp1*_tmp87 + _tmp53
+    _tmp89 = _tmp2 + _tmp88
+    _tmp90 = Ia1 + _tmp89
+    _tmp91 = _tmp90 - _tmp61*_tmp72
+    _tmp92 = _tmp91 - _tmp70*_tmp71
+    _tmp93 = 1.0/_tmp92
+    _tmp94 = _tmp84*_tmp93
+    _tmp95 = _tmp94*l1
+    _tmp96 = S2*_tmp95 + _tmp24
+    _tmp97 = C2*_tmp95 + _tmp29
+    _tmp98 = _tmp47*_tmp56 - _tmp71*_tmp94
+    _tmp99 = _tmp94 + _tmp98
+    _tmp100 = _tmp96 - _tmp27
+    _tmp101 = _tmp97 + _tmp99*l2
+    _tmp102 = Ia3 + _tmp9
+    _tmp103 = 1.0/_tmp102
+    _tmp104 = C4*_tmp101 - S4*_tmp100
+    _tmp105 = _tmp18*_tmp33 - _tmp23*_tmp98 - _tmp72*_tmp94
+    _tmp106 = _tmp105 + _tmp99
+    _tmp107 = -_tmp106*_tmp13 - _tmp40
+    _tmp108 = _tmp106*_tmp12 + _tmp39
+    _tmp109 = _tmp100*_tmp9 - _tmp11*_tmp99 - _tmp77
+    _tmp110 = _tmp10*_tmp99 + _tmp101*_tmp9 + _tmp42
+    _tmp111 = C4*_tmp107 - S4*_tmp108
+    _tmp112 = C4*_tmp108 + S4*_tmp107
+    _tmp113 = _tmp109 + _tmp111
+    _tmp114 = _tmp110 + _tmp112
+    _tmp115 = -_tmp5*_tmp99 - _tmp75
+    _tmp116 = _tmp4*_tmp99 + _tmp73
+    _tmp117 = _tmp113 + _tmp115
+    _tmp118 = _tmp114 + _tmp116
+    _tmp119 = C4*_tmp97 - S4*_tmp96
+    _tmp120 = -C4*_tmp100 - S4*_tmp101
+    _tmp121 = -C4*_tmp96 - S4*_tmp97
+    _tmp122 = _tmp12*_tmp120 - _tmp104*_tmp13
+    _tmp123 = _tmp12*_tmp121 - _tmp119*_tmp13
+    _tmp124 = _tmp9*_tmp97
+    _tmp125 = -_tmp9*_tmp96
+    _tmp126 = -_tmp10*_tmp96 - _tmp11*_tmp97
+    _tmp127 = _tmp123 + _tmp126
+    _tmp128 = -_tmp4*_tmp96 - _tmp5*_tmp97
+    _tmp129 = _tmp125*l2 + _tmp127 + _tmp128
+    _tmp130 = _tmp111*l2 + _tmp122
+    _tmp131 = C2*(_tmp117 + _tmp125) + S2*(_tmp124 - _tmp118)
+    _tmp132 = C2*_tmp111 - S2*_tmp112
+    _tmp133 = _tmp129 + _tmp131*l1
+    _tmp134 = _tmp130 + _tmp132*l1
+    _tmp135 = 2.0*q1_d
+    _tmp136 = -_tmp135*l1
+    _tmp137 = C2*_tmp136
+    _tmp138 = -S2*_tmp136
+    _tmp139 = 2.0*_tmp25
+    _tmp140 = -_tmp139*l2
+    _tmp141 = _tmp137 + _tmp140
+    _tmp142 = C4*_tmp141 + S4*_tmp138
+    _tmp143 = C4*_tmp140
+    _tmp144 = C4*_tmp138 - S4*_tmp141
+    _tmp145 = -S4*_tmp140
+    _tmp146 = 2.0*_tmp37
+    _tmp147 = -_tmp12*_tmp146
+    _tmp148 = -_tmp13*_tmp146
+    _tmp149 = _tmp12*_tmp144 - _tmp13*_tmp142
+    _tmp150 = _tmp12*_tmp145 - _tmp13*_tmp143
+    _tmp151 = _tmp10*_tmp139
+    _tmp152 = _tmp141*_tmp9 - _tmp151
+    _tmp153 = _tmp140*_tmp9 - _tmp151
+    _tmp154 = -_tmp11*_tmp139
+    _tmp155 = _tmp138*_tmp9 + _tmp154
+    _tmp156 = _tmp10*_tmp138 - _tmp11*_tmp141
+    _tmp157 = -_tmp11*_tmp140
+    _tmp158 = C4*_tmp147 - S4*_tmp148
+    _tmp159 = C4*_tmp148 + S4*_tmp147
+    _tmp160 = _tmp152 + _tmp158
+    _tmp161 = _tmp153 + _tmp158
+    _tmp162 = _tmp155 + _tmp159
+    _tmp163 = _tmp154 + _tmp159
+    _tmp164 = _tmp149 + _tmp156
+    _tmp165 = _tmp150 + _tmp157
+    _tmp166 = -_tmp139*_tmp4
+    _tmp167 = -_tmp139*_tmp5
+    _tmp168 = _tmp138*_tmp4 - _tmp137*_tmp5
+    _tmp169 = _tmp160 + _tmp166
+    _tmp170 = _tmp161 + _tmp166
+    _tmp171 = _tmp162 + _tmp167
+    _tmp172 = _tmp163 + _tmp167
+    _tmp173 = _tmp162*l2 + _tmp164 + _tmp168
+    _tmp174 = _tmp163*l2 + _tmp165
+    _tmp175 = _tmp159*l2
+    _tmp176 = C2*_tmp171 + S2*_tmp169
+    _tmp177 = C2*_tmp172 + S2*_tmp170
+    _tmp178 = C2*_tmp159 + S2*_tmp158
+    _tmp179 = _tmp173 + _tmp176*l1
+    _tmp180 = _tmp174 + _tmp177*l1
+    _tmp181 = _tmp175 + _tmp178*l1
+    _tmp182 = _tmp179 + fv1
+    _tmp183 = _tmp174 + fv2
+    _tmp184 = _tmp23*_tmp71 - _tmp72
+    _tmp185 = -_tmp71*_tmp93
+    _tmp186 = _tmp184*_tmp93
+    _tmp187 = _tmp23*_tmp56
+    _tmp188 = _tmp56 - _tmp185*_tmp71
+    _tmp189 = _tmp184*_tmp185 - _tmp187
+    _tmp190 = _tmp18 + _tmp184*_tmp186 + _tmp187*_tmp23
+    _tmp191 = -_tmp123*_tmp186 - _tmp129*_tmp185 - _tmp133*_tmp93
+    _tmp192 = -_tmp122*_tmp186 - _tmp130*_tmp185 - _tmp134*_tmp93
+    _tmp193 = -_tmp123*_tmp189 - _tmp129*_tmp188 - _tmp133*_tmp185
+    _tmp194 = -_tmp122*_tmp189 - _tmp130*_tmp188 - _tmp134*_tmp185
+    _tmp195 = -_tmp123*_tmp190 - _tmp129*_tmp189 - _tmp133*_tmp186
+    _tmp196 = -_tmp122*_tmp190 - _tmp130*_tmp189 - _tmp134*_tmp186
+    _tmp197 = -_tmp149*_tmp186 - _tmp173*_tmp185 - _tmp182*_tmp93
+    _tmp198 = -_tmp150*_tmp186 - _tmp180*_tmp93 - _tmp183*_tmp185
+    _tmp199 = -_tmp175*_tmp185 - _tmp181*_tmp93 - _tmp186*fv4
+    _tmp200 = -_tmp149*_tmp189 - _tmp173*_tmp188 - _tmp182*_tmp185
+    _tmp201 = -_tmp150*_tmp189 - _tmp180*_tmp185 - _tmp183*_tmp188
+    _tmp202 = -_tmp175*_tmp188 - _tmp181*_tmp185 - _tmp189*fv4
+    _tmp203 = -_tmp103*fv3
+    _tmp204 = -_tmp149*_tmp190 - _tmp173*_tmp189 - _tmp182*_tmp186
+    _tmp205 = -_tmp150*_tmp190 - _tmp180*_tmp186 - _tmp183*_tmp189
+    _tmp206 = -_tmp175*_tmp189 - _tmp181*_tmp186 - _tmp190*fv4
+    return (
+        0.0,
+        _tmp191,
+        0.0,
+        _tmp192,
+        0.0,
+        _tmp193,
+        0.0,
+        _tmp194,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp195,
+        0.0,
+        _tmp196,
+        _tmp197,
+        _tmp198,
+        0.0,
+        _tmp199,
+        _tmp200,
+        _tmp201,
+        0.0,
+        _tmp202,
+        0.0,
+        0.0,
+        _tmp203,
+        0.0,
+        _tmp204,
+        _tmp205,
+        0.0,
+        _tmp206,
+        _tmp93,
+        _tmp185,
+        0.0,
+        _tmp186,
+        _tmp185,
+        _tmp188,
+        0.0,
+        _tmp189,
+        0.0,
+        0.0,
+        _tmp103,
+        0.0,
+        _tmp186,
+        _tmp189,
+        0.0,
+        _tmp190,
+        _tmp92,
+        _tmp55,
+        _tmp102,
+        _tmp17,
+    )
+
+
 def regressor(q, qd, qdd, p):
     """Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only the geometric and gravity entries.
 
@@ -2853,49 +4025,106 @@ def _singular(m, scale, otherwise):
 
 
 def forward_dynamics(q, qd, tau, p):
-    """Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve (no inverse).
+    """Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
 
-    Raises ValueError when the mass matrix is singular or not positive definite; where a joint moves
-    no inertia about its axis, the message names the parameters to give. A batch is solved in chunks
-    of CHUNK samples, so that memory beyond the result stays bounded.
+    Raises ValueError when the mass matrix is singular or not positive definite (a pivot of M = L^T D L
+    not above PIVOT_TOLERANCE of the largest); where a joint moves no inertia about its axis, the
+    message names the parameters to give. A batch is solved in chunks of CHUNK samples, so that
+    memory beyond the result stays bounded.
     """
     sample = _sample(q, qd, tau)
-    if sample is not None:  # one sample: M and h from the Python-float kernels
-        q, qd, tau = sample
-        return _solve(mass_matrix(q, p), tau - nonlinear_effects(q, qd, p))
+    if sample is not None:  # one sample: the Python-float kernel
+        return numpy.array(_checked_sample(_forward_dynamics_kernel_scalar, _forward_dynamics, sample,
+                                           _parameters(p), NQ), dtype=float)
     arrays, batch = _arrays(NQ, q=q, qd=qd, tau=tau)
     return _evaluate(_forward_dynamics, arrays, batch, _parameters(p), (NQ,), "forward_dynamics")
+
+
+def _forward_dynamics(q, qd, tau, P):
+    # a chunk: q, qd, tau of shape (NQ, samples), through the kernel, its pivots checked (the parameters
+    # as numpy floats, whose division by a zero pivot gives inf where Python's raises)
+    return _checked(_forward_dynamics_kernel(q, qd, tau, _float64(P)), NQ, q, P)
 
 
 def forward_dynamics_derivatives(q, qd, tau, p):
     """Derivatives of forward dynamics at qdd = forward_dynamics(q, qd, tau, p): (dqdd_dq, dqdd_dqd,
     dqdd_dtau), each (..., NQ, NQ) with [i, j] = d qdd_i / d x_j: -M^-1 dtau/dq, -M^-1 dtau/dqd and
-    M^-1 (from inverse_dynamics_derivatives and mass_matrix). Raises ValueError as forward_dynamics.
+    M^-1 (by an LTDL solve (M = L^T D L factored in closed form), in one program with the inverse dynamics derivatives).
+    Raises ValueError as forward_dynamics.
     """
-    qdd = forward_dynamics(q, qd, tau, p)
-    dtau_dq, dtau_dqd = inverse_dynamics_derivatives(q, qd, qdd, p)
-    minv = numpy.linalg.inv(mass_matrix(q, p))  # M was proven positive definite by forward_dynamics
-    return -(minv @ dtau_dq), -(minv @ dtau_dqd), minv
+    sample = _sample(q, qd, tau)
+    if sample is not None:
+        flat = numpy.array(_checked_sample(_forward_dynamics_derivatives_kernel_scalar,
+                                           _forward_dynamics_derivatives, sample, _parameters(p), 3 * NQ * NQ),
+                           dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q, qd=qd, tau=tau)
+        flat = _evaluate(_forward_dynamics_derivatives, arrays, batch, _parameters(p), (3 * NQ * NQ,),
+                         "forward_dynamics_derivatives")
+    return tuple(flat[..., k * NQ * NQ:(k + 1) * NQ * NQ].reshape(flat.shape[:-1] + (NQ, NQ)) for k in range(3))
 
 
-def _forward_dynamics(q, qd, tau, P):
-    # a chunk: q, qd, tau of shape (NQ, samples), M and h from the chunk kernels
-    with numpy.errstate(all="ignore"):
-        return _solve(_mass_matrix(q, P), tau.T - _nonlinear_effects(q, qd, P))
+def _forward_dynamics_derivatives(q, qd, tau, P):
+    # a chunk, through the kernel, its pivots checked
+    return _checked(_forward_dynamics_derivatives_kernel(q, qd, tau, _float64(P)), 3 * NQ * NQ, q, P)
 
 
-def _solve(m, rhs):
-    """qdd from M (..., NQ, NQ) and tau - h (..., NQ), refusing a singular or ill-conditioned M."""
-    scale = numpy.max(numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)), axis=-1, keepdims=True)
-    try:
-        lower = numpy.linalg.cholesky(m)  # only to prove M positive definite before solving
-    except numpy.linalg.LinAlgError:
-        raise _singular(m, scale, "mass matrix is singular or not positive definite") from None
-    pivots = numpy.diagonal(lower, axis1=-2, axis2=-1) ** 2
-    if not (pivots > PIVOT_TOLERANCE * scale).all():
-        raise _singular(m, scale, "mass matrix is singular (a Cholesky pivot is below "
-                        f"{PIVOT_TOLERANCE:g} of its largest diagonal entry)")
-    qdd = numpy.linalg.solve(m, rhs[..., None])[..., 0]
-    if not numpy.isfinite(qdd).all():
+def mass_matrix_inverse(q, p):
+    """The inverse of the mass matrix, M(q)^-1 (..., NQ, NQ), by M^-1 = L^-1 D^-1 L^-T of M = L^T D L factored in closed form.
+
+    Raises ValueError as forward_dynamics where M is singular or not positive definite.
+    """
+    sample = _sample(q)
+    if sample is not None:
+        flat = numpy.array(_checked_sample(_mass_matrix_inverse_kernel_scalar, _mass_matrix_inverse, sample,
+                                           _parameters(p), NQ * NQ), dtype=float)
+    else:
+        arrays, batch = _arrays(NQ, q=q)
+        flat = _evaluate(_mass_matrix_inverse, arrays, batch, _parameters(p), (NQ * NQ,), "mass_matrix_inverse")
+    return flat.reshape(flat.shape[:-1] + (NQ, NQ))
+
+
+def _mass_matrix_inverse(q, P):
+    # a chunk, through the kernel, its pivots checked
+    return _checked(_mass_matrix_inverse_kernel(q, _float64(P)), NQ * NQ, q, P)
+
+
+def _checked(values, size, q, P):
+    """The first `size` entries of a kernel's values over a chunk (its outputs, then the pivots D of
+    M = L^T D L), refusing a singular or ill-conditioned M (a pivot not above PIVOT_TOLERANCE of the
+    largest, or NaN) and a result that overflows; q and P give M for the message."""
+    pivots = values[:, size:]
+    if not (pivots > PIVOT_TOLERANCE * numpy.max(numpy.abs(pivots), axis=-1, keepdims=True)).all():
+        m = _mass_matrix(q, P)
+        scale = numpy.max(numpy.abs(numpy.diagonal(m, axis1=-2, axis2=-1)), axis=-1, keepdims=True)
+        raise _singular(m, scale, "mass matrix is singular (a pivot of M = L^T D L is below "
+                        f"{PIVOT_TOLERANCE:g} of the largest)" if (pivots > 0).all() else
+                        "mass matrix is singular or not positive definite")
+    out = values[:, :size]
+    if not numpy.isfinite(out).all():
         raise ValueError("forward dynamics overflowed: the mass matrix is too ill-conditioned for these torques")
-    return qdd
+    return out
+
+
+def _float64(P):
+    # the parameters as numpy floats: a kernel's division by a zero pivot then gives inf or NaN,
+    # which _checked refuses, instead of Python's ZeroDivisionError
+    return tuple(map(numpy.float64, P))
+
+
+def _checked_sample(kernel, chunk, sample, P, size):
+    """One sample through a kernel in Python floats, checked as `_checked` checks a chunk. A sample it
+    would refuse (or whose zero pivot Python's division refuses) is evaluated again as a chunk of
+    one by `chunk`, so that both paths raise the same error."""
+    try:
+        values = kernel(*sample, P)
+    except ZeroDivisionError:
+        values = None
+    if values is not None:
+        pivots = values[size:]
+        least = PIVOT_TOLERANCE * max(map(abs, pivots))  # NaN fails every comparison below
+        if all(d > least for d in pivots) and math.isfinite(sum(values)):
+            return values[:size]
+    columns = [numpy.array(v, dtype=float)[:, None] for v in sample]
+    with numpy.errstate(all="ignore"):
+        return chunk(*columns, P)[0]
