@@ -671,6 +671,42 @@ void add_regressors(const BenchRobot & robot, const Peer & peer, Data & data, co
     out["pin.regressor_tau"].push_back(row_major(tau.transpose()));
 }
 
+// Forward dynamics and M^-1 on every side, each result followed by the generated side's return code
+// (0 on the others): NAME_forward_dynamics against aba at tau - friction (so that it solves the same
+// equation), NAME_mass_matrix_inverse against computeMinverse (its upper triangle mirrored), the
+// CasADi ABA peer and its Jacobian (checked against computeABADerivatives). `d` is scratch of
+// BENCH_ROBOT_SLOTS nq^2 + 1 doubles.
+void add_forward_dynamics(const BenchRobot & robot, const Peer & peer, Data & data, const RobotPool & pool, int i,
+                          std::vector<double> & d, Results & out)
+{
+    const int nq = robot.nq;
+    const size_t nn = static_cast<size_t>(nq) * nq;
+    if (robot.eval_forward_dynamics) {
+        robot.eval_forward_dynamics(&pool.c, i, d.data());
+        out["gen.forward_dynamics"].push_back(std::vector<double>(d.begin(), d.begin() + nq + 1));
+        robot.eval_mass_matrix_inverse(&pool.c, i, d.data());
+        out["gen.mass_matrix_inverse"].push_back(std::vector<double>(d.begin(), d.begin() + nn + 1));
+    }
+    if (robot.eval_casadi_forward_dynamics) {
+        robot.eval_casadi_forward_dynamics(&pool.c, i, d.data());
+        out["casadi.aba"].push_back(std::vector<double>(d.begin(), d.begin() + nq + 1));
+    }
+    if (robot.eval_casadi_forward_dynamics_derivatives) {
+        robot.eval_casadi_forward_dynamics_derivatives(&pool.c, i, d.data());
+        out["casadi.aba_derivatives"].push_back(std::vector<double>(d.begin(), d.begin() + 3 * nn + 1));
+    }
+    const InX q(pool.c.q + nq * i, nq), qd(pool.c.qd + nq * i, nq), tau(pool.c.tau + nq * i, nq);
+    const Eigen::VectorXd f = friction(peer, qd.data());
+    std::vector<double> qdd = row_major(Eigen::VectorXd(pinocchio::aba(peer.model, data, q, qd, Eigen::VectorXd(tau - f))).transpose());
+    qdd.push_back(0.0);
+    out["pin.aba"].push_back(qdd);
+    Eigen::MatrixXd minv = pinocchio::computeMinverse(peer.model, data, q);
+    minv.triangularView<Eigen::StrictlyLower>() = minv.transpose();
+    std::vector<double> mi = row_major(minv);
+    mi.push_back(0.0);
+    out["pin.minverse"].push_back(mi);
+}
+
 // Both sides' results in the generated code's layout (friction added to rnea, crba's upper triangle
 // mirrored), as for the SCARA.
 Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotPool & pool)
@@ -715,6 +751,7 @@ Results evaluate_robot(const BenchRobot & robot, const Peer & peer, const RobotP
         add_pinocchio_derivatives(peer, data, q, qd, qdd, InX(pool.c.tau + nq * i, nq), fv, out);
         if (robot.eval_regressor)
             add_regressors(robot, peer, data, pool, i, base, pi, out);
+        add_forward_dynamics(robot, peer, data, pool, i, d, out);
     }
     return out;
 }
@@ -731,6 +768,35 @@ const double kRobotTolerance = 1e-10;
 // ... of the forward dynamics derivatives, which go through a factorisation of M (forward dynamics,
 // 1e-7 for the SCARA, is not in the per-robot mode)
 const double kRobotSolveTolerance = 1e-9;
+
+// Forward dynamics and M^-1: the generated functions, the CasADi ABA peer and its Jacobian, Pinocchio's
+// aba (at tau, without the friction, as for the SCARA) and computeMinverse (Minv copied out).
+void add_forward_benchmarks(const BenchRobot & robot, const Peer & peer, Data & data, const RobotPool & pool,
+                            double * out, std::vector<Benchmark> & all)
+{
+    const Model & m = peer.model;
+    const int nq = robot.nq, n = pool.c.n, stride = nq * nq;
+    const double *q = pool.c.q, *qd = pool.c.qd, *tau = pool.c.tau;
+    const BenchRobotPool * c = &pool.c;
+    const BenchRobotLoop fd = robot.forward_dynamics, mi = robot.mass_matrix_inverse,
+                         cas = robot.casadi_forward_dynamics, casd = robot.casadi_forward_dynamics_derivatives;
+    if (fd) {
+        all.push_back({"gen.forward_dynamics", [c, fd, out](long passes) { return fd(c, passes, out); }});
+        all.push_back({"gen.mass_matrix_inverse", [c, mi, out](long passes) { return mi(c, passes, out); }});
+    }
+    if (cas)
+        all.push_back({"casadi.aba", [c, cas, out](long passes) { return cas(c, passes, out); }});
+    if (casd)
+        all.push_back({"casadi.aba_derivatives", [c, casd, out](long passes) { return casd(c, passes, out); }});
+    all.push_back({"pin.aba", pinocchio_loop(n, stride, out, [&m, &data, q, qd, tau, nq](int i, double * o) {
+                       Eigen::Map<Eigen::VectorXd>{o, nq} =
+                           pinocchio::aba(m, data, InX(q + nq * i, nq), InX(qd + nq * i, nq), InX(tau + nq * i, nq));
+                   })});
+    all.push_back({"pin.minverse", pinocchio_loop(n, stride, out, [&m, &data, q, nq](int i, double * o) {
+                       pinocchio::computeMinverse(m, data, InX(q + nq * i, nq));
+                       Eigen::Map<Eigen::MatrixXd>{o, nq, nq} = data.Minv;
+                   })});
+}
 
 std::vector<Benchmark> robot_benchmarks(const BenchRobot & robot, const Peer & peer, Data & data,
                                         const RobotPool & pool, double * out)
@@ -793,6 +859,7 @@ std::vector<Benchmark> robot_benchmarks(const BenchRobot & robot, const Peer & p
                  Eigen::Map<Eigen::MatrixXd>{o + 2 * nq * nq, nq, nq} = data.Minv;
              })});
     }
+    add_forward_benchmarks(robot, peer, data, pool, out, out_benchmarks);
     return out_benchmarks;
 }
 
@@ -820,6 +887,14 @@ int robot_main(const std::string & name, const std::string & model_path, const s
     }
     if (robot.eval_casadi_inverse_dynamics_derivatives)
         robot_checks.push_back({"casadi.rnea_derivatives", "pin.rnea_derivatives", kRobotTolerance, false});
+    if (robot.eval_forward_dynamics) {
+        robot_checks.push_back({"gen.forward_dynamics", "pin.aba", kRobotSolveTolerance, false});
+        robot_checks.push_back({"gen.mass_matrix_inverse", "pin.minverse", kRobotSolveTolerance, false});
+    }
+    if (robot.eval_casadi_forward_dynamics)
+        robot_checks.push_back({"casadi.aba", "pin.aba", kRobotSolveTolerance, false});
+    if (robot.eval_casadi_forward_dynamics_derivatives)
+        robot_checks.push_back({"casadi.aba_derivatives", "pin.aba_derivatives", kRobotSolveTolerance, false});
     if (robot.eval_regressor) {
         // tau = Y base on both sides, against the generated inverse dynamics (itself checked against rnea)
         robot_checks.push_back({"gen.regressor_tau", "gen.inverse_dynamics", kRobotTolerance, false});

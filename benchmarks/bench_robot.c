@@ -7,7 +7,10 @@
  * -DBENCH_CASADI_DERIVATIVES_W=size, CasADi's Jacobian of it, NAME_casadi_rnea_derivatives, likewise.
  * With -DBENCH_DERIVATIVES=1 (the generated header declares them), NAME_inverse_dynamics_derivatives
  * and NAME_forward_dynamics_derivatives. With -DBENCH_REGRESSOR=1 (the header declares NAME_regressor
- * and NAME_base_parameters), the base regressor, its output NQ x NB row-major per pool row.
+ * and NAME_base_parameters), the base regressor, its output NQ x NB row-major per pool row. With
+ * -DBENCH_FORWARD=1 (the header declares NAME_mass_matrix_inverse), NAME_forward_dynamics and
+ * NAME_mass_matrix_inverse; with -DBENCH_CASADI_ABA_W=size and -DBENCH_CASADI_ABA_DERIVATIVES_W=size,
+ * the CasADi ABA peer NAME_casadi_aba and its Jacobian NAME_casadi_aba_derivatives.
  */
 #include "bench_robot.h"
 
@@ -162,7 +165,88 @@ static void LOCAL(eval_base_parameters)(const BenchRobotPool *b, int i, double *
 #define REGRESSOR 0, 0, 0, 0
 #endif
 
+#if defined(BENCH_FORWARD) && BENCH_FORWARD
+/* the return codes are checked in the evals; the outputs the calls write keep them in the loop */
+BENCH_ROBOT_LOOP(forward_dynamics, (void)GENERATED(forward_dynamics)(b->p, b->q + v, b->qd + v, b->tau + v, o))
+BENCH_ROBOT_LOOP(mass_matrix_inverse, (void)GENERATED(mass_matrix_inverse)(b->p, b->q + v, o))
+
+/* qdd (nq), then the return code */
+static void LOCAL(eval_forward_dynamics)(const BenchRobotPool *b, int i, double *qdd)
+{
+    qdd[NQ] = (double)GENERATED(forward_dynamics)(b->p, b->q + NQ * i, b->qd + NQ * i, b->tau + NQ * i, qdd);
+}
+
+/* M^-1 (nq^2), then the return code */
+static void LOCAL(eval_mass_matrix_inverse)(const BenchRobotPool *b, int i, double *minv)
+{
+    minv[NN] = (double)GENERATED(mass_matrix_inverse)(b->p, b->q + NQ * i, minv);
+}
+#define FORWARD LOCAL(forward_dynamics), LOCAL(mass_matrix_inverse), LOCAL(eval_forward_dynamics), \
+    LOCAL(eval_mass_matrix_inverse)
+#else
+#define FORWARD 0, 0, 0, 0
+#endif
+
+#define CASADI_ABA(suffix) BENCH_CAT(BENCH_ROBOT, BENCH_CAT(_casadi_aba, suffix))
+
+#ifdef BENCH_CASADI_ABA_W
+int CASADI_ABA()(const double **arg, double **res, long long *iw, double *w, int mem);
+
+static double LOCAL(casadi_aba_work)[BENCH_CASADI_ABA_W > 0 ? BENCH_CASADI_ABA_W : 1];
+
+/* qdd (nq), then 0 */
+static void LOCAL(casadi_aba_call)(const BenchRobotPool *b, int i, double *qdd)
+{
+    const double *arg[4];
+    double *res[1];
+    arg[0] = b->q + NQ * i;
+    arg[1] = b->qd + NQ * i;
+    arg[2] = b->tau + NQ * i;
+    arg[3] = b->p;
+    res[0] = qdd;
+    CASADI_ABA()(arg, res, 0, LOCAL(casadi_aba_work), 0);
+    qdd[NQ] = 0.0;
+}
+
+BENCH_ROBOT_LOOP(casadi_forward_dynamics, LOCAL(casadi_aba_call)(b, i, o))
+#define CASADI_ABA_LOOP LOCAL(casadi_forward_dynamics)
+#define CASADI_ABA_EVAL LOCAL(casadi_aba_call)
+#else
+#define CASADI_ABA_LOOP 0
+#define CASADI_ABA_EVAL 0
+#endif
+
+#ifdef BENCH_CASADI_ABA_DERIVATIVES_W
+int CASADI_ABA(_derivatives)(const double **arg, double **res, long long *iw, double *w, int mem);
+
+static double LOCAL(casadi_aba_derivatives_work)[BENCH_CASADI_ABA_DERIVATIVES_W > 0 ? BENCH_CASADI_ABA_DERIVATIVES_W : 1];
+
+/* dqdd/dq, dqdd/dqd, M^-1 (3 nq^2, row-major), then 0: as eval_forward_dynamics_derivatives */
+static void LOCAL(casadi_aba_derivatives_call)(const BenchRobotPool *b, int i, double *d)
+{
+    const double *arg[4];
+    double *res[3];
+    arg[0] = b->q + NQ * i;
+    arg[1] = b->qd + NQ * i;
+    arg[2] = b->tau + NQ * i;
+    arg[3] = b->p;
+    res[0] = d;
+    res[1] = d + NN;
+    res[2] = d + 2 * NN;
+    CASADI_ABA(_derivatives)(arg, res, 0, LOCAL(casadi_aba_derivatives_work), 0);
+    d[3 * NN] = 0.0;
+}
+
+BENCH_ROBOT_WIDE_LOOP(casadi_forward_dynamics_derivatives, LOCAL(casadi_aba_derivatives_call)(b, i, o))
+#define CASADI_ABA_DERIVATIVES_LOOP LOCAL(casadi_forward_dynamics_derivatives)
+#define CASADI_ABA_DERIVATIVES_EVAL LOCAL(casadi_aba_derivatives_call)
+#else
+#define CASADI_ABA_DERIVATIVES_LOOP 0
+#define CASADI_ABA_DERIVATIVES_EVAL 0
+#endif
+
 const BenchRobot BENCH_CAT(bench_robot_, BENCH_ROBOT) = {
     BENCH_STR(BENCH_ROBOT), NQ, NP, LOCAL(inverse_dynamics), LOCAL(mass_matrix),
     LOCAL(eval_inverse_dynamics), LOCAL(eval_mass_matrix), CASADI_LOOP, CASADI_EVAL,
-    DERIVATIVE_LOOPS, DERIVATIVE_EVALS, CASADI_DERIVATIVES_LOOP, CASADI_DERIVATIVES_EVAL, REGRESSOR};
+    DERIVATIVE_LOOPS, DERIVATIVE_EVALS, CASADI_DERIVATIVES_LOOP, CASADI_DERIVATIVES_EVAL, REGRESSOR, FORWARD,
+    CASADI_ABA_LOOP, CASADI_ABA_DERIVATIVES_LOOP, CASADI_ABA_EVAL, CASADI_ABA_DERIVATIVES_EVAL};

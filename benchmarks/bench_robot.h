@@ -62,6 +62,16 @@ typedef struct {
     int nb; /* <PREFIX>_NB */
     BenchRobotLoop regressor;
     BenchRobotEval eval_regressor, eval_base_parameters;
+    /* NAME_forward_dynamics (qdd, nq values) and NAME_mass_matrix_inverse (M^-1, nq * nq row-major),
+     * each result followed by the return code as a double; null pointers when the generated header
+     * does not declare NAME_mass_matrix_inverse (harness.py: -DBENCH_FORWARD=1 when it does). */
+    BenchRobotLoop forward_dynamics, mass_matrix_inverse;
+    BenchRobotEval eval_forward_dynamics, eval_mass_matrix_inverse;
+    /* The CasADi ABA peer (benchmarks/casadi_peer.py, NAME_casadi_aba(q, qd, tau, p) -> qdd) and
+     * CasADi's Jacobian of it in q, qd and tau (NAME_casadi_aba_derivatives -> dqdd/dq, dqdd/dqd,
+     * M^-1, row-major), each result followed by 0 (a return code); null pointers when not built. */
+    BenchRobotLoop casadi_forward_dynamics, casadi_forward_dynamics_derivatives;
+    BenchRobotEval eval_casadi_forward_dynamics, eval_casadi_forward_dynamics_derivatives;
 } BenchRobot;
 
 /* Monotonic wall clock in seconds (bench_generated.c). */

@@ -10,6 +10,12 @@ recursion below is written out here, independently of derive.algorithms.customiz
 The derivative peer (`textbook_rnea_derivatives`) is CasADi's own Jacobian of that recursion's SX
 expression with respect to q and qd, the same inputs, C generated the same way.
 
+The forward-dynamics peer (`textbook_aba`) is Featherstone's articulated-body algorithm as the
+textbook writes it (RBDA ch. 7: 6x6 spatial transforms and inertias, full matrix products), on the
+same chain, traced the same way: (q, qd, tau, p) -> qdd, friction and armature included; its
+derivative peer (`textbook_aba_derivatives`) is CasADi's Jacobian of it in q, qd and tau (the last
+block is M^-1), as NAME_forward_dynamics_derivatives returns them.
+
     .venv/bin/python benchmarks/casadi_peer.py            # every shipped robot: mul in CasADi's C
 """
 from __future__ import annotations
@@ -109,6 +115,98 @@ def textbook_rnea_derivatives(robot, rnea=None):
     jacobian = ca.jacobian(rnea(q, qd, qdd, p), ca.vertcat(q, qd))
     blocks = [ca.densify(jacobian[:, :n]).T, ca.densify(jacobian[:, n:]).T]
     return ca.Function(f"{robot.name}_casadi_rnea_derivatives", [q, qd, qdd, p], blocks)
+
+
+def _skew(v):
+    return ca.vertcat(ca.horzcat(0, -v[2], v[1]), ca.horzcat(v[2], 0, -v[0]), ca.horzcat(-v[1], v[0], 0))
+
+
+def _crm(v):
+    # the spatial cross product v x (motion vectors), (angular; linear)
+    w, u = _skew(v[:3]), _skew(v[3:])
+    return ca.vertcat(ca.horzcat(w, ca.SX.zeros(3, 3)), ca.horzcat(u, w))
+
+
+def _spatial_inertia(m, com, inertia):
+    # about the frame origin, from the mass, the centre of mass and the inertia about it
+    c = _skew(com)
+    return ca.vertcat(ca.horzcat(inertia + m * ca.mtimes(c, c.T), m * c), ca.horzcat(m * c.T, m * ca.SX.eye(3)))
+
+
+def _joint_transforms(c, q, table):
+    # per joint: X (parent motion -> child motion, 6x6) and the axis S (6-vector, scaled by the gain)
+    out = []
+    z = ca.vertcat(0, 0, 1)
+    for i, pl in enumerate(c.placements):
+        fixed = _matrix(sp.Matrix(pl.rotation), table)
+        origin = _matrix(sp.Matrix(pl.origin), table)
+        if pl.joint == PRISMATIC:
+            joint, slide = ca.SX.eye(3), z * float(pl.gain) * q[i]
+            axis = ca.vertcat(ca.SX.zeros(3), z * float(pl.gain))
+        else:
+            angle = float(pl.offset) + float(pl.gain) * q[i]
+            joint, slide = ca.vertcat(ca.horzcat(ca.cos(angle), -ca.sin(angle), 0),
+                                      ca.horzcat(ca.sin(angle), ca.cos(angle), 0), ca.horzcat(0, 0, 1)), ca.SX.zeros(3)
+            axis = ca.vertcat(z * float(pl.gain), ca.SX.zeros(3))
+        e = ca.mtimes(fixed, joint).T  # frame i-1 vectors in frame i
+        r = origin + ca.mtimes(fixed, slide)
+        x = ca.vertcat(ca.horzcat(e, ca.SX.zeros(3, 3)), ca.horzcat(-ca.mtimes(e, _skew(r)), e))
+        out.append((x, axis))
+    return out
+
+
+def textbook_aba(robot):
+    """A CasADi Function (q, qd, tau, p) -> qdd: Featherstone's articulated-body algorithm in joint
+    frames with 6x6 spatial matrices (RBDA table 7.1), friction and armature as the generated code
+    has them (tau - fv qd - fc sign(qd) drives the joint, Ia adds to the articulated pivot)."""
+    c = chain(robot)
+    n = robot.n
+    q, qd, tau = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("tau", n)
+    p = ca.SX.sym("p", len(robot.parameters))
+    table = {s: p[k] for k, s in enumerate(robot.parameters)}
+    joints = _joint_transforms(c, q, table)
+    v, velocities, biases, inertias, forces = ca.SX.zeros(6), [], [], [], []
+    for i, (x, s) in enumerate(joints):
+        v = ca.mtimes(x, v) + s * qd[i]
+        body = c.bodies[i]
+        inertia = _spatial_inertia(_sx(body.m, table), _matrix(sp.Matrix(body.com), table),
+                                   _matrix(sp.Matrix(body.inertia), table))
+        velocities.append(v)
+        biases.append(ca.mtimes(_crm(v), s * qd[i]))
+        inertias.append(inertia)
+        forces.append(-ca.mtimes(_crm(v).T, ca.mtimes(inertia, v)))
+    us, ds, drive = [None] * n, [None] * n, [None] * n
+    for i in reversed(range(n)):
+        x, s = joints[i]
+        body = c.bodies[i]
+        us[i] = ca.mtimes(inertias[i], s)
+        ds[i] = ca.mtimes(s.T, us[i]) + _sx(body.Ia, table)
+        drive[i] = (tau[i] - _sx(body.fv, table) * qd[i] - _sx(body.fc, table) * ca.sign(qd[i])
+                    - ca.mtimes(s.T, forces[i]))
+        if i > 0:
+            reduced = inertias[i] - ca.mtimes(us[i], us[i].T) / ds[i]
+            passed = forces[i] + ca.mtimes(reduced, biases[i]) + us[i] * drive[i] / ds[i]
+            inertias[i - 1] = inertias[i - 1] + ca.mtimes(x.T, ca.mtimes(reduced, x))
+            forces[i - 1] = forces[i - 1] + ca.mtimes(x.T, passed)
+    a, qdd = ca.vertcat(ca.SX.zeros(3), -_matrix(sp.Matrix(c.gravity), table)), []
+    for i, (x, s) in enumerate(joints):
+        a = ca.mtimes(x, a) + biases[i]
+        qdd.append((drive[i] - ca.mtimes(us[i].T, a)) / ds[i])
+        a = a + s * qdd[-1]
+    return ca.Function(f"{robot.name}_casadi_aba", [q, qd, tau, p], [ca.vertcat(*qdd)])
+
+
+def textbook_aba_derivatives(robot, aba=None):
+    """A CasADi Function (q, qd, tau, p) -> (dqdd_dq, dqdd_dqd, dqdd_dtau = M^-1): `ca.jacobian` of
+    textbook_aba's SX expression (or of `aba`) in [q; qd; tau], three dense row-major n x n blocks
+    (given to CasADi transposed, as textbook_rnea_derivatives)."""
+    aba = aba or textbook_aba(robot)
+    n = robot.n
+    q, qd, tau = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("tau", n)
+    p = ca.SX.sym("p", aba.size1_in(3))
+    jacobian = ca.jacobian(aba(q, qd, tau, p), ca.vertcat(q, qd, tau))
+    blocks = [ca.densify(jacobian[:, k * n:(k + 1) * n]).T for k in range(3)]
+    return ca.Function(f"{robot.name}_casadi_aba_derivatives", [q, qd, tau, p], blocks)
 
 
 def generated_c(function) -> str:

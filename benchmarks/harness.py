@@ -241,13 +241,16 @@ def _snapshot(folder: Path, code: dict) -> None:
 
 # The CasADi peers of each robot (casadi_peer.py): {kind: (entry point suffix, the -D of its work size)}
 CASADI_PEERS = {"rnea": ("casadi_rnea", "BENCH_CASADI_W"),
-                "rnea_derivatives": ("casadi_rnea_derivatives", "BENCH_CASADI_DERIVATIVES_W")}
+                "rnea_derivatives": ("casadi_rnea_derivatives", "BENCH_CASADI_DERIVATIVES_W"),
+                "aba": ("casadi_aba", "BENCH_CASADI_ABA_W"),
+                "aba_derivatives": ("casadi_aba_derivatives", "BENCH_CASADI_ABA_DERIVATIVES_W")}
 
 
 def casadi_sources(robots: list, notes: list, descriptions: dict | None = None) -> dict:
     """{robot: {kind: (C source, work vector size)}} of the CasADi peers (casadi_peer.py) of each
     robot, traced from its description: "rnea" (the textbook recursion) and "rnea_derivatives" (its
-    Jacobian in q and qd); empty, with a note, when casadi is not installed. `descriptions`:
+    Jacobian in q and qd), "aba" (the textbook articulated-body algorithm) and "aba_derivatives" (its
+    Jacobian in q, qd and tau); empty, with a note, when casadi is not installed. `descriptions`:
     {name: derive.model.Robot} of robots that are not shipped (the URDF arms, `urdf_arms`); the
     others are read from derive/robots/NAME.toml."""
     try:
@@ -261,7 +264,9 @@ def casadi_sources(robots: list, notes: list, descriptions: dict | None = None) 
     for name in robots:
         robot = (descriptions or {}).get(name) or load(ROBOTS / f"{name}.toml").robot
         rnea = casadi_peer.textbook_rnea(robot)
-        functions = {"rnea": rnea, "rnea_derivatives": casadi_peer.textbook_rnea_derivatives(robot, rnea)}
+        aba = casadi_peer.textbook_aba(robot)
+        functions = {"rnea": rnea, "rnea_derivatives": casadi_peer.textbook_rnea_derivatives(robot, rnea),
+                     "aba": aba, "aba_derivatives": casadi_peer.textbook_aba_derivatives(robot, aba)}
         out[name] = {kind: (casadi_peer.generated_c(f), int(f.sz_w())) for kind, f in functions.items()}
     return out
 
@@ -339,6 +344,8 @@ def build(tools: Toolchain, label: str, flags: list, notes: list, code: dict | N
         else:
             notes.append(f"{name}: generated/c/{name}.h does not declare {' and '.join(f'{name}_{f}' for f in DERIVATIVES)}:"
                          " its derivatives are not benchmarked")
+        if f"int {name}_mass_matrix_inverse(" in (folder / f"{name}.h").read_text():
+            peer.append("-DBENCH_FORWARD=1")
         if declares_regressor((folder / f"{name}.h").read_text(), name):
             peer.append("-DBENCH_REGRESSOR=1")
         else:

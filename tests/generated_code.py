@@ -22,7 +22,7 @@ ON_CI = bool(os.environ.get("CI"))
 
 # The header's return codes (generated/c/scara.h), spelled out so that a renumbering fails here.
 SCARA_OK, SCARA_UNREACHABLE, SCARA_SINGULAR, SCARA_INVALID_INPUT, SCARA_NON_PHYSICAL = range(5)
-RETURNS_CODE = ("inverse_kinematics", "forward_dynamics")
+RETURNS_CODE = ("inverse_kinematics", "forward_dynamics", "mass_matrix_inverse")
 
 
 def import_module_from(path, name: str) -> types.ModuleType:

@@ -356,6 +356,38 @@ def test_fd_indefinite_mass_matrix_is_refused(py, c, paper):
     assert_untouched(out)
 
 
+def test_mass_matrix_inverse_and_fd_derivatives_singular_under_the_paper_parameters(py, c, paper):
+    q, qd, tau = [0.1, 0.2, 0.1, 0.3], [1, 2, 0, 1], [1, 1, 1, 1]
+    named = r"mass matrix is singular: nothing joint 4 moves has inertia about its axis; give Izz4 or Ia4 > 0"
+    with pytest.raises(ValueError, match=named):
+        py.mass_matrix_inverse(q, paper)
+    with pytest.raises(ValueError, match=named):
+        py.mass_matrix_inverse(np.zeros((3, 4)), paper)
+    with pytest.raises(ValueError, match=named):
+        py.forward_dynamics_derivatives(q, qd, tau, paper)
+    with pytest.raises(ValueError, match=named):
+        py.forward_dynamics_derivatives(np.zeros((3, 4)), np.zeros((3, 4)), np.zeros((3, 4)), paper)
+    code, out = c.call("mass_matrix_inverse", vector(py, paper), q, out_size=16)
+    assert code == SCARA_SINGULAR
+    assert_untouched(out)
+
+
+def test_fd_names_the_joint_on_both_paths(py, paper):
+    named = r"mass matrix is singular: nothing joint 4 moves has inertia about its axis; give Izz4 or Ia4 > 0"
+    with pytest.raises(ValueError, match=named):
+        py.forward_dynamics([0.1, 0.2, 0.1, 0.3], [1, 2, 0, 1], [1, 1, 1, 1], paper)
+    with pytest.raises(ValueError, match=named):
+        py.forward_dynamics(np.zeros((3, 4)), np.zeros((3, 4)), np.zeros((3, 4)), paper)
+
+
+def test_mass_matrix_inverse_non_finite_input(py, c, regular):
+    with pytest.raises(ValueError, match=r"^q contains non-finite values"):
+        py.mass_matrix_inverse([0, math.nan, 0, 0], regular)
+    code, out = c.call("mass_matrix_inverse", vector(py, regular), [0, math.nan, 0, 0], out_size=16)
+    assert code == SCARA_INVALID_INPUT
+    assert_untouched(out)
+
+
 def test_fd_singular_in_a_batch(py, regular):
     qs = np.zeros((3, 4))
     p = {**regular, "Ia4": 0.0}

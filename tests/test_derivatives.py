@@ -92,6 +92,29 @@ def test_forward_dynamics_derivatives_match_pinocchio(name, generated):
 
 
 @pytest.mark.parametrize("name", SHIPPED)
+def test_forward_dynamics_derivatives_with_friction_match_pinocchio_in_a_batch(name, generated):
+    # computeABADerivatives at tau - friction, the chain rule through viscous friction on dqdd/dqd;
+    # the Python batch path and the C, one state after the other
+    robot, py, lib = generated(name)
+    n, worst = robot.n, 0.0
+    cases = list(_cases(robot, py, 9))
+    p, pv, model, data, links = cases[0][:5]
+    qs, qds, taus = (np.array([c[k] for c in cases]) for k in (5, 6, 7))
+    batch = py.forward_dynamics_derivatives(qs, qds, taus, p)
+    fv = np.diag([link.fv for link in links])
+    for k, (q, qd, tau) in enumerate(zip(qs, qds, taus)):
+        friction = np.array([link.fv * v + link.fc * np.sign(v) for link, v in zip(links, qd)])
+        pin.computeABADerivatives(model, data, q, qd, tau - friction)
+        minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T
+        want = (data.ddq_dq, data.ddq_dv - minv @ fv, minv)
+        rc, got_c = c_outputs(lib, f"{name}_forward_dynamics_derivatives", (pv, q, qd, tau), (n * n,) * 3, code=True)
+        assert rc == 0
+        for b, c, w in zip(batch, got_c, want):
+            worst = max(worst, rel_err(b[k], w), rel_err(c.reshape(n, n), w))
+    assert worst < RTOL, worst
+
+
+@pytest.mark.parametrize("name", SHIPPED)
 def test_derivatives_match_central_differences(name, generated):
     robot, py, _ = generated(name)
     n, eye = robot.n, np.eye(robot.n)

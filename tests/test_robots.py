@@ -77,6 +77,61 @@ def test_shipped_robot_matches_pinocchio(name, tmp_path):
     assert max(worst.values()) < RTOL, worst
 
 
+def c_coded(lib, name, *arrays, out_size):
+    """(return code, output) of an int-returning generated C function; the output starts as NaN."""
+    out = np.full(out_size, np.nan)
+    arrays = [np.ascontiguousarray(a, float) for a in arrays]
+    fn = getattr(lib, name)
+    fn.restype = ctypes.c_int
+    return fn(*(a.ctypes.data_as(DOUBLE_P) for a in arrays), out.ctypes.data_as(DOUBLE_P)), out
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_robot_forward_dynamics_and_mass_matrix_inverse_match_pinocchio(name, tmp_path):
+    # the generated C and Python (one sample and a batch) against aba and computeMinverse, whichever
+    # method the lowering chose for the robot; M^-1 M = 1; tau = ID(q, qd, FD(q, qd, tau))
+    robot = load(ROBOTS / f"{name}.toml").robot
+    py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_forward")
+    lib = compile_shared(GENERATED / "c" / f"{name}.c", tmp_path)
+    rng, n, worst = np.random.default_rng(len(name) + 7), robot.n, {"aba": 0.0, "Minv": 0.0, "Minv M": 0.0, "ID": 0.0}
+    for _ in range(3):
+        p = ref.random_chain_parameters(rng, robot)
+        pv = np.array([p[k] for k in py.PARAM_NAMES])
+        model, data = ref.pinocchio_model(robot, p)
+        links = ref.numeric_chain(robot, p).links
+        qs, qds, taus = rng.uniform(-np.pi, np.pi, (6, n)), rng.normal(size=(6, n)), rng.normal(size=(6, n))
+        qdd_batch, minv_batch = py.forward_dynamics(qs, qds, taus, p), py.mass_matrix_inverse(qs, p)
+        for k, (q, qd, tau) in enumerate(zip(qs, qds, taus)):
+            friction = np.array([link.fv * v + link.fc * np.sign(v) for link, v in zip(links, qd)])
+            want = pin.aba(model, data, q, qd, tau - friction)
+            minv_pin = pin.computeMinverse(model, data, q)
+            minv_pin = np.triu(minv_pin) + np.triu(minv_pin, 1).T
+            code_fd, qdd_c = c_coded(lib, f"{name}_forward_dynamics", pv, q, qd, tau, out_size=n)
+            code_mi, minv_c = c_coded(lib, f"{name}_mass_matrix_inverse", pv, q, out_size=n * n)
+            assert code_fd == code_mi == 0
+            qdd_py, minv_py = py.forward_dynamics(q, qd, tau, p), py.mass_matrix_inverse(q, p)
+            m = py.mass_matrix(q, p)
+            for got in (qdd_c, qdd_py, qdd_batch[k]):
+                worst["aba"] = max(worst["aba"], rel_err(got, want))
+                worst["ID"] = max(worst["ID"], rel_err(py.inverse_dynamics(q, qd, got, p), tau))
+            for got in (minv_c.reshape(n, n), minv_py, minv_batch[k]):
+                worst["Minv"] = max(worst["Minv"], rel_err(got, minv_pin))
+                worst["Minv M"] = max(worst["Minv M"], rel_err(got @ m, np.eye(n)))
+    assert max(worst.values()) < 1e-9, worst
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_the_header_and_docstring_say_how_forward_dynamics_is_computed(name):
+    header = (GENERATED / "c" / f"{name}.h").read_text()
+    py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_method")
+    methods = ("articulated-body algorithm", "LTDL solve", "M^-1 (tau - h)", "Cholesky solve")
+    said = [m for m in methods if m in header.split(f"int {name}_forward_dynamics(")[0].rsplit("/*", 1)[1]]
+    assert len(said) == 1 and said[0] in py.forward_dynamics.__doc__, (said, py.forward_dynamics.__doc__)
+    assert f"static void {name}_forward_dynamics_kernel(" in (GENERATED / "c" / f"{name}.c").read_text() or \
+        said == ["Cholesky solve"]
+    assert "_kernel" not in header and not hasattr(py, "forward_dynamics_kernel")  # the pivots are not public
+
+
 def test_planar_2r_is_the_textbook_closed_form():
     # Spong, Hutchinson, Vidyasagar, "Robot Modeling and Control", eq. (7.87)-(7.91): centres of
     # mass lc1, lc2 along the links, inertias I1, I2 about them, angles from the horizontal x axis
