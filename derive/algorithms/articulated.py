@@ -473,7 +473,12 @@ def candidates(name: str, robot: Robot, chain: Chain) -> list:
     """[Candidate] of the generated function `name` (one of FUNCTIONS, else []), one per method."""
     if name not in BUILDERS:
         return []
-    return [Candidate(*program_parts(*BUILDERS[name](chain, robot, method)), method) for method in METHODS[name]]
+    return [_candidate(method, *BUILDERS[name](chain, robot, method)) for method in METHODS[name]]
+
+
+def _candidate(method: str, rec: Recorder, outputs: list) -> Candidate:
+    temporaries, reduced = program_parts(rec, outputs)
+    return Candidate(temporaries, reduced, method)
 
 
 def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
