@@ -8,6 +8,7 @@ import sys
 from importlib import metadata
 
 from derive.algorithms import articulated, customized, derivatives
+from derive.lowering import cholesky_counts
 from derive.readers.toml import ROBOTS, load
 from derive.readers.urdf import load_urdf
 from derive.simplification import operation_counts
@@ -38,12 +39,10 @@ def cheapest(programs) -> dict:
 
 
 def cholesky(n: int, solves: int = 1) -> dict:
-    """The loops of templates/c/robot.c.j2: tau - h, M = L L^T (n square roots), then `solves`
-    pairs of triangular solves."""
-    factor = sum(j * (n - j) for j in range(n))
-    solve = n * (n - 1)
-    return {"mul": factor + solves * solve, "add": factor + solves * solve + n,
-            "div": n * (n - 1) // 2 + solves * 2 * n}
+    """The loops of templates/c/robot.c.j2 (derive.lowering.cholesky_counts, which the lowering
+    compares the kernels with): tau - h, M = L L^T (n square roots), then `solves` pairs of
+    triangular solves."""
+    return cholesky_counts(n, solves)
 
 
 def _plus(*parts) -> dict:
