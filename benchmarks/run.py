@@ -40,6 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_python
 import counts
+import forward_dynamics
 import gauss_variant
 import harness
 import scaling
@@ -609,6 +610,23 @@ def derivatives_headline(timings: dict, rows: list, k: dict, label: str = "O3-na
     return lines
 
 
+def forward_dynamics_section(timings: dict) -> list:
+    """Section 6b: forward dynamics, M^-1 and the forward dynamics derivatives of every robot timed,
+    against the robot's inverse dynamics, Pinocchio's aba, computeMinverse, computeABADerivatives and
+    the CasADi ABA peer and its Jacobian, with the issue's targets (benchmarks/forward_dynamics.py)."""
+    label = "O3-native"
+    medians = {name: {k: v["median_ns"] for k, v in per_flag[label].get("timings", {}).items()}
+               for name, per_flag in timings.items() if label in per_flag and not per_flag[label].get("refused")}
+    return ["## 6b. Forward dynamics and M^-1 (C, per call)", "",
+            ("From the per-robot runs of section 5: NAME_forward_dynamics, NAME_mass_matrix_inverse and "
+             "NAME_forward_dynamics_derivatives against the robot's own inverse dynamics, Pinocchio's `aba`, "
+             "`computeMinverse` and `computeABADerivatives` (timed without friction) and the CasADi peers: Featherstone's "
+             "ABA as the textbook writes it, traced in SX with constants folded, and CasADi's Jacobian of it in "
+             "(q, qd, tau) (benchmarks/casadi_peer.py `textbook_aba`, `textbook_aba_derivatives`), each checked against "
+             f"Pinocchio first ({ROBOT_SOLVE_TOLERANCE:.0e}). {harness.FLAG_TEXT[label]}; the issue's targets beside."),
+            "", *forward_dynamics.table(medians).splitlines(), ""]
+
+
 def derivatives_section(rows: list, timings: dict, k: dict) -> list:
     """Section 6: the derivatives of every shipped robot."""
     labels = list(dict.fromkeys(label for per_robot in timings.values() for label in per_robot))
@@ -833,6 +851,7 @@ def report(info: dict, c: dict, py: dict, k: dict, robots: tuple, timed: dict, n
              *c_section(c),
              *python_section(py, c), *counts_section(k), "## 4. Derivation time of the SCARA", "",
              *derivation_table(k), "", *robots_section(rows, timings), *derivatives_section(rows, timings, k),
+             *forward_dynamics_section(timings),
              *regressor_section(rows, timings), *peers_section(k), *gauss_section(k)]
     if notes:
         parts += ["## Notes", "", *(f"- {n}" for n in dict.fromkeys(notes)), ""]
