@@ -99,21 +99,50 @@ def _code_counts(program: Program | None) -> dict | None:
     return {"mul": counts["mul"], "add": counts["add"]}
 
 
+def _row(robot: Robot, name: str, returns: str, inputs: list, outputs: list, vector: str, doc: str, code: str) -> dict:
+    # one function's C prototype and Python call, broken after its commas (\allowbreak) so that a
+    # long one fits the page
+    prefix = robot.name.upper()
+    size = f"{prefix}_{'NP' if vector == 'p' else 'NG'}"
+    c_args = [f"const double {vector}[{size}]"] + [f"const double {a}[{prefix}_NQ]" for a in inputs]
+    c_args += [f"double {o}[{s}]" for o, s in outputs]
+    return {"c": text(f"{code} {robot.name}_{name}(") + r",\allowbreak{} ".join(map(text, c_args)) + ")",
+            "python": text(f"{name}(") + r",\allowbreak{} ".join(map(text, [*inputs, vector])) + ")",
+            "returns": text(returns), "doc": text(doc)}
+
+
+# The functions the templates write around the generated kernels: (name, inputs, outputs, doc, returns);
+# each returns PREFIX_OK, PREFIX_SINGULAR (a pivot of M below its threshold) or PREFIX_INVALID_INPUT in C.
+CHECKED = (
+    ("forward_dynamics", ["q", "qd", "tau"], [("qdd", "NQ")],
+     "Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)); refuses a singular M.", "qdd: rad/s^2, m/s^2"),
+    ("mass_matrix_inverse", ["q"], [("minv", "NQ * NQ")], "M(q)^-1 in closed form; refuses a singular M.",
+     "minv: NQ x NQ, row-major"),
+    ("forward_dynamics_derivatives", ["q", "qd", "tau"], [("dqdd_dq", "NQ * NQ"), ("dqdd_dqd", "NQ * NQ"),
+                                                         ("minv", "NQ * NQ")],
+     "d qdd / d q, d qdd / d qd and M^-1 at qdd = forward_dynamics(q, qd, tau); refuses a singular M.",
+     "NQ x NQ each, row-major"),
+)
+
+
 def using_the_code(robot: Robot, programs) -> list:
-    """One row per generated function: its C prototype and Python call (TeX-escaped), and what it
-    returns with its units (the spec's own words)."""
+    """One row per public function: its C prototype and Python call (TeX-escaped), and what it
+    returns with its units (the spec's own words). The internal kernels (whose pivots the templates
+    check) are listed as the checked functions that call them."""
     rows = []
     for program in programs:
         spec = program.spec
-        vector = "p" if spec.vector == "p" else spec.vector
-        size = f"{robot.name.upper()}_{'NP' if spec.vector == 'p' else 'NG'}"
-        c_args = [f"const double {vector}[{size}]"] + [f"const double {a.name}[{robot.name.upper()}_NQ]" for a in spec.inputs]
-        c_args += [f"double {o.name}[{output_size(robot, o)}]" for o in spec.outputs]
-        py_args = [a.name for a in spec.inputs] + [vector]
-        # a prototype breaks after its commas (\\allowbreak), so that a long one fits the page
-        rows.append({"c": text(f"void {robot.name}_{spec.name}(") + r",\allowbreak{} ".join(map(text, c_args)) + ")",
-                     "python": text(f"{spec.name}(") + r",\allowbreak{} ".join(map(text, py_args)) + ")",
-                     "returns": text("; ".join(f"{o.name}: {o.doc}" for o in spec.outputs)),
-                     "doc": text(spec.doc)})
+        if spec.internal:
+            continue
+        rows.append(_row(robot, spec.name, "; ".join(f"{o.name}: {o.doc}" for o in spec.outputs),
+                         [a.name for a in spec.inputs], [(o.name, output_size(robot, o)) for o in spec.outputs],
+                         spec.vector, spec.doc, "void"))
+    derivatives = any(p.spec.name == "inverse_dynamics_derivatives" for p in programs)
+    prefix = robot.name.upper()
+    for name, inputs, outputs, doc, returns in CHECKED:
+        if name.endswith("_derivatives") and not derivatives:
+            continue
+        sized = [(o, size.replace("NQ", f"{prefix}_NQ")) for o, size in outputs]
+        rows.append(_row(robot, name, f"{returns}; in C the status {prefix}_OK, {prefix}_SINGULAR or "
+                         f"{prefix}_INVALID_INPUT (outputs untouched)", inputs, sized, "p", doc, "int"))
     return rows
-
