@@ -1,5 +1,5 @@
 """`scara-derive [ROBOT.toml | ROBOT.urdf ...] [--out DIR] [--check] [--force] [--name NAME]
-[--base LINK] [--tip LINK] [--lock JOINT]... [--strict | --repair]` (or `python -m derive`): derive
+[--base LINK] [--tip LINK] [--lock JOINT]... [--tree] [--floating] [--strict | --repair]` (or `python -m derive`): derive
 robots and write their C, Python and LaTeX.
 
 Without files it derives every robot shipped with the toolkit (`make derive`). Prints one line per
@@ -64,6 +64,11 @@ def parser() -> argparse.ArgumentParser:
                       "(default: the one leaf the moving joints reach)")
     urdf.add_argument("--lock", metavar="JOINT", action="append", default=[],
                       help="hold this joint at 0, lumping what it carries into its parent (repeatable)")
+    urdf.add_argument("--tree", action="store_true",
+                      help="every moving joint of the tree (no --tip), numbered as Pinocchio numbers them: the "
+                      "dynamics over the tree")
+    urdf.add_argument("--floating", action="store_true",
+                      help="a tree on a floating base (Pinocchio's free-flyer: q = [x, y, z, qx, qy, qz, qw, joints])")
     judging = urdf.add_mutually_exclusive_group()
     judging.add_argument("--strict", action="store_true",
                          help="refuse non-physical inertial data on a lumped link (default: lump it, with a "
@@ -76,7 +81,8 @@ def parser() -> argparse.ArgumentParser:
 
 def urdf_options(args: argparse.Namespace) -> dict:
     """The URDF options given on the command line (derive.readers.read)."""
-    return {k: getattr(args, k) for k in ("name", "base", "tip", "lock", "strict", "repair") if getattr(args, k)}
+    return {k: getattr(args, k) for k in ("name", "base", "tip", "lock", "strict", "repair", "tree", "floating")
+            if getattr(args, k)}
 
 
 def main(argv: list[str] | None = None) -> int:

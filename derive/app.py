@@ -92,17 +92,20 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     results = paper.derive(robot, dynamics, ik, stages) if paper else None
     specs = stages.run("function specs", function_specs, robot)
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
-    programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
+    serial = not robot.is_tree  # a tree has its dynamics only (derive.algorithms.tree), none of the chain's extras
+    if serial:
+        programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
-    chain = customizable_chain(robot)
+    chain = customizable_chain(robot) if serial else None
     coriolis, potential = stages.run("coriolis, energies", closed_form_energies, robot, dynamics) if dynamics else (None, None)
     derivation = Derivation(
         robot, description.title, programs, tuple(description.assumptions), family.program(robot, ik) if family else None,
         ik, dynamics, paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
-        Path(description.source).name, link_transforms(robot), arm_matrix(robot) if expanded_arm else None,
+        Path(description.source).name, link_transforms(robot) if serial else (),
+        arm_matrix(robot) if expanded_arm else None,
         coriolis, potential, robot_base_parameters(robot) if chain is not None else None, description.repairs,
         stages.run("listing", inverse_dynamics_listing, chain, robot) if chain is not None else None,
-        None if dynamics else stages.run("short closed forms", short_forms, robot, programs))
+        None if dynamics or not serial else stages.run("short closed forms", short_forms, robot, programs))
     return Derived(derivation, paper, results)
 
 

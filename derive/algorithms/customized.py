@@ -179,25 +179,32 @@ class Recursion:
         """omega, omegadot, vdot (gravity as the base acceleration -g) and U of every link."""
         zero = sp.zeros(3, 1)
         vdot = self.rec.vector(-sp.Matrix(self.chain.gravity)) if gravity else zero
-        omega, omegad, u, links = zero, zero, sp.zeros(3, 3), []
-        for i, p in enumerate(self.chain.placements):
-            rate, accel = p.gain * qd[i], p.gain * qdd[i]
-            vdot = self.inward(i, self.rec.vector(vdot + u * sp.Matrix(p.origin)))
-            if p.joint == PRISMATIC:
-                omega, omegad = self.inward(i, omega), self.inward(i, omegad)
-                u = self._u(omega, omegad)
-                slide = p.gain * q[i]
-                vdot = self.rec.vector(vdot + u[:, 2] * slide + 2 * sp.Matrix([omega[1] * rate, -omega[0] * rate, 0])
-                                       + sp.Matrix([0, 0, accel]))
-            else:
-                turned = self.inward(i, omega)
-                omegad = self.inward(i, omegad)
-                omegad = self.rec.vector(omegad + sp.Matrix([turned[1] * rate, -turned[0] * rate, accel]))
-                omega = self.rec.vector(turned + sp.Matrix([0, 0, rate]))
-                u = self._u(omega, omegad)
-            links.append(_Link(omega, omegad, vdot, u))
-            self._mark("forward", i, omega=omega, omegad=omegad, vdot=vdot, u=u)
+        parent, links = _Link(zero, zero, vdot, sp.zeros(3, 3)), []
+        for i in range(self.chain.n):
+            parent = self.link_motion(i, parent, q, qd, qdd)
+            links.append(parent)
         return links
+
+    def link_motion(self, i: int, parent: _Link, q: Sequence, qd: Sequence, qdd: Sequence) -> _Link:
+        """omega, omegadot, vdot and U of link i from those of the link it is carried by."""
+        p = self.chain.placements[i]
+        omega, omegad, vdot, u = parent.omega, parent.omegad, parent.vdot, parent.u
+        rate, accel = p.gain * qd[i], p.gain * qdd[i]
+        vdot = self.inward(i, self.rec.vector(vdot + u * sp.Matrix(p.origin)))
+        if p.joint == PRISMATIC:
+            omega, omegad = self.inward(i, omega), self.inward(i, omegad)
+            u = self._u(omega, omegad)
+            slide = p.gain * q[i]
+            vdot = self.rec.vector(vdot + u[:, 2] * slide + 2 * sp.Matrix([omega[1] * rate, -omega[0] * rate, 0])
+                                   + sp.Matrix([0, 0, accel]))
+        else:
+            turned = self.inward(i, omega)
+            omegad = self.inward(i, omegad)
+            omegad = self.rec.vector(omegad + sp.Matrix([turned[1] * rate, -turned[0] * rate, accel]))
+            omega = self.rec.vector(turned + sp.Matrix([0, 0, rate]))
+            u = self._u(omega, omegad)
+        self._mark("forward", i, omega=omega, omegad=omegad, vdot=vdot, u=u)
+        return _Link(omega, omegad, vdot, u)
 
     def _u(self, w, wd) -> sp.Matrix:
         # skew(wd) + skew(w) skew(w): vdot of a point r of the link is vdot_origin + U r
@@ -241,17 +248,24 @@ class Recursion:
             force, moment = self.loads(i, links[i])
             self._mark("loads", i, F=force, N=moment)
             if f_next is not None:
-                child = self.chain.placements[i + 1]
-                if child.joint == PRISMATIC:  # the child's origin slides along its axis
-                    slide = child.gain * q[i + 1]
-                    n_next = self.rec.vector(n_next + sp.Matrix([-slide * f_next[1], slide * f_next[0], 0]))
-                f_out, n_out = self.outward(i + 1, f_next), self.outward(i + 1, n_next)
-                force = self.rec.vector(force + f_out)
-                moment = self.rec.vector(moment + n_out + sp.Matrix(child.origin).cross(f_out))
+                force, moment = self.with_child(q, i + 1, (force, moment), (f_next, n_next))
             out[i] = (force, moment)
             self._mark("backward", i, f=force, n=moment)
             f_next, n_next = force, moment
         return out
+
+    def with_child(self, q: Sequence, c: int, load: tuple, child_load: tuple) -> tuple:
+        """(force, moment) `load` on a link at its origin, plus the load f_c, n_c that its child
+        link c transmits (carried from joint frame c to the link's)."""
+        (force, moment), (f_next, n_next) = load, child_load
+        child = self.chain.placements[c]
+        if child.joint == PRISMATIC:  # the child's origin slides along its axis
+            slide = child.gain * q[c]
+            n_next = self.rec.vector(n_next + sp.Matrix([-slide * f_next[1], slide * f_next[0], 0]))
+        f_out, n_out = self.outward(c, f_next), self.outward(c, n_next)
+        force = self.rec.vector(force + f_out)
+        moment = self.rec.vector(moment + n_out + sp.Matrix(child.origin).cross(f_out))
+        return force, moment
 
     def joint_forces(self, q: Sequence, qd: Sequence, qdd: Sequence, gravity: bool = True, friction: bool = True) -> list:
         """tau_i = gain (axis . n_i or axis . f_i), plus friction and armature."""
@@ -561,3 +575,10 @@ def _builder(name: str):
 FUNCTIONS = {name: _builder(name) for name in ("forward_kinematics", "jacobian", "inverse_dynamics", "mass_matrix",
                                                "nonlinear_effects", "gravity")}
 ENGINE_FUNCTIONS = tuple(FUNCTIONS)
+
+# The link-level steps the tree's recursion (derive.algorithms.tree) shares with the chain's
+LinkMotion = _Link
+named_symmetric = _symmetric
+unit_load = _unit_load
+load_to_parent = _to_parent
+carried_composite = _carried

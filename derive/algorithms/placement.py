@@ -99,6 +99,7 @@ class Chain:
     parameters: tuple = field(default=())
     tool: sp.ImmutableMatrix = sp.ImmutableMatrix(sp.eye(4))  # last joint frame -> tool (DH frame n)
     frames: tuple = ()  # per link, the pose of its frame (DH frame i, or the URDF link's) in joint frame i
+    parents: tuple = ()  # a tree's parent of each link (-1: the base), as Robot.parents; () for a chain
 
     @property
     def n(self) -> int:
@@ -111,9 +112,13 @@ def chain(robot: Robot, values: dict | None = None) -> Chain:
     moved from DH frame i into joint frame i. `values` ({symbol: number}) substitutes parameters
     first (tests use it for massless links, which the Robot itself refuses)."""
     subs = values or {}
-    placements, bodies, frames = [], [], []
-    previous = sp.Matrix(robot.base).xreplace(subs)
-    for link in robot.links:
+    placements: list = []
+    bodies: list = []
+    frames: list = []
+    previous = start = sp.Matrix(robot.base).xreplace(subs)
+    for i, link in enumerate(robot.links):
+        if robot.parents:  # a tree: the placement starts in the parent's link frame
+            previous = start if robot.parents[i] < 0 else sp.Matrix(frames[robot.parents[i]])
         placement, to_frame = (_standard_row if link.is_dh else _joint_origin)(link, previous, subs)
         placements.append(placement)
         bodies.append(_body(link, to_frame, subs))
@@ -121,7 +126,8 @@ def chain(robot: Robot, values: dict | None = None) -> Chain:
         previous = to_frame
     gravity = sp.ImmutableMatrix([folded(sp.sympify(g).xreplace(subs)) for g in robot.gravity])
     tool = (previous * sp.Matrix(robot.tool).xreplace(subs)).applyfunc(_tidy)
-    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters, sp.ImmutableMatrix(tool), tuple(frames))
+    return Chain(tuple(placements), tuple(bodies), gravity, robot.parameters, sp.ImmutableMatrix(tool), tuple(frames),
+                 tuple(robot.parents))
 
 
 def _joint_origin(link, previous: sp.Matrix, subs) -> tuple:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms import customized, derivatives, regressor
+from derive.algorithms import customized, derivatives, regressor, tree
 from derive.algorithms.dynamics import rnea
 from derive.algorithms.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.algorithms.placement import is_right_angled
@@ -22,6 +22,8 @@ THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic'
 # [(temporaries, outputs)], one candidate per variant; the lowering costs them. Each module keeps
 # its own table (FUNCTIONS); this is their union.
 ENGINE: dict = {**customized.FUNCTIONS, **derivatives.FUNCTIONS, **regressor.FUNCTIONS}
+# A kinematic tree's (or a floating base's) functions, built by derive.algorithms.tree on its chain
+TREE: dict = dict(tree.FUNCTIONS)
 # Functions registered from outside the shipped modules (`register`): name -> spec(robot) -> FunctionSpec
 EXTRA: dict = {}
 
@@ -60,8 +62,48 @@ def wrists(robot: Robot) -> frozenset:
                      if all(normal_form(x, robot) == 0 for x in origin(a)))
 
 
+def tree_arguments(robot: Robot) -> dict:
+    """The arguments q, qd, qdd of a tree's functions: the joint vectors on a fixed base; on a
+    floating base Pinocchio's free-flyer configuration, velocity and acceleration before them."""
+    if not robot.floating:
+        return arguments(robot)
+    position, velocity, acceleration = tree.base_symbols(robot)
+    return {
+        "q": Argument("q", position + robot.q, "configuration: base position (m) and unit quaternion (qx, qy, qz, "
+                      "qw; normalised by the caller) in the world, then the joint positions"),
+        "qd": Argument("qd", velocity + robot.qd, "velocity: the base's linear (m/s) and angular (rad/s) velocity "
+                       "in the base frame, then the joint velocities"),
+        "qdd": Argument("qdd", acceleration + robot.qdd, "the derivative of qd (the base's in the base frame)"),
+    }
+
+
+def tree_specs(robot: Robot) -> tuple:
+    """The generated functions of a kinematic tree (derive.algorithms.tree): inverse dynamics,
+    mass matrix, nonlinear effects and gravity, numbered as Pinocchio numbers the joints (on a
+    floating base the base's six velocity directions first, its generalized force a wrench in the
+    base frame)."""
+    a, nv = tree_arguments(robot), robot.n + (6 if robot.floating else 0)
+    dims = ("NV",) if robot.floating else ("NQ",)
+
+    def vector(name, doc, inputs, output, doc_out):
+        return FunctionSpec(name, doc, inputs, (Output(output, None, doc_out, dims, (nv, 1)),))
+
+    square = ("NV", "NV") if robot.floating else ("NQ", "NQ")
+    return (
+        vector("inverse_dynamics", "Generalized forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
+               (a["q"], a["qd"], a["qdd"]), "tau", "generalized forces (N m, N; the base's force and moment first)"),
+        FunctionSpec("mass_matrix", "Mass matrix M(q) by composite rigid bodies, armature included.", (a["q"],),
+                     (Output("M", None, f"{nv}x{nv} symmetric, row-major", square, (nv, nv)),)),
+        vector("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
+               (a["q"], a["qd"]), "h", "N m, N"),
+        vector("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N"),
+    )
+
+
 def function_specs(robot: Robot) -> tuple:
     """The generated functions of the contract (and a few more) for `robot`."""
+    if robot.is_tree:
+        return tree_specs(robot)
     a = arguments(robot)
     n = robot.n
     zeros = [0] * n

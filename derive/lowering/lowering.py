@@ -13,7 +13,7 @@ import sympy as sp
 from derive.algorithms import customized
 from derive.algorithms.dynamics import barycentric_robot, rnea
 from derive.ir import FunctionSpec, Output, Program, operation_count
-from derive.lowering.catalogue import ENGINE, THOROUGH_JOINTS, arguments, expanded_pays, wrists
+from derive.lowering.catalogue import ENGINE, THOROUGH_JOINTS, TREE, arguments, expanded_pays, wrists
 from derive.model import Robot
 from derive.simplification import (
     distribute_constants,
@@ -33,7 +33,7 @@ def _customized_programs(spec: FunctionSpec, robot: Robot) -> list:
     if chain is None:
         return []
     programs = []
-    for temporaries, reduced in ENGINE[spec.name](robot, chain):
+    for temporaries, reduced in (TREE if robot.is_tree else ENGINE)[spec.name](robot, chain):
         outputs, k = [], 0
         for out in spec.outputs:  # the reduced entries, output after output
             outputs.append(dataclasses.replace(out, value=sp.Matrix(out.rows, out.cols, reduced[k:k + out.size])))

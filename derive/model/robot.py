@@ -110,7 +110,14 @@ class Robot:
     pose of DH frame 0 in the base frame (identity unless a modified-DH description put its first
     row there, see derive.readers.toml). `tool` is the constant pose of the tool frame in the last
     link's frame (identity for DH robots, whose tool frame is DH frame n); `base_frame` and
-    `tool_frame` name the two frames in the source, where it names them (a URDF's links)."""
+    `tool_frame` name the two frames in the source, where it names them (a URDF's links).
+
+    A kinematic tree (derive.readers.urdf with `tree`) has `parents`: parents[i] is the 0-based
+    index of link i's parent link, -1 for a link on the base; every parent comes before its
+    children (Pinocchio's depth-first numbering: its lambda(i) is parents[i] + 1, 0 the universe),
+    and each link's joint origin is placed in its parent link's frame. Empty for a serial chain,
+    where link i's parent is link i-1. A floating base (Pinocchio's free-flyer) has `base_inertial`,
+    the base body's (m, com, inertia about the com) in the base frame; empty for a fixed base."""
 
     name: str
     links: tuple
@@ -120,9 +127,23 @@ class Robot:
     tool: sp.ImmutableMatrix = sp.ImmutableMatrix(sp.eye(4))
     base_frame: str = ""
     tool_frame: str = ""
+    parents: tuple = ()
+    base_inertial: tuple = ()
 
     def __post_init__(self):
         _check_robot(self)
+        _check_tree(self)
+
+    @property
+    def is_tree(self) -> bool:
+        """True for a kinematic tree or a floating base (derive.algorithms.tree), False for a
+        serial chain on a fixed base."""
+        return bool(self.parents) or self.floating
+
+    @property
+    def floating(self) -> bool:
+        """True when the base is a free body (Pinocchio's free-flyer)."""
+        return bool(self.base_inertial)
 
     @property
     def n(self) -> int:
@@ -186,6 +207,20 @@ def _check_robot(robot: Robot) -> None:
         _check_link(i, link, joint_vars, known)
     for k, gk in enumerate(robot.gravity):
         _check_constant(f"gravity[{k}]", gk, known)
+
+
+def _check_tree(robot: Robot) -> None:
+    # parents before children, one entry per link; a floating base's body is physical
+    if robot.parents and len(robot.parents) != robot.n:
+        raise ModelError(f"robot {robot.name!r}: {len(robot.parents)} parents for {robot.n} links")
+    for i, parent in enumerate(robot.parents):
+        if not isinstance(parent, int) or not -1 <= parent < i:
+            raise ModelError(f"robot {robot.name!r}: link {i + 1}: parent {parent!r} is not an earlier link or -1")
+    if robot.base_inertial:
+        m, com, inertia = robot.base_inertial
+        if len(com) != 3:
+            raise ModelError(f"robot {robot.name!r}: base com must have 3 entries")
+        check_inertial("base", float(m), [float(v) for v in inertia])
 
 
 def _check_link(i: int, link: Link, joint_vars: set, known: set) -> None:

@@ -730,6 +730,73 @@ def _transform(pose: _Pose) -> sp.ImmutableMatrix:
     return sp.ImmutableMatrix(out)
 
 
+# ---------------------------------------------------------------------------- the whole tree
+
+def _tree_order(tree: _Tree, base: str, locked: set) -> list:
+    """[(joint, parent)] of every moving joint below `base`, numbered as Pinocchio numbers them:
+    depth first from the base, a link's child joints visited by name (Pinocchio 4 reads urdfdom's
+    joints from a map sorted by name, not in file order); `parent` is the index of the nearest
+    moving joint above (-1: the base). Fixed and locked joints are rigid, walked through."""
+    out: list = []
+    todo = [(j, -1) for j in sorted(tree.children_of[base], key=lambda j: j.name, reverse=True)]
+    while todo:
+        joint, parent = todo.pop()
+        if joint.type != "fixed" and joint.name not in locked:
+            _check_joint(tree, joint)
+            out.append((joint, parent))
+            parent = len(out) - 1
+        todo.extend((j, parent) for j in sorted(tree.children_of[joint.child], key=lambda j: j.name, reverse=True))
+    if not out:
+        raise ModelError(f"{tree.where}: no moving joint below the base link '{_shown(base)}'")
+    if len(out) > MAX_LINKS:
+        raise ModelError(f"{tree.where}: {len(out)} moving joints; at most {MAX_LINKS} are supported")
+    return out
+
+
+def _tree_links(tree: _Tree, base: str, order: list, strict: bool, repair: bool) -> tuple:
+    """(links, repairs) of the tree's moving joints in `order`: each placed in its parent link's
+    frame (the base's for -1), with its lumped body judged as `_links` judges a chain's."""
+    moving = {j.name for j, _ in order}
+    bodies = [_rigid_body(tree, joint.child, moving) for joint, _ in order]
+    base_body = _rigid_body(tree, base, moving)
+    links, repairs = [], []
+    for i, ((joint, parent), body) in enumerate(zip(order, bodies), start=1):
+        before = (bodies[parent] if parent >= 0 else base_body)[joint.parent]
+        inertials, found = _judged(tree, body, joint.child, strict, repair)
+        lumped = _lumped(body, inertials)
+        _check_lumped(f"{tree.where}: {joint.where}", joint.child, lumped, found)
+        links.append(_link(i, joint, before * joint.origin, before.is_identity(), body, lumped))
+        repairs += found
+    return links, repairs
+
+
+def _base_inertial(tree: _Tree, base: str, order: list, strict: bool, repair: bool) -> tuple:
+    """(base_inertial, repairs): a floating base's lumped body (m, com, inertia about the com) in the
+    base frame, judged as a moving link's."""
+    body = _rigid_body(tree, base, {j.name for j, _ in order})
+    inertials, found = _judged(tree, body, base, strict, repair)
+    m, com, inertia = _lumped(body, inertials)
+    _check_lumped(f"{tree.where}: the floating base", base, (m, com, inertia), found)
+    return (_folded(m), tuple(_folded(c) for c in com),
+            tuple(_folded(inertia[r, c]) for r, c in INERTIA_ENTRIES)), found
+
+
+def _load_tree(tree: _Tree, where: str, robot_id: str, base: str, lock: list, strict: bool, repair: bool,
+               floating: bool) -> tuple:
+    """(robot, joints, repairs) of every moving joint below `base` (see `load_urdf`'s `tree`)."""
+    order = _tree_order(tree, base, set(lock))
+    links, repairs = _tree_links(tree, base, order, strict, repair)
+    base_inertial, found = _base_inertial(tree, base, order, strict, repair) if floating else ((), [])
+    g = sp.Symbol("g", real=True)
+    parameters = (g, *(s for link in links for s in (link.fv, link.fc, link.Ia)))
+    try:
+        robot = Robot(name=robot_id, links=tuple(links), gravity=(0, 0, -g), parameters=parameters,
+                      base_frame=base, parents=tuple(parent for _, parent in order), base_inertial=base_inertial)
+    except ModelError as err:
+        raise ModelError(f"{where}: {err}") from None
+    return robot, [j for j, _ in order], found + repairs
+
+
 # ---------------------------------------------------------------------------- loading
 
 def robot_name(text: str) -> str:
@@ -764,29 +831,9 @@ def _assumption(chain: list, links: list, g: sp.Symbol) -> Assumption:
                       doc="The URDF's values: damping and friction of every joint, no armature.")
 
 
-def load_urdf(path, name: str | None = None, base: str | None = None, tip: str | None = None,
-              lock: Sequence[str] = (), strict: bool = False, repair: bool = False) -> Description:
-    """Read the serial chain `base` -> `tip` of a URDF file as a Description.
-
-    `base` defaults to the root link, `tip` to the one leaf body below it; the joints named in
-    `lock` are held at 0 (rigid). `name` is the generated code's prefix (default: the <robot
-    name>, made an identifier). Only the inertial data the chain uses is judged: a lumped link's
-    non-physical data is let through and reported in the Description's `repairs` (refused when
-    `strict`); a moving link's is refused unless `repair`, which clamps every non-physical inertia
-    that enters (see the module's docstring). Raises ModelError naming the file, joint or link, and
-    field.
-    """
-    if strict and repair:
-        raise ModelError(f"{path}: --strict refuses what --repair would clamp; pass one of them")
-    path = Path(os.fspath(path))
-    where = str(path)
-    data = _read_bytes(path)
-    root = _parse_xml(data, where)
-    robot_id = _checked_name(name, root, where)
-    tree = _read_tree(root, where)
-    lock = [lock] if isinstance(lock, str) else list(lock)
-    _check_names(tree, base, tip, lock)
-    base = base if base is not None else _root(tree)
+def _load_chain(tree: _Tree, where: str, robot_id: str, base: str, tip: str | None, lock: list, strict: bool,
+                repair: bool) -> tuple:
+    """(robot, joints, repairs) of the serial chain `base` -> `tip` (see `load_urdf`)."""
     moving = _moving(tree, tree.subtree(base), set(lock))
     tip = tip if tip is not None else _default_tip(tree, base, moving)
     chain = _chain(tree, base, tip, moving)
@@ -798,8 +845,48 @@ def load_urdf(path, name: str | None = None, base: str | None = None, tip: str |
                       tool=tool, base_frame=base, tool_frame=tip)
     except ModelError as err:
         raise ModelError(f"{where}: {err}") from None
+    return robot, chain, repairs
+
+
+def load_urdf(path, name: str | None = None, base: str | None = None, tip: str | None = None,
+              lock: Sequence[str] = (), strict: bool = False, repair: bool = False, tree: bool = False,
+              floating: bool = False) -> Description:
+    """Read the serial chain `base` -> `tip` of a URDF file as a Description.
+
+    `base` defaults to the root link, `tip` to the one leaf body below it; the joints named in
+    `lock` are held at 0 (rigid). `name` is the generated code's prefix (default: the <robot
+    name>, made an identifier). Only the inertial data the chain uses is judged: a lumped link's
+    non-physical data is let through and reported in the Description's `repairs` (refused when
+    `strict`); a moving link's is refused unless `repair`, which clamps every non-physical inertia
+    that enters (see the module's docstring). Raises ModelError naming the file, joint or link, and
+    field.
+
+    With `tree` (or `floating`) it reads every moving joint below `base` instead, no tip: a
+    kinematic tree numbered as Pinocchio numbers it (`_tree_order`), each link's parent in the
+    Robot's `parents`; `floating` makes the base a free body (Pinocchio's free-flyer), its lumped
+    inertial data judged as a moving link's.
+    """
+    if strict and repair:
+        raise ModelError(f"{path}: --strict refuses what --repair would clamp; pass one of them")
+    whole = tree or floating
+    path = Path(os.fspath(path))
+    where = str(path)
+    data = _read_bytes(path)
+    root = _parse_xml(data, where)
+    robot_id = _checked_name(name, root, where)
+    urdf_tree = _read_tree(root, where)
+    lock = [lock] if isinstance(lock, str) else list(lock)
+    _check_names(urdf_tree, base, tip, lock)
+    base = base if base is not None else _root(urdf_tree)
+    if whole:
+        if tip is not None:
+            raise ModelError(f"{where}: --tip chooses a serial chain; a tree (--tree, --floating) takes every joint")
+        robot, chain, repairs = _load_tree(urdf_tree, where, robot_id, base, lock, strict, repair, floating)
+    else:
+        robot, chain, repairs = _load_chain(urdf_tree, where, robot_id, base, tip, lock, strict, repair)
     title = root.attrs.get("name") or robot_id
     if len(title) > MAX_TEXT:
         raise ModelError(f"{where}: the <robot name> is longer than {MAX_TEXT} characters")
-    return Description(robot, title, "urdf", (_assumption(chain, links, g),), source=where,
+    g = sp.Symbol("g", real=True)
+    return Description(robot, title, "urdf", (_assumption(chain, robot.links, g),), source=where,
                        sha256=hashlib.sha256(data).hexdigest(), repairs=tuple(repairs))

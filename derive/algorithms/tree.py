@@ -1,0 +1,222 @@
+"""The customized Newton-Euler recursion over a kinematic tree, on a fixed or a floating base.
+
+The same recorded straight-line programs as the chain's (`derive.algorithms.customized`): each
+link's motion comes from its parent's (`Recursion.link_motion`), each link's load gathers its
+children's (`Recursion.with_child`), and the composite-rigid-body mass matrix carries each
+composite to its parent, so M_ij is built only where one of i, j is an ancestor of the other
+(everything else is an exact zero). The links are numbered as Pinocchio numbers them (parents
+first: derive.readers.urdf's `tree`), so one backward sweep sees every child before its parent.
+
+A floating base follows Pinocchio's free-flyer: q = [x, y, z, qx, qy, qz, qw, joints], the
+quaternion (qx, qy, qz, qw) of the base's orientation in the world assumed unit (the caller
+normalises it; it is not checked), v = [linear, angular velocity of the base in the base frame,
+joint rates] and its derivative a; the base's generalized force is the wrench [force, moment]
+about the base's origin in the base frame. The base's classical acceleration a_lin + omega x
+v_lin, with gravity turned into the base frame, starts the forward pass.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import sympy as sp
+
+from derive.algorithms.customized import (
+    LinkMotion,
+    Recorder,
+    Recursion,
+    body_form,
+    carried_composite,
+    load_to_parent,
+    named_symmetric,
+    program_parts,
+    unit_load,
+)
+from derive.algorithms.placement import PRISMATIC, Body, Chain
+from derive.model import Robot
+from derive.model.inertia import tensor
+
+BASE_POSITION = ("base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw")
+BASE_VELOCITY = ("base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz")
+
+
+def base_symbols(robot: Robot) -> tuple:
+    """(q, v, a) of a floating base (7, 6 and 6 symbols), () each on a fixed base."""
+    if not robot.floating:
+        return (), (), ()
+    position = tuple(sp.Symbol(n, real=True) for n in BASE_POSITION)
+    velocity = tuple(sp.Symbol(n, real=True) for n in BASE_VELOCITY)
+    acceleration = tuple(sp.Symbol(f"{n}_d", real=True) for n in BASE_VELOCITY)
+    return position, velocity, acceleration
+
+
+def base_rotation(quaternion: Sequence) -> sp.Matrix:
+    """The rotation (base to world) of a unit quaternion (x, y, z, w)."""
+    x, y, z, w = quaternion
+    return sp.Matrix([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def base_body(robot: Robot) -> Body:
+    """A floating base's lumped body in the base frame."""
+    m, com, inertia = robot.base_inertial
+    return Body(m, sp.ImmutableMatrix(com), sp.ImmutableMatrix(tensor(inertia)))
+
+
+class TreeRecursion(Recursion):
+    """Newton-Euler over a tree (`chain.parents`), recorded as the chain's; on a floating base the
+    base body is `bodies[n]` and `base_load` holds its wrench after `backward`."""
+
+    def __init__(self, chain: Chain, robot: Robot, recorder: Recorder | None = None):
+        bodies = tuple(body_form(b, True) for b in chain.bodies)
+        if robot.floating:
+            bodies += (body_form(base_body(robot), True),)
+        super().__init__(chain, robot, recorder, barycentric=True, bodies=bodies)
+        self.base_load: tuple | None = None
+        self.base_motion: LinkMotion | None = None
+
+    def base(self, base_state: tuple, gravity: bool) -> LinkMotion:
+        """The base's omega, omegadot, vdot (gravity as the base acceleration -g) and U: at rest on a
+        fixed base; from (quaternion, v, a) on a floating one."""
+        zero, g = sp.zeros(3, 1), sp.Matrix(self.chain.gravity)
+        if not self.robot.floating:
+            return LinkMotion(zero, zero, self.rec.vector(-g) if gravity else zero, sp.zeros(3, 3))
+        quaternion, v, a = base_state
+        omega, omegad = self.rec.vector(v[3:6]), self.rec.vector(a[3:6])
+        vdot = sp.Matrix(a[0:3]) + omega.cross(sp.Matrix(v[0:3]))
+        if gravity:
+            rotation = base_rotation([self.rec.name(e) for e in quaternion])
+            vdot -= rotation.T * g
+        return LinkMotion(omega, omegad, self.rec.vector(vdot), self._u(omega, omegad))
+
+    def forward(self, q: Sequence, qd: Sequence, qdd: Sequence, gravity: bool = True, base_state: tuple = ()) -> list:
+        """Every link's motion from its parent's (the base's for -1)."""
+        self.base_motion = root = self.base(base_state, gravity)
+        links: list[LinkMotion] = []
+        for i, parent in enumerate(self.chain.parents):
+            links.append(self.link_motion(i, root if parent < 0 else links[parent], q, qd, qdd))
+        return links
+
+    def backward(self, q: Sequence, links: Sequence) -> list:
+        """f_i, n_i of every link, children gathered before their parent; the base's wrench too."""
+        n = self.chain.n
+        out: list = [None] * n
+        for i in reversed(range(n)):
+            load = self.loads(i, links[i])
+            for c in self.children(i):
+                load = self.with_child(q, c, load, out[c])
+            out[i] = load
+        if self.robot.floating and self.base_motion is not None:
+            load = self.loads(n, self.base_motion)
+            for c in self.children(-1):
+                load = self.with_child(q, c, load, out[c])
+            self.base_load = load
+        return out
+
+    def children(self, i: int) -> list:
+        """The links whose parent is link i (-1: the base), in order."""
+        return [c for c, parent in enumerate(self.chain.parents) if parent == i]
+
+
+def inverse_dynamics(chain: Chain, robot: Robot, gravity: bool = True, velocity: bool = True,
+                     acceleration: bool = True, friction: bool = True) -> tuple:
+    """(recorder, tau): the generalized forces (the base's wrench first on a floating base) for
+    the robot's state, velocities and accelerations left out (zero) where asked."""
+    recursion = TreeRecursion(chain, robot)
+    position, base_v, base_a = base_symbols(robot)
+    n = chain.n
+    qd = robot.qd if velocity else (0,) * n
+    qdd = robot.qdd if acceleration else (0,) * n
+    state = (position[3:7], base_v if velocity else (0,) * 6, base_a if acceleration else (0,) * 6)
+    tau = recursion.joint_forces(robot.q, qd, qdd, gravity, friction) if not robot.floating else \
+        _floating_forces(recursion, robot, qd, qdd, state, gravity, friction)
+    return recursion.rec, tau
+
+
+def _floating_forces(recursion, robot, qd, qdd, state, gravity, friction) -> list:
+    # joint_forces with the base's state handed to the forward pass, the base's wrench first
+    loads = recursion.backward(robot.q, recursion.forward(robot.q, qd, qdd, gravity, state))
+    tau = []
+    for i, (p, (f, n)) in enumerate(zip(recursion.chain.placements, loads)):
+        value = p.gain * (f[2] if p.joint == PRISMATIC else n[2])
+        if friction:
+            body = recursion.chain.bodies[i]
+            value = value + body.fv * qd[i] + body.fc * sp.sign(qd[i]) + body.Ia * qdd[i]
+        tau.append(value)
+    force, moment = recursion.base_load
+    return [*force, *moment, *tau]
+
+
+def mass_matrix(chain: Chain, robot: Robot) -> tuple:
+    """(recorder, M) by composite rigid bodies over the tree: each link's composite carried to its
+    parent, M_ij = joint j's unit motion against composite j carried down to each ancestor i (and
+    to the base's six directions on a floating base). Zero unless i, j are on one branch."""
+    recursion = TreeRecursion(chain, robot)
+    rec, n, parents = recursion.rec, chain.n, chain.parents
+    composite = list(recursion.bodies)
+    for i in reversed(range(n)):
+        target = parents[i] if parents[i] >= 0 else (n if robot.floating else None)
+        if target is not None:
+            own_mass, own_first, own_inertia = composite[i]
+            mass, first, inertia = carried_composite(recursion, i, own_mass, own_first, own_inertia, robot.q)
+            m, h, j = composite[target]
+            composite[target] = (rec.name(m + mass), rec.vector(h + first), named_symmetric(rec, j + inertia))
+    k = 6 if robot.floating else 0
+    out = sp.zeros(n + k, n + k)
+    for j in range(n):
+        _column(recursion, composite[j], j, out, k)
+    if robot.floating:
+        out[:6, :6] = _base_block(rec, composite[n])
+    return rec, out
+
+
+def _column(recursion, body, j, out, k) -> None:
+    # M_ij for joint j and its ancestors i, then (floating) the base's rows
+    chain, q = recursion.chain, recursion.robot.q
+    force, moment = unit_load(chain.placements[j], body)
+    i = j
+    while i >= 0:
+        p = chain.placements[i]
+        out[k + j, k + i] = out[k + i, k + j] = p.gain * (force[2] if p.joint == PRISMATIC else moment[2]) + (
+            chain.bodies[i].Ia if i == j else 0)
+        if chain.parents[i] >= 0 or k:
+            force, moment = load_to_parent(recursion, i, force, moment, q)
+        i = chain.parents[i]
+    if k:
+        wrench = [*recursion.rec.vector(force), *recursion.rec.vector(moment)]
+        for r in range(6):
+            out[r, k + j] = out[k + j, r] = wrench[r]
+
+
+def _base_block(rec, body) -> sp.Matrix:
+    # the whole robot's spatial inertia about the base origin: unit linear then angular accelerations
+    m, h, inertia = body
+    block = sp.zeros(6, 6)
+    for c in range(3):
+        e = sp.Matrix([int(r == c) for r in range(3)])
+        block[:3, c], block[3:, c] = m * e, h.cross(e)
+        block[:3, 3 + c], block[3:, 3 + c] = e.cross(h), inertia * e
+    return block.applyfunc(rec.name)
+
+
+# -- the generated functions ------------------------------------------------------------------
+
+_CALLS = {"inverse_dynamics": {}, "nonlinear_effects": {"acceleration": False},
+          "gravity": {"velocity": False, "acceleration": False, "friction": False}}
+
+
+def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
+    """[(temporaries, reduced)] of the generated function `name` over the tree."""
+    if name == "mass_matrix":
+        rec, m = mass_matrix(chain, robot)
+        return [program_parts(rec, list(m))]
+    rec, tau = inverse_dynamics(chain, robot, **_CALLS[name])
+    return [program_parts(rec, tau)]
+
+
+def _builder(name: str):
+    return lambda robot, chain: function_candidates(name, robot, chain)
+
+
+# The generated functions of a tree robot, as customized.FUNCTIONS lists a chain's
+FUNCTIONS = {name: _builder(name) for name in ("inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity")}
