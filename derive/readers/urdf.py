@@ -772,11 +772,13 @@ def _tree_links(tree: _Tree, base: str, order: list, strict: bool, repair: bool)
 
 def _base_inertial(tree: _Tree, base: str, order: list, strict: bool, repair: bool) -> tuple:
     """(base_inertial, repairs): a floating base's lumped body (m, com, inertia about the com) in the
-    base frame, judged as a moving link's."""
+    base frame. Every link of it is judged as a lumped link (the base link is often a dummy with a
+    placeholder inertia, HyQ's and Go1's): only the whole body must be physical."""
     body = _rigid_body(tree, base, {j.name for j, _ in order})
-    inertials, found = _judged(tree, body, base, strict, repair)
+    head = f"{base} (the floating base)"  # no link of the body is its own head: all are lumped
+    inertials, found = _judged(tree, body, head, strict, repair)
     m, com, inertia = _lumped(body, inertials)
-    _check_lumped(f"{tree.where}: the floating base", base, (m, com, inertia), found)
+    _check_lumped(f"{tree.where}: the floating base", head, (m, com, inertia), found)
     return (_folded(m), tuple(_folded(c) for c in com),
             tuple(_folded(inertia[r, c]) for r, c in INERTIA_ENTRIES)), found
 

@@ -1,0 +1,158 @@
+"""Kinematic trees and floating bases (derive.algorithms.tree, derive.readers.urdf's `tree`) against
+Pinocchio built from the same URDF: the joints' numbering and parents, and the generated Python's
+inverse dynamics, mass matrix, nonlinear effects and gravity at random states (1e-9 relative); on a
+floating base (Pinocchio's free-flyer) the recorded programs themselves, at random unit quaternions."""
+import importlib.util
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import sympy as sp
+from urdf_robots import configuration, urdf_path
+
+from derive import backends
+from derive.algorithms import tree
+from derive.algorithms.customized import customizable_chain
+from derive.app import Stages, derive_robot
+from derive.lowering.catalogue import tree_arguments
+from derive.model import ModelError
+from derive.readers.urdf import load_urdf
+from derive.simplification import trig_pairs
+
+SOLO12 = "solo_description/robots/solo12.urdf"
+BAXTER = "baxter_description/urdf/baxter.urdf"
+BAXTER_GRIPPERS = [f"{s}_gripper_{f}_finger_joint" for s in "lr" for f in "lr"]
+TREES = {"solo12": (SOLO12, []), "anymal_c": ("anymal_c_simple_description/urdf/anymal.urdf", []),
+         "hyq": ("hyq_description/robots/hyq_no_sensors.urdf", []), "baxter": (BAXTER, BAXTER_GRIPPERS)}
+RTOL = 1e-9
+
+
+def pinocchio_model(relative, lock=(), floating=False):
+    """Pinocchio's model of the file (free-flyer root if `floating`), `lock` held at neutral."""
+    path = str(urdf_path(relative))
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()) if floating else pin.buildModelFromUrdf(path)
+    if lock:
+        model = pin.buildReducedModel(model, [model.getJointId(name) for name in lock], pin.neutral(model))
+    return model
+
+
+@pytest.mark.parametrize("robot", sorted(TREES))
+def test_joints_are_numbered_and_parented_as_pinocchio_numbers_them(robot):
+    relative, lock = TREES[robot]
+    model = pinocchio_model(relative, lock)
+    read = load_urdf(urdf_path(relative), tree=True, lock=lock).robot
+    assert [link.origin.name for link in read.links] == list(model.names)[1:]
+    assert [p + 1 for p in read.parents] == list(model.parents)[1:]
+
+
+def test_a_mimic_joint_is_refused_by_name_unless_locked():
+    with pytest.raises(ModelError, match="l_gripper_r_finger_joint"):
+        load_urdf(urdf_path(BAXTER), tree=True)
+
+
+def test_a_tree_takes_no_tip():
+    with pytest.raises(ModelError, match="--tip"):
+        load_urdf(urdf_path(SOLO12), tree=True, tip="FL_FOOT")
+
+
+def generated_python(description, tmp_path):
+    """The generated Python module of `description`, imported."""
+    files = derive_robot(description, Stages(False), (backends.PYTHON,))
+    (rel, text), = ((k, v) for k, v in files.items() if k.endswith(".py"))
+    path = tmp_path / "tree_robot.py"
+    path.write_text(text)
+    spec = importlib.util.spec_from_file_location("tree_robot", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def references(model, q, v, a) -> dict:
+    """Pinocchio's rnea, crba (both triangles), nonLinearEffects and computeGeneralizedGravity."""
+    data = model.createData()
+    mass = pin.crba(model, data, q).copy()
+    return {"inverse_dynamics": pin.rnea(model, data, q, v, a).copy(), "mass_matrix": np.triu(mass) + np.triu(mass, 1).T,
+            "nonlinear_effects": pin.nonLinearEffects(model, data, q, v).copy(),
+            "gravity": pin.computeGeneralizedGravity(model, data, q).copy()}
+
+
+def assert_close(got: dict, ref: dict) -> None:
+    for name, value in ref.items():
+        scale = max(1.0, float(np.max(np.abs(value))))
+        np.testing.assert_allclose(np.asarray(got[name], dtype=float), value, rtol=0, atol=RTOL * scale, err_msg=name)
+
+
+def parameters(robot) -> dict:
+    """The URDF's parameter set without friction or armature (Pinocchio's rnea has neither)."""
+    values = {s.name: 0.0 for s in robot.parameters}
+    values["g"] = 9.81
+    return values
+
+
+def check_fixed_base(relative, lock, tmp_path, samples=4):
+    description = load_urdf(urdf_path(relative), tree=True, lock=lock, name="tree_robot")
+    gen, model = generated_python(description, tmp_path), pinocchio_model(relative, lock)
+    p, rng = parameters(description.robot), np.random.default_rng(27)
+    for _ in range(samples):
+        q, v, a = rng.uniform(-np.pi, np.pi, model.nv), rng.normal(size=model.nv), rng.normal(size=model.nv)
+        got = {"inverse_dynamics": gen.inverse_dynamics(q, v, a, p), "mass_matrix": gen.mass_matrix(q, p),
+               "nonlinear_effects": gen.nonlinear_effects(q, v, p), "gravity": gen.gravity(q, p)}
+        assert_close(got, references(model, configuration(model, q), v, a))
+
+
+def test_solo12_fixed_base_generated_python_matches_pinocchio(tmp_path):
+    check_fixed_base(SOLO12, [], tmp_path)
+
+
+@pytest.mark.slow
+def test_baxter_both_arms_generated_python_matches_pinocchio(tmp_path):
+    check_fixed_base(BAXTER, BAXTER_GRIPPERS, tmp_path)
+
+
+@pytest.mark.slow
+def test_anymal_c_fixed_base_generated_python_matches_pinocchio(tmp_path):
+    check_fixed_base(TREES["anymal_c"][0], [], tmp_path)
+
+
+def test_the_mass_matrix_has_the_trees_sparsity():
+    robot = load_urdf(urdf_path(SOLO12), tree=True).robot
+    _, m = tree.mass_matrix(customizable_chain(robot), robot)
+    legs = [i // 3 for i in range(robot.n)]
+    assert all((m[i, j] == 0) == (legs[i] != legs[j]) for i in range(robot.n) for j in range(robot.n))
+
+
+def evaluator(robot, name):
+    """A numeric function (q, v, a, p) of the recorded program `name` over the tree."""
+    temporaries, outputs = tree.function_candidates(name, robot, customizable_chain(robot))[0]
+    args = tree_arguments(robot)
+    inputs = [s for key in ("q", "qd", "qdd") for s in args[key].symbols]
+    trig = [(c, sp.cos(q)) for q, c, _ in trig_pairs(robot)] + [(s, sp.sin(q)) for q, _, s in trig_pairs(robot)]
+    lines = [f"{s} = {sp.pycode(e)}" for s, e in trig + list(temporaries)]
+    lines.append(f"out = [{', '.join(sp.pycode(e) for e in outputs)}]")
+    code = compile("\n".join(lines), name, "exec")
+
+    def evaluate(q, v, a, p):
+        scope = {"math": __import__("math"), **{s.name: x for s, x in zip(inputs, [*q, *v, *a])}, **p}
+        exec(code, scope)
+        return scope["out"]
+    return evaluate
+
+
+def floating_state(rng, model, n):
+    quaternion = rng.normal(size=4)
+    quaternion /= np.linalg.norm(quaternion)
+    q = np.concatenate([rng.normal(size=3), quaternion, rng.uniform(-np.pi, np.pi, n)])
+    return q, rng.normal(size=model.nv), rng.normal(size=model.nv)
+
+
+@pytest.mark.parametrize("relative", [SOLO12, pytest.param(TREES["anymal_c"][0], marks=pytest.mark.slow)])
+def test_floating_base_programs_match_pinocchios_free_flyer(relative):
+    robot = load_urdf(urdf_path(relative), floating=True).robot
+    model = pinocchio_model(relative, floating=True)
+    functions = {name: evaluator(robot, name) for name in tree.FUNCTIONS}
+    p, rng = parameters(robot), np.random.default_rng(7)
+    for _ in range(3):
+        q, v, a = floating_state(rng, model, robot.n)
+        got = {name: f(q, v, a, p) for name, f in functions.items()}
+        got["mass_matrix"] = np.reshape(got["mass_matrix"], (model.nv, model.nv))
+        assert_close(got, references(model, q, v, a))
