@@ -80,6 +80,10 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     """Every stage up to printing for one robot description: kinematics, inverse kinematics, the
     closed forms the document prints, a paper's results, and each generated function lowered."""
     robot = description.robot
+    if robot.floating:
+        raise ModelError(f"{description.source}: a floating base's dynamics are derived (derive.algorithms.tree) "
+                         f"but not generated yet: the code's inputs are all NQ long, the free-flyer's q is NQ + 7 "
+                         f"and its velocity NQ + 6; use --tree for the fixed base")
     paper = plugins.paper(description.paper) if description.paper else None
     family = plugins.inverse_kinematics(description.inverse_kinematics) if description.inverse_kinematics else None
     expanded_arm = arm_matrix_pays(robot)

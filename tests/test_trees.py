@@ -2,12 +2,15 @@
 Pinocchio built from the same URDF: the joints' numbering and parents, and the generated Python's
 inverse dynamics, mass matrix, nonlinear effects and gravity at random states (1e-9 relative); on a
 floating base (Pinocchio's free-flyer) the recorded programs themselves, at random unit quaternions."""
+import ctypes
 import importlib.util
+import subprocess
 
 import numpy as np
 import pinocchio as pin
 import pytest
 import sympy as sp
+from generated_code import find_tool
 from urdf_robots import configuration, urdf_path
 
 from derive import backends
@@ -156,3 +159,31 @@ def test_floating_base_programs_match_pinocchios_free_flyer(relative):
         got = {name: f(q, v, a, p) for name, f in functions.items()}
         got["mass_matrix"] = np.reshape(got["mass_matrix"], (model.nv, model.nv))
         assert_close(got, references(model, q, v, a))
+
+
+def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
+    description = load_urdf(urdf_path(SOLO12), tree=True, name="tree_robot")
+    files = derive_robot(description, Stages(False), (backends.C,))
+    for rel, text in files.items():
+        (tmp_path / rel.split("/")[-1]).write_text(text)
+    lib_path = tmp_path / "libtree.so"
+    subprocess.run([find_tool("cc"), "-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o",
+                    str(lib_path), str(tmp_path / "tree_robot.c"), "-lm"], check=True)
+    lib, model = ctypes.CDLL(str(lib_path)), pinocchio_model(SOLO12)
+    p = np.array([parameters(description.robot)[s.name] for s in description.robot.parameters])
+    rng = np.random.default_rng(3)
+    q, v, a = rng.uniform(-np.pi, np.pi, model.nv), rng.normal(size=model.nv), rng.normal(size=model.nv)
+    got = {}
+    for name, inputs, size in (("inverse_dynamics", (q, v, a), model.nv), ("mass_matrix", (q,), model.nv ** 2),
+                               ("nonlinear_effects", (q, v), model.nv), ("gravity", (q,), model.nv)):
+        arrays = [np.ascontiguousarray(x, float) for x in (p, *inputs)] + [np.full(size, np.nan)]
+        getattr(lib, f"tree_robot_{name}").restype = None
+        getattr(lib, f"tree_robot_{name}")(*(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for x in arrays))
+        got[name] = arrays[-1].reshape((model.nv, model.nv)) if name == "mass_matrix" else arrays[-1]
+    assert_close(got, references(model, configuration(model, q), v, a))
+
+
+def test_a_floating_base_is_not_generated_yet():
+    description = load_urdf(urdf_path(SOLO12), floating=True)
+    with pytest.raises(ModelError, match="floating base"):
+        derive_robot(description, Stages(False), (backends.PYTHON,))

@@ -89,8 +89,10 @@ def tree_specs(robot: Robot) -> tuple:
         return FunctionSpec(name, doc, inputs, (Output(output, None, doc_out, dims, (nv, 1)),))
 
     square = ("NV", "NV") if robot.floating else ("NQ", "NQ")
+    parents = ", ".join(str(p + 1) for p in robot.parents)
     return (
-        vector("inverse_dynamics", "Generalized forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd).",
+        vector("inverse_dynamics", "Generalized forces tau = M(q) qdd + c(q, qd) + g(q) + friction(qd). The joints in "
+               f"Pinocchio's order, the parent of joint i (lambda(i), 1-based, 0 the base): ({parents}).",
                (a["q"], a["qd"], a["qdd"]), "tau", "generalized forces (N m, N; the base's force and moment first)"),
         FunctionSpec("mass_matrix", "Mass matrix M(q) by composite rigid bodies, armature included.", (a["q"],),
                      (Output("M", None, f"{nv}x{nv} symmetric, row-major", square, (nv, nv)),)),
