@@ -93,11 +93,18 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     """Every stage up to printing for one robot description: kinematics, inverse kinematics, the
     closed forms the document prints, a paper's results, and each generated function lowered."""
     robot = description.robot
+    if robot.floating:
+        raise ModelError(f"{description.source}: a floating base's dynamics are derived (derive.algorithms.tree) "
+                         f"but not generated yet: the code's inputs are all NQ long, the free-flyer's q is NQ + 7 "
+                         f"and its velocity NQ + 6; use --tree for the fixed base")
     paper = plugins.paper(description.paper) if description.paper else None
-    geometry = stages.run("classify axes", classify, robot)
-    stages.notes.append(f"{robot.name}: " + (f"closed-form family {description.inverse_kinematics} (named by the "
-                                              f"description)" if description.inverse_kinematics else geometry.summary()))
-    named = description.inverse_kinematics or geometry.family
+    serial = not robot.is_tree  # a tree has its dynamics only (derive.algorithms.tree), none of the chain's extras
+    geometry = stages.run("classify axes", classify, robot) if serial else None
+    if geometry is not None:
+        stages.notes.append(f"{robot.name}: " + (f"closed-form family {description.inverse_kinematics} (named by "
+                                                  f"the description)" if description.inverse_kinematics else
+                                                  geometry.summary()))
+    named = description.inverse_kinematics or (geometry.family if geometry is not None else None)
     family = plugins.inverse_kinematics(named) if named else None
     expanded_arm = arm_matrix_pays(robot)
     if expanded_arm:
@@ -109,19 +116,21 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     results = paper.derive(robot, dynamics, ik, stages) if paper else None
     specs = stages.run("function specs", function_specs, robot)
     programs = stages.run("cse", lambda: [cse_program(s, robot) for s in specs])
-    programs = cheapest_forward_dynamics(programs, robot)  # or the templates' Cholesky, where cheaper
-    programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
+    if serial:
+        programs = cheapest_forward_dynamics(programs, robot)  # or the templates' Cholesky, where cheaper
+        programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
     stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
-    chain = customizable_chain(robot)
+    chain = customizable_chain(robot) if serial else None
     coriolis, potential = stages.run("coriolis, energies", closed_form_energies, robot, dynamics) if dynamics else (None, None)
     derivation = Derivation(
         robot, description.title, programs, tuple(description.assumptions), family.program(robot, ik) if family else None,
         ik, dynamics, paper.supplement(robot, dynamics, results) if paper else None, expanded_arm,
-        Path(description.source).name, link_transforms(robot), arm_matrix(robot) if expanded_arm else None,
+        Path(description.source).name, link_transforms(robot) if serial else (),
+        arm_matrix(robot) if expanded_arm else None,
         coriolis, potential, robot_base_parameters(robot) if chain is not None else None, description.repairs,
         stages.run("listing", inverse_dynamics_listing, chain, robot) if chain is not None else None,
-        None if dynamics else stages.run("short closed forms", short_forms, robot, programs),
-        geometry.summary())
+        None if dynamics or not serial else stages.run("short closed forms", short_forms, robot, programs),
+        geometry.summary() if geometry is not None else "")
     return Derived(derivation, paper, results)
 
 
