@@ -20,7 +20,7 @@ from derive.algorithms.closed_forms import short_forms
 from derive.algorithms.customized import customizable_chain
 from derive.algorithms.dynamics import closed_form_energies, derive_dynamics
 from derive.algorithms.kinematics import arm_matrix, link_transforms
-from derive.algorithms.listing import inverse_dynamics_listing
+from derive.algorithms.listing import inverse_dynamics_listing, mass_matrix_listing
 from derive.algorithms.placement import is_right_angled
 from derive.algorithms.regressor import robot_base_parameters
 from derive.ir import Derivation, Description, operation_count
@@ -130,7 +130,8 @@ def derive_description(description: Description, stages: Stages) -> Derived:
         coriolis, potential, robot_base_parameters(robot) if chain is not None else None, description.repairs,
         stages.run("listing", inverse_dynamics_listing, chain, robot) if chain is not None else None,
         None if dynamics or not serial else stages.run("short closed forms", short_forms, robot, programs),
-        geometry.summary() if geometry is not None else "")
+        geometry.summary() if geometry is not None else "",
+        stages.run("mass matrix listing", mass_matrix_listing, chain, robot) if chain is not None else None)
     return Derived(derivation, paper, results)
 
 

@@ -406,3 +406,4 @@ class Derivation:
     listing: Listing | None = None  # the inverse dynamics as the customized recursion, for the document
     short: ShortForms | None = None  # the dynamics' entries that are short in closed form, for the document
     axes: str = ""  # the axes' classification in words (derive.algorithms.axes): the family, or why none
+    mass_listing: Listing | None = None  # the mass matrix by composite bodies, for the document

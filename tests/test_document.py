@@ -150,50 +150,66 @@ def test_every_erratum_note_and_claim_has_its_latex_form():
     assert set(padhy.STATUS) == {errata.MATCHES, errata.MISPRINT, errata.STATIC_ONLY, errata.OMITTED}
 
 
-def _recursion_section(name: str) -> dict:
-    # the document's own model of the recursion section, from a fresh derivation of the shipped robot
+def _listing_sections(name: str) -> tuple:
+    # the document's own model of the two listings (inverse dynamics, mass matrix), from a fresh
+    # derivation of the shipped robot
     from derive.app import Stages, derive_description
     from derive.backends.latex.model import latex_model
     from derive.readers import ROBOTS, load
 
     derived = derive_description(load(ROBOTS / f"{name}.toml"), Stages(verbose=False))
-    section = latex_model(derived.derivation).recursion
-    assert section is not None, name
-    return section
+    model = latex_model(derived.derivation)
+    assert model.recursion is not None and model.mass_listing is not None, name
+    return model.recursion, model.mass_listing
+
+
+def _printed_values(equations, robot, p, q, qd, qdd) -> dict:
+    # every printed line evaluated in order from its own expression, at one state
+    import numpy as np
+
+    from derive.simplification import trig_pairs
+
+    values: dict = {s: p[s.name] for s in robot.parameters}
+    for k in range(robot.n):
+        values.update({robot.q[k]: q[k], robot.qd[k]: qd[k], robot.qdd[k]: qdd[k],
+                       sp.sign(robot.qd[k]): float(np.sign(qd[k]))})
+    for joint, c, s in trig_pairs(robot):
+        values[c], values[s] = np.cos(values[joint]), np.sin(values[joint])
+    for symbol, expr in equations:
+        values[symbol] = float(sp.sympify(expr).xreplace(values))
+    return values
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "planar2r" else pytest.mark.slow)
                                   for n in sorted(p.stem for p in (ROOT / "derive" / "robots").glob("*.toml"))])
 def test_the_printed_recursion_gives_pinocchios_joint_forces(name):
     # every printed intermediate evaluated in order from the very expressions the document prints
-    # (not the generated code), at random states and parameters: the printed tau against pinocchio.rnea
+    # (not the generated code), at random states and parameters: the printed tau against
+    # pinocchio.rnea, and the printed composite-body M against crba (armature added)
     import numpy as np
     import reference as ref
 
     from derive.readers import ROBOTS, load
-    from derive.simplification import trig_pairs
 
-    section = _recursion_section(name)
+    recursion, mass = _listing_sections(name)
     robot = load(ROBOTS / f"{name}.toml").robot
     rng = np.random.default_rng(11)
+    n = robot.n
     for _ in range(3):
         p = ref.random_chain_parameters(rng, robot)
         if name == "scara":
             p["Ia4"] = 1e-3  # the paper's link 4 has no inertia; any value works for inverse dynamics
-        q, qd, qdd = rng.uniform(-np.pi, np.pi, robot.n), rng.normal(size=robot.n), rng.normal(size=robot.n)
-        values: dict = {s: p[s.name] for s in robot.parameters}
-        for k in range(robot.n):
-            values.update({robot.q[k]: q[k], robot.qd[k]: qd[k], robot.qdd[k]: qdd[k],
-                           sp.sign(robot.qd[k]): float(np.sign(qd[k]))})
-        for joint, c, s in trig_pairs(robot):
-            values[c], values[s] = np.cos(values[joint]), np.sin(values[joint])
-        for symbol, expr in section["equations"]:
-            values[symbol] = float(sp.sympify(expr).xreplace(values))
-        tau = np.array([values[sp.Symbol(f"tau{i + 1}")] for i in range(robot.n)])
+        q, qd, qdd = rng.uniform(-np.pi, np.pi, n), rng.normal(size=n), rng.normal(size=n)
+        values = _printed_values(recursion["equations"], robot, p, q, qd, qdd)
+        tau = np.array([values[sp.Symbol(f"tau{i + 1}")] for i in range(n)])
         model, data = ref.pinocchio_model(robot, p)
         want = ref.pinocchio_inverse_dynamics(model, data, ref.numeric_chain(robot, p).links, q, qd, qdd)
         np.testing.assert_allclose(tau, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
-    assert section["lines"] == len(section["equations"]) and section["mul"] > 0
+        values = _printed_values(mass["equations"], robot, p, q, qd, qdd)
+        printed = np.array([[values[sp.Symbol(f"M{min(i, j) + 1}_{max(i, j) + 1}")] for j in range(n)] for i in range(n)])
+        want_m = ref.pinocchio_mass_matrix(model, data, q)
+        np.testing.assert_allclose(printed, want_m, rtol=1e-9, atol=1e-9 * np.abs(want_m).max())
+    assert recursion["lines"] == len(recursion["equations"]) and recursion["mul"] > 0
 
 
 def _section_pages(toc: str, title: str) -> int:

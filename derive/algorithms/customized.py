@@ -290,12 +290,14 @@ def inverse_dynamics(chain: Chain, robot: Robot, recursion: Recursion | None = N
     return recursion.rec, tau
 
 
-def mass_matrix_composite(chain: Chain, robot: Robot, bodies: tuple | None = None) -> tuple:
+def mass_matrix_composite(chain: Chain, robot: Robot, bodies: tuple | None = None,
+                          recursion: Recursion | None = None) -> tuple:
     """(recorder, M) by the composite-rigid-body algorithm: the inertia of links i..n about joint
     i's origin, accumulated from the tool inwards; M_ij is joint j's unit motion against it,
-    carried from frame i to frame j. Cheaper than n recursions for long chains."""
-    rec = Recorder()
-    recursion = Recursion(chain, robot, rec, barycentric=True, bodies=bodies)
+    carried from frame i to frame j. Cheaper than n recursions for long chains. `recursion` (with
+    its recorder) may be given, as the document's listing does to mark the passes."""
+    recursion = recursion or Recursion(chain, robot, Recorder(), barycentric=True, bodies=bodies)
+    rec = recursion.rec
     n = chain.n
     composite: list[tuple | None] = [None] * n
     mass, first, inertia = None, None, None
@@ -305,6 +307,7 @@ def mass_matrix_composite(chain: Chain, robot: Robot, bodies: tuple | None = Non
             mass, first, inertia = _carried(recursion, i + 1, mass, first, inertia, robot.q)
             m, h, j = rec.name(m + mass), rec.vector(h + first), _symmetric(rec, j + inertia)
         composite[i] = (m, h, j)
+        recursion._mark("composite", i, mc=[m], hc=h, Ic=j)
         mass, first, inertia = m, h, j
     out = sp.zeros(n, n)
     for j in range(n):
@@ -315,6 +318,7 @@ def mass_matrix_composite(chain: Chain, robot: Robot, bodies: tuple | None = Non
                 chain.bodies[i].Ia if i == j else 0)
             if i:
                 force, moment = _to_parent(recursion, i, force, moment, robot.q)
+        recursion._mark("column", j)
     return rec, out
 
 

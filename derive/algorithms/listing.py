@@ -8,11 +8,37 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms.customized import Recursion, body_variants
+from derive.algorithms.customized import Recursion, body_variants, mass_matrix_composite
 from derive.algorithms.placement import Chain
 from derive.ir import Listing
 from derive.model import Robot
 from derive.simplification import drop_dead, operation_counts
+
+
+def _recording(chain: Chain, robot: Robot) -> Recursion:
+    # the code's variant (regrouped barycentric), marking its passes and labelling its entries
+    barycentric, bodies = body_variants(chain, robot)[0]
+    recursion = Recursion(chain, robot, barycentric=barycentric, bodies=bodies)
+    recursion.marks, recursion.labels = [], {}
+    return recursion
+
+
+def _listing(recursion: Recursion, start: int, outputs: tuple) -> Listing:
+    # the recorded program's live lines split at the recursion's marks, the parameter groups (what
+    # was named before `start`) first
+    assignments = recursion.rec.assignments
+    live = {s for s, _ in drop_dead(assignments, [e for _, e in outputs])}
+    bounds = [("parameters", None, start), *(recursion.marks or [])]
+    blocks, begin = [], 0
+    for kind, link, end in bounds:
+        lines = tuple((s, e) for s, e in assignments[begin:end] if s in live)
+        if lines:
+            blocks.append((kind, link, lines))
+        begin = end
+    counts = operation_counts([e for _, _, lines in blocks for _, e in lines] + [e for _, e in outputs])
+    named = {s for s, _ in assignments}  # an input (q1_d as omega_1z) keeps its own name
+    labels = {s: label for s, label in (recursion.labels or {}).items() if s in named}
+    return Listing(tuple(blocks), labels, outputs, counts)
 
 
 def inverse_dynamics_listing(chain: Chain, robot: Robot) -> Listing:
@@ -20,22 +46,19 @@ def inverse_dynamics_listing(chain: Chain, robot: Robot) -> Listing:
     ("parameters", None) for the parameter groups the recursion reads, then ("forward", i) per link
     (omega, omegadot, vdot and U of link i), then per link from the tool inwards ("loads", i) (the
     inertial force F and moment N) and ("backward", i) (f, n); the outputs are tau_1 .. tau_n."""
-    barycentric, bodies = body_variants(chain, robot)[0]  # the code's variant: regrouped barycentric
-    recursion = Recursion(chain, robot, barycentric=barycentric, bodies=bodies)
-    recursion.marks, recursion.labels = [], {}
+    recursion = _recording(chain, robot)
     start = len(recursion.rec.assignments)
     tau = recursion.joint_forces(robot.q, robot.qd, robot.qdd)
-    live = {s for s, _ in drop_dead(recursion.rec.assignments, tau)}
-    assignments = recursion.rec.assignments
-    bounds = [("parameters", None, start), *recursion.marks]
-    blocks, begin = [], 0
-    for kind, link, end in bounds:
-        lines = tuple((s, e) for s, e in assignments[begin:end] if s in live)
-        if lines:
-            blocks.append((kind, link, lines))
-        begin = end
-    outputs = tuple((sp.Symbol(f"tau{i + 1}"), e) for i, e in enumerate(tau))
-    counts = operation_counts([e for _, _, lines in blocks for _, e in lines] + [e for _, e in outputs])
-    named = {s for s, _ in assignments}  # an input (q1_d as omega_1z) keeps its own name
-    labels = {s: label for s, label in recursion.labels.items() if s in named}
-    return Listing(tuple(blocks), labels, outputs, counts)
+    return _listing(recursion, start, tuple((sp.Symbol(f"tau{i + 1}"), e) for i, e in enumerate(tau)))
+
+
+def mass_matrix_listing(chain: Chain, robot: Robot) -> Listing:
+    """The mass matrix by composite bodies, as a Listing: the parameter groups, then ("composite",
+    i) from the tool inwards (the mass, first moment and inertia of links i..n about joint i's
+    origin), then ("column", j) (joint j's unit motion carried inwards); the outputs are M_ij, i <= j."""
+    recursion = _recording(chain, robot)
+    start = len(recursion.rec.assignments)
+    _, mass = mass_matrix_composite(chain, robot, recursion=recursion)
+    n = robot.n
+    return _listing(recursion, start, tuple((sp.Symbol(f"M{i + 1}_{j + 1}"), mass[i, j])
+                                            for i in range(n) for j in range(i, n)))

@@ -5,6 +5,8 @@ C and Python signature.
 """
 from __future__ import annotations
 
+import re
+
 from derive.backends.c.model import output_size
 from derive.backends.latex.document import BUDGET, EQUALS, Latex, text, width
 from derive.ir import Listing, Program, operation_count
@@ -12,8 +14,10 @@ from derive.model import Robot
 
 # the LaTeX of each labelled quantity of the recursion (derive.ir.Listing.labels), link i in frame i
 QUANTITIES = {"omega": r"\omega", "omegad": r"\dot\omega", "vdot": r"\dot v", "u": "U", "F": "F", "N": "N",
-              "f": "f", "n": "n"}
+              "f": "f", "n": "n", "mc": "m^{c}", "hc": "h^{c}", "Ic": "I^{c}"}
+MATRICES = ("u", "Ic")  # quantities labelled by their 3x3 entries (row-major), the others by axis
 AXES = "xyz"
+OUTPUT = re.compile(r"([A-Za-z]+)(\d+)(?:_(\d+))?")  # a listing's output: tau3, M2_5
 PER_ROW = 3  # equations side by side, when they are short enough
 GAP = 4.0  # the \qquad between two equations of a row, in letters
 
@@ -26,15 +30,19 @@ def notation(listing: Listing) -> dict:
         for symbol, _ in lines:
             if symbol in listing.labels:
                 quantity, link, k = listing.labels[symbol]
-                axis = AXES[k] if quantity != "u" else AXES[k // 3] + AXES[k % 3]
-                names[symbol.name] = f"{QUANTITIES[quantity]}_{{{link + 1},{axis}}}"
+                axis = AXES[k // 3] + AXES[k % 3] if quantity in MATRICES else "" if quantity == "mc" else AXES[k]
+                names[symbol.name] = f"{QUANTITIES[quantity]}_{{{link + 1}{',' + axis if axis else ''}}}"
             elif kind == "parameters":
                 groups += 1
                 names[symbol.name] = f"K_{{{groups}}}"
             else:
                 helpers += 1
                 names[symbol.name] = f"W_{{{helpers}}}"
-    names.update({s.name: rf"\tau_{{{s.name[3:]}}}" for s, _ in listing.outputs})
+    for symbol, _ in listing.outputs:  # tau3 -> tau_3, M2_5 -> M_25
+        match = OUTPUT.fullmatch(symbol.name)
+        assert match is not None, symbol  # the listings name their outputs so
+        base, i, j = match.groups()
+        names[symbol.name] = (r"\tau" if base == "tau" else base) + f"_{{{i}{j or ''}}}"
     return names
 
 
@@ -64,6 +72,10 @@ def _title(kind: str, link: int | None) -> str:
     if kind == "parameters" or link is None:
         return "Parameter groups"
     i = link + 1
+    if kind == "composite":
+        return rf"Composite body {i} (links {i} to $n$): $m^{{c}}_{{{i}}}$, $h^{{c}}_{{{i}}}$, $I^{{c}}_{{{i}}}$"
+    if kind == "column":
+        return rf"Column {i}: joint {i}'s unit acceleration, carried inwards"
     if kind == "forward":
         return rf"Forward, link {i}: $\omega_{{{i}}}$, $\dot\omega_{{{i}}}$, $\dot v_{{{i}}}$, $U_{{{i}}}$"
     return rf"Backward, link {i}: $F_{{{i}}}$, $N_{{{i}}}$, $f_{{{i}}}$, $n_{{{i}}}$"
@@ -87,7 +99,7 @@ def listing_section(listing: Listing | None, robot: Robot, extra: dict, program:
     equations = tuple(e for block in blocks for e in block["lines"]) + listing.outputs
     counts = dict(listing.counts)
     return {"blocks": [{"title": b["title"], "rows": _rows(tex, b["lines"])} for b in blocks],
-            "tau": _rows(tex, listing.outputs), "mul": counts.get("mul", 0), "add": counts.get("add", 0),
+            "outputs": _rows(tex, listing.outputs), "mul": counts.get("mul", 0), "add": counts.get("add", 0),
             "lines": len(equations), "code": _code_counts(program), "equations": equations}
 
 

@@ -51,6 +51,7 @@ class LatexModel:
     short: dict | None
     base: dict | None
     recursion: dict | None
+    mass_listing: dict | None
     inertials: list | None
     api: list
     functions: list | None
@@ -86,6 +87,8 @@ def latex_model(derivation: Derivation, backend=None) -> LatexModel:
         "base": base_parameter_section(derivation.base, tex),
         "recursion": listing_section(derivation.listing, robot, supplement.notation,
                                      next((p for p in derivation.programs if p.spec.name == "inverse_dynamics"), None)),
+        "mass_listing": listing_section(derivation.mass_listing, robot, supplement.notation,
+                                        next((p for p in derivation.programs if p.spec.name == "mass_matrix"), None)),
         "inertials": None if robot.is_dh else inertial_table(robot, tex),
         "api": using_the_code(robot, derivation.programs),
         # where neither T nor the closed forms are printed, what the generated code computes, and at what cost
