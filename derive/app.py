@@ -20,10 +20,10 @@ from derive.algorithms.closed_forms import short_forms
 from derive.algorithms.customized import customizable_chain
 from derive.algorithms.dynamics import closed_form_energies, derive_dynamics
 from derive.algorithms.kinematics import arm_matrix, link_transforms
-from derive.algorithms.listing import inverse_dynamics_listing, mass_matrix_listing
+from derive.algorithms.listing import inverse_dynamics_listing, mass_matrix_listing, program_listing
 from derive.algorithms.placement import is_right_angled
 from derive.algorithms.regressor import robot_base_parameters
-from derive.ir import Derivation, Description, operation_count
+from derive.ir import Derivation, Description, Listing, operation_count
 from derive.lowering import cheapest_forward_dynamics, cse_program, expanded_pays, function_specs, grouped_inverse_dynamics
 from derive.model import ModelError
 from derive.output import MANIFEST, Run
@@ -131,8 +131,16 @@ def derive_description(description: Description, stages: Stages) -> Derived:
         stages.run("listing", inverse_dynamics_listing, chain, robot) if chain is not None else None,
         None if dynamics or not serial else stages.run("short closed forms", short_forms, robot, programs),
         geometry.summary() if geometry is not None else "",
-        stages.run("mass matrix listing", mass_matrix_listing, chain, robot) if chain is not None else None)
+        stages.run("mass matrix listing", mass_matrix_listing, chain, robot) if chain is not None else None,
+        _forward_listing(programs, robot) if dynamics else None)
     return Derived(derivation, paper, results)
+
+
+def _forward_listing(programs: list, robot) -> Listing | None:
+    # the forward dynamics' kernel (LTDL, articulated body or M^-1 (tau - h)) as the document lists it
+    # beside the closed forms; None where the templates' Cholesky was cheaper
+    kernel = next((p for p in programs if p.spec.name == "forward_dynamics"), None)
+    return program_listing(kernel, robot) if kernel is not None else None
 
 
 def derive_robot(description: Description, stages: Stages, targets=backends.BACKENDS) -> dict:

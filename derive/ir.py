@@ -407,3 +407,4 @@ class Derivation:
     short: ShortForms | None = None  # the dynamics' entries that are short in closed form, for the document
     axes: str = ""  # the axes' classification in words (derive.algorithms.axes): the family, or why none
     mass_listing: Listing | None = None  # the mass matrix by composite bodies, for the document
+    forward_listing: Listing | None = None  # the forward dynamics kernel, where the closed forms are printed

@@ -273,3 +273,36 @@ def test_the_short_closed_forms_are_pinocchios(name):
                 assert abs(value(e) - coriolis[k // n, k % n]) <= 1e-9 * scale, (k, e)
         if short.potential is not None:
             assert abs(value(short.potential) - energy) <= 1e-9 * max(1.0, abs(energy))
+
+
+@pytest.mark.slow  # derives the robots
+@pytest.mark.parametrize("name", ["scara", "cobra600"])
+def test_the_printed_forward_dynamics_is_pinocchios_aba(name):
+    # the forward dynamics' program as the document prints it, evaluated line by line, against
+    # pinocchio.aba with the friction and armature of the same parameters
+    import numpy as np
+    import pinocchio as pin
+    import reference as ref
+
+    from derive.app import Stages, derive_description
+    from derive.backends.latex.model import latex_model
+    from derive.readers import ROBOTS, load
+
+    robot = load(ROBOTS / f"{name}.toml").robot
+    section = latex_model(derive_description(load(ROBOTS / f"{name}.toml"), Stages(verbose=False)).derivation).forward_listing
+    assert section is not None
+    rng = np.random.default_rng(3)
+    n = robot.n
+    for _ in range(3):
+        p = ref.random_chain_parameters(rng, robot)
+        q, qd, tau = rng.uniform(-np.pi, np.pi, n), rng.normal(size=n), rng.normal(size=n)
+        values = _printed_values([], robot, p, q, qd, np.zeros(n))
+        values.update({sp.Symbol(f"{s.name}_tau", real=True): t for s, t in zip(robot.q, tau)})
+        for symbol, expr in section["equations"]:
+            values[symbol] = float(sp.sympify(expr).xreplace(values))
+        qdd = np.array([values[s] for s in robot.qdd])
+        model, data = ref.pinocchio_model(robot, p)
+        links = ref.numeric_chain(robot, p).links
+        # aba of tau less the friction (pinocchio's model carries the armature)
+        want = pin.aba(model, data, q, qd, tau - ref.friction_numeric(links, qd, np.zeros(n)))
+        np.testing.assert_allclose(qdd, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())

@@ -10,7 +10,7 @@ import sympy as sp
 
 from derive.algorithms.customized import Recursion, body_variants, mass_matrix_composite
 from derive.algorithms.placement import Chain
-from derive.ir import Listing
+from derive.ir import Listing, Program
 from derive.model import Robot
 from derive.simplification import drop_dead, operation_counts
 
@@ -62,3 +62,16 @@ def mass_matrix_listing(chain: Chain, robot: Robot) -> Listing:
     n = robot.n
     return _listing(recursion, start, tuple((sp.Symbol(f"M{i + 1}_{j + 1}"), mass[i, j])
                                             for i in range(n) for j in range(i, n)))
+
+
+def program_listing(program: Program, robot: Robot) -> Listing:
+    """A lowered program (after CSE) as a Listing of one block: its temporaries in evaluation order,
+    then its outputs named after what they are (the joint accelerations as qdd_i, the pivots D_i);
+    for the forward dynamics of the robots whose dynamics the document prints in closed form."""
+    lines = tuple(program.temporaries)
+    outputs = []
+    for out, entries in program.outputs:
+        names = robot.qdd if out.name == "qdd" else [sp.Symbol(f"{out.name}{k + 1}") for k in range(len(entries))]
+        outputs += list(zip(names, entries))
+    counts = operation_counts([e for _, e in lines] + [e for _, e in outputs])
+    return Listing((("program", None, lines),), {}, tuple(outputs), counts)

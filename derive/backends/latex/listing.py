@@ -38,9 +38,10 @@ def notation(listing: Listing) -> dict:
             else:
                 helpers += 1
                 names[symbol.name] = f"W_{{{helpers}}}"
-    for symbol, _ in listing.outputs:  # tau3 -> tau_3, M2_5 -> M_25
+    for symbol, _ in listing.outputs:  # tau3 -> tau_3, M2_5 -> M_25; the robot's own (q1_dd) as they are
         match = OUTPUT.fullmatch(symbol.name)
-        assert match is not None, symbol  # the listings name their outputs so
+        if match is None:
+            continue
         base, i, j = match.groups()
         names[symbol.name] = (r"\tau" if base == "tau" else base) + f"_{{{i}{j or ''}}}"
     return names
@@ -69,6 +70,8 @@ def _rows(tex: Latex, lines) -> list:
 
 
 def _title(kind: str, link: int | None) -> str:
+    if kind == "program":
+        return "The program"
     if kind == "parameters" or link is None:
         return "Parameter groups"
     i = link + 1

@@ -25,6 +25,10 @@ from derive.backends.latex.document import (
 from derive.backends.latex.listing import listing_section, using_the_code
 from derive.ir import Decomposition, Derivation, Supplement
 
+# the forward dynamics' methods (derive.algorithms.articulated.METHODS) in the document's words
+METHODS = {"articulated_body": "articulated-body", "ltdl_solve": r"$L^{T} D L$ solve",
+           "inverse_times_forces": r"$M^{-1}(\tau - h)$"}
+
 
 @dataclass(frozen=True)
 class LatexModel:
@@ -52,6 +56,8 @@ class LatexModel:
     base: dict | None
     recursion: dict | None
     mass_listing: dict | None
+    forward_listing: dict | None
+    forward_method: str
     inertials: list | None
     api: list
     functions: list | None
@@ -89,6 +95,9 @@ def latex_model(derivation: Derivation, backend=None) -> LatexModel:
                                      next((p for p in derivation.programs if p.spec.name == "inverse_dynamics"), None)),
         "mass_listing": listing_section(derivation.mass_listing, robot, supplement.notation,
                                         next((p for p in derivation.programs if p.spec.name == "mass_matrix"), None)),
+        "forward_listing": listing_section(derivation.forward_listing, robot, supplement.notation, None),
+        "forward_method": METHODS.get(next((p.method for p in derivation.programs
+                                            if p.spec.name == "forward_dynamics"), ""), ""),
         "inertials": None if robot.is_dh else inertial_table(robot, tex),
         "api": using_the_code(robot, derivation.programs),
         # where neither T nor the closed forms are printed, what the generated code computes, and at what cost

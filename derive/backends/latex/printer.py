@@ -9,7 +9,7 @@ from sympy.printing.latex import LatexPrinter
 
 from derive.model import INERTIA_FIELDS
 
-_JOINT = re.compile(r"^q(\d+)(_d|_dd)?$")
+_JOINT = re.compile(r"^q(\d+)(_d|_dd|_tau)?$")  # q1_tau: joint 1's force, forward dynamics' input
 _TRIG = re.compile(r"^([CS])(\d+)$")
 _LINK = re.compile(r"^(m|cx|cy|cz|Ixx|Ixy|Ixz|Iyy|Iyz|Izz|fv|fc|Ia)(\d+)$")
 # Names of the inverse kinematics (derive.inverse_kinematics) and the tool pose.
@@ -23,10 +23,12 @@ def _indexed(base: str, index: str) -> str:
 
 def latex_symbol_name(name: str, prismatic: frozenset | set = frozenset()) -> str:
     """The textbook LaTeX for a symbol name: q1 -> \\theta_1 (d_3 for a prismatic joint 3),
-    q1_d -> \\dot\\theta_1, C12 -> C_{12}, Ixx2 -> I_{xx2}, Ia1 -> I_{a1}, phi -> \\phi, l1 -> l_1."""
+    q1_d -> \\dot\\theta_1, q1_tau -> \\tau_1, C12 -> C_{12}, Ixx2 -> I_{xx2}, Ia1 -> I_{a1}, phi -> \\phi, l1 -> l_1."""
     joint = _JOINT.match(name)
     if joint:
         index, rate = joint.groups()
+        if rate == "_tau":
+            return _indexed(r"\tau", index)
         base = _indexed("d" if int(index) in prismatic else r"\theta", index)
         space = "" if base.startswith("\\") else " "  # \dot\theta_1, \dot d_3
         return {None: base, "_d": r"\dot" + space + base, "_dd": r"\ddot" + space + base}[rate]
