@@ -123,6 +123,16 @@ def test_generated_code_matches_pinocchio(name, derived, tmp_path):
             "aba": (py.forward_dynamics(q, qd, applied, p), _c_forward_dynamics(lib, name, pv, q, qd, applied),
                     qdd_aba),
         }
+        # M^-1 and the forward dynamics' derivatives (Python), from Pinocchio's M and RNEA derivatives:
+        # d qdd / dx = -M^-1 d tau / dx at qdd = FD (Carpentier and Mansard), viscous friction on the
+        # diagonal of d tau / d qd
+        minv = np.linalg.inv(m)
+        dtau_dq, dtau_dqd, _ = pin.computeRNEADerivatives(model, data, x, qd, qdd_aba)
+        fv = np.array([p[f"fv{i}"] for i in range(1, n + 1)])
+        want_fd = (-minv @ dtau_dq, -minv @ (dtau_dqd + np.diag(fv)), minv)
+        got_fd = py.forward_dynamics_derivatives(q, qd, applied, p)
+        checks["minv"] = (py.mass_matrix_inverse(q, p), py.mass_matrix_inverse(q, p), minv)
+        checks["fd_derivatives"] = (np.concatenate(got_fd), np.concatenate(got_fd), np.concatenate(want_fd))
         for key, (got_py, got_c, want) in checks.items():
             worst[key] = max(worst.get(key, 0.0), rel_err(got_py, want), rel_err(got_c, want))
     print(name, {k: f"{v:.1e}" for k, v in worst.items()})  # the agreement, for the record (pytest -s)
