@@ -119,7 +119,9 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     if serial:
         programs = cheapest_forward_dynamics(programs, robot)  # or the templates' Cholesky, where cheaper
         programs += stages.run("grouped parameters", grouped_inverse_dynamics, robot)
-    stages.counts.update({f"{robot.name}_{p.spec.name}": operation_count(p) for p in programs})
+    # an internal program is printed as <name>_kernel (static in C, private in Python): counted under that name
+    stages.counts.update({f"{robot.name}_{p.spec.name}{'_kernel' if p.spec.internal else ''}": operation_count(p)
+                          for p in programs})
     chain = customizable_chain(robot) if serial else None
     coriolis, potential = stages.run("coriolis, energies", closed_form_energies, robot, dynamics) if dynamics else (None, None)
     derivation = Derivation(
