@@ -371,16 +371,21 @@ def test_robot_timing_mode_checks_every_robot_before_timing(robots, built):
         derivatives = {"gen.inverse_dynamics_derivatives", "gen.forward_dynamics_derivatives"} & set(b.results)
         # the regressors: Y base and Pinocchio's regressor times its parameters, both against inverse dynamics
         regressors = {"gen.regressor_tau", "pin.regressor_tau"} if "gen.regressor" in b.results else set()
-        checked = {"gen.inverse_dynamics", "gen.mass_matrix"} | peers | derivatives | regressors
+        # forward dynamics and M^-1, generated and CasADi's textbook ABA and its Jacobian
+        forward = {"gen.forward_dynamics", "gen.mass_matrix_inverse", "casadi.aba", "casadi.aba_derivatives"} \
+            & set(b.results)
+        checked = {"gen.inverse_dynamics", "gen.mass_matrix"} | peers | derivatives | regressors | forward
         assert result["checked"] and set(result["checks"]) == checked
-        tolerances = {k: 1e-9 if k == "gen.forward_dynamics_derivatives" else 1e-10 for k in checked}
+        solves = {"gen.forward_dynamics_derivatives"} | forward  # through a solve of M: 1e-9
+        tolerances = {k: 1e-9 if k in solves else 1e-10 for k in checked}
         assert all(c["error"] <= c["tolerance"] == tolerances[k] for k, c in result["checks"].items()), \
             (name, result["checks"])
         assert all(result["checks"][k]["against"] == "gen.inverse_dynamics" for k in regressors)
         pinocchio = {"pin.rnea_derivatives", "pin.aba_derivatives"} if derivatives or peers - {"casadi.rnea"} else set()
         timed_regressors = {"gen.regressor", "pin.joint_torque_regressor"} if regressors else set()
         assert set(result["timings"]) == ({"gen.inverse_dynamics", "gen.mass_matrix", "pin.rnea", "pin.crba"} | peers
-                                          | derivatives | pinocchio | timed_regressors)
+                                          | derivatives | pinocchio | timed_regressors | forward
+                                          | {"pin.aba", "pin.minverse"})
 
 
 @pytest.mark.slow
