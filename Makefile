@@ -17,13 +17,18 @@ $(STAMP): pyproject.toml
 derive: $(STAMP)
 	$(BIN)/python -m derive
 
+# On every core (pytest-xdist); tests that share an expensive module fixture (a wheel, the documents'
+# PDFs, a benchmark binary) carry an xdist_group mark and run on one worker (--dist loadgroup), and
+# derivations of one description are shared by all workers (tests/derivations.py).
+XDIST := -n auto --dist loadgroup
+
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q $(XDIST)
 
 # Everything but the slow tier (wheel install, fuzzing, freshness under several hash seeds, notebooks,
 # PDF builds): the loop while developing.
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(BIN)/python -m pytest -q $(XDIST) -m "not slow"
 
 # ruff (style, imports, likely bugs) and mypy (types) over the toolkit, its tests and benchmarks.
 lint: $(STAMP)
@@ -73,6 +78,8 @@ clean:
 	rm -rf $(VENV) $(BUILD) dist *.egg-info .pytest_cache
 
 # Build the C/C++ benchmarks (generated C against Pinocchio's C++, same flags) and run every benchmark:
-# C per call, numpy per sample, operation counts, derivation time; writes benchmarks/RESULTS.md.
+# C per call, numpy per sample, operation counts, derivation time; writes benchmarks/RESULTS.md. Then the
+# wall-clock budgets the tests do not assert (benchmarks/budgets.py; fails if one is over).
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/budgets.py

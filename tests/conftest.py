@@ -1,5 +1,9 @@
-"""Shared fixtures: the SCARA and its derivation, computed once per test session."""
+"""Shared fixtures: the SCARA and its derivation, computed once per test session, and the run's shared
+derivations of description files (tests/derivations.py)."""
+import os
+
 import pytest
+from derivations import Derivations
 from generated_code import c, py  # noqa: F401  (fixtures: the generated C library and Python module)
 
 from derive.dynamics import derive_dynamics
@@ -26,3 +30,13 @@ def ik(robot):
 @pytest.fixture(scope="session")
 def derived(robot, dynamics):
     return derived_quantities(robot, dynamics)
+
+
+@pytest.fixture(scope="session")
+def derivations(tmp_path_factory):
+    """The run's derivations of description files, one folder for all xdist workers (each worker's base
+    temporary folder is a child of the run's)."""
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent
+    return Derivations(base / "derivations")

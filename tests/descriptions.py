@@ -61,6 +61,12 @@ def derive(path) -> dict:
     return files
 
 
+def derive_counted(path) -> tuple:
+    """(every generated file, the operation count of each generated function) of one description."""
+    files, stages = generate([path], verbose=False)
+    return files, stages.counts
+
+
 def compile_c(tmp_path, files, robot, compiler="gcc"):
     """The robot's generated C compiled warning-free (-Werror) as a shared library; its path."""
     directory = tmp_path / "c"

@@ -2,8 +2,6 @@
 (computeJointTorqueRegressor plus friction and armature columns), Y_std = Y_b K on Pinocchio's regressor for
 arbitrary phi, Y_b beta against the generated inverse_dynamics, the SCARA's groupings derived by hand, and a
 URDF-style 7-joint arm with float rotations (the numerical fallback)."""
-import time
-
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -103,13 +101,10 @@ def test_own_regressor_is_pinocchios(shipped):
         assert np.allclose(standard_regressor_numeric(robot, params, *state), ys(*state), atol=1e-10)
 
 
-def test_shipped_robots_are_exact_and_quick():
-    """Every shipped robot takes the exact path, each within a few seconds."""
+def test_shipped_robots_are_exact():
+    """Every shipped robot takes the exact path (make bench times it: a few seconds each)."""
     for name in SHIPPED:
-        start = time.perf_counter()
-        bp = base_parameters(load(ROBOTS / f"{name}.toml").robot)
-        assert bp.exact
-        assert time.perf_counter() - start < 5.0, name
+        assert base_parameters(load(ROBOTS / f"{name}.toml").robot).exact, name
 
 
 def test_deterministic():
@@ -230,12 +225,10 @@ def urdf_arm(seed: int = 0) -> tuple:
 
 
 def test_float_rotations_fall_back_to_numerics():
-    """A 7-joint URDF-style arm with float rotations: the numerical path, under 10 s, NB the rank of Pinocchio's
+    """A 7-joint URDF-style arm with float rotations: the numerical path (make bench times it), NB the rank of Pinocchio's
     regressor (about link frames = joint frames), Y_std = Y_b K and Y_b beta = Pinocchio's rnea plus friction."""
     robot, model = urdf_arm()
-    start = time.perf_counter()
     bp = base_parameters(robot)
-    assert time.perf_counter() - start < 10.0
     assert not bp.exact
     ys = pinocchio_standard_regressor(model, [pin.SE3.Identity()] * robot.n)
     y = stacked(ys, robot.n, samples=150)
@@ -273,12 +266,11 @@ def symbolic_arm() -> Robot:
 
 @pytest.mark.slow  # seconds of derivation: the full suite runs it
 def test_symbolic_seven_joint_arm():
-    """Exact with five symbolic lengths in a few seconds; NB the rank of Pinocchio's regressor at random lengths,
-    Y_std = Y_b K there; d1 (along joint 1's axis, gravity's direction) is in no beta."""
+    """Exact with five symbolic lengths (make bench times it: a few seconds); NB the rank of Pinocchio's regressor
+    at random lengths, Y_std = Y_b K there; d1 (along joint 1's axis, gravity's direction) is in no beta."""
     robot = symbolic_arm()
-    start = time.perf_counter()
     bp = base_parameters(robot)
-    assert time.perf_counter() - start < 10.0 and bp.exact
+    assert bp.exact
     names = {s.name for b in bp.beta for s in b.free_symbols}
     assert {"d3", "d5", "d7", "a3"} <= names and "d1" not in names
     params = ref.random_chain_parameters(np.random.default_rng(8), robot)

@@ -20,6 +20,8 @@ import bench_python
 import harness
 import reference
 
+from derive import pipeline
+
 TOL = 1e-9
 
 
@@ -29,11 +31,19 @@ ARMS = list(harness.URDF_ARMS)
 ROBOTS = [*SHIPPED, *ARMS]
 
 
+# scara_bench and its inputs are module fixtures, and build/bench/ is the harness's folder: one xdist
+# worker runs this module
+pytestmark = pytest.mark.xdist_group("bench-harness")
+
+
 @pytest.fixture(scope="module")
-def arms():
-    """{name: harness.UrdfArm} of the URDF arms, derived once for this module as make bench derives
-    them (into build/bench/urdf/); empty where example-robot-data is missing."""
-    return harness.urdf_arms([])
+def arms(derivations):
+    """{name: harness.UrdfArm} of the URDF arms, derived as make bench derives them (into
+    build/bench/urdf/), each once per test run (the URDF tests derive them alike); empty where
+    example-robot-data is missing."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(pipeline, "derive_all", lambda paths, verbose=True, urdf=None: derivations.derive(paths[0], urdf))
+        return harness.urdf_arms([])
 
 
 def _header(name, arms):

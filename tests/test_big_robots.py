@@ -1,20 +1,20 @@
 """A 7-joint arm as a calibration leaves it (twists pi/2 + 0.0012, joint offsets -0.0427, numeric
-inertia) derived end to end like any description file: within issue 14's time budget, its
+inertia) derived end to end like any description file: by the customized recursion alone, its programs within
+the textbook algorithms' operation counts (no wall-clock budget: `make bench` times it), its
 generated C and Python agreeing with Pinocchio built from the same description, and its document
 (link transforms and the table of generated functions, not the expanded arm matrix) building with
 pdflatex to a clean log."""
-import time
-
 import numpy as np
 import pytest
 from generated_code import import_module_from
+from operation_bounds import assert_linear_size
 from test_document import assert_clean, pdflatex_log
 from test_robots import RTOL, compare_with_pinocchio, compile_shared
 
 from derive.description import load
-from derive.pipeline import arm_matrix_pays, derive_all
+from derive.pipeline import arm_matrix_pays
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("arm7")]  # the three tests share one derivation
 
 # (d, a, m, com, diagonal of the inertia about the centre of mass) of each link
 _LINKS = ((0.1608, 0.1097, 1.9572, (-0.0884, 0.0015, -0.0925), (0.0236, 0.0686, 0.0493)),
@@ -36,29 +36,33 @@ def _description() -> str:
     return "\n".join(lines) + "\n"
 
 
-@pytest.fixture(scope="module")
-def arm7(tmp_path_factory):
-    """(robot, {relative path: text}, seconds) of the arm derived by derive_all, its files written out."""
-    root = tmp_path_factory.mktemp("arm7")
-    path = root / "arm7.toml"
+def description_file(folder):
+    """The arm's description written to folder/arm7.toml; its path."""
+    path = folder / "arm7.toml"
     path.write_text(_description())
-    t0 = time.perf_counter()
-    run, _ = derive_all([path], verbose=False)
-    seconds = time.perf_counter() - t0
-    files = run.outputs["arm7"]
-    for rel, content in files.items():
+    return path
+
+
+@pytest.fixture(scope="module")
+def arm7(tmp_path_factory, derivations):
+    """(robot, output folder, stages.counts) of the arm derived by derive_all (once per test run), its
+    files written out."""
+    root = tmp_path_factory.mktemp("arm7")
+    path = description_file(root)
+    run, stages = derivations.derive(path)
+    for rel, content in run.outputs["arm7"].items():
         (root / "out" / rel).parent.mkdir(parents=True, exist_ok=True)
         (root / "out" / rel).write_text(content)
-    return load(path).robot, root / "out", seconds
+    return load(path).robot, root / "out", stages.counts
 
 
-def test_the_calibrated_arm_derives_within_the_budget(arm7):
-    robot, out, seconds = arm7
+def test_the_calibrated_arm_derives_by_the_customized_recursion(arm7):
+    # issue 14's target is 15 s end to end (make bench measures it); what made it miss was the
+    # expanded stages (over 300 s): the arm matrix's product and the expanded recursion, whose terms
+    # double with each joint. Neither runs, and no program outgrows the textbook recursion's count.
+    robot, out, counts = arm7
     assert not arm_matrix_pays(robot)
-    # issue 14's target is 15 s end to end (about 10 s on an idle machine, make bench measures it);
-    # this only catches a return of the expanded stages (they took over 300 s), with room for a
-    # shared machine
-    assert seconds < 90, f"{seconds:.1f} s"
+    assert_linear_size(robot, counts)
     assert all((out / rel).is_file() for rel in ("c/arm7.c", "c/arm7.h", "python/arm7.py", "latex/arm7.tex"))
 
 

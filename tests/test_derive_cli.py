@@ -25,7 +25,7 @@ def check_run(seed: str) -> subprocess.CompletedProcess:
 # budget allows: this test, and the operation-count tests that read seed 1's run, are the slow tier
 # (`make check-generated` is the quick freshness check while developing)
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", ["1", "4242"])
+@pytest.mark.parametrize("seed", [pytest.param("1", marks=pytest.mark.xdist_group("check-seed-1")), "4242"])
 def test_generated_tree_is_fresh_under_any_hash_seed(seed):
     run = check_run(seed)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
@@ -50,6 +50,7 @@ def printed_counts() -> dict:
 
 
 @pytest.mark.slow  # reads check_run("1")
+@pytest.mark.xdist_group("check-seed-1")  # on the worker that ran it (check_run is cached per process)
 def test_operation_count_targets_hold():
     # issue 5's size targets; counts are deterministic, so this is not a timed test
     counts = printed_counts()
@@ -58,6 +59,7 @@ def test_operation_count_targets_hold():
 
 
 @pytest.mark.slow  # reads check_run("1")
+@pytest.mark.xdist_group("check-seed-1")  # on the worker that ran it (check_run is cached per process)
 def test_operation_counts_are_those_of_the_generated_code():
     # the table make derive prints, against an independent count: the operators in the generated
     # Python of every function that has a single-sample kernel, for every shipped robot

@@ -60,6 +60,7 @@ def built(tmp_path_factory):
 
 
 @pytest.mark.slow  # every generated document through pdflatex (the module's `built`)
+@pytest.mark.xdist_group("documents")  # one worker builds them all once
 @pytest.mark.parametrize("name", DOCUMENTS)
 def test_document_builds_with_a_clean_log(built, name):
     log, pdf = built[name]
@@ -68,6 +69,7 @@ def test_document_builds_with_a_clean_log(built, name):
 
 
 @pytest.mark.slow  # every generated document through pdflatex (the module's `built`)
+@pytest.mark.xdist_group("documents")  # one worker builds them all once
 @pytest.mark.parametrize("name", DOCUMENTS)
 def test_every_formula_lies_inside_the_text_block(built, name):
     # amsmath's align* moves a too-wide display into the margin without an overfull warning: the

@@ -1,13 +1,14 @@
 """Fuzzing description files (issue 12): every generated file either derives, giving C that compiles
-with -Werror and Python that imports, or is refused with a ModelError; each finishes within a
-bound; no injected marker ever reaches executable position in the generated source."""
+with -Werror and Python that imports, or is refused with a ModelError; each derivation's programs stay
+within the textbook recursion's operation count (tests/operation_bounds.py); no injected marker ever
+reaches executable position in the generated source."""
 import shutil
-import time
 
 import pytest
-from descriptions import c_code, compile_c, derive, import_python, python_code_tokens, write
+from descriptions import c_code, compile_c, derive_counted, import_python, python_code_tokens, write
 from hypothesis import HealthCheck, Phase, given, note, settings
 from hypothesis import strategies as st
+from operation_bounds import assert_linear_size
 
 from derive.description import load
 from derive.model import ModelError
@@ -15,7 +16,6 @@ from derive.model import ModelError
 pytestmark = pytest.mark.slow
 
 MARKER = "PWNED"
-BOUND = 30.0  # seconds for one file: reading, deriving, compiling and importing
 
 NAMES = ["l1", "L1", "height", "g", "m1", "Ia1", "heigth", "NAN", "M_PI", "class", "math", "p", "q1", "cos",
          "x(): pass", "l1\n", "a b"]
@@ -97,19 +97,18 @@ def descriptions(draw):
 def test_a_description_derives_to_working_code_or_gets_a_model_error(tmp_path_factory, data):
     tmp = tmp_path_factory.mktemp("fuzz")
     note(repr(data))
-    start = time.perf_counter()
     try:
         path = write(tmp, data)
     except (TypeError, ValueError):  # a value TOML cannot hold (NaN text), nothing to read
         return
     try:
-        robot = load(path).robot.name
-        files = derive(path)
+        model = load(path).robot
+        robot = model.name
+        files, counts = derive_counted(path)
     except ModelError as err:
         assert str(path) in str(err) or "robot" in str(err), err
-        assert time.perf_counter() - start < BOUND
         return
-    assert time.perf_counter() - start < BOUND
+    assert_linear_size(model, counts, expanded=True)
     for rel in (f"c/{robot}.c", f"c/{robot}.h"):
         assert MARKER not in c_code(files[rel]), rel
     assert MARKER not in python_code_tokens(files[f"python/{robot}.py"])
@@ -117,4 +116,3 @@ def test_a_description_derives_to_working_code_or_gets_a_model_error(tmp_path_fa
         compile_c(tmp, files, robot)
     import_python(tmp, files, robot, f"fuzz_{robot}")
     assert not list(tmp.rglob(MARKER)) and not list(tmp.parent.rglob(MARKER))
-    assert time.perf_counter() - start < BOUND

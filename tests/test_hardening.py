@@ -3,7 +3,6 @@ No code injection through it, no silently wrong C, no hang, no traceback; the ge
 refuses what it cannot compute honestly. One regression test per example of the issue."""
 import ctypes
 import math
-import time
 import tracemalloc
 
 import numpy as np
@@ -11,6 +10,7 @@ import pytest
 import reference as ref
 from descriptions import c_code, compile_c, derive, import_python, python_code_tokens, write
 from generated_code import DOUBLE_P, SCARA_OK, SCARA_UNREACHABLE, vector
+from operation_bounds import python_calls
 
 from derive import description as desc
 from derive.description import load, parse
@@ -200,11 +200,13 @@ def test_c_functions_are_alias_safe(c, py, fn, inputs, size, alias):
 # ---------------------------------------------------------------------------------------------
 
 
-def _quick(fn):
-    start = time.perf_counter()
-    result = fn()
-    assert time.perf_counter() - start < 2.0
-    return result
+def _quick(fn, data):
+    """fn(), after checking that it costs no more Python calls than reading `data` with a plain number
+    in the field instead: a limit is checked before the work it exists to prevent (a step count, not
+    a wall-clock bound)."""
+    accepted = link(1, fv="1")
+    assert python_calls(fn) <= python_calls(lambda: parse(accepted)), data
+    return fn()
 
 
 @pytest.mark.parametrize("value, limit", [
@@ -221,7 +223,7 @@ def _quick(fn):
     ("2^0.5", "only integer powers"),
 ])
 def test_grammar_limits_are_errors_that_name_the_limit(value, limit):
-    message = _quick(lambda: refused(link(1, fv=value), "arm.toml: link 1.fv"))
+    message = _quick(lambda: refused(link(1, fv=value), "arm.toml: link 1.fv"), value)
     assert limit in message, message
 
 

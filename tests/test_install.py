@@ -13,6 +13,9 @@ import pytest
 from generated_code import find_tool
 from paths import ROOT
 
+# both tests share the module's wheel: one xdist worker builds it (make test's --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("wheel")
+
 # Not part of the source a user gets: local environments, caches and build output.
 IGNORED = shutil.ignore_patterns(".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".pytest_cache",
                                  ".hypothesis", ".ipynb_checkpoints", ".mypy_cache", ".ruff_cache")

@@ -73,7 +73,8 @@ class Sanitized:
         return binary
 
 
-@pytest.fixture(scope="module", params=COMPILERS)
+# each compiler's instrumented scara.o is built once, on one xdist worker
+@pytest.fixture(scope="module", params=[pytest.param(cc, marks=pytest.mark.xdist_group(f"sanitize-{cc}")) for cc in COMPILERS])
 def sanitized(request, tmp_path_factory):
     directory = tmp_path_factory.mktemp(request.param)
     return Sanitized(_sanitizing_compiler(request.param, directory), directory)

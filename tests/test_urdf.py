@@ -5,45 +5,43 @@ locked; and the command line of the README."""
 import hashlib
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pinocchio as pin
 import pytest
 from generated_code import DOUBLE_P, import_module_from
 from numerics import rel_err
+from operation_bounds import assert_linear_size
 from test_document import assert_clean, pdflatex_log
 from test_robots import c_call, compile_shared
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
 from derive.description import ROBOTS
-from derive.pipeline import derive_all
+from derive.pipeline import read_description
 
 RTOL = 1e-9
 STATES = 12
 
 
-def _derive(name, root):
+def _derive(name, root, derivations):
     relative, options = URDFS[name]
     path = urdf_path(relative)
-    t0 = time.perf_counter()
-    run, _ = derive_all([path], verbose=False, urdf={**options, "name": name})
-    seconds = time.perf_counter() - t0
+    run, stages = derivations.derive(path, {**options, "name": name})
     for rel, content in run.outputs[name].items():
         (root / rel).parent.mkdir(parents=True, exist_ok=True)
         (root / rel).write_text(content)
-    return path, options, seconds
+    return path, options, stages.counts
 
 
 @pytest.fixture(scope="module")
-def derived(tmp_path_factory):
-    """name -> (URDF path, options, seconds, output folder), each robot derived once per module."""
+def derived(tmp_path_factory, derivations):
+    """name -> (URDF path, options, stages.counts, output folder), each robot derived once per run."""
     cache = {}
 
     def get(name):
         if name not in cache:
             root = tmp_path_factory.mktemp(name)
-            cache[name] = (*_derive(name, root), root)
+            cache[name] = (*_derive(name, root, derivations), root)
         return cache[name]
     return get
 
@@ -138,11 +136,11 @@ def _c_forward_dynamics(lib, name, pv, q, qd, tau):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(URDFS))
-def test_each_urdf_derives_within_the_budget(name, derived):
-    # issue 15's target is 15 s per robot on an idle machine (make bench measures it); this bound
-    # leaves room for a shared 2-core machine and catches a return of the expanded derivation
-    _, _, seconds, out = derived(name)
-    assert seconds < 60, f"{seconds:.1f} s"
+def test_each_urdf_derives_by_the_customized_recursion(name, derived):
+    # issue 15's target is 15 s per robot on an idle machine (make bench measures it); a return of the
+    # expanded derivation shows here as programs beyond the textbook recursion's operation count
+    path, options, counts, out = derived(name)
+    assert_linear_size(read_description(path, {**options, "name": name}).robot, counts)
     assert all((out / rel).is_file() for rel in (f"c/{name}.c", f"c/{name}.h", f"python/{name}.py",
                                                  f"latex/{name}.tex"))
 

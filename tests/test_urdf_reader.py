@@ -2,13 +2,13 @@
 example-robot-data's URDFs, and their placements and lumped inertias against Pinocchio's reading
 of the same files (forward kinematics at random configurations, mass, lever and inertia)."""
 import importlib.metadata
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
 
+from derive import urdf
 from derive.model import PRISMATIC, REVOLUTE, ModelError
 from derive.urdf import MAX_URDF_BYTES, load_urdf
 
@@ -253,30 +253,43 @@ def test_entity_reference_without_declaration_refused(tmp_path):
     refused(tmp_path, document(*ARM).replace('name="l2"', 'name="&x;"', 1), "undefined entity")
 
 
-def test_huge_file_refused_without_reading_it(tmp_path):
+def test_huge_file_refused_without_reading_it(tmp_path, monkeypatch):
     path = tmp_path / "huge.urdf"
     with open(path, "wb") as f:
         f.write(document(*ARM).encode())
         f.truncate(10 << 20)  # sparse: 10 MB that take no disk space
-    start = time.perf_counter()
+    def never(*args, **kwargs):  # the size is looked at, the file never opened
+        raise AssertionError(f"opened {args[0]}")
+
+    monkeypatch.setattr(urdf, "open", never, raising=False)
     with pytest.raises(ModelError, match=str(MAX_URDF_BYTES)):
         load_urdf(path)
-    assert time.perf_counter() - start < 0.5
 
 
 @pytest.mark.slow
-def test_the_largest_tree_is_read_in_bounded_time(tmp_path):
+def test_the_largest_tree_is_read_in_bounded_time(tmp_path, monkeypatch):
     # MAX_TREE links in one fixed chain, each with a turned origin and inertia: every pose and
-    # inertia composed and lumped into one body (a few seconds, not a hang)
+    # inertia composed and lumped into one body, in work linear in the links (not a hang): one
+    # composition of poses per fixed joint, each on numbers (never growing symbolic products)
     from derive.urdf import MAX_TREE
 
     chain = [link("base"), link("l1"), joint("j1", "revolute", "base", "l1")]
     turned = '<origin xyz="0.1 0.2 0.3" rpy="0.3 0.2 0.1"/>'
     for k in range(MAX_TREE - 2):
         chain += [link(f"f{k}", origin=turned), joint(f"k{k}", "fixed", f"f{k - 1}" if k else "l1", f"f{k}", turned)]
-    start = time.perf_counter()
+    compositions = []
+    compose = urdf._Pose.__mul__
+
+    def counted(self, other):
+        pose = compose(self, other)
+        compositions.append(all(x.is_Number for x in (*pose.R, *pose.p)))
+        return pose
+
+    monkeypatch.setattr(urdf._Pose, "__mul__", counted)
     r = load_urdf(write(tmp_path, document(*chain))).robot
-    assert r.links[0].m == MAX_TREE - 1 and time.perf_counter() - start < 30
+    assert r.links[0].m == MAX_TREE - 1
+    assert len(compositions) <= MAX_TREE and all(compositions)
+    assert all(sp.sympify(x).is_Number for x in (*r.links[0].com, *r.links[0].inertia))
 
 
 def test_too_many_elements_refused(tmp_path):
