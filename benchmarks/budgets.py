@@ -15,6 +15,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import cast
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
@@ -54,9 +55,8 @@ def budgets(folder: Path) -> list:
     arm7 = tbr.description_file(folder)
     jobs.append(("derive the calibrated 7-joint arm", 15.0, "issue 14 (the test allowed 90 s)", _derive(arm7)))
     for name, (relative, options) in sorted(URDFS.items()):
-        urdf: dict = dict(options)
-        jobs.append((f"derive {name} (URDF)", 15.0, "issue 15 (the test allowed 60 s)",
-                     _derive(urdf_path(relative), {**urdf, "name": name})))
+        urdf = {"name": name, **cast(dict, options)}  # options: str -> str or list
+        jobs.append((f"derive {name} (URDF)", 15.0, "issue 15 (the test allowed 60 s)", _derive(urdf_path(relative), urdf)))
     chain = [tur.link("base"), tur.link("l1"), tur.joint("j1", "revolute", "base", "l1")]
     turned = '<origin xyz="0.1 0.2 0.3" rpy="0.3 0.2 0.1"/>'
     for k in range(MAX_TREE - 2):
