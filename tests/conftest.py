@@ -4,7 +4,7 @@ import os
 
 import pytest
 from derivations import Derivations
-from generated_code import c, py  # noqa: F401  (fixtures: the generated C library and Python module)
+from generated_code import c, generated, py  # noqa: F401  (fixtures: the generated C libraries and Python modules)
 
 from derive.dynamics import derive_dynamics
 from derive.inverse_kinematics import scara_inverse_kinematics

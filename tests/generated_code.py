@@ -102,6 +102,14 @@ def compile_library(directory, compiler="cc", flags=("-O2",)):
     return CLibrary(lib)
 
 
+def compile_shared(source, out_dir):
+    """The C file `source` compiled by cc (-O2) into a shared library in `out_dir`, loaded."""
+    compiler = find_tool("cc")
+    lib = out_dir / (source.stem + ".so")
+    subprocess.run([compiler, "-std=c99", "-O2", "-shared", "-fPIC", "-o", str(lib), str(source), "-lm"], check=True)
+    return ctypes.CDLL(str(lib))
+
+
 def vector(py, p):
     """A parameter mapping as the C's flat vector, in PARAM_NAMES order."""
     return np.array([float(p[name]) for name in py.PARAM_NAMES])
@@ -112,6 +120,24 @@ def py():
     return load_python()
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def c(tmp_path_factory):
     return compile_library(tmp_path_factory.mktemp("c"))
+
+
+@pytest.fixture(scope="session")
+def generated(tmp_path_factory):
+    """name -> (robot, Python module, C library) of a shipped robot's generated code, each built once
+    per session (xdist worker)."""
+    from derive.description import ROBOTS, load
+
+    cache = {}
+
+    def get(name):
+        if name not in cache:
+            robot = load(ROBOTS / f"{name}.toml").robot
+            module = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_derivatives")
+            lib = compile_shared(GENERATED / "c" / f"{name}.c", tmp_path_factory.mktemp(name))
+            cache[name] = (robot, module, lib)
+        return cache[name]
+    return get

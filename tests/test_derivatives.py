@@ -9,33 +9,16 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import reference as ref
-from generated_code import DOUBLE_P, import_module_from
+from generated_code import DOUBLE_P
 from numerics import rel_err
-from paths import GENERATED
-from test_robots import SHIPPED, compile_shared
+from test_robots import SHIPPED
 
-from derive.description import ROBOTS, load
 from derive.dynamics import coriolis_matrix, derive_dynamics, potential_energy
 from derive.simplification import trig_pairs
 
 RTOL = 1e-9
 STATES = 6
 H = 1e-6  # central-difference step; their error is O(H^2) against rounding O(eps / H)
-
-
-@pytest.fixture(scope="module")
-def generated(tmp_path_factory):
-    """name -> (robot, Python module, C library), each built once."""
-    cache = {}
-
-    def get(name):
-        if name not in cache:
-            robot = load(ROBOTS / f"{name}.toml").robot
-            py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_derivatives")
-            lib = compile_shared(GENERATED / "c" / f"{name}.c", tmp_path_factory.mktemp(name))
-            cache[name] = (robot, py, lib)
-        return cache[name]
-    return get
 
 
 def c_outputs(lib, name, inputs, sizes, code=False):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import reference as ref
 from numerics import rel_err
-from test_derivatives import c_outputs, generated  # noqa: F401 (generated is a fixture)
+from test_derivatives import c_outputs
 from test_robots import SHIPPED
 
 from derive.identification import pinocchio_standard_regressor
@@ -16,7 +16,7 @@ RTOL = 1e-9
 
 
 @pytest.mark.parametrize("name", SHIPPED)
-def test_the_generated_regressor_is_pinocchios_with_the_base_columns(name, generated):  # noqa: F811
+def test_the_generated_regressor_is_pinocchios_with_the_base_columns(name, generated):
     robot, py, lib = generated(name)
     n, base = robot.n, robot_base_parameters(robot)
     rng = np.random.default_rng(len(name))
@@ -37,7 +37,7 @@ def test_the_generated_regressor_is_pinocchios_with_the_base_columns(name, gener
         assert rel_err(y_c.reshape(n, base.nb), y[0]) < RTOL and rel_err(beta_c, beta) < RTOL
 
 
-def test_the_regressor_reads_no_inertial_parameter(generated):  # noqa: F811
+def test_the_regressor_reads_no_inertial_parameter(generated):
     # identification exists to replace the inertial values: Y_b must not depend on them
     robot, py, _ = generated("scara")
     rng = np.random.default_rng(3)
@@ -48,16 +48,15 @@ def test_the_regressor_reads_no_inertial_parameter(generated):  # noqa: F811
 
 
 @pytest.mark.slow  # a whole derivation (5 s)
-def test_float_rotations_with_symbolic_lengths_get_no_regressor_but_everything_else(tmp_path):
+@pytest.mark.xdist_group("craig3")  # shares the derivation with test_robots' (tests/derivations.py)
+def test_float_rotations_with_symbolic_lengths_get_no_regressor_but_everything_else(tmp_path, derivations):
     # Craig's 3-joint arm with a pi/3 offset (sin = 0.866..., a float) and symbolic lengths: no exact
     # path and no numeric one for the base parameters, so no regressor; the rest is generated
     from test_robots import MODIFIED
 
-    from derive.pipeline import generate
-
     path = tmp_path / "craig3.toml"
     path.write_text(MODIFIED)
-    files, _ = generate([path], verbose=False)
+    files = derivations.files(path)
     code = files["python/craig3.py"]
     assert "def regressor(" not in code and "NB =" not in code and "CRAIG3_NB" not in files["c/craig3.h"]
     assert "def inverse_dynamics_derivatives(" in code and "def coriolis_matrix(" in code

@@ -12,7 +12,7 @@ import pinocchio as pin
 import pytest
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
 import sympy as sp
-from generated_code import ON_CI, find_tool, import_module_from, unavailable
+from generated_code import ON_CI, compile_shared, find_tool, import_module_from, unavailable  # noqa: F401 (re-exported)
 from numerics import rel_err
 from paths import GENERATED, ROOT
 
@@ -23,13 +23,6 @@ from derive.simplification import equal
 RTOL = 1e-10
 DOUBLE_P = ctypes.POINTER(ctypes.c_double)
 SHIPPED = sorted(p.stem for p in ROBOTS.glob("*.toml"))
-
-
-def compile_shared(source, out_dir):
-    compiler = find_tool("cc")
-    lib = out_dir / (source.stem + ".so")
-    subprocess.run([compiler, "-std=c99", "-O2", "-shared", "-fPIC", "-o", str(lib), str(source), "-lm"], check=True)
-    return ctypes.CDLL(str(lib))
 
 
 def c_call(lib, name, *arrays, out_size):
@@ -149,12 +142,11 @@ def _pinocchio_modified(rows, links, gravity):
 
 
 @pytest.mark.slow  # derives a calibrated modified-DH arm symbolically (about 30 s)
-def test_modified_dh_matches_craig_and_pinocchio(tmp_path):
-    from derive.pipeline import generate
-
+@pytest.mark.xdist_group("craig3")  # shares the derivation with test_regressor's
+def test_modified_dh_matches_craig_and_pinocchio(tmp_path, derivations):
     path = tmp_path / "craig3.toml"
     path.write_text(MODIFIED)
-    files, _ = generate([path], verbose=False)
+    files = derivations.files(path)
     (tmp_path / "craig3.py").write_text(files["python/craig3.py"])
     py = import_module_from(tmp_path / "craig3.py", "craig3_generated")
     rng = np.random.default_rng(9)
