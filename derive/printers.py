@@ -110,6 +110,10 @@ class CPrinter(_CodePrinterMixin, C99CodePrinter):
     def _print_WrapAngle(self, expr):
         return f"remainder({self._print(expr.args[0])}, 2.0*{self.prefix.upper()}_PI)"
 
+    def _print_Pi(self, expr):
+        # C99's <math.h> has no M_PI (POSIX adds it, -std=c99 leaves it out): the file's own macro
+        return f"{self.prefix.upper()}_PI"
+
 
 class NumpyPrinter(_CodePrinterMixin, NumPyPrinter):
     """numpy printer; `names` maps symbols to Python text."""
