@@ -35,16 +35,24 @@ def test_the_c_example_commands_run_as_written(tmp_path):
     assert (tmp_path / "build" / "scara_example").is_file()
 
 
+# the bench harness test (on another xdist worker otherwise) is the one test that writes ROOT/build
 @pytest.mark.slow  # pdflatex two to four times on a clean build/
+@pytest.mark.xdist_group("bench-harness")
 def test_make_example_and_make_pdf_build_into_build(tmp_path):
     make, _, _ = find_tool("make"), find_tool("cc"), find_tool("pdflatex")
-    before = sorted(p.name for p in ROOT.iterdir())
+    before = _root_entries()
     run = subprocess.run([make, "example", "pdf", f"BUILD={tmp_path}"], cwd=ROOT, capture_output=True, text=True)
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-2000:]
     assert "tau = [2.725833" in run.stdout
     assert (tmp_path / "scara.pdf").stat().st_size > 10000
     assert "Rerun" not in (tmp_path / "scara.log").read_text()
-    assert sorted(p.name for p in ROOT.iterdir()) == before
+    assert _root_entries() == before
+
+
+def _root_entries() -> list:
+    # .hypothesis: the example database the property tests create, maybe on another xdist worker at the
+    # time; no make target writes it
+    return sorted(p.name for p in ROOT.iterdir() if p.name != ".hypothesis")
 
 
 # this test's own patterns
