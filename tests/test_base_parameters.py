@@ -2,6 +2,8 @@
 (computeJointTorqueRegressor plus friction and armature columns), Y_std = Y_b K on Pinocchio's regressor for
 arbitrary phi, Y_b beta against the generated inverse_dynamics, the SCARA's groupings derived by hand, and a
 URDF-style 7-joint arm with float rotations (the numerical fallback)."""
+import functools
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -19,13 +21,20 @@ SHIPPED = tuple(sorted(p.stem for p in ROBOTS.glob("*.toml")))
 RANK_TOL = 1e-9  # singular values (columns scaled to unit norm) below this times the largest are zero
 
 
+@functools.cache
+def shipped_base_parameters(name: str) -> tuple:
+    """(robot, its base parameters) of a shipped robot, derived once per session."""
+    robot = load(ROBOTS / f"{name}.toml").robot
+    return robot, base_parameters(robot)
+
+
 @pytest.fixture(scope="module", params=SHIPPED)
 def shipped(request):
     """(robot, its base parameters, random physical parameters, Pinocchio standard regressor for them)."""
-    robot = load(ROBOTS / f"{request.param}.toml").robot
+    robot, bp = shipped_base_parameters(request.param)
     params = ref.random_chain_parameters(np.random.default_rng(3), robot)
     model, _ = ref.pinocchio_model(robot, params)
-    return robot, base_parameters(robot), params, pinocchio_standard_regressor(model)
+    return robot, bp, params, pinocchio_standard_regressor(model)
 
 
 def numerical_rank(a: np.ndarray) -> int:
@@ -104,7 +113,7 @@ def test_own_regressor_is_pinocchios(shipped):
 def test_shipped_robots_are_exact():
     """Every shipped robot takes the exact path (make bench times it: a few seconds each)."""
     for name in SHIPPED:
-        assert base_parameters(load(ROBOTS / f"{name}.toml").robot).exact, name
+        assert shipped_base_parameters(name)[1].exact, name
 
 
 def test_deterministic():

@@ -39,9 +39,10 @@ def assert_close(errors, what: str, tol: float = TOL):
 class Compiled:
     """dyn.tau, dyn.mass_matrix and the split terms of a robot, lambdified once."""
 
-    def __init__(self, robot: Robot, subs: dict | None = None, params: tuple | None = None):
+    def __init__(self, robot: Robot, subs: dict | None = None, params: tuple | None = None, dyn=None):
+        # dyn: the robot's derive_dynamics where the caller has it (the session's SCARA derivation)
         self.robot = robot
-        self.dyn = derive_dynamics(robot)
+        self.dyn = derive_dynamics(robot) if dyn is None else dyn
         subs = subs or {}
         self.params = tuple(robot.parameters) if params is None else params
         args = (robot.q, robot.qd, robot.qdd, self.params)
@@ -81,8 +82,8 @@ class Compiled:
 
 
 @pytest.fixture(scope="module")
-def derived(robot):
-    return Compiled(robot)
+def derived(robot, dynamics):
+    return Compiled(robot, dyn=dynamics)
 
 
 def random_state(rng):
@@ -214,12 +215,12 @@ PAPER_FREE = ref.PAPER_FREE
 
 
 @pytest.fixture(scope="module")
-def paper(robot):
+def paper(robot, dynamics):
     """The derivation with paper_assumptions() substituted symbolically, lambdified in the nine
     remaining symbols."""
     symbols = {p.name: p for p in robot.parameters}
     symbols["l3"] = L3
-    return Compiled(robot, subs=paper_assumptions(), params=tuple(symbols[n] for n in PAPER_FREE))
+    return Compiled(robot, subs=paper_assumptions(), params=tuple(symbols[n] for n in PAPER_FREE), dyn=dynamics)
 
 
 def test_paper_assumptions_match_references(robot, paper):
