@@ -2,7 +2,7 @@
 (computeJointTorqueRegressor plus friction and armature columns), Y_std = Y_b K on Pinocchio's regressor for
 arbitrary phi, Y_b beta against the generated inverse_dynamics, the SCARA's groupings derived by hand, and a
 URDF-style 7-joint arm with float rotations (the numerical fallback)."""
-import time
+import functools
 
 import numpy as np
 import pinocchio as pin
@@ -22,13 +22,20 @@ SHIPPED = tuple(sorted(p.stem for p in ROBOTS.glob("*.toml")))
 RANK_TOL = 1e-9  # singular values (columns scaled to unit norm) below this times the largest are zero
 
 
+@functools.cache
+def shipped_base_parameters(name: str) -> tuple:
+    """(robot, its base parameters) of a shipped robot, derived once per session."""
+    robot = load(ROBOTS / f"{name}.toml").robot
+    return robot, base_parameters(robot)
+
+
 @pytest.fixture(scope="module", params=SHIPPED)
 def shipped(request):
     """(robot, its base parameters, random physical parameters, Pinocchio standard regressor for them)."""
-    robot = load(ROBOTS / f"{request.param}.toml").robot
+    robot, bp = shipped_base_parameters(request.param)
     params = ref.random_chain_parameters(np.random.default_rng(3), robot)
     model, _ = ref.pinocchio_model(robot, params)
-    return robot, base_parameters(robot), params, pinocchio_standard_regressor(model)
+    return robot, bp, params, pinocchio_standard_regressor(model)
 
 
 def numerical_rank(a: np.ndarray) -> int:
@@ -104,13 +111,10 @@ def test_own_regressor_is_pinocchios(shipped):
         assert np.allclose(standard_regressor_numeric(robot, params, *state), ys(*state), atol=1e-10)
 
 
-def test_shipped_robots_are_exact_and_quick():
-    """Every shipped robot takes the exact path, each within a few seconds."""
+def test_shipped_robots_are_exact():
+    """Every shipped robot takes the exact path (make bench times it: a few seconds each)."""
     for name in SHIPPED:
-        start = time.perf_counter()
-        bp = base_parameters(load(ROBOTS / f"{name}.toml").robot)
-        assert bp.exact
-        assert time.perf_counter() - start < 5.0, name
+        assert shipped_base_parameters(name)[1].exact, name
 
 
 def test_deterministic():
@@ -231,12 +235,10 @@ def urdf_arm(seed: int = 0) -> tuple:
 
 
 def test_float_rotations_fall_back_to_numerics():
-    """A 7-joint URDF-style arm with float rotations: the numerical path, under 10 s, NB the rank of Pinocchio's
+    """A 7-joint URDF-style arm with float rotations: the numerical path (make bench times it), NB the rank of Pinocchio's
     regressor (about link frames = joint frames), Y_std = Y_b K and Y_b beta = Pinocchio's rnea plus friction."""
     robot, model = urdf_arm()
-    start = time.perf_counter()
     bp = base_parameters(robot)
-    assert time.perf_counter() - start < 10.0
     assert not bp.exact
     ys = pinocchio_standard_regressor(model, [pin.SE3.Identity()] * robot.n)
     y = stacked(ys, robot.n, samples=150)
@@ -274,12 +276,11 @@ def symbolic_arm() -> Robot:
 
 @pytest.mark.slow  # seconds of derivation: the full suite runs it
 def test_symbolic_seven_joint_arm():
-    """Exact with five symbolic lengths in a few seconds; NB the rank of Pinocchio's regressor at random lengths,
-    Y_std = Y_b K there; d1 (along joint 1's axis, gravity's direction) is in no beta."""
+    """Exact with five symbolic lengths (make bench times it: a few seconds); NB the rank of Pinocchio's regressor
+    at random lengths, Y_std = Y_b K there; d1 (along joint 1's axis, gravity's direction) is in no beta."""
     robot = symbolic_arm()
-    start = time.perf_counter()
     bp = base_parameters(robot)
-    assert time.perf_counter() - start < 10.0 and bp.exact
+    assert bp.exact
     names = {s.name for b in bp.beta for s in b.free_symbols}
     assert {"d3", "d5", "d7", "a3"} <= names and "d1" not in names
     params = ref.random_chain_parameters(np.random.default_rng(8), robot)
