@@ -254,7 +254,7 @@ def test_the_limits_leave_real_robots_room():
     (dict(friction="yes"), ["friction must be true or false"]),
     (dict(name=None), ["name must be"]),
     (dict(links=None), ["at least one [[links]]"]),
-    (dict(inverse_kinematics=1), ["inverse_kinematics", "unknown solver"]),
+    (dict(inverse_kinematics=1), ["inverse_kinematics", "must be the name of"]),
     (dict(inverse_kinematics="scara"), ["arm.toml: inverse_kinematics", "does not fit", "R R P R"]),
     (dict(paper="padhy1992"), ["arm.toml: paper", "joints R R P R"]),
     (dict(paper="craig1986"), ["arm.toml: paper", "unknown paper"]),

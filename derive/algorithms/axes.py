@@ -18,7 +18,7 @@ import sympy as sp
 
 from derive.algorithms.placement import chain, constant_cos_sin
 from derive.model import REVOLUTE, Robot
-from derive.model.frames import rot_z
+from derive.model.frames import NotCustomizable, rot_z
 
 # Angles (rad) and lengths relative to the chain's reach below which a float geometry counts as
 # parallel or meeting: 1e-9, far above the 1e-12 a URDF's rounded pi/2 leaves, far below any
@@ -147,9 +147,12 @@ def classify(robot: Robot) -> Classification:
     (6 revolute joints, 2, 3, 4 parallel, 5 and 6 meeting, 1 and 5 not parallel to 2: the UR
     family), or None with the reasons. A spherical shoulder (1, 2, 3 meeting) is reported as a
     fact; its solver is not written yet."""
-    axes, tool = zero_configuration(robot)
     if robot.n != 6:
         return Classification(None, (), (f"{robot.n} joints: the closed-form families are of 6-joint arms",))
+    try:
+        axes, tool = zero_configuration(robot)
+    except NotCustomizable as err:  # a constant angle that is a parameter: no numbers to test the axes with
+        return Classification(None, (), (f"the axes are not fixed numbers ({err})",))
     scale = reach(axes, tool)
     tests = {"spherical_wrist": _spherical_wrist, "three_parallel": _three_parallel}
     reasons, facts = [], []
