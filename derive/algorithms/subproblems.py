@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.ir import Branch, FoldAngle, WrapAngle
+from derive.algorithms.axes import classify
+from derive.ir import Branch, Decomposition, FoldAngle, WrapAngle
+from derive.model import ModelError, Robot
 
 
 def dot(a, b) -> sp.Expr:
@@ -165,3 +167,21 @@ def joint_values(rec: Recorder, axes, thetas) -> tuple:
         rec.define(q, wrap(value) if axis.kind == "R" else value)
         out.append(q)
     return tuple(out)
+
+
+def parameters_read(robot: Robot, prelude, branches) -> tuple:
+    """The robot's parameters the steps of a decomposition read (symbolic lengths), in the parameter
+    vector's order."""
+    used = set().union(*(e.free_symbols for _, e in prelude),
+                       *(e.free_symbols for b in branches for _, e in b.steps),
+                       *(b.radicand.free_symbols | b.scale.free_symbols for b in branches))
+    return tuple(p for p in robot.parameters if p in used)
+
+
+def decomposition(robot: Robot, family: str, solved: tuple, build) -> Decomposition:
+    """The family's decomposition of `robot` (`build(robot)` its program); ModelError unless the axes
+    put the robot in `family`."""
+    found = classify(robot)
+    if found.family != family:
+        raise ModelError(f"robot {robot.name!r}: not of the {family} family ({found.summary()})")
+    return Decomposition(family, found.facts, solved, build(robot))

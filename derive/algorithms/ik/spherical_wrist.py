@@ -25,12 +25,14 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms.axes import classify, intersection, zero_configuration
+from derive.algorithms.axes import intersection, zero_configuration
 from derive.algorithms.subproblems import (
     Recorder,
+    decomposition,
     dot,
     foot,
     joint_values,
+    parameters_read,
     pose_symbols,
     rotate,
     subproblem1,
@@ -38,7 +40,7 @@ from derive.algorithms.subproblems import (
     subproblem4,
 )
 from derive.ir import Decomposition, InverseKinematicsProgram
-from derive.model import ModelError, Robot
+from derive.model import Robot
 
 FAMILY = "spherical_wrist"
 
@@ -54,10 +56,7 @@ SOLVED = (
 
 def derive(robot: Robot) -> Decomposition:
     """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family."""
-    found = classify(robot)
-    if found.family != FAMILY:
-        raise ModelError(f"robot {robot.name!r}: not of the {FAMILY} family ({found.summary()})")
-    return Decomposition(FAMILY, found.facts, SOLVED, _program(robot))
+    return decomposition(robot, FAMILY, SOLVED, _program)
 
 
 def _program(robot: Robot) -> InverseKinematicsProgram:
@@ -88,7 +87,7 @@ def _program(robot: Robot) -> InverseKinematicsProgram:
     theta6 = rec.scalar("th6", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, "6"))
     joints = joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6))
     prelude, branches = rec.program()
-    return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), _parameters(robot, prelude, branches), (),
+    return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
                                     branches, joints)
 
 
@@ -97,14 +96,6 @@ def _across(direction) -> sp.Matrix:
     k = sp.Matrix(direction)
     base = min((sp.Matrix([1, 0, 0]), sp.Matrix([0, 1, 0]), sp.Matrix([0, 0, 1])), key=lambda b: abs(float(dot(b, k))))
     return (base - dot(base, k) * k).applyfunc(sp.expand)
-
-
-def _parameters(robot: Robot, prelude, branches) -> tuple:
-    """The robot's parameters the steps read (symbolic lengths), in the parameter vector's order."""
-    used = set().union(*(e.free_symbols for _, e in prelude),
-                       *(e.free_symbols for b in branches for _, e in b.steps),
-                       *(b.radicand.free_symbols | b.scale.free_symbols for b in branches))
-    return tuple(p for p in robot.parameters if p in used)
 
 
 def program(robot: Robot, ik: Decomposition) -> InverseKinematicsProgram:

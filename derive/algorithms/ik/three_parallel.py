@@ -24,12 +24,14 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms.axes import classify, intersection, zero_configuration
+from derive.algorithms.axes import intersection, zero_configuration
 from derive.algorithms.subproblems import (
     Recorder,
+    decomposition,
     dot,
     foot,
     joint_values,
+    parameters_read,
     pose_symbols,
     rotate,
     subproblem1,
@@ -37,7 +39,7 @@ from derive.algorithms.subproblems import (
     subproblem4,
 )
 from derive.ir import Decomposition, FoldAngle, InverseKinematicsProgram
-from derive.model import ModelError, Robot
+from derive.model import Robot
 
 FAMILY = "three_parallel"
 
@@ -54,10 +56,7 @@ SOLVED = (
 
 def derive(robot: Robot) -> Decomposition:
     """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family."""
-    found = classify(robot)
-    if found.family != FAMILY:
-        raise ModelError(f"robot {robot.name!r}: not of the {FAMILY} family ({found.summary()})")
-    return Decomposition(FAMILY, found.facts, SOLVED, _program(robot))
+    return decomposition(robot, FAMILY, SOLVED, _program)
 
 
 def _program(robot: Robot) -> InverseKinematicsProgram:
@@ -89,16 +88,8 @@ def _program(robot: Robot) -> InverseKinematicsProgram:
     theta4 = rec.scalar("th4", FoldAngle(FoldAngle(sum234 - theta2) - theta3))  # each fold from [-3 pi, 3 pi]
     joints = joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6))
     prelude, branches = rec.program()
-    return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), _parameters(robot, prelude, branches), (),
+    return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
                                     branches, joints)
-
-
-def _parameters(robot: Robot, prelude, branches) -> tuple:
-    """The robot's parameters the steps read (symbolic lengths), in the parameter vector's order."""
-    used = set().union(*(e.free_symbols for _, e in prelude),
-                       *(e.free_symbols for b in branches for _, e in b.steps),
-                       *(b.radicand.free_symbols | b.scale.free_symbols for b in branches))
-    return tuple(p for p in robot.parameters if p in used)
 
 
 def program(robot: Robot, ik: Decomposition) -> InverseKinematicsProgram:
