@@ -93,10 +93,6 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     """Every stage up to printing for one robot description: kinematics, inverse kinematics, the
     closed forms the document prints, a paper's results, and each generated function lowered."""
     robot = description.robot
-    if robot.floating:
-        raise ModelError(f"{description.source}: a floating base's dynamics are derived (derive.algorithms.tree) "
-                         f"but not generated yet: the code's inputs are all NQ long, the free-flyer's q is NQ + 7 "
-                         f"and its velocity NQ + 6; use --tree for the fixed base")
     paper = plugins.paper(description.paper) if description.paper else None
     serial = not robot.is_tree  # a tree has its dynamics only (derive.algorithms.tree), none of the chain's extras
     geometry = stages.run("classify axes", classify, robot) if serial else None

@@ -25,19 +25,22 @@ from derive.simplification import operation_counts
 
 @dataclass(frozen=True)
 class Argument:
-    """An input array: its name, the symbols of its entries in order, and what it is."""
+    """An input array: its name, the symbols of its entries in order, what it is, and its length
+    as the C header writes it (`dims`: "NQ", the configuration's entries, or "NV", the velocity's,
+    which differ on a floating base)."""
 
     name: str
     symbols: tuple
     doc: str
+    dims: tuple = ("NQ",)
 
 
 @dataclass(frozen=True)
 class Output:
     """An output array: its name, its value (a matrix; a column for vectors; None where an
     algorithm's builder gives the entries, see derive.lowering.catalogue), what it is, and its
-    dimensions as the C header writes them (`dims`: ints or "NQ", "NB", "NG"; () for one number per
-    sample, such as an energy). `shape` (rows, cols) is the value's, or given where there is none."""
+    dimensions as the C header writes them (`dims`: ints or "NQ", "NV", "NB", "NG"; () for one number
+    per sample, such as an energy). `shape` (rows, cols) is the value's, or given where there is none."""
 
     name: str
     value: sp.Matrix | None
@@ -113,6 +116,12 @@ class Program:
         """Names of inputs the outputs do not depend on (C must say so to compile warning-free)."""
         used = self.used_symbols
         return tuple(a.name for a in self.spec.inputs if not used & set(a.symbols))
+
+
+def dimension_sizes(robot: Robot) -> dict:
+    """The sizes the named dimensions of `Argument.dims` and `Output.dims` stand for: NQ entries of
+    the configuration, NV of the velocity (equal on a fixed base; 7 + n and 6 + n on a floating one)."""
+    return {"NQ": robot.nq, "NV": robot.nv}
 
 
 def operation_count(program: Program) -> dict:

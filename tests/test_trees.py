@@ -181,9 +181,3 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
         getattr(lib, f"tree_robot_{name}")(*(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for x in arrays))
         got[name] = arrays[-1].reshape((model.nv, model.nv)) if name == "mass_matrix" else arrays[-1]
     assert_close(got, references(model, configuration(model, q), v, a))
-
-
-def test_a_floating_base_is_not_generated_yet():
-    description = load_urdf(urdf_path(SOLO12), floating=True)
-    with pytest.raises(ModelError, match="floating base"):
-        derive_robot(description, Stages(False), (backends.PYTHON,))

@@ -167,6 +167,25 @@ def joints_doc(robot: Robot) -> str:
     return ", ".join(words) + frames
 
 
+def floating_base_doc(robot: Robot) -> str:
+    """A floating base's conventions in words (Pinocchio's free-flyer), '' on a fixed base. Free
+    text: escape it per backend."""
+    if not robot.floating:
+        return ""
+    n = robot.n
+    return (f"Floating base (Pinocchio's free-flyer, JointModelFreeFlyer): the configuration q has NQ = 7 + {n} "
+            f"= {robot.nq} entries [x, y, z, qx, qy, qz, qw, joint positions]: the base frame's origin in the world "
+            "(m), then its orientation in the world as a quaternion in (qx, qy, qz, qw) order, w last, as "
+            "Pinocchio and Eigen store it. The quaternion must be unit: the caller normalises it; nothing "
+            "checks or normalises it, and one off unit length gives wrong results. The velocity qd (Pinocchio's "
+            f"v), the acceleration qdd (a) and the generalized forces tau have NV = 6 + {n} = {robot.nv} entries "
+            "[linear velocity of the base origin, angular velocity, joint velocities], the base's both in the base "
+            "frame (Pinocchio's LOCAL convention; qdd the derivative of these base-frame coordinates), and the "
+            "base's generalized force is the wrench [force, moment about the base origin] in the base frame. "
+            "M is NV x NV. "
+            f"Gravity is (0, 0, -g) in the world. The joints below are q[7:] and qd[6:].")
+
+
 class AssumptionModel(TypedDict):
     """One named parameter set, printed for C and Python (see `assumption_models`)."""
 
@@ -215,12 +234,17 @@ def forward_dynamics_model(programs) -> ForwardDynamics:
 @dataclass(frozen=True)
 class CodeModel:
     """What the C and the Python render models share, built once by `code_model`: the robot's
-    prefix, the vector sizes, the base parameters' names, the assumptions' parameter sets, the joint
+    prefix, the vector sizes (`nq` the configuration's, `nv` the velocity's, `velocity` the name of
+    the latter's dimension: "NQ" unless they differ), a floating base's conventions in words
+    (`conventions`, escaped; empty on a fixed base), the base parameters' names, the assumptions' parameter sets, the joint
     vector in words (escaped for the backend), the physical checks of the parameter vector,
     whether the derivatives are generated and how forward dynamics is computed (`forward`)."""
 
     prefix: str
     nq: int
+    nv: int
+    velocity: str
+    conventions: list
     ng: int
     nb: int
     base_names: list
@@ -245,7 +269,8 @@ def code_model(derivation: Derivation, backend, escape: Callable[[str], str]) ->
     assumptions = assumption_models(robot, derivation.assumptions)
     check_names(backend, robot, assumptions)
     return CodeModel(
-        prefix=robot.name, nq=robot.n,
+        prefix=robot.name, nq=robot.nq, nv=robot.nv, velocity="NQ" if robot.nv == robot.nq else "NV",
+        conventions=wrapped(escape(floating_base_doc(robot))) if robot.floating else [],
         ng=next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
         **base_parameter_names(robot, programs), assumptions=assumptions,
         joints=wrapped(escape("Joint vector: " + joints_doc(robot) + ".")), checks=inertial_checks(robot),

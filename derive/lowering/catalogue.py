@@ -70,11 +70,12 @@ def tree_arguments(robot: Robot) -> dict:
         return arguments(robot)
     position, velocity, acceleration = tree.base_symbols(robot)
     return {
-        "q": Argument("q", position + robot.q, "configuration: base position (m) and unit quaternion (qx, qy, qz, "
-                      "qw; normalised by the caller) in the world, then the joint positions"),
-        "qd": Argument("qd", velocity + robot.qd, "velocity: the base's linear (m/s) and angular (rad/s) velocity "
-                       "in the base frame, then the joint velocities"),
-        "qdd": Argument("qdd", acceleration + robot.qdd, "the derivative of qd (the base's in the base frame)"),
+        "q": Argument("q", position + robot.q, "configuration (NQ = 7 + joints): base position (m) and unit "
+                      "quaternion (qx, qy, qz, qw; normalised by the caller) in the world, then the joint positions"),
+        "qd": Argument("qd", velocity + robot.qd, "velocity v (NV = 6 + joints): the base's linear (m/s) and "
+                       "angular (rad/s) velocity in the base frame, then the joint velocities", ("NV",)),
+        "qdd": Argument("qdd", acceleration + robot.qdd, "acceleration, the derivative of qd (NV; the base's in the "
+                        "base frame)", ("NV",)),
     }
 
 
@@ -83,7 +84,7 @@ def tree_specs(robot: Robot) -> tuple:
     mass matrix, nonlinear effects and gravity, numbered as Pinocchio numbers the joints (on a
     floating base the base's six velocity directions first, its generalized force a wrench in the
     base frame)."""
-    a, nv = tree_arguments(robot), robot.n + (6 if robot.floating else 0)
+    a, nv = tree_arguments(robot), robot.nv
     dims = ("NV",) if robot.floating else ("NQ",)
 
     def vector(name, doc, inputs, output, doc_out):

@@ -151,6 +151,18 @@ class Robot:
         return len(self.links)
 
     @property
+    def nq(self) -> int:
+        """Entries of the configuration q: the joints, and on a floating base the base's position
+        and unit quaternion (7) before them."""
+        return self.n + (7 if self.floating else 0)
+
+    @property
+    def nv(self) -> int:
+        """Entries of the velocity v (and of the acceleration and the generalized forces): the
+        joints, and on a floating base the base's linear and angular velocity (6) before them."""
+        return self.n + (6 if self.floating else 0)
+
+    @property
     def q(self) -> tuple:
         """Joint variables, base to tool."""
         return tuple(link.q for link in self.links)

@@ -10,7 +10,7 @@ import sympy as sp
 from derive import naming
 from derive.backends.c.printer import CPrinter
 from derive.backends.code import CodeModel, assignments, code_model, ik_model, macro
-from derive.ir import Derivation, Program
+from derive.ir import Derivation, Program, dimension_sizes
 from derive.model import Robot
 
 
@@ -25,8 +25,18 @@ def _vector_entry(robot: Robot, spec, index: int, symbol) -> str:
 def output_size(robot: Robot, output) -> str:
     """An output array's size in the header's macros (SCARA_NQ * SCARA_NQ, 6 * SCARA_NQ), from the
     spec's dimensions, so that it follows the robot; one number per sample (dims ()) is one entry.
-    Numbers multiply out (4 * 4 is 16); NQ must match the output's own shape."""
-    dims = output.dims or (1,)
+    Numbers multiply out (4 * 4 is 16); NQ and NV must match the output's own shape."""
+    text, size = array_size(robot, output.dims or (1,))
+    if size is not None and size != output.size:
+        raise ValueError(f"{output.name}: size {text} is not its {output.rows}x{output.cols} entries")
+    return text
+
+
+def array_size(robot: Robot, dims: tuple) -> tuple:
+    """(text, entries) of an array of dimensions `dims` (ints, "NQ", "NV", "NB", "NG"): the text in
+    the header's macros, numbers multiplied out; entries None where a dimension is not the robot's
+    (NB, NG: known only to the programs)."""
+    sizes = dimension_sizes(robot)
     numbers = [d for d in dims if isinstance(d, int)]
     size = 1
     for d in numbers:
@@ -35,9 +45,11 @@ def output_size(robot: Robot, output) -> str:
         text = str(size)
     else:
         text = " * ".join(str(d) if isinstance(d, int) else f"{robot.name.upper()}_{d}" for d in dims)
-    if set(dims) <= {"NQ", *numbers} and size * robot.n ** dims.count("NQ") != output.size:
-        raise ValueError(f"{output.name}: size {text} is not its {output.rows}x{output.cols} entries")
-    return text
+    if not set(dims) <= {*sizes, *numbers}:
+        return text, None
+    for d in dims:
+        size *= sizes.get(d, 1) if isinstance(d, str) else 1
+    return text, size
 
 
 def _locals_c(robot: Robot, program: Program, printer: CPrinter) -> list:
@@ -58,7 +70,7 @@ def c_function(robot: Robot, program: Program, real: str = "double") -> dict:
     symbols += [s for a in spec.inputs for s in a.symbols]
     printer = CPrinter({s: s.name for s in symbols}, robot.name, single=real == "float")
     args = [f"const {real} {spec.vector}[{_vector_size(robot, spec)}]"]
-    args += [f"const {real} {a.name}[{robot.name.upper()}_NQ]" for a in spec.inputs]
+    args += [f"const {real} {a.name}[{array_size(robot, a.dims)[0]}]" for a in spec.inputs]
     args += [f"{real} {o.name}[{output_size(robot, o)}]" for o in spec.outputs]
     return {
         # an internal kernel is static, beside the public function of the same name that wraps it

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import re
 
-from derive.backends.c.model import output_size
+from derive.backends.c.model import array_size, output_size
 from derive.backends.latex.document import BUDGET, EQUALS, Latex, text, width
 from derive.ir import Listing, Program, operation_count
 from derive.model import Robot
@@ -119,22 +119,23 @@ def _row(robot: Robot, name: str, returns: str, inputs: list, outputs: list, vec
     # long one fits the page
     prefix = robot.name.upper()
     size = f"{prefix}_{'NP' if vector == 'p' else 'NG'}"
-    c_args = [f"const double {vector}[{size}]"] + [f"const double {a}[{prefix}_NQ]" for a in inputs]
+    c_args = [f"const double {vector}[{size}]"] + [f"const double {a}[{length}]" for a, length in inputs]
     c_args += [f"double {o}[{s}]" for o, s in outputs]
     return {"c": text(f"{code} {robot.name}_{name}(") + r",\allowbreak{} ".join(map(text, c_args)) + ")",
-            "python": text(f"{name}(") + r",\allowbreak{} ".join(map(text, [*inputs, vector])) + ")",
+            "python": text(f"{name}(") + r",\allowbreak{} ".join(map(text, [*(a for a, _ in inputs), vector])) + ")",
             "returns": text(returns), "doc": text(doc)}
 
 
-# The functions the templates write around the generated kernels: (name, inputs, outputs, doc, returns);
-# each returns PREFIX_OK, PREFIX_SINGULAR (a pivot of M below its threshold) or PREFIX_INVALID_INPUT in C.
+# The functions the templates write around the generated kernels: (name, inputs with their dimension,
+# outputs, doc, returns); each returns PREFIX_OK, PREFIX_SINGULAR (a pivot of M below its threshold) or
+# PREFIX_INVALID_INPUT in C. NV is the velocity's length (NQ's unless the base floats).
 CHECKED = (
-    ("forward_dynamics", ["q", "qd", "tau"], [("qdd", "NQ")],
+    ("forward_dynamics", [("q", "NQ"), ("qd", "NV"), ("tau", "NV")], [("qdd", "NV")],
      "Joint accelerations qdd = M(q)^-1 (tau - h(q, qd)); refuses a singular M.", "qdd: rad/s^2, m/s^2"),
-    ("mass_matrix_inverse", ["q"], [("minv", "NQ * NQ")], "M(q)^-1 in closed form; refuses a singular M.",
-     "minv: NQ x NQ, row-major"),
-    ("forward_dynamics_derivatives", ["q", "qd", "tau"], [("dqdd_dq", "NQ * NQ"), ("dqdd_dqd", "NQ * NQ"),
-                                                         ("minv", "NQ * NQ")],
+    ("mass_matrix_inverse", [("q", "NQ")], [("minv", "NV * NV")], "M(q)^-1 in closed form; refuses a singular M.",
+     "minv: NV x NV, row-major"),
+    ("forward_dynamics_derivatives", [("q", "NQ"), ("qd", "NQ"), ("tau", "NQ")],
+     [("dqdd_dq", "NQ * NQ"), ("dqdd_dqd", "NQ * NQ"), ("minv", "NQ * NQ")],
      "d qdd / d q, d qdd / d qd and M^-1 at qdd = forward_dynamics(q, qd, tau); refuses a singular M.",
      "NQ x NQ each, row-major"),
 )
@@ -150,14 +151,21 @@ def using_the_code(robot: Robot, programs) -> list:
         if spec.internal:
             continue
         rows.append(_row(robot, spec.name, "; ".join(f"{o.name}: {o.doc}" for o in spec.outputs),
-                         [a.name for a in spec.inputs], [(o.name, output_size(robot, o)) for o in spec.outputs],
+                         [(a.name, array_size(robot, a.dims)[0]) for a in spec.inputs],
+                         [(o.name, output_size(robot, o)) for o in spec.outputs],
                          spec.vector, spec.doc, "void"))
     derivatives = any(p.spec.name == "inverse_dynamics_derivatives" for p in programs)
     prefix = robot.name.upper()
+    velocity = "NQ" if robot.nv == robot.nq else "NV"
+
+    def sized(pairs):  # the dimensions as the header's macros
+        return [(a, " * ".join(f"{prefix}_{velocity if d == 'NV' else d}" for d in size.split(" * ")))
+                for a, size in pairs]
     for name, inputs, outputs, doc, returns in CHECKED:
         if name.endswith("_derivatives") and not derivatives:
             continue
-        sized = [(o, size.replace("NQ", f"{prefix}_NQ")) for o, size in outputs]
+        returns = returns.replace("NV x NV", f"{velocity} x {velocity}")
         rows.append(_row(robot, name, f"{returns}; in C the status {prefix}_OK, {prefix}_SINGULAR or "
-                         f"{prefix}_INVALID_INPUT (outputs untouched)", inputs, sized, "p", doc, "int"))
+                         f"{prefix}_INVALID_INPUT (outputs untouched)", sized(inputs), sized(outputs), "p", doc,
+                         "int"))
     return rows

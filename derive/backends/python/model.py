@@ -5,14 +5,14 @@ from __future__ import annotations
 
 import itertools
 import keyword
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import sympy as sp
 
 from derive import naming
 from derive.backends.code import CodeModel, assignments, code_model, ik_model
 from derive.backends.python.printer import NumpyPrinter, ScalarPrinter
-from derive.ir import Derivation, Program, operation_count
+from derive.ir import Derivation, Program, dimension_sizes, operation_count
 from derive.model import ModelError, Robot
 
 # Names the generated kernels use themselves: a symbol of one of these names would shadow them.
@@ -61,6 +61,7 @@ def python_function(robot: Robot, program: Program) -> dict:
             return f"..., {offsets[o.name] + k}"
         return f"..., {k}" if o.cols == 1 else f"..., {k // o.cols}, {k % o.cols}"
 
+    sizes = dimension_sizes(robot)
     own = "_parameters(p)" if spec.vector == "p" else "_grouped(beta)"
     # an internal program gets only its kernels, which the template's public function wraps
     kernel = f"_{spec.name}_kernel" if spec.internal else f"_{spec.name}"
@@ -71,7 +72,9 @@ def python_function(robot: Robot, program: Program) -> dict:
         "doc": spec.doc,
         "vector": spec.vector,
         "inputs": [a.name for a in spec.inputs],
-        "input_docs": [(a.name, a.doc) for a in spec.inputs],
+        "input_docs": [(a.name, sizes[a.dims[0]], a.doc) for a in spec.inputs],
+        # the arguments' lengths as _sample and _arrays take them: one NQ for all, or one per argument
+        **argument_sizes(robot, [a.dims[0] for a in spec.inputs]),
         "output_docs": [(o.name, _shape_doc(s, spec), o.doc) for o, s in zip(outputs, shapes)],
         "shape": repr(shape),
         "reshape": f".reshape{shape}" if len(shape) > 1 else "",
@@ -82,7 +85,7 @@ def python_function(robot: Robot, program: Program) -> dict:
         "assignments": [(k, rhs) for _, k, rhs in assignments(program, numpy_printer, index)],
         "scalar_locals": _python_locals(program, scalar_printer),
         "scalar_outputs": [rhs for _, _, rhs in assignments(program, scalar_printer, index)],
-        "scalar_comment": _scalar_comment(spec, shape),
+        "scalar_comment": _scalar_comment(spec, shape, robot),
         # the kernels the public function calls and their parameter vectors (python_model may reroute)
         "note": "",
         "scalar_kernel": f"{kernel}_scalar",
@@ -105,8 +108,23 @@ def _shape_doc(shape, spec) -> str:
     return "(" + ", ".join(("...", *map(str, shape))) + ")"
 
 
-def _scalar_comment(spec, shape) -> str:
-    inputs = f"one sample in Python floats ({', '.join(a.name for a in spec.inputs)}: NQ floats each)"
+def argument_sizes(robot: Robot, dims: list) -> dict:
+    """How a public function hands its arguments' lengths to the module's _sample and _arrays:
+    `sample` is what precedes the arguments of _sample (nothing where every array is NQ long, as on
+    a fixed base; else the tuple of each one's length, NQ or NV), `arrays` the first argument of
+    _arrays (NQ, or that tuple)."""
+    if robot.nv == robot.nq:
+        return {"sample": "", "arrays": "NQ"}
+    sizes = "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
+    return {"sample": sizes + ", ", "arrays": sizes}
+
+
+def _scalar_comment(spec, shape, robot: Robot) -> str:
+    if robot.nv == robot.nq:
+        lengths = "NQ floats each"
+    else:
+        lengths = ", ".join(f"{a.name} {a.dims[0]}" for a in spec.inputs) + " floats"
+    inputs = f"one sample in Python floats ({', '.join(a.name for a in spec.inputs)}: {lengths})"
     entries = "the entries row-major" if len(shape) > 1 else "the entries in order"
     return f"{inputs if spec.inputs else 'in Python floats, from P = _parameters(p)'}; returns {entries}"
 
@@ -137,9 +155,33 @@ class PythonModel(CodeModel):
     (`beta`) and the inverse kinematics."""
 
     param_names: tuple = ()
+    inertia_hints: tuple = ()
+    sample_shape: str = ""
+    sized: dict = field(default_factory=dict)
     functions: tuple = ()
     beta: bool = False
     ik: dict | None = None
+
+
+def inertia_hints(robot: Robot) -> tuple:
+    """Per velocity entry, what to give when M is singular there (nothing it moves has inertia about
+    its axis): a joint's Izz or armature where they are parameters; a floating base's six entries
+    first, which the whole robot's mass and inertia make regular."""
+    names = {p.name for p in robot.parameters}
+    base = tuple(f"the robot a positive mass and inertia (base velocity entry {k + 1})"
+                 for k in range(robot.nv - robot.n))
+    hints = []
+    for i in range(1, robot.n + 1):
+        given = [n for n in (f"Izz{i}", f"Ia{i}") if n in names]
+        hints.append(" or ".join(given) + " > 0" if given else f"link {i} inertia about the axis in the description file")
+    return base + tuple(hints)
+
+
+def _sample_shape(robot: Robot) -> str:
+    # what one sample of each array argument is, in the module's docstring
+    if robot.nv == robot.nq:
+        return f"({robot.nq},)"
+    return f"({robot.nq},) for q, ({robot.nv},) for qd, qdd and tau"
 
 
 def python_model(derivation: Derivation, backend) -> PythonModel:
@@ -155,6 +197,9 @@ def python_model(derivation: Derivation, backend) -> PythonModel:
         f["writes_kernel"] = f["internal"] or f["kernel"] in called
         f["writes_scalar_kernel"] = f["internal"] or f"{f['kernel']}_scalar" in called
     return PythonModel(
-        **common.fields(), param_names=tuple(p.name for p in robot.parameters), functions=tuple(functions.values()),
+        **common.fields(), param_names=tuple(p.name for p in robot.parameters),
+        inertia_hints=inertia_hints(robot), sample_shape=_sample_shape(robot),
+        sized={"q": argument_sizes(robot, ["NQ"]), "qvv": argument_sizes(robot, ["NQ", "NV", "NV"])},
+        functions=tuple(functions.values()),
         beta=grouped, ik=None if ik is None else ik_model(robot, ik, NumpyPrinter, "pose[..., {}]",
                                          lambda p: f"{p.name} = P[{robot.parameters.index(p)}]"))
