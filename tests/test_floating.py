@@ -1,0 +1,142 @@
+"""The generated code of a floating-base tree (`--floating`, Pinocchio's free-flyer) against Pinocchio
+built from the same URDF with `pin.JointModelFreeFlyer()`: q = [x, y, z, qx, qy, qz, qw, joints] of NQ
+= 7 + n entries, v and a of NV = 6 + n. The generated C (compiled with -Werror) and Python at random
+states with random unit quaternions, to 1e-9 relative: rnea, crba (upper triangle mirrored),
+nonLinearEffects, computeGeneralizedGravity, and the templates' forward dynamics and M^-1 against aba
+and computeMinverse. Each robot is derived once per run (tests/derivations.py)."""
+import ctypes
+import subprocess
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from generated_code import DOUBLE_P, find_tool, import_module_from
+from urdf_robots import urdf_path
+
+SOLO12 = "solo_description/robots/solo12.urdf"
+ANYMAL_C = "anymal_c_simple_description/urdf/anymal.urdf"
+ROBOTS = {"solo12": SOLO12, "anymal_c": ANYMAL_C}
+RTOL = 1e-9
+SAMPLES = 4
+
+
+class Floating:
+    """One robot's generated code on a floating base: the Python module, the C library, and
+    Pinocchio's free-flyer model of the same file."""
+
+    def __init__(self, name, relative, derivations, folder):
+        prefix = f"{name}_floating"
+        files = derivations.files(urdf_path(relative), {"floating": True, "name": prefix})
+        for rel in (f"c/{prefix}.c", f"c/{prefix}.h", f"python/{prefix}.py"):
+            (folder / rel.split("/")[-1]).write_text(files[rel])
+        self.prefix, self.header = prefix, files[f"c/{prefix}.h"]
+        self.py = import_module_from(folder / f"{prefix}.py", prefix)
+        library = folder / f"lib{prefix}.so"
+        subprocess.run([find_tool("cc"), "-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o",
+                        str(library), str(folder / f"{prefix}.c"), "-lm"], check=True)
+        self.lib = ctypes.CDLL(str(library))
+        self.model = pin.buildModelFromUrdf(str(urdf_path(relative)), pin.JointModelFreeFlyer())
+        self.p = {name: 0.0 for name in self.py.PARAM_NAMES}  # no friction or armature: Pinocchio has neither
+        self.p["g"] = 9.81
+
+    def c(self, name, *inputs, size):
+        """prefix_name(p, *inputs, out) of the C, its output (NaN where it wrote nothing) and return value."""
+        fn = getattr(self.lib, f"{self.prefix}_{name}")
+        p = np.array([self.p[n] for n in self.py.PARAM_NAMES])
+        arrays = [np.ascontiguousarray(x, float) for x in (p, *inputs)] + [np.full(size, np.nan)]
+        status = fn(*(a.ctypes.data_as(DOUBLE_P) for a in arrays))
+        return arrays[-1], status
+
+
+@pytest.fixture(scope="module", params=[pytest.param("solo12"), pytest.param("anymal_c", marks=pytest.mark.slow)])
+def robot(request, derivations, tmp_path_factory):
+    name = request.param
+    return Floating(name, ROBOTS[name], derivations, tmp_path_factory.mktemp(name))
+
+
+def states(model, rng, samples=SAMPLES):
+    """Random (q, v, a) of the free-flyer model: a random unit quaternion, joints within [-pi, pi]."""
+    out = []
+    for _ in range(samples):
+        quaternion = rng.normal(size=4)
+        quaternion /= np.linalg.norm(quaternion)
+        q = np.concatenate([rng.normal(size=3), quaternion, rng.uniform(-np.pi, np.pi, model.nq - 7)])
+        out.append((q, rng.normal(size=model.nv), rng.normal(size=model.nv)))
+    return out
+
+
+def references(model, q, v, a) -> dict:
+    """Pinocchio's results at one state; M's lower triangle mirrored from crba's upper one."""
+    data = model.createData()
+    mass = mirrored(pin.crba(model, data, q))
+    tau = pin.rnea(model, data, q, v, a).copy()
+    return {"inverse_dynamics": tau, "mass_matrix": mass,
+            "nonlinear_effects": pin.nonLinearEffects(model, data, q, v).copy(),
+            "gravity": pin.computeGeneralizedGravity(model, data, q).copy(),
+            "forward_dynamics": pin.aba(model, data, q, v, tau).copy(),  # a again, by the articulated bodies
+            "mass_matrix_inverse": mirrored(pin.computeMinverse(model, data, q))}
+
+
+def mirrored(upper):
+    """A symmetric matrix from its upper triangle (as Pinocchio's crba and computeMinverse fill it)."""
+    return np.triu(upper) + np.triu(upper, 1).T
+
+
+def assert_close(got: dict, ref: dict) -> None:
+    for name, value in got.items():
+        scale = max(1.0, float(np.max(np.abs(ref[name]))))
+        np.testing.assert_allclose(np.asarray(value, dtype=float), ref[name], rtol=0, atol=RTOL * scale, err_msg=name)
+
+
+def python_results(py, p, q, v, a, tau) -> dict:
+    return {"inverse_dynamics": py.inverse_dynamics(q, v, a, p), "mass_matrix": py.mass_matrix(q, p),
+            "nonlinear_effects": py.nonlinear_effects(q, v, p), "gravity": py.gravity(q, p),
+            "forward_dynamics": py.forward_dynamics(q, v, tau, p), "mass_matrix_inverse": py.mass_matrix_inverse(q, p)}
+
+
+def test_sizes_are_the_free_flyers(robot):
+    n = robot.model.nq - 7
+    assert (robot.py.NQ, robot.py.NV) == (robot.model.nq, robot.model.nv) == (7 + n, 6 + n)
+    macro = robot.prefix.upper()
+    assert f"#define {macro}_NQ {7 + n}\n" in robot.header and f"#define {macro}_NV {6 + n} " in robot.header
+    assert f"const double q[{macro}_NQ], const double qd[{macro}_NV], const double qdd[{macro}_NV], " \
+           f"double tau[{macro}_NV]" in robot.header
+    assert "(qx, qy, qz, qw)" in robot.py.__doc__ and "must be unit" in robot.py.__doc__
+
+
+def test_generated_python_matches_pinocchios_free_flyer(robot):
+    for q, v, a in states(robot.model, np.random.default_rng(27)):
+        ref = references(robot.model, q, v, a)
+        assert_close(python_results(robot.py, robot.p, q, v, a, ref["inverse_dynamics"]), ref)
+
+
+def test_generated_python_batches_match_one_sample_at_a_time(robot):
+    # the numpy path (arrays of shape (..., NQ) and (..., NV)) against the plain-float one
+    q, v, a = (np.array(x) for x in zip(*states(robot.model, np.random.default_rng(5), 3)))
+    tau = robot.py.inverse_dynamics(q, v, a, robot.p)
+    assert tau.shape == (3, robot.model.nv)
+    batch = python_results(robot.py, robot.p, q, v, a, tau)
+    for k in range(3):
+        single = python_results(robot.py, robot.p, list(q[k]), tuple(v[k]), a[k], tau[k])
+        assert_close({name: value[k] for name, value in batch.items()}, single)
+    with pytest.raises(ValueError, match=rf"qd must have shape \(\.\.\., {robot.model.nv}\)"):
+        robot.py.nonlinear_effects(q, q, robot.p)  # q's NQ entries where the velocity's NV belong
+
+
+def test_generated_c_matches_pinocchios_free_flyer(robot):
+    nv = robot.model.nv
+    for name in ("forward_dynamics", "mass_matrix_inverse"):
+        getattr(robot.lib, f"{robot.prefix}_{name}").restype = ctypes.c_int
+    for name in ("inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity"):
+        getattr(robot.lib, f"{robot.prefix}_{name}").restype = None
+    for q, v, a in states(robot.model, np.random.default_rng(3)):
+        ref = references(robot.model, q, v, a)
+        qdd, status = robot.c("forward_dynamics", q, v, ref["inverse_dynamics"], size=nv)
+        minv, inverse_status = robot.c("mass_matrix_inverse", q, size=nv * nv)
+        assert status == inverse_status == 0
+        got = {"inverse_dynamics": robot.c("inverse_dynamics", q, v, a, size=nv)[0],
+               "mass_matrix": robot.c("mass_matrix", q, size=nv * nv)[0].reshape(nv, nv),
+               "nonlinear_effects": robot.c("nonlinear_effects", q, v, size=nv)[0],
+               "gravity": robot.c("gravity", q, size=nv)[0],
+               "forward_dynamics": qdd, "mass_matrix_inverse": minv.reshape(nv, nv)}
+        assert_close(got, ref)
