@@ -95,6 +95,8 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     robot = description.robot
     paper = plugins.paper(description.paper) if description.paper else None
     serial = not robot.is_tree  # a tree has its dynamics only (derive.algorithms.tree), none of the chain's extras
+    if not serial:
+        stages.notes.append(tree_summary(robot))
     geometry = stages.run("classify axes", classify, robot) if serial else None
     if geometry is not None:
         stages.notes.append(f"{robot.name}: " + (f"closed-form family {description.inverse_kinematics} (named by "
@@ -132,6 +134,13 @@ def derive_description(description: Description, stages: Stages) -> Derived:
         stages.run("mass matrix listing", mass_matrix_listing, chain, robot) if chain is not None else None,
         _forward_listing(programs, robot) if dynamics else None)
     return Derived(derivation, paper, results)
+
+
+def tree_summary(robot) -> str:
+    """The summary's line of a tree: its base, joints and vector lengths (nq of q, nv of qd, qdd, tau)."""
+    base = "floating base (Pinocchio's free-flyer: q = [x, y, z, qx, qy, qz, qw, joints], unit quaternion)" \
+        if robot.floating else "fixed base"
+    return f"{robot.name}: kinematic tree of {robot.n} joints on a {base}: nq = {robot.nq}, nv = {robot.nv}"
 
 
 def _forward_listing(programs: list, robot) -> Listing | None:

@@ -13,6 +13,8 @@ import pytest
 from generated_code import DOUBLE_P, find_tool, import_module_from
 from urdf_robots import urdf_path
 
+import derive.__main__ as cli
+
 SOLO12 = "solo_description/robots/solo12.urdf"
 ANYMAL_C = "anymal_c_simple_description/urdf/anymal.urdf"
 ROBOTS = {"solo12": SOLO12, "anymal_c": ANYMAL_C}
@@ -140,3 +142,13 @@ def test_generated_c_matches_pinocchios_free_flyer(robot):
                "gravity": robot.c("gravity", q, size=nv)[0],
                "forward_dynamics": qdd, "mass_matrix_inverse": minv.reshape(nv, nv)}
         assert_close(got, ref)
+
+
+def test_the_command_line_writes_a_floating_base_and_says_nq_and_nv(tmp_path, derivations, monkeypatch, capsys):
+    # `python -m derive solo12.urdf --floating`, its derivation the run's shared one
+    monkeypatch.setattr(cli, "derive_all", lambda paths, verbose=True, urdf=None: derivations.derive(paths[0], urdf))
+    argv = [str(urdf_path(SOLO12)), "--floating", "--name", "solo12_floating", "--out", str(tmp_path)]
+    assert cli.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "solo12_floating: kinematic tree of 12 joints on a floating base" in out and "nq = 19, nv = 18" in out
+    assert {p.name for p in (tmp_path / "c").iterdir()} == {"solo12_floating.c", "solo12_floating.h"}
