@@ -1,6 +1,6 @@
 """`scara-derive [ROBOT.toml | ROBOT.urdf ...] [--out DIR] [--check] [--force] [--name NAME]
-[--base LINK] [--tip LINK] [--lock JOINT]... [--tree] [--floating] [--strict | --repair]` (or `python -m derive`): derive
-robots and write their C, Python and LaTeX.
+[--base LINK] [--tip LINK] [--lock JOINT]... [--tree] [--floating] [--frame LINK]...
+[--strict | --repair]` (or `python -m derive`): derive robots and write their C, Python and LaTeX.
 
 Without files it derives every robot shipped with the toolkit (`make derive`). Prints one line per
 stage with its time, what plug-ins report (a paper's errata) and the operation counts. Output is
@@ -69,6 +69,9 @@ def parser() -> argparse.ArgumentParser:
                       "dynamics over the tree")
     urdf.add_argument("--floating", action="store_true",
                       help="a tree on a floating base (Pinocchio's free-flyer: q = [x, y, z, qx, qy, qz, qw, joints])")
+    urdf.add_argument("--frame", metavar="LINK", action="append", dest="frames", default=None,
+                      help="a link whose pose and Jacobians a tree's code computes (repeatable; default: every leaf "
+                      "link a moving joint carries, the feet)")
     judging = urdf.add_mutually_exclusive_group()
     judging.add_argument("--strict", action="store_true",
                          help="refuse non-physical inertial data on a lumped link (default: lump it, with a "
@@ -81,8 +84,8 @@ def parser() -> argparse.ArgumentParser:
 
 def urdf_options(args: argparse.Namespace) -> dict:
     """The URDF options given on the command line (derive.readers.read)."""
-    return {k: getattr(args, k) for k in ("name", "base", "tip", "lock", "strict", "repair", "tree", "floating")
-            if getattr(args, k)}
+    return {k: getattr(args, k) for k in ("name", "base", "tip", "lock", "strict", "repair", "tree", "floating",
+                                          "frames") if getattr(args, k)}
 
 
 def main(argv: list[str] | None = None) -> int:

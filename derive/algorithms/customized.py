@@ -462,14 +462,18 @@ def _tidy(e):
 
 
 
-def joint_frames(chain: Chain, robot: Robot, rec: Recorder) -> list:
+def joint_frames(chain: Chain, robot: Robot, rec: Recorder, base: tuple | None = None) -> list:
     """(R, o) of every joint frame in the base frame, as names: R_i = R_{i-1} R Rz(angle),
-    o_i = o_{i-1} + R_{i-1} p (+ the slide of a prismatic joint along its axis)."""
+    o_i = o_{i-1} + R_{i-1} p (+ the slide of a prismatic joint along its axis). On a tree the
+    parent's frame takes the place of frame i-1; `base` is the base frame's (R, o) in the world
+    (default: the identity, the base frame itself)."""
     recursion = Recursion(chain, robot, rec, barycentric=False, bodies=((0, sp.zeros(3, 1), sp.zeros(3, 3)),) * chain.n)
-    rotation, origin, frames = sp.eye(3), sp.zeros(3, 1), []
+    start, frames = base or (sp.eye(3), sp.zeros(3, 1)), []
     for i, p in enumerate(chain.placements):
+        parent = chain.parents[i] if chain.parents else i - 1
+        rotation, origin = frames[parent] if parent >= 0 else start
         origin = rec.vector(origin + rotation * sp.Matrix(p.origin))
-        rotation = _named_matrix(rec, rotation * sp.Matrix(p.rotation))
+        rotation = named_matrix(rec, rotation * sp.Matrix(p.rotation))
         if p.joint == PRISMATIC:
             origin = rec.vector(origin + rotation[:, 2] * p.gain * robot.q[i])
         else:
@@ -480,7 +484,8 @@ def joint_frames(chain: Chain, robot: Robot, rec: Recorder) -> list:
     return frames
 
 
-def _named_matrix(rec, m):
+def named_matrix(rec, m):
+    """The matrix m with every entry a named intermediate of `rec`."""
     return sp.Matrix(m.rows, m.cols, [rec.name(e) for e in m])
 
 
@@ -490,7 +495,7 @@ def forward_kinematics(chain: Chain, robot: Robot) -> tuple:
     rotation, origin = joint_frames(chain, robot, rec)[-1]
     tool = sp.Matrix(chain.tool)
     pose = sp.eye(4)
-    pose[:3, :3] = _named_matrix(rec, rotation * tool[:3, :3])
+    pose[:3, :3] = named_matrix(rec, rotation * tool[:3, :3])
     pose[:3, 3] = rec.vector(origin + rotation * tool[:3, 3])
     return rec, pose
 

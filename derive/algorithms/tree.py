@@ -26,13 +26,16 @@ from derive.algorithms.customized import (
     Recursion,
     body_form,
     carried_composite,
+    joint_frames,
     load_to_parent,
+    named_matrix,
     named_symmetric,
     program_parts,
     unit_load,
 )
 from derive.algorithms.placement import PRISMATIC, Body, Chain
 from derive.model import Robot
+from derive.model.frames import folded
 from derive.model.inertia import tensor
 
 BASE_POSITION = ("base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw")
@@ -199,6 +202,76 @@ def _base_block(rec, body) -> sp.Matrix:
     return block.applyfunc(rec.name)
 
 
+# -- frames: poses and Jacobians of named links -------------------------------------------------
+
+def base_frame(robot: Robot, rec: Recorder) -> tuple | None:
+    """The base frame's (R, o) in the world on a floating base (from q's quaternion and position,
+    named), None on a fixed base (whose frame is the world)."""
+    if not robot.floating:
+        return None
+    position = base_symbols(robot)[0]
+    return named_matrix(rec, base_rotation(position[3:7])), sp.Matrix(position[:3])
+
+
+def frame_poses(chain: Chain, robot: Robot, rec: Recorder) -> tuple:
+    """(base, joint frames, [(R, o)] of each of robot.frames in the world): a frame on link i is
+    joint frame i's pose times the link frame in it (chain.frames[i]) times the frame's own pose."""
+    base = base_frame(robot, rec)
+    joints = joint_frames(chain, robot, rec, base)
+    start = base or (sp.eye(3), sp.zeros(3, 1))
+    poses = []
+    for _, link, pose in robot.frames:
+        rotation, origin = joints[link] if link >= 0 else start
+        fixed = (sp.Matrix(chain.frames[link]) * sp.Matrix(pose) if link >= 0 else sp.Matrix(pose)).applyfunc(
+            lambda e: folded(sp.expand(e)))
+        poses.append((named_matrix(rec, rotation * fixed[:3, :3]), rec.vector(origin + rotation * fixed[:3, 3])))
+    return start, joints, poses
+
+
+def frame_placements(chain: Chain, robot: Robot) -> tuple:
+    """(recorder, [T_k]): each frame's 4x4 pose in the world (Pinocchio's oMf), row-major."""
+    rec = Recorder()
+    _, _, poses = frame_poses(chain, robot, rec)
+    out = []
+    for rotation, origin in poses:
+        pose = sp.eye(4)
+        pose[:3, :3], pose[:3, 3] = rotation, origin
+        out.append(pose)
+    return rec, out
+
+
+def frame_jacobians(chain: Chain, robot: Robot) -> tuple:
+    """(recorder, [J_local], [J_world]): each frame's 6 x nv Jacobian [linear; angular] in
+    Pinocchio's LOCAL (the frame origin's velocity and the angular velocity in the frame's axes)
+    and LOCAL_WORLD_ALIGNED (the same in the world's axes) conventions. Joint j moves a frame on
+    link i only if j is i or an ancestor; the base's six entries move every frame."""
+    rec = Recorder()
+    (base_r, base_o), joints, poses = frame_poses(chain, robot, rec)
+    k = robot.nv - robot.n
+    local, world = [], []
+    for (_, link, _), (rotation, origin) in zip(robot.frames, poses):
+        jac = sp.zeros(6, robot.nv)
+        if k:  # the base's twist [v; w] in its own frame: v_f = R_b v + (R_b w) x (o_f - o_b)
+            arm = rec.vector(origin - base_o)
+            for c in range(3):
+                jac[:3, c] = jac[3:, 3 + c] = base_r[:, c]
+                jac[:3, 3 + c] = rec.vector(base_r[:, c].cross(arm))
+        j = link
+        while j >= 0:
+            p, (r, o) = chain.placements[j], joints[j]
+            z = r[:, 2] * p.gain
+            if p.joint == PRISMATIC:
+                jac[:3, k + j] = z
+            else:
+                jac[:3, k + j] = rec.vector(z.cross(rec.vector(origin - o)))
+                jac[3:, k + j] = z
+            j = chain.parents[j]
+        world.append(jac)
+        local.append(sp.Matrix.vstack(*(named_matrix(rec, rotation.T * jac[rows, :]) for rows in (slice(0, 3),
+                                                                                               slice(3, 6)))))
+    return rec, local, world
+
+
 # -- the generated functions ------------------------------------------------------------------
 
 _CALLS = {"inverse_dynamics": {}, "nonlinear_effects": {"acceleration": False},
@@ -210,6 +283,12 @@ def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
     if name == "mass_matrix":
         rec, m = mass_matrix(chain, robot)
         return [program_parts(rec, list(m))]
+    if name == "frame_placements":
+        rec, poses = frame_placements(chain, robot)
+        return [program_parts(rec, [e for pose in poses for e in pose])]
+    if name == "frame_jacobians":
+        rec, local, world = frame_jacobians(chain, robot)
+        return [program_parts(rec, [e for jac in (*local, *world) for e in jac])]
     rec, tau = inverse_dynamics(chain, robot, **_CALLS[name])
     return [program_parts(rec, tau)]
 
@@ -219,4 +298,5 @@ def _builder(name: str):
 
 
 # The generated functions of a tree robot, as customized.FUNCTIONS lists a chain's
-FUNCTIONS = {name: _builder(name) for name in ("inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity")}
+FUNCTIONS = {name: _builder(name) for name in ("inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity",
+                                               "frame_placements", "frame_jacobians")}

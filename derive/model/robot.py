@@ -117,7 +117,10 @@ class Robot:
     children (Pinocchio's depth-first numbering: its lambda(i) is parents[i] + 1, 0 the universe),
     and each link's joint origin is placed in its parent link's frame. Empty for a serial chain,
     where link i's parent is link i-1. A floating base (Pinocchio's free-flyer) has `base_inertial`,
-    the base body's (m, com, inertia about the com) in the base frame; empty for a fixed base."""
+    the base body's (m, com, inertia about the com) in the base frame; empty for a fixed base.
+    A tree's `frames` are the named frames its generated code places (Pinocchio's frames): each
+    (name, link, pose), the pose a constant 4x4 transform in link `link`'s frame (-1: the base's);
+    by default every leaf link of the URDF, rigidly attached to its moving link (the feet)."""
 
     name: str
     links: tuple
@@ -129,6 +132,7 @@ class Robot:
     tool_frame: str = ""
     parents: tuple = ()
     base_inertial: tuple = ()
+    frames: tuple = ()
 
     def __post_init__(self):
         _check_robot(self)

@@ -68,6 +68,7 @@ MAX_ELEMENTS = 100_000     # XML elements of one file
 MAX_TREE = 1000            # <link> and <joint> elements, each (each costs a few ms of exact arithmetic)
 MAX_NAME = 256             # characters of a link's or joint's name
 MAX_NUMBER = 64            # characters of one number as written
+MAX_FRAMES = 32            # named frames of a tree (--frame), each a pose and two 6 x NV Jacobians
 
 # decimal or scientific notation; the exponent's digits are bounded so that no 10**n is ever huge
 _NUMBER = re.compile(r"[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]{1,3})?")
@@ -770,6 +771,31 @@ def _tree_links(tree: _Tree, base: str, order: list, strict: bool, repair: bool)
     return links, repairs
 
 
+def _tree_frames(tree: _Tree, where: str, base: str, order: list, names: Sequence[str] | None) -> tuple:
+    """(name, link, pose) of the links `names` (in that order) or by default of every leaf link that
+    a moving joint carries (a link without child joints: the feet; a sensor on the base is left
+    out), depth first with children by name as `_tree_order` numbers joints; `link` is the moving
+    link it is rigidly attached to (-1: the base) and `pose` its constant pose in that link's frame."""
+    moving = {j.name for j, _ in order}
+    bodies = [(-1, _rigid_body(tree, base, moving))]
+    bodies += [(i, _rigid_body(tree, joint.child, moving)) for i, (joint, _) in enumerate(order)]
+    found = {name: (i, pose) for i, body in bodies for name, pose in body.items()}
+    if names is None:
+        names, todo = [], [base]
+        while todo:
+            name = todo.pop()
+            children = sorted(tree.children_of[name], key=lambda j: j.name, reverse=True)
+            if not children and found[name][0] >= 0:
+                names.append(name)
+            todo.extend(j.child for j in children)
+    for name in names:
+        if name not in found:
+            raise ModelError(f"{where}: --frame {_shown(name)}: no link of that name below the base '{_shown(base)}'")
+    if len(set(names)) != len(names) or len(names) > MAX_FRAMES:
+        raise ModelError(f"{where}: --frame: {len(names)} frames, at most {MAX_FRAMES}, each named once")
+    return tuple((name, found[name][0], _transform(found[name][1])) for name in names)
+
+
 def _base_inertial(tree: _Tree, base: str, order: list, strict: bool, repair: bool) -> tuple:
     """(base_inertial, repairs): a floating base's lumped body (m, com, inertia about the com) in the
     base frame. Every link of it is judged as a lumped link (the base link is often a dummy with a
@@ -784,7 +810,7 @@ def _base_inertial(tree: _Tree, base: str, order: list, strict: bool, repair: bo
 
 
 def _load_tree(tree: _Tree, where: str, robot_id: str, base: str, lock: list, strict: bool, repair: bool,
-               floating: bool) -> tuple:
+               floating: bool, frames: Sequence[str] | None = None) -> tuple:
     """(robot, joints, repairs) of every moving joint below `base` (see `load_urdf`'s `tree`)."""
     order = _tree_order(tree, base, set(lock))
     links, repairs = _tree_links(tree, base, order, strict, repair)
@@ -793,7 +819,8 @@ def _load_tree(tree: _Tree, where: str, robot_id: str, base: str, lock: list, st
     parameters = (g, *(s for link in links for s in (link.fv, link.fc, link.Ia)))
     try:
         robot = Robot(name=robot_id, links=tuple(links), gravity=(0, 0, -g), parameters=parameters,
-                      base_frame=base, parents=tuple(parent for _, parent in order), base_inertial=base_inertial)
+                      base_frame=base, parents=tuple(parent for _, parent in order), base_inertial=base_inertial,
+                      frames=_tree_frames(tree, where, base, order, frames))
     except ModelError as err:
         raise ModelError(f"{where}: {err}") from None
     return robot, [j for j, _ in order], found + repairs
@@ -852,7 +879,7 @@ def _load_chain(tree: _Tree, where: str, robot_id: str, base: str, tip: str | No
 
 def load_urdf(path, name: str | None = None, base: str | None = None, tip: str | None = None,
               lock: Sequence[str] = (), strict: bool = False, repair: bool = False, tree: bool = False,
-              floating: bool = False) -> Description:
+              floating: bool = False, frames: Sequence[str] | None = None) -> Description:
     """Read the serial chain `base` -> `tip` of a URDF file as a Description.
 
     `base` defaults to the root link, `tip` to the one leaf body below it; the joints named in
@@ -866,7 +893,8 @@ def load_urdf(path, name: str | None = None, base: str | None = None, tip: str |
     With `tree` (or `floating`) it reads every moving joint below `base` instead, no tip: a
     kinematic tree numbered as Pinocchio numbers it (`_tree_order`), each link's parent in the
     Robot's `parents`; `floating` makes the base a free body (Pinocchio's free-flyer), its lumped
-    inertial data judged as a moving link's.
+    inertial data judged as a moving link's. `frames` names the links whose pose and Jacobians a
+    tree's code computes (default: every leaf a moving joint carries, the feet).
     """
     if strict and repair:
         raise ModelError(f"{path}: --strict refuses what --repair would clamp; pass one of them")
@@ -883,8 +911,11 @@ def load_urdf(path, name: str | None = None, base: str | None = None, tip: str |
     if whole:
         if tip is not None:
             raise ModelError(f"{where}: --tip chooses a serial chain; a tree (--tree, --floating) takes every joint")
-        robot, chain, repairs = _load_tree(urdf_tree, where, robot_id, base, lock, strict, repair, floating)
+        robot, chain, repairs = _load_tree(urdf_tree, where, robot_id, base, lock, strict, repair, floating,
+                                           [frames] if isinstance(frames, str) else frames)
     else:
+        if frames:
+            raise ModelError(f"{where}: --frame names a tree's frames (--tree, --floating); a chain has its tip")
         robot, chain, repairs = _load_chain(urdf_tree, where, robot_id, base, tip, lock, strict, repair)
     title = root.attrs.get("name") or robot_id
     if len(title) > MAX_TEXT:
