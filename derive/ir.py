@@ -39,7 +39,7 @@ class Argument:
 class Output:
     """An output array: its name, its value (a matrix; a column for vectors; None where an
     algorithm's builder gives the entries, see derive.lowering.catalogue), what it is, and its
-    dimensions as the C header writes them (`dims`: ints or "NQ", "NV", "NB", "NG"; () for one number
+    dimensions as the C header writes them (`dims`: ints or "NQ", "NV", "NF", "NB", "NG"; () for one number
     per sample, such as an energy). `shape` (rows, cols) is the value's, or given where there is none."""
 
     name: str
@@ -120,8 +120,9 @@ class Program:
 
 def dimension_sizes(robot: Robot) -> dict:
     """The sizes the named dimensions of `Argument.dims` and `Output.dims` stand for: NQ entries of
-    the configuration, NV of the velocity (equal on a fixed base; 7 + n and 6 + n on a floating one)."""
-    return {"NQ": robot.nq, "NV": robot.nv}
+    the configuration, NV of the velocity (equal on a fixed base; 7 + n and 6 + n on a floating one),
+    NF named frames of a tree."""
+    return {"NQ": robot.nq, "NV": robot.nv, "NF": len(robot.frames)}
 
 
 def operation_count(program: Program) -> dict:

@@ -46,7 +46,8 @@ C_RESERVED = _C_KEYWORDS | _C_MATH | {name + "f" for name in _C_MATH if name.isl
 
 # the generated module's own imports and globals (a local of one of these names would shadow it)
 PYTHON_MODULE_NAMES = frozenset({
-    "math", "operator", "Mapping", "numpy", "collections", "PARAM_NAMES", "NQ", "NV", "NB", "NG", "CHUNK", "REACH_TOLERANCE",
+    "math", "operator", "Mapping", "numpy", "collections", "PARAM_NAMES", "NQ", "NV", "NF", "FRAME_NAMES", "NB", "NG",
+    "CHUNK", "REACH_TOLERANCE",
     "PIVOT_TOLERANCE", "check_parameters", "forward_dynamics", "inverse_kinematics",
 })
 PYTHON_RESERVED = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | frozenset(dir(builtins)) \
@@ -82,7 +83,7 @@ def check_identifier(name: str, where: str, prefix: str = "") -> None:
 
 
 # the macros every generated header defines as <PREFIX>_<suffix>
-C_MACRO_SUFFIXES = ("H", "PI", "PIVOT_TOLERANCE", "REACH_TOLERANCE", "NQ", "NV", "NP", "NB", "NG", "OK", "UNREACHABLE",
+C_MACRO_SUFFIXES = ("H", "PI", "PIVOT_TOLERANCE", "REACH_TOLERANCE", "NQ", "NV", "NF", "NP", "NB", "NG", "OK", "UNREACHABLE",
                     "SINGULAR", "INVALID_INPUT", "NON_PHYSICAL")
 
 

@@ -18,6 +18,7 @@ import derive.__main__ as cli
 SOLO12 = "solo_description/robots/solo12.urdf"
 ANYMAL_C = "anymal_c_simple_description/urdf/anymal.urdf"
 ROBOTS = {"solo12": SOLO12, "anymal_c": ANYMAL_C}
+LEGS = {"solo12": ("FL", "FR", "HL", "HR"), "anymal_c": ("LF", "LH", "RF", "RH")}
 RTOL = 1e-9
 SAMPLES = 4
 
@@ -40,6 +41,7 @@ class Floating:
         self.model = pin.buildModelFromUrdf(str(urdf_path(relative)), pin.JointModelFreeFlyer())
         self.p = {name: 0.0 for name in self.py.PARAM_NAMES}  # no friction or armature: Pinocchio has neither
         self.p["g"] = 9.81
+        self.legs = LEGS[name]
 
     def c(self, name, *inputs, size):
         """prefix_name(p, *inputs, out) of the C, its output (NaN where it wrote nothing) and return value."""
@@ -84,6 +86,17 @@ def mirrored(upper):
     return np.triu(upper) + np.triu(upper, 1).T
 
 
+def frame_references(model, q, names) -> dict:
+    """Pinocchio's oMf and getFrameJacobian (LOCAL, LOCAL_WORLD_ALIGNED) of the frames `names`."""
+    data = model.createData()
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    ids = [model.getFrameId(name) for name in names]
+    return {"frame_placements": np.array([data.oMf[i].homogeneous for i in ids]),
+            "J_local": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL) for i in ids]),
+            "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids])}
+
+
 def assert_close(got: dict, ref: dict) -> None:
     for name, value in got.items():
         scale = max(1.0, float(np.max(np.abs(ref[name]))))
@@ -112,6 +125,25 @@ def test_generated_python_matches_pinocchios_free_flyer(robot):
         assert_close(python_results(robot.py, robot.p, q, v, a, ref["inverse_dynamics"]), ref)
 
 
+def test_generated_frames_match_pinocchios(robot):
+    # the feet by default: every leaf link a moving joint carries
+    assert robot.py.FRAME_NAMES == tuple(f"{leg}_FOOT" for leg in robot.legs)
+    nf, nv = robot.py.NF, robot.model.nv
+    for name in ("frame_placements", "frame_jacobians"):
+        getattr(robot.lib, f"{robot.prefix}_{name}").restype = None
+    for q, _, _ in states(robot.model, np.random.default_rng(11)):
+        ref = frame_references(robot.model, q, robot.py.FRAME_NAMES)
+        local, world = robot.py.frame_jacobians(q, robot.p)
+        assert_close({"frame_placements": robot.py.frame_placements(q, robot.p), "J_local": local, "J_world": world},
+                     ref)
+        fn = getattr(robot.lib, f"{robot.prefix}_frame_jacobians")
+        p = np.array([robot.p[n] for n in robot.py.PARAM_NAMES])
+        local, world = np.full((nf, 6, nv), np.nan), np.full((nf, 6, nv), np.nan)
+        fn(*(np.ascontiguousarray(x).ctypes.data_as(DOUBLE_P) for x in (p, q, local, world)))
+        assert_close({"frame_placements": robot.c("frame_placements", q, size=nf * 16)[0].reshape(nf, 4, 4),
+                      "J_local": local, "J_world": world}, ref)
+
+
 def test_generated_python_batches_match_one_sample_at_a_time(robot):
     # the numpy path (arrays of shape (..., NQ) and (..., NV)) against the plain-float one
     q, v, a = (np.array(x) for x in zip(*states(robot.model, np.random.default_rng(5), 3)))
@@ -121,6 +153,9 @@ def test_generated_python_batches_match_one_sample_at_a_time(robot):
     for k in range(3):
         single = python_results(robot.py, robot.p, list(q[k]), tuple(v[k]), a[k], tau[k])
         assert_close({name: value[k] for name, value in batch.items()}, single)
+    frames = robot.py.frame_placements(q, robot.p)
+    assert frames.shape == (3, robot.py.NF, 4, 4)
+    assert_close({"T": frames[1]}, {"T": robot.py.frame_placements(q[1], robot.p)})
     with pytest.raises(ValueError, match=rf"qd must have shape \(\.\.\., {robot.model.nv}\)"):
         robot.py.nonlinear_effects(q, q, robot.p)  # q's NQ entries where the velocity's NV belong
 

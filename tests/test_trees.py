@@ -53,6 +53,17 @@ def test_a_mimic_joint_is_refused_by_name_unless_locked():
         load_urdf(urdf_path(BAXTER), tree=True)
 
 
+def test_a_trees_frames_are_the_leaves_a_joint_carries_or_the_named_links():
+    assert [(name, link) for name, link, _ in load_urdf(urdf_path(SOLO12), tree=True).robot.frames] == [
+        ("FL_FOOT", 2), ("FR_FOOT", 5), ("HL_FOOT", 8), ("HR_FOOT", 11)]
+    named = load_urdf(urdf_path(SOLO12), tree=True, frames=["base_link", "HR_FOOT", "FL_UPPER_LEG"]).robot
+    assert [(name, link) for name, link, _ in named.frames] == [("base_link", -1), ("HR_FOOT", 11), ("FL_UPPER_LEG", 1)]
+    with pytest.raises(ModelError, match="--frame FL_TOE: no link of that name"):
+        load_urdf(urdf_path(SOLO12), tree=True, frames=["FL_TOE"])
+    with pytest.raises(ModelError, match="--frame names a tree's frames"):
+        load_urdf(urdf_path(SOLO12), frames=["FL_FOOT"], tip="FL_FOOT")
+
+
 def test_a_tree_takes_no_tip():
     with pytest.raises(ModelError, match="--tip"):
         load_urdf(urdf_path(SOLO12), tree=True, tip="FL_FOOT")
@@ -79,6 +90,17 @@ def references(model, q, v, a) -> dict:
             "gravity": pin.computeGeneralizedGravity(model, data, q).copy()}
 
 
+def frame_references(model, q, names) -> dict:
+    """Pinocchio's oMf and getFrameJacobian (LOCAL, LOCAL_WORLD_ALIGNED) of the frames `names`."""
+    data = model.createData()
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    ids = [model.getFrameId(name) for name in names]
+    return {"frame_placements": np.array([data.oMf[i].homogeneous for i in ids]),
+            "J_local": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL) for i in ids]),
+            "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids])}
+
+
 def assert_close(got: dict, ref: dict) -> None:
     for name, value in ref.items():
         scale = max(1.0, float(np.max(np.abs(value))))
@@ -101,6 +123,9 @@ def check_fixed_base(relative, lock, tmp_path, samples=4):
         got = {"inverse_dynamics": gen.inverse_dynamics(q, v, a, p), "mass_matrix": gen.mass_matrix(q, p),
                "nonlinear_effects": gen.nonlinear_effects(q, v, p), "gravity": gen.gravity(q, p)}
         assert_close(got, references(model, configuration(model, q), v, a))
+        local, world = gen.frame_jacobians(q, p)
+        assert_close({"frame_placements": gen.frame_placements(q, p), "J_local": local, "J_world": world},
+                     frame_references(model, configuration(model, q), gen.FRAME_NAMES))
 
 
 def test_solo12_fixed_base_generated_python_matches_pinocchio(tmp_path):
@@ -181,3 +206,12 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
         getattr(lib, f"tree_robot_{name}")(*(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for x in arrays))
         got[name] = arrays[-1].reshape((model.nv, model.nv)) if name == "mass_matrix" else arrays[-1]
     assert_close(got, references(model, configuration(model, q), v, a))
+    nf = len(description.robot.frames)
+    frames = [np.full(size, np.nan) for size in (nf * 16, nf * 6 * model.nv, nf * 6 * model.nv)]
+    for name, outputs in (("frame_placements", frames[:1]), ("frame_jacobians", frames[1:])):
+        getattr(lib, f"tree_robot_{name}").restype = None
+        getattr(lib, f"tree_robot_{name}")(*(np.ascontiguousarray(x, float).ctypes.data_as(ctypes.POINTER(
+            ctypes.c_double)) for x in (p, q)), *(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for x in outputs))
+    shapes = ((nf, 4, 4), (nf, 6, model.nv), (nf, 6, model.nv))
+    assert_close(dict(zip(("frame_placements", "J_local", "J_world"), (f.reshape(s) for f, s in zip(frames, shapes)))),
+                 frame_references(model, configuration(model, q), [name for name, _, _ in description.robot.frames]))

@@ -236,7 +236,8 @@ class CodeModel:
     """What the C and the Python render models share, built once by `code_model`: the robot's
     prefix, the vector sizes (`nq` the configuration's, `nv` the velocity's, `velocity` the name of
     the latter's dimension: "NQ" unless they differ), a floating base's conventions in words
-    (`conventions`, escaped; empty on a fixed base), the base parameters' names, the assumptions' parameter sets, the joint
+    (`conventions`, escaped; empty on a fixed base), a tree's named frames (`nf`, `frame_names` as
+    the source spells them), the base parameters' names, the assumptions' parameter sets, the joint
     vector in words (escaped for the backend), the physical checks of the parameter vector,
     whether the derivatives are generated and how forward dynamics is computed (`forward`)."""
 
@@ -244,6 +245,8 @@ class CodeModel:
     nq: int
     nv: int
     velocity: str
+    nf: int
+    frame_names: list
     conventions: list
     ng: int
     nb: int
@@ -271,6 +274,7 @@ def code_model(derivation: Derivation, backend, escape: Callable[[str], str]) ->
     return CodeModel(
         prefix=robot.name, nq=robot.nq, nv=robot.nv, velocity="NQ" if robot.nv == robot.nq else "NV",
         conventions=wrapped(escape(floating_base_doc(robot))) if robot.floating else [],
+        nf=len(robot.frames), frame_names=[name for name, _, _ in robot.frames],
         ng=next((len(p.spec.vector_symbols) for p in programs if p.spec.vector != "p"), 0),
         **base_parameter_names(robot, programs), assumptions=assumptions,
         joints=wrapped(escape("Joint vector: " + joints_doc(robot) + ".")), checks=inertial_checks(robot),

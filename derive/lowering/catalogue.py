@@ -101,6 +101,27 @@ def tree_specs(robot: Robot) -> tuple:
         vector("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
                (a["q"], a["qd"]), "h", "N m, N"),
         vector("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N"),
+    ) + (frame_specs(robot) if robot.frames else ())
+
+
+def frame_specs(robot: Robot) -> tuple:
+    """The poses and Jacobians of a tree's named frames (robot.frames; FRAME_NAMES in the code), as
+    Pinocchio's updateFramePlacements and getFrameJacobian give them."""
+    a, nf, nv = tree_arguments(robot), len(robot.frames), robot.nv
+    velocity = "NV" if robot.nv != robot.nq else "NQ"  # the header defines NV only where it differs
+    world = "the world (the base link's frame on a fixed base)"
+    jacobian = f"NF x 6 x {velocity} ({nf}x6x{nv}), row-major: frame k's rows [vx, vy, vz, wx, wy, wz], column j for qd_j"
+    return (
+        FunctionSpec("frame_placements", f"Poses of the named frames in {world}, as Pinocchio's data.oMf after "
+                     "updateFramePlacements.", (a["q"],),
+                     (Output("T", None, f"NF x 4 x 4 ({nf}x4x4) homogeneous transforms, row-major", ("NF", 4, 4),
+                             (4 * nf, 4)),)),
+        FunctionSpec("frame_jacobians", "Jacobians of the named frames: the velocity of the frame's origin and its "
+                     "angular velocity, as Pinocchio's getFrameJacobian after computeJointJacobians, in its LOCAL "
+                     f"(the frame's axes) and LOCAL_WORLD_ALIGNED (the axes of {world}) conventions.", (a["q"],),
+                     (Output("J_local", None, "LOCAL; " + jacobian, ("NF", 6, velocity), (6 * nf, nv)),
+                      Output("J_world", None, "LOCAL_WORLD_ALIGNED; " + jacobian, ("NF", 6, velocity),
+                             (6 * nf, nv)))),
     )
 
 

@@ -63,7 +63,7 @@ def cse_program(spec: FunctionSpec, robot: Robot) -> Program:
             program = _program(variant, robot, [a for a in assignments if a[0] is not None],
                                [e for t, e in assignments if t is None])
             candidates.append((_cost(program), len(candidates), program))
-    if spec.name in ENGINE:  # after the expanded ones: a tie keeps those
+    if spec.name in (TREE if robot.is_tree else ENGINE):  # after the expanded ones: a tie keeps those
         candidates += [(_cost(p), len(candidates) + k, p) for k, p in enumerate(_customized_programs(spec, robot))]
     return min(candidates, key=lambda c: c[:2])[2]
 

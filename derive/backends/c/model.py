@@ -95,6 +95,7 @@ class CModel(CodeModel):
     PREFIX: str = ""
     np: int = 0
     parameters: tuple = ()
+    frame_comments: tuple = ()  # the named frames, escaped for a C comment
     functions: tuple = ()
     ik: dict | None = None
 
@@ -109,6 +110,7 @@ def c_model(derivation: Derivation, backend, single: tuple = ()) -> CModel:
     return CModel(
         **common.fields(), PREFIX=prefix.upper(), np=len(robot.parameters),
         parameters=tuple((macro(prefix, p.name), k, p.name) for k, p in enumerate(robot.parameters)),
+        frame_comments=tuple(naming.c_comment(name) for name in common.frame_names),
         functions=tuple([c_function(robot, p) for p in programs]
                         + [c_function(robot, p, "float") for p in programs if p.spec.name in single]),
         ik=None if ik is None else ik_model(robot, ik, lambda names: CPrinter(names, prefix), "pose[{}]",

@@ -47,8 +47,9 @@ def python_function(robot: Robot, program: Program) -> dict:
     spec = program.spec
     names = _python_names(program)
     numpy_printer, scalar_printer = NumpyPrinter(names), ScalarPrinter(names)
+    sizes = dimension_sizes(robot)
     outputs = spec.outputs
-    shapes = [_shape(o) for o in outputs]
+    shapes = [_shape(o, sizes) for o in outputs]
     # one output keeps its shape; several (or one scalar, an energy) are evaluated as one flat
     # vector (their entries in order) and split by the public function into a tuple (or the scalar)
     split = len(outputs) > 1 or shapes[0] == ()
@@ -59,9 +60,10 @@ def python_function(robot: Robot, program: Program) -> dict:
     def index(o, k):
         if split:
             return f"..., {offsets[o.name] + k}"
+        if len(shape) == 3:  # frame after frame, each a matrix
+            return f"..., {k // (shape[1] * shape[2])}, {k // shape[2] % shape[1]}, {k % shape[2]}"
         return f"..., {k}" if o.cols == 1 else f"..., {k // o.cols}, {k % o.cols}"
 
-    sizes = dimension_sizes(robot)
     own = "_parameters(p)" if spec.vector == "p" else "_grouped(beta)"
     # an internal program gets only its kernels, which the template's public function wraps
     kernel = f"_{spec.name}_kernel" if spec.internal else f"_{spec.name}"
@@ -95,10 +97,12 @@ def python_function(robot: Robot, program: Program) -> dict:
     }
 
 
-def _shape(output) -> tuple:
-    # a 1x1 output is a scalar per sample: shape ()
+def _shape(output, sizes: dict) -> tuple:
+    # a 1x1 output is a scalar per sample: shape (); three dimensions (one matrix per frame) are kept
     if output.dims == ():
         return ()
+    if len(output.dims) == 3:
+        return tuple(sizes[d] if isinstance(d, str) else d for d in output.dims)
     return (output.rows,) if output.cols == 1 else (output.rows, output.cols)
 
 
