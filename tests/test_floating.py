@@ -94,7 +94,9 @@ def frame_references(model, q, names) -> dict:
     ids = [model.getFrameId(name) for name in names]
     return {"frame_placements": np.array([data.oMf[i].homogeneous for i in ids]),
             "J_local": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL) for i in ids]),
-            "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids])}
+            "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids]),
+            "center_of_mass": pin.centerOfMass(model, model.createData(), q).copy(),
+            "center_of_mass_jacobian": pin.jacobianCenterOfMass(model, model.createData(), q).copy()}
 
 
 def assert_close(got: dict, ref: dict) -> None:
@@ -125,7 +127,7 @@ def test_generated_python_matches_pinocchios_free_flyer(robot):
         assert_close(python_results(robot.py, robot.p, q, v, a, ref["inverse_dynamics"]), ref)
 
 
-def test_generated_frames_match_pinocchios(robot):
+def test_generated_frames_and_center_of_mass_match_pinocchios(robot):
     # the feet by default: every leaf link a moving joint carries
     assert robot.py.FRAME_NAMES == tuple(f"{leg}_FOOT" for leg in robot.legs)
     nf, nv = robot.py.NF, robot.model.nv
@@ -134,14 +136,19 @@ def test_generated_frames_match_pinocchios(robot):
     for q, _, _ in states(robot.model, np.random.default_rng(11)):
         ref = frame_references(robot.model, q, robot.py.FRAME_NAMES)
         local, world = robot.py.frame_jacobians(q, robot.p)
-        assert_close({"frame_placements": robot.py.frame_placements(q, robot.p), "J_local": local, "J_world": world},
-                     ref)
+        assert_close({"frame_placements": robot.py.frame_placements(q, robot.p), "J_local": local, "J_world": world,
+                      "center_of_mass": robot.py.center_of_mass(q, robot.p),
+                      "center_of_mass_jacobian": robot.py.center_of_mass_jacobian(q, robot.p)}, ref)
         fn = getattr(robot.lib, f"{robot.prefix}_frame_jacobians")
         p = np.array([robot.p[n] for n in robot.py.PARAM_NAMES])
         local, world = np.full((nf, 6, nv), np.nan), np.full((nf, 6, nv), np.nan)
         fn(*(np.ascontiguousarray(x).ctypes.data_as(DOUBLE_P) for x in (p, q, local, world)))
+        for name in ("center_of_mass", "center_of_mass_jacobian"):
+            getattr(robot.lib, f"{robot.prefix}_{name}").restype = None
         assert_close({"frame_placements": robot.c("frame_placements", q, size=nf * 16)[0].reshape(nf, 4, 4),
-                      "J_local": local, "J_world": world}, ref)
+                      "J_local": local, "J_world": world, "center_of_mass": robot.c("center_of_mass", q, size=3)[0],
+                      "center_of_mass_jacobian": robot.c("center_of_mass_jacobian", q, size=3 * nv)[0].reshape(3, nv)},
+                     ref)
 
 
 def test_generated_python_batches_match_one_sample_at_a_time(robot):

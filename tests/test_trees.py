@@ -98,7 +98,9 @@ def frame_references(model, q, names) -> dict:
     ids = [model.getFrameId(name) for name in names]
     return {"frame_placements": np.array([data.oMf[i].homogeneous for i in ids]),
             "J_local": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL) for i in ids]),
-            "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids])}
+            "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids]),
+            "center_of_mass": pin.centerOfMass(model, model.createData(), q).copy(),
+            "center_of_mass_jacobian": pin.jacobianCenterOfMass(model, model.createData(), q).copy()}
 
 
 def assert_close(got: dict, ref: dict) -> None:
@@ -124,7 +126,9 @@ def check_fixed_base(relative, lock, tmp_path, samples=4):
                "nonlinear_effects": gen.nonlinear_effects(q, v, p), "gravity": gen.gravity(q, p)}
         assert_close(got, references(model, configuration(model, q), v, a))
         local, world = gen.frame_jacobians(q, p)
-        assert_close({"frame_placements": gen.frame_placements(q, p), "J_local": local, "J_world": world},
+        assert_close({"frame_placements": gen.frame_placements(q, p), "J_local": local, "J_world": world,
+                      "center_of_mass": gen.center_of_mass(q, p),
+                      "center_of_mass_jacobian": gen.center_of_mass_jacobian(q, p)},
                      frame_references(model, configuration(model, q), gen.FRAME_NAMES))
 
 
@@ -206,12 +210,14 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
         getattr(lib, f"tree_robot_{name}")(*(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for x in arrays))
         got[name] = arrays[-1].reshape((model.nv, model.nv)) if name == "mass_matrix" else arrays[-1]
     assert_close(got, references(model, configuration(model, q), v, a))
-    nf = len(description.robot.frames)
-    frames = [np.full(size, np.nan) for size in (nf * 16, nf * 6 * model.nv, nf * 6 * model.nv)]
-    for name, outputs in (("frame_placements", frames[:1]), ("frame_jacobians", frames[1:])):
+    nf, nv = len(description.robot.frames), model.nv
+    shapes = ((nf, 4, 4), (nf, 6, nv), (nf, 6, nv), (3,), (3, nv))
+    frames = [np.full(shape, np.nan) for shape in shapes]
+    for name, outputs in (("frame_placements", frames[:1]), ("frame_jacobians", frames[1:3]),
+                          ("center_of_mass", frames[3:4]), ("center_of_mass_jacobian", frames[4:])):
         getattr(lib, f"tree_robot_{name}").restype = None
         getattr(lib, f"tree_robot_{name}")(*(np.ascontiguousarray(x, float).ctypes.data_as(ctypes.POINTER(
             ctypes.c_double)) for x in (p, q)), *(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for x in outputs))
-    shapes = ((nf, 4, 4), (nf, 6, model.nv), (nf, 6, model.nv))
-    assert_close(dict(zip(("frame_placements", "J_local", "J_world"), (f.reshape(s) for f, s in zip(frames, shapes)))),
+    names = ("frame_placements", "J_local", "J_world", "center_of_mass", "center_of_mass_jacobian")
+    assert_close(dict(zip(names, frames)),
                  frame_references(model, configuration(model, q), [name for name, _, _ in description.robot.frames]))

@@ -272,6 +272,42 @@ def frame_jacobians(chain: Chain, robot: Robot) -> tuple:
     return rec, local, world
 
 
+def center_of_mass(chain: Chain, robot: Robot) -> tuple:
+    """(recorder, com, J_com): the centre of mass of every moving body (and a floating base's; never
+    a fixed base's, as Pinocchio's centerOfMass leaves out the universe's body) in the world, and the
+    3 x nv Jacobian of its velocity there (jacobianCenterOfMass). Joint j's column takes the first
+    moment of the links it carries: z_j x (h_j - m_j o_j) / m, or z_j m_j / m if it slides."""
+    rec = Recorder()
+    base = base_frame(robot, rec)
+    joints = joint_frames(chain, robot, rec, base)
+    n, parents = chain.n, chain.parents
+    # each link's mass and first moment in the world, gathered into its parent's (children come after parents)
+    mass = [sp.sympify(body.m) for body in chain.bodies]
+    first = [rec.vector(m * o + r * (m * sp.Matrix(body.com))) for m, body, (r, o) in zip(mass, chain.bodies, joints)]
+    for i in reversed(range(n)):
+        if parents[i] >= 0:
+            mass[parents[i]] += mass[i]
+            first[parents[i]] = rec.vector(first[parents[i]] + first[i])
+    roots = [i for i in range(n) if parents[i] < 0]
+    total, moment = sum((mass[i] for i in roots), sp.S.Zero), sum((first[i] for i in roots), sp.zeros(3, 1))
+    if base is not None:
+        body = base_body(robot)
+        total += body.m
+        moment += body.m * base[1] + base[0] * (body.m * sp.Matrix(body.com))
+    com = rec.vector(moment / total)
+    jac = sp.zeros(3, robot.nv)
+    k = robot.nv - n
+    if base is not None:  # the base's twist in its own frame: v_com = R_b v + (R_b w) x (com - o_b)
+        arm = rec.vector(com - base[1])
+        for c in range(3):
+            jac[:, c], jac[:, 3 + c] = base[0][:, c], rec.vector(base[0][:, c].cross(arm))
+    for j, (p, (r, o)) in enumerate(zip(chain.placements, joints)):
+        z = r[:, 2] * p.gain
+        jac[:, k + j] = rec.vector(z * (mass[j] / total) if p.joint == PRISMATIC else
+                                   z.cross(first[j] - mass[j] * o) / total)
+    return rec, com, jac
+
+
 # -- the generated functions ------------------------------------------------------------------
 
 _CALLS = {"inverse_dynamics": {}, "nonlinear_effects": {"acceleration": False},
@@ -286,6 +322,9 @@ def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
     if name == "frame_placements":
         rec, poses = frame_placements(chain, robot)
         return [program_parts(rec, [e for pose in poses for e in pose])]
+    if name in ("center_of_mass", "center_of_mass_jacobian"):
+        rec, com, jac = center_of_mass(chain, robot)
+        return [program_parts(rec, list(com) if name == "center_of_mass" else list(jac))]
     if name == "frame_jacobians":
         rec, local, world = frame_jacobians(chain, robot)
         return [program_parts(rec, [e for jac in (*local, *world) for e in jac])]
@@ -299,4 +338,5 @@ def _builder(name: str):
 
 # The generated functions of a tree robot, as customized.FUNCTIONS lists a chain's
 FUNCTIONS = {name: _builder(name) for name in ("inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity",
-                                               "frame_placements", "frame_jacobians")}
+                                               "frame_placements", "frame_jacobians", "center_of_mass",
+                                               "center_of_mass_jacobian")}

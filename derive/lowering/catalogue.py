@@ -101,7 +101,22 @@ def tree_specs(robot: Robot) -> tuple:
         vector("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
                (a["q"], a["qd"]), "h", "N m, N"),
         vector("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N"),
-    ) + (frame_specs(robot) if robot.frames else ())
+    ) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot)
+
+
+def center_of_mass_specs(robot: Robot) -> tuple:
+    """The centre of mass of a tree and its Jacobian, as Pinocchio's centerOfMass and
+    jacobianCenterOfMass give them (a fixed base's own body left out, a floating base's in)."""
+    a, nv = tree_arguments(robot), robot.nv
+    velocity = "NV" if robot.nv != robot.nq else "NQ"
+    world = "in the world (the base link's frame on a fixed base)"
+    return (
+        FunctionSpec("center_of_mass", f"Centre of mass of the moving bodies {world}, as Pinocchio's centerOfMass.",
+                     (a["q"],), (Output("com", None, "m", (3,), (3, 1)),)),
+        FunctionSpec("center_of_mass_jacobian", "Jacobian of the centre of mass's velocity "
+                     f"{world}, as Pinocchio's jacobianCenterOfMass.", (a["q"],),
+                     (Output("J_com", None, f"3x{nv}, row-major, column j for qd_j", (3, velocity), (3, nv)),)),
+    )
 
 
 def frame_specs(robot: Robot) -> tuple:
