@@ -2,8 +2,11 @@
 built from the same URDF with `pin.JointModelFreeFlyer()`: q = [x, y, z, qx, qy, qz, qw, joints] of NQ
 = 7 + n entries, v and a of NV = 6 + n. The generated C (compiled with -Werror) and Python at random
 states with random unit quaternions, to 1e-9 relative: rnea, crba (upper triangle mirrored),
-nonLinearEffects, computeGeneralizedGravity, and the templates' forward dynamics and M^-1 against aba
-and computeMinverse. Each robot is derived once per run (tests/derivations.py)."""
+nonLinearEffects, computeGeneralizedGravity, the templates' forward dynamics and M^-1 against aba
+and computeMinverse, the feet's poses and Jacobians (oMf, getFrameJacobian LOCAL and
+LOCAL_WORLD_ALIGNED) and the centre of mass with its Jacobian. The double pendulum (as a floating
+tree) in the fast tier, Solo12 and ANYmal C in the slow one; each robot is derived once per run
+(tests/derivations.py)."""
 import ctypes
 import subprocess
 
@@ -15,9 +18,10 @@ from urdf_robots import urdf_path
 
 import derive.__main__ as cli
 
+DOUBLE_PENDULUM = "double_pendulum_description/urdf/double_pendulum.urdf"  # the fast tier's: derived in seconds
 SOLO12 = "solo_description/robots/solo12.urdf"
 ANYMAL_C = "anymal_c_simple_description/urdf/anymal.urdf"
-ROBOTS = {"solo12": SOLO12, "anymal_c": ANYMAL_C}
+ROBOTS = {"double_pendulum": DOUBLE_PENDULUM, "solo12": SOLO12, "anymal_c": ANYMAL_C}
 LEGS = {"solo12": ("FL", "FR", "HL", "HR"), "anymal_c": ("LF", "LH", "RF", "RH")}
 RTOL = 1e-9
 SAMPLES = 4
@@ -41,7 +45,7 @@ class Floating:
         self.model = pin.buildModelFromUrdf(str(urdf_path(relative)), pin.JointModelFreeFlyer())
         self.p = {name: 0.0 for name in self.py.PARAM_NAMES}  # no friction or armature: Pinocchio has neither
         self.p["g"] = 9.81
-        self.legs = LEGS[name]
+        self.legs = LEGS.get(name)
 
     def c(self, name, *inputs, size):
         """prefix_name(p, *inputs, out) of the C, its output (NaN where it wrote nothing) and return value."""
@@ -52,7 +56,8 @@ class Floating:
         return arrays[-1], status
 
 
-@pytest.fixture(scope="module", params=[pytest.param("solo12"), pytest.param("anymal_c", marks=pytest.mark.slow)])
+@pytest.fixture(scope="module", params=["double_pendulum", pytest.param("solo12", marks=pytest.mark.slow),
+                                        pytest.param("anymal_c", marks=pytest.mark.slow)])
 def robot(request, derivations, tmp_path_factory):
     name = request.param
     return Floating(name, ROBOTS[name], derivations, tmp_path_factory.mktemp(name))
@@ -129,7 +134,7 @@ def test_generated_python_matches_pinocchios_free_flyer(robot):
 
 def test_generated_frames_and_center_of_mass_match_pinocchios(robot):
     # the feet by default: every leaf link a moving joint carries
-    assert robot.py.FRAME_NAMES == tuple(f"{leg}_FOOT" for leg in robot.legs)
+    assert robot.py.FRAME_NAMES == (tuple(f"{leg}_FOOT" for leg in robot.legs) if robot.legs else ("link2",))
     nf, nv = robot.py.NF, robot.model.nv
     for name in ("frame_placements", "frame_jacobians"):
         getattr(robot.lib, f"{robot.prefix}_{name}").restype = None
@@ -187,10 +192,10 @@ def test_generated_c_matches_pinocchios_free_flyer(robot):
 
 
 def test_the_command_line_writes_a_floating_base_and_says_nq_and_nv(tmp_path, derivations, monkeypatch, capsys):
-    # `python -m derive solo12.urdf --floating`, its derivation the run's shared one
+    # `python -m derive double_pendulum.urdf --floating`, its derivation the run's shared one
     monkeypatch.setattr(cli, "derive_all", lambda paths, verbose=True, urdf=None: derivations.derive(paths[0], urdf))
-    argv = [str(urdf_path(SOLO12)), "--floating", "--name", "solo12_floating", "--out", str(tmp_path)]
+    argv = [str(urdf_path(DOUBLE_PENDULUM)), "--floating", "--name", "double_pendulum_floating", "--out", str(tmp_path)]
     assert cli.main(argv) == 0
     out = capsys.readouterr().out
-    assert "solo12_floating: kinematic tree of 12 joints on a floating base" in out and "nq = 19, nv = 18" in out
-    assert {p.name for p in (tmp_path / "c").iterdir()} == {"solo12_floating.c", "solo12_floating.h"}
+    assert "double_pendulum_floating: kinematic tree of 2 joints on a floating base" in out and "nq = 9, nv = 8" in out
+    assert {p.name for p in (tmp_path / "c").iterdir()} == {"double_pendulum_floating.c", "double_pendulum_floating.h"}

@@ -181,7 +181,8 @@ def floating_state(rng, model, n):
 def test_floating_base_programs_match_pinocchios_free_flyer(relative):
     robot = load_urdf(urdf_path(relative), floating=True).robot
     model = pinocchio_model(relative, floating=True)
-    functions = {name: evaluator(robot, name) for name in tree.FUNCTIONS}
+    functions = {name: evaluator(robot, name) for name in ("inverse_dynamics", "mass_matrix", "nonlinear_effects",
+                                                           "gravity")}
     p, rng = parameters(robot), np.random.default_rng(7)
     for _ in range(3):
         q, v, a = floating_state(rng, model, robot.n)
