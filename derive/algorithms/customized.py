@@ -468,7 +468,8 @@ def joint_frames(chain: Chain, robot: Robot, rec: Recorder, base: tuple | None =
     parent's frame takes the place of frame i-1; `base` is the base frame's (R, o) in the world
     (default: the identity, the base frame itself)."""
     recursion = Recursion(chain, robot, rec, barycentric=False, bodies=((0, sp.zeros(3, 1), sp.zeros(3, 3)),) * chain.n)
-    start, frames = base or (sp.eye(3), sp.zeros(3, 1)), []
+    start = base or (sp.eye(3), sp.zeros(3, 1))
+    frames: list = []
     for i, p in enumerate(chain.placements):
         parent = chain.parents[i] if chain.parents else i - 1
         rotation, origin = frames[parent] if parent >= 0 else start
