@@ -103,7 +103,7 @@ def moved_barycentric(m, h, inertia, pose) -> tuple:
     return m, first.applyfunc(sp.expand), about.applyfunc(sp.expand)
 
 
-def _standard_bodies(chain: Chain, phi: tuple) -> tuple:
+def standard_bodies(chain: Chain, phi: tuple) -> tuple:
     # each link's standard parameters (in its frame) as the engine's barycentric body (joint frame)
     bodies = []
     for i, pose in enumerate(chain.frames):
@@ -121,7 +121,7 @@ def standard_regressor(chain: Chain, robot: Robot) -> tuple:
     its recorder."""
     n = chain.n
     phi = standard_symbols(n)
-    recursion = Recursion(chain, robot, Recorder(), barycentric=True, bodies=_standard_bodies(chain, phi))
+    recursion = Recursion(chain, robot, Recorder(), barycentric=True, bodies=standard_bodies(chain, phi))
     tau = recursion.joint_forces(robot.q, robot.qd, robot.qdd, friction=False)
     inertial = [s for k, s in enumerate(phi) if k % NSL < INERTIAL]
     rigid = forward_mode(recursion.rec, tau, inertial, {s: {s: 1} for s in inertial})

@@ -228,17 +228,33 @@ class Recursion:
 
     def loads(self, i: int, link: _Link) -> tuple:
         """The force and the moment about the joint origin that link i needs (inertial loads)."""
-        m, h, inertia = self.bodies[i]
+        return self.body_load(link, self.bodies[i], self.rec.vector)
+
+    def body_load(self, link: _Link, body: tuple, vector=sp.Matrix) -> tuple:
+        """(force, moment about the joint origin) that `body` (in this recursion's form) needs to
+        move with `link`; `vector` names each column (the default leaves them expressions: the
+        regressor takes their coefficients in symbolic parameters)."""
+        m, h, inertia = body
         w, wd, vdot, u = link.omega, link.omegad, link.vdot, link.u
         if self.barycentric:
-            force = self.rec.vector(m * vdot + u * h)
-            moment = self.rec.vector(inertia * wd + self.gyroscopic(w, inertia) + h.cross(vdot))
+            force = vector(m * vdot + u * h)
+            moment = vector(inertia * wd + self.gyroscopic(w, inertia) + h.cross(vdot))
             return force, moment
-        c = self.rec.vector(h)
-        acom = self.rec.vector(vdot + u * c)
-        force = self.rec.vector(m * acom)
-        moment = self.rec.vector(inertia * wd + self.gyroscopic(w, inertia) + c.cross(force))
+        c = vector(h)
+        acom = vector(vdot + u * c)
+        force = vector(m * acom)
+        moment = vector(inertia * wd + self.gyroscopic(w, inertia) + c.cross(force))
         return force, moment
+
+    def carried_velocity(self, i: int, omega: sp.Matrix, v: sp.Matrix, q: Sequence) -> tuple:
+        """(omega, v) of a motion of the link before joint i (angular velocity, velocity of that
+        link's origin) in joint frame i, v at joint i's origin, joint i itself not moving."""
+        p = self.chain.placements[i]
+        v = self.inward(i, self.rec.vector(v + omega.cross(sp.Matrix(p.origin))))
+        omega = self.inward(i, omega)
+        if p.joint == PRISMATIC:
+            v = self.rec.vector(v + omega.cross(sp.Matrix([0, 0, p.gain * q[i]])))
+        return omega, v
 
     def backward(self, q: Sequence, links: Sequence) -> list:
         """f_i, n_i (force and moment on link i at its joint origin, joint frame i)."""

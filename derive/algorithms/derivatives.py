@@ -84,11 +84,9 @@ def kinetic_energy(chain: Chain, robot: Robot) -> list:
     omega, v, total = sp.zeros(3, 1), sp.zeros(3, 1), []
     for i, p in enumerate(chain.placements):
         rate = p.gain * robot.qd[i]
-        v = recursion.inward(i, rec.vector(v + omega.cross(sp.Matrix(p.origin))))
-        omega = recursion.inward(i, omega)
+        omega, v = recursion.carried_velocity(i, omega, v, robot.q)
         if p.joint == PRISMATIC:
-            slide = p.gain * robot.q[i]
-            v = rec.vector(v + omega.cross(sp.Matrix([0, 0, slide])) + sp.Matrix([0, 0, rate]))
+            v = rec.vector(v + sp.Matrix([0, 0, rate]))
         else:
             omega = rec.vector(omega + sp.Matrix([0, 0, rate]))
         m, h, inertia = recursion.bodies[i]
