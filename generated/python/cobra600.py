@@ -3315,51 +3315,40 @@ def _regressor(q, qd, qdd, P):
     _tmp19 = q4_dd - _tmp8
     _tmp20 = q4_d - _tmp9
     _tmp21 = (_tmp20*_tmp20)
-    _tmp22 = C4*_tmp19
-    _tmp23 = C4*_tmp21
-    _tmp24 = _tmp22 - _tmp23
-    _tmp25 = -_tmp22 - _tmp23
-    _tmp26 = _tmp24 - _tmp16*_tmp19
-    _tmp27 = _tmp16*_tmp21 + _tmp25
-    _tmp28 = _tmp15*_tmp21 + _tmp24
-    _tmp29 = _tmp15*_tmp19 + _tmp25
-    _tmp30 = _tmp7 + (0.55)*_tmp8
-    _tmp31 = (0.275)*_tmp12
-    _tmp32 = -0.275*_tmp28 - _tmp18
-    _tmp33 = _tmp17 - 0.275*_tmp29
-    _tmp34 = C2*(_tmp11 + _tmp12)
-    _tmp35 = C2*_tmp8
-    _tmp36 = C2*_tmp10
-    _tmp37 = _tmp35 - _tmp36
-    _tmp38 = _tmp35 + _tmp36
-    _tmp39 = C2*(_tmp26 - _tmp28)
-    _tmp40 = C2*(_tmp27 - _tmp29)
-    _tmp41 = _tmp34 - _tmp11*_tmp4
-    _tmp42 = _tmp10*_tmp4 + _tmp37
-    _tmp43 = _tmp38 - _tmp4*_tmp8
-    _tmp44 = _tmp39 - _tmp26*_tmp4
-    _tmp45 = _tmp40 - _tmp27*_tmp4
-    _tmp46 = _tmp31 + (0.325)*_tmp41
-    _tmp47 = _tmp32 + (0.325)*_tmp44
-    _tmp48 = _tmp33 + (0.325)*_tmp45
-    _tmp49 = (0.325)*_tmp43 + _tmp6
-    _tmp50 = _tmp30 + (0.325)*_tmp42
+    _tmp22 = _tmp7 + (0.55)*_tmp8
+    _tmp23 = (0.325)*S2
+    _tmp24 = (0.325)*C2
+    _tmp25 = _tmp22 - _tmp10*_tmp23 + _tmp24*_tmp8
+    _tmp26 = _tmp10*_tmp24 + _tmp23*_tmp8 + _tmp6
+    _tmp27 = _tmp24 + 0.275
+    _tmp28 = (0.275)*_tmp12
+    _tmp29 = _tmp11*_tmp23 + _tmp12*_tmp27
+    _tmp30 = C4*(_tmp19 - _tmp21)
+    _tmp31 = _tmp30 - _tmp16*_tmp19
+    _tmp32 = _tmp15*_tmp21 + _tmp30
+    _tmp33 = -0.275*_tmp32 - _tmp18
+    _tmp34 = _tmp23*_tmp31 - _tmp18 - _tmp27*_tmp32
+    _tmp35 = C4*(-_tmp19 - _tmp21)
+    _tmp36 = _tmp16*_tmp21 + _tmp35
+    _tmp37 = _tmp15*_tmp19 + _tmp35
+    _tmp38 = _tmp17 - 0.275*_tmp37
+    _tmp39 = _tmp17 + _tmp23*_tmp36 - _tmp27*_tmp37
     out = numpy.empty(q.shape[1:] + (4, 19))
     out[..., 0, 0] = q1_dd
     out[..., 0, 1] = q1_d
     out[..., 0, 2] = numpy.sign(q1_d)
-    out[..., 0, 3] = _tmp50
-    out[..., 0, 4] = _tmp49
+    out[..., 0, 3] = _tmp25
+    out[..., 0, 4] = _tmp26
     out[..., 0, 5] = _tmp8
     out[..., 0, 6] = 0
     out[..., 0, 7] = 0
     out[..., 0, 8] = 0
-    out[..., 0, 9] = _tmp46
+    out[..., 0, 9] = _tmp29
     out[..., 0, 10] = 0
     out[..., 0, 11] = 0
     out[..., 0, 12] = 0
-    out[..., 0, 13] = _tmp47
-    out[..., 0, 14] = _tmp48
+    out[..., 0, 13] = _tmp34
+    out[..., 0, 14] = _tmp39
     out[..., 0, 15] = -_tmp19
     out[..., 0, 16] = 0
     out[..., 0, 17] = 0
@@ -3367,18 +3356,18 @@ def _regressor(q, qd, qdd, P):
     out[..., 1, 0] = 0
     out[..., 1, 1] = 0
     out[..., 1, 2] = 0
-    out[..., 1, 3] = _tmp30
+    out[..., 1, 3] = _tmp22
     out[..., 1, 4] = _tmp6
     out[..., 1, 5] = _tmp8
     out[..., 1, 6] = q2_d
     out[..., 1, 7] = numpy.sign(q2_d)
     out[..., 1, 8] = q2_dd
-    out[..., 1, 9] = _tmp31
+    out[..., 1, 9] = _tmp28
     out[..., 1, 10] = 0
     out[..., 1, 11] = 0
     out[..., 1, 12] = 0
-    out[..., 1, 13] = _tmp32
-    out[..., 1, 14] = _tmp33
+    out[..., 1, 13] = _tmp33
+    out[..., 1, 14] = _tmp38
     out[..., 1, 15] = -_tmp19
     out[..., 1, 16] = 0
     out[..., 1, 17] = 0
@@ -3463,51 +3452,40 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp19 = q4_dd - _tmp8
     _tmp20 = q4_d - _tmp9
     _tmp21 = (_tmp20*_tmp20)
-    _tmp22 = C4*_tmp19
-    _tmp23 = C4*_tmp21
-    _tmp24 = _tmp22 - _tmp23
-    _tmp25 = -_tmp22 - _tmp23
-    _tmp26 = _tmp24 - _tmp16*_tmp19
-    _tmp27 = _tmp16*_tmp21 + _tmp25
-    _tmp28 = _tmp15*_tmp21 + _tmp24
-    _tmp29 = _tmp15*_tmp19 + _tmp25
-    _tmp30 = _tmp7 + (0.55)*_tmp8
-    _tmp31 = (0.275)*_tmp12
-    _tmp32 = -0.275*_tmp28 - _tmp18
-    _tmp33 = _tmp17 - 0.275*_tmp29
-    _tmp34 = C2*(_tmp11 + _tmp12)
-    _tmp35 = C2*_tmp8
-    _tmp36 = C2*_tmp10
-    _tmp37 = _tmp35 - _tmp36
-    _tmp38 = _tmp35 + _tmp36
-    _tmp39 = C2*(_tmp26 - _tmp28)
-    _tmp40 = C2*(_tmp27 - _tmp29)
-    _tmp41 = _tmp34 - _tmp11*_tmp4
-    _tmp42 = _tmp10*_tmp4 + _tmp37
-    _tmp43 = _tmp38 - _tmp4*_tmp8
-    _tmp44 = _tmp39 - _tmp26*_tmp4
-    _tmp45 = _tmp40 - _tmp27*_tmp4
-    _tmp46 = _tmp31 + (0.325)*_tmp41
-    _tmp47 = _tmp32 + (0.325)*_tmp44
-    _tmp48 = _tmp33 + (0.325)*_tmp45
-    _tmp49 = (0.325)*_tmp43 + _tmp6
-    _tmp50 = _tmp30 + (0.325)*_tmp42
+    _tmp22 = _tmp7 + (0.55)*_tmp8
+    _tmp23 = (0.325)*S2
+    _tmp24 = (0.325)*C2
+    _tmp25 = _tmp22 - _tmp10*_tmp23 + _tmp24*_tmp8
+    _tmp26 = _tmp10*_tmp24 + _tmp23*_tmp8 + _tmp6
+    _tmp27 = _tmp24 + 0.275
+    _tmp28 = (0.275)*_tmp12
+    _tmp29 = _tmp11*_tmp23 + _tmp12*_tmp27
+    _tmp30 = C4*(_tmp19 - _tmp21)
+    _tmp31 = _tmp30 - _tmp16*_tmp19
+    _tmp32 = _tmp15*_tmp21 + _tmp30
+    _tmp33 = -0.275*_tmp32 - _tmp18
+    _tmp34 = _tmp23*_tmp31 - _tmp18 - _tmp27*_tmp32
+    _tmp35 = C4*(-_tmp19 - _tmp21)
+    _tmp36 = _tmp16*_tmp21 + _tmp35
+    _tmp37 = _tmp15*_tmp19 + _tmp35
+    _tmp38 = _tmp17 - 0.275*_tmp37
+    _tmp39 = _tmp17 + _tmp23*_tmp36 - _tmp27*_tmp37
     return (
         q1_dd,
         q1_d,
         (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
-        _tmp50,
-        _tmp49,
+        _tmp25,
+        _tmp26,
         _tmp8,
         0.0,
         0.0,
         0.0,
-        _tmp46,
+        _tmp29,
         0.0,
         0.0,
         0.0,
-        _tmp47,
-        _tmp48,
+        _tmp34,
+        _tmp39,
         -_tmp19,
         0.0,
         0.0,
@@ -3515,18 +3493,18 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         0.0,
-        _tmp30,
+        _tmp22,
         _tmp6,
         _tmp8,
         q2_d,
         (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
         q2_dd,
-        _tmp31,
+        _tmp28,
         0.0,
         0.0,
         0.0,
-        _tmp32,
         _tmp33,
+        _tmp38,
         -_tmp19,
         0.0,
         0.0,

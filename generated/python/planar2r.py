@@ -1760,36 +1760,31 @@ def _regressor(q, qd, qdd, P):
     _tmp1 = C1*g
     _tmp2 = (q1_d*q1_d)
     _tmp3 = _tmp0 - _tmp2*l1
-    _tmp4 = _tmp1 + l1*q1_dd
-    _tmp5 = C2*(_tmp3 + _tmp4)
-    _tmp6 = C2 - S2
-    _tmp7 = -C2 - S2
-    _tmp8 = _tmp5 - _tmp4*_tmp6
-    _tmp9 = _tmp3*_tmp7 + _tmp5
-    _tmp10 = q1_dd + q2_dd
-    _tmp11 = q1_d + q2_d
-    _tmp12 = (_tmp11*_tmp11)
-    _tmp13 = 2*l1
-    _tmp14 = 2*l2
-    _tmp15 = _tmp10*_tmp14 + _tmp9
-    _tmp16 = _tmp1 + _tmp13*q1_dd
-    _tmp17 = C2*_tmp10
-    _tmp18 = C2*_tmp12
-    _tmp19 = -_tmp17 - _tmp18
-    _tmp20 = _tmp17 - _tmp18
-    _tmp21 = _tmp10*_tmp6 + _tmp19
-    _tmp22 = _tmp12*_tmp6 + _tmp20
-    _tmp23 = _tmp21*l1 - _tmp8
-    _tmp24 = _tmp15 + _tmp22*l1
+    _tmp4 = l1*q1_dd
+    _tmp5 = _tmp1 + _tmp4
+    _tmp6 = C2*(_tmp3 + _tmp5)
+    _tmp7 = C2 - S2
+    _tmp8 = -C2 - S2
+    _tmp9 = _tmp6 - _tmp5*_tmp7
+    _tmp10 = _tmp3*_tmp8 + _tmp6
+    _tmp11 = q1_dd + q2_dd
+    _tmp12 = q1_d + q2_d
+    _tmp13 = (_tmp12*_tmp12)
+    _tmp14 = _tmp1 + 2*_tmp4
+    _tmp15 = _tmp10 + 2*_tmp11*l2
+    _tmp16 = S2*l1
+    _tmp17 = C2*l1
+    _tmp18 = _tmp11*_tmp17 - _tmp13*_tmp16 + _tmp15
+    _tmp19 = -_tmp11*_tmp16 - _tmp13*_tmp17 - _tmp9
     out = numpy.empty(q.shape[1:] + (2, 11))
-    out[..., 0, 0] = _tmp16
+    out[..., 0, 0] = _tmp14
     out[..., 0, 1] = -_tmp0
     out[..., 0, 2] = q1_dd
     out[..., 0, 3] = q1_d
     out[..., 0, 4] = numpy.sign(q1_d)
-    out[..., 0, 5] = _tmp24
-    out[..., 0, 6] = _tmp23
-    out[..., 0, 7] = _tmp10
+    out[..., 0, 5] = _tmp18
+    out[..., 0, 6] = _tmp19
+    out[..., 0, 7] = _tmp11
     out[..., 0, 8] = 0
     out[..., 0, 9] = 0
     out[..., 0, 10] = 0
@@ -1799,8 +1794,8 @@ def _regressor(q, qd, qdd, P):
     out[..., 1, 3] = 0
     out[..., 1, 4] = 0
     out[..., 1, 5] = _tmp15
-    out[..., 1, 6] = -_tmp8
-    out[..., 1, 7] = _tmp10
+    out[..., 1, 6] = -_tmp9
+    out[..., 1, 7] = _tmp11
     out[..., 1, 8] = q2_d
     out[..., 1, 9] = numpy.sign(q2_d)
     out[..., 1, 10] = q2_dd
@@ -1826,36 +1821,31 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp1 = C1*g
     _tmp2 = (q1_d*q1_d)
     _tmp3 = _tmp0 - _tmp2*l1
-    _tmp4 = _tmp1 + l1*q1_dd
-    _tmp5 = C2*(_tmp3 + _tmp4)
-    _tmp6 = C2 - S2
-    _tmp7 = -C2 - S2
-    _tmp8 = _tmp5 - _tmp4*_tmp6
-    _tmp9 = _tmp3*_tmp7 + _tmp5
-    _tmp10 = q1_dd + q2_dd
-    _tmp11 = q1_d + q2_d
-    _tmp12 = (_tmp11*_tmp11)
-    _tmp13 = 2.0*l1
-    _tmp14 = 2.0*l2
-    _tmp15 = _tmp10*_tmp14 + _tmp9
-    _tmp16 = _tmp1 + _tmp13*q1_dd
-    _tmp17 = C2*_tmp10
-    _tmp18 = C2*_tmp12
-    _tmp19 = -_tmp17 - _tmp18
-    _tmp20 = _tmp17 - _tmp18
-    _tmp21 = _tmp10*_tmp6 + _tmp19
-    _tmp22 = _tmp12*_tmp6 + _tmp20
-    _tmp23 = _tmp21*l1 - _tmp8
-    _tmp24 = _tmp15 + _tmp22*l1
+    _tmp4 = l1*q1_dd
+    _tmp5 = _tmp1 + _tmp4
+    _tmp6 = C2*(_tmp3 + _tmp5)
+    _tmp7 = C2 - S2
+    _tmp8 = -C2 - S2
+    _tmp9 = _tmp6 - _tmp5*_tmp7
+    _tmp10 = _tmp3*_tmp8 + _tmp6
+    _tmp11 = q1_dd + q2_dd
+    _tmp12 = q1_d + q2_d
+    _tmp13 = (_tmp12*_tmp12)
+    _tmp14 = _tmp1 + 2.0*_tmp4
+    _tmp15 = _tmp10 + 2.0*_tmp11*l2
+    _tmp16 = S2*l1
+    _tmp17 = C2*l1
+    _tmp18 = _tmp11*_tmp17 - _tmp13*_tmp16 + _tmp15
+    _tmp19 = -_tmp11*_tmp16 - _tmp13*_tmp17 - _tmp9
     return (
-        _tmp16,
+        _tmp14,
         -_tmp0,
         q1_dd,
         q1_d,
         (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
-        _tmp24,
-        _tmp23,
-        _tmp10,
+        _tmp18,
+        _tmp19,
+        _tmp11,
         0.0,
         0.0,
         0.0,
@@ -1865,8 +1855,8 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         _tmp15,
-        -_tmp8,
-        _tmp10,
+        -_tmp9,
+        _tmp11,
         q2_d,
         (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
         q2_dd,

@@ -10874,24 +10874,24 @@ def _regressor(q, qd, qdd, P):
     _tmp14 = -_tmp11 - _tmp12
     _tmp15 = _tmp8 + _tmp9
     _tmp16 = _tmp13 + q2_dd
-    _tmp17 = _tmp7 - _tmp6
-    _tmp18 = _tmp9 - _tmp8
+    _tmp17 = _tmp6 - _tmp7
+    _tmp18 = _tmp8 - _tmp9
     _tmp19 = _tmp6 + _tmp7
     _tmp20 = -_tmp10 - _tmp11
     _tmp21 = _tmp0 + (0.4318)*_tmp14 + (0.15005)*_tmp15
-    _tmp22 = _tmp1 + (0.4318)*_tmp16 - 0.15005*_tmp17
-    _tmp23 = (0.15005)*_tmp20 - 0.4318*_tmp18
+    _tmp22 = _tmp1 + (0.4318)*_tmp16 + (0.15005)*_tmp17
+    _tmp23 = (0.4318)*_tmp18 + (0.15005)*_tmp20
     _tmp24 = C3*(_tmp21 + _tmp22)
     _tmp25 = C3 - S3
-    _tmp26 = C3 + S3
+    _tmp26 = -C3 - S3
     _tmp27 = _tmp24 - _tmp22*_tmp25
-    _tmp28 = _tmp24 - _tmp21*_tmp26
+    _tmp28 = _tmp21*_tmp26 + _tmp24
     _tmp29 = C3*(_tmp2 + _tmp3)
     _tmp30 = _tmp29 - _tmp25*_tmp3
-    _tmp31 = _tmp29 - _tmp2*_tmp26
+    _tmp31 = _tmp2*_tmp26 + _tmp29
     _tmp32 = C3*(_tmp7 + _tmp9)
     _tmp33 = _tmp32 - _tmp25*_tmp9
-    _tmp34 = _tmp32 - _tmp26*_tmp7
+    _tmp34 = _tmp26*_tmp7 + _tmp32
     _tmp35 = _tmp31*q3_d + _tmp33
     _tmp36 = _tmp34 - _tmp30*q3_d
     _tmp37 = q2_dd + q3_dd
@@ -10911,616 +10911,401 @@ def _regressor(q, qd, qdd, P):
     _tmp51 = _tmp35 + _tmp44
     _tmp52 = _tmp27 + (0.0203)*_tmp45 + (0.4318)*_tmp46
     _tmp53 = _tmp28 + (0.0203)*_tmp47 + (0.4318)*_tmp48
-    _tmp54 = (0.4318)*_tmp51
-    _tmp55 = _tmp23 - 0.0203*_tmp50 + _tmp54
-    _tmp56 = C4*(_tmp52 - _tmp55)
-    _tmp57 = C4 - S4
-    _tmp58 = C4 + S4
-    _tmp59 = _tmp55*_tmp57 + _tmp56
-    _tmp60 = _tmp56 - _tmp52*_tmp58
-    _tmp61 = C4*(_tmp30 - _tmp38)
-    _tmp62 = _tmp38*_tmp57 + _tmp61
-    _tmp63 = _tmp61 - _tmp30*_tmp58
-    _tmp64 = C4*(_tmp35 - _tmp37)
-    _tmp65 = _tmp37*_tmp57 + _tmp64
-    _tmp66 = _tmp64 - _tmp35*_tmp58
-    _tmp67 = _tmp63*q4_d + _tmp65
-    _tmp68 = _tmp66 - _tmp62*q4_d
-    _tmp69 = _tmp36 + q4_dd
-    _tmp70 = _tmp31 + q4_d
+    _tmp54 = _tmp23 - 0.0203*_tmp50 + (0.4318)*_tmp51
+    _tmp55 = C4*(_tmp52 - _tmp54)
+    _tmp56 = C4 - S4
+    _tmp57 = -C4 - S4
+    _tmp58 = _tmp54*_tmp56 + _tmp55
+    _tmp59 = _tmp52*_tmp57 + _tmp55
+    _tmp60 = C4*(_tmp30 - _tmp38)
+    _tmp61 = _tmp38*_tmp56 + _tmp60
+    _tmp62 = _tmp30*_tmp57 + _tmp60
+    _tmp63 = C4*(_tmp35 - _tmp37)
+    _tmp64 = _tmp37*_tmp56 + _tmp63
+    _tmp65 = _tmp35*_tmp57 + _tmp63
+    _tmp66 = _tmp62*q4_d + _tmp64
+    _tmp67 = _tmp65 - _tmp61*q4_d
+    _tmp68 = _tmp36 + q4_dd
+    _tmp69 = _tmp31 + q4_d
+    _tmp70 = (_tmp61*_tmp61)
     _tmp71 = (_tmp62*_tmp62)
-    _tmp72 = (_tmp63*_tmp63)
-    _tmp73 = (_tmp70*_tmp70)
-    _tmp74 = _tmp62*_tmp63
-    _tmp75 = _tmp62*_tmp70
-    _tmp76 = _tmp63*_tmp70
-    _tmp77 = -_tmp72 - _tmp73
-    _tmp78 = _tmp74 - _tmp69
-    _tmp79 = _tmp69 + _tmp74
-    _tmp80 = -_tmp71 - _tmp73
-    _tmp81 = _tmp75 - _tmp68
-    _tmp82 = _tmp67 + _tmp76
-    _tmp83 = C5*(_tmp53 + _tmp59)
-    _tmp84 = C5 - S5
-    _tmp85 = C5 + S5
-    _tmp86 = _tmp83 - _tmp53*_tmp84
-    _tmp87 = _tmp83 - _tmp59*_tmp85
-    _tmp88 = C5*(_tmp62 + _tmp70)
-    _tmp89 = _tmp88 - _tmp70*_tmp84
-    _tmp90 = _tmp88 - _tmp62*_tmp85
-    _tmp91 = C5*(_tmp67 + _tmp69)
-    _tmp92 = _tmp91 - _tmp69*_tmp84
-    _tmp93 = _tmp91 - _tmp67*_tmp85
-    _tmp94 = _tmp90*q5_d + _tmp92
-    _tmp95 = _tmp93 - _tmp89*q5_d
-    _tmp96 = q5_dd - _tmp68
-    _tmp97 = q5_d - _tmp63
+    _tmp72 = (_tmp69*_tmp69)
+    _tmp73 = _tmp61*_tmp62
+    _tmp74 = _tmp61*_tmp69
+    _tmp75 = _tmp62*_tmp69
+    _tmp76 = -_tmp71 - _tmp72
+    _tmp77 = _tmp73 - _tmp68
+    _tmp78 = _tmp68 + _tmp73
+    _tmp79 = -_tmp70 - _tmp72
+    _tmp80 = _tmp74 - _tmp67
+    _tmp81 = _tmp66 + _tmp75
+    _tmp82 = C5*(_tmp53 + _tmp58)
+    _tmp83 = C5 - S5
+    _tmp84 = C5 + S5
+    _tmp85 = _tmp82 - _tmp53*_tmp83
+    _tmp86 = _tmp82 - _tmp58*_tmp84
+    _tmp87 = C5*(_tmp61 + _tmp69)
+    _tmp88 = _tmp87 - _tmp69*_tmp83
+    _tmp89 = _tmp87 - _tmp61*_tmp84
+    _tmp90 = C5*(_tmp66 + _tmp68)
+    _tmp91 = _tmp90 - _tmp68*_tmp83
+    _tmp92 = _tmp90 - _tmp66*_tmp84
+    _tmp93 = _tmp89*q5_d + _tmp91
+    _tmp94 = _tmp92 - _tmp88*q5_d
+    _tmp95 = q5_dd - _tmp67
+    _tmp96 = q5_d - _tmp62
+    _tmp97 = (_tmp88*_tmp88)
     _tmp98 = (_tmp89*_tmp89)
-    _tmp99 = (_tmp90*_tmp90)
-    _tmp100 = (_tmp97*_tmp97)
-    _tmp101 = _tmp89*_tmp90
-    _tmp102 = _tmp89*_tmp97
-    _tmp103 = _tmp90*_tmp97
-    _tmp104 = -_tmp100 - _tmp99
-    _tmp105 = _tmp101 - _tmp96
-    _tmp106 = _tmp101 + _tmp96
-    _tmp107 = -_tmp100 - _tmp98
-    _tmp108 = _tmp103 - _tmp94
-    _tmp109 = _tmp95 - _tmp102
-    _tmp110 = _tmp103 + _tmp94
-    _tmp111 = C6*(_tmp60 + _tmp86)
-    _tmp112 = C6 - S6
-    _tmp113 = C6 + S6
-    _tmp114 = _tmp111 - _tmp112*_tmp60
-    _tmp115 = _tmp111 - _tmp113*_tmp86
-    _tmp116 = C6*(_tmp89 - _tmp97)
-    _tmp117 = _tmp112*_tmp97 + _tmp116
-    _tmp118 = _tmp116 - _tmp113*_tmp89
-    _tmp119 = C6*(_tmp94 - _tmp96)
-    _tmp120 = _tmp112*_tmp96 + _tmp119
-    _tmp121 = _tmp119 - _tmp113*_tmp94
-    _tmp122 = _tmp118*q6_d + _tmp120
-    _tmp123 = _tmp121 - _tmp117*q6_d
-    _tmp124 = _tmp95 + q6_dd
-    _tmp125 = _tmp90 + q6_d
+    _tmp99 = (_tmp96*_tmp96)
+    _tmp100 = _tmp88*_tmp89
+    _tmp101 = _tmp88*_tmp96
+    _tmp102 = _tmp89*_tmp96
+    _tmp103 = -_tmp98 - _tmp99
+    _tmp104 = _tmp100 - _tmp95
+    _tmp105 = _tmp100 + _tmp95
+    _tmp106 = -_tmp97 - _tmp99
+    _tmp107 = _tmp102 - _tmp93
+    _tmp108 = _tmp94 - _tmp101
+    _tmp109 = _tmp102 + _tmp93
+    _tmp110 = C6*(_tmp59 + _tmp85)
+    _tmp111 = C6 - S6
+    _tmp112 = C6 + S6
+    _tmp113 = _tmp110 - _tmp111*_tmp59
+    _tmp114 = _tmp110 - _tmp112*_tmp85
+    _tmp115 = C6*(_tmp88 - _tmp96)
+    _tmp116 = _tmp111*_tmp96 + _tmp115
+    _tmp117 = _tmp115 - _tmp112*_tmp88
+    _tmp118 = C6*(_tmp93 - _tmp95)
+    _tmp119 = _tmp111*_tmp95 + _tmp118
+    _tmp120 = _tmp118 - _tmp112*_tmp93
+    _tmp121 = _tmp117*q6_d + _tmp119
+    _tmp122 = _tmp120 - _tmp116*q6_d
+    _tmp123 = _tmp94 + q6_dd
+    _tmp124 = _tmp89 + q6_d
+    _tmp125 = (_tmp116*_tmp116)
     _tmp126 = (_tmp117*_tmp117)
-    _tmp127 = (_tmp118*_tmp118)
-    _tmp128 = (_tmp125*_tmp125)
-    _tmp129 = _tmp117*_tmp118
-    _tmp130 = _tmp117*_tmp125
-    _tmp131 = _tmp118*_tmp125
-    _tmp132 = -_tmp127 - _tmp128
-    _tmp133 = _tmp124 - _tmp129
-    _tmp134 = _tmp123 + _tmp130
-    _tmp135 = _tmp124 + _tmp129
-    _tmp136 = -_tmp126 - _tmp128
-    _tmp137 = _tmp123 - _tmp130
-    _tmp138 = _tmp122 + _tmp131
-    _tmp139 = S2 - C2
-    _tmp140 = _tmp127 - _tmp128
-    _tmp141 = _tmp128 - _tmp126
-    _tmp142 = _tmp126 - _tmp127
-    _tmp143 = _tmp122 - _tmp131
-    _tmp144 = _tmp100 - _tmp99
-    _tmp145 = _tmp98 - _tmp100
-    _tmp146 = _tmp98 - _tmp99
-    _tmp147 = -_tmp102 - _tmp95
-    _tmp148 = C6*_tmp135
-    _tmp149 = C6*_tmp132 + _tmp148
-    _tmp150 = C6*(_tmp136 - _tmp133)
-    _tmp151 = _tmp149 - _tmp113*_tmp135
-    _tmp152 = _tmp150 - _tmp113*_tmp136
-    _tmp153 = _tmp149 - _tmp112*_tmp132
-    _tmp154 = _tmp112*_tmp133 + _tmp150
-    _tmp155 = C6*_tmp87
-    _tmp156 = C6*_tmp130
-    _tmp157 = C6*_tmp122 + _tmp156
-    _tmp158 = C6*(_tmp137 + _tmp138)
-    _tmp159 = C6*_tmp141 + _tmp148
-    _tmp160 = C6*(_tmp133 + _tmp140)
-    _tmp161 = C6*_tmp131 - _tmp156
-    _tmp162 = _tmp113*_tmp87 - _tmp155
-    _tmp163 = _tmp113*_tmp130
-    _tmp164 = _tmp157 - _tmp163
-    _tmp165 = _tmp158 - _tmp113*_tmp138
-    _tmp166 = _tmp159 - _tmp113*_tmp141
-    _tmp167 = _tmp160 - _tmp113*_tmp133
-    _tmp168 = _tmp161 + _tmp163
-    _tmp169 = _tmp155 - _tmp112*_tmp87
-    _tmp170 = _tmp157 - _tmp112*_tmp122
-    _tmp171 = _tmp158 - _tmp112*_tmp137
-    _tmp172 = _tmp159 - _tmp112*_tmp135
-    _tmp173 = _tmp160 - _tmp112*_tmp140
-    _tmp174 = _tmp161 - _tmp112*_tmp131
-    _tmp175 = _tmp73 - _tmp72
-    _tmp176 = _tmp73 - _tmp71
-    _tmp177 = _tmp67 - _tmp76
-    _tmp178 = _tmp72 - _tmp71
-    _tmp179 = -_tmp68 - _tmp75
-    _tmp180 = C5*(_tmp104 + _tmp106)
-    _tmp181 = C5*_tmp105
-    _tmp182 = C5*_tmp107 + _tmp181
-    _tmp183 = C5*(_tmp151 - _tmp137)
-    _tmp184 = C5*(_tmp138 + _tmp152)
-    _tmp185 = _tmp137*_tmp85 + _tmp183
-    _tmp186 = _tmp184 - _tmp138*_tmp85
-    _tmp187 = _tmp180 - _tmp106*_tmp85
-    _tmp188 = _tmp182 - _tmp107*_tmp85
-    _tmp189 = _tmp180 - _tmp104*_tmp84
-    _tmp190 = _tmp182 - _tmp105*_tmp84
-    _tmp191 = _tmp183 - _tmp151*_tmp84
-    _tmp192 = _tmp184 - _tmp152*_tmp84
-    _tmp193 = -C5*_tmp60
-    _tmp194 = C5*(_tmp145 - _tmp106)
-    _tmp195 = C5*(_tmp109 + _tmp110)
-    _tmp196 = -C5*_tmp103
-    _tmp197 = -C5*_tmp102 - _tmp196
-    _tmp198 = C5*_tmp144 + _tmp181
-    _tmp199 = C5*_tmp95 + _tmp196
-    _tmp200 = C5*(_tmp115 + _tmp162)
-    _tmp201 = C5*(_tmp164 - _tmp129)
-    _tmp202 = C5*(_tmp142 + _tmp165)
-    _tmp203 = C5*(_tmp143 + _tmp166)
-    _tmp204 = C5*(_tmp134 + _tmp167)
-    _tmp205 = C5*(_tmp124 + _tmp168)
-    _tmp206 = C5*(_tmp155 - _tmp114)
-    _tmp207 = _tmp200 - _tmp115*_tmp85
-    _tmp208 = _tmp114*_tmp85 + _tmp206
-    _tmp209 = _tmp129*_tmp85 + _tmp201
-    _tmp210 = _tmp202 - _tmp142*_tmp85
-    _tmp211 = _tmp203 - _tmp143*_tmp85
-    _tmp212 = _tmp204 - _tmp134*_tmp85
-    _tmp213 = _tmp205 - _tmp124*_tmp85
-    _tmp214 = -_tmp193 - _tmp60*_tmp85
-    _tmp215 = _tmp194 - _tmp145*_tmp85
-    _tmp216 = _tmp195 - _tmp110*_tmp85
-    _tmp217 = _tmp102*_tmp85 + _tmp197
-    _tmp218 = _tmp198 - _tmp105*_tmp85
-    _tmp219 = _tmp199 - _tmp85*_tmp95
-    _tmp220 = _tmp193 + _tmp60*_tmp84
-    _tmp221 = _tmp106*_tmp84 + _tmp194
-    _tmp222 = _tmp195 - _tmp109*_tmp84
-    _tmp223 = -_tmp103*_tmp84
-    _tmp224 = _tmp197 + _tmp223
-    _tmp225 = _tmp198 - _tmp144*_tmp84
-    _tmp226 = _tmp199 - _tmp223
-    _tmp227 = _tmp200 - _tmp162*_tmp84
-    _tmp228 = _tmp201 - _tmp164*_tmp84
-    _tmp229 = _tmp202 - _tmp165*_tmp84
-    _tmp230 = _tmp203 - _tmp166*_tmp84
-    _tmp231 = _tmp204 - _tmp167*_tmp84
-    _tmp232 = _tmp205 - _tmp168*_tmp84
-    _tmp233 = _tmp206 - _tmp155*_tmp84
-    _tmp234 = _tmp23 - 0.0203*_tmp36 + (0.0203)*_tmp43
-    _tmp235 = _tmp41 - _tmp40
-    _tmp236 = (0.0406)*_tmp36 - _tmp23 - 0.0406*_tmp43
-    _tmp237 = -0.0203*_tmp35 - 0.0203*_tmp44
-    _tmp238 = _tmp39 - _tmp41
-    _tmp239 = (0.0203)*_tmp40 - _tmp27 - 0.0203*_tmp39
-    _tmp240 = -_tmp36 - _tmp43
-    _tmp241 = _tmp28 + (0.0406)*_tmp37 + (0.0406)*_tmp42
-    _tmp242 = _tmp39 - _tmp40
-    _tmp243 = C4*_tmp79
-    _tmp244 = C4*_tmp77 + _tmp243
-    _tmp245 = C4*_tmp78
-    _tmp246 = -C4*_tmp80 - _tmp245
-    _tmp247 = C4*(_tmp153 + _tmp185)
-    _tmp248 = C4*(_tmp154 + _tmp186)
-    _tmp249 = C4*(_tmp109 + _tmp187)
-    _tmp250 = C4*(_tmp188 - _tmp110)
-    _tmp251 = _tmp249 - _tmp109*_tmp58
-    _tmp252 = _tmp110*_tmp58 + _tmp250
-    _tmp253 = _tmp247 - _tmp153*_tmp58
-    _tmp254 = _tmp248 - _tmp154*_tmp58
-    _tmp255 = _tmp244 - _tmp58*_tmp79
-    _tmp256 = _tmp246 + _tmp58*_tmp80
-    _tmp257 = _tmp244 - _tmp57*_tmp77
-    _tmp258 = _tmp246 + _tmp57*_tmp78
-    _tmp259 = _tmp247 - _tmp185*_tmp57
-    _tmp260 = _tmp248 - _tmp186*_tmp57
-    _tmp261 = _tmp249 - _tmp187*_tmp57
-    _tmp262 = _tmp250 - _tmp188*_tmp57
-    _tmp263 = -C4*_tmp53
-    _tmp264 = C4*_tmp176 + _tmp243
-    _tmp265 = C4*(_tmp81 - _tmp82)
-    _tmp266 = -C4*_tmp76
-    _tmp267 = -C4*_tmp75 - _tmp266
-    _tmp268 = C4*_tmp175 + _tmp245
-    _tmp269 = C4*_tmp68 + _tmp266
-    _tmp270 = C4*(_tmp207 - _tmp155)
-    _tmp271 = C4*(_tmp169 + _tmp208)
-    _tmp272 = C4*(_tmp170 + _tmp209)
-    _tmp273 = C4*(_tmp171 + _tmp210)
-    _tmp274 = C4*(_tmp172 + _tmp211)
-    _tmp275 = C4*(_tmp173 + _tmp212)
-    _tmp276 = C4*(_tmp174 + _tmp213)
-    _tmp277 = C4*(_tmp214 - _tmp87)
-    _tmp278 = C4*(_tmp215 - _tmp108)
-    _tmp279 = C4*(_tmp216 - _tmp146)
-    _tmp280 = C4*(_tmp217 - _tmp96)
-    _tmp281 = C4*(_tmp218 - _tmp147)
-    _tmp282 = C4*(_tmp219 - _tmp101)
-    _tmp283 = C4*(_tmp193 + _tmp86)
-    _tmp284 = _tmp277 + _tmp58*_tmp87
-    _tmp285 = _tmp283 - _tmp58*_tmp86
-    _tmp286 = _tmp108*_tmp58 + _tmp278
-    _tmp287 = _tmp146*_tmp58 + _tmp279
-    _tmp288 = _tmp280 + _tmp58*_tmp96
-    _tmp289 = _tmp147*_tmp58 + _tmp281
-    _tmp290 = _tmp101*_tmp58 + _tmp282
-    _tmp291 = _tmp271 - _tmp169*_tmp58
-    _tmp292 = _tmp272 - _tmp170*_tmp58
-    _tmp293 = _tmp273 - _tmp171*_tmp58
-    _tmp294 = _tmp274 - _tmp172*_tmp58
-    _tmp295 = _tmp275 - _tmp173*_tmp58
-    _tmp296 = _tmp276 - _tmp174*_tmp58
-    _tmp297 = _tmp155*_tmp58 + _tmp270
-    _tmp298 = _tmp263 + _tmp53*_tmp58
-    _tmp299 = _tmp264 - _tmp176*_tmp58
-    _tmp300 = _tmp265 + _tmp58*_tmp82
-    _tmp301 = _tmp267 + _tmp58*_tmp75
-    _tmp302 = _tmp268 - _tmp58*_tmp78
-    _tmp303 = _tmp269 - _tmp58*_tmp68
-    _tmp304 = _tmp263 + _tmp53*_tmp57
-    _tmp305 = _tmp264 - _tmp57*_tmp79
-    _tmp306 = _tmp265 - _tmp57*_tmp81
-    _tmp307 = -_tmp57*_tmp76
-    _tmp308 = _tmp267 + _tmp307
-    _tmp309 = _tmp268 - _tmp175*_tmp57
-    _tmp310 = _tmp269 - _tmp307
-    _tmp311 = _tmp270 - _tmp207*_tmp57
-    _tmp312 = _tmp271 - _tmp208*_tmp57
-    _tmp313 = _tmp272 - _tmp209*_tmp57
-    _tmp314 = _tmp273 - _tmp210*_tmp57
-    _tmp315 = _tmp274 - _tmp211*_tmp57
-    _tmp316 = _tmp275 - _tmp212*_tmp57
-    _tmp317 = _tmp276 - _tmp213*_tmp57
-    _tmp318 = _tmp277 - _tmp214*_tmp57
-    _tmp319 = _tmp278 - _tmp215*_tmp57
-    _tmp320 = _tmp279 - _tmp216*_tmp57
-    _tmp321 = _tmp280 - _tmp217*_tmp57
-    _tmp322 = _tmp281 - _tmp218*_tmp57
-    _tmp323 = _tmp282 - _tmp219*_tmp57
-    _tmp324 = _tmp283 - _tmp193*_tmp57
-    _tmp325 = (0.4318)*_tmp257
-    _tmp326 = _tmp298 - _tmp325
-    _tmp327 = (0.4318)*_tmp258
-    _tmp328 = _tmp263 - _tmp327
-    _tmp329 = (0.4318)*_tmp259
-    _tmp330 = _tmp297 - _tmp329
-    _tmp331 = (0.4318)*_tmp260
-    _tmp332 = _tmp291 - _tmp331
-    _tmp333 = (0.4318)*_tmp261
-    _tmp334 = _tmp284 - _tmp333
-    _tmp335 = (0.4318)*_tmp262
-    _tmp336 = _tmp285 - _tmp335
-    _tmp337 = (0.0203)*_tmp257 + _tmp60
-    _tmp338 = (0.0203)*_tmp258 + _tmp59
-    _tmp339 = _tmp220 + (0.0203)*_tmp262
-    _tmp340 = _tmp227 + (0.0203)*_tmp259
-    _tmp341 = _tmp233 + (0.0203)*_tmp260
-    _tmp342 = (0.0203)*_tmp261 - _tmp193
-    _tmp343 = (0.0203)*_tmp81 - 0.4318*_tmp255 - _tmp263
-    _tmp344 = -0.4318*_tmp256 - _tmp304 - 0.0203*_tmp82
-    _tmp345 = (0.0203)*_tmp189 - 0.4318*_tmp251 - _tmp318
-    _tmp346 = (0.0203)*_tmp190 - 0.4318*_tmp252 - _tmp324
-    _tmp347 = (0.0203)*_tmp191 - 0.4318*_tmp253 - _tmp311
-    _tmp348 = (0.0203)*_tmp192 - 0.4318*_tmp254 - _tmp312
-    _tmp349 = _tmp11 - _tmp12
-    _tmp350 = (0.4318)*_tmp8 - 0.4318*_tmp9
-    _tmp351 = q2_dd - _tmp13
-    _tmp352 = -0.4318*_tmp6 - 0.4318*_tmp7
-    _tmp353 = _tmp12 - _tmp10
-    _tmp354 = (0.8636)*_tmp9 - 0.8636*_tmp8
-    _tmp355 = (0.4318)*_tmp11 - _tmp0 - 0.4318*_tmp10
-    _tmp356 = _tmp1 + (0.8636)*_tmp13 + (0.8636)*q2_dd
-    _tmp357 = _tmp10 - _tmp11
-    _tmp358 = C3*_tmp46
-    _tmp359 = C3*_tmp48 + _tmp358
-    _tmp360 = C3*(_tmp45 + _tmp47)
-    _tmp361 = C3*(_tmp189 + _tmp251)
-    _tmp362 = C3*(_tmp190 + _tmp252)
-    _tmp363 = C3*(_tmp191 + _tmp253)
-    _tmp364 = C3*(_tmp192 + _tmp254)
-    _tmp365 = C3*(_tmp255 + _tmp81)
-    _tmp366 = C3*(_tmp256 - _tmp82)
-    _tmp367 = _tmp365 - _tmp26*_tmp81
-    _tmp368 = _tmp26*_tmp82 + _tmp366
-    _tmp369 = _tmp361 - _tmp189*_tmp26
-    _tmp370 = _tmp362 - _tmp190*_tmp26
-    _tmp371 = _tmp363 - _tmp191*_tmp26
-    _tmp372 = _tmp364 - _tmp192*_tmp26
-    _tmp373 = _tmp359 - _tmp26*_tmp48
-    _tmp374 = _tmp360 - _tmp26*_tmp47
-    _tmp375 = _tmp359 - _tmp25*_tmp46
-    _tmp376 = _tmp360 - _tmp25*_tmp45
-    _tmp377 = _tmp361 - _tmp25*_tmp251
-    _tmp378 = _tmp362 - _tmp25*_tmp252
-    _tmp379 = _tmp363 - _tmp25*_tmp253
-    _tmp380 = _tmp364 - _tmp25*_tmp254
-    _tmp381 = _tmp365 - _tmp25*_tmp255
-    _tmp382 = _tmp366 - _tmp25*_tmp256
-    _tmp383 = C3*(_tmp234 + _tmp237)
-    _tmp384 = C3*_tmp235 + _tmp358
-    _tmp385 = C3*(_tmp50 + _tmp51)
-    _tmp386 = C3*(_tmp238 - _tmp47)
-    _tmp387 = -C3*_tmp44
-    _tmp388 = C3*_tmp36 + _tmp387
-    _tmp389 = -C3*_tmp43 - _tmp387
-    _tmp390 = C3*(_tmp326 + _tmp337)
-    _tmp391 = C3*(_tmp328 + _tmp338)
-    _tmp392 = C3*(_tmp330 + _tmp340)
-    _tmp393 = C3*(_tmp332 + _tmp341)
-    _tmp394 = C3*(_tmp334 + _tmp342)
-    _tmp395 = C3*(_tmp336 + _tmp339)
-    _tmp396 = C3*(_tmp221 + _tmp286)
-    _tmp397 = C3*(_tmp222 + _tmp287)
-    _tmp398 = C3*(_tmp224 + _tmp288)
-    _tmp399 = C3*(_tmp225 + _tmp289)
-    _tmp400 = C3*(_tmp226 + _tmp290)
-    _tmp401 = C3*(_tmp228 + _tmp292)
-    _tmp402 = C3*(_tmp229 + _tmp293)
-    _tmp403 = C3*(_tmp230 + _tmp294)
-    _tmp404 = C3*(_tmp231 + _tmp295)
-    _tmp405 = C3*(_tmp232 + _tmp296)
-    _tmp406 = C3*(_tmp177 + _tmp299)
-    _tmp407 = C3*(_tmp178 + _tmp300)
-    _tmp408 = C3*(_tmp301 + _tmp69)
-    _tmp409 = C3*(_tmp179 + _tmp302)
-    _tmp410 = C3*(_tmp303 + _tmp74)
-    _tmp411 = C3*_tmp236
-    _tmp412 = _tmp390 - _tmp26*_tmp337
-    _tmp413 = _tmp391 - _tmp26*_tmp338
-    _tmp414 = _tmp406 - _tmp177*_tmp26
-    _tmp415 = _tmp407 - _tmp178*_tmp26
-    _tmp416 = _tmp408 - _tmp26*_tmp69
-    _tmp417 = _tmp409 - _tmp179*_tmp26
-    _tmp418 = _tmp410 - _tmp26*_tmp74
-    _tmp419 = _tmp395 - _tmp26*_tmp339
-    _tmp420 = _tmp396 - _tmp221*_tmp26
-    _tmp421 = _tmp397 - _tmp222*_tmp26
-    _tmp422 = _tmp398 - _tmp224*_tmp26
-    _tmp423 = _tmp399 - _tmp225*_tmp26
-    _tmp424 = _tmp400 - _tmp226*_tmp26
-    _tmp425 = _tmp392 - _tmp26*_tmp340
-    _tmp426 = _tmp401 - _tmp228*_tmp26
-    _tmp427 = _tmp402 - _tmp229*_tmp26
-    _tmp428 = _tmp403 - _tmp230*_tmp26
-    _tmp429 = _tmp404 - _tmp231*_tmp26
-    _tmp430 = _tmp405 - _tmp232*_tmp26
-    _tmp431 = _tmp393 - _tmp26*_tmp341
-    _tmp432 = _tmp394 - _tmp26*_tmp342
-    _tmp433 = _tmp384 - _tmp26*_tmp46
-    _tmp434 = _tmp411 - _tmp236*_tmp26
-    _tmp435 = _tmp383 - _tmp237*_tmp26
-    _tmp436 = _tmp385 - _tmp26*_tmp51
-    _tmp437 = _tmp386 - _tmp238*_tmp26
-    _tmp438 = _tmp388 - _tmp26*_tmp36
-    _tmp439 = _tmp26*_tmp43 + _tmp389
-    _tmp440 = _tmp383 - _tmp234*_tmp25
-    _tmp441 = _tmp384 - _tmp235*_tmp25
-    _tmp442 = _tmp385 - _tmp25*_tmp50
-    _tmp443 = _tmp25*_tmp47 + _tmp386
-    _tmp444 = -_tmp25*_tmp44
-    _tmp445 = _tmp388 - _tmp444
-    _tmp446 = _tmp389 + _tmp444
-    _tmp447 = _tmp390 - _tmp25*_tmp326
-    _tmp448 = _tmp391 - _tmp25*_tmp328
-    _tmp449 = _tmp392 - _tmp25*_tmp330
-    _tmp450 = _tmp393 - _tmp25*_tmp332
-    _tmp451 = _tmp394 - _tmp25*_tmp334
-    _tmp452 = _tmp395 - _tmp25*_tmp336
-    _tmp453 = _tmp396 - _tmp25*_tmp286
-    _tmp454 = _tmp397 - _tmp25*_tmp287
-    _tmp455 = _tmp398 - _tmp25*_tmp288
-    _tmp456 = _tmp399 - _tmp25*_tmp289
-    _tmp457 = _tmp400 - _tmp25*_tmp290
-    _tmp458 = _tmp401 - _tmp25*_tmp292
-    _tmp459 = _tmp402 - _tmp25*_tmp293
-    _tmp460 = _tmp403 - _tmp25*_tmp294
-    _tmp461 = _tmp404 - _tmp25*_tmp295
-    _tmp462 = _tmp405 - _tmp25*_tmp296
-    _tmp463 = _tmp406 - _tmp25*_tmp299
-    _tmp464 = _tmp407 - _tmp25*_tmp300
-    _tmp465 = _tmp408 - _tmp25*_tmp301
-    _tmp466 = _tmp409 - _tmp25*_tmp302
-    _tmp467 = _tmp410 - _tmp25*_tmp303
-    _tmp468 = _tmp435 - 0.15005*_tmp375
-    _tmp469 = _tmp434 - 0.15005*_tmp376
-    _tmp470 = _tmp432 - 0.15005*_tmp377
-    _tmp471 = _tmp419 - 0.15005*_tmp378
-    _tmp472 = _tmp425 - 0.15005*_tmp379
-    _tmp473 = _tmp431 - 0.15005*_tmp380
-    _tmp474 = _tmp412 - 0.15005*_tmp381
-    _tmp475 = _tmp413 - 0.15005*_tmp382
-    _tmp476 = (0.15005)*_tmp373 + _tmp440 - _tmp54
-    _tmp477 = (0.15005)*_tmp374 + _tmp411 + (0.4318)*_tmp50
-    _tmp478 = _tmp325 + (0.15005)*_tmp367 + _tmp447
-    _tmp479 = _tmp327 + (0.15005)*_tmp368 + _tmp448
-    _tmp480 = _tmp329 + (0.15005)*_tmp371 + _tmp449
-    _tmp481 = _tmp331 + (0.15005)*_tmp372 + _tmp450
-    _tmp482 = _tmp333 + (0.15005)*_tmp369 + _tmp451
-    _tmp483 = _tmp335 + (0.15005)*_tmp370 + _tmp452
-    _tmp484 = _tmp343 + (0.4318)*_tmp381
-    _tmp485 = _tmp344 + (0.4318)*_tmp382
-    _tmp486 = _tmp345 + (0.4318)*_tmp377
-    _tmp487 = _tmp346 + (0.4318)*_tmp378
-    _tmp488 = _tmp347 + (0.4318)*_tmp379
-    _tmp489 = _tmp348 + (0.4318)*_tmp380
-    _tmp490 = _tmp239 + (0.4318)*_tmp375
-    _tmp491 = _tmp241 + (0.4318)*_tmp376
-    _tmp492 = C2*_tmp8
-    _tmp493 = C2*_tmp7 + _tmp492
-    _tmp494 = C2*(_tmp349 + _tmp351)
-    _tmp495 = C2*(_tmp350 + _tmp352)
-    _tmp496 = C2*(_tmp18 + _tmp19)
-    _tmp497 = C2*(_tmp16 + _tmp353)
-    _tmp498 = C2*_tmp6 - _tmp492
-    _tmp499 = C2*(_tmp468 + _tmp476)
-    _tmp500 = C2*(_tmp469 + _tmp477)
-    _tmp501 = C2*(_tmp470 + _tmp482)
-    _tmp502 = C2*(_tmp471 + _tmp483)
-    _tmp503 = C2*(_tmp472 + _tmp480)
-    _tmp504 = C2*(_tmp473 + _tmp481)
-    _tmp505 = C2*(_tmp474 + _tmp478)
-    _tmp506 = C2*(_tmp475 + _tmp479)
-    _tmp507 = C2*(_tmp414 + _tmp463)
-    _tmp508 = C2*(_tmp415 + _tmp464)
-    _tmp509 = C2*(_tmp416 + _tmp465)
-    _tmp510 = C2*(_tmp417 + _tmp466)
-    _tmp511 = C2*(_tmp418 + _tmp467)
-    _tmp512 = C2*(_tmp420 + _tmp453)
-    _tmp513 = C2*(_tmp421 + _tmp454)
-    _tmp514 = C2*(_tmp422 + _tmp455)
-    _tmp515 = C2*(_tmp423 + _tmp456)
-    _tmp516 = C2*(_tmp424 + _tmp457)
-    _tmp517 = C2*(_tmp426 + _tmp458)
-    _tmp518 = C2*(_tmp427 + _tmp459)
-    _tmp519 = C2*(_tmp428 + _tmp460)
-    _tmp520 = C2*(_tmp429 + _tmp461)
-    _tmp521 = C2*(_tmp430 + _tmp462)
-    _tmp522 = C2*(_tmp433 + _tmp441)
-    _tmp523 = C2*(_tmp436 + _tmp442)
-    _tmp524 = C2*(_tmp437 + _tmp443)
-    _tmp525 = C2*(_tmp438 + _tmp445)
-    _tmp526 = C2*(_tmp439 + _tmp446)
-    _tmp527 = C2*_tmp354
-    _tmp528 = _tmp139*_tmp7 + _tmp493
-    _tmp529 = _tmp139*_tmp349 + _tmp494
-    _tmp530 = _tmp139*_tmp350 + _tmp495
-    _tmp531 = _tmp139*_tmp18 + _tmp496
-    _tmp532 = _tmp139*_tmp16 + _tmp497
-    _tmp533 = _tmp139*_tmp6 + _tmp498
-    _tmp534 = _tmp139*_tmp468 + _tmp499
-    _tmp535 = _tmp139*_tmp469 + _tmp500
-    _tmp536 = _tmp139*_tmp470 + _tmp501
-    _tmp537 = _tmp139*_tmp471 + _tmp502
-    _tmp538 = _tmp139*_tmp472 + _tmp503
-    _tmp539 = _tmp139*_tmp473 + _tmp504
-    _tmp540 = _tmp139*_tmp474 + _tmp505
-    _tmp541 = _tmp139*_tmp475 + _tmp506
-    _tmp542 = _tmp139*_tmp414 + _tmp507
-    _tmp543 = _tmp139*_tmp415 + _tmp508
-    _tmp544 = _tmp139*_tmp416 + _tmp509
-    _tmp545 = _tmp139*_tmp417 + _tmp510
-    _tmp546 = _tmp139*_tmp418 + _tmp511
-    _tmp547 = _tmp139*_tmp420 + _tmp512
-    _tmp548 = _tmp139*_tmp421 + _tmp513
-    _tmp549 = _tmp139*_tmp422 + _tmp514
-    _tmp550 = _tmp139*_tmp423 + _tmp515
-    _tmp551 = _tmp139*_tmp424 + _tmp516
-    _tmp552 = _tmp139*_tmp426 + _tmp517
-    _tmp553 = _tmp139*_tmp427 + _tmp518
-    _tmp554 = _tmp139*_tmp428 + _tmp519
-    _tmp555 = _tmp139*_tmp429 + _tmp520
-    _tmp556 = _tmp139*_tmp430 + _tmp521
-    _tmp557 = _tmp139*_tmp433 + _tmp522
-    _tmp558 = _tmp139*_tmp436 + _tmp523
-    _tmp559 = _tmp139*_tmp437 + _tmp524
-    _tmp560 = _tmp139*_tmp438 + _tmp525
-    _tmp561 = _tmp139*_tmp439 + _tmp526
+    _tmp127 = (_tmp124*_tmp124)
+    _tmp128 = _tmp116*_tmp117
+    _tmp129 = _tmp116*_tmp124
+    _tmp130 = _tmp117*_tmp124
+    _tmp131 = -_tmp126 - _tmp127
+    _tmp132 = _tmp123 - _tmp128
+    _tmp133 = _tmp122 + _tmp129
+    _tmp134 = _tmp123 + _tmp128
+    _tmp135 = -_tmp125 - _tmp127
+    _tmp136 = _tmp122 - _tmp129
+    _tmp137 = _tmp121 + _tmp130
+    _tmp138 = (0.8636)*_tmp9 - 0.8636*_tmp8
+    _tmp139 = _tmp1 + (0.8636)*_tmp13 + (0.8636)*q2_dd
+    _tmp140 = S2 - C2
+    _tmp141 = C2*_tmp138
+    _tmp142 = (0.4318)*_tmp8 - 0.4318*_tmp9
+    _tmp143 = -0.4318*_tmp6 - 0.4318*_tmp7
+    _tmp144 = (0.4318)*_tmp11 - _tmp0 - 0.4318*_tmp10
+    _tmp145 = C2*(_tmp142 + _tmp143)
+    _tmp146 = _tmp140*_tmp142 + _tmp145
+    _tmp147 = C2*(_tmp7 + _tmp8)
+    _tmp148 = _tmp140*_tmp7 + _tmp147
+    _tmp149 = _tmp10 - _tmp11
+    _tmp150 = C2*(_tmp19 - _tmp18)
+    _tmp151 = _tmp150 - _tmp140*_tmp18
+    _tmp152 = _tmp12 - _tmp10
+    _tmp153 = C2*(_tmp152 + _tmp16)
+    _tmp154 = _tmp140*_tmp16 + _tmp153
+    _tmp155 = _tmp11 - _tmp12
+    _tmp156 = q2_dd - _tmp13
+    _tmp157 = C2*(_tmp155 + _tmp156)
+    _tmp158 = _tmp140*_tmp155 + _tmp157
+    _tmp159 = C2*(_tmp6 - _tmp8)
+    _tmp160 = _tmp140*_tmp6 + _tmp159
+    _tmp161 = (0.0406)*_tmp36 - _tmp23 - 0.0406*_tmp43
+    _tmp162 = _tmp28 + (0.0406)*_tmp37 + (0.0406)*_tmp42
+    _tmp163 = (0.4318)*S3
+    _tmp164 = (0.4318)*C3
+    _tmp165 = (0.15005)*C2
+    _tmp166 = -0.15005*S2
+    _tmp167 = -0.4318*C2
+    _tmp168 = C3*(_tmp165 + _tmp166)
+    _tmp169 = _tmp168 - _tmp166*_tmp25
+    _tmp170 = _tmp165*_tmp26 + _tmp168
+    _tmp171 = C3*(C2 + S2)
+    _tmp172 = _tmp171 - C2*_tmp25
+    _tmp173 = S2*_tmp26 + _tmp171
+    _tmp174 = _tmp162 + _tmp163*_tmp45 + _tmp164*_tmp47
+    _tmp175 = _tmp161*_tmp173 - _tmp167*_tmp50 + _tmp169*_tmp45 + _tmp170*_tmp47
+    _tmp176 = _tmp23 - 0.0203*_tmp36 + (0.0203)*_tmp43
+    _tmp177 = -0.0203*_tmp35 - 0.0203*_tmp44
+    _tmp178 = (0.0203)*_tmp40 - _tmp27 - 0.0203*_tmp39
+    _tmp179 = _tmp163*_tmp46 + _tmp164*_tmp48 + _tmp178
+    _tmp180 = _tmp167*_tmp51 + _tmp169*_tmp46 + _tmp170*_tmp48 + _tmp172*_tmp176 + _tmp173*_tmp177
+    _tmp181 = _tmp39 - _tmp41
+    _tmp182 = _tmp173*_tmp181 - _tmp172*_tmp47
+    _tmp183 = _tmp39 - _tmp40
+    _tmp184 = _tmp172*_tmp50 + _tmp173*_tmp51
+    _tmp185 = _tmp172*_tmp44
+    _tmp186 = _tmp185 - _tmp173*_tmp43
+    _tmp187 = _tmp41 - _tmp40
+    _tmp188 = -_tmp36 - _tmp43
+    _tmp189 = _tmp172*_tmp187 + _tmp173*_tmp46
+    _tmp190 = _tmp173*_tmp36 - _tmp185
+    _tmp191 = -0.4318*C4
+    _tmp192 = (0.4318)*S4
+    _tmp193 = _tmp163 - 0.4318
+    _tmp194 = _tmp164 + 0.0203
+    _tmp195 = C4*_tmp193
+    _tmp196 = -S4*_tmp193
+    _tmp197 = _tmp167 + (0.4318)*_tmp172 - 0.0203*_tmp173
+    _tmp198 = C4*(_tmp169 - _tmp197)
+    _tmp199 = _tmp197*_tmp56 + _tmp198
+    _tmp200 = _tmp169*_tmp57 + _tmp198
+    _tmp201 = C4*_tmp172
+    _tmp202 = -S4*_tmp172
+    _tmp203 = C4*_tmp53
+    _tmp204 = _tmp191*_tmp76 + _tmp192*_tmp78 + _tmp203 + (0.0203)*_tmp80
+    _tmp205 = _tmp194*_tmp80 + _tmp195*_tmp76 + _tmp196*_tmp78 + _tmp203
+    _tmp206 = _tmp170*_tmp80 + _tmp173*_tmp59 + _tmp199*_tmp76 + _tmp200*_tmp78 - _tmp202*_tmp53
+    _tmp207 = -S4*_tmp53
+    _tmp208 = -0.0203*_tmp81 - _tmp191*_tmp77 - _tmp192*_tmp79 - _tmp207
+    _tmp209 = -_tmp194*_tmp81 - _tmp195*_tmp77 - _tmp196*_tmp79 - _tmp207
+    _tmp210 = _tmp173*_tmp58 - _tmp170*_tmp81 - _tmp199*_tmp77 - _tmp200*_tmp79 - _tmp201*_tmp53
+    _tmp211 = _tmp72 - _tmp70
+    _tmp212 = _tmp66 - _tmp75
+    _tmp213 = -C4*_tmp211 - S4*_tmp78
+    _tmp214 = _tmp173*_tmp212 + _tmp201*_tmp78 + _tmp202*_tmp211
+    _tmp215 = _tmp71 - _tmp70
+    _tmp216 = C4*_tmp81 - S4*_tmp80
+    _tmp217 = _tmp173*_tmp215 + _tmp201*_tmp80 - _tmp202*_tmp81
+    _tmp218 = -S4*_tmp75
+    _tmp219 = C4*_tmp74 + _tmp218
+    _tmp220 = _tmp201*_tmp75
+    _tmp221 = _tmp173*_tmp68 - _tmp202*_tmp74 + _tmp220
+    _tmp222 = _tmp72 - _tmp71
+    _tmp223 = -_tmp67 - _tmp74
+    _tmp224 = -C4*_tmp77 - S4*_tmp222
+    _tmp225 = _tmp173*_tmp223 + _tmp201*_tmp222 + _tmp202*_tmp77
+    _tmp226 = -C4*_tmp67 - _tmp218
+    _tmp227 = _tmp173*_tmp73 + _tmp202*_tmp67 - _tmp220
+    _tmp228 = C5*(_tmp103 + _tmp105)
+    _tmp229 = _tmp228 - _tmp105*_tmp84
+    _tmp230 = _tmp228 - _tmp103*_tmp83
+    _tmp231 = -S5*_tmp59
+    _tmp232 = C5*_tmp59
+    _tmp233 = C4*_tmp86 - S4*_tmp231
+    _tmp234 = _tmp108*_tmp192 + _tmp191*_tmp229 + (0.0203)*_tmp230 + _tmp233
+    _tmp235 = _tmp108*_tmp196 + _tmp194*_tmp230 + _tmp195*_tmp229 + _tmp233
+    _tmp236 = _tmp108*_tmp200 + _tmp170*_tmp230 + _tmp173*_tmp232 + _tmp199*_tmp229 + _tmp201*_tmp231 - _tmp202*_tmp86
+    _tmp237 = C5*(_tmp104 + _tmp106)
+    _tmp238 = _tmp237 - _tmp106*_tmp84
+    _tmp239 = _tmp237 - _tmp104*_tmp83
+    _tmp240 = S4*_tmp232 - C4*_tmp85
+    _tmp241 = _tmp191*_tmp238 - _tmp109*_tmp192 + (0.0203)*_tmp239 + _tmp240
+    _tmp242 = _tmp194*_tmp239 - _tmp109*_tmp196 + _tmp195*_tmp238 + _tmp240
+    _tmp243 = _tmp170*_tmp239 - _tmp109*_tmp200 + _tmp173*_tmp231 + _tmp199*_tmp238 - _tmp201*_tmp232 + _tmp202*_tmp85
+    _tmp244 = _tmp97 - _tmp99
+    _tmp245 = C5*(_tmp244 - _tmp105)
+    _tmp246 = _tmp245 - _tmp244*_tmp84
+    _tmp247 = _tmp105*_tmp83 + _tmp245
+    _tmp248 = C4*_tmp107 - S4*_tmp246
+    _tmp249 = _tmp173*_tmp247 - _tmp107*_tmp202 + _tmp201*_tmp246
+    _tmp250 = _tmp97 - _tmp98
+    _tmp251 = C5*(_tmp108 + _tmp109)
+    _tmp252 = _tmp251 - _tmp109*_tmp84
+    _tmp253 = _tmp251 - _tmp108*_tmp83
+    _tmp254 = C4*_tmp250 - S4*_tmp252
+    _tmp255 = _tmp173*_tmp253 + _tmp201*_tmp252 - _tmp202*_tmp250
+    _tmp256 = C5*(_tmp102 - _tmp101)
+    _tmp257 = _tmp101*_tmp84 + _tmp256
+    _tmp258 = -_tmp102*_tmp83
+    _tmp259 = _tmp256 + _tmp258
+    _tmp260 = C4*_tmp95 - S4*_tmp257
+    _tmp261 = _tmp173*_tmp259 + _tmp201*_tmp257 - _tmp202*_tmp95
+    _tmp262 = _tmp99 - _tmp98
+    _tmp263 = -_tmp101 - _tmp94
+    _tmp264 = C5*(_tmp104 + _tmp262)
+    _tmp265 = _tmp264 - _tmp104*_tmp84
+    _tmp266 = _tmp264 - _tmp262*_tmp83
+    _tmp267 = C4*_tmp263 - S4*_tmp265
+    _tmp268 = _tmp173*_tmp266 + _tmp201*_tmp265 - _tmp202*_tmp263
+    _tmp269 = C5*(_tmp94 - _tmp102)
+    _tmp270 = _tmp269 - _tmp84*_tmp94
+    _tmp271 = _tmp269 - _tmp258
+    _tmp272 = C4*_tmp100 - S4*_tmp270
+    _tmp273 = _tmp173*_tmp271 - _tmp100*_tmp202 + _tmp201*_tmp270
+    _tmp274 = C6*(_tmp131 + _tmp134)
+    _tmp275 = _tmp274 - _tmp112*_tmp134
+    _tmp276 = _tmp274 - _tmp111*_tmp131
+    _tmp277 = S6*_tmp86
+    _tmp278 = -C6*_tmp86
+    _tmp279 = C5*(_tmp275 - _tmp136)
+    _tmp280 = _tmp136*_tmp84 + _tmp279
+    _tmp281 = _tmp279 - _tmp275*_tmp83
+    _tmp282 = C5*(_tmp114 + _tmp277)
+    _tmp283 = _tmp282 - _tmp114*_tmp84
+    _tmp284 = _tmp282 - _tmp277*_tmp83
+    _tmp285 = -C4*_tmp278 - S4*_tmp283
+    _tmp286 = _tmp191*_tmp280 + _tmp192*_tmp276 + (0.0203)*_tmp281 + _tmp285
+    _tmp287 = _tmp194*_tmp281 + _tmp195*_tmp280 + _tmp196*_tmp276 + _tmp285
+    _tmp288 = _tmp170*_tmp281 + _tmp173*_tmp284 + _tmp199*_tmp280 + _tmp200*_tmp276 + _tmp201*_tmp283 + _tmp202*_tmp278
+    _tmp289 = C6*(_tmp135 - _tmp132)
+    _tmp290 = _tmp289 - _tmp112*_tmp135
+    _tmp291 = _tmp111*_tmp132 + _tmp289
+    _tmp292 = C5*(_tmp137 + _tmp290)
+    _tmp293 = _tmp292 - _tmp137*_tmp84
+    _tmp294 = _tmp292 - _tmp290*_tmp83
+    _tmp295 = C5*(-_tmp113 - _tmp278)
+    _tmp296 = _tmp113*_tmp84 + _tmp295
+    _tmp297 = _tmp278*_tmp83 + _tmp295
+    _tmp298 = -C4*_tmp277 - S4*_tmp296
+    _tmp299 = _tmp191*_tmp293 + _tmp192*_tmp291 + (0.0203)*_tmp294 + _tmp298
+    _tmp300 = _tmp194*_tmp294 + _tmp195*_tmp293 + _tmp196*_tmp291 + _tmp298
+    _tmp301 = _tmp170*_tmp294 + _tmp173*_tmp297 + _tmp199*_tmp293 + _tmp200*_tmp291 + _tmp201*_tmp296 + _tmp202*_tmp277
+    _tmp302 = C6*(_tmp121 + _tmp129)
+    _tmp303 = _tmp112*_tmp129
+    _tmp304 = _tmp302 - _tmp303
+    _tmp305 = _tmp302 - _tmp111*_tmp121
+    _tmp306 = C5*(_tmp304 - _tmp128)
+    _tmp307 = _tmp128*_tmp84 + _tmp306
+    _tmp308 = _tmp306 - _tmp304*_tmp83
+    _tmp309 = -C4*_tmp305 - S4*_tmp307
+    _tmp310 = _tmp173*_tmp308 + _tmp201*_tmp307 + _tmp202*_tmp305
+    _tmp311 = _tmp125 - _tmp126
+    _tmp312 = C6*(_tmp136 + _tmp137)
+    _tmp313 = _tmp312 - _tmp112*_tmp137
+    _tmp314 = _tmp312 - _tmp111*_tmp136
+    _tmp315 = C5*(_tmp311 + _tmp313)
+    _tmp316 = _tmp315 - _tmp311*_tmp84
+    _tmp317 = _tmp315 - _tmp313*_tmp83
+    _tmp318 = -C4*_tmp314 - S4*_tmp316
+    _tmp319 = _tmp173*_tmp317 + _tmp201*_tmp316 + _tmp202*_tmp314
+    _tmp320 = _tmp127 - _tmp125
+    _tmp321 = _tmp121 - _tmp130
+    _tmp322 = C6*(_tmp134 + _tmp320)
+    _tmp323 = _tmp322 - _tmp112*_tmp320
+    _tmp324 = _tmp322 - _tmp111*_tmp134
+    _tmp325 = C5*(_tmp321 + _tmp323)
+    _tmp326 = _tmp325 - _tmp321*_tmp84
+    _tmp327 = _tmp325 - _tmp323*_tmp83
+    _tmp328 = -C4*_tmp324 - S4*_tmp326
+    _tmp329 = _tmp173*_tmp327 + _tmp201*_tmp326 + _tmp202*_tmp324
+    _tmp330 = _tmp126 - _tmp127
+    _tmp331 = C6*(_tmp132 + _tmp330)
+    _tmp332 = _tmp331 - _tmp112*_tmp132
+    _tmp333 = _tmp331 - _tmp111*_tmp330
+    _tmp334 = C5*(_tmp133 + _tmp332)
+    _tmp335 = _tmp334 - _tmp133*_tmp84
+    _tmp336 = _tmp334 - _tmp332*_tmp83
+    _tmp337 = -C4*_tmp333 - S4*_tmp335
+    _tmp338 = _tmp173*_tmp336 + _tmp201*_tmp335 + _tmp202*_tmp333
+    _tmp339 = C6*(_tmp130 - _tmp129)
+    _tmp340 = _tmp303 + _tmp339
+    _tmp341 = _tmp339 - _tmp111*_tmp130
+    _tmp342 = C5*(_tmp123 + _tmp340)
+    _tmp343 = _tmp342 - _tmp123*_tmp84
+    _tmp344 = _tmp342 - _tmp340*_tmp83
+    _tmp345 = -C4*_tmp341 - S4*_tmp343
+    _tmp346 = _tmp173*_tmp344 + _tmp201*_tmp343 + _tmp202*_tmp341
     out = numpy.empty(q.shape[1:] + (6, 52))
     out[..., 0, 0] = q1_dd
     out[..., 0, 1] = q1_d
     out[..., 0, 2] = numpy.sign(q1_d)
-    out[..., 0, 3] = _tmp527
-    out[..., 0, 4] = _tmp530
-    out[..., 0, 5] = _tmp528
-    out[..., 0, 6] = _tmp531
-    out[..., 0, 7] = _tmp532
-    out[..., 0, 8] = _tmp529
-    out[..., 0, 9] = _tmp533
+    out[..., 0, 3] = _tmp141
+    out[..., 0, 4] = _tmp146
+    out[..., 0, 5] = _tmp148
+    out[..., 0, 6] = _tmp151
+    out[..., 0, 7] = _tmp154
+    out[..., 0, 8] = _tmp158
+    out[..., 0, 9] = _tmp160
     out[..., 0, 10] = 0
     out[..., 0, 11] = 0
-    out[..., 0, 12] = _tmp535
-    out[..., 0, 13] = _tmp534
-    out[..., 0, 14] = _tmp559
-    out[..., 0, 15] = _tmp558
-    out[..., 0, 16] = _tmp561
-    out[..., 0, 17] = _tmp557
-    out[..., 0, 18] = _tmp560
+    out[..., 0, 12] = _tmp175
+    out[..., 0, 13] = _tmp180
+    out[..., 0, 14] = _tmp182
+    out[..., 0, 15] = _tmp184
+    out[..., 0, 16] = _tmp186
+    out[..., 0, 17] = _tmp189
+    out[..., 0, 18] = _tmp190
     out[..., 0, 19] = 0
     out[..., 0, 20] = 0
     out[..., 0, 21] = 0
-    out[..., 0, 22] = _tmp540
-    out[..., 0, 23] = _tmp541
-    out[..., 0, 24] = _tmp542
-    out[..., 0, 25] = _tmp543
-    out[..., 0, 26] = _tmp544
-    out[..., 0, 27] = _tmp545
-    out[..., 0, 28] = _tmp546
+    out[..., 0, 22] = _tmp206
+    out[..., 0, 23] = _tmp210
+    out[..., 0, 24] = _tmp214
+    out[..., 0, 25] = _tmp217
+    out[..., 0, 26] = _tmp221
+    out[..., 0, 27] = _tmp225
+    out[..., 0, 28] = _tmp227
     out[..., 0, 29] = 0
     out[..., 0, 30] = 0
     out[..., 0, 31] = 0
-    out[..., 0, 32] = _tmp536
-    out[..., 0, 33] = _tmp537
-    out[..., 0, 34] = _tmp547
-    out[..., 0, 35] = _tmp548
-    out[..., 0, 36] = _tmp549
-    out[..., 0, 37] = _tmp550
-    out[..., 0, 38] = _tmp551
+    out[..., 0, 32] = _tmp236
+    out[..., 0, 33] = _tmp243
+    out[..., 0, 34] = _tmp249
+    out[..., 0, 35] = _tmp255
+    out[..., 0, 36] = _tmp261
+    out[..., 0, 37] = _tmp268
+    out[..., 0, 38] = _tmp273
     out[..., 0, 39] = 0
     out[..., 0, 40] = 0
     out[..., 0, 41] = 0
-    out[..., 0, 42] = _tmp538
-    out[..., 0, 43] = _tmp539
-    out[..., 0, 44] = _tmp552
-    out[..., 0, 45] = _tmp553
-    out[..., 0, 46] = _tmp554
-    out[..., 0, 47] = _tmp555
-    out[..., 0, 48] = _tmp556
+    out[..., 0, 42] = _tmp288
+    out[..., 0, 43] = _tmp301
+    out[..., 0, 44] = _tmp310
+    out[..., 0, 45] = _tmp319
+    out[..., 0, 46] = _tmp329
+    out[..., 0, 47] = _tmp338
+    out[..., 0, 48] = _tmp346
     out[..., 0, 49] = 0
     out[..., 0, 50] = 0
     out[..., 0, 51] = 0
     out[..., 1, 0] = 0
     out[..., 1, 1] = 0
     out[..., 1, 2] = 0
-    out[..., 1, 3] = _tmp356
-    out[..., 1, 4] = _tmp355
+    out[..., 1, 3] = _tmp139
+    out[..., 1, 4] = _tmp144
     out[..., 1, 5] = -_tmp13
-    out[..., 1, 6] = _tmp357
-    out[..., 1, 7] = _tmp17
+    out[..., 1, 6] = _tmp149
+    out[..., 1, 7] = -_tmp17
     out[..., 1, 8] = _tmp15
     out[..., 1, 9] = q2_dd
     out[..., 1, 10] = q2_d
     out[..., 1, 11] = numpy.sign(q2_d)
-    out[..., 1, 12] = _tmp491
-    out[..., 1, 13] = _tmp490
+    out[..., 1, 12] = _tmp174
+    out[..., 1, 13] = _tmp179
     out[..., 1, 14] = _tmp49
-    out[..., 1, 15] = _tmp242
+    out[..., 1, 15] = _tmp183
     out[..., 1, 16] = _tmp37
-    out[..., 1, 17] = _tmp240
+    out[..., 1, 17] = _tmp188
     out[..., 1, 18] = _tmp42
     out[..., 1, 19] = 0
     out[..., 1, 20] = 0
     out[..., 1, 21] = 0
-    out[..., 1, 22] = _tmp484
-    out[..., 1, 23] = _tmp485
-    out[..., 1, 24] = -_tmp305
-    out[..., 1, 25] = -_tmp306
-    out[..., 1, 26] = -_tmp308
-    out[..., 1, 27] = -_tmp309
-    out[..., 1, 28] = -_tmp310
+    out[..., 1, 22] = _tmp205
+    out[..., 1, 23] = _tmp209
+    out[..., 1, 24] = _tmp213
+    out[..., 1, 25] = _tmp216
+    out[..., 1, 26] = _tmp219
+    out[..., 1, 27] = _tmp224
+    out[..., 1, 28] = _tmp226
     out[..., 1, 29] = 0
     out[..., 1, 30] = 0
     out[..., 1, 31] = 0
-    out[..., 1, 32] = _tmp486
-    out[..., 1, 33] = _tmp487
-    out[..., 1, 34] = -_tmp319
-    out[..., 1, 35] = -_tmp320
-    out[..., 1, 36] = -_tmp321
-    out[..., 1, 37] = -_tmp322
-    out[..., 1, 38] = -_tmp323
+    out[..., 1, 32] = _tmp235
+    out[..., 1, 33] = _tmp242
+    out[..., 1, 34] = _tmp248
+    out[..., 1, 35] = _tmp254
+    out[..., 1, 36] = _tmp260
+    out[..., 1, 37] = _tmp267
+    out[..., 1, 38] = _tmp272
     out[..., 1, 39] = 0
     out[..., 1, 40] = 0
     out[..., 1, 41] = 0
-    out[..., 1, 42] = _tmp488
-    out[..., 1, 43] = _tmp489
-    out[..., 1, 44] = -_tmp313
-    out[..., 1, 45] = -_tmp314
-    out[..., 1, 46] = -_tmp315
-    out[..., 1, 47] = -_tmp316
-    out[..., 1, 48] = -_tmp317
+    out[..., 1, 42] = _tmp287
+    out[..., 1, 43] = _tmp300
+    out[..., 1, 44] = _tmp309
+    out[..., 1, 45] = _tmp318
+    out[..., 1, 46] = _tmp328
+    out[..., 1, 47] = _tmp337
+    out[..., 1, 48] = _tmp345
     out[..., 1, 49] = 0
     out[..., 1, 50] = 0
     out[..., 1, 51] = 0
@@ -11536,43 +11321,43 @@ def _regressor(q, qd, qdd, P):
     out[..., 2, 9] = 0
     out[..., 2, 10] = 0
     out[..., 2, 11] = 0
-    out[..., 2, 12] = _tmp241
-    out[..., 2, 13] = _tmp239
+    out[..., 2, 12] = _tmp162
+    out[..., 2, 13] = _tmp178
     out[..., 2, 14] = _tmp49
-    out[..., 2, 15] = _tmp242
+    out[..., 2, 15] = _tmp183
     out[..., 2, 16] = _tmp37
-    out[..., 2, 17] = _tmp240
+    out[..., 2, 17] = _tmp188
     out[..., 2, 18] = _tmp42
     out[..., 2, 19] = q3_d
     out[..., 2, 20] = numpy.sign(q3_d)
     out[..., 2, 21] = q3_dd
-    out[..., 2, 22] = _tmp343
-    out[..., 2, 23] = _tmp344
-    out[..., 2, 24] = -_tmp305
-    out[..., 2, 25] = -_tmp306
-    out[..., 2, 26] = -_tmp308
-    out[..., 2, 27] = -_tmp309
-    out[..., 2, 28] = -_tmp310
+    out[..., 2, 22] = _tmp204
+    out[..., 2, 23] = _tmp208
+    out[..., 2, 24] = _tmp213
+    out[..., 2, 25] = _tmp216
+    out[..., 2, 26] = _tmp219
+    out[..., 2, 27] = _tmp224
+    out[..., 2, 28] = _tmp226
     out[..., 2, 29] = 0
     out[..., 2, 30] = 0
     out[..., 2, 31] = 0
-    out[..., 2, 32] = _tmp345
-    out[..., 2, 33] = _tmp346
-    out[..., 2, 34] = -_tmp319
-    out[..., 2, 35] = -_tmp320
-    out[..., 2, 36] = -_tmp321
-    out[..., 2, 37] = -_tmp322
-    out[..., 2, 38] = -_tmp323
+    out[..., 2, 32] = _tmp234
+    out[..., 2, 33] = _tmp241
+    out[..., 2, 34] = _tmp248
+    out[..., 2, 35] = _tmp254
+    out[..., 2, 36] = _tmp260
+    out[..., 2, 37] = _tmp267
+    out[..., 2, 38] = _tmp272
     out[..., 2, 39] = 0
     out[..., 2, 40] = 0
     out[..., 2, 41] = 0
-    out[..., 2, 42] = _tmp347
-    out[..., 2, 43] = _tmp348
-    out[..., 2, 44] = -_tmp313
-    out[..., 2, 45] = -_tmp314
-    out[..., 2, 46] = -_tmp315
-    out[..., 2, 47] = -_tmp316
-    out[..., 2, 48] = -_tmp317
+    out[..., 2, 42] = _tmp286
+    out[..., 2, 43] = _tmp299
+    out[..., 2, 44] = _tmp309
+    out[..., 2, 45] = _tmp318
+    out[..., 2, 46] = _tmp328
+    out[..., 2, 47] = _tmp337
+    out[..., 2, 48] = _tmp345
     out[..., 2, 49] = 0
     out[..., 2, 50] = 0
     out[..., 2, 51] = 0
@@ -11598,33 +11383,33 @@ def _regressor(q, qd, qdd, P):
     out[..., 3, 19] = 0
     out[..., 3, 20] = 0
     out[..., 3, 21] = 0
-    out[..., 3, 22] = _tmp60
-    out[..., 3, 23] = _tmp59
-    out[..., 3, 24] = _tmp177
-    out[..., 3, 25] = _tmp178
-    out[..., 3, 26] = _tmp69
-    out[..., 3, 27] = _tmp179
-    out[..., 3, 28] = _tmp74
+    out[..., 3, 22] = _tmp59
+    out[..., 3, 23] = _tmp58
+    out[..., 3, 24] = _tmp212
+    out[..., 3, 25] = _tmp215
+    out[..., 3, 26] = _tmp68
+    out[..., 3, 27] = _tmp223
+    out[..., 3, 28] = _tmp73
     out[..., 3, 29] = q4_d
     out[..., 3, 30] = numpy.sign(q4_d)
     out[..., 3, 31] = q4_dd
-    out[..., 3, 32] = -_tmp193
-    out[..., 3, 33] = _tmp220
-    out[..., 3, 34] = _tmp221
-    out[..., 3, 35] = _tmp222
-    out[..., 3, 36] = _tmp224
-    out[..., 3, 37] = _tmp225
-    out[..., 3, 38] = _tmp226
+    out[..., 3, 32] = _tmp232
+    out[..., 3, 33] = _tmp231
+    out[..., 3, 34] = _tmp247
+    out[..., 3, 35] = _tmp253
+    out[..., 3, 36] = _tmp259
+    out[..., 3, 37] = _tmp266
+    out[..., 3, 38] = _tmp271
     out[..., 3, 39] = 0
     out[..., 3, 40] = 0
     out[..., 3, 41] = 0
-    out[..., 3, 42] = _tmp227
-    out[..., 3, 43] = _tmp233
-    out[..., 3, 44] = _tmp228
-    out[..., 3, 45] = _tmp229
-    out[..., 3, 46] = _tmp230
-    out[..., 3, 47] = _tmp231
-    out[..., 3, 48] = _tmp232
+    out[..., 3, 42] = _tmp284
+    out[..., 3, 43] = _tmp297
+    out[..., 3, 44] = _tmp308
+    out[..., 3, 45] = _tmp317
+    out[..., 3, 46] = _tmp327
+    out[..., 3, 47] = _tmp336
+    out[..., 3, 48] = _tmp344
     out[..., 3, 49] = 0
     out[..., 3, 50] = 0
     out[..., 3, 51] = 0
@@ -11660,23 +11445,23 @@ def _regressor(q, qd, qdd, P):
     out[..., 4, 29] = 0
     out[..., 4, 30] = 0
     out[..., 4, 31] = 0
-    out[..., 4, 32] = _tmp87
-    out[..., 4, 33] = -_tmp86
-    out[..., 4, 34] = _tmp108
-    out[..., 4, 35] = _tmp146
-    out[..., 4, 36] = _tmp96
-    out[..., 4, 37] = _tmp147
-    out[..., 4, 38] = _tmp101
+    out[..., 4, 32] = _tmp86
+    out[..., 4, 33] = -_tmp85
+    out[..., 4, 34] = _tmp107
+    out[..., 4, 35] = _tmp250
+    out[..., 4, 36] = _tmp95
+    out[..., 4, 37] = _tmp263
+    out[..., 4, 38] = _tmp100
     out[..., 4, 39] = q5_d
     out[..., 4, 40] = numpy.sign(q5_d)
     out[..., 4, 41] = q5_dd
-    out[..., 4, 42] = _tmp155
-    out[..., 4, 43] = -_tmp169
-    out[..., 4, 44] = -_tmp170
-    out[..., 4, 45] = -_tmp171
-    out[..., 4, 46] = -_tmp172
-    out[..., 4, 47] = -_tmp173
-    out[..., 4, 48] = -_tmp174
+    out[..., 4, 42] = -_tmp278
+    out[..., 4, 43] = -_tmp277
+    out[..., 4, 44] = -_tmp305
+    out[..., 4, 45] = -_tmp314
+    out[..., 4, 46] = -_tmp324
+    out[..., 4, 47] = -_tmp333
+    out[..., 4, 48] = -_tmp341
     out[..., 4, 49] = 0
     out[..., 4, 50] = 0
     out[..., 4, 51] = 0
@@ -11722,13 +11507,13 @@ def _regressor(q, qd, qdd, P):
     out[..., 5, 39] = 0
     out[..., 5, 40] = 0
     out[..., 5, 41] = 0
-    out[..., 5, 42] = _tmp115
-    out[..., 5, 43] = -_tmp114
-    out[..., 5, 44] = -_tmp129
-    out[..., 5, 45] = _tmp142
-    out[..., 5, 46] = _tmp143
-    out[..., 5, 47] = _tmp134
-    out[..., 5, 48] = _tmp124
+    out[..., 5, 42] = _tmp114
+    out[..., 5, 43] = -_tmp113
+    out[..., 5, 44] = -_tmp128
+    out[..., 5, 45] = _tmp311
+    out[..., 5, 46] = _tmp321
+    out[..., 5, 47] = _tmp133
+    out[..., 5, 48] = _tmp123
     out[..., 5, 49] = q6_d
     out[..., 5, 50] = numpy.sign(q6_d)
     out[..., 5, 51] = q6_dd
@@ -11782,24 +11567,24 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp14 = -_tmp11 - _tmp12
     _tmp15 = _tmp8 + _tmp9
     _tmp16 = _tmp13 + q2_dd
-    _tmp17 = _tmp7 - _tmp6
-    _tmp18 = _tmp9 - _tmp8
+    _tmp17 = _tmp6 - _tmp7
+    _tmp18 = _tmp8 - _tmp9
     _tmp19 = _tmp6 + _tmp7
     _tmp20 = -_tmp10 - _tmp11
     _tmp21 = _tmp0 + (0.4318)*_tmp14 + (0.15005)*_tmp15
-    _tmp22 = _tmp1 + (0.4318)*_tmp16 - 0.15005*_tmp17
-    _tmp23 = (0.15005)*_tmp20 - 0.4318*_tmp18
+    _tmp22 = _tmp1 + (0.4318)*_tmp16 + (0.15005)*_tmp17
+    _tmp23 = (0.4318)*_tmp18 + (0.15005)*_tmp20
     _tmp24 = C3*(_tmp21 + _tmp22)
     _tmp25 = C3 - S3
-    _tmp26 = C3 + S3
+    _tmp26 = -C3 - S3
     _tmp27 = _tmp24 - _tmp22*_tmp25
-    _tmp28 = _tmp24 - _tmp21*_tmp26
+    _tmp28 = _tmp21*_tmp26 + _tmp24
     _tmp29 = C3*(_tmp2 + _tmp3)
     _tmp30 = _tmp29 - _tmp25*_tmp3
-    _tmp31 = _tmp29 - _tmp2*_tmp26
+    _tmp31 = _tmp2*_tmp26 + _tmp29
     _tmp32 = C3*(_tmp7 + _tmp9)
     _tmp33 = _tmp32 - _tmp25*_tmp9
-    _tmp34 = _tmp32 - _tmp26*_tmp7
+    _tmp34 = _tmp26*_tmp7 + _tmp32
     _tmp35 = _tmp31*q3_d + _tmp33
     _tmp36 = _tmp34 - _tmp30*q3_d
     _tmp37 = q2_dd + q3_dd
@@ -11819,720 +11604,505 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp51 = _tmp35 + _tmp44
     _tmp52 = _tmp27 + (0.0203)*_tmp45 + (0.4318)*_tmp46
     _tmp53 = _tmp28 + (0.0203)*_tmp47 + (0.4318)*_tmp48
-    _tmp54 = (0.4318)*_tmp51
-    _tmp55 = _tmp23 - 0.0203*_tmp50 + _tmp54
-    _tmp56 = C4*(_tmp52 - _tmp55)
-    _tmp57 = C4 - S4
-    _tmp58 = C4 + S4
-    _tmp59 = _tmp55*_tmp57 + _tmp56
-    _tmp60 = _tmp56 - _tmp52*_tmp58
-    _tmp61 = C4*(_tmp30 - _tmp38)
-    _tmp62 = _tmp38*_tmp57 + _tmp61
-    _tmp63 = _tmp61 - _tmp30*_tmp58
-    _tmp64 = C4*(_tmp35 - _tmp37)
-    _tmp65 = _tmp37*_tmp57 + _tmp64
-    _tmp66 = _tmp64 - _tmp35*_tmp58
-    _tmp67 = _tmp63*q4_d + _tmp65
-    _tmp68 = _tmp66 - _tmp62*q4_d
-    _tmp69 = _tmp36 + q4_dd
-    _tmp70 = _tmp31 + q4_d
+    _tmp54 = _tmp23 - 0.0203*_tmp50 + (0.4318)*_tmp51
+    _tmp55 = C4*(_tmp52 - _tmp54)
+    _tmp56 = C4 - S4
+    _tmp57 = -C4 - S4
+    _tmp58 = _tmp54*_tmp56 + _tmp55
+    _tmp59 = _tmp52*_tmp57 + _tmp55
+    _tmp60 = C4*(_tmp30 - _tmp38)
+    _tmp61 = _tmp38*_tmp56 + _tmp60
+    _tmp62 = _tmp30*_tmp57 + _tmp60
+    _tmp63 = C4*(_tmp35 - _tmp37)
+    _tmp64 = _tmp37*_tmp56 + _tmp63
+    _tmp65 = _tmp35*_tmp57 + _tmp63
+    _tmp66 = _tmp62*q4_d + _tmp64
+    _tmp67 = _tmp65 - _tmp61*q4_d
+    _tmp68 = _tmp36 + q4_dd
+    _tmp69 = _tmp31 + q4_d
+    _tmp70 = (_tmp61*_tmp61)
     _tmp71 = (_tmp62*_tmp62)
-    _tmp72 = (_tmp63*_tmp63)
-    _tmp73 = (_tmp70*_tmp70)
-    _tmp74 = _tmp62*_tmp63
-    _tmp75 = _tmp62*_tmp70
-    _tmp76 = _tmp63*_tmp70
-    _tmp77 = -_tmp72 - _tmp73
-    _tmp78 = _tmp74 - _tmp69
-    _tmp79 = _tmp69 + _tmp74
-    _tmp80 = -_tmp71 - _tmp73
-    _tmp81 = _tmp75 - _tmp68
-    _tmp82 = _tmp67 + _tmp76
-    _tmp83 = C5*(_tmp53 + _tmp59)
-    _tmp84 = C5 - S5
-    _tmp85 = C5 + S5
-    _tmp86 = _tmp83 - _tmp53*_tmp84
-    _tmp87 = _tmp83 - _tmp59*_tmp85
-    _tmp88 = C5*(_tmp62 + _tmp70)
-    _tmp89 = _tmp88 - _tmp70*_tmp84
-    _tmp90 = _tmp88 - _tmp62*_tmp85
-    _tmp91 = C5*(_tmp67 + _tmp69)
-    _tmp92 = _tmp91 - _tmp69*_tmp84
-    _tmp93 = _tmp91 - _tmp67*_tmp85
-    _tmp94 = _tmp90*q5_d + _tmp92
-    _tmp95 = _tmp93 - _tmp89*q5_d
-    _tmp96 = q5_dd - _tmp68
-    _tmp97 = q5_d - _tmp63
+    _tmp72 = (_tmp69*_tmp69)
+    _tmp73 = _tmp61*_tmp62
+    _tmp74 = _tmp61*_tmp69
+    _tmp75 = _tmp62*_tmp69
+    _tmp76 = -_tmp71 - _tmp72
+    _tmp77 = _tmp73 - _tmp68
+    _tmp78 = _tmp68 + _tmp73
+    _tmp79 = -_tmp70 - _tmp72
+    _tmp80 = _tmp74 - _tmp67
+    _tmp81 = _tmp66 + _tmp75
+    _tmp82 = C5*(_tmp53 + _tmp58)
+    _tmp83 = C5 - S5
+    _tmp84 = C5 + S5
+    _tmp85 = _tmp82 - _tmp53*_tmp83
+    _tmp86 = _tmp82 - _tmp58*_tmp84
+    _tmp87 = C5*(_tmp61 + _tmp69)
+    _tmp88 = _tmp87 - _tmp69*_tmp83
+    _tmp89 = _tmp87 - _tmp61*_tmp84
+    _tmp90 = C5*(_tmp66 + _tmp68)
+    _tmp91 = _tmp90 - _tmp68*_tmp83
+    _tmp92 = _tmp90 - _tmp66*_tmp84
+    _tmp93 = _tmp89*q5_d + _tmp91
+    _tmp94 = _tmp92 - _tmp88*q5_d
+    _tmp95 = q5_dd - _tmp67
+    _tmp96 = q5_d - _tmp62
+    _tmp97 = (_tmp88*_tmp88)
     _tmp98 = (_tmp89*_tmp89)
-    _tmp99 = (_tmp90*_tmp90)
-    _tmp100 = (_tmp97*_tmp97)
-    _tmp101 = _tmp89*_tmp90
-    _tmp102 = _tmp89*_tmp97
-    _tmp103 = _tmp90*_tmp97
-    _tmp104 = -_tmp100 - _tmp99
-    _tmp105 = _tmp101 - _tmp96
-    _tmp106 = _tmp101 + _tmp96
-    _tmp107 = -_tmp100 - _tmp98
-    _tmp108 = _tmp103 - _tmp94
-    _tmp109 = _tmp95 - _tmp102
-    _tmp110 = _tmp103 + _tmp94
-    _tmp111 = C6*(_tmp60 + _tmp86)
-    _tmp112 = C6 - S6
-    _tmp113 = C6 + S6
-    _tmp114 = _tmp111 - _tmp112*_tmp60
-    _tmp115 = _tmp111 - _tmp113*_tmp86
-    _tmp116 = C6*(_tmp89 - _tmp97)
-    _tmp117 = _tmp112*_tmp97 + _tmp116
-    _tmp118 = _tmp116 - _tmp113*_tmp89
-    _tmp119 = C6*(_tmp94 - _tmp96)
-    _tmp120 = _tmp112*_tmp96 + _tmp119
-    _tmp121 = _tmp119 - _tmp113*_tmp94
-    _tmp122 = _tmp118*q6_d + _tmp120
-    _tmp123 = _tmp121 - _tmp117*q6_d
-    _tmp124 = _tmp95 + q6_dd
-    _tmp125 = _tmp90 + q6_d
+    _tmp99 = (_tmp96*_tmp96)
+    _tmp100 = _tmp88*_tmp89
+    _tmp101 = _tmp88*_tmp96
+    _tmp102 = _tmp89*_tmp96
+    _tmp103 = -_tmp98 - _tmp99
+    _tmp104 = _tmp100 - _tmp95
+    _tmp105 = _tmp100 + _tmp95
+    _tmp106 = -_tmp97 - _tmp99
+    _tmp107 = _tmp102 - _tmp93
+    _tmp108 = _tmp94 - _tmp101
+    _tmp109 = _tmp102 + _tmp93
+    _tmp110 = C6*(_tmp59 + _tmp85)
+    _tmp111 = C6 - S6
+    _tmp112 = C6 + S6
+    _tmp113 = _tmp110 - _tmp111*_tmp59
+    _tmp114 = _tmp110 - _tmp112*_tmp85
+    _tmp115 = C6*(_tmp88 - _tmp96)
+    _tmp116 = _tmp111*_tmp96 + _tmp115
+    _tmp117 = _tmp115 - _tmp112*_tmp88
+    _tmp118 = C6*(_tmp93 - _tmp95)
+    _tmp119 = _tmp111*_tmp95 + _tmp118
+    _tmp120 = _tmp118 - _tmp112*_tmp93
+    _tmp121 = _tmp117*q6_d + _tmp119
+    _tmp122 = _tmp120 - _tmp116*q6_d
+    _tmp123 = _tmp94 + q6_dd
+    _tmp124 = _tmp89 + q6_d
+    _tmp125 = (_tmp116*_tmp116)
     _tmp126 = (_tmp117*_tmp117)
-    _tmp127 = (_tmp118*_tmp118)
-    _tmp128 = (_tmp125*_tmp125)
-    _tmp129 = _tmp117*_tmp118
-    _tmp130 = _tmp117*_tmp125
-    _tmp131 = _tmp118*_tmp125
-    _tmp132 = -_tmp127 - _tmp128
-    _tmp133 = _tmp124 - _tmp129
-    _tmp134 = _tmp123 + _tmp130
-    _tmp135 = _tmp124 + _tmp129
-    _tmp136 = -_tmp126 - _tmp128
-    _tmp137 = _tmp123 - _tmp130
-    _tmp138 = _tmp122 + _tmp131
-    _tmp139 = S2 - C2
-    _tmp140 = _tmp127 - _tmp128
-    _tmp141 = _tmp128 - _tmp126
-    _tmp142 = _tmp126 - _tmp127
-    _tmp143 = _tmp122 - _tmp131
-    _tmp144 = _tmp100 - _tmp99
-    _tmp145 = _tmp98 - _tmp100
-    _tmp146 = _tmp98 - _tmp99
-    _tmp147 = -_tmp102 - _tmp95
-    _tmp148 = C6*_tmp135
-    _tmp149 = C6*_tmp132 + _tmp148
-    _tmp150 = C6*(_tmp136 - _tmp133)
-    _tmp151 = _tmp149 - _tmp113*_tmp135
-    _tmp152 = _tmp150 - _tmp113*_tmp136
-    _tmp153 = _tmp149 - _tmp112*_tmp132
-    _tmp154 = _tmp112*_tmp133 + _tmp150
-    _tmp155 = C6*_tmp87
-    _tmp156 = C6*_tmp130
-    _tmp157 = C6*_tmp122 + _tmp156
-    _tmp158 = C6*(_tmp137 + _tmp138)
-    _tmp159 = C6*_tmp141 + _tmp148
-    _tmp160 = C6*(_tmp133 + _tmp140)
-    _tmp161 = C6*_tmp131 - _tmp156
-    _tmp162 = _tmp113*_tmp87 - _tmp155
-    _tmp163 = _tmp113*_tmp130
-    _tmp164 = _tmp157 - _tmp163
-    _tmp165 = _tmp158 - _tmp113*_tmp138
-    _tmp166 = _tmp159 - _tmp113*_tmp141
-    _tmp167 = _tmp160 - _tmp113*_tmp133
-    _tmp168 = _tmp161 + _tmp163
-    _tmp169 = _tmp155 - _tmp112*_tmp87
-    _tmp170 = _tmp157 - _tmp112*_tmp122
-    _tmp171 = _tmp158 - _tmp112*_tmp137
-    _tmp172 = _tmp159 - _tmp112*_tmp135
-    _tmp173 = _tmp160 - _tmp112*_tmp140
-    _tmp174 = _tmp161 - _tmp112*_tmp131
-    _tmp175 = _tmp73 - _tmp72
-    _tmp176 = _tmp73 - _tmp71
-    _tmp177 = _tmp67 - _tmp76
-    _tmp178 = _tmp72 - _tmp71
-    _tmp179 = -_tmp68 - _tmp75
-    _tmp180 = C5*(_tmp104 + _tmp106)
-    _tmp181 = C5*_tmp105
-    _tmp182 = C5*_tmp107 + _tmp181
-    _tmp183 = C5*(_tmp151 - _tmp137)
-    _tmp184 = C5*(_tmp138 + _tmp152)
-    _tmp185 = _tmp137*_tmp85 + _tmp183
-    _tmp186 = _tmp184 - _tmp138*_tmp85
-    _tmp187 = _tmp180 - _tmp106*_tmp85
-    _tmp188 = _tmp182 - _tmp107*_tmp85
-    _tmp189 = _tmp180 - _tmp104*_tmp84
-    _tmp190 = _tmp182 - _tmp105*_tmp84
-    _tmp191 = _tmp183 - _tmp151*_tmp84
-    _tmp192 = _tmp184 - _tmp152*_tmp84
-    _tmp193 = -C5*_tmp60
-    _tmp194 = C5*(_tmp145 - _tmp106)
-    _tmp195 = C5*(_tmp109 + _tmp110)
-    _tmp196 = -C5*_tmp103
-    _tmp197 = -C5*_tmp102 - _tmp196
-    _tmp198 = C5*_tmp144 + _tmp181
-    _tmp199 = C5*_tmp95 + _tmp196
-    _tmp200 = C5*(_tmp115 + _tmp162)
-    _tmp201 = C5*(_tmp164 - _tmp129)
-    _tmp202 = C5*(_tmp142 + _tmp165)
-    _tmp203 = C5*(_tmp143 + _tmp166)
-    _tmp204 = C5*(_tmp134 + _tmp167)
-    _tmp205 = C5*(_tmp124 + _tmp168)
-    _tmp206 = C5*(_tmp155 - _tmp114)
-    _tmp207 = _tmp200 - _tmp115*_tmp85
-    _tmp208 = _tmp114*_tmp85 + _tmp206
-    _tmp209 = _tmp129*_tmp85 + _tmp201
-    _tmp210 = _tmp202 - _tmp142*_tmp85
-    _tmp211 = _tmp203 - _tmp143*_tmp85
-    _tmp212 = _tmp204 - _tmp134*_tmp85
-    _tmp213 = _tmp205 - _tmp124*_tmp85
-    _tmp214 = -_tmp193 - _tmp60*_tmp85
-    _tmp215 = _tmp194 - _tmp145*_tmp85
-    _tmp216 = _tmp195 - _tmp110*_tmp85
-    _tmp217 = _tmp102*_tmp85 + _tmp197
-    _tmp218 = _tmp198 - _tmp105*_tmp85
-    _tmp219 = _tmp199 - _tmp85*_tmp95
-    _tmp220 = _tmp193 + _tmp60*_tmp84
-    _tmp221 = _tmp106*_tmp84 + _tmp194
-    _tmp222 = _tmp195 - _tmp109*_tmp84
-    _tmp223 = -_tmp103*_tmp84
-    _tmp224 = _tmp197 + _tmp223
-    _tmp225 = _tmp198 - _tmp144*_tmp84
-    _tmp226 = _tmp199 - _tmp223
-    _tmp227 = _tmp200 - _tmp162*_tmp84
-    _tmp228 = _tmp201 - _tmp164*_tmp84
-    _tmp229 = _tmp202 - _tmp165*_tmp84
-    _tmp230 = _tmp203 - _tmp166*_tmp84
-    _tmp231 = _tmp204 - _tmp167*_tmp84
-    _tmp232 = _tmp205 - _tmp168*_tmp84
-    _tmp233 = _tmp206 - _tmp155*_tmp84
-    _tmp234 = _tmp23 - 0.0203*_tmp36 + (0.0203)*_tmp43
-    _tmp235 = _tmp41 - _tmp40
-    _tmp236 = (0.0406)*_tmp36 - _tmp23 - 0.0406*_tmp43
-    _tmp237 = -0.0203*_tmp35 - 0.0203*_tmp44
-    _tmp238 = _tmp39 - _tmp41
-    _tmp239 = (0.0203)*_tmp40 - _tmp27 - 0.0203*_tmp39
-    _tmp240 = -_tmp36 - _tmp43
-    _tmp241 = _tmp28 + (0.0406)*_tmp37 + (0.0406)*_tmp42
-    _tmp242 = _tmp39 - _tmp40
-    _tmp243 = C4*_tmp79
-    _tmp244 = C4*_tmp77 + _tmp243
-    _tmp245 = C4*_tmp78
-    _tmp246 = -C4*_tmp80 - _tmp245
-    _tmp247 = C4*(_tmp153 + _tmp185)
-    _tmp248 = C4*(_tmp154 + _tmp186)
-    _tmp249 = C4*(_tmp109 + _tmp187)
-    _tmp250 = C4*(_tmp188 - _tmp110)
-    _tmp251 = _tmp249 - _tmp109*_tmp58
-    _tmp252 = _tmp110*_tmp58 + _tmp250
-    _tmp253 = _tmp247 - _tmp153*_tmp58
-    _tmp254 = _tmp248 - _tmp154*_tmp58
-    _tmp255 = _tmp244 - _tmp58*_tmp79
-    _tmp256 = _tmp246 + _tmp58*_tmp80
-    _tmp257 = _tmp244 - _tmp57*_tmp77
-    _tmp258 = _tmp246 + _tmp57*_tmp78
-    _tmp259 = _tmp247 - _tmp185*_tmp57
-    _tmp260 = _tmp248 - _tmp186*_tmp57
-    _tmp261 = _tmp249 - _tmp187*_tmp57
-    _tmp262 = _tmp250 - _tmp188*_tmp57
-    _tmp263 = -C4*_tmp53
-    _tmp264 = C4*_tmp176 + _tmp243
-    _tmp265 = C4*(_tmp81 - _tmp82)
-    _tmp266 = -C4*_tmp76
-    _tmp267 = -C4*_tmp75 - _tmp266
-    _tmp268 = C4*_tmp175 + _tmp245
-    _tmp269 = C4*_tmp68 + _tmp266
-    _tmp270 = C4*(_tmp207 - _tmp155)
-    _tmp271 = C4*(_tmp169 + _tmp208)
-    _tmp272 = C4*(_tmp170 + _tmp209)
-    _tmp273 = C4*(_tmp171 + _tmp210)
-    _tmp274 = C4*(_tmp172 + _tmp211)
-    _tmp275 = C4*(_tmp173 + _tmp212)
-    _tmp276 = C4*(_tmp174 + _tmp213)
-    _tmp277 = C4*(_tmp214 - _tmp87)
-    _tmp278 = C4*(_tmp215 - _tmp108)
-    _tmp279 = C4*(_tmp216 - _tmp146)
-    _tmp280 = C4*(_tmp217 - _tmp96)
-    _tmp281 = C4*(_tmp218 - _tmp147)
-    _tmp282 = C4*(_tmp219 - _tmp101)
-    _tmp283 = C4*(_tmp193 + _tmp86)
-    _tmp284 = _tmp277 + _tmp58*_tmp87
-    _tmp285 = _tmp283 - _tmp58*_tmp86
-    _tmp286 = _tmp108*_tmp58 + _tmp278
-    _tmp287 = _tmp146*_tmp58 + _tmp279
-    _tmp288 = _tmp280 + _tmp58*_tmp96
-    _tmp289 = _tmp147*_tmp58 + _tmp281
-    _tmp290 = _tmp101*_tmp58 + _tmp282
-    _tmp291 = _tmp271 - _tmp169*_tmp58
-    _tmp292 = _tmp272 - _tmp170*_tmp58
-    _tmp293 = _tmp273 - _tmp171*_tmp58
-    _tmp294 = _tmp274 - _tmp172*_tmp58
-    _tmp295 = _tmp275 - _tmp173*_tmp58
-    _tmp296 = _tmp276 - _tmp174*_tmp58
-    _tmp297 = _tmp155*_tmp58 + _tmp270
-    _tmp298 = _tmp263 + _tmp53*_tmp58
-    _tmp299 = _tmp264 - _tmp176*_tmp58
-    _tmp300 = _tmp265 + _tmp58*_tmp82
-    _tmp301 = _tmp267 + _tmp58*_tmp75
-    _tmp302 = _tmp268 - _tmp58*_tmp78
-    _tmp303 = _tmp269 - _tmp58*_tmp68
-    _tmp304 = _tmp263 + _tmp53*_tmp57
-    _tmp305 = _tmp264 - _tmp57*_tmp79
-    _tmp306 = _tmp265 - _tmp57*_tmp81
-    _tmp307 = -_tmp57*_tmp76
-    _tmp308 = _tmp267 + _tmp307
-    _tmp309 = _tmp268 - _tmp175*_tmp57
-    _tmp310 = _tmp269 - _tmp307
-    _tmp311 = _tmp270 - _tmp207*_tmp57
-    _tmp312 = _tmp271 - _tmp208*_tmp57
-    _tmp313 = _tmp272 - _tmp209*_tmp57
-    _tmp314 = _tmp273 - _tmp210*_tmp57
-    _tmp315 = _tmp274 - _tmp211*_tmp57
-    _tmp316 = _tmp275 - _tmp212*_tmp57
-    _tmp317 = _tmp276 - _tmp213*_tmp57
-    _tmp318 = _tmp277 - _tmp214*_tmp57
-    _tmp319 = _tmp278 - _tmp215*_tmp57
-    _tmp320 = _tmp279 - _tmp216*_tmp57
-    _tmp321 = _tmp280 - _tmp217*_tmp57
-    _tmp322 = _tmp281 - _tmp218*_tmp57
-    _tmp323 = _tmp282 - _tmp219*_tmp57
-    _tmp324 = _tmp283 - _tmp193*_tmp57
-    _tmp325 = (0.4318)*_tmp257
-    _tmp326 = _tmp298 - _tmp325
-    _tmp327 = (0.4318)*_tmp258
-    _tmp328 = _tmp263 - _tmp327
-    _tmp329 = (0.4318)*_tmp259
-    _tmp330 = _tmp297 - _tmp329
-    _tmp331 = (0.4318)*_tmp260
-    _tmp332 = _tmp291 - _tmp331
-    _tmp333 = (0.4318)*_tmp261
-    _tmp334 = _tmp284 - _tmp333
-    _tmp335 = (0.4318)*_tmp262
-    _tmp336 = _tmp285 - _tmp335
-    _tmp337 = (0.0203)*_tmp257 + _tmp60
-    _tmp338 = (0.0203)*_tmp258 + _tmp59
-    _tmp339 = _tmp220 + (0.0203)*_tmp262
-    _tmp340 = _tmp227 + (0.0203)*_tmp259
-    _tmp341 = _tmp233 + (0.0203)*_tmp260
-    _tmp342 = (0.0203)*_tmp261 - _tmp193
-    _tmp343 = (0.0203)*_tmp81 - 0.4318*_tmp255 - _tmp263
-    _tmp344 = -0.4318*_tmp256 - _tmp304 - 0.0203*_tmp82
-    _tmp345 = (0.0203)*_tmp189 - 0.4318*_tmp251 - _tmp318
-    _tmp346 = (0.0203)*_tmp190 - 0.4318*_tmp252 - _tmp324
-    _tmp347 = (0.0203)*_tmp191 - 0.4318*_tmp253 - _tmp311
-    _tmp348 = (0.0203)*_tmp192 - 0.4318*_tmp254 - _tmp312
-    _tmp349 = _tmp11 - _tmp12
-    _tmp350 = (0.4318)*_tmp8 - 0.4318*_tmp9
-    _tmp351 = q2_dd - _tmp13
-    _tmp352 = -0.4318*_tmp6 - 0.4318*_tmp7
-    _tmp353 = _tmp12 - _tmp10
-    _tmp354 = (0.8636)*_tmp9 - 0.8636*_tmp8
-    _tmp355 = (0.4318)*_tmp11 - _tmp0 - 0.4318*_tmp10
-    _tmp356 = _tmp1 + (0.8636)*_tmp13 + (0.8636)*q2_dd
-    _tmp357 = _tmp10 - _tmp11
-    _tmp358 = C3*_tmp46
-    _tmp359 = C3*_tmp48 + _tmp358
-    _tmp360 = C3*(_tmp45 + _tmp47)
-    _tmp361 = C3*(_tmp189 + _tmp251)
-    _tmp362 = C3*(_tmp190 + _tmp252)
-    _tmp363 = C3*(_tmp191 + _tmp253)
-    _tmp364 = C3*(_tmp192 + _tmp254)
-    _tmp365 = C3*(_tmp255 + _tmp81)
-    _tmp366 = C3*(_tmp256 - _tmp82)
-    _tmp367 = _tmp365 - _tmp26*_tmp81
-    _tmp368 = _tmp26*_tmp82 + _tmp366
-    _tmp369 = _tmp361 - _tmp189*_tmp26
-    _tmp370 = _tmp362 - _tmp190*_tmp26
-    _tmp371 = _tmp363 - _tmp191*_tmp26
-    _tmp372 = _tmp364 - _tmp192*_tmp26
-    _tmp373 = _tmp359 - _tmp26*_tmp48
-    _tmp374 = _tmp360 - _tmp26*_tmp47
-    _tmp375 = _tmp359 - _tmp25*_tmp46
-    _tmp376 = _tmp360 - _tmp25*_tmp45
-    _tmp377 = _tmp361 - _tmp25*_tmp251
-    _tmp378 = _tmp362 - _tmp25*_tmp252
-    _tmp379 = _tmp363 - _tmp25*_tmp253
-    _tmp380 = _tmp364 - _tmp25*_tmp254
-    _tmp381 = _tmp365 - _tmp25*_tmp255
-    _tmp382 = _tmp366 - _tmp25*_tmp256
-    _tmp383 = C3*(_tmp234 + _tmp237)
-    _tmp384 = C3*_tmp235 + _tmp358
-    _tmp385 = C3*(_tmp50 + _tmp51)
-    _tmp386 = C3*(_tmp238 - _tmp47)
-    _tmp387 = -C3*_tmp44
-    _tmp388 = C3*_tmp36 + _tmp387
-    _tmp389 = -C3*_tmp43 - _tmp387
-    _tmp390 = C3*(_tmp326 + _tmp337)
-    _tmp391 = C3*(_tmp328 + _tmp338)
-    _tmp392 = C3*(_tmp330 + _tmp340)
-    _tmp393 = C3*(_tmp332 + _tmp341)
-    _tmp394 = C3*(_tmp334 + _tmp342)
-    _tmp395 = C3*(_tmp336 + _tmp339)
-    _tmp396 = C3*(_tmp221 + _tmp286)
-    _tmp397 = C3*(_tmp222 + _tmp287)
-    _tmp398 = C3*(_tmp224 + _tmp288)
-    _tmp399 = C3*(_tmp225 + _tmp289)
-    _tmp400 = C3*(_tmp226 + _tmp290)
-    _tmp401 = C3*(_tmp228 + _tmp292)
-    _tmp402 = C3*(_tmp229 + _tmp293)
-    _tmp403 = C3*(_tmp230 + _tmp294)
-    _tmp404 = C3*(_tmp231 + _tmp295)
-    _tmp405 = C3*(_tmp232 + _tmp296)
-    _tmp406 = C3*(_tmp177 + _tmp299)
-    _tmp407 = C3*(_tmp178 + _tmp300)
-    _tmp408 = C3*(_tmp301 + _tmp69)
-    _tmp409 = C3*(_tmp179 + _tmp302)
-    _tmp410 = C3*(_tmp303 + _tmp74)
-    _tmp411 = C3*_tmp236
-    _tmp412 = _tmp390 - _tmp26*_tmp337
-    _tmp413 = _tmp391 - _tmp26*_tmp338
-    _tmp414 = _tmp406 - _tmp177*_tmp26
-    _tmp415 = _tmp407 - _tmp178*_tmp26
-    _tmp416 = _tmp408 - _tmp26*_tmp69
-    _tmp417 = _tmp409 - _tmp179*_tmp26
-    _tmp418 = _tmp410 - _tmp26*_tmp74
-    _tmp419 = _tmp395 - _tmp26*_tmp339
-    _tmp420 = _tmp396 - _tmp221*_tmp26
-    _tmp421 = _tmp397 - _tmp222*_tmp26
-    _tmp422 = _tmp398 - _tmp224*_tmp26
-    _tmp423 = _tmp399 - _tmp225*_tmp26
-    _tmp424 = _tmp400 - _tmp226*_tmp26
-    _tmp425 = _tmp392 - _tmp26*_tmp340
-    _tmp426 = _tmp401 - _tmp228*_tmp26
-    _tmp427 = _tmp402 - _tmp229*_tmp26
-    _tmp428 = _tmp403 - _tmp230*_tmp26
-    _tmp429 = _tmp404 - _tmp231*_tmp26
-    _tmp430 = _tmp405 - _tmp232*_tmp26
-    _tmp431 = _tmp393 - _tmp26*_tmp341
-    _tmp432 = _tmp394 - _tmp26*_tmp342
-    _tmp433 = _tmp384 - _tmp26*_tmp46
-    _tmp434 = _tmp411 - _tmp236*_tmp26
-    _tmp435 = _tmp383 - _tmp237*_tmp26
-    _tmp436 = _tmp385 - _tmp26*_tmp51
-    _tmp437 = _tmp386 - _tmp238*_tmp26
-    _tmp438 = _tmp388 - _tmp26*_tmp36
-    _tmp439 = _tmp26*_tmp43 + _tmp389
-    _tmp440 = _tmp383 - _tmp234*_tmp25
-    _tmp441 = _tmp384 - _tmp235*_tmp25
-    _tmp442 = _tmp385 - _tmp25*_tmp50
-    _tmp443 = _tmp25*_tmp47 + _tmp386
-    _tmp444 = -_tmp25*_tmp44
-    _tmp445 = _tmp388 - _tmp444
-    _tmp446 = _tmp389 + _tmp444
-    _tmp447 = _tmp390 - _tmp25*_tmp326
-    _tmp448 = _tmp391 - _tmp25*_tmp328
-    _tmp449 = _tmp392 - _tmp25*_tmp330
-    _tmp450 = _tmp393 - _tmp25*_tmp332
-    _tmp451 = _tmp394 - _tmp25*_tmp334
-    _tmp452 = _tmp395 - _tmp25*_tmp336
-    _tmp453 = _tmp396 - _tmp25*_tmp286
-    _tmp454 = _tmp397 - _tmp25*_tmp287
-    _tmp455 = _tmp398 - _tmp25*_tmp288
-    _tmp456 = _tmp399 - _tmp25*_tmp289
-    _tmp457 = _tmp400 - _tmp25*_tmp290
-    _tmp458 = _tmp401 - _tmp25*_tmp292
-    _tmp459 = _tmp402 - _tmp25*_tmp293
-    _tmp460 = _tmp403 - _tmp25*_tmp294
-    _tmp461 = _tmp404 - _tmp25*_tmp295
-    _tmp462 = _tmp405 - _tmp25*_tmp296
-    _tmp463 = _tmp406 - _tmp25*_tmp299
-    _tmp464 = _tmp407 - _tmp25*_tmp300
-    _tmp465 = _tmp408 - _tmp25*_tmp301
-    _tmp466 = _tmp409 - _tmp25*_tmp302
-    _tmp467 = _tmp410 - _tmp25*_tmp303
-    _tmp468 = _tmp435 - 0.15005*_tmp375
-    _tmp469 = _tmp434 - 0.15005*_tmp376
-    _tmp470 = _tmp432 - 0.15005*_tmp377
-    _tmp471 = _tmp419 - 0.15005*_tmp378
-    _tmp472 = _tmp425 - 0.15005*_tmp379
-    _tmp473 = _tmp431 - 0.15005*_tmp380
-    _tmp474 = _tmp412 - 0.15005*_tmp381
-    _tmp475 = _tmp413 - 0.15005*_tmp382
-    _tmp476 = (0.15005)*_tmp373 + _tmp440 - _tmp54
-    _tmp477 = (0.15005)*_tmp374 + _tmp411 + (0.4318)*_tmp50
-    _tmp478 = _tmp325 + (0.15005)*_tmp367 + _tmp447
-    _tmp479 = _tmp327 + (0.15005)*_tmp368 + _tmp448
-    _tmp480 = _tmp329 + (0.15005)*_tmp371 + _tmp449
-    _tmp481 = _tmp331 + (0.15005)*_tmp372 + _tmp450
-    _tmp482 = _tmp333 + (0.15005)*_tmp369 + _tmp451
-    _tmp483 = _tmp335 + (0.15005)*_tmp370 + _tmp452
-    _tmp484 = _tmp343 + (0.4318)*_tmp381
-    _tmp485 = _tmp344 + (0.4318)*_tmp382
-    _tmp486 = _tmp345 + (0.4318)*_tmp377
-    _tmp487 = _tmp346 + (0.4318)*_tmp378
-    _tmp488 = _tmp347 + (0.4318)*_tmp379
-    _tmp489 = _tmp348 + (0.4318)*_tmp380
-    _tmp490 = _tmp239 + (0.4318)*_tmp375
-    _tmp491 = _tmp241 + (0.4318)*_tmp376
-    _tmp492 = C2*_tmp8
-    _tmp493 = C2*_tmp7 + _tmp492
-    _tmp494 = C2*(_tmp349 + _tmp351)
-    _tmp495 = C2*(_tmp350 + _tmp352)
-    _tmp496 = C2*(_tmp18 + _tmp19)
-    _tmp497 = C2*(_tmp16 + _tmp353)
-    _tmp498 = C2*_tmp6 - _tmp492
-    _tmp499 = C2*(_tmp468 + _tmp476)
-    _tmp500 = C2*(_tmp469 + _tmp477)
-    _tmp501 = C2*(_tmp470 + _tmp482)
-    _tmp502 = C2*(_tmp471 + _tmp483)
-    _tmp503 = C2*(_tmp472 + _tmp480)
-    _tmp504 = C2*(_tmp473 + _tmp481)
-    _tmp505 = C2*(_tmp474 + _tmp478)
-    _tmp506 = C2*(_tmp475 + _tmp479)
-    _tmp507 = C2*(_tmp414 + _tmp463)
-    _tmp508 = C2*(_tmp415 + _tmp464)
-    _tmp509 = C2*(_tmp416 + _tmp465)
-    _tmp510 = C2*(_tmp417 + _tmp466)
-    _tmp511 = C2*(_tmp418 + _tmp467)
-    _tmp512 = C2*(_tmp420 + _tmp453)
-    _tmp513 = C2*(_tmp421 + _tmp454)
-    _tmp514 = C2*(_tmp422 + _tmp455)
-    _tmp515 = C2*(_tmp423 + _tmp456)
-    _tmp516 = C2*(_tmp424 + _tmp457)
-    _tmp517 = C2*(_tmp426 + _tmp458)
-    _tmp518 = C2*(_tmp427 + _tmp459)
-    _tmp519 = C2*(_tmp428 + _tmp460)
-    _tmp520 = C2*(_tmp429 + _tmp461)
-    _tmp521 = C2*(_tmp430 + _tmp462)
-    _tmp522 = C2*(_tmp433 + _tmp441)
-    _tmp523 = C2*(_tmp436 + _tmp442)
-    _tmp524 = C2*(_tmp437 + _tmp443)
-    _tmp525 = C2*(_tmp438 + _tmp445)
-    _tmp526 = C2*(_tmp439 + _tmp446)
-    _tmp527 = C2*_tmp354
-    _tmp528 = _tmp139*_tmp7 + _tmp493
-    _tmp529 = _tmp139*_tmp349 + _tmp494
-    _tmp530 = _tmp139*_tmp350 + _tmp495
-    _tmp531 = _tmp139*_tmp18 + _tmp496
-    _tmp532 = _tmp139*_tmp16 + _tmp497
-    _tmp533 = _tmp139*_tmp6 + _tmp498
-    _tmp534 = _tmp139*_tmp468 + _tmp499
-    _tmp535 = _tmp139*_tmp469 + _tmp500
-    _tmp536 = _tmp139*_tmp470 + _tmp501
-    _tmp537 = _tmp139*_tmp471 + _tmp502
-    _tmp538 = _tmp139*_tmp472 + _tmp503
-    _tmp539 = _tmp139*_tmp473 + _tmp504
-    _tmp540 = _tmp139*_tmp474 + _tmp505
-    _tmp541 = _tmp139*_tmp475 + _tmp506
-    _tmp542 = _tmp139*_tmp414 + _tmp507
-    _tmp543 = _tmp139*_tmp415 + _tmp508
-    _tmp544 = _tmp139*_tmp416 + _tmp509
-    _tmp545 = _tmp139*_tmp417 + _tmp510
-    _tmp546 = _tmp139*_tmp418 + _tmp511
-    _tmp547 = _tmp139*_tmp420 + _tmp512
-    _tmp548 = _tmp139*_tmp421 + _tmp513
-    _tmp549 = _tmp139*_tmp422 + _tmp514
-    _tmp550 = _tmp139*_tmp423 + _tmp515
-    _tmp551 = _tmp139*_tmp424 + _tmp516
-    _tmp552 = _tmp139*_tmp426 + _tmp517
-    _tmp553 = _tmp139*_tmp427 + _tmp518
-    _tmp554 = _tmp139*_tmp428 + _tmp519
-    _tmp555 = _tmp139*_tmp429 + _tmp520
-    _tmp556 = _tmp139*_tmp430 + _tmp521
-    _tmp557 = _tmp139*_tmp433 + _tmp522
-    _tmp558 = _tmp139*_tmp436 + _tmp523
-    _tmp559 = _tmp139*_tmp437 + _tmp524
-    _tmp560 = _tmp139*_tmp438 + _tmp525
-    _tmp561 = _tmp139*_tmp439 + _tmp526
+    _tmp127 = (_tmp124*_tmp124)
+    _tmp128 = _tmp116*_tmp117
+    _tmp129 = _tmp116*_tmp124
+    _tmp130 = _tmp117*_tmp124
+    _tmp131 = -_tmp126 - _tmp127
+    _tmp132 = _tmp123 - _tmp128
+    _tmp133 = _tmp122 + _tmp129
+    _tmp134 = _tmp123 + _tmp128
+    _tmp135 = -_tmp125 - _tmp127
+    _tmp136 = _tmp122 - _tmp129
+    _tmp137 = _tmp121 + _tmp130
+    _tmp138 = (0.8636)*_tmp9 - 0.8636*_tmp8
+    _tmp139 = _tmp1 + (0.8636)*_tmp13 + (0.8636)*q2_dd
+    _tmp140 = S2 - C2
+    _tmp141 = C2*_tmp138
+    _tmp142 = (0.4318)*_tmp8 - 0.4318*_tmp9
+    _tmp143 = -0.4318*_tmp6 - 0.4318*_tmp7
+    _tmp144 = (0.4318)*_tmp11 - _tmp0 - 0.4318*_tmp10
+    _tmp145 = C2*(_tmp142 + _tmp143)
+    _tmp146 = _tmp140*_tmp142 + _tmp145
+    _tmp147 = C2*(_tmp7 + _tmp8)
+    _tmp148 = _tmp140*_tmp7 + _tmp147
+    _tmp149 = _tmp10 - _tmp11
+    _tmp150 = C2*(_tmp19 - _tmp18)
+    _tmp151 = _tmp150 - _tmp140*_tmp18
+    _tmp152 = _tmp12 - _tmp10
+    _tmp153 = C2*(_tmp152 + _tmp16)
+    _tmp154 = _tmp140*_tmp16 + _tmp153
+    _tmp155 = _tmp11 - _tmp12
+    _tmp156 = q2_dd - _tmp13
+    _tmp157 = C2*(_tmp155 + _tmp156)
+    _tmp158 = _tmp140*_tmp155 + _tmp157
+    _tmp159 = C2*(_tmp6 - _tmp8)
+    _tmp160 = _tmp140*_tmp6 + _tmp159
+    _tmp161 = (0.0406)*_tmp36 - _tmp23 - 0.0406*_tmp43
+    _tmp162 = _tmp28 + (0.0406)*_tmp37 + (0.0406)*_tmp42
+    _tmp163 = (0.4318)*S3
+    _tmp164 = (0.4318)*C3
+    _tmp165 = (0.15005)*C2
+    _tmp166 = -0.15005*S2
+    _tmp167 = -0.4318*C2
+    _tmp168 = C3*(_tmp165 + _tmp166)
+    _tmp169 = _tmp168 - _tmp166*_tmp25
+    _tmp170 = _tmp165*_tmp26 + _tmp168
+    _tmp171 = C3*(C2 + S2)
+    _tmp172 = _tmp171 - C2*_tmp25
+    _tmp173 = S2*_tmp26 + _tmp171
+    _tmp174 = _tmp162 + _tmp163*_tmp45 + _tmp164*_tmp47
+    _tmp175 = _tmp161*_tmp173 - _tmp167*_tmp50 + _tmp169*_tmp45 + _tmp170*_tmp47
+    _tmp176 = _tmp23 - 0.0203*_tmp36 + (0.0203)*_tmp43
+    _tmp177 = -0.0203*_tmp35 - 0.0203*_tmp44
+    _tmp178 = (0.0203)*_tmp40 - _tmp27 - 0.0203*_tmp39
+    _tmp179 = _tmp163*_tmp46 + _tmp164*_tmp48 + _tmp178
+    _tmp180 = _tmp167*_tmp51 + _tmp169*_tmp46 + _tmp170*_tmp48 + _tmp172*_tmp176 + _tmp173*_tmp177
+    _tmp181 = _tmp39 - _tmp41
+    _tmp182 = _tmp173*_tmp181 - _tmp172*_tmp47
+    _tmp183 = _tmp39 - _tmp40
+    _tmp184 = _tmp172*_tmp50 + _tmp173*_tmp51
+    _tmp185 = _tmp172*_tmp44
+    _tmp186 = _tmp185 - _tmp173*_tmp43
+    _tmp187 = _tmp41 - _tmp40
+    _tmp188 = -_tmp36 - _tmp43
+    _tmp189 = _tmp172*_tmp187 + _tmp173*_tmp46
+    _tmp190 = _tmp173*_tmp36 - _tmp185
+    _tmp191 = -0.4318*C4
+    _tmp192 = (0.4318)*S4
+    _tmp193 = _tmp163 - 0.4318
+    _tmp194 = _tmp164 + 0.0203
+    _tmp195 = C4*_tmp193
+    _tmp196 = -S4*_tmp193
+    _tmp197 = _tmp167 + (0.4318)*_tmp172 - 0.0203*_tmp173
+    _tmp198 = C4*(_tmp169 - _tmp197)
+    _tmp199 = _tmp197*_tmp56 + _tmp198
+    _tmp200 = _tmp169*_tmp57 + _tmp198
+    _tmp201 = C4*_tmp172
+    _tmp202 = -S4*_tmp172
+    _tmp203 = C4*_tmp53
+    _tmp204 = _tmp191*_tmp76 + _tmp192*_tmp78 + _tmp203 + (0.0203)*_tmp80
+    _tmp205 = _tmp194*_tmp80 + _tmp195*_tmp76 + _tmp196*_tmp78 + _tmp203
+    _tmp206 = _tmp170*_tmp80 + _tmp173*_tmp59 + _tmp199*_tmp76 + _tmp200*_tmp78 - _tmp202*_tmp53
+    _tmp207 = -S4*_tmp53
+    _tmp208 = -0.0203*_tmp81 - _tmp191*_tmp77 - _tmp192*_tmp79 - _tmp207
+    _tmp209 = -_tmp194*_tmp81 - _tmp195*_tmp77 - _tmp196*_tmp79 - _tmp207
+    _tmp210 = _tmp173*_tmp58 - _tmp170*_tmp81 - _tmp199*_tmp77 - _tmp200*_tmp79 - _tmp201*_tmp53
+    _tmp211 = _tmp72 - _tmp70
+    _tmp212 = _tmp66 - _tmp75
+    _tmp213 = -C4*_tmp211 - S4*_tmp78
+    _tmp214 = _tmp173*_tmp212 + _tmp201*_tmp78 + _tmp202*_tmp211
+    _tmp215 = _tmp71 - _tmp70
+    _tmp216 = C4*_tmp81 - S4*_tmp80
+    _tmp217 = _tmp173*_tmp215 + _tmp201*_tmp80 - _tmp202*_tmp81
+    _tmp218 = -S4*_tmp75
+    _tmp219 = C4*_tmp74 + _tmp218
+    _tmp220 = _tmp201*_tmp75
+    _tmp221 = _tmp173*_tmp68 - _tmp202*_tmp74 + _tmp220
+    _tmp222 = _tmp72 - _tmp71
+    _tmp223 = -_tmp67 - _tmp74
+    _tmp224 = -C4*_tmp77 - S4*_tmp222
+    _tmp225 = _tmp173*_tmp223 + _tmp201*_tmp222 + _tmp202*_tmp77
+    _tmp226 = -C4*_tmp67 - _tmp218
+    _tmp227 = _tmp173*_tmp73 + _tmp202*_tmp67 - _tmp220
+    _tmp228 = C5*(_tmp103 + _tmp105)
+    _tmp229 = _tmp228 - _tmp105*_tmp84
+    _tmp230 = _tmp228 - _tmp103*_tmp83
+    _tmp231 = -S5*_tmp59
+    _tmp232 = C5*_tmp59
+    _tmp233 = C4*_tmp86 - S4*_tmp231
+    _tmp234 = _tmp108*_tmp192 + _tmp191*_tmp229 + (0.0203)*_tmp230 + _tmp233
+    _tmp235 = _tmp108*_tmp196 + _tmp194*_tmp230 + _tmp195*_tmp229 + _tmp233
+    _tmp236 = _tmp108*_tmp200 + _tmp170*_tmp230 + _tmp173*_tmp232 + _tmp199*_tmp229 + _tmp201*_tmp231 - _tmp202*_tmp86
+    _tmp237 = C5*(_tmp104 + _tmp106)
+    _tmp238 = _tmp237 - _tmp106*_tmp84
+    _tmp239 = _tmp237 - _tmp104*_tmp83
+    _tmp240 = S4*_tmp232 - C4*_tmp85
+    _tmp241 = _tmp191*_tmp238 - _tmp109*_tmp192 + (0.0203)*_tmp239 + _tmp240
+    _tmp242 = _tmp194*_tmp239 - _tmp109*_tmp196 + _tmp195*_tmp238 + _tmp240
+    _tmp243 = _tmp170*_tmp239 - _tmp109*_tmp200 + _tmp173*_tmp231 + _tmp199*_tmp238 - _tmp201*_tmp232 + _tmp202*_tmp85
+    _tmp244 = _tmp97 - _tmp99
+    _tmp245 = C5*(_tmp244 - _tmp105)
+    _tmp246 = _tmp245 - _tmp244*_tmp84
+    _tmp247 = _tmp105*_tmp83 + _tmp245
+    _tmp248 = C4*_tmp107 - S4*_tmp246
+    _tmp249 = _tmp173*_tmp247 - _tmp107*_tmp202 + _tmp201*_tmp246
+    _tmp250 = _tmp97 - _tmp98
+    _tmp251 = C5*(_tmp108 + _tmp109)
+    _tmp252 = _tmp251 - _tmp109*_tmp84
+    _tmp253 = _tmp251 - _tmp108*_tmp83
+    _tmp254 = C4*_tmp250 - S4*_tmp252
+    _tmp255 = _tmp173*_tmp253 + _tmp201*_tmp252 - _tmp202*_tmp250
+    _tmp256 = C5*(_tmp102 - _tmp101)
+    _tmp257 = _tmp101*_tmp84 + _tmp256
+    _tmp258 = -_tmp102*_tmp83
+    _tmp259 = _tmp256 + _tmp258
+    _tmp260 = C4*_tmp95 - S4*_tmp257
+    _tmp261 = _tmp173*_tmp259 + _tmp201*_tmp257 - _tmp202*_tmp95
+    _tmp262 = _tmp99 - _tmp98
+    _tmp263 = -_tmp101 - _tmp94
+    _tmp264 = C5*(_tmp104 + _tmp262)
+    _tmp265 = _tmp264 - _tmp104*_tmp84
+    _tmp266 = _tmp264 - _tmp262*_tmp83
+    _tmp267 = C4*_tmp263 - S4*_tmp265
+    _tmp268 = _tmp173*_tmp266 + _tmp201*_tmp265 - _tmp202*_tmp263
+    _tmp269 = C5*(_tmp94 - _tmp102)
+    _tmp270 = _tmp269 - _tmp84*_tmp94
+    _tmp271 = _tmp269 - _tmp258
+    _tmp272 = C4*_tmp100 - S4*_tmp270
+    _tmp273 = _tmp173*_tmp271 - _tmp100*_tmp202 + _tmp201*_tmp270
+    _tmp274 = C6*(_tmp131 + _tmp134)
+    _tmp275 = _tmp274 - _tmp112*_tmp134
+    _tmp276 = _tmp274 - _tmp111*_tmp131
+    _tmp277 = S6*_tmp86
+    _tmp278 = -C6*_tmp86
+    _tmp279 = C5*(_tmp275 - _tmp136)
+    _tmp280 = _tmp136*_tmp84 + _tmp279
+    _tmp281 = _tmp279 - _tmp275*_tmp83
+    _tmp282 = C5*(_tmp114 + _tmp277)
+    _tmp283 = _tmp282 - _tmp114*_tmp84
+    _tmp284 = _tmp282 - _tmp277*_tmp83
+    _tmp285 = -C4*_tmp278 - S4*_tmp283
+    _tmp286 = _tmp191*_tmp280 + _tmp192*_tmp276 + (0.0203)*_tmp281 + _tmp285
+    _tmp287 = _tmp194*_tmp281 + _tmp195*_tmp280 + _tmp196*_tmp276 + _tmp285
+    _tmp288 = _tmp170*_tmp281 + _tmp173*_tmp284 + _tmp199*_tmp280 + _tmp200*_tmp276 + _tmp201*_tmp283 + _tmp202*_tmp278
+    _tmp289 = C6*(_tmp135 - _tmp132)
+    _tmp290 = _tmp289 - _tmp112*_tmp135
+    _tmp291 = _tmp111*_tmp132 + _tmp289
+    _tmp292 = C5*(_tmp137 + _tmp290)
+    _tmp293 = _tmp292 - _tmp137*_tmp84
+    _tmp294 = _tmp292 - _tmp290*_tmp83
+    _tmp295 = C5*(-_tmp113 - _tmp278)
+    _tmp296 = _tmp113*_tmp84 + _tmp295
+    _tmp297 = _tmp278*_tmp83 + _tmp295
+    _tmp298 = -C4*_tmp277 - S4*_tmp296
+    _tmp299 = _tmp191*_tmp293 + _tmp192*_tmp291 + (0.0203)*_tmp294 + _tmp298
+    _tmp300 = _tmp194*_tmp294 + _tmp195*_tmp293 + _tmp196*_tmp291 + _tmp298
+    _tmp301 = _tmp170*_tmp294 + _tmp173*_tmp297 + _tmp199*_tmp293 + _tmp200*_tmp291 + _tmp201*_tmp296 + _tmp202*_tmp277
+    _tmp302 = C6*(_tmp121 + _tmp129)
+    _tmp303 = _tmp112*_tmp129
+    _tmp304 = _tmp302 - _tmp303
+    _tmp305 = _tmp302 - _tmp111*_tmp121
+    _tmp306 = C5*(_tmp304 - _tmp128)
+    _tmp307 = _tmp128*_tmp84 + _tmp306
+    _tmp308 = _tmp306 - _tmp304*_tmp83
+    _tmp309 = -C4*_tmp305 - S4*_tmp307
+    _tmp310 = _tmp173*_tmp308 + _tmp201*_tmp307 + _tmp202*_tmp305
+    _tmp311 = _tmp125 - _tmp126
+    _tmp312 = C6*(_tmp136 + _tmp137)
+    _tmp313 = _tmp312 - _tmp112*_tmp137
+    _tmp314 = _tmp312 - _tmp111*_tmp136
+    _tmp315 = C5*(_tmp311 + _tmp313)
+    _tmp316 = _tmp315 - _tmp311*_tmp84
+    _tmp317 = _tmp315 - _tmp313*_tmp83
+    _tmp318 = -C4*_tmp314 - S4*_tmp316
+    _tmp319 = _tmp173*_tmp317 + _tmp201*_tmp316 + _tmp202*_tmp314
+    _tmp320 = _tmp127 - _tmp125
+    _tmp321 = _tmp121 - _tmp130
+    _tmp322 = C6*(_tmp134 + _tmp320)
+    _tmp323 = _tmp322 - _tmp112*_tmp320
+    _tmp324 = _tmp322 - _tmp111*_tmp134
+    _tmp325 = C5*(_tmp321 + _tmp323)
+    _tmp326 = _tmp325 - _tmp321*_tmp84
+    _tmp327 = _tmp325 - _tmp323*_tmp83
+    _tmp328 = -C4*_tmp324 - S4*_tmp326
+    _tmp329 = _tmp173*_tmp327 + _tmp201*_tmp326 + _tmp202*_tmp324
+    _tmp330 = _tmp126 - _tmp127
+    _tmp331 = C6*(_tmp132 + _tmp330)
+    _tmp332 = _tmp331 - _tmp112*_tmp132
+    _tmp333 = _tmp331 - _tmp111*_tmp330
+    _tmp334 = C5*(_tmp133 + _tmp332)
+    _tmp335 = _tmp334 - _tmp133*_tmp84
+    _tmp336 = _tmp334 - _tmp332*_tmp83
+    _tmp337 = -C4*_tmp333 - S4*_tmp335
+    _tmp338 = _tmp173*_tmp336 + _tmp201*_tmp335 + _tmp202*_tmp333
+    _tmp339 = C6*(_tmp130 - _tmp129)
+    _tmp340 = _tmp303 + _tmp339
+    _tmp341 = _tmp339 - _tmp111*_tmp130
+    _tmp342 = C5*(_tmp123 + _tmp340)
+    _tmp343 = _tmp342 - _tmp123*_tmp84
+    _tmp344 = _tmp342 - _tmp340*_tmp83
+    _tmp345 = -C4*_tmp341 - S4*_tmp343
+    _tmp346 = _tmp173*_tmp344 + _tmp201*_tmp343 + _tmp202*_tmp341
     return (
         q1_dd,
         q1_d,
         (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
-        _tmp527,
-        _tmp530,
-        _tmp528,
-        _tmp531,
-        _tmp532,
-        _tmp529,
-        _tmp533,
+        _tmp141,
+        _tmp146,
+        _tmp148,
+        _tmp151,
+        _tmp154,
+        _tmp158,
+        _tmp160,
         0.0,
         0.0,
-        _tmp535,
-        _tmp534,
-        _tmp559,
-        _tmp558,
-        _tmp561,
-        _tmp557,
-        _tmp560,
-        0.0,
-        0.0,
-        0.0,
-        _tmp540,
-        _tmp541,
-        _tmp542,
-        _tmp543,
-        _tmp544,
-        _tmp545,
-        _tmp546,
+        _tmp175,
+        _tmp180,
+        _tmp182,
+        _tmp184,
+        _tmp186,
+        _tmp189,
+        _tmp190,
         0.0,
         0.0,
         0.0,
-        _tmp536,
-        _tmp537,
-        _tmp547,
-        _tmp548,
-        _tmp549,
-        _tmp550,
-        _tmp551,
+        _tmp206,
+        _tmp210,
+        _tmp214,
+        _tmp217,
+        _tmp221,
+        _tmp225,
+        _tmp227,
         0.0,
         0.0,
         0.0,
-        _tmp538,
-        _tmp539,
-        _tmp552,
-        _tmp553,
-        _tmp554,
-        _tmp555,
-        _tmp556,
+        _tmp236,
+        _tmp243,
+        _tmp249,
+        _tmp255,
+        _tmp261,
+        _tmp268,
+        _tmp273,
+        0.0,
+        0.0,
+        0.0,
+        _tmp288,
+        _tmp301,
+        _tmp310,
+        _tmp319,
+        _tmp329,
+        _tmp338,
+        _tmp346,
         0.0,
         0.0,
         0.0,
         0.0,
         0.0,
         0.0,
-        _tmp356,
-        _tmp355,
+        _tmp139,
+        _tmp144,
         -_tmp13,
-        _tmp357,
-        _tmp17,
+        _tmp149,
+        -_tmp17,
         _tmp15,
         q2_dd,
         q2_d,
         (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
-        _tmp491,
-        _tmp490,
-        _tmp49,
-        _tmp242,
-        _tmp37,
-        _tmp240,
-        _tmp42,
-        0.0,
-        0.0,
-        0.0,
-        _tmp484,
-        _tmp485,
-        -_tmp305,
-        -_tmp306,
-        -_tmp308,
-        -_tmp309,
-        -_tmp310,
-        0.0,
-        0.0,
-        0.0,
-        _tmp486,
-        _tmp487,
-        -_tmp319,
-        -_tmp320,
-        -_tmp321,
-        -_tmp322,
-        -_tmp323,
-        0.0,
-        0.0,
-        0.0,
-        _tmp488,
-        _tmp489,
-        -_tmp313,
-        -_tmp314,
-        -_tmp315,
-        -_tmp316,
-        -_tmp317,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        _tmp241,
-        _tmp239,
-        _tmp49,
-        _tmp242,
-        _tmp37,
-        _tmp240,
-        _tmp42,
-        q3_d,
-        (1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0),
-        q3_dd,
-        _tmp343,
-        _tmp344,
-        -_tmp305,
-        -_tmp306,
-        -_tmp308,
-        -_tmp309,
-        -_tmp310,
-        0.0,
-        0.0,
-        0.0,
-        _tmp345,
-        _tmp346,
-        -_tmp319,
-        -_tmp320,
-        -_tmp321,
-        -_tmp322,
-        -_tmp323,
-        0.0,
-        0.0,
-        0.0,
-        _tmp347,
-        _tmp348,
-        -_tmp313,
-        -_tmp314,
-        -_tmp315,
-        -_tmp316,
-        -_tmp317,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        _tmp60,
-        _tmp59,
-        _tmp177,
-        _tmp178,
-        _tmp69,
+        _tmp174,
         _tmp179,
-        _tmp74,
-        q4_d,
-        (1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0),
-        q4_dd,
-        -_tmp193,
-        _tmp220,
-        _tmp221,
-        _tmp222,
+        _tmp49,
+        _tmp183,
+        _tmp37,
+        _tmp188,
+        _tmp42,
+        0.0,
+        0.0,
+        0.0,
+        _tmp205,
+        _tmp209,
+        _tmp213,
+        _tmp216,
+        _tmp219,
         _tmp224,
-        _tmp225,
         _tmp226,
         0.0,
         0.0,
         0.0,
-        _tmp227,
-        _tmp233,
-        _tmp228,
-        _tmp229,
-        _tmp230,
-        _tmp231,
+        _tmp235,
+        _tmp242,
+        _tmp248,
+        _tmp254,
+        _tmp260,
+        _tmp267,
+        _tmp272,
+        0.0,
+        0.0,
+        0.0,
+        _tmp287,
+        _tmp300,
+        _tmp309,
+        _tmp318,
+        _tmp328,
+        _tmp337,
+        _tmp345,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp162,
+        _tmp178,
+        _tmp49,
+        _tmp183,
+        _tmp37,
+        _tmp188,
+        _tmp42,
+        q3_d,
+        (1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0),
+        q3_dd,
+        _tmp204,
+        _tmp208,
+        _tmp213,
+        _tmp216,
+        _tmp219,
+        _tmp224,
+        _tmp226,
+        0.0,
+        0.0,
+        0.0,
+        _tmp234,
+        _tmp241,
+        _tmp248,
+        _tmp254,
+        _tmp260,
+        _tmp267,
+        _tmp272,
+        0.0,
+        0.0,
+        0.0,
+        _tmp286,
+        _tmp299,
+        _tmp309,
+        _tmp318,
+        _tmp328,
+        _tmp337,
+        _tmp345,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        _tmp59,
+        _tmp58,
+        _tmp212,
+        _tmp215,
+        _tmp68,
+        _tmp223,
+        _tmp73,
+        q4_d,
+        (1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0),
+        q4_dd,
         _tmp232,
+        _tmp231,
+        _tmp247,
+        _tmp253,
+        _tmp259,
+        _tmp266,
+        _tmp271,
+        0.0,
+        0.0,
+        0.0,
+        _tmp284,
+        _tmp297,
+        _tmp308,
+        _tmp317,
+        _tmp327,
+        _tmp336,
+        _tmp344,
         0.0,
         0.0,
         0.0,
@@ -12568,23 +12138,23 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         0.0,
-        _tmp87,
-        -_tmp86,
-        _tmp108,
-        _tmp146,
-        _tmp96,
-        _tmp147,
-        _tmp101,
+        _tmp86,
+        -_tmp85,
+        _tmp107,
+        _tmp250,
+        _tmp95,
+        _tmp263,
+        _tmp100,
         q5_d,
         (1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0),
         q5_dd,
-        _tmp155,
-        -_tmp169,
-        -_tmp170,
-        -_tmp171,
-        -_tmp172,
-        -_tmp173,
-        -_tmp174,
+        -_tmp278,
+        -_tmp277,
+        -_tmp305,
+        -_tmp314,
+        -_tmp324,
+        -_tmp333,
+        -_tmp341,
         0.0,
         0.0,
         0.0,
@@ -12630,13 +12200,13 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         0.0,
-        _tmp115,
-        -_tmp114,
-        -_tmp129,
-        _tmp142,
-        _tmp143,
-        _tmp134,
-        _tmp124,
+        _tmp114,
+        -_tmp113,
+        -_tmp128,
+        _tmp311,
+        _tmp321,
+        _tmp133,
+        _tmp123,
         q6_d,
         (1.0 if q6_d > 0.0 else -1.0 if q6_d < 0.0 else 0.0),
         q6_dd,

@@ -3402,82 +3402,71 @@ def _regressor(q, qd, qdd, P):
     _tmp9 = q1_d + q2_d
     _tmp10 = (_tmp9*_tmp9)
     _tmp11 = _tmp6 - _tmp10*l2
-    _tmp12 = _tmp7 + _tmp8*l2
-    _tmp13 = g - q3_dd
-    _tmp14 = C4*(_tmp11 + _tmp12)
-    _tmp15 = C4 - S4
-    _tmp16 = C4 + S4
-    _tmp17 = _tmp14 - _tmp12*_tmp15
-    _tmp18 = _tmp14 - _tmp11*_tmp16
-    _tmp19 = _tmp8 + q4_dd
-    _tmp20 = _tmp9 + q4_d
-    _tmp21 = (_tmp20*_tmp20)
-    _tmp22 = 2*l2
-    _tmp23 = C4*_tmp19
-    _tmp24 = C4*_tmp21
-    _tmp25 = _tmp23 - _tmp24
-    _tmp26 = -_tmp23 - _tmp24
-    _tmp27 = _tmp25 - _tmp16*_tmp19
-    _tmp28 = _tmp16*_tmp21 + _tmp26
-    _tmp29 = _tmp15*_tmp21 + _tmp25
-    _tmp30 = _tmp15*_tmp19 + _tmp26
-    _tmp31 = _tmp22*_tmp8 + _tmp7
-    _tmp32 = _tmp12*l2
-    _tmp33 = _tmp18 + _tmp29*l2
-    _tmp34 = _tmp30*l2 - _tmp17
-    _tmp35 = C2*(_tmp11 + _tmp12)
-    _tmp36 = C2*_tmp8
-    _tmp37 = C2*_tmp10
-    _tmp38 = _tmp36 - _tmp37
-    _tmp39 = -_tmp36 - _tmp37
-    _tmp40 = C2*(_tmp27 + _tmp29)
-    _tmp41 = C2*(_tmp28 + _tmp30)
-    _tmp42 = _tmp35 - _tmp11*_tmp4
-    _tmp43 = _tmp10*_tmp4 + _tmp38
-    _tmp44 = _tmp39 + _tmp4*_tmp8
-    _tmp45 = _tmp40 - _tmp27*_tmp4
-    _tmp46 = _tmp41 - _tmp28*_tmp4
-    _tmp47 = _tmp32 + _tmp42*l1
-    _tmp48 = _tmp33 + _tmp45*l1
-    _tmp49 = _tmp34 + _tmp46*l1
-    _tmp50 = _tmp44*l1 - _tmp6
-    _tmp51 = _tmp31 + _tmp43*l1
+    _tmp12 = _tmp8*l2
+    _tmp13 = _tmp12 + _tmp7
+    _tmp14 = g - q3_dd
+    _tmp15 = C4*(_tmp11 + _tmp13)
+    _tmp16 = C4 - S4
+    _tmp17 = C4 + S4
+    _tmp18 = _tmp15 - _tmp13*_tmp16
+    _tmp19 = _tmp15 - _tmp11*_tmp17
+    _tmp20 = _tmp8 + q4_dd
+    _tmp21 = _tmp9 + q4_d
+    _tmp22 = (_tmp21*_tmp21)
+    _tmp23 = 2*_tmp12 + _tmp7
+    _tmp24 = S2*l1
+    _tmp25 = C2*l1
+    _tmp26 = _tmp23 - _tmp10*_tmp24 + _tmp25*_tmp8
+    _tmp27 = -_tmp10*_tmp25 - _tmp24*_tmp8 - _tmp6
+    _tmp28 = _tmp25 + l2
+    _tmp29 = _tmp13*l2
+    _tmp30 = _tmp11*_tmp24 + _tmp13*_tmp28
+    _tmp31 = C4*(_tmp20 - _tmp22)
+    _tmp32 = _tmp31 - _tmp17*_tmp20
+    _tmp33 = _tmp16*_tmp22 + _tmp31
+    _tmp34 = _tmp19 + _tmp33*l2
+    _tmp35 = _tmp19 + _tmp24*_tmp32 + _tmp28*_tmp33
+    _tmp36 = C4*(-_tmp20 - _tmp22)
+    _tmp37 = _tmp17*_tmp22 + _tmp36
+    _tmp38 = _tmp16*_tmp20 + _tmp36
+    _tmp39 = _tmp38*l2 - _tmp18
+    _tmp40 = _tmp24*_tmp37 - _tmp18 + _tmp28*_tmp38
     out = numpy.empty(q.shape[1:] + (4, 19))
     out[..., 0, 0] = q1_dd
     out[..., 0, 1] = q1_d
     out[..., 0, 2] = numpy.sign(q1_d)
-    out[..., 0, 3] = _tmp51
-    out[..., 0, 4] = _tmp50
+    out[..., 0, 3] = _tmp26
+    out[..., 0, 4] = _tmp27
     out[..., 0, 5] = _tmp8
     out[..., 0, 6] = 0
     out[..., 0, 7] = 0
     out[..., 0, 8] = 0
-    out[..., 0, 9] = _tmp47
+    out[..., 0, 9] = _tmp30
     out[..., 0, 10] = 0
     out[..., 0, 11] = 0
     out[..., 0, 12] = 0
-    out[..., 0, 13] = _tmp48
-    out[..., 0, 14] = _tmp49
-    out[..., 0, 15] = _tmp19
+    out[..., 0, 13] = _tmp35
+    out[..., 0, 14] = _tmp40
+    out[..., 0, 15] = _tmp20
     out[..., 0, 16] = 0
     out[..., 0, 17] = 0
     out[..., 0, 18] = 0
     out[..., 1, 0] = 0
     out[..., 1, 1] = 0
     out[..., 1, 2] = 0
-    out[..., 1, 3] = _tmp31
+    out[..., 1, 3] = _tmp23
     out[..., 1, 4] = -_tmp6
     out[..., 1, 5] = _tmp8
     out[..., 1, 6] = q2_d
     out[..., 1, 7] = numpy.sign(q2_d)
     out[..., 1, 8] = q2_dd
-    out[..., 1, 9] = _tmp32
+    out[..., 1, 9] = _tmp29
     out[..., 1, 10] = 0
     out[..., 1, 11] = 0
     out[..., 1, 12] = 0
-    out[..., 1, 13] = _tmp33
-    out[..., 1, 14] = _tmp34
-    out[..., 1, 15] = _tmp19
+    out[..., 1, 13] = _tmp34
+    out[..., 1, 14] = _tmp39
+    out[..., 1, 15] = _tmp20
     out[..., 1, 16] = 0
     out[..., 1, 17] = 0
     out[..., 1, 18] = 0
@@ -3490,7 +3479,7 @@ def _regressor(q, qd, qdd, P):
     out[..., 2, 6] = 0
     out[..., 2, 7] = 0
     out[..., 2, 8] = 0
-    out[..., 2, 9] = -_tmp13
+    out[..., 2, 9] = -_tmp14
     out[..., 2, 10] = q3_d
     out[..., 2, 11] = numpy.sign(q3_d)
     out[..., 2, 12] = q3_dd
@@ -3513,9 +3502,9 @@ def _regressor(q, qd, qdd, P):
     out[..., 3, 10] = 0
     out[..., 3, 11] = 0
     out[..., 3, 12] = 0
-    out[..., 3, 13] = _tmp18
-    out[..., 3, 14] = -_tmp17
-    out[..., 3, 15] = _tmp19
+    out[..., 3, 13] = _tmp19
+    out[..., 3, 14] = -_tmp18
+    out[..., 3, 15] = _tmp20
     out[..., 3, 16] = q4_d
     out[..., 3, 17] = numpy.sign(q4_d)
     out[..., 3, 18] = q4_dd
@@ -3553,82 +3542,71 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp9 = q1_d + q2_d
     _tmp10 = (_tmp9*_tmp9)
     _tmp11 = _tmp6 - _tmp10*l2
-    _tmp12 = _tmp7 + _tmp8*l2
-    _tmp13 = g - q3_dd
-    _tmp14 = C4*(_tmp11 + _tmp12)
-    _tmp15 = C4 - S4
-    _tmp16 = C4 + S4
-    _tmp17 = _tmp14 - _tmp12*_tmp15
-    _tmp18 = _tmp14 - _tmp11*_tmp16
-    _tmp19 = _tmp8 + q4_dd
-    _tmp20 = _tmp9 + q4_d
-    _tmp21 = (_tmp20*_tmp20)
-    _tmp22 = 2.0*l2
-    _tmp23 = C4*_tmp19
-    _tmp24 = C4*_tmp21
-    _tmp25 = _tmp23 - _tmp24
-    _tmp26 = -_tmp23 - _tmp24
-    _tmp27 = _tmp25 - _tmp16*_tmp19
-    _tmp28 = _tmp16*_tmp21 + _tmp26
-    _tmp29 = _tmp15*_tmp21 + _tmp25
-    _tmp30 = _tmp15*_tmp19 + _tmp26
-    _tmp31 = _tmp22*_tmp8 + _tmp7
-    _tmp32 = _tmp12*l2
-    _tmp33 = _tmp18 + _tmp29*l2
-    _tmp34 = _tmp30*l2 - _tmp17
-    _tmp35 = C2*(_tmp11 + _tmp12)
-    _tmp36 = C2*_tmp8
-    _tmp37 = C2*_tmp10
-    _tmp38 = _tmp36 - _tmp37
-    _tmp39 = -_tmp36 - _tmp37
-    _tmp40 = C2*(_tmp27 + _tmp29)
-    _tmp41 = C2*(_tmp28 + _tmp30)
-    _tmp42 = _tmp35 - _tmp11*_tmp4
-    _tmp43 = _tmp10*_tmp4 + _tmp38
-    _tmp44 = _tmp39 + _tmp4*_tmp8
-    _tmp45 = _tmp40 - _tmp27*_tmp4
-    _tmp46 = _tmp41 - _tmp28*_tmp4
-    _tmp47 = _tmp32 + _tmp42*l1
-    _tmp48 = _tmp33 + _tmp45*l1
-    _tmp49 = _tmp34 + _tmp46*l1
-    _tmp50 = _tmp44*l1 - _tmp6
-    _tmp51 = _tmp31 + _tmp43*l1
+    _tmp12 = _tmp8*l2
+    _tmp13 = _tmp12 + _tmp7
+    _tmp14 = g - q3_dd
+    _tmp15 = C4*(_tmp11 + _tmp13)
+    _tmp16 = C4 - S4
+    _tmp17 = C4 + S4
+    _tmp18 = _tmp15 - _tmp13*_tmp16
+    _tmp19 = _tmp15 - _tmp11*_tmp17
+    _tmp20 = _tmp8 + q4_dd
+    _tmp21 = _tmp9 + q4_d
+    _tmp22 = (_tmp21*_tmp21)
+    _tmp23 = 2.0*_tmp12 + _tmp7
+    _tmp24 = S2*l1
+    _tmp25 = C2*l1
+    _tmp26 = _tmp23 - _tmp10*_tmp24 + _tmp25*_tmp8
+    _tmp27 = -_tmp10*_tmp25 - _tmp24*_tmp8 - _tmp6
+    _tmp28 = _tmp25 + l2
+    _tmp29 = _tmp13*l2
+    _tmp30 = _tmp11*_tmp24 + _tmp13*_tmp28
+    _tmp31 = C4*(_tmp20 - _tmp22)
+    _tmp32 = _tmp31 - _tmp17*_tmp20
+    _tmp33 = _tmp16*_tmp22 + _tmp31
+    _tmp34 = _tmp19 + _tmp33*l2
+    _tmp35 = _tmp19 + _tmp24*_tmp32 + _tmp28*_tmp33
+    _tmp36 = C4*(-_tmp20 - _tmp22)
+    _tmp37 = _tmp17*_tmp22 + _tmp36
+    _tmp38 = _tmp16*_tmp20 + _tmp36
+    _tmp39 = _tmp38*l2 - _tmp18
+    _tmp40 = _tmp24*_tmp37 - _tmp18 + _tmp28*_tmp38
     return (
         q1_dd,
         q1_d,
         (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
-        _tmp51,
-        _tmp50,
+        _tmp26,
+        _tmp27,
         _tmp8,
         0.0,
         0.0,
         0.0,
-        _tmp47,
+        _tmp30,
         0.0,
         0.0,
         0.0,
-        _tmp48,
-        _tmp49,
-        _tmp19,
+        _tmp35,
+        _tmp40,
+        _tmp20,
         0.0,
         0.0,
         0.0,
         0.0,
         0.0,
         0.0,
-        _tmp31,
+        _tmp23,
         -_tmp6,
         _tmp8,
         q2_d,
         (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
         q2_dd,
-        _tmp32,
+        _tmp29,
         0.0,
         0.0,
         0.0,
-        _tmp33,
         _tmp34,
-        _tmp19,
+        _tmp39,
+        _tmp20,
         0.0,
         0.0,
         0.0,
@@ -3641,7 +3619,7 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         0.0,
-        -_tmp13,
+        -_tmp14,
         q3_d,
         (1.0 if q3_d > 0.0 else -1.0 if q3_d < 0.0 else 0.0),
         q3_dd,
@@ -3664,9 +3642,9 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         0.0,
-        _tmp18,
-        -_tmp17,
         _tmp19,
+        -_tmp18,
+        _tmp20,
         q4_d,
         (1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0),
         q4_dd,

@@ -9709,9 +9709,9 @@ def _regressor(q, qd, qdd, P):
     _tmp2 = -0.154*_tmp0
     _tmp3 = C2*(_tmp1 - g)
     _tmp4 = C2 - S2
-    _tmp5 = C2 + S2
+    _tmp5 = -C2 - S2
     _tmp6 = _tmp3 + _tmp4*g
-    _tmp7 = _tmp3 - _tmp1*_tmp5
+    _tmp7 = _tmp1*_tmp5 + _tmp3
     _tmp8 = -S2*q1_d
     _tmp9 = -C2*q1_d
     _tmp10 = -S2*q1_dd
@@ -9744,15 +9744,15 @@ def _regressor(q, qd, qdd, P):
     _tmp37 = _tmp34 - 0.0203*_tmp24
     _tmp38 = C4*(_tmp35 + _tmp36)
     _tmp39 = C4 - S4
-    _tmp40 = C4 + S4
+    _tmp40 = -C4 - S4
     _tmp41 = _tmp38 - _tmp36*_tmp39
-    _tmp42 = _tmp38 - _tmp35*_tmp40
+    _tmp42 = _tmp35*_tmp40 + _tmp38
     _tmp43 = C4*(_tmp8 - q2_d)
     _tmp44 = _tmp43 - _tmp39*_tmp8
-    _tmp45 = _tmp40*q2_d + _tmp43
+    _tmp45 = _tmp43 - _tmp40*q2_d
     _tmp46 = C4*(_tmp13 - q2_dd)
     _tmp47 = _tmp46 - _tmp13*_tmp39
-    _tmp48 = _tmp40*q2_dd + _tmp46
+    _tmp48 = _tmp46 - _tmp40*q2_dd
     _tmp49 = _tmp45*q4_d + _tmp47
     _tmp50 = _tmp48 - _tmp44*q4_d
     _tmp51 = q4_dd - _tmp15
@@ -9825,381 +9825,234 @@ def _regressor(q, qd, qdd, P):
     _tmp118 = -_tmp108 - _tmp110
     _tmp119 = _tmp105 - _tmp112
     _tmp120 = _tmp104 + _tmp113
-    _tmp121 = _tmp109 - _tmp110
-    _tmp122 = _tmp110 - _tmp108
-    _tmp123 = _tmp108 - _tmp109
-    _tmp124 = _tmp104 - _tmp113
-    _tmp125 = _tmp83 - _tmp82
-    _tmp126 = _tmp83 - _tmp81
-    _tmp127 = _tmp77 - _tmp86
-    _tmp128 = _tmp82 - _tmp81
-    _tmp129 = -_tmp78 - _tmp85
-    _tmp130 = C6*_tmp117
-    _tmp131 = C6*_tmp114 + _tmp130
-    _tmp132 = C6*(_tmp118 - _tmp115)
-    _tmp133 = _tmp131 - _tmp117*_tmp95
-    _tmp134 = _tmp132 - _tmp118*_tmp95
-    _tmp135 = _tmp131 - _tmp114*_tmp94
-    _tmp136 = _tmp115*_tmp94 + _tmp132
-    _tmp137 = -C6*_tmp70
-    _tmp138 = C6*_tmp112
-    _tmp139 = C6*_tmp104 + _tmp138
-    _tmp140 = C6*(_tmp119 + _tmp120)
-    _tmp141 = C6*_tmp122 + _tmp130
-    _tmp142 = C6*(_tmp115 + _tmp121)
-    _tmp143 = C6*_tmp113 - _tmp138
-    _tmp144 = -_tmp137 - _tmp70*_tmp95
-    _tmp145 = _tmp112*_tmp95
-    _tmp146 = _tmp139 - _tmp145
-    _tmp147 = _tmp140 - _tmp120*_tmp95
-    _tmp148 = _tmp141 - _tmp122*_tmp95
-    _tmp149 = _tmp142 - _tmp115*_tmp95
-    _tmp150 = _tmp143 + _tmp145
-    _tmp151 = _tmp137 + _tmp70*_tmp94
-    _tmp152 = _tmp139 - _tmp104*_tmp94
-    _tmp153 = _tmp140 - _tmp119*_tmp94
-    _tmp154 = _tmp141 - _tmp117*_tmp94
-    _tmp155 = _tmp142 - _tmp121*_tmp94
-    _tmp156 = _tmp143 - _tmp113*_tmp94
-    _tmp157 = _tmp55 - _tmp54
-    _tmp158 = _tmp53 - _tmp55
-    _tmp159 = _tmp53 - _tmp54
-    _tmp160 = -_tmp50 - _tmp57
-    _tmp161 = C5*_tmp89
-    _tmp162 = C5*_tmp87 + _tmp161
-    _tmp163 = C5*_tmp88
-    _tmp164 = -C5*_tmp90 - _tmp163
-    _tmp165 = C5*(_tmp119 + _tmp133)
-    _tmp166 = C5*(_tmp134 - _tmp120)
-    _tmp167 = _tmp165 - _tmp119*_tmp68
-    _tmp168 = _tmp120*_tmp68 + _tmp166
-    _tmp169 = _tmp162 - _tmp68*_tmp89
-    _tmp170 = _tmp164 + _tmp68*_tmp90
-    _tmp171 = _tmp162 - _tmp67*_tmp87
-    _tmp172 = _tmp164 + _tmp67*_tmp88
-    _tmp173 = _tmp165 - _tmp133*_tmp67
-    _tmp174 = _tmp166 - _tmp134*_tmp67
-    _tmp175 = -C5*_tmp42
-    _tmp176 = C5*_tmp126 + _tmp161
-    _tmp177 = C5*(_tmp91 - _tmp92)
-    _tmp178 = -C5*_tmp86
-    _tmp179 = -C5*_tmp85 - _tmp178
-    _tmp180 = C5*_tmp125 + _tmp163
-    _tmp181 = C5*_tmp78 + _tmp178
-    _tmp182 = C5*(_tmp144 - _tmp97)
-    _tmp183 = C5*(_tmp111 + _tmp146)
-    _tmp184 = C5*(_tmp147 - _tmp123)
-    _tmp185 = C5*(_tmp148 - _tmp124)
-    _tmp186 = C5*(_tmp149 - _tmp116)
-    _tmp187 = C5*(_tmp150 - _tmp106)
-    _tmp188 = C5*(_tmp137 + _tmp96)
-    _tmp189 = _tmp182 + _tmp68*_tmp97
-    _tmp190 = _tmp188 - _tmp68*_tmp96
-    _tmp191 = _tmp183 - _tmp111*_tmp68
-    _tmp192 = _tmp123*_tmp68 + _tmp184
-    _tmp193 = _tmp124*_tmp68 + _tmp185
-    _tmp194 = _tmp116*_tmp68 + _tmp186
-    _tmp195 = _tmp106*_tmp68 + _tmp187
-    _tmp196 = _tmp175 + _tmp42*_tmp68
-    _tmp197 = _tmp176 - _tmp126*_tmp68
-    _tmp198 = _tmp177 + _tmp68*_tmp92
-    _tmp199 = _tmp179 + _tmp68*_tmp85
-    _tmp200 = _tmp180 - _tmp68*_tmp88
-    _tmp201 = _tmp181 - _tmp68*_tmp78
-    _tmp202 = _tmp175 + _tmp42*_tmp67
-    _tmp203 = _tmp176 - _tmp67*_tmp89
-    _tmp204 = _tmp177 - _tmp67*_tmp91
-    _tmp205 = -_tmp67*_tmp86
-    _tmp206 = _tmp179 + _tmp205
-    _tmp207 = _tmp180 - _tmp125*_tmp67
-    _tmp208 = _tmp181 - _tmp205
-    _tmp209 = _tmp182 - _tmp144*_tmp67
-    _tmp210 = _tmp183 - _tmp146*_tmp67
-    _tmp211 = _tmp184 - _tmp147*_tmp67
-    _tmp212 = _tmp185 - _tmp148*_tmp67
-    _tmp213 = _tmp186 - _tmp149*_tmp67
-    _tmp214 = _tmp187 - _tmp150*_tmp67
-    _tmp215 = _tmp188 - _tmp137*_tmp67
-    _tmp216 = (0.0203)*_tmp12 - 0.0203*_tmp13 + _tmp34
-    _tmp217 = (0.0203)*_tmp14 + (0.0203)*_tmp15 - _tmp33
-    _tmp218 = (0.0203)*_tmp18 + _tmp31
-    _tmp219 = _tmp218 - 0.0203*_tmp17
-    _tmp220 = (0.00041209)*_tmp13 - 0.00041209*_tmp12 - 0.0203*_tmp34
-    _tmp221 = (0.0406)*_tmp13 - 0.0406*_tmp12 - _tmp34
-    _tmp222 = (0.0203)*_tmp19
-    _tmp223 = _tmp222 + (0.0203)*q2_dd
-    _tmp224 = (0.0203)*_tmp16 - _tmp218
-    _tmp225 = (0.0203)*_tmp33 - 0.00041209*_tmp14 - 0.00041209*_tmp15
-    _tmp226 = _tmp33 - 0.0406*_tmp14 - 0.0406*_tmp15
-    _tmp227 = _tmp18 - _tmp16
-    _tmp228 = (0.0203)*q2_dd - _tmp222
-    _tmp229 = C4*(_tmp59 + _tmp61)
-    _tmp230 = C4*_tmp60
-    _tmp231 = C4*_tmp62 + _tmp230
-    _tmp232 = C4*(_tmp135 + _tmp167)
-    _tmp233 = C4*(_tmp136 + _tmp168)
-    _tmp234 = C4*(_tmp169 + _tmp91)
-    _tmp235 = C4*(_tmp170 - _tmp92)
-    _tmp236 = _tmp234 - _tmp40*_tmp91
-    _tmp237 = _tmp235 + _tmp40*_tmp92
-    _tmp238 = _tmp232 - _tmp135*_tmp40
-    _tmp239 = _tmp233 - _tmp136*_tmp40
-    _tmp240 = _tmp229 - _tmp40*_tmp61
-    _tmp241 = _tmp231 - _tmp40*_tmp62
-    _tmp242 = _tmp229 - _tmp39*_tmp59
-    _tmp243 = _tmp231 - _tmp39*_tmp60
-    _tmp244 = _tmp232 - _tmp167*_tmp39
-    _tmp245 = _tmp233 - _tmp168*_tmp39
-    _tmp246 = _tmp234 - _tmp169*_tmp39
-    _tmp247 = _tmp235 - _tmp170*_tmp39
-    _tmp248 = C4*_tmp37
-    _tmp249 = C4*(_tmp158 - _tmp61)
-    _tmp250 = C4*(_tmp64 + _tmp65)
-    _tmp251 = -C4*_tmp58
-    _tmp252 = -C4*_tmp57 - _tmp251
-    _tmp253 = C4*_tmp157 + _tmp230
-    _tmp254 = C4*_tmp50 + _tmp251
-    _tmp255 = C4*(_tmp189 - _tmp137)
-    _tmp256 = C4*(_tmp151 + _tmp190)
-    _tmp257 = C4*(_tmp152 + _tmp191)
-    _tmp258 = C4*(_tmp153 + _tmp192)
-    _tmp259 = C4*(_tmp154 + _tmp193)
-    _tmp260 = C4*(_tmp155 + _tmp194)
-    _tmp261 = C4*(_tmp156 + _tmp195)
-    _tmp262 = C4*(_tmp196 + _tmp70)
-    _tmp263 = C4*(_tmp127 + _tmp197)
-    _tmp264 = C4*(_tmp128 + _tmp198)
-    _tmp265 = C4*(_tmp199 + _tmp79)
-    _tmp266 = C4*(_tmp129 + _tmp200)
-    _tmp267 = C4*(_tmp201 + _tmp84)
-    _tmp268 = C4*(_tmp175 + _tmp69)
-    _tmp269 = _tmp262 - _tmp40*_tmp70
-    _tmp270 = _tmp268 - _tmp40*_tmp69
-    _tmp271 = _tmp263 - _tmp127*_tmp40
-    _tmp272 = _tmp264 - _tmp128*_tmp40
-    _tmp273 = _tmp265 - _tmp40*_tmp79
-    _tmp274 = _tmp266 - _tmp129*_tmp40
-    _tmp275 = _tmp267 - _tmp40*_tmp84
-    _tmp276 = _tmp256 - _tmp151*_tmp40
-    _tmp277 = _tmp257 - _tmp152*_tmp40
-    _tmp278 = _tmp258 - _tmp153*_tmp40
-    _tmp279 = _tmp259 - _tmp154*_tmp40
-    _tmp280 = _tmp260 - _tmp155*_tmp40
-    _tmp281 = _tmp261 - _tmp156*_tmp40
-    _tmp282 = _tmp137*_tmp40 + _tmp255
-    _tmp283 = _tmp37*_tmp40 - _tmp248
-    _tmp284 = _tmp249 - _tmp158*_tmp40
-    _tmp285 = _tmp250 - _tmp40*_tmp65
-    _tmp286 = _tmp252 + _tmp40*_tmp57
-    _tmp287 = _tmp253 - _tmp40*_tmp60
-    _tmp288 = _tmp254 - _tmp40*_tmp50
-    _tmp289 = _tmp248 - _tmp37*_tmp39
-    _tmp290 = _tmp249 + _tmp39*_tmp61
-    _tmp291 = _tmp250 - _tmp39*_tmp64
-    _tmp292 = -_tmp39*_tmp58
-    _tmp293 = _tmp252 + _tmp292
-    _tmp294 = _tmp253 - _tmp157*_tmp39
-    _tmp295 = _tmp254 - _tmp292
-    _tmp296 = _tmp255 - _tmp189*_tmp39
-    _tmp297 = _tmp256 - _tmp190*_tmp39
-    _tmp298 = _tmp257 - _tmp191*_tmp39
-    _tmp299 = _tmp258 - _tmp192*_tmp39
-    _tmp300 = _tmp259 - _tmp193*_tmp39
-    _tmp301 = _tmp260 - _tmp194*_tmp39
-    _tmp302 = _tmp261 - _tmp195*_tmp39
-    _tmp303 = _tmp262 - _tmp196*_tmp39
-    _tmp304 = _tmp263 - _tmp197*_tmp39
-    _tmp305 = _tmp264 - _tmp198*_tmp39
-    _tmp306 = _tmp265 - _tmp199*_tmp39
-    _tmp307 = _tmp266 - _tmp200*_tmp39
-    _tmp308 = _tmp267 - _tmp201*_tmp39
-    _tmp309 = _tmp268 - _tmp175*_tmp39
-    _tmp310 = (0.0203)*_tmp64 - _tmp248
-    _tmp311 = _tmp289 - 0.0203*_tmp65
-    _tmp312 = (0.0203)*_tmp171 + _tmp303
-    _tmp313 = (0.0203)*_tmp172 + _tmp309
-    _tmp314 = (0.0203)*_tmp173 + _tmp296
-    _tmp315 = (0.0203)*_tmp174 + _tmp297
-    _tmp316 = (0.0203)*_tmp242 + _tmp42
-    _tmp317 = (0.0203)*_tmp243 - _tmp41
-    _tmp318 = (0.0203)*_tmp247 - _tmp202
-    _tmp319 = (0.0203)*_tmp244 - _tmp209
-    _tmp320 = (0.0203)*_tmp245 - _tmp215
-    _tmp321 = (0.0203)*_tmp246 - _tmp175
-    _tmp322 = _tmp18 - _tmp17
-    _tmp323 = _tmp17 - _tmp16
-    _tmp324 = -_tmp36*q3
-    _tmp325 = _tmp216 - _tmp20*q3
-    _tmp326 = _tmp217 - _tmp32
-    _tmp327 = -_tmp28*q3
-    _tmp328 = _tmp283 - _tmp242*q3
-    _tmp329 = _tmp248 - _tmp243*q3
-    _tmp330 = _tmp282 - _tmp244*q3
-    _tmp331 = _tmp276 - _tmp245*q3
-    _tmp332 = _tmp269 - _tmp246*q3
-    _tmp333 = _tmp270 - _tmp247*q3
-    _tmp334 = _tmp220 + _tmp35*q3
-    _tmp335 = _tmp223 + _tmp25*q3
-    _tmp336 = _tmp219 + _tmp29
-    _tmp337 = _tmp221 + _tmp27*q3
-    _tmp338 = _tmp236*q3 + _tmp312
-    _tmp339 = _tmp237*q3 + _tmp313
-    _tmp340 = _tmp238*q3 + _tmp314
-    _tmp341 = _tmp239*q3 + _tmp315
-    _tmp342 = _tmp240*q3 + _tmp310
-    _tmp343 = _tmp241*q3 + _tmp311
-    _tmp344 = C2*(_tmp36 - _tmp37)
-    _tmp345 = C2*_tmp20
-    _tmp346 = C2*_tmp22 + _tmp345
-    _tmp347 = C2*_tmp23
-    _tmp348 = -C2*_tmp21 - _tmp347
-    _tmp349 = C2*(_tmp24 + _tmp28)
-    _tmp350 = C2*(_tmp242 + _tmp64)
-    _tmp351 = C2*(_tmp243 - _tmp65)
-    _tmp352 = C2*(_tmp173 + _tmp244)
-    _tmp353 = C2*(_tmp174 + _tmp245)
-    _tmp354 = C2*(_tmp171 + _tmp246)
-    _tmp355 = C2*(_tmp172 + _tmp247)
-    _tmp356 = C2*_tmp22
-    _tmp357 = _tmp345 + _tmp356
-    _tmp358 = C2*_tmp21
-    _tmp359 = -_tmp347 - _tmp358
-    _tmp360 = _tmp350 - _tmp5*_tmp64
-    _tmp361 = _tmp351 + _tmp5*_tmp65
-    _tmp362 = _tmp354 - _tmp171*_tmp5
-    _tmp363 = _tmp355 - _tmp172*_tmp5
-    _tmp364 = _tmp352 - _tmp173*_tmp5
-    _tmp365 = _tmp353 - _tmp174*_tmp5
-    _tmp366 = _tmp344 + _tmp37*_tmp5
-    _tmp367 = _tmp346 - _tmp22*_tmp5
-    _tmp368 = _tmp23*_tmp5
-    _tmp369 = _tmp348 + _tmp368
-    _tmp370 = _tmp349 - _tmp24*_tmp5
-    _tmp371 = _tmp357 - _tmp22*_tmp5
-    _tmp372 = _tmp359 + _tmp368
-    _tmp373 = -C2*_tmp2
-    _tmp374 = C2*_tmp227 + _tmp356
-    _tmp375 = C2*(-_tmp25 - _tmp26)
-    _tmp376 = -C2*_tmp12
-    _tmp377 = -C2*_tmp14 - _tmp376
-    _tmp378 = C2*_tmp322 + _tmp358
-    _tmp379 = C2*_tmp15 + _tmp376
-    _tmp380 = C2*(_tmp334 - _tmp225)
-    _tmp381 = C2*(_tmp335 - _tmp224)
-    _tmp382 = C2*(_tmp336 - _tmp228)
-    _tmp383 = C2*(_tmp337 - _tmp226)
-    _tmp384 = C2*(_tmp338 - _tmp321)
-    _tmp385 = C2*(_tmp339 - _tmp318)
-    _tmp386 = C2*(_tmp340 - _tmp319)
-    _tmp387 = C2*(_tmp341 - _tmp320)
-    _tmp388 = C2*(_tmp342 - _tmp316)
-    _tmp389 = C2*(_tmp343 - _tmp317)
-    _tmp390 = C2*(_tmp290 - _tmp63)
-    _tmp391 = C2*(_tmp291 - _tmp159)
-    _tmp392 = C2*(_tmp293 - _tmp51)
-    _tmp393 = C2*(_tmp294 - _tmp160)
-    _tmp394 = C2*(_tmp295 - _tmp56)
-    _tmp395 = C2*(_tmp210 + _tmp298)
-    _tmp396 = C2*(_tmp211 + _tmp299)
-    _tmp397 = C2*(_tmp212 + _tmp300)
-    _tmp398 = C2*(_tmp213 + _tmp301)
-    _tmp399 = C2*(_tmp214 + _tmp302)
-    _tmp400 = C2*(_tmp203 + _tmp304)
-    _tmp401 = C2*(_tmp204 + _tmp305)
-    _tmp402 = C2*(_tmp206 + _tmp306)
-    _tmp403 = C2*(_tmp207 + _tmp307)
-    _tmp404 = C2*(_tmp208 + _tmp308)
-    _tmp405 = _tmp2*_tmp4 + _tmp373
-    _tmp406 = _tmp374 - _tmp22*_tmp4
-    _tmp407 = _tmp25*_tmp4 + _tmp375
-    _tmp408 = -_tmp12*_tmp4
-    _tmp409 = _tmp377 + _tmp408
-    _tmp410 = _tmp378 - _tmp322*_tmp4
-    _tmp411 = _tmp379 - _tmp408
-    _tmp412 = _tmp380 - _tmp334*_tmp4
-    _tmp413 = _tmp381 - _tmp335*_tmp4
-    _tmp414 = _tmp382 - _tmp336*_tmp4
-    _tmp415 = _tmp383 - _tmp337*_tmp4
-    _tmp416 = _tmp384 - _tmp338*_tmp4
-    _tmp417 = _tmp385 - _tmp339*_tmp4
-    _tmp418 = _tmp386 - _tmp340*_tmp4
-    _tmp419 = _tmp387 - _tmp341*_tmp4
-    _tmp420 = _tmp388 - _tmp342*_tmp4
-    _tmp421 = _tmp389 - _tmp343*_tmp4
-    _tmp422 = _tmp390 - _tmp290*_tmp4
-    _tmp423 = _tmp391 - _tmp291*_tmp4
-    _tmp424 = _tmp392 - _tmp293*_tmp4
-    _tmp425 = _tmp393 - _tmp294*_tmp4
-    _tmp426 = _tmp394 - _tmp295*_tmp4
-    _tmp427 = _tmp395 - _tmp298*_tmp4
-    _tmp428 = _tmp396 - _tmp299*_tmp4
-    _tmp429 = _tmp397 - _tmp300*_tmp4
-    _tmp430 = _tmp398 - _tmp301*_tmp4
-    _tmp431 = _tmp399 - _tmp302*_tmp4
-    _tmp432 = _tmp400 - _tmp304*_tmp4
-    _tmp433 = _tmp401 - _tmp305*_tmp4
-    _tmp434 = _tmp402 - _tmp306*_tmp4
-    _tmp435 = _tmp403 - _tmp307*_tmp4
-    _tmp436 = _tmp404 - _tmp308*_tmp4
-    _tmp437 = -0.154*_tmp360 - _tmp420
-    _tmp438 = -0.154*_tmp361 - _tmp421
-    _tmp439 = -0.154*_tmp362 - _tmp416
-    _tmp440 = -0.154*_tmp363 - _tmp417
-    _tmp441 = -0.154*_tmp364 - _tmp418
-    _tmp442 = -0.154*_tmp365 - _tmp419
-    _tmp443 = -0.154*_tmp366 - _tmp412
-    _tmp444 = -0.154*_tmp367 - _tmp413
-    _tmp445 = -0.154*_tmp369 - _tmp414
-    _tmp446 = -0.154*_tmp370 - _tmp415
-    _tmp447 = -0.154*_tmp371 - _tmp373
-    _tmp448 = -0.154*_tmp372 - _tmp405
+    _tmp121 = -0.154*C2
+    _tmp122 = (0.154)*S2
+    _tmp123 = _tmp121*_tmp20
+    _tmp124 = C2*_tmp2 + _tmp122*_tmp22 + _tmp123
+    _tmp125 = _tmp122*_tmp23
+    _tmp126 = S2*_tmp2 - _tmp121*_tmp21 - _tmp125
+    _tmp127 = _tmp18 - _tmp16
+    _tmp128 = -C2*_tmp127 - S2*_tmp22
+    _tmp129 = _tmp17 - _tmp16
+    _tmp130 = C2*_tmp26 + S2*_tmp25
+    _tmp131 = -S2*_tmp12
+    _tmp132 = C2*_tmp14 + _tmp131
+    _tmp133 = _tmp18 - _tmp17
+    _tmp134 = -C2*_tmp21 - S2*_tmp133
+    _tmp135 = -C2*_tmp15 - _tmp131
+    _tmp136 = (0.00041209)*_tmp13 - 0.00041209*_tmp12 - 0.0203*_tmp34
+    _tmp137 = (0.0203)*_tmp33 - 0.00041209*_tmp14 - 0.00041209*_tmp15
+    _tmp138 = -_tmp36*q3
+    _tmp139 = _tmp136 + _tmp35*q3
+    _tmp140 = C2*_tmp137 - S2*_tmp139 + _tmp121*_tmp36 - _tmp122*_tmp37
+    _tmp141 = (0.0406)*_tmp13 - 0.0406*_tmp12 - _tmp34
+    _tmp142 = _tmp33 - 0.0406*_tmp14 - 0.0406*_tmp15
+    _tmp143 = -_tmp28*q3
+    _tmp144 = _tmp141 + _tmp27*q3
+    _tmp145 = C2*_tmp142 - S2*_tmp144 + _tmp121*_tmp28 + _tmp122*_tmp24
+    _tmp146 = (0.0203)*_tmp12 - 0.0203*_tmp13 + _tmp34
+    _tmp147 = (0.0203)*_tmp19
+    _tmp148 = _tmp147 + (0.0203)*q2_dd
+    _tmp149 = (0.0203)*_tmp18 + _tmp31
+    _tmp150 = (0.0203)*_tmp16 - _tmp149
+    _tmp151 = _tmp146 - _tmp20*q3
+    _tmp152 = _tmp148 + _tmp25*q3
+    _tmp153 = C2*_tmp150 - S2*_tmp152 + _tmp122*_tmp22 + _tmp123
+    _tmp154 = (0.0203)*_tmp14 + (0.0203)*_tmp15 - _tmp33
+    _tmp155 = _tmp149 - 0.0203*_tmp17
+    _tmp156 = (0.0203)*q2_dd - _tmp147
+    _tmp157 = _tmp154 - _tmp32
+    _tmp158 = _tmp155 + _tmp29
+    _tmp159 = C2*_tmp156 - S2*_tmp158 - _tmp121*_tmp21 - _tmp125
+    _tmp160 = S4*q3
+    _tmp161 = C4*q3
+    _tmp162 = -S2*q3
+    _tmp163 = (0.0203)*C2 + _tmp121
+    _tmp164 = (0.0203)*S2 - _tmp122
+    _tmp165 = C4*(_tmp162 + _tmp163)
+    _tmp166 = _tmp165 - _tmp163*_tmp39
+    _tmp167 = _tmp162*_tmp40 + _tmp165
+    _tmp168 = -S2*S4
+    _tmp169 = -C4*S2
+    _tmp170 = _tmp160*_tmp59 - S4*_tmp37 + _tmp161*_tmp61
+    _tmp171 = C2*_tmp42 - _tmp164*_tmp64 + _tmp166*_tmp59 + _tmp167*_tmp61 - _tmp169*_tmp37
+    _tmp172 = _tmp160*_tmp60 - C4*_tmp37 + _tmp161*_tmp62
+    _tmp173 = _tmp164*_tmp65 - C2*_tmp41 + _tmp166*_tmp60 + _tmp167*_tmp62 + _tmp168*_tmp37
+    _tmp174 = _tmp53 - _tmp55
+    _tmp175 = C4*_tmp61 + S4*_tmp174
+    _tmp176 = C2*_tmp63 - _tmp168*_tmp61 + _tmp169*_tmp174
+    _tmp177 = _tmp53 - _tmp54
+    _tmp178 = S4*_tmp65 - C4*_tmp64
+    _tmp179 = C2*_tmp177 + _tmp168*_tmp64 + _tmp169*_tmp65
+    _tmp180 = C4*_tmp58
+    _tmp181 = -S4*_tmp57 - _tmp180
+    _tmp182 = _tmp168*_tmp58
+    _tmp183 = C2*_tmp51 - _tmp169*_tmp57 + _tmp182
+    _tmp184 = _tmp55 - _tmp54
+    _tmp185 = -_tmp50 - _tmp57
+    _tmp186 = S4*_tmp60 - C4*_tmp184
+    _tmp187 = C2*_tmp185 + _tmp168*_tmp184 + _tmp169*_tmp60
+    _tmp188 = S4*_tmp50 + _tmp180
+    _tmp189 = C2*_tmp56 + _tmp169*_tmp50 - _tmp182
+    _tmp190 = C5*(_tmp87 + _tmp89)
+    _tmp191 = _tmp190 - _tmp68*_tmp89
+    _tmp192 = _tmp190 - _tmp67*_tmp87
+    _tmp193 = S5*_tmp42
+    _tmp194 = -C5*_tmp42
+    _tmp195 = S4*_tmp70 - C4*_tmp193 + _tmp160*_tmp191 + _tmp161*_tmp91
+    _tmp196 = _tmp166*_tmp191 - C2*_tmp194 - _tmp164*_tmp192 + _tmp167*_tmp91 + _tmp168*_tmp193 + _tmp169*_tmp70
+    _tmp197 = C5*(-_tmp88 - _tmp90)
+    _tmp198 = _tmp197 + _tmp68*_tmp90
+    _tmp199 = _tmp197 + _tmp67*_tmp88
+    _tmp200 = S4*_tmp69 - C4*_tmp194 + _tmp160*_tmp198 - _tmp161*_tmp92
+    _tmp201 = C2*_tmp193 - _tmp164*_tmp199 + _tmp166*_tmp198 - _tmp167*_tmp92 + _tmp168*_tmp194 + _tmp169*_tmp69
+    _tmp202 = _tmp83 - _tmp81
+    _tmp203 = _tmp77 - _tmp86
+    _tmp204 = C5*(_tmp202 + _tmp89)
+    _tmp205 = _tmp204 - _tmp202*_tmp68
+    _tmp206 = _tmp204 - _tmp67*_tmp89
+    _tmp207 = S4*_tmp203 - C4*_tmp205
+    _tmp208 = _tmp168*_tmp205 - C2*_tmp206 + _tmp169*_tmp203
+    _tmp209 = _tmp82 - _tmp81
+    _tmp210 = C5*(_tmp91 - _tmp92)
+    _tmp211 = _tmp210 + _tmp68*_tmp92
+    _tmp212 = _tmp210 - _tmp67*_tmp91
+    _tmp213 = S4*_tmp209 - C4*_tmp211
+    _tmp214 = _tmp168*_tmp211 - C2*_tmp212 + _tmp169*_tmp209
+    _tmp215 = C5*(_tmp86 - _tmp85)
+    _tmp216 = _tmp215 + _tmp68*_tmp85
+    _tmp217 = -_tmp67*_tmp86
+    _tmp218 = _tmp215 + _tmp217
+    _tmp219 = S4*_tmp79 - C4*_tmp216
+    _tmp220 = _tmp168*_tmp216 - C2*_tmp218 + _tmp169*_tmp79
+    _tmp221 = _tmp83 - _tmp82
+    _tmp222 = -_tmp78 - _tmp85
+    _tmp223 = C5*(_tmp221 + _tmp88)
+    _tmp224 = _tmp223 - _tmp68*_tmp88
+    _tmp225 = _tmp223 - _tmp221*_tmp67
+    _tmp226 = S4*_tmp222 - C4*_tmp224
+    _tmp227 = _tmp168*_tmp224 - C2*_tmp225 + _tmp169*_tmp222
+    _tmp228 = C5*(_tmp78 - _tmp86)
+    _tmp229 = _tmp228 - _tmp68*_tmp78
+    _tmp230 = _tmp228 - _tmp217
+    _tmp231 = S4*_tmp84 - C4*_tmp229
+    _tmp232 = _tmp168*_tmp229 - C2*_tmp230 + _tmp169*_tmp84
+    _tmp233 = C6*(_tmp114 + _tmp117)
+    _tmp234 = _tmp233 - _tmp117*_tmp95
+    _tmp235 = _tmp233 - _tmp114*_tmp94
+    _tmp236 = -S6*_tmp70
+    _tmp237 = C6*_tmp70
+    _tmp238 = C5*(_tmp119 + _tmp234)
+    _tmp239 = _tmp238 - _tmp119*_tmp68
+    _tmp240 = _tmp238 - _tmp234*_tmp67
+    _tmp241 = C5*(_tmp236 - _tmp97)
+    _tmp242 = _tmp241 + _tmp68*_tmp97
+    _tmp243 = _tmp241 - _tmp236*_tmp67
+    _tmp244 = S4*_tmp237 - C4*_tmp242 + _tmp160*_tmp239 + _tmp161*_tmp235
+    _tmp245 = _tmp166*_tmp239 - C2*_tmp243 - _tmp164*_tmp240 + _tmp167*_tmp235 + _tmp168*_tmp242 + _tmp169*_tmp237
+    _tmp246 = C6*(_tmp118 - _tmp115)
+    _tmp247 = _tmp246 - _tmp118*_tmp95
+    _tmp248 = _tmp115*_tmp94 + _tmp246
+    _tmp249 = C5*(_tmp247 - _tmp120)
+    _tmp250 = _tmp120*_tmp68 + _tmp249
+    _tmp251 = _tmp249 - _tmp247*_tmp67
+    _tmp252 = C5*(_tmp96 - _tmp237)
+    _tmp253 = _tmp252 - _tmp68*_tmp96
+    _tmp254 = _tmp237*_tmp67 + _tmp252
+    _tmp255 = S4*_tmp236 - C4*_tmp253 + _tmp160*_tmp250 + _tmp161*_tmp248
+    _tmp256 = _tmp166*_tmp250 - C2*_tmp254 - _tmp164*_tmp251 + _tmp167*_tmp248 + _tmp168*_tmp253 + _tmp169*_tmp236
+    _tmp257 = C6*(_tmp104 + _tmp112)
+    _tmp258 = _tmp112*_tmp95
+    _tmp259 = _tmp257 - _tmp258
+    _tmp260 = _tmp257 - _tmp104*_tmp94
+    _tmp261 = C5*(_tmp111 + _tmp259)
+    _tmp262 = _tmp261 - _tmp111*_tmp68
+    _tmp263 = _tmp261 - _tmp259*_tmp67
+    _tmp264 = S4*_tmp260 - C4*_tmp262
+    _tmp265 = _tmp168*_tmp262 - C2*_tmp263 + _tmp169*_tmp260
+    _tmp266 = _tmp108 - _tmp109
+    _tmp267 = C6*(_tmp119 + _tmp120)
+    _tmp268 = _tmp267 - _tmp120*_tmp95
+    _tmp269 = _tmp267 - _tmp119*_tmp94
+    _tmp270 = C5*(_tmp268 - _tmp266)
+    _tmp271 = _tmp266*_tmp68 + _tmp270
+    _tmp272 = _tmp270 - _tmp268*_tmp67
+    _tmp273 = S4*_tmp269 - C4*_tmp271
+    _tmp274 = _tmp168*_tmp271 - C2*_tmp272 + _tmp169*_tmp269
+    _tmp275 = _tmp110 - _tmp108
+    _tmp276 = _tmp104 - _tmp113
+    _tmp277 = C6*(_tmp117 + _tmp275)
+    _tmp278 = _tmp277 - _tmp275*_tmp95
+    _tmp279 = _tmp277 - _tmp117*_tmp94
+    _tmp280 = C5*(_tmp278 - _tmp276)
+    _tmp281 = _tmp276*_tmp68 + _tmp280
+    _tmp282 = _tmp280 - _tmp278*_tmp67
+    _tmp283 = S4*_tmp279 - C4*_tmp281
+    _tmp284 = _tmp168*_tmp281 - C2*_tmp282 + _tmp169*_tmp279
+    _tmp285 = _tmp109 - _tmp110
+    _tmp286 = C6*(_tmp115 + _tmp285)
+    _tmp287 = _tmp286 - _tmp115*_tmp95
+    _tmp288 = _tmp286 - _tmp285*_tmp94
+    _tmp289 = C5*(_tmp287 - _tmp116)
+    _tmp290 = _tmp116*_tmp68 + _tmp289
+    _tmp291 = _tmp289 - _tmp287*_tmp67
+    _tmp292 = S4*_tmp288 - C4*_tmp290
+    _tmp293 = _tmp168*_tmp290 - C2*_tmp291 + _tmp169*_tmp288
+    _tmp294 = C6*(_tmp113 - _tmp112)
+    _tmp295 = _tmp258 + _tmp294
+    _tmp296 = _tmp294 - _tmp113*_tmp94
+    _tmp297 = C5*(_tmp295 - _tmp106)
+    _tmp298 = _tmp106*_tmp68 + _tmp297
+    _tmp299 = _tmp297 - _tmp295*_tmp67
+    _tmp300 = S4*_tmp296 - C4*_tmp298
+    _tmp301 = _tmp168*_tmp298 - C2*_tmp299 + _tmp169*_tmp296
     out = numpy.empty(q.shape[1:] + (6, 49))
     out[..., 0, 0] = q1_dd
     out[..., 0, 1] = q1_d
     out[..., 0, 2] = numpy.sign(q1_d)
-    out[..., 0, 3] = _tmp447
-    out[..., 0, 4] = _tmp448
-    out[..., 0, 5] = -_tmp406
-    out[..., 0, 6] = -_tmp407
-    out[..., 0, 7] = -_tmp409
-    out[..., 0, 8] = -_tmp410
-    out[..., 0, 9] = -_tmp411
+    out[..., 0, 3] = _tmp124
+    out[..., 0, 4] = _tmp126
+    out[..., 0, 5] = _tmp128
+    out[..., 0, 6] = _tmp130
+    out[..., 0, 7] = _tmp132
+    out[..., 0, 8] = _tmp134
+    out[..., 0, 9] = _tmp135
     out[..., 0, 10] = 0
     out[..., 0, 11] = 0
-    out[..., 0, 12] = _tmp443
-    out[..., 0, 13] = _tmp446
-    out[..., 0, 14] = _tmp444
-    out[..., 0, 15] = _tmp445
+    out[..., 0, 12] = _tmp140
+    out[..., 0, 13] = _tmp145
+    out[..., 0, 14] = _tmp153
+    out[..., 0, 15] = _tmp159
     out[..., 0, 16] = 0
     out[..., 0, 17] = 0
     out[..., 0, 18] = 0
-    out[..., 0, 19] = _tmp437
-    out[..., 0, 20] = _tmp438
-    out[..., 0, 21] = -_tmp422
-    out[..., 0, 22] = -_tmp423
-    out[..., 0, 23] = -_tmp424
-    out[..., 0, 24] = -_tmp425
-    out[..., 0, 25] = -_tmp426
+    out[..., 0, 19] = _tmp171
+    out[..., 0, 20] = _tmp173
+    out[..., 0, 21] = _tmp176
+    out[..., 0, 22] = _tmp179
+    out[..., 0, 23] = _tmp183
+    out[..., 0, 24] = _tmp187
+    out[..., 0, 25] = _tmp189
     out[..., 0, 26] = 0
     out[..., 0, 27] = 0
     out[..., 0, 28] = 0
-    out[..., 0, 29] = _tmp439
-    out[..., 0, 30] = _tmp440
-    out[..., 0, 31] = -_tmp432
-    out[..., 0, 32] = -_tmp433
-    out[..., 0, 33] = -_tmp434
-    out[..., 0, 34] = -_tmp435
-    out[..., 0, 35] = -_tmp436
+    out[..., 0, 29] = _tmp196
+    out[..., 0, 30] = _tmp201
+    out[..., 0, 31] = _tmp208
+    out[..., 0, 32] = _tmp214
+    out[..., 0, 33] = _tmp220
+    out[..., 0, 34] = _tmp227
+    out[..., 0, 35] = _tmp232
     out[..., 0, 36] = 0
     out[..., 0, 37] = 0
     out[..., 0, 38] = 0
-    out[..., 0, 39] = _tmp441
-    out[..., 0, 40] = _tmp442
-    out[..., 0, 41] = -_tmp427
-    out[..., 0, 42] = -_tmp428
-    out[..., 0, 43] = -_tmp429
-    out[..., 0, 44] = -_tmp430
-    out[..., 0, 45] = -_tmp431
+    out[..., 0, 39] = _tmp245
+    out[..., 0, 40] = _tmp256
+    out[..., 0, 41] = _tmp265
+    out[..., 0, 42] = _tmp274
+    out[..., 0, 43] = _tmp284
+    out[..., 0, 44] = _tmp293
+    out[..., 0, 45] = _tmp301
     out[..., 0, 46] = 0
     out[..., 0, 47] = 0
     out[..., 0, 48] = 0
@@ -10209,46 +10062,46 @@ def _regressor(q, qd, qdd, P):
     out[..., 1, 3] = _tmp7
     out[..., 1, 4] = _tmp6
     out[..., 1, 5] = _tmp24
-    out[..., 1, 6] = _tmp323
+    out[..., 1, 6] = _tmp129
     out[..., 1, 7] = q2_dd
     out[..., 1, 8] = _tmp28
     out[..., 1, 9] = _tmp19
     out[..., 1, 10] = q2_d
     out[..., 1, 11] = numpy.sign(q2_d)
-    out[..., 1, 12] = -_tmp324
-    out[..., 1, 13] = -_tmp327
-    out[..., 1, 14] = -_tmp325
-    out[..., 1, 15] = -_tmp326
+    out[..., 1, 12] = -_tmp138
+    out[..., 1, 13] = -_tmp143
+    out[..., 1, 14] = -_tmp151
+    out[..., 1, 15] = -_tmp157
     out[..., 1, 16] = 0
     out[..., 1, 17] = 0
     out[..., 1, 18] = 0
-    out[..., 1, 19] = -_tmp328
-    out[..., 1, 20] = -_tmp329
-    out[..., 1, 21] = -_tmp284
-    out[..., 1, 22] = -_tmp285
-    out[..., 1, 23] = -_tmp286
-    out[..., 1, 24] = -_tmp287
-    out[..., 1, 25] = -_tmp288
+    out[..., 1, 19] = _tmp170
+    out[..., 1, 20] = _tmp172
+    out[..., 1, 21] = _tmp175
+    out[..., 1, 22] = _tmp178
+    out[..., 1, 23] = _tmp181
+    out[..., 1, 24] = _tmp186
+    out[..., 1, 25] = _tmp188
     out[..., 1, 26] = 0
     out[..., 1, 27] = 0
     out[..., 1, 28] = 0
-    out[..., 1, 29] = -_tmp332
-    out[..., 1, 30] = -_tmp333
-    out[..., 1, 31] = -_tmp271
-    out[..., 1, 32] = -_tmp272
-    out[..., 1, 33] = -_tmp273
-    out[..., 1, 34] = -_tmp274
-    out[..., 1, 35] = -_tmp275
+    out[..., 1, 29] = _tmp195
+    out[..., 1, 30] = _tmp200
+    out[..., 1, 31] = _tmp207
+    out[..., 1, 32] = _tmp213
+    out[..., 1, 33] = _tmp219
+    out[..., 1, 34] = _tmp226
+    out[..., 1, 35] = _tmp231
     out[..., 1, 36] = 0
     out[..., 1, 37] = 0
     out[..., 1, 38] = 0
-    out[..., 1, 39] = -_tmp330
-    out[..., 1, 40] = -_tmp331
-    out[..., 1, 41] = -_tmp277
-    out[..., 1, 42] = -_tmp278
-    out[..., 1, 43] = -_tmp279
-    out[..., 1, 44] = -_tmp280
-    out[..., 1, 45] = -_tmp281
+    out[..., 1, 39] = _tmp244
+    out[..., 1, 40] = _tmp255
+    out[..., 1, 41] = _tmp264
+    out[..., 1, 42] = _tmp273
+    out[..., 1, 43] = _tmp283
+    out[..., 1, 44] = _tmp292
+    out[..., 1, 45] = _tmp300
     out[..., 1, 46] = 0
     out[..., 1, 47] = 0
     out[..., 1, 48] = 0
@@ -10281,8 +10134,8 @@ def _regressor(q, qd, qdd, P):
     out[..., 2, 26] = 0
     out[..., 2, 27] = 0
     out[..., 2, 28] = 0
-    out[..., 2, 29] = -_tmp171
-    out[..., 2, 30] = -_tmp172
+    out[..., 2, 29] = -_tmp192
+    out[..., 2, 30] = -_tmp199
     out[..., 2, 31] = 0
     out[..., 2, 32] = 0
     out[..., 2, 33] = 0
@@ -10291,8 +10144,8 @@ def _regressor(q, qd, qdd, P):
     out[..., 2, 36] = 0
     out[..., 2, 37] = 0
     out[..., 2, 38] = 0
-    out[..., 2, 39] = -_tmp173
-    out[..., 2, 40] = -_tmp174
+    out[..., 2, 39] = -_tmp240
+    out[..., 2, 40] = -_tmp251
     out[..., 2, 41] = 0
     out[..., 2, 42] = 0
     out[..., 2, 43] = 0
@@ -10323,30 +10176,30 @@ def _regressor(q, qd, qdd, P):
     out[..., 3, 19] = _tmp42
     out[..., 3, 20] = -_tmp41
     out[..., 3, 21] = _tmp63
-    out[..., 3, 22] = _tmp159
+    out[..., 3, 22] = _tmp177
     out[..., 3, 23] = _tmp51
-    out[..., 3, 24] = _tmp160
+    out[..., 3, 24] = _tmp185
     out[..., 3, 25] = _tmp56
     out[..., 3, 26] = q4_d
     out[..., 3, 27] = numpy.sign(q4_d)
     out[..., 3, 28] = q4_dd
-    out[..., 3, 29] = -_tmp175
-    out[..., 3, 30] = -_tmp202
-    out[..., 3, 31] = -_tmp203
-    out[..., 3, 32] = -_tmp204
-    out[..., 3, 33] = -_tmp206
-    out[..., 3, 34] = -_tmp207
-    out[..., 3, 35] = -_tmp208
+    out[..., 3, 29] = -_tmp194
+    out[..., 3, 30] = _tmp193
+    out[..., 3, 31] = -_tmp206
+    out[..., 3, 32] = -_tmp212
+    out[..., 3, 33] = -_tmp218
+    out[..., 3, 34] = -_tmp225
+    out[..., 3, 35] = -_tmp230
     out[..., 3, 36] = 0
     out[..., 3, 37] = 0
     out[..., 3, 38] = 0
-    out[..., 3, 39] = -_tmp209
-    out[..., 3, 40] = -_tmp215
-    out[..., 3, 41] = -_tmp210
-    out[..., 3, 42] = -_tmp211
-    out[..., 3, 43] = -_tmp212
-    out[..., 3, 44] = -_tmp213
-    out[..., 3, 45] = -_tmp214
+    out[..., 3, 39] = -_tmp243
+    out[..., 3, 40] = -_tmp254
+    out[..., 3, 41] = -_tmp263
+    out[..., 3, 42] = -_tmp272
+    out[..., 3, 43] = -_tmp282
+    out[..., 3, 44] = -_tmp291
+    out[..., 3, 45] = -_tmp299
     out[..., 3, 46] = 0
     out[..., 3, 47] = 0
     out[..., 3, 48] = 0
@@ -10381,21 +10234,21 @@ def _regressor(q, qd, qdd, P):
     out[..., 4, 28] = 0
     out[..., 4, 29] = _tmp70
     out[..., 4, 30] = _tmp69
-    out[..., 4, 31] = _tmp127
-    out[..., 4, 32] = _tmp128
+    out[..., 4, 31] = _tmp203
+    out[..., 4, 32] = _tmp209
     out[..., 4, 33] = _tmp79
-    out[..., 4, 34] = _tmp129
+    out[..., 4, 34] = _tmp222
     out[..., 4, 35] = _tmp84
     out[..., 4, 36] = q5_d
     out[..., 4, 37] = numpy.sign(q5_d)
     out[..., 4, 38] = q5_dd
-    out[..., 4, 39] = -_tmp137
-    out[..., 4, 40] = _tmp151
-    out[..., 4, 41] = _tmp152
-    out[..., 4, 42] = _tmp153
-    out[..., 4, 43] = _tmp154
-    out[..., 4, 44] = _tmp155
-    out[..., 4, 45] = _tmp156
+    out[..., 4, 39] = _tmp237
+    out[..., 4, 40] = _tmp236
+    out[..., 4, 41] = _tmp260
+    out[..., 4, 42] = _tmp269
+    out[..., 4, 43] = _tmp279
+    out[..., 4, 44] = _tmp288
+    out[..., 4, 45] = _tmp296
     out[..., 4, 46] = 0
     out[..., 4, 47] = 0
     out[..., 4, 48] = 0
@@ -10441,8 +10294,8 @@ def _regressor(q, qd, qdd, P):
     out[..., 5, 39] = _tmp97
     out[..., 5, 40] = -_tmp96
     out[..., 5, 41] = -_tmp111
-    out[..., 5, 42] = _tmp123
-    out[..., 5, 43] = _tmp124
+    out[..., 5, 42] = _tmp266
+    out[..., 5, 43] = _tmp276
     out[..., 5, 44] = _tmp116
     out[..., 5, 45] = _tmp106
     out[..., 5, 46] = q6_d
@@ -10484,9 +10337,9 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp2 = -0.154*_tmp0
     _tmp3 = C2*(_tmp1 - g)
     _tmp4 = C2 - S2
-    _tmp5 = C2 + S2
+    _tmp5 = -C2 - S2
     _tmp6 = _tmp3 + _tmp4*g
-    _tmp7 = _tmp3 - _tmp1*_tmp5
+    _tmp7 = _tmp1*_tmp5 + _tmp3
     _tmp8 = -S2*q1_d
     _tmp9 = -C2*q1_d
     _tmp10 = -S2*q1_dd
@@ -10519,15 +10372,15 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp37 = _tmp34 - 0.0203*_tmp24
     _tmp38 = C4*(_tmp35 + _tmp36)
     _tmp39 = C4 - S4
-    _tmp40 = C4 + S4
+    _tmp40 = -C4 - S4
     _tmp41 = _tmp38 - _tmp36*_tmp39
-    _tmp42 = _tmp38 - _tmp35*_tmp40
+    _tmp42 = _tmp35*_tmp40 + _tmp38
     _tmp43 = C4*(_tmp8 - q2_d)
     _tmp44 = _tmp43 - _tmp39*_tmp8
-    _tmp45 = _tmp40*q2_d + _tmp43
+    _tmp45 = _tmp43 - _tmp40*q2_d
     _tmp46 = C4*(_tmp13 - q2_dd)
     _tmp47 = _tmp46 - _tmp13*_tmp39
-    _tmp48 = _tmp40*q2_dd + _tmp46
+    _tmp48 = _tmp46 - _tmp40*q2_dd
     _tmp49 = _tmp45*q4_d + _tmp47
     _tmp50 = _tmp48 - _tmp44*q4_d
     _tmp51 = q4_dd - _tmp15
@@ -10600,381 +10453,234 @@ def _regressor_scalar(q, qd, qdd, P):
     _tmp118 = -_tmp108 - _tmp110
     _tmp119 = _tmp105 - _tmp112
     _tmp120 = _tmp104 + _tmp113
-    _tmp121 = _tmp109 - _tmp110
-    _tmp122 = _tmp110 - _tmp108
-    _tmp123 = _tmp108 - _tmp109
-    _tmp124 = _tmp104 - _tmp113
-    _tmp125 = _tmp83 - _tmp82
-    _tmp126 = _tmp83 - _tmp81
-    _tmp127 = _tmp77 - _tmp86
-    _tmp128 = _tmp82 - _tmp81
-    _tmp129 = -_tmp78 - _tmp85
-    _tmp130 = C6*_tmp117
-    _tmp131 = C6*_tmp114 + _tmp130
-    _tmp132 = C6*(_tmp118 - _tmp115)
-    _tmp133 = _tmp131 - _tmp117*_tmp95
-    _tmp134 = _tmp132 - _tmp118*_tmp95
-    _tmp135 = _tmp131 - _tmp114*_tmp94
-    _tmp136 = _tmp115*_tmp94 + _tmp132
-    _tmp137 = -C6*_tmp70
-    _tmp138 = C6*_tmp112
-    _tmp139 = C6*_tmp104 + _tmp138
-    _tmp140 = C6*(_tmp119 + _tmp120)
-    _tmp141 = C6*_tmp122 + _tmp130
-    _tmp142 = C6*(_tmp115 + _tmp121)
-    _tmp143 = C6*_tmp113 - _tmp138
-    _tmp144 = -_tmp137 - _tmp70*_tmp95
-    _tmp145 = _tmp112*_tmp95
-    _tmp146 = _tmp139 - _tmp145
-    _tmp147 = _tmp140 - _tmp120*_tmp95
-    _tmp148 = _tmp141 - _tmp122*_tmp95
-    _tmp149 = _tmp142 - _tmp115*_tmp95
-    _tmp150 = _tmp143 + _tmp145
-    _tmp151 = _tmp137 + _tmp70*_tmp94
-    _tmp152 = _tmp139 - _tmp104*_tmp94
-    _tmp153 = _tmp140 - _tmp119*_tmp94
-    _tmp154 = _tmp141 - _tmp117*_tmp94
-    _tmp155 = _tmp142 - _tmp121*_tmp94
-    _tmp156 = _tmp143 - _tmp113*_tmp94
-    _tmp157 = _tmp55 - _tmp54
-    _tmp158 = _tmp53 - _tmp55
-    _tmp159 = _tmp53 - _tmp54
-    _tmp160 = -_tmp50 - _tmp57
-    _tmp161 = C5*_tmp89
-    _tmp162 = C5*_tmp87 + _tmp161
-    _tmp163 = C5*_tmp88
-    _tmp164 = -C5*_tmp90 - _tmp163
-    _tmp165 = C5*(_tmp119 + _tmp133)
-    _tmp166 = C5*(_tmp134 - _tmp120)
-    _tmp167 = _tmp165 - _tmp119*_tmp68
-    _tmp168 = _tmp120*_tmp68 + _tmp166
-    _tmp169 = _tmp162 - _tmp68*_tmp89
-    _tmp170 = _tmp164 + _tmp68*_tmp90
-    _tmp171 = _tmp162 - _tmp67*_tmp87
-    _tmp172 = _tmp164 + _tmp67*_tmp88
-    _tmp173 = _tmp165 - _tmp133*_tmp67
-    _tmp174 = _tmp166 - _tmp134*_tmp67
-    _tmp175 = -C5*_tmp42
-    _tmp176 = C5*_tmp126 + _tmp161
-    _tmp177 = C5*(_tmp91 - _tmp92)
-    _tmp178 = -C5*_tmp86
-    _tmp179 = -C5*_tmp85 - _tmp178
-    _tmp180 = C5*_tmp125 + _tmp163
-    _tmp181 = C5*_tmp78 + _tmp178
-    _tmp182 = C5*(_tmp144 - _tmp97)
-    _tmp183 = C5*(_tmp111 + _tmp146)
-    _tmp184 = C5*(_tmp147 - _tmp123)
-    _tmp185 = C5*(_tmp148 - _tmp124)
-    _tmp186 = C5*(_tmp149 - _tmp116)
-    _tmp187 = C5*(_tmp150 - _tmp106)
-    _tmp188 = C5*(_tmp137 + _tmp96)
-    _tmp189 = _tmp182 + _tmp68*_tmp97
-    _tmp190 = _tmp188 - _tmp68*_tmp96
-    _tmp191 = _tmp183 - _tmp111*_tmp68
-    _tmp192 = _tmp123*_tmp68 + _tmp184
-    _tmp193 = _tmp124*_tmp68 + _tmp185
-    _tmp194 = _tmp116*_tmp68 + _tmp186
-    _tmp195 = _tmp106*_tmp68 + _tmp187
-    _tmp196 = _tmp175 + _tmp42*_tmp68
-    _tmp197 = _tmp176 - _tmp126*_tmp68
-    _tmp198 = _tmp177 + _tmp68*_tmp92
-    _tmp199 = _tmp179 + _tmp68*_tmp85
-    _tmp200 = _tmp180 - _tmp68*_tmp88
-    _tmp201 = _tmp181 - _tmp68*_tmp78
-    _tmp202 = _tmp175 + _tmp42*_tmp67
-    _tmp203 = _tmp176 - _tmp67*_tmp89
-    _tmp204 = _tmp177 - _tmp67*_tmp91
-    _tmp205 = -_tmp67*_tmp86
-    _tmp206 = _tmp179 + _tmp205
-    _tmp207 = _tmp180 - _tmp125*_tmp67
-    _tmp208 = _tmp181 - _tmp205
-    _tmp209 = _tmp182 - _tmp144*_tmp67
-    _tmp210 = _tmp183 - _tmp146*_tmp67
-    _tmp211 = _tmp184 - _tmp147*_tmp67
-    _tmp212 = _tmp185 - _tmp148*_tmp67
-    _tmp213 = _tmp186 - _tmp149*_tmp67
-    _tmp214 = _tmp187 - _tmp150*_tmp67
-    _tmp215 = _tmp188 - _tmp137*_tmp67
-    _tmp216 = (0.0203)*_tmp12 - 0.0203*_tmp13 + _tmp34
-    _tmp217 = (0.0203)*_tmp14 + (0.0203)*_tmp15 - _tmp33
-    _tmp218 = (0.0203)*_tmp18 + _tmp31
-    _tmp219 = _tmp218 - 0.0203*_tmp17
-    _tmp220 = (0.00041209)*_tmp13 - 0.00041209*_tmp12 - 0.0203*_tmp34
-    _tmp221 = (0.0406)*_tmp13 - 0.0406*_tmp12 - _tmp34
-    _tmp222 = (0.0203)*_tmp19
-    _tmp223 = _tmp222 + (0.0203)*q2_dd
-    _tmp224 = (0.0203)*_tmp16 - _tmp218
-    _tmp225 = (0.0203)*_tmp33 - 0.00041209*_tmp14 - 0.00041209*_tmp15
-    _tmp226 = _tmp33 - 0.0406*_tmp14 - 0.0406*_tmp15
-    _tmp227 = _tmp18 - _tmp16
-    _tmp228 = (0.0203)*q2_dd - _tmp222
-    _tmp229 = C4*(_tmp59 + _tmp61)
-    _tmp230 = C4*_tmp60
-    _tmp231 = C4*_tmp62 + _tmp230
-    _tmp232 = C4*(_tmp135 + _tmp167)
-    _tmp233 = C4*(_tmp136 + _tmp168)
-    _tmp234 = C4*(_tmp169 + _tmp91)
-    _tmp235 = C4*(_tmp170 - _tmp92)
-    _tmp236 = _tmp234 - _tmp40*_tmp91
-    _tmp237 = _tmp235 + _tmp40*_tmp92
-    _tmp238 = _tmp232 - _tmp135*_tmp40
-    _tmp239 = _tmp233 - _tmp136*_tmp40
-    _tmp240 = _tmp229 - _tmp40*_tmp61
-    _tmp241 = _tmp231 - _tmp40*_tmp62
-    _tmp242 = _tmp229 - _tmp39*_tmp59
-    _tmp243 = _tmp231 - _tmp39*_tmp60
-    _tmp244 = _tmp232 - _tmp167*_tmp39
-    _tmp245 = _tmp233 - _tmp168*_tmp39
-    _tmp246 = _tmp234 - _tmp169*_tmp39
-    _tmp247 = _tmp235 - _tmp170*_tmp39
-    _tmp248 = C4*_tmp37
-    _tmp249 = C4*(_tmp158 - _tmp61)
-    _tmp250 = C4*(_tmp64 + _tmp65)
-    _tmp251 = -C4*_tmp58
-    _tmp252 = -C4*_tmp57 - _tmp251
-    _tmp253 = C4*_tmp157 + _tmp230
-    _tmp254 = C4*_tmp50 + _tmp251
-    _tmp255 = C4*(_tmp189 - _tmp137)
-    _tmp256 = C4*(_tmp151 + _tmp190)
-    _tmp257 = C4*(_tmp152 + _tmp191)
-    _tmp258 = C4*(_tmp153 + _tmp192)
-    _tmp259 = C4*(_tmp154 + _tmp193)
-    _tmp260 = C4*(_tmp155 + _tmp194)
-    _tmp261 = C4*(_tmp156 + _tmp195)
-    _tmp262 = C4*(_tmp196 + _tmp70)
-    _tmp263 = C4*(_tmp127 + _tmp197)
-    _tmp264 = C4*(_tmp128 + _tmp198)
-    _tmp265 = C4*(_tmp199 + _tmp79)
-    _tmp266 = C4*(_tmp129 + _tmp200)
-    _tmp267 = C4*(_tmp201 + _tmp84)
-    _tmp268 = C4*(_tmp175 + _tmp69)
-    _tmp269 = _tmp262 - _tmp40*_tmp70
-    _tmp270 = _tmp268 - _tmp40*_tmp69
-    _tmp271 = _tmp263 - _tmp127*_tmp40
-    _tmp272 = _tmp264 - _tmp128*_tmp40
-    _tmp273 = _tmp265 - _tmp40*_tmp79
-    _tmp274 = _tmp266 - _tmp129*_tmp40
-    _tmp275 = _tmp267 - _tmp40*_tmp84
-    _tmp276 = _tmp256 - _tmp151*_tmp40
-    _tmp277 = _tmp257 - _tmp152*_tmp40
-    _tmp278 = _tmp258 - _tmp153*_tmp40
-    _tmp279 = _tmp259 - _tmp154*_tmp40
-    _tmp280 = _tmp260 - _tmp155*_tmp40
-    _tmp281 = _tmp261 - _tmp156*_tmp40
-    _tmp282 = _tmp137*_tmp40 + _tmp255
-    _tmp283 = _tmp37*_tmp40 - _tmp248
-    _tmp284 = _tmp249 - _tmp158*_tmp40
-    _tmp285 = _tmp250 - _tmp40*_tmp65
-    _tmp286 = _tmp252 + _tmp40*_tmp57
-    _tmp287 = _tmp253 - _tmp40*_tmp60
-    _tmp288 = _tmp254 - _tmp40*_tmp50
-    _tmp289 = _tmp248 - _tmp37*_tmp39
-    _tmp290 = _tmp249 + _tmp39*_tmp61
-    _tmp291 = _tmp250 - _tmp39*_tmp64
-    _tmp292 = -_tmp39*_tmp58
-    _tmp293 = _tmp252 + _tmp292
-    _tmp294 = _tmp253 - _tmp157*_tmp39
-    _tmp295 = _tmp254 - _tmp292
-    _tmp296 = _tmp255 - _tmp189*_tmp39
-    _tmp297 = _tmp256 - _tmp190*_tmp39
-    _tmp298 = _tmp257 - _tmp191*_tmp39
-    _tmp299 = _tmp258 - _tmp192*_tmp39
-    _tmp300 = _tmp259 - _tmp193*_tmp39
-    _tmp301 = _tmp260 - _tmp194*_tmp39
-    _tmp302 = _tmp261 - _tmp195*_tmp39
-    _tmp303 = _tmp262 - _tmp196*_tmp39
-    _tmp304 = _tmp263 - _tmp197*_tmp39
-    _tmp305 = _tmp264 - _tmp198*_tmp39
-    _tmp306 = _tmp265 - _tmp199*_tmp39
-    _tmp307 = _tmp266 - _tmp200*_tmp39
-    _tmp308 = _tmp267 - _tmp201*_tmp39
-    _tmp309 = _tmp268 - _tmp175*_tmp39
-    _tmp310 = (0.0203)*_tmp64 - _tmp248
-    _tmp311 = _tmp289 - 0.0203*_tmp65
-    _tmp312 = (0.0203)*_tmp171 + _tmp303
-    _tmp313 = (0.0203)*_tmp172 + _tmp309
-    _tmp314 = (0.0203)*_tmp173 + _tmp296
-    _tmp315 = (0.0203)*_tmp174 + _tmp297
-    _tmp316 = (0.0203)*_tmp242 + _tmp42
-    _tmp317 = (0.0203)*_tmp243 - _tmp41
-    _tmp318 = (0.0203)*_tmp247 - _tmp202
-    _tmp319 = (0.0203)*_tmp244 - _tmp209
-    _tmp320 = (0.0203)*_tmp245 - _tmp215
-    _tmp321 = (0.0203)*_tmp246 - _tmp175
-    _tmp322 = _tmp18 - _tmp17
-    _tmp323 = _tmp17 - _tmp16
-    _tmp324 = -_tmp36*q3
-    _tmp325 = _tmp216 - _tmp20*q3
-    _tmp326 = _tmp217 - _tmp32
-    _tmp327 = -_tmp28*q3
-    _tmp328 = _tmp283 - _tmp242*q3
-    _tmp329 = _tmp248 - _tmp243*q3
-    _tmp330 = _tmp282 - _tmp244*q3
-    _tmp331 = _tmp276 - _tmp245*q3
-    _tmp332 = _tmp269 - _tmp246*q3
-    _tmp333 = _tmp270 - _tmp247*q3
-    _tmp334 = _tmp220 + _tmp35*q3
-    _tmp335 = _tmp223 + _tmp25*q3
-    _tmp336 = _tmp219 + _tmp29
-    _tmp337 = _tmp221 + _tmp27*q3
-    _tmp338 = _tmp236*q3 + _tmp312
-    _tmp339 = _tmp237*q3 + _tmp313
-    _tmp340 = _tmp238*q3 + _tmp314
-    _tmp341 = _tmp239*q3 + _tmp315
-    _tmp342 = _tmp240*q3 + _tmp310
-    _tmp343 = _tmp241*q3 + _tmp311
-    _tmp344 = C2*(_tmp36 - _tmp37)
-    _tmp345 = C2*_tmp20
-    _tmp346 = C2*_tmp22 + _tmp345
-    _tmp347 = C2*_tmp23
-    _tmp348 = -C2*_tmp21 - _tmp347
-    _tmp349 = C2*(_tmp24 + _tmp28)
-    _tmp350 = C2*(_tmp242 + _tmp64)
-    _tmp351 = C2*(_tmp243 - _tmp65)
-    _tmp352 = C2*(_tmp173 + _tmp244)
-    _tmp353 = C2*(_tmp174 + _tmp245)
-    _tmp354 = C2*(_tmp171 + _tmp246)
-    _tmp355 = C2*(_tmp172 + _tmp247)
-    _tmp356 = C2*_tmp22
-    _tmp357 = _tmp345 + _tmp356
-    _tmp358 = C2*_tmp21
-    _tmp359 = -_tmp347 - _tmp358
-    _tmp360 = _tmp350 - _tmp5*_tmp64
-    _tmp361 = _tmp351 + _tmp5*_tmp65
-    _tmp362 = _tmp354 - _tmp171*_tmp5
-    _tmp363 = _tmp355 - _tmp172*_tmp5
-    _tmp364 = _tmp352 - _tmp173*_tmp5
-    _tmp365 = _tmp353 - _tmp174*_tmp5
-    _tmp366 = _tmp344 + _tmp37*_tmp5
-    _tmp367 = _tmp346 - _tmp22*_tmp5
-    _tmp368 = _tmp23*_tmp5
-    _tmp369 = _tmp348 + _tmp368
-    _tmp370 = _tmp349 - _tmp24*_tmp5
-    _tmp371 = _tmp357 - _tmp22*_tmp5
-    _tmp372 = _tmp359 + _tmp368
-    _tmp373 = -C2*_tmp2
-    _tmp374 = C2*_tmp227 + _tmp356
-    _tmp375 = C2*(-_tmp25 - _tmp26)
-    _tmp376 = -C2*_tmp12
-    _tmp377 = -C2*_tmp14 - _tmp376
-    _tmp378 = C2*_tmp322 + _tmp358
-    _tmp379 = C2*_tmp15 + _tmp376
-    _tmp380 = C2*(_tmp334 - _tmp225)
-    _tmp381 = C2*(_tmp335 - _tmp224)
-    _tmp382 = C2*(_tmp336 - _tmp228)
-    _tmp383 = C2*(_tmp337 - _tmp226)
-    _tmp384 = C2*(_tmp338 - _tmp321)
-    _tmp385 = C2*(_tmp339 - _tmp318)
-    _tmp386 = C2*(_tmp340 - _tmp319)
-    _tmp387 = C2*(_tmp341 - _tmp320)
-    _tmp388 = C2*(_tmp342 - _tmp316)
-    _tmp389 = C2*(_tmp343 - _tmp317)
-    _tmp390 = C2*(_tmp290 - _tmp63)
-    _tmp391 = C2*(_tmp291 - _tmp159)
-    _tmp392 = C2*(_tmp293 - _tmp51)
-    _tmp393 = C2*(_tmp294 - _tmp160)
-    _tmp394 = C2*(_tmp295 - _tmp56)
-    _tmp395 = C2*(_tmp210 + _tmp298)
-    _tmp396 = C2*(_tmp211 + _tmp299)
-    _tmp397 = C2*(_tmp212 + _tmp300)
-    _tmp398 = C2*(_tmp213 + _tmp301)
-    _tmp399 = C2*(_tmp214 + _tmp302)
-    _tmp400 = C2*(_tmp203 + _tmp304)
-    _tmp401 = C2*(_tmp204 + _tmp305)
-    _tmp402 = C2*(_tmp206 + _tmp306)
-    _tmp403 = C2*(_tmp207 + _tmp307)
-    _tmp404 = C2*(_tmp208 + _tmp308)
-    _tmp405 = _tmp2*_tmp4 + _tmp373
-    _tmp406 = _tmp374 - _tmp22*_tmp4
-    _tmp407 = _tmp25*_tmp4 + _tmp375
-    _tmp408 = -_tmp12*_tmp4
-    _tmp409 = _tmp377 + _tmp408
-    _tmp410 = _tmp378 - _tmp322*_tmp4
-    _tmp411 = _tmp379 - _tmp408
-    _tmp412 = _tmp380 - _tmp334*_tmp4
-    _tmp413 = _tmp381 - _tmp335*_tmp4
-    _tmp414 = _tmp382 - _tmp336*_tmp4
-    _tmp415 = _tmp383 - _tmp337*_tmp4
-    _tmp416 = _tmp384 - _tmp338*_tmp4
-    _tmp417 = _tmp385 - _tmp339*_tmp4
-    _tmp418 = _tmp386 - _tmp340*_tmp4
-    _tmp419 = _tmp387 - _tmp341*_tmp4
-    _tmp420 = _tmp388 - _tmp342*_tmp4
-    _tmp421 = _tmp389 - _tmp343*_tmp4
-    _tmp422 = _tmp390 - _tmp290*_tmp4
-    _tmp423 = _tmp391 - _tmp291*_tmp4
-    _tmp424 = _tmp392 - _tmp293*_tmp4
-    _tmp425 = _tmp393 - _tmp294*_tmp4
-    _tmp426 = _tmp394 - _tmp295*_tmp4
-    _tmp427 = _tmp395 - _tmp298*_tmp4
-    _tmp428 = _tmp396 - _tmp299*_tmp4
-    _tmp429 = _tmp397 - _tmp300*_tmp4
-    _tmp430 = _tmp398 - _tmp301*_tmp4
-    _tmp431 = _tmp399 - _tmp302*_tmp4
-    _tmp432 = _tmp400 - _tmp304*_tmp4
-    _tmp433 = _tmp401 - _tmp305*_tmp4
-    _tmp434 = _tmp402 - _tmp306*_tmp4
-    _tmp435 = _tmp403 - _tmp307*_tmp4
-    _tmp436 = _tmp404 - _tmp308*_tmp4
-    _tmp437 = -0.154*_tmp360 - _tmp420
-    _tmp438 = -0.154*_tmp361 - _tmp421
-    _tmp439 = -0.154*_tmp362 - _tmp416
-    _tmp440 = -0.154*_tmp363 - _tmp417
-    _tmp441 = -0.154*_tmp364 - _tmp418
-    _tmp442 = -0.154*_tmp365 - _tmp419
-    _tmp443 = -0.154*_tmp366 - _tmp412
-    _tmp444 = -0.154*_tmp367 - _tmp413
-    _tmp445 = -0.154*_tmp369 - _tmp414
-    _tmp446 = -0.154*_tmp370 - _tmp415
-    _tmp447 = -0.154*_tmp371 - _tmp373
-    _tmp448 = -0.154*_tmp372 - _tmp405
+    _tmp121 = -0.154*C2
+    _tmp122 = (0.154)*S2
+    _tmp123 = _tmp121*_tmp20
+    _tmp124 = C2*_tmp2 + _tmp122*_tmp22 + _tmp123
+    _tmp125 = _tmp122*_tmp23
+    _tmp126 = S2*_tmp2 - _tmp121*_tmp21 - _tmp125
+    _tmp127 = _tmp18 - _tmp16
+    _tmp128 = -C2*_tmp127 - S2*_tmp22
+    _tmp129 = _tmp17 - _tmp16
+    _tmp130 = C2*_tmp26 + S2*_tmp25
+    _tmp131 = -S2*_tmp12
+    _tmp132 = C2*_tmp14 + _tmp131
+    _tmp133 = _tmp18 - _tmp17
+    _tmp134 = -C2*_tmp21 - S2*_tmp133
+    _tmp135 = -C2*_tmp15 - _tmp131
+    _tmp136 = (0.00041209)*_tmp13 - 0.00041209*_tmp12 - 0.0203*_tmp34
+    _tmp137 = (0.0203)*_tmp33 - 0.00041209*_tmp14 - 0.00041209*_tmp15
+    _tmp138 = -_tmp36*q3
+    _tmp139 = _tmp136 + _tmp35*q3
+    _tmp140 = C2*_tmp137 - S2*_tmp139 + _tmp121*_tmp36 - _tmp122*_tmp37
+    _tmp141 = (0.0406)*_tmp13 - 0.0406*_tmp12 - _tmp34
+    _tmp142 = _tmp33 - 0.0406*_tmp14 - 0.0406*_tmp15
+    _tmp143 = -_tmp28*q3
+    _tmp144 = _tmp141 + _tmp27*q3
+    _tmp145 = C2*_tmp142 - S2*_tmp144 + _tmp121*_tmp28 + _tmp122*_tmp24
+    _tmp146 = (0.0203)*_tmp12 - 0.0203*_tmp13 + _tmp34
+    _tmp147 = (0.0203)*_tmp19
+    _tmp148 = _tmp147 + (0.0203)*q2_dd
+    _tmp149 = (0.0203)*_tmp18 + _tmp31
+    _tmp150 = (0.0203)*_tmp16 - _tmp149
+    _tmp151 = _tmp146 - _tmp20*q3
+    _tmp152 = _tmp148 + _tmp25*q3
+    _tmp153 = C2*_tmp150 - S2*_tmp152 + _tmp122*_tmp22 + _tmp123
+    _tmp154 = (0.0203)*_tmp14 + (0.0203)*_tmp15 - _tmp33
+    _tmp155 = _tmp149 - 0.0203*_tmp17
+    _tmp156 = (0.0203)*q2_dd - _tmp147
+    _tmp157 = _tmp154 - _tmp32
+    _tmp158 = _tmp155 + _tmp29
+    _tmp159 = C2*_tmp156 - S2*_tmp158 - _tmp121*_tmp21 - _tmp125
+    _tmp160 = S4*q3
+    _tmp161 = C4*q3
+    _tmp162 = -S2*q3
+    _tmp163 = (0.0203)*C2 + _tmp121
+    _tmp164 = (0.0203)*S2 - _tmp122
+    _tmp165 = C4*(_tmp162 + _tmp163)
+    _tmp166 = _tmp165 - _tmp163*_tmp39
+    _tmp167 = _tmp162*_tmp40 + _tmp165
+    _tmp168 = -S2*S4
+    _tmp169 = -C4*S2
+    _tmp170 = _tmp160*_tmp59 - S4*_tmp37 + _tmp161*_tmp61
+    _tmp171 = C2*_tmp42 - _tmp164*_tmp64 + _tmp166*_tmp59 + _tmp167*_tmp61 - _tmp169*_tmp37
+    _tmp172 = _tmp160*_tmp60 - C4*_tmp37 + _tmp161*_tmp62
+    _tmp173 = _tmp164*_tmp65 - C2*_tmp41 + _tmp166*_tmp60 + _tmp167*_tmp62 + _tmp168*_tmp37
+    _tmp174 = _tmp53 - _tmp55
+    _tmp175 = C4*_tmp61 + S4*_tmp174
+    _tmp176 = C2*_tmp63 - _tmp168*_tmp61 + _tmp169*_tmp174
+    _tmp177 = _tmp53 - _tmp54
+    _tmp178 = S4*_tmp65 - C4*_tmp64
+    _tmp179 = C2*_tmp177 + _tmp168*_tmp64 + _tmp169*_tmp65
+    _tmp180 = C4*_tmp58
+    _tmp181 = -S4*_tmp57 - _tmp180
+    _tmp182 = _tmp168*_tmp58
+    _tmp183 = C2*_tmp51 - _tmp169*_tmp57 + _tmp182
+    _tmp184 = _tmp55 - _tmp54
+    _tmp185 = -_tmp50 - _tmp57
+    _tmp186 = S4*_tmp60 - C4*_tmp184
+    _tmp187 = C2*_tmp185 + _tmp168*_tmp184 + _tmp169*_tmp60
+    _tmp188 = S4*_tmp50 + _tmp180
+    _tmp189 = C2*_tmp56 + _tmp169*_tmp50 - _tmp182
+    _tmp190 = C5*(_tmp87 + _tmp89)
+    _tmp191 = _tmp190 - _tmp68*_tmp89
+    _tmp192 = _tmp190 - _tmp67*_tmp87
+    _tmp193 = S5*_tmp42
+    _tmp194 = -C5*_tmp42
+    _tmp195 = S4*_tmp70 - C4*_tmp193 + _tmp160*_tmp191 + _tmp161*_tmp91
+    _tmp196 = _tmp166*_tmp191 - C2*_tmp194 - _tmp164*_tmp192 + _tmp167*_tmp91 + _tmp168*_tmp193 + _tmp169*_tmp70
+    _tmp197 = C5*(-_tmp88 - _tmp90)
+    _tmp198 = _tmp197 + _tmp68*_tmp90
+    _tmp199 = _tmp197 + _tmp67*_tmp88
+    _tmp200 = S4*_tmp69 - C4*_tmp194 + _tmp160*_tmp198 - _tmp161*_tmp92
+    _tmp201 = C2*_tmp193 - _tmp164*_tmp199 + _tmp166*_tmp198 - _tmp167*_tmp92 + _tmp168*_tmp194 + _tmp169*_tmp69
+    _tmp202 = _tmp83 - _tmp81
+    _tmp203 = _tmp77 - _tmp86
+    _tmp204 = C5*(_tmp202 + _tmp89)
+    _tmp205 = _tmp204 - _tmp202*_tmp68
+    _tmp206 = _tmp204 - _tmp67*_tmp89
+    _tmp207 = S4*_tmp203 - C4*_tmp205
+    _tmp208 = _tmp168*_tmp205 - C2*_tmp206 + _tmp169*_tmp203
+    _tmp209 = _tmp82 - _tmp81
+    _tmp210 = C5*(_tmp91 - _tmp92)
+    _tmp211 = _tmp210 + _tmp68*_tmp92
+    _tmp212 = _tmp210 - _tmp67*_tmp91
+    _tmp213 = S4*_tmp209 - C4*_tmp211
+    _tmp214 = _tmp168*_tmp211 - C2*_tmp212 + _tmp169*_tmp209
+    _tmp215 = C5*(_tmp86 - _tmp85)
+    _tmp216 = _tmp215 + _tmp68*_tmp85
+    _tmp217 = -_tmp67*_tmp86
+    _tmp218 = _tmp215 + _tmp217
+    _tmp219 = S4*_tmp79 - C4*_tmp216
+    _tmp220 = _tmp168*_tmp216 - C2*_tmp218 + _tmp169*_tmp79
+    _tmp221 = _tmp83 - _tmp82
+    _tmp222 = -_tmp78 - _tmp85
+    _tmp223 = C5*(_tmp221 + _tmp88)
+    _tmp224 = _tmp223 - _tmp68*_tmp88
+    _tmp225 = _tmp223 - _tmp221*_tmp67
+    _tmp226 = S4*_tmp222 - C4*_tmp224
+    _tmp227 = _tmp168*_tmp224 - C2*_tmp225 + _tmp169*_tmp222
+    _tmp228 = C5*(_tmp78 - _tmp86)
+    _tmp229 = _tmp228 - _tmp68*_tmp78
+    _tmp230 = _tmp228 - _tmp217
+    _tmp231 = S4*_tmp84 - C4*_tmp229
+    _tmp232 = _tmp168*_tmp229 - C2*_tmp230 + _tmp169*_tmp84
+    _tmp233 = C6*(_tmp114 + _tmp117)
+    _tmp234 = _tmp233 - _tmp117*_tmp95
+    _tmp235 = _tmp233 - _tmp114*_tmp94
+    _tmp236 = -S6*_tmp70
+    _tmp237 = C6*_tmp70
+    _tmp238 = C5*(_tmp119 + _tmp234)
+    _tmp239 = _tmp238 - _tmp119*_tmp68
+    _tmp240 = _tmp238 - _tmp234*_tmp67
+    _tmp241 = C5*(_tmp236 - _tmp97)
+    _tmp242 = _tmp241 + _tmp68*_tmp97
+    _tmp243 = _tmp241 - _tmp236*_tmp67
+    _tmp244 = S4*_tmp237 - C4*_tmp242 + _tmp160*_tmp239 + _tmp161*_tmp235
+    _tmp245 = _tmp166*_tmp239 - C2*_tmp243 - _tmp164*_tmp240 + _tmp167*_tmp235 + _tmp168*_tmp242 + _tmp169*_tmp237
+    _tmp246 = C6*(_tmp118 - _tmp115)
+    _tmp247 = _tmp246 - _tmp118*_tmp95
+    _tmp248 = _tmp115*_tmp94 + _tmp246
+    _tmp249 = C5*(_tmp247 - _tmp120)
+    _tmp250 = _tmp120*_tmp68 + _tmp249
+    _tmp251 = _tmp249 - _tmp247*_tmp67
+    _tmp252 = C5*(_tmp96 - _tmp237)
+    _tmp253 = _tmp252 - _tmp68*_tmp96
+    _tmp254 = _tmp237*_tmp67 + _tmp252
+    _tmp255 = S4*_tmp236 - C4*_tmp253 + _tmp160*_tmp250 + _tmp161*_tmp248
+    _tmp256 = _tmp166*_tmp250 - C2*_tmp254 - _tmp164*_tmp251 + _tmp167*_tmp248 + _tmp168*_tmp253 + _tmp169*_tmp236
+    _tmp257 = C6*(_tmp104 + _tmp112)
+    _tmp258 = _tmp112*_tmp95
+    _tmp259 = _tmp257 - _tmp258
+    _tmp260 = _tmp257 - _tmp104*_tmp94
+    _tmp261 = C5*(_tmp111 + _tmp259)
+    _tmp262 = _tmp261 - _tmp111*_tmp68
+    _tmp263 = _tmp261 - _tmp259*_tmp67
+    _tmp264 = S4*_tmp260 - C4*_tmp262
+    _tmp265 = _tmp168*_tmp262 - C2*_tmp263 + _tmp169*_tmp260
+    _tmp266 = _tmp108 - _tmp109
+    _tmp267 = C6*(_tmp119 + _tmp120)
+    _tmp268 = _tmp267 - _tmp120*_tmp95
+    _tmp269 = _tmp267 - _tmp119*_tmp94
+    _tmp270 = C5*(_tmp268 - _tmp266)
+    _tmp271 = _tmp266*_tmp68 + _tmp270
+    _tmp272 = _tmp270 - _tmp268*_tmp67
+    _tmp273 = S4*_tmp269 - C4*_tmp271
+    _tmp274 = _tmp168*_tmp271 - C2*_tmp272 + _tmp169*_tmp269
+    _tmp275 = _tmp110 - _tmp108
+    _tmp276 = _tmp104 - _tmp113
+    _tmp277 = C6*(_tmp117 + _tmp275)
+    _tmp278 = _tmp277 - _tmp275*_tmp95
+    _tmp279 = _tmp277 - _tmp117*_tmp94
+    _tmp280 = C5*(_tmp278 - _tmp276)
+    _tmp281 = _tmp276*_tmp68 + _tmp280
+    _tmp282 = _tmp280 - _tmp278*_tmp67
+    _tmp283 = S4*_tmp279 - C4*_tmp281
+    _tmp284 = _tmp168*_tmp281 - C2*_tmp282 + _tmp169*_tmp279
+    _tmp285 = _tmp109 - _tmp110
+    _tmp286 = C6*(_tmp115 + _tmp285)
+    _tmp287 = _tmp286 - _tmp115*_tmp95
+    _tmp288 = _tmp286 - _tmp285*_tmp94
+    _tmp289 = C5*(_tmp287 - _tmp116)
+    _tmp290 = _tmp116*_tmp68 + _tmp289
+    _tmp291 = _tmp289 - _tmp287*_tmp67
+    _tmp292 = S4*_tmp288 - C4*_tmp290
+    _tmp293 = _tmp168*_tmp290 - C2*_tmp291 + _tmp169*_tmp288
+    _tmp294 = C6*(_tmp113 - _tmp112)
+    _tmp295 = _tmp258 + _tmp294
+    _tmp296 = _tmp294 - _tmp113*_tmp94
+    _tmp297 = C5*(_tmp295 - _tmp106)
+    _tmp298 = _tmp106*_tmp68 + _tmp297
+    _tmp299 = _tmp297 - _tmp295*_tmp67
+    _tmp300 = S4*_tmp296 - C4*_tmp298
+    _tmp301 = _tmp168*_tmp298 - C2*_tmp299 + _tmp169*_tmp296
     return (
         q1_dd,
         q1_d,
         (1.0 if q1_d > 0.0 else -1.0 if q1_d < 0.0 else 0.0),
-        _tmp447,
-        _tmp448,
-        -_tmp406,
-        -_tmp407,
-        -_tmp409,
-        -_tmp410,
-        -_tmp411,
+        _tmp124,
+        _tmp126,
+        _tmp128,
+        _tmp130,
+        _tmp132,
+        _tmp134,
+        _tmp135,
         0.0,
         0.0,
-        _tmp443,
-        _tmp446,
-        _tmp444,
-        _tmp445,
-        0.0,
-        0.0,
-        0.0,
-        _tmp437,
-        _tmp438,
-        -_tmp422,
-        -_tmp423,
-        -_tmp424,
-        -_tmp425,
-        -_tmp426,
+        _tmp140,
+        _tmp145,
+        _tmp153,
+        _tmp159,
         0.0,
         0.0,
         0.0,
-        _tmp439,
-        _tmp440,
-        -_tmp432,
-        -_tmp433,
-        -_tmp434,
-        -_tmp435,
-        -_tmp436,
+        _tmp171,
+        _tmp173,
+        _tmp176,
+        _tmp179,
+        _tmp183,
+        _tmp187,
+        _tmp189,
         0.0,
         0.0,
         0.0,
-        _tmp441,
-        _tmp442,
-        -_tmp427,
-        -_tmp428,
-        -_tmp429,
-        -_tmp430,
-        -_tmp431,
+        _tmp196,
+        _tmp201,
+        _tmp208,
+        _tmp214,
+        _tmp220,
+        _tmp227,
+        _tmp232,
+        0.0,
+        0.0,
+        0.0,
+        _tmp245,
+        _tmp256,
+        _tmp265,
+        _tmp274,
+        _tmp284,
+        _tmp293,
+        _tmp301,
         0.0,
         0.0,
         0.0,
@@ -10984,46 +10690,46 @@ def _regressor_scalar(q, qd, qdd, P):
         _tmp7,
         _tmp6,
         _tmp24,
-        _tmp323,
+        _tmp129,
         q2_dd,
         _tmp28,
         _tmp19,
         q2_d,
         (1.0 if q2_d > 0.0 else -1.0 if q2_d < 0.0 else 0.0),
-        -_tmp324,
-        -_tmp327,
-        -_tmp325,
-        -_tmp326,
+        -_tmp138,
+        -_tmp143,
+        -_tmp151,
+        -_tmp157,
         0.0,
         0.0,
         0.0,
-        -_tmp328,
-        -_tmp329,
-        -_tmp284,
-        -_tmp285,
-        -_tmp286,
-        -_tmp287,
-        -_tmp288,
+        _tmp170,
+        _tmp172,
+        _tmp175,
+        _tmp178,
+        _tmp181,
+        _tmp186,
+        _tmp188,
         0.0,
         0.0,
         0.0,
-        -_tmp332,
-        -_tmp333,
-        -_tmp271,
-        -_tmp272,
-        -_tmp273,
-        -_tmp274,
-        -_tmp275,
+        _tmp195,
+        _tmp200,
+        _tmp207,
+        _tmp213,
+        _tmp219,
+        _tmp226,
+        _tmp231,
         0.0,
         0.0,
         0.0,
-        -_tmp330,
-        -_tmp331,
-        -_tmp277,
-        -_tmp278,
-        -_tmp279,
-        -_tmp280,
-        -_tmp281,
+        _tmp244,
+        _tmp255,
+        _tmp264,
+        _tmp273,
+        _tmp283,
+        _tmp292,
+        _tmp300,
         0.0,
         0.0,
         0.0,
@@ -11056,8 +10762,8 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         0.0,
-        -_tmp171,
-        -_tmp172,
+        -_tmp192,
+        -_tmp199,
         0.0,
         0.0,
         0.0,
@@ -11066,8 +10772,8 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         0.0,
         0.0,
-        -_tmp173,
-        -_tmp174,
+        -_tmp240,
+        -_tmp251,
         0.0,
         0.0,
         0.0,
@@ -11098,30 +10804,30 @@ def _regressor_scalar(q, qd, qdd, P):
         _tmp42,
         -_tmp41,
         _tmp63,
-        _tmp159,
+        _tmp177,
         _tmp51,
-        _tmp160,
+        _tmp185,
         _tmp56,
         q4_d,
         (1.0 if q4_d > 0.0 else -1.0 if q4_d < 0.0 else 0.0),
         q4_dd,
-        -_tmp175,
-        -_tmp202,
-        -_tmp203,
-        -_tmp204,
+        -_tmp194,
+        _tmp193,
         -_tmp206,
-        -_tmp207,
-        -_tmp208,
-        0.0,
-        0.0,
-        0.0,
-        -_tmp209,
-        -_tmp215,
-        -_tmp210,
-        -_tmp211,
         -_tmp212,
-        -_tmp213,
-        -_tmp214,
+        -_tmp218,
+        -_tmp225,
+        -_tmp230,
+        0.0,
+        0.0,
+        0.0,
+        -_tmp243,
+        -_tmp254,
+        -_tmp263,
+        -_tmp272,
+        -_tmp282,
+        -_tmp291,
+        -_tmp299,
         0.0,
         0.0,
         0.0,
@@ -11156,21 +10862,21 @@ def _regressor_scalar(q, qd, qdd, P):
         0.0,
         _tmp70,
         _tmp69,
-        _tmp127,
-        _tmp128,
+        _tmp203,
+        _tmp209,
         _tmp79,
-        _tmp129,
+        _tmp222,
         _tmp84,
         q5_d,
         (1.0 if q5_d > 0.0 else -1.0 if q5_d < 0.0 else 0.0),
         q5_dd,
-        -_tmp137,
-        _tmp151,
-        _tmp152,
-        _tmp153,
-        _tmp154,
-        _tmp155,
-        _tmp156,
+        _tmp237,
+        _tmp236,
+        _tmp260,
+        _tmp269,
+        _tmp279,
+        _tmp288,
+        _tmp296,
         0.0,
         0.0,
         0.0,
@@ -11216,8 +10922,8 @@ def _regressor_scalar(q, qd, qdd, P):
         _tmp97,
         -_tmp96,
         -_tmp111,
-        _tmp123,
-        _tmp124,
+        _tmp266,
+        _tmp276,
         _tmp116,
         _tmp106,
         q6_d,
