@@ -80,7 +80,8 @@ class _Axes:
                 prismatic = self.recursion.chain.placements[i].joint == PRISMATIC
                 self._motion[i, m] = (zero, axis) if prismatic else (axis, zero)
             else:
-                self._motion[i, m] = self.recursion.carried_velocity(m, *self.motion(i, m - 1), self.q)
+                u, v = self.motion(i, m - 1)
+                self._motion[i, m] = self.recursion.carried_velocity(m, u, v, self.q)
         return self._motion[i, m]
 
 
