@@ -6,11 +6,15 @@ import numpy as np
 import pytest
 import reference as ref
 from numerics import rel_err
+from paths import ROOT
 from test_derivatives import c_outputs
 from test_robots import SHIPPED
 
-from derive.algorithms.regressor import robot_base_parameters
+from derive.algorithms import placement
+from derive.algorithms.regressor import regressor_candidates, robot_base_parameters
 from derive.identification import pinocchio_standard_regressor
+from derive.readers.toml import load
+from derive.simplification import operation_counts
 
 RTOL = 1e-9
 
@@ -60,3 +64,12 @@ def test_float_rotations_with_symbolic_lengths_get_no_regressor_but_everything_e
     code = files["python/craig3.py"]
     assert "def regressor(" not in code and "NB =" not in code and "CRAIG3_NB" not in files["c/craig3.h"]
     assert "def inverse_dynamics_derivatives(" in code and "def coriolis_matrix(" in code
+
+
+def test_khalils_recursion_beats_forward_mode_on_the_puma():
+    # the candidates are forward mode over the whole recursion, then Khalil's (each kept column a
+    # link load read on the ancestors' axes): 496 and 393 multiplications when it was written
+    robot = load(ROOT / "derive" / "robots" / "puma560.toml").robot
+    forward, khalil = (operation_counts([e for _, e in t] + list(o))["mul"]
+                       for t, o in regressor_candidates(robot, placement.chain(robot)))
+    assert khalil < forward and khalil <= 400, (forward, khalil)
