@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Sequence
+from functools import lru_cache
 
 import sympy as sp
 
@@ -56,6 +57,22 @@ def rnea(robot: Robot, qd: Sequence | None = None, qdd: Sequence | None = None, 
     if friction:
         tau += friction_forces(robot, qd) + sp.Matrix([l.Ia * a for l, a in zip(robot.links, qdd)])
     return NewtonEuler(*forward, f=tuple(f), n=tuple(n), tau=tau)
+
+
+def raw_tau(robot: Robot, qd: Sequence | None = None, qdd: Sequence | None = None, gravity: bool = True,
+            friction: bool = True, barycentric: bool = False, parent_frame: frozenset = frozenset()) -> sp.Matrix:
+    """The joint forces of `rnea` without per-step simplification (code generation: CSE does the
+    sharing), each distinct recursion built once per process: the lowering's candidates and the
+    grouped parameters ask for the same ones."""
+    key = (None if qd is None else tuple(qd), None if qdd is None else tuple(qdd))
+    return sp.Matrix(_raw_tau(robot, *key, gravity, friction, barycentric, parent_frame))
+
+
+@lru_cache(maxsize=64)
+def _raw_tau(robot, qd, qdd, gravity, friction, barycentric, parent_frame) -> tuple:
+    # a tuple, so that no caller can change the cached value
+    return tuple(rnea(robot, qd, qdd, gravity, friction, simplify_step=lambda v: v, barycentric=barycentric,
+                      parent_frame=parent_frame).tau)
 
 
 def _forward_pass(robot, qd, qdd, vdot0, simplify_step) -> tuple[tuple, tuple, tuple, tuple]:

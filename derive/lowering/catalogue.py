@@ -8,7 +8,7 @@ from __future__ import annotations
 import sympy as sp
 
 from derive.algorithms import articulated, customized, derivatives, regressor, tree
-from derive.algorithms.dynamics import rnea
+from derive.algorithms.dynamics import raw_tau
 from derive.algorithms.kinematics import arm_matrix, geometric_jacobian, link_transforms, origin
 from derive.algorithms.placement import is_right_angled
 from derive.algorithms.regressor import robot_base_parameters
@@ -149,15 +149,12 @@ def function_specs(robot: Robot) -> tuple:
     zeros = [0] * n
     wrist = wrists(robot) if expanded_pays(robot) else frozenset()
 
-    def raw(v):  # no per-step simplification: CSE does the sharing
-        return v
-
     def dynamic(name, doc, inputs, output, doc_out, build):
         # the recursion with wrists in their parent frame, and without: cse_program keeps the cheaper
         dims, shape = (("NQ", "NQ"), (n, n)) if name == "mass_matrix" else (("NQ",), (n, 1))
         if not expanded_pays(robot):  # only the customized recursion builds these (ENGINE)
             return FunctionSpec(name, doc, inputs, (Output(output, None, doc_out, dims, shape),))
-        variants = [(Output(output, build(lambda pf=pf, **kw: rnea(robot, simplify_step=raw, parent_frame=pf, **kw).tau),
+        variants = [(Output(output, build(lambda pf=pf, **kw: raw_tau(robot, parent_frame=pf, **kw)),
                             doc_out, dims),)
                     for pf in ((wrist, frozenset()) if wrist else (frozenset(),))]
         return FunctionSpec(name, doc, inputs, variants[0], alternatives=tuple(variants[1:]))

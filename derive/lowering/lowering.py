@@ -11,7 +11,7 @@ import dataclasses
 import sympy as sp
 
 from derive.algorithms import customized
-from derive.algorithms.dynamics import barycentric_robot, rnea
+from derive.algorithms.dynamics import barycentric_robot, raw_tau
 from derive.ir import Candidate, FunctionSpec, Output, Program, operation_count
 from derive.lowering.catalogue import ENGINE, THOROUGH_JOINTS, TREE, arguments, expanded_pays, wrists
 from derive.model import Robot
@@ -199,7 +199,7 @@ def _cost(program) -> tuple:
 def _grouped(robot, model, barycentric, definitions, prefactor, parent_frame) -> tuple:
     # prefactor: pull common factors out before CSE as well (it can expose parameter groups, or hide sharing)
     constants = set(model.parameters)
-    recursion = rnea(model, simplify_step=lambda v: v, barycentric=barycentric, parent_frame=parent_frame).tau
+    recursion = raw_tau(model, barycentric=barycentric, parent_frame=parent_frame)
     tau = [factor_common(e) if prefactor else e for e in recursion]
     tau, first = hoist_constants(tau, constants, prefix="_g")
     temporaries, reduced = sp.cse(tau, symbols=sp.numbered_symbols("_tmp"), order="canonical")
