@@ -21,6 +21,7 @@ from derive.algorithms.customized import customizable_chain
 from derive.algorithms.dynamics import closed_form_energies, derive_dynamics
 from derive.algorithms.kinematics import arm_matrix, link_transforms
 from derive.algorithms.listing import inverse_dynamics_listing, mass_matrix_listing, program_listing
+from derive.algorithms.numeric_ik import numeric_inverse_kinematics
 from derive.algorithms.placement import is_right_angled
 from derive.algorithms.regressor import robot_base_parameters
 from derive.ir import Derivation, Description, Listing, operation_count
@@ -134,7 +135,8 @@ def derive_description(description: Description, stages: Stages) -> Derived:
         None if dynamics or not serial else stages.run("short closed forms", short_forms, robot, programs),
         geometry.summary() if geometry is not None else "",
         stages.run("mass matrix listing", mass_matrix_listing, chain, robot) if chain is not None else None,
-        _forward_listing(programs, robot) if dynamics else None)
+        _forward_listing(programs, robot) if dynamics else None,
+        numeric_inverse_kinematics(robot) if serial else None)
     return Derived(derivation, paper, results)
 
 

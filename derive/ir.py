@@ -5,7 +5,8 @@ above it):
 - `Argument`, `Output`, `FunctionSpec`: what a generated function takes and returns, and
   `Program`, the straight-line code it is lowered to (derive.lowering), with its operation count;
 - `InverseKinematicsProgram`, `Branch`, `WrapAngle`: the steps of a closed-form inverse kinematics
-  (`Decomposition`: one with every branch, as the document explains it);
+  (`Decomposition`: one with every branch, as the document explains it); `NumericInverseKinematics`:
+  what the templates' damped least-squares iteration needs to know of a chain;
 - `NewtonEuler`, `Dynamics`, `InverseKinematics`, `BaseParameters`: closed forms the algorithms
   derive and the document prints; `Supplement`: a plug-in's sections of the document;
 - `Derivation`: everything derived for one robot, which the backends only print.
@@ -229,6 +230,25 @@ class InverseKinematicsProgram:
 
 
 @dataclass(frozen=True)
+class NumericInverseKinematics:
+    """The numeric inverse kinematics of a serial chain (derive.algorithms.numeric_ik): damped
+    least squares on the generated forward kinematics and Jacobian, which the templates
+    c/ik/numeric.j2 and python/ik/numeric.py.j2 write by hand. Per joint: whether it is revolute,
+    and its range (lower, upper) or None where it has none; `task_space` when the damped system
+    is solved in the 6 pose rows (more than 6 joints: (J J^T + mu I) y = e, dq = J^T y) rather than
+    in the joints ((J^T J + mu I) dq = J^T e), whichever is smaller."""
+
+    revolute: tuple
+    limits: tuple
+    task_space: bool
+
+    @property
+    def size(self) -> int:
+        """The order of the damped linear system: min(joints, 6)."""
+        return 6 if self.task_space else len(self.revolute)
+
+
+@dataclass(frozen=True)
 class Decomposition:
     """A closed form with every branch, for the document: the family, the facts about the axes
     that put the chain in it, each joint's step in words (joint index, subproblem, what it solves),
@@ -408,3 +428,4 @@ class Derivation:
     axes: str = ""  # the axes' classification in words (derive.algorithms.axes): the family, or why none
     mass_listing: Listing | None = None  # the mass matrix by composite bodies, for the document
     forward_listing: Listing | None = None  # the forward dynamics kernel, where the closed forms are printed
+    numeric_ik: NumericInverseKinematics | None = None  # every serial chain's damped least-squares IK

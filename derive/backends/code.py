@@ -17,7 +17,7 @@ from derive.algorithms.regressor import robot_base_parameters
 from derive.backends.c.printer import CPrinter
 from derive.backends.python.printer import NumpyPrinter
 from derive.backends.render import wrapped
-from derive.ir import Derivation, InverseKinematicsProgram, Program
+from derive.ir import Derivation, InverseKinematicsProgram, NumericInverseKinematics, Program
 from derive.model import REVOLUTE, Robot
 
 
@@ -81,6 +81,39 @@ def all_solutions_model(robot: Robot, ik: InverseKinematicsProgram, printer_for:
         # the solution's slot: branch i's bit, the outermost most significant
         "slot": " + ".join(f"{2 ** (len(ik.branches) - 1 - i)} * b{i}" for i in range(len(ik.branches))),
     }
+
+
+@dataclass(frozen=True)
+class NumericModel:
+    """The numeric inverse kinematics (derive.ir.NumericInverseKinematics) as both templates place
+    it: the damped system's order and form, `clamps` (joint index, lower, upper) printed for each
+    joint with a range, `wraps` the revolute joints without one, `lower`/`upper` every joint's
+    bound as a Python list (inf where it has none), and `ranges`, the ranges in words."""
+
+    size: int
+    task_space: bool
+    clamps: tuple
+    wraps: tuple
+    lower: str
+    upper: str
+    ranges: str
+
+
+def numeric_model(numeric: NumericInverseKinematics) -> NumericModel:
+    """The render model of the numeric inverse kinematics (floats printed as Python's repr, which C reads as the same double)."""
+    limited = [(k, limits) for k, limits in enumerate(numeric.limits) if limits is not None]
+
+    def bounds(side, infinite):
+        return "[" + ", ".join(repr(limits[side]) if limits is not None else infinite for limits in numeric.limits) + "]"
+
+    ranges = (" of the description (" + ", ".join(f"q{k + 1}" for k, _ in limited) + ")" if limited
+              else " (the description gives none)")
+    return NumericModel(
+        size=numeric.size, task_space=numeric.task_space,
+        clamps=tuple((k, repr(lo), repr(hi)) for k, (lo, hi) in limited),
+        wraps=tuple(k for k, (revolute, limits) in enumerate(zip(numeric.revolute, numeric.limits))
+                    if revolute and limits is None),
+        lower=bounds(0, "-numpy.inf"), upper=bounds(1, "numpy.inf"), ranges=ranges)
 
 
 def base_parameter_names(robot: Robot, programs) -> dict:
@@ -217,7 +250,8 @@ class CodeModel:
     """What the C and the Python render models share, built once by `code_model`: the robot's
     prefix, the vector sizes, the base parameters' names, the assumptions' parameter sets, the joint
     vector in words (escaped for the backend), the physical checks of the parameter vector,
-    whether the derivatives are generated and how forward dynamics is computed (`forward`)."""
+    whether the derivatives are generated, how forward dynamics is computed (`forward`) and the
+    numeric inverse kinematics of a serial chain (`numeric`)."""
 
     prefix: str
     nq: int
@@ -232,6 +266,7 @@ class CodeModel:
     nonnegative_names: list
     derivatives: bool
     forward: ForwardDynamics
+    numeric: NumericModel | None = None
 
     def fields(self) -> dict:
         """The model's fields by name, as the templates see them."""
@@ -252,4 +287,5 @@ def code_model(derivation: Derivation, backend, escape: Callable[[str], str]) ->
         nonnegative=[(i, macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         nonnegative_names=[(i, v.name) for i, v in nonnegative_parameters(robot)],
         derivatives=any(p.spec.name == "inverse_dynamics_derivatives" for p in programs),
-        forward=forward_dynamics_model(programs))
+        forward=forward_dynamics_model(programs),
+        numeric=numeric_model(derivation.numeric_ik) if derivation.numeric_ik is not None else None)

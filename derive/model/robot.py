@@ -57,7 +57,10 @@ class Link:
     `origin` (a JointOrigin) and no DH entries (all None); frame i is then the link's own frame.
     `com` is the centre of mass in frame i; `inertia` is (Ixx, Ixy, Ixz, Iyy, Iyz, Izz) about the
     centre of mass in frame-i axes. `fv`, `fc`, `Ia` are viscous and Coulomb friction and armature
-    of the joint, all in the joint variable's units.
+    of the joint, all in the joint variable's units. `limits` is the joint's range (lower, upper) of
+    q, floats with lower <= upper, where the source gives one (a URDF's <limit>), else None (no
+    limit: a DH row of a TOML description, a continuous joint); only the numeric inverse
+    kinematics reads it.
     """
 
     joint: str
@@ -73,6 +76,7 @@ class Link:
     fc: sp.Expr = sp.S.Zero
     Ia: sp.Expr = sp.S.Zero
     origin: JointOrigin | None = None
+    limits: tuple | None = None
 
     @property
     def is_dh(self) -> bool:
@@ -243,6 +247,16 @@ def _check_link(i: int, link: Link, joint_vars: set, known: set) -> None:
         value = sp.sympify(getattr(link, field))
         if value.is_number and float(value) < 0:
             raise ModelError(f"{where}.{field}: friction and armature cannot be negative, got {value}")
+    if link.limits is not None:
+        _check_limits(where, link.limits)
+
+
+def _check_limits(where: str, limits) -> None:
+    # a range of q: two finite floats, lower <= upper (a zero-width range holds the joint still)
+    if len(limits) != 2 or not all(isinstance(v, float) and math.isfinite(v) for v in limits):
+        raise ModelError(f"{where}.limits: must be two finite floats (lower, upper), got {limits!r}")
+    if limits[0] > limits[1]:
+        raise ModelError(f"{where}.limits: lower {limits[0]!r} is above upper {limits[1]!r}")
 
 
 def _check_dh_row(where: str, link: Link, known: set) -> None:

@@ -331,6 +331,7 @@ class _Joint:
     damping: sp.Rational
     friction: sp.Rational
     mimic: bool
+    limits: tuple | None = None
 
     @property
     def where(self) -> str:
@@ -424,7 +425,19 @@ def _read_joint(element: _Element, where: str) -> _Joint:
         if value < 0:
             raise ModelError(f"{here}: <dynamics {field_name}> cannot be negative, got {value}")
     return _Joint(name, kind, element.line, ends[0], ends[1], origin, rpy, axis, damping, friction,
-                  bool(element.all("mimic")))
+                  bool(element.all("mimic")), _limits(element, kind, here))
+
+
+def _limits(element: _Element, kind: str, where: str) -> tuple | None:
+    # <limit lower upper> of a revolute or prismatic joint, where either bound is written (a missing
+    # one is 0, as the URDF specification has it); a continuous joint turns freely whatever it says
+    limit = _single(element, "limit", where)
+    if kind not in ("revolute", "prismatic") or limit is None or not {"lower", "upper"} & set(limit.attrs):
+        return None
+    lower, upper = (float(_scalar(limit, bound, where, default=0)) for bound in ("lower", "upper"))
+    if lower > upper:
+        raise ModelError(f"{where} (line {limit.line}) <limit>: lower {lower!r} is above upper {upper!r}")
+    return (lower, upper)
 
 
 def _read_tree(root: _Element, where: str) -> _Tree:
@@ -702,7 +715,7 @@ def _link(i: int, joint: _Joint, placement: _Pose, single: bool, body: dict, lum
                 m=_folded(m), com=tuple(_folded(c) for c in com),
                 inertia=tuple(_folded(inertia[r, c]) for r, c in INERTIA_ENTRIES),
                 fv=sp.Symbol(f"fv{i}", real=True), fc=sp.Symbol(f"fc{i}", real=True), Ia=sp.Symbol(f"Ia{i}", real=True),
-                origin=origin)
+                origin=origin, limits=joint.limits)
 
 
 def _links(tree: _Tree, base: str, tip: str, chain: list, strict: bool = False, repair: bool = False) -> tuple:
