@@ -92,6 +92,8 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define COBRA600_SINGULAR 2      /* forward dynamics: M singular, not positive definite, or the solve overflows */
 #define COBRA600_INVALID_INPUT 3 /* non-finite input, or elbow not +1 / -1 */
 #define COBRA600_NON_PHYSICAL 4  /* check_parameters: a mass <= 0 or an inertia tensor no body has */
+#define COBRA600_NOT_CONVERGED 5 /* inverse_kinematics_numeric: the iteration limit, |e| still above tol */
+#define COBRA600_STALLED 6       /* inverse_kinematics_numeric: no damped step reduces the pose error */
 
 /* Arm matrix T = A_1 ... A_n: tool pose in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -205,6 +207,22 @@ void cobra600_inverse_dynamics_grouped(const double beta[COBRA600_NG], const dou
  */
 void cobra600_inverse_dynamics_f(const float p[COBRA600_NP], const float q[COBRA600_NQ], const float qd[COBRA600_NQ], const float qdd[COBRA600_NQ], float tau[COBRA600_NQ]);
 
+/* Inverse kinematics by damped least squares (Levenberg-Marquardt) from the seed q0: joint positions
+ * q whose tip pose cobra600_forward_kinematics(p, q) is T (4x4, row-major, a rigid transform). Each
+ * iteration solves (J^T J + mu I) dq = J^T e (4x4, Cholesky) with the geometric
+ * Jacobian J of cobra600_jacobian and the pose error e = (p_T - p(q), log(R_T R(q)^T)) in the base
+ * frame (m, rad: an axis-angle vector), projects q + dq onto the joint ranges (the description gives none),
+ * and keeps it when |e| decreases by more than COBRA600_IK_PROGRESS of it (mu / 10, else mu * 10 and
+ * the step is retried).
+ * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps, each one forward
+ * kinematics. Returns COBRA600_OK, COBRA600_NOT_CONVERGED (iteration limit), COBRA600_STALLED
+ * (no damped step reduces |e|: a local minimum of the error, such as a pose out of reach or out of
+ * the joint ranges, or a singular configuration), in all three cases with q the best iterate
+ * (finite; revolute joints without a range wrapped to [-pi, pi]); or COBRA600_INVALID_INPUT
+ * (non-finite input, T not a rigid transform to COBRA600_IK_RIGID_TOLERANCE, tol not positive,
+ * max_iterations negative; q untouched). */
+int cobra600_inverse_kinematics_numeric(const double p[COBRA600_NP], const double T[16], const double q0[COBRA600_NQ],
+                                   double tol, int max_iterations, double q[COBRA600_NQ]);
 /* Inverse kinematics: joint positions q for the tool pose (px, py, pz, phi) (m, m, m, rad), on the
  * elbow branch elbow = +1 (sin(theta2) >= 0) or -1 (sin(theta2) <= 0). theta4 is wrapped to
  * [-pi, pi]. Returns COBRA600_OK, COBRA600_UNREACHABLE (q untouched) or COBRA600_INVALID_INPUT. */

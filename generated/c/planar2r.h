@@ -66,6 +66,8 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define PLANAR2R_SINGULAR 2      /* forward dynamics: M singular, not positive definite, or the solve overflows */
 #define PLANAR2R_INVALID_INPUT 3 /* non-finite input, or elbow not +1 / -1 */
 #define PLANAR2R_NON_PHYSICAL 4  /* check_parameters: a mass <= 0 or an inertia tensor no body has */
+#define PLANAR2R_NOT_CONVERGED 5 /* inverse_kinematics_numeric: the iteration limit, |e| still above tol */
+#define PLANAR2R_STALLED 6       /* inverse_kinematics_numeric: no damped step reduces the pose error */
 
 /* Arm matrix T = A_1 ... A_n: tool pose in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -179,6 +181,22 @@ void planar2r_inverse_dynamics_grouped(const double beta[PLANAR2R_NG], const dou
  */
 void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[PLANAR2R_NQ], const float qd[PLANAR2R_NQ], const float qdd[PLANAR2R_NQ], float tau[PLANAR2R_NQ]);
 
+/* Inverse kinematics by damped least squares (Levenberg-Marquardt) from the seed q0: joint positions
+ * q whose tip pose planar2r_forward_kinematics(p, q) is T (4x4, row-major, a rigid transform). Each
+ * iteration solves (J^T J + mu I) dq = J^T e (2x2, Cholesky) with the geometric
+ * Jacobian J of planar2r_jacobian and the pose error e = (p_T - p(q), log(R_T R(q)^T)) in the base
+ * frame (m, rad: an axis-angle vector), projects q + dq onto the joint ranges (the description gives none),
+ * and keeps it when |e| decreases by more than PLANAR2R_IK_PROGRESS of it (mu / 10, else mu * 10 and
+ * the step is retried).
+ * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps, each one forward
+ * kinematics. Returns PLANAR2R_OK, PLANAR2R_NOT_CONVERGED (iteration limit), PLANAR2R_STALLED
+ * (no damped step reduces |e|: a local minimum of the error, such as a pose out of reach or out of
+ * the joint ranges, or a singular configuration), in all three cases with q the best iterate
+ * (finite; revolute joints without a range wrapped to [-pi, pi]); or PLANAR2R_INVALID_INPUT
+ * (non-finite input, T not a rigid transform to PLANAR2R_IK_RIGID_TOLERANCE, tol not positive,
+ * max_iterations negative; q untouched). */
+int planar2r_inverse_kinematics_numeric(const double p[PLANAR2R_NP], const double T[16], const double q0[PLANAR2R_NQ],
+                                   double tol, int max_iterations, double q[PLANAR2R_NQ]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve over mass_matrix and nonlinear_effects.
  * Returns PLANAR2R_OK, or PLANAR2R_SINGULAR when M is singular or not positive definite

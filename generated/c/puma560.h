@@ -54,6 +54,8 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define PUMA560_SINGULAR 2      /* forward dynamics: M singular, not positive definite, or the solve overflows */
 #define PUMA560_INVALID_INPUT 3 /* non-finite input, or elbow not +1 / -1 */
 #define PUMA560_NON_PHYSICAL 4  /* check_parameters: a mass <= 0 or an inertia tensor no body has */
+#define PUMA560_NOT_CONVERGED 5 /* inverse_kinematics_numeric: the iteration limit, |e| still above tol */
+#define PUMA560_STALLED 6       /* inverse_kinematics_numeric: no damped step reduces the pose error */
 
 /* Arm matrix T = A_1 ... A_n: tool pose in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -167,6 +169,22 @@ void puma560_inverse_dynamics_grouped(const double beta[PUMA560_NG], const doubl
  */
 void puma560_inverse_dynamics_f(const float p[PUMA560_NP], const float q[PUMA560_NQ], const float qd[PUMA560_NQ], const float qdd[PUMA560_NQ], float tau[PUMA560_NQ]);
 
+/* Inverse kinematics by damped least squares (Levenberg-Marquardt) from the seed q0: joint positions
+ * q whose tip pose puma560_forward_kinematics(p, q) is T (4x4, row-major, a rigid transform). Each
+ * iteration solves (J^T J + mu I) dq = J^T e (6x6, Cholesky) with the geometric
+ * Jacobian J of puma560_jacobian and the pose error e = (p_T - p(q), log(R_T R(q)^T)) in the base
+ * frame (m, rad: an axis-angle vector), projects q + dq onto the joint ranges (the description gives none),
+ * and keeps it when |e| decreases by more than PUMA560_IK_PROGRESS of it (mu / 10, else mu * 10 and
+ * the step is retried).
+ * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps, each one forward
+ * kinematics. Returns PUMA560_OK, PUMA560_NOT_CONVERGED (iteration limit), PUMA560_STALLED
+ * (no damped step reduces |e|: a local minimum of the error, such as a pose out of reach or out of
+ * the joint ranges, or a singular configuration), in all three cases with q the best iterate
+ * (finite; revolute joints without a range wrapped to [-pi, pi]); or PUMA560_INVALID_INPUT
+ * (non-finite input, T not a rigid transform to PUMA560_IK_RIGID_TOLERANCE, tol not positive,
+ * max_iterations negative; q untouched). */
+int puma560_inverse_kinematics_numeric(const double p[PUMA560_NP], const double T[16], const double q0[PUMA560_NQ],
+                                   double tol, int max_iterations, double q[PUMA560_NQ]);
 #define PUMA560_IK_SOLUTIONS 8 /* the most solutions of puma560_inverse_kinematics_all */
 
 /* Inverse kinematics, every solution in closed form (spherical wrist family,

@@ -5864,6 +5864,227 @@ static int stanford_all_finite(const double *x, int n)
     return 1;
 }
 
+/* The rigid-transform check of an inverse kinematics' pose. Damped least squares: the damping mu
+ * relative to the largest diagonal entry of J^T J (or J J^T) to start with, its floor, the ceiling
+ * past which no step reduces the error (stalled), and the fraction of |e| by which a step must
+ * reduce it to be kept (less is rounding, or a minimum of |e| that is not zero). */
+#define STANFORD_IK_RIGID_TOLERANCE 1e-9
+#define STANFORD_IK_DAMPING_START 1e-3
+#define STANFORD_IK_DAMPING_FLOOR 1e-15
+#define STANFORD_IK_DAMPING_CEILING 1e12
+#define STANFORD_IK_PROGRESS 1e-9
+
+/* 1 when T is a rigid transform: R^T R = I and the last row (0, 0, 0, 1) to the tolerance, det R > 0. */
+static int stanford_is_rigid(const double T[16])
+{
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            double d = i == j ? -1.0 : 0.0;
+            for (k = 0; k < 3; ++k) {
+                d += T[4 * k + i] * T[4 * k + j];
+            }
+            if (!(fabs(d) <= STANFORD_IK_RIGID_TOLERANCE)) {
+                return 0;
+            }
+        }
+    }
+    if (!(fabs(T[12]) <= STANFORD_IK_RIGID_TOLERANCE && fabs(T[13]) <= STANFORD_IK_RIGID_TOLERANCE
+          && fabs(T[14]) <= STANFORD_IK_RIGID_TOLERANCE && fabs(T[15] - 1.0) <= STANFORD_IK_RIGID_TOLERANCE)) {
+        return 0;
+    }
+    return T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8])
+           + T[2] * (T[4] * T[9] - T[5] * T[8]) > 0.0;
+}
+
+/* The rotation vector w (axis times angle in [0, pi]) of the rotation R (3x3, row-major): from its
+ * skew part below 2 pi / 3, from its symmetric part (R + R^T) / 2 - cos(angle) I = (1 - cos) a a^T
+ * nearer a half turn, where the skew part vanishes. */
+static void stanford_rotation_log(const double R[9], double w[3])
+{
+    const double v[3] = {0.5 * (R[7] - R[5]), 0.5 * (R[2] - R[6]), 0.5 * (R[3] - R[1])};
+    const double s = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double c = 0.5 * (R[0] + R[4] + R[8] - 1.0);
+    const double angle = atan2(s, c);
+    int i, k = 0;
+    if (c > -0.5) {
+        const double f = s > 0.0 ? angle / s : 1.0;
+        for (i = 0; i < 3; ++i) {
+            w[i] = f * v[i];
+        }
+        return;
+    }
+    for (i = 1; i < 3; ++i) { /* the column of the largest diagonal entry is the best-conditioned */
+        if (R[4 * i] > R[4 * k]) {
+            k = i;
+        }
+    }
+    {
+        const double norm = sqrt(fmax((R[4 * k] - c) * (1.0 - c), 1e-300));
+        double a[3], dot = 0.0;
+        for (i = 0; i < 3; ++i) {
+            a[i] = (i == k ? R[4 * k] - c : 0.5 * (R[3 * i + k] + R[3 * k + i])) / norm;
+            dot += a[i] * v[i];
+        }
+        for (i = 0; i < 3; ++i) { /* the sign of the skew part's axis */
+            w[i] = (dot < 0.0 ? -angle : angle) * a[i];
+        }
+    }
+}
+
+/* The pose error e = (p_target - p, log(R_target R^T)) of the pose T against target (base frame,
+ * as the Jacobian's rows vx, vy, vz, wx, wy, wz); returns |e|. */
+static double stanford_pose_error(const double target[16], const double T[16], double e[6])
+{
+    double R[9], sum = 0.0;
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            R[3 * i + j] = 0.0;
+            for (k = 0; k < 3; ++k) {
+                R[3 * i + j] += target[4 * i + k] * T[4 * j + k];
+            }
+        }
+        e[i] = target[4 * i + 3] - T[4 * i + 3];
+    }
+    stanford_rotation_log(R, &e[3]);
+    for (i = 0; i < 6; ++i) {
+        sum += e[i] * e[i];
+    }
+    return sqrt(sum);
+}
+
+/* x = A^-1 x in place for the symmetric A (6x6, overwritten by its Cholesky factor); 0 when a
+ * pivot is not positive (or NaN), else 1. */
+static int stanford_damped_solve(double A[36], double x[6])
+{
+    int i, j, k;
+    for (j = 0; j < 6; ++j) {
+        double d = A[6 * j + j];
+        for (k = 0; k < j; ++k) {
+            d -= A[6 * j + k] * A[6 * j + k];
+        }
+        if (!(d > 0.0)) {
+            return 0;
+        }
+        A[6 * j + j] = sqrt(d);
+        for (i = j + 1; i < 6; ++i) {
+            double s = A[6 * i + j];
+            for (k = 0; k < j; ++k) {
+                s -= A[6 * i + k] * A[6 * j + k];
+            }
+            A[6 * i + j] = s / A[6 * j + j];
+        }
+    }
+    for (i = 0; i < 6; ++i) {
+        for (k = 0; k < i; ++k) {
+            x[i] -= A[6 * i + k] * x[k];
+        }
+        x[i] /= A[6 * i + i];
+    }
+    for (i = 5; i >= 0; --i) {
+        for (k = i + 1; k < 6; ++k) {
+            x[i] -= A[6 * k + i] * x[k];
+        }
+        x[i] /= A[6 * i + i];
+    }
+    return 1;
+}
+
+/* q onto the joint ranges of the description (a joint without one is left as it is). */
+static void stanford_project_joints(double q[6])
+{
+    (void)q;
+}
+
+int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const double T[16], const double q0[6],
+                                   double tol, int max_iterations, double q[6])
+{
+    double target[16], x[6], trial[6], pose[16], J[6 * 6], A[36], M[36];
+    double g[6], y[6], e[6], e_trial[6], error, error_trial, mu = 0.0, scale = 0.0;
+    int i, j, k, iteration, fresh = 0, status = STANFORD_NOT_CONVERGED;
+    if (!stanford_all_finite(T, 16) || !stanford_all_finite(p, STANFORD_NP) || !stanford_all_finite(q0, 6)
+        || !isfinite(tol) || !(tol > 0.0) || max_iterations < 0 || !stanford_is_rigid(T)) {
+        return STANFORD_INVALID_INPUT;
+    }
+    for (i = 0; i < 16; ++i) { /* inputs first: q may alias T or q0 */
+        target[i] = T[i];
+    }
+    for (i = 0; i < 6; ++i) {
+        x[i] = q0[i];
+    }
+    stanford_project_joints(x);
+    stanford_forward_kinematics(p, x, pose);
+    error = stanford_pose_error(target, pose, e);
+    for (iteration = 0; iteration < max_iterations && !(error <= tol); ++iteration) {
+        if (!fresh) { /* the damped system at x: A = J^T J, g = J^T e */
+            stanford_jacobian(p, x, J);
+            scale = 0.0;
+            for (i = 0; i < 6; ++i) {
+                for (j = 0; j < 6; ++j) {
+                    double s = 0.0;
+                    for (k = 0; k < 6; ++k) {
+                        s += J[6 * k + i] * J[6 * k + j];
+                    }
+                    A[6 * i + j] = s;
+                }
+                scale = fmax(scale, A[7 * i]);
+                g[i] = 0.0;
+                for (k = 0; k < 6; ++k) {
+                    g[i] += J[6 * k + i] * e[k];
+                }
+            }
+            scale = fmax(scale, 1e-300);
+            if (mu == 0.0) {
+                mu = STANFORD_IK_DAMPING_START * scale;
+            }
+            fresh = 1;
+        }
+        for (i = 0; i < 36; ++i) {
+            M[i] = A[i];
+        }
+        for (i = 0; i < 6; ++i) {
+            M[7 * i] += mu;
+            y[i] = g[i];
+        }
+        error_trial = HUGE_VAL;
+        if (stanford_damped_solve(M, y)) {
+            for (i = 0; i < 6; ++i) {
+                trial[i] = x[i] + y[i];
+            }
+            stanford_project_joints(trial);
+            stanford_forward_kinematics(p, trial, pose);
+            error_trial = stanford_pose_error(target, pose, e_trial);
+        }
+        if (error_trial < (1.0 - STANFORD_IK_PROGRESS) * error) { /* NaN never is: an overflowing step is refused */
+            for (i = 0; i < 6; ++i) {
+                x[i] = trial[i];
+            }
+            for (i = 0; i < 6; ++i) {
+                e[i] = e_trial[i];
+            }
+            error = error_trial;
+            fresh = 0;
+            mu = fmax(0.1 * mu, STANFORD_IK_DAMPING_FLOOR * scale);
+        } else if ((mu *= 10.0) > STANFORD_IK_DAMPING_CEILING * scale) {
+            status = STANFORD_STALLED;
+            break;
+        }
+    }
+    if (error <= tol) {
+        status = STANFORD_OK;
+    }
+    x[0] = remainder(x[0], 2.0 * STANFORD_PI);
+    x[1] = remainder(x[1], 2.0 * STANFORD_PI);
+    x[3] = remainder(x[3], 2.0 * STANFORD_PI);
+    x[4] = remainder(x[4], 2.0 * STANFORD_PI);
+    x[5] = remainder(x[5], 2.0 * STANFORD_PI);
+    for (i = 0; i < 6; ++i) {
+        q[i] = x[i];
+    }
+    return status;
+}
+
 /* 1 when every pivot D_i of M = L^T D L is clearly positive (above the relative tolerance of the
  * largest |D_j|; NaN fails), else 0: a kernel's check before its function writes any output. */
 static int stanford_regular_pivots(const double D[6])

@@ -53,6 +53,8 @@ extern "C" { /* C linkage, so that C++ code can include this header and link the
 #define STANFORD_SINGULAR 2      /* forward dynamics: M singular, not positive definite, or the solve overflows */
 #define STANFORD_INVALID_INPUT 3 /* non-finite input, or elbow not +1 / -1 */
 #define STANFORD_NON_PHYSICAL 4  /* check_parameters: a mass <= 0 or an inertia tensor no body has */
+#define STANFORD_NOT_CONVERGED 5 /* inverse_kinematics_numeric: the iteration limit, |e| still above tol */
+#define STANFORD_STALLED 6       /* inverse_kinematics_numeric: no damped step reduces the pose error */
 
 /* Arm matrix T = A_1 ... A_n: tool pose in the base frame.
  *   q: joint positions (rad for revolute joints, m for prismatic)
@@ -166,6 +168,22 @@ void stanford_inverse_dynamics_grouped(const double beta[STANFORD_NG], const dou
  */
 void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANFORD_NQ], const float qd[STANFORD_NQ], const float qdd[STANFORD_NQ], float tau[STANFORD_NQ]);
 
+/* Inverse kinematics by damped least squares (Levenberg-Marquardt) from the seed q0: joint positions
+ * q whose tip pose stanford_forward_kinematics(p, q) is T (4x4, row-major, a rigid transform). Each
+ * iteration solves (J^T J + mu I) dq = J^T e (6x6, Cholesky) with the geometric
+ * Jacobian J of stanford_jacobian and the pose error e = (p_T - p(q), log(R_T R(q)^T)) in the base
+ * frame (m, rad: an axis-angle vector), projects q + dq onto the joint ranges (the description gives none),
+ * and keeps it when |e| decreases by more than STANFORD_IK_PROGRESS of it (mu / 10, else mu * 10 and
+ * the step is retried).
+ * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps, each one forward
+ * kinematics. Returns STANFORD_OK, STANFORD_NOT_CONVERGED (iteration limit), STANFORD_STALLED
+ * (no damped step reduces |e|: a local minimum of the error, such as a pose out of reach or out of
+ * the joint ranges, or a singular configuration), in all three cases with q the best iterate
+ * (finite; revolute joints without a range wrapped to [-pi, pi]); or STANFORD_INVALID_INPUT
+ * (non-finite input, T not a rigid transform to STANFORD_IK_RIGID_TOLERANCE, tol not positive,
+ * max_iterations negative; q untouched). */
+int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const double T[16], const double q0[STANFORD_NQ],
+                                   double tol, int max_iterations, double q[STANFORD_NQ]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
  * Returns STANFORD_OK, or STANFORD_SINGULAR when M is singular or not positive definite

@@ -3859,6 +3859,183 @@ def _inverse_dynamics_grouped_scalar(q, qd, qdd, P):
     )
 
 
+# The rigid-transform check of an inverse kinematics' pose. Damped least squares
+# (inverse_kinematics_numeric): the damping mu relative to the largest diagonal entry of J^T J (or
+# J J^T) to start with, its floor, the ceiling past which no step reduces the error, and the
+# fraction of |e| by which a step must reduce it to be kept (less is rounding, or a minimum of |e|
+# that is not zero).
+IK_RIGID_TOLERANCE = 1e-9
+IK_DAMPING_START = 1e-3
+IK_DAMPING_FLOOR = 1e-15
+IK_DAMPING_CEILING = 1e12
+IK_PROGRESS = 1e-9
+# inverse_kinematics_numeric's status codes, as the C's return codes
+IK_CONVERGED, IK_NOT_CONVERGED, IK_STALLED = 0, 5, 6
+# the joint ranges inverse_kinematics_numeric keeps to (-inf, inf where a joint has none)
+JOINT_LOWER = numpy.array([-numpy.inf, -numpy.inf, -numpy.inf, -numpy.inf])
+JOINT_UPPER = numpy.array([numpy.inf, numpy.inf, numpy.inf, numpy.inf])
+_WRAPPED = [0, 1, 3]  # revolute joints without a range: wrapped to [-pi, pi] at the end
+
+
+def inverse_kinematics_numeric(T, p, q0, tol=1e-10, max_iterations=100):
+    """Inverse kinematics by damped least squares (Levenberg-Marquardt) from the seed q0: joint
+    positions q whose tip pose forward_kinematics(q, p) is T, shape (..., 4, 4), a rigid transform.
+
+    Each iteration solves (J^T J + mu I) dq = J^T e with the geometric Jacobian J
+    and the pose error e = (p_T - p(q), log(R_T R(q)^T)) in the base frame (m, rad: an axis-angle
+    vector), projects q + dq onto the joint ranges (the description gives none), and keeps it
+    when |e| decreases by more than IK_PROGRESS of it (mu / 10, else mu * 10 and the step is
+    retried). Converged when |e| <= tol; at most max_iterations trial steps, each one forward
+    kinematics. T and q0 (..., NQ) broadcast over their batch axes; each pose iterates on its own,
+    as the C does.
+
+    Returns (q, status): q of shape (..., NQ), the best iterate (finite; revolute joints without a
+    range wrapped to [-pi, pi]), and status (an int for one pose, else an array): IK_CONVERGED (0),
+    IK_NOT_CONVERGED (5, the iteration limit) or IK_STALLED (6, no damped step reduces |e|: a local
+    minimum of the error, such as a pose out of reach or out of the joint ranges). Raises
+    ValueError for non-finite input, a T that is not a rigid transform to IK_RIGID_TOLERANCE, a
+    tol that is not positive, or max_iterations not an integer >= 0.
+    """
+    T, pose_batch = _rigid_poses(T)
+    (q0,), seed_batch = _arrays(NQ, q0=q0)
+    P = _parameters(p)
+    tol, max_iterations = _iteration_limits(tol, max_iterations)
+    try:
+        batch = numpy.broadcast_shapes(pose_batch, seed_batch)
+    except ValueError:
+        raise ValueError(f"batch shapes do not broadcast: T {T.shape}, q0 {q0.shape}") from None
+    size = math.prod(batch)
+    target = numpy.broadcast_to(T, batch + (4, 4)).reshape(size, 4, 4)
+    x = numpy.clip(numpy.broadcast_to(q0, batch + (NQ,)).reshape(size, NQ), JOINT_LOWER, JOINT_UPPER)
+    with numpy.errstate(all="ignore"):  # an overflowing step is refused, as in C
+        x, status = _damped_least_squares(target, x, P, tol, max_iterations)
+    x[:, _WRAPPED] = _wrap_angle(x[:, _WRAPPED])
+    return x.reshape(batch + (NQ,)), (int(status[0]) if batch == () else status.reshape(batch))
+
+
+def _iteration_limits(tol, max_iterations):
+    """tol as a positive finite float and max_iterations as an int >= 0, or ValueError."""
+    if isinstance(tol, bool) or not isinstance(tol, (int, float, numpy.integer, numpy.floating)) \
+            or not math.isfinite(tol) or not tol > 0:
+        raise ValueError(f"tol must be a positive finite number, got {tol!r}")
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, numpy.integer)) or max_iterations < 0:
+        raise ValueError(f"max_iterations must be an integer >= 0, got {max_iterations!r}")
+    return float(tol), int(max_iterations)
+
+
+def _pose_errors(target, q, P):
+    """(e, |e|) of the poses at q (samples, NQ) against target (samples, 4, 4): the position error
+    and the rotation vector of R_target R^T, in the base frame (the Jacobian's rows)."""
+    T = _forward_kinematics(numpy.ascontiguousarray(q.T), P)
+    e = numpy.empty((len(q), 6))
+    e[:, :3] = target[:, :3, 3] - T[:, :3, 3]
+    e[:, 3:] = _rotation_log(target[:, :3, :3] @ numpy.swapaxes(T[:, :3, :3], -1, -2))
+    return e, numpy.sqrt((e * e).sum(axis=-1))
+
+
+def _rotation_log(R):
+    """The rotation vectors (axis times angle in [0, pi]) of rotations R (samples, 3, 3), as the C's
+    rotation_log: from the skew part below 2 pi / 3, from the symmetric part nearer a half turn."""
+    v = 0.5 * numpy.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=-1)
+    s = numpy.sqrt((v * v).sum(axis=-1))
+    c = 0.5 * (numpy.trace(R, axis1=-2, axis2=-1) - 1.0)
+    angle = numpy.arctan2(s, c)
+    w = numpy.where(s > 0.0, angle / numpy.where(s > 0.0, s, 1.0), 1.0)[:, None] * v
+    half = c <= -0.5
+    if half.any():
+        Rh, ch = R[half], c[half]
+        k = numpy.argmax(numpy.diagonal(Rh, axis1=-2, axis2=-1), axis=-1)
+        rows = numpy.arange(len(Rh))
+        a = 0.5 * (Rh[rows, :, k] + Rh[rows, k, :])
+        a[rows, k] = Rh[rows, k, k] - ch
+        a /= numpy.sqrt(numpy.maximum((Rh[rows, k, k] - ch) * (1.0 - ch), 1e-300))[:, None]
+        sign = numpy.where((a * v[half]).sum(axis=-1) < 0.0, -1.0, 1.0)
+        w[half] = (sign * angle[half])[:, None] * a
+    return w
+
+
+def _damped_least_squares(target, x, P, tol, max_iterations):
+    """The iteration of inverse_kinematics_numeric over samples: (x, status)."""
+    size = len(x)
+    e, error = _pose_errors(target, x, P)
+    status = numpy.full(size, IK_NOT_CONVERGED)
+    mu, scale = numpy.zeros(size), numpy.ones(size)
+    fresh = numpy.zeros(size, dtype=bool)
+    J = numpy.zeros((size, 6, NQ))
+    A, g = numpy.zeros((size, 4, 4)), numpy.zeros((size, 4))
+    active = ~(error <= tol)
+    for _ in range(max_iterations):
+        if not active.any():
+            break
+        stale = numpy.flatnonzero(active & ~fresh)
+        if len(stale):  # the damped system at x: A = J^T J, g = J^T e
+            J[stale] = _jacobian(numpy.ascontiguousarray(x[stale].T), P)
+            A[stale] = numpy.swapaxes(J[stale], -1, -2) @ J[stale]
+            g[stale] = (numpy.swapaxes(J[stale], -1, -2) @ e[stale][..., None])[..., 0]
+            # fmax, as C's: a NaN entry (an overflowing Jacobian) is no scale; its solve fails
+            scale[stale] = numpy.fmax(numpy.fmax.reduce(numpy.diagonal(A[stale], axis1=-2, axis2=-1), axis=-1), 1e-300)
+            start = stale[mu[stale] == 0.0]
+            mu[start] = IK_DAMPING_START * scale[start]
+            fresh[stale] = True
+        k = numpy.flatnonzero(active)
+        y = _damped_solve(A[k] + mu[k, None, None] * numpy.eye(4), g[k])
+        trial = numpy.clip(x[k] + y, JOINT_LOWER, JOINT_UPPER)
+        e_trial, error_trial = _pose_errors(target[k], trial, P)
+        better = error_trial < (1.0 - IK_PROGRESS) * error[k]  # NaN never is: an overflowing step is refused
+        kept = k[better]
+        x[kept], e[kept], error[kept] = trial[better], e_trial[better], error_trial[better]
+        fresh[kept] = False
+        mu[kept] = numpy.maximum(0.1 * mu[kept], IK_DAMPING_FLOOR * scale[kept])
+        refused = k[~better]
+        mu[refused] *= 10.0
+        stalled = refused[mu[refused] > IK_DAMPING_CEILING * scale[refused]]
+        status[stalled] = IK_STALLED
+        active[stalled] = False
+        active[kept[error[kept] <= tol]] = False
+    status[error <= tol] = IK_CONVERGED
+    return x, status
+
+
+def _damped_solve(A, g):
+    """A^-1 g per sample for the symmetric positive definite A (samples, n, n); NaN where a
+    solve fails (the step is then refused)."""
+    bad = ~numpy.isfinite(A).all(axis=(-1, -2)) | ~numpy.isfinite(g).all(axis=-1)
+    A = numpy.where(bad[:, None, None], numpy.eye(A.shape[-1]), A)
+    try:
+        y = numpy.linalg.solve(A, numpy.where(bad[:, None], 0.0, g)[..., None])[..., 0]
+    except numpy.linalg.LinAlgError:  # a singular system in the batch: solve each on its own
+        y = numpy.array([_solve_one(a, b) for a, b in zip(A, g)])
+    y[bad] = numpy.nan
+    return y
+
+
+def _solve_one(a, b):
+    try:
+        return numpy.linalg.solve(a, b)
+    except numpy.linalg.LinAlgError:
+        return numpy.full(len(b), numpy.nan)
+
+
+def _rigid_poses(T):
+    """T as a float array of shape (..., 4, 4) and its batch shape, after checking that it is finite
+    and a rigid transform (R^T R = I, det R > 0, last row (0, 0, 0, 1), to IK_RIGID_TOLERANCE)."""
+    T = _real_array("T", T)
+    if T.ndim < 2 or T.shape[-2:] != (4, 4):
+        raise ValueError(f"T must have shape (..., 4, 4), got {T.shape}")
+    if not numpy.isfinite(T).all():
+        raise ValueError("T contains non-finite values")
+    R = T[..., :3, :3]
+    gram = numpy.abs(numpy.swapaxes(R, -1, -2) @ R - numpy.eye(3)).max(axis=(-1, -2))
+    last = numpy.abs(T[..., 3, :] - numpy.array([0.0, 0.0, 0.0, 1.0])).max(axis=-1)
+    bad = ~((gram <= IK_RIGID_TOLERANCE) & (last <= IK_RIGID_TOLERANCE) & (numpy.linalg.det(R) > 0.0))
+    if bad.any():
+        k = numpy.argwhere(bad)[0]
+        where = f" at index {tuple(int(i) for i in k)}" if bad.ndim else ""
+        raise ValueError(f"T{where} is not a rigid transform (R^T R - I up to {float(gram[tuple(k)]):.3g}, last row "
+                         f"off by {float(last[tuple(k)]):.3g}, tolerance {IK_RIGID_TOLERANCE:g})")
+    return T, T.shape[:-2]
+
+
 def inverse_kinematics(pose, p, elbow=+1):
     """Joint positions for the tool pose (px, py, pz, phi) (m, m, m, rad), shape (..., 4).
 
