@@ -131,23 +131,9 @@ def _poses(arm: Arm, rng, count=POSES):
     and whether each is away from a singular configuration (SINGULAR)."""
     qs = rng.uniform(arm.lower, arm.upper, (count, arm.py.NQ))
     poses = np.array([arm.pose(q) for q in qs])
-    sigma = np.linalg.svd(ref_jacobian(arm, qs), compute_uv=False)
+    # which poses count is a choice, not a result: the generated Jacobian (tests/test_robots.py, test_urdf.py) picks them
+    sigma = np.linalg.svd(arm.py.jacobian(qs, arm.p), compute_uv=False)
     return qs, poses, sigma[:, -1] >= SINGULAR * sigma[:, 0]
-
-
-def ref_jacobian(arm: Arm, qs, h=1e-6):
-    """Central differences of the independent forward kinematics: the tip's velocity and the base
-    frame's angular velocity (from the rotation's skew part), per joint."""
-    out = np.zeros((len(qs), 6, arm.py.NQ))
-    for s, q in enumerate(qs):
-        for j in range(arm.py.NQ):
-            dq = np.zeros(arm.py.NQ)
-            dq[j] = h
-            a, b = arm.pose(q + dq), arm.pose(q - dq)
-            dR = (a[:3, :3] - b[:3, :3]) / (2 * h) @ arm.pose(q)[:3, :3].T
-            out[s, :3, j] = (a[:3, 3] - b[:3, 3]) / (2 * h)
-            out[s, 3:, j] = 0.5 * np.array([dR[2, 1] - dR[1, 2], dR[0, 2] - dR[2, 0], dR[1, 0] - dR[0, 1]])
-    return out
 
 
 def _check(arm: Arm, rng, c_poses=POSES) -> dict:
