@@ -92,7 +92,7 @@ def shipped_arm(generated):
     return get
 
 
-def _urdf_arm(name, folder, derivations) -> Arm:
+def _urdf_arm(name, folder, derivations):
     relative, options = URDFS[name]
     path = urdf_path(relative)
     run, _ = derivations.derive(path, {**options, "name": name})
@@ -291,10 +291,13 @@ def test_urdf_limits_are_kept_and_respected(tmp_path, derivations):
     rng = np.random.default_rng(5)
     qs = rng.uniform(arm.lower, arm.upper, (40, 3))
     seeds = rng.uniform(-4.0, 4.0, (40, 3))  # outside the ranges: projected onto them first
-    for T, q_true, seed in zip((pose(q) for q in qs), qs, seeds):
+    converged = 0
+    for T, seed in zip((pose(q) for q in qs), seeds):
         for q, status in (py.inverse_kinematics_numeric(T, p, seed), arm.c_solve(T, seed)):
             assert (q >= py.JOINT_LOWER).all() and (q <= py.JOINT_UPPER).all() and abs(q[1]) <= np.pi
             assert status != CONVERGED or arm.pose_error(T, q) <= ACCURACY
+            converged += status == CONVERGED
+    assert converged >= 0.5 * 2 * len(qs)
     # a pose that needs joint 3 at 1 rad, outside its range: no converged q, and q stays inside
     T = pose(np.array([0.2, 0.3, 1.0]))
     for q, status in (py.inverse_kinematics_numeric(T, p, np.zeros(3)), arm.c_solve(T, np.zeros(3))):
