@@ -6,7 +6,9 @@ body). Fixed joints, and the joints the caller locks (held at 0), are rigid: the
 are lumped into the moving link above them (mass, centre of mass and inertia by the parallel-axis
 theorem), as Pinocchio's URDF reader and `buildReducedModel` do. Link i is the child link of the
 i-th moving joint from the base, its frame that link's frame; the joint variable turns about (or
-slides along) the URDF axis.
+slides along) the URDF axis. A revolute or prismatic joint's `<limit lower upper>` (where either
+bound is written; a missing one is 0, as the URDF specification has it) is its link's `limits`, the
+range the numeric inverse kinematics keeps to; a continuous joint has none.
 
 The file is input from anyone. It is parsed with pyexpat into a small element tree: a DTD or any
 entity declaration is refused (no "billion laughs", no external entity), and so are files over
