@@ -2,10 +2,11 @@
 least-squares loop (its documentation's example, benchmarks/ik_numeric.cpp), compiled together
 with the same flags and timed in one process on the same poses and seeds.
 
-    .venv/bin/python benchmarks/ik_numeric.py [--robot puma560] [--rows 200] [--reps 15] [--flags O3-native]
+    .venv/bin/python benchmarks/ik_numeric.py [--robot puma560] [--rows 200] [--reps 15] [--flags O3-native] [--rebuild]
 
 A standalone script beside `make bench` (whose harness compiles a large Pinocchio translation unit
-for every function): the robot is a shipped one (derive/robots/NAME.toml, the generated C as it is
+for every function; this one's is kept in build/ik_numeric/ and reused until --rebuild, so rebuild
+after regenerating the robot's C): the robot is a shipped one (derive/robots/NAME.toml, the generated C as it is
 in generated/c/), its Pinocchio model built from the same description (tests/reference.py, as the
 harness builds it). Poses come from random q in [-pi, pi] through Pinocchio's forward kinematics;
 seeds are q plus normal noise of 0.1 rad per joint. Both stop at an error norm of 1e-10 (the
@@ -40,7 +41,7 @@ def _axis(joint) -> tuple:
 
 
 def _se3(placement) -> list:
-    return [*placement.rotation.reshape(9), *placement.translation]
+    return [float(x) for x in (*placement.rotation.reshape(9), *placement.translation)]
 
 
 def write_input(path: Path, name: str, rows: int, seed: int = 0) -> dict:
@@ -56,7 +57,7 @@ def write_input(path: Path, name: str, rows: int, seed: int = 0) -> dict:
     lines = [f"{robot.n} {len(py_names)} {rows}"]
     for j in range(1, model.njoints):
         kind, axis = _axis(model.joints[j])
-        lines.append(" ".join([kind, *map(repr, map(float, axis)), *map(repr, _se3(model.jointPlacements[j]))]))
+        lines.append(" ".join([kind, *(repr(float(a)) for a in axis), *map(repr, _se3(model.jointPlacements[j]))]))
     lines.append(" ".join(map(repr, _se3(model.frames[tool].placement))))
     lines.append(" ".join(repr(float(p[k])) for k in py_names))
     for _ in range(rows):
@@ -97,12 +98,16 @@ def main() -> None:
     parser.add_argument("--rows", type=int, default=200)
     parser.add_argument("--reps", type=int, default=15)
     parser.add_argument("--flags", default="O3-native", choices=sorted(harness.FLAG_SETS))
+    parser.add_argument("--rebuild", action="store_true", help="rebuild build/ik_numeric/ROBOT-FLAGS/ik_numeric_bench")
     args = parser.parse_args()
+    folder = harness.ROOT / "build" / "ik_numeric" / f"{args.robot}-{args.flags}"
+    folder.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        sizes = write_input(folder / "input.txt", args.robot, args.rows)
-        binary = build(folder, args.robot, sizes, harness.FLAG_SETS[args.flags])
-        out = subprocess.run([str(binary), str(folder / "input.txt"), str(args.reps)], check=True,
+        sizes = write_input(Path(tmp) / "input.txt", args.robot, args.rows)
+        binary = folder / "ik_numeric_bench"
+        if args.rebuild or not binary.exists():  # its Pinocchio unit takes minutes to compile
+            binary = build(folder, args.robot, sizes, harness.FLAG_SETS[args.flags])
+        out = subprocess.run([str(binary), str(Path(tmp) / "input.txt"), str(args.reps)], check=True,
                              capture_output=True, text=True).stdout
     result = json.loads(out)
     generated = result["generated"]["ns"]
