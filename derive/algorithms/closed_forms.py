@@ -19,10 +19,14 @@ FUNCTIONS = {"gravity": "gravity", "mass_matrix": "mass", "coriolis_matrix": "co
 
 
 def _tree_size(expr: sp.Expr, sizes: dict) -> int:
-    # the size of the expression as a tree, each distinct subexpression measured once
-    if expr not in sizes:
-        sizes[expr] = 1 + sum(_tree_size(a, sizes) for a in expr.args)
-    return sizes[expr]
+    # the size of the expression as a tree, each subexpression object measured once. Keyed by
+    # identity, not by value: comparing two equal but distinct large subtrees walks both as trees,
+    # which costs exponential time on the shared subexpressions of a substituted program (a
+    # 7-joint arm's Coriolis matrix: minutes). The value keeps the object alive, so no id is reused.
+    key = id(expr)
+    if key not in sizes:
+        sizes[key] = (expr, 1 + sum(_tree_size(a, sizes) for a in expr.args))
+    return sizes[key][1]
 
 
 def substituted(program: Program) -> list:
