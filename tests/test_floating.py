@@ -4,7 +4,8 @@ built from the same URDF with `pin.JointModelFreeFlyer()`: q = [x, y, z, qx, qy,
 states with random unit quaternions, to 1e-9 relative: rnea, crba (upper triangle mirrored),
 nonLinearEffects, computeGeneralizedGravity, the templates' forward dynamics and M^-1 against aba
 and computeMinverse, the feet's poses and Jacobians (oMf, getFrameJacobian LOCAL and
-LOCAL_WORLD_ALIGNED) and the centre of mass with its Jacobian. The double pendulum (as a floating
+LOCAL_WORLD_ALIGNED), the centre of mass with its Jacobian and the centroidal momentum matrix
+(computeCentroidalMap). The double pendulum (as a floating
 tree) in the fast tier, Solo12 and ANYmal C in the slow one; each robot is derived once per run
 (tests/derivations.py)."""
 import ctypes
@@ -101,7 +102,8 @@ def frame_references(model, q, names) -> dict:
             "J_local": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL) for i in ids]),
             "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids]),
             "center_of_mass": pin.centerOfMass(model, model.createData(), q).copy(),
-            "center_of_mass_jacobian": pin.jacobianCenterOfMass(model, model.createData(), q).copy()}
+            "center_of_mass_jacobian": pin.jacobianCenterOfMass(model, model.createData(), q).copy(),
+            "centroidal_map": pin.computeCentroidalMap(model, model.createData(), q).copy()}
 
 
 def assert_close(got: dict, ref: dict) -> None:
@@ -132,7 +134,7 @@ def test_generated_python_matches_pinocchios_free_flyer(robot):
         assert_close(python_results(robot.py, robot.p, q, v, a, ref["inverse_dynamics"]), ref)
 
 
-def test_generated_frames_and_center_of_mass_match_pinocchios(robot):
+def test_generated_frames_center_of_mass_and_centroidal_map_match_pinocchios(robot):
     # the feet by default: every leaf link a moving joint carries
     assert robot.py.FRAME_NAMES == (tuple(f"{leg}_FOOT" for leg in robot.legs) if robot.legs else ("link2",))
     nf, nv = robot.py.NF, robot.model.nv
@@ -143,17 +145,18 @@ def test_generated_frames_and_center_of_mass_match_pinocchios(robot):
         local, world = robot.py.frame_jacobians(q, robot.p)
         assert_close({"frame_placements": robot.py.frame_placements(q, robot.p), "J_local": local, "J_world": world,
                       "center_of_mass": robot.py.center_of_mass(q, robot.p),
-                      "center_of_mass_jacobian": robot.py.center_of_mass_jacobian(q, robot.p)}, ref)
+                      "center_of_mass_jacobian": robot.py.center_of_mass_jacobian(q, robot.p),
+                      "centroidal_map": robot.py.centroidal_map(q, robot.p)}, ref)
         fn = getattr(robot.lib, f"{robot.prefix}_frame_jacobians")
         p = np.array([robot.p[n] for n in robot.py.PARAM_NAMES])
         local, world = np.full((nf, 6, nv), np.nan), np.full((nf, 6, nv), np.nan)
         fn(*(np.ascontiguousarray(x).ctypes.data_as(DOUBLE_P) for x in (p, q, local, world)))
-        for name in ("center_of_mass", "center_of_mass_jacobian"):
+        for name in ("center_of_mass", "center_of_mass_jacobian", "centroidal_map"):
             getattr(robot.lib, f"{robot.prefix}_{name}").restype = None
         assert_close({"frame_placements": robot.c("frame_placements", q, size=nf * 16)[0].reshape(nf, 4, 4),
                       "J_local": local, "J_world": world, "center_of_mass": robot.c("center_of_mass", q, size=3)[0],
-                      "center_of_mass_jacobian": robot.c("center_of_mass_jacobian", q, size=3 * nv)[0].reshape(3, nv)},
-                     ref)
+                      "center_of_mass_jacobian": robot.c("center_of_mass_jacobian", q, size=3 * nv)[0].reshape(3, nv),
+                      "centroidal_map": robot.c("centroidal_map", q, size=6 * nv)[0].reshape(6, nv)}, ref)
 
 
 def test_generated_python_batches_match_one_sample_at_a_time(robot):

@@ -36,7 +36,7 @@ from derive.algorithms.customized import (
 from derive.algorithms.placement import PRISMATIC, Body, Chain
 from derive.model import Robot
 from derive.model.frames import folded
-from derive.model.inertia import tensor
+from derive.model.inertia import moved_inertia, tensor
 
 BASE_POSITION = ("base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw")
 BASE_VELOCITY = ("base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz")
@@ -308,6 +308,62 @@ def center_of_mass(chain: Chain, robot: Robot) -> tuple:
     return rec, com, jac
 
 
+def centroidal_map(chain: Chain, robot: Robot) -> tuple:
+    """(recorder, A_g): the 6 x nv centroidal momentum matrix (Pinocchio's computeCentroidalMap),
+    h_g = A_g v with h_g = [linear momentum; angular momentum about the centre of mass], both in
+    the world's axes. Orin and Goswami's composite form: each joint's column is the momentum of the
+    composite it carries (mass, first moment and inertia about the world's origin, gathered up the
+    tree) moving at its unit rate, carried to the centre of mass; the base's six move everything."""
+    rec = Recorder()
+    base = base_frame(robot, rec)
+    joints = joint_frames(chain, robot, rec, base)
+    n, parents = chain.n, chain.parents
+    composite = [_world_body(rec, body_form(body, True), pose) for body, pose in zip(chain.bodies, joints)]
+    for i in reversed(range(n)):
+        if parents[i] >= 0:
+            composite[parents[i]] = _gathered(rec, composite[parents[i]], composite[i])
+    whole = (sp.S.Zero, sp.zeros(3, 1), sp.zeros(3, 3))
+    for i in (i for i in range(n) if parents[i] < 0):
+        whole = _gathered(rec, whole, composite[i])
+    if base is not None:
+        whole = _gathered(rec, whole, _world_body(rec, body_form(base_body(robot), True), base))
+    com = rec.vector(whole[1] / whole[0])
+    out = sp.zeros(6, robot.nv)
+    k = robot.nv - n
+    if base is not None:  # the base's twist [v; w] in its own frame: world axes through R_b
+        for c in range(3):
+            axis = base[0][:, c]  # a translation moves the centre of mass and carries no moment about it
+            out[:3, c] = rec.vector(whole[0] * axis)
+            out[:, 3 + c] = _momentum(rec, whole, base[1].cross(axis), axis, com)
+    for j, (p, (r, o)) in enumerate(zip(chain.placements, joints)):
+        z = r[:, 2] * p.gain
+        # the velocity at the world's origin and the angular velocity of what joint j carries
+        out[:, k + j] = (_momentum(rec, composite[j], z, sp.zeros(3, 1), com) if p.joint == PRISMATIC else
+                         _momentum(rec, composite[j], o.cross(z), z, com))
+    return rec, out
+
+
+def _world_body(rec, body, pose) -> tuple:
+    # (m, first moment, inertia about the world's origin) of a body given in the frame `pose` = (R, o)
+    m, h, inertia = body
+    rotation, origin = pose
+    first, about = moved_inertia(m, sp.Matrix(h), sp.Matrix(inertia), rotation, origin)
+    return m, rec.vector(first), named_symmetric(rec, about)
+
+
+def _gathered(rec, a, b) -> tuple:
+    return rec.name(a[0] + b[0]), rec.vector(a[1] + b[1]), named_symmetric(rec, a[2] + b[2])
+
+
+def _momentum(rec, body, velocity, omega, com) -> sp.Matrix:
+    # [p; L about com] of a body (about the world's origin) moving with the twist (velocity of the
+    # point at the origin, omega): p = m v + omega x h, L_o = h x v + I omega, L_com = L_o - com x p
+    m, h, inertia = body
+    linear = rec.vector(m * velocity + omega.cross(h))
+    angular = rec.vector(h.cross(velocity) + inertia * omega - com.cross(linear))
+    return sp.Matrix.vstack(linear, angular)
+
+
 # -- the generated functions ------------------------------------------------------------------
 
 _CALLS = {"inverse_dynamics": {}, "nonlinear_effects": {"acceleration": False},
@@ -325,6 +381,9 @@ def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
     if name in ("center_of_mass", "center_of_mass_jacobian"):
         rec, com, jac = center_of_mass(chain, robot)
         return [program_parts(rec, list(com) if name == "center_of_mass" else list(jac))]
+    if name == "centroidal_map":
+        rec, out = centroidal_map(chain, robot)
+        return [program_parts(rec, list(out))]
     if name == "frame_jacobians":
         rec, local, world = frame_jacobians(chain, robot)
         return [program_parts(rec, [e for jac in (*local, *world) for e in jac])]
@@ -339,4 +398,4 @@ def _builder(name: str):
 # The generated functions of a tree robot, as customized.FUNCTIONS lists a chain's
 FUNCTIONS = {name: _builder(name) for name in ("inverse_dynamics", "mass_matrix", "nonlinear_effects", "gravity",
                                                "frame_placements", "frame_jacobians", "center_of_mass",
-                                               "center_of_mass_jacobian")}
+                                               "center_of_mass_jacobian", "centroidal_map")}

@@ -101,7 +101,8 @@ def tree_specs(robot: Robot) -> tuple:
         vector("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
                (a["q"], a["qd"]), "h", "N m, N"),
         vector("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N"),
-    ) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot)
+    ) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot) + (
+        (centroidal_spec(robot),) if robot.floating else ())
 
 
 def center_of_mass_specs(robot: Robot) -> tuple:
@@ -117,6 +118,18 @@ def center_of_mass_specs(robot: Robot) -> tuple:
                      f"{world}, as Pinocchio's jacobianCenterOfMass.", (a["q"],),
                      (Output("J_com", None, f"3x{nv}, row-major, column j for qd_j", (3, velocity), (3, nv)),)),
     )
+
+
+def centroidal_spec(robot: Robot) -> FunctionSpec:
+    """The centroidal momentum matrix of a floating base, as Pinocchio's computeCentroidalMap."""
+    a, nv = tree_arguments(robot), robot.nv
+    return FunctionSpec(
+        "centroidal_map", "Centroidal momentum matrix A_g(q), as Pinocchio's computeCentroidalMap: h_g = A_g qd is "
+        "the momentum of the whole robot (base included), its linear momentum (kg m/s) in rows 0-2 and its angular "
+        "momentum about the centre of mass (kg m^2/s) in rows 3-5, both in the world's axes; rows 0-2 are the total "
+        "mass times center_of_mass_jacobian.", (a["q"],),
+        (Output("A_g", None, f"6x{nv}, row-major: rows [px, py, pz, Lx, Ly, Lz], column j for qd_j", (6, "NV"),
+                (6, nv)),))
 
 
 def frame_specs(robot: Robot) -> tuple:
