@@ -6,7 +6,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 BUILD  := build
 
-.PHONY: derive test test-fast lint check-generated pdf example ur5 clean bench
+.PHONY: derive test test-fast lint check-generated pdf example ur5 clean bench bench-trees
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -85,3 +85,9 @@ clean:
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 	$(BIN)/python benchmarks/budgets.py
+
+# The trees' rows alone (benchmarks/trees.py): Solo12 floating and Baxter derived from their URDFs,
+# their generated inverse_dynamics, mass_matrix and forward_dynamics against Pinocchio's rnea, crba
+# and aba in one process (-O3 -march=native), and Solo12's derive time; builds only what they need.
+bench-trees: $(STAMP)
+	$(BIN)/python benchmarks/trees.py
