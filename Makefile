@@ -89,5 +89,6 @@ bench: $(STAMP)
 # The trees' rows alone (benchmarks/trees.py): Solo12 floating and Baxter derived from their URDFs,
 # their generated inverse_dynamics, mass_matrix and forward_dynamics against Pinocchio's rnea, crba
 # and aba in one process (-O3 -march=native), and Solo12's derive time; builds only what they need.
+# Writes benchmarks/TREES.md.
 bench-trees: $(STAMP)
-	$(BIN)/python benchmarks/trees.py
+	$(BIN)/python benchmarks/trees.py --write

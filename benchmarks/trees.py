@@ -9,7 +9,9 @@ bench_trees.cpp (Pinocchio's rnea, crba and aba from its headers, default joint 
 the same flags (-O3 -march=native -DNDEBUG), check both sides on the whole pool (1e-9 relative),
 then time them side by side in one process: the medians per call and Pinocchio / generated.
 
-    .venv/bin/python benchmarks/trees.py [--reps N] [--robot solo12_floating|baxter]
+    .venv/bin/python benchmarks/trees.py [--reps N] [--robot solo12_floating|baxter] [--reuse] [--write]
+
+`--write` also writes the report to benchmarks/TREES.md (`make bench-trees` does).
 """
 from __future__ import annotations
 
@@ -31,13 +33,14 @@ import harness
 
 FLAGS = harness.FLAG_SETS["O3-native"]
 FOLDER = harness.BUILD / "trees"
+RESULTS = harness.HERE / "TREES.md"
 DERIVE_RUNS = 3
 POOL_SIZE = 256
 REPS = 31
 REP_MS = 4.0
 BAXTER_GRIPPERS = [f"{s}_gripper_{f}_finger_joint" for s in "lr" for f in "lr"]
 # {name: (file under example-robot-data's robots/, URDF options, derive time measured)}
-TREES = {
+TREES: dict[str, tuple[str, dict, bool]] = {
     "solo12_floating": ("solo_description/robots/solo12.urdf", {"floating": True}, True),
     "baxter": ("baxter_description/urdf/baxter.urdf", {"tree": True, "lock": BAXTER_GRIPPERS}, False),
 }
@@ -195,9 +198,11 @@ def main(argv=None) -> int:
     parser.add_argument("--robot", action="append", choices=sorted(TREES))
     parser.add_argument("--reuse", action="store_true", help="time the C last written to build/bench/trees/ "
                         "(no derivation, no derive time)")
+    parser.add_argument("--write", action="store_true", help=f"write the report to {RESULTS.name}")
     args = parser.parse_args(argv)
     tools = harness.toolchain()
-    lines = [f"# Trees (C, {harness.FLAG_TEXT['O3-native']}), {os.cpu_count()} cores, load "
+    lines = [f"# Trees (C, {harness.FLAG_TEXT['O3-native']}), {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, "
+             f"{os.cpu_count()} cores, load "
              f"{', '.join(f'{x:.1f}' for x in os.getloadavg())}", ""]
     for name in args.robot or list(TREES):
         files, walls = reused(name) if args.reuse else derive(name)
@@ -207,7 +212,10 @@ def main(argv=None) -> int:
         model_file = write_model(FOLDER / f"{name}.model.txt", model, parameters(files[f"c/{name}.h"], name))
         pool = write_pool(FOLDER / f"{name}.pool.txt", model, np.random.default_rng(11))
         lines += report(name, run(binary, model_file, pool, args.reps), walls)
-    print("\n".join(lines))
+    text = "\n".join(lines)
+    print(text)
+    if args.write:
+        RESULTS.write_text(f"<!-- written by `make bench-trees` (benchmarks/trees.py --write) -->\n{text}")
     return 0
 
 

@@ -72,7 +72,10 @@ def arm_matrix_pays(robot) -> bool:
     EXPANDED_ARM_JOINTS joints (the PUMA's takes 1 s). Calibrated twists and offsets make every entry
     of the product a sum that doubles with each joint (a 7-joint calibrated arm: 18 s for T alone,
     and the document's recombination of it did not finish in 300 s); the generated code never needs
-    it, the customized recursion evaluates the product link by link."""
+    it, the customized recursion evaluates the product link by link. A tree (a TOML file with
+    `parent` fields) has no single arm matrix."""
+    if robot.is_tree:
+        return False
     if expanded_pays(robot):
         return True
     chain = customizable_chain(robot)

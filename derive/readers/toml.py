@@ -26,6 +26,12 @@ A file (see derive/robots/*.toml and README.md):
     # optional: m, com = [x, y, z], inertia = [[..3x3..]] or [Ixx, Ixy, Ixz, Iyy, Iyz, Izz],
     # fv, fc, Ia; each a number or an expression. An omitted field becomes the parameter m1, cx1,
     # ..., Ia1 of the contract; a bare new name becomes a parameter too, in order of appearance.
+    # parent = 1                      # optional (a kinematic tree): the link, 1-based, whose DH frame
+    #                                 # this row starts from; 0 the base. Default: the previous link.
+
+A file where any link has `parent` is a kinematic tree (derive.algorithms.tree; standard DH only):
+every parent comes before its children, and the links are listed depth first (a link's subtree
+right after it, the order in which Pinocchio numbers the joints), so joint i is link i of the file.
 
     [assumptions.paper]               # optional: generates <name>_params(...) -> parameter dict
     doc = "What this parameter set is."
@@ -62,7 +68,7 @@ MAX_NAMES = 64                 # declared parameters, assumption arguments, assu
 MAX_TEXT = 2000                # characters of a title or a doc string
 _TOP = {"name", "title", "convention", "parameters", "gravity", "friction", "armature", "links", "assumptions",
         "inverse_kinematics", "paper"}
-_LINK = {"joint", "theta", "d", "a", "alpha", "m", "com", "inertia", "fv", "fc", "Ia"}
+_LINK = {"joint", "theta", "d", "a", "alpha", "m", "com", "inertia", "fv", "fc", "Ia", "parent"}
 
 
 # ---------------------------------------------------------------------------- loading
@@ -195,10 +201,16 @@ def parse(data: dict, source: str = "<description>") -> Description:
     gravity = tuple(_value(g, f"{where}: gravity[{k}]", names) for k, g in enumerate(gravity))
     naming.check_case_clashes([s.name for s in names.symbols], f"{where}: parameters")
     base = sp.ImmutableMatrix(sp.eye(4))
+    parents = tree_parents(rows, where)
+    if parents and convention == "modified":
+        raise ModelError(f"{where}: link {next(i for i, row in enumerate(rows, 1) if 'parent' in row)}.parent: a tree "
+                         "takes standard DH rows (convention = \"standard\"); a modified row's a and alpha belong to "
+                         "its one child")
     if convention == "modified":
         base, links = _modified_to_standard(links, rows)
     try:
-        robot = Robot(name=name, links=tuple(links), gravity=gravity, parameters=tuple(names.symbols), base=base)
+        robot = Robot(name=name, links=tuple(links), gravity=gravity, parameters=tuple(names.symbols), base=base,
+                      parents=parents)
     except ModelError as err:  # the model's checks name the link and field; the file is added here
         raise ModelError(f"{where}: {err}") from None
     tables = _table(data.get("assumptions", {}), f"{where}: assumptions")
@@ -209,6 +221,49 @@ def parse(data: dict, source: str = "<description>") -> Description:
     ik = _inverse_kinematics(data.get("inverse_kinematics"), robot, f"{where}: inverse_kinematics")
     paper = _paper(data.get("paper"), robot, f"{where}: paper")
     return Description(robot, title, convention, assumptions, ik, paper, source)
+
+
+def tree_parents(rows: list, where: str) -> tuple:
+    """Robot.parents (0-based, -1 the base) of the links' `parent` fields (1-based, 0 the base; the
+    previous link where omitted), () when no link has one (a serial chain). A ModelError names the
+    file, the link and the field of an unknown parent, a cycle, a parent listed after its child, or
+    a link out of depth-first order."""
+    if not any(isinstance(row, dict) and "parent" in row for row in rows):
+        return ()
+    n = len(rows)
+    raw = []
+    for i, row in enumerate(rows, start=1):
+        value = row.get("parent", i - 1)
+        if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= n:
+            raise ModelError(f"{where}: link {i}.parent: unknown parent {value!r} (a link 1 to {n}, or 0 for the base)"
+                             [:300])
+        raw.append(value)
+    for i in range(1, n + 1):
+        _check_no_cycle(raw, i, where)
+    for i, parent in enumerate(raw, start=1):
+        if parent >= i:
+            raise ModelError(f"{where}: link {i}.parent: link {parent} comes after its child link {i}; list every "
+                             "parent before its children")
+    path: list = []  # the links from the base to the previous one: where a depth-first order may go on
+    for i, parent in enumerate(raw, start=1):
+        while path and path[-1] != parent:
+            path.pop()
+        if parent and not path:
+            raise ModelError(f"{where}: link {i}.parent: link {parent}'s subtree ended before link {i}; list the links "
+                             "depth first (each link's subtree right after it, as Pinocchio numbers the joints)")
+        path.append(i)
+    return tuple(p - 1 for p in raw)
+
+
+def _check_no_cycle(raw: list, start: int, where: str) -> None:
+    # follow the parents from link `start` to the base; meeting a link twice is a cycle
+    seen, link = [start], raw[start - 1]
+    while link:
+        if link in seen:
+            loop = " -> ".join(map(str, [*seen[seen.index(link):], link]))
+            raise ModelError(f"{where}: link {link}.parent: the parents form a cycle ({loop})")
+        seen.append(link)
+        link = raw[link - 1]
 
 
 def _shown(key: str) -> str:
