@@ -26,6 +26,10 @@ void bench_tree_eval(const BenchTreePool *pool, int i, double *tau, double *mass
 double bench_tree_inverse_dynamics(const BenchTreePool *pool, long passes, double *out);
 double bench_tree_mass_matrix(const BenchTreePool *pool, long passes, double *out);
 double bench_tree_forward_dynamics(const BenchTreePool *pool, long passes, double *out);
+/* The CasADi peer (casadi_peer.textbook_tree_rnea) where it was built in (bench_tree_has_casadi). */
+extern const int bench_tree_has_casadi;
+void bench_tree_casadi_eval(const BenchTreePool *pool, int i, double *tau);
+double bench_tree_casadi_inverse_dynamics(const BenchTreePool *pool, long passes, double *out);
 
 #ifdef __cplusplus
 }

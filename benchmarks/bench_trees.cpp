@@ -1,7 +1,8 @@
 // The tree robots' benchmark (`make bench-trees`, benchmarks/trees.py): one robot's generated
 // inverse_dynamics, mass_matrix and forward_dynamics (bench_tree.c) against Pinocchio's rnea, crba
 // and aba on the same model, in one process with the same flags, timed side by side (the
-// repetitions of the six loops interleaved, so that both sides see the same load).
+// repetitions of the loops interleaved, so that both sides see the same load); where it was built
+// in, the CasADi peer's inverse dynamics (casadi_peer.textbook_tree_rnea) beside them.
 //
 //   bench_trees_NAME MODEL POOL REPS MS     check both sides on the whole pool, then time; prints JSON
 //                                           (exit 3, nothing timed, when they disagree)
@@ -128,12 +129,13 @@ double relative_error(const Eigen::VectorXd & got, const Eigen::VectorXd & ref)
 }
 
 // The largest error over the pool of each generated function against Pinocchio:
-// {inverse_dynamics vs rnea, mass_matrix vs crba (upper triangle mirrored), forward_dynamics vs aba}
+// {inverse_dynamics vs rnea, mass_matrix vs crba (upper triangle mirrored), forward_dynamics vs aba,
+// the CasADi peer vs rnea (0 without it)}
 std::vector<double> check(const pinocchio::Model & model, pinocchio::Data & data, const BenchTreePool & c)
 {
     const int nq = model.nq, nv = model.nv;
-    std::vector<double> worst(3, 0.0);
-    Eigen::VectorXd tau(nv), qdd(nv);
+    std::vector<double> worst(4, 0.0);
+    Eigen::VectorXd tau(nv), qdd(nv), peer(nv);
     Eigen::MatrixXd mass(nv, nv);
     for (int i = 0; i < c.n; ++i) {
         const InX q(c.q + i * nq, nq), v(c.v + i * nv, nv), a(c.a + i * nv, nv), force(c.tau + i * nv, nv);
@@ -147,6 +149,10 @@ std::vector<double> check(const pinocchio::Model & model, pinocchio::Data & data
         worst[1] = std::max(worst[1], relative_error(Eigen::Map<Eigen::VectorXd>(mass.data(), nv * nv),
                                                      Eigen::Map<Eigen::VectorXd>(crba.data(), nv * nv)));
         worst[2] = std::max(worst[2], relative_error(qdd, aba));
+        if (bench_tree_has_casadi) {
+            bench_tree_casadi_eval(&c, i, peer.data());
+            worst[3] = std::max(worst[3], relative_error(peer, rnea));
+        }
     }
     return worst;
 }
@@ -200,8 +206,8 @@ int main(int argc, char ** argv)
     const double tolerance = 1e-9;
     const bool checked = *std::max_element(errors.begin(), errors.end()) <= tolerance;
     std::printf("{\"nq\": %d, \"nv\": %d, \"rows\": %d, \"tolerance\": %g, \"checked\": %s, \"errors\": "
-                "{\"inverse_dynamics\": %.3g, \"mass_matrix\": %.3g, \"forward_dynamics\": %.3g}",
-                model.nq, nv, pool.n, tolerance, checked ? "true" : "false", errors[0], errors[1], errors[2]);
+                "{\"inverse_dynamics\": %.3g, \"mass_matrix\": %.3g, \"forward_dynamics\": %.3g, \"casadi\": %.3g}",
+                model.nq, nv, pool.n, tolerance, checked ? "true" : "false", errors[0], errors[1], errors[2], errors[3]);
     if (!checked) {
         std::printf("}\n");
         return 3;
@@ -210,30 +216,29 @@ int main(int argc, char ** argv)
     const double ms = std::atof(argv[4]);
     std::vector<double> out(static_cast<size_t>(pool.n) * nv * nv);
     typedef double (*Loop)(const BenchTreePool *, long, double *);
-    const Loop generated[3] = {bench_tree_inverse_dynamics, bench_tree_mass_matrix, bench_tree_forward_dynamics};
+    const Loop generated[4] = {bench_tree_inverse_dynamics, bench_tree_mass_matrix, bench_tree_forward_dynamics,
+                               bench_tree_casadi_inverse_dynamics};
+    const char * names[7] = {"gen.inverse_dynamics", "pin.rnea", "gen.mass_matrix", "pin.crba",
+                             "gen.forward_dynamics", "pin.aba", "casadi.rnea"};
+    const int loops = bench_tree_has_casadi ? 7 : 6;
+    // loop f: the generated function f / 2 (even f), Pinocchio's f / 2 (odd f), the CasADi peer (f = 6)
+    auto timed = [&](int f, long k, double & sink_) {
+        return f % 2 == 0 ? generated[f / 2](&c, k, out.data()) : pin_loop(f / 2, model, data, c, k, sink_);
+    };
     double sink = 0.0;
-    std::vector<std::vector<double>> ns(6);
-    long passes[6];
-    for (int f = 0; f < 6; ++f) {  // passes per repetition: about MS milliseconds each
+    std::vector<std::vector<double>> ns(loops);
+    std::vector<long> passes(loops);
+    for (int f = 0; f < loops; ++f) {  // passes per repetition: about MS milliseconds each
         long k = 1;
-        for (;;) {
-            const double t = f % 2 == 0 ? generated[f / 2](&c, k, out.data()) : pin_loop(f / 2, model, data, c, k, sink);
-            if (t > 1e-3 * ms / 4 || k > (1L << 20))
-                break;
+        while (timed(f, k, sink) <= 1e-3 * ms / 4 && k <= (1L << 20))
             k *= 2;
-        }
         passes[f] = k;
     }
     for (int r = 0; r < reps; ++r)
-        for (int f = 0; f < 6; ++f) {
-            const double t = f % 2 == 0 ? generated[f / 2](&c, passes[f], out.data())
-                                        : pin_loop(f / 2, model, data, c, passes[f], sink);
-            ns[f].push_back(1e9 * t / (static_cast<double>(passes[f]) * pool.n));
-        }
-    const char * names[6] = {"gen.inverse_dynamics", "pin.rnea", "gen.mass_matrix", "pin.crba",
-                             "gen.forward_dynamics", "pin.aba"};
+        for (int f = 0; f < loops; ++f)
+            ns[f].push_back(1e9 * timed(f, passes[f], sink) / (static_cast<double>(passes[f]) * pool.n));
     std::printf(", \"median_ns\": {");
-    for (int f = 0; f < 6; ++f) {
+    for (int f = 0; f < loops; ++f) {
         std::sort(ns[f].begin(), ns[f].end());
         std::printf("%s\"%s\": %.2f", f ? ", " : "", names[f], ns[f][ns[f].size() / 2]);
     }

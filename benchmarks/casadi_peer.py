@@ -32,6 +32,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from derive.algorithms.placement import PRISMATIC, chain  # noqa: E402
+from derive.model.inertia import tensor  # noqa: E402
 from derive.readers.toml import load  # noqa: E402
 
 
@@ -99,6 +100,90 @@ def textbook_rnea(robot):
         tau[i] = float(c.placements[i].gain) * load_ + _sx(body.fv, table) * qd[i] + _sx(
             body.fc, table) * ca.sign(qd[i]) + _sx(body.Ia, table) * qdd[i]
     return ca.Function(f"{robot.name}_casadi_rnea", [q, qd, qdd, p], [ca.vertcat(*tau)])
+
+
+def _quaternion_rotation(x, y, z, w):
+    # base to world of a unit quaternion (x, y, z, w), Pinocchio's order
+    return ca.vertcat(ca.horzcat(1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+                      ca.horzcat(2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+                      ca.horzcat(2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)))
+
+
+def _body_load(m, com, inertia, w, wd, vd):
+    # Newton-Euler of one body about its frame's origin (centre of mass com, inertia about it)
+    force = m * (vd + ca.cross(wd, com) + ca.cross(w, ca.cross(w, com)))
+    return force, ca.mtimes(inertia, wd) + ca.cross(w, ca.mtimes(inertia, w)) + ca.cross(com, force)
+
+
+def textbook_tree_rnea(robot):
+    """A CasADi Function (q, v, a, p) -> tau over a kinematic tree (robot.parents), on a fixed base
+    or Pinocchio's free-flyer (q = [x, y, z, qx, qy, qz, qw, joints]; v, a and the base's wrench in
+    the base frame, first): textbook_rnea with "the previous link" read as "the parent", each link's
+    load gathered from its children's; no customization."""
+    c = chain(robot)
+    n, k = robot.n, robot.nv - robot.n
+    q, v, a = ca.SX.sym("q", robot.nq), ca.SX.sym("v", robot.nv), ca.SX.sym("a", robot.nv)
+    p = ca.SX.sym("p", len(robot.parameters))
+    table = {s: p[j] for j, s in enumerate(robot.parameters)}
+    z, g = ca.vertcat(0, 0, 1), _matrix(sp.Matrix(c.gravity), table)
+    if k:
+        w, wd = v[3:6], a[3:6]
+        vd = a[0:3] + ca.cross(w, v[0:3]) - ca.mtimes(_quaternion_rotation(q[3], q[4], q[5], q[6]).T, g)
+        base = (w, wd, vd)
+    else:
+        base = (ca.SX.zeros(3), ca.SX.zeros(3), -g)
+    joints = q[7:] if k else q
+    placed, frames = [], []
+    for i, pl in enumerate(c.placements):
+        w, wd, vd = base if c.parents[i] < 0 else frames[c.parents[i]]
+        fixed, origin = _matrix(sp.Matrix(pl.rotation), table), _matrix(sp.Matrix(pl.origin), table)
+        if pl.joint == PRISMATIC:
+            joint, slide = ca.SX.eye(3), z * float(pl.gain) * joints[i]
+        else:
+            angle = float(pl.offset) + float(pl.gain) * joints[i]
+            joint, slide = ca.vertcat(ca.horzcat(ca.cos(angle), -ca.sin(angle), 0),
+                                      ca.horzcat(ca.sin(angle), ca.cos(angle), 0), ca.horzcat(0, 0, 1)), ca.SX.zeros(3)
+        r = ca.mtimes(fixed, joint)  # frame i in its parent's frame
+        o = origin + ca.mtimes(fixed, slide)
+        rt, rate, accel = r.T, float(pl.gain) * v[k + i], float(pl.gain) * a[k + i]
+        vd = ca.mtimes(rt, vd + ca.cross(wd, o) + ca.cross(w, ca.cross(w, o)))
+        if pl.joint == PRISMATIC:
+            w, wd = ca.mtimes(rt, w), ca.mtimes(rt, wd)
+            vd = vd + 2 * ca.cross(w, z * rate) + z * accel
+        else:
+            wd = ca.mtimes(rt, wd) + ca.cross(ca.mtimes(rt, w), z * rate) + z * accel
+            w = ca.mtimes(rt, w) + z * rate
+        placed.append((r, o))
+        frames.append((w, wd, vd))
+    loads: list = [None] * n
+    tau: list = [None] * n
+    for i in reversed(range(n)):
+        body = c.bodies[i]
+        force, moment = _body_load(_sx(body.m, table), _matrix(sp.Matrix(body.com), table),
+                                   _matrix(sp.Matrix(body.inertia), table), *frames[i])
+        force, moment = _gathered(c, placed, loads, i, force, moment)
+        loads[i] = (force, moment)
+        load_ = force[2] if c.placements[i].joint == PRISMATIC else moment[2]
+        tau[i] = float(c.placements[i].gain) * load_ + _sx(body.fv, table) * v[k + i] + _sx(
+            body.fc, table) * ca.sign(v[k + i]) + _sx(body.Ia, table) * a[k + i]
+    if k:
+        mass, com, inertia = robot.base_inertial
+        force, moment = _body_load(_sx(mass, table), _matrix(sp.Matrix(com), table),
+                                   _matrix(sp.Matrix(tensor(inertia)), table), *base)
+        force, moment = _gathered(c, placed, loads, -1, force, moment)
+        tau = [force[0], force[1], force[2], moment[0], moment[1], moment[2], *tau]
+    return ca.Function(f"{robot.name}_casadi_rnea", [q, v, a, p], [ca.vertcat(*tau)])
+
+
+def _gathered(c, placed, loads, i, force, moment):
+    # the loads of link i's children (-1: the base's), carried into its frame
+    for child, parent in enumerate(c.parents):
+        if parent == i:
+            r, o = placed[child]
+            f, nm = loads[child]
+            fo = ca.mtimes(r, f)
+            force, moment = force + fo, moment + ca.mtimes(r, nm) + ca.cross(o, fo)
+    return force, moment
 
 
 def textbook_rnea_derivatives(robot, rnea=None):

@@ -7,7 +7,9 @@ from example-robot-data's URDF in process (Solo12 floating with every function: 
 DERIVE_RUNS runs, the issue's target under 30 s), compile its generated C with bench_tree.c and
 bench_trees.cpp (Pinocchio's rnea, crba and aba from its headers, default joint collection) with
 the same flags (-O3 -march=native -DNDEBUG), check both sides on the whole pool (1e-9 relative),
-then time them side by side in one process: the medians per call and Pinocchio / generated.
+then time them side by side in one process: the medians per call and Pinocchio / generated. Beside
+them, where casadi is installed, the CasADi peer: a textbook tree RNEA traced in CasADi SX
+(casadi_peer.textbook_tree_rnea, the constants folded) and compiled from CasADi's own C.
 
     .venv/bin/python benchmarks/trees.py [--reps N] [--robot solo12_floating|baxter] [--reuse] [--write]
 
@@ -46,6 +48,7 @@ TREES: dict[str, tuple[str, dict, bool]] = {
 }
 # The issue's targets (C, -O3 -march=native): least Pinocchio / generated per pair, for the quadruped
 TARGETS = {"solo12_floating": {"inverse_dynamics": 5.0, "mass_matrix": 5.0, "forward_dynamics": 5.0}}
+CASADI_TARGET = 1.3  # least CasADi peer / generated inverse dynamics
 DERIVE_TARGET_S = 30.0
 PAIRS = (("inverse_dynamics", "rnea"), ("mass_matrix", "crba"), ("forward_dynamics", "aba"))
 
@@ -69,6 +72,20 @@ def derive(name: str) -> tuple:
 def reused(name: str) -> tuple:
     """The C of the tree last derived into build/bench/trees/, as `derive` gives it (no times)."""
     return {f"c/{name}.{ext}": (FOLDER / f"{name}.{ext}").read_text() for ext in ("c", "h")}, []
+
+
+def casadi_source(name: str) -> tuple | None:
+    """(C source, work vector size) of the CasADi peer of the tree, None without casadi."""
+    try:
+        import casadi_peer
+    except ImportError:
+        return None
+    from derive.readers.urdf import load_urdf
+
+    relative, options, _ = TREES[name]
+    robot = load_urdf(harness.urdf_file(relative), name=name, **options).robot
+    function = casadi_peer.textbook_tree_rnea(robot)
+    return casadi_peer.generated_c(function), int(function.sz_w())
 
 
 def pinocchio_model(name: str):
@@ -128,8 +145,9 @@ def parameters(header: str, prefix: str) -> list:
     return [9.81 if name == "G" else 0.0 for name in harness.parameter_order(header, prefix)]
 
 
-def build(tools: harness.Toolchain, name: str, files: dict) -> Path:
-    """bench_trees_NAME: the generated C, bench_tree.c and bench_trees.cpp (compiled once) linked."""
+def build(tools: harness.Toolchain, name: str, files: dict, casadi: tuple | None = None) -> Path:
+    """bench_trees_NAME: the generated C, bench_tree.c and bench_trees.cpp (compiled once) linked;
+    `casadi` (casadi_source) adds the CasADi peer."""
     FOLDER.mkdir(parents=True, exist_ok=True)
     for rel in (f"c/{name}.c", f"c/{name}.h"):
         (FOLDER / rel[2:]).write_text(files[rel])
@@ -140,22 +158,31 @@ def build(tools: harness.Toolchain, name: str, files: dict) -> Path:
     nv = int(nv_found.group(1)) if nv_found else nq
     here, cc = harness.HERE, [tools.cc, "-std=c99", *FLAGS, "-I", FOLDER, "-I", harness.HERE]
     driver = FOLDER / "bench_trees.o"
+    peer = []
+    if casadi is not None:
+        (FOLDER / f"{name}_casadi.c").write_text(casadi[0])
+        peer = [f"-DBENCH_TREE_CASADI_W={casadi[1]}"]
     jobs = [
         ([tools.cxx, "-std=c++17", *FLAGS, *harness.PINOCCHIO_DEFINES, "-I", here, "-isystem", tools.pinocchio,
           "-isystem", tools.eigen, "-c", here / "bench_trees.cpp", "-o", driver], [here / "bench_trees.cpp",
                                                                                  here / "bench_tree.h"], driver),
         ([*cc, "-c", FOLDER / f"{name}.c", "-o", FOLDER / f"{name}.o"], [FOLDER / f"{name}.c"], FOLDER / f"{name}.o"),
         ([*cc, f"-DBENCH_TREE={name}", f'-DBENCH_TREE_HEADER="{name}.h"', f"-DBENCH_TREE_NQ={nq}",
-          f"-DBENCH_TREE_NV={nv}", "-c", here / "bench_tree.c", "-o", FOLDER / f"bench_tree_{name}.o"],
+          f"-DBENCH_TREE_NV={nv}", *peer, "-c", here / "bench_tree.c", "-o", FOLDER / f"bench_tree_{name}.o"],
          [here / "bench_tree.c", here / "bench_tree.h", FOLDER / f"{name}.h"], FOLDER / f"bench_tree_{name}.o"),
     ]
+    if casadi is not None:
+        jobs.append(([tools.cc, "-std=c99", *FLAGS, "-c", FOLDER / f"{name}_casadi.c", "-o", FOLDER / f"{name}_casadi.o"],
+                     [FOLDER / f"{name}_casadi.c"], FOLDER / f"{name}_casadi.o"))
     for command, inputs, target in jobs:
         ran, done = harness._compile(tools, command, inputs, target)
         if ran and done.returncode != 0:
             raise RuntimeError(f"{Path(str(target)).name}: compile failed:\n{done.stderr[-4000:]}")
     binary = FOLDER / f"bench_trees_{name}"
     link = subprocess.run([tools.cxx, *FLAGS, "-o", str(binary), str(driver), str(FOLDER / f"{name}.o"),
-                           str(FOLDER / f"bench_tree_{name}.o"), "-lm"], capture_output=True, text=True)
+                           str(FOLDER / f"bench_tree_{name}.o"),
+                           *([str(FOLDER / f"{name}_casadi.o")] if casadi is not None else []), "-lm"],
+                          capture_output=True, text=True)
     if link.returncode != 0:
         raise RuntimeError(f"{binary.name}: link failed:\n{link.stderr[-4000:]}")
     return binary
@@ -183,6 +210,11 @@ def report(name: str, result: dict, walls: list) -> list:
         verdict = "—" if target is None else f"≥ {target:g}x: {'met' if ratio >= target else 'NOT met'}"
         lines.append(f"| {name}_{ours} | {ns[f'gen.{ours}']:.1f} | {peer} | {ns[f'pin.{peer}']:.1f} | {ratio:.3g}x | "
                      f"{verdict} |")
+    if "casadi.rnea" in ns:
+        ratio = ns["casadi.rnea"] / ns["gen.inverse_dynamics"]
+        lines.append(f"| {name}_inverse_dynamics | {ns['gen.inverse_dynamics']:.1f} | CasADi's C of a textbook tree "
+                     f"RNEA | {ns['casadi.rnea']:.1f} | {ratio:.3g}x | ≥ {CASADI_TARGET:g}x: "
+                     f"{'met' if ratio >= CASADI_TARGET else 'NOT met'} |")
     if not walls:
         return [*lines, "", "derive time not measured (--reuse)", ""]
     median = statistics.median(walls)
@@ -207,7 +239,7 @@ def main(argv=None) -> int:
     for name in args.robot or list(TREES):
         files, walls = reused(name) if args.reuse else derive(name)
         print(f"  derived {name} in {', '.join(f'{w:.1f}' for w in walls)} s", flush=True)
-        binary = build(tools, name, files)
+        binary = build(tools, name, files, casadi_source(name))
         model = pinocchio_model(name)
         model_file = write_model(FOLDER / f"{name}.model.txt", model, parameters(files[f"c/{name}.h"], name))
         pool = write_pool(FOLDER / f"{name}.pool.txt", model, np.random.default_rng(11))
