@@ -210,7 +210,18 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
         getattr(lib, f"tree_robot_{name}").restype = None
         getattr(lib, f"tree_robot_{name}")(*(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)) for x in arrays))
         got[name] = arrays[-1].reshape((model.nv, model.nv)) if name == "mass_matrix" else arrays[-1]
-    assert_close(got, references(model, configuration(model, q), v, a))
+    ref = references(model, configuration(model, q), v, a)
+    assert_close(got, ref)
+    # the templates' sparse (leaves-up) Cholesky over the tree's M: forward dynamics gives a back, and M^-1
+    solved = {"forward_dynamics": np.full(model.nv, np.nan), "mass_matrix_inverse": np.full(model.nv ** 2, np.nan)}
+    for name, inputs in (("forward_dynamics", (q, v, got["inverse_dynamics"])), ("mass_matrix_inverse", (q,))):
+        getattr(lib, f"tree_robot_{name}").restype = ctypes.c_int
+        assert getattr(lib, f"tree_robot_{name}")(*(np.ascontiguousarray(x, float).ctypes.data_as(
+            ctypes.POINTER(ctypes.c_double)) for x in (p, *inputs)), solved[name].ctypes.data_as(
+            ctypes.POINTER(ctypes.c_double))) == 0
+    assert_close({"forward_dynamics": solved["forward_dynamics"],
+                  "mass_matrix_inverse": solved["mass_matrix_inverse"].reshape(model.nv, model.nv)},
+                 {"forward_dynamics": a, "mass_matrix_inverse": np.linalg.inv(ref["mass_matrix"])})
     nf, nv = len(description.robot.frames), model.nv
     shapes = ((nf, 4, 4), (nf, 6, nv), (nf, 6, nv), (3,), (3, nv))
     frames = [np.full(shape, np.nan) for shape in shapes]

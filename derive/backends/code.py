@@ -204,7 +204,10 @@ class ForwardDynamics:
     """How the templates' hand-written forward_dynamics, mass_matrix_inverse and
     forward_dynamics_derivatives compute: each wraps its generated kernel (checking its pivots
     before it writes) where one was kept, else factors the generated M by Cholesky; `method` and
-    `inverse_method`, `derivatives_method` say how, in words, for the header and the docstrings."""
+    `inverse_method`, `derivatives_method` say how, in words, for the header and the docstrings.
+    `parents` is a tree's parent of each velocity entry (-1: none; `velocity_parents`): its M is
+    zero but where one entry is an ancestor of the other, so the C factors M = L^T L from the
+    leaves up without fill-in (Featherstone's LTL); () for a chain (a dense Cholesky)."""
 
     method: str
     inverse_method: str
@@ -212,6 +215,7 @@ class ForwardDynamics:
     kernel: bool
     inverse: bool
     derivatives: bool
+    parents: tuple = ()
 
     @property
     def cholesky(self) -> bool:
@@ -219,8 +223,20 @@ class ForwardDynamics:
         return not (self.kernel and self.inverse and self.derivatives)
 
 
-def forward_dynamics_model(programs) -> ForwardDynamics:
-    """The ForwardDynamics of a robot's lowered programs (see derive.lowering.cheapest_forward_dynamics)."""
+def velocity_parents(robot) -> tuple:
+    """A tree's parent of each of its NV velocity entries, -1 for none: a floating base's six
+    directions each on the previous one, a joint on its link's parent joint (on the base's last
+    direction for a link on the base); () for a serial chain."""
+    if not robot.is_tree:
+        return ()
+    k = robot.nv - robot.n
+    base = tuple(range(-1, k - 1))
+    return base + tuple(k + p if p >= 0 else k - 1 for p in (robot.parents or tuple(range(-1, robot.n - 1))))
+
+
+def forward_dynamics_model(programs, parents: tuple = ()) -> ForwardDynamics:
+    """The ForwardDynamics of a robot's lowered programs (see derive.lowering.cheapest_forward_dynamics);
+    `parents`: velocity_parents of a tree."""
     kernels = {p.spec.name: p for p in programs if p.spec.internal}
 
     def method(name, otherwise="cholesky"):
@@ -228,7 +244,7 @@ def forward_dynamics_model(programs) -> ForwardDynamics:
     return ForwardDynamics(method("forward_dynamics"), method("mass_matrix_inverse", "cholesky_inverse"),
                            method("forward_dynamics_derivatives", "cholesky_derivatives"),
                            "forward_dynamics" in kernels, "mass_matrix_inverse" in kernels,
-                           "forward_dynamics_derivatives" in kernels)
+                           "forward_dynamics_derivatives" in kernels, tuple(parents))
 
 
 @dataclass(frozen=True)
@@ -281,4 +297,4 @@ def code_model(derivation: Derivation, backend, escape: Callable[[str], str]) ->
         nonnegative=[(i, macro(robot.name, v.name)) for i, v in nonnegative_parameters(robot)],
         nonnegative_names=[(i, v.name) for i, v in nonnegative_parameters(robot)],
         derivatives=any(p.spec.name == "inverse_dynamics_derivatives" for p in programs),
-        forward=forward_dynamics_model(programs))
+        forward=forward_dynamics_model(programs, velocity_parents(robot)))
