@@ -218,6 +218,20 @@ class ForwardDynamics:
     parents: tuple = ()
 
     @property
+    def ancestors(self) -> tuple:
+        """(start, flat): each velocity entry's ancestors, nearest first, as one flat list, entry k's
+        at flat[start[k]:start[k + 1]] (a table the C reads without chasing parents); flat is (0,),
+        never read, when no entry has an ancestor (C has no empty arrays)."""
+        start, flat = [0], []
+        for k in range(len(self.parents)):
+            i = self.parents[k]
+            while i >= 0:
+                flat.append(i)
+                i = self.parents[i]
+            start.append(len(flat))
+        return tuple(start), tuple(flat) or (0,)
+
+    @property
     def cholesky(self) -> bool:
         """Whether some function still needs the templates' Cholesky factorization."""
         return not (self.kernel and self.inverse and self.derivatives)
