@@ -46,6 +46,31 @@ def _matrix(m, table):
     return ca.vertcat(*[ca.horzcat(*[_sx(m[r, c], table) for c in range(m.cols)]) for r in range(m.rows)])
 
 
+def _link_motion(pl, table, joint_position, rate, accel, parent):
+    # (rotation and origin of link i in its parent's frame, (w, wd, vd) of link i in its own frame)
+    # from the parent's (w, wd, vd): the textbook forward step, every rotation a full 3x3 product
+    z = ca.vertcat(0, 0, 1)
+    w, wd, vd = parent
+    fixed, origin = _matrix(sp.Matrix(pl.rotation), table), _matrix(sp.Matrix(pl.origin), table)
+    if pl.joint == PRISMATIC:
+        joint, slide = ca.SX.eye(3), z * float(pl.gain) * joint_position
+    else:
+        angle = float(pl.offset) + float(pl.gain) * joint_position
+        joint, slide = ca.vertcat(ca.horzcat(ca.cos(angle), -ca.sin(angle), 0),
+                                  ca.horzcat(ca.sin(angle), ca.cos(angle), 0), ca.horzcat(0, 0, 1)), ca.SX.zeros(3)
+    r = ca.mtimes(fixed, joint)
+    o = origin + ca.mtimes(fixed, slide)
+    rt = r.T
+    vd = ca.mtimes(rt, vd + ca.cross(wd, o) + ca.cross(w, ca.cross(w, o)))
+    if pl.joint == PRISMATIC:
+        w, wd = ca.mtimes(rt, w), ca.mtimes(rt, wd)
+        vd = vd + 2 * ca.cross(w, z * rate) + z * accel
+    else:
+        wd = ca.mtimes(rt, wd) + ca.cross(ca.mtimes(rt, w), z * rate) + z * accel
+        w = ca.mtimes(rt, w) + z * rate
+    return r, o, (w, wd, vd)
+
+
 def textbook_rnea(robot):
     """A CasADi Function (q, qd, qdd, p) -> tau: the recursion of Luh, Walker and Paul in joint
     frames, every vector a 3-vector of SX, rotations as full 3x3 products."""
@@ -54,43 +79,19 @@ def textbook_rnea(robot):
     q, qd, qdd = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("qdd", n)
     p = ca.SX.sym("p", len(robot.parameters))
     table = {s: p[k] for k, s in enumerate(robot.parameters)}
-    z = ca.vertcat(0, 0, 1)
-    w, wd, vd = ca.SX.zeros(3), ca.SX.zeros(3), -_matrix(sp.Matrix(c.gravity), table)
+    motion = (ca.SX.zeros(3), ca.SX.zeros(3), -_matrix(sp.Matrix(c.gravity), table))
     rotations, origins, frames = [], [], []
     for i, pl in enumerate(c.placements):
-        fixed = _matrix(sp.Matrix(pl.rotation), table)
-        origin = _matrix(sp.Matrix(pl.origin), table)
-        if pl.joint == PRISMATIC:
-            joint, slide = ca.SX.eye(3), z * float(pl.gain) * q[i]
-        else:
-            angle = float(pl.offset) + float(pl.gain) * q[i]
-            joint, slide = ca.vertcat(ca.horzcat(ca.cos(angle), -ca.sin(angle), 0),
-                                      ca.horzcat(ca.sin(angle), ca.cos(angle), 0), ca.horzcat(0, 0, 1)), ca.SX.zeros(3)
-        r = ca.mtimes(fixed, joint)  # frame i in frame i-1
-        o = origin + ca.mtimes(fixed, slide)
-        rt = r.T
-        rate, accel = float(pl.gain) * qd[i], float(pl.gain) * qdd[i]
-        vd = ca.mtimes(rt, vd + ca.cross(wd, o) + ca.cross(w, ca.cross(w, o)))
-        if pl.joint == PRISMATIC:
-            w, wd = ca.mtimes(rt, w), ca.mtimes(rt, wd)
-            vd = vd + 2 * ca.cross(w, z * rate) + z * accel
-        else:
-            wd = ca.mtimes(rt, wd) + ca.cross(ca.mtimes(rt, w), z * rate) + z * accel
-            w = ca.mtimes(rt, w) + z * rate
+        r, o, motion = _link_motion(pl, table, q[i], float(pl.gain) * qd[i], float(pl.gain) * qdd[i], motion)
         rotations.append(r)
         origins.append(o)
-        frames.append((w, wd, vd))
+        frames.append(motion)
     tau = [None] * n
     f, nm = ca.SX.zeros(3), ca.SX.zeros(3)
     for i in reversed(range(n)):
         body = c.bodies[i]
-        w, wd, vd = frames[i]
-        m = _sx(body.m, table)
-        com = _matrix(sp.Matrix(body.com), table)
-        inertia = _matrix(sp.Matrix(body.inertia), table)
-        acom = vd + ca.cross(wd, com) + ca.cross(w, ca.cross(w, com))
-        force = m * acom
-        moment = ca.mtimes(inertia, wd) + ca.cross(w, ca.mtimes(inertia, w)) + ca.cross(com, force)
+        force, moment = _body_load(_sx(body.m, table), _matrix(sp.Matrix(body.com), table),
+                                   _matrix(sp.Matrix(body.inertia), table), *frames[i])
         if i + 1 < n:
             fo = ca.mtimes(rotations[i + 1], f)
             moment = moment + ca.mtimes(rotations[i + 1], nm) + ca.cross(origins[i + 1], fo)
@@ -125,7 +126,7 @@ def textbook_tree_rnea(robot):
     q, v, a = ca.SX.sym("q", robot.nq), ca.SX.sym("v", robot.nv), ca.SX.sym("a", robot.nv)
     p = ca.SX.sym("p", len(robot.parameters))
     table = {s: p[j] for j, s in enumerate(robot.parameters)}
-    z, g = ca.vertcat(0, 0, 1), _matrix(sp.Matrix(c.gravity), table)
+    g = _matrix(sp.Matrix(c.gravity), table)
     if k:
         w, wd = v[3:6], a[3:6]
         vd = a[0:3] + ca.cross(w, v[0:3]) - ca.mtimes(_quaternion_rotation(q[3], q[4], q[5], q[6]).T, g)
@@ -135,26 +136,11 @@ def textbook_tree_rnea(robot):
     joints = q[7:] if k else q
     placed, frames = [], []
     for i, pl in enumerate(c.placements):
-        w, wd, vd = base if c.parents[i] < 0 else frames[c.parents[i]]
-        fixed, origin = _matrix(sp.Matrix(pl.rotation), table), _matrix(sp.Matrix(pl.origin), table)
-        if pl.joint == PRISMATIC:
-            joint, slide = ca.SX.eye(3), z * float(pl.gain) * joints[i]
-        else:
-            angle = float(pl.offset) + float(pl.gain) * joints[i]
-            joint, slide = ca.vertcat(ca.horzcat(ca.cos(angle), -ca.sin(angle), 0),
-                                      ca.horzcat(ca.sin(angle), ca.cos(angle), 0), ca.horzcat(0, 0, 1)), ca.SX.zeros(3)
-        r = ca.mtimes(fixed, joint)  # frame i in its parent's frame
-        o = origin + ca.mtimes(fixed, slide)
-        rt, rate, accel = r.T, float(pl.gain) * v[k + i], float(pl.gain) * a[k + i]
-        vd = ca.mtimes(rt, vd + ca.cross(wd, o) + ca.cross(w, ca.cross(w, o)))
-        if pl.joint == PRISMATIC:
-            w, wd = ca.mtimes(rt, w), ca.mtimes(rt, wd)
-            vd = vd + 2 * ca.cross(w, z * rate) + z * accel
-        else:
-            wd = ca.mtimes(rt, wd) + ca.cross(ca.mtimes(rt, w), z * rate) + z * accel
-            w = ca.mtimes(rt, w) + z * rate
+        gain = float(pl.gain)
+        r, o, motion = _link_motion(pl, table, joints[i], gain * v[k + i], gain * a[k + i],
+                                    base if c.parents[i] < 0 else frames[c.parents[i]])
         placed.append((r, o))
-        frames.append((w, wd, vd))
+        frames.append(motion)
     loads: list = [None] * n
     tau: list = [None] * n
     for i in reversed(range(n)):
