@@ -68,3 +68,12 @@ class Derivations:
     def files(self, path: Path, urdf: dict | None = None) -> dict:
         """Every generated file of the description ({relative path: text or bytes}), as `generate` gives."""
         return self.derive(path, urdf)[0].files
+
+
+def write_outputs(files: dict, folder: Path) -> Path:
+    """Write one robot's generated files ({relative path: text}, as `Run.outputs[name]`) under
+    `folder`, making its subfolders; returns folder."""
+    for rel, content in files.items():
+        (folder / rel).parent.mkdir(parents=True, exist_ok=True)
+        (folder / rel).write_text(content)
+    return folder

@@ -6,6 +6,7 @@ generated C and Python agreeing with Pinocchio built from the same description, 
 pdflatex to a clean log."""
 import numpy as np
 import pytest
+from derivations import write_outputs
 from generated_code import import_module_from
 from operation_bounds import assert_linear_size
 from test_document import assert_clean, pdflatex_log
@@ -50,9 +51,7 @@ def arm7(tmp_path_factory, derivations):
     root = tmp_path_factory.mktemp("arm7")
     path = description_file(root)
     run, stages = derivations.derive(path)
-    for rel, content in run.outputs["arm7"].items():
-        (root / "out" / rel).parent.mkdir(parents=True, exist_ok=True)
-        (root / "out" / rel).write_text(content)
+    write_outputs(run.outputs["arm7"], root / "out")
     return load(path).robot, root / "out", stages.counts
 
 

@@ -15,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from generated_code import DOUBLE_P, find_tool, import_module_from
+from test_trees import frame_references
 from urdf_robots import urdf_path
 
 import derive.__main__ as cli
@@ -92,17 +93,10 @@ def mirrored(upper):
     return np.triu(upper) + np.triu(upper, 1).T
 
 
-def frame_references(model, q, names) -> dict:
-    """Pinocchio's oMf and getFrameJacobian (LOCAL, LOCAL_WORLD_ALIGNED) of the frames `names`."""
-    data = model.createData()
-    pin.computeJointJacobians(model, data, q)
-    pin.updateFramePlacements(model, data)
-    ids = [model.getFrameId(name) for name in names]
-    return {"frame_placements": np.array([data.oMf[i].homogeneous for i in ids]),
-            "J_local": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL) for i in ids]),
-            "J_world": np.array([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED) for i in ids]),
-            "center_of_mass": pin.centerOfMass(model, model.createData(), q).copy(),
-            "center_of_mass_jacobian": pin.jacobianCenterOfMass(model, model.createData(), q).copy(),
+def floating_frame_references(model, q, names) -> dict:
+    """test_trees' frame references (oMf, LOCAL and LOCAL_WORLD_ALIGNED Jacobians, CoM and its
+    Jacobian) and, on a floating base, Pinocchio's computeCentroidalMap."""
+    return {**frame_references(model, q, names),
             "centroidal_map": pin.computeCentroidalMap(model, model.createData(), q).copy()}
 
 
@@ -141,7 +135,7 @@ def test_generated_frames_center_of_mass_and_centroidal_map_match_pinocchios(rob
     for name in ("frame_placements", "frame_jacobians"):
         getattr(robot.lib, f"{robot.prefix}_{name}").restype = None
     for q, _, _ in states(robot.model, np.random.default_rng(11)):
-        ref = frame_references(robot.model, q, robot.py.FRAME_NAMES)
+        ref = floating_frame_references(robot.model, q, robot.py.FRAME_NAMES)
         local, world = robot.py.frame_jacobians(q, robot.p)
         assert_close({"frame_placements": robot.py.frame_placements(q, robot.p), "J_local": local, "J_world": world,
                       "center_of_mass": robot.py.center_of_mass(q, robot.p),

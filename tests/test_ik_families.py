@@ -19,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import reference as ref
+from derivations import write_outputs
 from generated_code import DOUBLE_P, find_tool, import_module_from
 from paths import GENERATED
 from robot_models import LIMITS, PARAMETERS
@@ -130,9 +131,7 @@ def _urdf(name, tmp_path):
     relative, options = URDFS[name]
     path = urdf_path(relative)
     run, _ = derive_all([path], verbose=False, urdf={**options, "name": name})
-    for rel, content in run.outputs[name].items():
-        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / rel).write_text(content)
+    write_outputs(run.outputs[name], tmp_path)
     model, data = pinocchio_reference(path, options.get("lock", ()))
     py = import_module_from(tmp_path / "python" / f"{name}.py", f"{name}_ik")
     doc = (tmp_path / "python" / f"{name}.py").read_text()

@@ -18,6 +18,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import reference as ref
+from derivations import write_outputs
 from generated_code import DOUBLE_P, compile_shared, import_module_from
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
@@ -101,9 +102,7 @@ def _urdf_arm(name, folder, derivations):
     relative, options = URDFS[name]
     path = urdf_path(relative)
     run, _ = derivations.derive(path, {**options, "name": name})
-    for rel, content in run.outputs[name].items():
-        (folder / rel).parent.mkdir(parents=True, exist_ok=True)
-        (folder / rel).write_text(content)
+    write_outputs(run.outputs[name], folder)
     py = import_module_from(folder / "python" / f"{name}.py", f"{name}_numeric_ik")
     lib = compile_shared(folder / "c" / f"{name}.c", folder)
     model, data = pinocchio_reference(path, options.get("lock", ()))
@@ -278,9 +277,7 @@ def test_urdf_limits_are_kept_and_respected(tmp_path, derivations):
     robot = read(path, {}).robot
     assert [link.limits for link in robot.links] == [(-1.0, 1.5), None, (-0.5, 0.5)]
     run, _ = derivations.derive(path, {})
-    for rel, content in run.outputs["limited"].items():
-        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / rel).write_text(content)
+    write_outputs(run.outputs["limited"], tmp_path)
     py = import_module_from(tmp_path / "python" / "limited.py", "limited_numeric_ik")
     lib = compile_shared(tmp_path / "c" / "limited.c", tmp_path)
     p = py.urdf_params()

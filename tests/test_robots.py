@@ -12,6 +12,7 @@ import pinocchio as pin
 import pytest
 import reference as ref  # tests/ is on sys.path (pytest's rootdir conftest)
 import sympy as sp
+from derivations import write_outputs
 from generated_code import ON_CI, compile_shared, find_tool, import_module_from, unavailable  # noqa: F401 (re-exported)
 from numerics import rel_err
 from paths import GENERATED, ROOT
@@ -319,9 +320,7 @@ def test_a_massless_link_is_valid_and_its_code_matches_pinocchio(tmp_path):
     assert "m = 0\n" in MASSLESS and "m = 2.5" not in MASSLESS
     (tmp_path / "frame3.toml").write_text(MASSLESS)
     run, _ = derive_all([tmp_path / "frame3.toml"], verbose=False)
-    for rel, content in run.outputs["frame3"].items():
-        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
-        (tmp_path / rel).write_text(content)
+    write_outputs(run.outputs["frame3"], tmp_path)
     robot = load(tmp_path / "frame3.toml").robot
     py = import_module_from(tmp_path / "python" / "frame3.py", "frame3_generated")
     lib = compile_shared(tmp_path / "c" / "frame3.c", tmp_path)

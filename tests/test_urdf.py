@@ -12,6 +12,7 @@ import sys
 import numpy as np
 import pinocchio as pin
 import pytest
+from derivations import write_outputs
 from generated_code import DOUBLE_P, import_module_from
 from numerics import rel_err
 from operation_bounds import assert_linear_size
@@ -30,9 +31,7 @@ def _derive(name, root, derivations):
     relative, options = ALL_URDFS[name]
     path = urdf_path(relative)
     run, stages = derivations.derive(path, {**options, "name": name})
-    for rel, content in run.outputs[name].items():
-        (root / rel).parent.mkdir(parents=True, exist_ok=True)
-        (root / rel).write_text(content)
+    write_outputs(run.outputs[name], root)
     return path, options, stages.counts
 
 
