@@ -250,7 +250,11 @@ class NumericInverseKinematics:
 
     revolute: tuple
     limits: tuple
-    task_space: bool
+
+    @property
+    def task_space(self) -> bool:
+        """Whether the damped system is solved in the 6 pose rows: more joints than rows."""
+        return len(self.revolute) > 6
 
     @property
     def size(self) -> int:

@@ -10,13 +10,10 @@ from __future__ import annotations
 from derive.ir import NumericInverseKinematics
 from derive.model import REVOLUTE, Robot
 
-POSE_ROWS = 6  # position and orientation error, as the Jacobian's rows vx, vy, vz, wx, wy, wz
-
 
 def numeric_inverse_kinematics(robot: Robot) -> NumericInverseKinematics:
     """What the damped least-squares inverse kinematics of the serial chain `robot` needs: joint
-    kinds, joint ranges (None where the description gives none), and the damped system's form."""
+    kinds and joint ranges (None where the description gives none)."""
     return NumericInverseKinematics(
         revolute=tuple(link.joint == REVOLUTE for link in robot.links),
-        limits=tuple(link.limits for link in robot.links),
-        task_space=robot.n > POSE_ROWS)
+        limits=tuple(link.limits for link in robot.links))
