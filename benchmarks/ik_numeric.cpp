@@ -2,12 +2,14 @@
 // classic example of its documentation: forwardKinematics, log6, computeJointJacobian, Jlog6, a
 // damped 6x6 solve, integrate) in one process, on the same poses and seeds. Built and run by
 // benchmarks/ik_numeric.py, which writes the input file:
-//   ik_numeric_bench INPUT REPS
+//   ik_numeric_bench INPUT REPS [RESTARTS ITERATIONS]
 // INPUT: line 1 "nq np rows"; nq joint lines "kind ax ay az R(9, row-major) t(3)" (kind R or P, the
 // joint's placement in its parent and its axis); a tool line "R(9) t(3)" (the tool frame in the
 // last joint's frame); the parameter vector p (np numbers); then rows of "T(16) q0(nq)".
-// Prints JSON: per solver the median over REPS of the mean time per solve (ns), the converged
-// count and the mean iterations.
+// The generated solver takes at most ITERATIONS trial steps (default 100) and RESTARTS restarts
+// (default 0). Prints JSON: per solver the median over REPS of the mean time per solve (ns), the
+// converged count and the mean iterations; for the generated solver also the median of the single
+// solves' times (ns, each solve timed alone in one more pass).
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
@@ -76,12 +78,13 @@ static int pinocchio_dls(const pin::Model &model, pin::Data &data, const pin::SE
 
 int main(int argc, char **argv)
 {
-    if (argc != 3) {
-        std::fprintf(stderr, "usage: %s INPUT REPS\n", argv[0]);
+    if (argc != 3 && argc != 5) {
+        std::fprintf(stderr, "usage: %s INPUT REPS [RESTARTS ITERATIONS]\n", argv[0]);
         return 2;
     }
     std::ifstream in(argv[1]);
     const int reps = std::stoi(argv[2]);
+    const int restarts = argc == 5 ? std::stoi(argv[3]) : 0, iterations = argc == 5 ? std::stoi(argv[4]) : 100;
     int nq, np, rows;
     in >> nq >> np >> rows;
     if (nq != BENCH_NQ || np != BENCH_NP) {
@@ -132,7 +135,7 @@ int main(int argc, char **argv)
     };
     const Solver pinocchio_solvers[] = {{"pinocchio_dls_dt0.1", 0.1}, {"pinocchio_dls_dt1", 1.0}};
     std::printf("{");
-    // the generated solver: NAME_inverse_kinematics_numeric(p, T, q0, 1e-10, 100, q)
+    // the generated solver: NAME_inverse_kinematics_numeric(p, T, q0, 1e-10, ITERATIONS, RESTARTS, q)
     {
         std::vector<double> times;
         int converged = 0;
@@ -141,13 +144,22 @@ int main(int argc, char **argv)
             converged = 0;
             const auto t0 = std::chrono::steady_clock::now();
             for (const Row &row : pool) {
-                converged += BENCH_SOLVE(p.data(), row.T, row.q0.data(), 1e-10, 100, q) == 0;
+                converged += BENCH_SOLVE(p.data(), row.T, row.q0.data(), 1e-10, iterations, restarts, q) == 0;
             }
             const auto t1 = std::chrono::steady_clock::now();
             times.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / rows);
         }
         std::sort(times.begin(), times.end());
-        std::printf("\"generated\": {\"ns\": %.1f, \"converged\": %d, \"rows\": %d}", times[times.size() / 2], converged, rows);
+        std::vector<double> single;  // each solve alone: its median is the typical solve, the mean includes the restarts
+        for (const Row &row : pool) {
+            const auto t0 = std::chrono::steady_clock::now();
+            BENCH_SOLVE(p.data(), row.T, row.q0.data(), 1e-10, iterations, restarts, q);
+            single.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
+        }
+        std::sort(single.begin(), single.end());
+        std::printf("\"generated\": {\"ns\": %.1f, \"median_solve_ns\": %.1f, \"converged\": %d, \"rows\": %d, "
+                    "\"restarts\": %d, \"max_iterations\": %d}",
+                    times[times.size() / 2], single[single.size() / 2], converged, rows, restarts, iterations);
     }
     for (const Solver &solver : pinocchio_solvers) {
         std::vector<double> times;

@@ -13,6 +13,7 @@ above it):
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -246,10 +247,22 @@ class NumericInverseKinematics:
     c/ik/numeric.j2 and python/ik/numeric.py.j2 write by hand. Per joint: whether it is revolute,
     and its range (lower, upper) or None where it has none; `task_space` when the damped system
     is solved in the 6 pose rows (more than 6 joints: (J J^T + mu I) y = e, dq = J^T y) rather than
-    in the joints ((J^T J + mu I) dq = J^T e), whichever is smaller."""
+    in the joints ((J^T J + mu I) dq = J^T e), whichever is smaller. `restart_steps`: the steps of
+    the low-discrepancy sequence a stalled descent restarts from (derive.algorithms.numeric_ik)."""
 
     revolute: tuple
     limits: tuple
+    restart_steps: tuple
+
+    @property
+    def restart_ranges(self) -> tuple:
+        """Per joint, the (lower, width) a restart point is drawn in: its range, a revolute joint's
+        turn [-pi, pi] where it has none, or None (a slide without a range keeps the seed's value)."""
+        def drawn(revolute, limits):
+            if limits is not None:
+                return limits[0], limits[1] - limits[0]
+            return (-math.pi, 2.0 * math.pi) if revolute else None
+        return tuple(drawn(r, lim) for r, lim in zip(self.revolute, self.limits))
 
     @property
     def task_space(self) -> bool:

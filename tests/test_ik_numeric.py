@@ -8,7 +8,9 @@ perturbed from the truth must converge for at least 99.5 % of them, and every co
 reproduce its pose to 1e-9. Poses whose configuration is within 1e-4 (relative) of a singular one
 are left out of the rate: there two solutions merge, the pose error is quadratic in the distance
 to them and damped least squares may stall between them (their share is small and reported).
-Seeds drawn at random must converge for most poses; they may stall in a local minimum.
+Seeds drawn at random must converge for most poses; they may stall in a local minimum. Restarted
+from the generated code's fixed sequence of restart points (the global search), random seeds must
+converge for at least 99.5 % of 10,000 regular poses per robot in C, and of 200 in Python.
 """
 import ctypes
 from dataclasses import dataclass, replace
@@ -36,6 +38,9 @@ RANDOM_RATE = 0.6  # random seeds that converge, at least
 # converged for 99.5 % (UR5, of the regular poses: 99.49 %), 99.5 % (Panda), 99.0 % (xArm7), 100 %
 # (Kinova, SO-100) and random seeds for 55 %, 32 %, 62 %, 93 % and 34 %: the bars below are under those.
 LIMITED_RATE, LIMITED_RANDOM_RATE = 0.99, 0.25
+# The global search from random seeds: RESTARTS restarts from the R_n points within
+# RESTART_ITERATIONS trial steps in all, on RESTARTED_POSES poses in C (10,000, as the issue asks)
+RESTARTS, RESTART_ITERATIONS, RESTARTED_POSES, RESTARTED_RATE = 50, 3000, 10_000, 0.995
 PERTURBATION = 0.1  # rad (or m) per joint, normal
 SINGULAR = 1e-4  # smallest over largest singular value of J below which a pose is counted apart
 SHIPPED = sorted(p.stem for p in ROBOTS.glob("*.toml"))
@@ -57,14 +62,15 @@ class Arm:
     upper: np.ndarray
     reach: float
 
-    def c_solve(self, T, q0, tol=1e-10, max_iterations=100):
+    def c_solve(self, T, q0, tol=1e-10, max_iterations=100, restarts=0):
         """(q, status) of the C inverse_kinematics_numeric."""
         fn = getattr(self.lib, f"{self.name}_inverse_kinematics_numeric")
         fn.restype = ctypes.c_int
         q = np.full(self.py.NQ, np.nan)
         t, seed = np.ascontiguousarray(T, float).reshape(16), np.ascontiguousarray(q0, float)
         status = fn(self.pv.ctypes.data_as(DOUBLE_P), t.ctypes.data_as(DOUBLE_P), seed.ctypes.data_as(DOUBLE_P),
-                    ctypes.c_double(tol), ctypes.c_int(max_iterations), q.ctypes.data_as(DOUBLE_P))
+                    ctypes.c_double(tol), ctypes.c_int(max_iterations), ctypes.c_int(restarts),
+                    q.ctypes.data_as(DOUBLE_P))
         return q, status
 
     def pose_error(self, T, q) -> float:
@@ -90,8 +96,10 @@ def shipped_arm(generated):
             pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
             lower, upper = np.full(robot.n, -np.pi), np.full(robot.n, np.pi)
 
-            def pose(q, robot=robot, p=p):
-                return ref.forward_kinematics_numeric(robot, p, q)
+            chain = ref.numeric_chain(robot, p)  # the DH rows evaluated once
+
+            def pose(q, chain=chain):
+                return ref.forward_kinematics_numeric(chain, None, q)
             cache[name] = Arm(name, py, lib, p, pv, pose, lower, upper,
                               _reach(pose, lower, upper, np.random.default_rng(1)))
         return cache[name]
@@ -184,6 +192,60 @@ def test_urdf_arms_converge_within_their_limits(name, urdf_arm):
         assert report[f"random {label}"][0] >= LIMITED_RANDOM_RATE, report
 
 
+def _restarted(arm: Arm, rng, count=RESTARTED_POSES) -> dict:
+    """Random seeds, restarted from the R_n points (RESTARTS, RESTART_ITERATIONS): C on `count`
+    poses (one call each), Python batched on the first POSES; per side the rate over the regular
+    poses and over all, and the failures' statuses, after checking every q (finite, within the
+    ranges, a converged one reproducing its pose)."""
+    qs, poses, regular = _poses(arm, rng, count)
+    seeds = rng.uniform(arm.lower, arm.upper, qs.shape)
+    solved = [arm.c_solve(T, seed, max_iterations=RESTART_ITERATIONS, restarts=RESTARTS) for T, seed in zip(poses, seeds)]
+    q_py, status_py = arm.py.inverse_kinematics_numeric(poses[:POSES], arm.p, seeds[:POSES],
+                                                        max_iterations=RESTART_ITERATIONS, restarts=RESTARTS)
+    report: dict = {"regular": int(regular.sum()), "poses": count}
+    for label, q, status in (("c", np.array([q for q, _ in solved]), np.array([s for _, s in solved])),
+                             ("python", q_py, status_py)):
+        assert np.isfinite(q).all() and set(status.tolist()) <= {CONVERGED, NOT_CONVERGED, STALLED}
+        assert (q >= arm.py.JOINT_LOWER).all() and (q <= arm.py.JOINT_UPPER).all()
+        ok, keep = status == CONVERGED, regular[:len(q)]
+        worst = max((arm.pose_error(T, x) for T, x in zip(poses[:len(q)][ok], q[ok])), default=0.0)
+        assert worst <= ACCURACY, f"{arm.name} restarted {label}: a converged q is off by {worst:.3g}"
+        failed = status[keep & ~ok].tolist()
+        report[label] = (float(ok[keep].mean()), float(ok.mean()),
+                         {"not converged": failed.count(NOT_CONVERGED), "stalled": failed.count(STALLED)})
+    return report
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [*SHIPPED, *URDF_ARMS])
+def test_random_seeds_converge_when_restarted(name, shipped_arm, urdf_arm):
+    arm = urdf_arm(name) if name in URDF_ARMS else shipped_arm(name)
+    report = _restarted(arm, np.random.default_rng(11))
+    print(name, report)
+    for label in ("c", "python"):
+        assert report[label][0] >= RESTARTED_RATE, report
+
+
+def test_restarts_are_the_r_n_sequence_and_keep_the_best_descent(shipped_arm):
+    arm = shipped_arm("puma560")
+    n, step = arm.py.NQ, arm.py.RESTART_STEP
+    # Roberts' R_n: alpha_j = phi^-j, phi the root above 1 of x^(n+1) = x + 1
+    phi = 1.0 / step[0]
+    assert abs(phi ** (n + 1) - phi - 1.0) <= 1e-12 and np.allclose(step, phi ** -np.arange(1.0, n + 1), rtol=1e-14)
+    assert np.array_equal(arm.py.RESTART_LOWER, np.full(n, -np.pi))
+    assert np.array_equal(arm.py.RESTART_WIDTH, np.full(n, 2 * np.pi))
+    T = np.eye(4)
+    T[:3, 3] = [10.0 * arm.reach, 0.0, 0.0]  # out of reach: every descent ends in a local minimum
+    q0 = np.full(n, 0.3)
+    plain = arm.py.inverse_kinematics_numeric(T, arm.p, q0, max_iterations=10000)[0]
+    for restarts in (1, 4):
+        for q, status in (arm.py.inverse_kinematics_numeric(T, arm.p, q0, max_iterations=10000, restarts=restarts),
+                          arm.c_solve(T, q0, max_iterations=10000, restarts=restarts)):
+            assert status in (NOT_CONVERGED, STALLED) and np.isfinite(q).all()
+            # the best of every descent: no farther from T than the first descent alone
+            assert np.linalg.norm(arm.pose(q)[:3, 3] - T[:3, 3]) <= np.linalg.norm(arm.pose(plain)[:3, 3] - T[:3, 3]) + 1e-9
+
+
 def test_an_unreachable_pose_ends_at_a_limit_without_nan(shipped_arm):
     arm = shipped_arm("puma560")
     T = np.eye(4)
@@ -215,7 +277,8 @@ def test_the_truth_as_seed_converges_at_once_and_batches_broadcast(shipped_arm):
 
 
 @pytest.mark.parametrize("bad", ["nan T", "nan q0", "not rigid", "tol 0", "tol nan", "iterations -1",
-                                 "iterations 1.5", "iterations True", "shape q0"])
+                                 "iterations 1.5", "iterations True", "restarts -1", "restarts 2.0",
+                                 "restarts True", "shape q0"])
 def test_bad_input_raises_in_python_and_is_refused_in_c(bad, shipped_arm):
     arm = shipped_arm("puma560")
     T, q0 = arm.py.forward_kinematics(np.full(arm.py.NQ, 0.2), arm.p), np.zeros(arm.py.NQ)
@@ -230,11 +293,13 @@ def test_bad_input_raises_in_python_and_is_refused_in_c(bad, shipped_arm):
         kwargs["tol"] = 0.0 if bad == "tol 0" else float("nan")
     elif bad.startswith("iterations"):
         kwargs["max_iterations"] = {"iterations -1": -1, "iterations 1.5": 1.5, "iterations True": True}[bad]
+    elif bad.startswith("restarts"):
+        kwargs["restarts"] = {"restarts -1": -1, "restarts 2.0": 2.0, "restarts True": True}[bad]
     else:
         q0 = np.zeros(arm.py.NQ + 1)
     with pytest.raises(ValueError):
         arm.py.inverse_kinematics_numeric(T, arm.p, q0, **kwargs)
-    if bad in ("iterations 1.5", "iterations True", "shape q0"):
+    if bad in ("iterations 1.5", "iterations True", "restarts 2.0", "restarts True", "shape q0"):
         return  # no such C call: its arguments are typed
     q, status = arm.c_solve(T, q0, **kwargs)
     assert status == INVALID_INPUT and np.isnan(q).all()  # q untouched
@@ -248,7 +313,7 @@ def test_c_output_may_alias_the_seed(shipped_arm):
     fn = getattr(arm.lib, f"{arm.name}_inverse_kinematics_numeric")
     fn.restype = ctypes.c_int
     status = fn(arm.pv.ctypes.data_as(DOUBLE_P), T.ctypes.data_as(DOUBLE_P), q.ctypes.data_as(DOUBLE_P),
-                ctypes.c_double(1e-12), ctypes.c_int(100), q.ctypes.data_as(DOUBLE_P))
+                ctypes.c_double(1e-12), ctypes.c_int(100), ctypes.c_int(0), q.ctypes.data_as(DOUBLE_P))
     assert status == CONVERGED and arm.pose_error(T.reshape(4, 4), q) <= ACCURACY
 
 

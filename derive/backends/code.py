@@ -88,7 +88,10 @@ class NumericModel:
     """The numeric inverse kinematics (derive.ir.NumericInverseKinematics) as both templates place
     it: the damped system's order and form, `clamps` (joint index, lower, upper) printed for each
     joint with a range, `wraps` the revolute joints without one, `lower`/`upper` every joint's
-    bound as a Python list (inf where it has none), and `ranges`, the ranges in words."""
+    bound as a Python list (inf where it has none), `ranges`, the ranges in words, and the restart
+    points: `restarts` (joint index, lower, width, step) printed for each joint they are drawn for,
+    `restart_lower`/`restart_width`/`restart_step` as Python lists (width 0 where a joint keeps
+    the seed's value)."""
 
     size: int
     task_space: bool
@@ -97,6 +100,10 @@ class NumericModel:
     lower: str
     upper: str
     ranges: str
+    restarts: tuple
+    restart_lower: str
+    restart_width: str
+    restart_step: str
 
 
 def numeric_model(numeric: NumericInverseKinematics) -> NumericModel:
@@ -113,7 +120,18 @@ def numeric_model(numeric: NumericInverseKinematics) -> NumericModel:
         clamps=tuple((k, repr(lo), repr(hi)) for k, (lo, hi) in limited),
         wraps=tuple(k for k, (revolute, limits) in enumerate(zip(numeric.revolute, numeric.limits))
                     if revolute and limits is None),
-        lower=bounds(0, "-numpy.inf"), upper=bounds(1, "numpy.inf"), ranges=ranges)
+        lower=bounds(0, "-numpy.inf"), upper=bounds(1, "numpy.inf"), ranges=ranges,
+        restarts=tuple((k, repr(drawn[0]), repr(drawn[1]), repr(step))
+                       for k, (drawn, step) in enumerate(zip(numeric.restart_ranges, numeric.restart_steps))
+                       if drawn is not None),
+        restart_lower=_listed(drawn[0] if drawn else 0.0 for drawn in numeric.restart_ranges),
+        restart_width=_listed(drawn[1] if drawn else 0.0 for drawn in numeric.restart_ranges),
+        restart_step=_listed(numeric.restart_steps))
+
+
+def _listed(values) -> str:
+    # a Python list of floats, each as its repr (the same double when C or Python reads it back)
+    return "[" + ", ".join(repr(float(v)) for v in values) + "]"
 
 
 def base_parameter_names(robot: Robot, programs) -> dict:

@@ -939,6 +939,10 @@ static int planar2r_all_finite(const double *x, int n)
 #define PLANAR2R_IK_DAMPING_FLOOR 1e-15
 #define PLANAR2R_IK_DAMPING_CEILING 1e12
 #define PLANAR2R_IK_PROGRESS 1e-9
+/* While restarts remain, a descent that does not halve |e| within this many trial steps is
+ * abandoned for the next restart point: it crawls (along a joint limit, into a minimum that is
+ * not a solution) rather than converges, and would use up the iteration budget. */
+#define PLANAR2R_IK_RESTART_WINDOW 20
 
 /* 1 when T is a rigid transform: R^T R = I and the last row (0, 0, 0, 1) to the tolerance, det R > 0. */
 static int planar2r_is_rigid(const double T[16])
@@ -1063,25 +1067,42 @@ static void planar2r_project_joints(double q[2])
     (void)q;
 }
 
-int planar2r_inverse_kinematics_numeric(const double p[PLANAR2R_NP], const double T[16], const double q0[2],
-                                   double tol, int max_iterations, double q[2])
+/* x = the restart point r (>= 1) of the R_n sequence; a slide without a range at the seed's value. */
+static void planar2r_restart_point(int r, const double seed[2], double x[2])
 {
-    double target[16], x[2], trial[2], pose[16], J[6 * 2], A[4], M[4];
-    double g[2], y[2], e[6], e_trial[6], error, error_trial, mu = 0.0, scale = 0.0;
-    int i, j, k, iteration, fresh = 0, status = PLANAR2R_NOT_CONVERGED;
+    int i;
+    double v;
+    for (i = 0; i < 2; ++i) {
+        x[i] = seed[i];
+    }
+    v = 0.5 + r * 0.7548776662466927;
+    x[0] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+    v = 0.5 + r * 0.5698402909980532;
+    x[1] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+}
+
+int planar2r_inverse_kinematics_numeric(const double p[PLANAR2R_NP], const double T[16], const double q0[2],
+                                   double tol, int max_iterations, int restarts, double q[2])
+{
+    double target[16], seed[2], x[2], best[2], trial[2], pose[16], J[6 * 2];
+    double A[4], M[4], g[2], y[2], e[6], e_trial[6];
+    double error, error_trial, best_error = HUGE_VAL, window_error, mu = 0.0, scale = 0.0;
+    int i, j, k, iteration, restart = 0, window = 0, abandon = 0, fresh = 0, status = PLANAR2R_NOT_CONVERGED;
     if (!planar2r_all_finite(T, 16) || !planar2r_all_finite(p, PLANAR2R_NP) || !planar2r_all_finite(q0, 2)
-        || !isfinite(tol) || !(tol > 0.0) || max_iterations < 0 || !planar2r_is_rigid(T)) {
+        || !isfinite(tol) || !(tol > 0.0) || max_iterations < 0 || restarts < 0 || !planar2r_is_rigid(T)) {
         return PLANAR2R_INVALID_INPUT;
     }
     for (i = 0; i < 16; ++i) { /* inputs first: q may alias T or q0 */
         target[i] = T[i];
     }
     for (i = 0; i < 2; ++i) {
+        seed[i] = q0[i];
         x[i] = q0[i];
     }
     planar2r_project_joints(x);
     planar2r_forward_kinematics(p, x, pose);
     error = planar2r_pose_error(target, pose, e);
+    window_error = error;
     for (iteration = 0; iteration < max_iterations && !(error <= tol); ++iteration) {
         if (!fresh) { /* the damped system at x: A = J^T J, g = J^T e */
             planar2r_jacobian(p, x, J);
@@ -1133,12 +1154,41 @@ int planar2r_inverse_kinematics_numeric(const double p[PLANAR2R_NP], const doubl
             fresh = 0;
             mu = fmax(0.1 * mu, PLANAR2R_IK_DAMPING_FLOOR * scale);
         } else if ((mu *= 10.0) > PLANAR2R_IK_DAMPING_CEILING * scale) {
-            status = PLANAR2R_STALLED;
-            break;
+            if (restart == restarts) {
+                status = PLANAR2R_STALLED;
+                break;
+            }
+            abandon = 1;
         }
+        if (!abandon && restart < restarts && iteration + 1 - window >= PLANAR2R_IK_RESTART_WINDOW) {
+            abandon = error > 0.5 * window_error; /* no halving of |e| in the window: crawling, as along a limit */
+            window = iteration + 1;
+            window_error = error;
+        }
+        if (abandon && !(error <= tol)) { /* a local minimum: kept, and the next descent from the next restart point */
+            if (error < best_error) {
+                for (i = 0; i < 2; ++i) {
+                    best[i] = x[i];
+                }
+                best_error = error;
+            }
+            planar2r_restart_point(++restart, seed, x);
+            planar2r_project_joints(x);
+            planar2r_forward_kinematics(p, x, pose);
+            error = planar2r_pose_error(target, pose, e);
+            window = iteration + 1;
+            window_error = error;
+            mu = 0.0;
+            fresh = 0;
+        }
+        abandon = 0;
     }
     if (error <= tol) {
         status = PLANAR2R_OK;
+    } else if (best_error < error) { /* an earlier descent came nearer */
+        for (i = 0; i < 2; ++i) {
+            x[i] = best[i];
+        }
     }
     x[0] = remainder(x[0], 2.0 * PLANAR2R_PI);
     x[1] = remainder(x[1], 2.0 * PLANAR2R_PI);

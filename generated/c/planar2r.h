@@ -188,15 +188,20 @@ void planar2r_inverse_dynamics_f(const float p[PLANAR2R_NP], const float q[PLANA
  * frame (m, rad: an axis-angle vector), projects q + dq onto the joint ranges (the description gives none),
  * and keeps it when |e| decreases by more than PLANAR2R_IK_PROGRESS of it (mu / 10, else mu * 10 and
  * the step is retried).
- * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps, each one forward
- * kinematics. Returns PLANAR2R_OK, PLANAR2R_NOT_CONVERGED (iteration limit), PLANAR2R_STALLED
- * (no damped step reduces |e|: a local minimum of the error, such as a pose out of reach or out of
- * the joint ranges, or a singular configuration), in all three cases with q the best iterate
- * (finite; revolute joints without a range wrapped to [-pi, pi]); or PLANAR2R_INVALID_INPUT
- * (non-finite input, T not a rigid transform to PLANAR2R_IK_RIGID_TOLERANCE, tol not positive,
- * max_iterations negative; q untouched). */
+ * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps in all, each one
+ * forward kinematics. A descent that stalls (no damped step reduces |e|: a local minimum of the
+ * error) starts again, at most `restarts` (>= 0) times, from the next point of a fixed
+ * low-discrepancy sequence over the joint ranges (Roberts' R_n: joint j at lower_j + width_j
+ * frac(0.5 + r alpha_j) for restart r; a revolute joint without a range over [-pi, pi], a slide
+ * without one at q0's value): the same points on every call, so the result depends on the inputs
+ * alone. Returns PLANAR2R_OK, PLANAR2R_NOT_CONVERGED (iteration limit), PLANAR2R_STALLED (the last
+ * descent stalled with no restart left: a pose out of reach or out of the joint ranges, or a
+ * singular configuration), in all three cases with q the best iterate of all descents (finite;
+ * revolute joints without a range wrapped to [-pi, pi]); or PLANAR2R_INVALID_INPUT (non-finite
+ * input, T not a rigid transform to PLANAR2R_IK_RIGID_TOLERANCE, tol not positive, max_iterations or
+ * restarts negative; q untouched). */
 int planar2r_inverse_kinematics_numeric(const double p[PLANAR2R_NP], const double T[16], const double q0[PLANAR2R_NQ],
-                                   double tol, int max_iterations, double q[PLANAR2R_NQ]);
+                                   double tol, int max_iterations, int restarts, double q[PLANAR2R_NQ]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by a Cholesky solve over mass_matrix and nonlinear_effects.
  * Returns PLANAR2R_OK, or PLANAR2R_SINGULAR when M is singular or not positive definite

@@ -1880,6 +1880,10 @@ static int scara_all_finite(const double *x, int n)
 #define SCARA_IK_DAMPING_FLOOR 1e-15
 #define SCARA_IK_DAMPING_CEILING 1e12
 #define SCARA_IK_PROGRESS 1e-9
+/* While restarts remain, a descent that does not halve |e| within this many trial steps is
+ * abandoned for the next restart point: it crawls (along a joint limit, into a minimum that is
+ * not a solution) rather than converges, and would use up the iteration budget. */
+#define SCARA_IK_RESTART_WINDOW 20
 
 /* 1 when T is a rigid transform: R^T R = I and the last row (0, 0, 0, 1) to the tolerance, det R > 0. */
 static int scara_is_rigid(const double T[16])
@@ -2004,25 +2008,44 @@ static void scara_project_joints(double q[4])
     (void)q;
 }
 
-int scara_inverse_kinematics_numeric(const double p[SCARA_NP], const double T[16], const double q0[4],
-                                   double tol, int max_iterations, double q[4])
+/* x = the restart point r (>= 1) of the R_n sequence; a slide without a range at the seed's value. */
+static void scara_restart_point(int r, const double seed[4], double x[4])
 {
-    double target[16], x[4], trial[4], pose[16], J[6 * 4], A[16], M[16];
-    double g[4], y[4], e[6], e_trial[6], error, error_trial, mu = 0.0, scale = 0.0;
-    int i, j, k, iteration, fresh = 0, status = SCARA_NOT_CONVERGED;
+    int i;
+    double v;
+    for (i = 0; i < 4; ++i) {
+        x[i] = seed[i];
+    }
+    v = 0.5 + r * 0.8566748838545029;
+    x[0] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+    v = 0.5 + r * 0.733891856627126;
+    x[1] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+    v = 0.5 + r * 0.53859725722361;
+    x[3] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+}
+
+int scara_inverse_kinematics_numeric(const double p[SCARA_NP], const double T[16], const double q0[4],
+                                   double tol, int max_iterations, int restarts, double q[4])
+{
+    double target[16], seed[4], x[4], best[4], trial[4], pose[16], J[6 * 4];
+    double A[16], M[16], g[4], y[4], e[6], e_trial[6];
+    double error, error_trial, best_error = HUGE_VAL, window_error, mu = 0.0, scale = 0.0;
+    int i, j, k, iteration, restart = 0, window = 0, abandon = 0, fresh = 0, status = SCARA_NOT_CONVERGED;
     if (!scara_all_finite(T, 16) || !scara_all_finite(p, SCARA_NP) || !scara_all_finite(q0, 4)
-        || !isfinite(tol) || !(tol > 0.0) || max_iterations < 0 || !scara_is_rigid(T)) {
+        || !isfinite(tol) || !(tol > 0.0) || max_iterations < 0 || restarts < 0 || !scara_is_rigid(T)) {
         return SCARA_INVALID_INPUT;
     }
     for (i = 0; i < 16; ++i) { /* inputs first: q may alias T or q0 */
         target[i] = T[i];
     }
     for (i = 0; i < 4; ++i) {
+        seed[i] = q0[i];
         x[i] = q0[i];
     }
     scara_project_joints(x);
     scara_forward_kinematics(p, x, pose);
     error = scara_pose_error(target, pose, e);
+    window_error = error;
     for (iteration = 0; iteration < max_iterations && !(error <= tol); ++iteration) {
         if (!fresh) { /* the damped system at x: A = J^T J, g = J^T e */
             scara_jacobian(p, x, J);
@@ -2074,12 +2097,41 @@ int scara_inverse_kinematics_numeric(const double p[SCARA_NP], const double T[16
             fresh = 0;
             mu = fmax(0.1 * mu, SCARA_IK_DAMPING_FLOOR * scale);
         } else if ((mu *= 10.0) > SCARA_IK_DAMPING_CEILING * scale) {
-            status = SCARA_STALLED;
-            break;
+            if (restart == restarts) {
+                status = SCARA_STALLED;
+                break;
+            }
+            abandon = 1;
         }
+        if (!abandon && restart < restarts && iteration + 1 - window >= SCARA_IK_RESTART_WINDOW) {
+            abandon = error > 0.5 * window_error; /* no halving of |e| in the window: crawling, as along a limit */
+            window = iteration + 1;
+            window_error = error;
+        }
+        if (abandon && !(error <= tol)) { /* a local minimum: kept, and the next descent from the next restart point */
+            if (error < best_error) {
+                for (i = 0; i < 4; ++i) {
+                    best[i] = x[i];
+                }
+                best_error = error;
+            }
+            scara_restart_point(++restart, seed, x);
+            scara_project_joints(x);
+            scara_forward_kinematics(p, x, pose);
+            error = scara_pose_error(target, pose, e);
+            window = iteration + 1;
+            window_error = error;
+            mu = 0.0;
+            fresh = 0;
+        }
+        abandon = 0;
     }
     if (error <= tol) {
         status = SCARA_OK;
+    } else if (best_error < error) { /* an earlier descent came nearer */
+        for (i = 0; i < 4; ++i) {
+            x[i] = best[i];
+        }
     }
     x[0] = remainder(x[0], 2.0 * SCARA_PI);
     x[1] = remainder(x[1], 2.0 * SCARA_PI);

@@ -217,15 +217,20 @@ void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[SCARA_NQ], 
  * frame (m, rad: an axis-angle vector), projects q + dq onto the joint ranges (the description gives none),
  * and keeps it when |e| decreases by more than SCARA_IK_PROGRESS of it (mu / 10, else mu * 10 and
  * the step is retried).
- * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps, each one forward
- * kinematics. Returns SCARA_OK, SCARA_NOT_CONVERGED (iteration limit), SCARA_STALLED
- * (no damped step reduces |e|: a local minimum of the error, such as a pose out of reach or out of
- * the joint ranges, or a singular configuration), in all three cases with q the best iterate
- * (finite; revolute joints without a range wrapped to [-pi, pi]); or SCARA_INVALID_INPUT
- * (non-finite input, T not a rigid transform to SCARA_IK_RIGID_TOLERANCE, tol not positive,
- * max_iterations negative; q untouched). */
+ * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps in all, each one
+ * forward kinematics. A descent that stalls (no damped step reduces |e|: a local minimum of the
+ * error) starts again, at most `restarts` (>= 0) times, from the next point of a fixed
+ * low-discrepancy sequence over the joint ranges (Roberts' R_n: joint j at lower_j + width_j
+ * frac(0.5 + r alpha_j) for restart r; a revolute joint without a range over [-pi, pi], a slide
+ * without one at q0's value): the same points on every call, so the result depends on the inputs
+ * alone. Returns SCARA_OK, SCARA_NOT_CONVERGED (iteration limit), SCARA_STALLED (the last
+ * descent stalled with no restart left: a pose out of reach or out of the joint ranges, or a
+ * singular configuration), in all three cases with q the best iterate of all descents (finite;
+ * revolute joints without a range wrapped to [-pi, pi]); or SCARA_INVALID_INPUT (non-finite
+ * input, T not a rigid transform to SCARA_IK_RIGID_TOLERANCE, tol not positive, max_iterations or
+ * restarts negative; q untouched). */
 int scara_inverse_kinematics_numeric(const double p[SCARA_NP], const double T[16], const double q0[SCARA_NQ],
-                                   double tol, int max_iterations, double q[SCARA_NQ]);
+                                   double tol, int max_iterations, int restarts, double q[SCARA_NQ]);
 /* Inverse kinematics: joint positions q for the tool pose (px, py, pz, phi) (m, m, m, rad), on the
  * elbow branch elbow = +1 (sin(theta2) >= 0) or -1 (sin(theta2) <= 0). theta4 is wrapped to
  * [-pi, pi]. Returns SCARA_OK, SCARA_UNREACHABLE (q untouched) or SCARA_INVALID_INPUT. */

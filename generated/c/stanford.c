@@ -5726,6 +5726,10 @@ static int stanford_all_finite(const double *x, int n)
 #define STANFORD_IK_DAMPING_FLOOR 1e-15
 #define STANFORD_IK_DAMPING_CEILING 1e12
 #define STANFORD_IK_PROGRESS 1e-9
+/* While restarts remain, a descent that does not halve |e| within this many trial steps is
+ * abandoned for the next restart point: it crawls (along a joint limit, into a minimum that is
+ * not a solution) rather than converges, and would use up the iteration budget. */
+#define STANFORD_IK_RESTART_WINDOW 20
 
 /* 1 when T is a rigid transform: R^T R = I and the last row (0, 0, 0, 1) to the tolerance, det R > 0. */
 static int stanford_is_rigid(const double T[16])
@@ -5850,25 +5854,48 @@ static void stanford_project_joints(double q[6])
     (void)q;
 }
 
-int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const double T[16], const double q0[6],
-                                   double tol, int max_iterations, double q[6])
+/* x = the restart point r (>= 1) of the R_n sequence; a slide without a range at the seed's value. */
+static void stanford_restart_point(int r, const double seed[6], double x[6])
 {
-    double target[16], x[6], trial[6], pose[16], J[6 * 6], A[36], M[36];
-    double g[6], y[6], e[6], e_trial[6], error, error_trial, mu = 0.0, scale = 0.0;
-    int i, j, k, iteration, fresh = 0, status = STANFORD_NOT_CONVERGED;
+    int i;
+    double v;
+    for (i = 0; i < 6; ++i) {
+        x[i] = seed[i];
+    }
+    v = 0.5 + r * 0.8986537126286992;
+    x[0] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+    v = 0.5 + r * 0.8075784952213447;
+    x[1] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+    v = 0.5 + r * 0.6521830259439715;
+    x[3] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+    v = 0.5 + r * 0.5860866975779693;
+    x[4] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+    v = 0.5 + r * 0.5266889867007357;
+    x[5] = -3.141592653589793 + 6.283185307179586 * (v - floor(v));
+}
+
+int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const double T[16], const double q0[6],
+                                   double tol, int max_iterations, int restarts, double q[6])
+{
+    double target[16], seed[6], x[6], best[6], trial[6], pose[16], J[6 * 6];
+    double A[36], M[36], g[6], y[6], e[6], e_trial[6];
+    double error, error_trial, best_error = HUGE_VAL, window_error, mu = 0.0, scale = 0.0;
+    int i, j, k, iteration, restart = 0, window = 0, abandon = 0, fresh = 0, status = STANFORD_NOT_CONVERGED;
     if (!stanford_all_finite(T, 16) || !stanford_all_finite(p, STANFORD_NP) || !stanford_all_finite(q0, 6)
-        || !isfinite(tol) || !(tol > 0.0) || max_iterations < 0 || !stanford_is_rigid(T)) {
+        || !isfinite(tol) || !(tol > 0.0) || max_iterations < 0 || restarts < 0 || !stanford_is_rigid(T)) {
         return STANFORD_INVALID_INPUT;
     }
     for (i = 0; i < 16; ++i) { /* inputs first: q may alias T or q0 */
         target[i] = T[i];
     }
     for (i = 0; i < 6; ++i) {
+        seed[i] = q0[i];
         x[i] = q0[i];
     }
     stanford_project_joints(x);
     stanford_forward_kinematics(p, x, pose);
     error = stanford_pose_error(target, pose, e);
+    window_error = error;
     for (iteration = 0; iteration < max_iterations && !(error <= tol); ++iteration) {
         if (!fresh) { /* the damped system at x: A = J^T J, g = J^T e */
             stanford_jacobian(p, x, J);
@@ -5920,12 +5947,41 @@ int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const doubl
             fresh = 0;
             mu = fmax(0.1 * mu, STANFORD_IK_DAMPING_FLOOR * scale);
         } else if ((mu *= 10.0) > STANFORD_IK_DAMPING_CEILING * scale) {
-            status = STANFORD_STALLED;
-            break;
+            if (restart == restarts) {
+                status = STANFORD_STALLED;
+                break;
+            }
+            abandon = 1;
         }
+        if (!abandon && restart < restarts && iteration + 1 - window >= STANFORD_IK_RESTART_WINDOW) {
+            abandon = error > 0.5 * window_error; /* no halving of |e| in the window: crawling, as along a limit */
+            window = iteration + 1;
+            window_error = error;
+        }
+        if (abandon && !(error <= tol)) { /* a local minimum: kept, and the next descent from the next restart point */
+            if (error < best_error) {
+                for (i = 0; i < 6; ++i) {
+                    best[i] = x[i];
+                }
+                best_error = error;
+            }
+            stanford_restart_point(++restart, seed, x);
+            stanford_project_joints(x);
+            stanford_forward_kinematics(p, x, pose);
+            error = stanford_pose_error(target, pose, e);
+            window = iteration + 1;
+            window_error = error;
+            mu = 0.0;
+            fresh = 0;
+        }
+        abandon = 0;
     }
     if (error <= tol) {
         status = STANFORD_OK;
+    } else if (best_error < error) { /* an earlier descent came nearer */
+        for (i = 0; i < 6; ++i) {
+            x[i] = best[i];
+        }
     }
     x[0] = remainder(x[0], 2.0 * STANFORD_PI);
     x[1] = remainder(x[1], 2.0 * STANFORD_PI);

@@ -175,15 +175,20 @@ void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANF
  * frame (m, rad: an axis-angle vector), projects q + dq onto the joint ranges (the description gives none),
  * and keeps it when |e| decreases by more than STANFORD_IK_PROGRESS of it (mu / 10, else mu * 10 and
  * the step is retried).
- * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps, each one forward
- * kinematics. Returns STANFORD_OK, STANFORD_NOT_CONVERGED (iteration limit), STANFORD_STALLED
- * (no damped step reduces |e|: a local minimum of the error, such as a pose out of reach or out of
- * the joint ranges, or a singular configuration), in all three cases with q the best iterate
- * (finite; revolute joints without a range wrapped to [-pi, pi]); or STANFORD_INVALID_INPUT
- * (non-finite input, T not a rigid transform to STANFORD_IK_RIGID_TOLERANCE, tol not positive,
- * max_iterations negative; q untouched). */
+ * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps in all, each one
+ * forward kinematics. A descent that stalls (no damped step reduces |e|: a local minimum of the
+ * error) starts again, at most `restarts` (>= 0) times, from the next point of a fixed
+ * low-discrepancy sequence over the joint ranges (Roberts' R_n: joint j at lower_j + width_j
+ * frac(0.5 + r alpha_j) for restart r; a revolute joint without a range over [-pi, pi], a slide
+ * without one at q0's value): the same points on every call, so the result depends on the inputs
+ * alone. Returns STANFORD_OK, STANFORD_NOT_CONVERGED (iteration limit), STANFORD_STALLED (the last
+ * descent stalled with no restart left: a pose out of reach or out of the joint ranges, or a
+ * singular configuration), in all three cases with q the best iterate of all descents (finite;
+ * revolute joints without a range wrapped to [-pi, pi]); or STANFORD_INVALID_INPUT (non-finite
+ * input, T not a rigid transform to STANFORD_IK_RIGID_TOLERANCE, tol not positive, max_iterations or
+ * restarts negative; q untouched). */
 int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const double T[16], const double q0[STANFORD_NQ],
-                                   double tol, int max_iterations, double q[STANFORD_NQ]);
+                                   double tol, int max_iterations, int restarts, double q[STANFORD_NQ]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
  * Returns STANFORD_OK, or STANFORD_SINGULAR when M is singular or not positive definite

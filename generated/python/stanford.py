@@ -11482,15 +11482,24 @@ IK_DAMPING_START = 1e-3
 IK_DAMPING_FLOOR = 1e-15
 IK_DAMPING_CEILING = 1e12
 IK_PROGRESS = 1e-9
+# while restarts remain, a descent that does not halve |e| within this many trial steps is abandoned
+# for the next restart point: it crawls (along a joint limit, into a minimum that is not a
+# solution) rather than converges, and would use up the iteration budget
+IK_RESTART_WINDOW = 20
 # inverse_kinematics_numeric's status codes, as the C's return codes
 IK_CONVERGED, IK_NOT_CONVERGED, IK_STALLED = 0, 5, 6
 # the joint ranges inverse_kinematics_numeric keeps to (-inf, inf where a joint has none)
 JOINT_LOWER = numpy.array([-numpy.inf, -numpy.inf, -numpy.inf, -numpy.inf, -numpy.inf, -numpy.inf])
 JOINT_UPPER = numpy.array([numpy.inf, numpy.inf, numpy.inf, numpy.inf, numpy.inf, numpy.inf])
+# the restart points of a stalled descent: joint j at RESTART_LOWER[j] + RESTART_WIDTH[j] *
+# frac(0.5 + r RESTART_STEP[j]) for restart r (Roberts' R_n sequence); width 0: the seed's value
+RESTART_LOWER = numpy.array([-3.141592653589793, -3.141592653589793, 0.0, -3.141592653589793, -3.141592653589793, -3.141592653589793])
+RESTART_WIDTH = numpy.array([6.283185307179586, 6.283185307179586, 0.0, 6.283185307179586, 6.283185307179586, 6.283185307179586])
+RESTART_STEP = numpy.array([0.8986537126286992, 0.8075784952213447, 0.7257334129697597, 0.6521830259439715, 0.5860866975779693, 0.5266889867007357])
 _WRAPPED = [0, 1, 3, 4, 5]  # revolute joints without a range: wrapped to [-pi, pi] at the end
 
 
-def inverse_kinematics_numeric(T, p, q0, tol=1e-10, max_iterations=100):
+def inverse_kinematics_numeric(T, p, q0, tol=1e-10, max_iterations=100, restarts=0):
     """Inverse kinematics by damped least squares (Levenberg-Marquardt) from the seed q0: joint
     positions q whose tip pose forward_kinematics(q, p) is T, shape (..., 4, 4), a rigid transform.
 
@@ -11498,42 +11507,47 @@ def inverse_kinematics_numeric(T, p, q0, tol=1e-10, max_iterations=100):
     and the pose error e = (p_T - p(q), log(R_T R(q)^T)) in the base frame (m, rad: an axis-angle
     vector), projects q + dq onto the joint ranges (the description gives none), and keeps it
     when |e| decreases by more than IK_PROGRESS of it (mu / 10, else mu * 10 and the step is
-    retried). Converged when |e| <= tol; at most max_iterations trial steps, each one forward
-    kinematics. T and q0 (..., NQ) broadcast over their batch axes; each pose iterates on its own,
-    as the C does.
+    retried). Converged when |e| <= tol; at most max_iterations trial steps in all, each one
+    forward kinematics. A descent that stalls (no damped step reduces |e|: a local minimum) starts
+    again, at most `restarts` times, from the next point of a fixed low-discrepancy sequence over
+    the joint ranges (RESTART_LOWER, RESTART_WIDTH, RESTART_STEP: the same points in every call and
+    in C). T and q0 (..., NQ) broadcast over their batch axes; each pose iterates on its own, as
+    the C does.
 
-    Returns (q, status): q of shape (..., NQ), the best iterate (finite; revolute joints without a
-    range wrapped to [-pi, pi]), and status (an int for one pose, else an array): IK_CONVERGED (0),
-    IK_NOT_CONVERGED (5, the iteration limit) or IK_STALLED (6, no damped step reduces |e|: a local
-    minimum of the error, such as a pose out of reach or out of the joint ranges). Raises
+    Returns (q, status): q of shape (..., NQ), the best iterate of all descents (finite; revolute
+    joints without a range wrapped to [-pi, pi]), and status (an int for one pose, else an array):
+    IK_CONVERGED (0), IK_NOT_CONVERGED (5, the iteration limit) or IK_STALLED (6, the last descent
+    stalled with no restart left: a pose out of reach or out of the joint ranges). Raises
     ValueError for non-finite input, a T that is not a rigid transform to IK_RIGID_TOLERANCE, a
-    tol that is not positive, or max_iterations not an integer >= 0.
+    tol that is not positive, or max_iterations or restarts not an integer >= 0.
     """
     T, pose_batch = _rigid_poses(T)
     (q0,), seed_batch = _arrays(NQ, q0=q0)
     P = _parameters(p)
-    tol, max_iterations = _iteration_limits(tol, max_iterations)
+    tol, max_iterations, restarts = _iteration_limits(tol, max_iterations, restarts)
     try:
         batch = numpy.broadcast_shapes(pose_batch, seed_batch)
     except ValueError:
         raise ValueError(f"batch shapes do not broadcast: T {T.shape}, q0 {q0.shape}") from None
     size = math.prod(batch)
     target = numpy.broadcast_to(T, batch + (4, 4)).reshape(size, 4, 4)
-    x = numpy.clip(numpy.broadcast_to(q0, batch + (NQ,)).reshape(size, NQ), JOINT_LOWER, JOINT_UPPER)
+    seed = numpy.broadcast_to(q0, batch + (NQ,)).reshape(size, NQ)
     with numpy.errstate(all="ignore"):  # an overflowing step is refused, as in C
-        x, status = _damped_least_squares(target, x, P, tol, max_iterations)
+        x, status = _damped_least_squares(target, seed, P, tol, max_iterations, restarts)
     x[:, _WRAPPED] = _wrap_angle(x[:, _WRAPPED])
     return x.reshape(batch + (NQ,)), (int(status[0]) if batch == () else status.reshape(batch))
 
 
-def _iteration_limits(tol, max_iterations):
-    """tol as a positive finite float and max_iterations as an int >= 0, or ValueError."""
+def _iteration_limits(tol, max_iterations, restarts):
+    """tol as a positive finite float, max_iterations and restarts as ints >= 0, or ValueError."""
     if isinstance(tol, bool) or not isinstance(tol, (int, float, numpy.integer, numpy.floating)) \
             or not math.isfinite(tol) or not tol > 0:
         raise ValueError(f"tol must be a positive finite number, got {tol!r}")
     if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, numpy.integer)) or max_iterations < 0:
         raise ValueError(f"max_iterations must be an integer >= 0, got {max_iterations!r}")
-    return float(tol), int(max_iterations)
+    if isinstance(restarts, bool) or not isinstance(restarts, (int, numpy.integer)) or restarts < 0:
+        raise ValueError(f"restarts must be an integer >= 0, got {restarts!r}")
+    return float(tol), int(max_iterations), int(restarts)
 
 
 def _pose_errors(target, q, P):
@@ -11567,17 +11581,26 @@ def _rotation_log(R):
     return w
 
 
-def _damped_least_squares(target, x, P, tol, max_iterations):
-    """The iteration of inverse_kinematics_numeric over samples: (x, status)."""
-    size = len(x)
+def _restart_points(r, seed):
+    """The restart points r (samples,) of the R_n sequence, a joint of width 0 at the seed's value."""
+    v = 0.5 + r[:, None] * RESTART_STEP
+    return numpy.where(RESTART_WIDTH > 0.0, RESTART_LOWER + RESTART_WIDTH * (v - numpy.floor(v)), seed)
+
+
+def _damped_least_squares(target, seed, P, tol, max_iterations, restarts):
+    """The iteration of inverse_kinematics_numeric over samples from their seeds: (x, status)."""
+    size = len(seed)
+    x = numpy.clip(seed, JOINT_LOWER, JOINT_UPPER)
     e, error = _pose_errors(target, x, P)
+    best, best_error, restart = x.copy(), numpy.full(size, numpy.inf), numpy.zeros(size, dtype=int)
+    window, window_error = numpy.zeros(size, dtype=int), error.copy()
     status = numpy.full(size, IK_NOT_CONVERGED)
     mu, scale = numpy.zeros(size), numpy.ones(size)
     fresh = numpy.zeros(size, dtype=bool)
     J = numpy.zeros((size, 6, NQ))
     A, g = numpy.zeros((size, 6, 6)), numpy.zeros((size, 6))
     active = ~(error <= tol)
-    for _ in range(max_iterations):
+    for iteration in range(max_iterations):
         if not active.any():
             break
         stale = numpy.flatnonzero(active & ~fresh)
@@ -11602,10 +11625,29 @@ def _damped_least_squares(target, x, P, tol, max_iterations):
         refused = k[~better]
         mu[refused] *= 10.0
         stalled = refused[mu[refused] > IK_DAMPING_CEILING * scale[refused]]
-        status[stalled] = IK_STALLED
-        active[stalled] = False
+        last = stalled[restart[stalled] == restarts]
+        status[last] = IK_STALLED
+        active[last] = False
         active[kept[error[kept] <= tol]] = False
-    status[error <= tol] = IK_CONVERGED
+        due = k[(restart[k] < restarts) & (iteration + 1 - window[k] >= IK_RESTART_WINDOW)]
+        due = due[~numpy.isin(due, stalled)]
+        crawling = due[error[due] > 0.5 * window_error[due]]  # no halving of |e| in the window
+        window[due], window_error[due] = iteration + 1, error[due]
+        again = numpy.union1d(stalled[restart[stalled] < restarts], crawling)
+        again = again[active[again]]  # a local minimum: kept, and a descent from the next point
+        if len(again):
+            nearer = again[error[again] < best_error[again]]
+            best[nearer], best_error[nearer] = x[nearer], error[nearer]
+            restart[again] += 1
+            x[again] = numpy.clip(_restart_points(restart[again], seed[again]), JOINT_LOWER, JOINT_UPPER)
+            e[again], error[again] = _pose_errors(target[again], x[again], P)
+            window[again], window_error[again] = iteration + 1, error[again]
+            mu[again], fresh[again] = 0.0, False
+            active[again[error[again] <= tol]] = False
+    done = error <= tol
+    status[done] = IK_CONVERGED
+    earlier = ~done & (best_error < error)  # an earlier descent came nearer
+    x[earlier] = best[earlier]
     return x, status
 
 
