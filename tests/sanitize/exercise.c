@@ -218,6 +218,18 @@ static int inverse_kinematics(const double *p, const double pose[4], int elbow, 
     return code;
 }
 
+static int inverse_kinematics_numeric(const double *p, const double T[16], const double q0[4], int restarts,
+                                      double q[4])
+{
+    double *hp = copy(p, SCARA_NP), *hT = copy(T, 16), *hq0 = copy(q0, 4), *hq = blank(4);
+    int code = scara_inverse_kinematics_numeric(hp, hT, hq0, 1e-10, 1000, restarts, hq);
+    release_input(hp, p, SCARA_NP, "inverse_kinematics_numeric p");
+    release_input(hT, T, 16, "inverse_kinematics_numeric T");
+    release_input(hq0, q0, 4, "inverse_kinematics_numeric q0");
+    release_output(hq, q, 4);
+    return code;
+}
+
 static int forward_dynamics(const double *p, const double q[4], const double qd[4], const double tau[4],
                             double qdd[4])
 {
@@ -390,6 +402,12 @@ static void valid_inputs(void)
             CHECK(fabs(T2[3] - pose[0]) <= 1e-12 && fabs(T2[7] - pose[1]) <= 1e-12 && fabs(T2[11] - pose[2]) <= 1e-12,
                   "FK(IK(pose)) = pose");
             CHECK(fabs(wrap(atan2(T2[4], T2[0]) - pose[3])) <= 1e-12, "FK(IK(pose)) yaw");
+        }
+        {
+            const double far[4] = {q[0] + 2.5, q[1] - 2.0, q[2], q[3] + 3.0}; /* restarted when it stalls */
+            CHECK(inverse_kinematics_numeric(p, T, far, 10, sol) == SCARA_OK, "numeric IK of a reached pose");
+            fk(p, sol, T2);
+            CHECK(max_abs_diff(T2, T, 16) <= 1e-9 * (max_abs(T, 16) + 1.0), "FK(numeric IK(T)) = T");
         }
     }
 }
