@@ -81,9 +81,14 @@ clean:
 
 # Build the C/C++ benchmarks (generated C against Pinocchio's C++, same flags) and run every benchmark:
 # C per call, numpy per sample, operation counts, derivation time; writes benchmarks/RESULTS.md. Then the
-# wall-clock budgets the tests do not assert (benchmarks/budgets.py; fails if one is over).
+# inverse kinematics (closed form against EAIK; numeric against Pinocchio's damped least squares, from
+# seeds near the truth and from random seeds with restarts) and the wall-clock budgets the tests do not
+# assert (benchmarks/budgets.py; fails if one is over).
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/ik_closed_form.py
+	$(BIN)/python benchmarks/ik_numeric.py --rebuild
+	$(BIN)/python benchmarks/ik_numeric.py --random
 	$(BIN)/python benchmarks/budgets.py
 
 # The trees' rows alone (benchmarks/trees.py): Solo12 floating and Baxter derived from their URDFs,

@@ -66,11 +66,11 @@ def write_input(path: Path, name: str, rows: int, seed: int = 0, random_seeds: b
         lines.append(" ".join([kind, *(repr(float(a)) for a in axis), *map(repr, _se3(model.jointPlacements[j]))]))
     lines.append(" ".join(map(repr, _se3(model.frames[tool].placement))))
     lines.append(" ".join(repr(float(p[k])) for k in py_names))
-    for _ in range(rows):
-        q = rng.uniform(-np.pi, np.pi, robot.n)
+    qs = rng.uniform(-np.pi, np.pi, (rows, robot.n))  # the poses first: the same whichever the seeds
+    seeds = rng.uniform(-np.pi, np.pi, qs.shape) if random_seeds else qs + rng.normal(0.0, 0.1, qs.shape)
+    for q, seed_q in zip(qs, seeds):
         pin.framesForwardKinematics(model, data, q)
         T = data.oMf[tool].homogeneous
-        seed_q = rng.uniform(-np.pi, np.pi, robot.n) if random_seeds else q + rng.normal(0.0, 0.1, robot.n)
         lines.append(" ".join(map(repr, [*map(float, T.reshape(16)), *map(float, seed_q)])))
     path.write_text("\n".join(lines) + "\n")
     return {"nq": robot.n, "np": len(py_names)}
