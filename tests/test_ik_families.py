@@ -7,7 +7,9 @@ of the derivation:
   limits to a pose and checks every solution returned for it;
 - EAIK (PyPI `eaik`, a test-only peer: IK-Geo's subproblems at run time) counts the real
   solutions of the same pose, on axes and offsets read off Pinocchio at q = 0 (its least-squares
-  "solutions" and repeats are not counted);
+  "solutions" and repeats are not counted); EAIK takes revolute joints only, so an arm with a
+  prismatic joint (the Stanford arm) is counted by a dense numeric sweep instead: Gauss-Newton on
+  Pinocchio's kinematics from many random seeds, the distinct converged configurations;
 - the C and the Python give the same solutions.
 """
 import ctypes
@@ -28,6 +30,7 @@ from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
 from derive.algorithms.axes import classify
 from derive.app import derive_all
+from derive.model import REVOLUTE
 from derive.readers import read
 from derive.readers.toml import ROBOTS
 
@@ -37,8 +40,11 @@ ROTATION = 1e-10
 SAME = 1e-6  # rad: solutions closer than this are one
 FAST, SLOW = 60, 1000  # random configurations per robot in the fast and the slow tier
 # robot -> family, as classification must find it; the URDFs are derived at test time
-FAMILIES = {"puma560": "spherical_wrist", "ur5": "three_parallel", "ur10": "three_parallel", "kinova": "spherical_wrist"}
+FAMILIES = {"puma560": "spherical_wrist", "ur5": "three_parallel", "ur10": "three_parallel", "kinova": "spherical_wrist",
+            "stanford": "spherical_wrist"}
 FAST_ROBOTS = ("puma560", "ur5")
+SLIDE = 0.5  # m: the range of random slides of a prismatic joint (the descriptions give no limits)
+SWEEP_SEEDS, SWEPT_POSES = 400, 3  # the numeric sweep's seeds per pose, and the poses it counts per check
 
 
 @dataclass
@@ -59,6 +65,7 @@ class Arm:
     peer: Any
     tip0: np.ndarray
     reach: float
+    revolute: np.ndarray
 
     def pose(self, q) -> np.ndarray:
         """Pinocchio's tip pose at q."""
@@ -89,14 +96,45 @@ class Arm:
                 distinct.append(q)
         return len(distinct)
 
+    def swept_count(self, T, seed: int = 0) -> int:
+        """The number of distinct configurations that Gauss-Newton on Pinocchio's kinematics reaches
+        T from SWEEP_SEEDS random seeds (revolute joints in [-pi, pi], slides within 4 reaches)."""
+        rng = np.random.default_rng(seed)
+        span = np.where(self.revolute, np.pi, 4 * self.reach)
+        target = pin.SE3(T[:3, :3], T[:3, 3])
+        distinct: list = []
+        for q in rng.uniform(-span, span, (SWEEP_SEEDS, self.py.NQ)):
+            q = self._newton(q, target)
+            if q is not None and all(_joint_distance(q, other, self.revolute) > SAME for other in distinct):
+                distinct.append(q)
+        return len(distinct)
 
-def _joint_distance(a, b) -> float:
-    return float(np.abs(np.remainder(np.asarray(a) - b + np.pi, 2 * np.pi) - np.pi).max())
+    def _newton(self, q, target):
+        # Gauss-Newton in the tip frame; None where it does not converge to 1e-12
+        for _ in range(60):
+            x = configuration(self.model, q)
+            pin.framesForwardKinematics(self.model, self.data, x)
+            error = pin.log6(self.data.oMf[self.tip].actInv(target)).vector
+            if np.abs(error).max() < 1e-12:
+                return np.where(self.revolute, np.remainder(q + np.pi, 2 * np.pi) - np.pi, q)
+            jacobian = pin.computeFrameJacobian(self.model, self.data, x, self.tip, pin.LOCAL)
+            q = q + np.linalg.lstsq(jacobian, error, rcond=1e-10)[0]
+        return None
+
+    def peer_count(self, T) -> int:
+        """EAIK's count where it takes the arm (revolute joints only), else the numeric sweep's."""
+        return self.eaik_count(T) if self.peer is not None else self.swept_count(T)
+
+
+def _joint_distance(a, b, revolute=True) -> float:
+    d = np.asarray(a) - b
+    return float(np.abs(np.where(revolute, np.remainder(d + np.pi, 2 * np.pi) - np.pi, d)).max())
 
 
 def _eaik_peer(model, data, tip):
-    """EAIK's robot from Pinocchio's axes (world Jacobian at q = 0) and joint origins there, and the
-    tip's pose at q = 0; the reach is the sum of the offsets."""
+    """EAIK's robot from Pinocchio's axes (world Jacobian at q = 0) and joint origins there (None
+    for an arm with a prismatic joint, which EAIK does not take), the tip's pose at q = 0, the
+    reach (the sum of the offsets) and which joints are revolute."""
     from eaik.IK_HP import HPRobot
 
     q0 = pin.neutral(model)
@@ -106,7 +144,9 @@ def _eaik_peer(model, data, tip):
     o = np.array([data.oMi[j].translation for j in range(1, model.njoints)])
     tip0 = data.oMf[tip].homogeneous.copy()
     offsets = np.vstack([o[0], np.diff(o, axis=0), tip0[:3, 3] - o[-1]])
-    return HPRobot(h, offsets), tip0, float(np.linalg.norm(offsets, axis=1).sum())
+    revolute = np.linalg.norm(h, axis=1) > 0.5  # a prismatic joint turns nothing
+    peer = HPRobot(h, offsets) if revolute.all() else None
+    return peer, tip0, float(np.linalg.norm(offsets, axis=1).sum()), revolute
 
 
 def _limits(model, n):
@@ -118,13 +158,15 @@ def _limits(model, n):
 
 def _shipped(name, tmp_path):
     robot = read(ROBOTS / f"{name}.toml", None).robot
-    p = PARAMETERS[name]()
+    p = PARAMETERS[name]() if name in PARAMETERS else ref.random_chain_parameters(np.random.default_rng(0), robot)
     model, data = ref.pinocchio_model(robot, p)
     tip = model.getFrameId("tool")
     py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_ik")
     lib = compile_shared(GENERATED / "c" / f"{name}.c", tmp_path)
-    limits = LIMITS[name]
-    return py, lib, model, data, tip, p, limits.lower, limits.upper
+    if name in LIMITS:
+        return py, lib, model, data, tip, p, LIMITS[name].lower, LIMITS[name].upper
+    span = np.array([np.pi if link.joint == REVOLUTE else SLIDE for link in robot.links])
+    return py, lib, model, data, tip, p, -span, span
 
 
 def _urdf(name, tmp_path):
@@ -151,9 +193,9 @@ def arms(tmp_path_factory):
             pytest.importorskip("eaik")
             folder = tmp_path_factory.mktemp(name)
             py, lib, model, data, tip, p, lower, upper = (_urdf if name in URDFS else _shipped)(name, folder)
-            peer, tip0, reach = _eaik_peer(model, data, tip)
+            peer, tip0, reach, revolute = _eaik_peer(model, data, tip)
             pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
-            cache[name] = Arm(name, py, lib, model, data, tip, p, pv, lower, upper, peer, tip0, reach)
+            cache[name] = Arm(name, py, lib, model, data, tip, p, pv, lower, upper, peer, tip0, reach, revolute)
         return cache[name]
     return get
 
@@ -167,7 +209,7 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
     assert q_all.shape == (samples, arm.py.IK_SOLUTIONS, arm.py.NQ) and ok.shape == (samples, arm.py.IK_SOLUTIONS)
     worst = {"position": 0.0, "rotation": 0.0, "original": 0.0, "closest pair": np.inf, "c vs python": 0.0}
     counts: dict = {}
-    for q, T, sols, good in zip(qs, poses, q_all, ok):
+    for index, (q, T, sols, good) in enumerate(zip(qs, poses, q_all, ok)):
         found = sols[good]
         assert np.isfinite(sols).all()
         for s in found:
@@ -178,15 +220,16 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
         # 1e-11 / |sin q5| next to the wrist singularity (where only q4 + q6, or q6 +- q2 + q3 + q4,
         # is well conditioned)
         allowed = 1e-8 + 1e-11 / max(abs(np.sin(q[4])), 1e-300)
-        worst["original"] = max(worst["original"], min(_joint_distance(s, q) for s in found) / allowed)
+        worst["original"] = max(worst["original"], min(_joint_distance(s, q, arm.revolute) for s in found) / allowed)
         for i in range(len(found)):
             for j in range(i):
-                worst["closest pair"] = min(worst["closest pair"], _joint_distance(found[i], found[j]))
+                worst["closest pair"] = min(worst["closest pair"], _joint_distance(found[i], found[j], arm.revolute))
         n, c_q, c_ok = arm.c_solve(T)
         assert n == good.sum() and (c_ok == good).all()
         worst["c vs python"] = max(worst["c vs python"], np.abs(c_q - sols).max())
-        key = (int(good.sum()), arm.eaik_count(T))
-        counts[key] = counts.get(key, 0) + 1
+        if arm.peer is not None or index < SWEPT_POSES:  # the sweep is slow: a few poses
+            key = (int(good.sum()), arm.peer_count(T))
+            counts[key] = counts.get(key, 0) + 1
     return {"worst": worst, "counts": counts}
 
 
@@ -208,12 +251,12 @@ def test_the_families_are_recognised():
         path = ROBOTS / f"{name}.toml" if name not in URDFS else urdf_path(URDFS[name][0])
         assert classify(read(path, URDFS[name][1] if name in URDFS else None).robot).family == family, name
     stanford = classify(read(ROBOTS / "stanford.toml", None).robot)
-    assert stanford.family is None and "3 prismatic" in stanford.summary() and "4, 5, 6 meet" in stanford.summary()
+    assert "axes 1, 2 meet, joint 3 prismatic" in stanford.facts and "4, 5, 6 meet" in stanford.summary()
     so100 = classify(read(urdf_path(URDFS["so100"][0]), {}).robot)
     assert so100.family is None and "axes 5, 6 are 0.0202 apart" in so100.summary()
 
 
-@pytest.mark.parametrize("name", FAST_ROBOTS)
+@pytest.mark.parametrize("name", (*FAST_ROBOTS, "stanford"))
 def test_every_solution_reproduces_the_pose(name, arms):
     arm = arms(name)
     _assert_good(arm, _check(arm, FAST))

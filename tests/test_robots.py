@@ -284,7 +284,7 @@ def test_a_newcomers_description_file_gives_working_code(tmp_path):
         unavailable("pdflatex is not installed")
 
 
-@pytest.mark.parametrize("name", [n for n in SHIPPED if load(ROBOTS / f"{n}.toml").inverse_kinematics])
+@pytest.mark.parametrize("name", [n for n in SHIPPED if load(ROBOTS / f"{n}.toml").inverse_kinematics == "scara"])
 def test_derived_inverse_kinematics_of_each_scara_type_robot(name, tmp_path):
     robot = load(ROBOTS / f"{name}.toml").robot
     py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_ik")

@@ -91,7 +91,11 @@ def reach(axes, tool) -> sp.Expr:
 
 
 def _norm(v) -> sp.Expr:
-    return sp.sqrt(sp.expand((v.T * v)[0]))
+    return sp.sqrt(_squared(v))
+
+
+def _squared(v) -> sp.Expr:
+    return sp.expand((v.T * v)[0])
 
 
 def parallel_gap(a: Axis, b: Axis) -> sp.Expr:
@@ -142,8 +146,10 @@ class Classification:
 
 
 def classify(robot: Robot) -> Classification:
-    """The chain's family: `spherical_wrist` (6 joints, revolute 4, 5, 6 meeting in a point, revolute
-    2 and 3 parallel, 1 not parallel to 2: PUMA-, KUKA KR-, ABB IRB-type arms), `three_parallel`
+    """The chain's family: `spherical_wrist` (6 joints, revolute 4, 5, 6 meeting in a point, and
+    either revolute 2 and 3 parallel, 1 not parallel to 2: PUMA-, KUKA KR-, ABB IRB-type arms, or
+    revolute 1 and 2 meeting with joint 3 prismatic or a revolute axis missing their point and the
+    wrist centre: the Stanford arm), `three_parallel`
     (6 revolute joints, 2, 3, 4 parallel, 5 and 6 meeting, 1 and 5 not parallel to 2: the UR
     family), or None with the reasons. A spherical shoulder (1, 2, 3 meeting) is reported as a
     fact; its solver is not written yet."""
@@ -203,15 +209,32 @@ def _spherical_wrist(axes, scale) -> tuple:
     wrist = _meeting(axes[3:6], scale)
     if not wrist[0]:
         return False, wrist[1]
-    kinds = _revolute(axes, (1, 2, 3))
+    kinds = _revolute(axes, (1, 2))
     if kinds:
-        return False, f"{wrist[1]}, but {kinds} (the position part needs revolute 2 parallel to 3)"
-    not_parallel = _parallel_fact(axes[1], axes[2])
-    if not_parallel:
-        return False, f"{wrist[1]}, but {not_parallel} (the position part needs 2 parallel to 3)"
-    if are_parallel(axes[0], axes[1]):
-        return False, f"{wrist[1]}, but axes 1, 2 are parallel"
-    return True, [wrist[1], "axes 2, 3 parallel"]
+        return False, f"{wrist[1]}, but {kinds} (the position part needs revolute 1, 2)"
+    if axes[2].kind == REVOLUTE and are_parallel(axes[1], axes[2]):
+        if are_parallel(axes[0], axes[1]):
+            return False, f"{wrist[1]}, but axes 1, 2 are parallel"
+        return True, [wrist[1], "axes 2, 3 parallel"]
+    found, words = _meeting_shoulder(axes, intersection(axes[3], axes[4]), scale)
+    if not found:
+        return False, f"{wrist[1]}, but {_parallel_fact(axes[1], axes[2]) or 'joint 3 prismatic'} and {words}"
+    return True, [wrist[1], words]
+
+
+def _meeting_shoulder(axes, wrist, scale) -> tuple:
+    # The other position part: axes 1, 2 meeting at X, joint 3 setting the distance from X to the
+    # wrist centre (a prismatic joint, or a revolute one whose axis misses both X and the centre)
+    one, two, three = axes[0:3]
+    if are_parallel(one, two) or not meet(one, two, scale):
+        return False, "axes 1, 2 do not meet (the position part needs 2 parallel to 3, or 1 meeting 2)"
+    shoulder = intersection(one, two)
+    if three.kind != REVOLUTE:
+        return True, "axes 1, 2 meet, joint 3 prismatic"
+    for point, what in ((shoulder, "the point where axes 1, 2 meet"), (wrist, "the wrist centre")):
+        if is_zero(_squared((point - three.point).cross(three.direction)), scale ** 2 * TOLERANCE):
+            return False, f"axes 1, 2 meet, but axis 3 passes through {what}"
+    return True, "axes 1, 2 meet"
 
 
 def _three_parallel(axes, scale) -> tuple:

@@ -13,8 +13,10 @@ rot(k, theta) v = cos(theta) v + sin(theta) k x v + (1 - cos(theta)) (k . v) k.
   (both branches equal) on its boundary, none below. No division, so no branch ever gives NaN.
 - Subproblem 3: |q - rot(k, theta) p| = delta, i.e. q . rot(k, theta) p = (|q|^2 + |p|^2 - delta^2)/2,
   a subproblem 4.
-- Subproblem 2: rot(k1, theta1) rot(k2, theta2) p = q: theta2 from subproblem 4,
-  k1 . rot(k2, theta2) p = k1 . q, then theta1 from subproblem 1.
+- Subproblem 2: rot(k1, theta1) rot(k2, theta2) p = q (axes meeting at the origin): theta2 from
+  subproblem 4, k1 . rot(k2, theta2) p = k1 . q, then theta1 from subproblem 1 on
+  rot(k1, theta1) (rot(k2, theta2) p) = q; two solutions, one, or none (q's circle about k1 and
+  p's about k2 do not cross).
 """
 from __future__ import annotations
 
@@ -139,6 +141,18 @@ def _wrist_like(h, k, p, a, b) -> bool:
 def subproblem3(rec: Recorder, name: str, k, p, q, distance_squared) -> sp.Expr:
     """theta with |q - rot(k, theta) p|^2 = distance_squared, both branches (a subproblem 4)."""
     return subproblem4(rec, name, q, k, p, (dot(q, q) + dot(p, p) - distance_squared) / 2)
+
+
+def subproblem2(rec: Recorder, names: tuple, k1, k2, p, q) -> tuple:
+    """((theta1, (c1, s1)), (theta2, (c2, s2))) with rot(k1, theta1) rot(k2, theta2) p = q, the two
+    rotations about axes meeting at the origin (|p| = |q|), both branches: theta2 by subproblem 4
+    (the component along k1 survives rot(k1, theta1)), the branch and angle `names[1]`; then theta1
+    by subproblem 1 on rot(k1, theta1) (rot(k2, theta2) p) = q, the angle `names[0]`."""
+    first, second = names
+    theta2, cs2 = rec.angle(f"th{second}", subproblem4(rec, second, k1, k2, p, dot(sp.Matrix(k1), sp.Matrix(q))))
+    turned = rec.vector(f"r{second}_", rotate(k2, cs2, p))
+    theta1, cs1 = rec.angle(f"th{first}", subproblem1(k1, turned, q, rec, first))
+    return (theta1, cs1), (theta2, cs2)
 
 
 def foot(point, axis_point, direction) -> sp.Matrix:

@@ -5938,6 +5938,164 @@ int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const doubl
     return status;
 }
 
+/* Rounding slack of the closed form's radicands, relative to their scale (a pose on the border of
+ * the workspace, stretched or folded, stays reachable); the joint distance under which two
+ * solutions are one. Its pose's rigid-transform check is the numeric inverse kinematics' (ik/numeric.j2). */
+#define STANFORD_IK_RADICAND_TOLERANCE 1e-12
+#define STANFORD_IK_SAME_SOLUTION 1e-9
+
+/* An angle in [-3 pi, 3 pi] brought into [-pi, pi] by at most one turn. */
+static double stanford_fold_angle(double a)
+{
+    return a > STANFORD_PI ? a - 2.0 * STANFORD_PI : (a < -STANFORD_PI ? a + 2.0 * STANFORD_PI : a);
+}
+
+/* 1 when two solutions are the same joint positions (revolute joints, in [-pi, pi], modulo 2 pi). */
+static int stanford_same_solution(const double a[6], const double b[6])
+{
+    if (!(fabs(stanford_fold_angle(a[0] - b[0])) <= STANFORD_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(stanford_fold_angle(a[1] - b[1])) <= STANFORD_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(a[2] - b[2]) <= STANFORD_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(stanford_fold_angle(a[3] - b[3])) <= STANFORD_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(stanford_fold_angle(a[4] - b[4])) <= STANFORD_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    if (!(fabs(stanford_fold_angle(a[5] - b[5])) <= STANFORD_IK_SAME_SOLUTION)) {
+        return 0;
+    }
+    return 1;
+}
+
+int stanford_inverse_kinematics_all(const double p[STANFORD_NP], const double T[16], double free,
+                               double q[STANFORD_IK_SOLUTIONS * STANFORD_NQ], int ok[STANFORD_IK_SOLUTIONS])
+{
+    double sol[STANFORD_IK_SOLUTIONS * 6] = {0.0};
+    int good[STANFORD_IK_SOLUTIONS] = {0};
+    int i, j, count = 0;
+    (void)free;
+    if (!stanford_all_finite(T, 16) || !stanford_all_finite(p, STANFORD_NP) || !stanford_is_rigid(T)) {
+        return -STANFORD_INVALID_INPUT;
+    }
+    {
+        const double ik_T00 = T[0];
+        const double ik_T01 = T[1];
+        const double ik_T02 = T[2];
+        const double ik_T03 = T[3];
+        const double ik_T10 = T[4];
+        const double ik_T11 = T[5];
+        const double ik_T12 = T[6];
+        const double ik_T13 = T[7];
+        const double ik_T20 = T[8];
+        const double ik_T21 = T[9];
+        const double ik_T22 = T[10];
+        const double ik_T23 = T[11];
+        const double ik_Rd01 = -ik_T00;
+        const double ik_Rd11 = -ik_T10;
+        const double ik_Rd21 = -ik_T20;
+        const double ik_ez = ik_T23 - 0.412;
+        const double ik_rad_3 = (ik_T03*ik_T03) + (ik_T13*ik_T13) + (ik_ez*ik_ez) - 0.01787569;
+        const double ik_scale_3 = (ik_T03*ik_T03) + (ik_T13*ik_T13) + (ik_ez*ik_ez) + 0.01787569;
+        if (ik_rad_3 >= -STANFORD_IK_RADICAND_TOLERANCE * ik_scale_3) {
+            const double ik_root_3 = sqrt(fmax(ik_rad_3, 0.0));
+            int b0;
+            for (b0 = 0; b0 < 2; ++b0) {
+                const double ik_sign_3 = b0 ? -1.0 : 1.0;
+                const double ik_d3 = ik_root_3*ik_sign_3;
+                const double ik_phi_2 = atan2(0.0, ik_d3);
+                const double ik_rad_2 = (ik_d3*ik_d3) - (ik_ez*ik_ez);
+                const double ik_scale_2 = (ik_d3*ik_d3) + (ik_ez*ik_ez);
+                if (ik_rad_2 >= -STANFORD_IK_RADICAND_TOLERANCE * ik_scale_2) {
+                    const double ik_root_2 = sqrt(fmax(ik_rad_2, 0.0));
+                    int b1;
+                    for (b1 = 0; b1 < 2; ++b1) {
+                        const double ik_sign_2 = b1 ? -1.0 : 1.0;
+                        const double ik_th2 = ik_phi_2 + ik_sign_2*atan2(ik_root_2, ik_ez);
+                        const double ik_cth2 = cos(ik_th2);
+                        const double ik_sth2 = sin(ik_th2);
+                        const double ik_r2_x = ik_d3*ik_sth2;
+                        const double ik_r2_z = ik_cth2*ik_d3;
+                        const double ik_Y_1 = ik_T13*ik_r2_x - 0.1337*ik_T03;
+                        const double ik_X_1 = ik_T03*ik_r2_x + (0.1337)*ik_T13;
+                        const double ik_th1 = atan2(ik_Y_1, ik_X_1);
+                        const double ik_cth1 = cos(ik_th1);
+                        const double ik_sth1 = sin(ik_th1);
+                        const double ik_y1_x = ik_T02*ik_cth1 + ik_T12*ik_sth1;
+                        const double ik_y1_y = ik_T12*ik_cth1 - ik_T02*ik_sth1;
+                        const double ik_z1_x = ik_T01*ik_cth1 + ik_T11*ik_sth1;
+                        const double ik_z1_y = ik_T11*ik_cth1 - ik_T01*ik_sth1;
+                        const double ik_y2_x = ik_cth2*ik_y1_x - ik_T22*ik_sth2;
+                        const double ik_y2_z = ik_T22*ik_cth2 + ik_sth2*ik_y1_x;
+                        const double ik_z2_x = ik_cth2*ik_z1_x - ik_T21*ik_sth2;
+                        const double ik_z2_z = ik_T21*ik_cth2 + ik_sth2*ik_z1_x;
+                        const double ik_n5_x = -ik_y1_y;
+                        const double ik_rad_5 = (ik_n5_x*ik_n5_x) + (ik_y2_x*ik_y2_x);
+                        const double ik_scale_5 = (ik_y2_z*ik_y2_z) + 1.0;
+                        if (ik_rad_5 >= -STANFORD_IK_RADICAND_TOLERANCE * ik_scale_5) {
+                            const double ik_root_5 = sqrt(fmax(ik_rad_5, 0.0));
+                            int b2;
+                            for (b2 = 0; b2 < 2; ++b2) {
+                                const double ik_sign_5 = b2 ? -1.0 : 1.0;
+                                const double ik_th5 = ik_sign_5*atan2(ik_root_5, ik_y2_z);
+                                const double ik_cth5 = cos(ik_th5);
+                                const double ik_sth5 = sin(ik_th5);
+                                const double ik_Y_4 = ik_sth5*ik_y2_x;
+                                const double ik_X_4 = -ik_sth5*ik_y1_y;
+                                const double ik_th4 = atan2(ik_Y_4, ik_X_4);
+                                const double ik_cth4 = cos(ik_th4);
+                                const double ik_sth4 = sin(ik_th4);
+                                const double ik_z4_x = ik_cth4*ik_z2_x + ik_sth4*ik_z1_y;
+                                const double ik_z4_y = ik_cth4*ik_z1_y - ik_sth4*ik_z2_x;
+                                const double ik_Y_6 = ik_cth5*ik_z4_y + ik_sth5*ik_z2_z;
+                                const double ik_th6 = atan2(ik_Y_6, ik_z4_x);
+                                const double ik_q1 = stanford_fold_angle(ik_th1);
+                                const double ik_q2 = stanford_fold_angle(ik_th2);
+                                const double ik_q3 = ik_d3;
+                                const double ik_q4 = stanford_fold_angle(ik_th4);
+                                const double ik_q5 = stanford_fold_angle(ik_th5);
+                                const double ik_q6 = stanford_fold_angle(ik_th6);
+                                const int k = 4 * b0 + 2 * b1 + 1 * b2;
+                                sol[6 * k + 0] = ik_q1;
+                                sol[6 * k + 1] = ik_q2;
+                                sol[6 * k + 2] = ik_q3;
+                                sol[6 * k + 3] = ik_q4;
+                                sol[6 * k + 4] = ik_q5;
+                                sol[6 * k + 5] = ik_q6;
+                                good[k] = 1;
+                            }
+                        }
+
+                    }
+                }
+
+            }
+        }
+
+    }
+    for (i = 0; i < STANFORD_IK_SOLUTIONS; ++i) { /* coinciding branches (a singular pose) count once */
+        for (j = 0; j < i && good[i]; ++j) {
+            if (good[j] && stanford_same_solution(&sol[6 * j], &sol[6 * i])) {
+                good[i] = 0;
+            }
+        }
+        count += good[i];
+    }
+    for (i = 0; i < STANFORD_IK_SOLUTIONS * 6; ++i) {
+        q[i] = good[i / 6] ? sol[i] : 0.0;
+    }
+    for (i = 0; i < STANFORD_IK_SOLUTIONS; ++i) {
+        ok[i] = good[i];
+    }
+    return count;
+}
+
 /* 1 when every pivot D_i of M = L^T D L is clearly positive (above the relative tolerance of the
  * largest |D_j|; NaN fails), else 0: a kernel's check before its function writes any output. */
 static int stanford_regular_pivots(const double D[6])

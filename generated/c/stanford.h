@@ -184,6 +184,18 @@ void stanford_inverse_dynamics_f(const float p[STANFORD_NP], const float q[STANF
  * max_iterations negative; q untouched). */
 int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const double T[16], const double q0[STANFORD_NQ],
                                    double tol, int max_iterations, double q[STANFORD_NQ]);
+#define STANFORD_IK_SOLUTIONS 8 /* the most solutions of stanford_inverse_kinematics_all */
+
+/* Inverse kinematics, every solution in closed form (spherical wrist family,
+ * Paden-Kahan subproblems): the joint positions q of each solution for the tip pose T (4x4,
+ * row-major, as stanford_forward_kinematics gives it). Solution k is q[k * STANFORD_NQ ...], valid
+ * where ok[k] is 1; revolute joints are wrapped to [-pi, pi], joint limits are not applied. Each
+ * distinct solution appears once (at a singular pose the coinciding branches give one
+ * representative, never NaN); invalid slots hold zeros. `free` is unused (no free joint). Returns
+ * the number of solutions (0 when T is out of reach) or -STANFORD_INVALID_INPUT (non-finite
+ * input, or T not a rigid transform to STANFORD_IK_RIGID_TOLERANCE; q and ok untouched). */
+int stanford_inverse_kinematics_all(const double p[STANFORD_NP], const double T[16], double free,
+                               double q[STANFORD_IK_SOLUTIONS * STANFORD_NQ], int ok[STANFORD_IK_SOLUTIONS]);
 
 /* Forward dynamics: qdd = M(q)^-1 (tau - h(q, qd)), by an LTDL solve (M = L^T D L factored in closed form).
  * Returns STANFORD_OK, or STANFORD_SINGULAR when M is singular or not positive definite

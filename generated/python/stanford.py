@@ -11649,6 +11649,127 @@ def _rigid_poses(T):
     return T, T.shape[:-2]
 
 
+IK_SOLUTIONS = 8  # the most solutions of inverse_kinematics_all
+# Rounding slack of the closed form's radicands, relative to their scale (a pose on the border of
+# the workspace, stretched or folded, stays reachable); the joint distance under which two
+# solutions are one. Its pose's rigid-transform check is the numeric inverse kinematics' (_rigid_poses).
+IK_RADICAND_TOLERANCE = 1e-12
+IK_SAME_SOLUTION = 1e-9
+_REVOLUTE = numpy.array([True, True, False, True, True, True])
+
+
+def inverse_kinematics_all(T, p, free=None):
+    """Every closed-form solution of the inverse kinematics (spherical wrist family,
+    Paden-Kahan subproblems) for the tip pose T, shape (..., 4, 4), as forward_kinematics gives it.
+
+    Returns (q, ok): q of shape (..., IK_SOLUTIONS, NQ), ok of shape (..., IK_SOLUTIONS), True
+    where the slot holds a solution (revolute joints wrapped to [-pi, pi], joint limits not
+    applied; invalid slots hold zeros). Each distinct solution appears once: at a singular pose the
+    coinciding branches give one representative, never NaN. A pose out of reach gives ok all
+    False. `free` is unused (no free joint). Raises ValueError for non-finite input or a T that
+    is not a rigid transform to IK_RIGID_TOLERANCE.
+    """
+    T, batch = _rigid_poses(T)
+    P = _parameters(p)
+    ik_T00 = T[..., 0, 0]
+    ik_T01 = T[..., 0, 1]
+    ik_T02 = T[..., 0, 2]
+    ik_T03 = T[..., 0, 3]
+    ik_T10 = T[..., 1, 0]
+    ik_T11 = T[..., 1, 1]
+    ik_T12 = T[..., 1, 2]
+    ik_T13 = T[..., 1, 3]
+    ik_T20 = T[..., 2, 0]
+    ik_T21 = T[..., 2, 1]
+    ik_T22 = T[..., 2, 2]
+    ik_T23 = T[..., 2, 3]
+    ik_Rd01 = -ik_T00
+    ik_Rd11 = -ik_T10
+    ik_Rd21 = -ik_T20
+    ik_ez = ik_T23 - 0.412
+    ik_rad_3 = (ik_T03*ik_T03) + (ik_T13*ik_T13) + (ik_ez*ik_ez) - 0.01787569
+    ik_scale_3 = (ik_T03*ik_T03) + (ik_T13*ik_T13) + (ik_ez*ik_ez) + 0.01787569
+    q = numpy.zeros(batch + (IK_SOLUTIONS, NQ))
+    ok = numpy.zeros(batch + (IK_SOLUTIONS,), dtype=bool)
+    good0 = (ik_rad_3 >= -IK_RADICAND_TOLERANCE * ik_scale_3)
+    ik_root_3 = numpy.sqrt(numpy.maximum(ik_rad_3, 0.0))
+    for b0 in (0, 1):
+        ik_sign_3 = -1.0 if b0 else 1.0
+        ik_d3 = ik_root_3*ik_sign_3
+        ik_phi_2 = numpy.arctan2(0, ik_d3)
+        ik_rad_2 = (ik_d3*ik_d3) - (ik_ez*ik_ez)
+        ik_scale_2 = (ik_d3*ik_d3) + (ik_ez*ik_ez)
+        good1 = good0 & (ik_rad_2 >= -IK_RADICAND_TOLERANCE * ik_scale_2)
+        ik_root_2 = numpy.sqrt(numpy.maximum(ik_rad_2, 0.0))
+        for b1 in (0, 1):
+            ik_sign_2 = -1.0 if b1 else 1.0
+            ik_th2 = ik_phi_2 + ik_sign_2*numpy.arctan2(ik_root_2, ik_ez)
+            ik_cth2 = numpy.cos(ik_th2)
+            ik_sth2 = numpy.sin(ik_th2)
+            ik_r2_x = ik_d3*ik_sth2
+            ik_r2_z = ik_cth2*ik_d3
+            ik_Y_1 = ik_T13*ik_r2_x - 0.1337*ik_T03
+            ik_X_1 = ik_T03*ik_r2_x + (0.1337)*ik_T13
+            ik_th1 = numpy.arctan2(ik_Y_1, ik_X_1)
+            ik_cth1 = numpy.cos(ik_th1)
+            ik_sth1 = numpy.sin(ik_th1)
+            ik_y1_x = ik_T02*ik_cth1 + ik_T12*ik_sth1
+            ik_y1_y = ik_T12*ik_cth1 - ik_T02*ik_sth1
+            ik_z1_x = ik_T01*ik_cth1 + ik_T11*ik_sth1
+            ik_z1_y = ik_T11*ik_cth1 - ik_T01*ik_sth1
+            ik_y2_x = ik_cth2*ik_y1_x - ik_T22*ik_sth2
+            ik_y2_z = ik_T22*ik_cth2 + ik_sth2*ik_y1_x
+            ik_z2_x = ik_cth2*ik_z1_x - ik_T21*ik_sth2
+            ik_z2_z = ik_T21*ik_cth2 + ik_sth2*ik_z1_x
+            ik_n5_x = -ik_y1_y
+            ik_rad_5 = (ik_n5_x*ik_n5_x) + (ik_y2_x*ik_y2_x)
+            ik_scale_5 = (ik_y2_z*ik_y2_z) + 1
+            good2 = good1 & (ik_rad_5 >= -IK_RADICAND_TOLERANCE * ik_scale_5)
+            ik_root_5 = numpy.sqrt(numpy.maximum(ik_rad_5, 0.0))
+            for b2 in (0, 1):
+                ik_sign_5 = -1.0 if b2 else 1.0
+                ik_th5 = ik_sign_5*numpy.arctan2(ik_root_5, ik_y2_z)
+                ik_cth5 = numpy.cos(ik_th5)
+                ik_sth5 = numpy.sin(ik_th5)
+                ik_Y_4 = ik_sth5*ik_y2_x
+                ik_X_4 = -ik_sth5*ik_y1_y
+                ik_th4 = numpy.arctan2(ik_Y_4, ik_X_4)
+                ik_cth4 = numpy.cos(ik_th4)
+                ik_sth4 = numpy.sin(ik_th4)
+                ik_z4_x = ik_cth4*ik_z2_x + ik_sth4*ik_z1_y
+                ik_z4_y = ik_cth4*ik_z1_y - ik_sth4*ik_z2_x
+                ik_Y_6 = ik_cth5*ik_z4_y + ik_sth5*ik_z2_z
+                ik_th6 = numpy.arctan2(ik_Y_6, ik_z4_x)
+                ik_q1 = _fold_angle(ik_th1)
+                ik_q2 = _fold_angle(ik_th2)
+                ik_q3 = ik_d3
+                ik_q4 = _fold_angle(ik_th4)
+                ik_q5 = _fold_angle(ik_th5)
+                ik_q6 = _fold_angle(ik_th6)
+                k = 4 * b0 + 2 * b1 + 1 * b2
+                q[..., k, :] = numpy.stack(numpy.broadcast_arrays(ik_q1, ik_q2, ik_q3, ik_q4, ik_q5, ik_q6), axis=-1)
+                ok[..., k] = good2
+
+
+
+    _distinct(q, ok)
+    return numpy.where(ok[..., None], q, 0.0), ok
+
+
+def _fold_angle(angle):
+    """An angle in [-3 pi, 3 pi] brought into [-pi, pi] by at most one turn (as the C's fold)."""
+    return numpy.where(angle > numpy.pi, angle - 2.0 * numpy.pi, numpy.where(angle < -numpy.pi, angle + 2.0 * numpy.pi, angle))
+
+
+def _distinct(q, ok):
+    """Clear ok[..., j] where solution j repeats an earlier valid one (revolute joints modulo 2 pi)."""
+    for j in range(1, IK_SOLUTIONS):
+        for i in range(j):
+            d = q[..., j, :] - q[..., i, :]
+            d = numpy.where(_REVOLUTE, _fold_angle(d), d)
+            ok[..., j] &= ~(ok[..., i] & (numpy.abs(d) <= IK_SAME_SOLUTION).all(axis=-1))
+
+
 def _singular(m, scale, otherwise):
     """The ValueError for a mass matrix M that is not clearly positive definite: it names the first
     joint whose diagonal entry of M vanishes (nothing it moves has inertia about its axis, as under

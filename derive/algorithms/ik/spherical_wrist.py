@@ -23,9 +23,11 @@ singular pose the solutions that coincide are reported once.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import sympy as sp
 
-from derive.algorithms.axes import intersection, zero_configuration
+from derive.algorithms.axes import are_parallel, intersection, zero_configuration
 from derive.algorithms.subproblems import (
     Recorder,
     decomposition,
@@ -36,59 +38,117 @@ from derive.algorithms.subproblems import (
     pose_symbols,
     rotate,
     subproblem1,
+    subproblem2,
     subproblem3,
     subproblem4,
 )
 from derive.ir import Decomposition, InverseKinematicsProgram
-from derive.model import Robot
+from derive.model import REVOLUTE, Robot
 
 FAMILY = "spherical_wrist"
 
-SOLVED = (
-    (1, "subproblem 4", r"the component of $R_1^{T} e$ along $h_2$ is $h_2 \cdot (W - o_1)$"),
-    (3, "subproblem 3", r"$\lvert a + R_3 b\rvert = \lvert u\rvert$, the elbow"),
-    (2, "subproblem 1", r"$R_2 (a + R_3 b) = u$"),
+WRIST = (
     (5, "subproblem 4", r"$h_4 \cdot R_5 h_6 = h_4 \cdot y$, $y = (R_1 R_2 R_3)^{T} R_{d} h_6$"),
     (4, "subproblem 1", r"$R_4 (R_5 h_6) = y$"),
     (6, "subproblem 1", r"$R_6 v = (R_1 \cdots R_5)^{T} R_{d} v$, $v \perp h_6$"),
 )
+SOLVED = (
+    (1, "subproblem 4", r"the component of $R_1^{T} e$ along $h_2$ is $h_2 \cdot (W - o_1)$"),
+    (3, "subproblem 3", r"$\lvert a + R_3 b\rvert = \lvert u\rvert$, the elbow"),
+    (2, "subproblem 1", r"$R_2 (a + R_3 b) = u$"),
+) + WRIST
+# Axes 1, 2 meeting at X: e = W_p - X = R1 R2 v, v = o3 - X + R3 (W - o3) (a slide: W - X + d3 h3)
+SHOULDER = (
+    (3, "subproblem 3", r"$\lvert o_3 - X + R_3 (W - o_3)\rvert = \lvert e\rvert$, $e = W_p - X$"),
+    (2, "subproblem 2", r"$h_1 \cdot R_2 v = h_1 \cdot e$, $v = o_3 - X + R_3 (W - o_3)$"),
+    (1, "subproblem 2", r"$R_1 (R_2 v) = e$"),
+) + WRIST
+SLIDE = (
+    (3, "quadratic", r"$\lvert W - X + d_3 h_3\rvert = \lvert e\rvert$, $e = W_p - X$"),
+    (2, "subproblem 2", r"$h_1 \cdot R_2 v = h_1 \cdot e$, $v = W - X + d_3 h_3$"),
+    (1, "subproblem 2", r"$R_1 (R_2 v) = e$"),
+) + WRIST
 
 
 def derive(robot: Robot) -> Decomposition:
     """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family."""
-    return decomposition(robot, FAMILY, SOLVED, _program)
+    found = decomposition(robot, FAMILY, SOLVED, _program)
+    axes, _ = zero_configuration(robot)
+    if _parallel_elbow(axes):
+        return found
+    return replace(found, solved=SHOULDER if axes[2].kind == REVOLUTE else SLIDE)
+
+
+def _parallel_elbow(axes) -> bool:
+    # the classification's first position part (PUMA); otherwise axes 1, 2 meet (Stanford)
+    return axes[2].kind == REVOLUTE and are_parallel(axes[1], axes[2])
 
 
 def _program(robot: Robot) -> InverseKinematicsProgram:
     axes, tool = zero_configuration(robot)
     h = [a.direction for a in axes]
     wrist = intersection(axes[3], axes[4])
-    o1, o2 = axes[0].point, axes[1].point
-    o3 = foot(o2, axes[2].point, h[2])
     rot, pos, entries = pose_symbols()
     rec = Recorder()
     r_d = sp.Matrix(3, 3, [rec.scalar(f"Rd{i}{j}", e) for (i, j), e in
                            zip([(i, j) for i in range(3) for j in range(3)], rot * sp.Matrix(tool[:3, :3]).T)])
     v = _across(h[5])
     g6, gv = rec.vector("g6_", r_d * h[5]), rec.vector("gv_", r_d * v)
-    e = rec.vector("e", pos - r_d * (tool[:3, 3] - wrist) - o1)
+    position = _elbow if _parallel_elbow(axes) else _shoulder
+    arm = position(rec, axes, wrist, pos - r_d * (tool[:3, 3] - wrist))
+    y, z = g6, gv
+    for k, (_, cs) in enumerate(arm):
+        if cs is not None:  # a slide turns nothing
+            y = rec.vector(f"y{k + 1}_", rotate(h[k], (cs[0], -cs[1]), y))
+            z = rec.vector(f"z{k + 1}_", rotate(h[k], (cs[0], -cs[1]), z))
+    theta5, cs5 = rec.angle("th5", subproblem4(rec, "5", h[3], h[4], h[5], dot(h[3], y), (h[3], y)))
+    theta4, cs4 = rec.angle("th4", subproblem1(h[3], rotate(h[4], cs5, h[5]), y, rec, "4"))
+    z = rec.vector("z4_", rotate(h[3], (cs4[0], -cs4[1]), z))
+    theta6 = rec.scalar("th6", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, "6"))
+    joints = joint_values(rec, axes, (*(theta for theta, _ in arm), theta4, theta5, theta6))
+    prelude, branches = rec.program()
+    return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
+                                    branches, joints)
+
+
+def _elbow(rec: Recorder, axes, wrist, centre) -> tuple:
+    # axes 2, 3 parallel: theta1, then the planar elbow theta3, then theta2 (the module's docstring)
+    h = [a.direction for a in axes]
+    o1, o2 = axes[0].point, axes[1].point
+    o3 = foot(o2, axes[2].point, h[2])
+    e = rec.vector("e", centre - o1)
     theta1, cs1 = rec.angle("th1", subproblem4(rec, "1", e, h[0], h[1], dot(h[1], wrist - o1)))
     u = rec.vector("u", rotate(h[0], (cs1[0], -cs1[1]), e) - (o2 - o1))
     a, b = o3 - o2, wrist - o3
     theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], b, -a, dot(u, u)))
     theta2, cs2 = rec.angle("th2", subproblem1(h[1], a + rotate(h[2], cs3, b), u, rec, "2"))
-    y, z = g6, gv
-    for k, cs in ((0, cs1), (1, cs2), (2, cs3)):
-        y = rec.vector(f"y{k + 1}_", rotate(h[k], (cs[0], -cs[1]), y))
-        z = rec.vector(f"z{k + 1}_", rotate(h[k], (cs[0], -cs[1]), z))
-    theta5, cs5 = rec.angle("th5", subproblem4(rec, "5", h[3], h[4], h[5], dot(h[3], y), (h[3], y)))
-    theta4, cs4 = rec.angle("th4", subproblem1(h[3], rotate(h[4], cs5, h[5]), y, rec, "4"))
-    z = rec.vector("z4_", rotate(h[3], (cs4[0], -cs4[1]), z))
-    theta6 = rec.scalar("th6", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, "6"))
-    joints = joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6))
-    prelude, branches = rec.program()
-    return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
-                                    branches, joints)
+    return (theta1, cs1), (theta2, cs2), (theta3, cs3)
+
+
+def _shoulder(rec: Recorder, axes, wrist, centre) -> tuple:
+    # axes 1, 2 meet at X: joint 3 sets |W_p - X|, then subproblem 2 turns W about X (the
+    # module's docstring); a slide has no cosine and sine
+    h = [a.direction for a in axes]
+    x = intersection(axes[0], axes[1])
+    e = rec.vector("e", centre - x)
+    if axes[2].kind == REVOLUTE:
+        o3 = axes[2].point
+        theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], wrist - o3, x - o3, dot(e, e)))
+        v = o3 - x + rotate(h[2], cs3, wrist - o3)
+    else:
+        theta3, cs3 = rec.scalar("d3", _slide(rec, "3", h[2], wrist - x, e)), None
+        v = wrist - x + theta3 * h[2]
+    first, second = subproblem2(rec, ("1", "2"), h[0], h[1], v, e)
+    return first, second, (theta3, cs3)
+
+
+def _slide(rec: Recorder, name: str, direction, offset, target) -> sp.Expr:
+    # |offset + d direction| = |target|, direction a unit vector: d^2 + 2 b d + c = 0 with
+    # b = direction . offset, both roots -b +- sqrt(b^2 - c) (the branch `name`)
+    b = dot(direction, offset)
+    reach = dot(target, target)
+    root, sign = rec.branch(name, b ** 2 - dot(offset, offset) + reach, b ** 2 + dot(offset, offset) + reach)
+    return -b + sign * root
 
 
 def _across(direction) -> sp.Matrix:

@@ -18,7 +18,7 @@ import sympy as sp
 
 from derive.backends.latex.printer import DocumentLatexPrinter
 from derive.ir import BaseParameters, Decomposition, Derivation, ShortForms, Supplement, operation_count
-from derive.model import PRISMATIC, Robot
+from derive.model import PRISMATIC, REVOLUTE, Robot
 from derive.simplification import trig_pairs
 
 # Width of a displayed line, in "letters" (about one math-italic letter, 5 pt at 10 pt): the
@@ -441,18 +441,20 @@ def inverse_kinematics(ik, tex: Latex) -> dict:
     return {"steps": steps, "reach": [tex.expr(b) for b in ik.reach], "N": tex.expr(ik.N), "M": tex.expr(ik.M)}
 
 
-_IK_NAME = re.compile(r"^ik_(?:(c|s)?th(\d+)|(A|B|C|X|Y|phi|rad|scale|root|sign)_(\d+)|T(\d)(\d)|Rd(\d)(\d)|q(\d+)"
+_IK_NAME = re.compile(r"^ik_(?:(c|s)?th(\d+)|d(\d+)|(A|B|C|X|Y|phi|rad|scale|root|sign)_(\d+)|T(\d)(\d)|Rd(\d)(\d)|q(\d+)"
                       r"|(.*?)_?([xyz]))$")
 
 
 def _ik_symbol(name: str) -> str | None:
     """LaTeX for a step of a closed form with every branch (derive.algorithms.subproblems names
-    them ik_...): th1 -> theta_1 (c, s: its cosine and sine), A_1 -> A_1, rad_1 -> Delta_1,
+    them ik_...): th1 -> theta_1 (c, s: its cosine and sine), d3 -> d_3 (a slide), A_1 -> A_1, rad_1 -> Delta_1,
     root_1 -> sqrt(Delta_1), sign_1 -> sigma_1, T01 -> T_{01}, Rd01 -> R_{d,01}, e1_x -> (e_1)_x."""
     m = _IK_NAME.match(name)
     if not m:
         return None
-    trig, angle, kind, index, ti, tj, ri, rj, q, vector, axis = m.groups()
+    trig, angle, slide, kind, index, ti, tj, ri, rj, q, vector, axis = m.groups()
+    if slide:
+        return _indexed_tex("d", slide)
     if angle:
         theta = _indexed_tex(r"\theta", angle)
         return {None: theta, "c": rf"\cos{theta}", "s": rf"\sin{theta}"}[trig]
@@ -489,7 +491,8 @@ def all_solutions(derivation: Derivation, tex: Latex) -> dict | None:
     branches = [{"sign": printer.expr(b.sign), "radicand": printer.expr(b.radicand), "scale": printer.expr(b.scale),
                  "steps": [printer.equation(printer.expr(s), e) for s, e in b.steps]} for b in program.branches]
     return {"family": text(ik.family.replace("_", " ")), "facts": [text(f) for f in ik.facts],
-            "solved": [{"joint": j, "how": text(how), "what": what} for j, how, what in ik.solved],
+            "solved": [{"variable": _indexed_tex(r"\theta" if derivation.robot.links[j - 1].joint == REVOLUTE else "d", str(j)),
+                        "how": text(how), "what": what} for j, how, what in ik.solved],
             "prelude": [printer.equation(printer.expr(s), e) for s, e in program.steps],
             "branches": branches, "solutions": program.solutions}
 
