@@ -43,6 +43,10 @@ FAST, SLOW = 60, 1000  # random configurations per robot in the fast and the slo
 FAMILIES = {"puma560": "spherical_wrist", "ur5": "three_parallel", "ur10": "three_parallel", "kinova": "spherical_wrist",
             "stanford": "spherical_wrist"}
 FAST_ROBOTS = ("puma560", "ur5")
+# Descriptions edited from a shipped one (name -> (source, text replaced, by)): the Stanford arm
+# with a revolute joint 3 whose axis misses the shoulder point, the family's other position part
+EDITED = {"stanford_r": ("stanford", 'joint = "P"\ntheta = "-pi/2"\nd = "q"\na = 0.0203',
+                         'joint = "R"\ntheta = "q"\nd = 0.2\na = 0.3')}
 SLIDE = 0.5  # m: the range of random slides of a prismatic joint (the descriptions give no limits)
 SWEEP_SEEDS, SWEPT_POSES = 400, 3  # the numeric sweep's seeds per pose, and the poses it counts per check
 
@@ -156,17 +160,29 @@ def _limits(model, n):
     return np.maximum(low, -np.pi), np.minimum(high, np.pi)
 
 
-def _shipped(name, tmp_path):
-    robot = read(ROBOTS / f"{name}.toml", None).robot
+def _shipped(name, tmp_path, path=None, generated=GENERATED):
+    robot = read(path or ROBOTS / f"{name}.toml", None).robot
     p = PARAMETERS[name]() if name in PARAMETERS else ref.random_chain_parameters(np.random.default_rng(0), robot)
     model, data = ref.pinocchio_model(robot, p)
     tip = model.getFrameId("tool")
-    py = import_module_from(GENERATED / "python" / f"{name}.py", f"{name}_ik")
-    lib = compile_shared(GENERATED / "c" / f"{name}.c", tmp_path)
+    py = import_module_from(generated / "python" / f"{name}.py", f"{name}_ik")
+    lib = compile_shared(generated / "c" / f"{name}.c", tmp_path)
     if name in LIMITS:
         return py, lib, model, data, tip, p, LIMITS[name].lower, LIMITS[name].upper
     span = np.array([np.pi if link.joint == REVOLUTE else SLIDE for link in robot.links])
     return py, lib, model, data, tip, p, -span, span
+
+
+def _edited(name, tmp_path):
+    """An EDITED description written and derived into tmp_path, then loaded as a shipped one."""
+    source, old, new = EDITED[name]
+    text = (ROBOTS / f"{source}.toml").read_text()
+    assert text.count(old) == 1
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text.replace(old, new).replace(f'name = "{source}"', f'name = "{name}"'))
+    run, _ = derive_all([path], verbose=False)
+    write_outputs(run.outputs[name], tmp_path)
+    return _shipped(name, tmp_path, path, tmp_path)
 
 
 def _urdf(name, tmp_path):
@@ -192,7 +208,8 @@ def arms(tmp_path_factory):
         if name not in cache:
             pytest.importorskip("eaik")
             folder = tmp_path_factory.mktemp(name)
-            py, lib, model, data, tip, p, lower, upper = (_urdf if name in URDFS else _shipped)(name, folder)
+            build = _urdf if name in URDFS else _edited if name in EDITED else _shipped
+            py, lib, model, data, tip, p, lower, upper = build(name, folder)
             peer, tip0, reach, revolute = _eaik_peer(model, data, tip)
             pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
             cache[name] = Arm(name, py, lib, model, data, tip, p, pv, lower, upper, peer, tip0, reach, revolute)
@@ -256,7 +273,7 @@ def test_the_families_are_recognised():
     assert so100.family is None and "axes 5, 6 are 0.0202 apart" in so100.summary()
 
 
-@pytest.mark.parametrize("name", (*FAST_ROBOTS, "stanford"))
+@pytest.mark.parametrize("name", (*FAST_ROBOTS, "stanford", "stanford_r"))
 def test_every_solution_reproduces_the_pose(name, arms):
     arm = arms(name)
     _assert_good(arm, _check(arm, FAST))
