@@ -41,12 +41,17 @@ SAME = 1e-6  # rad: solutions closer than this are one
 FAST, SLOW = 60, 1000  # random configurations per robot in the fast and the slow tier
 # robot -> family, as classification must find it; the URDFs are derived at test time
 FAMILIES = {"puma560": "spherical_wrist", "ur5": "three_parallel", "ur10": "three_parallel", "kinova": "spherical_wrist",
-            "stanford": "spherical_wrist"}
+            "stanford": "spherical_wrist", "stanford_r": "spherical_wrist", "panda_locked7": "spherical_wrist"}
 FAST_ROBOTS = ("puma560", "ur5")
 # Descriptions edited from a shipped one (name -> (source, text replaced, by)): the Stanford arm
 # with a revolute joint 3 whose axis misses the shoulder point, the family's other position part
 EDITED = {"stanford_r": ("stanford", 'joint = "P"\ntheta = "-pi/2"\nd = "q"\na = 0.0203',
                          'joint = "R"\ntheta = "q"\nd = 0.2\na = 0.3')}
+# URDF arms: tests/urdf_robots.py's, and the Panda with joint 7 held at 0 (a spherical shoulder,
+# axes 1, 2, 3, with axes 5, 6 meeting: the family's chain reversed)
+PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]  # as tests/urdf_robots.py locks them
+ARMS = {**URDFS, "panda_locked7": (URDFS["panda"][0], {"lock": [*PANDA_FINGERS, "panda_joint7"]})}
+WRIST_MIDDLE = {"panda_locked7": 1}  # the wrist's middle joint (0-based), where it is not joint 5
 SLIDE = 0.5  # m: the range of random slides of a prismatic joint (the descriptions give no limits)
 SWEEP_SEEDS, SWEPT_POSES = 400, 3  # the numeric sweep's seeds per pose, and the poses it counts per check
 
@@ -186,13 +191,13 @@ def _edited(name, tmp_path):
 
 
 def _urdf(name, tmp_path):
-    relative, options = URDFS[name]
+    relative, options = ARMS[name]
     path = urdf_path(relative)
     run, _ = derive_all([path], verbose=False, urdf={**options, "name": name})
     write_outputs(run.outputs[name], tmp_path)
     model, data = pinocchio_reference(path, options.get("lock", ()))
     py = import_module_from(tmp_path / "python" / f"{name}.py", f"{name}_ik")
-    doc = (tmp_path / "python" / f"{name}.py").read_text()
+    doc = " ".join((tmp_path / "python" / f"{name}.py").read_text().split())  # the docstring wraps anywhere
     tip_name = options.get("tip") or doc.split("Kinematics: frame ", 1)[1].split(" in frame ", 1)[0].split()[0]
     lib = compile_shared(tmp_path / "c" / f"{name}.c", tmp_path)
     p = py.urdf_params()
@@ -208,7 +213,7 @@ def arms(tmp_path_factory):
         if name not in cache:
             pytest.importorskip("eaik")
             folder = tmp_path_factory.mktemp(name)
-            build = _urdf if name in URDFS else _edited if name in EDITED else _shipped
+            build = _urdf if name in ARMS else _edited if name in EDITED else _shipped
             py, lib, model, data, tip, p, lower, upper = build(name, folder)
             peer, tip0, reach, revolute = _eaik_peer(model, data, tip)
             pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
@@ -234,9 +239,9 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
             worst["position"] = max(worst["position"], np.abs(got[:3, 3] - T[:3, 3]).max() / arm.reach)
             worst["rotation"] = max(worst["rotation"], np.abs(got[:3, :3] - T[:3, :3]).max())
         # the configuration the pose came from is among the solutions, to 1e-8 rad, and to
-        # 1e-11 / |sin q5| next to the wrist singularity (where only q4 + q6, or q6 +- q2 + q3 + q4,
+        # 1e-11 / |sin q5| (q2 for a spherical shoulder) next to the wrist singularity (where only q4 + q6, or q6 +- q2 + q3 + q4,
         # is well conditioned)
-        allowed = 1e-8 + 1e-11 / max(abs(np.sin(q[4])), 1e-300)
+        allowed = 1e-8 + 1e-11 / max(abs(np.sin(q[WRIST_MIDDLE.get(arm.name, 4)])), 1e-300)
         worst["original"] = max(worst["original"], min(_joint_distance(s, q, arm.revolute) for s in found) / allowed)
         for i in range(len(found)):
             for j in range(i):
@@ -262,18 +267,23 @@ def _assert_good(arm: Arm, result: dict):
 
 
 def test_the_families_are_recognised():
-    """Classification from the descriptions: the PUMA has a spherical wrist, the UR arms three
-    parallel axes; the others say why they are in no family."""
+    """Classification from the descriptions: the PUMA and the Stanford arm have a spherical wrist, the
+    Panda with joint 7 held a spherical shoulder (its reversed chain a spherical wrist), the UR arms
+    three parallel axes; the others say why they are in no family."""
     for name, family in FAMILIES.items():
-        path = ROBOTS / f"{name}.toml" if name not in URDFS else urdf_path(URDFS[name][0])
-        assert classify(read(path, URDFS[name][1] if name in URDFS else None).robot).family == family, name
+        if name in EDITED:  # its description names the family: deriving it checks that
+            continue
+        path = ROBOTS / f"{name}.toml" if name not in ARMS else urdf_path(ARMS[name][0])
+        assert classify(read(path, ARMS[name][1] if name in ARMS else None).robot).family == family, name
+    panda = classify(read(urdf_path(ARMS["panda_locked7"][0]), ARMS["panda_locked7"][1]).robot)
+    assert "axes 1, 2, 3 meet" in panda.summary() and "reversed chain" in panda.summary()
     stanford = classify(read(ROBOTS / "stanford.toml", None).robot)
     assert "axes 1, 2 meet, joint 3 prismatic" in stanford.facts and "4, 5, 6 meet" in stanford.summary()
     so100 = classify(read(urdf_path(URDFS["so100"][0]), {}).robot)
     assert so100.family is None and "axes 5, 6 are 0.0202 apart" in so100.summary()
 
 
-@pytest.mark.parametrize("name", (*FAST_ROBOTS, "stanford", "stanford_r"))
+@pytest.mark.parametrize("name", (*FAST_ROBOTS, "stanford"))
 def test_every_solution_reproduces_the_pose(name, arms):
     arm = arms(name)
     _assert_good(arm, _check(arm, FAST))

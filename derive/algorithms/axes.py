@@ -151,8 +151,8 @@ def classify(robot: Robot) -> Classification:
     revolute 1 and 2 meeting with joint 3 prismatic or a revolute axis missing their point and the
     wrist centre: the Stanford arm), `three_parallel`
     (6 revolute joints, 2, 3, 4 parallel, 5 and 6 meeting, 1 and 5 not parallel to 2: the UR
-    family), or None with the reasons. A spherical shoulder (1, 2, 3 meeting) is reported as a
-    fact; its solver is not written yet."""
+    family), or None with the reasons. A spherical shoulder (1, 2, 3 meeting) is `spherical_wrist`
+    when the reversed chain (`reverse`) has one of its position parts (the Panda with joint 7 held)."""
     if robot.n != 6:
         return Classification(None, (), (f"{robot.n} joints: the closed-form families are of 6-joint arms",))
     try:
@@ -172,13 +172,44 @@ def classify(robot: Robot) -> Classification:
         reasons.append(f"not {name.replace('_', ' ')}: {words}")
     if not shoulder[0]:
         reasons.append(f"not spherical shoulder: {shoulder[1]}")
-    else:
-        reasons.append("spherical shoulder: its closed form is not generated yet")
+        return Classification(None, tuple(facts), tuple(reasons))
+    found, words = _spherical_wrist(*_reversed_for_test(axes, tool))
+    if found:
+        return Classification("spherical_wrist", (shoulder[1], f"{REVERSED}: " + "; ".join(words)), ())
+    reasons.append(f"spherical shoulder, but not a spherical wrist reversed: {words}")
     return Classification(None, tuple(facts), tuple(reasons))
 
 
+# How the facts name a chain solved backwards; its points are in the tip frame at q = 0
+REVERSED = "solved as the reversed chain (pose T^-1, axes in the tip frame at q = 0)"
+
+
+def _reversed_for_test(axes, tool) -> tuple:
+    back, back_tool = reverse(axes, tool)
+    return back, reach(back, back_tool)
+
+
+def reverse(axes, tool) -> tuple:
+    """(axes, tool) of the reversed chain: T(q)^-1 = T0^-1 E_n^-1 ... E_1^-1 is the product of
+    exponentials of the axes n, ..., 1 moved by T0^-1 (each keeping its joint's index, its gain
+    negated) with the tool T0^-1. A spherical shoulder becomes a spherical wrist."""
+    r0, p0 = sp.Matrix(tool[:3, :3]), sp.Matrix(tool[:3, 3])
+    moved = tuple(Axis(a.index, a.kind, (r0.T * a.direction).applyfunc(_tidy), (r0.T * (a.point - p0)).applyfunc(_tidy),
+                       -a.gain) for a in reversed(axes))
+    return moved, _homogeneous(r0.T, (-r0.T * p0).applyfunc(_tidy))
+
+
+def wrist_chain(robot: Robot) -> tuple:
+    """(axes, tool, reversed) as the spherical_wrist family solves the robot: its own chain, or
+    (a spherical shoulder) the reversed one (`reverse`), whose tip pose is T^-1."""
+    axes, tool = zero_configuration(robot)
+    if _spherical_wrist(axes, reach(axes, tool))[0]:
+        return axes, tool, False
+    return (*reverse(axes, tool), True)
+
+
 def _revolute(axes, indices) -> str:
-    prismatic = [str(i) for i in indices if axes[i - 1].kind != REVOLUTE]
+    prismatic = [str(axes[i - 1].index) for i in indices if axes[i - 1].kind != REVOLUTE]
     return f"joint(s) {', '.join(prismatic)} prismatic" if prismatic else ""
 
 
@@ -211,14 +242,14 @@ def _spherical_wrist(axes, scale) -> tuple:
         return False, wrist[1]
     kinds = _revolute(axes, (1, 2))
     if kinds:
-        return False, f"{wrist[1]}, but {kinds} (the position part needs revolute 1, 2)"
+        return False, f"{wrist[1]}, but {kinds} (the position part needs revolute {axes[0].index}, {axes[1].index})"
     if axes[2].kind == REVOLUTE and are_parallel(axes[1], axes[2]):
         if are_parallel(axes[0], axes[1]):
-            return False, f"{wrist[1]}, but axes 1, 2 are parallel"
-        return True, [wrist[1], "axes 2, 3 parallel"]
+            return False, f"{wrist[1]}, but axes {axes[0].index}, {axes[1].index} are parallel"
+        return True, [wrist[1], f"axes {axes[1].index}, {axes[2].index} parallel"]
     found, words = _meeting_shoulder(axes, intersection(axes[3], axes[4]), scale)
     if not found:
-        return False, f"{wrist[1]}, but {_parallel_fact(axes[1], axes[2]) or 'joint 3 prismatic'} and {words}"
+        return False, f"{wrist[1]}, but {_parallel_fact(axes[1], axes[2]) or f'joint {axes[2].index} prismatic'} and {words}"
     return True, [wrist[1], words]
 
 
@@ -226,15 +257,16 @@ def _meeting_shoulder(axes, wrist, scale) -> tuple:
     # The other position part: axes 1, 2 meeting at X, joint 3 setting the distance from X to the
     # wrist centre (a prismatic joint, or a revolute one whose axis misses both X and the centre)
     one, two, three = axes[0:3]
+    pair = f"axes {one.index}, {two.index}"
     if are_parallel(one, two) or not meet(one, two, scale):
-        return False, "axes 1, 2 do not meet (the position part needs 2 parallel to 3, or 1 meeting 2)"
+        return False, f"{pair} do not meet (the position part needs {two.index} parallel to {three.index}, or {pair} meeting)"
     shoulder = intersection(one, two)
     if three.kind != REVOLUTE:
-        return True, "axes 1, 2 meet, joint 3 prismatic"
-    for point, what in ((shoulder, "the point where axes 1, 2 meet"), (wrist, "the wrist centre")):
+        return True, f"{pair} meet, joint {three.index} prismatic"
+    for point, what in ((shoulder, f"the point where {pair} meet"), (wrist, "the wrist centre")):
         if is_zero(_squared((point - three.point).cross(three.direction)), scale ** 2 * TOLERANCE):
-            return False, f"axes 1, 2 meet, but axis 3 passes through {what}"
-    return True, "axes 1, 2 meet"
+            return False, f"{pair} meet, but axis {three.index} passes through {what}"
+    return True, f"{pair} meet"
 
 
 def _three_parallel(axes, scale) -> tuple:

@@ -1,6 +1,6 @@
-"""Every closed-form solution of a 6R arm with a spherical wrist (revolute axes 4, 5, 6 meeting
+"""Every closed-form solution of a 6-joint arm with a spherical wrist (revolute axes 4, 5, 6 meeting
 at the wrist centre W) and parallel axes 2, 3 (PUMA-, KUKA KR- and ABB IRB-type arms, shoulder
-and elbow offsets included), by Paden-Kahan subproblems, derived from the robot's axes at q = 0
+and elbow offsets included) or meeting axes 1, 2 (the Stanford arm), by Paden-Kahan subproblems, derived from the robot's axes at q = 0
 (derive.algorithms.axes).
 
 With the tip pose (R, p), R_d = R R_T0^T = R1 ... R6 (R_i = rot(h_i, theta_i), R_T0 the tip's
@@ -16,6 +16,17 @@ b = W - o3:
 - theta4 (subproblem 1): R4 (R5 h6) = y;
 - theta6 (subproblem 1): R6 v = (R1 ... R5)^T R_{d} v for a constant v across h6.
 
+Where axes 2, 3 are not parallel but revolute axes 1, 2 meet at X (the Stanford arm), e = W_p - X =
+R1 R2 v with v = o3 - X + R3 (W - o3), or v = W - X + d3 h3 for a prismatic joint 3:
+
+- theta3 (subproblem 3, branch 3): |v| = |e| (a slide: the quadratic |W - X + d3 h3|^2 = |e|^2);
+- theta2, theta1 (subproblem 2, branch 2): R1 R2 v = e;
+- theta5, theta4, theta6 as above (a slide turns nothing: R3 = I).
+
+A spherical shoulder (axes 1, 2, 3 meeting) is solved as the reversed chain (derive.algorithms.axes
+`reverse`: T^-1 = T0^-1 E6^-1 ... E1^-1, axes 6, ..., 1), whose wrist is the shoulder; the steps are
+named by the original joints.
+
 Up to 8 solutions. Singular sets: theta5 = 0 (h4 parallel to h6: theta4 and theta6 are one
 rotation, split as theta4 = atan2(0, 0) = 0 up to rounding), the wrist centre on axis 1 (no
 theta1 distinguished), the elbow stretched or folded (branch 2's two solutions coincide). At a
@@ -27,7 +38,7 @@ from dataclasses import replace
 
 import sympy as sp
 
-from derive.algorithms.axes import are_parallel, intersection, zero_configuration
+from derive.algorithms.axes import are_parallel, intersection, wrist_chain
 from derive.algorithms.subproblems import (
     Recorder,
     decomposition,
@@ -73,10 +84,10 @@ SLIDE = (
 def derive(robot: Robot) -> Decomposition:
     """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family."""
     found = decomposition(robot, FAMILY, SOLVED, _program)
-    axes, _ = zero_configuration(robot)
-    if _parallel_elbow(axes):
-        return found
-    return replace(found, solved=SHOULDER if axes[2].kind == REVOLUTE else SLIDE)
+    axes, _, _ = wrist_chain(robot)
+    rows = SOLVED if _parallel_elbow(axes) else SHOULDER if axes[2].kind == REVOLUTE else SLIDE
+    # a reversed chain's position k is joint axes[k - 1].index (its formulas keep the positions)
+    return replace(found, solved=tuple((axes[j - 1].index, how, what) for j, how, what in rows))
 
 
 def _parallel_elbow(axes) -> bool:
@@ -85,60 +96,63 @@ def _parallel_elbow(axes) -> bool:
 
 
 def _program(robot: Robot) -> InverseKinematicsProgram:
-    axes, tool = zero_configuration(robot)
+    axes, tool, backwards = wrist_chain(robot)
     h = [a.direction for a in axes]
+    n = [a.index for a in axes]  # the steps are named by joint, whichever way the chain runs
     wrist = intersection(axes[3], axes[4])
     rot, pos, entries = pose_symbols()
+    if backwards:  # a spherical shoulder: the reversed chain reaches T^-1
+        rot, pos = rot.T, -(rot.T * pos)
     rec = Recorder()
     r_d = sp.Matrix(3, 3, [rec.scalar(f"Rd{i}{j}", e) for (i, j), e in
                            zip([(i, j) for i in range(3) for j in range(3)], rot * sp.Matrix(tool[:3, :3]).T)])
     v = _across(h[5])
-    g6, gv = rec.vector("g6_", r_d * h[5]), rec.vector("gv_", r_d * v)
+    g6, gv = rec.vector(f"g{n[5]}_", r_d * h[5]), rec.vector("gv_", r_d * v)
     position = _elbow if _parallel_elbow(axes) else _shoulder
     arm = position(rec, axes, wrist, pos - r_d * (tool[:3, 3] - wrist))
     y, z = g6, gv
     for k, (_, cs) in enumerate(arm):
         if cs is not None:  # a slide turns nothing
-            y = rec.vector(f"y{k + 1}_", rotate(h[k], (cs[0], -cs[1]), y))
-            z = rec.vector(f"z{k + 1}_", rotate(h[k], (cs[0], -cs[1]), z))
-    theta5, cs5 = rec.angle("th5", subproblem4(rec, "5", h[3], h[4], h[5], dot(h[3], y), (h[3], y)))
-    theta4, cs4 = rec.angle("th4", subproblem1(h[3], rotate(h[4], cs5, h[5]), y, rec, "4"))
-    z = rec.vector("z4_", rotate(h[3], (cs4[0], -cs4[1]), z))
-    theta6 = rec.scalar("th6", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, "6"))
+            y = rec.vector(f"y{n[k]}_", rotate(h[k], (cs[0], -cs[1]), y))
+            z = rec.vector(f"z{n[k]}_", rotate(h[k], (cs[0], -cs[1]), z))
+    theta5, cs5 = rec.angle(f"th{n[4]}", subproblem4(rec, f"{n[4]}", h[3], h[4], h[5], dot(h[3], y), (h[3], y)))
+    theta4, cs4 = rec.angle(f"th{n[3]}", subproblem1(h[3], rotate(h[4], cs5, h[5]), y, rec, f"{n[3]}"))
+    z = rec.vector(f"z{n[3]}_", rotate(h[3], (cs4[0], -cs4[1]), z))
+    theta6 = rec.scalar(f"th{n[5]}", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, f"{n[5]}"))
     joints = joint_values(rec, axes, (*(theta for theta, _ in arm), theta4, theta5, theta6))
     prelude, branches = rec.program()
     return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
-                                    branches, joints)
+                                    branches, joints[::-1] if backwards else joints)
 
 
 def _elbow(rec: Recorder, axes, wrist, centre) -> tuple:
     # axes 2, 3 parallel: theta1, then the planar elbow theta3, then theta2 (the module's docstring)
-    h = [a.direction for a in axes]
+    h, n = [a.direction for a in axes], [a.index for a in axes]
     o1, o2 = axes[0].point, axes[1].point
     o3 = foot(o2, axes[2].point, h[2])
     e = rec.vector("e", centre - o1)
-    theta1, cs1 = rec.angle("th1", subproblem4(rec, "1", e, h[0], h[1], dot(h[1], wrist - o1)))
+    theta1, cs1 = rec.angle(f"th{n[0]}", subproblem4(rec, f"{n[0]}", e, h[0], h[1], dot(h[1], wrist - o1)))
     u = rec.vector("u", rotate(h[0], (cs1[0], -cs1[1]), e) - (o2 - o1))
     a, b = o3 - o2, wrist - o3
-    theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], b, -a, dot(u, u)))
-    theta2, cs2 = rec.angle("th2", subproblem1(h[1], a + rotate(h[2], cs3, b), u, rec, "2"))
+    theta3, cs3 = rec.angle(f"th{n[2]}", subproblem3(rec, f"{n[2]}", h[2], b, -a, dot(u, u)))
+    theta2, cs2 = rec.angle(f"th{n[1]}", subproblem1(h[1], a + rotate(h[2], cs3, b), u, rec, f"{n[1]}"))
     return (theta1, cs1), (theta2, cs2), (theta3, cs3)
 
 
 def _shoulder(rec: Recorder, axes, wrist, centre) -> tuple:
     # axes 1, 2 meet at X: joint 3 sets |W_p - X|, then subproblem 2 turns W about X (the
     # module's docstring); a slide has no cosine and sine
-    h = [a.direction for a in axes]
+    h, n = [a.direction for a in axes], [a.index for a in axes]
     x = intersection(axes[0], axes[1])
     e = rec.vector("e", centre - x)
     if axes[2].kind == REVOLUTE:
         o3 = axes[2].point
-        theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], wrist - o3, x - o3, dot(e, e)))
+        theta3, cs3 = rec.angle(f"th{n[2]}", subproblem3(rec, f"{n[2]}", h[2], wrist - o3, x - o3, dot(e, e)))
         v = o3 - x + rotate(h[2], cs3, wrist - o3)
     else:
-        theta3, cs3 = rec.scalar("d3", _slide(rec, "3", h[2], wrist - x, e)), None
+        theta3, cs3 = rec.scalar(f"d{n[2]}", _slide(rec, f"{n[2]}", h[2], wrist - x, e)), None
         v = wrist - x + theta3 * h[2]
-    first, second = subproblem2(rec, ("1", "2"), h[0], h[1], v, e)
+    first, second = subproblem2(rec, (f"{n[0]}", f"{n[1]}"), h[0], h[1], v, e)
     return first, second, (theta3, cs3)
 
 
