@@ -1,7 +1,7 @@
 """Every closed-form solution of a 6-joint arm with a spherical wrist (revolute axes 4, 5, 6 meeting
 at the wrist centre W) and parallel axes 2, 3 (PUMA-, KUKA KR- and ABB IRB-type arms, shoulder
-and elbow offsets included) or meeting axes 1, 2 (the Stanford arm), by Paden-Kahan subproblems, derived from the robot's axes at q = 0
-(derive.algorithms.axes).
+and elbow offsets included) or meeting axes 1, 2 (the Stanford arm), by Paden-Kahan
+subproblems, derived from the robot's axes at q = 0 (derive.algorithms.axes).
 
 With the tip pose (R, p), R_d = R R_T0^T = R1 ... R6 (R_i = rot(h_i, theta_i), R_T0 the tip's
 rotation at q = 0) and o_i points on the axes, the wrist centre is at W_p = p - R_d (p_T0 - W)
