@@ -1,5 +1,5 @@
 """`scara-derive [ROBOT.toml | ROBOT.urdf ...] [--out DIR] [--check] [--force] [--name NAME]
-[--base LINK] [--tip LINK] [--lock JOINT]... [--tree] [--floating] [--frame LINK]...
+[--base LINK] [--tip LINK] [--lock JOINT]... [--free JOINT] [--tree] [--floating] [--frame LINK]...
 [--strict | --repair]` (or `python -m derive`): derive robots and write their C, Python and LaTeX.
 
 Without files it derives every robot shipped with the toolkit (`make derive`). Prints one line per
@@ -64,6 +64,9 @@ def parser() -> argparse.ArgumentParser:
                       "(default: the one leaf the moving joints reach)")
     urdf.add_argument("--lock", metavar="JOINT", action="append", default=[],
                       help="hold this joint at 0, lumping what it carries into its parent (repeatable)")
+    urdf.add_argument("--free", metavar="JOINT",
+                      help="a 7-joint arm's free joint (its name, or its number from 1), whose value the closed-form "
+                      "inverse kinematics takes as its argument `free` (default: none)")
     urdf.add_argument("--tree", action="store_true",
                       help="every moving joint of the tree (no --tip), numbered as Pinocchio numbers them: the "
                       "dynamics over the tree")
@@ -85,7 +88,7 @@ def parser() -> argparse.ArgumentParser:
 def urdf_options(args: argparse.Namespace) -> dict:
     """The URDF options given on the command line (derive.readers.read)."""
     return {k: getattr(args, k) for k in ("name", "base", "tip", "lock", "strict", "repair", "tree", "floating",
-                                          "frames") if getattr(args, k)}
+                                          "frames", "free") if getattr(args, k)}
 
 
 def main(argv: list[str] | None = None) -> int:

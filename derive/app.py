@@ -101,7 +101,8 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     serial = not robot.is_tree  # a tree has its dynamics only (derive.algorithms.tree), none of the chain's extras
     if not serial:
         stages.notes.append(tree_summary(robot))
-    geometry = stages.run("classify axes", classify, robot) if serial else None
+    free = description.free_joint
+    geometry = stages.run("classify axes", classify, robot, free) if serial else None
     if geometry is not None:
         stages.notes.append(f"{robot.name}: " + (f"closed-form family {description.inverse_kinematics} (named by "
                                                   f"the description)" if description.inverse_kinematics else
@@ -111,7 +112,7 @@ def derive_description(description: Description, stages: Stages) -> Derived:
     expanded_arm = arm_matrix_pays(robot)
     if expanded_arm:
         stages.run("forward kinematics", arm_matrix, robot)
-    ik = stages.run("inverse kinematics", family.derive, robot) if family else None
+    ik = stages.run("inverse kinematics", family.derive, robot, free) if family else None
     dynamics = None
     if (robot.n <= CLOSED_FORM_JOINTS and expanded_arm) or paper:
         dynamics = stages.run("newton-euler + M, c, g", derive_dynamics, robot)

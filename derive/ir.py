@@ -159,6 +159,7 @@ class Description:
     source: str = ""
     sha256: str = ""
     repairs: tuple = ()  # Repair, one per link whose non-physical inertial data the reader let through
+    free_joint: int | None = None  # 1-based: the joint whose value the caller gives the closed-form IK
 
 
 @dataclass(frozen=True)
@@ -232,6 +233,7 @@ class InverseKinematicsProgram:
     extras: tuple = ()
     branches: tuple = ()
     joints: tuple = ()
+    free: sp.Symbol | None = None  # a free joint's value, an input (it is also among `joints`)
 
     @property
     def solutions(self) -> int:

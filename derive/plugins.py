@@ -7,9 +7,10 @@ the generic pipeline never names a paper or a robot.
   `files(robot, results, rendered, models, stages)` (its own outputs) and `summary(results)` (lines
   for the command line).
 - `INVERSE_KINEMATICS`: a description's `inverse_kinematics = "FAMILY"`, found as the module
-  derive/algorithms/ik/FAMILY.py. It gives `derive(robot)` (the closed form; ModelError when the
-  robot is not of the family) and `program(robot, ik)` (its steps, ready to print, in the family's
-  templates templates/c/ik/FAMILY.j2 and templates/python/ik/FAMILY.py.j2).
+  derive/algorithms/ik/FAMILY.py. It gives `derive(robot, free=None)` (the closed form, with the
+  1-based joint `free` an input where given; ModelError when the robot is not of the family) and
+  `program(robot, ik)` (its steps, ready to print, in the family's templates
+  templates/c/ik/FAMILY.j2 and templates/python/ik/FAMILY.py.j2).
 
 Adding a paper is adding its subpackage; adding an inverse-kinematics family is adding its module
 and its two templates. The description reader accepts exactly these names. Plug-ins are imported

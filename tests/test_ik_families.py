@@ -28,9 +28,10 @@ from robot_models import LIMITS, PARAMETERS
 from test_robots import compile_shared
 from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
+from derive.__main__ import main, parser, urdf_options
 from derive.algorithms.axes import classify
 from derive.app import derive_all
-from derive.model import REVOLUTE
+from derive.model import REVOLUTE, ModelError
 from derive.readers import read
 from derive.readers.toml import ROBOTS
 
@@ -41,7 +42,8 @@ SAME = 1e-6  # rad: solutions closer than this are one
 FAST, SLOW = 60, 1000  # random configurations per robot in the fast and the slow tier
 # robot -> family, as classification must find it; the URDFs are derived at test time
 FAMILIES = {"puma560": "spherical_wrist", "ur5": "three_parallel", "ur10": "three_parallel", "kinova": "spherical_wrist",
-            "stanford": "spherical_wrist", "stanford_r": "spherical_wrist", "panda_locked7": "spherical_wrist"}
+            "stanford": "spherical_wrist", "stanford_r": "spherical_wrist", "panda_locked7": "spherical_wrist",
+            "panda_free7": "spherical_wrist"}
 FAST_ROBOTS = ("puma560", "ur5")
 # Descriptions edited from a shipped one (name -> (source, text replaced, by)): the Stanford arm
 # with a revolute joint 3 whose axis misses the shoulder point, the family's other position part
@@ -50,8 +52,10 @@ EDITED = {"stanford_r": ("stanford", 'joint = "P"\ntheta = "-pi/2"\nd = "q"\na =
 # URDF arms: tests/urdf_robots.py's, and the Panda with joint 7 held at 0 (a spherical shoulder,
 # axes 1, 2, 3, with axes 5, 6 meeting: the family's chain reversed)
 PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]  # as tests/urdf_robots.py locks them
-ARMS = {**URDFS, "panda_locked7": (URDFS["panda"][0], {"lock": [*PANDA_FINGERS, "panda_joint7"]})}
-WRIST_MIDDLE = {"panda_locked7": 1}  # the wrist's middle joint (0-based), where it is not joint 5
+# and the 7-joint Panda with joint 7 free (its value the caller's `free`: the rest as panda_locked7)
+ARMS = {**URDFS, "panda_locked7": (URDFS["panda"][0], {"lock": [*PANDA_FINGERS, "panda_joint7"]}),
+        "panda_free7": (URDFS["panda"][0], {"lock": PANDA_FINGERS, "free": "panda_joint7"})}
+WRIST_MIDDLE = {"panda_locked7": 1, "panda_free7": 1}  # the wrist's middle joint (0-based), where not joint 5
 SLIDE = 0.5  # m: the range of random slides of a prismatic joint (the descriptions give no limits)
 SWEEP_SEEDS, SWEPT_POSES = 400, 3  # the numeric sweep's seeds per pose, and the poses it counts per check
 
@@ -75,13 +79,15 @@ class Arm:
     tip0: np.ndarray
     reach: float
     revolute: np.ndarray
+    free: int | None = None  # the free joint (0-based), whose value the solver takes
+    axes: tuple = ()  # EAIK's (H, P), for a peer with the free joint fixed pose by pose
 
     def pose(self, q) -> np.ndarray:
         """Pinocchio's tip pose at q."""
         pin.framesForwardKinematics(self.model, self.data, configuration(self.model, q))
         return self.data.oMf[self.tip].homogeneous.copy()
 
-    def c_solve(self, T, q_out=None):
+    def c_solve(self, T, q_out=None, free=0.0):
         """(count, q (IK_SOLUTIONS, NQ), ok) of the C inverse_kinematics_all."""
         n, k = self.py.NQ, self.py.IK_SOLUTIONS
         q = np.full(k * n, np.nan) if q_out is None else q_out
@@ -89,15 +95,18 @@ class Arm:
         t = np.ascontiguousarray(T, float).reshape(16) if q_out is None else q_out
         fn = getattr(self.lib, f"{self.name}_inverse_kinematics_all")
         fn.restype = ctypes.c_int
-        count = fn(self.pv.ctypes.data_as(DOUBLE_P), t.ctypes.data_as(DOUBLE_P), ctypes.c_double(0.0),
+        count = fn(self.pv.ctypes.data_as(DOUBLE_P), t.ctypes.data_as(DOUBLE_P), ctypes.c_double(free),
                    q.ctypes.data_as(DOUBLE_P), ok)
         return count, q.reshape(k, n), np.array(ok[:], dtype=bool)
 
-    def eaik_count(self, T) -> int:
-        """The number of distinct exact solutions EAIK finds for the pose T."""
+    def eaik_count(self, T, free=None) -> int:
+        """The number of distinct exact solutions EAIK finds for the pose T (the free joint at `free`)."""
+        from eaik.IK_HP import HPRobot
+
         target = T.copy()
         target[:3, :3] = T[:3, :3] @ self.tip0[:3, :3].T  # EAIK's tip has the base's orientation at q = 0
-        found = self.peer.IK(target)
+        peer = self.peer if self.free is None else HPRobot(*self.axes, fixed_axes=[(self.free, float(free))])
+        found = peer.IK(target)
         exact = [np.asarray(q) for q, ls in zip(found.Q, found.is_LS) if not ls]
         distinct: list = []
         for q in exact:
@@ -130,9 +139,9 @@ class Arm:
             q = q + np.linalg.lstsq(jacobian, error, rcond=1e-10)[0]
         return None
 
-    def peer_count(self, T) -> int:
+    def peer_count(self, T, free=None) -> int:
         """EAIK's count where it takes the arm (revolute joints only), else the numeric sweep's."""
-        return self.eaik_count(T) if self.peer is not None else self.swept_count(T)
+        return self.eaik_count(T, free) if self.peer is not None else self.swept_count(T)
 
 
 def _joint_distance(a, b, revolute=True) -> float:
@@ -154,8 +163,10 @@ def _eaik_peer(model, data, tip):
     tip0 = data.oMf[tip].homogeneous.copy()
     offsets = np.vstack([o[0], np.diff(o, axis=0), tip0[:3, 3] - o[-1]])
     revolute = np.linalg.norm(h, axis=1) > 0.5  # a prismatic joint turns nothing
-    peer = HPRobot(h, offsets) if revolute.all() else None
-    return peer, tip0, float(np.linalg.norm(offsets, axis=1).sum()), revolute
+    peer = HPRobot(h, offsets) if revolute.all() and len(h) == 6 else None
+    if revolute.all() and len(h) == 7:  # a free joint: EAIK's robot is made pose by pose (Arm.eaik_count)
+        peer = HPRobot(h, offsets, fixed_axes=[(6, 0.0)])
+    return peer, tip0, float(np.linalg.norm(offsets, axis=1).sum()), revolute, (h, offsets)
 
 
 def _limits(model, n):
@@ -215,9 +226,12 @@ def arms(tmp_path_factory):
             folder = tmp_path_factory.mktemp(name)
             build = _urdf if name in ARMS else _edited if name in EDITED else _shipped
             py, lib, model, data, tip, p, lower, upper = build(name, folder)
-            peer, tip0, reach, revolute = _eaik_peer(model, data, tip)
+            peer, tip0, reach, revolute, axes = _eaik_peer(model, data, tip)
             pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
-            cache[name] = Arm(name, py, lib, model, data, tip, p, pv, lower, upper, peer, tip0, reach, revolute)
+            free = ARMS.get(name, ("", {}))[1].get("free")
+            free = None if free is None else list(model.names).index(free) - 1  # 0: the universe
+            cache[name] = Arm(name, py, lib, model, data, tip, p, pv, lower, upper, peer, tip0, reach, revolute, free,
+                              axes)
         return cache[name]
     return get
 
@@ -227,11 +241,12 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
     rng = np.random.default_rng(seed)
     qs = rng.uniform(arm.lower, arm.upper, (samples, arm.py.NQ))
     poses = np.array([arm.pose(q) for q in qs])
-    q_all, ok = arm.py.inverse_kinematics_all(poses, arm.p)
+    frees = qs[:, arm.free] if arm.free is not None else np.zeros(samples)
+    q_all, ok = arm.py.inverse_kinematics_all(poses, arm.p, **({"free": frees} if arm.free is not None else {}))
     assert q_all.shape == (samples, arm.py.IK_SOLUTIONS, arm.py.NQ) and ok.shape == (samples, arm.py.IK_SOLUTIONS)
     worst = {"position": 0.0, "rotation": 0.0, "original": 0.0, "closest pair": np.inf, "c vs python": 0.0}
     counts: dict = {}
-    for index, (q, T, sols, good) in enumerate(zip(qs, poses, q_all, ok)):
+    for index, (q, T, sols, good, free) in enumerate(zip(qs, poses, q_all, ok, frees)):
         found = sols[good]
         assert np.isfinite(sols).all()
         for s in found:
@@ -246,11 +261,11 @@ def _check(arm: Arm, samples: int, seed: int = 0) -> dict:
         for i in range(len(found)):
             for j in range(i):
                 worst["closest pair"] = min(worst["closest pair"], _joint_distance(found[i], found[j], arm.revolute))
-        n, c_q, c_ok = arm.c_solve(T)
+        n, c_q, c_ok = arm.c_solve(T, free=free)
         assert n == good.sum() and (c_ok == good).all()
         worst["c vs python"] = max(worst["c vs python"], np.abs(c_q - sols).max())
         if arm.peer is not None or index < SWEPT_POSES:  # the sweep is slow: a few poses
-            key = (int(good.sum()), arm.peer_count(T))
+            key = (int(good.sum()), arm.peer_count(T, free))
             counts[key] = counts.get(key, 0) + 1
     return {"worst": worst, "counts": counts}
 
@@ -274,13 +289,73 @@ def test_the_families_are_recognised():
         if name in EDITED:  # its description names the family: deriving it checks that
             continue
         path = ROBOTS / f"{name}.toml" if name not in ARMS else urdf_path(ARMS[name][0])
-        assert classify(read(path, ARMS[name][1] if name in ARMS else None).robot).family == family, name
+        description = read(path, ARMS[name][1] if name in ARMS else None)
+        assert classify(description.robot, description.free_joint).family == family, name
     panda = classify(read(urdf_path(ARMS["panda_locked7"][0]), ARMS["panda_locked7"][1]).robot)
     assert "axes 1, 2, 3 meet" in panda.summary() and "reversed chain" in panda.summary()
     stanford = classify(read(ROBOTS / "stanford.toml", None).robot)
     assert "axes 1, 2 meet, joint 3 prismatic" in stanford.facts and "4, 5, 6 meet" in stanford.summary()
     so100 = classify(read(urdf_path(URDFS["so100"][0]), {}).robot)
     assert so100.family is None and "axes 5, 6 are 0.0202 apart" in so100.summary()
+
+
+# A 7-joint description (the Stanford arm with a last revolute joint), to read a free joint from
+SEVENTH = '\n[[links]]\njoint = "R"\ntheta = "q"\nd = 0.1\na = 0\nalpha = 0\nm = 0.1\ncom = [0, 0, 0]\n' \
+          'inertia = [0.001, 0, 0, 0.001, 0, 0.001]\n'
+
+
+@pytest.mark.parametrize("table, message", [
+    ("free = 7", None), ('free = "q1"', None),
+    ("free = 8", r"inverse_kinematics\.free: joint 8 is not one of 1 to 7"),
+    ('free = "elbow"', r"inverse_kinematics\.free: unknown joint 'elbow' \(known: q1, "),
+    ("free = true", r"inverse_kinematics\.free: must be a joint's name or its number \(1 to 7\), got bool"),
+    ("free = 2.0", r"inverse_kinematics\.free: must be a joint's name or its number"),
+    ("joint = 7", r"inverse_kinematics: unknown field\(s\) joint \(known: free\)"),
+    ("", r"inverse_kinematics: the table needs `free`"),
+])
+def test_the_free_joint_table_is_validated(table, message, tmp_path):
+    """[inverse_kinematics] free = name or number: read into Description.free_joint, or refused
+    with the file's name and the field."""
+    text = (ROBOTS / "stanford.toml").read_text().replace('inverse_kinematics = "spherical_wrist"\n', "")
+    head, links = text.split("[[links]]", 1)
+    path = tmp_path / "seven.toml"
+    path.write_text(f"{head}[inverse_kinematics]\n{table}\n\n[[links]]{links}{SEVENTH}")
+    if message is None:
+        assert read(path, None).free_joint == (7 if "7" in table else 1)
+        return
+    with pytest.raises(ModelError, match=message) as err:
+        read(path, None)
+    assert str(path) in str(err.value)
+
+
+def test_a_free_joint_needs_seven_joints_and_the_urdf_option(tmp_path):
+    """On a 6-joint arm a free joint is refused; --free reaches the URDF reader, which checks the name."""
+    text = (ROBOTS / "stanford.toml").read_text().replace('inverse_kinematics = "spherical_wrist"', "")
+    head, links = text.split("[[links]]", 1)
+    path = tmp_path / "six.toml"
+    path.write_text(f"{head}[inverse_kinematics]\nfree = 6\n\n[[links]]{links}")
+    with pytest.raises(ModelError, match=r"six\.toml: inverse_kinematics\.free: a free joint is for 7-joint arms"):
+        read(path, None)
+    assert urdf_options(parser().parse_args(["x.urdf", "--free", "panda_joint7"]))["free"] == "panda_joint7"
+    relative, options = ARMS["panda_free7"]
+    assert read(urdf_path(relative), options).free_joint == 7
+    with pytest.raises(ModelError, match=r"--free: unknown joint 'panda_joint9' \(known: panda_joint1, "):
+        read(urdf_path(relative), {**options, "free": "panda_joint9"})
+    assert main([str(urdf_path(relative)), "--free", "8", "--check", "--out", str(tmp_path)]) != 0
+
+
+@pytest.mark.slow
+def test_the_free_joint_is_required_and_kept(arms):
+    """The Panda's free joint: its value is the solutions' joint 7; None or NaN is refused."""
+    arm = arms("panda_free7")
+    q = np.array([0.3, -0.7, 0.9, -1.4, 0.5, 1.2, -0.8])
+    T = arm.pose(q)
+    sols, ok = arm.py.inverse_kinematics_all(T, arm.p, free=q[6])
+    assert ok.any() and (sols[ok][:, 6] == q[6]).all()
+    for bad in (None, np.nan):
+        with pytest.raises(ValueError, match="free"):
+            arm.py.inverse_kinematics_all(T, arm.p, free=bad)
+    assert arm.c_solve(T, free=np.nan)[0] == -INVALID_INPUT and arm.c_solve(T, free=q[6])[0] == ok.sum()
 
 
 @pytest.mark.parametrize("name", (*FAST_ROBOTS, "stanford"))

@@ -12,7 +12,7 @@ within TOLERANCE where it holds floats: a URDF's 1.57079632679 leaves axes paral
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import sympy as sp
 
@@ -137,6 +137,7 @@ class Classification:
     family: str | None
     facts: tuple
     reasons: tuple
+    free: int | None = None  # the free joint (1-based) whose locking leaves the chain in the family
 
     def summary(self) -> str:
         """One line for the command line."""
@@ -145,7 +146,7 @@ class Classification:
         return "no closed-form family: " + "; ".join(self.reasons)
 
 
-def classify(robot: Robot) -> Classification:
+def classify(robot: Robot, free: int | None = None) -> Classification:
     """The chain's family: `spherical_wrist` (6 joints, revolute 4, 5, 6 meeting in a point, and
     either revolute 2 and 3 parallel, 1 not parallel to 2: PUMA-, KUKA KR-, ABB IRB-type arms, or
     revolute 1 and 2 meeting with joint 3 prismatic or a revolute axis missing their point and the
@@ -153,12 +154,43 @@ def classify(robot: Robot) -> Classification:
     (6 revolute joints, 2, 3, 4 parallel, 5 and 6 meeting, 1 and 5 not parallel to 2: the UR
     family), or None with the reasons. A spherical shoulder (1, 2, 3 meeting) is `spherical_wrist`
     when the reversed chain (`reverse`) has one of its position parts (the Panda with joint 7 held)."""
-    if robot.n != 6:
-        return Classification(None, (), (f"{robot.n} joints: the closed-form families are of 6-joint arms",))
+    if free is None and robot.n != 6:
+        return Classification(None, (), (f"{robot.n} joints: the closed-form families are of 6-joint arms"
+                                         + _free_hint(robot),))
+    if free is not None and robot.n != 7:
+        return Classification(None, (), (f"{robot.n} joints, joint {free} free: a free joint is for 7-joint arms",))
     try:
         axes, tool = zero_configuration(robot)
     except NotCustomizable as err:  # a constant angle that is a parameter: no numbers to test the axes with
         return Classification(None, (), (f"the axes are not fixed numbers ({err})",))
+    if free is None:
+        return _classify_axes(axes, tool)
+    if free not in (1, robot.n):
+        return Classification(None, (), (f"joint {free} free: only the first or the last joint may be free (the "
+                                         "others' axes would move with it)",))
+    found = _classify_axes(locked(axes, free), tool)
+    return replace(found, facts=(*found.facts, f"joint {free} free"), free=free if found.family else None)
+
+
+def _free_hint(robot: Robot) -> str:
+    # a 7-joint arm: which free joint (the last, then the first) would leave a chain in a family
+    if robot.n != 7:
+        return ""
+    for free in (7, 1):
+        found = classify(robot, free)
+        if found.family:
+            return f"; with joint {free} free (inverse_kinematics.free, --free) it is {found.family}"
+    return "; neither the first nor the last joint free leaves a chain in a family"
+
+
+def locked(axes, free: int) -> tuple:
+    """The axes without the free joint `free` (the first or the last): with T = E_1(f) E_2 ... E_n T0
+    or E_1 ... E_n(f) T0, the other joints reach E_1(f)^-1 T, or T T0^-1 E_n(f)^-1 T0, through the
+    same T0."""
+    return tuple(a for a in axes if a.index != free)
+
+
+def _classify_axes(axes, tool) -> Classification:
     scale = reach(axes, tool)
     tests = {"spherical_wrist": _spherical_wrist, "three_parallel": _three_parallel}
     reasons, facts = [], []
@@ -199,10 +231,12 @@ def reverse(axes, tool) -> tuple:
     return moved, _homogeneous(r0.T, (-r0.T * p0).applyfunc(_tidy))
 
 
-def wrist_chain(robot: Robot) -> tuple:
-    """(axes, tool, reversed) as the spherical_wrist family solves the robot: its own chain, or
-    (a spherical shoulder) the reversed one (`reverse`), whose tip pose is T^-1."""
+def wrist_chain(robot: Robot, free: int | None = None) -> tuple:
+    """(axes, tool, reversed) as the spherical_wrist family solves the robot (without its `free`
+    joint, `locked`): its own chain, or (a spherical shoulder) the reversed one (`reverse`), whose
+    tip pose is T^-1."""
     axes, tool = zero_configuration(robot)
+    axes = locked(axes, free) if free else axes
     if _spherical_wrist(axes, reach(axes, tool))[0]:
         return axes, tool, False
     return (*reverse(axes, tool), True)

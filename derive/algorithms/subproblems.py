@@ -192,10 +192,10 @@ def parameters_read(robot: Robot, prelude, branches) -> tuple:
     return tuple(p for p in robot.parameters if p in used)
 
 
-def decomposition(robot: Robot, family: str, solved: tuple, build) -> Decomposition:
-    """The family's decomposition of `robot` (`build(robot)` its program); ModelError unless the axes
-    put the robot in `family`."""
-    found = classify(robot)
+def decomposition(robot: Robot, family: str, solved: tuple, build, free: int | None = None) -> Decomposition:
+    """The family's decomposition of `robot` with its joint `free` (1-based) given, if any
+    (`build(robot, free)` its program); ModelError unless the axes put the robot in `family`."""
+    found = classify(robot, free)
     if found.family != family:
         raise ModelError(f"robot {robot.name!r}: not of the {family} family ({found.summary()})")
-    return Decomposition(family, found.facts, solved, build(robot))
+    return Decomposition(family, found.facts, solved, build(robot, free))

@@ -58,7 +58,7 @@ def all_solutions_model(robot: Robot, ik: InverseKinematicsProgram, printer_for:
     (name, row, column) that the code reads into locals, the steps before the first choice, and per
     branch (outermost first) its radicand, scale, root, sign and steps, each (name, printed value);
     `joints` the joint values' names, `solutions` how many branches there are."""
-    symbols = [*ik.pose, *ik.parameters, *(s for s, _ in ik.steps),
+    symbols = [*ik.pose, *ik.parameters, *((ik.free,) if ik.free is not None else ()), *(s for s, _ in ik.steps),
                *(s for b in ik.branches for s in (b.root, b.sign, *(t for t, _ in b.steps)))]
     printer = printer_for({s: s.name for s in symbols})
     used = set().union(*(e.free_symbols for _, e in ik.steps),
@@ -78,6 +78,8 @@ def all_solutions_model(robot: Robot, ik: InverseKinematicsProgram, printer_for:
         "joints": [q.name for q in ik.joints],
         "revolute": [link.joint == REVOLUTE for link in robot.links],
         "solutions": ik.solutions,
+        # the free joint's number (1-based; 0: none), whose value is the argument `free`
+        "free": ik.joints.index(ik.free) + 1 if ik.free is not None else 0,
         # the solution's slot: branch i's bit, the outermost most significant
         "slot": " + ".join(f"{2 ** (len(ik.branches) - 1 - i)} * b{i}" for i in range(len(ik.branches))),
     }

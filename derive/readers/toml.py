@@ -218,9 +218,9 @@ def parse(data: dict, source: str = "<description>") -> Description:
         raise ModelError(f"{where}: assumptions: more than {MAX_NAMES} sets")
     assumptions = tuple(_assumption(k, v, f"{where}: assumptions.{_shown(k)}", robot) for k, v in sorted(tables.items()))
     title = _text(data.get("title", name), f"{where}: title")
-    ik = _inverse_kinematics(data.get("inverse_kinematics"), robot, f"{where}: inverse_kinematics")
+    ik, free = _inverse_kinematics(data.get("inverse_kinematics"), robot, f"{where}: inverse_kinematics")
     paper = _paper(data.get("paper"), robot, f"{where}: paper")
-    return Description(robot, title, convention, assumptions, ik, paper, source)
+    return Description(robot, title, convention, assumptions, ik, paper, source, free_joint=free)
 
 
 def tree_parents(rows: list, where: str) -> tuple:
@@ -272,21 +272,49 @@ def _shown(key: str) -> str:
 
 
 def _inverse_kinematics(value, robot, where):
-    # only a registered family, and only for a robot it solves: derived here (0.05 s for the SCARA)
-    # so that a robot without the family's structure is refused with the file's name
+    # (family, free joint): only a registered family, and only for a robot it solves, derived here
+    # (0.05 s for the SCARA) so that a robot without the family's structure is refused with the
+    # file's name; or a table [inverse_kinematics] with `free`, whose family the axes decide
     if value is None:
-        return None
-    if not isinstance(value, str):  # a table ({free = 3}) or a number: not a family's name
+        return None, None
+    if isinstance(value, dict):
+        return None, _free_table(value, robot, where)
+    if not isinstance(value, str):
         raise ModelError(f"{where}: must be the name of an inverse-kinematics family (a string, one of "
-                         f"{', '.join(sorted(plugins.INVERSE_KINEMATICS))}), got {type(value).__name__} {value!r}"[:300]
-                         + "; a free joint for 7-joint arms is not supported yet")
+                         f"{', '.join(sorted(plugins.INVERSE_KINEMATICS))}) or a table with `free`, got "
+                         f"{type(value).__name__} {value!r}"[:300])
     if value not in plugins.INVERSE_KINEMATICS:
         raise ModelError(f"{where}: unknown solver {value!r} (known: {', '.join(sorted(plugins.INVERSE_KINEMATICS))})")
     try:
         plugins.inverse_kinematics(value).derive(robot)
     except ModelError as err:
         raise ModelError(f"{where}: {value!r} does not fit this robot: {err}") from None
-    return value
+    return value, None
+
+
+def _free_table(table: dict, robot, where) -> int:
+    # [inverse_kinematics] free = "q7" or 7: the free joint of a 7-joint arm (IKFast's approach)
+    unknown = sorted(set(table) - {"free"})
+    if unknown:
+        raise ModelError(f"{where}: unknown field(s) {', '.join(map(_shown, unknown))} (known: free)"[:300])
+    if "free" not in table:
+        raise ModelError(f"{where}: the table needs `free`, the joint whose value the caller gives")
+    return free_joint(table["free"], [q.name for q in robot.q], f"{where}.free", robot.n)
+
+
+def free_joint(value, names: list, where: str, n: int) -> int:
+    """The 1-based number of the free joint `value`: a number 1 to n or one of the joints' `names`;
+    a ModelError naming `where` otherwise (or when the arm does not have 7 joints)."""
+    if isinstance(value, bool) or not isinstance(value, (int, str)):
+        raise ModelError(f"{where}: must be a joint's name or its number (1 to {n}), got {type(value).__name__} "
+                         f"{value!r}"[:300])
+    if isinstance(value, int) and not 1 <= value <= n:
+        raise ModelError(f"{where}: joint {value} is not one of 1 to {n}")
+    if isinstance(value, str) and value not in names:
+        raise ModelError(f"{where}: unknown joint {value!r} (known: {', '.join(names)})"[:300])
+    if n != 7:
+        raise ModelError(f"{where}: a free joint is for 7-joint arms; this one has {n}")
+    return value if isinstance(value, int) else names.index(value) + 1
 
 
 def _paper(value, robot, where):

@@ -61,7 +61,7 @@ from derive.model import (
 )
 from derive.model.frames import folded
 from derive.model.inertia import INERTIA_ENTRIES, about_origin
-from derive.readers.toml import MAX_LINKS, MAX_TEXT
+from derive.readers.toml import MAX_LINKS, MAX_TEXT, free_joint
 
 # Limits: each far beyond a real robot (example-robot-data's largest URDFs have a few hundred links
 # and a few thousand elements), so that no file makes the reader hang or exhaust memory.
@@ -894,7 +894,7 @@ def _load_chain(tree: _Tree, where: str, robot_id: str, base: str, tip: str | No
 
 def load_urdf(path, name: str | None = None, base: str | None = None, tip: str | None = None,
               lock: Sequence[str] = (), strict: bool = False, repair: bool = False, tree: bool = False,
-              floating: bool = False, frames: Sequence[str] | None = None) -> Description:
+              floating: bool = False, frames: Sequence[str] | None = None, free: str | None = None) -> Description:
     """Read the serial chain `base` -> `tip` of a URDF file as a Description.
 
     `base` defaults to the root link, `tip` to the one leaf body below it; the joints named in
@@ -936,5 +936,9 @@ def load_urdf(path, name: str | None = None, base: str | None = None, tip: str |
     if len(title) > MAX_TEXT:
         raise ModelError(f"{where}: the <robot name> is longer than {MAX_TEXT} characters")
     g = sp.Symbol("g", real=True)
+    free_number = None
+    if free is not None:  # a joint's URDF name, or its number in the chain
+        value = int(free) if free.isdigit() else free
+        free_number = free_joint(value, [j.name for j in chain], f"{where}: --free", robot.n)
     return Description(robot, title, "urdf", (_assumption(chain, robot.links, g),), source=where,
-                       sha256=hashlib.sha256(data).hexdigest(), repairs=tuple(repairs))
+                       sha256=hashlib.sha256(data).hexdigest(), repairs=tuple(repairs), free_joint=free_number)

@@ -114,5 +114,8 @@ def program(robot: Robot, ik: InverseKinematics) -> InverseKinematicsProgram:
                                     ((sp.Symbol("C2_num"), num), (sp.Symbol("C2_den"), den)))
 
 
-# The family's entry point as derive.plugins calls it.
-derive = scara_inverse_kinematics
+def derive(robot: Robot, free: int | None = None) -> InverseKinematics:
+    """The family's entry point as derive.plugins calls it; the SCARA has no free joint."""
+    if free is not None:
+        raise ModelError(f"robot {robot.name!r}: the scara family takes no free joint (joint {free})")
+    return scara_inverse_kinematics(robot)

@@ -38,7 +38,7 @@ from dataclasses import replace
 
 import sympy as sp
 
-from derive.algorithms.axes import are_parallel, intersection, wrist_chain
+from derive.algorithms.axes import are_parallel, intersection, wrist_chain, zero_configuration
 from derive.algorithms.subproblems import (
     Recorder,
     decomposition,
@@ -81,10 +81,11 @@ SLIDE = (
 ) + WRIST
 
 
-def derive(robot: Robot) -> Decomposition:
-    """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family."""
-    found = decomposition(robot, FAMILY, SOLVED, _program)
-    axes, _, _ = wrist_chain(robot)
+def derive(robot: Robot, free: int | None = None) -> Decomposition:
+    """The decomposition and its steps for `robot`, whose joint `free` (1-based, the first or the
+    last) is the caller's input if given; ModelError unless the axes put it in the family."""
+    found = decomposition(robot, FAMILY, SOLVED, _program, free)
+    axes, _, _ = wrist_chain(robot, free)
     rows = SOLVED if _parallel_elbow(axes) else SHOULDER if axes[2].kind == REVOLUTE else SLIDE
     # a reversed chain's position k is joint axes[k - 1].index (its formulas keep the positions)
     return replace(found, solved=tuple((axes[j - 1].index, how, what) for j, how, what in rows))
@@ -95,15 +96,17 @@ def _parallel_elbow(axes) -> bool:
     return axes[2].kind == REVOLUTE and are_parallel(axes[1], axes[2])
 
 
-def _program(robot: Robot) -> InverseKinematicsProgram:
-    axes, tool, backwards = wrist_chain(robot)
+def _program(robot: Robot, free: int | None) -> InverseKinematicsProgram:
+    axes, tool, backwards = wrist_chain(robot, free)
     h = [a.direction for a in axes]
     n = [a.index for a in axes]  # the steps are named by joint, whichever way the chain runs
     wrist = intersection(axes[3], axes[4])
     rot, pos, entries = pose_symbols()
+    rec = Recorder()
+    if free:
+        rot, pos = _without_free(rec, robot, free, rot, pos)
     if backwards:  # a spherical shoulder: the reversed chain reaches T^-1
         rot, pos = rot.T, -(rot.T * pos)
-    rec = Recorder()
     r_d = sp.Matrix(3, 3, [rec.scalar(f"Rd{i}{j}", e) for (i, j), e in
                            zip([(i, j) for i in range(3) for j in range(3)], rot * sp.Matrix(tool[:3, :3]).T)])
     v = _across(h[5])
@@ -120,9 +123,35 @@ def _program(robot: Robot) -> InverseKinematicsProgram:
     z = rec.vector(f"z{n[3]}_", rotate(h[3], (cs4[0], -cs4[1]), z))
     theta6 = rec.scalar(f"th{n[5]}", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, f"{n[5]}"))
     joints = joint_values(rec, axes, (*(theta for theta, _ in arm), theta4, theta5, theta6))
+    joints = joints[::-1] if backwards else joints
+    if free:
+        joints = (FREE, *joints) if free == 1 else (*joints, FREE)
     prelude, branches = rec.program()
     return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
-                                    branches, joints[::-1] if backwards else joints)
+                                    branches, joints, FREE if free else None)
+
+
+FREE = sp.Symbol("free", real=True)  # the free joint's value, the generated functions' argument `free`
+
+
+def _without_free(rec: Recorder, robot: Robot, free: int, rot, pos) -> tuple:
+    # The pose the other six joints reach (axes.locked): E_1(f)^-1 T for the first joint free,
+    # T T0^-1 E_n(f)^-1 T0 for the last; E(f)^-1 turns by -gain f about the axis (or slides back)
+    all_axes, tool = zero_configuration(robot)
+    axis = all_axes[free - 1]
+    angle = -axis.gain * FREE
+    back = sp.eye(4)
+    if axis.kind == REVOLUTE:
+        cs = (rec.scalar("cfree", sp.cos(angle)), rec.scalar("sfree", sp.sin(angle)))
+        turn = sp.Matrix.hstack(*(rotate(axis.direction, cs, sp.eye(3)[:, k]) for k in range(3)))
+        back[:3, :3], back[:3, 3] = turn, axis.point - turn * axis.point
+    else:
+        back[:3, 3] = angle * axis.direction
+    pose = sp.Matrix.vstack(sp.Matrix.hstack(rot, pos), sp.Matrix([[0, 0, 0, 1]]))
+    tool = sp.Matrix(tool)
+    pose = back * pose if free == 1 else pose * tool.inv() * back * tool
+    pose = pose.applyfunc(sp.expand)
+    return pose[:3, :3], pose[:3, 3]
 
 
 def _elbow(rec: Recorder, axes, wrist, centre) -> tuple:

@@ -39,7 +39,7 @@ from derive.algorithms.subproblems import (
     subproblem4,
 )
 from derive.ir import Decomposition, FoldAngle, InverseKinematicsProgram
-from derive.model import Robot
+from derive.model import ModelError, Robot
 
 FAMILY = "three_parallel"
 
@@ -54,9 +54,12 @@ SOLVED = (
 )
 
 
-def derive(robot: Robot) -> Decomposition:
-    """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family."""
-    return decomposition(robot, FAMILY, SOLVED, _program)
+def derive(robot: Robot, free: int | None = None) -> Decomposition:
+    """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family
+    (a free joint is not supported here yet)."""
+    if free is not None:
+        raise ModelError(f"robot {robot.name!r}: the {FAMILY} family takes no free joint yet (joint {free})")
+    return decomposition(robot, FAMILY, SOLVED, lambda r, _: _program(r))
 
 
 def _program(robot: Robot) -> InverseKinematicsProgram:
