@@ -43,7 +43,7 @@ FAST, SLOW = 60, 1000  # random configurations per robot in the fast and the slo
 # robot -> family, as classification must find it; the URDFs are derived at test time
 FAMILIES = {"puma560": "spherical_wrist", "ur5": "three_parallel", "ur10": "three_parallel", "kinova": "spherical_wrist",
             "stanford": "spherical_wrist", "stanford_r": "spherical_wrist", "panda_locked7": "spherical_wrist",
-            "panda_free7": "spherical_wrist"}
+            "panda_free7": "spherical_wrist", "z1_free7": "three_parallel"}
 FAST_ROBOTS = ("puma560", "ur5")
 # Descriptions edited from a shipped one (name -> (source, text replaced, by)): the Stanford arm
 # with a revolute joint 3 whose axis misses the shoulder point, the family's other position part
@@ -54,7 +54,8 @@ EDITED = {"stanford_r": ("stanford", 'joint = "P"\ntheta = "-pi/2"\nd = "q"\na =
 PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]  # as tests/urdf_robots.py locks them
 # and the 7-joint Panda with joint 7 free (its value the caller's `free`: the rest as panda_locked7)
 ARMS = {**URDFS, "panda_locked7": (URDFS["panda"][0], {"lock": [*PANDA_FINGERS, "panda_joint7"]}),
-        "panda_free7": (URDFS["panda"][0], {"lock": PANDA_FINGERS, "free": "panda_joint7"})}
+        "panda_free7": (URDFS["panda"][0], {"lock": PANDA_FINGERS, "free": "panda_joint7"}),
+        "z1_free7": (URDFS["z1"][0], {"free": "7"})}  # the Unitree Z1 by number: joint 7 is its gripper
 WRIST_MIDDLE = {"panda_locked7": 1, "panda_free7": 1}  # the wrist's middle joint (0-based), where not joint 5
 SLIDE = 0.5  # m: the range of random slides of a prismatic joint (the descriptions give no limits)
 SWEEP_SEEDS, SWEPT_POSES = 400, 3  # the numeric sweep's seeds per pose, and the poses it counts per check
@@ -229,7 +230,8 @@ def arms(tmp_path_factory):
             peer, tip0, reach, revolute, axes = _eaik_peer(model, data, tip)
             pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
             free = ARMS.get(name, ("", {}))[1].get("free")
-            free = None if free is None else list(model.names).index(free) - 1  # 0: the universe
+            if free is not None:  # a number from 1, or a joint's name (Pinocchio's joint 0 is the universe)
+                free = int(free) - 1 if free.isdigit() else list(model.names).index(free) - 1
             cache[name] = Arm(name, py, lib, model, data, tip, p, pv, lower, upper, peer, tip0, reach, revolute, free,
                               axes)
         return cache[name]

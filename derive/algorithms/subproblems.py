@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms.axes import classify
+from derive.algorithms.axes import classify, zero_configuration
 from derive.ir import Branch, Decomposition, FoldAngle, WrapAngle
-from derive.model import ModelError, Robot
+from derive.model import REVOLUTE, ModelError, Robot
 
 
 def dot(a, b) -> sp.Expr:
@@ -190,6 +190,38 @@ def parameters_read(robot: Robot, prelude, branches) -> tuple:
                        *(e.free_symbols for b in branches for _, e in b.steps),
                        *(b.radicand.free_symbols | b.scale.free_symbols for b in branches))
     return tuple(p for p in robot.parameters if p in used)
+
+
+FREE = sp.Symbol("free", real=True)  # the free joint's value, the generated functions' argument `free`
+
+
+def without_free(rec: Recorder, robot: Robot, free: int, rot, pos) -> tuple:
+    """(R, p) of the pose the six joints other than `free` (the first or the last) reach, for the
+    tip pose (rot, pos) and the free joint's value FREE."""
+    # The pose the other six joints reach (axes.locked): E_1(f)^-1 T for the first joint free,
+    # T T0^-1 E_n(f)^-1 T0 for the last; E(f)^-1 turns by -gain f about the axis (or slides back)
+    all_axes, tool = zero_configuration(robot)
+    axis = all_axes[free - 1]
+    angle = -axis.gain * FREE
+    back = sp.eye(4)
+    if axis.kind == REVOLUTE:
+        cs = (rec.scalar("cfree", sp.cos(angle)), rec.scalar("sfree", sp.sin(angle)))
+        turn = sp.Matrix.hstack(*(rotate(axis.direction, cs, sp.eye(3)[:, k]) for k in range(3)))
+        back[:3, :3], back[:3, 3] = turn, axis.point - turn * axis.point
+    else:
+        back[:3, 3] = angle * axis.direction
+    pose = sp.Matrix.vstack(sp.Matrix.hstack(rot, pos), sp.Matrix([[0, 0, 0, 1]]))
+    tool = sp.Matrix(tool)
+    pose = back * pose if free == 1 else pose * tool.inv() * back * tool
+    pose = pose.applyfunc(sp.expand)
+    return pose[:3, :3], pose[:3, 3]
+
+
+def with_free(joints: tuple, free: int | None) -> tuple:
+    """The joint values of a solution: the six solved ones with FREE at the free joint's place."""
+    if not free:
+        return joints
+    return (FREE, *joints) if free == 1 else (*joints, FREE)
 
 
 def decomposition(robot: Robot, family: str, solved: tuple, build, free: int | None = None) -> Decomposition:

@@ -38,8 +38,9 @@ from dataclasses import replace
 
 import sympy as sp
 
-from derive.algorithms.axes import are_parallel, intersection, wrist_chain, zero_configuration
+from derive.algorithms.axes import are_parallel, intersection, wrist_chain
 from derive.algorithms.subproblems import (
+    FREE,
     Recorder,
     decomposition,
     dot,
@@ -52,6 +53,8 @@ from derive.algorithms.subproblems import (
     subproblem2,
     subproblem3,
     subproblem4,
+    with_free,
+    without_free,
 )
 from derive.ir import Decomposition, InverseKinematicsProgram
 from derive.model import REVOLUTE, Robot
@@ -104,7 +107,7 @@ def _program(robot: Robot, free: int | None) -> InverseKinematicsProgram:
     rot, pos, entries = pose_symbols()
     rec = Recorder()
     if free:
-        rot, pos = _without_free(rec, robot, free, rot, pos)
+        rot, pos = without_free(rec, robot, free, rot, pos)
     if backwards:  # a spherical shoulder: the reversed chain reaches T^-1
         rot, pos = rot.T, -(rot.T * pos)
     r_d = sp.Matrix(3, 3, [rec.scalar(f"Rd{i}{j}", e) for (i, j), e in
@@ -123,35 +126,10 @@ def _program(robot: Robot, free: int | None) -> InverseKinematicsProgram:
     z = rec.vector(f"z{n[3]}_", rotate(h[3], (cs4[0], -cs4[1]), z))
     theta6 = rec.scalar(f"th{n[5]}", subproblem1(h[5], v, rotate(h[4], (cs5[0], -cs5[1]), z), rec, f"{n[5]}"))
     joints = joint_values(rec, axes, (*(theta for theta, _ in arm), theta4, theta5, theta6))
-    joints = joints[::-1] if backwards else joints
-    if free:
-        joints = (FREE, *joints) if free == 1 else (*joints, FREE)
+    joints = with_free(joints[::-1] if backwards else joints, free)
     prelude, branches = rec.program()
     return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
                                     branches, joints, FREE if free else None)
-
-
-FREE = sp.Symbol("free", real=True)  # the free joint's value, the generated functions' argument `free`
-
-
-def _without_free(rec: Recorder, robot: Robot, free: int, rot, pos) -> tuple:
-    # The pose the other six joints reach (axes.locked): E_1(f)^-1 T for the first joint free,
-    # T T0^-1 E_n(f)^-1 T0 for the last; E(f)^-1 turns by -gain f about the axis (or slides back)
-    all_axes, tool = zero_configuration(robot)
-    axis = all_axes[free - 1]
-    angle = -axis.gain * FREE
-    back = sp.eye(4)
-    if axis.kind == REVOLUTE:
-        cs = (rec.scalar("cfree", sp.cos(angle)), rec.scalar("sfree", sp.sin(angle)))
-        turn = sp.Matrix.hstack(*(rotate(axis.direction, cs, sp.eye(3)[:, k]) for k in range(3)))
-        back[:3, :3], back[:3, 3] = turn, axis.point - turn * axis.point
-    else:
-        back[:3, 3] = angle * axis.direction
-    pose = sp.Matrix.vstack(sp.Matrix.hstack(rot, pos), sp.Matrix([[0, 0, 0, 1]]))
-    tool = sp.Matrix(tool)
-    pose = back * pose if free == 1 else pose * tool.inv() * back * tool
-    pose = pose.applyfunc(sp.expand)
-    return pose[:3, :3], pose[:3, 3]
 
 
 def _elbow(rec: Recorder, axes, wrist, centre) -> tuple:

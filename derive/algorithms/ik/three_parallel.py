@@ -24,8 +24,9 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms.axes import intersection, zero_configuration
+from derive.algorithms.axes import intersection, locked, zero_configuration
 from derive.algorithms.subproblems import (
+    FREE,
     Recorder,
     decomposition,
     dot,
@@ -37,9 +38,11 @@ from derive.algorithms.subproblems import (
     subproblem1,
     subproblem3,
     subproblem4,
+    with_free,
+    without_free,
 )
 from derive.ir import Decomposition, FoldAngle, InverseKinematicsProgram
-from derive.model import ModelError, Robot
+from derive.model import Robot
 
 FAMILY = "three_parallel"
 
@@ -55,15 +58,14 @@ SOLVED = (
 
 
 def derive(robot: Robot, free: int | None = None) -> Decomposition:
-    """The decomposition and its steps for `robot`; ModelError unless the axes put it in the family
-    (a free joint is not supported here yet)."""
-    if free is not None:
-        raise ModelError(f"robot {robot.name!r}: the {FAMILY} family takes no free joint yet (joint {free})")
-    return decomposition(robot, FAMILY, SOLVED, lambda r, _: _program(r))
+    """The decomposition and its steps for `robot`, whose joint `free` (1-based, the first or the
+    last) is the caller's input if given; ModelError unless the axes put it in the family."""
+    return decomposition(robot, FAMILY, SOLVED, _program, free)
 
 
-def _program(robot: Robot) -> InverseKinematicsProgram:
+def _program(robot: Robot, free: int | None) -> InverseKinematicsProgram:
     axes, tool = zero_configuration(robot)
+    axes = locked(axes, free) if free else axes
     h = [a.direction for a in axes]
     x = intersection(axes[4], axes[5])
     o1, o2 = axes[0].point, axes[1].point
@@ -71,6 +73,8 @@ def _program(robot: Robot) -> InverseKinematicsProgram:
     o4 = foot(o3, axes[3].point, h[3])
     rot, pos, entries = pose_symbols()
     rec = Recorder()
+    if free:
+        rot, pos = without_free(rec, robot, free, rot, pos)
     r_d = sp.Matrix(3, 3, [rec.scalar(f"Rd{i}{j}", e) for (i, j), e in
                            zip([(i, j) for i in range(3) for j in range(3)], rot * sp.Matrix(tool[:3, :3]).T)])
     e = rec.vector("e", pos - r_d * (tool[:3, 3] - x) - o1)
@@ -89,10 +93,10 @@ def _program(robot: Robot) -> InverseKinematicsProgram:
     theta3, cs3 = rec.angle("th3", subproblem3(rec, "3", h[2], b, -a, dot(u, u)))
     theta2 = rec.scalar("th2", subproblem1(h[1], a + rotate(h[2], cs3, b), u, rec, "2"))
     theta4 = rec.scalar("th4", FoldAngle(FoldAngle(sum234 - theta2) - theta3))  # each fold from [-3 pi, 3 pi]
-    joints = joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6))
+    joints = with_free(joint_values(rec, axes, (theta1, theta2, theta3, theta4, theta5, theta6)), free)
     prelude, branches = rec.program()
     return InverseKinematicsProgram(FAMILY, entries, None, prelude, (), parameters_read(robot, prelude, branches), (),
-                                    branches, joints)
+                                    branches, joints, FREE if free else None)
 
 
 def program(robot: Robot, ik: Decomposition) -> InverseKinematicsProgram:
