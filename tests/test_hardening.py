@@ -432,8 +432,10 @@ def test_ik_with_a_zero_link_length(py, c, regular, l1, l2):
     assert code == SCARA_UNREACHABLE
 
 
-@pytest.mark.parametrize("field, value", [("inverse_kinematics", {"free": 3}), ("inverse_kinematics", 7),
-                                          ("paper", {"name": "padhy1992"}), ("paper", ["padhy1992"])])
-def test_a_table_where_a_plug_ins_name_belongs_is_an_error_naming_the_field(field, value):
+@pytest.mark.parametrize("field, value, words", [
+    ("inverse_kinematics", {"free": 3}, "free: joint 3 is not one of 1 to 2"),  # a table of its own now
+    ("inverse_kinematics", 7, "must be the name of"), ("paper", {"name": "padhy1992"}, "must be the name of"),
+    ("paper", ["padhy1992"], "must be the name of")])
+def test_a_table_where_a_plug_ins_name_belongs_is_an_error_naming_the_field(field, value, words):
     # once a TypeError (unhashable type: 'dict') from the plug-in lookup
-    refused(arm(**{field: value}), f"arm.toml: {field}", "must be the name of")
+    refused(arm(**{field: value}), f"arm.toml: {field}", words)
