@@ -12,7 +12,7 @@ within TOLERANCE where it holds floats: a URDF's 1.57079632679 leaves axes paral
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import sympy as sp
 
@@ -91,7 +91,11 @@ def reach(axes, tool) -> sp.Expr:
 
 
 def _norm(v) -> sp.Expr:
-    return sp.sqrt(sp.expand((v.T * v)[0]))
+    return sp.sqrt(_squared(v))
+
+
+def _squared(v) -> sp.Expr:
+    return sp.expand((v.T * v)[0])
 
 
 def parallel_gap(a: Axis, b: Axis) -> sp.Expr:
@@ -133,6 +137,7 @@ class Classification:
     family: str | None
     facts: tuple
     reasons: tuple
+    free: int | None = None  # the free joint (1-based) whose locking leaves the chain in the family
 
     def summary(self) -> str:
         """One line for the command line."""
@@ -141,18 +146,51 @@ class Classification:
         return "no closed-form family: " + "; ".join(self.reasons)
 
 
-def classify(robot: Robot) -> Classification:
-    """The chain's family: `spherical_wrist` (6 joints, revolute 4, 5, 6 meeting in a point, revolute
-    2 and 3 parallel, 1 not parallel to 2: PUMA-, KUKA KR-, ABB IRB-type arms), `three_parallel`
+def classify(robot: Robot, free: int | None = None) -> Classification:
+    """The chain's family: `spherical_wrist` (6 joints, revolute 4, 5, 6 meeting in a point, and
+    either revolute 2 and 3 parallel, 1 not parallel to 2: PUMA-, KUKA KR-, ABB IRB-type arms, or
+    revolute 1 and 2 meeting with joint 3 prismatic or a revolute axis missing their point and the
+    wrist centre: the Stanford arm), `three_parallel`
     (6 revolute joints, 2, 3, 4 parallel, 5 and 6 meeting, 1 and 5 not parallel to 2: the UR
-    family), or None with the reasons. A spherical shoulder (1, 2, 3 meeting) is reported as a
-    fact; its solver is not written yet."""
-    if robot.n != 6:
-        return Classification(None, (), (f"{robot.n} joints: the closed-form families are of 6-joint arms",))
+    family), or None with the reasons. A spherical shoulder (1, 2, 3 meeting) is `spherical_wrist`
+    when the reversed chain (`reverse`) has one of its position parts (the Panda with joint 7 held)."""
+    if free is None and robot.n != 6:
+        return Classification(None, (), (f"{robot.n} joints: the closed-form families are of 6-joint arms"
+                                         + _free_hint(robot),))
+    if free is not None and robot.n != 7:
+        return Classification(None, (), (f"{robot.n} joints, joint {free} free: a free joint is for 7-joint arms",))
     try:
         axes, tool = zero_configuration(robot)
     except NotCustomizable as err:  # a constant angle that is a parameter: no numbers to test the axes with
         return Classification(None, (), (f"the axes are not fixed numbers ({err})",))
+    if free is None:
+        return _classify_axes(axes, tool)
+    if free not in (1, robot.n):
+        return Classification(None, (), (f"joint {free} free: only the first or the last joint may be free (the "
+                                         "others' axes would move with it)",))
+    found = _classify_axes(locked(axes, free), tool)
+    return replace(found, facts=(*found.facts, f"joint {free} free"), free=free if found.family else None)
+
+
+def _free_hint(robot: Robot) -> str:
+    # a 7-joint arm: which free joint (the last, then the first) would leave a chain in a family
+    if robot.n != 7:
+        return ""
+    for free in (7, 1):
+        found = classify(robot, free)
+        if found.family:
+            return f"; with joint {free} free (inverse_kinematics.free, --free) it is {found.family}"
+    return "; neither the first nor the last joint free leaves a chain in a family"
+
+
+def locked(axes, free: int) -> tuple:
+    """The axes without the free joint `free` (the first or the last): with T = E_1(f) E_2 ... E_n T0
+    or E_1 ... E_n(f) T0, the other joints reach E_1(f)^-1 T, or T T0^-1 E_n(f)^-1 T0, through the
+    same T0."""
+    return tuple(a for a in axes if a.index != free)
+
+
+def _classify_axes(axes, tool) -> Classification:
     scale = reach(axes, tool)
     tests = {"spherical_wrist": _spherical_wrist, "three_parallel": _three_parallel}
     reasons, facts = [], []
@@ -166,13 +204,46 @@ def classify(robot: Robot) -> Classification:
         reasons.append(f"not {name.replace('_', ' ')}: {words}")
     if not shoulder[0]:
         reasons.append(f"not spherical shoulder: {shoulder[1]}")
-    else:
-        reasons.append("spherical shoulder: its closed form is not generated yet")
+        return Classification(None, tuple(facts), tuple(reasons))
+    found, words = _spherical_wrist(*_reversed_for_test(axes, tool))
+    if found:
+        return Classification("spherical_wrist", (shoulder[1], f"{REVERSED}: " + "; ".join(words)), ())
+    reasons.append(f"spherical shoulder, but not a spherical wrist reversed: {words}")
     return Classification(None, tuple(facts), tuple(reasons))
 
 
+# How the facts name a chain solved backwards; its points are in the tip frame at q = 0
+REVERSED = "solved as the reversed chain (pose T^-1, axes in the tip frame at q = 0)"
+
+
+def _reversed_for_test(axes, tool) -> tuple:
+    back, back_tool = reverse(axes, tool)
+    return back, reach(back, back_tool)
+
+
+def reverse(axes, tool) -> tuple:
+    """(axes, tool) of the reversed chain: T(q)^-1 = T0^-1 E_n^-1 ... E_1^-1 is the product of
+    exponentials of the axes n, ..., 1 moved by T0^-1 (each keeping its joint's index, its gain
+    negated) with the tool T0^-1. A spherical shoulder becomes a spherical wrist."""
+    r0, p0 = sp.Matrix(tool[:3, :3]), sp.Matrix(tool[:3, 3])
+    moved = tuple(Axis(a.index, a.kind, (r0.T * a.direction).applyfunc(_tidy), (r0.T * (a.point - p0)).applyfunc(_tidy),
+                       -a.gain) for a in reversed(axes))
+    return moved, _homogeneous(r0.T, (-r0.T * p0).applyfunc(_tidy))
+
+
+def wrist_chain(robot: Robot, free: int | None = None) -> tuple:
+    """(axes, tool, reversed) as the spherical_wrist family solves the robot (without its `free`
+    joint, `locked`): its own chain, or (a spherical shoulder) the reversed one (`reverse`), whose
+    tip pose is T^-1."""
+    axes, tool = zero_configuration(robot)
+    axes = locked(axes, free) if free else axes
+    if _spherical_wrist(axes, reach(axes, tool))[0]:
+        return axes, tool, False
+    return (*reverse(axes, tool), True)
+
+
 def _revolute(axes, indices) -> str:
-    prismatic = [str(i) for i in indices if axes[i - 1].kind != REVOLUTE]
+    prismatic = [str(axes[i - 1].index) for i in indices if axes[i - 1].kind != REVOLUTE]
     return f"joint(s) {', '.join(prismatic)} prismatic" if prismatic else ""
 
 
@@ -203,15 +274,33 @@ def _spherical_wrist(axes, scale) -> tuple:
     wrist = _meeting(axes[3:6], scale)
     if not wrist[0]:
         return False, wrist[1]
-    kinds = _revolute(axes, (1, 2, 3))
+    kinds = _revolute(axes, (1, 2))
     if kinds:
-        return False, f"{wrist[1]}, but {kinds} (the position part needs revolute 2 parallel to 3)"
-    not_parallel = _parallel_fact(axes[1], axes[2])
-    if not_parallel:
-        return False, f"{wrist[1]}, but {not_parallel} (the position part needs 2 parallel to 3)"
-    if are_parallel(axes[0], axes[1]):
-        return False, f"{wrist[1]}, but axes 1, 2 are parallel"
-    return True, [wrist[1], "axes 2, 3 parallel"]
+        return False, f"{wrist[1]}, but {kinds} (the position part needs revolute {axes[0].index}, {axes[1].index})"
+    if axes[2].kind == REVOLUTE and are_parallel(axes[1], axes[2]):
+        if are_parallel(axes[0], axes[1]):
+            return False, f"{wrist[1]}, but axes {axes[0].index}, {axes[1].index} are parallel"
+        return True, [wrist[1], f"axes {axes[1].index}, {axes[2].index} parallel"]
+    found, words = _meeting_shoulder(axes, intersection(axes[3], axes[4]), scale)
+    if not found:
+        return False, f"{wrist[1]}, but {_parallel_fact(axes[1], axes[2]) or f'joint {axes[2].index} prismatic'} and {words}"
+    return True, [wrist[1], words]
+
+
+def _meeting_shoulder(axes, wrist, scale) -> tuple:
+    # The other position part: axes 1, 2 meeting at X, joint 3 setting the distance from X to the
+    # wrist centre (a prismatic joint, or a revolute one whose axis misses both X and the centre)
+    one, two, three = axes[0:3]
+    pair = f"axes {one.index}, {two.index}"
+    if are_parallel(one, two) or not meet(one, two, scale):
+        return False, f"{pair} do not meet (the position part needs {two.index} parallel to {three.index}, or {pair} meeting)"
+    shoulder = intersection(one, two)
+    if three.kind != REVOLUTE:
+        return True, f"{pair} meet, joint {three.index} prismatic"
+    for point, what in ((shoulder, f"the point where {pair} meet"), (wrist, "the wrist centre")):
+        if is_zero(_squared((point - three.point).cross(three.direction)), scale ** 2 * TOLERANCE):
+            return False, f"{pair} meet, but axis {three.index} passes through {what}"
+    return True, f"{pair} meet"
 
 
 def _three_parallel(axes, scale) -> tuple:

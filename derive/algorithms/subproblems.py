@@ -13,16 +13,18 @@ rot(k, theta) v = cos(theta) v + sin(theta) k x v + (1 - cos(theta)) (k . v) k.
   (both branches equal) on its boundary, none below. No division, so no branch ever gives NaN.
 - Subproblem 3: |q - rot(k, theta) p| = delta, i.e. q . rot(k, theta) p = (|q|^2 + |p|^2 - delta^2)/2,
   a subproblem 4.
-- Subproblem 2: rot(k1, theta1) rot(k2, theta2) p = q: theta2 from subproblem 4,
-  k1 . rot(k2, theta2) p = k1 . q, then theta1 from subproblem 1.
+- Subproblem 2: rot(k1, theta1) rot(k2, theta2) p = q (axes meeting at the origin): theta2 from
+  subproblem 4, k1 . rot(k2, theta2) p = k1 . q, then theta1 from subproblem 1 on
+  rot(k1, theta1) (rot(k2, theta2) p) = q; two solutions, one, or none (q's circle about k1 and
+  p's about k2 do not cross).
 """
 from __future__ import annotations
 
 import sympy as sp
 
-from derive.algorithms.axes import classify
+from derive.algorithms.axes import classify, zero_configuration
 from derive.ir import Branch, Decomposition, FoldAngle, WrapAngle
-from derive.model import ModelError, Robot
+from derive.model import REVOLUTE, ModelError, Robot
 
 
 def dot(a, b) -> sp.Expr:
@@ -141,6 +143,18 @@ def subproblem3(rec: Recorder, name: str, k, p, q, distance_squared) -> sp.Expr:
     return subproblem4(rec, name, q, k, p, (dot(q, q) + dot(p, p) - distance_squared) / 2)
 
 
+def subproblem2(rec: Recorder, names: tuple, k1, k2, p, q) -> tuple:
+    """((theta1, (c1, s1)), (theta2, (c2, s2))) with rot(k1, theta1) rot(k2, theta2) p = q, the two
+    rotations about axes meeting at the origin (|p| = |q|), both branches: theta2 by subproblem 4
+    (the component along k1 survives rot(k1, theta1)), the branch and angle `names[1]`; then theta1
+    by subproblem 1 on rot(k1, theta1) (rot(k2, theta2) p) = q, the angle `names[0]`."""
+    first, second = names
+    theta2, cs2 = rec.angle(f"th{second}", subproblem4(rec, second, k1, k2, p, dot(sp.Matrix(k1), sp.Matrix(q))))
+    turned = rec.vector(f"r{second}_", rotate(k2, cs2, p))
+    theta1, cs1 = rec.angle(f"th{first}", subproblem1(k1, turned, q, rec, first))
+    return (theta1, cs1), (theta2, cs2)
+
+
 def foot(point, axis_point, direction) -> sp.Matrix:
     """The point of the line (axis_point, unit direction) nearest to `point`."""
     a, u = sp.Matrix(axis_point), sp.Matrix(direction)
@@ -178,10 +192,42 @@ def parameters_read(robot: Robot, prelude, branches) -> tuple:
     return tuple(p for p in robot.parameters if p in used)
 
 
-def decomposition(robot: Robot, family: str, solved: tuple, build) -> Decomposition:
-    """The family's decomposition of `robot` (`build(robot)` its program); ModelError unless the axes
-    put the robot in `family`."""
-    found = classify(robot)
+FREE = sp.Symbol("free", real=True)  # the free joint's value, the generated functions' argument `free`
+
+
+def without_free(rec: Recorder, robot: Robot, free: int, rot, pos) -> tuple:
+    """(R, p) of the pose the six joints other than `free` (the first or the last) reach, for the
+    tip pose (rot, pos) and the free joint's value FREE."""
+    # The pose the other six joints reach (axes.locked): E_1(f)^-1 T for the first joint free,
+    # T T0^-1 E_n(f)^-1 T0 for the last; E(f)^-1 turns by -gain f about the axis (or slides back)
+    all_axes, tool = zero_configuration(robot)
+    axis = all_axes[free - 1]
+    angle = -axis.gain * FREE
+    back = sp.eye(4)
+    if axis.kind == REVOLUTE:
+        cs = (rec.scalar("cfree", sp.cos(angle)), rec.scalar("sfree", sp.sin(angle)))
+        turn = sp.Matrix.hstack(*(rotate(axis.direction, cs, sp.eye(3)[:, k]) for k in range(3)))
+        back[:3, :3], back[:3, 3] = turn, axis.point - turn * axis.point
+    else:
+        back[:3, 3] = angle * axis.direction
+    pose = sp.Matrix.vstack(sp.Matrix.hstack(rot, pos), sp.Matrix([[0, 0, 0, 1]]))
+    tool = sp.Matrix(tool)
+    pose = back * pose if free == 1 else pose * tool.inv() * back * tool
+    pose = pose.applyfunc(sp.expand)
+    return pose[:3, :3], pose[:3, 3]
+
+
+def with_free(joints: tuple, free: int | None) -> tuple:
+    """The joint values of a solution: the six solved ones with FREE at the free joint's place."""
+    if not free:
+        return joints
+    return (FREE, *joints) if free == 1 else (*joints, FREE)
+
+
+def decomposition(robot: Robot, family: str, solved: tuple, build, free: int | None = None) -> Decomposition:
+    """The family's decomposition of `robot` with its joint `free` (1-based) given, if any
+    (`build(robot, free)` its program); ModelError unless the axes put the robot in `family`."""
+    found = classify(robot, free)
     if found.family != family:
         raise ModelError(f"robot {robot.name!r}: not of the {family} family ({found.summary()})")
-    return Decomposition(family, found.facts, solved, build(robot))
+    return Decomposition(family, found.facts, solved, build(robot, free))
