@@ -30,7 +30,6 @@ from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
 
 from derive.__main__ import main, parser, urdf_options
 from derive.algorithms.axes import classify
-from derive.app import derive_all
 from derive.model import REVOLUTE, ModelError
 from derive.readers import read
 from derive.readers.toml import ROBOTS
@@ -190,22 +189,23 @@ def _shipped(name, tmp_path, path=None, generated=GENERATED):
     return py, lib, model, data, tip, p, -span, span
 
 
-def _edited(name, tmp_path):
+def _edited(name, tmp_path, derivations):
     """An EDITED description written and derived into tmp_path, then loaded as a shipped one."""
     source, old, new = EDITED[name]
     text = (ROBOTS / f"{source}.toml").read_text()
     assert text.count(old) == 1
     path = tmp_path / f"{name}.toml"
     path.write_text(text.replace(old, new).replace(f'name = "{source}"', f'name = "{name}"'))
-    run, _ = derive_all([path], verbose=False)
+    run, _ = derivations.derive(path)
     write_outputs(run.outputs[name], tmp_path)
     return _shipped(name, tmp_path, path, tmp_path)
 
 
-def _urdf(name, tmp_path):
+def _urdf(name, tmp_path, derivations):
+    # derived once per run with the URDF tests' options (tests/derivations.py)
     relative, options = ARMS[name]
     path = urdf_path(relative)
-    run, _ = derive_all([path], verbose=False, urdf={**options, "name": name})
+    run, _ = derivations.derive(path, {**options, "name": name})
     write_outputs(run.outputs[name], tmp_path)
     model, data = pinocchio_reference(path, options.get("lock", ()))
     py = import_module_from(tmp_path / "python" / f"{name}.py", f"{name}_ik")
@@ -217,16 +217,19 @@ def _urdf(name, tmp_path):
 
 
 @pytest.fixture(scope="module")
-def arms(tmp_path_factory):
-    """name -> Arm, each robot derived (URDFs) or loaded (shipped) once per module."""
+def arms(tmp_path_factory, derivations):
+    """name -> Arm, each robot derived (URDFs, edited descriptions: once per run) or loaded (shipped)."""
     cache: dict = {}
 
     def get(name):
         if name not in cache:
             pytest.importorskip("eaik")
             folder = tmp_path_factory.mktemp(name)
-            build = _urdf if name in ARMS else _edited if name in EDITED else _shipped
-            py, lib, model, data, tip, p, lower, upper = build(name, folder)
+            if name in ARMS or name in EDITED:
+                built = (_urdf if name in ARMS else _edited)(name, folder, derivations)
+            else:
+                built = _shipped(name, folder)
+            py, lib, model, data, tip, p, lower, upper = built
             peer, tip0, reach, revolute, axes = _eaik_peer(model, data, tip)
             pv = np.array([float(p[k]) for k in py.PARAM_NAMES])
             free = ARMS.get(name, ("", {}))[1].get("free")
