@@ -5,9 +5,11 @@ states with random unit quaternions, to 1e-9 relative: rnea, crba (upper triangl
 nonLinearEffects, computeGeneralizedGravity, the templates' forward dynamics and M^-1 against aba
 and computeMinverse, the feet's poses and Jacobians (oMf, getFrameJacobian LOCAL and
 LOCAL_WORLD_ALIGNED), the centre of mass with its Jacobian and the centroidal momentum matrix
-(computeCentroidalMap). The double pendulum (as a floating
-tree) in the fast tier, Solo12 and ANYmal C in the slow one; each robot is derived once per run
-(tests/derivations.py)."""
+(computeCentroidalMap), the inverse and forward dynamics derivatives (computeRNEADerivatives and
+computeABADerivatives, on the configuration's tangent space; for the double pendulum also against
+central differences of the generated inverse dynamics along q + delta, integrated by hand). The
+double pendulum (as a floating tree) in the fast tier, Solo12 and ANYmal C in the slow one; each
+robot is derived once per run (tests/derivations.py)."""
 import ctypes
 import subprocess
 
@@ -15,7 +17,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from generated_code import DOUBLE_P, find_tool, import_module_from
-from test_trees import frame_references
+from test_derivatives import c_outputs
+from test_trees import derivative_references, frame_references
 from urdf_robots import urdf_path
 
 import derive.__main__ as cli
@@ -196,3 +199,58 @@ def test_the_command_line_writes_a_floating_base_and_says_nq_and_nv(tmp_path, de
     out = capsys.readouterr().out
     assert "double_pendulum_floating: kinematic tree of 2 joints on a floating base" in out and "nq = 9, nv = 8" in out
     assert {p.name for p in (tmp_path / "c").iterdir()} == {"double_pendulum_floating.c", "double_pendulum_floating.h"}
+
+
+def test_generated_derivatives_match_pinocchios_on_the_tangent_space(robot):
+    # d tau / d q along q + delta (delta in the base frame, as computeRNEADerivatives), in Python and C
+    nv, pv = robot.model.nv, np.array([robot.p[n] for n in robot.py.PARAM_NAMES])
+    for q, v, a in states(robot.model, np.random.default_rng(13)):
+        ref = derivative_references(robot.model, q, v, a)
+        dq, dqd = robot.py.inverse_dynamics_derivatives(q, v, a, robot.p)
+        tau, dq_one, dqd_one = robot.py.inverse_dynamics_and_derivatives(q, v, a, robot.p)
+        fq, fv, minv = robot.py.forward_dynamics_derivatives(q, v, ref["tau"], robot.p)
+        assert_close({"dtau_dq": dq, "dtau_dqd": dqd, "tau": tau, "dqdd_dq": fq, "dqdd_dqd": fv, "minv": minv}, ref)
+        assert_close({"dtau_dq": dq_one, "dtau_dqd": dqd_one}, ref)
+        c_dq, c_dqd = c_outputs(robot.lib, f"{robot.prefix}_inverse_dynamics_derivatives", (pv, q, v, a), (nv * nv,) * 2)
+        c_tau, c_dq_one, c_dqd_one = c_outputs(robot.lib, f"{robot.prefix}_inverse_dynamics_and_derivatives",
+                                               (pv, q, v, a), (nv, nv * nv, nv * nv))
+        rc, c_forward = c_outputs(robot.lib, f"{robot.prefix}_forward_dynamics_derivatives", (pv, q, v, ref["tau"]),
+                                  (nv * nv,) * 3, code=True)
+        assert rc == 0
+        square = {"dtau_dq": c_dq, "dtau_dqd": c_dqd, "dqdd_dq": c_forward[0], "dqdd_dqd": c_forward[1],
+                  "minv": c_forward[2]}
+        assert_close({**{k: x.reshape(nv, nv) for k, x in square.items()}, "tau": c_tau}, ref)
+        assert_close({"dtau_dq": c_dq_one.reshape(nv, nv), "dtau_dqd": c_dqd_one.reshape(nv, nv)}, ref)
+        assert np.all(dq[:, :3] == 0)  # inverse dynamics is the same at every base position, exactly
+
+
+def quaternion_product(a, b):
+    """a * b of quaternions (x, y, z, w), Hamilton's product."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    u, w, v, s = a[:3], a[3], b[:3], b[3]
+    return np.concatenate([w * v + s * u + np.cross(u, v), [w * s - u @ v]])
+
+
+def integrated(q, delta):
+    """q + delta on the free-flyer, by hand: the base moves by R dp (R its rotation), turns by the
+    rotation vector dw in its own frame (quat * (sin(|dw|/2) dw/|dw|, cos(|dw|/2))), the joints by delta[6:]."""
+    quaternion, dw = q[3:7], delta[3:6]
+    rotation = np.array([quaternion_product(quaternion_product(quaternion, [*e, 0.0]),
+                                            [*-quaternion[:3], quaternion[3]])[:3] for e in np.eye(3)]).T
+    angle = np.linalg.norm(dw)
+    turn = np.concatenate([np.sin(angle / 2) * dw / angle, [np.cos(angle / 2)]]) if angle else np.array([0, 0, 0, 1.0])
+    return np.concatenate([q[:3] + rotation @ delta[:3], quaternion_product(quaternion, turn), q[7:] + delta[6:]])
+
+
+@pytest.mark.parametrize("robot", ["double_pendulum"], indirect=True)
+def test_derivatives_match_central_differences_on_the_tangent_space(robot):
+    # independent of Pinocchio: the generated inverse dynamics at q + h e_j and q - h e_j (integrated by hand)
+    h, nv, py, p = 1e-6, robot.model.nv, robot.py, robot.p
+    for q, v, a in states(robot.model, np.random.default_rng(17)):
+        by_q = np.array([py.inverse_dynamics(integrated(q, h * e), v, a, p) - py.inverse_dynamics(integrated(q, -h * e), v, a, p)
+                         for e in np.eye(nv)]).T / (2 * h)
+        by_v = np.array([py.inverse_dynamics(q, v + h * e, a, p) - py.inverse_dynamics(q, v - h * e, a, p)
+                         for e in np.eye(nv)]).T / (2 * h)
+        dq, dqd = py.inverse_dynamics_derivatives(q, v, a, p)
+        for got, want in ((dq, by_q), (dqd, by_v)):
+            np.testing.assert_allclose(got, want, rtol=0, atol=1e-6 * max(1.0, np.max(np.abs(want))))

@@ -10,6 +10,7 @@ import importlib.util
 import numpy as np
 import pinocchio as pin
 import pytest
+from test_trees import derivative_references
 
 from derive import backends
 from derive.app import Stages, derive_robot
@@ -96,8 +97,11 @@ def test_the_toml_trees_generated_python_matches_pinocchio(ytree):
         ref = {"tau": pin.rnea(model, data, q, v, a).copy(), "M": np.triu(mass) + np.triu(mass, 1).T,
                "g": pin.computeGeneralizedGravity(model, data, q).copy(),
                "com": pin.centerOfMass(model, model.createData(), q).copy()}
+        derivatives = derivative_references(model, q, v, a)  # the prismatic branch's d tau / d q too
+        ref.update(dtau_dq=derivatives["dtau_dq"], dtau_dqd=derivatives["dtau_dqd"])
         got = {"tau": gen.inverse_dynamics(q, v, a, p), "M": gen.mass_matrix(q, p), "g": gen.gravity(q, p),
                "com": gen.center_of_mass(q, p)}
+        got["dtau_dq"], got["dtau_dqd"] = gen.inverse_dynamics_derivatives(q, v, a, p)
         for name, value in got.items():
             scale = max(1.0, float(np.max(np.abs(ref[name]))))
             np.testing.assert_allclose(np.asarray(value, float), ref[name], rtol=0, atol=RTOL * scale, err_msg=name)

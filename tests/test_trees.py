@@ -1,7 +1,8 @@
 """Kinematic trees and floating bases (derive.algorithms.tree, derive.readers.urdf's `tree`) against
 Pinocchio built from the same URDF: the joints' numbering and parents, and the generated Python's
-inverse dynamics, mass matrix, nonlinear effects and gravity at random states (1e-9 relative); on a
-floating base (Pinocchio's free-flyer) the recorded programs themselves, at random unit quaternions."""
+inverse dynamics, mass matrix, nonlinear effects, gravity and their derivatives
+(computeRNEADerivatives, computeABADerivatives) at random states (1e-9 relative); on a floating
+base (Pinocchio's free-flyer) the recorded programs themselves, at random unit quaternions."""
 import ctypes
 import importlib.util
 import subprocess
@@ -11,6 +12,7 @@ import pinocchio as pin
 import pytest
 import sympy as sp
 from generated_code import find_tool
+from test_derivatives import c_outputs
 from urdf_robots import configuration, urdf_path
 
 from derive import backends
@@ -90,6 +92,17 @@ def references(model, q, v, a) -> dict:
             "gravity": pin.computeGeneralizedGravity(model, data, q).copy()}
 
 
+def derivative_references(model, q, v, a) -> dict:
+    """Pinocchio's computeRNEADerivatives (dtau_dq, dtau_dqd; on a free-flyer along the tangent
+    space), rnea, and computeABADerivatives at that tau (dqdd_dq, dqdd_dqd, minv mirrored)."""
+    data = model.createData()  # kept: the results are views into it
+    pin.computeRNEADerivatives(model, data, q, v, a)
+    dq, dv, tau = data.dtau_dq.copy(), data.dtau_dv.copy(), pin.rnea(model, model.createData(), q, v, a).copy()
+    pin.computeABADerivatives(model, data, q, v, tau)
+    return {"dtau_dq": dq, "dtau_dqd": dv, "tau": tau, "dqdd_dq": data.ddq_dq.copy(),
+            "dqdd_dqd": data.ddq_dv.copy(), "minv": np.triu(data.Minv) + np.triu(data.Minv, 1).T}
+
+
 def frame_references(model, q, names) -> dict:
     """Pinocchio's oMf and getFrameJacobian (LOCAL, LOCAL_WORLD_ALIGNED) of the frames `names`."""
     data = model.createData()
@@ -125,11 +138,20 @@ def check_fixed_base(relative, lock, tmp_path, samples=4):
         got = {"inverse_dynamics": gen.inverse_dynamics(q, v, a, p), "mass_matrix": gen.mass_matrix(q, p),
                "nonlinear_effects": gen.nonlinear_effects(q, v, p), "gravity": gen.gravity(q, p)}
         assert_close(got, references(model, configuration(model, q), v, a))
+        assert_close(generated_derivatives(gen, q, v, a, p), derivative_references(model, configuration(model, q), v, a))
         local, world = gen.frame_jacobians(q, p)
         assert_close({"frame_placements": gen.frame_placements(q, p), "J_local": local, "J_world": world,
                       "center_of_mass": gen.center_of_mass(q, p),
                       "center_of_mass_jacobian": gen.center_of_mass_jacobian(q, p)},
                      frame_references(model, configuration(model, q), gen.FRAME_NAMES))
+
+
+def generated_derivatives(gen, q, v, a, p) -> dict:
+    """The generated Python's inverse and forward dynamics derivatives, keyed as derivative_references."""
+    dq, dqd = gen.inverse_dynamics_derivatives(q, v, a, p)
+    tau = gen.inverse_dynamics(q, v, a, p)
+    fq, fv, minv = gen.forward_dynamics_derivatives(q, v, tau, p)
+    return {"dtau_dq": dq, "dtau_dqd": dqd, "tau": tau, "dqdd_dq": fq, "dqdd_dqd": fv, "minv": minv}
 
 
 def test_solo12_fixed_base_generated_python_matches_pinocchio(tmp_path):
@@ -222,6 +244,10 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
     assert_close({"forward_dynamics": solved["forward_dynamics"],
                   "mass_matrix_inverse": solved["mass_matrix_inverse"].reshape(model.nv, model.nv)},
                  {"forward_dynamics": a, "mass_matrix_inverse": np.linalg.inv(ref["mass_matrix"])})
+    dq, dqd = c_outputs(lib, "tree_robot_inverse_dynamics_derivatives", (p, q, v, a), (model.nv ** 2,) * 2)
+    want = derivative_references(model, configuration(model, q), v, a)
+    assert_close({"dtau_dq": dq.reshape(model.nv, model.nv), "dtau_dqd": dqd.reshape(model.nv, model.nv)},
+                 {k: want[k] for k in ("dtau_dq", "dtau_dqd")})
     nf, nv = len(description.robot.frames), model.nv
     shapes = ((nf, 4, 4), (nf, 6, nv), (nf, 6, nv), (3,), (3, nv))
     frames = [np.full(shape, np.nan) for shape in shapes]

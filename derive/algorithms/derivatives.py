@@ -12,6 +12,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from derive.algorithms import tree
 from derive.algorithms.customized import Recorder, Recursion, body_variants, joint_frames, mass_matrix_composite, program_parts
 from derive.algorithms.differentiation import forward_mode
 from derive.algorithms.placement import PRISMATIC, Chain
@@ -39,22 +40,45 @@ def _differentiated(chain: Chain, robot: Robot) -> tuple:
         recursion = Recursion(chain, robot, barycentric=barycentric, bodies=bodies)
         recursion.gauss = False
         tau = recursion.joint_forces(robot.q, robot.qd, robot.qdd)
-        by_q = forward_mode(recursion.rec, tau, robot.q, joint_seeds(robot))
-        by_qd = forward_mode(recursion.rec, tau, robot.qd, {v: {v: 1} for v in robot.qd})
-        out.append((recursion.rec, list(tau), list(by_q), list(by_qd)))
+        out.append(_jacobians(recursion.rec, tau, robot.q, joint_seeds(robot), robot.qd))
     return tuple(out)
+
+
+def _jacobians(rec: Recorder, tau: list, positions: tuple, seeds: dict, velocities: tuple) -> tuple:
+    # (recorder, tau, d tau / d positions, d tau / d velocities), both row-major, by forward_mode
+    by_q = forward_mode(rec, tau, positions, seeds)
+    by_qd = forward_mode(rec, tau, velocities, {v: {v: 1} for v in velocities})
+    return rec, list(tau), list(by_q), list(by_qd)
+
+
+@lru_cache(maxsize=4)
+def _tree_differentiated(chain: Chain, robot: Robot) -> tuple:
+    # as _differentiated over a tree's recursion (one body form: the barycentric one); on a
+    # floating base d tau / d q is taken along the base's tangent directions (tree.base_tangent,
+    # Pinocchio's convention), so it is NV x NV, and d tau / d qd is by v's NV entries
+    recursion = tree.TreeRecursion(chain, robot)
+    recursion.gauss = False
+    rec, tau = tree.inverse_dynamics(chain, robot, recursion=recursion)
+    directions, base_seeds = tree.base_tangent(robot)
+    velocities = tree.base_symbols(robot)[1] + tuple(robot.qd)
+    return (_jacobians(rec, tau, directions + tuple(robot.q), {**joint_seeds(robot), **base_seeds}, velocities),)
 
 
 def inverse_dynamics_derivatives(chain: Chain, robot: Robot) -> list:
     """[(recorder, outputs)] per body form: d tau / d q then d tau / d qd (row-major, [i, j] =
-    d tau_i / d x_j), friction included (d sign(qd) / d qd is taken as 0)."""
-    return [(rec, by_q + by_qd) for rec, _, by_q, by_qd in _differentiated(chain, robot)]
+    d tau_i / d x_j), friction included (d sign(qd) / d qd is taken as 0); over a tree if the
+    robot is one (`_tree_differentiated`)."""
+    return [(rec, by_q + by_qd) for rec, _, by_q, by_qd in _programs(chain, robot)]
 
 
 def inverse_dynamics_and_derivatives(chain: Chain, robot: Robot) -> list:
     """[(recorder, outputs)] per body form: tau, then its derivatives as `inverse_dynamics_derivatives`:
     one program, the joint forces nearly free beside their derivatives (iLQR and DDP need both)."""
-    return [(rec, tau + by_q + by_qd) for rec, tau, by_q, by_qd in _differentiated(chain, robot)]
+    return [(rec, tau + by_q + by_qd) for rec, tau, by_q, by_qd in _programs(chain, robot)]
+
+
+def _programs(chain: Chain, robot: Robot) -> tuple:
+    return _tree_differentiated(chain, robot) if robot.is_tree else _differentiated(chain, robot)
 
 
 def coriolis_matrix(chain: Chain, robot: Robot) -> list:
@@ -129,3 +153,5 @@ FUNCTIONS = {"inverse_dynamics_derivatives": _candidates(inverse_dynamics_deriva
              "inverse_dynamics_and_derivatives": _candidates(inverse_dynamics_and_derivatives),
              "coriolis_matrix": _candidates(coriolis_matrix), "kinetic_energy": _candidates(kinetic_energy),
              "potential_energy": _candidates(potential_energy)}
+# a tree's (fixed or floating base) derivatives, beside derive.algorithms.tree.FUNCTIONS
+TREE_FUNCTIONS = {name: FUNCTIONS[name] for name in ("inverse_dynamics_derivatives", "inverse_dynamics_and_derivatives")}

@@ -17,6 +17,7 @@ v_lin, with gravity turned into the base frame, starts the forward pass.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import sympy as sp
 
@@ -64,6 +65,28 @@ def base_body(robot: Robot) -> Body:
     """A floating base's lumped body in the base frame."""
     m, com, inertia = robot.base_inertial
     return Body(m, sp.ImmutableMatrix(com), sp.ImmutableMatrix(tensor(inertia)))
+
+
+def base_tangent(robot: Robot) -> tuple:
+    """(directions, seeds) of a floating base's tangent space, as Pinocchio differentiates on it:
+    six symbols for delta = (dp, dw) in the LOCAL base frame, q + delta = (p + R dp, quat *
+    (dw / 2, 1)) to first order (pin.integrate), and the derivatives of q's seven base entries
+    along them, {entry: {direction: derivative}} (forward_mode's seeds); ((), {}) on a fixed base.
+    With quat = (u, w), d (quat * (dw / 2, 1)) / d dw_k = ((w e_k + u x e_k) / 2, -u_k / 2): tangent
+    to the unit sphere, so the unit-quaternion form of base_rotation differentiates correctly."""
+    if not robot.floating:
+        return (), {}
+    position = base_symbols(robot)[0]
+    directions = tuple(sp.Symbol(f"delta_{n}", real=True) for n in BASE_VELOCITY)
+    rotation, (x, y, z, w) = base_rotation(position[3:7]), position[3:7]
+    seeds: dict = {position[r]: {directions[c]: rotation[r, c] for c in range(3)} for r in range(3)}
+    u = sp.Matrix([x, y, z])
+    for k in range(3):
+        turn = (w * sp.eye(3)[:, k] + u.cross(sp.eye(3)[:, k])) / 2
+        for r in range(3):
+            seeds.setdefault(position[3 + r], {})[directions[3 + k]] = turn[r]
+        seeds.setdefault(w, {})[directions[3 + k]] = -u[k] / 2
+    return directions, seeds
 
 
 class TreeRecursion(Recursion):
@@ -122,10 +145,12 @@ class TreeRecursion(Recursion):
 
 
 def inverse_dynamics(chain: Chain, robot: Robot, gravity: bool = True, velocity: bool = True,
-                     acceleration: bool = True, friction: bool = True) -> tuple:
+                     acceleration: bool = True, friction: bool = True,
+                     recursion: TreeRecursion | None = None) -> tuple:
     """(recorder, tau): the generalized forces (the base's wrench first on a floating base) for
-    the robot's state, velocities and accelerations left out (zero) where asked."""
-    recursion = TreeRecursion(chain, robot)
+    the robot's state, velocities and accelerations left out (zero) where asked; `recursion` may
+    be one set up by the caller (the derivatives' without Gauss's rotations)."""
+    recursion = recursion or TreeRecursion(chain, robot)
     position, base_v, base_a = base_symbols(robot)
     n = chain.n
     qd = robot.qd if velocity else (0,) * n
@@ -366,7 +391,7 @@ def _momentum(rec, body, velocity, omega, com) -> sp.Matrix:
 
 # -- the generated functions ------------------------------------------------------------------
 
-_CALLS = {"inverse_dynamics": {}, "nonlinear_effects": {"acceleration": False},
+_CALLS: dict[str, dict[str, Any]] = {"inverse_dynamics": {}, "nonlinear_effects": {"acceleration": False},
           "gravity": {"velocity": False, "acceleration": False, "friction": False}}
 
 

@@ -23,7 +23,7 @@ THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic'
 # its own table (FUNCTIONS); this is their union.
 ENGINE: dict = {**customized.FUNCTIONS, **derivatives.FUNCTIONS, **regressor.FUNCTIONS, **articulated.FUNCTIONS}
 # A kinematic tree's (or a floating base's) functions, built by derive.algorithms.tree on its chain
-TREE: dict = dict(tree.FUNCTIONS)
+TREE: dict = {**tree.FUNCTIONS, **derivatives.TREE_FUNCTIONS}
 # Functions registered from outside the shipped modules (`register`): name -> spec(robot) -> FunctionSpec
 EXTRA: dict = {}
 
@@ -101,8 +101,35 @@ def tree_specs(robot: Robot) -> tuple:
         vector("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
                (a["q"], a["qd"]), "h", "N m, N"),
         vector("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N"),
-    ) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot) + (
+    ) + tree_derivative_specs(robot) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot) + (
         (centroidal_spec(robot),) if robot.floating else ())
+
+
+# Pinocchio's computeRNEADerivatives on a free-flyer: q moves along its tangent space, not its NQ entries
+TANGENT = ("On the floating base, d tau / d q is taken as Pinocchio's computeRNEADerivatives takes it, along the "
+           "configuration's tangent space (NV directions, not q's NQ entries): column j < 6 is the derivative along "
+           "delta_j of q + delta = (p + R dp, quat * (dw / 2, 1)) to first order (pin.integrate), delta = (dp, dw) "
+           "in the base frame and R the base's rotation; the joints' columns are d tau / d q_j.")
+
+
+def tree_derivative_specs(robot: Robot) -> tuple:
+    """A tree's inverse dynamics derivatives, as the chain's (derive.algorithms.derivatives builds
+    them, TREE), NV x NV; on a floating base with respect to q's tangent space (TANGENT)."""
+    a, nv = tree_arguments(robot), robot.nv
+    dims = ("NV", "NV") if robot.floating else ("NQ", "NQ")
+    square = f"{nv}x{nv}, row-major, [i, j] = d tau_i / d "
+    tangent = " " + TANGENT if robot.floating else ""
+    outputs = (Output("dtau_dq", None, square + ("delta_j" if robot.floating else "q_j"), dims, (nv, nv)),
+               Output("dtau_dqd", None, square + "qd_j", dims, (nv, nv)))
+    tau = Output("tau", None, "generalized forces (N m, N; the base's force and moment first)", dims[:1], (nv, 1))
+    inputs = (a["q"], a["qd"], a["qdd"])
+    return (
+        FunctionSpec("inverse_dynamics_derivatives", "Partial derivatives of inverse_dynamics with respect to q and "
+                     "qd (d tau / d qdd is M), as Pinocchio's computeRNEADerivatives. Coulomb friction's derivative "
+                     "at qd_j = 0 is taken as 0." + tangent, inputs, outputs),
+        FunctionSpec("inverse_dynamics_and_derivatives", "inverse_dynamics and inverse_dynamics_derivatives in one "
+                     "program, which shares the recursion's intermediates." + tangent, inputs, (tau, *outputs)),
+    )
 
 
 def center_of_mass_specs(robot: Robot) -> tuple:
