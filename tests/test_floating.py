@@ -8,10 +8,12 @@ LOCAL_WORLD_ALIGNED), the centre of mass with its Jacobian and the centroidal mo
 (computeCentroidalMap), the inverse and forward dynamics derivatives (computeRNEADerivatives and
 computeABADerivatives, on the configuration's tangent space; for the double pendulum also against
 central differences of the generated inverse dynamics along q + delta, integrated by hand). The
-double pendulum (as a floating tree) in the fast tier, Solo12 and ANYmal C in the slow one; each
-robot is derived once per run (tests/derivations.py)."""
+double pendulum (as a floating tree) in the fast tier, Solo12, ANYmal C, Go1 and HyQ in the slow
+one (HyQ's dummy base link clamped by the reader, and so in Pinocchio's model too); each robot is
+derived once per run (tests/derivations.py)."""
 import ctypes
 import subprocess
+from xml.etree import ElementTree
 
 import numpy as np
 import pinocchio as pin
@@ -22,12 +24,23 @@ from test_trees import derivative_references, frame_references
 from urdf_robots import urdf_path
 
 import derive.__main__ as cli
+from derive.model import nearest_physical_inertia
+from derive.model.inertia import tensor
 
 DOUBLE_PENDULUM = "double_pendulum_description/urdf/double_pendulum.urdf"  # the fast tier's: derived in seconds
 SOLO12 = "solo_description/robots/solo12.urdf"
 ANYMAL_C = "anymal_c_simple_description/urdf/anymal.urdf"
-ROBOTS = {"double_pendulum": DOUBLE_PENDULUM, "solo12": SOLO12, "anymal_c": ANYMAL_C}
-LEGS = {"solo12": ("FL", "FR", "HL", "HR"), "anymal_c": ("LF", "LH", "RF", "RH")}
+GO1 = "go1_description/urdf/go1.urdf"
+HYQ = "hyq_description/robots/hyq_no_sensors.urdf"
+ROBOTS = {"double_pendulum": DOUBLE_PENDULUM, "solo12": SOLO12, "anymal_c": ANYMAL_C, "go1": GO1, "hyq": HYQ}
+# the default frames, every leaf link a moving joint carries: the feet (and Go1's rotors)
+FRAMES = {"double_pendulum": ("link2",), **{name: tuple(f"{leg}_FOOT" for leg in legs) for name, legs in (
+    ("solo12", ("FL", "FR", "HL", "HR")), ("anymal_c", ("LF", "LH", "RF", "RH")))},
+    "go1": tuple(f"{leg}_{link}" for leg in ("FL", "FR", "RL", "RR") for link in ("foot", "calf_rotor", "thigh_rotor")),
+    "hyq": ("lf_foot", "lh_foot", "rf_foot", "rh_foot")}
+# the root link whose placeholder inertia the reader clamps (derive.readers.urdf's CLAMP_RTOL: HyQ's,
+# by 1.9e-7 of the trunk's largest moment), which Pinocchio's model is given too
+CLAMPED = {"hyq": "base_link"}
 RTOL = 1e-9
 SAMPLES = 4
 
@@ -48,9 +61,11 @@ class Floating:
                         str(library), str(folder / f"{prefix}.c"), "-lm"], check=True)
         self.lib = ctypes.CDLL(str(library))
         self.model = pin.buildModelFromUrdf(str(urdf_path(relative)), pin.JointModelFreeFlyer())
+        if name in CLAMPED:
+            clamp_root_inertia(self.model, urdf_path(relative), CLAMPED[name])
         self.p = {name: 0.0 for name in self.py.PARAM_NAMES}  # no friction or armature: Pinocchio has neither
         self.p["g"] = 9.81
-        self.legs = LEGS.get(name)
+        self.frames = FRAMES[name]
 
     def c(self, name, *inputs, size):
         """prefix_name(p, *inputs, out) of the C, its output (NaN where it wrote nothing) and return value."""
@@ -61,8 +76,21 @@ class Floating:
         return arrays[-1], status
 
 
-@pytest.fixture(scope="module", params=["double_pendulum", pytest.param("solo12", marks=pytest.mark.slow),
-                                        pytest.param("anymal_c", marks=pytest.mark.slow)])
+def clamp_root_inertia(model, path, link) -> None:
+    """Give Pinocchio's free-flyer body the reader's clamp of the root `link`'s inertia (written at
+    the link's origin, unrotated): the nearest physical tensor in place of the file's."""
+    root = ElementTree.parse(path).getroot()
+    assert root.find(f"link[@name='{link}']/inertial/origin") is None  # in the base frame, about its origin
+    inertia = root.find(f"link[@name='{link}']/inertial/inertia")
+    assert inertia is not None
+    written = [float(inertia.attrib[k]) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")]
+    nearest, _ = nearest_physical_inertia(written)
+    change = np.array(tensor(nearest), dtype=float) - np.array(tensor(written), dtype=float)
+    model.inertias[1] = model.inertias[1] + pin.Inertia(0.0, np.zeros(3), change)
+
+
+@pytest.fixture(scope="module", params=["double_pendulum", *(pytest.param(name, marks=pytest.mark.slow)
+                                                             for name in ("solo12", "anymal_c", "go1", "hyq"))])
 def robot(request, derivations, tmp_path_factory):
     name = request.param
     return Floating(name, ROBOTS[name], derivations, tmp_path_factory.mktemp(name))
@@ -133,7 +161,7 @@ def test_generated_python_matches_pinocchios_free_flyer(robot):
 
 def test_generated_frames_center_of_mass_and_centroidal_map_match_pinocchios(robot):
     # the feet by default: every leaf link a moving joint carries
-    assert robot.py.FRAME_NAMES == (tuple(f"{leg}_FOOT" for leg in robot.legs) if robot.legs else ("link2",))
+    assert robot.py.FRAME_NAMES == robot.frames
     nf, nv = robot.py.NF, robot.model.nv
     for name in ("frame_placements", "frame_jacobians"):
         getattr(robot.lib, f"{robot.prefix}_{name}").restype = None

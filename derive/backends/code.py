@@ -215,7 +215,8 @@ def floating_base_doc(robot: Robot) -> str:
             "[linear velocity of the base origin, angular velocity, joint velocities], the base's both in the base "
             "frame (Pinocchio's LOCAL convention; qdd the derivative of these base-frame coordinates), and the "
             "base's generalized force is the wrench [force, moment about the base origin] in the base frame. "
-            "M is NV x NV. "
+            "M is NV x NV. Derivatives with respect to q are along q's tangent space (NV directions, the base's "
+            "a displacement and a rotation vector in the base frame), as Pinocchio's computeRNEADerivatives. "
             f"Gravity is (0, 0, -g) in the world. The joints below are q[7:] and qd[6:].")
 
 
