@@ -392,7 +392,7 @@ def _momentum(rec, body, velocity, omega, com) -> sp.Matrix:
 # -- the generated functions ------------------------------------------------------------------
 
 _CALLS: dict[str, dict[str, Any]] = {"inverse_dynamics": {}, "nonlinear_effects": {"acceleration": False},
-          "gravity": {"velocity": False, "acceleration": False, "friction": False}}
+                                     "gravity": {"velocity": False, "acceleration": False, "friction": False}}
 
 
 def function_candidates(name: str, robot: Robot, chain: Chain) -> list:
