@@ -272,9 +272,11 @@ def integrated(q, delta):
 
 @pytest.mark.parametrize("robot", ["double_pendulum"], indirect=True)
 def test_derivatives_match_central_differences_on_the_tangent_space(robot):
-    # independent of Pinocchio: the generated inverse dynamics at q + h e_j and q - h e_j (integrated by hand)
-    h, nv, py, p = 1e-6, robot.model.nv, robot.py, robot.p
-    for q, v, a in states(robot.model, np.random.default_rng(17)):
+    # independent of Pinocchio: the generated inverse dynamics at q + h e_j and q - h e_j (integrated by
+    # hand), with friction and armature (which Pinocchio's rnea has not), away from qd = 0
+    h, nv, py, rng = 1e-6, robot.model.nv, robot.py, np.random.default_rng(17)
+    p = {name: (value if name == "g" else rng.uniform(0.1, 1.0)) for name, value in robot.p.items()}
+    for q, v, a in states(robot.model, rng):
         by_q = np.array([py.inverse_dynamics(integrated(q, h * e), v, a, p) - py.inverse_dynamics(integrated(q, -h * e), v, a, p)
                          for e in np.eye(nv)]).T / (2 * h)
         by_v = np.array([py.inverse_dynamics(q, v + h * e, a, p) - py.inverse_dynamics(q, v - h * e, a, p)
