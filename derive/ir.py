@@ -361,6 +361,10 @@ class BaseParameters:
             values = (m, *(m * c), *entries(about_origin(inertia, m, c)), sp.sympify(link.fv), sp.sympify(link.fc),
                       sp.sympify(link.Ia))
             subs.update(zip(self.standard[i * NSL:(i + 1) * NSL], values))
+        if robot.base_inertial:  # a floating base's body: M0 ... ZZ0 after the links' (about the base origin)
+            m, c, inertia = (sp.sympify(robot.base_inertial[0]), sp.Matrix([sp.sympify(x) for x in robot.base_inertial[1]]),
+                             tensor([sp.sympify(v) for v in robot.base_inertial[2]]))
+            subs.update(zip(self.standard[robot.n * NSL:], (m, *(m * c), *entries(about_origin(inertia, m, c)))))
         return tuple(sp.expand(b.xreplace(subs)) for b in self.beta)
 
 

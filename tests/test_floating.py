@@ -20,7 +20,7 @@ import pinocchio as pin
 import pytest
 from generated_code import DOUBLE_P, find_tool, import_module_from
 from test_derivatives import c_outputs
-from test_trees import derivative_references, frame_references
+from test_trees import check_regressor, derivative_references, frame_references
 from urdf_robots import urdf_path
 
 import derive.__main__ as cli
@@ -250,6 +250,22 @@ def test_generated_derivatives_match_pinocchios_on_the_tangent_space(robot):
         assert_close({**{k: x.reshape(nv, nv) for k, x in square.items()}, "tau": c_tau}, ref)
         assert_close({"dtau_dq": c_dq_one.reshape(nv, nv), "dtau_dqd": c_dqd_one.reshape(nv, nv)}, ref)
         assert np.all(dq[:, :3] == 0)  # inverse dynamics is the same at every base position, exactly
+
+
+@pytest.mark.parametrize("robot", ["double_pendulum", pytest.param("solo12", marks=pytest.mark.slow)], indirect=True)
+def test_generated_regressor_spans_pinocchios_joint_torque_regressor(robot):
+    # the base wrench's six rows first; random unit quaternions; the C's Y against the Python's
+    nv, nb = robot.model.nv, robot.py.NB
+
+    def c_regressor(q, v, a, p):
+        pv = np.array([p[n] for n in robot.py.PARAM_NAMES])
+        return c_outputs(robot.lib, f"{robot.prefix}_regressor", (pv, q, v, a), (nv * nb,))[0].reshape(nv, nb)
+
+    sampled = states(robot.model, np.random.default_rng(21), 3 * (10 * robot.model.njoints + 3 * nv) // nv + 5)
+    check_regressor(robot.py, robot.model, robot.p, sampled, c_regressor)
+    pv = np.array([robot.p[n] for n in robot.py.PARAM_NAMES])
+    beta, = c_outputs(robot.lib, f"{robot.prefix}_base_parameters", (pv,), (nb,))
+    assert_close({"base": beta}, {"base": robot.py.base_parameters(robot.p)})
 
 
 def quaternion_product(a, b):

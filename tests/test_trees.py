@@ -12,6 +12,7 @@ import pinocchio as pin
 import pytest
 import sympy as sp
 from generated_code import find_tool
+from test_base_parameters import numerical_rank
 from test_derivatives import c_outputs
 from urdf_robots import configuration, urdf_path
 
@@ -146,6 +147,54 @@ def check_fixed_base(relative, lock, tmp_path, samples=4):
                      frame_references(model, configuration(model, q), gen.FRAME_NAMES))
 
 
+def pinocchio_regressor(model, q, v, a) -> np.ndarray:
+    """Pinocchio's computeJointTorqueRegressor (nv x 10 per body: its dynamic parameters m, m c and I
+    about the joint frame, pin.Inertia.toDynamicParameters) with each joint's friction and armature
+    columns (v_j, sign(v_j), a_j on its own row, as inverse_dynamics adds them); times the model's
+    dynamic parameters its rigid-body part is rnea (checked)."""
+    y = pin.computeJointTorqueRegressor(model, model.createData(), q, v, a).copy()
+    phi = np.concatenate([model.inertias[i].toDynamicParameters() for i in range(1, model.njoints)])
+    tau = pin.rnea(model, model.createData(), q, v, a)
+    np.testing.assert_allclose(y @ phi, tau, rtol=0, atol=RTOL * max(1.0, float(np.max(np.abs(tau)))))
+    k = 6 if model.joints[1].nv == 6 else 0  # a free-flyer's six rows have no friction
+    joints = [np.zeros((model.nv, 3)) for _ in range(k, model.nv)]
+    for j, column in zip(range(k, model.nv), joints):
+        column[j] = v[j], np.sign(v[j]), a[j]
+    return np.hstack([y, *joints])
+
+
+def random_friction(p, rng) -> dict:
+    """p with random viscous and Coulomb friction and armature (which Pinocchio's references leave out)."""
+    return {name: (rng.uniform(0.1, 1.0) if name[:2] in ("fv", "fc", "Ia") else value) for name, value in p.items()}
+
+
+def check_regressor(gen, model, p, sampled, c_regressor=None) -> None:
+    """The generated base regressor and base parameters: regressor @ base_parameters is
+    inverse_dynamics (random friction, in Python and, with `c_regressor` (q, v, a, p) -> Y, in C),
+    and the columns span Pinocchio's regressor's space (pinocchio_regressor), of rank NB: the rank
+    of [Y, Y_pin] stacked over the states `sampled` [(q, v, a)] is Y_pin's, which is NB and Y's."""
+    rng = np.random.default_rng(17)
+    p = random_friction(p, rng)
+    nv, nb = model.nv, gen.NB
+    ours, theirs = [], []
+    for q, v, a in sampled:
+        y = gen.regressor(q, v, a, p)
+        assert y.shape == (nv, nb)
+        assert_close({"tau": y @ gen.base_parameters(p)}, {"tau": gen.inverse_dynamics(q, v, a, p)})
+        if c_regressor is not None:
+            assert_close({"Y": c_regressor(q, v, a, p)}, {"Y": y})
+        ours.append(y)
+        theirs.append(pinocchio_regressor(model, q if len(q) == model.nq else configuration(model, q), v, a))
+    y_ours, y_pin = np.vstack(ours), np.vstack(theirs)
+    assert numerical_rank(y_pin) == nb == numerical_rank(y_ours) == numerical_rank(np.hstack([y_ours, y_pin]))
+
+
+def regressor_states(model, rng, nb) -> list:
+    """Random (q, v, a) on the fixed base, enough for a rank of nb (three times the rows needed)."""
+    return [(rng.uniform(-np.pi, np.pi, model.nv), rng.normal(size=model.nv), rng.normal(size=model.nv))
+            for _ in range(3 * nb // model.nv + 5)]
+
+
 def generated_derivatives(gen, q, v, a, p) -> dict:
     """The generated Python's inverse and forward dynamics derivatives, keyed as derivative_references."""
     dq, dqd = gen.inverse_dynamics_derivatives(q, v, a, p)
@@ -156,6 +205,13 @@ def generated_derivatives(gen, q, v, a, p) -> dict:
 
 def test_solo12_fixed_base_generated_python_matches_pinocchio(tmp_path):
     check_fixed_base(SOLO12, [], tmp_path)
+
+
+@pytest.mark.slow
+def test_solo12_fixed_base_regressor_spans_pinocchios(tmp_path):
+    description = load_urdf(urdf_path(SOLO12), tree=True, name="tree_robot")
+    gen, model = generated_python(description, tmp_path), pinocchio_model(SOLO12)
+    check_regressor(gen, model, parameters(description.robot), regressor_states(model, np.random.default_rng(9), gen.NB))
 
 
 @pytest.mark.slow

@@ -365,13 +365,21 @@ def _numeric(reg: _Regressor) -> tuple:
     values = {s: float(rng.uniform(5, 15)) for s in others}
     n, ns = robot.n, robot.n * NSL
     a = _stacked(reg, [_float_states(robot, rng) for _ in range(3 * ns // n + 10)], values)
+    return greedy_columns(a, priority(n))
+
+
+def greedy_columns(a: np.ndarray, order: Sequence[int]) -> tuple:
+    """(independent, dependent, X as sympy rows) of a stacked float regressor `a` (rows: samples,
+    columns: standard parameters): Gautier's numerical method, the greedy selection of the module
+    docstring in `order` with the float fallback's tolerances, X by least squares."""
+    ns = a.shape[1]
     norms = np.linalg.norm(a, axis=0)
     # a column of rounding noise (cos(pi/2) = 6e-17 where 0 is meant) is a zero column, not a direction
     norms[norms <= ZERO_COLUMN * norms.max()] = 0.0
     scaled = a / np.where(norms > 0, norms, 1.0) * (norms > 0)
     basis: list = []
     kept = []
-    for c in priority(n):
+    for c in order:
         v = scaled[:, c].copy()
         for _ in range(2):  # Gram-Schmidt, twice (reorthogonalisation)
             for b in basis:
@@ -405,7 +413,12 @@ def base_parameters(robot: Robot) -> BaseParameters:
     reg = _regressor_program(robot)
     exact = not reg.float_rotation
     independent, dependent, x = (_exact if exact else _numeric)(reg)
-    standard = standard_symbols(robot.n)
+    return assembled(standard_symbols(robot.n), independent, dependent, x, exact)
+
+
+def assembled(standard: tuple, independent, dependent, x, exact: bool) -> BaseParameters:
+    """The BaseParameters of the selection (independent, dependent, X) over the symbols `standard`:
+    beta_k = phi_{independent[k]} + sum_j X_kj phi_{dependent[j]}."""
     beta, names = [], []
     for k, c in enumerate(independent):
         terms = [coef * standard[d] for coef, d in zip(x[k], dependent) if coef != 0]

@@ -91,12 +91,14 @@ def base_tangent(robot: Robot) -> tuple:
 
 class TreeRecursion(Recursion):
     """Newton-Euler over a tree (`chain.parents`), recorded as the chain's; on a floating base the
-    base body is `bodies[n]` and `base_load` holds its wrench after `backward`."""
+    base body is `bodies[n]` and `base_load` holds its wrench after `backward`. `bodies` (barycentric
+    forms, the base's last) replaces the model's: the regressor's standard parameters as symbols."""
 
-    def __init__(self, chain: Chain, robot: Robot, recorder: Recorder | None = None):
-        bodies = tuple(body_form(b, True) for b in chain.bodies)
-        if robot.floating:
-            bodies += (body_form(base_body(robot), True),)
+    def __init__(self, chain: Chain, robot: Robot, recorder: Recorder | None = None, bodies: tuple = ()):
+        if not bodies:
+            bodies = tuple(body_form(b, True) for b in chain.bodies)
+            if robot.floating:
+                bodies += (body_form(base_body(robot), True),)
         super().__init__(chain, robot, recorder, barycentric=True, bodies=bodies)
         self.base_load: tuple | None = None
         self.base_motion: LinkMotion | None = None

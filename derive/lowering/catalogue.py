@@ -23,7 +23,7 @@ THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic'
 # its own table (FUNCTIONS); this is their union.
 ENGINE: dict = {**customized.FUNCTIONS, **derivatives.FUNCTIONS, **regressor.FUNCTIONS, **articulated.FUNCTIONS}
 # A kinematic tree's (or a floating base's) functions, built by derive.algorithms.tree on its chain
-TREE: dict = {**tree.FUNCTIONS, **derivatives.TREE_FUNCTIONS}
+TREE: dict = {**tree.FUNCTIONS, **derivatives.TREE_FUNCTIONS, **regressor.TREE_FUNCTIONS}
 # Functions registered from outside the shipped modules (`register`): name -> spec(robot) -> FunctionSpec
 EXTRA: dict = {}
 
@@ -102,7 +102,7 @@ def tree_specs(robot: Robot) -> tuple:
                (a["q"], a["qd"]), "h", "N m, N"),
         vector("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N"),
     ) + tree_derivative_specs(robot) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot) + (
-        (centroidal_spec(robot),) if robot.floating else ())
+        (centroidal_spec(robot),) if robot.floating else ()) + identification_specs(robot)
 
 
 # Pinocchio's computeRNEADerivatives on a free-flyer: q moves along its tangent space, not its NQ entries
@@ -221,15 +221,17 @@ def function_specs(robot: Robot) -> tuple:
 
 def identification_specs(robot: Robot) -> tuple:
     """The base regressor and the base parameters (derive.algorithms.regressor and base_parameters):
-    tau = regressor(q, qd, qdd) base_parameters(p), for every parameter value."""
-    a, n = arguments(robot), robot.n
+    tau = regressor(q, qd, qdd) base_parameters(p), for every parameter value. A tree's has NV rows
+    (a floating base's wrench first) and its base parameters are numeric (`tree_base_parameters`)."""
+    a, n = (tree_arguments(robot), robot.nv) if robot.is_tree else (arguments(robot), robot.n)
     base = robot_base_parameters(robot)
     if base is None:  # float rotations with symbolic lengths: no base parameters, so no regressor
         return ()
     return (
         FunctionSpec("regressor", "Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only "
                      "the geometric and gravity entries.", (a["q"], a["qd"], a["qdd"]),
-                     (Output("Y", None, f"{n}x{base.nb}, row-major, column k for base parameter k", ("NQ", "NB"),
+                     (Output("Y", None, f"{n}x{base.nb}, row-major, column k for base parameter k",
+                             ("NV" if robot.floating else "NQ", "NB"),
                              (n, base.nb)),)),
         FunctionSpec("base_parameters", "The minimal identifiable combinations beta of the standard parameters "
                      "(BASE_PARAM_NAMES), from the parameter vector.", (),
