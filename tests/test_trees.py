@@ -19,6 +19,7 @@ from urdf_robots import configuration, urdf_path
 from derive import backends
 from derive.algorithms import tree
 from derive.algorithms.customized import customizable_chain
+from derive.algorithms.regressor import robot_base_parameters
 from derive.app import Stages, derive_robot
 from derive.lowering.catalogue import tree_arguments
 from derive.model import ModelError
@@ -315,3 +316,10 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
     names = ("frame_placements", "J_local", "J_world", "center_of_mass", "center_of_mass_jacobian")
     assert_close(dict(zip(names, frames)),
                  frame_references(model, configuration(model, q), [name for name, _, _ in description.robot.frames]))
+    # the base regressor, with random friction and armature: Y base_parameters(p) = inverse_dynamics
+    p = np.array([random_friction(parameters(description.robot), rng)[s.name] for s in description.robot.parameters])
+    nb = robot_base_parameters(description.robot).nb
+    y, beta, tau = c_outputs(lib, "tree_robot_regressor", (p, q, v, a), (nv * nb,))[0], \
+        c_outputs(lib, "tree_robot_base_parameters", (p,), (nb,))[0], \
+        c_outputs(lib, "tree_robot_inverse_dynamics", (p, q, v, a), (nv,))[0]
+    assert_close({"tau": y.reshape(nv, nb) @ beta}, {"tau": tau})
