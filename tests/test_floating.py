@@ -7,7 +7,9 @@ and computeMinverse, the feet's poses and Jacobians (oMf, getFrameJacobian LOCAL
 LOCAL_WORLD_ALIGNED), the centre of mass with its Jacobian and the centroidal momentum matrix
 (computeCentroidalMap), the inverse and forward dynamics derivatives (computeRNEADerivatives and
 computeABADerivatives, on the configuration's tangent space; for the double pendulum also against
-central differences of the generated inverse dynamics along q + delta, integrated by hand). The
+central differences of the generated inverse dynamics along q + delta, integrated by hand), the
+base regressor (regressor @ base_parameters = inverse_dynamics, its columns spanning
+computeJointTorqueRegressor's space of rank NB; test_trees' check_regressor). The
 double pendulum (as a floating tree) in the fast tier, Solo12, ANYmal C, Go1 and HyQ in the slow
 one (HyQ's dummy base link clamped by the reader, and so in Pinocchio's model too); each robot is
 derived once per run (tests/derivations.py)."""

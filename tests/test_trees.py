@@ -1,7 +1,8 @@
 """Kinematic trees and floating bases (derive.algorithms.tree, derive.readers.urdf's `tree`) against
 Pinocchio built from the same URDF: the joints' numbering and parents, and the generated Python's
 inverse dynamics, mass matrix, nonlinear effects, gravity and their derivatives
-(computeRNEADerivatives, computeABADerivatives) at random states (1e-9 relative); on a floating
+(computeRNEADerivatives, computeABADerivatives) at random states (1e-9 relative), the base regressor
+against computeJointTorqueRegressor (`check_regressor`); on a floating
 base (Pinocchio's free-flyer) the recorded programs themselves, at random unit quaternions."""
 import ctypes
 import importlib.util
