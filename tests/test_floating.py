@@ -10,7 +10,7 @@ computeABADerivatives, on the configuration's tangent space; for the double pend
 central differences of the generated inverse dynamics along q + delta, integrated by hand), the
 base regressor (regressor @ base_parameters = inverse_dynamics, its columns spanning
 computeJointTorqueRegressor's space of rank NB; test_trees' check_regressor). The
-double pendulum (as a floating tree) in the fast tier, Solo12, ANYmal C, Go1 and HyQ in the slow
+double pendulum (as a floating tree) in the fast tier, Solo12, ANYmal C, Go1, HyQ and TALOS in the slow
 one (HyQ's dummy base link clamped by the reader, and so in Pinocchio's model too); each robot is
 derived once per run (tests/derivations.py)."""
 import ctypes
@@ -34,12 +34,19 @@ SOLO12 = "solo_description/robots/solo12.urdf"
 ANYMAL_C = "anymal_c_simple_description/urdf/anymal.urdf"
 GO1 = "go1_description/urdf/go1.urdf"
 HYQ = "hyq_description/robots/hyq_no_sensors.urdf"
-ROBOTS = {"double_pendulum": DOUBLE_PENDULUM, "solo12": SOLO12, "anymal_c": ANYMAL_C, "go1": GO1, "hyq": HYQ}
+TALOS = "talos_data/robots/talos_reduced.urdf"  # 32 joints (the grippers' mimic joints are fixed in it)
+ROBOTS = {"double_pendulum": DOUBLE_PENDULUM, "solo12": SOLO12, "anymal_c": ANYMAL_C, "go1": GO1, "hyq": HYQ,
+          "talos": TALOS}
 # the default frames, every leaf link a moving joint carries: the feet (and Go1's rotors)
 FRAMES = {"double_pendulum": ("link2",), **{name: tuple(f"{leg}_FOOT" for leg in legs) for name, legs in (
     ("solo12", ("FL", "FR", "HL", "HR")), ("anymal_c", ("LF", "LH", "RF", "RH")))},
     "go1": tuple(f"{leg}_{link}" for leg in ("FL", "FR", "RL", "RR") for link in ("foot", "calf_rotor", "thigh_rotor")),
-    "hyq": ("lf_foot", "lh_foot", "rf_foot", "rh_foot")}
+    "hyq": ("lf_foot", "lh_foot", "rf_foot", "rh_foot"),
+    # the URDF's 16 leaf links below a moving joint, in the joints' depth-first order: soles, grippers, head, imu
+    "talos": ("left_sole_link", "right_sole_link",
+              *(f"gripper_{side}_{link}_link" for side in ("left", "right") for link in (
+                  "fingertip_1", "fingertip_2", "fingertip_3", "motor_double", "motor_single")),
+              "rgbd_depth_optical_frame", "rgbd_optical_frame", "rgbd_rgb_optical_frame", "imu_link")}
 # the root link whose placeholder inertia the reader clamps (derive.readers.urdf's CLAMP_RTOL: HyQ's,
 # by 1.9e-7 of the trunk's largest moment), which Pinocchio's model is given too
 CLAMPED = {"hyq": "base_link"}
@@ -92,7 +99,7 @@ def clamp_root_inertia(model, path, link) -> None:
 
 
 @pytest.fixture(scope="module", params=["double_pendulum", *(pytest.param(name, marks=pytest.mark.slow)
-                                                             for name in ("solo12", "anymal_c", "go1", "hyq"))])
+                                                             for name in ("solo12", "anymal_c", "go1", "hyq", "talos"))])
 def robot(request, derivations, tmp_path_factory):
     name = request.param
     return Floating(name, ROBOTS[name], derivations, tmp_path_factory.mktemp(name))
@@ -254,7 +261,8 @@ def test_generated_derivatives_match_pinocchios_on_the_tangent_space(robot):
         assert np.all(dq[:, :3] == 0)  # inverse dynamics is the same at every base position, exactly
 
 
-@pytest.mark.parametrize("robot", ["double_pendulum", pytest.param("solo12", marks=pytest.mark.slow)], indirect=True)
+@pytest.mark.parametrize("robot", ["double_pendulum", *(pytest.param(name, marks=pytest.mark.slow)
+                                                      for name in ("solo12", "talos"))], indirect=True)
 def test_generated_regressor_spans_pinocchios_joint_torque_regressor(robot):
     # the base wrench's six rows first; random unit quaternions; the C's Y against the Python's
     nv, nb = robot.model.nv, robot.py.NB

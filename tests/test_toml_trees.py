@@ -10,7 +10,7 @@ import importlib.util
 import numpy as np
 import pinocchio as pin
 import pytest
-from test_trees import derivative_references
+from test_trees import check_regressor, derivative_references, regressor_states
 
 from derive import backends
 from derive.app import Stages, derive_robot
@@ -127,3 +127,11 @@ def test_bad_parents_are_refused_naming_the_file_link_and_field(tmp_path, parent
     path.write_text(text)
     with pytest.raises(ModelError, match=message):
         load(path)
+
+
+def test_the_toml_trees_regressor_spans_pinocchios(ytree):
+    # a prismatic branch beside a revolute one: the tree's base regressor against computeJointTorqueRegressor
+    _, gen, model = ytree
+    p = {name: 0.0 for name in gen.PARAM_NAMES}
+    p["g"] = 9.81
+    check_regressor(gen, model, p, regressor_states(model, np.random.default_rng(31), gen.NB))
