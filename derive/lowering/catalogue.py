@@ -219,6 +219,11 @@ def function_specs(robot: Robot) -> tuple:
          if customized.customizable_chain(robot) is not None else ())
 
 
+# a floating base's regressor: its rows and the base body's standard parameters (derive.algorithms.regressor)
+FLOATING_REGRESSOR = (" The base's wrench (force, moment in the base frame) is rows 0-5; the base body's standard "
+                      "parameters M0, MX0, ..., ZZ0 are in the base frame about its origin (Khalil's link 0).")
+
+
 def identification_specs(robot: Robot) -> tuple:
     """The base regressor and the base parameters (derive.algorithms.regressor and base_parameters):
     tau = regressor(q, qd, qdd) base_parameters(p), for every parameter value. A tree's has NV rows
@@ -229,7 +234,8 @@ def identification_specs(robot: Robot) -> tuple:
         return ()
     return (
         FunctionSpec("regressor", "Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only "
-                     "the geometric and gravity entries.", (a["q"], a["qd"], a["qdd"]),
+                     "the geometric and gravity entries." + (FLOATING_REGRESSOR if robot.floating else ""),
+                     (a["q"], a["qd"], a["qdd"]),
                      (Output("Y", None, f"{n}x{base.nb}, row-major, column k for base parameter k",
                              ("NV" if robot.floating else "NQ", "NB"),
                              (n, base.nb)),)),
