@@ -196,7 +196,7 @@ def tree_samples(robot: Robot, rng: np.random.Generator, count: int) -> dict:
         angle = rng.uniform(-np.pi, np.pi, count)
         if link.joint == REVOLUTE and link.q in trig:
             values[trig[link.q][0]], values[trig[link.q][1]] = np.cos(angle), np.sin(angle)
-        values[link.q] = angle
+        values[link.q] = angle  # a prismatic joint's slide too: the regressor is polynomial in it
     for qd, qdd in zip(robot.qd, robot.qdd):
         values[qd], values[qdd] = rng.standard_normal(count), rng.standard_normal(count)
         values[sp.sign(qd)] = np.sign(values[qd])
