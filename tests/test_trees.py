@@ -1,7 +1,9 @@
 """Kinematic trees and floating bases (derive.algorithms.tree, derive.readers.urdf's `tree`) against
 Pinocchio built from the same URDF: the joints' numbering and parents, and the generated Python's
-inverse dynamics, mass matrix, nonlinear effects and gravity at random states (1e-9 relative); on a
-floating base (Pinocchio's free-flyer) the recorded programs themselves, at random unit quaternions."""
+inverse dynamics, mass matrix, nonlinear effects, gravity and their derivatives
+(computeRNEADerivatives, computeABADerivatives) at random states (1e-9 relative), the base regressor
+against computeJointTorqueRegressor (`check_regressor`); on a floating
+base (Pinocchio's free-flyer) the recorded programs themselves, at random unit quaternions."""
 import ctypes
 import importlib.util
 import subprocess
@@ -11,11 +13,14 @@ import pinocchio as pin
 import pytest
 import sympy as sp
 from generated_code import find_tool
+from test_base_parameters import numerical_rank
+from test_derivatives import c_outputs
 from urdf_robots import configuration, urdf_path
 
 from derive import backends
 from derive.algorithms import tree
 from derive.algorithms.customized import customizable_chain
+from derive.algorithms.regressor import robot_base_parameters
 from derive.app import Stages, derive_robot
 from derive.lowering.catalogue import tree_arguments
 from derive.model import ModelError
@@ -90,6 +95,17 @@ def references(model, q, v, a) -> dict:
             "gravity": pin.computeGeneralizedGravity(model, data, q).copy()}
 
 
+def derivative_references(model, q, v, a) -> dict:
+    """Pinocchio's computeRNEADerivatives (dtau_dq, dtau_dqd; on a free-flyer along the tangent
+    space), rnea, and computeABADerivatives at that tau (dqdd_dq, dqdd_dqd, minv mirrored)."""
+    data = model.createData()  # kept: the results are views into it
+    pin.computeRNEADerivatives(model, data, q, v, a)
+    dq, dv, tau = data.dtau_dq.copy(), data.dtau_dv.copy(), pin.rnea(model, model.createData(), q, v, a).copy()
+    pin.computeABADerivatives(model, data, q, v, tau)
+    return {"dtau_dq": dq, "dtau_dqd": dv, "tau": tau, "dqdd_dq": data.ddq_dq.copy(),
+            "dqdd_dqd": data.ddq_dv.copy(), "minv": np.triu(data.Minv) + np.triu(data.Minv, 1).T}
+
+
 def frame_references(model, q, names) -> dict:
     """Pinocchio's oMf and getFrameJacobian (LOCAL, LOCAL_WORLD_ALIGNED) of the frames `names`."""
     data = model.createData()
@@ -125,6 +141,7 @@ def check_fixed_base(relative, lock, tmp_path, samples=4):
         got = {"inverse_dynamics": gen.inverse_dynamics(q, v, a, p), "mass_matrix": gen.mass_matrix(q, p),
                "nonlinear_effects": gen.nonlinear_effects(q, v, p), "gravity": gen.gravity(q, p)}
         assert_close(got, references(model, configuration(model, q), v, a))
+        assert_close(generated_derivatives(gen, q, v, a, p), derivative_references(model, configuration(model, q), v, a))
         local, world = gen.frame_jacobians(q, p)
         assert_close({"frame_placements": gen.frame_placements(q, p), "J_local": local, "J_world": world,
                       "center_of_mass": gen.center_of_mass(q, p),
@@ -132,8 +149,71 @@ def check_fixed_base(relative, lock, tmp_path, samples=4):
                      frame_references(model, configuration(model, q), gen.FRAME_NAMES))
 
 
+def pinocchio_regressor(model, q, v, a) -> np.ndarray:
+    """Pinocchio's computeJointTorqueRegressor (nv x 10 per body: its dynamic parameters m, m c and I
+    about the joint frame, pin.Inertia.toDynamicParameters) with each joint's friction and armature
+    columns (v_j, sign(v_j), a_j on its own row, as inverse_dynamics adds them); times the model's
+    dynamic parameters its rigid-body part is rnea (checked)."""
+    y = pin.computeJointTorqueRegressor(model, model.createData(), q, v, a).copy()
+    phi = np.concatenate([model.inertias[i].toDynamicParameters() for i in range(1, model.njoints)])
+    tau = pin.rnea(model, model.createData(), q, v, a)
+    np.testing.assert_allclose(y @ phi, tau, rtol=0, atol=RTOL * max(1.0, float(np.max(np.abs(tau)))))
+    k = 6 if model.joints[1].nv == 6 else 0  # a free-flyer's six rows have no friction
+    joints = [np.zeros((model.nv, 3)) for _ in range(k, model.nv)]
+    for j, column in zip(range(k, model.nv), joints):
+        column[j] = v[j], np.sign(v[j]), a[j]
+    return np.hstack([y, *joints])
+
+
+def random_friction(p, rng) -> dict:
+    """p with random viscous and Coulomb friction and armature (which Pinocchio's references leave out)."""
+    return {name: (rng.uniform(0.1, 1.0) if name[:2] in ("fv", "fc", "Ia") else value) for name, value in p.items()}
+
+
+def check_regressor(gen, model, p, sampled, c_regressor=None) -> None:
+    """The generated base regressor and base parameters: regressor @ base_parameters is
+    inverse_dynamics (random friction, in Python and, with `c_regressor` (q, v, a, p) -> Y, in C),
+    and the columns span Pinocchio's regressor's space (pinocchio_regressor), of rank NB: the rank
+    of [Y, Y_pin] stacked over the states `sampled` [(q, v, a)] is Y_pin's, which is NB and Y's."""
+    rng = np.random.default_rng(17)
+    p = random_friction(p, rng)
+    nv, nb = model.nv, gen.NB
+    ours, theirs = [], []
+    for q, v, a in sampled:
+        y = gen.regressor(q, v, a, p)
+        assert y.shape == (nv, nb)
+        assert_close({"tau": y @ gen.base_parameters(p)}, {"tau": gen.inverse_dynamics(q, v, a, p)})
+        if c_regressor is not None:
+            assert_close({"Y": c_regressor(q, v, a, p)}, {"Y": y})
+        ours.append(y)
+        theirs.append(pinocchio_regressor(model, q if len(q) == model.nq else configuration(model, q), v, a))
+    y_ours, y_pin = np.vstack(ours), np.vstack(theirs)
+    assert numerical_rank(y_pin) == nb == numerical_rank(y_ours) == numerical_rank(np.hstack([y_ours, y_pin]))
+
+
+def regressor_states(model, rng, nb) -> list:
+    """Random (q, v, a) on the fixed base, enough for a rank of nb (three times the rows needed)."""
+    return [(rng.uniform(-np.pi, np.pi, model.nv), rng.normal(size=model.nv), rng.normal(size=model.nv))
+            for _ in range(3 * nb // model.nv + 5)]
+
+
+def generated_derivatives(gen, q, v, a, p) -> dict:
+    """The generated Python's inverse and forward dynamics derivatives, keyed as derivative_references."""
+    dq, dqd = gen.inverse_dynamics_derivatives(q, v, a, p)
+    tau = gen.inverse_dynamics(q, v, a, p)
+    fq, fv, minv = gen.forward_dynamics_derivatives(q, v, tau, p)
+    return {"dtau_dq": dq, "dtau_dqd": dqd, "tau": tau, "dqdd_dq": fq, "dqdd_dqd": fv, "minv": minv}
+
+
 def test_solo12_fixed_base_generated_python_matches_pinocchio(tmp_path):
     check_fixed_base(SOLO12, [], tmp_path)
+
+
+@pytest.mark.slow
+def test_solo12_fixed_base_regressor_spans_pinocchios(tmp_path):
+    description = load_urdf(urdf_path(SOLO12), tree=True, name="tree_robot")
+    gen, model = generated_python(description, tmp_path), pinocchio_model(SOLO12)
+    check_regressor(gen, model, parameters(description.robot), regressor_states(model, np.random.default_rng(9), gen.NB))
 
 
 @pytest.mark.slow
@@ -222,6 +302,10 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
     assert_close({"forward_dynamics": solved["forward_dynamics"],
                   "mass_matrix_inverse": solved["mass_matrix_inverse"].reshape(model.nv, model.nv)},
                  {"forward_dynamics": a, "mass_matrix_inverse": np.linalg.inv(ref["mass_matrix"])})
+    dq, dqd = c_outputs(lib, "tree_robot_inverse_dynamics_derivatives", (p, q, v, a), (model.nv ** 2,) * 2)
+    want = derivative_references(model, configuration(model, q), v, a)
+    assert_close({"dtau_dq": dq.reshape(model.nv, model.nv), "dtau_dqd": dqd.reshape(model.nv, model.nv)},
+                 {k: want[k] for k in ("dtau_dq", "dtau_dqd")})
     nf, nv = len(description.robot.frames), model.nv
     shapes = ((nf, 4, 4), (nf, 6, nv), (nf, 6, nv), (3,), (3, nv))
     frames = [np.full(shape, np.nan) for shape in shapes]
@@ -233,3 +317,10 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
     names = ("frame_placements", "J_local", "J_world", "center_of_mass", "center_of_mass_jacobian")
     assert_close(dict(zip(names, frames)),
                  frame_references(model, configuration(model, q), [name for name, _, _ in description.robot.frames]))
+    # the base regressor, with random friction and armature: Y base_parameters(p) = inverse_dynamics
+    p = np.array([random_friction(parameters(description.robot), rng)[s.name] for s in description.robot.parameters])
+    nb = robot_base_parameters(description.robot).nb
+    y, beta, tau = c_outputs(lib, "tree_robot_regressor", (p, q, v, a), (nv * nb,))[0], \
+        c_outputs(lib, "tree_robot_base_parameters", (p,), (nb,))[0], \
+        c_outputs(lib, "tree_robot_inverse_dynamics", (p, q, v, a), (nv,))[0]
+    assert_close({"tau": y.reshape(nv, nb) @ beta}, {"tau": tau})

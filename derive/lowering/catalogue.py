@@ -23,7 +23,7 @@ THOROUGH_JOINTS = 4  # up to this many joints, CSE also tries its slower 'basic'
 # its own table (FUNCTIONS); this is their union.
 ENGINE: dict = {**customized.FUNCTIONS, **derivatives.FUNCTIONS, **regressor.FUNCTIONS, **articulated.FUNCTIONS}
 # A kinematic tree's (or a floating base's) functions, built by derive.algorithms.tree on its chain
-TREE: dict = dict(tree.FUNCTIONS)
+TREE: dict = {**tree.FUNCTIONS, **derivatives.TREE_FUNCTIONS, **regressor.TREE_FUNCTIONS}
 # Functions registered from outside the shipped modules (`register`): name -> spec(robot) -> FunctionSpec
 EXTRA: dict = {}
 
@@ -101,8 +101,35 @@ def tree_specs(robot: Robot) -> tuple:
         vector("nonlinear_effects", "Bias forces h = c(q, qd) + g(q) + friction(qd) = tau at qdd = 0.",
                (a["q"], a["qd"]), "h", "N m, N"),
         vector("gravity", "Gravity forces g(q) = tau(q, 0, 0) without friction.", (a["q"],), "tau_g", "N m, N"),
-    ) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot) + (
-        (centroidal_spec(robot),) if robot.floating else ())
+    ) + tree_derivative_specs(robot) + (frame_specs(robot) if robot.frames else ()) + center_of_mass_specs(robot) + (
+        (centroidal_spec(robot),) if robot.floating else ()) + identification_specs(robot)
+
+
+# Pinocchio's computeRNEADerivatives on a free-flyer: q moves along its tangent space, not its NQ entries
+TANGENT = ("On the floating base, d tau / d q is taken as Pinocchio's computeRNEADerivatives takes it, along the "
+           "configuration's tangent space (NV directions, not q's NQ entries): column j < 6 is the derivative along "
+           "delta_j of q + delta = (p + R dp, quat * (dw / 2, 1)) to first order (pin.integrate), delta = (dp, dw) "
+           "in the base frame and R the base's rotation; the joints' columns are d tau / d q_j.")
+
+
+def tree_derivative_specs(robot: Robot) -> tuple:
+    """A tree's inverse dynamics derivatives, as the chain's (derive.algorithms.derivatives builds
+    them, TREE), NV x NV; on a floating base with respect to q's tangent space (TANGENT)."""
+    a, nv = tree_arguments(robot), robot.nv
+    dims = ("NV", "NV") if robot.floating else ("NQ", "NQ")
+    square = f"{nv}x{nv}, row-major, [i, j] = d tau_i / d "
+    tangent = " " + TANGENT if robot.floating else ""
+    outputs = (Output("dtau_dq", None, square + ("delta_j" if robot.floating else "q_j"), dims, (nv, nv)),
+               Output("dtau_dqd", None, square + "qd_j", dims, (nv, nv)))
+    tau = Output("tau", None, "generalized forces (N m, N; the base's force and moment first)", dims[:1], (nv, 1))
+    inputs = (a["q"], a["qd"], a["qdd"])
+    return (
+        FunctionSpec("inverse_dynamics_derivatives", "Partial derivatives of inverse_dynamics with respect to q and "
+                     "qd (d tau / d qdd is M), as Pinocchio's computeRNEADerivatives. Coulomb friction's derivative "
+                     "at qd_j = 0 is taken as 0." + tangent, inputs, outputs),
+        FunctionSpec("inverse_dynamics_and_derivatives", "inverse_dynamics and inverse_dynamics_derivatives in one "
+                     "program, which shares the recursion's intermediates." + tangent, inputs, (tau, *outputs)),
+    )
 
 
 def center_of_mass_specs(robot: Robot) -> tuple:
@@ -192,17 +219,25 @@ def function_specs(robot: Robot) -> tuple:
          if customized.customizable_chain(robot) is not None else ())
 
 
+# a floating base's regressor: its rows and the base body's standard parameters (derive.algorithms.regressor)
+FLOATING_REGRESSOR = (" The base's wrench (force, moment in the base frame) is rows 0-5; the base body's standard "
+                      "parameters M0, MX0, ..., ZZ0 are in the base frame about its origin (Khalil's link 0).")
+
+
 def identification_specs(robot: Robot) -> tuple:
     """The base regressor and the base parameters (derive.algorithms.regressor and base_parameters):
-    tau = regressor(q, qd, qdd) base_parameters(p), for every parameter value."""
-    a, n = arguments(robot), robot.n
+    tau = regressor(q, qd, qdd) base_parameters(p), for every parameter value. A tree's has NV rows
+    (a floating base's wrench first) and its base parameters are numeric (`tree_base_parameters`)."""
+    a, n = (tree_arguments(robot), robot.nv) if robot.is_tree else (arguments(robot), robot.n)
     base = robot_base_parameters(robot)
     if base is None:  # float rotations with symbolic lengths: no base parameters, so no regressor
         return ()
     return (
         FunctionSpec("regressor", "Base regressor Y_b(q, qd, qdd): tau = Y_b base_parameters(p); of p it reads only "
-                     "the geometric and gravity entries.", (a["q"], a["qd"], a["qdd"]),
-                     (Output("Y", None, f"{n}x{base.nb}, row-major, column k for base parameter k", ("NQ", "NB"),
+                     "the geometric and gravity entries." + (FLOATING_REGRESSOR if robot.floating else ""),
+                     (a["q"], a["qd"], a["qdd"]),
+                     (Output("Y", None, f"{n}x{base.nb}, row-major, column k for base parameter k",
+                             ("NV" if robot.floating else "NQ", "NB"),
                              (n, base.nb)),)),
         FunctionSpec("base_parameters", "The minimal identifiable combinations beta of the standard parameters "
                      "(BASE_PARAM_NAMES), from the parameter vector.", (),
