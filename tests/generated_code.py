@@ -11,6 +11,7 @@ import os
 import shutil
 import subprocess
 import types
+from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
@@ -102,11 +103,25 @@ def compile_library(directory, compiler="cc", flags=("-O2",)):
     return CLibrary(lib)
 
 
+# GCC's optimizers take minutes on megabytes of straight-line generated code (TALOS on a floating
+# base: 5 MB of C, 4 min at -O1, 5 s at -O0) and change no result here (no -ffast-math, and C99
+# forbids contracting a * b + c across statements): a file above this size is compiled at -O0 when
+# it is compiled to be evaluated; the warning checks keep their flags
+LARGE_SOURCE = 1_000_000
+
+
+def optimization(source, flag: str) -> str:
+    """`flag` (an -O level), or -O0 for a generated C file above LARGE_SOURCE bytes."""
+    return "-O0" if Path(source).stat().st_size > LARGE_SOURCE else flag
+
+
 def compile_shared(source, out_dir):
-    """The C file `source` compiled by cc (-O2) into a shared library in `out_dir`, loaded."""
+    """The C file `source` compiled by cc (-O2, -O0 if large: `optimization`) into a shared library in
+    `out_dir`, loaded."""
     compiler = find_tool("cc")
     lib = out_dir / (source.stem + ".so")
-    subprocess.run([compiler, "-std=c99", "-O2", "-shared", "-fPIC", "-o", str(lib), str(source), "-lm"], check=True)
+    subprocess.run([compiler, "-std=c99", optimization(source, "-O2"), "-shared", "-fPIC", "-o", str(lib), str(source),
+                    "-lm"], check=True)
     return ctypes.CDLL(str(lib))
 
 

@@ -20,7 +20,7 @@ from xml.etree import ElementTree
 import numpy as np
 import pinocchio as pin
 import pytest
-from generated_code import DOUBLE_P, find_tool, import_module_from
+from generated_code import DOUBLE_P, find_tool, import_module_from, optimization
 from test_derivatives import c_outputs
 from test_trees import check_regressor, derivative_references, frame_references
 from urdf_robots import urdf_path
@@ -66,8 +66,9 @@ class Floating:
         self.prefix, self.header = prefix, files[f"c/{prefix}.h"]
         self.py = import_module_from(folder / f"{prefix}.py", prefix)
         library = folder / f"lib{prefix}.so"
-        subprocess.run([find_tool("cc"), "-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o",
-                        str(library), str(folder / f"{prefix}.c"), "-lm"], check=True)
+        source = folder / f"{prefix}.c"
+        subprocess.run([find_tool("cc"), "-std=c99", optimization(source, "-O1"), "-Wall", "-Wextra", "-Werror", "-shared",
+                        "-fPIC", "-o", str(library), str(source), "-lm"], check=True)
         self.lib = ctypes.CDLL(str(library))
         self.model = pin.buildModelFromUrdf(str(urdf_path(relative)), pin.JointModelFreeFlyer())
         if name in CLAMPED:

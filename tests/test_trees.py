@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import sympy as sp
-from generated_code import find_tool
+from generated_code import find_tool, optimization
 from test_base_parameters import numerical_rank
 from test_derivatives import c_outputs
 from urdf_robots import configuration, urdf_path
@@ -277,8 +277,9 @@ def test_solo12_fixed_base_generated_c_matches_the_generated_python(tmp_path):
     for rel, text in files.items():
         (tmp_path / rel.split("/")[-1]).write_text(text)
     lib_path = tmp_path / "libtree.so"
-    subprocess.run([find_tool("cc"), "-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o",
-                    str(lib_path), str(tmp_path / "tree_robot.c"), "-lm"], check=True)
+    source = tmp_path / "tree_robot.c"
+    subprocess.run([find_tool("cc"), "-std=c99", optimization(source, "-O1"), "-Wall", "-Wextra", "-Werror", "-shared",
+                    "-fPIC", "-o", str(lib_path), str(source), "-lm"], check=True)
     lib, model = ctypes.CDLL(str(lib_path)), pinocchio_model(SOLO12)
     p = np.array([parameters(description.robot)[s.name] for s in description.robot.parameters])
     rng = np.random.default_rng(3)
