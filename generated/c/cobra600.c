@@ -2081,6 +2081,7 @@ int cobra600_inverse_kinematics_numeric(const double p[COBRA600_NP], const doubl
     for (i = 0; i < 4; ++i) {
         seed[i] = q0[i];
         x[i] = q0[i];
+        best[i] = q0[i]; /* read only once a descent has been kept in it (best_error finite) */
     }
     cobra600_project_joints(x);
     cobra600_forward_kinematics(p, x, pose);

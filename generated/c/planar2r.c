@@ -1098,6 +1098,7 @@ int planar2r_inverse_kinematics_numeric(const double p[PLANAR2R_NP], const doubl
     for (i = 0; i < 2; ++i) {
         seed[i] = q0[i];
         x[i] = q0[i];
+        best[i] = q0[i]; /* read only once a descent has been kept in it (best_error finite) */
     }
     planar2r_project_joints(x);
     planar2r_forward_kinematics(p, x, pose);

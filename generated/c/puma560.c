@@ -6559,6 +6559,7 @@ int puma560_inverse_kinematics_numeric(const double p[PUMA560_NP], const double 
     for (i = 0; i < 6; ++i) {
         seed[i] = q0[i];
         x[i] = q0[i];
+        best[i] = q0[i]; /* read only once a descent has been kept in it (best_error finite) */
     }
     puma560_project_joints(x);
     puma560_forward_kinematics(p, x, pose);

@@ -2041,6 +2041,7 @@ int scara_inverse_kinematics_numeric(const double p[SCARA_NP], const double T[16
     for (i = 0; i < 4; ++i) {
         seed[i] = q0[i];
         x[i] = q0[i];
+        best[i] = q0[i]; /* read only once a descent has been kept in it (best_error finite) */
     }
     scara_project_joints(x);
     scara_forward_kinematics(p, x, pose);

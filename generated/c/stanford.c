@@ -5891,6 +5891,7 @@ int stanford_inverse_kinematics_numeric(const double p[STANFORD_NP], const doubl
     for (i = 0; i < 6; ++i) {
         seed[i] = q0[i];
         x[i] = q0[i];
+        best[i] = q0[i]; /* read only once a descent has been kept in it (best_error finite) */
     }
     stanford_project_joints(x);
     stanford_forward_kinematics(p, x, pose);
