@@ -91,7 +91,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/ik_numeric.py --random
 	$(BIN)/python benchmarks/budgets.py
 
-# The trees' rows alone (benchmarks/trees.py): Solo12 floating and Baxter derived from their URDFs,
+# The trees' rows alone (benchmarks/trees.py): Solo12 and ANYmal C floating and Baxter derived from their URDFs,
 # their generated inverse_dynamics, mass_matrix and forward_dynamics against Pinocchio's rnea, crba
 # and aba in one process (-O3 -march=native), and Solo12's derive time; builds only what they need.
 # Writes benchmarks/TREES.md.

@@ -23,16 +23,17 @@ static int ascending(const void *a, const void *b)
 }
 
 /* The median over `reps` passes of the mean time per solve (ns) of IK_ALL on `rows` poses T
- * (16 numbers each, row-major); q (rows x IK_SOLUTIONS x IK_NQ) and ok (rows x IK_SOLUTIONS) get
- * the last pass's solutions, counts (rows) their numbers. */
-double ik_all_ns(const double *p, const double *T, int rows, int reps, double *q, int *ok, int *counts)
+ * (16 numbers each, row-major) with the free joint's value `free_value` (a 7-joint arm's; 0 for a 6-joint
+ * one); q (rows x IK_SOLUTIONS x IK_NQ) and ok (rows x IK_SOLUTIONS) get the last pass's solutions,
+ * counts (rows) their numbers. */
+double ik_all_ns(const double *p, const double *T, double free_value, int rows, int reps, double *q, int *ok, int *counts)
 {
     double *times = malloc(sizeof(double) * (size_t)reps), median;
     int r, i;
     for (r = 0; r < reps; ++r) {
         const double t0 = now_ns();
         for (i = 0; i < rows; ++i) {
-            counts[i] = IK_ALL(p, T + 16 * i, 0.0, q + (size_t)i * IK_SOLUTIONS * IK_NQ, ok + (size_t)i * IK_SOLUTIONS);
+            counts[i] = IK_ALL(p, T + 16 * i, free_value, q + (size_t)i * IK_SOLUTIONS * IK_NQ, ok + (size_t)i * IK_SOLUTIONS);
         }
         times[r] = (now_ns() - t0) / rows;
     }

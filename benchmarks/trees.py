@@ -1,8 +1,8 @@
 """`make bench-trees`: the tree robots' rows of the benchmark, built and run on their own (the full
 `make bench` compiles every chain's peers for minutes; this builds only what the trees need).
 
-For Solo12 on a floating base (12 joints and Pinocchio's free-flyer) and Baxter on a fixed base
-(both arms and the head, the grippers locked, as tests/test_trees.py reads it): derive the tree
+For Solo12 and ANYmal C on a floating base (12 joints each and Pinocchio's free-flyer) and Baxter
+on a fixed base (both arms and the head, the grippers locked, as tests/test_trees.py reads it): derive the tree
 from example-robot-data's URDF in process (Solo12 floating with every function: the median of
 DERIVE_RUNS runs, the issue's target under 30 s), compile its generated C with bench_tree.c and
 bench_trees.cpp (Pinocchio's rnea, crba and aba from its headers, default joint collection) with
@@ -11,7 +11,7 @@ then time them side by side in one process: the medians per call and Pinocchio /
 them, where casadi is installed, the CasADi peer: a textbook tree RNEA traced in CasADi SX
 (casadi_peer.textbook_tree_rnea, the constants folded) and compiled from CasADi's own C.
 
-    .venv/bin/python benchmarks/trees.py [--reps N] [--robot solo12_floating|baxter] [--reuse] [--write]
+    .venv/bin/python benchmarks/trees.py [--reps N] [--robot solo12_floating|anymal_c_floating|baxter] [--reuse] [--write]
 
 `--write` also writes the report to benchmarks/TREES.md (`make bench-trees` does).
 """
@@ -44,10 +44,12 @@ BAXTER_GRIPPERS = [f"{s}_gripper_{f}_finger_joint" for s in "lr" for f in "lr"]
 # {name: (file under example-robot-data's robots/, URDF options, derive time measured)}
 TREES: dict[str, tuple[str, dict, bool]] = {
     "solo12_floating": ("solo_description/robots/solo12.urdf", {"floating": True}, True),
+    "anymal_c_floating": ("anymal_c_simple_description/urdf/anymal.urdf", {"floating": True}, False),
     "baxter": ("baxter_description/urdf/baxter.urdf", {"tree": True, "lock": BAXTER_GRIPPERS}, False),
 }
 # The issue's targets (C, -O3 -march=native): least Pinocchio / generated per pair, for the quadruped
-TARGETS = {"solo12_floating": {"inverse_dynamics": 5.0, "mass_matrix": 5.0, "forward_dynamics": 5.0}}
+TARGETS = {name: {"inverse_dynamics": 5.0, "mass_matrix": 5.0, "forward_dynamics": 5.0}
+           for name in ("solo12_floating", "anymal_c_floating")}
 CASADI_TARGET = 1.3  # least CasADi peer / generated inverse dynamics
 DERIVE_TARGET_S = 30.0
 PAIRS = (("inverse_dynamics", "rnea"), ("mass_matrix", "crba"), ("forward_dynamics", "aba"))

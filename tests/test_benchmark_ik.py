@@ -14,7 +14,7 @@ import ik_closed_form
 import ik_numeric
 
 
-@pytest.mark.parametrize("name", ["puma560", pytest.param("ur5", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("name", ["puma560", *(pytest.param(n, marks=pytest.mark.slow) for n in ("ur5", "panda_free7"))])
 def test_closed_form_bench_agrees_with_eaik_pose_by_pose(name):
     pytest.importorskip("eaik")
     row = ik_closed_form.bench(name, rows=60, reps=1, flags=["-O2"], seed=3)
