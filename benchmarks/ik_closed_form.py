@@ -49,16 +49,10 @@ def eaik_robot(model, data, tip: int, fixed: float | None = None) -> tuple:
     tip's pose at q = 0): EAIK's tip has the base's orientation at q = 0, so a pose T is given to it
     as T with its rotation times that pose's rotation transposed. `fixed`: the last joint's value,
     held (a 7-joint arm's free joint)."""
-    import pinocchio as pin
     from eaik.IK_HP import HPRobot
+    from urdf_robots import screw_axes  # tests/, on the path through harness
 
-    q0 = pin.neutral(model)
-    pin.computeJointJacobians(model, data, q0)
-    pin.framesForwardKinematics(model, data, q0)
-    h = pin.getJointJacobian(model, data, model.njoints - 1, pin.WORLD)[3:].T
-    o = np.array([data.oMi[j].translation for j in range(1, model.njoints)])
-    tip0 = data.oMf[tip].homogeneous.copy()
-    offsets = np.vstack([o[0], np.diff(o, axis=0), tip0[:3, 3] - o[-1]])
+    h, offsets, tip0 = screw_axes(model, data, tip)
     return (HPRobot(h, offsets) if fixed is None else HPRobot(h, offsets, fixed_axes=[(len(h) - 1, fixed)])), tip0
 
 

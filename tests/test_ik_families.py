@@ -26,7 +26,7 @@ from generated_code import DOUBLE_P, find_tool, import_module_from
 from paths import GENERATED
 from robot_models import LIMITS, PARAMETERS
 from test_robots import compile_shared
-from urdf_robots import URDFS, configuration, pinocchio_reference, urdf_path
+from urdf_robots import URDFS, configuration, pinocchio_reference, screw_axes, urdf_path
 
 from derive.__main__ import main, parser, urdf_options
 from derive.algorithms.axes import classify
@@ -155,13 +155,7 @@ def _eaik_peer(model, data, tip):
     reach (the sum of the offsets) and which joints are revolute."""
     from eaik.IK_HP import HPRobot
 
-    q0 = pin.neutral(model)
-    pin.computeJointJacobians(model, data, q0)
-    pin.framesForwardKinematics(model, data, q0)
-    h = pin.getJointJacobian(model, data, model.njoints - 1, pin.WORLD)[3:].T
-    o = np.array([data.oMi[j].translation for j in range(1, model.njoints)])
-    tip0 = data.oMf[tip].homogeneous.copy()
-    offsets = np.vstack([o[0], np.diff(o, axis=0), tip0[:3, 3] - o[-1]])
+    h, offsets, tip0 = screw_axes(model, data, tip)
     revolute = np.linalg.norm(h, axis=1) > 0.5  # a prismatic joint turns nothing
     peer = HPRobot(h, offsets) if revolute.all() and len(h) == 6 else None
     if revolute.all() and len(h) == 7:  # a free joint: EAIK's robot is made pose by pose (Arm.eaik_count)

@@ -98,3 +98,16 @@ def pinocchio_chain(path, tip: str, base: str | None = None) -> tuple:
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     base_pose = data.oMf[model.getFrameId(base, pin.BODY)].copy() if base else pin.SE3.Identity()
     return model, data, base_pose
+
+
+def screw_axes(model, data, tip: int) -> tuple:
+    """(h, offsets, tip0) of a serial chain at q = 0, as EAIK and IK-Geo describe one: each joint's
+    axis in the world (the angular rows of the last joint's world Jacobian), the offsets from the base
+    to joint 1, from joint to joint and from the last joint to the tip frame, and the tip's pose."""
+    q0 = pin.neutral(model)
+    pin.computeJointJacobians(model, data, q0)
+    pin.framesForwardKinematics(model, data, q0)
+    h = pin.getJointJacobian(model, data, model.njoints - 1, pin.WORLD)[3:].T
+    o = np.array([data.oMi[j].translation for j in range(1, model.njoints)])
+    tip0 = data.oMf[tip].homogeneous.copy()
+    return h, np.vstack([o[0], np.diff(o, axis=0), tip0[:3, 3] - o[-1]]), tip0
