@@ -219,7 +219,8 @@ void scara_inverse_dynamics_f(const float p[SCARA_NP], const float q[SCARA_NQ], 
  * the step is retried).
  * Converged when |e| <= tol (tol > 0); at most max_iterations (>= 0) trial steps in all, each one
  * forward kinematics. A descent that stalls (no damped step reduces |e|: a local minimum of the
- * error) starts again, at most `restarts` (>= 0) times, from the next point of a fixed
+ * error), or crawls (|e| not halved within 20 trial steps, SCARA_IK_RESTART_WINDOW, as along a joint
+ * limit), starts again, at most `restarts` (>= 0) times, from the next point of a fixed
  * low-discrepancy sequence over the joint ranges (Roberts' R_n: joint j at lower_j + width_j
  * frac(0.5 + r alpha_j) for restart r; a revolute joint without a range over [-pi, pi], a slide
  * without one at q0's value): the same points on every call, so the result depends on the inputs

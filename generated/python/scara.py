@@ -3987,9 +3987,9 @@ def inverse_kinematics_numeric(T, p, q0, tol=1e-10, max_iterations=100, restarts
     vector), projects q + dq onto the joint ranges (the description gives none), and keeps it
     when |e| decreases by more than IK_PROGRESS of it (mu / 10, else mu * 10 and the step is
     retried). Converged when |e| <= tol; at most max_iterations trial steps in all, each one
-    forward kinematics. A descent that stalls (no damped step reduces |e|: a local minimum) starts
-    again, at most `restarts` times, from the next point of a fixed low-discrepancy sequence over
-    the joint ranges (RESTART_LOWER, RESTART_WIDTH, RESTART_STEP: the same points in every call and
+    forward kinematics. A descent that stalls (no damped step reduces |e|: a local minimum) or
+    crawls (|e| not halved within IK_RESTART_WINDOW trial steps) starts again, at most `restarts`
+    times, from the next point of a fixed low-discrepancy sequence over the joint ranges (RESTART_LOWER, RESTART_WIDTH, RESTART_STEP: the same points in every call and
     in C). T and q0 (..., NQ) broadcast over their batch axes; each pose iterates on its own, as
     the C does.
 
@@ -4022,11 +4022,14 @@ def _iteration_limits(tol, max_iterations, restarts):
     if isinstance(tol, bool) or not isinstance(tol, (int, float, numpy.integer, numpy.floating)) \
             or not math.isfinite(tol) or not tol > 0:
         raise ValueError(f"tol must be a positive finite number, got {tol!r}")
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, numpy.integer)) or max_iterations < 0:
-        raise ValueError(f"max_iterations must be an integer >= 0, got {max_iterations!r}")
-    if isinstance(restarts, bool) or not isinstance(restarts, (int, numpy.integer)) or restarts < 0:
-        raise ValueError(f"restarts must be an integer >= 0, got {restarts!r}")
-    return float(tol), int(max_iterations), int(restarts)
+    return float(tol), _count("max_iterations", max_iterations), _count("restarts", restarts)
+
+
+def _count(name, value):
+    """value as an int >= 0 (not a bool), or ValueError naming the argument."""
+    if isinstance(value, bool) or not isinstance(value, (int, numpy.integer)) or value < 0:
+        raise ValueError(f"{name} must be an integer >= 0, got {value!r}")
+    return int(value)
 
 
 def _pose_errors(target, q, P):
